@@ -1,0 +1,51 @@
+//! `rowdyn`: the command-line tool (commands, flags and JSON keys: CLI.md).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod analyze;
+mod output;
+mod synth;
+
+/// Forward dynamic model of a rowing crew: analyse a recording, calibrate the
+/// foot-force sensors, sweep the rigging.
+#[derive(Debug, Parser)]
+#[command(name = "rowdyn", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Cut, average and model a session; compare every method with the measured boat.
+    Analyze(analyze::AnalyzeArgs),
+    /// Simulate a synthetic twin crew and write it as a session (+ truth.json).
+    Synth {
+        /// The twin crew file (RON).
+        crew: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Analyze(args) => analyze::run(&args),
+        Command::Synth { crew, out } => synth::run(&crew, &out),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error}");
+            for cause in error.chain().skip(1) {
+                eprintln!("  caused by: {cause}");
+            }
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,197 @@
+//! `analyze`: every method of the thesis on one session, with its quality
+//! measures (MODEL.md §5, thesis tables 6.1/6.2; JSON keys: CLI.md).
+
+use serde::Serialize;
+
+use crate::{CrewModel, DynamicsError, FootCorrection, HullMass, RowerMotionMethod, Variant};
+use crate::motion::rmse;
+
+/// Options of an analysis.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AnalysisOptions {
+    /// Measured or modelled boat acceleration in the rowers' equations.
+    pub variant: Variant,
+    /// Foot-force correction to apply (default: none, gain 1 offset 0).
+    pub correction: Option<FootCorrection>,
+}
+
+/// The strokes found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StrokeSummary {
+    /// Complete strokes detected (catches − 1).
+    pub detected: usize,
+    /// Strokes kept by the duration filter.
+    pub kept: usize,
+    /// Strokes dropped by the duration filter.
+    pub dropped: usize,
+    /// File-wide data-row indices of every detected catch of the reference rower.
+    pub catch_indices: Vec<usize>,
+    /// Stroke rate (strokes/min) of the kept strokes.
+    pub rate_spm: f64,
+    /// Mean kept stroke duration (s).
+    pub period_s: f64,
+    /// Samples per averaged stroke.
+    pub samples: usize,
+    /// Seat of the reference rower.
+    pub reference_seat: usize,
+}
+
+/// A boat-acceleration method's quality.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoatAccelResult {
+    /// RMSE against the measured boat acceleration (m/s²), `null` when skipped.
+    pub rmse_mps2: Option<f64>,
+    /// Why the method could not run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub skipped: Option<String>,
+    /// For `m_sys`: which rower-motion method fed it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rower_motion: Option<&'static str>,
+    /// The modelled series (not in JSON).
+    #[serde(skip)]
+    pub series: Option<Vec<f64>>,
+}
+
+/// A rower-motion method's quality.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowerMotionResult {
+    /// Return error per rower, bow first (m), `null` when skipped.
+    pub return_error_m: Option<Vec<f64>>,
+    /// RMSE of the `m_sys` boat acceleration driven by this motion (m/s²).
+    pub m_sys_rmse_mps2: Option<f64>,
+    /// Why the method could not run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub skipped: Option<String>,
+    /// Relative positions per rower, `M + 1` samples (not in JSON).
+    #[serde(skip)]
+    pub positions_m: Option<Vec<Vec<f64>>>,
+}
+
+/// Both boat-acceleration methods.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoatAccelResults {
+    /// `F_foots` with `m_hull*` (3.20).
+    pub f_foots: BoatAccelResult,
+    /// `F_foots` with the thesis' `m_b*`.
+    pub f_foots_thesis_mass: BoatAccelResult,
+    /// `m_sys` (4.18).
+    pub m_sys: BoatAccelResult,
+}
+
+/// All rower-motion methods.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowerMotionResults {
+    /// Foot and handle forces.
+    pub forces: RowerMotionResult,
+    /// System equation.
+    pub system: RowerMotionResult,
+    /// Handle kinematics.
+    pub handle: RowerMotionResult,
+    /// Seat position.
+    pub seat: RowerMotionResult,
+}
+
+/// The result of `analyze`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Analysis {
+    /// Strokes.
+    pub strokes: StrokeSummary,
+    /// Boat-acceleration methods.
+    pub boat_accel: BoatAccelResults,
+    /// Rower-motion methods.
+    pub rower_motion: RowerMotionResults,
+    /// Mean boat speed over the stroke (m/s), from the measurement and `v_avg`.
+    pub mean_speed_mps: f64,
+    /// The `v_avg` used (m/s) and where it came from.
+    pub v_avg_mps: f64,
+    /// `manifest`, `default` or `measured`.
+    pub v_avg_source: crate::Provenance,
+    /// Handle work per stroke per rower, bow first (J).
+    pub handle_work_j: Vec<f64>,
+    /// Peak handle power per rower (W).
+    pub peak_handle_power_w: Vec<f64>,
+    /// The measured/modelled variant used.
+    pub variant: Variant,
+}
+
+fn skipped_reason(error: &DynamicsError) -> String {
+    match error {
+        DynamicsError::MissingChannel { channel, .. } => format!("the recording has no `{channel}` channel"),
+        other => other.to_string(),
+    }
+}
+
+impl Analysis {
+    /// Runs every method on `model`. Methods that need a channel the recording
+    /// lacks are reported as skipped with the reason, not failed.
+    pub fn run(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
+        let n = model.rowers.len();
+        let correction = options.correction.clone().unwrap_or_else(|| FootCorrection::identity(n));
+        let measured = model.measured_boat_accel();
+        let feed = match options.variant {
+            Variant::Measured => measured.to_vec(),
+            Variant::Modelled => model.evaluate(&correction, Variant::Measured).map(|e| e.boat_accel).unwrap_or_else(|_| measured.to_vec()),
+        };
+        let motion_result = |method: RowerMotionMethod| match model.crew_motion(method, &correction, &feed) {
+            Ok(motions) => {
+                let m_sys = model.boat_accel_m_sys(&motions);
+                RowerMotionResult {
+                    return_error_m: Some(motions.iter().map(|m| m.return_error_m()).collect()),
+                    m_sys_rmse_mps2: Some(rmse(measured, &m_sys)),
+                    skipped: None,
+                    positions_m: Some(motions.into_iter().map(|m| m.position_m).collect()),
+                }
+            }
+            Err(e) => RowerMotionResult { return_error_m: None, m_sys_rmse_mps2: None, skipped: Some(skipped_reason(&e)), positions_m: None },
+        };
+        let rower_motion = RowerMotionResults {
+            forces: motion_result(RowerMotionMethod::Forces),
+            system: motion_result(RowerMotionMethod::System),
+            handle: motion_result(RowerMotionMethod::Handle),
+            seat: motion_result(RowerMotionMethod::Seat),
+        };
+        let f_foots = |mass| match model.boat_accel_f_foots(&correction, mass) {
+            Ok(series) => BoatAccelResult { rmse_mps2: Some(rmse(measured, &series)), skipped: None, rower_motion: None, series: Some(series) },
+            Err(e) => BoatAccelResult { rmse_mps2: None, skipped: Some(skipped_reason(&e)), rower_motion: None, series: None },
+        };
+        let m_sys = Self::m_sys(model, &correction, &feed);
+        let dt = model.dt_s();
+        Analysis {
+            strokes: StrokeSummary {
+                detected: model.stroke.strokes.detected(),
+                kept: model.stroke.strokes.kept.len(),
+                dropped: model.stroke.strokes.dropped.len(),
+                catch_indices: model.stroke.strokes.catches.iter().map(|c| c + model.stroke.filtered.first_row).collect(),
+                rate_spm: 60.0 / model.stroke.period_s(),
+                period_s: model.stroke.period_s(),
+                samples: model.samples(),
+                reference_seat: model.stroke.reference_seat,
+            },
+            boat_accel: BoatAccelResults { f_foots: f_foots(HullMass::Hull), f_foots_thesis_mass: f_foots(HullMass::Thesis), m_sys },
+            rower_motion,
+            mean_speed_mps: model.boat_speed_mps.iter().sum::<f64>() / model.samples() as f64,
+            v_avg_mps: model.constants.v_avg,
+            v_avg_source: model.constants.v_avg_source,
+            handle_work_j: model.rowers.iter().map(|r| r.handle_work_j(dt)).collect(),
+            peak_handle_power_w: model.rowers.iter().map(|r| r.handle_power_w.iter().cloned().fold(f64::MIN, f64::max)).collect(),
+            variant: options.variant,
+        }
+    }
+
+    /// `m_sys` with the rowers' motion from `forces` when every rower has a
+    /// foot force, else `seat`, else `handle` (CLI.md).
+    fn m_sys(model: &CrewModel, correction: &FootCorrection, feed: &[f64]) -> BoatAccelResult {
+        let measured = model.measured_boat_accel();
+        let mut reasons = Vec::new();
+        for method in [RowerMotionMethod::Forces, RowerMotionMethod::Seat, RowerMotionMethod::Handle] {
+            match model.crew_motion(method, correction, feed) {
+                Ok(motions) => {
+                    let series = model.boat_accel_m_sys(&motions);
+                    return BoatAccelResult { rmse_mps2: Some(rmse(measured, &series)), skipped: None, rower_motion: Some(method.name()), series: Some(series) };
+                }
+                Err(e) => reasons.push(format!("{}: {}", method.name(), skipped_reason(&e))),
+            }
+        }
+        BoatAccelResult { rmse_mps2: None, skipped: Some(reasons.join("; ")), rower_motion: None, series: None }
+    }
+}

@@ -1,0 +1,78 @@
+//! The error type of the dynamics crate.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong while building or evaluating a crew model.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DynamicsError {
+    /// Reading or processing the recording failed.
+    #[error(transparent)]
+    Signal(#[from] rowdyn_signal::SignalError),
+    /// The manifest could not be read.
+    #[error("{path}: cannot read the manifest: {source}")]
+    Io {
+        /// The manifest.
+        path: PathBuf,
+        /// What the operating system said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The manifest is not valid RON or does not match the session layout.
+    #[error("{path}:{line}:{column}: {problem}")]
+    Manifest {
+        /// The manifest.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A crew, rigging or model value is impossible.
+    #[error("{context}: `{field}` = {value}: {limit}")]
+    InvalidValue {
+        /// Where: the file and rower, e.g. `session.ron: rower 2 (stroke)`.
+        context: String,
+        /// The field.
+        field: String,
+        /// Its value, as text.
+        value: String,
+        /// The limit it crossed.
+        limit: String,
+    },
+    /// The boat class is not one rowdyn knows.
+    #[error("{context}: unknown boat class `{class}` (known: 1x 2x 4x 8x 2- 2+ 4- 4+ 8+)")]
+    UnknownBoatClass {
+        /// Where.
+        context: String,
+        /// The class as written.
+        class: String,
+    },
+    /// A method needs a channel the recording lacks.
+    #[error("method `{method}` needs channel `{channel}`, which the recording does not have")]
+    MissingChannel {
+        /// The method.
+        method: String,
+        /// The channel.
+        channel: String,
+    },
+    /// The forward simulation did not reach a periodic steady state.
+    #[error("the simulation did not reach a periodic steady state after {iterations} iterations (|v(T) − v(0)| = {residual:.3e} m/s)")]
+    NotPeriodic {
+        /// Iterations made.
+        iterations: usize,
+        /// Remaining mismatch.
+        residual: f64,
+    },
+    /// Writing an output file failed.
+    #[error("{path}: cannot write: {source}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        #[source]
+        source: std::io::Error,
+    },
+}

@@ -1,0 +1,467 @@
+//! The crew model: oar forces, rower motion and boat acceleration over the
+//! averaged stroke (MODEL.md §3–5).
+
+use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative, Butterworth, FilterKind};
+use serde::{Deserialize, Serialize};
+
+use crate::oar::{handle_position_m, OarForces, OarState};
+use crate::{Crew, CrewStroke, DynamicsError, Masses, ModelConstants, OarGeometry, RowerMotion};
+
+/// Air density for the rower air drag (kg/m³), MODEL.md §4.
+const AIR_DENSITY: f64 = 1.225;
+/// Drag area `C_D·A` of a rower (m²), MODEL.md §4.
+const ROWER_DRAG_AREA: f64 = 0.2;
+
+/// The foot-force correction `F' = g·F + o` per rower, bow first (MODEL.md §5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FootCorrection {
+    /// Gains `g_i`.
+    pub gain: Vec<f64>,
+    /// Offsets `o_i` (N).
+    pub offset_n: Vec<f64>,
+}
+
+impl FootCorrection {
+    /// Gain 1, offset 0 for `rowers` rowers.
+    pub fn identity(rowers: usize) -> FootCorrection {
+        FootCorrection { gain: vec![1.0; rowers], offset_n: vec![0.0; rowers] }
+    }
+
+    /// From the calibration's parameter vector `[g_1, o_1, …, g_N, o_N]`.
+    pub fn from_parameters(p: &[f64]) -> FootCorrection {
+        FootCorrection { gain: p.iter().step_by(2).copied().collect(), offset_n: p.iter().skip(1).step_by(2).copied().collect() }
+    }
+
+    /// The parameter vector `[g_1, o_1, …, g_N, o_N]`.
+    pub fn parameters(&self) -> Vec<f64> {
+        self.gain.iter().zip(&self.offset_n).flat_map(|(g, o)| [*g, *o]).collect()
+    }
+
+    fn apply(&self, rower: usize, force: f64) -> f64 {
+        self.gain.get(rower).copied().unwrap_or(1.0) * force + self.offset_n.get(rower).copied().unwrap_or(0.0)
+    }
+}
+
+/// Which boat acceleration feeds the rowers' relative acceleration (MODEL.md §5–6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Variant {
+    /// The measured boat acceleration (default).
+    #[default]
+    Measured,
+    /// The modelled one: `ü_r` recomputed once with `ẍ_b,mod` of the measured variant.
+    Modelled,
+}
+
+/// The four ways of getting a rower's relative motion (MODEL.md §5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum RowerMotionMethod {
+    /// Kinematics of the handle path and an arm model.
+    Handle,
+    /// Foot and handle forces on the rower (4.15, 4.20).
+    Forces,
+    /// The seat position.
+    Seat,
+    /// The system equation (4.18) solved for one rower, the others by `Forces`.
+    System,
+}
+
+impl RowerMotionMethod {
+    /// All methods in report order.
+    pub const ALL: [RowerMotionMethod; 4] =
+        [RowerMotionMethod::Forces, RowerMotionMethod::System, RowerMotionMethod::Handle, RowerMotionMethod::Seat];
+
+    /// The method's name in files and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            RowerMotionMethod::Handle => "handle",
+            RowerMotionMethod::Forces => "forces",
+            RowerMotionMethod::Seat => "seat",
+            RowerMotionMethod::System => "system",
+        }
+    }
+}
+
+/// Which mass divides the `F_foots` boat equation (MODEL.md §5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum HullMass {
+    /// `m_hull* = m_b* − n_oars·m_oar`: the gate force acts on the hull only.
+    #[default]
+    Hull,
+    /// The thesis' `m_b*` (oars included), the `thesis_mass` option.
+    Thesis,
+}
+
+/// The spring–damper virtual resistance `F_resis = k_u·u_r + k_v·u̇_r` (MODEL.md §5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct Resistance {
+    /// `k_u` (N/m).
+    pub stiffness_n_per_m: f64,
+    /// `k_v` (N s/m).
+    pub damping_n_s_per_m: f64,
+}
+
+/// One rower's oar kinematics and forces over the averaged stroke.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowerKinetics {
+    /// Seat number.
+    pub seat: usize,
+    /// Oars this rower pulls (2 sculling, 1 sweep); totals are this × one oar.
+    pub oars: usize,
+    /// The oar's geometry.
+    pub oar: OarGeometry,
+    /// Filtered gate angle `θ` (rad).
+    pub angle_rad: Vec<f64>,
+    /// `θ̇` (rad/s), periodic differences.
+    pub angle_velocity: Vec<f64>,
+    /// `θ̈` (rad/s²), periodic differences.
+    pub angle_accel: Vec<f64>,
+    /// Forces on one oar at every sample.
+    pub per_oar: Vec<OarForces>,
+    /// Total gate force along the hull `Σ F_gate,X` of her oars (N).
+    pub gate_x_n: Vec<f64>,
+    /// Total handle force along the hull `F_handle,X` (N).
+    pub handle_x_n: Vec<f64>,
+    /// Total handle force across the hull, `F_handle,Y` of one oar times oars
+    /// (N; for a sculler the two sides' Y-forces oppose, this is the per-side magnitude).
+    pub handle_y_n: Vec<f64>,
+    /// Total blade force along the hull `F_blade,X` (N).
+    pub blade_x_n: Vec<f64>,
+    /// Measured foot-stretcher force (N), if fitted.
+    pub foot_n: Option<Vec<f64>>,
+    /// Seat position (m), if fitted.
+    pub seat_pos_m: Option<Vec<f64>>,
+    /// Handle position `u_handle = l_in*·sin θ` (m).
+    pub handle_position_m: Vec<f64>,
+    /// Handle power `P = l_in*·F_handle,v·θ̇` of all her oars (W), (5.1).
+    pub handle_power_w: Vec<f64>,
+}
+
+impl RowerKinetics {
+    /// Handle work per stroke `W = ∫P dt` (J), (5.2).
+    pub fn handle_work_j(&self, dt: f64) -> f64 {
+        periodic_cumulative_trapezoid(&self.handle_power_w, dt).last().copied().unwrap_or(0.0)
+    }
+}
+
+/// The boat acceleration and rower motions of one evaluation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Evaluation {
+    /// Modelled boat acceleration (m/s²).
+    pub boat_accel: Vec<f64>,
+    /// Rower motions used, bow first.
+    pub motions: Vec<RowerMotion>,
+}
+
+/// The crew model on one averaged stroke.
+#[derive(Debug, Clone)]
+pub struct CrewModel {
+    /// The crew.
+    pub crew: Crew,
+    /// Model constants.
+    pub constants: ModelConstants,
+    /// Masses.
+    pub masses: Masses,
+    /// The averaged stroke.
+    pub stroke: CrewStroke,
+    /// Per rower, bow first.
+    pub rowers: Vec<RowerKinetics>,
+    /// Boat speed from the measurement, `v_b = v_meas + v_avg` (4.6) (m/s).
+    pub boat_speed_mps: Vec<f64>,
+    /// Hull drag `C1·v_b²` (3.28) (N).
+    pub drag_n: Vec<f64>,
+    /// Virtual resistance (off by default).
+    pub resistance: Option<Resistance>,
+}
+
+impl CrewModel {
+    /// Builds the model: oar mechanics of every rower, masses, drag.
+    pub fn new(crew: &Crew, constants: &ModelConstants, stroke: CrewStroke) -> Result<CrewModel, DynamicsError> {
+        let dt = stroke.dt_s();
+        let masses = Masses::new(crew, constants);
+        let oars = crew.boat.class.oars_per_rower();
+        let mut rowers = Vec::with_capacity(crew.rowers.len());
+        for (rower, data) in crew.rowers.iter().zip(&stroke.rowers) {
+            let oar = OarGeometry::of(crew, rower);
+            let angle_velocity = periodic_derivative(&data.angle_rad, dt);
+            let angle_accel = periodic_second_derivative(&data.angle_rad, dt);
+            let per_oar: Vec<OarForces> = (0..data.angle_rad.len())
+                .map(|k| {
+                    oar.forces(OarState {
+                        gate_fx: data.gate_fx[k],
+                        gate_fy: data.gate_fy[k],
+                        angle_rad: data.angle_rad[k],
+                        angle_accel: angle_accel[k],
+                        boat_accel: stroke.boat_accel[k],
+                    })
+                })
+                .collect();
+            let n = oars as f64;
+            let handle_y_n = per_oar
+                .iter()
+                .zip(&data.angle_rad)
+                .map(|(f, th)| n * (f.handle_perpendicular * th.sin() + f.handle_along * th.cos()))
+                .collect();
+            rowers.push(RowerKinetics {
+                seat: rower.seat,
+                oars,
+                oar,
+                handle_position_m: data.angle_rad.iter().map(|th| handle_position_m(&oar, *th)).collect(),
+                handle_power_w: per_oar
+                    .iter()
+                    .zip(&angle_velocity)
+                    .map(|(f, w)| n * oar.inboard_star_m * f.handle_perpendicular * w)
+                    .collect(),
+                gate_x_n: data.gate_fx.iter().map(|f| n * f).collect(),
+                handle_x_n: per_oar.iter().map(|f| n * f.handle_x).collect(),
+                handle_y_n,
+                blade_x_n: per_oar.iter().map(|f| n * f.blade_x).collect(),
+                foot_n: data.foot_fx.clone(),
+                seat_pos_m: data.seat_pos.clone(),
+                angle_rad: data.angle_rad.clone(),
+                angle_velocity,
+                angle_accel,
+                per_oar,
+            });
+        }
+        let boat_speed_mps: Vec<f64> = stroke.boat_velocity.iter().map(|v| v + constants.v_avg).collect();
+        let drag_n = boat_speed_mps.iter().map(|v| constants.drag_c1 * v * v.abs()).collect();
+        Ok(CrewModel { crew: crew.clone(), constants: constants.clone(), masses, stroke, rowers, boat_speed_mps, drag_n, resistance: None })
+    }
+
+    /// Samples per stroke `M`.
+    pub fn samples(&self) -> usize {
+        self.stroke.samples()
+    }
+
+    /// Sample interval (s).
+    pub fn dt_s(&self) -> f64 {
+        self.stroke.dt_s()
+    }
+
+    /// The measured boat acceleration (m/s²).
+    pub fn measured_boat_accel(&self) -> &[f64] {
+        &self.stroke.boat_accel
+    }
+
+    /// `Σ F_blade,X` over the crew (N).
+    pub fn total_blade_x(&self) -> Vec<f64> {
+        self.sum_over_rowers(|r| &r.blade_x_n)
+    }
+
+    fn sum_over_rowers(&self, pick: impl Fn(&RowerKinetics) -> &Vec<f64>) -> Vec<f64> {
+        let mut total = vec![0.0; self.samples()];
+        for r in &self.rowers {
+            for (t, v) in total.iter_mut().zip(pick(r)) {
+                *t += v;
+            }
+        }
+        total
+    }
+
+    fn foot(&self, rower: usize, method: RowerMotionMethod) -> Result<&[f64], DynamicsError> {
+        self.rowers[rower].foot_n.as_deref().ok_or_else(|| DynamicsError::MissingChannel {
+            method: method.name().to_owned(),
+            channel: format!("r{}_foot_fx", self.rowers[rower].seat),
+        })
+    }
+
+    /// Rower air drag `½ρ(C_D A)(v_b + u̇_r)²(1 − reduction)` (MODEL.md §4), zero when off.
+    /// The rower's speed is taken from her seat (or handle) kinematics so that
+    /// the model stays affine in the foot-force correction.
+    pub fn air_drag_n(&self, rower: usize) -> Vec<f64> {
+        if !self.constants.air_drag {
+            return vec![0.0; self.samples()];
+        }
+        let kinematic = self.seat_motion(rower).or_else(|_| self.handle_motion(rower));
+        // The bow rower (seat 1) sits in front; every other one behind another.
+        let reduction = if self.rowers[rower].seat == 1 { 0.03 } else { 0.14 };
+        (0..self.samples())
+            .map(|k| {
+                let relative = kinematic.as_ref().map(|m| m.velocity_mps[k]).unwrap_or(0.0);
+                let v = self.boat_speed_mps[k] + relative;
+                0.5 * AIR_DENSITY * ROWER_DRAG_AREA * v * v.abs() * (1.0 - reduction)
+            })
+            .collect()
+    }
+
+    /// The `forces` method (4.15, 4.20): `ü_r = (F'_foot − F_handle,X − F_resis)/m_r* − ẍ_b`.
+    pub fn forces_motion(&self, rower: usize, correction: &FootCorrection, boat_accel: &[f64]) -> Result<RowerMotion, DynamicsError> {
+        let foot = self.foot(rower, RowerMotionMethod::Forces)?;
+        let kinetics = &self.rowers[rower];
+        let mass = self.masses.rower_star_kg[rower];
+        let air = self.air_drag_n(rower);
+        let drive: Vec<f64> = (0..self.samples())
+            .map(|k| (correction.apply(rower, foot[k]) - kinetics.handle_x_n[k] - air[k]) / mass - boat_accel[k])
+            .collect();
+        let r = self.resistance.unwrap_or_default();
+        Ok(RowerMotion::with_resistance(&drive, self.dt_s(), r.stiffness_n_per_m / mass, r.damping_n_s_per_m / mass))
+    }
+
+    /// The `system` method for rower `rower`: (4.18) solved for her, the others by `forces`.
+    pub fn system_motion(&self, rower: usize, correction: &FootCorrection, boat_accel: &[f64]) -> Result<RowerMotion, DynamicsError> {
+        let blade = self.total_blade_x();
+        let mut rest = vec![0.0; self.samples()];
+        for other in (0..self.rowers.len()).filter(|j| *j != rower) {
+            let motion = self.forces_motion(other, correction, boat_accel).map_err(|_| DynamicsError::MissingChannel {
+                method: "system".to_owned(),
+                channel: format!("r{}_foot_fx", self.rowers[other].seat),
+            })?;
+            for (r, a) in rest.iter_mut().zip(&motion.accel_mps2) {
+                *r += self.masses.rower_star_kg[other] * a;
+            }
+        }
+        let air = self.total_air_drag();
+        let mass = self.masses.rower_star_kg[rower];
+        let accel = (0..self.samples())
+            .map(|k| (blade[k] - self.drag_n[k] - air[k] - self.masses.system_star_kg * boat_accel[k] - rest[k]) / mass)
+            .collect();
+        Ok(RowerMotion::from_acceleration(accel, self.dt_s()))
+    }
+
+    /// The `seat` method: `u_r = u_seat − u_seat(t0)`.
+    pub fn seat_motion(&self, rower: usize) -> Result<RowerMotion, DynamicsError> {
+        let seat = self.rowers[rower].seat_pos_m.as_deref().ok_or_else(|| DynamicsError::MissingChannel {
+            method: "seat".to_owned(),
+            channel: format!("r{}_seat_pos", self.rowers[rower].seat),
+        })?;
+        Ok(RowerMotion::from_periodic_position(seat, self.dt_s()))
+    }
+
+    /// The `handle` method (MODEL.md §5, thesis A.6): the handle path plus an
+    /// arm model over the back-arms window, low-passed at 3 Hz.
+    pub fn handle_motion(&self, rower: usize) -> Result<RowerMotion, DynamicsError> {
+        let kinetics = &self.rowers[rower];
+        let arms = self.constants.arms_m;
+        let dt = self.dt_s();
+        let m = self.samples();
+        let widen = (0.15 / dt).round() as isize;
+        let positive: Vec<usize> = (0..m).filter(|k| kinetics.angle_rad[*k] > 0.0).collect();
+        let mut com: Vec<f64> = kinetics.handle_position_m.clone();
+        if let (Some(first), Some(last)) = (positive.first(), positive.last()) {
+            let start = *first as isize - widen;
+            let end = *last as isize + widen;
+            let span = (end - start).max(1) as f64;
+            for (k, c) in com.iter_mut().enumerate() {
+                let k = k as isize;
+                let delta = if k >= start && k <= end {
+                    let f = (k - start) as f64 / span;
+                    arms / 2.0 * (2.0 * std::f64::consts::PI * f).cos() + arms / 2.0
+                } else {
+                    arms
+                };
+                *c += delta - arms;
+            }
+        }
+        let smoothed = periodic_lowpass(&com, 1.0 / dt, 3.0)?;
+        Ok(RowerMotion::from_periodic_position(&smoothed, dt))
+    }
+
+    /// One rower's motion by `method`.
+    pub fn rower_motion(&self, rower: usize, method: RowerMotionMethod, correction: &FootCorrection, boat_accel: &[f64]) -> Result<RowerMotion, DynamicsError> {
+        match method {
+            RowerMotionMethod::Forces => self.forces_motion(rower, correction, boat_accel),
+            RowerMotionMethod::System => self.system_motion(rower, correction, boat_accel),
+            RowerMotionMethod::Seat => self.seat_motion(rower),
+            RowerMotionMethod::Handle => self.handle_motion(rower),
+        }
+    }
+
+    /// Every rower's motion by `method`.
+    pub fn crew_motion(&self, method: RowerMotionMethod, correction: &FootCorrection, boat_accel: &[f64]) -> Result<Vec<RowerMotion>, DynamicsError> {
+        (0..self.rowers.len()).map(|i| self.rower_motion(i, method, correction, boat_accel)).collect()
+    }
+
+    fn total_air_drag(&self) -> Vec<f64> {
+        let mut total = vec![0.0; self.samples()];
+        if self.constants.air_drag {
+            for i in 0..self.rowers.len() {
+                for (t, a) in total.iter_mut().zip(self.air_drag_n(i)) {
+                    *t += a;
+                }
+            }
+        }
+        total
+    }
+
+    /// The `F_foots` boat acceleration (3.20): `(ΣF_gate,X − ΣF'_foot − F_drag)/m_hull*`.
+    pub fn boat_accel_f_foots(&self, correction: &FootCorrection, mass: HullMass) -> Result<Vec<f64>, DynamicsError> {
+        let gate = self.sum_over_rowers(|r| &r.gate_x_n);
+        let mut feet = vec![0.0; self.samples()];
+        for i in 0..self.rowers.len() {
+            let foot = self.foot(i, RowerMotionMethod::Forces).map_err(|_| DynamicsError::MissingChannel {
+                method: "f_foots".to_owned(),
+                channel: format!("r{}_foot_fx", self.rowers[i].seat),
+            })?;
+            for (f, v) in feet.iter_mut().zip(foot) {
+                *f += correction.apply(i, *v);
+            }
+        }
+        let divisor = match mass {
+            HullMass::Hull => self.masses.hull_star_kg,
+            HullMass::Thesis => self.masses.boat_star_kg,
+        };
+        Ok((0..self.samples()).map(|k| (gate[k] - feet[k] - self.drag_n[k]) / divisor).collect())
+    }
+
+    /// The `m_sys` boat acceleration (4.18): `(ΣF_blade,X − F_drag − Σ m_r*·ü_r)/m_sys*`.
+    pub fn boat_accel_m_sys(&self, motions: &[RowerMotion]) -> Vec<f64> {
+        let blade = self.total_blade_x();
+        let air = self.total_air_drag();
+        (0..self.samples())
+            .map(|k| {
+                let rowers: f64 = motions.iter().zip(&self.masses.rower_star_kg).map(|(m, mass)| mass * m.accel_mps2[k]).sum();
+                (blade[k] - self.drag_n[k] - air[k] - rowers) / self.masses.system_star_kg
+            })
+            .collect()
+    }
+
+    /// The thesis' best model: `m_sys` with the rowers' motion by `forces`
+    /// under a foot-force correction, in the measured or modelled variant.
+    pub fn evaluate(&self, correction: &FootCorrection, variant: Variant) -> Result<Evaluation, DynamicsError> {
+        let measured = self.measured_boat_accel();
+        let motions = self.crew_motion(RowerMotionMethod::Forces, correction, measured)?;
+        let boat_accel = self.boat_accel_m_sys(&motions);
+        match variant {
+            Variant::Measured => Ok(Evaluation { boat_accel, motions }),
+            Variant::Modelled => {
+                let motions = self.crew_motion(RowerMotionMethod::Forces, correction, &boat_accel)?;
+                Ok(Evaluation { boat_accel: self.boat_accel_m_sys(&motions), motions })
+            }
+        }
+    }
+
+    /// Boat velocity `ẋ_b = v_init + ∫ẍ_b dt` over the closed stroke (`M + 1`
+    /// samples), with `v_init = v_meas(t0) + v_avg` (4.7).
+    pub fn boat_velocity(&self, boat_accel: &[f64]) -> Vec<f64> {
+        let v_init = self.boat_speed_mps.first().copied().unwrap_or(self.constants.v_avg);
+        periodic_cumulative_trapezoid(boat_accel, self.dt_s()).into_iter().map(|v| v + v_init).collect()
+    }
+
+    /// Boat position `x_b = ∫ẋ_b dt` from the catch (`M + 1` samples).
+    pub fn boat_position(&self, boat_velocity: &[f64]) -> Vec<f64> {
+        rowdyn_signal::cumulative_trapezoid(boat_velocity, self.dt_s())
+    }
+
+    /// System centre of mass (4.8): `(x_b·m_b* + Σ(x_b + u_r,i)·m_r,i*)/m_sys*`.
+    pub fn system_position(&self, boat_position: &[f64], motions: &[RowerMotion]) -> Vec<f64> {
+        boat_position
+            .iter()
+            .enumerate()
+            .map(|(k, xb)| {
+                let rowers: f64 = motions.iter().zip(&self.masses.rower_star_kg).map(|(m, mass)| mass * (xb + m.position_m[k])).sum();
+                (xb * self.masses.boat_star_kg + rowers) / self.masses.system_star_kg
+            })
+            .collect()
+    }
+}
+
+/// Zero-phase low-pass of one period of a periodic signal: three periods
+/// side by side are filtered and the middle one is kept, so the stroke's
+/// ends see their true neighbours instead of scipy's odd-extension padding.
+pub fn periodic_lowpass(x: &[f64], sample_rate_hz: f64, cutoff_hz: f64) -> Result<Vec<f64>, DynamicsError> {
+    let m = x.len();
+    let filter = Butterworth::design(4, cutoff_hz, sample_rate_hz, FilterKind::LowPass)?;
+    let tiled: Vec<f64> = x.iter().chain(x).chain(x).copied().collect();
+    let smoothed = filter.filtfilt(&tiled)?;
+    Ok(smoothed[m..2 * m].to_vec())
+}

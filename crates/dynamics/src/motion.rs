@@ -1,0 +1,132 @@
+//! A rower's motion relative to the boat, and the integrators behind it (MODEL.md §0, §5).
+
+use serde::Serialize;
+
+/// A rower's relative motion over one closed stroke.
+///
+/// `position_m` and `velocity_mps` have `M + 1` samples: sample `M` is the
+/// end of the stroke (sample 0 of the next), where the return error is read
+/// (MODEL.md §0). `accel_mps2` has the stroke's `M` samples.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowerMotion {
+    /// `u_r`, relative to the position at the catch (m).
+    pub position_m: Vec<f64>,
+    /// `u̇_r` (m/s).
+    pub velocity_mps: Vec<f64>,
+    /// `ü_r` (m/s²).
+    pub accel_mps2: Vec<f64>,
+}
+
+impl RowerMotion {
+    /// The return error `u_r(t_final)` (m): a physical rower ends where she started.
+    pub fn return_error_m(&self) -> f64 {
+        self.position_m.last().copied().unwrap_or(0.0)
+    }
+
+    /// Integrates a relative acceleration twice from rest at the catch,
+    /// trapezoidal over the closed period (MODEL.md §0).
+    pub fn from_acceleration(accel_mps2: Vec<f64>, dt: f64) -> RowerMotion {
+        RowerMotion::with_resistance(&accel_mps2, dt, 0.0, 0.0)
+    }
+
+    /// Integrates `ü = a(t) − k_u·u − k_v·u̇` (per unit mass) from rest, the
+    /// virtual resistance of MODEL.md §5 as a spring–damper. Each step of the
+    /// trapezoidal rule is solved implicitly (a 2×2 linear system), so with
+    /// `k_u = k_v = 0` this is exactly the cumulative trapezoid, and the result
+    /// stays linear in `a` (which calibration relies on).
+    pub fn with_resistance(accel_mps2: &[f64], dt: f64, stiffness_per_kg: f64, damping_per_kg: f64) -> RowerMotion {
+        let m = accel_mps2.len();
+        let mut position = Vec::with_capacity(m + 1);
+        let mut velocity = Vec::with_capacity(m + 1);
+        let mut accel = Vec::with_capacity(m);
+        let (ku, kv) = (stiffness_per_kg, damping_per_kg);
+        let (mut u, mut v) = (0.0, 0.0);
+        let mut a_now = accel_mps2.first().copied().unwrap_or(0.0);
+        position.push(u);
+        velocity.push(v);
+        let h = 0.5 * dt;
+        for k in 0..m {
+            accel.push(a_now);
+            let drive_next = accel_mps2[(k + 1) % m];
+            // Unknowns v', u' with a' = drive − ku·u' − kv·v':
+            //   v' = v + h(a + a'),  u' = u + h(v + v').
+            // Substituting u' gives one linear equation in v'.
+            let rhs = v + h * (a_now + drive_next - ku * (u + h * v));
+            let v_next = rhs / (1.0 + h * kv + h * h * ku);
+            let u_next = u + h * (v + v_next);
+            a_now = drive_next - ku * u_next - kv * v_next;
+            u = u_next;
+            v = v_next;
+            position.push(u);
+            velocity.push(v);
+        }
+        RowerMotion { position_m: position, velocity_mps: velocity, accel_mps2: accel }
+    }
+
+    /// A motion given by its periodic positions (`M` samples, starting at 0):
+    /// velocity and acceleration by periodic central differences (MODEL.md §2.6).
+    pub fn from_periodic_position(position_m: &[f64], dt: f64) -> RowerMotion {
+        let start = position_m.first().copied().unwrap_or(0.0);
+        let relative: Vec<f64> = position_m.iter().map(|u| u - start).collect();
+        let mut velocity = rowdyn_signal::periodic_derivative(&relative, dt);
+        let accel = rowdyn_signal::periodic_second_derivative(&relative, dt);
+        let mut position = relative;
+        position.push(0.0);
+        velocity.push(velocity.first().copied().unwrap_or(0.0));
+        RowerMotion { position_m: position, velocity_mps: velocity, accel_mps2: accel }
+    }
+}
+
+/// Root mean square of `a − b` (6.1).
+pub fn rmse(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    if n == 0 {
+        return 0.0;
+    }
+    (a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / n as f64).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constant_acceleration_integrates_to_half_a_t_squared() {
+        let motion = RowerMotion::from_acceleration(vec![2.0; 10], 0.1);
+        // Trapezoid is exact for polynomials of degree ≤ 1 in velocity.
+        assert!((motion.velocity_mps[10] - 2.0).abs() < 1e-12);
+        assert!((motion.return_error_m() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn zero_mean_periodic_acceleration_returns_to_rest_velocity() {
+        let m = 100;
+        let dt = 0.02;
+        let w = 2.0 * std::f64::consts::PI / (m as f64 * dt);
+        // u = 1 − cos(wt) has ü = w² cos(wt), u̇(0) = 0, u(T) = 0.
+        let accel: Vec<f64> = (0..m).map(|k| w * w * (w * k as f64 * dt).cos()).collect();
+        let motion = RowerMotion::from_acceleration(accel, dt);
+        assert!(motion.velocity_mps[m].abs() < 1e-9);
+        assert!(motion.return_error_m().abs() < 1e-3, "{}", motion.return_error_m());
+        let peak = motion.position_m.iter().cloned().fold(f64::MIN, f64::max);
+        assert!((peak - 2.0).abs() < 2e-3, "{peak}");
+    }
+
+    #[test]
+    fn resistance_pulls_the_rower_back() {
+        let free = RowerMotion::from_acceleration(vec![1.0; 50], 0.02);
+        let held = RowerMotion::with_resistance(&[1.0; 50], 0.02, 50.0, 5.0);
+        assert!(held.return_error_m() < free.return_error_m());
+        assert!(held.return_error_m() > 0.0);
+        // Each implicit step satisfies the equation of motion exactly.
+        for k in 1..50 {
+            let residual = held.accel_mps2[k] - (1.0 - 50.0 * held.position_m[k] - 5.0 * held.velocity_mps[k]);
+            assert!(residual.abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn rmse_of_known_vectors() {
+        assert!((rmse(&[1.0, 2.0, 3.0], &[1.0, 2.0, 5.0]) - (4.0f64 / 3.0).sqrt()).abs() < 1e-15);
+    }
+}

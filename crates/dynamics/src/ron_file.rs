@@ -1,0 +1,29 @@
+//! Reading RON files (manifests, twin crews, sweeps) with positioned errors.
+
+use std::path::Path;
+
+use serde::de::DeserializeOwned;
+
+use crate::DynamicsError;
+
+/// The RON options every rowdyn file is read with: optional fields may be
+/// written bare (`width_m: 0.40`) or wrapped (`model: Some(Model(...))`).
+pub fn ron_options() -> ron::Options {
+    ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+}
+
+/// Reads and parses the RON file at `path`; errors carry the file, line and column.
+pub fn read_ron_file<T: DeserializeOwned>(path: &Path) -> Result<T, DynamicsError> {
+    let text = std::fs::read_to_string(path).map_err(|source| DynamicsError::Io { path: path.to_owned(), source })?;
+    parse_ron(path, &text)
+}
+
+/// Parses RON `text` that came from `path`.
+pub fn parse_ron<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, DynamicsError> {
+    ron_options().from_str(text).map_err(|e| DynamicsError::Manifest {
+        path: path.to_owned(),
+        line: e.span.start.line,
+        column: e.span.start.col,
+        problem: e.code.to_string(),
+    })
+}

@@ -1,0 +1,610 @@
+//! The synthetic "twin" crew: a forward simulation of a physically consistent
+//! crew, written out as the sensor channels a logger would record.
+//!
+//! Each rower follows smooth periodic profiles of oar angle, handle force and
+//! relative motion. The boat's surge equation (4.18) with drag `C1·v²` is
+//! integrated to its periodic steady state by shooting on the catch speed;
+//! gate forces come from the inverse oar mechanics of MODEL.md §3 and foot
+//! forces from the rower's own equation of motion (4.15), so every method of
+//! the model is exact on the twin up to filtering and averaging. A chosen
+//! foot-force calibration error and noise are then applied to the channels.
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use serde::{Deserialize, Serialize};
+
+use crate::{Boat, BoatClass, Crew, DynamicsError, Masses, ModelConstants, ModelOverrides, Oar, OarGeometry, Rigging, Rower, Side};
+
+/// How one twin rower rows.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TwinStroke {
+    /// Gate angle at the catch (deg, negative).
+    pub catch_deg: f64,
+    /// Gate angle at the finish (deg).
+    pub finish_deg: f64,
+    /// Peak handle force of one oar (N).
+    pub peak_handle_force_n: f64,
+    /// Handle force across the hull as a share of the along-hull force.
+    #[serde(default = "default_handle_y_share")]
+    pub handle_y_share: f64,
+    /// Travel of the rower's centre of mass along the boat (m).
+    pub com_travel_m: f64,
+    /// Delay of this rower's motion after the reference catch (s).
+    #[serde(default)]
+    pub delay_s: f64,
+}
+
+fn default_handle_y_share() -> f64 {
+    0.08
+}
+
+/// The foot-force sensor's error: it reads `(F_true − offset)/gain`, so the
+/// correction `gain·F_measured + offset` recovers the true force.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorError {
+    /// The correction gain calibration must find.
+    pub foot_gain: f64,
+    /// The correction offset calibration must find (N).
+    pub foot_offset_n: f64,
+}
+
+impl Default for SensorError {
+    fn default() -> Self {
+        SensorError { foot_gain: 1.0, foot_offset_n: 0.0 }
+    }
+}
+
+/// A rower of the twin.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TwinRower {
+    /// Seat, 1 = bow.
+    pub seat: usize,
+    /// Name.
+    #[serde(default)]
+    pub name: String,
+    /// Body mass (kg).
+    pub mass_kg: f64,
+    /// Side for sweep boats.
+    #[serde(default)]
+    pub side: Option<Side>,
+    /// Inboard (m).
+    pub inboard_m: f64,
+    /// Span (sculling) or spread (sweep) (m).
+    pub span_m: f64,
+    /// How she rows.
+    pub stroke: TwinStroke,
+    /// Her foot-force sensor's error.
+    #[serde(default)]
+    pub sensor: SensorError,
+}
+
+/// Noise standard deviations of the written channels (in SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Noise {
+    /// Gate forces (N).
+    #[serde(default)]
+    pub gate_force_n: f64,
+    /// Gate angles (deg).
+    #[serde(default)]
+    pub angle_deg: f64,
+    /// Boat acceleration (m/s²).
+    #[serde(default)]
+    pub boat_accel_mps2: f64,
+    /// Foot forces (N).
+    #[serde(default)]
+    pub foot_force_n: f64,
+    /// Seat position (mm).
+    #[serde(default)]
+    pub seat_mm: f64,
+}
+
+/// A twin crew file (`rowdyn synth CREW.ron`), written `Twin(...)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Twin")]
+pub struct TwinSpec {
+    /// Session name.
+    pub name: String,
+    /// Boat class, e.g. `2x`.
+    pub class: String,
+    /// Hull mass (kg).
+    pub boat_mass_kg: f64,
+    /// Hull length (m).
+    #[serde(default = "default_length")]
+    pub boat_length_m: f64,
+    /// Cox (kg).
+    #[serde(default)]
+    pub cox_kg: f64,
+    /// Oars.
+    #[serde(default)]
+    pub oar: Oar,
+    /// Rowers.
+    pub rowers: Vec<TwinRower>,
+    /// `%rb`.
+    #[serde(default = "default_rb")]
+    pub rower_boat_fraction: f64,
+    /// `%added`.
+    #[serde(default = "default_added")]
+    pub added_mass_fraction: f64,
+    /// `C1` (N/(m/s)²); default: the crew-size formula.
+    #[serde(default)]
+    pub drag_c1: Option<f64>,
+    /// Stroke rate (strokes/min).
+    pub rate_spm: f64,
+    /// Share of the stroke spent in the drive.
+    #[serde(default = "default_drive_fraction")]
+    pub drive_fraction: f64,
+    /// Recording length (s).
+    #[serde(default = "default_duration")]
+    pub duration_s: f64,
+    /// Logger sample rate (Hz).
+    #[serde(default = "default_rate")]
+    pub sample_rate_hz: f64,
+    /// Noise on the written channels.
+    #[serde(default)]
+    pub noise: Noise,
+    /// Random seed.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+fn default_length() -> f64 {
+    8.0
+}
+fn default_rb() -> f64 {
+    0.05
+}
+fn default_added() -> f64 {
+    ModelConstants::DEFAULT_ADDED_MASS_FRACTION
+}
+fn default_drive_fraction() -> f64 {
+    0.42
+}
+fn default_duration() -> f64 {
+    40.0
+}
+fn default_rate() -> f64 {
+    50.0
+}
+
+/// A smooth periodic stroke phase: `φ(s) = 2πs + β(1 − cos 2πs)` runs from 0
+/// (catch) through π (finish, at `s = drive_fraction`) to 2π; `|β| < 1`
+/// keeps it monotonic.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Phase {
+    beta: f64,
+}
+
+impl Phase {
+    fn new(drive_fraction: f64) -> Phase {
+        let x = 2.0 * PI * drive_fraction;
+        Phase { beta: (PI - x) / (1.0 - x.cos()) }
+    }
+    /// `(φ, dφ/ds, d²φ/ds²)` at stroke fraction `s`.
+    fn at(&self, s: f64) -> (f64, f64, f64) {
+        let w = 2.0 * PI * s;
+        (w + self.beta * (1.0 - w.cos()), 2.0 * PI * (1.0 + self.beta * w.sin()), 4.0 * PI * PI * self.beta * w.cos())
+    }
+}
+
+/// One rower's continuous profiles at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct RowerInstant {
+    angle: f64,
+    angle_accel: f64,
+    handle_x: f64,
+    handle_y: f64,
+    com: f64,
+    com_velocity: f64,
+    com_accel: f64,
+}
+
+/// The twin crew, ready to simulate.
+#[derive(Debug, Clone)]
+pub struct Twin {
+    /// The spec it came from.
+    pub spec: TwinSpec,
+    /// The crew.
+    pub crew: Crew,
+    /// Model constants the twin obeys.
+    pub constants: ModelConstants,
+    masses: Masses,
+    oars: Vec<OarGeometry>,
+    phase: Phase,
+}
+
+/// The periodic steady state of the twin.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SteadyState {
+    /// Boat speed at the catch (m/s).
+    pub catch_speed_mps: f64,
+    /// Mean boat speed (m/s).
+    pub mean_speed_mps: f64,
+    /// Newton iterations of the shooting method.
+    pub iterations: usize,
+    /// `|v(T) − v(0)|` at the end (m/s).
+    pub residual_mps: f64,
+    /// Fine-grid speed over one period (`steps + 1` values).
+    #[serde(skip)]
+    pub speed: Vec<f64>,
+    /// Fine-grid acceleration over one period (`steps + 1` values).
+    #[serde(skip)]
+    pub accel: Vec<f64>,
+}
+
+/// What `truth.json` holds: the twin's true parameters and one period of its true signals.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Truth {
+    /// Stroke rate (strokes/min).
+    pub rate_spm: f64,
+    /// Period (s).
+    pub period_s: f64,
+    /// Mean boat speed (m/s).
+    pub mean_speed_mps: f64,
+    /// Newton iterations to the periodic steady state.
+    pub steady_state_iterations: usize,
+    /// The correction gain per rower calibration should find, bow first.
+    pub foot_gain: Vec<f64>,
+    /// The correction offset per rower (N).
+    pub foot_offset_n: Vec<f64>,
+    /// `C1` used.
+    pub drag_c1: f64,
+    /// Boat acceleration over one period from the catch, `grid` points (m/s²).
+    pub boat_accel_mps2: Vec<f64>,
+    /// Boat speed over one period (m/s).
+    pub boat_speed_mps: Vec<f64>,
+    /// Each rower's relative position over one period (m).
+    pub rower_position_m: Vec<Vec<f64>>,
+}
+
+impl TwinSpec {
+    /// Reads a twin crew file.
+    pub fn load(path: &Path) -> Result<TwinSpec, DynamicsError> {
+        crate::read_ron_file(path)
+    }
+}
+
+impl Twin {
+    /// Checks the spec and builds the crew.
+    pub fn new(spec: TwinSpec) -> Result<Twin, DynamicsError> {
+        let context = format!("twin `{}`", spec.name);
+        let class = BoatClass::parse(&spec.class, &context)?;
+        let crew = Crew {
+            boat: Boat { class, mass_kg: spec.boat_mass_kg, length_m: spec.boat_length_m, width_m: None, cox_kg: spec.cox_kg },
+            oar: spec.oar.clone(),
+            rowers: spec
+                .rowers
+                .iter()
+                .map(|r| Rower {
+                    seat: r.seat,
+                    name: if r.name.is_empty() { format!("seat {}", r.seat) } else { r.name.clone() },
+                    mass_kg: r.mass_kg,
+                    side: r.side,
+                    rigging: Rigging { inboard_m: r.inboard_m, span_m: r.span_m, foot_stretcher_m: 0.0, oar_length_m: None },
+                })
+                .collect(),
+        };
+        let mut crew = crew;
+        crew.rowers.sort_by_key(|r| r.seat);
+        crew.validate(&context)?;
+        let check = |field: &str, value: f64, ok: bool, limit: &str| {
+            if ok && value.is_finite() {
+                Ok(())
+            } else {
+                Err(DynamicsError::InvalidValue { context: context.clone(), field: field.to_owned(), value: format!("{value}"), limit: limit.to_owned() })
+            }
+        };
+        check("rate_spm", spec.rate_spm, spec.rate_spm > 5.0 && spec.rate_spm < 60.0, "must lie in (5, 60) strokes/min")?;
+        check("drive_fraction", spec.drive_fraction, spec.drive_fraction > 0.25 && spec.drive_fraction <= 0.5, "must lie in (0.25, 0.5]")?;
+        check("duration_s", spec.duration_s, spec.duration_s > 0.0, "must be > 0")?;
+        check("sample_rate_hz", spec.sample_rate_hz, spec.sample_rate_hz >= 10.0, "must be ≥ 10 Hz")?;
+        for r in &spec.rowers {
+            check("foot_gain", r.sensor.foot_gain, r.sensor.foot_gain > 0.0, "must be > 0")?;
+            check("catch_deg", r.stroke.catch_deg, r.stroke.catch_deg < r.stroke.finish_deg, "must be below finish_deg")?;
+        }
+        let overrides = ModelOverrides {
+            rower_boat_fraction: Some(spec.rower_boat_fraction),
+            added_mass_fraction: Some(spec.added_mass_fraction),
+            drag_c1: spec.drag_c1,
+            ..ModelOverrides::default()
+        };
+        let constants = ModelConstants::resolve(&overrides, &crew);
+        let masses = Masses::new(&crew, &constants);
+        let oars = crew.rowers.iter().map(|r| OarGeometry::of(&crew, r)).collect();
+        Ok(Twin { phase: Phase::new(spec.drive_fraction), spec, crew, constants, masses, oars })
+    }
+
+    /// Stroke period (s).
+    pub fn period_s(&self) -> f64 {
+        60.0 / self.spec.rate_spm
+    }
+
+    fn rower_at(&self, rower: usize, t: f64) -> RowerInstant {
+        let r = &self.spec.rowers[rower];
+        let period = self.period_s();
+        let angle_phase = self.phase.at((t / period).rem_euclid(1.0));
+        let mid = (r.stroke.catch_deg + r.stroke.finish_deg).to_radians() / 2.0;
+        let amp = (r.stroke.finish_deg - r.stroke.catch_deg).to_radians() / 2.0;
+        let (phi, d1, d2) = angle_phase;
+        let angle = mid - amp * phi.cos();
+        let angle_accel = amp * (phi.cos() * d1 * d1 + phi.sin() * d2) / (period * period);
+        // Handle force: positive through the drive (0 ≤ φ ≤ π), peaking early.
+        let force = if phi <= PI { r.stroke.peak_handle_force_n * phi.sin().powi(2) * (1.0 + 0.3 * phi.cos()) / 1.1 } else { 0.0 };
+        let (psi, e1, e2) = self.phase.at(((t - r.stroke.delay_s) / period).rem_euclid(1.0));
+        let half = r.stroke.com_travel_m / 2.0;
+        RowerInstant {
+            angle,
+            angle_accel,
+            handle_x: force,
+            handle_y: r.stroke.handle_y_share * force,
+            com: half * (1.0 - psi.cos()),
+            com_velocity: half * psi.sin() * e1 / period,
+            com_accel: half * (psi.cos() * e1 * e1 + psi.sin() * e2) / (period * period),
+        }
+    }
+
+    /// The speed-independent part of the surge force: `ΣF_blade,X − Σ m_r*·ü_r` (N).
+    fn propulsion_n(&self, t: f64) -> f64 {
+        let oars = self.crew.boat.class.oars_per_rower() as f64;
+        (0..self.spec.rowers.len())
+            .map(|i| {
+                let s = self.rower_at(i, t);
+                // Blade force does not depend on the boat's acceleration (MODEL.md §3).
+                let (_, _, blade) = self.oars[i].gate_force_from_handle(s.handle_x, s.handle_y, s.angle, s.angle_accel, 0.0);
+                oars * blade * s.angle.cos() - self.masses.rower_star_kg[i] * s.com_accel
+            })
+            .sum()
+    }
+
+    fn accel(&self, t: f64, v: f64) -> f64 {
+        (self.propulsion_n(t) - self.constants.drag_c1 * v * v.abs()) / self.masses.system_star_kg
+    }
+
+    /// Integrates the surge equation to its periodic steady state: Newton on
+    /// the catch speed with the variational equation for `∂v(T)/∂v(0)`, RK4
+    /// with `steps` steps per period, until `|v(T) − v(0)| < 1e-10 m/s`.
+    pub fn steady_state(&self, steps: usize) -> Result<SteadyState, DynamicsError> {
+        let period = self.period_s();
+        let h = period / steps as f64;
+        let c = self.constants.drag_c1 / self.masses.system_star_kg;
+        // The propulsion at the RK4 nodes does not depend on v: tabulate it once.
+        let force: Vec<f64> = (0..=2 * steps).map(|k| self.propulsion_n(k as f64 * h / 2.0) / self.masses.system_star_kg).collect();
+        let run = |v0: f64, keep: bool| {
+            let (mut v, mut sens) = (v0, 1.0);
+            let mut speed = Vec::with_capacity(if keep { steps + 1 } else { 0 });
+            let f = |k2: usize, v: f64| force[k2] - c * v * v.abs();
+            let g = |v: f64, s: f64| -2.0 * c * v.abs() * s;
+            for k in 0..steps {
+                if keep {
+                    speed.push(v);
+                }
+                let (a, b, e) = (2 * k, 2 * k + 1, 2 * k + 2);
+                let k1 = f(a, v);
+                let s1 = g(v, sens);
+                let k2 = f(b, v + h / 2.0 * k1);
+                let s2 = g(v + h / 2.0 * k1, sens + h / 2.0 * s1);
+                let k3 = f(b, v + h / 2.0 * k2);
+                let s3 = g(v + h / 2.0 * k2, sens + h / 2.0 * s2);
+                let k4 = f(e, v + h * k3);
+                let s4 = g(v + h * k3, sens + h * s3);
+                v += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+                sens += h / 6.0 * (s1 + 2.0 * s2 + 2.0 * s3 + s4);
+            }
+            if keep {
+                speed.push(v);
+            }
+            (v, sens, speed)
+        };
+        // Start from the speed at which drag balances the mean propulsion.
+        let mean_force = force.iter().sum::<f64>() / force.len() as f64;
+        let mut v0 = (mean_force / c).max(0.0).sqrt().max(0.5);
+        let mut residual = f64::INFINITY;
+        for iteration in 1..=50 {
+            let (v_end, sens, _) = run(v0, false);
+            residual = v_end - v0;
+            if residual.abs() < 1e-10 {
+                let (_, _, speed) = run(v0, true);
+                let accel: Vec<f64> = speed.iter().enumerate().map(|(k, v)| force[(2 * k).min(2 * steps)] - c * v * v.abs()).collect();
+                let mean = speed[..steps].iter().sum::<f64>() / steps as f64;
+                return Ok(SteadyState { catch_speed_mps: v0, mean_speed_mps: mean, iterations: iteration, residual_mps: residual.abs(), speed, accel });
+            }
+            v0 -= residual / (sens - 1.0);
+        }
+        Err(DynamicsError::NotPeriodic { iterations: 50, residual: residual.abs() })
+    }
+
+    /// The channels a logger would record, in SI units (angles in rad), by
+    /// canonical name, plus the truth.
+    pub fn record(&self) -> Result<(rowdyn_signal::Recording, Truth), DynamicsError> {
+        let steps = 1000;
+        let steady = self.steady_state(steps)?;
+        let period = self.period_s();
+        let fs = self.spec.sample_rate_hz;
+        let n = (self.spec.duration_s * fs).round() as usize;
+        let time: Vec<f64> = (0..n).map(|k| k as f64 / fs).collect();
+        // Cubic Hermite interpolation of the fine-grid speed (with its exact
+        // derivative) gives the speed between nodes to ~1e-12.
+        let h = period / steps as f64;
+        let speed_at = |t: f64| {
+            let x = (t / period).rem_euclid(1.0) * steps as f64;
+            let k = (x.floor() as usize).min(steps - 1);
+            let u = x - k as f64;
+            let (p0, p1) = (steady.speed[k], steady.speed[k + 1]);
+            let (m0, m1) = (steady.accel[k] * h, steady.accel[k + 1] * h);
+            let (u2, u3) = (u * u, u * u * u);
+            (2.0 * u3 - 3.0 * u2 + 1.0) * p0 + (u3 - 2.0 * u2 + u) * m0 + (-2.0 * u3 + 3.0 * u2) * p1 + (u3 - u2) * m1
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(self.spec.seed);
+        let mut noisy = |sd: f64| -> Box<dyn FnMut() -> f64> {
+            match Normal::new(0.0, sd.max(0.0)) {
+                Ok(d) if sd > 0.0 => {
+                    let mut local = ChaCha8Rng::seed_from_u64(rand::Rng::random::<u64>(&mut rng));
+                    Box::new(move || d.sample(&mut local))
+                }
+                _ => Box::new(|| 0.0),
+            }
+        };
+        let noise = self.spec.noise;
+        let mut recording = rowdyn_signal::Recording::new(PathBuf::from(format!("{}.csv", self.spec.name)), fs, time.clone());
+        let mut boat_accel = Vec::with_capacity(n);
+        let mut boat_speed = Vec::with_capacity(n);
+        let mut accel_noise = noisy(noise.boat_accel_mps2);
+        for &t in &time {
+            let v = speed_at(t);
+            boat_speed.push(v);
+            boat_accel.push(self.accel(t, v));
+        }
+        let oars = self.crew.boat.class.oars_per_rower() as f64;
+        for (i, rower) in self.crew.rowers.iter().enumerate() {
+            let sensor = self.spec.rowers[i].sensor;
+            let mut force_noise = noisy(noise.gate_force_n);
+            let mut angle_noise = noisy(noise.angle_deg.to_radians());
+            let mut foot_noise = noisy(noise.foot_force_n);
+            let mut seat_noise = noisy(noise.seat_mm * 1e-3);
+            let mut foot = Vec::with_capacity(n);
+            let mut seat = Vec::with_capacity(n);
+            let mut gates: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = rower.gate_prefixes().iter().map(|_| (Vec::new(), Vec::new(), Vec::new())).collect();
+            for (k, &t) in time.iter().enumerate() {
+                let s = self.rower_at(i, t);
+                let (fx, fy, _) = self.oars[i].gate_force_from_handle(s.handle_x, s.handle_y, s.angle, s.angle_accel, boat_accel[k]);
+                for gate in &mut gates {
+                    gate.0.push(fx + force_noise());
+                    gate.1.push(fy + force_noise());
+                    gate.2.push(s.angle + angle_noise());
+                }
+                // (4.15): the foot stretcher accelerates the rower against the handle.
+                let true_foot = self.masses.rower_star_kg[i] * (s.com_accel + boat_accel[k]) + oars * s.handle_x;
+                foot.push((true_foot - sensor.foot_offset_n) / sensor.foot_gain + foot_noise());
+                seat.push(0.15 + s.com + seat_noise());
+            }
+            for (prefix, (fx, fy, angle)) in rower.gate_prefixes().iter().zip(gates) {
+                recording.insert(format!("{prefix}_gate_fx"), fx)?;
+                recording.insert(format!("{prefix}_gate_fy"), fy)?;
+                recording.insert(format!("{prefix}_angle"), angle)?;
+            }
+            recording.insert(format!("r{}_foot_fx", rower.seat), foot)?;
+            recording.insert(format!("r{}_seat_pos", rower.seat), seat)?;
+        }
+        let measured_accel: Vec<f64> = boat_accel.iter().map(|a| a + accel_noise()).collect();
+        recording.insert("boat_accel", measured_accel)?;
+        recording.insert("boat_speed", boat_speed)?;
+        let grid = 200;
+        let phase_times: Vec<f64> = (0..grid).map(|j| j as f64 * period / grid as f64).collect();
+        let truth = Truth {
+            rate_spm: self.spec.rate_spm,
+            period_s: period,
+            mean_speed_mps: steady.mean_speed_mps,
+            steady_state_iterations: steady.iterations,
+            foot_gain: self.spec.rowers.iter().map(|r| r.sensor.foot_gain).collect(),
+            foot_offset_n: self.spec.rowers.iter().map(|r| r.sensor.foot_offset_n).collect(),
+            drag_c1: self.constants.drag_c1,
+            boat_accel_mps2: phase_times.iter().map(|t| self.accel(*t, speed_at(*t))).collect(),
+            boat_speed_mps: phase_times.iter().map(|t| speed_at(*t)).collect(),
+            rower_position_m: (0..self.crew.rowers.len()).map(|i| phase_times.iter().map(|t| self.rower_at(i, *t).com).collect()).collect(),
+        };
+        Ok((recording, truth))
+    }
+
+    /// Writes `NAME.ron`, `NAME.csv` (raw logger units: kgf, deg, mm) and
+    /// `truth.json` into `dir`; returns the manifest's path.
+    pub fn write_session(&self, dir: &Path) -> Result<PathBuf, DynamicsError> {
+        let (recording, truth) = self.record()?;
+        std::fs::create_dir_all(dir).map_err(|source| DynamicsError::Write { path: dir.to_owned(), source })?;
+        let stem = file_stem(&self.spec.name);
+        let csv_path = dir.join(format!("{stem}.csv"));
+        write_canonical_csv(&recording, &csv_path)?;
+        let manifest = self.manifest(&format!("{stem}.csv"), truth.mean_speed_mps);
+        let manifest_path = dir.join(format!("{stem}.ron"));
+        write_file(&manifest_path, manifest.as_bytes())?;
+        let json = serde_json::to_string_pretty(&truth).map_err(|e| DynamicsError::Write { path: dir.join("truth.json"), source: std::io::Error::other(e) })?;
+        write_file(&dir.join("truth.json"), json.as_bytes())?;
+        Ok(manifest_path)
+    }
+
+    /// The session manifest of the twin, `data` pointing at `data_file`.
+    pub fn manifest(&self, data_file: &str, mean_speed_mps: f64) -> String {
+        let rowers: Vec<String> = self
+            .crew
+            .rowers
+            .iter()
+            .map(|r| {
+                let (side, spread) = match r.side {
+                    Some(s) => (format!(" side: {s:?},"), format!("spread_m: {:?}", r.rigging.span_m)),
+                    None => (String::new(), format!("span_m: {:?}", r.rigging.span_m)),
+                };
+                format!(
+                    "        Rower(seat: {}, name: {:?}, mass_kg: {:?},{side}\n              rigging: Rigging(inboard_m: {:?}, {spread}, foot_stretcher_m: 0.0)),",
+                    r.seat, r.name, r.mass_kg, r.rigging.inboard_m
+                )
+            })
+            .collect();
+        let o = &self.crew.oar;
+        format!(
+            "// Synthetic twin written by `rowdyn synth`; the truth is in truth.json.\nSession(\n    name: {:?},\n    data: {:?},\n    sample_rate_hz: {:?},\n    units: Units(force: Kgf, angle: Deg, length: Mm),\n    boat: Boat(class: {:?}, mass_kg: {:?}, length_m: {:?}{}),\n    oar: Oar(mass_kg: {:?}, length_m: {:?}, handle_center_m: {:?}, blade_center_m: {:?}),\n    rowers: [\n{}\n    ],\n    model: Some(Model(rower_boat_fraction: {:?}, added_mass_fraction: {:?}, drag_c1: {:?}, v_avg: {:?})),\n)\n",
+            self.spec.name,
+            data_file,
+            self.spec.sample_rate_hz,
+            self.spec.class,
+            self.crew.boat.mass_kg,
+            self.crew.boat.length_m,
+            if self.crew.boat.cox_kg > 0.0 { format!(", cox_kg: {:?}", self.crew.boat.cox_kg) } else { String::new() },
+            o.mass_kg,
+            o.length_m,
+            o.handle_center_m,
+            o.blade_center_m,
+            rowers.join("\n"),
+            self.constants.rower_boat_fraction,
+            self.constants.added_mass_fraction,
+            self.constants.drag_c1,
+            mean_speed_mps,
+        )
+    }
+}
+
+fn file_stem(name: &str) -> String {
+    let stem: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
+    let stem = stem.trim_matches('_').to_owned();
+    if stem.is_empty() {
+        "twin".to_owned()
+    } else {
+        stem
+    }
+}
+
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), DynamicsError> {
+    std::fs::write(path, bytes).map_err(|source| DynamicsError::Write { path: path.to_owned(), source })
+}
+
+/// Writes a recording as a canonical CSV in logger units (kgf, deg, mm).
+pub fn write_canonical_csv(recording: &rowdyn_signal::Recording, path: &Path) -> Result<(), DynamicsError> {
+    use std::fmt::Write as _;
+    let units = rowdyn_signal::Units::default();
+    let names: Vec<&str> = recording.channel_names().collect();
+    let columns: Vec<(&str, &[f64], f64)> = names
+        .iter()
+        .filter_map(|name| recording.channel(name).ok().map(|v| (*name, v, 1.0 / units.factor(rowdyn_signal::ChannelKind::of(name)))))
+        .collect();
+    let mut out = String::with_capacity(recording.len() * (columns.len() + 1) * 10);
+    out.push_str("time");
+    for (name, _, _) in &columns {
+        out.push(',');
+        out.push_str(name);
+    }
+    out.push('\n');
+    for k in 0..recording.len() {
+        let _ = write!(out, "{:.3}", recording.time_s[k]);
+        for (_, values, factor) in &columns {
+            let _ = write!(out, ",{:.5}", values[k] * factor);
+        }
+        out.push('\n');
+    }
+    write_file(path, out.as_bytes())
+}

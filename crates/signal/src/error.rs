@@ -1,0 +1,122 @@
+//! The error type of the signal crate.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong while reading or processing a recording.
+///
+/// Every variant names the culprit: the file, the line and column, the
+/// channel, or the limit that was crossed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SignalError {
+    /// The data file could not be opened or read.
+    #[error("{path}: cannot read the file: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The data file has no header or no data rows.
+    #[error("{path}: the file is empty ({what})")]
+    Empty {
+        /// The file.
+        path: PathBuf,
+        /// What is missing: the header, or data rows.
+        what: String,
+    },
+    /// A channel the analysis needs is not in the file.
+    #[error("{path}: missing column `{column}` (needed for channel `{channel}`){hint}")]
+    MissingColumn {
+        /// The file.
+        path: PathBuf,
+        /// The column header that was looked for.
+        column: String,
+        /// The canonical channel name.
+        channel: String,
+        /// Extra context, e.g. the headers that were found.
+        hint: String,
+    },
+    /// A cell is empty, `NaN`, infinite or not a number.
+    #[error("{path}:{line}:{column_number}: column `{column}`: {problem} (cell `{cell}`)")]
+    BadCell {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number in the file.
+        line: u64,
+        /// 1-based column number.
+        column_number: usize,
+        /// Column header.
+        column: String,
+        /// The cell's text.
+        cell: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// A row has fewer cells than the header.
+    #[error("{path}:{line}: truncated row: {found} cells, the header has {expected}")]
+    TruncatedRow {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number.
+        line: u64,
+        /// Cells found.
+        found: usize,
+        /// Cells expected.
+        expected: usize,
+    },
+    /// The file's structure is wrong (header rows, separators, seat numbers…).
+    #[error("{path}:{line}:{column_number}: {problem}")]
+    Malformed {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number.
+        line: u64,
+        /// 1-based column number (0 when the whole line is concerned).
+        column_number: usize,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The time axis is unusable (not increasing, no sample rate).
+    #[error("{path}: {problem}")]
+    Time {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A channel was asked for that the recording does not hold.
+    #[error("no channel `{0}` in the recording")]
+    UnknownChannel(String),
+    /// A setting is out of its valid range.
+    #[error("invalid setting `{name}` = {value}: {limit}")]
+    InvalidSetting {
+        /// The setting.
+        name: String,
+        /// Its value, as text.
+        value: String,
+        /// The limit it crossed.
+        limit: String,
+    },
+    /// A signal is too short for the operation.
+    #[error("signal too short for {operation}: {len} samples, need more than {needed}")]
+    TooShort {
+        /// What was attempted.
+        operation: String,
+        /// The signal's length.
+        len: usize,
+        /// The minimum length.
+        needed: usize,
+    },
+    /// Too few strokes to analyse.
+    #[error("too few strokes: {found} found, need at least {needed} ({detail})")]
+    TooFewStrokes {
+        /// Strokes found.
+        found: usize,
+        /// Strokes needed.
+        needed: usize,
+        /// Context.
+        detail: String,
+    },
+}

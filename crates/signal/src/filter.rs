@@ -1,0 +1,803 @@
+//! Butterworth design and zero-phase filtering, matching scipy (MODEL.md §2.2).
+//!
+//! The design follows `scipy.signal.butter(order, cutoff, btype, fs=fs,
+//! output='ba')` step by step — analog prototype (`buttap`), pre-warping,
+//! `lp2lp_zpk` / `lp2hp_zpk`, `bilinear_zpk`, `zpk2tf` — and performs the
+//! complex arithmetic in the same order as numpy does, so the coefficients
+//! agree with scipy's to the last bit or so. Filtering is direct form II
+//! transposed with the operation order of scipy's C loop (`lfilter`), and
+//! [`Butterworth::filtfilt`] reproduces `scipy.signal.filtfilt` with its
+//! defaults (odd extension of `3·max(len(a), len(b))` samples, steady-state
+//! start values from `lfilter_zi`).
+//!
+//! A caveat that is scipy's too: the transfer-function (`b`, `a`) form is
+//! numerically ill-conditioned for high orders at cut-offs far below Nyquist
+//! (e.g. order ≥ 5 at 1 % of the sample rate). There two correct
+//! implementations — scipy on two machines — already disagree well above
+//! 1e-9. The rowdyn defaults (order 4, 3–5 Hz at 50 Hz) are far from that.
+
+use crate::SignalError;
+
+/// Low-pass or high-pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum FilterKind {
+    /// Keep frequencies below the cut-off.
+    LowPass,
+    /// Keep frequencies above the cut-off.
+    HighPass,
+}
+
+/// A digital Butterworth filter in transfer-function form, as `scipy.signal.butter(..., output='ba')`.
+///
+/// `b` and `a` are public so that other IIR filters can use the filtering
+/// methods too; those methods check the coefficients (non-empty, finite,
+/// `a[0] ≠ 0`) and, like scipy, normalise them by `a[0]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Butterworth {
+    /// Numerator coefficients.
+    pub b: Vec<f64>,
+    /// Denominator coefficients (`a[0] = 1`).
+    pub a: Vec<f64>,
+}
+
+impl Butterworth {
+    /// Designs an `order`-th order filter with cut-off `cutoff_hz` at `sample_rate_hz`.
+    ///
+    /// Gives what `scipy.signal.butter(order, cutoff_hz, btype,
+    /// fs=sample_rate_hz)` gives. Any order ≥ 1 is accepted; the cut-off
+    /// must lie strictly between 0 and the Nyquist frequency.
+    ///
+    /// ```
+    /// use rowdyn_signal::{Butterworth, FilterKind};
+    /// let f = Butterworth::design(4, 5.0, 50.0, FilterKind::LowPass)?;
+    /// assert_eq!(f.b.len(), 5);
+    /// assert_eq!(f.a.len(), 5);
+    /// # Ok::<(), rowdyn_signal::SignalError>(())
+    /// ```
+    pub fn design(
+        order: usize,
+        cutoff_hz: f64,
+        sample_rate_hz: f64,
+        kind: FilterKind,
+    ) -> Result<Butterworth, SignalError> {
+        if order == 0 {
+            return Err(invalid("filter order", "0", "the order must be at least 1"));
+        }
+        if !sample_rate_hz.is_finite() || sample_rate_hz <= 0.0 {
+            return Err(invalid(
+                "sample rate (Hz)",
+                sample_rate_hz,
+                "the sample rate must be a finite number > 0",
+            ));
+        }
+        let nyquist = sample_rate_hz / 2.0;
+        if !cutoff_hz.is_finite() || cutoff_hz <= 0.0 || cutoff_hz >= nyquist {
+            return Err(invalid(
+                "filter cut-off (Hz)",
+                cutoff_hz,
+                &format!(
+                    "the cut-off must be finite, > 0 and < the Nyquist frequency \
+                     {nyquist} Hz (sample rate {sample_rate_hz} Hz)"
+                ),
+            ));
+        }
+
+        // iirfilter: Wn = Wn / (fs/2); pre-warp with the internal fs = 2.
+        let wn = cutoff_hz / (sample_rate_hz / 2.0);
+        let fs = 2.0_f64;
+        let warped = 2.0 * fs * (std::f64::consts::PI * wn / fs).tan();
+        if !warped.is_finite() || warped <= 0.0 {
+            return Err(invalid(
+                "filter cut-off (Hz)",
+                cutoff_hz,
+                "the cut-off is too close to 0 or to the Nyquist frequency",
+            ));
+        }
+
+        // buttap: no zeros, poles -exp(iπm/(2N)) for m = -N+1, -N+3, …, N-1, k = 1.
+        let poles: Vec<Complex> = (0..order)
+            .map(|i| {
+                let m = -(order as f64) + 1.0 + 2.0 * i as f64;
+                // numpy: (1j·π·m) / (2N), a complex division by a real number.
+                let theta = Complex::new(0.0, std::f64::consts::PI * m)
+                    .div(Complex::real(2.0 * order as f64));
+                theta.exp_imag().neg()
+            })
+            .collect();
+
+        // lp2lp_zpk / lp2hp_zpk, then bilinear_zpk with fs2 = 2·fs.
+        let fs2 = 2.0 * fs;
+        let (zeros_z, poles_z, gain_z) = match kind {
+            FilterKind::LowPass => {
+                let p_lp: Vec<Complex> = poles.iter().map(|p| Complex::real(warped).mul(*p)).collect();
+                let k_lp = warped.powf(order as f64);
+                let p_z: Vec<Complex> = p_lp.iter().map(|p| bilinear(fs2, *p)).collect();
+                // prod(fs2 - z) over no zeros is 1.
+                let den = product(p_lp.iter().map(|p| Complex::real(fs2).sub(*p)));
+                let k_z = k_lp * Complex::real(1.0).div(den).re;
+                // The N zeros at infinity move to z = -1.
+                (vec![-1.0; order], p_z, k_z)
+            }
+            FilterKind::HighPass => {
+                let p_hp: Vec<Complex> = poles.iter().map(|p| Complex::real(warped).div(*p)).collect();
+                // k · real(prod(-z) / prod(-p)) with no prototype zeros.
+                let k_hp = Complex::real(1.0).div(product(poles.iter().map(|p| p.neg()))).re;
+                // The N zeros at the origin map to z = (fs2 + 0)/(fs2 - 0) = 1.
+                let p_z: Vec<Complex> = p_hp.iter().map(|p| bilinear(fs2, *p)).collect();
+                let mut num = 1.0;
+                for _ in 0..order {
+                    num *= fs2;
+                }
+                let den = product(p_hp.iter().map(|p| Complex::real(fs2).sub(*p)));
+                let k_z = k_hp * Complex::real(num).div(den).re;
+                (vec![1.0; order], p_z, k_z)
+            }
+        };
+
+        // zpk2tf: b = k·poly(z), a = real(poly(p)).
+        let b: Vec<f64> = poly_real(&zeros_z).into_iter().map(|c| gain_z * c).collect();
+        let a: Vec<f64> = poly_complex(&poles_z).into_iter().map(|c| c.re).collect();
+        if b.iter().chain(&a).any(|c| !c.is_finite()) {
+            return Err(invalid(
+                "filter order",
+                order,
+                "the transfer-function coefficients overflow at this order",
+            ));
+        }
+        Ok(Butterworth { b, a })
+    }
+
+    /// Zero-phase filtering as `scipy.signal.filtfilt(b, a, x)` with its defaults.
+    ///
+    /// Odd extension of `padlen = 3·max(len(a), len(b))` samples at each end,
+    /// a forward pass started at `lfilter_zi·x_ext[0]`, a backward pass
+    /// started at `lfilter_zi·y[last]`, then the extension is cut off again.
+    /// Errors: [`SignalError::TooShort`] when `x.len() <= padlen` (scipy
+    /// raises too), [`SignalError::InvalidSetting`] for a non-finite sample
+    /// or unusable coefficients.
+    ///
+    /// ```
+    /// use rowdyn_signal::{Butterworth, FilterKind};
+    /// let f = Butterworth::design(4, 5.0, 50.0, FilterKind::LowPass)?;
+    /// let y = f.filtfilt(&[2.5; 40])?;
+    /// assert!(y.iter().all(|v| (v - 2.5).abs() < 1e-12));
+    /// # Ok::<(), rowdyn_signal::SignalError>(())
+    /// ```
+    pub fn filtfilt(&self, x: &[f64]) -> Result<Vec<f64>, SignalError> {
+        self.filtfilt_with_padlen(x, self.default_padlen())
+    }
+
+    /// The pad length [`Butterworth::filtfilt`] uses: `3·max(len(a), len(b))`.
+    pub fn default_padlen(&self) -> usize {
+        3 * self.a.len().max(self.b.len())
+    }
+
+    /// [`Butterworth::filtfilt`] with an odd extension of `padlen` samples
+    /// instead of the default (`scipy.signal.filtfilt(b, a, x, padlen=padlen)`).
+    ///
+    /// `padlen = 0` filters without extension. `x` must be longer than `padlen`.
+    pub fn filtfilt_with_padlen(&self, x: &[f64], padlen: usize) -> Result<Vec<f64>, SignalError> {
+        if x.len() <= padlen {
+            return Err(SignalError::TooShort {
+                operation: format!("zero-phase filtering (filtfilt, padlen {padlen})"),
+                len: x.len(),
+                needed: padlen,
+            });
+        }
+        check_finite_signal(x)?;
+        let coefs = Normalized::new(self)?;
+        let zi = coefs.steady_state()?;
+
+        // Exact power-of-two scaling keeps huge or tiny signals away from
+        // overflow and subnormals; the filter is linear and every operation
+        // scales exactly, so the result is bit-identical otherwise.
+        let scale = power_of_two_scale(x);
+
+        let n = x.len();
+        let mut ext = Vec::with_capacity(n + 2 * padlen);
+        match scale {
+            None => ext.extend_from_slice(x),
+            Some((down, _)) => ext.extend(x.iter().map(|v| v * down)),
+        }
+        if padlen > 0 {
+            // scipy odd_ext: 2·x[0] − x[padlen..0], x, 2·x[-1] − x[-2..-(padlen+2)].
+            // Built in place: the signal is shifted right, then both ends filled.
+            let first = ext[0];
+            let last = ext[n - 1];
+            ext.resize(n + 2 * padlen, 0.0);
+            ext.copy_within(0..n, padlen);
+            for i in 0..padlen {
+                ext[i] = 2.0 * first - ext[2 * padlen - i];
+                ext[padlen + n + i] = 2.0 * last - ext[padlen + n - 2 - i];
+            }
+        }
+
+        let mut state = vec![0.0; coefs.state_len()];
+        let x0 = ext[0];
+        state.iter_mut().zip(&zi).for_each(|(s, z)| *s = z * x0);
+        coefs.run(ext.iter_mut(), &mut state);
+        let y0 = ext[ext.len() - 1];
+        state.iter_mut().zip(&zi).for_each(|(s, z)| *s = z * y0);
+        coefs.run(ext.iter_mut().rev(), &mut state);
+
+        ext.copy_within(padlen..padlen + n, 0);
+        ext.truncate(n);
+        if let Some((_, up)) = scale {
+            // Saturate: a signal at the very top of the f64 range may round
+            // (or ring) a hair above f64::MAX when scaled back.
+            ext.iter_mut().for_each(|v| {
+                let s = *v;
+                *v = s * up;
+                if s.is_finite() && v.is_infinite() {
+                    *v = f64::MAX.copysign(s);
+                }
+            });
+        }
+        if let Some(i) = ext.iter().position(|v| !v.is_finite()) {
+            return Err(invalid(
+                "filter coefficients",
+                format!("b = {:?}, a = {:?}", self.b, self.a),
+                &format!(
+                    "the filtered signal is not finite at sample {i}: the filter is unstable \
+                     (in transfer-function form it is too ill-conditioned for this order and cut-off)"
+                ),
+            ));
+        }
+        Ok(ext)
+    }
+
+    /// One causal pass, as `scipy.signal.lfilter(b, a, x, zi=zi)`.
+    ///
+    /// Direct form II transposed. `zi` is the initial state
+    /// (`max(len(a), len(b)) − 1` values; `None` means zeros). Returns the
+    /// output and the final state `zf`.
+    pub fn lfilter(&self, x: &[f64], zi: Option<&[f64]>) -> Result<(Vec<f64>, Vec<f64>), SignalError> {
+        let coefs = Normalized::new(self)?;
+        let mut state = vec![0.0; coefs.state_len()];
+        if let Some(zi) = zi {
+            if zi.len() != state.len() {
+                return Err(invalid(
+                    "lfilter initial state length",
+                    zi.len(),
+                    &format!("the state must have max(len(a), len(b)) - 1 = {} values", state.len()),
+                ));
+            }
+            state.copy_from_slice(zi);
+        }
+        let mut y = x.to_vec();
+        coefs.run(y.iter_mut(), &mut state);
+        Ok((y, state))
+    }
+
+    /// Steady-state initial state of the step response, as `scipy.signal.lfilter_zi(b, a)`.
+    ///
+    /// Solves `(I − Aᵀ)·zi = B` with `A` the companion matrix of `a` and
+    /// `B = b[1:] − a[1:]·b[0]` (after normalising by `a[0]`), by Gaussian
+    /// elimination with partial pivoting. Filtering a constant `c` from
+    /// state `zi·c` returns `c·(b(1)/a(1))` from the first sample on.
+    pub fn lfilter_zi(&self) -> Result<Vec<f64>, SignalError> {
+        Normalized::new(self)?.steady_state()
+    }
+}
+
+/// Which filter the pipeline applies (MODEL.md §2.2 defaults: order 4, 5 Hz).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FilterSettings {
+    /// Filter order.
+    pub order: usize,
+    /// Cut-off frequency in Hz.
+    pub cutoff_hz: f64,
+}
+
+impl Default for FilterSettings {
+    fn default() -> Self {
+        FilterSettings { order: 4, cutoff_hz: 5.0 }
+    }
+}
+
+impl FilterSettings {
+    /// The low-pass Butterworth filter these settings describe at `sample_rate_hz`.
+    pub fn lowpass(&self, sample_rate_hz: f64) -> Result<Butterworth, SignalError> {
+        Butterworth::design(self.order, self.cutoff_hz, sample_rate_hz, FilterKind::LowPass)
+    }
+}
+
+fn invalid(name: &str, value: impl std::fmt::Display, limit: &str) -> SignalError {
+    SignalError::InvalidSetting { name: name.to_string(), value: value.to_string(), limit: limit.to_string() }
+}
+
+fn check_finite_signal(x: &[f64]) -> Result<(), SignalError> {
+    match x.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(invalid(
+            &format!("filter input sample {i}"),
+            x[i],
+            "samples to be filtered must be finite (no NaN or infinity)",
+        )),
+    }
+}
+
+/// `Some((down, up))` powers of two with `down·up = 1` when the signal's
+/// magnitude is outside `[2^-900, 2^900]`.
+fn power_of_two_scale(x: &[f64]) -> Option<(f64, f64)> {
+    let max = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if max == 0.0 || (2f64.powi(-900)..=2f64.powi(900)).contains(&max) {
+        return None;
+    }
+    // Bring max to [1, 2): max = 2^e·f.
+    let e = max.log2().floor() as i32;
+    let down = 2f64.powi(-e.clamp(-1000, 1000));
+    let up = 2f64.powi(e.clamp(-1000, 1000));
+    Some((down, up))
+}
+
+/// Coefficients normalised by `a[0]` and padded with zeros to a common length,
+/// as scipy's `lfilter` and `lfilter_zi` do.
+struct Normalized {
+    b: Vec<f64>,
+    a: Vec<f64>,
+}
+
+impl Normalized {
+    fn new(filter: &Butterworth) -> Result<Normalized, SignalError> {
+        let (b, a) = (&filter.b, &filter.a);
+        if b.is_empty() || a.is_empty() {
+            return Err(invalid(
+                "filter coefficients",
+                format!("b = {b:?}, a = {a:?}"),
+                "both b and a need at least one coefficient",
+            ));
+        }
+        if b.iter().chain(a).any(|c| !c.is_finite()) {
+            return Err(invalid(
+                "filter coefficients",
+                format!("b = {b:?}, a = {a:?}"),
+                "the coefficients must be finite",
+            ));
+        }
+        let a0 = a[0];
+        if a0 == 0.0 {
+            return Err(invalid("filter coefficient a[0]", a0, "a[0] must not be 0"));
+        }
+        let n = a.len().max(b.len());
+        let mut nb = vec![0.0; n];
+        let mut na = vec![0.0; n];
+        for (d, s) in nb.iter_mut().zip(b) {
+            *d = s / a0;
+        }
+        for (d, s) in na.iter_mut().zip(a) {
+            *d = s / a0;
+        }
+        Ok(Normalized { b: nb, a: na })
+    }
+
+    fn state_len(&self) -> usize {
+        self.b.len() - 1
+    }
+
+    /// `lfilter_zi`: solve `(I − Aᵀ)·zi = b[1:] − a[1:]·b[0]`.
+    fn steady_state(&self) -> Result<Vec<f64>, SignalError> {
+        let m = self.state_len();
+        if m == 0 {
+            return Ok(Vec::new());
+        }
+        // (I − Aᵀ)[i][0] = δ_i0 + a[i+1], (I − Aᵀ)[i][i+1] = −1, else δ_ij.
+        let mut mat = vec![0.0; m * m];
+        for i in 0..m {
+            mat[i * m + i] = 1.0;
+            // scipy: eye(n-1) - companion(a).T, companion's first row -a[1:]/a[0].
+            let eye = if i == 0 { 1.0 } else { 0.0 };
+            mat[i * m] = eye - (-self.a[i + 1]);
+            if i + 1 < m {
+                mat[i * m + i + 1] = 0.0 - 1.0;
+            }
+        }
+        let mut rhs: Vec<f64> = (0..m).map(|i| self.b[i + 1] - self.a[i + 1] * self.b[0]).collect();
+        solve_in_place(&mut mat, &mut rhs, m).map_err(|_| {
+            invalid(
+                "filter coefficients",
+                format!("b = {:?}, a = {:?}", self.b, self.a),
+                "the filter has a pole at z = 1, so it has no steady state (I - A^T is singular)",
+            )
+        })?;
+        Ok(rhs)
+    }
+
+    /// Runs the filter over `samples` in place, updating `state`.
+    fn run<'a>(&self, samples: impl Iterator<Item = &'a mut f64>, state: &mut [f64]) {
+        macro_rules! fixed {
+            ($($k:literal)*) => {
+                match self.b.len() {
+                    1 => samples.for_each(|s| *s *= self.b[0]),
+                    $($k => run_fixed::<$k>(&self.b, &self.a, samples, state),)*
+                    _ => run_general(&self.b, &self.a, samples, state),
+                }
+            };
+        }
+        // Orders 1..=12 get a loop over a fixed-size state the compiler unrolls.
+        fixed!(2 3 4 5 6 7 8 9 10 11 12 13);
+    }
+}
+
+/// Direct form II transposed with `K ≥ 2` coefficients, in the operation order of
+/// scipy's `lfilter` C loop:
+/// `y = z0 + b0·x; z_n = z_{n+1} + x·b_{n+1} − y·a_{n+1}; z_last = x·b_last − y·a_last`.
+fn run_fixed<'a, const K: usize>(
+    b: &[f64],
+    a: &[f64],
+    samples: impl Iterator<Item = &'a mut f64>,
+    state: &mut [f64],
+) {
+    let mut bb = [0.0; K];
+    let mut aa = [0.0; K];
+    bb.copy_from_slice(b);
+    aa.copy_from_slice(a);
+    // One spare slot keeps the array length a constant `K`.
+    let mut z = [0.0; K];
+    z[..K - 1].copy_from_slice(state);
+    for s in samples {
+        let x = *s;
+        let y = z[0] + bb[0] * x;
+        for n in 0..K - 2 {
+            z[n] = z[n + 1] + x * bb[n + 1] - y * aa[n + 1];
+        }
+        z[K - 2] = x * bb[K - 1] - y * aa[K - 1];
+        *s = y;
+    }
+    state.copy_from_slice(&z[..K - 1]);
+}
+
+/// [`run_fixed`] for any number `≥ 2` of coefficients.
+fn run_general<'a>(b: &[f64], a: &[f64], samples: impl Iterator<Item = &'a mut f64>, z: &mut [f64]) {
+    let k = b.len();
+    for s in samples {
+        let x = *s;
+        let y = z[0] + b[0] * x;
+        for n in 0..k - 2 {
+            z[n] = z[n + 1] + x * b[n + 1] - y * a[n + 1];
+        }
+        z[k - 2] = x * b[k - 1] - y * a[k - 1];
+        *s = y;
+    }
+}
+
+/// Solves `mat·x = rhs` (row-major `m×m`) in place by Gaussian elimination
+/// with partial pivoting; the solution replaces `rhs`. `Err` if singular.
+fn solve_in_place(mat: &mut [f64], rhs: &mut [f64], m: usize) -> Result<(), ()> {
+    for col in 0..m {
+        let pivot_row = (col..m)
+            .max_by(|&i, &j| mat[i * m + col].abs().total_cmp(&mat[j * m + col].abs()))
+            .unwrap_or(col);
+        let pivot = mat[pivot_row * m + col];
+        if pivot == 0.0 || !pivot.is_finite() {
+            return Err(());
+        }
+        if pivot_row != col {
+            for j in 0..m {
+                mat.swap(col * m + j, pivot_row * m + j);
+            }
+            rhs.swap(col, pivot_row);
+        }
+        for row in col + 1..m {
+            let factor = mat[row * m + col] / pivot;
+            if factor != 0.0 {
+                for j in col + 1..m {
+                    mat[row * m + j] -= factor * mat[col * m + j];
+                }
+                rhs[row] -= factor * rhs[col];
+            }
+            mat[row * m + col] = 0.0;
+        }
+    }
+    for row in (0..m).rev() {
+        let mut acc = rhs[row];
+        for j in row + 1..m {
+            acc -= mat[row * m + j] * rhs[j];
+        }
+        rhs[row] = acc / mat[row * m + row];
+    }
+    if rhs.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(())
+    }
+}
+
+/// Bilinear transform of one pole: `(fs2 + p) / (fs2 − p)`.
+fn bilinear(fs2: f64, p: Complex) -> Complex {
+    Complex::real(fs2).add(p).div(Complex::real(fs2).sub(p))
+}
+
+/// `numpy.prod` of complex numbers: a left-to-right product.
+fn product(values: impl Iterator<Item = Complex>) -> Complex {
+    values.fold(Complex::real(1.0), |acc, v| acc.mul(v))
+}
+
+/// `numpy.poly` of real roots: repeated convolution with `[1, −r]`.
+///
+/// Each new coefficient is `c[n−1]·(−r) + c[n]·1`, summed in that order as
+/// numpy's `correlate` (via BLAS `ddot`) does.
+fn poly_real(roots: &[f64]) -> Vec<f64> {
+    let mut c = Vec::with_capacity(roots.len() + 1);
+    c.push(1.0);
+    for &r in roots {
+        let mut next = vec![0.0; c.len() + 1];
+        for (n, out) in next.iter_mut().enumerate() {
+            let mut acc = 0.0;
+            if n >= 1 {
+                acc += c[n - 1] * -r;
+            }
+            if n < c.len() {
+                acc += c[n];
+            }
+            *out = acc;
+        }
+        c = next;
+    }
+    c
+}
+
+/// `numpy.poly` of complex roots: repeated convolution with `[1, −r]`.
+///
+/// numpy's `correlate` sums the products through BLAS `zdotu`, which keeps
+/// four real accumulators (`Σxr·yr`, `Σxi·yi`, `Σxr·yi`, `Σxi·yr`) and
+/// combines them at the end; the same order is used here.
+fn poly_complex(roots: &[Complex]) -> Vec<Complex> {
+    let mut c = Vec::with_capacity(roots.len() + 1);
+    c.push(Complex::real(1.0));
+    for &r in roots {
+        let v = r.neg();
+        let mut next = vec![Complex::real(0.0); c.len() + 1];
+        for (n, out) in next.iter_mut().enumerate() {
+            // Terms in correlate's order: c[n−1]·(−r), then c[n]·1.
+            let mut terms: [(Complex, Complex); 2] = [(Complex::real(0.0), Complex::real(0.0)); 2];
+            let mut count = 0;
+            if n >= 1 {
+                terms[count] = (c[n - 1], v);
+                count += 1;
+            }
+            if n < c.len() {
+                terms[count] = (c[n], Complex::real(1.0));
+                count += 1;
+            }
+            let mut d = [0.0_f64; 4];
+            for (x, y) in &terms[..count] {
+                d[0] += x.re * y.re;
+                d[1] += x.im * y.im;
+                d[2] += x.re * y.im;
+                d[3] += x.im * y.re;
+            }
+            *out = Complex::new(d[0] - d[1], d[2] + d[3]);
+        }
+        c = next;
+    }
+    c
+}
+
+/// The few complex operations the design needs, with numpy's formulas.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Complex {
+    re: f64,
+    im: f64,
+}
+
+impl Complex {
+    fn new(re: f64, im: f64) -> Complex {
+        Complex { re, im }
+    }
+
+    fn real(re: f64) -> Complex {
+        Complex { re, im: 0.0 }
+    }
+
+    fn add(self, o: Complex) -> Complex {
+        Complex::new(self.re + o.re, self.im + o.im)
+    }
+
+    fn sub(self, o: Complex) -> Complex {
+        Complex::new(self.re - o.re, self.im - o.im)
+    }
+
+    fn neg(self) -> Complex {
+        Complex::new(-self.re, -self.im)
+    }
+
+    fn mul(self, o: Complex) -> Complex {
+        Complex::new(self.re * o.re - self.im * o.im, self.re * o.im + self.im * o.re)
+    }
+
+    /// Smith's algorithm, as numpy's complex division loop.
+    fn div(self, o: Complex) -> Complex {
+        let (ar, ai, br, bi) = (self.re, self.im, o.re, o.im);
+        if br.abs() >= bi.abs() {
+            if br == 0.0 && bi == 0.0 {
+                return Complex::new(ar / br.abs(), ai / br.abs());
+            }
+            let rat = bi / br;
+            let scl = 1.0 / (br + bi * rat);
+            Complex::new((ar + ai * rat) * scl, (ai - ar * rat) * scl)
+        } else {
+            let rat = br / bi;
+            let scl = 1.0 / (bi + br * rat);
+            Complex::new((ar * rat + ai) * scl, (ai * rat - ar) * scl)
+        }
+    }
+
+    /// `exp(self)` for a number with zero real part: `cos(im) + i·sin(im)`.
+    fn exp_imag(self) -> Complex {
+        let e = self.re.exp();
+        let (s, c) = self.im.sin_cos();
+        Complex::new(e * c, e * s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gain_at(f: &Butterworth, freq_hz: f64, fs: f64) -> f64 {
+        let w = 2.0 * std::f64::consts::PI * freq_hz / fs;
+        let eval = |c: &[f64]| {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (k, v) in c.iter().enumerate() {
+                re += v * (-(k as f64) * w).cos();
+                im += v * (-(k as f64) * w).sin();
+            }
+            Complex::new(re, im)
+        };
+        let h = eval(&f.b).div(eval(&f.a));
+        (h.re * h.re + h.im * h.im).sqrt()
+    }
+
+    fn setting_name(e: SignalError) -> String {
+        match e {
+            SignalError::InvalidSetting { name, value, limit } => {
+                assert!(!value.is_empty() && !limit.is_empty());
+                name
+            }
+            other => panic!("expected InvalidSetting, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn filter_constant_returns_itself() {
+        for order in 1..=8 {
+            for kind_cut in [3.0, 5.0, 12.0] {
+                let f = Butterworth::design(order, kind_cut, 50.0, FilterKind::LowPass).unwrap();
+                for c in [0.0, 1.0, -3.25, 1234.5678] {
+                    let x = vec![c; 100];
+                    let y = f.filtfilt(&x).unwrap();
+                    assert_eq!(y.len(), x.len());
+                    for v in &y {
+                        assert!((v - c).abs() <= 1e-12 * c.abs().max(1.0), "order {order}: {v} vs {c}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn filter_lowpass_gain_dc_and_cutoff() {
+        let f = Butterworth::design(4, 5.0, 50.0, FilterKind::LowPass).unwrap();
+        assert!((gain_at(&f, 0.0, 50.0) - 1.0).abs() < 1e-12);
+        assert!((gain_at(&f, 5.0, 50.0) - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12);
+        assert!(gain_at(&f, 24.9, 50.0) < 1e-6);
+        let sum_b: f64 = f.b.iter().sum();
+        let sum_a: f64 = f.a.iter().sum();
+        assert!((sum_b / sum_a - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn filter_highpass_gain_dc_and_cutoff() {
+        for order in 1..=8 {
+            let f = Butterworth::design(order, 3.0, 50.0, FilterKind::HighPass).unwrap();
+            assert!(gain_at(&f, 0.0, 50.0) < 1e-12, "order {order}");
+            assert!((gain_at(&f, 3.0, 50.0) - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-10);
+            assert!((gain_at(&f, 25.0, 50.0) - 1.0).abs() < 1e-12);
+            let y = f.filtfilt(&[7.0; 60]).unwrap();
+            assert!(y.iter().all(|v| v.abs() < 1e-9), "order {order}: {y:?}");
+        }
+    }
+
+    #[test]
+    fn filter_known_coefficients() {
+        // scipy.signal.butter(2, 5, fs=50): a closed form to compare with.
+        let f = Butterworth::design(2, 5.0, 50.0, FilterKind::LowPass).unwrap();
+        let k = (std::f64::consts::PI * 5.0 / 50.0).tan();
+        let norm = 1.0 + std::f64::consts::SQRT_2 * k + k * k;
+        let b0 = k * k / norm;
+        let want_b = [b0, 2.0 * b0, b0];
+        let want_a = [1.0, 2.0 * (k * k - 1.0) / norm, (1.0 - std::f64::consts::SQRT_2 * k + k * k) / norm];
+        for (g, w) in f.b.iter().zip(&want_b).chain(f.a.iter().zip(&want_a)) {
+            assert!((g - w).abs() < 1e-15, "{g} vs {w}");
+        }
+    }
+
+    #[test]
+    fn filter_design_errors() {
+        let lp = FilterKind::LowPass;
+        assert_eq!(setting_name(Butterworth::design(0, 5.0, 50.0, lp).unwrap_err()), "filter order");
+        for cut in [0.0, -1.0, 25.0, 30.0, f64::NAN, f64::INFINITY] {
+            let e = Butterworth::design(4, cut, 50.0, lp).unwrap_err();
+            assert_eq!(setting_name(e), "filter cut-off (Hz)", "cut-off {cut}");
+        }
+        for fs in [0.0, -50.0, f64::NAN, f64::INFINITY] {
+            let e = Butterworth::design(4, 5.0, fs, FilterKind::HighPass).unwrap_err();
+            assert_eq!(setting_name(e), "sample rate (Hz)", "fs {fs}");
+        }
+        let msg = Butterworth::design(4, 30.0, 50.0, lp).unwrap_err().to_string();
+        assert!(msg.contains("30") && msg.contains("25"), "{msg}");
+        assert!(FilterSettings::default().lowpass(50.0).is_ok());
+        assert!(FilterSettings { order: 4, cutoff_hz: 5.0 }.lowpass(8.0).is_err());
+    }
+
+    #[test]
+    fn filter_filtfilt_errors() {
+        let f = Butterworth::design(4, 5.0, 50.0, FilterKind::LowPass).unwrap();
+        assert_eq!(f.default_padlen(), 15);
+        match f.filtfilt(&[1.0; 15]).unwrap_err() {
+            SignalError::TooShort { len: 15, needed: 15, .. } => {}
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(f.filtfilt(&[1.0; 16]).unwrap().len(), 16);
+        assert!(matches!(f.filtfilt_with_padlen(&[], 0), Err(SignalError::TooShort { .. })));
+        assert_eq!(f.filtfilt_with_padlen(&[1.0, 2.0], 0).unwrap().len(), 2);
+        assert_eq!(f.filtfilt_with_padlen(&[1.0, 2.0], 1).unwrap().len(), 2);
+        let mut x = vec![1.0; 40];
+        x[17] = f64::NAN;
+        let name = setting_name(f.filtfilt(&x).unwrap_err());
+        assert!(name.contains("17"), "{name}");
+        x[17] = f64::NEG_INFINITY;
+        assert!(f.filtfilt(&x).is_err());
+        let bad = Butterworth { b: vec![1.0], a: vec![0.0, 1.0] };
+        assert!(bad.filtfilt(&[1.0; 10]).is_err());
+        let empty = Butterworth { b: vec![], a: vec![1.0] };
+        assert!(empty.lfilter(&[1.0], None).is_err());
+        // A pole at z = 1 (an integrator) has no steady state.
+        let integrator = Butterworth { b: vec![1.0, 0.0], a: vec![1.0, -1.0] };
+        assert!(integrator.lfilter_zi().is_err());
+    }
+
+    #[test]
+    fn filter_lfilter_and_zi() {
+        let f = Butterworth::design(3, 4.0, 50.0, FilterKind::LowPass).unwrap();
+        let zi = f.lfilter_zi().unwrap();
+        assert_eq!(zi.len(), 3);
+        // Starting at zi·c, a constant c stays c (unit DC gain).
+        let c = 2.0;
+        let start: Vec<f64> = zi.iter().map(|z| z * c).collect();
+        let (y, zf) = f.lfilter(&[c; 20], Some(&start)).unwrap();
+        assert!(y.iter().all(|v| (v - c).abs() < 1e-13));
+        for (a, b) in zf.iter().zip(&start) {
+            assert!((a - b).abs() < 1e-13);
+        }
+        // Splitting a signal in two passes carries the state over exactly.
+        let x: Vec<f64> = (0..50).map(|i| ((i * 37 % 11) as f64).sin()).collect();
+        let (whole, _) = f.lfilter(&x, None).unwrap();
+        let (first, z) = f.lfilter(&x[..20], None).unwrap();
+        let (second, _) = f.lfilter(&x[20..], Some(&z)).unwrap();
+        let joined: Vec<f64> = first.into_iter().chain(second).collect();
+        assert_eq!(whole.len(), joined.len());
+        assert!(whole.iter().zip(&joined).all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert!(f.lfilter(&x, Some(&[0.0; 2])).is_err());
+        // Unnormalised coefficients are normalised by a[0].
+        let scaled = Butterworth { b: f.b.iter().map(|v| v * 4.0).collect(), a: f.a.iter().map(|v| v * 4.0).collect() };
+        let (ys, _) = scaled.lfilter(&x, None).unwrap();
+        assert!(ys.iter().zip(&whole).all(|(a, b)| (a - b).abs() < 1e-14));
+        // A high order uses the general loop.
+        let g = Butterworth::design(14, 10.0, 50.0, FilterKind::LowPass).unwrap();
+        let y = g.filtfilt(&vec![1.5; 200]).unwrap();
+        assert!(y.iter().all(|v| (v - 1.5).abs() < 1e-9));
+    }
+
+    #[test]
+    fn filter_huge_and_tiny_constants() {
+        let f = Butterworth::design(4, 5.0, 50.0, FilterKind::LowPass).unwrap();
+        for c in [f64::MAX, -f64::MAX, 1e300, 1e-300, f64::MIN_POSITIVE, 5e-324] {
+            let y = f.filtfilt(&[c; 30]).unwrap();
+            for v in &y {
+                assert!((v - c).abs() <= 1e-12 * c.abs(), "{v} vs {c}");
+            }
+        }
+    }
+}

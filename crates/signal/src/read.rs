@@ -1,0 +1,769 @@
+//! Reading canonical CSV data files (FORMAT.md, "CSV").
+//!
+//! The reader loads the whole file into memory and walks it once, byte by
+//! byte, splitting rows at `\n` and cells at `,`. Only the columns a
+//! [`ReadOptions`] asks for are parsed; every other cell is skipped (it is only
+//! checked for being empty, to count ignored gaps). Values go straight into
+//! one preallocated `Vec<f64>` per channel, already converted to SI.
+//!
+//! Why not the `csv` crate: a canonical file holds nothing but numbers, so
+//! quoting never occurs in data rows, and the hand-written splitter below,
+//! measured on a 270 000 × 21 file (~45 MB, one core, release build), reads
+//! about 2.5× faster than `csv::Reader::read_byte_record` with the same
+//! parsing (details in the crate's test `read_csv.rs`, `throughput`).
+//! Headers may be quoted (`"GateForceX P1"`), as spreadsheets write them.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use crate::{ChannelKind, Recording, SignalError, Units};
+
+/// The longest run of empty cells `gaps: Interpolate` fills (FORMAT.md, "CSV").
+pub const MAX_GAP_SAMPLES: usize = 5;
+
+/// The canonical name of the time column.
+const TIME: &str = "time";
+
+/// What to do with empty cells in channels the analysis uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub enum GapPolicy {
+    /// An empty cell is an error naming file, line and column.
+    #[default]
+    Reject,
+    /// Gaps of at most 5 samples are filled linearly and counted.
+    Interpolate,
+}
+
+/// A channel to read: its canonical name and whether it must be present.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ChannelRequest {
+    /// Canonical channel name, e.g. `r1_port_gate_fx`.
+    pub name: String,
+    /// Missing required channels are errors; missing optional ones are skipped.
+    pub required: bool,
+}
+
+impl ChannelRequest {
+    /// A channel that must be in the file.
+    pub fn required(name: impl Into<String>) -> ChannelRequest {
+        ChannelRequest { name: name.into(), required: true }
+    }
+
+    /// A channel that is read when the file has it and skipped otherwise.
+    pub fn optional(name: impl Into<String>) -> ChannelRequest {
+        ChannelRequest { name: name.into(), required: false }
+    }
+}
+
+/// How to read a data file.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ReadOptions {
+    /// Units of the file's columns.
+    pub units: Units,
+    /// Canonical channel name → the file's own header, where they differ.
+    pub columns: BTreeMap<String, String>,
+    /// Channels to read.
+    pub channels: Vec<ChannelRequest>,
+    /// Sample rate; required when the file has no time column.
+    pub sample_rate_hz: Option<f64>,
+    /// Only keep samples with `from ≤ t ≤ to` (s).
+    pub window_s: Option<(f64, f64)>,
+    /// Empty-cell policy.
+    pub gaps: GapPolicy,
+}
+
+/// Reads a canonical CSV file into a [`Recording`] in SI units.
+///
+/// The file has one header row; rows are comma separated with `.` as the
+/// decimal mark. CRLF line endings, a UTF-8 byte-order mark, whitespace
+/// around cells and trailing empty lines are tolerated. Each requested
+/// channel is looked up by its canonical name or, where `options.columns`
+/// maps it, by the mapped header; columns nobody asked for are not parsed.
+///
+/// The time axis comes from the `time` column (or the column it is mapped to)
+/// when the file has one, in s, and must increase strictly; otherwise sample
+/// `k` is at `k / sample_rate_hz`. The sample rate is `options.sample_rate_hz`
+/// or, without it, the inverse of the median time step.
+///
+/// Every problem is an error naming the file and, for a cell, its 1-based
+/// line and column and the column's header. Cells are checked in the whole
+/// file, also outside `window_s`. With [`GapPolicy::Interpolate`] interior
+/// runs of at most [`MAX_GAP_SAMPLES`] empty cells of a channel are filled
+/// linearly; `gaps_filled` counts those inside the kept window.
+pub fn read_csv(path: &Path, options: &ReadOptions) -> Result<Recording, SignalError> {
+    check_options(options)?;
+    let data = std::fs::read(path).map_err(|source| SignalError::Io { path: path.to_owned(), source })?;
+    parse_csv(path, &data, options)
+}
+
+/// Parses the bytes of a canonical CSV file as [`read_csv`] does; `source`
+/// only names the file in messages and in [`Recording::source`].
+pub fn parse_csv(source: &Path, data: &[u8], options: &ReadOptions) -> Result<Recording, SignalError> {
+    check_options(options)?;
+    let data = data.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(data);
+
+    // Header row.
+    let header_end = data.iter().position(|&b| b == b'\n').unwrap_or(data.len());
+    let header_line = &data[..header_end];
+    if is_blank(header_line) {
+        return Err(SignalError::Empty { path: source.to_owned(), what: "no header row".to_owned() });
+    }
+    let headers: Vec<String> = header_line.split(|&b| b == b',').map(clean_header).collect();
+
+    // Data rows, without trailing empty lines.
+    let body = data.get(header_end + 1..).unwrap_or(&[]);
+    let body = match body.iter().rposition(|&b| !b.is_ascii_whitespace()) {
+        Some(last) => &body[..=last],
+        None => {
+            return Err(SignalError::Empty { path: source.to_owned(), what: "a header row but no data rows".to_owned() })
+        }
+    };
+
+    let layout = Layout::resolve(source, &headers, options)?;
+    let rows_hint = body.iter().filter(|&&b| b == b'\n').count() + 1;
+    let mut parsed = Parser::new(source, &headers, &layout, options.gaps, rows_hint).run(body)?;
+    let rows = parsed.rows;
+
+    // Fill short gaps (only present with `gaps: Interpolate`).
+    let mut gap_rows: Vec<Vec<usize>> = vec![Vec::new(); layout.n_channels];
+    for (k, target) in layout.targets[..layout.n_channels].iter().enumerate() {
+        if parsed.has_gaps[k] {
+            gap_rows[k] = fill_gaps(source, &headers, target, &mut parsed.values[k])?;
+        }
+    }
+
+    // Time axis and sample rate.
+    let mut time_s = match layout.time_column {
+        Some(column) => {
+            let t = parsed.values.pop().unwrap_or_default();
+            check_increasing(source, &headers[column], &t)?;
+            t
+        }
+        None => Vec::new(),
+    };
+    let sample_rate_hz = match options.sample_rate_hz {
+        Some(fs) => fs,
+        None if layout.time_column.is_some() => median_rate(source, &time_s)?,
+        None => {
+            return Err(SignalError::Time {
+                path: source.to_owned(),
+                problem: "the file has no time column (`time`) and no sample rate is given: \
+                          set `sample_rate_hz` in the manifest or add a `time` column"
+                    .to_owned(),
+            })
+        }
+    };
+    if layout.time_column.is_none() {
+        time_s = (0..rows).map(|k| k as f64 / sample_rate_hz).collect();
+    }
+
+    // Window.
+    let (start, end) = match options.window_s {
+        Some((from, to)) => {
+            let start = time_s.partition_point(|&t| t < from);
+            let end = time_s.partition_point(|&t| t <= to);
+            if start >= end {
+                return Err(SignalError::Time {
+                    path: source.to_owned(),
+                    problem: format!(
+                        "window_s ({from}, {to}) keeps no samples: the recording runs from {} s to {} s",
+                        time_s[0],
+                        time_s[rows - 1]
+                    ),
+                });
+            }
+            (start, end)
+        }
+        None => (0, rows),
+    };
+    let keep = |v: &mut Vec<f64>| {
+        v.truncate(end);
+        v.drain(..start);
+    };
+    keep(&mut time_s);
+    let mut recording = Recording::new(source, sample_rate_hz, time_s);
+    recording.first_row = start;
+    let in_window = |rows: &[usize]| rows.partition_point(|&r| r < end) - rows.partition_point(|&r| r < start);
+    recording.empty_cells_ignored = in_window(&parsed.ignored_empty_rows);
+    for ((target, mut values), gaps) in layout.targets[..layout.n_channels].iter().zip(parsed.values).zip(gap_rows) {
+        keep(&mut values);
+        let filled = in_window(&gaps);
+        if filled > 0 {
+            recording.gaps_filled.insert(target.channel.clone(), filled);
+        }
+        recording.insert(target.channel.clone(), values)?;
+    }
+    Ok(recording)
+}
+
+fn check_options(options: &ReadOptions) -> Result<(), SignalError> {
+    if let Some(fs) = options.sample_rate_hz {
+        if !fs.is_finite() || fs <= 0.0 {
+            return Err(SignalError::InvalidSetting {
+                name: "sample_rate_hz".to_owned(),
+                value: format!("{fs}"),
+                limit: "must be a finite number > 0".to_owned(),
+            });
+        }
+    }
+    if let Some((from, to)) = options.window_s {
+        if !from.is_finite() || !to.is_finite() || from >= to {
+            return Err(SignalError::InvalidSetting {
+                name: "window_s".to_owned(),
+                value: format!("({from}, {to})"),
+                limit: "must be two finite times (s) with from < to".to_owned(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// One column to parse into one channel.
+struct Target {
+    /// Canonical channel name (`time` for the time axis).
+    channel: String,
+    /// 0-based column index in the file.
+    column: usize,
+    /// Factor to SI.
+    factor: f64,
+    /// Whether `gaps: Interpolate` may fill this channel (not the time axis).
+    fillable: bool,
+}
+
+/// Which columns feed which channels.
+struct Layout {
+    /// The requested channels found in the file, in request order, then the
+    /// time axis (if the file has one) last.
+    targets: Vec<Target>,
+    /// How many of `targets` are channels (the rest is the time axis).
+    n_channels: usize,
+    /// The time column, 0-based.
+    time_column: Option<usize>,
+    /// What to do with each parsed column, sorted by column.
+    plan: Vec<Slot>,
+}
+
+/// One parsed column → one output vector (hot-loop copy of a [`Target`]).
+#[derive(Clone, Copy)]
+struct Slot {
+    column: usize,
+    /// Index into `Layout::targets` and the output vectors.
+    target: usize,
+    factor: f64,
+    fillable: bool,
+}
+
+impl Layout {
+    fn resolve(source: &Path, headers: &[String], options: &ReadOptions) -> Result<Layout, SignalError> {
+        let find = |column: &str| -> Result<Option<usize>, SignalError> {
+            let mut found = headers.iter().enumerate().filter(|(_, h)| h.as_str() == column).map(|(k, _)| k);
+            let first = found.next();
+            if let (Some(a), Some(b)) = (first, found.next()) {
+                return Err(SignalError::Malformed {
+                    path: source.to_owned(),
+                    line: 1,
+                    column_number: b + 1,
+                    problem: format!("the header `{column}` appears twice (columns {} and {})", a + 1, b + 1),
+                });
+            }
+            Ok(first)
+        };
+        let missing = |column: &str, channel: &str| SignalError::MissingColumn {
+            path: source.to_owned(),
+            column: column.to_owned(),
+            channel: channel.to_owned(),
+            hint: header_hint(headers, column),
+        };
+
+        // A channel asked for twice is read once, required if either asks so.
+        let mut required: BTreeMap<&str, bool> = BTreeMap::new();
+        for request in &options.channels {
+            *required.entry(request.name.as_str()).or_insert(false) |= request.required;
+        }
+        let mut targets: Vec<Target> = Vec::with_capacity(options.channels.len() + 1);
+        for request in &options.channels {
+            let name = request.name.as_str();
+            if name == TIME || targets.iter().any(|t| t.channel == name) {
+                continue;
+            }
+            let column_name = options.columns.get(name).map_or(name, String::as_str);
+            match find(column_name)? {
+                Some(column) => targets.push(Target {
+                    channel: name.to_owned(),
+                    column,
+                    factor: options.units.factor(ChannelKind::of(name)),
+                    fillable: true,
+                }),
+                None if required[name] => return Err(missing(column_name, name)),
+                None => {}
+            }
+        }
+        let n_channels = targets.len();
+        // An explicitly mapped time column must exist; the canonical one may be absent.
+        let time_column = match options.columns.get(TIME) {
+            Some(mapped) => Some(find(mapped)?.ok_or_else(|| missing(mapped, TIME))?),
+            None => find(TIME)?,
+        };
+        if let Some(column) = time_column {
+            targets.push(Target { channel: TIME.to_owned(), column, factor: 1.0, fillable: false });
+        }
+        let mut plan: Vec<Slot> = targets
+            .iter()
+            .enumerate()
+            .map(|(k, t)| Slot { column: t.column, target: k, factor: t.factor, fillable: t.fillable })
+            .collect();
+        plan.sort_by_key(|s| (s.column, s.target));
+        Ok(Layout { targets, n_channels, time_column, plan })
+    }
+}
+
+/// A few of the file's headers, for a missing-column message.
+fn header_hint(headers: &[String], column: &str) -> String {
+    const SHOWN: usize = 6;
+    let close = headers.iter().find(|h| {
+        let squash = |s: &str| s.chars().filter(|c| !c.is_whitespace() && *c != '_').collect::<String>().to_lowercase();
+        squash(h) == squash(column)
+    });
+    let mut hint = String::new();
+    if let Some(h) = close {
+        hint.push_str(&format!("; did you mean `{h}`?"));
+    }
+    let shown: Vec<String> = headers.iter().take(SHOWN).map(|h| format!("`{h}`")).collect();
+    hint.push_str(&format!("; the header has {} columns: {}", headers.len(), shown.join(", ")));
+    if headers.len() > SHOWN {
+        hint.push_str(", …");
+    }
+    hint.push_str(" (map names with `columns` in the manifest)");
+    hint
+}
+
+/// What the single pass over the data rows produced.
+struct Parsed {
+    rows: usize,
+    /// One vector per plan target (channels in `Layout::targets` order, then time).
+    values: Vec<Vec<f64>>,
+    /// Whether a channel has NaN-marked gaps to fill.
+    has_gaps: Vec<bool>,
+    /// Row index of every empty cell in a column nobody asked for.
+    ignored_empty_rows: Vec<usize>,
+}
+
+struct Parser<'a> {
+    source: &'a Path,
+    headers: &'a [String],
+    layout: &'a Layout,
+    gaps: GapPolicy,
+    values: Vec<Vec<f64>>,
+    has_gaps: Vec<bool>,
+    ignored_empty_rows: Vec<usize>,
+}
+
+/// Why a cell is not a number.
+#[derive(Clone, Copy)]
+enum CellProblem {
+    Empty,
+    NotANumber,
+    Infinite,
+    Unparsable,
+}
+
+impl<'a> Parser<'a> {
+    fn new(source: &'a Path, headers: &'a [String], layout: &'a Layout, gaps: GapPolicy, rows_hint: usize) -> Self {
+        let n = layout.plan.len();
+        Parser {
+            source,
+            headers,
+            layout,
+            gaps,
+            values: (0..n).map(|_| Vec::with_capacity(rows_hint)).collect(),
+            has_gaps: vec![false; n],
+            ignored_empty_rows: Vec::new(),
+        }
+    }
+
+    /// The single pass over all data rows.
+    fn run(mut self, body: &[u8]) -> Result<Parsed, SignalError> {
+        let n_columns = self.headers.len();
+        let plan = &self.layout.plan;
+        let interpolate = self.gaps == GapPolicy::Interpolate;
+        let mut i = 0usize;
+        let mut row = 0usize;
+        let len = body.len();
+        while i < len {
+            let line_start = i;
+            let mut column = 0usize;
+            let mut next = 0usize; // index into plan
+            loop {
+                let start = i;
+                if next < plan.len() && plan[next].column == column {
+                    // Most cells are plain decimals directly followed by their
+                    // separator: parse them straight from the buffer, without
+                    // finding the cell's end first.
+                    let (value, end) = match plain_decimal_cell(body, start) {
+                        Some((v, end)) => (Ok(v), end),
+                        None => {
+                            let end = cell_end(body, start);
+                            (parse_cell(&body[start..end]), end)
+                        }
+                    };
+                    i = end;
+                    while next < plan.len() && plan[next].column == column {
+                        let slot = plan[next];
+                        match value {
+                            Ok(v) => self.values[slot.target].push(v * slot.factor),
+                            Err(CellProblem::Empty) if interpolate && slot.fillable => {
+                                self.has_gaps[slot.target] = true;
+                                self.values[slot.target].push(f64::NAN);
+                            }
+                            Err(problem) => {
+                                return Err(self.cell_error(body, line_start, row, column, &body[start..end], problem))
+                            }
+                        }
+                        next += 1;
+                    }
+                } else {
+                    i = cell_end(body, start);
+                    let cell = &body[start..i];
+                    if column < n_columns {
+                        if is_blank(cell) {
+                            self.ignored_empty_rows.push(row);
+                        }
+                    } else if !is_blank(cell) {
+                        return Err(SignalError::Malformed {
+                            path: self.source.to_owned(),
+                            line: line_number(row),
+                            column_number: column + 1,
+                            problem: format!(
+                                "the row has more cells than the header's {n_columns} columns \
+                                 (is `,` used as the decimal mark? it must be `.`)"
+                            ),
+                        });
+                    }
+                }
+                column += 1;
+                if i >= len || body[i] == b'\n' {
+                    i += 1;
+                    break;
+                }
+                i += 1;
+            }
+            if column < n_columns {
+                return Err(self.truncated(row, column));
+            }
+            row += 1;
+        }
+        Ok(Parsed { rows: row, values: self.values, has_gaps: self.has_gaps, ignored_empty_rows: self.ignored_empty_rows })
+    }
+
+    fn truncated(&self, row: usize, found: usize) -> SignalError {
+        SignalError::TruncatedRow {
+            path: self.source.to_owned(),
+            line: line_number(row),
+            found,
+            expected: self.headers.len(),
+        }
+    }
+
+    /// The error for a bad cell, unless the real problem is a cut-off row.
+    #[cold]
+    fn cell_error(&self, body: &[u8], line_start: usize, row: usize, column: usize, cell: &[u8], problem: CellProblem) -> SignalError {
+        let line_end = body[line_start..].iter().position(|&b| b == b'\n').map_or(body.len(), |p| line_start + p);
+        let cells = body[line_start..line_end].split(|&b| b == b',').count();
+        if cells < self.headers.len() {
+            return self.truncated(row, cells);
+        }
+        bad_cell(self.source, self.headers, row, column, cell, problem)
+    }
+}
+
+fn bad_cell(source: &Path, headers: &[String], row: usize, column: usize, cell: &[u8], problem: CellProblem) -> SignalError {
+    let problem = match problem {
+        CellProblem::Empty => "empty cell".to_owned(),
+        CellProblem::NotANumber => "`NaN` is not a measured value".to_owned(),
+        CellProblem::Infinite => "infinite value".to_owned(),
+        CellProblem::Unparsable => "not a number".to_owned(),
+    };
+    SignalError::BadCell {
+        path: source.to_owned(),
+        line: line_number(row),
+        column_number: column + 1,
+        column: headers[column].clone(),
+        cell: shorten(trim(cell)),
+        problem,
+    }
+}
+
+/// 1-based file line of data row `row` (the header is line 1).
+fn line_number(row: usize) -> u64 {
+    row as u64 + 2
+}
+
+/// Parses one numeric cell.
+#[inline]
+fn parse_cell(cell: &[u8]) -> Result<f64, CellProblem> {
+    let cell = trim(cell);
+    if cell.is_empty() {
+        return Err(CellProblem::Empty);
+    }
+    match parse_f64(cell) {
+        Some(v) if v.is_finite() => Ok(v),
+        Some(v) if v.is_nan() => Err(CellProblem::NotANumber),
+        Some(_) => Err(CellProblem::Infinite),
+        None => match cell.strip_prefix(b"\"").and_then(|c| c.strip_suffix(b"\"")) {
+            // A quoted number, as some spreadsheets write.
+            Some(inner) => parse_cell(inner),
+            None => Err(CellProblem::Unparsable),
+        },
+    }
+}
+
+/// Exact powers of ten in `f64` (10²² is the largest exactly representable).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
+    1e20, 1e21, 1e22,
+];
+
+/// Parses a decimal number, bit-identical to `str::parse::<f64>`.
+///
+/// Logger cells are short plain decimals (`-60.106`, `4.100000`), for which
+/// Clinger's fast path is exact: with at most 15 significant digits the
+/// digits form an integer `m < 2⁵³` and `10^k` (k ≤ 15) is exact too, so the
+/// one correctly rounded IEEE division `m / 10^k` *is* the correctly rounded
+/// value of the decimal. This takes ~6 ns a cell against ~20 ns for std's
+/// general parser (measured on 5.4 M such cells), which would otherwise be
+/// most of the reading time. Everything else (exponents, more digits, `NaN`,
+/// `inf`, garbage) goes to `str::parse` (Eisel–Lemire); non-UTF-8 bytes are
+/// not a number. A unit test checks the two agree bit for bit.
+#[inline]
+fn parse_f64(cell: &[u8]) -> Option<f64> {
+    match plain_decimal_cell(cell, 0) {
+        Some((value, end)) if end == cell.len() => Some(value),
+        _ => std::str::from_utf8(cell).ok()?.parse::<f64>().ok(),
+    }
+}
+
+/// The fast path of [`parse_f64`] straight on the file's buffer: a plain
+/// decimal (`[+-]digits[.digits]`, 1–15 digits) starting at `start` and
+/// ending at a `,`, a line end (`\n` or `\r\n`) or the end of the data.
+/// Returns the value and the position of that separator, or `None` for
+/// anything else (the caller then cuts the cell and parses it in full).
+#[inline]
+fn plain_decimal_cell(data: &[u8], start: usize) -> Option<(f64, usize)> {
+    let mut j = start;
+    let negative = match data.get(j) {
+        Some(b'-') => {
+            j += 1;
+            true
+        }
+        Some(b'+') => {
+            j += 1;
+            false
+        }
+        _ => false,
+    };
+    let mut mantissa: u64 = 0;
+    let mut n_digits = 0usize;
+    let mut n_fraction = 0usize;
+    while let Some(&b) = data.get(j) {
+        let digit = b.wrapping_sub(b'0');
+        if digit > 9 {
+            break;
+        }
+        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
+        n_digits += 1;
+        j += 1;
+    }
+    if data.get(j) == Some(&b'.') {
+        j += 1;
+        while let Some(&b) = data.get(j) {
+            let digit = b.wrapping_sub(b'0');
+            if digit > 9 {
+                break;
+            }
+            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
+            n_digits += 1;
+            n_fraction += 1;
+            j += 1;
+        }
+    }
+    if !(1..=15).contains(&n_digits) {
+        return None;
+    }
+    match data.get(j) {
+        None | Some(b',' | b'\n') => {}
+        Some(b'\r') if matches!(data.get(j + 1), None | Some(b'\n')) => j += 1,
+        _ => return None,
+    }
+    // Exact: mantissa < 10¹⁵ < 2⁵³ and n_fraction ≤ 15.
+    let value = mantissa as f64 / POW10[n_fraction];
+    Some((if negative { -value } else { value }, j))
+}
+
+/// The position of the `,` or `\n` that ends the cell starting at `start`.
+#[inline]
+fn cell_end(data: &[u8], start: usize) -> usize {
+    data[start..].iter().position(|&b| b == b',' || b == b'\n').map_or(data.len(), |p| start + p)
+}
+
+#[inline]
+fn trim(cell: &[u8]) -> &[u8] {
+    match (cell.first(), cell.last()) {
+        (Some(a), Some(b)) if !a.is_ascii_whitespace() && !b.is_ascii_whitespace() => cell,
+        _ => cell.trim_ascii(),
+    }
+}
+
+#[inline]
+fn is_blank(cell: &[u8]) -> bool {
+    cell.iter().all(u8::is_ascii_whitespace)
+}
+
+/// A header cell: trimmed, surrounding quotes removed.
+fn clean_header(cell: &[u8]) -> String {
+    let cell = cell.trim_ascii();
+    let cell = cell.strip_prefix(b"\"").and_then(|c| c.strip_suffix(b"\"")).unwrap_or(cell).trim_ascii();
+    String::from_utf8_lossy(cell).into_owned()
+}
+
+/// A cell's text for a message, cut to a readable length.
+fn shorten(cell: &[u8]) -> String {
+    const MAX: usize = 40;
+    let text = String::from_utf8_lossy(cell);
+    if text.chars().count() <= MAX {
+        text.into_owned()
+    } else {
+        format!("{}…", text.chars().take(MAX).collect::<String>())
+    }
+}
+
+/// Fills the NaN-marked gaps of one channel linearly; returns the rows filled.
+fn fill_gaps(source: &Path, headers: &[String], target: &Target, values: &mut [f64]) -> Result<Vec<usize>, SignalError> {
+    let n = values.len();
+    let mut filled = Vec::new();
+    let mut i = 0;
+    while i < n {
+        if !values[i].is_nan() {
+            i += 1;
+            continue;
+        }
+        let mut j = i;
+        while j < n && values[j].is_nan() {
+            j += 1;
+        }
+        let run = j - i;
+        let gap_error = |problem: String| SignalError::BadCell {
+            path: PathBuf::from(source),
+            line: line_number(i),
+            column_number: target.column + 1,
+            column: headers[target.column].clone(),
+            cell: String::new(),
+            problem,
+        };
+        if i == 0 || j == n {
+            let edge = if i == 0 { "start" } else { "end" };
+            return Err(gap_error(format!(
+                "empty cell at the {edge} of the file: `gaps: Interpolate` only fills gaps with values on both sides"
+            )));
+        }
+        if run > MAX_GAP_SAMPLES {
+            return Err(gap_error(format!(
+                "{run} empty cells in a row (lines {}–{}): `gaps: Interpolate` fills at most {MAX_GAP_SAMPLES}",
+                line_number(i),
+                line_number(j - 1)
+            )));
+        }
+        let (a, b) = (values[i - 1], values[j]);
+        let span = (run + 1) as f64;
+        for (step, k) in (i..j).enumerate() {
+            values[k] = a + (b - a) * (step + 1) as f64 / span;
+            filled.push(k);
+        }
+        i = j;
+    }
+    Ok(filled)
+}
+
+/// The time column must increase strictly.
+fn check_increasing(source: &Path, header: &str, time_s: &[f64]) -> Result<(), SignalError> {
+    if let Some(k) = time_s.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(SignalError::Time {
+            path: source.to_owned(),
+            problem: format!(
+                "line {}: time column `{header}` goes from {} to {}: it must increase strictly",
+                line_number(k + 1),
+                time_s[k],
+                time_s[k + 1]
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Sample rate from the median time step.
+fn median_rate(source: &Path, time_s: &[f64]) -> Result<f64, SignalError> {
+    let mut steps: Vec<f64> = time_s.windows(2).map(|w| w[1] - w[0]).collect();
+    if steps.is_empty() {
+        return Err(SignalError::Time {
+            path: source.to_owned(),
+            problem: "one data row gives no time step: set `sample_rate_hz` in the manifest".to_owned(),
+        });
+    }
+    let mid = steps.len() / 2;
+    let (_, median, _) = steps.select_nth_unstable_by(mid, f64::total_cmp);
+    Ok(1.0 / *median)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cells_parse_with_whitespace_and_quotes() {
+        assert!(matches!(parse_cell(b" 1.5\r"), Ok(v) if (v - 1.5).abs() < 1e-15));
+        assert!(matches!(parse_cell(b"\"-2e3\""), Ok(v) if (v + 2000.0).abs() < 1e-12));
+        assert!(matches!(parse_cell(b"  "), Err(CellProblem::Empty)));
+        assert!(matches!(parse_cell(b"NaN"), Err(CellProblem::NotANumber)));
+        assert!(matches!(parse_cell(b"-inf"), Err(CellProblem::Infinite)));
+        assert!(matches!(parse_cell(b"1,5"), Err(CellProblem::Unparsable)));
+        assert!(matches!(parse_cell(b"\xff"), Err(CellProblem::Unparsable)));
+    }
+
+    fn std_parse(s: &str) -> Option<f64> {
+        s.parse::<f64>().ok()
+    }
+
+    #[test]
+    fn fast_path_agrees_with_std_on_edge_cases() {
+        for s in [
+            "0", "-0", "+0", "-0.000", "5.", ".5", "-.5", ".", "-", "+", "", "1e3", "1.5E-3", "123456789012345",
+            "1234567890123456", "0.000000000000001", "9007199254740993", "999999999999999.9", "1.2.3", "--1", "1-",
+            "0x10", " 1", "inf", "NaN", "00000000000000000001.5", "4.100000", "-60.106", "28100",
+        ] {
+            let (fast, reference) = (parse_f64(s.as_bytes()), std_parse(s));
+            assert_eq!(fast.map(f64::to_bits), reference.map(f64::to_bits), "`{s}`");
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn fast_path_agrees_with_std(v in -1e7f64..1e7, decimals in 0usize..12) {
+            let s = format!("{v:.decimals$}");
+            proptest::prop_assert_eq!(parse_f64(s.as_bytes()).map(f64::to_bits), std_parse(&s).map(f64::to_bits), "`{}`", s);
+        }
+
+        #[test]
+        fn fast_path_agrees_with_std_on_digit_strings(s in "[+-]?[0-9]{0,9}(\\.[0-9]{0,9})?") {
+            proptest::prop_assert_eq!(parse_f64(s.as_bytes()).map(f64::to_bits), std_parse(&s).map(f64::to_bits), "`{}`", s);
+        }
+    }
+
+    #[test]
+    fn gaps_fill_linearly_in_the_sample_index() {
+        let target = Target { channel: "x".into(), column: 0, factor: 1.0, fillable: true };
+        let headers = vec!["x".to_owned()];
+        let mut v = vec![0.0, f64::NAN, f64::NAN, 3.0];
+        let filled = fill_gaps(Path::new("f.csv"), &headers, &target, &mut v).expect("interior gap");
+        assert_eq!(filled, vec![1, 2]);
+        assert!((v[1] - 1.0).abs() < 1e-15 && (v[2] - 2.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,106 @@
+//! A recording: equally sampled channels in SI units.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use crate::SignalError;
+
+/// One recording (or a window of one), every channel in SI units.
+///
+/// Channels are stored by their canonical name (FORMAT.md, "CSV"), e.g.
+/// `r1_port_gate_fx` or `boat_accel`, column-major so that filters and
+/// stroke cutting run over contiguous slices.
+#[derive(Debug, Clone, Default)]
+pub struct Recording {
+    /// The file the recording came from (for messages).
+    pub source: PathBuf,
+    /// Sample rate in Hz.
+    pub sample_rate_hz: f64,
+    /// Sample times on the recording's own time axis, in s.
+    pub time_s: Vec<f64>,
+    /// Index of the first sample of this recording among the file's data rows
+    /// (0 = first data row), so that windows report file-wide indices.
+    pub first_row: usize,
+    /// Empty cells filled by interpolation (`gaps: Interpolate`), per channel.
+    pub gaps_filled: BTreeMap<String, usize>,
+    /// Empty cells in channels the analysis does not use (ignored), counted.
+    pub empty_cells_ignored: usize,
+    channels: BTreeMap<String, Vec<f64>>,
+}
+
+impl Recording {
+    /// An empty recording at `sample_rate_hz` with the given time axis.
+    pub fn new(source: impl Into<PathBuf>, sample_rate_hz: f64, time_s: Vec<f64>) -> Recording {
+        Recording { source: source.into(), sample_rate_hz, time_s, ..Recording::default() }
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.time_s.len()
+    }
+
+    /// Whether the recording has no samples.
+    pub fn is_empty(&self) -> bool {
+        self.time_s.is_empty()
+    }
+
+    /// Sample interval in s.
+    pub fn dt_s(&self) -> f64 {
+        1.0 / self.sample_rate_hz
+    }
+
+    /// The channel `name`, or an error naming it.
+    pub fn channel(&self, name: &str) -> Result<&[f64], SignalError> {
+        self.channels.get(name).map(Vec::as_slice).ok_or_else(|| SignalError::UnknownChannel(name.to_owned()))
+    }
+
+    /// Whether the channel `name` is present.
+    pub fn has(&self, name: &str) -> bool {
+        self.channels.contains_key(name)
+    }
+
+    /// Adds or replaces a channel. Its length must equal the time axis'.
+    pub fn insert(&mut self, name: impl Into<String>, values: Vec<f64>) -> Result<(), SignalError> {
+        let name = name.into();
+        if values.len() != self.time_s.len() {
+            return Err(SignalError::InvalidSetting {
+                name: format!("channel `{name}`"),
+                value: format!("{} samples", values.len()),
+                limit: format!("must have {} samples like the time axis", self.time_s.len()),
+            });
+        }
+        self.channels.insert(name, values);
+        Ok(())
+    }
+
+    /// Names of all channels, sorted.
+    pub fn channel_names(&self) -> impl Iterator<Item = &str> {
+        self.channels.keys().map(String::as_str)
+    }
+
+    /// Iterates over `(name, values)` pairs.
+    pub fn channels(&self) -> impl Iterator<Item = (&str, &[f64])> {
+        self.channels.iter().map(|(k, v)| (k.as_str(), v.as_slice()))
+    }
+
+    /// Mutable access to a channel's values.
+    pub fn channel_mut(&mut self, name: &str) -> Result<&mut Vec<f64>, SignalError> {
+        self.channels.get_mut(name).ok_or_else(|| SignalError::UnknownChannel(name.to_owned()))
+    }
+
+    /// The part of the recording between sample `start` (inclusive) and `end`
+    /// (exclusive), with `first_row` shifted accordingly.
+    pub fn slice(&self, start: usize, end: usize) -> Recording {
+        let end = end.min(self.len());
+        let start = start.min(end);
+        Recording {
+            source: self.source.clone(),
+            sample_rate_hz: self.sample_rate_hz,
+            time_s: self.time_s[start..end].to_vec(),
+            first_row: self.first_row + start,
+            gaps_filled: self.gaps_filled.clone(),
+            empty_cells_ignored: self.empty_cells_ignored,
+            channels: self.channels.iter().map(|(k, v)| (k.clone(), v[start..end].to_vec())).collect(),
+        }
+    }
+}

@@ -1,0 +1,250 @@
+//! Stroke segmentation and the duration filter (MODEL.md §2.3–2.4).
+//!
+//! A stroke runs from one catch to the next; its finish is the angle's
+//! maximum in between. Strokes whose duration strays from the median of all
+//! detected strokes by more than `max_duration_dev` (a fraction of the
+//! median) are dropped — a missed catch doubles a stroke, a spurious one
+//! halves it, and either would smear the average (MODEL.md §2.4).
+
+use crate::{detect_catches, find_finish};
+
+/// One stroke: from a catch to the next catch, with its finish in between.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct Stroke {
+    /// Sample index of the catch.
+    pub catch: usize,
+    /// Sample index of the finish (angle maximum).
+    pub finish: usize,
+    /// Sample index of the next catch (one past the stroke's last sample).
+    pub next_catch: usize,
+}
+
+impl Stroke {
+    /// Number of samples, `next_catch − catch` (0 for a malformed stroke
+    /// whose `next_catch` is not after its `catch`).
+    pub fn samples(&self) -> usize {
+        self.next_catch.saturating_sub(self.catch)
+    }
+    /// Duration in s.
+    pub fn duration_s(&self, sample_rate_hz: f64) -> f64 {
+        self.samples() as f64 / sample_rate_hz
+    }
+}
+
+/// Settings of stroke detection and quality control.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StrokeSettings {
+    /// Minimum time between catches in s (default 1.0).
+    pub min_stroke_s: f64,
+    /// Largest relative deviation of a stroke's duration from the median (default 0.15).
+    pub max_duration_dev: f64,
+}
+
+impl Default for StrokeSettings {
+    fn default() -> Self {
+        StrokeSettings { min_stroke_s: 1.0, max_duration_dev: 0.15 }
+    }
+}
+
+/// A stroke dropped by the quality filter, and why.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct DroppedStroke {
+    /// The stroke.
+    pub stroke: Stroke,
+    /// Its duration in s.
+    pub duration_s: f64,
+    /// The median duration it was compared with, in s.
+    pub median_s: f64,
+}
+
+/// The strokes of a recording: all catches, the kept strokes and the dropped ones.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct StrokeSet {
+    /// Every detected catch (sample indices into the recording).
+    pub catches: Vec<usize>,
+    /// Strokes kept by the quality filter, in time order.
+    pub kept: Vec<Stroke>,
+    /// Strokes dropped by the quality filter, in time order.
+    pub dropped: Vec<DroppedStroke>,
+    /// Sample rate in Hz.
+    pub sample_rate_hz: f64,
+}
+
+impl StrokeSet {
+    /// Complete strokes detected, `catches − 1` (0 with fewer than two catches).
+    pub fn detected(&self) -> usize {
+        self.catches.len().saturating_sub(1)
+    }
+
+    /// Mean duration of the kept strokes in s — the period `T` of the
+    /// averaged stroke (MODEL.md §2.5). `None` when no stroke is kept or the
+    /// sample rate is not a positive finite number.
+    pub fn mean_period_s(&self) -> Option<f64> {
+        if self.kept.is_empty() || !(self.sample_rate_hz.is_finite() && self.sample_rate_hz > 0.0) {
+            return None;
+        }
+        let total: usize = self.kept.iter().map(Stroke::samples).sum();
+        Some(total as f64 / self.kept.len() as f64 / self.sample_rate_hz)
+    }
+
+    /// Stroke rate in strokes/min, `60 / mean_period_s()`; `None` when
+    /// [`mean_period_s`](Self::mean_period_s) is `None` or zero.
+    pub fn rate_spm(&self) -> Option<f64> {
+        self.mean_period_s().filter(|&t| t > 0.0).map(|t| 60.0 / t)
+    }
+
+    /// Median kept stroke length in samples, rounded to the nearest integer
+    /// (halves away from zero) — the default `M` of the averaging
+    /// (MODEL.md §2.5). `None` when no stroke is kept.
+    pub fn median_samples(&self) -> Option<usize> {
+        let mut lengths: Vec<usize> = self.kept.iter().map(Stroke::samples).collect();
+        median_usize(&mut lengths).map(|m| m.round() as usize)
+    }
+
+    /// Number of kept strokes.
+    pub fn kept_count(&self) -> usize {
+        self.kept.len()
+    }
+}
+
+/// Detects catches on `angle` and cuts the recording into strokes, dropping
+/// those whose duration deviates from the median by more than the limit.
+///
+/// Catches come from [`detect_catches`] with `settings.min_stroke_s`, each
+/// pair of consecutive catches makes a stroke with its finish from
+/// [`find_finish`]. The median is taken over **all** detected strokes (the
+/// mean of the two middle ones for an even count, like `numpy.median`), and
+/// a stroke is dropped when `|d − median| > max_duration_dev · median`. The
+/// comparison is made in samples, which is the same test in seconds for any
+/// positive sample rate and stays exact. A `NaN` `max_duration_dev` drops
+/// nothing. `catches` keeps every detected catch.
+pub fn segment_strokes(angle: &[f64], sample_rate_hz: f64, settings: &StrokeSettings) -> StrokeSet {
+    let catches = detect_catches(angle, sample_rate_hz, settings.min_stroke_s);
+    let strokes: Vec<Stroke> = catches
+        .windows(2)
+        .map(|w| Stroke { catch: w[0], finish: find_finish(angle, w[0], w[1]), next_catch: w[1] })
+        .collect();
+
+    let mut lengths: Vec<usize> = strokes.iter().map(Stroke::samples).collect();
+    let mut set = StrokeSet { catches, kept: Vec::new(), dropped: Vec::new(), sample_rate_hz };
+    let Some(median) = median_usize(&mut lengths) else {
+        return set;
+    };
+    let limit = settings.max_duration_dev * median;
+    for stroke in strokes {
+        let deviation = (stroke.samples() as f64 - median).abs();
+        if deviation > limit {
+            set.dropped.push(DroppedStroke {
+                stroke,
+                duration_s: stroke.duration_s(sample_rate_hz),
+                median_s: median / sample_rate_hz,
+            });
+        } else {
+            set.kept.push(stroke);
+        }
+    }
+    set
+}
+
+/// Median of `values` (sorted in place), the mean of the two middle values
+/// for an even count; `None` when empty.
+fn median_usize(values: &mut [usize]) -> Option<f64> {
+    if values.is_empty() {
+        return None;
+    }
+    values.sort_unstable();
+    let n = values.len();
+    let upper = values[n / 2] as f64;
+    Some(if n % 2 == 1 { upper } else { (values[n / 2 - 1] as f64 + upper) / 2.0 })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An angle made of one-period cosines of the given lengths in samples,
+    /// catches at the joins.
+    fn strokes_of(lengths: &[usize]) -> Vec<f64> {
+        let mut angle = vec![-1.0];
+        for &n in lengths {
+            for k in 1..=n {
+                angle.push(-(2.0 * std::f64::consts::PI * k as f64 / n as f64).cos());
+            }
+        }
+        angle.push(0.0);
+        angle
+    }
+
+    fn close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol
+    }
+
+    #[test]
+    fn drops_exactly_the_long_stroke() {
+        // Joins at 0 (the edge: not a catch), 100, 200, 300, 400, 630, 730, 830, 930.
+        let angle = strokes_of(&[100, 100, 100, 100, 230, 100, 100, 100]);
+        let set = segment_strokes(&angle, 50.0, &StrokeSettings::default());
+        assert_eq!(set.catches, vec![100, 200, 300, 400, 630, 730, 830, 930]);
+        assert_eq!(set.detected(), 7);
+        assert_eq!(set.kept.len(), 6);
+        assert_eq!(set.dropped.len(), 1);
+        let d = &set.dropped[0];
+        assert_eq!(d.stroke, Stroke { catch: 400, finish: 515, next_catch: 630 });
+        assert!(close(d.duration_s, 4.6, 1e-12));
+        assert!(close(d.median_s, 2.0, 1e-12));
+        assert_eq!(set.kept[0], Stroke { catch: 100, finish: 150, next_catch: 200 });
+        assert!(set.kept.iter().all(|s| s.samples() == 100));
+        assert_eq!(set.median_samples(), Some(100));
+        assert!(set.mean_period_s().is_some_and(|t| close(t, 2.0, 1e-12)));
+        assert!(set.rate_spm().is_some_and(|r| close(r, 30.0, 1e-12)));
+    }
+
+    #[test]
+    fn boundary_of_the_duration_filter_is_kept() {
+        // Median 100 samples; 115 deviates by exactly 15 % and is kept, 116 is not.
+        let angle = strokes_of(&[100, 100, 115, 100, 116, 100, 100]);
+        let set = segment_strokes(&angle, 50.0, &StrokeSettings::default());
+        let kept: Vec<usize> = set.kept.iter().map(Stroke::samples).collect();
+        assert_eq!(kept, vec![100, 115, 100, 100, 100]);
+        assert_eq!(set.dropped.len(), 1);
+        assert_eq!(set.dropped[0].stroke.samples(), 116);
+    }
+
+    #[test]
+    fn even_count_median_and_rounding() {
+        let set = StrokeSet {
+            catches: vec![0, 100, 201],
+            kept: vec![Stroke { catch: 0, finish: 50, next_catch: 100 }, Stroke { catch: 100, finish: 150, next_catch: 201 }],
+            dropped: Vec::new(),
+            sample_rate_hz: 50.0,
+        };
+        // Median 100.5 rounds to 101.
+        assert_eq!(set.median_samples(), Some(101));
+        assert!(set.mean_period_s().is_some_and(|t| close(t, 2.01, 1e-12)));
+    }
+
+    #[test]
+    fn nothing_kept_gives_none() {
+        let set = segment_strokes(&[], 50.0, &StrokeSettings::default());
+        assert_eq!(set, StrokeSet { sample_rate_hz: 50.0, ..StrokeSet::default() });
+        assert_eq!(set.mean_period_s(), None);
+        assert_eq!(set.rate_spm(), None);
+        assert_eq!(set.median_samples(), None);
+        // One catch only: no stroke.
+        let angle = strokes_of(&[100]);
+        let set = segment_strokes(&angle, 50.0, &StrokeSettings::default());
+        assert_eq!(set.catches, vec![100]);
+        assert_eq!(set.detected(), 0);
+        assert!(set.kept.is_empty() && set.dropped.is_empty());
+        // Bad sample rate: no period, no panic.
+        let set = StrokeSet { sample_rate_hz: 0.0, ..segment_strokes(&strokes_of(&[100, 100, 100]), 50.0, &StrokeSettings::default()) };
+        assert_eq!(set.mean_period_s(), None);
+        assert_eq!(set.median_samples(), Some(100));
+    }
+
+    #[test]
+    fn malformed_stroke_has_zero_samples() {
+        let s = Stroke { catch: 10, finish: 5, next_catch: 5 };
+        assert_eq!(s.samples(), 0);
+    }
+}
