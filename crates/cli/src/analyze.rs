@@ -70,7 +70,12 @@ fn print_summary(session: &Session, a: &Analysis) {
     println!();
     let seats: Vec<String> = session.crew.rowers.iter().map(|r| format!("seat {}", r.seat)).collect();
     println!("rower motion   return error (cm): {}   m_sys RMSE (m/s²)", seats.join("  "));
-    let rows = [("forces", &a.rower_motion.forces), ("system", &a.rower_motion.system), ("handle", &a.rower_motion.handle), ("seat", &a.rower_motion.seat)];
+    let rows = [
+        ("forces", &a.rower_motion.forces),
+        ("system", &a.rower_motion.system),
+        ("handle", &a.rower_motion.handle),
+        ("seat", &a.rower_motion.seat),
+    ];
     for (name, r) in rows {
         match &r.return_error_m {
             Some(errors) => {

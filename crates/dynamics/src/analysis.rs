@@ -3,8 +3,8 @@
 
 use serde::Serialize;
 
-use crate::{CrewModel, DynamicsError, FootCorrection, HullMass, RowerMotionMethod, Variant};
 use crate::motion::rmse;
+use crate::{CrewModel, DynamicsError, FootCorrection, HullMass, RowerMotionMethod, Variant};
 
 /// Options of an analysis.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -142,7 +142,9 @@ impl Analysis {
                     positions_m: Some(motions.into_iter().map(|m| m.position_m).collect()),
                 }
             }
-            Err(e) => RowerMotionResult { return_error_m: None, m_sys_rmse_mps2: None, skipped: Some(skipped_reason(&e)), positions_m: None },
+            Err(e) => {
+                RowerMotionResult { return_error_m: None, m_sys_rmse_mps2: None, skipped: Some(skipped_reason(&e)), positions_m: None }
+            }
         };
         let rower_motion = RowerMotionResults {
             forces: motion_result(RowerMotionMethod::Forces),
@@ -151,7 +153,9 @@ impl Analysis {
             seat: motion_result(RowerMotionMethod::Seat),
         };
         let f_foots = |mass| match model.boat_accel_f_foots(&correction, mass) {
-            Ok(series) => BoatAccelResult { rmse_mps2: Some(rmse(measured, &series)), skipped: None, rower_motion: None, series: Some(series) },
+            Ok(series) => {
+                BoatAccelResult { rmse_mps2: Some(rmse(measured, &series)), skipped: None, rower_motion: None, series: Some(series) }
+            }
             Err(e) => BoatAccelResult { rmse_mps2: None, skipped: Some(skipped_reason(&e)), rower_motion: None, series: None },
         };
         let m_sys = Self::m_sys(model, &correction, &feed);
@@ -187,7 +191,12 @@ impl Analysis {
             match model.crew_motion(method, correction, feed) {
                 Ok(motions) => {
                     let series = model.boat_accel_m_sys(&motions);
-                    return BoatAccelResult { rmse_mps2: Some(rmse(measured, &series)), skipped: None, rower_motion: Some(method.name()), series: Some(series) };
+                    return BoatAccelResult {
+                        rmse_mps2: Some(rmse(measured, &series)),
+                        skipped: None,
+                        rower_motion: Some(method.name()),
+                        series: Some(series),
+                    };
                 }
                 Err(e) => reasons.push(format!("{}: {}", method.name(), skipped_reason(&e))),
             }

@@ -135,8 +135,9 @@ mod tests {
     #[test]
     fn crew_size_drag_for_a_double_matches_model_md() {
         // MODEL.md §1: N = 2 gives 4.6829 without wave drag and 5.01 with it.
-        assert!((drag_coefficient_for_crew(2, 0.0) - 4.6829).abs() < 5e-5);
-        assert!((drag_coefficient_for_crew(2, 0.07) - 5.01).abs() < 5e-3);
+        // 11.8·(1/4)^(2/3) = 4.68283; MODEL.md rounds it to 4.6829.
+        assert!((drag_coefficient_for_crew(2, 0.0) - 4.6829).abs() < 1e-4);
+        assert!((drag_coefficient_for_crew(2, 0.07) - 5.01).abs() < 1e-3);
         // An eight is the drag test itself.
         assert!((drag_coefficient_for_crew(8, 0.0) - 11.8).abs() < 1e-12);
     }

@@ -253,24 +253,38 @@ impl Crew {
             let inboard_star = rower.rigging.inboard_m - self.oar.handle_center_m;
             let outboard_star = oar_length - rower.rigging.inboard_m - self.oar.blade_center_m;
             if inboard_star <= 0.0 {
-                return Err(bad(who, "inboard_m", rower.rigging.inboard_m, &format!("must exceed the handle centre offset ({} m)", self.oar.handle_center_m)));
+                return Err(bad(
+                    who,
+                    "inboard_m",
+                    rower.rigging.inboard_m,
+                    &format!("must exceed the handle centre offset ({} m)", self.oar.handle_center_m),
+                ));
             }
             if outboard_star <= 0.0 {
-                return Err(bad(who, "inboard_m", rower.rigging.inboard_m, &format!("leaves an outboard shorter than the blade centre offset ({} m)", self.oar.blade_center_m)));
+                return Err(bad(
+                    who,
+                    "inboard_m",
+                    rower.rigging.inboard_m,
+                    &format!("leaves an outboard shorter than the blade centre offset ({} m)", self.oar.blade_center_m),
+                ));
             }
             match (self.boat.class.sculling, rower.side) {
-                (true, Some(_)) => return Err(DynamicsError::InvalidValue {
-                    context: who,
-                    field: "side".to_owned(),
-                    value: "given".to_owned(),
-                    limit: "a sculler has two oars: give no side (and span_m, not spread_m)".to_owned(),
-                }),
-                (false, None) => return Err(DynamicsError::InvalidValue {
-                    context: who,
-                    field: "side".to_owned(),
-                    value: "missing".to_owned(),
-                    limit: "a sweep rower needs side: Port or Starboard (and spread_m)".to_owned(),
-                }),
+                (true, Some(_)) => {
+                    return Err(DynamicsError::InvalidValue {
+                        context: who,
+                        field: "side".to_owned(),
+                        value: "given".to_owned(),
+                        limit: "a sculler has two oars: give no side (and span_m, not spread_m)".to_owned(),
+                    })
+                }
+                (false, None) => {
+                    return Err(DynamicsError::InvalidValue {
+                        context: who,
+                        field: "side".to_owned(),
+                        value: "missing".to_owned(),
+                        limit: "a sweep rower needs side: Port or Starboard (and spread_m)".to_owned(),
+                    })
+                }
                 _ => {}
             }
         }

@@ -66,6 +66,14 @@ pub enum DynamicsError {
         /// Remaining mismatch.
         residual: f64,
     },
+    /// The manifest asks for something this version cannot do yet.
+    #[error("{path}: {what} is not supported yet")]
+    Unsupported {
+        /// The manifest.
+        path: PathBuf,
+        /// What was asked for.
+        what: String,
+    },
     /// Writing an output file failed.
     #[error("{path}: cannot write: {source}")]
     Write {

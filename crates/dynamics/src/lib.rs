@@ -35,6 +35,6 @@ pub use model::{periodic_lowpass, CrewModel, Evaluation, FootCorrection, HullMas
 pub use motion::{rmse, RowerMotion};
 pub use oar::{handle_position_m, OarForces, OarGeometry, OarState};
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
-pub use session::Session;
-pub use synth::{write_canonical_csv, Noise, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};
+pub use session::{DataFormat, Manifest, Session};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke};
+pub use synth::{write_canonical_csv, Noise, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};

@@ -41,16 +41,7 @@ impl Masses {
         let boat_star_kg = boat_kg + oars_kg + added_mass_fraction * system_kg + rower_boat_fraction * rowers_total;
         let rower_star_kg: Vec<f64> = rower_kg.iter().map(|m| m * (1.0 - rower_boat_fraction)).collect();
         let system_star_kg = boat_star_kg + rower_star_kg.iter().sum::<f64>();
-        Masses {
-            boat_kg,
-            oars_kg,
-            rower_kg,
-            system_kg,
-            boat_star_kg,
-            hull_star_kg: boat_star_kg - oars_kg,
-            rower_star_kg,
-            system_star_kg,
-        }
+        Masses { boat_kg, oars_kg, rower_kg, system_kg, boat_star_kg, hull_star_kg: boat_star_kg - oars_kg, rower_star_kg, system_star_kg }
     }
 }
 

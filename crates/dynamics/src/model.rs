@@ -223,7 +223,12 @@ impl CrewModel {
                 per_oar,
             });
         }
-        let boat_speed_mps: Vec<f64> = stroke.boat_velocity.iter().map(|v| v + constants.v_avg).collect();
+        // (4.6) v_b = v_meas + v_avg. The linear detrend of §2.8 over a window
+        // that is not a whole number of strokes leaves v_meas with a small
+        // mean (~1 cm/s), which biases the drag; v_avg is by definition the
+        // mean speed (§1), so v_meas is centred over the averaged stroke.
+        let centre = stroke.boat_velocity.iter().sum::<f64>() / stroke.boat_velocity.len().max(1) as f64;
+        let boat_speed_mps: Vec<f64> = stroke.boat_velocity.iter().map(|v| v - centre + constants.v_avg).collect();
         let drag_n = boat_speed_mps.iter().map(|v| constants.drag_c1 * v * v.abs()).collect();
         Ok(CrewModel { crew: crew.clone(), constants: constants.clone(), masses, stroke, rowers, boat_speed_mps, drag_n, resistance: None })
     }
@@ -357,7 +362,13 @@ impl CrewModel {
     }
 
     /// One rower's motion by `method`.
-    pub fn rower_motion(&self, rower: usize, method: RowerMotionMethod, correction: &FootCorrection, boat_accel: &[f64]) -> Result<RowerMotion, DynamicsError> {
+    pub fn rower_motion(
+        &self,
+        rower: usize,
+        method: RowerMotionMethod,
+        correction: &FootCorrection,
+        boat_accel: &[f64],
+    ) -> Result<RowerMotion, DynamicsError> {
         match method {
             RowerMotionMethod::Forces => self.forces_motion(rower, correction, boat_accel),
             RowerMotionMethod::System => self.system_motion(rower, correction, boat_accel),
@@ -367,7 +378,12 @@ impl CrewModel {
     }
 
     /// Every rower's motion by `method`.
-    pub fn crew_motion(&self, method: RowerMotionMethod, correction: &FootCorrection, boat_accel: &[f64]) -> Result<Vec<RowerMotion>, DynamicsError> {
+    pub fn crew_motion(
+        &self,
+        method: RowerMotionMethod,
+        correction: &FootCorrection,
+        boat_accel: &[f64],
+    ) -> Result<Vec<RowerMotion>, DynamicsError> {
         (0..self.rowers.len()).map(|i| self.rower_motion(i, method, correction, boat_accel)).collect()
     }
 

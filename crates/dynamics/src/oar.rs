@@ -102,7 +102,14 @@ impl OarGeometry {
     /// The gate force a sensor measures when the rower pulls the handle with
     /// `handle_x`, `handle_y` (boat frame) — the inverse of [`OarGeometry::forces`],
     /// used by the synthetic twin. Returns `(F_gate,X, F_gate,Y, F_blade)`.
-    pub fn gate_force_from_handle(&self, handle_x: f64, handle_y: f64, angle_rad: f64, angle_accel: f64, boat_accel: f64) -> (f64, f64, f64) {
+    pub fn gate_force_from_handle(
+        &self,
+        handle_x: f64,
+        handle_y: f64,
+        angle_rad: f64,
+        angle_accel: f64,
+        boat_accel: f64,
+    ) -> (f64, f64, f64) {
         let (sin, cos) = angle_rad.sin_cos();
         let handle_perpendicular = handle_x * cos + handle_y * sin;
         let handle_along = -handle_x * sin + handle_y * cos;

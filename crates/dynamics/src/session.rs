@@ -1,11 +1,49 @@
 //! Session manifests: a crew paired with its recording (FORMAT.md).
-//! STUB: owned by the loading helper.
+//!
+//! A manifest is RON (`Session(name: …, data: …, boat: Boat(…), …)`). It is
+//! read in two steps: [`Manifest::load`] parses and checks the manifest alone
+//! (crew, rigging, model constants and how to read the data), and
+//! [`Session::load`] then reads the data file it names.
 
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use rowdyn_signal::Recording;
+use rowdyn_signal::{read_csv, ChannelRequest, GapPolicy, ReadOptions, Recording, Units};
+use serde::{Deserialize, Serialize};
 
-use crate::{Crew, DynamicsError, ModelConstants};
+use crate::{parse_ron, read_ron_file, Boat, BoatClass, Crew, DynamicsError, ModelConstants, ModelOverrides, Oar, Rigging, Rower, Side};
+
+/// The layout of a session's data file (`format:` in the manifest).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum DataFormat {
+    /// The canonical CSV of FORMAT.md, "CSV" (the default).
+    #[default]
+    Csv,
+    /// A Peach PowerLine "trace data" export (FORMAT.md, "Real logger exports").
+    PowerLineTrace,
+}
+
+/// A parsed and checked manifest, before its data file is read.
+#[derive(Debug, Clone)]
+pub struct Manifest {
+    /// The session's name.
+    pub name: String,
+    /// The manifest's path.
+    pub manifest_path: PathBuf,
+    /// The data file, resolved against the manifest's folder.
+    pub data_path: PathBuf,
+    /// The data file's layout.
+    pub format: DataFormat,
+    /// The crew, rowers ordered by seat from the bow, checked.
+    pub crew: Crew,
+    /// The `Model(...)` block as written (omitted fields `None`).
+    pub model: ModelOverrides,
+    /// Model constants, defaults resolved and checked.
+    pub constants: ModelConstants,
+    /// How to read the data file: units, column map, the channels this crew
+    /// needs, sample rate, window and gap policy.
+    pub read_options: ReadOptions,
+}
 
 /// A loaded session: the crew, the resolved model constants and the recording (SI units).
 #[derive(Debug, Clone)]
@@ -14,18 +52,416 @@ pub struct Session {
     pub name: String,
     /// The manifest's path.
     pub manifest_path: PathBuf,
+    /// The data file the recording was read from.
+    pub data_path: PathBuf,
+    /// The data file's layout.
+    pub format: DataFormat,
+    /// What was done with empty cells in used channels.
+    pub gaps: GapPolicy,
     /// The crew.
     pub crew: Crew,
+    /// The `Model(...)` block as written (omitted fields `None`).
+    pub model: ModelOverrides,
     /// Model constants, defaults resolved.
     pub constants: ModelConstants,
+    /// The options the recording was read with.
+    pub read_options: ReadOptions,
     /// The recording, windowed if the manifest says so.
     pub recording: Recording,
 }
 
 impl Session {
     /// Loads a manifest and the data file it names.
+    ///
+    /// Every error names the file and the line and column (RON syntax,
+    /// misspelt or missing fields; CSV cells), or the field and rower
+    /// (impossible values).
     pub fn load(path: &Path) -> Result<Session, DynamicsError> {
-        let _ = path;
-        unimplemented!()
+        Session::from_manifest(Manifest::load(path)?)
     }
+
+    /// Reads the data file of an already loaded manifest.
+    pub fn from_manifest(manifest: Manifest) -> Result<Session, DynamicsError> {
+        let recording = match manifest.format {
+            DataFormat::Csv => read_csv(&manifest.data_path, &manifest.read_options)?,
+            DataFormat::PowerLineTrace => {
+                return Err(DynamicsError::Unsupported {
+                    path: manifest.manifest_path,
+                    what: "`format: PowerLineTrace` (reading PowerLine trace exports)".to_owned(),
+                })
+            }
+        };
+        Ok(Session {
+            name: manifest.name,
+            manifest_path: manifest.manifest_path,
+            data_path: manifest.data_path,
+            format: manifest.format,
+            gaps: manifest.read_options.gaps,
+            crew: manifest.crew,
+            model: manifest.model,
+            constants: manifest.constants,
+            read_options: manifest.read_options,
+            recording,
+        })
+    }
+}
+
+impl Manifest {
+    /// Reads and checks a manifest without reading its data file.
+    pub fn load(path: &Path) -> Result<Manifest, DynamicsError> {
+        let raw: RawSession = read_ron_file(path)?;
+        raw.build(path)
+    }
+
+    /// Parses and checks the text of a manifest; `path` names it in messages
+    /// and anchors its relative `data` path.
+    pub fn parse(path: &Path, text: &str) -> Result<Manifest, DynamicsError> {
+        // `ron_options` accepts optional fields bare (`width_m: 0.40`) or
+        // wrapped (`window_s: Some((12.0, 52.0))`): FORMAT.md uses both.
+        let raw: RawSession = parse_ron(path, text)?;
+        raw.build(path)
+    }
+}
+
+// ---------------------------------------------------------------------------
+// The manifest as written. Struct names are the RON names (`Boat(...)`);
+// unknown fields are errors so that a misspelt field is named, not ignored.
+
+#[derive(Deserialize)]
+#[serde(rename = "Session", deny_unknown_fields)]
+struct RawSession {
+    name: String,
+    data: PathBuf,
+    #[serde(default)]
+    sample_rate_hz: Option<f64>,
+    #[serde(default)]
+    units: Option<RawUnits>,
+    boat: RawBoat,
+    #[serde(default)]
+    oar: Option<RawOar>,
+    rowers: Vec<RawRower>,
+    #[serde(default)]
+    model: Option<RawModel>,
+    #[serde(default)]
+    columns: Option<BTreeMap<String, String>>,
+    #[serde(default)]
+    window_s: Option<(f64, f64)>,
+    #[serde(default)]
+    format: Option<DataFormat>,
+    #[serde(default)]
+    gaps: Option<GapPolicy>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename = "Units", deny_unknown_fields)]
+struct RawUnits {
+    #[serde(default)]
+    force: Option<rowdyn_signal::ForceUnit>,
+    #[serde(default)]
+    angle: Option<rowdyn_signal::AngleUnit>,
+    #[serde(default)]
+    length: Option<rowdyn_signal::LengthUnit>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename = "Boat", deny_unknown_fields)]
+struct RawBoat {
+    class: String,
+    mass_kg: f64,
+    length_m: f64,
+    #[serde(default)]
+    width_m: Option<f64>,
+    #[serde(default)]
+    cox_kg: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename = "Oar", deny_unknown_fields)]
+struct RawOar {
+    #[serde(default)]
+    mass_kg: Option<f64>,
+    #[serde(default)]
+    length_m: Option<f64>,
+    #[serde(default)]
+    handle_center_m: Option<f64>,
+    #[serde(default)]
+    blade_center_m: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename = "Rower", deny_unknown_fields)]
+struct RawRower {
+    seat: usize,
+    #[serde(default)]
+    name: Option<String>,
+    mass_kg: f64,
+    #[serde(default)]
+    side: Option<Side>,
+    rigging: RawRigging,
+}
+
+#[derive(Deserialize)]
+#[serde(rename = "Rigging", deny_unknown_fields)]
+struct RawRigging {
+    inboard_m: f64,
+    #[serde(default)]
+    span_m: Option<f64>,
+    #[serde(default)]
+    spread_m: Option<f64>,
+    #[serde(default)]
+    foot_stretcher_m: Option<f64>,
+    #[serde(default)]
+    oar_length_m: Option<f64>,
+}
+
+/// `Model(...)`: the fields of [`ModelOverrides`] under their RON name.
+#[derive(Deserialize)]
+#[serde(rename = "Model", deny_unknown_fields)]
+struct RawModel {
+    #[serde(default)]
+    rower_boat_fraction: Option<f64>,
+    #[serde(default)]
+    added_mass_fraction: Option<f64>,
+    #[serde(default)]
+    drag_c1: Option<f64>,
+    #[serde(default)]
+    wave_drag: Option<f64>,
+    #[serde(default)]
+    v_avg: Option<f64>,
+    #[serde(default)]
+    arms_m: Option<f64>,
+    #[serde(default)]
+    air_drag: Option<bool>,
+}
+
+impl From<RawModel> for ModelOverrides {
+    fn from(m: RawModel) -> ModelOverrides {
+        // A struct literal, so that a new ModelOverrides field fails to compile here.
+        ModelOverrides {
+            rower_boat_fraction: m.rower_boat_fraction,
+            added_mass_fraction: m.added_mass_fraction,
+            drag_c1: m.drag_c1,
+            wave_drag: m.wave_drag,
+            v_avg: m.v_avg,
+            arms_m: m.arms_m,
+            air_drag: m.air_drag,
+        }
+    }
+}
+
+fn invalid(context: impl Into<String>, field: &str, value: impl Into<String>, limit: impl Into<String>) -> DynamicsError {
+    DynamicsError::InvalidValue { context: context.into(), field: field.to_owned(), value: value.into(), limit: limit.into() }
+}
+
+impl RawSession {
+    fn build(self, path: &Path) -> Result<Manifest, DynamicsError> {
+        let context = path.display().to_string();
+        let class = BoatClass::parse(&self.boat.class, &context)?;
+
+        let cox_kg = self.boat.cox_kg.unwrap_or(0.0);
+        if !class.coxed && cox_kg > 0.0 {
+            return Err(invalid(
+                format!("{context}: boat"),
+                "cox_kg",
+                format!("{cox_kg}"),
+                format!("a `{}` carries no cox", self.boat.class.trim()),
+            ));
+        }
+        let boat = Boat { class, mass_kg: self.boat.mass_kg, length_m: self.boat.length_m, width_m: self.boat.width_m, cox_kg };
+        let default_oar = Oar::default();
+        let oar = match self.oar {
+            None => default_oar,
+            Some(o) => Oar {
+                mass_kg: o.mass_kg.unwrap_or(default_oar.mass_kg),
+                length_m: o.length_m.unwrap_or(default_oar.length_m),
+                handle_center_m: o.handle_center_m.unwrap_or(default_oar.handle_center_m),
+                blade_center_m: o.blade_center_m.unwrap_or(default_oar.blade_center_m),
+            },
+        };
+
+        let mut rowers = Vec::with_capacity(self.rowers.len());
+        for raw in self.rowers {
+            rowers.push(raw.build(&context, class.sculling)?);
+        }
+        rowers.sort_by_key(|r| r.seat);
+        let crew = Crew { boat, oar, rowers };
+        crew.validate(&context)?;
+
+        let model: ModelOverrides = self.model.map(ModelOverrides::from).unwrap_or_default();
+        let constants = ModelConstants::resolve(&model, &crew);
+        check_constants(&context, &model, &constants)?;
+
+        if let Some(fs) = self.sample_rate_hz {
+            if !fs.is_finite() || fs <= 0.0 {
+                return Err(invalid(context, "sample_rate_hz", format!("{fs}"), "must be a finite number > 0"));
+            }
+        }
+        if let Some((from, to)) = self.window_s {
+            if !from.is_finite() || !to.is_finite() || from >= to {
+                return Err(invalid(context, "window_s", format!("({from}, {to})"), "must be two finite times in s with from < to"));
+            }
+        }
+        if self.data.as_os_str().is_empty() {
+            return Err(invalid(context, "data", "\"\"", "must name the data file"));
+        }
+        let data_path = path.parent().unwrap_or(Path::new("")).join(&self.data);
+
+        let units = self.units.map_or(Units::default(), |u| Units {
+            force: u.force.unwrap_or_default(),
+            angle: u.angle.unwrap_or_default(),
+            length: u.length.unwrap_or_default(),
+        });
+        let channels = channel_requests(&crew);
+        let columns = self.columns.unwrap_or_default();
+        check_column_map(&context, &crew, &channels, &columns)?;
+        let read_options = ReadOptions {
+            units,
+            columns,
+            channels,
+            sample_rate_hz: self.sample_rate_hz,
+            window_s: self.window_s,
+            gaps: self.gaps.unwrap_or_default(),
+        };
+
+        Ok(Manifest {
+            name: self.name,
+            manifest_path: path.to_owned(),
+            data_path,
+            format: self.format.unwrap_or_default(),
+            crew,
+            model,
+            constants,
+            read_options,
+        })
+    }
+}
+
+impl RawRower {
+    fn build(self, context: &str, sculling: bool) -> Result<Rower, DynamicsError> {
+        let name = self.name.unwrap_or_else(|| format!("seat {}", self.seat));
+        let who = format!("{context}: rower {} ({name})", self.seat);
+        let r = self.rigging;
+        // Span for sculling (pin to pin), spread for sweep (pin to centre line).
+        let span_m = match (sculling, r.span_m, r.spread_m) {
+            (_, Some(_), Some(_)) => {
+                return Err(invalid(who, "span_m", "given with spread_m", "give one: span_m (sculling) or spread_m (sweep)"))
+            }
+            (true, Some(span), None) => span,
+            (false, None, Some(spread)) => spread,
+            (true, None, Some(_)) => {
+                return Err(invalid(who, "spread_m", "given", "a sculler's rigging gives span_m (pin to pin), not spread_m"))
+            }
+            (false, Some(_), None) => {
+                return Err(invalid(who, "span_m", "given", "a sweep rower's rigging gives spread_m (pin to centre line), not span_m"))
+            }
+            (true, None, None) => return Err(invalid(who, "span_m", "missing", "a sculler's rigging needs span_m (pin to pin)")),
+            (false, None, None) => {
+                return Err(invalid(who, "spread_m", "missing", "a sweep rower's rigging needs spread_m (pin to centre line)"))
+            }
+        };
+        if let Some(l) = r.oar_length_m {
+            if !l.is_finite() || l <= 0.0 {
+                return Err(invalid(who, "oar_length_m", format!("{l}"), "must be a finite number > 0"));
+            }
+        }
+        Ok(Rower {
+            seat: self.seat,
+            name,
+            mass_kg: self.mass_kg,
+            side: self.side,
+            rigging: Rigging {
+                inboard_m: r.inboard_m,
+                span_m,
+                foot_stretcher_m: r.foot_stretcher_m.unwrap_or(0.0),
+                oar_length_m: r.oar_length_m,
+            },
+        })
+    }
+}
+
+/// The model constants must be physically possible (MODEL.md §1 table).
+/// Values as written are checked first, so that the message names the field
+/// the manifest gave rather than a constant derived from it.
+fn check_constants(context: &str, model: &ModelOverrides, c: &ModelConstants) -> Result<(), DynamicsError> {
+    let context = format!("{context}: model");
+    let written = [
+        ("rower_boat_fraction", model.rower_boat_fraction),
+        ("added_mass_fraction", model.added_mass_fraction),
+        ("drag_c1", model.drag_c1),
+        ("wave_drag", model.wave_drag),
+        ("v_avg", model.v_avg),
+        ("arms_m", model.arms_m),
+    ];
+    let resolved = c.fields().map(|(field, value)| (field, Some(value)));
+    for (field, value) in written.into_iter().chain(resolved) {
+        if let Some(value) = value.filter(|v| !v.is_finite()) {
+            return Err(invalid(context, field, format!("{value}"), "must be a finite number"));
+        }
+    }
+    let from_formula = match c.drag_c1_source {
+        crate::Provenance::Formula => format!(" (from the crew-size formula with wave_drag = {})", c.wave_drag),
+        _ => String::new(),
+    };
+    let limits: [(&str, f64, bool, String); 5] = [
+        ("rower_boat_fraction", c.rower_boat_fraction, (0.0..1.0).contains(&c.rower_boat_fraction), "must be in [0, 1)".to_owned()),
+        ("added_mass_fraction", c.added_mass_fraction, c.added_mass_fraction >= 0.0, "must be ≥ 0".to_owned()),
+        ("drag_c1", c.drag_c1, c.drag_c1 > 0.0, format!("must be > 0 N/(m/s)²{from_formula}")),
+        ("v_avg", c.v_avg, c.v_avg > 0.0, "must be > 0 m/s".to_owned()),
+        ("arms_m", c.arms_m, c.arms_m > 0.0, "must be > 0 m".to_owned()),
+    ];
+    for (field, value, ok, limit) in limits {
+        if !ok {
+            return Err(invalid(context, field, format!("{value}"), limit));
+        }
+    }
+    Ok(())
+}
+
+/// The channels a crew needs (FORMAT.md, "CSV"): per gate the forces and the
+/// angle (required), per rower the foot stretcher and seat (optional), the
+/// boat's acceleration (required) and speed (optional).
+fn channel_requests(crew: &Crew) -> Vec<ChannelRequest> {
+    let mut channels = Vec::new();
+    for rower in &crew.rowers {
+        for prefix in rower.gate_prefixes() {
+            for ch in ["gate_fx", "gate_fy", "angle"] {
+                channels.push(ChannelRequest::required(format!("{prefix}_{ch}")));
+            }
+        }
+        for ch in ["foot_fx", "foot_fz", "seat_pos", "seat_vel"] {
+            channels.push(ChannelRequest::optional(format!("r{}_{ch}", rower.seat)));
+        }
+    }
+    channels.push(ChannelRequest::required("boat_accel"));
+    channels.push(ChannelRequest::optional("boat_speed"));
+    channels
+}
+
+/// Every key of `columns` must be a canonical channel of this crew, so that
+/// a misspelt key is an error instead of a silently unused mapping.
+fn check_column_map(
+    context: &str,
+    crew: &Crew,
+    channels: &[ChannelRequest],
+    columns: &BTreeMap<String, String>,
+) -> Result<(), DynamicsError> {
+    let mut known: BTreeSet<String> = channels.iter().map(|c| c.name.clone()).collect();
+    known.insert("time".to_owned());
+    known.insert("boat_distance".to_owned());
+    for rower in &crew.rowers {
+        for prefix in rower.gate_prefixes() {
+            known.insert(format!("{prefix}_angle_vel"));
+        }
+    }
+    if let Some((key, header)) = columns.iter().find(|(key, _)| !known.contains(*key)) {
+        return Err(invalid(
+            format!("{context}: columns"),
+            key,
+            format!("\"{header}\""),
+            "not a channel of this crew: keys are canonical names (FORMAT.md, \"CSV\") such as \
+             `time`, `boat_accel`, `r1_port_gate_fx`, `r1_foot_fx`, with seats 1..N from the bow \
+             and `port`/`stbd` matching the rowers' sides",
+        ));
+    }
+    Ok(())
 }

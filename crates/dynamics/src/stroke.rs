@@ -4,8 +4,7 @@
 //! cut at the reference rower's catches, average, and name the result by rower.
 
 use rowdyn_signal::{
-    average_strokes, velocity_from_acceleration, AveragedStroke, ChannelSpec, FilterSettings, Recording, StrokeSet,
-    StrokeSettings,
+    average_strokes, velocity_from_acceleration, AveragedStroke, ChannelSpec, FilterSettings, Recording, StrokeSet, StrokeSettings,
 };
 use serde::{Deserialize, Serialize};
 
@@ -162,6 +161,42 @@ impl CrewStroke {
             averaged,
             filtered: with_velocity,
             reference_seat: reference.seat,
+        })
+    }
+
+    /// Re-averages the already-filtered recording over another set of kept
+    /// strokes — e.g. a bootstrap resample, in which strokes may repeat —
+    /// with `samples` points per stroke (`None`: the median length of `kept`).
+    /// Filtering, catch detection and `v_meas` are not redone; `strokes.kept`
+    /// of the result is `kept`, the detected catches and dropped strokes stay.
+    pub fn with_strokes(&self, crew: &Crew, kept: &[rowdyn_signal::Stroke], samples: Option<usize>) -> Result<CrewStroke, DynamicsError> {
+        let strokes = StrokeSet { kept: kept.to_vec(), ..self.strokes.clone() };
+        let specs = channel_specs(crew, &self.filtered);
+        let averaged = average_strokes(&self.filtered, &strokes, &specs, samples)?;
+        let take = |name: &str| averaged.mean(name).map(<[f64]>::to_vec);
+        let rowers = crew
+            .rowers
+            .iter()
+            .map(|r| {
+                let seat = r.seat;
+                Ok(RowerStroke {
+                    seat,
+                    gate_fx: take(&format!("r{seat}_gate_fx"))?,
+                    gate_fy: take(&format!("r{seat}_gate_fy"))?,
+                    angle_rad: take(&format!("r{seat}_angle"))?,
+                    foot_fx: take(&format!("r{seat}_foot_fx")).ok(),
+                    seat_pos: take(&format!("r{seat}_seat_pos")).ok(),
+                })
+            })
+            .collect::<Result<Vec<_>, rowdyn_signal::SignalError>>()?;
+        Ok(CrewStroke {
+            boat_accel: take("boat_accel")?,
+            boat_velocity: take("boat_velocity")?,
+            rowers,
+            strokes,
+            averaged,
+            filtered: self.filtered.clone(),
+            reference_seat: self.reference_seat,
         })
     }
 }

@@ -34,7 +34,10 @@ pub struct TwinStroke {
     pub handle_y_share: f64,
     /// Travel of the rower's centre of mass along the boat (m).
     pub com_travel_m: f64,
-    /// Delay of this rower's motion after the reference catch (s).
+    /// Delay of this rower's motion after the reference catch (s). Non-zero
+    /// breaks the model's assumption that every rower is at rest relative to
+    /// the boat at the reference catch (MODEL.md §5), so the `forces` return
+    /// error grows with it: use it to study synchrony, not for calibration twins.
     #[serde(default)]
     pub delay_s: f64,
 }
@@ -299,7 +302,12 @@ impl Twin {
             if ok && value.is_finite() {
                 Ok(())
             } else {
-                Err(DynamicsError::InvalidValue { context: context.clone(), field: field.to_owned(), value: format!("{value}"), limit: limit.to_owned() })
+                Err(DynamicsError::InvalidValue {
+                    context: context.clone(),
+                    field: field.to_owned(),
+                    value: format!("{value}"),
+                    limit: limit.to_owned(),
+                })
             }
         };
         check("rate_spm", spec.rate_spm, spec.rate_spm > 5.0 && spec.rate_spm < 60.0, "must lie in (5, 60) strokes/min")?;
@@ -414,7 +422,14 @@ impl Twin {
                 let (_, _, speed) = run(v0, true);
                 let accel: Vec<f64> = speed.iter().enumerate().map(|(k, v)| force[(2 * k).min(2 * steps)] - c * v * v.abs()).collect();
                 let mean = speed[..steps].iter().sum::<f64>() / steps as f64;
-                return Ok(SteadyState { catch_speed_mps: v0, mean_speed_mps: mean, iterations: iteration, residual_mps: residual.abs(), speed, accel });
+                return Ok(SteadyState {
+                    catch_speed_mps: v0,
+                    mean_speed_mps: mean,
+                    iterations: iteration,
+                    residual_mps: residual.abs(),
+                    speed,
+                    accel,
+                });
             }
             v0 -= residual / (sens - 1.0);
         }
@@ -471,7 +486,8 @@ impl Twin {
             let mut seat_noise = noisy(noise.seat_mm * 1e-3);
             let mut foot = Vec::with_capacity(n);
             let mut seat = Vec::with_capacity(n);
-            let mut gates: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = rower.gate_prefixes().iter().map(|_| (Vec::new(), Vec::new(), Vec::new())).collect();
+            let mut gates: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> =
+                rower.gate_prefixes().iter().map(|_| (Vec::new(), Vec::new(), Vec::new())).collect();
             for (k, &t) in time.iter().enumerate() {
                 let s = self.rower_at(i, t);
                 let (fx, fy, _) = self.oars[i].gate_force_from_handle(s.handle_x, s.handle_y, s.angle, s.angle_accel, boat_accel[k]);
@@ -524,7 +540,8 @@ impl Twin {
         let manifest = self.manifest(&format!("{stem}.csv"), truth.mean_speed_mps);
         let manifest_path = dir.join(format!("{stem}.ron"));
         write_file(&manifest_path, manifest.as_bytes())?;
-        let json = serde_json::to_string_pretty(&truth).map_err(|e| DynamicsError::Write { path: dir.join("truth.json"), source: std::io::Error::other(e) })?;
+        let json = serde_json::to_string_pretty(&truth)
+            .map_err(|e| DynamicsError::Write { path: dir.join("truth.json"), source: std::io::Error::other(e) })?;
         write_file(&dir.join("truth.json"), json.as_bytes())?;
         Ok(manifest_path)
     }

@@ -7,9 +7,9 @@
 //! stops one step short of `next_catch` (MODEL.md §0).
 //!
 //! Speed: a whole session has thousands of strokes and ~20 channels, so the
-//! interpolation weights are computed once per stroke ([`StrokeGrid`]) and
+//! interpolation weights are computed once per stroke (`StrokeGrid`) and
 //! reused for every channel, and the statistics are accumulated in place
-//! ([`MeanStd`]) — no allocation per stroke per channel.
+//! (`MeanStd`) — no allocation per stroke per channel.
 
 use std::collections::BTreeMap;
 
@@ -118,6 +118,13 @@ pub fn average_strokes(
             detail: format!("no stroke kept for averaging ({} detected, {} dropped)", strokes.detected(), strokes.dropped.len()),
         });
     }
+    if let Some(stroke) = kept.iter().find(|s| s.next_catch <= s.catch) {
+        return Err(SignalError::InvalidSetting {
+            name: "stroke".to_owned(),
+            value: format!("{}..{}", stroke.catch, stroke.next_catch),
+            limit: "the next catch must come after the catch".to_owned(),
+        });
+    }
     let period_s = strokes.mean_period_s().ok_or_else(|| SignalError::InvalidSetting {
         name: "sample_rate_hz".to_owned(),
         value: strokes.sample_rate_hz.to_string(),
@@ -150,15 +157,7 @@ pub fn average_strokes(
     }
     let len = channels.iter().flat_map(|(_, s)| s.iter().map(|c| c.len())).min().unwrap_or(recording.len());
 
-    let mut grids = Vec::with_capacity(kept.len());
     for stroke in kept {
-        if stroke.next_catch <= stroke.catch {
-            return Err(SignalError::InvalidSetting {
-                name: "stroke".to_owned(),
-                value: format!("{}..{}", stroke.catch, stroke.next_catch),
-                limit: "the next catch must come after the catch".to_owned(),
-            });
-        }
         if stroke.next_catch > len {
             return Err(SignalError::TooShort {
                 operation: format!("averaging the stroke {}..{}", stroke.catch, stroke.next_catch),
@@ -167,16 +166,18 @@ pub fn average_strokes(
             });
         }
     }
-    // Weights once per stroke, reused for every channel.
-    for stroke in kept {
-        if let Some(grid) = StrokeGrid::new(stroke, m, len) {
-            grids.push(grid);
-        }
-    }
 
+    // Stroke outer, channel inner: the weights are built once per stroke
+    // (into one reused buffer) and serve every channel.
     let mut stats: Vec<MeanStd> = channels.iter().map(|_| MeanStd::new(m)).collect();
+    let mut grid = StrokeGrid { points: Vec::with_capacity(m) };
     let mut buffer = vec![0.0; m];
-    for grid in &grids {
+    let mut averaged = 0;
+    for stroke in kept {
+        if !grid.rebuild(stroke, m, len) {
+            continue; // unreachable after the checks above; never panic
+        }
+        averaged += 1;
         for ((_, sources), stat) in channels.iter().zip(stats.iter_mut()) {
             grid.eval_mean_into(sources, &mut buffer);
             stat.add(&buffer);
@@ -191,7 +192,7 @@ pub fn average_strokes(
             ((*name).to_owned(), ChannelAverage { mean, std })
         })
         .collect();
-    Ok(AveragedStroke { samples: m, period_s, strokes: grids.len(), channels })
+    Ok(AveragedStroke { samples: m, period_s, strokes: averaged, channels })
 }
 
 /// One resampling point: `x[i0]·(1 − w) + x[i1]·w`.
@@ -219,29 +220,46 @@ struct StrokeGrid {
 impl StrokeGrid {
     /// `None` when `m == 0`, the stroke is empty or `len < next_catch`.
     fn new(stroke: &Stroke, m: usize, len: usize) -> Option<StrokeGrid> {
-        let n = stroke.next_catch.checked_sub(stroke.catch).filter(|&n| n > 0)?;
-        if m == 0 || stroke.next_catch > len {
-            return None;
+        let mut grid = StrokeGrid { points: Vec::with_capacity(m) };
+        grid.rebuild(stroke, m, len).then_some(grid)
+    }
+
+    /// Refills the weights for `stroke`, reusing the allocation; `false`
+    /// (and no points) when `m == 0`, the stroke is empty or `len < next_catch`.
+    fn rebuild(&mut self, stroke: &Stroke, m: usize, len: usize) -> bool {
+        self.points.clear();
+        let n = stroke.samples();
+        if m == 0 || n == 0 || stroke.next_catch > len {
+            return false;
         }
         let last = len - 1;
-        let points = (0..m)
-            .map(|j| {
-                // Exact integer position j·n/m = q + r/m: no rounding in
-                // the index, so integer positions hit their sample exactly.
-                let jn = j as u128 * n as u128;
-                let q = (jn / m as u128) as usize;
-                let r = (jn % m as u128) as usize;
-                let i0 = stroke.catch + q;
-                if r == 0 {
-                    // Pointing i1 at i0 gives x[i0] exactly, whatever x[i0 + 1] holds.
-                    GridPoint { i0, i1: i0, w: 0.0 }
-                } else {
-                    // i0 + 1 ≤ next_catch; clamp for next_catch == len.
-                    GridPoint { i0, i1: (i0 + 1).min(last), w: r as f64 / m as f64 }
-                }
-            })
-            .collect();
-        Some(StrokeGrid { points })
+        if stroke.catch_offset != 0.0 || stroke.next_catch_offset != 0.0 {
+            // Refined catch times (strokes.rs): the grid runs between them.
+            let start = stroke.catch as f64 + stroke.catch_offset;
+            let step = stroke.exact_samples() / m as f64;
+            self.points.extend((0..m).map(|j| {
+                let position = (start + j as f64 * step).clamp(0.0, last as f64);
+                let i0 = (position.floor() as usize).min(last);
+                GridPoint { i0, i1: (i0 + 1).min(last), w: position - i0 as f64 }
+            }));
+            return true;
+        }
+        self.points.extend((0..m).map(|j| {
+            // Exact integer position j·n/m = q + r/m: no rounding in the
+            // index, so integer positions hit their sample exactly.
+            let jn = j as u128 * n as u128;
+            let q = (jn / m as u128) as usize;
+            let r = (jn % m as u128) as usize;
+            let i0 = stroke.catch + q;
+            if r == 0 {
+                // Pointing i1 at i0 gives x[i0] exactly, whatever x[i0 + 1] holds.
+                GridPoint { i0, i1: i0, w: 0.0 }
+            } else {
+                // i0 + 1 ≤ next_catch; clamp for next_catch == len.
+                GridPoint { i0, i1: (i0 + 1).min(last), w: r as f64 / m as f64 }
+            }
+        }));
+        true
     }
 
     /// Resamples the sample-by-sample mean of `sources` into `out`.
@@ -307,12 +325,7 @@ impl MeanStd {
     pub(crate) fn finish(self) -> (Vec<f64>, Vec<f64>) {
         let n = self.n as f64;
         let mean = self.sum.iter().map(|s| s / n).collect();
-        let std = self
-            .sum_d
-            .iter()
-            .zip(&self.sum_d2)
-            .map(|(sd, sd2)| ((sd2 - sd * sd / n) / n).max(0.0).sqrt())
-            .collect();
+        let std = self.sum_d.iter().zip(&self.sum_d2).map(|(sd, sd2)| ((sd2 - sd * sd / n) / n).max(0.0).sqrt()).collect();
         (mean, std)
     }
 }
@@ -326,7 +339,7 @@ mod tests {
     }
 
     fn stroke(catch: usize, next_catch: usize) -> Stroke {
-        Stroke { catch, finish: (catch + next_catch) / 2, next_catch }
+        Stroke::new(catch, (catch + next_catch) / 2, next_catch)
     }
 
     fn set(kept: Vec<Stroke>, fs: f64) -> StrokeSet {
@@ -436,7 +449,7 @@ mod tests {
         assert!(matches!(average_strokes(&rec, &long, &spec, None), Err(SignalError::TooShort { .. })));
         let bad_rate = set(vec![stroke(0, 10)], 0.0);
         assert!(matches!(average_strokes(&rec, &bad_rate, &spec, None), Err(SignalError::InvalidSetting { .. })));
-        let reversed = set(vec![Stroke { catch: 10, finish: 10, next_catch: 5 }], 50.0);
+        let reversed = set(vec![Stroke::new(10, 10, 5)], 50.0);
         assert!(matches!(average_strokes(&rec, &reversed, &spec, None), Err(SignalError::InvalidSetting { .. })));
         // No specs: an averaged stroke with no channels.
         let avg = average_strokes(&rec, &ok, &[], None)?;

@@ -104,7 +104,7 @@ pub fn spectral_derivative(x: &[f64], dt: f64, order: u32) -> Vec<f64> {
             };
             let omega = signed_k * scale;
             // (iω)^p = ω^p · i^p, with i^p cycling 1, i, −1, −i.
-            let mag = omega.powi(order as i32);
+            let mag = omega.powi(i32::try_from(order).unwrap_or(i32::MAX));
             match order % 4 {
                 0 => (re * mag, im * mag),
                 1 => (-im * mag, re * mag),
@@ -195,7 +195,7 @@ mod tests {
         let dt = period / m as f64;
         let w = 2.0 * PI / period;
         let t = |k: usize| k as f64 * dt;
-        let nyq = |k: usize| if k % 2 == 0 { 1.0 } else { -1.0 };
+        let nyq = |k: usize| if k.is_multiple_of(2) { 1.0 } else { -1.0 };
         let x: Vec<f64> = (0..m).map(|k| 0.3 + (w * t(k)).cos() + 0.5 * (5.0 * w * t(k)).sin() + 0.25 * nyq(k)).collect();
         let d1: Vec<f64> = (0..m).map(|k| -w * (w * t(k)).sin() + 2.5 * w * (5.0 * w * t(k)).cos()).collect();
         let wn = PI / dt;

@@ -27,7 +27,7 @@ mod velocity;
 
 pub use average::{average_strokes, resample_stroke, AveragedStroke, ChannelAverage, ChannelSpec};
 pub use catches::{detect_catches, find_finish};
-pub use derivative::{periodic_derivative, periodic_second_derivative};
+pub use derivative::{periodic_derivative, periodic_second_derivative, spectral_derivative};
 pub use error::SignalError;
 pub use filter::{Butterworth, FilterKind, FilterSettings};
 pub use integrate::{cumulative_trapezoid, periodic_cumulative_trapezoid};
@@ -35,6 +35,6 @@ pub use read::{parse_csv, read_csv, ChannelRequest, GapPolicy, ReadOptions, MAX_
 pub use recording::Recording;
 pub use signature::{force_angle_curve, ForceAngleCurve, PhaseCurve};
 pub use steady::{steady_segments, SteadySegment, SteadySettings};
-pub use strokes::{segment_strokes, DroppedStroke, Stroke, StrokeSet, StrokeSettings};
+pub use strokes::{parabolic_vertex_offset, segment_strokes, DroppedStroke, Stroke, StrokeSet, StrokeSettings};
 pub use units::{AngleUnit, ChannelKind, ForceUnit, LengthUnit, Units, NEWTONS_PER_KGF};
 pub use velocity::velocity_from_acceleration;

@@ -7,10 +7,14 @@
 //! one preallocated `Vec<f64>` per channel, already converted to SI.
 //!
 //! Why not the `csv` crate: a canonical file holds nothing but numbers, so
-//! quoting never occurs in data rows, and the hand-written splitter below,
-//! measured on a 270 000 × 21 file (~45 MB, one core, release build), reads
-//! about 2.5× faster than `csv::Reader::read_byte_record` with the same
-//! parsing (details in the crate's test `read_csv.rs`, `throughput`).
+//! quoting never occurs in data rows and a splitter needs no state machine.
+//! Measured on a 270 000 × 21 file (40.6 MB, one core, release build; the
+//! ignored test `throughput` in `tests/read_csv.rs`): this single pass —
+//! splitting *and* parsing — takes ~77 ms (~74 M cells/s), while
+//! `csv::Reader::read_byte_record` takes ~52 ms to split the rows alone and
+//! ~190 ms with `str::parse`. Most of the gain is parsing plain decimals
+//! straight from the buffer (`plain_decimal_cell`) instead of cutting
+//! each cell out first and handing it to the general float parser.
 //! Headers may be quoted (`"GateForceX P1"`), as spreadsheets write them.
 
 use std::collections::BTreeMap;
@@ -114,13 +118,11 @@ pub fn parse_csv(source: &Path, data: &[u8], options: &ReadOptions) -> Result<Re
     let body = data.get(header_end + 1..).unwrap_or(&[]);
     let body = match body.iter().rposition(|&b| !b.is_ascii_whitespace()) {
         Some(last) => &body[..=last],
-        None => {
-            return Err(SignalError::Empty { path: source.to_owned(), what: "a header row but no data rows".to_owned() })
-        }
+        None => return Err(SignalError::Empty { path: source.to_owned(), what: "a header row but no data rows".to_owned() }),
     };
 
     let layout = Layout::resolve(source, &headers, options)?;
-    let rows_hint = body.iter().filter(|&&b| b == b'\n').count() + 1;
+    let rows_hint = count_newlines(body) + 1;
     let mut parsed = Parser::new(source, &headers, &layout, options.gaps, rows_hint).run(body)?;
     let rows = parsed.rows;
 
@@ -307,11 +309,8 @@ impl Layout {
         if let Some(column) = time_column {
             targets.push(Target { channel: TIME.to_owned(), column, factor: 1.0, fillable: false });
         }
-        let mut plan: Vec<Slot> = targets
-            .iter()
-            .enumerate()
-            .map(|(k, t)| Slot { column: t.column, target: k, factor: t.factor, fillable: t.fillable })
-            .collect();
+        let mut plan: Vec<Slot> =
+            targets.iter().enumerate().map(|(k, t)| Slot { column: t.column, target: k, factor: t.factor, fillable: t.fillable }).collect();
         plan.sort_by_key(|s| (s.column, s.target));
         Ok(Layout { targets, n_channels, time_column, plan })
     }
@@ -415,9 +414,7 @@ impl<'a> Parser<'a> {
                                 self.has_gaps[slot.target] = true;
                                 self.values[slot.target].push(f64::NAN);
                             }
-                            Err(problem) => {
-                                return Err(self.cell_error(body, line_start, row, column, &body[start..end], problem))
-                            }
+                            Err(problem) => return Err(self.cell_error(body, line_start, row, column, &body[start..end], problem)),
                         }
                         next += 1;
                     }
@@ -456,12 +453,7 @@ impl<'a> Parser<'a> {
     }
 
     fn truncated(&self, row: usize, found: usize) -> SignalError {
-        SignalError::TruncatedRow {
-            path: self.source.to_owned(),
-            line: line_number(row),
-            found,
-            expected: self.headers.len(),
-        }
+        SignalError::TruncatedRow { path: self.source.to_owned(), line: line_number(row), found, expected: self.headers.len() }
     }
 
     /// The error for a bad cell, unless the real problem is a cut-off row.
@@ -518,10 +510,8 @@ fn parse_cell(cell: &[u8]) -> Result<f64, CellProblem> {
 }
 
 /// Exact powers of ten in `f64` (10²² is the largest exactly representable).
-const POW10: [f64; 23] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
-    1e20, 1e21, 1e22,
-];
+const POW10: [f64; 23] =
+    [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22];
 
 /// Parses a decimal number, bit-identical to `str::parse::<f64>`.
 ///
@@ -547,7 +537,7 @@ fn parse_f64(cell: &[u8]) -> Option<f64> {
 /// ending at a `,`, a line end (`\n` or `\r\n`) or the end of the data.
 /// Returns the value and the position of that separator, or `None` for
 /// anything else (the caller then cuts the cell and parses it in full).
-#[inline]
+#[inline(always)]
 fn plain_decimal_cell(data: &[u8], start: usize) -> Option<(f64, usize)> {
     let mut j = start;
     let negative = match data.get(j) {
@@ -597,6 +587,15 @@ fn plain_decimal_cell(data: &[u8], start: usize) -> Option<(f64, usize)> {
     // Exact: mantissa < 10¹⁵ < 2⁵³ and n_fraction ≤ 15.
     let value = mantissa as f64 / POW10[n_fraction];
     Some((if negative { -value } else { value }, j))
+}
+
+/// Number of `\n` bytes, to preallocate the channels exactly.
+///
+/// Counting into a `u8` per 255-byte chunk lets the compiler use byte-wide
+/// vector compares and adds; `filter().count()` widens every byte to 64 bits
+/// and took a fifth of the parse time.
+fn count_newlines(data: &[u8]) -> usize {
+    data.chunks(255).map(|chunk| usize::from(chunk.iter().fold(0u8, |n, &b| n + u8::from(b == b'\n')))).sum()
 }
 
 /// The position of the `,` or `\n` that ends the cell starting at `start`.
@@ -735,13 +734,57 @@ mod tests {
     #[test]
     fn fast_path_agrees_with_std_on_edge_cases() {
         for s in [
-            "0", "-0", "+0", "-0.000", "5.", ".5", "-.5", ".", "-", "+", "", "1e3", "1.5E-3", "123456789012345",
-            "1234567890123456", "0.000000000000001", "9007199254740993", "999999999999999.9", "1.2.3", "--1", "1-",
-            "0x10", " 1", "inf", "NaN", "00000000000000000001.5", "4.100000", "-60.106", "28100",
+            "0",
+            "-0",
+            "+0",
+            "-0.000",
+            "5.",
+            ".5",
+            "-.5",
+            ".",
+            "-",
+            "+",
+            "",
+            "1e3",
+            "1.5E-3",
+            "123456789012345",
+            "1234567890123456",
+            "0.000000000000001",
+            "9007199254740993",
+            "999999999999999.9",
+            "1.2.3",
+            "--1",
+            "1-",
+            "0x10",
+            " 1",
+            "inf",
+            "NaN",
+            "00000000000000000001.5",
+            "4.100000",
+            "-60.106",
+            "28100",
         ] {
             let (fast, reference) = (parse_f64(s.as_bytes()), std_parse(s));
             assert_eq!(fast.map(f64::to_bits), reference.map(f64::to_bits), "`{s}`");
         }
+    }
+
+    #[test]
+    fn plain_decimals_end_at_their_separator() {
+        let cell = |s: &str, at: usize| plain_decimal_cell(s.as_bytes(), at).map(|(v, end)| (v.to_bits(), end));
+        assert_eq!(cell("1.5,2", 0), Some((1.5f64.to_bits(), 3)));
+        assert_eq!(cell("1.5,-2\r\n", 4), Some(((-2.0f64).to_bits(), 7)));
+        assert_eq!(cell("7\r", 0), Some((7.0f64.to_bits(), 2)));
+        assert_eq!(cell("1.5 ,2", 0), None, "whitespace goes to the full parser");
+        assert_eq!(cell("1.5\r,2", 0), None);
+        assert_eq!(cell("1e3,", 0), None);
+        assert_eq!(cell(",", 0), None);
+    }
+
+    #[test]
+    fn newlines_are_counted() {
+        let data: Vec<u8> = (0..10_000u32).map(|k| if k % 7 == 0 { b'\n' } else { b'1' }).collect();
+        assert_eq!(count_newlines(&data), data.iter().filter(|&&b| b == b'\n').count());
     }
 
     proptest::proptest! {

@@ -59,14 +59,15 @@ pub struct ForceAngleCurve {
 ///   or when a phase has fewer than 2 usable samples (its end angle is not
 ///   beyond its start angle in the phase's direction, e.g. a flat or `NaN`
 ///   angle).
-pub fn force_angle_curve(angle: &[f64], force: &[f64], strokes: &StrokeSet, points_per_phase: usize) -> Result<ForceAngleCurve, SignalError> {
+pub fn force_angle_curve(
+    angle: &[f64],
+    force: &[f64],
+    strokes: &StrokeSet,
+    points_per_phase: usize,
+) -> Result<ForceAngleCurve, SignalError> {
     let kept = &strokes.kept;
     if kept.is_empty() {
-        return Err(SignalError::TooFewStrokes {
-            found: 0,
-            needed: 1,
-            detail: "no stroke kept for the force–angle curve".to_owned(),
-        });
+        return Err(SignalError::TooFewStrokes { found: 0, needed: 1, detail: "no stroke kept for the force–angle curve".to_owned() });
     }
     if points_per_phase < 2 {
         return Err(SignalError::InvalidSetting {
@@ -249,7 +250,7 @@ mod tests {
                 angle.push(f + (c_next - f) * r);
                 force.push(if k == 0 { drive(1.0) } else { recovery(r) });
             }
-            kept.push(Stroke { catch, finish, next_catch: angle.len() });
+            kept.push(Stroke::new(catch, finish, angle.len()));
         }
         // The last next catch.
         angle.push(catch_angle(count));
@@ -299,11 +300,7 @@ mod tests {
     fn non_monotonic_angle_keeps_first_occurrences() -> Result<(), SignalError> {
         let angle = [-1.0, -0.5, -0.6, 0.0, 0.5, 0.2, 0.3, -0.4, -1.0];
         let force = [0.0, 1.0, 5.0, 2.0, 3.0, 1.0, 9.0, -1.0, 0.0];
-        let set = StrokeSet {
-            kept: vec![Stroke { catch: 0, finish: 4, next_catch: 8 }],
-            sample_rate_hz: 50.0,
-            ..StrokeSet::default()
-        };
+        let set = StrokeSet { kept: vec![Stroke::new(0, 4, 8)], sample_rate_hz: 50.0, ..StrokeSet::default() };
         let curve = force_angle_curve(&angle, &force, &set, 5)?;
         assert!(close(&curve.drive.angle_rad, &[-1.0, -0.625, -0.25, 0.125, 0.5], 1e-15));
         assert!(close(&curve.drive.force_mean, &[0.0, 0.75, 1.5, 2.25, 3.0], 1e-12));
@@ -311,7 +308,7 @@ mod tests {
         assert!(close(&curve.recovery.force_mean, &[3.0, 0.75, -0.5, -0.625, 0.0], 1e-12));
         assert!(curve.drive.force_std.iter().all(|s| s.abs() < 1e-15));
         // next_catch at the data's end: the recovery ends on the last sample.
-        let set = StrokeSet { kept: vec![Stroke { catch: 0, finish: 4, next_catch: 9 }], ..set };
+        let set = StrokeSet { kept: vec![Stroke::new(0, 4, 9)], ..set };
         let curve = force_angle_curve(&angle, &force, &set, 5)?;
         assert!(close(&curve.recovery.force_mean, &[3.0, 0.75, -0.5, -0.625, 0.0], 1e-12));
         Ok(())
@@ -322,7 +319,7 @@ mod tests {
         let angle = [-1.0, 0.0, 1.0, 0.0, -1.0];
         let force = [0.0; 5];
         let one = |catch, finish, next_catch| StrokeSet {
-            kept: vec![Stroke { catch, finish, next_catch }],
+            kept: vec![Stroke::new(catch, finish, next_catch)],
             sample_rate_hz: 50.0,
             ..StrokeSet::default()
         };

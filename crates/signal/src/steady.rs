@@ -273,10 +273,11 @@ mod tests {
         // still holds everything: the segment takes stroke 0 back.
         let rates = [23.0, 24.5, 25.0, 23.5, 24.0];
         assert_eq!(steady_runs(&rates, 3, 1.0), vec![(0, 5, 24.0)]);
-        // But never into the previous segment.
-        let rates = [30.0, 30.0, 30.0, 23.0, 24.5, 25.0, 23.5, 24.0];
+        // But never into the previous segment: 25 ends the first run
+        // (median 24) and would also fit the second (median 25.75).
+        let rates = [24.0, 24.0, 24.0, 25.0, 25.5, 26.0, 26.0];
         let runs = steady_runs(&rates, 3, 1.0);
-        assert_eq!(runs.iter().map(|r| (r.0, r.1)).collect::<Vec<_>>(), vec![(0, 3), (3, 8)]);
+        assert_eq!(runs.iter().map(|r| (r.0, r.1)).collect::<Vec<_>>(), vec![(0, 4), (4, 7)]);
     }
 
     /// The criterion itself, from scratch.

@@ -9,7 +9,7 @@
 use crate::{detect_catches, find_finish};
 
 /// One stroke: from a catch to the next catch, with its finish in between.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Stroke {
     /// Sample index of the catch.
     pub catch: usize,
@@ -17,9 +17,24 @@ pub struct Stroke {
     pub finish: usize,
     /// Sample index of the next catch (one past the stroke's last sample).
     pub next_catch: usize,
+    /// Sub-sample position of the catch relative to `catch`, in samples (−0.5…0.5).
+    pub catch_offset: f64,
+    /// Sub-sample position of the next catch relative to `next_catch`.
+    pub next_catch_offset: f64,
 }
 
 impl Stroke {
+    /// A stroke with catches exactly on samples.
+    pub fn new(catch: usize, finish: usize, next_catch: usize) -> Stroke {
+        Stroke { catch, finish, next_catch, catch_offset: 0.0, next_catch_offset: 0.0 }
+    }
+
+    /// Length in samples between the refined catch times, `next_catch − catch`
+    /// plus the sub-sample offsets.
+    pub fn exact_samples(&self) -> f64 {
+        (self.next_catch as f64 + self.next_catch_offset) - (self.catch as f64 + self.catch_offset)
+    }
+
     /// Number of samples, `next_catch − catch` (0 for a malformed stroke
     /// whose `next_catch` is not after its `catch`).
     pub fn samples(&self) -> usize {
@@ -83,8 +98,8 @@ impl StrokeSet {
         if self.kept.is_empty() || !(self.sample_rate_hz.is_finite() && self.sample_rate_hz > 0.0) {
             return None;
         }
-        let total: usize = self.kept.iter().map(Stroke::samples).sum();
-        Some(total as f64 / self.kept.len() as f64 / self.sample_rate_hz)
+        let total: f64 = self.kept.iter().map(Stroke::exact_samples).sum();
+        Some(total / self.kept.len() as f64 / self.sample_rate_hz)
     }
 
     /// Stroke rate in strokes/min, `60 / mean_period_s()`; `None` when
@@ -120,9 +135,17 @@ impl StrokeSet {
 /// nothing. `catches` keeps every detected catch.
 pub fn segment_strokes(angle: &[f64], sample_rate_hz: f64, settings: &StrokeSettings) -> StrokeSet {
     let catches = detect_catches(angle, sample_rate_hz, settings.min_stroke_s);
+    // A catch on the sample grid can be up to half a sample off the true
+    // minimum; with a stroke period that is a simple fraction of the sample
+    // interval those errors do not average out (they bias the rowers'
+    // velocity at the catch), so each catch is refined to the vertex of the
+    // parabola through its three samples and strokes are resampled between
+    // the refined times.
+    let offsets: Vec<f64> = catches.iter().map(|&c| parabolic_vertex_offset(angle, c)).collect();
     let strokes: Vec<Stroke> = catches
         .windows(2)
-        .map(|w| Stroke { catch: w[0], finish: find_finish(angle, w[0], w[1]), next_catch: w[1] })
+        .zip(offsets.windows(2))
+        .map(|(w, o)| Stroke { catch_offset: o[0], next_catch_offset: o[1], ..Stroke::new(w[0], find_finish(angle, w[0], w[1]), w[1]) })
         .collect();
 
     let mut lengths: Vec<usize> = strokes.iter().map(Stroke::samples).collect();
@@ -134,16 +157,27 @@ pub fn segment_strokes(angle: &[f64], sample_rate_hz: f64, settings: &StrokeSett
     for stroke in strokes {
         let deviation = (stroke.samples() as f64 - median).abs();
         if deviation > limit {
-            set.dropped.push(DroppedStroke {
-                stroke,
-                duration_s: stroke.duration_s(sample_rate_hz),
-                median_s: median / sample_rate_hz,
-            });
+            set.dropped.push(DroppedStroke { stroke, duration_s: stroke.duration_s(sample_rate_hz), median_s: median / sample_rate_hz });
         } else {
             set.kept.push(stroke);
         }
     }
     set
+}
+
+/// Offset (in samples, within ±0.5) of the vertex of the parabola through
+/// `x[i−1], x[i], x[i+1]` from `i`; 0 at the edges or where the three samples
+/// do not curve upwards.
+pub fn parabolic_vertex_offset(x: &[f64], i: usize) -> f64 {
+    if i == 0 || i + 1 >= x.len() {
+        return 0.0;
+    }
+    let (a, b, c) = (x[i - 1], x[i], x[i + 1]);
+    let curvature = a - 2.0 * b + c;
+    if !(curvature > 0.0) || !curvature.is_finite() {
+        return 0.0;
+    }
+    (0.5 * (a - c) / curvature).clamp(-0.5, 0.5)
 }
 
 /// Median of `values` (sorted in place), the mean of the two middle values
@@ -156,6 +190,32 @@ fn median_usize(values: &mut [usize]) -> Option<f64> {
     let n = values.len();
     let upper = values[n / 2] as f64;
     Some(if n % 2 == 1 { upper } else { (values[n / 2 - 1] as f64 + upper) / 2.0 })
+}
+
+#[cfg(test)]
+mod refine_tests {
+    use super::*;
+
+    #[test]
+    fn parabolic_vertex_finds_the_true_minimum_between_samples() {
+        // A parabola with its vertex at 10.3 samples.
+        let x: Vec<f64> = (0..20).map(|k| (k as f64 - 10.3).powi(2)).collect();
+        assert!((parabolic_vertex_offset(&x, 10) - 0.3).abs() < 1e-12);
+        // A tie between two samples: the vertex is half-way.
+        let y: Vec<f64> = (0..20).map(|k| (k as f64 - 10.5).powi(2)).collect();
+        assert!((parabolic_vertex_offset(&y, 10) - 0.5).abs() < 1e-12);
+        assert!(parabolic_vertex_offset(&y, 0).abs() < 1e-15);
+        assert!(parabolic_vertex_offset(&[1.0, 1.0, 1.0], 1).abs() < 1e-15);
+    }
+
+    #[test]
+    fn refined_period_of_a_sine_with_a_fractional_period_is_exact() {
+        // 93.75 samples per stroke, as 32 str/min at 50 Hz.
+        let angle: Vec<f64> = (0..2000).map(|k| -(2.0 * std::f64::consts::PI * k as f64 / 93.75).cos()).collect();
+        let set = segment_strokes(&angle, 50.0, &StrokeSettings::default());
+        let period = set.mean_period_s().unwrap_or(0.0);
+        assert!((period - 1.875).abs() < 2e-4, "{period}");
+    }
 }
 
 #[cfg(test)]
@@ -189,13 +249,17 @@ mod tests {
         assert_eq!(set.kept.len(), 6);
         assert_eq!(set.dropped.len(), 1);
         let d = &set.dropped[0];
-        assert_eq!(d.stroke, Stroke { catch: 400, finish: 515, next_catch: 630 });
+        assert_eq!((d.stroke.catch, d.stroke.finish, d.stroke.next_catch), (400, 515, 630));
         assert!(close(d.duration_s, 4.6, 1e-12));
         assert!(close(d.median_s, 2.0, 1e-12));
-        assert_eq!(set.kept[0], Stroke { catch: 100, finish: 150, next_catch: 200 });
+        assert_eq!((set.kept[0].catch, set.kept[0].finish, set.kept[0].next_catch), (100, 150, 200));
+        // Symmetric minima between equal strokes need no sub-sample refinement.
+        assert!(set.kept[0].catch_offset.abs() < 1e-12);
         assert!(set.kept.iter().all(|s| s.samples() == 100));
         assert_eq!(set.median_samples(), Some(100));
-        assert!(set.mean_period_s().is_some_and(|t| close(t, 2.0, 1e-12)));
+        // The strokes next to the long one have lopsided minima at their joins,
+        // so their refined catches move by a fraction of a sample.
+        assert!(set.mean_period_s().is_some_and(|t| close(t, 2.0, 1e-2)));
         assert!(set.rate_spm().is_some_and(|r| close(r, 30.0, 1e-12)));
     }
 
@@ -214,7 +278,7 @@ mod tests {
     fn even_count_median_and_rounding() {
         let set = StrokeSet {
             catches: vec![0, 100, 201],
-            kept: vec![Stroke { catch: 0, finish: 50, next_catch: 100 }, Stroke { catch: 100, finish: 150, next_catch: 201 }],
+            kept: vec![Stroke::new(0, 50, 100), Stroke::new(100, 150, 201)],
             dropped: Vec::new(),
             sample_rate_hz: 50.0,
         };
@@ -244,7 +308,7 @@ mod tests {
 
     #[test]
     fn malformed_stroke_has_zero_samples() {
-        let s = Stroke { catch: 10, finish: 5, next_catch: 5 };
+        let s = Stroke::new(10, 5, 5);
         assert_eq!(s.samples(), 0);
     }
 }

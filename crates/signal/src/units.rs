@@ -110,11 +110,7 @@ impl ChannelKind {
             ChannelKind::Speed
         } else if name == "boat_distance" {
             ChannelKind::Distance
-        } else if name.ends_with("_gate_fx")
-            || name.ends_with("_gate_fy")
-            || name.ends_with("_foot_fx")
-            || name.ends_with("_foot_fz")
-        {
+        } else if name.ends_with("_gate_fx") || name.ends_with("_gate_fy") || name.ends_with("_foot_fx") || name.ends_with("_foot_fz") {
             ChannelKind::Force
         } else if name.ends_with("_angle") {
             ChannelKind::Angle

@@ -411,7 +411,7 @@ fn throughput() {
 
     let data = std::fs::read(&path).expect("read");
     let mut best_mem = f64::INFINITY;
-    for _ in 0..5 {
+    for _ in 0..15 {
         let start = Instant::now();
         let rec = rowdyn_signal::parse_csv(&path, &data, &opts).expect("parses");
         best_mem = best_mem.min(start.elapsed().as_secs_f64());
@@ -438,4 +438,19 @@ fn throughput() {
         assert_eq!(columns[0].len(), ROWS);
     }
     println!("csv crate ByteRecord + str::parse: {:.1} ms, {:.1} M cells/s", best_csv * 1e3, cells as f64 / best_csv / 1e6);
+
+    // The csv crate's splitting alone, without any parsing.
+    let mut best_split = f64::INFINITY;
+    for _ in 0..5 {
+        let start = Instant::now();
+        let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(data.as_slice());
+        let mut record = csv::ByteRecord::new();
+        let mut bytes = 0usize;
+        while reader.read_byte_record(&mut record).expect("record") {
+            bytes += record.get(1).map_or(0, <[u8]>::len);
+        }
+        best_split = best_split.min(start.elapsed().as_secs_f64());
+        assert!(bytes > 0);
+    }
+    println!("csv crate ByteRecord, splitting only: {:.1} ms", best_split * 1e3);
 }

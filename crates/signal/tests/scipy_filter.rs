@@ -10,7 +10,11 @@
 //! that under 2-ulp changes of its coefficients — the file records this as
 //! `sensitivity` per case, and `zi_condition` for `lfilter_zi`'s linear
 //! system. Those cases are held to a bound scaled by their own conditioning
-//! (and reported); every well-conditioned case is held to 1e-9 strictly.
+//! (10·sensitivity, 10·cond·eps) and listed with `--nocapture`; every
+//! well-conditioned case is held to 1e-9 (zi: 1e-12) strictly. For example
+//! scipy's `lfilter_zi` for `butter(8, 0.5, fs=50)` moves by 1e-5 relative
+//! between OpenBLAS's Haswell and SkylakeX kernels on the same machine
+//! (`OPENBLAS_CORETYPE`), so no implementation can promise 1e-9 there.
 
 use rowdyn_signal::{Butterworth, FilterKind, SignalError};
 use serde::Deserialize;
@@ -48,9 +52,7 @@ const COEF_TOL: f64 = 1e-12;
 const WELL_CONDITIONED: f64 = Y_TOL / 100.0;
 
 fn floats(s: &str) -> Vec<f64> {
-    s.split_whitespace()
-        .map(|v| v.parse::<f64>().unwrap_or_else(|e| panic!("bad float `{v}`: {e}")))
-        .collect()
+    s.split_whitespace().map(|v| v.parse::<f64>().unwrap_or_else(|e| panic!("bad float `{v}`: {e}"))).collect()
 }
 
 fn load() -> Reference {
@@ -135,8 +137,9 @@ fn lfilter_zi_matches_scipy() {
         let f = Butterworth { b: floats(&c.b), a: floats(&c.a) };
         let zi = f.lfilter_zi().unwrap_or_else(|e| panic!("{}: {e}", c.name));
         let err = max_rel_norm(&zi, &floats(&c.zi));
-        // Backward-stable solvers agree to about cond·eps; 1e-12 needs cond ≤ ~4e3.
-        let allowed = COEF_TOL.max(100.0 * f64::EPSILON * c.zi_condition);
+        // Backward-stable solvers agree to about cond·eps (scipy's own zi
+        // changes that much between OpenBLAS kernels); 1e-12 holds for cond ≤ ~450.
+        let allowed = COEF_TOL.max(10.0 * f64::EPSILON * c.zi_condition);
         if allowed > COEF_TOL {
             worst_ill.update(err / allowed, &c.name);
         } else {
@@ -153,10 +156,10 @@ fn lfilter_zi_matches_scipy() {
 #[test]
 fn filtfilt_matches_scipy() {
     let r = load();
-    let mut worst = Worst::default();
-    let mut worst_ill = Worst::default();
+    let mut worst_strict = Worst::default();
+    let mut worst_all = Worst::default();
     let mut checked = 0;
-    let mut ill = Vec::new();
+    let mut beyond = Vec::new();
     for c in &r.cases {
         let f = design(c);
         let x = floats(&c.x);
@@ -179,14 +182,19 @@ fn filtfilt_matches_scipy() {
                 let want = floats(c.y.as_deref().unwrap_or_else(|| panic!("{}: no y", c.name)));
                 let err = max_rel_norm(&got, &want);
                 let sensitivity = c.sensitivity.unwrap_or(0.0);
+                worst_all.update(err, &c.name);
                 if sensitivity <= WELL_CONDITIONED {
-                    worst.update(err, &c.name);
-                } else {
-                    // scipy's own answer is uncertain by ~sensitivity here.
-                    let allowed = Y_TOL.max(100.0 * sensitivity);
-                    assert!(err <= allowed, "{}: filtfilt error {err:.3e} > {allowed:.3e} (sensitivity {sensitivity:.1e})", c.name);
-                    worst_ill.update(err, &c.name);
-                    ill.push(format!("{} err {err:.1e} sens {sensitivity:.1e}", c.name));
+                    worst_strict.update(err, &c.name);
+                }
+                // scipy's own answer is uncertain by ~sensitivity; 1e-9 wherever that is smaller.
+                let allowed = Y_TOL.max(10.0 * sensitivity);
+                assert!(
+                    err <= allowed,
+                    "{}: max|y - y_ref| / max|y_ref| = {err:.3e} > {allowed:.3e} (scipy's sensitivity {sensitivity:.1e})",
+                    c.name
+                );
+                if err > Y_TOL {
+                    beyond.push(format!("{}: {err:.1e} (scipy's own sensitivity {sensitivity:.1e})", c.name));
                 }
                 checked += 1;
             }
@@ -194,16 +202,17 @@ fn filtfilt_matches_scipy() {
         }
     }
     eprintln!(
-        "filtfilt: {checked} cases; worst well-conditioned {:.3e} ({}); worst ill-conditioned {:.3e} ({})",
-        worst.value, worst.name, worst_ill.value, worst_ill.name
+        "filtfilt: {checked} cases; worst where scipy is well-conditioned (sensitivity <= {WELL_CONDITIONED:e}) {:.3e} ({}); worst overall {:.3e} ({})",
+        worst_strict.value, worst_strict.name, worst_all.value, worst_all.name
     );
-    for line in &ill {
-        eprintln!("  ill-conditioned: {line}");
+    for line in &beyond {
+        eprintln!("  above 1e-9 (ill-conditioned b, a form): {line}");
     }
+    assert!(checked >= 80, "only {checked} filtfilt cases");
     assert!(
-        worst.value <= Y_TOL,
+        worst_strict.value <= Y_TOL,
         "filtfilt: worst max|y - y_ref| / max|y_ref| = {:.3e} > {Y_TOL:e} in {}",
-        worst.value,
-        worst.name
+        worst_strict.value,
+        worst_strict.name
     );
 }

@@ -1,0 +1,157 @@
+//! The residuals of the best model as an exact affine map of the foot-force
+//! correction (MODEL.md §6.1).
+
+use rowdyn_dynamics::{CrewModel, FootCorrection, Variant};
+
+use crate::CalibrationError;
+
+/// The residuals of one session as an affine map of `p = [g_1, o_1, …, g_N, o_N]`:
+///
+/// ```text
+/// r_acc(p) = acc_constant    + Σ_k p_k·acc_columns[k]      (M values, m/s²)
+/// r_ret(p) = return_constant + Σ_k p_k·return_columns[k]   (N values, m)
+/// ```
+///
+/// with `r_acc = ẍ_meas − ẍ_mod(p)` of the `m_sys` model driven by the
+/// `forces` rower motion, and `r_ret,i = u_r,i(t_final; p)`. Offsets are in
+/// newtons. [`AffineResiduals::from_model`] builds it exactly by linearity:
+/// `constant = f(0)`, `column k = f(e_k) − f(0)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AffineResiduals {
+    /// Columns `∂r_acc/∂p_k`, each of `M` values.
+    pub acc_columns: Vec<Vec<f64>>,
+    /// `r_acc(0)`.
+    pub acc_constant: Vec<f64>,
+    /// Columns `∂r_ret/∂p_k`, each of `N` values.
+    pub return_columns: Vec<Vec<f64>>,
+    /// `r_ret(0)`.
+    pub return_constant: Vec<f64>,
+}
+
+impl AffineResiduals {
+    /// An affine map from its parts, checked for consistent sizes and finite values.
+    pub fn new(
+        acc_columns: Vec<Vec<f64>>,
+        acc_constant: Vec<f64>,
+        return_columns: Vec<Vec<f64>>,
+        return_constant: Vec<f64>,
+    ) -> Result<AffineResiduals, CalibrationError> {
+        let dim = |detail: String| CalibrationError::Dimension { detail };
+        if acc_columns.is_empty() {
+            return Err(dim("no parameters (no acceleration columns)".to_owned()));
+        }
+        if acc_columns.len() != return_columns.len() {
+            return Err(dim(format!(
+                "{} acceleration columns but {} return-error columns",
+                acc_columns.len(),
+                return_columns.len()
+            )));
+        }
+        if acc_constant.is_empty() {
+            return Err(dim("no acceleration samples".to_owned()));
+        }
+        for (k, c) in acc_columns.iter().enumerate() {
+            if c.len() != acc_constant.len() {
+                return Err(dim(format!("acceleration column {k} has {} rows, expected {}", c.len(), acc_constant.len())));
+            }
+        }
+        for (k, c) in return_columns.iter().enumerate() {
+            if c.len() != return_constant.len() {
+                return Err(dim(format!("return-error column {k} has {} rows, expected {}", c.len(), return_constant.len())));
+            }
+        }
+        let all = acc_columns.iter().flatten().chain(&acc_constant).chain(return_columns.iter().flatten()).chain(&return_constant);
+        if all.into_iter().any(|v| !v.is_finite()) {
+            return Err(dim("a residual coefficient is not finite".to_owned()));
+        }
+        Ok(AffineResiduals { acc_columns, acc_constant, return_columns, return_constant })
+    }
+
+    /// Builds the map of `model`'s best model (`m_sys` with `forces` rower
+    /// motion) in `variant`, by evaluating the model at `p = 0` and at every
+    /// unit vector. Every rower needs a foot-stretcher force.
+    pub fn from_model(model: &CrewModel, variant: Variant, session: &str) -> Result<AffineResiduals, CalibrationError> {
+        if let Some(r) = model.rowers.iter().find(|r| r.foot_n.is_none()) {
+            return Err(CalibrationError::MissingFootForce { session: session.to_owned(), channel: format!("r{}_foot_fx", r.seat) });
+        }
+        let n = 2 * model.rowers.len();
+        let measured = model.measured_boat_accel();
+        let eval = |p: &[f64]| -> Result<(Vec<f64>, Vec<f64>), CalibrationError> {
+            let e = model.evaluate(&FootCorrection::from_parameters(p), variant)?;
+            let acc = measured.iter().zip(&e.boat_accel).map(|(m, x)| m - x).collect();
+            let ret = e.motions.iter().map(|m| m.return_error_m()).collect();
+            Ok((acc, ret))
+        };
+        let mut p = vec![0.0; n];
+        let (acc0, ret0) = eval(&p)?;
+        let mut acc_columns = Vec::with_capacity(n);
+        let mut return_columns = Vec::with_capacity(n);
+        for k in 0..n {
+            p[k] = 1.0;
+            let (acc, ret) = eval(&p)?;
+            p[k] = 0.0;
+            acc_columns.push(acc.iter().zip(&acc0).map(|(a, b)| a - b).collect());
+            return_columns.push(ret.iter().zip(&ret0).map(|(a, b)| a - b).collect());
+        }
+        AffineResiduals::new(acc_columns, acc0, return_columns, ret0).map_err(|e| match e {
+            CalibrationError::Dimension { detail } => CalibrationError::NonFinite { session: session.to_owned(), what: format!("model residual ({detail})") },
+            other => other,
+        })
+    }
+
+    /// Number of parameters `2N`.
+    pub fn parameters(&self) -> usize {
+        self.acc_columns.len()
+    }
+
+    /// Number of rowers `N` (return-error rows).
+    pub fn rowers(&self) -> usize {
+        self.return_constant.len()
+    }
+
+    /// Samples per stroke `M` (acceleration rows).
+    pub fn samples(&self) -> usize {
+        self.acc_constant.len()
+    }
+
+    fn apply(constant: &[f64], columns: &[Vec<f64>], p: &[f64]) -> Vec<f64> {
+        let mut out = constant.to_vec();
+        for (column, pk) in columns.iter().zip(p) {
+            for (o, c) in out.iter_mut().zip(column) {
+                *o += pk * c;
+            }
+        }
+        out
+    }
+
+    /// `r_acc(p)` (m/s²).
+    pub fn acc_residual(&self, p: &[f64]) -> Vec<f64> {
+        Self::apply(&self.acc_constant, &self.acc_columns, p)
+    }
+
+    /// `r_ret(p)` (m).
+    pub fn return_residual(&self, p: &[f64]) -> Vec<f64> {
+        Self::apply(&self.return_constant, &self.return_columns, p)
+    }
+
+    /// Sum of squared boat-acceleration residuals at `p`.
+    pub fn acc_sum_of_squares(&self, p: &[f64]) -> f64 {
+        self.acc_residual(p).iter().map(|r| r * r).sum()
+    }
+
+    /// `RMSE(r_acc(p))` (6.1) (m/s²).
+    pub fn rmse(&self, p: &[f64]) -> f64 {
+        (self.acc_sum_of_squares(p) / self.samples() as f64).sqrt()
+    }
+
+    /// The thesis objective (4.21) of this session, `RMSE(r_acc) + Σ_i |r_ret,i|`.
+    pub fn thesis_objective(&self, p: &[f64]) -> f64 {
+        self.rmse(p) + self.return_residual(p).iter().map(|r| r.abs()).sum::<f64>()
+    }
+
+    /// The weighted least-squares objective `‖W r(p)‖²` of this session,
+    /// acceleration rows weighted `w_acc` and return rows `w_ret`.
+    pub fn weighted_sum_of_squares(&self, p: &[f64], w_acc: f64, w_ret: f64) -> f64 {
+        w_acc * w_acc * self.acc_sum_of_squares(p) + w_ret * w_ret * self.return_residual(p).iter().map(|r| r * r).sum::<f64>()
+    }
+}

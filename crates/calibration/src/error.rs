@@ -1,0 +1,97 @@
+//! The error type of the calibration crate.
+
+use rowdyn_dynamics::DynamicsError;
+use rowdyn_signal::SignalError;
+
+/// Everything that can go wrong while calibrating a crew model.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CalibrationError {
+    /// Building or evaluating the crew model failed.
+    #[error(transparent)]
+    Dynamics(#[from] DynamicsError),
+    /// Re-averaging the recording failed.
+    #[error(transparent)]
+    Signal(#[from] SignalError),
+    /// A bound's lower end lies above its upper end (or is not a number).
+    #[error("calibration bound `{name}`: lower bound {lo} is above upper bound {hi}")]
+    InvalidBound {
+        /// The bound, e.g. `gain` or `offset_n`.
+        name: String,
+        /// Its lower end.
+        lo: f64,
+        /// Its upper end.
+        hi: f64,
+    },
+    /// A setting has an impossible value.
+    #[error("calibration setting `{name}` = {value}: {limit}")]
+    InvalidSetting {
+        /// The setting.
+        name: String,
+        /// Its value, as text.
+        value: String,
+        /// What it must be.
+        limit: String,
+    },
+    /// The foot-force calibration needs every rower's foot-stretcher force.
+    #[error("session `{session}`: foot-force calibration needs channel `{channel}`, which the recording does not have")]
+    MissingFootForce {
+        /// The session.
+        session: String,
+        /// The missing channel, e.g. `r1_foot_fx`.
+        channel: String,
+    },
+    /// The residual vectors of a problem do not fit together.
+    #[error("calibration problem: {detail}")]
+    Dimension {
+        /// What does not match.
+        detail: String,
+    },
+    /// The model produced a non-finite number.
+    #[error("session `{session}`: the {what} is not finite")]
+    NonFinite {
+        /// The session.
+        session: String,
+        /// Which quantity.
+        what: String,
+    },
+    /// Sessions of a joint calibration do not have the same rowers.
+    #[error("joint calibration: sessions `{first}` and `{other}` do not have the same rowers: {detail}")]
+    CrewMismatch {
+        /// The first session.
+        first: String,
+        /// The session that differs.
+        other: String,
+        /// Which seat or mass differs.
+        detail: String,
+    },
+    /// A joint calibration needs at least one session.
+    #[error("joint calibration: no sessions given")]
+    NoSessions,
+    /// clarabel did not accept the problem data.
+    #[error("clarabel rejected the {problem}: {message}")]
+    SolverSetup {
+        /// Which program.
+        problem: String,
+        /// clarabel's message.
+        message: String,
+    },
+    /// clarabel ended with a status other than `Solved`.
+    #[error("clarabel could not solve the {problem}: status `{status}` after {iterations} iterations")]
+    NotSolved {
+        /// Which program.
+        problem: String,
+        /// clarabel's status, e.g. `PrimalInfeasible`.
+        status: String,
+        /// Interior-point iterations made.
+        iterations: u32,
+    },
+    /// Every bootstrap resample failed.
+    #[error("bootstrap: all {resamples} resamples failed; the first: {first}")]
+    BootstrapFailed {
+        /// Resamples tried.
+        resamples: usize,
+        /// The first failure's message.
+        first: String,
+    },
+}

@@ -1,0 +1,200 @@
+//! Settings of the foot-force calibration: objective, bounds, weights, solver.
+
+use rowdyn_dynamics::Variant;
+use serde::{Deserialize, Serialize};
+
+use crate::CalibrationError;
+
+/// A closed interval `[lo, hi]`; either end may be infinite.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Interval {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+}
+
+impl Interval {
+    /// `[lo, hi]`.
+    pub const fn new(lo: f64, hi: f64) -> Interval {
+        Interval { lo, hi }
+    }
+
+    /// Checks `lo ≤ hi` (and that neither is NaN); `name` goes into the error.
+    pub fn validate(&self, name: &str) -> Result<(), CalibrationError> {
+        if self.lo.is_nan() || self.hi.is_nan() || self.lo > self.hi || (self.lo.is_infinite() && self.lo > 0.0) || (self.hi.is_infinite() && self.hi < 0.0) {
+            return Err(CalibrationError::InvalidBound { name: name.to_owned(), lo: self.lo, hi: self.hi });
+        }
+        Ok(())
+    }
+
+    /// `x` clipped into the interval.
+    pub fn clip(&self, x: f64) -> f64 {
+        x.max(self.lo).min(self.hi)
+    }
+
+    /// Whether `x` lies on an end, within `tol` times the width (absolute `tol` for a point interval).
+    pub fn on_bound(&self, x: f64, tol: f64) -> bool {
+        let width = self.hi - self.lo;
+        let tol = if width.is_finite() && width > 0.0 { tol * width } else { tol };
+        (x - self.lo).abs() <= tol || (self.hi - x).abs() <= tol
+    }
+}
+
+/// Bounds on every rower's gain and offset (MODEL.md §6.1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Bounds {
+    /// Gain `g_i` (default `[0.8, 1.2]`).
+    pub gain: Interval,
+    /// Offset `o_i` in N (default `[−100, 100]`).
+    pub offset_n: Interval,
+}
+
+impl Default for Bounds {
+    fn default() -> Self {
+        Bounds { gain: Interval::new(0.8, 1.2), offset_n: Interval::new(-100.0, 100.0) }
+    }
+}
+
+impl Bounds {
+    /// Checks both intervals; the error names `gain` or `offset_n`.
+    pub fn validate(&self) -> Result<(), CalibrationError> {
+        self.gain.validate("gain")?;
+        self.offset_n.validate("offset_n")
+    }
+
+    /// The interval of parameter `k` of `[g_1, o_1, …]`.
+    pub fn of_parameter(&self, k: usize) -> Interval {
+        if k % 2 == 0 {
+            self.gain
+        } else {
+            self.offset_n
+        }
+    }
+}
+
+/// Which objective the foot-force calibration minimises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Objective {
+    /// The thesis' (4.21), `Σ_s [RMSE(r_acc,s) + Σ_i |r_ret,i,s|]`, as a second-order-cone program.
+    #[default]
+    #[serde(rename = "thesis")]
+    Thesis,
+    /// Weighted bounded least squares `Σ_s ‖W_s r_s(p)‖²`, as a quadratic program.
+    #[serde(rename = "lsq")]
+    LeastSquares,
+}
+
+impl Objective {
+    /// The objective's name on the command line and in JSON: `thesis` or `lsq`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Objective::Thesis => "thesis",
+            Objective::LeastSquares => "lsq",
+        }
+    }
+}
+
+/// Row weights of the least-squares objective.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Weights {
+    /// Weight of every boat-acceleration residual (per m/s²); `None`
+    /// (default) is `1/√M` of its session, so that block's squared norm is its MSE.
+    pub acceleration: Option<f64>,
+    /// Weight of every return-error residual (per m); default 1.
+    pub return_error: f64,
+}
+
+impl Default for Weights {
+    fn default() -> Self {
+        Weights { acceleration: None, return_error: 1.0 }
+    }
+}
+
+/// clarabel's tolerances and iteration limit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SolverSettings {
+    /// Absolute and relative duality-gap and feasibility tolerance (default 1e-10;
+    /// clarabel's own 1e-8 leaves an active bound off by ~3e-5).
+    pub tolerance: f64,
+    /// Interior-point iteration limit (default 200).
+    pub max_iterations: u32,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        SolverSettings { tolerance: 1e-10, max_iterations: 200 }
+    }
+}
+
+/// Everything the foot-force calibration can be told.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CalibrationSettings {
+    /// The objective (default: the thesis').
+    pub objective: Objective,
+    /// Measured or modelled boat acceleration in the rowers' equations (default measured).
+    pub variant: Variant,
+    /// Bounds on gains and offsets.
+    pub bounds: Bounds,
+    /// Weights of the least-squares form (ignored by the thesis objective).
+    pub weights: Weights,
+    /// Optional hard limit on every rower's return error, `|u_r,i(t_final)| ≤ limit` (m),
+    /// in addition to the objective (default none).
+    pub return_error_limit_m: Option<f64>,
+    /// The offsets are solved for in units of this many newtons (default 100 N)
+    /// so that gains and offsets have similar magnitudes.
+    pub offset_scale_n: f64,
+    /// Solver tolerances.
+    pub solver: SolverSettings,
+}
+
+impl Default for CalibrationSettings {
+    fn default() -> Self {
+        CalibrationSettings {
+            objective: Objective::Thesis,
+            variant: Variant::Measured,
+            bounds: Bounds::default(),
+            weights: Weights::default(),
+            return_error_limit_m: None,
+            offset_scale_n: 100.0,
+            solver: SolverSettings::default(),
+        }
+    }
+}
+
+impl CalibrationSettings {
+    /// Checks bounds, weights, limits and tolerances.
+    pub fn validate(&self) -> Result<(), CalibrationError> {
+        self.bounds.validate()?;
+        let bad = |name: &str, value: f64, limit: &str| CalibrationError::InvalidSetting {
+            name: name.to_owned(),
+            value: format!("{value}"),
+            limit: limit.to_owned(),
+        };
+        if let Some(w) = self.weights.acceleration {
+            if !(w.is_finite() && w >= 0.0) {
+                return Err(bad("weights.acceleration", w, "must be a finite number ≥ 0"));
+            }
+        }
+        let w = self.weights.return_error;
+        if !(w.is_finite() && w >= 0.0) {
+            return Err(bad("weights.return_error", w, "must be a finite number ≥ 0"));
+        }
+        if let Some(l) = self.return_error_limit_m {
+            if !(l.is_finite() && l >= 0.0) {
+                return Err(bad("return_error_limit_m", l, "must be a finite number ≥ 0 m"));
+            }
+        }
+        if !(self.offset_scale_n.is_finite() && self.offset_scale_n > 0.0) {
+            return Err(bad("offset_scale_n", self.offset_scale_n, "must be a finite number > 0 N"));
+        }
+        let t = self.solver.tolerance;
+        if !(t.is_finite() && t > 0.0 && t < 1e-2) {
+            return Err(bad("solver.tolerance", t, "must lie in (0, 0.01)"));
+        }
+        if self.solver.max_iterations == 0 {
+            return Err(bad("solver.max_iterations", 0.0, "must be at least 1"));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,100 @@
+//! Twin experiments: a physically consistent synthetic crew, analysed by the model.
+
+use std::path::PathBuf;
+
+use rowdyn_dynamics::{
+    rmse, Analysis, AnalysisOptions, CrewModel, CrewStroke, FootCorrection, HullMass, Noise, ProcessSettings, RowerMotionMethod,
+    SensorError, Truth, Twin, TwinSpec, Variant,
+};
+
+fn fixture(name: &str) -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/twins")).join(name)
+}
+
+/// A twin of `name` with its sensor errors and noise replaced.
+fn twin(name: &str, noise: Noise, sensor: Option<SensorError>) -> Twin {
+    let mut spec = TwinSpec::load(&fixture(name)).expect("fixture twin");
+    spec.noise = noise;
+    for r in &mut spec.rowers {
+        r.sensor = sensor.unwrap_or_default();
+    }
+    Twin::new(spec).expect("valid twin")
+}
+
+fn model_of(twin: &Twin) -> (CrewModel, Truth) {
+    let (recording, truth) = twin.record().expect("simulation");
+    let mut constants = twin.constants.clone();
+    constants.v_avg = truth.mean_speed_mps;
+    let stroke = CrewStroke::from_recording(&twin.crew, &recording, &ProcessSettings::default()).expect("strokes");
+    (CrewModel::new(&twin.crew, &constants, stroke).expect("model"), truth)
+}
+
+/// The truth resampled onto the averaged stroke's grid.
+fn truth_on_grid(truth: &[f64], samples: usize) -> Vec<f64> {
+    let n = truth.len();
+    (0..samples)
+        .map(|j| {
+            let x = j as f64 * n as f64 / samples as f64;
+            let k = x.floor() as usize;
+            let f = x - k as f64;
+            truth[k % n] * (1.0 - f) + truth[(k + 1) % n] * f
+        })
+        .collect()
+}
+
+#[test]
+fn clean_twin_every_method_reproduces_the_boat() {
+    for name in ["lw2x_32.ron", "m1x_30.ron", "w4x_34.ron", "m2-_36.ron"] {
+        let twin = twin(name, Noise::default(), None);
+        let (model, truth) = model_of(&twin);
+        let measured = model.measured_boat_accel();
+        let true_accel = truth_on_grid(&truth.boat_accel_mps2, model.samples());
+        // The averaged measured stroke against the truth: the filter/averaging error.
+        let pipeline_error = rmse(measured, &true_accel);
+        let identity = FootCorrection::identity(twin.crew.rowers.len());
+        let f_foots = model.boat_accel_f_foots(&identity, HullMass::Hull).expect("f_foots");
+        let m_sys = model.evaluate(&identity, Variant::Measured).expect("m_sys");
+        let f_foots_error = rmse(&f_foots, &true_accel);
+        let m_sys_error = rmse(&m_sys.boat_accel, &true_accel);
+        println!("{name}: pipeline {pipeline_error:.4}, f_foots {f_foots_error:.4}, m_sys {m_sys_error:.4} m/s²");
+        assert!(pipeline_error < 0.02, "{name}: filter/averaging error {pipeline_error}");
+        assert!(f_foots_error < pipeline_error + 0.005, "{name}: f_foots {f_foots_error}");
+        assert!(m_sys_error < pipeline_error + 0.005, "{name}: m_sys {m_sys_error}");
+        for method in [RowerMotionMethod::Forces, RowerMotionMethod::System, RowerMotionMethod::Seat] {
+            let motions = model.crew_motion(method, &identity, measured).expect("motion");
+            for (i, m) in motions.iter().enumerate() {
+                assert!(m.return_error_m().abs() < 0.01, "{name}: {method:?} rower {i}: return error {} m", m.return_error_m());
+            }
+        }
+    }
+}
+
+#[test]
+fn foot_force_error_grows_forces_return_error_and_f_foots_rmse() {
+    let clean = twin("lw2x_32.ron", Noise::default(), None);
+    let biased = twin("lw2x_32.ron", Noise::default(), Some(SensorError { foot_gain: 0.95, foot_offset_n: -40.0 }));
+    let (clean_model, _) = model_of(&clean);
+    let (biased_model, _) = model_of(&biased);
+    let clean_run = Analysis::run(&clean_model, &AnalysisOptions::default());
+    let biased_run = Analysis::run(&biased_model, &AnalysisOptions::default());
+    let worst = |a: &Analysis| a.rower_motion.forces.return_error_m.as_ref().expect("forces").iter().fold(0.0f64, |m, e| m.max(e.abs()));
+    assert!(worst(&biased_run) > 10.0 * worst(&clean_run).max(0.005), "{} vs {}", worst(&biased_run), worst(&clean_run));
+    let f = |a: &Analysis| a.boat_accel.f_foots.rmse_mps2.expect("f_foots");
+    assert!(f(&biased_run) > 2.0 * f(&clean_run), "{} vs {}", f(&biased_run), f(&clean_run));
+    // Correcting with the true gains and offsets restores the clean model.
+    let truth = FootCorrection { gain: vec![0.95; 2], offset_n: vec![-40.0; 2] };
+    let corrected = Analysis::run(&biased_model, &AnalysisOptions { correction: Some(truth), variant: Variant::Measured });
+    assert!((f(&corrected) - f(&clean_run)).abs() < 1e-6);
+}
+
+#[test]
+fn periodic_steady_state_is_periodic_and_balances_drag() {
+    let twin = twin("lw2x_32.ron", Noise::default(), None);
+    let steady = twin.steady_state(1000).expect("steady state");
+    assert!(steady.residual_mps < 1e-10);
+    assert!(steady.iterations <= 10, "{} iterations", steady.iterations);
+    // Over a periodic stroke the momentum gained equals the drag impulse: the mean acceleration is 0.
+    let mean_accel = steady.accel[..1000].iter().sum::<f64>() / 1000.0;
+    assert!(mean_accel.abs() < 1e-6, "{mean_accel}");
+    assert!(steady.mean_speed_mps > 3.5 && steady.mean_speed_mps < 5.5);
+}
