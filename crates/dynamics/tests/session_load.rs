@@ -98,6 +98,7 @@ fn load_edited(test: &str, from: &str, to: &str) -> Result<Session, DynamicsErro
 /// The error's message, checked to name every culprit in `parts`.
 fn message_names(err: &DynamicsError, parts: &[&str]) -> String {
     let msg = err.to_string();
+    eprintln!("MSG {msg}");
     for part in parts {
         assert!(msg.contains(part), "message `{msg}` should name `{part}`");
     }

@@ -1,0 +1,277 @@
+//! The convex programs, solved with clarabel.
+//!
+//! clarabel solves `min ½xᵀPx + qᵀx  s.t.  A x + s = b,  s ∈ K`. The foot-force
+//! calibration is either the thesis' second-order-cone program (MODEL.md §6.1)
+//! or a weighted bounded least-squares problem written without squaring its
+//! conditioning (unknowns `[p; ρ]`, `P = blkdiag(0, I)`, equality rows
+//! `ρ = W(A p + b)`). The same least-squares program takes the steps of the
+//! model-parameter fit.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use serde::Serialize;
+
+use crate::{AffineResiduals, CalibrationError, CalibrationSettings, Interval, Objective, SolverSettings};
+
+/// What the solver reported.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct SolverReport {
+    /// Always `clarabel`.
+    pub name: String,
+    /// clarabel's final status (always `Solved` in a returned result).
+    pub status: String,
+    /// Interior-point iterations.
+    pub iterations: u32,
+}
+
+/// The solution of a foot-force program.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Solution {
+    /// `[g_1, o_1, …, g_N, o_N]`, offsets in N, clipped to the bounds.
+    pub parameters: Vec<f64>,
+    /// The objective at `parameters`, recomputed from the residual map:
+    /// `Σ_s [RMSE_s + Σ_i |r_ret,i,s|]` for the thesis objective,
+    /// `Σ_s ‖W_s r_s‖²` for least squares.
+    pub objective: f64,
+    /// The solver's report.
+    pub solver: SolverReport,
+}
+
+/// The constraint rows of a clarabel program, cone by cone.
+struct Rows {
+    columns: usize,
+    row_index: Vec<usize>,
+    column_index: Vec<usize>,
+    values: Vec<f64>,
+    rhs: Vec<f64>,
+    cones: Vec<SupportedConeT<f64>>,
+}
+
+impl Rows {
+    fn new(columns: usize) -> Rows {
+        Rows { columns, row_index: Vec::new(), column_index: Vec::new(), values: Vec::new(), rhs: Vec::new(), cones: Vec::new() }
+    }
+
+    /// Appends one row `Σ v·x_j` with right-hand side `rhs` (zeros are skipped).
+    fn push(&mut self, entries: impl IntoIterator<Item = (usize, f64)>, rhs: f64) {
+        let row = self.rhs.len();
+        for (j, v) in entries {
+            if v != 0.0 {
+                self.row_index.push(row);
+                self.column_index.push(j);
+                self.values.push(v);
+            }
+        }
+        self.rhs.push(rhs);
+    }
+
+    /// Box bounds `lo ≤ x_j ≤ hi` as non-negative rows; infinite ends are left out.
+    fn push_bounds(&mut self, bounds: &[(usize, Interval)]) {
+        let start = self.rhs.len();
+        for &(j, b) in bounds {
+            if b.hi.is_finite() {
+                self.push([(j, 1.0)], b.hi);
+            }
+            if b.lo.is_finite() {
+                self.push([(j, -1.0)], -b.lo);
+            }
+        }
+        self.close_nonnegative(start);
+    }
+
+    fn close_nonnegative(&mut self, start: usize) {
+        let n = self.rhs.len() - start;
+        if n > 0 {
+            self.cones.push(SupportedConeT::NonnegativeConeT(n));
+        }
+    }
+}
+
+fn clarabel_settings(solver: &SolverSettings) -> DefaultSettings<f64> {
+    DefaultSettings {
+        verbose: false,
+        max_iter: solver.max_iterations,
+        tol_gap_abs: solver.tolerance,
+        tol_gap_rel: solver.tolerance,
+        tol_feas: solver.tolerance,
+        max_threads: 1,
+        ..DefaultSettings::default()
+    }
+}
+
+/// Solves `min ½ Σ_{j ∈ squares} x_j² + qᵀx` subject to `rows`; returns `x`.
+fn run(problem: &str, q: Vec<f64>, squares: std::ops::Range<usize>, rows: Rows, solver: &SolverSettings) -> Result<(Vec<f64>, SolverReport), CalibrationError> {
+    let n = rows.columns;
+    let p = CscMatrix::new_from_triplets(n, n, squares.clone().collect(), squares.clone().collect(), vec![1.0; squares.len()]);
+    let a = CscMatrix::new_from_triplets(rows.rhs.len(), n, rows.row_index, rows.column_index, rows.values);
+    let mut s = DefaultSolver::new(&p, &q, &a, &rows.rhs, &rows.cones, clarabel_settings(solver))
+        .map_err(|e| CalibrationError::SolverSetup { problem: problem.to_owned(), message: e.to_string() })?;
+    s.solve();
+    let status = s.solution.status;
+    let report = SolverReport { name: "clarabel".to_owned(), status: format!("{status:?}"), iterations: s.solution.iterations };
+    if status != SolverStatus::Solved {
+        return Err(CalibrationError::NotSolved { problem: problem.to_owned(), status: report.status, iterations: report.iterations });
+    }
+    if s.solution.x.iter().any(|v| !v.is_finite()) {
+        return Err(CalibrationError::NotSolved { problem: problem.to_owned(), status: "NonFiniteSolution".to_owned(), iterations: report.iterations });
+    }
+    Ok((s.solution.x, report))
+}
+
+/// Solves `min ‖J x + r‖²` subject to `bounds[j].lo ≤ x_j ≤ bounds[j].hi`.
+///
+/// `columns[j]` is column `j` of `J`; all columns and `r` have the same
+/// length. Written as clarabel's QP with unknowns `[x; ρ]`, `ρ = J x + r`,
+/// so the conditioning of `J` is not squared. The solution is clipped to the bounds.
+pub fn bounded_least_squares(
+    columns: &[Vec<f64>],
+    r: &[f64],
+    bounds: &[Interval],
+    solver: &SolverSettings,
+) -> Result<(Vec<f64>, SolverReport), CalibrationError> {
+    if columns.len() != bounds.len() || columns.iter().any(|c| c.len() != r.len()) {
+        return Err(CalibrationError::Dimension {
+            detail: format!("least squares with {} columns, {} bounds and {} rows", columns.len(), bounds.len(), r.len()),
+        });
+    }
+    for (j, b) in bounds.iter().enumerate() {
+        b.validate(&format!("x[{j}]"))?;
+    }
+    let n = columns.len();
+    let m = r.len();
+    let mut rows = Rows::new(n + m);
+    for i in 0..m {
+        rows.push(columns.iter().enumerate().map(|(j, c)| (j, c[i])).chain([(n + i, -1.0)]), -r[i]);
+    }
+    rows.cones.push(SupportedConeT::ZeroConeT(m));
+    rows.push_bounds(&bounds.iter().copied().enumerate().collect::<Vec<_>>());
+    let (x, report) = run("bounded least-squares program", vec![0.0; n + m], n..n + m, rows, solver)?;
+    Ok((x[..n].iter().zip(bounds).map(|(v, b)| b.clip(*v)).collect(), report))
+}
+
+/// Solves the foot-force program of `settings.objective` for one or several
+/// sessions' residual maps (one joint `p`), with the bounds and the optional
+/// return-error limit of `settings`.
+///
+/// This is the lower-level entry point: [`crate::calibrate`] and
+/// [`crate::calibrate_joint`] build the maps from crew models and call it.
+/// Every map must have the same number of parameters, `2N` for `N` rowers.
+///
+/// # Errors
+///
+/// Invalid settings or bounds, mismatched maps, and any clarabel status
+/// other than `Solved` (e.g. `PrimalInfeasible` when the return-error limit
+/// cannot be met inside the bounds).
+pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Result<Solution, CalibrationError> {
+    settings.validate()?;
+    let first = sessions.first().ok_or(CalibrationError::NoSessions)?;
+    let n = first.parameters();
+    if n % 2 != 0 {
+        return Err(CalibrationError::Dimension { detail: format!("{n} parameters: expected [g_1, o_1, …, g_N, o_N]") });
+    }
+    for (s, block) in sessions.iter().enumerate() {
+        if block.parameters() != n {
+            return Err(CalibrationError::Dimension { detail: format!("session {s} has {} parameters, the first {n}", block.parameters()) });
+        }
+    }
+    // Internal unknowns z = p / scale: offsets in units of `offset_scale_n`.
+    let scale: Vec<f64> = (0..n).map(|k| if k % 2 == 0 { 1.0 } else { settings.offset_scale_n }).collect();
+    let scaled_bounds: Vec<(usize, Interval)> = (0..n)
+        .map(|k| {
+            let b = settings.bounds.of_parameter(k);
+            (k, Interval::new(b.lo / scale[k], b.hi / scale[k]))
+        })
+        .collect();
+    let acc = |block: &AffineResiduals, i: usize, factor: f64| -> Vec<(usize, f64)> {
+        (0..n).map(|k| (k, factor * block.acc_columns[k][i] * scale[k])).collect()
+    };
+    let ret = |block: &AffineResiduals, i: usize, factor: f64| -> Vec<(usize, f64)> {
+        (0..n).map(|k| (k, factor * block.return_columns[k][i] * scale[k])).collect()
+    };
+    let (x, report) = match settings.objective {
+        Objective::Thesis => {
+            // x = [z (n); t_0,s (S); t_i,s (Σ N_s)];  min Σ t_0,s + Σ t_i,s.
+            let s_count = sessions.len();
+            let returns: usize = sessions.iter().map(AffineResiduals::rowers).sum();
+            let columns = n + s_count + returns;
+            let mut rows = Rows::new(columns);
+            let start = rows.rhs.len();
+            let mut t = n + s_count;
+            for block in sessions {
+                for i in 0..block.rowers() {
+                    let c = block.return_constant[i];
+                    // t ≥ r  ⇔  t − a·z − c ≥ 0;   t ≥ −r  ⇔  t + a·z + c ≥ 0.
+                    rows.push(ret(block, i, 1.0).into_iter().chain([(t, -1.0)]), -c);
+                    rows.push(ret(block, i, -1.0).into_iter().chain([(t, -1.0)]), c);
+                    if let Some(limit) = settings.return_error_limit_m {
+                        rows.push(ret(block, i, 1.0), limit - c);
+                        rows.push(ret(block, i, -1.0), limit + c);
+                    }
+                    t += 1;
+                }
+            }
+            rows.close_nonnegative(start);
+            rows.push_bounds(&scaled_bounds);
+            for (s, block) in sessions.iter().enumerate() {
+                // ‖(A z + b)/√M‖ ≤ t_0,s: the session's RMSE.
+                let root = (block.samples() as f64).sqrt();
+                rows.push([(n + s, -1.0)], 0.0);
+                for i in 0..block.samples() {
+                    rows.push(acc(block, i, -1.0 / root), block.acc_constant[i] / root);
+                }
+                rows.cones.push(SupportedConeT::SecondOrderConeT(1 + block.samples()));
+            }
+            let q = (0..columns).map(|j| if j < n { 0.0 } else { 1.0 }).collect();
+            run("thesis second-order-cone program", q, 0..0, rows, &settings.solver)?
+        }
+        Objective::LeastSquares => {
+            // x = [z (n); ρ (m)] with ρ = W (A z + b);  min ½‖ρ‖².
+            let m: usize = sessions.iter().map(|b| b.samples() + b.rowers()).sum();
+            let mut rows = Rows::new(n + m);
+            let mut j = n;
+            for block in sessions {
+                let w_acc = settings.weights.acceleration.unwrap_or(1.0 / (block.samples() as f64).sqrt());
+                for i in 0..block.samples() {
+                    rows.push(acc(block, i, w_acc).into_iter().chain([(j, -1.0)]), -w_acc * block.acc_constant[i]);
+                    j += 1;
+                }
+                let w_ret = settings.weights.return_error;
+                for i in 0..block.rowers() {
+                    rows.push(ret(block, i, w_ret).into_iter().chain([(j, -1.0)]), -w_ret * block.return_constant[i]);
+                    j += 1;
+                }
+            }
+            rows.cones.push(SupportedConeT::ZeroConeT(m));
+            if let Some(limit) = settings.return_error_limit_m {
+                let start = rows.rhs.len();
+                for block in sessions {
+                    for i in 0..block.rowers() {
+                        let c = block.return_constant[i];
+                        rows.push(ret(block, i, 1.0), limit - c);
+                        rows.push(ret(block, i, -1.0), limit + c);
+                    }
+                }
+                rows.close_nonnegative(start);
+            }
+            rows.push_bounds(&scaled_bounds);
+            run("weighted least-squares program", vec![0.0; n + m], n..n + m, rows, &settings.solver)?
+        }
+    };
+    let parameters: Vec<f64> = (0..n).map(|k| settings.bounds.of_parameter(k).clip(x[k] * scale[k])).collect();
+    let objective = objective_value(sessions, &parameters, settings);
+    Ok(Solution { parameters, objective, solver: report })
+}
+
+/// The objective of `settings.objective` at `p` over `sessions`.
+pub fn objective_value(sessions: &[AffineResiduals], p: &[f64], settings: &CalibrationSettings) -> f64 {
+    match settings.objective {
+        Objective::Thesis => sessions.iter().map(|b| b.thesis_objective(p)).sum(),
+        Objective::LeastSquares => sessions
+            .iter()
+            .map(|b| {
+                let w_acc = settings.weights.acceleration.unwrap_or(1.0 / (b.samples() as f64).sqrt());
+                b.weighted_sum_of_squares(p, w_acc, settings.weights.return_error)
+            })
+            .sum(),
+    }
+}
