@@ -41,11 +41,7 @@ impl AffineResiduals {
             return Err(dim("no parameters (no acceleration columns)".to_owned()));
         }
         if acc_columns.len() != return_columns.len() {
-            return Err(dim(format!(
-                "{} acceleration columns but {} return-error columns",
-                acc_columns.len(),
-                return_columns.len()
-            )));
+            return Err(dim(format!("{} acceleration columns but {} return-error columns", acc_columns.len(), return_columns.len())));
         }
         if acc_constant.is_empty() {
             return Err(dim("no acceleration samples".to_owned()));
@@ -94,7 +90,9 @@ impl AffineResiduals {
             return_columns.push(ret.iter().zip(&ret0).map(|(a, b)| a - b).collect());
         }
         AffineResiduals::new(acc_columns, acc0, return_columns, ret0).map_err(|e| match e {
-            CalibrationError::Dimension { detail } => CalibrationError::NonFinite { session: session.to_owned(), what: format!("model residual ({detail})") },
+            CalibrationError::Dimension { detail } => {
+                CalibrationError::NonFinite { session: session.to_owned(), what: format!("model residual ({detail})") }
+            }
             other => other,
         })
     }

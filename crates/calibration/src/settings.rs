@@ -22,7 +22,12 @@ impl Interval {
 
     /// Checks `lo ≤ hi` (and that neither is NaN); `name` goes into the error.
     pub fn validate(&self, name: &str) -> Result<(), CalibrationError> {
-        if self.lo.is_nan() || self.hi.is_nan() || self.lo > self.hi || (self.lo.is_infinite() && self.lo > 0.0) || (self.hi.is_infinite() && self.hi < 0.0) {
+        if self.lo.is_nan()
+            || self.hi.is_nan()
+            || self.lo > self.hi
+            || (self.lo.is_infinite() && self.lo > 0.0)
+            || (self.hi.is_infinite() && self.hi < 0.0)
+        {
             return Err(CalibrationError::InvalidBound { name: name.to_owned(), lo: self.lo, hi: self.hi });
         }
         Ok(())
@@ -65,7 +70,7 @@ impl Bounds {
 
     /// The interval of parameter `k` of `[g_1, o_1, …]`.
     pub fn of_parameter(&self, k: usize) -> Interval {
-        if k % 2 == 0 {
+        if k.is_multiple_of(2) {
             self.gain
         } else {
             self.offset_n

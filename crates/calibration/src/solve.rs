@@ -100,7 +100,13 @@ fn clarabel_settings(solver: &SolverSettings) -> DefaultSettings<f64> {
 }
 
 /// Solves `min ½ Σ_{j ∈ squares} x_j² + qᵀx` subject to `rows`; returns `x`.
-fn run(problem: &str, q: Vec<f64>, squares: std::ops::Range<usize>, rows: Rows, solver: &SolverSettings) -> Result<(Vec<f64>, SolverReport), CalibrationError> {
+fn run(
+    problem: &str,
+    q: Vec<f64>,
+    squares: std::ops::Range<usize>,
+    rows: Rows,
+    solver: &SolverSettings,
+) -> Result<(Vec<f64>, SolverReport), CalibrationError> {
     let n = rows.columns;
     let p = CscMatrix::new_from_triplets(n, n, squares.clone().collect(), squares.clone().collect(), vec![1.0; squares.len()]);
     let a = CscMatrix::new_from_triplets(rows.rhs.len(), n, rows.row_index, rows.column_index, rows.values);
@@ -113,7 +119,11 @@ fn run(problem: &str, q: Vec<f64>, squares: std::ops::Range<usize>, rows: Rows, 
         return Err(CalibrationError::NotSolved { problem: problem.to_owned(), status: report.status, iterations: report.iterations });
     }
     if s.solution.x.iter().any(|v| !v.is_finite()) {
-        return Err(CalibrationError::NotSolved { problem: problem.to_owned(), status: "NonFiniteSolution".to_owned(), iterations: report.iterations });
+        return Err(CalibrationError::NotSolved {
+            problem: problem.to_owned(),
+            status: "NonFiniteSolution".to_owned(),
+            iterations: report.iterations,
+        });
     }
     Ok((s.solution.x, report))
 }
@@ -166,16 +176,18 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
     settings.validate()?;
     let first = sessions.first().ok_or(CalibrationError::NoSessions)?;
     let n = first.parameters();
-    if n % 2 != 0 {
+    if !n.is_multiple_of(2) {
         return Err(CalibrationError::Dimension { detail: format!("{n} parameters: expected [g_1, o_1, …, g_N, o_N]") });
     }
     for (s, block) in sessions.iter().enumerate() {
         if block.parameters() != n {
-            return Err(CalibrationError::Dimension { detail: format!("session {s} has {} parameters, the first {n}", block.parameters()) });
+            return Err(CalibrationError::Dimension {
+                detail: format!("session {s} has {} parameters, the first {n}", block.parameters()),
+            });
         }
     }
     // Internal unknowns z = p / scale: offsets in units of `offset_scale_n`.
-    let scale: Vec<f64> = (0..n).map(|k| if k % 2 == 0 { 1.0 } else { settings.offset_scale_n }).collect();
+    let scale: Vec<f64> = (0..n).map(|k| if k.is_multiple_of(2) { 1.0 } else { settings.offset_scale_n }).collect();
     let scaled_bounds: Vec<(usize, Interval)> = (0..n)
         .map(|k| {
             let b = settings.bounds.of_parameter(k);

@@ -343,16 +343,26 @@ impl RawRower {
         let r = self.rigging;
         // Span for sculling (pin to pin), spread for sweep (pin to centre line).
         let span_m = match (sculling, r.span_m, r.spread_m) {
-            (_, Some(_), Some(_)) => {
-                return Err(invalid(who, "span_m", "given with spread_m", "give one: span_m (sculling) or spread_m (sweep)"))
-            }
             (true, Some(span), None) => span,
             (false, None, Some(spread)) => spread,
-            (true, None, Some(_)) => {
-                return Err(invalid(who, "spread_m", "given", "a sculler's rigging gives span_m (pin to pin), not spread_m"))
+            (_, Some(span), Some(spread)) => {
+                return Err(invalid(
+                    who,
+                    "span_m",
+                    format!("{span} and spread_m = {spread}"),
+                    "give one: span_m (sculling, pin to pin) or spread_m (sweep, pin to centre line)",
+                ))
             }
-            (false, Some(_), None) => {
-                return Err(invalid(who, "span_m", "given", "a sweep rower's rigging gives spread_m (pin to centre line), not span_m"))
+            (true, None, Some(spread)) => {
+                return Err(invalid(who, "spread_m", format!("{spread}"), "a sculler's rigging gives span_m (pin to pin), not spread_m"))
+            }
+            (false, Some(span), None) => {
+                return Err(invalid(
+                    who,
+                    "span_m",
+                    format!("{span}"),
+                    "a sweep rower's rigging gives spread_m (pin to centre line), not span_m",
+                ))
             }
             (true, None, None) => return Err(invalid(who, "span_m", "missing", "a sculler's rigging needs span_m (pin to pin)")),
             (false, None, None) => {

@@ -98,7 +98,6 @@ fn load_edited(test: &str, from: &str, to: &str) -> Result<Session, DynamicsErro
 /// The error's message, checked to name every culprit in `parts`.
 fn message_names(err: &DynamicsError, parts: &[&str]) -> String {
     let msg = err.to_string();
-    eprintln!("MSG {msg}");
     for part in parts {
         assert!(msg.contains(part), "message `{msg}` should name `{part}`");
     }
@@ -463,4 +462,24 @@ fn manifests_parse_from_text_too() {
     assert_eq!(manifest.crew.rowers.len(), 2);
     let required = manifest.read_options.channels.iter().filter(|c| c.required).count();
     assert_eq!(required, 4 * 3 + 1, "three channels per gate and the boat's acceleration");
+}
+
+#[test]
+fn every_fixture_session_loads() {
+    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/sessions"));
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        eprintln!("note: {} is absent; skipping", dir.display());
+        return;
+    };
+    let mut loaded = 0;
+    for entry in entries.flatten() {
+        let Ok(files) = std::fs::read_dir(entry.path()) else { continue };
+        for file in files.flatten().map(|f| f.path()).filter(|p| p.extension().is_some_and(|e| e == "ron")) {
+            let session = Session::load(&file).unwrap_or_else(|e| panic!("{e}"));
+            assert!(!session.recording.is_empty(), "{}", file.display());
+            assert_eq!(session.crew.rowers.len(), session.crew.boat.class.rowers);
+            loaded += 1;
+        }
+    }
+    assert!(loaded > 0, "no manifests under {}", dir.display());
 }

@@ -73,6 +73,11 @@ impl Recording {
         Ok(())
     }
 
+    /// Removes a channel, returning its values if it was there.
+    pub fn remove(&mut self, name: &str) -> Option<Vec<f64>> {
+        self.channels.remove(name)
+    }
+
     /// Names of all channels, sorted.
     pub fn channel_names(&self) -> impl Iterator<Item = &str> {
         self.channels.keys().map(String::as_str)

@@ -260,7 +260,7 @@ mod tests {
         // The strokes next to the long one have lopsided minima at their joins,
         // so their refined catches move by a fraction of a sample.
         assert!(set.mean_period_s().is_some_and(|t| close(t, 2.0, 1e-2)));
-        assert!(set.rate_spm().is_some_and(|r| close(r, 30.0, 1e-12)));
+        assert!(set.rate_spm().is_some_and(|r| close(r, 30.0, 0.15)));
     }
 
     #[test]

@@ -41,7 +41,6 @@ fn assert_close(a: &[f64], b: &[f64]) {
 /// The error's message, checked to name every culprit in `parts`.
 fn message_names(err: &SignalError, parts: &[&str]) -> String {
     let msg = err.to_string();
-    eprintln!("MSG {msg}");
     for part in parts {
         assert!(msg.contains(part), "message `{msg}` should name `{part}`");
     }

@@ -1,0 +1,67 @@
+//! Benchmarks of the pipeline: signal chain (load → filter → segment →
+//! average), analysis, and the twin's forward simulation.
+//!
+//! Run with `cargo bench -p rowdyn-benches`. Sessions are synthesised into a
+//! temporary folder first, so the numbers include real CSV parsing.
+
+use std::path::{Path, PathBuf};
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, ProcessSettings, Session, Twin, TwinSpec};
+
+fn twin_spec(name: &str) -> TwinSpec {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/twins").join(name);
+    TwinSpec::load(&path).expect("fixture twin")
+}
+
+/// Writes the double-scull twin with `duration_s` into a temp folder; returns the manifest.
+fn write_double(duration_s: f64, tag: &str) -> (PathBuf, usize) {
+    let mut spec = twin_spec("lw2x_32.ron");
+    spec.duration_s = duration_s;
+    spec.name = format!("bench_{tag}");
+    let dir = std::env::temp_dir().join(format!("rowdyn-bench-{tag}-{}", std::process::id()));
+    let twin = Twin::new(spec).expect("twin");
+    let manifest = twin.write_session(&dir).expect("write session");
+    let rows = (duration_s * 50.0).round() as usize;
+    (manifest, rows)
+}
+
+fn signal_chain(manifest: &Path) -> CrewStroke {
+    let session = Session::load(manifest).expect("session");
+    CrewStroke::from_recording(&session.crew, &session.recording, &ProcessSettings::default()).expect("strokes")
+}
+
+fn bench_signal_chain(c: &mut Criterion) {
+    let mut group = c.benchmark_group("signal_chain");
+    // 19 data columns are read of the double's CSV (time + 18 channels).
+    let columns = 19u64;
+    for (duration, tag) in [(40.0, "40s"), (5400.0, "90min")] {
+        let (manifest, rows) = write_double(duration, tag);
+        group.throughput(Throughput::Elements(rows as u64 * columns));
+        if duration > 1000.0 {
+            group.sample_size(10);
+        }
+        group.bench_function(format!("load_filter_segment_average_{tag}"), |b| b.iter(|| signal_chain(&manifest)));
+    }
+    group.finish();
+}
+
+fn bench_analyze(c: &mut Criterion) {
+    let (manifest, _) = write_double(40.0, "analyze");
+    let session = Session::load(&manifest).expect("session");
+    c.bench_function("analyze_double_without_io", |b| {
+        b.iter(|| {
+            let stroke = CrewStroke::from_recording(&session.crew, &session.recording, &ProcessSettings::default()).expect("strokes");
+            let model = CrewModel::new(&session.crew, &session.constants, stroke).expect("model");
+            Analysis::run(&model, &AnalysisOptions::default())
+        })
+    });
+}
+
+fn bench_steady_state(c: &mut Criterion) {
+    let twin = Twin::new(twin_spec("lw2x_32.ron")).expect("twin");
+    c.bench_function("twin_steady_state_1000_steps", |b| b.iter(|| twin.steady_state(1000).expect("steady")));
+}
+
+criterion_group!(benches, bench_signal_chain, bench_analyze, bench_steady_state);
+criterion_main!(benches);

@@ -1,0 +1,269 @@
+//! Foot-force gain and offset of every rower, one session or several jointly
+//! (MODEL.md §6.1).
+
+use rowdyn_dynamics::{CrewModel, FootCorrection, Variant};
+use serde::Serialize;
+
+use crate::{solve, AffineResiduals, CalibrationError, CalibrationSettings, Objective, SolverReport};
+
+/// One rower's calibrated correction `F' = gain·F + offset_n`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowerCalibration {
+    /// Seat, 1 = bow.
+    pub seat: usize,
+    /// Gain `g_i`.
+    pub gain: f64,
+    /// Offset `o_i` (N).
+    pub offset_n: f64,
+    /// Whether the gain ended on one of its bounds.
+    pub gain_at_bound: bool,
+    /// Whether the offset ended on one of its bounds.
+    pub offset_at_bound: bool,
+    /// How much the correction changes the foot force over the drive, in %:
+    /// `100 · Σ_drive |F' − F| / Σ_drive |F|`, where the drive is every
+    /// sample of the averaged stroke from the catch (sample 0) to the finish
+    /// (the maximum of the rower's own averaged gate angle), inclusive; sums
+    /// pooled over the sessions of a joint calibration.
+    pub foot_force_change_pct: f64,
+    /// Bootstrap percentile interval `[lo, hi]` of the gain (see `bootstrap`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gain_ci: Option<[f64; 2]>,
+    /// Bootstrap percentile interval `[lo, hi]` of the offset (N).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub offset_n_ci: Option<[f64; 2]>,
+}
+
+/// One session's quality before and after a (joint) calibration.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SessionCalibration {
+    /// The session's name.
+    pub name: String,
+    /// Samples per averaged stroke `M`.
+    pub samples: usize,
+    /// Strokes averaged.
+    pub strokes: usize,
+    /// Stroke rate of the averaged stroke (strokes/min).
+    pub rate_spm: f64,
+    /// Boat-acceleration RMSE without correction (m/s²).
+    pub rmse_mps2_before: f64,
+    /// Boat-acceleration RMSE with the calibrated correction (m/s²).
+    pub rmse_mps2_after: f64,
+    /// Return errors without correction, bow first (m).
+    pub return_error_m_before: Vec<f64>,
+    /// Return errors with the calibrated correction, bow first (m).
+    pub return_error_m_after: Vec<f64>,
+    /// This session's thesis objective `RMSE + Σ|r_ret|` after calibration.
+    pub thesis_objective_after: f64,
+    /// Per rower, the foot-force change over the drive in this session (%).
+    pub foot_force_change_pct: Vec<f64>,
+}
+
+/// Bootstrap details (present when the intervals were computed).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BootstrapSummary {
+    /// Resamples drawn.
+    pub resamples: usize,
+    /// Resamples whose program failed (left out of the intervals).
+    pub failed: usize,
+    /// The first failure, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_failure: Option<String>,
+    /// Seed of the ChaCha8 generator.
+    pub seed: u64,
+    /// Coverage of the intervals, e.g. 0.95 for the 2.5 %–97.5 % percentiles.
+    pub level: f64,
+    /// Bootstrap standard deviation of each gain, bow first.
+    pub gain_std: Vec<f64>,
+    /// Bootstrap standard deviation of each offset (N), bow first.
+    pub offset_n_std: Vec<f64>,
+    /// Wall time of the bootstrap (s).
+    pub seconds: f64,
+}
+
+/// The result of a foot-force calibration (CLI.md, `calibrate --json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Calibration {
+    /// The minimised objective's value at the solution (see [`crate::Solution::objective`]).
+    pub objective: f64,
+    /// Which objective: `thesis` or `lsq`.
+    pub objective_kind: Objective,
+    /// Measured or modelled variant.
+    pub variant: Variant,
+    /// Per rower, bow first.
+    pub rowers: Vec<RowerCalibration>,
+    /// Boat-acceleration RMSE without correction, pooled over all sessions' samples (m/s²).
+    pub rmse_mps2_before: f64,
+    /// Boat-acceleration RMSE after calibration, pooled over all sessions' samples (m/s²).
+    pub rmse_mps2_after: f64,
+    /// Return error per rower without correction (m); over several sessions the one of largest magnitude.
+    pub return_error_m_before: Vec<f64>,
+    /// Return error per rower after calibration (m); over several sessions the one of largest magnitude.
+    pub return_error_m_after: Vec<f64>,
+    /// The solver's report.
+    pub solver: SolverReport,
+    /// Per session, in the order given (joint calibrations only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sessions: Option<Vec<SessionCalibration>>,
+    /// Bootstrap details, when intervals were computed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bootstrap: Option<BootstrapSummary>,
+}
+
+impl Calibration {
+    /// The calibrated correction.
+    pub fn correction(&self) -> FootCorrection {
+        FootCorrection { gain: self.rowers.iter().map(|r| r.gain).collect(), offset_n: self.rowers.iter().map(|r| r.offset_n).collect() }
+    }
+
+    /// The parameter vector `[g_1, o_1, …, g_N, o_N]`.
+    pub fn parameters(&self) -> Vec<f64> {
+        self.correction().parameters()
+    }
+}
+
+/// Calibrates every rower's foot-force gain and offset on one session.
+///
+/// The model must have every rower's foot-stretcher force. See
+/// [`CalibrationSettings`] for the objective, the variant and the bounds.
+pub fn calibrate(model: &CrewModel, settings: &CalibrationSettings) -> Result<Calibration, CalibrationError> {
+    let mut result = calibrate_joint(&[("session", model)], settings)?;
+    result.sessions = None;
+    Ok(result)
+}
+
+/// Calibrates one gain and offset per rower jointly over several sessions
+/// (or steady segments) of the same crew, `(name, model)` in order.
+///
+/// The thesis objective is the sum of every session's own objective,
+/// `Σ_s [RMSE(r_acc,s) + Σ_i |r_ret,i,s|]` (one second-order cone per
+/// session); the least-squares objective sums every session's weighted
+/// squares. The sessions must have the same rowers (seat numbers and masses).
+pub fn calibrate_joint(sessions: &[(&str, &CrewModel)], settings: &CalibrationSettings) -> Result<Calibration, CalibrationError> {
+    settings.validate()?;
+    check_same_rowers(sessions)?;
+    let maps =
+        sessions.iter().map(|(name, model)| AffineResiduals::from_model(model, settings.variant, name)).collect::<Result<Vec<_>, _>>()?;
+    let solution = solve(&maps, settings)?;
+    Ok(summarise(sessions, &maps, &solution.parameters, solution.objective, solution.solver, settings))
+}
+
+/// Checks that every session has the first one's seats and rower masses.
+pub fn check_same_rowers(sessions: &[(&str, &CrewModel)]) -> Result<(), CalibrationError> {
+    let (first_name, first) = sessions.first().ok_or(CalibrationError::NoSessions)?;
+    for (name, model) in &sessions[1..] {
+        let mismatch =
+            |detail: String| CalibrationError::CrewMismatch { first: (*first_name).to_owned(), other: (*name).to_owned(), detail };
+        let (a, b) = (&first.crew.rowers, &model.crew.rowers);
+        if a.len() != b.len() {
+            return Err(mismatch(format!("{} rowers against {}", a.len(), b.len())));
+        }
+        for (ra, rb) in a.iter().zip(b) {
+            if ra.seat != rb.seat {
+                return Err(mismatch(format!("seat {} against seat {}", ra.seat, rb.seat)));
+            }
+            if (ra.mass_kg - rb.mass_kg).abs() > 1e-9 * ra.mass_kg.abs().max(1.0) {
+                return Err(mismatch(format!("seat {}: mass {} kg against {} kg", ra.seat, ra.mass_kg, rb.mass_kg)));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Index of the finish (maximum of the angle) of an averaged stroke.
+fn finish_index(angle: &[f64]) -> usize {
+    angle.iter().enumerate().fold((0, f64::NEG_INFINITY), |best, (k, a)| if *a > best.1 { (k, *a) } else { best }).0
+}
+
+/// `(Σ_drive |F' − F|, Σ_drive |F|)` of rower `i` in `model`.
+fn foot_change_sums(model: &CrewModel, i: usize, gain: f64, offset: f64) -> (f64, f64) {
+    let rower = &model.rowers[i];
+    let Some(foot) = rower.foot_n.as_deref() else { return (0.0, 0.0) };
+    let finish = finish_index(&rower.angle_rad);
+    foot.iter().take(finish + 1).fold((0.0, 0.0), |(d, f), x| (d + ((gain - 1.0) * x + offset).abs(), f + x.abs()))
+}
+
+fn percent(change: f64, total: f64) -> f64 {
+    if total > 0.0 {
+        100.0 * change / total
+    } else {
+        0.0
+    }
+}
+
+/// Largest magnitude, keeping the sign.
+fn largest_magnitude(values: impl Iterator<Item = f64>) -> f64 {
+    values.fold(0.0, |best, v| if v.abs() > best.abs() { v } else { best })
+}
+
+/// The full report of a solution `p` over `sessions`.
+pub(crate) fn summarise(
+    sessions: &[(&str, &CrewModel)],
+    maps: &[AffineResiduals],
+    p: &[f64],
+    objective: f64,
+    solver: SolverReport,
+    settings: &CalibrationSettings,
+) -> Calibration {
+    let n_rowers = p.len() / 2;
+    let identity = FootCorrection::identity(n_rowers).parameters();
+    let mut session_reports = Vec::with_capacity(sessions.len());
+    let (mut sq_before, mut sq_after, mut samples) = (0.0, 0.0, 0usize);
+    let mut change_sums = vec![(0.0, 0.0); n_rowers];
+    for ((name, model), map) in sessions.iter().zip(maps) {
+        sq_before += map.acc_sum_of_squares(&identity);
+        sq_after += map.acc_sum_of_squares(p);
+        samples += map.samples();
+        let mut changes = Vec::with_capacity(n_rowers);
+        for (i, sums) in change_sums.iter_mut().enumerate() {
+            let (d, f) = foot_change_sums(model, i, p[2 * i], p[2 * i + 1]);
+            sums.0 += d;
+            sums.1 += f;
+            changes.push(percent(d, f));
+        }
+        session_reports.push(SessionCalibration {
+            name: (*name).to_owned(),
+            samples: map.samples(),
+            strokes: model.stroke.averaged.strokes,
+            rate_spm: 60.0 / model.stroke.period_s(),
+            rmse_mps2_before: map.rmse(&identity),
+            rmse_mps2_after: map.rmse(p),
+            return_error_m_before: map.return_residual(&identity),
+            return_error_m_after: map.return_residual(p),
+            thesis_objective_after: map.thesis_objective(p),
+            foot_force_change_pct: changes,
+        });
+    }
+    let pooled = |sq: f64| if samples > 0 { (sq / samples as f64).sqrt() } else { 0.0 };
+    let seats: Vec<usize> = sessions.first().map(|(_, m)| m.rowers.iter().map(|r| r.seat).collect()).unwrap_or_default();
+    let rowers = (0..n_rowers)
+        .map(|i| {
+            let (gain, offset_n) = (p[2 * i], p[2 * i + 1]);
+            RowerCalibration {
+                seat: seats.get(i).copied().unwrap_or(i + 1),
+                gain,
+                offset_n,
+                gain_at_bound: settings.bounds.gain.on_bound(gain, 1e-7),
+                offset_at_bound: settings.bounds.offset_n.on_bound(offset_n, 1e-7),
+                foot_force_change_pct: percent(change_sums[i].0, change_sums[i].1),
+                gain_ci: None,
+                offset_n_ci: None,
+            }
+        })
+        .collect();
+    let worst = |pick: fn(&SessionCalibration) -> &Vec<f64>| -> Vec<f64> {
+        (0..n_rowers).map(|i| largest_magnitude(session_reports.iter().map(|s| pick(s)[i]))).collect()
+    };
+    Calibration {
+        objective,
+        objective_kind: settings.objective,
+        variant: settings.variant,
+        rowers,
+        rmse_mps2_before: pooled(sq_before),
+        rmse_mps2_after: pooled(sq_after),
+        return_error_m_before: worst(|s| &s.return_error_m_before),
+        return_error_m_after: worst(|s| &s.return_error_m_after),
+        solver,
+        sessions: Some(session_reports),
+        bootstrap: None,
+    }
+}
