@@ -98,3 +98,87 @@ fn periodic_steady_state_is_periodic_and_balances_drag() {
     assert!(mean_accel.abs() < 1e-6, "{mean_accel}");
     assert!(steady.mean_speed_mps > 3.5 && steady.mean_speed_mps < 5.5);
 }
+
+#[test]
+fn momentum_balance_of_the_m_sys_method_holds_to_rounding() {
+    // (4.18): m_sys*·ẍ_b + Σ m_r*·ü_r = ΣF_blade,X − F_drag at every sample.
+    let (model, _) = model_of(&twin("w4x_34.ron", Noise::default(), None));
+    let id = FootCorrection::identity(4);
+    let evaluation = model.evaluate(&id, Variant::Measured).expect("evaluate");
+    let blade = model.total_blade_x();
+    for k in 0..model.samples() {
+        let rowers: f64 = evaluation.motions.iter().zip(&model.masses.rower_star_kg).map(|(m, mass)| mass * m.accel_mps2[k]).sum();
+        let lhs = model.masses.system_star_kg * evaluation.boat_accel[k] + rowers;
+        let rhs = blade[k] - model.drag_n[k];
+        assert!((lhs - rhs).abs() < 1e-9 * (1.0 + rhs.abs()), "sample {k}: {lhs} vs {rhs}");
+    }
+}
+
+#[test]
+fn the_system_method_of_a_single_reproduces_the_measured_boat_exactly() {
+    // With one rower, (4.18) solved for her and fed back into (4.18) is an identity.
+    let (model, _) = model_of(&twin("m1x_30.ron", Noise::default(), None));
+    let id = FootCorrection::identity(1);
+    let motions = model.crew_motion(RowerMotionMethod::System, &id, model.measured_boat_accel()).expect("system");
+    let boat = model.boat_accel_m_sys(&motions);
+    assert!(rmse(&boat, model.measured_boat_accel()) < 1e-12);
+}
+
+#[test]
+fn modelled_variant_stays_close_to_measured_on_a_clean_twin() {
+    let (model, _) = model_of(&twin("lw2x_32.ron", Noise::default(), None));
+    let id = FootCorrection::identity(2);
+    let measured = model.evaluate(&id, Variant::Measured).expect("measured");
+    let modelled = model.evaluate(&id, Variant::Modelled).expect("modelled");
+    assert!(rmse(&measured.boat_accel, &modelled.boat_accel) < 0.01);
+    for m in &modelled.motions {
+        assert!(m.return_error_m().abs() < 0.01, "{}", m.return_error_m());
+    }
+}
+
+#[test]
+fn boat_velocity_position_and_system_centre_of_mass() {
+    let (model, truth) = model_of(&twin("lw2x_32.ron", Noise::default(), None));
+    let id = FootCorrection::identity(2);
+    let evaluation = model.evaluate(&id, Variant::Measured).expect("evaluate");
+    let velocity = model.boat_velocity(&evaluation.boat_accel);
+    assert_eq!(velocity.len(), model.samples() + 1);
+    let mean = velocity[..model.samples()].iter().sum::<f64>() / model.samples() as f64;
+    assert!((mean - truth.mean_speed_mps).abs() < 0.01, "{mean} vs {}", truth.mean_speed_mps);
+    // A periodic stroke ends at the speed it started with.
+    assert!((velocity[model.samples()] - velocity[0]).abs() < 0.01);
+    let position = model.boat_position(&velocity);
+    let period = model.stroke.period_s();
+    assert!((position[model.samples()] - mean * period).abs() < 0.02);
+    // The system's centre of mass moves almost uniformly: its spread about a
+    // straight line is far smaller than the hull's.
+    let system = model.system_position(&position, &evaluation.motions);
+    let wobble = |x: &[f64]| {
+        let n = x.len() - 1;
+        (0..=n).map(|k| (x[k] - x[0] - (x[n] - x[0]) * k as f64 / n as f64).abs()).fold(0.0f64, f64::max)
+    };
+    assert!(wobble(&system) < 0.5 * wobble(&position), "{} vs {}", wobble(&system), wobble(&position));
+}
+
+#[test]
+fn rower_air_drag_slows_the_boat_or_the_rowers() {
+    let (mut model, _) = model_of(&twin("lw2x_32.ron", Noise::default(), None));
+    let id = FootCorrection::identity(2);
+    let measured = model.measured_boat_accel().to_vec();
+    let seat_still = model.crew_motion(RowerMotionMethod::Seat, &id, &measured).expect("seat");
+    let forces_still = model.crew_motion(RowerMotionMethod::Forces, &id, &measured).expect("forces");
+    let still = model.boat_accel_m_sys(&seat_still);
+    model.constants.air_drag = true;
+    let windy = model.boat_accel_m_sys(&seat_still);
+    let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+    // With the rowers' motion given (seat), the air drag slows the boat:
+    // ½·1.225·0.2·(~4.5 m/s)²·(0.97 + 0.86) ≈ 4.5 N over m_sys* ≈ 154 kg.
+    let loss = mean(&still) - mean(&windy);
+    assert!(loss > 0.015 && loss < 0.05, "{loss}");
+    // With the foot forces given (forces), the same drag pushes the rowers
+    // back instead: each drifts towards the stern over the stroke.
+    let forces_windy = model.crew_motion(RowerMotionMethod::Forces, &id, &measured).expect("forces");
+    for (a, b) in forces_still.iter().zip(&forces_windy) {
+        assert!(b.return_error_m() < a.return_error_m() - 0.01, "{} vs {}", b.return_error_m(), a.return_error_m());
+    }
+}

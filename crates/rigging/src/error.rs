@@ -22,7 +22,9 @@ pub enum Infeasible {
         limit: String,
     },
     /// `|u_handle'/l_in*'| > 1`: the new oar cannot reach the kept handle path.
-    #[error("rower {seat}: handle out of reach at sample {sample} (t = {time_s:.3} s after the catch): |u_handle'/l_in*'| = {ratio:.4} > 1")]
+    #[error(
+        "rower {seat}: handle out of reach at sample {sample} (t = {time_s:.3} s after the catch): |u_handle'/l_in*'| = {ratio:.4} > 1"
+    )]
     HandleOutOfReach {
         /// Seat of the rower.
         seat: usize,

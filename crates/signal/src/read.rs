@@ -198,7 +198,7 @@ pub fn parse_csv(source: &Path, data: &[u8], options: &ReadOptions) -> Result<Re
     Ok(recording)
 }
 
-fn check_options(options: &ReadOptions) -> Result<(), SignalError> {
+pub(crate) fn check_options(options: &ReadOptions) -> Result<(), SignalError> {
     if let Some(fs) = options.sample_rate_hz {
         if !fs.is_finite() || fs <= 0.0 {
             return Err(SignalError::InvalidSetting {
@@ -525,7 +525,7 @@ const POW10: [f64; 23] =
 /// `inf`, garbage) goes to `str::parse` (Eisel–Lemire); non-UTF-8 bytes are
 /// not a number. A unit test checks the two agree bit for bit.
 #[inline]
-fn parse_f64(cell: &[u8]) -> Option<f64> {
+pub(crate) fn parse_f64(cell: &[u8]) -> Option<f64> {
     match plain_decimal_cell(cell, 0) {
         Some((value, end)) if end == cell.len() => Some(value),
         _ => std::str::from_utf8(cell).ok()?.parse::<f64>().ok(),
@@ -594,7 +594,7 @@ fn plain_decimal_cell(data: &[u8], start: usize) -> Option<(f64, usize)> {
 /// Counting into a `u8` per 255-byte chunk lets the compiler use byte-wide
 /// vector compares and adds; `filter().count()` widens every byte to 64 bits
 /// and took a fifth of the parse time.
-fn count_newlines(data: &[u8]) -> usize {
+pub(crate) fn count_newlines(data: &[u8]) -> usize {
     data.chunks(255).map(|chunk| usize::from(chunk.iter().fold(0u8, |n, &b| n + u8::from(b == b'\n')))).sum()
 }
 
@@ -699,7 +699,7 @@ fn check_increasing(source: &Path, header: &str, time_s: &[f64]) -> Result<(), S
 }
 
 /// Sample rate from the median time step.
-fn median_rate(source: &Path, time_s: &[f64]) -> Result<f64, SignalError> {
+pub(crate) fn median_rate(source: &Path, time_s: &[f64]) -> Result<f64, SignalError> {
     let mut steps: Vec<f64> = time_s.windows(2).map(|w| w[1] - w[0]).collect();
     if steps.is_empty() {
         return Err(SignalError::Time {
