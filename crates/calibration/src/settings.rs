@@ -48,6 +48,7 @@ impl Interval {
 
 /// Bounds on every rower's gain and offset (MODEL.md §6.1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Bounds {
     /// Gain `g_i` (default `[0.8, 1.2]`).
     pub gain: Interval,
@@ -102,6 +103,7 @@ impl Objective {
 
 /// Row weights of the least-squares objective.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Weights {
     /// Weight of every boat-acceleration residual (per m/s²); `None`
     /// (default) is `1/√M` of its session, so that block's squared norm is its MSE.
@@ -118,6 +120,7 @@ impl Default for Weights {
 
 /// clarabel's tolerances and iteration limit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct SolverSettings {
     /// Absolute and relative duality-gap and feasibility tolerance (default 1e-10;
     /// clarabel's own 1e-8 leaves an active bound off by ~3e-5).
@@ -134,6 +137,7 @@ impl Default for SolverSettings {
 
 /// Everything the foot-force calibration can be told.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct CalibrationSettings {
     /// The objective (default: the thesis').
     pub objective: Objective,
@@ -151,6 +155,11 @@ pub struct CalibrationSettings {
     pub offset_scale_n: f64,
     /// Solver tolerances.
     pub solver: SolverSettings,
+    /// Replace every session's block of `M` residual rows by the `2N + 1`
+    /// rows of the R factor of a QR factorisation of `[A | b]` before handing
+    /// the program to clarabel (default true). `‖R·[p; 1]‖ = ‖A p + b‖`, so
+    /// the program and its solution are the same; it is only faster.
+    pub compress: bool,
 }
 
 impl Default for CalibrationSettings {
@@ -163,6 +172,7 @@ impl Default for CalibrationSettings {
             return_error_limit_m: None,
             offset_scale_n: 100.0,
             solver: SolverSettings::default(),
+            compress: true,
         }
     }
 }

@@ -194,9 +194,6 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
             (k, Interval::new(b.lo / scale[k], b.hi / scale[k]))
         })
         .collect();
-    let acc = |block: &AffineResiduals, i: usize, factor: f64| -> Vec<(usize, f64)> {
-        (0..n).map(|k| (k, factor * block.acc_columns[k][i] * scale[k])).collect()
-    };
     let ret = |block: &AffineResiduals, i: usize, factor: f64| -> Vec<(usize, f64)> {
         (0..n).map(|k| (k, factor * block.return_columns[k][i] * scale[k])).collect()
     };
@@ -225,31 +222,33 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
             rows.close_nonnegative(start);
             rows.push_bounds(&scaled_bounds);
             for (s, block) in sessions.iter().enumerate() {
-                // ‖(A z + b)/√M‖ ≤ t_0,s: the session's RMSE.
+                // ‖C z + d‖ ≤ t_0,s with ‖C z + d‖ = ‖(A z + b)/√M‖, the session's RMSE.
                 let root = (block.samples() as f64).sqrt();
+                let (c, d) = residual_rows(block, &scale, 1.0 / root, None, settings.compress);
                 rows.push([(n + s, -1.0)], 0.0);
-                for i in 0..block.samples() {
-                    rows.push(acc(block, i, -1.0 / root), block.acc_constant[i] / root);
+                for (row, constant) in c.iter().zip(&d) {
+                    rows.push(row.iter().enumerate().map(|(k, v)| (k, -v)), *constant);
                 }
-                rows.cones.push(SupportedConeT::SecondOrderConeT(1 + block.samples()));
+                rows.cones.push(SupportedConeT::SecondOrderConeT(1 + d.len()));
             }
             let q = (0..columns).map(|j| if j < n { 0.0 } else { 1.0 }).collect();
             run("thesis second-order-cone program", q, 0..0, rows, &settings.solver)?
         }
         Objective::LeastSquares => {
-            // x = [z (n); ρ (m)] with ρ = W (A z + b);  min ½‖ρ‖².
-            let m: usize = sessions.iter().map(|b| b.samples() + b.rowers()).sum();
+            // x = [z (n); ρ (m)] with ρ = C z + d, ‖C z + d‖ = ‖W (A z + b)‖;  min ½‖ρ‖².
+            let blocks: Vec<(Vec<Vec<f64>>, Vec<f64>)> = sessions
+                .iter()
+                .map(|block| {
+                    let w_acc = settings.weights.acceleration.unwrap_or(1.0 / (block.samples() as f64).sqrt());
+                    residual_rows(block, &scale, w_acc, Some(settings.weights.return_error), settings.compress)
+                })
+                .collect();
+            let m: usize = blocks.iter().map(|(_, d)| d.len()).sum();
             let mut rows = Rows::new(n + m);
             let mut j = n;
-            for block in sessions {
-                let w_acc = settings.weights.acceleration.unwrap_or(1.0 / (block.samples() as f64).sqrt());
-                for i in 0..block.samples() {
-                    rows.push(acc(block, i, w_acc).into_iter().chain([(j, -1.0)]), -w_acc * block.acc_constant[i]);
-                    j += 1;
-                }
-                let w_ret = settings.weights.return_error;
-                for i in 0..block.rowers() {
-                    rows.push(ret(block, i, w_ret).into_iter().chain([(j, -1.0)]), -w_ret * block.return_constant[i]);
+            for (c, d) in &blocks {
+                for (row, constant) in c.iter().zip(d) {
+                    rows.push(row.iter().copied().enumerate().chain([(j, -1.0)]), -constant);
                     j += 1;
                 }
             }
@@ -272,6 +271,32 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
     let parameters: Vec<f64> = (0..n).map(|k| settings.bounds.of_parameter(k).clip(x[k] * scale[k])).collect();
     let objective = objective_value(sessions, &parameters, settings);
     Ok(Solution { parameters, objective, solver: report })
+}
+
+/// The residual rows `(C, d)` of one session in the scaled unknowns `z = p / scale`:
+/// `w_acc·(A_acc S z + b_acc)` stacked over `w_ret·(A_ret S z + b_ret)` when
+/// `w_ret` is given. With `compress`, they are replaced by the rows of the R
+/// factor of the QR factorisation of `[C | d]`, which has the same norm
+/// `‖C z + d‖` for every `z` and only `n + 1` rows.
+fn residual_rows(block: &AffineResiduals, scale: &[f64], w_acc: f64, w_ret: Option<f64>, compress: bool) -> (Vec<Vec<f64>>, Vec<f64>) {
+    let n = scale.len();
+    let mut c: Vec<Vec<f64>> = (0..block.samples()).map(|i| (0..n).map(|k| w_acc * block.acc_columns[k][i] * scale[k]).collect()).collect();
+    let mut d: Vec<f64> = block.acc_constant.iter().map(|b| w_acc * b).collect();
+    if let Some(w) = w_ret {
+        for i in 0..block.rowers() {
+            c.push((0..n).map(|k| w * block.return_columns[k][i] * scale[k]).collect());
+            d.push(w * block.return_constant[i]);
+        }
+    }
+    if !compress || c.len() <= n + 1 {
+        return (c, d);
+    }
+    let augmented = faer::Mat::<f64>::from_fn(c.len(), n + 1, |i, k| if k < n { c[i][k] } else { d[i] });
+    let qr = augmented.qr();
+    let r = qr.thin_R();
+    let rows = (0..n + 1).map(|i| (0..n).map(|k| if k >= i { r[(i, k)] } else { 0.0 }).collect()).collect();
+    let constants = (0..n + 1).map(|i| r[(i, n)]).collect();
+    (rows, constants)
 }
 
 /// The objective of `settings.objective` at `p` over `sessions`.

@@ -2,7 +2,12 @@
 
 use std::path::PathBuf;
 
-use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, ProcessSettings, Session, Variant};
+use anyhow::Context;
+use rowdyn_dynamics::{
+    Analysis, AnalysisOptions, BoatAccelResult, CrewModel, CrewStroke, Manifest, ProcessSettings, Provenance, Session, Variant,
+};
+use rowdyn_signal::SteadySettings;
+use serde::Serialize;
 
 use crate::output::{cell, write_json};
 
@@ -14,6 +19,10 @@ pub struct AnalyzeArgs {
     /// Write the result as JSON to FILE (`-` = stdout) instead of a summary.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
+    /// Split the whole recording (ignoring `window_s`) into steady-pace
+    /// segments and analyse each; the top-level result is the longest one.
+    #[arg(long)]
+    segments: bool,
     /// Use the modelled boat acceleration in the rowers' equations.
     #[arg(long, value_enum, default_value = "measured")]
     variant: VariantArg,
@@ -25,17 +34,57 @@ enum VariantArg {
     Modelled,
 }
 
+/// One steady segment's row (CLI.md, `analyze --segments --json`).
+#[derive(Debug, Serialize)]
+struct SegmentRow {
+    start_s: f64,
+    end_s: f64,
+    strokes: usize,
+    rate_spm: f64,
+    mean_speed_mps: Option<f64>,
+    v_avg_source: Option<Provenance>,
+    boat_accel: Option<SegmentAccel>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    skipped: Option<String>,
+}
+
+#[derive(Debug, Serialize)]
+struct SegmentAccel {
+    m_sys: BoatAccelResult,
+    f_foots: BoatAccelResult,
+}
+
+#[derive(Debug, Serialize)]
+struct SegmentedAnalysis {
+    #[serde(flatten)]
+    longest: Analysis,
+    /// Strokes of the whole recording.
+    recording_strokes: StrokeTotals,
+    segments: Vec<SegmentRow>,
+}
+
+#[derive(Debug, Serialize)]
+struct StrokeTotals {
+    detected: usize,
+    kept: usize,
+    dropped: usize,
+    in_segments: usize,
+}
+
 /// Runs `analyze`.
 pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
-    let session = Session::load(&args.session)?;
-    let settings = ProcessSettings::default();
-    let stroke = CrewStroke::from_recording(&session.crew, &session.recording, &settings)?;
-    let model = CrewModel::new(&session.crew, &session.constants, stroke)?;
     let variant = match args.variant {
         VariantArg::Measured => Variant::Measured,
         VariantArg::Modelled => Variant::Modelled,
     };
-    let analysis = Analysis::run(&model, &AnalysisOptions { variant, correction: None });
+    let options = AnalysisOptions { variant, correction: None };
+    if args.segments {
+        return run_segments(args, &options);
+    }
+    let session = Session::load(&args.session)?;
+    let settings = ProcessSettings::default();
+    let model = CrewModel::from_session(&session, &settings)?;
+    let analysis = Analysis::run(&model, &options);
     match &args.json {
         Some(target) => write_json(&analysis, target),
         None => {
@@ -88,4 +137,103 @@ fn print_summary(session: &Session, a: &Analysis) {
     println!();
     let work: Vec<String> = a.handle_work_j.iter().map(|w| format!("{w:.0}")).collect();
     println!("handle work per stroke (J): {}", work.join("  "));
+}
+
+fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {
+    let mut manifest = Manifest::load(&args.session)?;
+    manifest.read_options.window_s = None;
+    let session = Session::from_manifest(manifest)?;
+    let settings = ProcessSettings::default();
+    let split = CrewStroke::segments(&session.crew, &session.recording, &settings, &SteadySettings::default())?;
+    let time = &session.recording.time_s;
+    let at = |k: usize| time.get(k).copied().unwrap_or(k as f64 * session.recording.dt_s());
+    let mut rows = Vec::new();
+    let mut longest: Option<(usize, Analysis)> = None;
+    for (segment, stroke) in split.segments {
+        let mut row = SegmentRow {
+            start_s: at(segment.start_sample),
+            end_s: at(segment.end_sample),
+            strokes: segment.strokes,
+            rate_spm: segment.rate_spm,
+            mean_speed_mps: None,
+            v_avg_source: None,
+            boat_accel: None,
+            skipped: None,
+        };
+        match stroke.and_then(|stroke| {
+            let constants = session.constants.with_measured_speed(stroke.measured_speed);
+            CrewModel::new(&session.crew, &constants, stroke)
+        }) {
+            Ok(model) => {
+                let analysis = Analysis::run(&model, options);
+                row.mean_speed_mps = Some(analysis.mean_speed_mps);
+                row.v_avg_source = Some(analysis.v_avg_source);
+                row.boat_accel =
+                    Some(SegmentAccel { m_sys: analysis.boat_accel.m_sys.clone(), f_foots: analysis.boat_accel.f_foots.clone() });
+                if longest.as_ref().is_none_or(|(n, _)| segment.strokes > *n) {
+                    longest = Some((segment.strokes, analysis));
+                }
+            }
+            Err(e) => row.skipped = Some(e.to_string()),
+        }
+        rows.push(row);
+    }
+    let in_segments = rows.iter().map(|r| r.strokes).sum();
+    let (_, longest) = longest.with_context(|| {
+        format!(
+            "{}: no steady segment of at least {} strokes within ±{} str/min was found in {} strokes",
+            args.session.display(),
+            SteadySettings::default().min_strokes,
+            SteadySettings::default().tolerance_spm,
+            split.strokes.detected()
+        )
+    })?;
+    let result = SegmentedAnalysis {
+        longest,
+        recording_strokes: StrokeTotals {
+            detected: split.strokes.detected(),
+            kept: split.strokes.kept.len(),
+            dropped: split.strokes.dropped.len(),
+            in_segments,
+        },
+        segments: rows,
+    };
+    match &args.json {
+        Some(target) => write_json(&result, target),
+        None => {
+            print_segments(&session, &result);
+            Ok(())
+        }
+    }
+}
+
+fn print_segments(session: &Session, result: &SegmentedAnalysis) {
+    println!("{}: {} steady segments", session.name, result.segments.len());
+    let t = &result.recording_strokes;
+    println!(
+        "strokes in the recording: {} detected, {} kept, {} dropped, {} inside steady segments",
+        t.detected, t.kept, t.dropped, t.in_segments
+    );
+    println!();
+    println!("  start (s)    end (s)  strokes  rate (str/min)  speed (m/s)  m_sys RMSE  f_foots RMSE");
+    for r in &result.segments {
+        let (m_sys, f_foots) = match &r.boat_accel {
+            Some(b) => (cell(b.m_sys.rmse_mps2, 3), cell(b.f_foots.rmse_mps2, 3)),
+            None => ("—".to_owned(), "—".to_owned()),
+        };
+        println!(
+            "  {:>9.1}  {:>9.1}  {:>7}  {:>14.1}  {:>11}  {:>10}  {:>12}{}",
+            r.start_s,
+            r.end_s,
+            r.strokes,
+            r.rate_spm,
+            cell(r.mean_speed_mps, 3),
+            m_sys,
+            f_foots,
+            r.skipped.as_deref().map(|s| format!("  skipped: {s}")).unwrap_or_default()
+        );
+    }
+    println!();
+    println!("longest segment:");
+    print_summary(session, &result.longest);
 }

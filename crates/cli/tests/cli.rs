@@ -62,3 +62,25 @@ fn synth_writes_a_session_that_analyses() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn analyze_segments_splits_an_outing_into_its_pieces() {
+    let out =
+        rowdyn().args(["analyze", "--segments", "--json", "-"]).arg(fixture("sessions/lw2x_outing/lw2x_outing.ron")).output().expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let segments = json["segments"].as_array().expect("segments");
+    assert_eq!(segments.len(), 3, "{segments:?}");
+    for (segment, rate) in segments.iter().zip([24.0, 28.0, 32.0]) {
+        let found = segment["rate_spm"].as_f64().unwrap_or(0.0);
+        assert!((found - rate).abs() < 0.3, "{found} vs {rate}");
+        assert!(segment["strokes"].as_u64().unwrap_or(0) >= 15);
+        assert!(segment["boat_accel"]["m_sys"]["rmse_mps2"].is_number());
+        assert!(segment["mean_speed_mps"].is_number());
+    }
+    // Pieces of 45 s each, on the recording's own time axis.
+    let start = segments[1]["start_s"].as_f64().unwrap_or(0.0);
+    assert!((start - 45.0).abs() < 2.5, "{start}");
+    // The top level describes the longest segment (the 32 str/min piece).
+    assert!((json["strokes"]["rate_spm"].as_f64().unwrap_or(0.0) - 32.0).abs() < 0.3);
+}

@@ -115,6 +115,22 @@ impl ModelConstants {
         }
     }
 
+    /// Below this mean a logger's `Speed` channel is taken as uncalibrated
+    /// (no impeller fitted: PowerLine then writes ≈ 0), in m/s.
+    pub const CALIBRATED_SPEED_MIN_MPS: f64 = 0.5;
+
+    /// These constants with `v_avg` taken from a measured mean speed when it
+    /// is clearly calibrated (FORMAT.md: `Speed` may read ≈ 0 without an
+    /// impeller); otherwise unchanged, keeping the manifest's or default value.
+    pub fn with_measured_speed(&self, mean_speed_mps: Option<f64>) -> ModelConstants {
+        match mean_speed_mps {
+            Some(v) if v.is_finite() && v > Self::CALIBRATED_SPEED_MIN_MPS => {
+                ModelConstants { v_avg: v, v_avg_source: Provenance::Measured, ..self.clone() }
+            }
+            _ => self.clone(),
+        }
+    }
+
     /// The named constants as `(field, value)` pairs, for validation messages.
     pub fn fields(&self) -> [(&'static str, f64); 6] {
         [
@@ -131,6 +147,19 @@ impl ModelConstants {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_calibrated_speed_channel_sets_v_avg_and_an_uncalibrated_one_does_not() {
+        let (crew, constants) = crate::test_support::lw2x();
+        let _ = crew;
+        let measured = constants.with_measured_speed(Some(4.3));
+        assert!((measured.v_avg - 4.3).abs() < 1e-15);
+        assert_eq!(measured.v_avg_source, Provenance::Measured);
+        let flat = constants.with_measured_speed(Some(0.02));
+        assert!((flat.v_avg - constants.v_avg).abs() < 1e-15);
+        assert_eq!(flat.v_avg_source, constants.v_avg_source);
+        assert_eq!(constants.with_measured_speed(None), constants);
+    }
 
     #[test]
     fn crew_size_drag_for_a_double_matches_model_md() {

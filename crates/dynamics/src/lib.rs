@@ -36,5 +36,5 @@ pub use motion::{rmse, RowerMotion};
 pub use oar::{handle_position_m, OarForces, OarGeometry, OarState};
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use session::{DataFormat, Manifest, Session};
-pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke};
-pub use synth::{write_canonical_csv, Noise, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};
+pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};
+pub use synth::{write_canonical_csv, Noise, Piece, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};

@@ -233,6 +233,15 @@ impl CrewModel {
         Ok(CrewModel { crew: crew.clone(), constants: constants.clone(), masses, stroke, rowers, boat_speed_mps, drag_n, resistance: None })
     }
 
+    /// The whole chain for a loaded session: filter, cut and average its
+    /// recording, take `v_avg` from a calibrated speed channel when there is
+    /// one, and build the model.
+    pub fn from_session(session: &crate::Session, settings: &crate::ProcessSettings) -> Result<CrewModel, DynamicsError> {
+        let stroke = CrewStroke::from_recording(&session.crew, &session.recording, settings)?;
+        let constants = session.constants.with_measured_speed(stroke.measured_speed);
+        CrewModel::new(&session.crew, &constants, stroke)
+    }
+
     /// Samples per stroke `M`.
     pub fn samples(&self) -> usize {
         self.stroke.samples()

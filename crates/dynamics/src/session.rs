@@ -85,10 +85,33 @@ impl Session {
         let recording = match manifest.format {
             DataFormat::Csv => read_csv(&manifest.data_path, &manifest.read_options)?,
             DataFormat::PowerLineTrace => {
-                return Err(DynamicsError::Unsupported {
-                    path: manifest.manifest_path,
-                    what: "`format: PowerLineTrace` (reading PowerLine trace exports)".to_owned(),
-                })
+                // Column names come from the export; the crew says which side
+                // each sweep rower's unprefixed gate is on, and whether a
+                // single's sensor number stands for seat 1.
+                let o = &manifest.read_options;
+                let options = rowdyn_signal::PowerLineOptions {
+                    units: o.units,
+                    channels: o.channels.clone(),
+                    sweep_sides: manifest
+                        .crew
+                        .rowers
+                        .iter()
+                        .filter_map(|r| {
+                            r.side.map(|side| {
+                                let side = match side {
+                                    Side::Port => rowdyn_signal::GateSide::Port,
+                                    Side::Starboard => rowdyn_signal::GateSide::Stbd,
+                                };
+                                (r.seat, side)
+                            })
+                        })
+                        .collect(),
+                    single_rower: manifest.crew.rowers.len() == 1,
+                    sample_rate_hz: o.sample_rate_hz,
+                    window_s: o.window_s,
+                    gaps: o.gaps,
+                };
+                rowdyn_signal::read_powerline(&manifest.data_path, &options)?
             }
         };
         Ok(Session {

@@ -3,8 +3,11 @@
 //! This is the one place where the dynamics reads the signal chain: filter,
 //! cut at the reference rower's catches, average, and name the result by rower.
 
+use std::sync::Arc;
+
 use rowdyn_signal::{
-    average_strokes, velocity_from_acceleration, AveragedStroke, ChannelSpec, FilterSettings, Recording, StrokeSet, StrokeSettings,
+    average_strokes, filter_durations, steady_segments, velocity_from_acceleration, AveragedStroke, ChannelSpec, FilterSettings, Recording,
+    SteadySegment, SteadySettings, Stroke, StrokeSet, StrokeSettings,
 };
 use serde::{Deserialize, Serialize};
 
@@ -81,8 +84,11 @@ pub struct CrewStroke {
     pub boat_accel: Vec<f64>,
     /// Measured boat velocity minus its mean trend, `v_meas` (MODEL.md §2.8) (m/s).
     pub boat_velocity: Vec<f64>,
-    /// The filtered recording the strokes were cut from.
-    pub filtered: Recording,
+    /// The filtered recording the strokes were cut from (shared: resampled
+    /// strokes of a bootstrap reuse it).
+    pub filtered: Arc<Recording>,
+    /// Mean of the logger's `Speed` channel over the kept strokes (m/s), if recorded.
+    pub measured_speed: Option<f64>,
     /// Seat of the reference rower.
     pub reference_seat: usize,
 }
@@ -117,51 +123,53 @@ impl CrewStroke {
     pub fn from_recording(crew: &Crew, recording: &Recording, settings: &ProcessSettings) -> Result<CrewStroke, DynamicsError> {
         let filtered = filter_recording(crew, recording, settings)?;
         let reference = reference_rower(crew, settings)?;
-        let reference_angle = format!("{}_angle", reference.gate_prefixes()[0]);
-        let strokes = rowdyn_signal::segment_strokes(filtered.channel(&reference_angle)?, filtered.sample_rate_hz, &settings.strokes);
-        if strokes.kept.len() < settings.min_strokes {
-            return Err(rowdyn_signal::SignalError::TooFewStrokes {
-                found: strokes.kept.len(),
-                needed: settings.min_strokes,
-                detail: format!(
-                    "{} catches detected on `{reference_angle}` in {:.1} s, {} strokes dropped by the duration filter",
-                    strokes.catches.len(),
-                    filtered.len() as f64 / filtered.sample_rate_hz,
-                    strokes.dropped.len()
-                ),
-            }
-            .into());
+        let strokes = detect_strokes(&filtered, reference, settings)?;
+        require_strokes(&strokes, settings, &filtered, reference)?;
+        average(crew, Arc::new(with_velocity(filtered)?), strokes, settings.samples, reference.seat)
+    }
+
+    /// Splits the whole `recording` into steady-pace segments (MODEL.md §2.9)
+    /// and averages each on its own: the recording is filtered once, catches
+    /// are found once, and each segment's `v_meas` is integrated and detrended
+    /// over that segment only (§2.8). Segments with too few kept strokes are
+    /// returned with their error.
+    pub fn segments(
+        crew: &Crew,
+        recording: &Recording,
+        settings: &ProcessSettings,
+        steady: &SteadySettings,
+    ) -> Result<Segmentation, DynamicsError> {
+        let filtered = filter_recording(crew, recording, settings)?;
+        let reference = reference_rower(crew, settings)?;
+        let strokes = detect_strokes(&filtered, reference, settings)?;
+        let found = steady_segments(&strokes.catches, filtered.sample_rate_hz, steady);
+        let mut segments = Vec::with_capacity(found.len());
+        for segment in found {
+            let (start, end) = (segment.start_sample, segment.end_sample);
+            let slice = filtered.slice(start, end + 1);
+            let inside = |c: usize| c >= start && c <= end;
+            let shift = |s: &Stroke| Stroke { catch: s.catch - start, finish: s.finish - start, next_catch: s.next_catch - start, ..*s };
+            // Every stroke of the segment, re-filtered against the segment's own median.
+            let mut members: Vec<Stroke> = strokes
+                .kept
+                .iter()
+                .chain(strokes.dropped.iter().map(|d| &d.stroke))
+                .filter(|s| inside(s.catch) && inside(s.next_catch))
+                .map(shift)
+                .collect();
+            members.sort_by_key(|s| s.catch);
+            let (kept, dropped) = filter_durations(members, strokes.sample_rate_hz, settings.strokes.max_duration_dev);
+            let local = StrokeSet {
+                catches: strokes.catches.iter().filter(|c| inside(**c)).map(|c| c - start).collect(),
+                kept,
+                dropped,
+                sample_rate_hz: strokes.sample_rate_hz,
+            };
+            let stroke = require_strokes(&local, settings, &slice, reference)
+                .and_then(|()| average(crew, Arc::new(with_velocity(slice)?), local, settings.samples, reference.seat));
+            segments.push((segment, stroke));
         }
-        let mut with_velocity = filtered;
-        let velocity = velocity_from_acceleration(with_velocity.channel("boat_accel")?, with_velocity.dt_s());
-        with_velocity.insert("boat_velocity", velocity)?;
-        let specs = channel_specs(crew, &with_velocity);
-        let averaged = average_strokes(&with_velocity, &strokes, &specs, settings.samples)?;
-        let take = |name: &str| averaged.mean(name).map(<[f64]>::to_vec);
-        let rowers = crew
-            .rowers
-            .iter()
-            .map(|r| {
-                let seat = r.seat;
-                Ok(RowerStroke {
-                    seat,
-                    gate_fx: take(&format!("r{seat}_gate_fx"))?,
-                    gate_fy: take(&format!("r{seat}_gate_fy"))?,
-                    angle_rad: take(&format!("r{seat}_angle"))?,
-                    foot_fx: take(&format!("r{seat}_foot_fx")).ok(),
-                    seat_pos: take(&format!("r{seat}_seat_pos")).ok(),
-                })
-            })
-            .collect::<Result<Vec<_>, rowdyn_signal::SignalError>>()?;
-        Ok(CrewStroke {
-            boat_accel: take("boat_accel")?,
-            boat_velocity: take("boat_velocity")?,
-            rowers,
-            strokes,
-            averaged,
-            filtered: with_velocity,
-            reference_seat: reference.seat,
-        })
+        Ok(Segmentation { strokes, segments })
     }
 
     /// Re-averages the already-filtered recording over another set of kept
@@ -169,36 +177,94 @@ impl CrewStroke {
     /// with `samples` points per stroke (`None`: the median length of `kept`).
     /// Filtering, catch detection and `v_meas` are not redone; `strokes.kept`
     /// of the result is `kept`, the detected catches and dropped strokes stay.
-    pub fn with_strokes(&self, crew: &Crew, kept: &[rowdyn_signal::Stroke], samples: Option<usize>) -> Result<CrewStroke, DynamicsError> {
+    pub fn with_strokes(&self, crew: &Crew, kept: &[Stroke], samples: Option<usize>) -> Result<CrewStroke, DynamicsError> {
         let strokes = StrokeSet { kept: kept.to_vec(), ..self.strokes.clone() };
-        let specs = channel_specs(crew, &self.filtered);
-        let averaged = average_strokes(&self.filtered, &strokes, &specs, samples)?;
-        let take = |name: &str| averaged.mean(name).map(<[f64]>::to_vec);
-        let rowers = crew
-            .rowers
-            .iter()
-            .map(|r| {
-                let seat = r.seat;
-                Ok(RowerStroke {
-                    seat,
-                    gate_fx: take(&format!("r{seat}_gate_fx"))?,
-                    gate_fy: take(&format!("r{seat}_gate_fy"))?,
-                    angle_rad: take(&format!("r{seat}_angle"))?,
-                    foot_fx: take(&format!("r{seat}_foot_fx")).ok(),
-                    seat_pos: take(&format!("r{seat}_seat_pos")).ok(),
-                })
-            })
-            .collect::<Result<Vec<_>, rowdyn_signal::SignalError>>()?;
-        Ok(CrewStroke {
-            boat_accel: take("boat_accel")?,
-            boat_velocity: take("boat_velocity")?,
-            rowers,
-            strokes,
-            averaged,
-            filtered: self.filtered.clone(),
-            reference_seat: self.reference_seat,
-        })
+        average(crew, Arc::clone(&self.filtered), strokes, samples, self.reference_seat)
     }
+}
+
+/// A whole recording split into steady-pace segments.
+#[derive(Debug)]
+pub struct Segmentation {
+    /// Every stroke of the whole recording.
+    pub strokes: StrokeSet,
+    /// Each steady segment with its averaged stroke (or why it could not be averaged).
+    pub segments: Vec<(SteadySegment, Result<CrewStroke, DynamicsError>)>,
+}
+
+fn reference_angle(reference: &Rower) -> String {
+    format!("{}_angle", reference.gate_prefixes()[0])
+}
+
+fn detect_strokes(filtered: &Recording, reference: &Rower, settings: &ProcessSettings) -> Result<StrokeSet, DynamicsError> {
+    Ok(rowdyn_signal::segment_strokes(filtered.channel(&reference_angle(reference))?, filtered.sample_rate_hz, &settings.strokes))
+}
+
+fn require_strokes(strokes: &StrokeSet, settings: &ProcessSettings, filtered: &Recording, reference: &Rower) -> Result<(), DynamicsError> {
+    if strokes.kept.len() >= settings.min_strokes {
+        return Ok(());
+    }
+    Err(rowdyn_signal::SignalError::TooFewStrokes {
+        found: strokes.kept.len(),
+        needed: settings.min_strokes,
+        detail: format!(
+            "{} catches detected on `{}` in {:.1} s, {} strokes dropped by the duration filter",
+            strokes.catches.len(),
+            reference_angle(reference),
+            filtered.len() as f64 / filtered.sample_rate_hz,
+            strokes.dropped.len()
+        ),
+    }
+    .into())
+}
+
+/// Adds `boat_velocity`, `v_meas` of MODEL.md §2.8, integrated over the whole of `recording`.
+fn with_velocity(mut recording: Recording) -> Result<Recording, DynamicsError> {
+    let velocity = velocity_from_acceleration(recording.channel("boat_accel")?, recording.dt_s());
+    recording.insert("boat_velocity", velocity)?;
+    Ok(recording)
+}
+
+/// Averages `strokes` of `filtered` into the crew's stroke.
+fn average(
+    crew: &Crew,
+    filtered: Arc<Recording>,
+    strokes: StrokeSet,
+    samples: Option<usize>,
+    reference_seat: usize,
+) -> Result<CrewStroke, DynamicsError> {
+    let specs = channel_specs(crew, &filtered);
+    let averaged = average_strokes(&filtered, &strokes, &specs, samples)?;
+    let take = |name: &str| averaged.mean(name).map(<[f64]>::to_vec);
+    let rowers = crew
+        .rowers
+        .iter()
+        .map(|r| {
+            let seat = r.seat;
+            Ok(RowerStroke {
+                seat,
+                gate_fx: take(&format!("r{seat}_gate_fx"))?,
+                gate_fy: take(&format!("r{seat}_gate_fy"))?,
+                angle_rad: take(&format!("r{seat}_angle"))?,
+                foot_fx: take(&format!("r{seat}_foot_fx")).ok(),
+                seat_pos: take(&format!("r{seat}_seat_pos")).ok(),
+            })
+        })
+        .collect::<Result<Vec<_>, rowdyn_signal::SignalError>>()?;
+    Ok(CrewStroke {
+        boat_accel: take("boat_accel")?,
+        boat_velocity: take("boat_velocity")?,
+        measured_speed: filtered.channel("boat_speed").ok().map(|speed| {
+            let inside: Vec<f64> =
+                strokes.kept.iter().flat_map(|s| speed[s.catch..s.next_catch.min(speed.len())].iter().copied()).collect();
+            inside.iter().sum::<f64>() / inside.len().max(1) as f64
+        }),
+        rowers,
+        strokes,
+        averaged,
+        filtered,
+        reference_seat,
+    })
 }
 
 fn reference_rower<'a>(crew: &'a Crew, settings: &ProcessSettings) -> Result<&'a Rower, DynamicsError> {

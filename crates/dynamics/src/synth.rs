@@ -157,6 +157,21 @@ pub struct TwinSpec {
     /// Random seed.
     #[serde(default)]
     pub seed: u64,
+    /// A whole outing: pieces at different rates one after the other (each
+    /// in its own periodic steady state). Empty: one piece at `rate_spm` for
+    /// `duration_s`.
+    #[serde(default)]
+    pub pieces: Vec<Piece>,
+}
+
+/// One piece of a synthetic outing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Piece {
+    /// Stroke rate (strokes/min).
+    pub rate_spm: f64,
+    /// Length (s).
+    pub duration_s: f64,
 }
 
 fn default_length() -> f64 {
@@ -436,6 +451,46 @@ impl Twin {
         Err(DynamicsError::NotPeriodic { iterations: 50, residual: residual.abs() })
     }
 
+    /// The whole recording: one piece, or the spec's `pieces` one after the
+    /// other on one time axis (the truth is the first piece's).
+    pub fn record_outing(&self) -> Result<(rowdyn_signal::Recording, Truth), DynamicsError> {
+        if self.spec.pieces.is_empty() {
+            return self.record();
+        }
+        let mut whole: Option<(rowdyn_signal::Recording, Truth)> = None;
+        for (k, piece) in self.spec.pieces.iter().enumerate() {
+            let spec = TwinSpec {
+                rate_spm: piece.rate_spm,
+                duration_s: piece.duration_s,
+                seed: self.spec.seed + k as u64,
+                pieces: Vec::new(),
+                ..self.spec.clone()
+            };
+            let (part, truth) = Twin::new(spec)?.record()?;
+            whole = Some(match whole {
+                None => (part, truth),
+                Some((mut recording, first)) => {
+                    let offset = recording.time_s.last().map_or(0.0, |t| t + recording.dt_s());
+                    let mut time = std::mem::take(&mut recording.time_s);
+                    time.extend(part.time_s.iter().map(|t| t + offset));
+                    let mut joined = rowdyn_signal::Recording::new(recording.source.clone(), recording.sample_rate_hz, time);
+                    for (name, values) in recording.channels() {
+                        let mut all = values.to_vec();
+                        all.extend_from_slice(part.channel(name)?);
+                        joined.insert(name, all)?;
+                    }
+                    (joined, first)
+                }
+            });
+        }
+        whole.ok_or_else(|| DynamicsError::InvalidValue {
+            context: format!("twin `{}`", self.spec.name),
+            field: "pieces".to_owned(),
+            value: "[]".to_owned(),
+            limit: "an outing needs at least one piece".to_owned(),
+        })
+    }
+
     /// The channels a logger would record, in SI units (angles in rad), by
     /// canonical name, plus the truth.
     pub fn record(&self) -> Result<(rowdyn_signal::Recording, Truth), DynamicsError> {
@@ -532,7 +587,7 @@ impl Twin {
     /// Writes `NAME.ron`, `NAME.csv` (raw logger units: kgf, deg, mm) and
     /// `truth.json` into `dir`; returns the manifest's path.
     pub fn write_session(&self, dir: &Path) -> Result<PathBuf, DynamicsError> {
-        let (recording, truth) = self.record()?;
+        let (recording, truth) = self.record_outing()?;
         std::fs::create_dir_all(dir).map_err(|source| DynamicsError::Write { path: dir.to_owned(), source })?;
         let stem = file_stem(&self.spec.name);
         let csv_path = dir.join(format!("{stem}.csv"));
@@ -624,4 +679,87 @@ pub fn write_canonical_csv(recording: &rowdyn_signal::Recording, path: &Path) ->
         out.push('\n');
     }
     write_file(path, out.as_bytes())
+}
+
+/// Writes a recording as a PowerLine "trace data" export (FORMAT.md, "Real
+/// logger exports"): tab separated with trailing tabs, channel names in row 1
+/// and seats in row 2, time in ms, values in logger units (kgf, deg, mm).
+/// A sculler's gates are prefixed `P `/`S `, a sweep rower's (one side) not.
+/// Channels the recording lacks are left out; values are written with the
+/// same precision as [`write_canonical_csv`], so both files read back alike.
+pub fn write_powerline_trace(recording: &rowdyn_signal::Recording, crew: &Crew, path: &Path) -> Result<(), DynamicsError> {
+    use std::fmt::Write as _;
+    let units = rowdyn_signal::Units::default();
+    // (name, seat cell, canonical channel)
+    let mut layout: Vec<(String, String, String)> = Vec::new();
+    const GATE: [(&str, &str); 4] =
+        [("GateAngle", "angle"), ("GateForceX", "gate_fx"), ("GateForceY", "gate_fy"), ("GateAngleVel", "angle_vel")];
+    const OWN: [(&str, &str); 4] =
+        [("StretcherForceX", "foot_fx"), ("Stretcher Z", "foot_fz"), ("Seat Posn", "seat_pos"), ("Seat Posn Vel", "seat_vel")];
+    for rower in &crew.rowers {
+        let seat = rower.seat.to_string();
+        let gates: Vec<(&str, &str)> = match rower.side {
+            None => vec![("P ", "port"), ("S ", "stbd")],
+            Some(side) => vec![("", side.tag())],
+        };
+        for (prefix, tag) in gates {
+            for (name, channel) in GATE {
+                layout.push((format!("{prefix}{name}"), seat.clone(), format!("r{}_{tag}_{channel}", rower.seat)));
+            }
+        }
+        for (name, channel) in OWN {
+            layout.push((name.to_owned(), seat.clone(), format!("r{}_{channel}", rower.seat)));
+        }
+    }
+    for (name, channel) in [("Speed", "boat_speed"), ("Distance", "boat_distance"), ("Accel", "boat_accel")] {
+        layout.push((name.to_owned(), "Boat".to_owned(), channel.to_owned()));
+    }
+    let columns: Vec<(&str, &str, &[f64], f64)> = layout
+        .iter()
+        .filter_map(|(name, seat, channel)| {
+            recording
+                .channel(channel)
+                .ok()
+                .map(|v| (name.as_str(), seat.as_str(), v, 1.0 / units.factor(rowdyn_signal::ChannelKind::of(channel))))
+        })
+        .collect();
+    let mut out = String::with_capacity(recording.len() * (columns.len() + 1) * 10);
+    out.push_str("Time\t");
+    for (name, _, _, _) in &columns {
+        out.push_str(name);
+        out.push('\t');
+    }
+    out.push_str("\n\t");
+    for (_, seat, _, _) in &columns {
+        out.push_str(seat);
+        out.push('\t');
+    }
+    out.push('\n');
+    for k in 0..recording.len() {
+        let _ = write!(out, "{}\t", (recording.time_s[k] * 1e3).round() as i64);
+        for (_, _, values, factor) in &columns {
+            let _ = write!(out, "{:.5}\t", values[k] * factor);
+        }
+        out.push('\n');
+    }
+    write_file(path, out.as_bytes())
+}
+
+impl Twin {
+    /// Writes `NAME.txt` (a PowerLine trace export of [`Twin::record`], see
+    /// [`write_powerline_trace`]) and its manifest `NAME_powerline.ron`
+    /// (`format: PowerLineTrace`) into `dir`; returns the manifest's path.
+    pub fn write_powerline_session(&self, dir: &Path) -> Result<PathBuf, DynamicsError> {
+        let (recording, truth) = self.record()?;
+        std::fs::create_dir_all(dir).map_err(|source| DynamicsError::Write { path: dir.to_owned(), source })?;
+        let stem = file_stem(&self.spec.name);
+        let data_file = format!("{stem}.txt");
+        write_powerline_trace(&recording, &self.crew, &dir.join(&data_file))?;
+        let data_line = format!("    data: {data_file:?},\n");
+        let manifest =
+            self.manifest(&data_file, truth.mean_speed_mps).replacen(&data_line, &format!("{data_line}    format: PowerLineTrace,\n"), 1);
+        let manifest_path = dir.join(format!("{stem}_powerline.ron"));
+        write_file(&manifest_path, manifest.as_bytes())?;
+        Ok(manifest_path)
+    }
 }

@@ -148,21 +148,32 @@ pub fn segment_strokes(angle: &[f64], sample_rate_hz: f64, settings: &StrokeSett
         .map(|(w, o)| Stroke { catch_offset: o[0], next_catch_offset: o[1], ..Stroke::new(w[0], find_finish(angle, w[0], w[1]), w[1]) })
         .collect();
 
+    let (kept, dropped) = filter_durations(strokes, sample_rate_hz, settings.max_duration_dev);
+    StrokeSet { catches, kept, dropped, sample_rate_hz }
+}
+
+/// The duration filter alone (MODEL.md §2.4): splits `strokes` into those
+/// within `max_duration_dev` of their median duration and those outside it,
+/// both in the given order. A segment of a long recording is filtered
+/// against its own median, so strokes at a low rate are not dropped just
+/// because most of the outing was rowed faster.
+pub fn filter_durations(strokes: Vec<Stroke>, sample_rate_hz: f64, max_duration_dev: f64) -> (Vec<Stroke>, Vec<DroppedStroke>) {
     let mut lengths: Vec<usize> = strokes.iter().map(Stroke::samples).collect();
-    let mut set = StrokeSet { catches, kept: Vec::new(), dropped: Vec::new(), sample_rate_hz };
     let Some(median) = median_usize(&mut lengths) else {
-        return set;
+        return (Vec::new(), Vec::new());
     };
-    let limit = settings.max_duration_dev * median;
+    let limit = max_duration_dev * median;
+    let mut kept = Vec::with_capacity(strokes.len());
+    let mut dropped = Vec::new();
     for stroke in strokes {
         let deviation = (stroke.samples() as f64 - median).abs();
         if deviation > limit {
-            set.dropped.push(DroppedStroke { stroke, duration_s: stroke.duration_s(sample_rate_hz), median_s: median / sample_rate_hz });
+            dropped.push(DroppedStroke { stroke, duration_s: stroke.duration_s(sample_rate_hz), median_s: median / sample_rate_hz });
         } else {
-            set.kept.push(stroke);
+            kept.push(stroke);
         }
     }
-    set
+    (kept, dropped)
 }
 
 /// Offset (in samples, within ±0.5) of the vertex of the parabola through

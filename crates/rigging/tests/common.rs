@@ -1,0 +1,23 @@
+#![allow(dead_code, missing_docs)]
+use std::path::PathBuf;
+
+use rowdyn_dynamics::{CrewModel, CrewStroke, FootCorrection, ProcessSettings, Session};
+
+pub fn fixture(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/sessions").join(name)
+}
+
+pub fn model(dir: &str, file: &str) -> CrewModel {
+    let session = Session::load(&fixture(dir).join(file)).expect("session");
+    let stroke = CrewStroke::from_recording(&session.crew, &session.recording, &ProcessSettings::default()).expect("stroke");
+    CrewModel::new(&session.crew, &session.constants, stroke).expect("model")
+}
+
+pub fn lw2x() -> CrewModel {
+    model("lw2x_32", "lw2x_32.ron")
+}
+
+/// The calibrated correction of the lw2x_32 twin (until the calibration crate lands).
+pub fn lw2x_correction() -> FootCorrection {
+    FootCorrection { gain: vec![0.99, 0.947], offset_n: vec![-43.5, -52.1] }
+}

@@ -1,0 +1,172 @@
+#![allow(missing_docs)]
+mod common;
+
+use common::{lw2x, lw2x_correction};
+use rowdyn_dynamics::Variant;
+use rowdyn_rigging::{Infeasible, RiggingChange, RiggingModel, RiggingOptions};
+
+fn change(inboard: f64, foot: f64) -> RiggingChange {
+    RiggingChange { inboard_m: inboard, foot_stretcher_m: foot, ..RiggingChange::NONE }
+}
+
+#[test]
+fn no_change_reproduces_the_baseline() {
+    let crew = lw2x();
+    let corr = lw2x_correction();
+    let rig = RiggingModel::new(&crew, &corr).unwrap();
+    let base = crew.evaluate(&corr, Variant::Measured).unwrap();
+    let out = rig.evaluate(&[]).unwrap();
+    let worst = out.boat_accel.iter().zip(&base.boat_accel).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(worst < 1e-9, "boat accel differs by {worst}");
+    let v = crew.boat_velocity(&base.boat_accel);
+    let m = crew.samples();
+    let mean = v[..m].iter().sum::<f64>() / m as f64;
+    assert!((out.mean_speed_mps - mean).abs() < 1e-9, "{} vs {mean}", out.mean_speed_mps);
+    assert!((rig.baseline_mean_speed_mps() - mean).abs() < 1e-12);
+    // The sum-of-scalars route gives the same mean speed.
+    let sum: f64 = rig.fixed_mean_speed_mps()
+        + (0..rig.rowers()).map(|i| rig.rower_summary(i, &RiggingChange::NONE).unwrap().speed_contribution_mps).sum::<f64>();
+    assert!((sum - mean).abs() < 1e-9, "{sum} vs {mean}");
+    // Work and angles too.
+    for (i, r) in out.rowers.iter().enumerate() {
+        let w = crew.rowers[i].handle_work_j(crew.dt_s());
+        assert!((r.work_j - w).abs() < 1e-6 * w.abs().max(1.0), "{} vs {w}", r.work_j);
+        let th = &crew.rowers[i].angle_rad;
+        let d = r.angle_rad.iter().zip(th).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(d < 1e-12);
+    }
+}
+
+#[test]
+fn thesis_5_3_differs_unchanged_but_shows_the_same_trends() {
+    // MODEL.md §7: the literal (5.3) drops F_handle,Y·sin θ', so even the
+    // unchanged rigging misses the baseline. On real data (thesis) it is
+    // ~0.15 m/s slower; on the synthetic twin, whose F_handle,Y is a fixed
+    // share of the pull, the sign and size follow that share (≈ −0.02 m/s here).
+    let crew = lw2x();
+    let corr = lw2x_correction();
+    let rig = RiggingModel::with_options(&crew, &corr, RiggingOptions { thesis_5_3: true, ..Default::default() }).unwrap();
+    let out = rig.evaluate(&[]).unwrap();
+    let drop = rig.baseline_mean_speed_mps() - out.mean_speed_mps;
+    eprintln!("thesis (5.3) unchanged: {drop} m/s slower than the baseline");
+    assert!(drop.abs() > 1e-4);
+    let longer = rig.evaluate(&[change(0.01, 0.0), change(0.01, 0.0)]).unwrap();
+    let bow = rig.evaluate(&[change(0.0, 0.01), change(0.0, 0.01)]).unwrap();
+    assert!(longer.mean_speed_mps > out.mean_speed_mps);
+    assert!(bow.mean_speed_mps > out.mean_speed_mps);
+    // With (5.3), P' = l_in*'·F_handle,X·cos θ'·θ̇' = F_handle,X·u̇_handle:
+    // the handle work does not depend on the rigging (up to the differences).
+    for i in 0..2 {
+        let rel = (longer.rowers[i].work_j - out.rowers[i].work_j) / out.rowers[i].work_j;
+        eprintln!("thesis (5.3) work change per cm inboard, rower {}: {rel:e}", i + 1);
+        assert!(rel.abs() < 1e-3);
+    }
+}
+
+#[test]
+fn trends_of_inboard_and_foot_stretcher() {
+    let crew = lw2x();
+    let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
+    let base = rig.evaluate(&[]).unwrap();
+    let longer = rig.evaluate(&[change(0.01, 0.0), change(0.01, 0.0)]).unwrap();
+    let bow = rig.evaluate(&[change(0.0, 0.01), change(0.0, 0.01)]).unwrap();
+    eprintln!(
+        "per cm: inboard {:+.5} m/s, work {:+.3} J of {:.1} J; foot {:+.5} m/s",
+        longer.mean_speed_mps - base.mean_speed_mps,
+        longer.rowers[0].work_j - base.rowers[0].work_j,
+        base.rowers[0].work_j,
+        bow.mean_speed_mps - base.mean_speed_mps
+    );
+    assert!(longer.mean_speed_mps > base.mean_speed_mps);
+    assert!(bow.mean_speed_mps > base.mean_speed_mps);
+    // Speed rises monotonically over ±4 cm of inboard.
+    let speeds: Vec<f64> =
+        [-0.04, -0.02, 0.0, 0.02, 0.04].iter().map(|d| rig.evaluate(&[change(*d, 0.0), change(*d, 0.0)]).unwrap().mean_speed_mps).collect();
+    assert!(speeds.windows(2).all(|w| w[1] > w[0]), "{speeds:?}");
+    // Handle work: P' = F_handle,X·u̇ + F_handle,Y·u̇·tan θ' exactly, so the
+    // work per stroke changes only through the y-force term. NOTE (reported to
+    // the lead): the thesis finds work *falls* with longer inboard; here its
+    // sign follows F_handle,Y (the twin pulls with F_Y a fixed share of the
+    // pull, and the work rises slightly). We test the identity instead.
+    let dt = crew.dt_s();
+    for i in 0..2 {
+        let k = &crew.rowers[i];
+        let u_dot = rowdyn_signal::periodic_derivative(&k.handle_position_m, dt);
+        let th_new = &longer.rowers[i].angle_rad;
+        let predicted: f64 = (0..crew.samples()).map(|j| k.handle_y_n[j] * u_dot[j] * (th_new[j].tan() - k.angle_rad[j].tan()) * dt).sum();
+        let actual = longer.rowers[i].work_j - base.rowers[i].work_j;
+        eprintln!("rower {}: work change {actual:.4} J, y-force term {predicted:.4} J", i + 1);
+        assert!((actual - predicted).abs() < 0.05 * predicted.abs().max(0.05), "{actual} vs {predicted}");
+    }
+}
+
+#[test]
+fn huge_foot_stretcher_shift_is_infeasible_with_reason() {
+    let crew = lw2x();
+    let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
+    let err = rig.evaluate(&[change(0.0, -0.30)]).unwrap_err();
+    match &err {
+        Infeasible::HandleOutOfReach { seat, ratio, .. } => {
+            assert_eq!(*seat, 1);
+            assert!(*ratio > 1.0);
+        }
+        other => panic!("{other:?}"),
+    }
+    let text = err.to_string();
+    assert!(text.contains("rower 1") && text.contains("out of reach"), "{text}");
+}
+
+#[test]
+fn validity_checks_name_rower_parameter_and_limit() {
+    let crew = lw2x();
+    let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
+    let cases = [
+        (RiggingChange { span_m: -1.3, ..RiggingChange::NONE }, "span", "hull width"),
+        (RiggingChange { inboard_m: 2.5, ..RiggingChange::NONE }, "inboard", "shorter than the oar"),
+        (RiggingChange { inboard_m: 0.2, ..RiggingChange::NONE }, "overlap", "must not exceed"),
+        (RiggingChange { span_m: -0.8, inboard_m: -0.3, ..RiggingChange::NONE }, "span", "smaller than the inboard"),
+        (RiggingChange { foot_stretcher_m: 0.5, ..RiggingChange::NONE }, "foot_stretcher", "behind its own gate"),
+        (RiggingChange { inboard_m: f64::NAN, ..RiggingChange::NONE }, "inboard", "finite"),
+    ];
+    for (c, param, limit) in cases {
+        let e = rig.evaluate(&[RiggingChange::NONE, c]).unwrap_err().to_string();
+        assert!(e.contains("rower 2") && e.contains(param) && e.contains(limit), "{e}");
+    }
+    // Neighbouring rowers' spaces.
+    let e = rig
+        .evaluate(&[
+            RiggingChange { foot_stretcher_m: -0.1, ..RiggingChange::NONE },
+            RiggingChange { foot_stretcher_m: 0.1, ..RiggingChange::NONE },
+        ])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("rowers 1 and 2"), "{e}");
+}
+
+#[test]
+#[ignore = "throughput measurement; run with --ignored --nocapture"]
+fn throughput() {
+    use rowdyn_rigging::{run_sweep, Axis, Grid, Param};
+    let crew = lw2x();
+    let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
+    let axis = |rower, param, n: usize| Axis { rower, param, values: (0..n).map(|k| -0.04 + 0.08 * k as f64 / (n - 1) as f64).collect() };
+    let grid = Grid::new(
+        vec![
+            axis(1, Param::Inboard, 40),
+            axis(1, Param::FootStretcher, 25),
+            axis(2, Param::Inboard, 40),
+            axis(2, Param::FootStretcher, 25),
+        ],
+        &[1, 2],
+        u64::MAX,
+    )
+    .unwrap();
+    let mut sink = std::io::BufWriter::new(std::io::sink());
+    let s = run_sweep(&rig, &grid, 2, &mut sink).unwrap();
+    eprintln!(
+        "{} configurations in {:.3} s: {:.3e} configurations/s",
+        s.configurations,
+        s.elapsed_s,
+        s.configurations as f64 / s.elapsed_s
+    );
+}

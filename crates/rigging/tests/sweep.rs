@@ -1,0 +1,150 @@
+#![allow(missing_docs)]
+mod common;
+
+use std::path::PathBuf;
+
+use common::{fixture, lw2x, lw2x_correction};
+use rowdyn_rigging::{run_sweep, Axis, Grid, Param, RiggingChange, RiggingError, RiggingModel, SweepFile};
+
+fn inboard_grid() -> Grid {
+    let v = vec![-0.04, 0.0, 0.04];
+    Grid::new(
+        vec![Axis { rower: 1, param: Param::Inboard, values: v.clone() }, Axis { rower: 2, param: Param::Inboard, values: v }],
+        &[1, 2],
+        1000,
+    )
+    .unwrap()
+}
+
+fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(str::to_owned).collect();
+    let rows = lines.map(|l| l.split(',').map(str::to_owned).collect()).collect();
+    (header, rows)
+}
+
+#[test]
+fn three_by_three_inboard_grid_rises_and_is_additive() {
+    let crew = lw2x();
+    let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
+    let mut out = Vec::new();
+    let summary = run_sweep(&rig, &inboard_grid(), 2, &mut out).unwrap();
+    assert_eq!(summary.configurations, 9);
+    assert_eq!(summary.feasible, 9);
+    let text = String::from_utf8(out).unwrap();
+    let (header, rows) = parse_csv(&text);
+    assert_eq!(header, ["r1_inboard", "r2_inboard", "feasible", "mean_speed_mps", "work_r1_j", "work_r2_j", "reason"]);
+    assert_eq!(rows.len(), 9);
+    let v: Vec<f64> = rows.iter().map(|r| r[3].parse().unwrap()).collect();
+    // Row-major: r1 slow, r2 fast. Rises along every row and column.
+    for a in 0..3 {
+        for b in 0..2 {
+            assert!(v[3 * a + b + 1] > v[3 * a + b], "row {a}: {v:?}");
+            assert!(v[3 * (b + 1) + a] > v[3 * b + a], "column {a}: {v:?}");
+        }
+    }
+    // Additivity. In the force-constrained model the boat acceleration is
+    // linear in the sum of the rowers' blade x-forces, and each rower's blade
+    // force depends on her own rigging only; the mean speed is a linear
+    // functional of the acceleration. So the corner is EXACTLY the sum of the
+    // two single changes minus the baseline (up to rounding) — well inside
+    // the 1e-3 m/s asked for. Checked here against the direct integration.
+    let change = |d: f64| RiggingChange { inboard_m: d, ..RiggingChange::NONE };
+    let base = rig.evaluate(&[]).unwrap().mean_speed_mps;
+    let one = rig.evaluate(&[change(0.04), change(0.0)]).unwrap().mean_speed_mps;
+    let two = rig.evaluate(&[change(0.0), change(0.04)]).unwrap().mean_speed_mps;
+    let corner = rig.evaluate(&[change(0.04), change(0.04)]).unwrap().mean_speed_mps;
+    assert!((corner - (one + two - base)).abs() < 1e-9, "{corner} vs {}", one + two - base);
+    // The sweep's sum-of-scalars agrees with direct integration.
+    assert!((v[8] - corner).abs() < 1e-9, "{} vs {corner}", v[8]);
+    assert!((v[4] - rig.baseline_mean_speed_mps()).abs() < 1e-9);
+    let best = summary.best.unwrap();
+    assert_eq!(best.index, 8);
+    assert_eq!(best.values, vec![0.04, 0.04]);
+}
+
+#[test]
+fn infeasible_rows_keep_their_place_with_a_reason() {
+    let crew = lw2x();
+    let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
+    let grid = Grid::new(vec![Axis { rower: 2, param: Param::FootStretcher, values: vec![-0.3, 0.0, 0.02] }], &[1, 2], 100).unwrap();
+    let mut out = Vec::new();
+    let summary = run_sweep(&rig, &grid, 1, &mut out).unwrap();
+    assert_eq!(summary.feasible, 2);
+    let (header, rows) = parse_csv(&String::from_utf8(out).unwrap());
+    assert_eq!(header[0], "r2_foot_stretcher");
+    assert_eq!(rows[0][1], "false");
+    assert!(rows[0][2].is_empty() && rows[0][3].is_empty() && rows[0][4].is_empty());
+    assert!(rows[0][5].contains("rower 2") && rows[0][5].contains("out of reach"), "{:?}", rows[0]);
+    assert_eq!(rows[1][1], "true");
+    assert!(rows[1][5].is_empty());
+    let (a, b): (f64, f64) = (rows[1][2].parse().unwrap(), rows[2][2].parse().unwrap());
+    assert!(b > a);
+}
+
+fn write_sweep(name: &str, body: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rowdyn-rigging-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let session = fixture("lw2x_32").join("lw2x_32.ron");
+    let path = dir.join(name);
+    std::fs::write(&path, body.replace("SESSION", &session.display().to_string())).unwrap();
+    path
+}
+
+fn grid_error(name: &str, grid: &str) -> String {
+    let path = write_sweep(name, &format!("Sweep(session: \"SESSION\", calibrate: true, grid: [{grid}], mode: ForceConstrained)"));
+    match SweepFile::load(&path).and_then(|f| f.grid(&[1, 2])) {
+        Ok(g) => panic!("accepted {g:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn sweep_file_loads_and_runs() {
+    let path = write_sweep(
+        "ok.ron",
+        "Sweep(\n session: \"SESSION\",\n calibrate: true,\n grid: [\n  Axis(rower: 1, param: Inboard, from: -0.04, to: 0.04, steps: 9),\n  Axis(rower: 1, param: FootStretcher, from: -0.05, to: 0.05, steps: 11),\n  Axis(rower: 2, param: Inboard, values: [-0.04, 0.0, 0.04]),\n ],\n mode: ForceConstrained,\n)\n",
+    );
+    let file = SweepFile::load(&path).unwrap();
+    file.check_mode().unwrap();
+    let crew = file.load_crew_model().unwrap();
+    let grid = file.grid(&[1, 2]).unwrap();
+    assert_eq!(grid.configurations(), 9 * 11 * 3);
+    assert!((grid.axes[0].values[8] - 0.04).abs() < 1e-15);
+    let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
+    let mut out = Vec::new();
+    let s = run_sweep(&rig, &grid, 2, &mut out).unwrap();
+    assert_eq!(s.configurations, 297);
+    assert_eq!(String::from_utf8(out).unwrap().lines().count(), 298);
+}
+
+#[test]
+fn bad_sweep_files_give_clear_errors() {
+    let e = grid_error("rower.ron", "Axis(rower: 3, param: Inboard, values: [0.0])");
+    assert!(e.contains("unknown rower 3"), "{e}");
+    let e = grid_error("steps.ron", "Axis(rower: 1, param: Inboard, from: 0.0, to: 0.1, steps: 0)");
+    assert!(e.contains("steps = 0"), "{e}");
+    let e = grid_error("order.ron", "Axis(rower: 1, param: Inboard, from: 0.1, to: 0.0, steps: 3)");
+    assert!(e.contains("larger than to"), "{e}");
+    let e = grid_error("twice.ron", "Axis(rower: 1, param: Inboard, values: [0.0]), Axis(rower: 1, param: Inboard, values: [0.1])");
+    assert!(e.contains("twice"), "{e}");
+    let e = grid_error(
+        "cap.ron",
+        "Axis(rower: 1, param: Inboard, from: 0.0, to: 0.1, steps: 10000), Axis(rower: 2, param: Inboard, from: 0.0, to: 0.1, steps: 10000)",
+    );
+    assert!(e.contains("100000000 configurations") && e.contains("cap"), "{e}");
+    // Unknown parameter: a RON error with line and column.
+    let path = write_sweep(
+        "param.ron",
+        "Sweep(session: \"SESSION\", calibrate: true,\n grid: [Axis(rower: 1, param: Gearing, values: [0.0])], mode: ForceConstrained)",
+    );
+    let err = SweepFile::load(&path).unwrap_err();
+    let e = err.to_string();
+    assert!(matches!(err, RiggingError::Dynamics(_)), "{err:?}");
+    assert!(e.contains("Gearing") && e.contains(":2:"), "{e}");
+    // Not-yet-implemented modes.
+    let path =
+        write_sweep("mode.ron", "Sweep(session: \"SESSION\", grid: [Axis(rower: 1, param: Inboard, values: [0.0])], mode: PeriodicDrag)");
+    let e = SweepFile::load(&path).unwrap().check_mode().unwrap_err().to_string();
+    assert!(e.contains("PeriodicDrag") && e.contains("not implemented"), "{e}");
+}

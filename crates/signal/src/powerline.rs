@@ -1,0 +1,718 @@
+//! Reading Peach PowerLine "trace data" exports (FORMAT.md, "Real logger
+//! exports: PowerLine trace data").
+//!
+//! An export has two header rows: channel names (`GateAngle`, `P GateForceX`,
+//! `Speed`, …) and the seat each column belongs to (`1`…`8`, `Boat`, or empty
+//! for the time column). Cells are separated by commas or tabs (detected
+//! from the first header row), a trailing separator may end each line, and
+//! time is in milliseconds.
+//!
+//! Every column becomes a channel under its canonical name (FORMAT.md,
+//! "CSV"): `r{seat}_{port|stbd}_{gate_fx|gate_fy|angle|angle_vel}`,
+//! `r{seat}_foot_fx`, `r{seat}_foot_fz`, `r{seat}_seat_pos`,
+//! `r{seat}_seat_vel`, `boat_accel`, `boat_speed`, `boat_distance`; columns
+//! rowdyn does not use are kept too, unconverted, as `boat_roll`,
+//! `boat_pitch`, `boat_yaw`, `normalized_time`, `r{seat}_stretcher_rl`, … (the
+//! header in snake case). Empty cells of channels nobody asked for are
+//! stored as NaN and counted in [`Recording::empty_cells_ignored`].
+//!
+//! The data rows are walked once, like the canonical CSV reader, with the
+//! same exact fast decimal parser (see `read.rs`), generalised to either
+//! separator.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+use crate::read::{count_newlines, median_rate, parse_f64};
+use crate::{ChannelKind, ChannelRequest, GapPolicy, Recording, SignalError, Units, MAX_GAP_SAMPLES};
+
+/// The side of a sweep rower's single gate, for unprefixed gate channels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GateSide {
+    /// Port: channels `r{seat}_port_…`.
+    Port,
+    /// Starboard: channels `r{seat}_stbd_…`.
+    Stbd,
+}
+
+impl GateSide {
+    /// `port` or `stbd`.
+    pub fn tag(self) -> &'static str {
+        match self {
+            GateSide::Port => "port",
+            GateSide::Stbd => "stbd",
+        }
+    }
+}
+
+/// How to read a PowerLine trace export.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PowerLineOptions {
+    /// Units of the force, angle and length columns (time is always ms;
+    /// acceleration m/s², speed m/s, distance m).
+    pub units: Units,
+    /// The channels the analysis uses (canonical names). Missing required
+    /// ones are errors; empty cells in any of them are errors unless
+    /// `gaps: Interpolate`. All other columns are read too but their empty
+    /// cells are only counted.
+    pub channels: Vec<ChannelRequest>,
+    /// Seat (after the single-rower remap) → side, for sweep rowers whose gate
+    /// channels carry no `P `/`S ` prefix. An unprefixed gate channel of a
+    /// seat not listed here is kept as `r{seat}_gate_fx` etc.
+    pub sweep_sides: BTreeMap<usize, GateSide>,
+    /// The crew is a single rower: when the file holds exactly one seat
+    /// number (possibly a sensor number), it is mapped to seat 1.
+    pub single_rower: bool,
+    /// Sample rate; without it, the inverse of the median time step.
+    pub sample_rate_hz: Option<f64>,
+    /// Only keep samples with `from ≤ t ≤ to`, on the file's own time axis (s).
+    pub window_s: Option<(f64, f64)>,
+    /// Empty-cell policy for the used channels.
+    pub gaps: GapPolicy,
+}
+
+/// Reads a PowerLine trace export into a [`Recording`] in SI units.
+///
+/// See the module documentation for the layout and channel names. Every
+/// problem is an error naming the file and, where it applies, the 1-based
+/// line and column: a missing second header row, a seat that is not a
+/// number, a channel repeated for one seat, a time axis that does not
+/// increase, bad or (in used channels) empty cells, truncated rows.
+pub fn read_powerline(path: &Path, options: &PowerLineOptions) -> Result<Recording, SignalError> {
+    check_options(options)?;
+    let data = std::fs::read(path).map_err(|source| SignalError::Io { path: path.to_owned(), source })?;
+    parse_powerline(path, &data, options)
+}
+
+/// Parses the bytes of a PowerLine trace export as [`read_powerline`] does;
+/// `source` only names the file in messages and in [`Recording::source`].
+pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -> Result<Recording, SignalError> {
+    check_options(options)?;
+    let data = data.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(data);
+    let empty = |what: &str| SignalError::Empty { path: source.to_owned(), what: what.to_owned() };
+
+    // Header rows.
+    let line1_end = data.iter().position(|&b| b == b'\n').unwrap_or(data.len());
+    let line1 = &data[..line1_end];
+    if line1.iter().all(u8::is_ascii_whitespace) {
+        return Err(empty("no header row"));
+    }
+    let sep = if line1.contains(&b'\t') { b'\t' } else { b',' };
+    let rest = data.get(line1_end + 1..).unwrap_or(&[]);
+    let line2_end = rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len());
+    let line2 = &rest[..line2_end];
+    let body = rest.get(line2_end + 1..).unwrap_or(&[]);
+
+    let mut names: Vec<String> = split(line1, sep).map(clean).collect();
+    while names.last().is_some_and(String::is_empty) {
+        names.pop();
+    }
+    let n_columns = names.len();
+    let seat_cells: Vec<String> = split(line2, sep).map(clean).collect();
+    let layout = Layout::resolve(source, &names, &seat_cells, options)?;
+
+    let body = match body.iter().rposition(|&b| !b.is_ascii_whitespace()) {
+        Some(last) => &body[..=last],
+        None => return Err(empty("two header rows but no data rows")),
+    };
+
+    // The single pass.
+    let interpolate = options.gaps == GapPolicy::Interpolate;
+    let Scanned { rows: row, mut values, has_gaps, ignored_rows } =
+        if sep == b'\t' { scan::<b'\t'>(source, body, &layout, interpolate)? } else { scan::<b','>(source, body, &layout, interpolate)? };
+    let columns = &layout.columns;
+
+    // Gaps.
+    let mut gap_rows: Vec<Vec<usize>> = vec![Vec::new(); n_columns];
+    for k in 0..n_columns {
+        if has_gaps[k] {
+            gap_rows[k] = fill_gaps(source, &layout, k, &mut values[k])?;
+        }
+    }
+
+    // Time axis.
+    let time_column = layout.time_column;
+    // ms → s by one correctly rounded division (`28100` → the double nearest 28.1).
+    let time_s: Vec<f64> = std::mem::take(&mut values[time_column]).into_iter().map(|ms| ms / 1e3).collect();
+    if let Some(k) = time_s.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(SignalError::Malformed {
+            path: source.to_owned(),
+            line: line_number(k + 1),
+            column_number: time_column + 1,
+            problem: format!(
+                "time `{}` goes from {} ms to {} ms: it must increase strictly",
+                names[time_column],
+                (time_s[k] * 1e6).round() / 1e3,
+                (time_s[k + 1] * 1e6).round() / 1e3
+            ),
+        });
+    }
+    let sample_rate_hz = match options.sample_rate_hz {
+        Some(fs) => fs,
+        None => median_rate(source, &time_s)?,
+    };
+
+    // Window.
+    let (start, end) = match options.window_s {
+        Some((from, to)) => {
+            let start = time_s.partition_point(|&t| t < from);
+            let end = time_s.partition_point(|&t| t <= to);
+            if start >= end {
+                return Err(SignalError::Time {
+                    path: source.to_owned(),
+                    problem: format!(
+                        "window_s ({from}, {to}) keeps no samples: the recording runs from {} s to {} s",
+                        time_s[0],
+                        time_s[row - 1]
+                    ),
+                });
+            }
+            (start, end)
+        }
+        None => (0, row),
+    };
+    let in_window = |rows: &[usize]| rows.partition_point(|&r| r < end) - rows.partition_point(|&r| r < start);
+    let mut recording = Recording::new(source, sample_rate_hz, time_s[start..end].to_vec());
+    recording.first_row = start;
+    recording.empty_cells_ignored = in_window(&ignored_rows);
+    for (k, (mut v, gaps)) in values.into_iter().zip(gap_rows).enumerate() {
+        if k == time_column {
+            continue;
+        }
+        v.truncate(end);
+        v.drain(..start);
+        let name = &columns[k].channel;
+        let filled = in_window(&gaps);
+        if filled > 0 {
+            recording.gaps_filled.insert(name.clone(), filled);
+        }
+        recording.insert(name.clone(), v)?;
+    }
+    Ok(recording)
+}
+
+/// What the pass over the data rows produced: one vector per column.
+struct Scanned {
+    rows: usize,
+    values: Vec<Vec<f64>>,
+    has_gaps: Vec<bool>,
+    /// Row of every empty cell in an unused channel.
+    ignored_rows: Vec<usize>,
+}
+
+/// The single pass over the data rows, for one separator.
+fn scan<const SEP: u8>(source: &Path, body: &[u8], layout: &Layout, interpolate: bool) -> Result<Scanned, SignalError> {
+    let n_columns = layout.columns.len();
+    let rows_hint = count_newlines(body) + 1;
+    let mut values: Vec<Vec<f64>> = (0..n_columns).map(|_| Vec::with_capacity(rows_hint)).collect();
+    let factors: Vec<f64> = layout.columns.iter().map(|c| c.factor).collect();
+    let mut has_gaps = vec![false; n_columns];
+    let mut ignored_rows: Vec<usize> = Vec::new();
+    let len = body.len();
+    let mut i = 0usize;
+    let mut row = 0usize;
+    while i < len {
+        let line_start = i;
+        let mut column = 0usize;
+        loop {
+            let start = i;
+            if column < n_columns {
+                if let Some((v, end)) = plain_decimal_at::<SEP>(body, start) {
+                    values[column].push(v * factors[column]);
+                    i = end;
+                } else {
+                    let end = cell_end(body, start, SEP);
+                    i = end;
+                    let c = &layout.columns[column];
+                    match parse_cell(&body[start..end]) {
+                        Ok(v) => values[column].push(v * c.factor),
+                        Err(CellProblem::Empty) if !c.used => {
+                            ignored_rows.push(row);
+                            values[column].push(f64::NAN);
+                        }
+                        Err(CellProblem::Empty) if interpolate && !c.is_time => {
+                            has_gaps[column] = true;
+                            values[column].push(f64::NAN);
+                        }
+                        Err(problem) => {
+                            let cells = split(&body[line_start..line_end(body, line_start)], SEP).count();
+                            if cells < n_columns {
+                                return Err(truncated(source, row, cells, n_columns));
+                            }
+                            return Err(bad_cell(source, layout, row, column, &body[start..end], problem));
+                        }
+                    }
+                }
+            } else {
+                i = cell_end(body, start, SEP);
+                if !body[start..i].iter().all(u8::is_ascii_whitespace) {
+                    return Err(SignalError::Malformed {
+                        path: source.to_owned(),
+                        line: line_number(row),
+                        column_number: column + 1,
+                        problem: format!("the row has more cells than the header's {n_columns} channels"),
+                    });
+                }
+            }
+            column += 1;
+            if i >= len || body[i] == b'\n' {
+                i += 1;
+                break;
+            }
+            i += 1;
+        }
+        if column < n_columns {
+            return Err(truncated(source, row, column, n_columns));
+        }
+        row += 1;
+    }
+    Ok(Scanned { rows: row, values, has_gaps, ignored_rows })
+}
+
+fn check_options(options: &PowerLineOptions) -> Result<(), SignalError> {
+    if let Some(fs) = options.sample_rate_hz {
+        if !fs.is_finite() || fs <= 0.0 {
+            return Err(SignalError::InvalidSetting {
+                name: "sample_rate_hz".to_owned(),
+                value: format!("{fs}"),
+                limit: "must be a finite number > 0".to_owned(),
+            });
+        }
+    }
+    if let Some((from, to)) = options.window_s {
+        if !from.is_finite() || !to.is_finite() || from >= to {
+            return Err(SignalError::InvalidSetting {
+                name: "window_s".to_owned(),
+                value: format!("({from}, {to})"),
+                limit: "must be two finite times (s) with from < to".to_owned(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// One column of the export.
+struct Column {
+    /// Canonical channel name (`time` for the time column).
+    channel: String,
+    /// Header and seat as written, for messages: `GateForceX (seat 2)`.
+    label: String,
+    factor: f64,
+    /// Asked for in `options.channels` (or the time axis).
+    used: bool,
+    is_time: bool,
+}
+
+struct Layout {
+    columns: Vec<Column>,
+    time_column: usize,
+}
+
+/// What row 2 says about a column.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Owner {
+    None,
+    Boat,
+    Seat(usize),
+}
+
+impl Layout {
+    fn resolve(source: &Path, names: &[String], seat_cells: &[String], options: &PowerLineOptions) -> Result<Layout, SignalError> {
+        let malformed = |line: u64, column: usize, problem: String| SignalError::Malformed {
+            path: source.to_owned(),
+            line,
+            column_number: column,
+            problem,
+        };
+        let time_column = names.iter().position(|n| n.eq_ignore_ascii_case("time")).ok_or_else(|| SignalError::MissingColumn {
+            path: source.to_owned(),
+            column: "Time".to_owned(),
+            channel: "time".to_owned(),
+            hint: format!(
+                "; the first header row has {} channels, starting with `{}`",
+                names.len(),
+                names.first().map_or("", String::as_str)
+            ),
+        })?;
+
+        // Row 2: seats.
+        let looks_like_data = seat_cells.get(time_column).is_some_and(|c| !c.is_empty())
+            || (seat_cells.iter().any(|c| c.contains('.') || c.starts_with('-'))
+                && seat_cells.iter().all(|c| c.is_empty() || parse_f64(c.as_bytes()).is_some()));
+        if looks_like_data {
+            return Err(malformed(
+                2,
+                time_column + 1,
+                "the second header row (the seat of each column: `1`…`8`, `Boat`, or empty for the time column) \
+                 is missing: line 2 looks like data"
+                    .to_owned(),
+            ));
+        }
+        if let Some(extra) = seat_cells.iter().skip(names.len()).position(|c| !c.is_empty()) {
+            return Err(malformed(2, names.len() + extra + 1, format!("the seat row has more cells than the {} channels", names.len())));
+        }
+        let mut owners = Vec::with_capacity(names.len());
+        for (k, _) in names.iter().enumerate() {
+            let cell = seat_cells.get(k).map_or("", String::as_str);
+            let owner = if cell.is_empty() {
+                Owner::None
+            } else if cell.eq_ignore_ascii_case("boat") {
+                Owner::Boat
+            } else {
+                match cell.parse::<usize>() {
+                    Ok(seat) => Owner::Seat(seat),
+                    Err(_) => {
+                        return Err(malformed(
+                            2,
+                            k + 1,
+                            format!("seat `{cell}` of channel `{}` is not a seat number (expected `1`…`8`, `Boat`, or empty)", names[k]),
+                        ))
+                    }
+                }
+            };
+            owners.push(owner);
+        }
+        let seats: BTreeSet<usize> = owners.iter().filter_map(|o| if let Owner::Seat(s) = o { Some(*s) } else { None }).collect();
+        let remap = if options.single_rower && seats.len() == 1 { seats.first().copied() } else { None };
+
+        let used: BTreeSet<&str> = options.channels.iter().map(|c| c.name.as_str()).collect();
+        let mut columns: Vec<Column> = Vec::with_capacity(names.len());
+        let mut seen: BTreeMap<String, usize> = BTreeMap::new();
+        for (k, (name, &owner)) in names.iter().zip(&owners).enumerate() {
+            let (channel, label) = if k == time_column {
+                ("time".to_owned(), name.clone())
+            } else {
+                match owner {
+                    Owner::Seat(raw) => {
+                        let seat = if remap == Some(raw) { 1 } else { raw };
+                        (seat_channel(seat, name, options), format!("{name} (seat {raw})"))
+                    }
+                    Owner::Boat => (boat_channel(name), format!("{name} (Boat)")),
+                    Owner::None => (snake(name), name.clone()),
+                }
+            };
+            if let Some(&first) = seen.get(&channel) {
+                let whose = match owner {
+                    Owner::Seat(s) => format!("seat {s}"),
+                    Owner::Boat => "the boat".to_owned(),
+                    Owner::None => "no seat".to_owned(),
+                };
+                return Err(malformed(
+                    1,
+                    k + 1,
+                    format!("channel `{name}` appears twice for {whose} (columns {} and {}; both would be `{channel}`)", first + 1, k + 1),
+                ));
+            }
+            seen.insert(channel.clone(), k);
+            let is_time = k == time_column;
+            let factor = if is_time { 1.0 } else { options.units.factor(ChannelKind::of(&channel)) };
+            columns.push(Column { used: is_time || used.contains(channel.as_str()), is_time, channel, label, factor });
+        }
+        for request in options.channels.iter().filter(|r| r.required) {
+            if !seen.contains_key(&request.name) {
+                let mut found: Vec<&str> = seen.keys().map(String::as_str).filter(|c| *c != "time").collect();
+                found.truncate(12);
+                return Err(SignalError::MissingColumn {
+                    path: source.to_owned(),
+                    column: request.name.clone(),
+                    channel: request.name.clone(),
+                    hint: format!(
+                        "; the PowerLine export's columns map to {}{} (seats {:?}{})",
+                        found.iter().map(|c| format!("`{c}`")).collect::<Vec<_>>().join(", "),
+                        if seen.len() > 13 { ", …" } else { "" },
+                        seats,
+                        if remap.is_some() { ", read as seat 1" } else { "" }
+                    ),
+                });
+            }
+        }
+        Ok(Layout { columns, time_column })
+    }
+}
+
+/// The canonical name of a seat's channel.
+fn seat_channel(seat: usize, name: &str, options: &PowerLineOptions) -> String {
+    let (side, base) = if let Some(base) = name.strip_prefix("P ") {
+        (Some("port"), base.trim())
+    } else if let Some(base) = name.strip_prefix("S ") {
+        (Some("stbd"), base.trim())
+    } else {
+        (options.sweep_sides.get(&seat).map(|s| s.tag()), name)
+    };
+    let gate = match base {
+        "GateAngle" => Some("angle"),
+        "GateForceX" => Some("gate_fx"),
+        "GateForceY" => Some("gate_fy"),
+        "GateAngleVel" => Some("angle_vel"),
+        _ => None,
+    };
+    if let Some(gate) = gate {
+        return match side {
+            Some(side) => format!("r{seat}_{side}_{gate}"),
+            None => format!("r{seat}_{gate}"),
+        };
+    }
+    let own = match name {
+        "StretcherForceX" => "foot_fx".to_owned(),
+        "Stretcher Z" => "foot_fz".to_owned(),
+        "Seat Posn" => "seat_pos".to_owned(),
+        "Seat Posn Vel" => "seat_vel".to_owned(),
+        other => snake(other),
+    };
+    format!("r{seat}_{own}")
+}
+
+/// The canonical name of a boat channel.
+fn boat_channel(name: &str) -> String {
+    match name {
+        "Accel" => "boat_accel".to_owned(),
+        "Speed" => "boat_speed".to_owned(),
+        "Distance" => "boat_distance".to_owned(),
+        "Roll Angle" => "boat_roll".to_owned(),
+        "Pitch Angle" => "boat_pitch".to_owned(),
+        "Yaw Angle" => "boat_yaw".to_owned(),
+        "Normalized Time" => "normalized_time".to_owned(),
+        other => format!("boat_{}", snake(other)),
+    }
+}
+
+/// `Stretcher RL` → `stretcher_rl`.
+fn snake(name: &str) -> String {
+    let mut out = String::with_capacity(name.len());
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_lowercase());
+        } else if !out.is_empty() && !out.ends_with('_') {
+            out.push('_');
+        }
+    }
+    while out.ends_with('_') {
+        out.pop();
+    }
+    if out.is_empty() {
+        out.push_str("unnamed");
+    }
+    out
+}
+
+fn split(line: &[u8], sep: u8) -> impl Iterator<Item = &[u8]> {
+    line.split(move |&b| b == sep)
+}
+
+/// A header cell: trimmed (also of `\r`), surrounding quotes removed.
+fn clean(cell: &[u8]) -> String {
+    let cell = cell.trim_ascii();
+    let cell = cell.strip_prefix(b"\"").and_then(|c| c.strip_suffix(b"\"")).unwrap_or(cell).trim_ascii();
+    String::from_utf8_lossy(cell).into_owned()
+}
+
+/// 1-based file line of data row `row` (two header rows).
+fn line_number(row: usize) -> u64 {
+    row as u64 + 3
+}
+
+fn line_end(data: &[u8], start: usize) -> usize {
+    data[start..].iter().position(|&b| b == b'\n').map_or(data.len(), |p| start + p)
+}
+
+#[inline]
+fn cell_end(data: &[u8], start: usize, sep: u8) -> usize {
+    data[start..].iter().position(|&b| b == sep || b == b'\n').map_or(data.len(), |p| start + p)
+}
+
+#[derive(Clone, Copy)]
+enum CellProblem {
+    Empty,
+    NotANumber,
+    Infinite,
+    Unparsable,
+}
+
+#[inline]
+fn parse_cell(cell: &[u8]) -> Result<f64, CellProblem> {
+    let cell = cell.trim_ascii();
+    if cell.is_empty() {
+        return Err(CellProblem::Empty);
+    }
+    let cell = cell.strip_prefix(b"\"").and_then(|c| c.strip_suffix(b"\"")).unwrap_or(cell);
+    match parse_f64(cell) {
+        Some(v) if v.is_finite() => Ok(v),
+        Some(v) if v.is_nan() => Err(CellProblem::NotANumber),
+        Some(_) => Err(CellProblem::Infinite),
+        None => Err(CellProblem::Unparsable),
+    }
+}
+
+const POW10: [f64; 16] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15];
+
+/// The exact fast path of `read.rs` (`plain_decimal_cell`) for either
+/// separator: a plain decimal of 1–15 digits starting at `start` and ending
+/// at `sep`, a line end or the end of the data; its value and the position of
+/// that separator, or `None` (then the cell is cut and parsed in full).
+#[inline(always)]
+fn plain_decimal_at<const SEP: u8>(data: &[u8], start: usize) -> Option<(f64, usize)> {
+    let mut j = start;
+    let negative = match data.get(j) {
+        Some(b'-') => {
+            j += 1;
+            true
+        }
+        Some(b'+') => {
+            j += 1;
+            false
+        }
+        _ => false,
+    };
+    let mut mantissa: u64 = 0;
+    let mut n_digits = 0usize;
+    let mut n_fraction = 0usize;
+    while let Some(&b) = data.get(j) {
+        let digit = b.wrapping_sub(b'0');
+        if digit > 9 {
+            break;
+        }
+        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
+        n_digits += 1;
+        j += 1;
+    }
+    if data.get(j) == Some(&b'.') {
+        j += 1;
+        while let Some(&b) = data.get(j) {
+            let digit = b.wrapping_sub(b'0');
+            if digit > 9 {
+                break;
+            }
+            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
+            n_digits += 1;
+            n_fraction += 1;
+            j += 1;
+        }
+    }
+    if !(1..=15).contains(&n_digits) {
+        return None;
+    }
+    match data.get(j) {
+        None | Some(b'\n') => {}
+        Some(&b) if b == SEP => {}
+        Some(b'\r') if matches!(data.get(j + 1), None | Some(b'\n')) => j += 1,
+        _ => return None,
+    }
+    let value = mantissa as f64 / POW10[n_fraction];
+    Some((if negative { -value } else { value }, j))
+}
+
+fn truncated(source: &Path, row: usize, found: usize, expected: usize) -> SignalError {
+    SignalError::TruncatedRow { path: source.to_owned(), line: line_number(row), found, expected }
+}
+
+#[cold]
+fn bad_cell(source: &Path, layout: &Layout, row: usize, column: usize, cell: &[u8], problem: CellProblem) -> SignalError {
+    let c = &layout.columns[column];
+    let problem = match problem {
+        CellProblem::Empty if c.is_time => "empty time cell".to_owned(),
+        CellProblem::Empty => {
+            format!("empty cell in channel `{}`, which the analysis uses (set `gaps: Interpolate` to fill short gaps)", c.channel)
+        }
+        CellProblem::NotANumber => "`NaN` is not a measured value".to_owned(),
+        CellProblem::Infinite => "infinite value".to_owned(),
+        CellProblem::Unparsable => "not a number".to_owned(),
+    };
+    let text = String::from_utf8_lossy(cell.trim_ascii());
+    SignalError::BadCell {
+        path: source.to_owned(),
+        line: line_number(row),
+        column_number: column + 1,
+        column: c.label.clone(),
+        cell: text.chars().take(40).collect(),
+        problem,
+    }
+}
+
+/// Fills NaN-marked gaps of a used channel linearly; returns the rows filled.
+fn fill_gaps(source: &Path, layout: &Layout, column: usize, values: &mut [f64]) -> Result<Vec<usize>, SignalError> {
+    let n = values.len();
+    let c = &layout.columns[column];
+    let mut filled = Vec::new();
+    let mut i = 0;
+    while i < n {
+        if !values[i].is_nan() {
+            i += 1;
+            continue;
+        }
+        let mut j = i;
+        while j < n && values[j].is_nan() {
+            j += 1;
+        }
+        let run = j - i;
+        let gap_error = |problem: String| SignalError::BadCell {
+            path: source.to_owned(),
+            line: line_number(i),
+            column_number: column + 1,
+            column: c.label.clone(),
+            cell: String::new(),
+            problem,
+        };
+        if i == 0 || j == n {
+            let edge = if i == 0 { "start" } else { "end" };
+            return Err(gap_error(format!(
+                "empty cell in channel `{}` at the {edge} of the file: `gaps: Interpolate` only fills gaps with values on both sides",
+                c.channel
+            )));
+        }
+        if run > MAX_GAP_SAMPLES {
+            return Err(gap_error(format!(
+                "{run} empty cells in a row in channel `{}` (lines {}–{}): `gaps: Interpolate` fills at most {MAX_GAP_SAMPLES}",
+                c.channel,
+                line_number(i),
+                line_number(j - 1)
+            )));
+        }
+        let (a, b) = (values[i - 1], values[j]);
+        let span = (run + 1) as f64;
+        for (step, k) in (i..j).enumerate() {
+            values[k] = a + (b - a) * (step + 1) as f64 / span;
+            filled.push(k);
+        }
+        i = j;
+    }
+    Ok(filled)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fast_path_agrees_with_std_for_both_separators() {
+        for s in ["0", "-0", "5.", ".5", "-55.0000", "4.100000", "28100", "123456789012345", "1e3", "", "-", "1.2.3"] {
+            let reference = s.parse::<f64>().ok().map(f64::to_bits);
+            for sep in [b',', b'\t'] {
+                let mut cell = s.as_bytes().to_vec();
+                cell.push(sep);
+                let fast = if sep == b',' { plain_decimal_at::<b','>(&cell, 0) } else { plain_decimal_at::<b'\t'>(&cell, 0) };
+                let fast = fast.map(|(v, end)| {
+                    assert_eq!(end, s.len());
+                    v.to_bits()
+                });
+                if let Some(fast) = fast {
+                    assert_eq!(Some(fast), reference, "`{s}`");
+                }
+            }
+        }
+        assert!(plain_decimal_at::<b'\t'>(b"1.5,2", 0).is_none(), "a comma does not end a cell of a tab file");
+    }
+
+    #[test]
+    fn names_map_to_canonical_channels() {
+        let mut options = PowerLineOptions::default();
+        options.sweep_sides.insert(2, GateSide::Port);
+        assert_eq!(seat_channel(1, "P GateAngle", &options), "r1_port_angle");
+        assert_eq!(seat_channel(1, "S GateForceY", &options), "r1_stbd_gate_fy");
+        assert_eq!(seat_channel(2, "GateAngleVel", &options), "r2_port_angle_vel");
+        assert_eq!(seat_channel(3, "GateForceX", &options), "r3_gate_fx");
+        assert_eq!(seat_channel(2, "Stretcher Z", &options), "r2_foot_fz");
+        assert_eq!(seat_channel(2, "Stretcher RL", &options), "r2_stretcher_rl");
+        assert_eq!(boat_channel("Roll Angle"), "boat_roll");
+        assert_eq!(boat_channel("Normalized Time"), "normalized_time");
+    }
+}
