@@ -13,7 +13,9 @@ use crate::CalibrationError;
 /// ```
 ///
 /// with `r_acc = ẍ_meas − ẍ_mod(p)` of the `m_sys` model driven by the
-/// `forces` rower motion, and `r_ret,i = u_r,i(t_final; p)`. Offsets are in
+/// `forces` rower motion, and `r_ret,i = u_r,i(t_final; p)`; optionally also
+/// each rower's final relative velocity `r_vel,i = u̇_r,i(t_final; p)` (m/s),
+/// which a periodic stroke also returns to its start value 0. Offsets are in
 /// newtons. [`AffineResiduals::from_model`] builds it exactly by linearity:
 /// `constant = f(0)`, `column k = f(e_k) − f(0)`.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,6 +28,10 @@ pub struct AffineResiduals {
     pub return_columns: Vec<Vec<f64>>,
     /// `r_ret(0)`.
     pub return_constant: Vec<f64>,
+    /// Columns `∂r_vel/∂p_k`, each of `N` values (empty columns when not known).
+    pub velocity_columns: Vec<Vec<f64>>,
+    /// `r_vel(0)` (empty when not known).
+    pub velocity_constant: Vec<f64>,
 }
 
 impl AffineResiduals {
@@ -60,7 +66,35 @@ impl AffineResiduals {
         if all.into_iter().any(|v| !v.is_finite()) {
             return Err(dim("a residual coefficient is not finite".to_owned()));
         }
-        Ok(AffineResiduals { acc_columns, acc_constant, return_columns, return_constant })
+        let velocity_columns = vec![Vec::new(); return_columns.len()];
+        Ok(AffineResiduals { acc_columns, acc_constant, return_columns, return_constant, velocity_columns, velocity_constant: Vec::new() })
+    }
+
+    /// Adds the final-velocity map `r_vel(p) = velocity_constant + Σ_k p_k·velocity_columns[k]`
+    /// (one value per rower, like the return errors).
+    pub fn with_velocity(
+        mut self,
+        velocity_columns: Vec<Vec<f64>>,
+        velocity_constant: Vec<f64>,
+    ) -> Result<AffineResiduals, CalibrationError> {
+        let dim = |detail: String| CalibrationError::Dimension { detail };
+        if velocity_columns.len() != self.parameters() {
+            return Err(dim(format!("{} velocity columns for {} parameters", velocity_columns.len(), self.parameters())));
+        }
+        if velocity_constant.len() != self.rowers() || velocity_columns.iter().any(|c| c.len() != self.rowers()) {
+            return Err(dim(format!("velocity rows do not match the {} return-error rows", self.rowers())));
+        }
+        if velocity_columns.iter().flatten().chain(&velocity_constant).any(|v| !v.is_finite()) {
+            return Err(dim("a velocity coefficient is not finite".to_owned()));
+        }
+        self.velocity_columns = velocity_columns;
+        self.velocity_constant = velocity_constant;
+        Ok(self)
+    }
+
+    /// Whether the final-velocity map is known.
+    pub fn has_velocity(&self) -> bool {
+        self.velocity_constant.len() == self.rowers() && self.rowers() > 0
     }
 
     /// Builds the map of `model`'s best model (`m_sys` with `forces` rower
@@ -72,28 +106,35 @@ impl AffineResiduals {
         }
         let n = 2 * model.rowers.len();
         let measured = model.measured_boat_accel();
-        let eval = |p: &[f64]| -> Result<(Vec<f64>, Vec<f64>), CalibrationError> {
+        type Values = (Vec<f64>, Vec<f64>, Vec<f64>);
+        let eval = |p: &[f64]| -> Result<Values, CalibrationError> {
             let e = model.evaluate(&FootCorrection::from_parameters(p), variant)?;
             let acc = measured.iter().zip(&e.boat_accel).map(|(m, x)| m - x).collect();
             let ret = e.motions.iter().map(|m| m.return_error_m()).collect();
-            Ok((acc, ret))
+            let vel = e.motions.iter().map(|m| m.velocity_mps.last().copied().unwrap_or(0.0)).collect();
+            Ok((acc, ret, vel))
         };
+        let difference = |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x - y).collect() };
         let mut p = vec![0.0; n];
-        let (acc0, ret0) = eval(&p)?;
+        let (acc0, ret0, vel0) = eval(&p)?;
         let mut acc_columns = Vec::with_capacity(n);
         let mut return_columns = Vec::with_capacity(n);
+        let mut velocity_columns = Vec::with_capacity(n);
         for k in 0..n {
             p[k] = 1.0;
-            let (acc, ret) = eval(&p)?;
+            let (acc, ret, vel) = eval(&p)?;
             p[k] = 0.0;
-            acc_columns.push(acc.iter().zip(&acc0).map(|(a, b)| a - b).collect());
-            return_columns.push(ret.iter().zip(&ret0).map(|(a, b)| a - b).collect());
+            acc_columns.push(difference(&acc, &acc0));
+            return_columns.push(difference(&ret, &ret0));
+            velocity_columns.push(difference(&vel, &vel0));
         }
-        AffineResiduals::new(acc_columns, acc0, return_columns, ret0).map_err(|e| match e {
-            CalibrationError::Dimension { detail } => {
-                CalibrationError::NonFinite { session: session.to_owned(), what: format!("model residual ({detail})") }
+        AffineResiduals::new(acc_columns, acc0, return_columns, ret0).and_then(|m| m.with_velocity(velocity_columns, vel0)).map_err(|e| {
+            match e {
+                CalibrationError::Dimension { detail } => {
+                    CalibrationError::NonFinite { session: session.to_owned(), what: format!("model residual ({detail})") }
+                }
+                other => other,
             }
-            other => other,
         })
     }
 
@@ -130,6 +171,15 @@ impl AffineResiduals {
     /// `r_ret(p)` (m).
     pub fn return_residual(&self, p: &[f64]) -> Vec<f64> {
         Self::apply(&self.return_constant, &self.return_columns, p)
+    }
+
+    /// `r_vel(p)` (m/s), empty when the velocity map is not known.
+    pub fn velocity_residual(&self, p: &[f64]) -> Vec<f64> {
+        if self.has_velocity() {
+            Self::apply(&self.velocity_constant, &self.velocity_columns, p)
+        } else {
+            Vec::new()
+        }
     }
 
     /// Sum of squared boat-acceleration residuals at `p`.

@@ -52,6 +52,8 @@ pub struct SessionCalibration {
     pub return_error_m_before: Vec<f64>,
     /// Return errors with the calibrated correction, bow first (m).
     pub return_error_m_after: Vec<f64>,
+    /// Final relative velocity `u̇_r,i(t_final)` per rower with the calibrated correction (m/s).
+    pub return_velocity_mps_after: Vec<f64>,
     /// This session's thesis objective `RMSE + Σ|r_ret|` after calibration.
     pub thesis_objective_after: f64,
     /// Per rower, the foot-force change over the drive in this session (%).
@@ -99,6 +101,9 @@ pub struct Calibration {
     pub return_error_m_before: Vec<f64>,
     /// Return error per rower after calibration (m); over several sessions the one of largest magnitude.
     pub return_error_m_after: Vec<f64>,
+    /// Final relative velocity `u̇_r,i(t_final)` per rower after calibration (m/s); over several
+    /// sessions the one of largest magnitude.
+    pub return_velocity_mps_after: Vec<f64>,
     /// The solver's report.
     pub solver: SolverReport,
     /// Per session, in the order given (joint calibrations only).
@@ -229,6 +234,7 @@ pub(crate) fn summarise(
             rmse_mps2_after: map.rmse(p),
             return_error_m_before: map.return_residual(&identity),
             return_error_m_after: map.return_residual(p),
+            return_velocity_mps_after: map.velocity_residual(p),
             thesis_objective_after: map.thesis_objective(p),
             foot_force_change_pct: changes,
         });
@@ -251,7 +257,7 @@ pub(crate) fn summarise(
         })
         .collect();
     let worst = |pick: fn(&SessionCalibration) -> &Vec<f64>| -> Vec<f64> {
-        (0..n_rowers).map(|i| largest_magnitude(session_reports.iter().map(|s| pick(s)[i]))).collect()
+        (0..n_rowers).map(|i| largest_magnitude(session_reports.iter().filter_map(|s| pick(s).get(i).copied()))).collect()
     };
     Calibration {
         objective,
@@ -262,6 +268,7 @@ pub(crate) fn summarise(
         rmse_mps2_after: pooled(sq_after),
         return_error_m_before: worst(|s| &s.return_error_m_before),
         return_error_m_after: worst(|s| &s.return_error_m_after),
+        return_velocity_mps_after: worst(|s| &s.return_velocity_mps_after),
         solver,
         sessions: Some(session_reports),
         bootstrap: None,

@@ -236,7 +236,8 @@ pub fn fit_parameters(model: &CrewModel, settings: &ParameterFitSettings) -> Res
     let mut radius = settings.initial_radius.min(1.0);
     let step_solver =
         SolverSettings { tolerance: settings.calibration.solver.tolerance, max_iterations: settings.calibration.solver.max_iterations };
-    let mut solver = SolverReport { name: "clarabel".to_owned(), status: "Solved".to_owned(), iterations: 0 };
+    let mut solver =
+        SolverReport { name: "clarabel".to_owned(), status: "Solved".to_owned(), iterations: 0, tolerance: step_solver.tolerance };
     let mut total_iterations = 0u32;
     let (mut iterations, mut converged) = (0, false);
     while iterations < settings.max_iterations {

@@ -106,15 +106,26 @@ impl Objective {
 #[serde(default)]
 pub struct Weights {
     /// Weight of every boat-acceleration residual (per m/s²); `None`
-    /// (default) is `1/√M` of its session, so that block's squared norm is its MSE.
+    /// (default) is `acceleration_factor/√M` of its session, so that with
+    /// factor 1 the block's squared norm is its mean squared error.
     pub acceleration: Option<f64>,
+    /// Multiplies the default acceleration weight `1/√M` (default 1; ignored
+    /// when `acceleration` is given).
+    pub acceleration_factor: f64,
     /// Weight of every return-error residual (per m); default 1.
     pub return_error: f64,
 }
 
 impl Default for Weights {
     fn default() -> Self {
-        Weights { acceleration: None, return_error: 1.0 }
+        Weights { acceleration: None, acceleration_factor: 1.0, return_error: 1.0 }
+    }
+}
+
+impl Weights {
+    /// The acceleration weight of a session with `samples` samples per stroke.
+    pub fn acceleration_weight(&self, samples: usize) -> f64 {
+        self.acceleration.unwrap_or(self.acceleration_factor / (samples.max(1) as f64).sqrt())
     }
 }
 
@@ -147,6 +158,14 @@ pub struct CalibrationSettings {
     pub bounds: Bounds,
     /// Weights of the least-squares form (ignored by the thesis objective).
     pub weights: Weights,
+    /// Weight `w_v` (s) of every rower's final relative velocity
+    /// `|u̇_r,i(t_final)|` (m/s) — a periodic stroke returns to the velocity it
+    /// started with, 0 — added to the objective: `+ Σ_i w_v·|u̇_r,i(t_final)|`
+    /// for the thesis form, rows `w_v·u̇_r,i(t_final)` for least squares.
+    /// `None` (default): the thesis objective (4.21) exactly. Beyond the
+    /// thesis: it gives every rower a second equation of her own, which a
+    /// crew boat needs to tell its rowers apart (see the crate docs).
+    pub velocity_weight_s: Option<f64>,
     /// Optional hard limit on every rower's return error, `|u_r,i(t_final)| ≤ limit` (m),
     /// in addition to the objective (default none).
     pub return_error_limit_m: Option<f64>,
@@ -169,6 +188,7 @@ impl Default for CalibrationSettings {
             variant: Variant::Measured,
             bounds: Bounds::default(),
             weights: Weights::default(),
+            velocity_weight_s: None,
             return_error_limit_m: None,
             offset_scale_n: 100.0,
             solver: SolverSettings::default(),
@@ -178,6 +198,30 @@ impl Default for CalibrationSettings {
 }
 
 impl CalibrationSettings {
+    /// Weighted least squares that tells the rowers of a crew boat apart:
+    /// acceleration rows weighted `10/√M`, return-error rows 1 per m, and the
+    /// rowers' final relative velocities 1 s/m (`velocity_weight_s = 1`).
+    ///
+    /// Beyond the thesis. The boat acceleration depends on the foot forces
+    /// only through their sum over the crew, and the rowers of a crew push
+    /// with nearly proportional force curves, so (4.21) pins the crew's total
+    /// correction but hardly how it splits between rowers; each rower's
+    /// return error is a single equation in her two unknowns. The final
+    /// velocity (a periodic stroke returns to rest relative to the boat) is a
+    /// second equation of her own, weighting her foot force uniformly over
+    /// the stroke where the return error weights it towards the catch. The
+    /// acceleration weight keeps the crew's total fitted to the boat (on the
+    /// synthetic twins its RMSE stays within 0.1 % of the RMSE at the true
+    /// correction).
+    pub fn balanced() -> CalibrationSettings {
+        CalibrationSettings {
+            objective: Objective::LeastSquares,
+            weights: Weights { acceleration: None, acceleration_factor: 10.0, return_error: 1.0 },
+            velocity_weight_s: Some(1.0),
+            ..CalibrationSettings::default()
+        }
+    }
+
     /// Checks bounds, weights, limits and tolerances.
     pub fn validate(&self) -> Result<(), CalibrationError> {
         self.bounds.validate()?;
@@ -191,9 +235,18 @@ impl CalibrationSettings {
                 return Err(bad("weights.acceleration", w, "must be a finite number ≥ 0"));
             }
         }
+        let w = self.weights.acceleration_factor;
+        if !(w.is_finite() && w >= 0.0) {
+            return Err(bad("weights.acceleration_factor", w, "must be a finite number ≥ 0"));
+        }
         let w = self.weights.return_error;
         if !(w.is_finite() && w >= 0.0) {
             return Err(bad("weights.return_error", w, "must be a finite number ≥ 0"));
+        }
+        if let Some(w) = self.velocity_weight_s {
+            if !(w.is_finite() && w > 0.0) {
+                return Err(bad("velocity_weight_s", w, "must be a finite number > 0 s"));
+            }
         }
         if let Some(l) = self.return_error_limit_m {
             if !(l.is_finite() && l >= 0.0) {

@@ -14,14 +14,17 @@ use serde::Serialize;
 use crate::{AffineResiduals, CalibrationError, CalibrationSettings, Interval, Objective, SolverSettings};
 
 /// What the solver reported.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SolverReport {
     /// Always `clarabel`.
     pub name: String,
     /// clarabel's final status (always `Solved` in a returned result).
     pub status: String,
-    /// Interior-point iterations.
+    /// Interior-point iterations (of all attempts).
     pub iterations: u32,
+    /// The tolerance the solution meets: the requested one, or clarabel's
+    /// default 1e-8 when the requested one stalled (see [`solve`]).
+    pub tolerance: f64,
 }
 
 /// The solution of a foot-force program.
@@ -99,7 +102,15 @@ fn clarabel_settings(solver: &SolverSettings) -> DefaultSettings<f64> {
     }
 }
 
+/// clarabel's default tolerance, the fallback when the tight one stalls.
+const FALLBACK_TOLERANCE: f64 = 1e-8;
+
 /// Solves `min ½ Σ_{j ∈ squares} x_j² + qᵀx` subject to `rows`; returns `x`.
+///
+/// When clarabel stalls just short of the requested tolerance (status
+/// `AlmostSolved` or `InsufficientProgress`), the program is solved once more
+/// at clarabel's default tolerance 1e-8; the report gives the tolerance that
+/// was met. Any other status, or a second failure, is an error naming the status.
 fn run(
     problem: &str,
     q: Vec<f64>,
@@ -110,22 +121,30 @@ fn run(
     let n = rows.columns;
     let p = CscMatrix::new_from_triplets(n, n, squares.clone().collect(), squares.clone().collect(), vec![1.0; squares.len()]);
     let a = CscMatrix::new_from_triplets(rows.rhs.len(), n, rows.row_index, rows.column_index, rows.values);
-    let mut s = DefaultSolver::new(&p, &q, &a, &rows.rhs, &rows.cones, clarabel_settings(solver))
-        .map_err(|e| CalibrationError::SolverSetup { problem: problem.to_owned(), message: e.to_string() })?;
-    s.solve();
-    let status = s.solution.status;
-    let report = SolverReport { name: "clarabel".to_owned(), status: format!("{status:?}"), iterations: s.solution.iterations };
-    if status != SolverStatus::Solved {
-        return Err(CalibrationError::NotSolved { problem: problem.to_owned(), status: report.status, iterations: report.iterations });
+    let mut tolerance = solver.tolerance;
+    let mut first_failure: Option<(String, u32)> = None;
+    let mut total_iterations = 0;
+    loop {
+        let attempt = SolverSettings { tolerance, ..*solver };
+        let mut s = DefaultSolver::new(&p, &q, &a, &rows.rhs, &rows.cones, clarabel_settings(&attempt))
+            .map_err(|e| CalibrationError::SolverSetup { problem: problem.to_owned(), message: e.to_string() })?;
+        s.solve();
+        let status = s.solution.status;
+        total_iterations += s.solution.iterations;
+        if status == SolverStatus::Solved && s.solution.x.iter().all(|v| v.is_finite()) {
+            let report =
+                SolverReport { name: "clarabel".to_owned(), status: format!("{status:?}"), iterations: total_iterations, tolerance };
+            return Ok((s.solution.x, report));
+        }
+        let name = if status == SolverStatus::Solved { "NonFiniteSolution".to_owned() } else { format!("{status:?}") };
+        let stalled = matches!(status, SolverStatus::AlmostSolved | SolverStatus::InsufficientProgress);
+        let (status, iterations) = first_failure.get_or_insert((name, s.solution.iterations)).clone();
+        if stalled && tolerance < FALLBACK_TOLERANCE {
+            tolerance = FALLBACK_TOLERANCE;
+            continue;
+        }
+        return Err(CalibrationError::NotSolved { problem: problem.to_owned(), status, iterations });
     }
-    if s.solution.x.iter().any(|v| !v.is_finite()) {
-        return Err(CalibrationError::NotSolved {
-            problem: problem.to_owned(),
-            status: "NonFiniteSolution".to_owned(),
-            iterations: report.iterations,
-        });
-    }
-    Ok((s.solution.x, report))
 }
 
 /// Solves `min ‖J x + r‖²` subject to `bounds[j].lo ≤ x_j ≤ bounds[j].hi`.
@@ -167,6 +186,10 @@ pub fn bounded_least_squares(
 /// [`crate::calibrate_joint`] build the maps from crew models and call it.
 /// Every map must have the same number of parameters, `2N` for `N` rowers.
 ///
+/// If clarabel stalls just short of the requested tolerance (`AlmostSolved`),
+/// the program is solved again at clarabel's default tolerance 1e-8 and
+/// [`SolverReport::tolerance`] says so; the solution is clipped to the bounds.
+///
 /// # Errors
 ///
 /// Invalid settings or bounds, mismatched maps, and any clarabel status
@@ -197,12 +220,24 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
     let ret = |block: &AffineResiduals, i: usize, factor: f64| -> Vec<(usize, f64)> {
         (0..n).map(|k| (k, factor * block.return_columns[k][i] * scale[k])).collect()
     };
+    let vel = |block: &AffineResiduals, i: usize, factor: f64| -> Vec<(usize, f64)> {
+        (0..n).map(|k| (k, factor * block.velocity_columns[k][i] * scale[k])).collect()
+    };
+    if settings.velocity_weight_s.is_some() {
+        if let Some(s) = sessions.iter().position(|b| !b.has_velocity()) {
+            return Err(CalibrationError::Dimension {
+                detail: format!("session {s} has no final-velocity map, which `velocity_weight_s` needs"),
+            });
+        }
+    }
     let (x, report) = match settings.objective {
         Objective::Thesis => {
-            // x = [z (n); t_0,s (S); t_i,s (Σ N_s)];  min Σ t_0,s + Σ t_i,s.
+            // x = [z (n); t_0,s (S); t_i,s (Σ N_s); v_i,s (Σ N_s, with a velocity weight)];
+            // min Σ t_0,s + Σ t_i,s + w_v Σ v_i,s.
             let s_count = sessions.len();
             let returns: usize = sessions.iter().map(AffineResiduals::rowers).sum();
-            let columns = n + s_count + returns;
+            let velocities = if settings.velocity_weight_s.is_some() { returns } else { 0 };
+            let columns = n + s_count + returns + velocities;
             let mut rows = Rows::new(columns);
             let start = rows.rhs.len();
             let mut t = n + s_count;
@@ -219,6 +254,16 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
                     t += 1;
                 }
             }
+            if settings.velocity_weight_s.is_some() {
+                for block in sessions {
+                    for i in 0..block.rowers() {
+                        let c = block.velocity_constant[i];
+                        rows.push(vel(block, i, 1.0).into_iter().chain([(t, -1.0)]), -c);
+                        rows.push(vel(block, i, -1.0).into_iter().chain([(t, -1.0)]), c);
+                        t += 1;
+                    }
+                }
+            }
             rows.close_nonnegative(start);
             rows.push_bounds(&scaled_bounds);
             for (s, block) in sessions.iter().enumerate() {
@@ -231,7 +276,18 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
                 }
                 rows.cones.push(SupportedConeT::SecondOrderConeT(1 + d.len()));
             }
-            let q = (0..columns).map(|j| if j < n { 0.0 } else { 1.0 }).collect();
+            let w_v = settings.velocity_weight_s.unwrap_or(0.0);
+            let q = (0..columns)
+                .map(|j| {
+                    if j < n {
+                        0.0
+                    } else if j < n + s_count + returns {
+                        1.0
+                    } else {
+                        w_v
+                    }
+                })
+                .collect();
             run("thesis second-order-cone program", q, 0..0, rows, &settings.solver)?
         }
         Objective::LeastSquares => {
@@ -239,8 +295,14 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
             let blocks: Vec<(Vec<Vec<f64>>, Vec<f64>)> = sessions
                 .iter()
                 .map(|block| {
-                    let w_acc = settings.weights.acceleration.unwrap_or(1.0 / (block.samples() as f64).sqrt());
-                    residual_rows(block, &scale, w_acc, Some(settings.weights.return_error), settings.compress)
+                    let w_acc = settings.weights.acceleration_weight(block.samples());
+                    residual_rows(
+                        block,
+                        &scale,
+                        w_acc,
+                        Some((settings.weights.return_error, settings.velocity_weight_s)),
+                        settings.compress,
+                    )
                 })
                 .collect();
             let m: usize = blocks.iter().map(|(_, d)| d.len()).sum();
@@ -275,17 +337,29 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
 
 /// The residual rows `(C, d)` of one session in the scaled unknowns `z = p / scale`:
 /// `w_acc·(A_acc S z + b_acc)` stacked over `w_ret·(A_ret S z + b_ret)` when
-/// `w_ret` is given. With `compress`, they are replaced by the rows of the R
+/// `w_ret` is given (and over `w_vel·(A_vel S z + b_vel)` when `w_vel` is too). With `compress`, they are replaced by the rows of the R
 /// factor of the QR factorisation of `[C | d]`, which has the same norm
 /// `‖C z + d‖` for every `z` and only `n + 1` rows.
-fn residual_rows(block: &AffineResiduals, scale: &[f64], w_acc: f64, w_ret: Option<f64>, compress: bool) -> (Vec<Vec<f64>>, Vec<f64>) {
+fn residual_rows(
+    block: &AffineResiduals,
+    scale: &[f64],
+    w_acc: f64,
+    w_ret: Option<(f64, Option<f64>)>,
+    compress: bool,
+) -> (Vec<Vec<f64>>, Vec<f64>) {
     let n = scale.len();
     let mut c: Vec<Vec<f64>> = (0..block.samples()).map(|i| (0..n).map(|k| w_acc * block.acc_columns[k][i] * scale[k]).collect()).collect();
     let mut d: Vec<f64> = block.acc_constant.iter().map(|b| w_acc * b).collect();
-    if let Some(w) = w_ret {
+    if let Some((w, w_vel)) = w_ret {
         for i in 0..block.rowers() {
             c.push((0..n).map(|k| w * block.return_columns[k][i] * scale[k]).collect());
             d.push(w * block.return_constant[i]);
+        }
+        if let Some(w) = w_vel {
+            for i in 0..block.rowers() {
+                c.push((0..n).map(|k| w * block.velocity_columns[k][i] * scale[k]).collect());
+                d.push(w * block.velocity_constant[i]);
+            }
         }
     }
     if !compress || c.len() <= n + 1 {
@@ -301,13 +375,17 @@ fn residual_rows(block: &AffineResiduals, scale: &[f64], w_acc: f64, w_ret: Opti
 
 /// The objective of `settings.objective` at `p` over `sessions`.
 pub fn objective_value(sessions: &[AffineResiduals], p: &[f64], settings: &CalibrationSettings) -> f64 {
+    let w_v = settings.velocity_weight_s.unwrap_or(0.0);
     match settings.objective {
-        Objective::Thesis => sessions.iter().map(|b| b.thesis_objective(p)).sum(),
+        Objective::Thesis => {
+            sessions.iter().map(|b| b.thesis_objective(p) + w_v * b.velocity_residual(p).iter().map(|v| v.abs()).sum::<f64>()).sum()
+        }
         Objective::LeastSquares => sessions
             .iter()
             .map(|b| {
-                let w_acc = settings.weights.acceleration.unwrap_or(1.0 / (b.samples() as f64).sqrt());
+                let w_acc = settings.weights.acceleration_weight(b.samples());
                 b.weighted_sum_of_squares(p, w_acc, settings.weights.return_error)
+                    + w_v * w_v * b.velocity_residual(p).iter().map(|v| v * v).sum::<f64>()
             })
             .sum(),
     }

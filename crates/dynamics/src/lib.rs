@@ -8,6 +8,31 @@
 //!
 //! Data flow: [`Session::load`] → [`CrewStroke::from_recording`] (the signal
 //! chain) → [`CrewModel::new`] → [`Analysis::run`].
+//!
+//! ## Example: a twin double, its foot-force error, and the model
+//!
+//! ```
+//! use rowdyn_dynamics::{
+//!     Analysis, AnalysisOptions, CrewModel, CrewStroke, FootCorrection, ProcessSettings, Twin, TwinSpec, Variant,
+//! };
+//! # let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins/lw2x_32.ron");
+//! // A lightweight double whose foot-force sensors read wrong (see the file).
+//! let twin = Twin::new(TwinSpec::load(&path)?)?;
+//! let (recording, truth) = twin.record()?; // 40 s of logger channels + the truth
+//!
+//! let stroke = CrewStroke::from_recording(&twin.crew, &recording, &ProcessSettings::default())?;
+//! let constants = twin.constants.with_measured_speed(stroke.measured_speed);
+//! let model = CrewModel::new(&twin.crew, &constants, stroke)?;
+//! let before = Analysis::run(&model, &AnalysisOptions::default());
+//!
+//! // The sensor error leaves the rowers metres from where they started…
+//! assert!(before.rower_motion.forces.return_error_m.as_ref().is_some_and(|e| e[1] > 1.0));
+//! // …and the true correction brings them back.
+//! let correction = FootCorrection { gain: truth.foot_gain.clone(), offset_n: truth.foot_offset_n.clone() };
+//! let after = model.evaluate(&correction, Variant::Measured)?;
+//! assert!(after.motions.iter().all(|m| m.return_error_m().abs() < 0.05));
+//! # Ok::<(), rowdyn_dynamics::DynamicsError>(())
+//! ```
 
 #![deny(missing_docs)]
 
@@ -37,4 +62,6 @@ pub use oar::{handle_position_m, OarForces, OarGeometry, OarState};
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use session::{DataFormat, Manifest, Session};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};
-pub use synth::{write_canonical_csv, Noise, Piece, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};
+pub use synth::{
+    write_canonical_csv, write_powerline_trace, Noise, Piece, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke,
+};

@@ -29,7 +29,8 @@ pub struct TwinStroke {
     pub finish_deg: f64,
     /// Peak handle force of one oar (N).
     pub peak_handle_force_n: f64,
-    /// Handle force across the hull as a share of the along-hull force.
+    /// Handle force across the hull as a share of the along-hull force
+    /// (default −0.08: a slight inward pull).
     #[serde(default = "default_handle_y_share")]
     pub handle_y_share: f64,
     /// Travel of the rower's centre of mass along the boat (m).
@@ -42,8 +43,11 @@ pub struct TwinStroke {
     pub delay_s: f64,
 }
 
+/// The rower pulls the handle slightly inwards along the oar (towards her
+/// body, −y in the gate frame, where +y runs out along the oar at θ = 0),
+/// as the negative catch `GateForceY` of PowerLine exports suggests.
 fn default_handle_y_share() -> f64 {
-    0.08
+    -0.08
 }
 
 /// The foot-force sensor's error: it reads `(F_true − offset)/gain`, so the

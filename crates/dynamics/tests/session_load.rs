@@ -157,10 +157,8 @@ fn the_shared_powerline_manifest_parses() {
         names,
         ["r1_stbd_gate_fx", "r1_stbd_gate_fy", "r1_stbd_angle", "r2_port_gate_fx", "r2_port_gate_fy", "r2_port_angle", "boat_accel"]
     );
-    // Reading the export itself is another reader's job; until then the error says so.
-    let err = Session::load(&path).expect_err("not supported yet");
-    assert!(matches!(err, DynamicsError::Unsupported { .. }), "{err:?}");
-    message_names(&err, &["session.ron", "PowerLineTrace", "not supported yet"]);
+    let session = Session::load(&path).expect("the PowerLine export loads");
+    assert!(session.recording.has("r1_stbd_angle") && session.recording.has("r2_port_angle"));
 }
 
 #[test]

@@ -1,6 +1,50 @@
 //! # rowdyn-rigging
 //!
-//! Rigging what-ifs (MODEL.md §7).
+//! Rigging what-ifs for a rowing crew (MODEL.md §7, thesis chapter 5): the
+//! force-constrained rigging model, the validity checks of thesis appendix C,
+//! `Sweep(...)` files (FORMAT.md) and parallel grid sweeps streamed to CSV
+//! (CLI.md `sweep --out`).
+//!
+//! The model keeps, from the calibrated `m_sys` baseline, every rower's
+//! handle force `F_handle,X`, `F_handle,Y` (boat frame), the handle path
+//! `u_handle = l_in*·sin θ`, her relative motion `ü_r` and the drag fixed, and
+//! recomputes the oar angle `θ' = asin(u_handle'/l_in*')`, the blade force and
+//! the boat acceleration (4.18). With no change it reproduces the baseline.
+//! Span only enters the validity checks. An oar-length change keeps the
+//! inboard and the oar mass (`I_gate' = m_oar·l_oar'²/12`).
+//!
+//! Because the boat acceleration is linear in the sum of the rowers' blade
+//! x-forces, and the mean speed is a linear functional of it, a sweep
+//! precomputes per rower, for every combination of *her* axes, one scalar
+//! speed contribution (and her work); a configuration's mean speed is
+//! [`RiggingModel::fixed_mean_speed_mps`] plus the sum of those scalars.
+//!
+//! ```no_run
+//! use std::path::Path;
+//! use rowdyn_dynamics::FootCorrection;
+//! use rowdyn_rigging::{run_sweep, RiggingChange, RiggingModel, SweepFile};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let file = SweepFile::load(Path::new("sweep.ron"))?;
+//! file.check_mode()?;
+//! let crew = file.load_crew_model()?;
+//! let correction = FootCorrection { gain: vec![0.99, 0.947], offset_n: vec![-43.5, -52.1] };
+//! let model = RiggingModel::new(&crew, &correction)?;
+//!
+//! // One configuration: bow +2 cm inboard, stroke's stretcher 1 cm towards the bow.
+//! let outcome = model.evaluate(&[
+//!     RiggingChange { inboard_m: 0.02, ..RiggingChange::NONE },
+//!     RiggingChange { foot_stretcher_m: 0.01, ..RiggingChange::NONE },
+//! ])?;
+//! println!("{:.4} m/s", outcome.mean_speed_mps);
+//!
+//! // The whole grid, in parallel, streamed as CSV.
+//! let grid = file.grid(&model.seats())?;
+//! let mut out = std::io::BufWriter::new(std::fs::File::create("sweep.csv")?);
+//! let summary = run_sweep(&model, &grid, 0, &mut out)?;
+//! println!("{} of {} feasible", summary.feasible, summary.configurations);
+//! # Ok(()) }
+//! ```
 #![deny(missing_docs)]
 
 mod error;

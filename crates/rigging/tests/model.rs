@@ -41,15 +41,15 @@ fn no_change_reproduces_the_baseline() {
 fn thesis_5_3_differs_unchanged_but_shows_the_same_trends() {
     // MODEL.md §7: the literal (5.3) drops F_handle,Y·sin θ', so even the
     // unchanged rigging misses the baseline. On real data (thesis) it is
-    // ~0.15 m/s slower; on the synthetic twin, whose F_handle,Y is a fixed
-    // share of the pull, the sign and size follow that share (≈ −0.02 m/s here).
+    // ~0.15 m/s slower; on the synthetic twin, whose inward F_handle,Y is a
+    // fixed 8 % of the pull, it is ≈ 0.02 m/s slower.
     let crew = lw2x();
     let corr = lw2x_correction();
     let rig = RiggingModel::with_options(&crew, &corr, RiggingOptions { thesis_5_3: true, ..Default::default() }).unwrap();
     let out = rig.evaluate(&[]).unwrap();
     let drop = rig.baseline_mean_speed_mps() - out.mean_speed_mps;
     eprintln!("thesis (5.3) unchanged: {drop} m/s slower than the baseline");
-    assert!(drop.abs() > 1e-4);
+    assert!(drop > 1e-3, "{drop}");
     let longer = rig.evaluate(&[change(0.01, 0.0), change(0.01, 0.0)]).unwrap();
     let bow = rig.evaluate(&[change(0.0, 0.01), change(0.0, 0.01)]).unwrap();
     assert!(longer.mean_speed_mps > out.mean_speed_mps);
@@ -84,10 +84,9 @@ fn trends_of_inboard_and_foot_stretcher() {
         [-0.04, -0.02, 0.0, 0.02, 0.04].iter().map(|d| rig.evaluate(&[change(*d, 0.0), change(*d, 0.0)]).unwrap().mean_speed_mps).collect();
     assert!(speeds.windows(2).all(|w| w[1] > w[0]), "{speeds:?}");
     // Handle work: P' = F_handle,X·u̇ + F_handle,Y·u̇·tan θ' exactly, so the
-    // work per stroke changes only through the y-force term. NOTE (reported to
-    // the lead): the thesis finds work *falls* with longer inboard; here its
-    // sign follows F_handle,Y (the twin pulls with F_Y a fixed share of the
-    // pull, and the work rises slightly). We test the identity instead.
+    // work per stroke changes only through the y-force term: with the
+    // rower's slight inward pull (F_Y < 0) it falls with a longer inboard,
+    // the thesis' "energy balance is not preserved" finding (MODEL.md §7).
     let dt = crew.dt_s();
     for i in 0..2 {
         let k = &crew.rowers[i];
@@ -96,6 +95,7 @@ fn trends_of_inboard_and_foot_stretcher() {
         let predicted: f64 = (0..crew.samples()).map(|j| k.handle_y_n[j] * u_dot[j] * (th_new[j].tan() - k.angle_rad[j].tan()) * dt).sum();
         let actual = longer.rowers[i].work_j - base.rowers[i].work_j;
         eprintln!("rower {}: work change {actual:.4} J, y-force term {predicted:.4} J", i + 1);
+        assert!(actual < 0.0, "handle work must fall with a longer inboard: {actual} J");
         assert!((actual - predicted).abs() < 0.05 * predicted.abs().max(0.05), "{actual} vs {predicted}");
     }
 }
@@ -124,7 +124,7 @@ fn validity_checks_name_rower_parameter_and_limit() {
         (RiggingChange { span_m: -1.3, ..RiggingChange::NONE }, "span", "hull width"),
         (RiggingChange { inboard_m: 2.5, ..RiggingChange::NONE }, "inboard", "shorter than the oar"),
         (RiggingChange { inboard_m: 0.2, ..RiggingChange::NONE }, "overlap", "must not exceed"),
-        (RiggingChange { span_m: -0.8, inboard_m: -0.3, ..RiggingChange::NONE }, "span", "smaller than the inboard"),
+        (RiggingChange { span_m: -1.08, ..RiggingChange::NONE }, "span", "smaller than the inboard"),
         (RiggingChange { foot_stretcher_m: 0.5, ..RiggingChange::NONE }, "foot_stretcher", "behind its own gate"),
         (RiggingChange { inboard_m: f64::NAN, ..RiggingChange::NONE }, "inboard", "finite"),
     ];
@@ -135,7 +135,7 @@ fn validity_checks_name_rower_parameter_and_limit() {
     // Neighbouring rowers' spaces.
     let e = rig
         .evaluate(&[
-            RiggingChange { foot_stretcher_m: -0.1, ..RiggingChange::NONE },
+            RiggingChange { foot_stretcher_m: -0.05, ..RiggingChange::NONE },
             RiggingChange { foot_stretcher_m: 0.1, ..RiggingChange::NONE },
         ])
         .unwrap_err()

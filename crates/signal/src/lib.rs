@@ -8,6 +8,41 @@
 //! masses or oars: that is `rowdyn-dynamics`.
 //!
 //! The specification is `MODEL.md` §1–2 of the rowdyn repository.
+//!
+//! ## Example: from a raw angle and force to an averaged stroke
+//!
+//! ```
+//! use rowdyn_signal::{
+//!     average_strokes, segment_strokes, ChannelSpec, FilterSettings, Recording, StrokeSettings,
+//! };
+//!
+//! // 40 s at 50 Hz of a rower at 30 str/min: angle and a drive-only force.
+//! let fs = 50.0;
+//! let time: Vec<f64> = (0..2000).map(|k| k as f64 / fs).collect();
+//! let phase = |t: f64| 2.0 * std::f64::consts::PI * t / 2.0;
+//! let angle: Vec<f64> = time.iter().map(|&t| -0.9 * phase(t).cos() - 0.1).collect();
+//! let force: Vec<f64> = time.iter().map(|&t| 400.0 * phase(t).sin().max(0.0)).collect();
+//!
+//! let mut recording = Recording::new("example.csv", fs, time);
+//! // Zero-phase 4th-order 5 Hz low-pass, exactly scipy's `filtfilt`.
+//! let filter = FilterSettings::default().lowpass(fs)?;
+//! recording.insert("r1_port_angle", filter.filtfilt(&angle)?)?;
+//! recording.insert("r1_port_gate_fx", filter.filtfilt(&force)?)?;
+//!
+//! // Catches on the angle, strokes checked against the median duration.
+//! let strokes = segment_strokes(recording.channel("r1_port_angle")?, fs, &StrokeSettings::default());
+//! // Catches at 2, 4, … 38 s (the first sample is no local minimum): 18 strokes.
+//! assert_eq!(strokes.detected(), 18);
+//! assert!(strokes.dropped.is_empty());
+//!
+//! // Every kept stroke resampled onto 100 points and averaged.
+//! let specs = [ChannelSpec::single("r1_port_angle"), ChannelSpec::single("r1_port_gate_fx")];
+//! let stroke = average_strokes(&recording, &strokes, &specs, Some(100))?;
+//! assert!((stroke.period_s - 2.0).abs() < 1e-3);
+//! let peak = stroke.mean("r1_port_gate_fx")?.iter().cloned().fold(f64::MIN, f64::max);
+//! assert!((peak - 400.0).abs() < 20.0);
+//! # Ok::<(), rowdyn_signal::SignalError>(())
+//! ```
 
 #![deny(missing_docs)]
 

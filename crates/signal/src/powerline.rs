@@ -336,9 +336,17 @@ impl Layout {
         })?;
 
         // Row 2: seats.
-        let looks_like_data = seat_cells.get(time_column).is_some_and(|c| !c.is_empty())
+        let looks_like_data = seat_cells.get(time_column).is_some_and(|c| parse_f64(c.as_bytes()).is_some())
             || (seat_cells.iter().any(|c| c.contains('.') || c.starts_with('-'))
                 && seat_cells.iter().all(|c| c.is_empty() || parse_f64(c.as_bytes()).is_some()));
+        let time_seat = seat_cells.get(time_column).map_or("", String::as_str);
+        if !looks_like_data && !time_seat.is_empty() {
+            return Err(malformed(
+                2,
+                time_column + 1,
+                format!("the seat row's cell of the time column `{}` must be empty, not `{time_seat}`", names[time_column]),
+            ));
+        }
         if looks_like_data {
             return Err(malformed(
                 2,

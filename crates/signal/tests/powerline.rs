@@ -108,17 +108,17 @@ fn the_shared_pair_export_reads() {
     let r = rowdyn_signal::read_powerline(path, &pair_options()).expect("the shared pair export reads");
     assert!(close(r.sample_rate_hz, 50.0), "{}", r.sample_rate_hz);
     assert!(close(r.time_s[0], 28.1));
-    assert!(close(r.channel("r1_stbd_angle").unwrap()[0], -55.0 * DEG));
-    assert!(close(r.channel("r2_port_angle").unwrap()[0], -54.0 * DEG));
-    assert!(close(r.channel("r1_stbd_gate_fx").unwrap()[0], 5.0 * NEWTONS_PER_KGF));
-    assert!(close(r.channel("r1_foot_fx").unwrap()[0], 15.0 * NEWTONS_PER_KGF));
-    assert!(close(r.channel("r2_port_angle_vel").unwrap()[0], 350.0 * DEG));
-    assert!(close(r.channel("boat_accel").unwrap()[0], -2.0));
-    assert!(close(r.channel("boat_speed").unwrap()[0], 4.1));
+    assert!(close(r.channel("r1_stbd_angle").expect("present")[0], -55.0 * DEG));
+    assert!(close(r.channel("r2_port_angle").expect("present")[0], -54.0 * DEG));
+    assert!(close(r.channel("r1_stbd_gate_fx").expect("present")[0], 5.0 * NEWTONS_PER_KGF));
+    assert!(close(r.channel("r1_foot_fx").expect("present")[0], 15.0 * NEWTONS_PER_KGF));
+    assert!(close(r.channel("r2_port_angle_vel").expect("present")[0], 350.0 * DEG));
+    assert!(close(r.channel("boat_accel").expect("present")[0], -2.0));
+    assert!(close(r.channel("boat_speed").expect("present")[0], 4.1));
     for unused in ["boat_distance", "boat_roll", "boat_pitch", "boat_yaw", "normalized_time"] {
         assert!(r.has(unused), "{unused} is kept");
     }
-    assert!(r.channel("boat_distance").unwrap()[0].is_nan(), "an ignored empty cell is NaN");
+    assert!(r.channel("boat_distance").expect("present")[0].is_nan(), "an ignored empty cell is NaN");
     assert!(r.empty_cells_ignored >= 1);
 }
 
@@ -130,10 +130,10 @@ fn a_tab_export_with_trailing_tabs_and_an_empty_unused_cell_reads() {
     assert_eq!(r.empty_cells_ignored, 1);
     assert!(close(r.sample_rate_hz, 50.0));
     assert!(close(r.time_s[19], 28.1 + 19.0 * 0.02));
-    assert!(close(r.channel("r2_port_gate_fx").unwrap()[2], 8.0 * NEWTONS_PER_KGF));
-    assert!(close(r.channel("r1_stbd_gate_fy").unwrap()[10], 0.0));
-    assert!(close(r.channel("boat_roll").unwrap()[0], 0.1), "unused channels stay unconverted");
-    assert!(r.channel("boat_distance").unwrap()[3].is_nan());
+    assert!(close(r.channel("r2_port_gate_fx").expect("present")[2], 8.0 * NEWTONS_PER_KGF));
+    assert!(close(r.channel("r1_stbd_gate_fy").expect("present")[10], 0.0));
+    assert!(close(r.channel("boat_roll").expect("present")[0], 0.1), "unused channels stay unconverted");
+    assert!(r.channel("boat_distance").expect("present")[3].is_nan());
 }
 
 #[test]
@@ -153,7 +153,7 @@ fn an_empty_cell_in_a_used_channel_is_an_error_or_filled() {
     let options = PowerLineOptions { gaps: GapPolicy::Interpolate, ..pair_options() };
     let r = parse(&text, &options).expect("filled");
     assert_eq!(r.gaps_filled.get("r1_stbd_gate_fx"), Some(&1));
-    assert!(close(r.channel("r1_stbd_gate_fx").unwrap()[5], 10.0 * NEWTONS_PER_KGF));
+    assert!(close(r.channel("r1_stbd_gate_fx").expect("present")[5], 10.0 * NEWTONS_PER_KGF));
 
     let mut long = text;
     for row in 6..12 {
@@ -277,21 +277,21 @@ fn a_comma_sculling_export_maps_p_and_s_to_port_and_stbd() {
     for seat in 1..=2 {
         for (side, offset) in [("port", 0.0), ("stbd", 1.0)] {
             let base = 10.0 * seat as f64 + offset;
-            assert!(close(r.channel(&format!("r{seat}_{side}_angle")).unwrap()[0], (base + 0.5) * DEG));
-            assert!(close(r.channel(&format!("r{seat}_{side}_gate_fx")).unwrap()[0], (base + 0.25) * NEWTONS_PER_KGF));
-            assert!(close(r.channel(&format!("r{seat}_{side}_gate_fy")).unwrap()[0], -base * NEWTONS_PER_KGF));
+            assert!(close(r.channel(&format!("r{seat}_{side}_angle")).expect("present")[0], (base + 0.5) * DEG));
+            assert!(close(r.channel(&format!("r{seat}_{side}_gate_fx")).expect("present")[0], (base + 0.25) * NEWTONS_PER_KGF));
+            assert!(close(r.channel(&format!("r{seat}_{side}_gate_fy")).expect("present")[0], -base * NEWTONS_PER_KGF));
         }
-        assert!(close(r.channel(&format!("r{seat}_seat_pos")).unwrap()[0], (400 + seat) as f64 * 1e-3));
+        assert!(close(r.channel(&format!("r{seat}_seat_pos")).expect("present")[0], (400 + seat) as f64 * 1e-3));
     }
-    assert!(close(r.channel("boat_accel").unwrap()[3], 1.5));
+    assert!(close(r.channel("boat_accel").expect("present")[3], 1.5));
 }
 
 #[test]
 fn a_single_sensor_number_maps_to_seat_1() {
     let text = double_export(6);
-    let seat_row = text.lines().nth(1).unwrap().to_owned();
+    let seat_row = text.lines().nth(1).expect("present").to_owned();
     // Only the first rower's columns, with sensor number 7.
-    let names: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let names: Vec<&str> = text.lines().next().expect("present").split(',').collect();
     let seats: Vec<&str> = seat_row.split(',').collect();
     let keep: Vec<usize> = (0..names.len()).filter(|&k| seats[k] != "2").collect();
     let pick = |line: &str| -> String {
@@ -299,14 +299,14 @@ fn a_single_sensor_number_maps_to_seat_1() {
         keep.iter().map(|&k| if cells[k] == "1" && k > 0 && line == seat_row { "7" } else { cells[k] }).collect::<Vec<_>>().join(",")
     };
     let single: String = text.lines().map(|l| pick(l) + "\n").collect();
-    assert!(single.lines().nth(1).unwrap().contains(",7,"));
+    assert!(single.lines().nth(1).expect("present").contains(",7,"));
     let mut options = double_options();
     options.channels.retain(|c| c.name.starts_with("r1_") || c.name.starts_with("boat"));
     let err = parse(&single, &options).expect_err("seat 7 is not seat 1 without the single-rower remap");
     message(&err, &["r1_port_gate_fx", "r7_port_gate_fx"]);
     options.single_rower = true;
     let r = parse(&single, &options).expect("remapped");
-    assert!(close(r.channel("r1_stbd_angle").unwrap()[0], 11.5 * DEG));
+    assert!(close(r.channel("r1_stbd_angle").expect("present")[0], 11.5 * DEG));
 }
 
 /// A 90-minute eight at 50 Hz: 270 000 rows × 60 columns.

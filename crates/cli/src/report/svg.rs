@@ -1,0 +1,322 @@
+//! A small SVG line-chart writer.
+//!
+//! Hand-written rather than plotters because the report's tests must find
+//! every series by `id`/`class` in the SVG (a silent empty plot fails), and
+//! the figures must scale to a phone screen (`viewBox`, no fixed pixel size)
+//! and print cleanly; plotters' SVG backend offers neither hook. The output
+//! needs no fonts installed and no network.
+
+use std::fmt::Write as _;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Style {
+    /// A solid line.
+    Line,
+    /// A dashed line.
+    Dashed,
+    /// A filled band between `y` (lower) and `upper`.
+    Band,
+}
+
+/// One series of a chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// `id` of the SVG element (unique within the figure).
+    pub id: String,
+    /// Legend text.
+    pub label: String,
+    /// x values.
+    pub x: Vec<f64>,
+    /// y values (the lower edge of a band).
+    pub y: Vec<f64>,
+    /// Upper edge of a band.
+    pub upper: Option<Vec<f64>>,
+    /// Drawing style.
+    pub style: Style,
+    /// Colour index into the palette.
+    pub colour: usize,
+}
+
+impl Series {
+    /// A solid line.
+    pub fn line(id: &str, label: &str, x: Vec<f64>, y: Vec<f64>, colour: usize) -> Series {
+        Series { id: id.to_owned(), label: label.to_owned(), x, y, upper: None, style: Style::Line, colour }
+    }
+
+    /// A dashed line.
+    pub fn dashed(id: &str, label: &str, x: Vec<f64>, y: Vec<f64>, colour: usize) -> Series {
+        Series { style: Style::Dashed, ..Series::line(id, label, x, y, colour) }
+    }
+
+    /// A band between `lower` and `upper`.
+    pub fn band(id: &str, label: &str, x: Vec<f64>, lower: Vec<f64>, upper: Vec<f64>, colour: usize) -> Series {
+        Series { upper: Some(upper), style: Style::Band, ..Series::line(id, label, x, lower, colour) }
+    }
+}
+
+/// A shaded x-range, e.g. the drive phase.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Span {
+    /// Class of the element (`drive`, `recovery`).
+    pub class: String,
+    /// Label drawn at the top.
+    pub label: String,
+    /// Start and end on the x axis.
+    pub from: f64,
+    /// End on the x axis.
+    pub to: f64,
+}
+
+/// A line chart.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Chart {
+    /// `id` of the `<svg>` element.
+    pub id: String,
+    /// Title.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Series, drawn in order (bands first is up to the caller).
+    pub series: Vec<Series>,
+    /// Shaded ranges.
+    pub spans: Vec<Span>,
+}
+
+/// Colour-blind-safe palette (Okabe–Ito).
+const PALETTE: [&str; 8] = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442"];
+
+const WIDTH: f64 = 720.0;
+const HEIGHT: f64 = 420.0;
+const LEFT: f64 = 72.0;
+const RIGHT: f64 = 20.0;
+const TOP: f64 = 44.0;
+const BOTTOM: f64 = 58.0;
+
+/// "Nice" tick values covering `[lo, hi]`.
+pub fn ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
+    if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
+        return vec![lo];
+    }
+    let raw = (hi - lo) / target.max(1) as f64;
+    let magnitude = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0].iter().map(|m| m * magnitude).find(|s| *s >= raw).unwrap_or(10.0 * magnitude);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn format_tick(v: f64, step: f64) -> String {
+    let decimals = if step >= 1.0 { 0 } else { (-step.log10().floor()) as usize + usize::from(step * 10f64.powi((-step.log10().floor()) as i32) % 1.0 > 1e-9) };
+    let text = format!("{v:.decimals$}");
+    if text == "-0" {
+        "0".to_owned()
+    } else {
+        text
+    }
+}
+
+impl Chart {
+    fn bounds(&self) -> (f64, f64, f64, f64) {
+        let mut x = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut y = (f64::INFINITY, f64::NEG_INFINITY);
+        for s in &self.series {
+            for v in &s.x {
+                if v.is_finite() {
+                    x = (x.0.min(*v), x.1.max(*v));
+                }
+            }
+            for v in s.y.iter().chain(s.upper.iter().flatten()) {
+                if v.is_finite() {
+                    y = (y.0.min(*v), y.1.max(*v));
+                }
+            }
+        }
+        if !x.0.is_finite() {
+            x = (0.0, 1.0);
+        }
+        if !y.0.is_finite() {
+            y = (0.0, 1.0);
+        }
+        if x.1 <= x.0 {
+            x.1 = x.0 + 1.0;
+        }
+        if y.1 <= y.0 {
+            y = (y.0 - 1.0, y.1 + 1.0);
+        }
+        let pad = 0.05 * (y.1 - y.0);
+        (x.0, x.1, y.0 - pad, y.1 + pad)
+    }
+
+    /// The chart as a standalone SVG document.
+    pub fn to_svg(&self) -> String {
+        let (x0, x1, y0, y1) = self.bounds();
+        let pw = WIDTH - LEFT - RIGHT;
+        let ph = HEIGHT - TOP - BOTTOM;
+        let sx = |x: f64| LEFT + (x - x0) / (x1 - x0) * pw;
+        let sy = |y: f64| TOP + (1.0 - (y - y0) / (y1 - y0)) * ph;
+        let mut out = String::with_capacity(16 * 1024);
+        let _ = write!(
+            out,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" id="{}" class="figure" viewBox="0 0 {WIDTH} {HEIGHT}" width="100%" role="img" aria-label="{}" font-family="Helvetica, Arial, sans-serif" font-size="13">"#,
+            escape(&self.id),
+            escape(&self.title)
+        );
+        let _ = write!(out, r#"<rect width="{WIDTH}" height="{HEIGHT}" fill="white"/>"#);
+        let _ = write!(out, r#"<text class="title" x="{}" y="24" text-anchor="middle" font-size="16" font-weight="bold">{}</text>"#, WIDTH / 2.0, escape(&self.title));
+        for span in &self.spans {
+            let (a, b) = (sx(span.from.max(x0)), sx(span.to.min(x1)));
+            if b > a {
+                let fill = if span.class == "drive" { "#0072B2" } else { "#999999" };
+                let _ = write!(
+                    out,
+                    r#"<g class="span {}"><rect x="{a:.1}" y="{TOP}" width="{:.1}" height="{ph}" fill="{fill}" fill-opacity="0.08"/><text x="{:.1}" y="{}" text-anchor="middle" fill="#555" font-size="11">{}</text></g>"#,
+                    escape(&span.class),
+                    b - a,
+                    (a + b) / 2.0,
+                    TOP + 14.0,
+                    escape(&span.label)
+                );
+            }
+        }
+        // Grid and axes.
+        let xt = ticks(x0, x1, 8);
+        let yt = ticks(y0, y1, 6);
+        let xstep = if xt.len() > 1 { xt[1] - xt[0] } else { 1.0 };
+        let ystep = if yt.len() > 1 { yt[1] - yt[0] } else { 1.0 };
+        out.push_str(r#"<g class="grid" stroke="#e0e0e0" stroke-width="1">"#);
+        for t in &xt {
+            let _ = write!(out, r#"<line x1="{0:.1}" y1="{TOP}" x2="{0:.1}" y2="{1}"/>"#, sx(*t), TOP + ph);
+        }
+        for t in &yt {
+            let _ = write!(out, r#"<line x1="{LEFT}" y1="{0:.1}" x2="{1}" y2="{0:.1}"/>"#, sy(*t), LEFT + pw);
+        }
+        out.push_str("</g>");
+        if y0 < 0.0 && y1 > 0.0 {
+            let _ = write!(out, r##"<line class="zero" x1="{LEFT}" y1="{0:.1}" x2="{1}" y2="{0:.1}" stroke="#888" stroke-width="1"/>"##, sy(0.0), LEFT + pw);
+        }
+        let _ = write!(out, r##"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="#333"/>"##);
+        out.push_str(r#"<g class="ticks" fill="#333" font-size="12">"#);
+        for t in &xt {
+            let _ = write!(out, r#"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"#, sx(*t), TOP + ph + 18.0, format_tick(*t, xstep));
+        }
+        for t in &yt {
+            let _ = write!(out, r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#, LEFT - 6.0, sy(*t) + 4.0, format_tick(*t, ystep));
+        }
+        out.push_str("</g>");
+        let _ = write!(out, r#"<text class="x-label" x="{}" y="{}" text-anchor="middle">{}</text>"#, LEFT + pw / 2.0, HEIGHT - 14.0, escape(&self.x_label));
+        let _ = write!(
+            out,
+            r#"<text class="y-label" transform="translate(16 {}) rotate(-90)" text-anchor="middle">{}</text>"#,
+            TOP + ph / 2.0,
+            escape(&self.y_label)
+        );
+        // Series, clipped to the plot area.
+        let clip = format!("{}-clip", escape(&self.id));
+        let _ = write!(out, r#"<clipPath id="{clip}"><rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}"/></clipPath><g clip-path="url(#{clip})">"#);
+        for s in &self.series {
+            let colour = PALETTE[s.colour % PALETTE.len()];
+            let points: Vec<(f64, f64)> = s.x.iter().zip(&s.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (sx(*x), sy(*y))).collect();
+            match (s.style, &s.upper) {
+                (Style::Band, Some(upper)) => {
+                    let top: Vec<(f64, f64)> = s.x.iter().zip(upper).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (sx(*x), sy(*y))).collect();
+                    let mut d = String::new();
+                    for (k, (x, y)) in points.iter().enumerate() {
+                        let _ = write!(d, "{}{x:.1},{y:.1}", if k == 0 { "M" } else { "L" });
+                    }
+                    for (x, y) in top.iter().rev() {
+                        let _ = write!(d, "L{x:.1},{y:.1}");
+                    }
+                    d.push('Z');
+                    let _ = write!(out, r#"<path id="{}" class="series band" d="{d}" fill="{colour}" fill-opacity="0.18" stroke="none"/>"#, escape(&s.id));
+                }
+                _ => {
+                    let mut d = String::new();
+                    for (k, (x, y)) in points.iter().enumerate() {
+                        let _ = write!(d, "{}{x:.1},{y:.1}", if k == 0 { "M" } else { "L" });
+                    }
+                    let dash = if s.style == Style::Dashed { r#" stroke-dasharray="6 4""# } else { "" };
+                    let _ = write!(
+                        out,
+                        r#"<path id="{}" class="series line" d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash} data-points="{}"/>"#,
+                        escape(&s.id),
+                        points.len()
+                    );
+                }
+            }
+        }
+        out.push_str("</g>");
+        // Legend, top-right inside the plot.
+        let labelled: Vec<&Series> = self.series.iter().filter(|s| !s.label.is_empty()).collect();
+        if !labelled.is_empty() {
+            let lw = 12.0 + 7.2 * labelled.iter().map(|s| s.label.chars().count()).max().unwrap_or(0) as f64 + 30.0;
+            let lx = LEFT + pw - lw - 6.0;
+            let _ = write!(
+                out,
+                r##"<g class="legend"><rect x="{lx:.1}" y="{}" width="{lw:.1}" height="{}" fill="white" fill-opacity="0.85" stroke="#ccc"/>"##,
+                TOP + 6.0,
+                8.0 + 18.0 * labelled.len() as f64
+            );
+            for (k, s) in labelled.iter().enumerate() {
+                let y = TOP + 20.0 + 18.0 * k as f64;
+                let colour = PALETTE[s.colour % PALETTE.len()];
+                let (opacity, dash) = match s.style {
+                    Style::Band => ("0.4", ""),
+                    Style::Dashed => ("1", r#" stroke-dasharray="6 4""#),
+                    Style::Line => ("1", ""),
+                };
+                let _ = write!(
+                    out,
+                    r#"<line x1="{:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="{}" stroke-opacity="{opacity}"{dash}/><text x="{:.1}" y="{:.1}">{}</text>"#,
+                    lx + 8.0,
+                    lx + 32.0,
+                    if s.style == Style::Band { 8 } else { 2 },
+                    lx + 38.0,
+                    y + 4.0,
+                    escape(&s.label)
+                );
+            }
+            out.push_str("</g>");
+        }
+        out.push_str("</svg>\n");
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_numbers_inside_the_range() {
+        assert_eq!(ticks(0.0, 10.0, 5), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
+        let t = ticks(-3.2, 4.1, 6);
+        assert!(t.iter().all(|v| (-3.2..=4.1).contains(v)));
+        assert!(t.contains(&0.0));
+    }
+
+    #[test]
+    fn every_series_is_in_the_svg_with_its_points() {
+        let chart = Chart {
+            id: "test".to_owned(),
+            title: "a < b".to_owned(),
+            x_label: "time (s)".to_owned(),
+            y_label: "force (N)".to_owned(),
+            series: vec![
+                Series::band("sd", "±1 SD", vec![0.0, 1.0, 2.0], vec![0.0, 1.0, 0.0], vec![1.0, 2.0, 1.0], 0),
+                Series::line("mean", "mean", vec![0.0, 1.0, 2.0], vec![0.5, 1.5, 0.5], 0),
+            ],
+            spans: vec![Span { class: "drive".to_owned(), label: "drive".to_owned(), from: 0.0, to: 1.0 }],
+        };
+        let svg = chart.to_svg();
+        assert!(svg.contains(r#"id="sd" class="series band""#));
+        assert!(svg.contains(r#"id="mean" class="series line""#) && svg.contains(r#"data-points="3""#));
+        assert!(svg.contains("a &lt; b") && svg.contains("class=\"span drive\""));
+    }
+}
