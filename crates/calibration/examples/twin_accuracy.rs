@@ -1,6 +1,6 @@
 //! Accuracy of the foot-force calibration on synthetic twins over many noise
 //! seeds (development aid for the report):
-//! `cargo run --release -p rowdyn-calibration --example twin_accuracy [seeds]`.
+//! `cargo run --release -p rowdyn-calibration --example twin_accuracy [seeds] [balanced]`.
 
 use std::path::PathBuf;
 
@@ -46,9 +46,9 @@ fn summary(label: &str, e: &mut [(f64, f64)]) {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seeds: u64 = std::env::args().nth(1).map(|s| s.parse()).transpose()?.unwrap_or(10);
-    let velocity = std::env::args().nth(2).map(|s| s.parse::<f64>()).transpose()?;
-    let settings = CalibrationSettings { velocity_weight_s: velocity, ..CalibrationSettings::default() };
-    println!("velocity weight {velocity:?}");
+    let balanced = std::env::args().nth(2).as_deref() == Some("balanced");
+    let settings = if balanced { CalibrationSettings::balanced() } else { CalibrationSettings::default() };
+    println!("settings: {}", if balanced { "CalibrationSettings::balanced()" } else { "thesis objective (default)" });
     for name in ["m1x_30", "lw2x_32", "m2-_36", "w4x_34"] {
         for (variant, objective) in
             [(Variant::Measured, Objective::Thesis), (Variant::Modelled, Objective::Thesis), (Variant::Measured, Objective::LeastSquares)]

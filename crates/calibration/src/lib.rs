@@ -61,5 +61,6 @@ pub use foot::{calibrate, calibrate_joint, check_same_rowers, BootstrapSummary, 
 pub use params::{
     fit_parameters, model_with_constants, FittedParameter, FootForces, ParameterBounds, ParameterFit, ParameterFitSettings, PARAMETER_NAMES,
 };
+pub use rowdyn_dynamics::{FootCorrection, Variant};
 pub use settings::{Bounds, CalibrationSettings, Interval, Objective, SolverSettings, Weights};
 pub use solve::{bounded_least_squares, objective_value, solve, Solution, SolverReport};

@@ -130,11 +130,14 @@ pub struct ParameterFit {
 }
 
 /// `model` with other constants: masses, boat speed and drag recomputed,
-/// the oar mechanics (which do not depend on them) kept.
+/// the oar mechanics (which do not depend on them) kept. The boat speed is
+/// shifted by the change of `v_avg` (`v_b = v_meas + v_avg`, (4.6)), so it
+/// keeps however the model centred `v_meas`.
 pub fn model_with_constants(model: &CrewModel, constants: &ModelConstants) -> CrewModel {
     let mut out = model.clone();
     out.masses = Masses::new(&out.crew, constants);
-    out.boat_speed_mps = out.stroke.boat_velocity.iter().map(|v| v + constants.v_avg).collect();
+    let shift = constants.v_avg - model.constants.v_avg;
+    out.boat_speed_mps = model.boat_speed_mps.iter().map(|v| v + shift).collect();
     out.drag_n = out.boat_speed_mps.iter().map(|v| constants.drag_c1 * v * v.abs()).collect();
     out.constants = constants.clone();
     out
@@ -272,7 +275,18 @@ pub fn fit_parameters(model: &CrewModel, settings: &ParameterFitSettings) -> Res
             converged = true;
             break;
         }
-        let trial: Vec<f64> = x.iter().zip(&delta).map(|(a, d)| (a + d).clamp(0.0, 1.0)).collect();
+        // Within 1e-7 of a bound (in units of its width) counts as on it: the
+        // interior-point step stops just short of an active bound.
+        let snap = |v: f64| {
+            if v < 1e-7 {
+                0.0
+            } else if v > 1.0 - 1e-7 {
+                1.0
+            } else {
+                v
+            }
+        };
+        let trial: Vec<f64> = x.iter().zip(&delta).map(|(a, d)| snap((a + d).clamp(0.0, 1.0))).collect();
         let (r_trial, c_trial) = problem.residual(&trial)?;
         let f_trial = squared(&r_trial);
         let ratio = (f - f_trial) / predicted;

@@ -19,6 +19,9 @@ pub struct AnalyzeArgs {
     /// Write the result as JSON to FILE (`-` = stdout) instead of a summary.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
+    /// Write the figures (SVG) into DIR.
+    #[arg(long, value_name = "DIR")]
+    plots: Option<PathBuf>,
     /// Split the whole recording (ignoring `window_s`) into steady-pace
     /// segments and analyse each; the top-level result is the longest one.
     #[arg(long)]
@@ -85,6 +88,11 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
     let settings = ProcessSettings::default();
     let model = CrewModel::from_session(&session, &settings)?;
     let analysis = Analysis::run(&model, &options);
+    if let Some(dir) = &args.plots {
+        let figures = crate::report::figures::session_figures(&model, &analysis, None);
+        let written = crate::report::figures::write_figures(&figures, dir)?;
+        eprintln!("wrote {} figures into {}", written.len(), dir.display());
+    }
     match &args.json {
         Some(target) => write_json(&analysis, target),
         None => {

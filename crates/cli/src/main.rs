@@ -7,6 +7,8 @@ use clap::{Parser, Subcommand};
 
 mod analyze;
 mod output;
+mod report;
+mod sweep;
 mod synth;
 
 /// Forward dynamic model of a rowing crew: analyse a recording, calibrate the
@@ -22,6 +24,10 @@ struct Cli {
 enum Command {
     /// Cut, average and model a session; compare every method with the measured boat.
     Analyze(analyze::AnalyzeArgs),
+    /// Evaluate a grid of rigging changes; stream the table to CSV.
+    Sweep(sweep::SweepArgs),
+    /// Write an HTML report with figures (one self-contained folder).
+    Report(report::command::ReportArgs),
     /// Simulate a synthetic twin crew and write it as a session (+ truth.json).
     Synth {
         /// The twin crew file (RON).
@@ -36,6 +42,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Analyze(args) => analyze::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
+        Command::Report(args) => report::command::run(&args),
         Command::Synth { crew, out } => synth::run(&crew, &out),
     };
     match result {

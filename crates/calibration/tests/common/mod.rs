@@ -51,3 +51,35 @@ pub fn errors(p: &[f64], truth: &Truth) -> (f64, f64) {
     let o = p.iter().zip(&t).skip(1).step_by(2).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     (g, o)
 }
+
+/// The crew's total corrected foot force summed over every rower's drive
+/// (catch to her own finish) under `p`, in N·samples: the quantity the boat
+/// acceleration pins even when the split between rowers is poorly determined.
+pub fn crew_drive_force(model: &CrewModel, p: &[f64]) -> f64 {
+    model
+        .rowers
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let finish = r.angle_rad.iter().enumerate().fold((0, f64::NEG_INFINITY), |b, (k, a)| if *a > b.1 { (k, *a) } else { b }).0;
+            let foot = r.foot_n.as_deref().expect("foot force");
+            foot[..=finish].iter().map(|f| p[2 * i] * f + p[2 * i + 1]).sum::<f64>()
+        })
+        .sum()
+}
+
+/// One line per rower: truth, estimate and error.
+pub fn table(label: &str, p: &[f64], truth: &Truth) -> String {
+    let mut out = format!("{label}:");
+    for (i, (g, o)) in truth.foot_gain.iter().zip(&truth.foot_offset_n).enumerate() {
+        out.push_str(&format!(
+            "\n    seat {}: gain {:.4} (true {g:.4}, error {:+.4}), offset {:7.2} N (true {o:6.1}, error {:+6.2} N)",
+            i + 1,
+            p[2 * i],
+            p[2 * i] - g,
+            p[2 * i + 1],
+            p[2 * i + 1] - o
+        ));
+    }
+    out
+}

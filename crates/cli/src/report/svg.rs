@@ -113,7 +113,11 @@ fn escape(text: &str) -> String {
 }
 
 fn format_tick(v: f64, step: f64) -> String {
-    let decimals = if step >= 1.0 { 0 } else { (-step.log10().floor()) as usize + usize::from(step * 10f64.powi((-step.log10().floor()) as i32) % 1.0 > 1e-9) };
+    let decimals = if step >= 1.0 {
+        0
+    } else {
+        (-step.log10().floor()) as usize + usize::from(step * 10f64.powi((-step.log10().floor()) as i32) % 1.0 > 1e-9)
+    };
     let text = format!("{v:.decimals$}");
     if text == "-0" {
         "0".to_owned()
@@ -164,23 +168,28 @@ impl Chart {
         let mut out = String::with_capacity(16 * 1024);
         let _ = write!(
             out,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" id="{}" class="figure" viewBox="0 0 {WIDTH} {HEIGHT}" width="100%" role="img" aria-label="{}" font-family="Helvetica, Arial, sans-serif" font-size="13">"#,
+            r##"<svg xmlns="http://www.w3.org/2000/svg" id="{}" class="figure" viewBox="0 0 {WIDTH} {HEIGHT}" width="100%" role="img" aria-label="{}" font-family="Helvetica, Arial, sans-serif" font-size="13">"##,
             escape(&self.id),
             escape(&self.title)
         );
-        let _ = write!(out, r#"<rect width="{WIDTH}" height="{HEIGHT}" fill="white"/>"#);
-        let _ = write!(out, r#"<text class="title" x="{}" y="24" text-anchor="middle" font-size="16" font-weight="bold">{}</text>"#, WIDTH / 2.0, escape(&self.title));
+        let _ = write!(out, r##"<rect width="{WIDTH}" height="{HEIGHT}" fill="white"/>"##);
+        let _ = write!(
+            out,
+            r##"<text class="title" x="{}" y="24" text-anchor="middle" font-size="16" font-weight="bold">{}</text>"##,
+            WIDTH / 2.0,
+            escape(&self.title)
+        );
         for span in &self.spans {
             let (a, b) = (sx(span.from.max(x0)), sx(span.to.min(x1)));
             if b > a {
                 let fill = if span.class == "drive" { "#0072B2" } else { "#999999" };
                 let _ = write!(
                     out,
-                    r#"<g class="span {}"><rect x="{a:.1}" y="{TOP}" width="{:.1}" height="{ph}" fill="{fill}" fill-opacity="0.08"/><text x="{:.1}" y="{}" text-anchor="middle" fill="#555" font-size="11">{}</text></g>"#,
+                    r##"<g class="span {}"><rect x="{a:.1}" y="{TOP}" width="{:.1}" height="{ph}" fill="{fill}" fill-opacity="0.08"/><text x="{:.1}" y="{}" text-anchor="middle" fill="#555" font-size="11">{}</text></g>"##,
                     escape(&span.class),
                     b - a,
                     (a + b) / 2.0,
-                    TOP + 14.0,
+                    TOP + ph - 8.0,
                     escape(&span.label)
                 );
             }
@@ -190,42 +199,60 @@ impl Chart {
         let yt = ticks(y0, y1, 6);
         let xstep = if xt.len() > 1 { xt[1] - xt[0] } else { 1.0 };
         let ystep = if yt.len() > 1 { yt[1] - yt[0] } else { 1.0 };
-        out.push_str(r#"<g class="grid" stroke="#e0e0e0" stroke-width="1">"#);
+        out.push_str(r##"<g class="grid" stroke="#e0e0e0" stroke-width="1">"##);
         for t in &xt {
-            let _ = write!(out, r#"<line x1="{0:.1}" y1="{TOP}" x2="{0:.1}" y2="{1}"/>"#, sx(*t), TOP + ph);
+            let _ = write!(out, r##"<line x1="{0:.1}" y1="{TOP}" x2="{0:.1}" y2="{1}"/>"##, sx(*t), TOP + ph);
         }
         for t in &yt {
-            let _ = write!(out, r#"<line x1="{LEFT}" y1="{0:.1}" x2="{1}" y2="{0:.1}"/>"#, sy(*t), LEFT + pw);
+            let _ = write!(out, r##"<line x1="{LEFT}" y1="{0:.1}" x2="{1}" y2="{0:.1}"/>"##, sy(*t), LEFT + pw);
         }
         out.push_str("</g>");
         if y0 < 0.0 && y1 > 0.0 {
-            let _ = write!(out, r##"<line class="zero" x1="{LEFT}" y1="{0:.1}" x2="{1}" y2="{0:.1}" stroke="#888" stroke-width="1"/>"##, sy(0.0), LEFT + pw);
+            let _ = write!(
+                out,
+                r##"<line class="zero" x1="{LEFT}" y1="{0:.1}" x2="{1}" y2="{0:.1}" stroke="#888" stroke-width="1"/>"##,
+                sy(0.0),
+                LEFT + pw
+            );
         }
         let _ = write!(out, r##"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="#333"/>"##);
-        out.push_str(r#"<g class="ticks" fill="#333" font-size="12">"#);
+        out.push_str(r##"<g class="ticks" fill="#333" font-size="12">"##);
         for t in &xt {
-            let _ = write!(out, r#"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"#, sx(*t), TOP + ph + 18.0, format_tick(*t, xstep));
+            let _ =
+                write!(out, r##"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"##, sx(*t), TOP + ph + 18.0, format_tick(*t, xstep));
         }
         for t in &yt {
-            let _ = write!(out, r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#, LEFT - 6.0, sy(*t) + 4.0, format_tick(*t, ystep));
+            let _ =
+                write!(out, r##"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"##, LEFT - 6.0, sy(*t) + 4.0, format_tick(*t, ystep));
         }
         out.push_str("</g>");
-        let _ = write!(out, r#"<text class="x-label" x="{}" y="{}" text-anchor="middle">{}</text>"#, LEFT + pw / 2.0, HEIGHT - 14.0, escape(&self.x_label));
         let _ = write!(
             out,
-            r#"<text class="y-label" transform="translate(16 {}) rotate(-90)" text-anchor="middle">{}</text>"#,
+            r##"<text class="x-label" x="{}" y="{}" text-anchor="middle">{}</text>"##,
+            LEFT + pw / 2.0,
+            HEIGHT - 14.0,
+            escape(&self.x_label)
+        );
+        let _ = write!(
+            out,
+            r##"<text class="y-label" transform="translate(16 {}) rotate(-90)" text-anchor="middle">{}</text>"##,
             TOP + ph / 2.0,
             escape(&self.y_label)
         );
         // Series, clipped to the plot area.
         let clip = format!("{}-clip", escape(&self.id));
-        let _ = write!(out, r#"<clipPath id="{clip}"><rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}"/></clipPath><g clip-path="url(#{clip})">"#);
+        let _ = write!(
+            out,
+            r##"<clipPath id="{clip}"><rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}"/></clipPath><g clip-path="url(#{clip})">"##
+        );
         for s in &self.series {
             let colour = PALETTE[s.colour % PALETTE.len()];
-            let points: Vec<(f64, f64)> = s.x.iter().zip(&s.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (sx(*x), sy(*y))).collect();
+            let points: Vec<(f64, f64)> =
+                s.x.iter().zip(&s.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (sx(*x), sy(*y))).collect();
             match (s.style, &s.upper) {
                 (Style::Band, Some(upper)) => {
-                    let top: Vec<(f64, f64)> = s.x.iter().zip(upper).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (sx(*x), sy(*y))).collect();
+                    let top: Vec<(f64, f64)> =
+                        s.x.iter().zip(upper).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (sx(*x), sy(*y))).collect();
                     let mut d = String::new();
                     for (k, (x, y)) in points.iter().enumerate() {
                         let _ = write!(d, "{}{x:.1},{y:.1}", if k == 0 { "M" } else { "L" });
@@ -234,17 +261,21 @@ impl Chart {
                         let _ = write!(d, "L{x:.1},{y:.1}");
                     }
                     d.push('Z');
-                    let _ = write!(out, r#"<path id="{}" class="series band" d="{d}" fill="{colour}" fill-opacity="0.18" stroke="none"/>"#, escape(&s.id));
+                    let _ = write!(
+                        out,
+                        r##"<path id="{}" class="series band" d="{d}" fill="{colour}" fill-opacity="0.18" stroke="none"/>"##,
+                        escape(&s.id)
+                    );
                 }
                 _ => {
                     let mut d = String::new();
                     for (k, (x, y)) in points.iter().enumerate() {
                         let _ = write!(d, "{}{x:.1},{y:.1}", if k == 0 { "M" } else { "L" });
                     }
-                    let dash = if s.style == Style::Dashed { r#" stroke-dasharray="6 4""# } else { "" };
+                    let dash = if s.style == Style::Dashed { r##" stroke-dasharray="6 4""## } else { "" };
                     let _ = write!(
                         out,
-                        r#"<path id="{}" class="series line" d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash} data-points="{}"/>"#,
+                        r##"<path id="{}" class="series line" d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash} data-points="{}"/>"##,
                         escape(&s.id),
                         points.len()
                     );
@@ -268,12 +299,12 @@ impl Chart {
                 let colour = PALETTE[s.colour % PALETTE.len()];
                 let (opacity, dash) = match s.style {
                     Style::Band => ("0.4", ""),
-                    Style::Dashed => ("1", r#" stroke-dasharray="6 4""#),
+                    Style::Dashed => ("1", r##" stroke-dasharray="6 4""##),
                     Style::Line => ("1", ""),
                 };
                 let _ = write!(
                     out,
-                    r#"<line x1="{:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="{}" stroke-opacity="{opacity}"{dash}/><text x="{:.1}" y="{:.1}">{}</text>"#,
+                    r##"<line x1="{:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="{}" stroke-opacity="{opacity}"{dash}/><text x="{:.1}" y="{:.1}">{}</text>"##,
                     lx + 8.0,
                     lx + 32.0,
                     if s.style == Style::Band { 8 } else { 2 },
@@ -315,8 +346,186 @@ mod tests {
             spans: vec![Span { class: "drive".to_owned(), label: "drive".to_owned(), from: 0.0, to: 1.0 }],
         };
         let svg = chart.to_svg();
-        assert!(svg.contains(r#"id="sd" class="series band""#));
-        assert!(svg.contains(r#"id="mean" class="series line""#) && svg.contains(r#"data-points="3""#));
+        assert!(svg.contains(r##"id="sd" class="series band""##));
+        assert!(svg.contains(r##"id="mean" class="series line""##) && svg.contains(r##"data-points="3""##));
         assert!(svg.contains("a &lt; b") && svg.contains("class=\"span drive\""));
+    }
+}
+
+/// A heat map over two axes: `values[row][column]`, `None` for an infeasible cell.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HeatMap {
+    /// `id` of the `<svg>`.
+    pub id: String,
+    /// Title.
+    pub title: String,
+    /// x-axis label.
+    pub x_label: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// Column values (x).
+    pub x: Vec<f64>,
+    /// Row values (y).
+    pub y: Vec<f64>,
+    /// Cell values by row then column.
+    pub values: Vec<Vec<Option<f64>>>,
+    /// Unit of the values, for the colour bar.
+    pub unit: String,
+    /// Decimals of the cell labels.
+    pub decimals: usize,
+}
+
+/// A perceptually ordered colour ramp (viridis, 5 stops, linear in between).
+fn ramp(t: f64) -> String {
+    const STOPS: [(f64, f64, f64); 5] =
+        [(68.0, 1.0, 84.0), (59.0, 82.0, 139.0), (33.0, 145.0, 140.0), (94.0, 201.0, 98.0), (253.0, 231.0, 37.0)];
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let x = t * (STOPS.len() - 1) as f64;
+    let k = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - k as f64;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let mix = |p: f64, q: f64| (p + (q - p) * f).round() as u8;
+    format!("#{:02x}{:02x}{:02x}", mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+impl HeatMap {
+    /// The heat map as a standalone SVG document.
+    pub fn to_svg(&self) -> String {
+        let (nx, ny) = (self.x.len().max(1), self.y.len().max(1));
+        let pw = WIDTH - LEFT - RIGHT - 90.0;
+        let ph = HEIGHT - TOP - BOTTOM;
+        let (cw, ch) = (pw / nx as f64, ph / ny as f64);
+        let finite: Vec<f64> = self.values.iter().flatten().flatten().copied().filter(|v| v.is_finite()).collect();
+        let lo = finite.iter().cloned().fold(f64::INFINITY, f64::min);
+        let hi = finite.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let span = if hi > lo { hi - lo } else { 1.0 };
+        let mut out = String::with_capacity(32 * 1024);
+        let _ = write!(
+            out,
+            r##"<svg xmlns="http://www.w3.org/2000/svg" id="{}" class="figure heatmap" viewBox="0 0 {WIDTH} {HEIGHT}" width="100%" role="img" aria-label="{}" font-family="Helvetica, Arial, sans-serif" font-size="12"><rect width="{WIDTH}" height="{HEIGHT}" fill="white"/>"##,
+            escape(&self.id),
+            escape(&self.title)
+        );
+        let _ = write!(
+            out,
+            r##"<text class="title" x="{}" y="24" text-anchor="middle" font-size="16" font-weight="bold">{}</text>"##,
+            WIDTH / 2.0,
+            escape(&self.title)
+        );
+        let labels = nx * ny <= 150;
+        for (r, row) in self.values.iter().enumerate() {
+            for (c, value) in row.iter().enumerate() {
+                let x = LEFT + c as f64 * cw;
+                // Row 0 at the bottom, as on a y axis.
+                let y = TOP + (ny - 1 - r) as f64 * ch;
+                match value {
+                    Some(v) => {
+                        let t = (v - lo) / span;
+                        let _ = write!(
+                            out,
+                            r##"<rect class="cell" x="{x:.1}" y="{y:.1}" width="{:.1}" height="{:.1}" fill="{}" data-value="{v}"/>"##,
+                            cw + 0.3,
+                            ch + 0.3,
+                            ramp(t)
+                        );
+                        if labels {
+                            let ink = if t > 0.6 { "#000" } else { "#fff" };
+                            let _ = write!(
+                                out,
+                                r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" fill="{ink}" font-size="11">{v:.*}</text>"##,
+                                x + cw / 2.0,
+                                y + ch / 2.0 + 4.0,
+                                self.decimals
+                            );
+                        }
+                    }
+                    None => {
+                        let _ = write!(
+                            out,
+                            r##"<rect class="cell infeasible" x="{x:.1}" y="{y:.1}" width="{:.1}" height="{:.1}" fill="#ddd" stroke="#fff"/>"##,
+                            cw + 0.3,
+                            ch + 0.3
+                        );
+                        if labels {
+                            let _ = write!(
+                                out,
+                                r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" fill="#777" font-size="11">✕</text>"##,
+                                x + cw / 2.0,
+                                y + ch / 2.0 + 4.0
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        let _ = write!(out, r##"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="#333"/>"##);
+        let every = |n: usize| (n / 9).max(1);
+        for (c, v) in self.x.iter().enumerate().filter(|(c, _)| c % every(nx) == 0) {
+            let _ = write!(
+                out,
+                r##"<text x="{:.1}" y="{}" text-anchor="middle">{:+.1}</text>"##,
+                LEFT + (c as f64 + 0.5) * cw,
+                TOP + ph + 16.0,
+                v * 100.0
+            );
+        }
+        for (r, v) in self.y.iter().enumerate().filter(|(r, _)| r % every(ny) == 0) {
+            let _ = write!(
+                out,
+                r##"<text x="{}" y="{:.1}" text-anchor="end">{:+.1}</text>"##,
+                LEFT - 6.0,
+                TOP + (ny - 1 - r) as f64 * ch + ch / 2.0 + 4.0,
+                v * 100.0
+            );
+        }
+        let _ = write!(
+            out,
+            r##"<text class="x-label" x="{}" y="{}" text-anchor="middle" font-size="13">{}</text>"##,
+            LEFT + pw / 2.0,
+            HEIGHT - 14.0,
+            escape(&self.x_label)
+        );
+        let _ = write!(
+            out,
+            r##"<text class="y-label" transform="translate(16 {}) rotate(-90)" text-anchor="middle" font-size="13">{}</text>"##,
+            TOP + ph / 2.0,
+            escape(&self.y_label)
+        );
+        // Colour bar.
+        let bx = LEFT + pw + 24.0;
+        out.push_str(r##"<g class="colourbar">"##);
+        for k in 0..50 {
+            let t = k as f64 / 49.0;
+            let _ = write!(
+                out,
+                r##"<rect x="{bx}" y="{:.1}" width="18" height="{:.1}" fill="{}"/>"##,
+                TOP + (1.0 - t) * (ph - ph / 50.0),
+                ph / 50.0 + 0.5,
+                ramp(t)
+            );
+        }
+        if lo.is_finite() {
+            let _ = write!(
+                out,
+                r##"<text x="{}" y="{}" font-size="11">{hi:.*}</text><text x="{}" y="{}" font-size="11">{lo:.*}</text>"##,
+                bx + 22.0,
+                TOP + 10.0,
+                self.decimals,
+                bx + 22.0,
+                TOP + ph,
+                self.decimals
+            );
+        }
+        let _ = write!(
+            out,
+            r##"<text x="{}" y="{}" font-size="11" text-anchor="middle" transform="rotate(90 {} {})">{}</text>"##,
+            bx + 70.0,
+            TOP + ph / 2.0,
+            bx + 70.0,
+            TOP + ph / 2.0,
+            escape(&self.unit)
+        );
+        out.push_str("</g></svg>\n");
+        out
     }
 }

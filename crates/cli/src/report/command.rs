@@ -1,0 +1,299 @@
+//! `rowdyn report SESSION.ron --out DIR [--sweep SWEEP.ron]`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use rowdyn_calibration::{bootstrap, calibrate, BootstrapSettings, Calibration, CalibrationSettings};
+use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, ProcessSettings, Session, Variant};
+use rowdyn_rigging::{Param, RiggingChange, RiggingModel, SweepFile};
+
+use super::figures::{session_figures, Calibrated, Figure};
+use super::page::{crew_table, methods_tables, write_page, Section, Table};
+use super::svg::HeatMap;
+
+/// Arguments of `report`.
+#[derive(Debug, clap::Args)]
+pub struct ReportArgs {
+    /// The session manifest.
+    session: PathBuf,
+    /// Output folder (created).
+    #[arg(long)]
+    out: PathBuf,
+    /// Add a rigging section from this sweep file.
+    #[arg(long, value_name = "SWEEP.ron")]
+    sweep: Option<PathBuf>,
+    /// Bootstrap resamples for the calibration's confidence intervals (0: none).
+    #[arg(long, default_value_t = 200)]
+    resamples: usize,
+}
+
+/// Runs `report`.
+pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
+    let page = build(&args.session, &args.out, args.sweep.as_deref(), args.resamples)?;
+    eprintln!("wrote {}", page.display());
+    Ok(())
+}
+
+/// Builds the whole report; returns the page's path.
+pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: usize) -> anyhow::Result<PathBuf> {
+    let session = Session::load(session_path)?;
+    let model = CrewModel::from_session(&session, &ProcessSettings::default())?;
+    let analysis = Analysis::run(&model, &AnalysisOptions::default());
+    let settings = CalibrationSettings::default();
+    let calibration = if model.stroke.has_all_foot_forces() {
+        let result = if resamples > 0 {
+            bootstrap(&[(session.name.as_str(), &model)], &settings, &BootstrapSettings { resamples, ..BootstrapSettings::default() })
+        } else {
+            calibrate(&model, &settings)
+        };
+        Some(result.with_context(|| format!("{}: calibrating the foot forces", session_path.display()))?)
+    } else {
+        None
+    };
+    let evaluation = match &calibration {
+        Some(c) => Some(model.evaluate(&c.correction(), Variant::Measured)?),
+        None => None,
+    };
+    let calibrated = evaluation.as_ref().map(|e| Calibrated { evaluation: e, label: "calibrated" });
+    let mut figures = session_figures(&model, &analysis, calibrated.as_ref());
+    let take = |figures: &mut Vec<Figure>, prefix: &str| -> Vec<Figure> {
+        let (hit, rest): (Vec<Figure>, Vec<Figure>) = std::mem::take(figures).into_iter().partition(|f| f.name.starts_with(prefix));
+        *figures = rest;
+        hit
+    };
+    let stroke_figures = [take(&mut figures, "gate-"), take(&mut figures, "signature")].concat();
+    let s = &analysis.strokes;
+    let intro = vec![
+        format!(
+            "{} strokes detected, {} kept, {} dropped by the duration filter · {:.1} str/min · period {:.3} s · reference rower: seat {}.",
+            s.detected, s.kept, s.dropped, s.rate_spm, s.period_s, s.reference_seat
+        ),
+        format!("Mean boat speed {:.3} m/s (v_avg {:.3} m/s, {:?}).", analysis.mean_speed_mps, analysis.v_avg_mps, analysis.v_avg_source),
+    ];
+    let mut sections = vec![
+        Section { title: "Crew".to_owned(), tables: vec![crew_table(&session, &model)], ..Section::default() },
+        Section {
+            title: "The averaged stroke".to_owned(),
+            text: vec![
+                "Gate force and angle averaged over the kept strokes (bands: ±1 SD), and each rower's force–angle signature.".to_owned()
+            ],
+            figures: stroke_figures,
+            ..Section::default()
+        },
+        Section {
+            title: "Boat and rowers, every method".to_owned(),
+            text: vec![
+                "The model's boat acceleration by each method against the measured one, and each rower's motion relative to the boat. \
+                 A large return error of the forces method points at a foot-force sensor error."
+                    .to_owned(),
+            ],
+            tables: methods_tables(&session, &analysis),
+            figures,
+            ..Section::default()
+        },
+    ];
+    if let Some(c) = &calibration {
+        sections.push(calibration_section(&session, c));
+    } else {
+        sections.push(Section {
+            title: "Foot-force calibration".to_owned(),
+            text: vec!["Not possible: the recording has no foot-stretcher force for every rower.".to_owned()],
+            ..Section::default()
+        });
+    }
+    if let Some(sweep) = sweep {
+        let correction = calibration.as_ref().map(Calibration::correction);
+        sections.push(rigging_section(sweep, correction)?);
+    }
+    write_page(out, &format!("rowdyn report: {}", session.name), &intro, &sections)
+}
+
+fn interval(ci: Option<[f64; 2]>, decimals: usize) -> String {
+    match ci {
+        Some([lo, hi]) => format!("[{lo:.decimals$}, {hi:.decimals$}]"),
+        None => "—".to_owned(),
+    }
+}
+
+fn calibration_section(session: &Session, c: &Calibration) -> Section {
+    let rows = c
+        .rowers
+        .iter()
+        .zip(&session.crew.rowers)
+        .map(|(r, rower)| {
+            vec![
+                format!("{} ({})", r.seat, rower.name),
+                format!("{:.4}{}", r.gain, if r.gain_at_bound { " (bound)" } else { "" }),
+                interval(r.gain_ci, 4),
+                format!("{:.1}{}", r.offset_n, if r.offset_at_bound { " (bound)" } else { "" }),
+                interval(r.offset_n_ci, 1),
+                format!("{:+.1}", r.foot_force_change_pct),
+            ]
+        })
+        .collect();
+    let table = Table {
+        id: "calibration".to_owned(),
+        caption: format!(
+            "Correction F' = gain·F_measured + offset ({} objective, {} variant)",
+            c.objective_kind.name(),
+            variant_name(c.variant)
+        ),
+        header: ["seat", "gain", "gain 95 % CI", "offset (N)", "offset 95 % CI (N)", "foot-force change (%)"].map(String::from).to_vec(),
+        rows,
+    };
+    let mut summary_header = vec!["".to_owned(), "boat RMSE (m/s²)".to_owned()];
+    summary_header.extend(session.crew.rowers.iter().map(|r| format!("return error seat {} (cm)", r.seat)));
+    let row = |label: &str, rmse: f64, errors: &[f64]| {
+        let mut row = vec![label.to_owned(), format!("{rmse:.3}")];
+        row.extend(errors.iter().map(|e| format!("{:.1}", e * 100.0)));
+        row
+    };
+    let summary = Table {
+        id: "calibration-effect".to_owned(),
+        caption: "Before and after the calibration (m_sys with the forces rower motion)".to_owned(),
+        header: summary_header,
+        rows: vec![row("before", c.rmse_mps2_before, &c.return_error_m_before), row("after", c.rmse_mps2_after, &c.return_error_m_after)],
+    };
+    Section {
+        title: "Foot-force calibration".to_owned(),
+        text: vec![format!(
+            "clarabel: {} in {} iterations, objective {:.4}. The calibrated model is drawn in the boat-acceleration, rower-motion and speed figures above.",
+            c.solver.status, c.solver.iterations, c.objective
+        )],
+        tables: vec![table, summary],
+        ..Section::default()
+    }
+}
+
+fn variant_name(v: Variant) -> &'static str {
+    match v {
+        Variant::Measured => "measured",
+        Variant::Modelled => "modelled",
+    }
+}
+
+fn rigging_section(sweep: &Path, correction: Option<rowdyn_dynamics::FootCorrection>) -> anyhow::Result<Section> {
+    let file = SweepFile::load(sweep)?;
+    file.check_mode()?;
+    let model = file.load_crew_model()?;
+    let seats: Vec<usize> = model.crew.rowers.iter().map(|r| r.seat).collect();
+    let grid = file.grid(&seats)?;
+    let correction = correction.unwrap_or_else(|| rowdyn_dynamics::FootCorrection::identity(seats.len()));
+    let rigging = RiggingModel::new(&model, &correction)?;
+    let baseline = rigging.baseline_mean_speed_mps();
+    let mut text = vec![format!(
+        "Force-constrained rigging model (thesis ch. 5): each rower keeps her handle force and handle path; the blade force follows the new oar geometry. \
+         Baseline mean speed {baseline:.4} m/s. {} configurations in the sweep.",
+        grid.configurations()
+    )];
+    let mut figures = Vec::new();
+    let mut tables = Vec::new();
+    if grid.axes.len() >= 2 {
+        let (ax, ay) = (&grid.axes[0], &grid.axes[1]);
+        // Other axes at the value closest to no change.
+        let rest: Vec<(usize, Param, f64)> = grid.axes[2..]
+            .iter()
+            .map(|a| {
+                (a.rower, a.param, a.values.iter().copied().fold(f64::INFINITY, |best, v| if v.abs() < best.abs() { v } else { best }))
+            })
+            .collect();
+        let mut speed = Vec::new();
+        let mut work = Vec::new();
+        let mut reasons = Vec::new();
+        for y in &ay.values {
+            let mut speed_row = Vec::new();
+            let mut work_row = Vec::new();
+            for x in &ax.values {
+                let mut changes = vec![RiggingChange::default(); seats.len()];
+                let mut set = |rower: usize, param: Param, v: f64| {
+                    if let Some(i) = seats.iter().position(|s| *s == rower) {
+                        changes[i].set(param, v);
+                    }
+                };
+                set(ax.rower, ax.param, *x);
+                set(ay.rower, ay.param, *y);
+                for (r, p, v) in &rest {
+                    set(*r, *p, *v);
+                }
+                match rigging.evaluate(&changes) {
+                    Ok(o) => {
+                        speed_row.push(Some(o.mean_speed_mps));
+                        work_row.push(Some(o.rowers.iter().map(|r| r.work_j).sum::<f64>()));
+                    }
+                    Err(e) => {
+                        speed_row.push(None);
+                        work_row.push(None);
+                        if reasons.len() < 5 {
+                            reasons.push(vec![
+                                format!("{} {:+.1} cm, {} {:+.1} cm", ax.column(), x * 100.0, ay.column(), y * 100.0),
+                                e.to_string(),
+                            ]);
+                        }
+                    }
+                }
+            }
+            speed.push(speed_row);
+            work.push(work_row);
+        }
+        let label = |a: &rowdyn_rigging::Axis| format!("{} change (cm)", a.column());
+        figures.push(Figure::heat_map(
+            "sweep-speed",
+            "Mean boat speed for every pair of changes on the first two axes (other axes at no change); grey ✕ cells are infeasible.",
+            HeatMap {
+                id: "sweep-speed".to_owned(),
+                title: "Mean boat speed (m/s)".to_owned(),
+                x_label: label(ax),
+                y_label: label(ay),
+                x: ax.values.clone(),
+                y: ay.values.clone(),
+                values: speed,
+                unit: "mean speed (m/s)".to_owned(),
+                decimals: 3,
+            },
+        ));
+        figures.push(Figure::heat_map(
+            "sweep-work",
+            "Handle work per stroke of the whole crew on the same grid.",
+            HeatMap {
+                id: "sweep-work".to_owned(),
+                title: "Crew handle work per stroke (J)".to_owned(),
+                x_label: label(ax),
+                y_label: label(ay),
+                x: ax.values.clone(),
+                y: ay.values.clone(),
+                values: work,
+                unit: "handle work (J)".to_owned(),
+                decimals: 0,
+            },
+        ));
+        if !reasons.is_empty() {
+            tables.push(Table {
+                id: "sweep-infeasible".to_owned(),
+                caption: "Infeasible configurations (first five)".to_owned(),
+                header: vec!["configuration".to_owned(), "reason".to_owned()],
+                rows: reasons,
+            });
+        }
+    }
+    let mut sink = std::io::sink();
+    let summary = rowdyn_rigging::run_sweep(&rigging, &grid, std::thread::available_parallelism().map_or(1, usize::from), &mut sink)?;
+    if let Some(best) = &summary.best {
+        let mut rows: Vec<Vec<String>> =
+            grid.axes.iter().zip(&best.values).map(|(a, v)| vec![a.column(), format!("{:+.1} cm", v * 100.0)]).collect();
+        rows.push(vec!["mean speed".to_owned(), format!("{:.4} m/s ({:+.4} m/s)", best.mean_speed_mps, best.mean_speed_mps - baseline)]);
+        for (seat, w) in seats.iter().zip(&best.work_j) {
+            rows.push(vec![format!("handle work seat {seat}"), format!("{w:.0} J")]);
+        }
+        tables.insert(
+            0,
+            Table {
+                id: "sweep-best".to_owned(),
+                caption: "Fastest feasible configuration of the sweep".to_owned(),
+                header: vec!["change".to_owned(), "value".to_owned()],
+                rows,
+            },
+        );
+    }
+    text.push(format!("{} of {} configurations are feasible.", summary.feasible, summary.configurations));
+    Ok(Section { title: "Rigging".to_owned(), text, tables, figures })
+}

@@ -1,0 +1,125 @@
+//! `rowdyn sweep SWEEP.ron`: a rigging grid, evaluated in parallel, streamed to CSV.
+
+use std::io::{BufWriter, IsTerminal, Write};
+use std::path::PathBuf;
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+use rowdyn_calibration::{calibrate, CalibrationSettings};
+use rowdyn_dynamics::FootCorrection;
+use rowdyn_rigging::{run_sweep_with_progress, RiggingModel, SweepFile, SweepSummary};
+use serde::Serialize;
+
+use crate::output::write_json;
+
+/// Arguments of `sweep`.
+#[derive(Debug, clap::Args)]
+pub struct SweepArgs {
+    /// The sweep file (RON, FORMAT.md).
+    sweep: PathBuf,
+    /// Write the table here (default: standard output).
+    #[arg(long, value_name = "FILE.csv")]
+    out: Option<PathBuf>,
+    /// Write a JSON summary to FILE (`-` = stdout).
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+}
+
+#[derive(Debug, Serialize)]
+struct SweepReport {
+    sweep: PathBuf,
+    session: PathBuf,
+    calibrated: bool,
+    correction: FootCorrection,
+    threads: usize,
+    configurations_per_s: f64,
+    #[serde(flatten)]
+    summary: SweepSummary,
+    columns: Vec<String>,
+}
+
+/// Runs `sweep`.
+pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
+    let file = SweepFile::load(&args.sweep)?;
+    file.check_mode()?;
+    let model = file.load_crew_model()?;
+    let grid = file.grid(&model.crew.rowers.iter().map(|r| r.seat).collect::<Vec<_>>())?;
+    let correction = if file.spec.calibrate {
+        calibrate(&model, &CalibrationSettings::default())
+            .with_context(|| format!("{}: calibrating the foot forces of {}", args.sweep.display(), file.session_path.display()))?
+            .correction()
+    } else {
+        FootCorrection::identity(model.rowers.len())
+    };
+    let rigging = RiggingModel::new(&model, &correction)?;
+    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)).max(1);
+    let total = grid.configurations();
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = ProgressBar::new(total);
+        if let Ok(style) = ProgressStyle::with_template("{spinner} {bar:40} {pos}/{len} configurations · {per_sec} · eta {eta}") {
+            bar.set_style(style);
+        }
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    let progress = |done: u64| bar.set_position(done);
+    let summary = match &args.out {
+        Some(path) => {
+            let file = std::fs::File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
+            let mut writer = BufWriter::with_capacity(1 << 20, file);
+            let summary = run_sweep_with_progress(&rigging, &grid, threads, &mut writer, &progress)?;
+            writer.flush().with_context(|| format!("{}: cannot write", path.display()))?;
+            summary
+        }
+        None => {
+            let stdout = std::io::stdout();
+            let mut writer = BufWriter::with_capacity(1 << 20, stdout.lock());
+            let summary = run_sweep_with_progress(&rigging, &grid, threads, &mut writer, &progress)?;
+            writer.flush().context("cannot write to standard output")?;
+            summary
+        }
+    };
+    bar.finish_and_clear();
+    let report = SweepReport {
+        sweep: args.sweep.clone(),
+        session: file.session_path.clone(),
+        calibrated: file.spec.calibrate,
+        correction,
+        threads,
+        configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
+        columns: grid.axes.iter().map(|a| a.column()).collect(),
+        summary,
+    };
+    match &args.json {
+        Some(target) => write_json(&report, target)?,
+        None => print_summary(&report),
+    }
+    Ok(())
+}
+
+fn print_summary(report: &SweepReport) {
+    let s = &report.summary;
+    eprintln!(
+        "{} configurations ({} feasible) in {:.2} s on {} threads ({:.0} configurations/s)",
+        s.configurations, s.feasible, s.elapsed_s, report.threads, report.configurations_per_s
+    );
+    eprintln!(
+        "baseline mean speed {:.4} m/s{}",
+        s.baseline_mean_speed_mps,
+        if report.calibrated { " (calibrated foot forces)" } else { "" }
+    );
+    if let Some(best) = &s.best {
+        let changes: Vec<String> = report.columns.iter().zip(&best.values).map(|(c, v)| format!("{c} {:+.1} cm", v * 100.0)).collect();
+        eprintln!(
+            "fastest: {} → {:.4} m/s ({:+.4} m/s), handle work {} J",
+            changes.join(", "),
+            best.mean_speed_mps,
+            best.mean_speed_mps - s.baseline_mean_speed_mps,
+            best.work_j.iter().map(|w| format!("{w:.0}")).collect::<Vec<_>>().join(" / ")
+        );
+    }
+}
