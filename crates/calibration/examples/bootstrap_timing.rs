@@ -1,4 +1,4 @@
-//! Times the bootstrap of a twin crew: `cargo run --release -p rowdyn-calibration --example bootstrap_timing [twin] [resamples]`.
+//! Times the bootstrap of a twin crew: `cargo run --release -p rowdyn-calibration --example bootstrap_timing [twin] [resamples] [balanced]`.
 
 use std::path::PathBuf;
 
@@ -9,6 +9,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let name = args.next().unwrap_or_else(|| "lw2x_32".to_owned());
     let resamples: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1000);
+    let settings =
+        if args.next().as_deref() == Some("balanced") { CalibrationSettings::balanced() } else { CalibrationSettings::default() };
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins").join(format!("{name}.ron"));
     let twin = Twin::new(TwinSpec::load(&path)?)?;
     let (recording, truth) = twin.record()?;
@@ -17,8 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let stroke = CrewStroke::from_recording(&twin.crew, &recording, &ProcessSettings::default())?;
     let model = CrewModel::new(&twin.crew, &constants, stroke)?;
     let started = std::time::Instant::now();
-    let result =
-        bootstrap(&[(name.as_str(), &model)], &CalibrationSettings::default(), &BootstrapSettings { resamples, ..Default::default() })?;
+    let result = bootstrap(&[(name.as_str(), &model)], &settings, &BootstrapSettings { resamples, ..Default::default() })?;
     let total = started.elapsed().as_secs_f64();
     let summary = result.bootstrap.as_ref().ok_or("no bootstrap summary")?;
     println!(

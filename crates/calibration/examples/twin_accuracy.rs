@@ -50,9 +50,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let settings = if balanced { CalibrationSettings::balanced() } else { CalibrationSettings::default() };
     println!("settings: {}", if balanced { "CalibrationSettings::balanced()" } else { "thesis objective (default)" });
     for name in ["m1x_30", "lw2x_32", "m2-_36", "w4x_34"] {
-        for (variant, objective) in
-            [(Variant::Measured, Objective::Thesis), (Variant::Modelled, Objective::Thesis), (Variant::Measured, Objective::LeastSquares)]
-        {
+        let forms = if balanced {
+            vec![(Variant::Measured, Objective::LeastSquares), (Variant::Modelled, Objective::LeastSquares)]
+        } else {
+            vec![
+                (Variant::Measured, Objective::Thesis),
+                (Variant::Modelled, Objective::Thesis),
+                (Variant::Measured, Objective::LeastSquares),
+            ]
+        };
+        for (variant, objective) in forms {
             let s = CalibrationSettings { variant, objective, ..settings };
             let mut e = Vec::new();
             for seed in 0..seeds {

@@ -42,32 +42,53 @@ impl AffineResiduals {
         return_columns: Vec<Vec<f64>>,
         return_constant: Vec<f64>,
     ) -> Result<AffineResiduals, CalibrationError> {
-        let dim = |detail: String| CalibrationError::Dimension { detail };
-        if acc_columns.is_empty() {
-            return Err(dim("no parameters (no acceleration columns)".to_owned()));
-        }
-        if acc_columns.len() != return_columns.len() {
-            return Err(dim(format!("{} acceleration columns but {} return-error columns", acc_columns.len(), return_columns.len())));
-        }
-        if acc_constant.is_empty() {
-            return Err(dim("no acceleration samples".to_owned()));
-        }
-        for (k, c) in acc_columns.iter().enumerate() {
-            if c.len() != acc_constant.len() {
-                return Err(dim(format!("acceleration column {k} has {} rows, expected {}", c.len(), acc_constant.len())));
-            }
-        }
-        for (k, c) in return_columns.iter().enumerate() {
-            if c.len() != return_constant.len() {
-                return Err(dim(format!("return-error column {k} has {} rows, expected {}", c.len(), return_constant.len())));
-            }
-        }
-        let all = acc_columns.iter().flatten().chain(&acc_constant).chain(return_columns.iter().flatten()).chain(&return_constant);
-        if all.into_iter().any(|v| !v.is_finite()) {
-            return Err(dim("a residual coefficient is not finite".to_owned()));
-        }
         let velocity_columns = vec![Vec::new(); return_columns.len()];
-        Ok(AffineResiduals { acc_columns, acc_constant, return_columns, return_constant, velocity_columns, velocity_constant: Vec::new() })
+        let map =
+            AffineResiduals { acc_columns, acc_constant, return_columns, return_constant, velocity_columns, velocity_constant: Vec::new() };
+        map.check()?;
+        Ok(map)
+    }
+
+    /// Checks that the sizes fit together and every coefficient is finite
+    /// (the fields are public; [`crate::solve`] checks every map it is given).
+    pub fn check(&self) -> Result<(), CalibrationError> {
+        let dim = |detail: String| Err(CalibrationError::Dimension { detail });
+        let (n, m, rowers) = (self.acc_columns.len(), self.acc_constant.len(), self.return_constant.len());
+        if n == 0 {
+            return dim("no parameters (no acceleration columns)".to_owned());
+        }
+        if self.return_columns.len() != n {
+            return dim(format!("{n} acceleration columns but {} return-error columns", self.return_columns.len()));
+        }
+        if m == 0 {
+            return dim("no acceleration samples".to_owned());
+        }
+        if let Some(k) = self.acc_columns.iter().position(|c| c.len() != m) {
+            return dim(format!("acceleration column {k} has {} rows, expected {m}", self.acc_columns[k].len()));
+        }
+        if let Some(k) = self.return_columns.iter().position(|c| c.len() != rowers) {
+            return dim(format!("return-error column {k} has {} rows, expected {rowers}", self.return_columns[k].len()));
+        }
+        let velocity_rows = self.velocity_constant.len();
+        if velocity_rows != 0 && velocity_rows != rowers {
+            return dim(format!("{velocity_rows} velocity rows for {rowers} return-error rows"));
+        }
+        if self.velocity_columns.len() != n || self.velocity_columns.iter().any(|c| c.len() != velocity_rows) {
+            return dim(format!("the velocity columns do not match {n} parameters × {velocity_rows} rows"));
+        }
+        let all = self
+            .acc_columns
+            .iter()
+            .flatten()
+            .chain(&self.acc_constant)
+            .chain(self.return_columns.iter().flatten())
+            .chain(&self.return_constant)
+            .chain(self.velocity_columns.iter().flatten())
+            .chain(&self.velocity_constant);
+        if all.into_iter().any(|v| !v.is_finite()) {
+            return dim("a residual coefficient is not finite".to_owned());
+        }
+        Ok(())
     }
 
     /// Adds the final-velocity map `r_vel(p) = velocity_constant + Σ_k p_k·velocity_columns[k]`
@@ -77,18 +98,14 @@ impl AffineResiduals {
         velocity_columns: Vec<Vec<f64>>,
         velocity_constant: Vec<f64>,
     ) -> Result<AffineResiduals, CalibrationError> {
-        let dim = |detail: String| CalibrationError::Dimension { detail };
-        if velocity_columns.len() != self.parameters() {
-            return Err(dim(format!("{} velocity columns for {} parameters", velocity_columns.len(), self.parameters())));
-        }
-        if velocity_constant.len() != self.rowers() || velocity_columns.iter().any(|c| c.len() != self.rowers()) {
-            return Err(dim(format!("velocity rows do not match the {} return-error rows", self.rowers())));
-        }
-        if velocity_columns.iter().flatten().chain(&velocity_constant).any(|v| !v.is_finite()) {
-            return Err(dim("a velocity coefficient is not finite".to_owned()));
+        if velocity_constant.len() != self.rowers() {
+            return Err(CalibrationError::Dimension {
+                detail: format!("{} velocity rows for {} return-error rows", velocity_constant.len(), self.rowers()),
+            });
         }
         self.velocity_columns = velocity_columns;
         self.velocity_constant = velocity_constant;
+        self.check()?;
         Ok(self)
     }
 

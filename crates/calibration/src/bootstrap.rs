@@ -63,6 +63,13 @@ fn one_resample(
         .iter()
         .map(|(name, model)| {
             let kept = &model.stroke.strokes.kept;
+            if kept.is_empty() {
+                return Err(CalibrationError::InvalidSetting {
+                    name: format!("strokes of session `{name}`"),
+                    value: "0 kept".to_owned(),
+                    limit: "the bootstrap needs at least one kept stroke".to_owned(),
+                });
+            }
             let drawn: Vec<rowdyn_signal::Stroke> = (0..kept.len()).map(|_| kept[rng.random_range(0..kept.len())]).collect();
             AffineResiduals::from_model(&resampled_model(model, &drawn)?, settings.variant, name)
         })

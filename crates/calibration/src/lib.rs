@@ -22,23 +22,47 @@
 //! Every solve checks clarabel's status: anything but `Solved` (for instance
 //! `PrimalInfeasible`) is a [`CalibrationError::NotSolved`] naming it.
 //!
+//! ## Telling the rowers of a crew boat apart
+//!
+//! The boat acceleration depends on the foot forces only through their sum
+//! over the crew, and the rowers of a crew push with nearly proportional
+//! force curves. So (4.21) pins the crew's *total* correction, but each
+//! rower's split comes only from her return error, one equation in her two
+//! unknowns. On synthetic twins with realistic noise the thesis objective
+//! recovers a single sculler to ±0.002 but misses individual gains of a
+//! double by 0.05–0.12 and drives a quad's to the bounds; a joint fit over
+//! paces helps only as far as the force curves differ between the paces.
+//!
+//! [`CalibrationSettings::balanced`] adds, beyond the thesis, every rower's
+//! final relative velocity `u̇_r,i(t_final)` (a periodic stroke returns to
+//! rest relative to the boat: a second equation per rower, weighting her
+//! foot force uniformly where the return error weights it towards the catch)
+//! to a weighted least-squares objective. It recovers every rower of every
+//! twin crew to a few thousandths in gain and about a newton in offset, with
+//! the boat-acceleration RMSE at the level of the true correction's.
+//!
 //! ## Example
 //!
-//! ```no_run
-//! use rowdyn_calibration::{calibrate, CalibrationSettings, Objective};
-//! use rowdyn_dynamics::{CrewModel, CrewStroke, ProcessSettings, Session, Variant};
+//! ```
+//! use rowdyn_calibration::{calibrate, CalibrationSettings, Objective, Variant};
+//! use rowdyn_dynamics::{CrewModel, ProcessSettings, Session};
 //!
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
-//! let session = Session::load(std::path::Path::new("fixtures/sessions/lw2x_32/lw2x_32.ron"))?;
-//! let stroke = CrewStroke::from_recording(&session.crew, &session.recording, &ProcessSettings::default())?;
-//! let model = CrewModel::new(&session.crew, &session.constants, stroke)?;
+//! let session = Session::load(std::path::Path::new("../../fixtures/sessions/lw2x_32/lw2x_32.ron"))?;
+//! let model = CrewModel::from_session(&session, &ProcessSettings::default())?;
+//!
+//! // The thesis objective (4.21) as a second-order-cone program.
 //! let settings = CalibrationSettings { objective: Objective::Thesis, variant: Variant::Measured, ..Default::default() };
-//! let result = calibrate(&model, &settings)?;
+//! let thesis = calibrate(&model, &settings)?;
+//! println!("RMSE {:.3} → {:.3} m/s², {} after {} iterations",
+//!          thesis.rmse_mps2_before, thesis.rmse_mps2_after, thesis.solver.status, thesis.solver.iterations);
+//!
+//! // Per-rower gains and offsets of a crew boat.
+//! let result = calibrate(&model, &CalibrationSettings::balanced())?;
 //! for rower in &result.rowers {
 //!     println!("seat {}: gain {:.4}, offset {:.1} N", rower.seat, rower.gain, rower.offset_n);
 //! }
-//! println!("RMSE {:.3} → {:.3} m/s², {} after {} iterations",
-//!          result.rmse_mps2_before, result.rmse_mps2_after, result.solver.status, result.solver.iterations);
+//! assert_eq!(result.solver.status, "Solved");
 //! // `result` serializes to the keys of `rowdyn calibrate --json` (CLI.md).
 //! # Ok(())
 //! # }

@@ -203,6 +203,7 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
         return Err(CalibrationError::Dimension { detail: format!("{n} parameters: expected [g_1, o_1, …, g_N, o_N]") });
     }
     for (s, block) in sessions.iter().enumerate() {
+        block.check()?;
         if block.parameters() != n {
             return Err(CalibrationError::Dimension {
                 detail: format!("session {s} has {} parameters, the first {n}", block.parameters()),

@@ -206,3 +206,18 @@ fn calibrate_reports_the_solver_and_the_objective() {
     assert!((c.rowers[0].foot_force_change_pct - 100.0 * change / total).abs() < 1e-9);
     println!("m1x: foot force changed by {:.2} % over the drive", c.rowers[0].foot_force_change_pct);
 }
+
+#[test]
+fn a_point_interval_fixes_a_parameter() {
+    // Gains held at 1: only the offsets are fitted.
+    let (model, _) = common::model(common::spec("lw2x_32"));
+    for base in [CalibrationSettings::default(), CalibrationSettings::balanced()] {
+        let settings = CalibrationSettings { bounds: Bounds { gain: Interval::new(1.0, 1.0), ..Bounds::default() }, ..base };
+        let c = calibrate(&model, &settings).expect("calibration");
+        assert_eq!(c.solver.status, "Solved");
+        for r in &c.rowers {
+            assert!((r.gain - 1.0).abs() < 1e-15 && r.gain_at_bound);
+            assert!(r.offset_n.abs() > 1.0, "the offsets still move: {}", r.offset_n);
+        }
+    }
+}

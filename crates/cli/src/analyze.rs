@@ -9,7 +9,7 @@ use rowdyn_dynamics::{
 use rowdyn_signal::SteadySettings;
 use serde::Serialize;
 
-use crate::output::{cell, write_json};
+use crate::output::{cell, say, write_json};
 
 /// Arguments of `analyze`.
 #[derive(Debug, clap::Args)]
@@ -103,14 +103,19 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
 }
 
 fn print_summary(session: &Session, a: &Analysis) {
-    println!("{}", session.name);
-    println!(
+    say!("{}", session.name);
+    say!(
         "strokes: {} detected, {} kept, {} dropped · rate {:.1} str/min · period {:.3} s · {} samples per stroke",
-        a.strokes.detected, a.strokes.kept, a.strokes.dropped, a.strokes.rate_spm, a.strokes.period_s, a.strokes.samples
+        a.strokes.detected,
+        a.strokes.kept,
+        a.strokes.dropped,
+        a.strokes.rate_spm,
+        a.strokes.period_s,
+        a.strokes.samples
     );
-    println!("mean speed {:.3} m/s (v_avg {:.3} m/s, {:?})", a.mean_speed_mps, a.v_avg_mps, a.v_avg_source);
-    println!();
-    println!("boat acceleration             RMSE (m/s²)");
+    say!("mean speed {:.3} m/s (v_avg {:.3} m/s, {:?})", a.mean_speed_mps, a.v_avg_mps, a.v_avg_source);
+    say!();
+    say!("boat acceleration             RMSE (m/s²)");
     let rows = [
         ("f_foots (m_hull*)", &a.boat_accel.f_foots),
         ("f_foots (thesis m_b*)", &a.boat_accel.f_foots_thesis_mass),
@@ -122,11 +127,11 @@ fn print_summary(session: &Session, a: &Analysis) {
             (None, Some(m)) => format!("  (rower motion: {m})"),
             _ => String::new(),
         };
-        println!("  {name:<26}  {:>9}{note}", cell(r.rmse_mps2, 3));
+        say!("  {name:<26}  {:>9}{note}", cell(r.rmse_mps2, 3));
     }
-    println!();
+    say!();
     let seats: Vec<String> = session.crew.rowers.iter().map(|r| format!("seat {}", r.seat)).collect();
-    println!("rower motion   return error (cm): {}   m_sys RMSE (m/s²)", seats.join("  "));
+    say!("rower motion   return error (cm): {}   m_sys RMSE (m/s²)", seats.join("  "));
     let rows = [
         ("forces", &a.rower_motion.forces),
         ("system", &a.rower_motion.system),
@@ -137,14 +142,14 @@ fn print_summary(session: &Session, a: &Analysis) {
         match &r.return_error_m {
             Some(errors) => {
                 let cells: Vec<String> = errors.iter().map(|e| format!("{:>7.2}", e * 100.0)).collect();
-                println!("  {name:<8}  {}   {:>9}", cells.join(" "), cell(r.m_sys_rmse_mps2, 3));
+                say!("  {name:<8}  {}   {:>9}", cells.join(" "), cell(r.m_sys_rmse_mps2, 3));
             }
-            None => println!("  {name:<8}  skipped: {}", r.skipped.as_deref().unwrap_or("")),
+            None => say!("  {name:<8}  skipped: {}", r.skipped.as_deref().unwrap_or("")),
         }
     }
-    println!();
+    say!();
     let work: Vec<String> = a.handle_work_j.iter().map(|w| format!("{w:.0}")).collect();
-    println!("handle work per stroke (J): {}", work.join("  "));
+    say!("handle work per stroke (J): {}", work.join("  "));
 }
 
 fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {
@@ -216,20 +221,23 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
 }
 
 fn print_segments(session: &Session, result: &SegmentedAnalysis) {
-    println!("{}: {} steady segments", session.name, result.segments.len());
+    say!("{}: {} steady segments", session.name, result.segments.len());
     let t = &result.recording_strokes;
-    println!(
+    say!(
         "strokes in the recording: {} detected, {} kept, {} dropped, {} inside steady segments",
-        t.detected, t.kept, t.dropped, t.in_segments
+        t.detected,
+        t.kept,
+        t.dropped,
+        t.in_segments
     );
-    println!();
-    println!("  start (s)    end (s)  strokes  rate (str/min)  speed (m/s)  m_sys RMSE  f_foots RMSE");
+    say!();
+    say!("  start (s)    end (s)  strokes  rate (str/min)  speed (m/s)  m_sys RMSE  f_foots RMSE");
     for r in &result.segments {
         let (m_sys, f_foots) = match &r.boat_accel {
             Some(b) => (cell(b.m_sys.rmse_mps2, 3), cell(b.f_foots.rmse_mps2, 3)),
             None => ("—".to_owned(), "—".to_owned()),
         };
-        println!(
+        say!(
             "  {:>9.1}  {:>9.1}  {:>7}  {:>14.1}  {:>11}  {:>10}  {:>12}{}",
             r.start_s,
             r.end_s,
@@ -241,7 +249,7 @@ fn print_segments(session: &Session, result: &SegmentedAnalysis) {
             r.skipped.as_deref().map(|s| format!("  skipped: {s}")).unwrap_or_default()
         );
     }
-    println!();
-    println!("longest segment:");
+    say!();
+    say!("longest segment:");
     print_summary(session, &result.longest);
 }

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod analyze;
+mod calibrate;
 mod output;
 mod report;
 mod sweep;
@@ -24,6 +25,11 @@ struct Cli {
 enum Command {
     /// Cut, average and model a session; compare every method with the measured boat.
     Analyze(analyze::AnalyzeArgs),
+    /// Fit the foot-force gain and offset of every rower (one session, or
+    /// several of the same crew jointly).
+    Calibrate(calibrate::CalibrateArgs),
+    /// Fit the model parameters (%rb, %added, C1, v_avg) within bounds.
+    FitParams(calibrate::FitParamsArgs),
     /// Evaluate a grid of rigging changes; stream the table to CSV.
     Sweep(sweep::SweepArgs),
     /// Write an HTML report with figures (one self-contained folder).
@@ -42,6 +48,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Analyze(args) => analyze::run(&args),
+        Command::Calibrate(args) => calibrate::run(&args),
+        Command::FitParams(args) => calibrate::run_fit(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Report(args) => report::command::run(&args),
         Command::Synth { crew, out } => synth::run(&crew, &out),

@@ -48,7 +48,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let model = file.load_crew_model()?;
     let grid = file.grid(&model.crew.rowers.iter().map(|r| r.seat).collect::<Vec<_>>())?;
     let correction = if file.spec.calibrate {
-        calibrate(&model, &CalibrationSettings::default())
+        calibrate(&model, &CalibrationSettings::balanced())
             .with_context(|| format!("{}: calibrating the foot forces of {}", args.sweep.display(), file.session_path.display()))?
             .correction()
     } else {

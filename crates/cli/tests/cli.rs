@@ -84,3 +84,103 @@ fn analyze_segments_splits_an_outing_into_its_pieces() {
     // The top level describes the longest segment (the 32 str/min piece).
     assert!((json["strokes"]["rate_spm"].as_f64().unwrap_or(0.0) - 32.0).abs() < 0.3);
 }
+
+fn json_of(args: &[&str], files: &[PathBuf]) -> serde_json::Value {
+    let out = rowdyn().args(args).args(files).output().expect("run rowdyn");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+fn truth(session: &str) -> serde_json::Value {
+    let text = std::fs::read_to_string(fixture(&format!("sessions/{session}/truth.json"))).expect("truth.json");
+    serde_json::from_str(&text).expect("truth JSON")
+}
+
+#[test]
+fn calibrate_recovers_the_twin_sensor_error_with_the_cli_md_keys() {
+    let json = json_of(&["calibrate", "--bootstrap", "50", "--json", "-"], &[fixture("sessions/lw2x_32/lw2x_32.ron")]);
+    for key in ["objective", "rowers", "rmse_mps2_before", "rmse_mps2_after", "return_error_m_after", "solver"] {
+        assert!(json.get(key).is_some(), "{key}");
+    }
+    assert_eq!(json["solver"]["name"], "clarabel");
+    assert_eq!(json["solver"]["status"], "Solved");
+    assert!(json["solver"]["iterations"].as_u64().is_some());
+    let truth = truth("lw2x_32");
+    for (i, rower) in json["rowers"].as_array().expect("rowers").iter().enumerate() {
+        assert_eq!(rower["seat"].as_u64(), Some(i as u64 + 1));
+        let gain = rower["gain"].as_f64().unwrap_or(0.0);
+        let offset = rower["offset_n"].as_f64().unwrap_or(0.0);
+        assert!((gain - truth["foot_gain"][i].as_f64().unwrap_or(0.0)).abs() < 0.02, "gain {gain}");
+        assert!((offset - truth["foot_offset_n"][i].as_f64().unwrap_or(0.0)).abs() < 5.0, "offset {offset}");
+        let ci = rower["gain_ci"].as_array().expect("bootstrap interval");
+        assert!(ci[0].as_f64() <= Some(gain) && ci[1].as_f64() >= Some(gain));
+    }
+    assert!(json["rmse_mps2_after"].as_f64() < json["rmse_mps2_before"].as_f64());
+}
+
+#[test]
+fn calibrate_several_sessions_gives_one_joint_correction_and_per_session_rows() {
+    let outing = fixture("sessions/lw2x_outing/lw2x_outing.ron");
+    let json = json_of(&["calibrate", "--bootstrap", "0", "--json", "-"], &[fixture("sessions/lw2x_32/lw2x_32.ron"), outing]);
+    let sessions = json["sessions"].as_array().expect("sessions");
+    assert_eq!(sessions.len(), 2);
+    for s in sessions {
+        for key in ["name", "rmse_mps2_before", "rmse_mps2_after", "return_error_m_after"] {
+            assert!(s.get(key).is_some(), "sessions[].{key}");
+        }
+    }
+    assert_eq!(json["rowers"].as_array().map(Vec::len), Some(2));
+}
+
+#[test]
+fn calibrate_a_different_crew_is_an_error() {
+    let out = rowdyn()
+        .args(["calibrate", "--bootstrap", "0"])
+        .arg(fixture("sessions/lw2x_32/lw2x_32.ron"))
+        .arg(fixture("sessions/w4x_34/w4x_34.ron"))
+        .output()
+        .expect("run");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("seat") || err.contains("rowers"), "{err}");
+}
+
+#[test]
+fn fit_params_reports_parameters_and_bounds() {
+    let json = json_of(&["fit-params", "--json", "-"], &[fixture("sessions/m1x_30/m1x_30.ron")]);
+    let names: Vec<&str> = json["parameters"].as_array().expect("parameters").iter().filter_map(|p| p["name"].as_str()).collect();
+    assert_eq!(names.len(), 4, "{names:?}");
+    assert!(json["rmse_mps2_after"].as_f64() <= json["rmse_mps2_before"].as_f64());
+    assert!(json["on_bounds"].is_array());
+}
+
+#[test]
+fn sweep_streams_the_cli_md_columns_and_summarises() {
+    let dir = std::env::temp_dir().join(format!("rowdyn-cli-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let csv = dir.join("sweep.csv");
+    let out = rowdyn()
+        .arg("sweep")
+        .arg(fixture("sessions/lw2x_32/sweep_inboard.ron"))
+        .arg("--out")
+        .arg(&csv)
+        .args(["--json", "-", "--threads", "2"])
+        .output()
+        .expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("r1_inboard,r2_inboard,feasible,mean_speed_mps,work_r1_j,work_r2_j,reason"));
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').take(4).filter_map(|c| c.parse().ok()).collect()).collect();
+    assert_eq!(rows.len(), 9);
+    // Thesis table 6.3: speed rises along every row and column.
+    let speed = |i: usize| rows[i][2];
+    for r in 0..3 {
+        assert!(speed(3 * r) < speed(3 * r + 1) && speed(3 * r + 1) < speed(3 * r + 2));
+        assert!(speed(r) < speed(r + 3) && speed(r + 3) < speed(r + 6));
+    }
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(json["configurations"].as_u64(), Some(9));
+    assert_eq!(json["calibrated"], true);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -39,7 +39,7 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
     let session = Session::load(session_path)?;
     let model = CrewModel::from_session(&session, &ProcessSettings::default())?;
     let analysis = Analysis::run(&model, &AnalysisOptions::default());
-    let settings = CalibrationSettings::default();
+    let settings = CalibrationSettings::balanced();
     let calibration = if model.stroke.has_all_foot_forces() {
         let result = if resamples > 0 {
             bootstrap(&[(session.name.as_str(), &model)], &settings, &BootstrapSettings { resamples, ..BootstrapSettings::default() })
