@@ -5,12 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-mod analyze;
-mod calibrate;
-mod output;
-mod report;
-mod sweep;
-mod synth;
+use rowdyn_cli::{analyze, calibrate, report, sweep, synth};
 
 /// Forward dynamic model of a rowing crew: analyse a recording, calibrate the
 /// foot-force sensors, sweep the rigging.
@@ -41,6 +36,12 @@ enum Command {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
+        /// Layout of the data file: the canonical CSV or a PowerLine trace export.
+        #[arg(long, value_enum, default_value = "csv")]
+        format: synth::Format,
+        /// Leave out the foot-stretcher and seat channels (a boat with gate sensors only).
+        #[arg(long)]
+        gates_only: bool,
     },
 }
 
@@ -52,7 +53,7 @@ fn main() -> ExitCode {
         Command::FitParams(args) => calibrate::run_fit(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Report(args) => report::command::run(&args),
-        Command::Synth { crew, out } => synth::run(&crew, &out),
+        Command::Synth { crew, out, format, gates_only } => synth::run(&crew, &out, format, gates_only),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -184,3 +184,38 @@ fn sweep_streams_the_cli_md_columns_and_summarises() {
     assert_eq!(json["calibrated"], true);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_eight_with_gate_sensors_only_gets_handle_and_m_sys_and_the_skipped_reasons() {
+    let json = json_of(&["analyze", "--json", "-"], &[fixture("sessions/m8+_36_gates/m8__36_powerline.ron")]);
+    assert_eq!(json["boat_accel"]["m_sys"]["rower_motion"], "handle");
+    assert!(json["boat_accel"]["m_sys"]["rmse_mps2"].is_number());
+    assert!(json["boat_accel"]["f_foots"]["rmse_mps2"].is_null());
+    assert!(json["boat_accel"]["f_foots"]["skipped"].as_str().is_some_and(|s| s.contains("foot_fx")));
+    assert_eq!(json["rower_motion"]["handle"]["return_error_m"].as_array().map(Vec::len), Some(8));
+    for method in ["forces", "system", "seat"] {
+        assert!(json["rower_motion"][method]["return_error_m"].is_null(), "{method}");
+        assert!(json["rower_motion"][method]["skipped"].is_string(), "{method}");
+    }
+    assert_eq!(json["strokes"]["kept"].as_u64(), Some(22));
+}
+
+#[test]
+fn the_same_twin_as_csv_and_as_powerline_trace_analyses_identically() {
+    let dir = std::env::temp_dir().join(format!("rowdyn-cli-formats-{}", std::process::id()));
+    for format in ["csv", "powerline"] {
+        let out = rowdyn()
+            .arg("synth")
+            .arg(fixture("twins/lw2x_32.ron"))
+            .arg("--out")
+            .arg(dir.join(format))
+            .args(["--format", format])
+            .output()
+            .expect("run");
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let csv = json_of(&["analyze", "--json", "-"], &[dir.join("csv/lw2x_32.ron")]);
+    let trace = json_of(&["analyze", "--json", "-"], &[dir.join("powerline/lw2x_32_powerline.ron")]);
+    assert_eq!(csv, trace);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -754,14 +754,30 @@ impl Twin {
     /// [`write_powerline_trace`]) and its manifest `NAME_powerline.ron`
     /// (`format: PowerLineTrace`) into `dir`; returns the manifest's path.
     pub fn write_powerline_session(&self, dir: &Path) -> Result<PathBuf, DynamicsError> {
-        let (recording, truth) = self.record()?;
+        let (recording, truth) = self.record_outing()?;
+        let json = serde_json::to_string_pretty(&truth)
+            .map_err(|e| DynamicsError::Write { path: dir.join("truth.json"), source: std::io::Error::other(e) })?;
+        let manifest = self.write_powerline_recording(dir, &recording, truth.mean_speed_mps)?;
+        write_file(&dir.join("truth.json"), json.as_bytes())?;
+        Ok(manifest)
+    }
+
+    /// Writes `recording` (e.g. the twin's with some channels removed, as a
+    /// boat without foot-stretcher sensors) as a PowerLine trace export and
+    /// its manifest; returns the manifest's path.
+    pub fn write_powerline_recording(
+        &self,
+        dir: &Path,
+        recording: &rowdyn_signal::Recording,
+        mean_speed_mps: f64,
+    ) -> Result<PathBuf, DynamicsError> {
+        let truth_speed = mean_speed_mps;
         std::fs::create_dir_all(dir).map_err(|source| DynamicsError::Write { path: dir.to_owned(), source })?;
         let stem = file_stem(&self.spec.name);
         let data_file = format!("{stem}.txt");
-        write_powerline_trace(&recording, &self.crew, &dir.join(&data_file))?;
+        write_powerline_trace(recording, &self.crew, &dir.join(&data_file))?;
         let data_line = format!("    data: {data_file:?},\n");
-        let manifest =
-            self.manifest(&data_file, truth.mean_speed_mps).replacen(&data_line, &format!("{data_line}    format: PowerLineTrace,\n"), 1);
+        let manifest = self.manifest(&data_file, truth_speed).replacen(&data_line, &format!("{data_line}    format: PowerLineTrace,\n"), 1);
         let manifest_path = dir.join(format!("{stem}_powerline.ron"));
         write_file(&manifest_path, manifest.as_bytes())?;
         Ok(manifest_path)

@@ -1,0 +1,12 @@
+//! The commands of the `rowdyn` binary, as a library so that benchmarks and
+//! tests can call them without a process (the binary in `main.rs` only
+//! parses the command line).
+//!
+//! Each module is one command; `report` also holds the SVG figures.
+
+pub mod analyze;
+pub mod calibrate;
+pub mod output;
+pub mod report;
+pub mod sweep;
+pub mod synth;
