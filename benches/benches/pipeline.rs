@@ -6,13 +6,10 @@
 
 use std::path::{Path, PathBuf};
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, ProcessSettings, Session, Twin, TwinSpec};
 
-fn twin_spec(name: &str) -> TwinSpec {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/twins").join(name);
-    TwinSpec::load(&path).expect("fixture twin")
-}
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use rowdyn_benches::twin_spec;
+use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, ProcessSettings, Session, Twin};
 
 /// Writes the double-scull twin with `duration_s` into a temp folder; returns the manifest.
 fn write_double(duration_s: f64, tag: &str) -> (PathBuf, usize) {
