@@ -14,7 +14,10 @@ fn bench_calibration(c: &mut Criterion) {
     let mut group = c.benchmark_group("bootstrap");
     group.sample_size(10);
     group.bench_function("double_1000_resamples", |b| {
-        b.iter(|| bootstrap(&[("lw2x", &model)], &balanced, &BootstrapSettings { resamples: 1000, ..BootstrapSettings::default() }).expect("bootstrap"))
+        b.iter(|| {
+            bootstrap(&[("lw2x", &model)], &balanced, &BootstrapSettings { resamples: 1000, ..BootstrapSettings::default() })
+                .expect("bootstrap")
+        })
     });
     group.finish();
 }

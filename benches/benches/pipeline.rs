@@ -6,7 +6,6 @@
 
 use std::path::{Path, PathBuf};
 
-
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rowdyn_benches::twin_spec;
 use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, ProcessSettings, Session, Twin};

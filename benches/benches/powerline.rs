@@ -18,7 +18,8 @@ fn bench_powerline(c: &mut Criterion) {
     group.bench_function("load_and_segment", |b| {
         b.iter(|| {
             let session = Session::load(&manifest).expect("load");
-            let split = CrewStroke::segments(&session.crew, &session.recording, &ProcessSettings::default(), &SteadySettings::default()).expect("segments");
+            let split = CrewStroke::segments(&session.crew, &session.recording, &ProcessSettings::default(), &SteadySettings::default())
+                .expect("segments");
             assert!(split.segments.len() >= 6);
             split
         })

@@ -6,7 +6,7 @@ use rowdyn_benches::{fixtures, scratch};
 
 fn bench_report(c: &mut Criterion) {
     let session = fixtures().join("sessions/lw2x_32/lw2x_32.ron");
-    let sweep = fixtures().join("sessions/lw2x_32/sweep_inboard.ron");
+    let sweep = fixtures().join("sweeps/lw2x_inboard.ron");
     let dir = scratch("report");
     let mut group = c.benchmark_group("report");
     group.sample_size(10);

@@ -22,9 +22,18 @@ fn bench_rigging(c: &mut Criterion) {
         })
     });
     let rigging = RiggingModel::new(&model, &correction).expect("rigging");
-    let axis = |rower: usize, param: Param, span: f64| Axis { rower, param, values: (0..41).map(|k| -span + 2.0 * span * k as f64 / 40.0).collect() };
+    let axis = |rower: usize, param: Param, span: f64| Axis {
+        rower,
+        param,
+        values: (0..41).map(|k| -span + 2.0 * span * k as f64 / 40.0).collect(),
+    };
     let grid = Grid::new(
-        vec![axis(1, Param::Inboard, 0.04), axis(1, Param::FootStretcher, 0.05), axis(2, Param::Inboard, 0.04), axis(2, Param::FootStretcher, 0.05)],
+        vec![
+            axis(1, Param::Inboard, 0.04),
+            axis(1, Param::FootStretcher, 0.05),
+            axis(2, Param::Inboard, 0.04),
+            axis(2, Param::FootStretcher, 0.05),
+        ],
         &[1, 2],
         u64::MAX,
     )

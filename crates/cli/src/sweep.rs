@@ -39,6 +39,9 @@ struct SweepReport {
     #[serde(flatten)]
     summary: SweepSummary,
     columns: Vec<String>,
+    /// Axes on which the fastest configuration sits at the end of its range
+    /// (the optimum may lie outside the grid).
+    best_on_bounds: Vec<String>,
 }
 
 /// Runs `sweep`.
@@ -84,7 +87,30 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         }
     };
     bar.finish_and_clear();
+    let best_on_bounds = summary
+        .best
+        .as_ref()
+        .map(|best| {
+            grid.axes
+                .iter()
+                .zip(&best.values)
+                .filter_map(|(axis, v)| {
+                    let lo = axis.values.iter().cloned().fold(f64::INFINITY, f64::min);
+                    let hi = axis.values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                    let close = |b: f64| (v - b).abs() <= 1e-12 * (1.0 + b.abs());
+                    if axis.values.len() > 1 && close(hi) {
+                        Some(format!("{} (upper end)", axis.column()))
+                    } else if axis.values.len() > 1 && close(lo) {
+                        Some(format!("{} (lower end)", axis.column()))
+                    } else {
+                        None
+                    }
+                })
+                .collect()
+        })
+        .unwrap_or_default();
     let report = SweepReport {
+        best_on_bounds,
         sweep: args.sweep.clone(),
         session: file.session_path.clone(),
         calibrated: file.spec.calibrate,
@@ -121,5 +147,8 @@ fn print_summary(report: &SweepReport) {
             best.mean_speed_mps - s.baseline_mean_speed_mps,
             best.work_j.iter().map(|w| format!("{w:.0}")).collect::<Vec<_>>().join(" / ")
         );
+        if !report.best_on_bounds.is_empty() {
+            eprintln!("  at the edge of the grid: {} — the optimum may lie beyond; widen those axes", report.best_on_bounds.join(", "));
+        }
     }
 }

@@ -161,7 +161,7 @@ fn sweep_streams_the_cli_md_columns_and_summarises() {
     let csv = dir.join("sweep.csv");
     let out = rowdyn()
         .arg("sweep")
-        .arg(fixture("sessions/lw2x_32/sweep_inboard.ron"))
+        .arg(fixture("sweeps/lw2x_inboard.ron"))
         .arg("--out")
         .arg(&csv)
         .args(["--json", "-", "--threads", "2"])
@@ -182,6 +182,8 @@ fn sweep_streams_the_cli_md_columns_and_summarises() {
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     assert_eq!(json["configurations"].as_u64(), Some(9));
     assert_eq!(json["calibrated"], true);
+    // The fastest is the longest inboard for both: on the grid's upper ends.
+    assert_eq!(json["best_on_bounds"], serde_json::json!(["r1_inboard (upper end)", "r2_inboard (upper end)"]));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -26,7 +26,7 @@ fn write_report(name: &str) -> PathBuf {
         .arg("--out")
         .arg(&dir)
         .arg("--sweep")
-        .arg(fixture("sessions/lw2x_32/sweep_grid.ron"))
+        .arg(fixture("sweeps/lw2x_grid.ron"))
         .args(["--resamples", "50"])
         .output()
         .expect("run rowdyn report");
@@ -86,7 +86,7 @@ fn every_figure_contains_its_series() {
     }
     for heat in ["sweep-speed", "sweep-work"] {
         let text = svg(&dir, heat);
-        // The first two axes of sweep_grid.ron: 9 × 11 cells, feasible or marked.
+        // The first two axes of lw2x_grid.ron: 9 × 11 cells, feasible or marked.
         let cells = text.matches("class=\"cell").count();
         assert_eq!(cells, 99, "{heat}: {cells} cells");
         assert!(text.matches("data-value=").count() > 50, "{heat}: too few feasible cells");

@@ -309,30 +309,31 @@ fn filter_recording(crew: &Crew, recording: &Recording, settings: &ProcessSettin
         recording.sample_rate_hz,
         rowdyn_signal::FilterKind::LowPass,
     )?;
-    let mut out = recording.clone();
-    let mut names: Vec<String> = Vec::new();
+    let all = settings.filter_scope == FilterScope::All;
+    // (channel, filtered?) for every channel the model reads; the rest of the
+    // recording (roll, pitch, …) stays in the session, not copied here.
+    let mut names: Vec<(String, bool)> = Vec::new();
     for rower in &crew.rowers {
         for prefix in rower.gate_prefixes() {
-            names.push(format!("{prefix}_angle"));
-            if settings.filter_scope == FilterScope::All {
-                names.push(format!("{prefix}_gate_fx"));
-                names.push(format!("{prefix}_gate_fy"));
-            }
+            names.push((format!("{prefix}_angle"), true));
+            names.push((format!("{prefix}_gate_fx"), all));
+            names.push((format!("{prefix}_gate_fy"), all));
         }
-        if settings.filter_scope == FilterScope::All {
-            names.push(format!("r{}_foot_fx", rower.seat));
-            names.push(format!("r{}_seat_pos", rower.seat));
-        }
+        names.push((format!("r{}_foot_fx", rower.seat), all));
+        names.push((format!("r{}_seat_pos", rower.seat), all));
     }
-    if settings.filter_scope == FilterScope::All {
-        names.push("boat_accel".to_owned());
-    }
-    for name in names {
-        if !out.has(&name) {
+    names.push(("boat_accel".to_owned(), all));
+    names.push(("boat_speed".to_owned(), false));
+    let mut out = Recording::new(recording.source.clone(), recording.sample_rate_hz, recording.time_s.clone());
+    out.first_row = recording.first_row;
+    out.gaps_filled = recording.gaps_filled.clone();
+    out.empty_cells_ignored = recording.empty_cells_ignored;
+    for (name, filtered) in names {
+        let Ok(values) = recording.channel(&name) else {
             continue;
-        }
-        let smoothed = filter.filtfilt(out.channel(&name)?)?;
-        *out.channel_mut(&name)? = smoothed;
+        };
+        let values = if filtered { filter.filtfilt(values)? } else { values.to_vec() };
+        out.insert(name, values)?;
     }
     Ok(out)
 }
