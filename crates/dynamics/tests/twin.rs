@@ -106,10 +106,10 @@ fn momentum_balance_of_the_m_sys_method_holds_to_rounding() {
     let id = FootCorrection::identity(4);
     let evaluation = model.evaluate(&id, Variant::Measured).expect("evaluate");
     let blade = model.total_blade_x();
-    for k in 0..model.samples() {
+    for (k, ((blade, drag), accel)) in blade.iter().zip(&model.drag_n).zip(&evaluation.boat_accel).enumerate() {
         let rowers: f64 = evaluation.motions.iter().zip(&model.masses.rower_star_kg).map(|(m, mass)| mass * m.accel_mps2[k]).sum();
-        let lhs = model.masses.system_star_kg * evaluation.boat_accel[k] + rowers;
-        let rhs = blade[k] - model.drag_n[k];
+        let lhs = model.masses.system_star_kg * accel + rowers;
+        let rhs = blade - drag;
         assert!((lhs - rhs).abs() < 1e-9 * (1.0 + rhs.abs()), "sample {k}: {lhs} vs {rhs}");
     }
 }

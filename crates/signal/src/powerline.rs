@@ -23,7 +23,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-use crate::read::{count_newlines, median_rate, parse_f64};
+use crate::read::{count_newlines, median_rate, parse_f64, plain_decimal_at};
 use crate::{ChannelKind, ChannelRequest, GapPolicy, Recording, SignalError, Units, MAX_GAP_SAMPLES};
 
 /// The side of a sweep rower's single gate, for unprefixed gate channels.
@@ -549,64 +549,6 @@ fn parse_cell(cell: &[u8]) -> Result<f64, CellProblem> {
         Some(_) => Err(CellProblem::Infinite),
         None => Err(CellProblem::Unparsable),
     }
-}
-
-const POW10: [f64; 16] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15];
-
-/// The exact fast path of `read.rs` (`plain_decimal_cell`) for either
-/// separator: a plain decimal of 1–15 digits starting at `start` and ending
-/// at `sep`, a line end or the end of the data; its value and the position of
-/// that separator, or `None` (then the cell is cut and parsed in full).
-#[inline(always)]
-fn plain_decimal_at<const SEP: u8>(data: &[u8], start: usize) -> Option<(f64, usize)> {
-    let mut j = start;
-    let negative = match data.get(j) {
-        Some(b'-') => {
-            j += 1;
-            true
-        }
-        Some(b'+') => {
-            j += 1;
-            false
-        }
-        _ => false,
-    };
-    let mut mantissa: u64 = 0;
-    let mut n_digits = 0usize;
-    let mut n_fraction = 0usize;
-    while let Some(&b) = data.get(j) {
-        let digit = b.wrapping_sub(b'0');
-        if digit > 9 {
-            break;
-        }
-        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
-        n_digits += 1;
-        j += 1;
-    }
-    if data.get(j) == Some(&b'.') {
-        j += 1;
-        while let Some(&b) = data.get(j) {
-            let digit = b.wrapping_sub(b'0');
-            if digit > 9 {
-                break;
-            }
-            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
-            n_digits += 1;
-            n_fraction += 1;
-            j += 1;
-        }
-    }
-    if !(1..=15).contains(&n_digits) {
-        return None;
-    }
-    match data.get(j) {
-        None | Some(b'\n') => {}
-        Some(&b) if b == SEP => {}
-        Some(b'\r') if matches!(data.get(j + 1), None | Some(b'\n')) => j += 1,
-        _ => return None,
-    }
-    let value = mantissa as f64 / POW10[n_fraction];
-    Some((if negative { -value } else { value }, j))
 }
 
 fn truncated(source: &Path, row: usize, found: usize, expected: usize) -> SignalError {

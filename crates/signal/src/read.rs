@@ -539,6 +539,15 @@ pub(crate) fn parse_f64(cell: &[u8]) -> Option<f64> {
 /// anything else (the caller then cuts the cell and parses it in full).
 #[inline(always)]
 fn plain_decimal_cell(data: &[u8], start: usize) -> Option<(f64, usize)> {
+    plain_decimal_at::<b','>(data, start)
+}
+
+/// The exact fast path for either separator (`,` for CSV, `,` or tab for
+/// PowerLine): a plain decimal of 1–15 digits starting at `start` and ending
+/// at `sep`, a line end or the end of the data; its value and the position of
+/// that separator, or `None` (then the cell is cut and parsed in full).
+#[inline(always)]
+pub(crate) fn plain_decimal_at<const SEP: u8>(data: &[u8], start: usize) -> Option<(f64, usize)> {
     let mut j = start;
     let negative = match data.get(j) {
         Some(b'-') => {
@@ -580,7 +589,8 @@ fn plain_decimal_cell(data: &[u8], start: usize) -> Option<(f64, usize)> {
         return None;
     }
     match data.get(j) {
-        None | Some(b',' | b'\n') => {}
+        None | Some(b'\n') => {}
+        Some(&b) if b == SEP => {}
         Some(b'\r') if matches!(data.get(j + 1), None | Some(b'\n')) => j += 1,
         _ => return None,
     }

@@ -185,7 +185,7 @@ pub fn parabolic_vertex_offset(x: &[f64], i: usize) -> f64 {
     }
     let (a, b, c) = (x[i - 1], x[i], x[i + 1]);
     let curvature = a - 2.0 * b + c;
-    if !(curvature > 0.0) || !curvature.is_finite() {
+    if !curvature.is_finite() || curvature <= 0.0 {
         return 0.0;
     }
     (0.5 * (a - c) / curvature).clamp(-0.5, 0.5)
