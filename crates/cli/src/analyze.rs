@@ -86,7 +86,8 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
     }
     let session = Session::load(&args.session)?;
     let settings = ProcessSettings::default();
-    let model = CrewModel::from_session(&session, &settings)?;
+    let model =
+        CrewModel::from_session(&session, &settings).with_context(|| format!("{}: analysing the recording", args.session.display()))?;
     let analysis = Analysis::run(&model, &options);
     if let Some(dir) = &args.plots {
         let figures = crate::report::figures::session_figures(&model, &analysis, None);
@@ -157,7 +158,8 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
     manifest.read_options.window_s = None;
     let session = Session::from_manifest(manifest)?;
     let settings = ProcessSettings::default();
-    let split = CrewStroke::segments(&session.crew, &session.recording, &settings, &SteadySettings::default())?;
+    let split = CrewStroke::segments(&session.crew, &session.recording, &settings, &SteadySettings::default())
+        .with_context(|| format!("{}: splitting the recording into steady segments", args.session.display()))?;
     let time = &session.recording.time_s;
     let at = |k: usize| time.get(k).copied().unwrap_or(k as f64 * session.recording.dt_s());
     let mut rows = Vec::new();

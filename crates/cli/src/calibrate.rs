@@ -91,7 +91,8 @@ fn load_models(paths: &[PathBuf]) -> anyhow::Result<Vec<(String, CrewModel)>> {
         .iter()
         .map(|path| {
             let session = Session::load(path)?;
-            let model = CrewModel::from_session(&session, &ProcessSettings::default()).with_context(|| format!("{}", path.display()))?;
+            let model = CrewModel::from_session(&session, &ProcessSettings::default())
+                .with_context(|| format!("{}: analysing the recording", path.display()))?;
             Ok((session.name, model))
         })
         .collect()

@@ -7,7 +7,7 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use rowdyn_calibration::{calibrate, CalibrationSettings};
 use rowdyn_dynamics::FootCorrection;
-use rowdyn_rigging::{run_sweep_with_progress, RiggingModel, SweepFile, SweepSummary};
+use rowdyn_rigging::{refine_best, run_sweep_with_progress, Bound, RefineOptions, RefinedBest, RiggingModel, SweepFile, SweepSummary};
 use serde::Serialize;
 
 use crate::output::write_json;
@@ -23,6 +23,10 @@ pub struct SweepArgs {
     /// Write a JSON summary to FILE (`-` = stdout).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
+    /// After the grid, refine the fastest configuration within the axes'
+    /// ranges (successive step halving) and say which axes end on a bound.
+    #[arg(long)]
+    refine: bool,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
@@ -42,6 +46,8 @@ struct SweepReport {
     /// Axes on which the fastest configuration sits at the end of its range
     /// (the optimum may lie outside the grid).
     best_on_bounds: Vec<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    refined: Option<RefinedBest>,
 }
 
 /// Runs `sweep`.
@@ -57,7 +63,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     } else {
         FootCorrection::identity(model.rowers.len())
     };
-    let rigging = RiggingModel::new(&model, &correction)?;
+    let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)).max(1);
     let total = grid.configurations();
     let bar = if std::io::stderr().is_terminal() {
@@ -109,7 +115,10 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                 .collect()
         })
         .unwrap_or_default();
+    let refined =
+        if args.refine { Some(refine_best(&rigging, &grid, &RefineOptions { threads, ..RefineOptions::default() })?) } else { None };
     let report = SweepReport {
+        refined,
         best_on_bounds,
         sweep: args.sweep.clone(),
         session: file.session_path.clone(),
@@ -147,6 +156,21 @@ fn print_summary(report: &SweepReport) {
             best.mean_speed_mps - s.baseline_mean_speed_mps,
             best.work_j.iter().map(|w| format!("{w:.0}")).collect::<Vec<_>>().join(" / ")
         );
+        if let Some(r) = &report.refined {
+            let axes: Vec<String> = r
+                .axes
+                .iter()
+                .map(|a| {
+                    let edge = match a.bound {
+                        Bound::Lower => " (on the lower bound)",
+                        Bound::Upper => " (on the upper bound)",
+                        _ => "",
+                    };
+                    format!("r{}_{} {:+.2} cm{edge}", a.rower, a.param.column(), a.value_m * 100.0)
+                })
+                .collect();
+            eprintln!("refined optimum: {} → {:.4} m/s", axes.join(", "), r.mean_speed_mps);
+        }
         if !report.best_on_bounds.is_empty() {
             eprintln!("  at the edge of the grid: {} — the optimum may lie beyond; widen those axes", report.best_on_bounds.join(", "));
         }

@@ -221,3 +221,16 @@ fn the_same_twin_as_csv_and_as_powerline_trace_analyses_identically() {
     assert_eq!(csv, trace);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn sweep_modes_differ_and_refine_flags_the_bounds() {
+    let force = json_of(&["sweep", "--json", "-", "--refine", "--out", "/dev/null"], &[fixture("sweeps/lw2x_inboard.ron")]);
+    let periodic = json_of(&["sweep", "--json", "-", "--out", "/dev/null"], &[fixture("sweeps/lw2x_periodic.ron")]);
+    let best = |j: &serde_json::Value| j["best"]["mean_speed_mps"].as_f64().unwrap_or(0.0);
+    let base = |j: &serde_json::Value| j["baseline_mean_speed_mps"].as_f64().unwrap_or(0.0);
+    // In the periodic steady state the extra push builds up until drag balances it.
+    assert!(best(&periodic) - base(&periodic) > best(&force) - base(&force), "{} vs {}", best(&periodic), best(&force));
+    let axes = force["refined"]["axes"].as_array().expect("refined axes");
+    assert_eq!(axes.len(), 2);
+    assert!(axes.iter().all(|a| a["bound"] == "Upper"), "{axes:?}");
+}

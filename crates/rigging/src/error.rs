@@ -35,6 +35,27 @@ pub enum Infeasible {
         /// `|u_handle'/l_in*'|` there.
         ratio: f64,
     },
+    /// [`crate::Mode::PowerConstrained`]: her unscaled handle work is not
+    /// positive, so no force scale can bring it to her baseline.
+    #[error("rower {seat}: handle work {work_j:.3} J cannot be scaled to the baseline's {baseline_work_j:.3} J")]
+    NoHandleWork {
+        /// Seat of the rower.
+        seat: usize,
+        /// Her unscaled handle work under the change (J).
+        work_j: f64,
+        /// Her baseline handle work (J).
+        baseline_work_j: f64,
+    },
+    /// [`crate::Mode::PeriodicDrag`]: no periodic `v_init` was found.
+    #[error("no periodic steady state after {iterations} Newton iterations (|v(T) − v(0)| = {residual_mps:e} m/s): {reason}")]
+    NotPeriodic {
+        /// Newton iterations done.
+        iterations: usize,
+        /// The last `v(T) − v(0)` (m/s).
+        residual_mps: f64,
+        /// Why, in words.
+        reason: String,
+    },
     /// Neighbouring rowers' spaces overlap after their foot-stretcher shifts.
     #[error("rowers {bow_seat} and {stern_seat}: foot-stretcher shifts {bow_shift_m} m and {stern_shift_m} m close the space between them by {closing_m:.4} m, more than the {limit_m} m clearance")]
     SpacesOverlap {
@@ -75,7 +96,7 @@ pub enum RiggingError {
     #[error("{0}")]
     Model(String),
     /// A requested mode that is specified but not implemented yet.
-    #[error("sweep mode `{0}` is not implemented yet (only ForceConstrained is)")]
+    #[error("sweep mode `{0}` is not implemented")]
     NotImplemented(String),
     /// The baseline rigging itself fails a check.
     #[error("the session's own rigging is not valid: {0}")]

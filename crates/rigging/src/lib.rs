@@ -1,9 +1,11 @@
 //! # rowdyn-rigging
 //!
 //! Rigging what-ifs for a rowing crew (MODEL.md §7, thesis chapter 5): the
-//! force-constrained rigging model, the validity checks of thesis appendix C,
-//! `Sweep(...)` files (FORMAT.md) and parallel grid sweeps streamed to CSV
-//! (CLI.md `sweep --out`).
+//! force-constrained rigging model and the two "beyond the thesis" modes
+//! ([`Mode`]), the validity checks of thesis appendix C, `Sweep(...)` files
+//! (FORMAT.md), parallel grid sweeps streamed to CSV (CLI.md `sweep --out`)
+//! and a best-configuration search within the grid's ranges
+//! ([`refine_best`]).
 //!
 //! The model keeps, from the calibrated `m_sys` baseline, every rower's
 //! handle force `F_handle,X`, `F_handle,Y` (boat frame), the handle path
@@ -13,11 +15,24 @@
 //! Span only enters the validity checks. An oar-length change keeps the
 //! inboard and the oar mass (`I_gate' = m_oar·l_oar'²/12`).
 //!
-//! Because the boat acceleration is linear in the sum of the rowers' blade
-//! x-forces, and the mean speed is a linear functional of it, a sweep
-//! precomputes per rower, for every combination of *her* axes, one scalar
-//! speed contribution (and her work); a configuration's mean speed is
-//! [`RiggingModel::fixed_mean_speed_mps`] plus the sum of those scalars.
+//! Modes (MODEL.md §7, set by [`RiggingOptions::mode`], or from a sweep file
+//! by [`RiggingModel::for_sweep`]):
+//!
+//! * [`Mode::ForceConstrained`]: the thesis' model as above.
+//! * [`Mode::PowerConstrained`]: each rower's handle force is scaled by
+//!   `s_i = W_i,baseline / W_i'` so that her handle work per stroke stays at
+//!   her baseline ([`RowerOutcome::force_scale`]).
+//! * [`Mode::PeriodicDrag`]: drag `C1·v'|v'|` from the predicted speed and
+//!   the `v_init` with `v'(T) = v'(0)` ([`RiggingModel::periodic_speed`]).
+//!
+//! In the first two modes the boat acceleration is linear in the sum of the
+//! rowers' blade x-forces, and the mean speed is a linear functional of it,
+//! so a sweep precomputes per rower, for every combination of *her* axes, one
+//! scalar speed contribution (and her work); a configuration's mean speed is
+//! [`RiggingModel::fixed_mean_speed_mps`] plus the sum of those scalars. In
+//! `PeriodicDrag` (nonlinear) the sweep precomputes every rower's blade
+//! series per combination of her axes, sums them per configuration and
+//! solves the periodic speed, still in parallel.
 //!
 //! ```no_run
 //! use std::path::Path;
@@ -29,7 +44,8 @@
 //! file.check_mode()?;
 //! let crew = file.load_crew_model()?;
 //! let correction = FootCorrection { gain: vec![0.99, 0.947], offset_n: vec![-43.5, -52.1] };
-//! let model = RiggingModel::new(&crew, &correction)?;
+//! // The mode (and the `thesis_5_3` option) the file asks for.
+//! let model = RiggingModel::for_sweep(&crew, &correction, &file)?;
 //!
 //! // One configuration: bow +2 cm inboard, stroke's stretcher 1 cm towards the bow.
 //! let outcome = model.evaluate(&[
@@ -49,10 +65,12 @@
 
 mod error;
 mod model;
+mod refine;
 mod sweep;
 mod sweep_file;
 
 pub use error::{Infeasible, RiggingError};
-pub use model::{Limits, Outcome, Param, RiggingChange, RiggingModel, RiggingOptions, RowerOutcome, RowerSummary};
+pub use model::{Limits, Outcome, Param, PeriodicSolution, RiggingChange, RiggingModel, RiggingOptions, RowerOutcome, RowerSummary};
+pub use refine::{refine_best, Bound, RefineOptions, RefinedAxis, RefinedBest};
 pub use sweep::{run_sweep, run_sweep_with_progress, BestConfiguration, SweepSummary};
 pub use sweep_file::{Axis, AxisSpec, Grid, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};

@@ -1,10 +1,12 @@
-//! The force-constrained rigging model (MODEL.md §7, thesis chapter 5).
+//! The rigging model (MODEL.md §7, thesis chapter 5): the force-constrained
+//! rower and the two "beyond the thesis" modes, the power-constrained rower
+//! and the periodic steady state with drag from the predicted speed.
 
 use rowdyn_dynamics::{CrewModel, FootCorrection, OarGeometry, Variant};
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative};
 use serde::{Deserialize, Serialize};
 
-use crate::{Infeasible, RiggingError};
+use crate::{Infeasible, Mode, RiggingError, SweepFile};
 
 /// A rigging parameter that a change or a sweep axis can vary.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -101,6 +103,9 @@ pub struct RiggingOptions {
     pub thesis_5_3: bool,
     /// Limits of the validity checks.
     pub limits: Limits,
+    /// Which rigging model (MODEL.md §7): the thesis' force-constrained rower
+    /// (default), the power-constrained rower or the periodic steady state.
+    pub mode: Mode,
 }
 
 /// One rower's result under a rigging change.
@@ -122,6 +127,10 @@ pub struct RowerOutcome {
     pub catch_rad: f64,
     /// New finish angle `max θ'` (rad).
     pub finish_rad: f64,
+    /// The factor `s_i` her handle force (`F_handle,X` and `F_handle,Y`
+    /// together) is scaled by: `W_i,baseline / W_i'(unscaled)` in
+    /// [`Mode::PowerConstrained`] (MODEL.md §7), 1 in the other modes.
+    pub force_scale: f64,
 }
 
 /// The crew's result under a rigging change.
@@ -133,6 +142,12 @@ pub struct Outcome {
     pub boat_velocity: Vec<f64>,
     /// Mean of `v'` over the stroke (`M` samples) (m/s).
     pub mean_speed_mps: f64,
+    /// The start speed `v_init` used: the baseline's, or in
+    /// [`Mode::PeriodicDrag`] the one that makes the stroke periodic (m/s).
+    pub v_init_mps: f64,
+    /// `|v'(T) − v'(0)|` (m/s): below 1e-9 in [`Mode::PeriodicDrag`]; in the
+    /// other modes how far the kept drag leaves the stroke from periodic.
+    pub periodic_residual_mps: f64,
     /// Per rower, bow first.
     pub rowers: Vec<RowerOutcome>,
 }
@@ -140,7 +155,10 @@ pub struct Outcome {
 /// Scalars of one rower under one change: what a sweep needs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RowerSummary {
-    /// Her contribution to the mean speed, `w·ΣF_blade,X'/m_sys*` (m/s).
+    /// Her contribution to the mean speed, `w·ΣF_blade,X'/m_sys*` (m/s), with
+    /// the drag kept fixed (exact in `ForceConstrained` and
+    /// `PowerConstrained`; in `PeriodicDrag` only a linearisation, the sweep
+    /// solves the periodic speed per configuration instead).
     pub speed_contribution_mps: f64,
     /// Handle work per stroke (J).
     pub work_j: f64,
@@ -150,6 +168,8 @@ pub struct RowerSummary {
     pub catch_rad: f64,
     /// Finish angle (rad).
     pub finish_rad: f64,
+    /// Her handle-force scale `s_i` (see [`RowerOutcome::force_scale`]).
+    pub force_scale: f64,
 }
 
 /// What stays fixed of one rower (MODEL.md §7).
@@ -168,7 +188,7 @@ struct RowerBase {
     handle_position_m: Vec<f64>,
 }
 
-/// The force-constrained rigging model on one calibrated baseline.
+/// The rigging model on one calibrated baseline, in one [`Mode`] (MODEL.md §7).
 #[derive(Debug, Clone)]
 pub struct RiggingModel {
     rowers: Vec<RowerBase>,
@@ -178,6 +198,13 @@ pub struct RiggingModel {
     hull_width_m: f64,
     /// `−F_drag − F_air − Σ m_r*·ü_r` (N), `M` samples.
     fixed_n: Vec<f64>,
+    /// `−F_air − Σ m_r*·ü_r` (N): the fixed part without the drag, for
+    /// [`Mode::PeriodicDrag`].
+    drag_free_n: Vec<f64>,
+    /// `C1` (N·s²/m²).
+    drag_c1: f64,
+    /// Every rower's baseline handle work per stroke (J), MODEL.md §3 (5.2).
+    baseline_work_j: Vec<f64>,
     system_star_kg: f64,
     dt: f64,
     v_init: f64,
@@ -191,7 +218,8 @@ pub struct RiggingModel {
 
 impl RiggingModel {
     /// The model on `model`'s baseline with the foot-force `correction`
-    /// (the calibrated `m_sys` model, `forces` rower motion, measured variant).
+    /// (the calibrated `m_sys` model, `forces` rower motion, measured variant),
+    /// in the default [`Mode::ForceConstrained`].
     pub fn new(model: &CrewModel, correction: &FootCorrection) -> Result<RiggingModel, RiggingError> {
         RiggingModel::with_options(model, correction, RiggingOptions::default())
     }
@@ -203,6 +231,10 @@ impl RiggingModel {
             return Err(RiggingError::Model(format!("the averaged stroke has {m} samples and {} rowers' kinetics", model.rowers.len())));
         }
         let baseline = model.evaluate(correction, Variant::Measured)?;
+        let drag_c1 = model.constants.drag_c1;
+        if !drag_c1.is_finite() || drag_c1 < 0.0 {
+            return Err(RiggingError::Model(format!("drag coefficient C1 = {drag_c1} must be finite and ≥ 0")));
+        }
         let dt = model.dt_s();
         let masses = &model.masses;
         // The fixed part of (4.18): everything but the blade forces.
@@ -244,8 +276,12 @@ impl RiggingModel {
         let velocity = model.boat_velocity(&baseline.boat_accel);
         let baseline_mean_speed_mps = velocity[..m].iter().sum::<f64>() / m as f64;
         let hull_width_m = options.limits.hull_width_m.or(model.crew.boat.width_m).unwrap_or(0.40);
-        let out = RiggingModel {
+        let drag_free_n: Vec<f64> = fixed_n.iter().zip(&model.drag_n).map(|(f, d)| f + d).collect();
+        let mut out = RiggingModel {
             rowers,
+            drag_free_n,
+            drag_c1,
+            baseline_work_j: Vec::new(),
             handle_center_m: model.crew.oar.handle_center_m,
             blade_center_m: model.crew.oar.blade_center_m,
             oar_mass_kg: model.crew.oar.mass_kg,
@@ -260,7 +296,35 @@ impl RiggingModel {
             baseline_boat_accel: baseline.boat_accel,
             options,
         };
+        // The baseline work (MODEL.md §3 (5.1, 5.2)) by the very same route
+        // as a changed rigging, so that no change gives s_i = 1 exactly. It
+        // uses the full F_handle,v (the rower's real work) even when the
+        // thesis' (5.3) is asked for.
+        let mut baseline_work_j = Vec::with_capacity(out.rowers.len());
+        for i in 0..out.rowers.len() {
+            let o = out.unscaled_outcome(i, &RiggingChange::NONE, false).map_err(RiggingError::Baseline)?;
+            baseline_work_j.push(o.work_j);
+        }
+        out.baseline_work_j = baseline_work_j;
         Ok(out)
+    }
+
+    /// The model in the mode (and with the (5.3) option) a sweep file asks for.
+    pub fn for_sweep(model: &CrewModel, correction: &FootCorrection, file: &SweepFile) -> Result<RiggingModel, RiggingError> {
+        file.check_mode()?;
+        let options = RiggingOptions { thesis_5_3: file.spec.thesis_5_3, mode: file.spec.mode, ..RiggingOptions::default() };
+        RiggingModel::with_options(model, correction, options)
+    }
+
+    /// The mode in use.
+    pub fn mode(&self) -> Mode {
+        self.options.mode
+    }
+
+    /// Every rower's baseline handle work per stroke (J), bow first: what
+    /// [`Mode::PowerConstrained`] keeps.
+    pub fn baseline_work_j(&self) -> &[f64] {
+        &self.baseline_work_j
     }
 
     /// Number of rowers.
@@ -400,8 +464,55 @@ impl RiggingModel {
         Ok(())
     }
 
-    /// Rower index `i` under `change`: her new angle, blade x-force, power, work.
+    /// Rower index `i` under `change`: her new angle, blade x-force, power,
+    /// work; in [`Mode::PowerConstrained`] with her handle force scaled by
+    /// `s_i` so that her work is her baseline's (MODEL.md §7).
     pub fn rower_outcome(&self, i: usize, change: &RiggingChange) -> Result<RowerOutcome, Infeasible> {
+        let thesis = self.options.thesis_5_3;
+        match self.options.mode {
+            Mode::PowerConstrained => {
+                let (o, inertia) = self.unscaled_parts(i, change, thesis)?;
+                self.power_constrained(i, o, &inertia)
+            }
+            _ => self.unscaled_outcome(i, change, thesis),
+        }
+    }
+
+    /// The force-constrained outcome (every mode's starting point).
+    fn unscaled_outcome(&self, i: usize, change: &RiggingChange, thesis_5_3: bool) -> Result<RowerOutcome, Infeasible> {
+        self.unscaled_parts(i, change, thesis_5_3).map(|(o, _)| o)
+    }
+
+    /// MODEL.md §7, power-constrained rower: `F_handle,X`, `F_handle,Y` →
+    /// `s_i·F_handle,X`, `s_i·F_handle,Y`. The angle `θ'` follows the kept
+    /// handle path, so it does not change; `F_handle,v'`, the power and the
+    /// work scale by `s_i` exactly, hence `s_i = W_i,baseline / W_i'`. The
+    /// blade force `(s_i·F_handle,v'·l_in*' − I_gate·θ̈')/l_out*'` scales by
+    /// `s_i` except for its oar-inertia part, which is kept as it is (the
+    /// oar swings the same way). It is still per rower, so a sweep stays a
+    /// sum of per-rower scalars.
+    fn power_constrained(&self, i: usize, mut o: RowerOutcome, inertia_x_n: &[f64]) -> Result<RowerOutcome, Infeasible> {
+        let target = self.baseline_work_j[i];
+        let s = target / o.work_j;
+        if !(s.is_finite() && s > 0.0) {
+            return Err(Infeasible::NoHandleWork { seat: o.seat, work_j: o.work_j, baseline_work_j: target });
+        }
+        for (b, inertia) in o.blade_x_n.iter_mut().zip(inertia_x_n) {
+            // blade_x = force part − inertia part; scale the force part only.
+            *b = s * (*b + inertia) - inertia;
+        }
+        for p in &mut o.handle_power_w {
+            *p *= s;
+        }
+        o.work_j = target;
+        o.peak_power_w *= s;
+        o.force_scale = s;
+        Ok(o)
+    }
+
+    /// The force-constrained outcome and her oar-inertia blade x-force
+    /// `Σ I_gate·θ̈'/l_out*'·cos θ'` (N, the part that does not scale).
+    fn unscaled_parts(&self, i: usize, change: &RiggingChange, thesis_5_3: bool) -> Result<(RowerOutcome, Vec<f64>), Infeasible> {
         self.validate_rower(i, change)?;
         let r = &self.rowers[i];
         let g = self.geometry(i, change);
@@ -409,7 +520,7 @@ impl RiggingModel {
         let mut angle = Vec::with_capacity(m);
         for (k, u) in r.handle_position_m.iter().enumerate() {
             let ratio = (u + change.foot_stretcher_m) / g.inboard_star_m;
-            if !(ratio.abs() <= 1.0) {
+            if ratio.is_nan() || ratio.abs() > 1.0 {
                 return Err(Infeasible::HandleOutOfReach { seat: r.seat, sample: k, time_s: k as f64 * self.dt, ratio: ratio.abs() });
             }
             angle.push(ratio.asin()); // (5.4)
@@ -418,12 +529,14 @@ impl RiggingModel {
         let velocity = periodic_derivative(&angle, self.dt);
         let accel = periodic_second_derivative(&angle, self.dt);
         let mut blade_x_n = Vec::with_capacity(m);
+        let mut inertia_x_n = Vec::with_capacity(m);
         let mut power = Vec::with_capacity(m);
         for k in 0..m {
             let (sin, cos) = angle[k].sin_cos();
-            let perpendicular = if self.options.thesis_5_3 { r.handle_x[k] * cos } else { r.handle_x[k] * cos + r.handle_y[k] * sin };
+            let perpendicular = if thesis_5_3 { r.handle_x[k] * cos } else { r.handle_x[k] * cos + r.handle_y[k] * sin };
             let blade = (perpendicular * g.inboard_star_m - g.inertia_kgm2 * accel[k]) / g.outboard_star_m;
             blade_x_n.push(r.oars * blade * cos);
+            inertia_x_n.push(r.oars * g.inertia_kgm2 * accel[k] / g.outboard_star_m * cos);
             power.push(r.oars * g.inboard_star_m * perpendicular * velocity[k]);
             // (5.1)
         }
@@ -431,19 +544,36 @@ impl RiggingModel {
         let peak_power_w = power.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let catch_rad = angle.iter().copied().fold(f64::INFINITY, f64::min);
         let finish_rad = angle.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        Ok(RowerOutcome { seat: r.seat, angle_rad: angle, blade_x_n, handle_power_w: power, work_j, peak_power_w, catch_rad, finish_rad })
+        let outcome = RowerOutcome {
+            seat: r.seat,
+            angle_rad: angle,
+            blade_x_n,
+            handle_power_w: power,
+            work_j,
+            peak_power_w,
+            catch_rad,
+            finish_rad,
+            force_scale: 1.0,
+        };
+        Ok((outcome, inertia_x_n))
     }
 
     /// The scalars of rower index `i` under `change` (what a sweep combines).
     pub fn rower_summary(&self, i: usize, change: &RiggingChange) -> Result<RowerSummary, Infeasible> {
         let o = self.rower_outcome(i, change)?;
-        Ok(RowerSummary {
+        Ok(self.summarise(&o))
+    }
+
+    /// The scalars of one rower's outcome.
+    pub(crate) fn summarise(&self, o: &RowerOutcome) -> RowerSummary {
+        RowerSummary {
             speed_contribution_mps: dot(&self.mean_weights, &o.blade_x_n) / self.system_star_kg,
             work_j: o.work_j,
             peak_power_w: o.peak_power_w,
             catch_rad: o.catch_rad,
             finish_rad: o.finish_rad,
-        })
+            force_scale: o.force_scale,
+        }
     }
 
     /// The whole crew under `changes` (one per rower, bow first; missing = no change).
@@ -455,17 +585,142 @@ impl RiggingModel {
         }
         let rowers = (0..self.rowers.len()).map(|i| self.rower_outcome(i, &all[i])).collect::<Result<Vec<_>, _>>()?;
         self.validate_neighbours(&all)?;
-        let boat_accel: Vec<f64> = (0..self.samples())
+        let m = self.samples();
+        if self.options.mode == Mode::PeriodicDrag {
+            let mut blade = vec![0.0; m];
+            for r in &rowers {
+                for (b, x) in blade.iter_mut().zip(&r.blade_x_n) {
+                    *b += x;
+                }
+            }
+            let mut boat_velocity = Vec::with_capacity(m + 1);
+            let p = self.periodic_speed(&blade, Some(&mut boat_velocity))?;
+            // ẍ_b' = (ΣF_blade,X' − F_air − Σm_r*·ü_r − C1·v'|v'|)/m_sys* (4.18) at the samples.
+            let boat_accel = (0..m)
+                .map(|k| {
+                    let v = boat_velocity[k];
+                    (blade[k] + self.drag_free_n[k] - self.drag_c1 * v * v.abs()) / self.system_star_kg
+                })
+                .collect();
+            return Ok(Outcome {
+                boat_accel,
+                boat_velocity,
+                mean_speed_mps: p.mean_speed_mps,
+                v_init_mps: p.v_init_mps,
+                periodic_residual_mps: p.residual_mps,
+                rowers,
+            });
+        }
+        let boat_accel: Vec<f64> = (0..m)
             .map(|k| {
                 let blade: f64 = rowers.iter().map(|r| r.blade_x_n[k]).sum();
                 (blade + self.fixed_n[k]) / self.system_star_kg // (4.18)
             })
             .collect();
         let boat_velocity: Vec<f64> = periodic_cumulative_trapezoid(&boat_accel, self.dt).into_iter().map(|v| v + self.v_init).collect();
-        let m = self.samples();
         let mean_speed_mps = boat_velocity[..m].iter().sum::<f64>() / m as f64;
-        Ok(Outcome { boat_accel, boat_velocity, mean_speed_mps, rowers })
+        let periodic_residual_mps = (boat_velocity[m] - boat_velocity[0]).abs();
+        Ok(Outcome { boat_accel, boat_velocity, mean_speed_mps, v_init_mps: self.v_init, periodic_residual_mps, rowers })
     }
+
+    /// The periodic steady state (MODEL.md §7, beyond the thesis) for the
+    /// crew's total blade x-force `blade_x_n` (N, `M` samples): the boat ODE
+    /// `m_sys*·v̇ = ΣF_blade,X' − F_air − Σm_r*·ü_r − C1·v|v|` (4.18 with the
+    /// drag (3.28) from the predicted speed) over one stroke and the `v_init`
+    /// with `v'(T) = v'(0)`.
+    ///
+    /// Integration: the trapezoidal rule on the `M` samples (the same rule as
+    /// [`RiggingModel::evaluate`]'s `v' = v_init + ∫ẍ_b'`, closing the period
+    /// from sample `M−1` to `M` ≡ 0), solved implicitly per step. Each step
+    /// `v₊ + c·v₊|v₊| = R`, `c = dt·C1/(2m_sys*)`, has the closed-form root
+    /// `v₊ = 2R/(1 + √(1 + 4c|R|))`, so no inner iteration is needed. The
+    /// outer problem `Φ(v_init) = v(T) − v_init = 0` is solved by Newton's
+    /// method with the exact derivative `∏(1 − 2c|v_k|)/(1 + 2c|v_k+1|) − 1`.
+    /// The rower air drag is kept at the baseline's (it is off by default).
+    /// If `velocity` is given it receives the `M + 1` speeds.
+    pub fn periodic_speed(&self, blade_x_n: &[f64], velocity: Option<&mut Vec<f64>>) -> Result<PeriodicSolution, Infeasible> {
+        self.periodic_speed_from(blade_x_n, self.v_init, velocity)
+    }
+
+    /// As [`RiggingModel::periodic_speed`], Newton starting from `guess`
+    /// (m/s; a sweep passes its previous configuration's `v_init`).
+    pub(crate) fn periodic_speed_from(
+        &self,
+        blade_x_n: &[f64],
+        guess: f64,
+        mut velocity: Option<&mut Vec<f64>>,
+    ) -> Result<PeriodicSolution, Infeasible> {
+        let m = self.samples();
+        let mass = self.system_star_kg;
+        let half = self.dt / 2.0;
+        let c = half * self.drag_c1 / mass;
+        let force = |k: usize| (blade_x_n[k % m] + self.drag_free_n[k % m]) / mass;
+        // One period from `v0`: v(T), dv(T)/dv0 and the mean over the M samples.
+        let shoot = |v0: f64, mut store: Option<&mut Vec<f64>>| {
+            let mut v = v0;
+            let mut d = 1.0;
+            let mut sum = 0.0;
+            if let Some(s) = store.as_deref_mut() {
+                s.clear();
+                s.push(v0);
+            }
+            for k in 0..m {
+                sum += v;
+                let r = v + half * (force(k) - self.drag_c1 * v * v.abs() / mass + force(k + 1));
+                let next = 2.0 * r / (1.0 + (1.0 + 4.0 * c * r.abs()).sqrt());
+                d *= (1.0 - 2.0 * c * v.abs()) / (1.0 + 2.0 * c * next.abs());
+                v = next;
+                if let Some(s) = store.as_deref_mut() {
+                    s.push(v);
+                }
+            }
+            (v, d, sum / m as f64)
+        };
+        let fail = |iterations: usize, residual_mps: f64, reason: String| Infeasible::NotPeriodic { iterations, residual_mps, reason };
+        let mut v0 = if guess.is_finite() { guess } else { self.v_init };
+        for iteration in 0..PERIODIC_MAX_ITERATIONS {
+            let (end, d, mean) = shoot(v0, velocity.as_deref_mut());
+            let residual = end - v0;
+            if !residual.is_finite() {
+                return Err(fail(iteration, residual, format!("the speed is not finite after one stroke from v_init = {v0} m/s")));
+            }
+            if residual.abs() <= PERIODIC_TOLERANCE_MPS {
+                return Ok(PeriodicSolution { v_init_mps: v0, mean_speed_mps: mean, residual_mps: residual.abs(), iterations: iteration });
+            }
+            let slope = d - 1.0;
+            if slope.is_nan() || slope.abs() <= 1e-12 {
+                return Err(fail(
+                    iteration,
+                    residual,
+                    format!("v(T) does not depend on v_init (dΦ/dv_init = {slope:e}): no drag (C1 = {}) to settle the speed", self.drag_c1),
+                ));
+            }
+            v0 -= residual / slope;
+            if !v0.is_finite() {
+                return Err(fail(iteration, residual, "Newton step gave a non-finite v_init".to_owned()));
+            }
+        }
+        let (end, _, _) = shoot(v0, None);
+        Err(fail(PERIODIC_MAX_ITERATIONS, end - v0, format!("Newton did not converge in {PERIODIC_MAX_ITERATIONS} iterations")))
+    }
+}
+
+/// Newton iterations allowed for the periodic `v_init`.
+const PERIODIC_MAX_ITERATIONS: usize = 50;
+/// `|v(T) − v(0)|` accepted as periodic (m/s).
+const PERIODIC_TOLERANCE_MPS: f64 = 1e-11;
+
+/// The periodic steady state of one configuration ([`Mode::PeriodicDrag`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PeriodicSolution {
+    /// The `v_init` with `v'(T) = v'(0)` (m/s).
+    pub v_init_mps: f64,
+    /// Mean of `v'` over the `M` samples of the stroke (m/s).
+    pub mean_speed_mps: f64,
+    /// `|v'(T) − v'(0)|` at the solution (m/s).
+    pub residual_mps: f64,
+    /// Newton iterations used.
+    pub iterations: usize,
 }
 
 /// Weights `w` with `mean_{k<M} C_k = w·x` where `C` is the periodic

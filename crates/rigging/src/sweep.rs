@@ -7,7 +7,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::{Grid, RiggingChange, RiggingError, RiggingModel, RowerSummary};
+use crate::{Grid, Mode, RiggingChange, RiggingError, RiggingModel, RowerSummary};
 
 /// Configurations evaluated and written per chunk (in order).
 const CHUNK: u64 = 1 << 16;
@@ -45,6 +45,9 @@ pub struct SweepSummary {
 /// One rower's precomputed results over her own sub-grid.
 struct RowerTable {
     entries: Vec<(Result<RowerSummary, String>, f64)>,
+    /// [`Mode::PeriodicDrag`] only: her blade x-force series per entry (empty
+    /// when infeasible), summed per configuration before the periodic solve.
+    series: Vec<Vec<f64>>,
 }
 
 /// Per grid axis: its stride in the full grid, size, rower index, stride in her sub-grid.
@@ -63,7 +66,9 @@ struct Plan<'a> {
 }
 
 impl Plan<'_> {
-    fn row(&self, index: u64, out: &mut String, best: &mut Option<(u64, f64)>) -> bool {
+    /// Writes row `index`; `scratch` holds the summed blade series and the
+    /// last periodic `v_init` (a warm start) between rows of one task.
+    fn row(&self, index: u64, out: &mut String, best: &mut Option<(u64, f64)>, scratch: &mut (Vec<f64>, f64)) -> bool {
         let rowers = self.tables.len();
         let mut combo = [0usize; 16];
         let mut combos: Vec<usize>;
@@ -96,6 +101,25 @@ impl Plan<'_> {
                     reason = Some(e.to_string());
                     break;
                 }
+            }
+        }
+        if reason.is_none() && self.model.mode() == Mode::PeriodicDrag {
+            // Not additive (the drag is quadratic in the speed): sum the
+            // rowers' blade series, then solve the periodic speed (MODEL.md §7).
+            let (sum, guess) = scratch;
+            sum.clear();
+            sum.resize(self.model.samples(), 0.0);
+            for (table, c) in self.tables.iter().zip(combo.iter()) {
+                for (t, x) in sum.iter_mut().zip(&table.series[*c]) {
+                    *t += x;
+                }
+            }
+            match self.model.periodic_speed_from(sum, *guess, None) {
+                Ok(p) => {
+                    speed = p.mean_speed_mps;
+                    *guess = p.v_init_mps;
+                }
+                Err(e) => reason = Some(e.to_string()),
             }
         }
         match reason {
@@ -179,17 +203,30 @@ pub fn run_sweep_with_progress(
             .map(|i| {
                 let own: Vec<(&AxisIndex, &crate::Axis)> = axes.iter().zip(&grid.axes).filter(|(x, _)| x.rower == i).collect();
                 let count = rower_stride[i];
-                let entries = (0..count)
+                let periodic = model.mode() == Mode::PeriodicDrag;
+                let rows: Vec<_> = (0..count)
                     .into_par_iter()
                     .map(|c| {
                         let mut change = RiggingChange::NONE;
                         for (x, a) in &own {
                             change.set(a.param, a.values[(c / x.rower_stride) % a.values.len()]);
                         }
-                        (model.rower_summary(i, &change).map_err(|e| e.to_string()), change.foot_stretcher_m)
+                        let shift = change.foot_stretcher_m;
+                        if periodic {
+                            match model.rower_outcome(i, &change) {
+                                Ok(o) => {
+                                    let summary = model.summarise(&o);
+                                    ((Ok(summary), shift), o.blade_x_n)
+                                }
+                                Err(e) => ((Err(e.to_string()), shift), Vec::new()),
+                            }
+                        } else {
+                            ((model.rower_summary(i, &change).map_err(|e| e.to_string()), shift), Vec::new())
+                        }
                     })
                     .collect();
-                RowerTable { entries }
+                let (entries, series) = rows.into_iter().unzip();
+                RowerTable { entries, series }
             })
             .collect()
     });
@@ -211,15 +248,17 @@ pub fn run_sweep_with_progress(
     while chunk_start < total {
         let chunk_end = (chunk_start + CHUNK).min(total);
         let tasks: Vec<u64> = (chunk_start..chunk_end).step_by(TASK as usize).collect();
-        let parts: Vec<(String, u64, Option<(u64, f64)>)> = pool.install(|| {
+        type Part = (String, u64, Option<(u64, f64)>);
+        let parts: Vec<Part> = pool.install(|| {
             tasks
                 .par_iter()
                 .map(|&s| {
                     let mut out = String::with_capacity(64 * TASK as usize);
                     let mut ok = 0;
                     let mut b = None;
+                    let mut scratch = (Vec::new(), f64::NAN);
                     for index in s..(s + TASK).min(chunk_end) {
-                        if plan.row(index, &mut out, &mut b) {
+                        if plan.row(index, &mut out, &mut b, &mut scratch) {
                             ok += 1;
                         }
                     }

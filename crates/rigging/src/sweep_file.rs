@@ -13,12 +13,15 @@ pub const DEFAULT_MAX_CONFIGURATIONS: u64 = 50_000_000;
 /// Which rigging model a sweep uses (MODEL.md §7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum Mode {
-    /// The thesis' force-constrained rower (implemented).
+    /// The thesis' force-constrained rower: handle force, handle path, rower
+    /// motion and drag kept from the baseline.
     #[default]
     ForceConstrained,
-    /// Drag from the predicted speed, periodic `v_init` (not implemented yet).
+    /// Beyond the thesis: drag `C1·v'|v'|` from the predicted speed and the
+    /// `v_init` that makes the stroke periodic, `v'(T) = v'(0)`.
     PeriodicDrag,
-    /// Handle work kept at the baseline (not implemented yet).
+    /// Beyond the thesis: every rower's handle force scaled so that her handle
+    /// work per stroke stays at her baseline.
     PowerConstrained,
 }
 
@@ -119,6 +122,7 @@ impl Axis {
                     return Err(format!("{name}: from = {from} is larger than to = {to}"));
                 }
                 if steps == 1 {
+                    #[allow(clippy::float_cmp)] // exactly one value: from and to as written
                     if from != to {
                         return Err(format!("{name}: steps = 1 needs from = to (got {from} and {to})"));
                     }
@@ -212,11 +216,11 @@ impl SweepFile {
         RiggingError::SweepFile { path: self.path.clone(), problem }
     }
 
-    /// Errors unless the mode is implemented (only `ForceConstrained` is).
+    /// Errors unless the mode is implemented (all three modes are now; kept
+    /// so that callers check before building a model).
     pub fn check_mode(&self) -> Result<(), RiggingError> {
         match self.spec.mode {
-            Mode::ForceConstrained => Ok(()),
-            other => Err(self.problem(format!("mode: {} is not implemented yet (only ForceConstrained is)", other.name()))),
+            Mode::ForceConstrained | Mode::PeriodicDrag | Mode::PowerConstrained => Ok(()),
         }
     }
 

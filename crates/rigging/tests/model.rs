@@ -1,3 +1,4 @@
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 #![allow(missing_docs)]
 mod common;
 
@@ -146,27 +147,30 @@ fn validity_checks_name_rower_parameter_and_limit() {
 #[test]
 #[ignore = "throughput measurement; run with --ignored --nocapture"]
 fn throughput() {
-    use rowdyn_rigging::{run_sweep, Axis, Grid, Param};
+    use rowdyn_rigging::{run_sweep, Axis, Grid, Mode, Param};
     let crew = lw2x();
-    let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
-    let axis = |rower, param, n: usize| Axis { rower, param, values: (0..n).map(|k| -0.04 + 0.08 * k as f64 / (n - 1) as f64).collect() };
-    let grid = Grid::new(
-        vec![
-            axis(1, Param::Inboard, 40),
-            axis(1, Param::FootStretcher, 25),
-            axis(2, Param::Inboard, 40),
-            axis(2, Param::FootStretcher, 25),
-        ],
-        &[1, 2],
-        u64::MAX,
-    )
-    .unwrap();
-    let mut sink = std::io::BufWriter::new(std::io::sink());
-    let s = run_sweep(&rig, &grid, 2, &mut sink).unwrap();
-    eprintln!(
-        "{} configurations in {:.3} s: {:.3e} configurations/s",
-        s.configurations,
-        s.elapsed_s,
-        s.configurations as f64 / s.elapsed_s
-    );
+    for mode in [Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag] {
+        let rig = RiggingModel::with_options(&crew, &lw2x_correction(), RiggingOptions { mode, ..Default::default() }).unwrap();
+        let axis =
+            |rower, param, n: usize| Axis { rower, param, values: (0..n).map(|k| -0.04 + 0.08 * k as f64 / (n - 1) as f64).collect() };
+        let grid = Grid::new(
+            vec![
+                axis(1, Param::Inboard, 40),
+                axis(1, Param::FootStretcher, 25),
+                axis(2, Param::Inboard, 40),
+                axis(2, Param::FootStretcher, 25),
+            ],
+            &[1, 2],
+            u64::MAX,
+        )
+        .unwrap();
+        let mut sink = std::io::BufWriter::new(std::io::sink());
+        let s = run_sweep(&rig, &grid, 2, &mut sink).unwrap();
+        eprintln!(
+            "{mode:?}: {} configurations in {:.3} s: {:.3e} configurations/s",
+            s.configurations,
+            s.elapsed_s,
+            s.configurations as f64 / s.elapsed_s
+        );
+    }
 }

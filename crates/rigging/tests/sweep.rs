@@ -1,3 +1,4 @@
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 #![allow(missing_docs)]
 mod common;
 
@@ -142,9 +143,43 @@ fn bad_sweep_files_give_clear_errors() {
     let e = err.to_string();
     assert!(matches!(err, RiggingError::Dynamics(_)), "{err:?}");
     assert!(e.contains("Gearing") && e.contains(":2:"), "{e}");
-    // Not-yet-implemented modes.
-    let path =
-        write_sweep("mode.ron", "Sweep(session: \"SESSION\", grid: [Axis(rower: 1, param: Inboard, values: [0.0])], mode: PeriodicDrag)");
-    let e = SweepFile::load(&path).unwrap().check_mode().unwrap_err().to_string();
-    assert!(e.contains("PeriodicDrag") && e.contains("not implemented"), "{e}");
+    // Every mode of FORMAT.md is accepted now (MODEL.md §7, beyond the thesis).
+    for mode in ["ForceConstrained", "PeriodicDrag", "PowerConstrained"] {
+        let path = write_sweep(
+            &format!("mode_{mode}.ron"),
+            &format!("Sweep(session: \"SESSION\", grid: [Axis(rower: 1, param: Inboard, values: [0.0])], mode: {mode})"),
+        );
+        let file = SweepFile::load(&path).unwrap();
+        file.check_mode().unwrap();
+        assert_eq!(file.spec.mode.name(), mode);
+    }
+}
+
+#[test]
+fn for_sweep_takes_mode_and_options_from_the_file() {
+    use rowdyn_rigging::{Mode, RiggingOptions};
+    for (mode, name) in
+        [(Mode::ForceConstrained, "ForceConstrained"), (Mode::PowerConstrained, "PowerConstrained"), (Mode::PeriodicDrag, "PeriodicDrag")]
+    {
+        let path = write_sweep(
+            &format!("for_sweep_{name}.ron"),
+            &format!("Sweep(session: \"SESSION\", grid: [Axis(rower: 1, param: Inboard, values: [-0.04, 0.0, 0.04]), Axis(rower: 2, param: Inboard, values: [-0.04, 0.0, 0.04])], mode: {name}, thesis_5_3: true)"),
+        );
+        let file = SweepFile::load(&path).unwrap();
+        let crew = file.load_crew_model().unwrap();
+        let rig = RiggingModel::for_sweep(&crew, &lw2x_correction(), &file).unwrap();
+        assert_eq!(rig.mode(), mode);
+        assert!(rig.options().thesis_5_3);
+        // run_sweep honours the mode: the same rows as a model built by hand.
+        let by_hand =
+            RiggingModel::with_options(&crew, &lw2x_correction(), RiggingOptions { mode, thesis_5_3: true, ..Default::default() }).unwrap();
+        let grid = file.grid(&rig.seats()).unwrap();
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        run_sweep(&rig, &grid, 2, &mut a).unwrap();
+        run_sweep(&by_hand, &grid, 2, &mut b).unwrap();
+        assert_eq!(a, b);
+        let c = RiggingChange { inboard_m: 0.04, ..RiggingChange::NONE };
+        let v: f64 = parse_csv(&String::from_utf8(a).unwrap()).1[8][3].parse().unwrap();
+        assert!((v - by_hand.evaluate(&[c, c]).unwrap().mean_speed_mps).abs() < 1e-9, "{mode:?}");
+    }
 }

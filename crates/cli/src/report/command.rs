@@ -37,7 +37,8 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
 /// Builds the whole report; returns the page's path.
 pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: usize) -> anyhow::Result<PathBuf> {
     let session = Session::load(session_path)?;
-    let model = CrewModel::from_session(&session, &ProcessSettings::default())?;
+    let model = CrewModel::from_session(&session, &ProcessSettings::default())
+        .with_context(|| format!("{}: analysing the recording", session_path.display()))?;
     let analysis = Analysis::run(&model, &AnalysisOptions::default());
     let settings = CalibrationSettings::balanced();
     let calibration = if model.stroke.has_all_foot_forces() {
@@ -89,7 +90,6 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
             ],
             tables: methods_tables(&session, &analysis),
             figures,
-            ..Section::default()
         },
     ];
     if let Some(c) = &calibration {
@@ -179,7 +179,7 @@ fn rigging_section(sweep: &Path, correction: Option<rowdyn_dynamics::FootCorrect
     let seats: Vec<usize> = model.crew.rowers.iter().map(|r| r.seat).collect();
     let grid = file.grid(&seats)?;
     let correction = correction.unwrap_or_else(|| rowdyn_dynamics::FootCorrection::identity(seats.len()));
-    let rigging = RiggingModel::new(&model, &correction)?;
+    let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
     let baseline = rigging.baseline_mean_speed_mps();
     let mut text = vec![format!(
         "Force-constrained rigging model (thesis ch. 5): each rower keeps her handle force and handle path; the blade force follows the new oar geometry. \

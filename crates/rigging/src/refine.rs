@@ -1,0 +1,180 @@
+//! Best-configuration search within the ranges of a grid (MODEL.md §7,
+//! sweeps): the best grid point, then successive refinement around it.
+
+use serde::Serialize;
+
+use crate::{run_sweep, Axis, BestConfiguration, Grid, Param, RiggingChange, RiggingError, RiggingModel};
+
+/// Where an axis' optimum sits in its range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Bound {
+    /// Strictly inside the range.
+    Interior,
+    /// On the lower bound (the range's smallest value).
+    Lower,
+    /// On the upper bound (the range's largest value).
+    Upper,
+    /// The axis has a single value: nothing to refine.
+    Fixed,
+}
+
+impl Bound {
+    /// True for [`Bound::Lower`] and [`Bound::Upper`]: the optimum may lie
+    /// outside the searched range (MODEL.md §6.2 asks the same of parameters).
+    pub fn on_bound(self) -> bool {
+        matches!(self, Bound::Lower | Bound::Upper)
+    }
+}
+
+/// One axis of the refined optimum.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RefinedAxis {
+    /// Seat number.
+    pub rower: usize,
+    /// The parameter.
+    pub param: Param,
+    /// The optimum's value (change, m).
+    pub value_m: f64,
+    /// The range searched: the smallest and largest of the axis' values (m).
+    pub min_m: f64,
+    /// See [`RefinedAxis::min_m`].
+    pub max_m: f64,
+    /// Whether the optimum sits on a bound of the range.
+    pub bound: Bound,
+    /// The final step of the refinement (m): the optimum is resolved to it.
+    pub step_m: f64,
+}
+
+/// Options of [`refine_best`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RefineOptions {
+    /// How many times the step is halved after the grid (default 6: the
+    /// optimum is resolved to 1/64 of the grid spacing).
+    pub halvings: usize,
+    /// Moves allowed per step size before halving (default 50).
+    pub max_moves: usize,
+    /// Threads (0 = all cores).
+    pub threads: usize,
+}
+
+impl Default for RefineOptions {
+    fn default() -> Self {
+        RefineOptions { halvings: 6, max_moves: 50, threads: 0 }
+    }
+}
+
+/// The refined best configuration.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RefinedBest {
+    /// The optimum's axis values (m), in axis order.
+    pub values: Vec<f64>,
+    /// Its mean speed (m/s), in the model's mode.
+    pub mean_speed_mps: f64,
+    /// Handle work per rower at the optimum, bow first (J).
+    pub work_j: Vec<f64>,
+    /// Per axis: value, range, whether on a bound, final step.
+    pub axes: Vec<RefinedAxis>,
+    /// The best point of the original grid (the start).
+    pub grid_best: BestConfiguration,
+    /// Configurations evaluated in all (grid included).
+    pub evaluations: u64,
+}
+
+/// Finds the fastest feasible configuration within the ranges of `grid`'s
+/// axes (each axis' smallest to largest value): evaluates the grid, then
+/// around the best point evaluates the 3^d neighbourhood `x ± h` (clamped to
+/// the ranges) with `h` the grid spacing halved, moves to a better point
+/// while there is one, halves `h` again, `options.halvings` times. Every
+/// evaluation is a parallel [`run_sweep`] in the model's mode (so
+/// infeasible points are skipped with the same checks). Errors if no grid
+/// point is feasible.
+pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -> Result<RefinedBest, RiggingError> {
+    let seats = model.seats();
+    let mut sink = std::io::sink();
+    let start = run_sweep(model, grid, options.threads, &mut sink)?;
+    let mut evaluations = start.configurations;
+    let grid_best = start.best.ok_or_else(|| RiggingError::Grid("refine_best: no feasible configuration in the grid".to_owned()))?;
+    let ranges: Vec<(f64, f64)> = grid
+        .axes
+        .iter()
+        .map(|a| (a.values.iter().copied().fold(f64::INFINITY, f64::min), a.values.iter().copied().fold(f64::NEG_INFINITY, f64::max)))
+        .collect();
+    // The grid spacing: the largest gap between neighbouring values.
+    let mut step: Vec<f64> = grid
+        .axes
+        .iter()
+        .map(|a| {
+            let mut v = a.values.clone();
+            v.sort_by(f64::total_cmp);
+            v.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max)
+        })
+        .collect();
+    let mut x = grid_best.values.clone();
+    let mut speed = grid_best.mean_speed_mps;
+    for _ in 0..options.halvings {
+        for h in &mut step {
+            *h /= 2.0;
+        }
+        for _ in 0..options.max_moves {
+            let axes: Vec<Axis> = grid
+                .axes
+                .iter()
+                .enumerate()
+                .map(|(k, a)| {
+                    let (lo, hi) = ranges[k];
+                    let mut values = vec![x[k]];
+                    if step[k] > 0.0 {
+                        for v in [x[k] - step[k], x[k] + step[k]] {
+                            let v = v.clamp(lo, hi);
+                            if !values.contains(&v) {
+                                values.push(v);
+                            }
+                        }
+                    }
+                    // The current point first, so that ties keep it.
+                    Axis { rower: a.rower, param: a.param, values }
+                })
+                .collect();
+            let local = Grid::new(axes, &seats, u64::MAX)?;
+            let s = run_sweep(model, &local, options.threads, &mut sink)?;
+            evaluations += s.configurations;
+            match s.best {
+                Some(b) if b.mean_speed_mps > speed + 1e-12 => {
+                    x = b.values;
+                    speed = b.mean_speed_mps;
+                }
+                _ => break,
+            }
+        }
+    }
+    let mut changes = vec![RiggingChange::NONE; seats.len()];
+    for (a, v) in grid.axes.iter().zip(&x) {
+        if let Some(i) = seats.iter().position(|s| *s == a.rower) {
+            changes[i].set(a.param, *v);
+        }
+    }
+    let work_j = match model.evaluate(&changes) {
+        Ok(o) => o.rowers.iter().map(|r| r.work_j).collect(),
+        Err(e) => return Err(RiggingError::Grid(format!("refine_best: the optimum became infeasible: {e}"))),
+    };
+    let axes = grid
+        .axes
+        .iter()
+        .enumerate()
+        .map(|(k, a)| {
+            let (lo, hi) = ranges[k];
+            let tol = 1e-9 * (hi - lo).abs().max(1e-3);
+            let bound = if hi - lo <= 0.0 {
+                Bound::Fixed
+            } else if (x[k] - lo).abs() <= tol {
+                Bound::Lower
+            } else if (x[k] - hi).abs() <= tol {
+                Bound::Upper
+            } else {
+                Bound::Interior
+            };
+            RefinedAxis { rower: a.rower, param: a.param, value_m: x[k], min_m: lo, max_m: hi, bound, step_m: step[k] }
+        })
+        .collect();
+    Ok(RefinedBest { values: x, mean_speed_mps: speed, work_j, axes, grid_best, evaluations })
+}
