@@ -4,8 +4,8 @@
 //! periodic steady state with drag from the predicted speed.
 mod common;
 
-use common::{lw2x, lw2x_correction};
-use rowdyn_rigging::{run_sweep, Axis, Grid, Infeasible, Mode, Param, RiggingChange, RiggingModel, RiggingOptions};
+use common::{inboard_grid, lw2x, lw2x_correction};
+use rowdyn_rigging::{run_sweep, Infeasible, Mode, RiggingChange, RiggingModel, RiggingOptions};
 
 fn change(inboard: f64, foot: f64) -> RiggingChange {
     RiggingChange { inboard_m: inboard, foot_stretcher_m: foot, ..RiggingChange::NONE }
@@ -13,16 +13,6 @@ fn change(inboard: f64, foot: f64) -> RiggingChange {
 
 fn rig(mode: Mode) -> RiggingModel {
     RiggingModel::with_options(&lw2x(), &lw2x_correction(), RiggingOptions { mode, ..Default::default() }).unwrap()
-}
-
-fn inboard_grid() -> Grid {
-    let v = vec![-0.04, 0.0, 0.04];
-    Grid::new(
-        vec![Axis { rower: 1, param: Param::Inboard, values: v.clone() }, Axis { rower: 2, param: Param::Inboard, values: v }],
-        &[1, 2],
-        1000,
-    )
-    .unwrap()
 }
 
 fn csv_speeds(text: &str) -> Vec<f64> {

@@ -2,18 +2,8 @@
 #![allow(missing_docs)]
 mod common;
 
-use common::{lw2x, lw2x_correction};
+use common::{inboard_grid, lw2x, lw2x_correction};
 use rowdyn_rigging::{refine_best, Axis, Bound, Grid, Mode, Param, RefineOptions, RiggingChange, RiggingModel, RiggingOptions};
-
-fn inboard_grid() -> Grid {
-    let v = vec![-0.04, 0.0, 0.04];
-    Grid::new(
-        vec![Axis { rower: 1, param: Param::Inboard, values: v.clone() }, Axis { rower: 2, param: Param::Inboard, values: v }],
-        &[1, 2],
-        1000,
-    )
-    .unwrap()
-}
 
 #[test]
 fn inboard_optimum_is_on_the_upper_bounds() {

@@ -4,18 +4,8 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{fixture, lw2x, lw2x_correction};
+use common::{fixture, inboard_grid, lw2x, lw2x_correction};
 use rowdyn_rigging::{run_sweep, Axis, Grid, Param, RiggingChange, RiggingError, RiggingModel, SweepFile};
-
-fn inboard_grid() -> Grid {
-    let v = vec![-0.04, 0.0, 0.04];
-    Grid::new(
-        vec![Axis { rower: 1, param: Param::Inboard, values: v.clone() }, Axis { rower: 2, param: Param::Inboard, values: v }],
-        &[1, 2],
-        1000,
-    )
-    .unwrap()
-}
 
 fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
     let mut lines = text.lines();

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use rowdyn_dynamics::{CrewModel, CrewStroke, FootCorrection, ProcessSettings, Session};
+use rowdyn_rigging::{Axis, Grid, Param};
 
 pub fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/sessions").join(name)
@@ -21,4 +22,15 @@ pub fn lw2x() -> CrewModel {
 /// The calibrated correction of the lw2x_32 twin (until the calibration crate lands).
 pub fn lw2x_correction() -> FootCorrection {
     FootCorrection { gain: vec![0.99, 0.947], offset_n: vec![-43.5, -52.1] }
+}
+
+/// Thesis table 6.3: inboard −4/0/+4 cm for both rowers of the double.
+pub fn inboard_grid() -> Grid {
+    let v = vec![-0.04, 0.0, 0.04];
+    Grid::new(
+        vec![Axis { rower: 1, param: Param::Inboard, values: v.clone() }, Axis { rower: 2, param: Param::Inboard, values: v }],
+        &[1, 2],
+        1000,
+    )
+    .unwrap()
 }
