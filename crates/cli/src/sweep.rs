@@ -11,6 +11,8 @@ use rowdyn_rigging::{refine_best, run_sweep_with_progress, Bound, RefineOptions,
 use serde::Serialize;
 
 use crate::output::write_json;
+use crate::report::figures::write_figures;
+use crate::report::heat_map::{axis_index, sweep_maps};
 
 /// Arguments of `sweep`.
 #[derive(Debug, clap::Args)]
@@ -27,6 +29,12 @@ pub struct SweepArgs {
     /// ranges (successive step halving) and say which axes end on a bound.
     #[arg(long)]
     refine: bool,
+    /// Write heat maps of mean speed and handle work (SVG) into DIR.
+    #[arg(long, value_name = "DIR")]
+    plots: Option<PathBuf>,
+    /// The two axes of the heat maps, by column name (default: the first two).
+    #[arg(long, value_name = "X,Y", value_delimiter = ',')]
+    heatmap: Option<Vec<String>>,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
@@ -115,6 +123,20 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                 .collect()
         })
         .unwrap_or_default();
+    if let Some(dir) = &args.plots {
+        let (x, y) = match &args.heatmap {
+            Some(axes) if axes.len() == 2 => (axis_index(&grid, &axes[0])?, axis_index(&grid, &axes[1])?),
+            Some(_) => anyhow::bail!("--heatmap takes two axis names, e.g. r1_inboard,r2_inboard"),
+            None if grid.axes.len() >= 2 => (0, 1),
+            None => anyhow::bail!("{}: a heat map needs two axes; the sweep has {}", args.sweep.display(), grid.axes.len()),
+        };
+        if x == y {
+            anyhow::bail!("--heatmap needs two different axes");
+        }
+        let maps = sweep_maps(&rigging, &grid, x, y);
+        let written = write_figures(&[maps.speed, maps.work], dir)?;
+        eprintln!("wrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
+    }
     let refined =
         if args.refine { Some(refine_best(&rigging, &grid, &RefineOptions { threads, ..RefineOptions::default() })?) } else { None };
     let report = SweepReport {

@@ -234,3 +234,30 @@ fn sweep_modes_differ_and_refine_flags_the_bounds() {
     assert_eq!(axes.len(), 2);
     assert!(axes.iter().all(|a| a["bound"] == "Upper"), "{axes:?}");
 }
+
+#[test]
+fn sweep_writes_a_heat_map_for_any_two_axes() {
+    let dir = std::env::temp_dir().join(format!("rowdyn-cli-heatmap-{}", std::process::id()));
+    let out = rowdyn()
+        .arg("sweep")
+        .arg(fixture("sweeps/lw2x_grid.ron"))
+        .args(["--out", "/dev/null", "--heatmap", "r1_foot_stretcher,r2_inboard", "--plots"])
+        .arg(&dir)
+        .output()
+        .expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let svg = std::fs::read_to_string(dir.join("sweep-speed.svg")).expect("heat map");
+    // 11 foot-stretcher columns × 9 inboard rows.
+    assert_eq!(svg.matches("class=\"cell").count(), 99);
+    assert!(svg.contains("r1_foot_stretcher change (cm)") && svg.contains("r2_inboard change (cm)"));
+    let bad = rowdyn()
+        .arg("sweep")
+        .arg(fixture("sweeps/lw2x_grid.ron"))
+        .args(["--out", "/dev/null", "--heatmap", "r9_span,r2_inboard", "--plots"])
+        .arg(&dir)
+        .output()
+        .expect("run");
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("no sweep axis `r9_span`"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -5,11 +5,11 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use rowdyn_calibration::{bootstrap, calibrate, BootstrapSettings, Calibration, CalibrationSettings};
 use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, ProcessSettings, Session, Variant};
-use rowdyn_rigging::{Param, RiggingChange, RiggingModel, SweepFile};
+use rowdyn_rigging::{RiggingModel, SweepFile};
 
 use super::figures::{session_figures, Calibrated, Figure};
+use super::heat_map::sweep_maps;
 use super::page::{crew_table, methods_tables, write_page, Section, Table};
-use super::svg::HeatMap;
 
 /// Arguments of `report`.
 #[derive(Debug, clap::Args)]
@@ -182,96 +182,23 @@ fn rigging_section(sweep: &Path, correction: Option<rowdyn_dynamics::FootCorrect
     let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
     let baseline = rigging.baseline_mean_speed_mps();
     let mut text = vec![format!(
-        "Force-constrained rigging model (thesis ch. 5): each rower keeps her handle force and handle path; the blade force follows the new oar geometry. \
-         Baseline mean speed {baseline:.4} m/s. {} configurations in the sweep.",
+        "Rigging model of thesis ch. 5 in mode {:?}: each rower keeps her handle path and (force-constrained) her handle force or (power-constrained) \
+         her work per stroke; the blade force follows the new oar geometry. Baseline mean speed {baseline:.4} m/s. {} configurations in the sweep.",
+        file.spec.mode,
         grid.configurations()
     )];
     let mut figures = Vec::new();
     let mut tables = Vec::new();
     if grid.axes.len() >= 2 {
-        let (ax, ay) = (&grid.axes[0], &grid.axes[1]);
-        // Other axes at the value closest to no change.
-        let rest: Vec<(usize, Param, f64)> = grid.axes[2..]
-            .iter()
-            .map(|a| {
-                (a.rower, a.param, a.values.iter().copied().fold(f64::INFINITY, |best, v| if v.abs() < best.abs() { v } else { best }))
-            })
-            .collect();
-        let mut speed = Vec::new();
-        let mut work = Vec::new();
-        let mut reasons = Vec::new();
-        for y in &ay.values {
-            let mut speed_row = Vec::new();
-            let mut work_row = Vec::new();
-            for x in &ax.values {
-                let mut changes = vec![RiggingChange::default(); seats.len()];
-                let mut set = |rower: usize, param: Param, v: f64| {
-                    if let Some(i) = seats.iter().position(|s| *s == rower) {
-                        changes[i].set(param, v);
-                    }
-                };
-                set(ax.rower, ax.param, *x);
-                set(ay.rower, ay.param, *y);
-                for (r, p, v) in &rest {
-                    set(*r, *p, *v);
-                }
-                match rigging.evaluate(&changes) {
-                    Ok(o) => {
-                        speed_row.push(Some(o.mean_speed_mps));
-                        work_row.push(Some(o.rowers.iter().map(|r| r.work_j).sum::<f64>()));
-                    }
-                    Err(e) => {
-                        speed_row.push(None);
-                        work_row.push(None);
-                        if reasons.len() < 5 {
-                            reasons.push(vec![
-                                format!("{} {:+.1} cm, {} {:+.1} cm", ax.column(), x * 100.0, ay.column(), y * 100.0),
-                                e.to_string(),
-                            ]);
-                        }
-                    }
-                }
-            }
-            speed.push(speed_row);
-            work.push(work_row);
-        }
-        let label = |a: &rowdyn_rigging::Axis| format!("{} change (cm)", a.column());
-        figures.push(Figure::heat_map(
-            "sweep-speed",
-            "Mean boat speed for every pair of changes on the first two axes (other axes at no change); grey ✕ cells are infeasible.",
-            HeatMap {
-                id: "sweep-speed".to_owned(),
-                title: "Mean boat speed (m/s)".to_owned(),
-                x_label: label(ax),
-                y_label: label(ay),
-                x: ax.values.clone(),
-                y: ay.values.clone(),
-                values: speed,
-                unit: "mean speed (m/s)".to_owned(),
-                decimals: 3,
-            },
-        ));
-        figures.push(Figure::heat_map(
-            "sweep-work",
-            "Handle work per stroke of the whole crew on the same grid.",
-            HeatMap {
-                id: "sweep-work".to_owned(),
-                title: "Crew handle work per stroke (J)".to_owned(),
-                x_label: label(ax),
-                y_label: label(ay),
-                x: ax.values.clone(),
-                y: ay.values.clone(),
-                values: work,
-                unit: "handle work (J)".to_owned(),
-                decimals: 0,
-            },
-        ));
-        if !reasons.is_empty() {
+        let maps = sweep_maps(&rigging, &grid, 0, 1);
+        figures.push(maps.speed);
+        figures.push(maps.work);
+        if !maps.infeasible.is_empty() {
             tables.push(Table {
                 id: "sweep-infeasible".to_owned(),
                 caption: "Infeasible configurations (first five)".to_owned(),
                 header: vec!["configuration".to_owned(), "reason".to_owned()],
-                rows: reasons,
+                rows: maps.infeasible,
             });
         }
     }

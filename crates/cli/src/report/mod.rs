@@ -2,5 +2,6 @@
 
 pub mod command;
 pub mod figures;
+pub mod heat_map;
 pub mod page;
 pub mod svg;
