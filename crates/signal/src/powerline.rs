@@ -23,7 +23,8 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-use crate::read::{count_newlines, median_rate, parse_f64, plain_decimal_at};
+use crate::gaps::{fill_nan_runs, GapProblem};
+use crate::read::{count_newlines, median_rate, parse_cell, parse_f64, plain_decimal_at, CellProblem};
 use crate::{ChannelKind, ChannelRequest, GapPolicy, Recording, SignalError, Units, MAX_GAP_SAMPLES};
 
 /// The side of a sweep rower's single gate, for unprefixed gate channels.
@@ -528,29 +529,6 @@ fn cell_end(data: &[u8], start: usize, sep: u8) -> usize {
     data[start..].iter().position(|&b| b == sep || b == b'\n').map_or(data.len(), |p| start + p)
 }
 
-#[derive(Clone, Copy)]
-enum CellProblem {
-    Empty,
-    NotANumber,
-    Infinite,
-    Unparsable,
-}
-
-#[inline]
-fn parse_cell(cell: &[u8]) -> Result<f64, CellProblem> {
-    let cell = cell.trim_ascii();
-    if cell.is_empty() {
-        return Err(CellProblem::Empty);
-    }
-    let cell = cell.strip_prefix(b"\"").and_then(|c| c.strip_suffix(b"\"")).unwrap_or(cell);
-    match parse_f64(cell) {
-        Some(v) if v.is_finite() => Ok(v),
-        Some(v) if v.is_nan() => Err(CellProblem::NotANumber),
-        Some(_) => Err(CellProblem::Infinite),
-        None => Err(CellProblem::Unparsable),
-    }
-}
-
 fn truncated(source: &Path, row: usize, found: usize, expected: usize) -> SignalError {
     SignalError::TruncatedRow { path: source.to_owned(), line: line_number(row), found, expected }
 }
@@ -580,52 +558,31 @@ fn bad_cell(source: &Path, layout: &Layout, row: usize, column: usize, cell: &[u
 
 /// Fills NaN-marked gaps of a used channel linearly; returns the rows filled.
 fn fill_gaps(source: &Path, layout: &Layout, column: usize, values: &mut [f64]) -> Result<Vec<usize>, SignalError> {
-    let n = values.len();
     let c = &layout.columns[column];
-    let mut filled = Vec::new();
-    let mut i = 0;
-    while i < n {
-        if !values[i].is_nan() {
-            i += 1;
-            continue;
-        }
-        let mut j = i;
-        while j < n && values[j].is_nan() {
-            j += 1;
-        }
-        let run = j - i;
-        let gap_error = |problem: String| SignalError::BadCell {
+    fill_nan_runs(values).map_err(|gap| {
+        let problem = match gap {
+            GapProblem::AtEdge { start, .. } => format!(
+                "empty cell in channel `{}` at the {} of the file: `gaps: Interpolate` only fills gaps with values on both sides",
+                c.channel,
+                if start { "start" } else { "end" }
+            ),
+            GapProblem::TooLong { first, last } => format!(
+                "{} empty cells in a row in channel `{}` (lines {}–{}): `gaps: Interpolate` fills at most {MAX_GAP_SAMPLES}",
+                last - first + 1,
+                c.channel,
+                line_number(first),
+                line_number(last)
+            ),
+        };
+        SignalError::BadCell {
             path: source.to_owned(),
-            line: line_number(i),
+            line: line_number(gap.row()),
             column_number: column + 1,
             column: c.label.clone(),
             cell: String::new(),
             problem,
-        };
-        if i == 0 || j == n {
-            let edge = if i == 0 { "start" } else { "end" };
-            return Err(gap_error(format!(
-                "empty cell in channel `{}` at the {edge} of the file: `gaps: Interpolate` only fills gaps with values on both sides",
-                c.channel
-            )));
         }
-        if run > MAX_GAP_SAMPLES {
-            return Err(gap_error(format!(
-                "{run} empty cells in a row in channel `{}` (lines {}–{}): `gaps: Interpolate` fills at most {MAX_GAP_SAMPLES}",
-                c.channel,
-                line_number(i),
-                line_number(j - 1)
-            )));
-        }
-        let (a, b) = (values[i - 1], values[j]);
-        let span = (run + 1) as f64;
-        for (step, k) in (i..j).enumerate() {
-            values[k] = a + (b - a) * (step + 1) as f64 / span;
-            filled.push(k);
-        }
-        i = j;
-    }
-    Ok(filled)
+    })
 }
 
 #[cfg(test)]

@@ -20,10 +20,8 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use crate::{ChannelKind, Recording, SignalError, Units};
-
-/// The longest run of empty cells `gaps: Interpolate` fills (FORMAT.md, "CSV").
-pub const MAX_GAP_SAMPLES: usize = 5;
+use crate::gaps::{fill_nan_runs, GapProblem};
+use crate::{ChannelKind, Recording, SignalError, Units, MAX_GAP_SAMPLES};
 
 /// The canonical name of the time column.
 const TIME: &str = "time";
@@ -359,7 +357,7 @@ struct Parser<'a> {
 
 /// Why a cell is not a number.
 #[derive(Clone, Copy)]
-enum CellProblem {
+pub(crate) enum CellProblem {
     Empty,
     NotANumber,
     Infinite,
@@ -490,9 +488,9 @@ fn line_number(row: usize) -> u64 {
     row as u64 + 2
 }
 
-/// Parses one numeric cell.
+/// Parses one numeric cell: trimmed, possibly quoted, finite.
 #[inline]
-fn parse_cell(cell: &[u8]) -> Result<f64, CellProblem> {
+pub(crate) fn parse_cell(cell: &[u8]) -> Result<f64, CellProblem> {
     let cell = trim(cell);
     if cell.is_empty() {
         return Err(CellProblem::Empty);
@@ -647,49 +645,28 @@ fn shorten(cell: &[u8]) -> String {
 
 /// Fills the NaN-marked gaps of one channel linearly; returns the rows filled.
 fn fill_gaps(source: &Path, headers: &[String], target: &Target, values: &mut [f64]) -> Result<Vec<usize>, SignalError> {
-    let n = values.len();
-    let mut filled = Vec::new();
-    let mut i = 0;
-    while i < n {
-        if !values[i].is_nan() {
-            i += 1;
-            continue;
-        }
-        let mut j = i;
-        while j < n && values[j].is_nan() {
-            j += 1;
-        }
-        let run = j - i;
-        let gap_error = |problem: String| SignalError::BadCell {
+    fill_nan_runs(values).map_err(|gap| {
+        let problem = match gap {
+            GapProblem::AtEdge { start, .. } => format!(
+                "empty cell at the {} of the file: `gaps: Interpolate` only fills gaps with values on both sides",
+                if start { "start" } else { "end" }
+            ),
+            GapProblem::TooLong { first, last } => format!(
+                "{} empty cells in a row (lines {}–{}): `gaps: Interpolate` fills at most {MAX_GAP_SAMPLES}",
+                last - first + 1,
+                line_number(first),
+                line_number(last)
+            ),
+        };
+        SignalError::BadCell {
             path: PathBuf::from(source),
-            line: line_number(i),
+            line: line_number(gap.row()),
             column_number: target.column + 1,
             column: headers[target.column].clone(),
             cell: String::new(),
             problem,
-        };
-        if i == 0 || j == n {
-            let edge = if i == 0 { "start" } else { "end" };
-            return Err(gap_error(format!(
-                "empty cell at the {edge} of the file: `gaps: Interpolate` only fills gaps with values on both sides"
-            )));
         }
-        if run > MAX_GAP_SAMPLES {
-            return Err(gap_error(format!(
-                "{run} empty cells in a row (lines {}–{}): `gaps: Interpolate` fills at most {MAX_GAP_SAMPLES}",
-                line_number(i),
-                line_number(j - 1)
-            )));
-        }
-        let (a, b) = (values[i - 1], values[j]);
-        let span = (run + 1) as f64;
-        for (step, k) in (i..j).enumerate() {
-            values[k] = a + (b - a) * (step + 1) as f64 / span;
-            filled.push(k);
-        }
-        i = j;
-    }
-    Ok(filled)
+    })
 }
 
 /// The time column must increase strictly.
