@@ -28,11 +28,12 @@ impl Default for BootstrapSettings {
 }
 
 /// The model of `model`'s session re-averaged over `kept` strokes (same `M`,
-/// constants and virtual resistance).
+/// constants, virtual resistance and correction profile).
 pub fn resampled_model(model: &CrewModel, kept: &[rowdyn_signal::Stroke]) -> Result<CrewModel, CalibrationError> {
     let stroke = model.stroke.with_strokes(&model.crew, kept, Some(model.samples()))?;
     let mut rebuilt = CrewModel::new(&model.crew, &model.constants, stroke)?;
     rebuilt.resistance = model.resistance;
+    rebuilt.correction_profile = model.correction_profile;
     Ok(rebuilt)
 }
 

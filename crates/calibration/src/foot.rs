@@ -184,7 +184,16 @@ fn foot_change_sums(model: &CrewModel, i: usize, gain: f64, offset: f64) -> (f64
     let rower = &model.rowers[i];
     let Some(foot) = rower.foot_n.as_deref() else { return (0.0, 0.0) };
     let finish = finish_index(&rower.angle_rad);
-    foot.iter().take(finish + 1).fold((0.0, 0.0), |(d, f), x| (d + ((gain - 1.0) * x + offset).abs(), f + x.abs()))
+    let correction = FootCorrection::from_parameters(&{
+        let mut p = FootCorrection::identity(model.rowers.len()).parameters();
+        p[2 * i] = gain;
+        p[2 * i + 1] = offset;
+        p
+    });
+    foot.iter()
+        .take(finish + 1)
+        .enumerate()
+        .fold((0.0, 0.0), |(d, f), (k, x)| (d + (model.corrected_foot(&correction, i, k, *x) - x).abs(), f + x.abs()))
 }
 
 fn percent(change: f64, total: f64) -> f64 {

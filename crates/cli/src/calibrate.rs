@@ -6,7 +6,7 @@ use anyhow::Context;
 use rowdyn_calibration::{
     bootstrap, calibrate_joint, fit_parameters, BootstrapSettings, Calibration, CalibrationSettings, Objective, ParameterFitSettings,
 };
-use rowdyn_dynamics::{CrewModel, ProcessSettings, Session, Variant};
+use rowdyn_dynamics::{CorrectionProfile, CrewModel, ProcessSettings, Session, Variant};
 
 use crate::output::{say, write_json};
 
@@ -55,6 +55,7 @@ pub fn settings(objective: ObjectiveArg, variant: VariantArg) -> CalibrationSett
 #[derive(serde::Serialize)]
 struct CalibrationJson<'a> {
     objective_name: String,
+    correction_profile: CorrectionProfile,
     #[serde(flatten)]
     result: &'a Calibration,
 }
@@ -84,6 +85,10 @@ pub struct CalibrateArgs {
     /// Seed of the bootstrap.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// "Smart compensation" (thesis §6): the correction descends linearly
+    /// over the stroke instead of applying to the whole of it.
+    #[arg(long)]
+    smart_compensation: bool,
 }
 
 fn load_models(paths: &[PathBuf]) -> anyhow::Result<Vec<(String, CrewModel)>> {
@@ -100,7 +105,12 @@ fn load_models(paths: &[PathBuf]) -> anyhow::Result<Vec<(String, CrewModel)>> {
 
 /// Runs `calibrate`.
 pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
-    let models = load_models(&args.sessions)?;
+    let mut models = load_models(&args.sessions)?;
+    if args.smart_compensation {
+        for (_, model) in &mut models {
+            model.correction_profile = CorrectionProfile::Descending;
+        }
+    }
     let sessions: Vec<(&str, &CrewModel)> = models.iter().map(|(n, m)| (n.as_str(), m)).collect();
     let settings = settings(args.objective, args.variant);
     let result = if args.bootstrap > 0 {
@@ -113,7 +123,14 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
         result
     };
     match &args.json {
-        Some(target) => write_json(&CalibrationJson { objective_name: objective_name(args.objective), result: &result }, target),
+        Some(target) => write_json(
+            &CalibrationJson {
+                objective_name: objective_name(args.objective),
+                correction_profile: models[0].1.correction_profile,
+                result: &result,
+            },
+            target,
+        ),
         None => {
             print_calibration(&models, &result, args.objective);
             Ok(())

@@ -261,3 +261,14 @@ fn sweep_writes_a_heat_map_for_any_two_axes() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("no sweep axis `r9_span`"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn calibrate_with_smart_compensation_solves_and_says_so() {
+    let json =
+        json_of(&["calibrate", "--smart-compensation", "--bootstrap", "0", "--json", "-"], &[fixture("sessions/lw2x_32/lw2x_32.ron")]);
+    assert_eq!(json["correction_profile"], "Descending");
+    assert_eq!(json["solver"]["status"], "Solved");
+    let before = json["rmse_mps2_before"].as_f64().unwrap_or(0.0);
+    let after = json["rmse_mps2_after"].as_f64().unwrap_or(f64::MAX);
+    assert!(after < before, "{after} vs {before}");
+}

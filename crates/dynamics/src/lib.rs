@@ -56,7 +56,10 @@ pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, Mode
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower, Side};
 pub use error::DynamicsError;
 pub use mass::Masses;
-pub use model::{periodic_lowpass, CrewModel, Evaluation, FootCorrection, HullMass, Resistance, RowerKinetics, RowerMotionMethod, Variant};
+pub use model::{
+    periodic_lowpass, CorrectionProfile, CrewModel, Evaluation, FootCorrection, HullMass, Resistance, RowerKinetics, RowerMotionMethod,
+    Variant,
+};
 pub use motion::{rmse, RowerMotion};
 pub use oar::{handle_position_m, OarForces, OarGeometry, OarState};
 pub use ron_file::{parse_ron, read_ron_file, ron_options};

@@ -37,8 +37,39 @@ impl FootCorrection {
         self.gain.iter().zip(&self.offset_n).flat_map(|(g, o)| [*g, *o]).collect()
     }
 
-    fn apply(&self, rower: usize, force: f64) -> f64 {
-        self.gain.get(rower).copied().unwrap_or(1.0) * force + self.offset_n.get(rower).copied().unwrap_or(0.0)
+    /// `F' = F + w·((g − 1)·F + o)`: the correction weighted by `w`
+    /// (1 for the thesis' constant correction, MODEL.md §5).
+    fn apply_weighted(&self, rower: usize, force: f64, weight: f64) -> f64 {
+        let gain = self.gain.get(rower).copied().unwrap_or(1.0);
+        let offset = self.offset_n.get(rower).copied().unwrap_or(0.0);
+        force + weight * ((gain - 1.0) * force + offset)
+    }
+}
+
+/// How the foot-force correction is spread over the stroke.
+///
+/// The thesis applies one gain and offset to the whole stroke. Its "smart
+/// compensation" (§6 discussion, MODEL.md §6.1) lets the correction descend
+/// over the stroke: an error early in the stroke is integrated twice for
+/// longer, so it weighs more in the return error than the same error late.
+/// Either way the corrected force stays affine in the gains and offsets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum CorrectionProfile {
+    /// `F' = g·F + o` at every sample (the thesis).
+    #[default]
+    Constant,
+    /// The correction's weight falls linearly from 1 at the catch to 0 at
+    /// the end of the stroke: `F' = F + (1 − k/M)·((g − 1)·F + o)`.
+    Descending,
+}
+
+impl CorrectionProfile {
+    /// The weight of the correction at sample `k` of `samples`.
+    pub fn weight(self, k: usize, samples: usize) -> f64 {
+        match self {
+            CorrectionProfile::Constant => 1.0,
+            CorrectionProfile::Descending => 1.0 - k as f64 / samples.max(1) as f64,
+        }
     }
 }
 
@@ -171,6 +202,8 @@ pub struct CrewModel {
     pub drag_n: Vec<f64>,
     /// Virtual resistance (off by default).
     pub resistance: Option<Resistance>,
+    /// How the foot-force correction is spread over the stroke (constant by default).
+    pub correction_profile: CorrectionProfile,
 }
 
 impl CrewModel {
@@ -230,7 +263,17 @@ impl CrewModel {
         let centre = stroke.boat_velocity.iter().sum::<f64>() / stroke.boat_velocity.len().max(1) as f64;
         let boat_speed_mps: Vec<f64> = stroke.boat_velocity.iter().map(|v| v - centre + constants.v_avg).collect();
         let drag_n = boat_speed_mps.iter().map(|v| constants.drag_c1 * v * v.abs()).collect();
-        Ok(CrewModel { crew: crew.clone(), constants: constants.clone(), masses, stroke, rowers, boat_speed_mps, drag_n, resistance: None })
+        Ok(CrewModel {
+            crew: crew.clone(),
+            constants: constants.clone(),
+            masses,
+            stroke,
+            rowers,
+            boat_speed_mps,
+            drag_n,
+            resistance: None,
+            correction_profile: CorrectionProfile::Constant,
+        })
     }
 
     /// The whole chain for a loaded session: filter, cut and average its
@@ -298,6 +341,12 @@ impl CrewModel {
             .collect()
     }
 
+    /// Rower `rower`'s corrected foot force at sample `k` (MODEL.md §5, with
+    /// the model's [`CorrectionProfile`]).
+    pub fn corrected_foot(&self, correction: &FootCorrection, rower: usize, k: usize, force: f64) -> f64 {
+        correction.apply_weighted(rower, force, self.correction_profile.weight(k, self.samples()))
+    }
+
     /// The `forces` method (4.15, 4.20): `ü_r = (F'_foot − F_handle,X − F_resis)/m_r* − ẍ_b`.
     pub fn forces_motion(&self, rower: usize, correction: &FootCorrection, boat_accel: &[f64]) -> Result<RowerMotion, DynamicsError> {
         let foot = self.foot(rower, RowerMotionMethod::Forces)?;
@@ -305,7 +354,7 @@ impl CrewModel {
         let mass = self.masses.rower_star_kg[rower];
         let air = self.air_drag_n(rower);
         let drive: Vec<f64> = (0..self.samples())
-            .map(|k| (correction.apply(rower, foot[k]) - kinetics.handle_x_n[k] - air[k]) / mass - boat_accel[k])
+            .map(|k| (self.corrected_foot(correction, rower, k, foot[k]) - kinetics.handle_x_n[k] - air[k]) / mass - boat_accel[k])
             .collect();
         let r = self.resistance.unwrap_or_default();
         Ok(RowerMotion::with_resistance(&drive, self.dt_s(), r.stiffness_n_per_m / mass, r.damping_n_s_per_m / mass))
@@ -417,8 +466,8 @@ impl CrewModel {
                 method: "f_foots".to_owned(),
                 channel: format!("r{}_foot_fx", self.rowers[i].seat),
             })?;
-            for (f, v) in feet.iter_mut().zip(foot) {
-                *f += correction.apply(i, *v);
+            for (k, (f, v)) in feet.iter_mut().zip(foot).enumerate() {
+                *f += self.corrected_foot(correction, i, k, *v);
             }
         }
         let divisor = match mass {

@@ -182,3 +182,25 @@ fn rower_air_drag_slows_the_boat_or_the_rowers() {
         assert!(b.return_error_m() < a.return_error_m() - 0.01, "{} vs {}", b.return_error_m(), a.return_error_m());
     }
 }
+
+#[test]
+fn smart_compensation_descends_over_the_stroke_and_stays_affine() {
+    let (mut model, _) = model_of(&twin("lw2x_32.ron", Noise::default(), None));
+    let c = FootCorrection { gain: vec![0.9, 1.1], offset_n: vec![-20.0, 30.0] };
+    let m = model.samples();
+    // Constant: g·F + o everywhere.
+    assert!((model.corrected_foot(&c, 0, m / 2, 400.0) - (0.9 * 400.0 - 20.0)).abs() < 1e-12);
+    model.correction_profile = rowdyn_dynamics::CorrectionProfile::Descending;
+    // Descending: the full correction at the catch, half of it half-way, none at the end.
+    assert!((model.corrected_foot(&c, 0, 0, 400.0) - (0.9 * 400.0 - 20.0)).abs() < 1e-12);
+    let w = 1.0 - (m / 2) as f64 / m as f64;
+    assert!((model.corrected_foot(&c, 0, m / 2, 400.0) - (400.0 + w * ((0.9 - 1.0) * 400.0 - 20.0))).abs() < 1e-9);
+    // Affine in the parameters: f(p) − f(0) is linear.
+    let eval = |p: &[f64]| model.evaluate(&FootCorrection::from_parameters(p), Variant::Measured).expect("evaluate").boat_accel;
+    let zero = eval(&[0.0, 0.0, 0.0, 0.0]);
+    let a = eval(&[0.9, -20.0, 1.1, 30.0]);
+    let b = eval(&[1.8, -40.0, 2.2, 60.0]);
+    for k in 0..m {
+        assert!(((b[k] - zero[k]) - 2.0 * (a[k] - zero[k])).abs() < 1e-9);
+    }
+}
