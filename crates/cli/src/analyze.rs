@@ -114,7 +114,13 @@ fn print_summary(session: &Session, a: &Analysis) {
         a.strokes.period_s,
         a.strokes.samples
     );
-    say!("mean speed {:.3} m/s (v_avg {:.3} m/s, {:?})", a.mean_speed_mps, a.v_avg_mps, a.v_avg_source);
+    say!(
+        "mean speed {:.3} m/s (v_avg {:.3} m/s, {:?}) · m_sys model {} m/s",
+        a.mean_speed_mps,
+        a.v_avg_mps,
+        a.v_avg_source,
+        cell(a.modelled_mean_speed_mps, 3)
+    );
     say!();
     say!("boat acceleration             RMSE (m/s²)");
     let rows = [

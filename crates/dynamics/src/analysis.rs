@@ -102,6 +102,8 @@ pub struct Analysis {
     pub rower_motion: RowerMotionResults,
     /// Mean boat speed over the stroke (m/s), from the measurement and `v_avg`.
     pub mean_speed_mps: f64,
+    /// Mean speed of the `m_sys` model integrated from the catch speed (m/s).
+    pub modelled_mean_speed_mps: Option<f64>,
     /// The `v_avg` used (m/s) and where it came from.
     pub v_avg_mps: f64,
     /// `manifest`, `default` or `measured`.
@@ -160,6 +162,10 @@ impl Analysis {
         };
         let m_sys = Self::m_sys(model, &correction, &feed);
         let dt = model.dt_s();
+        let modelled_mean_speed_mps = m_sys.series.as_ref().map(|accel| {
+            let velocity = model.boat_velocity(accel);
+            velocity[..model.samples()].iter().sum::<f64>() / model.samples() as f64
+        });
         Analysis {
             strokes: StrokeSummary {
                 detected: model.stroke.strokes.detected(),
@@ -174,6 +180,7 @@ impl Analysis {
             boat_accel: BoatAccelResults { f_foots: f_foots(HullMass::Hull), f_foots_thesis_mass: f_foots(HullMass::Thesis), m_sys },
             rower_motion,
             mean_speed_mps: model.boat_speed_mps.iter().sum::<f64>() / model.samples() as f64,
+            modelled_mean_speed_mps,
             v_avg_mps: model.constants.v_avg,
             v_avg_source: model.constants.v_avg_source,
             handle_work_j: model.rowers.iter().map(|r| r.handle_work_j(dt)).collect(),
