@@ -86,7 +86,12 @@ fn phases(model: &CrewModel) -> Vec<Span> {
 
 fn seat_label(model: &CrewModel, i: usize) -> String {
     let rower = &model.crew.rowers[i];
-    format!("{} (seat {})", rower.name, rower.seat)
+    let seat = format!("seat {}", rower.seat);
+    if rower.name == seat || rower.name.is_empty() {
+        seat
+    } else {
+        format!("{} ({seat})", rower.name)
+    }
 }
 
 /// Averaged gate force and angle of every rower with ±1 SD bands.

@@ -85,8 +85,9 @@ pub struct Chart {
     pub spans: Vec<Span>,
 }
 
-/// Colour-blind-safe palette (Okabe–Ito).
-const PALETTE: [&str; 8] = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442"];
+/// Colour-blind-safe palette (Okabe–Ito, with its pale yellow swapped for
+/// olive so every line reads on white paper).
+const PALETTE: [&str; 8] = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#999933"];
 
 const WIDTH: f64 = 720.0;
 const HEIGHT: f64 = 420.0;
