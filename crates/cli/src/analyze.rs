@@ -229,7 +229,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
 }
 
 fn print_segments(session: &Session, result: &SegmentedAnalysis) {
-    say!("{}: {} steady segments", session.name, result.segments.len());
+    say!("{}: {} steady segment{}", session.name, result.segments.len(), if result.segments.len() == 1 { "" } else { "s" });
     let t = &result.recording_strokes;
     say!(
         "strokes in the recording: {} detected, {} kept, {} dropped, {} inside steady segments",
