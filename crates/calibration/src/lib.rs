@@ -82,9 +82,7 @@ pub use affine::AffineResiduals;
 pub use bootstrap::{bootstrap, quantile, resampled_model, BootstrapSettings};
 pub use error::CalibrationError;
 pub use foot::{calibrate, calibrate_joint, check_same_rowers, BootstrapSummary, Calibration, RowerCalibration, SessionCalibration};
-pub use params::{
-    fit_parameters, model_with_constants, FittedParameter, FootForces, ParameterBounds, ParameterFit, ParameterFitSettings, PARAMETER_NAMES,
-};
+pub use params::{fit_parameters, FittedParameter, FootForces, ParameterBounds, ParameterFit, ParameterFitSettings, PARAMETER_NAMES};
 pub use rowdyn_dynamics::{FootCorrection, Variant};
 pub use settings::{Bounds, CalibrationSettings, Interval, Objective, SolverSettings, Weights};
 pub use solve::{bounded_least_squares, objective_value, solve, Solution, SolverReport};

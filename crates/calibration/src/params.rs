@@ -2,7 +2,7 @@
 //! a bounded Gauss–Newton / trust-region method whose steps are bounded
 //! least-squares programs solved by clarabel.
 
-use rowdyn_dynamics::{CrewModel, FootCorrection, Masses, ModelConstants};
+use rowdyn_dynamics::{CrewModel, FootCorrection, ModelConstants};
 use serde::{Deserialize, Serialize};
 
 use crate::{bounded_least_squares, solve, AffineResiduals, CalibrationError, CalibrationSettings, Interval, SolverReport, SolverSettings};
@@ -129,20 +129,6 @@ pub struct ParameterFit {
     pub solver: SolverReport,
 }
 
-/// `model` with other constants: masses, boat speed and drag recomputed,
-/// the oar mechanics (which do not depend on them) kept. The boat speed is
-/// shifted by the change of `v_avg` (`v_b = v_meas + v_avg`, (4.6)), so it
-/// keeps however the model centred `v_meas`.
-pub fn model_with_constants(model: &CrewModel, constants: &ModelConstants) -> CrewModel {
-    let mut out = model.clone();
-    out.masses = Masses::new(&out.crew, constants);
-    let shift = constants.v_avg - model.constants.v_avg;
-    out.boat_speed_mps = model.boat_speed_mps.iter().map(|v| v + shift).collect();
-    out.drag_n = out.boat_speed_mps.iter().map(|v| constants.drag_c1 * v * v.abs()).collect();
-    out.constants = constants.clone();
-    out
-}
-
 struct Problem<'a> {
     model: &'a CrewModel,
     settings: &'a ParameterFitSettings,
@@ -164,7 +150,7 @@ impl Problem<'_> {
     /// `r_acc/√M` (so `‖r‖ = RMSE`) at scaled parameters `x`, and the correction used.
     fn residual(&mut self, x: &[f64]) -> Result<(Vec<f64>, FootCorrection), CalibrationError> {
         self.evaluations += 1;
-        let model = model_with_constants(self.model, &self.constants(x));
+        let model = self.model.with_constants(&self.constants(x));
         let variant = self.settings.calibration.variant;
         let correction = match &self.settings.foot_forces {
             FootForces::Uncorrected => FootCorrection::identity(model.rowers.len()),

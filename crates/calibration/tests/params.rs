@@ -2,9 +2,7 @@
 
 mod common;
 
-use rowdyn_calibration::{
-    fit_parameters, model_with_constants, CalibrationSettings, FootForces, Interval, ParameterBounds, ParameterFitSettings,
-};
+use rowdyn_calibration::{fit_parameters, CalibrationSettings, FootForces, Interval, ParameterBounds, ParameterFitSettings};
 use rowdyn_dynamics::{rmse, FootCorrection, Variant};
 
 fn uncorrected_rmse(model: &rowdyn_dynamics::CrewModel) -> f64 {
@@ -17,11 +15,11 @@ fn model_with_constants_only_changes_masses_and_drag() {
     let (model, _) = common::model(common::clean(common::spec("m1x_30")));
     let mut c = model.constants.clone();
     c.drag_c1 *= 2.0;
-    let changed = model_with_constants(&model, &c);
+    let changed = model.with_constants(&c);
     for (a, b) in changed.drag_n.iter().zip(&model.drag_n) {
         assert!((a - 2.0 * b).abs() < 1e-9);
     }
-    let back = model_with_constants(&changed, &model.constants);
+    let back = changed.with_constants(&model.constants);
     assert_eq!(back.drag_n, model.drag_n);
     assert_eq!(back.masses, model.masses);
 }
@@ -35,7 +33,7 @@ fn fit_from_a_perturbed_start_reaches_the_twin_constants_rmse() {
     start.added_mass_fraction = 0.05;
     start.drag_c1 = 2.0;
     start.v_avg += 0.4;
-    let model = model_with_constants(&truth_model, &start);
+    let model = truth_model.with_constants(&start);
     let settings = ParameterFitSettings { foot_forces: FootForces::Uncorrected, ..Default::default() };
     let fit = fit_parameters(&model, &settings).expect("fit");
     for p in &fit.parameters {
@@ -50,7 +48,7 @@ fn fit_from_a_perturbed_start_reaches_the_twin_constants_rmse() {
     assert!(fit.rmse_mps2_after < 0.2 * fit.rmse_mps2_before);
     assert!(fit.rmse_mps2_after <= at_truth + 1e-4, "{} vs {at_truth}", fit.rmse_mps2_after);
     // The fit's constants reproduce its RMSE.
-    let refit = model_with_constants(&model, &fit.constants);
+    let refit = model.with_constants(&fit.constants);
     assert!((uncorrected_rmse(&refit) - fit.rmse_mps2_after).abs() < 1e-12);
 }
 

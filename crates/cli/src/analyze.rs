@@ -181,10 +181,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
             boat_accel: None,
             skipped: None,
         };
-        match stroke.and_then(|stroke| {
-            let constants = session.constants.with_measured_speed(stroke.measured_speed);
-            CrewModel::new(&session.crew, &constants, stroke)
-        }) {
+        match stroke.and_then(|stroke| CrewModel::from_stroke(&session.crew, &session.constants, stroke)) {
             Ok(model) => {
                 let analysis = Analysis::run(&model, options);
                 row.mean_speed_mps = Some(analysis.mean_speed_mps);

@@ -21,8 +21,7 @@
 //! let (recording, truth) = twin.record()?; // 40 s of logger channels + the truth
 //!
 //! let stroke = CrewStroke::from_recording(&twin.crew, &recording, &ProcessSettings::default())?;
-//! let constants = twin.constants.with_measured_speed(stroke.measured_speed);
-//! let model = CrewModel::new(&twin.crew, &constants, stroke)?;
+//! let model = CrewModel::from_stroke(&twin.crew, &twin.constants, stroke)?;
 //! let before = Analysis::run(&model, &AnalysisOptions::default());
 //!
 //! // The sensor error leaves the rowers metres from where they started…

@@ -256,13 +256,7 @@ impl CrewModel {
                 per_oar,
             });
         }
-        // (4.6) v_b = v_meas + v_avg. The linear detrend of §2.8 over a window
-        // that is not a whole number of strokes leaves v_meas with a small
-        // mean (~1 cm/s), which biases the drag; v_avg is by definition the
-        // mean speed (§1), so v_meas is centred over the averaged stroke.
-        let centre = stroke.boat_velocity.iter().sum::<f64>() / stroke.boat_velocity.len().max(1) as f64;
-        let boat_speed_mps: Vec<f64> = stroke.boat_velocity.iter().map(|v| v - centre + constants.v_avg).collect();
-        let drag_n = boat_speed_mps.iter().map(|v| constants.drag_c1 * v * v.abs()).collect();
+        let (boat_speed_mps, drag_n) = speed_and_drag(&stroke.boat_velocity, constants);
         Ok(CrewModel {
             crew: crew.clone(),
             constants: constants.clone(),
@@ -277,12 +271,25 @@ impl CrewModel {
     }
 
     /// The whole chain for a loaded session: filter, cut and average its
-    /// recording, take `v_avg` from a calibrated speed channel when there is
-    /// one, and build the model.
+    /// recording, then [`CrewModel::from_stroke`].
     pub fn from_session(session: &crate::Session, settings: &crate::ProcessSettings) -> Result<CrewModel, DynamicsError> {
         let stroke = CrewStroke::from_recording(&session.crew, &session.recording, settings)?;
-        let constants = session.constants.with_measured_speed(stroke.measured_speed);
-        CrewModel::new(&session.crew, &constants, stroke)
+        CrewModel::from_stroke(&session.crew, &session.constants, stroke)
+    }
+
+    /// The model of an averaged stroke, with `v_avg` taken from a calibrated
+    /// speed channel when the recording has one
+    /// ([`ModelConstants::with_measured_speed`]).
+    pub fn from_stroke(crew: &Crew, constants: &ModelConstants, stroke: CrewStroke) -> Result<CrewModel, DynamicsError> {
+        let constants = constants.with_measured_speed(stroke.measured_speed);
+        CrewModel::new(crew, &constants, stroke)
+    }
+
+    /// This model with other constants: masses, boat speed and drag
+    /// recomputed, the oar mechanics (which do not depend on them) kept.
+    pub fn with_constants(&self, constants: &ModelConstants) -> CrewModel {
+        let (boat_speed_mps, drag_n) = speed_and_drag(&self.stroke.boat_velocity, constants);
+        CrewModel { masses: Masses::new(&self.crew, constants), constants: constants.clone(), boat_speed_mps, drag_n, ..self.clone() }
     }
 
     /// Samples per stroke `M`.
@@ -527,6 +534,19 @@ impl CrewModel {
             })
             .collect()
     }
+}
+
+/// Boat speed `v_b = v_meas + v_avg` (4.6) and hull drag `C1·v_b|v_b|` (3.28).
+///
+/// The linear detrend of §2.8 over a window that is not a whole number of
+/// strokes leaves `v_meas` with a small mean (~1 cm/s), which biases the drag;
+/// `v_avg` is by definition the mean speed (§1), so `v_meas` is centred over
+/// the averaged stroke first.
+fn speed_and_drag(boat_velocity: &[f64], constants: &ModelConstants) -> (Vec<f64>, Vec<f64>) {
+    let centre = boat_velocity.iter().sum::<f64>() / boat_velocity.len().max(1) as f64;
+    let speed: Vec<f64> = boat_velocity.iter().map(|v| v - centre + constants.v_avg).collect();
+    let drag = speed.iter().map(|v| constants.drag_c1 * v * v.abs()).collect();
+    (speed, drag)
 }
 
 /// Zero-phase low-pass of one period of a periodic signal: three periods

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use rowdyn_dynamics::{read_ron_file, CrewModel, CrewStroke, ProcessSettings, Session};
+use rowdyn_dynamics::{read_ron_file, CrewModel, ProcessSettings, Session};
 use serde::{Deserialize, Serialize};
 
 use crate::{Param, RiggingError};
@@ -236,10 +236,10 @@ impl SweepFile {
     }
 
     /// Loads the session and builds the crew model on its averaged stroke
-    /// (default processing settings).
+    /// (default processing settings, `v_avg` from a calibrated speed channel
+    /// as `analyze` and `calibrate` take it).
     pub fn load_crew_model(&self) -> Result<CrewModel, RiggingError> {
         let session = Session::load(&self.session_path)?;
-        let stroke = CrewStroke::from_recording(&session.crew, &session.recording, &ProcessSettings::default())?;
-        Ok(CrewModel::new(&session.crew, &session.constants, stroke)?)
+        Ok(CrewModel::from_session(&session, &ProcessSettings::default())?)
     }
 }
