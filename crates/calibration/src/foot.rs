@@ -179,21 +179,15 @@ fn finish_index(angle: &[f64]) -> usize {
     angle.iter().enumerate().fold((0, f64::NEG_INFINITY), |best, (k, a)| if *a > best.1 { (k, *a) } else { best }).0
 }
 
-/// `(Σ_drive |F' − F|, Σ_drive |F|)` of rower `i` in `model`.
-fn foot_change_sums(model: &CrewModel, i: usize, gain: f64, offset: f64) -> (f64, f64) {
+/// `(Σ_drive |F' − F|, Σ_drive |F|)` of rower `i` in `model` under `correction`.
+fn foot_change_sums(model: &CrewModel, i: usize, correction: &FootCorrection) -> (f64, f64) {
     let rower = &model.rowers[i];
     let Some(foot) = rower.foot_n.as_deref() else { return (0.0, 0.0) };
     let finish = finish_index(&rower.angle_rad);
-    let correction = FootCorrection::from_parameters(&{
-        let mut p = FootCorrection::identity(model.rowers.len()).parameters();
-        p[2 * i] = gain;
-        p[2 * i + 1] = offset;
-        p
-    });
     foot.iter()
         .take(finish + 1)
         .enumerate()
-        .fold((0.0, 0.0), |(d, f), (k, x)| (d + (model.corrected_foot(&correction, i, k, *x) - x).abs(), f + x.abs()))
+        .fold((0.0, 0.0), |(d, f), (k, x)| (d + (model.corrected_foot(correction, i, k, *x) - x).abs(), f + x.abs()))
 }
 
 fn percent(change: f64, total: f64) -> f64 {
@@ -223,13 +217,14 @@ pub(crate) fn summarise(
     let mut session_reports = Vec::with_capacity(sessions.len());
     let (mut sq_before, mut sq_after, mut samples) = (0.0, 0.0, 0usize);
     let mut change_sums = vec![(0.0, 0.0); n_rowers];
+    let correction = FootCorrection::from_parameters(p);
     for ((name, model), map) in sessions.iter().zip(maps) {
         sq_before += map.acc_sum_of_squares(&identity);
         sq_after += map.acc_sum_of_squares(p);
         samples += map.samples();
         let mut changes = Vec::with_capacity(n_rowers);
         for (i, sums) in change_sums.iter_mut().enumerate() {
-            let (d, f) = foot_change_sums(model, i, p[2 * i], p[2 * i + 1]);
+            let (d, f) = foot_change_sums(model, i, &correction);
             sums.0 += d;
             sums.1 += f;
             changes.push(percent(d, f));

@@ -255,9 +255,12 @@ fn average(
         boat_accel: take("boat_accel")?,
         boat_velocity: take("boat_velocity")?,
         measured_speed: filtered.channel("boat_speed").ok().map(|speed| {
-            let inside: Vec<f64> =
-                strokes.kept.iter().flat_map(|s| speed[s.catch..s.next_catch.min(speed.len())].iter().copied()).collect();
-            inside.iter().sum::<f64>() / inside.len().max(1) as f64
+            let (sum, n) = strokes
+                .kept
+                .iter()
+                .flat_map(|s| &speed[s.catch.min(speed.len())..s.next_catch.min(speed.len())])
+                .fold((0.0, 0usize), |(sum, n), v| (sum + v, n + 1));
+            sum / n.max(1) as f64
         }),
         rowers,
         strokes,
