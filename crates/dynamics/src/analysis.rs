@@ -65,6 +65,9 @@ pub struct RowerMotionResult {
     /// Relative positions per rower, `M + 1` samples (not in JSON).
     #[serde(skip)]
     pub positions_m: Option<Vec<Vec<f64>>>,
+    /// The `m_sys` boat acceleration driven by this motion (not in JSON).
+    #[serde(skip)]
+    pub m_sys_series: Option<Vec<f64>>,
 }
 
 /// Both boat-acceleration methods.
@@ -142,11 +145,16 @@ impl Analysis {
                     m_sys_rmse_mps2: Some(rmse(measured, &m_sys)),
                     skipped: None,
                     positions_m: Some(motions.into_iter().map(|m| m.position_m).collect()),
+                    m_sys_series: Some(m_sys),
                 }
             }
-            Err(e) => {
-                RowerMotionResult { return_error_m: None, m_sys_rmse_mps2: None, skipped: Some(skipped_reason(&e)), positions_m: None }
-            }
+            Err(e) => RowerMotionResult {
+                return_error_m: None,
+                m_sys_rmse_mps2: None,
+                skipped: Some(skipped_reason(&e)),
+                positions_m: None,
+                m_sys_series: None,
+            },
         };
         let rower_motion = RowerMotionResults {
             forces: motion_result(RowerMotionMethod::Forces),
@@ -160,7 +168,7 @@ impl Analysis {
             }
             Err(e) => BoatAccelResult { rmse_mps2: None, skipped: Some(skipped_reason(&e)), rower_motion: None, series: None },
         };
-        let m_sys = Self::m_sys(model, &correction, &feed);
+        let m_sys = Self::m_sys(&rower_motion);
         let dt = model.dt_s();
         let modelled_mean_speed_mps = m_sys.series.as_ref().map(|accel| {
             let velocity = model.boat_velocity(accel);
@@ -190,22 +198,25 @@ impl Analysis {
     }
 
     /// `m_sys` with the rowers' motion from `forces` when every rower has a
-    /// foot force, else `seat`, else `handle` (CLI.md).
-    fn m_sys(model: &CrewModel, correction: &FootCorrection, feed: &[f64]) -> BoatAccelResult {
-        let measured = model.measured_boat_accel();
+    /// foot force, else `seat`, else `handle` (CLI.md), taken from the
+    /// rower-motion results that already computed it.
+    fn m_sys(motion: &RowerMotionResults) -> BoatAccelResult {
         let mut reasons = Vec::new();
-        for method in [RowerMotionMethod::Forces, RowerMotionMethod::Seat, RowerMotionMethod::Handle] {
-            match model.crew_motion(method, correction, feed) {
-                Ok(motions) => {
-                    let series = model.boat_accel_m_sys(&motions);
+        for (method, result) in [
+            (RowerMotionMethod::Forces, &motion.forces),
+            (RowerMotionMethod::Seat, &motion.seat),
+            (RowerMotionMethod::Handle, &motion.handle),
+        ] {
+            match (&result.m_sys_series, result.m_sys_rmse_mps2) {
+                (Some(series), Some(rmse_mps2)) => {
                     return BoatAccelResult {
-                        rmse_mps2: Some(rmse(measured, &series)),
+                        rmse_mps2: Some(rmse_mps2),
                         skipped: None,
                         rower_motion: Some(method.name()),
-                        series: Some(series),
+                        series: Some(series.clone()),
                     };
                 }
-                Err(e) => reasons.push(format!("{}: {}", method.name(), skipped_reason(&e))),
+                _ => reasons.push(format!("{}: {}", method.name(), result.skipped.as_deref().unwrap_or("not computed"))),
             }
         }
         BoatAccelResult { rmse_mps2: None, skipped: Some(reasons.join("; ")), rower_motion: None, series: None }
