@@ -1,13 +1,15 @@
 //! `rowdyn sweep SWEEP.ron`: a rigging grid, evaluated in parallel, streamed to CSV.
 
 use std::io::{BufWriter, IsTerminal, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use rowdyn_calibration::{calibrate, CalibrationSettings};
 use rowdyn_dynamics::FootCorrection;
-use rowdyn_rigging::{refine_best, run_sweep_with_progress, Bound, RefineOptions, RefinedBest, RiggingModel, SweepFile, SweepSummary};
+use rowdyn_rigging::{
+    refine_best, run_sweep_with_progress, Bound, Grid, RefineOptions, RefinedBest, RiggingModel, SweepFile, SweepSummary,
+};
 use serde::Serialize;
 
 use crate::output::write_json;
@@ -58,20 +60,39 @@ struct SweepReport {
     refined: Option<RefinedBest>,
 }
 
-/// Runs `sweep`.
-pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
-    let file = SweepFile::load(&args.sweep)?;
-    file.check_mode()?;
+/// A sweep file ready to run: its session's model, the grid, the foot-force
+/// correction (calibrated first when the file says `calibrate: true`) and
+/// the rigging model in the file's mode.
+pub struct PreparedSweep {
+    /// The sweep file.
+    pub file: SweepFile,
+    /// The grid.
+    pub grid: Grid,
+    /// The correction the rigging model uses.
+    pub correction: FootCorrection,
+    /// The rigging model.
+    pub rigging: RiggingModel,
+}
+
+/// Loads `path` and everything a sweep needs.
+pub fn prepare(path: &Path) -> anyhow::Result<PreparedSweep> {
+    let file = SweepFile::load(path)?;
     let model = file.load_crew_model()?;
     let grid = file.grid(&model.crew.rowers.iter().map(|r| r.seat).collect::<Vec<_>>())?;
     let correction = if file.spec.calibrate {
         calibrate(&model, &CalibrationSettings::balanced())
-            .with_context(|| format!("{}: calibrating the foot forces of {}", args.sweep.display(), file.session_path.display()))?
+            .with_context(|| format!("{}: calibrating the foot forces of {}", path.display(), file.session_path.display()))?
             .correction()
     } else {
         FootCorrection::identity(model.rowers.len())
     };
     let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
+    Ok(PreparedSweep { file, grid, correction, rigging })
+}
+
+/// Runs `sweep`.
+pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
+    let PreparedSweep { file, grid, correction, rigging } = prepare(&args.sweep)?;
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)).max(1);
     let total = grid.configurations();
     let bar = if std::io::stderr().is_terminal() {

@@ -2,10 +2,10 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::sweep::{prepare, PreparedSweep};
 use anyhow::Context;
 use rowdyn_calibration::{bootstrap, calibrate, BootstrapSettings, Calibration, CalibrationSettings};
 use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, ProcessSettings, Session, Variant};
-use rowdyn_rigging::{RiggingModel, SweepFile};
 
 use super::figures::{session_figures, Calibrated, Figure};
 use super::heat_map::sweep_maps;
@@ -102,8 +102,7 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
         });
     }
     if let Some(sweep) = sweep {
-        let correction = calibration.as_ref().map(Calibration::correction);
-        sections.push(rigging_section(sweep, correction)?);
+        sections.push(rigging_section(sweep)?);
     }
     write_page(out, &format!("rowdyn report: {}", session.name), &intro, &sections)
 }
@@ -172,14 +171,12 @@ fn variant_name(v: Variant) -> &'static str {
     }
 }
 
-fn rigging_section(sweep: &Path, correction: Option<rowdyn_dynamics::FootCorrection>) -> anyhow::Result<Section> {
-    let file = SweepFile::load(sweep)?;
-    file.check_mode()?;
-    let model = file.load_crew_model()?;
-    let seats: Vec<usize> = model.crew.rowers.iter().map(|r| r.seat).collect();
-    let grid = file.grid(&seats)?;
-    let correction = correction.unwrap_or_else(|| rowdyn_dynamics::FootCorrection::identity(seats.len()));
-    let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
+/// The rigging section. The sweep is prepared as `rowdyn sweep` prepares it
+/// (its own session, calibrated when the file says so), so the page and the
+/// command agree even when the sweep names another session than the report.
+fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
+    let PreparedSweep { file, grid, rigging, .. } = prepare(sweep)?;
+    let seats = rigging.seats();
     let baseline = rigging.baseline_mean_speed_mps();
     let mut text = vec![format!(
         "Rigging model of thesis ch. 5 in mode {:?}: each rower keeps her handle path and (force-constrained) her handle force or (power-constrained) \
