@@ -2,8 +2,7 @@
 
 use std::path::Path;
 
-use anyhow::Context;
-use rowdyn_dynamics::{write_canonical_csv, Twin, TwinSpec};
+use rowdyn_dynamics::{Twin, TwinSpec};
 
 /// Layout of the written data file.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -26,15 +25,7 @@ pub fn run(crew: &Path, out: &Path, format: Format, gates_only: bool) -> anyhow:
         }
         match format {
             Format::Powerline => twin.write_powerline_recording(out, &recording, truth.mean_speed_mps)?,
-            Format::Csv => {
-                std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
-                let stem = out.file_name().map_or_else(|| "twin".to_owned(), |s| s.to_string_lossy().into_owned());
-                write_canonical_csv(&recording, &out.join(format!("{stem}.csv")))?;
-                let path = out.join(format!("{stem}.ron"));
-                std::fs::write(&path, twin.manifest(&format!("{stem}.csv"), truth.mean_speed_mps))
-                    .with_context(|| format!("{}: cannot write", path.display()))?;
-                path
-            }
+            Format::Csv => twin.write_csv_recording(out, &recording, truth.mean_speed_mps)?,
         }
     } else {
         match format {

@@ -592,16 +592,24 @@ impl Twin {
     /// `truth.json` into `dir`; returns the manifest's path.
     pub fn write_session(&self, dir: &Path) -> Result<PathBuf, DynamicsError> {
         let (recording, truth) = self.record_outing()?;
+        let manifest = self.write_csv_recording(dir, &recording, truth.mean_speed_mps)?;
+        write_truth(dir, &truth)?;
+        Ok(manifest)
+    }
+
+    /// Writes `recording` (e.g. the twin's with some channels removed) as a
+    /// canonical CSV and its manifest; returns the manifest's path.
+    pub fn write_csv_recording(
+        &self,
+        dir: &Path,
+        recording: &rowdyn_signal::Recording,
+        mean_speed_mps: f64,
+    ) -> Result<PathBuf, DynamicsError> {
         std::fs::create_dir_all(dir).map_err(|source| DynamicsError::Write { path: dir.to_owned(), source })?;
         let stem = file_stem(&self.spec.name);
-        let csv_path = dir.join(format!("{stem}.csv"));
-        write_canonical_csv(&recording, &csv_path)?;
-        let manifest = self.manifest(&format!("{stem}.csv"), truth.mean_speed_mps);
+        write_canonical_csv(recording, &dir.join(format!("{stem}.csv")))?;
         let manifest_path = dir.join(format!("{stem}.ron"));
-        write_file(&manifest_path, manifest.as_bytes())?;
-        let json = serde_json::to_string_pretty(&truth)
-            .map_err(|e| DynamicsError::Write { path: dir.join("truth.json"), source: std::io::Error::other(e) })?;
-        write_file(&dir.join("truth.json"), json.as_bytes())?;
+        write_file(&manifest_path, self.manifest(&format!("{stem}.csv"), mean_speed_mps).as_bytes())?;
         Ok(manifest_path)
     }
 
@@ -653,6 +661,14 @@ fn file_stem(name: &str) -> String {
     } else {
         stem
     }
+}
+
+/// Writes `truth.json` into `dir`.
+fn write_truth(dir: &Path, truth: &Truth) -> Result<(), DynamicsError> {
+    let path = dir.join("truth.json");
+    let json =
+        serde_json::to_string_pretty(truth).map_err(|e| DynamicsError::Write { path: path.clone(), source: std::io::Error::other(e) })?;
+    write_file(&path, json.as_bytes())
 }
 
 fn write_file(path: &Path, bytes: &[u8]) -> Result<(), DynamicsError> {
@@ -755,10 +771,8 @@ impl Twin {
     /// (`format: PowerLineTrace`) into `dir`; returns the manifest's path.
     pub fn write_powerline_session(&self, dir: &Path) -> Result<PathBuf, DynamicsError> {
         let (recording, truth) = self.record_outing()?;
-        let json = serde_json::to_string_pretty(&truth)
-            .map_err(|e| DynamicsError::Write { path: dir.join("truth.json"), source: std::io::Error::other(e) })?;
         let manifest = self.write_powerline_recording(dir, &recording, truth.mean_speed_mps)?;
-        write_file(&dir.join("truth.json"), json.as_bytes())?;
+        write_truth(dir, &truth)?;
         Ok(manifest)
     }
 
@@ -771,13 +785,13 @@ impl Twin {
         recording: &rowdyn_signal::Recording,
         mean_speed_mps: f64,
     ) -> Result<PathBuf, DynamicsError> {
-        let truth_speed = mean_speed_mps;
         std::fs::create_dir_all(dir).map_err(|source| DynamicsError::Write { path: dir.to_owned(), source })?;
         let stem = file_stem(&self.spec.name);
         let data_file = format!("{stem}.txt");
         write_powerline_trace(recording, &self.crew, &dir.join(&data_file))?;
         let data_line = format!("    data: {data_file:?},\n");
-        let manifest = self.manifest(&data_file, truth_speed).replacen(&data_line, &format!("{data_line}    format: PowerLineTrace,\n"), 1);
+        let manifest =
+            self.manifest(&data_file, mean_speed_mps).replacen(&data_line, &format!("{data_line}    format: PowerLineTrace,\n"), 1);
         let manifest_path = dir.join(format!("{stem}_powerline.ron"));
         write_file(&manifest_path, manifest.as_bytes())?;
         Ok(manifest_path)
