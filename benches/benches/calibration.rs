@@ -7,8 +7,8 @@ use rowdyn_calibration::{bootstrap, calibrate, BootstrapSettings, CalibrationSet
 
 fn bench_calibration(c: &mut Criterion) {
     let (_, model) = session_model("lw2x_32/lw2x_32.ron");
-    let thesis = CalibrationSettings { objective: Objective::Thesis, ..CalibrationSettings::default() };
-    let balanced = CalibrationSettings::balanced();
+    let thesis = CalibrationSettings { objective: Objective::Thesis, ..CalibrationSettings::default().with_objective(Objective::Thesis) };
+    let balanced = CalibrationSettings::default();
     c.bench_function("calibrate_double_thesis_socp", |b| b.iter(|| calibrate(&model, &thesis).expect("solve")));
     c.bench_function("calibrate_double_balanced_qp", |b| b.iter(|| calibrate(&model, &balanced).expect("solve")));
     let mut group = c.benchmark_group("bootstrap");

@@ -3,8 +3,9 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rowdyn_benches::{scratch, twin_spec};
-use rowdyn_dynamics::{CrewStroke, Piece, ProcessSettings, Session, Twin};
+use rowdyn_dynamics::{CrewStroke, ProcessSettings, Session};
 use rowdyn_signal::SteadySettings;
+use rowdyn_twin::{Piece, Twin};
 
 fn bench_powerline(c: &mut Criterion) {
     let mut spec = twin_spec("m8+_36.ron");

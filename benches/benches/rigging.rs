@@ -7,23 +7,26 @@ use std::io::BufWriter;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rowdyn_benches::{scratch, session_model};
 use rowdyn_calibration::{calibrate, CalibrationSettings};
-use rowdyn_rigging::{run_sweep, Axis, Grid, Param, RiggingChange, RiggingModel};
+use rowdyn_dynamics::Seat;
+use rowdyn_rigging::{run_sweep, Axis, CrewChange, Grid, Param, RiggingChange, RiggingModel};
 
 fn bench_rigging(c: &mut Criterion) {
     let (_, model) = session_model("lw2x_32/lw2x_32.ron");
-    let correction = calibrate(&model, &CalibrationSettings::balanced()).expect("calibration").correction();
+    let correction = calibrate(&model, &CalibrationSettings::default()).expect("calibration").correction();
     let mut change = RiggingChange::default();
     change.set(Param::Inboard, 0.02);
     change.set(Param::FootStretcher, 0.03);
+    let seats = [Seat::new(1).expect("seat 1"), Seat::new(2).expect("seat 2")];
+    let both = CrewChange::every(&seats, change);
     c.bench_function("rigging_one_configuration_from_scratch", |b| {
         b.iter(|| {
             let rigging = RiggingModel::new(&model, &correction).expect("rigging");
-            rigging.evaluate(&[change, change]).expect("feasible")
+            rigging.evaluate(&both).expect("feasible")
         })
     });
     let rigging = RiggingModel::new(&model, &correction).expect("rigging");
     let axis = |rower: usize, param: Param, span: f64| Axis {
-        rower,
+        seat: seats[rower - 1],
         param,
         values: (0..41).map(|k| -span + 2.0 * span * k as f64 / 40.0).collect(),
     };
@@ -34,7 +37,7 @@ fn bench_rigging(c: &mut Criterion) {
             axis(2, Param::Inboard, 0.04),
             axis(2, Param::FootStretcher, 0.05),
         ],
-        &[1, 2],
+        &seats,
         u64::MAX,
     )
     .expect("grid");

@@ -3,7 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use rowdyn_dynamics::{CrewModel, ProcessSettings, Session, TwinSpec};
+use rowdyn_dynamics::{CrewModel, ProcessSettings, Session};
+use rowdyn_twin::TwinSpec;
 
 /// The workspace's `fixtures/` folder.
 pub fn fixtures() -> PathBuf {

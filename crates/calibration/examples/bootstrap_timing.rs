@@ -2,15 +2,19 @@
 
 use std::path::PathBuf;
 
-use rowdyn_calibration::{bootstrap, BootstrapSettings, CalibrationSettings};
-use rowdyn_dynamics::{CrewModel, CrewStroke, ProcessSettings, Twin, TwinSpec};
+use rowdyn_calibration::{bootstrap, BootstrapSettings, CalibrationSettings, Objective};
+use rowdyn_dynamics::{CrewModel, CrewStroke, ProcessSettings};
+use rowdyn_twin::{Twin, TwinSpec};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let name = args.next().unwrap_or_else(|| "lw2x_32".to_owned());
     let resamples: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1000);
-    let settings =
-        if args.next().as_deref() == Some("balanced") { CalibrationSettings::balanced() } else { CalibrationSettings::default() };
+    let settings = if args.next().as_deref() == Some("balanced") {
+        CalibrationSettings::default()
+    } else {
+        CalibrationSettings::default().with_objective(Objective::Thesis)
+    };
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins").join(format!("{name}.ron"));
     let twin = Twin::new(TwinSpec::load(&path)?)?;
     let (recording, truth) = twin.record()?;

@@ -5,7 +5,8 @@
 use std::path::PathBuf;
 
 use rowdyn_calibration::{calibrate, calibrate_joint, CalibrationSettings, Objective};
-use rowdyn_dynamics::{CrewModel, CrewStroke, ProcessSettings, Truth, Twin, TwinSpec, Variant};
+use rowdyn_dynamics::{CrewModel, CrewStroke, ProcessSettings, Variant};
+use rowdyn_twin::{Truth, Twin, TwinSpec};
 
 fn spec(name: &str) -> Result<TwinSpec, Box<dyn std::error::Error>> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins").join(format!("{name}.ron"));
@@ -47,8 +48,8 @@ fn summary(label: &str, e: &mut [(f64, f64)]) {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seeds: u64 = std::env::args().nth(1).map(|s| s.parse()).transpose()?.unwrap_or(10);
     let balanced = std::env::args().nth(2).as_deref() == Some("balanced");
-    let settings = if balanced { CalibrationSettings::balanced() } else { CalibrationSettings::default() };
-    println!("settings: {}", if balanced { "CalibrationSettings::balanced()" } else { "thesis objective (default)" });
+    let settings = if balanced { CalibrationSettings::default() } else { CalibrationSettings::default().with_objective(Objective::Thesis) };
+    println!("settings: {}", if balanced { "CalibrationSettings::default()" } else { "thesis objective (default)" });
     for name in ["m1x_30", "lw2x_32", "m2-_36", "w4x_34"] {
         let forms = if balanced {
             vec![(Variant::Measured, Objective::LeastSquares), (Variant::Modelled, Objective::LeastSquares)]

@@ -119,13 +119,16 @@ impl AffineResiduals {
     /// unit vector. Every rower needs a foot-stretcher force.
     pub fn from_model(model: &CrewModel, variant: Variant, session: &str) -> Result<AffineResiduals, CalibrationError> {
         if let Some(r) = model.rowers.iter().find(|r| r.foot_n.is_none()) {
-            return Err(CalibrationError::MissingFootForce { session: session.to_owned(), channel: format!("r{}_foot_fx", r.seat) });
+            return Err(CalibrationError::MissingFootForce {
+                session: session.to_owned(),
+                channel: rowdyn_signal::Channel::foot_force(r.seat),
+            });
         }
         let n = 2 * model.rowers.len();
         let measured = model.measured_boat_accel();
         type Values = (Vec<f64>, Vec<f64>, Vec<f64>);
         let eval = |p: &[f64]| -> Result<Values, CalibrationError> {
-            let e = model.evaluate(&FootCorrection::from_parameters(p), variant)?;
+            let e = model.evaluate(&FootCorrection::from_parameters(&model.crew, p)?, variant)?;
             let acc = measured.iter().zip(&e.boat_accel).map(|(m, x)| m - x).collect();
             let ret = e.motions.iter().map(|m| m.return_error_m()).collect();
             let vel = e.motions.iter().map(|m| m.velocity_mps.last().copied().unwrap_or(0.0)).collect();

@@ -39,7 +39,7 @@ pub enum CalibrationError {
         /// The session.
         session: String,
         /// The missing channel, e.g. `r1_foot_fx`.
-        channel: String,
+        channel: rowdyn_signal::Channel,
     },
     /// The residual vectors of a problem do not fit together.
     #[error("calibration problem: {detail}")]
@@ -82,7 +82,7 @@ pub enum CalibrationError {
         /// Which program.
         problem: String,
         /// clarabel's status, e.g. `PrimalInfeasible`.
-        status: String,
+        status: crate::SolveStatus,
         /// Interior-point iterations made.
         iterations: u32,
     },

@@ -1,7 +1,7 @@
 //! Foot-force gain and offset of every rower, one session or several jointly
 //! (MODEL.md §6.1).
 
-use rowdyn_dynamics::{CrewModel, FootCorrection, Variant};
+use rowdyn_dynamics::{CrewModel, FootCorrection, Seat, Variant};
 use serde::Serialize;
 
 use crate::{solve, AffineResiduals, CalibrationError, CalibrationSettings, Objective, SolverReport};
@@ -10,7 +10,7 @@ use crate::{solve, AffineResiduals, CalibrationError, CalibrationSettings, Objec
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RowerCalibration {
     /// Seat, 1 = bow.
-    pub seat: usize,
+    pub seat: Seat,
     /// Gain `g_i`.
     pub gain: f64,
     /// Offset `o_i` (N).
@@ -87,8 +87,10 @@ pub struct BootstrapSummary {
 pub struct Calibration {
     /// The minimised objective's value at the solution (see [`crate::Solution::objective`]).
     pub objective: f64,
-    /// Which objective: `thesis` or `lsq`.
+    /// Which objective: `balanced`, `thesis` or `lsq`.
     pub objective_kind: Objective,
+    /// The same, as named on the command line (`balanced`, `thesis`, `lsq`).
+    pub objective_name: &'static str,
     /// Measured or modelled variant.
     pub variant: Variant,
     /// Per rower, bow first.
@@ -112,12 +114,15 @@ pub struct Calibration {
     /// Bootstrap details, when intervals were computed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bootstrap: Option<BootstrapSummary>,
+    /// The calibrated correction, for the crew it was fitted to.
+    #[serde(skip)]
+    pub(crate) correction: FootCorrection,
 }
 
 impl Calibration {
-    /// The calibrated correction.
+    /// The calibrated correction, ready for the crew it was fitted to.
     pub fn correction(&self) -> FootCorrection {
-        FootCorrection { gain: self.rowers.iter().map(|r| r.gain).collect(), offset_n: self.rowers.iter().map(|r| r.offset_n).collect() }
+        self.correction.clone()
     }
 
     /// The parameter vector `[g_1, o_1, …, g_N, o_N]`.
@@ -149,7 +154,7 @@ pub fn calibrate_joint(sessions: &[(&str, &CrewModel)], settings: &CalibrationSe
     let maps =
         sessions.iter().map(|(name, model)| AffineResiduals::from_model(model, settings.variant, name)).collect::<Result<Vec<_>, _>>()?;
     let solution = solve(&maps, settings)?;
-    Ok(summarise(sessions, &maps, &solution.parameters, solution.objective, solution.solver, settings))
+    summarise(sessions, &maps, &solution.parameters, solution.objective, solution.solver, settings)
 }
 
 /// Checks that every session has the first one's seats and rower masses.
@@ -182,12 +187,13 @@ fn finish_index(angle: &[f64]) -> usize {
 /// `(Σ_drive |F' − F|, Σ_drive |F|)` of rower `i` in `model` under `correction`.
 fn foot_change_sums(model: &CrewModel, i: usize, correction: &FootCorrection) -> (f64, f64) {
     let rower = &model.rowers[i];
+    let own = &correction.rowers()[i];
     let Some(foot) = rower.foot_n.as_deref() else { return (0.0, 0.0) };
     let finish = finish_index(&rower.angle_rad);
     foot.iter()
         .take(finish + 1)
         .enumerate()
-        .fold((0.0, 0.0), |(d, f), (k, x)| (d + (model.corrected_foot(correction, i, k, *x) - x).abs(), f + x.abs()))
+        .fold((0.0, 0.0), |(d, f), (k, x)| (d + (model.corrected_foot(own, k, *x) - x).abs(), f + x.abs()))
 }
 
 fn percent(change: f64, total: f64) -> f64 {
@@ -211,13 +217,14 @@ pub(crate) fn summarise(
     objective: f64,
     solver: SolverReport,
     settings: &CalibrationSettings,
-) -> Calibration {
+) -> Result<Calibration, CalibrationError> {
     let n_rowers = p.len() / 2;
-    let identity = FootCorrection::identity(n_rowers).parameters();
+    let crew = &sessions.first().ok_or(CalibrationError::NoSessions)?.1.crew;
+    let identity = FootCorrection::identity(crew).parameters();
     let mut session_reports = Vec::with_capacity(sessions.len());
     let (mut sq_before, mut sq_after, mut samples) = (0.0, 0.0, 0usize);
     let mut change_sums = vec![(0.0, 0.0); n_rowers];
-    let correction = FootCorrection::from_parameters(p);
+    let correction = FootCorrection::from_parameters(crew, p)?;
     for ((name, model), map) in sessions.iter().zip(maps) {
         sq_before += map.acc_sum_of_squares(&identity);
         sq_after += map.acc_sum_of_squares(p);
@@ -244,12 +251,14 @@ pub(crate) fn summarise(
         });
     }
     let pooled = |sq: f64| if samples > 0 { (sq / samples as f64).sqrt() } else { 0.0 };
-    let seats: Vec<usize> = sessions.first().map(|(_, m)| m.rowers.iter().map(|r| r.seat).collect()).unwrap_or_default();
-    let rowers = (0..n_rowers)
-        .map(|i| {
-            let (gain, offset_n) = (p[2 * i], p[2 * i + 1]);
+    let rowers = correction
+        .rowers()
+        .iter()
+        .enumerate()
+        .map(|(i, own)| {
+            let (gain, offset_n) = (own.gain, own.offset_n);
             RowerCalibration {
-                seat: seats.get(i).copied().unwrap_or(i + 1),
+                seat: own.seat,
                 gain,
                 offset_n,
                 gain_at_bound: settings.bounds.gain.on_bound(gain, 1e-7),
@@ -263,9 +272,10 @@ pub(crate) fn summarise(
     let worst = |pick: fn(&SessionCalibration) -> &Vec<f64>| -> Vec<f64> {
         (0..n_rowers).map(|i| largest_magnitude(session_reports.iter().filter_map(|s| pick(s).get(i).copied()))).collect()
     };
-    Calibration {
+    Ok(Calibration {
         objective,
         objective_kind: settings.objective,
+        objective_name: settings.objective.name(),
         variant: settings.variant,
         rowers,
         rmse_mps2_before: pooled(sq_before),
@@ -276,5 +286,6 @@ pub(crate) fn summarise(
         solver,
         sessions: Some(session_reports),
         bootstrap: None,
-    }
+        correction,
+    })
 }

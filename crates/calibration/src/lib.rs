@@ -33,7 +33,7 @@
 //! double by 0.05–0.12 and drives a quad's to the bounds; a joint fit over
 //! paces helps only as far as the force curves differ between the paces.
 //!
-//! [`CalibrationSettings::balanced`] adds, beyond the thesis, every rower's
+//! [`Objective::Balanced`] (the default) adds, beyond the thesis, every rower's
 //! final relative velocity `u̇_r,i(t_final)` (a periodic stroke returns to
 //! rest relative to the boat: a second equation per rower, weighting her
 //! foot force uniformly where the return error weights it towards the catch)
@@ -44,7 +44,7 @@
 //! ## Example
 //!
 //! ```
-//! use rowdyn_calibration::{calibrate, CalibrationSettings, Objective, Variant};
+//! use rowdyn_calibration::{calibrate, CalibrationSettings, Objective, SolveStatus, Variant};
 //! use rowdyn_dynamics::{CrewModel, ProcessSettings, Session};
 //!
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -57,12 +57,15 @@
 //! println!("RMSE {:.3} → {:.3} m/s², {} after {} iterations",
 //!          thesis.rmse_mps2_before, thesis.rmse_mps2_after, thesis.solver.status, thesis.solver.iterations);
 //!
-//! // Per-rower gains and offsets of a crew boat.
-//! let result = calibrate(&model, &CalibrationSettings::balanced())?;
+//! // Per-rower gains and offsets of a crew boat: the default, balanced objective.
+//! let result = calibrate(&model, &CalibrationSettings::default())?;
 //! for rower in &result.rowers {
 //!     println!("seat {}: gain {:.4}, offset {:.1} N", rower.seat, rower.gain, rower.offset_n);
 //! }
-//! assert_eq!(result.solver.status, "Solved");
+//! assert_eq!(result.objective_kind, Objective::Balanced);
+//! assert_eq!(result.solver.status, SolveStatus::Solved);
+//! // The twin's sensor error is gain 0.99 / 0.947, offset −43.5 / −52.1 N.
+//! assert!((result.rowers[1].gain - 0.947).abs() < 0.005);
 //! // `result` serializes to the keys of `rowdyn calibrate --json` (CLI.md).
 //! # Ok(())
 //! # }
@@ -85,4 +88,4 @@ pub use foot::{calibrate, calibrate_joint, check_same_rowers, BootstrapSummary, 
 pub use params::{fit_parameters, FittedParameter, FootForces, ParameterBounds, ParameterFit, ParameterFitSettings, PARAMETER_NAMES};
 pub use rowdyn_dynamics::{FootCorrection, Variant};
 pub use settings::{Bounds, CalibrationSettings, Interval, Objective, SolverSettings, Weights};
-pub use solve::{bounded_least_squares, objective_value, solve, Solution, SolverReport};
+pub use solve::{bounded_least_squares, objective_value, solve, Solution, SolveStatus, SolverReport};

@@ -42,7 +42,7 @@ impl ParameterBounds {
 }
 
 /// Which foot forces drive the model while its parameters are fitted.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub enum FootForces {
     /// Re-calibrate the foot-force gains and offsets at every parameter
     /// value (the calibrated best model; default).
@@ -55,7 +55,7 @@ pub enum FootForces {
 }
 
 /// Settings of the parameter fit.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ParameterFitSettings {
     /// Parameter bounds.
     pub bounds: ParameterBounds,
@@ -153,11 +153,11 @@ impl Problem<'_> {
         let model = self.model.with_constants(&self.constants(x));
         let variant = self.settings.calibration.variant;
         let correction = match &self.settings.foot_forces {
-            FootForces::Uncorrected => FootCorrection::identity(model.rowers.len()),
+            FootForces::Uncorrected => FootCorrection::identity(&model.crew),
             FootForces::Fixed(c) => c.clone(),
             FootForces::Calibrated => {
                 let map = AffineResiduals::from_model(&model, variant, "session")?;
-                FootCorrection::from_parameters(&solve(&[map], &self.settings.calibration)?.parameters)
+                FootCorrection::from_parameters(&model.crew, &solve(&[map], &self.settings.calibration)?.parameters)?
             }
         };
         let e = model.evaluate(&correction, variant)?;
@@ -226,7 +226,7 @@ pub fn fit_parameters(model: &CrewModel, settings: &ParameterFitSettings) -> Res
     let step_solver =
         SolverSettings { tolerance: settings.calibration.solver.tolerance, max_iterations: settings.calibration.solver.max_iterations };
     let mut solver =
-        SolverReport { name: "clarabel".to_owned(), status: "Solved".to_owned(), iterations: 0, tolerance: step_solver.tolerance };
+        SolverReport { name: "clarabel".to_owned(), status: crate::SolveStatus::Solved, iterations: 0, tolerance: step_solver.tolerance };
     let mut total_iterations = 0u32;
     let (mut iterations, mut converged) = (0, false);
     while iterations < settings.max_iterations {

@@ -82,24 +82,72 @@ impl Bounds {
 /// Which objective the foot-force calibration minimises.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum Objective {
-    /// The thesis' (4.21), `Σ_s [RMSE(r_acc,s) + Σ_i |r_ret,i,s|]`, as a second-order-cone program.
+    /// Weighted least squares that tells the rowers of a crew boat apart
+    /// (the default, as on the command line): acceleration rows weighted
+    /// `10/√M`, return-error rows 1 per m, and every rower's final relative
+    /// velocity `u̇_r,i(t_final)` 1 s/m. [`CalibrationSettings::weights`] and
+    /// [`CalibrationSettings::velocity_weight_s`] are not used: these weights
+    /// *are* the objective (use [`Objective::LeastSquares`] to set your own).
+    ///
+    /// Beyond the thesis. The boat acceleration depends on the foot forces
+    /// only through their sum over the crew, and the rowers of a crew push
+    /// with nearly proportional force curves, so (4.21) pins the crew's total
+    /// correction but hardly how it splits between rowers; each rower's
+    /// return error is a single equation in her two unknowns. The final
+    /// velocity (a periodic stroke returns to rest relative to the boat) is a
+    /// second equation of her own, weighting her foot force uniformly over
+    /// the stroke where the return error weights it towards the catch. The
+    /// acceleration weight keeps the crew's total fitted to the boat (on the
+    /// synthetic twins its RMSE stays within 0.1 % of the RMSE at the true
+    /// correction).
     #[default]
+    #[serde(rename = "balanced")]
+    Balanced,
+    /// The thesis' (4.21), `Σ_s [RMSE(r_acc,s) + Σ_i |r_ret,i,s|]`, as a second-order-cone program.
     #[serde(rename = "thesis")]
     Thesis,
-    /// Weighted bounded least squares `Σ_s ‖W_s r_s(p)‖²`, as a quadratic program.
+    /// Weighted bounded least squares `Σ_s ‖W_s r_s(p)‖²`, as a quadratic
+    /// program, with [`CalibrationSettings::weights`].
     #[serde(rename = "lsq")]
     LeastSquares,
 }
 
 impl Objective {
-    /// The objective's name on the command line and in JSON: `thesis` or `lsq`.
+    /// Every objective, the default first.
+    pub const ALL: [Objective; 3] = [Objective::Balanced, Objective::Thesis, Objective::LeastSquares];
+
+    /// The objective's name on the command line and in JSON: `balanced`, `thesis` or `lsq`.
     pub fn name(self) -> &'static str {
         match self {
+            Objective::Balanced => "balanced",
             Objective::Thesis => "thesis",
             Objective::LeastSquares => "lsq",
         }
     }
 }
+
+impl std::fmt::Display for Objective {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Objective {
+    type Err = CalibrationError;
+
+    fn from_str(name: &str) -> Result<Objective, CalibrationError> {
+        Objective::ALL.into_iter().find(|o| o.name() == name).ok_or_else(|| CalibrationError::InvalidSetting {
+            name: "objective".to_owned(),
+            value: name.to_owned(),
+            limit: "must be `balanced`, `thesis` or `lsq`".to_owned(),
+        })
+    }
+}
+
+/// The balanced objective's weights (see [`Objective::Balanced`]).
+const BALANCED_WEIGHTS: Weights = Weights { acceleration: None, acceleration_factor: 10.0, return_error: 1.0 };
+/// The balanced objective's weight of the final relative velocity (s).
+const BALANCED_VELOCITY_WEIGHT_S: f64 = 1.0;
 
 /// Row weights of the least-squares objective.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -150,7 +198,7 @@ impl Default for SolverSettings {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct CalibrationSettings {
-    /// The objective (default: the thesis').
+    /// The objective (default: [`Objective::Balanced`], as on the command line).
     pub objective: Objective,
     /// Measured or modelled boat acceleration in the rowers' equations (default measured).
     pub variant: Variant,
@@ -182,9 +230,14 @@ pub struct CalibrationSettings {
 }
 
 impl Default for CalibrationSettings {
+    /// The command line's default: the [`Objective::Balanced`] objective
+    /// (the one that recovers every rower of a crew boat), the measured
+    /// variant, gains in `[0.8, 1.2]` and offsets in `[−100, 100]` N
+    /// (MODEL.md §6.1), no return-error limit, offsets solved in units of
+    /// 100 N, clarabel tolerances 1e-10 and the compressed program.
     fn default() -> Self {
         CalibrationSettings {
-            objective: Objective::Thesis,
+            objective: Objective::Balanced,
             variant: Variant::Measured,
             bounds: Bounds::default(),
             weights: Weights::default(),
@@ -198,31 +251,29 @@ impl Default for CalibrationSettings {
 }
 
 impl CalibrationSettings {
-    /// Weighted least squares that tells the rowers of a crew boat apart:
-    /// acceleration rows weighted `10/√M`, return-error rows 1 per m, and the
-    /// rowers' final relative velocities 1 s/m (`velocity_weight_s = 1`).
-    ///
-    /// Beyond the thesis. The boat acceleration depends on the foot forces
-    /// only through their sum over the crew, and the rowers of a crew push
-    /// with nearly proportional force curves, so (4.21) pins the crew's total
-    /// correction but hardly how it splits between rowers; each rower's
-    /// return error is a single equation in her two unknowns. The final
-    /// velocity (a periodic stroke returns to rest relative to the boat) is a
-    /// second equation of her own, weighting her foot force uniformly over
-    /// the stroke where the return error weights it towards the catch. The
-    /// acceleration weight keeps the crew's total fitted to the boat (on the
-    /// synthetic twins its RMSE stays within 0.1 % of the RMSE at the true
-    /// correction).
-    pub fn balanced() -> CalibrationSettings {
-        CalibrationSettings {
-            objective: Objective::LeastSquares,
-            weights: Weights { acceleration: None, acceleration_factor: 10.0, return_error: 1.0 },
-            velocity_weight_s: Some(1.0),
-            ..CalibrationSettings::default()
+    /// These settings with `objective`.
+    pub fn with_objective(self, objective: Objective) -> CalibrationSettings {
+        CalibrationSettings { objective, ..self }
+    }
+
+    /// The program actually solved: [`Objective::Balanced`] is least squares
+    /// with its own weights; the other objectives are as set.
+    pub fn program(&self) -> CalibrationSettings {
+        match self.objective {
+            Objective::Balanced => CalibrationSettings {
+                objective: Objective::LeastSquares,
+                weights: BALANCED_WEIGHTS,
+                velocity_weight_s: Some(BALANCED_VELOCITY_WEIGHT_S),
+                ..*self
+            },
+            Objective::Thesis | Objective::LeastSquares => *self,
         }
     }
 
     /// Checks bounds, weights, limits and tolerances.
+    ///
+    /// # Errors
+    /// [`CalibrationError::InvalidBound`] or [`CalibrationError::InvalidSetting`] naming the setting.
     pub fn validate(&self) -> Result<(), CalibrationError> {
         self.bounds.validate()?;
         let bad = |name: &str, value: f64, limit: &str| CalibrationError::InvalidSetting {

@@ -13,13 +13,68 @@ use serde::Serialize;
 
 use crate::{AffineResiduals, CalibrationError, CalibrationSettings, Interval, Objective, SolverSettings};
 
+/// How a clarabel solve ended (clarabel's own statuses, plus a solution
+/// that came back `Solved` with non-finite numbers).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[non_exhaustive]
+pub enum SolveStatus {
+    /// Solved to the requested tolerance.
+    Solved,
+    /// Solved only to a reduced tolerance.
+    AlmostSolved,
+    /// The constraints cannot all hold (e.g. a return-error limit inside the bounds).
+    PrimalInfeasible,
+    /// The objective is unbounded below.
+    DualInfeasible,
+    /// Nearly primal infeasible.
+    AlmostPrimalInfeasible,
+    /// Nearly dual infeasible.
+    AlmostDualInfeasible,
+    /// The iteration limit was reached.
+    MaxIterations,
+    /// The time limit was reached.
+    MaxTime,
+    /// A numerical error stopped the solver.
+    NumericalError,
+    /// The solver stopped making progress.
+    InsufficientProgress,
+    /// `Solved`, but the solution holds a non-finite number.
+    NonFiniteSolution,
+    /// Any other status clarabel may add.
+    Other,
+}
+
+impl SolveStatus {
+    fn of(status: SolverStatus) -> SolveStatus {
+        match status {
+            SolverStatus::Solved => SolveStatus::Solved,
+            SolverStatus::AlmostSolved => SolveStatus::AlmostSolved,
+            SolverStatus::PrimalInfeasible => SolveStatus::PrimalInfeasible,
+            SolverStatus::DualInfeasible => SolveStatus::DualInfeasible,
+            SolverStatus::AlmostPrimalInfeasible => SolveStatus::AlmostPrimalInfeasible,
+            SolverStatus::AlmostDualInfeasible => SolveStatus::AlmostDualInfeasible,
+            SolverStatus::MaxIterations => SolveStatus::MaxIterations,
+            SolverStatus::MaxTime => SolveStatus::MaxTime,
+            SolverStatus::NumericalError => SolveStatus::NumericalError,
+            SolverStatus::InsufficientProgress => SolveStatus::InsufficientProgress,
+            _ => SolveStatus::Other,
+        }
+    }
+}
+
+impl std::fmt::Display for SolveStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Debug::fmt(self, f)
+    }
+}
+
 /// What the solver reported.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SolverReport {
     /// Always `clarabel`.
     pub name: String,
-    /// clarabel's final status (always `Solved` in a returned result).
-    pub status: String,
+    /// clarabel's final status (always [`SolveStatus::Solved`] in a returned result).
+    pub status: SolveStatus,
     /// Interior-point iterations (of all attempts).
     pub iterations: u32,
     /// The tolerance the solution meets: the requested one, or clarabel's
@@ -122,7 +177,7 @@ fn run(
     let p = CscMatrix::new_from_triplets(n, n, squares.clone().collect(), squares.clone().collect(), vec![1.0; squares.len()]);
     let a = CscMatrix::new_from_triplets(rows.rhs.len(), n, rows.row_index, rows.column_index, rows.values);
     let mut tolerance = solver.tolerance;
-    let mut first_failure: Option<(String, u32)> = None;
+    let mut first_failure: Option<(SolveStatus, u32)> = None;
     let mut total_iterations = 0;
     loop {
         let attempt = SolverSettings { tolerance, ..*solver };
@@ -132,13 +187,12 @@ fn run(
         let status = s.solution.status;
         total_iterations += s.solution.iterations;
         if status == SolverStatus::Solved && s.solution.x.iter().all(|v| v.is_finite()) {
-            let report =
-                SolverReport { name: "clarabel".to_owned(), status: format!("{status:?}"), iterations: total_iterations, tolerance };
+            let report = SolverReport { name: "clarabel".to_owned(), status: SolveStatus::Solved, iterations: total_iterations, tolerance };
             return Ok((s.solution.x, report));
         }
-        let name = if status == SolverStatus::Solved { "NonFiniteSolution".to_owned() } else { format!("{status:?}") };
+        let name = if status == SolverStatus::Solved { SolveStatus::NonFiniteSolution } else { SolveStatus::of(status) };
         let stalled = matches!(status, SolverStatus::AlmostSolved | SolverStatus::InsufficientProgress);
-        let (status, iterations) = first_failure.get_or_insert((name, s.solution.iterations)).clone();
+        let (status, iterations) = *first_failure.get_or_insert((name, s.solution.iterations));
         if stalled && tolerance < FALLBACK_TOLERANCE {
             tolerance = FALLBACK_TOLERANCE;
             continue;
@@ -197,6 +251,7 @@ pub fn bounded_least_squares(
 /// cannot be met inside the bounds).
 pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Result<Solution, CalibrationError> {
     settings.validate()?;
+    let settings = &settings.program();
     let first = sessions.first().ok_or(CalibrationError::NoSessions)?;
     let n = first.parameters();
     if !n.is_multiple_of(2) {
@@ -291,7 +346,7 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
                 .collect();
             run("thesis second-order-cone program", q, 0..0, rows, &settings.solver)?
         }
-        Objective::LeastSquares => {
+        Objective::LeastSquares | Objective::Balanced => {
             // x = [z (n); ρ (m)] with ρ = C z + d, ‖C z + d‖ = ‖W (A z + b)‖;  min ½‖ρ‖².
             let blocks: Vec<(Vec<Vec<f64>>, Vec<f64>)> = sessions
                 .iter()
@@ -376,12 +431,13 @@ fn residual_rows(
 
 /// The objective of `settings.objective` at `p` over `sessions`.
 pub fn objective_value(sessions: &[AffineResiduals], p: &[f64], settings: &CalibrationSettings) -> f64 {
+    let settings = &settings.program();
     let w_v = settings.velocity_weight_s.unwrap_or(0.0);
     match settings.objective {
         Objective::Thesis => {
             sessions.iter().map(|b| b.thesis_objective(p) + w_v * b.velocity_residual(p).iter().map(|v| v.abs()).sum::<f64>()).sum()
         }
-        Objective::LeastSquares => sessions
+        Objective::LeastSquares | Objective::Balanced => sessions
             .iter()
             .map(|b| {
                 let w_acc = settings.weights.acceleration_weight(b.samples());

@@ -4,9 +4,10 @@ mod common;
 
 use rowdyn_calibration::{
     bootstrap, calibrate, fit_parameters, solve, AffineResiduals, BootstrapSettings, Bounds, CalibrationError, CalibrationSettings,
-    Interval, Objective, ParameterBounds, ParameterFitSettings, SolverSettings, Weights,
+    Interval, Objective, ParameterBounds, ParameterFitSettings, SolveStatus, SolverSettings, Weights,
 };
-use rowdyn_dynamics::{CrewModel, CrewStroke, ProcessSettings, Twin};
+use rowdyn_dynamics::{CrewModel, CrewStroke, ProcessSettings};
+use rowdyn_twin::Twin;
 
 #[test]
 fn a_session_without_a_foot_force_channel_is_refused() {
@@ -14,22 +15,22 @@ fn a_session_without_a_foot_force_channel_is_refused() {
     let (recording, truth) = twin.record().expect("record");
     // The same recording without `r1_foot_fx`.
     let mut without = rowdyn_signal::Recording::new(recording.source.clone(), recording.sample_rate_hz, recording.time_s.clone());
-    for (name, values) in recording.channels().filter(|(n, _)| *n != "r1_foot_fx") {
-        without.insert(name, values.to_vec()).expect("channel");
+    for (name, values) in recording.channels().filter(|(n, _)| n.to_string() != "r1_foot_fx") {
+        without.insert(*name, values.to_vec()).expect("channel");
     }
     let mut constants = twin.constants.clone();
     constants.v_avg = truth.mean_speed_mps;
     let stroke = CrewStroke::from_recording(&twin.crew, &without, &ProcessSettings::default()).expect("stroke");
     let model = CrewModel::new(&twin.crew, &constants, stroke).expect("model");
-    for settings in [CalibrationSettings::default(), CalibrationSettings::balanced()] {
+    for settings in [CalibrationSettings::default().with_objective(Objective::Thesis), CalibrationSettings::default()] {
         let err = calibrate(&model, &settings).expect_err("no foot force");
-        assert!(matches!(&err, CalibrationError::MissingFootForce { channel, .. } if channel == "r1_foot_fx"), "{err:?}");
+        assert!(matches!(&err, CalibrationError::MissingFootForce { channel, .. } if channel.to_string() == "r1_foot_fx"), "{err:?}");
         assert!(err.to_string().contains("`r1_foot_fx`"), "{err}");
     }
     // A model whose second rower has no foot force.
     let (mut model, _) = common::model(common::spec("lw2x_32"));
     model.rowers[1].foot_n = None;
-    let err = calibrate(&model, &CalibrationSettings::default()).expect_err("no foot force");
+    let err = calibrate(&model, &CalibrationSettings::default().with_objective(Objective::Thesis)).expect_err("no foot force");
     assert!(err.to_string().contains("r2_foot_fx"), "{err}");
     let err = fit_parameters(&model, &ParameterFitSettings::default()).expect_err("no foot force");
     assert!(err.to_string().contains("r2_foot_fx"), "{err}");
@@ -71,7 +72,7 @@ fn an_infeasible_program_reports_the_solver_status() {
         };
         let err = calibrate(&model, &settings).expect_err("infeasible");
         match &err {
-            CalibrationError::NotSolved { status, .. } => assert_eq!(status, "PrimalInfeasible", "{err}"),
+            CalibrationError::NotSolved { status, .. } => assert_eq!(*status, SolveStatus::PrimalInfeasible, "{err}"),
             other => panic!("expected NotSolved, got {other:?}"),
         }
         assert!(err.to_string().contains("PrimalInfeasible"), "{err}");
@@ -92,8 +93,8 @@ fn the_lower_level_solve_reports_infeasibility_and_bad_shapes() {
         vec![-2.0],
     )
     .expect("map");
-    let ok = solve(std::slice::from_ref(&map), &CalibrationSettings::default()).expect("solvable");
-    assert_eq!(ok.solver.status, "Solved");
+    let ok = solve(std::slice::from_ref(&map), &CalibrationSettings::default().with_objective(Objective::Thesis)).expect("solvable");
+    assert_eq!(ok.solver.status, SolveStatus::Solved);
     // |r_ret| ≤ 0.1 needs g + o/100 ≥ 1.9, impossible with g ≤ 1.2, o ≤ 10.
     let settings = CalibrationSettings {
         bounds: Bounds { offset_n: Interval::new(-10.0, 10.0), ..Bounds::default() },
@@ -102,7 +103,7 @@ fn the_lower_level_solve_reports_infeasibility_and_bad_shapes() {
     };
     for objective in [Objective::Thesis, Objective::LeastSquares] {
         let err = solve(std::slice::from_ref(&map), &CalibrationSettings { objective, ..settings }).expect_err("infeasible");
-        assert!(matches!(&err, CalibrationError::NotSolved { status, .. } if status == "PrimalInfeasible"), "{err:?}");
+        assert!(matches!(&err, CalibrationError::NotSolved { status, .. } if *status == SolveStatus::PrimalInfeasible), "{err:?}");
     }
     // Shapes and values.
     assert!(matches!(
@@ -115,11 +116,14 @@ fn the_lower_level_solve_reports_infeasibility_and_bad_shapes() {
     ));
     assert!(matches!(AffineResiduals::new(vec![], vec![0.0], vec![], vec![0.0]), Err(CalibrationError::Dimension { .. })));
     let odd = AffineResiduals::new(vec![vec![1.0]], vec![0.0], vec![vec![1.0]], vec![0.0]).expect("one parameter");
-    assert!(matches!(solve(&[odd], &CalibrationSettings::default()), Err(CalibrationError::Dimension { .. })));
+    assert!(matches!(
+        solve(&[odd], &CalibrationSettings::default().with_objective(Objective::Thesis)),
+        Err(CalibrationError::Dimension { .. })
+    ));
     // A velocity weight without a velocity map.
-    let err = solve(std::slice::from_ref(&map), &CalibrationSettings::balanced()).expect_err("no velocity map");
+    let err = solve(std::slice::from_ref(&map), &CalibrationSettings::default()).expect_err("no velocity map");
     assert!(err.to_string().contains("velocity"), "{err}");
-    assert!(matches!(solve(&[], &CalibrationSettings::default()), Err(CalibrationError::NoSessions)));
+    assert!(matches!(solve(&[], &CalibrationSettings::default().with_objective(Objective::Thesis)), Err(CalibrationError::NoSessions)));
 }
 
 #[test]
@@ -152,10 +156,18 @@ fn impossible_settings_name_the_setting() {
         calibrate(&model, &CalibrationSettings { solver: SolverSettings { tolerance: 1e-10, max_iterations: 2 }, ..Default::default() })
             .expect_err("iteration limit");
     assert!(err.to_string().contains("MaxIterations"), "{err}");
-    let err = bootstrap(&[("m1x", &model)], &CalibrationSettings::default(), &BootstrapSettings { resamples: 1, ..Default::default() })
-        .expect_err("one resample");
+    let err = bootstrap(
+        &[("m1x", &model)],
+        &CalibrationSettings::default().with_objective(Objective::Thesis),
+        &BootstrapSettings { resamples: 1, ..Default::default() },
+    )
+    .expect_err("one resample");
     assert!(err.to_string().contains("bootstrap.resamples"), "{err}");
-    let err = bootstrap(&[("m1x", &model)], &CalibrationSettings::default(), &BootstrapSettings { level: 1.0, ..Default::default() })
-        .expect_err("level");
+    let err = bootstrap(
+        &[("m1x", &model)],
+        &CalibrationSettings::default().with_objective(Objective::Thesis),
+        &BootstrapSettings { level: 1.0, ..Default::default() },
+    )
+    .expect_err("level");
     assert!(err.to_string().contains("bootstrap.level"), "{err}");
 }

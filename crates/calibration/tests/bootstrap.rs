@@ -2,7 +2,7 @@
 
 mod common;
 
-use rowdyn_calibration::{bootstrap, quantile, resampled_model, BootstrapSettings, CalibrationSettings};
+use rowdyn_calibration::{bootstrap, quantile, resampled_model, BootstrapSettings, CalibrationSettings, Objective};
 
 #[test]
 fn resampling_every_stroke_once_reproduces_the_model() {
@@ -24,7 +24,7 @@ fn intervals_are_seeded_and_contain_the_estimate() {
     let (model, truth) = common::model(common::spec("lw2x_32"));
     let sessions = [("lw2x_32", &model)];
     let boot = BootstrapSettings { resamples: 200, seed: 7, level: 0.95 };
-    let balanced = bootstrap(&sessions, &CalibrationSettings::balanced(), &boot).expect("bootstrap");
+    let balanced = bootstrap(&sessions, &CalibrationSettings::default(), &boot).expect("bootstrap");
     let summary = balanced.bootstrap.as_ref().expect("summary");
     println!(
         "balanced: {} resamples in {:.3} s ({} threads), {} failed",
@@ -47,14 +47,19 @@ fn intervals_are_seeded_and_contain_the_estimate() {
         assert!(gi[1] - gi[0] < 0.05, "gain interval {gi:?}");
     }
     // Same seed, same intervals; another seed, other intervals.
-    let again = bootstrap(&sessions, &CalibrationSettings::balanced(), &boot).expect("bootstrap");
+    let again = bootstrap(&sessions, &CalibrationSettings::default(), &boot).expect("bootstrap");
     assert_eq!(again.rowers, balanced.rowers);
-    let other = bootstrap(&sessions, &CalibrationSettings::balanced(), &BootstrapSettings { seed: 8, ..boot }).expect("bootstrap");
+    let other = bootstrap(&sessions, &CalibrationSettings::default(), &BootstrapSettings { seed: 8, ..boot }).expect("bootstrap");
     assert_ne!(other.rowers, balanced.rowers);
     // The thesis objective alone cannot split the double's correction: its
     // intervals are several times wider (the identifiability problem, seen
     // from the data).
-    let thesis = bootstrap(&sessions, &CalibrationSettings::default(), &BootstrapSettings { resamples: 100, ..boot }).expect("bootstrap");
+    let thesis = bootstrap(
+        &sessions,
+        &CalibrationSettings::default().with_objective(Objective::Thesis),
+        &BootstrapSettings { resamples: 100, ..boot },
+    )
+    .expect("bootstrap");
     let width =
         |c: &rowdyn_calibration::Calibration| c.rowers.iter().map(|r| r.gain_ci.map(|i| i[1] - i[0]).unwrap_or(0.0)).fold(0.0, f64::max);
     println!("widest gain interval: thesis {:.4}, balanced {:.4}", width(&thesis), width(&balanced));
@@ -66,7 +71,7 @@ fn joint_bootstrap_resamples_every_session() {
     let (a, _) = common::model(common::at_rate(common::spec("m2-_36"), 32.0, 1));
     let (b, truth) = common::model(common::at_rate(common::spec("m2-_36"), 36.0, 2));
     let result =
-        bootstrap(&[("a", &a), ("b", &b)], &CalibrationSettings::balanced(), &BootstrapSettings { resamples: 60, seed: 3, level: 0.9 })
+        bootstrap(&[("a", &a), ("b", &b)], &CalibrationSettings::default(), &BootstrapSettings { resamples: 60, seed: 3, level: 0.9 })
             .expect("bootstrap");
     assert_eq!(result.sessions.as_ref().map(Vec::len), Some(2));
     let summary = result.bootstrap.as_ref().expect("summary");

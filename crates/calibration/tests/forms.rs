@@ -7,7 +7,7 @@ mod common;
 use faer::prelude::SolveLstsq;
 use rowdyn_calibration::{
     bounded_least_squares, calibrate, objective_value, solve, AffineResiduals, Bounds, CalibrationSettings, Interval, Objective,
-    SolverSettings, Variant, Weights,
+    SolveStatus, SolverSettings, Variant, Weights,
 };
 use rowdyn_dynamics::FootCorrection;
 
@@ -20,7 +20,7 @@ fn affine_map_reproduces_the_model_exactly() {
         assert_eq!(map.samples(), model.samples());
         assert!(map.has_velocity());
         for p in [[1.0, 0.0, 1.0, 0.0], [0.93, -60.0, 1.06, -10.0], [1.2, 100.0, 0.8, -100.0]] {
-            let e = model.evaluate(&FootCorrection::from_parameters(&p), variant).expect("evaluate");
+            let e = model.evaluate(&FootCorrection::from_parameters(&model.crew, &p).expect("2N parameters"), variant).expect("evaluate");
             for (k, (m, x)) in model.measured_boat_accel().iter().zip(&e.boat_accel).enumerate() {
                 let r = map.acc_residual(&p)[k];
                 assert!((r - (m - x)).abs() < 1e-10, "{variant:?} {p:?} sample {k}: {r} vs {}", m - x);
@@ -64,16 +64,23 @@ fn programs_match_a_brute_force_grid_search_on_a_single_sculler() {
     for variant in [Variant::Measured, Variant::Modelled] {
         let map = AffineResiduals::from_model(&model, variant, "m1x").expect("map");
         for (label, settings) in [
-            ("thesis", CalibrationSettings { variant, ..CalibrationSettings::default() }),
-            ("lsq", CalibrationSettings { variant, objective: Objective::LeastSquares, ..CalibrationSettings::default() }),
-            ("balanced", CalibrationSettings { variant, ..CalibrationSettings::balanced() }),
+            ("thesis", CalibrationSettings { variant, ..CalibrationSettings::default().with_objective(Objective::Thesis) }),
+            (
+                "lsq",
+                CalibrationSettings {
+                    variant,
+                    objective: Objective::LeastSquares,
+                    ..CalibrationSettings::default().with_objective(Objective::Thesis)
+                },
+            ),
+            ("balanced", CalibrationSettings { variant, ..CalibrationSettings::default() }),
             // An active bound: the offset may not go below −10 N (the truth is −20 N).
             (
                 "thesis, bound",
                 CalibrationSettings {
                     variant,
                     bounds: Bounds { offset_n: Interval::new(-10.0, 100.0), ..Bounds::default() },
-                    ..CalibrationSettings::default()
+                    ..CalibrationSettings::default().with_objective(Objective::Thesis)
                 },
             ),
         ] {
@@ -101,7 +108,7 @@ fn least_squares_with_heavy_return_weight_matches_the_thesis_program() {
     for name in ["m1x_30", "m2-_36", "lw2x_32"] {
         let (model, _) = common::model(common::spec(name));
         let map = AffineResiduals::from_model(&model, Variant::Measured, name).expect("map");
-        let thesis = solve(std::slice::from_ref(&map), &CalibrationSettings::default()).expect("socp");
+        let thesis = solve(std::slice::from_ref(&map), &CalibrationSettings::default().with_objective(Objective::Thesis)).expect("socp");
         let heavy = CalibrationSettings {
             objective: Objective::LeastSquares,
             weights: Weights { return_error: 1e3, ..Weights::default() },
@@ -129,9 +136,9 @@ fn compression_and_offset_scaling_do_not_change_the_solution() {
     let (model, _) = common::model(common::spec("m2-_36"));
     let map = AffineResiduals::from_model(&model, Variant::Measured, "m2-").expect("map");
     for base in [
-        CalibrationSettings::default(),
+        CalibrationSettings::default().with_objective(Objective::Thesis),
         CalibrationSettings { objective: Objective::LeastSquares, ..Default::default() },
-        CalibrationSettings::balanced(),
+        CalibrationSettings::default(),
     ] {
         let reference =
             solve(std::slice::from_ref(&map), &CalibrationSettings { compress: false, offset_scale_n: 1.0, ..base }).expect("plain");
@@ -150,12 +157,15 @@ fn least_squares_matches_a_dense_solve_when_no_bound_is_active() {
     let (model, _) = common::model(common::spec("w4x_34"));
     let map = AffineResiduals::from_model(&model, Variant::Measured, "w4x").expect("map");
     let free = Interval::new(f64::NEG_INFINITY, f64::INFINITY);
-    let settings = CalibrationSettings { bounds: Bounds { gain: free, offset_n: free }, ..CalibrationSettings::balanced() };
+    let settings = CalibrationSettings { bounds: Bounds { gain: free, offset_n: free }, ..CalibrationSettings::default() };
     let qp = solve(std::slice::from_ref(&map), &settings).expect("qp");
     // The same weighted rows, solved densely by faer's QR.
     let n = map.parameters();
-    let w_acc = settings.weights.acceleration_weight(map.samples());
-    let w_vel = settings.velocity_weight_s.unwrap_or(0.0);
+    // The balanced objective is least squares with its own weights.
+    let program = settings.program();
+    assert_eq!(program.objective, rowdyn_calibration::Objective::LeastSquares);
+    let w_acc = program.weights.acceleration_weight(map.samples());
+    let w_vel = program.velocity_weight_s.unwrap_or(0.0);
     let mut rows: Vec<(Vec<f64>, f64)> = Vec::new();
     for i in 0..map.samples() {
         rows.push(((0..n).map(|k| w_acc * map.acc_columns[k][i]).collect(), -w_acc * map.acc_constant[i]));
@@ -181,7 +191,7 @@ fn bounded_least_squares_finds_the_constrained_optimum() {
     let r = vec![-2.0, 1.0, -3.0];
     let bounds = [Interval::new(0.0, 1.0), Interval::new(0.0, f64::INFINITY)];
     let (x, report) = bounded_least_squares(&columns, &r, &bounds, &SolverSettings::default()).expect("qp");
-    assert_eq!(report.status, "Solved");
+    assert_eq!(report.status, SolveStatus::Solved);
     assert!((x[0] - 1.0).abs() < 1e-12, "{x:?}");
     assert!((x[1] - 0.5).abs() < 1e-8, "{x:?}");
 }
@@ -189,8 +199,8 @@ fn bounded_least_squares_finds_the_constrained_optimum() {
 #[test]
 fn calibrate_reports_the_solver_and_the_objective() {
     let (model, _) = common::model(common::spec("m1x_30"));
-    let c = calibrate(&model, &CalibrationSettings::default()).expect("calibration");
-    assert_eq!(c.solver.status, "Solved");
+    let c = calibrate(&model, &CalibrationSettings::default().with_objective(Objective::Thesis)).expect("calibration");
+    assert_eq!(c.solver.status, SolveStatus::Solved);
     assert!((c.solver.tolerance - 1e-10).abs() < 1e-20);
     let map = AffineResiduals::from_model(&model, Variant::Measured, "m1x").expect("map");
     assert!((c.objective - map.thesis_objective(&c.parameters())).abs() < 1e-15);
@@ -211,10 +221,10 @@ fn calibrate_reports_the_solver_and_the_objective() {
 fn a_point_interval_fixes_a_parameter() {
     // Gains held at 1: only the offsets are fitted.
     let (model, _) = common::model(common::spec("lw2x_32"));
-    for base in [CalibrationSettings::default(), CalibrationSettings::balanced()] {
+    for base in [CalibrationSettings::default().with_objective(Objective::Thesis), CalibrationSettings::default()] {
         let settings = CalibrationSettings { bounds: Bounds { gain: Interval::new(1.0, 1.0), ..Bounds::default() }, ..base };
         let c = calibrate(&model, &settings).expect("calibration");
-        assert_eq!(c.solver.status, "Solved");
+        assert_eq!(c.solver.status, SolveStatus::Solved);
         for r in &c.rowers {
             assert!((r.gain - 1.0).abs() < 1e-15 && r.gain_at_bound);
             assert!(r.offset_n.abs() > 1.0, "the offsets still move: {}", r.offset_n);

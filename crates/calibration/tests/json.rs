@@ -12,7 +12,7 @@ fn number(v: &Value, key: &str) -> f64 {
 #[test]
 fn single_session_json_has_the_cli_keys() {
     let (model, _) = common::model(common::spec("lw2x_32"));
-    let c = calibrate(&model, &CalibrationSettings::default()).expect("calibration");
+    let c = calibrate(&model, &CalibrationSettings::default().with_objective(Objective::Thesis)).expect("calibration");
     let v = serde_json::to_value(&c).expect("json");
     number(&v, "objective");
     number(&v, "rmse_mps2_before");
@@ -40,7 +40,8 @@ fn single_session_json_has_the_cli_keys() {
 fn joint_and_bootstrap_json_have_sessions_and_intervals() {
     let (a, _) = common::model(common::at_rate(common::spec("m1x_30"), 28.0, 1));
     let (b, _) = common::model(common::at_rate(common::spec("m1x_30"), 32.0, 2));
-    let joint = calibrate_joint(&[("m1x@28", &a), ("m1x@32", &b)], &CalibrationSettings::default()).expect("joint");
+    let joint = calibrate_joint(&[("m1x@28", &a), ("m1x@32", &b)], &CalibrationSettings::default().with_objective(Objective::Thesis))
+        .expect("joint");
     let v = serde_json::to_value(&joint).expect("json");
     let sessions = v["sessions"].as_array().expect("sessions");
     assert_eq!(sessions.len(), 2);
@@ -53,7 +54,7 @@ fn joint_and_bootstrap_json_have_sessions_and_intervals() {
     }
     let boot = bootstrap(
         &[("m1x@28", &a), ("m1x@32", &b)],
-        &CalibrationSettings::default(),
+        &CalibrationSettings::default().with_objective(Objective::Thesis),
         &BootstrapSettings { resamples: 20, ..Default::default() },
     )
     .expect("bootstrap");

@@ -2,11 +2,11 @@
 
 mod common;
 
-use rowdyn_calibration::{fit_parameters, CalibrationSettings, FootForces, Interval, ParameterBounds, ParameterFitSettings};
+use rowdyn_calibration::{fit_parameters, CalibrationSettings, FootForces, Interval, ParameterBounds, ParameterFitSettings, SolveStatus};
 use rowdyn_dynamics::{rmse, FootCorrection, Variant};
 
 fn uncorrected_rmse(model: &rowdyn_dynamics::CrewModel) -> f64 {
-    let e = model.evaluate(&FootCorrection::identity(model.rowers.len()), Variant::Measured).expect("evaluate");
+    let e = model.evaluate(&FootCorrection::identity(&model.crew), Variant::Measured).expect("evaluate");
     rmse(model.measured_boat_accel(), &e.boat_accel)
 }
 
@@ -44,7 +44,7 @@ fn fit_from_a_perturbed_start_reaches_the_twin_constants_rmse() {
         fit.rmse_mps2_before, fit.rmse_mps2_after, fit.iterations, fit.evaluations, fit.converged
     );
     assert!(fit.converged);
-    assert_eq!(fit.solver.status, "Solved");
+    assert_eq!(fit.solver.status, SolveStatus::Solved);
     assert!(fit.rmse_mps2_after < 0.2 * fit.rmse_mps2_before);
     assert!(fit.rmse_mps2_after <= at_truth + 1e-4, "{} vs {at_truth}", fit.rmse_mps2_after);
     // The fit's constants reproduce its RMSE.
@@ -73,7 +73,7 @@ fn a_parameter_that_wants_to_leave_its_bounds_is_flagged() {
 #[test]
 fn calibrated_fit_on_a_noisy_double() {
     let (model, truth) = common::model(common::spec("lw2x_32"));
-    let settings = ParameterFitSettings { calibration: CalibrationSettings::balanced(), max_iterations: 20, ..Default::default() };
+    let settings = ParameterFitSettings { calibration: CalibrationSettings::default(), max_iterations: 20, ..Default::default() };
     let fit = fit_parameters(&model, &settings).expect("fit");
     for p in &fit.parameters {
         println!("{}: {:.5} → {:.5}{}", p.name, p.initial, p.value, if p.at_bound { " (on a bound)" } else { "" });
@@ -83,5 +83,5 @@ fn calibrated_fit_on_a_noisy_double() {
         fit.rmse_mps2_before, fit.rmse_mps2_after, fit.correction, truth.foot_gain
     );
     assert!(fit.rmse_mps2_after <= fit.rmse_mps2_before);
-    assert_eq!(fit.correction.gain.len(), 2);
+    assert_eq!(fit.correction.rowers().len(), 2);
 }

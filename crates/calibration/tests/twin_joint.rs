@@ -10,8 +10,9 @@
 
 mod common;
 
-use rowdyn_calibration::{calibrate, calibrate_joint, Calibration, CalibrationSettings};
-use rowdyn_dynamics::{CrewModel, Truth};
+use rowdyn_calibration::{calibrate, calibrate_joint, Calibration, CalibrationSettings, Objective, SolveStatus};
+use rowdyn_dynamics::CrewModel;
+use rowdyn_twin::Truth;
 
 const PACES: [(f64, f64); 3] = [(24.0, 0.36), (28.0, 0.40), (32.0, 0.44)];
 
@@ -46,7 +47,7 @@ fn run(name: &str, models: &[(String, CrewModel)], truth: &Truth, settings: &Cal
         singles.push(e);
     }
     let joint = calibrate_joint(&refs(models), settings).expect("joint calibration");
-    assert_eq!(joint.solver.status, "Solved");
+    assert_eq!(joint.solver.status, SolveStatus::Solved);
     let e = common::errors(&joint.parameters(), truth);
     println!("{}", common::table(&format!("  {label} joint {name} 24/28/32"), &joint.parameters(), truth));
     println!(
@@ -79,9 +80,9 @@ fn joint_calibration_over_three_paces() {
     for (name, seed) in [("lw2x_32", 240), ("m2-_36", 360), ("w4x_34", 340)] {
         println!("{name}:");
         let (models, truth) = paces(name, seed, None);
-        let (balanced, report) = run(name, &models, &truth, &CalibrationSettings::balanced(), "balanced");
+        let (balanced, report) = run(name, &models, &truth, &CalibrationSettings::default(), "balanced");
         check_report(&report, &models);
-        let (thesis, report) = run(name, &models, &truth, &CalibrationSettings::default(), "thesis");
+        let (thesis, report) = run(name, &models, &truth, &CalibrationSettings::default().with_objective(Objective::Thesis), "thesis");
         check_report(&report, &models);
         // Targets: every gain within ±0.012 and offset within ±3.5 N, better than single sessions.
         assert!(balanced.joint.0 <= 0.012, "{name}: joint gain error {}", balanced.joint.0);
@@ -106,8 +107,8 @@ fn joint_calibration_over_three_paces() {
 fn joint_with_one_drive_fraction_for_all_paces_is_no_better_for_the_thesis_objective() {
     let (models, truth) = paces("lw2x_32", 240, Some(0.42));
     println!("lw2x_32, drive fraction 0.42 at every pace:");
-    let (thesis, _) = run("lw2x_32", &models, &truth, &CalibrationSettings::default(), "thesis");
-    let (balanced, _) = run("lw2x_32", &models, &truth, &CalibrationSettings::balanced(), "balanced");
+    let (thesis, _) = run("lw2x_32", &models, &truth, &CalibrationSettings::default().with_objective(Objective::Thesis), "thesis");
+    let (balanced, _) = run("lw2x_32", &models, &truth, &CalibrationSettings::default(), "balanced");
     assert!(balanced.joint.0 <= 0.012 && balanced.joint.1 <= 3.5, "{:?}", balanced.joint);
     // Documented limitation, not a target: print how far the thesis objective is.
     println!("thesis joint error with identical force curves: {:?}", thesis.joint);
@@ -119,12 +120,14 @@ fn sessions_of_different_crews_are_rejected() {
     let mut spec = common::spec("lw2x_32");
     spec.rowers[1].mass_kg = 61.0;
     let (b, _) = common::model(spec);
-    let err = calibrate_joint(&[("a", &a), ("b", &b)], &CalibrationSettings::default()).expect_err("mass mismatch");
+    let err = calibrate_joint(&[("a", &a), ("b", &b)], &CalibrationSettings::default().with_objective(Objective::Thesis))
+        .expect_err("mass mismatch");
     let text = err.to_string();
     assert!(text.contains("seat 2") && text.contains("61") && text.contains("`b`"), "{text}");
     let (quad, _) = common::model(common::spec("w4x_34"));
-    let err = calibrate_joint(&[("a", &a), ("quad", &quad)], &CalibrationSettings::default()).expect_err("crew mismatch");
+    let err = calibrate_joint(&[("a", &a), ("quad", &quad)], &CalibrationSettings::default().with_objective(Objective::Thesis))
+        .expect_err("crew mismatch");
     assert!(err.to_string().contains("2 rowers against 4"), "{err}");
-    let err = calibrate_joint(&[], &CalibrationSettings::default()).expect_err("no sessions");
+    let err = calibrate_joint(&[], &CalibrationSettings::default().with_objective(Objective::Thesis)).expect_err("no sessions");
     assert!(matches!(err, rowdyn_calibration::CalibrationError::NoSessions));
 }

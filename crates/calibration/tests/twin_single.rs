@@ -9,20 +9,20 @@
 //! objective (4.21) pins the crew's total correction but not how it splits
 //! between rowers. With realistic noise it recovers a single sculler (and
 //! the clean pair) but misses individual gains of a double by ~0.05–0.12 and
-//! drives a quad's to the bounds. `CalibrationSettings::balanced()` adds each
+//! drives a quad's to the bounds. `CalibrationSettings::default()` adds each
 //! rower's final relative velocity (a second equation per rower) and meets
 //! every target on every crew.
 
 mod common;
 
-use rowdyn_calibration::{calibrate, AffineResiduals, CalibrationSettings, Variant};
+use rowdyn_calibration::{calibrate, AffineResiduals, CalibrationSettings, Objective, SolveStatus, Variant};
 
 const RACE_PACE: [&str; 4] = ["lw2x_32", "w4x_34", "m2-_36", "m1x_30"];
 
 /// What every calibration must satisfy, whatever the objective.
 fn check_common(name: &str, c: &rowdyn_calibration::Calibration) {
     assert_eq!(c.solver.name, "clarabel");
-    assert_eq!(c.solver.status, "Solved", "{name}");
+    assert_eq!(c.solver.status, SolveStatus::Solved, "{name}");
     assert!(c.solver.iterations > 0 && c.solver.iterations < 100, "{name}: {} iterations", c.solver.iterations);
     assert!(c.rmse_mps2_after < c.rmse_mps2_before, "{name}: {} → {}", c.rmse_mps2_before, c.rmse_mps2_after);
 }
@@ -33,7 +33,7 @@ fn race_pace_single_session_balanced_recovers_every_rower() {
         let (model, truth) = common::model(common::spec(name));
         let tp = common::truth_parameters(&truth);
         for variant in [Variant::Measured, Variant::Modelled] {
-            let settings = CalibrationSettings { variant, ..CalibrationSettings::balanced() };
+            let settings = CalibrationSettings { variant, ..CalibrationSettings::default() };
             let c = calibrate(&model, &settings).expect("calibration");
             check_common(name, &c);
             let p = c.parameters();
@@ -58,7 +58,7 @@ fn race_pace_single_session_thesis_objective() {
         let (model, truth) = common::model(common::spec(name));
         let tp = common::truth_parameters(&truth);
         for variant in [Variant::Measured, Variant::Modelled] {
-            let settings = CalibrationSettings { variant, ..CalibrationSettings::default() };
+            let settings = CalibrationSettings { variant, ..CalibrationSettings::default().with_objective(Objective::Thesis) };
             let c = calibrate(&model, &settings).expect("calibration");
             check_common(name, &c);
             let p = c.parameters();
@@ -99,7 +99,7 @@ fn strict_targets_thesis_objective_crew_boats() {
     let mut failures = Vec::new();
     for name in ["lw2x_32", "w4x_34", "m2-_36"] {
         let (model, truth) = common::model(common::spec(name));
-        let c = calibrate(&model, &CalibrationSettings::default()).expect("calibration");
+        let c = calibrate(&model, &CalibrationSettings::default().with_objective(Objective::Thesis)).expect("calibration");
         let (g, o) = common::errors(&c.parameters(), &truth);
         let rmse_truth = AffineResiduals::from_model(&model, Variant::Measured, name).expect("map").rmse(&common::truth_parameters(&truth));
         println!("{name}: max |Δg| {g:.4}, max |Δo| {o:.2} N, RMSE {:.4} vs {rmse_truth:.4} at the truth", c.rmse_mps2_after);
@@ -107,7 +107,7 @@ fn strict_targets_thesis_objective_crew_boats() {
             failures.push(name);
         }
         let (clean, _) = common::model(common::clean(common::spec(name)));
-        let c = calibrate(&clean, &CalibrationSettings::default()).expect("calibration");
+        let c = calibrate(&clean, &CalibrationSettings::default().with_objective(Objective::Thesis)).expect("calibration");
         let p = c.parameters();
         let g = p.iter().step_by(2).map(|g| (g - 1.0).abs()).fold(0.0, f64::max);
         let o = p.iter().skip(1).step_by(2).map(|o| o.abs()).fold(0.0, f64::max);
@@ -123,7 +123,9 @@ fn strict_targets_thesis_objective_crew_boats() {
 fn clean_twin_without_sensor_error_gives_the_identity() {
     for name in RACE_PACE {
         let (model, _) = common::model(common::clean(common::spec(name)));
-        for (label, settings) in [("balanced", CalibrationSettings::balanced()), ("thesis", CalibrationSettings::default())] {
+        for (label, settings) in
+            [("balanced", CalibrationSettings::default()), ("thesis", CalibrationSettings::default().with_objective(Objective::Thesis))]
+        {
             for variant in [Variant::Measured, Variant::Modelled] {
                 let c = calibrate(&model, &CalibrationSettings { variant, ..settings }).expect("calibration");
                 let p = c.parameters();
@@ -146,9 +148,9 @@ fn fixture_session_end_to_end() {
     let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/sessions/lw2x_32");
     let session = rowdyn_dynamics::Session::load(&dir.join("lw2x_32.ron")).expect("session");
     let model = rowdyn_dynamics::CrewModel::from_session(&session, &rowdyn_dynamics::ProcessSettings::default()).expect("model");
-    let truth: rowdyn_dynamics::Truth =
+    let truth: rowdyn_twin::Truth =
         serde_json::from_str(&std::fs::read_to_string(dir.join("truth.json")).expect("truth.json")).expect("truth");
-    let c = calibrate(&model, &CalibrationSettings::balanced()).expect("calibration");
+    let c = calibrate(&model, &CalibrationSettings::default()).expect("calibration");
     let (g, o) = common::errors(&c.parameters(), &truth);
     println!("{}", common::table("fixtures/sessions/lw2x_32 balanced", &c.parameters(), &truth));
     assert!(g <= 0.02 && o <= 5.0, "{g} {o}");

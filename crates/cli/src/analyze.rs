@@ -3,10 +3,8 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use rowdyn_dynamics::{
-    Analysis, AnalysisOptions, BoatAccelResult, CrewModel, CrewStroke, Manifest, ProcessSettings, Provenance, Session, Variant,
-};
-use rowdyn_signal::SteadySettings;
+use rowdyn::dynamics::{Analysis, AnalysisOptions, BoatAccelResult, CrewModel, ProcessSettings, Provenance, Session, Variant};
+use rowdyn::signal::SteadySettings;
 use serde::Serialize;
 
 use crate::output::{cell, say, write_json};
@@ -84,11 +82,9 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
     if args.segments {
         return run_segments(args, &options);
     }
-    let session = Session::load(&args.session)?;
-    let settings = ProcessSettings::default();
-    let model =
-        CrewModel::from_session(&session, &settings).with_context(|| format!("{}: analysing the recording", args.session.display()))?;
-    let analysis = Analysis::run(&model, &options);
+    let session = rowdyn::load(&args.session)?;
+    let model = rowdyn::model(&session)?;
+    let analysis = rowdyn::analyse(&model, &options);
     if let Some(dir) = &args.plots {
         let figures = crate::report::figures::session_figures(&model, &analysis, None);
         let written = crate::report::figures::write_figures(&figures, dir)?;
@@ -160,12 +156,7 @@ fn print_summary(session: &Session, a: &Analysis) {
 }
 
 fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {
-    let mut manifest = Manifest::load(&args.session)?;
-    manifest.read_options.window_s = None;
-    let session = Session::from_manifest(manifest)?;
-    let settings = ProcessSettings::default();
-    let split = CrewStroke::segments(&session.crew, &session.recording, &settings, &SteadySettings::default())
-        .with_context(|| format!("{}: splitting the recording into steady segments", args.session.display()))?;
+    let (session, split) = rowdyn::segments(&args.session, &ProcessSettings::default())?;
     let time = &session.recording.time_s;
     let at = |k: usize| time.get(k).copied().unwrap_or(k as f64 * session.recording.dt_s());
     let mut rows = Vec::new();
@@ -183,7 +174,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
         };
         match stroke.and_then(|stroke| CrewModel::from_stroke(&session.crew, &session.constants, stroke)) {
             Ok(model) => {
-                let analysis = Analysis::run(&model, options);
+                let analysis = rowdyn::analyse(&model, options);
                 row.mean_speed_mps = Some(analysis.mean_speed_mps);
                 row.v_avg_source = Some(analysis.v_avg_source);
                 row.boat_accel =

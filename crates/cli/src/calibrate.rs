@@ -2,11 +2,8 @@
 
 use std::path::PathBuf;
 
-use anyhow::Context;
-use rowdyn_calibration::{
-    bootstrap, calibrate_joint, fit_parameters, BootstrapSettings, Calibration, CalibrationSettings, Objective, ParameterFitSettings,
-};
-use rowdyn_dynamics::{CorrectionProfile, CrewModel, ProcessSettings, Session, Variant};
+use rowdyn::calibration::{fit_parameters, BootstrapSettings, Calibration, CalibrationSettings, Objective, ParameterFitSettings};
+use rowdyn::dynamics::{CorrectionProfile, CrewModel, Variant};
 
 use crate::output::{say, write_json};
 
@@ -41,27 +38,28 @@ impl From<VariantArg> for Variant {
     }
 }
 
-/// The calibration settings for an objective and variant.
-pub fn settings(objective: ObjectiveArg, variant: VariantArg) -> CalibrationSettings {
-    let base = match objective {
-        ObjectiveArg::Thesis => CalibrationSettings { objective: Objective::Thesis, ..CalibrationSettings::default() },
-        ObjectiveArg::Lsq => CalibrationSettings { objective: Objective::LeastSquares, ..CalibrationSettings::default() },
-        ObjectiveArg::Balanced => CalibrationSettings::balanced(),
-    };
-    CalibrationSettings { variant: variant.into(), ..base }
+impl From<ObjectiveArg> for Objective {
+    fn from(o: ObjectiveArg) -> Objective {
+        match o {
+            ObjectiveArg::Thesis => Objective::Thesis,
+            ObjectiveArg::Lsq => Objective::LeastSquares,
+            ObjectiveArg::Balanced => Objective::Balanced,
+        }
+    }
 }
 
-/// `calibrate --json`: the calibration with the objective as named on the command line.
+/// The calibration settings for an objective and variant (the library's
+/// defaults otherwise, which are the command line's).
+pub fn settings(objective: ObjectiveArg, variant: VariantArg) -> CalibrationSettings {
+    CalibrationSettings { objective: objective.into(), variant: variant.into(), ..CalibrationSettings::default() }
+}
+
+/// `calibrate --json`: the calibration and how the correction is spread over the stroke.
 #[derive(serde::Serialize)]
 struct CalibrationJson<'a> {
-    objective_name: String,
     correction_profile: CorrectionProfile,
     #[serde(flatten)]
     result: &'a Calibration,
-}
-
-fn objective_name(objective: ObjectiveArg) -> String {
-    clap::ValueEnum::to_possible_value(&objective).map_or_else(String::new, |v| v.get_name().to_owned())
 }
 
 /// Arguments of `calibrate`.
@@ -95,9 +93,8 @@ fn load_models(paths: &[PathBuf]) -> anyhow::Result<Vec<(String, CrewModel)>> {
     paths
         .iter()
         .map(|path| {
-            let session = Session::load(path)?;
-            let model = CrewModel::from_session(&session, &ProcessSettings::default())
-                .with_context(|| format!("{}: analysing the recording", path.display()))?;
+            let session = rowdyn::load(path)?;
+            let model = rowdyn::model(&session)?;
             Ok((session.name, model))
         })
         .collect()
@@ -113,37 +110,23 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
     }
     let sessions: Vec<(&str, &CrewModel)> = models.iter().map(|(n, m)| (n.as_str(), m)).collect();
     let settings = settings(args.objective, args.variant);
-    let result = if args.bootstrap > 0 {
-        bootstrap(&sessions, &settings, &BootstrapSettings { resamples: args.bootstrap, seed: args.seed, ..BootstrapSettings::default() })?
-    } else {
-        let mut result = calibrate_joint(&sessions, &settings)?;
-        if sessions.len() == 1 {
-            result.sessions = None;
-        }
-        result
-    };
+    let boot = BootstrapSettings { resamples: args.bootstrap, seed: args.seed, ..BootstrapSettings::default() };
+    let result = rowdyn::calibrate(&sessions, &settings, Some(&boot))?;
     match &args.json {
-        Some(target) => write_json(
-            &CalibrationJson {
-                objective_name: objective_name(args.objective),
-                correction_profile: models[0].1.correction_profile,
-                result: &result,
-            },
-            target,
-        ),
+        Some(target) => write_json(&CalibrationJson { correction_profile: models[0].1.correction_profile, result: &result }, target),
         None => {
-            print_calibration(&models, &result, args.objective);
+            print_calibration(&models, &result);
             Ok(())
         }
     }
 }
 
-fn print_calibration(models: &[(String, CrewModel)], c: &Calibration, objective: ObjectiveArg) {
+fn print_calibration(models: &[(String, CrewModel)], c: &Calibration) {
     let names: Vec<&str> = models.iter().map(|(n, _)| n.as_str()).collect();
     say!("{}", names.join(" + "));
     say!(
         "objective {} ({:?} variant): {:.4} · clarabel {} in {} iterations",
-        objective_name(objective),
+        c.objective_name,
         c.variant,
         c.objective,
         c.solver.status,

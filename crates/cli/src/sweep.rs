@@ -1,15 +1,13 @@
 //! `rowdyn sweep SWEEP.ron`: a rigging grid, evaluated in parallel, streamed to CSV.
 
 use std::io::{BufWriter, IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
-use rowdyn_calibration::{calibrate, CalibrationSettings};
-use rowdyn_dynamics::FootCorrection;
-use rowdyn_rigging::{
-    refine_best, run_sweep_with_progress, Bound, Grid, RefineOptions, RefinedBest, RiggingModel, SweepFile, SweepSummary,
-};
+use rowdyn::dynamics::FootCorrection;
+use rowdyn::rigging::{refine_best, AxisEnd, Bound, RefineOptions, RefinedBest, SweepSummary};
+use rowdyn::PreparedSweep;
 use serde::Serialize;
 
 use crate::output::write_json;
@@ -60,39 +58,10 @@ struct SweepReport {
     refined: Option<RefinedBest>,
 }
 
-/// A sweep file ready to run: its session's model, the grid, the foot-force
-/// correction (calibrated first when the file says `calibrate: true`) and
-/// the rigging model in the file's mode.
-pub struct PreparedSweep {
-    /// The sweep file.
-    pub file: SweepFile,
-    /// The grid.
-    pub grid: Grid,
-    /// The correction the rigging model uses.
-    pub correction: FootCorrection,
-    /// The rigging model.
-    pub rigging: RiggingModel,
-}
-
-/// Loads `path` and everything a sweep needs.
-pub fn prepare(path: &Path) -> anyhow::Result<PreparedSweep> {
-    let file = SweepFile::load(path)?;
-    let model = file.load_crew_model()?;
-    let grid = file.grid(&model.crew.rowers.iter().map(|r| r.seat).collect::<Vec<_>>())?;
-    let correction = if file.spec.calibrate {
-        calibrate(&model, &CalibrationSettings::balanced())
-            .with_context(|| format!("{}: calibrating the foot forces of {}", path.display(), file.session_path.display()))?
-            .correction()
-    } else {
-        FootCorrection::identity(model.rowers.len())
-    };
-    let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
-    Ok(PreparedSweep { file, grid, correction, rigging })
-}
-
 /// Runs `sweep`.
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
-    let PreparedSweep { file, grid, correction, rigging } = prepare(&args.sweep)?;
+    let prepared = PreparedSweep::load(&args.sweep)?;
+    let PreparedSweep { file, grid, correction, rigging, .. } = &prepared;
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)).max(1);
     let total = grid.configurations();
     let bar = if std::io::stderr().is_terminal() {
@@ -109,14 +78,14 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         Some(path) => {
             let file = std::fs::File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
             let mut writer = BufWriter::with_capacity(1 << 20, file);
-            let summary = run_sweep_with_progress(&rigging, &grid, threads, &mut writer, &progress)?;
+            let summary = prepared.run(threads, &mut writer, &progress)?;
             writer.flush().with_context(|| format!("{}: cannot write", path.display()))?;
             summary
         }
         None => {
             let stdout = std::io::stdout();
             let mut writer = BufWriter::with_capacity(1 << 20, stdout.lock());
-            let summary = run_sweep_with_progress(&rigging, &grid, threads, &mut writer, &progress)?;
+            let summary = prepared.run(threads, &mut writer, &progress)?;
             writer.flush().context("cannot write to standard output")?;
             summary
         }
@@ -126,27 +95,13 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         .best
         .as_ref()
         .map(|best| {
-            grid.axes
-                .iter()
-                .zip(&best.values)
-                .filter_map(|(axis, v)| {
-                    let lo = axis.values.iter().cloned().fold(f64::INFINITY, f64::min);
-                    let hi = axis.values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-                    let close = |b: f64| (v - b).abs() <= 1e-12 * (1.0 + b.abs());
-                    if axis.values.len() > 1 && close(hi) {
-                        Some(format!("{} (upper end)", axis.column()))
-                    } else if axis.values.len() > 1 && close(lo) {
-                        Some(format!("{} (lower end)", axis.column()))
-                    } else {
-                        None
-                    }
-                })
-                .collect()
+            let end = |e: AxisEnd| if e == AxisEnd::Upper { "upper end" } else { "lower end" };
+            grid.ends_on_bounds(&best.values).into_iter().map(|(axis, e)| format!("{axis} ({})", end(e))).collect()
         })
         .unwrap_or_default();
     if let Some(dir) = &args.plots {
         let (x, y) = match &args.heatmap {
-            Some(axes) if axes.len() == 2 => (axis_index(&grid, &axes[0])?, axis_index(&grid, &axes[1])?),
+            Some(axes) if axes.len() == 2 => (axis_index(grid, &axes[0])?, axis_index(grid, &axes[1])?),
             Some(_) => anyhow::bail!("--heatmap takes two axis names, e.g. r1_inboard,r2_inboard"),
             None if grid.axes.len() >= 2 => (0, 1),
             None => anyhow::bail!("{}: a heat map needs two axes; the sweep has {}", args.sweep.display(), grid.axes.len()),
@@ -154,19 +109,19 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         if x == y {
             anyhow::bail!("--heatmap needs two different axes");
         }
-        let maps = sweep_maps(&rigging, &grid, x, y);
+        let maps = sweep_maps(rigging, grid, x, y)?;
         let written = write_figures(&[maps.speed, maps.work], dir)?;
         eprintln!("wrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
     }
     let refined =
-        if args.refine { Some(refine_best(&rigging, &grid, &RefineOptions { threads, ..RefineOptions::default() })?) } else { None };
+        if args.refine { Some(refine_best(rigging, grid, &RefineOptions { threads, ..RefineOptions::default() })?) } else { None };
     let report = SweepReport {
         refined,
         best_on_bounds,
         sweep: args.sweep.clone(),
         session: file.session_path.clone(),
         calibrated: file.spec.calibrate,
-        correction,
+        correction: correction.clone(),
         threads,
         configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
         columns: grid.axes.iter().map(|a| a.column()).collect(),
@@ -209,7 +164,8 @@ fn print_summary(report: &SweepReport) {
                         Bound::Upper => " (on the upper bound)",
                         _ => "",
                     };
-                    format!("r{}_{} {:+.2} cm{edge}", a.rower, a.param.column(), a.value_m * 100.0)
+                    let axis = rowdyn::rigging::AxisName { seat: a.seat, param: a.param };
+                    format!("{axis} {:+.2} cm{edge}", a.value_m * 100.0)
                 })
                 .collect();
             eprintln!("refined optimum: {} → {:.4} m/s", axes.join(", "), r.mean_speed_mps);

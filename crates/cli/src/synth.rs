@@ -2,7 +2,8 @@
 
 use std::path::Path;
 
-use rowdyn_dynamics::{Twin, TwinSpec};
+use rowdyn::signal::{Channel, ChannelKind};
+use rowdyn_twin::{Twin, TwinSpec};
 
 /// Layout of the written data file.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -19,8 +20,8 @@ pub fn run(crew: &Path, out: &Path, format: Format, gates_only: bool) -> anyhow:
     let manifest = if gates_only {
         let (mut recording, truth) = twin.record_outing()?;
         for rower in &twin.crew.rowers {
-            for channel in ["foot_fx", "foot_fz", "seat_pos", "seat_vel"] {
-                recording.remove(&format!("r{}_{channel}", rower.seat));
+            for kind in ChannelKind::ROWER {
+                recording.remove(&Channel::rower(kind, rower.seat));
             }
         }
         match format {

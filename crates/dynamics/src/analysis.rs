@@ -33,7 +33,7 @@ pub struct StrokeSummary {
     /// Samples per averaged stroke.
     pub samples: usize,
     /// Seat of the reference rower.
-    pub reference_seat: usize,
+    pub reference_seat: rowdyn_signal::Seat,
 }
 
 /// A boat-acceleration method's quality.
@@ -130,8 +130,7 @@ impl Analysis {
     /// Runs every method on `model`. Methods that need a channel the recording
     /// lacks are reported as skipped with the reason, not failed.
     pub fn run(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
-        let n = model.rowers.len();
-        let correction = options.correction.clone().unwrap_or_else(|| FootCorrection::identity(n));
+        let correction = options.correction.clone().unwrap_or_else(|| FootCorrection::identity(&model.crew));
         let measured = model.measured_boat_accel();
         let feed = match options.variant {
             Variant::Measured => measured.to_vec(),

@@ -1,5 +1,6 @@
 //! The crew: boat, oars, rowers and their rigging (MODEL.md §1, FORMAT.md).
 
+use rowdyn_signal::{Seat, Side};
 use serde::{Deserialize, Serialize};
 
 use crate::DynamicsError;
@@ -48,26 +49,6 @@ impl BoatClass {
             2
         } else {
             1
-        }
-    }
-}
-
-/// The side of a sweep rower's oar (as seen by the rower facing the stern:
-/// port is on the rower's right... as usual in rowing, port = stroke side).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Side {
-    /// Port (stroke side).
-    Port,
-    /// Starboard (bow side).
-    Starboard,
-}
-
-impl Side {
-    /// The side's tag in canonical channel names: `port` or `stbd`.
-    pub fn tag(self) -> &'static str {
-        match self {
-            Side::Port => "port",
-            Side::Starboard => "stbd",
         }
     }
 }
@@ -122,8 +103,8 @@ pub struct Rigging {
 /// One rower.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Rower {
-    /// Seat number, 1 = bow.
-    pub seat: usize,
+    /// Seat, 1 = bow.
+    pub seat: Seat,
     /// Name for tables and messages.
     pub name: String,
     /// Body mass `m_r` (kg).
@@ -140,13 +121,19 @@ impl Rower {
         format!("rower {} ({})", self.seat, self.name)
     }
 
-    /// Canonical channel prefixes of this rower's gates: `r2_port`, `r2_stbd`
-    /// for a sculler, `r2_port` or `r2_stbd` for a sweep rower.
-    pub fn gate_prefixes(&self) -> Vec<String> {
+    /// The sides of her gates: port and starboard for a sculler, her one
+    /// side for a sweep rower.
+    pub fn gate_sides(&self) -> &'static [Side] {
         match self.side {
-            None => vec![format!("r{}_port", self.seat), format!("r{}_stbd", self.seat)],
-            Some(side) => vec![format!("r{}_{}", self.seat, side.tag())],
+            None => &Side::BOTH,
+            Some(Side::Port) => &[Side::Port],
+            Some(Side::Starboard) => &[Side::Starboard],
         }
+    }
+
+    /// Her gate channel of `kind` on each of her gates (port first).
+    pub fn gate_channels(&self, kind: rowdyn_signal::ChannelKind) -> impl Iterator<Item = rowdyn_signal::Channel> + '_ {
+        self.gate_sides().iter().map(move |side| rowdyn_signal::Channel::gate(kind, self.seat, Some(*side)))
     }
 }
 
@@ -172,12 +159,42 @@ impl Crew {
         self.rowers.iter().max_by_key(|r| r.seat)
     }
 
+    /// The seats, bow first.
+    pub fn seats(&self) -> Vec<Seat> {
+        self.rowers.iter().map(|r| r.seat).collect()
+    }
+
+    /// The index (0 = bow) of the rower in `seat`.
+    ///
+    /// # Errors
+    /// [`DynamicsError::UnknownSeat`] when the crew has no such seat.
+    pub fn index_of(&self, seat: Seat) -> Result<usize, DynamicsError> {
+        // A checked crew has seats 1..N in order (see `validate`).
+        let index = seat.number() - 1;
+        match self.rowers.get(index) {
+            Some(r) if r.seat == seat => Ok(index),
+            _ => self.rowers.iter().position(|r| r.seat == seat).ok_or(DynamicsError::UnknownSeat { seat, rowers: self.rowers.len() }),
+        }
+    }
+
+    /// The rower in `seat`.
+    ///
+    /// # Errors
+    /// [`DynamicsError::UnknownSeat`] when the crew has no such seat.
+    pub fn rower(&self, seat: Seat) -> Result<&Rower, DynamicsError> {
+        self.index_of(seat).map(|i| &self.rowers[i])
+    }
+
     /// The oar length of a rower (her own, or the crew's).
     pub fn oar_length_m(&self, rower: &Rower) -> f64 {
         rower.rigging.oar_length_m.unwrap_or(self.oar.length_m)
     }
 
     /// Checks the crew is physically possible; `context` names the file.
+    /// Rowers must be ordered by seat, 1..N from the bow.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidValue`] naming the rower, field and limit.
     pub fn validate(&self, context: &str) -> Result<(), DynamicsError> {
         let bad = |who: String, field: &str, value: f64, limit: &str| DynamicsError::InvalidValue {
             context: who,
@@ -225,7 +242,7 @@ impl Crew {
                 return Err(bad(oar_ctx, field, v, "must be a finite number ≥ 0"));
             }
         }
-        let mut seats: Vec<usize> = self.rowers.iter().map(|r| r.seat).collect();
+        let mut seats: Vec<usize> = self.rowers.iter().map(|r| r.seat.number()).collect();
         seats.sort_unstable();
         for (k, s) in seats.iter().enumerate() {
             if *s != k + 1 {

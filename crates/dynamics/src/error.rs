@@ -2,6 +2,10 @@
 
 use std::path::PathBuf;
 
+use rowdyn_signal::{Channel, Seat};
+
+use crate::Method;
+
 /// Everything that can go wrong while building or evaluating a crew model.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -54,17 +58,25 @@ pub enum DynamicsError {
     #[error("method `{method}` needs channel `{channel}`, which the recording does not have")]
     MissingChannel {
         /// The method.
-        method: String,
+        method: Method,
         /// The channel.
-        channel: String,
+        channel: Channel,
     },
-    /// The forward simulation did not reach a periodic steady state.
-    #[error("the simulation did not reach a periodic steady state after {iterations} iterations (|v(T) − v(0)| = {residual:.3e} m/s)")]
-    NotPeriodic {
-        /// Iterations made.
-        iterations: usize,
-        /// Remaining mismatch.
-        residual: f64,
+    /// A seat the crew does not have.
+    #[error("there is no seat {seat} in a crew of {rowers} (seats 1..{rowers} from the bow)")]
+    UnknownSeat {
+        /// The seat asked for.
+        seat: Seat,
+        /// How many rowers the crew has.
+        rowers: usize,
+    },
+    /// A foot-force correction built for another crew.
+    #[error("the foot-force correction is for seats {}, the crew has seats {}", seat_list(.correction), seat_list(.crew))]
+    CorrectionMismatch {
+        /// The correction's seats.
+        correction: Vec<Seat>,
+        /// The crew's seats.
+        crew: Vec<Seat>,
     },
     /// The manifest asks for something this version cannot do yet.
     #[error("{path}: {what} is not supported yet")]
@@ -74,13 +86,9 @@ pub enum DynamicsError {
         /// What was asked for.
         what: String,
     },
-    /// Writing an output file failed.
-    #[error("{path}: cannot write: {source}")]
-    Write {
-        /// The file.
-        path: PathBuf,
-        /// What the operating system said.
-        #[source]
-        source: std::io::Error,
-    },
+}
+
+fn seat_list(seats: &[Seat]) -> String {
+    let numbers: Vec<String> = seats.iter().map(Seat::to_string).collect();
+    format!("[{}]", numbers.join(", "))
 }

@@ -3,33 +3,39 @@
 //! The forward dynamic model of a rowing crew (MODEL.md §1, §3–5): the crew
 //! and its rigging, session manifests, oar mechanics (gate force → handle and
 //! blade forces), masses and drag, the four rower-motion methods and the two
-//! boat-acceleration methods, their quality measures, and a synthetic "twin"
-//! crew simulated to its periodic steady state.
+//! boat-acceleration methods, and their quality measures. Rowers are named by
+//! [`Seat`]; per-rower inputs such as the [`FootCorrection`] are keyed by
+//! seat and checked against the crew. The synthetic twin crews live in
+//! `rowdyn-twin`, the whole pipeline in the `rowdyn` crate.
 //!
 //! Data flow: [`Session::load`] → [`CrewStroke::from_recording`] (the signal
 //! chain) → [`CrewModel::new`] → [`Analysis::run`].
 //!
-//! ## Example: a twin double, its foot-force error, and the model
+//! ## Example: the shipped double, its foot-force error, and the model
 //!
 //! ```
-//! use rowdyn_dynamics::{
-//!     Analysis, AnalysisOptions, CrewModel, CrewStroke, FootCorrection, ProcessSettings, Twin, TwinSpec, Variant,
-//! };
-//! # let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins/lw2x_32.ron");
-//! // A lightweight double whose foot-force sensors read wrong (see the file).
-//! let twin = Twin::new(TwinSpec::load(&path)?)?;
-//! let (recording, truth) = twin.record()?; // 40 s of logger channels + the truth
-//!
-//! let stroke = CrewStroke::from_recording(&twin.crew, &recording, &ProcessSettings::default())?;
-//! let model = CrewModel::from_stroke(&twin.crew, &twin.constants, stroke)?;
+//! use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, FootCorrection, ProcessSettings, RowerCorrection, Seat, Session, Variant};
+//! # let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/sessions/lw2x_32/lw2x_32.ron");
+//! // A lightweight double whose foot-force sensors read wrong (a twin: the truth is known).
+//! let session = Session::load(&path)?;
+//! let model = CrewModel::from_session(&session, &ProcessSettings::default())?;
 //! let before = Analysis::run(&model, &AnalysisOptions::default());
 //!
 //! // The sensor error leaves the rowers metres from where they started…
 //! assert!(before.rower_motion.forces.return_error_m.as_ref().is_some_and(|e| e[1] > 1.0));
-//! // …and the true correction brings them back.
-//! let correction = FootCorrection { gain: truth.foot_gain.clone(), offset_n: truth.foot_offset_n.clone() };
+//!
+//! // …and the true correction, one entry per seat, brings them back.
+//! let seat = |n| Seat::new(n).expect("a seat number");
+//! let correction = FootCorrection::for_crew(&session.crew, [
+//!     RowerCorrection { seat: seat(1), gain: 0.99, offset_n: -43.5 },
+//!     RowerCorrection { seat: seat(2), gain: 0.947, offset_n: -52.1 },
+//! ])?;
 //! let after = model.evaluate(&correction, Variant::Measured)?;
 //! assert!(after.motions.iter().all(|m| m.return_error_m().abs() < 0.05));
+//!
+//! // A correction that forgets a rower is refused, naming her.
+//! let half = FootCorrection::for_crew(&session.crew, [RowerCorrection { seat: seat(1), gain: 0.99, offset_n: -43.5 }]);
+//! assert!(half.unwrap_err().to_string().contains("rower 2"));
 //! # Ok::<(), rowdyn_dynamics::DynamicsError>(())
 //! ```
 
@@ -37,8 +43,10 @@
 
 mod analysis;
 mod constants;
+mod correction;
 mod crew;
 mod error;
+pub mod file;
 mod mass;
 mod model;
 mod motion;
@@ -46,24 +54,21 @@ mod oar;
 mod ron_file;
 mod session;
 mod stroke;
-mod synth;
 #[cfg(test)]
 mod test_support;
 
 pub use analysis::{Analysis, AnalysisOptions, BoatAccelResult, BoatAccelResults, RowerMotionResult, RowerMotionResults, StrokeSummary};
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
-pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower, Side};
+pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
+pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
 pub use error::DynamicsError;
 pub use mass::Masses;
 pub use model::{
-    periodic_lowpass, CorrectionProfile, CrewModel, Evaluation, FootCorrection, HullMass, Resistance, RowerKinetics, RowerMotionMethod,
-    Variant,
+    periodic_lowpass, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics, RowerMotionMethod, Variant,
 };
 pub use motion::{rmse, RowerMotion};
 pub use oar::{handle_position_m, OarForces, OarGeometry, OarState};
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
+pub use rowdyn_signal::{Seat, Side};
 pub use session::{DataFormat, Manifest, Session};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};
-pub use synth::{
-    write_canonical_csv, write_powerline_trace, Noise, Piece, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke,
-};

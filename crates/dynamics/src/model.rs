@@ -1,77 +1,20 @@
 //! The crew model: oar forces, rower motion and boat acceleration over the
 //! averaged stroke (MODEL.md §3–5).
 
-use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative, Butterworth, FilterKind};
+use rowdyn_signal::{
+    periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative, Butterworth, Channel, FilterKind, Seat,
+};
 use serde::{Deserialize, Serialize};
 
 use crate::oar::{handle_position_m, OarForces, OarState};
-use crate::{Crew, CrewStroke, DynamicsError, Masses, ModelConstants, OarGeometry, RowerMotion};
+use crate::{
+    CorrectionProfile, Crew, CrewStroke, DynamicsError, FootCorrection, Masses, ModelConstants, OarGeometry, RowerCorrection, RowerMotion,
+};
 
 /// Air density for the rower air drag (kg/m³), MODEL.md §4.
 const AIR_DENSITY: f64 = 1.225;
 /// Drag area `C_D·A` of a rower (m²), MODEL.md §4.
 const ROWER_DRAG_AREA: f64 = 0.2;
-
-/// The foot-force correction `F' = g·F + o` per rower, bow first (MODEL.md §5).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FootCorrection {
-    /// Gains `g_i`.
-    pub gain: Vec<f64>,
-    /// Offsets `o_i` (N).
-    pub offset_n: Vec<f64>,
-}
-
-impl FootCorrection {
-    /// Gain 1, offset 0 for `rowers` rowers.
-    pub fn identity(rowers: usize) -> FootCorrection {
-        FootCorrection { gain: vec![1.0; rowers], offset_n: vec![0.0; rowers] }
-    }
-
-    /// From the calibration's parameter vector `[g_1, o_1, …, g_N, o_N]`.
-    pub fn from_parameters(p: &[f64]) -> FootCorrection {
-        FootCorrection { gain: p.iter().step_by(2).copied().collect(), offset_n: p.iter().skip(1).step_by(2).copied().collect() }
-    }
-
-    /// The parameter vector `[g_1, o_1, …, g_N, o_N]`.
-    pub fn parameters(&self) -> Vec<f64> {
-        self.gain.iter().zip(&self.offset_n).flat_map(|(g, o)| [*g, *o]).collect()
-    }
-
-    /// `F' = F + w·((g − 1)·F + o)`: the correction weighted by `w`
-    /// (1 for the thesis' constant correction, MODEL.md §5).
-    fn apply_weighted(&self, rower: usize, force: f64, weight: f64) -> f64 {
-        let gain = self.gain.get(rower).copied().unwrap_or(1.0);
-        let offset = self.offset_n.get(rower).copied().unwrap_or(0.0);
-        force + weight * ((gain - 1.0) * force + offset)
-    }
-}
-
-/// How the foot-force correction is spread over the stroke.
-///
-/// The thesis applies one gain and offset to the whole stroke. Its "smart
-/// compensation" (§6 discussion, MODEL.md §6.1) lets the correction descend
-/// over the stroke: an error early in the stroke is integrated twice for
-/// longer, so it weighs more in the return error than the same error late.
-/// Either way the corrected force stays affine in the gains and offsets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum CorrectionProfile {
-    /// `F' = g·F + o` at every sample (the thesis).
-    #[default]
-    Constant,
-    /// The correction's weight falls linearly from 1 at the catch to 0 at
-    /// the end of the stroke: `F' = F + (1 − k/M)·((g − 1)·F + o)`.
-    Descending,
-}
-
-impl CorrectionProfile {
-    /// The weight of the correction at sample `k` of `samples`.
-    pub fn weight(self, k: usize, samples: usize) -> f64 {
-        match self {
-            CorrectionProfile::Constant => 1.0,
-            CorrectionProfile::Descending => 1.0 - k as f64 / samples.max(1) as f64,
-        }
-    }
-}
 
 /// Which boat acceleration feeds the rowers' relative acceleration (MODEL.md §5–6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -112,6 +55,49 @@ impl RowerMotionMethod {
     }
 }
 
+impl std::fmt::Display for RowerMotionMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The two boat-acceleration methods (MODEL.md §5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BoatAccelMethod {
+    /// `F_foots` (3.20): gate and foot forces on the hull.
+    FFoots,
+    /// `m_sys` (4.18): blade forces and the rowers' motion on the whole system.
+    MSys,
+}
+
+impl BoatAccelMethod {
+    /// The method's name in files and JSON: `f_foots` or `m_sys`.
+    pub fn name(self) -> &'static str {
+        match self {
+            BoatAccelMethod::FFoots => "f_foots",
+            BoatAccelMethod::MSys => "m_sys",
+        }
+    }
+}
+
+/// A method of the model, as named in messages and JSON.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Method {
+    /// A rower-motion method.
+    RowerMotion(RowerMotionMethod),
+    /// A boat-acceleration method.
+    BoatAccel(BoatAccelMethod),
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Method::RowerMotion(m) => m.name(),
+            Method::BoatAccel(m) => m.name(),
+        })
+    }
+}
+
 /// Which mass divides the `F_foots` boat equation (MODEL.md §5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum HullMass {
@@ -134,8 +120,8 @@ pub struct Resistance {
 /// One rower's oar kinematics and forces over the averaged stroke.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RowerKinetics {
-    /// Seat number.
-    pub seat: usize,
+    /// Her seat.
+    pub seat: Seat,
     /// Oars this rower pulls (2 sculling, 1 sweep); totals are this × one oar.
     pub oars: usize,
     /// The oar's geometry.
@@ -208,7 +194,19 @@ pub struct CrewModel {
 
 impl CrewModel {
     /// Builds the model: oar mechanics of every rower, masses, drag.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidValue`] when the averaged stroke is not this crew's.
     pub fn new(crew: &Crew, constants: &ModelConstants, stroke: CrewStroke) -> Result<CrewModel, DynamicsError> {
+        let same_rowers = stroke.rowers.len() == crew.rowers.len() && stroke.rowers.iter().zip(&crew.rowers).all(|(s, r)| s.seat == r.seat);
+        if !same_rowers {
+            return Err(DynamicsError::InvalidValue {
+                context: "crew model".to_owned(),
+                field: "stroke".to_owned(),
+                value: format!("{} averaged rowers", stroke.rowers.len()),
+                limit: format!("must be the averaged stroke of this crew's {} rowers, seat by seat", crew.rowers.len()),
+            });
+        }
         let dt = stroke.dt_s();
         let masses = Masses::new(crew, constants);
         let oars = crew.boat.class.oars_per_rower();
@@ -322,23 +320,44 @@ impl CrewModel {
         total
     }
 
-    fn foot(&self, rower: usize, method: RowerMotionMethod) -> Result<&[f64], DynamicsError> {
-        self.rowers[rower].foot_n.as_deref().ok_or_else(|| DynamicsError::MissingChannel {
-            method: method.name().to_owned(),
-            channel: format!("r{}_foot_fx", self.rowers[rower].seat),
-        })
+    fn foot(&self, rower: usize, method: Method) -> Result<&[f64], DynamicsError> {
+        let r = &self.rowers[rower];
+        r.foot_n.as_deref().ok_or(DynamicsError::MissingChannel { method, channel: Channel::foot_force(r.seat) })
+    }
+
+    /// The index (0 = bow) of `seat` in this model's crew.
+    ///
+    /// # Errors
+    /// [`DynamicsError::UnknownSeat`] when the crew has no such seat.
+    pub fn index_of(&self, seat: Seat) -> Result<usize, DynamicsError> {
+        self.crew.index_of(seat)
+    }
+
+    /// The kinetics of the rower in `seat`.
+    ///
+    /// # Errors
+    /// [`DynamicsError::UnknownSeat`] when the crew has no such seat.
+    pub fn rower(&self, seat: Seat) -> Result<&RowerKinetics, DynamicsError> {
+        self.index_of(seat).map(|i| &self.rowers[i])
     }
 
     /// Rower air drag `½ρ(C_D A)(v_b + u̇_r)²(1 − reduction)` (MODEL.md §4), zero when off.
     /// The rower's speed is taken from her seat (or handle) kinematics so that
     /// the model stays affine in the foot-force correction.
-    pub fn air_drag_n(&self, rower: usize) -> Vec<f64> {
+    ///
+    /// # Errors
+    /// [`DynamicsError::UnknownSeat`] when the crew has no such seat.
+    pub fn air_drag_n(&self, seat: Seat) -> Result<Vec<f64>, DynamicsError> {
+        Ok(self.air_drag_at(self.index_of(seat)?))
+    }
+
+    pub(crate) fn air_drag_at(&self, rower: usize) -> Vec<f64> {
         if !self.constants.air_drag {
             return vec![0.0; self.samples()];
         }
-        let kinematic = self.seat_motion(rower).or_else(|_| self.handle_motion(rower));
+        let kinematic = self.seat_motion_at(rower).or_else(|_| self.handle_motion_at(rower));
         // The bow rower (seat 1) sits in front; every other one behind another.
-        let reduction = if self.rowers[rower].seat == 1 { 0.03 } else { 0.14 };
+        let reduction = if self.rowers[rower].seat == Seat::BOW { 0.03 } else { 0.14 };
         (0..self.samples())
             .map(|k| {
                 let relative = kinematic.as_ref().map(|m| m.velocity_mps[k]).unwrap_or(0.0);
@@ -348,33 +367,53 @@ impl CrewModel {
             .collect()
     }
 
-    /// Rower `rower`'s corrected foot force at sample `k` (MODEL.md §5, with
-    /// the model's [`CorrectionProfile`]).
-    pub fn corrected_foot(&self, correction: &FootCorrection, rower: usize, k: usize, force: f64) -> f64 {
-        correction.apply_weighted(rower, force, self.correction_profile.weight(k, self.samples()))
+    /// A rower's corrected foot force at sample `k` (MODEL.md §5, with the
+    /// model's [`CorrectionProfile`]).
+    pub fn corrected_foot(&self, correction: &RowerCorrection, k: usize, force: f64) -> f64 {
+        correction.apply_weighted(force, self.correction_profile.weight(k, self.samples()))
     }
 
     /// The `forces` method (4.15, 4.20): `ü_r = (F'_foot − F_handle,X − F_resis)/m_r* − ẍ_b`.
-    pub fn forces_motion(&self, rower: usize, correction: &FootCorrection, boat_accel: &[f64]) -> Result<RowerMotion, DynamicsError> {
-        let foot = self.foot(rower, RowerMotionMethod::Forces)?;
+    /// `correction` is the crew's; `boat_accel` has the stroke's `M` samples.
+    ///
+    /// # Errors
+    /// An unknown seat, a correction of another crew, a missing foot force.
+    pub fn forces_motion(&self, seat: Seat, correction: &FootCorrection, boat_accel: &[f64]) -> Result<RowerMotion, DynamicsError> {
+        correction.check_crew(&self.crew)?;
+        self.check_samples(boat_accel)?;
+        self.forces_motion_at(self.index_of(seat)?, correction, boat_accel)
+    }
+
+    fn forces_motion_at(&self, rower: usize, correction: &FootCorrection, boat_accel: &[f64]) -> Result<RowerMotion, DynamicsError> {
+        let foot = self.foot(rower, Method::RowerMotion(RowerMotionMethod::Forces))?;
         let kinetics = &self.rowers[rower];
         let mass = self.masses.rower_star_kg[rower];
-        let air = self.air_drag_n(rower);
+        let air = self.air_drag_at(rower);
+        let own = &correction.rowers()[rower];
         let drive: Vec<f64> = (0..self.samples())
-            .map(|k| (self.corrected_foot(correction, rower, k, foot[k]) - kinetics.handle_x_n[k] - air[k]) / mass - boat_accel[k])
+            .map(|k| (self.corrected_foot(own, k, foot[k]) - kinetics.handle_x_n[k] - air[k]) / mass - boat_accel[k])
             .collect();
         let r = self.resistance.unwrap_or_default();
         Ok(RowerMotion::with_resistance(&drive, self.dt_s(), r.stiffness_n_per_m / mass, r.damping_n_s_per_m / mass))
     }
 
-    /// The `system` method for rower `rower`: (4.18) solved for her, the others by `forces`.
-    pub fn system_motion(&self, rower: usize, correction: &FootCorrection, boat_accel: &[f64]) -> Result<RowerMotion, DynamicsError> {
+    /// The `system` method for the rower in `seat`: (4.18) solved for her, the others by `forces`.
+    ///
+    /// # Errors
+    /// An unknown seat, a correction of another crew, another rower's missing foot force.
+    pub fn system_motion(&self, seat: Seat, correction: &FootCorrection, boat_accel: &[f64]) -> Result<RowerMotion, DynamicsError> {
+        correction.check_crew(&self.crew)?;
+        self.check_samples(boat_accel)?;
+        self.system_motion_at(self.index_of(seat)?, correction, boat_accel)
+    }
+
+    fn system_motion_at(&self, rower: usize, correction: &FootCorrection, boat_accel: &[f64]) -> Result<RowerMotion, DynamicsError> {
         let blade = self.total_blade_x();
         let mut rest = vec![0.0; self.samples()];
         for other in (0..self.rowers.len()).filter(|j| *j != rower) {
-            let motion = self.forces_motion(other, correction, boat_accel).map_err(|_| DynamicsError::MissingChannel {
-                method: "system".to_owned(),
-                channel: format!("r{}_foot_fx", self.rowers[other].seat),
+            let motion = self.forces_motion_at(other, correction, boat_accel).map_err(|_| DynamicsError::MissingChannel {
+                method: Method::RowerMotion(RowerMotionMethod::System),
+                channel: Channel::foot_force(self.rowers[other].seat),
             })?;
             for (r, a) in rest.iter_mut().zip(&motion.accel_mps2) {
                 *r += self.masses.rower_star_kg[other] * a;
@@ -389,17 +428,32 @@ impl CrewModel {
     }
 
     /// The `seat` method: `u_r = u_seat − u_seat(t0)`.
-    pub fn seat_motion(&self, rower: usize) -> Result<RowerMotion, DynamicsError> {
-        let seat = self.rowers[rower].seat_pos_m.as_deref().ok_or_else(|| DynamicsError::MissingChannel {
-            method: "seat".to_owned(),
-            channel: format!("r{}_seat_pos", self.rowers[rower].seat),
+    ///
+    /// # Errors
+    /// An unknown seat, or no seat-position channel.
+    pub fn seat_motion(&self, seat: Seat) -> Result<RowerMotion, DynamicsError> {
+        self.seat_motion_at(self.index_of(seat)?)
+    }
+
+    fn seat_motion_at(&self, rower: usize) -> Result<RowerMotion, DynamicsError> {
+        let r = &self.rowers[rower];
+        let seat = r.seat_pos_m.as_deref().ok_or(DynamicsError::MissingChannel {
+            method: Method::RowerMotion(RowerMotionMethod::Seat),
+            channel: Channel::seat_position(r.seat),
         })?;
         Ok(RowerMotion::from_periodic_position(seat, self.dt_s()))
     }
 
     /// The `handle` method (MODEL.md §5, thesis A.6): the handle path plus an
     /// arm model over the back-arms window, low-passed at 3 Hz.
-    pub fn handle_motion(&self, rower: usize) -> Result<RowerMotion, DynamicsError> {
+    ///
+    /// # Errors
+    /// An unknown seat, or a filter that cannot be designed at this sample rate.
+    pub fn handle_motion(&self, seat: Seat) -> Result<RowerMotion, DynamicsError> {
+        self.handle_motion_at(self.index_of(seat)?)
+    }
+
+    fn handle_motion_at(&self, rower: usize) -> Result<RowerMotion, DynamicsError> {
         let kinetics = &self.rowers[rower];
         let arms = self.constants.arms_m;
         let dt = self.dt_s();
@@ -426,8 +480,23 @@ impl CrewModel {
         Ok(RowerMotion::from_periodic_position(&smoothed, dt))
     }
 
-    /// One rower's motion by `method`.
+    /// The motion of the rower in `seat` by `method`.
+    ///
+    /// # Errors
+    /// An unknown seat, a correction of another crew, a channel the method needs.
     pub fn rower_motion(
+        &self,
+        seat: Seat,
+        method: RowerMotionMethod,
+        correction: &FootCorrection,
+        boat_accel: &[f64],
+    ) -> Result<RowerMotion, DynamicsError> {
+        correction.check_crew(&self.crew)?;
+        self.check_samples(boat_accel)?;
+        self.rower_motion_at(self.index_of(seat)?, method, correction, boat_accel)
+    }
+
+    fn rower_motion_at(
         &self,
         rower: usize,
         method: RowerMotionMethod,
@@ -435,28 +504,47 @@ impl CrewModel {
         boat_accel: &[f64],
     ) -> Result<RowerMotion, DynamicsError> {
         match method {
-            RowerMotionMethod::Forces => self.forces_motion(rower, correction, boat_accel),
-            RowerMotionMethod::System => self.system_motion(rower, correction, boat_accel),
-            RowerMotionMethod::Seat => self.seat_motion(rower),
-            RowerMotionMethod::Handle => self.handle_motion(rower),
+            RowerMotionMethod::Forces => self.forces_motion_at(rower, correction, boat_accel),
+            RowerMotionMethod::System => self.system_motion_at(rower, correction, boat_accel),
+            RowerMotionMethod::Seat => self.seat_motion_at(rower),
+            RowerMotionMethod::Handle => self.handle_motion_at(rower),
         }
     }
 
-    /// Every rower's motion by `method`.
+    /// Every rower's motion by `method`, bow first.
+    ///
+    /// # Errors
+    /// A correction of another crew, a boat acceleration of the wrong length,
+    /// a channel the method needs.
     pub fn crew_motion(
         &self,
         method: RowerMotionMethod,
         correction: &FootCorrection,
         boat_accel: &[f64],
     ) -> Result<Vec<RowerMotion>, DynamicsError> {
-        (0..self.rowers.len()).map(|i| self.rower_motion(i, method, correction, boat_accel)).collect()
+        correction.check_crew(&self.crew)?;
+        self.check_samples(boat_accel)?;
+        (0..self.rowers.len()).map(|i| self.rower_motion_at(i, method, correction, boat_accel)).collect()
+    }
+
+    /// A per-sample input must have the stroke's `M` samples.
+    fn check_samples(&self, series: &[f64]) -> Result<(), DynamicsError> {
+        if series.len() == self.samples() {
+            return Ok(());
+        }
+        Err(DynamicsError::InvalidValue {
+            context: "crew model".to_owned(),
+            field: "boat_accel".to_owned(),
+            value: format!("{} samples", series.len()),
+            limit: format!("must have the averaged stroke's {} samples", self.samples()),
+        })
     }
 
     fn total_air_drag(&self) -> Vec<f64> {
         let mut total = vec![0.0; self.samples()];
         if self.constants.air_drag {
             for i in 0..self.rowers.len() {
-                for (t, a) in total.iter_mut().zip(self.air_drag_n(i)) {
+                for (t, a) in total.iter_mut().zip(self.air_drag_at(i)) {
                     *t += a;
                 }
             }
@@ -465,16 +553,17 @@ impl CrewModel {
     }
 
     /// The `F_foots` boat acceleration (3.20): `(ΣF_gate,X − ΣF'_foot − F_drag)/m_hull*`.
+    ///
+    /// # Errors
+    /// A correction of another crew, a missing foot force.
     pub fn boat_accel_f_foots(&self, correction: &FootCorrection, mass: HullMass) -> Result<Vec<f64>, DynamicsError> {
+        correction.check_crew(&self.crew)?;
         let gate = self.sum_over_rowers(|r| &r.gate_x_n);
         let mut feet = vec![0.0; self.samples()];
-        for i in 0..self.rowers.len() {
-            let foot = self.foot(i, RowerMotionMethod::Forces).map_err(|_| DynamicsError::MissingChannel {
-                method: "f_foots".to_owned(),
-                channel: format!("r{}_foot_fx", self.rowers[i].seat),
-            })?;
+        for (i, own) in correction.rowers().iter().enumerate() {
+            let foot = self.foot(i, Method::BoatAccel(BoatAccelMethod::FFoots))?;
             for (k, (f, v)) in feet.iter_mut().zip(foot).enumerate() {
-                *f += self.corrected_foot(correction, i, k, *v);
+                *f += self.corrected_foot(own, k, *v);
             }
         }
         let divisor = match mass {
@@ -498,6 +587,9 @@ impl CrewModel {
 
     /// The thesis' best model: `m_sys` with the rowers' motion by `forces`
     /// under a foot-force correction, in the measured or modelled variant.
+    ///
+    /// # Errors
+    /// A correction of another crew, a missing foot force.
     pub fn evaluate(&self, correction: &FootCorrection, variant: Variant) -> Result<Evaluation, DynamicsError> {
         let measured = self.measured_boat_accel();
         let motions = self.crew_motion(RowerMotionMethod::Forces, correction, measured)?;

@@ -8,10 +8,10 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use rowdyn_signal::{read_csv, ChannelRequest, GapPolicy, ReadOptions, Recording, Units};
+use rowdyn_signal::{read_csv, Channel, ChannelKind, ChannelRequest, GapPolicy, ReadOptions, Recording, Units};
 use serde::{Deserialize, Serialize};
 
-use crate::{parse_ron, read_ron_file, Boat, BoatClass, Crew, DynamicsError, ModelConstants, ModelOverrides, Oar, Rigging, Rower, Side};
+use crate::{parse_ron, read_ron_file, Boat, BoatClass, Crew, DynamicsError, ModelConstants, ModelOverrides, Oar, Rigging, Rower};
 
 /// The layout of a session's data file (`format:` in the manifest).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -92,20 +92,7 @@ impl Session {
                 let options = rowdyn_signal::PowerLineOptions {
                     units: o.units,
                     channels: o.channels.clone(),
-                    sweep_sides: manifest
-                        .crew
-                        .rowers
-                        .iter()
-                        .filter_map(|r| {
-                            r.side.map(|side| {
-                                let side = match side {
-                                    Side::Port => rowdyn_signal::GateSide::Port,
-                                    Side::Starboard => rowdyn_signal::GateSide::Stbd,
-                                };
-                                (r.seat, side)
-                            })
-                        })
-                        .collect(),
+                    sweep_sides: manifest.crew.rowers.iter().filter_map(|r| r.side.map(|side| (r.seat, side))).collect(),
                     single_rower: manifest.crew.rowers.len() == 1,
                     sample_rate_hz: o.sample_rate_hz,
                     window_s: o.window_s,
@@ -132,7 +119,7 @@ impl Session {
 impl Manifest {
     /// Reads and checks a manifest without reading its data file.
     pub fn load(path: &Path) -> Result<Manifest, DynamicsError> {
-        let raw: RawSession = read_ron_file(path)?;
+        let raw: crate::file::Session = read_ron_file(path)?;
         raw.build(path)
     }
 
@@ -141,134 +128,8 @@ impl Manifest {
     pub fn parse(path: &Path, text: &str) -> Result<Manifest, DynamicsError> {
         // `ron_options` accepts optional fields bare (`width_m: 0.40`) or
         // wrapped (`window_s: Some((12.0, 52.0))`): FORMAT.md uses both.
-        let raw: RawSession = parse_ron(path, text)?;
+        let raw: crate::file::Session = parse_ron(path, text)?;
         raw.build(path)
-    }
-}
-
-// ---------------------------------------------------------------------------
-// The manifest as written. Struct names are the RON names (`Boat(...)`);
-// unknown fields are errors so that a misspelt field is named, not ignored.
-
-#[derive(Deserialize)]
-#[serde(rename = "Session", deny_unknown_fields)]
-struct RawSession {
-    name: String,
-    data: PathBuf,
-    #[serde(default)]
-    sample_rate_hz: Option<f64>,
-    #[serde(default)]
-    units: Option<RawUnits>,
-    boat: RawBoat,
-    #[serde(default)]
-    oar: Option<RawOar>,
-    rowers: Vec<RawRower>,
-    #[serde(default)]
-    model: Option<RawModel>,
-    #[serde(default)]
-    columns: Option<BTreeMap<String, String>>,
-    #[serde(default)]
-    window_s: Option<(f64, f64)>,
-    #[serde(default)]
-    format: Option<DataFormat>,
-    #[serde(default)]
-    gaps: Option<GapPolicy>,
-}
-
-#[derive(Deserialize)]
-#[serde(rename = "Units", deny_unknown_fields)]
-struct RawUnits {
-    #[serde(default)]
-    force: Option<rowdyn_signal::ForceUnit>,
-    #[serde(default)]
-    angle: Option<rowdyn_signal::AngleUnit>,
-    #[serde(default)]
-    length: Option<rowdyn_signal::LengthUnit>,
-}
-
-#[derive(Deserialize)]
-#[serde(rename = "Boat", deny_unknown_fields)]
-struct RawBoat {
-    class: String,
-    mass_kg: f64,
-    length_m: f64,
-    #[serde(default)]
-    width_m: Option<f64>,
-    #[serde(default)]
-    cox_kg: Option<f64>,
-}
-
-#[derive(Deserialize)]
-#[serde(rename = "Oar", deny_unknown_fields)]
-struct RawOar {
-    #[serde(default)]
-    mass_kg: Option<f64>,
-    #[serde(default)]
-    length_m: Option<f64>,
-    #[serde(default)]
-    handle_center_m: Option<f64>,
-    #[serde(default)]
-    blade_center_m: Option<f64>,
-}
-
-#[derive(Deserialize)]
-#[serde(rename = "Rower", deny_unknown_fields)]
-struct RawRower {
-    seat: usize,
-    #[serde(default)]
-    name: Option<String>,
-    mass_kg: f64,
-    #[serde(default)]
-    side: Option<Side>,
-    rigging: RawRigging,
-}
-
-#[derive(Deserialize)]
-#[serde(rename = "Rigging", deny_unknown_fields)]
-struct RawRigging {
-    inboard_m: f64,
-    #[serde(default)]
-    span_m: Option<f64>,
-    #[serde(default)]
-    spread_m: Option<f64>,
-    #[serde(default)]
-    foot_stretcher_m: Option<f64>,
-    #[serde(default)]
-    oar_length_m: Option<f64>,
-}
-
-/// `Model(...)`: the fields of [`ModelOverrides`] under their RON name.
-#[derive(Deserialize)]
-#[serde(rename = "Model", deny_unknown_fields)]
-struct RawModel {
-    #[serde(default)]
-    rower_boat_fraction: Option<f64>,
-    #[serde(default)]
-    added_mass_fraction: Option<f64>,
-    #[serde(default)]
-    drag_c1: Option<f64>,
-    #[serde(default)]
-    wave_drag: Option<f64>,
-    #[serde(default)]
-    v_avg: Option<f64>,
-    #[serde(default)]
-    arms_m: Option<f64>,
-    #[serde(default)]
-    air_drag: Option<bool>,
-}
-
-impl From<RawModel> for ModelOverrides {
-    fn from(m: RawModel) -> ModelOverrides {
-        // A struct literal, so that a new ModelOverrides field fails to compile here.
-        ModelOverrides {
-            rower_boat_fraction: m.rower_boat_fraction,
-            added_mass_fraction: m.added_mass_fraction,
-            drag_c1: m.drag_c1,
-            wave_drag: m.wave_drag,
-            v_avg: m.v_avg,
-            arms_m: m.arms_m,
-            air_drag: m.air_drag,
-        }
     }
 }
 
@@ -276,8 +137,13 @@ fn invalid(context: impl Into<String>, field: &str, value: impl Into<String>, li
     DynamicsError::InvalidValue { context: context.into(), field: field.to_owned(), value: value.into(), limit: limit.into() }
 }
 
-impl RawSession {
-    fn build(self, path: &Path) -> Result<Manifest, DynamicsError> {
+impl crate::file::Session {
+    /// Checks the manifest as written and resolves its defaults; `path` names
+    /// it in messages and anchors its relative `data` path.
+    ///
+    /// # Errors
+    /// An impossible crew, rigging or model value, named with its field and rower.
+    pub fn build(self, path: &Path) -> Result<Manifest, DynamicsError> {
         let context = path.display().to_string();
         let class = BoatClass::parse(&self.boat.class, &context)?;
 
@@ -335,8 +201,7 @@ impl RawSession {
             length: u.length.unwrap_or_default(),
         });
         let channels = channel_requests(&crew);
-        let columns = self.columns.unwrap_or_default();
-        check_column_map(&context, &crew, &channels, &columns)?;
+        let columns = column_map(&context, &crew, &channels, self.columns.unwrap_or_default())?;
         let read_options = ReadOptions {
             units,
             columns,
@@ -359,10 +224,13 @@ impl RawSession {
     }
 }
 
-impl RawRower {
-    fn build(self, context: &str, sculling: bool) -> Result<Rower, DynamicsError> {
+impl crate::file::Rower {
+    pub(crate) fn build(self, context: &str, sculling: bool) -> Result<Rower, DynamicsError> {
         let name = self.name.unwrap_or_else(|| format!("seat {}", self.seat));
         let who = format!("{context}: rower {} ({name})", self.seat);
+        let seat = rowdyn_signal::Seat::new(self.seat).ok_or_else(|| {
+            invalid(context, "seat", self.seat.to_string(), format!("seats must be numbered 1..N from the bow, each once ({who})"))
+        })?;
         let r = self.rigging;
         // Span for sculling (pin to pin), spread for sweep (pin to centre line).
         let span_m = match (sculling, r.span_m, r.spread_m) {
@@ -398,7 +266,7 @@ impl RawRower {
             }
         }
         Ok(Rower {
-            seat: self.seat,
+            seat,
             name,
             mass_kg: self.mass_kg,
             side: self.side,
@@ -456,45 +324,55 @@ fn check_constants(context: &str, model: &ModelOverrides, c: &ModelConstants) ->
 fn channel_requests(crew: &Crew) -> Vec<ChannelRequest> {
     let mut channels = Vec::new();
     for rower in &crew.rowers {
-        for prefix in rower.gate_prefixes() {
-            for ch in ["gate_fx", "gate_fy", "angle"] {
-                channels.push(ChannelRequest::required(format!("{prefix}_{ch}")));
+        for side in rower.gate_sides() {
+            for kind in [ChannelKind::GateForceX, ChannelKind::GateForceY, ChannelKind::GateAngle] {
+                channels.push(ChannelRequest::required(Channel::gate(kind, rower.seat, Some(*side))));
             }
         }
-        for ch in ["foot_fx", "foot_fz", "seat_pos", "seat_vel"] {
-            channels.push(ChannelRequest::optional(format!("r{}_{ch}", rower.seat)));
+        for kind in ChannelKind::ROWER {
+            channels.push(ChannelRequest::optional(Channel::rower(kind, rower.seat)));
         }
     }
-    channels.push(ChannelRequest::required("boat_accel"));
-    channels.push(ChannelRequest::optional("boat_speed"));
+    channels.push(ChannelRequest::required(Channel::BOAT_ACCEL));
+    channels.push(ChannelRequest::optional(Channel::BOAT_SPEED));
     channels
 }
 
 /// Every key of `columns` must be a canonical channel of this crew, so that
 /// a misspelt key is an error instead of a silently unused mapping.
-fn check_column_map(
+fn column_map(
     context: &str,
     crew: &Crew,
     channels: &[ChannelRequest],
-    columns: &BTreeMap<String, String>,
-) -> Result<(), DynamicsError> {
-    let mut known: BTreeSet<String> = channels.iter().map(|c| c.name.clone()).collect();
-    known.insert("time".to_owned());
-    known.insert("boat_distance".to_owned());
+    columns: BTreeMap<String, String>,
+) -> Result<BTreeMap<Channel, String>, DynamicsError> {
+    let mut known: BTreeSet<Channel> = channels.iter().map(|c| c.channel).collect();
+    known.insert(Channel::TIME);
+    known.insert(Channel::BOAT_DISTANCE);
     for rower in &crew.rowers {
-        for prefix in rower.gate_prefixes() {
-            known.insert(format!("{prefix}_angle_vel"));
+        known.extend(rower.gate_channels(ChannelKind::GateAngleVelocity));
+    }
+    let mut map = BTreeMap::new();
+    for (key, header) in columns {
+        match key.parse::<Channel>() {
+            Ok(channel) if known.contains(&channel) => {
+                map.insert(channel, header);
+            }
+            _ => return Err(unknown_column(context, &key, &header)),
         }
     }
-    if let Some((key, header)) = columns.iter().find(|(key, _)| !known.contains(*key)) {
-        return Err(invalid(
+    Ok(map)
+}
+
+fn unknown_column(context: &str, key: &str, header: &str) -> DynamicsError {
+    {
+        invalid(
             format!("{context}: columns"),
             key,
             format!("\"{header}\""),
             "not a channel of this crew: keys are canonical names (FORMAT.md, \"CSV\") such as \
              `time`, `boat_accel`, `r1_port_gate_fx`, `r1_foot_fx`, with seats 1..N from the bow \
              and `port`/`stbd` matching the rowers' sides",
-        ));
+        )
     }
-    Ok(())
 }

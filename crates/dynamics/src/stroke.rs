@@ -6,8 +6,8 @@
 use std::sync::Arc;
 
 use rowdyn_signal::{
-    average_strokes, filter_durations, steady_segments, velocity_from_acceleration, AveragedStroke, ChannelSpec, FilterSettings, Recording,
-    SteadySegment, SteadySettings, Stroke, StrokeSet, StrokeSettings,
+    average_strokes, filter_durations, steady_segments, velocity_from_acceleration, AveragedStroke, Channel, ChannelKind, ChannelSpec,
+    FilterSettings, Recording, Seat, SteadySegment, SteadySettings, Stroke, StrokeSet, StrokeSettings,
 };
 use serde::{Deserialize, Serialize};
 
@@ -35,7 +35,7 @@ pub struct ProcessSettings {
     /// Samples per averaged stroke `M` (default: the median stroke length).
     pub samples: Option<usize>,
     /// Seat of the reference rower (default: the stroke seat).
-    pub reference_seat: Option<usize>,
+    pub reference_seat: Option<Seat>,
     /// Fewest kept strokes to analyse.
     pub min_strokes: usize,
 }
@@ -57,8 +57,8 @@ impl Default for ProcessSettings {
 /// starboard averaged for a sculler), foot force and seat position where fitted.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RowerStroke {
-    /// Seat number.
-    pub seat: usize,
+    /// Her seat.
+    pub seat: Seat,
     /// Gate force along the hull of one oar (N).
     pub gate_fx: Vec<f64>,
     /// Gate force across the hull of one oar (N).
@@ -90,7 +90,7 @@ pub struct CrewStroke {
     /// Mean of the logger's `Speed` channel over the kept strokes (m/s), if recorded.
     pub measured_speed: Option<f64>,
     /// Seat of the reference rower.
-    pub reference_seat: usize,
+    pub reference_seat: Seat,
 }
 
 impl CrewStroke {
@@ -192,8 +192,10 @@ pub struct Segmentation {
     pub segments: Vec<(SteadySegment, Result<CrewStroke, DynamicsError>)>,
 }
 
-fn reference_angle(reference: &Rower) -> String {
-    format!("{}_angle", reference.gate_prefixes()[0])
+/// The angle catches are found on: the reference rower's port oar when
+/// sculling, her only oar when sweeping (MODEL.md §2.3).
+fn reference_angle(reference: &Rower) -> Channel {
+    Channel::gate(ChannelKind::GateAngle, reference.seat, Some(reference.gate_sides()[0]))
 }
 
 fn detect_strokes(filtered: &Recording, reference: &Rower, settings: &ProcessSettings) -> Result<StrokeSet, DynamicsError> {
@@ -220,8 +222,8 @@ fn require_strokes(strokes: &StrokeSet, settings: &ProcessSettings, filtered: &R
 
 /// Adds `boat_velocity`, `v_meas` of MODEL.md §2.8, integrated over the whole of `recording`.
 fn with_velocity(mut recording: Recording) -> Result<Recording, DynamicsError> {
-    let velocity = velocity_from_acceleration(recording.channel("boat_accel")?, recording.dt_s());
-    recording.insert("boat_velocity", velocity)?;
+    let velocity = velocity_from_acceleration(recording.channel(&Channel::BOAT_ACCEL)?, recording.dt_s());
+    recording.insert(Channel::BOAT_VELOCITY, velocity)?;
     Ok(recording)
 }
 
@@ -231,30 +233,32 @@ fn average(
     filtered: Arc<Recording>,
     strokes: StrokeSet,
     samples: Option<usize>,
-    reference_seat: usize,
+    reference_seat: Seat,
 ) -> Result<CrewStroke, DynamicsError> {
     let specs = channel_specs(crew, &filtered);
     let averaged = average_strokes(&filtered, &strokes, &specs, samples)?;
-    let take = |name: &str| averaged.mean(name).map(<[f64]>::to_vec);
+    let take = |channel: Channel| averaged.mean(&channel).map(<[f64]>::to_vec);
     let rowers = crew
         .rowers
         .iter()
         .map(|r| {
             let seat = r.seat;
+            // Her gates averaged into one (MODEL.md §2.5): no side.
+            let gate = |kind| take(Channel::gate(kind, seat, None));
             Ok(RowerStroke {
                 seat,
-                gate_fx: take(&format!("r{seat}_gate_fx"))?,
-                gate_fy: take(&format!("r{seat}_gate_fy"))?,
-                angle_rad: take(&format!("r{seat}_angle"))?,
-                foot_fx: take(&format!("r{seat}_foot_fx")).ok(),
-                seat_pos: take(&format!("r{seat}_seat_pos")).ok(),
+                gate_fx: gate(ChannelKind::GateForceX)?,
+                gate_fy: gate(ChannelKind::GateForceY)?,
+                angle_rad: gate(ChannelKind::GateAngle)?,
+                foot_fx: take(Channel::foot_force(seat)).ok(),
+                seat_pos: take(Channel::seat_position(seat)).ok(),
             })
         })
         .collect::<Result<Vec<_>, rowdyn_signal::SignalError>>()?;
     Ok(CrewStroke {
-        boat_accel: take("boat_accel")?,
-        boat_velocity: take("boat_velocity")?,
-        measured_speed: filtered.channel("boat_speed").ok().map(|speed| {
+        boat_accel: take(Channel::BOAT_ACCEL)?,
+        boat_velocity: take(Channel::BOAT_VELOCITY)?,
+        measured_speed: filtered.get(&Channel::BOAT_SPEED).map(|speed| {
             let (sum, n) = strokes
                 .kept
                 .iter()
@@ -285,19 +289,14 @@ fn reference_rower<'a>(crew: &'a Crew, settings: &ProcessSettings) -> Result<&'a
 
 /// The channels the model uses, per rower, with their source channels.
 fn channel_specs(crew: &Crew, recording: &Recording) -> Vec<ChannelSpec> {
-    let mut specs = vec![ChannelSpec::single("boat_accel"), ChannelSpec::single("boat_velocity")];
+    let mut specs = vec![ChannelSpec::single(Channel::BOAT_ACCEL), ChannelSpec::single(Channel::BOAT_VELOCITY)];
     for rower in &crew.rowers {
-        let prefixes = rower.gate_prefixes();
-        for quantity in ["gate_fx", "gate_fy", "angle"] {
-            specs.push(ChannelSpec {
-                name: format!("r{}_{quantity}", rower.seat),
-                sources: prefixes.iter().map(|p| format!("{p}_{quantity}")).collect(),
-            });
+        for kind in [ChannelKind::GateForceX, ChannelKind::GateForceY, ChannelKind::GateAngle] {
+            specs.push(ChannelSpec::over_sides(Channel::gate(kind, rower.seat, None), rower.gate_sides()));
         }
-        for quantity in ["foot_fx", "seat_pos"] {
-            let name = format!("r{}_{quantity}", rower.seat);
-            if recording.has(&name) {
-                specs.push(ChannelSpec::single(&name));
+        for channel in [Channel::foot_force(rower.seat), Channel::seat_position(rower.seat)] {
+            if recording.has(&channel) {
+                specs.push(ChannelSpec::single(channel));
             }
         }
     }
@@ -315,24 +314,22 @@ fn filter_recording(crew: &Crew, recording: &Recording, settings: &ProcessSettin
     let all = settings.filter_scope == FilterScope::All;
     // (channel, filtered?) for every channel the model reads; the rest of the
     // recording (roll, pitch, …) stays in the session, not copied here.
-    let mut names: Vec<(String, bool)> = Vec::new();
+    let mut names: Vec<(Channel, bool)> = Vec::new();
     for rower in &crew.rowers {
-        for prefix in rower.gate_prefixes() {
-            names.push((format!("{prefix}_angle"), true));
-            names.push((format!("{prefix}_gate_fx"), all));
-            names.push((format!("{prefix}_gate_fy"), all));
-        }
-        names.push((format!("r{}_foot_fx", rower.seat), all));
-        names.push((format!("r{}_seat_pos", rower.seat), all));
+        names.extend(rower.gate_channels(ChannelKind::GateAngle).map(|c| (c, true)));
+        names.extend(rower.gate_channels(ChannelKind::GateForceX).map(|c| (c, all)));
+        names.extend(rower.gate_channels(ChannelKind::GateForceY).map(|c| (c, all)));
+        names.push((Channel::foot_force(rower.seat), all));
+        names.push((Channel::seat_position(rower.seat), all));
     }
-    names.push(("boat_accel".to_owned(), all));
-    names.push(("boat_speed".to_owned(), false));
+    names.push((Channel::BOAT_ACCEL, all));
+    names.push((Channel::BOAT_SPEED, false));
     let mut out = Recording::new(recording.source.clone(), recording.sample_rate_hz, recording.time_s.clone());
     out.first_row = recording.first_row;
     out.gaps_filled = recording.gaps_filled.clone();
     out.empty_cells_ignored = recording.empty_cells_ignored;
     for (name, filtered) in names {
-        let Ok(values) = recording.channel(&name) else {
+        let Some(values) = recording.get(&name) else {
             continue;
         };
         let values = if filtered { filter.filtfilt(values)? } else { values.to_vec() };

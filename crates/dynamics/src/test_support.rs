@@ -14,7 +14,10 @@ pub(crate) fn lw2x() -> (Crew, ModelConstants) {
             cox_kg: 0.0,
         },
         oar: Oar::default(),
-        rowers: (1..=2).map(|seat| Rower { seat, name: format!("r{seat}"), mass_kg: 59.0, side: None, rigging: rigging.clone() }).collect(),
+        rowers: (1..=2)
+            .filter_map(rowdyn_signal::Seat::new)
+            .map(|seat| Rower { seat, name: format!("r{seat}"), mass_kg: 59.0, side: None, rigging: rigging.clone() })
+            .collect(),
     };
     let constants = ModelConstants::resolve(&ModelOverrides { drag_c1: Some(5.01), ..ModelOverrides::default() }, &crew);
     (crew, constants)

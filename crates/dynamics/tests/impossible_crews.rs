@@ -2,7 +2,13 @@
 
 use std::path::PathBuf;
 
-use rowdyn_dynamics::{CrewModel, CrewStroke, DynamicsError, FootCorrection, Noise, ProcessSettings, RowerMotionMethod, Twin, TwinSpec};
+use rowdyn_dynamics::{CrewModel, CrewStroke, FootCorrection, ProcessSettings, RowerMotionMethod};
+use rowdyn_twin::{Noise, Twin, TwinSpec};
+
+/// A channel by its canonical name.
+fn ch(name: &str) -> rowdyn_signal::Channel {
+    name.parse().expect("a canonical channel name")
+}
 
 fn spec() -> TwinSpec {
     let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/twins/lw2x_32.ron"));
@@ -11,7 +17,7 @@ fn spec() -> TwinSpec {
     spec
 }
 
-fn message(result: Result<Twin, DynamicsError>) -> String {
+fn message(result: Result<Twin, rowdyn_twin::TwinError>) -> String {
     match result {
         Ok(_) => panic!("an impossible crew was accepted"),
         Err(e) => e.to_string(),
@@ -66,13 +72,13 @@ fn unknown_boat_class_is_an_error() {
 fn a_method_that_needs_a_missing_channel_says_which() {
     let twin = Twin::new(spec()).expect("twin");
     let (mut recording, truth) = twin.record().expect("record");
-    recording.remove("r2_seat_pos");
-    recording.remove("r1_foot_fx");
+    recording.remove(&ch("r2_seat_pos"));
+    recording.remove(&ch("r1_foot_fx"));
     let mut constants = twin.constants.clone();
     constants.v_avg = truth.mean_speed_mps;
     let stroke = CrewStroke::from_recording(&twin.crew, &recording, &ProcessSettings::default()).expect("strokes");
     let model = CrewModel::new(&twin.crew, &constants, stroke).expect("model");
-    let id = FootCorrection::identity(2);
+    let id = FootCorrection::identity(&model.crew);
     let accel = model.measured_boat_accel().to_vec();
     let seat = model.crew_motion(RowerMotionMethod::Seat, &id, &accel).expect_err("seat without seat_pos");
     assert!(seat.to_string().contains("`seat` needs channel `r2_seat_pos`"), "{seat}");

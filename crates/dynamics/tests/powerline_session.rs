@@ -3,8 +3,14 @@
 
 use std::path::{Path, PathBuf};
 
-use rowdyn_dynamics::{DataFormat, DynamicsError, Session, Twin, TwinSpec};
+use rowdyn_dynamics::{DataFormat, DynamicsError, Session};
 use rowdyn_signal::NEWTONS_PER_KGF;
+use rowdyn_twin::{Twin, TwinSpec};
+
+/// A channel by its canonical name.
+fn ch(name: &str) -> rowdyn_signal::Channel {
+    name.parse().expect("a canonical channel name")
+}
 
 const EXAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/examples");
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -41,12 +47,12 @@ fn the_shared_pair_export_loads_through_its_manifest() {
     assert!(close(r.sample_rate_hz, 50.0), "{}", r.sample_rate_hz);
     assert!(close(r.time_s[0], 28.1));
     // Bow (seat 1) rows starboard, stroke (seat 2) port.
-    assert!(close(r.channel("r1_stbd_angle").expect("present")[0], -55.0 * DEG));
-    assert!(close(r.channel("r2_port_angle").expect("present")[0], -54.0 * DEG));
-    assert!(close(r.channel("r2_port_gate_fx").expect("present")[1], 9.0 * NEWTONS_PER_KGF));
-    assert!(close(r.channel("r1_foot_fx").expect("present")[0], 15.0 * NEWTONS_PER_KGF));
-    assert!(close(r.channel("boat_accel").expect("present")[0], -2.0));
-    assert!(r.has("boat_roll") && r.has("normalized_time"), "unused channels are kept");
+    assert!(close(r.channel(&ch("r1_stbd_angle")).expect("present")[0], -55.0 * DEG));
+    assert!(close(r.channel(&ch("r2_port_angle")).expect("present")[0], -54.0 * DEG));
+    assert!(close(r.channel(&ch("r2_port_gate_fx")).expect("present")[1], 9.0 * NEWTONS_PER_KGF));
+    assert!(close(r.channel(&ch("r1_foot_fx")).expect("present")[0], 15.0 * NEWTONS_PER_KGF));
+    assert!(close(r.channel(&ch("boat_accel")).expect("present")[0], -2.0));
+    assert!(r.has(&ch("boat_roll")) && r.extra("normalized_time").is_some(), "unused channels are kept");
     assert!(r.empty_cells_ignored >= 1, "the empty Distance cells are ignored");
 }
 
@@ -111,12 +117,12 @@ fn a_sculling_export_maps_p_and_s_to_port_and_stbd_and_applies_the_window() {
     for seat in 1..=2 {
         for (side, offset) in [("port", 0.0), ("stbd", 1.0)] {
             let base = 10.0 * seat as f64 + offset;
-            assert!(close(r.channel(&format!("r{seat}_{side}_angle")).expect("present")[0], (base + 0.5) * DEG));
-            assert!(close(r.channel(&format!("r{seat}_{side}_gate_fx")).expect("present")[0], (base + 0.25) * NEWTONS_PER_KGF));
-            assert!(close(r.channel(&format!("r{seat}_{side}_gate_fy")).expect("present")[0], -base * NEWTONS_PER_KGF));
+            assert!(close(r.channel(&ch(&format!("r{seat}_{side}_angle"))).expect("present")[0], (base + 0.5) * DEG));
+            assert!(close(r.channel(&ch(&format!("r{seat}_{side}_gate_fx"))).expect("present")[0], (base + 0.25) * NEWTONS_PER_KGF));
+            assert!(close(r.channel(&ch(&format!("r{seat}_{side}_gate_fy"))).expect("present")[0], -base * NEWTONS_PER_KGF));
         }
     }
-    assert!(close(r.channel("boat_accel").expect("present")[0], 0.5));
+    assert!(close(r.channel(&ch("boat_accel")).expect("present")[0], 0.5));
 }
 
 #[test]
@@ -136,7 +142,7 @@ fn a_single_with_a_sensor_number_reads_as_seat_1() {
         .replace("        Rower(seat: 2, name: \"stroke\", mass_kg: 59.0, rigging: Rigging(inboard_m: 0.88, span_m: 1.58)),\n", "")
         .replace("    window_s: (5.1, 5.5),\n", "");
     let session = Session::load(&write("single", &manifest, &single)).expect("loads");
-    assert!(close(session.recording.channel("r1_stbd_angle").expect("present")[0], 11.5 * DEG));
+    assert!(close(session.recording.channel(&ch("r1_stbd_angle")).expect("present")[0], 11.5 * DEG));
 }
 
 #[test]
@@ -158,7 +164,7 @@ fn a_malformed_export_is_named_with_line_and_column() {
     message_names(&err, &["trace.csv:5:2", "r1_port_angle"]);
     let interpolated = DOUBLE.replace("format: PowerLineTrace,", "format: PowerLineTrace,\n    gaps: Interpolate,");
     let session = Session::load(&write("empty_filled", &interpolated, &(lines.join("\n") + "\n"))).expect("filled");
-    assert_eq!(session.recording.gaps_filled.get("r1_port_angle"), None, "the gap is outside the window");
+    assert_eq!(session.recording.gaps_filled.get(&ch("r1_port_angle")), None, "the gap is outside the window");
 }
 
 #[test]

@@ -7,6 +7,11 @@ use std::path::{Path, PathBuf};
 use rowdyn_dynamics::{DataFormat, DynamicsError, Manifest, Oar, Provenance, Session, Side};
 use rowdyn_signal::{GapPolicy, SignalError, Units, NEWTONS_PER_KGF};
 
+/// A channel by its canonical name.
+fn ch(name: &str) -> rowdyn_signal::Channel {
+    name.parse().expect("a canonical channel name")
+}
+
 const EXAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/examples");
 
 /// The shared examples folder, or `None` (with a note) when it is absent.
@@ -130,13 +135,13 @@ fn the_shared_canonical_example_loads_with_its_column_map_and_window() {
     assert!(close(rec.time_s[0], 0.02) && close(rec.time_s[9], 0.2));
     assert!(close(rec.sample_rate_hz, 50.0));
     // Mapped columns, in SI: `GateForceX P1` is 5.000 kgf on the row at t = 0.02.
-    assert!(close(rec.channel("r1_port_gate_fx").expect("mapped")[0], 5.0 * NEWTONS_PER_KGF));
-    assert!(close(rec.channel("boat_accel").expect("mapped")[0], -2.5));
-    assert!(close(rec.channel("r2_stbd_angle").expect("mapped")[0], (-51.996f64).to_radians()));
-    assert!(close(rec.channel("r1_seat_pos").expect("mapped")[0], 0.172));
-    assert!(rec.has("r2_foot_fz"));
-    assert!(!rec.has("r1_seat_vel"), "optional channels absent from the file are skipped");
-    assert!(!rec.has("boat_speed"));
+    assert!(close(rec.channel(&ch("r1_port_gate_fx")).expect("mapped")[0], 5.0 * NEWTONS_PER_KGF));
+    assert!(close(rec.channel(&ch("boat_accel")).expect("mapped")[0], -2.5));
+    assert!(close(rec.channel(&ch("r2_stbd_angle")).expect("mapped")[0], (-51.996f64).to_radians()));
+    assert!(close(rec.channel(&ch("r1_seat_pos")).expect("mapped")[0], 0.172));
+    assert!(rec.has(&ch("r2_foot_fz")));
+    assert!(!rec.has(&ch("r1_seat_vel")), "optional channels absent from the file are skipped");
+    assert!(!rec.has(&ch("boat_speed")));
     assert_eq!(session.data_path, dir.join("canonical").join("data.csv"));
 }
 
@@ -152,13 +157,13 @@ fn the_shared_powerline_manifest_parses() {
     assert!(close(manifest.crew.rowers[0].rigging.span_m, 0.86), "spread_m is the sweep rower's span");
     assert!(close(manifest.crew.oar.length_m, 3.74));
     assert_eq!(manifest.data_path, dir.join("powerline").join("pair.txt"));
-    let names: Vec<&str> = manifest.read_options.channels.iter().filter(|c| c.required).map(|c| c.name.as_str()).collect();
+    let names: Vec<String> = manifest.read_options.channels.iter().filter(|c| c.required).map(|c| c.channel.to_string()).collect();
     assert_eq!(
         names,
         ["r1_stbd_gate_fx", "r1_stbd_gate_fy", "r1_stbd_angle", "r2_port_gate_fx", "r2_port_gate_fy", "r2_port_angle", "boat_accel"]
     );
     let session = Session::load(&path).expect("the PowerLine export loads");
-    assert!(session.recording.has("r1_stbd_angle") && session.recording.has("r2_port_angle"));
+    assert!(session.recording.has(&ch("r1_stbd_angle")) && session.recording.has(&ch("r2_port_angle")));
 }
 
 #[test]
@@ -237,7 +242,7 @@ fn omitted_fields_take_their_defaults_and_rowers_are_sorted() {
     assert_eq!(session.read_options.units, Units::default());
     assert_eq!(session.format, DataFormat::Csv);
     assert_eq!(session.gaps, GapPolicy::Reject);
-    let seats: Vec<usize> = session.crew.rowers.iter().map(|r| r.seat).collect();
+    let seats: Vec<usize> = session.crew.rowers.iter().map(|r| r.seat.number()).collect();
     assert_eq!(seats, [1, 2]);
     assert_eq!(session.crew.rowers[0].name, "bow");
     assert!(close(session.crew.rowers[0].rigging.foot_stretcher_m, 0.0));
@@ -250,9 +255,9 @@ fn omitted_fields_take_their_defaults_and_rowers_are_sorted() {
     assert!(close(session.recording.sample_rate_hz, 50.0));
     assert_eq!(session.recording.len(), 20);
     // Units converted: 10 kgf, −60°.
-    assert!(close(session.recording.channel("r2_stbd_gate_fx").expect("gate")[0], 10.0 * NEWTONS_PER_KGF));
-    assert!(close(session.recording.channel("r1_port_angle").expect("angle")[0], (-60.0f64).to_radians()));
-    assert!(session.recording.has("r1_foot_fx"));
+    assert!(close(session.recording.channel(&ch("r2_stbd_gate_fx")).expect("gate")[0], 10.0 * NEWTONS_PER_KGF));
+    assert!(close(session.recording.channel(&ch("r1_port_angle")).expect("angle")[0], (-60.0f64).to_radians()));
+    assert!(session.recording.has(&ch("r1_foot_fx")));
     // The manifest's folder anchors `data`.
     assert_eq!(session.data_path, path.parent().expect("folder").join("data.csv"));
     // A rower without a name is called by her seat.
@@ -276,7 +281,7 @@ fn gaps_interpolate_reaches_the_reader() {
     let csv = double_csv().replacen("\n0.10,1.0,", "\n0.10,,", 1);
     let manifest = DOUBLE.replacen("    rowers:", "    gaps: Interpolate,\n    rowers:", 1);
     let session = Session::load(&write_session("gaps", &manifest, Some(&csv))).expect("the gap is filled");
-    assert_eq!(session.recording.gaps_filled.get("boat_accel"), Some(&1));
+    assert_eq!(session.recording.gaps_filled.get(&ch("boat_accel")), Some(&1));
     let path = write_session("gaps_reject", DOUBLE, Some(&csv));
     let err = Session::load(&path).expect_err("rejected by default");
     message_names(&err, &["data.csv:7:2", "`boat_accel`", "empty cell"]);

@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 
 use rowdyn_dynamics::{
-    rmse, Analysis, AnalysisOptions, CrewModel, CrewStroke, FootCorrection, HullMass, Noise, ProcessSettings, RowerMotionMethod,
-    SensorError, Truth, Twin, TwinSpec, Variant,
+    rmse, Analysis, AnalysisOptions, CrewModel, CrewStroke, FootCorrection, HullMass, ProcessSettings, RowerMotionMethod, Variant,
 };
+use rowdyn_twin::{Noise, SensorError, Truth, Twin, TwinSpec};
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/twins")).join(name)
@@ -51,7 +51,7 @@ fn clean_twin_every_method_reproduces_the_boat() {
         let true_accel = truth_on_grid(&truth.boat_accel_mps2, model.samples());
         // The averaged measured stroke against the truth: the filter/averaging error.
         let pipeline_error = rmse(measured, &true_accel);
-        let identity = FootCorrection::identity(twin.crew.rowers.len());
+        let identity = FootCorrection::identity(&twin.crew);
         let f_foots = model.boat_accel_f_foots(&identity, HullMass::Hull).expect("f_foots");
         let m_sys = model.evaluate(&identity, Variant::Measured).expect("m_sys");
         let f_foots_error = rmse(&f_foots, &true_accel);
@@ -82,7 +82,7 @@ fn foot_force_error_grows_forces_return_error_and_f_foots_rmse() {
     let f = |a: &Analysis| a.boat_accel.f_foots.rmse_mps2.expect("f_foots");
     assert!(f(&biased_run) > 2.0 * f(&clean_run), "{} vs {}", f(&biased_run), f(&clean_run));
     // Correcting with the true gains and offsets restores the clean model.
-    let truth = FootCorrection { gain: vec![0.95; 2], offset_n: vec![-40.0; 2] };
+    let truth = FootCorrection::from_gains_offsets(&biased_model.crew, &[0.95; 2], &[-40.0; 2]).expect("a correction");
     let corrected = Analysis::run(&biased_model, &AnalysisOptions { correction: Some(truth), variant: Variant::Measured });
     assert!((f(&corrected) - f(&clean_run)).abs() < 1e-6);
 }
@@ -103,7 +103,7 @@ fn periodic_steady_state_is_periodic_and_balances_drag() {
 fn momentum_balance_of_the_m_sys_method_holds_to_rounding() {
     // (4.18): m_sys*·ẍ_b + Σ m_r*·ü_r = ΣF_blade,X − F_drag at every sample.
     let (model, _) = model_of(&twin("w4x_34.ron", Noise::default(), None));
-    let id = FootCorrection::identity(4);
+    let id = FootCorrection::identity(&model.crew);
     let evaluation = model.evaluate(&id, Variant::Measured).expect("evaluate");
     let blade = model.total_blade_x();
     for (k, ((blade, drag), accel)) in blade.iter().zip(&model.drag_n).zip(&evaluation.boat_accel).enumerate() {
@@ -118,7 +118,7 @@ fn momentum_balance_of_the_m_sys_method_holds_to_rounding() {
 fn the_system_method_of_a_single_reproduces_the_measured_boat_exactly() {
     // With one rower, (4.18) solved for her and fed back into (4.18) is an identity.
     let (model, _) = model_of(&twin("m1x_30.ron", Noise::default(), None));
-    let id = FootCorrection::identity(1);
+    let id = FootCorrection::identity(&model.crew);
     let motions = model.crew_motion(RowerMotionMethod::System, &id, model.measured_boat_accel()).expect("system");
     let boat = model.boat_accel_m_sys(&motions);
     assert!(rmse(&boat, model.measured_boat_accel()) < 1e-12);
@@ -127,7 +127,7 @@ fn the_system_method_of_a_single_reproduces_the_measured_boat_exactly() {
 #[test]
 fn modelled_variant_stays_close_to_measured_on_a_clean_twin() {
     let (model, _) = model_of(&twin("lw2x_32.ron", Noise::default(), None));
-    let id = FootCorrection::identity(2);
+    let id = FootCorrection::identity(&model.crew);
     let measured = model.evaluate(&id, Variant::Measured).expect("measured");
     let modelled = model.evaluate(&id, Variant::Modelled).expect("modelled");
     assert!(rmse(&measured.boat_accel, &modelled.boat_accel) < 0.01);
@@ -139,7 +139,7 @@ fn modelled_variant_stays_close_to_measured_on_a_clean_twin() {
 #[test]
 fn boat_velocity_position_and_system_centre_of_mass() {
     let (model, truth) = model_of(&twin("lw2x_32.ron", Noise::default(), None));
-    let id = FootCorrection::identity(2);
+    let id = FootCorrection::identity(&model.crew);
     let evaluation = model.evaluate(&id, Variant::Measured).expect("evaluate");
     let velocity = model.boat_velocity(&evaluation.boat_accel);
     assert_eq!(velocity.len(), model.samples() + 1);
@@ -163,7 +163,7 @@ fn boat_velocity_position_and_system_centre_of_mass() {
 #[test]
 fn rower_air_drag_slows_the_boat_or_the_rowers() {
     let (mut model, _) = model_of(&twin("lw2x_32.ron", Noise::default(), None));
-    let id = FootCorrection::identity(2);
+    let id = FootCorrection::identity(&model.crew);
     let measured = model.measured_boat_accel().to_vec();
     let seat_still = model.crew_motion(RowerMotionMethod::Seat, &id, &measured).expect("seat");
     let forces_still = model.crew_motion(RowerMotionMethod::Forces, &id, &measured).expect("forces");
@@ -186,17 +186,22 @@ fn rower_air_drag_slows_the_boat_or_the_rowers() {
 #[test]
 fn smart_compensation_descends_over_the_stroke_and_stays_affine() {
     let (mut model, _) = model_of(&twin("lw2x_32.ron", Noise::default(), None));
-    let c = FootCorrection { gain: vec![0.9, 1.1], offset_n: vec![-20.0, 30.0] };
+    let c = FootCorrection::from_gains_offsets(&model.crew, &[0.9, 1.1], &[-20.0, 30.0]).expect("a correction");
     let m = model.samples();
     // Constant: g·F + o everywhere.
-    assert!((model.corrected_foot(&c, 0, m / 2, 400.0) - (0.9 * 400.0 - 20.0)).abs() < 1e-12);
+    assert!((model.corrected_foot(&c.rowers()[0], m / 2, 400.0) - (0.9 * 400.0 - 20.0)).abs() < 1e-12);
     model.correction_profile = rowdyn_dynamics::CorrectionProfile::Descending;
     // Descending: the full correction at the catch, half of it half-way, none at the end.
-    assert!((model.corrected_foot(&c, 0, 0, 400.0) - (0.9 * 400.0 - 20.0)).abs() < 1e-12);
+    assert!((model.corrected_foot(&c.rowers()[0], 0, 400.0) - (0.9 * 400.0 - 20.0)).abs() < 1e-12);
     let w = 1.0 - (m / 2) as f64 / m as f64;
-    assert!((model.corrected_foot(&c, 0, m / 2, 400.0) - (400.0 + w * ((0.9 - 1.0) * 400.0 - 20.0))).abs() < 1e-9);
+    assert!((model.corrected_foot(&c.rowers()[0], m / 2, 400.0) - (400.0 + w * ((0.9 - 1.0) * 400.0 - 20.0))).abs() < 1e-9);
     // Affine in the parameters: f(p) − f(0) is linear.
-    let eval = |p: &[f64]| model.evaluate(&FootCorrection::from_parameters(p), Variant::Measured).expect("evaluate").boat_accel;
+    let eval = |p: &[f64]| {
+        model
+            .evaluate(&FootCorrection::from_parameters(&model.crew, p).expect("2N parameters"), Variant::Measured)
+            .expect("evaluate")
+            .boat_accel
+    };
     let zero = eval(&[0.0, 0.0, 0.0, 0.0]);
     let a = eval(&[0.9, -20.0, 1.1, 30.0]);
     let b = eval(&[1.8, -40.0, 2.2, 60.0]);

@@ -2,7 +2,9 @@
 
 use std::path::PathBuf;
 
-use rowdyn_dynamics::DynamicsError;
+use rowdyn_dynamics::{DynamicsError, Seat};
+
+use crate::Param;
 
 /// Why one rigging configuration cannot be rowed (a row of a sweep keeps its
 /// place and carries this as its `reason`).
@@ -13,7 +15,7 @@ pub enum Infeasible {
     #[error("rower {seat}: {parameter} = {value} m {limit}")]
     Invalid {
         /// Seat of the rower.
-        seat: usize,
+        seat: Seat,
         /// The rigging parameter (or derived quantity) that failed.
         parameter: String,
         /// Its value after the change (m).
@@ -27,7 +29,7 @@ pub enum Infeasible {
     )]
     HandleOutOfReach {
         /// Seat of the rower.
-        seat: usize,
+        seat: Seat,
         /// First sample index (0 = catch) where it happens.
         sample: usize,
         /// That sample's time after the catch (s).
@@ -40,7 +42,7 @@ pub enum Infeasible {
     #[error("rower {seat}: handle work {work_j:.3} J cannot be scaled to the baseline's {baseline_work_j:.3} J")]
     NoHandleWork {
         /// Seat of the rower.
-        seat: usize,
+        seat: Seat,
         /// Her unscaled handle work under the change (J).
         work_j: f64,
         /// Her baseline handle work (J).
@@ -60,9 +62,9 @@ pub enum Infeasible {
     #[error("rowers {bow_seat} and {stern_seat}: foot-stretcher shifts {bow_shift_m} m and {stern_shift_m} m close the space between them by {closing_m:.4} m, more than the {limit_m} m clearance")]
     SpacesOverlap {
         /// The bow-side rower's seat.
-        bow_seat: usize,
+        bow_seat: Seat,
         /// The stern-side rower's seat (bow_seat + 1).
-        stern_seat: usize,
+        stern_seat: Seat,
         /// The bow-side rower's shift (m, + towards the bow).
         bow_shift_m: f64,
         /// The stern-side rower's shift (m).
@@ -74,6 +76,110 @@ pub enum Infeasible {
     },
 }
 
+/// The name of a grid axis, `r{seat}_{param}` (CLI.md `sweep --out`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AxisName {
+    /// The rower's seat.
+    pub seat: Seat,
+    /// The parameter.
+    pub param: Param,
+}
+
+impl std::fmt::Display for AxisName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "r{}_{}", self.seat, self.param.column())
+    }
+}
+
+/// Why a grid axis or a grid is not usable.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GridError {
+    /// An axis names a seat the crew does not have.
+    #[error("axis {axis}: unknown rower {} (the crew has seats 1..={rowers})", .axis.seat)]
+    UnknownSeat {
+        /// The axis.
+        axis: AxisName,
+        /// How many rowers the crew has.
+        rowers: usize,
+    },
+    /// The same rower's parameter on two axes.
+    #[error("axis {axis} appears twice")]
+    Duplicate {
+        /// The axis.
+        axis: AxisName,
+    },
+    /// An axis without values.
+    #[error("axis {axis}: `values` is empty")]
+    Empty {
+        /// The axis.
+        axis: AxisName,
+    },
+    /// `steps = 0`.
+    #[error("axis {axis}: steps = 0; give at least 1")]
+    ZeroSteps {
+        /// The axis.
+        axis: AxisName,
+    },
+    /// `from` above `to`.
+    #[error("axis {axis}: from = {from} is larger than to = {to}")]
+    Reversed {
+        /// The axis.
+        axis: AxisName,
+        /// Its `from` (m).
+        from: f64,
+        /// Its `to` (m).
+        to: f64,
+    },
+    /// `steps = 1` with `from ≠ to`.
+    #[error("axis {axis}: steps = 1 needs from = to (got {from} and {to})")]
+    OneStep {
+        /// The axis.
+        axis: AxisName,
+        /// Its `from` (m).
+        from: f64,
+        /// Its `to` (m).
+        to: f64,
+    },
+    /// A value that is not finite.
+    #[error("axis {axis}: value {value} is not finite")]
+    NotFinite {
+        /// The axis.
+        axis: AxisName,
+        /// The value.
+        value: f64,
+    },
+    /// Both `values` and `from`/`to`/`steps`.
+    #[error("axis {axis}: give either `values` or `from`, `to` and `steps`, not both")]
+    Ambiguous {
+        /// The axis.
+        axis: AxisName,
+    },
+    /// Neither `values` nor all of `from`, `to`, `steps`.
+    #[error("axis {axis}: give `from`, `to` and `steps` together, or `values`")]
+    Incomplete {
+        /// The axis.
+        axis: AxisName,
+    },
+    /// No axes at all.
+    #[error("no axes")]
+    NoAxes,
+    /// More configurations than the cap.
+    #[error("the grid has {configurations} configurations, more than the cap of {cap} (set `max_configurations` to allow more)")]
+    TooLarge {
+        /// Configurations of the grid (saturated at `u64::MAX`).
+        configurations: u64,
+        /// The cap.
+        cap: u64,
+    },
+    /// `refine_best` found no feasible configuration to start from.
+    #[error("refine_best: no feasible configuration in the grid")]
+    NothingFeasible,
+    /// `refine_best`'s optimum became infeasible.
+    #[error("refine_best: the optimum became infeasible: {0}")]
+    RefinedInfeasible(Infeasible),
+}
+
 /// Errors of model building, sweep files and sweeps.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -81,23 +187,48 @@ pub enum RiggingError {
     /// From the dynamic model (session loading, RON syntax with position, …).
     #[error(transparent)]
     Dynamics(#[from] DynamicsError),
-    /// A sweep file that parses but makes no sense (unknown rower, steps = 0, …).
-    #[error("{path}: {problem}")]
+    /// A sweep file whose grid makes no sense (unknown rower, steps = 0, …).
+    #[error("{path}: grid: {problem}")]
     SweepFile {
         /// The sweep file.
         path: PathBuf,
-        /// What is wrong, naming the axis / field.
-        problem: String,
+        /// What is wrong, naming the axis.
+        problem: GridError,
     },
-    /// A grid axis or change that is not usable (not tied to a file).
-    #[error("{0}")]
-    Grid(String),
-    /// The model's own inputs are unusable (e.g. a rower count mismatch).
-    #[error("{0}")]
-    Model(String),
-    /// A requested mode that is specified but not implemented yet.
-    #[error("sweep mode `{0}` is not implemented")]
-    NotImplemented(String),
+    /// A grid axis or grid that is not usable (not tied to a file).
+    #[error(transparent)]
+    Grid(#[from] GridError),
+    /// A seat the crew does not have (in a change or a per-rower call).
+    #[error("there is no seat {seat} in a crew of {rowers} (seats 1..={rowers} from the bow)")]
+    UnknownSeat {
+        /// The seat asked for.
+        seat: Seat,
+        /// How many rowers the crew has.
+        rowers: usize,
+    },
+    /// The configuration cannot be rowed (see [`Infeasible`]).
+    #[error(transparent)]
+    Infeasible(#[from] Infeasible),
+    /// The averaged stroke is too short to differentiate.
+    #[error("the averaged stroke has {samples} samples; the rigging model needs at least 3")]
+    TooFewSamples {
+        /// Samples per stroke.
+        samples: usize,
+    },
+    /// The drag coefficient is unusable.
+    #[error("drag coefficient C1 = {c1} must be finite and ≥ 0")]
+    BadDrag {
+        /// `C1` (N·s²/m²).
+        c1: f64,
+    },
+    /// The worker thread pool could not be built.
+    #[error("cannot start {threads} worker threads: {message}")]
+    ThreadPool {
+        /// Threads asked for.
+        threads: usize,
+        /// What rayon said.
+        message: String,
+    },
     /// The baseline rigging itself fails a check.
     #[error("the session's own rigging is not valid: {0}")]
     Baseline(Infeasible),

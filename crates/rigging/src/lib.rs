@@ -34,43 +34,49 @@
 //! series per combination of her axes, sums them per configuration and
 //! solves the periodic speed, still in parallel.
 //!
-//! ```no_run
-//! use std::path::Path;
-//! use rowdyn_dynamics::FootCorrection;
-//! use rowdyn_rigging::{run_sweep, RiggingChange, RiggingModel, SweepFile};
+//! Rowers are named by seat: a [`CrewChange`] maps seats to their
+//! [`RiggingChange`], and a seat the crew does not have is an error naming
+//! it. (The `rowdyn` crate prepares a sweep file, calibration included, in
+//! one call.)
 //!
-//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
-//! let file = SweepFile::load(Path::new("sweep.ron"))?;
-//! file.check_mode()?;
+//! ```
+//! use rowdyn_dynamics::{FootCorrection, Seat};
+//! use rowdyn_rigging::{run_sweep, CrewChange, RiggingChange, RiggingModel, SweepFile};
+//!
+//! # let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+//! let file = SweepFile::load(&root.join("fixtures/sweeps/lw2x_grid.ron"))?;
 //! let crew = file.load_crew_model()?;
-//! let correction = FootCorrection { gain: vec![0.99, 0.947], offset_n: vec![-43.5, -52.1] };
+//! // The twin's true foot-force correction, bow first.
+//! let correction = FootCorrection::from_gains_offsets(&crew.crew, &[0.99, 0.947], &[-43.5, -52.1])?;
 //! // The mode (and the `thesis_5_3` option) the file asks for.
 //! let model = RiggingModel::for_sweep(&crew, &correction, &file)?;
 //!
 //! // One configuration: bow +2 cm inboard, stroke's stretcher 1 cm towards the bow.
-//! let outcome = model.evaluate(&[
-//!     RiggingChange { inboard_m: 0.02, ..RiggingChange::NONE },
-//!     RiggingChange { foot_stretcher_m: 0.01, ..RiggingChange::NONE },
-//! ])?;
+//! let seat = |n| Seat::new(n).expect("a seat number");
+//! let change = CrewChange::none()
+//!     .with(seat(1), RiggingChange { inboard_m: 0.02, ..RiggingChange::NONE })
+//!     .with(seat(2), RiggingChange { foot_stretcher_m: 0.01, ..RiggingChange::NONE });
+//! let outcome = model.evaluate(&change)?;
 //! println!("{:.4} m/s", outcome.mean_speed_mps);
 //!
 //! // The whole grid, in parallel, streamed as CSV.
 //! let grid = file.grid(&model.seats())?;
-//! let mut out = std::io::BufWriter::new(std::fs::File::create("sweep.csv")?);
-//! let summary = run_sweep(&model, &grid, 0, &mut out)?;
+//! let summary = run_sweep(&model, &grid, 0, &mut std::io::sink())?;
 //! println!("{} of {} feasible", summary.feasible, summary.configurations);
-//! # Ok(()) }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![deny(missing_docs)]
 
+mod change;
 mod error;
 mod model;
 mod refine;
 mod sweep;
 mod sweep_file;
 
-pub use error::{Infeasible, RiggingError};
+pub use change::CrewChange;
+pub use error::{AxisName, GridError, Infeasible, RiggingError};
 pub use model::{Limits, Outcome, Param, PeriodicSolution, RiggingChange, RiggingModel, RiggingOptions, RowerOutcome, RowerSummary};
 pub use refine::{refine_best, Bound, RefineOptions, RefinedAxis, RefinedBest};
 pub use sweep::{run_sweep, run_sweep_with_progress, BestConfiguration, SweepSummary};
-pub use sweep_file::{Axis, AxisSpec, Grid, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};
+pub use sweep_file::{Axis, AxisEnd, AxisSpec, Grid, GridSlice, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};

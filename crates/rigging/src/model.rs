@@ -2,11 +2,11 @@
 //! rower and the two "beyond the thesis" modes, the power-constrained rower
 //! and the periodic steady state with drag from the predicted speed.
 
-use rowdyn_dynamics::{CrewModel, FootCorrection, OarGeometry, Variant};
+use rowdyn_dynamics::{CrewModel, FootCorrection, OarGeometry, Seat, Variant};
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative};
 use serde::{Deserialize, Serialize};
 
-use crate::{Infeasible, Mode, RiggingError, SweepFile};
+use crate::{CrewChange, Infeasible, Mode, RiggingError, SweepFile};
 
 /// A rigging parameter that a change or a sweep axis can vary.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -111,8 +111,8 @@ pub struct RiggingOptions {
 /// One rower's result under a rigging change.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RowerOutcome {
-    /// Seat.
-    pub seat: usize,
+    /// Her seat.
+    pub seat: Seat,
     /// New angle `θ'` (rad), `M` samples.
     pub angle_rad: Vec<f64>,
     /// Her total blade force along the hull `ΣF_blade'·cos θ'` over her oars (N).
@@ -175,7 +175,7 @@ pub struct RowerSummary {
 /// What stays fixed of one rower (MODEL.md §7).
 #[derive(Debug, Clone)]
 struct RowerBase {
-    seat: usize,
+    seat: Seat,
     oars: f64,
     sweep: bool,
     length_m: f64,
@@ -227,20 +227,20 @@ impl RiggingModel {
     /// As [`RiggingModel::new`] with options.
     pub fn with_options(model: &CrewModel, correction: &FootCorrection, options: RiggingOptions) -> Result<RiggingModel, RiggingError> {
         let m = model.samples();
-        if m < 3 || model.rowers.len() != model.crew.rowers.len() {
-            return Err(RiggingError::Model(format!("the averaged stroke has {m} samples and {} rowers' kinetics", model.rowers.len())));
+        if m < 3 {
+            return Err(RiggingError::TooFewSamples { samples: m });
         }
         let baseline = model.evaluate(correction, Variant::Measured)?;
         let drag_c1 = model.constants.drag_c1;
         if !drag_c1.is_finite() || drag_c1 < 0.0 {
-            return Err(RiggingError::Model(format!("drag coefficient C1 = {drag_c1} must be finite and ≥ 0")));
+            return Err(RiggingError::BadDrag { c1: drag_c1 });
         }
         let dt = model.dt_s();
         let masses = &model.masses;
         // The fixed part of (4.18): everything but the blade forces.
         let mut fixed_n: Vec<f64> = model.drag_n.iter().map(|d| -d).collect();
-        for i in 0..model.rowers.len() {
-            for (f, a) in fixed_n.iter_mut().zip(model.air_drag_n(i)) {
+        for (i, rower) in model.rowers.iter().enumerate() {
+            for (f, a) in fixed_n.iter_mut().zip(model.air_drag_n(rower.seat)?) {
                 *f -= a;
             }
             for (f, a) in fixed_n.iter_mut().zip(&baseline.motions[i].accel_mps2) {
@@ -310,8 +310,10 @@ impl RiggingModel {
     }
 
     /// The model in the mode (and with the (5.3) option) a sweep file asks for.
+    ///
+    /// # Errors
+    /// As [`RiggingModel::with_options`].
     pub fn for_sweep(model: &CrewModel, correction: &FootCorrection, file: &SweepFile) -> Result<RiggingModel, RiggingError> {
-        file.check_mode()?;
         let options = RiggingOptions { thesis_5_3: file.spec.thesis_5_3, mode: file.spec.mode, ..RiggingOptions::default() };
         RiggingModel::with_options(model, correction, options)
     }
@@ -332,9 +334,17 @@ impl RiggingModel {
         self.rowers.len()
     }
 
-    /// Seat numbers, bow first.
-    pub fn seats(&self) -> Vec<usize> {
+    /// The seats, bow first.
+    pub fn seats(&self) -> Vec<Seat> {
         self.rowers.iter().map(|r| r.seat).collect()
+    }
+
+    /// The index (0 = bow) of `seat`.
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`] when the crew has no such seat.
+    pub fn index_of(&self, seat: Seat) -> Result<usize, RiggingError> {
+        self.rowers.iter().position(|r| r.seat == seat).ok_or(RiggingError::UnknownSeat { seat, rowers: self.rowers.len() })
     }
 
     /// Samples per stroke `M`.
@@ -377,8 +387,15 @@ impl RiggingModel {
         )
     }
 
-    /// The validity checks of one rower's change (thesis appendix C).
-    pub fn validate_rower(&self, i: usize, change: &RiggingChange) -> Result<(), Infeasible> {
+    /// The validity checks of the change of the rower in `seat` (thesis appendix C).
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`], or [`RiggingError::Infeasible`] naming the failed check.
+    pub fn validate_rower(&self, seat: Seat, change: &RiggingChange) -> Result<(), RiggingError> {
+        Ok(self.validate_rower_at(self.index_of(seat)?, change)?)
+    }
+
+    pub(crate) fn validate_rower_at(&self, i: usize, change: &RiggingChange) -> Result<(), Infeasible> {
         let r = &self.rowers[i];
         let limits = &self.options.limits;
         let bad = |parameter: &str, value: f64, limit: String| Infeasible::Invalid {
@@ -439,7 +456,14 @@ impl RiggingModel {
     }
 
     /// The check between neighbouring rowers: their spaces must not overlap.
-    pub fn validate_neighbours(&self, changes: &[RiggingChange]) -> Result<(), Infeasible> {
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`], or [`RiggingError::Infeasible`] naming the two rowers.
+    pub fn validate_neighbours(&self, changes: &CrewChange) -> Result<(), RiggingError> {
+        Ok(self.validate_neighbours_at(&changes.per_rower(&self.seats())?)?)
+    }
+
+    fn validate_neighbours_at(&self, changes: &[RiggingChange]) -> Result<(), Infeasible> {
         for i in 1..self.rowers.len().min(changes.len()) {
             self.validate_pair(i - 1, changes[i - 1].foot_stretcher_m, changes[i].foot_stretcher_m)?;
         }
@@ -464,10 +488,17 @@ impl RiggingModel {
         Ok(())
     }
 
-    /// Rower index `i` under `change`: her new angle, blade x-force, power,
-    /// work; in [`Mode::PowerConstrained`] with her handle force scaled by
-    /// `s_i` so that her work is her baseline's (MODEL.md §7).
-    pub fn rower_outcome(&self, i: usize, change: &RiggingChange) -> Result<RowerOutcome, Infeasible> {
+    /// The rower in `seat` under `change`: her new angle, blade x-force,
+    /// power, work; in [`Mode::PowerConstrained`] with her handle force
+    /// scaled by `s_i` so that her work is her baseline's (MODEL.md §7).
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`], or [`RiggingError::Infeasible`] with the reason.
+    pub fn rower_outcome(&self, seat: Seat, change: &RiggingChange) -> Result<RowerOutcome, RiggingError> {
+        Ok(self.rower_outcome_at(self.index_of(seat)?, change)?)
+    }
+
+    pub(crate) fn rower_outcome_at(&self, i: usize, change: &RiggingChange) -> Result<RowerOutcome, Infeasible> {
         let thesis = self.options.thesis_5_3;
         match self.options.mode {
             Mode::PowerConstrained => {
@@ -513,7 +544,7 @@ impl RiggingModel {
     /// The force-constrained outcome and her oar-inertia blade x-force
     /// `Σ I_gate·θ̈'/l_out*'·cos θ'` (N, the part that does not scale).
     fn unscaled_parts(&self, i: usize, change: &RiggingChange, thesis_5_3: bool) -> Result<(RowerOutcome, Vec<f64>), Infeasible> {
-        self.validate_rower(i, change)?;
+        self.validate_rower_at(i, change)?;
         let r = &self.rowers[i];
         let g = self.geometry(i, change);
         let m = self.samples();
@@ -558,9 +589,16 @@ impl RiggingModel {
         Ok((outcome, inertia_x_n))
     }
 
-    /// The scalars of rower index `i` under `change` (what a sweep combines).
-    pub fn rower_summary(&self, i: usize, change: &RiggingChange) -> Result<RowerSummary, Infeasible> {
-        let o = self.rower_outcome(i, change)?;
+    /// The scalars of the rower in `seat` under `change` (what a sweep combines).
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`], or [`RiggingError::Infeasible`] with the reason.
+    pub fn rower_summary(&self, seat: Seat, change: &RiggingChange) -> Result<RowerSummary, RiggingError> {
+        Ok(self.rower_summary_at(self.index_of(seat)?, change)?)
+    }
+
+    pub(crate) fn rower_summary_at(&self, i: usize, change: &RiggingChange) -> Result<RowerSummary, Infeasible> {
+        let o = self.rower_outcome_at(i, change)?;
         Ok(self.summarise(&o))
     }
 
@@ -576,15 +614,20 @@ impl RiggingModel {
         }
     }
 
-    /// The whole crew under `changes` (one per rower, bow first; missing = no change).
-    pub fn evaluate(&self, changes: &[RiggingChange]) -> Result<Outcome, Infeasible> {
-        let change = |i: usize| changes.get(i).copied().unwrap_or_default();
-        let mut all = Vec::with_capacity(self.rowers.len());
-        for i in 0..self.rowers.len() {
-            all.push(change(i));
-        }
-        let rowers = (0..self.rowers.len()).map(|i| self.rower_outcome(i, &all[i])).collect::<Result<Vec<_>, _>>()?;
-        self.validate_neighbours(&all)?;
+    /// The whole crew under `changes` (seats not named keep their rigging).
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`] for a change of a seat the crew lacks;
+    /// [`RiggingError::Infeasible`] when the configuration cannot be rowed.
+    pub fn evaluate(&self, changes: &CrewChange) -> Result<Outcome, RiggingError> {
+        let all = changes.per_rower(&self.seats())?;
+        Ok(self.evaluate_per_rower(&all)?)
+    }
+
+    /// [`RiggingModel::evaluate`] with one change per rower, bow first.
+    pub(crate) fn evaluate_per_rower(&self, all: &[RiggingChange]) -> Result<Outcome, Infeasible> {
+        let rowers = (0..self.rowers.len()).map(|i| self.rower_outcome_at(i, &all[i])).collect::<Result<Vec<_>, _>>()?;
+        self.validate_neighbours_at(all)?;
         let m = self.samples();
         if self.options.mode == Mode::PeriodicDrag {
             let mut blade = vec![0.0; m];

@@ -3,7 +3,9 @@
 
 use serde::Serialize;
 
-use crate::{run_sweep, Axis, BestConfiguration, Grid, Param, RiggingChange, RiggingError, RiggingModel};
+use rowdyn_dynamics::Seat;
+
+use crate::{run_sweep, Axis, BestConfiguration, Grid, GridError, Param, RiggingError, RiggingModel};
 
 /// Where an axis' optimum sits in its range.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -29,8 +31,9 @@ impl Bound {
 /// One axis of the refined optimum.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RefinedAxis {
-    /// Seat number.
-    pub rower: usize,
+    /// The rower's seat (`rower` in JSON).
+    #[serde(rename = "rower")]
+    pub seat: Seat,
     /// The parameter.
     pub param: Param,
     /// The optimum's value (change, m).
@@ -93,7 +96,7 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
     let mut sink = std::io::sink();
     let start = run_sweep(model, grid, options.threads, &mut sink)?;
     let mut evaluations = start.configurations;
-    let grid_best = start.best.ok_or_else(|| RiggingError::Grid("refine_best: no feasible configuration in the grid".to_owned()))?;
+    let grid_best = start.best.ok_or(GridError::NothingFeasible)?;
     let ranges: Vec<(f64, f64)> = grid
         .axes
         .iter()
@@ -132,7 +135,7 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
                         }
                     }
                     // The current point first, so that ties keep it.
-                    Axis { rower: a.rower, param: a.param, values }
+                    Axis { seat: a.seat, param: a.param, values }
                 })
                 .collect();
             let local = Grid::new(axes, &seats, u64::MAX)?;
@@ -147,15 +150,10 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
             }
         }
     }
-    let mut changes = vec![RiggingChange::NONE; seats.len()];
-    for (a, v) in grid.axes.iter().zip(&x) {
-        if let Some(i) = seats.iter().position(|s| *s == a.rower) {
-            changes[i].set(a.param, *v);
-        }
-    }
-    let work_j = match model.evaluate(&changes) {
+    let work_j = match model.evaluate(&grid.change(&x)) {
         Ok(o) => o.rowers.iter().map(|r| r.work_j).collect(),
-        Err(e) => return Err(RiggingError::Grid(format!("refine_best: the optimum became infeasible: {e}"))),
+        Err(RiggingError::Infeasible(e)) => return Err(GridError::RefinedInfeasible(e).into()),
+        Err(e) => return Err(e),
     };
     let axes = grid
         .axes
@@ -173,7 +171,7 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
             } else {
                 Bound::Interior
             };
-            RefinedAxis { rower: a.rower, param: a.param, value_m: x[k], min_m: lo, max_m: hi, bound, step_m: step[k] }
+            RefinedAxis { seat: a.seat, param: a.param, value_m: x[k], min_m: lo, max_m: hi, bound, step_m: step[k] }
         })
         .collect();
     Ok(RefinedBest { values: x, mean_speed_mps: speed, work_j, axes, grid_best, evaluations })

@@ -7,7 +7,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::{Grid, Mode, RiggingChange, RiggingError, RiggingModel, RowerSummary};
+use crate::{Grid, GridError, Mode, RiggingChange, RiggingError, RiggingModel, RowerSummary};
 
 /// Configurations evaluated and written per chunk (in order).
 const CHUNK: u64 = 1 << 16;
@@ -176,12 +176,14 @@ pub fn run_sweep_with_progress(
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<SweepSummary, RiggingError> {
     let start = Instant::now();
-    let pool =
-        rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| RiggingError::Model(format!("thread pool: {e}")))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| RiggingError::ThreadPool { threads, message: e.to_string() })?;
     let seats = model.seats();
     for a in &grid.axes {
-        if !seats.contains(&a.rower) {
-            return Err(RiggingError::Grid(format!("axis {}: unknown rower {}", a.column(), a.rower)));
+        if !seats.contains(&a.seat) {
+            return Err(GridError::UnknownSeat { axis: a.name(), rowers: seats.len() }.into());
         }
     }
     // Strides: last axis fastest, in the full grid and in each rower's sub-grid.
@@ -189,7 +191,7 @@ pub fn run_sweep_with_progress(
     let mut stride = 1u64;
     let mut rower_stride = vec![1usize; seats.len()];
     for a in grid.axes.iter().rev() {
-        let rower = seats.iter().position(|s| *s == a.rower).unwrap_or(0);
+        let rower = seats.iter().position(|s| *s == a.seat).unwrap_or(0);
         axes.push(AxisIndex { stride, size: a.values.len() as u64, rower, rower_stride: rower_stride[rower] });
         stride *= a.values.len() as u64;
         rower_stride[rower] *= a.values.len();
@@ -213,7 +215,7 @@ pub fn run_sweep_with_progress(
                         }
                         let shift = change.foot_stretcher_m;
                         if periodic {
-                            match model.rower_outcome(i, &change) {
+                            match model.rower_outcome_at(i, &change) {
                                 Ok(o) => {
                                     let summary = model.summarise(&o);
                                     ((Ok(summary), shift), o.blade_x_n)
@@ -221,7 +223,7 @@ pub fn run_sweep_with_progress(
                                 Err(e) => ((Err(e.to_string()), shift), Vec::new()),
                             }
                         } else {
-                            ((model.rower_summary(i, &change).map_err(|e| e.to_string()), shift), Vec::new())
+                            ((model.rower_summary_at(i, &change).map_err(|e| e.to_string()), shift), Vec::new())
                         }
                     })
                     .collect();
@@ -281,13 +283,8 @@ pub fn run_sweep_with_progress(
     writer.flush()?;
     let best = best.map(|(index, mean_speed_mps)| {
         let values = grid.values(index);
-        let mut changes = vec![RiggingChange::NONE; seats.len()];
-        for (a, v) in grid.axes.iter().zip(&values) {
-            if let Some(i) = seats.iter().position(|s| *s == a.rower) {
-                changes[i].set(a.param, *v);
-            }
-        }
-        let work_j = (0..seats.len()).map(|i| model.rower_summary(i, &changes[i]).map(|s| s.work_j).unwrap_or(f64::NAN)).collect();
+        let change = grid.change(&values);
+        let work_j = seats.iter().map(|s| model.rower_summary(*s, &change.get(*s)).map(|s| s.work_j).unwrap_or(f64::NAN)).collect();
         BestConfiguration { index, values, mean_speed_mps, work_j }
     });
     Ok(SweepSummary {

@@ -2,10 +2,10 @@
 
 use std::path::{Path, PathBuf};
 
-use rowdyn_dynamics::{read_ron_file, CrewModel, ProcessSettings, Session};
+use rowdyn_dynamics::{read_ron_file, CrewModel, ProcessSettings, Seat, Session};
 use serde::{Deserialize, Serialize};
 
-use crate::{Param, RiggingError};
+use crate::{AxisName, GridError, Param, RiggingError};
 
 /// The default cap on the number of configurations of one grid.
 pub const DEFAULT_MAX_CONFIGURATIONS: u64 = 50_000_000;
@@ -40,8 +40,8 @@ impl Mode {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename = "Axis", deny_unknown_fields)]
 pub struct AxisSpec {
-    /// Seat number of the rower.
-    pub rower: usize,
+    /// Seat of the rower (`rower:` in the file).
+    pub rower: Seat,
     /// The parameter.
     pub param: Param,
     /// First value (change from the session's rigging, m).
@@ -87,8 +87,8 @@ fn yes() -> bool {
 /// One grid axis: a rower's parameter and its values (changes, m).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Axis {
-    /// Seat number.
-    pub rower: usize,
+    /// The rower's seat.
+    pub seat: Seat,
     /// The parameter.
     pub param: Param,
     /// The values, in order.
@@ -96,35 +96,44 @@ pub struct Axis {
 }
 
 impl Axis {
-    /// The CSV column name `r{seat}_{param}`.
-    pub fn column(&self) -> String {
-        format!("r{}_{}", self.rower, self.param.column())
+    /// The axis' name, also its CSV column `r{seat}_{param}`.
+    pub fn name(&self) -> AxisName {
+        AxisName { seat: self.seat, param: self.param }
     }
 
-    /// From an `Axis(...)`; errors name the axis.
-    pub fn from_spec(spec: &AxisSpec) -> Result<Axis, String> {
-        let name = format!("axis r{}_{}", spec.rower, spec.param.column());
+    /// The CSV column name `r{seat}_{param}`.
+    pub fn column(&self) -> String {
+        self.name().to_string()
+    }
+
+    /// From an `Axis(...)`.
+    ///
+    /// # Errors
+    /// A [`GridError`] naming the axis: no values, `steps = 0`, `from > to`,
+    /// a value that is not finite, or both or neither of the two forms.
+    pub fn from_spec(spec: &AxisSpec) -> Result<Axis, GridError> {
+        let axis = AxisName { seat: spec.rower, param: spec.param };
         let values = match (&spec.values, spec.from, spec.to, spec.steps) {
             (Some(v), None, None, None) => {
                 if v.is_empty() {
-                    return Err(format!("{name}: `values` is empty"));
+                    return Err(GridError::Empty { axis });
                 }
                 v.clone()
             }
             (None, Some(from), Some(to), Some(steps)) => {
                 if steps == 0 {
-                    return Err(format!("{name}: steps = 0; give at least 1"));
+                    return Err(GridError::ZeroSteps { axis });
                 }
-                if !from.is_finite() || !to.is_finite() {
-                    return Err(format!("{name}: from = {from}, to = {to} must be finite"));
+                if let Some(value) = [from, to].into_iter().find(|v| !v.is_finite()) {
+                    return Err(GridError::NotFinite { axis, value });
                 }
                 if from > to {
-                    return Err(format!("{name}: from = {from} is larger than to = {to}"));
+                    return Err(GridError::Reversed { axis, from, to });
                 }
                 if steps == 1 {
                     #[allow(clippy::float_cmp)] // exactly one value: from and to as written
                     if from != to {
-                        return Err(format!("{name}: steps = 1 needs from = to (got {from} and {to})"));
+                        return Err(GridError::OneStep { axis, from, to });
                     }
                     vec![from]
                 } else {
@@ -132,13 +141,13 @@ impl Axis {
                     (0..steps).map(|k| if k + 1 == steps { to } else { from + h * k as f64 }).collect()
                 }
             }
-            (Some(_), ..) => return Err(format!("{name}: give either `values` or `from`, `to` and `steps`, not both")),
-            _ => return Err(format!("{name}: give `from`, `to` and `steps` together, or `values`")),
+            (Some(_), ..) => return Err(GridError::Ambiguous { axis }),
+            _ => return Err(GridError::Incomplete { axis }),
         };
-        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
-            return Err(format!("{name}: value {v} is not finite"));
+        if let Some(value) = values.iter().copied().find(|v| !v.is_finite()) {
+            return Err(GridError::NotFinite { axis, value });
         }
-        Ok(Axis { rower: spec.rower, param: spec.param, values })
+        Ok(Axis { seat: spec.rower, param: spec.param, values })
     }
 }
 
@@ -152,24 +161,28 @@ pub struct Grid {
 impl Grid {
     /// Checks `axes` against the crew's `seats`: every rower exists, no
     /// rower's parameter twice, at most `max_configurations` configurations.
-    pub fn new(axes: Vec<Axis>, seats: &[usize], max_configurations: u64) -> Result<Grid, RiggingError> {
+    ///
+    /// # Errors
+    /// A [`GridError`] naming the axis, or the grid's size and the cap.
+    pub fn new(axes: Vec<Axis>, seats: &[Seat], max_configurations: u64) -> Result<Grid, GridError> {
         let mut total: u64 = 1;
+        if axes.is_empty() {
+            return Err(GridError::NoAxes);
+        }
         for (k, a) in axes.iter().enumerate() {
-            if !seats.contains(&a.rower) {
-                return Err(RiggingError::Grid(format!("axis {}: unknown rower {} (the crew has seats {seats:?})", a.column(), a.rower)));
+            if !seats.contains(&a.seat) {
+                return Err(GridError::UnknownSeat { axis: a.name(), rowers: seats.len() });
             }
-            if axes[..k].iter().any(|b| b.rower == a.rower && b.param == a.param) {
-                return Err(RiggingError::Grid(format!("axis {} appears twice", a.column())));
+            if axes[..k].iter().any(|b| b.seat == a.seat && b.param == a.param) {
+                return Err(GridError::Duplicate { axis: a.name() });
             }
             if a.values.is_empty() {
-                return Err(RiggingError::Grid(format!("axis {} has no values", a.column())));
+                return Err(GridError::Empty { axis: a.name() });
             }
             total = total.saturating_mul(a.values.len() as u64);
         }
         if total > max_configurations {
-            return Err(RiggingError::Grid(format!(
-                "the grid has {total} configurations, more than the cap of {max_configurations} (set `max_configurations` to allow more)"
-            )));
+            return Err(GridError::TooLarge { configurations: total, cap: max_configurations });
         }
         Ok(Grid { axes })
     }
@@ -177,6 +190,55 @@ impl Grid {
     /// Number of configurations.
     pub fn configurations(&self) -> u64 {
         self.axes.iter().map(|a| a.values.len() as u64).product()
+    }
+
+    /// The crew's change at axis `values` (one per axis, in axis order).
+    pub fn change(&self, values: &[f64]) -> crate::CrewChange {
+        let mut change = crate::CrewChange::none();
+        for (a, v) in self.axes.iter().zip(values) {
+            change.set(a.seat, a.param, *v);
+        }
+        change
+    }
+
+    /// The axes on which the configuration at `values` sits at an end of
+    /// the axis' range (the optimum may lie beyond the grid there). Axes of
+    /// one value have no end.
+    pub fn ends_on_bounds(&self, values: &[f64]) -> Vec<(AxisName, AxisEnd)> {
+        self.axes
+            .iter()
+            .zip(values)
+            .filter(|(axis, _)| axis.values.len() > 1)
+            .filter_map(|(axis, v)| {
+                let lo = axis.values.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = axis.values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let close = |b: f64| (v - b).abs() <= 1e-12 * (1.0 + b.abs());
+                if close(hi) {
+                    Some((axis.name(), AxisEnd::Upper))
+                } else if close(lo) {
+                    Some((axis.name(), AxisEnd::Lower))
+                } else {
+                    None
+                }
+            })
+            .collect()
+    }
+
+    /// The 2-D slice of the grid through axes `x` and `y` (indices): every
+    /// other axis at its value closest to no change.
+    ///
+    /// # Errors
+    /// [`GridError::NoAxes`] when `x` or `y` is not an axis index, or both are the same.
+    pub fn slice(&self, x: usize, y: usize) -> Result<GridSlice<'_>, GridError> {
+        if x == y || x >= self.axes.len() || y >= self.axes.len() {
+            return Err(GridError::NoAxes);
+        }
+        let mut rest = crate::CrewChange::none();
+        for (_, a) in self.axes.iter().enumerate().filter(|(k, _)| *k != x && *k != y) {
+            let nearest = a.values.iter().copied().fold(f64::INFINITY, |best, v| if v.abs() < best.abs() { v } else { best });
+            rest.set(a.seat, a.param, nearest);
+        }
+        Ok(GridSlice { x: &self.axes[x], y: &self.axes[y], rest, others: self.axes.len() - 2 })
     }
 
     /// The axis values of configuration `index`.
@@ -192,6 +254,38 @@ impl Grid {
     }
 }
 
+/// Which end of an axis' range a value sits on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum AxisEnd {
+    /// The smallest value.
+    Lower,
+    /// The largest value.
+    Upper,
+}
+
+/// Two axes of a grid with every other axis held at its value closest to no
+/// change ([`Grid::slice`]): what a heat map shows.
+#[derive(Debug, Clone)]
+pub struct GridSlice<'a> {
+    /// The horizontal axis.
+    pub x: &'a Axis,
+    /// The vertical axis.
+    pub y: &'a Axis,
+    rest: crate::CrewChange,
+    /// How many other axes are held fixed.
+    pub others: usize,
+}
+
+impl GridSlice<'_> {
+    /// The crew's change at `x = x_value`, `y = y_value`.
+    pub fn change(&self, x_value: f64, y_value: f64) -> crate::CrewChange {
+        let mut change = self.rest.clone();
+        change.set(self.x.seat, self.x.param, x_value);
+        change.set(self.y.seat, self.y.param, y_value);
+        change
+    }
+}
+
 /// A loaded sweep file.
 #[derive(Debug, Clone)]
 pub struct SweepFile {
@@ -204,7 +298,10 @@ pub struct SweepFile {
 }
 
 impl SweepFile {
-    /// Reads a `Sweep(...)` file; RON errors carry line and column.
+    /// Reads a `Sweep(...)` file.
+    ///
+    /// # Errors
+    /// The file cannot be read, or is not a valid `Sweep(...)` (RON errors carry line and column).
     pub fn load(path: &Path) -> Result<SweepFile, RiggingError> {
         let spec: SweepSpec = read_ron_file(path)?;
         let session_path =
@@ -212,32 +309,26 @@ impl SweepFile {
         Ok(SweepFile { path: path.to_owned(), spec, session_path })
     }
 
-    fn problem(&self, problem: String) -> RiggingError {
+    fn problem(&self, problem: GridError) -> RiggingError {
         RiggingError::SweepFile { path: self.path.clone(), problem }
     }
 
-    /// Errors unless the mode is implemented (all three modes are now; kept
-    /// so that callers check before building a model).
-    pub fn check_mode(&self) -> Result<(), RiggingError> {
-        match self.spec.mode {
-            Mode::ForceConstrained | Mode::PeriodicDrag | Mode::PowerConstrained => Ok(()),
-        }
-    }
-
-    /// The checked grid for a crew with `seats`; errors name the file and axis.
-    pub fn grid(&self, seats: &[usize]) -> Result<Grid, RiggingError> {
-        if self.spec.grid.is_empty() {
-            return Err(self.problem("grid: no axes".to_owned()));
-        }
-        let axes =
-            self.spec.grid.iter().map(Axis::from_spec).collect::<Result<Vec<_>, _>>().map_err(|p| self.problem(format!("grid: {p}")))?;
+    /// The checked grid for a crew with `seats`.
+    ///
+    /// # Errors
+    /// [`RiggingError::SweepFile`] naming the file and the axis.
+    pub fn grid(&self, seats: &[Seat]) -> Result<Grid, RiggingError> {
+        let axes = self.spec.grid.iter().map(Axis::from_spec).collect::<Result<Vec<_>, _>>().map_err(|p| self.problem(p))?;
         let cap = self.spec.max_configurations.unwrap_or(DEFAULT_MAX_CONFIGURATIONS);
-        Grid::new(axes, seats, cap).map_err(|e| self.problem(format!("grid: {e}")))
+        Grid::new(axes, seats, cap).map_err(|e| self.problem(e))
     }
 
     /// Loads the session and builds the crew model on its averaged stroke
     /// (default processing settings, `v_avg` from a calibrated speed channel
     /// as `analyze` and `calibrate` take it).
+    ///
+    /// # Errors
+    /// The session cannot be loaded or analysed.
     pub fn load_crew_model(&self) -> Result<CrewModel, RiggingError> {
         let session = Session::load(&self.session_path)?;
         Ok(CrewModel::from_session(&session, &ProcessSettings::default())?)

@@ -2,9 +2,9 @@
 #![allow(missing_docs)]
 mod common;
 
-use common::{lw2x, lw2x_correction};
+use common::{by_seat, lw2x, lw2x_correction, seat};
 use rowdyn_dynamics::Variant;
-use rowdyn_rigging::{Infeasible, RiggingChange, RiggingModel, RiggingOptions};
+use rowdyn_rigging::{Infeasible, RiggingChange, RiggingError, RiggingModel, RiggingOptions};
 
 fn change(inboard: f64, foot: f64) -> RiggingChange {
     RiggingChange { inboard_m: inboard, foot_stretcher_m: foot, ..RiggingChange::NONE }
@@ -16,7 +16,7 @@ fn no_change_reproduces_the_baseline() {
     let corr = lw2x_correction();
     let rig = RiggingModel::new(&crew, &corr).unwrap();
     let base = crew.evaluate(&corr, Variant::Measured).unwrap();
-    let out = rig.evaluate(&[]).unwrap();
+    let out = rig.evaluate(&by_seat(&[])).unwrap();
     let worst = out.boat_accel.iter().zip(&base.boat_accel).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     assert!(worst < 1e-9, "boat accel differs by {worst}");
     let v = crew.boat_velocity(&base.boat_accel);
@@ -26,7 +26,7 @@ fn no_change_reproduces_the_baseline() {
     assert!((rig.baseline_mean_speed_mps() - mean).abs() < 1e-12);
     // The sum-of-scalars route gives the same mean speed.
     let sum: f64 = rig.fixed_mean_speed_mps()
-        + (0..rig.rowers()).map(|i| rig.rower_summary(i, &RiggingChange::NONE).unwrap().speed_contribution_mps).sum::<f64>();
+        + (0..rig.rowers()).map(|i| rig.rower_summary(seat(i + 1), &RiggingChange::NONE).unwrap().speed_contribution_mps).sum::<f64>();
     assert!((sum - mean).abs() < 1e-9, "{sum} vs {mean}");
     // Work and angles too.
     for (i, r) in out.rowers.iter().enumerate() {
@@ -47,12 +47,12 @@ fn thesis_5_3_differs_unchanged_but_shows_the_same_trends() {
     let crew = lw2x();
     let corr = lw2x_correction();
     let rig = RiggingModel::with_options(&crew, &corr, RiggingOptions { thesis_5_3: true, ..Default::default() }).unwrap();
-    let out = rig.evaluate(&[]).unwrap();
+    let out = rig.evaluate(&by_seat(&[])).unwrap();
     let drop = rig.baseline_mean_speed_mps() - out.mean_speed_mps;
     eprintln!("thesis (5.3) unchanged: {drop} m/s slower than the baseline");
     assert!(drop > 1e-3, "{drop}");
-    let longer = rig.evaluate(&[change(0.01, 0.0), change(0.01, 0.0)]).unwrap();
-    let bow = rig.evaluate(&[change(0.0, 0.01), change(0.0, 0.01)]).unwrap();
+    let longer = rig.evaluate(&by_seat(&[change(0.01, 0.0), change(0.01, 0.0)])).unwrap();
+    let bow = rig.evaluate(&by_seat(&[change(0.0, 0.01), change(0.0, 0.01)])).unwrap();
     assert!(longer.mean_speed_mps > out.mean_speed_mps);
     assert!(bow.mean_speed_mps > out.mean_speed_mps);
     // With (5.3), P' = l_in*'·F_handle,X·cos θ'·θ̇' = F_handle,X·u̇_handle:
@@ -68,9 +68,9 @@ fn thesis_5_3_differs_unchanged_but_shows_the_same_trends() {
 fn trends_of_inboard_and_foot_stretcher() {
     let crew = lw2x();
     let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
-    let base = rig.evaluate(&[]).unwrap();
-    let longer = rig.evaluate(&[change(0.01, 0.0), change(0.01, 0.0)]).unwrap();
-    let bow = rig.evaluate(&[change(0.0, 0.01), change(0.0, 0.01)]).unwrap();
+    let base = rig.evaluate(&by_seat(&[])).unwrap();
+    let longer = rig.evaluate(&by_seat(&[change(0.01, 0.0), change(0.01, 0.0)])).unwrap();
+    let bow = rig.evaluate(&by_seat(&[change(0.0, 0.01), change(0.0, 0.01)])).unwrap();
     eprintln!(
         "per cm: inboard {:+.5} m/s, work {:+.3} J of {:.1} J; foot {:+.5} m/s",
         longer.mean_speed_mps - base.mean_speed_mps,
@@ -81,8 +81,10 @@ fn trends_of_inboard_and_foot_stretcher() {
     assert!(longer.mean_speed_mps > base.mean_speed_mps);
     assert!(bow.mean_speed_mps > base.mean_speed_mps);
     // Speed rises monotonically over ±4 cm of inboard.
-    let speeds: Vec<f64> =
-        [-0.04, -0.02, 0.0, 0.02, 0.04].iter().map(|d| rig.evaluate(&[change(*d, 0.0), change(*d, 0.0)]).unwrap().mean_speed_mps).collect();
+    let speeds: Vec<f64> = [-0.04, -0.02, 0.0, 0.02, 0.04]
+        .iter()
+        .map(|d| rig.evaluate(&by_seat(&[change(*d, 0.0), change(*d, 0.0)])).unwrap().mean_speed_mps)
+        .collect();
     assert!(speeds.windows(2).all(|w| w[1] > w[0]), "{speeds:?}");
     // Handle work: P' = F_handle,X·u̇ + F_handle,Y·u̇·tan θ' exactly, so the
     // work per stroke changes only through the y-force term: with the
@@ -105,10 +107,10 @@ fn trends_of_inboard_and_foot_stretcher() {
 fn huge_foot_stretcher_shift_is_infeasible_with_reason() {
     let crew = lw2x();
     let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
-    let err = rig.evaluate(&[change(0.0, -0.30)]).unwrap_err();
+    let err = rig.evaluate(&by_seat(&[change(0.0, -0.30)])).unwrap_err();
     match &err {
-        Infeasible::HandleOutOfReach { seat, ratio, .. } => {
-            assert_eq!(*seat, 1);
+        RiggingError::Infeasible(Infeasible::HandleOutOfReach { seat: s, ratio, .. }) => {
+            assert_eq!(*s, seat(1));
             assert!(*ratio > 1.0);
         }
         other => panic!("{other:?}"),
@@ -130,15 +132,15 @@ fn validity_checks_name_rower_parameter_and_limit() {
         (RiggingChange { inboard_m: f64::NAN, ..RiggingChange::NONE }, "inboard", "finite"),
     ];
     for (c, param, limit) in cases {
-        let e = rig.evaluate(&[RiggingChange::NONE, c]).unwrap_err().to_string();
+        let e = rig.evaluate(&by_seat(&[RiggingChange::NONE, c])).unwrap_err().to_string();
         assert!(e.contains("rower 2") && e.contains(param) && e.contains(limit), "{e}");
     }
     // Neighbouring rowers' spaces.
     let e = rig
-        .evaluate(&[
+        .evaluate(&by_seat(&[
             RiggingChange { foot_stretcher_m: -0.05, ..RiggingChange::NONE },
             RiggingChange { foot_stretcher_m: 0.1, ..RiggingChange::NONE },
-        ])
+        ]))
         .unwrap_err()
         .to_string();
     assert!(e.contains("rowers 1 and 2"), "{e}");
@@ -151,8 +153,11 @@ fn throughput() {
     let crew = lw2x();
     for mode in [Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag] {
         let rig = RiggingModel::with_options(&crew, &lw2x_correction(), RiggingOptions { mode, ..Default::default() }).unwrap();
-        let axis =
-            |rower, param, n: usize| Axis { rower, param, values: (0..n).map(|k| -0.04 + 0.08 * k as f64 / (n - 1) as f64).collect() };
+        let axis = |rower, param, n: usize| Axis {
+            seat: seat(rower),
+            param,
+            values: (0..n).map(|k| -0.04 + 0.08 * k as f64 / (n - 1) as f64).collect(),
+        };
         let grid = Grid::new(
             vec![
                 axis(1, Param::Inboard, 40),
@@ -160,7 +165,7 @@ fn throughput() {
                 axis(2, Param::Inboard, 40),
                 axis(2, Param::FootStretcher, 25),
             ],
-            &[1, 2],
+            &[seat(1), seat(2)],
             u64::MAX,
         )
         .unwrap();

@@ -4,7 +4,7 @@
 //! periodic steady state with drag from the predicted speed.
 mod common;
 
-use common::{inboard_grid, lw2x, lw2x_correction};
+use common::{by_seat, inboard_grid, lw2x, lw2x_correction, seat};
 use rowdyn_rigging::{run_sweep, Infeasible, Mode, RiggingChange, RiggingModel, RiggingOptions};
 
 fn change(inboard: f64, foot: f64) -> RiggingChange {
@@ -23,8 +23,8 @@ fn csv_speeds(text: &str) -> Vec<f64> {
 fn power_constrained_no_change_is_the_baseline() {
     let force = rig(Mode::ForceConstrained);
     let power = rig(Mode::PowerConstrained);
-    let a = force.evaluate(&[]).unwrap();
-    let b = power.evaluate(&[]).unwrap();
+    let a = force.evaluate(&by_seat(&[])).unwrap();
+    let b = power.evaluate(&by_seat(&[])).unwrap();
     assert!((b.mean_speed_mps - power.baseline_mean_speed_mps()).abs() < 1e-9);
     let worst = a.boat_accel.iter().zip(&b.boat_accel).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
     assert!(worst < 1e-9, "{worst}");
@@ -38,12 +38,12 @@ fn power_constrained_no_change_is_the_baseline() {
 fn power_constrained_keeps_every_rowers_work() {
     let force = rig(Mode::ForceConstrained);
     let power = rig(Mode::PowerConstrained);
-    let base = power.evaluate(&[]).unwrap();
+    let base = power.evaluate(&by_seat(&[])).unwrap();
     let cases = [change(0.04, 0.0), change(-0.04, 0.0), change(0.0, 0.05), change(0.02, -0.05), change(-0.03, 0.03)];
     for c1 in cases {
         for c2 in cases {
-            let out = power.evaluate(&[c1, c2]).unwrap();
-            let unscaled = force.evaluate(&[c1, c2]).unwrap();
+            let out = power.evaluate(&by_seat(&[c1, c2])).unwrap();
+            let unscaled = force.evaluate(&by_seat(&[c1, c2])).unwrap();
             for (i, r) in out.rowers.iter().enumerate() {
                 let w0 = power.baseline_work_j()[i];
                 assert!((r.work_j - w0).abs() < 1e-9, "rower {}: {} vs {w0}", i + 1, r.work_j);
@@ -56,7 +56,7 @@ fn power_constrained_keeps_every_rowers_work() {
             }
             // Still additive: the sweep's sum of scalars is the direct integration.
             let sum = power.fixed_mean_speed_mps()
-                + (0..2).map(|i| power.rower_summary(i, &[c1, c2][i]).unwrap().speed_contribution_mps).sum::<f64>();
+                + (0..2).map(|i| power.rower_summary(seat(i + 1), &[c1, c2][i]).unwrap().speed_contribution_mps).sum::<f64>();
             assert!((sum - out.mean_speed_mps).abs() < 1e-9);
         }
     }
@@ -78,10 +78,11 @@ fn power_constrained_inboard_gain_compared_with_force_constrained() {
     let force = rig(Mode::ForceConstrained);
     let power = rig(Mode::PowerConstrained);
     let d = 0.01;
-    let gain =
-        |r: &RiggingModel| r.evaluate(&[change(d, 0.0), change(d, 0.0)]).unwrap().mean_speed_mps - r.evaluate(&[]).unwrap().mean_speed_mps;
+    let gain = |r: &RiggingModel| {
+        r.evaluate(&by_seat(&[change(d, 0.0), change(d, 0.0)])).unwrap().mean_speed_mps - r.evaluate(&by_seat(&[])).unwrap().mean_speed_mps
+    };
     let (gf, gp) = (gain(&force), gain(&power));
-    let out = power.evaluate(&[change(d, 0.0), change(d, 0.0)]).unwrap();
+    let out = power.evaluate(&by_seat(&[change(d, 0.0), change(d, 0.0)])).unwrap();
     eprintln!(
         "per cm inboard: force-constrained {gf:+.5} m/s, power-constrained {gp:+.5} m/s, s = {:?}",
         out.rowers.iter().map(|r| r.force_scale).collect::<Vec<_>>()
@@ -92,8 +93,8 @@ fn power_constrained_inboard_gain_compared_with_force_constrained() {
     // But only by little: the work term is small.
     assert!((gp - gf).abs() < 0.2 * gf, "{gp} vs {gf}");
     // Foot-stretcher trend holds too.
-    let bow = power.evaluate(&[change(0.0, 0.01), change(0.0, 0.01)]).unwrap().mean_speed_mps;
-    assert!(bow > power.evaluate(&[]).unwrap().mean_speed_mps);
+    let bow = power.evaluate(&by_seat(&[change(0.0, 0.01), change(0.0, 0.01)])).unwrap().mean_speed_mps;
+    assert!(bow > power.evaluate(&by_seat(&[])).unwrap().mean_speed_mps);
 }
 
 #[test]
@@ -111,7 +112,7 @@ fn power_constrained_sweep_keeps_work_columns_at_baseline() {
         }
     }
     let v = csv_speeds(&text);
-    let direct = power.evaluate(&[change(0.04, 0.0), change(0.04, 0.0)]).unwrap().mean_speed_mps;
+    let direct = power.evaluate(&by_seat(&[change(0.04, 0.0), change(0.04, 0.0)])).unwrap().mean_speed_mps;
     assert!((v[8] - direct).abs() < 1e-9);
     assert_eq!(s.best.unwrap().index, 8);
 }
@@ -119,7 +120,7 @@ fn power_constrained_sweep_keeps_work_columns_at_baseline() {
 #[test]
 fn periodic_no_change_is_periodic_and_close_to_the_baseline() {
     let periodic = rig(Mode::PeriodicDrag);
-    let out = periodic.evaluate(&[]).unwrap();
+    let out = periodic.evaluate(&by_seat(&[])).unwrap();
     let m = periodic.samples();
     assert_eq!(out.boat_velocity.len(), m + 1);
     assert!(out.periodic_residual_mps < 1e-9, "{}", out.periodic_residual_mps);
@@ -132,7 +133,7 @@ fn periodic_no_change_is_periodic_and_close_to_the_baseline() {
     // periodic solution settles where the drag of its own speed cancels that
     // impulse, i.e. it shifts the mean by about m_sys*·|v(T) − v(0)| /
     // (2·C1·v̄·T) — a few mm/s on this fixture (4.521 vs 4.526 m/s).
-    let force = rig(Mode::ForceConstrained).evaluate(&[]).unwrap();
+    let force = rig(Mode::ForceConstrained).evaluate(&by_seat(&[])).unwrap();
     let base = periodic.baseline_mean_speed_mps();
     eprintln!(
         "periodic mean {:.5} m/s, baseline {base:.5} m/s (baseline non-periodicity {:.5} m/s), v_init {:.5} vs {:.5}",
@@ -148,17 +149,17 @@ fn periodic_no_change_is_periodic_and_close_to_the_baseline() {
 #[test]
 fn periodic_trends_hold() {
     let periodic = rig(Mode::PeriodicDrag);
-    let base = periodic.evaluate(&[]).unwrap().mean_speed_mps;
-    let longer = periodic.evaluate(&[change(0.01, 0.0), change(0.01, 0.0)]).unwrap();
-    let bow = periodic.evaluate(&[change(0.0, 0.01), change(0.0, 0.01)]).unwrap();
+    let base = periodic.evaluate(&by_seat(&[])).unwrap().mean_speed_mps;
+    let longer = periodic.evaluate(&by_seat(&[change(0.01, 0.0), change(0.01, 0.0)])).unwrap();
+    let bow = periodic.evaluate(&by_seat(&[change(0.0, 0.01), change(0.0, 0.01)])).unwrap();
     let force = rig(Mode::ForceConstrained);
-    let fbase = force.evaluate(&[]).unwrap().mean_speed_mps;
+    let fbase = force.evaluate(&by_seat(&[])).unwrap().mean_speed_mps;
     eprintln!(
         "per cm: inboard {:+.5} m/s (force-constrained {:+.5}), foot {:+.5} m/s (force-constrained {:+.5})",
         longer.mean_speed_mps - base,
-        force.evaluate(&[change(0.01, 0.0), change(0.01, 0.0)]).unwrap().mean_speed_mps - fbase,
+        force.evaluate(&by_seat(&[change(0.01, 0.0), change(0.01, 0.0)])).unwrap().mean_speed_mps - fbase,
         bow.mean_speed_mps - base,
-        force.evaluate(&[change(0.0, 0.01), change(0.0, 0.01)]).unwrap().mean_speed_mps - fbase,
+        force.evaluate(&by_seat(&[change(0.0, 0.01), change(0.0, 0.01)])).unwrap().mean_speed_mps - fbase,
     );
     // The periodic gains are LARGER than the force-constrained ones (≈ 2×
     // for the inboard here): with v_init kept, one stroke's extra impulse
@@ -173,7 +174,7 @@ fn periodic_trends_hold() {
     let s = run_sweep(&periodic, &inboard_grid(), 2, &mut out).unwrap();
     assert_eq!(s.feasible, 9);
     let v = csv_speeds(&String::from_utf8(out).unwrap());
-    let corner = periodic.evaluate(&[change(0.04, 0.0), change(0.04, 0.0)]).unwrap().mean_speed_mps;
+    let corner = periodic.evaluate(&by_seat(&[change(0.04, 0.0), change(0.04, 0.0)])).unwrap().mean_speed_mps;
     assert!((v[8] - corner).abs() < 1e-9, "{} vs {corner}", v[8]);
     assert!((v[4] - base).abs() < 1e-9);
     for a in 0..3 {
@@ -192,8 +193,8 @@ fn periodic_failure_is_infeasible_with_a_reason() {
     crew.constants.drag_c1 = 0.0;
     let periodic =
         RiggingModel::with_options(&crew, &lw2x_correction(), RiggingOptions { mode: Mode::PeriodicDrag, ..Default::default() }).unwrap();
-    let err = periodic.evaluate(&[]).unwrap_err();
-    assert!(matches!(err, Infeasible::NotPeriodic { .. }), "{err:?}");
+    let err = periodic.evaluate(&by_seat(&[])).unwrap_err();
+    assert!(matches!(err, rowdyn_rigging::RiggingError::Infeasible(Infeasible::NotPeriodic { .. })), "{err:?}");
     let text = err.to_string();
     assert!(text.contains("periodic") && text.contains("C1 = 0"), "{text}");
     let mut out = Vec::new();

@@ -2,7 +2,7 @@
 #![allow(missing_docs)]
 mod common;
 
-use common::{inboard_grid, lw2x, lw2x_correction};
+use common::{by_seat, inboard_grid, lw2x, lw2x_correction, seat};
 use rowdyn_rigging::{refine_best, Axis, Bound, Grid, Mode, Param, RefineOptions, RiggingChange, RiggingModel, RiggingOptions};
 
 #[test]
@@ -19,7 +19,7 @@ fn inboard_optimum_is_on_the_upper_bounds() {
             assert!((a.step_m - 0.04 / 64.0).abs() < 1e-15);
         }
         let c = RiggingChange { inboard_m: 0.04, ..RiggingChange::NONE };
-        let direct = rig.evaluate(&[c, c]).unwrap();
+        let direct = rig.evaluate(&by_seat(&[c, c])).unwrap();
         assert!((best.mean_speed_mps - direct.mean_speed_mps).abs() < 1e-9);
         assert_eq!(best.work_j.len(), 2);
         assert!(best.evaluations > 9);
@@ -36,8 +36,11 @@ fn refinement_leaves_the_grid_points_when_the_optimum_is_between_them() {
     let rig = RiggingModel::new(&lw2x(), &lw2x_correction()).unwrap();
     let v = vec![-0.3, -0.1, 0.1, 0.3];
     let grid = Grid::new(
-        vec![Axis { rower: 1, param: Param::FootStretcher, values: v.clone() }, Axis { rower: 2, param: Param::FootStretcher, values: v }],
-        &[1, 2],
+        vec![
+            Axis { seat: seat(1), param: Param::FootStretcher, values: v.clone() },
+            Axis { seat: seat(2), param: Param::FootStretcher, values: v },
+        ],
+        &[seat(1), seat(2)],
         1000,
     )
     .unwrap();

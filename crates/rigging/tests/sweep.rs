@@ -4,7 +4,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{fixture, inboard_grid, lw2x, lw2x_correction};
+use common::{by_seat, fixture, inboard_grid, lw2x, lw2x_correction, seat};
 use rowdyn_rigging::{run_sweep, Axis, Grid, Param, RiggingChange, RiggingError, RiggingModel, SweepFile};
 
 fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
@@ -41,10 +41,10 @@ fn three_by_three_inboard_grid_rises_and_is_additive() {
     // two single changes minus the baseline (up to rounding) — well inside
     // the 1e-3 m/s asked for. Checked here against the direct integration.
     let change = |d: f64| RiggingChange { inboard_m: d, ..RiggingChange::NONE };
-    let base = rig.evaluate(&[]).unwrap().mean_speed_mps;
-    let one = rig.evaluate(&[change(0.04), change(0.0)]).unwrap().mean_speed_mps;
-    let two = rig.evaluate(&[change(0.0), change(0.04)]).unwrap().mean_speed_mps;
-    let corner = rig.evaluate(&[change(0.04), change(0.04)]).unwrap().mean_speed_mps;
+    let base = rig.evaluate(&by_seat(&[])).unwrap().mean_speed_mps;
+    let one = rig.evaluate(&by_seat(&[change(0.04), change(0.0)])).unwrap().mean_speed_mps;
+    let two = rig.evaluate(&by_seat(&[change(0.0), change(0.04)])).unwrap().mean_speed_mps;
+    let corner = rig.evaluate(&by_seat(&[change(0.04), change(0.04)])).unwrap().mean_speed_mps;
     assert!((corner - (one + two - base)).abs() < 1e-9, "{corner} vs {}", one + two - base);
     // The sweep's sum-of-scalars agrees with direct integration.
     assert!((v[8] - corner).abs() < 1e-9, "{} vs {corner}", v[8]);
@@ -58,7 +58,9 @@ fn three_by_three_inboard_grid_rises_and_is_additive() {
 fn infeasible_rows_keep_their_place_with_a_reason() {
     let crew = lw2x();
     let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
-    let grid = Grid::new(vec![Axis { rower: 2, param: Param::FootStretcher, values: vec![-0.3, 0.0, 0.02] }], &[1, 2], 100).unwrap();
+    let grid =
+        Grid::new(vec![Axis { seat: seat(2), param: Param::FootStretcher, values: vec![-0.3, 0.0, 0.02] }], &[seat(1), seat(2)], 100)
+            .unwrap();
     let mut out = Vec::new();
     let summary = run_sweep(&rig, &grid, 1, &mut out).unwrap();
     assert_eq!(summary.feasible, 2);
@@ -84,7 +86,7 @@ fn write_sweep(name: &str, body: &str) -> PathBuf {
 
 fn grid_error(name: &str, grid: &str) -> String {
     let path = write_sweep(name, &format!("Sweep(session: \"SESSION\", calibrate: true, grid: [{grid}], mode: ForceConstrained)"));
-    match SweepFile::load(&path).and_then(|f| f.grid(&[1, 2])) {
+    match SweepFile::load(&path).and_then(|f| f.grid(&[seat(1), seat(2)])) {
         Ok(g) => panic!("accepted {g:?}"),
         Err(e) => e.to_string(),
     }
@@ -97,9 +99,8 @@ fn sweep_file_loads_and_runs() {
         "Sweep(\n session: \"SESSION\",\n calibrate: true,\n grid: [\n  Axis(rower: 1, param: Inboard, from: -0.04, to: 0.04, steps: 9),\n  Axis(rower: 1, param: FootStretcher, from: -0.05, to: 0.05, steps: 11),\n  Axis(rower: 2, param: Inboard, values: [-0.04, 0.0, 0.04]),\n ],\n mode: ForceConstrained,\n)\n",
     );
     let file = SweepFile::load(&path).unwrap();
-    file.check_mode().unwrap();
     let crew = file.load_crew_model().unwrap();
-    let grid = file.grid(&[1, 2]).unwrap();
+    let grid = file.grid(&[seat(1), seat(2)]).unwrap();
     assert_eq!(grid.configurations(), 9 * 11 * 3);
     assert!((grid.axes[0].values[8] - 0.04).abs() < 1e-15);
     let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
@@ -140,7 +141,6 @@ fn bad_sweep_files_give_clear_errors() {
             &format!("Sweep(session: \"SESSION\", grid: [Axis(rower: 1, param: Inboard, values: [0.0])], mode: {mode})"),
         );
         let file = SweepFile::load(&path).unwrap();
-        file.check_mode().unwrap();
         assert_eq!(file.spec.mode.name(), mode);
     }
 }
@@ -170,6 +170,6 @@ fn for_sweep_takes_mode_and_options_from_the_file() {
         assert_eq!(a, b);
         let c = RiggingChange { inboard_m: 0.04, ..RiggingChange::NONE };
         let v: f64 = parse_csv(&String::from_utf8(a).unwrap()).1[8][3].parse().unwrap();
-        assert!((v - by_hand.evaluate(&[c, c]).unwrap().mean_speed_mps).abs() < 1e-9, "{mode:?}");
+        assert!((v - by_hand.evaluate(&by_seat(&[c, c])).unwrap().mean_speed_mps).abs() < 1e-9, "{mode:?}");
     }
 }

@@ -13,7 +13,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::{Recording, SignalError, Stroke, StrokeSet};
+use crate::{Channel, Recording, SignalError, Stroke, StrokeSet};
 
 /// Point-wise mean and standard deviation of one channel over the kept strokes.
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
@@ -31,16 +31,25 @@ pub struct ChannelAverage {
 /// assumed", MODEL.md §2.5), then the strokes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChannelSpec {
-    /// Name of the averaged channel.
-    pub name: String,
+    /// The averaged channel.
+    pub channel: Channel,
     /// Recording channels averaged into it.
-    pub sources: Vec<String>,
+    pub sources: Vec<Channel>,
 }
 
 impl ChannelSpec {
     /// A channel averaged from itself.
-    pub fn single(name: &str) -> ChannelSpec {
-        ChannelSpec { name: name.to_owned(), sources: vec![name.to_owned()] }
+    pub fn single(channel: Channel) -> ChannelSpec {
+        ChannelSpec { channel, sources: vec![channel] }
+    }
+
+    /// A rower's gate channel averaged over her oars: `channel` with its
+    /// side removed, from `channel` on each of `sides` (MODEL.md §2.5).
+    pub fn over_sides(channel: Channel, sides: &[crate::Side]) -> ChannelSpec {
+        let averaged = channel.without_side();
+        let sources =
+            sides.iter().map(|side| averaged.seat().map_or(averaged, |seat| Channel::gate(averaged.kind(), seat, Some(*side)))).collect();
+        ChannelSpec { channel: averaged, sources }
     }
 }
 
@@ -53,8 +62,8 @@ pub struct AveragedStroke {
     pub period_s: f64,
     /// Number of strokes averaged.
     pub strokes: usize,
-    /// The averaged channels by name.
-    pub channels: BTreeMap<String, ChannelAverage>,
+    /// The averaged channels.
+    pub channels: BTreeMap<Channel, ChannelAverage>,
 }
 
 impl AveragedStroke {
@@ -62,13 +71,16 @@ impl AveragedStroke {
     pub fn dt_s(&self) -> f64 {
         self.period_s / self.samples as f64
     }
-    /// The mean of channel `name`.
-    pub fn mean(&self, name: &str) -> Result<&[f64], SignalError> {
-        self.channels.get(name).map(|c| c.mean.as_slice()).ok_or_else(|| SignalError::UnknownChannel(name.to_owned()))
+    /// The mean of `channel`.
+    ///
+    /// # Errors
+    /// [`SignalError::UnknownChannel`] when it was not averaged.
+    pub fn mean(&self, channel: &Channel) -> Result<&[f64], SignalError> {
+        self.channels.get(channel).map(|c| c.mean.as_slice()).ok_or(SignalError::UnknownChannel(*channel))
     }
-    /// Whether channel `name` was averaged.
-    pub fn has(&self, name: &str) -> bool {
-        self.channels.contains_key(name)
+    /// Whether `channel` was averaged.
+    pub fn has(&self, channel: &Channel) -> bool {
+        self.channels.contains_key(channel)
     }
 }
 
@@ -143,17 +155,17 @@ pub fn average_strokes(
     };
 
     // Resolve every source once; all channels have the recording's length.
-    let mut channels: Vec<(&str, Vec<&[f64]>)> = Vec::with_capacity(specs.len());
+    let mut channels: Vec<(Channel, Vec<&[f64]>)> = Vec::with_capacity(specs.len());
     for spec in specs {
         if spec.sources.is_empty() {
             return Err(SignalError::InvalidSetting {
-                name: format!("sources of channel `{}`", spec.name),
+                name: format!("sources of channel `{}`", spec.channel),
                 value: "none".to_owned(),
                 limit: "an averaged channel needs at least one source".to_owned(),
             });
         }
         let sources = spec.sources.iter().map(|s| recording.channel(s)).collect::<Result<Vec<_>, _>>()?;
-        channels.push((spec.name.as_str(), sources));
+        channels.push((spec.channel, sources));
     }
     let len = channels.iter().flat_map(|(_, s)| s.iter().map(|c| c.len())).min().unwrap_or(recording.len());
 
@@ -189,7 +201,7 @@ pub fn average_strokes(
         .zip(stats)
         .map(|((name, _), stat)| {
             let (mean, std) = stat.finish();
-            ((*name).to_owned(), ChannelAverage { mean, std })
+            (*name, ChannelAverage { mean, std })
         })
         .collect();
     Ok(AveragedStroke { samples: m, period_s, strokes: averaged, channels })
@@ -348,11 +360,25 @@ mod tests {
         StrokeSet { catches, kept, dropped: Vec::new(), sample_rate_hz: fs }
     }
 
+    /// Test channels by letter: any distinct canonical channels do.
+    fn ch(letter: &str) -> Channel {
+        let name = match letter {
+            "a" => "boat_accel",
+            "b" => "boat_speed",
+            "f" => "r1_foot_fx",
+            "p" => "r1_port_gate_fx",
+            "s" => "r1_stbd_gate_fx",
+            "gate" => "r1_gate_fx",
+            _ => "boat_distance",
+        };
+        name.parse().expect("a canonical name")
+    }
+
     fn recording(channels: &[(&str, Vec<f64>)]) -> Result<Recording, SignalError> {
         let n = channels.first().map_or(0, |(_, v)| v.len());
         let mut rec = Recording::new("test", 50.0, (0..n).map(|k| k as f64 / 50.0).collect());
         for (name, values) in channels {
-            rec.insert(*name, values.clone())?;
+            rec.insert(ch(name), values.clone())?;
         }
         Ok(rec)
     }
@@ -380,12 +406,12 @@ mod tests {
         let x = vec![1.0, 2.0, 3.0, 4.0, 3.0, 6.0, 7.0, 10.0, 0.0];
         let rec = recording(&[("a", x)])?;
         let strokes = set(vec![stroke(0, 4), stroke(4, 8)], 50.0);
-        let avg = average_strokes(&rec, &strokes, &[ChannelSpec::single("a")], None)?;
+        let avg = average_strokes(&rec, &strokes, &[ChannelSpec::single(ch("a"))], None)?;
         assert_eq!(avg.samples, 4);
         assert_eq!(avg.strokes, 2);
         assert!((avg.period_s - 0.08).abs() < 1e-15);
-        assert!(close(avg.mean("a")?, &[2.0, 4.0, 5.0, 7.0], 1e-15));
-        assert!(close(&avg.channels["a"].std, &[1.0, 2.0, 2.0, 3.0], 1e-15));
+        assert!(close(avg.mean(&ch("a"))?, &[2.0, 4.0, 5.0, 7.0], 1e-15));
+        assert!(close(&avg.channels[&ch("a")].std, &[1.0, 2.0, 2.0, 3.0], 1e-15));
         Ok(())
     }
 
@@ -399,12 +425,12 @@ mod tests {
         x.push(0.0);
         let rec = recording(&[("f", x)])?;
         let strokes = set((0..5).map(|i| stroke(60 * i, 60 * (i + 1))).collect(), 50.0);
-        let avg = average_strokes(&rec, &strokes, &[ChannelSpec::single("f")], Some(37))?;
+        let avg = average_strokes(&rec, &strokes, &[ChannelSpec::single(ch("f"))], Some(37))?;
         assert_eq!(avg.samples, 37);
-        assert!(avg.channels["f"].std.iter().all(|&s| s == 0.0));
+        assert!(avg.channels[&ch("f")].std.iter().all(|&s| s == 0.0));
         // The mean is any one stroke's own resampling.
-        let direct = resample_stroke(rec.channel("f")?, &strokes.kept[3], 37);
-        assert!(close(avg.mean("f")?, &direct, 1e-12));
+        let direct = resample_stroke(rec.channel(&ch("f"))?, &strokes.kept[3], 37);
+        assert!(close(avg.mean(&ch("f"))?, &direct, 1e-12));
         Ok(())
     }
 
@@ -414,8 +440,8 @@ mod tests {
         let stbd: Vec<f64> = (0..31).map(|k| 100.0 - 3.0 * k as f64).collect();
         let rec = recording(&[("p", port.clone()), ("s", stbd.clone())])?;
         let strokes = set(vec![stroke(0, 10), stroke(10, 21), stroke(21, 31)], 50.0);
-        let spec = ChannelSpec { name: "gate".to_owned(), sources: vec!["p".to_owned(), "s".to_owned()] };
-        let avg = average_strokes(&rec, &strokes, &[spec, ChannelSpec::single("p")], Some(10))?;
+        let spec = ChannelSpec::over_sides(ch("p"), &[crate::Side::Port, crate::Side::Starboard]);
+        let avg = average_strokes(&rec, &strokes, &[spec, ChannelSpec::single(ch("p"))], Some(10))?;
         // Mean over strokes of resample((p + s)/2).
         let both: Vec<f64> = port.iter().zip(&stbd).map(|(a, b)| (a + b) / 2.0).collect();
         let mut expected = vec![0.0; 10];
@@ -424,11 +450,11 @@ mod tests {
                 *e += v / 3.0;
             }
         }
-        assert!(close(avg.mean("gate")?, &expected, 1e-12));
-        assert!(avg.has("p") && !avg.has("s"));
+        assert!(close(avg.mean(&ch("gate"))?, &expected, 1e-12));
+        assert!(avg.has(&ch("p")) && !avg.has(&ch("s")));
         // The median length (10, 10, 11 → 10) is the default M; the last
         // stroke ends at the recording's end.
-        let avg = average_strokes(&rec, &strokes, &[ChannelSpec::single("s")], None)?;
+        let avg = average_strokes(&rec, &strokes, &[ChannelSpec::single(ch("s"))], None)?;
         assert_eq!(avg.samples, 10);
         assert!((avg.period_s - 31.0 / 3.0 / 50.0).abs() < 1e-15);
         Ok(())
@@ -438,12 +464,14 @@ mod tests {
     fn errors() -> Result<(), SignalError> {
         let rec = recording(&[("a", vec![0.0; 30])])?;
         let empty = set(Vec::new(), 50.0);
-        let spec = [ChannelSpec::single("a")];
+        let spec = [ChannelSpec::single(ch("a"))];
         assert!(matches!(average_strokes(&rec, &empty, &spec, None), Err(SignalError::TooFewStrokes { found: 0, .. })));
         let ok = set(vec![stroke(0, 10), stroke(10, 20)], 50.0);
-        assert!(matches!(average_strokes(&rec, &ok, &[ChannelSpec::single("b")], None), Err(SignalError::UnknownChannel(c)) if c == "b"));
+        assert!(
+            matches!(average_strokes(&rec, &ok, &[ChannelSpec::single(ch("b"))], None), Err(SignalError::UnknownChannel(c)) if c == ch("b"))
+        );
         assert!(matches!(average_strokes(&rec, &ok, &spec, Some(0)), Err(SignalError::InvalidSetting { .. })));
-        let no_sources = [ChannelSpec { name: "x".to_owned(), sources: Vec::new() }];
+        let no_sources = [ChannelSpec { channel: ch("x"), sources: Vec::new() }];
         assert!(matches!(average_strokes(&rec, &ok, &no_sources, None), Err(SignalError::InvalidSetting { .. })));
         let long = set(vec![stroke(0, 10), stroke(10, 31)], 50.0);
         assert!(matches!(average_strokes(&rec, &long, &spec, None), Err(SignalError::TooShort { .. })));

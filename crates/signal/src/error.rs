@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use crate::Channel;
+
 /// Everything that can go wrong while reading or processing a recording.
 ///
 /// Every variant names the culprit: the file, the line and column, the
@@ -33,8 +35,8 @@ pub enum SignalError {
         path: PathBuf,
         /// The column header that was looked for.
         column: String,
-        /// The canonical channel name.
-        channel: String,
+        /// The channel.
+        channel: Channel,
         /// Extra context, e.g. the headers that were found.
         hint: String,
     },
@@ -88,7 +90,10 @@ pub enum SignalError {
     },
     /// A channel was asked for that the recording does not hold.
     #[error("no channel `{0}` in the recording")]
-    UnknownChannel(String),
+    UnknownChannel(Channel),
+    /// A name that is not a canonical channel name (FORMAT.md, "CSV").
+    #[error("`{0}` is not a channel name: canonical names are `time`, `boat_accel`, `boat_speed`, `r1_port_gate_fx`, `r2_stbd_angle`, `r1_foot_fx`, `r1_seat_pos`, … (seats 1..N from the bow)")]
+    UnknownChannelName(String),
     /// A setting is out of its valid range.
     #[error("invalid setting `{name}` = {value}: {limit}")]
     InvalidSetting {

@@ -1,6 +1,7 @@
 //! # rowdyn-signal
 //!
-//! Turns a raw in-boat recording into averaged strokes: units, the canonical
+//! Turns a raw in-boat recording into averaged strokes: seats, sides and
+//! typed channel names ([`Channel`]), units, the canonical
 //! CSV reader, zero-phase Butterworth filtering that matches scipy, catch
 //! detection, stroke segmentation with a duration filter, resampling and
 //! averaging, periodic derivatives, force–angle curves, velocity from
@@ -13,7 +14,8 @@
 //!
 //! ```
 //! use rowdyn_signal::{
-//!     average_strokes, segment_strokes, ChannelSpec, FilterSettings, Recording, StrokeSettings,
+//!     average_strokes, segment_strokes, Channel, ChannelKind, ChannelSpec, FilterSettings, Recording, Seat, Side,
+//!     StrokeSettings,
 //! };
 //!
 //! // 40 s at 50 Hz of a rower at 30 str/min: angle and a drive-only force.
@@ -23,23 +25,28 @@
 //! let angle: Vec<f64> = time.iter().map(|&t| -0.9 * phase(t).cos() - 0.1).collect();
 //! let force: Vec<f64> = time.iter().map(|&t| 400.0 * phase(t).sin().max(0.0)).collect();
 //!
+//! // Bow's port gate: `r1_port_angle` and `r1_port_gate_fx`.
+//! let angle_channel = Channel::gate(ChannelKind::GateAngle, Seat::BOW, Some(Side::Port));
+//! let force_channel = Channel::gate(ChannelKind::GateForceX, Seat::BOW, Some(Side::Port));
+//! assert_eq!(force_channel.to_string(), "r1_port_gate_fx");
+//!
 //! let mut recording = Recording::new("example.csv", fs, time);
 //! // Zero-phase 4th-order 5 Hz low-pass, exactly scipy's `filtfilt`.
 //! let filter = FilterSettings::default().lowpass(fs)?;
-//! recording.insert("r1_port_angle", filter.filtfilt(&angle)?)?;
-//! recording.insert("r1_port_gate_fx", filter.filtfilt(&force)?)?;
+//! recording.insert(angle_channel, filter.filtfilt(&angle)?)?;
+//! recording.insert(force_channel, filter.filtfilt(&force)?)?;
 //!
 //! // Catches on the angle, strokes checked against the median duration.
-//! let strokes = segment_strokes(recording.channel("r1_port_angle")?, fs, &StrokeSettings::default());
+//! let strokes = segment_strokes(recording.channel(&angle_channel)?, fs, &StrokeSettings::default());
 //! // Catches at 2, 4, … 38 s (the first sample is no local minimum): 18 strokes.
 //! assert_eq!(strokes.detected(), 18);
 //! assert!(strokes.dropped.is_empty());
 //!
 //! // Every kept stroke resampled onto 100 points and averaged.
-//! let specs = [ChannelSpec::single("r1_port_angle"), ChannelSpec::single("r1_port_gate_fx")];
+//! let specs = [ChannelSpec::single(angle_channel), ChannelSpec::single(force_channel)];
 //! let stroke = average_strokes(&recording, &strokes, &specs, Some(100))?;
 //! assert!((stroke.period_s - 2.0).abs() < 1e-3);
-//! let peak = stroke.mean("r1_port_gate_fx")?.iter().cloned().fold(f64::MIN, f64::max);
+//! let peak = stroke.mean(&force_channel)?.iter().cloned().fold(f64::MIN, f64::max);
 //! assert!((peak - 400.0).abs() < 20.0);
 //! # Ok::<(), rowdyn_signal::SignalError>(())
 //! ```
@@ -48,6 +55,7 @@
 
 mod average;
 mod catches;
+mod channel;
 mod derivative;
 mod error;
 mod filter;
@@ -64,16 +72,17 @@ mod velocity;
 
 pub use average::{average_strokes, resample_stroke, AveragedStroke, ChannelAverage, ChannelSpec};
 pub use catches::{detect_catches, find_finish};
+pub use channel::{Channel, ChannelKind, Quantity, Seat, Side};
 pub use derivative::{periodic_derivative, periodic_second_derivative, spectral_derivative};
 pub use error::SignalError;
 pub use filter::{Butterworth, FilterKind, FilterSettings};
 pub use gaps::MAX_GAP_SAMPLES;
 pub use integrate::{cumulative_trapezoid, periodic_cumulative_trapezoid};
-pub use powerline::{parse_powerline, read_powerline, GateSide, PowerLineOptions};
+pub use powerline::{parse_powerline, read_powerline, PowerLineOptions};
 pub use read::{parse_csv, read_csv, ChannelRequest, GapPolicy, ReadOptions};
 pub use recording::Recording;
 pub use signature::{force_angle_curve, ForceAngleCurve, PhaseCurve};
 pub use steady::{steady_segments, SteadySegment, SteadySettings};
 pub use strokes::{filter_durations, parabolic_vertex_offset, segment_strokes, DroppedStroke, Stroke, StrokeSet, StrokeSettings};
-pub use units::{AngleUnit, ChannelKind, ForceUnit, LengthUnit, Units, NEWTONS_PER_KGF};
+pub use units::{AngleUnit, ForceUnit, LengthUnit, Units, NEWTONS_PER_KGF};
 pub use velocity::velocity_from_acceleration;

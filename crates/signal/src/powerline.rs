@@ -25,26 +25,7 @@ use std::path::Path;
 
 use crate::gaps::{fill_nan_runs, GapProblem};
 use crate::read::{count_newlines, median_rate, parse_cell, parse_f64, plain_decimal_at, CellProblem};
-use crate::{ChannelKind, ChannelRequest, GapPolicy, Recording, SignalError, Units, MAX_GAP_SAMPLES};
-
-/// The side of a sweep rower's single gate, for unprefixed gate channels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum GateSide {
-    /// Port: channels `r{seat}_port_…`.
-    Port,
-    /// Starboard: channels `r{seat}_stbd_…`.
-    Stbd,
-}
-
-impl GateSide {
-    /// `port` or `stbd`.
-    pub fn tag(self) -> &'static str {
-        match self {
-            GateSide::Port => "port",
-            GateSide::Stbd => "stbd",
-        }
-    }
-}
+use crate::{Channel, ChannelKind, ChannelRequest, GapPolicy, Recording, Seat, Side, SignalError, Units, MAX_GAP_SAMPLES};
 
 /// How to read a PowerLine trace export.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -52,7 +33,7 @@ pub struct PowerLineOptions {
     /// Units of the force, angle and length columns (time is always ms;
     /// acceleration m/s², speed m/s, distance m).
     pub units: Units,
-    /// The channels the analysis uses (canonical names). Missing required
+    /// The channels the analysis uses. Missing required
     /// ones are errors; empty cells in any of them are errors unless
     /// `gaps: Interpolate`. All other columns are read too but their empty
     /// cells are only counted.
@@ -60,7 +41,7 @@ pub struct PowerLineOptions {
     /// Seat (after the single-rower remap) → side, for sweep rowers whose gate
     /// channels carry no `P `/`S ` prefix. An unprefixed gate channel of a
     /// seat not listed here is kept as `r{seat}_gate_fx` etc.
-    pub sweep_sides: BTreeMap<usize, GateSide>,
+    pub sweep_sides: BTreeMap<Seat, Side>,
     /// The crew is a single rower: when the file holds exactly one seat
     /// number (possibly a sensor number), it is mapped to seat 1.
     pub single_rower: bool,
@@ -182,12 +163,16 @@ pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -
         }
         v.truncate(end);
         v.drain(..start);
-        let name = &columns[k].channel;
-        let filled = in_window(&gaps);
-        if filled > 0 {
-            recording.gaps_filled.insert(name.clone(), filled);
+        match columns[k].target {
+            Some(channel) => {
+                let filled = in_window(&gaps);
+                if filled > 0 {
+                    recording.gaps_filled.insert(channel, filled);
+                }
+                recording.insert(channel, v)?;
+            }
+            None => recording.insert_extra(columns[k].channel.clone(), v)?,
         }
-        recording.insert(name.clone(), v)?;
     }
     Ok(recording)
 }
@@ -294,8 +279,11 @@ fn check_options(options: &PowerLineOptions) -> Result<(), SignalError> {
 
 /// One column of the export.
 struct Column {
-    /// Canonical channel name (`time` for the time column).
+    /// Canonical channel name (`time` for the time column), or the snake-case
+    /// name of a channel rowdyn has no name for.
     channel: String,
+    /// The channel, `None` for the time column and unnamed channels (kept as extras).
+    target: Option<Channel>,
     /// Header and seat as written, for messages: `GateForceX (seat 2)`.
     label: String,
     factor: f64,
@@ -328,7 +316,7 @@ impl Layout {
         let time_column = names.iter().position(|n| n.eq_ignore_ascii_case("time")).ok_or_else(|| SignalError::MissingColumn {
             path: source.to_owned(),
             column: "Time".to_owned(),
-            channel: "time".to_owned(),
+            channel: Channel::TIME,
             hint: format!(
                 "; the first header row has {} channels, starting with `{}`",
                 names.len(),
@@ -384,20 +372,27 @@ impl Layout {
         let seats: BTreeSet<usize> = owners.iter().filter_map(|o| if let Owner::Seat(s) = o { Some(*s) } else { None }).collect();
         let remap = if options.single_rower && seats.len() == 1 { seats.first().copied() } else { None };
 
-        let used: BTreeSet<&str> = options.channels.iter().map(|c| c.name.as_str()).collect();
+        let used: BTreeSet<Channel> = options.channels.iter().map(|c| c.channel).collect();
         let mut columns: Vec<Column> = Vec::with_capacity(names.len());
         let mut seen: BTreeMap<String, usize> = BTreeMap::new();
         for (k, (name, &owner)) in names.iter().zip(&owners).enumerate() {
-            let (channel, label) = if k == time_column {
-                ("time".to_owned(), name.clone())
+            let ((channel, target), label) = if k == time_column {
+                (("time".to_owned(), None), name.clone())
             } else {
                 match owner {
                     Owner::Seat(raw) => {
-                        let seat = if remap == Some(raw) { 1 } else { raw };
+                        let number = if remap == Some(raw) { 1 } else { raw };
+                        let seat = Seat::new(number).ok_or_else(|| {
+                            malformed(
+                                2,
+                                k + 1,
+                                format!("seat `{raw}` of channel `{name}` is not a seat number: seats count 1, 2, … from the bow"),
+                            )
+                        })?;
                         (seat_channel(seat, name, options), format!("{name} (seat {raw})"))
                     }
                     Owner::Boat => (boat_channel(name), format!("{name} (Boat)")),
-                    Owner::None => (snake(name), name.clone()),
+                    Owner::None => ((snake(name), None), name.clone()),
                 }
             };
             if let Some(&first) = seen.get(&channel) {
@@ -414,17 +409,18 @@ impl Layout {
             }
             seen.insert(channel.clone(), k);
             let is_time = k == time_column;
-            let factor = if is_time { 1.0 } else { options.units.factor(ChannelKind::of(&channel)) };
-            columns.push(Column { used: is_time || used.contains(channel.as_str()), is_time, channel, label, factor });
+            // Channels rowdyn has no name for are kept unconverted.
+            let factor = target.map_or(1.0, |c| options.units.factor(c.quantity()));
+            columns.push(Column { used: is_time || target.is_some_and(|c| used.contains(&c)), is_time, channel, target, label, factor });
         }
         for request in options.channels.iter().filter(|r| r.required) {
-            if !seen.contains_key(&request.name) {
+            if !seen.contains_key(&request.channel.to_string()) {
                 let mut found: Vec<&str> = seen.keys().map(String::as_str).filter(|c| *c != "time").collect();
                 found.truncate(12);
                 return Err(SignalError::MissingColumn {
                     path: source.to_owned(),
-                    column: request.name.clone(),
-                    channel: request.name.clone(),
+                    column: request.channel.to_string(),
+                    channel: request.channel,
                     hint: format!(
                         "; the PowerLine export's columns map to {}{} (seats {:?}{})",
                         found.iter().map(|c| format!("`{c}`")).collect::<Vec<_>>().join(", "),
@@ -439,50 +435,46 @@ impl Layout {
     }
 }
 
-/// The canonical name of a seat's channel.
-fn seat_channel(seat: usize, name: &str, options: &PowerLineOptions) -> String {
+/// The channel of a seat's column (name, and the channel when rowdyn has one).
+fn seat_channel(seat: Seat, name: &str, options: &PowerLineOptions) -> (String, Option<Channel>) {
     let (side, base) = if let Some(base) = name.strip_prefix("P ") {
-        (Some("port"), base.trim())
+        (Some(Side::Port), base.trim())
     } else if let Some(base) = name.strip_prefix("S ") {
-        (Some("stbd"), base.trim())
+        (Some(Side::Starboard), base.trim())
     } else {
-        (options.sweep_sides.get(&seat).map(|s| s.tag()), name)
+        (options.sweep_sides.get(&seat).copied(), name)
     };
     let gate = match base {
-        "GateAngle" => Some("angle"),
-        "GateForceX" => Some("gate_fx"),
-        "GateForceY" => Some("gate_fy"),
-        "GateAngleVel" => Some("angle_vel"),
+        "GateAngle" => Some(ChannelKind::GateAngle),
+        "GateForceX" => Some(ChannelKind::GateForceX),
+        "GateForceY" => Some(ChannelKind::GateForceY),
+        "GateAngleVel" => Some(ChannelKind::GateAngleVelocity),
         _ => None,
     };
-    if let Some(gate) = gate {
-        return match side {
-            Some(side) => format!("r{seat}_{side}_{gate}"),
-            None => format!("r{seat}_{gate}"),
-        };
-    }
-    let own = match name {
-        "StretcherForceX" => "foot_fx".to_owned(),
-        "Stretcher Z" => "foot_fz".to_owned(),
-        "Seat Posn" => "seat_pos".to_owned(),
-        "Seat Posn Vel" => "seat_vel".to_owned(),
-        other => snake(other),
+    let channel = match (gate, name) {
+        (Some(kind), _) => Channel::gate(kind, seat, side),
+        (None, "StretcherForceX") => Channel::rower(ChannelKind::FootForceX, seat),
+        (None, "Stretcher Z") => Channel::rower(ChannelKind::FootForceZ, seat),
+        (None, "Seat Posn") => Channel::rower(ChannelKind::SeatPosition, seat),
+        (None, "Seat Posn Vel") => Channel::rower(ChannelKind::SeatVelocity, seat),
+        (None, other) => return (format!("r{seat}_{}", snake(other)), None),
     };
-    format!("r{seat}_{own}")
+    (channel.to_string(), Some(channel))
 }
 
-/// The canonical name of a boat channel.
-fn boat_channel(name: &str) -> String {
-    match name {
-        "Accel" => "boat_accel".to_owned(),
-        "Speed" => "boat_speed".to_owned(),
-        "Distance" => "boat_distance".to_owned(),
-        "Roll Angle" => "boat_roll".to_owned(),
-        "Pitch Angle" => "boat_pitch".to_owned(),
-        "Yaw Angle" => "boat_yaw".to_owned(),
-        "Normalized Time" => "normalized_time".to_owned(),
-        other => format!("boat_{}", snake(other)),
-    }
+/// The channel of a boat column (name, and the channel when rowdyn has one).
+fn boat_channel(name: &str) -> (String, Option<Channel>) {
+    let channel = match name {
+        "Accel" => Channel::BOAT_ACCEL,
+        "Speed" => Channel::BOAT_SPEED,
+        "Distance" => Channel::BOAT_DISTANCE,
+        "Roll Angle" => Channel::BOAT_ROLL,
+        "Pitch Angle" => Channel::BOAT_PITCH,
+        "Yaw Angle" => Channel::BOAT_YAW,
+        "Normalized Time" => return ("normalized_time".to_owned(), None),
+        other => return (format!("boat_{}", snake(other)), None),
+    };
+    (channel.to_string(), Some(channel))
 }
 
 /// `Stretcher RL` → `stretcher_rl`.
@@ -611,15 +603,17 @@ mod tests {
 
     #[test]
     fn names_map_to_canonical_channels() {
+        let seat = |n| Seat::new(n).expect("a seat");
         let mut options = PowerLineOptions::default();
-        options.sweep_sides.insert(2, GateSide::Port);
-        assert_eq!(seat_channel(1, "P GateAngle", &options), "r1_port_angle");
-        assert_eq!(seat_channel(1, "S GateForceY", &options), "r1_stbd_gate_fy");
-        assert_eq!(seat_channel(2, "GateAngleVel", &options), "r2_port_angle_vel");
-        assert_eq!(seat_channel(3, "GateForceX", &options), "r3_gate_fx");
-        assert_eq!(seat_channel(2, "Stretcher Z", &options), "r2_foot_fz");
-        assert_eq!(seat_channel(2, "Stretcher RL", &options), "r2_stretcher_rl");
-        assert_eq!(boat_channel("Roll Angle"), "boat_roll");
-        assert_eq!(boat_channel("Normalized Time"), "normalized_time");
+        options.sweep_sides.insert(seat(2), Side::Port);
+        let name = |seat, n: &str| seat_channel(seat, n, &options).0;
+        assert_eq!(name(seat(1), "P GateAngle"), "r1_port_angle");
+        assert_eq!(name(seat(1), "S GateForceY"), "r1_stbd_gate_fy");
+        assert_eq!(name(seat(2), "GateAngleVel"), "r2_port_angle_vel");
+        assert_eq!(name(seat(3), "GateForceX"), "r3_gate_fx");
+        assert_eq!(name(seat(2), "Stretcher Z"), "r2_foot_fz");
+        assert_eq!(seat_channel(seat(2), "Stretcher RL", &options), ("r2_stretcher_rl".to_owned(), None));
+        assert_eq!(boat_channel("Roll Angle"), ("boat_roll".to_owned(), Some(Channel::BOAT_ROLL)));
+        assert_eq!(boat_channel("Normalized Time"), ("normalized_time".to_owned(), None));
     }
 }

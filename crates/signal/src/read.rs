@@ -21,10 +21,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::gaps::{fill_nan_runs, GapProblem};
-use crate::{ChannelKind, Recording, SignalError, Units, MAX_GAP_SAMPLES};
-
-/// The canonical name of the time column.
-const TIME: &str = "time";
+use crate::{Channel, Recording, SignalError, Units, MAX_GAP_SAMPLES};
 
 /// What to do with empty cells in channels the analysis uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -36,24 +33,24 @@ pub enum GapPolicy {
     Interpolate,
 }
 
-/// A channel to read: its canonical name and whether it must be present.
+/// A channel to read and whether it must be present.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ChannelRequest {
-    /// Canonical channel name, e.g. `r1_port_gate_fx`.
-    pub name: String,
+    /// The channel, e.g. `r1_port_gate_fx`.
+    pub channel: Channel,
     /// Missing required channels are errors; missing optional ones are skipped.
     pub required: bool,
 }
 
 impl ChannelRequest {
     /// A channel that must be in the file.
-    pub fn required(name: impl Into<String>) -> ChannelRequest {
-        ChannelRequest { name: name.into(), required: true }
+    pub fn required(channel: Channel) -> ChannelRequest {
+        ChannelRequest { channel, required: true }
     }
 
     /// A channel that is read when the file has it and skipped otherwise.
-    pub fn optional(name: impl Into<String>) -> ChannelRequest {
-        ChannelRequest { name: name.into(), required: false }
+    pub fn optional(channel: Channel) -> ChannelRequest {
+        ChannelRequest { channel, required: false }
     }
 }
 
@@ -62,8 +59,8 @@ impl ChannelRequest {
 pub struct ReadOptions {
     /// Units of the file's columns.
     pub units: Units,
-    /// Canonical channel name → the file's own header, where they differ.
-    pub columns: BTreeMap<String, String>,
+    /// Channel → the file's own header, where it differs from the canonical name.
+    pub columns: BTreeMap<Channel, String>,
     /// Channels to read.
     pub channels: Vec<ChannelRequest>,
     /// Sample rate; required when the file has no time column.
@@ -189,9 +186,9 @@ pub fn parse_csv(source: &Path, data: &[u8], options: &ReadOptions) -> Result<Re
         keep(&mut values);
         let filled = in_window(&gaps);
         if filled > 0 {
-            recording.gaps_filled.insert(target.channel.clone(), filled);
+            recording.gaps_filled.insert(target.channel, filled);
         }
-        recording.insert(target.channel.clone(), values)?;
+        recording.insert(target.channel, values)?;
     }
     Ok(recording)
 }
@@ -220,8 +217,8 @@ pub(crate) fn check_options(options: &ReadOptions) -> Result<(), SignalError> {
 
 /// One column to parse into one channel.
 struct Target {
-    /// Canonical channel name (`time` for the time axis).
-    channel: String,
+    /// The channel ([`Channel::TIME`] for the time axis).
+    channel: Channel,
     /// 0-based column index in the file.
     column: usize,
     /// Factor to SI.
@@ -268,44 +265,40 @@ impl Layout {
             }
             Ok(first)
         };
-        let missing = |column: &str, channel: &str| SignalError::MissingColumn {
+        let missing = |column: &str, channel: Channel| SignalError::MissingColumn {
             path: source.to_owned(),
             column: column.to_owned(),
-            channel: channel.to_owned(),
+            channel,
             hint: header_hint(headers, column),
         };
 
         // A channel asked for twice is read once, required if either asks so.
-        let mut required: BTreeMap<&str, bool> = BTreeMap::new();
+        let mut required: BTreeMap<Channel, bool> = BTreeMap::new();
         for request in &options.channels {
-            *required.entry(request.name.as_str()).or_insert(false) |= request.required;
+            *required.entry(request.channel).or_insert(false) |= request.required;
         }
         let mut targets: Vec<Target> = Vec::with_capacity(options.channels.len() + 1);
         for request in &options.channels {
-            let name = request.name.as_str();
-            if name == TIME || targets.iter().any(|t| t.channel == name) {
+            let channel = request.channel;
+            if channel == Channel::TIME || targets.iter().any(|t| t.channel == channel) {
                 continue;
             }
-            let column_name = options.columns.get(name).map_or(name, String::as_str);
+            let canonical = channel.to_string();
+            let column_name = options.columns.get(&channel).map_or(canonical.as_str(), String::as_str);
             match find(column_name)? {
-                Some(column) => targets.push(Target {
-                    channel: name.to_owned(),
-                    column,
-                    factor: options.units.factor(ChannelKind::of(name)),
-                    fillable: true,
-                }),
-                None if required[name] => return Err(missing(column_name, name)),
+                Some(column) => targets.push(Target { channel, column, factor: options.units.factor(channel.quantity()), fillable: true }),
+                None if required[&channel] => return Err(missing(column_name, channel)),
                 None => {}
             }
         }
         let n_channels = targets.len();
         // An explicitly mapped time column must exist; the canonical one may be absent.
-        let time_column = match options.columns.get(TIME) {
-            Some(mapped) => Some(find(mapped)?.ok_or_else(|| missing(mapped, TIME))?),
-            None => find(TIME)?,
+        let time_column = match options.columns.get(&Channel::TIME) {
+            Some(mapped) => Some(find(mapped)?.ok_or_else(|| missing(mapped, Channel::TIME))?),
+            None => find("time")?,
         };
         if let Some(column) = time_column {
-            targets.push(Target { channel: TIME.to_owned(), column, factor: 1.0, fillable: false });
+            targets.push(Target { channel: Channel::TIME, column, factor: 1.0, fillable: false });
         }
         let mut plan: Vec<Slot> =
             targets.iter().enumerate().map(|(k, t)| Slot { column: t.column, target: k, factor: t.factor, fillable: t.fillable }).collect();
@@ -789,7 +782,7 @@ mod tests {
 
     #[test]
     fn gaps_fill_linearly_in_the_sample_index() {
-        let target = Target { channel: "x".into(), column: 0, factor: 1.0, fillable: true };
+        let target = Target { channel: Channel::BOAT_ACCEL, column: 0, factor: 1.0, fillable: true };
         let headers = vec!["x".to_owned()];
         let mut v = vec![0.0, f64::NAN, f64::NAN, 3.0];
         let filled = fill_gaps(Path::new("f.csv"), &headers, &target, &mut v).expect("interior gap");

@@ -3,13 +3,14 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use crate::SignalError;
+use crate::{Channel, SignalError};
 
 /// One recording (or a window of one), every channel in SI units.
 ///
-/// Channels are stored by their canonical name (FORMAT.md, "CSV"), e.g.
-/// `r1_port_gate_fx` or `boat_accel`, column-major so that filters and
-/// stroke cutting run over contiguous slices.
+/// Channels are stored by [`Channel`] (FORMAT.md, "CSV"), column-major so
+/// that filters and stroke cutting run over contiguous slices. Logger
+/// channels rowdyn has no name for (a PowerLine export's `Stretcher RL`, …)
+/// are kept unconverted as *extra* channels under the reader's name.
 #[derive(Debug, Clone, Default)]
 pub struct Recording {
     /// The file the recording came from (for messages).
@@ -22,10 +23,11 @@ pub struct Recording {
     /// (0 = first data row), so that windows report file-wide indices.
     pub first_row: usize,
     /// Empty cells filled by interpolation (`gaps: Interpolate`), per channel.
-    pub gaps_filled: BTreeMap<String, usize>,
+    pub gaps_filled: BTreeMap<Channel, usize>,
     /// Empty cells in channels the analysis does not use (ignored), counted.
     pub empty_cells_ignored: usize,
-    channels: BTreeMap<String, Vec<f64>>,
+    channels: BTreeMap<Channel, Vec<f64>>,
+    extra: BTreeMap<String, Vec<f64>>,
 }
 
 impl Recording {
@@ -49,48 +51,82 @@ impl Recording {
         1.0 / self.sample_rate_hz
     }
 
-    /// The channel `name`, or an error naming it.
-    pub fn channel(&self, name: &str) -> Result<&[f64], SignalError> {
-        self.channels.get(name).map(Vec::as_slice).ok_or_else(|| SignalError::UnknownChannel(name.to_owned()))
+    /// The channel's values.
+    ///
+    /// # Errors
+    /// [`SignalError::UnknownChannel`] naming the channel when the recording lacks it.
+    pub fn channel(&self, channel: &Channel) -> Result<&[f64], SignalError> {
+        self.get(channel).ok_or(SignalError::UnknownChannel(*channel))
     }
 
-    /// Whether the channel `name` is present.
-    pub fn has(&self, name: &str) -> bool {
-        self.channels.contains_key(name)
+    /// The channel's values, if the recording has it.
+    pub fn get(&self, channel: &Channel) -> Option<&[f64]> {
+        self.channels.get(channel).map(Vec::as_slice)
     }
 
-    /// Adds or replaces a channel. Its length must equal the time axis'.
-    pub fn insert(&mut self, name: impl Into<String>, values: Vec<f64>) -> Result<(), SignalError> {
-        let name = name.into();
-        if values.len() != self.time_s.len() {
-            return Err(SignalError::InvalidSetting {
-                name: format!("channel `{name}`"),
-                value: format!("{} samples", values.len()),
-                limit: format!("must have {} samples like the time axis", self.time_s.len()),
-            });
-        }
-        self.channels.insert(name, values);
+    /// Whether the channel is present.
+    pub fn has(&self, channel: &Channel) -> bool {
+        self.channels.contains_key(channel)
+    }
+
+    /// Adds or replaces a channel.
+    ///
+    /// # Errors
+    /// [`SignalError::InvalidSetting`] when its length differs from the time axis'.
+    pub fn insert(&mut self, channel: Channel, values: Vec<f64>) -> Result<(), SignalError> {
+        self.check_length(&channel.to_string(), values.len())?;
+        self.channels.insert(channel, values);
         Ok(())
     }
 
     /// Removes a channel, returning its values if it was there.
-    pub fn remove(&mut self, name: &str) -> Option<Vec<f64>> {
-        self.channels.remove(name)
+    pub fn remove(&mut self, channel: &Channel) -> Option<Vec<f64>> {
+        self.channels.remove(channel)
     }
 
-    /// Names of all channels, sorted.
-    pub fn channel_names(&self) -> impl Iterator<Item = &str> {
-        self.channels.keys().map(String::as_str)
-    }
-
-    /// Iterates over `(name, values)` pairs.
-    pub fn channels(&self) -> impl Iterator<Item = (&str, &[f64])> {
-        self.channels.iter().map(|(k, v)| (k.as_str(), v.as_slice()))
+    /// Iterates over `(channel, values)` pairs, in the order of their names.
+    pub fn channels(&self) -> impl Iterator<Item = (&Channel, &[f64])> {
+        self.channels.iter().map(|(k, v)| (k, v.as_slice()))
     }
 
     /// Mutable access to a channel's values.
-    pub fn channel_mut(&mut self, name: &str) -> Result<&mut Vec<f64>, SignalError> {
-        self.channels.get_mut(name).ok_or_else(|| SignalError::UnknownChannel(name.to_owned()))
+    ///
+    /// # Errors
+    /// [`SignalError::UnknownChannel`] naming the channel when the recording lacks it.
+    pub fn channel_mut(&mut self, channel: &Channel) -> Result<&mut Vec<f64>, SignalError> {
+        self.channels.get_mut(channel).ok_or(SignalError::UnknownChannel(*channel))
+    }
+
+    /// An extra (unnamed by rowdyn) logger channel, unconverted.
+    pub fn extra(&self, name: &str) -> Option<&[f64]> {
+        self.extra.get(name).map(Vec::as_slice)
+    }
+
+    /// Adds or replaces an extra channel under the reader's `name`.
+    ///
+    /// # Errors
+    /// [`SignalError::InvalidSetting`] when its length differs from the time axis'.
+    pub fn insert_extra(&mut self, name: impl Into<String>, values: Vec<f64>) -> Result<(), SignalError> {
+        let name = name.into();
+        self.check_length(&name, values.len())?;
+        self.extra.insert(name, values);
+        Ok(())
+    }
+
+    /// Iterates over the extra channels, by name.
+    pub fn extras(&self) -> impl Iterator<Item = (&str, &[f64])> {
+        self.extra.iter().map(|(k, v)| (k.as_str(), v.as_slice()))
+    }
+
+    fn check_length(&self, name: &str, len: usize) -> Result<(), SignalError> {
+        if len != self.time_s.len() {
+            return Err(SignalError::InvalidSetting {
+                name: format!("channel `{name}`"),
+                value: format!("{len} samples"),
+                limit: format!("must have {} samples like the time axis", self.time_s.len()),
+            });
+        }
+        Ok(())
     }
 
     /// The part of the recording between sample `start` (inclusive) and `end`
@@ -105,7 +141,8 @@ impl Recording {
             first_row: self.first_row + start,
             gaps_filled: self.gaps_filled.clone(),
             empty_cells_ignored: self.empty_cells_ignored,
-            channels: self.channels.iter().map(|(k, v)| (k.clone(), v[start..end].to_vec())).collect(),
+            channels: self.channels.iter().map(|(k, v)| (*k, v[start..end].to_vec())).collect(),
+            extra: self.extra.iter().map(|(k, v)| (k.clone(), v[start..end].to_vec())).collect(),
         }
     }
 }

@@ -3,7 +3,17 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use rowdyn_signal::{parse_powerline, ChannelRequest, GapPolicy, GateSide, PowerLineOptions, SignalError, Units, NEWTONS_PER_KGF};
+use rowdyn_signal::{parse_powerline, ChannelRequest, GapPolicy, PowerLineOptions, Seat, Side, SignalError, Units, NEWTONS_PER_KGF};
+
+/// A seat by number.
+fn seat(n: usize) -> Seat {
+    Seat::new(n).expect("a seat number")
+}
+
+/// A channel by its canonical name.
+fn ch(name: &str) -> rowdyn_signal::Channel {
+    name.parse().expect("a canonical channel name")
+}
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -15,21 +25,21 @@ fn close(a: f64, b: f64) -> bool {
 fn pair_options() -> PowerLineOptions {
     let mut channels = Vec::new();
     for prefix in ["r1_stbd", "r2_port"] {
-        for ch in ["gate_fx", "gate_fy", "angle"] {
-            channels.push(ChannelRequest::required(format!("{prefix}_{ch}")));
+        for quantity in ["gate_fx", "gate_fy", "angle"] {
+            channels.push(ChannelRequest::required(ch(&format!("{prefix}_{quantity}"))));
         }
     }
     for seat in 1..=2 {
-        for ch in ["foot_fx", "foot_fz", "seat_pos", "seat_vel"] {
-            channels.push(ChannelRequest::optional(format!("r{seat}_{ch}")));
+        for quantity in ["foot_fx", "foot_fz", "seat_pos", "seat_vel"] {
+            channels.push(ChannelRequest::optional(ch(&format!("r{seat}_{quantity}"))));
         }
     }
-    channels.push(ChannelRequest::required("boat_accel"));
-    channels.push(ChannelRequest::optional("boat_speed"));
+    channels.push(ChannelRequest::required(ch("boat_accel")));
+    channels.push(ChannelRequest::optional(ch("boat_speed")));
     PowerLineOptions {
         units: Units::default(),
         channels,
-        sweep_sides: BTreeMap::from([(1, GateSide::Stbd), (2, GateSide::Port)]),
+        sweep_sides: BTreeMap::from([(seat(1), Side::Starboard), (seat(2), Side::Port)]),
         ..PowerLineOptions::default()
     }
 }
@@ -108,17 +118,18 @@ fn the_shared_pair_export_reads() {
     let r = rowdyn_signal::read_powerline(path, &pair_options()).expect("the shared pair export reads");
     assert!(close(r.sample_rate_hz, 50.0), "{}", r.sample_rate_hz);
     assert!(close(r.time_s[0], 28.1));
-    assert!(close(r.channel("r1_stbd_angle").expect("present")[0], -55.0 * DEG));
-    assert!(close(r.channel("r2_port_angle").expect("present")[0], -54.0 * DEG));
-    assert!(close(r.channel("r1_stbd_gate_fx").expect("present")[0], 5.0 * NEWTONS_PER_KGF));
-    assert!(close(r.channel("r1_foot_fx").expect("present")[0], 15.0 * NEWTONS_PER_KGF));
-    assert!(close(r.channel("r2_port_angle_vel").expect("present")[0], 350.0 * DEG));
-    assert!(close(r.channel("boat_accel").expect("present")[0], -2.0));
-    assert!(close(r.channel("boat_speed").expect("present")[0], 4.1));
-    for unused in ["boat_distance", "boat_roll", "boat_pitch", "boat_yaw", "normalized_time"] {
-        assert!(r.has(unused), "{unused} is kept");
+    assert!(close(r.channel(&ch("r1_stbd_angle")).expect("present")[0], -55.0 * DEG));
+    assert!(close(r.channel(&ch("r2_port_angle")).expect("present")[0], -54.0 * DEG));
+    assert!(close(r.channel(&ch("r1_stbd_gate_fx")).expect("present")[0], 5.0 * NEWTONS_PER_KGF));
+    assert!(close(r.channel(&ch("r1_foot_fx")).expect("present")[0], 15.0 * NEWTONS_PER_KGF));
+    assert!(close(r.channel(&ch("r2_port_angle_vel")).expect("present")[0], 350.0 * DEG));
+    assert!(close(r.channel(&ch("boat_accel")).expect("present")[0], -2.0));
+    assert!(close(r.channel(&ch("boat_speed")).expect("present")[0], 4.1));
+    for unused in ["boat_distance", "boat_roll", "boat_pitch", "boat_yaw"] {
+        assert!(r.has(&ch(unused)), "{unused} is kept");
     }
-    assert!(r.channel("boat_distance").expect("present")[0].is_nan(), "an ignored empty cell is NaN");
+    assert!(r.extra("normalized_time").is_some(), "an unnamed channel is kept as an extra");
+    assert!(r.channel(&ch("boat_distance")).expect("present")[0].is_nan(), "an ignored empty cell is NaN");
     assert!(r.empty_cells_ignored >= 1);
 }
 
@@ -130,10 +141,10 @@ fn a_tab_export_with_trailing_tabs_and_an_empty_unused_cell_reads() {
     assert_eq!(r.empty_cells_ignored, 1);
     assert!(close(r.sample_rate_hz, 50.0));
     assert!(close(r.time_s[19], 28.1 + 19.0 * 0.02));
-    assert!(close(r.channel("r2_port_gate_fx").expect("present")[2], 8.0 * NEWTONS_PER_KGF));
-    assert!(close(r.channel("r1_stbd_gate_fy").expect("present")[10], 0.0));
-    assert!(close(r.channel("boat_roll").expect("present")[0], 0.1), "unused channels stay unconverted");
-    assert!(r.channel("boat_distance").expect("present")[3].is_nan());
+    assert!(close(r.channel(&ch("r2_port_gate_fx")).expect("present")[2], 8.0 * NEWTONS_PER_KGF));
+    assert!(close(r.channel(&ch("r1_stbd_gate_fy")).expect("present")[10], 0.0));
+    assert!(close(r.channel(&ch("boat_roll")).expect("present")[0], 0.1), "unused channels stay unconverted");
+    assert!(r.channel(&ch("boat_distance")).expect("present")[3].is_nan());
 }
 
 #[test]
@@ -152,8 +163,8 @@ fn an_empty_cell_in_a_used_channel_is_an_error_or_filled() {
 
     let options = PowerLineOptions { gaps: GapPolicy::Interpolate, ..pair_options() };
     let r = parse(&text, &options).expect("filled");
-    assert_eq!(r.gaps_filled.get("r1_stbd_gate_fx"), Some(&1));
-    assert!(close(r.channel("r1_stbd_gate_fx").expect("present")[5], 10.0 * NEWTONS_PER_KGF));
+    assert_eq!(r.gaps_filled.get(&ch("r1_stbd_gate_fx")), Some(&1));
+    assert!(close(r.channel(&ch("r1_stbd_gate_fx")).expect("present")[5], 10.0 * NEWTONS_PER_KGF));
 
     let mut long = text;
     for row in 6..12 {
@@ -259,13 +270,13 @@ fn double_options() -> PowerLineOptions {
     let mut channels = Vec::new();
     for seat in 1..=2 {
         for side in ["port", "stbd"] {
-            for ch in ["gate_fx", "gate_fy", "angle"] {
-                channels.push(ChannelRequest::required(format!("r{seat}_{side}_{ch}")));
+            for quantity in ["gate_fx", "gate_fy", "angle"] {
+                channels.push(ChannelRequest::required(ch(&format!("r{seat}_{side}_{quantity}"))));
             }
         }
-        channels.push(ChannelRequest::optional(format!("r{seat}_seat_pos")));
+        channels.push(ChannelRequest::optional(ch(&format!("r{seat}_seat_pos"))));
     }
-    channels.push(ChannelRequest::required("boat_accel"));
+    channels.push(ChannelRequest::required(ch("boat_accel")));
     PowerLineOptions { channels, ..PowerLineOptions::default() }
 }
 
@@ -277,13 +288,13 @@ fn a_comma_sculling_export_maps_p_and_s_to_port_and_stbd() {
     for seat in 1..=2 {
         for (side, offset) in [("port", 0.0), ("stbd", 1.0)] {
             let base = 10.0 * seat as f64 + offset;
-            assert!(close(r.channel(&format!("r{seat}_{side}_angle")).expect("present")[0], (base + 0.5) * DEG));
-            assert!(close(r.channel(&format!("r{seat}_{side}_gate_fx")).expect("present")[0], (base + 0.25) * NEWTONS_PER_KGF));
-            assert!(close(r.channel(&format!("r{seat}_{side}_gate_fy")).expect("present")[0], -base * NEWTONS_PER_KGF));
+            assert!(close(r.channel(&ch(&format!("r{seat}_{side}_angle"))).expect("present")[0], (base + 0.5) * DEG));
+            assert!(close(r.channel(&ch(&format!("r{seat}_{side}_gate_fx"))).expect("present")[0], (base + 0.25) * NEWTONS_PER_KGF));
+            assert!(close(r.channel(&ch(&format!("r{seat}_{side}_gate_fy"))).expect("present")[0], -base * NEWTONS_PER_KGF));
         }
-        assert!(close(r.channel(&format!("r{seat}_seat_pos")).expect("present")[0], (400 + seat) as f64 * 1e-3));
+        assert!(close(r.channel(&ch(&format!("r{seat}_seat_pos"))).expect("present")[0], (400 + seat) as f64 * 1e-3));
     }
-    assert!(close(r.channel("boat_accel").expect("present")[3], 1.5));
+    assert!(close(r.channel(&ch("boat_accel")).expect("present")[3], 1.5));
 }
 
 #[test]
@@ -301,12 +312,12 @@ fn a_single_sensor_number_maps_to_seat_1() {
     let single: String = text.lines().map(|l| pick(l) + "\n").collect();
     assert!(single.lines().nth(1).expect("present").contains(",7,"));
     let mut options = double_options();
-    options.channels.retain(|c| c.name.starts_with("r1_") || c.name.starts_with("boat"));
+    options.channels.retain(|c| c.channel.seat().is_none_or(|s| s.number() == 1));
     let err = parse(&single, &options).expect_err("seat 7 is not seat 1 without the single-rower remap");
     message(&err, &["r1_port_gate_fx", "r7_port_gate_fx"]);
     options.single_rower = true;
     let r = parse(&single, &options).expect("remapped");
-    assert!(close(r.channel("r1_stbd_angle").expect("present")[0], 11.5 * DEG));
+    assert!(close(r.channel(&ch("r1_stbd_angle")).expect("present")[0], 11.5 * DEG));
 }
 
 /// A 90-minute eight at 50 Hz: 270 000 rows × 60 columns.
@@ -322,15 +333,15 @@ fn throughput() {
             names.push(ch.to_owned());
             seats.push(seat.to_string());
         }
-        for ch in ["gate_fx", "gate_fy", "angle"] {
-            channels.push(ChannelRequest::required(format!("r{seat}_{side}_{ch}")));
+        for quantity in ["gate_fx", "gate_fy", "angle"] {
+            channels.push(ChannelRequest::required(ch(&format!("r{seat}_{side}_{quantity}"))));
         }
     }
     for ch in ["Speed", "Distance", "Accel"] {
         names.push(ch.to_owned());
         seats.push("Boat".to_owned());
     }
-    channels.push(ChannelRequest::required("boat_accel"));
+    channels.push(ChannelRequest::required(ch("boat_accel")));
     let n_cols = names.len();
     let mut text = names.join("\t") + "\t\n" + &seats.join("\t") + "\t\n";
     let rows = 270_000usize;
@@ -343,7 +354,7 @@ fn throughput() {
         }
         text.push_str("\t\n");
     }
-    let sides = (1..=8).map(|s| (s, if s % 2 == 0 { GateSide::Port } else { GateSide::Stbd })).collect();
+    let sides = (1..=8).map(|s| (seat(s), if s % 2 == 0 { Side::Port } else { Side::Starboard })).collect();
     let options = PowerLineOptions { channels, sweep_sides: sides, ..PowerLineOptions::default() };
     let start = std::time::Instant::now();
     let r = parse(&text, &options).expect("reads");

@@ -6,6 +6,11 @@ use std::path::{Path, PathBuf};
 
 use rowdyn_signal::{read_csv, ChannelRequest, GapPolicy, ReadOptions, Recording, SignalError, Units, NEWTONS_PER_KGF};
 
+/// A channel by its canonical name.
+fn ch(name: &str) -> rowdyn_signal::Channel {
+    name.parse().expect("a canonical channel name")
+}
+
 /// Writes `contents` to a fresh file named `name` in a per-process temp folder.
 fn temp_file(name: &str, contents: &[u8]) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("rowdyn-read-csv-{}", std::process::id()));
@@ -16,7 +21,7 @@ fn temp_file(name: &str, contents: &[u8]) -> PathBuf {
 }
 
 fn required(names: &[&str]) -> Vec<ChannelRequest> {
-    names.iter().map(|n| ChannelRequest::required(*n)).collect()
+    names.iter().map(|n| ChannelRequest::required(ch(n))).collect()
 }
 
 fn options(names: &[&str]) -> ReadOptions {
@@ -28,7 +33,7 @@ fn read(name: &str, contents: &str, options: &ReadOptions) -> Result<Recording, 
 }
 
 fn values(rec: &Recording, channel: &str) -> Vec<f64> {
-    rec.channel(channel).expect("channel present").to_vec()
+    rec.channel(&ch(channel)).expect("channel present").to_vec()
 }
 
 fn assert_close(a: &[f64], b: &[f64]) {
@@ -137,26 +142,26 @@ fn window_without_time_column_uses_row_over_rate() {
 fn mapped_column_names_are_looked_up() {
     let csv = "Time,Accel,GateForceX P1\n0,1,2\n0.02,3,4\n";
     let mut columns = BTreeMap::new();
-    columns.insert("time".to_owned(), "Time".to_owned());
-    columns.insert("boat_accel".to_owned(), "Accel".to_owned());
-    columns.insert("r1_port_gate_fx".to_owned(), "GateForceX P1".to_owned());
+    columns.insert(ch("time"), "Time".to_owned());
+    columns.insert(ch("boat_accel"), "Accel".to_owned());
+    columns.insert(ch("r1_port_gate_fx"), "GateForceX P1".to_owned());
     let opts = ReadOptions { columns, units: Units::SI, ..options(&["boat_accel", "r1_port_gate_fx"]) };
     let rec = read("mapped.csv", csv, &opts).expect("reads");
     assert_close(&values(&rec, "boat_accel"), &[1.0, 3.0]);
     assert_close(&values(&rec, "r1_port_gate_fx"), &[2.0, 4.0]);
     assert_close(&rec.time_s, &[0.0, 0.02]);
-    assert!(!rec.has("Accel"), "channels are stored by canonical name");
+    assert!(rec.extras().next().is_none(), "mapped columns are stored as their channels, nothing else");
 
     // A mapping that matches no header names both the header and the channel.
     let mut columns = BTreeMap::new();
-    columns.insert("boat_accel".to_owned(), "Acceleration".to_owned());
+    columns.insert(ch("boat_accel"), "Acceleration".to_owned());
     let opts = ReadOptions { columns, ..options(&["boat_accel"]) };
     let err = read("mapped_missing.csv", csv, &opts).expect_err("missing");
     message_names(&err, &["mapped_missing.csv", "`Acceleration`", "`boat_accel`", "`Accel`"]);
 
     // An explicitly mapped time column must exist.
     let mut columns = BTreeMap::new();
-    columns.insert("time".to_owned(), "Zeit".to_owned());
+    columns.insert(ch("time"), "Zeit".to_owned());
     let opts = ReadOptions { columns, sample_rate_hz: Some(50.0), ..options(&[]) };
     let err = read("mapped_time.csv", csv, &opts).expect_err("missing time");
     message_names(&err, &["mapped_time.csv", "`Zeit`", "`time`"]);
@@ -180,12 +185,12 @@ fn crlf_bom_whitespace_and_trailing_empty_lines_are_tolerated() {
 fn optional_channels_are_skipped_and_unused_columns_never_parsed() {
     let csv = "time,boat_accel,Unused,notes\n0,1,x,hello\n0.02,2,,\n0.04,3,NaN,inf\n";
     let opts = ReadOptions {
-        channels: vec![ChannelRequest::required("boat_accel"), ChannelRequest::optional("boat_speed")],
+        channels: vec![ChannelRequest::required(ch("boat_accel")), ChannelRequest::optional(ch("boat_speed"))],
         ..ReadOptions::default()
     };
     let rec = read("unused.csv", csv, &opts).expect("junk in unused columns is ignored");
-    assert!(!rec.has("boat_speed"));
-    assert_eq!(rec.channel_names().collect::<Vec<_>>(), vec!["boat_accel"]);
+    assert!(!rec.has(&ch("boat_speed")));
+    assert_eq!(rec.channels().map(|(c, _)| c.to_string()).collect::<Vec<_>>(), vec!["boat_accel"]);
     assert_eq!(rec.empty_cells_ignored, 2);
 }
 
@@ -193,7 +198,7 @@ fn optional_channels_are_skipped_and_unused_columns_never_parsed() {
 fn a_channel_asked_for_twice_is_read_once() {
     let csv = "time,boat_accel\n0,1\n0.02,2\n";
     let opts = ReadOptions {
-        channels: vec![ChannelRequest::optional("boat_accel"), ChannelRequest::required("boat_accel")],
+        channels: vec![ChannelRequest::optional(ch("boat_accel")), ChannelRequest::required(ch("boat_accel"))],
         ..ReadOptions::default()
     };
     let rec = read("twice.csv", csv, &opts).expect("reads");
@@ -294,15 +299,15 @@ fn interpolate_fills_short_interior_gaps_and_counts_them() {
     let rec = read("gaps.csv", csv, &opts).expect("fills");
     assert_close(&values(&rec, "boat_accel"), &[0.0, 1.0, 2.0, 3.0, 4.0]);
     assert_close(&values(&rec, "r1_foot_fx"), &[10.0, 10.0, 25.0, 40.0, 50.0]);
-    assert_eq!(rec.gaps_filled.get("boat_accel"), Some(&2));
-    assert_eq!(rec.gaps_filled.get("r1_foot_fx"), Some(&1));
+    assert_eq!(rec.gaps_filled.get(&ch("boat_accel")), Some(&2));
+    assert_eq!(rec.gaps_filled.get(&ch("r1_foot_fx")), Some(&1));
     assert_eq!(rec.empty_cells_ignored, 5);
 
     // Counted only inside the window.
     let windowed = ReadOptions { window_s: Some((0.03, 0.1)), ..opts.clone() };
     let rec = read("gaps_window.csv", csv, &windowed).expect("fills");
     assert_eq!(rec.first_row, 2);
-    assert_eq!(rec.gaps_filled.get("boat_accel"), Some(&1));
+    assert_eq!(rec.gaps_filled.get(&ch("boat_accel")), Some(&1));
     assert_close(&values(&rec, "boat_accel"), &[2.0, 3.0, 4.0]);
 
     // The same file is an error when gaps are rejected.
@@ -326,7 +331,7 @@ fn interpolate_rejects_long_gaps_edge_gaps_and_time_gaps() {
 
     // Five is still filled.
     let rec = read("five_gap.csv", &gap_of(5), &opts).expect("five empty cells are filled");
-    assert_eq!(rec.gaps_filled.get("boat_accel"), Some(&5));
+    assert_eq!(rec.gaps_filled.get(&ch("boat_accel")), Some(&5));
     assert_close(&values(&rec, "boat_accel"), &[1.0, 7.0 / 6.0, 8.0 / 6.0, 1.5, 10.0 / 6.0, 11.0 / 6.0, 2.0]);
 
     let err = read("edge_gap.csv", "time,boat_accel\n0,\n0.02,1\n0.04,1\n", &opts).expect_err("edge");
@@ -345,14 +350,14 @@ fn the_shared_canonical_example_reads() {
         return;
     }
     let mut columns = BTreeMap::new();
-    columns.insert("time".to_owned(), "Time".to_owned());
-    columns.insert("boat_accel".to_owned(), "Accel".to_owned());
-    columns.insert("r2_stbd_angle".to_owned(), "GateAngle S2".to_owned());
+    columns.insert(ch("time"), "Time".to_owned());
+    columns.insert(ch("boat_accel"), "Accel".to_owned());
+    columns.insert(ch("r2_stbd_angle"), "GateAngle S2".to_owned());
     let opts = ReadOptions { columns, ..options(&["boat_accel", "r2_stbd_angle"]) };
     let rec = read_csv(&dir.join("data.csv"), &opts).expect("the format example reads");
     assert_eq!(rec.len(), 12);
     assert!((rec.sample_rate_hz - 50.0).abs() < 1e-9);
-    assert!((rec.channel("r2_stbd_angle").expect("angle")[0] - (-60.257f64).to_radians()).abs() < 1e-12);
+    assert!((rec.channel(&ch("r2_stbd_angle")).expect("angle")[0] - (-60.257f64).to_radians()).abs() < 1e-12);
 }
 
 /// Parse throughput on a PowerLine-sized recording (270 000 rows × 21

@@ -3,7 +3,8 @@
 
 use std::path::PathBuf;
 
-use rowdyn_dynamics::{CrewModel, CrewStroke, Noise, ProcessSettings, SensorError, Truth, Twin, TwinSpec};
+use rowdyn_dynamics::{CrewModel, CrewStroke, ProcessSettings};
+use rowdyn_twin::{Noise, SensorError, Truth, Twin, TwinSpec};
 
 /// A fixture twin spec, `fixtures/twins/{name}.ron`.
 pub fn spec(name: &str) -> TwinSpec {

@@ -2,10 +2,9 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::sweep::{prepare, PreparedSweep};
-use anyhow::Context;
-use rowdyn_calibration::{bootstrap, calibrate, BootstrapSettings, Calibration, CalibrationSettings};
-use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, ProcessSettings, Session, Variant};
+use rowdyn::calibration::{BootstrapSettings, Calibration, CalibrationSettings};
+use rowdyn::dynamics::{AnalysisOptions, Session, Variant};
+use rowdyn::PreparedSweep;
 
 use super::figures::{session_figures, Calibrated, Figure};
 use super::heat_map::sweep_maps;
@@ -36,18 +35,12 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
 
 /// Builds the whole report; returns the page's path.
 pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: usize) -> anyhow::Result<PathBuf> {
-    let session = Session::load(session_path)?;
-    let model = CrewModel::from_session(&session, &ProcessSettings::default())
-        .with_context(|| format!("{}: analysing the recording", session_path.display()))?;
-    let analysis = Analysis::run(&model, &AnalysisOptions::default());
-    let settings = CalibrationSettings::balanced();
+    let session = rowdyn::load(session_path)?;
+    let model = rowdyn::model(&session)?;
+    let analysis = rowdyn::analyse(&model, &AnalysisOptions::default());
     let calibration = if model.stroke.has_all_foot_forces() {
-        let result = if resamples > 0 {
-            bootstrap(&[(session.name.as_str(), &model)], &settings, &BootstrapSettings { resamples, ..BootstrapSettings::default() })
-        } else {
-            calibrate(&model, &settings)
-        };
-        Some(result.with_context(|| format!("{}: calibrating the foot forces", session_path.display()))?)
+        let boot = BootstrapSettings { resamples, ..BootstrapSettings::default() };
+        Some(rowdyn::calibrate_session(&session, &model, &CalibrationSettings::default(), Some(&boot))?)
     } else {
         None
     };
@@ -175,7 +168,7 @@ fn variant_name(v: Variant) -> &'static str {
 /// (its own session, calibrated when the file says so), so the page and the
 /// command agree even when the sweep names another session than the report.
 fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
-    let PreparedSweep { file, grid, rigging, .. } = prepare(sweep)?;
+    let PreparedSweep { file, grid, rigging, .. } = PreparedSweep::load(sweep)?;
     let seats = rigging.seats();
     let baseline = rigging.baseline_mean_speed_mps();
     let mut text = vec![format!(
@@ -187,7 +180,7 @@ fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
     let mut figures = Vec::new();
     let mut tables = Vec::new();
     if grid.axes.len() >= 2 {
-        let maps = sweep_maps(&rigging, &grid, 0, 1);
+        let maps = sweep_maps(&rigging, &grid, 0, 1)?;
         figures.push(maps.speed);
         figures.push(maps.work);
         if !maps.infeasible.is_empty() {
@@ -200,7 +193,7 @@ fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
         }
     }
     let mut sink = std::io::sink();
-    let summary = rowdyn_rigging::run_sweep(&rigging, &grid, std::thread::available_parallelism().map_or(1, usize::from), &mut sink)?;
+    let summary = rowdyn::rigging::run_sweep(&rigging, &grid, std::thread::available_parallelism().map_or(1, usize::from), &mut sink)?;
     if let Some(best) = &summary.best {
         let mut rows: Vec<Vec<String>> =
             grid.axes.iter().zip(&best.values).map(|(a, v)| vec![a.column(), format!("{:+.1} cm", v * 100.0)]).collect();

@@ -3,8 +3,8 @@
 //! Every series carries an `id` (`{figure}-{what}`) so the tests can check
 //! that no figure is silently empty.
 
-use rowdyn_dynamics::{Analysis, CrewModel, Evaluation};
-use rowdyn_signal::force_angle_curve;
+use rowdyn::dynamics::{Analysis, CrewModel, Evaluation};
+use rowdyn::signal::{force_angle_curve, Channel, ChannelKind};
 
 use super::svg::{Chart, HeatMap, Series, Span};
 
@@ -113,13 +113,13 @@ fn averaged_strokes(model: &CrewModel) -> Vec<Figure> {
     );
     for (i, rower) in model.crew.rowers.iter().enumerate() {
         let seat = rower.seat;
-        if let Some(avg) = model.stroke.averaged.channels.get(&format!("r{seat}_gate_fx")) {
+        if let Some(avg) = model.stroke.averaged.channels.get(&Channel::gate(ChannelKind::GateForceX, seat, None)) {
             let lo: Vec<f64> = avg.mean.iter().zip(&avg.std).map(|(m, s)| m - s).collect();
             let hi: Vec<f64> = avg.mean.iter().zip(&avg.std).map(|(m, s)| m + s).collect();
             force.chart.series.push(Series::band(&format!("gate-force-r{seat}-sd"), "", t.clone(), lo, hi, i));
             force.chart.series.push(Series::line(&format!("gate-force-r{seat}"), &seat_label(model, i), t.clone(), avg.mean.clone(), i));
         }
-        if let Some(avg) = model.stroke.averaged.channels.get(&format!("r{seat}_angle")) {
+        if let Some(avg) = model.stroke.averaged.channels.get(&Channel::gate(ChannelKind::GateAngle, seat, None)) {
             let deg = |v: f64| v.to_degrees();
             let lo: Vec<f64> = avg.mean.iter().zip(&avg.std).map(|(m, s)| deg(m - s)).collect();
             let hi: Vec<f64> = avg.mean.iter().zip(&avg.std).map(|(m, s)| deg(m + s)).collect();
@@ -148,10 +148,11 @@ fn signatures(model: &CrewModel) -> Figure {
         "gate force F_gate,X (N)",
     );
     for (i, rower) in model.crew.rowers.iter().enumerate() {
-        let prefix = &rower.gate_prefixes()[0];
-        let (Ok(angle), Ok(force)) =
-            (model.stroke.filtered.channel(&format!("{prefix}_angle")), model.stroke.filtered.channel(&format!("{prefix}_gate_fx")))
-        else {
+        let side = Some(rower.gate_sides()[0]);
+        let (Some(angle), Some(force)) = (
+            model.stroke.filtered.get(&Channel::gate(ChannelKind::GateAngle, rower.seat, side)),
+            model.stroke.filtered.get(&Channel::gate(ChannelKind::GateForceX, rower.seat, side)),
+        ) else {
             continue;
         };
         if let Ok(curve) = force_angle_curve(angle, force, &model.stroke.strokes, 50) {
@@ -234,7 +235,7 @@ fn boat_acceleration(model: &CrewModel, analysis: &Analysis, calibrated: Option<
         }
     }
     if let Some(c) = calibrated {
-        let rmse = rowdyn_dynamics::rmse(model.measured_boat_accel(), &c.evaluation.boat_accel);
+        let rmse = rowdyn::dynamics::rmse(model.measured_boat_accel(), &c.evaluation.boat_accel);
         fig.chart.series.push(Series::line(
             "boat-accel-calibrated",
             &format!("m_sys {} (RMSE {rmse:.2})", c.label),

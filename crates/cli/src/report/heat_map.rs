@@ -1,6 +1,6 @@
 //! Heat maps of a rigging sweep over any two of its axes.
 
-use rowdyn_rigging::{Grid, Param, RiggingChange, RiggingModel};
+use rowdyn::rigging::{Grid, RiggingModel};
 
 use super::figures::Figure;
 use super::svg::HeatMap;
@@ -24,19 +24,10 @@ pub fn axis_index(grid: &Grid, column: &str) -> anyhow::Result<usize> {
 }
 
 /// Evaluates every pair of values of axes `x` and `y` (the other axes at
-/// their value closest to no change) into two heat maps.
-pub fn sweep_maps(rigging: &RiggingModel, grid: &Grid, x: usize, y: usize) -> SweepMaps {
-    let seats = rigging.seats();
-    let (ax, ay) = (&grid.axes[x], &grid.axes[y]);
-    let rest: Vec<(usize, Param, f64)> = grid
-        .axes
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| *k != x && *k != y)
-        .map(|(_, a)| {
-            (a.rower, a.param, a.values.iter().copied().fold(f64::INFINITY, |best, v| if v.abs() < best.abs() { v } else { best }))
-        })
-        .collect();
+/// their value closest to no change, [`Grid::slice`]) into two heat maps.
+pub fn sweep_maps(rigging: &RiggingModel, grid: &Grid, x: usize, y: usize) -> anyhow::Result<SweepMaps> {
+    let slice = grid.slice(x, y)?;
+    let (ax, ay) = (slice.x, slice.y);
     let mut speed = Vec::new();
     let mut work = Vec::new();
     let mut infeasible = Vec::new();
@@ -44,18 +35,7 @@ pub fn sweep_maps(rigging: &RiggingModel, grid: &Grid, x: usize, y: usize) -> Sw
         let mut speed_row = Vec::new();
         let mut work_row = Vec::new();
         for xv in &ax.values {
-            let mut changes = vec![RiggingChange::default(); seats.len()];
-            let mut set = |rower: usize, param: Param, v: f64| {
-                if let Some(i) = seats.iter().position(|s| *s == rower) {
-                    changes[i].set(param, v);
-                }
-            };
-            for (r, p, v) in &rest {
-                set(*r, *p, *v);
-            }
-            set(ax.rower, ax.param, *xv);
-            set(ay.rower, ay.param, *yv);
-            match rigging.evaluate(&changes) {
+            match rigging.evaluate(&slice.change(*xv, *yv)) {
                 Ok(o) => {
                     speed_row.push(Some(o.mean_speed_mps));
                     work_row.push(Some(o.rowers.iter().map(|r| r.work_j).sum::<f64>()));
@@ -75,7 +55,7 @@ pub fn sweep_maps(rigging: &RiggingModel, grid: &Grid, x: usize, y: usize) -> Sw
         speed.push(speed_row);
         work.push(work_row);
     }
-    let label = |a: &rowdyn_rigging::Axis| format!("{} change (cm)", a.column());
+    let label = |a: &rowdyn::rigging::Axis| format!("{} change (cm)", a.column());
     let map = |id: &str, title: &str, values, unit: &str, decimals| HeatMap {
         id: id.to_owned(),
         title: title.to_owned(),
@@ -87,8 +67,8 @@ pub fn sweep_maps(rigging: &RiggingModel, grid: &Grid, x: usize, y: usize) -> Sw
         unit: unit.to_owned(),
         decimals,
     };
-    let others = if rest.is_empty() { String::new() } else { " (other axes at no change)".to_owned() };
-    SweepMaps {
+    let others = if slice.others == 0 { String::new() } else { " (other axes at no change)".to_owned() };
+    Ok(SweepMaps {
         speed: Figure::heat_map(
             "sweep-speed",
             &format!(
@@ -104,5 +84,5 @@ pub fn sweep_maps(rigging: &RiggingModel, grid: &Grid, x: usize, y: usize) -> Sw
             map("sweep-work", "Crew handle work per stroke (J)", work, "handle work (J)", 0),
         ),
         infeasible,
-    }
+    })
 }

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use rowdyn_dynamics::{Analysis, CrewModel, Session};
+use rowdyn::dynamics::{Analysis, CrewModel, Session};
 
 use super::figures::Figure;
 

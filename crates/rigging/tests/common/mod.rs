@@ -2,8 +2,8 @@
 #![allow(dead_code, missing_docs)]
 use std::path::PathBuf;
 
-use rowdyn_dynamics::{CrewModel, CrewStroke, FootCorrection, ProcessSettings, Session};
-use rowdyn_rigging::{Axis, Grid, Param};
+use rowdyn_dynamics::{CrewModel, CrewStroke, FootCorrection, ProcessSettings, Seat, Session};
+use rowdyn_rigging::{Axis, CrewChange, Grid, Param, RiggingChange};
 
 pub fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/sessions").join(name)
@@ -21,16 +21,25 @@ pub fn lw2x() -> CrewModel {
 
 /// The calibrated correction of the lw2x_32 twin (until the calibration crate lands).
 pub fn lw2x_correction() -> FootCorrection {
-    FootCorrection { gain: vec![0.99, 0.947], offset_n: vec![-43.5, -52.1] }
+    FootCorrection::from_gains_offsets(&lw2x().crew, &[0.99, 0.947], &[-43.5, -52.1]).expect("a correction")
 }
 
 /// Thesis table 6.3: inboard −4/0/+4 cm for both rowers of the double.
 pub fn inboard_grid() -> Grid {
     let v = vec![-0.04, 0.0, 0.04];
     Grid::new(
-        vec![Axis { rower: 1, param: Param::Inboard, values: v.clone() }, Axis { rower: 2, param: Param::Inboard, values: v }],
-        &[1, 2],
+        vec![Axis { seat: seat(1), param: Param::Inboard, values: v.clone() }, Axis { seat: seat(2), param: Param::Inboard, values: v }],
+        &[seat(1), seat(2)],
         1000,
     )
     .unwrap()
+}
+
+pub fn seat(n: usize) -> Seat {
+    Seat::new(n).expect("a seat number")
+}
+
+/// Changes given bow first, one per rower, keyed by seat 1, 2, ….
+pub fn by_seat(changes: &[RiggingChange]) -> CrewChange {
+    changes.iter().enumerate().fold(CrewChange::none(), |all, (i, c)| all.with(seat(i + 1), *c))
 }

@@ -1,13 +1,6 @@
-//! The synthetic "twin" crew: a forward simulation of a physically consistent
-//! crew, written out as the sensor channels a logger would record.
-//!
-//! Each rower follows smooth periodic profiles of oar angle, handle force and
-//! relative motion. The boat's surge equation (4.18) with drag `C1·v²` is
-//! integrated to its periodic steady state by shooting on the catch speed;
-//! gate forces come from the inverse oar mechanics of MODEL.md §3 and foot
-//! forces from the rower's own equation of motion (4.15), so every method of
-//! the model is exact on the twin up to filtering and averaging. A chosen
-//! foot-force calibration error and noise are then applied to the channels.
+//! The twin's simulation: a physically consistent crew, recorded as the
+//! sensor channels a logger would write (see the crate docs). A chosen
+//! foot-force calibration error and noise are applied to the channels.
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -17,7 +10,12 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 
-use crate::{Boat, BoatClass, Crew, DynamicsError, Masses, ModelConstants, ModelOverrides, Oar, OarGeometry, Rigging, Rower, Side};
+use rowdyn_dynamics::{
+    Boat, BoatClass, Crew, Masses, ModelConstants, ModelOverrides, Oar, OarGeometry, Rigging, Rower, RowerCorrection, Seat, Side,
+};
+use rowdyn_signal::{Channel, ChannelKind};
+
+use crate::TwinError;
 
 /// How one twin rower rows.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -72,7 +70,7 @@ impl Default for SensorError {
 #[serde(deny_unknown_fields)]
 pub struct TwinRower {
     /// Seat, 1 = bow.
-    pub seat: usize,
+    pub seat: Seat,
     /// Name.
     #[serde(default)]
     pub name: String,
@@ -287,16 +285,34 @@ pub struct Truth {
     pub rower_position_m: Vec<Vec<f64>>,
 }
 
+impl Truth {
+    /// The correction calibration should find, per seat (bow first).
+    pub fn correction(&self) -> Vec<RowerCorrection> {
+        self.foot_gain
+            .iter()
+            .zip(&self.foot_offset_n)
+            .enumerate()
+            .filter_map(|(i, (gain, offset_n))| Seat::new(i + 1).map(|seat| RowerCorrection { seat, gain: *gain, offset_n: *offset_n }))
+            .collect()
+    }
+}
+
 impl TwinSpec {
     /// Reads a twin crew file.
-    pub fn load(path: &Path) -> Result<TwinSpec, DynamicsError> {
-        crate::read_ron_file(path)
+    ///
+    /// # Errors
+    /// The file cannot be read, or is not a `Twin(...)` (with line and column).
+    pub fn load(path: &Path) -> Result<TwinSpec, TwinError> {
+        Ok(rowdyn_dynamics::read_ron_file(path)?)
     }
 }
 
 impl Twin {
     /// Checks the spec and builds the crew.
-    pub fn new(spec: TwinSpec) -> Result<Twin, DynamicsError> {
+    ///
+    /// # Errors
+    /// An impossible crew or an out-of-range spec value, named with its field.
+    pub fn new(spec: TwinSpec) -> Result<Twin, TwinError> {
         let context = format!("twin `{}`", spec.name);
         let class = BoatClass::parse(&spec.class, &context)?;
         let crew = Crew {
@@ -321,7 +337,7 @@ impl Twin {
             if ok && value.is_finite() {
                 Ok(())
             } else {
-                Err(DynamicsError::InvalidValue {
+                Err(TwinError::InvalidValue {
                     context: context.clone(),
                     field: field.to_owned(),
                     value: format!("{value}"),
@@ -398,7 +414,7 @@ impl Twin {
     /// Integrates the surge equation to its periodic steady state: Newton on
     /// the catch speed with the variational equation for `∂v(T)/∂v(0)`, RK4
     /// with `steps` steps per period, until `|v(T) − v(0)| < 1e-10 m/s`.
-    pub fn steady_state(&self, steps: usize) -> Result<SteadyState, DynamicsError> {
+    pub fn steady_state(&self, steps: usize) -> Result<SteadyState, TwinError> {
         let period = self.period_s();
         let h = period / steps as f64;
         let c = self.constants.drag_c1 / self.masses.system_star_kg;
@@ -452,12 +468,12 @@ impl Twin {
             }
             v0 -= residual / (sens - 1.0);
         }
-        Err(DynamicsError::NotPeriodic { iterations: 50, residual: residual.abs() })
+        Err(TwinError::NotPeriodic { iterations: 50, residual_mps: residual.abs() })
     }
 
     /// The whole recording: one piece, or the spec's `pieces` one after the
     /// other on one time axis (the truth is the first piece's).
-    pub fn record_outing(&self) -> Result<(rowdyn_signal::Recording, Truth), DynamicsError> {
+    pub fn record_outing(&self) -> Result<(rowdyn_signal::Recording, Truth), TwinError> {
         if self.spec.pieces.is_empty() {
             return self.record();
         }
@@ -478,16 +494,16 @@ impl Twin {
                     let mut time = std::mem::take(&mut recording.time_s);
                     time.extend(part.time_s.iter().map(|t| t + offset));
                     let mut joined = rowdyn_signal::Recording::new(recording.source.clone(), recording.sample_rate_hz, time);
-                    for (name, values) in recording.channels() {
+                    for (channel, values) in recording.channels() {
                         let mut all = values.to_vec();
-                        all.extend_from_slice(part.channel(name)?);
-                        joined.insert(name, all)?;
+                        all.extend_from_slice(part.channel(channel)?);
+                        joined.insert(*channel, all)?;
                     }
                     (joined, first)
                 }
             });
         }
-        whole.ok_or_else(|| DynamicsError::InvalidValue {
+        whole.ok_or_else(|| TwinError::InvalidValue {
             context: format!("twin `{}`", self.spec.name),
             field: "pieces".to_owned(),
             value: "[]".to_owned(),
@@ -497,7 +513,7 @@ impl Twin {
 
     /// The channels a logger would record, in SI units (angles in rad), by
     /// canonical name, plus the truth.
-    pub fn record(&self) -> Result<(rowdyn_signal::Recording, Truth), DynamicsError> {
+    pub fn record(&self) -> Result<(rowdyn_signal::Recording, Truth), TwinError> {
         let steps = 1000;
         let steady = self.steady_state(steps)?;
         let period = self.period_s();
@@ -546,7 +562,7 @@ impl Twin {
             let mut foot = Vec::with_capacity(n);
             let mut seat = Vec::with_capacity(n);
             let mut gates: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> =
-                rower.gate_prefixes().iter().map(|_| (Vec::new(), Vec::new(), Vec::new())).collect();
+                rower.gate_sides().iter().map(|_| (Vec::new(), Vec::new(), Vec::new())).collect();
             for (k, &t) in time.iter().enumerate() {
                 let s = self.rower_at(i, t);
                 let (fx, fy, _) = self.oars[i].gate_force_from_handle(s.handle_x, s.handle_y, s.angle, s.angle_accel, boat_accel[k]);
@@ -560,17 +576,18 @@ impl Twin {
                 foot.push((true_foot - sensor.foot_offset_n) / sensor.foot_gain + foot_noise());
                 seat.push(0.15 + s.com + seat_noise());
             }
-            for (prefix, (fx, fy, angle)) in rower.gate_prefixes().iter().zip(gates) {
-                recording.insert(format!("{prefix}_gate_fx"), fx)?;
-                recording.insert(format!("{prefix}_gate_fy"), fy)?;
-                recording.insert(format!("{prefix}_angle"), angle)?;
+            for (side, (fx, fy, angle)) in rower.gate_sides().iter().zip(gates) {
+                let gate = |kind| Channel::gate(kind, rower.seat, Some(*side));
+                recording.insert(gate(ChannelKind::GateForceX), fx)?;
+                recording.insert(gate(ChannelKind::GateForceY), fy)?;
+                recording.insert(gate(ChannelKind::GateAngle), angle)?;
             }
-            recording.insert(format!("r{}_foot_fx", rower.seat), foot)?;
-            recording.insert(format!("r{}_seat_pos", rower.seat), seat)?;
+            recording.insert(Channel::foot_force(rower.seat), foot)?;
+            recording.insert(Channel::seat_position(rower.seat), seat)?;
         }
         let measured_accel: Vec<f64> = boat_accel.iter().map(|a| a + accel_noise()).collect();
-        recording.insert("boat_accel", measured_accel)?;
-        recording.insert("boat_speed", boat_speed)?;
+        recording.insert(Channel::BOAT_ACCEL, measured_accel)?;
+        recording.insert(Channel::BOAT_SPEED, boat_speed)?;
         let grid = 200;
         let phase_times: Vec<f64> = (0..grid).map(|j| j as f64 * period / grid as f64).collect();
         let truth = Truth {
@@ -586,214 +603,5 @@ impl Twin {
             rower_position_m: (0..self.crew.rowers.len()).map(|i| phase_times.iter().map(|t| self.rower_at(i, *t).com).collect()).collect(),
         };
         Ok((recording, truth))
-    }
-
-    /// Writes `NAME.ron`, `NAME.csv` (raw logger units: kgf, deg, mm) and
-    /// `truth.json` into `dir`; returns the manifest's path.
-    pub fn write_session(&self, dir: &Path) -> Result<PathBuf, DynamicsError> {
-        let (recording, truth) = self.record_outing()?;
-        let manifest = self.write_csv_recording(dir, &recording, truth.mean_speed_mps)?;
-        write_truth(dir, &truth)?;
-        Ok(manifest)
-    }
-
-    /// Writes `recording` (e.g. the twin's with some channels removed) as a
-    /// canonical CSV and its manifest; returns the manifest's path.
-    pub fn write_csv_recording(
-        &self,
-        dir: &Path,
-        recording: &rowdyn_signal::Recording,
-        mean_speed_mps: f64,
-    ) -> Result<PathBuf, DynamicsError> {
-        std::fs::create_dir_all(dir).map_err(|source| DynamicsError::Write { path: dir.to_owned(), source })?;
-        let stem = file_stem(&self.spec.name);
-        write_canonical_csv(recording, &dir.join(format!("{stem}.csv")))?;
-        let manifest_path = dir.join(format!("{stem}.ron"));
-        write_file(&manifest_path, self.manifest(&format!("{stem}.csv"), mean_speed_mps).as_bytes())?;
-        Ok(manifest_path)
-    }
-
-    /// The session manifest of the twin, `data` pointing at `data_file`.
-    pub fn manifest(&self, data_file: &str, mean_speed_mps: f64) -> String {
-        let rowers: Vec<String> = self
-            .crew
-            .rowers
-            .iter()
-            .map(|r| {
-                let (side, spread) = match r.side {
-                    Some(s) => (format!(" side: {s:?},"), format!("spread_m: {:?}", r.rigging.span_m)),
-                    None => (String::new(), format!("span_m: {:?}", r.rigging.span_m)),
-                };
-                format!(
-                    "        Rower(seat: {}, name: {:?}, mass_kg: {:?},{side}\n              rigging: Rigging(inboard_m: {:?}, {spread}, foot_stretcher_m: 0.0)),",
-                    r.seat, r.name, r.mass_kg, r.rigging.inboard_m
-                )
-            })
-            .collect();
-        let o = &self.crew.oar;
-        format!(
-            "// Synthetic twin written by `rowdyn synth`; the truth is in truth.json.\nSession(\n    name: {:?},\n    data: {:?},\n    sample_rate_hz: {:?},\n    units: Units(force: Kgf, angle: Deg, length: Mm),\n    boat: Boat(class: {:?}, mass_kg: {:?}, length_m: {:?}{}),\n    oar: Oar(mass_kg: {:?}, length_m: {:?}, handle_center_m: {:?}, blade_center_m: {:?}),\n    rowers: [\n{}\n    ],\n    model: Some(Model(rower_boat_fraction: {:?}, added_mass_fraction: {:?}, drag_c1: {:?}, v_avg: {:?})),\n)\n",
-            self.spec.name,
-            data_file,
-            self.spec.sample_rate_hz,
-            self.spec.class,
-            self.crew.boat.mass_kg,
-            self.crew.boat.length_m,
-            if self.crew.boat.cox_kg > 0.0 { format!(", cox_kg: {:?}", self.crew.boat.cox_kg) } else { String::new() },
-            o.mass_kg,
-            o.length_m,
-            o.handle_center_m,
-            o.blade_center_m,
-            rowers.join("\n"),
-            self.constants.rower_boat_fraction,
-            self.constants.added_mass_fraction,
-            self.constants.drag_c1,
-            mean_speed_mps,
-        )
-    }
-}
-
-fn file_stem(name: &str) -> String {
-    let stem: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
-    let stem = stem.trim_matches('_').to_owned();
-    if stem.is_empty() {
-        "twin".to_owned()
-    } else {
-        stem
-    }
-}
-
-/// Writes `truth.json` into `dir`.
-fn write_truth(dir: &Path, truth: &Truth) -> Result<(), DynamicsError> {
-    let path = dir.join("truth.json");
-    let json =
-        serde_json::to_string_pretty(truth).map_err(|e| DynamicsError::Write { path: path.clone(), source: std::io::Error::other(e) })?;
-    write_file(&path, json.as_bytes())
-}
-
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), DynamicsError> {
-    std::fs::write(path, bytes).map_err(|source| DynamicsError::Write { path: path.to_owned(), source })
-}
-
-/// Writes a recording as a canonical CSV in logger units (kgf, deg, mm).
-pub fn write_canonical_csv(recording: &rowdyn_signal::Recording, path: &Path) -> Result<(), DynamicsError> {
-    use std::fmt::Write as _;
-    let units = rowdyn_signal::Units::default();
-    let names: Vec<&str> = recording.channel_names().collect();
-    let columns: Vec<(&str, &[f64], f64)> = names
-        .iter()
-        .filter_map(|name| recording.channel(name).ok().map(|v| (*name, v, 1.0 / units.factor(rowdyn_signal::ChannelKind::of(name)))))
-        .collect();
-    let mut out = String::with_capacity(recording.len() * (columns.len() + 1) * 10);
-    out.push_str("time");
-    for (name, _, _) in &columns {
-        out.push(',');
-        out.push_str(name);
-    }
-    out.push('\n');
-    for k in 0..recording.len() {
-        let _ = write!(out, "{:.3}", recording.time_s[k]);
-        for (_, values, factor) in &columns {
-            let _ = write!(out, ",{:.5}", values[k] * factor);
-        }
-        out.push('\n');
-    }
-    write_file(path, out.as_bytes())
-}
-
-/// Writes a recording as a PowerLine "trace data" export (FORMAT.md, "Real
-/// logger exports"): tab separated with trailing tabs, channel names in row 1
-/// and seats in row 2, time in ms, values in logger units (kgf, deg, mm).
-/// A sculler's gates are prefixed `P `/`S `, a sweep rower's (one side) not.
-/// Channels the recording lacks are left out; values are written with the
-/// same precision as [`write_canonical_csv`], so both files read back alike.
-pub fn write_powerline_trace(recording: &rowdyn_signal::Recording, crew: &Crew, path: &Path) -> Result<(), DynamicsError> {
-    use std::fmt::Write as _;
-    let units = rowdyn_signal::Units::default();
-    // (name, seat cell, canonical channel)
-    let mut layout: Vec<(String, String, String)> = Vec::new();
-    const GATE: [(&str, &str); 4] =
-        [("GateAngle", "angle"), ("GateForceX", "gate_fx"), ("GateForceY", "gate_fy"), ("GateAngleVel", "angle_vel")];
-    const OWN: [(&str, &str); 4] =
-        [("StretcherForceX", "foot_fx"), ("Stretcher Z", "foot_fz"), ("Seat Posn", "seat_pos"), ("Seat Posn Vel", "seat_vel")];
-    for rower in &crew.rowers {
-        let seat = rower.seat.to_string();
-        let gates: Vec<(&str, &str)> = match rower.side {
-            None => vec![("P ", "port"), ("S ", "stbd")],
-            Some(side) => vec![("", side.tag())],
-        };
-        for (prefix, tag) in gates {
-            for (name, channel) in GATE {
-                layout.push((format!("{prefix}{name}"), seat.clone(), format!("r{}_{tag}_{channel}", rower.seat)));
-            }
-        }
-        for (name, channel) in OWN {
-            layout.push((name.to_owned(), seat.clone(), format!("r{}_{channel}", rower.seat)));
-        }
-    }
-    for (name, channel) in [("Speed", "boat_speed"), ("Distance", "boat_distance"), ("Accel", "boat_accel")] {
-        layout.push((name.to_owned(), "Boat".to_owned(), channel.to_owned()));
-    }
-    let columns: Vec<(&str, &str, &[f64], f64)> = layout
-        .iter()
-        .filter_map(|(name, seat, channel)| {
-            recording
-                .channel(channel)
-                .ok()
-                .map(|v| (name.as_str(), seat.as_str(), v, 1.0 / units.factor(rowdyn_signal::ChannelKind::of(channel))))
-        })
-        .collect();
-    let mut out = String::with_capacity(recording.len() * (columns.len() + 1) * 10);
-    out.push_str("Time\t");
-    for (name, _, _, _) in &columns {
-        out.push_str(name);
-        out.push('\t');
-    }
-    out.push_str("\n\t");
-    for (_, seat, _, _) in &columns {
-        out.push_str(seat);
-        out.push('\t');
-    }
-    out.push('\n');
-    for k in 0..recording.len() {
-        let _ = write!(out, "{}\t", (recording.time_s[k] * 1e3).round() as i64);
-        for (_, _, values, factor) in &columns {
-            let _ = write!(out, "{:.5}\t", values[k] * factor);
-        }
-        out.push('\n');
-    }
-    write_file(path, out.as_bytes())
-}
-
-impl Twin {
-    /// Writes `NAME.txt` (a PowerLine trace export of [`Twin::record`], see
-    /// [`write_powerline_trace`]) and its manifest `NAME_powerline.ron`
-    /// (`format: PowerLineTrace`) into `dir`; returns the manifest's path.
-    pub fn write_powerline_session(&self, dir: &Path) -> Result<PathBuf, DynamicsError> {
-        let (recording, truth) = self.record_outing()?;
-        let manifest = self.write_powerline_recording(dir, &recording, truth.mean_speed_mps)?;
-        write_truth(dir, &truth)?;
-        Ok(manifest)
-    }
-
-    /// Writes `recording` (e.g. the twin's with some channels removed, as a
-    /// boat without foot-stretcher sensors) as a PowerLine trace export and
-    /// its manifest; returns the manifest's path.
-    pub fn write_powerline_recording(
-        &self,
-        dir: &Path,
-        recording: &rowdyn_signal::Recording,
-        mean_speed_mps: f64,
-    ) -> Result<PathBuf, DynamicsError> {
-        std::fs::create_dir_all(dir).map_err(|source| DynamicsError::Write { path: dir.to_owned(), source })?;
-        let stem = file_stem(&self.spec.name);
-        let data_file = format!("{stem}.txt");
-        write_powerline_trace(recording, &self.crew, &dir.join(&data_file))?;
-        let data_line = format!("    data: {data_file:?},\n");
-        let manifest =
-            self.manifest(&data_file, mean_speed_mps).replacen(&data_line, &format!("{data_line}    format: PowerLineTrace,\n"), 1);
-        let manifest_path = dir.join(format!("{stem}_powerline.ron"));
-        write_file(&manifest_path, manifest.as_bytes())?;
-        Ok(manifest_path)
     }
 }

@@ -1,0 +1,199 @@
+//! Session manifests as written (FORMAT.md, "Manifest"): one struct per RON
+//! struct, named as in the file (`Session(...)`, `Boat(...)`, …), optional
+//! fields `None` when omitted. Unknown fields are errors, so that a misspelt
+//! field is named rather than ignored. [`crate::Manifest`] is the checked form;
+//! tools that write manifests (the twin, `rowdyn serve`'s "Save") build these
+//! and serialise them with [`to_ron`], never with `format!`.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use rowdyn_signal::GapPolicy;
+use serde::{Deserialize, Serialize};
+
+use crate::{DataFormat, ModelOverrides, Side};
+
+/// A session manifest as written: `Session(name: …, data: …, boat: Boat(…), …)` (FORMAT.md).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Session", deny_unknown_fields)]
+pub struct Session {
+    /// The session's name, for tables and messages.
+    pub name: String,
+    /// The data file, relative to the manifest's folder unless absolute.
+    pub data: PathBuf,
+    /// Sample rate (Hz); optional when the data file has a time column.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_rate_hz: Option<f64>,
+    /// Units of the data file's columns (default kgf, deg, mm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub units: Option<Units>,
+    /// The hull.
+    pub boat: Boat,
+    /// The oars (defaults: MODEL.md §1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oar: Option<Oar>,
+    /// The rowers, in any order (seats 1..N from the bow).
+    pub rowers: Vec<Rower>,
+    /// Model constants that override MODEL.md's defaults.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<Model>,
+    /// Canonical channel name → the data file's own header.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub columns: Option<BTreeMap<String, String>>,
+    /// Only analyse samples with `from ≤ t ≤ to` (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub window_s: Option<(f64, f64)>,
+    /// The data file's layout (default: the canonical CSV).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub format: Option<DataFormat>,
+    /// What to do with empty cells in used channels (default: reject).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gaps: Option<GapPolicy>,
+}
+
+/// `Units(force: Kgf, angle: Deg, length: Mm)`; omitted fields take those defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Units", deny_unknown_fields)]
+pub struct Units {
+    /// Force columns.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force: Option<rowdyn_signal::ForceUnit>,
+    /// Angle columns.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle: Option<rowdyn_signal::AngleUnit>,
+    /// Length columns (seat position, and per second).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<rowdyn_signal::LengthUnit>,
+}
+
+/// `Boat(class: "2x", mass_kg: …, length_m: …)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Boat", deny_unknown_fields)]
+pub struct Boat {
+    /// Boat class as written, e.g. `2x`, `8+`.
+    pub class: String,
+    /// Hull and riggers `m_b` (kg).
+    pub mass_kg: f64,
+    /// Hull length (m).
+    pub length_m: f64,
+    /// Hull width for the added-mass formula (4.1) (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width_m: Option<f64>,
+    /// Cox mass (kg), coxed classes only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cox_kg: Option<f64>,
+}
+
+/// `Oar(mass_kg: …, length_m: …, handle_center_m: …, blade_center_m: …)`; omitted fields take MODEL.md's defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Oar", deny_unknown_fields)]
+pub struct Oar {
+    /// One oar's mass (kg).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_kg: Option<f64>,
+    /// Oar length (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_m: Option<f64>,
+    /// Handle tip to handle centre (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub handle_center_m: Option<f64>,
+    /// Blade tip to blade centre (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blade_center_m: Option<f64>,
+}
+
+/// `Rower(seat: 1, name: "bow", mass_kg: …, rigging: Rigging(…))`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Rower", deny_unknown_fields)]
+pub struct Rower {
+    /// Seat number, 1 = bow.
+    pub seat: usize,
+    /// Name (default `seat N`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Body mass (kg).
+    pub mass_kg: f64,
+    /// Oar side of a sweep rower.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub side: Option<Side>,
+    /// Her rigging.
+    pub rigging: Rigging,
+}
+
+/// `Rigging(inboard_m: …, span_m: … | spread_m: …, foot_stretcher_m: …)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Rigging", deny_unknown_fields)]
+pub struct Rigging {
+    /// Inboard `l_in` (m).
+    pub inboard_m: f64,
+    /// Pin-to-pin span of a sculler (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub span_m: Option<f64>,
+    /// Pin-to-centre-line spread of a sweep rower (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spread_m: Option<f64>,
+    /// Foot-stretcher position, + towards the bow (m; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub foot_stretcher_m: Option<f64>,
+    /// Her own oar length when it differs from the crew's (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oar_length_m: Option<f64>,
+}
+
+/// `Model(...)`: the fields of [`ModelOverrides`] under their RON name.
+/// `Model(...)`: the fields of [`ModelOverrides`] under their RON names.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(rename = "Model", deny_unknown_fields)]
+pub struct Model {
+    /// `%rb`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rower_boat_fraction: Option<f64>,
+    /// `%added`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub added_mass_fraction: Option<f64>,
+    /// `C1` (N/(m/s)²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drag_c1: Option<f64>,
+    /// Wave-drag share of the crew-size formula.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wave_drag: Option<f64>,
+    /// Mean boat speed (m/s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub v_avg: Option<f64>,
+    /// Arm length of the handle method (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arms_m: Option<f64>,
+    /// Whether the rowers' air drag is on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub air_drag: Option<bool>,
+}
+
+impl From<Model> for ModelOverrides {
+    fn from(m: Model) -> ModelOverrides {
+        // A struct literal, so that a new ModelOverrides field fails to compile here.
+        ModelOverrides {
+            rower_boat_fraction: m.rower_boat_fraction,
+            added_mass_fraction: m.added_mass_fraction,
+            drag_c1: m.drag_c1,
+            wave_drag: m.wave_drag,
+            v_avg: m.v_avg,
+            arms_m: m.arms_m,
+            air_drag: m.air_drag,
+        }
+    }
+}
+
+/// Serialises a file struct as pretty RON with struct names, optional fields
+/// written bare (the `IMPLICIT_SOME` extension every rowdyn file is read with).
+///
+/// # Errors
+/// When `value` cannot be represented in RON (not for the types of this module).
+pub fn to_ron<T: Serialize>(value: &T) -> Result<String, ron::Error> {
+    let config = ron::ser::PrettyConfig::new()
+        .struct_names(true)
+        .depth_limit(2)
+        .extensions(ron::extensions::Extensions::IMPLICIT_SOME)
+        .new_line("\n".to_owned())
+        .indentor("    ".to_owned());
+    ron::ser::to_string_pretty(value, config)
+}

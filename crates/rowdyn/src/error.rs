@@ -1,0 +1,86 @@
+//! The error type of the pipeline: each crate's error, with the file and the
+//! step it happened in.
+
+use std::path::PathBuf;
+
+use rowdyn_calibration::CalibrationError;
+use rowdyn_dynamics::DynamicsError;
+use rowdyn_rigging::RiggingError;
+
+/// Everything that can go wrong along the pipeline (the crates' errors are
+/// boxed: they carry paths and messages, and a `Result` stays small).
+/// The step variants name
+/// the file and what was being done; their source is the crate's own error,
+/// which names the line, column, field, channel or rower.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// Loading a session (manifest or data file).
+    #[error(transparent)]
+    Load(Box<DynamicsError>),
+    /// Filtering, cutting, averaging and modelling a session's recording.
+    #[error("{path}: analysing the recording")]
+    Analyse {
+        /// The session manifest.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: Box<DynamicsError>,
+    },
+    /// Splitting a whole recording into steady-pace segments.
+    #[error("{path}: splitting the recording into steady segments")]
+    Segment {
+        /// The session manifest.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: Box<DynamicsError>,
+    },
+    /// Calibrating the foot forces of a session.
+    #[error("{path}: calibrating the foot forces")]
+    Calibrate {
+        /// The session manifest.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: Box<CalibrationError>,
+    },
+    /// Calibrating the session of a sweep file.
+    #[error("{sweep}: calibrating the foot forces of {session}")]
+    CalibrateSweep {
+        /// The sweep file.
+        sweep: PathBuf,
+        /// Its session manifest.
+        session: PathBuf,
+        /// Why.
+        #[source]
+        source: Box<CalibrationError>,
+    },
+    /// A calibration problem without a file (several sessions, settings).
+    #[error(transparent)]
+    Calibration(Box<CalibrationError>),
+    /// The model itself (a wrong seat, a correction for another crew, …).
+    #[error(transparent)]
+    Dynamics(Box<DynamicsError>),
+    /// The rigging model, a sweep file or a sweep.
+    #[error(transparent)]
+    Rigging(Box<RiggingError>),
+}
+
+impl From<CalibrationError> for Error {
+    fn from(e: CalibrationError) -> Error {
+        Error::Calibration(Box::new(e))
+    }
+}
+
+impl From<DynamicsError> for Error {
+    fn from(e: DynamicsError) -> Error {
+        Error::Dynamics(Box::new(e))
+    }
+}
+
+impl From<RiggingError> for Error {
+    fn from(e: RiggingError) -> Error {
+        Error::Rigging(Box::new(e))
+    }
+}

@@ -1,0 +1,73 @@
+//! # rowdyn
+//!
+//! The rowdyn pipeline in one crate, as ripgrep's `grep` crate is to its
+//! parts: **load → analyse → calibrate → prepare a sweep → evaluate**. The
+//! `rowdyn` command line is a thin layer over these functions, so a program
+//! that uses them gets the command line's numbers. Each step's own crate is
+//! re-exported ([`signal`], [`dynamics`], [`calibration`], [`rigging`]) for
+//! everything beyond the pipeline.
+//!
+//! ## Example: what-if for seat 1
+//!
+//! Load the shipped lightweight double, analyse it, calibrate its foot
+//! forces, and ask what 2 cm more inboard for the bow rower would do:
+//!
+//! ```
+//! use rowdyn::rigging::{CrewChange, RiggingChange, RiggingModel};
+//! use rowdyn::dynamics::Seat;
+//!
+//! # let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+//! # let path = root.join("fixtures/sessions/lw2x_32/lw2x_32.ron");
+//! let session = rowdyn::load(&path)?;
+//! let model = rowdyn::model(&session)?;
+//! let analysis = rowdyn::analyse(&model, &Default::default());
+//! println!("{} strokes at {:.1} str/min", analysis.strokes.kept, analysis.strokes.rate_spm);
+//!
+//! // The balanced objective, as `rowdyn calibrate` uses by default.
+//! let calibration = rowdyn::calibrate_session(&session, &model, &Default::default(), None)?;
+//! let rigging = RiggingModel::new(&model, &calibration.correction())?;
+//!
+//! let bow = Seat::new(1).expect("seat 1");
+//! let change = CrewChange::none().with(bow, RiggingChange { inboard_m: 0.02, ..RiggingChange::NONE });
+//! let outcome = rigging.evaluate(&change)?;
+//! println!("{:.4} → {:.4} m/s", rigging.baseline_mean_speed_mps(), outcome.mean_speed_mps);
+//! assert!((rigging.baseline_mean_speed_mps() - 4.5287).abs() < 5e-4);
+//!
+//! // A seat the double does not have is an error naming it, not a silent no-op.
+//! let stroke_of_a_quad = CrewChange::none().with(Seat::new(4).expect("seat 4"), RiggingChange::NONE);
+//! assert!(rigging.evaluate(&stroke_of_a_quad).unwrap_err().to_string().contains("seat 4"));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! A sweep file (FORMAT.md) is prepared in one call, calibrated first when it
+//! says `calibrate: true`, exactly as `rowdyn sweep` prepares it:
+//!
+//! ```
+//! # let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+//! let sweep = rowdyn::PreparedSweep::load(&root.join("fixtures/sweeps/lw2x_inboard.ron"))?;
+//! let summary = sweep.run(1, &mut std::io::sink(), &|_| {})?;
+//! println!("{} configurations, {} feasible", summary.configurations, summary.feasible);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+#![deny(missing_docs)]
+
+mod error;
+mod pipeline;
+mod sweep;
+
+pub use error::Error;
+pub use pipeline::{analyse, calibrate, calibrate_session, load, model, model_with, segments};
+pub use sweep::PreparedSweep;
+
+/// Units, readers, filtering, strokes and averaging (`rowdyn-signal`).
+pub use rowdyn_signal as signal;
+
+/// The crew model: oar mechanics, masses, rower and boat motion (`rowdyn-dynamics`).
+pub use rowdyn_dynamics as dynamics;
+
+/// Foot-force calibration and model-parameter fits (`rowdyn-calibration`).
+pub use rowdyn_calibration as calibration;
+
+/// Rigging what-ifs, sweep files and sweeps (`rowdyn-rigging`).
+pub use rowdyn_rigging as rigging;

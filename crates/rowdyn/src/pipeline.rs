@@ -1,0 +1,94 @@
+//! Load, analyse and calibrate: the first steps of the pipeline.
+
+use std::path::Path;
+
+use rowdyn_calibration::{bootstrap, calibrate_joint, BootstrapSettings, Calibration, CalibrationSettings};
+use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, Manifest, ProcessSettings, Segmentation, Session};
+use rowdyn_signal::SteadySettings;
+
+use crate::Error;
+
+/// Loads a session manifest and the data file it names.
+///
+/// # Errors
+/// [`Error::Load`] naming the file and the line and column, field or rower.
+pub fn load(path: &Path) -> Result<Session, Error> {
+    Session::load(path).map_err(|e| Error::Load(Box::new(e)))
+}
+
+/// The crew model of a session with the default signal chain (MODEL.md §2):
+/// filtered, cut at the stroke seat's catches, averaged, `v_avg` from a
+/// calibrated speed channel where there is one.
+///
+/// # Errors
+/// [`Error::Analyse`] naming the session (too few strokes, a channel missing…).
+pub fn model(session: &Session) -> Result<CrewModel, Error> {
+    model_with(session, &ProcessSettings::default())
+}
+
+/// [`model`] with other signal-chain settings.
+///
+/// # Errors
+/// [`Error::Analyse`] naming the session.
+pub fn model_with(session: &Session, settings: &ProcessSettings) -> Result<CrewModel, Error> {
+    CrewModel::from_session(session, settings)
+        .map_err(|source| Error::Analyse { path: session.manifest_path.clone(), source: Box::new(source) })
+}
+
+/// Every method of the model on `model`, with its quality measures
+/// (`rowdyn analyze`). Methods that lack a channel are reported as skipped.
+pub fn analyse(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
+    Analysis::run(model, options)
+}
+
+/// The whole recording of the manifest at `path` (its `window_s` ignored)
+/// split into steady-pace segments (MODEL.md §2.9), each averaged on its
+/// own (`rowdyn analyze --segments`); also returns the session.
+///
+/// # Errors
+/// [`Error::Load`] or [`Error::Segment`] naming the session.
+pub fn segments(path: &Path, settings: &ProcessSettings) -> Result<(Session, Segmentation), Error> {
+    let mut manifest = Manifest::load(path).map_err(|e| Error::Load(Box::new(e)))?;
+    manifest.read_options.window_s = None;
+    let session = Session::from_manifest(manifest).map_err(|e| Error::Load(Box::new(e)))?;
+    let split = CrewStroke::segments(&session.crew, &session.recording, settings, &SteadySettings::default())
+        .map_err(|source| Error::Segment { path: path.to_owned(), source: Box::new(source) })?;
+    Ok((session, split))
+}
+
+/// Calibrates one gain and offset per rower over one or several sessions of
+/// the same crew (`rowdyn calibrate`), with bootstrap intervals when
+/// `resamples` are given. A single session's result has no per-session list.
+///
+/// # Errors
+/// [`Error::Calibration`]: no foot force, crews that differ, a program clarabel cannot solve.
+pub fn calibrate(
+    sessions: &[(&str, &CrewModel)],
+    settings: &CalibrationSettings,
+    resamples: Option<&BootstrapSettings>,
+) -> Result<Calibration, Error> {
+    let mut result = match resamples {
+        Some(boot) if boot.resamples > 0 => bootstrap(sessions, settings, boot)?,
+        _ => calibrate_joint(sessions, settings)?,
+    };
+    if sessions.len() == 1 {
+        result.sessions = None;
+    }
+    Ok(result)
+}
+
+/// [`calibrate`] for one session, the error naming its manifest.
+///
+/// # Errors
+/// [`Error::Calibrate`] naming the session.
+pub fn calibrate_session(
+    session: &Session,
+    model: &CrewModel,
+    settings: &CalibrationSettings,
+    resamples: Option<&BootstrapSettings>,
+) -> Result<Calibration, Error> {
+    calibrate(&[(session.name.as_str(), model)], settings, resamples).map_err(|e| match e {
+        Error::Calibration(source) => Error::Calibrate { path: session.manifest_path.clone(), source },
+        other => other,
+    })
+}

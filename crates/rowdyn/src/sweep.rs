@@ -1,0 +1,74 @@
+//! A sweep file made ready to run: its session's model, the calibrated
+//! correction and the rigging model in the file's mode.
+
+use std::io::Write;
+use std::path::Path;
+
+use rowdyn_calibration::{calibrate, Calibration, CalibrationSettings};
+use rowdyn_dynamics::{CrewModel, FootCorrection};
+use rowdyn_rigging::{run_sweep_with_progress, CrewChange, Grid, Outcome, RiggingError, RiggingModel, SweepFile, SweepSummary};
+
+use crate::Error;
+
+/// A sweep file ready to run (`rowdyn sweep`, the report's rigging section,
+/// `rowdyn serve`): its session's crew model, the grid, the foot-force
+/// correction (calibrated first, with the default balanced objective, when
+/// the file says `calibrate: true`) and the rigging model in the file's mode.
+#[derive(Debug, Clone)]
+pub struct PreparedSweep {
+    /// The sweep file.
+    pub file: SweepFile,
+    /// Its session's crew model.
+    pub model: CrewModel,
+    /// The checked grid.
+    pub grid: Grid,
+    /// The calibration, with `calibrate: true`.
+    pub calibration: Option<Calibration>,
+    /// The correction the rigging model uses (the calibrated one, or none).
+    pub correction: FootCorrection,
+    /// The rigging model.
+    pub rigging: RiggingModel,
+}
+
+impl PreparedSweep {
+    /// Loads the sweep file at `path`, its session, and everything a sweep needs.
+    ///
+    /// # Errors
+    /// The sweep file or its session cannot be loaded, its grid does not fit
+    /// the crew ([`Error::Rigging`]), or the calibration fails ([`Error::CalibrateSweep`]).
+    pub fn load(path: &Path) -> Result<PreparedSweep, Error> {
+        let file = SweepFile::load(path)?;
+        let model = file.load_crew_model()?;
+        let grid = file.grid(&model.crew.seats())?;
+        let calibration = if file.spec.calibrate {
+            Some(calibrate(&model, &CalibrationSettings::default()).map_err(|source| Error::CalibrateSweep {
+                sweep: path.to_owned(),
+                session: file.session_path.clone(),
+                source: Box::new(source),
+            })?)
+        } else {
+            None
+        };
+        let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);
+        let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
+        Ok(PreparedSweep { file, model, grid, calibration, correction, rigging })
+    }
+
+    /// One configuration of the crew.
+    ///
+    /// # Errors
+    /// A seat the crew lacks, or an infeasible configuration with its reason.
+    pub fn evaluate(&self, change: &CrewChange) -> Result<Outcome, RiggingError> {
+        self.rigging.evaluate(change)
+    }
+
+    /// The whole grid on `threads` threads (0: all cores), streamed to
+    /// `writer` as CSV (CLI.md `sweep --out`); `progress` is told how many
+    /// configurations are done.
+    ///
+    /// # Errors
+    /// A failed write or thread pool.
+    pub fn run(&self, threads: usize, writer: &mut impl Write, progress: &(dyn Fn(u64) + Sync)) -> Result<SweepSummary, Error> {
+        Ok(run_sweep_with_progress(&self.rigging, &self.grid, threads, writer, progress)?)
+    }
+}

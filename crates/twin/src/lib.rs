@@ -1,0 +1,50 @@
+//! # rowdyn-twin
+//!
+//! Synthetic "twin" crews: a physically consistent crew simulated to its
+//! periodic steady state and written out as the channels a logger records,
+//! with a known foot-force sensor error and noise. A twin is the truth an
+//! experiment is checked against: analyse and calibrate its recording, then
+//! compare with [`Truth`].
+//!
+//! Each rower follows smooth periodic profiles of oar angle, handle force and
+//! relative motion. The boat's surge equation (MODEL.md (4.18)) with drag
+//! `C1·v²` is integrated to its periodic steady state by shooting on the
+//! catch speed; gate forces come from the inverse oar mechanics of MODEL.md
+//! §3 and foot forces from the rower's own equation of motion (4.15), so every
+//! method of the model is exact on the twin up to filtering and averaging.
+//!
+//! This crate is separate from `rowdyn-dynamics` so that users of the model
+//! do not compile a random-number generator.
+//!
+//! ## Example: a twin double, its sensor error and the model
+//!
+//! ```
+//! use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, FootCorrection, ProcessSettings, Variant};
+//! use rowdyn_twin::{Twin, TwinSpec};
+//! # let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins/lw2x_32.ron");
+//! // A lightweight double whose foot-force sensors read wrong (see the file).
+//! let twin = Twin::new(TwinSpec::load(&path)?)?;
+//! let (recording, truth) = twin.record()?; // 40 s of logger channels + the truth
+//!
+//! let stroke = CrewStroke::from_recording(&twin.crew, &recording, &ProcessSettings::default())?;
+//! let model = CrewModel::from_stroke(&twin.crew, &twin.constants, stroke)?;
+//! let before = Analysis::run(&model, &AnalysisOptions::default());
+//! // The sensor error leaves the rowers metres from where they started…
+//! assert!(before.rower_motion.forces.return_error_m.as_ref().is_some_and(|e| e[1] > 1.0));
+//!
+//! // …and the true correction brings them back.
+//! let correction = FootCorrection::for_crew(&twin.crew, truth.correction())?;
+//! let after = model.evaluate(&correction, Variant::Measured)?;
+//! assert!(after.motions.iter().all(|m| m.return_error_m().abs() < 0.05));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+#![deny(missing_docs)]
+
+mod error;
+mod twin;
+mod write;
+
+pub use error::TwinError;
+pub use twin::{Noise, Piece, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};
+pub use write::{write_canonical_csv, write_powerline_trace};
