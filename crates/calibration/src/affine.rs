@@ -36,6 +36,9 @@ pub struct AffineResiduals {
 
 impl AffineResiduals {
     /// An affine map from its parts, checked for consistent sizes and finite values.
+    ///
+    /// # Errors
+    /// A [`CalibrationError::Dimension`] when the columns and constants do not fit together.
     pub fn new(
         acc_columns: Vec<Vec<f64>>,
         acc_constant: Vec<f64>,
@@ -51,6 +54,9 @@ impl AffineResiduals {
 
     /// Checks that the sizes fit together and every coefficient is finite
     /// (the fields are public; [`crate::solve`] checks every map it is given).
+    ///
+    /// # Errors
+    /// A [`CalibrationError::Dimension`] when the columns and constants do not fit together.
     pub fn check(&self) -> Result<(), CalibrationError> {
         let dim = |detail: String| Err(CalibrationError::Dimension { detail });
         let (n, m, rowers) = (self.acc_columns.len(), self.acc_constant.len(), self.return_constant.len());
@@ -93,6 +99,9 @@ impl AffineResiduals {
 
     /// Adds the final-velocity map `r_vel(p) = velocity_constant + Σ_k p_k·velocity_columns[k]`
     /// (one value per rower, like the return errors).
+    ///
+    /// # Errors
+    /// A [`CalibrationError::Dimension`] when the velocity map does not fit the others.
     pub fn with_velocity(
         mut self,
         velocity_columns: Vec<Vec<f64>>,
@@ -117,6 +126,9 @@ impl AffineResiduals {
     /// Builds the map of `model`'s best model (`m_sys` with `forces` rower
     /// motion) in `variant`, by evaluating the model at `p = 0` and at every
     /// unit vector. Every rower needs a foot-stretcher force.
+    ///
+    /// # Errors
+    /// [`CalibrationError::MissingFootForce`] naming the channel, or the model's own error.
     pub fn from_model(model: &CrewModel, variant: Variant, session: &str) -> Result<AffineResiduals, CalibrationError> {
         if let Some(r) = model.rowers.iter().find(|r| r.foot_n.is_none()) {
             return Err(CalibrationError::MissingFootForce {

@@ -22,6 +22,9 @@ pub struct BootstrapSettings {
 }
 
 impl Default for BootstrapSettings {
+    /// 1000 resamples (percentile intervals need hundreds in each tail's
+    /// neighbourhood to be stable to a few per cent), seed 0 (reproducible
+    /// runs), 95 % intervals (what `rowdyn calibrate` prints).
     fn default() -> Self {
         BootstrapSettings { resamples: 1000, seed: 0, level: 0.95 }
     }
@@ -29,6 +32,9 @@ impl Default for BootstrapSettings {
 
 /// The model of `model`'s session re-averaged over `kept` strokes (same `M`,
 /// constants, virtual resistance and correction profile).
+///
+/// # Errors
+/// When the resampled strokes cannot be averaged or modelled.
 pub fn resampled_model(model: &CrewModel, kept: &[rowdyn_signal::Stroke]) -> Result<CrewModel, CalibrationError> {
     let stroke = model.stroke.with_strokes(&model.crew, kept, Some(model.samples()))?;
     let mut rebuilt = CrewModel::new(&model.crew, &model.constants, stroke)?;
@@ -86,6 +92,9 @@ fn one_resample(
 /// the model and re-solves the same program. Resamples run in parallel with
 /// rayon. Resamples whose program fails are counted in
 /// [`BootstrapSummary::failed`] and left out; if all fail, that is an error.
+///
+/// # Errors
+/// Invalid settings, a failed estimate, or [`CalibrationError::BootstrapFailed`] when every resample fails.
 pub fn bootstrap(
     sessions: &[(&str, &CrewModel)],
     settings: &CalibrationSettings,

@@ -135,6 +135,9 @@ impl Calibration {
 ///
 /// The model must have every rower's foot-stretcher force. See
 /// [`CalibrationSettings`] for the objective, the variant and the bounds.
+///
+/// # Errors
+/// Invalid settings, a missing foot force, or a program clarabel cannot solve ([`CalibrationError::NotSolved`]).
 pub fn calibrate(model: &CrewModel, settings: &CalibrationSettings) -> Result<Calibration, CalibrationError> {
     let mut result = calibrate_joint(&[("session", model)], settings)?;
     result.sessions = None;
@@ -148,6 +151,9 @@ pub fn calibrate(model: &CrewModel, settings: &CalibrationSettings) -> Result<Ca
 /// `Σ_s [RMSE(r_acc,s) + Σ_i |r_ret,i,s|]` (one second-order cone per
 /// session); the least-squares objective sums every session's weighted
 /// squares. The sessions must have the same rowers (seat numbers and masses).
+///
+/// # Errors
+/// As [`calibrate`], and [`CalibrationError::CrewMismatch`] when the sessions' rowers differ.
 pub fn calibrate_joint(sessions: &[(&str, &CrewModel)], settings: &CalibrationSettings) -> Result<Calibration, CalibrationError> {
     settings.validate()?;
     check_same_rowers(sessions)?;
@@ -158,6 +164,9 @@ pub fn calibrate_joint(sessions: &[(&str, &CrewModel)], settings: &CalibrationSe
 }
 
 /// Checks that every session has the first one's seats and rower masses.
+///
+/// # Errors
+/// [`CalibrationError::NoSessions`], or [`CalibrationError::CrewMismatch`] naming the seat that differs.
 pub fn check_same_rowers(sessions: &[(&str, &CrewModel)]) -> Result<(), CalibrationError> {
     let (first_name, first) = sessions.first().ok_or(CalibrationError::NoSessions)?;
     for (name, model) in &sessions[1..] {

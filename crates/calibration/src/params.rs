@@ -187,6 +187,9 @@ fn squared(r: &[f64]) -> f64 {
 /// trust region `|δ_j| ≤ Δ` with clarabel; the step is accepted when it
 /// reduces `RMSE²`, and `Δ` shrinks or grows with the ratio of actual to
 /// predicted reduction. Parameters that end on a bound are flagged.
+///
+/// # Errors
+/// Invalid bounds, a missing foot force, a failed step program, or a non-finite residual.
 pub fn fit_parameters(model: &CrewModel, settings: &ParameterFitSettings) -> Result<ParameterFit, CalibrationError> {
     let bounds = settings.bounds.as_array();
     for (b, name) in bounds.iter().zip(PARAMETER_NAMES) {

@@ -21,6 +21,9 @@ impl Interval {
     }
 
     /// Checks `lo ≤ hi` (and that neither is NaN); `name` goes into the error.
+    ///
+    /// # Errors
+    /// [`CalibrationError::InvalidBound`] naming the bound.
     pub fn validate(&self, name: &str) -> Result<(), CalibrationError> {
         if self.lo.is_nan()
             || self.hi.is_nan()
@@ -64,6 +67,9 @@ impl Default for Bounds {
 
 impl Bounds {
     /// Checks both intervals; the error names `gain` or `offset_n`.
+    ///
+    /// # Errors
+    /// [`CalibrationError::InvalidBound`] naming `gain` or `offset_n`.
     pub fn validate(&self) -> Result<(), CalibrationError> {
         self.gain.validate("gain")?;
         self.offset_n.validate("offset_n")

@@ -206,6 +206,9 @@ fn run(
 /// `columns[j]` is column `j` of `J`; all columns and `r` have the same
 /// length. Written as clarabel's QP with unknowns `[x; ρ]`, `ρ = J x + r`,
 /// so the conditioning of `J` is not squared. The solution is clipped to the bounds.
+///
+/// # Errors
+/// Mismatched dimensions, or a program clarabel cannot solve.
 pub fn bounded_least_squares(
     columns: &[Vec<f64>],
     r: &[f64],

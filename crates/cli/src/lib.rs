@@ -4,6 +4,10 @@
 //!
 //! Each module is one command; `report` also holds the SVG figures.
 
+// Commands report their errors to the user (anyhow, one line each); the
+// library crates document theirs.
+#![allow(clippy::missing_errors_doc)]
+
 pub mod analyze;
 pub mod calibrate;
 pub mod output;

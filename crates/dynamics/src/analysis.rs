@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::motion::rmse;
+use crate::motion::{rmse, stroke_mean};
 use crate::{CrewModel, DynamicsError, FootCorrection, HullMass, RowerMotionMethod, Variant};
 
 /// Options of an analysis.
@@ -171,7 +171,7 @@ impl Analysis {
         let dt = model.dt_s();
         let modelled_mean_speed_mps = m_sys.series.as_ref().map(|accel| {
             let velocity = model.boat_velocity(accel);
-            velocity[..model.samples()].iter().sum::<f64>() / model.samples() as f64
+            stroke_mean(&velocity, model.samples())
         });
         Analysis {
             strokes: StrokeSummary {
@@ -186,7 +186,7 @@ impl Analysis {
             },
             boat_accel: BoatAccelResults { f_foots: f_foots(HullMass::Hull), f_foots_thesis_mass: f_foots(HullMass::Thesis), m_sys },
             rower_motion,
-            mean_speed_mps: model.boat_speed_mps.iter().sum::<f64>() / model.samples() as f64,
+            mean_speed_mps: stroke_mean(&model.boat_speed_mps, model.samples()),
             modelled_mean_speed_mps,
             v_avg_mps: model.constants.v_avg,
             v_avg_source: model.constants.v_avg_source,

@@ -18,6 +18,9 @@ pub struct BoatClass {
 
 impl BoatClass {
     /// Parses `1x 2x 4x 8x` (sculling; `4x+` coxed) and `2- 2+ 4- 4+ 8+` (sweep).
+    ///
+    /// # Errors
+    /// [`DynamicsError::UnknownBoatClass`] naming the class as written.
     pub fn parse(class: &str, context: &str) -> Result<BoatClass, DynamicsError> {
         let unknown = || DynamicsError::UnknownBoatClass { context: context.to_owned(), class: class.to_owned() };
         let s = class.trim();

@@ -64,10 +64,11 @@ pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
 pub use error::DynamicsError;
 pub use mass::Masses;
 pub use model::{
-    periodic_lowpass, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics, RowerMotionMethod, Variant,
+    periodic_lowpass, work_per_stroke_j, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics,
+    RowerMotionMethod, Variant,
 };
-pub use motion::{rmse, RowerMotion};
-pub use oar::{handle_position_m, OarForces, OarGeometry, OarState};
+pub use motion::{rmse, stroke_mean, RowerMotion};
+pub use oar::{handle_position_m, to_boat_frame, to_oar_frame, OarForces, OarGeometry, OarState};
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use rowdyn_signal::{Seat, Side};
 pub use session::{DataFormat, Manifest, Session};

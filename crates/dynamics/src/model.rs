@@ -156,7 +156,7 @@ pub struct RowerKinetics {
 impl RowerKinetics {
     /// Handle work per stroke `W = ∫P dt` (J), (5.2).
     pub fn handle_work_j(&self, dt: f64) -> f64 {
-        periodic_cumulative_trapezoid(&self.handle_power_w, dt).last().copied().unwrap_or(0.0)
+        work_per_stroke_j(&self.handle_power_w, dt)
     }
 }
 
@@ -227,11 +227,7 @@ impl CrewModel {
                 })
                 .collect();
             let n = oars as f64;
-            let handle_y_n = per_oar
-                .iter()
-                .zip(&data.angle_rad)
-                .map(|(f, th)| n * (f.handle_perpendicular * th.sin() + f.handle_along * th.cos()))
-                .collect();
+            let handle_y_n = per_oar.iter().zip(&data.angle_rad).map(|(f, th)| n * f.handle_y(*th)).collect();
             rowers.push(RowerKinetics {
                 seat: rower.seat,
                 oars,
@@ -270,6 +266,9 @@ impl CrewModel {
 
     /// The whole chain for a loaded session: filter, cut and average its
     /// recording, then [`CrewModel::from_stroke`].
+    ///
+    /// # Errors
+    /// Too few strokes, a missing channel, or a filter that cannot be designed at the sample rate.
     pub fn from_session(session: &crate::Session, settings: &crate::ProcessSettings) -> Result<CrewModel, DynamicsError> {
         let stroke = CrewStroke::from_recording(&session.crew, &session.recording, settings)?;
         CrewModel::from_stroke(&session.crew, &session.constants, stroke)
@@ -278,6 +277,9 @@ impl CrewModel {
     /// The model of an averaged stroke, with `v_avg` taken from a calibrated
     /// speed channel when the recording has one
     /// ([`ModelConstants::with_measured_speed`]).
+    ///
+    /// # Errors
+    /// As [`CrewModel::new`].
     pub fn from_stroke(crew: &Crew, constants: &ModelConstants, stroke: CrewStroke) -> Result<CrewModel, DynamicsError> {
         let constants = constants.with_measured_speed(stroke.measured_speed);
         CrewModel::new(crew, &constants, stroke)
@@ -628,6 +630,12 @@ impl CrewModel {
     }
 }
 
+/// Work per stroke `W = ∫P dt` (J) of a power over one averaged stroke (`M`
+/// samples, the period closed by the trapezoidal rule; MODEL.md §0, (5.2)).
+pub fn work_per_stroke_j(power_w: &[f64], dt: f64) -> f64 {
+    periodic_cumulative_trapezoid(power_w, dt).last().copied().unwrap_or(0.0)
+}
+
 /// Boat speed `v_b = v_meas + v_avg` (4.6) and hull drag `C1·v_b|v_b|` (3.28).
 ///
 /// The linear detrend of §2.8 over a window that is not a whole number of
@@ -644,6 +652,9 @@ fn speed_and_drag(boat_velocity: &[f64], constants: &ModelConstants) -> (Vec<f64
 /// Zero-phase low-pass of one period of a periodic signal: three periods
 /// side by side are filtered and the middle one is kept, so the stroke's
 /// ends see their true neighbours instead of scipy's odd-extension padding.
+///
+/// # Errors
+/// A filter that cannot be designed (cut-off at or above Nyquist) or a signal too short to filter.
 pub fn periodic_lowpass(x: &[f64], sample_rate_hz: f64, cutoff_hz: f64) -> Result<Vec<f64>, DynamicsError> {
     let m = x.len();
     let filter = Butterworth::design(4, cutoff_hz, sample_rate_hz, FilterKind::LowPass)?;

@@ -77,6 +77,17 @@ impl RowerMotion {
     }
 }
 
+/// Mean of the first `samples` values of `series` over one stroke (`M`
+/// samples; a closed velocity has `M + 1`, its last being the next stroke's
+/// first, MODEL.md §0), e.g. the mean boat speed (6.2). 0 for no samples.
+pub fn stroke_mean(series: &[f64], samples: usize) -> f64 {
+    let m = samples.min(series.len());
+    if m == 0 {
+        return 0.0;
+    }
+    series[..m].iter().sum::<f64>() / m as f64
+}
+
 /// Root mean square of `a − b` (6.1).
 pub fn rmse(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());

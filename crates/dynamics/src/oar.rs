@@ -84,9 +84,8 @@ impl OarGeometry {
     /// Handle and blade forces from the gate force, MODEL.md §3, (3.5)–(3.12).
     pub fn forces(&self, s: OarState) -> OarForces {
         let (sin, cos) = s.angle_rad.sin_cos();
-        let pin = s.gate_fx * cos + s.gate_fy * sin; // (3.5)
-        let gate_along = -s.gate_fx * sin + s.gate_fy * cos;
-        // The oar translates with the hull (CoM in the pin).
+        let (pin, gate_along) = to_oar_frame(s.gate_fx, s.gate_fy, s.angle_rad); // (3.5)
+                                                                                 // The oar translates with the hull (CoM in the pin).
         let accel_perpendicular = s.boat_accel * cos;
         let accel_along = -s.boat_accel * sin;
         let lever = self.lever_m();
@@ -95,7 +94,7 @@ impl OarGeometry {
         let handle_perpendicular =
             (pin * self.outboard_star_m + inertia_torque + self.mass_kg * accel_perpendicular * self.outboard_star_m) / lever; // (3.9)
         let handle_along = gate_along + self.mass_kg * accel_along; // (3.10)
-        let handle_x = handle_perpendicular * cos - handle_along * sin; // (3.12)
+        let (handle_x, _) = to_boat_frame(handle_perpendicular, handle_along, s.angle_rad); // (3.12)
         OarForces { pin, gate_along, blade, handle_perpendicular, handle_along, handle_x, blade_x: blade * cos }
     }
 
@@ -111,16 +110,39 @@ impl OarGeometry {
         boat_accel: f64,
     ) -> (f64, f64, f64) {
         let (sin, cos) = angle_rad.sin_cos();
-        let handle_perpendicular = handle_x * cos + handle_y * sin;
-        let handle_along = -handle_x * sin + handle_y * cos;
+        let (handle_perpendicular, handle_along) = to_oar_frame(handle_x, handle_y, angle_rad);
         // Moment balance about the pin: I·θ̈ = F_handle,v·l_in* − F_blade·l_out*.
         let blade = (handle_perpendicular * self.inboard_star_m - self.inertia_kgm2 * angle_accel) / self.outboard_star_m;
         let accel_perpendicular = boat_accel * cos;
         let accel_along = -boat_accel * sin;
         let pin = handle_perpendicular + blade - self.mass_kg * accel_perpendicular;
         let gate_along = handle_along - self.mass_kg * accel_along;
-        (pin * cos - gate_along * sin, pin * sin + gate_along * cos, blade)
+        let (gate_x, gate_y) = to_boat_frame(pin, gate_along, angle_rad);
+        (gate_x, gate_y, blade)
     }
+}
+
+impl OarForces {
+    /// Handle force across the hull `F_handle,Y = F_handle,v·sin θ + F_handle,w·cos θ`
+    /// (MODEL.md §7), at the gate angle `angle_rad` these forces were computed at.
+    pub fn handle_y(&self, angle_rad: f64) -> f64 {
+        to_boat_frame(self.handle_perpendicular, self.handle_along, angle_rad).1
+    }
+}
+
+/// A force given in the boat frame (`x` along the hull, `y` across it) as
+/// its components in the oar's frame at gate angle `angle_rad`:
+/// `(⊥ oar, along the oar) = (x·cos θ + y·sin θ, −x·sin θ + y·cos θ)` (MODEL.md §3).
+pub fn to_oar_frame(x: f64, y: f64, angle_rad: f64) -> (f64, f64) {
+    let (sin, cos) = angle_rad.sin_cos();
+    (x * cos + y * sin, -x * sin + y * cos)
+}
+
+/// The inverse of [`to_oar_frame`]: a force `⊥ oar`, `along the oar` as its
+/// boat-frame components `(x, y) = (v·cos θ − w·sin θ, v·sin θ + w·cos θ)`.
+pub fn to_boat_frame(perpendicular: f64, along: f64, angle_rad: f64) -> (f64, f64) {
+    let (sin, cos) = angle_rad.sin_cos();
+    (perpendicular * cos - along * sin, perpendicular * sin + along * cos)
 }
 
 /// Handle position along the hull, `u_handle = l_in*·sin θ` (MODEL.md §3).

@@ -13,12 +13,18 @@ pub fn ron_options() -> ron::Options {
 }
 
 /// Reads and parses the RON file at `path`; errors carry the file, line and column.
+///
+/// # Errors
+/// [`DynamicsError::Io`] when the file cannot be read, else as [`parse_ron`].
 pub fn read_ron_file<T: DeserializeOwned>(path: &Path) -> Result<T, DynamicsError> {
     let text = std::fs::read_to_string(path).map_err(|source| DynamicsError::Io { path: path.to_owned(), source })?;
     parse_ron(path, &text)
 }
 
 /// Parses RON `text` that came from `path`.
+///
+/// # Errors
+/// [`DynamicsError::Manifest`] with the line and column of the first problem.
 pub fn parse_ron<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, DynamicsError> {
     ron_options().from_str(text).map_err(|e| DynamicsError::Manifest {
         path: path.to_owned(),

@@ -76,11 +76,17 @@ impl Session {
     /// Every error names the file and the line and column (RON syntax,
     /// misspelt or missing fields; CSV cells), or the field and rower
     /// (impossible values).
+    ///
+    /// # Errors
+    /// The manifest or data file cannot be read, or a value is impossible (named with its line, column, field or rower).
     pub fn load(path: &Path) -> Result<Session, DynamicsError> {
         Session::from_manifest(Manifest::load(path)?)
     }
 
     /// Reads the data file of an already loaded manifest.
+    ///
+    /// # Errors
+    /// A data file that cannot be read or parsed, named with line and column.
     pub fn from_manifest(manifest: Manifest) -> Result<Session, DynamicsError> {
         let recording = match manifest.format {
             DataFormat::Csv => read_csv(&manifest.data_path, &manifest.read_options)?,
@@ -118,6 +124,9 @@ impl Session {
 
 impl Manifest {
     /// Reads and checks a manifest without reading its data file.
+    ///
+    /// # Errors
+    /// The manifest cannot be read, or is malformed (line and column) or impossible (field and rower).
     pub fn load(path: &Path) -> Result<Manifest, DynamicsError> {
         let raw: crate::file::Session = read_ron_file(path)?;
         raw.build(path)
@@ -125,6 +134,9 @@ impl Manifest {
 
     /// Parses and checks the text of a manifest; `path` names it in messages
     /// and anchors its relative `data` path.
+    ///
+    /// # Errors
+    /// RON syntax or layout errors with line and column; impossible values named with field and rower.
     pub fn parse(path: &Path, text: &str) -> Result<Manifest, DynamicsError> {
         // `ron_options` accepts optional fields bare (`width_m: 0.40`) or
         // wrapped (`window_s: Some((12.0, 52.0))`): FORMAT.md uses both.

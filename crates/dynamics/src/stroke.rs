@@ -41,6 +41,11 @@ pub struct ProcessSettings {
 }
 
 impl Default for ProcessSettings {
+    /// The thesis' signal chain (MODEL.md §2): filter and stroke defaults
+    /// (see theirs), every used channel filtered, `M` = the median stroke
+    /// length (no resampling loss at the typical stroke), the stroke seat as
+    /// the reference rower (§2.3), and at least 2 kept strokes (an average
+    /// of one is no average).
     fn default() -> Self {
         ProcessSettings {
             filter: FilterSettings::default(),
@@ -120,6 +125,9 @@ impl CrewStroke {
     }
 
     /// Filters, cuts and averages `recording` for `crew` (MODEL.md §2.2–2.8).
+    ///
+    /// # Errors
+    /// A missing channel, too few strokes, or a filter that cannot be designed at the sample rate.
     pub fn from_recording(crew: &Crew, recording: &Recording, settings: &ProcessSettings) -> Result<CrewStroke, DynamicsError> {
         let filtered = filter_recording(crew, recording, settings)?;
         let reference = reference_rower(crew, settings)?;
@@ -133,6 +141,9 @@ impl CrewStroke {
     /// are found once, and each segment's `v_meas` is integrated and detrended
     /// over that segment only (§2.8). Segments with too few kept strokes are
     /// returned with their error.
+    ///
+    /// # Errors
+    /// A missing channel or a filter that cannot be designed (a segment's own failure is kept with it).
     pub fn segments(
         crew: &Crew,
         recording: &Recording,
@@ -177,6 +188,9 @@ impl CrewStroke {
     /// with `samples` points per stroke (`None`: the median length of `kept`).
     /// Filtering, catch detection and `v_meas` are not redone; `strokes.kept`
     /// of the result is `kept`, the detected catches and dropped strokes stay.
+    ///
+    /// # Errors
+    /// When the strokes cannot be averaged (none kept, or reaching past the recording).
     pub fn with_strokes(&self, crew: &Crew, kept: &[Stroke], samples: Option<usize>) -> Result<CrewStroke, DynamicsError> {
         let strokes = StrokeSet { kept: kept.to_vec(), ..self.strokes.clone() };
         average(crew, Arc::clone(&self.filtered), strokes, samples, self.reference_seat)

@@ -2,7 +2,7 @@
 //! rower and the two "beyond the thesis" modes, the power-constrained rower
 //! and the periodic steady state with drag from the predicted speed.
 
-use rowdyn_dynamics::{CrewModel, FootCorrection, OarGeometry, Seat, Variant};
+use rowdyn_dynamics::{stroke_mean, to_oar_frame, work_per_stroke_j, CrewModel, FootCorrection, OarGeometry, Seat, Variant};
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative};
 use serde::{Deserialize, Serialize};
 
@@ -89,6 +89,10 @@ pub struct Limits {
 }
 
 impl Default for Limits {
+    /// Handles may overlap by 0.30 m (sculling overlaps are typically
+    /// 0.15–0.25 m), the feet sit 0.40 m sternward of the pin line, and
+    /// neighbours' spaces may close by 0.15 m. MODEL.md gives no numbers for
+    /// these: they are conservative values of rowdyn's, settable here.
     fn default() -> Self {
         Limits { hull_width_m: None, max_handle_overlap_m: 0.30, stretcher_stern_of_pin_m: 0.40, rower_clearance_m: 0.15 }
     }
@@ -220,11 +224,17 @@ impl RiggingModel {
     /// The model on `model`'s baseline with the foot-force `correction`
     /// (the calibrated `m_sys` model, `forces` rower motion, measured variant),
     /// in the default [`Mode::ForceConstrained`].
+    ///
+    /// # Errors
+    /// As [`RiggingModel::with_options`].
     pub fn new(model: &CrewModel, correction: &FootCorrection) -> Result<RiggingModel, RiggingError> {
         RiggingModel::with_options(model, correction, RiggingOptions::default())
     }
 
     /// As [`RiggingModel::new`] with options.
+    ///
+    /// # Errors
+    /// A correction of another crew, too short a stroke, an unusable drag coefficient, or a baseline rigging that fails a check ([`RiggingError::Baseline`]).
     pub fn with_options(model: &CrewModel, correction: &FootCorrection, options: RiggingOptions) -> Result<RiggingModel, RiggingError> {
         let m = model.samples();
         if m < 3 {
@@ -260,12 +270,7 @@ impl RiggingModel {
                 inboard_m: r.rigging.inboard_m,
                 span_m: r.rigging.span_m,
                 handle_x: k.per_oar.iter().map(|f| f.handle_x).collect(),
-                handle_y: k
-                    .per_oar
-                    .iter()
-                    .zip(&k.angle_rad)
-                    .map(|(f, th)| f.handle_perpendicular * th.sin() + f.handle_along * th.cos())
-                    .collect(),
+                handle_y: k.per_oar.iter().zip(&k.angle_rad).map(|(f, th)| f.handle_y(*th)).collect(),
                 handle_position_m: k.handle_position_m.clone(),
             })
             .collect();
@@ -274,7 +279,7 @@ impl RiggingModel {
         let system_star_kg = masses.system_star_kg;
         let fixed_mean_speed_mps = v_init + dot(&mean_weights, &fixed_n) / system_star_kg;
         let velocity = model.boat_velocity(&baseline.boat_accel);
-        let baseline_mean_speed_mps = velocity[..m].iter().sum::<f64>() / m as f64;
+        let baseline_mean_speed_mps = stroke_mean(&velocity, m);
         let hull_width_m = options.limits.hull_width_m.or(model.crew.boat.width_m).unwrap_or(0.40);
         let drag_free_n: Vec<f64> = fixed_n.iter().zip(&model.drag_n).map(|(f, d)| f + d).collect();
         let mut out = RiggingModel {
@@ -563,15 +568,15 @@ impl RiggingModel {
         let mut inertia_x_n = Vec::with_capacity(m);
         let mut power = Vec::with_capacity(m);
         for k in 0..m {
-            let (sin, cos) = angle[k].sin_cos();
-            let perpendicular = if thesis_5_3 { r.handle_x[k] * cos } else { r.handle_x[k] * cos + r.handle_y[k] * sin };
+            let cos = angle[k].cos();
+            let perpendicular = if thesis_5_3 { r.handle_x[k] * cos } else { to_oar_frame(r.handle_x[k], r.handle_y[k], angle[k]).0 };
             let blade = (perpendicular * g.inboard_star_m - g.inertia_kgm2 * accel[k]) / g.outboard_star_m;
             blade_x_n.push(r.oars * blade * cos);
             inertia_x_n.push(r.oars * g.inertia_kgm2 * accel[k] / g.outboard_star_m * cos);
             power.push(r.oars * g.inboard_star_m * perpendicular * velocity[k]);
             // (5.1)
         }
-        let work_j = periodic_cumulative_trapezoid(&power, self.dt).last().copied().unwrap_or(0.0); // (5.2)
+        let work_j = work_per_stroke_j(&power, self.dt); // (5.2)
         let peak_power_w = power.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let catch_rad = angle.iter().copied().fold(f64::INFINITY, f64::min);
         let finish_rad = angle.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -661,7 +666,7 @@ impl RiggingModel {
             })
             .collect();
         let boat_velocity: Vec<f64> = periodic_cumulative_trapezoid(&boat_accel, self.dt).into_iter().map(|v| v + self.v_init).collect();
-        let mean_speed_mps = boat_velocity[..m].iter().sum::<f64>() / m as f64;
+        let mean_speed_mps = stroke_mean(&boat_velocity, m);
         let periodic_residual_mps = (boat_velocity[m] - boat_velocity[0]).abs();
         Ok(Outcome { boat_accel, boat_velocity, mean_speed_mps, v_init_mps: self.v_init, periodic_residual_mps, rowers })
     }
@@ -681,6 +686,9 @@ impl RiggingModel {
     /// method with the exact derivative `∏(1 − 2c|v_k|)/(1 + 2c|v_k+1|) − 1`.
     /// The rower air drag is kept at the baseline's (it is off by default).
     /// If `velocity` is given it receives the `M + 1` speeds.
+    ///
+    /// # Errors
+    /// [`Infeasible::NotPeriodic`] with the iterations and the reason.
     pub fn periodic_speed(&self, blade_x_n: &[f64], velocity: Option<&mut Vec<f64>>) -> Result<PeriodicSolution, Infeasible> {
         self.periodic_speed_from(blade_x_n, self.v_init, velocity)
     }

@@ -61,6 +61,9 @@ pub struct RefineOptions {
 }
 
 impl Default for RefineOptions {
+    /// 6 halvings (the step ends at 1/64 of the grid spacing: below a
+    /// millimetre on a centimetre grid), at most 50 moves per step size
+    /// (a bound that a convex speed surface never reaches), all cores.
     fn default() -> Self {
         RefineOptions { halvings: 6, max_moves: 50, threads: 0 }
     }
@@ -91,6 +94,9 @@ pub struct RefinedBest {
 /// evaluation is a parallel [`run_sweep`] in the model's mode (so
 /// infeasible points are skipped with the same checks). Errors if no grid
 /// point is feasible.
+///
+/// # Errors
+/// No feasible configuration to start from, or a failed sweep.
 pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -> Result<RefinedBest, RiggingError> {
     let seats = model.seats();
     let mut sink = std::io::sink();

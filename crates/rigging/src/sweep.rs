@@ -162,12 +162,18 @@ fn push_csv_field(out: &mut String, field: &str) {
 
 /// Runs the grid on `threads` threads (0 = all cores), writing CSV rows to
 /// `writer` in grid order, chunk by chunk (the table is never held whole).
+///
+/// # Errors
+/// As [`run_sweep_with_progress`].
 pub fn run_sweep(model: &RiggingModel, grid: &Grid, threads: usize, writer: &mut impl Write) -> Result<SweepSummary, RiggingError> {
     run_sweep_with_progress(model, grid, threads, writer, &|_| {})
 }
 
 /// As [`run_sweep`], calling `progress(done, total)`-style with the number
 /// of configurations written so far after every chunk (for a progress bar).
+///
+/// # Errors
+/// An axis of a seat the model lacks, a thread pool that cannot start, or a failed write.
 pub fn run_sweep_with_progress(
     model: &RiggingModel,
     grid: &Grid,

@@ -57,6 +57,9 @@ impl Butterworth {
     /// assert_eq!(f.a.len(), 5);
     /// # Ok::<(), rowdyn_signal::SignalError>(())
     /// ```
+    ///
+    /// # Errors
+    /// [`SignalError::InvalidSetting`] for order 0 or a cut-off outside (0, Nyquist).
     pub fn design(order: usize, cutoff_hz: f64, sample_rate_hz: f64, kind: FilterKind) -> Result<Butterworth, SignalError> {
         if order == 0 {
             return Err(invalid("filter order", "0", "the order must be at least 1"));
@@ -153,6 +156,9 @@ impl Butterworth {
     /// assert!(y.iter().all(|v| (v - 2.5).abs() < 1e-12));
     /// # Ok::<(), rowdyn_signal::SignalError>(())
     /// ```
+    ///
+    /// # Errors
+    /// [`SignalError::TooShort`] when the signal is not longer than the padding (3·order+3 samples).
     pub fn filtfilt(&self, x: &[f64]) -> Result<Vec<f64>, SignalError> {
         self.filtfilt_with_padlen(x, self.default_padlen())
     }
@@ -166,6 +172,9 @@ impl Butterworth {
     /// instead of the default (`scipy.signal.filtfilt(b, a, x, padlen=padlen)`).
     ///
     /// `padlen = 0` filters without extension. `x` must be longer than `padlen`.
+    ///
+    /// # Errors
+    /// [`SignalError::TooShort`] when the signal is not longer than `padlen`.
     pub fn filtfilt_with_padlen(&self, x: &[f64], padlen: usize) -> Result<Vec<f64>, SignalError> {
         if x.len() <= padlen {
             return Err(SignalError::TooShort {
@@ -242,6 +251,9 @@ impl Butterworth {
     /// (`max(len(a), len(b)) − 1` values; `None` means zeros). Returns the
     /// output and the final state `zf`. Like scipy, it does not check the
     /// samples: a NaN or infinity propagates into the output.
+    ///
+    /// # Errors
+    /// When the filter's leading denominator coefficient is 0, or `zi` has the wrong length.
     pub fn lfilter(&self, x: &[f64], zi: Option<&[f64]>) -> Result<(Vec<f64>, Vec<f64>), SignalError> {
         let coefs = Normalized::new(self)?;
         let mut state = vec![0.0; coefs.state_len()];
@@ -266,6 +278,9 @@ impl Butterworth {
     /// `B = b[1:] − a[1:]·b[0]` (after normalising by `a[0]`), by Gaussian
     /// elimination with partial pivoting. Filtering a constant `c` from
     /// state `zi·c` returns `c·(b(1)/a(1))` from the first sample on.
+    ///
+    /// # Errors
+    /// When the filter's leading denominator coefficient is 0.
     pub fn lfilter_zi(&self) -> Result<Vec<f64>, SignalError> {
         Normalized::new(self)?.steady_state()
     }
@@ -281,6 +296,8 @@ pub struct FilterSettings {
 }
 
 impl Default for FilterSettings {
+    /// 4th order, 5 Hz (MODEL.md §2.2, the thesis' filter): a 50 Hz logger's
+    /// stroke content lies below ~3 Hz, its sensor noise above.
     fn default() -> Self {
         FilterSettings { order: 4, cutoff_hz: 5.0 }
     }
@@ -288,6 +305,9 @@ impl Default for FilterSettings {
 
 impl FilterSettings {
     /// The low-pass Butterworth filter these settings describe at `sample_rate_hz`.
+    ///
+    /// # Errors
+    /// As [`Butterworth::design`].
     pub fn lowpass(&self, sample_rate_hz: f64) -> Result<Butterworth, SignalError> {
         Butterworth::design(self.order, self.cutoff_hz, sample_rate_hz, FilterKind::LowPass)
     }

@@ -60,6 +60,9 @@ pub struct PowerLineOptions {
 /// line and column: a missing second header row, a seat that is not a
 /// number, a channel repeated for one seat, a time axis that does not
 /// increase, bad or (in used channels) empty cells, truncated rows.
+///
+/// # Errors
+/// Every problem names the file and, where it applies, line and column: unreadable file, header rows, seats, channels, time axis, cells.
 pub fn read_powerline(path: &Path, options: &PowerLineOptions) -> Result<Recording, SignalError> {
     check_options(options)?;
     let data = std::fs::read(path).map_err(|source| SignalError::Io { path: path.to_owned(), source })?;
@@ -68,6 +71,9 @@ pub fn read_powerline(path: &Path, options: &PowerLineOptions) -> Result<Recordi
 
 /// Parses the bytes of a PowerLine trace export as [`read_powerline`] does;
 /// `source` only names the file in messages and in [`Recording::source`].
+///
+/// # Errors
+/// As [`read_powerline`], without the I/O.
 pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -> Result<Recording, SignalError> {
     check_options(options)?;
     let data = data.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(data);

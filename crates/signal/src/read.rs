@@ -89,6 +89,9 @@ pub struct ReadOptions {
 /// file, also outside `window_s`. With [`GapPolicy::Interpolate`] interior
 /// runs of at most [`MAX_GAP_SAMPLES`] empty cells of a channel are filled
 /// linearly; `gaps_filled` counts those inside the kept window.
+///
+/// # Errors
+/// An unreadable file, a missing column, a bad or empty cell (file, line, column, header), a truncated row, a time axis that does not increase, a window that keeps nothing.
 pub fn read_csv(path: &Path, options: &ReadOptions) -> Result<Recording, SignalError> {
     check_options(options)?;
     let data = std::fs::read(path).map_err(|source| SignalError::Io { path: path.to_owned(), source })?;
@@ -97,6 +100,9 @@ pub fn read_csv(path: &Path, options: &ReadOptions) -> Result<Recording, SignalE
 
 /// Parses the bytes of a canonical CSV file as [`read_csv`] does; `source`
 /// only names the file in messages and in [`Recording::source`].
+///
+/// # Errors
+/// As [`read_csv`], without the I/O.
 pub fn parse_csv(source: &Path, data: &[u8], options: &ReadOptions) -> Result<Recording, SignalError> {
     check_options(options)?;
     let data = data.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(data);

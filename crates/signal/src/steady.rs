@@ -36,6 +36,8 @@ pub struct SteadySettings {
 }
 
 impl Default for SteadySettings {
+    /// At least 10 strokes within ±1 str/min of the run's median (MODEL.md
+    /// §2.9): enough strokes to average, and a band a crew holding a pace stays in.
     fn default() -> Self {
         SteadySettings { min_strokes: 10, tolerance_spm: 1.0 }
     }

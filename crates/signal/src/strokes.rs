@@ -56,6 +56,10 @@ pub struct StrokeSettings {
 }
 
 impl Default for StrokeSettings {
+    /// Catches at least 1.0 s apart (MODEL.md §2.3: no human rows faster than
+    /// 60 str/min, so two minima closer than that are one catch), and strokes
+    /// within 15 % of the median duration (§2.4: the thesis' quality filter;
+    /// a spin or a stop is far outside it, a steady piece well inside).
     fn default() -> Self {
         StrokeSettings { min_stroke_s: 1.0, max_duration_dev: 0.15 }
     }

@@ -414,6 +414,9 @@ impl Twin {
     /// Integrates the surge equation to its periodic steady state: Newton on
     /// the catch speed with the variational equation for `∂v(T)/∂v(0)`, RK4
     /// with `steps` steps per period, until `|v(T) − v(0)| < 1e-10 m/s`.
+    ///
+    /// # Errors
+    /// [`TwinError::NotPeriodic`] after 50 Newton iterations.
     pub fn steady_state(&self, steps: usize) -> Result<SteadyState, TwinError> {
         let period = self.period_s();
         let h = period / steps as f64;
@@ -473,6 +476,9 @@ impl Twin {
 
     /// The whole recording: one piece, or the spec's `pieces` one after the
     /// other on one time axis (the truth is the first piece's).
+    ///
+    /// # Errors
+    /// As [`Twin::record`], for any piece.
     pub fn record_outing(&self) -> Result<(rowdyn_signal::Recording, Truth), TwinError> {
         if self.spec.pieces.is_empty() {
             return self.record();
@@ -513,6 +519,9 @@ impl Twin {
 
     /// The channels a logger would record, in SI units (angles in rad), by
     /// canonical name, plus the truth.
+    ///
+    /// # Errors
+    /// When the steady state is not reached or the recording cannot be built.
     pub fn record(&self) -> Result<(rowdyn_signal::Recording, Truth), TwinError> {
         let steps = 1000;
         let steady = self.steady_state(steps)?;
