@@ -2,6 +2,8 @@
 //! rower and the two "beyond the thesis" modes, the power-constrained rower
 //! and the periodic steady state with drag from the predicted speed.
 
+use std::ops::ControlFlow;
+
 use rowdyn_dynamics::{stroke_mean, to_oar_frame, work_per_stroke_j, CrewModel, FootCorrection, OarGeometry, Seat, Variant};
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative};
 use serde::{Deserialize, Serialize};
@@ -121,6 +123,9 @@ pub struct RowerOutcome {
     pub angle_rad: Vec<f64>,
     /// Her total blade force along the hull `ΣF_blade'·cos θ'` over her oars (N).
     pub blade_x_n: Vec<f64>,
+    /// One oar's handle force ⊥ the new oar `F_handle,v'` (N, MODEL.md §7):
+    /// what her force–angle curve plots against `θ'`.
+    pub handle_force_n: Vec<f64>,
     /// Her handle power `P' = l_in*'·F_handle,v'·θ̇'` over her oars (W).
     pub handle_power_w: Vec<f64>,
     /// Handle work per stroke `W' = ∫P' dt` (J).
@@ -400,7 +405,46 @@ impl RiggingModel {
         Ok(self.validate_rower_at(self.index_of(seat)?, change)?)
     }
 
+    /// The first validity check of rower index `i`'s change that fails.
     pub(crate) fn validate_rower_at(&self, i: usize, change: &RiggingChange) -> Result<(), Infeasible> {
+        let mut first = None;
+        self.check_rower(i, change, &mut |e| {
+            first = Some(e);
+            ControlFlow::Break(())
+        });
+        first.map_or(Ok(()), Err)
+    }
+
+    /// Every validity check (thesis appendix C, MODEL.md §7) that `changes`
+    /// fail: each rower's own checks in order, bow first, then every
+    /// neighbouring pair. A user interface shows them all where they apply;
+    /// [`RiggingModel::evaluate`] stops at the first, so it fails whenever
+    /// this is not empty. (A handle out of reach is found by evaluating,
+    /// not by a check.)
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`] for a seat the crew does not have.
+    pub fn violations(&self, changes: &CrewChange) -> Result<Vec<Infeasible>, RiggingError> {
+        let change = changes.per_rower(&self.seats())?;
+        let mut all = Vec::new();
+        for (i, c) in change.iter().enumerate() {
+            self.check_rower(i, c, &mut |e| {
+                all.push(e);
+                ControlFlow::Continue(())
+            });
+        }
+        for i in 1..change.len() {
+            if let Err(e) = self.validate_pair(i - 1, change[i - 1].foot_stretcher_m, change[i].foot_stretcher_m) {
+                all.push(e);
+            }
+        }
+        Ok(all)
+    }
+
+    /// Runs the checks of one rower's change, handing every failure to
+    /// `found` until it says stop. One implementation for the sweep (first
+    /// failure) and for [`RiggingModel::violations`] (all of them).
+    fn check_rower(&self, i: usize, change: &RiggingChange, found: &mut dyn FnMut(Infeasible) -> ControlFlow<()>) {
         let r = &self.rowers[i];
         let limits = &self.options.limits;
         let bad = |parameter: &str, value: f64, limit: String| Infeasible::Invalid {
@@ -409,55 +453,63 @@ impl RiggingModel {
             value,
             limit,
         };
+        macro_rules! fail {
+            ($e:expr) => {
+                if found($e).is_break() {
+                    return;
+                }
+            };
+        }
+        let mut finite = true;
         for p in Param::ALL {
             let v = change.get(p);
             if !v.is_finite() {
-                return Err(bad(p.column(), v, "must be a finite change".to_owned()));
+                finite = false;
+                fail!(bad(p.column(), v, "must be a finite change".to_owned()));
             }
+        }
+        if !finite {
+            // The other checks would compare NaNs.
+            return;
         }
         let length = r.length_m + change.oar_length_m;
         let inboard = r.inboard_m + change.inboard_m;
         let span = r.span_m + change.span_m;
         let span_name = if r.sweep { "spread" } else { "span" };
         if inboard - self.handle_center_m <= 0.0 {
-            return Err(bad("inboard", inboard, format!("must exceed the handle centre offset {} m", self.handle_center_m)));
+            fail!(bad("inboard", inboard, format!("must exceed the handle centre offset {} m", self.handle_center_m)));
         }
         if length <= inboard {
-            return Err(bad("inboard", inboard, format!("must be shorter than the oar ({length} m)")));
+            fail!(bad("inboard", inboard, format!("must be shorter than the oar ({length} m)")));
         }
         if length - inboard - self.blade_center_m <= 0.0 {
-            return Err(bad(
-                "oar_length",
-                length,
-                format!("leaves an outboard shorter than the blade centre offset {} m", self.blade_center_m),
-            ));
+            fail!(bad("oar_length", length, format!("leaves an outboard shorter than the blade centre offset {} m", self.blade_center_m)));
         }
         // Span, or twice the spread for a sweep rower.
         let width = if r.sweep { 2.0 * span } else { span };
         let width_name = if r.sweep { "2·spread" } else { "span" };
         if width < self.hull_width_m {
-            return Err(bad(width_name, width, format!("must not be smaller than the hull width {} m", self.hull_width_m)));
+            fail!(bad(width_name, width, format!("must not be smaller than the hull width {} m", self.hull_width_m)));
         }
         if width < inboard {
-            return Err(bad(width_name, width, format!("must not be smaller than the inboard {inboard} m")));
+            fail!(bad(width_name, width, format!("must not be smaller than the inboard {inboard} m")));
         }
         if !r.sweep {
             let overlap = 2.0 * inboard - span;
             if overlap > limits.max_handle_overlap_m {
-                return Err(bad("handle overlap 2·inboard − span", overlap, format!("must not exceed {} m", limits.max_handle_overlap_m)));
+                fail!(bad("handle overlap 2·inboard − span", overlap, format!("must not exceed {} m", limits.max_handle_overlap_m)));
             }
         }
         if span <= 0.0 {
-            return Err(bad(span_name, span, "must be > 0".to_owned()));
+            fail!(bad(span_name, span, "must be > 0".to_owned()));
         }
         if change.foot_stretcher_m > limits.stretcher_stern_of_pin_m {
-            return Err(bad(
+            fail!(bad(
                 "foot_stretcher",
                 change.foot_stretcher_m,
                 format!("moves the stretcher behind its own gate (it sits {} m sternward of the pin)", limits.stretcher_stern_of_pin_m),
             ));
         }
-        Ok(())
     }
 
     /// The check between neighbouring rowers: their spaces must not overlap.
@@ -537,7 +589,7 @@ impl RiggingModel {
             // blade_x = force part − inertia part; scale the force part only.
             *b = s * (*b + inertia) - inertia;
         }
-        for p in &mut o.handle_power_w {
+        for p in o.handle_power_w.iter_mut().chain(&mut o.handle_force_n) {
             *p *= s;
         }
         o.work_j = target;
@@ -567,6 +619,7 @@ impl RiggingModel {
         let mut blade_x_n = Vec::with_capacity(m);
         let mut inertia_x_n = Vec::with_capacity(m);
         let mut power = Vec::with_capacity(m);
+        let mut handle_force_n = Vec::with_capacity(m);
         for k in 0..m {
             let cos = angle[k].cos();
             let perpendicular = if thesis_5_3 { r.handle_x[k] * cos } else { to_oar_frame(r.handle_x[k], r.handle_y[k], angle[k]).0 };
@@ -575,6 +628,7 @@ impl RiggingModel {
             inertia_x_n.push(r.oars * g.inertia_kgm2 * accel[k] / g.outboard_star_m * cos);
             power.push(r.oars * g.inboard_star_m * perpendicular * velocity[k]);
             // (5.1)
+            handle_force_n.push(perpendicular);
         }
         let work_j = work_per_stroke_j(&power, self.dt); // (5.2)
         let peak_power_w = power.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -584,6 +638,7 @@ impl RiggingModel {
             seat: r.seat,
             angle_rad: angle,
             blade_x_n,
+            handle_force_n,
             handle_power_w: power,
             work_j,
             peak_power_w,
