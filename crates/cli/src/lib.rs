@@ -12,5 +12,6 @@ pub mod analyze;
 pub mod calibrate;
 pub mod output;
 pub mod report;
+pub mod serve;
 pub mod sweep;
 pub mod synth;

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use rowdyn_cli::{analyze, calibrate, report, sweep, synth};
+use rowdyn_cli::{analyze, calibrate, report, serve, sweep, synth};
 
 /// Forward dynamic model of a rowing crew: analyse a recording, calibrate the
 /// foot-force sensors, sweep the rigging.
@@ -29,6 +29,8 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Write an HTML report with figures (one self-contained folder).
     Report(report::command::ReportArgs),
+    /// Serve the live rigging explorer for a session on a local web page.
+    Serve(serve::ServeArgs),
     /// Simulate a synthetic twin crew and write it as a session (+ truth.json).
     Synth {
         /// The twin crew file (RON).
@@ -53,6 +55,7 @@ fn main() -> ExitCode {
         Command::FitParams(args) => calibrate::run_fit(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Report(args) => report::command::run(&args),
+        Command::Serve(args) => serve::run(&args),
         Command::Synth { crew, out, format, gates_only } => synth::run(&crew, &out, format, gates_only),
     };
     match result {

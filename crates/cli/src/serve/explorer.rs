@@ -1,0 +1,385 @@
+//! The loaded session behind `rowdyn serve`: analysed and calibrated once,
+//! one rigging model per mode, and the what-ifs answered by the library's
+//! own [`RiggingModel::evaluate`] (no second implementation of the physics).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use rowdyn_dynamics::{CrewModel, FootCorrection, Manifest};
+use rowdyn_rigging::{Mode, Outcome, Param, RiggingChange, RiggingModel, SweepFile, SweepSpec};
+
+use super::api::{
+    ApiError, BoatInfo, CalibrationInfo, EvaluateRequest, EvaluateResponse, ParameterInfo, Reason, RowerCurves, RowerInfo, SeatChange,
+    SessionInfo, MAX_BODY_BYTES, MAX_CHANGE_M,
+};
+use crate::sweep::baseline;
+
+/// Every rigging mode the library has, in the order the page lists them.
+pub const MODES: [Mode; 3] = [Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag];
+
+/// Slider ranges of the changes (m): ±10 cm of inboard, oar length and span,
+/// ±10 cm of foot-stretcher, in mm steps. The numeric fields take any value.
+const PARAMETERS: [(Param, &str, f64, f64); 4] = [
+    (Param::Inboard, "inboard", -0.10, 0.10),
+    (Param::OarLength, "oar length", -0.10, 0.10),
+    (Param::Span, "span / spread", -0.10, 0.10),
+    (Param::FootStretcher, "foot-stretcher", -0.10, 0.10),
+];
+
+/// One rigging model and its no-change outcome.
+struct ModeModel {
+    mode: Mode,
+    rigging: RiggingModel,
+    /// `None` when the mode has no baseline on this session (e.g. no
+    /// periodic state): then no changes from the baseline are given.
+    baseline: Option<Outcome>,
+}
+
+/// A session loaded, analysed and calibrated once, answering rigging what-ifs.
+pub struct Explorer {
+    session_path: PathBuf,
+    model: CrewModel,
+    correction: FootCorrection,
+    models: Vec<ModeModel>,
+    info: SessionInfo,
+    session_json: Vec<u8>,
+}
+
+impl Explorer {
+    /// Loads `session`, builds the crew model on its averaged stroke,
+    /// calibrates the foot forces (the balanced objective, as `rowdyn sweep`
+    /// does for `calibrate: true`, through the same code) and one rigging
+    /// model per mode.
+    ///
+    /// # Errors
+    ///
+    /// The session cannot be read or modelled (file, line, field, rower), the
+    /// calibration fails, or the session's own rigging fails a check.
+    pub fn load(session: &Path) -> anyhow::Result<Explorer> {
+        let session_path = std::fs::canonicalize(session).with_context(|| format!("{}: cannot open", session.display()))?;
+        let name = Manifest::load(&session_path)?.name;
+        // The sweep file that "Save" writes, without its grid: the same
+        // loading, calibration and model as `rowdyn sweep` on that file.
+        let file = |mode: Mode| SweepFile {
+            path: session_path.clone(),
+            spec: SweepSpec {
+                session: session_path.clone(),
+                calibrate: true,
+                grid: Vec::new(),
+                mode,
+                thesis_5_3: false,
+                max_configurations: None,
+            },
+            session_path: session_path.clone(),
+        };
+        let (model, correction) = baseline(&file(Mode::default()))?;
+        let mut models = Vec::with_capacity(MODES.len());
+        for mode in MODES {
+            let rigging = RiggingModel::for_sweep(&model, &correction, &file(mode))
+                .with_context(|| format!("{}: the {} rigging model", session_path.display(), mode.name()))?;
+            let baseline = rigging.evaluate(&[]).ok();
+            models.push(ModeModel { mode, rigging, baseline });
+        }
+        let info = session_info(name, &session_path, &model, &correction, &models[0].rigging);
+        let session_json = serde_json::to_vec(&info).context("encoding the session description")?;
+        Ok(Explorer { session_path, model, correction, models, info, session_json })
+    }
+
+    /// The session manifest (absolute path).
+    pub fn session_path(&self) -> &Path {
+        &self.session_path
+    }
+
+    /// The crew model of the averaged stroke.
+    pub fn crew_model(&self) -> &CrewModel {
+        &self.model
+    }
+
+    /// The foot-force correction the baseline uses.
+    pub fn correction(&self) -> &FootCorrection {
+        &self.correction
+    }
+
+    /// What `GET /api/session` answers.
+    pub fn info(&self) -> &SessionInfo {
+        &self.info
+    }
+
+    /// [`Explorer::info`] as JSON, encoded once.
+    pub fn session_json(&self) -> &[u8] {
+        &self.session_json
+    }
+
+    /// The rigging model of `mode`, if the explorer has it.
+    pub fn rigging(&self, mode: Mode) -> Option<&RiggingModel> {
+        self.models.iter().find(|m| m.mode == mode).map(|m| &m.rigging)
+    }
+
+    /// The mode and the library's changes (one per rower, bow first) a
+    /// request asks for.
+    ///
+    /// # Errors
+    ///
+    /// 400 naming the field: more changes than rowers, an unknown or
+    /// repeated seat, a non-finite change or one beyond ±[`MAX_CHANGE_M`].
+    pub fn changes(&self, request: &EvaluateRequest) -> Result<(Mode, Vec<RiggingChange>), ApiError> {
+        let mode = request.mode.unwrap_or_default();
+        if self.rigging(mode).is_none() {
+            return Err(ApiError::bad("mode", format!("mode: `{}` is not offered by this explorer", mode.name())));
+        }
+        let seats: Vec<usize> = self.model.crew.rowers.iter().map(|r| r.seat).collect();
+        if request.changes.len() > seats.len() {
+            return Err(ApiError::bad(
+                "changes",
+                format!(
+                    "changes: {} entries, but the crew has {} rowers (at most one change per seat)",
+                    request.changes.len(),
+                    seats.len()
+                ),
+            ));
+        }
+        let mut changes = vec![RiggingChange::NONE; seats.len()];
+        let mut seen = vec![false; seats.len()];
+        for (k, c) in request.changes.iter().enumerate() {
+            let Some(i) = seats.iter().position(|s| *s == c.seat) else {
+                return Err(ApiError::bad(
+                    format!("changes[{k}].seat"),
+                    format!("changes[{k}].seat: no seat {} in this crew (seats {})", c.seat, list(&seats)),
+                ));
+            };
+            if seen[i] {
+                return Err(ApiError::bad(format!("changes[{k}].seat"), format!("changes[{k}].seat: seat {} is changed twice", c.seat)));
+            }
+            seen[i] = true;
+            let change = c.rigging();
+            for p in Param::ALL {
+                let v = change.get(p);
+                if !v.is_finite() || v.abs() > MAX_CHANGE_M {
+                    let key = SeatChange::key(p);
+                    return Err(ApiError::bad(
+                        format!("changes[{k}].{key}"),
+                        format!("changes[{k}].{key} = {v}: a change must be finite and within ±{MAX_CHANGE_M} m"),
+                    ));
+                }
+            }
+            changes[i] = change;
+        }
+        Ok((mode, changes))
+    }
+
+    /// Answers `POST /api/evaluate`: the library's evaluation of the
+    /// request's changes, every validity limit crossed, and the changes from
+    /// the same mode with no change.
+    ///
+    /// # Errors
+    ///
+    /// As [`Explorer::changes`].
+    pub fn evaluate(&self, request: &EvaluateRequest) -> Result<EvaluateResponse, ApiError> {
+        let (mode, changes) = self.changes(request)?;
+        let m = self.models.iter().find(|m| m.mode == mode).ok_or_else(|| ApiError::bad("mode", "mode: not offered"))?;
+        let seats: Vec<usize> = self.model.crew.rowers.iter().map(|r| r.seat).collect();
+        let understood = seats.iter().zip(&changes).map(|(s, c)| SeatChange::from_rigging(*s, c)).collect();
+        let mut failed = m.rigging.violations(&changes);
+        let outcome = match m.rigging.evaluate(&changes) {
+            Ok(o) if failed.is_empty() => Some(o),
+            Ok(_) => None,
+            Err(e) => {
+                if !failed.contains(&e) {
+                    failed.push(e);
+                }
+                None
+            }
+        };
+        let mut reasons: Vec<Reason> = failed.iter().map(Reason::from_infeasible).collect();
+        // Exit-0 rule of the CLI, here per answer: never a non-finite number.
+        let outcome = outcome.filter(|o| {
+            let finite = o.mean_speed_mps.is_finite()
+                && o.boat_velocity.iter().all(|v| v.is_finite())
+                && o.rowers.iter().all(|r| r.work_j.is_finite() && r.angle_rad.iter().chain(&r.handle_force_n).all(|v| v.is_finite()));
+            if !finite {
+                reasons.push(Reason {
+                    seats: Vec::new(),
+                    field: None,
+                    parameter: None,
+                    value: None,
+                    limit: None,
+                    message: "the model gave a non-finite result for this set-up".to_owned(),
+                });
+            }
+            finite
+        });
+        let base = m.baseline.as_ref();
+        let base_speed = base.map(|b| b.mean_speed_mps);
+        let Some(o) = outcome else {
+            return Ok(EvaluateResponse {
+                mode,
+                feasible: false,
+                mean_speed_mps: None,
+                baseline_mean_speed_mps: base_speed,
+                mean_speed_change_mps: None,
+                handle_work_j: None,
+                handle_work_change_j: None,
+                v_init_mps: None,
+                periodic_residual_mps: None,
+                boat_velocity_mps: None,
+                rowers: Vec::new(),
+                reasons,
+                changes: understood,
+            });
+        };
+        let work: Vec<f64> = o.rowers.iter().map(|r| r.work_j).collect();
+        let work_change = base.map(|b| work.iter().zip(&b.rowers).map(|(w, r)| w - r.work_j).collect());
+        let rowers = o
+            .rowers
+            .into_iter()
+            .map(|r| {
+                let finish_index =
+                    r.angle_rad.iter().enumerate().fold((0, f64::NEG_INFINITY), |best, (k, a)| if *a > best.1 { (k, *a) } else { best }).0;
+                RowerCurves {
+                    seat: r.seat,
+                    angle_rad: r.angle_rad,
+                    handle_force_n: r.handle_force_n,
+                    handle_power_w: r.handle_power_w,
+                    work_j: r.work_j,
+                    peak_power_w: r.peak_power_w,
+                    catch_rad: r.catch_rad,
+                    finish_rad: r.finish_rad,
+                    finish_index,
+                    force_scale: r.force_scale,
+                }
+            })
+            .collect();
+        Ok(EvaluateResponse {
+            mode,
+            feasible: true,
+            mean_speed_mps: Some(o.mean_speed_mps),
+            baseline_mean_speed_mps: base_speed,
+            mean_speed_change_mps: base_speed.map(|b| o.mean_speed_mps - b),
+            handle_work_j: Some(work),
+            handle_work_change_j: work_change,
+            v_init_mps: Some(o.v_init_mps),
+            periodic_residual_mps: Some(o.periodic_residual_mps),
+            boat_velocity_mps: Some(o.boat_velocity),
+            rowers,
+            reasons,
+            changes: understood,
+        })
+    }
+
+    /// Answers `POST /api/sweep-file`: the request's rigging as a
+    /// `Sweep(...)` file (FORMAT.md) that `rowdyn sweep` runs as one
+    /// configuration: every rower's every parameter as a one-value axis,
+    /// the session by its absolute path, `calibrate: true`, the mode.
+    ///
+    /// # Errors
+    ///
+    /// As [`Explorer::changes`].
+    pub fn sweep_file(&self, request: &EvaluateRequest) -> Result<String, ApiError> {
+        let (mode, changes) = self.changes(request)?;
+        let crew = &self.model.crew;
+        let mut out = String::new();
+        let _ = writeln!(out, "// Rigging saved by `rowdyn serve` from {} ({} mode).", self.info.name, mode.name());
+        let _ = writeln!(out, "// Changes from the session's rigging (m); run it with `rowdyn sweep THIS_FILE.ron`.");
+        for (r, c) in crew.rowers.iter().zip(&changes) {
+            let _ = writeln!(
+                out,
+                "//   seat {} ({}): inboard {:.3} m, oar {:.3} m, {} {:.3} m, foot-stretcher {:+.3} m",
+                r.seat,
+                r.name.replace(['\n', '\r'], " "),
+                r.rigging.inboard_m + c.inboard_m,
+                crew.oar_length_m(r) + c.oar_length_m,
+                if r.side.is_some() { "spread" } else { "span" },
+                r.rigging.span_m + c.span_m,
+                r.rigging.foot_stretcher_m + c.foot_stretcher_m,
+            );
+        }
+        let session = ron::to_string(&self.session_path.to_string_lossy().into_owned()).map_err(|e| ApiError {
+            status: 500,
+            field: None,
+            error: format!("encoding the session path: {e}"),
+        })?;
+        let _ = writeln!(out, "Sweep(\n    session: {session},\n    calibrate: true,\n    mode: {},\n    grid: [", mode.name());
+        for (r, c) in crew.rowers.iter().zip(&changes) {
+            for p in [Param::Inboard, Param::OarLength, Param::Span, Param::FootStretcher] {
+                let _ = writeln!(out, "        Axis(rower: {}, param: {p:?}, values: [{:?}]),", r.seat, c.get(p));
+            }
+        }
+        out.push_str("    ],\n)\n");
+        Ok(out)
+    }
+}
+
+fn list(seats: &[usize]) -> String {
+    seats.iter().map(ToString::to_string).collect::<Vec<_>>().join(", ")
+}
+
+fn session_info(name: String, path: &Path, model: &CrewModel, correction: &FootCorrection, rigging: &RiggingModel) -> SessionInfo {
+    let crew = &model.crew;
+    let dt_s = model.dt_s();
+    let samples = model.samples();
+    let period_s = dt_s * samples as f64;
+    let limits = rigging.options().limits.clone();
+    let hull_width_m = limits.hull_width_m.or(crew.boat.width_m).unwrap_or(0.40);
+    let class = &crew.boat.class;
+    SessionInfo {
+        name,
+        session: path.to_string_lossy().into_owned(),
+        boat: BoatInfo {
+            class: format!(
+                "{}{}{}",
+                class.rowers,
+                if class.sculling { "x" } else { "" },
+                match (class.sculling, class.coxed) {
+                    (_, true) => "+",
+                    (true, false) => "",
+                    (false, false) => "-",
+                }
+            ),
+            sculling: class.sculling,
+            length_m: crew.boat.length_m,
+            hull_width_m,
+        },
+        rowers: crew
+            .rowers
+            .iter()
+            .map(|r| RowerInfo {
+                seat: r.seat,
+                name: r.name.clone(),
+                mass_kg: r.mass_kg,
+                side: r.side.map(|s| match s {
+                    rowdyn_dynamics::Side::Port => "Port",
+                    rowdyn_dynamics::Side::Starboard => "Starboard",
+                }),
+                inboard_m: r.rigging.inboard_m,
+                oar_length_m: crew.oar_length_m(r),
+                span_m: r.rigging.span_m,
+                foot_stretcher_m: r.rigging.foot_stretcher_m,
+                handle_center_m: crew.oar.handle_center_m,
+                blade_center_m: crew.oar.blade_center_m,
+            })
+            .collect(),
+        samples,
+        dt_s,
+        period_s,
+        rate_spm: 60.0 / period_s,
+        calibration: CalibrationInfo { objective: "balanced", gain: correction.gain.clone(), offset_n: correction.offset_n.clone() },
+        baseline_mean_speed_mps: rigging.baseline_mean_speed_mps(),
+        modes: MODES.to_vec(),
+        default_mode: Mode::default(),
+        parameters: PARAMETERS
+            .iter()
+            .map(|(param, label, lo, hi)| ParameterInfo {
+                key: SeatChange::key(*param),
+                param: *param,
+                label,
+                min_change_m: *lo,
+                max_change_m: *hi,
+                step_m: 0.001,
+            })
+            .collect(),
+        limits,
+        max_body_bytes: MAX_BODY_BYTES,
+        max_change_m: MAX_CHANGE_M,
+    }
+}
