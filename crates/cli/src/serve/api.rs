@@ -122,6 +122,15 @@ pub fn parse_request(body: &[u8]) -> Result<EvaluateRequest, ApiError> {
             error: format!("the request body has {} bytes, more than the limit of {MAX_BODY_BYTES}", body.len()),
         });
     }
+    // serde would also take a struct from an array (`[]` as the default
+    // request): only an object is a request.
+    if body.iter().find(|b| !b.is_ascii_whitespace()) != Some(&b'{') {
+        return Err(ApiError {
+            status: 400,
+            field: None,
+            error: "the request body must be a JSON object such as {\"changes\": [{\"seat\": 1, \"inboard_m\": 0.02}]}".to_owned(),
+        });
+    }
     let mut json = serde_json::Deserializer::from_slice(body);
     let parsed: Result<EvaluateRequest, _> = serde_path_to_error::deserialize(&mut json);
     let request = parsed.map_err(|e| {

@@ -37,6 +37,8 @@ use axum::body::Bytes;
 use axum::extract::rejection::BytesRejection;
 use axum::extract::{DefaultBodyLimit, State};
 use axum::http::{header, HeaderMap, HeaderValue, StatusCode, Uri};
+use axum::extract::Request;
+use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use axum::Router;
@@ -140,6 +142,7 @@ pub fn router(explorer: Arc<Explorer>) -> Router {
         .fallback(not_found)
         .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(MAX_BODY_BYTES))
+        .layer(middleware::from_fn(refuse_announced_large_bodies))
         .with_state(explorer)
 }
 
@@ -169,6 +172,21 @@ fn error(e: &ApiError) -> Response {
     let status = StatusCode::from_u16(e.status).unwrap_or(StatusCode::BAD_REQUEST);
     let body = serde_json::to_vec(e).unwrap_or_else(|_| br#"{"error":"bad request"}"#.to_vec());
     json(status, body)
+}
+
+/// A body announced larger than the limit is refused before a byte of it is
+/// read (and before `Expect: 100-continue` invites it); one that is not
+/// announced is cut at the limit by [`DefaultBodyLimit`].
+async fn refuse_announced_large_bodies(request: Request, next: Next) -> Response {
+    let announced = request.headers().get(header::CONTENT_LENGTH).and_then(|v| v.to_str().ok()).and_then(|v| v.trim().parse::<u64>().ok());
+    if let Some(bytes) = announced.filter(|b| *b > MAX_BODY_BYTES as u64) {
+        return error(&ApiError {
+            status: 413,
+            field: None,
+            error: format!("the request body ({bytes} bytes) is larger than the limit of {MAX_BODY_BYTES} bytes"),
+        });
+    }
+    next.run(request).await
 }
 
 async fn session(State(explorer): State<Arc<Explorer>>) -> Response {
