@@ -121,7 +121,8 @@ fn every_answer_equals_the_librarys_own_evaluation() {
                 Err(e) => {
                     assert_eq!(a["feasible"], false, "{body}: {a}");
                     assert!(a["mean_speed_mps"].is_null() && a["handle_work_j"].is_null() && a["boat_velocity_mps"].is_null(), "{a}");
-                    let messages: Vec<&str> = a["reasons"].as_array().expect("reasons").iter().filter_map(|r| r["message"].as_str()).collect();
+                    let messages: Vec<&str> =
+                        a["reasons"].as_array().expect("reasons").iter().filter_map(|r| r["message"].as_str()).collect();
                     assert!(messages.contains(&e.to_string().as_str()), "{e} not in {messages:?}");
                     for v in &violations {
                         assert!(messages.contains(&v.to_string().as_str()), "{v} not in {messages:?}");
@@ -150,7 +151,8 @@ fn save_gives_a_sweep_file_that_rowdyn_sweep_runs() {
         assert!(saved.header("content-disposition").is_some_and(|d| d.contains("attachment") && d.contains("lw2x_32-rigging.ron")));
         let path = dir.join(format!("{mode}.ron"));
         std::fs::write(&path, saved.body.as_slice()).expect("write");
-        let out = rowdyn().arg("sweep").arg(&path).args(["--json", "-", "--out"]).arg(dir.join(format!("{mode}.csv"))).output().expect("run");
+        let out =
+            rowdyn().arg("sweep").arg(&path).args(["--json", "-", "--out"]).arg(dir.join(format!("{mode}.csv"))).output().expect("run");
         assert!(out.status.success(), "{}\n{}", saved.text(), String::from_utf8_lossy(&out.stderr));
         let sweep: Value = serde_json::from_slice(&out.stdout).expect("sweep JSON");
         assert_eq!(sweep["configurations"].as_u64(), Some(1));
@@ -228,7 +230,9 @@ fn hostile_requests_get_a_4xx_and_the_server_keeps_answering() {
     assert_refused(&r, 415, "application/json", "text/plain");
     // Wrong method, unknown pages, paths that try to leave the page.
     assert_refused(&client.get("/api/evaluate"), 405, "GET is not allowed", "GET evaluate");
-    for path in ["/nope", "/../../Cargo.toml", "/%2e%2e/%2e%2e/etc/passwd", "/api/session/../../../etc/passwd", "/explorer.js/..%2f..%2fCargo.toml"] {
+    for path in
+        ["/nope", "/../../Cargo.toml", "/%2e%2e/%2e%2e/etc/passwd", "/api/session/../../../etc/passwd", "/explorer.js/..%2f..%2fCargo.toml"]
+    {
         let r = client.get(path);
         assert!(r.status == 404 || r.status == 400, "{path}: {}", r.status);
         assert!(!r.text().contains("[workspace]") && !r.text().contains("root:"), "{path} leaked a file");
@@ -251,7 +255,11 @@ fn hostile_requests_get_a_4xx_and_the_server_keeps_answering() {
         let sender = std::thread::spawn(move || {
             let block = vec![b' '; 1 << 20];
             for _ in 0..100 {
-                let sent = if chunked { write!(writer, "{:x}\r\n", block.len()).and_then(|()| writer.write_all(&block)).and_then(|()| writer.write_all(b"\r\n")) } else { writer.write_all(&block) };
+                let sent = if chunked {
+                    write!(writer, "{:x}\r\n", block.len()).and_then(|()| writer.write_all(&block)).and_then(|()| writer.write_all(b"\r\n"))
+                } else {
+                    writer.write_all(&block)
+                };
                 if sent.is_err() {
                     return false;
                 }
@@ -263,7 +271,10 @@ fn hostile_requests_get_a_4xx_and_the_server_keeps_answering() {
         // The answer is a 413 unless the server's reset overtook it on the wire.
         match r {
             Ok(r) => assert_refused(&r, 413, "larger than the limit", "100 MB sent"),
-            Err(e) => eprintln!("note: 100 MB {}: the connection was reset before the 413 was read ({e})", if chunked { "chunked" } else { "with a length" }),
+            Err(e) => eprintln!(
+                "note: 100 MB {}: the connection was reset before the 413 was read ({e})",
+                if chunked { "chunked" } else { "with a length" }
+            ),
         }
         still_answering(&mut Client::new(addr), "a 100 MB body");
     }

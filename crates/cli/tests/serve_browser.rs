@@ -159,7 +159,8 @@ fn assert_not_blank(png_bytes: &[u8]) {
 fn sweep_speed(dir: &Path, name: &str, axis: &str) -> String {
     let path = dir.join(format!("{name}.ron"));
     let session = lw2x().canonicalize().expect("session");
-    std::fs::write(&path, format!("Sweep(session: {:?}, calibrate: true, grid: [{axis}])\n", session.display().to_string())).expect("write");
+    std::fs::write(&path, format!("Sweep(session: {:?}, calibrate: true, grid: [{axis}])\n", session.display().to_string()))
+        .expect("write");
     run_sweep(&path)
 }
 
@@ -212,7 +213,8 @@ fn the_explorer_in_headless_chromium() {
 
     // Seat 1's inboard slider +2 cm, by keyboard (1 mm a step, as a user nudges it).
     browser.script("document.getElementById('r1-inboard_m-range').focus();");
-    let keys: Vec<Value> = (0..20).flat_map(|_| [json!({"type": "keyDown", "value": "\u{E014}"}), json!({"type": "keyUp", "value": "\u{E014}"})]).collect();
+    let keys: Vec<Value> =
+        (0..20).flat_map(|_| [json!({"type": "keyDown", "value": "\u{E014}"}), json!({"type": "keyUp", "value": "\u{E014}"})]).collect();
     browser.actions(json!([{ "type": "key", "id": "keyboard", "actions": keys }]));
     browser.settle("inboard +2 cm");
     assert_eq!(browser.script("return document.getElementById('r1-inboard_m-range').value;"), "20");
@@ -262,7 +264,10 @@ fn the_explorer_in_headless_chromium() {
     browser.command("POST", &format!("/element/{field}/value"), &json!({"text": "300\u{E004}"}));
     browser.settle("inboard 300 cm");
     let warning = browser.text("#warn-r1-inboard_m");
-    assert!(warning.contains("rower 1") && warning.contains("inboard = 3 m") && warning.contains("shorter than the oar (2.88 m)"), "{warning}");
+    assert!(
+        warning.contains("rower 1") && warning.contains("inboard = 3 m") && warning.contains("shorter than the oar (2.88 m)"),
+        "{warning}"
+    );
     assert_eq!(browser.text("#mean-speed"), "—", "an infeasible set-up shows no speed");
     assert!(browser.text("#mean-speed-change").contains("cannot be rowed"));
     assert_eq!(browser.script("return document.getElementById('r1-inboard_m').classList.contains('invalid');"), true);

@@ -151,6 +151,15 @@ pub fn parse_request(body: &[u8]) -> Result<EvaluateRequest, ApiError> {
     Ok(request)
 }
 
+/// An answer as the JSON the API sends.
+///
+/// # Errors
+///
+/// 500 if it cannot be encoded (it always can: no maps with non-string keys).
+pub fn encode(answer: &EvaluateResponse) -> Result<Vec<u8>, ApiError> {
+    serde_json::to_vec(answer).map_err(|e| ApiError { status: 500, field: None, error: format!("encoding the answer: {e}") })
+}
+
 /// `GET /api/session`: what the page needs to draw the crew and its sliders.
 #[derive(Debug, Clone, Serialize)]
 pub struct SessionInfo {
@@ -297,8 +306,6 @@ pub struct RowerCurves {
     pub angle_rad: Vec<f64>,
     /// One oar's handle force ⊥ the oar `F_handle,v'` (N): the force–angle curve.
     pub handle_force_n: Vec<f64>,
-    /// Her handle power over her oars (W).
-    pub handle_power_w: Vec<f64>,
     /// Handle work per stroke (J).
     pub work_j: f64,
     /// Peak handle power (W).

@@ -240,7 +240,6 @@ impl Explorer {
                     seat: r.seat,
                     angle_rad: r.angle_rad,
                     handle_force_n: r.handle_force_n,
-                    handle_power_w: r.handle_power_w,
                     work_j: r.work_j,
                     peak_power_w: r.peak_power_w,
                     catch_rad: r.catch_rad,

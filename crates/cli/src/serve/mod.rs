@@ -35,9 +35,9 @@ use std::sync::Arc;
 use anyhow::Context;
 use axum::body::Bytes;
 use axum::extract::rejection::BytesRejection;
+use axum::extract::Request;
 use axum::extract::{DefaultBodyLimit, State};
 use axum::http::{header, HeaderMap, HeaderValue, StatusCode, Uri};
-use axum::extract::Request;
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
@@ -216,12 +216,8 @@ fn request(headers: &HeaderMap, body: Result<Bytes, BytesRejection>) -> Result<a
 }
 
 async fn evaluate(State(explorer): State<Arc<Explorer>>, headers: HeaderMap, body: Result<Bytes, BytesRejection>) -> Response {
-    let answer = request(&headers, body).and_then(|r| explorer.evaluate(&r));
-    match answer {
-        Ok(a) => match serde_json::to_vec(&a) {
-            Ok(body) => json(StatusCode::OK, body),
-            Err(e) => error(&ApiError { status: 500, field: None, error: format!("encoding the answer: {e}") }),
-        },
+    match request(&headers, body).and_then(|r| explorer.evaluate(&r)).and_then(|a| api::encode(&a)) {
+        Ok(body) => json(StatusCode::OK, body),
         Err(e) => error(&e),
     }
 }

@@ -219,7 +219,8 @@ pub fn read_response(stream: &mut impl BufRead) -> std::io::Result<Response> {
         loop {
             line.clear();
             stream.read_line(&mut line)?;
-            let size = usize::from_str_radix(line.trim().split(';').next().unwrap_or(""), 16).map_err(|_| bad(format!("chunk {line:?}")))?;
+            let size =
+                usize::from_str_radix(line.trim().split(';').next().unwrap_or(""), 16).map_err(|_| bad(format!("chunk {line:?}")))?;
             let start = body.len();
             body.resize(start + size, 0);
             stream.read_exact(&mut body[start..])?;
@@ -240,7 +241,9 @@ pub fn program(env: &str, names: &[&str]) -> Option<PathBuf> {
     if let Ok(path) = std::env::var(env) {
         return Some(PathBuf::from(path));
     }
-    names.iter().find_map(|name| std::env::var_os("PATH").and_then(|paths| std::env::split_paths(&paths).map(|p| p.join(name)).find(|p| p.is_file())))
+    names.iter().find_map(|name| {
+        std::env::var_os("PATH").and_then(|paths| std::env::split_paths(&paths).map(|p| p.join(name)).find(|p| p.is_file()))
+    })
 }
 
 /// Percentile of sorted samples (nearest rank).
