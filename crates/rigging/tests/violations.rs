@@ -87,9 +87,9 @@ fn handle_force_is_the_power_over_the_angular_speed() {
         let r = &out.rowers[0];
         let omega = rowdyn_signal::periodic_derivative(&r.angle_rad, crew.dt_s());
         let inboard_star = crew.rowers[0].oar.inboard_star_m + 0.03;
-        for k in 0..r.angle_rad.len() {
-            let p = 2.0 * inboard_star * r.handle_force_n[k] * omega[k];
-            assert!((p - r.handle_power_w[k]).abs() < 1e-9 * (1.0 + p.abs()), "{mode:?} sample {k}: {p} vs {}", r.handle_power_w[k]);
+        for (k, ((f, w), power)) in r.handle_force_n.iter().zip(&omega).zip(&r.handle_power_w).enumerate() {
+            let p = 2.0 * inboard_star * f * w;
+            assert!((p - power).abs() < 1e-9 * (1.0 + p.abs()), "{mode:?} sample {k}: {p} vs {power}");
         }
         let base = rig.evaluate(&CrewChange::none()).unwrap();
         for (i, b) in base.rowers.iter().enumerate() {
