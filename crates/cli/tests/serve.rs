@@ -170,6 +170,33 @@ fn save_gives_a_sweep_file_that_rowdyn_sweep_runs() {
     }
 }
 
+#[test]
+fn a_bad_session_or_a_busy_port_is_exit_1_with_a_message() {
+    let out = rowdyn().args(["serve", "no/such/session.ron", "--port", "0"]).output().expect("run");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("no/such/session.ron") && !err.contains("panicked"), "{err}");
+    let busy = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
+    let port = busy.local_addr().expect("address").port().to_string();
+    let out = rowdyn().arg("serve").arg(lw2x()).args(["--port", &port]).output().expect("run");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(&format!("cannot listen on 127.0.0.1:{port}")), "{err}");
+    let out = rowdyn().arg("serve").arg(lw2x()).args(["--bind", "not-an-address"]).output().expect("run");
+    assert_eq!(out.status.code(), Some(2), "bad usage");
+}
+
+#[cfg(unix)]
+#[test]
+fn sigterm_stops_the_server_cleanly() {
+    let mut server = Served::start(&lw2x(), None);
+    assert_eq!(Client::new(server.addr).get("/api/session").status, 200);
+    let status = std::process::Command::new("kill").arg("-TERM").arg(server.pid().to_string()).status().expect("kill");
+    assert!(status.success());
+    let code = server.wait_exit(Duration::from_secs(20));
+    assert_eq!(code, Some(0), "{}", server.stderr());
+}
+
 /// Sends `request` bytes on a fresh connection and reads the answer.
 fn raw(addr: std::net::SocketAddr, request: &[u8]) -> common::Response {
     let mut s = TcpStream::connect(addr).expect("connect");

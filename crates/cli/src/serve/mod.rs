@@ -102,13 +102,24 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<()> {
         if args.open {
             open_browser(&url);
         }
-        axum::serve(listener, router(Arc::new(explorer)))
-            .with_graceful_shutdown(async {
-                let _ = tokio::signal::ctrl_c().await;
-            })
-            .await
-            .context("serving")
+        axum::serve(listener, router(Arc::new(explorer))).with_graceful_shutdown(stopped()).await.context("serving")
     })
+}
+
+/// Resolves on Ctrl-C (SIGINT) or, on Unix, SIGTERM: the server then
+/// finishes the requests in flight and exits 0.
+async fn stopped() {
+    #[cfg(unix)]
+    {
+        if let Ok(mut term) = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            tokio::select! {
+                _ = tokio::signal::ctrl_c() => {}
+                _ = term.recv() => {}
+            }
+            return;
+        }
+    }
+    let _ = tokio::signal::ctrl_c().await;
 }
 
 /// The warning `--bind` gives for an address other machines can reach.
