@@ -254,6 +254,8 @@
         : "";
     });
 
+    renderAudit(a, base);
+
     // Warnings in place: at the field, at the rower, for the crew.
     for (const r of s.rowers) {
       $(`warn-r${r.seat}`).textContent = "";
@@ -279,6 +281,43 @@
     drawBoat();
     drawForceAngle();
     drawSpeed();
+  }
+
+  // The energy audit of one stroke (MODEL.md §8), when the model gives one.
+  const AUDIT_ROWS = [
+    ["w_handle_j", "W_handle: the rowers' work on the handles"],
+    ["w_slip_j", "W_slip: lost at the blades"],
+    ["w_prop_j", "W_prop: propulsive work of the blades"],
+    ["w_drag_j", "W_drag: hull drag"],
+    ["w_crew_j", "W_crew: exchanged by the rowers' motion"],
+    ["implied_slip_j", "implied slip W_handle − W_drag − W_crew"],
+    ["closure_j", "closure W_handle − W_slip − W_drag − W_crew"],
+  ];
+
+  function renderAudit(a, base) {
+    const table = $("audit-table");
+    const audit = a.feasible ? a.audit : null;
+    table.hidden = !audit;
+    const body = table.querySelector("tbody");
+    body.textContent = "";
+    if (!audit) return;
+    const before = base && base.feasible ? base.audit : null;
+    for (const [key, label] of AUDIT_ROWS) {
+      if (typeof audit[key] !== "number") continue;
+      const tr = el("tr", { id: `audit-${key}` });
+      tr.append(el("td", {}, label), el("td", {}, fmt(audit[key], 1)), el("td", {}, before && typeof before[key] === "number" ? signed(audit[key] - before[key], 1) : "—"));
+      body.append(tr);
+    }
+    if (typeof audit.blade_law_ratio === "number") {
+      const tr = el("tr", { id: "audit-blade_law_ratio" });
+      tr.append(el("td", {}, "blade-law ratio (≈ 1: the water can give this blade force)"), el("td", {}, fmt(audit.blade_law_ratio, 3)), el("td", {}, before && typeof before.blade_law_ratio === "number" ? signed(audit.blade_law_ratio - before.blade_law_ratio, 3) : "—"));
+      body.append(tr);
+    }
+    if (audit.creates_energy) {
+      const tr = el("tr", { id: "audit-creates-energy", class: "warn" });
+      tr.append(el("td", { colspan: "3" }, "this set-up creates energy (negative implied slip): the model's speed is not paid for"));
+      body.append(tr);
+    }
   }
 
   // ---- the schematic top view ---------------------------------------------
