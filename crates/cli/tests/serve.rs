@@ -10,7 +10,9 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use common::{lw2x, percentile, read_response, rowdyn, target_dir, Client, Served};
-use rowdyn_rigging::{Mode, RiggingChange};
+use rowdyn::dynamics::Seat;
+use rowdyn::rigging::{CrewChange, Mode, RiggingChange, RiggingError};
+use rowdyn::PreparedSweep;
 use serde_json::Value;
 
 fn out_dir(name: &str) -> PathBuf {
@@ -85,13 +87,12 @@ fn every_answer_equals_the_librarys_own_evaluation() {
     ];
     for mode in [Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag] {
         // What `rowdyn sweep` builds for a sweep file on this session.
-        let prepared = rowdyn_cli::sweep::prepare(&sweep_file(&dir, &lw2x(), mode)).expect("prepare");
+        let prepared = PreparedSweep::load(&sweep_file(&dir, &lw2x(), mode)).expect("prepare");
         let rig = &prepared.rigging;
         for (inboard, oar, span, foot) in cases {
-            let changes = [
-                RiggingChange { inboard_m: inboard, oar_length_m: oar, ..RiggingChange::NONE },
-                RiggingChange { span_m: span, foot_stretcher_m: foot, ..RiggingChange::NONE },
-            ];
+            let changes = CrewChange::none()
+                .with(Seat::BOW, RiggingChange { inboard_m: inboard, oar_length_m: oar, ..RiggingChange::NONE })
+                .with(Seat::new(2).expect("seat 2"), RiggingChange { span_m: span, foot_stretcher_m: foot, ..RiggingChange::NONE });
             let body = format!(
                 r#"{{"mode": "{}", "changes": [{{"seat": 1, "inboard_m": {inboard:?}, "oar_length_m": {oar:?}}}, {{"seat": 2, "span_m": {span:?}, "foot_stretcher_m": {foot:?}}}]}}"#,
                 mode.name()
@@ -100,7 +101,7 @@ fn every_answer_equals_the_librarys_own_evaluation() {
             assert_eq!(r.status, 200, "{}", r.text());
             let a = r.json();
             assert_eq!(a["mode"], mode.name());
-            let violations = rig.violations(&changes);
+            let violations = rig.violations(&changes).expect("seats of the crew");
             match rig.evaluate(&changes) {
                 Ok(o) => {
                     assert_eq!(a["feasible"], true, "{body}: {a}");
@@ -113,12 +114,12 @@ fn every_answer_equals_the_librarys_own_evaluation() {
                         assert_eq!(floats(&a["rowers"][i]["angle_rad"]), r.angle_rad);
                         assert_eq!(floats(&a["rowers"][i]["handle_force_n"]), r.handle_force_n);
                     }
-                    let base = rig.evaluate(&[]).expect("baseline");
+                    let base = rig.evaluate(&CrewChange::none()).expect("baseline");
                     let change = a["mean_speed_change_mps"].as_f64().expect("change");
                     assert_eq!(change.to_bits(), (o.mean_speed_mps - base.mean_speed_mps).to_bits());
                     assert!(a["reasons"].as_array().is_some_and(Vec::is_empty));
                 }
-                Err(e) => {
+                Err(RiggingError::Infeasible(e)) => {
                     assert_eq!(a["feasible"], false, "{body}: {a}");
                     assert!(a["mean_speed_mps"].is_null() && a["handle_work_j"].is_null() && a["boat_velocity_mps"].is_null(), "{a}");
                     let messages: Vec<&str> =
@@ -128,6 +129,7 @@ fn every_answer_equals_the_librarys_own_evaluation() {
                         assert!(messages.contains(&v.to_string().as_str()), "{v} not in {messages:?}");
                     }
                 }
+                Err(other) => panic!("{body}: {other}"),
             }
         }
     }
@@ -235,7 +237,9 @@ fn hostile_requests_get_a_4xx_and_the_server_keeps_answering() {
         ("infinity", r#"{"changes": [{"seat": 1, "span_m": 1e999}]}"#.to_owned(), 400, "changes[0].span_m"),
         ("absurd change", r#"{"changes": [{"seat": 2, "oar_length_m": 1e300}]}"#.to_owned(), 400, "changes[0].oar_length_m"),
         ("10⁹ rowers", r#"{"rowers": 1000000000}"#.to_owned(), 400, "unknown field `rowers`"),
-        ("seat 10⁹", r#"{"changes": [{"seat": 1000000000}]}"#.to_owned(), 400, "no seat 1000000000"),
+        ("seat 10⁹", r#"{"changes": [{"seat": 1000000000}]}"#.to_owned(), 400, "seat 1000000000"),
+        ("seat 9 of a double", r#"{"changes": [{"seat": 9}]}"#.to_owned(), 400, "no seat 9"),
+        ("seat 0", r#"{"changes": [{"seat": 0}]}"#.to_owned(), 400, "changes[0].seat"),
         ("more changes than rowers", many, 400, "the crew has 2 rowers"),
         ("a seat twice", r#"{"changes": [{"seat": 2}, {"seat": 2}]}"#.to_owned(), 400, "changed twice"),
         ("negative seat", r#"{"changes": [{"seat": -1}]}"#.to_owned(), 400, "changes[0].seat"),

@@ -37,7 +37,16 @@ impl PreparedSweep {
     /// The sweep file or its session cannot be loaded, its grid does not fit
     /// the crew ([`Error::Rigging`]), or the calibration fails ([`Error::CalibrateSweep`]).
     pub fn load(path: &Path) -> Result<PreparedSweep, Error> {
-        let file = SweepFile::load(path)?;
+        PreparedSweep::from_file(SweepFile::load(path)?)
+    }
+
+    /// As [`PreparedSweep::load`] for a sweep file already in memory (e.g.
+    /// `rowdyn serve`'s, made for a session manifest).
+    ///
+    /// # Errors
+    /// As [`PreparedSweep::load`].
+    pub fn from_file(file: SweepFile) -> Result<PreparedSweep, Error> {
+        let path = file.path.as_path();
         let model = file.load_crew_model()?;
         let grid = file.grid(&model.crew.seats())?;
         let calibration = if file.spec.calibrate {

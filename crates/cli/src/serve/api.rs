@@ -1,7 +1,8 @@
 //! The JSON API of `rowdyn serve` (README "The rigging explorer"): request
 //! and answer types, the bounds on a request, and errors that name the field.
 
-use rowdyn_rigging::{Infeasible, Limits, Mode, Param, RiggingChange};
+use rowdyn::dynamics::Seat;
+use rowdyn::rigging::{Infeasible, Limits, Mode, Param, RiggingChange};
 use serde::{Deserialize, Serialize};
 
 /// Largest request body accepted (bytes); larger ones get 413.
@@ -26,11 +27,11 @@ pub struct EvaluateRequest {
 }
 
 /// One rower's changes from the session's rigging (m); omitted fields are 0.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SeatChange {
     /// Seat number, 1 = bow.
-    pub seat: usize,
+    pub seat: Seat,
     /// `Δl_in`, oar length fixed.
     #[serde(default)]
     pub inboard_m: f64,
@@ -66,8 +67,13 @@ impl SeatChange {
         }
     }
 
+    /// No change for `seat`.
+    pub fn none(seat: Seat) -> SeatChange {
+        SeatChange { seat, inboard_m: 0.0, oar_length_m: 0.0, span_m: 0.0, foot_stretcher_m: 0.0 }
+    }
+
     /// From the library's change.
-    pub fn from_rigging(seat: usize, change: &RiggingChange) -> SeatChange {
+    pub fn from_rigging(seat: Seat, change: &RiggingChange) -> SeatChange {
         SeatChange {
             seat,
             inboard_m: change.inboard_m,
@@ -214,7 +220,7 @@ pub struct BoatInfo {
 #[derive(Debug, Clone, Serialize)]
 pub struct RowerInfo {
     /// Seat, 1 = bow.
-    pub seat: usize,
+    pub seat: Seat,
     /// Name.
     pub name: String,
     /// Body mass (kg).
@@ -301,7 +307,7 @@ pub struct EvaluateResponse {
 #[derive(Debug, Clone, Serialize)]
 pub struct RowerCurves {
     /// Seat.
-    pub seat: usize,
+    pub seat: Seat,
     /// Oar angle `θ'` (rad), `M` samples from the catch.
     pub angle_rad: Vec<f64>,
     /// One oar's handle force ⊥ the oar `F_handle,v'` (N): the force–angle curve.
@@ -324,7 +330,7 @@ pub struct RowerCurves {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Reason {
     /// The rowers it concerns (two for neighbouring rowers; none for the crew).
-    pub seats: Vec<usize>,
+    pub seats: Vec<Seat>,
     /// The change key where the page shows it (`inboard_m`, …), if one is.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub field: Option<&'static str>,
@@ -404,7 +410,7 @@ mod tests {
     fn omitted_fields_are_zero_and_mode_optional() {
         let r = parse_request(br#"{"changes": [{"seat": 1, "inboard_m": 0.02}]}"#).expect("parses");
         assert_eq!(r.mode, None);
-        assert_eq!(r.changes, vec![SeatChange { seat: 1, inboard_m: 0.02, ..SeatChange::default() }]);
+        assert_eq!(r.changes, vec![SeatChange { inboard_m: 0.02, ..SeatChange::none(Seat::BOW) }]);
         let r = parse_request(br#"{"mode": "PeriodicDrag"}"#).expect("parses");
         assert_eq!(r.mode, Some(Mode::PeriodicDrag));
         assert!(r.changes.is_empty());
@@ -450,10 +456,11 @@ mod tests {
             ("handle overlap 2·inboard − span", "span_m"),
             ("foot_stretcher", "foot_stretcher_m"),
         ] {
-            let e = Infeasible::Invalid { seat: 2, parameter: parameter.to_owned(), value: 1.0, limit: "x".to_owned() };
+            let two = Seat::new(2).expect("seat 2");
+            let e = Infeasible::Invalid { seat: two, parameter: parameter.to_owned(), value: 1.0, limit: "x".to_owned() };
             let r = Reason::from_infeasible(&e);
             assert_eq!(r.field, Some(field), "{parameter}");
-            assert_eq!(r.seats, vec![2]);
+            assert_eq!(r.seats, vec![two]);
             assert!(r.message.contains("rower 2"));
         }
     }

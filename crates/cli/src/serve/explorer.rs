@@ -6,14 +6,14 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use rowdyn_dynamics::{CrewModel, FootCorrection, Manifest};
-use rowdyn_rigging::{Mode, Outcome, Param, RiggingChange, RiggingModel, SweepFile, SweepSpec};
+use rowdyn::dynamics::{CrewModel, FootCorrection, Manifest, Seat, Side};
+use rowdyn::rigging::{AxisSpec, CrewChange, Mode, Outcome, Param, RiggingError, RiggingModel, SweepFile, SweepSpec};
+use rowdyn::PreparedSweep;
 
 use super::api::{
     ApiError, BoatInfo, CalibrationInfo, EvaluateRequest, EvaluateResponse, ParameterInfo, Reason, RowerCurves, RowerInfo, SeatChange,
     SessionInfo, MAX_BODY_BYTES, MAX_CHANGE_M,
 };
-use crate::sweep::baseline;
 
 /// Every rigging mode the library has, in the order the page lists them.
 pub const MODES: [Mode; 3] = [Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag];
@@ -59,28 +59,40 @@ impl Explorer {
     pub fn load(session: &Path) -> anyhow::Result<Explorer> {
         let session_path = std::fs::canonicalize(session).with_context(|| format!("{}: cannot open", session.display()))?;
         let name = Manifest::load(&session_path)?.name;
-        // The sweep file that "Save" writes, without its grid: the same
-        // loading, calibration and model as `rowdyn sweep` on that file.
+        // The sweep file that "Save" writes for the session's own rigging:
+        // `rowdyn sweep`'s loading, calibration and model, through the facade.
         let file = |mode: Mode| SweepFile {
             path: session_path.clone(),
             spec: SweepSpec {
                 session: session_path.clone(),
                 calibrate: true,
-                grid: Vec::new(),
+                grid: vec![AxisSpec {
+                    rower: Seat::BOW,
+                    param: Param::Inboard,
+                    from: None,
+                    to: None,
+                    steps: None,
+                    values: Some(vec![0.0]),
+                }],
                 mode,
                 thesis_5_3: false,
                 max_configurations: None,
             },
             session_path: session_path.clone(),
         };
-        let (model, correction) = baseline(&file(Mode::default()))?;
+        let prepared = PreparedSweep::from_file(file(Mode::default()))?;
         let mut models = Vec::with_capacity(MODES.len());
         for mode in MODES {
-            let rigging = RiggingModel::for_sweep(&model, &correction, &file(mode))
-                .with_context(|| format!("{}: the {} rigging model", session_path.display(), mode.name()))?;
-            let baseline = rigging.evaluate(&[]).ok();
+            let rigging = if mode == prepared.rigging.mode() {
+                prepared.rigging.clone()
+            } else {
+                RiggingModel::for_sweep(&prepared.model, &prepared.correction, &file(mode))
+                    .with_context(|| format!("{}: the {} rigging model", session_path.display(), mode.name()))?
+            };
+            let baseline = rigging.evaluate(&CrewChange::none()).ok();
             models.push(ModeModel { mode, rigging, baseline });
         }
+        let PreparedSweep { model, correction, .. } = prepared;
         let info = session_info(name, &session_path, &model, &correction, &models[0].rigging);
         let session_json = serde_json::to_vec(&info).context("encoding the session description")?;
         Ok(Explorer { session_path, model, correction, models, info, session_json })
@@ -123,12 +135,12 @@ impl Explorer {
     ///
     /// 400 naming the field: more changes than rowers, an unknown or
     /// repeated seat, a non-finite change or one beyond ±[`MAX_CHANGE_M`].
-    pub fn changes(&self, request: &EvaluateRequest) -> Result<(Mode, Vec<RiggingChange>), ApiError> {
+    pub fn changes(&self, request: &EvaluateRequest) -> Result<(Mode, CrewChange), ApiError> {
         let mode = request.mode.unwrap_or_default();
         if self.rigging(mode).is_none() {
             return Err(ApiError::bad("mode", format!("mode: `{}` is not offered by this explorer", mode.name())));
         }
-        let seats: Vec<usize> = self.model.crew.rowers.iter().map(|r| r.seat).collect();
+        let seats = self.model.crew.seats();
         if request.changes.len() > seats.len() {
             return Err(ApiError::bad(
                 "changes",
@@ -139,19 +151,14 @@ impl Explorer {
                 ),
             ));
         }
-        let mut changes = vec![RiggingChange::NONE; seats.len()];
-        let mut seen = vec![false; seats.len()];
+        let mut changes = CrewChange::none();
         for (k, c) in request.changes.iter().enumerate() {
-            let Some(i) = seats.iter().position(|s| *s == c.seat) else {
+            if !seats.contains(&c.seat) {
                 return Err(ApiError::bad(
                     format!("changes[{k}].seat"),
                     format!("changes[{k}].seat: no seat {} in this crew (seats {})", c.seat, list(&seats)),
                 ));
-            };
-            if seen[i] {
-                return Err(ApiError::bad(format!("changes[{k}].seat"), format!("changes[{k}].seat: seat {} is changed twice", c.seat)));
             }
-            seen[i] = true;
             let change = c.rigging();
             for p in Param::ALL {
                 let v = change.get(p);
@@ -163,7 +170,9 @@ impl Explorer {
                     ));
                 }
             }
-            changes[i] = change;
+            if changes.insert(c.seat, change).is_some() {
+                return Err(ApiError::bad(format!("changes[{k}].seat"), format!("changes[{k}].seat: seat {} is changed twice", c.seat)));
+            }
         }
         Ok((mode, changes))
     }
@@ -178,18 +187,20 @@ impl Explorer {
     pub fn evaluate(&self, request: &EvaluateRequest) -> Result<EvaluateResponse, ApiError> {
         let (mode, changes) = self.changes(request)?;
         let m = self.models.iter().find(|m| m.mode == mode).ok_or_else(|| ApiError::bad("mode", "mode: not offered"))?;
-        let seats: Vec<usize> = self.model.crew.rowers.iter().map(|r| r.seat).collect();
-        let understood = seats.iter().zip(&changes).map(|(s, c)| SeatChange::from_rigging(*s, c)).collect();
-        let mut failed = m.rigging.violations(&changes);
+        let understood = self.model.crew.seats().into_iter().map(|s| SeatChange::from_rigging(s, &changes.get(s))).collect();
+        // Seats were checked above; an unknown one here would be a bug, reported as such.
+        let unknown = |e: RiggingError| ApiError { status: 500, field: None, error: format!("evaluating the changes: {e}") };
+        let mut failed = m.rigging.violations(&changes).map_err(unknown)?;
         let outcome = match m.rigging.evaluate(&changes) {
             Ok(o) if failed.is_empty() => Some(o),
             Ok(_) => None,
-            Err(e) => {
+            Err(RiggingError::Infeasible(e)) => {
                 if !failed.contains(&e) {
                     failed.push(e);
                 }
                 None
             }
+            Err(e) => return Err(unknown(e)),
         };
         let mut reasons: Vec<Reason> = failed.iter().map(Reason::from_infeasible).collect();
         // Exit-0 rule of the CLI, here per answer: never a non-finite number.
@@ -280,7 +291,8 @@ impl Explorer {
         let mut out = String::new();
         let _ = writeln!(out, "// Rigging saved by `rowdyn serve` from {} ({} mode).", self.info.name, mode.name());
         let _ = writeln!(out, "// Changes from the session's rigging (m); run it with `rowdyn sweep THIS_FILE.ron`.");
-        for (r, c) in crew.rowers.iter().zip(&changes) {
+        for r in &crew.rowers {
+            let c = changes.get(r.seat);
             let _ = writeln!(
                 out,
                 "//   seat {} ({}): inboard {:.3} m, oar {:.3} m, {} {:.3} m, foot-stretcher {:+.3} m",
@@ -299,7 +311,8 @@ impl Explorer {
             error: format!("encoding the session path: {e}"),
         })?;
         let _ = writeln!(out, "Sweep(\n    session: {session},\n    calibrate: true,\n    mode: {},\n    grid: [", mode.name());
-        for (r, c) in crew.rowers.iter().zip(&changes) {
+        for r in &crew.rowers {
+            let c = changes.get(r.seat);
             for p in [Param::Inboard, Param::OarLength, Param::Span, Param::FootStretcher] {
                 let _ = writeln!(out, "        Axis(rower: {}, param: {p:?}, values: [{:?}]),", r.seat, c.get(p));
             }
@@ -309,7 +322,7 @@ impl Explorer {
     }
 }
 
-fn list(seats: &[usize]) -> String {
+fn list(seats: &[Seat]) -> String {
     seats.iter().map(ToString::to_string).collect::<Vec<_>>().join(", ")
 }
 
@@ -347,8 +360,8 @@ fn session_info(name: String, path: &Path, model: &CrewModel, correction: &FootC
                 name: r.name.clone(),
                 mass_kg: r.mass_kg,
                 side: r.side.map(|s| match s {
-                    rowdyn_dynamics::Side::Port => "Port",
-                    rowdyn_dynamics::Side::Starboard => "Starboard",
+                    Side::Port => "Port",
+                    Side::Starboard => "Starboard",
                 }),
                 inboard_m: r.rigging.inboard_m,
                 oar_length_m: crew.oar_length_m(r),
@@ -362,7 +375,11 @@ fn session_info(name: String, path: &Path, model: &CrewModel, correction: &FootC
         dt_s,
         period_s,
         rate_spm: 60.0 / period_s,
-        calibration: CalibrationInfo { objective: "balanced", gain: correction.gain.clone(), offset_n: correction.offset_n.clone() },
+        calibration: CalibrationInfo {
+            objective: "balanced",
+            gain: correction.rowers().iter().map(|r| r.gain).collect(),
+            offset_n: correction.rowers().iter().map(|r| r.offset_n).collect(),
+        },
         baseline_mean_speed_mps: rigging.baseline_mean_speed_mps(),
         modes: MODES.to_vec(),
         default_mode: Mode::default(),

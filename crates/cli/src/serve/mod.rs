@@ -13,13 +13,14 @@
 //!
 //! ```no_run
 //! use std::path::Path;
+//! use rowdyn::dynamics::Seat;
 //! use rowdyn_cli::serve::{api::EvaluateRequest, api::SeatChange, Explorer};
 //!
 //! # fn main() -> anyhow::Result<()> {
 //! let explorer = Explorer::load(Path::new("fixtures/sessions/lw2x_32/lw2x_32.ron"))?;
 //! let answer = explorer.evaluate(&EvaluateRequest {
 //!     mode: None,
-//!     changes: vec![SeatChange { seat: 1, inboard_m: 0.02, ..SeatChange::default() }],
+//!     changes: vec![SeatChange { inboard_m: 0.02, ..SeatChange::none(Seat::BOW) }],
 //! })?;
 //! println!("{:?} m/s", answer.mean_speed_mps);
 //! # Ok(()) }
