@@ -5,7 +5,7 @@
 //! step, nothing fetched from a network).
 //!
 //! * [`Explorer`] holds the session and answers requests through the rigging
-//!   library ([`rowdyn_rigging::RiggingModel::evaluate`]); the page, the CLI
+//!   library ([`rowdyn::rigging::RiggingModel::evaluate`]); the page, the CLI
 //!   and the tests share that one code path.
 //! * [`api`] is the JSON API (README "The rigging explorer"): bounded
 //!   requests, unknown fields refused, errors that name the field.
