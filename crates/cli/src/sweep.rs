@@ -5,10 +5,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
-use rowdyn::dynamics::FootCorrection;
-use rowdyn::rigging::{refine_best, AxisEnd, Bound, RefineOptions, RefinedBest, SweepSummary};
-use rowdyn::PreparedSweep;
-use serde::Serialize;
+use rowdyn::rigging::{refine_best, Bound, RefineOptions};
+use rowdyn::{PreparedSweep, SweepReport};
 
 use crate::output::write_json;
 use crate::report::figures::write_figures;
@@ -40,28 +38,10 @@ pub struct SweepArgs {
     threads: Option<usize>,
 }
 
-#[derive(Debug, Serialize)]
-struct SweepReport {
-    sweep: PathBuf,
-    session: PathBuf,
-    calibrated: bool,
-    correction: FootCorrection,
-    threads: usize,
-    configurations_per_s: f64,
-    #[serde(flatten)]
-    summary: SweepSummary,
-    columns: Vec<String>,
-    /// Axes on which the fastest configuration sits at the end of its range
-    /// (the optimum may lie outside the grid).
-    best_on_bounds: Vec<String>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    refined: Option<RefinedBest>,
-}
-
 /// Runs `sweep`.
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let prepared = PreparedSweep::load(&args.sweep)?;
-    let PreparedSweep { file, grid, correction, rigging, .. } = &prepared;
+    let PreparedSweep { grid, rigging, .. } = &prepared;
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)).max(1);
     let total = grid.configurations();
     let bar = if std::io::stderr().is_terminal() {
@@ -91,14 +71,6 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         }
     };
     bar.finish_and_clear();
-    let best_on_bounds = summary
-        .best
-        .as_ref()
-        .map(|best| {
-            let end = |e: AxisEnd| if e == AxisEnd::Upper { "upper end" } else { "lower end" };
-            grid.ends_on_bounds(&best.values).into_iter().map(|(axis, e)| format!("{axis} ({})", end(e))).collect()
-        })
-        .unwrap_or_default();
     if let Some(dir) = &args.plots {
         let (x, y) = match &args.heatmap {
             Some(axes) if axes.len() == 2 => (axis_index(grid, &axes[0])?, axis_index(grid, &axes[1])?),
@@ -115,18 +87,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     }
     let refined =
         if args.refine { Some(refine_best(rigging, grid, &RefineOptions { threads, ..RefineOptions::default() })?) } else { None };
-    let report = SweepReport {
-        refined,
-        best_on_bounds,
-        sweep: args.sweep.clone(),
-        session: file.session_path.clone(),
-        calibrated: file.spec.calibrate,
-        correction: correction.clone(),
-        threads,
-        configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
-        columns: grid.axes.iter().map(|a| a.column()).collect(),
-        summary,
-    };
+    let report = prepared.report(summary, threads, refined);
     match &args.json {
         Some(target) => write_json(&report, target)?,
         None => print_summary(&report),

@@ -68,6 +68,7 @@
 #![deny(missing_docs)]
 
 mod change;
+mod columns;
 mod error;
 mod model;
 mod refine;
@@ -75,8 +76,9 @@ mod sweep;
 mod sweep_file;
 
 pub use change::CrewChange;
+pub use columns::{run_sweep_table, SweepTable};
 pub use error::{AxisName, GridError, Infeasible, RiggingError};
 pub use model::{Limits, Outcome, Param, PeriodicSolution, RiggingChange, RiggingModel, RiggingOptions, RowerOutcome, RowerSummary};
 pub use refine::{refine_best, Bound, RefineOptions, RefinedAxis, RefinedBest};
-pub use sweep::{run_sweep, run_sweep_with_progress, BestConfiguration, SweepSummary};
+pub use sweep::{run_sweep, run_sweep_with_progress, sweep_columns, BestConfiguration, SweepSummary};
 pub use sweep_file::{Axis, AxisEnd, AxisSpec, Grid, GridSlice, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};

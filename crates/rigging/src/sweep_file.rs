@@ -309,7 +309,16 @@ impl SweepFile {
         Ok(SweepFile { path: path.to_owned(), spec, session_path })
     }
 
+    /// A sweep of the session at `session_path` described in memory (no
+    /// file: its `path` is empty and grid errors name only the axis).
+    pub fn in_memory(spec: SweepSpec, session_path: PathBuf) -> SweepFile {
+        SweepFile { path: PathBuf::new(), spec, session_path }
+    }
+
     fn problem(&self, problem: GridError) -> RiggingError {
+        if self.path.as_os_str().is_empty() {
+            return RiggingError::Grid(problem);
+        }
         RiggingError::SweepFile { path: self.path.clone(), problem }
     }
 

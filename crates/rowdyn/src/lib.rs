@@ -58,7 +58,7 @@ mod sweep;
 
 pub use error::Error;
 pub use pipeline::{analyse, calibrate, calibrate_session, load, model, model_with, segments};
-pub use sweep::PreparedSweep;
+pub use sweep::{PreparedSweep, SweepReport};
 
 /// Units, readers, filtering, strokes and averaging (`rowdyn-signal`).
 pub use rowdyn_signal as signal;

@@ -2,11 +2,15 @@
 //! correction and the rigging model in the file's mode.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use rowdyn_calibration::{calibrate, Calibration, CalibrationSettings};
 use rowdyn_dynamics::{CrewModel, FootCorrection};
-use rowdyn_rigging::{run_sweep_with_progress, CrewChange, Grid, Outcome, RiggingError, RiggingModel, SweepFile, SweepSummary};
+use rowdyn_rigging::{
+    run_sweep_table, run_sweep_with_progress, AxisEnd, CrewChange, Grid, Outcome, RefinedBest, RiggingError, RiggingModel, SweepFile,
+    SweepSummary, SweepTable,
+};
+use serde::Serialize;
 
 use crate::Error;
 
@@ -46,12 +50,21 @@ impl PreparedSweep {
     /// # Errors
     /// As [`PreparedSweep::load`].
     pub fn from_file(file: SweepFile) -> Result<PreparedSweep, Error> {
-        let path = file.path.as_path();
         let model = file.load_crew_model()?;
+        PreparedSweep::new(file, model)
+    }
+
+    /// The sweep `file` describes, of its session's crew `model` (already
+    /// built, e.g. from a session in memory): checks the grid, calibrates
+    /// when the file says `calibrate: true`, builds the rigging model.
+    ///
+    /// # Errors
+    /// As [`PreparedSweep::load`], without the loading.
+    pub fn new(file: SweepFile, model: CrewModel) -> Result<PreparedSweep, Error> {
         let grid = file.grid(&model.crew.seats())?;
         let calibration = if file.spec.calibrate {
             Some(calibrate(&model, &CalibrationSettings::default()).map_err(|source| Error::CalibrateSweep {
-                sweep: path.to_owned(),
+                sweep: file.path.clone(),
                 session: file.session_path.clone(),
                 source: Box::new(source),
             })?)
@@ -80,4 +93,68 @@ impl PreparedSweep {
     pub fn run(&self, threads: usize, writer: &mut impl Write, progress: &(dyn Fn(u64) + Sync)) -> Result<SweepSummary, Error> {
         Ok(run_sweep_with_progress(&self.rigging, &self.grid, threads, writer, progress)?)
     }
+}
+
+impl PreparedSweep {
+    /// The whole grid on `threads` threads (0: all cores) into column
+    /// buffers: the rows [`PreparedSweep::run`] writes as CSV, held in memory.
+    ///
+    /// # Errors
+    /// A grid too large for memory, or a thread pool that cannot start.
+    pub fn run_table(&self, threads: usize, progress: &(dyn Fn(u64) + Sync)) -> Result<SweepTable, Error> {
+        Ok(run_sweep_table(&self.rigging, &self.grid, threads, progress)?)
+    }
+
+    /// What `rowdyn sweep --json` reports about a finished sweep (CLI.md).
+    pub fn report(&self, summary: SweepSummary, threads: usize, refined: Option<RefinedBest>) -> SweepReport {
+        let best_on_bounds = summary
+            .best
+            .as_ref()
+            .map(|best| {
+                let end = |e: AxisEnd| if e == AxisEnd::Upper { "upper end" } else { "lower end" };
+                self.grid.ends_on_bounds(&best.values).into_iter().map(|(axis, e)| format!("{axis} ({})", end(e))).collect()
+            })
+            .unwrap_or_default();
+        SweepReport {
+            sweep: (!self.file.path.as_os_str().is_empty()).then(|| self.file.path.clone()),
+            session: self.file.session_path.clone(),
+            calibrated: self.file.spec.calibrate,
+            correction: self.correction.clone(),
+            threads,
+            configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
+            columns: self.grid.axes.iter().map(|a| a.column()).collect(),
+            summary,
+            best_on_bounds,
+            refined,
+        }
+    }
+}
+
+/// A finished sweep as `rowdyn sweep --json` reports it (CLI.md; the
+/// Python package returns the same).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepReport {
+    /// The sweep file (`None` for a sweep built in memory, [`SweepFile::in_memory`]).
+    pub sweep: Option<PathBuf>,
+    /// Its session manifest.
+    pub session: PathBuf,
+    /// Whether the foot forces were calibrated first.
+    pub calibrated: bool,
+    /// The correction the rigging model used.
+    pub correction: FootCorrection,
+    /// Worker threads.
+    pub threads: usize,
+    /// Configurations evaluated per second of wall time.
+    pub configurations_per_s: f64,
+    /// What the sweep did.
+    #[serde(flatten)]
+    pub summary: SweepSummary,
+    /// The axes' column names, in axis order.
+    pub columns: Vec<String>,
+    /// Axes on which the fastest configuration sits at the end of its range
+    /// (the optimum may lie outside the grid).
+    pub best_on_bounds: Vec<String>,
+    /// The refined optimum, when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refined: Option<RefinedBest>,
 }

@@ -1,0 +1,235 @@
+//! `rowdyn.Session`: a loaded session (manifest + data file), and its analysis.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rowdyn::dynamics::{
+    Analysis, AnalysisOptions, CorrectionProfile, CrewModel, FootCorrection, RowerCorrection, Seat, Session, Variant,
+};
+use rowdyn::signal::{Channel, ChannelKind};
+
+use crate::convert::{array1, array2, to_python};
+use crate::errors::{bad_choice, heavy, IntoPyResult};
+
+/// A session: its crew, its recording and where they came from.
+#[pyclass(frozen, name = "Session", module = "rowdyn._native")]
+pub struct PySession {
+    pub(crate) inner: Arc<Session>,
+}
+
+pub(crate) fn parse_variant(variant: &str) -> PyResult<Variant> {
+    match variant {
+        "measured" => Ok(Variant::Measured),
+        "modelled" => Ok(Variant::Modelled),
+        other => Err(bad_choice("variant", other, &["measured", "modelled"])),
+    }
+}
+
+pub(crate) fn parse_profile(profile: &str) -> PyResult<CorrectionProfile> {
+    match profile {
+        "Constant" | "constant" => Ok(CorrectionProfile::Constant),
+        "Descending" | "descending" => Ok(CorrectionProfile::Descending),
+        other => Err(bad_choice("correction_profile", other, &["Constant", "Descending"])),
+    }
+}
+
+/// A correction given as `(seat, gain, offset_n)` per rower, checked against the crew.
+pub(crate) fn correction(session: &Session, rowers: Vec<(usize, f64, f64)>) -> PyResult<FootCorrection> {
+    let entries = rowers
+        .into_iter()
+        .map(|(seat, gain, offset_n)| {
+            let seat = Seat::new(seat)
+                .ok_or_else(|| pyo3::exceptions::PyValueError::new_err(format!("correction: seat {seat} (seats count from 1)")))?;
+            Ok(RowerCorrection { seat, gain, offset_n })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    FootCorrection::for_crew(&session.crew, entries).py()
+}
+
+#[pymethods]
+impl PySession {
+    /// Loads a session manifest (RON) and the data file it names (canonical
+    /// CSV or PowerLine trace export).
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<PySession> {
+        let session = heavy(py, || rowdyn::load(&path).py())?;
+        Ok(PySession { inner: Arc::new(session) })
+    }
+
+    /// The session's name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.inner.name
+    }
+
+    /// The manifest's path.
+    #[getter]
+    fn path(&self) -> PathBuf {
+        self.inner.manifest_path.clone()
+    }
+
+    /// The data file's path.
+    #[getter]
+    fn data_path(&self) -> PathBuf {
+        self.inner.data_path.clone()
+    }
+
+    /// The crew (boat, oars, rowers with their rigging) as in the manifest.
+    #[getter]
+    fn crew<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &self.inner.crew)
+    }
+
+    /// The model constants in use and where each came from.
+    #[getter]
+    fn constants<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &self.inner.constants)
+    }
+
+    /// Sample rate of the recording (Hz).
+    #[getter]
+    fn sample_rate_hz(&self) -> f64 {
+        self.inner.recording.sample_rate_hz
+    }
+
+    /// Number of rows of the recording.
+    #[getter]
+    fn rows(&self) -> usize {
+        self.inner.recording.len()
+    }
+
+    /// The recording's time axis (s).
+    #[getter]
+    fn time_s<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        array1(py, self.inner.recording.time_s.clone())
+    }
+
+    /// The recording's channel names (FORMAT.md), then any extra columns.
+    #[getter]
+    fn channels(&self) -> Vec<String> {
+        let r = &self.inner.recording;
+        r.channels().map(|(c, _)| c.to_string()).chain(r.extras().map(|(n, _)| n.to_owned())).collect()
+    }
+
+    /// One channel of the recording (SI units) by its name.
+    fn channel<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        let r = &self.inner.recording;
+        let values = match name.parse::<Channel>() {
+            Ok(channel) => r.get(&channel),
+            Err(_) => None,
+        }
+        .or_else(|| r.extra(name));
+        match values {
+            Some(v) => Ok(array1(py, v.to_vec())),
+            None => Err(pyo3::exceptions::PyKeyError::new_err(format!(
+                "{}: the recording has no `{name}` channel (it has: {})",
+                self.inner.data_path.display(),
+                self.channels().join(", ")
+            ))),
+        }
+    }
+
+    /// Cuts, averages and models the session and runs every method
+    /// (`rowdyn analyze --json`): returns the JSON as Python objects and the
+    /// averaged curves as numpy arrays.
+    #[pyo3(signature = (variant = "measured", correction = None, correction_profile = "Constant"))]
+    fn analyze<'py>(
+        &self,
+        py: Python<'py>,
+        variant: &str,
+        correction: Option<Vec<(usize, f64, f64)>>,
+        correction_profile: &str,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyDict>)> {
+        let variant = parse_variant(variant)?;
+        let profile = parse_profile(correction_profile)?;
+        let correction = correction.map(|c| self::correction(&self.inner, c)).transpose()?;
+        let session = Arc::clone(&self.inner);
+        let (model, analysis) = heavy(py, move || {
+            let mut model = rowdyn::model(&session).py()?;
+            model.correction_profile = profile;
+            let analysis = rowdyn::analyse(&model, &AnalysisOptions { variant, correction });
+            Ok((model, analysis))
+        })?;
+        Ok((to_python(py, &analysis)?, curves(py, &model, &analysis)?))
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.inner;
+        format!(
+            "Session({:?}: {} rower{}, {} rows at {} Hz, {})",
+            s.name,
+            s.crew.rowers.len(),
+            if s.crew.rowers.len() == 1 { "" } else { "s" },
+            s.recording.len(),
+            s.recording.sample_rate_hz,
+            s.manifest_path.display()
+        )
+    }
+}
+
+/// The averaged curves behind the figures of `rowdyn analyze --plots`
+/// (crates/cli/src/report/figures.rs builds its series from the same
+/// fields): per rower one row, bow first; SI units; `M` samples over the
+/// stroke from the catch, rower positions and the modelled speed `M + 1`
+/// (the closed stroke).
+fn curves<'py>(py: Python<'py>, model: &CrewModel, analysis: &Analysis) -> PyResult<Bound<'py, PyDict>> {
+    let m = model.samples();
+    let dt = model.dt_s();
+    let out = PyDict::new(py);
+    out.set_item("time_s", array1(py, (0..m).map(|k| k as f64 * dt).collect()))?;
+    out.set_item("time_closed_s", array1(py, (0..=m).map(|k| k as f64 * dt).collect()))?;
+    let averaged = |kind: ChannelKind, seat: Seat| model.stroke.averaged.channels.get(&Channel::gate(kind, seat, None));
+    let per_rower = |f: &dyn Fn(usize) -> Option<&[f64]>| -> PyResult<Bound<'py, PyAny>> {
+        let rows: Vec<Option<&[f64]>> = (0..model.rowers.len()).map(f).collect();
+        array2(py, &rows, m)
+    };
+    let seat = |i: usize| model.rowers[i].seat;
+    out.set_item("seats", model.rowers.iter().map(|r| r.seat.number()).collect::<Vec<_>>())?;
+    out.set_item("angle_rad", per_rower(&|i| averaged(ChannelKind::GateAngle, seat(i)).map(|a| a.mean.as_slice()))?)?;
+    out.set_item("angle_sd_rad", per_rower(&|i| averaged(ChannelKind::GateAngle, seat(i)).map(|a| a.std.as_slice()))?)?;
+    out.set_item("gate_force_n", per_rower(&|i| averaged(ChannelKind::GateForceX, seat(i)).map(|a| a.mean.as_slice()))?)?;
+    out.set_item("gate_force_sd_n", per_rower(&|i| averaged(ChannelKind::GateForceX, seat(i)).map(|a| a.std.as_slice()))?)?;
+    out.set_item("gate_force_y_n", per_rower(&|i| averaged(ChannelKind::GateForceY, seat(i)).map(|a| a.mean.as_slice()))?)?;
+    out.set_item("gate_force_total_n", per_rower(&|i| Some(&model.rowers[i].gate_x_n))?)?;
+    out.set_item("handle_force_n", per_rower(&|i| Some(&model.rowers[i].handle_x_n))?)?;
+    out.set_item("handle_force_y_n", per_rower(&|i| Some(&model.rowers[i].handle_y_n))?)?;
+    out.set_item("blade_force_n", per_rower(&|i| Some(&model.rowers[i].blade_x_n))?)?;
+    out.set_item("foot_force_n", per_rower(&|i| model.rowers[i].foot_n.as_deref())?)?;
+    out.set_item("seat_position_m", per_rower(&|i| model.rowers[i].seat_pos_m.as_deref())?)?;
+    out.set_item("handle_position_m", per_rower(&|i| Some(&model.rowers[i].handle_position_m))?)?;
+    out.set_item("handle_power_w", per_rower(&|i| Some(&model.rowers[i].handle_power_w))?)?;
+    out.set_item("boat_accel_measured_mps2", array1(py, model.measured_boat_accel().to_vec()))?;
+    let accel = PyDict::new(py);
+    for (name, result) in [
+        ("f_foots", &analysis.boat_accel.f_foots),
+        ("f_foots_thesis_mass", &analysis.boat_accel.f_foots_thesis_mass),
+        ("m_sys", &analysis.boat_accel.m_sys),
+    ] {
+        accel.set_item(name, result.series.clone().map(|s| array1(py, s)))?;
+    }
+    out.set_item("boat_accel_modelled_mps2", accel)?;
+    let motions = [
+        ("forces", &analysis.rower_motion.forces),
+        ("system", &analysis.rower_motion.system),
+        ("handle", &analysis.rower_motion.handle),
+        ("seat", &analysis.rower_motion.seat),
+    ];
+    let positions = PyDict::new(py);
+    let m_sys = PyDict::new(py);
+    for (name, result) in motions {
+        let p = match &result.positions_m {
+            Some(p) => Some(array2(py, &p.iter().map(|r| Some(r.as_slice())).collect::<Vec<_>>(), m + 1)?),
+            None => None,
+        };
+        positions.set_item(name, p)?;
+        m_sys.set_item(name, result.m_sys_series.clone().map(|s| array1(py, s)))?;
+    }
+    out.set_item("rower_position_m", positions)?;
+    out.set_item("m_sys_accel_by_motion_mps2", m_sys)?;
+    out.set_item("boat_speed_mps", array1(py, model.boat_speed_mps.clone()))?;
+    out.set_item("boat_speed_modelled_mps", analysis.boat_accel.m_sys.series.as_ref().map(|s| array1(py, model.boat_velocity(s))))?;
+    out.set_item("drag_n", array1(py, model.drag_n.clone()))?;
+    Ok(out)
+}

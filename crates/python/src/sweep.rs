@@ -1,0 +1,117 @@
+//! `rowdyn.sweep(...)`: a rigging grid evaluated in parallel straight into
+//! numpy column buffers (no CSV in between), with `rowdyn sweep --json`'s report.
+
+use std::path::PathBuf;
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rowdyn::dynamics::Seat;
+use rowdyn::rigging::{refine_best, AxisSpec, Mode, Param, RefineOptions, SweepFile, SweepSpec, SweepTable};
+use rowdyn::PreparedSweep;
+
+use crate::convert::{array1, to_python};
+use crate::errors::{bad_choice, heavy, IntoPyResult};
+use crate::session::PySession;
+
+/// What a sweep hands to Python: the report and the columns.
+type Swept<'py> = (Bound<'py, PyAny>, Bound<'py, PyDict>, Vec<String>);
+
+fn parse_mode(mode: &str) -> PyResult<Mode> {
+    Ok(match mode {
+        "ForceConstrained" => Mode::ForceConstrained,
+        "PowerConstrained" => Mode::PowerConstrained,
+        "PeriodicDrag" => Mode::PeriodicDrag,
+        other => return Err(bad_choice("mode", other, &["ForceConstrained", "PowerConstrained", "PeriodicDrag"])),
+    })
+}
+
+/// An axis column name `r{seat}_{param}` (CLI.md `sweep --out`) as seat and parameter.
+fn parse_axis(name: &str) -> PyResult<(Seat, Param)> {
+    let bad = || {
+        let params: Vec<&str> = Param::ALL.iter().map(|p| p.column()).collect();
+        pyo3::exceptions::PyValueError::new_err(format!(
+            "grid: axis `{name}` is not `r{{seat}}_{{param}}` with param one of {} (e.g. r1_inboard)",
+            params.join(", ")
+        ))
+    };
+    let rest = name.strip_prefix('r').ok_or_else(bad)?;
+    let (seat, param) = rest.split_once('_').ok_or_else(bad)?;
+    let seat = seat.parse::<usize>().ok().and_then(Seat::new).ok_or_else(bad)?;
+    let param = Param::ALL.into_iter().find(|p| p.column() == param).ok_or_else(bad)?;
+    Ok((seat, param))
+}
+
+fn threads_or_all(threads: Option<usize>) -> usize {
+    threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)).max(1)
+}
+
+/// Runs `prepared` into columns (GIL released) and builds the report.
+fn run<'py>(py: Python<'py>, prepared: PreparedSweep, threads: usize, refine: bool) -> PyResult<Swept<'py>> {
+    let (table, report) = heavy(py, move || {
+        let table = prepared.run_table(threads, &|_| {}).py()?;
+        let refined = if refine {
+            Some(refine_best(&prepared.rigging, &prepared.grid, &RefineOptions { threads, ..RefineOptions::default() }).py()?)
+        } else {
+            None
+        };
+        let report = prepared.report(table.summary.clone(), threads, refined);
+        Ok((table, serde_json::to_value(report).py()?))
+    })?;
+    let report = to_python(py, &report)?;
+    let SweepTable { columns, axis_values, feasible, mean_speed_mps, work_j, reason_code, reasons, .. } = table;
+    let out = PyDict::new(py);
+    let mut names = columns.into_iter();
+    for values in axis_values {
+        out.set_item(names.next(), array1(py, values))?;
+    }
+    out.set_item(names.next(), numpy::PyArray1::from_vec(py, feasible))?;
+    out.set_item(names.next(), array1(py, mean_speed_mps))?;
+    for values in work_j {
+        out.set_item(names.next(), array1(py, values))?;
+    }
+    out.set_item(names.next(), numpy::PyArray1::from_vec(py, reason_code))?;
+    Ok((report, out, reasons))
+}
+
+/// The sweep file at `path` (FORMAT.md), as `rowdyn sweep`: returns the
+/// `--json` report, the columns (the reason column as codes into the list
+/// of reasons) and the reasons.
+#[pyfunction]
+#[pyo3(signature = (path, threads = None, refine = false))]
+pub fn sweep_file<'py>(py: Python<'py>, path: PathBuf, threads: Option<usize>, refine: bool) -> PyResult<Swept<'py>> {
+    let prepared = heavy(py, || PreparedSweep::load(&path).py())?;
+    run(py, prepared, threads_or_all(threads), refine)
+}
+
+/// A sweep of `session` over `axes` (`(column name, values)`, in order) in
+/// `mode`, calibrated first when `calibrate` (as a sweep file says it).
+#[pyfunction]
+#[pyo3(signature = (session, axes, mode = "ForceConstrained", calibrate = true, thesis_5_3 = false, max_configurations = None, threads = None, refine = false))]
+#[allow(clippy::too_many_arguments)] // the keyword arguments of `rowdyn.sweep`
+pub fn sweep_session<'py>(
+    py: Python<'py>,
+    session: Bound<'py, PySession>,
+    axes: Vec<(String, Vec<f64>)>,
+    mode: &str,
+    calibrate: bool,
+    thesis_5_3: bool,
+    max_configurations: Option<u64>,
+    threads: Option<usize>,
+    refine: bool,
+) -> PyResult<Swept<'py>> {
+    let grid = axes
+        .iter()
+        .map(|(name, values)| {
+            let (rower, param) = parse_axis(name)?;
+            Ok(AxisSpec { rower, param, from: None, to: None, steps: None, values: Some(values.clone()) })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let spec = SweepSpec { session: PathBuf::new(), calibrate, grid, mode: parse_mode(mode)?, thesis_5_3, max_configurations };
+    let session = std::sync::Arc::clone(&session.get().inner);
+    let prepared = heavy(py, move || {
+        let model = rowdyn::model(&session).py()?;
+        let file = SweepFile::in_memory(SweepSpec { session: session.manifest_path.clone(), ..spec }, session.manifest_path.clone());
+        PreparedSweep::new(file, model).py()
+    })?;
+    run(py, prepared, threads_or_all(threads), refine)
+}

@@ -1,0 +1,65 @@
+"""Shared set-up of the Python tests: the shipped fixtures and the ``rowdyn``
+command line they are compared against.
+
+The CLI binary is ``$ROWDYN_CLI`` or the workspace's ``target/release/rowdyn``
+or ``target/debug/rowdyn`` (``cargo build -p rowdyn-cli`` makes it).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+from pathlib import Path
+from typing import Any, List, Sequence
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[3]
+FIXTURES = ROOT / "fixtures"
+SESSIONS = sorted(FIXTURES.glob("sessions/*/*.ron"))
+SWEEPS = sorted(FIXTURES.glob("sweeps/*.ron"))
+TWINS = sorted(FIXTURES.glob("twins/*.ron"))
+
+
+def _cli_path() -> Path:
+    if os.environ.get("ROWDYN_CLI"):
+        return Path(os.environ["ROWDYN_CLI"])
+    for profile in ("release", "debug"):
+        candidate = ROOT / "target" / profile / "rowdyn"
+        if candidate.exists():
+            return candidate
+    raise RuntimeError("no rowdyn binary: set ROWDYN_CLI or run `cargo build -p rowdyn-cli`")
+
+
+CLI = _cli_path()
+
+
+def run_cli(args: Sequence[Any], check: bool = True) -> subprocess.CompletedProcess:
+    """Runs the command line; with ``check`` it must succeed."""
+    done = subprocess.run([str(CLI), *map(str, args)], capture_output=True, text=True, cwd=ROOT)
+    if check and done.returncode != 0:
+        raise AssertionError(f"rowdyn {' '.join(map(str, args))} failed ({done.returncode}):\n{done.stderr}")
+    return done
+
+
+def cli_json(args: Sequence[Any]) -> Any:
+    """The JSON the command line prints with ``--json -``."""
+    return json.loads(run_cli([*args, "--json", "-"]).stdout)
+
+
+def cli_error(args: Sequence[Any]) -> str:
+    """The command line's error message for ``args`` (exit 1), without ``error: ``."""
+    done = run_cli(args, check=False)
+    assert done.returncode == 1, f"exit {done.returncode}: {done.stderr}"
+    assert done.stderr.startswith("error: "), done.stderr
+    return done.stderr[len("error: ") :].rstrip("\n")
+
+
+def ids(paths: List[Path]) -> List[str]:
+    return [p.stem for p in paths]
+
+
+@pytest.fixture(scope="session")
+def double() -> Path:
+    return FIXTURES / "sessions" / "lw2x_32" / "lw2x_32.ron"

@@ -1,0 +1,147 @@
+"""rowdyn.sweep: the same rows as `rowdyn sweep --out` and the same report
+as `--json`, straight into numpy."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+from typing import Any, Dict, List
+
+import numpy as np
+import pytest
+
+import rowdyn
+from conftest import FIXTURES, SWEEPS, cli_json, ids, run_cli
+
+# Wall-clock fields: equal in kind, not in value.
+TIMING = ("elapsed_s", "configurations_per_s")
+
+
+def read_csv(path: Path) -> Dict[str, List[str]]:
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return {name: [r[k] for r in rows[1:]] for k, name in enumerate(rows[0])}
+
+
+def assert_same_table(t: rowdyn.SweepTable, table: Dict[str, List[str]]) -> None:
+    assert t.columns == list(table)
+    assert len(t) == len(table["feasible"])
+    for name, cells in table.items():
+        column = t[name]
+        if name == "feasible":
+            assert column.dtype == bool and list(column) == [c == "true" for c in cells]
+        elif name == "reason":
+            assert [r or "" for r in column] == cells
+        else:
+            want = np.array([float(c) if c else math.nan for c in cells])
+            # Bit for bit: the CSV prints the shortest text that reads back as the same f64.
+            assert np.array_equal(column, want, equal_nan=True), name
+
+
+def without_timing(report: Dict[str, Any]) -> Dict[str, Any]:
+    return {k: v for k, v in report.items() if k not in TIMING}
+
+
+@pytest.mark.parametrize("path", SWEEPS, ids=ids(SWEEPS))
+def test_a_sweep_file_equals_the_cli(path: Path, tmp_path: Path) -> None:
+    out = tmp_path / "sweep.csv"
+    expected = cli_json(["sweep", path, "--out", out, "--threads", "2"])
+    t = rowdyn.sweep(path, threads=2)
+    assert_same_table(t, read_csv(out))
+    assert without_timing(t.to_dict()) == without_timing(expected)
+    assert t.summary.threads == 2 and t.summary.configurations_per_s > 0
+    assert t.best == expected["best"]
+
+
+def test_refine_equals_the_cli(tmp_path: Path) -> None:
+    path = FIXTURES / "sweeps/lw2x_inboard.ron"
+    expected = cli_json(["sweep", path, "--out", tmp_path / "s.csv", "--threads", "1", "--refine"])
+    t = rowdyn.sweep(path, threads=1, refine=True)
+    assert t.summary.refined == expected["refined"]
+    assert all(a.bound == "Upper" for a in t.summary.refined.axes)
+
+
+SESSION_SWEEP = """Sweep(
+    session: "{session}",
+    calibrate: {calibrate},
+    grid: [
+        Axis(rower: 1, param: Inboard, values: [-0.04, 0.0, 0.04]),
+        Axis(rower: 2, param: FootStretcher, values: [-0.3, -0.02, 0.0, 0.03]),
+        Axis(rower: 2, param: OarLength, values: [-0.05, 0.05]),
+    ],
+    mode: {mode},
+)
+"""
+
+
+@pytest.mark.parametrize("mode", ["ForceConstrained", "PowerConstrained", "PeriodicDrag"])
+@pytest.mark.parametrize("calibrate", [True, False])
+def test_a_session_and_a_grid_equal_the_same_sweep_file(double: Path, tmp_path: Path, mode: str, calibrate: bool) -> None:
+    file = tmp_path / "sweep.ron"
+    file.write_text(SESSION_SWEEP.format(session=double, calibrate=str(calibrate).lower(), mode=mode))
+    out = tmp_path / "sweep.csv"
+    expected = cli_json(["sweep", file, "--out", out, "--threads", "2"])
+    grid = {
+        "r1_inboard": [-0.04, 0.0, 0.04],
+        "r2_foot_stretcher": np.array([-0.3, -0.02, 0.0, 0.03]),
+        "r2_oar_length": (-0.05, 0.05),
+    }
+    t = rowdyn.sweep(rowdyn.Session.load(double), grid=grid, mode=mode, calibrate=calibrate, threads=2)
+    assert_same_table(t, read_csv(out))
+    report = without_timing(t.to_dict())
+    assert report.pop("sweep") is None
+    assert report == {k: v for k, v in without_timing(expected).items() if k != "sweep"}
+    assert 0 < t.summary.feasible < len(t)
+    assert all(r for r in t.reasons) and (t.reason_codes >= 0).sum() == len(t) - t.summary.feasible
+
+
+def test_to_pandas(double: Path) -> None:
+    pd = pytest.importorskip("pandas")
+    t = rowdyn.sweep(rowdyn.Session.load(double), grid={"r2_foot_stretcher": [-0.3, 0.0, 0.02]})
+    df = t.to_pandas()
+    assert isinstance(df, pd.DataFrame)
+    assert list(df.columns) == t.columns and len(df) == 3
+    assert df["reason"].dtype == "category"
+    assert df["reason"].isna().tolist() == [False, True, True]
+    assert "out of reach" in df["reason"][0]
+    assert np.array_equal(df["mean_speed_mps"].to_numpy(), t["mean_speed_mps"], equal_nan=True)
+
+
+def test_bad_grids_are_value_errors(double: Path) -> None:
+    s = rowdyn.Session.load(double)
+    with pytest.raises(ValueError, match="axis r3_inboard: unknown rower 3"):
+        rowdyn.sweep(s, grid={"r3_inboard": [0.0]})
+    with pytest.raises(ValueError, match="axis `r1_gearing` is not"):
+        rowdyn.sweep(s, grid={"r1_gearing": [0.0]})
+    with pytest.raises(ValueError, match="axis r1_inboard: `values` is empty"):
+        rowdyn.sweep(s, grid={"r1_inboard": []})
+    with pytest.raises(ValueError, match="possible values: ForceConstrained"):
+        rowdyn.sweep(s, grid={"r1_inboard": [0.0]}, mode="Fast")
+    with pytest.raises(ValueError, match="needs a grid"):
+        rowdyn.sweep(s)
+    with pytest.raises(ValueError, match="cap"):
+        rowdyn.sweep(s, grid={"r1_inboard": np.zeros(100), "r2_inboard": np.zeros(100)}, max_configurations=1000)
+
+
+def test_threads_do_not_change_the_table(double: Path) -> None:
+    s = rowdyn.Session.load(double)
+    grid = {f"r{seat}_{p}": np.linspace(-0.04, 0.04, 7) for seat in (1, 2) for p in ("inboard", "foot_stretcher")}
+    one, two = rowdyn.sweep(s, grid=grid, threads=1), rowdyn.sweep(s, grid=grid, threads=2)
+    for name in one.columns:
+        assert np.array_equal(one[name], two[name], equal_nan=True) if name != "reason" else list(one[name]) == list(two[name])
+    assert one.best == two.best
+
+
+def test_a_big_grid_comes_back_as_numpy_buffers(double: Path) -> None:
+    # Without a CSV round trip: the columns are arrays owning the Rust buffers.
+    s = rowdyn.Session.load(double)
+    grid = {f"r{seat}_{p}": np.linspace(-0.04, 0.04, 21) for seat in (1, 2) for p in ("inboard", "foot_stretcher")}
+    t = rowdyn.sweep(s, grid=grid)
+    assert len(t) == 21**4
+    speed = t["mean_speed_mps"]
+    assert isinstance(speed, np.ndarray) and speed.dtype == np.float64 and speed.flags["C_CONTIGUOUS"]
+    k = int(np.nanargmax(speed))
+    assert k == t.best.index and speed[k] == t.best.mean_speed_mps
+    # Row-major, last axis fastest: row k's axis values are the best's.
+    assert [t[c][k] for c in t.columns[:4]] == t.best["values"]

@@ -1,0 +1,135 @@
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+#![allow(missing_docs)]
+//! The in-memory sweep table against the CSV: the same rows, bit for bit,
+//! in every mode and on any number of threads.
+mod common;
+
+use common::{inboard_grid, lw2x, lw2x_correction, seat};
+use rowdyn_rigging::{run_sweep, run_sweep_table, Axis, Grid, Mode, Param, RiggingModel, RiggingOptions, SweepTable};
+
+/// Every cell of `table` formatted as the CSV writer formats it.
+fn as_csv(table: &SweepTable) -> String {
+    let mut out = table.columns.join(",");
+    out.push('\n');
+    for k in 0..table.len() {
+        for column in &table.axis_values {
+            out.push_str(&format!("{},", column[k]));
+        }
+        if table.feasible[k] {
+            out.push_str(&format!("true,{}", table.mean_speed_mps[k]));
+            for w in &table.work_j {
+                out.push_str(&format!(",{}", w[k]));
+            }
+            out.push_str(",\n");
+        } else {
+            assert!(table.mean_speed_mps[k].is_nan() && table.work_j.iter().all(|w| w[k].is_nan()), "row {k}");
+            out.push_str("false,");
+            out.push_str(&",".repeat(table.work_j.len() + 1));
+            let reason = table.reason(k).unwrap();
+            if reason.contains([',', '"']) {
+                out.push_str(&format!("\"{}\"", reason.replace('"', "\"\"")));
+            } else {
+                out.push_str(reason);
+            }
+            out.push('\n');
+        }
+    }
+    out
+}
+
+fn both(rig: &RiggingModel, grid: &Grid, threads: usize) -> (String, SweepTable) {
+    let mut csv = Vec::new();
+    let summary = run_sweep(rig, grid, threads, &mut csv).unwrap();
+    let table = run_sweep_table(rig, grid, threads, &|_| {}).unwrap();
+    let (mut a, mut b) = (summary, table.summary.clone());
+    a.elapsed_s = 0.0;
+    b.elapsed_s = 0.0;
+    assert_eq!(a, b);
+    (String::from_utf8(csv).unwrap(), table)
+}
+
+/// Both rowers' inboard and foot stretcher, wide enough that the stroke
+/// rower's stretcher runs out of reach at one end.
+fn wide_grid(steps: usize) -> Grid {
+    let axis = |s: usize, param: Param, lo: f64, hi: f64| Axis {
+        seat: seat(s),
+        param,
+        values: (0..steps).map(|k| lo + (hi - lo) * k as f64 / (steps - 1) as f64).collect(),
+    };
+    Grid::new(
+        vec![
+            axis(1, Param::Inboard, -0.04, 0.04),
+            axis(1, Param::FootStretcher, -0.05, 0.05),
+            axis(2, Param::Inboard, -0.04, 0.04),
+            axis(2, Param::FootStretcher, -0.3, 0.05),
+        ],
+        &[seat(1), seat(2)],
+        u64::MAX,
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_table_holds_the_csv_rows_in_every_mode() {
+    let crew = lw2x();
+    for mode in [Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag] {
+        let rig = RiggingModel::with_options(&crew, &lw2x_correction(), RiggingOptions { mode, ..Default::default() }).unwrap();
+        for grid in [inboard_grid(), wide_grid(5)] {
+            let (csv, table) = both(&rig, &grid, 2);
+            assert_eq!(as_csv(&table), csv, "{mode:?}");
+        }
+    }
+}
+
+#[test]
+fn infeasible_rows_carry_their_reason_by_code() {
+    let crew = lw2x();
+    let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
+    let table = run_sweep_table(&rig, &wide_grid(7), 1, &|_| {}).unwrap();
+    let infeasible = table.feasible.iter().filter(|f| !**f).count();
+    assert!(infeasible > 0 && infeasible < table.len(), "{infeasible} of {}", table.len());
+    assert_eq!(table.summary.feasible as usize, table.len() - infeasible);
+    assert!(!table.reasons.is_empty());
+    for k in 0..table.len() {
+        assert_eq!(table.feasible[k], table.reason_code[k] < 0, "row {k}");
+    }
+    // Codes index the distinct reasons in order of first appearance.
+    let mut seen = Vec::new();
+    for code in table.reason_code.iter().filter(|c| **c >= 0) {
+        if !seen.contains(code) {
+            assert_eq!(*code as usize, seen.len());
+            seen.push(*code);
+        }
+    }
+    assert_eq!(seen.len(), table.reasons.len());
+    assert!(table.reasons.iter().any(|r| r.contains("rower 2")), "{:?}", table.reasons);
+}
+
+#[test]
+fn threads_and_task_boundaries_do_not_change_the_table() {
+    let crew = lw2x();
+    let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
+    // 9⁴ = 6561 rows: more than one task of rows, the last one partial.
+    let grid = wide_grid(9);
+    let one = run_sweep_table(&rig, &grid, 1, &|_| {}).unwrap();
+    let two = run_sweep_table(&rig, &grid, 2, &|_| {}).unwrap();
+    assert_eq!(as_csv(&one), as_csv(&two));
+    assert_eq!(one.summary.best, two.summary.best);
+    let (csv, _) = both(&rig, &grid, 2);
+    assert_eq!(as_csv(&one), csv);
+    let done = std::sync::atomic::AtomicU64::new(0);
+    let _ = run_sweep_table(&rig, &grid, 2, &|n| {
+        done.fetch_max(n, std::sync::atomic::Ordering::Relaxed);
+    })
+    .unwrap();
+    assert_eq!(done.into_inner(), grid.configurations());
+}
+
+#[test]
+fn a_seat_the_crew_lacks_is_an_error() {
+    let crew = lw2x();
+    let rig = RiggingModel::new(&crew, &lw2x_correction()).unwrap();
+    let grid = Grid { axes: vec![Axis { seat: seat(3), param: Param::Inboard, values: vec![0.0] }] };
+    let e = run_sweep_table(&rig, &grid, 1, &|_| {}).unwrap_err().to_string();
+    assert!(e.contains("r3_inboard") || e.contains("rower 3"), "{e}");
+}
