@@ -1,6 +1,6 @@
 //! Rigging: one configuration of a double from scratch, and a 2-rower
-//! 41×41×41×41 grid (2.8 M configurations) streamed to a CSV file on 1 and
-//! 2 threads.
+//! 41×41×41×41 grid (2.8 M configurations) streamed to a CSV file and
+//! filled into column buffers, on 1 and 2 threads.
 
 use std::io::BufWriter;
 
@@ -8,7 +8,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rowdyn_benches::{scratch, session_model};
 use rowdyn_calibration::{calibrate, CalibrationSettings};
 use rowdyn_dynamics::Seat;
-use rowdyn_rigging::{run_sweep, Axis, CrewChange, Grid, Param, RiggingChange, RiggingModel};
+use rowdyn_rigging::{run_sweep, run_sweep_table, Axis, CrewChange, Grid, Param, RiggingChange, RiggingModel};
 
 fn bench_rigging(c: &mut Criterion) {
     let (_, model) = session_model("lw2x_32/lw2x_32.ron");
@@ -52,6 +52,10 @@ fn bench_rigging(c: &mut Criterion) {
                 let mut writer = BufWriter::with_capacity(1 << 20, file);
                 run_sweep(&rigging, &grid, threads, &mut writer).expect("sweep")
             })
+        });
+        // The same rows into column buffers (what the Python package hands to numpy).
+        group.bench_function(format!("table_{threads}_threads"), |b| {
+            b.iter(|| run_sweep_table(&rigging, &grid, threads, &|_| {}).expect("sweep"))
         });
     }
     group.finish();

@@ -5,9 +5,7 @@ use std::sync::Arc;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rowdyn::dynamics::{
-    Analysis, AnalysisOptions, CorrectionProfile, CrewModel, FootCorrection, RowerCorrection, Seat, Session, Variant,
-};
+use rowdyn::dynamics::{Analysis, AnalysisOptions, CorrectionProfile, CrewModel, FootCorrection, RowerCorrection, Seat, Session, Variant};
 use rowdyn::signal::{Channel, ChannelKind};
 
 use crate::convert::{array1, array2, to_python};
@@ -180,26 +178,27 @@ fn curves<'py>(py: Python<'py>, model: &CrewModel, analysis: &Analysis) -> PyRes
     let out = PyDict::new(py);
     out.set_item("time_s", array1(py, (0..m).map(|k| k as f64 * dt).collect()))?;
     out.set_item("time_closed_s", array1(py, (0..=m).map(|k| k as f64 * dt).collect()))?;
-    let averaged = |kind: ChannelKind, seat: Seat| model.stroke.averaged.channels.get(&Channel::gate(kind, seat, None));
-    let per_rower = |f: &dyn Fn(usize) -> Option<&[f64]>| -> PyResult<Bound<'py, PyAny>> {
-        let rows: Vec<Option<&[f64]>> = (0..model.rowers.len()).map(f).collect();
+    fn averaged(model: &CrewModel, kind: ChannelKind, i: usize) -> Option<&rowdyn::signal::ChannelAverage> {
+        model.stroke.averaged.channels.get(&Channel::gate(kind, model.rowers[i].seat, None))
+    }
+    let per_rower = |f: &dyn for<'a> Fn(&'a CrewModel, usize) -> Option<&'a [f64]>| -> PyResult<Bound<'py, PyAny>> {
+        let rows: Vec<Option<&[f64]>> = (0..model.rowers.len()).map(|i| f(model, i)).collect();
         array2(py, &rows, m)
     };
-    let seat = |i: usize| model.rowers[i].seat;
     out.set_item("seats", model.rowers.iter().map(|r| r.seat.number()).collect::<Vec<_>>())?;
-    out.set_item("angle_rad", per_rower(&|i| averaged(ChannelKind::GateAngle, seat(i)).map(|a| a.mean.as_slice()))?)?;
-    out.set_item("angle_sd_rad", per_rower(&|i| averaged(ChannelKind::GateAngle, seat(i)).map(|a| a.std.as_slice()))?)?;
-    out.set_item("gate_force_n", per_rower(&|i| averaged(ChannelKind::GateForceX, seat(i)).map(|a| a.mean.as_slice()))?)?;
-    out.set_item("gate_force_sd_n", per_rower(&|i| averaged(ChannelKind::GateForceX, seat(i)).map(|a| a.std.as_slice()))?)?;
-    out.set_item("gate_force_y_n", per_rower(&|i| averaged(ChannelKind::GateForceY, seat(i)).map(|a| a.mean.as_slice()))?)?;
-    out.set_item("gate_force_total_n", per_rower(&|i| Some(&model.rowers[i].gate_x_n))?)?;
-    out.set_item("handle_force_n", per_rower(&|i| Some(&model.rowers[i].handle_x_n))?)?;
-    out.set_item("handle_force_y_n", per_rower(&|i| Some(&model.rowers[i].handle_y_n))?)?;
-    out.set_item("blade_force_n", per_rower(&|i| Some(&model.rowers[i].blade_x_n))?)?;
-    out.set_item("foot_force_n", per_rower(&|i| model.rowers[i].foot_n.as_deref())?)?;
-    out.set_item("seat_position_m", per_rower(&|i| model.rowers[i].seat_pos_m.as_deref())?)?;
-    out.set_item("handle_position_m", per_rower(&|i| Some(&model.rowers[i].handle_position_m))?)?;
-    out.set_item("handle_power_w", per_rower(&|i| Some(&model.rowers[i].handle_power_w))?)?;
+    out.set_item("angle_rad", per_rower(&|model, i| averaged(model, ChannelKind::GateAngle, i).map(|a| a.mean.as_slice()))?)?;
+    out.set_item("angle_sd_rad", per_rower(&|model, i| averaged(model, ChannelKind::GateAngle, i).map(|a| a.std.as_slice()))?)?;
+    out.set_item("gate_force_n", per_rower(&|model, i| averaged(model, ChannelKind::GateForceX, i).map(|a| a.mean.as_slice()))?)?;
+    out.set_item("gate_force_sd_n", per_rower(&|model, i| averaged(model, ChannelKind::GateForceX, i).map(|a| a.std.as_slice()))?)?;
+    out.set_item("gate_force_y_n", per_rower(&|model, i| averaged(model, ChannelKind::GateForceY, i).map(|a| a.mean.as_slice()))?)?;
+    out.set_item("gate_force_total_n", per_rower(&|model, i| Some(&model.rowers[i].gate_x_n))?)?;
+    out.set_item("handle_force_n", per_rower(&|model, i| Some(&model.rowers[i].handle_x_n))?)?;
+    out.set_item("handle_force_y_n", per_rower(&|model, i| Some(&model.rowers[i].handle_y_n))?)?;
+    out.set_item("blade_force_n", per_rower(&|model, i| Some(&model.rowers[i].blade_x_n))?)?;
+    out.set_item("foot_force_n", per_rower(&|model, i| model.rowers[i].foot_n.as_deref())?)?;
+    out.set_item("seat_position_m", per_rower(&|model, i| model.rowers[i].seat_pos_m.as_deref())?)?;
+    out.set_item("handle_position_m", per_rower(&|model, i| Some(&model.rowers[i].handle_position_m))?)?;
+    out.set_item("handle_power_w", per_rower(&|model, i| Some(&model.rowers[i].handle_power_w))?)?;
     out.set_item("boat_accel_measured_mps2", array1(py, model.measured_boat_accel().to_vec()))?;
     let accel = PyDict::new(py);
     for (name, result) in [

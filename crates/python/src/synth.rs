@@ -50,7 +50,8 @@ pub fn synth<'py>(
         } else {
             let manifest = if powerline { twin.write_powerline_session(&out) } else { twin.write_session(&out) }.py()?;
             let path = out.join("truth.json");
-            let text = std::fs::read_to_string(&path).map_err(|source| rowdyn_twin::TwinError::Write { path: path.clone(), source }).py()?;
+            let text =
+                std::fs::read_to_string(&path).map_err(|source| rowdyn_twin::TwinError::Write { path: path.clone(), source }).py()?;
             let truth: Truth = serde_json::from_str(&text).py()?;
             (manifest, truth)
         };

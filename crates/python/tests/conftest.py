@@ -56,6 +56,19 @@ def cli_error(args: Sequence[Any]) -> str:
     return done.stderr[len("error: ") :].rstrip("\n")
 
 
+# Wall-clock fields: equal in kind, not in value.
+TIMING = ("seconds", "elapsed_s", "configurations_per_s")
+
+
+def untimed(value: Any) -> Any:
+    """`value` without its wall-clock fields (at any depth)."""
+    if isinstance(value, dict):
+        return {k: untimed(v) for k, v in value.items() if k not in TIMING}
+    if isinstance(value, list):
+        return [untimed(v) for v in value]
+    return value
+
+
 def ids(paths: List[Path]) -> List[str]:
     return [p.stem for p in paths]
 

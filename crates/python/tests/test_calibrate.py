@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import rowdyn
-from conftest import FIXTURES, cli_json
+from conftest import FIXTURES, cli_json, untimed
 
 OUTING = FIXTURES / "sessions/lw2x_outing/lw2x_outing.ron"
 
@@ -17,7 +17,8 @@ OUTING = FIXTURES / "sessions/lw2x_outing/lw2x_outing.ron"
 def test_one_session_with_bootstrap_equals_the_cli(double: Path, objective: str) -> None:
     c = rowdyn.calibrate([rowdyn.Session.load(double)], objective=objective, bootstrap=40, seed=7)
     expected = cli_json(["calibrate", double, "--objective", objective, "--bootstrap", "40", "--seed", "7"])
-    assert c.to_dict() == expected
+    assert untimed(c.to_dict()) == untimed(expected)
+    assert c.bootstrap.seconds > 0
     assert c.objective_name == objective
     assert all(r.gain_ci is not None for r in c.rowers)
 
@@ -34,14 +35,14 @@ def test_the_twin_sensor_error_is_found(double: Path) -> None:
 def test_several_sessions_jointly_equal_the_cli(double: Path) -> None:
     sessions = [rowdyn.Session.load(double), rowdyn.Session.load(OUTING)]
     c = rowdyn.calibrate(sessions, bootstrap=0)
-    assert c.to_dict() == cli_json(["calibrate", double, OUTING, "--bootstrap", "0"])
+    assert untimed(c.to_dict()) == untimed(cli_json(["calibrate", double, OUTING, "--bootstrap", "0"]))
     assert [s.name for s in c.sessions] == ["lw2x_32", "lw2x_outing"]
 
 
 def test_smart_compensation_and_the_modelled_variant_equal_the_cli(double: Path) -> None:
     s = rowdyn.Session.load(double)
     c = rowdyn.calibrate([s], bootstrap=0, smart_compensation=True, variant="modelled")
-    assert c.to_dict() == cli_json(["calibrate", double, "--bootstrap", "0", "--smart-compensation", "--variant", "modelled"])
+    assert untimed(c.to_dict()) == untimed(cli_json(["calibrate", double, "--bootstrap", "0", "--smart-compensation", "--variant", "modelled"]))
     assert c.correction_profile == "Descending"
 
 

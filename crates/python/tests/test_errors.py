@@ -43,7 +43,7 @@ def bad_sessions(tmp_path: Path) -> List[Tuple[str, Path, Type[Exception], str]]
 
     case("not_a_number", ValueError, ":120:", edit_csv=lambda r: set_cell(r, 120, 5, "abc"))
     case("no_boat_accel", ValueError, "boat_accel", edit_csv=lambda r: [",".join(c for k, c in enumerate(l.split(",")) if k != 1) for l in r])
-    case("ragged_row", ValueError, "line 300", edit_csv=lambda r: r[:299] + [r[299] + ",9"] + r[300:])
+    case("ragged_row", ValueError, "lw2x_32.csv:300:20", edit_csv=lambda r: r[:299] + [r[299] + ",9"] + r[300:])
     case("too_few_strokes", ValueError, "strokes", edit_csv=lambda r: r[:60])
     case("manifest_syntax", ValueError, "lw2x_32.ron:4:", edit_ron=lambda t: t.replace('name: "lw2x_32",', 'name: lw2x_32",'))
     case("negative_mass", ValueError, "mass_kg", edit_ron=lambda t: t.replace("mass_kg: 59.0", "mass_kg: -59.0", 1))

@@ -12,11 +12,7 @@ import numpy as np
 import pytest
 
 import rowdyn
-from conftest import FIXTURES, SWEEPS, cli_json, ids, run_cli
-
-# Wall-clock fields: equal in kind, not in value.
-TIMING = ("elapsed_s", "configurations_per_s")
-
+from conftest import FIXTURES, SWEEPS, cli_json, ids, untimed
 
 def read_csv(path: Path) -> Dict[str, List[str]]:
     with open(path, newline="") as f:
@@ -39,17 +35,13 @@ def assert_same_table(t: rowdyn.SweepTable, table: Dict[str, List[str]]) -> None
             assert np.array_equal(column, want, equal_nan=True), name
 
 
-def without_timing(report: Dict[str, Any]) -> Dict[str, Any]:
-    return {k: v for k, v in report.items() if k not in TIMING}
-
-
 @pytest.mark.parametrize("path", SWEEPS, ids=ids(SWEEPS))
 def test_a_sweep_file_equals_the_cli(path: Path, tmp_path: Path) -> None:
     out = tmp_path / "sweep.csv"
     expected = cli_json(["sweep", path, "--out", out, "--threads", "2"])
     t = rowdyn.sweep(path, threads=2)
     assert_same_table(t, read_csv(out))
-    assert without_timing(t.to_dict()) == without_timing(expected)
+    assert untimed(t.to_dict()) == untimed(expected)
     assert t.summary.threads == 2 and t.summary.configurations_per_s > 0
     assert t.best == expected["best"]
 
@@ -89,9 +81,9 @@ def test_a_session_and_a_grid_equal_the_same_sweep_file(double: Path, tmp_path: 
     }
     t = rowdyn.sweep(rowdyn.Session.load(double), grid=grid, mode=mode, calibrate=calibrate, threads=2)
     assert_same_table(t, read_csv(out))
-    report = without_timing(t.to_dict())
+    report = untimed(t.to_dict())
     assert report.pop("sweep") is None
-    assert report == {k: v for k, v in without_timing(expected).items() if k != "sweep"}
+    assert report == {k: v for k, v in untimed(expected).items() if k != "sweep"}
     assert 0 < t.summary.feasible < len(t)
     assert all(r for r in t.reasons) and (t.reason_codes >= 0).sum() == len(t) - t.summary.feasible
 
