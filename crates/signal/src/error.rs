@@ -119,4 +119,54 @@ pub enum SignalError {
         /// Context.
         detail: String,
     },
+    /// The file's bytes are not text in an encoding rowdyn reads.
+    #[error("{path}: {source}")]
+    Encoding {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with the encoding.
+        #[source]
+        source: crate::TextError,
+    },
+    /// A value lies outside the plausible range of its channel's kind
+    /// ([`crate::Plausibility`]).
+    #[error("{path}:{line}:{column_number}: channel `{channel}` (column `{column}`): {value} is {problem}")]
+    Implausible {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: u64,
+        /// 1-based column.
+        column_number: usize,
+        /// The column's header.
+        column: String,
+        /// The canonical channel.
+        channel: String,
+        /// The value in SI units, with its unit.
+        value: String,
+        /// The limit crossed, the setting that holds it, and a hint.
+        problem: String,
+    },
+    /// No stroke-sized excursion was found on the reference rower's angle.
+    #[error("no strokes found in `{channel}`: angle range {range_deg:.1}°{detail}")]
+    NoStrokes {
+        /// The reference angle channel.
+        channel: String,
+        /// Its range (max − min) over the recording, in degrees.
+        range_deg: f64,
+        /// What was looked for.
+        detail: String,
+    },
+    /// A channel every method needs carries no signal.
+    #[error("{path}: channel `{channel}` is dead: {reason}; {needed}")]
+    DeadChannel {
+        /// The file.
+        path: PathBuf,
+        /// The channel.
+        channel: String,
+        /// Why it is taken as dead.
+        reason: String,
+        /// What needs it.
+        needed: String,
+    },
 }

@@ -25,7 +25,7 @@ use std::path::Path;
 
 use crate::gaps::{fill_nan_runs, GapProblem};
 use crate::read::{count_newlines, median_rate, parse_cell, parse_f64, plain_decimal_at, CellProblem};
-use crate::{ChannelKind, ChannelRequest, GapPolicy, Recording, SignalError, Units, MAX_GAP_SAMPLES};
+use crate::{ChannelKind, ChannelRequest, GapPolicy, Recording, SignalError, SourceColumn, Units, MAX_GAP_SAMPLES};
 
 /// The side of a sweep rower's single gate, for unprefixed gate channels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -89,7 +89,10 @@ pub fn read_powerline(path: &Path, options: &PowerLineOptions) -> Result<Recordi
 /// `source` only names the file in messages and in [`Recording::source`].
 pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -> Result<Recording, SignalError> {
     check_options(options)?;
-    let data = data.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(data);
+    // UTF-16 (the Windows clipboard export), a byte-order mark, CR-only line
+    // ends: one decoder for every reader.
+    let decoded = crate::decode_text(data).map_err(|source_error| SignalError::Encoding { path: source.to_owned(), source: source_error })?;
+    let data: &[u8] = &decoded;
     let empty = |what: &str| SignalError::Empty { path: source.to_owned(), what: what.to_owned() };
 
     // Header rows.
@@ -175,6 +178,9 @@ pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -
     let in_window = |rows: &[usize]| rows.partition_point(|&r| r < end) - rows.partition_point(|&r| r < start);
     let mut recording = Recording::new(source, sample_rate_hz, time_s[start..end].to_vec());
     recording.first_row = start;
+    recording.header_lines = 2;
+    recording.time_in_ms = true;
+    recording.time_column = Some(SourceColumn { number: time_column + 1, header: layout.columns[time_column].label.clone() });
     recording.empty_cells_ignored = in_window(&ignored_rows);
     for (k, (mut v, gaps)) in values.into_iter().zip(gap_rows).enumerate() {
         if k == time_column {
@@ -187,6 +193,7 @@ pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -
         if filled > 0 {
             recording.gaps_filled.insert(name.clone(), filled);
         }
+        recording.columns.insert(name.clone(), SourceColumn { number: k + 1, header: columns[k].label.clone() });
         recording.insert(name.clone(), v)?;
     }
     Ok(recording)
@@ -512,7 +519,7 @@ fn split(line: &[u8], sep: u8) -> impl Iterator<Item = &[u8]> {
 fn clean(cell: &[u8]) -> String {
     let cell = cell.trim_ascii();
     let cell = cell.strip_prefix(b"\"").and_then(|c| c.strip_suffix(b"\"")).unwrap_or(cell).trim_ascii();
-    String::from_utf8_lossy(cell).into_owned()
+    crate::text::escape_controls(&String::from_utf8_lossy(cell)).into_owned()
 }
 
 /// 1-based file line of data row `row` (two header rows).
@@ -545,13 +552,12 @@ fn bad_cell(source: &Path, layout: &Layout, row: usize, column: usize, cell: &[u
         CellProblem::Infinite => "infinite value".to_owned(),
         CellProblem::Unparsable => "not a number".to_owned(),
     };
-    let text = String::from_utf8_lossy(cell.trim_ascii());
     SignalError::BadCell {
         path: source.to_owned(),
         line: line_number(row),
         column_number: column + 1,
         column: c.label.clone(),
-        cell: text.chars().take(40).collect(),
+        cell: crate::text::shown(cell.trim_ascii(), 40),
         problem,
     }
 }

@@ -21,7 +21,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::gaps::{fill_nan_runs, GapProblem};
-use crate::{ChannelKind, Recording, SignalError, Units, MAX_GAP_SAMPLES};
+use crate::{ChannelKind, Recording, SignalError, SourceColumn, Units, MAX_GAP_SAMPLES};
 
 /// The canonical name of the time column.
 const TIME: &str = "time";
@@ -102,7 +102,9 @@ pub fn read_csv(path: &Path, options: &ReadOptions) -> Result<Recording, SignalE
 /// only names the file in messages and in [`Recording::source`].
 pub fn parse_csv(source: &Path, data: &[u8], options: &ReadOptions) -> Result<Recording, SignalError> {
     check_options(options)?;
-    let data = data.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(data);
+    // UTF-16, a byte-order mark, CR-only line ends: one decoder for every reader.
+    let decoded = crate::decode_text(data).map_err(|source_error| SignalError::Encoding { path: source.to_owned(), source: source_error })?;
+    let data: &[u8] = &decoded;
 
     // Header row.
     let header_end = data.iter().position(|&b| b == b'\n').unwrap_or(data.len());
@@ -183,6 +185,8 @@ pub fn parse_csv(source: &Path, data: &[u8], options: &ReadOptions) -> Result<Re
     keep(&mut time_s);
     let mut recording = Recording::new(source, sample_rate_hz, time_s);
     recording.first_row = start;
+    recording.header_lines = 1;
+    recording.time_column = layout.time_column.map(|c| SourceColumn { number: c + 1, header: headers[c].clone() });
     let in_window = |rows: &[usize]| rows.partition_point(|&r| r < end) - rows.partition_point(|&r| r < start);
     recording.empty_cells_ignored = in_window(&parsed.ignored_empty_rows);
     for ((target, mut values), gaps) in layout.targets[..layout.n_channels].iter().zip(parsed.values).zip(gap_rows) {
@@ -191,6 +195,10 @@ pub fn parse_csv(source: &Path, data: &[u8], options: &ReadOptions) -> Result<Re
         if filled > 0 {
             recording.gaps_filled.insert(target.channel.clone(), filled);
         }
+        recording.columns.insert(
+            target.channel.clone(),
+            SourceColumn { number: target.column + 1, header: headers[target.column].clone() },
+        );
         recording.insert(target.channel.clone(), values)?;
     }
     Ok(recording)
@@ -629,18 +637,12 @@ fn is_blank(cell: &[u8]) -> bool {
 fn clean_header(cell: &[u8]) -> String {
     let cell = cell.trim_ascii();
     let cell = cell.strip_prefix(b"\"").and_then(|c| c.strip_suffix(b"\"")).unwrap_or(cell).trim_ascii();
-    String::from_utf8_lossy(cell).into_owned()
+    crate::text::escape_controls(&String::from_utf8_lossy(cell)).into_owned()
 }
 
-/// A cell's text for a message, cut to a readable length.
+/// A cell's text for a message, cut to a readable length, control characters escaped.
 fn shorten(cell: &[u8]) -> String {
-    const MAX: usize = 40;
-    let text = String::from_utf8_lossy(cell);
-    if text.chars().count() <= MAX {
-        text.into_owned()
-    } else {
-        format!("{}…", text.chars().take(MAX).collect::<String>())
-    }
+    crate::text::shown(cell, 40)
 }
 
 /// Fills the NaN-marked gaps of one channel linearly; returns the rows filled.

@@ -25,7 +25,46 @@ pub struct Recording {
     pub gaps_filled: BTreeMap<String, usize>,
     /// Empty cells in channels the analysis does not use (ignored), counted.
     pub empty_cells_ignored: usize,
+    /// Where each channel came from in the file (1-based column and header),
+    /// so that a check after parsing can name the cell it objects to.
+    pub columns: BTreeMap<String, SourceColumn>,
+    /// Header lines before the first data row (1 for the canonical CSV, 2
+    /// for a PowerLine export): data row `k` is on line `header_lines + 1 + k`.
+    pub header_lines: u64,
+    /// The time column, when the file has one.
+    pub time_column: Option<SourceColumn>,
+    /// Whether the file's time column is in milliseconds (PowerLine exports).
+    pub time_in_ms: bool,
+    /// Sample spans that strokes must not contain, with the reason (see
+    /// [`crate::screen_recording`]), sorted by start.
+    pub excluded: Vec<Exclusion>,
+    /// Channels that carry no signal (constant, or below a working sensor's
+    /// variation), with the reason in words.
+    pub dead_channels: BTreeMap<String, String>,
+    /// Implausible samples replaced by interpolation under
+    /// `bad_data: DropStrokes`, per channel.
+    pub implausible_samples: BTreeMap<String, usize>,
     channels: BTreeMap<String, Vec<f64>>,
+}
+
+/// A data column of the file a channel was read from.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct SourceColumn {
+    /// 1-based column number.
+    pub number: usize,
+    /// The column's header as written (control characters escaped).
+    pub header: String,
+}
+
+/// A span of samples that no kept stroke may contain.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Exclusion {
+    /// First sample of the span (index into the recording).
+    pub start: usize,
+    /// One past the last sample.
+    pub end: usize,
+    /// Why, in words (e.g. "an implausible value in `r1_port_gate_fx`").
+    pub reason: String,
 }
 
 impl Recording {
@@ -98,14 +137,47 @@ impl Recording {
     pub fn slice(&self, start: usize, end: usize) -> Recording {
         let end = end.min(self.len());
         let start = start.min(end);
+        let mut out = self.without_channels();
+        out.time_s = self.time_s[start..end].to_vec();
+        out.first_row = self.first_row + start;
+        out.excluded = self
+            .excluded
+            .iter()
+            .filter(|x| x.end > start && x.start < end)
+            .map(|x| Exclusion { start: x.start.max(start) - start, end: x.end.min(end) - start, reason: x.reason.clone() })
+            .collect();
+        out.channels = self.channels.iter().map(|(k, v)| (k.clone(), v[start..end].to_vec())).collect();
+        out
+    }
+
+    /// The same recording (source, rate, time axis and everything known
+    /// about the file) without its channels, to be filled with processed ones.
+    pub fn without_channels(&self) -> Recording {
         Recording {
             source: self.source.clone(),
             sample_rate_hz: self.sample_rate_hz,
-            time_s: self.time_s[start..end].to_vec(),
-            first_row: self.first_row + start,
+            time_s: self.time_s.clone(),
+            first_row: self.first_row,
             gaps_filled: self.gaps_filled.clone(),
             empty_cells_ignored: self.empty_cells_ignored,
-            channels: self.channels.iter().map(|(k, v)| (k.clone(), v[start..end].to_vec())).collect(),
+            columns: self.columns.clone(),
+            header_lines: self.header_lines,
+            time_column: self.time_column.clone(),
+            time_in_ms: self.time_in_ms,
+            excluded: self.excluded.clone(),
+            dead_channels: self.dead_channels.clone(),
+            implausible_samples: self.implausible_samples.clone(),
+            channels: BTreeMap::new(),
         }
+    }
+
+    /// 1-based line in the file of sample `k` of this recording.
+    pub fn line_of(&self, k: usize) -> u64 {
+        self.header_lines + 1 + (self.first_row + k) as u64
+    }
+
+    /// Total empty cells filled by interpolation over all channels.
+    pub fn gaps_filled_total(&self) -> usize {
+        self.gaps_filled.values().sum()
     }
 }
