@@ -50,6 +50,7 @@ mod average;
 mod catches;
 mod derivative;
 mod error;
+mod excursion;
 mod filter;
 mod gaps;
 mod integrate;
@@ -78,7 +79,10 @@ pub use recording::{Exclusion, Recording, SourceColumn};
 pub use screen::{screen_recording, BadDataPolicy, Plausibility, ScreenReport};
 pub use signature::{force_angle_curve, ForceAngleCurve, PhaseCurve};
 pub use steady::{steady_segments, SteadySegment, SteadySettings};
-pub use strokes::{filter_durations, parabolic_vertex_offset, segment_strokes, DroppedStroke, Stroke, StrokeSet, StrokeSettings};
+pub use excursion::stroke_sized_catches;
+pub use strokes::{
+    drop_slow_strokes, filter_durations, parabolic_vertex_offset, segment_strokes, DropReason, DroppedStroke, Stroke, StrokeSet, StrokeSettings,
+};
 pub use text::{decode_text, TextError};
 pub use units::{AngleUnit, ChannelKind, ForceUnit, LengthUnit, Units, NEWTONS_PER_KGF};
 pub use velocity::velocity_from_acceleration;

@@ -49,16 +49,59 @@ impl Stroke {
 /// Settings of stroke detection and quality control.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StrokeSettings {
-    /// Minimum time between catches in s (default 1.0).
+    /// Minimum time between catches in s (default 1.0, i.e. at most 60 str/min).
     pub min_stroke_s: f64,
     /// Largest relative deviation of a stroke's duration from the median (default 0.15).
     pub max_duration_dev: f64,
+    /// Smallest angle excursion of a stroke (rad): a catch must be followed
+    /// by a rise of at least this much, and (except the first) preceded by
+    /// one (default 20°, a fifth of a typical arc; see
+    /// [`stroke_sized_catches`](crate::stroke_sized_catches)).
+    #[serde(default = "default_min_arc_rad")]
+    pub min_arc_rad: f64,
+    /// Slowest human stroke rate (strokes/min): a kept stroke slower than
+    /// this (a pause, a stop) is dropped with that reason (default 10).
+    #[serde(default = "default_min_rate_spm")]
+    pub min_rate_spm: f64,
+}
+
+fn default_min_arc_rad() -> f64 {
+    StrokeSettings::DEFAULT_MIN_ARC_DEG.to_radians()
+}
+
+fn default_min_rate_spm() -> f64 {
+    StrokeSettings::DEFAULT_MIN_RATE_SPM
+}
+
+impl StrokeSettings {
+    /// Default smallest stroke arc, in degrees.
+    pub const DEFAULT_MIN_ARC_DEG: f64 = 20.0;
+    /// Default slowest stroke rate (strokes/min).
+    pub const DEFAULT_MIN_RATE_SPM: f64 = 10.0;
 }
 
 impl Default for StrokeSettings {
     fn default() -> Self {
-        StrokeSettings { min_stroke_s: 1.0, max_duration_dev: 0.15 }
+        StrokeSettings {
+            min_stroke_s: 1.0,
+            max_duration_dev: 0.15,
+            min_arc_rad: default_min_arc_rad(),
+            min_rate_spm: default_min_rate_spm(),
+        }
     }
+}
+
+/// Why a detected stroke was not kept.
+#[derive(Debug, Clone, PartialEq, Eq, Default, serde::Serialize)]
+pub enum DropReason {
+    /// Its duration strays from the median by more than `max_duration_dev` (MODEL.md §2.4).
+    #[default]
+    Duration,
+    /// Its rate is below the human range (`min_rate_spm`).
+    Rate,
+    /// It contains a sample excluded from the analysis ([`crate::Exclusion`]), e.g.
+    /// an implausible value or a hole in the time axis; the reason in words.
+    Excluded(String),
 }
 
 /// A stroke dropped by the quality filter, and why.
@@ -70,6 +113,8 @@ pub struct DroppedStroke {
     pub duration_s: f64,
     /// The median duration it was compared with, in s.
     pub median_s: f64,
+    /// Why it was dropped.
+    pub reason: DropReason,
 }
 
 /// The strokes of a recording: all catches, the kept strokes and the dropped ones.
@@ -135,6 +180,8 @@ impl StrokeSet {
 /// nothing. `catches` keeps every detected catch.
 pub fn segment_strokes(angle: &[f64], sample_rate_hz: f64, settings: &StrokeSettings) -> StrokeSet {
     let catches = detect_catches(angle, sample_rate_hz, settings.min_stroke_s);
+    // Noise and pauses make local minima too: keep the catches of strokes.
+    let catches = crate::stroke_sized_catches(angle, &catches, settings.min_arc_rad);
     // A catch on the sample grid can be up to half a sample off the true
     // minimum; with a stroke period that is a simple fraction of the sample
     // interval those errors do not average out (they bias the rowers'
@@ -148,8 +195,31 @@ pub fn segment_strokes(angle: &[f64], sample_rate_hz: f64, settings: &StrokeSett
         .map(|(w, o)| Stroke { catch_offset: o[0], next_catch_offset: o[1], ..Stroke::new(w[0], find_finish(angle, w[0], w[1]), w[1]) })
         .collect();
 
-    let (kept, dropped) = filter_durations(strokes, sample_rate_hz, settings.max_duration_dev);
+    let (kept, mut dropped) = filter_durations(strokes, sample_rate_hz, settings.max_duration_dev);
+    let (kept, slow) = drop_slow_strokes(kept, sample_rate_hz, settings.min_rate_spm);
+    if !slow.is_empty() {
+        dropped.extend(slow);
+        dropped.sort_by_key(|d| d.stroke.catch);
+    }
     StrokeSet { catches, kept, dropped, sample_rate_hz }
+}
+
+/// Splits `strokes` into those at a human rate (at least `min_rate_spm`)
+/// and those slower, dropped with [`DropReason::Rate`]. A non-finite or
+/// non-positive limit drops nothing.
+pub fn drop_slow_strokes(strokes: Vec<Stroke>, sample_rate_hz: f64, min_rate_spm: f64) -> (Vec<Stroke>, Vec<DroppedStroke>) {
+    if !(min_rate_spm.is_finite() && min_rate_spm > 0.0 && sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
+        return (strokes, Vec::new());
+    }
+    let longest_s = 60.0 / min_rate_spm;
+    let mut lengths: Vec<usize> = strokes.iter().map(Stroke::samples).collect();
+    let median_s = median_usize(&mut lengths).unwrap_or(0.0) / sample_rate_hz;
+    let (kept, slow): (Vec<Stroke>, Vec<Stroke>) = strokes.into_iter().partition(|s| s.duration_s(sample_rate_hz) <= longest_s);
+    let slow = slow
+        .into_iter()
+        .map(|stroke| DroppedStroke { stroke, duration_s: stroke.duration_s(sample_rate_hz), median_s, reason: DropReason::Rate })
+        .collect();
+    (kept, slow)
 }
 
 /// The duration filter alone (MODEL.md §2.4): splits `strokes` into those
@@ -168,7 +238,12 @@ pub fn filter_durations(strokes: Vec<Stroke>, sample_rate_hz: f64, max_duration_
     for stroke in strokes {
         let deviation = (stroke.samples() as f64 - median).abs();
         if deviation > limit {
-            dropped.push(DroppedStroke { stroke, duration_s: stroke.duration_s(sample_rate_hz), median_s: median / sample_rate_hz });
+            dropped.push(DroppedStroke {
+                stroke,
+                duration_s: stroke.duration_s(sample_rate_hz),
+                median_s: median / sample_rate_hz,
+                reason: DropReason::Duration,
+            });
         } else {
             kept.push(stroke);
         }
