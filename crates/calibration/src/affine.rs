@@ -118,6 +118,7 @@ impl AffineResiduals {
     /// motion) in `variant`, by evaluating the model at `p = 0` and at every
     /// unit vector. Every rower needs a foot-stretcher force.
     pub fn from_model(model: &CrewModel, variant: Variant, session: &str) -> Result<AffineResiduals, CalibrationError> {
+        crate::identify::check_live_channels(model, session)?;
         if let Some(r) = model.rowers.iter().find(|r| r.foot_n.is_none()) {
             return Err(CalibrationError::MissingFootForce { session: session.to_owned(), channel: format!("r{}_foot_fx", r.seat) });
         }

@@ -27,6 +27,22 @@ impl Default for BootstrapSettings {
     }
 }
 
+impl BootstrapSettings {
+    /// The most resamples one bootstrap takes (each keeps its parameter
+    /// vector until the intervals are read off): a request beyond it is an
+    /// error, not an allocation failure.
+    pub const MAX_RESAMPLES: usize = 10_000_000;
+
+    /// The fewest resamples whose percentile interval at `level` has at
+    /// least one draw beyond each end, `⌈2 / (1 − level)⌉` (40 at 95 %).
+    /// With fewer, the "interval" is the range of a handful of draws and can
+    /// exclude its own estimate; the command line refuses them.
+    pub fn min_resamples_for_intervals(level: f64) -> usize {
+        let tail = (1.0 - level).clamp(1e-6, 1.0);
+        (2.0 / tail).ceil() as usize
+    }
+}
+
 /// The model of `model`'s session re-averaged over `kept` strokes (same `M`,
 /// constants, virtual resistance and correction profile).
 pub fn resampled_model(model: &CrewModel, kept: &[rowdyn_signal::Stroke]) -> Result<CrewModel, CalibrationError> {
@@ -91,6 +107,29 @@ pub fn bootstrap(
     settings: &CalibrationSettings,
     boot: &BootstrapSettings,
 ) -> Result<Calibration, CalibrationError> {
+    bootstrap_with_progress(sessions, settings, boot, &|_| {})
+}
+
+/// As [`bootstrap`], calling `progress(done)` with the number of resamples
+/// solved so far, from the worker threads, at most about a hundred times
+/// (for a progress bar; the calls do not change the result).
+///
+/// # Errors
+///
+/// As [`bootstrap`]; also more than [`BootstrapSettings::MAX_RESAMPLES`].
+pub fn bootstrap_with_progress(
+    sessions: &[(&str, &CrewModel)],
+    settings: &CalibrationSettings,
+    boot: &BootstrapSettings,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Calibration, CalibrationError> {
+    if boot.resamples > BootstrapSettings::MAX_RESAMPLES {
+        return Err(CalibrationError::InvalidSetting {
+            name: "bootstrap.resamples".to_owned(),
+            value: boot.resamples.to_string(),
+            limit: format!("must be at most {}", BootstrapSettings::MAX_RESAMPLES),
+        });
+    }
     if boot.resamples < 2 {
         return Err(CalibrationError::InvalidSetting {
             name: "bootstrap.resamples".to_owned(),
@@ -111,8 +150,19 @@ pub fn bootstrap(
     }
     let started = std::time::Instant::now();
     faer::set_global_parallelism(faer::Par::Seq);
-    let results: Vec<Result<Vec<f64>, CalibrationError>> =
-        (0..boot.resamples).into_par_iter().map(|b| one_resample(sessions, settings, boot.seed, b)).collect();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let every = (boot.resamples / 100).max(1);
+    let results: Vec<Result<Vec<f64>, CalibrationError>> = (0..boot.resamples)
+        .into_par_iter()
+        .map(|b| {
+            let result = one_resample(sessions, settings, boot.seed, b);
+            let finished = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if finished % every == 0 || finished == boot.resamples {
+                progress(finished);
+            }
+            result
+        })
+        .collect();
     let seconds = started.elapsed().as_secs_f64();
     let mut first_failure = None;
     let mut draws = Vec::with_capacity(results.len());
@@ -131,6 +181,7 @@ pub fn bootstrap(
     }
     let tail = (1.0 - boot.level) / 2.0;
     let n = estimate.rowers.len();
+    let mut outside = Vec::new();
     let mut std_of = vec![0.0; 2 * n];
     for (k, sd) in std_of.iter_mut().enumerate() {
         let mut column: Vec<f64> = draws.iter().map(|p| p[k]).collect();
@@ -139,6 +190,10 @@ pub fn bootstrap(
         let mean = column.iter().sum::<f64>() / column.len() as f64;
         *sd = (column.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (column.len().max(2) - 1) as f64).sqrt();
         let rower = &mut estimate.rowers[k / 2];
+        let value = if k.is_multiple_of(2) { rower.gain } else { rower.offset_n };
+        if value < interval[0] || value > interval[1] {
+            outside.push(format!("{} of seat {}", if k.is_multiple_of(2) { "gain" } else { "offset_n" }, rower.seat));
+        }
         if k.is_multiple_of(2) {
             rower.gain_ci = Some(interval);
         } else {
@@ -154,6 +209,8 @@ pub fn bootstrap(
         gain_std: std_of.iter().step_by(2).copied().collect(),
         offset_n_std: std_of.iter().skip(1).step_by(2).copied().collect(),
         seconds,
+        method: "percentile",
+        estimate_outside_interval: outside,
     });
     Ok(estimate)
 }

@@ -94,4 +94,25 @@ pub enum CalibrationError {
         /// The first failure's message.
         first: String,
     },
+    /// A parameter the data cannot determine (a dead sensor, a residual that
+    /// does not depend on it): refused instead of a degenerate interval.
+    #[error("session `{session}`: {parameter} cannot be calibrated: {reason}")]
+    Unidentifiable {
+        /// The session.
+        session: String,
+        /// Which parameter, e.g. `the gain and offset of rower 2 (stroke)`.
+        parameter: String,
+        /// Why.
+        reason: String,
+    },
+    /// The same recording given twice (or overlapping pieces of one) to a joint fit.
+    #[error("joint calibration: sessions `{first}` and `{other}` {detail}: a joint fit must not count strokes twice (it would narrow the intervals for nothing)")]
+    DuplicateSession {
+        /// The first session.
+        first: String,
+        /// The session that repeats it.
+        other: String,
+        /// What they share.
+        detail: String,
+    },
 }

@@ -80,6 +80,12 @@ pub struct BootstrapSummary {
     pub offset_n_std: Vec<f64>,
     /// Wall time of the bootstrap (s).
     pub seconds: f64,
+    /// How the intervals are read off the resamples: `percentile` (the
+    /// `(1 − level)/2` and `(1 + level)/2` quantiles, linear between order statistics).
+    pub method: &'static str,
+    /// Parameters whose estimate lies outside its own interval (a biased or
+    /// too small bootstrap; the interval then says little), e.g. `gain of seat 2`.
+    pub estimate_outside_interval: Vec<String>,
 }
 
 /// The result of a foot-force calibration (CLI.md, `calibrate --json`).
@@ -146,10 +152,32 @@ pub fn calibrate(model: &CrewModel, settings: &CalibrationSettings) -> Result<Ca
 pub fn calibrate_joint(sessions: &[(&str, &CrewModel)], settings: &CalibrationSettings) -> Result<Calibration, CalibrationError> {
     settings.validate()?;
     check_same_rowers(sessions)?;
+    crate::identify::check_distinct(sessions)?;
     let maps =
         sessions.iter().map(|(name, model)| AffineResiduals::from_model(model, settings.variant, name)).collect::<Result<Vec<_>, _>>()?;
-    let solution = solve(&maps, settings)?;
+    crate::identify::check_identifiable(sessions, &maps)?;
+    let solution = solve(&maps, settings).map_err(|e| name_sessions(e, sessions))?;
     Ok(summarise(sessions, &maps, &solution.parameters, solution.objective, solution.solver, settings))
+}
+
+/// A solver failure with the sessions it was solving and what the status means.
+fn name_sessions(error: CalibrationError, sessions: &[(&str, &CrewModel)]) -> CalibrationError {
+    match error {
+        CalibrationError::NotSolved { problem, status, iterations } => {
+            let names: Vec<String> = sessions
+                .iter()
+                .map(|(name, model)| format!("`{name}` ({})", model.stroke.filtered.source.display()))
+                .collect();
+            let cause = match status.as_str() {
+                "PrimalInfeasible" | "AlmostPrimalInfeasible" => "no correction within the bounds meets the constraints (a return-error limit too tight, or bounds too narrow)",
+                "DualInfeasible" | "AlmostDualInfeasible" => "the objective is unbounded: a parameter is not determined by the data",
+                "MaxIterations" | "MaxTime" => "the solver ran out of iterations: the problem is badly scaled (check the data for implausible values)",
+                _ => "numerical trouble: the residuals are badly scaled (check the data for implausible values)",
+            };
+            CalibrationError::NotSolved { problem: format!("{problem} for {} — {cause} —", names.join(", ")), status, iterations }
+        }
+        other => other,
+    }
 }
 
 /// Checks that every session has the first one's seats and rower masses.

@@ -74,12 +74,13 @@ mod affine;
 mod bootstrap;
 mod error;
 mod foot;
+mod identify;
 mod params;
 mod settings;
 mod solve;
 
 pub use affine::AffineResiduals;
-pub use bootstrap::{bootstrap, quantile, resampled_model, BootstrapSettings};
+pub use bootstrap::{bootstrap, bootstrap_with_progress, quantile, resampled_model, BootstrapSettings};
 pub use error::CalibrationError;
 pub use foot::{calibrate, calibrate_joint, check_same_rowers, BootstrapSummary, Calibration, RowerCalibration, SessionCalibration};
 pub use params::{fit_parameters, FittedParameter, FootForces, ParameterBounds, ParameterFit, ParameterFitSettings, PARAMETER_NAMES};

@@ -6,6 +6,7 @@
 
 pub mod analyze;
 pub mod calibrate;
+pub mod finite;
 pub mod output;
 pub mod report;
 pub mod sweep;

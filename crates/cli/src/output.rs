@@ -1,27 +1,284 @@
-//! Writing JSON results to a file or stdout.
+//! Everything the commands write goes through here: JSON, tables, CSV
+//! streams, figures and report pages, to a file or standard output.
+//!
+//! The rules (issue "safe outputs"):
+//!
+//! * **A file is complete or absent.** It is written to a temporary file in
+//!   the target's folder and renamed over the target at the end
+//!   ([`AtomicFile`]); an error or an interrupt (Ctrl-C: [`install_interrupt_handler`])
+//!   removes the temporary file, so nothing that looks finished is left.
+//! * **Every write error is an error** (exit 1), also on standard output
+//!   (`--json - > /dev/full`), except a closed pipe (`rowdyn … | head`),
+//!   which ends the output quietly.
+//! * **No input is overwritten**: [`refuse_inputs`] compares an output with
+//!   the run's inputs (manifest, data file, sweep file) by identity.
+//! * **Nothing non-finite is written**: JSON is checked by
+//!   [`crate::finite::check_finite`], figures by [`check_svg`], before a byte goes out.
 
-/// `println!` that ignores a closed standard output (`rowdyn … | head`)
-/// instead of panicking on the broken pipe.
-macro_rules! say {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stdout(), $($arg)*);
-    }};
-}
-pub(crate) use say;
-
-use std::path::Path;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Mutex;
 
 use anyhow::Context;
 use serde::Serialize;
 
-/// Writes `value` as pretty JSON to `target` (`-` = stdout).
+/// `println!` for results: a closed standard output (`rowdyn … | head`)
+/// ends the output quietly; any other write error is remembered and turns
+/// the command's exit status into 1 ([`finish_stdout`]).
+macro_rules! say {
+    () => {{
+        $crate::output::stdout_line(format_args!(""));
+    }};
+    ($($arg:tt)*) => {{
+        $crate::output::stdout_line(format_args!($($arg)*));
+    }};
+}
+pub(crate) use say;
+
+/// A usage error found after parsing (conflicting flags): exit status 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// The first error writing to standard output, other than a broken pipe.
+static STDOUT_ERROR: Mutex<Option<String>> = Mutex::new(None);
+/// Standard output was closed by the reader: stop writing to it.
+static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+
+/// Writes one line to standard output (the `say!` macro).
+pub fn stdout_line(args: std::fmt::Arguments<'_>) {
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return;
+    }
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_fmt(args).and_then(|()| out.write_all(b"\n")) {
+        note_stdout_error(&e);
+    }
+}
+
+fn note_stdout_error(e: &std::io::Error) {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        STDOUT_CLOSED.store(true, Ordering::Relaxed);
+        return;
+    }
+    if let Ok(mut slot) = STDOUT_ERROR.lock() {
+        slot.get_or_insert_with(|| e.to_string());
+    }
+}
+
+/// Writes `bytes` to standard output, remembering an error like [`stdout_line`].
+pub fn stdout_bytes(bytes: &[u8]) {
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return;
+    }
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(bytes) {
+        note_stdout_error(&e);
+    }
+}
+
+/// Flushes standard output and reports the first write error of the run.
+///
+/// # Errors
+///
+/// `cannot write to standard output: …` for any error but a broken pipe.
+pub fn finish_stdout() -> anyhow::Result<()> {
+    if !STDOUT_CLOSED.load(Ordering::Relaxed) {
+        if let Err(e) = std::io::stdout().flush() {
+            note_stdout_error(&e);
+        }
+    }
+    match STDOUT_ERROR.lock().ok().and_then(|mut slot| slot.take()) {
+        Some(e) => anyhow::bail!("cannot write to standard output: {e}"),
+        None => Ok(()),
+    }
+}
+
+/// Temporary files being written, removed by the interrupt handler.
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+static COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// Installs the Ctrl-C handler: remove every temporary file, print one
+/// line, exit with status 130 (128 + SIGINT, as shells do).
+pub fn install_interrupt_handler() {
+    let _ = ctrlc::set_handler(|| {
+        if let Ok(pending) = PENDING.lock() {
+            for path in pending.iter() {
+                let _ = std::fs::remove_file(path);
+            }
+        }
+        let _ = writeln!(std::io::stderr(), "rowdyn: interrupted; no output was left half-written");
+        std::process::exit(130);
+    });
+}
+
+/// A file written under a temporary name in its target's folder and renamed
+/// over the target by [`AtomicFile::commit`]; dropped uncommitted, it is removed.
+pub struct AtomicFile {
+    target: PathBuf,
+    temp: PathBuf,
+    writer: Option<BufWriter<File>>,
+}
+
+impl AtomicFile {
+    /// Creates the temporary file next to `target`.
+    ///
+    /// # Errors
+    ///
+    /// The folder does not exist or is not writable, or `target` is a folder.
+    pub fn create(target: &Path) -> anyhow::Result<AtomicFile> {
+        if target.is_dir() {
+            anyhow::bail!("{}: is a folder, not a file", target.display());
+        }
+        let folder = match target.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_owned(),
+            _ => PathBuf::from("."),
+        };
+        let name = target.file_name().map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+        let temp = folder.join(format!(".{name}.rowdyn-{}-{}.tmp", std::process::id(), COUNTER.fetch_add(1, Ordering::Relaxed)));
+        if let Ok(mut pending) = PENDING.lock() {
+            pending.push(temp.clone());
+        }
+        let file = match File::create(&temp) {
+            Ok(f) => f,
+            Err(e) => {
+                forget(&temp);
+                return Err(anyhow::Error::new(e).context(format!("{}: cannot create", target.display())));
+            }
+        };
+        Ok(AtomicFile { target: target.to_owned(), temp, writer: Some(BufWriter::with_capacity(1 << 20, file)) })
+    }
+
+    /// The writer of the temporary file.
+    #[allow(clippy::expect_used)]
+    pub fn writer(&mut self) -> &mut BufWriter<File> {
+        // `commit` takes `self`: until then the writer is there.
+        self.writer.as_mut().expect("the writer lives until commit")
+    }
+
+    /// Flushes, syncs and renames the temporary file over the target.
+    ///
+    /// # Errors
+    ///
+    /// Any write, sync or rename error, naming the target.
+    pub fn commit(mut self) -> anyhow::Result<()> {
+        let what = || format!("{}: cannot write", self.target.display());
+        if let Some(writer) = self.writer.take() {
+            let file = writer.into_inner().map_err(|e| anyhow::Error::new(e.into_error())).with_context(what)?;
+            file.sync_all().with_context(what)?;
+        }
+        std::fs::rename(&self.temp, &self.target).with_context(what)?;
+        forget(&self.temp);
+        Ok(())
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if self.writer.is_some() || self.temp.exists() {
+            drop(self.writer.take());
+            let _ = std::fs::remove_file(&self.temp);
+            forget(&self.temp);
+        }
+    }
+}
+
+fn forget(temp: &Path) {
+    if let Ok(mut pending) = PENDING.lock() {
+        pending.retain(|p| p != temp);
+    }
+}
+
+/// Writes `bytes` to `target` through an [`AtomicFile`].
+///
+/// # Errors
+///
+/// Any error creating, writing or renaming, naming the target.
+pub fn write_file(target: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let mut file = AtomicFile::create(target)?;
+    file.writer().write_all(bytes).with_context(|| format!("{}: cannot write", target.display()))?;
+    file.commit()
+}
+
+/// Writes `value` as pretty JSON to `target` (`-` = stdout), after checking
+/// that it holds no non-finite number.
+///
+/// # Errors
+///
+/// A non-finite number (naming its key), or any write error.
 pub fn write_json<T: Serialize>(value: &T, target: &Path) -> anyhow::Result<()> {
+    crate::finite::check_finite(value)?;
     let text = serde_json::to_string_pretty(value).context("cannot encode the result as JSON")?;
     if target.as_os_str() == "-" {
-        say!("{text}");
+        stdout_bytes(text.as_bytes());
+        stdout_bytes(b"\n");
+        finish_stdout()
     } else {
-        std::fs::write(target, text + "\n").with_context(|| format!("{}: cannot write", target.display()))?;
+        write_file(target, (text + "\n").as_bytes())
+    }
+}
+
+/// Refuses to write `output` when it is one of `inputs` (by identity: the
+/// same file through any path, link or hard link).
+///
+/// # Errors
+///
+/// `refusing to overwrite …, an input of this run`.
+pub fn refuse_inputs(output: &Path, flag: &str, inputs: &[PathBuf]) -> anyhow::Result<()> {
+    if output.as_os_str() == "-" {
+        return Ok(());
+    }
+    for input in inputs {
+        if same_file(output, input) {
+            return Err(UsageError(format!(
+                "{flag} {}: refusing to overwrite {}, an input of this run",
+                output.display(),
+                input.display()
+            ))
+            .into());
+        }
+    }
+    Ok(())
+}
+
+/// Whether `a` and `b` name the same existing file.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+            return ma.dev() == mb.dev() && ma.ino() == mb.ino();
+        }
+        false
+    }
+    #[cfg(not(unix))]
+    {
+        matches!((std::fs::canonicalize(a), std::fs::canonicalize(b)), (Ok(x), Ok(y)) if x == y)
+    }
+}
+
+/// Refuses an SVG that shows a non-finite number (`NaN`, `inf` as a word).
+///
+/// # Errors
+///
+/// Names the figure.
+pub fn check_svg(name: &str, svg: &str) -> anyhow::Result<()> {
+    let bytes = svg.as_bytes();
+    for word in ["NaN", "inf"] {
+        let mut from = 0;
+        while let Some(at) = svg[from..].find(word) {
+            let start = from + at;
+            let end = start + word.len();
+            let before = start.checked_sub(1).map(|k| bytes[k]);
+            let after = bytes.get(end).copied();
+            let letter = |b: Option<u8>| b.is_some_and(|b| b.is_ascii_alphanumeric() || b == b'_');
+            if !letter(before) && !letter(after) {
+                anyhow::bail!("figure `{name}`: refusing to draw a non-finite number (`{word}`); the data behind it are not plausible");
+            }
+            from = end;
+        }
     }
     Ok(())
 }
@@ -29,7 +286,35 @@ pub fn write_json<T: Serialize>(value: &T, target: &Path) -> anyhow::Result<()> 
 /// Formats an optional number for a table.
 pub fn cell(value: Option<f64>, decimals: usize) -> String {
     match value {
-        Some(v) => format!("{v:.decimals$}"),
-        None => "—".to_owned(),
+        Some(v) if v.is_finite() => format!("{v:.decimals$}"),
+        _ => "—".to_owned(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_uncommitted_file_leaves_nothing() {
+        let dir = std::env::temp_dir().join(format!("rowdyn-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let target = dir.join("out.csv");
+        {
+            let mut f = AtomicFile::create(&target).expect("create");
+            f.writer().write_all(b"a,b\n").expect("write");
+        }
+        assert!(!target.exists());
+        assert_eq!(std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(99), 0, "no temporary file left");
+        write_file(&target, b"x\n").expect("write");
+        assert_eq!(std::fs::read(&target).ok(), Some(b"x\n".to_vec()));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn svg_words_are_checked() {
+        assert!(check_svg("f", "<text>infeasible</text><path d=\"M 1 2\"/>").is_ok());
+        assert!(check_svg("f", "<text>RMSE inf</text>").is_err());
+        assert!(check_svg("f", "<path d=\"M NaN 2\"/>").is_err());
     }
 }

@@ -117,11 +117,16 @@ pub struct Analysis {
     pub peak_handle_power_w: Vec<f64>,
     /// The measured/modelled variant used.
     pub variant: Variant,
+    /// What was done to the data: gaps filled, strokes dropped and why, dead channels.
+    pub data: crate::DataReport,
 }
 
-fn skipped_reason(error: &DynamicsError) -> String {
+fn skipped_reason(model: &CrewModel, error: &DynamicsError) -> String {
     match error {
-        DynamicsError::MissingChannel { channel, .. } => format!("the recording has no `{channel}` channel"),
+        DynamicsError::MissingChannel { channel, .. } => match model.stroke.filtered.dead_channels.get(channel) {
+            Some(reason) => format!("channel `{channel}` is dead: {reason}"),
+            None => format!("the recording has no `{channel}` channel"),
+        },
         other => other.to_string(),
     }
 }
@@ -151,24 +156,46 @@ impl Analysis {
             Err(e) => RowerMotionResult {
                 return_error_m: None,
                 m_sys_rmse_mps2: None,
-                skipped: Some(skipped_reason(&e)),
+                skipped: Some(skipped_reason(model, &e)),
                 positions_m: None,
                 m_sys_series: None,
             },
         };
-        let rower_motion = RowerMotionResults {
+        let mut rower_motion = RowerMotionResults {
             forces: motion_result(RowerMotionMethod::Forces),
             system: motion_result(RowerMotionMethod::System),
             handle: motion_result(RowerMotionMethod::Handle),
             seat: motion_result(RowerMotionMethod::Seat),
         };
-        let f_foots = |mass| match model.boat_accel_f_foots(&correction, mass) {
-            Ok(series) => {
+        // A dead accelerometer: nothing can be compared with the boat, and the
+        // rower equations that take the boat's acceleration are fed zeros.
+        let dead_accel = model.stroke.filtered.dead_channels.get("boat_accel").map(|r| format!("channel `boat_accel` is dead: {r}"));
+        if let Some(reason) = &dead_accel {
+            for result in [&mut rower_motion.forces, &mut rower_motion.system] {
+                *result = RowerMotionResult {
+                    return_error_m: None,
+                    m_sys_rmse_mps2: None,
+                    skipped: Some(reason.clone()),
+                    positions_m: None,
+                    m_sys_series: None,
+                };
+            }
+            for result in [&mut rower_motion.handle, &mut rower_motion.seat] {
+                result.m_sys_rmse_mps2 = None;
+                result.m_sys_series = None;
+            }
+        }
+        let f_foots = |mass| match (&dead_accel, model.boat_accel_f_foots(&correction, mass)) {
+            (Some(reason), _) => BoatAccelResult { rmse_mps2: None, skipped: Some(reason.clone()), rower_motion: None, series: None },
+            (None, Ok(series)) => {
                 BoatAccelResult { rmse_mps2: Some(rmse(measured, &series)), skipped: None, rower_motion: None, series: Some(series) }
             }
-            Err(e) => BoatAccelResult { rmse_mps2: None, skipped: Some(skipped_reason(&e)), rower_motion: None, series: None },
+            (None, Err(e)) => BoatAccelResult { rmse_mps2: None, skipped: Some(skipped_reason(model, &e)), rower_motion: None, series: None },
         };
-        let m_sys = Self::m_sys(&rower_motion);
+        let m_sys = match &dead_accel {
+            Some(reason) => BoatAccelResult { rmse_mps2: None, skipped: Some(reason.clone()), rower_motion: None, series: None },
+            None => Self::m_sys(&rower_motion),
+        };
         let dt = model.dt_s();
         let modelled_mean_speed_mps = m_sys.series.as_ref().map(|accel| {
             let velocity = model.boat_velocity(accel);
@@ -194,6 +221,7 @@ impl Analysis {
             handle_work_j: model.rowers.iter().map(|r| r.handle_work_j(dt)).collect(),
             peak_handle_power_w: model.rowers.iter().map(|r| r.handle_power_w.iter().cloned().fold(f64::MIN, f64::max)).collect(),
             variant: options.variant,
+            data: crate::DataReport::of(&model.stroke),
         }
     }
 

@@ -38,11 +38,13 @@
 mod analysis;
 mod constants;
 mod crew;
+mod data_report;
 mod error;
 mod mass;
 mod model;
 mod motion;
 mod oar;
+mod plausible;
 mod ron_file;
 mod session;
 mod stroke;
@@ -52,6 +54,7 @@ mod test_support;
 
 pub use analysis::{Analysis, AnalysisOptions, BoatAccelResult, BoatAccelResults, RowerMotionResult, RowerMotionResults, StrokeSummary};
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
+pub use data_report::DataReport;
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower, Side};
 pub use error::DynamicsError;
 pub use mass::Masses;
@@ -60,6 +63,7 @@ pub use model::{
     Variant,
 };
 pub use motion::{rmse, RowerMotion};
+pub use plausible::CrewLimits;
 pub use oar::{handle_position_m, OarForces, OarGeometry, OarState};
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use session::{DataFormat, Manifest, Session};

@@ -13,17 +13,23 @@ pub fn ron_options() -> ron::Options {
 }
 
 /// Reads and parses the RON file at `path`; errors carry the file, line and column.
+///
+/// The file may be UTF-8 (with or without a byte-order mark), UTF-16 or
+/// Windows-1252, with any line ends ([`rowdyn_signal::decode_text`]).
 pub fn read_ron_file<T: DeserializeOwned>(path: &Path) -> Result<T, DynamicsError> {
-    let text = std::fs::read_to_string(path).map_err(|source| DynamicsError::Io { path: path.to_owned(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| DynamicsError::Io { path: path.to_owned(), source })?;
+    let text = rowdyn_signal::text::decode_to_string(&bytes)
+        .map_err(|source| rowdyn_signal::SignalError::Encoding { path: path.to_owned(), source })?;
     parse_ron(path, &text)
 }
 
-/// Parses RON `text` that came from `path`.
+/// Parses RON `text` that came from `path` (a leading byte-order mark is skipped).
 pub fn parse_ron<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, DynamicsError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     ron_options().from_str(text).map_err(|e| DynamicsError::Manifest {
         path: path.to_owned(),
         line: e.span.start.line,
         column: e.span.start.col,
-        problem: e.code.to_string(),
+        problem: rowdyn_signal::text::escape_controls(&e.code.to_string()).into_owned(),
     })
 }

@@ -8,10 +8,12 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use rowdyn_signal::{read_csv, ChannelRequest, GapPolicy, ReadOptions, Recording, Units};
+use rowdyn_signal::{read_csv, BadDataPolicy, ChannelRequest, GapPolicy, Plausibility, ReadOptions, Recording, ScreenReport, Units};
 use serde::{Deserialize, Serialize};
 
-use crate::{parse_ron, read_ron_file, Boat, BoatClass, Crew, DynamicsError, ModelConstants, ModelOverrides, Oar, Rigging, Rower, Side};
+use crate::{
+    parse_ron, read_ron_file, Boat, BoatClass, Crew, CrewLimits, DynamicsError, ModelConstants, ModelOverrides, Oar, Rigging, Rower, Side,
+};
 
 /// The layout of a session's data file (`format:` in the manifest).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -43,6 +45,10 @@ pub struct Manifest {
     /// How to read the data file: units, column map, the channels this crew
     /// needs, sample rate, window and gap policy.
     pub read_options: ReadOptions,
+    /// Plausible ranges of the data (`limits:`), checked after reading.
+    pub limits: Plausibility,
+    /// What to do with implausible samples and time-axis holes (`bad_data:`).
+    pub bad_data: BadDataPolicy,
 }
 
 /// A loaded session: the crew, the resolved model constants and the recording (SI units).
@@ -68,6 +74,9 @@ pub struct Session {
     pub read_options: ReadOptions,
     /// The recording, windowed if the manifest says so.
     pub recording: Recording,
+    /// What the plausibility screen after reading found (and repaired under
+    /// `bad_data: DropStrokes`).
+    pub screen: ScreenReport,
 }
 
 impl Session {
@@ -114,7 +123,12 @@ impl Session {
                 rowdyn_signal::read_powerline(&manifest.data_path, &options)?
             }
         };
+        // Plausibility after parsing: values, time axis, dead channels.
+        let mut recording = recording;
+        let used: Vec<&str> = manifest.read_options.channels.iter().map(|c| c.name.as_str()).collect();
+        let screen = rowdyn_signal::screen_recording(&mut recording, &used, &manifest.limits, manifest.bad_data)?;
         Ok(Session {
+            screen,
             name: manifest.name,
             manifest_path: manifest.manifest_path,
             data_path: manifest.data_path,
@@ -173,6 +187,12 @@ struct RawSession {
     format: Option<DataFormat>,
     #[serde(default)]
     gaps: Option<GapPolicy>,
+    #[serde(default)]
+    bad_data: Option<BadDataPolicy>,
+    #[serde(default)]
+    limits: Option<Plausibility>,
+    #[serde(default)]
+    crew_limits: Option<CrewLimits>,
 }
 
 #[derive(Deserialize)]
@@ -281,6 +301,17 @@ impl RawSession {
         let context = path.display().to_string();
         let class = BoatClass::parse(&self.boat.class, &context)?;
 
+        if class.coxed && self.boat.cox_kg.is_none() {
+            return Err(invalid(
+                format!("{context}: boat"),
+                "cox_kg",
+                "missing",
+                format!(
+                    "a `{}` carries a cox, who moves with the hull: give cox_kg (0.0 for an outing without one)",
+                    self.boat.class.trim()
+                ),
+            ));
+        }
         let cox_kg = self.boat.cox_kg.unwrap_or(0.0);
         if !class.coxed && cox_kg > 0.0 {
             return Err(invalid(
@@ -313,6 +344,10 @@ impl RawSession {
         let model: ModelOverrides = self.model.map(ModelOverrides::from).unwrap_or_default();
         let constants = ModelConstants::resolve(&model, &crew);
         check_constants(&context, &model, &constants)?;
+        // Plausible, not only possible: `mass_kg: 59000` is grams.
+        self.crew_limits.unwrap_or_default().check(&crew, &constants, &context)?;
+        let limits = self.limits.unwrap_or_default();
+        limits.validate()?;
 
         if let Some(fs) = self.sample_rate_hz {
             if !fs.is_finite() || fs <= 0.0 {
@@ -355,6 +390,8 @@ impl RawSession {
             model,
             constants,
             read_options,
+            limits,
+            bad_data: self.bad_data.unwrap_or_default(),
         })
     }
 }

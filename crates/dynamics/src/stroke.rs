@@ -6,8 +6,8 @@
 use std::sync::Arc;
 
 use rowdyn_signal::{
-    average_strokes, filter_durations, steady_segments, velocity_from_acceleration, AveragedStroke, ChannelSpec, FilterSettings, Recording,
-    SteadySegment, SteadySettings, Stroke, StrokeSet, StrokeSettings,
+    average_strokes, filter_durations, steady_segments, velocity_from_acceleration, AveragedStroke, ChannelSpec, DropReason, DroppedStroke,
+    FilterSettings, Recording, SteadySegment, SteadySettings, Stroke, StrokeSet, StrokeSettings,
 };
 use serde::{Deserialize, Serialize};
 
@@ -125,6 +125,7 @@ impl CrewStroke {
         let reference = reference_rower(crew, settings)?;
         let strokes = detect_strokes(&filtered, reference, settings)?;
         require_strokes(&strokes, settings, &filtered, reference)?;
+        require_live_gates(crew, &filtered)?;
         average(crew, Arc::new(with_velocity(filtered)?), strokes, settings.samples, reference.seat)
     }
 
@@ -149,16 +150,25 @@ impl CrewStroke {
             let slice = filtered.slice(start, end + 1);
             let inside = |c: usize| c >= start && c <= end;
             let shift = |s: &Stroke| Stroke { catch: s.catch - start, finish: s.finish - start, next_catch: s.next_catch - start, ..*s };
-            // Every stroke of the segment, re-filtered against the segment's own median.
+            // Every stroke of the segment, re-filtered against the segment's own
+            // median; strokes dropped for another reason than their duration stay dropped.
             let mut members: Vec<Stroke> = strokes
                 .kept
                 .iter()
-                .chain(strokes.dropped.iter().map(|d| &d.stroke))
+                .chain(strokes.dropped.iter().filter(|d| d.reason == DropReason::Duration).map(|d| &d.stroke))
                 .filter(|s| inside(s.catch) && inside(s.next_catch))
                 .map(shift)
                 .collect();
             members.sort_by_key(|s| s.catch);
-            let (kept, dropped) = filter_durations(members, strokes.sample_rate_hz, settings.strokes.max_duration_dev);
+            let (kept, mut dropped) = filter_durations(members, strokes.sample_rate_hz, settings.strokes.max_duration_dev);
+            dropped.extend(
+                strokes
+                    .dropped
+                    .iter()
+                    .filter(|d| d.reason != DropReason::Duration && inside(d.stroke.catch) && inside(d.stroke.next_catch))
+                    .map(|d| DroppedStroke { stroke: shift(&d.stroke), ..d.clone() }),
+            );
+            dropped.sort_by_key(|d| d.stroke.catch);
             let local = StrokeSet {
                 catches: strokes.catches.iter().filter(|c| inside(**c)).map(|c| c - start).collect(),
                 kept,
@@ -197,12 +207,79 @@ fn reference_angle(reference: &Rower) -> String {
 }
 
 fn detect_strokes(filtered: &Recording, reference: &Rower, settings: &ProcessSettings) -> Result<StrokeSet, DynamicsError> {
-    Ok(rowdyn_signal::segment_strokes(filtered.channel(&reference_angle(reference))?, filtered.sample_rate_hz, &settings.strokes))
+    let mut set = rowdyn_signal::segment_strokes(filtered.channel(&reference_angle(reference))?, filtered.sample_rate_hz, &settings.strokes);
+    exclude_strokes(&mut set, filtered);
+    Ok(set)
+}
+
+/// Moves every kept stroke that contains an excluded sample (an implausible
+/// value, a hole in the time axis: [`Recording::excluded`]) to the dropped
+/// ones, with the reason.
+fn exclude_strokes(set: &mut StrokeSet, recording: &Recording) {
+    if recording.excluded.is_empty() {
+        return;
+    }
+    let median_s = set.median_samples().unwrap_or(0) as f64 / set.sample_rate_hz;
+    let fs = set.sample_rate_hz;
+    let (kept, excluded): (Vec<Stroke>, Vec<Stroke>) = std::mem::take(&mut set.kept).into_iter().partition(|s| {
+        // A stroke spans samples catch..=next_catch (the next catch closes it).
+        !recording.excluded.iter().any(|x| x.start <= s.next_catch && x.end > s.catch)
+    });
+    set.kept = kept;
+    for stroke in excluded {
+        let reason = recording
+            .excluded
+            .iter()
+            .find(|x| x.start <= stroke.next_catch && x.end > stroke.catch)
+            .map_or_else(String::new, |x| x.reason.clone());
+        set.dropped.push(DroppedStroke { stroke, duration_s: stroke.duration_s(fs), median_s, reason: DropReason::Excluded(reason) });
+    }
+    set.dropped.sort_by_key(|d| d.stroke.catch);
+}
+
+/// Every gate channel must carry a signal: every method needs the gate
+/// forces and angles.
+fn require_live_gates(crew: &Crew, filtered: &Recording) -> Result<(), DynamicsError> {
+    for rower in &crew.rowers {
+        for prefix in rower.gate_prefixes() {
+            for quantity in ["gate_fx", "gate_fy", "angle"] {
+                let channel = format!("{prefix}_{quantity}");
+                if let Some(reason) = filtered.dead_channels.get(&channel) {
+                    return Err(rowdyn_signal::SignalError::DeadChannel {
+                        path: filtered.source.clone(),
+                        channel,
+                        reason: reason.clone(),
+                        needed: format!("every method needs the gate forces and angles of {}", rower.label()),
+                    }
+                    .into());
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 fn require_strokes(strokes: &StrokeSet, settings: &ProcessSettings, filtered: &Recording, reference: &Rower) -> Result<(), DynamicsError> {
     if strokes.kept.len() >= settings.min_strokes {
         return Ok(());
+    }
+    if strokes.catches.len() < 2 {
+        // Not a stroke in the whole recording: say what the angle did.
+        let channel = reference_angle(reference);
+        let angle = filtered.channel(&channel)?;
+        let (lo, hi) = angle.iter().filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        let range_deg = if hi >= lo { (hi - lo).to_degrees() } else { 0.0 };
+        return Err(rowdyn_signal::SignalError::NoStrokes {
+            channel,
+            range_deg,
+            detail: format!(
+                " over {:.1} s (a stroke needs a catch followed by a rise of at least {:.0}°, at {}–60 str/min)",
+                filtered.len() as f64 / filtered.sample_rate_hz,
+                settings.strokes.min_arc_rad.to_degrees(),
+                settings.strokes.min_rate_spm
+            ),
+        }
+        .into());
     }
     Err(rowdyn_signal::SignalError::TooFewStrokes {
         found: strokes.kept.len(),
@@ -296,7 +373,8 @@ fn channel_specs(crew: &Crew, recording: &Recording) -> Vec<ChannelSpec> {
         }
         for quantity in ["foot_fx", "seat_pos"] {
             let name = format!("r{}_{quantity}", rower.seat);
-            if recording.has(&name) {
+            // A dead sensor is no sensor: the methods that need it are skipped (with the reason).
+            if recording.has(&name) && !recording.dead_channels.contains_key(&name) {
                 specs.push(ChannelSpec::single(&name));
             }
         }
@@ -327,10 +405,7 @@ fn filter_recording(crew: &Crew, recording: &Recording, settings: &ProcessSettin
     }
     names.push(("boat_accel".to_owned(), all));
     names.push(("boat_speed".to_owned(), false));
-    let mut out = Recording::new(recording.source.clone(), recording.sample_rate_hz, recording.time_s.clone());
-    out.first_row = recording.first_row;
-    out.gaps_filled = recording.gaps_filled.clone();
-    out.empty_cells_ignored = recording.empty_cells_ignored;
+    let mut out = recording.without_channels();
     for (name, filtered) in names {
         let Ok(values) = recording.channel(&name) else {
             continue;
