@@ -29,6 +29,11 @@ pub struct AnalyzeArgs {
     /// Use the modelled boat acceleration in the rowers' equations.
     #[arg(long, value_enum, default_value = "measured")]
     variant: VariantArg,
+    /// Drop (and count) the strokes that contain an implausible value or
+    /// cross a hole in the time axis, instead of refusing the recording
+    /// (the manifest's `bad_data: DropStrokes`).
+    #[arg(long)]
+    drop_bad_strokes: bool,
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -84,15 +89,18 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
     if args.segments {
         return run_segments(args, &options);
     }
-    let session = Session::load(&args.session)?;
+    let session = crate::checks::load_session(&args.session, args.drop_bad_strokes, None)?;
+    crate::checks::outputs_are_not_inputs(&session, &[("--json", args.json.as_deref())])?;
+    crate::checks::plots_folder(args.plots.as_deref())?;
     let settings = ProcessSettings::default();
     let model =
         CrewModel::from_session(&session, &settings).with_context(|| format!("{}: analysing the recording", args.session.display()))?;
     let analysis = Analysis::run(&model, &options);
+    crate::finite::check_finite(&analysis)?;
     if let Some(dir) = &args.plots {
         let figures = crate::report::figures::session_figures(&model, &analysis, None);
         let written = crate::report::figures::write_figures(&figures, dir)?;
-        eprintln!("wrote {} figures into {}", written.len(), dir.display());
+        crate::output::note!("wrote {} figures into {}", written.len(), dir.display());
     }
     match &args.json {
         Some(target) => write_json(&analysis, target),
@@ -157,12 +165,19 @@ fn print_summary(session: &Session, a: &Analysis) {
     say!();
     let work: Vec<String> = a.handle_work_j.iter().map(|w| format!("{w:.0}")).collect();
     say!("handle work per stroke (J): {}", work.join("  "));
+    if let Some(line) = a.data.summary_line() {
+        say!("{line}");
+    }
 }
 
 fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {
     let mut manifest = Manifest::load(&args.session)?;
     manifest.read_options.window_s = None;
+    if args.drop_bad_strokes {
+        manifest.bad_data = rowdyn_signal::BadDataPolicy::DropStrokes;
+    }
     let session = Session::from_manifest(manifest)?;
+    crate::checks::outputs_are_not_inputs(&session, &[("--json", args.json.as_deref())])?;
     let settings = ProcessSettings::default();
     let split = CrewStroke::segments(&session.crew, &session.recording, &settings, &SteadySettings::default())
         .with_context(|| format!("{}: splitting the recording into steady segments", args.session.display()))?;
@@ -216,6 +231,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
         },
         segments: rows,
     };
+    crate::finite::check_finite(&result)?;
     match &args.json {
         Some(target) => write_json(&result, target),
         None => {

@@ -1,12 +1,12 @@
 //! `rowdyn calibrate` and `rowdyn fit-params`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use rowdyn_calibration::{
-    bootstrap, calibrate_joint, fit_parameters, BootstrapSettings, Calibration, CalibrationSettings, Objective, ParameterFitSettings,
+    bootstrap_with_progress, calibrate_joint, fit_parameters, BootstrapSettings, Calibration, CalibrationSettings, Objective, ParameterFitSettings,
 };
-use rowdyn_dynamics::{CorrectionProfile, CrewModel, ProcessSettings, Session, Variant};
+use rowdyn_dynamics::{CorrectionProfile, CrewModel, DataReport, ProcessSettings, Variant};
 
 use crate::output::{say, write_json};
 
@@ -58,6 +58,8 @@ struct CalibrationJson<'a> {
     correction_profile: CorrectionProfile,
     #[serde(flatten)]
     result: &'a Calibration,
+    /// Per session: gaps filled, strokes dropped and why, dead channels.
+    data: Vec<SessionData>,
 }
 
 fn objective_name(objective: ObjectiveArg) -> String {
@@ -89,13 +91,19 @@ pub struct CalibrateArgs {
     /// over the stroke instead of applying to the whole of it.
     #[arg(long)]
     smart_compensation: bool,
+    /// Drop (and count) the strokes that contain an implausible value or
+    /// cross a hole in the time axis (the manifest's `bad_data: DropStrokes`).
+    #[arg(long)]
+    drop_bad_strokes: bool,
 }
 
-fn load_models(paths: &[PathBuf]) -> anyhow::Result<Vec<(String, CrewModel)>> {
+/// Loads every session and its model; refuses outputs that are inputs.
+fn load_models(paths: &[PathBuf], drop_bad_strokes: bool, outputs: &[(&str, Option<&Path>)]) -> anyhow::Result<Vec<(String, CrewModel)>> {
     paths
         .iter()
         .map(|path| {
-            let session = Session::load(path)?;
+            let session = crate::checks::load_session(path, drop_bad_strokes, None)?;
+            crate::checks::outputs_are_not_inputs(&session, outputs)?;
             let model = CrewModel::from_session(&session, &ProcessSettings::default())
                 .with_context(|| format!("{}: analysing the recording", path.display()))?;
             Ok((session.name, model))
@@ -103,9 +111,34 @@ fn load_models(paths: &[PathBuf]) -> anyhow::Result<Vec<(String, CrewModel)>> {
         .collect()
 }
 
+/// The `"data"` of every session: gaps filled, strokes dropped, dead channels.
+#[derive(serde::Serialize)]
+struct SessionData {
+    session: String,
+    #[serde(flatten)]
+    report: DataReport,
+}
+
+fn data_of(models: &[(String, CrewModel)]) -> Vec<SessionData> {
+    models.iter().map(|(name, model)| SessionData { session: name.clone(), report: DataReport::of(&model.stroke) }).collect()
+}
+
+fn print_data(models: &[(String, CrewModel)]) {
+    for (name, model) in models {
+        if let Some(line) = DataReport::of(&model.stroke).summary_line() {
+            if models.len() > 1 {
+                say!("{name}: {line}");
+            } else {
+                say!("{line}");
+            }
+        }
+    }
+}
+
 /// Runs `calibrate`.
 pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
-    let mut models = load_models(&args.sessions)?;
+    crate::limits::check_resamples("--bootstrap", args.bootstrap)?;
+    let mut models = load_models(&args.sessions, args.drop_bad_strokes, &[("--json", args.json.as_deref())])?;
     if args.smart_compensation {
         for (_, model) in &mut models {
             model.correction_profile = CorrectionProfile::Descending;
@@ -114,7 +147,15 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
     let sessions: Vec<(&str, &CrewModel)> = models.iter().map(|(n, m)| (n.as_str(), m)).collect();
     let settings = settings(args.objective, args.variant);
     let result = if args.bootstrap > 0 {
-        bootstrap(&sessions, &settings, &BootstrapSettings { resamples: args.bootstrap, seed: args.seed, ..BootstrapSettings::default() })?
+        let bar = crate::progress::bar(args.bootstrap as u64, "resamples");
+        let result = bootstrap_with_progress(
+            &sessions,
+            &settings,
+            &BootstrapSettings { resamples: args.bootstrap, seed: args.seed, ..BootstrapSettings::default() },
+            &|done| bar.set_position(done as u64),
+        );
+        bar.finish_and_clear();
+        result?
     } else {
         let mut result = calibrate_joint(&sessions, &settings)?;
         if sessions.len() == 1 {
@@ -122,17 +163,18 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
         }
         result
     };
+    let json = CalibrationJson {
+        objective_name: objective_name(args.objective),
+        correction_profile: models[0].1.correction_profile,
+        result: &result,
+        data: data_of(&models),
+    };
+    crate::finite::check_finite(&json)?;
     match &args.json {
-        Some(target) => write_json(
-            &CalibrationJson {
-                objective_name: objective_name(args.objective),
-                correction_profile: models[0].1.correction_profile,
-                result: &result,
-            },
-            target,
-        ),
+        Some(target) => write_json(&json, target),
         None => {
             print_calibration(&models, &result, args.objective);
+            print_data(&models);
             Ok(())
         }
     }
@@ -150,6 +192,12 @@ fn print_calibration(models: &[(String, CrewModel)], c: &Calibration, objective:
         c.solver.iterations
     );
     say!();
+    if let Some(b) = &c.bootstrap {
+        say!("intervals: {} % {} bootstrap over {} resamples ({} failed)", b.level * 100.0, b.method, b.resamples, b.failed);
+        if !b.estimate_outside_interval.is_empty() {
+            say!("warning: the estimate lies outside its own interval for {}: the interval says little", b.estimate_outside_interval.join(", "));
+        }
+    }
     say!("  seat  name        gain    95 % CI              offset (N)   95 % CI (N)        foot force change");
     let crew = &models[0].1.crew;
     for (r, rower) in c.rowers.iter().zip(&crew.rowers) {
@@ -200,18 +248,32 @@ pub struct FitParamsArgs {
     /// Write the result as JSON to FILE (`-` = stdout).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
+    /// Drop (and count) the strokes that contain an implausible value or
+    /// cross a hole in the time axis (the manifest's `bad_data: DropStrokes`).
+    #[arg(long)]
+    drop_bad_strokes: bool,
+}
+
+/// `fit-params --json`: the fit and what was done to the data.
+#[derive(serde::Serialize)]
+struct FitJson<'a> {
+    #[serde(flatten)]
+    fit: &'a rowdyn_calibration::ParameterFit,
+    data: DataReport,
 }
 
 /// Runs `fit-params`.
 pub fn run_fit(args: &FitParamsArgs) -> anyhow::Result<()> {
-    let models = load_models(std::slice::from_ref(&args.session))?;
+    let models = load_models(std::slice::from_ref(&args.session), args.drop_bad_strokes, &[("--json", args.json.as_deref())])?;
     let model = &models[0].1;
     let fit = fit_parameters(
         model,
         &ParameterFitSettings { calibration: settings(args.objective, VariantArg::Measured), ..ParameterFitSettings::default() },
     )?;
+    let json = FitJson { fit: &fit, data: DataReport::of(&model.stroke) };
+    crate::finite::check_finite(&json)?;
     match &args.json {
-        Some(target) => write_json(&fit, target),
+        Some(target) => write_json(&json, target),
         None => {
             say!("{}: model parameters minimising the boat-acceleration RMSE", models[0].0);
             say!("  parameter              start      fitted     bounds");
@@ -228,6 +290,7 @@ pub fn run_fit(args: &FitParamsArgs) -> anyhow::Result<()> {
             if !fit.on_bounds.is_empty() {
                 say!("on a bound (*): {} — the data do not pin these down; treat them with care.", fit.on_bounds.join(", "));
             }
+            print_data(&models);
             Ok(())
         }
     }

@@ -6,8 +6,11 @@
 
 pub mod analyze;
 pub mod calibrate;
+pub mod checks;
 pub mod finite;
+pub mod limits;
 pub mod output;
+pub mod progress;
 pub mod report;
 pub mod sweep;
 pub mod synth;

@@ -1,5 +1,6 @@
 //! `rowdyn`: the command-line tool (commands, flags and JSON keys: CLI.md).
 
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -14,6 +15,15 @@ use rowdyn_cli::{analyze, calibrate, report, sweep, synth};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Most bootstrap resamples a command may be asked for.
+    #[arg(long, global = true, value_name = "N", default_value_t = rowdyn_cli::limits::WorkLimits::DEFAULT_MAX_RESAMPLES)]
+    max_resamples: usize,
+    /// Most worker threads (default: 4 per core, at least 16).
+    #[arg(long, global = true, value_name = "N")]
+    max_threads: Option<usize>,
+    /// Most samples a synthetic twin may record.
+    #[arg(long, global = true, value_name = "N", default_value_t = rowdyn_cli::limits::WorkLimits::DEFAULT_MAX_SAMPLES)]
+    max_samples: u64,
 }
 
 #[derive(Debug, Subcommand)]
@@ -47,6 +57,12 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    rowdyn_cli::output::install_interrupt_handler();
+    rowdyn_cli::limits::set(rowdyn_cli::limits::WorkLimits {
+        max_resamples: cli.max_resamples,
+        max_threads: cli.max_threads.unwrap_or_else(rowdyn_cli::limits::WorkLimits::default_max_threads),
+        max_samples: cli.max_samples,
+    });
     let result = match cli.command {
         Command::Analyze(args) => analyze::run(&args),
         Command::Calibrate(args) => calibrate::run(&args),
@@ -55,14 +71,21 @@ fn main() -> ExitCode {
         Command::Report(args) => report::command::run(&args),
         Command::Synth { crew, out, format, gates_only } => synth::run(&crew, &out, format, gates_only),
     };
+    // A result written to a full disk or a closed terminal is no result.
+    let result = result.and_then(|()| rowdyn_cli::output::finish_stdout());
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
-            eprintln!("error: {error}");
+            // One line per cause, control characters escaped: a NUL or an
+            // escape sequence from a file must not garble the terminal.
+            let escape = |text: String| rowdyn_signal::text::escape_controls(&text).into_owned();
+            let mut stderr = std::io::stderr().lock();
+            let _ = writeln!(stderr, "error: {}", escape(error.to_string()));
             for cause in error.chain().skip(1) {
-                eprintln!("  caused by: {cause}");
+                let _ = writeln!(stderr, "  caused by: {}", escape(cause.to_string()));
             }
-            ExitCode::from(1)
+            let usage = error.chain().any(|e| e.is::<rowdyn_cli::output::UsageError>());
+            ExitCode::from(if usage { 2 } else { 1 })
         }
     }
 }

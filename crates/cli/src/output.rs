@@ -37,6 +37,16 @@ macro_rules! say {
 }
 pub(crate) use say;
 
+/// `eprintln!` for notes and progress lines: a failing standard error
+/// (`2>/dev/full`) must not panic the run; the result still counts.
+macro_rules! note {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+pub(crate) use note;
+
 /// A usage error found after parsing (conflicting flags): exit status 2.
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]

@@ -1,18 +1,18 @@
 //! `rowdyn sweep SWEEP.ron`: a rigging grid, evaluated in parallel, streamed to CSV.
 
-use std::io::{BufWriter, IsTerminal, Write};
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use indicatif::{ProgressBar, ProgressStyle};
 use rowdyn_calibration::{calibrate, CalibrationSettings};
-use rowdyn_dynamics::FootCorrection;
+use rowdyn_dynamics::{DataReport, FootCorrection};
 use rowdyn_rigging::{
-    refine_best, run_sweep_with_progress, Bound, Grid, RefineOptions, RefinedBest, RiggingModel, SweepFile, SweepSummary,
+    refine_best, run_sweep_observed, Bound, Grid, RefineOptions, RefinedBest, RiggingError, RiggingModel, SweepFile, SweepProgress,
+    SweepSummary,
 };
 use serde::Serialize;
 
-use crate::output::write_json;
+use crate::output::{write_json, AtomicFile, UsageError};
 use crate::report::figures::write_figures;
 use crate::report::heat_map::{axis_index, sweep_maps};
 
@@ -58,6 +58,8 @@ struct SweepReport {
     best_on_bounds: Vec<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     refined: Option<RefinedBest>,
+    /// What was done to the session's data.
+    data: DataReport,
 }
 
 /// A sweep file ready to run: its session's model, the grid, the foot-force
@@ -72,6 +74,10 @@ pub struct PreparedSweep {
     pub correction: FootCorrection,
     /// The rigging model.
     pub rigging: RiggingModel,
+    /// What was done to the session's data (gaps filled, strokes dropped, dead channels).
+    pub data: DataReport,
+    /// The session's data file.
+    pub data_path: PathBuf,
 }
 
 /// Loads `path` and everything a sweep needs.
@@ -87,38 +93,75 @@ pub fn prepare(path: &Path) -> anyhow::Result<PreparedSweep> {
         FootCorrection::identity(model.rowers.len())
     };
     let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
-    Ok(PreparedSweep { file, grid, correction, rigging })
+    let data = DataReport::of(&model.stroke);
+    let data_path = model.stroke.filtered.source.clone();
+    Ok(PreparedSweep { file, grid, correction, rigging, data, data_path })
 }
 
 /// Runs `sweep`.
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
-    let PreparedSweep { file, grid, correction, rigging } = prepare(&args.sweep)?;
-    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)).max(1);
-    let total = grid.configurations();
-    let bar = if std::io::stderr().is_terminal() {
-        let bar = ProgressBar::new(total);
-        if let Ok(style) = ProgressStyle::with_template("{spinner} {bar:40} {pos}/{len} configurations · {per_sec} · eta {eta}") {
-            bar.set_style(style);
-        }
-        bar
-    } else {
-        ProgressBar::hidden()
+    // Usage first: one machine-readable stream per standard output.
+    if args.out.is_none() && args.json.as_deref().is_some_and(|j| j.as_os_str() == "-") {
+        return Err(UsageError(
+            "--json - with the table on standard output would mix CSV and JSON in one stream: give --out FILE.csv, or --json FILE".to_owned(),
+        )
+        .into());
+    }
+    crate::checks::plots_folder(args.plots.as_deref())?;
+    if args.heatmap.is_some() && args.plots.is_none() {
+        return Err(UsageError("--heatmap needs --plots DIR".to_owned()).into());
+    }
+    let threads = crate::limits::threads(args.threads)?;
+    let prepared = prepare(&args.sweep)?;
+    let inputs = vec![args.sweep.clone(), prepared.file.session_path.clone(), prepared.data_path.clone()];
+    crate::checks::outputs_are_not(&inputs, &[("--out", args.out.as_deref()), ("--json", args.json.as_deref())])?;
+    let PreparedSweep { file, grid, correction, rigging, data, .. } = prepared;
+    // Everything that can be refused is refused before the table is written.
+    let heat_axes = match (&args.plots, &args.heatmap) {
+        (None, _) => None,
+        (Some(_), Some(axes)) if axes.len() == 2 => Some((axis_index(&grid, &axes[0])?, axis_index(&grid, &axes[1])?)),
+        (Some(_), Some(_)) => return Err(UsageError("--heatmap takes two axis names, e.g. r1_inboard,r2_inboard".to_owned()).into()),
+        (Some(_), None) if grid.axes.len() >= 2 => Some((0, 1)),
+        (Some(_), None) => anyhow::bail!("{}: a heat map needs two axes; the sweep has {}", args.sweep.display(), grid.axes.len()),
     };
-    let progress = |done: u64| bar.set_position(done);
+    if heat_axes.is_some_and(|(x, y)| x == y) {
+        return Err(UsageError("--heatmap needs two different axes".to_owned()).into());
+    }
+    let total = grid.configurations();
+    let bar = crate::progress::bar(total, "configurations");
+    let tables_bar = std::sync::Mutex::new(None::<indicatif::ProgressBar>);
+    let on_tables = |done: u64, of: u64| {
+        if let Ok(mut slot) = tables_bar.lock() {
+            let b = slot.get_or_insert_with(|| {
+                let b = crate::progress::bar(of, "table entries");
+                b.set_message("tables");
+                b
+            });
+            b.set_position(done);
+            if done >= of {
+                b.finish_and_clear();
+            }
+        }
+    };
+    let on_rows = |done: u64| bar.set_position(done);
+    let progress = SweepProgress { tables: &on_tables, rows: &on_rows };
     let summary = match &args.out {
         Some(path) => {
-            let file = std::fs::File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
-            let mut writer = BufWriter::with_capacity(1 << 20, file);
-            let summary = run_sweep_with_progress(&rigging, &grid, threads, &mut writer, &progress)?;
-            writer.flush().with_context(|| format!("{}: cannot write", path.display()))?;
+            let mut out = AtomicFile::create(path)?;
+            let summary = run_sweep_observed(&rigging, &grid, threads, out.writer(), &progress)
+                .with_context(|| format!("{}: writing the sweep table", path.display()))?;
+            out.commit()?;
             summary
         }
         None => {
             let stdout = std::io::stdout();
             let mut writer = BufWriter::with_capacity(1 << 20, stdout.lock());
-            let summary = run_sweep_with_progress(&rigging, &grid, threads, &mut writer, &progress)?;
-            writer.flush().context("cannot write to standard output")?;
-            summary
+            match run_sweep_observed(&rigging, &grid, threads, &mut writer, &progress).and_then(|s| Ok(writer.flush().map(|()| s)?)) {
+                Ok(summary) => summary,
+                // `rowdyn sweep … | head`: the reader has all it wants.
+                Err(RiggingError::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),
+                Err(e) => return Err(anyhow::Error::new(e).context("cannot write the sweep table to standard output")),
+            }
         }
     };
     bar.finish_and_clear();
@@ -144,19 +187,10 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                 .collect()
         })
         .unwrap_or_default();
-    if let Some(dir) = &args.plots {
-        let (x, y) = match &args.heatmap {
-            Some(axes) if axes.len() == 2 => (axis_index(&grid, &axes[0])?, axis_index(&grid, &axes[1])?),
-            Some(_) => anyhow::bail!("--heatmap takes two axis names, e.g. r1_inboard,r2_inboard"),
-            None if grid.axes.len() >= 2 => (0, 1),
-            None => anyhow::bail!("{}: a heat map needs two axes; the sweep has {}", args.sweep.display(), grid.axes.len()),
-        };
-        if x == y {
-            anyhow::bail!("--heatmap needs two different axes");
-        }
+    if let (Some(dir), Some((x, y))) = (&args.plots, heat_axes) {
         let maps = sweep_maps(&rigging, &grid, x, y);
         let written = write_figures(&[maps.speed, maps.work], dir)?;
-        eprintln!("wrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
+        crate::output::note!("wrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
     }
     let refined =
         if args.refine { Some(refine_best(&rigging, &grid, &RefineOptions { threads, ..RefineOptions::default() })?) } else { None };
@@ -171,7 +205,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
         columns: grid.axes.iter().map(|a| a.column()).collect(),
         summary,
+        data,
     };
+    crate::finite::check_finite(&report)?;
     match &args.json {
         Some(target) => write_json(&report, target)?,
         None => print_summary(&report),
@@ -181,18 +217,18 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
 
 fn print_summary(report: &SweepReport) {
     let s = &report.summary;
-    eprintln!(
+    crate::output::note!(
         "{} configurations ({} feasible) in {:.2} s on {} threads ({:.0} configurations/s)",
         s.configurations, s.feasible, s.elapsed_s, report.threads, report.configurations_per_s
     );
-    eprintln!(
+    crate::output::note!(
         "baseline mean speed {:.4} m/s{}",
         s.baseline_mean_speed_mps,
         if report.calibrated { " (calibrated foot forces)" } else { "" }
     );
     if let Some(best) = &s.best {
         let changes: Vec<String> = report.columns.iter().zip(&best.values).map(|(c, v)| format!("{c} {:+.1} cm", v * 100.0)).collect();
-        eprintln!(
+        crate::output::note!(
             "fastest: {} → {:.4} m/s ({:+.4} m/s), handle work {} J",
             changes.join(", "),
             best.mean_speed_mps,
@@ -212,10 +248,10 @@ fn print_summary(report: &SweepReport) {
                     format!("r{}_{} {:+.2} cm{edge}", a.rower, a.param.column(), a.value_m * 100.0)
                 })
                 .collect();
-            eprintln!("refined optimum: {} → {:.4} m/s", axes.join(", "), r.mean_speed_mps);
+            crate::output::note!("refined optimum: {} → {:.4} m/s", axes.join(", "), r.mean_speed_mps);
         }
         if !report.best_on_bounds.is_empty() {
-            eprintln!("  at the edge of the grid: {} — the optimum may lie beyond; widen those axes", report.best_on_bounds.join(", "));
+            crate::output::note!("  at the edge of the grid: {} — the optimum may lie beyond; widen those axes", report.best_on_bounds.join(", "));
         }
     }
 }

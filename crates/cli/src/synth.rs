@@ -15,7 +15,40 @@ pub enum Format {
 
 /// Simulates the twin and writes its session.
 pub fn run(crew: &Path, out: &Path, format: Format, gates_only: bool) -> anyhow::Result<()> {
-    let twin = Twin::new(TwinSpec::load(crew)?)?;
+    let spec = TwinSpec::load(crew)?;
+    check_size(crew, &spec)?;
+    crate::checks::plots_folder(Some(out))?;
+    let spinner = crate::progress::spinner(&format!("simulating and writing {}", spec.name));
+    let result = write(out, format, gates_only, spec);
+    spinner.finish_and_clear();
+    result
+}
+
+/// Bounded work: the recording a twin asks for must fit the limits
+/// (`--max-samples`) and a logger's sample rate.
+fn check_size(crew: &Path, spec: &TwinSpec) -> anyhow::Result<()> {
+    let max_rate = rowdyn_signal::Plausibility::default().max_sample_rate_hz;
+    let fs = spec.sample_rate_hz;
+    if !(fs.is_finite() && fs > 0.0 && fs <= max_rate) {
+        anyhow::bail!(
+            "{}: sample_rate_hz = {fs}: a logger records at most {max_rate} Hz (and rowdyn would refuse to read it back)",
+            crew.display()
+        );
+    }
+    let duration: f64 = if spec.pieces.is_empty() { spec.duration_s } else { spec.pieces.iter().map(|p| p.duration_s).sum() };
+    let limit = crate::limits::get().max_samples;
+    let samples = duration * fs;
+    if !(samples.is_finite() && samples <= limit as f64) {
+        anyhow::bail!(
+            "{}: {duration} s at {fs} Hz is {samples:.3e} samples, more than the limit of {limit} (raise it with --max-samples N)",
+            crew.display()
+        );
+    }
+    Ok(())
+}
+
+fn write(out: &Path, format: Format, gates_only: bool, spec: TwinSpec) -> anyhow::Result<()> {
+    let twin = Twin::new(spec)?;
     let manifest = if gates_only {
         let (mut recording, truth) = twin.record_outing()?;
         for rower in &twin.crew.rowers {
@@ -33,6 +66,6 @@ pub fn run(crew: &Path, out: &Path, format: Format, gates_only: bool) -> anyhow:
             Format::Powerline => twin.write_powerline_session(out)?,
         }
     };
-    eprintln!("wrote {}", manifest.display());
+    crate::output::note!("wrote {}", manifest.display());
     Ok(())
 }

@@ -333,6 +333,10 @@ impl Twin {
         check("drive_fraction", spec.drive_fraction, spec.drive_fraction > 0.25 && spec.drive_fraction <= 0.5, "must lie in (0.25, 0.5]")?;
         check("duration_s", spec.duration_s, spec.duration_s > 0.0, "must be > 0")?;
         check("sample_rate_hz", spec.sample_rate_hz, spec.sample_rate_hz >= 10.0, "must be ≥ 10 Hz")?;
+        // Bounded work: a recording must fit in memory (no allocation failure, no panic).
+        check("sample_rate_hz", spec.sample_rate_hz, spec.sample_rate_hz <= 1e6, "must be ≤ 1 MHz")?;
+        let samples = spec.duration_s.max(spec.pieces.iter().map(|p| p.duration_s).fold(0.0, f64::max)) * spec.sample_rate_hz;
+        check("duration_s", spec.duration_s, samples <= 1e9, "gives more than 10⁹ samples at this sample rate")?;
         for r in &spec.rowers {
             check("foot_gain", r.sensor.foot_gain, r.sensor.foot_gain > 0.0, "must be > 0")?;
             check("catch_deg", r.stroke.catch_deg, r.stroke.catch_deg < r.stroke.finish_deg, "must be below finish_deg")?;

@@ -48,6 +48,48 @@ struct RowerTable {
     /// [`Mode::PeriodicDrag`] only: her blade x-force series per entry (empty
     /// when infeasible), summed per configuration before the periodic solve.
     series: Vec<Vec<f64>>,
+    /// The table was too large to hold ([`TABLE_BYTES`]): her results are
+    /// computed per configuration instead (a single rower's grid is all hers,
+    /// so nothing would be reused anyway).
+    on_demand: bool,
+}
+
+/// The most memory the per-rower tables may take; a rower whose table
+/// would be larger is evaluated per configuration, so that the memory of a
+/// sweep stays bounded for any grid (a single rower's 8 M grid streams like
+/// a double's 41⁴ one).
+const TABLE_BYTES: usize = 64 << 20;
+
+/// Reports the two phases of a sweep: the per-rower tables (`tables(done,
+/// total)` in entries) and the rows (`rows(done)` configurations written).
+pub struct SweepProgress<'a> {
+    /// Called as table entries are computed.
+    pub tables: &'a (dyn Fn(u64, u64) + Sync),
+    /// Called after every chunk of rows written.
+    pub rows: &'a (dyn Fn(u64) + Sync),
+}
+
+/// One rower's entry for a configuration: from her table, or computed.
+type Entry = (Result<RowerSummary, String>, f64, Vec<f64>);
+
+/// The entry of rower `i` for her sub-grid combination `c`.
+fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, c: usize) -> Entry {
+    let mut change = RiggingChange::NONE;
+    for (rower_stride, a) in own {
+        change.set(a.param, a.values[(c / rower_stride) % a.values.len()]);
+    }
+    let shift = change.foot_stretcher_m;
+    if model.mode() == Mode::PeriodicDrag {
+        match model.rower_outcome(i, &change) {
+            Ok(o) => {
+                let summary = model.summarise(&o);
+                (Ok(summary), shift, o.blade_x_n)
+            }
+            Err(e) => (Err(e.to_string()), shift, Vec::new()),
+        }
+    } else {
+        (model.rower_summary(i, &change).map_err(|e| e.to_string()), shift, Vec::new())
+    }
 }
 
 /// Per grid axis: its stride in the full grid, size, rower index, stride in her sub-grid.
@@ -63,12 +105,54 @@ struct Plan<'a> {
     grid: &'a Grid,
     axes: Vec<AxisIndex>,
     tables: Vec<RowerTable>,
+    /// Per rower: `(her sub-grid stride, axis)` of her own axes.
+    own: Vec<Vec<(usize, &'a crate::Axis)>>,
+    /// Whether any rower is evaluated per configuration.
+    any_on_demand: bool,
 }
 
 impl Plan<'_> {
     /// Writes row `index`; `scratch` holds the summed blade series and the
     /// last periodic `v_init` (a warm start) between rows of one task.
     fn row(&self, index: u64, out: &mut String, best: &mut Option<(u64, f64)>, scratch: &mut (Vec<f64>, f64)) -> bool {
+        if self.any_on_demand {
+            return self.row_on_demand(index, out, best, scratch);
+        }
+        self.row_with(index, out, best, scratch, |i, c| {
+            let table = &self.tables[i];
+            (&table.entries[c].0, table.entries[c].1, table.series.get(c).map_or(&[][..], Vec::as_slice))
+        })
+    }
+
+    /// [`Plan::row`] with the rowers whose table is not held computed here.
+    fn row_on_demand(&self, index: u64, out: &mut String, best: &mut Option<(u64, f64)>, scratch: &mut (Vec<f64>, f64)) -> bool {
+        let rowers = self.tables.len();
+        let mut combo = vec![0usize; rowers];
+        for a in &self.axes {
+            combo[a.rower] += ((index / a.stride) % a.size) as usize * a.rower_stride;
+        }
+        let computed: Vec<Option<Entry>> = (0..rowers)
+            .map(|i| self.tables[i].on_demand.then(|| compute_entry(self.model, &self.own[i], i, combo[i])))
+            .collect();
+        self.row_with(index, out, best, scratch, |i, c| match &computed[i] {
+            Some(e) => (&e.0, e.1, e.2.as_slice()),
+            None => {
+                let table = &self.tables[i];
+                (&table.entries[c].0, table.entries[c].1, table.series.get(c).map_or(&[][..], Vec::as_slice))
+            }
+        })
+    }
+
+    /// Writes row `index` with `entry(rower, her combination)` giving each
+    /// rower's result, foot-stretcher shift and blade series.
+    fn row_with<'e>(
+        &self,
+        index: u64,
+        out: &mut String,
+        best: &mut Option<(u64, f64)>,
+        scratch: &mut (Vec<f64>, f64),
+        entry: impl Fn(usize, usize) -> (&'e Result<RowerSummary, String>, f64, &'e [f64]),
+    ) -> bool {
         let rowers = self.tables.len();
         let mut combo = [0usize; 16];
         let mut combos: Vec<usize>;
@@ -85,8 +169,8 @@ impl Plan<'_> {
         }
         let mut reason: Option<String> = None;
         let mut speed = self.model.fixed_mean_speed_mps();
-        for (table, c) in self.tables.iter().zip(combo.iter()) {
-            match &table.entries[*c].0 {
+        for (i, c) in combo.iter().enumerate() {
+            match entry(i, *c).0 {
                 Ok(s) => speed += s.speed_contribution_mps,
                 Err(r) => {
                     reason = Some(r.clone());
@@ -96,7 +180,7 @@ impl Plan<'_> {
         }
         if reason.is_none() {
             for i in 1..rowers {
-                let (bow, stern) = (self.tables[i - 1].entries[combo[i - 1]].1, self.tables[i].entries[combo[i]].1);
+                let (bow, stern) = (entry(i - 1, combo[i - 1]).1, entry(i, combo[i]).1);
                 if let Err(e) = self.model.validate_pair(i - 1, bow, stern) {
                     reason = Some(e.to_string());
                     break;
@@ -109,8 +193,8 @@ impl Plan<'_> {
             let (sum, guess) = scratch;
             sum.clear();
             sum.resize(self.model.samples(), 0.0);
-            for (table, c) in self.tables.iter().zip(combo.iter()) {
-                for (t, x) in sum.iter_mut().zip(&table.series[*c]) {
+            for (i, c) in combo.iter().enumerate() {
+                for (t, x) in sum.iter_mut().zip(entry(i, *c).2) {
                     *t += x;
                 }
             }
@@ -122,11 +206,18 @@ impl Plan<'_> {
                 Err(e) => reason = Some(e.to_string()),
             }
         }
+        // The last guard before the CSV: a non-finite number is never written.
+        if reason.is_none() {
+            let work_finite = combo.iter().enumerate().all(|(i, c)| entry(i, *c).0.as_ref().map_or(true, |s| s.work_j.is_finite()));
+            if !speed.is_finite() || !work_finite {
+                reason = Some(format!("the model gave a non-finite result (mean speed {speed} m/s)"));
+            }
+        }
         match reason {
             None => {
                 let _ = write!(out, "true,{speed}");
-                for (table, c) in self.tables.iter().zip(combo.iter()) {
-                    if let Ok(s) = &table.entries[*c].0 {
+                for (i, c) in combo.iter().enumerate() {
+                    if let Ok(s) = entry(i, *c).0 {
                         let _ = write!(out, ",{}", s.work_j);
                     }
                 }
@@ -175,6 +266,38 @@ pub fn run_sweep_with_progress(
     writer: &mut impl Write,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<SweepSummary, RiggingError> {
+    run_sweep_observed(model, grid, threads, writer, &SweepProgress { tables: &|_, _| {}, rows: progress })
+}
+
+/// As [`run_sweep`], reporting both phases to `progress`: the per-rower
+/// tables (in entries; a single rower's table can be most of the work) and
+/// the rows. Rowers whose table would exceed a fixed memory budget are
+/// evaluated per configuration instead, so memory stays bounded.
+///
+/// # Errors
+///
+/// As [`run_sweep`].
+pub fn run_sweep_observed(
+    model: &RiggingModel,
+    grid: &Grid,
+    threads: usize,
+    writer: &mut impl Write,
+    progress: &SweepProgress<'_>,
+) -> Result<SweepSummary, RiggingError> {
+    sweep_with_budget(model, grid, threads, writer, progress, TABLE_BYTES)
+}
+
+/// [`run_sweep_observed`] with a memory budget for the tables (tests use 0
+/// to evaluate every rower per configuration).
+#[doc(hidden)]
+pub fn sweep_with_budget(
+    model: &RiggingModel,
+    grid: &Grid,
+    threads: usize,
+    writer: &mut impl Write,
+    progress: &SweepProgress<'_>,
+    table_bytes: usize,
+) -> Result<SweepSummary, RiggingError> {
     let start = Instant::now();
     let pool =
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| RiggingError::Model(format!("thread pool: {e}")))?;
@@ -198,39 +321,48 @@ pub fn run_sweep_with_progress(
     let total = stride;
     // Per rower: every combination of her own axes (the blade series of
     // different rowers add, so the mean speed is a sum of per-rower scalars).
+    let own: Vec<Vec<(usize, &crate::Axis)>> = (0..seats.len())
+        .map(|i| axes.iter().zip(&grid.axes).filter(|(x, _)| x.rower == i).map(|(x, a)| (x.rower_stride, a)).collect())
+        .collect();
+    let periodic = model.mode() == Mode::PeriodicDrag;
+    let entry_bytes = 96 + if periodic { 8 * model.samples() } else { 0 };
+    let held: Vec<bool> = rower_stride.iter().map(|&count| count.saturating_mul(entry_bytes) <= table_bytes).collect();
+    let table_total: u64 = rower_stride.iter().zip(&held).filter(|(_, h)| **h).map(|(c, _)| *c as u64).sum();
+    let table_done = std::sync::atomic::AtomicU64::new(0);
     let tables: Vec<RowerTable> = pool.install(|| {
         (0..seats.len())
             .map(|i| {
-                let own: Vec<(&AxisIndex, &crate::Axis)> = axes.iter().zip(&grid.axes).filter(|(x, _)| x.rower == i).collect();
+                if !held[i] {
+                    return RowerTable { entries: Vec::new(), series: Vec::new(), on_demand: true };
+                }
                 let count = rower_stride[i];
-                let periodic = model.mode() == Mode::PeriodicDrag;
-                let rows: Vec<_> = (0..count)
+                let every = (count / 100).max(1);
+                let rows: Vec<Entry> = (0..count)
                     .into_par_iter()
                     .map(|c| {
-                        let mut change = RiggingChange::NONE;
-                        for (x, a) in &own {
-                            change.set(a.param, a.values[(c / x.rower_stride) % a.values.len()]);
+                        let e = compute_entry(model, &own[i], i, c);
+                        let done = table_done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                        if done % every as u64 == 0 {
+                            (progress.tables)(done, table_total);
                         }
-                        let shift = change.foot_stretcher_m;
-                        if periodic {
-                            match model.rower_outcome(i, &change) {
-                                Ok(o) => {
-                                    let summary = model.summarise(&o);
-                                    ((Ok(summary), shift), o.blade_x_n)
-                                }
-                                Err(e) => ((Err(e.to_string()), shift), Vec::new()),
-                            }
-                        } else {
-                            ((model.rower_summary(i, &change).map_err(|e| e.to_string()), shift), Vec::new())
-                        }
+                        e
                     })
                     .collect();
-                let (entries, series) = rows.into_iter().unzip();
-                RowerTable { entries, series }
+                let mut entries = Vec::with_capacity(rows.len());
+                let mut series = Vec::with_capacity(if periodic { rows.len() } else { 0 });
+                for (result, shift, s) in rows {
+                    entries.push((result, shift));
+                    if periodic {
+                        series.push(s);
+                    }
+                }
+                RowerTable { entries, series, on_demand: false }
             })
             .collect()
     });
-    let plan = Plan { model, grid, axes, tables };
+    (progress.tables)(table_total, table_total);
+    let any_on_demand = tables.iter().any(|t| t.on_demand);
+    let plan = Plan { model, grid, axes, tables, own, any_on_demand };
     // Header.
     let mut header = String::new();
     for a in &grid.axes {
@@ -275,7 +407,7 @@ pub fn run_sweep_with_progress(
                 }
             }
         }
-        progress(chunk_end);
+        (progress.rows)(chunk_end);
         chunk_start = chunk_end;
     }
     writer.flush()?;

@@ -29,8 +29,10 @@ pub struct ReportArgs {
 
 /// Runs `report`.
 pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
+    crate::limits::check_resamples("--resamples", args.resamples)?;
+    crate::checks::plots_folder(Some(&args.out))?;
     let page = build(&args.session, &args.out, args.sweep.as_deref(), args.resamples)?;
-    eprintln!("wrote {}", page.display());
+    crate::output::note!("wrote {}", page.display());
     Ok(())
 }
 

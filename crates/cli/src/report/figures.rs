@@ -342,7 +342,9 @@ pub fn write_figures(figures: &[Figure], dir: &std::path::Path) -> anyhow::Resul
         .iter()
         .map(|f| {
             let path = dir.join(format!("{}.svg", f.name));
-            std::fs::write(&path, f.to_svg()).with_context(|| format!("{}: cannot write", path.display()))?;
+            let svg = f.to_svg();
+            crate::output::check_svg(&f.name, &svg)?;
+            crate::output::write_file(&path, svg.as_bytes()).with_context(|| format!("{}: cannot write", path.display()))?;
             Ok(path)
         })
         .collect()

@@ -97,7 +97,9 @@ pub fn write_page(dir: &Path, title: &str, intro: &[String], sections: &[Section
         }
         for figure in &section.figures {
             let file = format!("{}.svg", figure.name);
-            std::fs::write(dir.join(&file), figure.to_svg()).with_context(|| format!("{}: cannot write", dir.join(&file).display()))?;
+            let svg = figure.to_svg();
+            crate::output::check_svg(&figure.name, &svg)?;
+            crate::output::write_file(&dir.join(&file), svg.as_bytes()).with_context(|| format!("{}: cannot write", dir.join(&file).display()))?;
             let _ = writeln!(
                 html,
                 "<figure id=\"figure-{}\"><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>",
@@ -111,7 +113,8 @@ pub fn write_page(dir: &Path, title: &str, intro: &[String], sections: &[Section
     }
     html.push_str("<p id=\"figure-check\" class=\"note\"></p>\n</body></html>\n");
     let page = dir.join("index.html");
-    std::fs::write(&page, html).with_context(|| format!("{}: cannot write", page.display()))?;
+    crate::output::check_svg("index.html", &html)?;
+    crate::output::write_file(&page, html.as_bytes()).with_context(|| format!("{}: cannot write", page.display()))?;
     Ok(page)
 }
 

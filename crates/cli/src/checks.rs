@@ -1,0 +1,74 @@
+//! Checks every command makes before its work starts: the session loaded
+//! with the bad-data policy asked for, outputs that would overwrite an input
+//! of the run, output folders that cannot be one.
+
+use std::path::{Path, PathBuf};
+
+use rowdyn_dynamics::{Manifest, Session};
+use rowdyn_signal::BadDataPolicy;
+
+/// Loads a session, with `bad_data: DropStrokes` when `drop_bad_strokes`.
+///
+/// # Errors
+///
+/// Every error of [`Manifest::load`] and [`Session::from_manifest`].
+pub fn load_session(path: &Path, drop_bad_strokes: bool, window: Option<Option<(f64, f64)>>) -> anyhow::Result<Session> {
+    let mut manifest = Manifest::load(path)?;
+    if drop_bad_strokes {
+        manifest.bad_data = BadDataPolicy::DropStrokes;
+    }
+    if let Some(window) = window {
+        manifest.read_options.window_s = window;
+    }
+    Ok(Session::from_manifest(manifest)?)
+}
+
+/// The files a session was read from.
+pub fn session_inputs(session: &Session) -> Vec<PathBuf> {
+    vec![session.manifest_path.clone(), session.data_path.clone()]
+}
+
+/// Refuses any `(flag, output)` that names one of the session's inputs.
+///
+/// # Errors
+///
+/// A usage error (exit 2) naming the flag and the input.
+pub fn outputs_are_not_inputs(session: &Session, outputs: &[(&str, Option<&Path>)]) -> anyhow::Result<()> {
+    outputs_are_not(&session_inputs(session), outputs)
+}
+
+/// Refuses any `(flag, output)` that names one of `inputs`, or two outputs that are the same file.
+///
+/// # Errors
+///
+/// A usage error (exit 2).
+pub fn outputs_are_not(inputs: &[PathBuf], outputs: &[(&str, Option<&Path>)]) -> anyhow::Result<()> {
+    for (flag, output) in outputs {
+        if let Some(output) = output {
+            crate::output::refuse_inputs(output, flag, inputs)?;
+        }
+    }
+    let given: Vec<(&str, &Path)> = outputs.iter().filter_map(|(f, o)| o.map(|o| (*f, o))).filter(|(_, o)| o.as_os_str() != "-").collect();
+    for (k, (fa, a)) in given.iter().enumerate() {
+        for (fb, b) in &given[k + 1..] {
+            if a == b || crate::output::same_file(a, b) {
+                return Err(crate::output::UsageError(format!("{fa} and {fb} name the same file {}", a.display())).into());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A `--plots`/`--out` folder must be creatable: not an existing file.
+///
+/// # Errors
+///
+/// The path exists and is not a folder.
+pub fn plots_folder(dir: Option<&Path>) -> anyhow::Result<()> {
+    if let Some(dir) = dir {
+        if dir.exists() && !dir.is_dir() {
+            return Err(crate::output::UsageError(format!("{}: exists and is not a folder", dir.display())).into());
+        }
+    }
+    Ok(())
+}
