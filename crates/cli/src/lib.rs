@@ -8,6 +8,7 @@ pub mod analyze;
 pub mod calibrate;
 pub mod checks;
 pub mod finite;
+pub mod fuzz;
 pub mod limits;
 pub mod output;
 pub mod progress;

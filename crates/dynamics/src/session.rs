@@ -94,32 +94,7 @@ impl Session {
         let recording = match manifest.format {
             DataFormat::Csv => read_csv(&manifest.data_path, &manifest.read_options)?,
             DataFormat::PowerLineTrace => {
-                // Column names come from the export; the crew says which side
-                // each sweep rower's unprefixed gate is on, and whether a
-                // single's sensor number stands for seat 1.
-                let o = &manifest.read_options;
-                let options = rowdyn_signal::PowerLineOptions {
-                    units: o.units,
-                    channels: o.channels.clone(),
-                    sweep_sides: manifest
-                        .crew
-                        .rowers
-                        .iter()
-                        .filter_map(|r| {
-                            r.side.map(|side| {
-                                let side = match side {
-                                    Side::Port => rowdyn_signal::GateSide::Port,
-                                    Side::Starboard => rowdyn_signal::GateSide::Stbd,
-                                };
-                                (r.seat, side)
-                            })
-                        })
-                        .collect(),
-                    single_rower: manifest.crew.rowers.len() == 1,
-                    sample_rate_hz: o.sample_rate_hz,
-                    window_s: o.window_s,
-                    gaps: o.gaps,
-                };
+                let options = manifest.powerline_options();
                 rowdyn_signal::read_powerline(&manifest.data_path, &options)?
             }
         };
@@ -144,6 +119,36 @@ impl Session {
 }
 
 impl Manifest {
+    /// How to read the data file as a PowerLine export: column names come
+    /// from the export; the crew says which side each sweep rower's
+    /// unprefixed gate is on, and whether a single's sensor number stands
+    /// for seat 1.
+    pub fn powerline_options(&self) -> rowdyn_signal::PowerLineOptions {
+        let o = &self.read_options;
+        rowdyn_signal::PowerLineOptions {
+            units: o.units,
+            channels: o.channels.clone(),
+            sweep_sides: self
+                .crew
+                .rowers
+                .iter()
+                .filter_map(|r| {
+                    r.side.map(|side| {
+                        let side = match side {
+                            Side::Port => rowdyn_signal::GateSide::Port,
+                            Side::Starboard => rowdyn_signal::GateSide::Stbd,
+                        };
+                        (r.seat, side)
+                    })
+                })
+                .collect(),
+            single_rower: self.crew.rowers.len() == 1,
+            sample_rate_hz: o.sample_rate_hz,
+            window_s: o.window_s,
+            gaps: o.gaps,
+        }
+    }
+
     /// Reads and checks a manifest without reading its data file.
     pub fn load(path: &Path) -> Result<Manifest, DynamicsError> {
         let raw: RawSession = read_ron_file(path)?;
