@@ -155,7 +155,7 @@ fn a_hole_in_the_time_axis_is_an_error_or_drops_the_strokes_across_it() {
     let mut case = Case::new("hole");
     case.rows.drain(1000..1100); // 2 s of rows missing
     let manifest = case.write();
-    fails(&run(&["analyze"], &[&manifest]), 1, &["lw2x_32.csv:1001:1", "a hole in the time axis", "19.98 to 22 s", "100 samples missing"]);
+    fails(&run(&["analyze"], &[&manifest]), 1, &["lw2x_32.csv:1002:1", "a hole in the time axis", "19.98 to 22 s", "100 samples missing"]);
     let v = json(&run(&["analyze", "--drop-bad-strokes", "--json", "-"], &[&manifest]));
     assert_eq!(v["data"]["time_axis_breaks"], 1);
     assert_eq!(v["data"]["dropped_strokes_by_reason"]["a hole in the time axis"], 1);
@@ -254,8 +254,8 @@ fn work_beyond_the_limits_is_refused_clearly() {
     // Synthetic twins: 1 GHz, and a million seconds.
     let twin = std::fs::read_to_string(fixtures().join("twins/m1x_30.ron")).expect("twin");
     let case = Case::new("synth_limits");
-    for (edit, part) in [("sample_rate_hz: 1e9,", "at most 20000 Hz"), ("duration_s: 1e6,", "--max-samples")] {
-        let spec = twin.replacen("Twin(", &format!("Twin(\n    {edit}"), 1);
+    for (edit, part) in [("duration_s: 40.0,\n    sample_rate_hz: 1e9,", "at most 20000 Hz"), ("duration_s: 1e6,", "--max-samples")] {
+        let spec = twin.replacen("duration_s: 40.0,", edit, 1);
         let path = case.dir.join("twin.ron");
         std::fs::write(&path, spec).expect("write");
         fails(&run(&["synth", "--out"], &[&case.dir.join("out"), &path]), 1, &[part]);

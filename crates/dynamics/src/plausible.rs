@@ -90,14 +90,13 @@ impl Default for CrewLimits {
 }
 
 /// A hint for a value far above its range: the unit it was probably written in.
-fn unit_hint(field: &str, value: f64, hi: f64) -> &'static str {
-    let kg = field.ends_with("_kg");
-    let m = field.ends_with("_m");
-    if kg && value > hi && (value / 1000.0) <= hi {
+fn unit_hint(field: &str, value: f64, (lo, hi): (f64, f64)) -> &'static str {
+    let fits = |factor: f64| value > hi && (lo..=hi).contains(&(value / factor));
+    if field.ends_with("_kg") && fits(1000.0) {
         " (in grams? the manifest takes kg)"
-    } else if m && value > hi && (value / 1000.0) <= hi {
+    } else if field.ends_with("_m") && fits(1000.0) {
         " (in millimetres? the manifest takes m)"
-    } else if m && value > hi && (value / 100.0) <= hi {
+    } else if field.ends_with("_m") && fits(100.0) {
         " (in centimetres? the manifest takes m)"
     } else {
         ""
@@ -123,7 +122,7 @@ impl CrewLimits {
                 context: who.to_owned(),
                 field: field.to_owned(),
                 value: format!("{value}"),
-                limit: format!("outside the plausible {lo}–{hi} (crew_limits.{setting}){}", unit_hint(field, value, hi)),
+                limit: format!("outside the plausible {lo}–{hi} (crew_limits.{setting}){}", unit_hint(field, value, (lo, hi))),
             })
         };
         let boat = format!("{context}: boat");
