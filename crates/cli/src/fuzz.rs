@@ -78,6 +78,9 @@ pub struct Corpus {
     csv_path: PathBuf,
     manifest_path: PathBuf,
     powerline_path: PathBuf,
+    /// The two manifests, parsed once.
+    csv_parsed: Manifest,
+    powerline_parsed: Manifest,
 }
 
 /// The first `rows` lines after `header_lines` of `text`.
@@ -99,13 +102,18 @@ impl Corpus {
     pub fn load(fixtures: &Path) -> std::io::Result<Corpus> {
         let csv = std::fs::read_to_string(fixtures.join("sessions/lw2x_32/lw2x_32.csv"))?;
         let powerline = std::fs::read_to_string(fixtures.join("sessions/m8+_36_gates/m8__36.txt"))?;
+        let csv_manifest = std::fs::read_to_string(fixtures.join("sessions/lw2x_32/lw2x_32.ron"))?;
+        let powerline_manifest = std::fs::read_to_string(fixtures.join("sessions/m8+_36_gates/m8__36_powerline.ron"))?;
+        let parse = |text: &str| Manifest::parse(Path::new("fuzz/session.ron"), text).map_err(std::io::Error::other);
         Ok(Corpus {
-            // Readers: a few hundred rows keep an input fast; analyze: 24 s.
-            csv: head(&csv, 301),
-            analyze_csv: head(&csv, 1201),
-            csv_manifest: std::fs::read_to_string(fixtures.join("sessions/lw2x_32/lw2x_32.ron"))?,
-            powerline: head(&powerline, 302),
-            powerline_manifest: std::fs::read_to_string(fixtures.join("sessions/m8+_36_gates/m8__36_powerline.ron"))?,
+            // Readers: a hundred rows keep an input fast; analyze: 12 s, six strokes.
+            csv: head(&csv, 101),
+            analyze_csv: head(&csv, 601),
+            csv_parsed: parse(&csv_manifest)?,
+            powerline_parsed: parse(&powerline_manifest)?,
+            csv_manifest,
+            powerline: head(&powerline, 102),
+            powerline_manifest,
             sweep: std::fs::read_to_string(fixtures.join("sweeps/lw2x_grid.ron"))?,
             csv_path: PathBuf::from("fuzz/lw2x_32.csv"),
             manifest_path: PathBuf::from("fuzz/lw2x_32.ron"),
@@ -186,14 +194,14 @@ impl<'a> Fuzzer<'a> {
         let c = self.corpus;
         match target {
             Target::Csv => {
-                let m = Manifest::parse(&c.manifest_path, &c.csv_manifest).map_err(|_| ())?;
+                let m = &c.csv_parsed;
                 let mut rec = parse_csv(&c.csv_path, bytes, &m.read_options).map_err(|_| ())?;
                 let used: Vec<&str> = m.read_options.channels.iter().map(|r| r.name.as_str()).collect();
                 screen_recording(&mut rec, &used, &m.limits, m.bad_data).map_err(|_| ())?;
                 Ok(non_finite_channel(&rec))
             }
             Target::PowerLine => {
-                let m = Manifest::parse(&c.manifest_path, &c.powerline_manifest).map_err(|_| ())?;
+                let m = &c.powerline_parsed;
                 let options = m.powerline_options();
                 let mut rec = parse_powerline(&c.powerline_path, bytes, &options).map_err(|_| ())?;
                 let used: Vec<&str> = m.read_options.channels.iter().map(|r| r.name.as_str()).collect();
@@ -216,7 +224,14 @@ impl<'a> Fuzzer<'a> {
                 Ok(values.into_iter().any(|v| !v.is_finite()).then(|| "grid values".to_owned()))
             }
             Target::Analyze => {
-                let m = Manifest::parse(&c.manifest_path, manifest.unwrap_or(&c.csv_manifest)).map_err(|_| ())?;
+                let parsed;
+                let m = match manifest {
+                    Some(text) if text != c.csv_manifest => {
+                        parsed = Manifest::parse(&c.manifest_path, text).map_err(|_| ())?;
+                        &parsed
+                    }
+                    _ => &c.csv_parsed,
+                };
                 let mut rec = parse_csv(&c.csv_path, bytes, &m.read_options).map_err(|_| ())?;
                 let used: Vec<&str> = m.read_options.channels.iter().map(|r| r.name.as_str()).collect();
                 screen_recording(&mut rec, &used, &m.limits, m.bad_data).map_err(|_| ())?;
