@@ -157,7 +157,7 @@ pub fn bootstrap_with_progress(
         .map(|b| {
             let result = one_resample(sessions, settings, boot.seed, b);
             let finished = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            if finished % every == 0 || finished == boot.resamples {
+            if finished.is_multiple_of(every) || finished == boot.resamples {
                 progress(finished);
             }
             result

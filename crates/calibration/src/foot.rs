@@ -164,14 +164,16 @@ pub fn calibrate_joint(sessions: &[(&str, &CrewModel)], settings: &CalibrationSe
 fn name_sessions(error: CalibrationError, sessions: &[(&str, &CrewModel)]) -> CalibrationError {
     match error {
         CalibrationError::NotSolved { problem, status, iterations } => {
-            let names: Vec<String> = sessions
-                .iter()
-                .map(|(name, model)| format!("`{name}` ({})", model.stroke.filtered.source.display()))
-                .collect();
+            let names: Vec<String> =
+                sessions.iter().map(|(name, model)| format!("`{name}` ({})", model.stroke.filtered.source.display())).collect();
             let cause = match status.as_str() {
-                "PrimalInfeasible" | "AlmostPrimalInfeasible" => "no correction within the bounds meets the constraints (a return-error limit too tight, or bounds too narrow)",
+                "PrimalInfeasible" | "AlmostPrimalInfeasible" => {
+                    "no correction within the bounds meets the constraints (a return-error limit too tight, or bounds too narrow)"
+                }
                 "DualInfeasible" | "AlmostDualInfeasible" => "the objective is unbounded: a parameter is not determined by the data",
-                "MaxIterations" | "MaxTime" => "the solver ran out of iterations: the problem is badly scaled (check the data for implausible values)",
+                "MaxIterations" | "MaxTime" => {
+                    "the solver ran out of iterations: the problem is badly scaled (check the data for implausible values)"
+                }
                 _ => "numerical trouble: the residuals are badly scaled (check the data for implausible values)",
             };
             CalibrationError::NotSolved { problem: format!("{problem} for {} — {cause} —", names.join(", ")), status, iterations }

@@ -4,7 +4,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use rowdyn_calibration::{
-    bootstrap_with_progress, calibrate_joint, fit_parameters, BootstrapSettings, Calibration, CalibrationSettings, Objective, ParameterFitSettings,
+    bootstrap_with_progress, calibrate_joint, fit_parameters, BootstrapSettings, Calibration, CalibrationSettings, Objective,
+    ParameterFitSettings,
 };
 use rowdyn_dynamics::{CorrectionProfile, CrewModel, DataReport, ProcessSettings, Variant};
 
@@ -195,7 +196,10 @@ fn print_calibration(models: &[(String, CrewModel)], c: &Calibration, objective:
     if let Some(b) = &c.bootstrap {
         say!("intervals: {} % {} bootstrap over {} resamples ({} failed)", b.level * 100.0, b.method, b.resamples, b.failed);
         if !b.estimate_outside_interval.is_empty() {
-            say!("warning: the estimate lies outside its own interval for {}: the interval says little", b.estimate_outside_interval.join(", "));
+            say!(
+                "warning: the estimate lies outside its own interval for {}: the interval says little",
+                b.estimate_outside_interval.join(", ")
+            );
         }
     }
     say!("  seat  name        gain    95 % CI              offset (N)   95 % CI (N)        foot force change");

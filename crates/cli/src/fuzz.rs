@@ -73,7 +73,6 @@ pub struct Corpus {
     csv_manifest: String,
     analyze_csv: Vec<u8>,
     powerline: Vec<u8>,
-    powerline_manifest: String,
     sweep: String,
     csv_path: PathBuf,
     manifest_path: PathBuf,
@@ -113,7 +112,6 @@ impl Corpus {
             powerline_parsed: parse(&powerline_manifest)?,
             csv_manifest,
             powerline: head(&powerline, 102),
-            powerline_manifest,
             sweep: std::fs::read_to_string(fixtures.join("sweeps/lw2x_grid.ron"))?,
             csv_path: PathBuf::from("fuzz/lw2x_32.csv"),
             manifest_path: PathBuf::from("fuzz/lw2x_32.ron"),
@@ -129,8 +127,30 @@ pub struct Fuzzer<'a> {
 }
 
 const SPECIAL: [&str; 24] = [
-    "1e300", "-1e300", "3.4e38", "-3.4e38", "1e308", "2e308", "NaN", "inf", "-inf", "-0", "0", "", " ", "\0", "\r", ",", "\t", "\"", "\u{feff}",
-    "1e-320", "99999999999999999999", "-", ".", "1.5e",
+    "1e300",
+    "-1e300",
+    "3.4e38",
+    "-3.4e38",
+    "1e308",
+    "2e308",
+    "NaN",
+    "inf",
+    "-inf",
+    "-0",
+    "0",
+    "",
+    " ",
+    "\0",
+    "\r",
+    ",",
+    "\t",
+    "\"",
+    "\u{feff}",
+    "1e-320",
+    "99999999999999999999",
+    "-",
+    ".",
+    "1.5e",
 ];
 
 impl<'a> Fuzzer<'a> {
@@ -183,7 +203,11 @@ impl<'a> Fuzzer<'a> {
             Ok(Ok(Some(where_))) => Verdict::NonFinite(where_),
             Ok(Err(())) => Verdict::Refused,
             Err(panic) => Verdict::Crashed(
-                panic.downcast_ref::<String>().cloned().or_else(|| panic.downcast_ref::<&str>().map(|s| (*s).to_owned())).unwrap_or_default(),
+                panic
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| panic.downcast_ref::<&str>().map(|s| (*s).to_owned()))
+                    .unwrap_or_default(),
             ),
         }
     }
@@ -275,8 +299,8 @@ fn lines(bytes: &[u8]) -> Vec<(usize, usize)> {
 fn cells(bytes: &[u8], (a, b): (usize, usize)) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     let mut start = a;
-    for k in a..b {
-        if bytes[k] == b',' || bytes[k] == b'\t' {
+    for (k, &byte) in bytes.iter().enumerate().take(b).skip(a) {
+        if byte == b',' || byte == b'\t' {
             out.push((start, k));
             start = k + 1;
         }

@@ -11,7 +11,8 @@ pub fn bar(total: u64, unit: &str) -> ProgressBar {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(total);
-    if let Ok(style) = ProgressStyle::with_template(&format!("{{spinner}} {{bar:40}} {{pos}}/{{len}} {unit} · {{per_sec}} · eta {{eta}}")) {
+    if let Ok(style) = ProgressStyle::with_template(&format!("{{spinner}} {{bar:40}} {{pos}}/{{len}} {unit} · {{per_sec}} · eta {{eta}}"))
+    {
         bar.set_style(style);
     }
     bar

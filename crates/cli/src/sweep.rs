@@ -103,7 +103,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     // Usage first: one machine-readable stream per standard output.
     if args.out.is_none() && args.json.as_deref().is_some_and(|j| j.as_os_str() == "-") {
         return Err(UsageError(
-            "--json - with the table on standard output would mix CSV and JSON in one stream: give --out FILE.csv, or --json FILE".to_owned(),
+            "--json - with the table on standard output would mix CSV and JSON in one stream: give --out FILE.csv, or --json FILE"
+                .to_owned(),
         )
         .into());
     }
@@ -219,7 +220,11 @@ fn print_summary(report: &SweepReport) {
     let s = &report.summary;
     crate::output::note!(
         "{} configurations ({} feasible) in {:.2} s on {} threads ({:.0} configurations/s)",
-        s.configurations, s.feasible, s.elapsed_s, report.threads, report.configurations_per_s
+        s.configurations,
+        s.feasible,
+        s.elapsed_s,
+        report.threads,
+        report.configurations_per_s
     );
     crate::output::note!(
         "baseline mean speed {:.4} m/s{}",
@@ -251,7 +256,10 @@ fn print_summary(report: &SweepReport) {
             crate::output::note!("refined optimum: {} → {:.4} m/s", axes.join(", "), r.mean_speed_mps);
         }
         if !report.best_on_bounds.is_empty() {
-            crate::output::note!("  at the edge of the grid: {} — the optimum may lie beyond; widen those axes", report.best_on_bounds.join(", "));
+            crate::output::note!(
+                "  at the edge of the grid: {} — the optimum may lie beyond; widen those axes",
+                report.best_on_bounds.join(", ")
+            );
         }
     }
 }

@@ -276,13 +276,8 @@ fn ctrl_c_leaves_no_complete_looking_file() {
     );
     std::fs::write(&sweep, text).expect("write sweep");
     let out_csv = case.dir.join("out.csv");
-    let child = rowdyn()
-        .args(["sweep", "--threads", "1", "--out"])
-        .arg(&out_csv)
-        .arg(&sweep)
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
+    let child =
+        rowdyn().args(["sweep", "--threads", "1", "--out"]).arg(&out_csv).arg(&sweep).stderr(Stdio::piped()).spawn().expect("spawn");
     std::thread::sleep(std::time::Duration::from_millis(1500));
     let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill");
     assert!(killed.success());
@@ -298,12 +293,8 @@ fn ctrl_c_leaves_no_complete_looking_file() {
 fn a_full_disk_on_standard_output_is_an_error() {
     let full = std::fs::OpenOptions::new().write(true).open("/dev/full");
     let Ok(full) = full else { return };
-    let out = rowdyn()
-        .args(["analyze", "--json", "-"])
-        .arg(fixtures().join("sessions/lw2x_32/lw2x_32.ron"))
-        .stdout(full)
-        .output()
-        .expect("run");
+    let out =
+        rowdyn().args(["analyze", "--json", "-"]).arg(fixtures().join("sessions/lw2x_32/lw2x_32.ron")).stdout(full).output().expect("run");
     fails(&out, 1, &["cannot write to standard output"]);
 }
 
@@ -316,9 +307,11 @@ fn outputs_never_overwrite_an_input() {
     fails(&run(&["analyze", "--json"], &[&csv, &manifest]), 2, &["refusing to overwrite", "lw2x_32.csv"]);
     fails(&run(&["calibrate", "--bootstrap", "0", "--json"], &[&manifest, &manifest]), 2, &["refusing to overwrite"]);
     fails(&run(&["sweep", "--out"], &[&manifest, &case.sweep()]), 2, &["--out", "refusing to overwrite"]);
-    fails(&run(&["sweep", "--out"], &[&case.dir.join("a.csv"), &PathBuf::from("--json"), &case.dir.join("a.csv"), &case.sweep()]), 2, &[
-        "name the same file",
-    ]);
+    fails(
+        &run(&["sweep", "--out"], &[&case.dir.join("a.csv"), &PathBuf::from("--json"), &case.dir.join("a.csv"), &case.sweep()]),
+        2,
+        &["name the same file"],
+    );
     assert_eq!(std::fs::read(&csv).expect("csv"), before, "the recording is intact");
 }
 
@@ -333,7 +326,10 @@ fn a_bad_heatmap_is_refused_before_the_table_is_written() {
     let case = Case::new("heatmap");
     let out_csv = case.dir.join("t.csv");
     let sweep = fixtures().join("sweeps/lw2x_grid.ron");
-    let out = run(&["sweep", "--plots"], &[&case.dir.join("plots"), &PathBuf::from("--heatmap"), Path::new("r1_inboard,r9_span"), &PathBuf::from("--out"), &out_csv, &sweep]);
+    let out = run(
+        &["sweep", "--plots"],
+        &[&case.dir.join("plots"), &PathBuf::from("--heatmap"), Path::new("r1_inboard,r9_span"), &PathBuf::from("--out"), &out_csv, &sweep],
+    );
     assert!(matches!(out.status.code(), Some(1 | 2)), "{}", stderr(&out));
     assert!(stderr(&out).contains("r9_span"), "{}", stderr(&out));
     assert!(!out_csv.exists(), "nothing written before the refusal");

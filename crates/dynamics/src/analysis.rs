@@ -190,7 +190,9 @@ impl Analysis {
             (None, Ok(series)) => {
                 BoatAccelResult { rmse_mps2: Some(rmse(measured, &series)), skipped: None, rower_motion: None, series: Some(series) }
             }
-            (None, Err(e)) => BoatAccelResult { rmse_mps2: None, skipped: Some(skipped_reason(model, &e)), rower_motion: None, series: None },
+            (None, Err(e)) => {
+                BoatAccelResult { rmse_mps2: None, skipped: Some(skipped_reason(model, &e)), rower_motion: None, series: None }
+            }
         };
         let m_sys = match &dead_accel {
             Some(reason) => BoatAccelResult { rmse_mps2: None, skipped: Some(reason.clone()), rower_motion: None, series: None },

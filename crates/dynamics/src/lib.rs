@@ -54,8 +54,8 @@ mod test_support;
 
 pub use analysis::{Analysis, AnalysisOptions, BoatAccelResult, BoatAccelResults, RowerMotionResult, RowerMotionResults, StrokeSummary};
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
-pub use data_report::DataReport;
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower, Side};
+pub use data_report::DataReport;
 pub use error::DynamicsError;
 pub use mass::Masses;
 pub use model::{
@@ -63,8 +63,8 @@ pub use model::{
     Variant,
 };
 pub use motion::{rmse, RowerMotion};
-pub use plausible::CrewLimits;
 pub use oar::{handle_position_m, OarForces, OarGeometry, OarState};
+pub use plausible::CrewLimits;
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use session::{DataFormat, Manifest, Session};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};

@@ -207,7 +207,8 @@ fn reference_angle(reference: &Rower) -> String {
 }
 
 fn detect_strokes(filtered: &Recording, reference: &Rower, settings: &ProcessSettings) -> Result<StrokeSet, DynamicsError> {
-    let mut set = rowdyn_signal::segment_strokes(filtered.channel(&reference_angle(reference))?, filtered.sample_rate_hz, &settings.strokes);
+    let mut set =
+        rowdyn_signal::segment_strokes(filtered.channel(&reference_angle(reference))?, filtered.sample_rate_hz, &settings.strokes);
     exclude_strokes(&mut set, filtered);
     Ok(set)
 }

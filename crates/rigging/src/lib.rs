@@ -72,5 +72,7 @@ mod sweep_file;
 pub use error::{Infeasible, RiggingError};
 pub use model::{Limits, Outcome, Param, PeriodicSolution, RiggingChange, RiggingModel, RiggingOptions, RowerOutcome, RowerSummary};
 pub use refine::{refine_best, Bound, RefineOptions, RefinedAxis, RefinedBest};
-pub use sweep::{run_sweep, run_sweep_observed, run_sweep_with_progress, sweep_with_budget, SweepProgress, BestConfiguration, SweepSummary};
+pub use sweep::{
+    run_sweep, run_sweep_observed, run_sweep_with_progress, sweep_with_budget, BestConfiguration, SweepProgress, SweepSummary,
+};
 pub use sweep_file::{Axis, AxisSpec, Grid, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};

@@ -131,9 +131,8 @@ impl Plan<'_> {
         for a in &self.axes {
             combo[a.rower] += ((index / a.stride) % a.size) as usize * a.rower_stride;
         }
-        let computed: Vec<Option<Entry>> = (0..rowers)
-            .map(|i| self.tables[i].on_demand.then(|| compute_entry(self.model, &self.own[i], i, combo[i])))
-            .collect();
+        let computed: Vec<Option<Entry>> =
+            (0..rowers).map(|i| self.tables[i].on_demand.then(|| compute_entry(self.model, &self.own[i], i, combo[i]))).collect();
         self.row_with(index, out, best, scratch, |i, c| match &computed[i] {
             Some(e) => (&e.0, e.1, e.2.as_slice()),
             None => {
@@ -342,7 +341,7 @@ pub fn sweep_with_budget(
                     .map(|c| {
                         let e = compute_entry(model, &own[i], i, c);
                         let done = table_done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                        if done % every as u64 == 0 {
+                        if done.is_multiple_of(every as u64) {
                             (progress.tables)(done, table_total);
                         }
                         e

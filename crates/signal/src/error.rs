@@ -129,24 +129,9 @@ pub enum SignalError {
         source: crate::TextError,
     },
     /// A value lies outside the plausible range of its channel's kind
-    /// ([`crate::Plausibility`]).
-    #[error("{path}:{line}:{column_number}: channel `{channel}` (column `{column}`): {value} is {problem}")]
-    Implausible {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line.
-        line: u64,
-        /// 1-based column.
-        column_number: usize,
-        /// The column's header.
-        column: String,
-        /// The canonical channel.
-        channel: String,
-        /// The value in SI units, with its unit.
-        value: String,
-        /// The limit crossed, the setting that holds it, and a hint.
-        problem: String,
-    },
+    /// ([`crate::Plausibility`]); boxed, it is the largest variant.
+    #[error("{0}")]
+    Implausible(Box<ImplausibleValue>),
     /// No stroke-sized excursion was found on the reference rower's angle.
     #[error("no strokes found in `{channel}`: angle range {range_deg:.1}°{detail}")]
     NoStrokes {
@@ -169,4 +154,39 @@ pub enum SignalError {
         /// What needs it.
         needed: String,
     },
+}
+
+/// Where an implausible value is and which limit it crosses.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ImplausibleValue {
+    /// The file.
+    pub path: PathBuf,
+    /// 1-based line.
+    pub line: u64,
+    /// 1-based column.
+    pub column_number: usize,
+    /// The column's header.
+    pub column: String,
+    /// The canonical channel.
+    pub channel: String,
+    /// The value in SI units, with its unit.
+    pub value: String,
+    /// The limit crossed, the setting that holds it, and a hint.
+    pub problem: String,
+}
+
+impl std::fmt::Display for ImplausibleValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}:{}:{}: channel `{}` (column `{}`): {} is {}",
+            self.path.display(),
+            self.line,
+            self.column_number,
+            self.channel,
+            self.column,
+            self.value,
+            self.problem
+        )
+    }
 }

@@ -60,7 +60,7 @@ pub fn stroke_sized_catches(angle: &[f64], catches: &[usize], min_arc_rad: f64) 
         }
     };
     // Min-heap by score (as ordered bits of a non-negative float; NaN never enters).
-    let key = |s: f64| if s.is_nan() { 0 } else { s.max(0.0).min(f64::MAX).to_bits() };
+    let key = |s: f64| if s.is_nan() { 0 } else { s.clamp(0.0, f64::MAX).to_bits() };
     let mut heap: BinaryHeap<Reverse<(u64, usize, u32)>> = BinaryHeap::with_capacity(m);
     for i in 0..m {
         heap.push(Reverse((key(score(i, &prev, &next, &after)), i, 0)));

@@ -69,7 +69,8 @@ mod velocity;
 pub use average::{average_strokes, resample_stroke, AveragedStroke, ChannelAverage, ChannelSpec};
 pub use catches::{detect_catches, find_finish};
 pub use derivative::{periodic_derivative, periodic_second_derivative, spectral_derivative};
-pub use error::SignalError;
+pub use error::{ImplausibleValue, SignalError};
+pub use excursion::stroke_sized_catches;
 pub use filter::{Butterworth, FilterKind, FilterSettings};
 pub use gaps::MAX_GAP_SAMPLES;
 pub use integrate::{cumulative_trapezoid, periodic_cumulative_trapezoid};
@@ -79,9 +80,9 @@ pub use recording::{Exclusion, Recording, SourceColumn};
 pub use screen::{screen_recording, BadDataPolicy, Plausibility, ScreenReport};
 pub use signature::{force_angle_curve, ForceAngleCurve, PhaseCurve};
 pub use steady::{steady_segments, SteadySegment, SteadySettings};
-pub use excursion::stroke_sized_catches;
 pub use strokes::{
-    drop_slow_strokes, filter_durations, parabolic_vertex_offset, segment_strokes, DropReason, DroppedStroke, Stroke, StrokeSet, StrokeSettings,
+    drop_slow_strokes, filter_durations, parabolic_vertex_offset, segment_strokes, DropReason, DroppedStroke, Stroke, StrokeSet,
+    StrokeSettings,
 };
 pub use text::{decode_text, TextError};
 pub use units::{AngleUnit, ChannelKind, ForceUnit, LengthUnit, Units, NEWTONS_PER_KGF};

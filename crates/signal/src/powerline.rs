@@ -91,7 +91,8 @@ pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -
     check_options(options)?;
     // UTF-16 (the Windows clipboard export), a byte-order mark, CR-only line
     // ends: one decoder for every reader.
-    let decoded = crate::decode_text(data).map_err(|source_error| SignalError::Encoding { path: source.to_owned(), source: source_error })?;
+    let decoded =
+        crate::decode_text(data).map_err(|source_error| SignalError::Encoding { path: source.to_owned(), source: source_error })?;
     let data: &[u8] = &decoded;
     let empty = |what: &str| SignalError::Empty { path: source.to_owned(), what: what.to_owned() };
 

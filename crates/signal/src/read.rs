@@ -103,7 +103,8 @@ pub fn read_csv(path: &Path, options: &ReadOptions) -> Result<Recording, SignalE
 pub fn parse_csv(source: &Path, data: &[u8], options: &ReadOptions) -> Result<Recording, SignalError> {
     check_options(options)?;
     // UTF-16, a byte-order mark, CR-only line ends: one decoder for every reader.
-    let decoded = crate::decode_text(data).map_err(|source_error| SignalError::Encoding { path: source.to_owned(), source: source_error })?;
+    let decoded =
+        crate::decode_text(data).map_err(|source_error| SignalError::Encoding { path: source.to_owned(), source: source_error })?;
     let data: &[u8] = &decoded;
 
     // Header row.
@@ -195,10 +196,9 @@ pub fn parse_csv(source: &Path, data: &[u8], options: &ReadOptions) -> Result<Re
         if filled > 0 {
             recording.gaps_filled.insert(target.channel.clone(), filled);
         }
-        recording.columns.insert(
-            target.channel.clone(),
-            SourceColumn { number: target.column + 1, header: headers[target.column].clone() },
-        );
+        recording
+            .columns
+            .insert(target.channel.clone(), SourceColumn { number: target.column + 1, header: headers[target.column].clone() });
         recording.insert(target.channel.clone(), values)?;
     }
     Ok(recording)

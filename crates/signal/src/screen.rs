@@ -225,13 +225,13 @@ pub fn screen_recording(
     policy: BadDataPolicy,
 ) -> Result<ScreenReport, SignalError> {
     limits.validate()?;
-    let mut report = ScreenReport::default();
-    report.time_holes = crate::time_axis::check_time_axis(recording, limits, policy)?;
+    let mut report = ScreenReport { time_holes: crate::time_axis::check_time_axis(recording, limits, policy)?, ..ScreenReport::default() };
     for &name in channels {
         let kind = ChannelKind::of(name);
         let Some(limit) = limits.kind_limit(kind) else { continue };
         let Ok(values) = recording.channel(name) else { continue };
-        let bad = |v: f64| !(v.abs() <= limit.limit_si);
+        // NaN is bad too (the readers never let one through; belt and braces).
+        let bad = |v: f64| v.is_nan() || v.abs() > limit.limit_si;
         let Some(first) = values.iter().position(|&v| bad(v)) else { continue };
         let bad_count = values.iter().filter(|&&v| bad(v)).count();
         if policy == BadDataPolicy::Reject || bad_count == values.len() {
@@ -339,12 +339,8 @@ fn implausible(
 ) -> SignalError {
     let column = recording.columns.get(name).cloned().unwrap_or_default();
     let shown = value * limit.show;
-    let mut problem = format!(
-        "outside the plausible ±{} {} (limits.{})",
-        round_sig(limit.limit_si * limit.show),
-        limit.unit,
-        limit.setting
-    );
+    let mut problem =
+        format!("outside the plausible ±{} {} (limits.{})", round_sig(limit.limit_si * limit.show), limit.unit, limit.setting);
     match unit_hint(name, value, limit).filter(|_| systematic) {
         Some(hint) => problem.push_str(&hint),
         None if policy == BadDataPolicy::Reject => problem.push_str(
@@ -353,7 +349,7 @@ fn implausible(
         ),
         None => problem.push_str(": every sample of the channel is implausible"),
     }
-    SignalError::Implausible {
+    SignalError::Implausible(Box::new(crate::ImplausibleValue {
         path: recording.source.clone(),
         line: recording.line_of(k),
         column_number: column.number,
@@ -361,7 +357,7 @@ fn implausible(
         channel: name.to_owned(),
         value: format!("{} {}", round_sig(shown), limit.unit),
         problem,
-    }
+    }))
 }
 
 /// A hint when the value would be plausible had the column been in another unit.

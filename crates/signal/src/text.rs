@@ -133,7 +133,9 @@ pub fn decode_text(bytes: &[u8]) -> Result<Cow<'_, [u8]>, TextError> {
                 Ok(Cow::Borrowed(body))
             }
         }
-        Encoding::Utf16Le => decode_utf16(bytes.strip_prefix(b"\xFF\xFE").unwrap_or(bytes), "little-endian", u16::from_le_bytes, bytes.len()),
+        Encoding::Utf16Le => {
+            decode_utf16(bytes.strip_prefix(b"\xFF\xFE").unwrap_or(bytes), "little-endian", u16::from_le_bytes, bytes.len())
+        }
         Encoding::Utf16Be => decode_utf16(bytes.strip_prefix(b"\xFE\xFF").unwrap_or(bytes), "big-endian", u16::from_be_bytes, bytes.len()),
         Encoding::Windows1252 => {
             let mut text = String::with_capacity(bytes.len() + bytes.len() / 8);
@@ -158,7 +160,7 @@ pub fn decode_to_string(bytes: &[u8]) -> Result<String, TextError> {
 }
 
 fn decode_utf16(body: &[u8], endian: &'static str, unit: fn([u8; 2]) -> u16, total: usize) -> Result<Cow<'static, [u8]>, TextError> {
-    if body.len() % 2 != 0 {
+    if !body.len().is_multiple_of(2) {
         return Err(TextError::OddUtf16Length { endian, len: total });
     }
     let skipped = total - body.len();

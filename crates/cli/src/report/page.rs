@@ -99,7 +99,8 @@ pub fn write_page(dir: &Path, title: &str, intro: &[String], sections: &[Section
             let file = format!("{}.svg", figure.name);
             let svg = figure.to_svg();
             crate::output::check_svg(&figure.name, &svg)?;
-            crate::output::write_file(&dir.join(&file), svg.as_bytes()).with_context(|| format!("{}: cannot write", dir.join(&file).display()))?;
+            crate::output::write_file(&dir.join(&file), svg.as_bytes())
+                .with_context(|| format!("{}: cannot write", dir.join(&file).display()))?;
             let _ = writeln!(
                 html,
                 "<figure id=\"figure-{}\"><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>",
