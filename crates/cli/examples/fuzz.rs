@@ -22,8 +22,12 @@ fn main() -> ExitCode {
     let seed: u64 = arg(&args, "--seed").and_then(|v| v.parse().ok()).unwrap_or(1);
     let threads: u64 = arg(&args, "--threads").and_then(|v| v.parse().ok()).unwrap_or(1).max(1);
     let save = arg(&args, "--save").map(PathBuf::from);
+    // `--rows R`: data rows of the reader seeds (default 100); `--analyze P`:
+    // inputs per 1000 that run analyze as a whole (default 150).
+    let rows: usize = arg(&args, "--rows").and_then(|v| v.parse().ok()).unwrap_or(100);
+    let analyze: u32 = arg(&args, "--analyze").and_then(|v| v.parse().ok()).unwrap_or(150);
     let fixtures = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures"));
-    let corpus = match Corpus::load(&fixtures) {
+    let corpus = match Corpus::load_with(&fixtures, rows) {
         Ok(c) => c,
         Err(e) => {
             eprintln!("cannot read the fixtures: {e}");
@@ -38,7 +42,7 @@ fn main() -> ExitCode {
             .map(|t| {
                 let corpus = &corpus;
                 scope.spawn(move || {
-                    let fuzzer = Fuzzer::new(corpus, seed);
+                    let fuzzer = Fuzzer::new(corpus, seed).with_analyze_share(analyze);
                     let mut tally = Tally::default();
                     let mut k = t;
                     while k < inputs {
@@ -62,7 +66,7 @@ fn main() -> ExitCode {
         all
     });
     let seconds = started.elapsed().as_secs_f64();
-    println!("seed {seed}: {inputs} inputs in {seconds:.0} s ({:.0} inputs/s) on {threads} threads", inputs as f64 / seconds);
+    println!("seed {seed}, {rows} rows per reader seed, {analyze}/1000 analyze: {inputs} inputs in {seconds:.0} s ({:.0} inputs/s) on {threads} threads", inputs as f64 / seconds);
     println!("{:<12} {:>10} {:>10} {:>10} {:>10} {:>8}", "target", "inputs", "accepted", "refused", "non-finite", "crashed");
     for (target, c) in &tally.by_target {
         println!("{:<12} {:>10} {:>10} {:>10} {:>10} {:>8}", target.name(), c[0], c[1], c[2], c[3], c[4]);
@@ -71,7 +75,7 @@ fn main() -> ExitCode {
     println!("total {n} inputs, {non_finite} non-finite outputs, {crashed} crashes");
     if let Some(dir) = &save {
         let _ = std::fs::create_dir_all(dir);
-        let fuzzer = Fuzzer::new(&corpus, seed);
+        let fuzzer = Fuzzer::new(&corpus, seed).with_analyze_share(analyze);
         for (k, target, verdict) in &tally.failures {
             let (_, bytes, manifest) = fuzzer.input(*k);
             let _ = std::fs::write(dir.join(format!("{}-{k}.bin", target.name())), &bytes);

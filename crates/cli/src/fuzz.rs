@@ -99,6 +99,16 @@ impl Corpus {
     ///
     /// A fixture cannot be read.
     pub fn load(fixtures: &Path) -> std::io::Result<Corpus> {
+        Corpus::load_with(fixtures, 100)
+    }
+
+    /// As [`Corpus::load`] with `reader_rows` data rows in the reader seeds
+    /// (fewer rows: more inputs per second; the structure is the same).
+    ///
+    /// # Errors
+    ///
+    /// A fixture cannot be read.
+    pub fn load_with(fixtures: &Path, reader_rows: usize) -> std::io::Result<Corpus> {
         let csv = std::fs::read_to_string(fixtures.join("sessions/lw2x_32/lw2x_32.csv"))?;
         let powerline = std::fs::read_to_string(fixtures.join("sessions/m8+_36_gates/m8__36.txt"))?;
         let csv_manifest = std::fs::read_to_string(fixtures.join("sessions/lw2x_32/lw2x_32.ron"))?;
@@ -106,12 +116,12 @@ impl Corpus {
         let parse = |text: &str| Manifest::parse(Path::new("fuzz/session.ron"), text).map_err(std::io::Error::other);
         Ok(Corpus {
             // Readers: a hundred rows keep an input fast; analyze: 12 s, six strokes.
-            csv: head(&csv, 101),
+            csv: head(&csv, reader_rows + 1),
             analyze_csv: head(&csv, 601),
             csv_parsed: parse(&csv_manifest)?,
             powerline_parsed: parse(&powerline_manifest)?,
             csv_manifest,
-            powerline: head(&powerline, 102),
+            powerline: head(&powerline, reader_rows + 2),
             sweep: std::fs::read_to_string(fixtures.join("sweeps/lw2x_grid.ron"))?,
             csv_path: PathBuf::from("fuzz/lw2x_32.csv"),
             manifest_path: PathBuf::from("fuzz/lw2x_32.ron"),
@@ -124,6 +134,8 @@ impl Corpus {
 pub struct Fuzzer<'a> {
     corpus: &'a Corpus,
     seed: u64,
+    /// Inputs per 1000 that run `analyze` as a whole (default 150).
+    analyze_permille: u32,
 }
 
 const SPECIAL: [&str; 24] = [
@@ -156,20 +168,29 @@ const SPECIAL: [&str; 24] = [
 impl<'a> Fuzzer<'a> {
     /// A fuzzer over `corpus` with `seed`.
     pub fn new(corpus: &'a Corpus, seed: u64) -> Fuzzer<'a> {
-        Fuzzer { corpus, seed }
+        Fuzzer { corpus, seed, analyze_permille: 150 }
+    }
+
+    /// The same fuzzer with `permille` of the inputs running `analyze` as a
+    /// whole (the rest split over the readers).
+    pub fn with_analyze_share(self, permille: u32) -> Fuzzer<'a> {
+        Fuzzer { analyze_permille: permille.min(1000), ..self }
     }
 
     /// The target and bytes of input `k` (reproducible on its own).
     pub fn input(&self, k: u64) -> (Target, Vec<u8>, Option<String>) {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(k);
-        // Reader inputs are cheap; a tenth goes to analyze as a whole.
-        let target = match rng.random_range(0..20) {
-            0..=6 => Target::Csv,
-            7..=11 => Target::PowerLine,
-            12..=14 => Target::Manifest,
-            15..=16 => Target::SweepFile,
-            _ => Target::Analyze,
+        // Reader inputs are cheap; a share goes to analyze as a whole.
+        let target = if rng.random_range(0..1000) < self.analyze_permille {
+            Target::Analyze
+        } else {
+            match rng.random_range(0..17) {
+                0..=6 => Target::Csv,
+                7..=11 => Target::PowerLine,
+                12..=14 => Target::Manifest,
+                _ => Target::SweepFile,
+            }
         };
         let c = self.corpus;
         let (mut bytes, manifest) = match target {
