@@ -18,7 +18,7 @@ use crate::{AffineResiduals, CalibrationError};
 /// acceleration and every rower's foot force.
 pub(crate) fn check_live_channels(model: &CrewModel, session: &str) -> Result<(), CalibrationError> {
     let dead = &model.stroke.filtered.dead_channels;
-    if let Some(reason) = dead.get("boat_accel") {
+    if let Some(reason) = dead.get(&rowdyn_signal::Channel::BOAT_ACCEL) {
         return Err(CalibrationError::Unidentifiable {
             session: session.to_owned(),
             parameter: "the foot-force correction".to_owned(),
@@ -26,7 +26,7 @@ pub(crate) fn check_live_channels(model: &CrewModel, session: &str) -> Result<()
         });
     }
     for (rower, crew_rower) in model.rowers.iter().zip(&model.crew.rowers) {
-        let channel = format!("r{}_foot_fx", rower.seat);
+        let channel = rowdyn_signal::Channel::foot_force(rower.seat);
         if let Some(reason) = dead.get(&channel) {
             return Err(CalibrationError::Unidentifiable {
                 session: session.to_owned(),

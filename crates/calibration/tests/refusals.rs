@@ -15,7 +15,7 @@ fn a_solver_failure_names_the_session_its_data_and_the_cause() {
         ..Default::default()
     };
     let err = calibrate_joint(&[("practice", &model)], &settings).expect_err("infeasible");
-    assert!(matches!(&err, CalibrationError::NotSolved { status, .. } if status == "PrimalInfeasible"), "{err:?}");
+    assert!(matches!(&err, CalibrationError::NotSolved { status, .. } if status.to_string() == "PrimalInfeasible"), "{err:?}");
     let msg = err.to_string();
     assert!(msg.contains("`practice`") && msg.contains("bounds too narrow"), "{msg}");
     // `calibrate` (one session) says it too.

@@ -3,10 +3,8 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use rowdyn_dynamics::{
-    Analysis, AnalysisOptions, BoatAccelResult, CrewModel, CrewStroke, Manifest, ProcessSettings, Provenance, Session, Variant,
-};
-use rowdyn_signal::SteadySettings;
+use rowdyn::dynamics::{Analysis, AnalysisOptions, BoatAccelResult, CrewModel, ProcessSettings, Provenance, Session, Variant};
+use rowdyn::signal::SteadySettings;
 use serde::Serialize;
 
 use crate::output::{cell, say, write_json};
@@ -92,10 +90,8 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
     let session = crate::checks::load_session(&args.session, args.drop_bad_strokes, None)?;
     crate::checks::outputs_are_not_inputs(&session, &[("--json", args.json.as_deref())])?;
     crate::checks::plots_folder(args.plots.as_deref())?;
-    let settings = ProcessSettings::default();
-    let model =
-        CrewModel::from_session(&session, &settings).with_context(|| format!("{}: analysing the recording", args.session.display()))?;
-    let analysis = Analysis::run(&model, &options);
+    let model = rowdyn::model(&session)?;
+    let analysis = rowdyn::analyse(&model, &options);
     crate::finite::check_finite(&analysis)?;
     if let Some(dir) = &args.plots {
         let figures = crate::report::figures::session_figures(&model, &analysis, None);
@@ -171,15 +167,15 @@ fn print_summary(session: &Session, a: &Analysis) {
 }
 
 fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {
-    let mut manifest = Manifest::load(&args.session)?;
+    let mut manifest = rowdyn::dynamics::Manifest::load(&args.session)?;
     manifest.read_options.window_s = None;
     if args.drop_bad_strokes {
-        manifest.bad_data = rowdyn_signal::BadDataPolicy::DropStrokes;
+        manifest.bad_data = rowdyn::signal::BadDataPolicy::DropStrokes;
     }
-    let session = Session::from_manifest(manifest)?;
+    let session = rowdyn::dynamics::Session::from_manifest(manifest)?;
     crate::checks::outputs_are_not_inputs(&session, &[("--json", args.json.as_deref())])?;
     let settings = ProcessSettings::default();
-    let split = CrewStroke::segments(&session.crew, &session.recording, &settings, &SteadySettings::default())
+    let split = rowdyn::dynamics::CrewStroke::segments(&session.crew, &session.recording, &settings, &SteadySettings::default())
         .with_context(|| format!("{}: splitting the recording into steady segments", args.session.display()))?;
     let time = &session.recording.time_s;
     let at = |k: usize| time.get(k).copied().unwrap_or(k as f64 * session.recording.dt_s());
@@ -198,7 +194,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
         };
         match stroke.and_then(|stroke| CrewModel::from_stroke(&session.crew, &session.constants, stroke)) {
             Ok(model) => {
-                let analysis = Analysis::run(&model, options);
+                let analysis = rowdyn::analyse(&model, options);
                 row.mean_speed_mps = Some(analysis.mean_speed_mps);
                 row.v_avg_source = Some(analysis.v_avg_source);
                 row.boat_accel =

@@ -2,12 +2,10 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
-use rowdyn_calibration::{
-    bootstrap_with_progress, calibrate_joint, fit_parameters, BootstrapSettings, Calibration, CalibrationSettings, Objective,
-    ParameterFitSettings,
+use rowdyn::calibration::{
+    bootstrap_with_progress, fit_parameters, BootstrapSettings, Calibration, CalibrationSettings, Objective, ParameterFitSettings,
 };
-use rowdyn_dynamics::{CorrectionProfile, CrewModel, DataReport, ProcessSettings, Variant};
+use rowdyn::dynamics::{CorrectionProfile, CrewModel, DataReport, Variant};
 
 use crate::output::{say, write_json};
 
@@ -42,29 +40,30 @@ impl From<VariantArg> for Variant {
     }
 }
 
-/// The calibration settings for an objective and variant.
-pub fn settings(objective: ObjectiveArg, variant: VariantArg) -> CalibrationSettings {
-    let base = match objective {
-        ObjectiveArg::Thesis => CalibrationSettings { objective: Objective::Thesis, ..CalibrationSettings::default() },
-        ObjectiveArg::Lsq => CalibrationSettings { objective: Objective::LeastSquares, ..CalibrationSettings::default() },
-        ObjectiveArg::Balanced => CalibrationSettings::balanced(),
-    };
-    CalibrationSettings { variant: variant.into(), ..base }
+impl From<ObjectiveArg> for Objective {
+    fn from(o: ObjectiveArg) -> Objective {
+        match o {
+            ObjectiveArg::Thesis => Objective::Thesis,
+            ObjectiveArg::Lsq => Objective::LeastSquares,
+            ObjectiveArg::Balanced => Objective::Balanced,
+        }
+    }
 }
 
-/// `calibrate --json`: the calibration with the objective as named on the command line.
+/// The calibration settings for an objective and variant (the library's
+/// defaults otherwise, which are the command line's).
+pub fn settings(objective: ObjectiveArg, variant: VariantArg) -> CalibrationSettings {
+    CalibrationSettings { objective: objective.into(), variant: variant.into(), ..CalibrationSettings::default() }
+}
+
+/// `calibrate --json`: the calibration and how the correction is spread over the stroke.
 #[derive(serde::Serialize)]
 struct CalibrationJson<'a> {
-    objective_name: String,
     correction_profile: CorrectionProfile,
     #[serde(flatten)]
     result: &'a Calibration,
     /// Per session: gaps filled, strokes dropped and why, dead channels.
     data: Vec<SessionData>,
-}
-
-fn objective_name(objective: ObjectiveArg) -> String {
-    clap::ValueEnum::to_possible_value(&objective).map_or_else(String::new, |v| v.get_name().to_owned())
 }
 
 /// Arguments of `calibrate`.
@@ -105,8 +104,7 @@ fn load_models(paths: &[PathBuf], drop_bad_strokes: bool, outputs: &[(&str, Opti
         .map(|path| {
             let session = crate::checks::load_session(path, drop_bad_strokes, None)?;
             crate::checks::outputs_are_not_inputs(&session, outputs)?;
-            let model = CrewModel::from_session(&session, &ProcessSettings::default())
-                .with_context(|| format!("{}: analysing the recording", path.display()))?;
+            let model = rowdyn::model(&session)?;
             Ok((session.name, model))
         })
         .collect()
@@ -149,44 +147,35 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
     let settings = settings(args.objective, args.variant);
     let result = if args.bootstrap > 0 {
         let bar = crate::progress::bar(args.bootstrap as u64, "resamples");
-        let result = bootstrap_with_progress(
-            &sessions,
-            &settings,
-            &BootstrapSettings { resamples: args.bootstrap, seed: args.seed, ..BootstrapSettings::default() },
-            &|done| bar.set_position(done as u64),
-        );
+        let boot = BootstrapSettings { resamples: args.bootstrap, seed: args.seed, ..BootstrapSettings::default() };
+        let result = bootstrap_with_progress(&sessions, &settings, &boot, &|done| bar.set_position(done as u64));
         bar.finish_and_clear();
-        result?
-    } else {
-        let mut result = calibrate_joint(&sessions, &settings)?;
+        let mut result = result?;
         if sessions.len() == 1 {
             result.sessions = None;
         }
         result
+    } else {
+        rowdyn::calibrate(&sessions, &settings, None)?
     };
-    let json = CalibrationJson {
-        objective_name: objective_name(args.objective),
-        correction_profile: models[0].1.correction_profile,
-        result: &result,
-        data: data_of(&models),
-    };
+    let json = CalibrationJson { correction_profile: models[0].1.correction_profile, result: &result, data: data_of(&models) };
     crate::finite::check_finite(&json)?;
     match &args.json {
         Some(target) => write_json(&json, target),
         None => {
-            print_calibration(&models, &result, args.objective);
+            print_calibration(&models, &result);
             print_data(&models);
             Ok(())
         }
     }
 }
 
-fn print_calibration(models: &[(String, CrewModel)], c: &Calibration, objective: ObjectiveArg) {
+fn print_calibration(models: &[(String, CrewModel)], c: &Calibration) {
     let names: Vec<&str> = models.iter().map(|(n, _)| n.as_str()).collect();
     say!("{}", names.join(" + "));
     say!(
         "objective {} ({:?} variant): {:.4} · clarabel {} in {} iterations",
-        objective_name(objective),
+        c.objective_name,
         c.variant,
         c.objective,
         c.solver.status,
@@ -262,7 +251,7 @@ pub struct FitParamsArgs {
 #[derive(serde::Serialize)]
 struct FitJson<'a> {
     #[serde(flatten)]
-    fit: &'a rowdyn_calibration::ParameterFit,
+    fit: &'a rowdyn::calibration::ParameterFit,
     data: DataReport,
 }
 

@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use rowdyn_dynamics::{Manifest, Session};
-use rowdyn_signal::BadDataPolicy;
+use rowdyn::dynamics::{Manifest, Session};
+use rowdyn::signal::BadDataPolicy;
 
 /// Loads a session, with `bad_data: DropStrokes` when `drop_bad_strokes`.
 ///

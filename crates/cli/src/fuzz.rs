@@ -20,8 +20,8 @@ use std::path::{Path, PathBuf};
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, Manifest, ProcessSettings};
-use rowdyn_signal::{parse_csv, parse_powerline, screen_recording, Recording};
+use rowdyn::dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, Manifest, ProcessSettings};
+use rowdyn::signal::{parse_csv, parse_powerline, screen_recording, Recording};
 
 /// What is fuzzed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -241,7 +241,7 @@ impl<'a> Fuzzer<'a> {
             Target::Csv => {
                 let m = &c.csv_parsed;
                 let mut rec = parse_csv(&c.csv_path, bytes, &m.read_options).map_err(|_| ())?;
-                let used: Vec<&str> = m.read_options.channels.iter().map(|r| r.name.as_str()).collect();
+                let used: Vec<rowdyn::signal::Channel> = m.read_options.channels.iter().map(|r| r.channel).collect();
                 screen_recording(&mut rec, &used, &m.limits, m.bad_data).map_err(|_| ())?;
                 Ok(non_finite_channel(&rec))
             }
@@ -249,22 +249,23 @@ impl<'a> Fuzzer<'a> {
                 let m = &c.powerline_parsed;
                 let options = m.powerline_options();
                 let mut rec = parse_powerline(&c.powerline_path, bytes, &options).map_err(|_| ())?;
-                let used: Vec<&str> = m.read_options.channels.iter().map(|r| r.name.as_str()).collect();
+                let used: Vec<rowdyn::signal::Channel> = m.read_options.channels.iter().map(|r| r.channel).collect();
                 screen_recording(&mut rec, &used, &m.limits, m.bad_data).map_err(|_| ())?;
                 // Unused channels keep empty cells as NaN by design; check the used ones.
-                Ok(used.iter().find(|n| rec.channel(n).is_ok_and(|v| v.iter().any(|x| !x.is_finite()))).map(|n| (*n).to_owned()))
+                Ok(used.iter().find(|n| rec.channel(n).is_ok_and(|v| v.iter().any(|x| !x.is_finite()))).map(|n| n.to_string()))
             }
             Target::Manifest => {
-                let text = rowdyn_signal::text::decode_to_string(bytes).map_err(|_| ())?;
+                let text = rowdyn::signal::text::decode_to_string(bytes).map_err(|_| ())?;
                 let m = Manifest::parse(&c.manifest_path, &text).map_err(|_| ())?;
                 let all = m.crew.rowers.iter().map(|r| r.mass_kg).chain(m.constants.fields().map(|(_, v)| v));
                 Ok(all.into_iter().any(|v| !v.is_finite()).then(|| "manifest constants".to_owned()))
             }
             Target::SweepFile => {
-                let text = rowdyn_signal::text::decode_to_string(bytes).map_err(|_| ())?;
-                let spec: rowdyn_rigging::SweepSpec = rowdyn_dynamics::parse_ron(Path::new("fuzz/sweep.ron"), &text).map_err(|_| ())?;
-                let file = rowdyn_rigging::SweepFile { path: PathBuf::from("fuzz/sweep.ron"), session_path: PathBuf::new(), spec };
-                let grid = file.grid(&[1, 2]).map_err(|_| ())?;
+                let text = rowdyn::signal::text::decode_to_string(bytes).map_err(|_| ())?;
+                let spec: rowdyn::rigging::SweepSpec = rowdyn::dynamics::parse_ron(Path::new("fuzz/sweep.ron"), &text).map_err(|_| ())?;
+                let file = rowdyn::rigging::SweepFile { path: PathBuf::from("fuzz/sweep.ron"), session_path: PathBuf::new(), spec };
+                let seats: Vec<rowdyn::signal::Seat> = [1, 2].into_iter().filter_map(rowdyn::signal::Seat::new).collect();
+                let grid = file.grid(&seats).map_err(|_| ())?;
                 let values = grid.axes.iter().flat_map(|a| a.values.iter());
                 Ok(values.into_iter().any(|v| !v.is_finite()).then(|| "grid values".to_owned()))
             }
@@ -278,7 +279,7 @@ impl<'a> Fuzzer<'a> {
                     _ => &c.csv_parsed,
                 };
                 let mut rec = parse_csv(&c.csv_path, bytes, &m.read_options).map_err(|_| ())?;
-                let used: Vec<&str> = m.read_options.channels.iter().map(|r| r.name.as_str()).collect();
+                let used: Vec<rowdyn::signal::Channel> = m.read_options.channels.iter().map(|r| r.channel).collect();
                 screen_recording(&mut rec, &used, &m.limits, m.bad_data).map_err(|_| ())?;
                 let stroke = CrewStroke::from_recording(&m.crew, &rec, &ProcessSettings::default()).map_err(|_| ())?;
                 let model = CrewModel::from_stroke(&m.crew, &m.constants, stroke).map_err(|_| ())?;
@@ -290,7 +291,7 @@ impl<'a> Fuzzer<'a> {
 }
 
 fn non_finite_channel(rec: &Recording) -> Option<String> {
-    rec.channels().find(|(_, v)| v.iter().any(|x| !x.is_finite())).map(|(n, _)| n.to_owned())
+    rec.channels().find(|(_, v)| v.iter().any(|x| !x.is_finite())).map(|(n, _)| n.to_string())
 }
 
 /// One mutation of a RON text (keeps it text).

@@ -65,7 +65,7 @@ pub fn check_resamples(flag: &str, resamples: usize) -> anyhow::Result<()> {
     if resamples > limit {
         anyhow::bail!("{flag} {resamples}: more than the limit of {limit} resamples (raise it with --max-resamples N)");
     }
-    let min = rowdyn_calibration::BootstrapSettings::min_resamples_for_intervals(0.95);
+    let min = rowdyn::calibration::BootstrapSettings::min_resamples_for_intervals(0.95);
     if resamples > 0 && resamples < min {
         return Err(crate::output::UsageError(format!(
             "{flag} {resamples}: a 95 % percentile interval needs at least {min} resamples (one draw beyond each end); give 0 for none"

@@ -78,7 +78,7 @@ fn main() -> ExitCode {
         Err(error) => {
             // One line per cause, control characters escaped: a NUL or an
             // escape sequence from a file must not garble the terminal.
-            let escape = |text: String| rowdyn_signal::text::escape_controls(&text).into_owned();
+            let escape = |text: String| rowdyn::signal::text::escape_controls(&text).into_owned();
             let mut stderr = std::io::stderr().lock();
             let _ = writeln!(stderr, "error: {}", escape(error.to_string()));
             for cause in error.chain().skip(1) {

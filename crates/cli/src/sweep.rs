@@ -1,15 +1,14 @@
 //! `rowdyn sweep SWEEP.ron`: a rigging grid, evaluated in parallel, streamed to CSV.
 
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
-use rowdyn_calibration::{calibrate, CalibrationSettings};
-use rowdyn_dynamics::{DataReport, FootCorrection};
-use rowdyn_rigging::{
-    refine_best, run_sweep_observed, Bound, Grid, RefineOptions, RefinedBest, RiggingError, RiggingModel, SweepFile, SweepProgress,
-    SweepSummary,
+use rowdyn::dynamics::{DataReport, FootCorrection};
+use rowdyn::rigging::{
+    refine_best, run_sweep_observed, AxisEnd, Bound, RefineOptions, RefinedBest, RiggingError, SweepProgress, SweepSummary,
 };
+use rowdyn::PreparedSweep;
 use serde::Serialize;
 
 use crate::output::{write_json, AtomicFile, UsageError};
@@ -62,42 +61,6 @@ struct SweepReport {
     data: DataReport,
 }
 
-/// A sweep file ready to run: its session's model, the grid, the foot-force
-/// correction (calibrated first when the file says `calibrate: true`) and
-/// the rigging model in the file's mode.
-pub struct PreparedSweep {
-    /// The sweep file.
-    pub file: SweepFile,
-    /// The grid.
-    pub grid: Grid,
-    /// The correction the rigging model uses.
-    pub correction: FootCorrection,
-    /// The rigging model.
-    pub rigging: RiggingModel,
-    /// What was done to the session's data (gaps filled, strokes dropped, dead channels).
-    pub data: DataReport,
-    /// The session's data file.
-    pub data_path: PathBuf,
-}
-
-/// Loads `path` and everything a sweep needs.
-pub fn prepare(path: &Path) -> anyhow::Result<PreparedSweep> {
-    let file = SweepFile::load(path)?;
-    let model = file.load_crew_model()?;
-    let grid = file.grid(&model.crew.rowers.iter().map(|r| r.seat).collect::<Vec<_>>())?;
-    let correction = if file.spec.calibrate {
-        calibrate(&model, &CalibrationSettings::balanced())
-            .with_context(|| format!("{}: calibrating the foot forces of {}", path.display(), file.session_path.display()))?
-            .correction()
-    } else {
-        FootCorrection::identity(model.rowers.len())
-    };
-    let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
-    let data = DataReport::of(&model.stroke);
-    let data_path = model.stroke.filtered.source.clone();
-    Ok(PreparedSweep { file, grid, correction, rigging, data, data_path })
-}
-
 /// Runs `sweep`.
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     // Usage first: one machine-readable stream per standard output.
@@ -113,14 +76,15 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         return Err(UsageError("--heatmap needs --plots DIR".to_owned()).into());
     }
     let threads = crate::limits::threads(args.threads)?;
-    let prepared = prepare(&args.sweep)?;
-    let inputs = vec![args.sweep.clone(), prepared.file.session_path.clone(), prepared.data_path.clone()];
+    let prepared = PreparedSweep::load(&args.sweep)?;
+    let inputs = vec![args.sweep.clone(), prepared.file.session_path.clone(), prepared.model.stroke.filtered.source.clone()];
     crate::checks::outputs_are_not(&inputs, &[("--out", args.out.as_deref()), ("--json", args.json.as_deref())])?;
-    let PreparedSweep { file, grid, correction, rigging, data, .. } = prepared;
+    let data = DataReport::of(&prepared.model.stroke);
+    let PreparedSweep { file, grid, correction, rigging, .. } = &prepared;
     // Everything that can be refused is refused before the table is written.
     let heat_axes = match (&args.plots, &args.heatmap) {
         (None, _) => None,
-        (Some(_), Some(axes)) if axes.len() == 2 => Some((axis_index(&grid, &axes[0])?, axis_index(&grid, &axes[1])?)),
+        (Some(_), Some(axes)) if axes.len() == 2 => Some((axis_index(grid, &axes[0])?, axis_index(grid, &axes[1])?)),
         (Some(_), Some(_)) => return Err(UsageError("--heatmap takes two axis names, e.g. r1_inboard,r2_inboard".to_owned()).into()),
         (Some(_), None) if grid.axes.len() >= 2 => Some((0, 1)),
         (Some(_), None) => anyhow::bail!("{}: a heat map needs two axes; the sweep has {}", args.sweep.display(), grid.axes.len()),
@@ -133,11 +97,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let tables_bar = std::sync::Mutex::new(None::<indicatif::ProgressBar>);
     let on_tables = |done: u64, of: u64| {
         if let Ok(mut slot) = tables_bar.lock() {
-            let b = slot.get_or_insert_with(|| {
-                let b = crate::progress::bar(of, "table entries");
-                b.set_message("tables");
-                b
-            });
+            let b = slot.get_or_insert_with(|| crate::progress::bar(of, "table entries"));
             b.set_position(done);
             if done >= of {
                 b.finish_and_clear();
@@ -149,7 +109,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let summary = match &args.out {
         Some(path) => {
             let mut out = AtomicFile::create(path)?;
-            let summary = run_sweep_observed(&rigging, &grid, threads, out.writer(), &progress)
+            let summary = run_sweep_observed(rigging, grid, threads, out.writer(), &progress)
                 .with_context(|| format!("{}: writing the sweep table", path.display()))?;
             out.commit()?;
             summary
@@ -157,7 +117,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         None => {
             let stdout = std::io::stdout();
             let mut writer = BufWriter::with_capacity(1 << 20, stdout.lock());
-            match run_sweep_observed(&rigging, &grid, threads, &mut writer, &progress).and_then(|s| Ok(writer.flush().map(|()| s)?)) {
+            match run_sweep_observed(rigging, grid, threads, &mut writer, &progress).and_then(|s| Ok(writer.flush().map(|()| s)?)) {
                 Ok(summary) => summary,
                 // `rowdyn sweep … | head`: the reader has all it wants.
                 Err(RiggingError::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),
@@ -170,38 +130,24 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         .best
         .as_ref()
         .map(|best| {
-            grid.axes
-                .iter()
-                .zip(&best.values)
-                .filter_map(|(axis, v)| {
-                    let lo = axis.values.iter().cloned().fold(f64::INFINITY, f64::min);
-                    let hi = axis.values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-                    let close = |b: f64| (v - b).abs() <= 1e-12 * (1.0 + b.abs());
-                    if axis.values.len() > 1 && close(hi) {
-                        Some(format!("{} (upper end)", axis.column()))
-                    } else if axis.values.len() > 1 && close(lo) {
-                        Some(format!("{} (lower end)", axis.column()))
-                    } else {
-                        None
-                    }
-                })
-                .collect()
+            let end = |e: AxisEnd| if e == AxisEnd::Upper { "upper end" } else { "lower end" };
+            grid.ends_on_bounds(&best.values).into_iter().map(|(axis, e)| format!("{axis} ({})", end(e))).collect()
         })
         .unwrap_or_default();
     if let (Some(dir), Some((x, y))) = (&args.plots, heat_axes) {
-        let maps = sweep_maps(&rigging, &grid, x, y);
+        let maps = sweep_maps(rigging, grid, x, y)?;
         let written = write_figures(&[maps.speed, maps.work], dir)?;
         crate::output::note!("wrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
     }
     let refined =
-        if args.refine { Some(refine_best(&rigging, &grid, &RefineOptions { threads, ..RefineOptions::default() })?) } else { None };
+        if args.refine { Some(refine_best(rigging, grid, &RefineOptions { threads, ..RefineOptions::default() })?) } else { None };
     let report = SweepReport {
         refined,
         best_on_bounds,
         sweep: args.sweep.clone(),
         session: file.session_path.clone(),
         calibrated: file.spec.calibrate,
-        correction,
+        correction: correction.clone(),
         threads,
         configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
         columns: grid.axes.iter().map(|a| a.column()).collect(),
@@ -250,7 +196,8 @@ fn print_summary(report: &SweepReport) {
                         Bound::Upper => " (on the upper bound)",
                         _ => "",
                     };
-                    format!("r{}_{} {:+.2} cm{edge}", a.rower, a.param.column(), a.value_m * 100.0)
+                    let axis = rowdyn::rigging::AxisName { seat: a.seat, param: a.param };
+                    format!("{axis} {:+.2} cm{edge}", a.value_m * 100.0)
                 })
                 .collect();
             crate::output::note!("refined optimum: {} → {:.4} m/s", axes.join(", "), r.mean_speed_mps);

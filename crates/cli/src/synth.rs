@@ -2,7 +2,8 @@
 
 use std::path::Path;
 
-use rowdyn_dynamics::{Twin, TwinSpec};
+use rowdyn::signal::{Channel, ChannelKind};
+use rowdyn_twin::{Twin, TwinSpec};
 
 /// Layout of the written data file.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -27,7 +28,7 @@ pub fn run(crew: &Path, out: &Path, format: Format, gates_only: bool) -> anyhow:
 /// Bounded work: the recording a twin asks for must fit the limits
 /// (`--max-samples`) and a logger's sample rate.
 fn check_size(crew: &Path, spec: &TwinSpec) -> anyhow::Result<()> {
-    let max_rate = rowdyn_signal::Plausibility::default().max_sample_rate_hz;
+    let max_rate = rowdyn::signal::Plausibility::default().max_sample_rate_hz;
     let fs = spec.sample_rate_hz;
     if !(fs.is_finite() && fs > 0.0 && fs <= max_rate) {
         anyhow::bail!(
@@ -52,8 +53,8 @@ fn write(out: &Path, format: Format, gates_only: bool, spec: TwinSpec) -> anyhow
     let manifest = if gates_only {
         let (mut recording, truth) = twin.record_outing()?;
         for rower in &twin.crew.rowers {
-            for channel in ["foot_fx", "foot_fz", "seat_pos", "seat_vel"] {
-                recording.remove(&format!("r{}_{channel}", rower.seat));
+            for kind in ChannelKind::ROWER {
+                recording.remove(&Channel::rower(kind, rower.seat));
             }
         }
         match format {

@@ -33,7 +33,7 @@ pub struct StrokeSummary {
     /// Samples per averaged stroke.
     pub samples: usize,
     /// Seat of the reference rower.
-    pub reference_seat: usize,
+    pub reference_seat: rowdyn_signal::Seat,
 }
 
 /// A boat-acceleration method's quality.
@@ -135,8 +135,7 @@ impl Analysis {
     /// Runs every method on `model`. Methods that need a channel the recording
     /// lacks are reported as skipped with the reason, not failed.
     pub fn run(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
-        let n = model.rowers.len();
-        let correction = options.correction.clone().unwrap_or_else(|| FootCorrection::identity(n));
+        let correction = options.correction.clone().unwrap_or_else(|| FootCorrection::identity(&model.crew));
         let measured = model.measured_boat_accel();
         let feed = match options.variant {
             Variant::Measured => measured.to_vec(),
@@ -169,7 +168,12 @@ impl Analysis {
         };
         // A dead accelerometer: nothing can be compared with the boat, and the
         // rower equations that take the boat's acceleration are fed zeros.
-        let dead_accel = model.stroke.filtered.dead_channels.get("boat_accel").map(|r| format!("channel `boat_accel` is dead: {r}"));
+        let dead_accel = model
+            .stroke
+            .filtered
+            .dead_channels
+            .get(&rowdyn_signal::Channel::BOAT_ACCEL)
+            .map(|r| format!("channel `boat_accel` is dead: {r}"));
         if let Some(reason) = &dead_accel {
             for result in [&mut rower_motion.forces, &mut rower_motion.system] {
                 *result = RowerMotionResult {

@@ -47,13 +47,13 @@ impl DataReport {
         }
         DataReport {
             gaps_filled: recording.gaps_filled_total(),
-            gaps_filled_by_channel: recording.gaps_filled.clone(),
+            gaps_filled_by_channel: recording.gaps_filled.iter().map(|(c, n)| (c.to_string(), *n)).collect(),
             empty_cells_ignored: recording.empty_cells_ignored,
             implausible_samples: recording.implausible_samples.values().sum(),
-            implausible_samples_by_channel: recording.implausible_samples.clone(),
+            implausible_samples_by_channel: recording.implausible_samples.iter().map(|(c, n)| (c.to_string(), *n)).collect(),
             time_axis_breaks: recording.excluded.iter().filter(|x| x.reason.contains("time")).count(),
             dropped_strokes_by_reason: by_reason,
-            dead_channels: recording.dead_channels.clone(),
+            dead_channels: recording.dead_channels.iter().map(|(c, r)| (c.to_string(), r.clone())).collect(),
         }
     }
 

@@ -28,7 +28,7 @@
 //! position below 2 mm (a working sensor in a rowing boat varies by hundreds
 //! of newtons, tens of degrees, metres per second squared and decimetres).
 
-use crate::{ChannelKind, Exclusion, Recording, SignalError};
+use crate::{Channel, Exclusion, Quantity, Recording, SignalError};
 
 /// What to do with implausible samples and holes in the time axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -165,29 +165,29 @@ impl Plausibility {
         Ok(())
     }
 
-    fn kind_limit(&self, kind: ChannelKind) -> Option<KindLimit> {
+    fn kind_limit(&self, kind: Quantity) -> Option<KindLimit> {
         let deg = std::f64::consts::PI / 180.0;
         let limit = |limit_si, setting, unit, show| Some(KindLimit { limit_si, setting, unit, show });
         match kind {
-            ChannelKind::Force => limit(self.force_n, "force_n", "N", 1.0),
-            ChannelKind::Angle => limit(self.angle_deg * deg, "angle_deg", "°", 1.0 / deg),
-            ChannelKind::AngularRate => limit(self.angular_rate_deg_s * deg, "angular_rate_deg_s", "°/s", 1.0 / deg),
-            ChannelKind::Acceleration => limit(self.accel_mps2, "accel_mps2", "m/s²", 1.0),
-            ChannelKind::Length => limit(self.seat_pos_m, "seat_pos_m", "m", 1.0),
-            ChannelKind::LengthRate => limit(self.seat_vel_mps, "seat_vel_mps", "m/s", 1.0),
-            ChannelKind::Speed => limit(self.speed_mps, "speed_mps", "m/s", 1.0),
+            Quantity::Force => limit(self.force_n, "force_n", "N", 1.0),
+            Quantity::Angle => limit(self.angle_deg * deg, "angle_deg", "°", 1.0 / deg),
+            Quantity::AngularRate => limit(self.angular_rate_deg_s * deg, "angular_rate_deg_s", "°/s", 1.0 / deg),
+            Quantity::Acceleration => limit(self.accel_mps2, "accel_mps2", "m/s²", 1.0),
+            Quantity::Length => limit(self.seat_pos_m, "seat_pos_m", "m", 1.0),
+            Quantity::LengthRate => limit(self.seat_vel_mps, "seat_vel_mps", "m/s", 1.0),
+            Quantity::Speed => limit(self.speed_mps, "speed_mps", "m/s", 1.0),
             _ => None,
         }
     }
 
     /// The standard deviation below which a channel of `kind` is dead, with its unit.
-    fn dead_floor(&self, kind: ChannelKind) -> Option<(f64, &'static str, f64)> {
+    fn dead_floor(&self, kind: Quantity) -> Option<(f64, &'static str, f64)> {
         let deg = std::f64::consts::PI / 180.0;
         match kind {
-            ChannelKind::Force => Some((self.dead_force_n, "N", 1.0)),
-            ChannelKind::Angle => Some((self.dead_angle_deg * deg, "°", 1.0 / deg)),
-            ChannelKind::Acceleration => Some((self.dead_accel_mps2, "m/s²", 1.0)),
-            ChannelKind::Length => Some((self.dead_seat_pos_m, "m", 1.0)),
+            Quantity::Force => Some((self.dead_force_n, "N", 1.0)),
+            Quantity::Angle => Some((self.dead_angle_deg * deg, "°", 1.0 / deg)),
+            Quantity::Acceleration => Some((self.dead_accel_mps2, "m/s²", 1.0)),
+            Quantity::Length => Some((self.dead_seat_pos_m, "m", 1.0)),
             _ => None,
         }
     }
@@ -220,16 +220,15 @@ pub struct ScreenReport {
 /// under `Reject`, or for a channel with no plausible value at all.
 pub fn screen_recording(
     recording: &mut Recording,
-    channels: &[&str],
+    channels: &[Channel],
     limits: &Plausibility,
     policy: BadDataPolicy,
 ) -> Result<ScreenReport, SignalError> {
     limits.validate()?;
     let mut report = ScreenReport { time_holes: crate::time_axis::check_time_axis(recording, limits, policy)?, ..ScreenReport::default() };
     for &name in channels {
-        let kind = ChannelKind::of(name);
-        let Some(limit) = limits.kind_limit(kind) else { continue };
-        let Ok(values) = recording.channel(name) else { continue };
+        let Some(limit) = limits.kind_limit(name.quantity()) else { continue };
+        let Ok(values) = recording.channel(&name) else { continue };
         // NaN is bad too (the readers never let one through; belt and braces).
         let bad = |v: f64| v.is_nan() || v.abs() > limit.limit_si;
         let Some(first) = values.iter().position(|&v| bad(v)) else { continue };
@@ -239,7 +238,7 @@ pub fn screen_recording(
             let systematic = bad_count * 10 > values.len();
             return Err(implausible(recording, name, first, values[first], &limit, policy, systematic));
         }
-        let values = recording.channel_mut(name)?;
+        let values = recording.channel_mut(&name)?;
         let mut count = 0usize;
         let mut spans = Vec::new();
         let mut k = first;
@@ -269,16 +268,15 @@ pub fn screen_recording(
         for (start, end) in spans {
             recording.excluded.push(Exclusion { start, end, reason: format!("an implausible value in `{name}`") });
         }
-        *recording.implausible_samples.entry(name.to_owned()).or_insert(0) += count;
+        *recording.implausible_samples.entry(name).or_insert(0) += count;
         report.implausible_samples += count;
     }
     recording.excluded.sort_by_key(|x| (x.start, x.end));
     for &name in channels {
-        let kind = ChannelKind::of(name);
-        let Some((floor, unit, show)) = limits.dead_floor(kind) else { continue };
-        let Ok(values) = recording.channel(name) else { continue };
+        let Some((floor, unit, show)) = limits.dead_floor(name.quantity()) else { continue };
+        let Ok(values) = recording.channel(&name) else { continue };
         if let Some(reason) = dead_reason(values, recording.sample_rate_hz, floor, unit, show) {
-            recording.dead_channels.insert(name.to_owned(), reason);
+            recording.dead_channels.insert(name, reason);
             report.dead_channels += 1;
         }
     }
@@ -330,18 +328,18 @@ pub(crate) fn round_sig(v: f64) -> String {
 
 fn implausible(
     recording: &Recording,
-    name: &str,
+    name: Channel,
     k: usize,
     value: f64,
     limit: &KindLimit,
     policy: BadDataPolicy,
     systematic: bool,
 ) -> SignalError {
-    let column = recording.columns.get(name).cloned().unwrap_or_default();
+    let column = recording.columns.get(&name).cloned().unwrap_or_default();
     let shown = value * limit.show;
     let mut problem =
         format!("outside the plausible ±{} {} (limits.{})", round_sig(limit.limit_si * limit.show), limit.unit, limit.setting);
-    match unit_hint(name, value, limit).filter(|_| systematic) {
+    match unit_hint(name.quantity(), value, limit).filter(|_| systematic) {
         Some(hint) => problem.push_str(&hint),
         None if policy == BadDataPolicy::Reject => problem.push_str(
             "; if this is a logger glitch, `bad_data: DropStrokes` in the manifest (or `--drop-bad-strokes`) drops the strokes \
@@ -354,19 +352,18 @@ fn implausible(
         line: recording.line_of(k),
         column_number: column.number,
         column: column.header,
-        channel: name.to_owned(),
+        channel: name.to_string(),
         value: format!("{} {}", round_sig(shown), limit.unit),
         problem,
     }))
 }
 
 /// A hint when the value would be plausible had the column been in another unit.
-fn unit_hint(name: &str, value_si: f64, limit: &KindLimit) -> Option<String> {
-    let kind = ChannelKind::of(name);
+fn unit_hint(kind: Quantity, value_si: f64, limit: &KindLimit) -> Option<String> {
     let (unit_field, candidates): (&str, &[(&str, f64)]) = match kind {
-        ChannelKind::Angle | ChannelKind::AngularRate => ("angle", &[("Rad", 1.0), ("Deg", std::f64::consts::PI / 180.0)]),
-        ChannelKind::Force => ("force", &[("N", 1.0), ("Kgf", crate::NEWTONS_PER_KGF)]),
-        ChannelKind::Length | ChannelKind::LengthRate => ("length", &[("M", 1.0), ("Cm", 1e-2), ("Mm", 1e-3)]),
+        Quantity::Angle | Quantity::AngularRate => ("angle", &[("Rad", 1.0), ("Deg", std::f64::consts::PI / 180.0)]),
+        Quantity::Force => ("force", &[("N", 1.0), ("Kgf", crate::NEWTONS_PER_KGF)]),
+        Quantity::Length | Quantity::LengthRate => ("length", &[("M", 1.0), ("Cm", 1e-2), ("Mm", 1e-3)]),
         _ => return None,
     };
     // The raw value as written is value_si / factor_declared; we do not know
@@ -394,12 +391,16 @@ fn unit_hint(name: &str, value_si: f64, limit: &KindLimit) -> Option<String> {
 mod tests {
     use super::*;
 
+    fn ch(name: &str) -> Channel {
+        name.parse().expect("a canonical channel name")
+    }
+
     fn recording(name: &str, values: Vec<f64>) -> Recording {
         let n = values.len();
         let mut r = Recording::new("f.csv", 50.0, (0..n).map(|k| k as f64 / 50.0).collect());
         r.header_lines = 1;
-        r.columns.insert(name.to_owned(), crate::SourceColumn { number: 3, header: "GateForceX P1".to_owned() });
-        r.insert(name, values).expect("length");
+        r.columns.insert(ch(name), crate::SourceColumn { number: 3, header: "GateForceX P1".to_owned() });
+        r.insert(ch(name), values).expect("length");
         r
     }
 
@@ -412,7 +413,7 @@ mod tests {
         let mut v = wave(100, 500.0);
         v[41] = 3.4e38;
         let mut r = recording("r1_port_gate_fx", v);
-        let err = screen_recording(&mut r, &["r1_port_gate_fx"], &Plausibility::default(), BadDataPolicy::Reject).expect_err("glitch");
+        let err = screen_recording(&mut r, &[ch("r1_port_gate_fx")], &Plausibility::default(), BadDataPolicy::Reject).expect_err("glitch");
         let msg = err.to_string();
         for part in ["f.csv:43:3", "`r1_port_gate_fx`", "GateForceX P1", "3.400e38 N", "±5000 N", "limits.force_n"] {
             assert!(msg.contains(part), "{msg} lacks {part}");
@@ -427,19 +428,19 @@ mod tests {
         let before = (v[39], v[42]);
         let mut r = recording("r1_port_gate_fx", v);
         let report =
-            screen_recording(&mut r, &["r1_port_gate_fx"], &Plausibility::default(), BadDataPolicy::DropStrokes).expect("repaired");
+            screen_recording(&mut r, &[ch("r1_port_gate_fx")], &Plausibility::default(), BadDataPolicy::DropStrokes).expect("repaired");
         assert_eq!(report.implausible_samples, 2);
-        let x = r.channel("r1_port_gate_fx").expect("channel");
+        let x = r.channel(&ch("r1_port_gate_fx")).expect("channel");
         assert!((x[40] - (before.0 + (before.1 - before.0) / 3.0)).abs() < 1e-9);
         assert_eq!(r.excluded.len(), 1);
         assert_eq!((r.excluded[0].start, r.excluded[0].end), (40, 42));
-        assert_eq!(r.implausible_samples.get("r1_port_gate_fx"), Some(&2));
+        assert_eq!(r.implausible_samples.get(&ch("r1_port_gate_fx")), Some(&2));
     }
 
     #[test]
     fn degrees_declared_as_radians_get_a_unit_hint() {
         let mut r = recording("r1_port_angle", wave(100, 60.0));
-        let err = screen_recording(&mut r, &["r1_port_angle"], &Plausibility::default(), BadDataPolicy::Reject).expect_err("rad");
+        let err = screen_recording(&mut r, &[ch("r1_port_angle")], &Plausibility::default(), BadDataPolicy::Reject).expect_err("rad");
         let msg = err.to_string();
         assert!(msg.contains("angle: Deg") && msg.contains("±120 °"), "{msg}");
     }
@@ -447,14 +448,14 @@ mod tests {
     #[test]
     fn dead_channels_are_named_not_refused() {
         let mut r = recording("r1_foot_fx", vec![0.0; 100]);
-        let report = screen_recording(&mut r, &["r1_foot_fx"], &Plausibility::default(), BadDataPolicy::Reject).expect("ok");
+        let report = screen_recording(&mut r, &[ch("r1_foot_fx")], &Plausibility::default(), BadDataPolicy::Reject).expect("ok");
         assert_eq!(report.dead_channels, 1);
-        assert!(r.dead_channels["r1_foot_fx"].contains("constant 0 N"), "{:?}", r.dead_channels);
+        assert!(r.dead_channels[&ch("r1_foot_fx")].contains("constant 0 N"), "{:?}", r.dead_channels);
         let mut r = recording("boat_accel", wave(100, 0.001));
-        screen_recording(&mut r, &["boat_accel"], &Plausibility::default(), BadDataPolicy::Reject).expect("ok");
-        assert!(r.dead_channels["boat_accel"].contains("below the 0.02 m/s²"), "{:?}", r.dead_channels);
+        screen_recording(&mut r, &[ch("boat_accel")], &Plausibility::default(), BadDataPolicy::Reject).expect("ok");
+        assert!(r.dead_channels[&ch("boat_accel")].contains("below the 0.02 m/s²"), "{:?}", r.dead_channels);
         let mut r = recording("boat_accel", wave(100, 3.0));
-        screen_recording(&mut r, &["boat_accel"], &Plausibility::default(), BadDataPolicy::Reject).expect("ok");
+        screen_recording(&mut r, &[ch("boat_accel")], &Plausibility::default(), BadDataPolicy::Reject).expect("ok");
         assert!(r.dead_channels.is_empty());
     }
 
