@@ -25,7 +25,7 @@ fn a_solver_failure_names_the_session_its_data_and_the_cause() {
 #[test]
 fn the_same_session_twice_is_refused() {
     let (model, _) = common::model(common::spec("m1x_30"));
-    let err = calibrate_joint(&[("a", &model), ("b", &model)], &CalibrationSettings::balanced()).expect_err("duplicate");
+    let err = calibrate_joint(&[("a", &model), ("b", &model)], &CalibrationSettings::default()).expect_err("duplicate");
     assert!(matches!(err, CalibrationError::DuplicateSession { .. }), "{err:?}");
     assert!(err.to_string().contains("`a` and `b`"), "{err}");
 }
@@ -37,7 +37,7 @@ fn a_parameter_no_residual_depends_on_is_refused() {
     if let Some(foot) = model.rowers[0].foot_n.as_mut() {
         foot.iter_mut().for_each(|f| *f = 0.0);
     }
-    let err = calibrate(&model, &CalibrationSettings::balanced()).expect_err("gain of nothing");
+    let err = calibrate(&model, &CalibrationSettings::default()).expect_err("gain of nothing");
     assert!(matches!(&err, CalibrationError::Unidentifiable { .. }), "{err:?}");
     assert!(err.to_string().contains("the gain of rower 1"), "{err}");
 }

@@ -25,3 +25,19 @@ fn a_short_fuzz_run_finds_no_crash_and_no_non_finite_output() {
         }
     }
 }
+
+/// The one input of the 10⁷-input run (seed 2024, `--rows 20 --analyze 10`)
+/// that the oracle flagged: `analyze` accepted it and the `system` rower
+/// motion's return error came out NaN. The JSON writer's guard refuses it
+/// (exit 1, naming the key), but the analysis should have skipped the method
+/// with a reason. Open: kept as a regression input until it is fixed.
+#[test]
+#[ignore = "open finding of the fuzz run: system rower motion gives NaN on this input (the output guard refuses it)"]
+fn fuzz_regression_analyze_6045304() {
+    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fuzz_regressions"));
+    let corpus = Corpus::load(&PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures"))).expect("fixtures");
+    let bytes = std::fs::read(dir.join("analyze-6045304.bin")).expect("input");
+    let manifest = std::fs::read_to_string(dir.join("analyze-6045304.ron")).ok();
+    let verdict = Fuzzer::new(&corpus, 2024).judge(Target::Analyze, &bytes, manifest.as_deref());
+    assert!(matches!(verdict, rowdyn_cli::fuzz::Verdict::Accepted | rowdyn_cli::fuzz::Verdict::Refused), "{verdict:?}");
+}
