@@ -10,7 +10,12 @@
 
 pub mod analyze;
 pub mod calibrate;
+pub mod checks;
+pub mod finite;
+pub mod fuzz;
+pub mod limits;
 pub mod output;
+pub mod progress;
 pub mod report;
 pub mod serve;
 pub mod sweep;

@@ -49,6 +49,15 @@ pub struct Session {
     /// What to do with empty cells in used channels (default: reject).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gaps: Option<GapPolicy>,
+    /// What to do with implausible samples and time-axis holes (default: reject).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bad_data: Option<rowdyn_signal::BadDataPolicy>,
+    /// Plausible ranges of the data (default: [`rowdyn_signal::Plausibility::default`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<rowdyn_signal::Plausibility>,
+    /// Plausible ranges of the crew constants (default: [`crate::CrewLimits::default`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crew_limits: Option<crate::CrewLimits>,
 }
 
 /// `Units(force: Kgf, angle: Deg, length: Mm)`; omitted fields take those defaults.

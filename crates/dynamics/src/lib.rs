@@ -45,12 +45,14 @@ mod analysis;
 mod constants;
 mod correction;
 mod crew;
+mod data_report;
 mod error;
 pub mod file;
 mod mass;
 mod model;
 mod motion;
 mod oar;
+mod plausible;
 mod ron_file;
 mod session;
 mod stroke;
@@ -61,6 +63,7 @@ pub use analysis::{Analysis, AnalysisOptions, BoatAccelResult, BoatAccelResults,
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
 pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
+pub use data_report::DataReport;
 pub use error::DynamicsError;
 pub use mass::Masses;
 pub use model::{
@@ -69,6 +72,7 @@ pub use model::{
 };
 pub use motion::{rmse, stroke_mean, RowerMotion};
 pub use oar::{handle_position_m, to_boat_frame, to_oar_frame, OarForces, OarGeometry, OarState};
+pub use plausible::CrewLimits;
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use rowdyn_signal::{Seat, Side};
 pub use session::{DataFormat, Manifest, Session};

@@ -8,7 +8,9 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use rowdyn_signal::{read_csv, Channel, ChannelKind, ChannelRequest, GapPolicy, ReadOptions, Recording, Units};
+use rowdyn_signal::{
+    read_csv, BadDataPolicy, Channel, ChannelKind, ChannelRequest, GapPolicy, Plausibility, ReadOptions, Recording, ScreenReport, Units,
+};
 use serde::{Deserialize, Serialize};
 
 use crate::{parse_ron, read_ron_file, Boat, BoatClass, Crew, DynamicsError, ModelConstants, ModelOverrides, Oar, Rigging, Rower};
@@ -43,6 +45,10 @@ pub struct Manifest {
     /// How to read the data file: units, column map, the channels this crew
     /// needs, sample rate, window and gap policy.
     pub read_options: ReadOptions,
+    /// Plausible ranges of the data (`limits:`), checked after reading.
+    pub limits: Plausibility,
+    /// What to do with implausible samples and time-axis holes (`bad_data:`).
+    pub bad_data: BadDataPolicy,
 }
 
 /// A loaded session: the crew, the resolved model constants and the recording (SI units).
@@ -68,6 +74,9 @@ pub struct Session {
     pub read_options: ReadOptions,
     /// The recording, windowed if the manifest says so.
     pub recording: Recording,
+    /// What the plausibility screen after reading found (and repaired under
+    /// `bad_data: DropStrokes`).
+    pub screen: ScreenReport,
 }
 
 impl Session {
@@ -91,22 +100,14 @@ impl Session {
         let recording = match manifest.format {
             DataFormat::Csv => read_csv(&manifest.data_path, &manifest.read_options)?,
             DataFormat::PowerLineTrace => {
-                // Column names come from the export; the crew says which side
-                // each sweep rower's unprefixed gate is on, and whether a
-                // single's sensor number stands for seat 1.
-                let o = &manifest.read_options;
-                let options = rowdyn_signal::PowerLineOptions {
-                    units: o.units,
-                    channels: o.channels.clone(),
-                    sweep_sides: manifest.crew.rowers.iter().filter_map(|r| r.side.map(|side| (r.seat, side))).collect(),
-                    single_rower: manifest.crew.rowers.len() == 1,
-                    sample_rate_hz: o.sample_rate_hz,
-                    window_s: o.window_s,
-                    gaps: o.gaps,
-                };
+                let options = manifest.powerline_options();
                 rowdyn_signal::read_powerline(&manifest.data_path, &options)?
             }
         };
+        // Plausibility after parsing: values, time axis, dead channels.
+        let mut recording = recording;
+        let used: Vec<Channel> = manifest.read_options.channels.iter().map(|c| c.channel).collect();
+        let screen = rowdyn_signal::screen_recording(&mut recording, &used, &manifest.limits, manifest.bad_data)?;
         Ok(Session {
             name: manifest.name,
             manifest_path: manifest.manifest_path,
@@ -118,11 +119,29 @@ impl Session {
             constants: manifest.constants,
             read_options: manifest.read_options,
             recording,
+            screen,
         })
     }
 }
 
 impl Manifest {
+    /// How to read the data file as a PowerLine export: column names come
+    /// from the export; the crew says which side each sweep rower's
+    /// unprefixed gate is on, and whether a single's sensor number stands
+    /// for seat 1.
+    pub fn powerline_options(&self) -> rowdyn_signal::PowerLineOptions {
+        let o = &self.read_options;
+        rowdyn_signal::PowerLineOptions {
+            units: o.units,
+            channels: o.channels.clone(),
+            sweep_sides: self.crew.rowers.iter().filter_map(|r| r.side.map(|side| (r.seat, side))).collect(),
+            single_rower: self.crew.rowers.len() == 1,
+            sample_rate_hz: o.sample_rate_hz,
+            window_s: o.window_s,
+            gaps: o.gaps,
+        }
+    }
+
     /// Reads and checks a manifest without reading its data file.
     ///
     /// # Errors
@@ -159,6 +178,17 @@ impl crate::file::Session {
         let context = path.display().to_string();
         let class = BoatClass::parse(&self.boat.class, &context)?;
 
+        if class.coxed && self.boat.cox_kg.is_none() {
+            return Err(invalid(
+                format!("{context}: boat"),
+                "cox_kg",
+                "missing",
+                format!(
+                    "a `{}` carries a cox, who moves with the hull: give cox_kg (0.0 for an outing without one)",
+                    self.boat.class.trim()
+                ),
+            ));
+        }
         let cox_kg = self.boat.cox_kg.unwrap_or(0.0);
         if !class.coxed && cox_kg > 0.0 {
             return Err(invalid(
@@ -191,6 +221,10 @@ impl crate::file::Session {
         let model: ModelOverrides = self.model.map(ModelOverrides::from).unwrap_or_default();
         let constants = ModelConstants::resolve(&model, &crew);
         check_constants(&context, &model, &constants)?;
+        // Plausible, not only possible: `mass_kg: 59000` is grams.
+        self.crew_limits.unwrap_or_default().check(&crew, &constants, &context)?;
+        let limits = self.limits.unwrap_or_default();
+        limits.validate()?;
 
         if let Some(fs) = self.sample_rate_hz {
             if !fs.is_finite() || fs <= 0.0 {
@@ -232,6 +266,8 @@ impl crate::file::Session {
             model,
             constants,
             read_options,
+            limits,
+            bad_data: self.bad_data.unwrap_or_default(),
         })
     }
 }

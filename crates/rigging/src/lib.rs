@@ -78,5 +78,7 @@ pub use change::CrewChange;
 pub use error::{AxisName, GridError, Infeasible, RiggingError};
 pub use model::{Limits, Outcome, Param, PeriodicSolution, RiggingChange, RiggingModel, RiggingOptions, RowerOutcome, RowerSummary};
 pub use refine::{refine_best, Bound, RefineOptions, RefinedAxis, RefinedBest};
-pub use sweep::{run_sweep, run_sweep_with_progress, BestConfiguration, SweepSummary};
+pub use sweep::{
+    run_sweep, run_sweep_observed, run_sweep_with_progress, sweep_with_budget, BestConfiguration, SweepProgress, SweepSummary,
+};
 pub use sweep_file::{Axis, AxisEnd, AxisSpec, Grid, GridSlice, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};

@@ -124,4 +124,74 @@ pub enum SignalError {
         /// Context.
         detail: String,
     },
+    /// The file's bytes are not text in an encoding rowdyn reads.
+    #[error("{path}: {source}")]
+    Encoding {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with the encoding.
+        #[source]
+        source: crate::TextError,
+    },
+    /// A value lies outside the plausible range of its channel's kind
+    /// ([`crate::Plausibility`]); boxed, it is the largest variant.
+    #[error("{0}")]
+    Implausible(Box<ImplausibleValue>),
+    /// No stroke-sized excursion was found on the reference rower's angle.
+    #[error("no strokes found in `{channel}`: angle range {range_deg:.1}°{detail}")]
+    NoStrokes {
+        /// The reference angle channel.
+        channel: String,
+        /// Its range (max − min) over the recording, in degrees.
+        range_deg: f64,
+        /// What was looked for.
+        detail: String,
+    },
+    /// A channel every method needs carries no signal.
+    #[error("{path}: channel `{channel}` is dead: {reason}; {needed}")]
+    DeadChannel {
+        /// The file.
+        path: PathBuf,
+        /// The channel.
+        channel: String,
+        /// Why it is taken as dead.
+        reason: String,
+        /// What needs it.
+        needed: String,
+    },
+}
+
+/// Where an implausible value is and which limit it crosses.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ImplausibleValue {
+    /// The file.
+    pub path: PathBuf,
+    /// 1-based line.
+    pub line: u64,
+    /// 1-based column.
+    pub column_number: usize,
+    /// The column's header.
+    pub column: String,
+    /// The canonical channel.
+    pub channel: String,
+    /// The value in SI units, with its unit.
+    pub value: String,
+    /// The limit crossed, the setting that holds it, and a hint.
+    pub problem: String,
+}
+
+impl std::fmt::Display for ImplausibleValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}:{}:{}: channel `{}` (column `{}`): {} is {}",
+            self.path.display(),
+            self.line,
+            self.column_number,
+            self.channel,
+            self.column,
+            self.value,
+            self.problem
+        )
+    }
 }

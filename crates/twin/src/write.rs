@@ -132,6 +132,9 @@ impl Twin {
             window_s: None,
             format: (format != DataFormat::Csv).then_some(format),
             gaps: None,
+            bad_data: None,
+            limits: None,
+            crew_limits: None,
         }
     }
 }
