@@ -26,6 +26,16 @@ pub enum SignalError {
         /// What is missing: the header, or data rows.
         what: String,
     },
+    /// A section of a sectioned export (PowerLine CSV export) that is needed is not in the file.
+    #[error("{path}: no `{section}` section (the file has {found})")]
+    MissingSection {
+        /// The file.
+        path: PathBuf,
+        /// The section looked for, e.g. `Periodic`.
+        section: String,
+        /// The sections found, with their lines, and what to do.
+        found: String,
+    },
     /// A channel the analysis needs is not in the file.
     #[error("{path}: missing column `{column}` (needed for channel `{channel}`){hint}")]
     MissingColumn {

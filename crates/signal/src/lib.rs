@@ -54,6 +54,7 @@ mod filter;
 mod gaps;
 mod integrate;
 mod powerline;
+mod powerline_export;
 mod read;
 mod recording;
 mod signature;
@@ -70,6 +71,11 @@ pub use filter::{Butterworth, FilterKind, FilterSettings};
 pub use gaps::MAX_GAP_SAMPLES;
 pub use integrate::{cumulative_trapezoid, periodic_cumulative_trapezoid};
 pub use powerline::{parse_powerline, read_powerline, GateSide, PowerLineOptions};
+pub use powerline_export::{
+    decode_text, is_powerline_export, read_powerline_export, BoatInfo, BoatRig, CrewInfo, CrewMember, CrewPosition, ExportParameter,
+    ExportPiece, ExportProblem, ExportSection, MarkerStyle, ParameterInfo, PeriodicHeader, PowerLineExport, PowerLineExportWriter,
+    PowerLineGateStroke, PowerLineStroke, PowerLineStrokeTable, RigInfo, SeatRig, SectionKind, SectionStatus,
+};
 pub use read::{parse_csv, read_csv, ChannelRequest, GapPolicy, ReadOptions};
 pub use recording::Recording;
 pub use signature::{force_angle_curve, ForceAngleCurve, PhaseCurve};

@@ -28,7 +28,8 @@ use crate::read::{count_newlines, median_rate, parse_cell, parse_f64, plain_deci
 use crate::{ChannelKind, ChannelRequest, GapPolicy, Recording, SignalError, Units, MAX_GAP_SAMPLES};
 
 /// The side of a sweep rower's single gate, for unprefixed gate channels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum GateSide {
     /// Port: channels `r{seat}_port_…`.
     Port,
@@ -88,8 +89,21 @@ pub fn read_powerline(path: &Path, options: &PowerLineOptions) -> Result<Recordi
 /// Parses the bytes of a PowerLine trace export as [`read_powerline`] does;
 /// `source` only names the file in messages and in [`Recording::source`].
 pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -> Result<Recording, SignalError> {
-    check_options(options)?;
     let data = data.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(data);
+    parse_powerline_at(source, data, options, 1)
+}
+
+/// [`parse_powerline`] of a trace embedded in a larger file (the `Periodic`
+/// section of a sectioned export): `data` starts with the channel-name row,
+/// which is line `first_line` of the file, so that every message names the
+/// file's own line.
+pub(crate) fn parse_powerline_at(
+    source: &Path,
+    data: &[u8],
+    options: &PowerLineOptions,
+    first_line: u64,
+) -> Result<Recording, SignalError> {
+    check_options(options)?;
     let empty = |what: &str| SignalError::Empty { path: source.to_owned(), what: what.to_owned() };
 
     // Header rows.
@@ -110,7 +124,7 @@ pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -
     }
     let n_columns = names.len();
     let seat_cells: Vec<String> = split(line2, sep).map(clean).collect();
-    let layout = Layout::resolve(source, &names, &seat_cells, options)?;
+    let layout = Layout::resolve(source, &names, &seat_cells, options, first_line)?;
 
     let body = match body.iter().rposition(|&b| !b.is_ascii_whitespace()) {
         Some(last) => &body[..=last],
@@ -138,7 +152,7 @@ pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -
     if let Some(k) = time_s.windows(2).position(|w| w[1] <= w[0]) {
         return Err(SignalError::Malformed {
             path: source.to_owned(),
-            line: line_number(k + 1),
+            line: line_number(first_line, k + 1),
             column_number: time_column + 1,
             problem: format!(
                 "time `{}` goes from {} ms to {} ms: it must increase strictly",
@@ -238,7 +252,7 @@ fn scan<const SEP: u8>(source: &Path, body: &[u8], layout: &Layout, interpolate:
                         Err(problem) => {
                             let cells = split(&body[line_start..line_end(body, line_start)], SEP).count();
                             if cells < n_columns {
-                                return Err(truncated(source, row, cells, n_columns));
+                                return Err(truncated(source, layout.first_line, row, cells, n_columns));
                             }
                             return Err(bad_cell(source, layout, row, column, &body[start..end], problem));
                         }
@@ -249,7 +263,7 @@ fn scan<const SEP: u8>(source: &Path, body: &[u8], layout: &Layout, interpolate:
                 if !body[start..i].iter().all(u8::is_ascii_whitespace) {
                     return Err(SignalError::Malformed {
                         path: source.to_owned(),
-                        line: line_number(row),
+                        line: line_number(layout.first_line, row),
                         column_number: column + 1,
                         problem: format!("the row has more cells than the header's {n_columns} channels"),
                     });
@@ -263,7 +277,7 @@ fn scan<const SEP: u8>(source: &Path, body: &[u8], layout: &Layout, interpolate:
             i += 1;
         }
         if column < n_columns {
-            return Err(truncated(source, row, column, n_columns));
+            return Err(truncated(source, layout.first_line, row, column, n_columns));
         }
         row += 1;
     }
@@ -307,6 +321,8 @@ struct Column {
 struct Layout {
     columns: Vec<Column>,
     time_column: usize,
+    /// File line of the channel-name row (1 for a trace export of its own).
+    first_line: u64,
 }
 
 /// What row 2 says about a column.
@@ -318,7 +334,13 @@ enum Owner {
 }
 
 impl Layout {
-    fn resolve(source: &Path, names: &[String], seat_cells: &[String], options: &PowerLineOptions) -> Result<Layout, SignalError> {
+    fn resolve(
+        source: &Path,
+        names: &[String],
+        seat_cells: &[String],
+        options: &PowerLineOptions,
+        first_line: u64,
+    ) -> Result<Layout, SignalError> {
         let malformed = |line: u64, column: usize, problem: String| SignalError::Malformed {
             path: source.to_owned(),
             line,
@@ -343,14 +365,14 @@ impl Layout {
         let time_seat = seat_cells.get(time_column).map_or("", String::as_str);
         if !looks_like_data && !time_seat.is_empty() {
             return Err(malformed(
-                2,
+                first_line + 1,
                 time_column + 1,
                 format!("the seat row's cell of the time column `{}` must be empty, not `{time_seat}`", names[time_column]),
             ));
         }
         if looks_like_data {
             return Err(malformed(
-                2,
+                first_line + 1,
                 time_column + 1,
                 "the second header row (the seat of each column: `1`…`8`, `Boat`, or empty for the time column) \
                  is missing: line 2 looks like data"
@@ -358,7 +380,11 @@ impl Layout {
             ));
         }
         if let Some(extra) = seat_cells.iter().skip(names.len()).position(|c| !c.is_empty()) {
-            return Err(malformed(2, names.len() + extra + 1, format!("the seat row has more cells than the {} channels", names.len())));
+            return Err(malformed(
+                first_line + 1,
+                names.len() + extra + 1,
+                format!("the seat row has more cells than the {} channels", names.len()),
+            ));
         }
         let mut owners = Vec::with_capacity(names.len());
         for (k, _) in names.iter().enumerate() {
@@ -372,7 +398,7 @@ impl Layout {
                     Ok(seat) => Owner::Seat(seat),
                     Err(_) => {
                         return Err(malformed(
-                            2,
+                            first_line + 1,
                             k + 1,
                             format!("seat `{cell}` of channel `{}` is not a seat number (expected `1`…`8`, `Boat`, or empty)", names[k]),
                         ))
@@ -407,7 +433,7 @@ impl Layout {
                     Owner::None => "no seat".to_owned(),
                 };
                 return Err(malformed(
-                    1,
+                    first_line,
                     k + 1,
                     format!("channel `{name}` appears twice for {whose} (columns {} and {}; both would be `{channel}`)", first + 1, k + 1),
                 ));
@@ -435,7 +461,7 @@ impl Layout {
                 });
             }
         }
-        Ok(Layout { columns, time_column })
+        Ok(Layout { columns, time_column, first_line })
     }
 }
 
@@ -515,9 +541,9 @@ fn clean(cell: &[u8]) -> String {
     String::from_utf8_lossy(cell).into_owned()
 }
 
-/// 1-based file line of data row `row` (two header rows).
-fn line_number(row: usize) -> u64 {
-    row as u64 + 3
+/// 1-based file line of data row `row`: two header rows from `first_line`.
+fn line_number(first_line: u64, row: usize) -> u64 {
+    first_line + 2 + row as u64
 }
 
 fn line_end(data: &[u8], start: usize) -> usize {
@@ -529,8 +555,8 @@ fn cell_end(data: &[u8], start: usize, sep: u8) -> usize {
     data[start..].iter().position(|&b| b == sep || b == b'\n').map_or(data.len(), |p| start + p)
 }
 
-fn truncated(source: &Path, row: usize, found: usize, expected: usize) -> SignalError {
-    SignalError::TruncatedRow { path: source.to_owned(), line: line_number(row), found, expected }
+fn truncated(source: &Path, first_line: u64, row: usize, found: usize, expected: usize) -> SignalError {
+    SignalError::TruncatedRow { path: source.to_owned(), line: line_number(first_line, row), found, expected }
 }
 
 #[cold]
@@ -548,7 +574,7 @@ fn bad_cell(source: &Path, layout: &Layout, row: usize, column: usize, cell: &[u
     let text = String::from_utf8_lossy(cell.trim_ascii());
     SignalError::BadCell {
         path: source.to_owned(),
-        line: line_number(row),
+        line: line_number(layout.first_line, row),
         column_number: column + 1,
         column: c.label.clone(),
         cell: text.chars().take(40).collect(),
@@ -570,13 +596,13 @@ fn fill_gaps(source: &Path, layout: &Layout, column: usize, values: &mut [f64]) 
                 "{} empty cells in a row in channel `{}` (lines {}–{}): `gaps: Interpolate` fills at most {MAX_GAP_SAMPLES}",
                 last - first + 1,
                 c.channel,
-                line_number(first),
-                line_number(last)
+                line_number(layout.first_line, first),
+                line_number(layout.first_line, last)
             ),
         };
         SignalError::BadCell {
             path: source.to_owned(),
-            line: line_number(gap.row()),
+            line: line_number(layout.first_line, gap.row()),
             column_number: column + 1,
             column: c.label.clone(),
             cell: String::new(),
