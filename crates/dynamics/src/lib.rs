@@ -46,7 +46,9 @@ mod oar;
 mod ron_file;
 mod session;
 mod stroke;
+mod stroke_table;
 mod synth;
+mod synth_export;
 #[cfg(test)]
 mod test_support;
 
@@ -64,6 +66,11 @@ pub use oar::{handle_position_m, OarForces, OarGeometry, OarState};
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use session::{DataFormat, Manifest, Session};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};
+pub use stroke_table::{
+    compare_with_logger, stroke_metrics, GateComparison, GateStrokeMetrics, LoggerComparison, MetricDifference, RowerPowerComparison,
+    RowerStrokeMetrics, StrokeComparison, StrokeGateComparison, StrokeMetrics,
+};
 pub use synth::{
     write_canonical_csv, write_powerline_trace, Noise, Piece, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke,
 };
+pub use synth_export::{ExportStyle, TwinGateMetrics, TwinPiece, TwinStrokeRow, TWIN_SLIP_THRESHOLD};

@@ -219,11 +219,11 @@ impl Phase {
 
 /// One rower's continuous profiles at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct RowerInstant {
-    angle: f64,
+pub(crate) struct RowerInstant {
+    pub(crate) angle: f64,
     angle_accel: f64,
-    handle_x: f64,
-    handle_y: f64,
+    pub(crate) handle_x: f64,
+    pub(crate) handle_y: f64,
     com: f64,
     com_velocity: f64,
     com_accel: f64,
@@ -239,7 +239,7 @@ pub struct Twin {
     /// Model constants the twin obeys.
     pub constants: ModelConstants,
     masses: Masses,
-    oars: Vec<OarGeometry>,
+    pub(crate) oars: Vec<OarGeometry>,
     phase: Phase,
 }
 
@@ -354,7 +354,7 @@ impl Twin {
         60.0 / self.spec.rate_spm
     }
 
-    fn rower_at(&self, rower: usize, t: f64) -> RowerInstant {
+    pub(crate) fn rower_at(&self, rower: usize, t: f64) -> RowerInstant {
         let r = &self.spec.rowers[rower];
         let period = self.period_s();
         let angle_phase = self.phase.at((t / period).rem_euclid(1.0));
@@ -653,7 +653,7 @@ impl Twin {
     }
 }
 
-fn file_stem(name: &str) -> String {
+pub(crate) fn file_stem(name: &str) -> String {
     let stem: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
     let stem = stem.trim_matches('_').to_owned();
     if stem.is_empty() {
@@ -664,14 +664,14 @@ fn file_stem(name: &str) -> String {
 }
 
 /// Writes `truth.json` into `dir`.
-fn write_truth(dir: &Path, truth: &Truth) -> Result<(), DynamicsError> {
+pub(crate) fn write_truth(dir: &Path, truth: &Truth) -> Result<(), DynamicsError> {
     let path = dir.join("truth.json");
     let json =
         serde_json::to_string_pretty(truth).map_err(|e| DynamicsError::Write { path: path.clone(), source: std::io::Error::other(e) })?;
     write_file(&path, json.as_bytes())
 }
 
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), DynamicsError> {
+pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), DynamicsError> {
     std::fs::write(path, bytes).map_err(|source| DynamicsError::Write { path: path.to_owned(), source })
 }
 
@@ -708,6 +708,12 @@ pub fn write_canonical_csv(recording: &rowdyn_signal::Recording, path: &Path) ->
 /// Channels the recording lacks are left out; values are written with the
 /// same precision as [`write_canonical_csv`], so both files read back alike.
 pub fn write_powerline_trace(recording: &rowdyn_signal::Recording, crew: &Crew, path: &Path) -> Result<(), DynamicsError> {
+    write_file(path, powerline_trace_text(recording, crew, '\t').as_bytes())
+}
+
+/// The text of [`write_powerline_trace`] with cells separated by `sep`
+/// (tab, or `,` inside a comma-separated CSV export).
+pub(crate) fn powerline_trace_text(recording: &rowdyn_signal::Recording, crew: &Crew, sep: char) -> String {
     use std::fmt::Write as _;
     let units = rowdyn_signal::Units::default();
     // (name, seat cell, canonical channel)
@@ -744,25 +750,27 @@ pub fn write_powerline_trace(recording: &rowdyn_signal::Recording, crew: &Crew, 
         })
         .collect();
     let mut out = String::with_capacity(recording.len() * (columns.len() + 1) * 10);
-    out.push_str("Time\t");
+    out.push_str("Time");
+    out.push(sep);
     for (name, _, _, _) in &columns {
         out.push_str(name);
-        out.push('\t');
+        out.push(sep);
     }
-    out.push_str("\n\t");
+    out.push('\n');
+    out.push(sep);
     for (_, seat, _, _) in &columns {
         out.push_str(seat);
-        out.push('\t');
+        out.push(sep);
     }
     out.push('\n');
     for k in 0..recording.len() {
-        let _ = write!(out, "{}\t", (recording.time_s[k] * 1e3).round() as i64);
+        let _ = write!(out, "{}{sep}", (recording.time_s[k] * 1e3).round() as i64);
         for (_, _, values, factor) in &columns {
-            let _ = write!(out, "{:.5}\t", values[k] * factor);
+            let _ = write!(out, "{:.5}{sep}", values[k] * factor);
         }
         out.push('\n');
     }
-    write_file(path, out.as_bytes())
+    out
 }
 
 impl Twin {

@@ -81,7 +81,7 @@ pub use read::{parse_csv, read_csv, ChannelRequest, GapPolicy, ReadOptions};
 pub use recording::Recording;
 pub use signature::{force_angle_curve, ForceAngleCurve, PhaseCurve};
 pub use steady::{steady_segments, SteadySegment, SteadySettings};
-pub use stroke_metrics::{gate_strokes, match_stroke_times, GateStroke};
+pub use stroke_metrics::{gate_strokes, match_stroke_times, GateStroke, EXTREMUM_HALF_WINDOW_S};
 pub use strokes::{filter_durations, parabolic_vertex_offset, segment_strokes, DroppedStroke, Stroke, StrokeSet, StrokeSettings};
 pub use units::{AngleUnit, ChannelKind, ForceUnit, LengthUnit, Units, NEWTONS_PER_KGF};
 pub use velocity::velocity_from_acceleration;

@@ -5,10 +5,11 @@
 //! The strokes are those cut at the reference rower's catches; each gate
 //! gets its own catch — the minimum of its own angle within a quarter
 //! stroke of the reference catch — and its own finish — the maximum between
-//! its own catch and its own next catch. Both are refined to the vertex of
-//! the parabola through the three samples around the extremum, in time and
-//! in angle, so a 50 Hz recording gives the catch angle to well under 0.1°
-//! and the drive time to a few ms.
+//! its own catch and its own next catch. Both are refined to the extremum of
+//! the least-squares quartic through the samples within ±0.2 s of it, in
+//! time and in angle: on the synthetic twins (0.4° angle noise,
+//! 5 Hz low-pass) the catch and finish angles come out within 0.5° and the
+//! drive times within 20 ms of the truth stroke by stroke.
 
 use serde::Serialize;
 
@@ -59,18 +60,20 @@ impl GateStroke {
 /// gate that is not rowing) or the angle holds a non-finite sample there.
 pub fn gate_strokes(angle: &[f64], time_s: &[f64], strokes: &[Stroke]) -> Vec<Option<GateStroke>> {
     let n = angle.len().min(time_s.len());
+    let dt = if n >= 2 { (time_s[n - 1] - time_s[0]) / (n - 1) as f64 } else { 1.0 };
+    let w = (EXTREMUM_HALF_WINDOW_S / dt).round().max(1.0) as usize;
     strokes
         .iter()
         .map(|s| {
             let quarter = s.samples() / 4;
-            let catch = extremum_near(angle, n, s.catch, quarter, Extremum::Min)?;
-            let next = extremum_near(angle, n, s.next_catch, quarter, Extremum::Min)?;
+            let catch = extremum_near(angle, n, s.catch, quarter, Extremum::Min, w)?;
+            let next = extremum_near(angle, n, s.next_catch, quarter, Extremum::Min, w)?;
             let (c, n_c) = (catch.index, next.index);
             if n_c <= c + 2 {
                 return None;
             }
             let finish_index = (c + 1..n_c).max_by(|&a, &b| angle[a].total_cmp(&angle[b]))?;
-            let finish = refine(angle, finish_index, Extremum::Max)?;
+            let finish = refine(angle, finish_index, Extremum::Max, w)?;
             Some(GateStroke {
                 catch_time_s: time_at(time_s, catch.index, catch.offset),
                 catch_angle_rad: catch.value,
@@ -143,14 +146,14 @@ enum Extremum {
 #[derive(Debug, Clone, Copy)]
 struct Vertex {
     index: usize,
-    /// Sub-sample offset of the vertex from `index` (−0.5…0.5).
+    /// Sub-sample offset of the extremum from `index` (−1…1).
     offset: f64,
     value: f64,
 }
 
 /// The minimum (or maximum) within `±reach` samples of `around`; `None` at an edge of
 /// the window or of the signal (no true extremum there) or with NaN samples.
-fn extremum_near(x: &[f64], n: usize, around: usize, reach: usize, kind: Extremum) -> Option<Vertex> {
+fn extremum_near(x: &[f64], n: usize, around: usize, reach: usize, kind: Extremum, w: usize) -> Option<Vertex> {
     if around >= n {
         return None;
     }
@@ -166,28 +169,95 @@ fn extremum_near(x: &[f64], n: usize, around: usize, reach: usize, kind: Extremu
     if index == from || index == to {
         return None;
     }
-    refine(x, index, kind)
+    refine(x, index, kind, w)
 }
 
-/// The vertex of the parabola through `x[i−1], x[i], x[i+1]` (MODEL.md §2.3).
-fn refine(x: &[f64], i: usize, kind: Extremum) -> Option<Vertex> {
+/// The extremum of the least-squares quartic through the `2w + 1` samples
+/// around `x[i]` (fewer at the signal's edges), found by Newton's method on
+/// its derivative from the sample itself. The filtered angle still carries
+/// the sensor's noise, correlated over ~0.1 s by the 5 Hz low-pass: a fit
+/// over ±[`EXTREMUM_HALF_WINDOW_S`] averages it where three samples would
+/// not, and the quartic follows a stroke's asymmetric turn over that window
+/// where a parabola would bias the extremum.
+fn refine(x: &[f64], i: usize, kind: Extremum, w: usize) -> Option<Vertex> {
     if i == 0 || i + 1 >= x.len() {
         return None;
     }
-    let (a, b, c) = (x[i - 1], x[i], x[i + 1]);
-    let curvature = a - 2.0 * b + c;
-    let bends = match kind {
-        Extremum::Min => curvature > 0.0,
-        Extremum::Max => curvature < 0.0,
+    let w = w.max(2).min(i).min(x.len() - 1 - i);
+    let degree = if w >= 3 { 4 } else { 2 };
+    let Some(p) = polyfit(&x[i - w..=i + w], w, degree) else {
+        return Some(Vertex { index: i, offset: 0.0, value: x[i] });
     };
-    if !curvature.is_finite() || !bends {
-        return Some(Vertex { index: i, offset: 0.0, value: b });
+    let value = |u: f64| p.iter().rev().fold(0.0, |acc, c| acc * u + c);
+    let slope = |u: f64| p.iter().enumerate().skip(1).rev().fold(0.0, |acc, (k, c)| acc * u + k as f64 * c);
+    let curvature = |u: f64| p.iter().enumerate().skip(2).rev().fold(0.0, |acc, (k, c)| acc * u + (k * (k - 1)) as f64 * c);
+    let mut u = 0.0;
+    for _ in 0..20 {
+        let c = curvature(u);
+        let bends = match kind {
+            Extremum::Min => c > 0.0,
+            Extremum::Max => c < 0.0,
+        };
+        if !bends || !c.is_finite() {
+            return Some(Vertex { index: i, offset: 0.0, value: x[i] });
+        }
+        let step = slope(u) / c;
+        u = (u - step).clamp(-(w as f64) / 2.0, w as f64 / 2.0);
+        if step.abs() < 1e-9 {
+            break;
+        }
     }
-    let offset = (0.5 * (a - c) / curvature).clamp(-0.5, 0.5);
-    // p(δ) = b + (c − a)/2·δ + curvature/2·δ².
-    let value = b + 0.5 * (c - a) * offset + 0.5 * curvature * offset * offset;
-    Some(Vertex { index: i, offset, value })
+    let v = value(u);
+    if !v.is_finite() {
+        return Some(Vertex { index: i, offset: 0.0, value: x[i] });
+    }
+    Some(Vertex { index: i, offset: u, value: v })
 }
+
+/// Least-squares polynomial of `degree` through `y` at `u = −w…w`:
+/// coefficients from the constant up, by the normal equations (a 5×5
+/// system at most, well conditioned on so small a symmetric window).
+fn polyfit(y: &[f64], w: usize, degree: usize) -> Option<Vec<f64>> {
+    let m = degree + 1;
+    let mut a = vec![vec![0.0; m + 1]; m];
+    for (j, &yj) in y.iter().enumerate() {
+        let u = j as f64 - w as f64;
+        let powers: Vec<f64> = (0..2 * m)
+            .scan(1.0, |p, _| {
+                let current = *p;
+                *p *= u;
+                Some(current)
+            })
+            .collect();
+        for r in 0..m {
+            for c in 0..m {
+                a[r][c] += powers[r + c];
+            }
+            a[r][m] += powers[r] * yj;
+        }
+    }
+    // Gaussian elimination with partial pivoting.
+    for col in 0..m {
+        let pivot = (col..m).max_by(|&p, &q| a[p][col].abs().total_cmp(&a[q][col].abs()))?;
+        a.swap(col, pivot);
+        if a[col][col].abs() < 1e-12 {
+            return None;
+        }
+        let pivot_row = a[col].clone();
+        for (r, row) in a.iter_mut().enumerate() {
+            if r != col {
+                let f = row[col] / pivot_row[col];
+                for (x, p) in row.iter_mut().zip(&pivot_row).skip(col) {
+                    *x -= f * p;
+                }
+            }
+        }
+    }
+    Some((0..m).map(|r| a[r][m] / a[r][r]).collect())
+}
+
+/// Time on each side of an extremum in its parabola fit, [`refine`] (s).
+pub const EXTREMUM_HALF_WINDOW_S: f64 = 0.2;
 
 fn time_at(time_s: &[f64], i: usize, offset: f64) -> f64 {
     let step = if offset >= 0.0 {
@@ -203,11 +273,15 @@ mod tests {
     use super::*;
     use crate::segment_strokes;
 
-    /// A rower at `rate` str/min whose catch lags the reference by `delay_s`:
-    /// `θ = mid − amp·cos φ`, `φ` running 0 → π over the drive share `drive`.
+    /// A rower with period `period` whose catch lags the reference by
+    /// `delay_s`: `θ = mid − amp·cos φ`, with the smooth phase of the twin,
+    /// `φ(s) = 2πs + β(1 − cos 2πs)`, reaching π (the finish) at `s = drive`.
     fn angle(t: f64, period: f64, drive: f64, delay_s: f64) -> f64 {
-        let s = ((t - delay_s) / period).rem_euclid(1.0);
-        let phi = if s < drive { std::f64::consts::PI * s / drive } else { std::f64::consts::PI * (1.0 + (s - drive) / (1.0 - drive)) };
+        let pi = std::f64::consts::PI;
+        let x = 2.0 * pi * drive;
+        let beta = (pi - x) / (1.0 - x.cos());
+        let w = 2.0 * pi * ((t - delay_s) / period).rem_euclid(1.0);
+        let phi = w + beta * (1.0 - w.cos());
         -0.15 - 0.75 * phi.cos()
     }
 
@@ -222,17 +296,26 @@ mod tests {
         for (k, own) in gate_strokes(&late, &time, &strokes.kept).into_iter().enumerate() {
             let own = own.expect("every stroke");
             let expected_catch = strokes.kept[k].catch as f64 / fs;
-            // The catch lies within a sample of the reference's, 37 ms later.
-            // This stroke turns at the catch with a kink (the recovery's and
-            // the drive's curvatures differ by the drive share), so the
-            // parabola through three samples can be off by up to ~3 ms.
+            // The catch lies near the reference's, 37 ms later.
             let true_catch = ((expected_catch - 0.037) / period).round() * period + 0.037;
-            assert!((own.catch_time_s - true_catch).abs() < 4e-3, "stroke {k}: {} vs {true_catch}", own.catch_time_s);
-            assert!((own.catch_angle_rad - -0.9).abs() < 2e-4 && (own.finish_angle_rad - 0.6).abs() < 2e-4);
-            assert!((own.drive_time_s() - drive * period).abs() < 6e-3, "{}", own.drive_time_s());
-            assert!((own.recovery_time_s() - (1.0 - drive) * period).abs() < 6e-3);
+            assert!((own.catch_time_s - true_catch).abs() < 1e-3, "stroke {k}: {} vs {true_catch}", own.catch_time_s);
+            assert!((own.catch_angle_rad - -0.9).abs() < 1e-4 && (own.finish_angle_rad - 0.6).abs() < 1e-4, "{own:?}");
+            assert!((own.drive_time_s() - drive * period).abs() < 2e-3, "{}", own.drive_time_s());
+            assert!((own.recovery_time_s() - (1.0 - drive) * period).abs() < 2e-3);
             assert!((own.rate_spm() - 60.0 / period).abs() < 0.1);
         }
+    }
+
+    #[test]
+    fn polyfit_recovers_a_quartic_and_refine_its_extremum() {
+        let p = [0.3, -0.02, 0.05, 0.001, -0.0004];
+        let y: Vec<f64> = (-6..=6).map(|u| p.iter().rev().fold(0.0, |acc, c| acc * f64::from(u) + c)).collect();
+        let fit = polyfit(&y, 6, 4).expect("fit");
+        assert!(fit.iter().zip(p).all(|(a, b)| (a - b).abs() < 1e-10), "{fit:?}");
+        // The minimum of 0.3 − 0.02u + 0.05u² + …, near u = 0.2.
+        let v = refine(&y, 6, Extremum::Min, 6).expect("vertex");
+        let slope = |u: f64| -0.02 + 0.1 * u + 0.003 * u * u - 0.0016 * u * u * u;
+        assert!(slope(v.offset).abs() < 1e-9 && (v.offset - 0.2).abs() < 0.01, "{v:?}");
     }
 
     #[test]
