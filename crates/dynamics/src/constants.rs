@@ -54,6 +54,9 @@ pub enum Provenance {
     Default,
     /// Measured (e.g. `v_avg` from a calibrated speed channel).
     Measured,
+    /// Taken from the data file (e.g. `v_avg` from a PowerLine export's
+    /// piece: its distance over its duration).
+    File,
 }
 
 /// The resolved model constants (MODEL.md §1 table).
@@ -122,7 +125,12 @@ impl ModelConstants {
     /// These constants with `v_avg` taken from a measured mean speed when it
     /// is clearly calibrated (FORMAT.md: `Speed` may read ≈ 0 without an
     /// impeller); otherwise unchanged, keeping the manifest's or default value.
+    /// A `v_avg` taken from the data file (a piece's distance over its
+    /// duration) is kept: it does not depend on an impeller at all.
     pub fn with_measured_speed(&self, mean_speed_mps: Option<f64>) -> ModelConstants {
+        if self.v_avg_source == Provenance::File {
+            return self.clone();
+        }
         match mean_speed_mps {
             Some(v) if v.is_finite() && v > Self::CALIBRATED_SPEED_MIN_MPS => {
                 ModelConstants { v_avg: v, v_avg_source: Provenance::Measured, ..self.clone() }

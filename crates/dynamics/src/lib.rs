@@ -39,6 +39,7 @@ mod analysis;
 mod constants;
 mod crew;
 mod error;
+mod export_session;
 mod mass;
 mod model;
 mod motion;
@@ -56,6 +57,7 @@ pub use analysis::{Analysis, AnalysisOptions, BoatAccelResult, BoatAccelResults,
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower, Side};
 pub use error::DynamicsError;
+pub use export_session::{ExportOptions, ExportSession, ExportSources, RowerSources, Source, Sourced};
 pub use mass::Masses;
 pub use model::{
     periodic_lowpass, CorrectionProfile, CrewModel, Evaluation, FootCorrection, HullMass, Resistance, RowerKinetics, RowerMotionMethod,

@@ -21,6 +21,10 @@ pub enum DataFormat {
     Csv,
     /// A Peach PowerLine "trace data" export (FORMAT.md, "Real logger exports").
     PowerLineTrace,
+    /// A whole Peach PowerLine CSV export of sections (crew, rig, pieces,
+    /// Periodic data): the crew and the piece come from the file, the
+    /// manifest gives only what it lacks (FORMAT.md, "the PowerLine CSV export").
+    PowerLineExport,
 }
 
 /// A parsed and checked manifest, before its data file is read.
@@ -77,6 +81,9 @@ impl Session {
     /// misspelt or missing fields; CSV cells), or the field and rower
     /// (impossible values).
     pub fn load(path: &Path) -> Result<Session, DynamicsError> {
+        if crate::export_session::is_export_source(path) {
+            return Ok(crate::ExportSession::load(path, &crate::ExportOptions::default())?.session);
+        }
         Session::from_manifest(Manifest::load(path)?)
     }
 
@@ -85,34 +92,10 @@ impl Session {
         let recording = match manifest.format {
             DataFormat::Csv => read_csv(&manifest.data_path, &manifest.read_options)?,
             DataFormat::PowerLineTrace => {
-                // Column names come from the export; the crew says which side
-                // each sweep rower's unprefixed gate is on, and whether a
-                // single's sensor number stands for seat 1.
-                let o = &manifest.read_options;
-                let options = rowdyn_signal::PowerLineOptions {
-                    units: o.units,
-                    channels: o.channels.clone(),
-                    sweep_sides: manifest
-                        .crew
-                        .rowers
-                        .iter()
-                        .filter_map(|r| {
-                            r.side.map(|side| {
-                                let side = match side {
-                                    Side::Port => rowdyn_signal::GateSide::Port,
-                                    Side::Starboard => rowdyn_signal::GateSide::Stbd,
-                                };
-                                (r.seat, side)
-                            })
-                        })
-                        .collect(),
-                    single_rower: manifest.crew.rowers.len() == 1,
-                    sample_rate_hz: o.sample_rate_hz,
-                    window_s: o.window_s,
-                    gaps: o.gaps,
-                };
-                rowdyn_signal::read_powerline(&manifest.data_path, &options)?
+                rowdyn_signal::read_powerline(&manifest.data_path, &powerline_options(&manifest.crew, &manifest.read_options))?
             }
+            DataFormat::PowerLineExport => rowdyn_signal::read_powerline_export(&manifest.data_path)?
+                .recording(&powerline_options(&manifest.crew, &manifest.read_options))?,
         };
         Ok(Session {
             name: manifest.name,
@@ -129,9 +112,40 @@ impl Session {
     }
 }
 
+/// The trace reader's options for `crew`: column names come from the
+/// export; the crew says which side each sweep rower's unprefixed gate is
+/// on, and whether a single's sensor number stands for seat 1.
+pub(crate) fn powerline_options(crew: &Crew, o: &ReadOptions) -> rowdyn_signal::PowerLineOptions {
+    rowdyn_signal::PowerLineOptions {
+        units: o.units,
+        channels: o.channels.clone(),
+        sweep_sides: crew
+            .rowers
+            .iter()
+            .filter_map(|r| {
+                r.side.map(|side| {
+                    let side = match side {
+                        Side::Port => rowdyn_signal::GateSide::Port,
+                        Side::Starboard => rowdyn_signal::GateSide::Stbd,
+                    };
+                    (r.seat, side)
+                })
+            })
+            .collect(),
+        single_rower: crew.rowers.len() == 1,
+        sample_rate_hz: o.sample_rate_hz,
+        window_s: o.window_s,
+        gaps: o.gaps,
+    }
+}
+
 impl Manifest {
-    /// Reads and checks a manifest without reading its data file.
+    /// Reads and checks a manifest without reading its data file (for a
+    /// PowerLine CSV export, whose crew is in the file, its sections are read).
     pub fn load(path: &Path) -> Result<Manifest, DynamicsError> {
+        if crate::export_session::is_export_source(path) {
+            return Ok(crate::ExportSession::load_manifest(path, &crate::ExportOptions::default())?.0);
+        }
         let raw: RawSession = read_ron_file(path)?;
         raw.build(path)
     }
@@ -177,13 +191,13 @@ struct RawSession {
 
 #[derive(Deserialize)]
 #[serde(rename = "Units", deny_unknown_fields)]
-struct RawUnits {
+pub(crate) struct RawUnits {
     #[serde(default)]
-    force: Option<rowdyn_signal::ForceUnit>,
+    pub(crate) force: Option<rowdyn_signal::ForceUnit>,
     #[serde(default)]
-    angle: Option<rowdyn_signal::AngleUnit>,
+    pub(crate) angle: Option<rowdyn_signal::AngleUnit>,
     #[serde(default)]
-    length: Option<rowdyn_signal::LengthUnit>,
+    pub(crate) length: Option<rowdyn_signal::LengthUnit>,
 }
 
 #[derive(Deserialize)]
@@ -200,15 +214,15 @@ struct RawBoat {
 
 #[derive(Deserialize)]
 #[serde(rename = "Oar", deny_unknown_fields)]
-struct RawOar {
+pub(crate) struct RawOar {
     #[serde(default)]
-    mass_kg: Option<f64>,
+    pub(crate) mass_kg: Option<f64>,
     #[serde(default)]
-    length_m: Option<f64>,
+    pub(crate) length_m: Option<f64>,
     #[serde(default)]
-    handle_center_m: Option<f64>,
+    pub(crate) handle_center_m: Option<f64>,
     #[serde(default)]
-    blade_center_m: Option<f64>,
+    pub(crate) blade_center_m: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -240,21 +254,21 @@ struct RawRigging {
 /// `Model(...)`: the fields of [`ModelOverrides`] under their RON name.
 #[derive(Deserialize)]
 #[serde(rename = "Model", deny_unknown_fields)]
-struct RawModel {
+pub(crate) struct RawModel {
     #[serde(default)]
-    rower_boat_fraction: Option<f64>,
+    pub(crate) rower_boat_fraction: Option<f64>,
     #[serde(default)]
-    added_mass_fraction: Option<f64>,
+    pub(crate) added_mass_fraction: Option<f64>,
     #[serde(default)]
-    drag_c1: Option<f64>,
+    pub(crate) drag_c1: Option<f64>,
     #[serde(default)]
-    wave_drag: Option<f64>,
+    pub(crate) wave_drag: Option<f64>,
     #[serde(default)]
-    v_avg: Option<f64>,
+    pub(crate) v_avg: Option<f64>,
     #[serde(default)]
-    arms_m: Option<f64>,
+    pub(crate) arms_m: Option<f64>,
     #[serde(default)]
-    air_drag: Option<bool>,
+    pub(crate) air_drag: Option<bool>,
 }
 
 impl From<RawModel> for ModelOverrides {
@@ -272,7 +286,7 @@ impl From<RawModel> for ModelOverrides {
     }
 }
 
-fn invalid(context: impl Into<String>, field: &str, value: impl Into<String>, limit: impl Into<String>) -> DynamicsError {
+pub(crate) fn invalid(context: impl Into<String>, field: &str, value: impl Into<String>, limit: impl Into<String>) -> DynamicsError {
     DynamicsError::InvalidValue { context: context.into(), field: field.to_owned(), value: value.into(), limit: limit.into() }
 }
 
@@ -415,7 +429,7 @@ impl RawRower {
 /// The model constants must be physically possible (MODEL.md §1 table).
 /// Values as written are checked first, so that the message names the field
 /// the manifest gave rather than a constant derived from it.
-fn check_constants(context: &str, model: &ModelOverrides, c: &ModelConstants) -> Result<(), DynamicsError> {
+pub(crate) fn check_constants(context: &str, model: &ModelOverrides, c: &ModelConstants) -> Result<(), DynamicsError> {
     let context = format!("{context}: model");
     let written = [
         ("rower_boat_fraction", model.rower_boat_fraction),
@@ -453,7 +467,7 @@ fn check_constants(context: &str, model: &ModelOverrides, c: &ModelConstants) ->
 /// The channels a crew needs (FORMAT.md, "CSV"): per gate the forces and the
 /// angle (required), per rower the foot stretcher and seat (optional), the
 /// boat's acceleration (required) and speed (optional).
-fn channel_requests(crew: &Crew) -> Vec<ChannelRequest> {
+pub(crate) fn channel_requests(crew: &Crew) -> Vec<ChannelRequest> {
     let mut channels = Vec::new();
     for rower in &crew.rowers {
         for prefix in rower.gate_prefixes() {

@@ -322,7 +322,7 @@ impl Twin {
                 format!("{}", (piece.end_s * 1e3).round() as i64),
                 format!("piece {} at {} str/min", k + 1, piece.rate_spm),
                 clock(piece.end_s - piece.start_s),
-                format!("{:.3}", piece.distance_m()),
+                format!("{:.6}", piece.distance_m()),
                 format!("{:.1}", piece.rate_spm),
                 clock(500.0 / piece.mean_speed_mps),
             ]);
