@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use rowdyn_dynamics::{
-    Analysis, AnalysisOptions, BoatAccelResult, CrewModel, CrewStroke, Manifest, ProcessSettings, Provenance, Session, Variant,
+    Analysis, AnalysisOptions, BoatAccelResult, CrewModel, CrewStroke, ExportOptions, ExportSession, Manifest, ProcessSettings, Provenance,
+    Session, Variant,
 };
 use rowdyn_signal::SteadySettings;
 use serde::Serialize;
@@ -14,7 +15,7 @@ use crate::output::{cell, say, write_json};
 /// Arguments of `analyze`.
 #[derive(Debug, clap::Args)]
 pub struct AnalyzeArgs {
-    /// The session manifest.
+    /// The session manifest, or a whole PowerLine CSV export (no manifest needed).
     session: PathBuf,
     /// Write the result as JSON to FILE (`-` = stdout) instead of a summary.
     #[arg(long, value_name = "FILE")]
@@ -24,8 +25,12 @@ pub struct AnalyzeArgs {
     plots: Option<PathBuf>,
     /// Split the whole recording (ignoring `window_s`) into steady-pace
     /// segments and analyse each; the top-level result is the longest one.
+    /// For a PowerLine CSV export with pieces, the segments are its pieces.
     #[arg(long)]
     segments: bool,
+    /// Analyse piece N (1-based) of a PowerLine CSV export (default: the manifest's `piece`, else the longest).
+    #[arg(long, value_name = "N", conflicts_with = "segments")]
+    piece: Option<usize>,
     /// Use the modelled boat acceleration in the rowers' equations.
     #[arg(long, value_enum, default_value = "measured")]
     variant: VariantArg,
@@ -40,6 +45,9 @@ enum VariantArg {
 /// One steady segment's row (CLI.md, `analyze --segments --json`).
 #[derive(Debug, Serialize)]
 struct SegmentRow {
+    /// The export's piece this segment is (`--segments` on a PowerLine CSV export).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    piece: Option<usize>,
     start_s: f64,
     end_s: f64,
     strokes: usize,
@@ -81,6 +89,12 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
         VariantArg::Modelled => Variant::Modelled,
     };
     let options = AnalysisOptions { variant, correction: None };
+    if ExportSession::detect(&args.session) {
+        return run_export(args, &options);
+    }
+    if args.piece.is_some() {
+        anyhow::bail!("{}: --piece needs a PowerLine CSV export (or a manifest with `format: PowerLineExport`)", args.session.display());
+    }
     if args.segments {
         return run_segments(args, &options);
     }
@@ -172,6 +186,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
     let mut longest: Option<(usize, Analysis)> = None;
     for (segment, stroke) in split.segments {
         let mut row = SegmentRow {
+            piece: None,
             start_s: at(segment.start_sample),
             end_s: at(segment.end_sample),
             strokes: segment.strokes,
@@ -257,4 +272,110 @@ fn print_segments(session: &Session, result: &SegmentedAnalysis) {
     say!();
     say!("longest segment:");
     print_summary(session, &result.longest);
+}
+
+/// `analyze` of a PowerLine CSV export: the analysis plus where every value
+/// came from, the file's sections and pieces, and rowdyn vs PowerLine.
+#[derive(Debug, Serialize)]
+struct ExportAnalysis {
+    #[serde(flatten)]
+    analysis: Analysis,
+    #[serde(flatten)]
+    extras: crate::export::ExportExtras,
+}
+
+/// `analyze --segments` of an export with pieces: one segment per piece.
+#[derive(Debug, Serialize)]
+struct ExportSegments {
+    #[serde(flatten)]
+    longest: Analysis,
+    #[serde(flatten)]
+    extras: crate::export::ExportExtras,
+    recording_strokes: StrokeTotals,
+    segments: Vec<SegmentRow>,
+}
+
+fn run_export(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {
+    let settings = ProcessSettings::default();
+    let probe = ExportSession::load(&args.session, &ExportOptions { piece: args.piece, whole_recording: args.segments })?;
+    if args.segments && probe.export.pieces.is_empty() {
+        eprintln!("{}: the export has no pieces: steady-pace segments of the whole recording", args.session.display());
+        return run_segments(args, options);
+    }
+    if !args.segments {
+        let session = &probe.session;
+        let model =
+            CrewModel::from_session(session, &settings).with_context(|| format!("{}: analysing the recording", args.session.display()))?;
+        let analysis = Analysis::run(&model, options);
+        let extras = crate::export::extras(&probe, session, &model)?;
+        if let Some(dir) = &args.plots {
+            let figures = crate::report::figures::session_figures(&model, &analysis, None);
+            let written = crate::report::figures::write_figures(&figures, dir)?;
+            eprintln!("wrote {} figures into {}", written.len(), dir.display());
+        }
+        return match &args.json {
+            Some(target) => write_json(&ExportAnalysis { analysis, extras }, target),
+            None => {
+                print_summary(session, &analysis);
+                crate::export::print(&extras);
+                Ok(())
+            }
+        };
+    }
+    // --segments: every piece on its own.
+    let mut rows = Vec::new();
+    let mut longest: Option<(usize, Analysis, Session, CrewModel)> = None;
+    let mut totals = StrokeTotals { detected: 0, kept: 0, dropped: 0, in_segments: 0 };
+    for piece in &probe.export.pieces {
+        let session = probe.piece_session(piece.number)?;
+        let (start_s, end_s) = piece.window_s();
+        let mut row = SegmentRow {
+            piece: Some(piece.number),
+            start_s,
+            end_s,
+            strokes: 0,
+            rate_spm: piece.rating_spm.unwrap_or(f64::NAN),
+            mean_speed_mps: None,
+            v_avg_source: None,
+            boat_accel: None,
+            skipped: None,
+        };
+        match CrewModel::from_session(&session, &settings) {
+            Ok(model) => {
+                let analysis = Analysis::run(&model, options);
+                row.strokes = analysis.strokes.kept;
+                row.rate_spm = analysis.strokes.rate_spm;
+                row.mean_speed_mps = Some(analysis.mean_speed_mps);
+                row.v_avg_source = Some(analysis.v_avg_source);
+                row.boat_accel =
+                    Some(SegmentAccel { m_sys: analysis.boat_accel.m_sys.clone(), f_foots: analysis.boat_accel.f_foots.clone() });
+                totals.detected += analysis.strokes.detected;
+                totals.kept += analysis.strokes.kept;
+                totals.dropped += analysis.strokes.dropped;
+                if longest.as_ref().is_none_or(|(n, ..)| analysis.strokes.kept > *n) {
+                    longest = Some((analysis.strokes.kept, analysis, session, model));
+                }
+            }
+            Err(e) => row.skipped = Some(e.to_string()),
+        }
+        if !row.rate_spm.is_finite() {
+            row.rate_spm = 0.0;
+        }
+        rows.push(row);
+    }
+    totals.in_segments = totals.kept;
+    let (_, analysis, session, model) =
+        longest.with_context(|| format!("{}: none of the export's {} pieces could be analysed", args.session.display(), rows.len()))?;
+    let extras = crate::export::extras(&probe, &session, &model)?;
+    let result = ExportSegments { longest: analysis, extras, recording_strokes: totals, segments: rows };
+    match &args.json {
+        Some(target) => write_json(&result, target),
+        None => {
+            let segmented =
+                SegmentedAnalysis { longest: result.longest, recording_strokes: result.recording_strokes, segments: result.segments };
+            print_segments(&session, &segmented);
+            crate::export::print(&result.extras);
+            Ok(())
+        }
+    }
 }

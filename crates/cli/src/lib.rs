@@ -6,6 +6,7 @@
 
 pub mod analyze;
 pub mod calibrate;
+pub mod export;
 pub mod output;
 pub mod report;
 pub mod sweep;

@@ -36,9 +36,12 @@ enum Command {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
-        /// Layout of the data file: the canonical CSV or a PowerLine trace export.
+        /// Layout of the data file: the canonical CSV, a PowerLine trace export or a whole PowerLine CSV export.
         #[arg(long, value_enum, default_value = "csv")]
         format: synth::Format,
+        /// Section markers of `--format powerline-export`.
+        #[arg(long, value_enum, default_value = "equals")]
+        markers: synth::Markers,
         /// Leave out the foot-stretcher and seat channels (a boat with gate sensors only).
         #[arg(long)]
         gates_only: bool,
@@ -53,7 +56,7 @@ fn main() -> ExitCode {
         Command::FitParams(args) => calibrate::run_fit(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Report(args) => report::command::run(&args),
-        Command::Synth { crew, out, format, gates_only } => synth::run(&crew, &out, format, gates_only),
+        Command::Synth { crew, out, format, markers, gates_only } => synth::run(&crew, &out, format, markers, gates_only),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

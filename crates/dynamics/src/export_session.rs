@@ -1,5 +1,5 @@
-//! A session from a whole PowerLine CSV export (FORMAT.md, "the PowerLine
-//! CSV export"): the crew, the boat class, the piece and its mean speed come
+//! A session from a whole PowerLine CSV export (README, "PowerLine CSV
+//! exports"): the crew, the boat class, the piece and its mean speed come
 //! from the file; what the file lacks comes from a small manifest
 //! (`format: PowerLineExport`) or from the class defaults below; every
 //! value says where it came from ([`Source`]).
@@ -167,6 +167,12 @@ pub(crate) fn is_export_source(path: &Path) -> bool {
 }
 
 impl ExportSession {
+    /// Whether `path` is a PowerLine CSV export itself or a manifest with
+    /// `format: PowerLineExport` (reads at most the first 64 KiB of a data file).
+    pub fn detect(path: &Path) -> bool {
+        is_export_source(path)
+    }
+
     /// Loads an export session from the export itself (`path` is the CSV:
     /// no manifest) or from a small manifest with `format: PowerLineExport`.
     ///
@@ -752,6 +758,7 @@ fn resolve(
         gaps: raw.as_ref().and_then(|r| r.gaps).unwrap_or_default(),
     };
     let stem = data_path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "export".to_owned());
+    let piece = if options.whole_recording { None } else { piece };
     let name = raw.as_ref().and_then(|r| r.name.clone()).unwrap_or_else(|| match piece {
         Some(p) if !p.label.is_empty() => format!("{stem} · piece {}: {}", p.number, p.label),
         Some(p) => format!("{stem} · piece {}", p.number),

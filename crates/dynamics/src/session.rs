@@ -23,7 +23,7 @@ pub enum DataFormat {
     PowerLineTrace,
     /// A whole Peach PowerLine CSV export of sections (crew, rig, pieces,
     /// Periodic data): the crew and the piece come from the file, the
-    /// manifest gives only what it lacks (FORMAT.md, "the PowerLine CSV export").
+    /// manifest gives only what it lacks (README, "PowerLine CSV exports").
     PowerLineExport,
 }
 

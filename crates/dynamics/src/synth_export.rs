@@ -1,5 +1,5 @@
-//! The twin written as a whole PowerLine CSV export (FORMAT.md, "the
-//! PowerLine CSV export"): every section of the publicly described layout,
+//! The twin written as a whole PowerLine CSV export (README, "PowerLine
+//! CSV exports"): every section of the publicly described layout,
 //! the Periodic channels of [`Twin::record_outing`], one Piece row per piece
 //! of the outing and an `Aperiodic 0x800A` table computed from the twin's own
 //! true stroke — the reference rowdyn's per-stroke metrics are checked

@@ -1,5 +1,5 @@
-//! Reading the whole Peach PowerLine CSV export (FORMAT.md, "Real logger
-//! exports: the PowerLine CSV export").
+//! Reading the whole Peach PowerLine CSV export (README, "PowerLine CSV
+//! exports"; the layout as publicly described, issue 16).
 //!
 //! Such an export is one file of sections, each introduced by a marker line:
 //! `===== <Section>` as PowerLine writes it, or `#ERROR!,<Section>` once a

@@ -1,4 +1,4 @@
-//! Reading whole PowerLine CSV exports (FORMAT.md, "the PowerLine CSV export").
+//! Reading whole PowerLine CSV exports (README, "PowerLine CSV exports").
 
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use crate::sweep::{prepare, PreparedSweep};
 use anyhow::Context;
 use rowdyn_calibration::{bootstrap, calibrate, BootstrapSettings, Calibration, CalibrationSettings};
-use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, ProcessSettings, Session, Variant};
+use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, ExportOptions, ExportSession, ProcessSettings, Session, Variant};
 
 use super::figures::{session_figures, Calibrated, Figure};
 use super::heat_map::sweep_maps;
@@ -14,7 +14,7 @@ use super::page::{crew_table, methods_tables, write_page, Section, Table};
 /// Arguments of `report`.
 #[derive(Debug, clap::Args)]
 pub struct ReportArgs {
-    /// The session manifest.
+    /// The session manifest, or a whole PowerLine CSV export.
     session: PathBuf,
     /// Output folder (created).
     #[arg(long)]
@@ -36,9 +36,19 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
 
 /// Builds the whole report; returns the page's path.
 pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: usize) -> anyhow::Result<PathBuf> {
-    let session = Session::load(session_path)?;
+    // A PowerLine CSV export also gets where its values came from and rowdyn vs PowerLine.
+    let export =
+        if ExportSession::detect(session_path) { Some(ExportSession::load(session_path, &ExportOptions::default())?) } else { None };
+    let session = match &export {
+        Some(e) => e.session.clone(),
+        None => Session::load(session_path)?,
+    };
     let model = CrewModel::from_session(&session, &ProcessSettings::default())
         .with_context(|| format!("{}: analysing the recording", session_path.display()))?;
+    let export_sections = match &export {
+        Some(e) => crate::export::report_sections(&crate::export::extras(e, &session, &model)?),
+        None => Vec::new(),
+    };
     let analysis = Analysis::run(&model, &AnalysisOptions::default());
     let settings = CalibrationSettings::balanced();
     let calibration = if model.stroke.has_all_foot_forces() {
@@ -92,6 +102,7 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
             figures,
         },
     ];
+    sections.splice(1..1, export_sections);
     if let Some(c) = &calibration {
         sections.push(calibration_section(&session, c));
     } else {
