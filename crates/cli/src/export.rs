@@ -152,7 +152,7 @@ fn source_rows(s: &ExportSources) -> Vec<Vec<String>> {
         ],
     ];
     for r in &s.rowers {
-        let side = r.side.as_ref().map(|x| format!(" {:?} ({})", x.value, source(x.source))).unwrap_or_default();
+        let side = r.side.as_ref().map(|x| format!(", {:?} ({})", x.value, source(x.source))).unwrap_or_default();
         rows.push(vec![
             format!("seat {}", r.seat),
             format!(
