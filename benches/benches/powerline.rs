@@ -5,8 +5,9 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rowdyn_benches::{scratch, twin_spec};
-use rowdyn_dynamics::{CrewStroke, ExportOptions, ExportSession, ExportStyle, Piece, ProcessSettings, Session, Twin};
+use rowdyn_dynamics::{CrewStroke, ExportOptions, ExportSession, ProcessSettings, Session};
 use rowdyn_signal::SteadySettings;
+use rowdyn_twin::{ExportStyle, Piece, Twin};
 
 fn bench_powerline(c: &mut Criterion) {
     let mut spec = twin_spec("m8+_36.ron");

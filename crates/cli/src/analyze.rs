@@ -3,11 +3,10 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use rowdyn_dynamics::{
-    Analysis, AnalysisOptions, BoatAccelResult, CrewModel, CrewStroke, ExportOptions, ExportSession, Manifest, ProcessSettings, Provenance,
-    Session, Variant,
+use rowdyn::dynamics::{
+    Analysis, AnalysisOptions, BoatAccelResult, CrewModel, ExportOptions, ExportSession, ProcessSettings, Provenance, Session, Variant,
 };
-use rowdyn_signal::SteadySettings;
+use rowdyn::signal::SteadySettings;
 use serde::Serialize;
 
 use crate::output::{cell, say, write_json};
@@ -98,11 +97,9 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
     if args.segments {
         return run_segments(args, &options);
     }
-    let session = Session::load(&args.session)?;
-    let settings = ProcessSettings::default();
-    let model =
-        CrewModel::from_session(&session, &settings).with_context(|| format!("{}: analysing the recording", args.session.display()))?;
-    let analysis = Analysis::run(&model, &options);
+    let session = rowdyn::load(&args.session)?;
+    let model = rowdyn::model(&session)?;
+    let analysis = rowdyn::analyse(&model, &options);
     if let Some(dir) = &args.plots {
         let figures = crate::report::figures::session_figures(&model, &analysis, None);
         let written = crate::report::figures::write_figures(&figures, dir)?;
@@ -174,12 +171,7 @@ fn print_summary(session: &Session, a: &Analysis) {
 }
 
 fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {
-    let mut manifest = Manifest::load(&args.session)?;
-    manifest.read_options.window_s = None;
-    let session = Session::from_manifest(manifest)?;
-    let settings = ProcessSettings::default();
-    let split = CrewStroke::segments(&session.crew, &session.recording, &settings, &SteadySettings::default())
-        .with_context(|| format!("{}: splitting the recording into steady segments", args.session.display()))?;
+    let (session, split) = rowdyn::segments(&args.session, &ProcessSettings::default())?;
     let time = &session.recording.time_s;
     let at = |k: usize| time.get(k).copied().unwrap_or(k as f64 * session.recording.dt_s());
     let mut rows = Vec::new();
@@ -198,7 +190,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
         };
         match stroke.and_then(|stroke| CrewModel::from_stroke(&session.crew, &session.constants, stroke)) {
             Ok(model) => {
-                let analysis = Analysis::run(&model, options);
+                let analysis = rowdyn::analyse(&model, options);
                 row.mean_speed_mps = Some(analysis.mean_speed_mps);
                 row.v_avg_source = Some(analysis.v_avg_source);
                 row.boat_accel =
@@ -297,16 +289,15 @@ struct ExportSegments {
 
 fn run_export(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {
     let settings = ProcessSettings::default();
-    let probe = ExportSession::load(&args.session, &ExportOptions { piece: args.piece, whole_recording: args.segments })?;
+    let probe = rowdyn::load_export(&args.session, &ExportOptions { piece: args.piece, whole_recording: args.segments })?;
     if args.segments && probe.export.pieces.is_empty() {
         eprintln!("{}: the export has no pieces: steady-pace segments of the whole recording", args.session.display());
         return run_segments(args, options);
     }
     if !args.segments {
         let session = &probe.session;
-        let model =
-            CrewModel::from_session(session, &settings).with_context(|| format!("{}: analysing the recording", args.session.display()))?;
-        let analysis = Analysis::run(&model, options);
+        let model = rowdyn::model_with(session, &settings)?;
+        let analysis = rowdyn::analyse(&model, options);
         let extras = crate::export::extras(&probe, session, &model)?;
         if let Some(dir) = &args.plots {
             let figures = crate::report::figures::session_figures(&model, &analysis, None);
@@ -340,9 +331,9 @@ fn run_export(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<(
             boat_accel: None,
             skipped: None,
         };
-        match CrewModel::from_session(&session, &settings) {
+        match rowdyn::model_with(&session, &settings) {
             Ok(model) => {
-                let analysis = Analysis::run(&model, options);
+                let analysis = rowdyn::analyse(&model, options);
                 row.strokes = analysis.strokes.kept;
                 row.rate_spm = analysis.strokes.rate_spm;
                 row.mean_speed_mps = Some(analysis.mean_speed_mps);

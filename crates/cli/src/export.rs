@@ -5,8 +5,8 @@
 
 use std::path::PathBuf;
 
-use rowdyn_dynamics::{compare_with_logger, stroke_metrics, CrewModel, ExportSession, ExportSources, LoggerComparison, Session, Source};
-use rowdyn_signal::{ExportProblem, ExportSection, MarkerStyle};
+use rowdyn::dynamics::{compare_with_logger, stroke_metrics, CrewModel, ExportSession, ExportSources, LoggerComparison, Session, Source};
+use rowdyn::signal::{ExportProblem, ExportSection, MarkerStyle};
 use serde::Serialize;
 
 use crate::output::{cell, say};
@@ -105,7 +105,7 @@ pub fn extras(export: &ExportSession, session: &Session, model: &CrewModel) -> a
             (Some(compare_with_logger(&session.crew, &metrics, table)), None)
         }
         None => {
-            let why = match e.section(rowdyn_signal::SectionKind::StrokeTable) {
+            let why = match e.section(rowdyn::signal::SectionKind::StrokeTable) {
                 Some(s) => format!("its `{}` section (line {}) is malformed: {}", s.name, s.line, s.note.as_deref().unwrap_or("")),
                 None => "the export has no `Aperiodic 0x800A` section".to_owned(),
             };
@@ -115,14 +115,14 @@ pub fn extras(export: &ExportSession, session: &Session, model: &CrewModel) -> a
     // For one piece of a whole recording (`--segments`), the piece's window and number.
     let mut sources = export.sources.clone();
     if session.read_options.window_s != sources.window_s.as_ref().map(|w| w.value) {
-        sources.window_s = session.read_options.window_s.map(|w| rowdyn_dynamics::Sourced { value: w, source: Source::File });
+        sources.window_s = session.read_options.window_s.map(|w| rowdyn::dynamics::Sourced { value: w, source: Source::File });
         sources.piece = e.pieces.iter().find(|p| Some(p.window_s()) == session.read_options.window_s).map(|p| p.number);
     }
-    sources.v_avg_mps = rowdyn_dynamics::Sourced {
+    sources.v_avg_mps = rowdyn::dynamics::Sourced {
         value: session.constants.v_avg,
         source: match session.constants.v_avg_source {
-            rowdyn_dynamics::Provenance::File => Source::File,
-            rowdyn_dynamics::Provenance::Manifest => Source::Manifest,
+            rowdyn::dynamics::Provenance::File => Source::File,
+            rowdyn::dynamics::Provenance::Manifest => Source::Manifest,
             _ => Source::Default,
         },
     };
@@ -179,7 +179,7 @@ fn source_rows(s: &ExportSources) -> Vec<Vec<String>> {
     rows
 }
 
-fn diff(d: Option<rowdyn_dynamics::MetricDifference>, decimals: usize, scale: f64) -> [String; 2] {
+fn diff(d: Option<rowdyn::dynamics::MetricDifference>, decimals: usize, scale: f64) -> [String; 2] {
     match d {
         Some(d) => [format!("{:+.decimals$}", d.mean_difference * scale), format!("{:.decimals$}", d.max_abs_difference * scale)],
         None => ["—".to_owned(), "—".to_owned()],
@@ -259,11 +259,11 @@ fn marker_name(m: MarkerStyle) -> &'static str {
     }
 }
 
-fn status(s: rowdyn_signal::SectionStatus) -> &'static str {
+fn status(s: rowdyn::signal::SectionStatus) -> &'static str {
     match s {
-        rowdyn_signal::SectionStatus::Read => "read",
-        rowdyn_signal::SectionStatus::Skipped => "skipped",
-        rowdyn_signal::SectionStatus::Malformed => "malformed",
+        rowdyn::signal::SectionStatus::Read => "read",
+        rowdyn::signal::SectionStatus::Skipped => "skipped",
+        rowdyn::signal::SectionStatus::Malformed => "malformed",
     }
 }
 

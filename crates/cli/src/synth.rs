@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
-use rowdyn_dynamics::{ExportStyle, Twin, TwinSpec};
-use rowdyn_signal::MarkerStyle;
+use rowdyn::signal::{Channel, ChannelKind, MarkerStyle};
+use rowdyn_twin::{ExportStyle, Twin, TwinSpec};
 
 /// Layout of the written data file.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -43,8 +43,8 @@ pub fn run(crew: &Path, out: &Path, format: Format, markers: Markers, gates_only
     let manifest = if gates_only {
         let (mut recording, truth) = twin.record_outing()?;
         for rower in &twin.crew.rowers {
-            for channel in ["foot_fx", "foot_fz", "seat_pos", "seat_vel"] {
-                recording.remove(&format!("r{}_{channel}", rower.seat));
+            for kind in ChannelKind::ROWER {
+                recording.remove(&Channel::rower(kind, rower.seat));
             }
         }
         match format {

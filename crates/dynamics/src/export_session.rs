@@ -27,15 +27,15 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 use rowdyn_signal::{
-    is_powerline_export, read_powerline_export, BoatRig, ExportPiece, GapPolicy, ParameterInfo, PowerLineExport, ReadOptions, SeatRig,
-    Units,
+    is_powerline_export, read_powerline_export, BoatRig, ExportPiece, ParameterInfo, PowerLineExport, ReadOptions, SeatRig, Units,
 };
 use serde::{Deserialize, Serialize};
 
-use crate::session::{channel_requests, check_constants, invalid, powerline_options, RawModel, RawOar, RawUnits};
+use crate::file::{ExportRower as RawExportRower, ExportSession as RawExportSession};
+use crate::session::{channel_requests, check_constants, invalid, powerline_options};
 use crate::{
     parse_ron, Boat, BoatClass, Crew, DataFormat, DynamicsError, Manifest, ModelConstants, ModelOverrides, Oar, Provenance, Rigging, Rower,
-    Session, Side,
+    Seat, Session, Side,
 };
 
 /// Where a value of a session came from.
@@ -67,7 +67,7 @@ fn sourced<T>(value: T, source: Source) -> Sourced<T> {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RowerSources {
     /// Seat, 1 = bow.
-    pub seat: usize,
+    pub seat: Seat,
     /// Name.
     pub name: Sourced<String>,
     /// Body mass (kg).
@@ -266,80 +266,6 @@ fn piece_constants(model: &ModelOverrides, constants: &ModelConstants, piece: &E
         (None, None) => ModelConstants { v_avg: 4.5, v_avg_source: Provenance::Default, ..constants.clone() },
         _ => constants.clone(),
     }
-}
-
-// ---------------------------------------------------------------------------
-// The small manifest.
-
-#[derive(Deserialize)]
-#[serde(rename = "Session", deny_unknown_fields)]
-struct RawExportSession {
-    #[serde(default)]
-    name: Option<String>,
-    data: PathBuf,
-    format: DataFormat,
-    #[serde(default)]
-    piece: Option<usize>,
-    #[serde(default)]
-    sample_rate_hz: Option<f64>,
-    #[serde(default)]
-    units: Option<RawUnits>,
-    #[serde(default)]
-    boat: Option<RawExportBoat>,
-    #[serde(default)]
-    oar: Option<RawOar>,
-    #[serde(default)]
-    rowers: Option<Vec<RawExportRower>>,
-    #[serde(default)]
-    model: Option<RawModel>,
-    #[serde(default)]
-    window_s: Option<(f64, f64)>,
-    #[serde(default)]
-    gaps: Option<GapPolicy>,
-}
-
-#[derive(Deserialize)]
-#[serde(rename = "Boat", deny_unknown_fields)]
-struct RawExportBoat {
-    #[serde(default)]
-    class: Option<String>,
-    #[serde(default)]
-    mass_kg: Option<f64>,
-    #[serde(default)]
-    length_m: Option<f64>,
-    #[serde(default)]
-    width_m: Option<f64>,
-    #[serde(default)]
-    cox_kg: Option<f64>,
-}
-
-#[derive(Deserialize)]
-#[serde(rename = "Rower", deny_unknown_fields)]
-struct RawExportRower {
-    seat: usize,
-    #[serde(default)]
-    name: Option<String>,
-    #[serde(default)]
-    mass_kg: Option<f64>,
-    #[serde(default)]
-    side: Option<Side>,
-    #[serde(default)]
-    rigging: Option<RawExportRigging>,
-}
-
-#[derive(Deserialize, Default)]
-#[serde(rename = "Rigging", deny_unknown_fields)]
-struct RawExportRigging {
-    #[serde(default)]
-    inboard_m: Option<f64>,
-    #[serde(default)]
-    span_m: Option<f64>,
-    #[serde(default)]
-    spread_m: Option<f64>,
-    #[serde(default)]
-    foot_stretcher_m: Option<f64>,
-    #[serde(default)]
-    oar_length_m: Option<f64>,
 }
 
 // ---------------------------------------------------------------------------
@@ -556,7 +482,9 @@ fn resolve(
 
     // Rowers.
     if let Some(info) = crew_info {
-        if let Some(extra) = info.rowers().iter().find(|m| matches!(m.position, rowdyn_signal::CrewPosition::Seat(s) if s > rowers)) {
+        if let Some(extra) =
+            info.rowers().iter().find(|m| matches!(m.position, rowdyn_signal::CrewPosition::Seat(s) if s.number() > rowers))
+        {
             notes.push(format!("Crew Info lists {} (line {}) but the boat has {rowers} seats: not used", describe(extra), extra.line));
         }
     }
@@ -565,8 +493,11 @@ fn resolve(
     }
     let mut crew_rowers = Vec::with_capacity(rowers);
     let mut rower_sources = Vec::with_capacity(rowers);
-    for seat in 1..=rowers {
-        let m = raw_rowers.get(&seat).copied();
+    for number in 1..=rowers {
+        let Some(seat) = Seat::new(number) else {
+            continue;
+        };
+        let m = raw_rowers.get(&number).copied();
         let member = crew_info.and_then(|c| c.seat(seat));
         let name = match (m.and_then(|r| r.name.clone()), member.map(|x| x.name.clone()).filter(|n| !n.is_empty())) {
             (Some(n), _) => sourced(n, Source::Manifest),
@@ -619,7 +550,7 @@ fn resolve(
             })
         };
         let rigging = m.and_then(|r| r.rigging.as_ref());
-        let inboard = pick(rigging.and_then(|r| r.inboard_m), inboards.as_ref().map(|v| v[seat - 1]), defaults.inboard_m);
+        let inboard = pick(rigging.and_then(|r| r.inboard_m), inboards.as_ref().map(|v| v[number - 1]), defaults.inboard_m);
         let manifest_span = if sculling { rigging.and_then(|r| r.span_m) } else { rigging.and_then(|r| r.spread_m) };
         if let Some(r) = rigging {
             let (given, wrong) = if sculling { (r.spread_m, "spread_m") } else { (r.span_m, "span_m") };
@@ -636,8 +567,8 @@ fn resolve(
                 ));
             }
         }
-        let span = pick(manifest_span, spans.as_ref().map(|v| v[seat - 1]), defaults.span_m);
-        let own_oar = match (rigging.and_then(|r| r.oar_length_m), oar_lengths.as_ref().map(|v| v[seat - 1])) {
+        let span = pick(manifest_span, spans.as_ref().map(|v| v[number - 1]), defaults.span_m);
+        let own_oar = match (rigging.and_then(|r| r.oar_length_m), oar_lengths.as_ref().map(|v| v[number - 1])) {
             (Some(v), _) => sourced(v, Source::Manifest),
             (None, Some(v)) if crew_oar_length.source != Source::Manifest => sourced(v, Source::File),
             _ => crew_oar_length.clone(),

@@ -10,16 +10,16 @@
 //! oar mechanics of §3 (3.9) sample by sample, `θ̇`, `θ̈` by central
 //! differences of the filtered angle, averaged over the stroke.
 
-use rowdyn_signal::{gate_strokes, match_stroke_times, GateSide, GateStroke, PowerLineStrokeTable, Recording};
+use rowdyn_signal::{gate_strokes, match_stroke_times, Channel, ChannelKind, GateStroke, PowerLineStrokeTable, Recording, Seat, Side};
 use serde::Serialize;
 
-use crate::{Crew, CrewStroke, DynamicsError, OarGeometry, OarState, Side};
+use crate::{Crew, CrewStroke, DynamicsError, OarGeometry, OarState};
 
 /// One gate's stroke as rowdyn measures it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct GateStrokeMetrics {
     /// `port` or `stbd`.
-    pub side: GateSide,
+    pub side: Side,
     /// The gate's own catch and finish; `None` where it has no clear catch.
     pub stroke: Option<GateStroke>,
 }
@@ -28,7 +28,7 @@ pub struct GateStrokeMetrics {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RowerStrokeMetrics {
     /// Seat.
-    pub seat: usize,
+    pub seat: Seat,
     /// Her gates (two for a sculler).
     pub gates: Vec<GateStrokeMetrics>,
     /// Mean handle power of all her oars over the stroke (W), (5.1).
@@ -60,23 +60,18 @@ pub fn stroke_metrics(crew: &Crew, stroke: &CrewStroke) -> Result<Vec<StrokeMetr
     let time = &recording.time_s;
     let dt = recording.dt_s();
     let kept = &stroke.strokes.kept;
-    let boat_accel = recording.channel("boat_accel")?;
+    let boat_accel = recording.channel(&Channel::BOAT_ACCEL)?;
     let at = |k: usize, offset: f64| time.get(k).copied().unwrap_or(k as f64 * dt) + offset * dt;
-    let mut rowers: Vec<(usize, Vec<GateStrokeMetrics>, Vec<f64>)> = Vec::with_capacity(crew.rowers.len());
+    let mut rowers: Vec<(Seat, Vec<GateStrokeMetrics>, Vec<f64>)> = Vec::with_capacity(crew.rowers.len());
     for rower in &crew.rowers {
         let geometry = OarGeometry::of(crew, rower);
         let mut gates = Vec::new();
         let mut power = vec![0.0; kept.len()];
-        let sides: Vec<GateSide> = match rower.side {
-            None => vec![GateSide::Port, GateSide::Stbd],
-            Some(Side::Port) => vec![GateSide::Port],
-            Some(Side::Starboard) => vec![GateSide::Stbd],
-        };
-        for side in sides {
-            let prefix = format!("r{}_{}", rower.seat, side.tag());
-            let angle = recording.channel(&format!("{prefix}_angle"))?;
-            let fx = recording.channel(&format!("{prefix}_gate_fx"))?;
-            let fy = recording.channel(&format!("{prefix}_gate_fy"))?;
+        for &side in rower.gate_sides() {
+            let channel = |kind| Channel::gate(kind, rower.seat, Some(side));
+            let angle = recording.channel(&channel(ChannelKind::GateAngle))?;
+            let fx = recording.channel(&channel(ChannelKind::GateForceX))?;
+            let fy = recording.channel(&channel(ChannelKind::GateForceY))?;
             let velocity = central_difference(angle, dt);
             let acceleration = central_difference(&velocity, dt);
             for (k, s) in kept.iter().enumerate() {
@@ -185,9 +180,9 @@ impl MetricDifference {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GateComparison {
     /// Seat.
-    pub seat: usize,
+    pub seat: Seat,
     /// `port` or `stbd`.
-    pub side: GateSide,
+    pub side: Side,
     /// Catch angle (deg): rowdyn's own minimum against `MinAngle`.
     pub catch_angle_deg: Option<MetricDifference>,
     /// Finish angle (deg) against `MaxAngle`.
@@ -202,7 +197,7 @@ pub struct GateComparison {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RowerPowerComparison {
     /// Seat.
-    pub seat: usize,
+    pub seat: Seat,
     /// rowdyn's mean handle power (5.1) against PowerLine's `SwivelPower`
     /// (summed over a sculler's two gates) (W).
     pub power_w: Option<MetricDifference>,
@@ -231,9 +226,9 @@ pub struct StrokeComparison {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StrokeGateComparison {
     /// Seat.
-    pub seat: usize,
+    pub seat: Seat,
     /// `port` or `stbd`.
-    pub side: GateSide,
+    pub side: Side,
     /// Catch angle (deg).
     pub catch_angle_deg: [Option<f64>; 2],
     /// Finish angle (deg).
@@ -268,12 +263,7 @@ pub struct LoggerComparison {
 }
 
 /// The logger's gate of `seat`: a sweep rower's unprefixed columns, or the `side`'s.
-fn logger_gate(
-    row: &rowdyn_signal::PowerLineStroke,
-    seat: usize,
-    side: GateSide,
-    sweep: bool,
-) -> Option<&rowdyn_signal::PowerLineGateStroke> {
+fn logger_gate(row: &rowdyn_signal::PowerLineStroke, seat: Seat, side: Side, sweep: bool) -> Option<&rowdyn_signal::PowerLineGateStroke> {
     if sweep {
         row.gate(seat, None).or_else(|| row.gate(seat, Some(side)))
     } else {

@@ -2,11 +2,12 @@
 
 use std::path::{Path, PathBuf};
 
+use rowdyn_dynamics::file;
 use rowdyn_dynamics::{
-    Analysis, AnalysisOptions, CrewModel, DynamicsError, ExportOptions, ExportSession, ExportStyle, ProcessSettings, Provenance, Session,
-    Source, Twin, TwinSpec,
+    Analysis, AnalysisOptions, CrewModel, DynamicsError, ExportOptions, ExportSession, ProcessSettings, Provenance, Session, Source,
 };
-use rowdyn_signal::{MarkerStyle, Recording, SectionKind, SectionStatus};
+use rowdyn_signal::{Channel, MarkerStyle, Recording, SectionKind, SectionStatus};
+use rowdyn_twin::{ExportStyle, Twin, TwinSpec};
 use serde_json::Value;
 
 fn twin(name: &str) -> Twin {
@@ -28,8 +29,8 @@ fn recordings(twin: &Twin) -> (Recording, Recording, f64) {
     let (mut recording, truth) = twin.record_outing().expect("record");
     let mut uncalibrated = recording.clone();
     let zero = vec![0.0; uncalibrated.len()];
-    uncalibrated.insert("boat_speed", zero).expect("speed");
-    recording.remove("boat_speed");
+    uncalibrated.insert(Channel::BOAT_SPEED, zero).expect("speed");
+    recording.remove(&Channel::BOAT_SPEED);
     (recording, uncalibrated, truth.mean_speed_mps)
 }
 
@@ -138,6 +139,11 @@ fn a_piece_of_an_outing_analyses_like_the_canonical_window() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The twin's small export manifest as RON, `data` = `pair_export.csv`.
+fn small_manifest(twin: &Twin) -> String {
+    file::to_ron(&twin.export_manifest("pair_export.csv")).expect("ron")
+}
+
 fn export_text(twin: &Twin, style: ExportStyle) -> String {
     let (_, uncalibrated, _) = recordings(twin);
     twin.powerline_export_text(&uncalibrated, style).expect("text")
@@ -168,7 +174,7 @@ fn spreadsheet_markers_give_identical_results() {
     .enumerate()
     {
         let text = export_text(&twin, style);
-        let (_, manifest) = write(&format!("markers-{k}"), &text, Some(&twin.export_manifest("pair_export.csv")));
+        let (_, manifest) = write(&format!("markers-{k}"), &text, Some(&small_manifest(&twin)));
         let export = ExportSession::load(&manifest, &ExportOptions::default()).expect("export");
         assert_eq!(export.export.markers, style.markers);
         let mut sources = serde_json::to_value(&export.sources).expect("sources");
@@ -186,7 +192,7 @@ fn an_unknown_section_and_a_missing_crew_info_work_and_say_so() {
     let twin = twin("lw2x_32.ron");
     let text = export_text(&twin, ExportStyle::default());
     let extra = text.replacen("===== Venue Info", "===== Weather Info,,,,\nWind,3 m/s,,\n===== Venue Info", 1);
-    let (_, manifest) = write("extra", &extra, Some(&twin.export_manifest("pair_export.csv")));
+    let (_, manifest) = write("extra", &extra, Some(&small_manifest(&twin)));
     let export = ExportSession::load(&manifest, &ExportOptions::default()).expect("extra section");
     let weather = export.export.sections.iter().find(|s| s.name == "Weather Info").expect("listed");
     assert_eq!((weather.kind, weather.status), (SectionKind::Other, SectionStatus::Skipped));
@@ -195,12 +201,12 @@ fn an_unknown_section_and_a_missing_crew_info_work_and_say_so() {
     let start = text.find("===== Crew Info").expect("crew");
     let end = text.find("===== Rig Info").expect("rig");
     let without = format!("{}{}", &text[..start], &text[end..]);
-    let crew = "        Rower(seat: 1, name: \"bow\", mass_kg: 59.0, rigging: Rigging(span_m: 1.58)),\n        \
-                Rower(seat: 2, name: \"stroke\", mass_kg: 59.0, rigging: Rigging(span_m: 1.58)),\n";
-    let small = twin.export_manifest("pair_export.csv");
-    let at = small.find("    rowers: [\n").expect("rowers") + "    rowers: [\n".len();
-    let end_rowers = small[at..].find("    ],").expect("end") + at;
-    let with_crew = format!("{}{crew}{}", &small[..at], &small[end_rowers..]);
+    let mut with_crew = twin.export_manifest("pair_export.csv");
+    for (rower, name) in with_crew.rowers.iter_mut().flatten().zip(["bow", "stroke"]) {
+        rower.name = Some(name.to_owned());
+        rower.mass_kg = Some(59.0);
+    }
+    let with_crew = file::to_ron(&with_crew).expect("ron");
     let (data, manifest) = write("no-crew", &without, Some(&with_crew));
     let export = ExportSession::load(&manifest, &ExportOptions::default()).expect("crew from the manifest");
     assert!(export.export.section(SectionKind::CrewInfo).is_none());
@@ -224,8 +230,7 @@ fn an_export_without_periodic_data_is_a_clear_error() {
     let text = export_text(&twin, ExportStyle::default());
     let start = text.find("===== Periodic").expect("periodic");
     let end = text.find("===== Aperiodic,0x8001").expect("after");
-    let (data, manifest) =
-        write("no-periodic", &format!("{}{}", &text[..start], &text[end..]), Some(&twin.export_manifest("pair_export.csv")));
+    let (data, manifest) = write("no-periodic", &format!("{}{}", &text[..start], &text[end..]), Some(&small_manifest(&twin)));
     for path in [&manifest, &data] {
         let error = Session::load(path).expect_err("no Periodic");
         assert!(matches!(error, DynamicsError::Signal(rowdyn_signal::SignalError::MissingSection { .. })), "{error}");

@@ -3,8 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use rowdyn_dynamics::{compare_with_logger, stroke_metrics, Crew, CrewStroke, ExportStyle, ProcessSettings, Side, Twin, TwinSpec};
-use rowdyn_signal::{ChannelRequest, GateSide, MarkerStyle, PowerLineExport, PowerLineOptions, SeatRig};
+use rowdyn_dynamics::{compare_with_logger, stroke_metrics, Crew, CrewStroke, ProcessSettings, Side};
+use rowdyn_signal::{Channel, ChannelKind, ChannelRequest, MarkerStyle, PowerLineExport, PowerLineOptions, SeatRig};
+use rowdyn_twin::{ExportStyle, Twin, TwinSpec};
 
 fn twin(name: &str) -> Twin {
     let path: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins").join(name);
@@ -15,22 +16,16 @@ fn twin(name: &str) -> Twin {
 fn options(crew: &Crew) -> PowerLineOptions {
     let mut channels = Vec::new();
     for rower in &crew.rowers {
-        for prefix in rower.gate_prefixes() {
-            for ch in ["gate_fx", "gate_fy", "angle"] {
-                channels.push(ChannelRequest::required(format!("{prefix}_{ch}")));
-            }
+        for kind in [ChannelKind::GateForceX, ChannelKind::GateForceY, ChannelKind::GateAngle] {
+            channels.extend(rower.gate_channels(kind).map(ChannelRequest::required));
         }
-        channels.push(ChannelRequest::optional(format!("r{}_foot_fx", rower.seat)));
-        channels.push(ChannelRequest::optional(format!("r{}_seat_pos", rower.seat)));
+        channels.push(ChannelRequest::optional(Channel::foot_force(rower.seat)));
+        channels.push(ChannelRequest::optional(Channel::seat_position(rower.seat)));
     }
-    channels.push(ChannelRequest::required("boat_accel"));
+    channels.push(ChannelRequest::required(Channel::BOAT_ACCEL));
     PowerLineOptions {
         channels,
-        sweep_sides: crew
-            .rowers
-            .iter()
-            .filter_map(|r| r.side.map(|s| (r.seat, if s == Side::Port { GateSide::Port } else { GateSide::Stbd })))
-            .collect(),
+        sweep_sides: crew.rowers.iter().filter_map(|r| r.side.map(|s| (r.seat, s))).collect(),
         single_rower: crew.rowers.len() == 1,
         ..PowerLineOptions::default()
     }
@@ -151,7 +146,7 @@ const TWINS: [&str; 6] = ["lw2x_32.ron", "m1x_30.ron", "w4x_34.ron", "m2-_36.ron
 fn rowdyn_per_stroke_metrics_agree_with_the_twins_table() {
     for name in TWINS {
         let mut spec = twin(name).spec;
-        spec.noise = rowdyn_dynamics::Noise::default();
+        spec.noise = rowdyn_twin::Noise::default();
         let a = agreement(&Twin::new(spec).expect("twin"));
         eprintln!(
             "{name} (no noise): {} strokes; angles max {:.3}° rms {:.3}°; times max {:.1} ms; rate {:.3} str/min; power {:.2} %",

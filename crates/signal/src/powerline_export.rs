@@ -49,7 +49,7 @@ use serde::Serialize;
 
 use crate::powerline::parse_powerline_at;
 use crate::read::parse_f64;
-use crate::{GateSide, PowerLineOptions, Recording, SignalError};
+use crate::{PowerLineOptions, Recording, Seat, Side, SignalError};
 
 /// How a file's section markers are written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -184,7 +184,7 @@ impl ExportProblem {
 #[serde(rename_all = "snake_case")]
 pub enum CrewPosition {
     /// A rower's seat, 1 = bow.
-    Seat(usize),
+    Seat(Seat),
     /// The coxswain.
     Cox,
     /// The coach.
@@ -230,7 +230,7 @@ impl CrewInfo {
     }
 
     /// The rower in `seat`.
-    pub fn seat(&self, seat: usize) -> Option<&CrewMember> {
+    pub fn seat(&self, seat: Seat) -> Option<&CrewMember> {
         self.members.iter().find(|m| m.position == CrewPosition::Seat(seat))
     }
 
@@ -254,10 +254,10 @@ pub enum SeatRig {
 
 impl SeatRig {
     /// The side of a sweep oar; `None` for sculls.
-    pub fn side(self) -> Option<GateSide> {
+    pub fn side(self) -> Option<Side> {
         match self {
-            SeatRig::Port => Some(GateSide::Port),
-            SeatRig::Stbd => Some(GateSide::Stbd),
+            SeatRig::Port => Some(Side::Port),
+            SeatRig::Stbd => Some(Side::Starboard),
             SeatRig::Scull => None,
         }
     }
@@ -269,7 +269,7 @@ pub struct RigInfo {
     /// 1-based line of the marker.
     pub line: u64,
     /// Seat → rig.
-    pub seats: BTreeMap<usize, SeatRig>,
+    pub seats: BTreeMap<Seat, SeatRig>,
 }
 
 /// Sweep or sculling, as Boat Info says.
@@ -381,12 +381,12 @@ impl ExportPiece {
 
 /// PowerLine's own metrics of one gate in one stroke (`Aperiodic 0x800A`).
 /// Every field is `None` where the table has no such column or an empty cell.
-#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PowerLineGateStroke {
     /// Seat (row 2 of the table's header).
-    pub seat: usize,
+    pub seat: Seat,
     /// `P `/`S ` prefix of a sculler's columns; `None` for unprefixed (sweep) columns.
-    pub side: Option<GateSide>,
+    pub side: Option<Side>,
     /// `SwivelPower` (W).
     pub swivel_power_w: Option<f64>,
     /// `MinAngle`: the catch angle (deg).
@@ -436,9 +436,32 @@ pub struct PowerLineStroke {
     pub gates: Vec<PowerLineGateStroke>,
 }
 
+impl PowerLineGateStroke {
+    /// A gate with no values yet.
+    fn empty(seat: Seat, side: Option<Side>) -> PowerLineGateStroke {
+        PowerLineGateStroke {
+            seat,
+            side,
+            swivel_power_w: None,
+            min_angle_deg: None,
+            catch_slip_deg: None,
+            max_angle_deg: None,
+            finish_slip_deg: None,
+            drive_start_ms: None,
+            rower_swivel_power_w: None,
+            drive_time_s: None,
+            recovery_time_s: None,
+            angle_max_force_deg: None,
+            angle_70_force_deg: None,
+            work_quarter_pct: [None; 4],
+            max_force_pct: None,
+        }
+    }
+}
+
 impl PowerLineStroke {
     /// The gate of `seat` on `side` (`None`: an unprefixed sweep gate).
-    pub fn gate(&self, seat: usize, side: Option<GateSide>) -> Option<&PowerLineGateStroke> {
+    pub fn gate(&self, seat: Seat, side: Option<Side>) -> Option<&PowerLineGateStroke> {
         self.gates.iter().find(|g| g.seat == seat && g.side == side)
     }
 }
@@ -462,9 +485,9 @@ pub struct PowerLineStrokeTable {
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct PeriodicHeader {
     /// Seats of the gate channels.
-    pub seats: BTreeSet<usize>,
+    pub seats: BTreeSet<Seat>,
     /// Seats whose gate channels carry `P `/`S ` prefixes (scullers).
-    pub sculling_seats: BTreeSet<usize>,
+    pub sculling_seats: BTreeSet<Seat>,
     /// Number of columns.
     pub columns: usize,
 }
@@ -1079,7 +1102,7 @@ fn periodic_header(source: &Path, text: &[u8], sep: u8, header_line: u64) -> Res
     let seats_row = split_cells(lines.next().unwrap_or(&[]), sep);
     let mut header = PeriodicHeader { columns: names.len(), ..PeriodicHeader::default() };
     for (k, name) in names.iter().enumerate() {
-        let Some(seat) = seats_row.get(k).and_then(|c| c.parse::<usize>().ok()) else {
+        let Some(seat) = seats_row.get(k).and_then(|c| c.parse::<usize>().ok()).and_then(Seat::new) else {
             continue;
         };
         let (prefixed, base) = match name.strip_prefix("P ").or_else(|| name.strip_prefix("S ")) {
@@ -1116,11 +1139,11 @@ fn column_starting(header: &Row, prefixes: &[&str]) -> Option<usize> {
 }
 
 /// A seat number `1`…`8` (also `Seat 3`).
-fn seat_token(cell: &str) -> Option<usize> {
+fn seat_token(cell: &str) -> Option<Seat> {
     let k = key(cell);
     let digits = k.strip_prefix("seat").or_else(|| k.strip_prefix("position")).unwrap_or(&k);
     match digits.parse::<usize>() {
-        Ok(seat) if (1..=8).contains(&seat) && cell.trim().chars().any(|c| c.is_ascii_digit()) => Some(seat),
+        Ok(seat) if (1..=8).contains(&seat) && cell.trim().chars().any(|c| c.is_ascii_digit()) => Seat::new(seat),
         _ => None,
     }
 }
@@ -1239,9 +1262,9 @@ fn position_label(place: CrewPosition) -> String {
 
 fn parse_rig(section: &RawSection) -> Result<RigInfo, ExportProblem> {
     let name = section.name.as_str();
-    let mut seats: BTreeMap<usize, (SeatRig, u64)> = BTreeMap::new();
+    let mut seats: BTreeMap<Seat, (SeatRig, u64)> = BTreeMap::new();
     let put =
-        |seats: &mut BTreeMap<usize, (SeatRig, u64)>, seat: usize, rig: SeatRig, line: u64, column: usize| -> Result<(), ExportProblem> {
+        |seats: &mut BTreeMap<Seat, (SeatRig, u64)>, seat: Seat, rig: SeatRig, line: u64, column: usize| -> Result<(), ExportProblem> {
             match seats.get(&seat) {
                 Some(&(other, first)) if other != rig => {
                     Err(ExportProblem::at(name, line, column, format!("seat {seat} is rigged {other:?} on line {first} and {rig:?} here")))
@@ -1254,12 +1277,11 @@ fn parse_rig(section: &RawSection) -> Result<RigInfo, ExportProblem> {
         };
     // One row per seat: a seat cell and a side cell.
     for row in &section.rows {
-        let Some(seat_at) = row.cells.iter().position(|c| seat_token(c).is_some()) else {
+        let Some((seat_at, seat)) = row.cells.iter().enumerate().find_map(|(k, c)| seat_token(c).map(|s| (k, s))) else {
             continue;
         };
-        if let Some(rig_at) = row.cells.iter().enumerate().skip(seat_at + 1).find(|(_, c)| rig_token(c).is_some()).map(|(k, _)| k) {
-            let seat = seat_token(&row.cells[seat_at]).unwrap_or(0);
-            put(&mut seats, seat, rig_token(&row.cells[rig_at]).unwrap_or(SeatRig::Scull), row.line, rig_at + 1)?;
+        if let Some((rig_at, rig)) = row.cells.iter().enumerate().skip(seat_at + 1).find_map(|(k, c)| rig_token(c).map(|r| (k, r))) {
+            put(&mut seats, seat, rig, row.line, rig_at + 1)?;
         }
     }
     // Or transposed: a row of seats above a row of sides.
@@ -1515,19 +1537,19 @@ fn parse_stroke_table(section: &RawSection) -> Result<PowerLineStrokeTable, Expo
     let seat_row = if has_seat_row { section.rows.get(1) } else { None };
     let data = &section.rows[if has_seat_row { 2 } else { 1 }..];
     // (column, metric, seat, side)
-    let mut plan: Vec<(usize, Metric, usize, Option<GateSide>)> = Vec::new();
+    let mut plan: Vec<(usize, Metric, Option<Seat>, Option<Side>)> = Vec::new();
     let mut ignored = Vec::new();
     let mut occurrences: BTreeMap<String, usize> = BTreeMap::new();
-    let mut gates: Vec<(usize, Option<GateSide>)> = Vec::new();
+    let mut gates: Vec<(Seat, Option<Side>)> = Vec::new();
     let mut time_column = None;
     for (k, raw) in header.cells.iter().enumerate() {
         if raw.is_empty() {
             continue;
         }
         let (side, base) = if let Some(b) = raw.strip_prefix("P ") {
-            (Some(GateSide::Port), b.trim())
+            (Some(Side::Port), b.trim())
         } else if let Some(b) = raw.strip_prefix("S ") {
-            (Some(GateSide::Stbd), b.trim())
+            (Some(Side::Starboard), b.trim())
         } else {
             (None, raw.as_str())
         };
@@ -1536,8 +1558,8 @@ fn parse_stroke_table(section: &RawSection) -> Result<PowerLineStrokeTable, Expo
             Some(Metric::Time) if time_column.is_none() => time_column = Some(k),
             Some(Metric::Gate(g)) => {
                 let seat = match seat_row {
-                    Some(_) => match seat_cell.trim().parse::<usize>() {
-                        Ok(s) if s >= 1 => s,
+                    Some(_) => match seat_cell.trim().parse::<usize>().ok().and_then(Seat::new) {
+                        Some(s) => s,
                         _ => {
                             return Err(ExportProblem::at(
                                 name,
@@ -1550,15 +1572,18 @@ fn parse_stroke_table(section: &RawSection) -> Result<PowerLineStrokeTable, Expo
                     None => {
                         let n = occurrences.entry(raw.clone()).or_insert(0);
                         *n += 1;
-                        *n
+                        match Seat::new(*n) {
+                            Some(s) => s,
+                            None => continue,
+                        }
                     }
                 };
                 if !gates.contains(&(seat, side)) {
                     gates.push((seat, side));
                 }
-                plan.push((k, Metric::Gate(g), seat, side));
+                plan.push((k, Metric::Gate(g), Some(seat), side));
             }
-            Some(m) => plan.push((k, m, 0, None)),
+            Some(m) => plan.push((k, m, None, None)),
             None => ignored.push(if seat_cell.is_empty() { raw.clone() } else { format!("{raw} ({seat_cell})") }),
         }
     }
@@ -1578,7 +1603,7 @@ fn parse_stroke_table(section: &RawSection) -> Result<PowerLineStrokeTable, Expo
             boat_speed_mps: None,
             distance_per_stroke_m: None,
             average_power_w: None,
-            gates: gates.iter().map(|&(seat, side)| PowerLineGateStroke { seat, side, ..PowerLineGateStroke::default() }).collect(),
+            gates: gates.iter().map(|&(seat, side)| PowerLineGateStroke::empty(seat, side)).collect(),
         };
         for &(k, m, seat, side) in &plan {
             let cell = row.cell(Some(k));
@@ -1596,7 +1621,7 @@ fn parse_stroke_table(section: &RawSection) -> Result<PowerLineStrokeTable, Expo
                 Metric::DistancePerStroke => stroke.distance_per_stroke_m = Some(v),
                 Metric::AveragePower => stroke.average_power_w = Some(v),
                 Metric::Gate(g) => {
-                    let Some(gate) = stroke.gates.iter_mut().find(|x| x.seat == seat && x.side == side) else {
+                    let Some(gate) = stroke.gates.iter_mut().find(|x| Some(x.seat) == seat && x.side == side) else {
                         continue;
                     };
                     let slot = match g {

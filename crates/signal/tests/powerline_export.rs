@@ -4,9 +4,17 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use rowdyn_signal::{
-    is_powerline_export, ChannelRequest, CrewPosition, GateSide, MarkerStyle, PowerLineExport, PowerLineExportWriter, PowerLineOptions,
-    SeatRig, SectionKind, SectionStatus, SignalError,
+    is_powerline_export, Channel, ChannelRequest, CrewPosition, MarkerStyle, PowerLineExport, PowerLineExportWriter, PowerLineOptions,
+    Seat, SeatRig, SectionKind, SectionStatus, Side, SignalError,
 };
+
+fn seat(n: usize) -> Seat {
+    Seat::new(n).expect("a seat number")
+}
+
+fn ch(name: &str) -> Channel {
+    name.parse().expect("a channel name")
+}
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -138,12 +146,16 @@ fn parse(text: &str) -> Result<PowerLineExport, SignalError> {
 fn pair_options() -> PowerLineOptions {
     let mut channels = Vec::new();
     for prefix in ["r1_stbd", "r2_port"] {
-        for ch in ["gate_fx", "gate_fy", "angle"] {
-            channels.push(ChannelRequest::required(format!("{prefix}_{ch}")));
+        for quantity in ["gate_fx", "gate_fy", "angle"] {
+            channels.push(ChannelRequest::required(ch(&format!("{prefix}_{quantity}"))));
         }
     }
-    channels.push(ChannelRequest::required("boat_accel"));
-    PowerLineOptions { channels, sweep_sides: BTreeMap::from([(1, GateSide::Stbd), (2, GateSide::Port)]), ..PowerLineOptions::default() }
+    channels.push(ChannelRequest::required(Channel::BOAT_ACCEL));
+    PowerLineOptions {
+        channels,
+        sweep_sides: BTreeMap::from([(seat(1), Side::Starboard), (seat(2), Side::Port)]),
+        ..PowerLineOptions::default()
+    }
 }
 
 #[test]
@@ -176,7 +188,7 @@ fn every_section_is_read_or_listed() {
     let periodic = e.section(SectionKind::Periodic).expect("periodic");
     assert_eq!(periodic.rows, 102);
     assert_eq!(e.periodic_line(), periodic.line + 1);
-    assert_eq!(e.periodic_header.seats.iter().copied().collect::<Vec<_>>(), [1, 2]);
+    assert_eq!(e.periodic_header.seats.iter().map(|s| s.number()).collect::<Vec<_>>(), [1, 2]);
     assert!(e.periodic_header.sculling_seats.is_empty());
 
     let crew = e.require_crew().expect("crew");
@@ -191,8 +203,8 @@ fn every_section_is_read_or_listed() {
     assert!(crew.rows_skipped[0].1.contains("seat 3 is vacant"));
 
     let rig = e.rig.as_ref().expect("rig");
-    assert_eq!(rig.seats.get(&1), Some(&SeatRig::Stbd));
-    assert_eq!(rig.seats.get(&2), Some(&SeatRig::Port));
+    assert_eq!(rig.seats.get(&seat(1)), Some(&SeatRig::Stbd));
+    assert_eq!(rig.seats.get(&seat(2)), Some(&SeatRig::Port));
     let boat = e.boat.as_ref().expect("boat");
     assert_eq!((boat.name.as_deref(), boat.seats, boat.coxed), (Some("Aurora"), Some(2), Some(false)));
     let parameters = e.parameters.as_ref().expect("parameters");
@@ -216,18 +228,18 @@ fn every_section_is_read_or_listed() {
     let s1 = &table.strokes[0];
     assert_eq!(s1.time_ms.to_bits(), 3_900_100.0f64.to_bits());
     assert_eq!(s1.rating_spm, Some(34.9));
-    let g2 = s1.gate(2, None).expect("seat 2");
+    let g2 = s1.gate(seat(2), None).expect("seat 2");
     assert_eq!(
         (g2.swivel_power_w, g2.min_angle_deg, g2.max_angle_deg, g2.drive_time_s),
         (Some(320.1), Some(-57.0), Some(34.0), Some(0.80))
     );
-    assert_eq!(table.strokes[1].gate(2, None).and_then(|g| g.swivel_power_w), None, "an empty cell is no value");
+    assert_eq!(table.strokes[1].gate(seat(2), None).and_then(|g| g.swivel_power_w), None, "an empty cell is no value");
 
     // The Periodic section through the trace reader.
     let recording = e.recording(&pair_options()).expect("recording");
     assert_eq!(recording.len(), 100);
     assert!((recording.time_s[0] - 3900.0).abs() < 1e-12);
-    assert!((recording.channel("r2_port_angle").expect("angle")[0] - -52.0 * DEG).abs() < 1e-12);
+    assert!((recording.channel(&ch("r2_port_angle")).expect("angle")[0] - -52.0 * DEG).abs() < 1e-12);
     assert_eq!(recording.empty_cells_ignored, 14, "empty cells of the unused roll channel are counted");
 }
 
@@ -345,7 +357,7 @@ fn stroke_table_without_a_seat_row_and_with_times_in_ms() {
     let e = parse(&text).expect("export");
     let table = e.strokes.as_ref().expect("table");
     assert!(table.times_in_ms);
-    let g = table.strokes[1].gate(2, None).expect("second occurrence is seat 2");
+    let g = table.strokes[1].gate(seat(2), None).expect("second occurrence is seat 2");
     assert_eq!((g.min_angle_deg, g.drive_time_s), (Some(-56.5), Some(0.79)));
 }
 
@@ -355,9 +367,9 @@ fn crew_weights_in_pounds_and_a_transposed_rig_info() {
         .edit("Height,Weight", "Height,Weight (lb)")
         .edit("Position,Rig,,,,,,,,,,,,\n1,Stbd,,,,,,,,,,,,\n2,Port", "Seat,1,2,,,,,,,,,,,\nSide,S,P");
     let e = parse(&text).expect("export");
-    let w = e.require_crew().expect("crew").seat(1).and_then(|m| m.weight_kg).expect("weight");
+    let w = e.require_crew().expect("crew").seat(seat(1)).and_then(|m| m.weight_kg).expect("weight");
     assert!((w - 76.4 * 0.453_592_37).abs() < 1e-12);
     let rig = e.rig.as_ref().expect("rig");
-    assert_eq!(rig.seats.get(&1), Some(&SeatRig::Stbd));
-    assert_eq!(rig.seats.get(&2), Some(&SeatRig::Port));
+    assert_eq!(rig.seats.get(&seat(1)), Some(&SeatRig::Stbd));
+    assert_eq!(rig.seats.get(&seat(2)), Some(&SeatRig::Port));
 }

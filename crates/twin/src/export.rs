@@ -6,14 +6,14 @@
 //! against. The layout is constructed from the public description, not
 //! copied from a real file.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use rowdyn_signal::{MarkerStyle, PowerLineExportWriter};
+use rowdyn_dynamics::{file, DataFormat};
+use rowdyn_signal::{MarkerStyle, PowerLineExportWriter, Seat, Side};
 use serde::Serialize;
 
-use crate::synth::{file_stem, powerline_trace_text, write_file, write_truth};
-use crate::{DynamicsError, Side, Twin, TwinSpec};
+use crate::write::{create_dir, file_stem, powerline_trace_text, write_file, write_truth};
+use crate::{Twin, TwinError, TwinSpec};
 
 /// How the twin's export is written: marker style and separator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -39,7 +39,7 @@ pub const TWIN_SLIP_THRESHOLD: f64 = 0.3;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TwinGateMetrics {
     /// Seat.
-    pub seat: usize,
+    pub seat: Seat,
     /// Mean handle power of her oars over the stroke, `l_in*·F_handle,v·θ̇` (W), (5.1).
     pub swivel_power_w: f64,
     /// Catch (minimum) angle (deg).
@@ -103,7 +103,7 @@ impl TwinPiece {
 
 impl Twin {
     /// The twins of the outing's pieces, each with its start sample, as [`Twin::record_outing`] lays them out.
-    fn outing(&self) -> Result<Vec<(Twin, usize, usize)>, DynamicsError> {
+    fn outing(&self) -> Result<Vec<(Twin, usize, usize)>, TwinError> {
         let fs = self.spec.sample_rate_hz;
         let samples = |duration_s: f64| (duration_s * fs).round() as usize;
         if self.spec.pieces.is_empty() {
@@ -181,7 +181,7 @@ impl Twin {
     /// # Errors
     ///
     /// A piece's twin is invalid or does not reach its periodic steady state.
-    pub fn powerline_stroke_table(&self) -> Result<(Vec<TwinPiece>, Vec<TwinStrokeRow>), DynamicsError> {
+    pub fn powerline_stroke_table(&self) -> Result<(Vec<TwinPiece>, Vec<TwinStrokeRow>), TwinError> {
         let fs = self.spec.sample_rate_hz;
         let mut pieces = Vec::new();
         let mut rows = Vec::new();
@@ -217,7 +217,7 @@ impl Twin {
     /// # Errors
     ///
     /// As [`Twin::powerline_stroke_table`].
-    pub fn powerline_export_text(&self, recording: &rowdyn_signal::Recording, style: ExportStyle) -> Result<String, DynamicsError> {
+    pub fn powerline_export_text(&self, recording: &rowdyn_signal::Recording, style: ExportStyle) -> Result<String, TwinError> {
         let (pieces, strokes) = self.powerline_stroke_table()?;
         let sep = style.separator;
         let crew = &self.crew;
@@ -310,7 +310,7 @@ impl Twin {
         w.row(&["Channel", "Seat", "Serial"]);
         for rower in &crew.rowers {
             for channel in ["GateAngle", "GateForceX", "StretcherForceX"] {
-                w.row(&[channel.to_owned(), rower.seat.to_string(), format!("TW-{:02}{}", rower.seat, &channel[..1])]);
+                w.row(&[channel.to_owned(), rower.seat.to_string(), format!("TW-{:02}{}", rower.seat.number(), &channel[..1])]);
             }
         }
 
@@ -440,7 +440,7 @@ impl Twin {
     /// # Errors
     ///
     /// The twin cannot be simulated, or a file cannot be written.
-    pub fn write_powerline_export(&self, dir: &Path, style: ExportStyle) -> Result<PathBuf, DynamicsError> {
+    pub fn write_powerline_export(&self, dir: &Path, style: ExportStyle) -> Result<PathBuf, TwinError> {
         let (recording, truth) = self.record_outing()?;
         let manifest = self.write_powerline_export_recording(dir, &recording, style)?;
         write_truth(dir, &truth)?;
@@ -458,41 +458,74 @@ impl Twin {
         dir: &Path,
         recording: &rowdyn_signal::Recording,
         style: ExportStyle,
-    ) -> Result<PathBuf, DynamicsError> {
-        std::fs::create_dir_all(dir).map_err(|source| DynamicsError::Write { path: dir.to_owned(), source })?;
+    ) -> Result<PathBuf, TwinError> {
+        create_dir(dir)?;
         let stem = file_stem(&self.spec.name);
         let data_file = format!("{stem}_export.csv");
         write_file(&dir.join(&data_file), self.powerline_export_text(recording, style)?.as_bytes())?;
         let manifest_path = dir.join(format!("{stem}_export.ron"));
-        write_file(&manifest_path, self.export_manifest(&data_file).as_bytes())?;
+        write_export_manifest(&manifest_path, &self.export_manifest(&data_file))?;
         Ok(manifest_path)
     }
 
-    /// The small manifest of an export: only what the file lacks.
-    pub fn export_manifest(&self, data_file: &str) -> String {
+    /// The small manifest of an export: only what the file lacks (boat
+    /// mass and length, oar inertia, spans, model constants), written through
+    /// serde ([`file::ExportSession`]).
+    pub fn export_manifest(&self, data_file: &str) -> file::ExportSession {
         let o = &self.crew.oar;
-        let mut rowers = String::new();
-        for r in &self.crew.rowers {
-            let span = if r.side.is_some() { "spread_m" } else { "span_m" };
-            let _ = writeln!(rowers, "        Rower(seat: {}, rigging: Rigging({span}: {:?})),", r.seat, r.rigging.span_m);
+        file::ExportSession {
+            name: None,
+            data: PathBuf::from(data_file),
+            format: DataFormat::PowerLineExport,
+            piece: None,
+            sample_rate_hz: None,
+            units: None,
+            boat: Some(file::ExportBoat {
+                mass_kg: Some(self.crew.boat.mass_kg),
+                length_m: Some(self.crew.boat.length_m),
+                ..file::ExportBoat::default()
+            }),
+            oar: Some(file::Oar {
+                mass_kg: Some(o.mass_kg),
+                length_m: None,
+                handle_center_m: Some(o.handle_center_m),
+                blade_center_m: Some(o.blade_center_m),
+            }),
+            rowers: Some(
+                self.crew
+                    .rowers
+                    .iter()
+                    .map(|r| {
+                        let rigging = if r.side.is_some() {
+                            file::ExportRigging { spread_m: Some(r.rigging.span_m), ..file::ExportRigging::default() }
+                        } else {
+                            file::ExportRigging { span_m: Some(r.rigging.span_m), ..file::ExportRigging::default() }
+                        };
+                        file::ExportRower { seat: r.seat.number(), name: None, mass_kg: None, side: None, rigging: Some(rigging) }
+                    })
+                    .collect(),
+            ),
+            model: Some(file::Model {
+                rower_boat_fraction: Some(self.constants.rower_boat_fraction),
+                added_mass_fraction: Some(self.constants.added_mass_fraction),
+                drag_c1: Some(self.constants.drag_c1),
+                ..file::Model::default()
+            }),
+            window_s: None,
+            gaps: None,
         }
-        format!(
-            "// Synthetic twin written by `rowdyn synth --format powerline-export`. Crew names,\n\
-             // weights and sides, the boat class, oar length and inboard, the pieces and their\n\
-             // mean speed come from the export; this manifest gives only what it lacks.\n\
-             Session(\n    data: {data_file:?},\n    format: PowerLineExport,\n    boat: Boat(mass_kg: {:?}, length_m: {:?}),\n    \
-             oar: Oar(mass_kg: {:?}, handle_center_m: {:?}, blade_center_m: {:?}),\n    rowers: [\n{rowers}    ],\n    \
-             model: Some(Model(rower_boat_fraction: {:?}, added_mass_fraction: {:?}, drag_c1: {:?})),\n)\n",
-            self.crew.boat.mass_kg,
-            self.crew.boat.length_m,
-            o.mass_kg,
-            o.handle_center_m,
-            o.blade_center_m,
-            self.constants.rower_boat_fraction,
-            self.constants.added_mass_fraction,
-            self.constants.drag_c1,
-        )
     }
+}
+
+/// The comment that opens the export's small manifest.
+const EXPORT_MANIFEST_HEADER: &str = "// Synthetic twin written by `rowdyn synth --format powerline-export`. Crew names,\n\
+// weights and sides, the boat class, oar length and inboard, the pieces and their\n\
+// mean speed come from the export; this manifest gives only what it lacks.\n";
+
+/// Writes the export manifest as RON, opened by its comment.
+fn write_export_manifest(path: &Path, manifest: &file::ExportSession) -> Result<(), TwinError> {
+    let ron = file::to_ron(manifest).map_err(|e| TwinError::Write { path: path.to_owned(), source: std::io::Error::other(e) })?;
+    write_file(path, format!("{EXPORT_MANIFEST_HEADER}{ron}\n").as_bytes())
 }
 
 /// `mm:ss.s` (or `h:mm:ss.s`).
