@@ -256,7 +256,7 @@ fn polyfit(y: &[f64], w: usize, degree: usize) -> Option<Vec<f64>> {
     Some((0..m).map(|r| a[r][m] / a[r][r]).collect())
 }
 
-/// Time on each side of an extremum in its parabola fit, [`refine`] (s).
+/// Time on each side of a catch or finish in the quartic fit that refines it (s).
 pub const EXTREMUM_HALF_WINDOW_S: f64 = 0.2;
 
 fn time_at(time_s: &[f64], i: usize, offset: f64) -> f64 {
