@@ -82,9 +82,9 @@ pub use gaps::MAX_GAP_SAMPLES;
 pub use integrate::{cumulative_trapezoid, periodic_cumulative_trapezoid};
 pub use powerline::{parse_powerline, read_powerline, PowerLineOptions};
 pub use powerline_export::{
-    decode_text, is_powerline_export, read_powerline_export, BoatInfo, BoatRig, CrewInfo, CrewMember, CrewPosition, ExportParameter,
-    ExportPiece, ExportProblem, ExportSection, MarkerStyle, ParameterInfo, PeriodicHeader, PowerLineExport, PowerLineExportWriter,
-    PowerLineGateStroke, PowerLineStroke, PowerLineStrokeTable, RigInfo, SeatRig, SectionKind, SectionStatus,
+    is_powerline_export, read_powerline_export, BoatInfo, BoatRig, CrewInfo, CrewMember, CrewPosition, ExportParameter, ExportPiece,
+    ExportProblem, ExportSection, MarkerStyle, ParameterInfo, PeriodicHeader, PowerLineExport, PowerLineExportWriter, PowerLineGateStroke,
+    PowerLineStroke, PowerLineStrokeTable, RigInfo, SeatRig, SectionKind, SectionStatus,
 };
 pub use read::{parse_csv, read_csv, ChannelRequest, GapPolicy, ReadOptions};
 pub use recording::Recording;

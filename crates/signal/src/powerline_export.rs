@@ -37,7 +37,7 @@
 //! counted.
 //!
 //! The file is first turned into UTF-8 text with `\n` line ends by
-//! [`decode_text`] — the one call site of the shared text decoder of the
+//! `decode_export_text` — the one call site of the shared text decoder of the
 //! hostile-inputs work — and then walked line by line; the Periodic section,
 //! almost all of the bytes, is handed as one slice to the trace reader, which
 //! numbers its lines from the section's own first line.
@@ -538,14 +538,18 @@ pub struct PowerLineExport {
 /// Turns a file's bytes into UTF-8 text with `\n` line ends.
 ///
 /// THE ONE CALL SITE of the shared text decoder of the hostile-inputs work
-/// (UTF-16 LE/BE, byte-order marks, CR-only line ends): until it is on main
-/// this only removes a UTF-8 byte-order mark, as the other readers do.
-/// Replace the body by a call to it; nothing else in this module decodes.
-pub fn decode_text(data: Vec<u8>) -> Vec<u8> {
-    match data.strip_prefix(b"\xEF\xBB\xBF") {
+/// (issue 12: UTF-16 LE/BE, byte-order marks, CR-only line ends), which is
+/// not on main yet: until it is, this only removes a UTF-8 byte-order mark,
+/// as the other readers do (CR LF line ends are read as they are: every
+/// cell is trimmed of its `\r`). Once `crate::decode_text` exists, the body becomes
+/// `crate::decode_text(&data).map(Cow::into_owned).map_err(|e| SignalError::Encoding { path: source.to_owned(), source: e })`;
+/// nothing else in this module decodes.
+fn decode_export_text(source: &Path, data: Vec<u8>) -> Result<Vec<u8>, SignalError> {
+    let _ = source;
+    Ok(match data.strip_prefix(b"\xEF\xBB\xBF") {
         Some(rest) => rest.to_vec(),
         None => data,
-    }
+    })
 }
 
 /// Whether `data` looks like a sectioned PowerLine export: its first
@@ -603,7 +607,7 @@ impl PowerLineExport {
     ///
     /// As [`read_powerline_export`].
     pub fn parse(source: &Path, data: Vec<u8>) -> Result<PowerLineExport, SignalError> {
-        let text = decode_text(data);
+        let text = decode_export_text(source, data)?;
         let sep = detect_separator(&text);
         let mut raw: Vec<RawSection> = Vec::new();
         let mut periodic: Option<(PeriodicSpan, usize)> = None;
