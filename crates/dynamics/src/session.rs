@@ -80,6 +80,9 @@ impl Session {
     /// Every error names the file and the line and column (RON syntax,
     /// misspelt or missing fields; CSV cells), or the field and rower
     /// (impossible values).
+    ///
+    /// # Errors
+    /// The manifest or data file cannot be read, or a value is impossible (named with its line, column, field or rower).
     pub fn load(path: &Path) -> Result<Session, DynamicsError> {
         if crate::export_session::is_export_source(path) {
             return Ok(crate::ExportSession::load(path, &crate::ExportOptions::default())?.session);
@@ -88,6 +91,9 @@ impl Session {
     }
 
     /// Reads the data file of an already loaded manifest.
+    ///
+    /// # Errors
+    /// A data file that cannot be read or parsed, named with line and column.
     pub fn from_manifest(manifest: Manifest) -> Result<Session, DynamicsError> {
         let recording = match manifest.format {
             DataFormat::Csv => read_csv(&manifest.data_path, &manifest.read_options)?,
@@ -130,6 +136,9 @@ pub(crate) fn powerline_options(crew: &Crew, o: &ReadOptions) -> rowdyn_signal::
 impl Manifest {
     /// Reads and checks a manifest without reading its data file (for a
     /// PowerLine CSV export, whose crew is in the file, its sections are read).
+    ///
+    /// # Errors
+    /// The manifest cannot be read, or is malformed (line and column) or impossible (field and rower).
     pub fn load(path: &Path) -> Result<Manifest, DynamicsError> {
         if crate::export_session::is_export_source(path) {
             return Ok(crate::ExportSession::load_manifest(path, &crate::ExportOptions::default())?.0);
@@ -140,6 +149,9 @@ impl Manifest {
 
     /// Parses and checks the text of a manifest; `path` names it in messages
     /// and anchors its relative `data` path.
+    ///
+    /// # Errors
+    /// RON syntax or layout errors with line and column; impossible values named with field and rower.
     pub fn parse(path: &Path, text: &str) -> Result<Manifest, DynamicsError> {
         // `ron_options` accepts optional fields bare (`width_m: 0.40`) or
         // wrapped (`window_s: Some((12.0, 52.0))`): FORMAT.md uses both.

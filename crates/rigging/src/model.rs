@@ -2,7 +2,9 @@
 //! rower and the two "beyond the thesis" modes, the power-constrained rower
 //! and the periodic steady state with drag from the predicted speed.
 
-use rowdyn_dynamics::{CrewModel, FootCorrection, OarGeometry, Seat, Variant};
+use std::ops::ControlFlow;
+
+use rowdyn_dynamics::{stroke_mean, to_oar_frame, work_per_stroke_j, CrewModel, FootCorrection, OarGeometry, Seat, Variant};
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative};
 use serde::{Deserialize, Serialize};
 
@@ -89,6 +91,10 @@ pub struct Limits {
 }
 
 impl Default for Limits {
+    /// Handles may overlap by 0.30 m (sculling overlaps are typically
+    /// 0.15–0.25 m), the feet sit 0.40 m sternward of the pin line, and
+    /// neighbours' spaces may close by 0.15 m. MODEL.md gives no numbers for
+    /// these: they are conservative values of rowdyn's, settable here.
     fn default() -> Self {
         Limits { hull_width_m: None, max_handle_overlap_m: 0.30, stretcher_stern_of_pin_m: 0.40, rower_clearance_m: 0.15 }
     }
@@ -117,6 +123,9 @@ pub struct RowerOutcome {
     pub angle_rad: Vec<f64>,
     /// Her total blade force along the hull `ΣF_blade'·cos θ'` over her oars (N).
     pub blade_x_n: Vec<f64>,
+    /// One oar's handle force ⊥ the new oar `F_handle,v'` (N, MODEL.md §7):
+    /// what her force–angle curve plots against `θ'`.
+    pub handle_force_n: Vec<f64>,
     /// Her handle power `P' = l_in*'·F_handle,v'·θ̇'` over her oars (W).
     pub handle_power_w: Vec<f64>,
     /// Handle work per stroke `W' = ∫P' dt` (J).
@@ -220,11 +229,17 @@ impl RiggingModel {
     /// The model on `model`'s baseline with the foot-force `correction`
     /// (the calibrated `m_sys` model, `forces` rower motion, measured variant),
     /// in the default [`Mode::ForceConstrained`].
+    ///
+    /// # Errors
+    /// As [`RiggingModel::with_options`].
     pub fn new(model: &CrewModel, correction: &FootCorrection) -> Result<RiggingModel, RiggingError> {
         RiggingModel::with_options(model, correction, RiggingOptions::default())
     }
 
     /// As [`RiggingModel::new`] with options.
+    ///
+    /// # Errors
+    /// A correction of another crew, too short a stroke, an unusable drag coefficient, or a baseline rigging that fails a check ([`RiggingError::Baseline`]).
     pub fn with_options(model: &CrewModel, correction: &FootCorrection, options: RiggingOptions) -> Result<RiggingModel, RiggingError> {
         let m = model.samples();
         if m < 3 {
@@ -260,12 +275,7 @@ impl RiggingModel {
                 inboard_m: r.rigging.inboard_m,
                 span_m: r.rigging.span_m,
                 handle_x: k.per_oar.iter().map(|f| f.handle_x).collect(),
-                handle_y: k
-                    .per_oar
-                    .iter()
-                    .zip(&k.angle_rad)
-                    .map(|(f, th)| f.handle_perpendicular * th.sin() + f.handle_along * th.cos())
-                    .collect(),
+                handle_y: k.per_oar.iter().zip(&k.angle_rad).map(|(f, th)| f.handle_y(*th)).collect(),
                 handle_position_m: k.handle_position_m.clone(),
             })
             .collect();
@@ -274,7 +284,7 @@ impl RiggingModel {
         let system_star_kg = masses.system_star_kg;
         let fixed_mean_speed_mps = v_init + dot(&mean_weights, &fixed_n) / system_star_kg;
         let velocity = model.boat_velocity(&baseline.boat_accel);
-        let baseline_mean_speed_mps = velocity[..m].iter().sum::<f64>() / m as f64;
+        let baseline_mean_speed_mps = stroke_mean(&velocity, m);
         let hull_width_m = options.limits.hull_width_m.or(model.crew.boat.width_m).unwrap_or(0.40);
         let drag_free_n: Vec<f64> = fixed_n.iter().zip(&model.drag_n).map(|(f, d)| f + d).collect();
         let mut out = RiggingModel {
@@ -395,7 +405,46 @@ impl RiggingModel {
         Ok(self.validate_rower_at(self.index_of(seat)?, change)?)
     }
 
+    /// The first validity check of rower index `i`'s change that fails.
     pub(crate) fn validate_rower_at(&self, i: usize, change: &RiggingChange) -> Result<(), Infeasible> {
+        let mut first = None;
+        self.check_rower(i, change, &mut |e| {
+            first = Some(e);
+            ControlFlow::Break(())
+        });
+        first.map_or(Ok(()), Err)
+    }
+
+    /// Every validity check (thesis appendix C, MODEL.md §7) that `changes`
+    /// fail: each rower's own checks in order, bow first, then every
+    /// neighbouring pair. A user interface shows them all where they apply;
+    /// [`RiggingModel::evaluate`] stops at the first, so it fails whenever
+    /// this is not empty. (A handle out of reach is found by evaluating,
+    /// not by a check.)
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`] for a seat the crew does not have.
+    pub fn violations(&self, changes: &CrewChange) -> Result<Vec<Infeasible>, RiggingError> {
+        let change = changes.per_rower(&self.seats())?;
+        let mut all = Vec::new();
+        for (i, c) in change.iter().enumerate() {
+            self.check_rower(i, c, &mut |e| {
+                all.push(e);
+                ControlFlow::Continue(())
+            });
+        }
+        for i in 1..change.len() {
+            if let Err(e) = self.validate_pair(i - 1, change[i - 1].foot_stretcher_m, change[i].foot_stretcher_m) {
+                all.push(e);
+            }
+        }
+        Ok(all)
+    }
+
+    /// Runs the checks of one rower's change, handing every failure to
+    /// `found` until it says stop. One implementation for the sweep (first
+    /// failure) and for [`RiggingModel::violations`] (all of them).
+    fn check_rower(&self, i: usize, change: &RiggingChange, found: &mut dyn FnMut(Infeasible) -> ControlFlow<()>) {
         let r = &self.rowers[i];
         let limits = &self.options.limits;
         let bad = |parameter: &str, value: f64, limit: String| Infeasible::Invalid {
@@ -404,55 +453,63 @@ impl RiggingModel {
             value,
             limit,
         };
+        macro_rules! fail {
+            ($e:expr) => {
+                if found($e).is_break() {
+                    return;
+                }
+            };
+        }
+        let mut finite = true;
         for p in Param::ALL {
             let v = change.get(p);
             if !v.is_finite() {
-                return Err(bad(p.column(), v, "must be a finite change".to_owned()));
+                finite = false;
+                fail!(bad(p.column(), v, "must be a finite change".to_owned()));
             }
+        }
+        if !finite {
+            // The other checks would compare NaNs.
+            return;
         }
         let length = r.length_m + change.oar_length_m;
         let inboard = r.inboard_m + change.inboard_m;
         let span = r.span_m + change.span_m;
         let span_name = if r.sweep { "spread" } else { "span" };
         if inboard - self.handle_center_m <= 0.0 {
-            return Err(bad("inboard", inboard, format!("must exceed the handle centre offset {} m", self.handle_center_m)));
+            fail!(bad("inboard", inboard, format!("must exceed the handle centre offset {} m", self.handle_center_m)));
         }
         if length <= inboard {
-            return Err(bad("inboard", inboard, format!("must be shorter than the oar ({length} m)")));
+            fail!(bad("inboard", inboard, format!("must be shorter than the oar ({length} m)")));
         }
         if length - inboard - self.blade_center_m <= 0.0 {
-            return Err(bad(
-                "oar_length",
-                length,
-                format!("leaves an outboard shorter than the blade centre offset {} m", self.blade_center_m),
-            ));
+            fail!(bad("oar_length", length, format!("leaves an outboard shorter than the blade centre offset {} m", self.blade_center_m)));
         }
         // Span, or twice the spread for a sweep rower.
         let width = if r.sweep { 2.0 * span } else { span };
         let width_name = if r.sweep { "2·spread" } else { "span" };
         if width < self.hull_width_m {
-            return Err(bad(width_name, width, format!("must not be smaller than the hull width {} m", self.hull_width_m)));
+            fail!(bad(width_name, width, format!("must not be smaller than the hull width {} m", self.hull_width_m)));
         }
         if width < inboard {
-            return Err(bad(width_name, width, format!("must not be smaller than the inboard {inboard} m")));
+            fail!(bad(width_name, width, format!("must not be smaller than the inboard {inboard} m")));
         }
         if !r.sweep {
             let overlap = 2.0 * inboard - span;
             if overlap > limits.max_handle_overlap_m {
-                return Err(bad("handle overlap 2·inboard − span", overlap, format!("must not exceed {} m", limits.max_handle_overlap_m)));
+                fail!(bad("handle overlap 2·inboard − span", overlap, format!("must not exceed {} m", limits.max_handle_overlap_m)));
             }
         }
         if span <= 0.0 {
-            return Err(bad(span_name, span, "must be > 0".to_owned()));
+            fail!(bad(span_name, span, "must be > 0".to_owned()));
         }
         if change.foot_stretcher_m > limits.stretcher_stern_of_pin_m {
-            return Err(bad(
+            fail!(bad(
                 "foot_stretcher",
                 change.foot_stretcher_m,
                 format!("moves the stretcher behind its own gate (it sits {} m sternward of the pin)", limits.stretcher_stern_of_pin_m),
             ));
         }
-        Ok(())
     }
 
     /// The check between neighbouring rowers: their spaces must not overlap.
@@ -532,7 +589,7 @@ impl RiggingModel {
             // blade_x = force part − inertia part; scale the force part only.
             *b = s * (*b + inertia) - inertia;
         }
-        for p in &mut o.handle_power_w {
+        for p in o.handle_power_w.iter_mut().chain(&mut o.handle_force_n) {
             *p *= s;
         }
         o.work_j = target;
@@ -562,16 +619,18 @@ impl RiggingModel {
         let mut blade_x_n = Vec::with_capacity(m);
         let mut inertia_x_n = Vec::with_capacity(m);
         let mut power = Vec::with_capacity(m);
+        let mut handle_force_n = Vec::with_capacity(m);
         for k in 0..m {
-            let (sin, cos) = angle[k].sin_cos();
-            let perpendicular = if thesis_5_3 { r.handle_x[k] * cos } else { r.handle_x[k] * cos + r.handle_y[k] * sin };
+            let cos = angle[k].cos();
+            let perpendicular = if thesis_5_3 { r.handle_x[k] * cos } else { to_oar_frame(r.handle_x[k], r.handle_y[k], angle[k]).0 };
             let blade = (perpendicular * g.inboard_star_m - g.inertia_kgm2 * accel[k]) / g.outboard_star_m;
             blade_x_n.push(r.oars * blade * cos);
             inertia_x_n.push(r.oars * g.inertia_kgm2 * accel[k] / g.outboard_star_m * cos);
             power.push(r.oars * g.inboard_star_m * perpendicular * velocity[k]);
             // (5.1)
+            handle_force_n.push(perpendicular);
         }
-        let work_j = periodic_cumulative_trapezoid(&power, self.dt).last().copied().unwrap_or(0.0); // (5.2)
+        let work_j = work_per_stroke_j(&power, self.dt); // (5.2)
         let peak_power_w = power.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let catch_rad = angle.iter().copied().fold(f64::INFINITY, f64::min);
         let finish_rad = angle.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -579,6 +638,7 @@ impl RiggingModel {
             seat: r.seat,
             angle_rad: angle,
             blade_x_n,
+            handle_force_n,
             handle_power_w: power,
             work_j,
             peak_power_w,
@@ -661,7 +721,7 @@ impl RiggingModel {
             })
             .collect();
         let boat_velocity: Vec<f64> = periodic_cumulative_trapezoid(&boat_accel, self.dt).into_iter().map(|v| v + self.v_init).collect();
-        let mean_speed_mps = boat_velocity[..m].iter().sum::<f64>() / m as f64;
+        let mean_speed_mps = stroke_mean(&boat_velocity, m);
         let periodic_residual_mps = (boat_velocity[m] - boat_velocity[0]).abs();
         Ok(Outcome { boat_accel, boat_velocity, mean_speed_mps, v_init_mps: self.v_init, periodic_residual_mps, rowers })
     }
@@ -681,6 +741,9 @@ impl RiggingModel {
     /// method with the exact derivative `∏(1 − 2c|v_k|)/(1 + 2c|v_k+1|) − 1`.
     /// The rower air drag is kept at the baseline's (it is off by default).
     /// If `velocity` is given it receives the `M + 1` speeds.
+    ///
+    /// # Errors
+    /// [`Infeasible::NotPeriodic`] with the iterations and the reason.
     pub fn periodic_speed(&self, blade_x_n: &[f64], velocity: Option<&mut Vec<f64>>) -> Result<PeriodicSolution, Infeasible> {
         self.periodic_speed_from(blade_x_n, self.v_init, velocity)
     }
