@@ -11,6 +11,7 @@
 pub mod analyze;
 pub mod calibrate;
 pub mod checks;
+pub mod export;
 pub mod finite;
 pub mod fuzz;
 pub mod limits;

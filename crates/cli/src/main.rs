@@ -48,9 +48,12 @@ enum Command {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
-        /// Layout of the data file: the canonical CSV or a PowerLine trace export.
+        /// Layout of the data file: the canonical CSV, a PowerLine trace export or a whole PowerLine CSV export.
         #[arg(long, value_enum, default_value = "csv")]
         format: synth::Format,
+        /// Section markers of `--format powerline-export`.
+        #[arg(long, value_enum, default_value = "equals")]
+        markers: synth::Markers,
         /// Leave out the foot-stretcher and seat channels (a boat with gate sensors only).
         #[arg(long)]
         gates_only: bool,
@@ -76,7 +79,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(&args),
         Command::Report(args) => report::command::run(&args),
         Command::Serve(args) => serve::run(&args),
-        Command::Synth { crew, out, format, gates_only } => synth::run(&crew, &out, format, gates_only),
+        Command::Synth { crew, out, format, markers, gates_only } => synth::run(&crew, &out, format, markers, gates_only),
     };
     // A result written to a full disk or a closed terminal is no result.
     let result = result.and_then(|()| rowdyn_cli::output::finish_stdout());

@@ -47,6 +47,7 @@ mod correction;
 mod crew;
 mod data_report;
 mod error;
+mod export_session;
 pub mod file;
 mod mass;
 mod model;
@@ -56,6 +57,7 @@ mod plausible;
 mod ron_file;
 mod session;
 mod stroke;
+mod stroke_table;
 #[cfg(test)]
 mod test_support;
 
@@ -65,6 +67,7 @@ pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
 pub use data_report::DataReport;
 pub use error::DynamicsError;
+pub use export_session::{ExportOptions, ExportSession, ExportSources, RowerSources, Source, Sourced};
 pub use mass::Masses;
 pub use model::{
     periodic_lowpass, work_per_stroke_j, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics,
@@ -77,3 +80,7 @@ pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use rowdyn_signal::{Seat, Side};
 pub use session::{DataFormat, Manifest, Session};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};
+pub use stroke_table::{
+    compare_with_logger, stroke_metrics, GateComparison, GateStrokeMetrics, LoggerComparison, MetricDifference, RowerPowerComparison,
+    RowerStrokeMetrics, StrokeComparison, StrokeGateComparison, StrokeMetrics,
+};

@@ -23,6 +23,10 @@ pub enum DataFormat {
     Csv,
     /// A Peach PowerLine "trace data" export (FORMAT.md, "Real logger exports").
     PowerLineTrace,
+    /// A whole Peach PowerLine CSV export of sections (crew, rig, pieces,
+    /// Periodic data): the crew and the piece come from the file, the
+    /// manifest gives only what it lacks (README, "PowerLine CSV exports").
+    PowerLineExport,
 }
 
 /// A parsed and checked manifest, before its data file is read.
@@ -89,6 +93,9 @@ impl Session {
     /// # Errors
     /// The manifest or data file cannot be read, or a value is impossible (named with its line, column, field or rower).
     pub fn load(path: &Path) -> Result<Session, DynamicsError> {
+        if crate::export_session::is_export_source(path) {
+            return Ok(crate::ExportSession::load(path, &crate::ExportOptions::default())?.session);
+        }
         Session::from_manifest(Manifest::load(path)?)
     }
 
@@ -103,9 +110,16 @@ impl Session {
                 let options = manifest.powerline_options();
                 rowdyn_signal::read_powerline(&manifest.data_path, &options)?
             }
+            DataFormat::PowerLineExport => rowdyn_signal::read_powerline_export(&manifest.data_path)?
+                .recording(&powerline_options(&manifest.crew, &manifest.read_options))?,
         };
-        // Plausibility after parsing: values, time axis, dead channels.
-        let mut recording = recording;
+        Session::screened(manifest, recording)
+    }
+
+    /// The session of `manifest` and its freshly read `recording`, after the
+    /// plausibility screen (values, time axis, dead channels) every reader's
+    /// recording goes through.
+    pub(crate) fn screened(manifest: Manifest, mut recording: Recording) -> Result<Session, DynamicsError> {
         let used: Vec<Channel> = manifest.read_options.channels.iter().map(|c| c.channel).collect();
         let screen = rowdyn_signal::screen_recording(&mut recording, &used, &manifest.limits, manifest.bad_data)?;
         Ok(Session {
@@ -124,29 +138,39 @@ impl Session {
     }
 }
 
+/// The trace reader's options for `crew`: column names come from the
+/// export; the crew says which side each sweep rower's unprefixed gate is
+/// on, and whether a single's sensor number stands for seat 1.
+pub(crate) fn powerline_options(crew: &Crew, o: &ReadOptions) -> rowdyn_signal::PowerLineOptions {
+    rowdyn_signal::PowerLineOptions {
+        units: o.units,
+        channels: o.channels.clone(),
+        sweep_sides: crew.rowers.iter().filter_map(|r| r.side.map(|side| (r.seat, side))).collect(),
+        single_rower: crew.rowers.len() == 1,
+        sample_rate_hz: o.sample_rate_hz,
+        window_s: o.window_s,
+        gaps: o.gaps,
+    }
+}
+
 impl Manifest {
     /// How to read the data file as a PowerLine export: column names come
     /// from the export; the crew says which side each sweep rower's
     /// unprefixed gate is on, and whether a single's sensor number stands
     /// for seat 1.
     pub fn powerline_options(&self) -> rowdyn_signal::PowerLineOptions {
-        let o = &self.read_options;
-        rowdyn_signal::PowerLineOptions {
-            units: o.units,
-            channels: o.channels.clone(),
-            sweep_sides: self.crew.rowers.iter().filter_map(|r| r.side.map(|side| (r.seat, side))).collect(),
-            single_rower: self.crew.rowers.len() == 1,
-            sample_rate_hz: o.sample_rate_hz,
-            window_s: o.window_s,
-            gaps: o.gaps,
-        }
+        powerline_options(&self.crew, &self.read_options)
     }
 
-    /// Reads and checks a manifest without reading its data file.
+    /// Reads and checks a manifest without reading its data file (for a
+    /// PowerLine CSV export, whose crew is in the file, its sections are read).
     ///
     /// # Errors
     /// The manifest cannot be read, or is malformed (line and column) or impossible (field and rower).
     pub fn load(path: &Path) -> Result<Manifest, DynamicsError> {
+        if crate::export_session::is_export_source(path) {
+            return Ok(crate::ExportSession::load_manifest(path, &crate::ExportOptions::default())?.0);
+        }
         let raw: crate::file::Session = read_ron_file(path)?;
         raw.build(path)
     }
@@ -164,7 +188,7 @@ impl Manifest {
     }
 }
 
-fn invalid(context: impl Into<String>, field: &str, value: impl Into<String>, limit: impl Into<String>) -> DynamicsError {
+pub(crate) fn invalid(context: impl Into<String>, field: &str, value: impl Into<String>, limit: impl Into<String>) -> DynamicsError {
     DynamicsError::InvalidValue { context: context.into(), field: field.to_owned(), value: value.into(), limit: limit.into() }
 }
 
@@ -331,7 +355,7 @@ impl crate::file::Rower {
 /// The model constants must be physically possible (MODEL.md §1 table).
 /// Values as written are checked first, so that the message names the field
 /// the manifest gave rather than a constant derived from it.
-fn check_constants(context: &str, model: &ModelOverrides, c: &ModelConstants) -> Result<(), DynamicsError> {
+pub(crate) fn check_constants(context: &str, model: &ModelOverrides, c: &ModelConstants) -> Result<(), DynamicsError> {
     let context = format!("{context}: model");
     let written = [
         ("rower_boat_fraction", model.rower_boat_fraction),
@@ -369,7 +393,7 @@ fn check_constants(context: &str, model: &ModelOverrides, c: &ModelConstants) ->
 /// The channels a crew needs (FORMAT.md, "CSV"): per gate the forces and the
 /// angle (required), per rower the foot stretcher and seat (optional), the
 /// boat's acceleration (required) and speed (optional).
-fn channel_requests(crew: &Crew) -> Vec<ChannelRequest> {
+pub(crate) fn channel_requests(crew: &Crew) -> Vec<ChannelRequest> {
     let mut channels = Vec::new();
     for rower in &crew.rowers {
         for side in rower.gate_sides() {

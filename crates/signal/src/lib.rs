@@ -63,11 +63,13 @@ mod filter;
 mod gaps;
 mod integrate;
 mod powerline;
+mod powerline_export;
 mod read;
 mod recording;
 mod screen;
 mod signature;
 mod steady;
+mod stroke_metrics;
 mod strokes;
 pub mod text;
 mod time_axis;
@@ -84,11 +86,17 @@ pub use filter::{Butterworth, FilterKind, FilterSettings};
 pub use gaps::MAX_GAP_SAMPLES;
 pub use integrate::{cumulative_trapezoid, periodic_cumulative_trapezoid};
 pub use powerline::{parse_powerline, read_powerline, PowerLineOptions};
+pub use powerline_export::{
+    is_powerline_export, read_powerline_export, BoatInfo, BoatRig, CrewInfo, CrewMember, CrewPosition, ExportParameter, ExportPiece,
+    ExportProblem, ExportSection, MarkerStyle, ParameterInfo, PeriodicHeader, PowerLineExport, PowerLineExportWriter, PowerLineGateStroke,
+    PowerLineStroke, PowerLineStrokeTable, RigInfo, SeatRig, SectionKind, SectionStatus,
+};
 pub use read::{parse_csv, read_csv, ChannelRequest, GapPolicy, ReadOptions};
 pub use recording::{Exclusion, Recording, SourceColumn};
 pub use screen::{screen_recording, BadDataPolicy, Plausibility, ScreenReport};
 pub use signature::{force_angle_curve, ForceAngleCurve, PhaseCurve};
 pub use steady::{steady_segments, SteadySegment, SteadySettings};
+pub use stroke_metrics::{gate_strokes, match_stroke_times, GateStroke, EXTREMUM_HALF_WINDOW_S};
 pub use strokes::{
     drop_slow_strokes, filter_durations, parabolic_vertex_offset, segment_strokes, DropReason, DroppedStroke, Stroke, StrokeSet,
     StrokeSettings,

@@ -217,11 +217,11 @@ impl Phase {
 
 /// One rower's continuous profiles at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct RowerInstant {
-    angle: f64,
+pub(crate) struct RowerInstant {
+    pub(crate) angle: f64,
     angle_accel: f64,
-    handle_x: f64,
-    handle_y: f64,
+    pub(crate) handle_x: f64,
+    pub(crate) handle_y: f64,
     com: f64,
     com_velocity: f64,
     com_accel: f64,
@@ -237,7 +237,7 @@ pub struct Twin {
     /// Model constants the twin obeys.
     pub constants: ModelConstants,
     masses: Masses,
-    oars: Vec<OarGeometry>,
+    pub(crate) oars: Vec<OarGeometry>,
     phase: Phase,
 }
 
@@ -374,7 +374,7 @@ impl Twin {
         60.0 / self.spec.rate_spm
     }
 
-    fn rower_at(&self, rower: usize, t: f64) -> RowerInstant {
+    pub(crate) fn rower_at(&self, rower: usize, t: f64) -> RowerInstant {
         let r = &self.spec.rowers[rower];
         let period = self.period_s();
         let angle_phase = self.phase.at((t / period).rem_euclid(1.0));
