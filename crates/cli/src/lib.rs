@@ -10,7 +10,13 @@
 
 pub mod analyze;
 pub mod calibrate;
+pub mod checks;
+pub mod export;
+pub mod finite;
+pub mod fuzz;
+pub mod limits;
 pub mod output;
+pub mod progress;
 pub mod report;
 pub mod serve;
 pub mod sweep;

@@ -1,9 +1,9 @@
-//! `rowdyn synth CREW.ron --out DIR [--format csv|powerline] [--gates-only]`.
+//! `rowdyn synth CREW.ron --out DIR [--format csv|powerline|powerline-export] [--markers equals|spreadsheet] [--gates-only]`.
 
 use std::path::Path;
 
-use rowdyn::signal::{Channel, ChannelKind};
-use rowdyn_twin::{Twin, TwinSpec};
+use rowdyn::signal::{Channel, ChannelKind, MarkerStyle};
+use rowdyn_twin::{ExportStyle, Twin, TwinSpec};
 
 /// Layout of the written data file.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -12,11 +12,67 @@ pub enum Format {
     Csv,
     /// A PowerLine "trace data" export (tab-separated, two header rows, ms).
     Powerline,
+    /// A whole PowerLine CSV export (sections: crew, rig, boat, pieces,
+    /// PowerLine's per-stroke table from the twin's own strokes, Periodic
+    /// data) with a small manifest giving only what the export lacks.
+    PowerlineExport,
+}
+
+/// Section markers of a PowerLine CSV export.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum Markers {
+    /// `===== Crew Info`, as PowerLine writes them.
+    Equals,
+    /// `#ERROR!,Crew Info`, as after a spreadsheet opened and saved the file.
+    Spreadsheet,
+}
+
+impl Markers {
+    fn style(self) -> ExportStyle {
+        let markers = match self {
+            Markers::Equals => MarkerStyle::Equals,
+            Markers::Spreadsheet => MarkerStyle::Spreadsheet,
+        };
+        ExportStyle { markers, separator: ',' }
+    }
 }
 
 /// Simulates the twin and writes its session.
-pub fn run(crew: &Path, out: &Path, format: Format, gates_only: bool) -> anyhow::Result<()> {
-    let twin = Twin::new(TwinSpec::load(crew)?)?;
+pub fn run(crew: &Path, out: &Path, format: Format, markers: Markers, gates_only: bool) -> anyhow::Result<()> {
+    let spec = TwinSpec::load(crew)?;
+    check_size(crew, &spec)?;
+    crate::checks::plots_folder(Some(out))?;
+    let spinner = crate::progress::spinner(&format!("simulating and writing {}", spec.name));
+    let result = write(out, format, markers, gates_only, spec);
+    spinner.finish_and_clear();
+    result
+}
+
+/// Bounded work: the recording a twin asks for must fit the limits
+/// (`--max-samples`) and a logger's sample rate.
+fn check_size(crew: &Path, spec: &TwinSpec) -> anyhow::Result<()> {
+    let max_rate = rowdyn::signal::Plausibility::default().max_sample_rate_hz;
+    let fs = spec.sample_rate_hz;
+    if !(fs.is_finite() && fs > 0.0 && fs <= max_rate) {
+        anyhow::bail!(
+            "{}: sample_rate_hz = {fs}: a logger records at most {max_rate} Hz (and rowdyn would refuse to read it back)",
+            crew.display()
+        );
+    }
+    let duration: f64 = if spec.pieces.is_empty() { spec.duration_s } else { spec.pieces.iter().map(|p| p.duration_s).sum() };
+    let limit = crate::limits::get().max_samples;
+    let samples = duration * fs;
+    if !(samples.is_finite() && samples <= limit as f64) {
+        anyhow::bail!(
+            "{}: {duration} s at {fs} Hz is {samples:.3e} samples, more than the limit of {limit} (raise it with --max-samples N)",
+            crew.display()
+        );
+    }
+    Ok(())
+}
+
+fn write(out: &Path, format: Format, markers: Markers, gates_only: bool, spec: TwinSpec) -> anyhow::Result<()> {
+    let twin = Twin::new(spec)?;
     let manifest = if gates_only {
         let (mut recording, truth) = twin.record_outing()?;
         for rower in &twin.crew.rowers {
@@ -27,13 +83,15 @@ pub fn run(crew: &Path, out: &Path, format: Format, gates_only: bool) -> anyhow:
         match format {
             Format::Powerline => twin.write_powerline_recording(out, &recording, truth.mean_speed_mps)?,
             Format::Csv => twin.write_csv_recording(out, &recording, truth.mean_speed_mps)?,
+            Format::PowerlineExport => twin.write_powerline_export_recording(out, &recording, markers.style())?,
         }
     } else {
         match format {
             Format::Csv => twin.write_session(out)?,
             Format::Powerline => twin.write_powerline_session(out)?,
+            Format::PowerlineExport => twin.write_powerline_export(out, markers.style())?,
         }
     };
-    eprintln!("wrote {}", manifest.display());
+    crate::output::note!("wrote {}", manifest.display());
     Ok(())
 }

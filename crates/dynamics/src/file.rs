@@ -49,6 +49,15 @@ pub struct Session {
     /// What to do with empty cells in used channels (default: reject).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gaps: Option<GapPolicy>,
+    /// What to do with implausible samples and time-axis holes (default: reject).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bad_data: Option<rowdyn_signal::BadDataPolicy>,
+    /// Plausible ranges of the data (default: [`rowdyn_signal::Plausibility::default`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<rowdyn_signal::Plausibility>,
+    /// Plausible ranges of the crew constants (default: [`crate::CrewLimits::default`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crew_limits: Option<crate::CrewLimits>,
 }
 
 /// `Units(force: Kgf, angle: Deg, length: Mm)`; omitted fields take those defaults.
@@ -181,6 +190,110 @@ impl From<Model> for ModelOverrides {
             air_drag: m.air_drag,
         }
     }
+}
+
+/// The small manifest of a whole PowerLine CSV export (`format:
+/// PowerLineExport`): only what the export lacks, every field optional but
+/// `data` and `format` (README, "PowerLine CSV exports").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Session", deny_unknown_fields)]
+pub struct ExportSession {
+    /// The session's name (default: the file's stem and the piece).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// The export, relative to the manifest's folder unless absolute.
+    pub data: PathBuf,
+    /// Must be `PowerLineExport`.
+    pub format: DataFormat,
+    /// The piece to analyse (1-based; default: the longest).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub piece: Option<usize>,
+    /// Sample rate (Hz; default: from the time column).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_rate_hz: Option<f64>,
+    /// Units of the Periodic channels (default kgf, deg, mm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub units: Option<Units>,
+    /// What the export does not say about the hull.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub boat: Option<ExportBoat>,
+    /// The oars.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oar: Option<Oar>,
+    /// Per-seat values the export lacks or that override it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rowers: Option<Vec<ExportRower>>,
+    /// Model constants.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<Model>,
+    /// A window in place of the piece's (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub window_s: Option<(f64, f64)>,
+    /// What to do with empty cells in used channels.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gaps: Option<GapPolicy>,
+}
+
+/// `Boat(...)` of an export manifest: every field optional.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(rename = "Boat", deny_unknown_fields)]
+pub struct ExportBoat {
+    /// Boat class, e.g. `8+` (default: from the export).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub class: Option<String>,
+    /// Hull and riggers (kg).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_kg: Option<f64>,
+    /// Hull length (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_m: Option<f64>,
+    /// Hull width (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width_m: Option<f64>,
+    /// Cox mass (kg).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cox_kg: Option<f64>,
+}
+
+/// `Rower(seat: …, …)` of an export manifest: every field but `seat` optional.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Rower", deny_unknown_fields)]
+pub struct ExportRower {
+    /// Seat number, 1 = bow.
+    pub seat: usize,
+    /// Name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Body mass (kg).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_kg: Option<f64>,
+    /// Oar side of a sweep rower.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub side: Option<Side>,
+    /// Her rigging.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rigging: Option<ExportRigging>,
+}
+
+/// `Rigging(...)` of an export manifest: every field optional.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(rename = "Rigging", deny_unknown_fields)]
+pub struct ExportRigging {
+    /// Inboard (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inboard_m: Option<f64>,
+    /// Span of a sculler (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub span_m: Option<f64>,
+    /// Spread of a sweep rower (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spread_m: Option<f64>,
+    /// Foot-stretcher position (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub foot_stretcher_m: Option<f64>,
+    /// Her oar length (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oar_length_m: Option<f64>,
 }
 
 /// Serialises a file struct as pretty RON with struct names, optional fields

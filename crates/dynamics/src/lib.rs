@@ -45,15 +45,19 @@ mod analysis;
 mod constants;
 mod correction;
 mod crew;
+mod data_report;
 mod error;
+mod export_session;
 pub mod file;
 mod mass;
 mod model;
 mod motion;
 mod oar;
+mod plausible;
 mod ron_file;
 mod session;
 mod stroke;
+mod stroke_table;
 #[cfg(test)]
 mod test_support;
 
@@ -61,7 +65,9 @@ pub use analysis::{Analysis, AnalysisOptions, BoatAccelResult, BoatAccelResults,
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
 pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
+pub use data_report::DataReport;
 pub use error::DynamicsError;
+pub use export_session::{ExportOptions, ExportSession, ExportSources, RowerSources, Source, Sourced};
 pub use mass::Masses;
 pub use model::{
     periodic_lowpass, work_per_stroke_j, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics,
@@ -69,7 +75,12 @@ pub use model::{
 };
 pub use motion::{rmse, stroke_mean, RowerMotion};
 pub use oar::{handle_position_m, to_boat_frame, to_oar_frame, OarForces, OarGeometry, OarState};
+pub use plausible::CrewLimits;
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use rowdyn_signal::{Seat, Side};
 pub use session::{DataFormat, Manifest, Session};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};
+pub use stroke_table::{
+    compare_with_logger, stroke_metrics, GateComparison, GateStrokeMetrics, LoggerComparison, MetricDifference, RowerPowerComparison,
+    RowerStrokeMetrics, StrokeComparison, StrokeGateComparison, StrokeMetrics,
+};

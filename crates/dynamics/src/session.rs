@@ -8,7 +8,9 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use rowdyn_signal::{read_csv, Channel, ChannelKind, ChannelRequest, GapPolicy, ReadOptions, Recording, Units};
+use rowdyn_signal::{
+    read_csv, BadDataPolicy, Channel, ChannelKind, ChannelRequest, GapPolicy, Plausibility, ReadOptions, Recording, ScreenReport, Units,
+};
 use serde::{Deserialize, Serialize};
 
 use crate::{parse_ron, read_ron_file, Boat, BoatClass, Crew, DynamicsError, ModelConstants, ModelOverrides, Oar, Rigging, Rower};
@@ -21,6 +23,10 @@ pub enum DataFormat {
     Csv,
     /// A Peach PowerLine "trace data" export (FORMAT.md, "Real logger exports").
     PowerLineTrace,
+    /// A whole Peach PowerLine CSV export of sections (crew, rig, pieces,
+    /// Periodic data): the crew and the piece come from the file, the
+    /// manifest gives only what it lacks (README, "PowerLine CSV exports").
+    PowerLineExport,
 }
 
 /// A parsed and checked manifest, before its data file is read.
@@ -43,6 +49,10 @@ pub struct Manifest {
     /// How to read the data file: units, column map, the channels this crew
     /// needs, sample rate, window and gap policy.
     pub read_options: ReadOptions,
+    /// Plausible ranges of the data (`limits:`), checked after reading.
+    pub limits: Plausibility,
+    /// What to do with implausible samples and time-axis holes (`bad_data:`).
+    pub bad_data: BadDataPolicy,
 }
 
 /// A loaded session: the crew, the resolved model constants and the recording (SI units).
@@ -68,6 +78,9 @@ pub struct Session {
     pub read_options: ReadOptions,
     /// The recording, windowed if the manifest says so.
     pub recording: Recording,
+    /// What the plausibility screen after reading found (and repaired under
+    /// `bad_data: DropStrokes`).
+    pub screen: ScreenReport,
 }
 
 impl Session {
@@ -80,6 +93,9 @@ impl Session {
     /// # Errors
     /// The manifest or data file cannot be read, or a value is impossible (named with its line, column, field or rower).
     pub fn load(path: &Path) -> Result<Session, DynamicsError> {
+        if crate::export_session::is_export_source(path) {
+            return Ok(crate::ExportSession::load(path, &crate::ExportOptions::default())?.session);
+        }
         Session::from_manifest(Manifest::load(path)?)
     }
 
@@ -91,22 +107,21 @@ impl Session {
         let recording = match manifest.format {
             DataFormat::Csv => read_csv(&manifest.data_path, &manifest.read_options)?,
             DataFormat::PowerLineTrace => {
-                // Column names come from the export; the crew says which side
-                // each sweep rower's unprefixed gate is on, and whether a
-                // single's sensor number stands for seat 1.
-                let o = &manifest.read_options;
-                let options = rowdyn_signal::PowerLineOptions {
-                    units: o.units,
-                    channels: o.channels.clone(),
-                    sweep_sides: manifest.crew.rowers.iter().filter_map(|r| r.side.map(|side| (r.seat, side))).collect(),
-                    single_rower: manifest.crew.rowers.len() == 1,
-                    sample_rate_hz: o.sample_rate_hz,
-                    window_s: o.window_s,
-                    gaps: o.gaps,
-                };
+                let options = manifest.powerline_options();
                 rowdyn_signal::read_powerline(&manifest.data_path, &options)?
             }
+            DataFormat::PowerLineExport => rowdyn_signal::read_powerline_export(&manifest.data_path)?
+                .recording(&powerline_options(&manifest.crew, &manifest.read_options))?,
         };
+        Session::screened(manifest, recording)
+    }
+
+    /// The session of `manifest` and its freshly read `recording`, after the
+    /// plausibility screen (values, time axis, dead channels) every reader's
+    /// recording goes through.
+    pub(crate) fn screened(manifest: Manifest, mut recording: Recording) -> Result<Session, DynamicsError> {
+        let used: Vec<Channel> = manifest.read_options.channels.iter().map(|c| c.channel).collect();
+        let screen = rowdyn_signal::screen_recording(&mut recording, &used, &manifest.limits, manifest.bad_data)?;
         Ok(Session {
             name: manifest.name,
             manifest_path: manifest.manifest_path,
@@ -118,16 +133,44 @@ impl Session {
             constants: manifest.constants,
             read_options: manifest.read_options,
             recording,
+            screen,
         })
     }
 }
 
+/// The trace reader's options for `crew`: column names come from the
+/// export; the crew says which side each sweep rower's unprefixed gate is
+/// on, and whether a single's sensor number stands for seat 1.
+pub(crate) fn powerline_options(crew: &Crew, o: &ReadOptions) -> rowdyn_signal::PowerLineOptions {
+    rowdyn_signal::PowerLineOptions {
+        units: o.units,
+        channels: o.channels.clone(),
+        sweep_sides: crew.rowers.iter().filter_map(|r| r.side.map(|side| (r.seat, side))).collect(),
+        single_rower: crew.rowers.len() == 1,
+        sample_rate_hz: o.sample_rate_hz,
+        window_s: o.window_s,
+        gaps: o.gaps,
+    }
+}
+
 impl Manifest {
-    /// Reads and checks a manifest without reading its data file.
+    /// How to read the data file as a PowerLine export: column names come
+    /// from the export; the crew says which side each sweep rower's
+    /// unprefixed gate is on, and whether a single's sensor number stands
+    /// for seat 1.
+    pub fn powerline_options(&self) -> rowdyn_signal::PowerLineOptions {
+        powerline_options(&self.crew, &self.read_options)
+    }
+
+    /// Reads and checks a manifest without reading its data file (for a
+    /// PowerLine CSV export, whose crew is in the file, its sections are read).
     ///
     /// # Errors
     /// The manifest cannot be read, or is malformed (line and column) or impossible (field and rower).
     pub fn load(path: &Path) -> Result<Manifest, DynamicsError> {
+        if crate::export_session::is_export_source(path) {
+            return Ok(crate::ExportSession::load_manifest(path, &crate::ExportOptions::default())?.0);
+        }
         let raw: crate::file::Session = read_ron_file(path)?;
         raw.build(path)
     }
@@ -145,7 +188,7 @@ impl Manifest {
     }
 }
 
-fn invalid(context: impl Into<String>, field: &str, value: impl Into<String>, limit: impl Into<String>) -> DynamicsError {
+pub(crate) fn invalid(context: impl Into<String>, field: &str, value: impl Into<String>, limit: impl Into<String>) -> DynamicsError {
     DynamicsError::InvalidValue { context: context.into(), field: field.to_owned(), value: value.into(), limit: limit.into() }
 }
 
@@ -159,6 +202,17 @@ impl crate::file::Session {
         let context = path.display().to_string();
         let class = BoatClass::parse(&self.boat.class, &context)?;
 
+        if class.coxed && self.boat.cox_kg.is_none() {
+            return Err(invalid(
+                format!("{context}: boat"),
+                "cox_kg",
+                "missing",
+                format!(
+                    "a `{}` carries a cox, who moves with the hull: give cox_kg (0.0 for an outing without one)",
+                    self.boat.class.trim()
+                ),
+            ));
+        }
         let cox_kg = self.boat.cox_kg.unwrap_or(0.0);
         if !class.coxed && cox_kg > 0.0 {
             return Err(invalid(
@@ -191,6 +245,10 @@ impl crate::file::Session {
         let model: ModelOverrides = self.model.map(ModelOverrides::from).unwrap_or_default();
         let constants = ModelConstants::resolve(&model, &crew);
         check_constants(&context, &model, &constants)?;
+        // Plausible, not only possible: `mass_kg: 59000` is grams.
+        self.crew_limits.unwrap_or_default().check(&crew, &constants, &context)?;
+        let limits = self.limits.unwrap_or_default();
+        limits.validate()?;
 
         if let Some(fs) = self.sample_rate_hz {
             if !fs.is_finite() || fs <= 0.0 {
@@ -232,6 +290,8 @@ impl crate::file::Session {
             model,
             constants,
             read_options,
+            limits,
+            bad_data: self.bad_data.unwrap_or_default(),
         })
     }
 }
@@ -295,7 +355,7 @@ impl crate::file::Rower {
 /// The model constants must be physically possible (MODEL.md §1 table).
 /// Values as written are checked first, so that the message names the field
 /// the manifest gave rather than a constant derived from it.
-fn check_constants(context: &str, model: &ModelOverrides, c: &ModelConstants) -> Result<(), DynamicsError> {
+pub(crate) fn check_constants(context: &str, model: &ModelOverrides, c: &ModelConstants) -> Result<(), DynamicsError> {
     let context = format!("{context}: model");
     let written = [
         ("rower_boat_fraction", model.rower_boat_fraction),
@@ -333,7 +393,7 @@ fn check_constants(context: &str, model: &ModelOverrides, c: &ModelConstants) ->
 /// The channels a crew needs (FORMAT.md, "CSV"): per gate the forces and the
 /// angle (required), per rower the foot stretcher and seat (optional), the
 /// boat's acceleration (required) and speed (optional).
-fn channel_requests(crew: &Crew) -> Vec<ChannelRequest> {
+pub(crate) fn channel_requests(crew: &Crew) -> Vec<ChannelRequest> {
     let mut channels = Vec::new();
     for rower in &crew.rowers {
         for side in rower.gate_sides() {

@@ -2,10 +2,10 @@
 
 use pyo3::prelude::*;
 use rowdyn::calibration::{BootstrapSettings, CalibrationSettings, Objective};
-use rowdyn::dynamics::{CorrectionProfile, CrewModel};
+use rowdyn::dynamics::{CorrectionProfile, CrewModel, DataReport};
 use serde::Serialize;
 
-use crate::convert::to_python;
+use crate::convert::{json_value, to_python};
 use crate::errors::{bad_choice, heavy, IntoPyResult};
 use crate::session::{parse_variant, PySession};
 
@@ -15,6 +15,16 @@ struct CalibrationJson<'a> {
     correction_profile: CorrectionProfile,
     #[serde(flatten)]
     result: &'a rowdyn::calibration::Calibration,
+    /// Per session: gaps filled, strokes dropped and why, dead channels.
+    data: Vec<SessionData<'a>>,
+}
+
+/// One session's `data` entry of `calibrate --json`.
+#[derive(Serialize)]
+struct SessionData<'a> {
+    session: &'a str,
+    #[serde(flatten)]
+    report: DataReport,
 }
 
 fn parse_objective(objective: &str) -> PyResult<Objective> {
@@ -43,6 +53,13 @@ pub fn calibrate<'py>(
     if sessions.is_empty() {
         return Err(pyo3::exceptions::PyValueError::new_err("calibrate needs at least one session"));
     }
+    // As `rowdyn calibrate --bootstrap N` checks it.
+    let min = BootstrapSettings::min_resamples_for_intervals(0.95);
+    if bootstrap > 0 && bootstrap < min {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "bootstrap {bootstrap}: a 95 % percentile interval needs at least {min} resamples (one draw beyond each end); give 0 for none"
+        )));
+    }
     let settings = CalibrationSettings { objective: parse_objective(objective)?, variant: parse_variant(variant)?, ..Default::default() };
     let sessions: Vec<_> = sessions.iter().map(|s| std::sync::Arc::clone(&s.get().inner)).collect();
     let boot = BootstrapSettings { resamples: bootstrap, seed, ..BootstrapSettings::default() };
@@ -59,7 +76,8 @@ pub fn calibrate<'py>(
             .collect::<PyResult<Vec<(&str, CrewModel)>>>()?;
         let pairs: Vec<(&str, &CrewModel)> = models.iter().map(|(n, m)| (*n, m)).collect();
         let result = rowdyn::calibrate(&pairs, &settings, Some(&boot)).py()?;
-        serde_json::to_value(CalibrationJson { correction_profile: models[0].1.correction_profile, result: &result }).py()
+        let data = models.iter().map(|(name, model)| SessionData { session: name, report: DataReport::of(&model.stroke) }).collect();
+        json_value(&CalibrationJson { correction_profile: models[0].1.correction_profile, result: &result, data })
     })?;
     to_python(py, &json)
 }

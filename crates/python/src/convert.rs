@@ -20,6 +20,14 @@ pub fn to_python<'py>(py: Python<'py>, value: &impl Serialize) -> PyResult<Bound
     json_to_python(py, &json)
 }
 
+/// A result as the JSON the command line prints, after the command line's
+/// last guard ([`rowdyn::finite::check_finite`]): a non-finite number is a
+/// `ValueError` naming its key, never a silent `None`. Runs without the GIL.
+pub fn json_value(value: &impl Serialize) -> PyResult<Value> {
+    rowdyn::finite::check_finite(value).py()?;
+    serde_json::to_value(value).py()
+}
+
 /// A JSON value as Python objects (`dict`, `list`, `int`, `float`, `str`, `bool`, `None`).
 pub fn json_to_python<'py>(py: Python<'py>, value: &Value) -> PyResult<Bound<'py, PyAny>> {
     Ok(match value {

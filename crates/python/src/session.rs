@@ -5,16 +5,53 @@ use std::sync::Arc;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rowdyn::dynamics::{Analysis, AnalysisOptions, CorrectionProfile, CrewModel, FootCorrection, RowerCorrection, Seat, Session, Variant};
-use rowdyn::signal::{Channel, ChannelKind};
+use rowdyn::dynamics::{
+    Analysis, AnalysisOptions, CorrectionProfile, CrewModel, ExportOptions, ExportSession, ExportSources, FootCorrection, Manifest,
+    RowerCorrection, Seat, Session, Variant,
+};
+use rowdyn::signal::{BadDataPolicy, Channel, ChannelKind, PowerLineExport};
+use rowdyn::ExportAnalysis;
 
-use crate::convert::{array1, array2, to_python};
+use crate::convert::{array1, array2, json_value, to_python};
 use crate::errors::{bad_choice, heavy, IntoPyResult};
 
 /// A session: its crew, its recording and where they came from.
 #[pyclass(frozen, name = "Session", module = "rowdyn._native")]
 pub struct PySession {
     pub(crate) inner: Arc<Session>,
+    /// A whole PowerLine CSV export's sections, pieces and stroke table, and
+    /// where every value came from (what `analyze` adds for an export).
+    pub(crate) export: Option<Arc<(PowerLineExport, ExportSources)>>,
+}
+
+impl PySession {
+    /// A session read from a manifest or made in memory.
+    pub(crate) fn plain(session: Session) -> PySession {
+        PySession { inner: Arc::new(session), export: None }
+    }
+}
+
+/// Loads `path` as `rowdyn analyze PATH [--piece N] [--drop-bad-strokes]`
+/// does: a whole PowerLine CSV export (or a manifest with `format:
+/// PowerLineExport`) with its sources and sections, else a manifest and its
+/// data file, screened with the manifest's bad-data policy.
+fn load_session(path: &std::path::Path, piece: Option<usize>, drop_bad_strokes: bool) -> PyResult<PySession> {
+    if ExportSession::detect(path) {
+        let ExportSession { session, export, sources } =
+            rowdyn::load_export(path, &ExportOptions { piece, whole_recording: false }).py()?;
+        return Ok(PySession { inner: Arc::new(session), export: Some(Arc::new((export, sources))) });
+    }
+    if piece.is_some() {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "{}: piece needs a PowerLine CSV export (or a manifest with `format: PowerLineExport`)",
+            path.display()
+        )));
+    }
+    let mut manifest = Manifest::load(path).py()?;
+    if drop_bad_strokes {
+        manifest.bad_data = BadDataPolicy::DropStrokes;
+    }
+    Ok(PySession::plain(Session::from_manifest(manifest).py()?))
 }
 
 pub(crate) fn parse_variant(variant: &str) -> PyResult<Variant> {
@@ -49,11 +86,18 @@ pub(crate) fn correction(session: &Session, rowers: Vec<(usize, f64, f64)>) -> P
 #[pymethods]
 impl PySession {
     /// Loads a session manifest (RON) and the data file it names (canonical
-    /// CSV or PowerLine trace export).
+    /// CSV, PowerLine trace), or a whole PowerLine CSV export (`piece`: its
+    /// 1-based piece, default the manifest's or the longest).
     #[staticmethod]
-    fn load(py: Python<'_>, path: PathBuf) -> PyResult<PySession> {
-        let session = heavy(py, || rowdyn::load(&path).py())?;
-        Ok(PySession { inner: Arc::new(session) })
+    #[pyo3(signature = (path, piece = None, drop_bad_strokes = false))]
+    fn load(py: Python<'_>, path: PathBuf, piece: Option<usize>, drop_bad_strokes: bool) -> PyResult<PySession> {
+        heavy(py, || load_session(&path, piece, drop_bad_strokes))
+    }
+
+    /// Whether the session is a whole PowerLine CSV export.
+    #[getter]
+    fn is_export(&self) -> bool {
+        self.export.is_some()
     }
 
     /// The session's name.
@@ -144,13 +188,22 @@ impl PySession {
         let profile = parse_profile(correction_profile)?;
         let correction = correction.map(|c| self::correction(&self.inner, c)).transpose()?;
         let session = Arc::clone(&self.inner);
-        let (model, analysis) = heavy(py, move || {
+        let export = self.export.clone();
+        let (model, analysis, json) = heavy(py, move || {
             let mut model = rowdyn::model(&session).py()?;
             model.correction_profile = profile;
             let analysis = rowdyn::analyse(&model, &AnalysisOptions { variant, correction });
-            Ok((model, analysis))
+            // The command line's JSON, through the same structs and guard.
+            let json = match &export {
+                Some(e) => {
+                    let extras = rowdyn::export_extras(&e.0, &e.1, &session, &model).py()?;
+                    json_value(&ExportAnalysis { analysis: &analysis, extras: &extras })?
+                }
+                None => json_value(&analysis)?,
+            };
+            Ok((model, analysis, json))
         })?;
-        Ok((to_python(py, &analysis)?, curves(py, &model, &analysis)?))
+        Ok((to_python(py, &json)?, curves(py, &model, &analysis)?))
     }
 
     fn __repr__(&self) -> String {

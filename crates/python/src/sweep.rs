@@ -9,7 +9,7 @@ use rowdyn::dynamics::Seat;
 use rowdyn::rigging::{refine_best, AxisSpec, Mode, Param, RefineOptions, SweepFile, SweepSpec, SweepTable};
 use rowdyn::PreparedSweep;
 
-use crate::convert::{array1, to_python};
+use crate::convert::{array1, json_value, to_python};
 use crate::errors::{bad_choice, heavy, IntoPyResult};
 use crate::session::PySession;
 
@@ -41,8 +41,12 @@ fn parse_axis(name: &str) -> PyResult<(Seat, Param)> {
     Ok((seat, param))
 }
 
-fn threads_or_all(threads: Option<usize>) -> usize {
-    threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)).max(1)
+fn threads_or_all(threads: Option<usize>) -> PyResult<usize> {
+    match threads {
+        None => Ok(std::thread::available_parallelism().map_or(1, usize::from)),
+        Some(0) => Err(pyo3::exceptions::PyValueError::new_err("threads 0: give at least 1 (or leave it out for all cores)")),
+        Some(n) => Ok(n),
+    }
 }
 
 /// Runs `prepared` into columns (GIL released) and builds the report.
@@ -55,7 +59,7 @@ fn run<'py>(py: Python<'py>, prepared: PreparedSweep, threads: usize, refine: bo
             None
         };
         let report = prepared.report(table.summary.clone(), threads, refined);
-        Ok((table, serde_json::to_value(report).py()?))
+        Ok((table, json_value(&report)?))
     })?;
     let report = to_python(py, &report)?;
     let SweepTable { columns, axis_values, feasible, mean_speed_mps, work_j, reason_code, reasons, .. } = table;
@@ -80,7 +84,7 @@ fn run<'py>(py: Python<'py>, prepared: PreparedSweep, threads: usize, refine: bo
 #[pyo3(signature = (path, threads = None, refine = false))]
 pub fn sweep_file<'py>(py: Python<'py>, path: PathBuf, threads: Option<usize>, refine: bool) -> PyResult<Swept<'py>> {
     let prepared = heavy(py, || PreparedSweep::load(&path).py())?;
-    run(py, prepared, threads_or_all(threads), refine)
+    run(py, prepared, threads_or_all(threads)?, refine)
 }
 
 /// A sweep of `session` over `axes` (`(column name, values)`, in order) in
@@ -113,5 +117,5 @@ pub fn sweep_session<'py>(
         let file = SweepFile::in_memory(SweepSpec { session: session.manifest_path.clone(), ..spec }, session.manifest_path.clone());
         PreparedSweep::new(file, model).py()
     })?;
-    run(py, prepared, threads_or_all(threads), refine)
+    run(py, prepared, threads_or_all(threads)?, refine)
 }

@@ -2,7 +2,6 @@
 //! (as `rowdyn synth`), loaded back, with its truth.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 
 use pyo3::prelude::*;
 use rowdyn::signal::{Channel, ChannelKind};
@@ -58,5 +57,5 @@ pub fn synth<'py>(
         let session = rowdyn::load(&manifest).py()?;
         Ok((session, truth, manifest))
     })?;
-    Ok((PySession { inner: Arc::new(session) }, to_python(py, &truth)?, manifest))
+    Ok((PySession::plain(session), to_python(py, &truth)?, manifest))
 }

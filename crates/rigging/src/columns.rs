@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::sweep::{pool, sweep_columns, Best, Plan, Scratch};
+use crate::sweep::{pool, sweep_columns, Best, Plan, Scratch, TABLE_BYTES};
 use crate::{Grid, GridError, RiggingError, RiggingModel, SweepSummary};
 
 /// Rows evaluated per parallel task.
@@ -87,7 +87,7 @@ impl Part<'_> {
                 Ok(speed) => {
                     self.feasible[k] = true;
                     self.speed[k] = speed;
-                    for (column, w) in self.work.iter_mut().zip(plan.work_j(&combo)) {
+                    for (column, w) in self.work.iter_mut().zip(plan.work_j(&combo, &scratch)) {
                         column[k] = w;
                     }
                     self.reason[k] = -1;
@@ -136,7 +136,7 @@ pub fn run_sweep_table(
 ) -> Result<SweepTable, RiggingError> {
     let start = Instant::now();
     let pool = pool(threads)?;
-    let plan = Plan::new(model, grid, &pool)?;
+    let plan = Plan::new(model, grid, &pool, &|_, _| {}, TABLE_BYTES)?;
     let total = plan.configurations();
     let rows = usize::try_from(total).map_err(|_| GridError::TooLarge { configurations: total, cap: usize::MAX as u64 })?;
     let mut axis_values = vec![vec![0.0; rows]; grid.axes.len()];

@@ -51,6 +51,48 @@ struct RowerTable {
     /// [`Mode::PeriodicDrag`] only: her blade x-force series per entry (empty
     /// when infeasible), summed per configuration before the periodic solve.
     series: Vec<Vec<f64>>,
+    /// The table was too large to hold ([`TABLE_BYTES`]): her results are
+    /// computed per configuration instead (a single rower's grid is all hers,
+    /// so nothing would be reused anyway).
+    on_demand: bool,
+}
+
+/// The most memory the per-rower tables may take; a rower whose table
+/// would be larger is evaluated per configuration, so that the memory of a
+/// sweep stays bounded for any grid (a single rower's 8 M grid streams like
+/// a double's 41⁴ one).
+pub(crate) const TABLE_BYTES: usize = 64 << 20;
+
+/// Reports the two phases of a sweep: the per-rower tables (`tables(done,
+/// total)` in entries) and the rows (`rows(done)` configurations written).
+pub struct SweepProgress<'a> {
+    /// Called as table entries are computed.
+    pub tables: &'a (dyn Fn(u64, u64) + Sync),
+    /// Called after every chunk of rows written.
+    pub rows: &'a (dyn Fn(u64) + Sync),
+}
+
+/// One rower's entry for a configuration: from her table, or computed.
+type Entry = (Result<RowerSummary, String>, f64, Vec<f64>);
+
+/// The entry of rower `i` for her sub-grid combination `c`.
+fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, c: usize) -> Entry {
+    let mut change = RiggingChange::NONE;
+    for (rower_stride, a) in own {
+        change.set(a.param, a.values[(c / rower_stride) % a.values.len()]);
+    }
+    let shift = change.foot_stretcher_m;
+    if model.mode() == Mode::PeriodicDrag {
+        match model.rower_outcome_at(i, &change) {
+            Ok(o) => {
+                let summary = model.summarise(&o);
+                (Ok(summary), shift, o.blade_x_n)
+            }
+            Err(e) => (Err(e.to_string()), shift, Vec::new()),
+        }
+    } else {
+        (model.rower_summary_at(i, &change).map_err(|e| e.to_string()), shift, Vec::new())
+    }
 }
 
 /// Per grid axis: its stride in the full grid, size, rower index, stride in her sub-grid.
@@ -66,13 +108,55 @@ pub(crate) struct Plan<'a> {
     pub(crate) grid: &'a Grid,
     axes: Vec<AxisIndex>,
     tables: Vec<RowerTable>,
+    /// Per rower: `(her sub-grid stride, axis)` of her own axes.
+    own: Vec<Vec<(usize, &'a crate::Axis)>>,
+    /// Whether any rower is evaluated per configuration.
+    any_on_demand: bool,
+}
+
+/// What one task carries from row to row: the summed blade series and the
+/// last periodic `v_init` ([`Mode::PeriodicDrag`], a warm start), and the
+/// current row's entries of the rowers evaluated per configuration.
+pub(crate) struct Scratch {
+    blade: Vec<f64>,
+    guess: f64,
+    computed: Vec<Option<Entry>>,
+}
+
+impl Default for Scratch {
+    fn default() -> Scratch {
+        Scratch { blade: Vec::new(), guess: f64::NAN, computed: Vec::new() }
+    }
+}
+
+/// Rower `i`'s entry for her combination `c`: computed for this row, or from her table.
+fn entry<'s>(
+    tables: &'s [RowerTable],
+    computed: &'s [Option<Entry>],
+    i: usize,
+    c: usize,
+) -> (&'s Result<RowerSummary, String>, f64, &'s [f64]) {
+    match computed.get(i).and_then(Option::as_ref) {
+        Some(e) => (&e.0, e.1, e.2.as_slice()),
+        None => {
+            let table = &tables[i];
+            (&table.entries[c].0, table.entries[c].1, table.series.get(c).map_or(&[][..], Vec::as_slice))
+        }
+    }
 }
 
 impl<'a> Plan<'a> {
     /// Per rower, every combination of her own axes, precomputed on `pool`
     /// (the blade series of different rowers add, so the mean speed is a sum
-    /// of per-rower scalars; MODEL.md §7).
-    pub(crate) fn new(model: &'a RiggingModel, grid: &'a Grid, pool: &rayon::ThreadPool) -> Result<Plan<'a>, RiggingError> {
+    /// of per-rower scalars; MODEL.md §7). A rower whose table would take
+    /// more than `table_bytes` is evaluated per configuration instead.
+    pub(crate) fn new(
+        model: &'a RiggingModel,
+        grid: &'a Grid,
+        pool: &rayon::ThreadPool,
+        progress: &(dyn Fn(u64, u64) + Sync),
+        table_bytes: usize,
+    ) -> Result<Plan<'a>, RiggingError> {
         let seats = model.seats();
         for a in &grid.axes {
             if !seats.contains(&a.seat) {
@@ -90,39 +174,48 @@ impl<'a> Plan<'a> {
             rower_stride[rower] *= a.values.len();
         }
         axes.reverse();
+        let own: Vec<Vec<(usize, &crate::Axis)>> = (0..seats.len())
+            .map(|i| axes.iter().zip(&grid.axes).filter(|(x, _)| x.rower == i).map(|(x, a)| (x.rower_stride, a)).collect())
+            .collect();
+        let periodic = model.mode() == Mode::PeriodicDrag;
+        let entry_bytes = 96 + if periodic { 8 * model.samples() } else { 0 };
+        let held: Vec<bool> = rower_stride.iter().map(|&count| count.saturating_mul(entry_bytes) <= table_bytes).collect();
+        let table_total: u64 = rower_stride.iter().zip(&held).filter(|(_, h)| **h).map(|(c, _)| *c as u64).sum();
+        let table_done = std::sync::atomic::AtomicU64::new(0);
         let tables: Vec<RowerTable> = pool.install(|| {
             (0..seats.len())
                 .map(|i| {
-                    let own: Vec<(&AxisIndex, &crate::Axis)> = axes.iter().zip(&grid.axes).filter(|(x, _)| x.rower == i).collect();
+                    if !held[i] {
+                        return RowerTable { entries: Vec::new(), series: Vec::new(), on_demand: true };
+                    }
                     let count = rower_stride[i];
-                    let periodic = model.mode() == Mode::PeriodicDrag;
-                    let rows: Vec<_> = (0..count)
+                    let every = (count / 100).max(1);
+                    let rows: Vec<Entry> = (0..count)
                         .into_par_iter()
                         .map(|c| {
-                            let mut change = RiggingChange::NONE;
-                            for (x, a) in &own {
-                                change.set(a.param, a.values[(c / x.rower_stride) % a.values.len()]);
+                            let e = compute_entry(model, &own[i], i, c);
+                            let done = table_done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                            if done.is_multiple_of(every as u64) {
+                                progress(done, table_total);
                             }
-                            let shift = change.foot_stretcher_m;
-                            if periodic {
-                                match model.rower_outcome_at(i, &change) {
-                                    Ok(o) => {
-                                        let summary = model.summarise(&o);
-                                        ((Ok(summary), shift), o.blade_x_n)
-                                    }
-                                    Err(e) => ((Err(e.to_string()), shift), Vec::new()),
-                                }
-                            } else {
-                                ((model.rower_summary_at(i, &change).map_err(|e| e.to_string()), shift), Vec::new())
-                            }
+                            e
                         })
                         .collect();
-                    let (entries, series) = rows.into_iter().unzip();
-                    RowerTable { entries, series }
+                    let mut entries = Vec::with_capacity(rows.len());
+                    let mut series = Vec::with_capacity(if periodic { rows.len() } else { 0 });
+                    for (result, shift, s) in rows {
+                        entries.push((result, shift));
+                        if periodic {
+                            series.push(s);
+                        }
+                    }
+                    RowerTable { entries, series, on_demand: false }
                 })
                 .collect()
         });
-        Ok(Plan { model, grid, axes, tables })
+        progress(table_total, table_total);
+        let any_on_demand = tables.iter().any(|t| t.on_demand);
+        Ok(Plan { model, grid, axes, tables, own, any_on_demand })
     }
 
     /// Number of configurations.
@@ -149,30 +242,40 @@ impl<'a> Plan<'a> {
     }
 
     /// The mean speed of row `index`, or why it is infeasible; its sub-grid
-    /// entries are left in `combo` (for [`Plan::work_j`]). `scratch` holds
-    /// the summed blade series and the last periodic `v_init` (a warm start)
-    /// between rows of one task. The one evaluation behind every sweep output.
+    /// entries are left in `combo` and `scratch` (for [`Plan::work_j`]).
+    /// `scratch` carries the periodic warm start between rows of one task.
+    /// The one evaluation behind every sweep output.
     pub(crate) fn evaluate(&self, index: u64, combo: &mut [usize], scratch: &mut Scratch) -> Result<f64, Cow<'_, str>> {
         self.combo(index, combo);
+        let Scratch { blade, guess, computed } = scratch;
+        if self.any_on_demand {
+            computed.resize_with(self.tables.len(), || None);
+            for (i, slot) in computed.iter_mut().enumerate() {
+                *slot = self.tables[i].on_demand.then(|| compute_entry(self.model, &self.own[i], i, combo[i]));
+            }
+        }
         let mut speed = self.model.fixed_mean_speed_mps();
-        for (table, c) in self.tables.iter().zip(combo.iter()) {
-            match &table.entries[*c].0 {
-                Ok(s) => speed += s.speed_contribution_mps,
-                Err(r) => return Err(Cow::Borrowed(r)),
+        for (i, c) in combo.iter().enumerate() {
+            match computed.get(i).and_then(Option::as_ref) {
+                Some((Err(r), ..)) => return Err(Cow::Owned(r.clone())),
+                Some((Ok(s), ..)) => speed += s.speed_contribution_mps,
+                None => match &self.tables[i].entries[*c].0 {
+                    Err(r) => return Err(Cow::Borrowed(r)),
+                    Ok(s) => speed += s.speed_contribution_mps,
+                },
             }
         }
         for i in 1..self.tables.len() {
-            let (bow, stern) = (self.tables[i - 1].entries[combo[i - 1]].1, self.tables[i].entries[combo[i]].1);
+            let (bow, stern) = (entry(&self.tables, computed, i - 1, combo[i - 1]).1, entry(&self.tables, computed, i, combo[i]).1);
             self.model.validate_pair(i - 1, bow, stern).map_err(|e| Cow::Owned(e.to_string()))?;
         }
         if self.model.mode() == Mode::PeriodicDrag {
             // Not additive (the drag is quadratic in the speed): sum the
             // rowers' blade series, then solve the periodic speed (MODEL.md §7).
-            let Scratch { blade, guess } = scratch;
             blade.clear();
             blade.resize(self.model.samples(), 0.0);
-            for (table, c) in self.tables.iter().zip(combo.iter()) {
-                for (t, x) in blade.iter_mut().zip(&table.series[*c]) {
+            for (i, c) in combo.iter().enumerate() {
+                for (t, x) in blade.iter_mut().zip(entry(&self.tables, computed, i, *c).2) {
                     *t += x;
                 }
             }
@@ -180,12 +283,19 @@ impl<'a> Plan<'a> {
             speed = p.mean_speed_mps;
             *guess = p.v_init_mps;
         }
+        // The last guard before any output: a non-finite number is never written.
+        let work_finite =
+            combo.iter().enumerate().all(|(i, c)| entry(&self.tables, computed, i, *c).0.as_ref().is_ok_and(|s| s.work_j.is_finite()));
+        if !speed.is_finite() || !work_finite {
+            return Err(Cow::Owned(format!("the model gave a non-finite result (mean speed {speed} m/s)")));
+        }
         Ok(speed)
     }
 
-    /// Handle work per rower (J), bow first, of a feasible row's `combo`.
-    pub(crate) fn work_j<'c>(&'c self, combo: &'c [usize]) -> impl Iterator<Item = f64> + 'c {
-        self.tables.iter().zip(combo).map(|(table, c)| table.entries[*c].0.as_ref().map_or(f64::NAN, |s| s.work_j))
+    /// Handle work per rower (J), bow first, of a feasible row's `combo`
+    /// and `scratch` (as [`Plan::evaluate`] left them).
+    pub(crate) fn work_j<'c>(&'c self, combo: &'c [usize], scratch: &'c Scratch) -> impl Iterator<Item = f64> + 'c {
+        combo.iter().enumerate().map(|(i, c)| entry(&self.tables, &scratch.computed, i, *c).0.as_ref().map_or(f64::NAN, |s| s.work_j))
     }
 
     /// Writes row `index` as CSV; whether it is feasible.
@@ -196,7 +306,7 @@ impl<'a> Plan<'a> {
         match self.evaluate(index, combo, scratch) {
             Ok(speed) => {
                 let _ = write!(out, "true,{speed}");
-                for w in self.work_j(combo) {
+                for w in self.work_j(combo, scratch) {
                     let _ = write!(out, ",{w}");
                 }
                 out.push_str(",\n");
@@ -233,19 +343,6 @@ impl<'a> Plan<'a> {
             baseline_mean_speed_mps: self.model.baseline_mean_speed_mps(),
             elapsed_s: start.elapsed().as_secs_f64(),
         }
-    }
-}
-
-/// What one task carries from row to row: the summed blade series and the
-/// last periodic `v_init` ([`Mode::PeriodicDrag`]).
-pub(crate) struct Scratch {
-    blade: Vec<f64>,
-    guess: f64,
-}
-
-impl Default for Scratch {
-    fn default() -> Scratch {
-        Scratch { blade: Vec::new(), guess: f64::NAN }
     }
 }
 
@@ -317,9 +414,41 @@ pub fn run_sweep_with_progress(
     writer: &mut impl Write,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<SweepSummary, RiggingError> {
+    run_sweep_observed(model, grid, threads, writer, &SweepProgress { tables: &|_, _| {}, rows: progress })
+}
+
+/// As [`run_sweep`], reporting both phases to `progress`: the per-rower
+/// tables (in entries; a single rower's table can be most of the work) and
+/// the rows. Rowers whose table would exceed a fixed memory budget are
+/// evaluated per configuration instead, so memory stays bounded.
+///
+/// # Errors
+///
+/// As [`run_sweep`].
+pub fn run_sweep_observed(
+    model: &RiggingModel,
+    grid: &Grid,
+    threads: usize,
+    writer: &mut impl Write,
+    progress: &SweepProgress<'_>,
+) -> Result<SweepSummary, RiggingError> {
+    sweep_with_budget(model, grid, threads, writer, progress, TABLE_BYTES)
+}
+
+/// [`run_sweep_observed`] with a memory budget for the tables (tests use 0
+/// to evaluate every rower per configuration).
+#[doc(hidden)]
+pub fn sweep_with_budget(
+    model: &RiggingModel,
+    grid: &Grid,
+    threads: usize,
+    writer: &mut impl Write,
+    progress: &SweepProgress<'_>,
+    table_bytes: usize,
+) -> Result<SweepSummary, RiggingError> {
     let start = Instant::now();
     let pool = pool(threads)?;
-    let plan = Plan::new(model, grid, &pool)?;
+    let plan = Plan::new(model, grid, &pool, progress.tables, table_bytes)?;
     let total = plan.configurations();
     let mut header = sweep_columns(grid, &model.seats()).join(",");
     header.push('\n');
@@ -353,7 +482,7 @@ pub fn run_sweep_with_progress(
             feasible += ok;
             best.merge(b);
         }
-        progress(chunk_end);
+        (progress.rows)(chunk_end);
         chunk_start = chunk_end;
     }
     writer.flush()?;

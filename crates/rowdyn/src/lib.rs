@@ -53,11 +53,14 @@
 #![deny(missing_docs)]
 
 mod error;
+mod export;
+pub mod finite;
 mod pipeline;
 mod sweep;
 
 pub use error::Error;
-pub use pipeline::{analyse, calibrate, calibrate_session, load, model, model_with, segments};
+pub use export::{export_extras, ExportAnalysis, ExportExtras, ExportSummary, PieceRow};
+pub use pipeline::{analyse, calibrate, calibrate_session, load, load_export, model, model_with, segments};
 pub use sweep::{PreparedSweep, SweepReport};
 
 /// Units, readers, filtering, strokes and averaging (`rowdyn-signal`).

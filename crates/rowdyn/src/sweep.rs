@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use rowdyn_calibration::{calibrate, Calibration, CalibrationSettings};
-use rowdyn_dynamics::{CrewModel, FootCorrection};
+use rowdyn_dynamics::{CrewModel, DataReport, FootCorrection};
 use rowdyn_rigging::{
     run_sweep_table, run_sweep_with_progress, AxisEnd, CrewChange, Grid, Outcome, RefinedBest, RiggingError, RiggingModel, SweepFile,
     SweepSummary, SweepTable,
@@ -126,6 +126,7 @@ impl PreparedSweep {
             summary,
             best_on_bounds,
             refined,
+            data: DataReport::of(&self.model.stroke),
         }
     }
 }
@@ -157,4 +158,6 @@ pub struct SweepReport {
     /// The refined optimum, when asked for.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub refined: Option<RefinedBest>,
+    /// What was done to the session's data.
+    pub data: DataReport,
 }

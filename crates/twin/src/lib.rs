@@ -42,9 +42,11 @@
 #![deny(missing_docs)]
 
 mod error;
+mod export;
 mod twin;
 mod write;
 
 pub use error::TwinError;
+pub use export::{ExportStyle, TwinGateMetrics, TwinPiece, TwinStrokeRow, TWIN_SLIP_THRESHOLD};
 pub use twin::{Noise, Piece, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};
 pub use write::{write_canonical_csv, write_powerline_trace};
