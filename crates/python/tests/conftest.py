@@ -1,8 +1,9 @@
 """Shared set-up of the Python tests: the shipped fixtures and the ``rowdyn``
 command line they are compared against.
 
-The CLI binary is ``$ROWDYN_CLI`` or the workspace's ``target/release/rowdyn``
-or ``target/debug/rowdyn`` (``cargo build -p rowdyn-cli`` makes it).
+The CLI binary is ``$ROWDYN_CLI`` or the newer of the workspace's
+``target/debug/rowdyn`` (``cargo test --workspace`` builds it) and
+``target/release/rowdyn``.
 """
 
 from __future__ import annotations
@@ -25,11 +26,12 @@ TWINS = sorted(FIXTURES.glob("twins/*.ron"))
 def _cli_path() -> Path:
     if os.environ.get("ROWDYN_CLI"):
         return Path(os.environ["ROWDYN_CLI"])
-    for profile in ("release", "debug"):
-        candidate = ROOT / "target" / profile / "rowdyn"
-        if candidate.exists():
-            return candidate
-    raise RuntimeError("no rowdyn binary: set ROWDYN_CLI or run `cargo build -p rowdyn-cli`")
+    # The newest build: `cargo test --workspace` makes target/debug/rowdyn,
+    # and a stale release binary must not stand in for it.
+    built = [p for p in (ROOT / "target" / profile / "rowdyn" for profile in ("debug", "release")) if p.exists()]
+    if not built:
+        raise RuntimeError("no rowdyn binary: set ROWDYN_CLI or run `cargo build -p rowdyn-cli`")
+    return max(built, key=lambda p: p.stat().st_mtime)
 
 
 CLI = _cli_path()

@@ -253,7 +253,8 @@ def _correction(correction: Optional[Correction]) -> Tuple[Optional[List[Tuple[i
 
 class Session:
     """A session: a manifest (RON) and its data file (canonical CSV or a
-    PowerLine trace export), loaded and checked.
+    PowerLine trace), or a whole PowerLine CSV export, loaded and screened
+    as the command line reads it.
     """
 
     __slots__ = ("_native",)
@@ -262,13 +263,28 @@ class Session:
         self._native = native
 
     @classmethod
-    def load(cls, path: PathLike) -> "Session":
-        """Loads the manifest at ``path`` and the data file it names.
+    def load(cls, path: PathLike, *, piece: Optional[int] = None, drop_bad_strokes: bool = False) -> "Session":
+        """Loads the manifest at ``path`` and the data file it names, or a
+        whole PowerLine CSV export (the ``.csv`` itself, or a manifest with
+        ``format: PowerLineExport``), as ``rowdyn analyze PATH`` does.
+
+        ``piece``: an export's piece, 1-based (``--piece N``; default the
+        manifest's ``piece``, else the longest). ``drop_bad_strokes``: drop
+        and count the strokes with an implausible value or across a hole in
+        the time axis instead of refusing the file (``--drop-bad-strokes``,
+        the manifest's ``bad_data: DropStrokes``).
 
         Raises ``FileNotFoundError``/``OSError`` when a file cannot be read,
-        ``ValueError`` naming the file, line, column or field for bad data.
+        ``ValueError`` naming the file, line, column, field or rower and the
+        limit crossed for bad data.
         """
-        return cls(_native.Session.load(os.fspath(path)))
+        return cls(_native.Session.load(os.fspath(path), piece, drop_bad_strokes))
+
+    @property
+    def is_export(self) -> bool:
+        """Whether this is a whole PowerLine CSV export (then
+        :meth:`analyze` adds ``sources``, ``export`` and ``powerline``)."""
+        return self._native.is_export
 
     @property
     def name(self) -> str:
