@@ -36,9 +36,11 @@
 #![deny(missing_docs)]
 
 mod analysis;
+mod blade;
 mod constants;
 mod crew;
 mod error;
+mod forward;
 mod mass;
 mod model;
 mod motion;
@@ -52,8 +54,14 @@ mod test_support;
 
 pub use analysis::{Analysis, AnalysisOptions, BoatAccelResult, BoatAccelResults, RowerMotionResult, RowerMotionResults, StrokeSummary};
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
+pub use blade::{blade_along_velocity, blade_normal_velocity, Blade, BladeLaw};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower, Side};
 pub use error::DynamicsError;
+pub use forward::{
+    simulate_period, solve_periodic, BaselineDrive, CrewSample, DriveEnd, DriveEndKind, Effort, ForceCurve, ForwardBaseline, ForwardCrew, ForwardRower,
+    ForwardSettings, PeriodResult, PeriodicSpline, PeriodicState, RowerAudit, RowerProfile, RowerSample, SimulationFailure, SolveOptions, Trajectory,
+    TrajectoryPoint, UniformSpline,
+};
 pub use mass::Masses;
 pub use model::{
     periodic_lowpass, CorrectionProfile, CrewModel, Evaluation, FootCorrection, HullMass, Resistance, RowerKinetics, RowerMotionMethod,

@@ -1,0 +1,411 @@
+//! The rower's profiles of MODEL.md §8 as smooth functions: a handle-force
+//! table over the drive position `s`, a fitted C² spline for the centre of
+//! mass over `s`, and periodic C² splines through the baseline's samples
+//! for the recovery.
+
+use serde::Serialize;
+
+/// A function on `s ∈ [0, 1]` tabulated at `n + 1` evenly spaced points and
+/// interpolated linearly: the handle force `f(s)` (N). Outside `[0, 1]` the
+/// end values hold.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ForceCurve {
+    values: Vec<f64>,
+    peak: f64,
+}
+
+impl ForceCurve {
+    /// From values at `s_j = j/n`, `j = 0..=n` (`n ≥ 1`).
+    pub fn from_values(values: Vec<f64>) -> Option<ForceCurve> {
+        if values.len() < 2 || values.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let peak = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        Some(ForceCurve { values, peak })
+    }
+
+    /// From pairs `(s_k, f_k)` with strictly increasing `s_k` covering
+    /// `[0, 1]`, resampled by linear interpolation onto `intervals + 1` points.
+    pub fn from_samples(s: &[f64], f: &[f64], intervals: usize) -> Option<ForceCurve> {
+        if s.len() < 2 || s.len() != f.len() || intervals == 0 {
+            return None;
+        }
+        let mut values = Vec::with_capacity(intervals + 1);
+        let mut k = 0;
+        for j in 0..=intervals {
+            let x = j as f64 / intervals as f64;
+            while k + 2 < s.len() && s[k + 1] < x {
+                k += 1;
+            }
+            let (x0, x1) = (s[k], s[k + 1]);
+            let w = if x1 > x0 { ((x - x0) / (x1 - x0)).clamp(0.0, 1.0) } else { 0.0 };
+            values.push(f[k] + w * (f[k + 1] - f[k]));
+        }
+        ForceCurve::from_values(values)
+    }
+
+    /// `f(s)`.
+    #[inline]
+    pub fn at(&self, s: f64) -> f64 {
+        let n = self.values.len() - 1;
+        let x = s.clamp(0.0, 1.0) * n as f64;
+        let j = (x as usize).min(n - 1);
+        let w = x - j as f64;
+        self.values[j] + w * (self.values[j + 1] - self.values[j])
+    }
+
+    /// The largest tabulated value (N).
+    pub fn peak(&self) -> f64 {
+        self.peak
+    }
+
+    /// The tabulated values.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// `∫_0^1 f(s) ds` by the trapezoid rule on the table (exact for the interpolant).
+    pub fn integral(&self) -> f64 {
+        let n = self.values.len() - 1;
+        let inner: f64 = self.values[1..n].iter().sum();
+        (inner + 0.5 * (self.values[0] + self.values[n])) / n as f64
+    }
+}
+
+/// A C² cubic B-spline on `[0, 1]` with `n` uniform intervals, fitted to
+/// scattered data by penalised least squares: the centre of mass `U(s)`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UniformSpline {
+    /// B-spline coefficients `c_0 … c_{n+2}`.
+    coefficients: Vec<f64>,
+    /// Value subtracted so that the spline is 0 at `s = 0`.
+    offset: f64,
+}
+
+impl UniformSpline {
+    /// Fits `(x_k, y_k)` (`x ∈ [0, 1]`) with `intervals` uniform intervals,
+    /// minimising `Σ (S(x_k) − y_k)² + α·Σ (Δ²c)²` (the second differences of
+    /// the coefficients; `α` relative to the number of points), then shifts
+    /// the result so that `S(0) = 0`. `None` if the system is singular.
+    pub fn fit(x: &[f64], y: &[f64], intervals: usize, smoothing: f64) -> Option<UniformSpline> {
+        let n = intervals.max(1);
+        let size = n + 3;
+        if x.len() != y.len() || x.is_empty() {
+            return None;
+        }
+        let mut normal = vec![0.0; size * size];
+        let mut rhs = vec![0.0; size];
+        for (&xk, &yk) in x.iter().zip(y) {
+            let (j, b) = basis(xk, n);
+            for a in 0..4 {
+                rhs[j + a] += b[a] * yk;
+                for c in 0..4 {
+                    normal[(j + a) * size + j + c] += b[a] * b[c];
+                }
+            }
+        }
+        let alpha = smoothing * x.len() as f64;
+        for j in 0..size - 2 {
+            let d = [1.0, -2.0, 1.0];
+            for a in 0..3 {
+                for c in 0..3 {
+                    normal[(j + a) * size + j + c] += alpha * d[a] * d[c];
+                }
+            }
+        }
+        let coefficients = solve_spd(&mut normal, rhs, size)?;
+        let mut spline = UniformSpline { coefficients, offset: 0.0 };
+        spline.offset = spline.eval(0.0).0;
+        if spline.coefficients.iter().all(|c| c.is_finite()) {
+            Some(spline)
+        } else {
+            None
+        }
+    }
+
+    /// `(S(s), S'(s), S''(s))`; `s` is clamped to `[0, 1]`.
+    #[inline]
+    pub fn eval(&self, s: f64) -> (f64, f64, f64) {
+        let n = self.coefficients.len() - 3;
+        let x = s.clamp(0.0, 1.0) * n as f64;
+        let j = (x as usize).min(n - 1);
+        let t = x - j as f64;
+        let c = &self.coefficients[j..j + 4];
+        let u = 1.0 - t;
+        let t2 = t * t;
+        let value = (c[0] * u * u * u + c[1] * (3.0 * t2 * t - 6.0 * t2 + 4.0) + c[2] * (-3.0 * t2 * t + 3.0 * t2 + 3.0 * t + 1.0) + c[3] * t2 * t)
+            / 6.0;
+        let d1 = (-c[0] * u * u + c[1] * (3.0 * t2 - 4.0 * t) + c[2] * (-3.0 * t2 + 2.0 * t + 1.0) + c[3] * t2) * 0.5 * n as f64;
+        let d2 = (c[0] * u + c[1] * (3.0 * t - 2.0) + c[2] * (1.0 - 3.0 * t) + c[3] * t) * (n * n) as f64;
+        (value - self.offset, d1, d2)
+    }
+}
+
+/// The interval and the four non-zero uniform cubic B-spline basis values at `x`.
+fn basis(x: f64, n: usize) -> (usize, [f64; 4]) {
+    let u = x.clamp(0.0, 1.0) * n as f64;
+    let j = (u as usize).min(n - 1);
+    let t = u - j as f64;
+    let v = 1.0 - t;
+    let t2 = t * t;
+    (j, [v * v * v / 6.0, (3.0 * t2 * t - 6.0 * t2 + 4.0) / 6.0, (-3.0 * t2 * t + 3.0 * t2 + 3.0 * t + 1.0) / 6.0, t2 * t / 6.0])
+}
+
+/// Solves `A x = b` for a small symmetric positive definite `A` (row-major,
+/// overwritten) by Cholesky; `None` if `A` is not positive definite.
+fn solve_spd(a: &mut [f64], mut b: Vec<f64>, n: usize) -> Option<Vec<f64>> {
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for k in 0..j {
+            d -= a[j * n + k] * a[j * n + k];
+        }
+        if d <= 0.0 || !d.is_finite() {
+            return None;
+        }
+        let d = d.sqrt();
+        a[j * n + j] = d;
+        for i in j + 1..n {
+            let mut s = a[i * n + j];
+            for k in 0..j {
+                s -= a[i * n + k] * a[j * n + k];
+            }
+            a[i * n + j] = s / d;
+        }
+    }
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i * n + k] * b[k];
+        }
+        b[i] = s / a[i * n + i];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= a[k * n + i] * b[k];
+        }
+        b[i] = s / a[i * n + i];
+    }
+    Some(b)
+}
+
+/// The periodic C² cubic spline through `M` evenly spaced samples of one
+/// period `P` (sample `k` at `t = k·P/M`), optionally with an analytic
+/// correction `−y₀ − w·(P/2π)·sin(2π(t − t₀)/P)` that puts the value and the
+/// slope at `t₀` to zero (a rower at rest relative to the boat at her catch).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PeriodicSpline {
+    values: Vec<f64>,
+    second: Vec<f64>,
+    period: f64,
+    step: f64,
+    /// `(t₀, y₀, w)` of the correction.
+    anchor: Option<(f64, f64, f64)>,
+}
+
+impl PeriodicSpline {
+    /// Interpolates `values` (one period, `M ≥ 3` samples) over `period_s`.
+    pub fn new(values: &[f64], period_s: f64) -> Option<PeriodicSpline> {
+        let m = values.len();
+        if m < 3 || !(period_s > 0.0) || values.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let h = period_s / m as f64;
+        // m_{k−1} + 4m_k + m_{k+1} = 6(y_{k+1} − 2y_k + y_{k−1})/h², cyclic.
+        let rhs: Vec<f64> = (0..m).map(|k| 6.0 * (values[(k + 1) % m] - 2.0 * values[k] + values[(k + m - 1) % m]) / (h * h)).collect();
+        let second = solve_cyclic(&rhs);
+        Some(PeriodicSpline { values: values.to_vec(), second, period: period_s, step: h, anchor: None })
+    }
+
+    /// The period (s).
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    /// This spline with value and slope at `t0` moved to zero by the
+    /// analytic correction (see the type's doc).
+    pub fn anchored_at(mut self, t0: f64) -> PeriodicSpline {
+        self.anchor = None;
+        let (y0, w, _) = self.eval(t0);
+        self.anchor = Some((t0, y0, w));
+        self
+    }
+
+    /// `(S(t), S'(t), S''(t))` at any `t` (periodic).
+    #[inline]
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        let m = self.values.len();
+        let x = (t / self.step).rem_euclid(m as f64);
+        let k = (x as usize).min(m - 1);
+        let u = x - k as f64;
+        let k1 = if k + 1 == m { 0 } else { k + 1 };
+        let (y0, y1, m0, m1) = (self.values[k], self.values[k1], self.second[k], self.second[k1]);
+        let h = self.step;
+        let v = 1.0 - u;
+        let value = v * y0 + u * y1 + h * h / 6.0 * ((v * v * v - v) * m0 + (u * u * u - u) * m1);
+        let d1 = (y1 - y0) / h + h / 6.0 * (-(3.0 * v * v - 1.0) * m0 + (3.0 * u * u - 1.0) * m1);
+        let d2 = v * m0 + u * m1;
+        match self.anchor {
+            None => (value, d1, d2),
+            Some((t0, y, w)) => {
+                let omega = 2.0 * std::f64::consts::PI / self.period;
+                let (sin, cos) = (omega * (t - t0)).sin_cos();
+                (value - y - w / omega * sin, d1 - w * cos, d2 + w * omega * sin)
+            }
+        }
+    }
+
+    /// The time and value of the spline's global minimum (`max = false`) or
+    /// maximum (`max = true`) over one period: the critical points of every
+    /// interval's cubic (roots of its quadratic slope) and the nodes.
+    pub fn extremum(&self, max: bool) -> (f64, f64) {
+        let sign = if max { -1.0 } else { 1.0 };
+        let m = self.values.len();
+        let h = self.step;
+        let mut best = (0.0, sign * f64::INFINITY);
+        let mut consider = |t: f64| {
+            let (v, _, _) = self.eval(t);
+            if sign * v < sign * best.1 {
+                best = (t, v);
+            }
+        };
+        for k in 0..m {
+            consider(k as f64 * h);
+            let k1 = (k + 1) % m;
+            let (y0, y1, m0, m1) = (self.values[k], self.values[k1], self.second[k], self.second[k1]);
+            // S'(u) = a u² + b u + c on u ∈ [0, 1].
+            let c = (y1 - y0) / h + h / 6.0 * (-2.0 * m0 - m1);
+            let b = h * m0;
+            let a = h / 2.0 * (m1 - m0);
+            for u in quadratic_roots(a, b, c) {
+                if (0.0..=1.0).contains(&u) {
+                    consider((k as f64 + u) * h);
+                }
+            }
+        }
+        best
+    }
+}
+
+/// Real roots of `a u² + b u + c` (one root if `a ≈ 0`).
+fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<f64> {
+    if a.abs() <= 1e-14 * (b.abs() + c.abs()) {
+        return if b != 0.0 { vec![-c / b] } else { Vec::new() };
+    }
+    let d = b * b - 4.0 * a * c;
+    if d < 0.0 {
+        return Vec::new();
+    }
+    let q = -0.5 * (b + b.signum() * d.sqrt());
+    let mut roots = vec![q / a];
+    if q != 0.0 {
+        roots.push(c / q);
+    }
+    roots
+}
+
+/// Solves the cyclic system `x_{k−1} + 4x_k + x_{k+1} = r_k` (Sherman–Morrison
+/// on the tridiagonal part, Thomas algorithm).
+fn solve_cyclic(r: &[f64]) -> Vec<f64> {
+    let m = r.len();
+    // A = T + u vᵀ with u = (γ, 0, …, 0, 1), v = (1, 0, …, 0, 1/γ), γ = −4.
+    let gamma = -4.0;
+    let mut diag = vec![4.0; m];
+    diag[0] -= gamma;
+    diag[m - 1] -= 1.0 / gamma;
+    let thomas = |rhs: &[f64]| {
+        let mut c = vec![0.0; m];
+        let mut d = vec![0.0; m];
+        c[0] = 1.0 / diag[0];
+        d[0] = rhs[0] / diag[0];
+        for k in 1..m {
+            let den = diag[k] - c[k - 1];
+            c[k] = 1.0 / den;
+            d[k] = (rhs[k] - d[k - 1]) / den;
+        }
+        let mut x = vec![0.0; m];
+        x[m - 1] = d[m - 1];
+        for k in (0..m - 1).rev() {
+            x[k] = d[k] - c[k] * x[k + 1];
+        }
+        x
+    };
+    let y = thomas(r);
+    let mut u = vec![0.0; m];
+    u[0] = gamma;
+    u[m - 1] = 1.0;
+    let z = thomas(&u);
+    let factor = (y[0] + y[m - 1] / gamma) / (1.0 + z[0] + z[m - 1] / gamma);
+    y.iter().zip(&z).map(|(a, b)| a - factor * b).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn force_curve_interpolates_and_integrates() {
+        let s = [0.0, 0.3, 0.5, 1.0];
+        let f = [0.0, 300.0, 400.0, -20.0];
+        let c = ForceCurve::from_samples(&s, &f, 100).unwrap();
+        assert!((c.at(0.3) - 300.0).abs() < 1e-9);
+        assert!((c.at(0.4) - 350.0).abs() < 1e-9);
+        assert!((c.at(1.0) + 20.0).abs() < 1e-9);
+        assert!((c.peak() - 400.0).abs() < 1e-9);
+        // ∫ of the piecewise-linear samples: 0.3·150 + 0.2·350 + 0.5·190.
+        assert!((c.integral() - (45.0 + 70.0 + 95.0)).abs() < 1e-9, "{}", c.integral());
+    }
+
+    #[test]
+    fn uniform_spline_fits_a_smooth_function_with_its_derivatives() {
+        let x: Vec<f64> = (0..60).map(|k| (k as f64 / 59.0).powi(2)).collect();
+        let y: Vec<f64> = x.iter().map(|s| 0.3 * (1.0 - (PI * s).cos())).collect();
+        let spline = UniformSpline::fit(&x, &y, 12, 1e-9).unwrap();
+        for k in 1..20 {
+            let s = k as f64 / 20.0;
+            let (v, d1, d2) = spline.eval(s);
+            assert!((v - 0.3 * (1.0 - (PI * s).cos())).abs() < 2e-4, "{s}: {v}");
+            assert!((d1 - 0.3 * PI * (PI * s).sin()).abs() < 5e-3, "{s}: {d1}");
+            assert!((d2 - 0.3 * PI * PI * (PI * s).cos()).abs() < 0.1, "{s}: {d2}");
+        }
+        assert!(spline.eval(0.0).0.abs() < 1e-15);
+        // Derivatives are consistent with the values.
+        let h = 1e-6;
+        let (a, _, _) = spline.eval(0.4 - h);
+        let (b, d1, _) = spline.eval(0.4 + h);
+        assert!(((b - a) / (2.0 * h) - d1).abs() < 1e-6);
+    }
+
+    #[test]
+    fn periodic_spline_interpolates_and_is_c2() {
+        let m = 40;
+        let period = 2.0;
+        let y: Vec<f64> = (0..m).map(|k| (2.0 * PI * k as f64 / m as f64).sin() + 0.3 * (4.0 * PI * k as f64 / m as f64).cos()).collect();
+        let s = PeriodicSpline::new(&y, period).unwrap();
+        for (k, v) in y.iter().enumerate() {
+            assert!((s.eval(k as f64 * period / m as f64).0 - v).abs() < 1e-12);
+        }
+        // Periodic continuity of value, slope and curvature across the wrap.
+        let a = s.eval(period - 1e-9);
+        let b = s.eval(1e-9);
+        assert!((a.0 - b.0).abs() < 1e-7 && (a.1 - b.1).abs() < 1e-6 && (a.2 - b.2).abs() < 1e-5);
+        // Close to the function it samples.
+        let t = 0.37;
+        let w = 2.0 * PI / period;
+        assert!((s.eval(t).1 - (w * (w * t).cos() - 0.6 * w * (2.0 * w * t).sin())).abs() < 2e-2);
+        let (tmin, vmin) = s.extremum(false);
+        let (tmax, vmax) = s.extremum(true);
+        assert!(s.eval(tmin).1.abs() < 1e-9 && s.eval(tmax).1.abs() < 1e-9);
+        assert!(vmin < y.iter().copied().fold(f64::INFINITY, f64::min) + 1e-12);
+        assert!(vmax > y.iter().copied().fold(f64::NEG_INFINITY, f64::max) - 1e-12);
+        let anchored = s.clone().anchored_at(0.81);
+        let (v, d1, _) = anchored.eval(0.81);
+        assert!(v.abs() < 1e-14 && d1.abs() < 1e-12);
+        let h = 1e-5;
+        let fd = (anchored.eval(1.3 + h).0 - anchored.eval(1.3 - h).0) / (2.0 * h);
+        assert!((fd - anchored.eval(1.3).1).abs() < 1e-7);
+        let fd2 = (anchored.eval(1.3 + h).1 - anchored.eval(1.3 - h).1) / (2.0 * h);
+        assert!((fd2 - anchored.eval(1.3).2).abs() < 1e-5);
+    }
+}

@@ -1,0 +1,875 @@
+//! One stroke of the forward simulation (MODEL.md §8), RK4 with the drive's
+//! end located exactly, the energy audit integrated alongside the state.
+
+use serde::Serialize;
+
+use super::{ForwardCrew, ForwardRower, ForwardSettings, SimulationFailure};
+use crate::BladeLaw;
+
+/// How a drive ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum DriveEndKind {
+    /// `s` reached 1: the handle reached its finish position.
+    Finish,
+    /// The oar turned (`θ̇ = 0`) before `s = 1` (MODEL.md §8 trap 3).
+    OarTurned,
+}
+
+/// Where and when a rower's drive ended.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DriveEnd {
+    /// Time after her catch (s).
+    pub time_s: f64,
+    /// Drive position reached (1 at the finish).
+    pub share: f64,
+    /// `θ̇` there (rad/s).
+    pub angle_velocity: f64,
+    /// Oar angle there (rad).
+    pub angle_rad: f64,
+    /// Why it ended.
+    pub kind: DriveEndKind,
+}
+
+/// One rower's part of the energy audit over one stroke (J), MODEL.md §8.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RowerAudit {
+    /// Seat.
+    pub seat: usize,
+    /// `W_handle = ∫n·F_handle,v·l_in*·θ̇ dt` over the whole stroke (J).
+    pub handle_j: f64,
+    /// Of it, the recovery's `½·n·I·(θ̇_catch² − θ̇_finish²)` (J).
+    pub recovery_handle_j: f64,
+    /// `W_slip = ∫n·F_blade·v_n dt` (J, ≥ 0).
+    pub slip_j: f64,
+    /// `W_prop = ∫n·F_blade·cos θ·v_b dt` (J).
+    pub prop_j: f64,
+    /// `W_crew = ∫m_r*·ü_r·v_b dt` (J).
+    pub crew_j: f64,
+    /// Mean blade slip `v_n` over the drive (m/s).
+    pub mean_slip_mps: f64,
+    /// The effort `λ` used.
+    pub effort: f64,
+    /// Her drive's end.
+    pub drive_end: DriveEnd,
+    /// Oar angle at the catch (rad).
+    pub catch_rad: f64,
+    /// Largest handle power seen at the steps (W).
+    pub peak_power_w: f64,
+}
+
+/// One simulated stroke.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PeriodResult {
+    /// Boat speed at the start of the period (the first catch) (m/s).
+    pub start_speed_mps: f64,
+    /// Boat speed one period later (m/s).
+    pub end_speed_mps: f64,
+    /// Mean boat speed over the period (m/s).
+    pub mean_speed_mps: f64,
+    /// `W_drag = ∫C1·|v_b|³ dt` (plus the kept extra force's work) (J).
+    pub drag_j: f64,
+    /// Per rower, bow first.
+    pub rowers: Vec<RowerAudit>,
+    /// Integration steps taken.
+    pub steps: usize,
+    /// The trajectory, when asked for.
+    #[serde(skip)]
+    pub trajectory: Option<Trajectory>,
+}
+
+impl PeriodResult {
+    /// `Σ W_handle` (J).
+    pub fn handle_j(&self) -> f64 {
+        self.rowers.iter().map(|r| r.handle_j).sum()
+    }
+    /// `Σ W_slip` (J).
+    pub fn slip_j(&self) -> f64 {
+        self.rowers.iter().map(|r| r.slip_j).sum()
+    }
+    /// `Σ W_prop` (J).
+    pub fn prop_j(&self) -> f64 {
+        self.rowers.iter().map(|r| r.prop_j).sum()
+    }
+    /// `Σ W_crew` (J).
+    pub fn crew_j(&self) -> f64 {
+        self.rowers.iter().map(|r| r.crew_j).sum()
+    }
+    /// The closure residual `W_handle − W_slip − W_drag − W_crew` (J).
+    pub fn closure_j(&self) -> f64 {
+        self.handle_j() - self.slip_j() - self.drag_j - self.crew_j()
+    }
+}
+
+/// A rower's phase during the simulated period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Phase {
+    /// Before her catch: the end of the previous stroke's recovery (profile).
+    Waiting,
+    /// In the drive: `θ`, `θ̇` integrated.
+    Drive,
+    /// After her drive: the stretched recovery.
+    Recovery(Blend),
+    /// The profile's own approach to the next catch.
+    Tail,
+}
+
+/// The stretched recovery of one rower (see the module doc of `forward`):
+/// the profile's recovery from its finish to the tail's start mapped onto
+/// the time from the drive's end to the tail's start, plus a quintic
+/// Hermite correction that makes position, velocity and acceleration
+/// continuous at both ends (so no impulse appears at the hand-overs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Blend {
+    start_s: f64,
+    duration_s: f64,
+    profile_duration_s: f64,
+    /// `[Δy, Δy', Δy'' at τ = 0, Δy', Δy'' at τ = 1]` of the centre of mass (τ units).
+    com: [f64; 5],
+    /// The same for the handle path.
+    handle: [f64; 5],
+}
+
+impl Blend {
+    /// The correction for a profile `path` so that the blend leaves the
+    /// drive's end with `(y, ẏ, ÿ)` and meets the profile at the tail's start.
+    fn correction(path: &super::PeriodicSpline, profile_start: f64, tail_start: f64, duration: f64, end: (f64, f64, f64)) -> [f64; 5] {
+        let d = duration;
+        let d0 = tail_start - profile_start;
+        let (y0, y1, y2) = path.eval(profile_start);
+        let (_, z1, z2) = path.eval(tail_start);
+        [end.0 - y0, end.1 * d - y1 * d0, end.2 * d * d - y2 * d0 * d0, z1 * (d - d0), z2 * (d * d - d0 * d0)]
+    }
+}
+
+/// Values of a blended profile: `(y, ẏ, ÿ)` at time `t`.
+fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[f64; 5], t: f64) -> (f64, f64, f64) {
+    let d = b.duration_s;
+    let d0 = b.profile_duration_s;
+    let x = (t - b.start_s) / d;
+    let (y, y1, y2) = path.eval(profile_start + x * d0);
+    let (x2, x3, x4, x5) = (x * x, x * x * x, x * x * x * x, x * x * x * x * x);
+    // Quintic Hermite basis: value, slope, curvature at 0; slope, curvature at 1.
+    let h = [
+        1.0 - 10.0 * x3 + 15.0 * x4 - 6.0 * x5,
+        x - 6.0 * x3 + 8.0 * x4 - 3.0 * x5,
+        0.5 * x2 - 1.5 * x3 + 1.5 * x4 - 0.5 * x5,
+        -4.0 * x3 + 7.0 * x4 - 3.0 * x5,
+        0.5 * x3 - x4 + 0.5 * x5,
+    ];
+    let h1 = [
+        -30.0 * x2 + 60.0 * x3 - 30.0 * x4,
+        1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4,
+        x - 4.5 * x2 + 6.0 * x3 - 2.5 * x4,
+        -12.0 * x2 + 28.0 * x3 - 15.0 * x4,
+        1.5 * x2 - 4.0 * x3 + 2.5 * x4,
+    ];
+    let h2 = [
+        -60.0 * x + 180.0 * x2 - 120.0 * x3,
+        -36.0 * x + 96.0 * x2 - 60.0 * x3,
+        1.0 - 9.0 * x + 18.0 * x2 - 10.0 * x3,
+        -24.0 * x + 84.0 * x2 - 60.0 * x3,
+        3.0 * x - 12.0 * x2 + 10.0 * x3,
+    ];
+    let dot = |w: &[f64; 5]| w.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
+    (y + dot(&h), (y1 * d0 + dot(&h1)) / d, (y2 * d0 * d0 + dot(&h2)) / (d * d))
+}
+
+/// A rower's constants for one simulation.
+#[derive(Debug, Clone)]
+struct Prep {
+    seat: usize,
+    oars: f64,
+    inboard: f64,
+    outboard: f64,
+    inertia: f64,
+    mass: f64,
+    c2: f64,
+    law: BladeLaw,
+    effort: f64,
+    floor: f64,
+    floor_until: f64,
+    shift: f64,
+    handle_catch: f64,
+    inv_travel: f64,
+    catch_s: f64,
+    finish_profile_s: f64,
+    angle_catch: f64,
+    angle_finish: f64,
+}
+
+/// State layout: `[v, ∫v, W_drag]`, then per rower `[θ, θ̇, W_handle, W_slip, W_prop, W_crew, ∫v_n]`.
+const CREW: usize = 3;
+const PER: usize = 7;
+
+/// The integrator's view of one simulation.
+struct Sim<'a> {
+    crew: &'a ForwardCrew,
+    prep: Vec<Prep>,
+    phases: Vec<Phase>,
+    tail_start: f64,
+}
+
+/// What the drive equations give for one rower at one instant.
+#[derive(Debug, Clone, Copy, Default)]
+struct DriveRates {
+    angle_accel: f64,
+    handle_n: f64,
+    blade_n: f64,
+    slip_mps: f64,
+    com_accel: f64,
+}
+
+impl Sim<'_> {
+    #[inline]
+    fn rower(&self, i: usize) -> &ForwardRower {
+        &self.crew.rowers[i]
+    }
+
+    /// The drive equations of rower `i` at `(θ, θ̇)` with boat speed `v`.
+    #[inline]
+    fn drive(&self, i: usize, angle: f64, omega: f64, v: f64) -> DriveRates {
+        let p = &self.prep[i];
+        let r = self.rower(i);
+        let (sin, cos) = angle.sin_cos();
+        let s = (p.inboard * sin - p.handle_catch) * p.inv_travel;
+        let s_rate = p.inboard * cos * omega * p.inv_travel;
+        let mut f = r.profile.force.at(s);
+        if s < p.floor_until {
+            f = f.max(p.floor * (1.0 - s / p.floor_until));
+        }
+        let handle = p.effort * f;
+        let slip = p.outboard * omega - v * cos; // (3.17)
+        let blade = p.c2 * p.law.shape(slip, -v * sin);
+        let angle_accel = (handle * p.inboard - blade * p.outboard) / p.inertia;
+        let s_accel = p.inboard * (cos * angle_accel - sin * omega * omega) * p.inv_travel;
+        let (_, u1, u2) = r.profile.com.eval(s);
+        DriveRates { angle_accel, handle_n: handle, blade_n: blade, slip_mps: slip, com_accel: u2 * s_rate * s_rate + u1 * s_accel }
+    }
+
+    /// `(u_r, u̇_r, ü_r)` of a rower outside her drive at time `t`.
+    #[inline]
+    fn com_outside(&self, i: usize, t: f64) -> (f64, f64, f64) {
+        let r = self.rower(i);
+        match self.phases[i] {
+            Phase::Recovery(b) => blend_eval(&r.profile.com_path, self.prep[i].finish_profile_s, &b, &b.com, t),
+            _ => r.profile.com_path.eval(t),
+        }
+    }
+
+    /// `dy/dt` at `(t, y)`.
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let v = y[0];
+        let mut force = -self.crew.drag_c1 * v * v.abs();
+        let extra = self.crew.extra_force.as_ref().map_or(0.0, |f| f.eval(t).0);
+        force += extra;
+        dy[1] = v;
+        dy[2] = self.crew.drag_c1 * v * v * v.abs() - extra * v;
+        for i in 0..self.prep.len() {
+            let o = CREW + PER * i;
+            let p = &self.prep[i];
+            let com_accel = if self.phases[i] == Phase::Drive {
+                let (angle, omega) = (y[o], y[o + 1]);
+                let d = self.drive(i, angle, omega, v);
+                let cos = angle.cos();
+                force += p.oars * d.blade_n * cos;
+                dy[o] = omega;
+                dy[o + 1] = d.angle_accel;
+                dy[o + 2] = p.oars * d.handle_n * p.inboard * omega;
+                dy[o + 3] = p.oars * d.blade_n * d.slip_mps;
+                dy[o + 4] = p.oars * d.blade_n * cos * v;
+                dy[o + 6] = d.slip_mps;
+                d.com_accel
+            } else {
+                for k in [0, 1, 2, 3, 4, 6] {
+                    dy[o + k] = 0.0;
+                }
+                self.com_outside(i, t).2
+            };
+            force -= p.mass * com_accel;
+            dy[o + 5] = p.mass * com_accel * v;
+        }
+        dy[0] = force / self.crew.system_star_kg;
+    }
+}
+
+/// RK4 scratch space.
+struct Rk4 {
+    k1: Vec<f64>,
+    k2: Vec<f64>,
+    k3: Vec<f64>,
+    k4: Vec<f64>,
+    tmp: Vec<f64>,
+}
+
+impl Rk4 {
+    fn new(n: usize) -> Rk4 {
+        Rk4 { k1: vec![0.0; n], k2: vec![0.0; n], k3: vec![0.0; n], k4: vec![0.0; n], tmp: vec![0.0; n] }
+    }
+
+    /// One step of size `h` from `(t, y)`; `k1` must hold `f(t, y)`.
+    fn step(&mut self, sim: &Sim, t: f64, y: &[f64], h: f64, out: &mut [f64]) {
+        let n = y.len();
+        for j in 0..n {
+            self.tmp[j] = y[j] + 0.5 * h * self.k1[j];
+        }
+        sim.rhs(t + 0.5 * h, &self.tmp, &mut self.k2);
+        for j in 0..n {
+            self.tmp[j] = y[j] + 0.5 * h * self.k2[j];
+        }
+        sim.rhs(t + 0.5 * h, &self.tmp, &mut self.k3);
+        for j in 0..n {
+            self.tmp[j] = y[j] + h * self.k3[j];
+        }
+        sim.rhs(t + h, &self.tmp, &mut self.k4);
+        for j in 0..n {
+            out[j] = y[j] + h / 6.0 * (self.k1[j] + 2.0 * (self.k2[j] + self.k3[j]) + self.k4[j]);
+        }
+    }
+}
+
+/// The drive position `s` of rower `i` at angle `θ`.
+fn share(p: &Prep, angle: f64) -> f64 {
+    (p.inboard * angle.sin() - p.handle_catch) * p.inv_travel
+}
+
+/// Drive positions below this never end a drive by the oar turning (the
+/// oar is at rest at the catch itself).
+const TURN_GUARD: f64 = 0.05;
+
+/// The fine step of the drive for the crew at efforts `efforts`, blade
+/// factor `blade_factor` and start speed `v0`: the RK4 stability bound for the
+/// oar's damping by the water, `h·λ_stiff ≤ settings.stiffness_step`.
+pub(crate) fn drive_step_s(crew: &ForwardCrew, settings: &ForwardSettings, efforts: &[f64], blade_factor: f64, v0: f64) -> f64 {
+    let mut rate: f64 = 0.0;
+    for (r, effort) in crew.rowers.iter().zip(efforts) {
+        let c2 = r.blade.c2_n_s2_per_m2 * blade_factor;
+        let (lin, lout) = (r.oar.inboard_star_m, r.oar.outboard_star_m);
+        // Quasi-steady slip at the peak pull, with a margin.
+        let slip = 1.6 * (effort.abs() * r.profile.force.peak().max(1.0) * lin / (c2 * lout)).sqrt() + 0.3;
+        let along = 1.2 * v0.abs();
+        let slope = match r.blade.law {
+            BladeLaw::Pope => 2.0 * slip,
+            BladeLaw::Cabrera => 2.0 * (slip * slip + along * along).sqrt(),
+        };
+        rate = rate.max(c2 * lout * lout * slope / r.oar.inertia_kgm2);
+    }
+    let h = if rate > 0.0 { settings.stiffness_step / rate } else { settings.max_step_s };
+    h.min(settings.max_step_s).max(1e-5)
+}
+
+/// Simulates one period from the first catch with boat speed `v0`, rower
+/// efforts `efforts` (`λ_i`) and every blade coefficient times
+/// `blade_factor`, with drive step `step_s` (see [`super::solve_periodic`],
+/// which chooses it). The trajectory is kept when asked for.
+///
+/// # Errors
+/// A [`SimulationFailure`] naming the rower: a stalled drive, a drive that
+/// does not finish in time, a handle out of reach, a non-finite state.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_period(
+    crew: &ForwardCrew,
+    settings: &ForwardSettings,
+    v0: f64,
+    efforts: &[f64],
+    blade_factor: f64,
+    step_s: f64,
+    keep_trajectory: bool,
+) -> Result<PeriodResult, SimulationFailure> {
+    let n_rowers = crew.rowers.len();
+    if efforts.len() != n_rowers {
+        return Err(SimulationFailure::Invalid(format!("{} efforts for {n_rowers} rowers", efforts.len())));
+    }
+    if !(v0.is_finite() && step_s > 0.0 && blade_factor > 0.0) {
+        return Err(SimulationFailure::NonFinite { what: format!("start speed {v0} m/s, step {step_s} s, blade factor {blade_factor}") });
+    }
+    let period = crew.period_s;
+    let start = crew.window_start_s();
+    let end = start + period;
+    let tail_start = start + (1.0 - settings.tail_share) * period;
+    let latest_drive_end = tail_start - settings.min_recovery_share * period;
+    let mut prep = Vec::with_capacity(n_rowers);
+    for (r, &effort) in crew.rowers.iter().zip(efforts) {
+        if !(effort > 0.0 && effort.is_finite()) {
+            return Err(SimulationFailure::NoWork { seat: r.seat, work_j: f64::NAN, target_j: f64::NAN, effort });
+        }
+        let p = &r.profile;
+        let inboard = r.oar.inboard_star_m;
+        let catch_ratio = (p.handle_catch_m + r.handle_shift_m) / inboard;
+        let finish_ratio = (p.handle_catch_m + p.handle_travel_m + r.handle_shift_m) / inboard;
+        for (at, ratio) in [("catch", catch_ratio), ("finish", finish_ratio)] {
+            if !(ratio.abs() < 1.0) {
+                return Err(SimulationFailure::HandleOutOfReach { seat: r.seat, at, ratio: ratio.abs() });
+            }
+        }
+        prep.push(Prep {
+            seat: r.seat,
+            oars: r.oars as f64,
+            inboard,
+            outboard: r.oar.outboard_star_m,
+            inertia: r.oar.inertia_kgm2,
+            mass: r.rower_star_kg,
+            c2: r.blade.c2_n_s2_per_m2 * blade_factor,
+            law: r.blade.law,
+            effort,
+            floor: settings.catch_floor_share * p.force.peak(),
+            floor_until: settings.catch_floor_until.max(1e-9),
+            shift: r.handle_shift_m,
+            handle_catch: p.handle_catch_m + r.handle_shift_m,
+            inv_travel: 1.0 / p.handle_travel_m,
+            catch_s: p.catch_s,
+            finish_profile_s: p.finish_s,
+            angle_catch: catch_ratio.asin(),
+            angle_finish: finish_ratio.asin(),
+        });
+    }
+    let mut sim = Sim { crew, prep, phases: vec![Phase::Waiting; n_rowers], tail_start };
+    let size = CREW + PER * n_rowers;
+    let mut y = vec![0.0; size];
+    let mut next = vec![0.0; size];
+    y[0] = v0;
+    for (i, p) in sim.prep.iter().enumerate() {
+        y[CREW + PER * i] = p.angle_catch;
+    }
+    let mut rk = Rk4::new(size);
+    let mut t = start;
+    let mut steps = 0usize;
+    let mut coarse: Option<f64> = None;
+    let mut ends: Vec<Option<DriveEnd>> = vec![None; n_rowers];
+    let mut recovery_work = vec![0.0; n_rowers];
+    let mut peak_power = vec![0.0f64; n_rowers];
+    let mut trajectory = keep_trajectory.then(|| Trajectory::new(crew, &sim, start));
+    let eps = 1e-12 * period;
+    let max_steps = 200_000;
+    while t < end - eps {
+        // Catches due now.
+        for i in 0..n_rowers {
+            if sim.phases[i] == Phase::Waiting && sim.prep[i].catch_s <= t + eps {
+                sim.phases[i] = Phase::Drive;
+                let o = CREW + PER * i;
+                y[o] = sim.prep[i].angle_catch;
+                y[o + 1] = 0.0;
+            }
+        }
+        if t >= tail_start - eps {
+            for p in &mut sim.phases {
+                if matches!(p, Phase::Recovery(_)) {
+                    *p = Phase::Tail;
+                }
+            }
+        }
+        let active = sim.phases.iter().any(|p| matches!(p, Phase::Waiting | Phase::Drive));
+        let mut h = if active {
+            step_s
+        } else {
+            *coarse.get_or_insert_with(|| ((end - t) / settings.recovery_steps.max(1) as f64).min(settings.max_step_s))
+        };
+        let mut breakpoint = end;
+        for (i, p) in sim.prep.iter().enumerate() {
+            if sim.phases[i] == Phase::Waiting && p.catch_s > t + eps {
+                breakpoint = breakpoint.min(p.catch_s);
+            }
+        }
+        if t < tail_start - eps {
+            breakpoint = breakpoint.min(tail_start);
+        }
+        h = h.min(breakpoint - t);
+        sim.rhs(t, &y, &mut rk.k1);
+        if let Some(tr) = trajectory.as_mut() {
+            tr.push(&sim, t, &y, &rk.k1);
+        }
+        rk.step(&sim, t, &y, h, &mut next);
+        steps += 1;
+        if steps > max_steps {
+            return Err(SimulationFailure::NonFinite { what: format!("more than {max_steps} steps (step {h:e} s)") });
+        }
+        // Drive ends inside this step: the earliest one first.
+        let mut event: Option<(usize, f64, DriveEndKind)> = None;
+        for i in 0..n_rowers {
+            if sim.phases[i] != Phase::Drive {
+                continue;
+            }
+            let o = CREW + PER * i;
+            let p = &sim.prep[i];
+            let (angle0, omega0) = (y[o], y[o + 1]);
+            let (angle1, omega1) = (next[o], next[o + 1]);
+            let kind = if angle1 >= p.angle_finish {
+                Some(DriveEndKind::Finish)
+            } else if omega1 <= 0.0 && omega0 > 0.0 && share(p, angle1) >= TURN_GUARD {
+                Some(DriveEndKind::OarTurned)
+            } else {
+                None
+            };
+            let Some(kind) = kind else { continue };
+            let target = p.angle_finish;
+            let g = |state: &[f64]| match kind {
+                DriveEndKind::Finish => state[o] - target,
+                DriveEndKind::OarTurned => state[o + 1],
+            };
+            let g0 = match kind {
+                DriveEndKind::Finish => angle0 - target,
+                DriveEndKind::OarTurned => omega0,
+            };
+            let g1 = g(&next);
+            let sigma = locate(&mut rk, &sim, t, &y, h, g0, g1, &g);
+            if event.is_none_or(|(_, s, _)| sigma < s) {
+                event = Some((i, sigma, kind));
+            }
+        }
+        if let Some((i, sigma, kind)) = event {
+            let hs = sigma * h;
+            rk.step(&sim, t, &y, hs, &mut next);
+            t += hs;
+            std::mem::swap(&mut y, &mut next);
+            let o = CREW + PER * i;
+            let p = &sim.prep[i];
+            let (angle, omega) = (y[o], y[o + 1]);
+            let s = share(p, angle).min(1.0);
+            let after_catch = t - p.catch_s;
+            if kind == DriveEndKind::OarTurned && s < settings.min_drive_share {
+                return Err(SimulationFailure::DriveStalled { seat: p.seat, share: s, time_s: after_catch });
+            }
+            if t > latest_drive_end {
+                return Err(SimulationFailure::DriveTooLong { seat: p.seat, share: s, time_s: after_catch });
+            }
+            let d = sim.drive(i, angle, omega, y[0]);
+            let r = sim.rower(i);
+            let (sin, cos) = angle.sin_cos();
+            // Handle path (profile coordinates) and centre of mass at the drive's end.
+            let handle = (p.inboard * sin - p.shift, p.inboard * cos * omega, p.inboard * (cos * d.angle_accel - sin * omega * omega));
+            let (_, u1, u2) = r.profile.com.eval(s);
+            let (u, _, _) = r.profile.com.eval(s);
+            let s_rate = handle.1 * p.inv_travel;
+            let com = (u, u1 * s_rate, u2 * s_rate * s_rate + u1 * handle.2 * p.inv_travel);
+            let duration = tail_start - t;
+            let blend = Blend {
+                start_s: t,
+                duration_s: duration,
+                profile_duration_s: tail_start - p.finish_profile_s,
+                com: Blend::correction(&r.profile.com_path, p.finish_profile_s, tail_start, duration, com),
+                handle: Blend::correction(&r.profile.handle_path, p.finish_profile_s, tail_start, duration, handle),
+            };
+            sim.phases[i] = Phase::Recovery(blend);
+            if let Some(tr) = trajectory.as_mut() {
+                tr.note_blend(i, blend);
+            }
+            // The oar's energy at the finish returns in the recovery (ω_catch = 0).
+            recovery_work[i] = -0.5 * p.oars * p.inertia * omega * omega;
+            ends[i] = Some(DriveEnd { time_s: after_catch, share: s, angle_velocity: omega, angle_rad: angle, kind });
+        } else {
+            t += h;
+            std::mem::swap(&mut y, &mut next);
+        }
+        for i in 0..n_rowers {
+            if sim.phases[i] == Phase::Drive {
+                let o = CREW + PER * i;
+                let p = &sim.prep[i];
+                if t > latest_drive_end {
+                    return Err(SimulationFailure::DriveTooLong { seat: p.seat, share: share(p, y[o]), time_s: t - p.catch_s });
+                }
+                let d = sim.drive(i, y[o], y[o + 1], y[0]);
+                peak_power[i] = peak_power[i].max(p.oars * d.handle_n * p.inboard * y[o + 1]);
+            }
+        }
+        if !y[0].is_finite() {
+            return Err(SimulationFailure::NonFinite { what: format!("boat speed at t = {t:.4} s") });
+        }
+    }
+    if let Some(tr) = trajectory.as_mut() {
+        sim.rhs(t, &y, &mut rk.k1);
+        tr.push(&sim, t, &y, &rk.k1);
+    }
+    let mut rowers = Vec::with_capacity(n_rowers);
+    for i in 0..n_rowers {
+        let p = &sim.prep[i];
+        let Some(end_i) = ends[i] else {
+            let o = CREW + PER * i;
+            return Err(SimulationFailure::DriveTooLong { seat: p.seat, share: share(p, y[o]), time_s: t - p.catch_s });
+        };
+        let o = CREW + PER * i;
+        let drive_duration = end_i.time_s.max(1e-12);
+        rowers.push(RowerAudit {
+            seat: p.seat,
+            handle_j: y[o + 2] + recovery_work[i],
+            recovery_handle_j: recovery_work[i],
+            slip_j: y[o + 3],
+            prop_j: y[o + 4],
+            crew_j: y[o + 5],
+            mean_slip_mps: y[o + 6] / drive_duration,
+            effort: p.effort,
+            drive_end: end_i,
+            catch_rad: p.angle_catch,
+            peak_power_w: peak_power[i],
+        });
+    }
+    let result = PeriodResult {
+        start_speed_mps: v0,
+        end_speed_mps: y[0],
+        mean_speed_mps: y[1] / period,
+        drag_j: y[2],
+        rowers,
+        steps,
+        trajectory,
+    };
+    if !(result.mean_speed_mps.is_finite() && result.handle_j().is_finite()) {
+        return Err(SimulationFailure::NonFinite { what: "the stroke's integrals".to_owned() });
+    }
+    Ok(result)
+}
+
+/// The step fraction `σ ∈ (0, 1]` at which `g` of the RK4 state crosses
+/// zero (Illinois regula falsi on actual partial steps, so the located
+/// state is exactly an RK4 state).
+#[allow(clippy::too_many_arguments)]
+fn locate(rk: &mut Rk4, sim: &Sim, t: f64, y: &[f64], h: f64, g0: f64, g1: f64, g: &dyn Fn(&[f64]) -> f64) -> f64 {
+    let (mut lo, mut glo, mut hi, mut ghi) = (0.0, g0, 1.0, g1);
+    if g0 == 0.0 {
+        return 0.0;
+    }
+    let mut side = 0i8;
+    let mut out = vec![0.0; y.len()];
+    // k1 = f(t, y) is still in rk.k1 from the full step.
+    for _ in 0..80 {
+        let denom = ghi - glo;
+        let mut c = if denom != 0.0 { (lo * ghi - hi * glo) / denom } else { 0.5 * (lo + hi) };
+        if !(c > lo && c < hi) {
+            c = 0.5 * (lo + hi);
+        }
+        rk.step(sim, t, y, c * h, &mut out);
+        let gc = g(&out);
+        if gc == 0.0 || (hi - lo) < 1e-15 || gc.abs() < 1e-14 {
+            return c;
+        }
+        if (gc > 0.0) == (ghi > 0.0) {
+            hi = c;
+            ghi = gc;
+            if side == 1 {
+                glo *= 0.5;
+            }
+            side = 1;
+        } else {
+            lo = c;
+            glo = gc;
+            if side == -1 {
+                ghi *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// One node of a kept trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryPoint {
+    /// Time (s), on the profiles' axis.
+    pub time_s: f64,
+    /// Boat speed (m/s).
+    pub speed_mps: f64,
+    /// Boat acceleration (m/s²).
+    pub accel_mps2: f64,
+    /// Per rower: `(in drive, θ, θ̇, θ̈)`.
+    pub rowers: Vec<(bool, f64, f64, f64)>,
+}
+
+/// One rower at one instant of a trajectory (per oar where it says so).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct RowerSample {
+    /// In the drive (the blade in the water).
+    pub in_drive: bool,
+    /// Oar angle `θ` (rad).
+    pub angle_rad: f64,
+    /// `θ̇` (rad/s).
+    pub angle_velocity: f64,
+    /// `θ̈` (rad/s²).
+    pub angle_accel: f64,
+    /// Handle force ⊥ the oar, one oar (N).
+    pub handle_perpendicular_n: f64,
+    /// Blade force, one blade (N).
+    pub blade_n: f64,
+    /// Blade slip `v_n` (m/s).
+    pub slip_mps: f64,
+    /// Centre of mass relative to the boat `u_r` (m).
+    pub com_m: f64,
+    /// `u̇_r` (m/s).
+    pub com_velocity_mps: f64,
+    /// `ü_r` (m/s²).
+    pub com_accel_mps2: f64,
+}
+
+/// The crew at one instant of a trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CrewSample {
+    /// Boat speed (m/s).
+    pub speed_mps: f64,
+    /// Boat acceleration (m/s²).
+    pub accel_mps2: f64,
+    /// Per rower.
+    pub rowers: Vec<RowerSample>,
+}
+
+/// A simulated period kept for sampling at any time (the twin's logger).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// The nodes (step ends, drive ends included).
+    pub points: Vec<TrajectoryPoint>,
+    start_s: f64,
+    period_s: f64,
+    crew: ForwardCrew,
+    prep: Vec<PrepView>,
+    blends: Vec<Option<Blend>>,
+    tail_start: f64,
+}
+
+/// What sampling needs of a rower's constants.
+#[derive(Debug, Clone, PartialEq)]
+struct PrepView {
+    effort: f64,
+    c2: f64,
+    floor: f64,
+    floor_until: f64,
+    handle_catch: f64,
+    inv_travel: f64,
+    catch_s: f64,
+    finish_profile_s: f64,
+}
+
+impl Trajectory {
+    fn new(crew: &ForwardCrew, sim: &Sim, start_s: f64) -> Trajectory {
+        Trajectory {
+            points: Vec::new(),
+            start_s,
+            period_s: crew.period_s,
+            crew: crew.clone(),
+            prep: sim
+                .prep
+                .iter()
+                .map(|p| PrepView {
+                    effort: p.effort,
+                    c2: p.c2,
+                    floor: p.floor,
+                    floor_until: p.floor_until,
+                    handle_catch: p.handle_catch,
+                    inv_travel: p.inv_travel,
+                    catch_s: p.catch_s,
+                    finish_profile_s: p.finish_profile_s,
+                })
+                .collect(),
+            blends: vec![None; crew.rowers.len()],
+            tail_start: sim.tail_start,
+        }
+    }
+
+    fn push(&mut self, sim: &Sim, t: f64, y: &[f64], dy: &[f64]) {
+        let rowers = (0..sim.prep.len())
+            .map(|i| {
+                let o = CREW + PER * i;
+                (sim.phases[i] == Phase::Drive, y[o], y[o + 1], dy[o + 1])
+            })
+            .collect();
+        self.points.push(TrajectoryPoint { time_s: t, speed_mps: y[0], accel_mps2: dy[0], rowers });
+    }
+
+    fn note_blend(&mut self, i: usize, blend: Blend) {
+        self.blends[i] = Some(blend);
+    }
+
+    /// The crew at time `t` (any time: the period repeats).
+    pub fn at(&self, t: f64) -> CrewSample {
+        let tt = self.start_s + (t - self.start_s).rem_euclid(self.period_s);
+        let pts = &self.points;
+        let k = match pts.binary_search_by(|p| p.time_s.total_cmp(&tt)) {
+            Ok(k) => k.min(pts.len().saturating_sub(2)),
+            Err(k) => k.saturating_sub(1).min(pts.len().saturating_sub(2)),
+        };
+        let (a, b) = (&pts[k], &pts[(k + 1).min(pts.len() - 1)]);
+        let h = b.time_s - a.time_s;
+        let u = if h > 0.0 { ((tt - a.time_s) / h).clamp(0.0, 1.0) } else { 0.0 };
+        let hermite = |y0: f64, d0: f64, y1: f64, d1: f64| {
+            let (u2, u3) = (u * u, u * u * u);
+            (2.0 * u3 - 3.0 * u2 + 1.0) * y0 + (u3 - 2.0 * u2 + u) * h * d0 + (-2.0 * u3 + 3.0 * u2) * y1 + (u3 - u2) * h * d1
+        };
+        let v = hermite(a.speed_mps, a.accel_mps2, b.speed_mps, b.accel_mps2);
+        let mut force = -self.crew.drag_c1 * v * v.abs() + self.crew.extra_force.as_ref().map_or(0.0, |f| f.eval(tt).0);
+        let mut rowers = Vec::with_capacity(self.crew.rowers.len());
+        for (i, r) in self.crew.rowers.iter().enumerate() {
+            let p = &self.prep[i];
+            let (lin, lout, inertia) = (r.oar.inboard_star_m, r.oar.outboard_star_m, r.oar.inertia_kgm2);
+            let instant = if a.rowers[i].0 {
+                let (_, th0, w0, _) = a.rowers[i];
+                let (_, th1, w1, _) = b.rowers[i];
+                let angle = hermite(th0, w0, th1, w1);
+                // θ̇ by the derivative of the same cubic, consistent with θ.
+                let u2 = u * u;
+                let omega = if h > 0.0 {
+                    ((6.0 * u2 - 6.0 * u) * th0 + (3.0 * u2 - 4.0 * u + 1.0) * h * w0 + (-6.0 * u2 + 6.0 * u) * th1 + (3.0 * u2 - 2.0 * u) * h * w1) / h
+                } else {
+                    w0
+                };
+                let (sin, cos) = angle.sin_cos();
+                let s = (lin * sin - p.handle_catch) * p.inv_travel;
+                let s_rate = lin * cos * omega * p.inv_travel;
+                let mut f = r.profile.force.at(s);
+                if s < p.floor_until {
+                    f = f.max(p.floor * (1.0 - s / p.floor_until));
+                }
+                let handle = p.effort * f;
+                let slip = lout * omega - v * cos;
+                let blade = p.c2 * r.blade.law.shape(slip, -v * sin);
+                let angle_accel = (handle * lin - blade * lout) / inertia;
+                let s_accel = lin * (cos * angle_accel - sin * omega * omega) * p.inv_travel;
+                let (c, c1, c2) = r.profile.com.eval(s);
+                force += r.oars as f64 * blade * cos;
+                RowerSample {
+                    in_drive: true,
+                    angle_rad: angle,
+                    angle_velocity: omega,
+                    angle_accel,
+                    handle_perpendicular_n: handle,
+                    blade_n: blade,
+                    slip_mps: slip,
+                    com_m: c,
+                    com_velocity_mps: c1 * s_rate,
+                    com_accel_mps2: c2 * s_rate * s_rate + c1 * s_accel,
+                }
+            } else {
+                // Outside the drive: the profiles, stretched in the recovery.
+                let waiting = tt < p.catch_s;
+                let blend = if waiting || tt >= self.tail_start { None } else { self.blends[i] };
+                let (hu, hu1, hu2, cu, cu1, cu2) = match blend {
+                    Some(bl) => {
+                        let hh = blend_eval(&r.profile.handle_path, p.finish_profile_s, &bl, &bl.handle, tt);
+                        let cc = blend_eval(&r.profile.com_path, p.finish_profile_s, &bl, &bl.com, tt);
+                        (hh.0, hh.1, hh.2, cc.0, cc.1, cc.2)
+                    }
+                    None => {
+                        let hh = r.profile.handle_path.eval(tt);
+                        let cc = r.profile.com_path.eval(tt);
+                        (hh.0, hh.1, hh.2, cc.0, cc.1, cc.2)
+                    }
+                };
+                let ratio = ((hu + r.handle_shift_m) / lin).clamp(-1.0, 1.0);
+                let angle = ratio.asin();
+                let (sin, cos) = angle.sin_cos();
+                let cos = cos.max(1e-9);
+                let omega = hu1 / (lin * cos);
+                let angle_accel = (hu2 + lin * sin * omega * omega) / (lin * cos);
+                RowerSample {
+                    in_drive: false,
+                    angle_rad: angle,
+                    angle_velocity: omega,
+                    angle_accel,
+                    // The rower moves the oar through the air: I·θ̈ = F_handle,v·l_in*.
+                    handle_perpendicular_n: inertia * angle_accel / lin,
+                    blade_n: 0.0,
+                    slip_mps: lout * omega - v * cos,
+                    com_m: cu,
+                    com_velocity_mps: cu1,
+                    com_accel_mps2: cu2,
+                }
+            };
+            force -= r.rower_star_kg * instant.com_accel_mps2;
+            rowers.push(instant);
+        }
+        CrewSample { speed_mps: v, accel_mps2: force / self.crew.system_star_kg, rowers }
+    }
+}

@@ -1,0 +1,383 @@
+//! The periodic steady state of the forward simulation (MODEL.md §8):
+//! Newton/Broyden shooting on the start speed, every rower's effort and,
+//! for the speed matching, a crew-wide blade factor.
+
+use serde::Serialize;
+
+use super::simulate::drive_step_s;
+use super::{simulate_period, Effort, ForwardCrew, ForwardSettings, PeriodResult, SimulationFailure};
+
+/// Options of [`solve_periodic`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SolveOptions {
+    /// Solve also for a crew-wide factor on every blade coefficient that
+    /// makes the mean speed this (m/s): the speed matching of MODEL.md §8.
+    pub speed_target_mps: Option<f64>,
+    /// The blade factor (fixed, or the first guess with a speed target); 0 = 1.
+    pub blade_factor: f64,
+    /// First guess of the boat speed at the first catch (m/s); `None`:
+    /// from the crew's work and drag.
+    pub start_speed_mps: Option<f64>,
+    /// First guess of every rower's effort `λ` (`None`: 1 for a kept force,
+    /// the geometric estimate for a kept work).
+    pub efforts: Option<Vec<f64>>,
+    /// A Jacobian to start Broyden's method from (row-major, the unknowns'
+    /// order of [`PeriodicState::jacobian`]), e.g. the baseline's.
+    pub jacobian: Option<Vec<f64>>,
+    /// Keep the converged stroke's trajectory.
+    pub keep_trajectory: bool,
+    /// An upper bound on the drive's integration step (s), e.g. the step of
+    /// the baseline's solve, so that an unchanged crew repeats its stroke exactly.
+    pub max_step_s: Option<f64>,
+}
+
+/// A converged periodic stroke.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PeriodicState {
+    /// Boat speed at the first catch, `v_b(0) = v_b(T)` (m/s).
+    pub start_speed_mps: f64,
+    /// Every rower's effort `λ_i`.
+    pub efforts: Vec<f64>,
+    /// The crew-wide blade factor (1 unless solved for).
+    pub blade_factor: f64,
+    /// Simulated strokes used (Jacobian columns included).
+    pub iterations: usize,
+    /// `|v(T) − v(0)|` at the solution (m/s).
+    pub residual_mps: f64,
+    /// Worst `|W_i − W_i,target|/W_i,target` at the solution.
+    pub work_residual: f64,
+    /// `|v̄ − v̄_target|/v̄_target` (0 without a target).
+    pub speed_residual: f64,
+    /// The converged stroke.
+    pub result: PeriodResult,
+    /// The last Jacobian of the residuals in the unknowns `[v0, λ_i of the
+    /// rowers who keep their work…, blade factor (with a target)]`, row-major.
+    #[serde(skip)]
+    pub jacobian: Vec<f64>,
+    /// The drive's integration step (s).
+    pub step_s: f64,
+}
+
+/// The layout of the unknowns.
+struct Layout {
+    work_rowers: Vec<usize>,
+    with_factor: bool,
+}
+
+impl Layout {
+    fn size(&self) -> usize {
+        1 + self.work_rowers.len() + usize::from(self.with_factor)
+    }
+}
+
+/// Finds the periodic steady state of `crew` (MODEL.md §8): `v_b(T) = v_b(0)`,
+/// each rower with [`Effort::Work`] at her target work per stroke, and with
+/// [`SolveOptions::speed_target_mps`] the mean speed at the target, by
+/// Broyden's method from a forward-difference (or given) Jacobian, with
+/// absolute tolerances ([`ForwardSettings::tolerance_mps`],
+/// [`ForwardSettings::tolerance_relative`]). The drive's step is fixed for
+/// the whole solve, so the residuals are smooth in the unknowns.
+///
+/// # Errors
+/// A [`SimulationFailure`]: the crew is invalid, a stroke fails (naming the
+/// rower and why), or no convergence within
+/// [`ForwardSettings::max_iterations`] ([`SimulationFailure::NotPeriodic`]).
+pub fn solve_periodic(crew: &ForwardCrew, settings: &ForwardSettings, options: &SolveOptions) -> Result<PeriodicState, SimulationFailure> {
+    crew.validate(settings)?;
+    let factor0 = if options.blade_factor > 0.0 { options.blade_factor } else { 1.0 };
+    let step_for = |factor: f64| {
+        // The step from the crew alone (not from the first guess), so that
+        // one crew always gives the same discrete stroke.
+        let nominal: Vec<f64> = crew
+            .rowers
+            .iter()
+            .map(|r| match r.effort {
+                Effort::Force(l) => l,
+                Effort::Work(w) => w / geometric_work_j(r).max(1e-9),
+            })
+            .collect();
+        let h = drive_step_s(crew, settings, &nominal, factor, speed_estimate(crew, &nominal));
+        options.max_step_s.filter(|m| *m > 0.0).map_or(h, |m| h.min(m))
+    };
+    let mut step_s = step_for(factor0);
+    let mut state = solve_with_step(crew, settings, options, step_s)?;
+    // A fitted blade factor may make the oar stiffer than the first guess
+    // did: solve again, from the solution, with the step it needs.
+    for _ in 0..3 {
+        let needed = step_for(state.blade_factor);
+        if options.speed_target_mps.is_none() || needed >= 0.99 * step_s {
+            break;
+        }
+        step_s = needed;
+        let warm = SolveOptions {
+            start_speed_mps: Some(state.start_speed_mps),
+            efforts: Some(state.efforts.clone()),
+            blade_factor: state.blade_factor,
+            jacobian: Some(state.jacobian.clone()),
+            ..options.clone()
+        };
+        let used = state.iterations;
+        state = solve_with_step(crew, settings, &warm, step_s)?;
+        state.iterations += used;
+    }
+    Ok(state)
+}
+
+/// [`solve_periodic`] with a given drive step.
+fn solve_with_step(crew: &ForwardCrew, settings: &ForwardSettings, options: &SolveOptions, step_s: f64) -> Result<PeriodicState, SimulationFailure> {
+    let layout = Layout {
+        work_rowers: crew.rowers.iter().enumerate().filter(|(_, r)| matches!(r.effort, Effort::Work(_))).map(|(i, _)| i).collect(),
+        with_factor: options.speed_target_mps.is_some(),
+    };
+    if let Some(target) = options.speed_target_mps {
+        if !(target > 0.0 && target.is_finite()) {
+            return Err(SimulationFailure::Invalid(format!("speed target {target} m/s must be > 0")));
+        }
+    }
+    let n = layout.size();
+    let factor0 = if options.blade_factor > 0.0 { options.blade_factor } else { 1.0 };
+    let mut efforts: Vec<f64> = match &options.efforts {
+        Some(e) if e.len() == crew.rowers.len() => e.clone(),
+        _ => crew
+            .rowers
+            .iter()
+            .map(|r| match r.effort {
+                Effort::Force(l) => l,
+                Effort::Work(w) => w / geometric_work_j(r).max(1e-9),
+            })
+            .collect(),
+    };
+    for (e, r) in efforts.iter_mut().zip(&crew.rowers) {
+        if let Effort::Force(l) = r.effort {
+            *e = l;
+        }
+    }
+    let v0 = options.start_speed_mps.filter(|v| v.is_finite() && *v > 0.0).unwrap_or_else(|| speed_estimate(crew, &efforts));
+    let mut x = vec![0.0; n];
+    x[0] = v0;
+    for (k, &i) in layout.work_rowers.iter().enumerate() {
+        x[1 + k] = efforts[i];
+    }
+    if layout.with_factor {
+        x[n - 1] = factor0;
+    }
+    let count = std::cell::Cell::new(0usize);
+    let mut evaluate = |x: &[f64], keep: bool| -> Result<(Vec<f64>, PeriodResult), SimulationFailure> {
+        count.set(count.get() + 1);
+        let mut e = efforts.clone();
+        for (k, &i) in layout.work_rowers.iter().enumerate() {
+            e[i] = x[1 + k];
+        }
+        let factor = if layout.with_factor { x[n - 1] } else { factor0 };
+        if !(factor > 0.0) {
+            return Err(SimulationFailure::NotPeriodic {
+                iterations: 0,
+                residual_mps: f64::NAN,
+                work_residual: f64::NAN,
+                reason: format!("the blade factor went to {factor}"),
+            });
+        }
+        let result = simulate_period(crew, settings, x[0], &e, factor, step_s, keep)?;
+        let mut r = vec![0.0; n];
+        r[0] = result.end_speed_mps - x[0];
+        for (k, &i) in layout.work_rowers.iter().enumerate() {
+            let Effort::Work(target) = crew.rowers[i].effort else { continue };
+            r[1 + k] = (result.rowers[i].handle_j - target) / target;
+        }
+        if let Some(target) = options.speed_target_mps {
+            r[n - 1] = (result.mean_speed_mps - target) / target;
+        }
+        Ok((r, result))
+    };
+    let converged = |r: &[f64]| {
+        r[0].abs() <= settings.tolerance_mps && r[1..].iter().all(|e| e.abs() <= settings.tolerance_relative)
+    };
+    let norm = |r: &[f64]| r.iter().map(|e| e * e).sum::<f64>().sqrt();
+    let (mut r, mut result) = evaluate(&x, false)?;
+    let mut jacobian = match &options.jacobian {
+        Some(j) if j.len() == n * n && j.iter().all(|v| v.is_finite()) => j.clone(),
+        _ => fd_jacobian(&mut evaluate, &x, &r)?,
+    };
+    let mut since_reset = 0usize;
+    let mut reason = String::new();
+    while count.get() < settings.max_iterations {
+        if converged(&r) {
+            break;
+        }
+        let dx = match lu_solve(&jacobian, &r, n) {
+            Some(d) => d,
+            None => {
+                reason = "the Jacobian is singular".to_owned();
+                jacobian = fd_jacobian(&mut evaluate, &x, &r)?;
+                match lu_solve(&jacobian, &r, n) {
+                    Some(d) => d,
+                    None => break,
+                }
+            }
+        };
+        // Newton/Broyden step with backtracking on failed or worse strokes.
+        let mut scale = 1.0;
+        let mut accepted = None;
+        for _ in 0..8 {
+            let trial: Vec<f64> = x.iter().zip(&dx).map(|(a, d)| a - scale * d).collect();
+            match evaluate(&trial, false) {
+                Ok((rt, res)) if norm(&rt) < norm(&r) || scale < 0.1 => {
+                    accepted = Some((trial, rt, res));
+                    break;
+                }
+                Ok(_) => reason = "the residual did not fall along the Newton step".to_owned(),
+                Err(e) => reason = format!("a trial stroke failed: {e}"),
+            }
+            scale *= 0.5;
+        }
+        let Some((trial, rt, res)) = accepted else { break };
+        if std::env::var_os("ROWDYN_DEBUG_SOLVE").is_some() {
+            eprintln!("x {x:?} r {r:?} dx {dx:?} scale {scale} -> r {rt:?}");
+        }
+        let s: Vec<f64> = trial.iter().zip(&x).map(|(a, b)| a - b).collect();
+        let ss: f64 = s.iter().map(|v| v * v).sum();
+        since_reset += 1;
+        if since_reset > 8 {
+            jacobian = fd_jacobian(&mut evaluate, &trial, &rt)?;
+            since_reset = 0;
+        } else if ss > 0.0 {
+            // Broyden's ("good") rank-one update: J += (Δr − J·s)·sᵀ/(sᵀs).
+            for row in 0..n {
+                let js: f64 = (0..n).map(|c| jacobian[row * n + c] * s[c]).sum();
+                let y = rt[row] - r[row];
+                let f = (y - js) / ss;
+                for c in 0..n {
+                    jacobian[row * n + c] += f * s[c];
+                }
+            }
+        }
+        x = trial;
+        r = rt;
+        result = res;
+    }
+    let work_residual = if layout.work_rowers.is_empty() { 0.0 } else { r[1..1 + layout.work_rowers.len()].iter().fold(0.0f64, |m, e| m.max(e.abs())) };
+    if !converged(&r) {
+        if reason.is_empty() {
+            reason = format!("not converged within {} strokes", settings.max_iterations);
+        }
+        return Err(SimulationFailure::NotPeriodic { iterations: count.get(), residual_mps: r[0], work_residual, reason });
+    }
+    for &i in &layout.work_rowers {
+        let a = &result.rowers[i];
+        if !(a.effort > 0.0) {
+            let Effort::Work(target) = crew.rowers[i].effort else { continue };
+            return Err(SimulationFailure::NoWork { seat: a.seat, work_j: a.handle_j, target_j: target, effort: a.effort });
+        }
+    }
+    if options.keep_trajectory {
+        result = evaluate(&x, true)?.1;
+    }
+    let mut final_efforts = efforts.clone();
+    for (k, &i) in layout.work_rowers.iter().enumerate() {
+        final_efforts[i] = x[1 + k];
+    }
+    Ok(PeriodicState {
+        start_speed_mps: x[0],
+        efforts: final_efforts,
+        blade_factor: if layout.with_factor { x[n - 1] } else { factor0 },
+        iterations: count.get(),
+        residual_mps: r[0].abs(),
+        work_residual,
+        speed_residual: if layout.with_factor { r[n - 1].abs() } else { 0.0 },
+        result,
+        jacobian,
+        step_s,
+    })
+}
+
+/// Forward-difference Jacobian of the residuals at `x`.
+fn fd_jacobian(
+    evaluate: &mut impl FnMut(&[f64], bool) -> Result<(Vec<f64>, PeriodResult), SimulationFailure>,
+    x: &[f64],
+    r: &[f64],
+) -> Result<Vec<f64>, SimulationFailure> {
+    let n = x.len();
+    let mut j = vec![0.0; n * n];
+    for c in 0..n {
+        let h = 1e-6 * x[c].abs().max(1e-3);
+        let mut xp = x.to_vec();
+        xp[c] += h;
+        let (rp, _) = evaluate(&xp, false)?;
+        for row in 0..n {
+            j[row * n + c] = (rp[row] - r[row]) / h;
+        }
+    }
+    Ok(j)
+}
+
+/// Solves `A x = b` (dense, row-major, `n × n`) by Gaussian elimination with
+/// partial pivoting; `None` when singular.
+fn lu_solve(a: &[f64], b: &[f64], n: usize) -> Option<Vec<f64>> {
+    let mut m = a.to_vec();
+    let mut x = b.to_vec();
+    for col in 0..n {
+        let pivot = (col..n).max_by(|&p, &q| m[p * n + col].abs().total_cmp(&m[q * n + col].abs()))?;
+        if !(m[pivot * n + col].abs() > 1e-300) {
+            return None;
+        }
+        if pivot != col {
+            for c in 0..n {
+                m.swap(col * n + c, pivot * n + c);
+            }
+            x.swap(col, pivot);
+        }
+        for row in col + 1..n {
+            let f = m[row * n + col] / m[col * n + col];
+            if f != 0.0 {
+                for c in col..n {
+                    m[row * n + c] -= f * m[col * n + c];
+                }
+                x[row] -= f * x[col];
+            }
+        }
+    }
+    for row in (0..n).rev() {
+        let mut s = x[row];
+        for c in row + 1..n {
+            s -= m[row * n + c] * x[c];
+        }
+        x[row] = s / m[row * n + row];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// Her handle work over a drive from `s = 0` to `1` at effort 1, by the
+/// geometry alone: `n·∫ f(s)·l_in*·dθ = n·D·∫ f(s)/cos θ(s) ds` (J).
+pub(crate) fn geometric_work_j(r: &super::ForwardRower) -> f64 {
+    let p = &r.profile;
+    let lin = r.oar.inboard_star_m;
+    let k = 200;
+    let mut sum = 0.0;
+    for j in 0..=k {
+        let s = j as f64 / k as f64;
+        let ratio = ((p.handle_catch_m + r.handle_shift_m + s * p.handle_travel_m) / lin).clamp(-0.999_999, 0.999_999);
+        let w = if j == 0 || j == k { 0.5 } else { 1.0 };
+        sum += w * p.force.at(s) / (1.0 - ratio * ratio).sqrt();
+    }
+    r.oars as f64 * p.handle_travel_m * sum / k as f64
+}
+
+/// A first guess of the steady speed: drag balances ~75 % of the crew's
+/// handle power, `C1·v³ = 0.75·ΣW/T`.
+fn speed_estimate(crew: &ForwardCrew, efforts: &[f64]) -> f64 {
+    let work: f64 = crew
+        .rowers
+        .iter()
+        .zip(efforts)
+        .map(|(r, e)| match r.effort {
+            Effort::Work(w) => w,
+            Effort::Force(_) => e * geometric_work_j(r),
+        })
+        .sum();
+    let v = (0.75 * work / crew.period_s / crew.drag_c1.max(1e-9)).cbrt();
+    if v.is_finite() && v > 0.5 {
+        v
+    } else {
+        4.0
+    }
+}

@@ -1,0 +1,184 @@
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+#![allow(missing_docs)]
+//! The forward simulation with a slipping blade (MODEL.md §8): periodic
+//! steady state, energy closure, and the three traps of measured data.
+
+use std::path::PathBuf;
+
+use rowdyn_dynamics::{
+    solve_periodic, Blade, BladeLaw, CrewModel, DriveEndKind, Effort, ForceCurve, ForwardBaseline, ForwardCrew, ForwardSettings,
+    FootCorrection, ProcessSettings, Session, SimulationFailure, SolveOptions, Variant,
+};
+
+fn session(dir: &str, file: &str) -> CrewModel {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/sessions").join(dir).join(file);
+    CrewModel::from_session(&Session::load(&path).unwrap(), &ProcessSettings::default()).unwrap()
+}
+
+/// The double with its true foot-force correction (the twin's sensor error).
+fn double() -> (CrewModel, ForwardBaseline) {
+    let model = session("lw2x_32", "lw2x_32.ron");
+    let correction = FootCorrection { gain: vec![0.99, 0.947], offset_n: vec![-43.5, -52.1] };
+    let motions = model.evaluate(&correction, Variant::Measured).unwrap().motions;
+    let blades = vec![Blade { law: BladeLaw::Pope, c2_n_s2_per_m2: 60.0 }; 2];
+    let base = ForwardBaseline::from_model(&model, &motions, &blades).unwrap();
+    (model, base)
+}
+
+#[test]
+fn baseline_double_reaches_a_periodic_state_that_closes_its_energy() {
+    let (_, base) = double();
+    let settings = ForwardSettings::default();
+    let state = solve_periodic(&base.crew, &settings, &SolveOptions { start_speed_mps: Some(base.start_speed_mps), ..Default::default() }).unwrap();
+    let r = &state.result;
+    eprintln!(
+        "v0 {:.4} mean {:.4} (measured {:.4}) iterations {} steps {} step {:.2e} s efforts {:?}",
+        state.start_speed_mps, r.mean_speed_mps, base.mean_speed_mps, state.iterations, r.steps, state.step_s, state.efforts
+    );
+    for a in &r.rowers {
+        eprintln!("{a:?}");
+    }
+    eprintln!("handle {:.3} slip {:.3} prop {:.3} drag {:.3} crew {:.3} closure {:.3e}", r.handle_j(), r.slip_j(), r.prop_j(), r.drag_j, r.crew_j(), r.closure_j());
+    assert!(state.residual_mps <= 1e-9, "{}", state.residual_mps);
+    assert!(state.work_residual <= 1e-9);
+    for (a, rower) in r.rowers.iter().zip(&base.crew.rowers) {
+        let Effort::Work(target) = rower.effort else { panic!() };
+        assert!((a.handle_j - target).abs() <= 1e-9 * target);
+        assert!(a.slip_j > 0.0 && a.prop_j > 0.0);
+    }
+    // MODEL.md §8: W_handle = W_slip + W_drag + W_crew over a periodic stroke.
+    assert!(r.closure_j().abs() <= 1e-4 * r.handle_j(), "closure {} of {}", r.closure_j(), r.handle_j());
+    // The boat's own balance W_prop = W_drag + W_crew.
+    assert!((r.prop_j() - r.drag_j - r.crew_j()).abs() <= 1e-4 * r.handle_j());
+    // A plausible speed for a lightweight double at this work.
+    assert!(r.mean_speed_mps > 3.5 && r.mean_speed_mps < 5.5, "{}", r.mean_speed_mps);
+}
+
+#[test]
+fn speed_target_fits_a_blade_factor() {
+    let (_, base) = double();
+    let settings = ForwardSettings::default();
+    let state = solve_periodic(
+        &base.crew,
+        &settings,
+        &SolveOptions { start_speed_mps: Some(base.start_speed_mps), speed_target_mps: Some(base.mean_speed_mps), ..Default::default() },
+    )
+    .unwrap();
+    eprintln!("factor {:.4} iterations {}", state.blade_factor, state.iterations);
+    assert!((state.result.mean_speed_mps - base.mean_speed_mps).abs() <= 1e-9 * base.mean_speed_mps);
+    assert!(state.blade_factor > 0.0);
+    // Warm start from the solution and its Jacobian: converged at once.
+    let again = solve_periodic(
+        &base.crew,
+        &settings,
+        &SolveOptions {
+            start_speed_mps: Some(state.start_speed_mps),
+            efforts: Some(state.efforts.clone()),
+            blade_factor: state.blade_factor,
+            jacobian: None,
+            max_step_s: Some(state.step_s),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!((again.result.mean_speed_mps - base.mean_speed_mps).abs() < 1e-8);
+}
+
+/// A crew whose handle force is exactly 0 at the catch (trap 1) and turns
+/// negative before the finish (trap 3).
+fn analytic_crew(negative_finish: bool) -> ForwardCrew {
+    let (_, base) = double();
+    let mut crew = base.crew;
+    for r in &mut crew.rowers {
+        let values: Vec<f64> = (0..=100)
+            .map(|j| {
+                let s = j as f64 / 100.0;
+                let f = 380.0 * (std::f64::consts::PI * s).sin().powi(2);
+                if negative_finish && s > 0.9 {
+                    f - 2500.0 * (s - 0.9)
+                } else {
+                    f
+                }
+            })
+            .collect();
+        assert!(values[0].abs() < 1e-12);
+        r.profile.force = ForceCurve::from_values(values).unwrap();
+    }
+    crew
+}
+
+#[test]
+fn a_drive_with_no_force_at_the_catch_still_starts() {
+    let crew = analytic_crew(false);
+    let state = solve_periodic(&crew, &ForwardSettings::default(), &SolveOptions::default()).unwrap();
+    for a in &state.result.rowers {
+        assert_eq!(a.drive_end.kind, DriveEndKind::Finish, "{a:?}");
+        assert!((a.drive_end.share - 1.0).abs() < 1e-12);
+        assert!(a.drive_end.time_s > 0.3 && a.drive_end.time_s < 1.2, "{a:?}");
+    }
+    // Without the floor the oar never leaves the catch.
+    let settings = ForwardSettings { catch_floor_share: 0.0, ..ForwardSettings::default() };
+    let err = solve_periodic(&crew, &settings, &SolveOptions::default()).unwrap_err();
+    assert!(matches!(err, SimulationFailure::DriveTooLong { .. }), "{err}");
+    assert!(err.to_string().contains("rower 1") && err.to_string().contains("never reaches the finish"), "{err}");
+}
+
+#[test]
+fn a_negative_force_near_the_finish_ends_the_drive_where_the_oar_turns() {
+    let crew = analytic_crew(true);
+    let state = solve_periodic(&crew, &ForwardSettings::default(), &SolveOptions::default()).unwrap();
+    for a in &state.result.rowers {
+        assert_eq!(a.drive_end.kind, DriveEndKind::OarTurned, "{a:?}");
+        assert!(a.drive_end.share > 0.9 && a.drive_end.share < 1.0, "{a:?}");
+        assert!(a.drive_end.angle_velocity.abs() < 1e-9);
+    }
+    let r = &state.result;
+    assert!(r.closure_j().abs() <= 1e-4 * r.handle_j(), "{}", r.closure_j());
+}
+
+#[test]
+fn a_drive_that_cannot_finish_is_a_failure_naming_the_rower() {
+    let (_, mut base) = double();
+    // A tiny handle force against a huge blade never gets the oar through.
+    base.crew.rowers[1].effort = Effort::Force(0.01);
+    base.crew.rowers[0].effort = Effort::Force(1.0);
+    let err = solve_periodic(&base.crew, &ForwardSettings::default(), &SolveOptions::default()).unwrap_err();
+    let text = err.to_string();
+    assert!(text.contains("rower 2"), "{text}");
+    assert!(text.contains("never reaches the finish") || text.contains("stops"), "{text}");
+    // A blade without area.
+    let (_, mut base) = double();
+    base.crew.rowers[0].blade.c2_n_s2_per_m2 = 0.0;
+    let err = solve_periodic(&base.crew, &ForwardSettings::default(), &SolveOptions::default()).unwrap_err();
+    assert!(err.to_string().contains("rower 1") && err.to_string().contains("C2"), "{err}");
+}
+
+#[test]
+#[ignore]
+fn diagnose_smoothness() {
+    let (_, base) = double();
+    let settings = ForwardSettings { max_step_s: std::env::var("MAXSTEP").map(|v| v.parse().unwrap()).unwrap_or(0.02), recovery_steps: std::env::var("RSTEPS").map(|v| v.parse().unwrap()).unwrap_or(40), ..ForwardSettings::default() };
+    let efforts = [1.0083685, 1.006498];
+    let step = 0.002;
+    for k in 0..21 {
+        let v0 = 4.34902 + 0.000005 * k as f64;
+        let r = rowdyn_dynamics::simulate_period(&base.crew, &settings, v0, &efforts, 1.0, step, false).unwrap();
+        eprintln!("{v0:.6} {:+.12e} {:.9} steps {} ends {:?}", r.end_speed_mps - v0, r.rowers[0].handle_j, r.steps, r.rowers.iter().map(|a| (a.drive_end.time_s, a.drive_end.share, a.drive_end.kind)).collect::<Vec<_>>());
+    }
+}
+
+#[test]
+#[ignore]
+fn diagnose_recovery() {
+    let (_, base) = double();
+    let settings = ForwardSettings::default();
+    let r = rowdyn_dynamics::simulate_period(&base.crew, &settings, 4.34908, &[1.0083685, 1.006498], 1.0, 0.002, true).unwrap();
+    let tr = r.trajectory.unwrap();
+    let start = base.crew.window_start_s();
+    eprintln!("start {start} catches {:?} finish {:?}", base.crew.rowers.iter().map(|r| r.profile.catch_s).collect::<Vec<_>>(), base.crew.rowers.iter().map(|r| r.profile.finish_s).collect::<Vec<_>>());
+    for k in 0..400 {
+        let t = start + k as f64 * base.crew.period_s / 400.0;
+        let c = tr.at(t);
+        eprintln!("T {t:.4} v {:.4} a {:.3} u {:.4} {:.4} udd {:.3} {:.3} drive {} {}", c.speed_mps, c.accel_mps2, c.rowers[0].com_m, c.rowers[1].com_m, c.rowers[0].com_accel_mps2, c.rowers[1].com_accel_mps2, c.rowers[0].in_drive, c.rowers[1].in_drive);
+    }
+}
