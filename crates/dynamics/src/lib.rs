@@ -49,6 +49,7 @@ mod ron_file;
 mod session;
 mod stroke;
 mod synth;
+mod twin_blade;
 #[cfg(test)]
 mod test_support;
 
@@ -72,6 +73,7 @@ pub use oar::{handle_position_m, OarForces, OarGeometry, OarState};
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use session::{DataFormat, Manifest, Session};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};
+pub use twin_blade::{BladeTruth, ReferenceTruth, TwinBlade, TwinChange};
 pub use synth::{
     write_canonical_csv, write_powerline_trace, Noise, Piece, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke,
 };

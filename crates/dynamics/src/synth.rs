@@ -90,6 +90,9 @@ pub struct TwinRower {
     /// Her foot-force sensor's error.
     #[serde(default)]
     pub sensor: SensorError,
+    /// Her blades' `C2` (N·s²/m²), in place of the spec's `blade` one.
+    #[serde(default)]
+    pub blade_c2_n_s2_per_m2: Option<f64>,
 }
 
 /// Noise standard deviations of the written channels (in SI units).
@@ -166,6 +169,17 @@ pub struct TwinSpec {
     /// `duration_s`.
     #[serde(default)]
     pub pieces: Vec<Piece>,
+    /// A blade law (MODEL.md §8): the twin is then simulated forward, its
+    /// blades slipping by this law (see `twin_blade`). `None`: the kinematic
+    /// twin of prescribed angle profiles.
+    #[serde(default)]
+    pub blade: Option<crate::TwinBlade>,
+    /// With a blade law: a second rigging, as changes from the rigging above.
+    /// The crew is simulated at the first, then at this one with every rower
+    /// keeping her handle work per stroke; the recording and the manifest
+    /// are of the second.
+    #[serde(default)]
+    pub changes: Vec<crate::TwinChange>,
 }
 
 /// One piece of a synthetic outing.
@@ -201,17 +215,17 @@ fn default_rate() -> f64 {
 /// (catch) through π (finish, at `s = drive_fraction`) to 2π; `|β| < 1`
 /// keeps it monotonic.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Phase {
+pub(crate) struct Phase {
     beta: f64,
 }
 
 impl Phase {
-    fn new(drive_fraction: f64) -> Phase {
+    pub(crate) fn new(drive_fraction: f64) -> Phase {
         let x = 2.0 * PI * drive_fraction;
         Phase { beta: (PI - x) / (1.0 - x.cos()) }
     }
     /// `(φ, dφ/ds, d²φ/ds²)` at stroke fraction `s`.
-    fn at(&self, s: f64) -> (f64, f64, f64) {
+    pub(crate) fn at(&self, s: f64) -> (f64, f64, f64) {
         let w = 2.0 * PI * s;
         (w + self.beta * (1.0 - w.cos()), 2.0 * PI * (1.0 + self.beta * w.sin()), 4.0 * PI * PI * self.beta * w.cos())
     }
@@ -238,7 +252,7 @@ pub struct Twin {
     pub crew: Crew,
     /// Model constants the twin obeys.
     pub constants: ModelConstants,
-    masses: Masses,
+    pub(crate) masses: Masses,
     oars: Vec<OarGeometry>,
     phase: Phase,
 }
@@ -285,6 +299,9 @@ pub struct Truth {
     pub boat_speed_mps: Vec<f64>,
     /// Each rower's relative position over one period (m).
     pub rower_position_m: Vec<Vec<f64>>,
+    /// With a blade law: the blades' truth (C2, work, slip, energy audit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blade: Option<crate::BladeTruth>,
 }
 
 impl TwinSpec {
@@ -310,7 +327,16 @@ impl Twin {
                     name: if r.name.is_empty() { format!("seat {}", r.seat) } else { r.name.clone() },
                     mass_kg: r.mass_kg,
                     side: r.side,
-                    rigging: Rigging { inboard_m: r.inboard_m, span_m: r.span_m, foot_stretcher_m: 0.0, oar_length_m: None },
+                    rigging: {
+                        // The recorded rigging: the spec's, or its second one.
+                        let change = spec.changes.iter().find(|c| c.seat == r.seat);
+                        Rigging {
+                            inboard_m: r.inboard_m + change.map_or(0.0, |c| c.inboard_m),
+                            span_m: r.span_m,
+                            foot_stretcher_m: change.map_or(0.0, |c| c.foot_stretcher_m),
+                            oar_length_m: None,
+                        }
+                    },
                 })
                 .collect(),
         };
@@ -333,7 +359,34 @@ impl Twin {
         check("drive_fraction", spec.drive_fraction, spec.drive_fraction > 0.25 && spec.drive_fraction <= 0.5, "must lie in (0.25, 0.5]")?;
         check("duration_s", spec.duration_s, spec.duration_s > 0.0, "must be > 0")?;
         check("sample_rate_hz", spec.sample_rate_hz, spec.sample_rate_hz >= 10.0, "must be ≥ 10 Hz")?;
+        if let Some(blade) = &spec.blade {
+            check("blade.c2_n_s2_per_m2", blade.c2_n_s2_per_m2, blade.c2_n_s2_per_m2 > 0.0, "must be > 0 (a blade needs an area)")?;
+        } else if !spec.changes.is_empty() {
+            return Err(DynamicsError::InvalidValue {
+                context: context.clone(),
+                field: "changes".to_owned(),
+                value: format!("{} changes", spec.changes.len()),
+                limit: "a second rigging needs a blade law (`blade: Some(TwinBlade(...))`)".to_owned(),
+            });
+        }
+        for c in &spec.changes {
+            if !spec.rowers.iter().any(|r| r.seat == c.seat) {
+                return Err(DynamicsError::InvalidValue {
+                    context: context.clone(),
+                    field: "changes.seat".to_owned(),
+                    value: c.seat.to_string(),
+                    limit: "must be a seat of the crew".to_owned(),
+                });
+            }
+            check("changes.blade_area", c.blade_area, c.blade_area > 0.0, "must be > 0")?;
+            check("changes.power", c.power, c.power > 0.0, "must be > 0")?;
+            check("changes.inboard_m", c.inboard_m, c.inboard_m.abs() < 0.3, "must be a change below 0.3 m")?;
+            check("changes.foot_stretcher_m", c.foot_stretcher_m, c.foot_stretcher_m.abs() < 0.3, "must be a change below 0.3 m")?;
+        }
         for r in &spec.rowers {
+            if let Some(c2) = r.blade_c2_n_s2_per_m2 {
+                check("blade_c2_n_s2_per_m2", c2, c2 > 0.0, "must be > 0")?;
+            }
             check("foot_gain", r.sensor.foot_gain, r.sensor.foot_gain > 0.0, "must be > 0")?;
             check("catch_deg", r.stroke.catch_deg, r.stroke.catch_deg < r.stroke.finish_deg, "must be below finish_deg")?;
         }
@@ -498,6 +551,9 @@ impl Twin {
     /// The channels a logger would record, in SI units (angles in rad), by
     /// canonical name, plus the truth.
     pub fn record(&self) -> Result<(rowdyn_signal::Recording, Truth), DynamicsError> {
+        if self.spec.blade.is_some() {
+            return self.record_blade();
+        }
         let steps = 1000;
         let steady = self.steady_state(steps)?;
         let period = self.period_s();
@@ -584,6 +640,7 @@ impl Twin {
             boat_accel_mps2: phase_times.iter().map(|t| self.accel(*t, speed_at(*t))).collect(),
             boat_speed_mps: phase_times.iter().map(|t| speed_at(*t)).collect(),
             rower_position_m: (0..self.crew.rowers.len()).map(|i| phase_times.iter().map(|t| self.rower_at(i, *t).com).collect()).collect(),
+            blade: None,
         };
         Ok((recording, truth))
     }
@@ -625,8 +682,8 @@ impl Twin {
                     None => (String::new(), format!("span_m: {:?}", r.rigging.span_m)),
                 };
                 format!(
-                    "        Rower(seat: {}, name: {:?}, mass_kg: {:?},{side}\n              rigging: Rigging(inboard_m: {:?}, {spread}, foot_stretcher_m: 0.0)),",
-                    r.seat, r.name, r.mass_kg, r.rigging.inboard_m
+                    "        Rower(seat: {}, name: {:?}, mass_kg: {:?},{side}\n              rigging: Rigging(inboard_m: {:?}, {spread}, foot_stretcher_m: {:?})),",
+                    r.seat, r.name, r.mass_kg, r.rigging.inboard_m, r.rigging.foot_stretcher_m
                 )
             })
             .collect();

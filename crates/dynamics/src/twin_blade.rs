@@ -1,0 +1,327 @@
+//! Twins that slip (MODEL.md §8): a twin whose spec gives a blade law is
+//! simulated forward — the rower who keeps her effort, the oar, the blade
+//! in the water and the boat coupled — so that its gate forces obey the
+//! same hydrodynamics the rigging model assumes. With `changes` the same
+//! crew is simulated at a second rigging, every rower keeping the handle
+//! work per stroke she does at the first: truth for a rigging change.
+//!
+//! Each rower's handle force ⊥ the oar over her drive position is the
+//! kinematic twin's force shape, `f(s) = F_peak·sin²(πs)(1 + 0.3·cos πs)/1.1`
+//! (0 at the catch: MODEL.md §8 trap 1), her centre of mass
+//! `U(s) = travel·(1 − cos πs)/2`, and her recovery profiles those of the
+//! kinematic twin (angle and centre of mass over the stroke phase).
+
+use std::f64::consts::PI;
+use std::path::PathBuf;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use serde::{Deserialize, Serialize};
+
+use crate::forward::{Effort, ForceCurve, ForwardCrew, ForwardRower, ForwardSettings, PeriodicSpline, PeriodicState, RowerProfile, UniformSpline};
+use crate::synth::Phase;
+use crate::{solve_periodic, Blade, BladeLaw, DynamicsError, OarGeometry, SolveOptions, Truth, Twin};
+
+/// The blade law of a twin (`blade: Some(TwinBlade(...))` in the spec).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TwinBlade {
+    /// The law (default Pope).
+    #[serde(default)]
+    pub law: BladeLaw,
+    /// `C2` of one blade (N·s²/m²); a rower's `blade_c2` overrides it.
+    pub c2_n_s2_per_m2: f64,
+}
+
+/// A rigging change of one twin rower for the second rigging.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TwinChange {
+    /// Seat.
+    pub seat: usize,
+    /// Inboard change, oar length fixed (m).
+    #[serde(default)]
+    pub inboard_m: f64,
+    /// Foot-stretcher shift, + towards the bow (m): the handle path moves with it.
+    #[serde(default)]
+    pub foot_stretcher_m: f64,
+    /// Blade area factor (scales `C2`).
+    #[serde(default = "one")]
+    pub blade_area: f64,
+    /// Handle work factor (her work per stroke at the first rigging × this).
+    #[serde(default = "one")]
+    pub power: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// The blade part of `truth.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BladeTruth {
+    /// The law.
+    pub law: BladeLaw,
+    /// Every rower's `C2` at the recorded rigging (N·s²/m²).
+    pub c2_n_s2_per_m2: Vec<f64>,
+    /// Every rower's handle work per stroke (J).
+    pub work_j: Vec<f64>,
+    /// Every rower's effort `λ` (her force profile's scale).
+    pub effort: Vec<f64>,
+    /// Every rower's mean blade slip over her drive (m/s).
+    pub mean_slip_mps: Vec<f64>,
+    /// Every rower's blade efficiency `W_prop/W_handle`.
+    pub blade_efficiency: Vec<f64>,
+    /// The crew's energy audit: `W_handle`, `W_slip`, `W_prop`, `W_drag`, `W_crew` (J).
+    pub w_handle_j: f64,
+    /// See [`BladeTruth::w_handle_j`].
+    pub w_slip_j: f64,
+    /// See [`BladeTruth::w_handle_j`].
+    pub w_prop_j: f64,
+    /// See [`BladeTruth::w_handle_j`].
+    pub w_drag_j: f64,
+    /// See [`BladeTruth::w_handle_j`].
+    pub w_crew_j: f64,
+    /// With `changes`: the first rigging's mean speed (m/s) and work per rower (J).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceTruth>,
+}
+
+/// The first rigging of a twin simulated at a second one.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReferenceTruth {
+    /// Mean boat speed (m/s).
+    pub mean_speed_mps: f64,
+    /// Handle work per stroke per rower (J).
+    pub work_j: Vec<f64>,
+}
+
+/// Samples of each tabulated profile per period.
+const PROFILE_SAMPLES: usize = 400;
+
+impl Twin {
+    /// The twin's crew at its spec's rigging (the first one) as a forward
+    /// crew, every rower at effort 1 (her spec's force).
+    fn forward_reference(&self, blade: &TwinBlade) -> Result<ForwardCrew, DynamicsError> {
+        let period = self.period_s();
+        let mut rowers = Vec::with_capacity(self.spec.rowers.len());
+        for (i, r) in self.spec.rowers.iter().enumerate() {
+            let oar = OarGeometry::new(self.crew.oar.length_m, r.inboard_m, self.crew.oar.handle_center_m, self.crew.oar.blade_center_m, self.crew.oar.mass_kg);
+            let stroke = &r.stroke;
+            let (catch, finish) = (stroke.catch_deg.to_radians(), stroke.finish_deg.to_radians());
+            let force: Vec<f64> = (0..=200)
+                .map(|j| {
+                    let phi = PI * j as f64 / 200.0;
+                    stroke.peak_handle_force_n * phi.sin().powi(2) * (1.0 + 0.3 * phi.cos()) / 1.1
+                })
+                .collect();
+            let half = stroke.com_travel_m / 2.0;
+            let s: Vec<f64> = (0..=200).map(|j| j as f64 / 200.0).collect();
+            let u: Vec<f64> = s.iter().map(|s| half * (1.0 - (PI * s).cos())).collect();
+            let mid = (catch + finish) / 2.0;
+            let amp = (finish - catch) / 2.0;
+            let phase = Phase::new(self.spec.drive_fraction);
+            let delay = stroke.delay_s;
+            let handle: Vec<f64> = (0..PROFILE_SAMPLES)
+                .map(|j| {
+                    let t = j as f64 * period / PROFILE_SAMPLES as f64 - delay;
+                    let (phi, _, _) = phase.at((t / period).rem_euclid(1.0));
+                    oar.inboard_star_m * (mid - amp * phi.cos()).sin()
+                })
+                .collect();
+            let com: Vec<f64> = (0..PROFILE_SAMPLES)
+                .map(|j| {
+                    let t = j as f64 * period / PROFILE_SAMPLES as f64 - delay;
+                    let (psi, _, _) = phase.at((t / period).rem_euclid(1.0));
+                    half * (1.0 - psi.cos())
+                })
+                .collect();
+            let invalid = |what: &str| DynamicsError::InvalidValue {
+                context: format!("twin `{}`: rower {}", self.spec.name, r.seat),
+                field: "stroke".to_owned(),
+                value: what.to_owned(),
+                limit: "must give finite, smooth profiles".to_owned(),
+            };
+            let catch_s = delay;
+            let c2 = r.blade_c2_n_s2_per_m2.unwrap_or(blade.c2_n_s2_per_m2);
+            rowers.push(ForwardRower {
+                seat: r.seat,
+                oars: self.crew.boat.class.oars_per_rower(),
+                oar,
+                blade: Blade { law: blade.law, c2_n_s2_per_m2: c2 },
+                handle_shift_m: 0.0,
+                profile: RowerProfile {
+                    force: ForceCurve::from_values(force).ok_or_else(|| invalid("handle force"))?,
+                    com: UniformSpline::fit(&s, &u, 16, 1e-12).ok_or_else(|| invalid("centre of mass"))?,
+                    handle_path: PeriodicSpline::new(&handle, period).ok_or_else(|| invalid("handle path"))?,
+                    com_path: PeriodicSpline::new(&com, period).ok_or_else(|| invalid("centre of mass"))?.anchored_at(catch_s),
+                    catch_s,
+                    finish_s: catch_s + self.spec.drive_fraction * period,
+                    handle_catch_m: oar.inboard_star_m * catch.sin(),
+                    handle_travel_m: oar.inboard_star_m * (finish.sin() - catch.sin()),
+                },
+                rower_star_kg: self.masses.rower_star_kg[i],
+                effort: Effort::Force(1.0),
+            });
+        }
+        Ok(ForwardCrew {
+            rowers,
+            period_s: period,
+            system_star_kg: self.masses.system_star_kg,
+            drag_c1: self.constants.drag_c1,
+            extra_force: None,
+        })
+    }
+
+    /// The recorded rigging's periodic state (and, with `changes`, the first
+    /// rigging's, whose work every rower keeps).
+    pub fn blade_steady_state(&self) -> Result<(ForwardCrew, PeriodicState, Option<PeriodicState>), DynamicsError> {
+        let Some(blade) = self.spec.blade else {
+            return Err(self.invalid("blade", "None", "a twin needs a blade law to slip"));
+        };
+        let settings = ForwardSettings::default();
+        let fail = |e: crate::SimulationFailure| self.invalid("blade", &e.to_string(), "the twin must reach a periodic steady state");
+        let mut crew = self.forward_reference(&blade)?;
+        let options = SolveOptions { keep_trajectory: self.spec.changes.is_empty(), ..SolveOptions::default() };
+        let first = solve_periodic(&crew, &settings, &options).map_err(fail)?;
+        if self.spec.changes.is_empty() {
+            return Ok((crew, first, None));
+        }
+        for (i, r) in crew.rowers.iter_mut().enumerate() {
+            let work = first.result.rowers[i].handle_j;
+            let mut effort = Effort::Work(work);
+            for c in self.spec.changes.iter().filter(|c| c.seat == r.seat) {
+                let inboard = self.spec.rowers[i].inboard_m + c.inboard_m;
+                r.oar = OarGeometry::new(self.crew.oar.length_m, inboard, self.crew.oar.handle_center_m, self.crew.oar.blade_center_m, self.crew.oar.mass_kg);
+                r.handle_shift_m = c.foot_stretcher_m;
+                r.blade.c2_n_s2_per_m2 *= c.blade_area;
+                effort = Effort::Work(work * c.power);
+            }
+            r.effort = effort;
+        }
+        let second = solve_periodic(
+            &crew,
+            &settings,
+            &SolveOptions {
+                keep_trajectory: true,
+                start_speed_mps: Some(first.start_speed_mps),
+                efforts: Some(first.efforts.clone()),
+                ..SolveOptions::default()
+            },
+        )
+        .map_err(fail)?;
+        Ok((crew, second, Some(first)))
+    }
+
+    fn invalid(&self, field: &str, value: &str, limit: &str) -> DynamicsError {
+        DynamicsError::InvalidValue {
+            context: format!("twin `{}`", self.spec.name),
+            field: field.to_owned(),
+            value: value.to_owned(),
+            limit: limit.to_owned(),
+        }
+    }
+
+    /// [`Twin::record`] for a twin with a blade law: the logger channels of
+    /// the forward simulation's periodic stroke, and the truth.
+    pub(crate) fn record_blade(&self) -> Result<(rowdyn_signal::Recording, Truth), DynamicsError> {
+        let (crew, state, reference) = self.blade_steady_state()?;
+        let Some(trajectory) = state.result.trajectory.as_ref() else {
+            return Err(self.invalid("blade", "no trajectory", "the solve must keep it"));
+        };
+        let period = self.period_s();
+        let fs = self.spec.sample_rate_hz;
+        let n = (self.spec.duration_s * fs).round() as usize;
+        let time: Vec<f64> = (0..n).map(|k| k as f64 / fs).collect();
+        let samples: Vec<_> = time.iter().map(|t| trajectory.at(*t)).collect();
+        let mut rng = ChaCha8Rng::seed_from_u64(self.spec.seed);
+        let mut noisy = |sd: f64| -> Box<dyn FnMut() -> f64> {
+            match Normal::new(0.0, sd.max(0.0)) {
+                Ok(d) if sd > 0.0 => {
+                    let mut local = ChaCha8Rng::seed_from_u64(rand::Rng::random::<u64>(&mut rng));
+                    Box::new(move || d.sample(&mut local))
+                }
+                _ => Box::new(|| 0.0),
+            }
+        };
+        let noise = self.spec.noise;
+        let mut recording = rowdyn_signal::Recording::new(PathBuf::from(format!("{}.csv", self.spec.name)), fs, time.clone());
+        let mut accel_noise = noisy(noise.boat_accel_mps2);
+        let oars = self.crew.boat.class.oars_per_rower() as f64;
+        for (i, rower) in self.crew.rowers.iter().enumerate() {
+            let sensor = self.spec.rowers[i].sensor;
+            let share = self.spec.rowers[i].stroke.handle_y_share;
+            let oar = crew.rowers[i].oar;
+            let mut force_noise = noisy(noise.gate_force_n);
+            let mut angle_noise = noisy(noise.angle_deg.to_radians());
+            let mut foot_noise = noisy(noise.foot_force_n);
+            let mut seat_noise = noisy(noise.seat_mm * 1e-3);
+            let mut foot = Vec::with_capacity(n);
+            let mut seat = Vec::with_capacity(n);
+            let mut gates: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = rower.gate_prefixes().iter().map(|_| (Vec::new(), Vec::new(), Vec::new())).collect();
+            for c in &samples {
+                let s = &c.rowers[i];
+                let (sin, cos) = s.angle_rad.sin_cos();
+                // The rower's pull along the oar: her handle force across the
+                // hull is `share` of the along-hull one (as the kinematic twin's).
+                let along = s.handle_perpendicular_n * (share * cos - sin) / (cos + share * sin);
+                let handle_x = s.handle_perpendicular_n * cos - along * sin;
+                let handle_y = s.handle_perpendicular_n * sin + along * cos;
+                let (fx, fy, _) = oar.gate_force_from_handle(handle_x, handle_y, s.angle_rad, s.angle_accel, c.accel_mps2);
+                for gate in &mut gates {
+                    gate.0.push(fx + force_noise());
+                    gate.1.push(fy + force_noise());
+                    gate.2.push(s.angle_rad + angle_noise());
+                }
+                // (4.15): the foot stretcher accelerates the rower against the handle.
+                let true_foot = self.masses.rower_star_kg[i] * (s.com_accel_mps2 + c.accel_mps2) + oars * handle_x;
+                foot.push((true_foot - sensor.foot_offset_n) / sensor.foot_gain + foot_noise());
+                seat.push(0.15 + s.com_m + seat_noise());
+            }
+            for (prefix, (fx, fy, angle)) in rower.gate_prefixes().iter().zip(gates) {
+                recording.insert(format!("{prefix}_gate_fx"), fx)?;
+                recording.insert(format!("{prefix}_gate_fy"), fy)?;
+                recording.insert(format!("{prefix}_angle"), angle)?;
+            }
+            recording.insert(format!("r{}_foot_fx", rower.seat), foot)?;
+            recording.insert(format!("r{}_seat_pos", rower.seat), seat)?;
+        }
+        let measured_accel: Vec<f64> = samples.iter().map(|c| c.accel_mps2 + accel_noise()).collect();
+        recording.insert("boat_accel", measured_accel)?;
+        recording.insert("boat_speed", samples.iter().map(|c| c.speed_mps).collect())?;
+        let grid = 200;
+        let phase: Vec<_> = (0..grid).map(|j| trajectory.at(j as f64 * period / grid as f64)).collect();
+        let r = &state.result;
+        let truth = Truth {
+            rate_spm: self.spec.rate_spm,
+            period_s: period,
+            mean_speed_mps: r.mean_speed_mps,
+            steady_state_iterations: state.iterations,
+            foot_gain: self.spec.rowers.iter().map(|r| r.sensor.foot_gain).collect(),
+            foot_offset_n: self.spec.rowers.iter().map(|r| r.sensor.foot_offset_n).collect(),
+            drag_c1: self.constants.drag_c1,
+            boat_accel_mps2: phase.iter().map(|c| c.accel_mps2).collect(),
+            boat_speed_mps: phase.iter().map(|c| c.speed_mps).collect(),
+            rower_position_m: (0..self.crew.rowers.len()).map(|i| phase.iter().map(|c| c.rowers[i].com_m).collect()).collect(),
+            blade: Some(BladeTruth {
+                law: crew.rowers.first().map_or(BladeLaw::Pope, |r| r.blade.law),
+                c2_n_s2_per_m2: crew.rowers.iter().map(|r| r.blade.c2_n_s2_per_m2).collect(),
+                work_j: r.rowers.iter().map(|a| a.handle_j).collect(),
+                effort: state.efforts.clone(),
+                mean_slip_mps: r.rowers.iter().map(|a| a.mean_slip_mps).collect(),
+                blade_efficiency: r.rowers.iter().map(|a| a.prop_j / a.handle_j).collect(),
+                w_handle_j: r.handle_j(),
+                w_slip_j: r.slip_j(),
+                w_prop_j: r.prop_j(),
+                w_drag_j: r.drag_j,
+                w_crew_j: r.crew_j(),
+                reference: reference.map(|f| ReferenceTruth {
+                    mean_speed_mps: f.result.mean_speed_mps,
+                    work_j: f.result.rowers.iter().map(|a| a.handle_j).collect(),
+                }),
+            }),
+        };
+        Ok((recording, truth))
+    }
+}
