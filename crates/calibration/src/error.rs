@@ -86,6 +86,14 @@ pub enum CalibrationError {
         /// Interior-point iterations made.
         iterations: u32,
     },
+    /// A rower's blade coefficient cannot be fitted (MODEL.md §8).
+    #[error("rower {seat}: the blade coefficient C2 cannot be fitted: {reason}")]
+    BladeFit {
+        /// Seat.
+        seat: usize,
+        /// Why, in words.
+        reason: String,
+    },
     /// Every bootstrap resample failed.
     #[error("bootstrap: all {resamples} resamples failed; the first: {first}")]
     BootstrapFailed {

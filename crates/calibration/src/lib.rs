@@ -18,6 +18,10 @@
 //!   and re-solved in parallel, seeded ([`bootstrap`]).
 //! * **Model-parameter fit** of `%rb, %added, C1, v_avg` by bounded
 //!   Gauss–Newton with clarabel least-squares steps ([`fit_parameters`]).
+//! * **Blade coefficients** `C2` of the slipping-blade model (MODEL.md §8):
+//!   pointwise by bounded least squares with clarabel, then a crew-wide
+//!   factor that makes the forward simulation reproduce the measured mean
+//!   speed; the measured stroke's energy audit ([`fit_blades`]).
 //!
 //! Every solve checks clarabel's status: anything but `Solved` (for instance
 //! `PrimalInfeasible`) is a [`CalibrationError::NotSolved`] naming it.
@@ -71,6 +75,7 @@
 #![deny(missing_docs)]
 
 mod affine;
+mod blade;
 mod bootstrap;
 mod error;
 mod foot;
@@ -79,6 +84,7 @@ mod settings;
 mod solve;
 
 pub use affine::AffineResiduals;
+pub use blade::{fit_blades, BladeFit, BladeFitSettings, RowerBladeFit, SpeedMatch};
 pub use bootstrap::{bootstrap, quantile, resampled_model, BootstrapSettings};
 pub use error::CalibrationError;
 pub use foot::{calibrate, calibrate_joint, check_same_rowers, BootstrapSummary, Calibration, RowerCalibration, SessionCalibration};

@@ -7,7 +7,8 @@
 //!
 //! Each rower's handle force ⊥ the oar over her drive position is the
 //! kinematic twin's force shape, `f(s) = F_peak·sin²(πs)(1 + 0.3·cos πs)/1.1`
-//! (0 at the catch: MODEL.md §8 trap 1), her centre of mass
+//! (0 at the catch: MODEL.md §8 trap 1) with a pull back over the last 15 %
+//! that stops the oar at the finish ([`force_shape`]), her centre of mass
 //! `U(s) = travel·(1 − cos πs)/2`, and her recovery profiles those of the
 //! kinematic twin (angle and centre of mass over the stroke phase).
 
@@ -97,6 +98,22 @@ pub struct ReferenceTruth {
     pub work_j: Vec<f64>,
 }
 
+/// The twin's handle force over the drive as a share of its peak: the
+/// kinematic twin's shape, and a pull back on the handle over the last 15 %
+/// that stops the oar at the finish (where the measured force of a real
+/// crew turns negative too, MODEL.md §8 trap 3): the finish is where the
+/// oar turns, as it is for the analysis.
+pub(crate) fn force_shape(s: f64) -> f64 {
+    let phi = PI * s;
+    let brake = if s > FORCE_BRAKE_FROM { ((s - FORCE_BRAKE_FROM) / (1.0 - FORCE_BRAKE_FROM)).powi(2) } else { 0.0 };
+    phi.sin().powi(2) * (1.0 + 0.3 * phi.cos()) / 1.1 - FORCE_BRAKE * brake
+}
+
+/// Where the twin's pull back at the finish begins (drive position).
+const FORCE_BRAKE_FROM: f64 = 0.85;
+/// Its size at `s = 1` as a share of the peak force.
+const FORCE_BRAKE: f64 = 0.3;
+
 /// Samples of each tabulated profile per period.
 const PROFILE_SAMPLES: usize = 400;
 
@@ -110,12 +127,7 @@ impl Twin {
             let oar = OarGeometry::new(self.crew.oar.length_m, r.inboard_m, self.crew.oar.handle_center_m, self.crew.oar.blade_center_m, self.crew.oar.mass_kg);
             let stroke = &r.stroke;
             let (catch, finish) = (stroke.catch_deg.to_radians(), stroke.finish_deg.to_radians());
-            let force: Vec<f64> = (0..=200)
-                .map(|j| {
-                    let phi = PI * j as f64 / 200.0;
-                    stroke.peak_handle_force_n * phi.sin().powi(2) * (1.0 + 0.3 * phi.cos()) / 1.1
-                })
-                .collect();
+            let force: Vec<f64> = (0..=200).map(|j| stroke.peak_handle_force_n * force_shape(j as f64 / 200.0)).collect();
             let half = stroke.com_travel_m / 2.0;
             let s: Vec<f64> = (0..=200).map(|j| j as f64 / 200.0).collect();
             let u: Vec<f64> = s.iter().map(|s| half * (1.0 - (PI * s).cos())).collect();

@@ -152,33 +152,3 @@ fn a_drive_that_cannot_finish_is_a_failure_naming_the_rower() {
     let err = solve_periodic(&base.crew, &ForwardSettings::default(), &SolveOptions::default()).unwrap_err();
     assert!(err.to_string().contains("rower 1") && err.to_string().contains("C2"), "{err}");
 }
-
-#[test]
-#[ignore]
-fn diagnose_smoothness() {
-    let (_, base) = double();
-    let settings = ForwardSettings { max_step_s: std::env::var("MAXSTEP").map(|v| v.parse().unwrap()).unwrap_or(0.02), recovery_steps: std::env::var("RSTEPS").map(|v| v.parse().unwrap()).unwrap_or(40), ..ForwardSettings::default() };
-    let efforts = [1.0083685, 1.006498];
-    let step = 0.002;
-    for k in 0..21 {
-        let v0 = 4.34902 + 0.000005 * k as f64;
-        let r = rowdyn_dynamics::simulate_period(&base.crew, &settings, v0, &efforts, 1.0, step, false).unwrap();
-        eprintln!("{v0:.6} {:+.12e} {:.9} steps {} ends {:?}", r.end_speed_mps - v0, r.rowers[0].handle_j, r.steps, r.rowers.iter().map(|a| (a.drive_end.time_s, a.drive_end.share, a.drive_end.kind)).collect::<Vec<_>>());
-    }
-}
-
-#[test]
-#[ignore]
-fn diagnose_recovery() {
-    let (_, base) = double();
-    let settings = ForwardSettings::default();
-    let r = rowdyn_dynamics::simulate_period(&base.crew, &settings, 4.34908, &[1.0083685, 1.006498], 1.0, 0.002, true).unwrap();
-    let tr = r.trajectory.unwrap();
-    let start = base.crew.window_start_s();
-    eprintln!("start {start} catches {:?} finish {:?}", base.crew.rowers.iter().map(|r| r.profile.catch_s).collect::<Vec<_>>(), base.crew.rowers.iter().map(|r| r.profile.finish_s).collect::<Vec<_>>());
-    for k in 0..400 {
-        let t = start + k as f64 * base.crew.period_s / 400.0;
-        let c = tr.at(t);
-        eprintln!("T {t:.4} v {:.4} a {:.3} u {:.4} {:.4} udd {:.3} {:.3} drive {} {}", c.speed_mps, c.accel_mps2, c.rowers[0].com_m, c.rowers[1].com_m, c.rowers[0].com_accel_mps2, c.rowers[1].com_accel_mps2, c.rowers[0].in_drive, c.rowers[1].in_drive);
-    }
-}

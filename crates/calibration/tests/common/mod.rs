@@ -35,6 +35,7 @@ pub fn model(spec: TwinSpec) -> (CrewModel, Truth) {
     let (recording, truth) = twin.record().expect("record");
     let mut constants = twin.constants.clone();
     constants.v_avg = truth.mean_speed_mps;
+    constants.v_avg_source = rowdyn_dynamics::Provenance::Manifest;
     let stroke = CrewStroke::from_recording(&twin.crew, &recording, &ProcessSettings::default()).expect("stroke");
     (CrewModel::new(&twin.crew, &constants, stroke).expect("model"), truth)
 }

@@ -231,9 +231,6 @@ fn solve_with_step(crew: &ForwardCrew, settings: &ForwardSettings, options: &Sol
             scale *= 0.5;
         }
         let Some((trial, rt, res)) = accepted else { break };
-        if std::env::var_os("ROWDYN_DEBUG_SOLVE").is_some() {
-            eprintln!("x {x:?} r {r:?} dx {dx:?} scale {scale} -> r {rt:?}");
-        }
         let s: Vec<f64> = trial.iter().zip(&x).map(|(a, b)| a - b).collect();
         let ss: f64 = s.iter().map(|v| v * v).sum();
         since_reset += 1;

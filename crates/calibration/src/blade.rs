@@ -1,0 +1,314 @@
+//! The blade coefficient `C2` of every rower, fitted from the session
+//! (MODEL.md §8): pointwise by bounded least squares with clarabel, then a
+//! crew-wide factor that makes the forward simulation with no change
+//! reproduce the measured mean speed; and the baseline's energy audit.
+
+use rowdyn_dynamics::{
+    blade_along_velocity, blade_normal_velocity, solve_periodic, Blade, BladeLaw, CrewModel, ForwardBaseline, ForwardSettings, PeriodicState,
+    Provenance, RowerMotion, SolveOptions,
+};
+use rowdyn_signal::periodic_cumulative_trapezoid;
+use serde::Serialize;
+
+use crate::{bounded_least_squares, CalibrationError, Interval, SolverReport, SolverSettings};
+
+/// Settings of [`fit_blades`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BladeFitSettings {
+    /// The blade law (default Pope).
+    pub law: BladeLaw,
+    /// Only drive samples whose blade force exceeds this share of the
+    /// rower's peak enter the pointwise fit (catch and release slip left out).
+    pub threshold_share: f64,
+    /// Fit the crew-wide speed-matching factor (the forward simulation).
+    pub match_speed: bool,
+    /// The forward simulation's settings.
+    pub forward: ForwardSettings,
+    /// clarabel's settings.
+    pub solver: SolverSettings,
+}
+
+impl Default for BladeFitSettings {
+    fn default() -> Self {
+        BladeFitSettings {
+            law: BladeLaw::Pope,
+            threshold_share: 0.3,
+            match_speed: true,
+            forward: ForwardSettings::default(),
+            solver: SolverSettings::default(),
+        }
+    }
+}
+
+/// One rower's blade fit and her part of the baseline's energy audit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowerBladeFit {
+    /// Seat.
+    pub seat: usize,
+    /// `C2` of the pointwise fit (N·s²/m², one blade).
+    pub c2_pointwise_n_s2_per_m2: f64,
+    /// Its standard error from the fit's residuals (N·s²/m²).
+    pub c2_std_error_n_s2_per_m2: f64,
+    /// `C2` times the crew's speed-matching factor: what the forward
+    /// simulation uses (the pointwise one without a factor).
+    pub c2_n_s2_per_m2: f64,
+    /// R² of the pointwise fit.
+    pub r_squared: f64,
+    /// Drive samples in the fit.
+    pub samples: usize,
+    /// Mean blade slip `v_n` over her drive (catch to finish) (m/s).
+    pub mean_slip_mps: f64,
+    /// Blade efficiency `W_prop/W_handle` of the measured stroke.
+    pub blade_efficiency: f64,
+    /// Her handle work per stroke (J).
+    pub w_handle_j: f64,
+    /// `∫n·F_blade·cos θ·v_b` of the measured stroke (J).
+    pub w_prop_j: f64,
+    /// `∫n·C2·shape(v_n)·v_n` over her drive, with `c2_n_s2_per_m2` (J).
+    pub w_slip_j: f64,
+    /// `∫m_r*·ü_r·v_b` (J).
+    pub w_crew_j: f64,
+}
+
+/// The crew-wide factor on the pointwise `C2`s (MODEL.md §8).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpeedMatch {
+    /// The factor.
+    pub factor: f64,
+    /// The mean speed it reproduces (m/s).
+    pub mean_speed_mps: f64,
+    /// Strokes simulated to find it.
+    pub iterations: usize,
+    /// The forward simulation's profiles of the crew (not in JSON).
+    #[serde(skip)]
+    pub baseline: ForwardBaseline,
+    /// The periodic stroke with no change (not in JSON).
+    #[serde(skip)]
+    pub state: PeriodicState,
+}
+
+/// The blade fit of a crew.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BladeFit {
+    /// The law.
+    pub law: BladeLaw,
+    /// The threshold share of the pointwise fit.
+    pub threshold_share: f64,
+    /// Per rower, bow first.
+    pub rowers: Vec<RowerBladeFit>,
+    /// The speed-matching factor, when fitted.
+    pub speed_match: Option<SpeedMatch>,
+    /// Why it was not, if it was asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed_match_skipped: Option<String>,
+    /// The measured stroke's energy audit (J): `W_handle`, `W_slip` (the
+    /// fitted law), `W_prop`, `W_drag`, `W_crew`, and the closure
+    /// `W_handle − W_slip − W_drag − W_crew`, a check of the data and the fit.
+    pub w_handle_j: f64,
+    /// See [`BladeFit::w_handle_j`].
+    pub w_slip_j: f64,
+    /// See [`BladeFit::w_handle_j`].
+    pub w_prop_j: f64,
+    /// See [`BladeFit::w_handle_j`].
+    pub w_drag_j: f64,
+    /// See [`BladeFit::w_handle_j`].
+    pub w_crew_j: f64,
+    /// See [`BladeFit::w_handle_j`].
+    pub closure_j: f64,
+    /// The pointwise program's solver report.
+    pub solver: SolverReport,
+}
+
+impl BladeFit {
+    /// The blades the forward simulation uses (matched `C2`), bow first.
+    pub fn blades(&self) -> Vec<Blade> {
+        self.rowers.iter().map(|r| Blade { law: self.law, c2_n_s2_per_m2: r.c2_n_s2_per_m2 }).collect()
+    }
+}
+
+/// Fits every rower's `C2` (MODEL.md §8): on her drive samples whose blade
+/// force (§3, from the gate force) exceeds `settings.threshold_share` of
+/// her peak, `F_blade = C2·shape(v_n, v_w)` with `v_n` from the filtered
+/// angle and the boat speed `v_b` (4.6), by one bounded least-squares
+/// program (clarabel, `C2 > 0`; a sculler's two blades share it). Then,
+/// with `settings.match_speed`, the crew-wide factor on the `C2`s that makes
+/// the forward simulation with no change reproduce the measured mean speed
+/// (one-dimensional shooting, inside the periodic solve), and the measured
+/// stroke's energy audit with the rowers' relative motion `motions`.
+///
+/// # Errors
+/// [`CalibrationError::BladeFit`] naming the rower when `C2` cannot be
+/// fitted: no boat speed in the session (no calibrated speed channel and no
+/// `v_avg`), no drive sample above the threshold, no sample with a blade
+/// that pushes; clarabel failures. A failed speed match is not an error: it
+/// is reported in [`BladeFit::speed_match_skipped`].
+pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFitSettings) -> Result<BladeFit, CalibrationError> {
+    if !(settings.threshold_share >= 0.0 && settings.threshold_share < 1.0) {
+        return Err(CalibrationError::InvalidSetting {
+            name: "threshold_share".to_owned(),
+            value: settings.threshold_share.to_string(),
+            limit: "must lie in [0, 1)".to_owned(),
+        });
+    }
+    if motions.len() != model.rowers.len() {
+        return Err(CalibrationError::Dimension { detail: format!("{} rower motions for {} rowers", motions.len(), model.rowers.len()) });
+    }
+    let seat_error = |seat: usize, reason: String| CalibrationError::BladeFit { seat, reason };
+    if model.constants.v_avg_source == Provenance::Default {
+        let seat = model.rowers.first().map_or(1, |r| r.seat);
+        return Err(seat_error(
+            seat,
+            "the session has no boat speed (no calibrated Speed channel and no v_avg in the manifest's Model block), and the blade slip v_n = l_out*·θ̇ − v_b·cos θ needs it".to_owned(),
+        ));
+    }
+    let m = model.samples();
+    let dt = model.dt_s();
+    let speed = &model.boat_speed_mps;
+    // One column per rower, non-zero on her rows only.
+    let mut rows_of: Vec<(usize, Vec<usize>, Vec<f64>)> = Vec::new();
+    let mut total_rows = 0;
+    for (i, k) in model.rowers.iter().enumerate() {
+        let peak = k.per_oar.iter().map(|f| f.blade).fold(f64::NEG_INFINITY, f64::max);
+        if !(peak > 0.0) {
+            return Err(seat_error(k.seat, format!("her blade force never pushes (peak {peak:.1} N)")));
+        }
+        let threshold = settings.threshold_share * peak;
+        let mut idx = Vec::new();
+        let mut x = Vec::new();
+        for j in 0..m {
+            if k.per_oar[j].blade > threshold {
+                let vn = blade_normal_velocity(k.oar.outboard_star_m, k.angle_rad[j], k.angle_velocity[j], speed[j]);
+                let vw = blade_along_velocity(k.angle_rad[j], speed[j]);
+                idx.push(j);
+                x.push(settings.law.shape(vn, vw));
+            }
+        }
+        if idx.is_empty() {
+            return Err(seat_error(k.seat, format!("no drive sample has a blade force above {:.0} % of its peak", 100.0 * settings.threshold_share)));
+        }
+        if x.iter().all(|v| *v <= 0.0) {
+            return Err(seat_error(k.seat, format!("in none of her {} drive samples does the blade move faster than the water (v_n ≤ 0)", idx.len())));
+        }
+        total_rows += idx.len();
+        rows_of.push((i, idx, x));
+    }
+    let mut columns = vec![vec![0.0; total_rows]; model.rowers.len()];
+    let mut r = vec![0.0; total_rows];
+    let mut offset = 0;
+    for (i, idx, x) in &rows_of {
+        for (n, (&j, &xv)) in idx.iter().zip(x).enumerate() {
+            columns[*i][offset + n] = xv;
+            r[offset + n] = -model.rowers[*i].per_oar[j].blade;
+        }
+        offset += idx.len();
+    }
+    let bounds = vec![Interval { lo: 1e-6, hi: f64::INFINITY }; model.rowers.len()];
+    let (c2, solver) = bounded_least_squares(&columns, &r, &bounds, &settings.solver)?;
+    let mut rowers = Vec::with_capacity(model.rowers.len());
+    for (i, idx, x) in &rows_of {
+        let k = &model.rowers[*i];
+        let y: Vec<f64> = idx.iter().map(|&j| k.per_oar[j].blade).collect();
+        let mean = y.iter().sum::<f64>() / y.len() as f64;
+        let ss_res: f64 = y.iter().zip(x).map(|(y, x)| (y - c2[*i] * x).powi(2)).sum();
+        let ss_tot: f64 = y.iter().map(|y| (y - mean).powi(2)).sum();
+        let sxx: f64 = x.iter().map(|x| x * x).sum();
+        let dof = (y.len() as f64 - 1.0).max(1.0);
+        rowers.push(RowerBladeFit {
+            seat: k.seat,
+            c2_pointwise_n_s2_per_m2: c2[*i],
+            c2_std_error_n_s2_per_m2: (ss_res / dof / sxx).sqrt(),
+            c2_n_s2_per_m2: c2[*i],
+            r_squared: if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 0.0 },
+            samples: idx.len(),
+            mean_slip_mps: 0.0,
+            blade_efficiency: 0.0,
+            w_handle_j: 0.0,
+            w_prop_j: 0.0,
+            w_slip_j: 0.0,
+            w_crew_j: 0.0,
+        });
+    }
+    let law = settings.law;
+    let pointwise: Vec<Blade> = rowers.iter().map(|r| Blade { law, c2_n_s2_per_m2: r.c2_pointwise_n_s2_per_m2 }).collect();
+    let (speed_match, speed_match_skipped) = if settings.match_speed {
+        match match_speed(model, motions, &pointwise, &settings.forward) {
+            Ok(s) => (Some(s), None),
+            Err(e) => (None, Some(e)),
+        }
+    } else {
+        (None, None)
+    };
+    if let Some(s) = &speed_match {
+        for r in &mut rowers {
+            r.c2_n_s2_per_m2 = r.c2_pointwise_n_s2_per_m2 * s.factor;
+        }
+    }
+    // The measured stroke's energy audit (MODEL.md §8), trapezoid over the closed period.
+    let integral = |p: Vec<f64>| periodic_cumulative_trapezoid(&p, dt).last().copied().unwrap_or(0.0);
+    for (i, fit) in rowers.iter_mut().enumerate() {
+        let k = &model.rowers[i];
+        let n = k.oars as f64;
+        let drive = drive_mask(&k.handle_position_m);
+        let slip: Vec<f64> = (0..m).map(|j| blade_normal_velocity(k.oar.outboard_star_m, k.angle_rad[j], k.angle_velocity[j], speed[j])).collect();
+        let along: Vec<f64> = (0..m).map(|j| blade_along_velocity(k.angle_rad[j], speed[j])).collect();
+        let in_drive = drive.iter().filter(|d| **d).count().max(1);
+        fit.mean_slip_mps = slip.iter().zip(&drive).filter(|(_, d)| **d).map(|(v, _)| v).sum::<f64>() / in_drive as f64;
+        fit.w_handle_j = k.handle_work_j(dt);
+        fit.w_prop_j = integral((0..m).map(|j| k.blade_x_n[j] * speed[j]).collect());
+        fit.w_slip_j = integral(
+            (0..m).map(|j| if drive[j] { n * fit.c2_n_s2_per_m2 * law.shape(slip[j], along[j]) * slip[j] } else { 0.0 }).collect(),
+        );
+        fit.w_crew_j = integral((0..m).map(|j| model.masses.rower_star_kg[i] * motions[i].accel_mps2[j] * speed[j]).collect());
+        fit.blade_efficiency = if fit.w_handle_j != 0.0 { fit.w_prop_j / fit.w_handle_j } else { 0.0 };
+    }
+    let w_drag_j = integral((0..m).map(|j| model.constants.drag_c1 * speed[j].abs().powi(3)).collect());
+    let sum = |f: fn(&RowerBladeFit) -> f64| rowers.iter().map(f).sum::<f64>();
+    let (w_handle_j, w_slip_j, w_prop_j, w_crew_j) = (sum(|r| r.w_handle_j), sum(|r| r.w_slip_j), sum(|r| r.w_prop_j), sum(|r| r.w_crew_j));
+    Ok(BladeFit {
+        law,
+        threshold_share: settings.threshold_share,
+        rowers,
+        speed_match,
+        speed_match_skipped,
+        w_handle_j,
+        w_slip_j,
+        w_prop_j,
+        w_drag_j,
+        w_crew_j,
+        closure_j: w_handle_j - w_slip_j - w_drag_j - w_crew_j,
+        solver,
+    })
+}
+
+/// The crew-wide factor on `blades` that makes the forward simulation with
+/// no change reproduce the measured mean speed.
+fn match_speed(model: &CrewModel, motions: &[RowerMotion], blades: &[Blade], forward: &ForwardSettings) -> Result<SpeedMatch, String> {
+    let baseline = ForwardBaseline::from_model(model, motions, blades).map_err(|e| e.to_string())?;
+    let state = solve_periodic(
+        &baseline.crew,
+        forward,
+        &SolveOptions {
+            speed_target_mps: Some(baseline.mean_speed_mps),
+            start_speed_mps: Some(baseline.start_speed_mps),
+            ..SolveOptions::default()
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(SpeedMatch { factor: state.blade_factor, mean_speed_mps: state.result.mean_speed_mps, iterations: state.iterations, baseline, state })
+}
+
+/// The samples of the drive: from the handle path's minimum (the catch) to
+/// its maximum (the finish), cyclically.
+fn drive_mask(handle: &[f64]) -> Vec<bool> {
+    let m = handle.len();
+    let catch = (0..m).min_by(|a, b| handle[*a].total_cmp(&handle[*b])).unwrap_or(0);
+    let finish = (0..m).max_by(|a, b| handle[*a].total_cmp(&handle[*b])).unwrap_or(0);
+    let mut mask = vec![false; m];
+    let mut j = catch;
+    while j != finish {
+        mask[j] = true;
+        j = (j + 1) % m;
+    }
+    mask[finish] = true;
+    mask
+}
