@@ -76,7 +76,7 @@ fn speed_target_fits_a_blade_factor() {
             efforts: Some(state.efforts.clone()),
             blade_factor: state.blade_factor,
             jacobian: None,
-            max_step_s: Some(state.step_s),
+            step_s: Some(state.step_s),
             ..Default::default()
         },
     )

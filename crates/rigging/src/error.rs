@@ -21,6 +21,24 @@ pub enum Infeasible {
         /// The limit it broke, in words with the number.
         limit: String,
     },
+    /// A factor (blade area, power) that no rower can row with, or that
+    /// the mode cannot use.
+    #[error("rower {seat}: {parameter} = {value} {limit}")]
+    InvalidFactor {
+        /// Seat of the rower.
+        seat: usize,
+        /// `blade_area` or `power`.
+        parameter: String,
+        /// The factor.
+        value: f64,
+        /// What is wrong, in words.
+        limit: String,
+    },
+    /// [`crate::Mode::Hydrodynamic`]: the forward simulation has no answer
+    /// (a drive that never reaches the finish, no periodic state, …);
+    /// the reason names the rower.
+    #[error("{0}")]
+    Simulation(rowdyn_dynamics::SimulationFailure),
     /// `|u_handle'/l_in*'| > 1`: the new oar cannot reach the kept handle path.
     #[error(
         "rower {seat}: handle out of reach at sample {sample} (t = {time_s:.3} s after the catch): |u_handle'/l_in*'| = {ratio:.4} > 1"
@@ -95,6 +113,10 @@ pub enum RiggingError {
     /// The model's own inputs are unusable (e.g. a rower count mismatch).
     #[error("{0}")]
     Model(String),
+    /// [`crate::Mode::Hydrodynamic`] cannot be built on this session (the
+    /// blade law cannot be fitted, the baseline has no periodic state).
+    #[error("hydrodynamic model: {0}")]
+    Hydro(String),
     /// A requested mode that is specified but not implemented yet.
     #[error("sweep mode `{0}` is not implemented")]
     NotImplemented(String),

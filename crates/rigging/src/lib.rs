@@ -63,14 +63,18 @@
 //! ```
 #![deny(missing_docs)]
 
+mod audit;
 mod error;
+mod hydro;
 mod model;
 mod refine;
 mod sweep;
 mod sweep_file;
 
+pub use audit::EnergyAudit;
 pub use error::{Infeasible, RiggingError};
+pub use hydro::{HydroModel, HydroSummary};
 pub use model::{Limits, Outcome, Param, PeriodicSolution, RiggingChange, RiggingModel, RiggingOptions, RowerOutcome, RowerSummary};
 pub use refine::{refine_best, Bound, RefineOptions, RefinedAxis, RefinedBest};
-pub use sweep::{run_sweep, run_sweep_with_progress, BestConfiguration, SweepSummary};
+pub use sweep::{csv_header, run_sweep, run_sweep_with_progress, BestConfiguration, SweepSummary, AUDIT_COLUMNS};
 pub use sweep_file::{Axis, AxisSpec, Grid, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};

@@ -2,10 +2,15 @@
 //! rower and the two "beyond the thesis" modes, the power-constrained rower
 //! and the periodic steady state with drag from the predicted speed.
 
-use rowdyn_dynamics::{CrewModel, FootCorrection, OarGeometry, Variant};
+use std::sync::Arc;
+
+use rowdyn_calibration::{fit_blades, BladeFit, BladeFitSettings};
+use rowdyn_dynamics::{BladeLaw, CrewModel, FootCorrection, OarGeometry, Variant};
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative};
 use serde::{Deserialize, Serialize};
 
+use crate::audit::{AuditInputs, EnergyAudit};
+use crate::hydro::HydroModel;
 use crate::{Infeasible, Mode, RiggingError, SweepFile};
 
 /// A rigging parameter that a change or a sweep axis can vary.
@@ -19,25 +24,49 @@ pub enum Param {
     Span,
     /// Oar length, inboard fixed (`l_out` and `I_gate` change).
     OarLength,
+    /// Blade area as a factor of the session's (1.0 = as recorded): scales
+    /// the blade coefficient `C2` ([`Mode::Hydrodynamic`] only).
+    BladeArea,
+    /// Her handle work per stroke as a factor of the session's (1.0 = as
+    /// recorded) ([`Mode::Hydrodynamic`] and [`Mode::PowerConstrained`]).
+    Power,
 }
 
 impl Param {
     /// All parameters.
-    pub const ALL: [Param; 4] = [Param::Inboard, Param::FootStretcher, Param::Span, Param::OarLength];
+    pub const ALL: [Param; 6] = [Param::Inboard, Param::FootStretcher, Param::Span, Param::OarLength, Param::BladeArea, Param::Power];
 
-    /// The name in CSV column headers: `inboard`, `foot_stretcher`, `span`, `oar_length`.
+    /// The name in CSV column headers: `inboard`, `foot_stretcher`, `span`,
+    /// `oar_length`, `blade_area`, `power`.
     pub fn column(self) -> &'static str {
         match self {
             Param::Inboard => "inboard",
             Param::FootStretcher => "foot_stretcher",
             Param::Span => "span",
             Param::OarLength => "oar_length",
+            Param::BladeArea => "blade_area",
+            Param::Power => "power",
+        }
+    }
+
+    /// Whether the parameter is a factor (1.0 = as recorded) rather than a change in m.
+    pub fn is_factor(self) -> bool {
+        matches!(self, Param::BladeArea | Param::Power)
+    }
+
+    /// The value that means "as recorded": 0 m for a change, 1 for a factor.
+    pub fn unchanged(self) -> f64 {
+        if self.is_factor() {
+            1.0
+        } else {
+            0.0
         }
     }
 }
 
-/// One rower's rigging change from the session's rigging (all in m).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+/// One rower's rigging change from the session's rigging: lengths in m,
+/// blade area and power as factors (1.0 = as recorded).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RiggingChange {
     /// `Δl_in` with the oar length fixed.
     pub inboard_m: f64,
@@ -47,11 +76,28 @@ pub struct RiggingChange {
     pub span_m: f64,
     /// Change of oar length with the inboard fixed.
     pub oar_length_m: f64,
+    /// Blade area factor (scales `C2`).
+    #[serde(default = "one")]
+    pub blade_area: f64,
+    /// Handle work per stroke factor.
+    #[serde(default = "one")]
+    pub power: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl Default for RiggingChange {
+    fn default() -> Self {
+        RiggingChange::NONE
+    }
 }
 
 impl RiggingChange {
     /// No change.
-    pub const NONE: RiggingChange = RiggingChange { inboard_m: 0.0, foot_stretcher_m: 0.0, span_m: 0.0, oar_length_m: 0.0 };
+    pub const NONE: RiggingChange =
+        RiggingChange { inboard_m: 0.0, foot_stretcher_m: 0.0, span_m: 0.0, oar_length_m: 0.0, blade_area: 1.0, power: 1.0 };
 
     /// Sets one parameter's change.
     pub fn set(&mut self, param: Param, value_m: f64) {
@@ -60,6 +106,8 @@ impl RiggingChange {
             Param::FootStretcher => self.foot_stretcher_m = value_m,
             Param::Span => self.span_m = value_m,
             Param::OarLength => self.oar_length_m = value_m,
+            Param::BladeArea => self.blade_area = value_m,
+            Param::Power => self.power = value_m,
         }
     }
 
@@ -70,6 +118,8 @@ impl RiggingChange {
             Param::FootStretcher => self.foot_stretcher_m,
             Param::Span => self.span_m,
             Param::OarLength => self.oar_length_m,
+            Param::BladeArea => self.blade_area,
+            Param::Power => self.power,
         }
     }
 }
@@ -95,7 +145,7 @@ impl Default for Limits {
 }
 
 /// Options of the rigging model.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RiggingOptions {
     /// Use the thesis' literal (5.3): `F_handle,X·cos θ'` in place of
     /// `F_handle,v'` (drops the handle's y-force; even the unchanged rigging
@@ -103,9 +153,35 @@ pub struct RiggingOptions {
     pub thesis_5_3: bool,
     /// Limits of the validity checks.
     pub limits: Limits,
-    /// Which rigging model (MODEL.md §7): the thesis' force-constrained rower
-    /// (default), the power-constrained rower or the periodic steady state.
+    /// Which rigging model (MODEL.md §7, §8): the thesis' force-constrained
+    /// rower (the library's default), the power-constrained rower, the
+    /// periodic steady state, or the slipping blade ([`Mode::Hydrodynamic`],
+    /// the default of sweep files).
     pub mode: Mode,
+    /// The blade law fitted on the baseline (MODEL.md §8; every mode uses
+    /// it for the energy audit's blade-law ratio).
+    #[serde(default)]
+    pub blade_law: BladeLaw,
+    /// Drive samples above this share of a rower's peak blade force enter
+    /// the `C2` fit (MODEL.md §8).
+    #[serde(default = "default_threshold")]
+    pub blade_threshold_share: f64,
+}
+
+fn default_threshold() -> f64 {
+    0.3
+}
+
+impl Default for RiggingOptions {
+    fn default() -> Self {
+        RiggingOptions {
+            thesis_5_3: false,
+            limits: Limits::default(),
+            mode: Mode::ForceConstrained,
+            blade_law: BladeLaw::Pope,
+            blade_threshold_share: default_threshold(),
+        }
+    }
 }
 
 /// One rower's result under a rigging change.
@@ -129,8 +205,15 @@ pub struct RowerOutcome {
     pub finish_rad: f64,
     /// The factor `s_i` her handle force (`F_handle,X` and `F_handle,Y`
     /// together) is scaled by: `W_i,baseline / W_i'(unscaled)` in
-    /// [`Mode::PowerConstrained`] (MODEL.md §7), 1 in the other modes.
+    /// [`Mode::PowerConstrained`] (MODEL.md §7), her effort `λ_i` in
+    /// [`Mode::Hydrodynamic`] (MODEL.md §8), 1 in the other modes.
     pub force_scale: f64,
+    /// Her blade force ⊥ the oar, one blade (N), `M` samples.
+    pub blade_n: Vec<f64>,
+    /// The blade's speed ⊥ the oar relative to the boat, `l_out*'·θ̇'` (m/s), `M` samples.
+    pub blade_speed_mps: Vec<f64>,
+    /// Oars she pulls.
+    pub oars: usize,
 }
 
 /// The crew's result under a rigging change.
@@ -150,6 +233,10 @@ pub struct Outcome {
     pub periodic_residual_mps: f64,
     /// Per rower, bow first.
     pub rowers: Vec<RowerOutcome>,
+    /// The stroke's energy audit (MODEL.md §8).
+    pub audit: EnergyAudit,
+    /// Newton/Broyden strokes of the periodic solve ([`Mode::Hydrodynamic`]; 0 otherwise).
+    pub iterations: usize,
 }
 
 /// Scalars of one rower under one change: what a sweep needs.
@@ -170,6 +257,12 @@ pub struct RowerSummary {
     pub finish_rad: f64,
     /// Her handle-force scale `s_i` (see [`RowerOutcome::force_scale`]).
     pub force_scale: f64,
+}
+
+impl RowerSummary {
+    /// A rower whose part a sweep does not add (the hydrodynamic mode solves the crew whole).
+    pub(crate) const UNCHANGED: RowerSummary =
+        RowerSummary { speed_contribution_mps: 0.0, work_j: 0.0, peak_power_w: 0.0, catch_rad: 0.0, finish_rad: 0.0, force_scale: 1.0 };
 }
 
 /// What stays fixed of one rower (MODEL.md §7).
@@ -214,6 +307,18 @@ pub struct RiggingModel {
     baseline_mean_speed_mps: f64,
     baseline_boat_accel: Vec<f64>,
     options: RiggingOptions,
+    /// `F_drag` of the baseline (N), `M` samples (kept in the §7 modes but `PeriodicDrag`).
+    drag_n: Vec<f64>,
+    /// `F_air` (N), `M` samples.
+    air_n: Vec<f64>,
+    /// `Σ m_r*·ü_r` (N), `M` samples.
+    crew_n: Vec<f64>,
+    /// The blade law fitted on the baseline (MODEL.md §8), if it could be.
+    blade_fit: Option<Arc<BladeFit>>,
+    /// Why it could not.
+    blade_fit_error: Option<String>,
+    /// The forward model of [`Mode::Hydrodynamic`].
+    hydro: Option<Arc<HydroModel>>,
 }
 
 impl RiggingModel {
@@ -239,14 +344,41 @@ impl RiggingModel {
         let masses = &model.masses;
         // The fixed part of (4.18): everything but the blade forces.
         let mut fixed_n: Vec<f64> = model.drag_n.iter().map(|d| -d).collect();
+        let mut air_n = vec![0.0; m];
+        let mut crew_n = vec![0.0; m];
         for i in 0..model.rowers.len() {
-            for (f, a) in fixed_n.iter_mut().zip(model.air_drag_n(i)) {
+            for ((f, a), t) in fixed_n.iter_mut().zip(model.air_drag_n(i)).zip(air_n.iter_mut()) {
                 *f -= a;
+                *t += a;
             }
-            for (f, a) in fixed_n.iter_mut().zip(&baseline.motions[i].accel_mps2) {
+            for ((f, a), c) in fixed_n.iter_mut().zip(&baseline.motions[i].accel_mps2).zip(crew_n.iter_mut()) {
                 *f -= masses.rower_star_kg[i] * a;
+                *c += masses.rower_star_kg[i] * a;
             }
         }
+        // The blade law of the baseline (MODEL.md §8): the slipping blade of
+        // Hydrodynamic mode, the blade-law ratio of the others.
+        let blade_settings = BladeFitSettings {
+            law: options.blade_law,
+            threshold_share: options.blade_threshold_share,
+            ..BladeFitSettings::default()
+        };
+        let (blade_fit, blade_fit_error) = match fit_blades(model, &baseline.motions, &blade_settings) {
+            Ok(fit) if fit.speed_match.is_some() || options.mode != Mode::Hydrodynamic => (Some(Arc::new(fit)), None),
+            Ok(fit) => (None, Some(format!("the speed-matching factor: {}", fit.speed_match_skipped.unwrap_or_default()))),
+            Err(e) => (None, Some(e.to_string())),
+        };
+        let hydro = if options.mode == Mode::Hydrodynamic {
+            let Some(fit) = &blade_fit else {
+                return Err(RiggingError::Hydro(format!(
+                    "mode Hydrodynamic needs the blade law fitted on the session: {}",
+                    blade_fit_error.clone().unwrap_or_default()
+                )));
+            };
+            Some(Arc::new(HydroModel::new(model, fit)?))
+        } else {
+            None
+        };
         let rowers = model
             .crew
             .rowers
@@ -295,6 +427,12 @@ impl RiggingModel {
             baseline_mean_speed_mps,
             baseline_boat_accel: baseline.boat_accel,
             options,
+            drag_n: model.drag_n.clone(),
+            air_n,
+            crew_n,
+            blade_fit,
+            blade_fit_error,
+            hydro,
         };
         // The baseline work (MODEL.md §3 (5.1, 5.2)) by the very same route
         // as a changed rigging, so that no change gives s_i = 1 exactly. It
@@ -352,9 +490,47 @@ impl RiggingModel {
         &self.baseline_boat_accel
     }
 
-    /// The calibrated baseline's mean speed (m/s).
+    /// The baseline's mean speed (m/s): the calibrated `m_sys` model's
+    /// (MODEL.md §7), or in [`Mode::Hydrodynamic`] the forward simulation's
+    /// with no change, which is the measured mean speed (MODEL.md §8).
     pub fn baseline_mean_speed_mps(&self) -> f64 {
+        match &self.hydro {
+            Some(h) => h.baseline_mean_speed_mps(),
+            None => self.baseline_mean_speed_mps,
+        }
+    }
+
+    /// The calibrated `m_sys` model's mean speed (m/s) in every mode.
+    pub fn calibrated_mean_speed_mps(&self) -> f64 {
         self.baseline_mean_speed_mps
+    }
+
+    /// The blade law fitted on the baseline (MODEL.md §8), if it could be.
+    pub fn blade_fit(&self) -> Option<&BladeFit> {
+        self.blade_fit.as_deref()
+    }
+
+    /// Why the blade law could not be fitted (the blade-law ratio is then left out).
+    pub fn blade_fit_error(&self) -> Option<&str> {
+        self.blade_fit_error.as_deref()
+    }
+
+    /// The forward model of [`Mode::Hydrodynamic`].
+    pub fn hydro(&self) -> Option<&HydroModel> {
+        self.hydro.as_deref()
+    }
+
+    /// What the §7 energy audit reads of the baseline.
+    pub(crate) fn audit_inputs(&self) -> AuditInputs<'_> {
+        AuditInputs {
+            dt: self.dt,
+            drag_n: &self.drag_n,
+            air_n: &self.air_n,
+            crew_n: &self.crew_n,
+            drag_c1: self.drag_c1,
+            periodic_drag: self.options.mode == Mode::PeriodicDrag,
+            blades: self.blade_fit.as_deref().map(|f| f.blades()),
+        }
     }
 
     /// The part of the mean speed that no rigging change touches:
@@ -392,6 +568,25 @@ impl RiggingModel {
             if !v.is_finite() {
                 return Err(bad(p.column(), v, "must be a finite change".to_owned()));
             }
+        }
+        let factor = |parameter: &str, value: f64, limit: &str| Infeasible::InvalidFactor {
+            seat: r.seat,
+            parameter: parameter.to_owned(),
+            value,
+            limit: limit.to_owned(),
+        };
+        if change.blade_area <= 0.0 {
+            return Err(factor("blade_area", change.blade_area, "must be > 0: a blade needs an area to push"));
+        }
+        if change.power <= 0.0 {
+            return Err(factor("power", change.power, "must be > 0: a rower who does no work cannot row"));
+        }
+        let mode = self.options.mode;
+        if (change.blade_area - 1.0).abs() > 1e-12 && mode != Mode::Hydrodynamic {
+            return Err(factor("blade_area", change.blade_area, &format!("changes nothing in mode {}: only Hydrodynamic has a blade law", mode.name())));
+        }
+        if (change.power - 1.0).abs() > 1e-12 && !matches!(mode, Mode::Hydrodynamic | Mode::PowerConstrained) {
+            return Err(factor("power", change.power, &format!("needs mode Hydrodynamic or PowerConstrained (mode {} keeps the force, not the work)", mode.name())));
         }
         let length = r.length_m + change.oar_length_m;
         let inboard = r.inboard_m + change.inboard_m;
@@ -472,7 +667,7 @@ impl RiggingModel {
         match self.options.mode {
             Mode::PowerConstrained => {
                 let (o, inertia) = self.unscaled_parts(i, change, thesis)?;
-                self.power_constrained(i, o, &inertia)
+                self.power_constrained(i, o, &inertia, change.power)
             }
             _ => self.unscaled_outcome(i, change, thesis),
         }
@@ -491,14 +686,19 @@ impl RiggingModel {
     /// `s_i` except for its oar-inertia part, which is kept as it is (the
     /// oar swings the same way). It is still per rower, so a sweep stays a
     /// sum of per-rower scalars.
-    fn power_constrained(&self, i: usize, mut o: RowerOutcome, inertia_x_n: &[f64]) -> Result<RowerOutcome, Infeasible> {
-        let target = self.baseline_work_j[i];
+    fn power_constrained(&self, i: usize, mut o: RowerOutcome, inertia_x_n: &[f64], power: f64) -> Result<RowerOutcome, Infeasible> {
+        let target = self.baseline_work_j[i] * power;
         let s = target / o.work_j;
         if !(s.is_finite() && s > 0.0) {
             return Err(Infeasible::NoHandleWork { seat: o.seat, work_j: o.work_j, baseline_work_j: target });
         }
         for (b, inertia) in o.blade_x_n.iter_mut().zip(inertia_x_n) {
             // blade_x = force part − inertia part; scale the force part only.
+            *b = s * (*b + inertia) - inertia;
+        }
+        let per_oar = 1.0 / self.rowers[i].oars;
+        for ((b, inertia), angle) in o.blade_n.iter_mut().zip(inertia_x_n).zip(&o.angle_rad) {
+            let inertia = inertia * per_oar / angle.cos();
             *b = s * (*b + inertia) - inertia;
         }
         for p in &mut o.handle_power_w {
@@ -529,6 +729,8 @@ impl RiggingModel {
         let velocity = periodic_derivative(&angle, self.dt);
         let accel = periodic_second_derivative(&angle, self.dt);
         let mut blade_x_n = Vec::with_capacity(m);
+        let mut blade_n = Vec::with_capacity(m);
+        let mut blade_speed_mps = Vec::with_capacity(m);
         let mut inertia_x_n = Vec::with_capacity(m);
         let mut power = Vec::with_capacity(m);
         for k in 0..m {
@@ -536,6 +738,8 @@ impl RiggingModel {
             let perpendicular = if thesis_5_3 { r.handle_x[k] * cos } else { r.handle_x[k] * cos + r.handle_y[k] * sin };
             let blade = (perpendicular * g.inboard_star_m - g.inertia_kgm2 * accel[k]) / g.outboard_star_m;
             blade_x_n.push(r.oars * blade * cos);
+            blade_n.push(blade);
+            blade_speed_mps.push(g.outboard_star_m * velocity[k]);
             inertia_x_n.push(r.oars * g.inertia_kgm2 * accel[k] / g.outboard_star_m * cos);
             power.push(r.oars * g.inboard_star_m * perpendicular * velocity[k]);
             // (5.1)
@@ -554,6 +758,9 @@ impl RiggingModel {
             catch_rad,
             finish_rad,
             force_scale: 1.0,
+            blade_n,
+            blade_speed_mps,
+            oars: r.oars as usize,
         };
         Ok((outcome, inertia_x_n))
     }
@@ -562,6 +769,18 @@ impl RiggingModel {
     pub fn rower_summary(&self, i: usize, change: &RiggingChange) -> Result<RowerSummary, Infeasible> {
         let o = self.rower_outcome(i, change)?;
         Ok(self.summarise(&o))
+    }
+
+    /// `v_init + ∫(−F_drag − F_air − Σm_r*·ü_r)/m_sys*` over the closed
+    /// stroke (`M + 1` samples): the part of the §7 velocity no change touches.
+    pub(crate) fn fixed_velocity(&self) -> Vec<f64> {
+        periodic_cumulative_trapezoid(&self.fixed_n, self.dt).into_iter().map(|v| self.v_init + v / self.system_star_kg).collect()
+    }
+
+    /// `∫ΣF_blade,X'/m_sys*` of one rower's blade series (`M + 1` samples):
+    /// her part of the §7 velocity (the modes without recomputed drag add).
+    pub(crate) fn velocity_part(&self, blade_x_n: &[f64]) -> Vec<f64> {
+        periodic_cumulative_trapezoid(blade_x_n, self.dt).into_iter().map(|v| v / self.system_star_kg).collect()
     }
 
     /// The scalars of one rower's outcome.
@@ -583,6 +802,13 @@ impl RiggingModel {
         for i in 0..self.rowers.len() {
             all.push(change(i));
         }
+        if let Some(hydro) = &self.hydro {
+            for (i, c) in all.iter().enumerate() {
+                self.validate_rower(i, c)?;
+            }
+            self.validate_neighbours(&all)?;
+            return hydro.evaluate(&all);
+        }
         let rowers = (0..self.rowers.len()).map(|i| self.rower_outcome(i, &all[i])).collect::<Result<Vec<_>, _>>()?;
         self.validate_neighbours(&all)?;
         let m = self.samples();
@@ -602,6 +828,7 @@ impl RiggingModel {
                     (blade[k] + self.drag_free_n[k] - self.drag_c1 * v * v.abs()) / self.system_star_kg
                 })
                 .collect();
+            let audit = crate::audit::section7(&self.audit_inputs(), &rowers.iter().collect::<Vec<_>>(), &boat_velocity);
             return Ok(Outcome {
                 boat_accel,
                 boat_velocity,
@@ -609,6 +836,8 @@ impl RiggingModel {
                 v_init_mps: p.v_init_mps,
                 periodic_residual_mps: p.residual_mps,
                 rowers,
+                audit,
+                iterations: p.iterations,
             });
         }
         let boat_accel: Vec<f64> = (0..m)
@@ -620,7 +849,8 @@ impl RiggingModel {
         let boat_velocity: Vec<f64> = periodic_cumulative_trapezoid(&boat_accel, self.dt).into_iter().map(|v| v + self.v_init).collect();
         let mean_speed_mps = boat_velocity[..m].iter().sum::<f64>() / m as f64;
         let periodic_residual_mps = (boat_velocity[m] - boat_velocity[0]).abs();
-        Ok(Outcome { boat_accel, boat_velocity, mean_speed_mps, v_init_mps: self.v_init, periodic_residual_mps, rowers })
+        let audit = crate::audit::section7(&self.audit_inputs(), &rowers.iter().collect::<Vec<_>>(), &boat_velocity);
+        Ok(Outcome { boat_accel, boat_velocity, mean_speed_mps, v_init_mps: self.v_init, periodic_residual_mps, rowers, audit, iterations: 0 })
     }
 
     /// The periodic steady state (MODEL.md §7, beyond the thesis) for the

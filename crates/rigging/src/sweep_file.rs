@@ -10,12 +10,13 @@ use crate::{Param, RiggingError};
 /// The default cap on the number of configurations of one grid.
 pub const DEFAULT_MAX_CONFIGURATIONS: u64 = 50_000_000;
 
-/// Which rigging model a sweep uses (MODEL.md §7).
+/// Which rigging model a sweep uses (MODEL.md §7, §8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum Mode {
     /// The thesis' force-constrained rower: handle force, handle path, rower
-    /// motion and drag kept from the baseline.
+    /// motion and drag kept from the baseline (also read as `Thesis`).
     #[default]
+    #[serde(alias = "Thesis")]
     ForceConstrained,
     /// Beyond the thesis: drag `C1·v'|v'|` from the predicted speed and the
     /// `v_init` that makes the stroke periodic, `v'(T) = v'(0)`.
@@ -23,6 +24,11 @@ pub enum Mode {
     /// Beyond the thesis: every rower's handle force scaled so that her handle
     /// work per stroke stays at her baseline.
     PowerConstrained,
+    /// The blade slips (MODEL.md §8): a forward simulation of the stroke in
+    /// which the blade force follows the blade's own speed through the water
+    /// by the law fitted on the session, each rower keeps her handle work per
+    /// stroke, and the stroke is periodic. The default of sweep files.
+    Hydrodynamic,
 }
 
 impl Mode {
@@ -32,7 +38,14 @@ impl Mode {
             Mode::ForceConstrained => "ForceConstrained",
             Mode::PeriodicDrag => "PeriodicDrag",
             Mode::PowerConstrained => "PowerConstrained",
+            Mode::Hydrodynamic => "Hydrodynamic",
         }
+    }
+
+    /// The mode of a sweep file that names none: [`Mode::Hydrodynamic`], the
+    /// one whose predictions keep the energy balance (MODEL.md §8).
+    pub fn sweep_default() -> Mode {
+        Mode::Hydrodynamic
     }
 }
 
@@ -69,8 +82,8 @@ pub struct SweepSpec {
     pub calibrate: bool,
     /// The grid axes.
     pub grid: Vec<AxisSpec>,
-    /// The rigging model.
-    #[serde(default)]
+    /// The rigging model (default [`Mode::Hydrodynamic`]).
+    #[serde(default = "Mode::sweep_default")]
     pub mode: Mode,
     /// The thesis' literal (5.3), see [`crate::RiggingOptions::thesis_5_3`].
     #[serde(default)]
@@ -220,7 +233,7 @@ impl SweepFile {
     /// so that callers check before building a model).
     pub fn check_mode(&self) -> Result<(), RiggingError> {
         match self.spec.mode {
-            Mode::ForceConstrained | Mode::PeriodicDrag | Mode::PowerConstrained => Ok(()),
+            Mode::ForceConstrained | Mode::PeriodicDrag | Mode::PowerConstrained | Mode::Hydrodynamic => Ok(()),
         }
     }
 

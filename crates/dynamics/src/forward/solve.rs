@@ -26,9 +26,11 @@ pub struct SolveOptions {
     pub jacobian: Option<Vec<f64>>,
     /// Keep the converged stroke's trajectory.
     pub keep_trajectory: bool,
-    /// An upper bound on the drive's integration step (s), e.g. the step of
-    /// the baseline's solve, so that an unchanged crew repeats its stroke exactly.
-    pub max_step_s: Option<f64>,
+    /// The drive's integration step (s), e.g. the step of the baseline's
+    /// solve, so that an unchanged crew repeats its stroke exactly and a
+    /// sweep's configurations share one discretisation. It is used unless the
+    /// crew is so much stiffer that it needs a step below 0.7 of it.
+    pub step_s: Option<f64>,
 }
 
 /// A converged periodic stroke.
@@ -97,7 +99,10 @@ pub fn solve_periodic(crew: &ForwardCrew, settings: &ForwardSettings, options: &
             })
             .collect();
         let h = drive_step_s(crew, settings, &nominal, factor, speed_estimate(crew, &nominal));
-        options.max_step_s.filter(|m| *m > 0.0).map_or(h, |m| h.min(m))
+        match options.step_s.filter(|m| *m > 0.0) {
+            Some(given) if h >= 0.7 * given => given,
+            _ => h,
+        }
     };
     let mut step_s = step_for(factor0);
     let mut state = solve_with_step(crew, settings, options, step_s)?;
@@ -105,7 +110,7 @@ pub fn solve_periodic(crew: &ForwardCrew, settings: &ForwardSettings, options: &
     // did: solve again, from the solution, with the step it needs.
     for _ in 0..3 {
         let needed = step_for(state.blade_factor);
-        if options.speed_target_mps.is_none() || needed >= 0.99 * step_s {
+        if options.speed_target_mps.is_none() || needed >= 0.99 * step_s || options.step_s.is_some() {
             break;
         }
         step_s = needed;

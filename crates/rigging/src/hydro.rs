@@ -1,0 +1,240 @@
+//! [`crate::Mode::Hydrodynamic`]: a rigging change predicted by the forward
+//! simulation with a slipping blade (MODEL.md §8).
+//!
+//! The rowers keep their effort: each her handle force over her drive
+//! position and her centre of mass over it (profiled from the calibrated
+//! baseline), her stroke rate, her handle's catch and finish positions
+//! (moved with a foot-stretcher shift, as in §7), and her handle work per
+//! stroke (times her `Power` factor). The blade follows the law fitted on
+//! the baseline, `C2` times the crew's speed-matching factor times her
+//! `BladeArea` factor. An inboard change keeps the oar's length (its
+//! outboard changes by the opposite amount); an oar-length change keeps the
+//! inboard and the oar's mass (`I_gate' = m_oar·l_oar'²/12`). Span only
+//! enters the validity checks.
+
+use rowdyn_calibration::BladeFit;
+use rowdyn_dynamics::{
+    solve_periodic, CrewModel, Effort, ForwardBaseline, ForwardCrew, ForwardSettings, OarGeometry, PeriodicState, SolveOptions,
+};
+use serde::Serialize;
+
+use crate::audit::EnergyAudit;
+use crate::{Infeasible, Outcome, RiggingChange, RiggingError, RowerOutcome};
+
+/// The forward model of one calibrated baseline.
+#[derive(Debug, Clone)]
+pub struct HydroModel {
+    baseline: ForwardBaseline,
+    /// Every rower's `C2` with the speed-matching factor (N·s²/m²).
+    c2: Vec<f64>,
+    /// Every rower's baseline handle work per stroke (J).
+    work_j: Vec<f64>,
+    /// Every rower's oar length and inboard at the session's rigging (m).
+    oars: Vec<(f64, f64)>,
+    handle_center_m: f64,
+    blade_center_m: f64,
+    oar_mass_kg: f64,
+    settings: ForwardSettings,
+    /// The periodic stroke with no change.
+    state: PeriodicState,
+    dt: f64,
+    samples: usize,
+}
+
+/// What a sweep keeps of one configuration's solve: its scalars and a warm
+/// start for the next configuration.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HydroSummary {
+    /// Mean boat speed (m/s).
+    pub mean_speed_mps: f64,
+    /// Handle work per rower, bow first (J).
+    pub work_j: Vec<f64>,
+    /// Every rower's effort `λ_i`.
+    pub efforts: Vec<f64>,
+    /// The energy audit.
+    pub audit: EnergyAudit,
+    /// Strokes simulated.
+    pub iterations: usize,
+    /// The boat speed at the first catch (m/s).
+    pub start_speed_mps: f64,
+    #[serde(skip)]
+    jacobian: Vec<f64>,
+}
+
+impl HydroModel {
+    /// The forward model of `model`'s calibrated baseline with the blade law `fit`.
+    ///
+    /// # Errors
+    /// [`RiggingError::Hydro`] when the fit has no speed-matching factor or
+    /// the baseline has no periodic state.
+    pub fn new(model: &CrewModel, fit: &BladeFit) -> Result<HydroModel, RiggingError> {
+        let Some(matched) = &fit.speed_match else {
+            return Err(RiggingError::Hydro(format!(
+                "the blade law has no speed-matching factor: {}",
+                fit.speed_match_skipped.clone().unwrap_or_default()
+            )));
+        };
+        let baseline = matched.baseline.clone();
+        let c2: Vec<f64> = fit.rowers.iter().map(|r| r.c2_n_s2_per_m2).collect();
+        let work_j: Vec<f64> = model.rowers.iter().map(|k| k.handle_work_j(model.dt_s())).collect();
+        let oars = model.crew.rowers.iter().map(|r| (model.crew.oar_length_m(r), r.rigging.inboard_m)).collect();
+        let settings = ForwardSettings::default();
+        let mut out = HydroModel {
+            baseline,
+            c2,
+            work_j,
+            oars,
+            handle_center_m: model.crew.oar.handle_center_m,
+            blade_center_m: model.crew.oar.blade_center_m,
+            oar_mass_kg: model.crew.oar.mass_kg,
+            settings,
+            state: matched.state.clone(),
+            dt: model.dt_s(),
+            samples: model.samples(),
+        };
+        // The matched factor folded into every C2: the unchanged crew,
+        // solved again by the same route as every configuration.
+        let crew = out.crew(&vec![RiggingChange::NONE; out.c2.len()]);
+        let options = SolveOptions {
+            start_speed_mps: Some(matched.state.start_speed_mps),
+            efforts: Some(matched.state.efforts.clone()),
+            step_s: Some(matched.state.step_s),
+            ..SolveOptions::default()
+        };
+        out.state = solve_periodic(&crew, &out.settings, &options)
+            .map_err(|e| RiggingError::Hydro(format!("the session's own rigging has no periodic stroke: {e}")))?;
+        Ok(out)
+    }
+
+    /// The forward crew under `changes` (one per rower).
+    pub fn crew(&self, changes: &[RiggingChange]) -> ForwardCrew {
+        let mut crew = self.baseline.crew.clone();
+        for (i, r) in crew.rowers.iter_mut().enumerate() {
+            let c = changes.get(i).copied().unwrap_or_default();
+            let (length, inboard) = self.oars[i];
+            r.oar = OarGeometry::new(length + c.oar_length_m, inboard + c.inboard_m, self.handle_center_m, self.blade_center_m, self.oar_mass_kg);
+            r.handle_shift_m = c.foot_stretcher_m;
+            r.blade.c2_n_s2_per_m2 = self.c2[i] * c.blade_area;
+            r.effort = Effort::Work(self.work_j[i] * c.power);
+        }
+        crew
+    }
+
+    /// The profiles and how they were found.
+    pub fn baseline(&self) -> &ForwardBaseline {
+        &self.baseline
+    }
+
+    /// The periodic stroke with no change.
+    pub fn baseline_state(&self) -> &PeriodicState {
+        &self.state
+    }
+
+    /// The forward simulation's mean speed with no change (m/s): the
+    /// measured mean speed, by the speed matching.
+    pub fn baseline_mean_speed_mps(&self) -> f64 {
+        self.state.result.mean_speed_mps
+    }
+
+    /// Every rower's `C2` with the speed-matching factor (N·s²/m²).
+    pub fn c2_n_s2_per_m2(&self) -> &[f64] {
+        &self.c2
+    }
+
+    /// The audit of the unchanged crew.
+    pub fn baseline_audit(&self) -> EnergyAudit {
+        audit_of(&self.state)
+    }
+
+    fn solve(&self, changes: &[RiggingChange], warm: Option<&HydroSummary>, keep: bool) -> Result<PeriodicState, Infeasible> {
+        let crew = self.crew(changes);
+        let (start, efforts, jacobian) = match warm {
+            Some(w) => (w.start_speed_mps, w.efforts.clone(), w.jacobian.clone()),
+            None => (self.state.start_speed_mps, self.state.efforts.clone(), self.state.jacobian.clone()),
+        };
+        let options = SolveOptions {
+            start_speed_mps: Some(start),
+            efforts: Some(efforts.iter().zip(changes).map(|(e, c)| e * c.power).collect()),
+            jacobian: Some(jacobian),
+            keep_trajectory: keep,
+            step_s: Some(self.state.step_s),
+            ..SolveOptions::default()
+        };
+        solve_periodic(&crew, &self.settings, &options).map_err(Infeasible::Simulation)
+    }
+
+    /// The scalars of one configuration (validity checks are the caller's),
+    /// warm-started from `warm` (a neighbouring configuration) or the baseline.
+    ///
+    /// # Errors
+    /// [`Infeasible::Simulation`] naming the rower and the reason.
+    pub fn summary(&self, changes: &[RiggingChange], warm: Option<&HydroSummary>) -> Result<HydroSummary, Infeasible> {
+        let state = self.solve(changes, warm, false)?;
+        Ok(HydroSummary {
+            mean_speed_mps: state.result.mean_speed_mps,
+            work_j: state.result.rowers.iter().map(|a| a.handle_j).collect(),
+            efforts: state.efforts.iter().zip(changes).map(|(e, c)| e / c.power).collect(),
+            audit: audit_of(&state),
+            iterations: state.iterations,
+            start_speed_mps: state.start_speed_mps,
+            jacobian: state.jacobian,
+        })
+    }
+
+    /// The whole stroke of one configuration on the baseline's `M` samples.
+    pub(crate) fn evaluate(&self, changes: &[RiggingChange]) -> Result<Outcome, Infeasible> {
+        let state = self.solve(changes, None, true)?;
+        let Some(trajectory) = state.result.trajectory.as_ref() else {
+            return Err(Infeasible::Simulation(rowdyn_dynamics::SimulationFailure::Invalid("no trajectory kept".to_owned())));
+        };
+        let m = self.samples;
+        let samples: Vec<_> = (0..=m).map(|k| trajectory.at(k as f64 * self.dt)).collect();
+        let crew = self.crew(changes);
+        let rowers = crew
+            .rowers
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let n = r.oars as f64;
+                let lin = r.oar.inboard_star_m;
+                let lout = r.oar.outboard_star_m;
+                let angle: Vec<f64> = samples[..m].iter().map(|c| c.rowers[i].angle_rad).collect();
+                let power: Vec<f64> =
+                    samples[..m].iter().map(|c| n * c.rowers[i].handle_perpendicular_n * lin * c.rowers[i].angle_velocity).collect();
+                let audit = &state.result.rowers[i];
+                RowerOutcome {
+                    seat: r.seat,
+                    blade_x_n: samples[..m].iter().map(|c| n * c.rowers[i].blade_n * c.rowers[i].angle_rad.cos()).collect(),
+                    peak_power_w: audit.peak_power_w,
+                    catch_rad: angle.iter().copied().fold(f64::INFINITY, f64::min),
+                    finish_rad: angle.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                    work_j: audit.handle_j,
+                    force_scale: state.efforts[i],
+                    blade_n: samples[..m].iter().map(|c| c.rowers[i].blade_n).collect(),
+                    blade_speed_mps: samples[..m].iter().map(|c| lout * c.rowers[i].angle_velocity).collect(),
+                    oars: r.oars,
+                    handle_power_w: power,
+                    angle_rad: angle,
+                }
+            })
+            .collect();
+        let boat_velocity: Vec<f64> = samples.iter().map(|c| c.speed_mps).collect();
+        Ok(Outcome {
+            boat_accel: samples[..m].iter().map(|c| c.accel_mps2).collect(),
+            v_init_mps: boat_velocity[0],
+            boat_velocity,
+            mean_speed_mps: state.result.mean_speed_mps,
+            periodic_residual_mps: state.residual_mps,
+            rowers,
+            audit: audit_of(&state),
+            iterations: state.iterations,
+        })
+    }
+}
+
+/// The audit of a periodic forward stroke. Its blade force is the law, so
+/// its blade-law ratio is 1 by construction.
+fn audit_of(state: &PeriodicState) -> EnergyAudit {
+    let r = &state.result;
+    EnergyAudit::from_works(r.handle_j(), r.slip_j(), r.prop_j(), r.drag_j, r.crew_j(), Some(1.0))
+}
