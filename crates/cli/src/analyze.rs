@@ -9,6 +9,7 @@ use rowdyn_dynamics::{
 use rowdyn_signal::SteadySettings;
 use serde::Serialize;
 
+use crate::blade::{blade_section, print_blade_section, BladeSection};
 use crate::output::{cell, say, write_json};
 
 /// Arguments of `analyze`.
@@ -57,10 +58,18 @@ struct SegmentAccel {
     f_foots: BoatAccelResult,
 }
 
+/// `analyze --json`: the analysis and the blade fit (MODEL.md §8).
+#[derive(Debug, Serialize)]
+struct AnalysisOutput {
+    #[serde(flatten)]
+    analysis: Analysis,
+    blade: BladeSection,
+}
+
 #[derive(Debug, Serialize)]
 struct SegmentedAnalysis {
     #[serde(flatten)]
-    longest: Analysis,
+    longest: AnalysisOutput,
     /// Strokes of the whole recording.
     recording_strokes: StrokeTotals,
     segments: Vec<SegmentRow>,
@@ -94,10 +103,12 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
         let written = crate::report::figures::write_figures(&figures, dir)?;
         eprintln!("wrote {} figures into {}", written.len(), dir.display());
     }
+    let output = AnalysisOutput { blade: blade_section(&model), analysis };
     match &args.json {
-        Some(target) => write_json(&analysis, target),
+        Some(target) => write_json(&output, target),
         None => {
-            print_summary(&session, &analysis);
+            print_summary(&session, &output.analysis);
+            print_blade_section(&output.blade);
             Ok(())
         }
     }
@@ -169,7 +180,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
     let time = &session.recording.time_s;
     let at = |k: usize| time.get(k).copied().unwrap_or(k as f64 * session.recording.dt_s());
     let mut rows = Vec::new();
-    let mut longest: Option<(usize, Analysis)> = None;
+    let mut longest: Option<(usize, AnalysisOutput)> = None;
     for (segment, stroke) in split.segments {
         let mut row = SegmentRow {
             start_s: at(segment.start_sample),
@@ -189,7 +200,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
                 row.boat_accel =
                     Some(SegmentAccel { m_sys: analysis.boat_accel.m_sys.clone(), f_foots: analysis.boat_accel.f_foots.clone() });
                 if longest.as_ref().is_none_or(|(n, _)| segment.strokes > *n) {
-                    longest = Some((segment.strokes, analysis));
+                    longest = Some((segment.strokes, AnalysisOutput { blade: blade_section(&model), analysis }));
                 }
             }
             Err(e) => row.skipped = Some(e.to_string()),
@@ -256,5 +267,6 @@ fn print_segments(session: &Session, result: &SegmentedAnalysis) {
     }
     say!();
     say!("longest segment:");
-    print_summary(session, &result.longest);
+    print_summary(session, &result.longest.analysis);
+    print_blade_section(&result.longest.blade);
 }

@@ -5,6 +5,7 @@
 //! Each module is one command; `report` also holds the SVG figures.
 
 pub mod analyze;
+pub mod blade;
 pub mod calibrate;
 pub mod output;
 pub mod report;

@@ -5,6 +5,9 @@ use serde::Serialize;
 
 use crate::{run_sweep, Axis, BestConfiguration, Grid, Param, RiggingChange, RiggingError, RiggingModel};
 
+/// Axes up to which [`refine_best`] polls the full 3^d neighbourhood.
+pub const FULL_STENCIL_AXES: usize = 4;
+
 /// Where an axis' optimum sits in its range.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Bound {
@@ -72,6 +75,8 @@ pub struct RefinedBest {
     pub mean_speed_mps: f64,
     /// Handle work per rower at the optimum, bow first (J).
     pub work_j: Vec<f64>,
+    /// The optimum's energy audit (MODEL.md §8).
+    pub audit: Option<crate::EnergyAudit>,
     /// Per axis: value, range, whether on a bound, final step.
     pub axes: Vec<RefinedAxis>,
     /// The best point of the original grid (the start).
@@ -86,8 +91,11 @@ pub struct RefinedBest {
 /// the ranges) with `h` the grid spacing halved, moves to a better point
 /// while there is one, halves `h` again, `options.halvings` times. Every
 /// evaluation is a parallel [`run_sweep`] in the model's mode (so
-/// infeasible points are skipped with the same checks). Errors if no grid
-/// point is feasible.
+/// infeasible points are skipped with the same checks). With more than
+/// [`FULL_STENCIL_AXES`] axes the 3^d neighbourhood would explode: the
+/// refinement is then the projected compass search of
+/// [`crate::optimise_bounded`] (2d polls per step) from the grid's best.
+/// Errors if no grid point is feasible.
 pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -> Result<RefinedBest, RiggingError> {
     let seats = model.seats();
     let mut sink = std::io::sink();
@@ -109,6 +117,18 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
             v.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max)
         })
         .collect();
+    if grid.axes.len() > FULL_STENCIL_AXES {
+        let steps: Vec<f64> = step.iter().map(|h| h / 2.0).collect();
+        let resolution = 0.5f64.powi(options.halvings as i32 + 1);
+        let finest: Vec<f64> = step.iter().zip(&ranges).map(|(h, (lo, hi))| if hi > lo { h * resolution / (hi - lo) } else { 1.0 }).collect();
+        let opts = crate::OptimiseOptions {
+            resolution: finest.iter().copied().fold(f64::INFINITY, f64::min).max(1e-9),
+            threads: options.threads,
+            ..crate::OptimiseOptions::default()
+        };
+        let (x, speed, steps, n) = crate::optimise::compass_search(model, grid, &ranges, grid_best.values.clone(), steps, &opts)?;
+        return crate::optimise::finish(model, grid, &ranges, x, speed, steps, grid_best, evaluations + n);
+    }
     let mut x = grid_best.values.clone();
     let mut speed = grid_best.mean_speed_mps;
     for _ in 0..options.halvings {
@@ -153,8 +173,8 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
             changes[i].set(a.param, *v);
         }
     }
-    let work_j = match model.evaluate(&changes) {
-        Ok(o) => o.rowers.iter().map(|r| r.work_j).collect(),
+    let (work_j, audit) = match model.evaluate(&changes) {
+        Ok(o) => (o.rowers.iter().map(|r| r.work_j).collect(), Some(o.audit)),
         Err(e) => return Err(RiggingError::Grid(format!("refine_best: the optimum became infeasible: {e}"))),
     };
     let axes = grid
@@ -163,18 +183,9 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
         .enumerate()
         .map(|(k, a)| {
             let (lo, hi) = ranges[k];
-            let tol = 1e-9 * (hi - lo).abs().max(1e-3);
-            let bound = if hi - lo <= 0.0 {
-                Bound::Fixed
-            } else if (x[k] - lo).abs() <= tol {
-                Bound::Lower
-            } else if (x[k] - hi).abs() <= tol {
-                Bound::Upper
-            } else {
-                Bound::Interior
-            };
+            let bound = crate::optimise::bound_of(x[k], lo, hi);
             RefinedAxis { rower: a.rower, param: a.param, value_m: x[k], min_m: lo, max_m: hi, bound, step_m: step[k] }
         })
         .collect();
-    Ok(RefinedBest { values: x, mean_speed_mps: speed, work_j, axes, grid_best, evaluations })
+    Ok(RefinedBest { values: x, mean_speed_mps: speed, work_j, audit, axes, grid_best, evaluations })
 }

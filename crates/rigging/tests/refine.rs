@@ -49,3 +49,54 @@ fn refinement_leaves_the_grid_points_when_the_optimum_is_between_them() {
         assert!(a.value_m > 0.14 && a.value_m < 0.18, "{a:?}");
     }
 }
+
+#[test]
+fn bounded_optimiser_over_an_eights_inboards() {
+    use rowdyn_calibration::{calibrate, CalibrationSettings};
+    use rowdyn_rigging::{optimise_bounded, OptimiseOptions};
+    let crew = common::model("m8+_36", "m8__36.ron");
+    let correction = calibrate(&crew, &CalibrationSettings::balanced()).unwrap().correction();
+    let seats: Vec<usize> = crew.rowers.iter().map(|r| r.seat).collect();
+    let axes: Vec<Axis> = seats.iter().map(|s| Axis { rower: *s, param: Param::Inboard, values: vec![-0.04, 0.04] }).collect();
+    let grid = Grid::new(axes, &seats, u64::MAX).unwrap();
+    for mode in [Mode::ForceConstrained, Mode::Hydrodynamic] {
+        let rig = RiggingModel::with_options(&crew, &correction, RiggingOptions { mode, ..Default::default() }).unwrap();
+        let options = OptimiseOptions { threads: 2, resolution: 1.0 / 64.0, ..Default::default() };
+        let best = optimise_bounded(&rig, &grid, &options).unwrap();
+        eprintln!(
+            "{mode:?}: {:.4} → {:.4} m/s in {} evaluations, inboards {:?}, bounds {:?}",
+            best.grid_best.mean_speed_mps,
+            best.mean_speed_mps,
+            best.evaluations,
+            best.values.iter().map(|v| format!("{:+.1}", v * 100.0)).collect::<Vec<_>>(),
+            best.axes.iter().map(|a| a.bound).collect::<Vec<_>>()
+        );
+        assert!(best.mean_speed_mps >= best.grid_best.mean_speed_mps);
+        assert!(best.evaluations < 2000, "{}", best.evaluations);
+        assert!(best.audit.is_some());
+        // No single axis improves by its final step: a local optimum on the box.
+        let change_of = |x: &[f64]| {
+            let mut c = vec![RiggingChange::NONE; seats.len()];
+            for (i, v) in x.iter().enumerate() {
+                c[i].inboard_m = *v;
+            }
+            c
+        };
+        let speed = rig.evaluate(&change_of(&best.values)).unwrap().mean_speed_mps;
+        assert!((speed - best.mean_speed_mps).abs() < 1e-8);
+        for (k, a) in best.axes.iter().enumerate() {
+            for sign in [-1.0, 1.0] {
+                let mut x = best.values.clone();
+                x[k] = (x[k] + sign * 2.0 * a.step_m).clamp(a.min_m, a.max_m);
+                if let Ok(o) = rig.evaluate(&change_of(&x)) {
+                    assert!(o.mean_speed_mps <= speed + 1e-7, "{mode:?} axis {k}: {} > {speed}", o.mean_speed_mps);
+                }
+            }
+            assert_eq!(a.bound == Bound::Upper || a.bound == Bound::Lower, a.bound.on_bound());
+        }
+        if mode == Mode::ForceConstrained {
+            // §7: a longer inboard always wins — every axis on its upper bound.
+            assert!(best.axes.iter().all(|a| a.bound == Bound::Upper), "{:?}", best.axes);
+        }
+    }
+}

@@ -1,0 +1,196 @@
+//! A bounded optimiser for many rigging axes (an eight's inboards): the
+//! fastest configuration within the axes' ranges without a grid.
+//!
+//! Projected compass search (a pattern search, Kolda, Lewis & Torczon 2003):
+//! from a point, poll `x ± h_k·e_k` for every axis `k` (clamped to its
+//! range), move to the best poll point while it is faster, else halve every
+//! step, until the steps resolve the ranges to the requested share. It needs
+//! no gradient (a sweep's configurations can be infeasible: those polls are
+//! simply rejected), honours the bounds exactly, evaluates its `2d` polls in
+//! parallel, and converges to a stationary point of a smooth objective on a
+//! box. argmin's local solvers (L-BFGS, Nelder–Mead, trust regions) are
+//! unbounded and its bounded ones (particle swarm, simulated annealing) need
+//! thousands of evaluations, each a periodic solve here.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::{BestConfiguration, Bound, Grid, HydroSummary, Mode, RefinedAxis, RefinedBest, RiggingChange, RiggingError, RiggingModel};
+
+/// Options of [`optimise_bounded`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OptimiseOptions {
+    /// Stop when every step is below this share of its axis' range (default 1/256).
+    pub resolution: f64,
+    /// Evaluations allowed (default 20 000).
+    pub max_evaluations: u64,
+    /// Threads (0 = all cores).
+    pub threads: usize,
+}
+
+impl Default for OptimiseOptions {
+    fn default() -> Self {
+        OptimiseOptions { resolution: 1.0 / 256.0, max_evaluations: 20_000, threads: 0 }
+    }
+}
+
+/// The mean speed of one configuration (`None` when infeasible), warm-starting
+/// a hydrodynamic solve from `warm`.
+fn speed_of(model: &RiggingModel, grid: &Grid, seats: &[usize], x: &[f64], warm: Option<&HydroSummary>) -> Option<(f64, Option<HydroSummary>)> {
+    let mut changes = vec![RiggingChange::NONE; seats.len()];
+    for (a, v) in grid.axes.iter().zip(x) {
+        if let Some(i) = seats.iter().position(|s| *s == a.rower) {
+            changes[i].set(a.param, *v);
+        }
+    }
+    if model.mode() == Mode::Hydrodynamic {
+        for (i, c) in changes.iter().enumerate() {
+            model.validate_rower(i, c).ok()?;
+        }
+        model.validate_neighbours(&changes).ok()?;
+        let s = model.hydro()?.summary(&changes, warm).ok()?;
+        Some((s.mean_speed_mps, Some(s)))
+    } else {
+        model.evaluate(&changes).ok().map(|o| (o.mean_speed_mps, None))
+    }
+}
+
+/// The projected compass search from `start` with steps `steps` within
+/// `ranges`; returns the optimum, its speed, its steps and the evaluations.
+pub(crate) fn compass_search(
+    model: &RiggingModel,
+    grid: &Grid,
+    ranges: &[(f64, f64)],
+    start: Vec<f64>,
+    mut steps: Vec<f64>,
+    options: &OptimiseOptions,
+) -> Result<(Vec<f64>, f64, Vec<f64>, u64), RiggingError> {
+    let seats = model.seats();
+    let pool =
+        rayon::ThreadPoolBuilder::new().num_threads(options.threads).build().map_err(|e| RiggingError::Model(format!("thread pool: {e}")))?;
+    let (mut speed, mut warm) = speed_of(model, grid, &seats, &start, None)
+        .ok_or_else(|| RiggingError::Grid("optimise: the starting configuration is infeasible".to_owned()))?;
+    let mut x = start;
+    let mut evaluations = 1u64;
+    let done = |steps: &[f64]| steps.iter().zip(ranges).all(|(h, (lo, hi))| *h <= options.resolution * (hi - lo) || *h == 0.0);
+    while !done(&steps) && evaluations < options.max_evaluations {
+        let mut polls: Vec<Vec<f64>> = Vec::with_capacity(2 * x.len());
+        for k in 0..x.len() {
+            if steps[k] <= 0.0 {
+                continue;
+            }
+            for sign in [-1.0, 1.0] {
+                let v = (x[k] + sign * steps[k]).clamp(ranges[k].0, ranges[k].1);
+                if (v - x[k]).abs() > 0.0 {
+                    let mut p = x.clone();
+                    p[k] = v;
+                    polls.push(p);
+                }
+            }
+        }
+        evaluations += polls.len() as u64;
+        let results: Vec<Option<(f64, Option<HydroSummary>)>> =
+            pool.install(|| polls.par_iter().map(|p| speed_of(model, grid, &seats, p, warm.as_ref())).collect());
+        let best = results
+            .into_iter()
+            .zip(polls)
+            .filter_map(|(r, p)| r.map(|(v, w)| (v, w, p)))
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+        match best {
+            Some((v, w, p)) if v > speed + 1e-12 => {
+                speed = v;
+                x = p;
+                if w.is_some() {
+                    warm = w;
+                }
+            }
+            _ => {
+                for h in &mut steps {
+                    *h /= 2.0;
+                }
+            }
+        }
+    }
+    Ok((x, speed, steps, evaluations))
+}
+
+/// Where `value` sits in `[lo, hi]`.
+pub(crate) fn bound_of(value: f64, lo: f64, hi: f64) -> Bound {
+    let tol = 1e-9 * (hi - lo).abs().max(1e-3);
+    if hi - lo <= 0.0 {
+        Bound::Fixed
+    } else if (value - lo).abs() <= tol {
+        Bound::Lower
+    } else if (value - hi).abs() <= tol {
+        Bound::Upper
+    } else {
+        Bound::Interior
+    }
+}
+
+/// The fastest configuration within the ranges of `grid`'s axes (each
+/// axis' smallest to largest value) by the projected compass search, from
+/// the unchanged rigging (clamped into the ranges), with first steps of a
+/// quarter of each range: no grid is evaluated, so it suits many axes. Says
+/// for every axis whether its optimum sits on a bound.
+///
+/// # Errors
+/// The starting configuration is infeasible, or a rower is unknown.
+pub fn optimise_bounded(model: &RiggingModel, grid: &Grid, options: &OptimiseOptions) -> Result<RefinedBest, RiggingError> {
+    let seats = model.seats();
+    for a in &grid.axes {
+        if !seats.contains(&a.rower) {
+            return Err(RiggingError::Grid(format!("axis {}: unknown rower {}", a.column(), a.rower)));
+        }
+    }
+    let ranges: Vec<(f64, f64)> = grid
+        .axes
+        .iter()
+        .map(|a| (a.values.iter().copied().fold(f64::INFINITY, f64::min), a.values.iter().copied().fold(f64::NEG_INFINITY, f64::max)))
+        .collect();
+    let start: Vec<f64> = grid.axes.iter().zip(&ranges).map(|(a, (lo, hi))| a.param.unchanged().clamp(*lo, *hi)).collect();
+    let steps: Vec<f64> = ranges.iter().map(|(lo, hi)| (hi - lo) / 4.0).collect();
+    let start_speed = speed_of(model, grid, &seats, &start, None).map(|(v, _)| v).unwrap_or(f64::NAN);
+    let (x, speed, steps, evaluations) = compass_search(model, grid, &ranges, start.clone(), steps, options)?;
+    finish(model, grid, &ranges, x, speed, steps, BestConfiguration { index: 0, values: start, mean_speed_mps: start_speed, work_j: Vec::new(), audit: None }, evaluations)
+}
+
+/// The refined optimum's per-axis report and work.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn finish(
+    model: &RiggingModel,
+    grid: &Grid,
+    ranges: &[(f64, f64)],
+    x: Vec<f64>,
+    speed: f64,
+    steps: Vec<f64>,
+    grid_best: BestConfiguration,
+    evaluations: u64,
+) -> Result<RefinedBest, RiggingError> {
+    let seats = model.seats();
+    let mut changes = vec![RiggingChange::NONE; seats.len()];
+    for (a, v) in grid.axes.iter().zip(&x) {
+        if let Some(i) = seats.iter().position(|s| *s == a.rower) {
+            changes[i].set(a.param, *v);
+        }
+    }
+    let outcome = model.evaluate(&changes).map_err(|e| RiggingError::Grid(format!("the optimum became infeasible: {e}")))?;
+    let axes = grid
+        .axes
+        .iter()
+        .enumerate()
+        .map(|(k, a)| {
+            let (lo, hi) = ranges[k];
+            RefinedAxis { rower: a.rower, param: a.param, value_m: x[k], min_m: lo, max_m: hi, bound: bound_of(x[k], lo, hi), step_m: steps[k] }
+        })
+        .collect();
+    Ok(RefinedBest {
+        values: x,
+        mean_speed_mps: speed,
+        work_j: outcome.rowers.iter().map(|r| r.work_j).collect(),
+        audit: Some(outcome.audit),
+        axes,
+        grid_best,
+        evaluations,
+    })
+}
