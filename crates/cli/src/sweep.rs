@@ -8,7 +8,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rowdyn_calibration::{calibrate, CalibrationSettings};
 use rowdyn_dynamics::FootCorrection;
 use rowdyn_rigging::{
-    refine_best, run_sweep_with_progress, Bound, Grid, RefineOptions, RefinedBest, RiggingModel, SweepFile, SweepSummary,
+    optimise_bounded, refine_best, run_sweep_with_progress, Bound, EnergyAudit, Grid, OptimiseOptions, RefineOptions, RefinedBest,
+    RiggingModel, SweepFile, SweepSummary,
 };
 use serde::Serialize;
 
@@ -31,6 +32,11 @@ pub struct SweepArgs {
     /// ranges (successive step halving) and say which axes end on a bound.
     #[arg(long)]
     refine: bool,
+    /// Skip the grid: find the fastest configuration within the axes'
+    /// ranges with the bounded optimiser (for many axes, e.g. an eight's
+    /// inboards) and say which axes end on a bound.
+    #[arg(long, alias = "optimize", conflicts_with_all = ["refine", "out", "plots"])]
+    optimise: bool,
     /// Write heat maps of mean speed and handle work (SVG) into DIR.
     #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
@@ -53,11 +59,25 @@ struct SweepReport {
     #[serde(flatten)]
     summary: SweepSummary,
     columns: Vec<String>,
+    #[serde(skip)]
+    params: Vec<rowdyn_rigging::Param>,
     /// Axes on which the fastest configuration sits at the end of its range
     /// (the optimum may lie outside the grid).
     best_on_bounds: Vec<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     refined: Option<RefinedBest>,
+}
+
+/// `sweep --optimise --json`.
+#[derive(Debug, Serialize)]
+struct OptimiseReport {
+    sweep: PathBuf,
+    session: PathBuf,
+    calibrated: bool,
+    mode: rowdyn_rigging::Mode,
+    baseline_mean_speed_mps: f64,
+    columns: Vec<String>,
+    optimised: RefinedBest,
 }
 
 /// A sweep file ready to run: its session's model, the grid, the foot-force
@@ -94,6 +114,32 @@ pub fn prepare(path: &Path) -> anyhow::Result<PreparedSweep> {
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let PreparedSweep { file, grid, correction, rigging } = prepare(&args.sweep)?;
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)).max(1);
+    if args.optimise {
+        let optimised = optimise_bounded(&rigging, &grid, &OptimiseOptions { threads, ..OptimiseOptions::default() })
+            .with_context(|| format!("{}: optimising within the axes' ranges", args.sweep.display()))?;
+        let report = OptimiseReport {
+            sweep: args.sweep.clone(),
+            session: file.session_path.clone(),
+            calibrated: file.spec.calibrate,
+            mode: rigging.mode(),
+            baseline_mean_speed_mps: rigging.baseline_mean_speed_mps(),
+            columns: grid.axes.iter().map(|a| a.column()).collect(),
+            optimised,
+        };
+        match &args.json {
+            Some(target) => write_json(&report, target)?,
+            None => {
+                eprintln!(
+                    "mode {} · baseline mean speed {:.4} m/s · {} evaluations",
+                    report.mode.name(),
+                    report.baseline_mean_speed_mps,
+                    report.optimised.evaluations
+                );
+                print_refined("optimum", &report.optimised, report.baseline_mean_speed_mps);
+            }
+        }
+        return Ok(());
+    }
     let total = grid.configurations();
     let bar = if std::io::stderr().is_terminal() {
         let bar = ProgressBar::new(total);
@@ -170,6 +216,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         threads,
         configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
         columns: grid.axes.iter().map(|a| a.column()).collect(),
+        params: grid.axes.iter().map(|a| a.param).collect(),
         summary,
     };
     match &args.json {
@@ -179,6 +226,52 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// One line of an energy audit (MODEL.md §8).
+fn audit_line(a: &EnergyAudit) -> String {
+    let mut line = format!(
+        "W_handle {:.1} J = W_slip {:.1} + W_drag {:.1} + W_crew {:.1} (closure {:+.2e} J), W_prop {:.1} J",
+        a.w_handle_j, a.w_slip_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.w_prop_j
+    );
+    if let Some(r) = a.blade_law_ratio {
+        line.push_str(&format!(", blade-law ratio {r:.3}"));
+    }
+    if a.creates_energy {
+        line.push_str(&format!(" — CREATES ENERGY (implied slip {:.1} J)", a.implied_slip_j));
+    }
+    line
+}
+
+/// The value of a change for a table: cm for lengths, % for factors.
+pub fn change_text(param: rowdyn_rigging::Param, value: f64) -> String {
+    if param.is_factor() {
+        format!("{:+.1} %", (value - 1.0) * 100.0)
+    } else {
+        format!("{:+.2} cm", value * 100.0)
+    }
+}
+
+fn print_refined(label: &str, r: &RefinedBest, baseline: f64) {
+    let axes: Vec<String> = r
+        .axes
+        .iter()
+        .map(|a| {
+            let edge = match a.bound {
+                Bound::Lower => " (on the lower bound)",
+                Bound::Upper => " (on the upper bound)",
+                _ => "",
+            };
+            format!("r{}_{} {}{edge}", a.rower, a.param.column(), change_text(a.param, a.value_m))
+        })
+        .collect();
+    eprintln!("{label}: {} → {:.4} m/s ({:+.4} m/s)", axes.join(", "), r.mean_speed_mps, r.mean_speed_mps - baseline);
+    if let Some(a) = &r.audit {
+        eprintln!("  its energy per stroke: {}", audit_line(a));
+    }
+    if r.axes.iter().any(|a| a.bound.on_bound()) {
+        eprintln!("  an axis on a bound: the optimum may lie beyond the range searched");
+    }
+}
+
 fn print_summary(report: &SweepReport) {
     let s = &report.summary;
     eprintln!(
@@ -186,12 +279,28 @@ fn print_summary(report: &SweepReport) {
         s.configurations, s.feasible, s.elapsed_s, report.threads, report.configurations_per_s
     );
     eprintln!(
-        "baseline mean speed {:.4} m/s{}",
+        "mode {} · baseline mean speed {:.4} m/s{}",
+        s.mode.name(),
         s.baseline_mean_speed_mps,
         if report.calibrated { " (calibrated foot forces)" } else { "" }
     );
+    if let Some(a) = &s.baseline_audit {
+        eprintln!("  baseline energy per stroke: {}", audit_line(a));
+    }
+    if s.energy_creating > 0 {
+        eprintln!(
+            "  {} of {} feasible configurations create energy (implied blade slip < 0: column creates_energy): the water could not deliver them",
+            s.energy_creating, s.feasible
+        );
+    }
     if let Some(best) = &s.best {
-        let changes: Vec<String> = report.columns.iter().zip(&best.values).map(|(c, v)| format!("{c} {:+.1} cm", v * 100.0)).collect();
+        let changes: Vec<String> = report
+            .columns
+            .iter()
+            .zip(&best.values)
+            .zip(&report.params)
+            .map(|((c, v), p)| format!("{c} {}", change_text(*p, *v)))
+            .collect();
         eprintln!(
             "fastest: {} → {:.4} m/s ({:+.4} m/s), handle work {} J",
             changes.join(", "),
@@ -199,20 +308,11 @@ fn print_summary(report: &SweepReport) {
             best.mean_speed_mps - s.baseline_mean_speed_mps,
             best.work_j.iter().map(|w| format!("{w:.0}")).collect::<Vec<_>>().join(" / ")
         );
+        if let Some(a) = &best.audit {
+            eprintln!("  its energy per stroke: {}", audit_line(a));
+        }
         if let Some(r) = &report.refined {
-            let axes: Vec<String> = r
-                .axes
-                .iter()
-                .map(|a| {
-                    let edge = match a.bound {
-                        Bound::Lower => " (on the lower bound)",
-                        Bound::Upper => " (on the upper bound)",
-                        _ => "",
-                    };
-                    format!("r{}_{} {:+.2} cm{edge}", a.rower, a.param.column(), a.value_m * 100.0)
-                })
-                .collect();
-            eprintln!("refined optimum: {} → {:.4} m/s", axes.join(", "), r.mean_speed_mps);
+            print_refined("refined optimum", r, s.baseline_mean_speed_mps);
         }
         if !report.best_on_bounds.is_empty() {
             eprintln!("  at the edge of the grid: {} — the optimum may lie beyond; widen those axes", report.best_on_bounds.join(", "));

@@ -59,6 +59,18 @@ impl BladeLaw {
         }
     }
 
+    /// `∂shape/∂v_w` (m/s); 0 for `v_n ≤ 0` and for Pope.
+    #[inline]
+    pub fn shape_along_slope(self, normal_mps: f64, along_mps: f64) -> f64 {
+        if normal_mps <= 0.0 {
+            return 0.0;
+        }
+        match self {
+            BladeLaw::Pope => 0.0,
+            BladeLaw::Cabrera => normal_mps * along_mps / (normal_mps * normal_mps + along_mps * along_mps).sqrt(),
+        }
+    }
+
     /// `∂shape/∂v_n` (m/s); 0 for `v_n ≤ 0`.
     #[inline]
     pub fn shape_slope(self, normal_mps: f64, along_mps: f64) -> f64 {
@@ -148,6 +160,8 @@ mod tests {
                 let h = 1e-6;
                 let fd = (law.shape(vn + h, vw) - law.shape(vn - h, vw)) / (2.0 * h);
                 assert!((law.shape_slope(vn, vw) - fd).abs() < 1e-6, "{law:?} {vn} {vw}");
+                let fd = (law.shape(vn, vw + h) - law.shape(vn, vw - h)) / (2.0 * h);
+                assert!((law.shape_along_slope(vn, vw) - fd).abs() < 1e-6, "{law:?} {vn} {vw}");
             }
         }
     }

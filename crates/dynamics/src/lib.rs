@@ -59,7 +59,7 @@ pub use blade::{blade_along_velocity, blade_normal_velocity, Blade, BladeLaw};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower, Side};
 pub use error::DynamicsError;
 pub use forward::{
-    simulate_period, solve_periodic, BaselineDrive, CrewSample, DriveEnd, DriveEndKind, Effort, ForceCurve, ForwardBaseline, ForwardCrew, ForwardRower,
+    simulate_period, solve_periodic, BaselineDrive, CrewSample, DriveEnd, DriveEndKind, Effort, ForceCurve, ForwardBaseline, ForwardCrew, ForwardRower, Integrator,
     ForwardSettings, PeriodResult, PeriodicSpline, PeriodicState, RowerAudit, RowerProfile, RowerSample, SimulationFailure, SolveOptions, Trajectory,
     TrajectoryPoint, UniformSpline,
 };

@@ -152,3 +152,35 @@ fn a_drive_that_cannot_finish_is_a_failure_naming_the_rower() {
     let err = solve_periodic(&base.crew, &ForwardSettings::default(), &SolveOptions::default()).unwrap_err();
     assert!(err.to_string().contains("rower 1") && err.to_string().contains("C2"), "{err}");
 }
+
+#[test]
+fn rosenbrock_and_rk4_agree() {
+    use rowdyn_dynamics::Integrator;
+    let (_, base) = double();
+    let solve = |integrator, h: f64| {
+        let settings = ForwardSettings { integrator, rosenbrock_step_s: h, ..ForwardSettings::default() };
+        solve_periodic(&base.crew, &settings, &SolveOptions { start_speed_mps: Some(base.start_speed_mps), ..Default::default() }).unwrap()
+    };
+    let rk4 = solve(Integrator::Rk4, 0.0);
+    for (integrator, h) in [(Integrator::Ros34pw2, 0.0025), (Integrator::Ros2, 0.0005), (Integrator::Ros34pw2, 0.01)] {
+        let ros = solve(integrator, h);
+        let (a, b) = (&rk4.result, &ros.result);
+        eprintln!(
+            "{integrator:?} h {h}: mean {:.6} vs RK4 {:.6} ({:+.2e}), slip {:.3} vs {:.3}, closure {:.2e} J of {:.1}, steps {} vs {}, iterations {}",
+            b.mean_speed_mps,
+            a.mean_speed_mps,
+            b.mean_speed_mps / a.mean_speed_mps - 1.0,
+            b.slip_j(),
+            a.slip_j(),
+            b.closure_j(),
+            b.handle_j(),
+            b.steps,
+            a.steps,
+            ros.iterations
+        );
+        if h <= 0.0025 {
+            assert!((b.mean_speed_mps / a.mean_speed_mps - 1.0).abs() < 1e-5);
+            assert!(b.closure_j().abs() < 1e-4 * b.handle_j(), "{}", b.closure_j());
+        }
+    }
+}

@@ -358,9 +358,13 @@ impl RiggingModel {
         }
         // The blade law of the baseline (MODEL.md §8): the slipping blade of
         // Hydrodynamic mode, the blade-law ratio of the others.
+        // The §7 modes compare the lever's blade force with the pointwise
+        // law (the best description of force against slip on the baseline's
+        // own samples); only the forward simulation needs the speed matching.
         let blade_settings = BladeFitSettings {
             law: options.blade_law,
             threshold_share: options.blade_threshold_share,
+            match_speed: options.mode == Mode::Hydrodynamic,
             ..BladeFitSettings::default()
         };
         let (blade_fit, blade_fit_error) = match fit_blades(model, &baseline.motions, &blade_settings) {

@@ -164,6 +164,29 @@ fn calibration_section(session: &Session, c: &Calibration) -> Section {
     }
 }
 
+/// The energy audit of the baseline and of the best configuration (MODEL.md §8).
+fn audit_table(baseline: Option<&rowdyn_rigging::EnergyAudit>, best: Option<&rowdyn_rigging::EnergyAudit>) -> Option<Table> {
+    let baseline = baseline?;
+    let value = |a: Option<&rowdyn_rigging::EnergyAudit>, f: &dyn Fn(&rowdyn_rigging::EnergyAudit) -> String| a.map_or("—".to_owned(), f);
+    let rows: Vec<(&str, Box<dyn Fn(&rowdyn_rigging::EnergyAudit) -> String>)> = vec![
+        ("W_handle (J)", Box::new(|a| format!("{:.1}", a.w_handle_j))),
+        ("W_slip (J)", Box::new(|a| format!("{:.1}", a.w_slip_j))),
+        ("W_prop (J)", Box::new(|a| format!("{:.1}", a.w_prop_j))),
+        ("W_drag (J)", Box::new(|a| format!("{:.1}", a.w_drag_j))),
+        ("W_crew (J)", Box::new(|a| format!("{:.1}", a.w_crew_j))),
+        ("closure W_handle − W_slip − W_drag − W_crew (J)", Box::new(|a| format!("{:.2e}", a.closure_j))),
+        ("implied slip W_handle − W_drag − W_crew (J)", Box::new(|a| format!("{:.1}", a.implied_slip_j))),
+        ("creates energy", Box::new(|a| if a.creates_energy { "yes".to_owned() } else { "no".to_owned() })),
+        ("blade-law ratio", Box::new(|a| a.blade_law_ratio.map_or("—".to_owned(), |r| format!("{r:.3}")))),
+    ];
+    Some(Table {
+        id: "sweep-audit".to_owned(),
+        caption: "Energy per stroke of the baseline and of the fastest configuration (MODEL.md §8)".to_owned(),
+        header: vec!["".to_owned(), "baseline".to_owned(), "fastest".to_owned()],
+        rows: rows.iter().map(|(label, f)| vec![(*label).to_owned(), value(Some(baseline), f.as_ref()), value(best, f.as_ref())]).collect(),
+    })
+}
+
 fn variant_name(v: Variant) -> &'static str {
     match v {
         Variant::Measured => "measured",
@@ -178,10 +201,19 @@ fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
     let PreparedSweep { file, grid, rigging, .. } = prepare(sweep)?;
     let seats = rigging.seats();
     let baseline = rigging.baseline_mean_speed_mps();
+    let model_text = match file.spec.mode {
+        rowdyn_rigging::Mode::Hydrodynamic => {
+            "the blade slips (MODEL.md §8): each rower keeps her handle force over her drive position, her stroke rate and her work per stroke, \
+             and her blade force follows its own speed through the water by the law fitted on the session, so every prediction pays for its speed"
+        }
+        _ => {
+            "thesis ch. 5: each rower keeps her handle path and (force-constrained) her handle force or (power-constrained) her work per stroke; \
+             the blade force is whatever the lever demands, so the energy audit below says which configurations the water could deliver"
+        }
+    };
     let mut text = vec![format!(
-        "Rigging model of thesis ch. 5 in mode {:?}: each rower keeps her handle path and (force-constrained) her handle force or (power-constrained) \
-         her work per stroke; the blade force follows the new oar geometry. Baseline mean speed {baseline:.4} m/s. {} configurations in the sweep.",
-        file.spec.mode,
+        "Rigging model in mode {}: {model_text}. Baseline mean speed {baseline:.4} m/s. {} configurations in the sweep.",
+        file.spec.mode.name(),
         grid.configurations()
     )];
     let mut figures = Vec::new();
@@ -190,6 +222,14 @@ fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
         let maps = sweep_maps(&rigging, &grid, 0, 1);
         figures.push(maps.speed);
         figures.push(maps.work);
+        if !maps.energy_creating.is_empty() {
+            tables.push(Table {
+                id: "sweep-energy-creating".to_owned(),
+                caption: format!("Configurations of the heat map that create energy ({} cells; first five)", maps.energy_creating_cells),
+                header: vec!["configuration".to_owned(), "implied blade slip".to_owned()],
+                rows: maps.energy_creating,
+            });
+        }
         if !maps.infeasible.is_empty() {
             tables.push(Table {
                 id: "sweep-infeasible".to_owned(),
@@ -203,7 +243,7 @@ fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
     let summary = rowdyn_rigging::run_sweep(&rigging, &grid, std::thread::available_parallelism().map_or(1, usize::from), &mut sink)?;
     if let Some(best) = &summary.best {
         let mut rows: Vec<Vec<String>> =
-            grid.axes.iter().zip(&best.values).map(|(a, v)| vec![a.column(), format!("{:+.1} cm", v * 100.0)]).collect();
+            grid.axes.iter().zip(&best.values).map(|(a, v)| vec![a.column(), crate::sweep::change_text(a.param, *v)]).collect();
         rows.push(vec!["mean speed".to_owned(), format!("{:.4} m/s ({:+.4} m/s)", best.mean_speed_mps, best.mean_speed_mps - baseline)]);
         for (seat, w) in seats.iter().zip(&best.work_j) {
             rows.push(vec![format!("handle work seat {seat}"), format!("{w:.0} J")]);
@@ -219,5 +259,15 @@ fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
         );
     }
     text.push(format!("{} of {} configurations are feasible.", summary.feasible, summary.configurations));
+    if summary.energy_creating > 0 {
+        text.push(format!(
+            "{} feasible configurations create energy: their implied blade slip W_handle − W_drag − W_crew is negative, so no water could deliver them \
+             (column creates_energy of the sweep's CSV).",
+            summary.energy_creating
+        ));
+    }
+    if let Some(table) = audit_table(summary.baseline_audit.as_ref(), summary.best.as_ref().and_then(|b| b.audit.as_ref())) {
+        tables.push(table);
+    }
     Ok(Section { title: "Rigging".to_owned(), text, tables, figures })
 }

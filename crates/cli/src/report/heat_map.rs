@@ -13,6 +13,10 @@ pub struct SweepMaps {
     pub work: Figure,
     /// `[configuration, reason]` of the first five infeasible cells.
     pub infeasible: Vec<Vec<String>>,
+    /// `[configuration, implied slip]` of the first five cells that create energy (MODEL.md §8).
+    pub energy_creating: Vec<Vec<String>>,
+    /// How many cells create energy.
+    pub energy_creating_cells: usize,
 }
 
 /// The index of the axis named `column` (e.g. `r1_inboard`), or an error listing the axes.
@@ -34,15 +38,23 @@ pub fn sweep_maps(rigging: &RiggingModel, grid: &Grid, x: usize, y: usize) -> Sw
         .enumerate()
         .filter(|(k, _)| *k != x && *k != y)
         .map(|(_, a)| {
-            (a.rower, a.param, a.values.iter().copied().fold(f64::INFINITY, |best, v| if v.abs() < best.abs() { v } else { best }))
+            let none = a.param.unchanged();
+            (a.rower, a.param, a.values.iter().copied().fold(f64::INFINITY, |best, v| if (v - none).abs() < (best - none).abs() { v } else { best }))
         })
         .collect();
     let mut speed = Vec::new();
     let mut work = Vec::new();
     let mut infeasible = Vec::new();
+    let mut marked = Vec::new();
+    let mut energy_creating = Vec::new();
+    let mut energy_creating_cells = 0;
+    let describe = |xv: f64, yv: f64| {
+        format!("{} {}, {} {}", ax.column(), crate::sweep::change_text(ax.param, xv), ay.column(), crate::sweep::change_text(ay.param, yv))
+    };
     for yv in &ay.values {
         let mut speed_row = Vec::new();
         let mut work_row = Vec::new();
+        let mut marked_row = Vec::new();
         for xv in &ax.values {
             let mut changes = vec![RiggingChange::default(); seats.len()];
             let mut set = |rower: usize, param: Param, v: f64| {
@@ -59,40 +71,49 @@ pub fn sweep_maps(rigging: &RiggingModel, grid: &Grid, x: usize, y: usize) -> Sw
                 Ok(o) => {
                     speed_row.push(Some(o.mean_speed_mps));
                     work_row.push(Some(o.rowers.iter().map(|r| r.work_j).sum::<f64>()));
+                    marked_row.push(o.audit.creates_energy);
+                    if o.audit.creates_energy {
+                        energy_creating_cells += 1;
+                        if energy_creating.len() < 5 {
+                            energy_creating.push(vec![describe(*xv, *yv), format!("{:.1} J", o.audit.implied_slip_j)]);
+                        }
+                    }
                 }
                 Err(e) => {
                     speed_row.push(None);
                     work_row.push(None);
+                    marked_row.push(false);
                     if infeasible.len() < 5 {
-                        infeasible.push(vec![
-                            format!("{} {:+.1} cm, {} {:+.1} cm", ax.column(), xv * 100.0, ay.column(), yv * 100.0),
-                            e.to_string(),
-                        ]);
+                        infeasible.push(vec![describe(*xv, *yv), e.to_string()]);
                     }
                 }
             }
         }
         speed.push(speed_row);
         work.push(work_row);
+        marked.push(marked_row);
     }
-    let label = |a: &rowdyn_rigging::Axis| format!("{} change (cm)", a.column());
+    let label = |a: &rowdyn_rigging::Axis| format!("{} change ({})", a.column(), if a.param.is_factor() { "%" } else { "cm" });
+    // The tick labels print the change ×100: cm of a length, % of a factor.
+    let ticks = |a: &rowdyn_rigging::Axis| a.values.iter().map(|v| v - a.param.unchanged()).collect::<Vec<f64>>();
     let map = |id: &str, title: &str, values, unit: &str, decimals| HeatMap {
         id: id.to_owned(),
         title: title.to_owned(),
         x_label: label(ax),
         y_label: label(ay),
-        x: ax.values.clone(),
-        y: ay.values.clone(),
+        x: ticks(ax),
+        y: ticks(ay),
         values,
         unit: unit.to_owned(),
         decimals,
+        marked: marked.clone(),
     };
     let others = if rest.is_empty() { String::new() } else { " (other axes at no change)".to_owned() };
     SweepMaps {
         speed: Figure::heat_map(
             "sweep-speed",
             &format!(
-                "Mean boat speed for every pair of changes of {} and {}{others}; grey ✕ cells are infeasible.",
+                "Mean boat speed for every pair of changes of {} and {}{others}; grey ✕ cells are infeasible, red-framed ! cells create energy (their implied blade slip is negative, MODEL.md §8).",
                 ax.column(),
                 ay.column()
             ),
@@ -104,5 +125,7 @@ pub fn sweep_maps(rigging: &RiggingModel, grid: &Grid, x: usize, y: usize) -> Sw
             map("sweep-work", "Crew handle work per stroke (J)", work, "handle work (J)", 0),
         ),
         infeasible,
+        energy_creating,
+        energy_creating_cells,
     }
 }

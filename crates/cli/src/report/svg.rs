@@ -374,6 +374,8 @@ pub struct HeatMap {
     pub unit: String,
     /// Decimals of the cell labels.
     pub decimals: usize,
+    /// Cells to frame as energy-creating (MODEL.md §8), by row then column; may be empty.
+    pub marked: Vec<Vec<bool>>,
 }
 
 /// A perceptually ordered colour ramp (viridis, 5 stops, linear in between).
@@ -429,6 +431,18 @@ impl HeatMap {
                             ch + 0.3,
                             ramp(t)
                         );
+                        if self.marked.get(r).and_then(|row| row.get(c)).copied().unwrap_or(false) {
+                            let _ = write!(
+                                out,
+                                r##"<rect class="cell creates-energy" x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="none" stroke="#d62728" stroke-width="2"/><text x="{:.1}" y="{:.1}" fill="#d62728" font-size="11" font-weight="bold">!</text>"##,
+                                x + 1.0,
+                                y + 1.0,
+                                (cw - 2.0).max(0.5),
+                                (ch - 2.0).max(0.5),
+                                x + 3.0,
+                                y + 12.0
+                            );
+                        }
                         if labels {
                             let ink = if t > 0.6 { "#000" } else { "#fff" };
                             let _ = write!(

@@ -53,7 +53,7 @@ mod solve;
 
 pub use baseline::{BaselineDrive, ForwardBaseline};
 pub use profile::{ForceCurve, PeriodicSpline, UniformSpline};
-pub use simulate::{simulate_period, CrewSample, DriveEnd, DriveEndKind, PeriodResult, RowerAudit, RowerSample, Trajectory, TrajectoryPoint};
+pub use simulate::{simulate_period, CrewSample, Integrator, DriveEnd, DriveEndKind, PeriodResult, RowerAudit, RowerSample, Trajectory, TrajectoryPoint};
 pub use solve::{solve_periodic, PeriodicState, SolveOptions};
 
 use serde::Serialize;
@@ -146,10 +146,16 @@ pub struct ForwardSettings {
     /// period; a longer drive is infeasible (its drive never reaches the finish in time).
     pub min_recovery_share: f64,
     /// RK4 step limit `h·λ_stiff` in the drive (`λ_stiff` the blade's damping
-    /// rate of the oar, `2·C2·v_n·l_out*²/I` for Pope). RK4 is stable up to 2.78.
+    /// rate of the oar, `2·C2·v_n·l_out*²/I` for Pope). RK4 is stable up to
+    /// 2.78; each step takes the oars' damping at its start, within one to
+    /// four times a conservative step from the peak pull's slip.
     pub stiffness_step: f64,
     /// The largest step anywhere (s).
     pub max_step_s: f64,
+    /// The time integrator.
+    pub integrator: Integrator,
+    /// The drive's step with [`Integrator::Ros2`] (s).
+    pub rosenbrock_step_s: f64,
     /// Steps over the part of the stroke where every rower is in her recovery.
     pub recovery_steps: usize,
     /// `|v(T) − v(0)|` accepted as periodic (m/s).
@@ -171,6 +177,8 @@ impl Default for ForwardSettings {
             min_recovery_share: 0.1,
             stiffness_step: 2.0,
             max_step_s: 0.01,
+            integrator: Integrator::Rk4,
+            rosenbrock_step_s: 0.0025,
             recovery_steps: 100,
             tolerance_mps: 1e-9,
             tolerance_relative: 1e-9,

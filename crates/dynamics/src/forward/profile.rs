@@ -405,7 +405,8 @@ mod tests {
         let h = 1e-5;
         let fd = (anchored.eval(1.3 + h).0 - anchored.eval(1.3 - h).0) / (2.0 * h);
         assert!((fd - anchored.eval(1.3).1).abs() < 1e-7);
-        let fd2 = (anchored.eval(1.3 + h).1 - anchored.eval(1.3 - h).1) / (2.0 * h);
-        assert!((fd2 - anchored.eval(1.3).2).abs() < 1e-5);
+        // Inside an interval (the curvature has kinks at the nodes).
+        let fd2 = (anchored.eval(1.31 + h).1 - anchored.eval(1.31 - h).1) / (2.0 * h);
+        assert!((fd2 - anchored.eval(1.31).2).abs() < 1e-5);
     }
 }

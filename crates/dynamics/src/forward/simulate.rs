@@ -256,6 +256,96 @@ impl Sim<'_> {
         }
     }
 
+    /// The stiff columns of `∂f/∂y` at `(t, y)`: those of every drive
+    /// rower's `θ̇` and of the boat speed `v` (the water's damping of the
+    /// oar, and its coupling to the boat through the blade and the rower),
+    /// exact; the Rosenbrock step's `W` (the other columns are not stiff).
+    fn stiff_columns(&self, t: f64, y: &[f64], w: &mut StiffColumns) {
+        let n = y.len();
+        w.omega.clear();
+        w.v.clear();
+        w.v.resize(n, 0.0);
+        let v = y[0];
+        let mut dforce_dv = -2.0 * self.crew.drag_c1 * v.abs();
+        let extra = self.crew.extra_force.as_ref().map_or(0.0, |f| f.eval(t).0);
+        w.v[1] = 1.0;
+        w.v[2] = 3.0 * self.crew.drag_c1 * v * v.abs() - extra;
+        let mass = self.crew.system_star_kg;
+        for i in 0..self.prep.len() {
+            let o = CREW + PER * i;
+            let p = &self.prep[i];
+            if self.phases[i] != Phase::Drive {
+                // W_crew = m·ü·v with ü a function of time only.
+                w.v[o + 5] = p.mass * self.com_outside(i, t).2;
+                continue;
+            }
+            let r = self.rower(i);
+            let (angle, omega) = (y[o], y[o + 1]);
+            let (sin, cos) = angle.sin_cos();
+            let s = (p.inboard * sin - p.handle_catch) * p.inv_travel;
+            let s_rate = p.inboard * cos * omega * p.inv_travel;
+            let mut f = r.profile.force.at(s);
+            if s < p.floor_until {
+                f = f.max(p.floor * (1.0 - s / p.floor_until));
+            }
+            let handle = p.effort * f;
+            let slip = p.outboard * omega - v * cos;
+            let along = -v * sin;
+            let blade = p.c2 * p.law.shape(slip, along);
+            let (sn, sw) = (p.law.shape_slope(slip, along), p.law.shape_along_slope(slip, along));
+            let db_dw = p.c2 * sn * p.outboard;
+            let db_dv = -p.c2 * (sn * cos + sw * sin);
+            let accel = (handle * p.inboard - blade * p.outboard) / p.inertia;
+            let da_dw = -db_dw * p.outboard / p.inertia;
+            let da_dv = -db_dv * p.outboard / p.inertia;
+            let ds_dw = p.inboard * cos * p.inv_travel;
+            let s_accel = p.inboard * (cos * accel - sin * omega * omega) * p.inv_travel;
+            let dss_dw = p.inboard * (cos * da_dw - 2.0 * sin * omega) * p.inv_travel;
+            let dss_dv = p.inboard * cos * da_dv * p.inv_travel;
+            let (_, u1, u2) = r.profile.com.eval(s);
+            let com_accel = u2 * s_rate * s_rate + u1 * s_accel;
+            let du_dw = 2.0 * u2 * s_rate * ds_dw + u1 * dss_dw;
+            let du_dv = u1 * dss_dv;
+            let k = p.oars;
+            // ∂/∂θ̇ of the rower's rows [θ, θ̇, W_handle, W_slip, W_prop, W_crew, ∫v_n].
+            let col = [
+                1.0,
+                da_dw,
+                k * handle * p.inboard,
+                k * (db_dw * slip + blade * p.outboard),
+                k * db_dw * cos * v,
+                p.mass * du_dw * v,
+                p.outboard,
+            ];
+            let dv_dw = (k * db_dw * cos - p.mass * du_dw) / mass;
+            w.omega.push((i, col, dv_dw));
+            // ∂/∂v of the same rows.
+            w.v[o + 1] = da_dv;
+            w.v[o + 3] = k * (db_dv * slip - blade * cos);
+            w.v[o + 4] = k * cos * (db_dv * v + blade);
+            w.v[o + 5] = p.mass * (du_dv * v + com_accel);
+            w.v[o + 6] = -cos;
+            dforce_dv += k * db_dv * cos - p.mass * du_dv;
+        }
+        w.v[0] = dforce_dv / mass;
+    }
+
+    /// The largest damping rate of an oar by the water now,
+    /// `C2·shape'(v_n)·l_out*²/I` (1/s), over the rowers in their drive.
+    fn stiffness_rate(&self, y: &[f64]) -> f64 {
+        let v = y[0];
+        let mut rate: f64 = 0.0;
+        for (i, p) in self.prep.iter().enumerate() {
+            if self.phases[i] == Phase::Drive {
+                let o = CREW + PER * i;
+                let (sin, cos) = y[o].sin_cos();
+                let slip = p.outboard * y[o + 1] - v * cos;
+                rate = rate.max(p.c2 * p.law.shape_slope(slip, -v * sin) * p.outboard * p.outboard / p.inertia);
+            }
+        }
+        rate
+    }
+
     /// `dy/dt` at `(t, y)`.
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         let v = y[0];
@@ -292,22 +382,204 @@ impl Sim<'_> {
     }
 }
 
-/// RK4 scratch space.
+/// The stiff columns of the Jacobian (see `Sim::stiff_columns`).
+#[derive(Debug, Default)]
+struct StiffColumns {
+    /// Per drive rower: her index, `∂(her rows)/∂θ̇`, `∂v̇/∂θ̇`.
+    omega: Vec<(usize, [f64; PER], f64)>,
+    /// `∂(every row)/∂v`.
+    v: Vec<f64>,
+}
+
+impl StiffColumns {
+    /// `out += factor·W·x`.
+    fn apply_add(&self, factor: f64, x: &[f64], out: &mut [f64]) {
+        let xv = x[0];
+        for (o, w) in out.iter_mut().zip(&self.v) {
+            *o += factor * w * xv;
+        }
+        for (i, col, dv) in &self.omega {
+            let o = CREW + PER * i;
+            let xw = x[o + 1];
+            out[0] += factor * dv * xw;
+            for (row, c) in col.iter().enumerate() {
+                out[o + row] += factor * c * xw;
+            }
+        }
+    }
+
+    /// Solves `(I − g·W)·x = r` in place (`W` = these columns): the boat
+    /// speed's increment first (every oar's is affine in it), then the rest.
+    fn solve(&self, g: f64, r: &mut [f64]) {
+        let mut den = 1.0 - g * self.v[0];
+        let mut num = r[0];
+        // θ̇_i-rows: k_ω = (r_ω + g·J_ωv·k_v)/(1 − g·J_ωω) = α + β·k_v.
+        let mut ab = [(0.0, 0.0); 16];
+        let mut ab_heap: Vec<(f64, f64)>;
+        let ab: &mut [(f64, f64)] = if self.omega.len() <= 16 {
+            &mut ab[..self.omega.len()]
+        } else {
+            ab_heap = vec![(0.0, 0.0); self.omega.len()];
+            &mut ab_heap
+        };
+        for (slot, (i, col, dv)) in ab.iter_mut().zip(&self.omega) {
+            let o = CREW + PER * i + 1;
+            let a = 1.0 - g * col[1];
+            let alpha = r[o] / a;
+            let beta = g * self.v[o] / a;
+            num += g * dv * alpha;
+            den -= g * dv * beta;
+            *slot = (alpha, beta);
+        }
+        let kv = num / den;
+        let mut komega = [0.0; 16];
+        let mut komega_heap: Vec<f64>;
+        let komega: &mut [f64] = if self.omega.len() <= 16 {
+            &mut komega[..self.omega.len()]
+        } else {
+            komega_heap = vec![0.0; self.omega.len()];
+            &mut komega_heap
+        };
+        for (k, (alpha, beta)) in komega.iter_mut().zip(ab.iter()) {
+            *k = alpha + beta * kv;
+        }
+        for j in 1..r.len() {
+            r[j] += g * self.v[j] * kv;
+        }
+        r[0] = kv;
+        for ((i, col, _), k) in self.omega.iter().zip(komega.iter()) {
+            let o = CREW + PER * i;
+            for (row, c) in col.iter().enumerate() {
+                if row == 1 {
+                    r[o + 1] = *k;
+                } else {
+                    r[o + row] += g * c * k;
+                }
+            }
+        }
+    }
+}
+
+/// The integrator's scratch space.
 struct Rk4 {
     k1: Vec<f64>,
     k2: Vec<f64>,
     k3: Vec<f64>,
     k4: Vec<f64>,
     tmp: Vec<f64>,
+    /// The stiff columns at the step's start (Rosenbrock only).
+    stiff: StiffColumns,
+    /// ROS34PW2's stage increments.
+    stages: [Vec<f64>; 4],
+    integrator: Integrator,
+    /// This step is a Rosenbrock step (some rower is in her drive).
+    rosenbrock: bool,
 }
 
+/// The `γ` of ROS2 (Verwer, Spee, Blom & Hundsdorfer 1999): `1 + 1/√2`.
+const ROS2_GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
+
 impl Rk4 {
-    fn new(n: usize) -> Rk4 {
-        Rk4 { k1: vec![0.0; n], k2: vec![0.0; n], k3: vec![0.0; n], k4: vec![0.0; n], tmp: vec![0.0; n] }
+    fn new(n: usize, integrator: Integrator) -> Rk4 {
+        Rk4 {
+            k1: vec![0.0; n],
+            k2: vec![0.0; n],
+            k3: vec![0.0; n],
+            k4: vec![0.0; n],
+            tmp: vec![0.0; n],
+            stiff: StiffColumns::default(),
+            stages: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            integrator,
+            rosenbrock: false,
+        }
     }
 
-    /// One step of size `h` from `(t, y)`; `k1` must hold `f(t, y)`.
+    /// Prepares a step from `(t, y)`: `k1 = f(t, y)` (and the stiff diagonal).
+    fn start(&mut self, sim: &Sim, t: f64, y: &[f64]) {
+        sim.rhs(t, y, &mut self.k1);
+        // The stiff oar only in the drive: the recovery steps are RK4.
+        self.rosenbrock = self.integrator != Integrator::Rk4 && sim.phases.contains(&Phase::Drive);
+        if self.rosenbrock {
+            sim.stiff_columns(t, y, &mut self.stiff);
+        }
+    }
+
+    /// One ROS34PW2 step (Rang & Angermann 2005: a Rosenbrock–W method of
+    /// order 3 for any `W`, L-stable): `(I − γhW)·k_i = h·f(y + Σα_ij·k_j)
+    /// + hW·Σγ_ij·k_j`, `y' = y + Σb_i·k_i`.
+    fn ros34pw2(&mut self, sim: &Sim, t: f64, y: &[f64], h: f64, out: &mut [f64]) {
+        const GAMMA: f64 = 0.435_866_521_508_459;
+        const A: [[f64; 3]; 4] = [
+            [0.0, 0.0, 0.0],
+            [0.871_733_043_016_918_01, 0.0, 0.0],
+            [0.844_570_600_153_694_23, -0.112_990_642_364_841_85, 0.0],
+            [0.0, 0.0, 1.0],
+        ];
+        const G: [[f64; 3]; 4] = [
+            [0.0, 0.0, 0.0],
+            [-0.871_733_043_016_918_01, 0.0, 0.0],
+            [-0.903_380_570_130_440_82, 0.054_180_672_388_095_326, 0.0],
+            [0.242_123_807_060_953_46, -1.223_250_583_904_514_7, 0.545_260_255_335_102_14],
+        ];
+        const B: [f64; 4] = [0.242_123_807_060_953_46, -1.223_250_583_904_514_7, 1.545_260_255_335_102_0, 0.435_866_521_508_459];
+        let n = y.len();
+        for stage in 0..4 {
+            let c: f64 = A[stage].iter().sum();
+            // tmp = y + Σ α_ij k_j; k3 (scratch) = Σ γ_ij k_j.
+            self.tmp.copy_from_slice(y);
+            self.k3.fill(0.0);
+            for j in 0..stage {
+                let (a, g) = (A[stage][j], G[stage][j]);
+                for m in 0..n {
+                    self.tmp[m] += a * self.stages[j][m];
+                    self.k3[m] += g * self.stages[j][m];
+                }
+            }
+            let mut k = std::mem::take(&mut self.stages[stage]);
+            if stage == 0 {
+                k.copy_from_slice(&self.k1);
+            } else {
+                sim.rhs(t + c * h, &self.tmp, &mut k);
+            }
+            for v in k.iter_mut() {
+                *v *= h;
+            }
+            self.stiff.apply_add(h, &self.k3, &mut k);
+            self.stiff.solve(GAMMA * h, &mut k);
+            self.stages[stage] = k;
+        }
+        for m in 0..n {
+            out[m] = y[m] + B.iter().zip(&self.stages).map(|(b, k)| b * k[m]).sum::<f64>();
+        }
+    }
+
+    /// One step of size `h` from `(t, y)`; [`Rk4::start`] must have been called there.
     fn step(&mut self, sim: &Sim, t: f64, y: &[f64], h: f64, out: &mut [f64]) {
+        if self.rosenbrock && self.integrator == Integrator::Ros34pw2 {
+            self.ros34pw2(sim, t, y, h, out);
+            return;
+        }
+        if self.rosenbrock {
+            // ROS2, a W-method (second order for any W; with the exact stiff
+            // columns as W, L-stable on the oar's damping):
+            // (I − γhW)k1 = f(y); (I − γhW)k2 = f(y + h·k1) − 2k1.
+            let n = y.len();
+            let g = ROS2_GAMMA * h;
+            self.k3.copy_from_slice(&self.k1);
+            self.stiff.solve(g, &mut self.k3);
+            for j in 0..n {
+                self.tmp[j] = y[j] + h * self.k3[j];
+            }
+            sim.rhs(t + h, &self.tmp, &mut self.k2);
+            for j in 0..n {
+                self.k2[j] -= 2.0 * self.k3[j];
+            }
+            self.stiff.solve(g, &mut self.k2);
+            for j in 0..n {
+                out[j] = y[j] + h * (1.5 * self.k3[j] + 0.5 * self.k2[j]);
+            }
+            return;
+        }
         let n = y.len();
         for j in 0..n {
             self.tmp[j] = y[j] + 0.5 * h * self.k1[j];
@@ -336,6 +608,24 @@ fn share(p: &Prep, angle: f64) -> f64 {
 /// oar is at rest at the catch itself).
 const TURN_GUARD: f64 = 0.05;
 
+/// The time integrator of the forward simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub enum Integrator {
+    /// Classical RK4 (4th order), the drive's step bounded by the oar's
+    /// stiffness (`h·λ_stiff ≤ ForwardSettings::stiffness_step`): the
+    /// fastest for the closure the audit asks (1e-4) on sculling and sweep crews.
+    #[default]
+    Rk4,
+    /// ROS2, a linearly implicit Rosenbrock–W method (2nd order, two
+    /// evaluations per step) with the water's damping of each oar as its
+    /// `W`: stable at any step, so the drive takes
+    /// [`ForwardSettings::rosenbrock_step_s`].
+    Ros2,
+    /// ROS34PW2 (Rang & Angermann 2005), a Rosenbrock–W method of order 3
+    /// (four evaluations per step) with the same `W`: for stiffer blades.
+    Ros34pw2,
+}
+
 /// The fine step of the drive for the crew at efforts `efforts`, blade
 /// factor `blade_factor` and start speed `v0`: the RK4 stability bound for the
 /// oar's damping by the water, `h·λ_stiff ≤ settings.stiffness_step`.
@@ -352,6 +642,9 @@ pub(crate) fn drive_step_s(crew: &ForwardCrew, settings: &ForwardSettings, effor
             BladeLaw::Cabrera => 2.0 * (slip * slip + along * along).sqrt(),
         };
         rate = rate.max(c2 * lout * lout * slope / r.oar.inertia_kgm2);
+    }
+    if settings.integrator != Integrator::Rk4 {
+        return settings.rosenbrock_step_s.min(settings.max_step_s).max(1e-5);
     }
     let h = if rate > 0.0 { settings.stiffness_step / rate } else { settings.max_step_s };
     h.min(settings.max_step_s).max(1e-5)
@@ -430,7 +723,7 @@ pub fn simulate_period(
     for (i, p) in sim.prep.iter().enumerate() {
         y[CREW + PER * i] = p.angle_catch;
     }
-    let mut rk = Rk4::new(size);
+    let mut rk = Rk4::new(size, settings.integrator);
     let mut t = start;
     let mut steps = 0usize;
     let mut coarse: Option<f64> = None;
@@ -459,7 +752,15 @@ pub fn simulate_period(
         }
         let active = sim.phases.iter().any(|p| matches!(p, Phase::Waiting | Phase::Drive));
         let mut h = if active {
-            step_s
+            if settings.integrator == Integrator::Rk4 {
+                // RK4's stability bound at the oars' actual damping, never
+                // below the conservative step, at most four times it.
+                let rate = sim.stiffness_rate(&y);
+                let own = if rate > 0.0 { settings.stiffness_step / rate } else { f64::INFINITY };
+                own.clamp(step_s, 4.0 * step_s).min(settings.max_step_s)
+            } else {
+                step_s
+            }
         } else {
             *coarse.get_or_insert_with(|| ((end - t) / settings.recovery_steps.max(1) as f64).min(settings.max_step_s))
         };
@@ -473,7 +774,7 @@ pub fn simulate_period(
             breakpoint = breakpoint.min(tail_start);
         }
         h = h.min(breakpoint - t);
-        sim.rhs(t, &y, &mut rk.k1);
+        rk.start(&sim, t, &y);
         if let Some(tr) = trajectory.as_mut() {
             tr.push(&sim, t, &y, &rk.k1);
         }
