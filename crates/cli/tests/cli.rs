@@ -170,7 +170,14 @@ fn sweep_streams_the_cli_md_columns_and_summarises() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = std::fs::read_to_string(&csv).expect("csv");
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("r1_inboard,r2_inboard,feasible,mean_speed_mps,work_r1_j,work_r2_j,reason"));
+    // CLI.md's columns in their order, then the energy audit (MODEL.md §8).
+    assert_eq!(
+        lines.next(),
+        Some(
+            "r1_inboard,r2_inboard,feasible,mean_speed_mps,work_r1_j,work_r2_j,reason,\
+             w_handle_j,w_slip_j,w_prop_j,w_drag_j,w_crew_j,closure_j,implied_slip_j,creates_energy,blade_law_ratio"
+        )
+    );
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').take(4).filter_map(|c| c.parse().ok()).collect()).collect();
     assert_eq!(rows.len(), 9);
     // Thesis table 6.3: speed rises along every row and column.
