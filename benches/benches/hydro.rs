@@ -4,11 +4,12 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rowdyn_benches::session_model;
 use rowdyn_calibration::{calibrate, CalibrationSettings};
+use rowdyn_dynamics::Seat;
 use rowdyn_rigging::{run_sweep, Axis, Grid, Mode, Param, RiggingChange, RiggingModel, RiggingOptions};
 
 fn bench_hydro(c: &mut Criterion) {
     let (_, model) = session_model("lw2x_32_blade/lw2x_32_blade.ron");
-    let correction = calibrate(&model, &CalibrationSettings::balanced()).expect("calibration").correction();
+    let correction = calibrate(&model, &CalibrationSettings::default()).expect("calibration").correction();
     let rigging =
         RiggingModel::with_options(&model, &correction, RiggingOptions { mode: Mode::Hydrodynamic, ..RiggingOptions::default() })
             .expect("hydrodynamic model");
@@ -23,8 +24,9 @@ fn bench_hydro(c: &mut Criterion) {
                 .expect("hydrodynamic model")
         })
     });
+    let seat = |n| Seat::new(n).expect("a seat");
     let axis = |rower: usize, param: Param, span: f64| Axis {
-        rower,
+        seat: seat(rower),
         param,
         values: (0..9).map(|k| -span + 2.0 * span * k as f64 / 8.0).collect(),
     };
@@ -35,7 +37,7 @@ fn bench_hydro(c: &mut Criterion) {
             axis(2, Param::Inboard, 0.04),
             axis(2, Param::FootStretcher, 0.05),
         ],
-        &[1, 2],
+        &[seat(1), seat(2)],
         u64::MAX,
     )
     .expect("grid");

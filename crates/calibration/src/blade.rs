@@ -5,7 +5,7 @@
 
 use rowdyn_dynamics::{
     blade_along_velocity, blade_normal_velocity, solve_periodic, Blade, BladeLaw, CrewModel, ForwardBaseline, ForwardSettings, PeriodicState,
-    Provenance, RowerMotion, SolveOptions,
+    Provenance, RowerMotion, Seat, SolveOptions,
 };
 use rowdyn_signal::periodic_cumulative_trapezoid;
 use serde::Serialize;
@@ -44,7 +44,7 @@ impl Default for BladeFitSettings {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RowerBladeFit {
     /// Seat.
-    pub seat: usize,
+    pub seat: Seat,
     /// `C2` of the pointwise fit (N·s²/m², one blade).
     pub c2_pointwise_n_s2_per_m2: f64,
     /// Its standard error from the fit's residuals (N·s²/m²).
@@ -153,9 +153,9 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
     if motions.len() != model.rowers.len() {
         return Err(CalibrationError::Dimension { detail: format!("{} rower motions for {} rowers", motions.len(), model.rowers.len()) });
     }
-    let seat_error = |seat: usize, reason: String| CalibrationError::BladeFit { seat, reason };
+    let seat_error = |seat: Seat, reason: String| CalibrationError::BladeFit { seat, reason };
     if model.constants.v_avg_source == Provenance::Default {
-        let seat = model.rowers.first().map_or(1, |r| r.seat);
+        let seat = model.rowers.first().map_or(Seat::BOW, |r| r.seat);
         return Err(seat_error(
             seat,
             "the session has no boat speed (no calibrated Speed channel and no v_avg in the manifest's Model block), and the blade slip v_n = l_out*·θ̇ − v_b·cos θ needs it".to_owned(),

@@ -6,7 +6,8 @@ mod common;
 
 use common::{clean, model, spec};
 use rowdyn_calibration::{calibrate, fit_blades, BladeFit, BladeFitSettings, CalibrationError, CalibrationSettings};
-use rowdyn_dynamics::{BladeLaw, CrewModel, Provenance, TwinBlade, TwinSpec, Variant};
+use rowdyn_dynamics::{BladeLaw, CrewModel, Provenance, Seat, Variant};
+use rowdyn_twin::{TwinBlade, TwinSpec};
 
 fn with_blade(mut s: TwinSpec, c2: f64) -> TwinSpec {
     s.blade = Some(TwinBlade { law: BladeLaw::Pope, c2_n_s2_per_m2: c2 });
@@ -15,7 +16,7 @@ fn with_blade(mut s: TwinSpec, c2: f64) -> TwinSpec {
 
 /// Calibrates the foot forces, then fits the blades with the calibrated motion.
 fn fit(model: &CrewModel) -> BladeFit {
-    let correction = calibrate(model, &CalibrationSettings::balanced()).unwrap().correction();
+    let correction = calibrate(model, &CalibrationSettings::default()).unwrap().correction();
     let motions = model.evaluate(&correction, Variant::Measured).unwrap().motions;
     fit_blades(model, &motions, &BladeFitSettings::default()).unwrap()
 }
@@ -82,14 +83,14 @@ fn c2_of_a_noisy_twin_within_10_percent() {
 #[test]
 fn c2_that_cannot_be_fitted_is_an_error_naming_the_rower() {
     let (mut model, _) = model(with_blade(clean(spec("lw2x_32")), 60.0));
-    let motions = model.evaluate(&rowdyn_dynamics::FootCorrection::identity(2), Variant::Measured).unwrap().motions;
+    let motions = model.evaluate(&rowdyn_dynamics::FootCorrection::identity(&model.crew), Variant::Measured).unwrap().motions;
     // A blade that never pushes.
     let mut broken = model.clone();
     for f in &mut broken.rowers[1].per_oar {
         f.blade = -1.0;
     }
     let err = fit_blades(&broken, &motions, &BladeFitSettings::default()).unwrap_err();
-    assert!(matches!(err, CalibrationError::BladeFit { seat: 2, .. }), "{err}");
+    assert!(matches!(&err, CalibrationError::BladeFit { seat, .. } if *seat == Seat::new(2).unwrap()), "{err}");
     assert!(err.to_string().contains("rower 2") && err.to_string().contains("never pushes"), "{err}");
     // Blade forces but never a positive slip (the boat faster than the blade).
     let mut slow = model.clone();

@@ -3,8 +3,8 @@
 //! efficiency, the crew's speed-matching factor and the measured stroke's
 //! energy audit.
 
-use rowdyn_calibration::{fit_blades, BladeFitSettings};
-use rowdyn_dynamics::{BladeLaw, CrewModel, RowerMotion};
+use rowdyn::calibration::{fit_blades, BladeFitSettings};
+use rowdyn::dynamics::{BladeLaw, CrewModel, RowerMotion};
 use serde::Serialize;
 
 use crate::output::{cell, say};
@@ -12,7 +12,7 @@ use crate::output::{cell, say};
 /// One rower's row (JSON `blade.rowers[]`).
 #[derive(Debug, Serialize)]
 pub struct BladeRow {
-    seat: usize,
+    seat: rowdyn::dynamics::Seat,
     c2_n_s2_per_m2: Option<f64>,
     c2_pointwise_n_s2_per_m2: Option<f64>,
     c2_std_error_n_s2_per_m2: Option<f64>,
@@ -48,9 +48,9 @@ pub struct BladeSection {
 /// sensors where every rower has one, else the handle kinematics.
 fn kinematic_motion(model: &CrewModel) -> Result<(&'static str, Vec<RowerMotion>), String> {
     let (name, motions): (&'static str, Result<Vec<RowerMotion>, _>) = if model.stroke.has_all_seat_positions() {
-        ("seat", (0..model.rowers.len()).map(|i| model.seat_motion(i)).collect())
+        ("seat", model.rowers.iter().map(|r| model.seat_motion(r.seat)).collect())
     } else {
-        ("handle", (0..model.rowers.len()).map(|i| model.handle_motion(i)).collect())
+        ("handle", model.rowers.iter().map(|r| model.handle_motion(r.seat)).collect())
     };
     motions.map(|m| (name, m)).map_err(|e| e.to_string())
 }

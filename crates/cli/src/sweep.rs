@@ -1,16 +1,15 @@
 //! `rowdyn sweep SWEEP.ron`: a rigging grid, evaluated in parallel, streamed to CSV.
 
 use std::io::{BufWriter, IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
-use rowdyn_calibration::{calibrate, CalibrationSettings};
-use rowdyn_dynamics::FootCorrection;
-use rowdyn_rigging::{
-    optimise_bounded, refine_best, run_sweep_with_progress, Bound, EnergyAudit, Grid, OptimiseOptions, RefineOptions, RefinedBest,
-    RiggingModel, SweepFile, SweepSummary,
+use rowdyn::dynamics::FootCorrection;
+use rowdyn::rigging::{
+    optimise_bounded, refine_best, AxisEnd, AxisName, Bound, EnergyAudit, OptimiseOptions, Param, RefineOptions, RefinedBest, SweepSummary,
 };
+use rowdyn::PreparedSweep;
 use serde::Serialize;
 
 use crate::output::write_json;
@@ -59,13 +58,13 @@ struct SweepReport {
     #[serde(flatten)]
     summary: SweepSummary,
     columns: Vec<String>,
-    #[serde(skip)]
-    params: Vec<rowdyn_rigging::Param>,
     /// Axes on which the fastest configuration sits at the end of its range
     /// (the optimum may lie outside the grid).
     best_on_bounds: Vec<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     refined: Option<RefinedBest>,
+    #[serde(skip)]
+    params: Vec<Param>,
 }
 
 /// `sweep --optimise --json`.
@@ -74,48 +73,19 @@ struct OptimiseReport {
     sweep: PathBuf,
     session: PathBuf,
     calibrated: bool,
-    mode: rowdyn_rigging::Mode,
+    mode: rowdyn::rigging::Mode,
     baseline_mean_speed_mps: f64,
     columns: Vec<String>,
     optimised: RefinedBest,
 }
 
-/// A sweep file ready to run: its session's model, the grid, the foot-force
-/// correction (calibrated first when the file says `calibrate: true`) and
-/// the rigging model in the file's mode.
-pub struct PreparedSweep {
-    /// The sweep file.
-    pub file: SweepFile,
-    /// The grid.
-    pub grid: Grid,
-    /// The correction the rigging model uses.
-    pub correction: FootCorrection,
-    /// The rigging model.
-    pub rigging: RiggingModel,
-}
-
-/// Loads `path` and everything a sweep needs.
-pub fn prepare(path: &Path) -> anyhow::Result<PreparedSweep> {
-    let file = SweepFile::load(path)?;
-    let model = file.load_crew_model()?;
-    let grid = file.grid(&model.crew.rowers.iter().map(|r| r.seat).collect::<Vec<_>>())?;
-    let correction = if file.spec.calibrate {
-        calibrate(&model, &CalibrationSettings::balanced())
-            .with_context(|| format!("{}: calibrating the foot forces of {}", path.display(), file.session_path.display()))?
-            .correction()
-    } else {
-        FootCorrection::identity(model.rowers.len())
-    };
-    let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
-    Ok(PreparedSweep { file, grid, correction, rigging })
-}
-
 /// Runs `sweep`.
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
-    let PreparedSweep { file, grid, correction, rigging } = prepare(&args.sweep)?;
+    let prepared = PreparedSweep::load(&args.sweep)?;
+    let PreparedSweep { file, grid, correction, rigging, .. } = &prepared;
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)).max(1);
     if args.optimise {
-        let optimised = optimise_bounded(&rigging, &grid, &OptimiseOptions { threads, ..OptimiseOptions::default() })
+        let optimised = optimise_bounded(rigging, grid, &OptimiseOptions { threads, ..OptimiseOptions::default() })
             .with_context(|| format!("{}: optimising within the axes' ranges", args.sweep.display()))?;
         let report = OptimiseReport {
             sweep: args.sweep.clone(),
@@ -155,14 +125,14 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         Some(path) => {
             let file = std::fs::File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
             let mut writer = BufWriter::with_capacity(1 << 20, file);
-            let summary = run_sweep_with_progress(&rigging, &grid, threads, &mut writer, &progress)?;
+            let summary = prepared.run(threads, &mut writer, &progress)?;
             writer.flush().with_context(|| format!("{}: cannot write", path.display()))?;
             summary
         }
         None => {
             let stdout = std::io::stdout();
             let mut writer = BufWriter::with_capacity(1 << 20, stdout.lock());
-            let summary = run_sweep_with_progress(&rigging, &grid, threads, &mut writer, &progress)?;
+            let summary = prepared.run(threads, &mut writer, &progress)?;
             writer.flush().context("cannot write to standard output")?;
             summary
         }
@@ -172,27 +142,13 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         .best
         .as_ref()
         .map(|best| {
-            grid.axes
-                .iter()
-                .zip(&best.values)
-                .filter_map(|(axis, v)| {
-                    let lo = axis.values.iter().cloned().fold(f64::INFINITY, f64::min);
-                    let hi = axis.values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-                    let close = |b: f64| (v - b).abs() <= 1e-12 * (1.0 + b.abs());
-                    if axis.values.len() > 1 && close(hi) {
-                        Some(format!("{} (upper end)", axis.column()))
-                    } else if axis.values.len() > 1 && close(lo) {
-                        Some(format!("{} (lower end)", axis.column()))
-                    } else {
-                        None
-                    }
-                })
-                .collect()
+            let end = |e: AxisEnd| if e == AxisEnd::Upper { "upper end" } else { "lower end" };
+            grid.ends_on_bounds(&best.values).into_iter().map(|(axis, e)| format!("{axis} ({})", end(e))).collect()
         })
         .unwrap_or_default();
     if let Some(dir) = &args.plots {
         let (x, y) = match &args.heatmap {
-            Some(axes) if axes.len() == 2 => (axis_index(&grid, &axes[0])?, axis_index(&grid, &axes[1])?),
+            Some(axes) if axes.len() == 2 => (axis_index(grid, &axes[0])?, axis_index(grid, &axes[1])?),
             Some(_) => anyhow::bail!("--heatmap takes two axis names, e.g. r1_inboard,r2_inboard"),
             None if grid.axes.len() >= 2 => (0, 1),
             None => anyhow::bail!("{}: a heat map needs two axes; the sweep has {}", args.sweep.display(), grid.axes.len()),
@@ -200,19 +156,19 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         if x == y {
             anyhow::bail!("--heatmap needs two different axes");
         }
-        let maps = sweep_maps(&rigging, &grid, x, y);
+        let maps = sweep_maps(rigging, grid, x, y)?;
         let written = write_figures(&[maps.speed, maps.work], dir)?;
         eprintln!("wrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
     }
     let refined =
-        if args.refine { Some(refine_best(&rigging, &grid, &RefineOptions { threads, ..RefineOptions::default() })?) } else { None };
+        if args.refine { Some(refine_best(rigging, grid, &RefineOptions { threads, ..RefineOptions::default() })?) } else { None };
     let report = SweepReport {
         refined,
         best_on_bounds,
         sweep: args.sweep.clone(),
         session: file.session_path.clone(),
         calibrated: file.spec.calibrate,
-        correction,
+        correction: correction.clone(),
         threads,
         configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
         columns: grid.axes.iter().map(|a| a.column()).collect(),
@@ -224,52 +180,6 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         None => print_summary(&report),
     }
     Ok(())
-}
-
-/// One line of an energy audit (MODEL.md §8).
-fn audit_line(a: &EnergyAudit) -> String {
-    let mut line = format!(
-        "W_handle {:.1} J = W_slip {:.1} + W_drag {:.1} + W_crew {:.1} (closure {:+.2e} J), W_prop {:.1} J",
-        a.w_handle_j, a.w_slip_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.w_prop_j
-    );
-    if let Some(r) = a.blade_law_ratio {
-        line.push_str(&format!(", blade-law ratio {r:.3}"));
-    }
-    if a.creates_energy {
-        line.push_str(&format!(" — CREATES ENERGY (implied slip {:.1} J)", a.implied_slip_j));
-    }
-    line
-}
-
-/// The value of a change for a table: cm for lengths, % for factors.
-pub fn change_text(param: rowdyn_rigging::Param, value: f64) -> String {
-    if param.is_factor() {
-        format!("{:+.1} %", (value - 1.0) * 100.0)
-    } else {
-        format!("{:+.2} cm", value * 100.0)
-    }
-}
-
-fn print_refined(label: &str, r: &RefinedBest, baseline: f64) {
-    let axes: Vec<String> = r
-        .axes
-        .iter()
-        .map(|a| {
-            let edge = match a.bound {
-                Bound::Lower => " (on the lower bound)",
-                Bound::Upper => " (on the upper bound)",
-                _ => "",
-            };
-            format!("r{}_{} {}{edge}", a.rower, a.param.column(), change_text(a.param, a.value_m))
-        })
-        .collect();
-    eprintln!("{label}: {} → {:.4} m/s ({:+.4} m/s)", axes.join(", "), r.mean_speed_mps, r.mean_speed_mps - baseline);
-    if let Some(a) = &r.audit {
-        eprintln!("  its energy per stroke: {}", audit_line(a));
-    }
-    if r.axes.iter().any(|a| a.bound.on_bound()) {
-        eprintln!("  an axis on a bound: the optimum may lie beyond the range searched");
-    }
 }
 
 fn print_summary(report: &SweepReport) {
@@ -317,5 +227,51 @@ fn print_summary(report: &SweepReport) {
         if !report.best_on_bounds.is_empty() {
             eprintln!("  at the edge of the grid: {} — the optimum may lie beyond; widen those axes", report.best_on_bounds.join(", "));
         }
+    }
+}
+
+/// One line of an energy audit (MODEL.md §8).
+fn audit_line(a: &EnergyAudit) -> String {
+    let mut line = format!(
+        "W_handle {:.1} J = W_slip {:.1} + W_drag {:.1} + W_crew {:.1} (closure {:+.2e} J), W_prop {:.1} J",
+        a.w_handle_j, a.w_slip_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.w_prop_j
+    );
+    if let Some(r) = a.blade_law_ratio {
+        line.push_str(&format!(", blade-law ratio {r:.3}"));
+    }
+    if a.creates_energy {
+        line.push_str(&format!(" — CREATES ENERGY (implied slip {:.1} J)", a.implied_slip_j));
+    }
+    line
+}
+
+/// The value of a change for a table: cm for lengths, % for factors.
+pub fn change_text(param: Param, value: f64) -> String {
+    if param.is_factor() {
+        format!("{:+.1} %", (value - 1.0) * 100.0)
+    } else {
+        format!("{:+.2} cm", value * 100.0)
+    }
+}
+
+fn print_refined(label: &str, r: &RefinedBest, baseline: f64) {
+    let axes: Vec<String> = r
+        .axes
+        .iter()
+        .map(|a| {
+            let edge = match a.bound {
+                Bound::Lower => " (on the lower bound)",
+                Bound::Upper => " (on the upper bound)",
+                _ => "",
+            };
+            format!("{} {}{edge}", AxisName { seat: a.seat, param: a.param }, change_text(a.param, a.value_m))
+        })
+        .collect();
+    eprintln!("{label}: {} → {:.4} m/s ({:+.4} m/s)", axes.join(", "), r.mean_speed_mps, r.mean_speed_mps - baseline);
+    if let Some(a) = &r.audit {
+        eprintln!("  its energy per stroke: {}", audit_line(a));
+    }
+    if r.axes.iter().any(|a| a.bound.on_bound()) {
+        eprintln!("  an axis on a bound: the optimum may lie beyond the range searched");
     }
 }

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::motion::rmse;
+use crate::motion::{rmse, stroke_mean};
 use crate::{CrewModel, DynamicsError, FootCorrection, HullMass, RowerMotionMethod, Variant};
 
 /// Options of an analysis.
@@ -33,7 +33,7 @@ pub struct StrokeSummary {
     /// Samples per averaged stroke.
     pub samples: usize,
     /// Seat of the reference rower.
-    pub reference_seat: usize,
+    pub reference_seat: rowdyn_signal::Seat,
 }
 
 /// A boat-acceleration method's quality.
@@ -130,8 +130,7 @@ impl Analysis {
     /// Runs every method on `model`. Methods that need a channel the recording
     /// lacks are reported as skipped with the reason, not failed.
     pub fn run(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
-        let n = model.rowers.len();
-        let correction = options.correction.clone().unwrap_or_else(|| FootCorrection::identity(n));
+        let correction = options.correction.clone().unwrap_or_else(|| FootCorrection::identity(&model.crew));
         let measured = model.measured_boat_accel();
         let feed = match options.variant {
             Variant::Measured => measured.to_vec(),
@@ -172,7 +171,7 @@ impl Analysis {
         let dt = model.dt_s();
         let modelled_mean_speed_mps = m_sys.series.as_ref().map(|accel| {
             let velocity = model.boat_velocity(accel);
-            velocity[..model.samples()].iter().sum::<f64>() / model.samples() as f64
+            stroke_mean(&velocity, model.samples())
         });
         Analysis {
             strokes: StrokeSummary {
@@ -187,7 +186,7 @@ impl Analysis {
             },
             boat_accel: BoatAccelResults { f_foots: f_foots(HullMass::Hull), f_foots_thesis_mass: f_foots(HullMass::Thesis), m_sys },
             rower_motion,
-            mean_speed_mps: model.boat_speed_mps.iter().sum::<f64>() / model.samples() as f64,
+            mean_speed_mps: stroke_mean(&model.boat_speed_mps, model.samples()),
             modelled_mean_speed_mps,
             v_avg_mps: model.constants.v_avg,
             v_avg_source: model.constants.v_avg_source,

@@ -18,7 +18,7 @@ fn session(dir: &str, file: &str) -> CrewModel {
 /// The double with its true foot-force correction (the twin's sensor error).
 fn double() -> (CrewModel, ForwardBaseline) {
     let model = session("lw2x_32", "lw2x_32.ron");
-    let correction = FootCorrection { gain: vec![0.99, 0.947], offset_n: vec![-43.5, -52.1] };
+    let correction = FootCorrection::from_gains_offsets(&model.crew, &[0.99, 0.947], &[-43.5, -52.1]).unwrap();
     let motions = model.evaluate(&correction, Variant::Measured).unwrap().motions;
     let blades = vec![Blade { law: BladeLaw::Pope, c2_n_s2_per_m2: 60.0 }; 2];
     let base = ForwardBaseline::from_model(&model, &motions, &blades).unwrap();

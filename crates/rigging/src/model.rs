@@ -5,13 +5,13 @@
 use std::sync::Arc;
 
 use rowdyn_calibration::{fit_blades, BladeFit, BladeFitSettings};
-use rowdyn_dynamics::{BladeLaw, CrewModel, FootCorrection, OarGeometry, Variant};
+use rowdyn_dynamics::{stroke_mean, to_oar_frame, work_per_stroke_j, BladeLaw, CrewModel, FootCorrection, OarGeometry, Seat, Variant};
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative};
 use serde::{Deserialize, Serialize};
 
 use crate::audit::{AuditInputs, EnergyAudit};
 use crate::hydro::HydroModel;
-use crate::{Infeasible, Mode, RiggingError, SweepFile};
+use crate::{CrewChange, Infeasible, Mode, RiggingError, SweepFile};
 
 /// A rigging parameter that a change or a sweep axis can vary.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -139,6 +139,10 @@ pub struct Limits {
 }
 
 impl Default for Limits {
+    /// Handles may overlap by 0.30 m (sculling overlaps are typically
+    /// 0.15–0.25 m), the feet sit 0.40 m sternward of the pin line, and
+    /// neighbours' spaces may close by 0.15 m. MODEL.md gives no numbers for
+    /// these: they are conservative values of rowdyn's, settable here.
     fn default() -> Self {
         Limits { hull_width_m: None, max_handle_overlap_m: 0.30, stretcher_stern_of_pin_m: 0.40, rower_clearance_m: 0.15 }
     }
@@ -187,8 +191,8 @@ impl Default for RiggingOptions {
 /// One rower's result under a rigging change.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RowerOutcome {
-    /// Seat.
-    pub seat: usize,
+    /// Her seat.
+    pub seat: Seat,
     /// New angle `θ'` (rad), `M` samples.
     pub angle_rad: Vec<f64>,
     /// Her total blade force along the hull `ΣF_blade'·cos θ'` over her oars (N).
@@ -268,7 +272,7 @@ impl RowerSummary {
 /// What stays fixed of one rower (MODEL.md §7).
 #[derive(Debug, Clone)]
 struct RowerBase {
-    seat: usize,
+    seat: Seat,
     oars: f64,
     sweep: bool,
     length_m: f64,
@@ -325,20 +329,26 @@ impl RiggingModel {
     /// The model on `model`'s baseline with the foot-force `correction`
     /// (the calibrated `m_sys` model, `forces` rower motion, measured variant),
     /// in the default [`Mode::ForceConstrained`].
+    ///
+    /// # Errors
+    /// As [`RiggingModel::with_options`].
     pub fn new(model: &CrewModel, correction: &FootCorrection) -> Result<RiggingModel, RiggingError> {
         RiggingModel::with_options(model, correction, RiggingOptions::default())
     }
 
     /// As [`RiggingModel::new`] with options.
+    ///
+    /// # Errors
+    /// A correction of another crew, too short a stroke, an unusable drag coefficient, or a baseline rigging that fails a check ([`RiggingError::Baseline`]).
     pub fn with_options(model: &CrewModel, correction: &FootCorrection, options: RiggingOptions) -> Result<RiggingModel, RiggingError> {
         let m = model.samples();
-        if m < 3 || model.rowers.len() != model.crew.rowers.len() {
-            return Err(RiggingError::Model(format!("the averaged stroke has {m} samples and {} rowers' kinetics", model.rowers.len())));
+        if m < 3 {
+            return Err(RiggingError::TooFewSamples { samples: m });
         }
         let baseline = model.evaluate(correction, Variant::Measured)?;
         let drag_c1 = model.constants.drag_c1;
         if !drag_c1.is_finite() || drag_c1 < 0.0 {
-            return Err(RiggingError::Model(format!("drag coefficient C1 = {drag_c1} must be finite and ≥ 0")));
+            return Err(RiggingError::BadDrag { c1: drag_c1 });
         }
         let dt = model.dt_s();
         let masses = &model.masses;
@@ -346,8 +356,8 @@ impl RiggingModel {
         let mut fixed_n: Vec<f64> = model.drag_n.iter().map(|d| -d).collect();
         let mut air_n = vec![0.0; m];
         let mut crew_n = vec![0.0; m];
-        for i in 0..model.rowers.len() {
-            for ((f, a), t) in fixed_n.iter_mut().zip(model.air_drag_n(i)).zip(air_n.iter_mut()) {
+        for (i, rower) in model.rowers.iter().enumerate() {
+            for ((f, a), t) in fixed_n.iter_mut().zip(model.air_drag_n(rower.seat)?).zip(air_n.iter_mut()) {
                 *f -= a;
                 *t += a;
             }
@@ -396,12 +406,7 @@ impl RiggingModel {
                 inboard_m: r.rigging.inboard_m,
                 span_m: r.rigging.span_m,
                 handle_x: k.per_oar.iter().map(|f| f.handle_x).collect(),
-                handle_y: k
-                    .per_oar
-                    .iter()
-                    .zip(&k.angle_rad)
-                    .map(|(f, th)| f.handle_perpendicular * th.sin() + f.handle_along * th.cos())
-                    .collect(),
+                handle_y: k.per_oar.iter().zip(&k.angle_rad).map(|(f, th)| f.handle_y(*th)).collect(),
                 handle_position_m: k.handle_position_m.clone(),
             })
             .collect();
@@ -410,7 +415,7 @@ impl RiggingModel {
         let system_star_kg = masses.system_star_kg;
         let fixed_mean_speed_mps = v_init + dot(&mean_weights, &fixed_n) / system_star_kg;
         let velocity = model.boat_velocity(&baseline.boat_accel);
-        let baseline_mean_speed_mps = velocity[..m].iter().sum::<f64>() / m as f64;
+        let baseline_mean_speed_mps = stroke_mean(&velocity, m);
         let hull_width_m = options.limits.hull_width_m.or(model.crew.boat.width_m).unwrap_or(0.40);
         let drag_free_n: Vec<f64> = fixed_n.iter().zip(&model.drag_n).map(|(f, d)| f + d).collect();
         let mut out = RiggingModel {
@@ -452,8 +457,10 @@ impl RiggingModel {
     }
 
     /// The model in the mode (and with the (5.3) option) a sweep file asks for.
+    ///
+    /// # Errors
+    /// As [`RiggingModel::with_options`].
     pub fn for_sweep(model: &CrewModel, correction: &FootCorrection, file: &SweepFile) -> Result<RiggingModel, RiggingError> {
-        file.check_mode()?;
         let options = RiggingOptions { thesis_5_3: file.spec.thesis_5_3, mode: file.spec.mode, ..RiggingOptions::default() };
         RiggingModel::with_options(model, correction, options)
     }
@@ -474,9 +481,17 @@ impl RiggingModel {
         self.rowers.len()
     }
 
-    /// Seat numbers, bow first.
-    pub fn seats(&self) -> Vec<usize> {
+    /// The seats, bow first.
+    pub fn seats(&self) -> Vec<Seat> {
         self.rowers.iter().map(|r| r.seat).collect()
+    }
+
+    /// The index (0 = bow) of `seat`.
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`] when the crew has no such seat.
+    pub fn index_of(&self, seat: Seat) -> Result<usize, RiggingError> {
+        self.rowers.iter().position(|r| r.seat == seat).ok_or(RiggingError::UnknownSeat { seat, rowers: self.rowers.len() })
     }
 
     /// Samples per stroke `M`.
@@ -557,8 +572,15 @@ impl RiggingModel {
         )
     }
 
-    /// The validity checks of one rower's change (thesis appendix C).
-    pub fn validate_rower(&self, i: usize, change: &RiggingChange) -> Result<(), Infeasible> {
+    /// The validity checks of the change of the rower in `seat` (thesis appendix C).
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`], or [`RiggingError::Infeasible`] naming the failed check.
+    pub fn validate_rower(&self, seat: Seat, change: &RiggingChange) -> Result<(), RiggingError> {
+        Ok(self.validate_rower_at(self.index_of(seat)?, change)?)
+    }
+
+    pub(crate) fn validate_rower_at(&self, i: usize, change: &RiggingChange) -> Result<(), Infeasible> {
         let r = &self.rowers[i];
         let limits = &self.options.limits;
         let bad = |parameter: &str, value: f64, limit: String| Infeasible::Invalid {
@@ -638,7 +660,14 @@ impl RiggingModel {
     }
 
     /// The check between neighbouring rowers: their spaces must not overlap.
-    pub fn validate_neighbours(&self, changes: &[RiggingChange]) -> Result<(), Infeasible> {
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`], or [`RiggingError::Infeasible`] naming the two rowers.
+    pub fn validate_neighbours(&self, changes: &CrewChange) -> Result<(), RiggingError> {
+        Ok(self.validate_neighbours_at(&changes.per_rower(&self.seats())?)?)
+    }
+
+    fn validate_neighbours_at(&self, changes: &[RiggingChange]) -> Result<(), Infeasible> {
         for i in 1..self.rowers.len().min(changes.len()) {
             self.validate_pair(i - 1, changes[i - 1].foot_stretcher_m, changes[i].foot_stretcher_m)?;
         }
@@ -663,10 +692,17 @@ impl RiggingModel {
         Ok(())
     }
 
-    /// Rower index `i` under `change`: her new angle, blade x-force, power,
-    /// work; in [`Mode::PowerConstrained`] with her handle force scaled by
-    /// `s_i` so that her work is her baseline's (MODEL.md §7).
-    pub fn rower_outcome(&self, i: usize, change: &RiggingChange) -> Result<RowerOutcome, Infeasible> {
+    /// The rower in `seat` under `change`: her new angle, blade x-force,
+    /// power, work; in [`Mode::PowerConstrained`] with her handle force
+    /// scaled by `s_i` so that her work is her baseline's (MODEL.md §7).
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`], or [`RiggingError::Infeasible`] with the reason.
+    pub fn rower_outcome(&self, seat: Seat, change: &RiggingChange) -> Result<RowerOutcome, RiggingError> {
+        Ok(self.rower_outcome_at(self.index_of(seat)?, change)?)
+    }
+
+    pub(crate) fn rower_outcome_at(&self, i: usize, change: &RiggingChange) -> Result<RowerOutcome, Infeasible> {
         let thesis = self.options.thesis_5_3;
         match self.options.mode {
             Mode::PowerConstrained => {
@@ -717,7 +753,7 @@ impl RiggingModel {
     /// The force-constrained outcome and her oar-inertia blade x-force
     /// `Σ I_gate·θ̈'/l_out*'·cos θ'` (N, the part that does not scale).
     fn unscaled_parts(&self, i: usize, change: &RiggingChange, thesis_5_3: bool) -> Result<(RowerOutcome, Vec<f64>), Infeasible> {
-        self.validate_rower(i, change)?;
+        self.validate_rower_at(i, change)?;
         let r = &self.rowers[i];
         let g = self.geometry(i, change);
         let m = self.samples();
@@ -738,8 +774,8 @@ impl RiggingModel {
         let mut inertia_x_n = Vec::with_capacity(m);
         let mut power = Vec::with_capacity(m);
         for k in 0..m {
-            let (sin, cos) = angle[k].sin_cos();
-            let perpendicular = if thesis_5_3 { r.handle_x[k] * cos } else { r.handle_x[k] * cos + r.handle_y[k] * sin };
+            let cos = angle[k].cos();
+            let perpendicular = if thesis_5_3 { r.handle_x[k] * cos } else { to_oar_frame(r.handle_x[k], r.handle_y[k], angle[k]).0 };
             let blade = (perpendicular * g.inboard_star_m - g.inertia_kgm2 * accel[k]) / g.outboard_star_m;
             blade_x_n.push(r.oars * blade * cos);
             blade_n.push(blade);
@@ -748,7 +784,7 @@ impl RiggingModel {
             power.push(r.oars * g.inboard_star_m * perpendicular * velocity[k]);
             // (5.1)
         }
-        let work_j = periodic_cumulative_trapezoid(&power, self.dt).last().copied().unwrap_or(0.0); // (5.2)
+        let work_j = work_per_stroke_j(&power, self.dt); // (5.2)
         let peak_power_w = power.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let catch_rad = angle.iter().copied().fold(f64::INFINITY, f64::min);
         let finish_rad = angle.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -769,9 +805,16 @@ impl RiggingModel {
         Ok((outcome, inertia_x_n))
     }
 
-    /// The scalars of rower index `i` under `change` (what a sweep combines).
-    pub fn rower_summary(&self, i: usize, change: &RiggingChange) -> Result<RowerSummary, Infeasible> {
-        let o = self.rower_outcome(i, change)?;
+    /// The scalars of the rower in `seat` under `change` (what a sweep combines).
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`], or [`RiggingError::Infeasible`] with the reason.
+    pub fn rower_summary(&self, seat: Seat, change: &RiggingChange) -> Result<RowerSummary, RiggingError> {
+        Ok(self.rower_summary_at(self.index_of(seat)?, change)?)
+    }
+
+    pub(crate) fn rower_summary_at(&self, i: usize, change: &RiggingChange) -> Result<RowerSummary, Infeasible> {
+        let o = self.rower_outcome_at(i, change)?;
         Ok(self.summarise(&o))
     }
 
@@ -799,22 +842,27 @@ impl RiggingModel {
         }
     }
 
-    /// The whole crew under `changes` (one per rower, bow first; missing = no change).
-    pub fn evaluate(&self, changes: &[RiggingChange]) -> Result<Outcome, Infeasible> {
-        let change = |i: usize| changes.get(i).copied().unwrap_or_default();
-        let mut all = Vec::with_capacity(self.rowers.len());
-        for i in 0..self.rowers.len() {
-            all.push(change(i));
-        }
+    /// The whole crew under `changes` (seats not named keep their rigging).
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`] for a change of a seat the crew lacks;
+    /// [`RiggingError::Infeasible`] when the configuration cannot be rowed.
+    pub fn evaluate(&self, changes: &CrewChange) -> Result<Outcome, RiggingError> {
+        let all = changes.per_rower(&self.seats())?;
+        Ok(self.evaluate_per_rower(&all)?)
+    }
+
+    /// [`RiggingModel::evaluate`] with one change per rower, bow first.
+    pub(crate) fn evaluate_per_rower(&self, all: &[RiggingChange]) -> Result<Outcome, Infeasible> {
         if let Some(hydro) = &self.hydro {
             for (i, c) in all.iter().enumerate() {
-                self.validate_rower(i, c)?;
+                self.validate_rower_at(i, c)?;
             }
-            self.validate_neighbours(&all)?;
-            return hydro.evaluate(&all);
+            self.validate_neighbours_at(all)?;
+            return hydro.evaluate(all);
         }
-        let rowers = (0..self.rowers.len()).map(|i| self.rower_outcome(i, &all[i])).collect::<Result<Vec<_>, _>>()?;
-        self.validate_neighbours(&all)?;
+        let rowers = (0..self.rowers.len()).map(|i| self.rower_outcome_at(i, &all[i])).collect::<Result<Vec<_>, _>>()?;
+        self.validate_neighbours_at(all)?;
         let m = self.samples();
         if self.options.mode == Mode::PeriodicDrag {
             let mut blade = vec![0.0; m];
@@ -851,7 +899,7 @@ impl RiggingModel {
             })
             .collect();
         let boat_velocity: Vec<f64> = periodic_cumulative_trapezoid(&boat_accel, self.dt).into_iter().map(|v| v + self.v_init).collect();
-        let mean_speed_mps = boat_velocity[..m].iter().sum::<f64>() / m as f64;
+        let mean_speed_mps = stroke_mean(&boat_velocity, m);
         let periodic_residual_mps = (boat_velocity[m] - boat_velocity[0]).abs();
         let audit = crate::audit::section7(&self.audit_inputs(), &rowers.iter().collect::<Vec<_>>(), &boat_velocity);
         Ok(Outcome { boat_accel, boat_velocity, mean_speed_mps, v_init_mps: self.v_init, periodic_residual_mps, rowers, audit, iterations: 0 })
@@ -872,6 +920,9 @@ impl RiggingModel {
     /// method with the exact derivative `∏(1 − 2c|v_k|)/(1 + 2c|v_k+1|) − 1`.
     /// The rower air drag is kept at the baseline's (it is off by default).
     /// If `velocity` is given it receives the `M + 1` speeds.
+    ///
+    /// # Errors
+    /// [`Infeasible::NotPeriodic`] with the iterations and the reason.
     pub fn periodic_speed(&self, blade_x_n: &[f64], velocity: Option<&mut Vec<f64>>) -> Result<PeriodicSolution, Infeasible> {
         self.periodic_speed_from(blade_x_n, self.v_init, velocity)
     }

@@ -15,7 +15,7 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::{BestConfiguration, Bound, Grid, HydroSummary, Mode, RefinedAxis, RefinedBest, RiggingChange, RiggingError, RiggingModel};
+use crate::{BestConfiguration, Bound, Grid, GridError, HydroSummary, Mode, RefinedAxis, RefinedBest, RiggingError, RiggingModel};
 
 /// Options of [`optimise_bounded`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -36,22 +36,18 @@ impl Default for OptimiseOptions {
 
 /// The mean speed of one configuration (`None` when infeasible), warm-starting
 /// a hydrodynamic solve from `warm`.
-fn speed_of(model: &RiggingModel, grid: &Grid, seats: &[usize], x: &[f64], warm: Option<&HydroSummary>) -> Option<(f64, Option<HydroSummary>)> {
-    let mut changes = vec![RiggingChange::NONE; seats.len()];
-    for (a, v) in grid.axes.iter().zip(x) {
-        if let Some(i) = seats.iter().position(|s| *s == a.rower) {
-            changes[i].set(a.param, *v);
-        }
-    }
+fn speed_of(model: &RiggingModel, grid: &Grid, x: &[f64], warm: Option<&HydroSummary>) -> Option<(f64, Option<HydroSummary>)> {
+    let change = grid.change(x);
     if model.mode() == Mode::Hydrodynamic {
-        for (i, c) in changes.iter().enumerate() {
-            model.validate_rower(i, c).ok()?;
+        let per_rower = change.per_rower(&model.seats()).ok()?;
+        for (i, c) in per_rower.iter().enumerate() {
+            model.validate_rower_at(i, c).ok()?;
         }
-        model.validate_neighbours(&changes).ok()?;
-        let s = model.hydro()?.summary(&changes, warm).ok()?;
+        model.validate_neighbours(&change).ok()?;
+        let s = model.hydro()?.summary(&per_rower, warm).ok()?;
         Some((s.mean_speed_mps, Some(s)))
     } else {
-        model.evaluate(&changes).ok().map(|o| (o.mean_speed_mps, None))
+        model.evaluate(&change).ok().map(|o| (o.mean_speed_mps, None))
     }
 }
 
@@ -65,11 +61,21 @@ pub(crate) fn compass_search(
     mut steps: Vec<f64>,
     options: &OptimiseOptions,
 ) -> Result<(Vec<f64>, f64, Vec<f64>, u64), RiggingError> {
-    let seats = model.seats();
-    let pool =
-        rayon::ThreadPoolBuilder::new().num_threads(options.threads).build().map_err(|e| RiggingError::Model(format!("thread pool: {e}")))?;
-    let (mut speed, mut warm) = speed_of(model, grid, &seats, &start, None)
-        .ok_or_else(|| RiggingError::Grid("optimise: the starting configuration is infeasible".to_owned()))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|e| RiggingError::ThreadPool { threads: options.threads, message: e.to_string() })?;
+    let (mut speed, mut warm) = match speed_of(model, grid, &start, None) {
+        Some(s) => s,
+        None => {
+            let why = model.evaluate(&grid.change(&start)).err();
+            return Err(match why {
+                Some(RiggingError::Infeasible(e)) => RiggingError::StartInfeasible(e),
+                Some(e) => e,
+                None => GridError::NothingFeasible.into(),
+            });
+        }
+    };
     let mut x = start;
     let mut evaluations = 1u64;
     let done = |steps: &[f64]| steps.iter().zip(ranges).all(|(h, (lo, hi))| *h <= options.resolution * (hi - lo) || *h == 0.0);
@@ -90,7 +96,7 @@ pub(crate) fn compass_search(
         }
         evaluations += polls.len() as u64;
         let results: Vec<Option<(f64, Option<HydroSummary>)>> =
-            pool.install(|| polls.par_iter().map(|p| speed_of(model, grid, &seats, p, warm.as_ref())).collect());
+            pool.install(|| polls.par_iter().map(|p| speed_of(model, grid, p, warm.as_ref())).collect());
         let best = results
             .into_iter()
             .zip(polls)
@@ -135,12 +141,14 @@ pub(crate) fn bound_of(value: f64, lo: f64, hi: f64) -> Bound {
 /// for every axis whether its optimum sits on a bound.
 ///
 /// # Errors
-/// The starting configuration is infeasible, or a rower is unknown.
+/// [`RiggingError::StartInfeasible`] when the unchanged rigging within the
+/// ranges cannot be rowed, [`GridError::UnknownSeat`] for an axis of a seat
+/// the crew lacks.
 pub fn optimise_bounded(model: &RiggingModel, grid: &Grid, options: &OptimiseOptions) -> Result<RefinedBest, RiggingError> {
     let seats = model.seats();
     for a in &grid.axes {
-        if !seats.contains(&a.rower) {
-            return Err(RiggingError::Grid(format!("axis {}: unknown rower {}", a.column(), a.rower)));
+        if !seats.contains(&a.seat) {
+            return Err(GridError::UnknownSeat { axis: a.name(), rowers: seats.len() }.into());
         }
     }
     let ranges: Vec<(f64, f64)> = grid
@@ -150,7 +158,7 @@ pub fn optimise_bounded(model: &RiggingModel, grid: &Grid, options: &OptimiseOpt
         .collect();
     let start: Vec<f64> = grid.axes.iter().zip(&ranges).map(|(a, (lo, hi))| a.param.unchanged().clamp(*lo, *hi)).collect();
     let steps: Vec<f64> = ranges.iter().map(|(lo, hi)| (hi - lo) / 4.0).collect();
-    let start_speed = speed_of(model, grid, &seats, &start, None).map(|(v, _)| v).unwrap_or(f64::NAN);
+    let start_speed = speed_of(model, grid, &start, None).map(|(v, _)| v).unwrap_or(f64::NAN);
     let (x, speed, steps, evaluations) = compass_search(model, grid, &ranges, start.clone(), steps, options)?;
     finish(model, grid, &ranges, x, speed, steps, BestConfiguration { index: 0, values: start, mean_speed_mps: start_speed, work_j: Vec::new(), audit: None }, evaluations)
 }
@@ -167,21 +175,18 @@ pub(crate) fn finish(
     grid_best: BestConfiguration,
     evaluations: u64,
 ) -> Result<RefinedBest, RiggingError> {
-    let seats = model.seats();
-    let mut changes = vec![RiggingChange::NONE; seats.len()];
-    for (a, v) in grid.axes.iter().zip(&x) {
-        if let Some(i) = seats.iter().position(|s| *s == a.rower) {
-            changes[i].set(a.param, *v);
-        }
-    }
-    let outcome = model.evaluate(&changes).map_err(|e| RiggingError::Grid(format!("the optimum became infeasible: {e}")))?;
+    let outcome = match model.evaluate(&grid.change(&x)) {
+        Ok(o) => o,
+        Err(RiggingError::Infeasible(e)) => return Err(GridError::RefinedInfeasible(e).into()),
+        Err(e) => return Err(e),
+    };
     let axes = grid
         .axes
         .iter()
         .enumerate()
         .map(|(k, a)| {
             let (lo, hi) = ranges[k];
-            RefinedAxis { rower: a.rower, param: a.param, value_m: x[k], min_m: lo, max_m: hi, bound: bound_of(x[k], lo, hi), step_m: steps[k] }
+            RefinedAxis { seat: a.seat, param: a.param, value_m: x[k], min_m: lo, max_m: hi, bound: bound_of(x[k], lo, hi), step_m: steps[k] }
         })
         .collect();
     Ok(RefinedBest {

@@ -3,7 +3,9 @@
 
 use serde::Serialize;
 
-use crate::{run_sweep, Axis, BestConfiguration, Grid, Param, RiggingChange, RiggingError, RiggingModel};
+use rowdyn_dynamics::Seat;
+
+use crate::{run_sweep, Axis, BestConfiguration, Grid, GridError, Param, RiggingError, RiggingModel};
 
 /// Axes up to which [`refine_best`] polls the full 3^d neighbourhood.
 pub const FULL_STENCIL_AXES: usize = 4;
@@ -32,8 +34,9 @@ impl Bound {
 /// One axis of the refined optimum.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RefinedAxis {
-    /// Seat number.
-    pub rower: usize,
+    /// The rower's seat (`rower` in JSON).
+    #[serde(rename = "rower")]
+    pub seat: Seat,
     /// The parameter.
     pub param: Param,
     /// The optimum's value (change, m).
@@ -61,6 +64,9 @@ pub struct RefineOptions {
 }
 
 impl Default for RefineOptions {
+    /// 6 halvings (the step ends at 1/64 of the grid spacing: below a
+    /// millimetre on a centimetre grid), at most 50 moves per step size
+    /// (a bound that a convex speed surface never reaches), all cores.
     fn default() -> Self {
         RefineOptions { halvings: 6, max_moves: 50, threads: 0 }
     }
@@ -96,12 +102,15 @@ pub struct RefinedBest {
 /// refinement is then the projected compass search of
 /// [`crate::optimise_bounded`] (2d polls per step) from the grid's best.
 /// Errors if no grid point is feasible.
+///
+/// # Errors
+/// No feasible configuration to start from, or a failed sweep.
 pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -> Result<RefinedBest, RiggingError> {
     let seats = model.seats();
     let mut sink = std::io::sink();
     let start = run_sweep(model, grid, options.threads, &mut sink)?;
     let mut evaluations = start.configurations;
-    let grid_best = start.best.ok_or_else(|| RiggingError::Grid("refine_best: no feasible configuration in the grid".to_owned()))?;
+    let grid_best = start.best.ok_or(GridError::NothingFeasible)?;
     let ranges: Vec<(f64, f64)> = grid
         .axes
         .iter()
@@ -118,11 +127,16 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
         })
         .collect();
     if grid.axes.len() > FULL_STENCIL_AXES {
+        // The compass search resolves each axis to the grid spacing / 2^(halvings + 1).
         let steps: Vec<f64> = step.iter().map(|h| h / 2.0).collect();
-        let resolution = 0.5f64.powi(options.halvings as i32 + 1);
-        let finest: Vec<f64> = step.iter().zip(&ranges).map(|(h, (lo, hi))| if hi > lo { h * resolution / (hi - lo) } else { 1.0 }).collect();
+        let finest = step
+            .iter()
+            .zip(&ranges)
+            .filter(|(h, (lo, hi))| **h > 0.0 && hi > lo)
+            .map(|(h, (lo, hi))| h * 0.5f64.powi(options.halvings as i32 + 1) / (hi - lo))
+            .fold(f64::INFINITY, f64::min);
         let opts = crate::OptimiseOptions {
-            resolution: finest.iter().copied().fold(f64::INFINITY, f64::min).max(1e-9),
+            resolution: if finest.is_finite() { finest.max(1e-9) } else { 1.0 },
             threads: options.threads,
             ..crate::OptimiseOptions::default()
         };
@@ -152,7 +166,7 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
                         }
                     }
                     // The current point first, so that ties keep it.
-                    Axis { rower: a.rower, param: a.param, values }
+                    Axis { seat: a.seat, param: a.param, values }
                 })
                 .collect();
             let local = Grid::new(axes, &seats, u64::MAX)?;
@@ -167,15 +181,10 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
             }
         }
     }
-    let mut changes = vec![RiggingChange::NONE; seats.len()];
-    for (a, v) in grid.axes.iter().zip(&x) {
-        if let Some(i) = seats.iter().position(|s| *s == a.rower) {
-            changes[i].set(a.param, *v);
-        }
-    }
-    let (work_j, audit) = match model.evaluate(&changes) {
+    let (work_j, audit) = match model.evaluate(&grid.change(&x)) {
         Ok(o) => (o.rowers.iter().map(|r| r.work_j).collect(), Some(o.audit)),
-        Err(e) => return Err(RiggingError::Grid(format!("refine_best: the optimum became infeasible: {e}"))),
+        Err(RiggingError::Infeasible(e)) => return Err(GridError::RefinedInfeasible(e).into()),
+        Err(e) => return Err(e),
     };
     let axes = grid
         .axes
@@ -184,7 +193,7 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
         .map(|(k, a)| {
             let (lo, hi) = ranges[k];
             let bound = crate::optimise::bound_of(x[k], lo, hi);
-            RefinedAxis { rower: a.rower, param: a.param, value_m: x[k], min_m: lo, max_m: hi, bound, step_m: step[k] }
+            RefinedAxis { seat: a.seat, param: a.param, value_m: x[k], min_m: lo, max_m: hi, bound, step_m: step[k] }
         })
         .collect();
     Ok(RefinedBest { values: x, mean_speed_mps: speed, work_j, audit, axes, grid_best, evaluations })

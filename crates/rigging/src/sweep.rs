@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::audit::{section7, EnergyAudit};
-use crate::{Grid, HydroSummary, Mode, RiggingChange, RiggingError, RiggingModel, RowerOutcome, RowerSummary};
+use crate::{Grid, GridError, HydroSummary, Mode, RiggingChange, RiggingError, RiggingModel, RowerOutcome, RowerSummary};
 
 /// Configurations evaluated and written per chunk (in order).
 const CHUNK: u64 = 1 << 16;
@@ -217,7 +217,7 @@ fn push_csv_field(out: &mut String, field: &str) {
 
 /// The CSV header of a sweep of `grid` over a crew with `seats` (CLI.md
 /// `sweep --out`, then the audit columns of MODEL.md §8).
-pub fn csv_header(grid: &Grid, seats: &[usize]) -> String {
+pub fn csv_header(grid: &Grid, seats: &[rowdyn_dynamics::Seat]) -> String {
     let mut header = String::new();
     for a in &grid.axes {
         let _ = write!(header, "{},", a.column());
@@ -237,12 +237,18 @@ pub fn csv_header(grid: &Grid, seats: &[usize]) -> String {
 
 /// Runs the grid on `threads` threads (0 = all cores), writing CSV rows to
 /// `writer` in grid order, chunk by chunk (the table is never held whole).
+///
+/// # Errors
+/// As [`run_sweep_with_progress`].
 pub fn run_sweep(model: &RiggingModel, grid: &Grid, threads: usize, writer: &mut impl Write) -> Result<SweepSummary, RiggingError> {
     run_sweep_with_progress(model, grid, threads, writer, &|_| {})
 }
 
 /// As [`run_sweep`], calling `progress(done, total)`-style with the number
 /// of configurations written so far after every chunk (for a progress bar).
+///
+/// # Errors
+/// An axis of a seat the model lacks, a thread pool that cannot start, or a failed write.
 pub fn run_sweep_with_progress(
     model: &RiggingModel,
     grid: &Grid,
@@ -251,12 +257,14 @@ pub fn run_sweep_with_progress(
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<SweepSummary, RiggingError> {
     let start = Instant::now();
-    let pool =
-        rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| RiggingError::Model(format!("thread pool: {e}")))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| RiggingError::ThreadPool { threads, message: e.to_string() })?;
     let seats = model.seats();
     for a in &grid.axes {
-        if !seats.contains(&a.rower) {
-            return Err(RiggingError::Grid(format!("axis {}: unknown rower {}", a.column(), a.rower)));
+        if !seats.contains(&a.seat) {
+            return Err(GridError::UnknownSeat { axis: a.name(), rowers: seats.len() }.into());
         }
     }
     // Strides: last axis fastest, in the full grid and in each rower's sub-grid.
@@ -264,7 +272,7 @@ pub fn run_sweep_with_progress(
     let mut stride = 1u64;
     let mut rower_stride = vec![1usize; seats.len()];
     for a in grid.axes.iter().rev() {
-        let rower = seats.iter().position(|s| *s == a.rower).unwrap_or(0);
+        let rower = seats.iter().position(|s| *s == a.seat).unwrap_or(0);
         axes.push(AxisIndex { stride, size: a.values.len() as u64, rower, rower_stride: rower_stride[rower] });
         stride *= a.values.len() as u64;
         rower_stride[rower] *= a.values.len();
@@ -290,10 +298,10 @@ pub fn run_sweep_with_progress(
                         }
                         let shift = change.foot_stretcher_m;
                         if mode == Mode::Hydrodynamic {
-                            let ok = model.validate_rower(i, &change).map(|()| RowerSummary::UNCHANGED).map_err(|e| e.to_string());
+                            let ok = model.validate_rower_at(i, &change).map(|()| RowerSummary::UNCHANGED).map_err(|e| e.to_string());
                             return ((ok, shift), change, None, Vec::new());
                         }
-                        match model.rower_outcome(i, &change) {
+                        match model.rower_outcome_at(i, &change) {
                             Ok(o) => {
                                 let summary = model.summarise(&o);
                                 let velocity = if mode == Mode::PeriodicDrag { Vec::new() } else { model.velocity_part(&o.blade_x_n) };
@@ -358,13 +366,7 @@ pub fn run_sweep_with_progress(
     writer.flush()?;
     let best = best.map(|(index, mean_speed_mps)| {
         let values = grid.values(index);
-        let mut changes = vec![RiggingChange::NONE; seats.len()];
-        for (a, v) in grid.axes.iter().zip(&values) {
-            if let Some(i) = seats.iter().position(|s| *s == a.rower) {
-                changes[i].set(a.param, *v);
-            }
-        }
-        let outcome = model.evaluate(&changes).ok();
+        let outcome = model.evaluate(&grid.change(&values)).ok();
         let work_j = match &outcome {
             Some(o) => o.rowers.iter().map(|r| r.work_j).collect(),
             None => vec![f64::NAN; seats.len()],
@@ -377,7 +379,7 @@ pub fn run_sweep_with_progress(
         energy_creating,
         best,
         baseline_mean_speed_mps: model.baseline_mean_speed_mps(),
-        baseline_audit: model.evaluate(&[]).ok().map(|o| o.audit),
+        baseline_audit: model.evaluate(&crate::CrewChange::none()).ok().map(|o| o.audit),
         mode,
         elapsed_s: start.elapsed().as_secs_f64(),
     })

@@ -4,16 +4,16 @@
 //! single, the quad and the pair; the energy audit of every mode.
 mod common;
 
-use common::model;
+use common::{by_seat, model, seat};
 use rowdyn_calibration::{calibrate, CalibrationSettings};
 use rowdyn_dynamics::{CrewModel, FootCorrection};
-use rowdyn_rigging::{run_sweep, Axis, Grid, Infeasible, Mode, Param, RiggingChange, RiggingModel, RiggingOptions};
+use rowdyn_rigging::{run_sweep, Axis, CrewChange, Grid, Infeasible, Mode, Param, RiggingChange, RiggingError, RiggingModel, RiggingOptions};
 
 const BOATS: [(&str, &str); 4] = [("lw2x_32", "lw2x_32.ron"), ("m1x_30", "m1x_30.ron"), ("w4x_34", "w4x_34.ron"), ("m2-_36", "m2__36.ron")];
 
 fn calibrated(dir: &str, file: &str) -> (CrewModel, FootCorrection) {
     let crew = model(dir, file);
-    let correction = calibrate(&crew, &CalibrationSettings::balanced()).unwrap().correction();
+    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
     (crew, correction)
 }
 
@@ -29,17 +29,17 @@ fn all(n: usize, change: RiggingChange) -> Vec<RiggingChange> {
 /// recorded with `noise` (its own, or none) and analysed from its recording.
 fn blade_twin(name: &str, c2: f64, noisy: bool) -> CrewModel {
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins").join(format!("{name}.ron"));
-    let mut spec = rowdyn_dynamics::TwinSpec::load(&path).unwrap();
+    let mut spec = rowdyn_twin::TwinSpec::load(&path).unwrap();
     if !noisy {
-        spec.noise = rowdyn_dynamics::Noise::default();
+        spec.noise = rowdyn_twin::Noise::default();
     }
-    spec.blade = Some(rowdyn_dynamics::TwinBlade { law: rowdyn_dynamics::BladeLaw::Pope, c2_n_s2_per_m2: c2 });
+    spec.blade = Some(rowdyn_twin::TwinBlade { law: rowdyn_dynamics::BladeLaw::Pope, c2_n_s2_per_m2: c2 });
     twin_model(spec).0
 }
 
 /// Records a twin and builds its model as its session would (`v_avg` from the manifest).
-fn twin_model(spec: rowdyn_dynamics::TwinSpec) -> (CrewModel, rowdyn_dynamics::Truth) {
-    let twin = rowdyn_dynamics::Twin::new(spec).unwrap();
+fn twin_model(spec: rowdyn_twin::TwinSpec) -> (CrewModel, rowdyn_twin::Truth) {
+    let twin = rowdyn_twin::Twin::new(spec).unwrap();
     let (recording, truth) = twin.record().unwrap();
     let mut constants = twin.constants.clone();
     constants.v_avg = truth.mean_speed_mps;
@@ -53,7 +53,7 @@ fn physics_sanity_on_four_blade_twins() {
     let mut failures = Vec::new();
     for name in ["lw2x_32", "m1x_30", "w4x_34", "m2-_36"] {
         let crew = blade_twin(name, 60.0, false);
-        let correction = calibrate(&crew, &CalibrationSettings::balanced()).unwrap().correction();
+        let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
         sanity(name, &crew, &correction, false, &mut failures);
     }
     assert!(failures.is_empty(), "{failures:?}");
@@ -76,7 +76,7 @@ fn sanity(dir: &str, crew: &CrewModel, correction: &FootCorrection, against_cali
         let hydro = rig(&crew, &correction, Mode::Hydrodynamic);
         let thesis = rig(&crew, &correction, Mode::ForceConstrained);
         let n = crew.rowers.len();
-        let base = hydro.evaluate(&[]).unwrap();
+        let base = hydro.evaluate(&CrewChange::none()).unwrap();
         let v0 = base.mean_speed_mps;
         let fit = hydro.blade_fit().unwrap();
         eprintln!(
@@ -104,7 +104,7 @@ fn sanity(dir: &str, crew: &CrewModel, correction: &FootCorrection, against_cali
         assert!(base.audit.closure_share().abs() < 1e-4, "{dir}: {:?}", base.audit);
         assert!(!base.audit.creates_energy);
         let speed = |c: RiggingChange| {
-            let o = hydro.evaluate(&all(n, c)).unwrap();
+            let o = hydro.evaluate(&by_seat(&all(n, c))).unwrap();
             for (r, w) in o.rowers.iter().zip(thesis.baseline_work_j()) {
                 assert!((r.work_j - w * c.power).abs() < 1e-8 * w, "{dir} {c:?}: work {} vs {}", r.work_j, w * c.power);
             }
@@ -143,17 +143,17 @@ fn sanity(dir: &str, crew: &CrewModel, correction: &FootCorrection, against_cali
 #[test]
 fn closure_holds_over_a_grid() {
     let crew = blade_twin("lw2x_32", 60.0, false);
-    let correction = calibrate(&crew, &CalibrationSettings::balanced()).unwrap().correction();
+    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
     let hydro = rig(&crew, &correction, Mode::Hydrodynamic);
     let values = |v: &[f64]| v.to_vec();
     let grid = Grid::new(
         vec![
-            Axis { rower: 1, param: Param::Inboard, values: values(&[-0.04, 0.0, 0.04]) },
-            Axis { rower: 1, param: Param::FootStretcher, values: values(&[-0.05, 0.05]) },
-            Axis { rower: 2, param: Param::BladeArea, values: values(&[0.9, 1.1]) },
-            Axis { rower: 2, param: Param::Power, values: values(&[0.97, 1.03]) },
+            Axis { seat: seat(1), param: Param::Inboard, values: values(&[-0.04, 0.0, 0.04]) },
+            Axis { seat: seat(1), param: Param::FootStretcher, values: values(&[-0.05, 0.05]) },
+            Axis { seat: seat(2), param: Param::BladeArea, values: values(&[0.9, 1.1]) },
+            Axis { seat: seat(2), param: Param::Power, values: values(&[0.97, 1.03]) },
         ],
-        &[1, 2],
+        &[seat(1), seat(2)],
         1000,
     )
     .unwrap();
@@ -182,7 +182,7 @@ fn closure_holds_over_a_grid() {
     // A sweep row is the configuration evaluated on its own.
     let c1 = RiggingChange { inboard_m: 0.04, foot_stretcher_m: 0.05, ..RiggingChange::NONE };
     let c2 = RiggingChange { blade_area: 1.1, power: 1.03, ..RiggingChange::NONE };
-    let direct = hydro.evaluate(&[c1, c2]).unwrap();
+    let direct = hydro.evaluate(&by_seat(&[c1, c2])).unwrap();
     let row = text.lines().nth(24).unwrap();
     let v: f64 = row.split(',').nth(5).unwrap().parse().unwrap();
     assert!((v - direct.mean_speed_mps).abs() < 1e-8, "{v} vs {}", direct.mean_speed_mps);
@@ -191,12 +191,12 @@ fn closure_holds_over_a_grid() {
 #[test]
 fn section7_audit_flags_what_the_water_could_not_deliver() {
     let crew = blade_twin("lw2x_32", 60.0, false);
-    let correction = calibrate(&crew, &CalibrationSettings::balanced()).unwrap().correction();
+    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
     let force = rig(&crew, &correction, Mode::ForceConstrained);
     let mut last = f64::INFINITY;
     for cm in [0.0, 2.0, 4.0, 6.0] {
         let c = RiggingChange { inboard_m: cm / 100.0, ..RiggingChange::NONE };
-        let o = force.evaluate(&[c, c]).unwrap();
+        let o = force.evaluate(&by_seat(&[c, c])).unwrap();
         let ratio = o.audit.blade_law_ratio.unwrap();
         eprintln!("ForceConstrained inboard +{cm} cm: {:.4} m/s, ratio {ratio:.4}, implied slip {:.1} J, {:?}", o.mean_speed_mps, o.audit.implied_slip_j, o.audit);
         if cm == 0.0 {
@@ -216,12 +216,12 @@ fn section7_audit_flags_what_the_water_could_not_deliver() {
     let periodic =
         RiggingModel::with_options(&crew, &correction, RiggingOptions { mode: Mode::PeriodicDrag, limits: limits.clone(), ..Default::default() }).unwrap();
     let c = RiggingChange { inboard_m: 0.15, ..RiggingChange::NONE };
-    let o = periodic.evaluate(&[c, c]).unwrap();
+    let o = periodic.evaluate(&by_seat(&[c, c])).unwrap();
     eprintln!("PeriodicDrag +15 cm: {:.4} m/s, {:?}", o.mean_speed_mps, o.audit);
     assert!(o.audit.creates_energy && o.audit.implied_slip_j < 0.0, "{:?}", o.audit);
     // The hydrodynamic prediction of the same change pays for its speed.
     let hydro = RiggingModel::with_options(&crew, &correction, RiggingOptions { mode: Mode::Hydrodynamic, limits, ..Default::default() }).unwrap();
-    let h = hydro.evaluate(&[c, c]).unwrap();
+    let h = hydro.evaluate(&by_seat(&[c, c])).unwrap();
     eprintln!("Hydrodynamic +15 cm: {:.4} m/s, {:?}", h.mean_speed_mps, h.audit);
     assert!(!h.audit.creates_energy && h.audit.w_slip_j > 0.0);
     assert!(h.mean_speed_mps < o.mean_speed_mps);
@@ -229,17 +229,17 @@ fn section7_audit_flags_what_the_water_could_not_deliver() {
 
 /// A twin at rigging A predicts its own speed at rigging B (MODEL.md §8).
 fn predicts_rigging_changes(name: &str, noisy: bool) -> Vec<String> {
-    let mut spec = rowdyn_dynamics::TwinSpec::load(&std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins").join(format!("{name}.ron"))).unwrap();
+    let mut spec = rowdyn_twin::TwinSpec::load(&std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins").join(format!("{name}.ron"))).unwrap();
     if !noisy {
-        spec.noise = rowdyn_dynamics::Noise::default();
+        spec.noise = rowdyn_twin::Noise::default();
     }
-    spec.blade = Some(rowdyn_dynamics::TwinBlade { law: rowdyn_dynamics::BladeLaw::Pope, c2_n_s2_per_m2: 60.0 });
+    spec.blade = Some(rowdyn_twin::TwinBlade { law: rowdyn_dynamics::BladeLaw::Pope, c2_n_s2_per_m2: 60.0 });
     let (crew, truth) = twin_model(spec.clone());
-    let correction = calibrate(&crew, &CalibrationSettings::balanced()).unwrap().correction();
+    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
     let hydro = rig(&crew, &correction, Mode::Hydrodynamic);
     let v_a = truth.mean_speed_mps;
     let base = hydro.baseline_mean_speed_mps();
-    let seats: Vec<usize> = spec.rowers.iter().map(|r| r.seat).collect();
+    let seats: Vec<rowdyn_dynamics::Seat> = spec.rowers.iter().map(|r| r.seat).collect();
     let mut failures = Vec::new();
     let kinds: [(&str, f64, fn(f64) -> RiggingChange); 6] = [
         ("inboard", 0.04, |d| RiggingChange { inboard_m: d, ..RiggingChange::NONE }),
@@ -258,7 +258,7 @@ fn predicts_rigging_changes(name: &str, noisy: bool) -> Vec<String> {
             b.changes = seats
                 .iter()
                 .zip(&changes)
-                .map(|(s, c)| rowdyn_dynamics::TwinChange {
+                .map(|(s, c)| rowdyn_twin::TwinChange {
                     seat: *s,
                     inboard_m: c.inboard_m,
                     foot_stretcher_m: c.foot_stretcher_m,
@@ -266,11 +266,11 @@ fn predicts_rigging_changes(name: &str, noisy: bool) -> Vec<String> {
                     power: c.power,
                 })
                 .collect();
-            let (_, state, reference) = rowdyn_dynamics::Twin::new(b).unwrap().blade_steady_state().unwrap();
+            let (_, state, reference) = rowdyn_twin::Twin::new(b).unwrap().blade_steady_state().unwrap();
             let reference = reference.unwrap();
             assert!((reference.result.mean_speed_mps - v_a).abs() < 1e-9);
             let true_change = state.result.mean_speed_mps - v_a;
-            let o = hydro.evaluate(&changes).unwrap();
+            let o = hydro.evaluate(&by_seat(&changes)).unwrap();
             let predicted = o.mean_speed_mps - base;
             let allowed = 0.1 * true_change.abs() + 0.003;
             let work_error = o
@@ -315,23 +315,23 @@ fn twins_predict_rigging_changes_on_four_crews() {
 #[test]
 fn bad_configurations_are_infeasible_rows_naming_the_rower() {
     let crew = blade_twin("lw2x_32", 60.0, false);
-    let correction = calibrate(&crew, &CalibrationSettings::balanced()).unwrap().correction();
+    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
     let hydro = rig(&crew, &correction, Mode::Hydrodynamic);
     // A blade without area.
-    let err = hydro.evaluate(&[RiggingChange { blade_area: 0.0, ..RiggingChange::NONE }]).unwrap_err();
-    assert!(matches!(err, Infeasible::InvalidFactor { seat: 1, .. }), "{err}");
+    let err = hydro.evaluate(&by_seat(&[RiggingChange { blade_area: 0.0, ..RiggingChange::NONE }])).unwrap_err();
+    assert!(matches!(&err, RiggingError::Infeasible(Infeasible::InvalidFactor { seat, .. }) if *seat == common::seat(1)), "{err}");
     assert!(err.to_string().contains("rower 1") && err.to_string().contains("blade_area"), "{err}");
     // A rower so weak that her drive never reaches the finish.
-    let err = hydro.evaluate(&[RiggingChange::NONE, RiggingChange { power: 0.02, ..RiggingChange::NONE }]).unwrap_err();
+    let err = hydro.evaluate(&by_seat(&[RiggingChange::NONE, RiggingChange { power: 0.02, ..RiggingChange::NONE }])).unwrap_err();
     eprintln!("{err}");
     assert!(err.to_string().contains("rower 2"), "{err}");
     // In a sweep they keep their rows, with the reason and no NaN.
     let grid = Grid::new(
         vec![
-            Axis { rower: 1, param: Param::BladeArea, values: vec![-1.0, 1.0] },
-            Axis { rower: 2, param: Param::Power, values: vec![0.02, 1.0] },
+            Axis { seat: seat(1), param: Param::BladeArea, values: vec![-1.0, 1.0] },
+            Axis { seat: seat(2), param: Param::Power, values: vec![0.02, 1.0] },
         ],
-        &[1, 2],
+        &[seat(1), seat(2)],
         100,
     )
     .unwrap();
@@ -346,13 +346,13 @@ fn bad_configurations_are_infeasible_rows_naming_the_rower() {
     assert!(rows[3].contains("true"), "{}", rows[3]);
     // The §7 modes refuse the factors they cannot use.
     let force = rig(&crew, &correction, Mode::ForceConstrained);
-    let err = force.evaluate(&[RiggingChange { blade_area: 1.1, ..RiggingChange::NONE }]).unwrap_err();
+    let err = force.evaluate(&by_seat(&[RiggingChange { blade_area: 1.1, ..RiggingChange::NONE }])).unwrap_err();
     assert!(err.to_string().contains("only Hydrodynamic"), "{err}");
-    let err = force.evaluate(&[RiggingChange { power: 1.1, ..RiggingChange::NONE }]).unwrap_err();
+    let err = force.evaluate(&by_seat(&[RiggingChange { power: 1.1, ..RiggingChange::NONE }])).unwrap_err();
     assert!(err.to_string().contains("PowerConstrained"), "{err}");
     // PowerConstrained takes the power factor: her work is 3 % more.
     let power = rig(&crew, &correction, Mode::PowerConstrained);
-    let o = power.evaluate(&[RiggingChange { power: 1.03, ..RiggingChange::NONE }]).unwrap();
+    let o = power.evaluate(&by_seat(&[RiggingChange { power: 1.03, ..RiggingChange::NONE }])).unwrap();
     assert!((o.rowers[0].work_j - 1.03 * power.baseline_work_j()[0]).abs() < 1e-9 * o.rowers[0].work_j);
 }
 
@@ -360,12 +360,12 @@ fn bad_configurations_are_infeasible_rows_naming_the_rower() {
 fn a_session_without_boat_speed_cannot_run_hydrodynamic() {
     let mut crew = model("lw2x_32", "lw2x_32.ron");
     crew.constants.v_avg_source = rowdyn_dynamics::Provenance::Default;
-    let correction = calibrate(&crew, &CalibrationSettings::balanced()).unwrap().correction();
+    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
     let err = RiggingModel::with_options(&crew, &correction, RiggingOptions { mode: Mode::Hydrodynamic, ..Default::default() }).unwrap_err();
     let text = err.to_string();
     assert!(text.contains("rower 1") && text.contains("no boat speed"), "{text}");
     // The §7 modes still run, without a blade-law ratio.
     let force = RiggingModel::with_options(&crew, &correction, RiggingOptions::default()).unwrap();
     assert!(force.blade_fit_error().unwrap().contains("no boat speed"));
-    assert!(force.evaluate(&[]).unwrap().audit.blade_law_ratio.is_none());
+    assert!(force.evaluate(&CrewChange::none()).unwrap().audit.blade_law_ratio.is_none());
 }

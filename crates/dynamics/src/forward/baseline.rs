@@ -7,12 +7,13 @@ use serde::Serialize;
 
 use super::{Effort, ForceCurve, ForwardCrew, ForwardRower, PeriodicSpline, RowerProfile, UniformSpline};
 use crate::{Blade, CrewModel, DynamicsError, RowerMotion};
+use rowdyn_signal::Seat;
 
 /// How one rower's drive was profiled.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BaselineDrive {
     /// Seat.
-    pub seat: usize,
+    pub seat: Seat,
     /// Her catch in the stroke (s after the reference catch; the handle path's minimum).
     pub catch_s: f64,
     /// Her drive's duration on the baseline (s; catch to the handle path's maximum).
@@ -192,8 +193,8 @@ impl ForwardBaseline {
         }
         let extra_force = if model.constants.air_drag {
             let mut total = vec![0.0; m];
-            for i in 0..model.rowers.len() {
-                for (t, a) in total.iter_mut().zip(model.air_drag_n(i)) {
+            for rower in &model.rowers {
+                for (t, a) in total.iter_mut().zip(model.air_drag_n(rower.seat)?) {
                     *t -= a;
                 }
             }

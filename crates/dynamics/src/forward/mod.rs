@@ -59,6 +59,7 @@ pub use solve::{solve_periodic, PeriodicState, SolveOptions};
 use serde::Serialize;
 
 use crate::{Blade, OarGeometry};
+use rowdyn_signal::Seat;
 
 /// What a rower keeps in a simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -95,7 +96,7 @@ pub struct RowerProfile {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ForwardRower {
     /// Seat.
-    pub seat: usize,
+    pub seat: Seat,
     /// Oars she pulls (2 sculling, 1 sweep).
     pub oars: usize,
     /// The oar under the simulated rigging.
@@ -195,7 +196,7 @@ pub enum SimulationFailure {
     #[error("rower {seat}: handle out of reach at the {at}: |u_handle'/l_in*'| = {ratio:.4} > 1")]
     HandleOutOfReach {
         /// Seat.
-        seat: usize,
+        seat: Seat,
         /// `catch` or `finish`.
         at: &'static str,
         /// `|u_h/l_in*|` there.
@@ -205,7 +206,7 @@ pub enum SimulationFailure {
     #[error("rower {seat}: the oar stops at {share:.2} of the drive (t = {time_s:.3} s after her catch): the drive never reaches the finish")]
     DriveStalled {
         /// Seat.
-        seat: usize,
+        seat: Seat,
         /// Share of the handle travel reached.
         share: f64,
         /// Time after her catch (s).
@@ -215,7 +216,7 @@ pub enum SimulationFailure {
     #[error("rower {seat}: the drive never reaches the finish: at {share:.2} of the handle travel {time_s:.3} s after her catch, no time is left for the recovery")]
     DriveTooLong {
         /// Seat.
-        seat: usize,
+        seat: Seat,
         /// Share of the handle travel reached.
         share: f64,
         /// Time after her catch (s).
@@ -225,7 +226,7 @@ pub enum SimulationFailure {
     #[error("rower {seat}: her handle work {work_j:.3} J per stroke cannot reach the target {target_j:.3} J (effort λ = {effort:.4})")]
     NoWork {
         /// Seat.
-        seat: usize,
+        seat: Seat,
         /// Work at the last effort (J).
         work_j: f64,
         /// Target (J).

@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use super::{ForwardCrew, ForwardRower, ForwardSettings, SimulationFailure};
 use crate::BladeLaw;
+use rowdyn_signal::Seat;
 
 /// How a drive ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -34,7 +35,7 @@ pub struct DriveEnd {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RowerAudit {
     /// Seat.
-    pub seat: usize,
+    pub seat: Seat,
     /// `W_handle = ∫n·F_handle,v·l_in*·θ̇ dt` over the whole stroke (J).
     pub handle_j: f64,
     /// Of it, the recovery's `½·n·I·(θ̇_catch² − θ̇_finish²)` (J).
@@ -177,7 +178,7 @@ fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[
 /// A rower's constants for one simulation.
 #[derive(Debug, Clone)]
 struct Prep {
-    seat: usize,
+    seat: Seat,
     oars: f64,
     inboard: f64,
     outboard: f64,

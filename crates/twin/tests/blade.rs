@@ -5,12 +5,15 @@
 
 use std::path::PathBuf;
 
-use rowdyn_dynamics::{
-    blade_normal_velocity, BladeLaw, CrewModel, CrewStroke, Noise, ProcessSettings, SensorError, Twin, TwinBlade, TwinChange, TwinSpec,
-};
+use rowdyn_dynamics::{blade_normal_velocity, BladeLaw, CrewModel, CrewStroke, DataFormat, ProcessSettings, Seat};
+use rowdyn_twin::{Noise, SensorError, Twin, TwinBlade, TwinChange, TwinSpec};
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures")).join(name)
+}
+
+fn seat(n: usize) -> Seat {
+    Seat::new(n).unwrap()
 }
 
 fn blade_spec(name: &str, law: BladeLaw) -> TwinSpec {
@@ -87,8 +90,8 @@ fn a_blade_twin_obeys_its_law_and_closes_its_energy() {
 fn a_second_rigging_keeps_the_work_and_writes_its_own_manifest() {
     let mut spec = blade_spec("lw2x_32.ron", BladeLaw::Pope);
     spec.changes = vec![
-        TwinChange { seat: 1, inboard_m: 0.04, foot_stretcher_m: 0.0, blade_area: 1.0, power: 1.0 },
-        TwinChange { seat: 2, inboard_m: 0.0, foot_stretcher_m: 0.05, blade_area: 1.1, power: 1.03 },
+        TwinChange { seat: seat(1), inboard_m: 0.04, foot_stretcher_m: 0.0, blade_area: 1.0, power: 1.0 },
+        TwinChange { seat: seat(2), inboard_m: 0.0, foot_stretcher_m: 0.05, blade_area: 1.1, power: 1.03 },
     ];
     let twin = Twin::new(spec).unwrap();
     let (_, truth) = twin.record().unwrap();
@@ -100,11 +103,12 @@ fn a_second_rigging_keeps_the_work_and_writes_its_own_manifest() {
     // 3 % more work from one of two rowers: faster, by less than 1.5 %.
     assert!(truth.mean_speed_mps > reference.mean_speed_mps);
     assert!(truth.mean_speed_mps < 1.015 * reference.mean_speed_mps);
-    let manifest = twin.manifest("x.csv", truth.mean_speed_mps);
-    assert!(manifest.contains("inboard_m: 0.92") && manifest.contains("foot_stretcher_m: 0.05"), "{manifest}");
+    let manifest = twin.manifest("x.csv", truth.mean_speed_mps, DataFormat::Csv);
+    assert!((manifest.rowers[0].rigging.inboard_m - 0.92).abs() < 1e-12, "{manifest:?}");
+    assert_eq!(manifest.rowers[1].rigging.foot_stretcher_m, Some(0.05));
     // A second rigging without a blade law is refused.
     let mut bad = TwinSpec::load(&fixture("twins/lw2x_32.ron")).unwrap();
-    bad.changes = vec![TwinChange { seat: 1, inboard_m: 0.01, foot_stretcher_m: 0.0, blade_area: 1.0, power: 1.0 }];
+    bad.changes = vec![TwinChange { seat: seat(1), inboard_m: 0.01, foot_stretcher_m: 0.0, blade_area: 1.0, power: 1.0 }];
     let err = Twin::new(bad).unwrap_err().to_string();
     assert!(err.contains("changes") && err.contains("blade law"), "{err}");
     let mut bad = blade_spec("lw2x_32.ron", BladeLaw::Pope);

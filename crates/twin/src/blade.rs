@@ -20,9 +20,14 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 
-use crate::forward::{Effort, ForceCurve, ForwardCrew, ForwardRower, ForwardSettings, PeriodicSpline, PeriodicState, RowerProfile, UniformSpline};
-use crate::synth::Phase;
-use crate::{solve_periodic, Blade, BladeLaw, DynamicsError, OarGeometry, SolveOptions, Truth, Twin};
+use rowdyn_dynamics::{
+    solve_periodic, Blade, BladeLaw, Effort, ForceCurve, ForwardCrew, ForwardRower, ForwardSettings, OarGeometry, PeriodicSpline, PeriodicState,
+    RowerProfile, Seat, SimulationFailure, SolveOptions, UniformSpline,
+};
+use rowdyn_signal::{Channel, ChannelKind};
+
+use crate::twin::Phase;
+use crate::{Truth, Twin, TwinError};
 
 /// The blade law of a twin (`blade: Some(TwinBlade(...))` in the spec).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -40,7 +45,7 @@ pub struct TwinBlade {
 #[serde(deny_unknown_fields)]
 pub struct TwinChange {
     /// Seat.
-    pub seat: usize,
+    pub seat: Seat,
     /// Inboard change, oar length fixed (m).
     #[serde(default)]
     pub inboard_m: f64,
@@ -120,7 +125,7 @@ const PROFILE_SAMPLES: usize = 400;
 impl Twin {
     /// The twin's crew at its spec's rigging (the first one) as a forward
     /// crew, every rower at effort 1 (her spec's force).
-    fn forward_reference(&self, blade: &TwinBlade) -> Result<ForwardCrew, DynamicsError> {
+    fn forward_reference(&self, blade: &TwinBlade) -> Result<ForwardCrew, TwinError> {
         let period = self.period_s();
         let mut rowers = Vec::with_capacity(self.spec.rowers.len());
         for (i, r) in self.spec.rowers.iter().enumerate() {
@@ -149,7 +154,7 @@ impl Twin {
                     half * (1.0 - psi.cos())
                 })
                 .collect();
-            let invalid = |what: &str| DynamicsError::InvalidValue {
+            let invalid = |what: &str| TwinError::InvalidValue {
                 context: format!("twin `{}`: rower {}", self.spec.name, r.seat),
                 field: "stroke".to_owned(),
                 value: what.to_owned(),
@@ -187,13 +192,16 @@ impl Twin {
     }
 
     /// The recorded rigging's periodic state (and, with `changes`, the first
-    /// rigging's, whose work every rower keeps).
-    pub fn blade_steady_state(&self) -> Result<(ForwardCrew, PeriodicState, Option<PeriodicState>), DynamicsError> {
+    /// rigging's, whose work every rower keeps), with the forward crew.
+    ///
+    /// # Errors
+    /// No blade law in the spec, or no periodic steady state.
+    pub fn blade_steady_state(&self) -> Result<(ForwardCrew, PeriodicState, Option<PeriodicState>), TwinError> {
         let Some(blade) = self.spec.blade else {
             return Err(self.invalid("blade", "None", "a twin needs a blade law to slip"));
         };
         let settings = ForwardSettings::default();
-        let fail = |e: crate::SimulationFailure| self.invalid("blade", &e.to_string(), "the twin must reach a periodic steady state");
+        let fail = |e: SimulationFailure| self.invalid("blade", &e.to_string(), "the twin must reach a periodic steady state");
         let mut crew = self.forward_reference(&blade)?;
         let options = SolveOptions { keep_trajectory: self.spec.changes.is_empty(), ..SolveOptions::default() };
         let first = solve_periodic(&crew, &settings, &options).map_err(fail)?;
@@ -226,8 +234,8 @@ impl Twin {
         Ok((crew, second, Some(first)))
     }
 
-    fn invalid(&self, field: &str, value: &str, limit: &str) -> DynamicsError {
-        DynamicsError::InvalidValue {
+    fn invalid(&self, field: &str, value: &str, limit: &str) -> TwinError {
+        TwinError::InvalidValue {
             context: format!("twin `{}`", self.spec.name),
             field: field.to_owned(),
             value: value.to_owned(),
@@ -237,7 +245,7 @@ impl Twin {
 
     /// [`Twin::record`] for a twin with a blade law: the logger channels of
     /// the forward simulation's periodic stroke, and the truth.
-    pub(crate) fn record_blade(&self) -> Result<(rowdyn_signal::Recording, Truth), DynamicsError> {
+    pub(crate) fn record_blade(&self) -> Result<(rowdyn_signal::Recording, Truth), TwinError> {
         let (crew, state, reference) = self.blade_steady_state()?;
         let Some(trajectory) = state.result.trajectory.as_ref() else {
             return Err(self.invalid("blade", "no trajectory", "the solve must keep it"));
@@ -271,7 +279,7 @@ impl Twin {
             let mut seat_noise = noisy(noise.seat_mm * 1e-3);
             let mut foot = Vec::with_capacity(n);
             let mut seat = Vec::with_capacity(n);
-            let mut gates: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = rower.gate_prefixes().iter().map(|_| (Vec::new(), Vec::new(), Vec::new())).collect();
+            let mut gates: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = rower.gate_sides().iter().map(|_| (Vec::new(), Vec::new(), Vec::new())).collect();
             for c in &samples {
                 let s = &c.rowers[i];
                 let (sin, cos) = s.angle_rad.sin_cos();
@@ -291,17 +299,18 @@ impl Twin {
                 foot.push((true_foot - sensor.foot_offset_n) / sensor.foot_gain + foot_noise());
                 seat.push(0.15 + s.com_m + seat_noise());
             }
-            for (prefix, (fx, fy, angle)) in rower.gate_prefixes().iter().zip(gates) {
-                recording.insert(format!("{prefix}_gate_fx"), fx)?;
-                recording.insert(format!("{prefix}_gate_fy"), fy)?;
-                recording.insert(format!("{prefix}_angle"), angle)?;
+            for (side, (fx, fy, angle)) in rower.gate_sides().iter().zip(gates) {
+                let gate = |kind| Channel::gate(kind, rower.seat, Some(*side));
+                recording.insert(gate(ChannelKind::GateForceX), fx)?;
+                recording.insert(gate(ChannelKind::GateForceY), fy)?;
+                recording.insert(gate(ChannelKind::GateAngle), angle)?;
             }
-            recording.insert(format!("r{}_foot_fx", rower.seat), foot)?;
-            recording.insert(format!("r{}_seat_pos", rower.seat), seat)?;
+            recording.insert(Channel::foot_force(rower.seat), foot)?;
+            recording.insert(Channel::seat_position(rower.seat), seat)?;
         }
         let measured_accel: Vec<f64> = samples.iter().map(|c| c.accel_mps2 + accel_noise()).collect();
-        recording.insert("boat_accel", measured_accel)?;
-        recording.insert("boat_speed", samples.iter().map(|c| c.speed_mps).collect())?;
+        recording.insert(Channel::BOAT_ACCEL, measured_accel)?;
+        recording.insert(Channel::BOAT_SPEED, samples.iter().map(|c| c.speed_mps).collect())?;
         let grid = 200;
         let phase: Vec<_> = (0..grid).map(|j| trajectory.at(j as f64 * period / grid as f64)).collect();
         let r = &state.result;
