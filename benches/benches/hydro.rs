@@ -10,9 +10,8 @@ use rowdyn_rigging::{run_sweep, Axis, Grid, Mode, Param, RiggingChange, RiggingM
 fn bench_hydro(c: &mut Criterion) {
     let (_, model) = session_model("lw2x_32_blade/lw2x_32_blade.ron");
     let correction = calibrate(&model, &CalibrationSettings::default()).expect("calibration").correction();
-    let rigging =
-        RiggingModel::with_options(&model, &correction, RiggingOptions { mode: Mode::Hydrodynamic, ..RiggingOptions::default() })
-            .expect("hydrodynamic model");
+    let rigging = RiggingModel::with_options(&model, &correction, RiggingOptions { mode: Mode::Hydrodynamic, ..RiggingOptions::default() })
+        .expect("hydrodynamic model");
     let hydro = rigging.hydro().expect("hydro");
     let change = RiggingChange { inboard_m: 0.02, foot_stretcher_m: 0.03, ..RiggingChange::NONE };
     let s = hydro.summary(&[change, change], None).expect("feasible");

@@ -4,8 +4,8 @@
 //! reproduce the measured mean speed; and the baseline's energy audit.
 
 use rowdyn_dynamics::{
-    blade_along_velocity, blade_normal_velocity, solve_periodic, Blade, BladeLaw, CrewModel, ForwardBaseline, ForwardSettings, PeriodicState,
-    Provenance, RowerMotion, Seat, SolveOptions,
+    blade_along_velocity, blade_normal_velocity, solve_periodic, Blade, BladeLaw, CrewModel, ForwardBaseline, ForwardSettings,
+    PeriodicState, Provenance, RowerMotion, Seat, SolveOptions,
 };
 use rowdyn_signal::periodic_cumulative_trapezoid;
 use serde::Serialize;
@@ -169,25 +169,31 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
     let mut total_rows = 0;
     for (i, k) in model.rowers.iter().enumerate() {
         let peak = k.per_oar.iter().map(|f| f.blade).fold(f64::NEG_INFINITY, f64::max);
-        if !(peak > 0.0) {
+        if peak.is_nan() || peak <= 0.0 {
             return Err(seat_error(k.seat, format!("her blade force never pushes (peak {peak:.1} N)")));
         }
         let threshold = settings.threshold_share * peak;
         let mut idx = Vec::new();
         let mut x = Vec::new();
-        for j in 0..m {
+        for (j, v) in speed.iter().enumerate().take(m) {
             if k.per_oar[j].blade > threshold {
-                let vn = blade_normal_velocity(k.oar.outboard_star_m, k.angle_rad[j], k.angle_velocity[j], speed[j]);
-                let vw = blade_along_velocity(k.angle_rad[j], speed[j]);
+                let vn = blade_normal_velocity(k.oar.outboard_star_m, k.angle_rad[j], k.angle_velocity[j], *v);
+                let vw = blade_along_velocity(k.angle_rad[j], *v);
                 idx.push(j);
                 x.push(settings.law.shape(vn, vw));
             }
         }
         if idx.is_empty() {
-            return Err(seat_error(k.seat, format!("no drive sample has a blade force above {:.0} % of its peak", 100.0 * settings.threshold_share)));
+            return Err(seat_error(
+                k.seat,
+                format!("no drive sample has a blade force above {:.0} % of its peak", 100.0 * settings.threshold_share),
+            ));
         }
         if x.iter().all(|v| *v <= 0.0) {
-            return Err(seat_error(k.seat, format!("in none of her {} drive samples does the blade move faster than the water (v_n ≤ 0)", idx.len())));
+            return Err(seat_error(
+                k.seat,
+                format!("in none of her {} drive samples does the blade move faster than the water (v_n ≤ 0)", idx.len()),
+            ));
         }
         total_rows += idx.len();
         rows_of.push((i, idx, x));
@@ -249,7 +255,8 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
         let k = &model.rowers[i];
         let n = k.oars as f64;
         let drive = drive_mask(&k.handle_position_m);
-        let slip: Vec<f64> = (0..m).map(|j| blade_normal_velocity(k.oar.outboard_star_m, k.angle_rad[j], k.angle_velocity[j], speed[j])).collect();
+        let slip: Vec<f64> =
+            (0..m).map(|j| blade_normal_velocity(k.oar.outboard_star_m, k.angle_rad[j], k.angle_velocity[j], speed[j])).collect();
         let along: Vec<f64> = (0..m).map(|j| blade_along_velocity(k.angle_rad[j], speed[j])).collect();
         let in_drive = drive.iter().filter(|d| **d).count().max(1);
         fit.mean_slip_mps = slip.iter().zip(&drive).filter(|(_, d)| **d).map(|(v, _)| v).sum::<f64>() / in_drive as f64;
@@ -294,7 +301,13 @@ fn match_speed(model: &CrewModel, motions: &[RowerMotion], blades: &[Blade], for
         },
     )
     .map_err(|e| e.to_string())?;
-    Ok(SpeedMatch { factor: state.blade_factor, mean_speed_mps: state.result.mean_speed_mps, iterations: state.iterations, baseline, state })
+    Ok(SpeedMatch {
+        factor: state.blade_factor,
+        mean_speed_mps: state.result.mean_speed_mps,
+        iterations: state.iterations,
+        baseline,
+        state,
+    })
 }
 
 /// The samples of the drive: from the handle path's minimum (the catch) to

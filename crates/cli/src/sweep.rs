@@ -204,13 +204,8 @@ fn print_summary(report: &SweepReport) {
         );
     }
     if let Some(best) = &s.best {
-        let changes: Vec<String> = report
-            .columns
-            .iter()
-            .zip(&best.values)
-            .zip(&report.params)
-            .map(|((c, v), p)| format!("{c} {}", change_text(*p, *v)))
-            .collect();
+        let changes: Vec<String> =
+            report.columns.iter().zip(&best.values).zip(&report.params).map(|((c, v), p)| format!("{c} {}", change_text(*p, *v))).collect();
         eprintln!(
             "fastest: {} → {:.4} m/s ({:+.4} m/s), handle work {} J",
             changes.join(", "),

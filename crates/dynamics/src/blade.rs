@@ -134,9 +134,8 @@ mod tests {
         // resolved on the blade's normal, equals C2·v_n·|V| with C2 = q·2C_Lmax/|V|².
         let (c_lmax, half_rho_area) = (1.2, 0.5 * 1000.0 * 0.08);
         let c2 = half_rho_area * 2.0 * c_lmax;
-        for &(vn, vw) in &[(1.0, 0.0), (1.0, 2.0), (0.3, -3.0), (2.0, 0.5)] {
-            let speed: f64 = (vn * vn + vw * vw) as f64;
-            let speed = speed.sqrt();
+        for &(vn, vw) in &[(1.0f64, 0.0f64), (1.0, 2.0), (0.3, -3.0), (2.0, 0.5)] {
+            let speed = (vn * vn + vw * vw).sqrt();
             let phi = (vn / speed).asin();
             let lift = c_lmax * (2.0 * phi).sin();
             let drag = c_lmax * (1.0 - (2.0 * phi).cos());

@@ -60,15 +60,15 @@ mod stroke;
 mod test_support;
 
 pub use analysis::{Analysis, AnalysisOptions, BoatAccelResult, BoatAccelResults, RowerMotionResult, RowerMotionResults, StrokeSummary};
-pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
 pub use blade::{blade_along_velocity, blade_normal_velocity, Blade, BladeLaw};
+pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
 pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
 pub use error::DynamicsError;
 pub use forward::{
-    simulate_period, solve_periodic, BaselineDrive, CrewSample, DriveEnd, DriveEndKind, Effort, ForceCurve, ForwardBaseline, ForwardCrew, ForwardRower, Integrator,
-    ForwardSettings, PeriodResult, PeriodicSpline, PeriodicState, RowerAudit, RowerProfile, RowerSample, SimulationFailure, SolveOptions, Trajectory,
-    TrajectoryPoint, UniformSpline,
+    simulate_period, solve_periodic, BaselineDrive, CrewSample, DriveEnd, DriveEndKind, Effort, ForceCurve, ForwardBaseline, ForwardCrew,
+    ForwardRower, ForwardSettings, Integrator, PeriodResult, PeriodicSpline, PeriodicState, RowerAudit, RowerProfile, RowerSample,
+    SimulationFailure, SolveOptions, Trajectory, TrajectoryPoint, UniformSpline,
 };
 pub use mass::Masses;
 pub use model::{

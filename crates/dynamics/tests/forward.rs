@@ -6,8 +6,8 @@
 use std::path::PathBuf;
 
 use rowdyn_dynamics::{
-    solve_periodic, Blade, BladeLaw, CrewModel, DriveEndKind, Effort, ForceCurve, ForwardBaseline, ForwardCrew, ForwardSettings,
-    FootCorrection, ProcessSettings, Session, SimulationFailure, SolveOptions, Variant,
+    solve_periodic, Blade, BladeLaw, CrewModel, DriveEndKind, Effort, FootCorrection, ForceCurve, ForwardBaseline, ForwardCrew,
+    ForwardSettings, ProcessSettings, Session, SimulationFailure, SolveOptions, Variant,
 };
 
 fn session(dir: &str, file: &str) -> CrewModel {
@@ -29,7 +29,8 @@ fn double() -> (CrewModel, ForwardBaseline) {
 fn baseline_double_reaches_a_periodic_state_that_closes_its_energy() {
     let (_, base) = double();
     let settings = ForwardSettings::default();
-    let state = solve_periodic(&base.crew, &settings, &SolveOptions { start_speed_mps: Some(base.start_speed_mps), ..Default::default() }).unwrap();
+    let state =
+        solve_periodic(&base.crew, &settings, &SolveOptions { start_speed_mps: Some(base.start_speed_mps), ..Default::default() }).unwrap();
     let r = &state.result;
     eprintln!(
         "v0 {:.4} mean {:.4} (measured {:.4}) iterations {} steps {} step {:.2e} s efforts {:?}",
@@ -38,7 +39,15 @@ fn baseline_double_reaches_a_periodic_state_that_closes_its_energy() {
     for a in &r.rowers {
         eprintln!("{a:?}");
     }
-    eprintln!("handle {:.3} slip {:.3} prop {:.3} drag {:.3} crew {:.3} closure {:.3e}", r.handle_j(), r.slip_j(), r.prop_j(), r.drag_j, r.crew_j(), r.closure_j());
+    eprintln!(
+        "handle {:.3} slip {:.3} prop {:.3} drag {:.3} crew {:.3} closure {:.3e}",
+        r.handle_j(),
+        r.slip_j(),
+        r.prop_j(),
+        r.drag_j,
+        r.crew_j(),
+        r.closure_j()
+    );
     assert!(state.residual_mps <= 1e-9, "{}", state.residual_mps);
     assert!(state.work_residual <= 1e-9);
     for (a, rower) in r.rowers.iter().zip(&base.crew.rowers) {

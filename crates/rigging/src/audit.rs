@@ -57,7 +57,14 @@ impl EnergyAudit {
     }
 
     /// From the five works: closure, implied slip and the flag follow.
-    pub fn from_works(w_handle_j: f64, w_slip_j: f64, w_prop_j: f64, w_drag_j: f64, w_crew_j: f64, blade_law_ratio: Option<f64>) -> EnergyAudit {
+    pub fn from_works(
+        w_handle_j: f64,
+        w_slip_j: f64,
+        w_prop_j: f64,
+        w_drag_j: f64,
+        w_crew_j: f64,
+        blade_law_ratio: Option<f64>,
+    ) -> EnergyAudit {
         let implied_slip_j = w_handle_j - w_drag_j - w_crew_j;
         EnergyAudit {
             w_handle_j,
@@ -94,8 +101,8 @@ pub(crate) struct AuditInputs<'a> {
 fn work(f: impl Fn(usize) -> f64, v: &[f64], dt: f64) -> f64 {
     let m = v.len() - 1;
     let mut sum = 0.5 * (f(0) * v[0] + f(0) * v[m]);
-    for k in 1..m {
-        sum += f(k) * v[k];
+    for (k, vk) in v.iter().enumerate().take(m).skip(1) {
+        sum += f(k) * vk;
     }
     sum * dt
 }
@@ -117,7 +124,8 @@ pub(crate) fn section7(inputs: &AuditInputs, rowers: &[&RowerOutcome], velocity:
     let mut w_drag = work(|k| inputs.air_n[k], velocity, dt);
     w_drag += if inputs.periodic_drag {
         let c1 = inputs.drag_c1;
-        dt * (0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3)) + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>())
+        dt * (0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3))
+            + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>())
     } else {
         work(|k| inputs.drag_n[k], velocity, dt)
     };
@@ -132,11 +140,9 @@ fn blade_law_ratio(blades: &[Blade], rowers: &[&RowerOutcome], velocity: &[f64])
     let (mut law, mut lever) = (0.0, 0.0);
     for (r, blade) in rowers.iter().zip(blades) {
         let peak = r.blade_n.iter().copied().fold(0.0, f64::max);
-        for k in 0..r.blade_n.len() {
-            let f = r.blade_n[k];
+        for (k, (&f, &v)) in r.blade_n.iter().zip(velocity).enumerate() {
             if f > 0.1 * peak {
                 let (sin, cos) = r.angle_rad[k].sin_cos();
-                let v = velocity[k];
                 let water = blade.force_n(r.blade_speed_mps[k] - v * cos, -v * sin);
                 law += water * water;
                 lever += f * f;

@@ -112,7 +112,13 @@ impl HydroModel {
         for (i, r) in crew.rowers.iter_mut().enumerate() {
             let c = changes.get(i).copied().unwrap_or_default();
             let (length, inboard) = self.oars[i];
-            r.oar = OarGeometry::new(length + c.oar_length_m, inboard + c.inboard_m, self.handle_center_m, self.blade_center_m, self.oar_mass_kg);
+            r.oar = OarGeometry::new(
+                length + c.oar_length_m,
+                inboard + c.inboard_m,
+                self.handle_center_m,
+                self.blade_center_m,
+                self.oar_mass_kg,
+            );
             r.handle_shift_m = c.foot_stretcher_m;
             r.blade.c2_n_s2_per_m2 = self.c2[i] * c.blade_area;
             r.effort = Effort::Work(self.work_j[i] * c.power);

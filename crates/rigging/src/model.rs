@@ -609,10 +609,18 @@ impl RiggingModel {
         }
         let mode = self.options.mode;
         if (change.blade_area - 1.0).abs() > 1e-12 && mode != Mode::Hydrodynamic {
-            return Err(factor("blade_area", change.blade_area, &format!("changes nothing in mode {}: only Hydrodynamic has a blade law", mode.name())));
+            return Err(factor(
+                "blade_area",
+                change.blade_area,
+                &format!("changes nothing in mode {}: only Hydrodynamic has a blade law", mode.name()),
+            ));
         }
         if (change.power - 1.0).abs() > 1e-12 && !matches!(mode, Mode::Hydrodynamic | Mode::PowerConstrained) {
-            return Err(factor("power", change.power, &format!("needs mode Hydrodynamic or PowerConstrained (mode {} keeps the force, not the work)", mode.name())));
+            return Err(factor(
+                "power",
+                change.power,
+                &format!("needs mode Hydrodynamic or PowerConstrained (mode {} keeps the force, not the work)", mode.name()),
+            ));
         }
         let length = r.length_m + change.oar_length_m;
         let inboard = r.inboard_m + change.inboard_m;
@@ -902,7 +910,16 @@ impl RiggingModel {
         let mean_speed_mps = stroke_mean(&boat_velocity, m);
         let periodic_residual_mps = (boat_velocity[m] - boat_velocity[0]).abs();
         let audit = crate::audit::section7(&self.audit_inputs(), &rowers.iter().collect::<Vec<_>>(), &boat_velocity);
-        Ok(Outcome { boat_accel, boat_velocity, mean_speed_mps, v_init_mps: self.v_init, periodic_residual_mps, rowers, audit, iterations: 0 })
+        Ok(Outcome {
+            boat_accel,
+            boat_velocity,
+            mean_speed_mps,
+            v_init_mps: self.v_init,
+            periodic_residual_mps,
+            rowers,
+            audit,
+            iterations: 0,
+        })
     }
 
     /// The periodic steady state (MODEL.md §7, beyond the thesis) for the

@@ -97,11 +97,7 @@ pub(crate) fn compass_search(
         evaluations += polls.len() as u64;
         let results: Vec<Option<(f64, Option<HydroSummary>)>> =
             pool.install(|| polls.par_iter().map(|p| speed_of(model, grid, p, warm.as_ref())).collect());
-        let best = results
-            .into_iter()
-            .zip(polls)
-            .filter_map(|(r, p)| r.map(|(v, w)| (v, w, p)))
-            .max_by(|a, b| a.0.total_cmp(&b.0));
+        let best = results.into_iter().zip(polls).filter_map(|(r, p)| r.map(|(v, w)| (v, w, p))).max_by(|a, b| a.0.total_cmp(&b.0));
         match best {
             Some((v, w, p)) if v > speed + 1e-12 => {
                 speed = v;
@@ -160,7 +156,16 @@ pub fn optimise_bounded(model: &RiggingModel, grid: &Grid, options: &OptimiseOpt
     let steps: Vec<f64> = ranges.iter().map(|(lo, hi)| (hi - lo) / 4.0).collect();
     let start_speed = speed_of(model, grid, &start, None).map(|(v, _)| v).unwrap_or(f64::NAN);
     let (x, speed, steps, evaluations) = compass_search(model, grid, &ranges, start.clone(), steps, options)?;
-    finish(model, grid, &ranges, x, speed, steps, BestConfiguration { index: 0, values: start, mean_speed_mps: start_speed, work_j: Vec::new(), audit: None }, evaluations)
+    finish(
+        model,
+        grid,
+        &ranges,
+        x,
+        speed,
+        steps,
+        BestConfiguration { index: 0, values: start, mean_speed_mps: start_speed, work_j: Vec::new(), audit: None },
+        evaluations,
+    )
 }
 
 /// The refined optimum's per-axis report and work.
@@ -186,7 +191,15 @@ pub(crate) fn finish(
         .enumerate()
         .map(|(k, a)| {
             let (lo, hi) = ranges[k];
-            RefinedAxis { seat: a.seat, param: a.param, value_m: x[k], min_m: lo, max_m: hi, bound: bound_of(x[k], lo, hi), step_m: steps[k] }
+            RefinedAxis {
+                seat: a.seat,
+                param: a.param,
+                value_m: x[k],
+                min_m: lo,
+                max_m: hi,
+                bound: bound_of(x[k], lo, hi),
+                step_m: steps[k],
+            }
         })
         .collect();
     Ok(RefinedBest {

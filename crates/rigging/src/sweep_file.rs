@@ -250,7 +250,8 @@ impl Grid {
         for (_, a) in self.axes.iter().enumerate().filter(|(k, _)| *k != x && *k != y) {
             // Closest to no change: 0 m for a length, 1 for a factor.
             let none = a.param.unchanged();
-            let nearest = a.values.iter().copied().fold(f64::INFINITY, |best, v| if (v - none).abs() < (best - none).abs() { v } else { best });
+            let nearest =
+                a.values.iter().copied().fold(f64::INFINITY, |best, v| if (v - none).abs() < (best - none).abs() { v } else { best });
             rest.set(a.seat, a.param, nearest);
         }
         Ok(GridSlice { x: &self.axes[x], y: &self.axes[y], rest, others: self.axes.len() - 2 })

@@ -7,7 +7,9 @@ mod common;
 use common::{by_seat, model, seat};
 use rowdyn_calibration::{calibrate, CalibrationSettings};
 use rowdyn_dynamics::{CrewModel, FootCorrection};
-use rowdyn_rigging::{run_sweep, Axis, CrewChange, Grid, Infeasible, Mode, Param, RiggingChange, RiggingError, RiggingModel, RiggingOptions};
+use rowdyn_rigging::{
+    run_sweep, Axis, CrewChange, Grid, Infeasible, Mode, Param, RiggingChange, RiggingError, RiggingModel, RiggingOptions,
+};
 
 const BOATS: [(&str, &str); 4] = [("lw2x_32", "lw2x_32.ron"), ("m1x_30", "m1x_30.ron"), ("w4x_34", "w4x_34.ron"), ("m2-_36", "m2__36.ron")];
 
@@ -198,7 +200,10 @@ fn section7_audit_flags_what_the_water_could_not_deliver() {
         let c = RiggingChange { inboard_m: cm / 100.0, ..RiggingChange::NONE };
         let o = force.evaluate(&by_seat(&[c, c])).unwrap();
         let ratio = o.audit.blade_law_ratio.unwrap();
-        eprintln!("ForceConstrained inboard +{cm} cm: {:.4} m/s, ratio {ratio:.4}, implied slip {:.1} J, {:?}", o.mean_speed_mps, o.audit.implied_slip_j, o.audit);
+        eprintln!(
+            "ForceConstrained inboard +{cm} cm: {:.4} m/s, ratio {ratio:.4}, implied slip {:.1} J, {:?}",
+            o.mean_speed_mps, o.audit.implied_slip_j, o.audit
+        );
         if cm == 0.0 {
             assert!(ratio > 0.8 && ratio < 1.25, "{ratio}");
         } else {
@@ -213,23 +218,34 @@ fn section7_audit_flags_what_the_water_could_not_deliver() {
     // work pays for, and the audit says so.
     // (The handle-overlap check would stop a sculler's inboard this long.)
     let limits = rowdyn_rigging::Limits { max_handle_overlap_m: 1.0, ..Default::default() };
-    let periodic =
-        RiggingModel::with_options(&crew, &correction, RiggingOptions { mode: Mode::PeriodicDrag, limits: limits.clone(), ..Default::default() }).unwrap();
+    let periodic = RiggingModel::with_options(
+        &crew,
+        &correction,
+        RiggingOptions { mode: Mode::PeriodicDrag, limits: limits.clone(), ..Default::default() },
+    )
+    .unwrap();
     let c = RiggingChange { inboard_m: 0.15, ..RiggingChange::NONE };
     let o = periodic.evaluate(&by_seat(&[c, c])).unwrap();
     eprintln!("PeriodicDrag +15 cm: {:.4} m/s, {:?}", o.mean_speed_mps, o.audit);
     assert!(o.audit.creates_energy && o.audit.implied_slip_j < 0.0, "{:?}", o.audit);
     // The hydrodynamic prediction of the same change pays for its speed.
-    let hydro = RiggingModel::with_options(&crew, &correction, RiggingOptions { mode: Mode::Hydrodynamic, limits, ..Default::default() }).unwrap();
+    let hydro =
+        RiggingModel::with_options(&crew, &correction, RiggingOptions { mode: Mode::Hydrodynamic, limits, ..Default::default() }).unwrap();
     let h = hydro.evaluate(&by_seat(&[c, c])).unwrap();
     eprintln!("Hydrodynamic +15 cm: {:.4} m/s, {:?}", h.mean_speed_mps, h.audit);
     assert!(!h.audit.creates_energy && h.audit.w_slip_j > 0.0);
     assert!(h.mean_speed_mps < o.mean_speed_mps);
 }
 
+/// A kind of change: its name, value and how it is made.
+type Kind = (&'static str, f64, fn(f64) -> RiggingChange);
+
 /// A twin at rigging A predicts its own speed at rigging B (MODEL.md §8).
 fn predicts_rigging_changes(name: &str, noisy: bool) -> Vec<String> {
-    let mut spec = rowdyn_twin::TwinSpec::load(&std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins").join(format!("{name}.ron"))).unwrap();
+    let mut spec = rowdyn_twin::TwinSpec::load(
+        &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins").join(format!("{name}.ron")),
+    )
+    .unwrap();
     if !noisy {
         spec.noise = rowdyn_twin::Noise::default();
     }
@@ -241,7 +257,7 @@ fn predicts_rigging_changes(name: &str, noisy: bool) -> Vec<String> {
     let base = hydro.baseline_mean_speed_mps();
     let seats: Vec<rowdyn_dynamics::Seat> = spec.rowers.iter().map(|r| r.seat).collect();
     let mut failures = Vec::new();
-    let kinds: [(&str, f64, fn(f64) -> RiggingChange); 6] = [
+    let kinds: [Kind; 6] = [
         ("inboard", 0.04, |d| RiggingChange { inboard_m: d, ..RiggingChange::NONE }),
         ("inboard", -0.04, |d| RiggingChange { inboard_m: d, ..RiggingChange::NONE }),
         ("stretcher", 0.05, |d| RiggingChange { foot_stretcher_m: d, ..RiggingChange::NONE }),
@@ -273,12 +289,8 @@ fn predicts_rigging_changes(name: &str, noisy: bool) -> Vec<String> {
             let o = hydro.evaluate(&by_seat(&changes)).unwrap();
             let predicted = o.mean_speed_mps - base;
             let allowed = 0.1 * true_change.abs() + 0.003;
-            let work_error = o
-                .rowers
-                .iter()
-                .zip(&state.result.rowers)
-                .map(|(p, t)| (p.work_j / t.handle_j - 1.0).abs())
-                .fold(0.0, f64::max);
+            let work_error =
+                o.rowers.iter().zip(&state.result.rowers).map(|(p, t)| (p.work_j / t.handle_j - 1.0).abs()).fold(0.0, f64::max);
             eprintln!(
                 "{name} {label} {value:+} {who}: true {true_change:+.4} m/s, predicted {predicted:+.4} m/s (allowed ±{allowed:.4}), work error {:.2} %",
                 100.0 * work_error
@@ -361,7 +373,8 @@ fn a_session_without_boat_speed_cannot_run_hydrodynamic() {
     let mut crew = model("lw2x_32", "lw2x_32.ron");
     crew.constants.v_avg_source = rowdyn_dynamics::Provenance::Default;
     let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
-    let err = RiggingModel::with_options(&crew, &correction, RiggingOptions { mode: Mode::Hydrodynamic, ..Default::default() }).unwrap_err();
+    let err =
+        RiggingModel::with_options(&crew, &correction, RiggingOptions { mode: Mode::Hydrodynamic, ..Default::default() }).unwrap_err();
     let text = err.to_string();
     assert!(text.contains("rower 1") && text.contains("no boat speed"), "{text}");
     // The §7 modes still run, without a blade-law ratio.

@@ -21,8 +21,8 @@ use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 
 use rowdyn_dynamics::{
-    solve_periodic, Blade, BladeLaw, Effort, ForceCurve, ForwardCrew, ForwardRower, ForwardSettings, OarGeometry, PeriodicSpline, PeriodicState,
-    RowerProfile, Seat, SimulationFailure, SolveOptions, UniformSpline,
+    solve_periodic, Blade, BladeLaw, Effort, ForceCurve, ForwardCrew, ForwardRower, ForwardSettings, OarGeometry, PeriodicSpline,
+    PeriodicState, RowerProfile, Seat, SimulationFailure, SolveOptions, UniformSpline,
 };
 use rowdyn_signal::{Channel, ChannelKind};
 
@@ -129,7 +129,13 @@ impl Twin {
         let period = self.period_s();
         let mut rowers = Vec::with_capacity(self.spec.rowers.len());
         for (i, r) in self.spec.rowers.iter().enumerate() {
-            let oar = OarGeometry::new(self.crew.oar.length_m, r.inboard_m, self.crew.oar.handle_center_m, self.crew.oar.blade_center_m, self.crew.oar.mass_kg);
+            let oar = OarGeometry::new(
+                self.crew.oar.length_m,
+                r.inboard_m,
+                self.crew.oar.handle_center_m,
+                self.crew.oar.blade_center_m,
+                self.crew.oar.mass_kg,
+            );
             let stroke = &r.stroke;
             let (catch, finish) = (stroke.catch_deg.to_radians(), stroke.finish_deg.to_radians());
             let force: Vec<f64> = (0..=200).map(|j| stroke.peak_handle_force_n * force_shape(j as f64 / 200.0)).collect();
@@ -213,7 +219,13 @@ impl Twin {
             let mut effort = Effort::Work(work);
             for c in self.spec.changes.iter().filter(|c| c.seat == r.seat) {
                 let inboard = self.spec.rowers[i].inboard_m + c.inboard_m;
-                r.oar = OarGeometry::new(self.crew.oar.length_m, inboard, self.crew.oar.handle_center_m, self.crew.oar.blade_center_m, self.crew.oar.mass_kg);
+                r.oar = OarGeometry::new(
+                    self.crew.oar.length_m,
+                    inboard,
+                    self.crew.oar.handle_center_m,
+                    self.crew.oar.blade_center_m,
+                    self.crew.oar.mass_kg,
+                );
                 r.handle_shift_m = c.foot_stretcher_m;
                 r.blade.c2_n_s2_per_m2 *= c.blade_area;
                 effort = Effort::Work(work * c.power);
@@ -279,7 +291,8 @@ impl Twin {
             let mut seat_noise = noisy(noise.seat_mm * 1e-3);
             let mut foot = Vec::with_capacity(n);
             let mut seat = Vec::with_capacity(n);
-            let mut gates: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = rower.gate_sides().iter().map(|_| (Vec::new(), Vec::new(), Vec::new())).collect();
+            let mut gates: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> =
+                rower.gate_sides().iter().map(|_| (Vec::new(), Vec::new(), Vec::new())).collect();
             for c in &samples {
                 let s = &c.rowers[i];
                 let (sin, cos) = s.angle_rad.sin_cos();

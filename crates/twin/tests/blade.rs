@@ -50,7 +50,15 @@ fn a_blade_twin_obeys_its_law_and_closes_its_energy() {
         let blade = truth.blade.as_ref().unwrap();
         eprintln!(
             "{law:?}: mean {:.4} m/s, work {:?} J, slip {:?} m/s, efficiency {:?}, audit h {:.1} s {:.1} p {:.1} d {:.1} c {:.1}",
-            truth.mean_speed_mps, blade.work_j, blade.mean_slip_mps, blade.blade_efficiency, blade.w_handle_j, blade.w_slip_j, blade.w_prop_j, blade.w_drag_j, blade.w_crew_j
+            truth.mean_speed_mps,
+            blade.work_j,
+            blade.mean_slip_mps,
+            blade.blade_efficiency,
+            blade.w_handle_j,
+            blade.w_slip_j,
+            blade.w_prop_j,
+            blade.w_drag_j,
+            blade.w_crew_j
         );
         let closure = blade.w_handle_j - blade.w_slip_j - blade.w_drag_j - blade.w_crew_j;
         assert!(closure.abs() < 1e-4 * blade.w_handle_j, "{closure}");

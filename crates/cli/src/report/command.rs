@@ -160,23 +160,37 @@ fn calibration_section(session: &Session, c: &Calibration) -> Section {
 /// The energy audit of the baseline and of the best configuration (MODEL.md §8).
 fn audit_table(baseline: Option<&rowdyn::rigging::EnergyAudit>, best: Option<&rowdyn::rigging::EnergyAudit>) -> Option<Table> {
     let baseline = baseline?;
-    let value = |a: Option<&rowdyn::rigging::EnergyAudit>, f: &dyn Fn(&rowdyn::rigging::EnergyAudit) -> String| a.map_or("—".to_owned(), f);
-    let rows: Vec<(&str, Box<dyn Fn(&rowdyn::rigging::EnergyAudit) -> String>)> = vec![
-        ("W_handle (J)", Box::new(|a| format!("{:.1}", a.w_handle_j))),
-        ("W_slip (J)", Box::new(|a| format!("{:.1}", a.w_slip_j))),
-        ("W_prop (J)", Box::new(|a| format!("{:.1}", a.w_prop_j))),
-        ("W_drag (J)", Box::new(|a| format!("{:.1}", a.w_drag_j))),
-        ("W_crew (J)", Box::new(|a| format!("{:.1}", a.w_crew_j))),
-        ("closure W_handle − W_slip − W_drag − W_crew (J)", Box::new(|a| format!("{:.2e}", a.closure_j))),
-        ("implied slip W_handle − W_drag − W_crew (J)", Box::new(|a| format!("{:.1}", a.implied_slip_j))),
-        ("creates energy", Box::new(|a| if a.creates_energy { "yes".to_owned() } else { "no".to_owned() })),
-        ("blade-law ratio", Box::new(|a| a.blade_law_ratio.map_or("—".to_owned(), |r| format!("{r:.3}")))),
+    let rows_of = |a: &rowdyn::rigging::EnergyAudit| {
+        vec![
+            format!("{:.1}", a.w_handle_j),
+            format!("{:.1}", a.w_slip_j),
+            format!("{:.1}", a.w_prop_j),
+            format!("{:.1}", a.w_drag_j),
+            format!("{:.1}", a.w_crew_j),
+            format!("{:.2e}", a.closure_j),
+            format!("{:.1}", a.implied_slip_j),
+            if a.creates_energy { "yes".to_owned() } else { "no".to_owned() },
+            a.blade_law_ratio.map_or("—".to_owned(), |r| format!("{r:.3}")),
+        ]
+    };
+    let labels = [
+        "W_handle (J)",
+        "W_slip (J)",
+        "W_prop (J)",
+        "W_drag (J)",
+        "W_crew (J)",
+        "closure W_handle − W_slip − W_drag − W_crew (J)",
+        "implied slip W_handle − W_drag − W_crew (J)",
+        "creates energy",
+        "blade-law ratio",
     ];
+    let base = rows_of(baseline);
+    let fastest = best.map(rows_of).unwrap_or_else(|| vec!["—".to_owned(); labels.len()]);
     Some(Table {
         id: "sweep-audit".to_owned(),
         caption: "Energy per stroke of the baseline and of the fastest configuration (MODEL.md §8)".to_owned(),
         header: vec!["".to_owned(), "baseline".to_owned(), "fastest".to_owned()],
-        rows: rows.iter().map(|(label, f)| vec![(*label).to_owned(), value(Some(baseline), f.as_ref()), value(best, f.as_ref())]).collect(),
+        rows: labels.iter().zip(base).zip(fastest).map(|((l, b), f)| vec![(*l).to_owned(), b, f]).collect(),
     })
 }
 

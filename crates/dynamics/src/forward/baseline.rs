@@ -120,7 +120,10 @@ impl ForwardBaseline {
             let periodic: Vec<f64> = (0..m)
                 .map(|j| {
                     let tau = j as f64 / m as f64;
-                    motion.position_m[j] - motion.position_m[0] - e_u * (3.0 * tau * tau - 2.0 * tau * tau * tau) - e_v * period * (tau * tau * tau - tau * tau)
+                    motion.position_m[j]
+                        - motion.position_m[0]
+                        - e_u * (3.0 * tau * tau - 2.0 * tau * tau * tau)
+                        - e_v * period * (tau * tau * tau - tau * tau)
                 })
                 .collect();
             let com_path = PeriodicSpline::new(&periodic, period)
@@ -150,13 +153,19 @@ impl ForwardBaseline {
             u_com.push(com_path.eval(finish_s).0);
             let used = s_force.len() - 2;
             if used < 3 {
-                return Err(invalid(who, "drive", format!("{used} samples with a growing handle position"), "needs ≥ 3 to profile the drive"));
+                return Err(invalid(
+                    who,
+                    "drive",
+                    format!("{used} samples with a growing handle position"),
+                    "needs ≥ 3 to profile the drive",
+                ));
             }
             let force = ForceCurve::from_samples(&s_force, &f_force, FORCE_INTERVALS)
                 .ok_or_else(|| invalid(who.clone(), "handle force", "non-finite".to_owned(), "must be finite over the drive"))?;
             let com = UniformSpline::fit(&s_com, &u_com, COM_INTERVALS, COM_SMOOTHING)
                 .ok_or_else(|| invalid(who.clone(), "centre of mass", "not fittable".to_owned(), "U(s) must be fittable over the drive"))?;
-            let com_fit_rms_m = (s_com.iter().zip(&u_com).map(|(s, u)| (com.eval(*s).0 - u).powi(2)).sum::<f64>() / s_com.len() as f64).sqrt();
+            let com_fit_rms_m =
+                (s_com.iter().zip(&u_com).map(|(s, u)| (com.eval(*s).0 - u).powi(2)).sum::<f64>() / s_com.len() as f64).sqrt();
             let work = k.handle_work_j(dt);
             if !(work > 0.0) {
                 return Err(invalid(who, "handle work", format!("{work} J per stroke"), "must be > 0 for the rower to keep it"));

@@ -46,6 +46,9 @@
 //! makes the mean speed a given one (the speed matching of MODEL.md §8).
 //! [`simulate_period`] is one stroke from given unknowns.
 
+// The checks below are written `!(x > 0.0)` on purpose: a NaN must fail them too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod baseline;
 mod profile;
 mod simulate;
@@ -53,7 +56,9 @@ mod solve;
 
 pub use baseline::{BaselineDrive, ForwardBaseline};
 pub use profile::{ForceCurve, PeriodicSpline, UniformSpline};
-pub use simulate::{simulate_period, CrewSample, Integrator, DriveEnd, DriveEndKind, PeriodResult, RowerAudit, RowerSample, Trajectory, TrajectoryPoint};
+pub use simulate::{
+    simulate_period, CrewSample, DriveEnd, DriveEndKind, Integrator, PeriodResult, RowerAudit, RowerSample, Trajectory, TrajectoryPoint,
+};
 pub use solve::{solve_periodic, PeriodicState, SolveOptions};
 
 use serde::Serialize;
@@ -203,7 +208,9 @@ pub enum SimulationFailure {
         ratio: f64,
     },
     /// The oar turned (`θ̇ = 0`) long before the finish.
-    #[error("rower {seat}: the oar stops at {share:.2} of the drive (t = {time_s:.3} s after her catch): the drive never reaches the finish")]
+    #[error(
+        "rower {seat}: the oar stops at {share:.2} of the drive (t = {time_s:.3} s after her catch): the drive never reaches the finish"
+    )]
     DriveStalled {
         /// Seat.
         seat: Seat,
@@ -290,24 +297,35 @@ impl ForwardCrew {
             let p = &r.profile;
             let seat = r.seat;
             if !(r.blade.c2_n_s2_per_m2 > 0.0 && r.blade.c2_n_s2_per_m2.is_finite()) {
-                return bad(format!("rower {seat}: blade coefficient C2 = {} must be > 0 (a blade with no area cannot push)", r.blade.c2_n_s2_per_m2));
+                return bad(format!(
+                    "rower {seat}: blade coefficient C2 = {} must be > 0 (a blade with no area cannot push)",
+                    r.blade.c2_n_s2_per_m2
+                ));
             }
             if !(p.handle_travel_m > 0.0) {
                 return bad(format!("rower {seat}: handle travel {} m must be > 0", p.handle_travel_m));
             }
             if !(r.oar.inertia_kgm2 > 0.0 && r.oar.inboard_star_m > 0.0 && r.oar.outboard_star_m > 0.0) {
-                return bad(format!("rower {seat}: oar l_in* = {} m, l_out* = {} m, I = {} kg m² must be > 0", r.oar.inboard_star_m, r.oar.outboard_star_m, r.oar.inertia_kgm2));
+                return bad(format!(
+                    "rower {seat}: oar l_in* = {} m, l_out* = {} m, I = {} kg m² must be > 0",
+                    r.oar.inboard_star_m, r.oar.outboard_star_m, r.oar.inertia_kgm2
+                ));
             }
             if !(p.force.peak() > 0.0) {
                 return bad(format!("rower {seat}: her handle force never pulls (peak {} N)", p.force.peak()));
             }
             match r.effort {
                 Effort::Force(l) if !(l > 0.0 && l.is_finite()) => return bad(format!("rower {seat}: effort λ = {l} must be > 0")),
-                Effort::Work(w) if !(w > 0.0 && w.is_finite()) => return bad(format!("rower {seat}: target handle work {w} J must be > 0")),
+                Effort::Work(w) if !(w > 0.0 && w.is_finite()) => {
+                    return bad(format!("rower {seat}: target handle work {w} J must be > 0"))
+                }
                 _ => {}
             }
             if p.catch_s - start >= settings.tail_share * self.period_s {
-                return bad(format!("rower {seat}: her catch {:.3} s after the crew's first lies beyond the recovery's fixed tail", p.catch_s - start));
+                return bad(format!(
+                    "rower {seat}: her catch {:.3} s after the crew's first lies beyond the recovery's fixed tail",
+                    p.catch_s - start
+                ));
             }
             let finish = p.catch_s + (p.finish_s - p.catch_s);
             if finish >= tail_start - 0.02 * self.period_s {

@@ -133,8 +133,9 @@ impl UniformSpline {
         let c = &self.coefficients[j..j + 4];
         let u = 1.0 - t;
         let t2 = t * t;
-        let value = (c[0] * u * u * u + c[1] * (3.0 * t2 * t - 6.0 * t2 + 4.0) + c[2] * (-3.0 * t2 * t + 3.0 * t2 + 3.0 * t + 1.0) + c[3] * t2 * t)
-            / 6.0;
+        let value =
+            (c[0] * u * u * u + c[1] * (3.0 * t2 * t - 6.0 * t2 + 4.0) + c[2] * (-3.0 * t2 * t + 3.0 * t2 + 3.0 * t + 1.0) + c[3] * t2 * t)
+                / 6.0;
         let d1 = (-c[0] * u * u + c[1] * (3.0 * t2 - 4.0 * t) + c[2] * (-3.0 * t2 + 2.0 * t + 1.0) + c[3] * t2) * 0.5 * n as f64;
         let d2 = (c[0] * u + c[1] * (3.0 * t - 2.0) + c[2] * (1.0 - 3.0 * t) + c[3] * t) * (n * n) as f64;
         (value - self.offset, d1, d2)

@@ -1,6 +1,9 @@
 //! One stroke of the forward simulation (MODEL.md §8), RK4 with the drive's
 //! end located exactly, the energy audit integrated alongside the state.
 
+// The integrators combine several state-sized vectors index by index.
+#![allow(clippy::needless_range_loop)]
+
 use serde::Serialize;
 
 use super::{ForwardCrew, ForwardRower, ForwardSettings, SimulationFailure};
@@ -508,6 +511,7 @@ impl Rk4 {
     /// One ROS34PW2 step (Rang & Angermann 2005: a Rosenbrock–W method of
     /// order 3 for any `W`, L-stable): `(I − γhW)·k_i = h·f(y + Σα_ij·k_j)
     /// + hW·Σγ_ij·k_j`, `y' = y + Σb_i·k_i`.
+    #[allow(clippy::excessive_precision)] // the coefficients as published
     fn ros34pw2(&mut self, sim: &Sim, t: f64, y: &[f64], h: f64, out: &mut [f64]) {
         const GAMMA: f64 = 0.435_866_521_508_459;
         const A: [[f64; 3]; 4] = [
@@ -903,15 +907,8 @@ pub fn simulate_period(
             peak_power_w: peak_power[i],
         });
     }
-    let result = PeriodResult {
-        start_speed_mps: v0,
-        end_speed_mps: y[0],
-        mean_speed_mps: y[1] / period,
-        drag_j: y[2],
-        rowers,
-        steps,
-        trajectory,
-    };
+    let result =
+        PeriodResult { start_speed_mps: v0, end_speed_mps: y[0], mean_speed_mps: y[1] / period, drag_j: y[2], rowers, steps, trajectory };
     if !(result.mean_speed_mps.is_finite() && result.handle_j().is_finite()) {
         return Err(SimulationFailure::NonFinite { what: "the stroke's integrals".to_owned() });
     }
@@ -1103,7 +1100,11 @@ impl Trajectory {
                 // θ̇ by the derivative of the same cubic, consistent with θ.
                 let u2 = u * u;
                 let omega = if h > 0.0 {
-                    ((6.0 * u2 - 6.0 * u) * th0 + (3.0 * u2 - 4.0 * u + 1.0) * h * w0 + (-6.0 * u2 + 6.0 * u) * th1 + (3.0 * u2 - 2.0 * u) * h * w1) / h
+                    ((6.0 * u2 - 6.0 * u) * th0
+                        + (3.0 * u2 - 4.0 * u + 1.0) * h * w0
+                        + (-6.0 * u2 + 6.0 * u) * th1
+                        + (3.0 * u2 - 2.0 * u) * h * w1)
+                        / h
                 } else {
                     w0
                 };

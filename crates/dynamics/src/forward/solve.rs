@@ -129,7 +129,12 @@ pub fn solve_periodic(crew: &ForwardCrew, settings: &ForwardSettings, options: &
 }
 
 /// [`solve_periodic`] with a given drive step.
-fn solve_with_step(crew: &ForwardCrew, settings: &ForwardSettings, options: &SolveOptions, step_s: f64) -> Result<PeriodicState, SimulationFailure> {
+fn solve_with_step(
+    crew: &ForwardCrew,
+    settings: &ForwardSettings,
+    options: &SolveOptions,
+    step_s: f64,
+) -> Result<PeriodicState, SimulationFailure> {
     let layout = Layout {
         work_rowers: crew.rowers.iter().enumerate().filter(|(_, r)| matches!(r.effort, Effort::Work(_))).map(|(i, _)| i).collect(),
         with_factor: options.speed_target_mps.is_some(),
@@ -194,9 +199,7 @@ fn solve_with_step(crew: &ForwardCrew, settings: &ForwardSettings, options: &Sol
         }
         Ok((r, result))
     };
-    let converged = |r: &[f64]| {
-        r[0].abs() <= settings.tolerance_mps && r[1..].iter().all(|e| e.abs() <= settings.tolerance_relative)
-    };
+    let converged = |r: &[f64]| r[0].abs() <= settings.tolerance_mps && r[1..].iter().all(|e| e.abs() <= settings.tolerance_relative);
     let norm = |r: &[f64]| r.iter().map(|e| e * e).sum::<f64>().sqrt();
     let (mut r, mut result) = evaluate(&x, false)?;
     let mut jacobian = match &options.jacobian {
@@ -257,7 +260,8 @@ fn solve_with_step(crew: &ForwardCrew, settings: &ForwardSettings, options: &Sol
         r = rt;
         result = res;
     }
-    let work_residual = if layout.work_rowers.is_empty() { 0.0 } else { r[1..1 + layout.work_rowers.len()].iter().fold(0.0f64, |m, e| m.max(e.abs())) };
+    let work_residual =
+        if layout.work_rowers.is_empty() { 0.0 } else { r[1..1 + layout.work_rowers.len()].iter().fold(0.0f64, |m, e| m.max(e.abs())) };
     if !converged(&r) {
         if reason.is_empty() {
             reason = format!("not converged within {} strokes", settings.max_iterations);
