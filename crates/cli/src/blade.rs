@@ -144,7 +144,7 @@ pub fn print_blade_section(b: &BladeSection) {
     for r in &b.rowers {
         say!(
             "  {:>4}  {:>13}  {:>9}  {:>7}  {:>5}  {:>7}  {:>15}  {:>10}",
-            r.seat,
+            r.seat.to_string(),
             cell(r.c2_n_s2_per_m2, 1),
             cell(r.c2_pointwise_n_s2_per_m2, 1),
             cell(r.c2_std_error_n_s2_per_m2, 2),

@@ -34,13 +34,31 @@ fn analyze_fits_the_blade_of_a_slip_twin() {
     assert_eq!(b["law"], "Pope");
     assert_eq!(b["rower_motion"], "seat");
     assert!(b["skipped"].is_null());
-    for key in ["threshold_share", "speed_factor", "speed_factor_iterations", "w_handle_j", "w_slip_j", "w_prop_j", "w_drag_j", "w_crew_j", "closure_j"] {
+    for key in [
+        "threshold_share",
+        "speed_factor",
+        "speed_factor_iterations",
+        "w_handle_j",
+        "w_slip_j",
+        "w_prop_j",
+        "w_drag_j",
+        "w_crew_j",
+        "closure_j",
+    ] {
         assert!(b[key].is_number(), "{key}: {b}");
     }
     let rowers = b["rowers"].as_array().unwrap();
     assert_eq!(rowers.len(), 2);
     for r in rowers {
-        for key in ["c2_n_s2_per_m2", "c2_pointwise_n_s2_per_m2", "c2_std_error_n_s2_per_m2", "r_squared", "samples", "mean_slip_mps", "blade_efficiency"] {
+        for key in [
+            "c2_n_s2_per_m2",
+            "c2_pointwise_n_s2_per_m2",
+            "c2_std_error_n_s2_per_m2",
+            "r_squared",
+            "samples",
+            "mean_slip_mps",
+            "blade_efficiency",
+        ] {
             assert!(r[key].is_number(), "{key}: {r}");
         }
         // The twin's blades: C2 = 60 (its realistic noise and sensor error included).
@@ -72,8 +90,10 @@ fn analyze_without_boat_speed_keeps_the_blade_keys_with_a_reason() {
     let speed = header.split(',').position(|c| c == "boat_speed");
     if let Some(col) = speed {
         // Drop the speed channel too: no boat speed information at all.
-        let lines: Vec<String> =
-            csv.lines().map(|l| l.split(',').enumerate().filter(|(k, _)| *k != col).map(|(_, c)| c).collect::<Vec<_>>().join(",")).collect();
+        let lines: Vec<String> = csv
+            .lines()
+            .map(|l| l.split(',').enumerate().filter(|(k, _)| *k != col).map(|(_, c)| c).collect::<Vec<_>>().join(","))
+            .collect();
         std::fs::write(dir.join("lw2x_32_blade.csv"), lines.join("\n") + "\n").unwrap();
     }
     let v = json(&["analyze", "--json", "-"], &[dir.join("s.ron")]);
@@ -129,7 +149,8 @@ fn a_hydrodynamic_sweep_audits_every_row() {
         assert_eq!(r[15], "false");
     }
     // More blade area is faster (with the inboards unchanged).
-    let speed = |area: &str| rows.iter().find(|r| r[0] == "0" && r[1] == "0" && r[2] == area).map(|r| r[4].parse::<f64>().unwrap()).unwrap();
+    let speed =
+        |area: &str| rows.iter().find(|r| r[0] == "0" && r[1] == "0" && r[2] == area).map(|r| r[4].parse::<f64>().unwrap()).unwrap();
     assert!(speed("1.1") > speed("1") && speed("1") > speed("0.9"));
 }
 
@@ -194,7 +215,9 @@ fn synth_writes_a_twin_that_slips_at_a_second_rigging() {
     let manifest = std::fs::read_to_string(dir.join("out/lw2x_32_blade.ron")).unwrap();
     assert!(manifest.contains("inboard_m: 0.9"), "{manifest}");
     // A second rigging without a blade law is a clear error.
-    let bad = std::fs::read_to_string(fixture("twins/lw2x_32.ron")).unwrap().replace("    seed: 32,", "    seed: 32,\n    changes: [TwinChange(seat: 1, inboard_m: 0.01)],");
+    let bad = std::fs::read_to_string(fixture("twins/lw2x_32.ron"))
+        .unwrap()
+        .replace("    seed: 32,", "    seed: 32,\n    changes: [TwinChange(seat: 1, inboard_m: 0.01)],");
     std::fs::write(dir.join("bad.ron"), bad).unwrap();
     let out = rowdyn().arg("synth").arg(dir.join("bad.ron")).arg("--out").arg(dir.join("bad")).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
