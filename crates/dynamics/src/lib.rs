@@ -5,8 +5,11 @@
 //! blade forces), masses and drag, the four rower-motion methods and the two
 //! boat-acceleration methods, and their quality measures. Rowers are named by
 //! [`Seat`]; per-rower inputs such as the [`FootCorrection`] are keyed by
-//! seat and checked against the crew. The synthetic twin crews live in
-//! `rowdyn-twin`, the whole pipeline in the `rowdyn` crate.
+//! seat and checked against the crew. The blade laws ([`Blade`],
+//! [`BladeLaw`]) and the forward simulation of a stroke with a slipping blade
+//! ([`ForwardCrew`], [`solve_periodic`], [`ForwardBaseline`]; MODEL.md §8)
+//! are here, for the rigging model and the twin alike. The synthetic twin
+//! crews live in `rowdyn-twin`, the whole pipeline in the `rowdyn` crate.
 //!
 //! Data flow: [`Session::load`] → [`CrewStroke::from_recording`] (the signal
 //! chain) → [`CrewModel::new`] → [`Analysis::run`].

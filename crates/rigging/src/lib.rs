@@ -1,11 +1,13 @@
 //! # rowdyn-rigging
 //!
-//! Rigging what-ifs for a rowing crew (MODEL.md §7, thesis chapter 5): the
-//! force-constrained rigging model and the two "beyond the thesis" modes
-//! ([`Mode`]), the validity checks of thesis appendix C, `Sweep(...)` files
-//! (FORMAT.md), parallel grid sweeps streamed to CSV (CLI.md `sweep --out`)
-//! and a best-configuration search within the grid's ranges
-//! ([`refine_best`]).
+//! Rigging what-ifs for a rowing crew (MODEL.md §7, §8, thesis chapter 5):
+//! the force-constrained rigging model, the two "beyond the thesis" modes and
+//! the slipping blade ([`Mode`]), the energy audit of every configuration
+//! ([`EnergyAudit`]), the validity checks of thesis appendix C, `Sweep(...)`
+//! files (FORMAT.md), parallel grid sweeps streamed to CSV (CLI.md `sweep
+//! --out`, the audit appended), a best-configuration search within the
+//! grid's ranges ([`refine_best`]) and a bounded optimiser for many axes
+//! ([`optimise_bounded`]).
 //!
 //! The model keeps, from the calibrated `m_sys` baseline, every rower's
 //! handle force `F_handle,X`, `F_handle,Y` (boat frame), the handle path
@@ -24,6 +26,18 @@
 //!   her baseline ([`RowerOutcome::force_scale`]).
 //! * [`Mode::PeriodicDrag`]: drag `C1·v'|v'|` from the predicted speed and
 //!   the `v_init` with `v'(T) = v'(0)` ([`RiggingModel::periodic_speed`]).
+//! * [`Mode::Hydrodynamic`] (MODEL.md §8, the default of sweep files): the
+//!   blade force follows the blade's own speed through the water by the law
+//!   fitted on the session (`rowdyn_calibration::fit_blades`); each rower
+//!   keeps her handle force over her drive position, her stroke rate and her
+//!   handle work per stroke, and the stroke is simulated forward to its
+//!   periodic state ([`HydroModel`]). Two more parameters, factors of the
+//!   session's value: [`Param::BladeArea`] and [`Param::Power`].
+//!
+//! Every outcome carries its [`EnergyAudit`]: in `Hydrodynamic` the closure
+//! `W_handle = W_slip + W_drag + W_crew` holds to the solver's tolerance;
+//! in the §7 modes the implied slip and the blade-law ratio say which
+//! configurations the water could not deliver.
 //!
 //! In the first two modes the boat acceleration is linear in the sum of the
 //! rowers' blade x-forces, and the mean speed is a linear functional of it,

@@ -461,7 +461,12 @@ impl RiggingModel {
     /// # Errors
     /// As [`RiggingModel::with_options`].
     pub fn for_sweep(model: &CrewModel, correction: &FootCorrection, file: &SweepFile) -> Result<RiggingModel, RiggingError> {
-        let options = RiggingOptions { thesis_5_3: file.spec.thesis_5_3, mode: file.spec.mode, ..RiggingOptions::default() };
+        let options = RiggingOptions {
+            thesis_5_3: file.spec.thesis_5_3,
+            mode: file.spec.mode,
+            blade_law: file.spec.blade_law,
+            ..RiggingOptions::default()
+        };
         RiggingModel::with_options(model, correction, options)
     }
 

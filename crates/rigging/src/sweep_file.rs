@@ -88,6 +88,10 @@ pub struct SweepSpec {
     /// The thesis' literal (5.3), see [`crate::RiggingOptions::thesis_5_3`].
     #[serde(default)]
     pub thesis_5_3: bool,
+    /// The blade law fitted on the session (default Pope; `Cabrera` for
+    /// lift and drag), see [`crate::RiggingOptions::blade_law`].
+    #[serde(default)]
+    pub blade_law: rowdyn_dynamics::BladeLaw,
     /// Cap on the number of configurations (default [`DEFAULT_MAX_CONFIGURATIONS`]).
     #[serde(default)]
     pub max_configurations: Option<u64>,

@@ -13,6 +13,11 @@
 //! §3 and foot forces from the rower's own equation of motion (4.15), so every
 //! method of the model is exact on the twin up to filtering and averaging.
 //!
+//! A twin whose spec gives a blade law ([`TwinBlade`]) is instead simulated
+//! forward — oar, slipping blade, rowers and boat coupled (MODEL.md §8) —
+//! and can be simulated at a second rigging ([`TwinChange`]) with every
+//! rower keeping her work: truth for a rigging change.
+//!
 //! This crate is separate from `rowdyn-dynamics` so that users of the model
 //! do not compile a random-number generator.
 //!
