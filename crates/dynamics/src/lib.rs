@@ -49,16 +49,20 @@ mod blade;
 mod constants;
 mod correction;
 mod crew;
+mod data_report;
 mod error;
+mod export_session;
 pub mod file;
 mod forward;
 mod mass;
 mod model;
 mod motion;
 mod oar;
+mod plausible;
 mod ron_file;
 mod session;
 mod stroke;
+mod stroke_table;
 #[cfg(test)]
 mod test_support;
 
@@ -67,7 +71,9 @@ pub use blade::{blade_along_velocity, blade_normal_velocity, Blade, BladeLaw};
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
 pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
+pub use data_report::DataReport;
 pub use error::DynamicsError;
+pub use export_session::{ExportOptions, ExportSession, ExportSources, RowerSources, Source, Sourced};
 pub use forward::{
     simulate_period, solve_periodic, BaselineDrive, CrewSample, DriveEnd, DriveEndKind, Effort, ForceCurve, ForwardBaseline, ForwardCrew,
     ForwardRower, ForwardSettings, Integrator, PeriodResult, PeriodicSpline, PeriodicState, RowerAudit, RowerProfile, RowerSample,
@@ -80,7 +86,12 @@ pub use model::{
 };
 pub use motion::{rmse, stroke_mean, RowerMotion};
 pub use oar::{handle_position_m, to_boat_frame, to_oar_frame, OarForces, OarGeometry, OarState};
+pub use plausible::CrewLimits;
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use rowdyn_signal::{Seat, Side};
 pub use session::{DataFormat, Manifest, Session};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};
+pub use stroke_table::{
+    compare_with_logger, stroke_metrics, GateComparison, GateStrokeMetrics, LoggerComparison, MetricDifference, RowerPowerComparison,
+    RowerStrokeMetrics, StrokeComparison, StrokeGateComparison, StrokeMetrics,
+};

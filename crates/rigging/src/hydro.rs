@@ -219,6 +219,7 @@ impl HydroModel {
                     blade_n: samples[..m].iter().map(|c| c.rowers[i].blade_n).collect(),
                     blade_speed_mps: samples[..m].iter().map(|c| lout * c.rowers[i].angle_velocity).collect(),
                     oars: r.oars,
+                    handle_force_n: samples[..m].iter().map(|c| c.rowers[i].handle_perpendicular_n).collect(),
                     handle_power_w: power,
                     angle_rad: angle,
                 }

@@ -98,5 +98,8 @@ pub use hydro::{HydroModel, HydroSummary};
 pub use model::{Limits, Outcome, Param, PeriodicSolution, RiggingChange, RiggingModel, RiggingOptions, RowerOutcome, RowerSummary};
 pub use optimise::{optimise_bounded, OptimiseOptions};
 pub use refine::{refine_best, Bound, RefineOptions, RefinedAxis, RefinedBest, FULL_STENCIL_AXES};
-pub use sweep::{csv_header, run_sweep, run_sweep_with_progress, BestConfiguration, SweepSummary, AUDIT_COLUMNS};
+pub use sweep::{
+    csv_header, run_sweep, run_sweep_observed, run_sweep_with_progress, sweep_with_budget, BestConfiguration, SweepProgress, SweepSummary,
+    AUDIT_COLUMNS,
+};
 pub use sweep_file::{Axis, AxisEnd, AxisSpec, Grid, GridSlice, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};

@@ -61,13 +61,74 @@ pub struct SweepSummary {
 
 /// One rower's precomputed results over her own sub-grid.
 struct RowerTable {
-    entries: Vec<(Result<RowerSummary, String>, f64)>,
-    /// Her change per entry.
-    changes: Vec<RiggingChange>,
-    /// The §7 modes: her outcome per entry (`None` when infeasible).
-    outcomes: Vec<Option<RowerOutcome>>,
-    /// `ForceConstrained`, `PowerConstrained`: her part of the velocity per entry.
-    velocity: Vec<Vec<f64>>,
+    entries: Vec<Entry>,
+    /// The table was too large to hold ([`TABLE_BYTES`]): her results are
+    /// computed per configuration instead (a single rower's grid is all hers,
+    /// so nothing would be reused anyway).
+    on_demand: bool,
+}
+
+/// The most memory the per-rower tables may take; a rower whose table
+/// would be larger is evaluated per configuration, so that the memory of a
+/// sweep stays bounded for any grid (a single rower's 8 M grid streams like
+/// a double's 41⁴ one).
+const TABLE_BYTES: usize = 64 << 20;
+
+/// Reports the two phases of a sweep: the per-rower tables (`tables(done,
+/// total)` in entries) and the rows (`rows(done)` configurations written).
+pub struct SweepProgress<'a> {
+    /// Called as table entries are computed.
+    pub tables: &'a (dyn Fn(u64, u64) + Sync),
+    /// Called after every chunk of rows written.
+    pub rows: &'a (dyn Fn(u64) + Sync),
+}
+
+/// One rower's entry for a configuration: from her table, or computed.
+struct Entry {
+    /// Her scalars, or why her change is infeasible.
+    result: Result<RowerSummary, String>,
+    /// Her foot-stretcher shift (m), for the neighbour check.
+    shift: f64,
+    /// Her change.
+    change: RiggingChange,
+    /// The §7 modes: her outcome (`None` when infeasible).
+    outcome: Option<RowerOutcome>,
+    /// `ForceConstrained`, `PowerConstrained`: her part of the velocity.
+    velocity: Vec<f64>,
+}
+
+/// The bytes one entry of a table holds in `mode` (for the memory budget).
+fn entry_bytes(model: &RiggingModel) -> usize {
+    let m = model.samples();
+    match model.mode() {
+        Mode::Hydrodynamic => 160,
+        // Six series of the outcome, plus the velocity part.
+        Mode::PeriodicDrag => 160 + 8 * 6 * m,
+        _ => 160 + 8 * 7 * (m + 1),
+    }
+}
+
+/// The entry of rower `i` for her sub-grid combination `c`.
+fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, c: usize) -> Entry {
+    let mut change = RiggingChange::NONE;
+    for (rower_stride, a) in own {
+        change.set(a.param, a.values[(c / rower_stride) % a.values.len()]);
+    }
+    let shift = change.foot_stretcher_m;
+    let mode = model.mode();
+    if mode == Mode::Hydrodynamic {
+        // Not separable: the rowers' checks here, the solve per configuration.
+        let result = model.validate_rower_at(i, &change).map(|()| RowerSummary::UNCHANGED).map_err(|e| e.to_string());
+        return Entry { result, shift, change, outcome: None, velocity: Vec::new() };
+    }
+    match model.rower_outcome_at(i, &change) {
+        Ok(o) => {
+            let summary = model.summarise(&o);
+            let velocity = if mode == Mode::PeriodicDrag { Vec::new() } else { model.velocity_part(&o.blade_x_n) };
+            Entry { result: Ok(summary), shift, change, outcome: Some(o), velocity }
+        }
+        Err(e) => Entry { result: Err(e.to_string()), shift, change, outcome: None, velocity: Vec::new() },
+    }
 }
 
 /// Per grid axis: its stride in the full grid, size, rower index, stride in her sub-grid.
@@ -84,6 +145,10 @@ struct Plan<'a> {
     axes: Vec<AxisIndex>,
     tables: Vec<RowerTable>,
     fixed_velocity: Vec<f64>,
+    /// Per rower: `(her sub-grid stride, axis)` of her own axes.
+    own: Vec<Vec<(usize, &'a crate::Axis)>>,
+    /// Whether any rower is evaluated per configuration.
+    any_on_demand: bool,
 }
 
 /// What one task carries from row to row.
@@ -112,7 +177,25 @@ impl Plan<'_> {
             combo[a.rower] += digit as usize * a.rower_stride;
             let _ = write!(out, "{},", axis.values[digit as usize]);
         }
-        let result = self.evaluate(&combo, scratch);
+        let computed: Vec<Option<Entry>> = if self.any_on_demand {
+            (0..rowers).map(|i| self.tables[i].on_demand.then(|| compute_entry(self.model, &self.own[i], i, combo[i]))).collect()
+        } else {
+            Vec::new()
+        };
+        let entries: Vec<&Entry> = (0..rowers)
+            .map(|i| match computed.get(i) {
+                Some(Some(e)) => e,
+                _ => &self.tables[i].entries[combo[i]],
+            })
+            .collect();
+        let result = self.evaluate(&entries, scratch).and_then(|row| {
+            // The last guard before the CSV: a non-finite number is never written.
+            if row.is_finite() {
+                Ok(row)
+            } else {
+                Err(format!("the model gave a non-finite result (mean speed {} m/s)", row.speed))
+            }
+        });
         match result {
             Ok(row) => {
                 let _ = write!(out, "true,{}", row.speed);
@@ -151,30 +234,29 @@ impl Plan<'_> {
         }
     }
 
-    /// The configuration of the rowers' sub-grid entries `combo`.
-    fn evaluate(&self, combo: &[usize], scratch: &mut Scratch) -> Result<Row, String> {
-        let rowers = self.tables.len();
+    /// The configuration of the rowers' entries (bow first).
+    fn evaluate(&self, entries: &[&Entry], scratch: &mut Scratch) -> Result<Row, String> {
+        let rowers = entries.len();
         let mut speed = self.model.fixed_mean_speed_mps();
-        for (table, c) in self.tables.iter().zip(combo) {
-            match &table.entries[*c].0 {
+        for e in entries {
+            match &e.result {
                 Ok(s) => speed += s.speed_contribution_mps,
                 Err(r) => return Err(r.clone()),
             }
         }
         for i in 1..rowers {
-            let (bow, stern) = (self.tables[i - 1].entries[combo[i - 1]].1, self.tables[i].entries[combo[i]].1);
-            self.model.validate_pair(i - 1, bow, stern).map_err(|e| e.to_string())?;
+            self.model.validate_pair(i - 1, entries[i - 1].shift, entries[i].shift).map_err(|e| e.to_string())?;
         }
         let mode = self.model.mode();
         if mode == Mode::Hydrodynamic {
             let Some(hydro) = self.model.hydro() else { return Err("no hydrodynamic model".to_owned()) };
-            let changes: Vec<RiggingChange> = self.tables.iter().zip(combo).map(|(t, c)| t.changes[*c]).collect();
+            let changes: Vec<RiggingChange> = entries.iter().map(|e| e.change).collect();
             let summary = hydro.summary(&changes, scratch.warm.as_ref()).map_err(|e| e.to_string())?;
             let row = Row { speed: summary.mean_speed_mps, work: summary.work_j.clone(), audit: summary.audit };
             scratch.warm = Some(summary);
             return Ok(row);
         }
-        let outcomes: Vec<&RowerOutcome> = self.tables.iter().zip(combo).filter_map(|(t, c)| t.outcomes[*c].as_ref()).collect();
+        let outcomes: Vec<&RowerOutcome> = entries.iter().filter_map(|e| e.outcome.as_ref()).collect();
         let m = self.model.samples();
         if mode == Mode::PeriodicDrag {
             // Not additive (the drag is quadratic in the speed): sum the
@@ -193,8 +275,8 @@ impl Plan<'_> {
         } else {
             scratch.velocity.clear();
             scratch.velocity.extend_from_slice(&self.fixed_velocity);
-            for (table, c) in self.tables.iter().zip(combo) {
-                for (v, x) in scratch.velocity.iter_mut().zip(&table.velocity[*c]) {
+            for e in entries {
+                for (v, x) in scratch.velocity.iter_mut().zip(&e.velocity) {
                     *v += x;
                 }
             }
@@ -202,6 +284,17 @@ impl Plan<'_> {
         let audit = section7(&self.model.audit_inputs(), &outcomes, &scratch.velocity);
         let work = outcomes.iter().map(|o| o.work_j).collect();
         Ok(Row { speed, work, audit })
+    }
+}
+
+impl Row {
+    /// Whether every number the row writes is finite.
+    fn is_finite(&self) -> bool {
+        let a = &self.audit;
+        self.speed.is_finite()
+            && self.work.iter().all(|w| w.is_finite())
+            && [a.w_handle_j, a.w_slip_j, a.w_prop_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.implied_slip_j].iter().all(|x| x.is_finite())
+            && a.blade_law_ratio.is_none_or(f64::is_finite)
     }
 }
 
@@ -256,6 +349,38 @@ pub fn run_sweep_with_progress(
     writer: &mut impl Write,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<SweepSummary, RiggingError> {
+    run_sweep_observed(model, grid, threads, writer, &SweepProgress { tables: &|_, _| {}, rows: progress })
+}
+
+/// As [`run_sweep`], reporting both phases to `progress`: the per-rower
+/// tables (in entries; a single rower's table can be most of the work) and
+/// the rows. Rowers whose table would exceed a fixed memory budget are
+/// evaluated per configuration instead, so memory stays bounded.
+///
+/// # Errors
+///
+/// As [`run_sweep`].
+pub fn run_sweep_observed(
+    model: &RiggingModel,
+    grid: &Grid,
+    threads: usize,
+    writer: &mut impl Write,
+    progress: &SweepProgress<'_>,
+) -> Result<SweepSummary, RiggingError> {
+    sweep_with_budget(model, grid, threads, writer, progress, TABLE_BYTES)
+}
+
+/// [`run_sweep_observed`] with a memory budget for the tables (tests use 0
+/// to evaluate every rower per configuration).
+#[doc(hidden)]
+pub fn sweep_with_budget(
+    model: &RiggingModel,
+    grid: &Grid,
+    threads: usize,
+    writer: &mut impl Write,
+    progress: &SweepProgress<'_>,
+    table_bytes: usize,
+) -> Result<SweepSummary, RiggingError> {
     let start = Instant::now();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -283,46 +408,39 @@ pub fn run_sweep_with_progress(
     // Per rower: every combination of her own axes (the blade series of
     // different rowers add, so in the §7 modes without recomputed drag the
     // mean speed is a sum of per-rower scalars).
+    let own: Vec<Vec<(usize, &crate::Axis)>> = (0..seats.len())
+        .map(|i| axes.iter().zip(&grid.axes).filter(|(x, _)| x.rower == i).map(|(x, a)| (x.rower_stride, a)).collect())
+        .collect();
+    let bytes = entry_bytes(model);
+    let held: Vec<bool> = rower_stride.iter().map(|&count| count.saturating_mul(bytes) <= table_bytes).collect();
+    let table_total: u64 = rower_stride.iter().zip(&held).filter(|(_, h)| **h).map(|(c, _)| *c as u64).sum();
+    let table_done = std::sync::atomic::AtomicU64::new(0);
     let tables: Vec<RowerTable> = pool.install(|| {
         (0..seats.len())
             .map(|i| {
-                let own: Vec<(&AxisIndex, &crate::Axis)> = axes.iter().zip(&grid.axes).filter(|(x, _)| x.rower == i).collect();
+                if !held[i] {
+                    return RowerTable { entries: Vec::new(), on_demand: true };
+                }
                 let count = rower_stride[i];
-                type Entry = ((Result<RowerSummary, String>, f64), RiggingChange, Option<RowerOutcome>, Vec<f64>);
-                let rows: Vec<Entry> = (0..count)
+                let every = (count / 100).max(1);
+                let entries: Vec<Entry> = (0..count)
                     .into_par_iter()
                     .map(|c| {
-                        let mut change = RiggingChange::NONE;
-                        for (x, a) in &own {
-                            change.set(a.param, a.values[(c / x.rower_stride) % a.values.len()]);
+                        let e = compute_entry(model, &own[i], i, c);
+                        let done = table_done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                        if done.is_multiple_of(every as u64) {
+                            (progress.tables)(done, table_total);
                         }
-                        let shift = change.foot_stretcher_m;
-                        if mode == Mode::Hydrodynamic {
-                            let ok = model.validate_rower_at(i, &change).map(|()| RowerSummary::UNCHANGED).map_err(|e| e.to_string());
-                            return ((ok, shift), change, None, Vec::new());
-                        }
-                        match model.rower_outcome_at(i, &change) {
-                            Ok(o) => {
-                                let summary = model.summarise(&o);
-                                let velocity = if mode == Mode::PeriodicDrag { Vec::new() } else { model.velocity_part(&o.blade_x_n) };
-                                ((Ok(summary), shift), change, Some(o), velocity)
-                            }
-                            Err(e) => ((Err(e.to_string()), shift), change, None, Vec::new()),
-                        }
+                        e
                     })
                     .collect();
-                let mut table = RowerTable { entries: Vec::new(), changes: Vec::new(), outcomes: Vec::new(), velocity: Vec::new() };
-                for (e, c, o, v) in rows {
-                    table.entries.push(e);
-                    table.changes.push(c);
-                    table.outcomes.push(o);
-                    table.velocity.push(v);
-                }
-                table
+                RowerTable { entries, on_demand: false }
             })
             .collect()
     });
-    let plan = Plan { model, grid, axes, tables, fixed_velocity: model.fixed_velocity() };
+    (progress.tables)(table_total, table_total);
+    let any_on_demand = tables.iter().any(|t| t.on_demand);
+    let plan = Plan { model, grid, axes, tables, fixed_velocity: model.fixed_velocity(), own, any_on_demand };
     writer.write_all(csv_header(grid, &seats).as_bytes())?;
     let task = if mode == Mode::Hydrodynamic { HYDRO_TASK } else { TASK };
     let mut feasible = 0u64;
@@ -360,7 +478,7 @@ pub fn run_sweep_with_progress(
                 }
             }
         }
-        progress(chunk_end);
+        (progress.rows)(chunk_end);
         chunk_start = chunk_end;
     }
     writer.flush()?;

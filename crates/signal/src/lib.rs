@@ -58,15 +58,21 @@ mod catches;
 mod channel;
 mod derivative;
 mod error;
+mod excursion;
 mod filter;
 mod gaps;
 mod integrate;
 mod powerline;
+mod powerline_export;
 mod read;
 mod recording;
+mod screen;
 mod signature;
 mod steady;
+mod stroke_metrics;
 mod strokes;
+pub mod text;
+mod time_axis;
 mod units;
 mod velocity;
 
@@ -74,15 +80,27 @@ pub use average::{average_strokes, resample_stroke, AveragedStroke, ChannelAvera
 pub use catches::{detect_catches, find_finish};
 pub use channel::{Channel, ChannelKind, Quantity, Seat, Side};
 pub use derivative::{periodic_derivative, periodic_second_derivative, spectral_derivative};
-pub use error::SignalError;
+pub use error::{ImplausibleValue, SignalError};
+pub use excursion::stroke_sized_catches;
 pub use filter::{Butterworth, FilterKind, FilterSettings};
 pub use gaps::MAX_GAP_SAMPLES;
 pub use integrate::{cumulative_trapezoid, periodic_cumulative_trapezoid};
 pub use powerline::{parse_powerline, read_powerline, PowerLineOptions};
+pub use powerline_export::{
+    is_powerline_export, read_powerline_export, BoatInfo, BoatRig, CrewInfo, CrewMember, CrewPosition, ExportParameter, ExportPiece,
+    ExportProblem, ExportSection, MarkerStyle, ParameterInfo, PeriodicHeader, PowerLineExport, PowerLineExportWriter, PowerLineGateStroke,
+    PowerLineStroke, PowerLineStrokeTable, RigInfo, SeatRig, SectionKind, SectionStatus,
+};
 pub use read::{parse_csv, read_csv, ChannelRequest, GapPolicy, ReadOptions};
-pub use recording::Recording;
+pub use recording::{Exclusion, Recording, SourceColumn};
+pub use screen::{screen_recording, BadDataPolicy, Plausibility, ScreenReport};
 pub use signature::{force_angle_curve, ForceAngleCurve, PhaseCurve};
 pub use steady::{steady_segments, SteadySegment, SteadySettings};
-pub use strokes::{filter_durations, parabolic_vertex_offset, segment_strokes, DroppedStroke, Stroke, StrokeSet, StrokeSettings};
+pub use stroke_metrics::{gate_strokes, match_stroke_times, GateStroke, EXTREMUM_HALF_WINDOW_S};
+pub use strokes::{
+    drop_slow_strokes, filter_durations, parabolic_vertex_offset, segment_strokes, DropReason, DroppedStroke, Stroke, StrokeSet,
+    StrokeSettings,
+};
+pub use text::{decode_text, TextError};
 pub use units::{AngleUnit, ForceUnit, LengthUnit, Units, NEWTONS_PER_KGF};
 pub use velocity::velocity_from_acceleration;

@@ -48,10 +48,12 @@
 
 mod blade;
 mod error;
+mod export;
 mod twin;
 mod write;
 
 pub use blade::{BladeTruth, ReferenceTruth, TwinBlade, TwinChange};
 pub use error::TwinError;
+pub use export::{ExportStyle, TwinGateMetrics, TwinPiece, TwinStrokeRow, TWIN_SLIP_THRESHOLD};
 pub use twin::{Noise, Piece, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};
 pub use write::{write_canonical_csv, write_powerline_trace};

@@ -132,13 +132,16 @@ impl Twin {
             window_s: None,
             format: (format != DataFormat::Csv).then_some(format),
             gaps: None,
+            bad_data: None,
+            limits: None,
+            crew_limits: None,
         }
     }
 }
 
 /// A file name from a twin's name: lower-case ASCII letters and digits, the
 /// rest `_` (so `m8+_36` becomes `m8__36`).
-fn file_stem(name: &str) -> String {
+pub(crate) fn file_stem(name: &str) -> String {
     let stem: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
     let stem = stem.trim_matches('_').to_owned();
     if stem.is_empty() {
@@ -148,24 +151,24 @@ fn file_stem(name: &str) -> String {
     }
 }
 
-fn create_dir(dir: &Path) -> Result<(), TwinError> {
+pub(crate) fn create_dir(dir: &Path) -> Result<(), TwinError> {
     std::fs::create_dir_all(dir).map_err(|source| TwinError::Write { path: dir.to_owned(), source })
 }
 
-fn write_manifest(path: &Path, manifest: &file::Session) -> Result<(), TwinError> {
+pub(crate) fn write_manifest(path: &Path, manifest: &file::Session) -> Result<(), TwinError> {
     let text = file::to_ron(manifest).map_err(|e| TwinError::Write { path: path.to_owned(), source: std::io::Error::other(e) })?;
     write_file(path, format!("{MANIFEST_HEADER}{text}\n").as_bytes())
 }
 
 /// Writes `truth.json` into `dir`.
-fn write_truth(dir: &Path, truth: &Truth) -> Result<(), TwinError> {
+pub(crate) fn write_truth(dir: &Path, truth: &Truth) -> Result<(), TwinError> {
     let path = dir.join("truth.json");
     let json =
         serde_json::to_string_pretty(truth).map_err(|e| TwinError::Write { path: path.clone(), source: std::io::Error::other(e) })?;
     write_file(&path, json.as_bytes())
 }
 
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), TwinError> {
+pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), TwinError> {
     std::fs::write(path, bytes).map_err(|source| TwinError::Write { path: path.to_owned(), source })
 }
 
@@ -208,6 +211,12 @@ pub fn write_canonical_csv(recording: &Recording, path: &Path) -> Result<(), Twi
 /// # Errors
 /// A file that cannot be written.
 pub fn write_powerline_trace(recording: &Recording, crew: &Crew, path: &Path) -> Result<(), TwinError> {
+    write_file(path, powerline_trace_text(recording, crew, '\t').as_bytes())
+}
+
+/// The text of [`write_powerline_trace`] with cells separated by `sep`
+/// (tab, or `,` inside a comma-separated whole PowerLine CSV export).
+pub(crate) fn powerline_trace_text(recording: &Recording, crew: &Crew, sep: char) -> String {
     use rowdyn_signal::{ChannelKind as K, Side};
     // (PowerLine name, seat cell, channel)
     let mut layout: Vec<(String, String, Channel)> = Vec::new();
@@ -242,25 +251,27 @@ pub fn write_powerline_trace(recording: &Recording, crew: &Crew, path: &Path) ->
         .filter_map(|(name, seat, channel)| recording.get(channel).map(|v| (name.as_str(), seat.as_str(), v, logger_factor(channel))))
         .collect();
     let mut out = String::with_capacity(recording.len() * (columns.len() + 1) * 10);
-    out.push_str("Time\t");
+    out.push_str("Time");
+    out.push(sep);
     for (name, _, _, _) in &columns {
         out.push_str(name);
-        out.push('\t');
+        out.push(sep);
     }
-    out.push_str("\n\t");
+    out.push('\n');
+    out.push(sep);
     for (_, seat, _, _) in &columns {
         out.push_str(seat);
-        out.push('\t');
+        out.push(sep);
     }
     out.push('\n');
     for k in 0..recording.len() {
-        let _ = write!(out, "{}\t", (recording.time_s[k] * 1e3).round() as i64);
+        let _ = write!(out, "{}{sep}", (recording.time_s[k] * 1e3).round() as i64);
         for (_, _, values, factor) in &columns {
-            let _ = write!(out, "{:.5}\t", values[k] * factor);
+            let _ = write!(out, "{:.5}{sep}", values[k] * factor);
         }
         out.push('\n');
     }
-    write_file(path, out.as_bytes())
+    out
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use rowdyn::calibration::{BootstrapSettings, Calibration, CalibrationSettings};
-use rowdyn::dynamics::{AnalysisOptions, Session, Variant};
+use rowdyn::dynamics::{AnalysisOptions, ExportOptions, ExportSession, Session, Variant};
 use rowdyn::PreparedSweep;
 
 use super::figures::{session_figures, Calibrated, Figure};
@@ -13,7 +13,7 @@ use super::page::{crew_table, methods_tables, write_page, Section, Table};
 /// Arguments of `report`.
 #[derive(Debug, clap::Args)]
 pub struct ReportArgs {
-    /// The session manifest.
+    /// The session manifest, or a whole PowerLine CSV export.
     session: PathBuf,
     /// Output folder (created).
     #[arg(long)]
@@ -28,15 +28,27 @@ pub struct ReportArgs {
 
 /// Runs `report`.
 pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
+    crate::limits::check_resamples("--resamples", args.resamples)?;
+    crate::checks::plots_folder(Some(&args.out))?;
     let page = build(&args.session, &args.out, args.sweep.as_deref(), args.resamples)?;
-    eprintln!("wrote {}", page.display());
+    crate::output::note!("wrote {}", page.display());
     Ok(())
 }
 
 /// Builds the whole report; returns the page's path.
 pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: usize) -> anyhow::Result<PathBuf> {
-    let session = rowdyn::load(session_path)?;
+    // A PowerLine CSV export also gets where its values came from and rowdyn vs PowerLine.
+    let export =
+        if ExportSession::detect(session_path) { Some(rowdyn::load_export(session_path, &ExportOptions::default())?) } else { None };
+    let session = match &export {
+        Some(e) => e.session.clone(),
+        None => rowdyn::load(session_path)?,
+    };
     let model = rowdyn::model(&session)?;
+    let export_sections = match &export {
+        Some(e) => crate::export::report_sections(&crate::export::extras(e, &session, &model)?),
+        None => Vec::new(),
+    };
     let analysis = rowdyn::analyse(&model, &AnalysisOptions::default());
     let calibration = if model.stroke.has_all_foot_forces() {
         let boot = BootstrapSettings { resamples, ..BootstrapSettings::default() };
@@ -85,6 +97,7 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
             figures,
         },
     ];
+    sections.splice(1..1, export_sections);
     if let Some(c) = &calibration {
         sections.push(calibration_section(&session, c));
     } else {
