@@ -139,6 +139,74 @@ fn every_answer_equals_the_librarys_own_evaluation() {
 }
 
 #[test]
+fn the_hydrodynamic_mode_has_blade_area_and_power_and_every_answer_its_audit() {
+    let dir = out_dir("serve-hydro");
+    let server = Served::start(&lw2x(), None);
+    let mut client = Client::new(server.addr);
+    let s = client.get("/api/session").json();
+    assert!(s["modes"].as_array().expect("modes").iter().any(|m| m == "Hydrodynamic"), "{}", s["modes"]);
+    for key in ["blade_area", "power"] {
+        let p = s["parameters"].as_array().expect("parameters").iter().find(|p| p["key"] == key).unwrap_or_else(|| panic!("{key}"));
+        assert_eq!(p["unit"], "factor");
+        assert!(p["min_change_m"].as_f64().expect("min") < 0.0 && p["max_change_m"].as_f64().expect("max") > 0.0);
+    }
+    let prepared = PreparedSweep::load(&sweep_file(&dir, &lw2x(), Mode::Hydrodynamic)).expect("prepare");
+    let rig = &prepared.rigging;
+    let base = client.post_json("/api/evaluate", r#"{"mode": "Hydrodynamic"}"#).json();
+    assert_eq!(base["feasible"], true, "{base}");
+    let audit = &base["audit"];
+    let handle = audit["w_handle_j"].as_f64().expect("w_handle_j");
+    assert!(audit["closure_j"].as_f64().expect("closure").abs() < 1e-4 * handle, "{audit}");
+    assert_eq!(audit["creates_energy"], false);
+    // More blade area for the bow: faster with less slip, the library's numbers exactly.
+    let body = r#"{"mode": "Hydrodynamic", "changes": [{"seat": 1, "blade_area": 1.1}, {"seat": 2, "power": 1.03}]}"#;
+    let a = client.post_json("/api/evaluate", body).json();
+    assert_eq!(a["feasible"], true, "{a}");
+    let changes = CrewChange::none()
+        .with(Seat::BOW, RiggingChange { blade_area: 1.1, ..RiggingChange::NONE })
+        .with(Seat::new(2).expect("seat 2"), RiggingChange { power: 1.03, ..RiggingChange::NONE });
+    let o = rig.evaluate(&changes).expect("feasible");
+    assert_eq!(a["mean_speed_mps"].as_f64().map(f64::to_bits), Some(o.mean_speed_mps.to_bits()));
+    assert!(a["mean_speed_change_mps"].as_f64().expect("change") > 0.0);
+    assert!(a["audit"]["w_slip_j"].as_f64().expect("slip") < audit["w_slip_j"].as_f64().expect("slip") * 1.03);
+    assert_eq!(a["audit"]["w_handle_j"].as_f64().map(f64::to_bits), Some(o.audit.w_handle_j.to_bits()));
+    assert_eq!(a["changes"][0]["blade_area"].as_f64(), Some(1.1));
+    assert_eq!(a["changes"][1]["power"].as_f64(), Some(1.03));
+    assert_eq!(a["changes"][1]["blade_area"].as_f64(), Some(1.0));
+    // "Save" keeps the factors; `rowdyn sweep` gives the same speed.
+    let saved = client.post_json("/api/sweep-file", body);
+    assert_eq!(saved.status, 200, "{}", saved.text());
+    let text = saved.text();
+    assert!(text.contains("param: BladeArea, values: [1.1]") && text.contains("param: Power, values: [1.03]"), "{text}");
+    let path = dir.join("saved.ron");
+    std::fs::write(&path, saved.body.as_slice()).expect("write");
+    let out = rowdyn().arg("sweep").arg(&path).args(["--json", "-", "--out"]).arg(dir.join("saved.csv")).output().expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let sweep: Value = serde_json::from_slice(&out.stdout).expect("sweep JSON");
+    let best = sweep["best"]["mean_speed_mps"].as_f64().expect("best");
+    assert!((best - o.mean_speed_mps).abs() < 1e-6, "sweep {best} vs serve {}", o.mean_speed_mps);
+    // A §7 mode has no blade law: the factor is a reason at its field, and
+    // a feasible answer carries the §7 audit with its blade-law ratio.
+    let f = client.post_json("/api/evaluate", r#"{"mode": "ForceConstrained", "changes": [{"seat": 1, "blade_area": 1.1}]}"#).json();
+    assert_eq!(f["feasible"], false, "{f}");
+    let reason = &f["reasons"][0];
+    assert_eq!(reason["field"], "blade_area", "{reason}");
+    assert_eq!(reason["seats"][0].as_u64(), Some(1));
+    assert!(reason["message"].as_str().is_some_and(|m| m.contains("only Hydrodynamic")), "{reason}");
+    let f = client.post_json("/api/evaluate", r#"{"mode": "ForceConstrained", "changes": [{"seat": 1, "inboard_m": 0.04}]}"#).json();
+    let ratio = f["audit"]["blade_law_ratio"].as_f64().expect("ratio");
+    assert!(ratio > 0.0 && f["audit"]["implied_slip_j"].is_number(), "{f}");
+    // Bad factors: a 400 naming the field, or the model's reason.
+    let r = client.post_json("/api/evaluate", r#"{"mode": "Hydrodynamic", "changes": [{"seat": 2, "power": 1e6}]}"#);
+    assert_eq!(r.status, 400);
+    assert!(r.text().contains("changes[0].power"), "{}", r.text());
+    let r = client.post_json("/api/evaluate", r#"{"mode": "Hydrodynamic", "changes": [{"seat": 2, "blade_area": 0}]}"#).json();
+    assert_eq!(r["feasible"], false);
+    assert_eq!(r["reasons"][0]["field"], "blade_area", "{r}");
+    assert_eq!(r["reasons"][0]["seats"][0].as_u64(), Some(2));
+}
+
+#[test]
 fn save_gives_a_sweep_file_that_rowdyn_sweep_runs() {
     let dir = out_dir("serve-save");
     let server = Served::start(&lw2x(), None);

@@ -2,7 +2,7 @@
 //! and answer types, the bounds on a request, and errors that name the field.
 
 use rowdyn::dynamics::Seat;
-use rowdyn::rigging::{Infeasible, Limits, Mode, Param, RiggingChange};
+use rowdyn::rigging::{EnergyAudit, Infeasible, Limits, Mode, Param, RiggingChange};
 use serde::{Deserialize, Serialize};
 
 /// Largest request body accepted (bytes); larger ones get 413.
@@ -26,7 +26,8 @@ pub struct EvaluateRequest {
     pub changes: Vec<SeatChange>,
 }
 
-/// One rower's changes from the session's rigging (m); omitted fields are 0.
+/// One rower's changes from the session's rigging (m); omitted fields are 0,
+/// the two factors (MODEL.md §8, mode `Hydrodynamic`) 1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SeatChange {
@@ -44,6 +45,16 @@ pub struct SeatChange {
     /// Foot-stretcher shift, + towards the bow.
     #[serde(default)]
     pub foot_stretcher_m: f64,
+    /// Blade area as a factor of the session's (scales `C2`; 1 = as recorded).
+    #[serde(default = "one")]
+    pub blade_area: f64,
+    /// Handle work per stroke as a factor of the session's (1 = as recorded).
+    #[serde(default = "one")]
+    pub power: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 impl SeatChange {
@@ -66,13 +77,14 @@ impl SeatChange {
             foot_stretcher_m: self.foot_stretcher_m,
             span_m: self.span_m,
             oar_length_m: self.oar_length_m,
-            ..RiggingChange::NONE
+            blade_area: self.blade_area,
+            power: self.power,
         }
     }
 
     /// No change for `seat`.
     pub fn none(seat: Seat) -> SeatChange {
-        SeatChange { seat, inboard_m: 0.0, oar_length_m: 0.0, span_m: 0.0, foot_stretcher_m: 0.0 }
+        SeatChange { seat, inboard_m: 0.0, oar_length_m: 0.0, span_m: 0.0, foot_stretcher_m: 0.0, blade_area: 1.0, power: 1.0 }
     }
 
     /// From the library's change.
@@ -83,6 +95,8 @@ impl SeatChange {
             oar_length_m: change.oar_length_m,
             span_m: change.span_m,
             foot_stretcher_m: change.foot_stretcher_m,
+            blade_area: change.blade_area,
+            power: change.power,
         }
     }
 }
@@ -265,6 +279,10 @@ pub struct ParameterInfo {
     pub param: Param,
     /// For people.
     pub label: &'static str,
+    /// `m` for a length, `factor` for a factor of the session's value
+    /// (`blade_area`, `power`): then the range and step are changes of the
+    /// factor from 1.
+    pub unit: &'static str,
     /// Slider range of the change (m); the numeric field takes any value.
     pub min_change_m: f64,
     /// Upper end of the slider (m).
@@ -304,6 +322,12 @@ pub struct EvaluateResponse {
     pub reasons: Vec<Reason>,
     /// The changes as understood: one per rower, bow first, zeros included.
     pub changes: Vec<SeatChange>,
+    /// The energy audit per stroke (MODEL.md §8) of a feasible set-up: in
+    /// `Hydrodynamic` its closure is the solver's tolerance; in the other
+    /// modes the implied slip and the blade-law ratio say whether the water
+    /// could deliver it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub audit: Option<EnergyAudit>,
 }
 
 /// One rower's curves under the changed rigging.
@@ -379,6 +403,9 @@ impl Reason {
                 Some(*work_j),
                 Some(format!("must be positive to be scaled to the baseline's {baseline_work_j:.3} J")),
             ),
+            Infeasible::InvalidFactor { seat, parameter, value, limit } => {
+                (vec![*seat], field_of(parameter), Some(parameter.clone()), Some(*value), Some(limit.clone()))
+            }
             Infeasible::NotPeriodic { residual_mps, .. } => (
                 Vec::new(),
                 None,
@@ -400,6 +427,8 @@ fn field_of(parameter: &str) -> Option<&'static str> {
         "inboard" => Some("inboard_m"),
         "oar_length" => Some("oar_length_m"),
         "foot_stretcher" => Some("foot_stretcher_m"),
+        "blade_area" => Some("blade_area"),
+        "power" => Some("power"),
         "span" | "spread" | "2·spread" | "handle overlap 2·inboard − span" => Some("span_m"),
         _ => None,
     }

@@ -16,15 +16,20 @@ use super::api::{
 };
 
 /// Every rigging mode the library has, in the order the page lists them.
-pub const MODES: [Mode; 3] = [Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag];
+/// `Hydrodynamic` (MODEL.md §8) is offered when the session's blades can be
+/// fitted (it needs the boat speed); the others always are.
+pub const MODES: [Mode; 4] = [Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag, Mode::Hydrodynamic];
 
-/// Slider ranges of the changes (m): ±10 cm of inboard, oar length and span,
-/// ±10 cm of foot-stretcher, in mm steps. The numeric fields take any value.
-const PARAMETERS: [(Param, &str, f64, f64); 4] = [
+/// Slider ranges of the changes: ±10 cm of inboard, oar length and span,
+/// ±10 cm of foot-stretcher, in mm steps; ±20 % of blade area and ±10 % of
+/// power (factors, in 0.1 % steps). The numeric fields take any value.
+const PARAMETERS: [(Param, &str, f64, f64); 6] = [
     (Param::Inboard, "inboard", -0.10, 0.10),
     (Param::OarLength, "oar length", -0.10, 0.10),
     (Param::Span, "span / spread", -0.10, 0.10),
     (Param::FootStretcher, "foot-stretcher", -0.10, 0.10),
+    (Param::BladeArea, "blade area", -0.20, 0.20),
+    (Param::Power, "power", -0.10, 0.10),
 ];
 
 /// One rigging model and its no-change outcome.
@@ -87,14 +92,27 @@ impl Explorer {
             let rigging = if mode == prepared.rigging.mode() {
                 prepared.rigging.clone()
             } else {
-                RiggingModel::for_sweep(&prepared.model, &prepared.correction, &file(mode))
-                    .with_context(|| format!("{}: the {} rigging model", session_path.display(), mode.name()))?
+                match RiggingModel::for_sweep(&prepared.model, &prepared.correction, &file(mode)) {
+                    Ok(r) => r,
+                    // Said, not hidden: the page lists the modes it has.
+                    Err(e) if mode == Mode::Hydrodynamic => {
+                        crate::output::note!("{}: mode Hydrodynamic is not offered: {e}", session_path.display());
+                        continue;
+                    }
+                    Err(e) => {
+                        return Err(anyhow::Error::new(e).context(format!(
+                            "{}: the {} rigging model",
+                            session_path.display(),
+                            mode.name()
+                        )));
+                    }
+                }
             };
             let baseline = rigging.evaluate(&CrewChange::none()).ok();
             models.push(ModeModel { mode, rigging, baseline });
         }
         let PreparedSweep { model, correction, .. } = prepared;
-        let info = session_info(name, &session_path, &model, &correction, &models[0].rigging);
+        let info = session_info(name, &session_path, &model, &correction, &models);
         let session_json = serde_json::to_vec(&info).context("encoding the session description")?;
         Ok(Explorer { session_path, model, correction, models, info, session_json })
     }
@@ -163,8 +181,16 @@ impl Explorer {
             let change = c.rigging();
             for p in Param::ALL {
                 let v = change.get(p);
-                if !v.is_finite() || v.abs() > MAX_CHANGE_M {
-                    let key = SeatChange::key(p);
+                let key = SeatChange::key(p);
+                if p.is_factor() {
+                    // The model refuses a factor ≤ 0 with its reason; this bounds the rest.
+                    if !v.is_finite() || v.abs() > MAX_FACTOR {
+                        return Err(ApiError::bad(
+                            format!("changes[{k}].{key}"),
+                            format!("changes[{k}].{key} = {v}: a factor must be finite and within ±{MAX_FACTOR}"),
+                        ));
+                    }
+                } else if !v.is_finite() || v.abs() > MAX_CHANGE_M {
                     return Err(ApiError::bad(
                         format!("changes[{k}].{key}"),
                         format!("changes[{k}].{key} = {v}: a change must be finite and within ±{MAX_CHANGE_M} m"),
@@ -208,7 +234,8 @@ impl Explorer {
         let outcome = outcome.filter(|o| {
             let finite = o.mean_speed_mps.is_finite()
                 && o.boat_velocity.iter().all(|v| v.is_finite())
-                && o.rowers.iter().all(|r| r.work_j.is_finite() && r.angle_rad.iter().chain(&r.handle_force_n).all(|v| v.is_finite()));
+                && o.rowers.iter().all(|r| r.work_j.is_finite() && r.angle_rad.iter().chain(&r.handle_force_n).all(|v| v.is_finite()))
+                && audit_is_finite(&o.audit);
             if !finite {
                 reasons.push(Reason {
                     seats: Vec::new(),
@@ -238,6 +265,7 @@ impl Explorer {
                 rowers: Vec::new(),
                 reasons,
                 changes: understood,
+                audit: None,
             });
         };
         let work: Vec<f64> = o.rowers.iter().map(|r| r.work_j).collect();
@@ -275,6 +303,7 @@ impl Explorer {
             rowers,
             reasons,
             changes: understood,
+            audit: Some(o.audit),
         })
     }
 
@@ -317,17 +346,32 @@ impl Explorer {
             for p in [Param::Inboard, Param::OarLength, Param::Span, Param::FootStretcher] {
                 let _ = writeln!(out, "        Axis(rower: {}, param: {p:?}, values: [{:?}]),", r.seat, c.get(p));
             }
+            // The factors where they change something (the §7 modes refuse them otherwise).
+            for p in [Param::BladeArea, Param::Power] {
+                if (c.get(p) - 1.0).abs() > 1e-12 {
+                    let _ = writeln!(out, "        Axis(rower: {}, param: {p:?}, values: [{:?}]),", r.seat, c.get(p));
+                }
+            }
         }
         out.push_str("    ],\n)\n");
         Ok(out)
     }
 }
 
+/// Largest factor (blade area, power) a request may carry.
+const MAX_FACTOR: f64 = 10.0;
+
+fn audit_is_finite(a: &rowdyn::rigging::EnergyAudit) -> bool {
+    [a.w_handle_j, a.w_slip_j, a.w_prop_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.implied_slip_j].iter().all(|v| v.is_finite())
+        && a.blade_law_ratio.is_none_or(f64::is_finite)
+}
+
 fn list(seats: &[Seat]) -> String {
     seats.iter().map(ToString::to_string).collect::<Vec<_>>().join(", ")
 }
 
-fn session_info(name: String, path: &Path, model: &CrewModel, correction: &FootCorrection, rigging: &RiggingModel) -> SessionInfo {
+fn session_info(name: String, path: &Path, model: &CrewModel, correction: &FootCorrection, models: &[ModeModel]) -> SessionInfo {
+    let rigging = &models[0].rigging;
     let crew = &model.crew;
     let dt_s = model.dt_s();
     let samples = model.samples();
@@ -382,7 +426,7 @@ fn session_info(name: String, path: &Path, model: &CrewModel, correction: &FootC
             offset_n: correction.rowers().iter().map(|r| r.offset_n).collect(),
         },
         baseline_mean_speed_mps: rigging.baseline_mean_speed_mps(),
-        modes: MODES.to_vec(),
+        modes: models.iter().map(|m| m.mode).collect(),
         default_mode: Mode::default(),
         parameters: PARAMETERS
             .iter()
@@ -390,6 +434,7 @@ fn session_info(name: String, path: &Path, model: &CrewModel, correction: &FootC
                 key: SeatChange::key(*param),
                 param: *param,
                 label,
+                unit: if param.is_factor() { "factor" } else { "m" },
                 min_change_m: *lo,
                 max_change_m: *hi,
                 step_m: 0.001,

@@ -65,14 +65,17 @@
     if (withChanges) {
       for (const r of state.session.rowers) {
         const c = { seat: r.seat };
-        for (const p of state.session.parameters) c[p.key] = (state.changesMm[r.seat][p.key] || 0) / 1000;
+        // Lengths in mm, factors in ‰ of the session's value.
+        for (const p of state.session.parameters) c[p.key] = (p.unit === "factor" ? 1 : 0) + (state.changesMm[r.seat][p.key] || 0) / 1000;
         changes.push(c);
       }
     }
     return { mode: state.mode, changes };
   }
 
+  // The session's value (m), or 1 for a factor (shown as 100 %).
   function baseValueM(rower, key) {
+    if (key === "blade_area" || key === "power") return 1;
     return { inboard_m: rower.inboard_m, oar_length_m: rower.oar_length_m, span_m: rower.span_m, foot_stretcher_m: rower.foot_stretcher_m }[key];
   }
 
@@ -131,13 +134,14 @@
         const id = `r${r.seat}-${p.key}`;
         const row = el("div", { class: "param", id });
         const name = p.key === "span_m" ? (s.boat.sculling ? "span" : "spread") : p.label;
-        const label = el("label", { for: `${id}-number` }, `${name} (cm)`);
+        const unit = p.unit === "factor" ? "%" : "cm";
+        const label = el("label", { for: `${id}-number` }, `${name} (${unit})`);
         const range = el("input", {
           type: "range", id: `${id}-range`, min: String(Math.round(p.min_change_m * 1000)), max: String(Math.round(p.max_change_m * 1000)),
-          step: String(Math.max(1, Math.round(p.step_m * 1000))), value: "0", "aria-label": `seat ${r.seat} ${p.label} change (mm)`,
+          step: String(Math.max(1, Math.round(p.step_m * 1000))), value: "0", "aria-label": `seat ${r.seat} ${p.label} change (${p.unit === "factor" ? "‰" : "mm"})`,
         });
         const number = el("input", { type: "number", id: `${id}-number`, step: "0.1", value: (baseValueM(r, p.key) * 100).toFixed(1) });
-        const delta = el("span", { class: "delta", id: `${id}-delta` }, "±0.0 cm");
+        const delta = el("span", { class: "delta", id: `${id}-delta` }, `±0.0 ${unit}`);
         const wrap = el("span");
         wrap.append(number);
         range.addEventListener("input", () => {
@@ -191,7 +195,8 @@
     const id = `r${seat}-${key}`;
     if (from !== "range") $(`${id}-range`).value = String(mm);
     if (from !== "number") $(`${id}-number`).value = ((baseValueM(r, key) * 1000 + mm) / 10).toFixed(1);
-    $(`${id}-delta`).textContent = mm === 0 ? "±0.0 cm" : `${signed(mm / 10, 1)} cm`;
+    const unit = key === "blade_area" || key === "power" ? "%" : "cm";
+    $(`${id}-delta`).textContent = mm === 0 ? `±0.0 ${unit}` : `${signed(mm / 10, 1)} ${unit}`;
   }
 
   async function save() {
