@@ -9,6 +9,7 @@ use rowdyn::dynamics::{
 use rowdyn::signal::SteadySettings;
 use serde::Serialize;
 
+use crate::blade::{blade_section, print_blade_section, BladeSection};
 use crate::output::{cell, say, write_json};
 
 /// Arguments of `analyze`.
@@ -69,10 +70,18 @@ struct SegmentAccel {
     f_foots: BoatAccelResult,
 }
 
+/// `analyze --json`: the analysis and the blade fit (MODEL.md §8).
+#[derive(Debug, Serialize)]
+struct AnalysisOutput {
+    #[serde(flatten)]
+    analysis: Analysis,
+    blade: BladeSection,
+}
+
 #[derive(Debug, Serialize)]
 struct SegmentedAnalysis {
     #[serde(flatten)]
-    longest: Analysis,
+    longest: AnalysisOutput,
     /// Strokes of the whole recording.
     recording_strokes: StrokeTotals,
     segments: Vec<SegmentRow>,
@@ -113,10 +122,13 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
         let written = crate::report::figures::write_figures(&figures, dir)?;
         crate::output::note!("wrote {} figures into {}", written.len(), dir.display());
     }
+    let output = AnalysisOutput { blade: blade_section(&model), analysis };
+    crate::finite::check_finite(&output.blade)?;
     match &args.json {
-        Some(target) => write_json(&analysis, target),
+        Some(target) => write_json(&output, target),
         None => {
-            print_summary(&session, &analysis);
+            print_summary(&session, &output.analysis);
+            print_blade_section(&output.blade);
             Ok(())
         }
     }
@@ -195,7 +207,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
     let time = &session.recording.time_s;
     let at = |k: usize| time.get(k).copied().unwrap_or(k as f64 * session.recording.dt_s());
     let mut rows = Vec::new();
-    let mut longest: Option<(usize, Analysis)> = None;
+    let mut longest: Option<(usize, AnalysisOutput)> = None;
     for (segment, stroke) in split.segments {
         let mut row = SegmentRow {
             piece: None,
@@ -216,7 +228,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
                 row.boat_accel =
                     Some(SegmentAccel { m_sys: analysis.boat_accel.m_sys.clone(), f_foots: analysis.boat_accel.f_foots.clone() });
                 if longest.as_ref().is_none_or(|(n, _)| segment.strokes > *n) {
-                    longest = Some((segment.strokes, analysis));
+                    longest = Some((segment.strokes, AnalysisOutput { blade: blade_section(&model), analysis }));
                 }
             }
             Err(e) => row.skipped = Some(e.to_string()),
@@ -284,7 +296,8 @@ fn print_segments(session: &Session, result: &SegmentedAnalysis) {
     }
     say!();
     say!("longest segment:");
-    print_summary(session, &result.longest);
+    print_summary(session, &result.longest.analysis);
+    print_blade_section(&result.longest.blade);
 }
 
 /// `analyze` of a PowerLine CSV export: the analysis plus where every value
@@ -293,6 +306,7 @@ fn print_segments(session: &Session, result: &SegmentedAnalysis) {
 struct ExportAnalysis {
     #[serde(flatten)]
     analysis: Analysis,
+    blade: BladeSection,
     #[serde(flatten)]
     extras: crate::export::ExportExtras,
 }
@@ -301,7 +315,7 @@ struct ExportAnalysis {
 #[derive(Debug, Serialize)]
 struct ExportSegments {
     #[serde(flatten)]
-    longest: Analysis,
+    longest: AnalysisOutput,
     #[serde(flatten)]
     extras: crate::export::ExportExtras,
     recording_strokes: StrokeTotals,
@@ -326,9 +340,10 @@ fn run_export(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<(
             eprintln!("wrote {} figures into {}", written.len(), dir.display());
         }
         return match &args.json {
-            Some(target) => write_json(&ExportAnalysis { analysis, extras }, target),
+            Some(target) => write_json(&ExportAnalysis { blade: blade_section(&model), analysis, extras }, target),
             None => {
                 print_summary(session, &analysis);
+                print_blade_section(&blade_section(&model));
                 crate::export::print(&extras);
                 Ok(())
             }
@@ -379,7 +394,8 @@ fn run_export(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<(
     let (_, analysis, session, model) =
         longest.with_context(|| format!("{}: none of the export's {} pieces could be analysed", args.session.display(), rows.len()))?;
     let extras = crate::export::extras(&probe, &session, &model)?;
-    let result = ExportSegments { longest: analysis, extras, recording_strokes: totals, segments: rows };
+    let longest = AnalysisOutput { blade: blade_section(&model), analysis };
+    let result = ExportSegments { longest, extras, recording_strokes: totals, segments: rows };
     match &args.json {
         Some(target) => write_json(&result, target),
         None => {

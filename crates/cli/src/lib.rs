@@ -9,6 +9,7 @@
 #![allow(clippy::missing_errors_doc)]
 
 pub mod analyze;
+pub mod blade;
 pub mod calibrate;
 pub mod checks;
 pub mod export;

@@ -6,7 +6,8 @@ use std::path::PathBuf;
 use anyhow::Context;
 use rowdyn::dynamics::{DataReport, FootCorrection};
 use rowdyn::rigging::{
-    refine_best, run_sweep_observed, AxisEnd, Bound, RefineOptions, RefinedBest, RiggingError, SweepProgress, SweepSummary,
+    optimise_bounded, refine_best, run_sweep_observed, AxisEnd, AxisName, Bound, EnergyAudit, OptimiseOptions, Param, RefineOptions,
+    RefinedBest, RiggingError, SweepProgress, SweepSummary,
 };
 use rowdyn::PreparedSweep;
 use serde::Serialize;
@@ -30,6 +31,11 @@ pub struct SweepArgs {
     /// ranges (successive step halving) and say which axes end on a bound.
     #[arg(long)]
     refine: bool,
+    /// Skip the grid: find the fastest configuration within the axes'
+    /// ranges with the bounded optimiser (for many axes, e.g. an eight's
+    /// inboards) and say which axes end on a bound.
+    #[arg(long, alias = "optimize", conflicts_with_all = ["refine", "out", "plots"])]
+    optimise: bool,
     /// Write heat maps of mean speed and handle work (SVG) into DIR.
     #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
@@ -59,12 +65,29 @@ struct SweepReport {
     refined: Option<RefinedBest>,
     /// What was done to the session's data.
     data: DataReport,
+    #[serde(skip)]
+    params: Vec<Param>,
+}
+
+/// `sweep --optimise --json`.
+#[derive(Debug, Serialize)]
+struct OptimiseReport {
+    sweep: PathBuf,
+    session: PathBuf,
+    calibrated: bool,
+    mode: rowdyn::rigging::Mode,
+    baseline_mean_speed_mps: f64,
+    columns: Vec<String>,
+    optimised: RefinedBest,
+    /// What was done to the session's data.
+    data: DataReport,
 }
 
 /// Runs `sweep`.
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     // Usage first: one machine-readable stream per standard output.
-    if args.out.is_none() && args.json.as_deref().is_some_and(|j| j.as_os_str() == "-") {
+    // (`--optimise` writes no table.)
+    if !args.optimise && args.out.is_none() && args.json.as_deref().is_some_and(|j| j.as_os_str() == "-") {
         return Err(UsageError(
             "--json - with the table on standard output would mix CSV and JSON in one stream: give --out FILE.csv, or --json FILE"
                 .to_owned(),
@@ -81,6 +104,34 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     crate::checks::outputs_are_not(&inputs, &[("--out", args.out.as_deref()), ("--json", args.json.as_deref())])?;
     let data = DataReport::of(&prepared.model.stroke);
     let PreparedSweep { file, grid, correction, rigging, .. } = &prepared;
+    if args.optimise {
+        let optimised = optimise_bounded(rigging, grid, &OptimiseOptions { threads, ..OptimiseOptions::default() })
+            .with_context(|| format!("{}: optimising within the axes' ranges", args.sweep.display()))?;
+        let report = OptimiseReport {
+            sweep: args.sweep.clone(),
+            session: file.session_path.clone(),
+            calibrated: file.spec.calibrate,
+            mode: rigging.mode(),
+            baseline_mean_speed_mps: rigging.baseline_mean_speed_mps(),
+            columns: grid.axes.iter().map(|a| a.column()).collect(),
+            optimised,
+            data,
+        };
+        crate::finite::check_finite(&report)?;
+        match &args.json {
+            Some(target) => write_json(&report, target)?,
+            None => {
+                crate::output::note!(
+                    "mode {} · baseline mean speed {:.4} m/s · {} evaluations",
+                    report.mode.name(),
+                    report.baseline_mean_speed_mps,
+                    report.optimised.evaluations
+                );
+                print_refined("optimum", &report.optimised, report.baseline_mean_speed_mps);
+            }
+        }
+        return Ok(());
+    }
     // Everything that can be refused is refused before the table is written.
     let heat_axes = match (&args.plots, &args.heatmap) {
         (None, _) => None,
@@ -151,6 +202,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         threads,
         configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
         columns: grid.axes.iter().map(|a| a.column()).collect(),
+        params: grid.axes.iter().map(|a| a.param).collect(),
         summary,
         data,
     };
@@ -173,12 +225,23 @@ fn print_summary(report: &SweepReport) {
         report.configurations_per_s
     );
     crate::output::note!(
-        "baseline mean speed {:.4} m/s{}",
+        "mode {} · baseline mean speed {:.4} m/s{}",
+        s.mode.name(),
         s.baseline_mean_speed_mps,
         if report.calibrated { " (calibrated foot forces)" } else { "" }
     );
+    if let Some(a) = &s.baseline_audit {
+        crate::output::note!("  baseline energy per stroke: {}", audit_line(a));
+    }
+    if s.energy_creating > 0 {
+        crate::output::note!(
+            "  {} of {} feasible configurations create energy (implied blade slip < 0: column creates_energy): the water could not deliver them",
+            s.energy_creating, s.feasible
+        );
+    }
     if let Some(best) = &s.best {
-        let changes: Vec<String> = report.columns.iter().zip(&best.values).map(|(c, v)| format!("{c} {:+.1} cm", v * 100.0)).collect();
+        let changes: Vec<String> =
+            report.columns.iter().zip(&best.values).zip(&report.params).map(|((c, v), p)| format!("{c} {}", change_text(*p, *v))).collect();
         crate::output::note!(
             "fastest: {} → {:.4} m/s ({:+.4} m/s), handle work {} J",
             changes.join(", "),
@@ -186,21 +249,11 @@ fn print_summary(report: &SweepReport) {
             best.mean_speed_mps - s.baseline_mean_speed_mps,
             best.work_j.iter().map(|w| format!("{w:.0}")).collect::<Vec<_>>().join(" / ")
         );
+        if let Some(a) = &best.audit {
+            crate::output::note!("  its energy per stroke: {}", audit_line(a));
+        }
         if let Some(r) = &report.refined {
-            let axes: Vec<String> = r
-                .axes
-                .iter()
-                .map(|a| {
-                    let edge = match a.bound {
-                        Bound::Lower => " (on the lower bound)",
-                        Bound::Upper => " (on the upper bound)",
-                        _ => "",
-                    };
-                    let axis = rowdyn::rigging::AxisName { seat: a.seat, param: a.param };
-                    format!("{axis} {:+.2} cm{edge}", a.value_m * 100.0)
-                })
-                .collect();
-            crate::output::note!("refined optimum: {} → {:.4} m/s", axes.join(", "), r.mean_speed_mps);
+            print_refined("refined optimum", r, s.baseline_mean_speed_mps);
         }
         if !report.best_on_bounds.is_empty() {
             crate::output::note!(
@@ -208,5 +261,51 @@ fn print_summary(report: &SweepReport) {
                 report.best_on_bounds.join(", ")
             );
         }
+    }
+}
+
+/// One line of an energy audit (MODEL.md §8).
+fn audit_line(a: &EnergyAudit) -> String {
+    let mut line = format!(
+        "W_handle {:.1} J = W_slip {:.1} + W_drag {:.1} + W_crew {:.1} (closure {:+.2e} J), W_prop {:.1} J",
+        a.w_handle_j, a.w_slip_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.w_prop_j
+    );
+    if let Some(r) = a.blade_law_ratio {
+        line.push_str(&format!(", blade-law ratio {r:.3}"));
+    }
+    if a.creates_energy {
+        line.push_str(&format!(" — CREATES ENERGY (implied slip {:.1} J)", a.implied_slip_j));
+    }
+    line
+}
+
+/// The value of a change for a table: cm for lengths, % for factors.
+pub fn change_text(param: Param, value: f64) -> String {
+    if param.is_factor() {
+        format!("{:+.1} %", (value - 1.0) * 100.0)
+    } else {
+        format!("{:+.2} cm", value * 100.0)
+    }
+}
+
+fn print_refined(label: &str, r: &RefinedBest, baseline: f64) {
+    let axes: Vec<String> = r
+        .axes
+        .iter()
+        .map(|a| {
+            let edge = match a.bound {
+                Bound::Lower => " (on the lower bound)",
+                Bound::Upper => " (on the upper bound)",
+                _ => "",
+            };
+            format!("{} {}{edge}", AxisName { seat: a.seat, param: a.param }, change_text(a.param, a.value_m))
+        })
+        .collect();
+    crate::output::note!("{label}: {} → {:.4} m/s ({:+.4} m/s)", axes.join(", "), r.mean_speed_mps, r.mean_speed_mps - baseline);
+    if let Some(a) = &r.audit {
+        crate::output::note!("  its energy per stroke: {}", audit_line(a));
+    }
+    if r.axes.iter().any(|a| a.bound.on_bound()) {
+        crate::output::note!("  an axis on a bound: the optimum may lie beyond the range searched");
     }
 }

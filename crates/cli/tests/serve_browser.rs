@@ -159,8 +159,11 @@ fn assert_not_blank(png_bytes: &[u8]) {
 fn sweep_speed(dir: &Path, name: &str, axis: &str) -> String {
     let path = dir.join(format!("{name}.ron"));
     let session = lw2x().canonicalize().expect("session");
-    std::fs::write(&path, format!("Sweep(session: {:?}, calibrate: true, grid: [{axis}])\n", session.display().to_string()))
-        .expect("write");
+    std::fs::write(
+        &path,
+        format!("Sweep(session: {:?}, calibrate: true, mode: ForceConstrained, grid: [{axis}])\n", session.display().to_string()),
+    )
+    .expect("write");
     run_sweep(&path)
 }
 

@@ -5,8 +5,11 @@
 //! blade forces), masses and drag, the four rower-motion methods and the two
 //! boat-acceleration methods, and their quality measures. Rowers are named by
 //! [`Seat`]; per-rower inputs such as the [`FootCorrection`] are keyed by
-//! seat and checked against the crew. The synthetic twin crews live in
-//! `rowdyn-twin`, the whole pipeline in the `rowdyn` crate.
+//! seat and checked against the crew. The blade laws ([`Blade`],
+//! [`BladeLaw`]) and the forward simulation of a stroke with a slipping blade
+//! ([`ForwardCrew`], [`solve_periodic`], [`ForwardBaseline`]; MODEL.md §8)
+//! are here, for the rigging model and the twin alike. The synthetic twin
+//! crews live in `rowdyn-twin`, the whole pipeline in the `rowdyn` crate.
 //!
 //! Data flow: [`Session::load`] → [`CrewStroke::from_recording`] (the signal
 //! chain) → [`CrewModel::new`] → [`Analysis::run`].
@@ -42,6 +45,7 @@
 #![deny(missing_docs)]
 
 mod analysis;
+mod blade;
 mod constants;
 mod correction;
 mod crew;
@@ -49,6 +53,7 @@ mod data_report;
 mod error;
 mod export_session;
 pub mod file;
+mod forward;
 mod mass;
 mod model;
 mod motion;
@@ -62,12 +67,18 @@ mod stroke_table;
 mod test_support;
 
 pub use analysis::{Analysis, AnalysisOptions, BoatAccelResult, BoatAccelResults, RowerMotionResult, RowerMotionResults, StrokeSummary};
+pub use blade::{blade_along_velocity, blade_normal_velocity, Blade, BladeLaw};
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
 pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
 pub use data_report::DataReport;
 pub use error::DynamicsError;
 pub use export_session::{ExportOptions, ExportSession, ExportSources, RowerSources, Source, Sourced};
+pub use forward::{
+    simulate_period, solve_periodic, BaselineDrive, CrewSample, DriveEnd, DriveEndKind, Effort, ForceCurve, ForwardBaseline, ForwardCrew,
+    ForwardRower, ForwardSettings, Integrator, PeriodResult, PeriodicSpline, PeriodicState, RowerAudit, RowerProfile, RowerSample,
+    SimulationFailure, SolveOptions, Trajectory, TrajectoryPoint, UniformSpline,
+};
 pub use mass::Masses;
 pub use model::{
     periodic_lowpass, work_per_stroke_j, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics,

@@ -7,6 +7,9 @@ use rowdyn_dynamics::Seat;
 
 use crate::{run_sweep, Axis, BestConfiguration, Grid, GridError, Param, RiggingError, RiggingModel};
 
+/// Axes up to which [`refine_best`] polls the full 3^d neighbourhood.
+pub const FULL_STENCIL_AXES: usize = 4;
+
 /// Where an axis' optimum sits in its range.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Bound {
@@ -78,6 +81,8 @@ pub struct RefinedBest {
     pub mean_speed_mps: f64,
     /// Handle work per rower at the optimum, bow first (J).
     pub work_j: Vec<f64>,
+    /// The optimum's energy audit (MODEL.md §8).
+    pub audit: Option<crate::EnergyAudit>,
     /// Per axis: value, range, whether on a bound, final step.
     pub axes: Vec<RefinedAxis>,
     /// The best point of the original grid (the start).
@@ -92,8 +97,11 @@ pub struct RefinedBest {
 /// the ranges) with `h` the grid spacing halved, moves to a better point
 /// while there is one, halves `h` again, `options.halvings` times. Every
 /// evaluation is a parallel [`run_sweep`] in the model's mode (so
-/// infeasible points are skipped with the same checks). Errors if no grid
-/// point is feasible.
+/// infeasible points are skipped with the same checks). With more than
+/// [`FULL_STENCIL_AXES`] axes the 3^d neighbourhood would explode: the
+/// refinement is then the projected compass search of
+/// [`crate::optimise_bounded`] (2d polls per step) from the grid's best.
+/// Errors if no grid point is feasible.
 ///
 /// # Errors
 /// No feasible configuration to start from, or a failed sweep.
@@ -118,6 +126,23 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
             v.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max)
         })
         .collect();
+    if grid.axes.len() > FULL_STENCIL_AXES {
+        // The compass search resolves each axis to the grid spacing / 2^(halvings + 1).
+        let steps: Vec<f64> = step.iter().map(|h| h / 2.0).collect();
+        let finest = step
+            .iter()
+            .zip(&ranges)
+            .filter(|(h, (lo, hi))| **h > 0.0 && hi > lo)
+            .map(|(h, (lo, hi))| h * 0.5f64.powi(options.halvings as i32 + 1) / (hi - lo))
+            .fold(f64::INFINITY, f64::min);
+        let opts = crate::OptimiseOptions {
+            resolution: if finest.is_finite() { finest.max(1e-9) } else { 1.0 },
+            threads: options.threads,
+            ..crate::OptimiseOptions::default()
+        };
+        let (x, speed, steps, n) = crate::optimise::compass_search(model, grid, &ranges, grid_best.values.clone(), steps, &opts)?;
+        return crate::optimise::finish(model, grid, &ranges, x, speed, steps, grid_best, evaluations + n);
+    }
     let mut x = grid_best.values.clone();
     let mut speed = grid_best.mean_speed_mps;
     for _ in 0..options.halvings {
@@ -156,8 +181,8 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
             }
         }
     }
-    let work_j = match model.evaluate(&grid.change(&x)) {
-        Ok(o) => o.rowers.iter().map(|r| r.work_j).collect(),
+    let (work_j, audit) = match model.evaluate(&grid.change(&x)) {
+        Ok(o) => (o.rowers.iter().map(|r| r.work_j).collect(), Some(o.audit)),
         Err(RiggingError::Infeasible(e)) => return Err(GridError::RefinedInfeasible(e).into()),
         Err(e) => return Err(e),
     };
@@ -167,18 +192,9 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
         .enumerate()
         .map(|(k, a)| {
             let (lo, hi) = ranges[k];
-            let tol = 1e-9 * (hi - lo).abs().max(1e-3);
-            let bound = if hi - lo <= 0.0 {
-                Bound::Fixed
-            } else if (x[k] - lo).abs() <= tol {
-                Bound::Lower
-            } else if (x[k] - hi).abs() <= tol {
-                Bound::Upper
-            } else {
-                Bound::Interior
-            };
+            let bound = crate::optimise::bound_of(x[k], lo, hi);
             RefinedAxis { seat: a.seat, param: a.param, value_m: x[k], min_m: lo, max_m: hi, bound, step_m: step[k] }
         })
         .collect();
-    Ok(RefinedBest { values: x, mean_speed_mps: speed, work_j, axes, grid_best, evaluations })
+    Ok(RefinedBest { values: x, mean_speed_mps: speed, work_j, audit, axes, grid_best, evaluations })
 }

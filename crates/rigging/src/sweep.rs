@@ -1,4 +1,5 @@
-//! Parallel grid sweeps streamed to CSV (CLI.md `sweep --out`).
+//! Parallel grid sweeps streamed to CSV (CLI.md `sweep --out`), with the
+//! energy audit of every configuration (MODEL.md §8) appended to each row.
 
 use std::fmt::Write as _;
 use std::io::Write;
@@ -7,24 +8,33 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::{Grid, GridError, Mode, RiggingChange, RiggingError, RiggingModel, RowerSummary};
+use crate::audit::{section7, EnergyAudit};
+use crate::{Grid, GridError, HydroSummary, Mode, RiggingChange, RiggingError, RiggingModel, RowerOutcome, RowerSummary};
 
 /// Configurations evaluated and written per chunk (in order).
 const CHUNK: u64 = 1 << 16;
 /// Configurations per parallel task inside a chunk.
 const TASK: u64 = 2048;
+/// The same in [`Mode::Hydrodynamic`], where each configuration is a solve.
+const HYDRO_TASK: u64 = 16;
+
+/// The energy-audit columns appended to every row, after `reason` (MODEL.md §8).
+pub const AUDIT_COLUMNS: [&str; 9] =
+    ["w_handle_j", "w_slip_j", "w_prop_j", "w_drag_j", "w_crew_j", "closure_j", "implied_slip_j", "creates_energy", "blade_law_ratio"];
 
 /// The best feasible configuration of a sweep.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BestConfiguration {
     /// Row index (0 = first data row).
     pub index: u64,
-    /// Its axis values (m), in axis order.
+    /// Its axis values (m, or factors), in axis order.
     pub values: Vec<f64>,
     /// Its mean speed (m/s).
     pub mean_speed_mps: f64,
     /// Handle work per rower, bow first (J).
     pub work_j: Vec<f64>,
+    /// Its energy audit.
+    pub audit: Option<EnergyAudit>,
 }
 
 /// What a sweep did.
@@ -34,20 +44,24 @@ pub struct SweepSummary {
     pub configurations: u64,
     /// Of which feasible.
     pub feasible: u64,
+    /// Feasible configurations whose energy audit says they create energy
+    /// (implied slip below zero, MODEL.md §8).
+    pub energy_creating: u64,
     /// The fastest feasible one, if any.
     pub best: Option<BestConfiguration>,
     /// The baseline (no change) mean speed (m/s).
     pub baseline_mean_speed_mps: f64,
+    /// The baseline's energy audit.
+    pub baseline_audit: Option<EnergyAudit>,
+    /// The mode.
+    pub mode: Mode,
     /// Wall time (s).
     pub elapsed_s: f64,
 }
 
 /// One rower's precomputed results over her own sub-grid.
 struct RowerTable {
-    entries: Vec<(Result<RowerSummary, String>, f64)>,
-    /// [`Mode::PeriodicDrag`] only: her blade x-force series per entry (empty
-    /// when infeasible), summed per configuration before the periodic solve.
-    series: Vec<Vec<f64>>,
+    entries: Vec<Entry>,
     /// The table was too large to hold ([`TABLE_BYTES`]): her results are
     /// computed per configuration instead (a single rower's grid is all hers,
     /// so nothing would be reused anyway).
@@ -70,7 +84,29 @@ pub struct SweepProgress<'a> {
 }
 
 /// One rower's entry for a configuration: from her table, or computed.
-type Entry = (Result<RowerSummary, String>, f64, Vec<f64>);
+struct Entry {
+    /// Her scalars, or why her change is infeasible.
+    result: Result<RowerSummary, String>,
+    /// Her foot-stretcher shift (m), for the neighbour check.
+    shift: f64,
+    /// Her change.
+    change: RiggingChange,
+    /// The §7 modes: her outcome (`None` when infeasible).
+    outcome: Option<RowerOutcome>,
+    /// `ForceConstrained`, `PowerConstrained`: her part of the velocity.
+    velocity: Vec<f64>,
+}
+
+/// The bytes one entry of a table holds in `mode` (for the memory budget).
+fn entry_bytes(model: &RiggingModel) -> usize {
+    let m = model.samples();
+    match model.mode() {
+        Mode::Hydrodynamic => 160,
+        // Six series of the outcome, plus the velocity part.
+        Mode::PeriodicDrag => 160 + 8 * 6 * m,
+        _ => 160 + 8 * 7 * (m + 1),
+    }
+}
 
 /// The entry of rower `i` for her sub-grid combination `c`.
 fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, c: usize) -> Entry {
@@ -79,16 +115,19 @@ fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, 
         change.set(a.param, a.values[(c / rower_stride) % a.values.len()]);
     }
     let shift = change.foot_stretcher_m;
-    if model.mode() == Mode::PeriodicDrag {
-        match model.rower_outcome_at(i, &change) {
-            Ok(o) => {
-                let summary = model.summarise(&o);
-                (Ok(summary), shift, o.blade_x_n)
-            }
-            Err(e) => (Err(e.to_string()), shift, Vec::new()),
+    let mode = model.mode();
+    if mode == Mode::Hydrodynamic {
+        // Not separable: the rowers' checks here, the solve per configuration.
+        let result = model.validate_rower_at(i, &change).map(|()| RowerSummary::UNCHANGED).map_err(|e| e.to_string());
+        return Entry { result, shift, change, outcome: None, velocity: Vec::new() };
+    }
+    match model.rower_outcome_at(i, &change) {
+        Ok(o) => {
+            let summary = model.summarise(&o);
+            let velocity = if mode == Mode::PeriodicDrag { Vec::new() } else { model.velocity_part(&o.blade_x_n) };
+            Entry { result: Ok(summary), shift, change, outcome: Some(o), velocity }
         }
-    } else {
-        (model.rower_summary_at(i, &change).map_err(|e| e.to_string()), shift, Vec::new())
+        Err(e) => Entry { result: Err(e.to_string()), shift, change, outcome: None, velocity: Vec::new() },
     }
 }
 
@@ -105,138 +144,157 @@ struct Plan<'a> {
     grid: &'a Grid,
     axes: Vec<AxisIndex>,
     tables: Vec<RowerTable>,
+    fixed_velocity: Vec<f64>,
     /// Per rower: `(her sub-grid stride, axis)` of her own axes.
     own: Vec<Vec<(usize, &'a crate::Axis)>>,
     /// Whether any rower is evaluated per configuration.
     any_on_demand: bool,
 }
 
-impl Plan<'_> {
-    /// Writes row `index`; `scratch` holds the summed blade series and the
-    /// last periodic `v_init` (a warm start) between rows of one task.
-    fn row(&self, index: u64, out: &mut String, best: &mut Option<(u64, f64)>, scratch: &mut (Vec<f64>, f64)) -> bool {
-        if self.any_on_demand {
-            return self.row_on_demand(index, out, best, scratch);
-        }
-        self.row_with(index, out, best, scratch, |i, c| {
-            let table = &self.tables[i];
-            (&table.entries[c].0, table.entries[c].1, table.series.get(c).map_or(&[][..], Vec::as_slice))
-        })
-    }
+/// What one task carries from row to row.
+#[derive(Default)]
+struct Scratch {
+    blade: Vec<f64>,
+    velocity: Vec<f64>,
+    guess: Option<f64>,
+    warm: Option<HydroSummary>,
+}
 
-    /// [`Plan::row`] with the rowers whose table is not held computed here.
-    fn row_on_demand(&self, index: u64, out: &mut String, best: &mut Option<(u64, f64)>, scratch: &mut (Vec<f64>, f64)) -> bool {
+/// The outcome of one row.
+struct Row {
+    speed: f64,
+    work: Vec<f64>,
+    audit: EnergyAudit,
+}
+
+impl Plan<'_> {
+    /// Writes row `index`; returns whether it is feasible and whether it creates energy.
+    fn row(&self, index: u64, out: &mut String, best: &mut Option<(u64, f64)>, scratch: &mut Scratch) -> (bool, bool) {
         let rowers = self.tables.len();
         let mut combo = vec![0usize; rowers];
-        for a in &self.axes {
-            combo[a.rower] += ((index / a.stride) % a.size) as usize * a.rower_stride;
-        }
-        let computed: Vec<Option<Entry>> =
-            (0..rowers).map(|i| self.tables[i].on_demand.then(|| compute_entry(self.model, &self.own[i], i, combo[i]))).collect();
-        self.row_with(index, out, best, scratch, |i, c| match &computed[i] {
-            Some(e) => (&e.0, e.1, e.2.as_slice()),
-            None => {
-                let table = &self.tables[i];
-                (&table.entries[c].0, table.entries[c].1, table.series.get(c).map_or(&[][..], Vec::as_slice))
-            }
-        })
-    }
-
-    /// Writes row `index` with `entry(rower, her combination)` giving each
-    /// rower's result, foot-stretcher shift and blade series.
-    fn row_with<'e>(
-        &self,
-        index: u64,
-        out: &mut String,
-        best: &mut Option<(u64, f64)>,
-        scratch: &mut (Vec<f64>, f64),
-        entry: impl Fn(usize, usize) -> (&'e Result<RowerSummary, String>, f64, &'e [f64]),
-    ) -> bool {
-        let rowers = self.tables.len();
-        let mut combo = [0usize; 16];
-        let mut combos: Vec<usize>;
-        let combo: &mut [usize] = if rowers <= 16 {
-            &mut combo[..rowers]
-        } else {
-            combos = vec![0; rowers];
-            &mut combos
-        };
         for (a, axis) in self.axes.iter().zip(&self.grid.axes) {
             let digit = (index / a.stride) % a.size;
             combo[a.rower] += digit as usize * a.rower_stride;
             let _ = write!(out, "{},", axis.values[digit as usize]);
         }
-        let mut reason: Option<String> = None;
-        let mut speed = self.model.fixed_mean_speed_mps();
-        for (i, c) in combo.iter().enumerate() {
-            match entry(i, *c).0 {
-                Ok(s) => speed += s.speed_contribution_mps,
-                Err(r) => {
-                    reason = Some(r.clone());
-                    break;
-                }
+        let computed: Vec<Option<Entry>> = if self.any_on_demand {
+            (0..rowers).map(|i| self.tables[i].on_demand.then(|| compute_entry(self.model, &self.own[i], i, combo[i]))).collect()
+        } else {
+            Vec::new()
+        };
+        let entries: Vec<&Entry> = (0..rowers)
+            .map(|i| match computed.get(i) {
+                Some(Some(e)) => e,
+                _ => &self.tables[i].entries[combo[i]],
+            })
+            .collect();
+        let result = self.evaluate(&entries, scratch).and_then(|row| {
+            // The last guard before the CSV: a non-finite number is never written.
+            if row.is_finite() {
+                Ok(row)
+            } else {
+                Err(format!("the model gave a non-finite result (mean speed {} m/s)", row.speed))
             }
-        }
-        if reason.is_none() {
-            for i in 1..rowers {
-                let (bow, stern) = (entry(i - 1, combo[i - 1]).1, entry(i, combo[i]).1);
-                if let Err(e) = self.model.validate_pair(i - 1, bow, stern) {
-                    reason = Some(e.to_string());
-                    break;
+        });
+        match result {
+            Ok(row) => {
+                let _ = write!(out, "true,{}", row.speed);
+                for w in &row.work {
+                    let _ = write!(out, ",{w}");
                 }
-            }
-        }
-        if reason.is_none() && self.model.mode() == Mode::PeriodicDrag {
-            // Not additive (the drag is quadratic in the speed): sum the
-            // rowers' blade series, then solve the periodic speed (MODEL.md §7).
-            let (sum, guess) = scratch;
-            sum.clear();
-            sum.resize(self.model.samples(), 0.0);
-            for (i, c) in combo.iter().enumerate() {
-                for (t, x) in sum.iter_mut().zip(entry(i, *c).2) {
-                    *t += x;
+                out.push_str(",,");
+                let a = &row.audit;
+                let _ = write!(
+                    out,
+                    "{},{},{},{},{},{},{},{},",
+                    a.w_handle_j, a.w_slip_j, a.w_prop_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.implied_slip_j, a.creates_energy
+                );
+                if let Some(r) = a.blade_law_ratio {
+                    let _ = write!(out, "{r}");
                 }
-            }
-            match self.model.periodic_speed_from(sum, *guess, None) {
-                Ok(p) => {
-                    speed = p.mean_speed_mps;
-                    *guess = p.v_init_mps;
+                out.push('\n');
+                if best.is_none_or(|(_, b)| row.speed > b) {
+                    *best = Some((index, row.speed));
                 }
-                Err(e) => reason = Some(e.to_string()),
+                (true, a.creates_energy)
             }
-        }
-        // The last guard before the CSV: a non-finite number is never written.
-        if reason.is_none() {
-            let work_finite = combo.iter().enumerate().all(|(i, c)| entry(i, *c).0.as_ref().map_or(true, |s| s.work_j.is_finite()));
-            if !speed.is_finite() || !work_finite {
-                reason = Some(format!("the model gave a non-finite result (mean speed {speed} m/s)"));
-            }
-        }
-        match reason {
-            None => {
-                let _ = write!(out, "true,{speed}");
-                for (i, c) in combo.iter().enumerate() {
-                    if let Ok(s) = entry(i, *c).0 {
-                        let _ = write!(out, ",{}", s.work_j);
-                    }
-                }
-                out.push_str(",\n");
-                if best.is_none_or(|(_, b)| speed > b) {
-                    *best = Some((index, speed));
-                }
-                true
-            }
-            Some(r) => {
+            Err(r) => {
                 out.push_str("false,");
                 for _ in 0..rowers {
                     out.push(',');
                 }
                 out.push(',');
                 push_csv_field(out, &r);
+                for _ in 0..AUDIT_COLUMNS.len() {
+                    out.push(',');
+                }
                 out.push('\n');
-                false
+                (false, false)
             }
         }
+    }
+
+    /// The configuration of the rowers' entries (bow first).
+    fn evaluate(&self, entries: &[&Entry], scratch: &mut Scratch) -> Result<Row, String> {
+        let rowers = entries.len();
+        let mut speed = self.model.fixed_mean_speed_mps();
+        for e in entries {
+            match &e.result {
+                Ok(s) => speed += s.speed_contribution_mps,
+                Err(r) => return Err(r.clone()),
+            }
+        }
+        for i in 1..rowers {
+            self.model.validate_pair(i - 1, entries[i - 1].shift, entries[i].shift).map_err(|e| e.to_string())?;
+        }
+        let mode = self.model.mode();
+        if mode == Mode::Hydrodynamic {
+            let Some(hydro) = self.model.hydro() else { return Err("no hydrodynamic model".to_owned()) };
+            let changes: Vec<RiggingChange> = entries.iter().map(|e| e.change).collect();
+            let summary = hydro.summary(&changes, scratch.warm.as_ref()).map_err(|e| e.to_string())?;
+            let row = Row { speed: summary.mean_speed_mps, work: summary.work_j.clone(), audit: summary.audit };
+            scratch.warm = Some(summary);
+            return Ok(row);
+        }
+        let outcomes: Vec<&RowerOutcome> = entries.iter().filter_map(|e| e.outcome.as_ref()).collect();
+        let m = self.model.samples();
+        if mode == Mode::PeriodicDrag {
+            // Not additive (the drag is quadratic in the speed): sum the
+            // rowers' blade series, then solve the periodic speed (MODEL.md §7).
+            scratch.blade.clear();
+            scratch.blade.resize(m, 0.0);
+            for o in &outcomes {
+                for (t, x) in scratch.blade.iter_mut().zip(&o.blade_x_n) {
+                    *t += x;
+                }
+            }
+            let guess = scratch.guess.unwrap_or(f64::NAN);
+            let p = self.model.periodic_speed_from(&scratch.blade, guess, Some(&mut scratch.velocity)).map_err(|e| e.to_string())?;
+            speed = p.mean_speed_mps;
+            scratch.guess = Some(p.v_init_mps);
+        } else {
+            scratch.velocity.clear();
+            scratch.velocity.extend_from_slice(&self.fixed_velocity);
+            for e in entries {
+                for (v, x) in scratch.velocity.iter_mut().zip(&e.velocity) {
+                    *v += x;
+                }
+            }
+        }
+        let audit = section7(&self.model.audit_inputs(), &outcomes, &scratch.velocity);
+        let work = outcomes.iter().map(|o| o.work_j).collect();
+        Ok(Row { speed, work, audit })
+    }
+}
+
+impl Row {
+    /// Whether every number the row writes is finite.
+    fn is_finite(&self) -> bool {
+        let a = &self.audit;
+        self.speed.is_finite()
+            && self.work.iter().all(|w| w.is_finite())
+            && [a.w_handle_j, a.w_slip_j, a.w_prop_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.implied_slip_j].iter().all(|x| x.is_finite())
+            && a.blade_law_ratio.is_none_or(f64::is_finite)
     }
 }
 
@@ -248,6 +306,26 @@ fn push_csv_field(out: &mut String, field: &str) {
     } else {
         out.push_str(field);
     }
+}
+
+/// The CSV header of a sweep of `grid` over a crew with `seats` (CLI.md
+/// `sweep --out`, then the audit columns of MODEL.md §8).
+pub fn csv_header(grid: &Grid, seats: &[rowdyn_dynamics::Seat]) -> String {
+    let mut header = String::new();
+    for a in &grid.axes {
+        let _ = write!(header, "{},", a.column());
+    }
+    header.push_str("feasible,mean_speed_mps");
+    for s in seats {
+        let _ = write!(header, ",work_r{s}_j");
+    }
+    header.push_str(",reason");
+    for c in AUDIT_COLUMNS {
+        header.push(',');
+        header.push_str(c);
+    }
+    header.push('\n');
+    header
 }
 
 /// Runs the grid on `threads` threads (0 = all cores), writing CSV rows to
@@ -326,25 +404,26 @@ pub fn sweep_with_budget(
     }
     axes.reverse();
     let total = stride;
+    let mode = model.mode();
     // Per rower: every combination of her own axes (the blade series of
-    // different rowers add, so the mean speed is a sum of per-rower scalars).
+    // different rowers add, so in the §7 modes without recomputed drag the
+    // mean speed is a sum of per-rower scalars).
     let own: Vec<Vec<(usize, &crate::Axis)>> = (0..seats.len())
         .map(|i| axes.iter().zip(&grid.axes).filter(|(x, _)| x.rower == i).map(|(x, a)| (x.rower_stride, a)).collect())
         .collect();
-    let periodic = model.mode() == Mode::PeriodicDrag;
-    let entry_bytes = 96 + if periodic { 8 * model.samples() } else { 0 };
-    let held: Vec<bool> = rower_stride.iter().map(|&count| count.saturating_mul(entry_bytes) <= table_bytes).collect();
+    let bytes = entry_bytes(model);
+    let held: Vec<bool> = rower_stride.iter().map(|&count| count.saturating_mul(bytes) <= table_bytes).collect();
     let table_total: u64 = rower_stride.iter().zip(&held).filter(|(_, h)| **h).map(|(c, _)| *c as u64).sum();
     let table_done = std::sync::atomic::AtomicU64::new(0);
     let tables: Vec<RowerTable> = pool.install(|| {
         (0..seats.len())
             .map(|i| {
                 if !held[i] {
-                    return RowerTable { entries: Vec::new(), series: Vec::new(), on_demand: true };
+                    return RowerTable { entries: Vec::new(), on_demand: true };
                 }
                 let count = rower_stride[i];
                 let every = (count / 100).max(1);
-                let rows: Vec<Entry> = (0..count)
+                let entries: Vec<Entry> = (0..count)
                     .into_par_iter()
                     .map(|c| {
                         let e = compute_entry(model, &own[i], i, c);
@@ -355,59 +434,44 @@ pub fn sweep_with_budget(
                         e
                     })
                     .collect();
-                let mut entries = Vec::with_capacity(rows.len());
-                let mut series = Vec::with_capacity(if periodic { rows.len() } else { 0 });
-                for (result, shift, s) in rows {
-                    entries.push((result, shift));
-                    if periodic {
-                        series.push(s);
-                    }
-                }
-                RowerTable { entries, series, on_demand: false }
+                RowerTable { entries, on_demand: false }
             })
             .collect()
     });
     (progress.tables)(table_total, table_total);
     let any_on_demand = tables.iter().any(|t| t.on_demand);
-    let plan = Plan { model, grid, axes, tables, own, any_on_demand };
-    // Header.
-    let mut header = String::new();
-    for a in &grid.axes {
-        let _ = write!(header, "{},", a.column());
-    }
-    header.push_str("feasible,mean_speed_mps");
-    for s in &seats {
-        let _ = write!(header, ",work_r{s}_j");
-    }
-    header.push_str(",reason\n");
-    writer.write_all(header.as_bytes())?;
+    let plan = Plan { model, grid, axes, tables, fixed_velocity: model.fixed_velocity(), own, any_on_demand };
+    writer.write_all(csv_header(grid, &seats).as_bytes())?;
+    let task = if mode == Mode::Hydrodynamic { HYDRO_TASK } else { TASK };
     let mut feasible = 0u64;
+    let mut energy_creating = 0u64;
     let mut best: Option<(u64, f64)> = None;
     let mut chunk_start = 0u64;
     while chunk_start < total {
         let chunk_end = (chunk_start + CHUNK).min(total);
-        let tasks: Vec<u64> = (chunk_start..chunk_end).step_by(TASK as usize).collect();
-        type Part = (String, u64, Option<(u64, f64)>);
+        let tasks: Vec<u64> = (chunk_start..chunk_end).step_by(task as usize).collect();
+        type Part = (String, u64, u64, Option<(u64, f64)>);
         let parts: Vec<Part> = pool.install(|| {
             tasks
                 .par_iter()
                 .map(|&s| {
-                    let mut out = String::with_capacity(64 * TASK as usize);
-                    let mut ok = 0;
+                    let mut out = String::with_capacity(160 * task as usize);
+                    let (mut ok, mut creating) = (0, 0);
                     let mut b = None;
-                    let mut scratch = (Vec::new(), f64::NAN);
-                    for index in s..(s + TASK).min(chunk_end) {
-                        if plan.row(index, &mut out, &mut b, &mut scratch) {
-                            ok += 1;
-                        }
+                    let mut scratch = Scratch::default();
+                    for index in s..(s + task).min(chunk_end) {
+                        let (f, c) = plan.row(index, &mut out, &mut b, &mut scratch);
+                        ok += u64::from(f);
+                        creating += u64::from(c);
                     }
-                    (out, ok, b)
+                    (out, ok, creating, b)
                 })
                 .collect()
         });
-        for (text, ok, b) in parts {
+        for (text, ok, creating, b) in parts {
             writer.write_all(text.as_bytes())?;
             feasible += ok;
+            energy_creating += creating;
             if let Some((i, v)) = b {
                 if best.is_none_or(|(_, bv)| v > bv) {
                     best = Some((i, v));
@@ -420,15 +484,21 @@ pub fn sweep_with_budget(
     writer.flush()?;
     let best = best.map(|(index, mean_speed_mps)| {
         let values = grid.values(index);
-        let change = grid.change(&values);
-        let work_j = seats.iter().map(|s| model.rower_summary(*s, &change.get(*s)).map(|s| s.work_j).unwrap_or(f64::NAN)).collect();
-        BestConfiguration { index, values, mean_speed_mps, work_j }
+        let outcome = model.evaluate(&grid.change(&values)).ok();
+        let work_j = match &outcome {
+            Some(o) => o.rowers.iter().map(|r| r.work_j).collect(),
+            None => vec![f64::NAN; seats.len()],
+        };
+        BestConfiguration { index, values, mean_speed_mps, work_j, audit: outcome.map(|o| o.audit) }
     });
     Ok(SweepSummary {
         configurations: total,
         feasible,
+        energy_creating,
         best,
         baseline_mean_speed_mps: model.baseline_mean_speed_mps(),
+        baseline_audit: model.evaluate(&crate::CrewChange::none()).ok().map(|o| o.audit),
+        mode,
         elapsed_s: start.elapsed().as_secs_f64(),
     })
 }

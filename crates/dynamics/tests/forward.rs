@@ -1,0 +1,195 @@
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+#![allow(missing_docs)]
+//! The forward simulation with a slipping blade (MODEL.md §8): periodic
+//! steady state, energy closure, and the three traps of measured data.
+
+use std::path::PathBuf;
+
+use rowdyn_dynamics::{
+    solve_periodic, Blade, BladeLaw, CrewModel, DriveEndKind, Effort, FootCorrection, ForceCurve, ForwardBaseline, ForwardCrew,
+    ForwardSettings, ProcessSettings, Session, SimulationFailure, SolveOptions, Variant,
+};
+
+fn session(dir: &str, file: &str) -> CrewModel {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/sessions").join(dir).join(file);
+    CrewModel::from_session(&Session::load(&path).unwrap(), &ProcessSettings::default()).unwrap()
+}
+
+/// The double with its true foot-force correction (the twin's sensor error).
+fn double() -> (CrewModel, ForwardBaseline) {
+    let model = session("lw2x_32", "lw2x_32.ron");
+    let correction = FootCorrection::from_gains_offsets(&model.crew, &[0.99, 0.947], &[-43.5, -52.1]).unwrap();
+    let motions = model.evaluate(&correction, Variant::Measured).unwrap().motions;
+    let blades = vec![Blade { law: BladeLaw::Pope, c2_n_s2_per_m2: 60.0 }; 2];
+    let base = ForwardBaseline::from_model(&model, &motions, &blades).unwrap();
+    (model, base)
+}
+
+#[test]
+fn baseline_double_reaches_a_periodic_state_that_closes_its_energy() {
+    let (_, base) = double();
+    let settings = ForwardSettings::default();
+    let state =
+        solve_periodic(&base.crew, &settings, &SolveOptions { start_speed_mps: Some(base.start_speed_mps), ..Default::default() }).unwrap();
+    let r = &state.result;
+    eprintln!(
+        "v0 {:.4} mean {:.4} (measured {:.4}) iterations {} steps {} step {:.2e} s efforts {:?}",
+        state.start_speed_mps, r.mean_speed_mps, base.mean_speed_mps, state.iterations, r.steps, state.step_s, state.efforts
+    );
+    for a in &r.rowers {
+        eprintln!("{a:?}");
+    }
+    eprintln!(
+        "handle {:.3} slip {:.3} prop {:.3} drag {:.3} crew {:.3} closure {:.3e}",
+        r.handle_j(),
+        r.slip_j(),
+        r.prop_j(),
+        r.drag_j,
+        r.crew_j(),
+        r.closure_j()
+    );
+    assert!(state.residual_mps <= 1e-9, "{}", state.residual_mps);
+    assert!(state.work_residual <= 1e-9);
+    for (a, rower) in r.rowers.iter().zip(&base.crew.rowers) {
+        let Effort::Work(target) = rower.effort else { panic!() };
+        assert!((a.handle_j - target).abs() <= 1e-9 * target);
+        assert!(a.slip_j > 0.0 && a.prop_j > 0.0);
+    }
+    // MODEL.md §8: W_handle = W_slip + W_drag + W_crew over a periodic stroke.
+    assert!(r.closure_j().abs() <= 1e-4 * r.handle_j(), "closure {} of {}", r.closure_j(), r.handle_j());
+    // The boat's own balance W_prop = W_drag + W_crew.
+    assert!((r.prop_j() - r.drag_j - r.crew_j()).abs() <= 1e-4 * r.handle_j());
+    // A plausible speed for a lightweight double at this work.
+    assert!(r.mean_speed_mps > 3.5 && r.mean_speed_mps < 5.5, "{}", r.mean_speed_mps);
+}
+
+#[test]
+fn speed_target_fits_a_blade_factor() {
+    let (_, base) = double();
+    let settings = ForwardSettings::default();
+    let state = solve_periodic(
+        &base.crew,
+        &settings,
+        &SolveOptions { start_speed_mps: Some(base.start_speed_mps), speed_target_mps: Some(base.mean_speed_mps), ..Default::default() },
+    )
+    .unwrap();
+    eprintln!("factor {:.4} iterations {}", state.blade_factor, state.iterations);
+    assert!((state.result.mean_speed_mps - base.mean_speed_mps).abs() <= 1e-9 * base.mean_speed_mps);
+    assert!(state.blade_factor > 0.0);
+    // Warm start from the solution and its Jacobian: converged at once.
+    let again = solve_periodic(
+        &base.crew,
+        &settings,
+        &SolveOptions {
+            start_speed_mps: Some(state.start_speed_mps),
+            efforts: Some(state.efforts.clone()),
+            blade_factor: state.blade_factor,
+            jacobian: None,
+            step_s: Some(state.step_s),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!((again.result.mean_speed_mps - base.mean_speed_mps).abs() < 1e-8);
+}
+
+/// A crew whose handle force is exactly 0 at the catch (trap 1) and turns
+/// negative before the finish (trap 3).
+fn analytic_crew(negative_finish: bool) -> ForwardCrew {
+    let (_, base) = double();
+    let mut crew = base.crew;
+    for r in &mut crew.rowers {
+        let values: Vec<f64> = (0..=100)
+            .map(|j| {
+                let s = j as f64 / 100.0;
+                let f = 380.0 * (std::f64::consts::PI * s).sin().powi(2);
+                if negative_finish && s > 0.9 {
+                    f - 2500.0 * (s - 0.9)
+                } else {
+                    f
+                }
+            })
+            .collect();
+        assert!(values[0].abs() < 1e-12);
+        r.profile.force = ForceCurve::from_values(values).unwrap();
+    }
+    crew
+}
+
+#[test]
+fn a_drive_with_no_force_at_the_catch_still_starts() {
+    let crew = analytic_crew(false);
+    let state = solve_periodic(&crew, &ForwardSettings::default(), &SolveOptions::default()).unwrap();
+    for a in &state.result.rowers {
+        assert_eq!(a.drive_end.kind, DriveEndKind::Finish, "{a:?}");
+        assert!((a.drive_end.share - 1.0).abs() < 1e-12);
+        assert!(a.drive_end.time_s > 0.3 && a.drive_end.time_s < 1.2, "{a:?}");
+    }
+    // Without the floor the oar never leaves the catch.
+    let settings = ForwardSettings { catch_floor_share: 0.0, ..ForwardSettings::default() };
+    let err = solve_periodic(&crew, &settings, &SolveOptions::default()).unwrap_err();
+    assert!(matches!(err, SimulationFailure::DriveTooLong { .. }), "{err}");
+    assert!(err.to_string().contains("rower 1") && err.to_string().contains("never reaches the finish"), "{err}");
+}
+
+#[test]
+fn a_negative_force_near_the_finish_ends_the_drive_where_the_oar_turns() {
+    let crew = analytic_crew(true);
+    let state = solve_periodic(&crew, &ForwardSettings::default(), &SolveOptions::default()).unwrap();
+    for a in &state.result.rowers {
+        assert_eq!(a.drive_end.kind, DriveEndKind::OarTurned, "{a:?}");
+        assert!(a.drive_end.share > 0.9 && a.drive_end.share < 1.0, "{a:?}");
+        assert!(a.drive_end.angle_velocity.abs() < 1e-9);
+    }
+    let r = &state.result;
+    assert!(r.closure_j().abs() <= 1e-4 * r.handle_j(), "{}", r.closure_j());
+}
+
+#[test]
+fn a_drive_that_cannot_finish_is_a_failure_naming_the_rower() {
+    let (_, mut base) = double();
+    // A tiny handle force against a huge blade never gets the oar through.
+    base.crew.rowers[1].effort = Effort::Force(0.01);
+    base.crew.rowers[0].effort = Effort::Force(1.0);
+    let err = solve_periodic(&base.crew, &ForwardSettings::default(), &SolveOptions::default()).unwrap_err();
+    let text = err.to_string();
+    assert!(text.contains("rower 2"), "{text}");
+    assert!(text.contains("never reaches the finish") || text.contains("stops"), "{text}");
+    // A blade without area.
+    let (_, mut base) = double();
+    base.crew.rowers[0].blade.c2_n_s2_per_m2 = 0.0;
+    let err = solve_periodic(&base.crew, &ForwardSettings::default(), &SolveOptions::default()).unwrap_err();
+    assert!(err.to_string().contains("rower 1") && err.to_string().contains("C2"), "{err}");
+}
+
+#[test]
+fn rosenbrock_and_rk4_agree() {
+    use rowdyn_dynamics::Integrator;
+    let (_, base) = double();
+    let solve = |integrator, h: f64| {
+        let settings = ForwardSettings { integrator, rosenbrock_step_s: h, ..ForwardSettings::default() };
+        solve_periodic(&base.crew, &settings, &SolveOptions { start_speed_mps: Some(base.start_speed_mps), ..Default::default() }).unwrap()
+    };
+    let rk4 = solve(Integrator::Rk4, 0.0);
+    for (integrator, h) in [(Integrator::Ros34pw2, 0.0025), (Integrator::Ros2, 0.0005), (Integrator::Ros34pw2, 0.01)] {
+        let ros = solve(integrator, h);
+        let (a, b) = (&rk4.result, &ros.result);
+        eprintln!(
+            "{integrator:?} h {h}: mean {:.6} vs RK4 {:.6} ({:+.2e}), slip {:.3} vs {:.3}, closure {:.2e} J of {:.1}, steps {} vs {}, iterations {}",
+            b.mean_speed_mps,
+            a.mean_speed_mps,
+            b.mean_speed_mps / a.mean_speed_mps - 1.0,
+            b.slip_j(),
+            a.slip_j(),
+            b.closure_j(),
+            b.handle_j(),
+            b.steps,
+            a.steps,
+            ros.iterations
+        );
+        if h <= 0.0025 {
+            assert!((b.mean_speed_mps / a.mean_speed_mps - 1.0).abs() < 1e-5);
+            assert!(b.closure_j().abs() < 1e-4 * b.handle_j(), "{}", b.closure_j());
+        }
+    }
+}
