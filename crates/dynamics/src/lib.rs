@@ -53,7 +53,9 @@ mod motion;
 mod oar;
 mod ron_file;
 mod session;
+mod signatures;
 mod stroke;
+mod synchrony;
 #[cfg(test)]
 mod test_support;
 
@@ -67,9 +69,11 @@ pub use model::{
     periodic_lowpass, work_per_stroke_j, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics,
     RowerMotionMethod, Variant,
 };
-pub use motion::{rmse, stroke_mean, RowerMotion};
+pub use motion::{rmse, skill, stroke_mean, RowerMotion};
 pub use oar::{handle_position_m, to_boat_frame, to_oar_frame, OarForces, OarGeometry, OarState};
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use rowdyn_signal::{Seat, Side};
 pub use session::{DataFormat, Manifest, Session};
+pub use signatures::{rower_signature, CrewSignatures, RowerSignature, SIGNATURE_MEASURE, SIGNATURE_POINTS};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};
+pub use synchrony::{RowerTiming, SeatSynchrony, Spread, Synchrony};

@@ -97,6 +97,22 @@ pub fn rmse(a: &[f64], b: &[f64]) -> f64 {
     (a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / n as f64).sqrt()
 }
 
+/// The skill of a model against a measurement, `1 − RMSE/SD(measured)`
+/// (MODEL.md §5, (6.1)): 1 for a perfect model, 0 for one no better than the
+/// measurement's own mean, negative for a worse one. `SD` is the population
+/// standard deviation of `measured`; `None` when it is zero or not finite
+/// (a flat measurement leaves nothing to explain) or either series is empty.
+pub fn skill(measured: &[f64], modelled: &[f64]) -> Option<f64> {
+    let n = measured.len().min(modelled.len());
+    if n == 0 {
+        return None;
+    }
+    let mean = measured[..n].iter().sum::<f64>() / n as f64;
+    let sd = (measured[..n].iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64).sqrt();
+    let value = 1.0 - rmse(&measured[..n], &modelled[..n]) / sd;
+    (sd > 0.0 && value.is_finite()).then_some(value)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -134,6 +150,18 @@ mod tests {
             let residual = held.accel_mps2[k] - (1.0 - 50.0 * held.position_m[k] - 5.0 * held.velocity_mps[k]);
             assert!(residual.abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn skill_of_perfect_mean_and_bad_models() {
+        let measured = [1.0, -1.0, 1.0, -1.0];
+        assert!(skill(&measured, &measured).is_some_and(|s| (s - 1.0).abs() < 1e-15));
+        // The measurement's own mean: RMSE = SD, skill 0.
+        assert!(skill(&measured, &[0.0; 4]).is_some_and(|s| s.abs() < 1e-15));
+        // Twice the RMSE of the mean: skill −1.
+        assert!(skill(&measured, &[-1.0, 1.0, -1.0, 1.0]).is_some_and(|s| (s + 1.0).abs() < 1e-15));
+        assert_eq!(skill(&[2.0; 4], &[2.0; 4]), None);
+        assert_eq!(skill(&[], &[]), None);
     }
 
     #[test]

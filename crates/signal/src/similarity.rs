@@ -106,7 +106,20 @@ pub struct Similarity {
     pub rms_difference: f64,
 }
 
-/// The similarity of `a` and `b`.
+/// The similarity of `a` and `b`: Pearson's correlation and the RMS
+/// difference of the two normalised curves.
+///
+/// A signature is compared by its *shape*, not its size: each curve is
+/// divided by its mean over an evenly spaced grid of the normalised arc,
+/// which is the rower's work per radian over the lever, so the normalised
+/// curve is her force pattern at unit work ([`NormalisedSignature`]). Then
+///
+/// * **correlation** — Pearson's `r` of `a` and `b` (1: the same shape up to
+///   a scale and offset);
+/// * **RMS difference** — `√(mean_j (a_j − b_j)²)`, in units of the mean
+///   force (0.1: the curves differ by 10 % of the mean force on average);
+///   it sees a shifted peak and a difference in peakiness alike, and ranks
+///   line-ups.
 ///
 /// # Errors
 /// [`SignalError::InvalidSetting`] when the two are on different grids.

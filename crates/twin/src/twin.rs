@@ -39,6 +39,33 @@ pub struct TwinStroke {
     /// error grows with it: use it to study synchrony, not for calibration twins.
     #[serde(default)]
     pub delay_s: f64,
+    /// Synchrony: her whole stroke — oar angle, handle force and body
+    /// motion — runs this much after the crew's rhythm (s; the stroke seat
+    /// usually 0, a late rower > 0, an early one < 0). Unlike `delay_s`
+    /// her body stays in step with her oar, so every method of the model
+    /// holds; only the stroke seat's catch, which cuts the strokes, no
+    /// longer finds her at rest.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub timing_s: f64,
+    /// The shape of her force curve: the handle force over the drive is
+    /// `peak·sin²φ·(1 + force_skew·cos φ)/1.1` in the stroke phase `φ`
+    /// (0 at the catch, π at the finish), so 0.3 (the default) peaks early
+    /// in the drive, 0 in its middle and a negative skew late.
+    #[serde(default = "default_force_skew", skip_serializing_if = "is_default_force_skew")]
+    pub force_skew: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// The front-loaded force curve every twin rowed before `force_skew` existed.
+fn default_force_skew() -> f64 {
+    0.3
+}
+
+fn is_default_force_skew(v: &f64) -> bool {
+    v.to_bits() == default_force_skew().to_bits()
 }
 
 /// The rower pulls the handle slightly inwards along the oar (towards her
@@ -352,6 +379,14 @@ impl Twin {
         for r in &spec.rowers {
             check("foot_gain", r.sensor.foot_gain, r.sensor.foot_gain > 0.0, "must be > 0")?;
             check("catch_deg", r.stroke.catch_deg, r.stroke.catch_deg < r.stroke.finish_deg, "must be below finish_deg")?;
+            check("force_skew", r.stroke.force_skew, r.stroke.force_skew.abs() < 1.0, "must lie in (−1, 1) so the drive force stays ≥ 0")?;
+            let quarter = 15.0 / spec.rate_spm;
+            check(
+                "timing_s",
+                r.stroke.timing_s,
+                r.stroke.timing_s.abs() <= quarter,
+                &format!("must lie within a quarter of the stroke period (±{quarter:.3} s) of the crew's rhythm"),
+            )?;
         }
         let overrides = ModelOverrides {
             rower_boat_fraction: Some(spec.rower_boat_fraction),
@@ -373,15 +408,18 @@ impl Twin {
     fn rower_at(&self, rower: usize, t: f64) -> RowerInstant {
         let r = &self.spec.rowers[rower];
         let period = self.period_s();
-        let angle_phase = self.phase.at((t / period).rem_euclid(1.0));
+        // t − 0.0 is t exactly, so a twin without `timing_s` is unchanged bit for bit.
+        let own = t - r.stroke.timing_s;
+        let angle_phase = self.phase.at((own / period).rem_euclid(1.0));
         let mid = (r.stroke.catch_deg + r.stroke.finish_deg).to_radians() / 2.0;
         let amp = (r.stroke.finish_deg - r.stroke.catch_deg).to_radians() / 2.0;
         let (phi, d1, d2) = angle_phase;
         let angle = mid - amp * phi.cos();
         let angle_accel = amp * (phi.cos() * d1 * d1 + phi.sin() * d2) / (period * period);
         // Handle force: positive through the drive (0 ≤ φ ≤ π), peaking early.
-        let force = if phi <= PI { r.stroke.peak_handle_force_n * phi.sin().powi(2) * (1.0 + 0.3 * phi.cos()) / 1.1 } else { 0.0 };
-        let (psi, e1, e2) = self.phase.at(((t - r.stroke.delay_s) / period).rem_euclid(1.0));
+        let force =
+            if phi <= PI { r.stroke.peak_handle_force_n * phi.sin().powi(2) * (1.0 + r.stroke.force_skew * phi.cos()) / 1.1 } else { 0.0 };
+        let (psi, e1, e2) = self.phase.at(((own - r.stroke.delay_s) / period).rem_euclid(1.0));
         let half = r.stroke.com_travel_m / 2.0;
         RowerInstant {
             angle,
