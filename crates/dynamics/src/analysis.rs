@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::motion::{rmse, stroke_mean};
-use crate::{CrewModel, DynamicsError, FootCorrection, HullMass, RowerMotionMethod, Variant};
+use crate::{CrewModel, CrewSignatures, DynamicsError, FootCorrection, HullMass, RowerMotionMethod, SeatSynchrony, Synchrony, Variant};
 
 /// Options of an analysis.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -117,6 +117,15 @@ pub struct Analysis {
     pub peak_handle_power_w: Vec<f64>,
     /// The measured/modelled variant used.
     pub variant: Variant,
+    /// Each seat's catch, finish and force timing relative to the stroke
+    /// seat over the kept strokes, bow first (issue 14).
+    pub synchrony: Vec<SeatSynchrony>,
+    /// Every rower's normalised force–angle signature and how alike they are
+    /// (`null` when a rower's cannot be built: see `signatures_skipped`).
+    pub signatures: Option<CrewSignatures>,
+    /// Why there are no signatures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub signatures_skipped: Option<String>,
 }
 
 fn skipped_reason(error: &DynamicsError) -> String {
@@ -169,6 +178,7 @@ impl Analysis {
         };
         let m_sys = Self::m_sys(&rower_motion);
         let dt = model.dt_s();
+        let signatures = CrewSignatures::of(&model.stroke, &model.crew);
         let modelled_mean_speed_mps = m_sys.series.as_ref().map(|accel| {
             let velocity = model.boat_velocity(accel);
             stroke_mean(&velocity, model.samples())
@@ -193,6 +203,9 @@ impl Analysis {
             handle_work_j: model.rowers.iter().map(|r| r.handle_work_j(dt)).collect(),
             peak_handle_power_w: model.rowers.iter().map(|r| r.handle_power_w.iter().cloned().fold(f64::MIN, f64::max)).collect(),
             variant: options.variant,
+            synchrony: Synchrony::of(&model.stroke, &model.crew).seats,
+            signatures: signatures.as_ref().ok().cloned(),
+            signatures_skipped: signatures.err().map(|e| e.to_string()),
         }
     }
 

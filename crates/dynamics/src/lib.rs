@@ -51,6 +51,7 @@ mod mass;
 mod model;
 mod motion;
 mod oar;
+mod per_stroke;
 mod ron_file;
 mod session;
 mod signatures;
@@ -71,6 +72,7 @@ pub use model::{
 };
 pub use motion::{rmse, skill, stroke_mean, RowerMotion};
 pub use oar::{handle_position_m, to_boat_frame, to_oar_frame, OarForces, OarGeometry, OarState};
+pub use per_stroke::{SkippedStroke, StrokeByStroke, StrokeRow, Trend, MIN_STROKE_SAMPLES};
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use rowdyn_signal::{Seat, Side};
 pub use session::{DataFormat, Manifest, Session};

@@ -9,7 +9,8 @@
 //! radian); a sculler's two oars are averaged.
 
 use rowdyn_signal::{
-    force_angle_curve, gate_strokes, similarity_matrix, NormalisedSignature, PhaseCurve, Recording, Seat, SimilarityMatrix, Stroke, StrokeSet,
+    force_angle_curve, gate_strokes, similarity_matrix, NormalisedSignature, PhaseCurve, Recording, Seat, SimilarityMatrix, Stroke,
+    StrokeSet,
 };
 use serde::Serialize;
 

@@ -195,6 +195,19 @@ impl CrewStroke {
         let strokes = StrokeSet { kept: kept.to_vec(), ..self.strokes.clone() };
         average(crew, Arc::clone(&self.filtered), strokes, samples, self.reference_seat)
     }
+
+    /// One stroke of the already-filtered recording averaged on its own
+    /// (`M` = its own length), for stroke-by-stroke evaluation: only its two
+    /// catches are kept as detected, nothing as dropped.
+    pub(crate) fn single(&self, crew: &Crew, stroke: Stroke) -> Result<CrewStroke, DynamicsError> {
+        let strokes = StrokeSet {
+            catches: vec![stroke.catch, stroke.next_catch],
+            kept: vec![stroke],
+            dropped: Vec::new(),
+            sample_rate_hz: self.strokes.sample_rate_hz,
+        };
+        average(crew, Arc::clone(&self.filtered), strokes, None, self.reference_seat)
+    }
 }
 
 /// A whole recording split into steady-pace segments.

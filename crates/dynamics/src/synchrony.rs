@@ -175,8 +175,7 @@ impl Synchrony {
             .iter()
             .enumerate()
             .map(|(i, rower)| {
-                let pairs: Vec<(RowerTiming, RowerTiming)> =
-                    timings.iter().filter_map(|row| Some((row[i]?, row[reference]?))).collect();
+                let pairs: Vec<(RowerTiming, RowerTiming)> = timings.iter().filter_map(|row| Some((row[i]?, row[reference]?))).collect();
                 let relative = |pick: fn(&RowerTiming) -> f64| {
                     let values: Vec<f64> = pairs.iter().map(|(own, stroke)| pick(own) - pick(stroke)).collect();
                     Spread::of(&values).map(|s| s.scaled(1000.0))

@@ -58,6 +58,28 @@ pub enum Infeasible {
         /// Why, in words.
         reason: String,
     },
+    /// A [`crate::Param::CatchShift`] that moves a rower's drive out of the
+    /// stroke (past the next catch of the reference rower, or before her
+    /// previous finish).
+    #[error(
+        "rower {seat}: a catch shift of {shift_ms} ms pushes her drive (catch {catch_ms:.1} ms, finish {finish_ms:.1} ms after the reference          catch) past the stroke: the shift must lie within ({lower_ms:.1}, {upper_ms:.1}) ms, so that her drive starts after the reference          rower's previous finish and ends before her next catch (period {period_ms:.1} ms)"
+    )]
+    DrivePastPeriod {
+        /// Seat of the rower.
+        seat: Seat,
+        /// The shift asked for (ms).
+        shift_ms: f64,
+        /// Her catch in the averaged stroke, from the reference catch (ms).
+        catch_ms: f64,
+        /// Her finish (ms).
+        finish_ms: f64,
+        /// The smallest allowed shift (exclusive, ms).
+        lower_ms: f64,
+        /// The largest allowed shift (exclusive, ms).
+        upper_ms: f64,
+        /// The stroke's period (ms).
+        period_ms: f64,
+    },
     /// Neighbouring rowers' spaces overlap after their foot-stretcher shifts.
     #[error("rowers {bow_seat} and {stern_seat}: foot-stretcher shifts {bow_shift_m} m and {stern_shift_m} m close the space between them by {closing_m:.4} m, more than the {limit_m} m clearance")]
     SpacesOverlap {
@@ -232,6 +254,15 @@ pub enum RiggingError {
     /// The baseline rigging itself fails a check.
     #[error("the session's own rigging is not valid: {0}")]
     Baseline(Infeasible),
+    /// A technique what-if that cannot be built for a rower (no drive to
+    /// reshape, no work to keep).
+    #[error("rower {seat}: {reason}")]
+    Technique {
+        /// Seat of the rower.
+        seat: Seat,
+        /// Why, with the numbers.
+        reason: String,
+    },
     /// Writing the output failed.
     #[error("writing the sweep output: {0}")]
     Io(#[from] std::io::Error),

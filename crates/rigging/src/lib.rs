@@ -73,6 +73,7 @@ mod model;
 mod refine;
 mod sweep;
 mod sweep_file;
+mod technique;
 
 pub use change::CrewChange;
 pub use error::{AxisName, GridError, Infeasible, RiggingError};
@@ -80,3 +81,4 @@ pub use model::{Limits, Outcome, Param, PeriodicSolution, RiggingChange, Rigging
 pub use refine::{refine_best, Bound, RefineOptions, RefinedAxis, RefinedBest};
 pub use sweep::{run_sweep, run_sweep_with_progress, BestConfiguration, SweepSummary};
 pub use sweep_file::{Axis, AxisEnd, AxisSpec, Grid, GridSlice, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};
+pub use technique::{technique_what_ifs, DriveWindow, TechniqueWhatIfs, WhatIf};

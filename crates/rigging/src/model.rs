@@ -21,24 +21,30 @@ pub enum Param {
     Span,
     /// Oar length, inboard fixed (`l_out` and `I_gate` change).
     OarLength,
+    /// Her whole stroke moved in time, in **ms** (+ later, − earlier; her
+    /// work kept): technique, not rigging (issue 14, [`RiggingModel::catch_shift_limits_ms`]).
+    CatchShift,
 }
 
 impl Param {
     /// All parameters.
-    pub const ALL: [Param; 4] = [Param::Inboard, Param::FootStretcher, Param::Span, Param::OarLength];
+    pub const ALL: [Param; 5] = [Param::Inboard, Param::FootStretcher, Param::Span, Param::OarLength, Param::CatchShift];
 
-    /// The name in CSV column headers: `inboard`, `foot_stretcher`, `span`, `oar_length`.
+    /// The name in CSV column headers: `inboard`, `foot_stretcher`, `span`,
+    /// `oar_length`, `catch_shift_ms`.
     pub fn column(self) -> &'static str {
         match self {
             Param::Inboard => "inboard",
             Param::FootStretcher => "foot_stretcher",
             Param::Span => "span",
             Param::OarLength => "oar_length",
+            Param::CatchShift => "catch_shift_ms",
         }
     }
 }
 
-/// One rower's rigging change from the session's rigging (all in m).
+/// One rower's rigging change from the session's rigging (lengths in m), and
+/// her technique change (`catch_shift_ms`).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct RiggingChange {
     /// `Δl_in` with the oar length fixed.
@@ -49,11 +55,16 @@ pub struct RiggingChange {
     pub span_m: f64,
     /// Change of oar length with the inboard fixed.
     pub oar_length_m: f64,
+    /// Her whole stroke (oar, handle force, body) moved in time (ms, +
+    /// later), her work kept ([`Param::CatchShift`]).
+    #[serde(default)]
+    pub catch_shift_ms: f64,
 }
 
 impl RiggingChange {
     /// No change.
-    pub const NONE: RiggingChange = RiggingChange { inboard_m: 0.0, foot_stretcher_m: 0.0, span_m: 0.0, oar_length_m: 0.0 };
+    pub const NONE: RiggingChange =
+        RiggingChange { inboard_m: 0.0, foot_stretcher_m: 0.0, span_m: 0.0, oar_length_m: 0.0, catch_shift_ms: 0.0 };
 
     /// Sets one parameter's change.
     pub fn set(&mut self, param: Param, value_m: f64) {
@@ -62,6 +73,7 @@ impl RiggingChange {
             Param::FootStretcher => self.foot_stretcher_m = value_m,
             Param::Span => self.span_m = value_m,
             Param::OarLength => self.oar_length_m = value_m,
+            Param::CatchShift => self.catch_shift_ms = value_m,
         }
     }
 
@@ -72,6 +84,7 @@ impl RiggingChange {
             Param::FootStretcher => self.foot_stretcher_m,
             Param::Span => self.span_m,
             Param::OarLength => self.oar_length_m,
+            Param::CatchShift => self.catch_shift_ms,
         }
     }
 }
@@ -140,6 +153,10 @@ pub struct RowerOutcome {
     /// together) is scaled by: `W_i,baseline / W_i'(unscaled)` in
     /// [`Mode::PowerConstrained`] (MODEL.md §7), 1 in the other modes.
     pub force_scale: f64,
+    /// Under a [`Param::CatchShift`]: her body's x-force on the boat
+    /// `−m_r*·ü_r`, moved with her stroke, minus the baseline's (N, `M`
+    /// samples); empty without a shift (her body then moves as in the baseline).
+    pub body_shift_x_n: Vec<f64>,
 }
 
 /// The crew's result under a rigging change.
@@ -183,25 +200,27 @@ pub struct RowerSummary {
 
 /// What stays fixed of one rower (MODEL.md §7).
 #[derive(Debug, Clone)]
-struct RowerBase {
-    seat: Seat,
-    oars: f64,
+pub(crate) struct RowerBase {
+    pub(crate) seat: Seat,
+    pub(crate) oars: f64,
     sweep: bool,
     length_m: f64,
-    inboard_m: f64,
+    pub(crate) inboard_m: f64,
     span_m: f64,
     /// One oar's `F_handle,X`, `F_handle,Y` (boat frame).
-    handle_x: Vec<f64>,
-    handle_y: Vec<f64>,
+    pub(crate) handle_x: Vec<f64>,
+    pub(crate) handle_y: Vec<f64>,
     /// `u_handle = l_in*·sin θ` of the filtered angle (m).
-    handle_position_m: Vec<f64>,
+    pub(crate) handle_position_m: Vec<f64>,
+    /// Her body's term of (4.18), `m_r*·ü_r` of the baseline (N).
+    pub(crate) body_n: Vec<f64>,
 }
 
 /// The rigging model on one calibrated baseline, in one [`Mode`] (MODEL.md §7).
 #[derive(Debug, Clone)]
 pub struct RiggingModel {
-    rowers: Vec<RowerBase>,
-    handle_center_m: f64,
+    pub(crate) rowers: Vec<RowerBase>,
+    pub(crate) handle_center_m: f64,
     blade_center_m: f64,
     oar_mass_kg: f64,
     hull_width_m: f64,
@@ -213,10 +232,12 @@ pub struct RiggingModel {
     /// `C1` (N·s²/m²).
     drag_c1: f64,
     /// Every rower's baseline handle work per stroke (J), MODEL.md §3 (5.2).
-    baseline_work_j: Vec<f64>,
+    pub(crate) baseline_work_j: Vec<f64>,
     system_star_kg: f64,
-    dt: f64,
+    pub(crate) dt: f64,
     v_init: f64,
+    /// Index of the reference rower, whose catches cut the strokes (MODEL.md §2.3).
+    pub(crate) reference: usize,
     /// `mean_k (∫ẍ)_k = Σ_j weights_j·ẍ_j` over the `M` samples of a stroke.
     mean_weights: Vec<f64>,
     fixed_mean_speed_mps: f64,
@@ -267,7 +288,9 @@ impl RiggingModel {
             .rowers
             .iter()
             .zip(&model.rowers)
-            .map(|(r, k)| RowerBase {
+            .zip(&baseline.motions)
+            .zip(&masses.rower_star_kg)
+            .map(|(((r, k), motion), mass)| RowerBase {
                 seat: r.seat,
                 oars: k.oars as f64,
                 sweep: r.side.is_some(),
@@ -277,6 +300,7 @@ impl RiggingModel {
                 handle_x: k.per_oar.iter().map(|f| f.handle_x).collect(),
                 handle_y: k.per_oar.iter().zip(&k.angle_rad).map(|(f, th)| f.handle_y(*th)).collect(),
                 handle_position_m: k.handle_position_m.clone(),
+                body_n: motion.accel_mps2.iter().map(|a| mass * a).collect(),
             })
             .collect();
         let v_init = model.boat_speed_mps.first().copied().unwrap_or(model.constants.v_avg);
@@ -300,6 +324,7 @@ impl RiggingModel {
             system_star_kg,
             dt,
             v_init,
+            reference: model.index_of(model.stroke.reference_seat)?,
             mean_weights,
             fixed_mean_speed_mps,
             baseline_mean_speed_mps,
@@ -557,13 +582,15 @@ impl RiggingModel {
 
     pub(crate) fn rower_outcome_at(&self, i: usize, change: &RiggingChange) -> Result<RowerOutcome, Infeasible> {
         let thesis = self.options.thesis_5_3;
-        match self.options.mode {
+        let outcome = match self.options.mode {
             Mode::PowerConstrained => {
                 let (o, inertia) = self.unscaled_parts(i, change, thesis)?;
                 self.power_constrained(i, o, &inertia)
             }
             _ => self.unscaled_outcome(i, change, thesis),
-        }
+        }?;
+        // Technique after rigging: the rigged stroke, moved in time (technique.rs).
+        self.shift_outcome(i, outcome, change.catch_shift_ms)
     }
 
     /// The force-constrained outcome (every mode's starting point).
@@ -645,6 +672,7 @@ impl RiggingModel {
             catch_rad,
             finish_rad,
             force_scale: 1.0,
+            body_shift_x_n: Vec::new(),
         };
         Ok((outcome, inertia_x_n))
     }
@@ -665,7 +693,8 @@ impl RiggingModel {
     /// The scalars of one rower's outcome.
     pub(crate) fn summarise(&self, o: &RowerOutcome) -> RowerSummary {
         RowerSummary {
-            speed_contribution_mps: dot(&self.mean_weights, &o.blade_x_n) / self.system_star_kg,
+            speed_contribution_mps: (dot(&self.mean_weights, &o.blade_x_n) + dot(&self.mean_weights, &o.body_shift_x_n))
+                / self.system_star_kg,
             work_j: o.work_j,
             peak_power_w: o.peak_power_w,
             catch_rad: o.catch_rad,
@@ -695,6 +724,10 @@ impl RiggingModel {
                 for (b, x) in blade.iter_mut().zip(&r.blade_x_n) {
                     *b += x;
                 }
+                // Her body's moved term, if her stroke is moved (empty otherwise).
+                for (b, x) in blade.iter_mut().zip(&r.body_shift_x_n) {
+                    *b += x;
+                }
             }
             let mut boat_velocity = Vec::with_capacity(m + 1);
             let p = self.periodic_speed(&blade, Some(&mut boat_velocity))?;
@@ -716,7 +749,7 @@ impl RiggingModel {
         }
         let boat_accel: Vec<f64> = (0..m)
             .map(|k| {
-                let blade: f64 = rowers.iter().map(|r| r.blade_x_n[k]).sum();
+                let blade: f64 = rowers.iter().map(|r| r.blade_x_n[k] + r.body_shift_x_n.get(k).copied().unwrap_or(0.0)).sum();
                 (blade + self.fixed_n[k]) / self.system_star_kg // (4.18)
             })
             .collect();

@@ -224,7 +224,12 @@ pub fn run_sweep_with_progress(
                             match model.rower_outcome_at(i, &change) {
                                 Ok(o) => {
                                     let summary = model.summarise(&o);
-                                    ((Ok(summary), shift), o.blade_x_n)
+                                    // Her x-force on the system: blade, and her body's if her stroke is moved.
+                                    let mut series = o.blade_x_n;
+                                    for (x, b) in series.iter_mut().zip(&o.body_shift_x_n) {
+                                        *x += b;
+                                    }
+                                    ((Ok(summary), shift), series)
                                 }
                                 Err(e) => ((Err(e.to_string()), shift), Vec::new()),
                             }

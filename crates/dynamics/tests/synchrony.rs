@@ -1,0 +1,52 @@
+//! Synchrony and signatures on twins whose timing offsets and force-curve
+//! shapes are known (issue 14).
+
+use std::path::Path;
+
+use rowdyn_dynamics::{CrewSignatures, CrewStroke, ProcessSettings, Seat, Synchrony};
+use rowdyn_twin::{Twin, TwinSpec};
+
+fn spec(name: &str) -> TwinSpec {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins").join(name);
+    TwinSpec::load(&path).expect("fixture twin")
+}
+
+fn stroke_of(spec: TwinSpec) -> (Twin, CrewStroke) {
+    let twin = Twin::new(spec).expect("twin");
+    let (recording, _) = twin.record().expect("recording");
+    let stroke = CrewStroke::from_recording(&twin.crew, &recording, &ProcessSettings::default()).expect("strokes");
+    (twin, stroke)
+}
+
+fn seat(n: usize) -> Seat {
+    Seat::new(n).expect("a seat")
+}
+
+#[test]
+fn catch_timing_is_found_within_3_ms_at_50_hz() {
+    let (twin, stroke) = stroke_of(spec("w4x_sync.ron"));
+    let sync = Synchrony::of(&stroke, &twin.crew);
+    assert_eq!(sync.stroke_seat, seat(4));
+    let stroke_timing = twin.spec.rowers[3].stroke.timing_s;
+    for (i, rower) in twin.spec.rowers.iter().enumerate() {
+        let truth_ms = (rower.stroke.timing_s - stroke_timing) * 1000.0;
+        let entry = &sync.seats[i];
+        assert_eq!(entry.skipped, 0, "{entry:?}");
+        for (name, value) in
+            [("catch", entry.catch_ms), ("finish", entry.finish_ms), ("peak force", entry.peak_force_ms), ("70 %", entry.force_70_ms)]
+        {
+            let v = value.expect("timed");
+            eprintln!("seat {} {name}: {:.2} ± {:.2} ms (sem {:.2}, n {}), truth {truth_ms}", rower.seat, v.mean, v.sd, v.sem, v.n);
+        }
+        let catch = entry.catch_ms.expect("timed");
+        assert!((catch.mean - truth_ms).abs() < 3.0, "seat {}: catch {catch:?} vs {truth_ms} ms", rower.seat);
+    }
+}
+
+#[test]
+fn the_odd_signature_is_singled_out() {
+    let (twin, stroke) = stroke_of(spec("w4x_sync.ron"));
+    let sig = CrewSignatures::of(&stroke, &twin.crew).expect("signatures");
+    eprintln!("{:?}\n{:?}", sig.matrix.rms_difference, sig.matrix.correlation);
+    assert_eq!(sig.odd_one_out_seat, Some(seat(3)));
+}

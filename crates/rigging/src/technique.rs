@@ -1,0 +1,352 @@
+//! Technique what-ifs through the rigging model (issue 14): a rower's whole
+//! stroke moved in time ([`crate::Param::CatchShift`]), and a rower who rows the
+//! crew's mean force-curve shape at her own work ([`RiggingModel::with_shape`]).
+//!
+//! **Catch shift.** Her stroke under the rigging change — angle `θ'`, blade
+//! x-force, handle power — and her body's term `m_r*·ü_r` of (4.18) are
+//! delayed by `Δt` as one period of a periodic signal
+//! ([`rowdyn_signal::periodic_shift`]: a band-limited delay, nothing
+//! smoothed); her work per stroke, the integral of her power over the
+//! period, is unchanged. Everything else — the other rowers, the drag in
+//! the modes that keep it — stays. A shift must keep her drive inside the
+//! stroke ([`RiggingModel::catch_shift_limits_ms`]), else the configuration
+//! is infeasible ([`Infeasible::DrivePastPeriod`]).
+//!
+//! Which mode answers the question: in `ForceConstrained` and
+//! `PowerConstrained` the boat starts every stroke at the baseline's catch
+//! speed, so moving force within the stroke moves the mean speed by where
+//! the impulse falls relative to that fixed start, not by physics; only
+//! `PeriodicDrag` (drag from the predicted speed, the periodic `v_init`)
+//! compares timings on equal terms. There, for a fixed total impulse the
+//! mean of `C1·v²` is fixed, so `v̄² = F̄/C1 − var(v)`: what timing changes is
+//! the speed's fluctuation over the stroke.
+//!
+//! **Mean shape.** A rower's shape is her handle force ⊥ the oar over her
+//! own drive against her normalised arc `s = (θ − θ_catch)/(θ_finish − θ_catch)`,
+//! divided by its mean (as [`rowdyn_signal::similarity`] compares
+//! signatures). The what-if replaces her drive force by `λ·f̄(s)`, `f̄` the
+//! crew's mean shape, with `λ` chosen so her handle work (5.2) is her
+//! baseline's; her recovery force, handle path, body motion and timing stay.
+
+use rowdyn_dynamics::Seat;
+use rowdyn_signal::{periodic_derivative, periodic_shift, NormalisedSignature};
+use serde::Serialize;
+
+use crate::{CrewChange, Infeasible, Mode, RiggingChange, RiggingError, RiggingModel, RowerOutcome};
+
+/// Points of a drive shape: finer than a signature's 50 (MODEL.md §2.7), so
+/// that rowing her own shape through the grid gives back her own force.
+const SHAPE_POINTS: usize = 200;
+
+/// A rower's drive in the averaged stroke, from the reference rower's catch.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DriveWindow {
+    /// Her catch, the minimum of her angle, in `(−T/2, T/2]` (s).
+    pub catch_s: f64,
+    /// Her finish, the maximum after it (s).
+    pub finish_s: f64,
+    /// The stroke's period `T` (s).
+    pub period_s: f64,
+}
+
+impl RiggingModel {
+    /// Sample indices of the catch (minimum of `u_handle`, monotonic in `θ`)
+    /// and the finish (maximum) of rower `i`.
+    fn drive_samples(&self, i: usize) -> (usize, usize) {
+        let u = &self.rowers[i].handle_position_m;
+        let catch = (0..u.len()).min_by(|&a, &b| u[a].total_cmp(&u[b])).unwrap_or(0);
+        let finish = (0..u.len()).max_by(|&a, &b| u[a].total_cmp(&u[b])).unwrap_or(0);
+        (catch, finish)
+    }
+
+    pub(crate) fn drive_window_at(&self, i: usize) -> DriveWindow {
+        let m = self.samples();
+        let period_s = m as f64 * self.dt;
+        let (c, f) = self.drive_samples(i);
+        let mut catch_s = c as f64 * self.dt;
+        if catch_s > period_s / 2.0 {
+            catch_s -= period_s;
+        }
+        let mut finish_s = f as f64 * self.dt;
+        while finish_s <= catch_s {
+            finish_s += period_s;
+        }
+        DriveWindow { catch_s, finish_s, period_s }
+    }
+
+    /// The drive of the rower in `seat` in the averaged stroke.
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`].
+    pub fn drive_window(&self, seat: Seat) -> Result<DriveWindow, RiggingError> {
+        Ok(self.drive_window_at(self.index_of(seat)?))
+    }
+
+    pub(crate) fn catch_shift_limits_at(&self, i: usize) -> (f64, f64) {
+        let own = self.drive_window_at(i);
+        let reference = self.drive_window_at(self.reference);
+        // After the reference's previous finish, before her next catch.
+        let lower = reference.finish_s - own.period_s - own.catch_s;
+        let upper = reference.catch_s + own.period_s - own.finish_s;
+        (lower * 1000.0, upper * 1000.0)
+    }
+
+    /// The open range of [`crate::Param::CatchShift`] (ms) that keeps the drive of
+    /// the rower in `seat` inside the stroke: it must start after the
+    /// reference rower's previous finish and end before her next catch.
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`].
+    pub fn catch_shift_limits_ms(&self, seat: Seat) -> Result<(f64, f64), RiggingError> {
+        Ok(self.catch_shift_limits_at(self.index_of(seat)?))
+    }
+
+    /// Rower `i`'s outcome `o` with her stroke delayed by `shift_ms`; `o`
+    /// itself for no shift (so a zero shift is the baseline bit for bit).
+    pub(crate) fn shift_outcome(&self, i: usize, mut o: RowerOutcome, shift_ms: f64) -> Result<RowerOutcome, Infeasible> {
+        if shift_ms == 0.0 {
+            return Ok(o);
+        }
+        let (lower_ms, upper_ms) = self.catch_shift_limits_at(i);
+        if !(shift_ms > lower_ms && shift_ms < upper_ms) {
+            let w = self.drive_window_at(i);
+            return Err(Infeasible::DrivePastPeriod {
+                seat: o.seat,
+                shift_ms,
+                catch_ms: w.catch_s * 1000.0,
+                finish_ms: w.finish_s * 1000.0,
+                lower_ms,
+                upper_ms,
+                period_ms: w.period_s * 1000.0,
+            });
+        }
+        let d = shift_ms / 1000.0 / self.dt;
+        o.angle_rad = periodic_shift(&o.angle_rad, d);
+        o.blade_x_n = periodic_shift(&o.blade_x_n, d);
+        o.handle_power_w = periodic_shift(&o.handle_power_w, d);
+        // The work is the power's integral over the period: a delay keeps it
+        // (the DFT's mean bin), so `o.work_j` stands.
+        o.peak_power_w = o.handle_power_w.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        o.catch_rad = o.angle_rad.iter().copied().fold(f64::INFINITY, f64::min);
+        o.finish_rad = o.angle_rad.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let body = &self.rowers[i].body_n;
+        // (4.18) carries −m_r*·ü_r: her moved body term minus the baseline's.
+        o.body_shift_x_n = periodic_shift(body, d).iter().zip(body).map(|(moved, base)| base - moved).collect();
+        Ok(o)
+    }
+
+    /// Rower `i`'s angle `θ = asin(u_handle/l_in*)` and handle force ⊥ and
+    /// along the oar (one oar, N) of the baseline.
+    fn oar_frame(&self, i: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let r = &self.rowers[i];
+        let inboard_star = r.inboard_m - self.handle_center_m;
+        let angle: Vec<f64> = r.handle_position_m.iter().map(|u| (u / inboard_star).clamp(-1.0, 1.0).asin()).collect();
+        let (mut perpendicular, mut along) = (Vec::with_capacity(angle.len()), Vec::with_capacity(angle.len()));
+        for ((th, x), y) in angle.iter().zip(&r.handle_x).zip(&r.handle_y) {
+            let (sin, cos) = th.sin_cos();
+            perpendicular.push(x * cos + y * sin);
+            along.push(-x * sin + y * cos);
+        }
+        (angle, perpendicular, along)
+    }
+
+    /// The drive samples of rower `i`, catch to finish (wrapping around the
+    /// period), with her normalised arc position `s` at each.
+    fn drive_arc(&self, i: usize, angle: &[f64]) -> Vec<(usize, f64)> {
+        let m = angle.len();
+        let (c, f) = self.drive_samples(i);
+        let (start, end) = (angle[c], angle[f]);
+        let span = end - start;
+        let count = (f + m - c) % m + 1;
+        (0..count).map(|j| ((c + j) % m, if span > 0.0 { ((angle[(c + j) % m] - start) / span).clamp(0.0, 1.0) } else { 0.0 })).collect()
+    }
+
+    fn rower_shape_at(&self, i: usize) -> Result<NormalisedSignature, RiggingError> {
+        let (angle, perpendicular, _) = self.oar_frame(i);
+        let arc = self.drive_arc(i, &angle);
+        // First occurrences of a rising arc (MODEL.md §2.7), then the grid.
+        let (mut xs, mut fs) = (Vec::new(), Vec::new());
+        for (k, s) in arc {
+            if xs.last().is_none_or(|last| s > *last) {
+                xs.push(s);
+                fs.push(perpendicular[k]);
+            }
+        }
+        let seat = self.rowers[i].seat;
+        if xs.len() < 2 {
+            return Err(RiggingError::Technique { seat, reason: format!("her drive has {} usable samples; a shape needs 2", xs.len()) });
+        }
+        let grid: Vec<f64> = (0..SHAPE_POINTS)
+            .map(|j| {
+                let s = j as f64 / (SHAPE_POINTS - 1) as f64;
+                match xs.iter().position(|x| *x >= s) {
+                    Some(0) => fs[0],
+                    Some(p) => fs[p - 1] + (fs[p] - fs[p - 1]) * (s - xs[p - 1]) / (xs[p] - xs[p - 1]),
+                    None => fs[fs.len() - 1],
+                }
+            })
+            .collect();
+        NormalisedSignature::from_force(&grid).map_err(|e| RiggingError::Technique { seat, reason: format!("her drive force: {e}") })
+    }
+
+    /// The shape of the rower in `seat`'s drive: her handle force ⊥ the oar
+    /// against her normalised arc, divided by its mean (see the module doc).
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`]; [`RiggingError::Technique`] when her
+    /// drive has no usable samples or no pull.
+    pub fn rower_shape(&self, seat: Seat) -> Result<NormalisedSignature, RiggingError> {
+        self.rower_shape_at(self.index_of(seat)?)
+    }
+
+    /// The crew's mean drive shape (the mean of every rower's, renormalised).
+    ///
+    /// # Errors
+    /// As [`RiggingModel::rower_shape`] for any rower.
+    pub fn crew_mean_shape(&self) -> Result<NormalisedSignature, RiggingError> {
+        let shapes = (0..self.rowers.len()).map(|i| self.rower_shape_at(i)).collect::<Result<Vec<_>, _>>()?;
+        let refs: Vec<&NormalisedSignature> = shapes.iter().collect();
+        NormalisedSignature::mean_of(&refs).map_err(|e| RiggingError::Technique { seat: self.rowers[0].seat, reason: e.to_string() })
+    }
+
+    /// This model with the rower in `seat` rowing `shape` over her drive at
+    /// her baseline handle work (see the module doc); evaluate it with
+    /// [`RiggingModel::evaluate`] (any change, any mode).
+    ///
+    /// # Errors
+    /// [`RiggingError::UnknownSeat`]; [`RiggingError::Technique`] when the
+    /// shape does no work over her drive or cannot bring her to her baseline work.
+    pub fn with_shape(&self, seat: Seat, shape: &NormalisedSignature) -> Result<RiggingModel, RiggingError> {
+        let i = self.index_of(seat)?;
+        let (angle, perpendicular, along) = self.oar_frame(i);
+        let velocity = periodic_derivative(&angle, self.dt);
+        let r = &self.rowers[i];
+        let lever = r.oars * (r.inboard_m - self.handle_center_m);
+        let arc = self.drive_arc(i, &angle);
+        let mut in_drive = vec![false; angle.len()];
+        // W(λ) = λ·A + B: the drive's work per unit shape and the recovery's work (5.1, 5.2).
+        let mut unit = 0.0;
+        for &(k, s) in &arc {
+            in_drive[k] = true;
+            unit += lever * shape.at(s) * velocity[k] * self.dt;
+        }
+        let recovery: f64 = (0..angle.len()).filter(|k| !in_drive[*k]).map(|k| lever * perpendicular[k] * velocity[k] * self.dt).sum();
+        let target = self.baseline_work_j[i];
+        let lambda = (target - recovery) / unit;
+        if !(lambda.is_finite() && lambda > 0.0) {
+            return Err(RiggingError::Technique {
+                seat,
+                reason: format!(
+                    "the shape does {unit:.3} J per unit over her drive and her recovery {recovery:.1} J: no positive scale brings her to her \
+                     baseline {target:.1} J"
+                ),
+            });
+        }
+        let mut out = self.clone();
+        let base = &mut out.rowers[i];
+        for &(k, s) in &arc {
+            let (sin, cos) = angle[k].sin_cos();
+            let v = lambda * shape.at(s);
+            base.handle_x[k] = v * cos - along[k] * sin;
+            base.handle_y[k] = v * sin + along[k] * cos;
+        }
+        Ok(out)
+    }
+}
+
+/// One technique what-if, a row like a sweep's.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WhatIf {
+    /// What is asked, in words (`seat 1 in time`, `all in time`, `seat 3 rows the crew's mean shape`).
+    pub name: String,
+    /// The rower concerned (`null` for the whole crew).
+    pub seat: Option<Seat>,
+    /// The catch shifts applied (ms, by seat; empty for a shape what-if).
+    pub catch_shift_ms: Vec<(Seat, f64)>,
+    /// Whether it can be rowed.
+    pub feasible: bool,
+    /// Mean boat speed (m/s).
+    pub mean_speed_mps: Option<f64>,
+    /// Mean speed minus the baseline's in the same mode (m/s).
+    pub speed_gain_mps: Option<f64>,
+    /// Handle work per rower, bow first (J).
+    pub work_j: Option<Vec<f64>>,
+    /// Why not, when infeasible.
+    pub reason: Option<String>,
+}
+
+/// The technique what-ifs of a crew in one mode.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TechniqueWhatIfs {
+    /// The rigging model's mode.
+    pub mode: Mode,
+    /// Mean speed with no change in this mode (m/s).
+    pub baseline_mean_speed_mps: f64,
+    /// Each rower's catch relative to the stroke seat that "in time" undoes (ms), bow first.
+    pub catch_offsets_ms: Vec<(Seat, f64)>,
+    /// The what-ifs: each late or early rower in time, all in time, each rower with the crew's mean shape.
+    pub rows: Vec<WhatIf>,
+}
+
+/// Every technique what-if of `model` (in its mode): each rower with a
+/// catch offset (ms, relative to the stroke seat, e.g. `analyze`'s
+/// `synchrony`) put in time by the opposite [`crate::Param::CatchShift`], the whole
+/// crew in time, and each rower rowing the crew's mean shape at her own work.
+///
+/// # Errors
+/// [`RiggingError::UnknownSeat`] for an offset of a seat the crew lacks, or
+/// the baseline itself not evaluating.
+pub fn technique_what_ifs(model: &RiggingModel, catch_offsets_ms: &[(Seat, f64)]) -> Result<TechniqueWhatIfs, RiggingError> {
+    let seats = model.seats();
+    if let Some((seat, _)) = catch_offsets_ms.iter().find(|(s, _)| !seats.contains(s)) {
+        return Err(RiggingError::UnknownSeat { seat: *seat, rowers: seats.len() });
+    }
+    let baseline = model.evaluate(&CrewChange::none())?.mean_speed_mps;
+    let row = |name: String, seat: Option<Seat>, shifts: Vec<(Seat, f64)>, result: Result<crate::Outcome, RiggingError>| match result {
+        Ok(o) => WhatIf {
+            name,
+            seat,
+            catch_shift_ms: shifts,
+            feasible: true,
+            mean_speed_mps: Some(o.mean_speed_mps),
+            speed_gain_mps: Some(o.mean_speed_mps - baseline),
+            work_j: Some(o.rowers.iter().map(|r| r.work_j).collect()),
+            reason: None,
+        },
+        Err(e) => WhatIf {
+            name,
+            seat,
+            catch_shift_ms: shifts,
+            feasible: false,
+            mean_speed_mps: None,
+            speed_gain_mps: None,
+            work_j: None,
+            reason: Some(e.to_string()),
+        },
+    };
+    let shift = |pairs: &[(Seat, f64)]| {
+        let mut change = CrewChange::none();
+        for (seat, ms) in pairs {
+            change.insert(*seat, RiggingChange { catch_shift_ms: *ms, ..RiggingChange::NONE });
+        }
+        change
+    };
+    let mut rows = Vec::new();
+    let late: Vec<(Seat, f64)> = catch_offsets_ms.iter().filter(|(_, ms)| ms.abs() > 0.0).map(|(s, ms)| (*s, -ms)).collect();
+    for (seat, ms) in &late {
+        let pairs = vec![(*seat, *ms)];
+        rows.push(row(format!("seat {seat} in time"), Some(*seat), pairs.clone(), model.evaluate(&shift(&pairs))));
+    }
+    if late.len() > 1 {
+        rows.push(row("all in time".to_owned(), None, late.clone(), model.evaluate(&shift(&late))));
+    }
+    let mean = model.crew_mean_shape();
+    for seat in &seats {
+        let result = match &mean {
+            Ok(shape) => model.with_shape(*seat, shape).and_then(|m| m.evaluate(&CrewChange::none())),
+            Err(e) => Err(RiggingError::Technique { seat: *seat, reason: format!("the crew's mean shape: {e}") }),
+        };
+        rows.push(row(format!("seat {seat} rows the crew's mean shape"), Some(*seat), Vec::new(), result));
+    }
+    Ok(TechniqueWhatIfs { mode: model.mode(), baseline_mean_speed_mps: baseline, catch_offsets_ms: catch_offsets_ms.to_vec(), rows })
+}
