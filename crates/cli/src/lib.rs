@@ -10,8 +10,10 @@
 
 pub mod analyze;
 pub mod calibrate;
+pub mod lineup;
 pub mod output;
 pub mod report;
 pub mod serve;
+pub mod strokes;
 pub mod sweep;
 pub mod synth;

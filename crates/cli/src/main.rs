@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use rowdyn_cli::{analyze, calibrate, report, serve, sweep, synth};
+use rowdyn_cli::{analyze, calibrate, lineup, report, serve, strokes, sweep, synth};
 
 /// Forward dynamic model of a rowing crew: analyse a recording, calibrate the
 /// foot-force sensors, sweep the rigging.
@@ -25,6 +25,12 @@ enum Command {
     Calibrate(calibrate::CalibrateArgs),
     /// Fit the model parameters (%rb, %added, C1, v_avg) within bounds.
     FitParams(calibrate::FitParamsArgs),
+    /// Every kept stroke on its own: rate, speed, each rower's work and peak
+    /// force, the m_sys model's RMSE and skill, catch timing; one row per stroke.
+    Strokes(strokes::StrokesArgs),
+    /// Compare every rower of several sessions by her force-curve signature
+    /// and list the line-ups whose signatures are closest.
+    Match(lineup::MatchArgs),
     /// Evaluate a grid of rigging changes; stream the table to CSV.
     Sweep(sweep::SweepArgs),
     /// Write an HTML report with figures (one self-contained folder).
@@ -53,6 +59,8 @@ fn main() -> ExitCode {
         Command::Analyze(args) => analyze::run(&args),
         Command::Calibrate(args) => calibrate::run(&args),
         Command::FitParams(args) => calibrate::run_fit(&args),
+        Command::Strokes(args) => strokes::run(&args),
+        Command::Match(args) => lineup::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Report(args) => report::command::run(&args),
         Command::Serve(args) => serve::run(&args),

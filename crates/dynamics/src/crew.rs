@@ -46,6 +46,17 @@ impl BoatClass {
         Ok(BoatClass { rowers, sculling, coxed })
     }
 
+    /// The class as rowers write it: `2x`, `4x+`, `8+`, `2-`.
+    pub fn name(&self) -> String {
+        let kind = match (self.sculling, self.coxed) {
+            (true, false) => "x",
+            (true, true) => "x+",
+            (false, false) => "-",
+            (false, true) => "+",
+        };
+        format!("{}{kind}", self.rowers)
+    }
+
     /// Oars per rower.
     pub fn oars_per_rower(&self) -> usize {
         if self.sculling {

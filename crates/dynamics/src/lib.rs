@@ -47,6 +47,7 @@ mod correction;
 mod crew;
 mod error;
 pub mod file;
+mod lineup;
 mod mass;
 mod model;
 mod motion;
@@ -65,6 +66,7 @@ pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, Mode
 pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
 pub use error::DynamicsError;
+pub use lineup::{closest_lineups, Candidate, LineUp, LineUpSearch, LineUps, EXHAUSTIVE_LIMIT};
 pub use mass::Masses;
 pub use model::{
     periodic_lowpass, work_per_stroke_j, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics,

@@ -65,6 +65,14 @@ pub enum Error {
     /// The rigging model, a sweep file or a sweep.
     #[error(transparent)]
     Rigging(Box<RiggingError>),
+    /// `match` over sessions that cannot share a boat, or a line-up that cannot be formed.
+    #[error("{path}: {problem}")]
+    Match {
+        /// The session (or the first one) concerned.
+        path: PathBuf,
+        /// What is wrong, naming the classes, seat counts or sides.
+        problem: String,
+    },
 }
 
 impl From<CalibrationError> for Error {

@@ -55,10 +55,12 @@
 mod error;
 mod pipeline;
 mod sweep;
+mod technique;
 
 pub use error::Error;
 pub use pipeline::{analyse, calibrate, calibrate_session, load, model, model_with, segments};
 pub use sweep::PreparedSweep;
+pub use technique::{match_sessions, stroke_by_stroke, technique};
 
 /// Units, readers, filtering, strokes and averaging (`rowdyn-signal`).
 pub use rowdyn_signal as signal;

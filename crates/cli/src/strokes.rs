@@ -1,0 +1,238 @@
+//! `rowdyn strokes SESSION.ron [--csv FILE] [--json FILE|-] [--segments] [--calibrate]`:
+//! every kept stroke evaluated on its own, one row per stroke.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use rowdyn::calibration::CalibrationSettings;
+use rowdyn::dynamics::{CrewModel, FootCorrection, ProcessSettings, Session, StrokeByStroke};
+use serde::Serialize;
+
+use crate::output::{cell, say, write_json};
+
+/// Arguments of `strokes`.
+#[derive(Debug, clap::Args)]
+pub struct StrokesArgs {
+    /// The session manifest.
+    session: PathBuf,
+    /// Write the table as CSV to FILE (one row per stroke).
+    #[arg(long, value_name = "FILE")]
+    csv: Option<PathBuf>,
+    /// Write the result as JSON to FILE (`-` = stdout) instead of the table.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+    /// Split the whole recording (ignoring `window_s`) into steady-pace
+    /// segments and evaluate the strokes of each (a `segment` column).
+    #[arg(long)]
+    segments: bool,
+    /// Calibrate the foot forces first (each segment on its own) and
+    /// evaluate every stroke with the correction; default: as measured, like `analyze`.
+    #[arg(long)]
+    calibrate: bool,
+}
+
+/// One steady segment's strokes.
+#[derive(Debug, Serialize)]
+struct SegmentStrokes {
+    segment: usize,
+    start_s: f64,
+    end_s: f64,
+    rate_spm: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    strokes: Option<StrokeByStroke>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    skipped: Option<String>,
+}
+
+#[derive(Debug, Serialize)]
+struct Segmented {
+    session: String,
+    calibrated: bool,
+    segments: Vec<SegmentStrokes>,
+}
+
+#[derive(Debug, Serialize)]
+struct Single<'a> {
+    session: &'a str,
+    calibrated: bool,
+    #[serde(flatten)]
+    strokes: &'a StrokeByStroke,
+}
+
+fn correction(session: &Session, model: &CrewModel, calibrate: bool) -> anyhow::Result<FootCorrection> {
+    if !calibrate {
+        return Ok(FootCorrection::identity(&model.crew));
+    }
+    Ok(rowdyn::calibrate_session(session, model, &CalibrationSettings::default(), None)?.correction())
+}
+
+/// Runs `strokes`.
+pub fn run(args: &StrokesArgs) -> anyhow::Result<()> {
+    if args.segments {
+        return run_segments(args);
+    }
+    let session = rowdyn::load(&args.session)?;
+    let model = rowdyn::model(&session)?;
+    let strokes = rowdyn::stroke_by_stroke(&model, &correction(&session, &model, args.calibrate)?)?;
+    if let Some(path) = &args.csv {
+        write_csv(path, &[(None, &strokes)])?;
+    }
+    match &args.json {
+        Some(target) => write_json(&Single { session: &session.name, calibrated: args.calibrate, strokes: &strokes }, target),
+        None => {
+            say!("{}", session.name);
+            print_table(&strokes);
+            Ok(())
+        }
+    }
+}
+
+fn run_segments(args: &StrokesArgs) -> anyhow::Result<()> {
+    let (session, split) = rowdyn::segments(&args.session, &ProcessSettings::default())?;
+    let time = &session.recording.time_s;
+    let at = |k: usize| time.get(k).copied().unwrap_or(k as f64 * session.recording.dt_s());
+    let mut segments = Vec::new();
+    for (k, (segment, stroke)) in split.segments.into_iter().enumerate() {
+        let mut row = SegmentStrokes {
+            segment: k + 1,
+            start_s: at(segment.start_sample),
+            end_s: at(segment.end_sample),
+            rate_spm: segment.rate_spm,
+            strokes: None,
+            skipped: None,
+        };
+        let result = stroke.map_err(anyhow::Error::from).and_then(|stroke| {
+            let model = CrewModel::from_stroke(&session.crew, &session.constants, stroke)?;
+            let correction = correction(&session, &model, args.calibrate)?;
+            rowdyn::stroke_by_stroke(&model, &correction).map_err(anyhow::Error::from)
+        });
+        match result {
+            Ok(s) => row.strokes = Some(s),
+            Err(e) => row.skipped = Some(format!("{e:#}")),
+        }
+        segments.push(row);
+    }
+    if segments.is_empty() {
+        anyhow::bail!("{}: no steady segment found in {} strokes", args.session.display(), split.strokes.detected());
+    }
+    if let Some(path) = &args.csv {
+        let parts: Vec<(Option<usize>, &StrokeByStroke)> =
+            segments.iter().filter_map(|s| Some((Some(s.segment), s.strokes.as_ref()?))).collect();
+        write_csv(path, &parts)?;
+    }
+    let result = Segmented { session: session.name.clone(), calibrated: args.calibrate, segments };
+    match &args.json {
+        Some(target) => write_json(&result, target),
+        None => {
+            say!("{}: {} steady segments", result.session, result.segments.len());
+            for s in &result.segments {
+                say!();
+                say!("segment {} ({:.1}–{:.1} s, {:.1} str/min)", s.segment, s.start_s, s.end_s, s.rate_spm);
+                match (&s.strokes, &s.skipped) {
+                    (Some(strokes), _) => print_table(strokes),
+                    (None, Some(reason)) => say!("  skipped: {reason}"),
+                    (None, None) => {}
+                }
+            }
+            Ok(())
+        }
+    }
+}
+
+/// The CSV header of `strokes`' rows (README: `rowdyn strokes --csv`).
+pub fn csv_header(strokes: &StrokeByStroke, segments: bool) -> String {
+    let mut h = String::new();
+    if segments {
+        h.push_str("segment,");
+    }
+    h.push_str("stroke,catch_index,start_s,duration_s,rate_spm,mean_speed_mps");
+    for s in &strokes.seats {
+        let _ = write!(h, ",work_r{s}_j");
+    }
+    for s in &strokes.seats {
+        let _ = write!(h, ",peak_force_r{s}_n");
+    }
+    h.push_str(",m_sys_rmse_mps2,skill");
+    for s in &strokes.seats {
+        let _ = write!(h, ",catch_r{s}_ms");
+    }
+    h
+}
+
+fn write_csv(path: &Path, parts: &[(Option<usize>, &StrokeByStroke)]) -> anyhow::Result<()> {
+    let segments = parts.iter().any(|(s, _)| s.is_some());
+    let mut out = String::new();
+    let Some((_, first)) = parts.first() else {
+        anyhow::bail!("{}: no strokes to write", path.display());
+    };
+    out.push_str(&csv_header(first, segments));
+    out.push('\n');
+    let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
+    for (segment, strokes) in parts {
+        for r in &strokes.rows {
+            if let Some(k) = segment {
+                let _ = write!(out, "{k},");
+            }
+            let _ = write!(out, "{},{},{},{},{},{}", r.stroke, r.catch_index, r.start_s, r.duration_s, r.rate_spm, r.mean_speed_mps);
+            for w in &r.work_j {
+                let _ = write!(out, ",{w}");
+            }
+            for f in &r.peak_force_n {
+                let _ = write!(out, ",{f}");
+            }
+            let _ = write!(out, ",{},{}", opt(r.m_sys_rmse_mps2), opt(r.skill));
+            for c in &r.catch_ms {
+                let _ = write!(out, ",{}", opt(*c));
+            }
+            out.push('\n');
+        }
+    }
+    std::fs::write(path, out).with_context(|| format!("{}: cannot write", path.display()))
+}
+
+fn print_table(s: &StrokeByStroke) {
+    say!(
+        "strokes: {} detected, {} kept ({} evaluated, {} skipped), {} dropped · m_sys rower motion: {} · speed from {}",
+        s.detected,
+        s.kept,
+        s.rows.len(),
+        s.skipped.len(),
+        s.dropped,
+        s.rower_motion,
+        s.speed_source
+    );
+    let seats: Vec<String> = s.seats.iter().map(|seat| format!("W{seat} (J)")).collect();
+    let catches: Vec<String> = s.seats.iter().filter(|seat| **seat != s.stroke_seat).map(|seat| format!("c{seat} (ms)")).collect();
+    say!("  stroke   start (s)  rate  speed (m/s)  {}  RMSE  skill  {}", seats.join("  "), catches.join("  "));
+    for r in &s.rows {
+        let work: Vec<String> = r.work_j.iter().zip(&seats).map(|(w, h)| format!("{w:>width$.0}", width = h.len())).collect();
+        let catch: Vec<String> = r
+            .catch_ms
+            .iter()
+            .zip(&s.seats)
+            .filter(|(_, seat)| **seat != s.stroke_seat)
+            .map(|(c, _)| format!("{:>7}", cell(*c, 1)))
+            .collect();
+        say!(
+            "  {:>6}  {:>10.2}  {:>4.1}  {:>11.3}  {}  {:>4}  {:>5}  {}",
+            r.stroke,
+            r.start_s,
+            r.rate_spm,
+            r.mean_speed_mps,
+            work.join("  "),
+            cell(r.m_sys_rmse_mps2, 2),
+            cell(r.skill, 2),
+            catch.join("  ")
+        );
+    }
+    for k in &s.skipped {
+        say!("  {:>6}  {:>10.2}  skipped: {}", k.stroke, k.start_s, k.reason);
+    }
+    if let Some(t) = s.speed_trend {
+        say!("speed trend {:+.4} m/s per minute", t.slope_per_s * 60.0);
+    }
+    let trends: Vec<String> =
+        s.work_trend.iter().zip(&s.seats).map(|(t, seat)| format!("seat {seat} {}", cell(t.map(|t| t.slope_per_s * 60.0), 1))).collect();
+    say!("work trend (J per minute): {}", trends.join(", "));
+}
