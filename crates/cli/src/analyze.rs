@@ -153,6 +153,48 @@ fn print_summary(session: &Session, a: &Analysis) {
     say!();
     let work: Vec<String> = a.handle_work_j.iter().map(|w| format!("{w:.0}")).collect();
     say!("handle work per stroke (J): {}", work.join("  "));
+    print_synchrony(a);
+}
+
+/// `±` cell of a spread, in its own unit.
+fn spread(s: Option<rowdyn::dynamics::Spread>, scale: f64, decimals: usize) -> String {
+    match s {
+        Some(s) => format!("{:+.decimals$} ± {:.decimals$}", s.mean * scale, s.sd * scale),
+        None => "—".to_owned(),
+    }
+}
+
+fn print_synchrony(a: &Analysis) {
+    let Some(first) = a.synchrony.first() else {
+        return;
+    };
+    say!();
+    say!("synchrony, relative to the stroke seat {} (mean ± SD over the strokes; + = later):", first.relative_to_seat);
+    say!("  seat   catch (ms)    finish (ms)   peak force (ms)  70 % of peak (ms)  catch→70 % (ms)  angle at peak (°)  strokes");
+    for s in &a.synchrony {
+        say!(
+            "  {:>4}  {:>12}  {:>12}  {:>15}  {:>17}  {:>15}  {:>17}  {:>7}{}",
+            s.seat.number(),
+            spread(s.catch_ms, 1.0, 1),
+            spread(s.finish_ms, 1.0, 1),
+            spread(s.peak_force_ms, 1.0, 1),
+            spread(s.force_70_ms, 1.0, 1),
+            spread(s.rise_to_70_ms, 1.0, 0),
+            spread(s.angle_at_peak_rad, 180.0 / std::f64::consts::PI, 1),
+            s.strokes,
+            if s.skipped > 0 { format!(" ({} skipped)", s.skipped) } else { String::new() }
+        );
+    }
+    match (&a.signatures, &a.signatures_skipped) {
+        (Some(sig), _) => {
+            let cells: Vec<String> =
+                sig.seats.iter().zip(&sig.matrix.mean_rms_difference).map(|(s, d)| format!("seat {s} {d:.3}")).collect();
+            let odd = sig.odd_one_out_seat.map(|s| format!(" · least like the others: seat {s}")).unwrap_or_default();
+            say!("force-curve signatures, mean RMS difference to the others (units of the mean force): {}{odd}", cells.join(", "));
+        }
+        (None, Some(reason)) => say!("force-curve signatures: skipped: {reason}"),
+        (None, None) => {}
+    }
 }
 
 fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {

@@ -272,3 +272,172 @@ fn calibrate_with_smart_compensation_solves_and_says_so() {
     let after = json["rmse_mps2_after"].as_f64().unwrap_or(f64::MAX);
     assert!(after < before, "{after} vs {before}");
 }
+
+// ---- Crew technique (issue 14): synchrony, strokes, match ----
+
+/// The analytic normalised drive signature of a twin rower: handle force
+/// `sin²φ·(1 + skew·cos φ)` against her normalised arc `s = (1 − cos φ)/2`.
+fn twin_signature(skew: f64) -> Vec<f64> {
+    let f: Vec<f64> = (0..50)
+        .map(|j| {
+            let s = j as f64 / 49.0;
+            let phi = (1.0 - 2.0 * s).clamp(-1.0, 1.0).acos();
+            phi.sin().powi(2) * (1.0 + skew * phi.cos())
+        })
+        .collect();
+    let mean = f.iter().sum::<f64>() / f.len() as f64;
+    f.iter().map(|v| v / mean).collect()
+}
+
+fn rms(a: &[f64], b: &[f64]) -> f64 {
+    (a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / a.len() as f64).sqrt()
+}
+
+#[test]
+fn analyze_json_has_synchrony_per_seat_and_the_signature_matrix() {
+    let out = rowdyn().args(["analyze", "--json", "-"]).arg(fixture("sessions/w4x_sync/w4x_sync.ron")).output().expect("run rowdyn");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let sync = json["synchrony"].as_array().expect("synchrony list");
+    assert_eq!(sync.len(), 4);
+    // The twin's bow is 30 ms late, two 15 ms, three in time, on the stroke seat.
+    for (entry, truth) in sync.iter().zip([30.0, 15.0, 0.0, 0.0]) {
+        assert!(entry["seat"].is_number());
+        for key in ["catch_ms", "finish_ms", "peak_force_ms"] {
+            assert!(entry[key]["mean"].is_number() && entry[key]["sd"].is_number(), "{key}: {entry}");
+        }
+        let catch = entry["catch_ms"]["mean"].as_f64().unwrap_or(f64::NAN);
+        assert!((catch - truth).abs() < 3.0, "{catch} vs {truth}");
+    }
+    let sig = &json["signatures"];
+    assert_eq!(sig["odd_one_out_seat"].as_u64(), Some(3), "{sig}");
+    assert_eq!(sig["rms_difference"].as_array().map(Vec::len), Some(4));
+    assert_eq!(sig["correlation"][0].as_array().map(Vec::len), Some(4));
+    // The CLI.md keys are all still there.
+    assert!(json["boat_accel"]["m_sys"]["rmse_mps2"].is_number() && json["strokes"]["catch_indices"].is_array());
+}
+
+#[test]
+fn strokes_writes_one_row_per_kept_stroke() {
+    let dir = std::env::temp_dir().join(format!("rowdyn-cli-strokes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let csv = dir.join("strokes.csv");
+    let out = rowdyn()
+        .arg("strokes")
+        .arg(fixture("sessions/w4x_sync/w4x_sync.ron"))
+        .arg("--csv")
+        .arg(&csv)
+        .args(["--json", "-"])
+        .output()
+        .expect("run rowdyn");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let rows = json["rows"].as_array().expect("rows");
+    assert_eq!(rows.len() as u64, json["kept"].as_u64().unwrap_or(0));
+    assert!(rows.iter().all(|r| r["skill"].as_f64().is_some_and(|s| s > 0.5 && s <= 1.0)), "{}", rows[0]);
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let mut lines = text.lines();
+    let header = lines.next().expect("header");
+    assert!(header.starts_with("stroke,catch_index,start_s,duration_s,rate_spm,mean_speed_mps,work_r1_j"), "{header}");
+    assert!(header.contains("peak_force_r4_n") && header.contains("m_sys_rmse_mps2,skill") && header.ends_with("catch_r4_ms"), "{header}");
+    assert_eq!(lines.count(), rows.len());
+    // Segments of a whole outing: a segment column, rows for each.
+    let seg = dir.join("segments.csv");
+    let out = rowdyn()
+        .arg("strokes")
+        .arg(fixture("sessions/lw2x_outing/lw2x_outing.ron"))
+        .arg("--segments")
+        .arg("--csv")
+        .arg(&seg)
+        .output()
+        .expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&seg).expect("csv");
+    assert!(text.starts_with("segment,stroke,"));
+    let segments: std::collections::BTreeSet<&str> = text.lines().skip(1).filter_map(|l| l.split(',').next()).collect();
+    assert!(segments.len() >= 2, "{segments:?}");
+}
+
+#[test]
+fn match_picks_the_line_up_the_twins_say_is_closest() {
+    let out = rowdyn()
+        .arg("match")
+        .arg(fixture("sessions/w4x_sync/w4x_sync.ron"))
+        .arg(fixture("sessions/w4x_match/w4x_match.ron"))
+        .args(["--json", "-"])
+        .output()
+        .expect("run rowdyn");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(json["search"]["exhaustive"].as_bool(), Some(true));
+    // The truth: the twins' force_skew (fixtures/twins/w4x_sync.ron, w4x_match.ron), in candidate order.
+    let skews = [0.3, 0.3, -0.15, 0.3, 0.33, 0.0, 0.65, -0.3];
+    let curves: Vec<Vec<f64>> = skews.iter().map(|s| twin_signature(*s)).collect();
+    let mut best: Option<(f64, Vec<u64>)> = None;
+    for a in 0..8 {
+        for b in a + 1..8 {
+            for c in b + 1..8 {
+                for d in c + 1..8 {
+                    let m = [a, b, c, d];
+                    let mut sum = 0.0;
+                    for i in 0..4 {
+                        for j in i + 1..4 {
+                            sum += rms(&curves[m[i]], &curves[m[j]]);
+                        }
+                    }
+                    if best.as_ref().is_none_or(|(s, _)| sum < *s) {
+                        best = Some((sum, m.iter().map(|&k| k as u64).collect()));
+                    }
+                }
+            }
+        }
+    }
+    let truth = best.map(|(_, m)| m).unwrap_or_default();
+    let picked: Vec<u64> =
+        json["lineups"][0]["rowers"].as_array().map(|a| a.iter().filter_map(|v| v.as_u64()).collect()).unwrap_or_default();
+    assert_eq!(picked, truth, "{}", json["lineups"]);
+}
+
+#[test]
+fn match_refuses_sessions_of_different_classes() {
+    let out = rowdyn()
+        .arg("match")
+        .arg(fixture("sessions/w4x_sync/w4x_sync.ron"))
+        .arg(fixture("sessions/lw2x_32/lw2x_32.ron"))
+        .output()
+        .expect("run rowdyn");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("lw2x_32.ron") && err.contains("2x") && err.contains("4x") && err.contains("seat count"), "{err}");
+    // A target class of the other kind.
+    let out = rowdyn().arg("match").arg(fixture("sessions/w4x_sync/w4x_sync.ron")).args(["--class", "2-"]).output().expect("run rowdyn");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("sweep"), "{}", String::from_utf8_lossy(&out.stderr));
+    // Line-ups of a double from one quad's scullers: fine.
+    let out =
+        rowdyn().arg("match").arg(fixture("sessions/w4x_sync/w4x_sync.ron")).args(["--class", "2x", "--json", "-"]).output().expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn a_catch_shift_sweep_names_its_column_and_its_infeasible_rows() {
+    let dir = std::env::temp_dir().join(format!("rowdyn-cli-shift-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let sweep = dir.join("shift.ron");
+    let session = fixture("sessions/w4x_sync/w4x_sync.ron");
+    std::fs::write(
+        &sweep,
+        format!(
+            "Sweep(session: {:?}, calibrate: false, mode: PeriodicDrag, grid: [Axis(rower: 1, param: CatchShift, values: [-30.0, 0.0, 5000.0])])",
+            session.display().to_string()
+        ),
+    )
+    .expect("write");
+    let csv = dir.join("shift.csv");
+    let out = rowdyn().arg("sweep").arg(&sweep).arg("--out").arg(&csv).output().expect("run rowdyn");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    assert!(text.starts_with("r1_catch_shift_ms,feasible,mean_speed_mps,work_r1_j"), "{text}");
+    let last = text.lines().nth(3).unwrap_or("");
+    assert!(last.starts_with("5000,false") && last.contains("past the stroke"), "{last}");
+}

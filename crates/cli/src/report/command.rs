@@ -3,9 +3,11 @@
 use std::path::{Path, PathBuf};
 
 use rowdyn::calibration::{BootstrapSettings, Calibration, CalibrationSettings};
-use rowdyn::dynamics::{AnalysisOptions, Session, Variant};
+use rowdyn::dynamics::{AnalysisOptions, FootCorrection, Session, Variant};
+use rowdyn::rigging::Mode;
 use rowdyn::PreparedSweep;
 
+use super::crew::{matching_section, stroke_section, synchrony_section, technique_section};
 use super::figures::{session_figures, Calibrated, Figure};
 use super::heat_map::sweep_maps;
 use super::page::{crew_table, methods_tables, write_page, Section, Table};
@@ -85,6 +87,20 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
             figures,
         },
     ];
+    // Crew technique (issue 14), with the calibrated foot forces where there are any.
+    let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);
+    let strokes = rowdyn::stroke_by_stroke(&model, &correction)?;
+    sections.push(stroke_section(&strokes, calibration.is_some()));
+    sections.push(synchrony_section(&analysis));
+    sections.push(matching_section(&analysis));
+    match rowdyn::technique(&model, &correction, Mode::PeriodicDrag) {
+        Ok(what) => sections.push(technique_section(&what, &model, calibration.is_some())),
+        Err(e) => sections.push(Section {
+            title: "Technique what-ifs".to_owned(),
+            text: vec![format!("Not possible: {e}")],
+            ..Section::default()
+        }),
+    }
     if let Some(c) = &calibration {
         sections.push(calibration_section(&session, c));
     } else {

@@ -66,6 +66,7 @@ pub fn sweep_maps(rigging: &RiggingModel, grid: &Grid, x: usize, y: usize) -> an
         values,
         unit: unit.to_owned(),
         decimals,
+        tick_labels: None,
     };
     let others = if slice.others == 0 { String::new() } else { " (other axes at no change)".to_owned() };
     Ok(SweepMaps {

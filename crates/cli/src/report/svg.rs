@@ -17,6 +17,9 @@ pub enum Style {
     Dashed,
     /// A filled band between `y` (lower) and `upper`.
     Band,
+    /// A marker at every point; with `upper`, a whisker from `2y − upper`
+    /// to `upper` (a mean ± SD).
+    Points,
 }
 
 /// One series of a chart.
@@ -47,6 +50,17 @@ impl Series {
     /// A dashed line.
     pub fn dashed(id: &str, label: &str, x: Vec<f64>, y: Vec<f64>, colour: usize) -> Series {
         Series { style: Style::Dashed, ..Series::line(id, label, x, y, colour) }
+    }
+
+    /// A marker at every point (per-stroke values, per-seat means).
+    pub fn points(id: &str, label: &str, x: Vec<f64>, y: Vec<f64>, colour: usize) -> Series {
+        Series { style: Style::Points, ..Series::line(id, label, x, y, colour) }
+    }
+
+    /// Markers with symmetric whiskers `y ± half_width` (a mean ± SD).
+    pub fn points_with_bars(id: &str, label: &str, x: Vec<f64>, y: Vec<f64>, half_width: &[f64], colour: usize) -> Series {
+        let upper = y.iter().zip(half_width).map(|(v, h)| v + h).collect();
+        Series { style: Style::Points, upper: Some(upper), ..Series::line(id, label, x, y, colour) }
     }
 
     /// A band between `lower` and `upper`.
@@ -142,9 +156,23 @@ impl Chart {
                     y = (y.0.min(*v), y.1.max(*v));
                 }
             }
+            if let (Style::Points, Some(upper)) = (s.style, &s.upper) {
+                // The lower whisker, 2y − upper.
+                for (v, u) in s.y.iter().zip(upper) {
+                    let lo = 2.0 * v - u;
+                    if lo.is_finite() {
+                        y = (y.0.min(lo), y.1.max(lo));
+                    }
+                }
+            }
         }
         if !x.0.is_finite() {
             x = (0.0, 1.0);
+        }
+        if self.series.iter().any(|s| s.style == Style::Points) {
+            // Markers sit inside the frame, not on it.
+            let pad = 0.05 * (x.1 - x.0).max(1.0);
+            x = (x.0 - pad, x.1 + pad);
         }
         if !y.0.is_finite() {
             y = (0.0, 1.0);
@@ -268,6 +296,32 @@ impl Chart {
                         escape(&s.id)
                     );
                 }
+                (Style::Points, upper) => {
+                    let _ = write!(
+                        out,
+                        r##"<g id="{}" class="series points" fill="{colour}" stroke="{colour}" data-points="{}">"##,
+                        escape(&s.id),
+                        points.len()
+                    );
+                    let whiskers: Vec<(f64, f64, f64)> = match upper {
+                        Some(upper) => {
+                            s.x.iter()
+                                .zip(&s.y)
+                                .zip(upper)
+                                .filter(|((x, y), u)| x.is_finite() && y.is_finite() && u.is_finite())
+                                .map(|((x, y), u)| (sx(*x), sy(2.0 * y - u), sy(*u)))
+                                .collect()
+                        }
+                        None => Vec::new(),
+                    };
+                    for (x, lo, hi) in whiskers {
+                        let _ = write!(out, r##"<line x1="{x:.1}" y1="{lo:.1}" x2="{x:.1}" y2="{hi:.1}" stroke-width="1.5"/>"##);
+                    }
+                    for (x, y) in &points {
+                        let _ = write!(out, r##"<circle cx="{x:.1}" cy="{y:.1}" r="3"/>"##);
+                    }
+                    out.push_str("</g>");
+                }
                 _ => {
                     let mut d = String::new();
                     for (k, (x, y)) in points.iter().enumerate() {
@@ -301,7 +355,7 @@ impl Chart {
                 let (opacity, dash) = match s.style {
                     Style::Band => ("0.4", ""),
                     Style::Dashed => ("1", r##" stroke-dasharray="6 4""##),
-                    Style::Line => ("1", ""),
+                    Style::Line | Style::Points => ("1", ""),
                 };
                 let _ = write!(
                     out,
@@ -374,6 +428,8 @@ pub struct HeatMap {
     pub unit: String,
     /// Decimals of the cell labels.
     pub decimals: usize,
+    /// Column and row labels; `None`: the values as changes in cm (a rigging sweep's axes).
+    pub tick_labels: Option<(Vec<String>, Vec<String>)>,
 }
 
 /// A perceptually ordered colour ramp (viridis, 5 stops, linear in between).
@@ -461,22 +517,26 @@ impl HeatMap {
         }
         let _ = write!(out, r##"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="#333"/>"##);
         let every = |n: usize| (n / 9).max(1);
+        let label = |k: usize, v: f64, pick: fn(&(Vec<String>, Vec<String>)) -> &Vec<String>| match &self.tick_labels {
+            Some(labels) => pick(labels).get(k).cloned().unwrap_or_default(),
+            None => format!("{:+.1}", v * 100.0),
+        };
         for (c, v) in self.x.iter().enumerate().filter(|(c, _)| c % every(nx) == 0) {
             let _ = write!(
                 out,
-                r##"<text x="{:.1}" y="{}" text-anchor="middle">{:+.1}</text>"##,
+                r##"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"##,
                 LEFT + (c as f64 + 0.5) * cw,
                 TOP + ph + 16.0,
-                v * 100.0
+                escape(&label(c, *v, |l| &l.0))
             );
         }
         for (r, v) in self.y.iter().enumerate().filter(|(r, _)| r % every(ny) == 0) {
             let _ = write!(
                 out,
-                r##"<text x="{}" y="{:.1}" text-anchor="end">{:+.1}</text>"##,
+                r##"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"##,
                 LEFT - 6.0,
                 TOP + (ny - 1 - r) as f64 * ch + ch / 2.0 + 4.0,
-                v * 100.0
+                escape(&label(r, *v, |l| &l.1))
             );
         }
         let _ = write!(
