@@ -130,6 +130,7 @@ impl AffineResiduals {
     /// # Errors
     /// [`CalibrationError::MissingFootForce`] naming the channel, or the model's own error.
     pub fn from_model(model: &CrewModel, variant: Variant, session: &str) -> Result<AffineResiduals, CalibrationError> {
+        crate::identify::check_live_channels(model, session)?;
         if let Some(r) = model.rowers.iter().find(|r| r.foot_n.is_none()) {
             return Err(CalibrationError::MissingFootForce {
                 session: session.to_owned(),

@@ -3,7 +3,9 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use rowdyn::dynamics::{Analysis, AnalysisOptions, BoatAccelResult, CrewModel, ProcessSettings, Provenance, Session, Variant};
+use rowdyn::dynamics::{
+    Analysis, AnalysisOptions, BoatAccelResult, CrewModel, ExportOptions, ExportSession, ProcessSettings, Provenance, Session, Variant,
+};
 use rowdyn::signal::SteadySettings;
 use serde::Serialize;
 
@@ -12,7 +14,7 @@ use crate::output::{cell, say, write_json};
 /// Arguments of `analyze`.
 #[derive(Debug, clap::Args)]
 pub struct AnalyzeArgs {
-    /// The session manifest.
+    /// The session manifest, or a whole PowerLine CSV export (no manifest needed).
     session: PathBuf,
     /// Write the result as JSON to FILE (`-` = stdout) instead of a summary.
     #[arg(long, value_name = "FILE")]
@@ -22,11 +24,20 @@ pub struct AnalyzeArgs {
     plots: Option<PathBuf>,
     /// Split the whole recording (ignoring `window_s`) into steady-pace
     /// segments and analyse each; the top-level result is the longest one.
+    /// For a PowerLine CSV export with pieces, the segments are its pieces.
     #[arg(long)]
     segments: bool,
+    /// Analyse piece N (1-based) of a PowerLine CSV export (default: the manifest's `piece`, else the longest).
+    #[arg(long, value_name = "N", conflicts_with = "segments")]
+    piece: Option<usize>,
     /// Use the modelled boat acceleration in the rowers' equations.
     #[arg(long, value_enum, default_value = "measured")]
     variant: VariantArg,
+    /// Drop (and count) the strokes that contain an implausible value or
+    /// cross a hole in the time axis, instead of refusing the recording
+    /// (the manifest's `bad_data: DropStrokes`).
+    #[arg(long)]
+    drop_bad_strokes: bool,
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -38,6 +49,9 @@ enum VariantArg {
 /// One steady segment's row (CLI.md, `analyze --segments --json`).
 #[derive(Debug, Serialize)]
 struct SegmentRow {
+    /// The export's piece this segment is (`--segments` on a PowerLine CSV export).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    piece: Option<usize>,
     start_s: f64,
     end_s: f64,
     strokes: usize,
@@ -79,16 +93,25 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
         VariantArg::Modelled => Variant::Modelled,
     };
     let options = AnalysisOptions { variant, correction: None };
+    if ExportSession::detect(&args.session) {
+        return run_export(args, &options);
+    }
+    if args.piece.is_some() {
+        anyhow::bail!("{}: --piece needs a PowerLine CSV export (or a manifest with `format: PowerLineExport`)", args.session.display());
+    }
     if args.segments {
         return run_segments(args, &options);
     }
-    let session = rowdyn::load(&args.session)?;
+    let session = crate::checks::load_session(&args.session, args.drop_bad_strokes, None)?;
+    crate::checks::outputs_are_not_inputs(&session, &[("--json", args.json.as_deref())])?;
+    crate::checks::plots_folder(args.plots.as_deref())?;
     let model = rowdyn::model(&session)?;
     let analysis = rowdyn::analyse(&model, &options);
+    crate::finite::check_finite(&analysis)?;
     if let Some(dir) = &args.plots {
         let figures = crate::report::figures::session_figures(&model, &analysis, None);
         let written = crate::report::figures::write_figures(&figures, dir)?;
-        eprintln!("wrote {} figures into {}", written.len(), dir.display());
+        crate::output::note!("wrote {} figures into {}", written.len(), dir.display());
     }
     match &args.json {
         Some(target) => write_json(&analysis, target),
@@ -153,6 +176,9 @@ fn print_summary(session: &Session, a: &Analysis) {
     say!();
     let work: Vec<String> = a.handle_work_j.iter().map(|w| format!("{w:.0}")).collect();
     say!("handle work per stroke (J): {}", work.join("  "));
+    if let Some(line) = a.data.summary_line() {
+        say!("{line}");
+    }
     print_synchrony(a);
 }
 
@@ -198,13 +224,23 @@ fn print_synchrony(a: &Analysis) {
 }
 
 fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {
-    let (session, split) = rowdyn::segments(&args.session, &ProcessSettings::default())?;
+    let mut manifest = rowdyn::dynamics::Manifest::load(&args.session)?;
+    manifest.read_options.window_s = None;
+    if args.drop_bad_strokes {
+        manifest.bad_data = rowdyn::signal::BadDataPolicy::DropStrokes;
+    }
+    let session = rowdyn::dynamics::Session::from_manifest(manifest)?;
+    crate::checks::outputs_are_not_inputs(&session, &[("--json", args.json.as_deref())])?;
+    let settings = ProcessSettings::default();
+    let split = rowdyn::dynamics::CrewStroke::segments(&session.crew, &session.recording, &settings, &SteadySettings::default())
+        .with_context(|| format!("{}: splitting the recording into steady segments", args.session.display()))?;
     let time = &session.recording.time_s;
     let at = |k: usize| time.get(k).copied().unwrap_or(k as f64 * session.recording.dt_s());
     let mut rows = Vec::new();
     let mut longest: Option<(usize, Analysis)> = None;
     for (segment, stroke) in split.segments {
         let mut row = SegmentRow {
+            piece: None,
             start_s: at(segment.start_sample),
             end_s: at(segment.end_sample),
             strokes: segment.strokes,
@@ -249,6 +285,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
         },
         segments: rows,
     };
+    crate::finite::check_finite(&result)?;
     match &args.json {
         Some(target) => write_json(&result, target),
         None => {
@@ -290,4 +327,109 @@ fn print_segments(session: &Session, result: &SegmentedAnalysis) {
     say!();
     say!("longest segment:");
     print_summary(session, &result.longest);
+}
+
+/// `analyze` of a PowerLine CSV export: the analysis plus where every value
+/// came from, the file's sections and pieces, and rowdyn vs PowerLine.
+#[derive(Debug, Serialize)]
+struct ExportAnalysis {
+    #[serde(flatten)]
+    analysis: Analysis,
+    #[serde(flatten)]
+    extras: crate::export::ExportExtras,
+}
+
+/// `analyze --segments` of an export with pieces: one segment per piece.
+#[derive(Debug, Serialize)]
+struct ExportSegments {
+    #[serde(flatten)]
+    longest: Analysis,
+    #[serde(flatten)]
+    extras: crate::export::ExportExtras,
+    recording_strokes: StrokeTotals,
+    segments: Vec<SegmentRow>,
+}
+
+fn run_export(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {
+    let settings = ProcessSettings::default();
+    let probe = rowdyn::load_export(&args.session, &ExportOptions { piece: args.piece, whole_recording: args.segments })?;
+    if args.segments && probe.export.pieces.is_empty() {
+        eprintln!("{}: the export has no pieces: steady-pace segments of the whole recording", args.session.display());
+        return run_segments(args, options);
+    }
+    if !args.segments {
+        let session = &probe.session;
+        let model = rowdyn::model_with(session, &settings)?;
+        let analysis = rowdyn::analyse(&model, options);
+        let extras = crate::export::extras(&probe, session, &model)?;
+        if let Some(dir) = &args.plots {
+            let figures = crate::report::figures::session_figures(&model, &analysis, None);
+            let written = crate::report::figures::write_figures(&figures, dir)?;
+            eprintln!("wrote {} figures into {}", written.len(), dir.display());
+        }
+        return match &args.json {
+            Some(target) => write_json(&ExportAnalysis { analysis, extras }, target),
+            None => {
+                print_summary(session, &analysis);
+                crate::export::print(&extras);
+                Ok(())
+            }
+        };
+    }
+    // --segments: every piece on its own.
+    let mut rows = Vec::new();
+    let mut longest: Option<(usize, Analysis, Session, CrewModel)> = None;
+    let mut totals = StrokeTotals { detected: 0, kept: 0, dropped: 0, in_segments: 0 };
+    for piece in &probe.export.pieces {
+        let session = probe.piece_session(piece.number)?;
+        let (start_s, end_s) = piece.window_s();
+        let mut row = SegmentRow {
+            piece: Some(piece.number),
+            start_s,
+            end_s,
+            strokes: 0,
+            rate_spm: piece.rating_spm.unwrap_or(f64::NAN),
+            mean_speed_mps: None,
+            v_avg_source: None,
+            boat_accel: None,
+            skipped: None,
+        };
+        match rowdyn::model_with(&session, &settings) {
+            Ok(model) => {
+                let analysis = rowdyn::analyse(&model, options);
+                row.strokes = analysis.strokes.kept;
+                row.rate_spm = analysis.strokes.rate_spm;
+                row.mean_speed_mps = Some(analysis.mean_speed_mps);
+                row.v_avg_source = Some(analysis.v_avg_source);
+                row.boat_accel =
+                    Some(SegmentAccel { m_sys: analysis.boat_accel.m_sys.clone(), f_foots: analysis.boat_accel.f_foots.clone() });
+                totals.detected += analysis.strokes.detected;
+                totals.kept += analysis.strokes.kept;
+                totals.dropped += analysis.strokes.dropped;
+                if longest.as_ref().is_none_or(|(n, ..)| analysis.strokes.kept > *n) {
+                    longest = Some((analysis.strokes.kept, analysis, session, model));
+                }
+            }
+            Err(e) => row.skipped = Some(e.to_string()),
+        }
+        if !row.rate_spm.is_finite() {
+            row.rate_spm = 0.0;
+        }
+        rows.push(row);
+    }
+    totals.in_segments = totals.kept;
+    let (_, analysis, session, model) =
+        longest.with_context(|| format!("{}: none of the export's {} pieces could be analysed", args.session.display(), rows.len()))?;
+    let extras = crate::export::extras(&probe, &session, &model)?;
+    let result = ExportSegments { longest: analysis, extras, recording_strokes: totals, segments: rows };
+    match &args.json {
+        Some(target) => write_json(&result, target),
+        None => {
+            let segmented =
+                SegmentedAnalysis { longest: result.longest, recording_strokes: result.recording_strokes, segments: result.segments };
+            print_segments(&session, &segmented);
+            crate::export::print(&result.extras);
+            Ok(())
+        }
+    }
 }

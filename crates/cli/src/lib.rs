@@ -10,8 +10,14 @@
 
 pub mod analyze;
 pub mod calibrate;
+pub mod checks;
+pub mod export;
+pub mod finite;
+pub mod fuzz;
+pub mod limits;
 pub mod lineup;
 pub mod output;
+pub mod progress;
 pub mod report;
 pub mod serve;
 pub mod strokes;

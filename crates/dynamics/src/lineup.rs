@@ -56,8 +56,8 @@ pub struct LineUp {
 pub struct LineUpSearch {
     /// Every line-up scored (`true`), or the bounded search (`false`: the best found is not proven best).
     pub exhaustive: bool,
-    /// Line-ups there are.
-    pub possible: u128,
+    /// Line-ups there are (saturating at `u64::MAX`; JSON numbers carry no more).
+    pub possible: u64,
     /// Line-ups scored.
     pub scored: u64,
     /// The method, in words.
@@ -83,12 +83,15 @@ pub struct LineUps {
     pub search: LineUpSearch,
 }
 
-fn binomial(n: usize, k: usize) -> u128 {
+/// `n` choose `k`, saturating at `u64::MAX`.
+fn binomial(n: usize, k: usize) -> u64 {
     if k > n {
         return 0;
     }
     let k = k.min(n - k);
-    (0..k).fold(1u128, |acc, i| acc.saturating_mul((n - i) as u128) / (i as u128 + 1))
+    // acc·(n − i) is divisible by i + 1 (it is (i + 1)·C(n, i + 1)); u128 keeps it exact until it saturates.
+    let exact = (0..k).try_fold(1u128, |acc, i| acc.checked_mul((n - i) as u128).map(|x| x / (i as u128 + 1)));
+    exact.map_or(u64::MAX, |x| u64::try_from(x).unwrap_or(u64::MAX))
 }
 
 /// The `top` closest line-ups of `class` from `candidates`.
@@ -150,7 +153,7 @@ pub fn closest_lineups(candidates: Vec<Candidate>, class: BoatClass, class_name:
             ));
         }
     }
-    let possible: u128 = pools.iter().map(|(p, k)| binomial(p.len(), *k)).product();
+    let possible: u64 = pools.iter().map(|(p, k)| binomial(p.len(), *k)).fold(1, u64::saturating_mul);
     let score = |members: &[usize]| {
         let (mut r, mut c, mut pairs) = (0.0, 0.0, 0usize);
         for (a, &i) in members.iter().enumerate() {
@@ -164,7 +167,7 @@ pub fn closest_lineups(candidates: Vec<Candidate>, class: BoatClass, class_name:
         (r / p, c / p)
     };
     let mut best = Best { top, lineups: Vec::new() };
-    let (exhaustive, scored, method) = if possible <= u128::from(EXHAUSTIVE_LIMIT) {
+    let (exhaustive, scored, method) = if possible <= EXHAUSTIVE_LIMIT {
         let mut scored = 0u64;
         for_each_lineup(&pools, &mut |members| {
             let (r, c) = score(members);
@@ -337,6 +340,7 @@ mod tests {
         assert_eq!(binomial(16, 8), 12_870);
         assert_eq!(binomial(3, 5), 0);
         assert_eq!(binomial(64, 8), 4_426_165_368);
+        assert_eq!(binomial(200, 100), u64::MAX, "saturates");
     }
 
     #[test]

@@ -97,20 +97,25 @@ pub fn rmse(a: &[f64], b: &[f64]) -> f64 {
     (a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / n as f64).sqrt()
 }
 
-/// The skill of a model against a measurement, `1 − RMSE/SD(measured)`
-/// (MODEL.md §5, (6.1)): 1 for a perfect model, 0 for one no better than the
-/// measurement's own mean, negative for a worse one. `SD` is the population
-/// standard deviation of `measured`; `None` when it is zero or not finite
-/// (a flat measurement leaves nothing to explain) or either series is empty.
-pub fn skill(measured: &[f64], modelled: &[f64]) -> Option<f64> {
-    let n = measured.len().min(modelled.len());
-    if n == 0 {
-        return None;
+// Issue 14's copy of issue 11's (branch `gates`) `standard_deviation` and
+// `skill`, same names and signatures: when both are merged keep one.
+
+/// Population standard deviation of `x` (0 for fewer than one sample).
+pub fn standard_deviation(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
     }
-    let mean = measured[..n].iter().sum::<f64>() / n as f64;
-    let sd = (measured[..n].iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64).sqrt();
-    let value = 1.0 - rmse(&measured[..n], &modelled[..n]) / sd;
-    (sd > 0.0 && value.is_finite()).then_some(value)
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    (x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt()
+}
+
+/// Skill of a prediction, `1 − RMSE / SD(measured)` (MODEL.md (6.1)): 1 is
+/// perfect, 0 is no better than predicting the measured mean at every
+/// sample, below 0 worse than that constant. `None` when the measurement
+/// has no spread to explain.
+pub fn skill(rmse_mps2: f64, measured_sd: f64) -> Option<f64> {
+    (measured_sd > 0.0 && rmse_mps2.is_finite() && measured_sd.is_finite()).then(|| 1.0 - rmse_mps2 / measured_sd)
 }
 
 #[cfg(test)]
@@ -155,13 +160,18 @@ mod tests {
     #[test]
     fn skill_of_perfect_mean_and_bad_models() {
         let measured = [1.0, -1.0, 1.0, -1.0];
-        assert!(skill(&measured, &measured).is_some_and(|s| (s - 1.0).abs() < 1e-15));
+        let sd = standard_deviation(&measured);
+        assert!((sd - 1.0).abs() < 1e-15);
+        let of = |model: &[f64]| skill(rmse(&measured, model), sd);
+        assert!(of(&measured).is_some_and(|s| (s - 1.0).abs() < 1e-15));
         // The measurement's own mean: RMSE = SD, skill 0.
-        assert!(skill(&measured, &[0.0; 4]).is_some_and(|s| s.abs() < 1e-15));
+        assert!(of(&[0.0; 4]).is_some_and(|s| s.abs() < 1e-15));
         // Twice the RMSE of the mean: skill −1.
-        assert!(skill(&measured, &[-1.0, 1.0, -1.0, 1.0]).is_some_and(|s| (s + 1.0).abs() < 1e-15));
-        assert_eq!(skill(&[2.0; 4], &[2.0; 4]), None);
-        assert_eq!(skill(&[], &[]), None);
+        assert!(of(&[-1.0, 1.0, -1.0, 1.0]).is_some_and(|s| (s + 1.0).abs() < 1e-15));
+        assert_eq!(standard_deviation(&[2.0; 4]), 0.0);
+        assert_eq!(skill(0.0, 0.0), None);
+        assert_eq!(skill(f64::NAN, 1.0), None);
+        assert_eq!(standard_deviation(&[]), 0.0);
     }
 
     #[test]

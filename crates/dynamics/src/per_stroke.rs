@@ -17,7 +17,7 @@
 use rowdyn_signal::{Channel, Seat, Stroke};
 use serde::Serialize;
 
-use crate::motion::{rmse, skill};
+use crate::motion::{rmse, skill, standard_deviation};
 use crate::{CrewModel, DynamicsError, FootCorrection, Provenance, RowerMotionMethod, Synchrony};
 
 /// A stroke needs at least this many samples to be modelled on its own
@@ -235,7 +235,7 @@ impl StrokeByStroke {
                     .map(|r| r.per_oar.iter().map(|f| f.handle_perpendicular).fold(f64::NEG_INFINITY, f64::max) * r.oars as f64)
                     .collect(),
                 m_sys_rmse_mps2: m_sys.as_ref().map(|series| rmse(measured, series)),
-                skill: m_sys.as_ref().and_then(|series| skill(measured, series)),
+                skill: m_sys.as_ref().and_then(|series| skill(rmse(measured, series), standard_deviation(measured))),
                 catch_ms: timing
                     .iter()
                     .map(|t| Some((t.as_ref()?.catch_time_s - timing[reference].as_ref()?.catch_time_s) * 1000.0))

@@ -58,7 +58,7 @@ mod sweep;
 mod technique;
 
 pub use error::Error;
-pub use pipeline::{analyse, calibrate, calibrate_session, load, model, model_with, segments};
+pub use pipeline::{analyse, calibrate, calibrate_session, load, load_export, model, model_with, segments};
 pub use sweep::PreparedSweep;
 pub use technique::{match_sessions, stroke_by_stroke, technique};
 

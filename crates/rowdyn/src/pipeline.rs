@@ -3,7 +3,9 @@
 use std::path::Path;
 
 use rowdyn_calibration::{bootstrap, calibrate_joint, BootstrapSettings, Calibration, CalibrationSettings};
-use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, Manifest, ProcessSettings, Segmentation, Session};
+use rowdyn_dynamics::{
+    Analysis, AnalysisOptions, CrewModel, CrewStroke, ExportOptions, ExportSession, Manifest, ProcessSettings, Segmentation, Session,
+};
 use rowdyn_signal::SteadySettings;
 
 use crate::Error;
@@ -14,6 +16,18 @@ use crate::Error;
 /// [`Error::Load`] naming the file and the line and column, field or rower.
 pub fn load(path: &Path) -> Result<Session, Error> {
     Session::load(path).map_err(|e| Error::Load(Box::new(e)))
+}
+
+/// Loads a whole PowerLine CSV export — the export itself or a small
+/// manifest with `format: PowerLineExport` — with the source of every value
+/// (file, manifest, default), its sections, pieces and PowerLine's own
+/// stroke table (`rowdyn analyze EXPORT.csv`). [`load`] takes the same
+/// paths and keeps only the session.
+///
+/// # Errors
+/// [`Error::Load`] naming the file and the line, section, field or seat.
+pub fn load_export(path: &Path, options: &ExportOptions) -> Result<ExportSession, Error> {
+    ExportSession::load(path, options).map_err(|e| Error::Load(Box::new(e)))
 }
 
 /// The crew model of a session with the default signal chain (MODEL.md §2):

@@ -244,11 +244,11 @@ impl Phase {
 
 /// One rower's continuous profiles at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct RowerInstant {
-    angle: f64,
+pub(crate) struct RowerInstant {
+    pub(crate) angle: f64,
     angle_accel: f64,
-    handle_x: f64,
-    handle_y: f64,
+    pub(crate) handle_x: f64,
+    pub(crate) handle_y: f64,
     com: f64,
     com_velocity: f64,
     com_accel: f64,
@@ -264,7 +264,7 @@ pub struct Twin {
     /// Model constants the twin obeys.
     pub constants: ModelConstants,
     masses: Masses,
-    oars: Vec<OarGeometry>,
+    pub(crate) oars: Vec<OarGeometry>,
     phase: Phase,
 }
 
@@ -376,6 +376,10 @@ impl Twin {
         check("drive_fraction", spec.drive_fraction, spec.drive_fraction > 0.25 && spec.drive_fraction <= 0.5, "must lie in (0.25, 0.5]")?;
         check("duration_s", spec.duration_s, spec.duration_s > 0.0, "must be > 0")?;
         check("sample_rate_hz", spec.sample_rate_hz, spec.sample_rate_hz >= 10.0, "must be ≥ 10 Hz")?;
+        // Bounded work: a recording must fit in memory (no allocation failure, no panic).
+        check("sample_rate_hz", spec.sample_rate_hz, spec.sample_rate_hz <= 1e6, "must be ≤ 1 MHz")?;
+        let samples = spec.duration_s.max(spec.pieces.iter().map(|p| p.duration_s).fold(0.0, f64::max)) * spec.sample_rate_hz;
+        check("duration_s", spec.duration_s, samples <= 1e9, "gives more than 10⁹ samples at this sample rate")?;
         for r in &spec.rowers {
             check("foot_gain", r.sensor.foot_gain, r.sensor.foot_gain > 0.0, "must be > 0")?;
             check("catch_deg", r.stroke.catch_deg, r.stroke.catch_deg < r.stroke.finish_deg, "must be below finish_deg")?;
@@ -405,7 +409,7 @@ impl Twin {
         60.0 / self.spec.rate_spm
     }
 
-    fn rower_at(&self, rower: usize, t: f64) -> RowerInstant {
+    pub(crate) fn rower_at(&self, rower: usize, t: f64) -> RowerInstant {
         let r = &self.spec.rowers[rower];
         let period = self.period_s();
         // t − 0.0 is t exactly, so a twin without `timing_s` is unchanged bit for bit.

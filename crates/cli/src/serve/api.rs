@@ -54,6 +54,8 @@ impl SeatChange {
             Param::OarLength => "oar_length_m",
             Param::Span => "span_m",
             Param::FootStretcher => "foot_stretcher_m",
+            // Technique, not rigging (issue 14): not offered by the explorer, never changed by a request.
+            Param::CatchShift => "catch_shift_ms",
         }
     }
 
@@ -64,6 +66,7 @@ impl SeatChange {
             foot_stretcher_m: self.foot_stretcher_m,
             span_m: self.span_m,
             oar_length_m: self.oar_length_m,
+            catch_shift_ms: 0.0,
         }
     }
 
