@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rowdyn_benches::twin_spec;
-use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, ProcessSettings, Session};
+use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, FootCorrection, ProcessSettings, Session, StrokeByStroke};
 use rowdyn_twin::Twin;
 
 /// Writes the double-scull twin with `duration_s` into a temp folder; returns the manifest.
@@ -55,10 +55,32 @@ fn bench_analyze(c: &mut Criterion) {
     });
 }
 
+/// Issue 14: every kept stroke of a 90-minute eight at 22 str/min (≈ 2000
+/// strokes) evaluated on its own, the session already loaded and cut.
+fn bench_stroke_by_stroke(c: &mut Criterion) {
+    let mut spec = twin_spec("m8+_36.ron");
+    spec.duration_s = 5400.0;
+    spec.rate_spm = 22.0;
+    spec.name = "bench_strokes_8".to_owned();
+    let dir = std::env::temp_dir().join(format!("rowdyn-bench-strokes-{}", std::process::id()));
+    let manifest = Twin::new(spec).expect("twin").write_session(&dir).expect("write session");
+    let session = Session::load(&manifest).expect("session");
+    let stroke = CrewStroke::from_recording(&session.crew, &session.recording, &ProcessSettings::default()).expect("strokes");
+    let model = CrewModel::new(&session.crew, &session.constants, stroke).expect("model");
+    let correction = FootCorrection::identity(&model.crew);
+    let strokes = model.stroke.strokes.kept.len();
+    eprintln!("stroke_by_stroke: {strokes} kept strokes, {} samples", session.recording.len());
+    let mut group = c.benchmark_group("stroke_by_stroke");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(strokes as u64));
+    group.bench_function("eight_90min_22spm", |b| b.iter(|| StrokeByStroke::run(&model, &correction).expect("per stroke")));
+    group.finish();
+}
+
 fn bench_steady_state(c: &mut Criterion) {
     let twin = Twin::new(twin_spec("lw2x_32.ron")).expect("twin");
     c.bench_function("twin_steady_state_1000_steps", |b| b.iter(|| twin.steady_state(1000).expect("steady")));
 }
 
-criterion_group!(benches, bench_signal_chain, bench_analyze, bench_steady_state);
+criterion_group!(benches, bench_signal_chain, bench_analyze, bench_stroke_by_stroke, bench_steady_state);
 criterion_main!(benches);

@@ -168,10 +168,10 @@ mod tests {
         assert!(of(&[0.0; 4]).is_some_and(|s| s.abs() < 1e-15));
         // Twice the RMSE of the mean: skill −1.
         assert!(of(&[-1.0, 1.0, -1.0, 1.0]).is_some_and(|s| (s + 1.0).abs() < 1e-15));
-        assert_eq!(standard_deviation(&[2.0; 4]), 0.0);
+        assert!(standard_deviation(&[2.0; 4]).abs() < 1e-300);
         assert_eq!(skill(0.0, 0.0), None);
         assert_eq!(skill(f64::NAN, 1.0), None);
-        assert_eq!(standard_deviation(&[]), 0.0);
+        assert!(standard_deviation(&[]).abs() < 1e-300);
     }
 
     #[test]

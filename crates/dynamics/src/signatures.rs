@@ -88,6 +88,11 @@ impl CrewSignatures {
 }
 
 /// One rower's signature over her own strokes.
+///
+/// # Errors
+/// [`DynamicsError::InvalidValue`] naming the rower and the gate: a gate
+/// channel missing, no stroke of her own, or a drive without force to
+/// normalise.
 pub fn rower_signature(recording: &Recording, strokes: &[Stroke], rower: &Rower) -> Result<RowerSignature, DynamicsError> {
     let context = || format!("signature of {}", rower.label());
     let mut normalised = Vec::new();

@@ -50,3 +50,40 @@ fn the_odd_signature_is_singled_out() {
     eprintln!("{:?}\n{:?}", sig.matrix.rms_difference, sig.matrix.correlation);
     assert_eq!(sig.odd_one_out_seat, Some(seat(3)));
 }
+
+#[test]
+fn the_sd_band_of_the_mean_catch_narrows_with_more_strokes() {
+    // Four minutes of the twin: the band of the mean (SD/√n) over all its
+    // strokes against the first 15; the per-stroke SD is the noise's scatter.
+    let mut long = spec("w4x_sync.ron");
+    long.duration_s = 240.0;
+    let (twin, stroke) = stroke_of(long);
+    let kept = &stroke.strokes.kept;
+    assert!(kept.len() >= 120, "{} strokes", kept.len());
+    let band = |n: usize| {
+        let sync = Synchrony::of_strokes(&stroke.filtered, &kept[..n], &twin.crew);
+        sync.seats[0].catch_ms.expect("timed")
+    };
+    let (few, all) = (band(15), band(kept.len()));
+    eprintln!("seat 1 catch: {few:?} / {all:?}");
+    assert!(all.sem < few.sem / 1.5, "{few:?} {all:?}");
+    assert!((all.mean - 30.0).abs() < 3.0 && (all.mean - 30.0).abs() < 4.0 * all.sem + 1.0, "{all:?}");
+    assert_eq!((few.n, all.n), (15, kept.len()));
+}
+
+#[test]
+fn a_stroke_too_short_to_evaluate_is_a_named_skipped_row() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/sessions/w4x_sync/w4x_sync.ron");
+    let session = rowdyn_dynamics::Session::load(&path).expect("session");
+    let stroke = CrewStroke::from_recording(&session.crew, &session.recording, &ProcessSettings::default()).expect("strokes");
+    let model = rowdyn_dynamics::CrewModel::new(&session.crew, &session.constants, stroke).expect("model");
+    let correction = rowdyn_dynamics::FootCorrection::identity(&model.crew);
+    let first = model.stroke.strokes.kept[0];
+    let short = rowdyn_signal::Stroke::new(first.catch, first.catch + 2, first.catch + 5);
+    let strokes = [first, short];
+    let out = rowdyn_dynamics::StrokeByStroke::run_strokes(&model, &correction, &strokes).expect("evaluated");
+    assert_eq!(out.rows.len(), 1);
+    assert_eq!(out.skipped.len(), 1);
+    assert_eq!(out.skipped[0].stroke, 2);
+    assert!(out.skipped[0].reason.contains("too short to evaluate: 5 samples"), "{}", out.skipped[0].reason);
+}

@@ -55,7 +55,7 @@ pub fn periodic_shift(x: &[f64], delay_samples: f64) -> Vec<f64> {
             for (k, &(re, im)) in spectrum.iter().enumerate().skip(1) {
                 let a = 2.0 * PI * k as f64 * t / mf;
                 let term = re * a.cos() - im * a.sin();
-                y += if m % 2 == 0 && k == half { term } else { 2.0 * term };
+                y += if m.is_multiple_of(2) && k == half { term } else { 2.0 * term };
             }
             y / mf
         })

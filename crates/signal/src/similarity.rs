@@ -143,7 +143,7 @@ pub fn similarity(a: &NormalisedSignature, b: &NormalisedSignature) -> Result<Si
     }
     let correlation = if saa > 0.0 && sbb > 0.0 {
         (sab / (saa * sbb).sqrt()).clamp(-1.0, 1.0)
-    } else if saa == sbb {
+    } else if saa <= 0.0 && sbb <= 0.0 {
         1.0
     } else {
         0.0

@@ -517,8 +517,9 @@ impl HeatMap {
         }
         let _ = write!(out, r##"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="#333"/>"##);
         let every = |n: usize| (n / 9).max(1);
-        let label = |k: usize, v: f64, pick: fn(&(Vec<String>, Vec<String>)) -> &Vec<String>| match &self.tick_labels {
-            Some(labels) => pick(labels).get(k).cloned().unwrap_or_default(),
+        // `x_axis`: the first list of tick labels, else the second.
+        let label = |k: usize, v: f64, x_axis: bool| match &self.tick_labels {
+            Some((xs, ys)) => (if x_axis { xs } else { ys }).get(k).cloned().unwrap_or_default(),
             None => format!("{:+.1}", v * 100.0),
         };
         for (c, v) in self.x.iter().enumerate().filter(|(c, _)| c % every(nx) == 0) {
@@ -527,7 +528,7 @@ impl HeatMap {
                 r##"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"##,
                 LEFT + (c as f64 + 0.5) * cw,
                 TOP + ph + 16.0,
-                escape(&label(c, *v, |l| &l.0))
+                escape(&label(c, *v, true))
             );
         }
         for (r, v) in self.y.iter().enumerate().filter(|(r, _)| r % every(ny) == 0) {
@@ -536,7 +537,7 @@ impl HeatMap {
                 r##"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"##,
                 LEFT - 6.0,
                 TOP + (ny - 1 - r) as f64 * ch + ch / 2.0 + 4.0,
-                escape(&label(r, *v, |l| &l.1))
+                escape(&label(r, *v, false))
             );
         }
         let _ = write!(
