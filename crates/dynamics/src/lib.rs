@@ -54,15 +54,19 @@ mod error;
 mod export_session;
 pub mod file;
 mod forward;
+mod lineup;
 mod mass;
 mod model;
 mod motion;
 mod oar;
+mod per_stroke;
 mod plausible;
 mod ron_file;
 mod session;
+mod signatures;
 mod stroke;
 mod stroke_table;
+mod synchrony;
 #[cfg(test)]
 mod test_support;
 
@@ -79,19 +83,23 @@ pub use forward::{
     ForwardRower, ForwardSettings, Integrator, PeriodResult, PeriodicSpline, PeriodicState, RowerAudit, RowerProfile, RowerSample,
     SimulationFailure, SolveOptions, Trajectory, TrajectoryPoint, UniformSpline,
 };
+pub use lineup::{closest_lineups, Candidate, LineUp, LineUpSearch, LineUps, EXHAUSTIVE_LIMIT};
 pub use mass::Masses;
 pub use model::{
     periodic_lowpass, work_per_stroke_j, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics,
     RowerMotionMethod, Variant,
 };
-pub use motion::{rmse, stroke_mean, RowerMotion};
+pub use motion::{rmse, skill, standard_deviation, stroke_mean, RowerMotion};
 pub use oar::{handle_position_m, to_boat_frame, to_oar_frame, OarForces, OarGeometry, OarState};
+pub use per_stroke::{SkippedStroke, StrokeByStroke, StrokeRow, Trend, MIN_STROKE_SAMPLES};
 pub use plausible::CrewLimits;
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use rowdyn_signal::{Seat, Side};
 pub use session::{DataFormat, Manifest, Session};
+pub use signatures::{rower_signature, CrewSignatures, RowerSignature, SIGNATURE_MEASURE, SIGNATURE_POINTS};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};
 pub use stroke_table::{
     compare_with_logger, stroke_metrics, GateComparison, GateStrokeMetrics, LoggerComparison, MetricDifference, RowerPowerComparison,
     RowerStrokeMetrics, StrokeComparison, StrokeGateComparison, StrokeMetrics,
 };
+pub use synchrony::{RowerTiming, SeatSynchrony, Spread, Synchrony};

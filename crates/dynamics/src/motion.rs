@@ -97,6 +97,27 @@ pub fn rmse(a: &[f64], b: &[f64]) -> f64 {
     (a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / n as f64).sqrt()
 }
 
+// Issue 14's copy of issue 11's (branch `gates`) `standard_deviation` and
+// `skill`, same names and signatures: when both are merged keep one.
+
+/// Population standard deviation of `x` (0 for fewer than one sample).
+pub fn standard_deviation(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    (x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt()
+}
+
+/// Skill of a prediction, `1 − RMSE / SD(measured)` (MODEL.md (6.1)): 1 is
+/// perfect, 0 is no better than predicting the measured mean at every
+/// sample, below 0 worse than that constant. `None` when the measurement
+/// has no spread to explain.
+pub fn skill(rmse_mps2: f64, measured_sd: f64) -> Option<f64> {
+    (measured_sd > 0.0 && rmse_mps2.is_finite() && measured_sd.is_finite()).then(|| 1.0 - rmse_mps2 / measured_sd)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -134,6 +155,23 @@ mod tests {
             let residual = held.accel_mps2[k] - (1.0 - 50.0 * held.position_m[k] - 5.0 * held.velocity_mps[k]);
             assert!(residual.abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn skill_of_perfect_mean_and_bad_models() {
+        let measured = [1.0, -1.0, 1.0, -1.0];
+        let sd = standard_deviation(&measured);
+        assert!((sd - 1.0).abs() < 1e-15);
+        let of = |model: &[f64]| skill(rmse(&measured, model), sd);
+        assert!(of(&measured).is_some_and(|s| (s - 1.0).abs() < 1e-15));
+        // The measurement's own mean: RMSE = SD, skill 0.
+        assert!(of(&[0.0; 4]).is_some_and(|s| s.abs() < 1e-15));
+        // Twice the RMSE of the mean: skill −1.
+        assert!(of(&[-1.0, 1.0, -1.0, 1.0]).is_some_and(|s| (s + 1.0).abs() < 1e-15));
+        assert!(standard_deviation(&[2.0; 4]).abs() < 1e-300);
+        assert_eq!(skill(0.0, 0.0), None);
+        assert_eq!(skill(f64::NAN, 1.0), None);
+        assert!(standard_deviation(&[]).abs() < 1e-300);
     }
 
     #[test]

@@ -222,6 +222,7 @@ impl HydroModel {
                     handle_force_n: samples[..m].iter().map(|c| c.rowers[i].handle_perpendicular_n).collect(),
                     handle_power_w: power,
                     angle_rad: angle,
+                    body_shift_x_n: Vec::new(),
                 }
             })
             .collect();

@@ -90,6 +90,7 @@ mod optimise;
 mod refine;
 mod sweep;
 mod sweep_file;
+mod technique;
 
 pub use audit::EnergyAudit;
 pub use change::CrewChange;
@@ -103,3 +104,4 @@ pub use sweep::{
     AUDIT_COLUMNS,
 };
 pub use sweep_file::{Axis, AxisEnd, AxisSpec, Grid, GridSlice, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};
+pub use technique::{technique_what_ifs, DriveWindow, TechniqueWhatIfs, WhatIf};

@@ -31,14 +31,18 @@ pub enum Param {
     /// Her handle work per stroke as a factor of the session's (1.0 = as
     /// recorded) ([`Mode::Hydrodynamic`] and [`Mode::PowerConstrained`]).
     Power,
+    /// Her whole stroke moved in time, in **ms** (+ later, − earlier; her
+    /// work kept): technique, not rigging (issue 14, [`RiggingModel::catch_shift_limits_ms`]).
+    CatchShift,
 }
 
 impl Param {
     /// All parameters.
-    pub const ALL: [Param; 6] = [Param::Inboard, Param::FootStretcher, Param::Span, Param::OarLength, Param::BladeArea, Param::Power];
+    pub const ALL: [Param; 7] =
+        [Param::Inboard, Param::FootStretcher, Param::Span, Param::OarLength, Param::BladeArea, Param::Power, Param::CatchShift];
 
     /// The name in CSV column headers: `inboard`, `foot_stretcher`, `span`,
-    /// `oar_length`, `blade_area`, `power`.
+    /// `oar_length`, `blade_area`, `power`, `catch_shift_ms`.
     pub fn column(self) -> &'static str {
         match self {
             Param::Inboard => "inboard",
@@ -47,6 +51,7 @@ impl Param {
             Param::OarLength => "oar_length",
             Param::BladeArea => "blade_area",
             Param::Power => "power",
+            Param::CatchShift => "catch_shift_ms",
         }
     }
 
@@ -66,7 +71,8 @@ impl Param {
 }
 
 /// One rower's rigging change from the session's rigging: lengths in m,
-/// blade area and power as factors (1.0 = as recorded).
+/// blade area and power as factors (1.0 = as recorded), and her technique
+/// change (`catch_shift_ms`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RiggingChange {
     /// `Δl_in` with the oar length fixed.
@@ -83,6 +89,10 @@ pub struct RiggingChange {
     /// Handle work per stroke factor.
     #[serde(default = "one")]
     pub power: f64,
+    /// Her whole stroke (oar, handle force, body) moved in time (ms, +
+    /// later), her work kept ([`Param::CatchShift`]).
+    #[serde(default)]
+    pub catch_shift_ms: f64,
 }
 
 fn one() -> f64 {
@@ -97,8 +107,15 @@ impl Default for RiggingChange {
 
 impl RiggingChange {
     /// No change.
-    pub const NONE: RiggingChange =
-        RiggingChange { inboard_m: 0.0, foot_stretcher_m: 0.0, span_m: 0.0, oar_length_m: 0.0, blade_area: 1.0, power: 1.0 };
+    pub const NONE: RiggingChange = RiggingChange {
+        inboard_m: 0.0,
+        foot_stretcher_m: 0.0,
+        span_m: 0.0,
+        oar_length_m: 0.0,
+        blade_area: 1.0,
+        power: 1.0,
+        catch_shift_ms: 0.0,
+    };
 
     /// Sets one parameter's change.
     pub fn set(&mut self, param: Param, value_m: f64) {
@@ -109,6 +126,7 @@ impl RiggingChange {
             Param::OarLength => self.oar_length_m = value_m,
             Param::BladeArea => self.blade_area = value_m,
             Param::Power => self.power = value_m,
+            Param::CatchShift => self.catch_shift_ms = value_m,
         }
     }
 
@@ -121,6 +139,7 @@ impl RiggingChange {
             Param::OarLength => self.oar_length_m,
             Param::BladeArea => self.blade_area,
             Param::Power => self.power,
+            Param::CatchShift => self.catch_shift_ms,
         }
     }
 }
@@ -222,6 +241,22 @@ pub struct RowerOutcome {
     pub blade_speed_mps: Vec<f64>,
     /// Oars she pulls.
     pub oars: usize,
+    /// Under a [`Param::CatchShift`]: her body's x-force on the boat
+    /// `−m_r*·ü_r`, moved with her stroke, minus the baseline's (N, `M`
+    /// samples); empty without a shift (her body then moves as in the baseline).
+    pub body_shift_x_n: Vec<f64>,
+}
+
+impl RowerOutcome {
+    /// Her x-force on the system (N, `M` samples): the blade's, plus her
+    /// body's moved term under a [`Param::CatchShift`].
+    pub(crate) fn system_x_n(&self) -> Vec<f64> {
+        let mut series = self.blade_x_n.clone();
+        for (x, b) in series.iter_mut().zip(&self.body_shift_x_n) {
+            *x += b;
+        }
+        series
+    }
 }
 
 /// The crew's result under a rigging change.
@@ -275,25 +310,27 @@ impl RowerSummary {
 
 /// What stays fixed of one rower (MODEL.md §7).
 #[derive(Debug, Clone)]
-struct RowerBase {
-    seat: Seat,
-    oars: f64,
+pub(crate) struct RowerBase {
+    pub(crate) seat: Seat,
+    pub(crate) oars: f64,
     sweep: bool,
     length_m: f64,
-    inboard_m: f64,
+    pub(crate) inboard_m: f64,
     span_m: f64,
     /// One oar's `F_handle,X`, `F_handle,Y` (boat frame).
-    handle_x: Vec<f64>,
-    handle_y: Vec<f64>,
+    pub(crate) handle_x: Vec<f64>,
+    pub(crate) handle_y: Vec<f64>,
     /// `u_handle = l_in*·sin θ` of the filtered angle (m).
-    handle_position_m: Vec<f64>,
+    pub(crate) handle_position_m: Vec<f64>,
+    /// Her body's term of (4.18), `m_r*·ü_r` of the baseline (N).
+    pub(crate) body_n: Vec<f64>,
 }
 
 /// The rigging model on one calibrated baseline, in one [`Mode`] (MODEL.md §7).
 #[derive(Debug, Clone)]
 pub struct RiggingModel {
-    rowers: Vec<RowerBase>,
-    handle_center_m: f64,
+    pub(crate) rowers: Vec<RowerBase>,
+    pub(crate) handle_center_m: f64,
     blade_center_m: f64,
     oar_mass_kg: f64,
     hull_width_m: f64,
@@ -305,10 +342,12 @@ pub struct RiggingModel {
     /// `C1` (N·s²/m²).
     drag_c1: f64,
     /// Every rower's baseline handle work per stroke (J), MODEL.md §3 (5.2).
-    baseline_work_j: Vec<f64>,
+    pub(crate) baseline_work_j: Vec<f64>,
     system_star_kg: f64,
-    dt: f64,
+    pub(crate) dt: f64,
     v_init: f64,
+    /// Index of the reference rower, whose catches cut the strokes (MODEL.md §2.3).
+    pub(crate) reference: usize,
     /// `mean_k (∫ẍ)_k = Σ_j weights_j·ẍ_j` over the `M` samples of a stroke.
     mean_weights: Vec<f64>,
     fixed_mean_speed_mps: f64,
@@ -402,7 +441,9 @@ impl RiggingModel {
             .rowers
             .iter()
             .zip(&model.rowers)
-            .map(|(r, k)| RowerBase {
+            .zip(&baseline.motions)
+            .zip(&masses.rower_star_kg)
+            .map(|(((r, k), motion), mass)| RowerBase {
                 seat: r.seat,
                 oars: k.oars as f64,
                 sweep: r.side.is_some(),
@@ -412,6 +453,7 @@ impl RiggingModel {
                 handle_x: k.per_oar.iter().map(|f| f.handle_x).collect(),
                 handle_y: k.per_oar.iter().zip(&k.angle_rad).map(|(f, th)| f.handle_y(*th)).collect(),
                 handle_position_m: k.handle_position_m.clone(),
+                body_n: motion.accel_mps2.iter().map(|a| mass * a).collect(),
             })
             .collect();
         let v_init = model.boat_speed_mps.first().copied().unwrap_or(model.constants.v_avg);
@@ -435,6 +477,7 @@ impl RiggingModel {
             system_star_kg,
             dt,
             v_init,
+            reference: model.index_of(model.stroke.reference_seat)?,
             mean_weights,
             fixed_mean_speed_mps,
             baseline_mean_speed_mps,
@@ -683,6 +726,15 @@ impl RiggingModel {
                 &format!("needs mode Hydrodynamic or PowerConstrained (mode {} keeps the force, not the work)", mode.name()),
             ));
         }
+        if change.catch_shift_ms.abs() > 1e-12 && mode == Mode::Hydrodynamic {
+            // The forward simulation rows each rower's own profile from her
+            // own catch; moving it in time is not modelled there (yet).
+            fail!(factor(
+                "catch_shift_ms",
+                change.catch_shift_ms,
+                "is not available in mode Hydrodynamic: use ForceConstrained, PowerConstrained or PeriodicDrag",
+            ));
+        }
         let length = r.length_m + change.oar_length_m;
         let inboard = r.inboard_m + change.inboard_m;
         let span = r.span_m + change.span_m;
@@ -768,13 +820,15 @@ impl RiggingModel {
 
     pub(crate) fn rower_outcome_at(&self, i: usize, change: &RiggingChange) -> Result<RowerOutcome, Infeasible> {
         let thesis = self.options.thesis_5_3;
-        match self.options.mode {
+        let outcome = match self.options.mode {
             Mode::PowerConstrained => {
                 let (o, inertia) = self.unscaled_parts(i, change, thesis)?;
                 self.power_constrained(i, o, &inertia, change.power)
             }
             _ => self.unscaled_outcome(i, change, thesis),
-        }
+        }?;
+        // Technique after rigging: the rigged stroke, moved in time (technique.rs).
+        self.shift_outcome(i, outcome, change.catch_shift_ms)
     }
 
     /// The force-constrained outcome (every mode's starting point).
@@ -868,6 +922,7 @@ impl RiggingModel {
             blade_n,
             blade_speed_mps,
             oars: r.oars as usize,
+            body_shift_x_n: Vec::new(),
         };
         Ok((outcome, inertia_x_n))
     }
@@ -900,7 +955,8 @@ impl RiggingModel {
     /// The scalars of one rower's outcome.
     pub(crate) fn summarise(&self, o: &RowerOutcome) -> RowerSummary {
         RowerSummary {
-            speed_contribution_mps: dot(&self.mean_weights, &o.blade_x_n) / self.system_star_kg,
+            speed_contribution_mps: (dot(&self.mean_weights, &o.blade_x_n) + dot(&self.mean_weights, &o.body_shift_x_n))
+                / self.system_star_kg,
             work_j: o.work_j,
             peak_power_w: o.peak_power_w,
             catch_rad: o.catch_rad,
@@ -937,6 +993,10 @@ impl RiggingModel {
                 for (b, x) in blade.iter_mut().zip(&r.blade_x_n) {
                     *b += x;
                 }
+                // Her body's moved term, if her stroke is moved (empty otherwise).
+                for (b, x) in blade.iter_mut().zip(&r.body_shift_x_n) {
+                    *b += x;
+                }
             }
             let mut boat_velocity = Vec::with_capacity(m + 1);
             let p = self.periodic_speed(&blade, Some(&mut boat_velocity))?;
@@ -961,7 +1021,7 @@ impl RiggingModel {
         }
         let boat_accel: Vec<f64> = (0..m)
             .map(|k| {
-                let blade: f64 = rowers.iter().map(|r| r.blade_x_n[k]).sum();
+                let blade: f64 = rowers.iter().map(|r| r.blade_x_n[k] + r.body_shift_x_n.get(k).copied().unwrap_or(0.0)).sum();
                 (blade + self.fixed_n[k]) / self.system_star_kg // (4.18)
             })
             .collect();

@@ -124,7 +124,9 @@ fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, 
     match model.rower_outcome_at(i, &change) {
         Ok(o) => {
             let summary = model.summarise(&o);
-            let velocity = if mode == Mode::PeriodicDrag { Vec::new() } else { model.velocity_part(&o.blade_x_n) };
+            // Her x-force on the system: blade, and her body's if her stroke
+            // is moved in time (`body_shift_x_n` is empty otherwise).
+            let velocity = if mode == Mode::PeriodicDrag { Vec::new() } else { model.velocity_part(&o.system_x_n()) };
             Entry { result: Ok(summary), shift, change, outcome: Some(o), velocity }
         }
         Err(e) => Entry { result: Err(e.to_string()), shift, change, outcome: None, velocity: Vec::new() },
@@ -265,6 +267,10 @@ impl Plan<'_> {
             scratch.blade.resize(m, 0.0);
             for o in &outcomes {
                 for (t, x) in scratch.blade.iter_mut().zip(&o.blade_x_n) {
+                    *t += x;
+                }
+                // Her body's moved term, if her stroke is moved in time.
+                for (t, x) in scratch.blade.iter_mut().zip(&o.body_shift_x_n) {
                     *t += x;
                 }
             }

@@ -86,6 +86,7 @@ pub fn sweep_maps(rigging: &RiggingModel, grid: &Grid, x: usize, y: usize) -> an
         unit: unit.to_owned(),
         decimals,
         marked: marked.clone(),
+        tick_labels: None,
     };
     let others = if slice.others == 0 { String::new() } else { " (other axes at no change)".to_owned() };
     Ok(SweepMaps {

@@ -67,6 +67,8 @@ impl SeatChange {
             Param::FootStretcher => "foot_stretcher_m",
             Param::BladeArea => "blade_area",
             Param::Power => "power",
+            // Technique, not rigging (issue 14): not offered by the explorer, never changed by a request.
+            Param::CatchShift => "catch_shift_ms",
         }
     }
 
@@ -79,6 +81,7 @@ impl SeatChange {
             oar_length_m: self.oar_length_m,
             blade_area: self.blade_area,
             power: self.power,
+            catch_shift_ms: 0.0,
         }
     }
 
