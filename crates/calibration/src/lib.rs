@@ -18,6 +18,10 @@
 //!   and re-solved in parallel, seeded ([`bootstrap`]).
 //! * **Model-parameter fit** of `%rb, %added, C1, v_avg` by bounded
 //!   Gauss–Newton with clarabel least-squares steps ([`fit_parameters`]).
+//! * **Kinematic rower model** for crews with gate sensors only: the
+//!   rowers' centres of mass as a function of their handle paths, fitted to
+//!   the boat by bounded least squares and cross-validated over halves of
+//!   the strokes ([`fit_kinematic`], [`kinematic_model`]).
 //!
 //! Every solve checks clarabel's status: anything but `Solved` (for instance
 //! `PrimalInfeasible`) is a [`CalibrationError::NotSolved`] naming it.
@@ -77,6 +81,7 @@ mod affine;
 mod bootstrap;
 mod error;
 mod foot;
+mod kinematic;
 mod params;
 mod settings;
 mod solve;
@@ -85,6 +90,10 @@ pub use affine::AffineResiduals;
 pub use bootstrap::{bootstrap, quantile, resampled_model, BootstrapSettings};
 pub use error::CalibrationError;
 pub use foot::{calibrate, calibrate_joint, check_same_rowers, BootstrapSummary, Calibration, RowerCalibration, SessionCalibration};
+pub use kinematic::{
+    cross_validate_kinematic, fit_kinematic, kinematic_model, score as kinematic_rmse, KinematicBounds, KinematicFit, KinematicSettings,
+    KinematicSharing,
+};
 pub use params::{fit_parameters, FittedParameter, FootForces, ParameterBounds, ParameterFit, ParameterFitSettings, PARAMETER_NAMES};
 pub use rowdyn_dynamics::{FootCorrection, Variant};
 pub use settings::{Bounds, CalibrationSettings, Interval, Objective, SolverSettings, Weights};

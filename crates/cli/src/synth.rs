@@ -2,7 +2,6 @@
 
 use std::path::Path;
 
-use rowdyn::signal::{Channel, ChannelKind};
 use rowdyn_twin::{Twin, TwinSpec};
 
 /// Layout of the written data file.
@@ -18,16 +17,7 @@ pub enum Format {
 pub fn run(crew: &Path, out: &Path, format: Format, gates_only: bool) -> anyhow::Result<()> {
     let twin = Twin::new(TwinSpec::load(crew)?)?;
     let manifest = if gates_only {
-        let (mut recording, truth) = twin.record_outing()?;
-        for rower in &twin.crew.rowers {
-            for kind in ChannelKind::ROWER {
-                recording.remove(&Channel::rower(kind, rower.seat));
-            }
-        }
-        match format {
-            Format::Powerline => twin.write_powerline_recording(out, &recording, truth.mean_speed_mps)?,
-            Format::Csv => twin.write_csv_recording(out, &recording, truth.mean_speed_mps)?,
-        }
+        twin.write_gates_only_session(out, matches!(format, Format::Powerline))?
     } else {
         match format {
             Format::Csv => twin.write_session(out)?,

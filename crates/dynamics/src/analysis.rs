@@ -3,8 +3,11 @@
 
 use serde::Serialize;
 
-use crate::motion::rmse;
-use crate::{CrewModel, DynamicsError, FootCorrection, HullMass, RowerMotionMethod, Variant};
+use crate::motion::{rmse, skill, standard_deviation, NEGATIVE_SKILL_NOTE};
+use crate::{
+    AccelBias, CrewModel, CrewTotal, DynamicsError, FootCorrection, HullMass, KinematicParameters, KinematicReport, RowerMotion,
+    RowerMotionMethod, Variant,
+};
 
 /// Options of an analysis.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -41,6 +44,11 @@ pub struct StrokeSummary {
 pub struct BoatAccelResult {
     /// RMSE against the measured boat acceleration (m/s²), `null` when skipped.
     pub rmse_mps2: Option<f64>,
+    /// `1 − RMSE/SD(measured)`: 1 perfect, 0 no better than a constant, `null` when skipped.
+    pub skill: Option<f64>,
+    /// "worse than a constant" when the skill is negative.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
     /// Why the method could not run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub skipped: Option<String>,
@@ -59,9 +67,23 @@ pub struct RowerMotionResult {
     pub return_error_m: Option<Vec<f64>>,
     /// RMSE of the `m_sys` boat acceleration driven by this motion (m/s²).
     pub m_sys_rmse_mps2: Option<f64>,
+    /// Skill of that boat acceleration, `1 − RMSE/SD(measured)`.
+    pub m_sys_skill: Option<f64>,
+    /// A remark on the numbers ("worse than a constant", or why an RMSE says nothing).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
     /// Why the method could not run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub skipped: Option<String>,
+    /// `crew` only: the crew's total motion and what its return error implies.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crew_total: Option<CrewTotal>,
+    /// `kinematic` only: the fitted parameters.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub parameters: Option<KinematicParameters>,
+    /// `kinematic` only: how the fit went, its cross-validated skill.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fit: Option<KinematicReport>,
     /// Relative positions per rower, `M + 1` samples (not in JSON).
     #[serde(skip)]
     pub positions_m: Option<Vec<Vec<f64>>>,
@@ -79,6 +101,10 @@ pub struct BoatAccelResults {
     pub f_foots_thesis_mass: BoatAccelResult,
     /// `m_sys` (4.18).
     pub m_sys: BoatAccelResult,
+    /// `m_sys` (4.18) with the fitted `kinematic` rower motion (for crews without
+    /// foot or seat sensors the informative one; its cross-validated skill is under
+    /// `rower_motion.kinematic.fit`).
+    pub m_sys_kinematic: BoatAccelResult,
 }
 
 /// All rower-motion methods.
@@ -92,6 +118,10 @@ pub struct RowerMotionResults {
     pub handle: RowerMotionResult,
     /// Seat position.
     pub seat: RowerMotionResult,
+    /// The crew's total motion from the boat, split by handle path.
+    pub crew: RowerMotionResult,
+    /// The fitted kinematic rower model.
+    pub kinematic: RowerMotionResult,
 }
 
 /// The result of `analyze`.
@@ -117,6 +147,68 @@ pub struct Analysis {
     pub peak_handle_power_w: Vec<f64>,
     /// The measured/modelled variant used.
     pub variant: Variant,
+    /// SD of the measured averaged boat acceleration (m/s²), after the bias:
+    /// the RMSE of the best constant, the scale of every skill.
+    pub measured_accel_sd_mps2: f64,
+    /// The accelerometer bias and what was removed before every RMSE.
+    pub accel_bias: AccelBias,
+    /// What a user should know about these numbers (an ignored speed channel,
+    /// a removed bias, …), one sentence each.
+    pub notes: Vec<String>,
+}
+
+/// `skill` and its "worse than a constant" note.
+fn skill_and_note(rmse_mps2: Option<f64>, sd: f64) -> (Option<f64>, Option<String>) {
+    let s = rmse_mps2.and_then(|r| skill(r, sd));
+    (s, s.filter(|v| *v < 0.0).map(|_| NEGATIVE_SKILL_NOTE.to_owned()))
+}
+
+impl BoatAccelResult {
+    fn computed(measured: &[f64], series: Vec<f64>, sd: f64, rower_motion: Option<&'static str>) -> BoatAccelResult {
+        let rmse_mps2 = rmse(measured, &series);
+        let (skill, note) = skill_and_note(Some(rmse_mps2), sd);
+        BoatAccelResult { rmse_mps2: Some(rmse_mps2), skill, note, skipped: None, rower_motion, series: Some(series) }
+    }
+
+    fn skipped(reason: String) -> BoatAccelResult {
+        BoatAccelResult { rmse_mps2: None, skill: None, note: None, skipped: Some(reason), rower_motion: None, series: None }
+    }
+}
+
+impl RowerMotionResult {
+    fn computed(model: &CrewModel, motions: Vec<RowerMotion>, sd: f64) -> RowerMotionResult {
+        let measured = model.measured_boat_accel();
+        let m_sys = model.boat_accel_m_sys(&motions);
+        let m_sys_rmse_mps2 = rmse(measured, &m_sys);
+        let (m_sys_skill, note) = skill_and_note(Some(m_sys_rmse_mps2), sd);
+        RowerMotionResult {
+            return_error_m: Some(motions.iter().map(|m| m.return_error_m()).collect()),
+            m_sys_rmse_mps2: Some(m_sys_rmse_mps2),
+            m_sys_skill,
+            note,
+            skipped: None,
+            crew_total: None,
+            parameters: None,
+            fit: None,
+            positions_m: Some(motions.into_iter().map(|m| m.position_m).collect()),
+            m_sys_series: Some(m_sys),
+        }
+    }
+
+    fn skipped(reason: String) -> RowerMotionResult {
+        RowerMotionResult {
+            return_error_m: None,
+            m_sys_rmse_mps2: None,
+            m_sys_skill: None,
+            note: None,
+            skipped: Some(reason),
+            crew_total: None,
+            parameters: None,
+            fit: None,
+            positions_m: None,
+            m_sys_series: None,
+        }
+    }
 }
 
 fn skipped_reason(error: &DynamicsError) -> String {
@@ -136,38 +228,54 @@ impl Analysis {
             Variant::Measured => measured.to_vec(),
             Variant::Modelled => model.evaluate(&correction, Variant::Measured).map(|e| e.boat_accel).unwrap_or_else(|_| measured.to_vec()),
         };
+        let sd = standard_deviation(measured);
         let motion_result = |method: RowerMotionMethod| match model.crew_motion(method, &correction, &feed) {
-            Ok(motions) => {
-                let m_sys = model.boat_accel_m_sys(&motions);
-                RowerMotionResult {
-                    return_error_m: Some(motions.iter().map(|m| m.return_error_m()).collect()),
-                    m_sys_rmse_mps2: Some(rmse(measured, &m_sys)),
-                    skipped: None,
-                    positions_m: Some(motions.into_iter().map(|m| m.position_m).collect()),
-                    m_sys_series: Some(m_sys),
-                }
+            Ok(motions) => RowerMotionResult::computed(model, motions, sd),
+            Err(e) => RowerMotionResult::skipped(skipped_reason(&e)),
+        };
+        let total = model.crew_total();
+        let mut crew = RowerMotionResult::computed(model, model.split_crew_total(&total), sd);
+        crew.note = Some(
+            "solved from the measured boat acceleration: its m_sys boat acceleration is the measurement by construction \
+             (RMSE ≈ 0 tests nothing); its return error is the check"
+                .to_owned(),
+        );
+        crew.crew_total = Some(total);
+        let kinematic = match &model.kinematic {
+            Some(fitted) => {
+                let mut result = motion_result(RowerMotionMethod::Kinematic);
+                result.parameters = Some(fitted.parameters.clone());
+                result.fit = Some(fitted.report.clone());
+                result
             }
-            Err(e) => RowerMotionResult {
-                return_error_m: None,
-                m_sys_rmse_mps2: None,
-                skipped: Some(skipped_reason(&e)),
-                positions_m: None,
-                m_sys_series: None,
-            },
+            None => RowerMotionResult::skipped(
+                "not fitted: the kinematic rower model is fitted by rowdyn_calibration::fit_kinematic (rowdyn::analyse fits it)".to_owned(),
+            ),
         };
         let rower_motion = RowerMotionResults {
             forces: motion_result(RowerMotionMethod::Forces),
             system: motion_result(RowerMotionMethod::System),
             handle: motion_result(RowerMotionMethod::Handle),
             seat: motion_result(RowerMotionMethod::Seat),
+            crew,
+            kinematic,
         };
         let f_foots = |mass| match model.boat_accel_f_foots(&correction, mass) {
-            Ok(series) => {
-                BoatAccelResult { rmse_mps2: Some(rmse(measured, &series)), skipped: None, rower_motion: None, series: Some(series) }
-            }
-            Err(e) => BoatAccelResult { rmse_mps2: None, skipped: Some(skipped_reason(&e)), rower_motion: None, series: None },
+            Ok(series) => BoatAccelResult::computed(measured, series, sd, None),
+            Err(e) => BoatAccelResult::skipped(skipped_reason(&e)),
         };
         let m_sys = Self::m_sys(&rower_motion);
+        let m_sys_kinematic = match (&rower_motion.kinematic.m_sys_series, &rower_motion.kinematic.skipped) {
+            (Some(series), _) => BoatAccelResult::computed(measured, series.clone(), sd, Some(RowerMotionMethod::Kinematic.name())),
+            (None, reason) => BoatAccelResult::skipped(format!("kinematic: {}", reason.as_deref().unwrap_or("not computed"))),
+        };
+        let mut notes = Vec::new();
+        if let Some(note) = model.speed_channel.as_ref().and_then(|c| c.note(&model.constants)) {
+            notes.push(note);
+        }
+        if model.accel_bias.removed() {
+            notes.push(model.accel_bias.describe());
+        }
         let dt = model.dt_s();
         let modelled_mean_speed_mps = m_sys.series.as_ref().map(|accel| {
             let velocity = model.boat_velocity(accel);
@@ -184,7 +292,12 @@ impl Analysis {
                 samples: model.samples(),
                 reference_seat: model.stroke.reference_seat,
             },
-            boat_accel: BoatAccelResults { f_foots: f_foots(HullMass::Hull), f_foots_thesis_mass: f_foots(HullMass::Thesis), m_sys },
+            boat_accel: BoatAccelResults {
+                f_foots: f_foots(HullMass::Hull),
+                f_foots_thesis_mass: f_foots(HullMass::Thesis),
+                m_sys,
+                m_sys_kinematic,
+            },
             rower_motion,
             mean_speed_mps: model.boat_speed_mps.iter().sum::<f64>() / model.samples() as f64,
             modelled_mean_speed_mps,
@@ -193,6 +306,9 @@ impl Analysis {
             handle_work_j: model.rowers.iter().map(|r| r.handle_work_j(dt)).collect(),
             peak_handle_power_w: model.rowers.iter().map(|r| r.handle_power_w.iter().cloned().fold(f64::MIN, f64::max)).collect(),
             variant: options.variant,
+            measured_accel_sd_mps2: sd,
+            accel_bias: model.accel_bias.clone(),
+            notes,
         }
     }
 
@@ -210,6 +326,8 @@ impl Analysis {
                 (Some(series), Some(rmse_mps2)) => {
                     return BoatAccelResult {
                         rmse_mps2: Some(rmse_mps2),
+                        skill: result.m_sys_skill,
+                        note: result.m_sys_skill.filter(|s| *s < 0.0).map(|_| NEGATIVE_SKILL_NOTE.to_owned()),
                         skipped: None,
                         rower_motion: Some(method.name()),
                         series: Some(series.clone()),
@@ -218,6 +336,6 @@ impl Analysis {
                 _ => reasons.push(format!("{}: {}", method.name(), result.skipped.as_deref().unwrap_or("not computed"))),
             }
         }
-        BoatAccelResult { rmse_mps2: None, skipped: Some(reasons.join("; ")), rower_motion: None, series: None }
+        BoatAccelResult::skipped(reasons.join("; "))
     }
 }

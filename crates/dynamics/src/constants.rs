@@ -54,6 +54,8 @@ pub enum Provenance {
     Default,
     /// Measured (e.g. `v_avg` from a calibrated speed channel).
     Measured,
+    /// From the manifest's `piece: (distance_m: …)`: the distance rowed over the window.
+    Piece,
 }
 
 /// The resolved model constants (MODEL.md §1 table).

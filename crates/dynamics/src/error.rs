@@ -62,6 +62,14 @@ pub enum DynamicsError {
         /// The channel.
         channel: Channel,
     },
+    /// A method whose parameters must be fitted first.
+    #[error("method `{method}` has no fitted parameters: {how}")]
+    NotFitted {
+        /// The method.
+        method: Method,
+        /// How to fit it.
+        how: &'static str,
+    },
     /// A seat the crew does not have.
     #[error("there is no seat {seat} in a crew of {rowers} (seats 1..{rowers} from the bow)")]
     UnknownSeat {

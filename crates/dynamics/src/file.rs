@@ -49,6 +49,21 @@ pub struct Session {
     /// What to do with empty cells in used channels (default: reject).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gaps: Option<GapPolicy>,
+    /// The piece rowed over the window (or the whole recording): its
+    /// distance gives the mean speed `v_avg` when no impeller was fitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub piece: Option<Piece>,
+}
+
+/// `piece: (distance_m: 500.0)`: the distance rowed over the analysed
+/// window (`window_s`, or the whole recording without one). Its mean speed,
+/// distance over the window's duration, is `v_avg` (instead of
+/// `model.v_avg`; a calibrated speed channel still takes precedence).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Piece", deny_unknown_fields)]
+pub struct Piece {
+    /// Distance rowed over the window (m).
+    pub distance_m: f64,
 }
 
 /// `Units(force: Kgf, angle: Deg, length: Mm)`; omitted fields take those defaults.

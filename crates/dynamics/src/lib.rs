@@ -42,33 +42,44 @@
 #![deny(missing_docs)]
 
 mod analysis;
+mod bias;
 mod constants;
 mod correction;
 mod crew;
+mod crew_total;
 mod error;
 pub mod file;
+mod kinematic;
 mod mass;
 mod model;
 mod motion;
 mod oar;
 mod ron_file;
 mod session;
+mod speed;
 mod stroke;
 #[cfg(test)]
 mod test_support;
 
 pub use analysis::{Analysis, AnalysisOptions, BoatAccelResult, BoatAccelResults, RowerMotionResult, RowerMotionResults, StrokeSummary};
+pub use bias::{AccelBias, BIAS_SIGNIFICANCE, GRAVITY_MPS2};
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
 pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
+pub use crew_total::CrewTotal;
 pub use error::DynamicsError;
+pub use kinematic::{
+    KinematicFold, KinematicModel, KinematicParameters, KinematicReport, KinematicShape, KINEMATIC_LOWPASS_HZ, KINEMATIC_PARAMETERS,
+    THESIS_WINDOW_S,
+};
 pub use mass::Masses;
 pub use model::{
     periodic_lowpass, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics, RowerMotionMethod, Variant,
 };
-pub use motion::{rmse, RowerMotion};
+pub use motion::{rmse, skill, standard_deviation, RowerMotion, NEGATIVE_SKILL_NOTE};
 pub use oar::{handle_position_m, OarForces, OarGeometry, OarState};
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use rowdyn_signal::{Seat, Side};
 pub use session::{DataFormat, Manifest, Session};
+pub use speed::{SpeedChannel, FLAT_SPEED_SD_MPS};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};

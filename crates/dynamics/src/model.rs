@@ -8,7 +8,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::oar::{handle_position_m, OarForces, OarState};
 use crate::{
-    CorrectionProfile, Crew, CrewStroke, DynamicsError, FootCorrection, Masses, ModelConstants, OarGeometry, RowerCorrection, RowerMotion,
+    AccelBias, CorrectionProfile, Crew, CrewStroke, DynamicsError, FootCorrection, KinematicModel, Masses, ModelConstants, OarGeometry,
+    RowerCorrection, RowerMotion, SpeedChannel,
 };
 
 /// Air density for the rower air drag (kg/m³), MODEL.md §4.
@@ -26,7 +27,10 @@ pub enum Variant {
     Modelled,
 }
 
-/// The four ways of getting a rower's relative motion (MODEL.md §5).
+/// The ways of getting a rower's relative motion: the thesis' four
+/// (MODEL.md §5) and, for crews with gate sensors only, `crew` (the crew's
+/// total motion from the boat, split by handle path; `crew_total.rs`) and
+/// `kinematic` (a fitted function of the handle path; `kinematic.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum RowerMotionMethod {
     /// Kinematics of the handle path and an arm model.
@@ -37,12 +41,24 @@ pub enum RowerMotionMethod {
     Seat,
     /// The system equation (4.18) solved for one rower, the others by `Forces`.
     System,
+    /// The system equation (4.18) solved for the whole crew from the measured
+    /// boat acceleration, split into rowers by their handle paths.
+    Crew,
+    /// The centre of mass as a fitted function of the handle path
+    /// ([`crate::KinematicParameters`]; needs a fit, see [`CrewModel::kinematic`]).
+    Kinematic,
 }
 
 impl RowerMotionMethod {
     /// All methods in report order.
-    pub const ALL: [RowerMotionMethod; 4] =
-        [RowerMotionMethod::Forces, RowerMotionMethod::System, RowerMotionMethod::Handle, RowerMotionMethod::Seat];
+    pub const ALL: [RowerMotionMethod; 6] = [
+        RowerMotionMethod::Forces,
+        RowerMotionMethod::System,
+        RowerMotionMethod::Handle,
+        RowerMotionMethod::Seat,
+        RowerMotionMethod::Crew,
+        RowerMotionMethod::Kinematic,
+    ];
 
     /// The method's name in files and JSON.
     pub fn name(self) -> &'static str {
@@ -51,6 +67,8 @@ impl RowerMotionMethod {
             RowerMotionMethod::Forces => "forces",
             RowerMotionMethod::Seat => "seat",
             RowerMotionMethod::System => "system",
+            RowerMotionMethod::Crew => "crew",
+            RowerMotionMethod::Kinematic => "kinematic",
         }
     }
 }
@@ -190,6 +208,14 @@ pub struct CrewModel {
     pub resistance: Option<Resistance>,
     /// How the foot-force correction is spread over the stroke (constant by default).
     pub correction_profile: CorrectionProfile,
+    /// The accelerometer bias found in the averaged stroke and what was
+    /// removed from [`CrewModel::measured_boat_accel`] (`bias.rs`).
+    pub accel_bias: AccelBias,
+    /// The logger's speed channel over the kept strokes, if recorded.
+    pub speed_channel: Option<SpeedChannel>,
+    /// The fitted `kinematic` rower model, if one was fitted
+    /// (`rowdyn_calibration::fit_kinematic`; `rowdyn::analyse` fits it).
+    pub kinematic: Option<KinematicModel>,
 }
 
 impl CrewModel {
@@ -197,7 +223,7 @@ impl CrewModel {
     ///
     /// # Errors
     /// [`DynamicsError::InvalidValue`] when the averaged stroke is not this crew's.
-    pub fn new(crew: &Crew, constants: &ModelConstants, stroke: CrewStroke) -> Result<CrewModel, DynamicsError> {
+    pub fn new(crew: &Crew, constants: &ModelConstants, mut stroke: CrewStroke) -> Result<CrewModel, DynamicsError> {
         let same_rowers = stroke.rowers.len() == crew.rowers.len() && stroke.rowers.iter().zip(&crew.rowers).all(|(s, r)| s.seat == r.seat);
         if !same_rowers {
             return Err(DynamicsError::InvalidValue {
@@ -208,6 +234,20 @@ impl CrewModel {
             });
         }
         let dt = stroke.dt_s();
+        // The accelerometer's bias goes before anything reads the measured
+        // acceleration, the oar's inertia included (bias.rs).
+        let accel_bias = AccelBias::estimate(
+            &stroke.boat_accel,
+            stroke.filtered.get(&Channel::BOAT_ACCEL),
+            stroke.filtered.get(&Channel::BOAT_PITCH),
+            &stroke.strokes.kept,
+        );
+        if accel_bias.removed() {
+            for a in &mut stroke.boat_accel {
+                *a -= accel_bias.removed_mps2;
+            }
+        }
+        let speed_channel = stroke.filtered.get(&Channel::BOAT_SPEED).and_then(|v| SpeedChannel::over_strokes(v, &stroke.strokes.kept));
         let masses = Masses::new(crew, constants);
         let oars = crew.boat.class.oars_per_rower();
         let mut rowers = Vec::with_capacity(crew.rowers.len());
@@ -265,6 +305,9 @@ impl CrewModel {
             drag_n,
             resistance: None,
             correction_profile: CorrectionProfile::Constant,
+            accel_bias,
+            speed_channel,
+            kinematic: None,
         })
     }
 
@@ -277,9 +320,11 @@ impl CrewModel {
 
     /// The model of an averaged stroke, with `v_avg` taken from a calibrated
     /// speed channel when the recording has one
-    /// ([`ModelConstants::with_measured_speed`]).
+    /// ([`ModelConstants::with_speed_channel`]: a negative, near-zero or flat
+    /// channel is ignored, and the analysis notes it).
     pub fn from_stroke(crew: &Crew, constants: &ModelConstants, stroke: CrewStroke) -> Result<CrewModel, DynamicsError> {
-        let constants = constants.with_measured_speed(stroke.measured_speed);
+        let channel = stroke.filtered.get(&Channel::BOAT_SPEED).and_then(|v| SpeedChannel::over_strokes(v, &stroke.strokes.kept));
+        let constants = constants.with_speed_channel(channel.as_ref());
         CrewModel::new(crew, &constants, stroke)
     }
 
@@ -508,7 +553,17 @@ impl CrewModel {
             RowerMotionMethod::System => self.system_motion_at(rower, correction, boat_accel),
             RowerMotionMethod::Seat => self.seat_motion_at(rower),
             RowerMotionMethod::Handle => self.handle_motion_at(rower),
+            RowerMotionMethod::Crew => Ok(self.crew_split().swap_remove(rower)),
+            RowerMotionMethod::Kinematic => self.kinematic_motion_at(rower),
         }
+    }
+
+    fn kinematic_motion_at(&self, rower: usize) -> Result<RowerMotion, DynamicsError> {
+        let fitted = self.kinematic.as_ref().ok_or(DynamicsError::NotFitted {
+            method: Method::RowerMotion(RowerMotionMethod::Kinematic),
+            how: "fit it with rowdyn_calibration::fit_kinematic (rowdyn::analyse does)",
+        })?;
+        self.kinematic_motion_with(rower, &fitted.parameters)
     }
 
     /// Every rower's motion by `method`, bow first.
@@ -524,6 +579,9 @@ impl CrewModel {
     ) -> Result<Vec<RowerMotion>, DynamicsError> {
         correction.check_crew(&self.crew)?;
         self.check_samples(boat_accel)?;
+        if method == RowerMotionMethod::Crew {
+            return Ok(self.crew_split());
+        }
         (0..self.rowers.len()).map(|i| self.rower_motion_at(i, method, correction, boat_accel)).collect()
     }
 
@@ -540,7 +598,7 @@ impl CrewModel {
         })
     }
 
-    fn total_air_drag(&self) -> Vec<f64> {
+    pub(crate) fn total_air_drag(&self) -> Vec<f64> {
         let mut total = vec![0.0; self.samples()];
         if self.constants.air_drag {
             for i in 0..self.rowers.len() {

@@ -77,6 +77,44 @@ impl RowerMotion {
     }
 }
 
+impl RowerMotion {
+    /// `Σ c_j·motion_j`, sample by sample (positions, velocities and
+    /// accelerations alike): the motions must have the same length.
+    pub fn combine(terms: &[(f64, &RowerMotion)]) -> RowerMotion {
+        let len = |f: fn(&RowerMotion) -> usize| terms.iter().map(|(_, m)| f(m)).min().unwrap_or(0);
+        let sum = |pick: fn(&RowerMotion) -> &Vec<f64>, n: usize| -> Vec<f64> {
+            (0..n).map(|k| terms.iter().map(|(c, m)| c * pick(m)[k]).sum()).collect()
+        };
+        RowerMotion {
+            position_m: sum(|m| &m.position_m, len(|m| m.position_m.len())),
+            velocity_mps: sum(|m| &m.velocity_mps, len(|m| m.velocity_mps.len())),
+            accel_mps2: sum(|m| &m.accel_mps2, len(|m| m.accel_mps2.len())),
+        }
+    }
+}
+
+/// Words for a negative skill: the model predicts the boat worse than its
+/// own mean would.
+pub const NEGATIVE_SKILL_NOTE: &str = "worse than a constant";
+
+/// Population standard deviation of `x` (0 for fewer than one sample).
+pub fn standard_deviation(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    (x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt()
+}
+
+/// Skill of a prediction, `1 − RMSE / SD(measured)` (README, "Skill"): 1 is
+/// perfect, 0 is no better than predicting the measured mean at every
+/// sample, below 0 worse than that constant. `None` when the measurement
+/// has no spread to explain.
+pub fn skill(rmse_mps2: f64, measured_sd: f64) -> Option<f64> {
+    (measured_sd > 0.0 && rmse_mps2.is_finite() && measured_sd.is_finite()).then(|| 1.0 - rmse_mps2 / measured_sd)
+}
+
 /// Root mean square of `a − b` (6.1).
 pub fn rmse(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
@@ -123,6 +161,33 @@ mod tests {
             let residual = held.accel_mps2[k] - (1.0 - 50.0 * held.position_m[k] - 5.0 * held.velocity_mps[k]);
             assert!(residual.abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn skill_is_zero_for_the_mean_and_one_for_the_truth() {
+        let measured = [1.0, -1.0, 2.0, -2.0];
+        let sd = standard_deviation(&measured);
+        assert!((sd - 2.5f64.sqrt()).abs() < 1e-15);
+        // Predicting the mean (0) at every sample: RMSE = SD, skill 0.
+        let constant = rmse(&measured, &[0.0; 4]);
+        assert!(skill(constant, sd).is_some_and(|s| s.abs() < 1e-15));
+        assert!(skill(rmse(&measured, &measured), sd).is_some_and(|s| (s - 1.0).abs() < 1e-15));
+        // Predicting the opposite: RMSE = 2·SD, skill −1.
+        let opposite: Vec<f64> = measured.iter().map(|v| -v).collect();
+        assert!(skill(rmse(&measured, &opposite), sd).is_some_and(|s| (s + 1.0).abs() < 1e-15));
+        assert!(skill(1.0, 0.0).is_none());
+    }
+
+    #[test]
+    fn motions_combine_linearly() {
+        let a = RowerMotion::from_acceleration(vec![1.0; 5], 0.1);
+        let b = RowerMotion::from_acceleration(vec![-2.0, 0.0, 1.0, 3.0, 0.5], 0.1);
+        let c = RowerMotion::combine(&[(2.0, &a), (0.5, &b)]);
+        let direct = RowerMotion::from_acceleration(vec![1.0, 2.0, 2.5, 3.5, 2.25], 0.1);
+        for (x, y) in c.position_m.iter().zip(&direct.position_m) {
+            assert!((x - y).abs() < 1e-12);
+        }
+        assert_eq!(c.accel_mps2.len(), 5);
     }
 
     #[test]

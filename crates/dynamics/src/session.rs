@@ -43,6 +43,9 @@ pub struct Manifest {
     /// How to read the data file: units, column map, the channels this crew
     /// needs, sample rate, window and gap policy.
     pub read_options: ReadOptions,
+    /// The piece's distance over the window, if given (`v_avg` from it once
+    /// the recording is read).
+    pub piece: Option<crate::file::Piece>,
 }
 
 /// A loaded session: the crew, the resolved model constants and the recording (SI units).
@@ -68,6 +71,8 @@ pub struct Session {
     pub read_options: ReadOptions,
     /// The recording, windowed if the manifest says so.
     pub recording: Recording,
+    /// What loading decided that a user should know (e.g. where `v_avg` came from).
+    pub notes: Vec<String>,
 }
 
 impl Session {
@@ -89,9 +94,12 @@ impl Session {
                 // each sweep rower's unprefixed gate is on, and whether a
                 // single's sensor number stands for seat 1.
                 let o = &manifest.read_options;
+                // The pitch is read anyway (every export column is) and only
+                // cross-checks the accelerometer bias: its empty cells are
+                // ignored and counted, not errors, as in any unused channel.
                 let options = rowdyn_signal::PowerLineOptions {
                     units: o.units,
-                    channels: o.channels.clone(),
+                    channels: o.channels.iter().filter(|c| c.channel != Channel::BOAT_PITCH).cloned().collect(),
                     sweep_sides: manifest.crew.rowers.iter().filter_map(|r| r.side.map(|side| (r.seat, side))).collect(),
                     single_rower: manifest.crew.rowers.len() == 1,
                     sample_rate_hz: o.sample_rate_hz,
@@ -101,7 +109,16 @@ impl Session {
                 rowdyn_signal::read_powerline(&manifest.data_path, &options)?
             }
         };
+        let mut constants = manifest.constants;
+        let mut notes = Vec::new();
+        if let Some(piece) = manifest.piece {
+            let speed = piece_speed(&manifest.manifest_path, &piece, manifest.read_options.window_s, &recording)?;
+            constants.v_avg = speed.v_avg;
+            constants.v_avg_source = crate::Provenance::Piece;
+            notes.push(speed.note);
+        }
         Ok(Session {
+            notes,
             name: manifest.name,
             manifest_path: manifest.manifest_path,
             data_path: manifest.data_path,
@@ -109,7 +126,7 @@ impl Session {
             gaps: manifest.read_options.gaps,
             crew: manifest.crew,
             model: manifest.model,
-            constants: manifest.constants,
+            constants,
             read_options: manifest.read_options,
             recording,
         })
@@ -131,6 +148,61 @@ impl Manifest {
         let raw: crate::file::Session = parse_ron(path, text)?;
         raw.build(path)
     }
+}
+
+/// The mean speed a piece's distance gives, and the note that says so.
+struct PieceSpeed {
+    v_avg: f64,
+    note: String,
+}
+
+/// Slowest and fastest mean speeds a piece may imply (m/s): outside them the
+/// distance or the window is wrong (a paddle is over 1 m/s, no boat rows 8 m/s).
+const PIECE_SPEED_RANGE_MPS: (f64, f64) = (0.5, 8.0);
+
+/// `v_avg = distance / duration` over the window (or the whole recording):
+/// the duration is the recorded span, which must cover the window.
+fn piece_speed(
+    path: &Path,
+    piece: &crate::file::Piece,
+    window_s: Option<(f64, f64)>,
+    recording: &Recording,
+) -> Result<PieceSpeed, DynamicsError> {
+    let context = format!("{}: piece", path.display());
+    let (first, last) = match (recording.time_s.first(), recording.time_s.last()) {
+        (Some(a), Some(b)) => (*a, *b),
+        _ => return Err(invalid(context, "distance_m", format!("{}", piece.distance_m), "the recording has no samples to time it over")),
+    };
+    let span = last - first;
+    if let Some((from, to)) = window_s {
+        // The recorded span must be the window, to within two samples.
+        let slack = 2.0 * recording.dt_s();
+        if (to - from) - span > slack {
+            return Err(invalid(
+                context,
+                "distance_m",
+                format!("{}", piece.distance_m),
+                format!(
+                    "is the distance over window_s ({from}, {to}), {:.2} s, but the recording covers only {first:.2}–{last:.2} s of it",
+                    to - from
+                ),
+            ));
+        }
+    }
+    let v_avg = piece.distance_m / span;
+    let (lo, hi) = PIECE_SPEED_RANGE_MPS;
+    if !v_avg.is_finite() || !(lo..=hi).contains(&v_avg) {
+        return Err(invalid(
+            context,
+            "distance_m",
+            format!("{}", piece.distance_m),
+            format!("over {span:.2} s implies a mean speed of {v_avg:.3} m/s, outside [{lo}, {hi}] m/s: check the distance and window_s"),
+        ));
+    }
+    Ok(PieceSpeed {
+        v_avg,
+        note: format!("v_avg = {v_avg:.3} m/s from the piece: {} m in {span:.2} s ({first:.2}–{last:.2} s)", piece.distance_m),
+    })
 }
 
 fn invalid(context: impl Into<String>, field: &str, value: impl Into<String>, limit: impl Into<String>) -> DynamicsError {
@@ -211,7 +283,21 @@ impl crate::file::Session {
             gaps: self.gaps.unwrap_or_default(),
         };
 
+        if let Some(piece) = &self.piece {
+            if model.v_avg.is_some() {
+                return Err(invalid(
+                    context,
+                    "piece",
+                    format!("(distance_m: {})", piece.distance_m),
+                    "give the mean speed once: `model.v_avg` or `piece: (distance_m: …)`, not both",
+                ));
+            }
+            if !piece.distance_m.is_finite() || piece.distance_m <= 0.0 {
+                return Err(invalid(format!("{context}: piece"), "distance_m", format!("{}", piece.distance_m), "must be a finite distance > 0 m"));
+            }
+        }
         Ok(Manifest {
+            piece: self.piece,
             name: self.name,
             manifest_path: path.to_owned(),
             data_path,
@@ -335,6 +421,7 @@ fn channel_requests(crew: &Crew) -> Vec<ChannelRequest> {
     }
     channels.push(ChannelRequest::required(Channel::BOAT_ACCEL));
     channels.push(ChannelRequest::optional(Channel::BOAT_SPEED));
+    channels.push(ChannelRequest::optional(Channel::BOAT_PITCH));
     channels
 }
 

@@ -324,6 +324,8 @@ fn filter_recording(crew: &Crew, recording: &Recording, settings: &ProcessSettin
     }
     names.push((Channel::BOAT_ACCEL, all));
     names.push((Channel::BOAT_SPEED, false));
+    // Pitch (degrees) gives the accelerometer bias a cross-check (bias.rs).
+    names.push((Channel::BOAT_PITCH, false));
     let mut out = Recording::new(recording.source.clone(), recording.sample_rate_hz, recording.time_s.clone());
     out.first_row = recording.first_row;
     out.gaps_filled = recording.gaps_filled.clone();

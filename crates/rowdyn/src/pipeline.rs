@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use rowdyn_calibration::{bootstrap, calibrate_joint, BootstrapSettings, Calibration, CalibrationSettings};
+use rowdyn_calibration::{bootstrap, calibrate_joint, kinematic_model, BootstrapSettings, Calibration, CalibrationSettings, KinematicSettings};
 use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, Manifest, ProcessSettings, Segmentation, Session};
 use rowdyn_signal::SteadySettings;
 
@@ -37,8 +37,27 @@ pub fn model_with(session: &Session, settings: &ProcessSettings) -> Result<CrewM
 
 /// Every method of the model on `model`, with its quality measures
 /// (`rowdyn analyze`). Methods that lack a channel are reported as skipped.
+///
+/// The `kinematic` rower model is fitted here first (with the default
+/// [`KinematicSettings`], crew-shared, cross-validated) unless `model`
+/// already carries one; a fit that fails is reported in its place.
 pub fn analyse(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
-    Analysis::run(model, options)
+    if model.kinematic.is_some() {
+        return Analysis::run(model, options);
+    }
+    match kinematic_model(model, &KinematicSettings::default()) {
+        Ok(kinematic) => {
+            let fitted = CrewModel { kinematic: Some(kinematic), ..model.clone() };
+            Analysis::run(&fitted, options)
+        }
+        Err(e) => {
+            let mut analysis = Analysis::run(model, options);
+            let reason = format!("the kinematic fit failed: {e}");
+            analysis.rower_motion.kinematic.skipped = Some(reason.clone());
+            analysis.boat_accel.m_sys_kinematic.skipped = Some(reason);
+            analysis
+        }
+    }
 }
 
 /// The whole recording of the manifest at `path` (its `window_s` ignored)

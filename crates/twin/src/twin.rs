@@ -109,6 +109,25 @@ pub struct Noise {
     /// Seat position (mm).
     #[serde(default)]
     pub seat_mm: f64,
+    /// Pitch channel (deg), when the twin writes one.
+    #[serde(default)]
+    pub pitch_deg: f64,
+}
+
+/// How the twin's boat accelerometer is mounted: a tilt and an offset of
+/// its own, so that the recording carries the bias a real logger's has
+/// (README, "Accelerometer bias").
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Accelerometer {
+    /// The hull's (and sensor's) pitch, bow up positive (deg): the sensor
+    /// reads `ẍ_b·cos p + g·sin p`, and the recording gets a `boat_pitch`
+    /// channel reading `p` (plus `noise.pitch_deg`). `None`: level, no channel.
+    #[serde(default)]
+    pub pitch_deg: Option<f64>,
+    /// A constant offset of the sensor itself (m/s²), on top of the tilt.
+    #[serde(default)]
+    pub offset_mps2: f64,
 }
 
 /// A twin crew file (`rowdyn synth CREW.ron`), written `Twin(...)`.
@@ -156,6 +175,9 @@ pub struct TwinSpec {
     /// Noise on the written channels.
     #[serde(default)]
     pub noise: Noise,
+    /// The boat accelerometer's tilt and offset (default: level, none).
+    #[serde(default)]
+    pub accelerometer: Accelerometer,
     /// Random seed.
     #[serde(default)]
     pub seed: u64,
@@ -471,6 +493,16 @@ impl Twin {
         Err(TwinError::NotPeriodic { iterations: 50, residual_mps: residual.abs() })
     }
 
+    /// `recording` without the foot-stretcher and seat channels: what a boat
+    /// with gate sensors only records (`rowdyn synth --gates-only`).
+    pub fn gates_only(&self, recording: &mut rowdyn_signal::Recording) {
+        for rower in &self.crew.rowers {
+            for kind in ChannelKind::ROWER {
+                recording.remove(&Channel::rower(kind, rower.seat));
+            }
+        }
+    }
+
     /// The whole recording: one piece, or the spec's `pieces` one after the
     /// other on one time axis (the truth is the first piece's).
     pub fn record_outing(&self) -> Result<(rowdyn_signal::Recording, Truth), TwinError> {
@@ -585,8 +617,16 @@ impl Twin {
             recording.insert(Channel::foot_force(rower.seat), foot)?;
             recording.insert(Channel::seat_position(rower.seat), seat)?;
         }
-        let measured_accel: Vec<f64> = boat_accel.iter().map(|a| a + accel_noise()).collect();
+        // A tilted sensor sees gravity: ẍ·cos p + g·sin p, plus its own offset.
+        let mount = self.spec.accelerometer;
+        let pitch = mount.pitch_deg.unwrap_or(0.0).to_radians();
+        let gravity = rowdyn_dynamics::GRAVITY_MPS2 * pitch.sin() + mount.offset_mps2;
+        let measured_accel: Vec<f64> = boat_accel.iter().map(|a| a * pitch.cos() + gravity + accel_noise()).collect();
         recording.insert(Channel::BOAT_ACCEL, measured_accel)?;
+        if let Some(pitch_deg) = mount.pitch_deg {
+            let mut pitch_noise = noisy(noise.pitch_deg);
+            recording.insert(Channel::BOAT_PITCH, (0..n).map(|_| pitch_deg + pitch_noise()).collect())?;
+        }
         recording.insert(Channel::BOAT_SPEED, boat_speed)?;
         let grid = 200;
         let phase_times: Vec<f64> = (0..grid).map(|j| j as f64 * period / grid as f64).collect();

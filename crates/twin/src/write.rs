@@ -56,6 +56,25 @@ impl Twin {
         Ok(manifest)
     }
 
+    /// Writes the twin as a boat with gate sensors only would record it
+    /// (no foot-stretcher or seat channels, see [`Twin::gates_only`]), as a
+    /// PowerLine trace export (`powerline`) or a canonical CSV, with its
+    /// manifest and `truth.json`; returns the manifest's path.
+    ///
+    /// # Errors
+    /// The simulation failing, or a file that cannot be written.
+    pub fn write_gates_only_session(&self, dir: &Path, powerline: bool) -> Result<PathBuf, TwinError> {
+        let (mut recording, truth) = self.record_outing()?;
+        self.gates_only(&mut recording);
+        let manifest = if powerline {
+            self.write_powerline_recording(dir, &recording, truth.mean_speed_mps)?
+        } else {
+            self.write_csv_recording(dir, &recording, truth.mean_speed_mps)?
+        };
+        write_truth(dir, &truth)?;
+        Ok(manifest)
+    }
+
     /// Writes `recording` (e.g. the twin's with some channels removed, as a
     /// boat without foot-stretcher sensors) as a PowerLine trace export and
     /// its manifest; returns the manifest's path.
@@ -132,6 +151,7 @@ impl Twin {
             window_s: None,
             format: (format != DataFormat::Csv).then_some(format),
             gaps: None,
+            piece: None,
         }
     }
 }
@@ -234,7 +254,12 @@ pub fn write_powerline_trace(recording: &Recording, crew: &Crew, path: &Path) ->
             layout.push((name.to_owned(), seat_cell.clone(), Channel::rower(kind, rower.seat)));
         }
     }
-    for (name, channel) in [("Speed", Channel::BOAT_SPEED), ("Distance", Channel::BOAT_DISTANCE), ("Accel", Channel::BOAT_ACCEL)] {
+    for (name, channel) in [
+        ("Speed", Channel::BOAT_SPEED),
+        ("Distance", Channel::BOAT_DISTANCE),
+        ("Accel", Channel::BOAT_ACCEL),
+        ("Pitch Angle", Channel::BOAT_PITCH),
+    ] {
         layout.push((name.to_owned(), "Boat".to_owned(), channel));
     }
     let columns: Vec<(&str, &str, &[f64], f64)> = layout

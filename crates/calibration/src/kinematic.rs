@@ -1,0 +1,330 @@
+//! Fitting the `kinematic` rower model to the boat (README, "Gate-only
+//! crews"; the model itself is `rowdyn_dynamics::KinematicParameters`).
+//!
+//! For a fixed back-arms window the rowers' centres of mass are linear in
+//! the four amplitudes of every rower, so the `m_sys` boat acceleration
+//! (4.18) is affine in them and its residual is
+//!
+//! ```text
+//! r(p) = ẍ_b,meas − (ΣF_blade,X − F_drag − F_air)/m_sys* + Σ_r (m_r*/m_sys*) Σ_j p_r,j·ü_r,j
+//! ```
+//!
+//! with `ü_r,j` the acceleration of rower `r`'s basis motion `j`. The
+//! amplitudes — one set for the crew, or one per rower — minimise `‖r‖²`
+//! within their bounds, a bounded least-squares program solved by clarabel
+//! ([`crate::bounded_least_squares`]); the window is chosen on a grid.
+//!
+//! A fit scores itself optimistically, so its skill is **cross-validated**:
+//! the kept strokes are split into every other stroke, each half is averaged
+//! on its own, the model is fitted on one half and scored on the other
+//! (both ways), and the mean of the two out-of-sample skills is reported.
+
+use rowdyn_dynamics::{
+    rmse, skill, standard_deviation, CrewModel, KinematicFold, KinematicModel, KinematicParameters, KinematicReport, KinematicShape,
+    RowerMotion, KINEMATIC_PARAMETERS,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::{bounded_least_squares, CalibrationError, Interval, SolverSettings};
+
+/// Whether the crew shares one set of amplitudes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum KinematicSharing {
+    /// One set for the whole crew (default): four amplitudes, well
+    /// determined, since the boat sees only the crew's total motion.
+    #[default]
+    Crew,
+    /// One set per rower: `4N` amplitudes, which the boat acceleration
+    /// separates only as far as the rowers' handle paths differ.
+    PerRower,
+}
+
+impl KinematicSharing {
+    /// `crew` or `per_rower`.
+    pub fn name(self) -> &'static str {
+        match self {
+            KinematicSharing::Crew => "crew",
+            KinematicSharing::PerRower => "per_rower",
+        }
+    }
+}
+
+/// Bounds of the four amplitudes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct KinematicBounds {
+    /// `share` (default `[0, 1.5]`).
+    pub share: Interval,
+    /// `early` (default `[−1, 1]`).
+    pub early: Interval,
+    /// `late` (default `[−1, 1]`).
+    pub late: Interval,
+    /// `arms_m` (default `[0, 0.8]` m).
+    pub arms_m: Interval,
+}
+
+impl Default for KinematicBounds {
+    fn default() -> Self {
+        KinematicBounds {
+            share: Interval::new(0.0, 1.5),
+            early: Interval::new(-1.0, 1.0),
+            late: Interval::new(-1.0, 1.0),
+            arms_m: Interval::new(0.0, 0.8),
+        }
+    }
+}
+
+impl KinematicBounds {
+    /// In the order of [`KINEMATIC_PARAMETERS`].
+    pub fn as_array(&self) -> [Interval; 4] {
+        [self.share, self.early, self.late, self.arms_m]
+    }
+}
+
+/// Settings of the kinematic fit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KinematicSettings {
+    /// Shared or per-rower amplitudes.
+    pub sharing: KinematicSharing,
+    /// Back-arms window widenings tried (s), default 0, 0.05, …, 0.30.
+    pub windows_s: Vec<f64>,
+    /// Amplitude bounds.
+    pub bounds: KinematicBounds,
+    /// clarabel's tolerance and iteration limit.
+    pub solver: SolverSettings,
+    /// Fewest kept strokes in each half of the cross-validation (default 3).
+    pub min_fold_strokes: usize,
+}
+
+impl Default for KinematicSettings {
+    fn default() -> Self {
+        KinematicSettings {
+            sharing: KinematicSharing::Crew,
+            windows_s: (0..=6).map(|k| 0.05 * k as f64).collect(),
+            bounds: KinematicBounds::default(),
+            solver: SolverSettings::default(),
+            min_fold_strokes: 3,
+        }
+    }
+}
+
+/// One fit on one averaged stroke.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KinematicFit {
+    /// The parameters (the window chosen and every rower's amplitudes).
+    pub parameters: KinematicParameters,
+    /// `m_sys` RMSE on the strokes fitted (m/s²).
+    pub rmse_mps2: f64,
+    /// Its skill, `1 − RMSE/SD`, in sample.
+    pub skill: Option<f64>,
+    /// Parameters on a bound, e.g. `crew arms_m` or `seat 3 share`.
+    pub on_bounds: Vec<String>,
+    /// Programs solved (one per window).
+    pub programs: usize,
+    /// clarabel iterations over all programs.
+    pub iterations: u32,
+}
+
+/// What does not change with the amplitudes: `ẍ_meas − (ΣF_blade,X − F_drag − F_air)/m_sys*`.
+fn fixed_residual(model: &CrewModel) -> Result<Vec<f64>, CalibrationError> {
+    let blade = model.total_blade_x();
+    let mut air = vec![0.0; model.samples()];
+    for rower in &model.rowers {
+        for (a, v) in air.iter_mut().zip(model.air_drag_n(rower.seat)?) {
+            *a += v;
+        }
+    }
+    let system = model.masses.system_star_kg;
+    Ok(model
+        .measured_boat_accel()
+        .iter()
+        .enumerate()
+        .map(|(k, a)| a - (blade[k] - model.drag_n[k] - air[k]) / system)
+        .collect())
+}
+
+fn validate(settings: &KinematicSettings) -> Result<(), CalibrationError> {
+    for (b, name) in settings.bounds.as_array().iter().zip(KINEMATIC_PARAMETERS) {
+        b.validate(name)?;
+        if !(b.lo.is_finite() && b.hi.is_finite()) {
+            return Err(CalibrationError::InvalidSetting {
+                name: format!("kinematic bounds.{name}"),
+                value: format!("[{}, {}]", b.lo, b.hi),
+                limit: "both ends must be finite".to_owned(),
+            });
+        }
+    }
+    if settings.windows_s.is_empty() || settings.windows_s.iter().any(|w| !w.is_finite() || *w < 0.0) {
+        return Err(CalibrationError::InvalidSetting {
+            name: "kinematic windows_s".to_owned(),
+            value: format!("{:?}", settings.windows_s),
+            limit: "at least one finite window widening ≥ 0 s".to_owned(),
+        });
+    }
+    Ok(())
+}
+
+/// Fits the kinematic rower model to `model`'s measured boat acceleration
+/// (module docs): every window of the grid, the best one kept.
+///
+/// # Errors
+/// Invalid settings or bounds, a low-pass that cannot be designed, a
+/// program clarabel cannot solve.
+pub fn fit_kinematic(model: &CrewModel, settings: &KinematicSettings) -> Result<KinematicFit, CalibrationError> {
+    validate(settings)?;
+    let fixed = fixed_residual(model)?;
+    let system = model.masses.system_star_kg;
+    let n = model.rowers.len();
+    let bounds = settings.bounds.as_array();
+    let measured_sd = standard_deviation(model.measured_boat_accel());
+    let mut best: Option<KinematicFit> = None;
+    let mut iterations = 0u32;
+    for &window in &settings.windows_s {
+        // Per rower, the four basis motions' accelerations, weighted by m_r*/m_sys*.
+        let mut columns: Vec<Vec<f64>> = Vec::with_capacity(4 * n);
+        for (i, mass) in model.masses.rower_star_kg.iter().enumerate() {
+            let basis = model.kinematic_basis(i, window)?;
+            for b in &basis {
+                columns.push(b.accel_mps2.iter().map(|a| mass / system * a).collect());
+            }
+        }
+        let (columns, owners): (Vec<Vec<f64>>, Vec<Vec<(usize, usize)>>) = match settings.sharing {
+            KinematicSharing::Crew => (0..4)
+                .map(|j| {
+                    let mut sum = vec![0.0; fixed.len()];
+                    for i in 0..n {
+                        for (s, v) in sum.iter_mut().zip(&columns[4 * i + j]) {
+                            *s += v;
+                        }
+                    }
+                    (sum, (0..n).map(|i| (i, j)).collect())
+                })
+                .unzip(),
+            KinematicSharing::PerRower => columns.into_iter().enumerate().map(|(c, col)| (col, vec![(c / 4, c % 4)])).unzip(),
+        };
+        // A basis that does not move (no back-arms window when the oar never
+        // passes the perpendicular) is held at 0 rather than left undetermined.
+        let moving: Vec<bool> = columns.iter().map(|c| c.iter().any(|v| v.abs() > 1e-12)).collect();
+        let used: Vec<usize> = (0..columns.len()).filter(|c| moving[*c]).collect();
+        let kept_columns: Vec<Vec<f64>> = used.iter().map(|c| columns[*c].clone()).collect();
+        let kept_bounds: Vec<Interval> = used.iter().map(|c| bounds[owners[*c][0].1]).collect();
+        let (x, report) = bounded_least_squares(&kept_columns, &fixed, &kept_bounds, &settings.solver)?;
+        iterations += report.iterations;
+        let mut amplitudes = vec![[0.0f64; 4]; n];
+        for (value, c) in x.iter().zip(&used) {
+            for (i, j) in &owners[*c] {
+                amplitudes[*i][*j] = *value;
+            }
+        }
+        let parameters = KinematicParameters { window_s: window, rowers: amplitudes.into_iter().map(KinematicShape::from_array).collect() };
+        let rmse_mps2 = score(model, &parameters)?;
+        if best.as_ref().is_none_or(|b| rmse_mps2 < b.rmse_mps2) {
+            let on_bounds = used
+                .iter()
+                .zip(&x)
+                .filter(|(c, v)| bounds[owners[**c][0].1].on_bound(**v, 1e-6))
+                .map(|(c, _)| {
+                    let (i, j) = owners[*c][0];
+                    match settings.sharing {
+                        KinematicSharing::Crew => format!("crew {}", KINEMATIC_PARAMETERS[j]),
+                        KinematicSharing::PerRower => format!("seat {} {}", model.rowers[i].seat, KINEMATIC_PARAMETERS[j]),
+                    }
+                })
+                .collect();
+            best = Some(KinematicFit {
+                parameters,
+                rmse_mps2,
+                skill: skill(rmse_mps2, measured_sd),
+                on_bounds,
+                programs: 0,
+                iterations: 0,
+            });
+        }
+    }
+    let mut fit = best.ok_or_else(|| CalibrationError::InvalidSetting {
+        name: "kinematic windows_s".to_owned(),
+        value: "[]".to_owned(),
+        limit: "at least one window".to_owned(),
+    })?;
+    fit.programs = settings.windows_s.len();
+    fit.iterations = iterations;
+    Ok(fit)
+}
+
+/// The `m_sys` RMSE of `model` with the kinematic motion of `parameters` (m/s²).
+///
+/// # Errors
+/// Parameters for another crew, a low-pass that cannot be designed.
+pub fn score(model: &CrewModel, parameters: &KinematicParameters) -> Result<f64, CalibrationError> {
+    let motions = (0..model.rowers.len()).map(|i| model.kinematic_motion_with(i, parameters)).collect::<Result<Vec<RowerMotion>, _>>()?;
+    Ok(rmse(model.measured_boat_accel(), &model.boat_accel_m_sys(&motions)))
+}
+
+/// The two halves of the cross-validation: every other kept stroke.
+fn halves(model: &CrewModel) -> [Vec<rowdyn_signal::Stroke>; 2] {
+    let kept = &model.stroke.strokes.kept;
+    let pick = |parity: usize| kept.iter().enumerate().filter(|(k, _)| k % 2 == parity).map(|(_, s)| *s).collect();
+    [pick(0), pick(1)]
+}
+
+/// Cross-validates the fit (module docs): the folds, their mean skill, or
+/// why there is none (fewer than `2·min_fold_strokes` kept strokes).
+///
+/// # Errors
+/// As [`fit_kinematic`], and re-averaging a half that fails.
+pub fn cross_validate_kinematic(
+    model: &CrewModel,
+    settings: &KinematicSettings,
+) -> Result<(Vec<KinematicFold>, Option<f64>, Option<String>), CalibrationError> {
+    let [a, b] = halves(model);
+    if a.len().min(b.len()) < settings.min_fold_strokes.max(1) {
+        let why = format!(
+            "{} kept strokes: cross-validation needs {} in each half (every other stroke)",
+            model.stroke.strokes.kept.len(),
+            settings.min_fold_strokes.max(1)
+        );
+        return Ok((Vec::new(), None, Some(why)));
+    }
+    let samples = Some(model.samples());
+    let half_model = |strokes: &[rowdyn_signal::Stroke]| -> Result<CrewModel, CalibrationError> {
+        let stroke = model.stroke.with_strokes(&model.crew, strokes, samples)?;
+        Ok(CrewModel::new(&model.crew, &model.constants, stroke)?)
+    };
+    let models = [half_model(&a)?, half_model(&b)?];
+    let mut folds = Vec::with_capacity(2);
+    for (fit_on, score_on) in [(0usize, 1usize), (1, 0)] {
+        let fit = fit_kinematic(&models[fit_on], settings)?;
+        let rmse_mps2 = score(&models[score_on], &fit.parameters)?;
+        folds.push(KinematicFold {
+            fit_strokes: [&a, &b][fit_on].len(),
+            score_strokes: [&a, &b][score_on].len(),
+            rmse_mps2,
+            skill: skill(rmse_mps2, standard_deviation(models[score_on].measured_boat_accel())),
+        });
+    }
+    let skills: Vec<f64> = folds.iter().filter_map(|f| f.skill).collect();
+    let mean = (skills.len() == folds.len()).then(|| skills.iter().sum::<f64>() / skills.len() as f64);
+    Ok((folds, mean, None))
+}
+
+/// The fit on all kept strokes plus its cross-validation, as the
+/// [`KinematicModel`] a crew model carries into the analysis.
+///
+/// # Errors
+/// As [`fit_kinematic`] and [`cross_validate_kinematic`].
+pub fn kinematic_model(model: &CrewModel, settings: &KinematicSettings) -> Result<KinematicModel, CalibrationError> {
+    let fit = fit_kinematic(model, settings)?;
+    let (folds, cross_validated_skill, cross_validation_skipped) = cross_validate_kinematic(model, settings)?;
+    Ok(KinematicModel {
+        report: KinematicReport {
+            sharing: settings.sharing.name().to_owned(),
+            in_sample_skill: fit.skill,
+            cross_validated_skill,
+            folds,
+            cross_validation_skipped,
+            on_bounds: fit.on_bounds,
+            windows_tried_s: settings.windows_s.clone(),
+            solver: format!("clarabel bounded least squares, {} programs, {} iterations", fit.programs, fit.iterations),
+        },
+        parameters: fit.parameters,
+    })
+}

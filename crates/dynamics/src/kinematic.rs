@@ -1,0 +1,212 @@
+//! The `kinematic` rower-motion method: the rower's centre of mass as a
+//! fitted function of her handle path (README, "Gate-only crews"; beyond
+//! the thesis, whose `handle` method is one member of the family).
+//!
+//! With `h(t)` her handle path from the catch (`l_in*·sin θ`, MODEL.md §3),
+//! `R` its travel and `s = h/R ∈ [0, 1]` the share of it covered,
+//!
+//! ```text
+//! u_r(t) = share·h(t) + R·(early·3s(1−s)² + late·3s²(1−s)) − arms·w(t)
+//! ```
+//!
+//! * `share`: how far her centre of mass follows the handle (legs, trunk
+//!   and arms together; about 0.3–0.7 for real rowers, 1 in the `handle` method);
+//! * `early`, `late`: the cubic Bernstein terms that bend the relation in
+//!   the first and second half of the handle travel (the legs lead the body
+//!   early in the drive, the body leads late), zero at the catch and finish;
+//! * `arms`: the arm bend of the back-arms window (MODEL.md §5, thesis A.6):
+//!   `w = (1 − cos 2πf)/2` across the window where `θ > 0`, widened by
+//!   `window_s` at each end (`f` runs 0→1 across it), 0 elsewhere: the handle
+//!   comes in to the body at the finish and goes out first in the recovery;
+//! * `window_s`: that widening (the back-arms timing).
+//!
+//! The thesis' `handle` method is `share = 1, early = late = 0, arms = l_arms,
+//! window_s = 0.15 s` (a test). Like it, the position is low-passed at 3 Hz
+//! (periodically) and its derivatives are periodic differences, so the
+//! return error is 0 by construction. For a fixed `window_s` the motion is
+//! linear in the four amplitudes, so the boat acceleration of (4.18) is
+//! affine in them: `rowdyn-calibration` fits them by bounded least squares
+//! (clarabel) over a grid of windows, shared by the crew or per rower, and
+//! cross-validates the fit.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{periodic_lowpass, CrewModel, DynamicsError, RowerMotion};
+
+/// Cut-off of the low-pass applied to the kinematic centre of mass (Hz),
+/// as in the thesis' `handle` method (A.6).
+pub const KINEMATIC_LOWPASS_HZ: f64 = 3.0;
+
+/// Names of the four amplitudes, in the order of [`KinematicShape::to_array`].
+pub const KINEMATIC_PARAMETERS: [&str; 4] = ["share", "early", "late", "arms_m"];
+
+/// One rower's amplitudes of the kinematic centre of mass (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct KinematicShape {
+    /// How far the centre of mass follows the handle (dimensionless).
+    pub share: f64,
+    /// Early-travel bend, times the handle travel (dimensionless).
+    pub early: f64,
+    /// Late-travel bend, times the handle travel (dimensionless).
+    pub late: f64,
+    /// Arm bend over the back-arms window (m).
+    pub arms_m: f64,
+}
+
+impl KinematicShape {
+    /// The amplitudes in the order of [`KINEMATIC_PARAMETERS`].
+    pub fn to_array(self) -> [f64; 4] {
+        [self.share, self.early, self.late, self.arms_m]
+    }
+
+    /// From amplitudes in the order of [`KINEMATIC_PARAMETERS`].
+    pub fn from_array(a: [f64; 4]) -> KinematicShape {
+        KinematicShape { share: a[0], early: a[1], late: a[2], arms_m: a[3] }
+    }
+
+    /// The thesis' `handle` method (MODEL.md §5) as a member of the family.
+    pub fn thesis_handle(arms_m: f64) -> KinematicShape {
+        KinematicShape { share: 1.0, early: 0.0, late: 0.0, arms_m }
+    }
+}
+
+/// The widening of the back-arms window in the thesis' `handle` method (s).
+pub const THESIS_WINDOW_S: f64 = 0.15;
+
+/// The kinematic model of a crew: one back-arms timing and every rower's amplitudes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KinematicParameters {
+    /// Widening of the back-arms window at each end (s).
+    pub window_s: f64,
+    /// Amplitudes per rower, bow first.
+    pub rowers: Vec<KinematicShape>,
+}
+
+/// One fold of the cross-validation: fitted on some strokes, scored on the others.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KinematicFold {
+    /// Kept strokes the fold was fitted on.
+    pub fit_strokes: usize,
+    /// Kept strokes it was scored on.
+    pub score_strokes: usize,
+    /// `m_sys` RMSE on the scored strokes' averaged stroke (m/s²).
+    pub rmse_mps2: f64,
+    /// Skill there, `1 − RMSE/SD`.
+    pub skill: Option<f64>,
+}
+
+/// How the kinematic model was fitted and how well it predicts (filled by
+/// `rowdyn-calibration`, carried by the model into the analysis).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KinematicReport {
+    /// `crew` (one set of amplitudes for every rower) or `per_rower`.
+    pub sharing: String,
+    /// In-sample `m_sys` skill on the strokes it was fitted on.
+    pub in_sample_skill: Option<f64>,
+    /// Cross-validated skill: the mean of the folds' skills, each fitted on
+    /// half of the kept strokes (every other stroke) and scored on the other half.
+    pub cross_validated_skill: Option<f64>,
+    /// The folds.
+    pub folds: Vec<KinematicFold>,
+    /// Why there is no cross-validation (too few strokes), if so.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cross_validation_skipped: Option<String>,
+    /// Parameters that ended on a bound, e.g. `seat 3 arms_m`.
+    pub on_bounds: Vec<String>,
+    /// Windows tried (s).
+    pub windows_tried_s: Vec<f64>,
+    /// The solver (clarabel) and its iterations over all programs.
+    pub solver: String,
+}
+
+/// A fitted kinematic model: the parameters and the report of the fit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KinematicModel {
+    /// The parameters.
+    pub parameters: KinematicParameters,
+    /// How they were found.
+    pub report: KinematicReport,
+}
+
+impl CrewModel {
+    /// The four basis motions of the rower at `rower` (index, 0 = bow) for
+    /// the back-arms widening `window_s`: the motion for a unit value of each
+    /// amplitude of [`KINEMATIC_PARAMETERS`] (module docs), low-passed.
+    ///
+    /// # Errors
+    /// A low-pass that cannot be designed at this sample rate.
+    pub fn kinematic_basis(&self, rower: usize, window_s: f64) -> Result<[RowerMotion; 4], DynamicsError> {
+        let kinetics = &self.rowers[rower];
+        let dt = self.dt_s();
+        let m = self.samples();
+        let h0 = kinetics.handle_position_m.first().copied().unwrap_or(0.0);
+        let path: Vec<f64> = kinetics.handle_position_m.iter().map(|u| u - h0).collect();
+        let (lo, hi) = path.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+        let travel = (hi - lo).max(0.0);
+        let s: Vec<f64> = path.iter().map(|h| if travel > 0.0 { ((h - lo) / travel).clamp(0.0, 1.0) } else { 0.0 }).collect();
+        let early: Vec<f64> = s.iter().map(|s| travel * 3.0 * s * (1.0 - s) * (1.0 - s)).collect();
+        let late: Vec<f64> = s.iter().map(|s| travel * 3.0 * s * s * (1.0 - s)).collect();
+        let arms = back_arms_window(&kinetics.angle_rad, dt, window_s, m);
+        let fs = 1.0 / dt;
+        let motion = |x: &[f64]| -> Result<RowerMotion, DynamicsError> {
+            Ok(RowerMotion::from_periodic_position(&periodic_lowpass(x, fs, KINEMATIC_LOWPASS_HZ)?, dt))
+        };
+        let bend: Vec<f64> = arms.iter().map(|w| -w).collect();
+        Ok([motion(&path)?, motion(&early)?, motion(&late)?, motion(&bend)?])
+    }
+
+    /// The kinematic motion of the rower at `rower` (index) with `params`.
+    ///
+    /// # Errors
+    /// Parameters for another crew, or a low-pass that cannot be designed.
+    pub fn kinematic_motion_with(&self, rower: usize, params: &KinematicParameters) -> Result<RowerMotion, DynamicsError> {
+        let shape = params.rowers.get(rower).ok_or_else(|| DynamicsError::InvalidValue {
+            context: "kinematic rower model".to_owned(),
+            field: "rowers".to_owned(),
+            value: format!("{} rowers", params.rowers.len()),
+            limit: format!("needs one shape per rower of the crew's {}", self.rowers.len()),
+        })?;
+        let basis = self.kinematic_basis(rower, params.window_s)?;
+        let a = shape.to_array();
+        Ok(RowerMotion::combine(&[(a[0], &basis[0]), (a[1], &basis[1]), (a[2], &basis[2]), (a[3], &basis[3])]))
+    }
+}
+
+/// `w(t)` of the module docs: `(1 − cos 2πf)/2` across the samples where
+/// `θ > 0`, widened by `window_s` at each end, 0 elsewhere; all 0 when the
+/// oar never passes the perpendicular.
+fn back_arms_window(angle_rad: &[f64], dt: f64, window_s: f64, m: usize) -> Vec<f64> {
+    let widen = (window_s / dt).round() as isize;
+    let positive: Vec<usize> = (0..m).filter(|k| angle_rad[*k] > 0.0).collect();
+    let mut w = vec![0.0; m];
+    if let (Some(first), Some(last)) = (positive.first(), positive.last()) {
+        let start = *first as isize - widen;
+        let end = *last as isize + widen;
+        let span = (end - start).max(1) as f64;
+        for (k, v) in w.iter_mut().enumerate() {
+            let k = k as isize;
+            if k >= start && k <= end {
+                let f = (k - start) as f64 / span;
+                *v = (1.0 - (2.0 * std::f64::consts::PI * f).cos()) / 2.0;
+            }
+        }
+    }
+    w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_window_rises_to_one_and_falls_back() {
+        let m = 100;
+        let angle: Vec<f64> = (0..m).map(|k| if (40..60).contains(&k) { 0.3 } else { -0.3 }).collect();
+        let w = back_arms_window(&angle, 0.02, 0.1, m);
+        // Widened by 5 samples: 35..=64, peak at its middle.
+        assert!(w[34].abs() < 1e-15 && w[35].abs() < 1e-15 && w[65].abs() < 1e-15);
+        assert!((w[50] - 0.5 * (1.0 - (2.0 * std::f64::consts::PI * 15.0 / 29.0).cos())).abs() < 1e-12);
+        assert!(w.iter().all(|v| (0.0..=1.0).contains(v)));
+        assert!(back_arms_window(&[-0.1; 10], 0.02, 0.1, 10).iter().all(|v| v.abs() < 1e-300));
+    }
+}
