@@ -31,10 +31,7 @@ impl Default for BootstrapSettings {
 /// constants, virtual resistance and correction profile).
 pub fn resampled_model(model: &CrewModel, kept: &[rowdyn_signal::Stroke]) -> Result<CrewModel, CalibrationError> {
     let stroke = model.stroke.with_strokes(&model.crew, kept, Some(model.samples()))?;
-    let mut rebuilt = CrewModel::new(&model.crew, &model.constants, stroke)?;
-    rebuilt.resistance = model.resistance;
-    rebuilt.correction_profile = model.correction_profile;
-    Ok(rebuilt)
+    Ok(model.resampled(stroke)?)
 }
 
 /// The `q`-quantile of sorted values, linear between order statistics (numpy's default).

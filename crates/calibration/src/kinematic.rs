@@ -287,7 +287,7 @@ pub fn cross_validate_kinematic(
     let samples = Some(model.samples());
     let half_model = |strokes: &[rowdyn_signal::Stroke]| -> Result<CrewModel, CalibrationError> {
         let stroke = model.stroke.with_strokes(&model.crew, strokes, samples)?;
-        Ok(CrewModel::new(&model.crew, &model.constants, stroke)?)
+        Ok(model.resampled(stroke)?)
     };
     let models = [half_model(&a)?, half_model(&b)?];
     let mut folds = Vec::with_capacity(2);

@@ -3,7 +3,9 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use rowdyn::dynamics::{Analysis, AnalysisOptions, BoatAccelResult, CrewModel, ProcessSettings, Provenance, Session, Variant};
+use rowdyn::dynamics::{
+    AccelBias, Analysis, AnalysisOptions, BoatAccelResult, CrewModel, ProcessSettings, Provenance, Session, Variant, NEGATIVE_SKILL_NOTE,
+};
 use rowdyn::signal::SteadySettings;
 use serde::Serialize;
 
@@ -45,6 +47,7 @@ struct SegmentRow {
     mean_speed_mps: Option<f64>,
     v_avg_source: Option<Provenance>,
     boat_accel: Option<SegmentAccel>,
+    accel_bias: Option<AccelBias>,
     #[serde(skip_serializing_if = "Option::is_none")]
     skipped: Option<String>,
 }
@@ -53,6 +56,9 @@ struct SegmentRow {
 struct SegmentAccel {
     m_sys: BoatAccelResult,
     f_foots: BoatAccelResult,
+    m_sys_kinematic: BoatAccelResult,
+    /// Cross-validated skill of the kinematic model on this segment.
+    kinematic_cross_validated_skill: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -84,7 +90,8 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
     }
     let session = rowdyn::load(&args.session)?;
     let model = rowdyn::model(&session)?;
-    let analysis = rowdyn::analyse(&model, &options);
+    let mut analysis = rowdyn::analyse(&model, &options);
+    analysis.notes.splice(0..0, session.notes.iter().cloned());
     if let Some(dir) = &args.plots {
         let figures = crate::report::figures::session_figures(&model, &analysis, None);
         let written = crate::report::figures::write_figures(&figures, dir)?;
@@ -96,6 +103,15 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
             print_summary(&session, &analysis);
             Ok(())
         }
+    }
+}
+
+/// `  0.412` or `  0.412  worse than a constant`, `—` without a skill.
+fn skill_cell(skill: Option<f64>) -> String {
+    match skill {
+        Some(s) if s < 0.0 => format!("{s:>6.2}  {NEGATIVE_SKILL_NOTE}"),
+        Some(s) => format!("{s:>6.2}"),
+        None => format!("{:>6}", "—"),
     }
 }
 
@@ -117,12 +133,19 @@ fn print_summary(session: &Session, a: &Analysis) {
         a.v_avg_source,
         cell(a.modelled_mean_speed_mps, 3)
     );
+    for note in &a.notes {
+        say!("note: {note}");
+    }
     say!();
-    say!("boat acceleration             RMSE (m/s²)");
+    say!(
+        "boat acceleration             RMSE (m/s²)   skill   (skill = 1 − RMSE/SD, SD of the measured stroke {:.3} m/s²)",
+        a.measured_accel_sd_mps2
+    );
     let rows = [
         ("f_foots (m_hull*)", &a.boat_accel.f_foots),
         ("f_foots (thesis m_b*)", &a.boat_accel.f_foots_thesis_mass),
         ("m_sys", &a.boat_accel.m_sys),
+        ("m_sys (kinematic)", &a.boat_accel.m_sys_kinematic),
     ];
     for (name, r) in rows {
         let note = match (&r.skipped, r.rower_motion) {
@@ -130,26 +153,49 @@ fn print_summary(session: &Session, a: &Analysis) {
             (None, Some(m)) => format!("  (rower motion: {m})"),
             _ => String::new(),
         };
-        say!("  {name:<26}  {:>9}{note}", cell(r.rmse_mps2, 3));
+        say!("  {name:<26}  {:>9}  {}{note}", cell(r.rmse_mps2, 3), skill_cell(r.skill));
     }
     say!();
     let seats: Vec<String> = session.crew.rowers.iter().map(|r| format!("seat {}", r.seat)).collect();
-    say!("rower motion   return error (cm): {}   m_sys RMSE (m/s²)", seats.join("  "));
+    say!("rower motion   return error (cm): {}   m_sys RMSE (m/s²)  skill", seats.join("  "));
     let rows = [
         ("forces", &a.rower_motion.forces),
         ("system", &a.rower_motion.system),
         ("handle", &a.rower_motion.handle),
         ("seat", &a.rower_motion.seat),
+        ("crew", &a.rower_motion.crew),
+        ("kinematic", &a.rower_motion.kinematic),
     ];
     for (name, r) in rows {
         match &r.return_error_m {
             Some(errors) => {
                 let cells: Vec<String> = errors.iter().map(|e| format!("{:>7.2}", e * 100.0)).collect();
-                say!("  {name:<8}  {}   {:>9}", cells.join(" "), cell(r.m_sys_rmse_mps2, 3));
+                let skill = if name == "crew" { format!("{:>6}  (by construction)", "—") } else { skill_cell(r.m_sys_skill) };
+                say!("  {name:<9} {}   {:>9}  {skill}", cells.join(" "), cell(r.m_sys_rmse_mps2, 3));
             }
-            None => say!("  {name:<8}  skipped: {}", r.skipped.as_deref().unwrap_or("")),
+            None => say!("  {name:<9} skipped: {}", r.skipped.as_deref().unwrap_or("")),
         }
     }
+    if let Some(total) = &a.rower_motion.crew.crew_total {
+        say!("  crew: {}", total.describe());
+    }
+    if let (Some(p), Some(fit)) = (&a.rower_motion.kinematic.parameters, &a.rower_motion.kinematic.fit) {
+        let cv = match (fit.cross_validated_skill, &fit.cross_validation_skipped) {
+            (Some(s), _) => format!("cross-validated skill {s:.2}{}", if s < 0.0 { " (worse than a constant)" } else { "" }),
+            (None, Some(why)) => format!("not cross-validated: {why}"),
+            (None, None) => "not cross-validated".to_owned(),
+        };
+        let shape = p.rowers.first().map_or(String::new(), |r| {
+            format!("share {:.3}, early {:+.3}, late {:+.3}, arms {:.3} m", r.share, r.early, r.late, r.arms_m)
+        });
+        let shared = if fit.sharing == "crew" { shape } else { format!("per rower (seat 1: {shape})") };
+        say!(
+            "  kinematic: CoM = {shared}, back-arms window +{:.2} s; in-sample skill {}, {cv}",
+            p.window_s,
+            cell(fit.in_sample_skill, 2)
+        );
+    }
+    say!("  {}", a.accel_bias.describe());
     say!();
     let work: Vec<String> = a.handle_work_j.iter().map(|w| format!("{w:.0}")).collect();
     say!("handle work per stroke (J): {}", work.join("  "));
@@ -170,6 +216,7 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
             mean_speed_mps: None,
             v_avg_source: None,
             boat_accel: None,
+            accel_bias: None,
             skipped: None,
         };
         match stroke.and_then(|stroke| CrewModel::from_stroke(&session.crew, &session.constants, stroke)) {
@@ -177,8 +224,13 @@ fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result
                 let analysis = rowdyn::analyse(&model, options);
                 row.mean_speed_mps = Some(analysis.mean_speed_mps);
                 row.v_avg_source = Some(analysis.v_avg_source);
-                row.boat_accel =
-                    Some(SegmentAccel { m_sys: analysis.boat_accel.m_sys.clone(), f_foots: analysis.boat_accel.f_foots.clone() });
+                row.boat_accel = Some(SegmentAccel {
+                    m_sys: analysis.boat_accel.m_sys.clone(),
+                    f_foots: analysis.boat_accel.f_foots.clone(),
+                    m_sys_kinematic: analysis.boat_accel.m_sys_kinematic.clone(),
+                    kinematic_cross_validated_skill: analysis.rower_motion.kinematic.fit.as_ref().and_then(|f| f.cross_validated_skill),
+                });
+                row.accel_bias = Some(analysis.accel_bias.clone());
                 if longest.as_ref().is_none_or(|(n, _)| segment.strokes > *n) {
                     longest = Some((segment.strokes, analysis));
                 }
@@ -227,14 +279,28 @@ fn print_segments(session: &Session, result: &SegmentedAnalysis) {
         t.in_segments
     );
     say!();
-    say!("  start (s)    end (s)  strokes  rate (str/min)  speed (m/s)  m_sys RMSE  f_foots RMSE");
+    say!("  start (s)    end (s)  strokes  rate (str/min)  speed (m/s)  m_sys RMSE (skill)  f_foots RMSE (skill)  kinematic RMSE (skill, cv)");
+    let pair = |r: &BoatAccelResult| match (r.rmse_mps2, r.skill) {
+        (Some(e), Some(s)) => format!("{e:.3} ({s:+.2}{})", if s < 0.0 { "!" } else { "" }),
+        (Some(e), None) => format!("{e:.3}"),
+        _ => "—".to_owned(),
+    };
+    let mut negative = false;
     for r in &result.segments {
-        let (m_sys, f_foots) = match &r.boat_accel {
-            Some(b) => (cell(b.m_sys.rmse_mps2, 3), cell(b.f_foots.rmse_mps2, 3)),
-            None => ("—".to_owned(), "—".to_owned()),
+        let (m_sys, f_foots, kinematic) = match &r.boat_accel {
+            Some(b) => {
+                negative |= [&b.m_sys, &b.f_foots, &b.m_sys_kinematic].iter().any(|x| x.skill.is_some_and(|s| s < 0.0));
+                let cv = b.kinematic_cross_validated_skill.map_or(String::new(), |s| format!(", {s:+.2}"));
+                let kinematic = match (b.m_sys_kinematic.rmse_mps2, b.m_sys_kinematic.skill) {
+                    (Some(e), Some(s)) => format!("{e:.3} ({s:+.2}{cv})"),
+                    _ => "—".to_owned(),
+                };
+                (pair(&b.m_sys), pair(&b.f_foots), kinematic)
+            }
+            None => ("—".to_owned(), "—".to_owned(), "—".to_owned()),
         };
         say!(
-            "  {:>9.1}  {:>9.1}  {:>7}  {:>14.1}  {:>11}  {:>10}  {:>12}{}",
+            "  {:>9.1}  {:>9.1}  {:>7}  {:>14.1}  {:>11}  {:>18}  {:>20}  {:>26}{}",
             r.start_s,
             r.end_s,
             r.strokes,
@@ -242,8 +308,12 @@ fn print_segments(session: &Session, result: &SegmentedAnalysis) {
             cell(r.mean_speed_mps, 3),
             m_sys,
             f_foots,
+            kinematic,
             r.skipped.as_deref().map(|s| format!("  skipped: {s}")).unwrap_or_default()
         );
+    }
+    if negative {
+        say!("  (!: negative skill, {NEGATIVE_SKILL_NOTE})");
     }
     say!();
     say!("longest segment:");

@@ -95,6 +95,8 @@ fn load_models(paths: &[PathBuf]) -> anyhow::Result<Vec<(String, CrewModel)>> {
         .map(|path| {
             let session = rowdyn::load(path)?;
             let model = rowdyn::model(&session)?;
+            // A gate-only crew: one line saying why there is nothing to do (exit 1).
+            rowdyn::check_calibratable(&session, &model)?;
             Ok((session.name, model))
         })
         .collect()

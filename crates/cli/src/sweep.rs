@@ -46,6 +46,7 @@ struct SweepReport {
     session: PathBuf,
     calibrated: bool,
     correction: FootCorrection,
+    notes: Vec<String>,
     threads: usize,
     configurations_per_s: f64,
     #[serde(flatten)]
@@ -120,8 +121,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         best_on_bounds,
         sweep: args.sweep.clone(),
         session: file.session_path.clone(),
-        calibrated: file.spec.calibrate,
+        calibrated: prepared.calibration.is_some(),
         correction: correction.clone(),
+        notes: prepared.notes.clone(),
         threads,
         configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
         columns: grid.axes.iter().map(|a| a.column()).collect(),
@@ -136,14 +138,18 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
 
 fn print_summary(report: &SweepReport) {
     let s = &report.summary;
+    for note in &report.notes {
+        eprintln!("note: {note}");
+    }
     eprintln!(
         "{} configurations ({} feasible) in {:.2} s on {} threads ({:.0} configurations/s)",
         s.configurations, s.feasible, s.elapsed_s, report.threads, report.configurations_per_s
     );
     eprintln!(
-        "baseline mean speed {:.4} m/s{}",
+        "baseline mean speed {:.4} m/s (rower motion: {}{})",
         s.baseline_mean_speed_mps,
-        if report.calibrated { " (calibrated foot forces)" } else { "" }
+        s.rower_motion,
+        if report.calibrated { ", calibrated foot forces" } else { "" }
     );
     if let Some(best) = &s.best {
         let changes: Vec<String> = report.columns.iter().zip(&best.values).map(|(c, v)| format!("{c} {:+.1} cm", v * 100.0)).collect();

@@ -170,7 +170,7 @@ fn sweep_streams_the_cli_md_columns_and_summarises() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = std::fs::read_to_string(&csv).expect("csv");
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("r1_inboard,r2_inboard,feasible,mean_speed_mps,work_r1_j,work_r2_j,reason"));
+    assert_eq!(lines.next(), Some("r1_inboard,r2_inboard,feasible,mean_speed_mps,work_r1_j,work_r2_j,reason,rower_motion"));
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').take(4).filter_map(|c| c.parse().ok()).collect()).collect();
     assert_eq!(rows.len(), 9);
     // Thesis table 6.3: speed rises along every row and column.

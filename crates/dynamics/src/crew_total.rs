@@ -61,11 +61,16 @@ pub struct CrewTotal {
     pub closing_v_avg_mps: Option<f64>,
     /// The crew's share `α` of the handle paths in the split (dimensionless).
     pub handle_share: f64,
+    /// The model's `C1` the motion was computed with (N·s²/m²).
+    pub drag_c1: f64,
+    /// The model's `v_avg` (m/s).
+    pub v_avg_mps: f64,
 }
 
 impl CrewTotal {
     /// One line: the return error and what would close it.
-    pub fn describe(&self, drag_c1: f64, v_avg: f64) -> String {
+    pub fn describe(&self) -> String {
+        let (drag_c1, v_avg) = (self.drag_c1, self.v_avg_mps);
         let c1 = self.closing_drag_c1.map_or_else(|| "no positive C1".to_owned(), |c| format!("C1 = {c:.3} N·s²/m² (model {drag_c1:.3})"));
         let v = self.closing_v_avg_mps.map_or_else(|| "no positive v_avg".to_owned(), |v| format!("v_avg = {v:.3} m/s (model {v_avg:.3})"));
         format!(
@@ -120,6 +125,8 @@ impl CrewModel {
             closing_drag_c1,
             closing_v_avg_mps,
             handle_share,
+            drag_c1: c1,
+            v_avg_mps: v_avg,
         }
     }
 

@@ -223,7 +223,26 @@ impl CrewModel {
     ///
     /// # Errors
     /// [`DynamicsError::InvalidValue`] when the averaged stroke is not this crew's.
-    pub fn new(crew: &Crew, constants: &ModelConstants, mut stroke: CrewStroke) -> Result<CrewModel, DynamicsError> {
+    pub fn new(crew: &Crew, constants: &ModelConstants, stroke: CrewStroke) -> Result<CrewModel, DynamicsError> {
+        CrewModel::build(crew, constants, stroke, None)
+    }
+
+    /// The model of another averaging of this model's recording (a bootstrap
+    /// resample, a half of the strokes for cross-validation): the same crew,
+    /// constants, resistance and correction profile, and the same
+    /// accelerometer bias removed — a property of the sensor, estimated once
+    /// on every kept stroke, not re-decided on each resample.
+    ///
+    /// # Errors
+    /// As [`CrewModel::new`].
+    pub fn resampled(&self, stroke: CrewStroke) -> Result<CrewModel, DynamicsError> {
+        let mut model = CrewModel::build(&self.crew, &self.constants, stroke, Some(&self.accel_bias))?;
+        model.resistance = self.resistance;
+        model.correction_profile = self.correction_profile;
+        Ok(model)
+    }
+
+    fn build(crew: &Crew, constants: &ModelConstants, mut stroke: CrewStroke, bias: Option<&AccelBias>) -> Result<CrewModel, DynamicsError> {
         let same_rowers = stroke.rowers.len() == crew.rowers.len() && stroke.rowers.iter().zip(&crew.rowers).all(|(s, r)| s.seat == r.seat);
         if !same_rowers {
             return Err(DynamicsError::InvalidValue {
@@ -236,12 +255,15 @@ impl CrewModel {
         let dt = stroke.dt_s();
         // The accelerometer's bias goes before anything reads the measured
         // acceleration, the oar's inertia included (bias.rs).
-        let accel_bias = AccelBias::estimate(
-            &stroke.boat_accel,
-            stroke.filtered.get(&Channel::BOAT_ACCEL),
-            stroke.filtered.get(&Channel::BOAT_PITCH),
-            &stroke.strokes.kept,
-        );
+        let accel_bias = match bias {
+            Some(known) => known.clone(),
+            None => AccelBias::estimate(
+                &stroke.boat_accel,
+                stroke.filtered.get(&Channel::BOAT_ACCEL),
+                stroke.filtered.get(&Channel::BOAT_PITCH),
+                &stroke.strokes.kept,
+            ),
+        };
         if accel_bias.removed() {
             for a in &mut stroke.boat_accel {
                 *a -= accel_bias.removed_mps2;

@@ -2,7 +2,7 @@
 //! rower and the two "beyond the thesis" modes, the power-constrained rower
 //! and the periodic steady state with drag from the predicted speed.
 
-use rowdyn_dynamics::{CrewModel, FootCorrection, OarGeometry, Seat, Variant};
+use rowdyn_dynamics::{CrewModel, Evaluation, FootCorrection, OarGeometry, RowerMotionMethod, Seat, Variant};
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative};
 use serde::{Deserialize, Serialize};
 
@@ -213,6 +213,8 @@ pub struct RiggingModel {
     fixed_mean_speed_mps: f64,
     baseline_mean_speed_mps: f64,
     baseline_boat_accel: Vec<f64>,
+    /// Where the baseline's rower motion came from.
+    rower_motion: RowerMotionMethod,
     options: RiggingOptions,
 }
 
@@ -226,11 +228,42 @@ impl RiggingModel {
 
     /// As [`RiggingModel::new`] with options.
     pub fn with_options(model: &CrewModel, correction: &FootCorrection, options: RiggingOptions) -> Result<RiggingModel, RiggingError> {
+        if model.samples() < 3 {
+            return Err(RiggingError::TooFewSamples { samples: model.samples() });
+        }
+        let baseline = model.evaluate(correction, Variant::Measured)?;
+        RiggingModel::from_baseline(model, baseline, RowerMotionMethod::Forces, options)
+    }
+
+    /// The model of a crew with gate sensors only: the baseline's rower
+    /// motion is the `crew` method's (the crew's total motion from the
+    /// measured boat acceleration, split by handle path; no foot force is
+    /// needed), so the baseline's boat acceleration is the measured one and
+    /// the unchanged rigging reproduces the measured mean speed.
+    ///
+    /// # Errors
+    /// Too few samples per stroke, an impossible drag coefficient.
+    pub fn for_crew_motion(model: &CrewModel, options: RiggingOptions) -> Result<RiggingModel, RiggingError> {
+        if model.samples() < 3 {
+            return Err(RiggingError::TooFewSamples { samples: model.samples() });
+        }
+        let motions = model.crew_split();
+        let baseline = Evaluation { boat_accel: model.boat_accel_m_sys(&motions), motions };
+        RiggingModel::from_baseline(model, baseline, RowerMotionMethod::Crew, options)
+    }
+
+    /// The rigging model on a given baseline (its rower motions and `m_sys`
+    /// boat acceleration), which came from `rower_motion`.
+    fn from_baseline(
+        model: &CrewModel,
+        baseline: Evaluation,
+        rower_motion: RowerMotionMethod,
+        options: RiggingOptions,
+    ) -> Result<RiggingModel, RiggingError> {
         let m = model.samples();
         if m < 3 {
             return Err(RiggingError::TooFewSamples { samples: m });
         }
-        let baseline = model.evaluate(correction, Variant::Measured)?;
         let drag_c1 = model.constants.drag_c1;
         if !drag_c1.is_finite() || drag_c1 < 0.0 {
             return Err(RiggingError::BadDrag { c1: drag_c1 });
@@ -294,6 +327,7 @@ impl RiggingModel {
             fixed_mean_speed_mps,
             baseline_mean_speed_mps,
             baseline_boat_accel: baseline.boat_accel,
+            rower_motion,
             options,
         };
         // The baseline work (MODEL.md §3 (5.1, 5.2)) by the very same route
@@ -314,13 +348,31 @@ impl RiggingModel {
     /// # Errors
     /// As [`RiggingModel::with_options`].
     pub fn for_sweep(model: &CrewModel, correction: &FootCorrection, file: &SweepFile) -> Result<RiggingModel, RiggingError> {
-        let options = RiggingOptions { thesis_5_3: file.spec.thesis_5_3, mode: file.spec.mode, ..RiggingOptions::default() };
-        RiggingModel::with_options(model, correction, options)
+        RiggingModel::with_options(model, correction, RiggingModel::sweep_options(file))
+    }
+
+    /// The `crew`-motion model ([`RiggingModel::for_crew_motion`]) in the
+    /// mode a sweep file asks for: what a sweep of a gate-only crew uses.
+    ///
+    /// # Errors
+    /// As [`RiggingModel::for_crew_motion`].
+    pub fn for_sweep_crew_motion(model: &CrewModel, file: &SweepFile) -> Result<RiggingModel, RiggingError> {
+        RiggingModel::for_crew_motion(model, RiggingModel::sweep_options(file))
+    }
+
+    fn sweep_options(file: &SweepFile) -> RiggingOptions {
+        RiggingOptions { thesis_5_3: file.spec.thesis_5_3, mode: file.spec.mode, ..RiggingOptions::default() }
     }
 
     /// The mode in use.
     pub fn mode(&self) -> Mode {
         self.options.mode
+    }
+
+    /// Where the baseline's rower motion came from: `forces` (calibrated
+    /// foot forces) or `crew` (a gate-only crew's motion from the boat).
+    pub fn rower_motion(&self) -> RowerMotionMethod {
+        self.rower_motion
     }
 
     /// Every rower's baseline handle work per stroke (J), bow first: what

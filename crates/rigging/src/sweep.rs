@@ -38,6 +38,9 @@ pub struct SweepSummary {
     pub best: Option<BestConfiguration>,
     /// The baseline (no change) mean speed (m/s).
     pub baseline_mean_speed_mps: f64,
+    /// Where the baseline's rower motion came from: `forces` (calibrated
+    /// foot forces) or `crew` (a gate-only crew's motion from the boat).
+    pub rower_motion: &'static str,
     /// Wall time (s).
     pub elapsed_s: f64,
 }
@@ -130,7 +133,10 @@ impl Plan<'_> {
                         let _ = write!(out, ",{}", s.work_j);
                     }
                 }
-                out.push_str(",\n");
+                // An empty `reason`, then the rower-motion source.
+                out.push_str(",,");
+                out.push_str(self.model.rower_motion().name());
+                out.push('\n');
                 if best.is_none_or(|(_, b)| speed > b) {
                     *best = Some((index, speed));
                 }
@@ -143,6 +149,8 @@ impl Plan<'_> {
                 }
                 out.push(',');
                 push_csv_field(out, &r);
+                out.push(',');
+                out.push_str(self.model.rower_motion().name());
                 out.push('\n');
                 false
             }
@@ -242,7 +250,8 @@ pub fn run_sweep_with_progress(
     for s in &seats {
         let _ = write!(header, ",work_r{s}_j");
     }
-    header.push_str(",reason\n");
+    // `rower_motion` is appended (CLI.md: columns are only ever added at the end).
+    header.push_str(",reason,rower_motion\n");
     writer.write_all(header.as_bytes())?;
     let mut feasible = 0u64;
     let mut best: Option<(u64, f64)> = None;
@@ -292,6 +301,7 @@ pub fn run_sweep_with_progress(
         feasible,
         best,
         baseline_mean_speed_mps: model.baseline_mean_speed_mps(),
+        rower_motion: model.rower_motion().name(),
         elapsed_s: start.elapsed().as_secs_f64(),
     })
 }

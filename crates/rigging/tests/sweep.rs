@@ -24,7 +24,7 @@ fn three_by_three_inboard_grid_rises_and_is_additive() {
     assert_eq!(summary.feasible, 9);
     let text = String::from_utf8(out).unwrap();
     let (header, rows) = parse_csv(&text);
-    assert_eq!(header, ["r1_inboard", "r2_inboard", "feasible", "mean_speed_mps", "work_r1_j", "work_r2_j", "reason"]);
+    assert_eq!(header, ["r1_inboard", "r2_inboard", "feasible", "mean_speed_mps", "work_r1_j", "work_r2_j", "reason", "rower_motion"]);
     assert_eq!(rows.len(), 9);
     let v: Vec<f64> = rows.iter().map(|r| r[3].parse().unwrap()).collect();
     // Row-major: r1 slow, r2 fast. Rises along every row and column.

@@ -56,6 +56,15 @@ pub enum Error {
         #[source]
         source: Box<CalibrationError>,
     },
+    /// A session with nothing to calibrate: no foot-stretcher force channel.
+    #[error("{}: nothing to calibrate: the recording has no foot-stretcher force {} (a boat with gate sensors only); \
+             the crew's motion comes from the boat instead, see `rowdyn analyze` (methods `crew` and `kinematic`)", .path.display(), channels_named(.missing))]
+    NothingToCalibrate {
+        /// The session manifest.
+        path: PathBuf,
+        /// The foot-force channels it lacks.
+        missing: Vec<rowdyn_signal::Channel>,
+    },
     /// A calibration problem without a file (several sessions, settings).
     #[error(transparent)]
     Calibration(Box<CalibrationError>),
@@ -65,6 +74,14 @@ pub enum Error {
     /// The rigging model, a sweep file or a sweep.
     #[error(transparent)]
     Rigging(Box<RiggingError>),
+}
+
+fn channels_named(channels: &[rowdyn_signal::Channel]) -> String {
+    match channels {
+        [] => "channel".to_owned(),
+        [one] => format!("channel `{one}`"),
+        [first, .., last] => format!("channels `{first}` … `{last}` ({} of them)", channels.len()),
+    }
 }
 
 impl From<CalibrationError> for Error {

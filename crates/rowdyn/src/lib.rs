@@ -57,7 +57,7 @@ mod pipeline;
 mod sweep;
 
 pub use error::Error;
-pub use pipeline::{analyse, calibrate, calibrate_session, load, model, model_with, segments};
+pub use pipeline::{analyse, calibrate, calibrate_session, check_calibratable, load, model, model_with, segments};
 pub use sweep::PreparedSweep;
 
 /// Units, readers, filtering, strokes and averaging (`rowdyn-signal`).

@@ -96,9 +96,24 @@ pub fn calibrate(
     Ok(result)
 }
 
+/// Whether `model` (of `session`) has foot forces to calibrate.
+///
+/// # Errors
+/// [`Error::NothingToCalibrate`] naming the session and the channels it lacks.
+pub fn check_calibratable(session: &Session, model: &CrewModel) -> Result<(), Error> {
+    let missing: Vec<rowdyn_signal::Channel> =
+        model.rowers.iter().filter(|r| r.foot_n.is_none()).map(|r| rowdyn_signal::Channel::foot_force(r.seat)).collect();
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::NothingToCalibrate { path: session.manifest_path.clone(), missing })
+    }
+}
+
 /// [`calibrate`] for one session, the error naming its manifest.
 ///
 /// # Errors
+/// [`Error::NothingToCalibrate`] for a crew without foot-force sensors,
 /// [`Error::Calibrate`] naming the session.
 pub fn calibrate_session(
     session: &Session,
@@ -106,6 +121,7 @@ pub fn calibrate_session(
     settings: &CalibrationSettings,
     resamples: Option<&BootstrapSettings>,
 ) -> Result<Calibration, Error> {
+    check_calibratable(session, model)?;
     calibrate(&[(session.name.as_str(), model)], settings, resamples).map_err(|e| match e {
         Error::Calibration(source) => Error::Calibrate { path: session.manifest_path.clone(), source },
         other => other,

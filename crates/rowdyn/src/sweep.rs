@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::Path;
 
 use rowdyn_calibration::{calibrate, Calibration, CalibrationSettings};
-use rowdyn_dynamics::{CrewModel, FootCorrection};
+use rowdyn_dynamics::{CrewModel, FootCorrection, RowerMotionMethod};
 use rowdyn_rigging::{run_sweep_with_progress, CrewChange, Grid, Outcome, RiggingError, RiggingModel, SweepFile, SweepSummary};
 
 use crate::Error;
@@ -14,6 +14,12 @@ use crate::Error;
 /// `rowdyn serve`): its session's crew model, the grid, the foot-force
 /// correction (calibrated first, with the default balanced objective, when
 /// the file says `calibrate: true`) and the rigging model in the file's mode.
+///
+/// A crew with gate sensors only (no foot-stretcher force for some rower)
+/// has nothing to calibrate: its baseline takes the rowers' motion from the
+/// `crew` method (the crew's total motion from the measured boat
+/// acceleration), so the sweep runs in every mode and its unchanged rigging
+/// reproduces the measured mean speed; [`PreparedSweep::notes`] says so.
 #[derive(Debug, Clone)]
 pub struct PreparedSweep {
     /// The sweep file.
@@ -28,6 +34,10 @@ pub struct PreparedSweep {
     pub correction: FootCorrection,
     /// The rigging model.
     pub rigging: RiggingModel,
+    /// Where the baseline's rower motion comes from: `forces` or `crew`.
+    pub rower_motion: RowerMotionMethod,
+    /// What a user should know (e.g. a calibration that was not possible).
+    pub notes: Vec<String>,
 }
 
 impl PreparedSweep {
@@ -40,6 +50,19 @@ impl PreparedSweep {
         let file = SweepFile::load(path)?;
         let model = file.load_crew_model()?;
         let grid = file.grid(&model.crew.seats())?;
+        if !model.stroke.has_all_foot_forces() {
+            let mut notes = vec![format!(
+                "{}: no foot-stretcher force for every rower: the baseline's rower motion is the `crew` method's \
+                 (the crew's total motion from the measured boat acceleration, split by handle path)",
+                file.session_path.display()
+            )];
+            if file.spec.calibrate {
+                notes.push("`calibrate: true` ignored: there are no foot-force sensors to calibrate".to_owned());
+            }
+            let rigging = RiggingModel::for_sweep_crew_motion(&model, &file)?;
+            let correction = FootCorrection::identity(&model.crew);
+            return Ok(PreparedSweep { file, model, grid, calibration: None, correction, rigging, rower_motion: RowerMotionMethod::Crew, notes });
+        }
         let calibration = if file.spec.calibrate {
             Some(calibrate(&model, &CalibrationSettings::default()).map_err(|source| Error::CalibrateSweep {
                 sweep: path.to_owned(),
@@ -51,7 +74,7 @@ impl PreparedSweep {
         };
         let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);
         let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
-        Ok(PreparedSweep { file, model, grid, calibration, correction, rigging })
+        Ok(PreparedSweep { file, model, grid, calibration, correction, rigging, rower_motion: RowerMotionMethod::Forces, notes: Vec::new() })
     }
 
     /// One configuration of the crew.

@@ -37,7 +37,8 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
 pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: usize) -> anyhow::Result<PathBuf> {
     let session = rowdyn::load(session_path)?;
     let model = rowdyn::model(&session)?;
-    let analysis = rowdyn::analyse(&model, &AnalysisOptions::default());
+    let mut analysis = rowdyn::analyse(&model, &AnalysisOptions::default());
+    analysis.notes.splice(0..0, session.notes.iter().cloned());
     let calibration = if model.stroke.has_all_foot_forces() {
         let boot = BootstrapSettings { resamples, ..BootstrapSettings::default() };
         Some(rowdyn::calibrate_session(&session, &model, &CalibrationSettings::default(), Some(&boot))?)
@@ -64,6 +65,8 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
         ),
         format!("Mean boat speed {:.3} m/s (v_avg {:.3} m/s, {:?}).", analysis.mean_speed_mps, analysis.v_avg_mps, analysis.v_avg_source),
     ];
+    let intro: Vec<String> = intro.into_iter().chain(analysis.notes.iter().map(|n| format!("Note: {n}."))).collect();
+    let gates_only = !model.stroke.has_all_foot_forces();
     let mut sections = vec![
         Section { title: "Crew".to_owned(), tables: vec![crew_table(&session, &model)], ..Section::default() },
         Section {
@@ -78,7 +81,13 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
             title: "Boat and rowers, every method".to_owned(),
             text: vec![
                 "The model's boat acceleration by each method against the measured one, and each rower's motion relative to the boat. \
-                 A large return error of the forces method points at a foot-force sensor error."
+                 A large return error of the forces method points at a foot-force sensor error. Skill = 1 − RMSE/SD of the measured \
+                 stroke: 1 is perfect, 0 no better than predicting a constant, below 0 worse than that."
+                    .to_owned(),
+                "Without foot-stretcher or seat sensors two methods remain: crew, the system equation solved for the crew's total \
+                 motion from the measured boat acceleration (its return error checks the data: drag, v_avg, masses, accelerometer), \
+                 split into rowers by their handle paths; and kinematic, each rower's centre of mass as a function of her handle path \
+                 fitted to the boat by bounded least squares, its skill cross-validated on every other stroke."
                     .to_owned(),
             ],
             tables: methods_tables(&session, &analysis),
@@ -90,7 +99,14 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
     } else {
         sections.push(Section {
             title: "Foot-force calibration".to_owned(),
-            text: vec!["Not possible: the recording has no foot-stretcher force for every rower.".to_owned()],
+            text: vec![if gates_only {
+                "Nothing to calibrate: the recording has no foot-stretcher force for every rower (a boat with gate sensors only). \
+                 The forces, system and F_foots methods are skipped for that reason (see the tables above); the crew's motion comes \
+                 from the boat instead (crew method), and a rigging sweep takes its baseline from it."
+                    .to_owned()
+            } else {
+                "Not possible: the recording has no foot-stretcher force for every rower.".to_owned()
+            }],
             ..Section::default()
         });
     }
@@ -168,15 +184,17 @@ fn variant_name(v: Variant) -> &'static str {
 /// (its own session, calibrated when the file says so), so the page and the
 /// command agree even when the sweep names another session than the report.
 fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
-    let PreparedSweep { file, grid, rigging, .. } = PreparedSweep::load(sweep)?;
+    let PreparedSweep { file, grid, rigging, notes, rower_motion, .. } = PreparedSweep::load(sweep)?;
     let seats = rigging.seats();
     let baseline = rigging.baseline_mean_speed_mps();
     let mut text = vec![format!(
         "Rigging model of thesis ch. 5 in mode {:?}: each rower keeps her handle path and (force-constrained) her handle force or (power-constrained) \
-         her work per stroke; the blade force follows the new oar geometry. Baseline mean speed {baseline:.4} m/s. {} configurations in the sweep.",
+         her work per stroke; the blade force follows the new oar geometry. Baseline mean speed {baseline:.4} m/s (rower motion: {rower_motion}). \
+         {} configurations in the sweep.",
         file.spec.mode,
         grid.configurations()
     )];
+    text.extend(notes.iter().map(|n| format!("Note: {n}.")));
     let mut figures = Vec::new();
     let mut tables = Vec::new();
     if grid.axes.len() >= 2 {

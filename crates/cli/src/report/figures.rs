@@ -216,13 +216,17 @@ fn boat_acceleration(model: &CrewModel, analysis: &Analysis, calibrated: Option<
     let t = stroke_time(model, 0);
     let mut fig = Figure::new(
         "boat-accel",
-        "Boat acceleration: measured (black) against the model's F_foots and m_sys methods, before and (if calibrated) after the foot-force calibration.",
+        "Boat acceleration: measured (black, its accelerometer bias removed) against the model's F_foots and m_sys methods (m_sys with the rower motion of the table above, and with the fitted kinematic rower model), before and (if calibrated) after the foot-force calibration. A method the recording cannot feed is left out (see the tables).",
         "Measured and modelled boat acceleration",
         "time from the catch (s)",
         "boat acceleration ẍ_b (m/s²)",
     );
     fig.chart.series.push(Series::line("boat-accel-measured", "measured", t.clone(), model.measured_boat_accel().to_vec(), 6));
-    let methods = [("f-foots", "F_foots", &analysis.boat_accel.f_foots, 1), ("m-sys", "m_sys", &analysis.boat_accel.m_sys, 0)];
+    let methods = [
+        ("f-foots", "F_foots", &analysis.boat_accel.f_foots, 1),
+        ("m-sys", "m_sys", &analysis.boat_accel.m_sys, 0),
+        ("m-sys-kinematic", "m_sys kinematic", &analysis.boat_accel.m_sys_kinematic, 5),
+    ];
     for (id, label, result, colour) in methods {
         if let (Some(series), Some(rmse)) = (&result.series, result.rmse_mps2) {
             fig.chart.series.push(Series::dashed(
@@ -269,6 +273,8 @@ fn rower_motion(model: &CrewModel, analysis: &Analysis, calibrated: Option<&Cali
             ("system", &analysis.rower_motion.system, 1),
             ("handle", &analysis.rower_motion.handle, 3),
             ("seat", &analysis.rower_motion.seat, 2),
+            ("crew", &analysis.rower_motion.crew, 5),
+            ("kinematic", &analysis.rower_motion.kinematic, 7),
         ];
         for (name, result, colour) in methods {
             if let Some(p) = result.positions_m.as_ref().and_then(|p| p.get(i)) {

@@ -154,16 +154,29 @@ pub fn crew_table(session: &Session, model: &CrewModel) -> Table {
     }
 }
 
-/// The methods table of thesis tables 6.1/6.2.
+/// A skill, with "worse than a constant" when it is negative.
+fn skill_text(skill: Option<f64>) -> String {
+    match skill {
+        Some(s) if s < 0.0 => format!("{s:.2} ({})", rowdyn::dynamics::NEGATIVE_SKILL_NOTE),
+        other => opt(other, 2),
+    }
+}
+
+/// The methods table of thesis tables 6.1/6.2, with the skill of every
+/// boat acceleration next to its RMSE; a method that cannot run says why in its row.
 pub fn methods_tables(session: &Session, a: &Analysis) -> Vec<Table> {
     let boat = Table {
         id: "boat-methods".to_owned(),
-        caption: "Boat acceleration: RMSE against the measured boat".to_owned(),
-        header: ["method", "RMSE (m/s²)", "note"].map(String::from).to_vec(),
+        caption: format!(
+            "Boat acceleration: RMSE against the measured boat and skill = 1 − RMSE/SD (SD of the measured stroke {:.3} m/s²; 0 is no better than a constant)",
+            a.measured_accel_sd_mps2
+        ),
+        header: ["method", "RMSE (m/s²)", "skill", "note"].map(String::from).to_vec(),
         rows: [
             ("F_foots (m_hull*)", &a.boat_accel.f_foots),
             ("F_foots (thesis m_b*)", &a.boat_accel.f_foots_thesis_mass),
             ("m_sys", &a.boat_accel.m_sys),
+            ("m_sys (kinematic)", &a.boat_accel.m_sys_kinematic),
         ]
         .iter()
         .map(|(name, r)| {
@@ -172,27 +185,35 @@ pub fn methods_tables(session: &Session, a: &Analysis) -> Vec<Table> {
                 (None, Some(m)) => format!("rower motion: {m}"),
                 _ => String::new(),
             };
-            vec![(*name).to_owned(), opt(r.rmse_mps2, 3), note]
+            vec![(*name).to_owned(), opt(r.rmse_mps2, 3), skill_text(r.skill), note]
         })
         .collect(),
     };
     let mut header = vec!["method".to_owned()];
     header.extend(session.crew.rowers.iter().map(|r| format!("return error seat {} (cm)", r.seat)));
     header.push("m_sys RMSE (m/s²)".to_owned());
+    header.push("m_sys skill".to_owned());
     let rows = [
         ("forces", &a.rower_motion.forces),
         ("system", &a.rower_motion.system),
         ("handle", &a.rower_motion.handle),
         ("seat", &a.rower_motion.seat),
+        ("crew", &a.rower_motion.crew),
+        ("kinematic", &a.rower_motion.kinematic),
     ]
     .iter()
     .map(|(name, r)| {
         let mut row = vec![(*name).to_owned()];
         match &r.return_error_m {
             Some(errors) => row.extend(errors.iter().map(|e| metres_cm(*e))),
-            None => row.extend(session.crew.rowers.iter().map(|_| format!("skipped: {}", r.skipped.as_deref().unwrap_or("")))),
+            None => {
+                // Skipped: the reason once, in place of the first rower's number.
+                row.push(format!("skipped: {}", r.skipped.as_deref().unwrap_or("")));
+                row.extend(session.crew.rowers.iter().skip(1).map(|_| "—".to_owned()));
+            }
         }
         row.push(opt(r.m_sys_rmse_mps2, 3));
+        row.push(if *name == "crew" { "— (by construction)".to_owned() } else { skill_text(r.m_sys_skill) });
         row
     })
     .collect();
@@ -202,5 +223,91 @@ pub fn methods_tables(session: &Session, a: &Analysis) -> Vec<Table> {
         header,
         rows,
     };
-    vec![boat, motion]
+    vec![boat, motion, crew_check_table(a), kinematic_table(session, a)]
+}
+
+/// The `crew` method's check of the data: the crew's return error and what closes it.
+fn crew_check_table(a: &Analysis) -> Table {
+    let mut rows = Vec::new();
+    if let Some(t) = &a.rower_motion.crew.crew_total {
+        rows.push(vec!["crew centre of mass at the next catch".to_owned(), format!("{:+.1} cm", t.return_error_m * 100.0)]);
+        rows.push(vec!["its speed relative to the boat there".to_owned(), format!("{:+.3} m/s", t.return_velocity_mps)]);
+        rows.push(vec![
+            "C1 that closes it".to_owned(),
+            t.closing_drag_c1.map_or("none > 0".to_owned(), |c| format!("{c:.3} N·s²/m² (model {:.3})", t.drag_c1)),
+        ]);
+        rows.push(vec![
+            "v_avg that closes it".to_owned(),
+            t.closing_v_avg_mps.map_or("none > 0".to_owned(), |v| format!("{v:.3} m/s (model {:.3})", t.v_avg_mps)),
+        ]);
+    }
+    let b = &a.accel_bias;
+    rows.push(vec![
+        "accelerometer bias".to_owned(),
+        format!(
+            "{:+.3} ± {:.3} m/s² over {} strokes, {}",
+            b.stroke_mean_mps2,
+            b.standard_error_mps2,
+            b.strokes,
+            if b.removed() { "removed" } else { "not distinguishable from 0, left in" }
+        ),
+    ]);
+    if let (Some(p), Some(g)) = (b.pitch_deg, b.pitch_bias_mps2) {
+        rows.push(vec!["pitch channel".to_owned(), format!("{p:.2}° (g·sin pitch = {g:+.3} m/s²)")]);
+    }
+    Table {
+        id: "crew-check".to_owned(),
+        caption: "The crew's motion from the boat (crew method): the crew must come back each stroke".to_owned(),
+        header: vec!["check".to_owned(), "value".to_owned()],
+        rows,
+    }
+}
+
+/// The fitted kinematic rower model: its parameters and cross-validated skill.
+fn kinematic_table(session: &Session, a: &Analysis) -> Table {
+    let k = &a.rower_motion.kinematic;
+    let mut rows = Vec::new();
+    match (&k.parameters, &k.fit) {
+        (Some(p), Some(fit)) => {
+            for (rower, shape) in session.crew.rowers.iter().zip(&p.rowers) {
+                rows.push(vec![
+                    format!("seat {} ({})", rower.seat, rower.name),
+                    format!("{:.3}", shape.share),
+                    format!("{:+.3}", shape.early),
+                    format!("{:+.3}", shape.late),
+                    format!("{:.3}", shape.arms_m),
+                    format!("{:.2}", p.window_s),
+                ]);
+            }
+            let cv = match (fit.cross_validated_skill, &fit.cross_validation_skipped) {
+                (Some(_), _) => skill_text(fit.cross_validated_skill),
+                (None, Some(why)) => format!("not cross-validated: {why}"),
+                (None, None) => "—".to_owned(),
+            };
+            rows.push(vec![
+                format!("skill ({} parameters)", fit.sharing),
+                format!("in sample {}", skill_text(fit.in_sample_skill)),
+                format!("cross-validated {cv}"),
+                String::new(),
+                String::new(),
+                String::new(),
+            ]);
+        }
+        _ => rows.push(vec![
+            "skipped".to_owned(),
+            k.skipped.clone().unwrap_or_default(),
+            String::new(),
+            String::new(),
+            String::new(),
+            String::new(),
+        ]),
+    }
+    Table {
+        id: "kinematic-fit".to_owned(),
+        caption: "Kinematic rower model: CoM = share·h + R·(early·3s(1−s)² + late·3s²(1−s)) − arms·w(t), fitted to the boat, \
+                  cross-validated on every other stroke"
+            .to_owned(),
+        header: ["rower", "share", "early", "late", "arms (m)", "back-arms window (s)"].map(String::from).to_vec(),
+        rows,
+    }
 }
