@@ -17,7 +17,8 @@
 //! own uncertainty). When the recording has a `boat_pitch` channel (degrees),
 //! `g·sin(mean pitch)` is reported next to it as a cross-check: the pitch
 //! sensor has its own offset, so the stroke mean, which is what closes the
-//! stroke, is the one removed.
+//! stroke, is the one removed; with the pitch known, the surge is also
+//! divided by `cos(mean pitch)` (the tilted sensor sees `ẍ_b·cos p`).
 
 use rowdyn_signal::{Channel, Stroke};
 use serde::Serialize;
@@ -109,6 +110,15 @@ impl AccelBias {
             pitch_bias_mps2: None,
             pitch_samples_missing: 0,
             removed_mps2: 0.0,
+        }
+    }
+
+    /// The factor that restores the surge of a pitched sensor, `1/cos(mean
+    /// pitch)`, when the bias is removed and the pitch known; else 1.
+    pub fn surge_scale(&self) -> f64 {
+        match self.pitch_deg {
+            Some(p) if self.removed() && p.abs() < 45.0 => 1.0 / p.to_radians().cos(),
+            _ => 1.0,
         }
     }
 

@@ -85,11 +85,18 @@ impl CrewModel {
     /// The `crew` method: the crew's total motion from the measured boat
     /// acceleration (see the module docs in `crew_total.rs`).
     pub fn crew_total(&self) -> CrewTotal {
+        self.crew_total_with(self.measured_boat_accel())
+    }
+
+    /// [`CrewModel::crew_total`] from another boat acceleration `ẍ_b` (`M`
+    /// samples; e.g. the measured one without its mean, for a periodic
+    /// rigging baseline). A series of another length is taken as the measured one.
+    pub fn crew_total_with(&self, boat_accel: &[f64]) -> CrewTotal {
         let dt = self.dt_s();
         let m = self.samples();
         let blade = self.total_blade_x();
         let air = self.total_air_drag();
-        let measured = self.measured_boat_accel();
+        let measured = if boat_accel.len() == m { boat_accel } else { self.measured_boat_accel() };
         let rowers_star_kg: f64 = self.masses.rower_star_kg.iter().sum();
         let system = self.masses.system_star_kg;
         // Σ m_r*·ü_r without the hull drag, and the hull drag alone (4.18).

@@ -265,8 +265,11 @@ impl CrewModel {
             ),
         };
         if accel_bias.removed() {
+            // A sensor pitched by p reads ẍ·cos p + g·sin p: with the pitch
+            // known, its surge scale is restored too (bias.rs).
+            let scale = accel_bias.surge_scale();
             for a in &mut stroke.boat_accel {
-                *a -= accel_bias.removed_mps2;
+                *a = (*a - accel_bias.removed_mps2) * scale;
             }
         }
         let speed_channel = stroke.filtered.get(&Channel::BOAT_SPEED).and_then(|v| SpeedChannel::over_strokes(v, &stroke.strokes.kept));

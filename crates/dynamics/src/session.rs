@@ -201,7 +201,7 @@ fn piece_speed(
     }
     Ok(PieceSpeed {
         v_avg,
-        note: format!("v_avg = {v_avg:.3} m/s from the piece: {} m in {span:.2} s ({first:.2}–{last:.2} s)", piece.distance_m),
+        note: format!("v_avg = {v_avg:.3} m/s from the piece: {:.1} m in {span:.2} s ({first:.2}–{last:.2} s)", piece.distance_m),
     })
 }
 

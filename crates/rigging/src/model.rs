@@ -247,7 +247,13 @@ impl RiggingModel {
         if model.samples() < 3 {
             return Err(RiggingError::TooFewSamples { samples: model.samples() });
         }
-        let motions = model.crew_split();
+        // A periodic baseline: the measured acceleration less whatever mean
+        // it keeps over the averaged stroke (a bias too small to remove, the
+        // averaging), so that the crew returns and the speed closes.
+        let measured = model.measured_boat_accel();
+        let mean = measured.iter().sum::<f64>() / measured.len() as f64;
+        let periodic: Vec<f64> = measured.iter().map(|a| a - mean).collect();
+        let motions = model.split_crew_total(&model.crew_total_with(&periodic));
         let baseline = Evaluation { boat_accel: model.boat_accel_m_sys(&motions), motions };
         RiggingModel::from_baseline(model, baseline, RowerMotionMethod::Crew, options)
     }
@@ -302,11 +308,20 @@ impl RiggingModel {
                 handle_position_m: k.handle_position_m.clone(),
             })
             .collect();
-        let v_init = model.boat_speed_mps.first().copied().unwrap_or(model.constants.v_avg);
         let mean_weights = mean_integral_weights(m, dt);
+        let v_init = match rower_motion {
+            // The boat acceleration is the measurement's periodic part: only
+            // the integration constant is free, and it is the one that gives
+            // the measured mean speed (mean of `v_b`, i.e. `v_avg`).
+            RowerMotionMethod::Crew => {
+                let measured_mean = model.boat_speed_mps.iter().sum::<f64>() / m as f64;
+                measured_mean - dot(&mean_weights, &baseline.boat_accel)
+            }
+            _ => model.boat_speed_mps.first().copied().unwrap_or(model.constants.v_avg),
+        };
         let system_star_kg = masses.system_star_kg;
         let fixed_mean_speed_mps = v_init + dot(&mean_weights, &fixed_n) / system_star_kg;
-        let velocity = model.boat_velocity(&baseline.boat_accel);
+        let velocity: Vec<f64> = periodic_cumulative_trapezoid(&baseline.boat_accel, dt).into_iter().map(|v| v + v_init).collect();
         let baseline_mean_speed_mps = velocity[..m].iter().sum::<f64>() / m as f64;
         let hull_width_m = options.limits.hull_width_m.or(model.crew.boat.width_m).unwrap_or(0.40);
         let drag_free_n: Vec<f64> = fixed_n.iter().zip(&model.drag_n).map(|(f, d)| f + d).collect();

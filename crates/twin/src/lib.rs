@@ -46,5 +46,5 @@ mod twin;
 mod write;
 
 pub use error::TwinError;
-pub use twin::{Accelerometer, Noise, Piece, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};
+pub use twin::{Accelerometer, Noise, Piece, SensorError, SpeedSensor, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};
 pub use write::{write_canonical_csv, write_powerline_trace};

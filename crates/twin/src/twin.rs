@@ -130,6 +130,22 @@ pub struct Accelerometer {
     pub offset_mps2: f64,
 }
 
+/// The twin's speed sensor and how its manifest gives the mean speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedSensor {
+    /// What the logger's `Speed` channel reads: `None` the true speed (an
+    /// impeller), `Some(v)` about `v` m/s whatever the boat does (an
+    /// uncalibrated channel without an impeller, e.g. −0.42), with noise of
+    /// 0.01 m/s.
+    #[serde(default)]
+    pub reads_mps: Option<f64>,
+    /// Give the mean speed in the written manifest as the distance rowed
+    /// over the recording, `piece: (distance_m: …)`, instead of `model.v_avg`.
+    #[serde(default)]
+    pub piece_distance: bool,
+}
+
 /// A twin crew file (`rowdyn synth CREW.ron`), written `Twin(...)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -178,6 +194,9 @@ pub struct TwinSpec {
     /// The boat accelerometer's tilt and offset (default: level, none).
     #[serde(default)]
     pub accelerometer: Accelerometer,
+    /// The speed channel and the manifest's mean speed (default: an impeller, `model.v_avg`).
+    #[serde(default)]
+    pub speed_sensor: SpeedSensor,
     /// Random seed.
     #[serde(default)]
     pub seed: u64,
@@ -627,7 +646,13 @@ impl Twin {
             let mut pitch_noise = noisy(noise.pitch_deg);
             recording.insert(Channel::BOAT_PITCH, (0..n).map(|_| pitch_deg + pitch_noise()).collect())?;
         }
-        recording.insert(Channel::BOAT_SPEED, boat_speed)?;
+        match self.spec.speed_sensor.reads_mps {
+            None => recording.insert(Channel::BOAT_SPEED, boat_speed)?,
+            Some(reads) => {
+                let mut speed_noise = noisy(0.01);
+                recording.insert(Channel::BOAT_SPEED, (0..n).map(|_| reads + speed_noise()).collect())?;
+            }
+        }
         let grid = 200;
         let phase_times: Vec<f64> = (0..grid).map(|j| j as f64 * period / grid as f64).collect();
         let truth = Truth {

@@ -36,7 +36,7 @@ impl Twin {
         let stem = file_stem(&self.spec.name);
         let data_file = format!("{stem}.csv");
         write_canonical_csv(recording, &dir.join(&data_file))?;
-        let manifest = self.manifest(&data_file, mean_speed_mps, DataFormat::Csv);
+        let manifest = self.manifest_of(recording, &data_file, mean_speed_mps, DataFormat::Csv);
         let manifest_path = dir.join(format!("{stem}.ron"));
         write_manifest(&manifest_path, &manifest)?;
         Ok(manifest_path)
@@ -86,10 +86,27 @@ impl Twin {
         let stem = file_stem(&self.spec.name);
         let data_file = format!("{stem}.txt");
         write_powerline_trace(recording, &self.crew, &dir.join(&data_file))?;
-        let manifest = self.manifest(&data_file, mean_speed_mps, DataFormat::PowerLineTrace);
+        let manifest = self.manifest_of(recording, &data_file, mean_speed_mps, DataFormat::PowerLineTrace);
         let manifest_path = dir.join(format!("{stem}_powerline.ron"));
         write_manifest(&manifest_path, &manifest)?;
         Ok(manifest_path)
+    }
+
+    /// [`Twin::manifest`], with the mean speed as the distance rowed over
+    /// `recording` (`piece: (distance_m: …)`) when the spec's speed sensor asks for it.
+    fn manifest_of(&self, recording: &Recording, data_file: &str, mean_speed_mps: f64, format: DataFormat) -> file::Session {
+        let mut manifest = self.manifest(data_file, mean_speed_mps, format);
+        if self.spec.speed_sensor.piece_distance {
+            let span = match (recording.time_s.first(), recording.time_s.last()) {
+                (Some(a), Some(b)) => b - a,
+                _ => 0.0,
+            };
+            if let Some(model) = manifest.model.as_mut() {
+                model.v_avg = None;
+            }
+            manifest.piece = Some(file::Piece { distance_m: mean_speed_mps * span });
+        }
+        manifest
     }
 
     /// The session manifest of the twin as written, `data` pointing at
