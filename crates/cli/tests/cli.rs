@@ -272,3 +272,92 @@ fn calibrate_with_smart_compensation_solves_and_says_so() {
     let after = json["rmse_mps2_after"].as_f64().unwrap_or(f64::MAX);
     assert!(after < before, "{after} vs {before}");
 }
+
+#[test]
+fn a_gate_only_eight_gets_skill_crew_and_kinematic_with_the_reasons_in_words() {
+    let json = json_of(&["analyze", "--json", "-"], &[fixture("sessions/m8+_20_gates/m8__20_gates_powerline.ron")]);
+    // Skill next to every RMSE; the handle method is worse than a constant and says so.
+    let m_sys = &json["boat_accel"]["m_sys"];
+    assert!(m_sys["skill"].as_f64().is_some_and(|s| s < 0.0), "{m_sys}");
+    assert_eq!(m_sys["note"], "worse than a constant");
+    assert!(json["boat_accel"]["f_foots"]["skill"].is_null());
+    let kinematic = &json["boat_accel"]["m_sys_kinematic"];
+    assert!(kinematic["skill"].as_f64().is_some_and(|s| s > 0.8), "{kinematic}");
+    let fit = &json["rower_motion"]["kinematic"]["fit"];
+    assert!(fit["cross_validated_skill"].as_f64().is_some_and(|s| s > 0.8), "{fit}");
+    assert_eq!(json["rower_motion"]["kinematic"]["return_error_m"].as_array().map(Vec::len), Some(8));
+    // The crew method: a line per rower, the crew's return error and what closes it.
+    let crew = &json["rower_motion"]["crew"];
+    assert_eq!(crew["return_error_m"].as_array().map(Vec::len), Some(8));
+    assert!(crew["crew_total"]["return_error_m"].as_f64().is_some_and(|e| e.abs() < 0.03), "{crew}");
+    assert!(crew["crew_total"]["closing_drag_c1"].is_number() && crew["crew_total"]["closing_v_avg_mps"].is_number());
+    // The tilted accelerometer's bias is removed and reported; the negative Speed is ignored, named.
+    assert!(json["accel_bias"]["removed_mps2"].as_f64().is_some_and(|b| (b + 0.565).abs() < 0.01), "{}", json["accel_bias"]);
+    assert!(json["accel_bias"]["pitch_deg"].as_f64().is_some_and(|p| (p + 3.3).abs() < 0.01));
+    assert_eq!(json["v_avg_source"], "Piece");
+    let notes: Vec<&str> = json["notes"].as_array().expect("notes").iter().filter_map(|n| n.as_str()).collect();
+    assert!(notes.iter().any(|n| n.contains("`boat_speed`") && n.contains("negative")), "{notes:?}");
+    assert!(notes.iter().any(|n| n.contains("piece")), "{notes:?}");
+    // The table says it in words too.
+    let out = rowdyn().arg("analyze").arg(fixture("sessions/m8+_20_gates/m8__20_gates_powerline.ron")).output().expect("run");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("worse than a constant") && text.contains("cross-validated skill") && text.contains("would close it"), "{text}");
+}
+
+#[test]
+fn calibrate_on_a_gate_only_crew_says_in_one_line_there_is_nothing_to_calibrate() {
+    for args in [&["calibrate"][..], &["calibrate", "--json", "-"], &["fit-params"]] {
+        let out = rowdyn().args(args).arg(fixture("sessions/w4x_24_gates/w4x_24_gates.ron")).output().expect("run");
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(stderr.contains("nothing to calibrate") && stderr.contains("r1_foot_fx") && stderr.contains("w4x_24_gates.ron"), "{stderr}");
+        assert!(out.stdout.is_empty());
+    }
+}
+
+#[test]
+fn a_gate_only_sweep_runs_on_the_crew_motion_and_names_it() {
+    let dir = std::env::temp_dir().join(format!("rowdyn-cli-gates-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let csv = dir.join("sweep.csv");
+    let out = rowdyn().arg("sweep").arg(fixture("sweeps/w4x_24_gates_grid.ron")).arg("--out").arg(&csv).args(["--json", "-"]).output().expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(json["rower_motion"], "crew");
+    assert_eq!(json["calibrated"], false);
+    assert!(json["notes"].as_array().is_some_and(|n| n.iter().any(|n| n.as_str().is_some_and(|s| s.contains("ignored")))));
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let mut lines = text.lines();
+    let header = lines.next().expect("header");
+    assert!(header.ends_with(",reason,rower_motion"), "{header}");
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 147);
+    assert!(rows.iter().all(|r| r.ends_with(",crew")));
+    // The zero-change row (the middle of every axis) is the measured mean speed.
+    let zero = rows
+        .iter()
+        .find(|r| r.split(',').take(3).all(|v| v.parse::<f64>().is_ok_and(|v| v.abs() < 1e-12)))
+        .expect("zero row");
+    let speed: f64 = zero.split(',').nth(4).and_then(|v| v.parse().ok()).expect("speed");
+    let analysis = json_of(&["analyze", "--json", "-"], &[fixture("sessions/w4x_24_gates/w4x_24_gates.ron")]);
+    let measured = analysis["mean_speed_mps"].as_f64().expect("mean speed");
+    assert!((speed - measured).abs() < 0.005, "{speed} vs {measured}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn segments_of_a_gate_only_eight_carry_skill_and_the_kinematic_model() {
+    let json = json_of(&["analyze", "--segments", "--json", "-"], &[fixture("sessions/m8+_28_gates/m8__28_gates_powerline.ron")]);
+    let segments = json["segments"].as_array().expect("segments");
+    assert!(!segments.is_empty());
+    for s in segments {
+        let accel = &s["boat_accel"];
+        assert!(accel["m_sys"]["skill"].is_number() && accel["m_sys_kinematic"]["skill"].is_number(), "{s}");
+        assert!(accel["f_foots"]["skill"].is_null());
+        assert!(s["accel_bias"]["removed_mps2"].as_f64().is_some_and(|b| (b - 0.12).abs() < 0.01), "{}", s["accel_bias"]);
+    }
+    let out = rowdyn().args(["analyze", "--segments"]).arg(fixture("sessions/m8+_28_gates/m8__28_gates_powerline.ron")).output().expect("run");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("kinematic RMSE (skill, cv)") && text.contains("worse than a constant"), "{text}");
+}
