@@ -134,12 +134,7 @@ fn fixed_residual(model: &CrewModel) -> Result<Vec<f64>, CalibrationError> {
         }
     }
     let system = model.masses.system_star_kg;
-    Ok(model
-        .measured_boat_accel()
-        .iter()
-        .enumerate()
-        .map(|(k, a)| a - (blade[k] - model.drag_n[k] - air[k]) / system)
-        .collect())
+    Ok(model.measured_boat_accel().iter().enumerate().map(|(k, a)| a - (blade[k] - model.drag_n[k] - air[k]) / system).collect())
 }
 
 fn validate(settings: &KinematicSettings) -> Result<(), CalibrationError> {
@@ -230,14 +225,8 @@ pub fn fit_kinematic(model: &CrewModel, settings: &KinematicSettings) -> Result<
                     }
                 })
                 .collect();
-            best = Some(KinematicFit {
-                parameters,
-                rmse_mps2,
-                skill: skill(rmse_mps2, measured_sd),
-                on_bounds,
-                programs: 0,
-                iterations: 0,
-            });
+            best =
+                Some(KinematicFit { parameters, rmse_mps2, skill: skill(rmse_mps2, measured_sd), on_bounds, programs: 0, iterations: 0 });
         }
     }
     let mut fit = best.ok_or_else(|| CalibrationError::InvalidSetting {

@@ -185,15 +185,12 @@ fn print_summary(session: &Session, a: &Analysis) {
             (None, Some(why)) => format!("not cross-validated: {why}"),
             (None, None) => "not cross-validated".to_owned(),
         };
-        let shape = p.rowers.first().map_or(String::new(), |r| {
-            format!("share {:.3}, early {:+.3}, late {:+.3}, arms {:.3} m", r.share, r.early, r.late, r.arms_m)
-        });
+        let shape = p
+            .rowers
+            .first()
+            .map_or(String::new(), |r| format!("share {:.3}, early {:+.3}, late {:+.3}, arms {:.3} m", r.share, r.early, r.late, r.arms_m));
         let shared = if fit.sharing == "crew" { shape } else { format!("per rower (seat 1: {shape})") };
-        say!(
-            "  kinematic: CoM = {shared}, back-arms window +{:.2} s; in-sample skill {}, {cv}",
-            p.window_s,
-            cell(fit.in_sample_skill, 2)
-        );
+        say!("  kinematic: CoM = {shared}, back-arms window +{:.2} s; in-sample skill {}, {cv}", p.window_s, cell(fit.in_sample_skill, 2));
     }
     say!("  {}", a.accel_bias.describe());
     say!();

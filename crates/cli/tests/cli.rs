@@ -311,7 +311,10 @@ fn calibrate_on_a_gate_only_crew_says_in_one_line_there_is_nothing_to_calibrate(
         assert_eq!(out.status.code(), Some(1), "{args:?}");
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(stderr.lines().count(), 1, "{stderr}");
-        assert!(stderr.contains("nothing to calibrate") && stderr.contains("r1_foot_fx") && stderr.contains("w4x_24_gates.ron"), "{stderr}");
+        assert!(
+            stderr.contains("nothing to calibrate") && stderr.contains("r1_foot_fx") && stderr.contains("w4x_24_gates.ron"),
+            "{stderr}"
+        );
         assert!(out.stdout.is_empty());
     }
 }
@@ -321,7 +324,14 @@ fn a_gate_only_sweep_runs_on_the_crew_motion_and_names_it() {
     let dir = std::env::temp_dir().join(format!("rowdyn-cli-gates-sweep-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let csv = dir.join("sweep.csv");
-    let out = rowdyn().arg("sweep").arg(fixture("sweeps/w4x_24_gates_grid.ron")).arg("--out").arg(&csv).args(["--json", "-"]).output().expect("run");
+    let out = rowdyn()
+        .arg("sweep")
+        .arg(fixture("sweeps/w4x_24_gates_grid.ron"))
+        .arg("--out")
+        .arg(&csv)
+        .args(["--json", "-"])
+        .output()
+        .expect("run");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     assert_eq!(json["rower_motion"], "crew");
@@ -335,10 +345,7 @@ fn a_gate_only_sweep_runs_on_the_crew_motion_and_names_it() {
     assert_eq!(rows.len(), 147);
     assert!(rows.iter().all(|r| r.ends_with(",crew")));
     // The zero-change row (the middle of every axis) is the measured mean speed.
-    let zero = rows
-        .iter()
-        .find(|r| r.split(',').take(3).all(|v| v.parse::<f64>().is_ok_and(|v| v.abs() < 1e-12)))
-        .expect("zero row");
+    let zero = rows.iter().find(|r| r.split(',').take(3).all(|v| v.parse::<f64>().is_ok_and(|v| v.abs() < 1e-12))).expect("zero row");
     let speed: f64 = zero.split(',').nth(4).and_then(|v| v.parse().ok()).expect("speed");
     let analysis = json_of(&["analyze", "--json", "-"], &[fixture("sessions/w4x_24_gates/w4x_24_gates.ron")]);
     let measured = analysis["mean_speed_mps"].as_f64().expect("mean speed");
@@ -357,7 +364,8 @@ fn segments_of_a_gate_only_eight_carry_skill_and_the_kinematic_model() {
         assert!(accel["f_foots"]["skill"].is_null());
         assert!(s["accel_bias"]["removed_mps2"].as_f64().is_some_and(|b| (b - 0.12).abs() < 0.01), "{}", s["accel_bias"]);
     }
-    let out = rowdyn().args(["analyze", "--segments"]).arg(fixture("sessions/m8+_28_gates/m8__28_gates_powerline.ron")).output().expect("run");
+    let out =
+        rowdyn().args(["analyze", "--segments"]).arg(fixture("sessions/m8+_28_gates/m8__28_gates_powerline.ron")).output().expect("run");
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("kinematic RMSE (skill, cv)") && text.contains("worse than a constant"), "{text}");
 }

@@ -130,7 +130,9 @@ impl AccelBias {
     /// One line for a table or a note: what was found and done.
     pub fn describe(&self) -> String {
         let pitch = match (self.pitch_deg, self.pitch_bias_mps2) {
-            (Some(p), Some(b)) => format!("; the Pitch channel (`{}`) reads {p:.2}°, i.e. g·sin(pitch) = {b:+.3} m/s²", Channel::BOAT_PITCH),
+            (Some(p), Some(b)) => {
+                format!("; the Pitch channel (`{}`) reads {p:.2}°, i.e. g·sin(pitch) = {b:+.3} m/s²", Channel::BOAT_PITCH)
+            }
             _ => String::new(),
         };
         if self.removed() {

@@ -242,7 +242,12 @@ impl CrewModel {
         Ok(model)
     }
 
-    fn build(crew: &Crew, constants: &ModelConstants, mut stroke: CrewStroke, bias: Option<&AccelBias>) -> Result<CrewModel, DynamicsError> {
+    fn build(
+        crew: &Crew,
+        constants: &ModelConstants,
+        mut stroke: CrewStroke,
+        bias: Option<&AccelBias>,
+    ) -> Result<CrewModel, DynamicsError> {
         let same_rowers = stroke.rowers.len() == crew.rowers.len() && stroke.rowers.iter().zip(&crew.rowers).all(|(s, r)| s.seat == r.seat);
         if !same_rowers {
             return Err(DynamicsError::InvalidValue {

@@ -293,7 +293,12 @@ impl crate::file::Session {
                 ));
             }
             if !piece.distance_m.is_finite() || piece.distance_m <= 0.0 {
-                return Err(invalid(format!("{context}: piece"), "distance_m", format!("{}", piece.distance_m), "must be a finite distance > 0 m"));
+                return Err(invalid(
+                    format!("{context}: piece"),
+                    "distance_m",
+                    format!("{}", piece.distance_m),
+                    "must be a finite distance > 0 m",
+                ));
             }
         }
         Ok(Manifest {

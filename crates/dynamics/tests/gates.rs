@@ -94,7 +94,9 @@ fn the_split_shares_the_crew_by_handle_travel() {
     let travel: Vec<f64> = model
         .rowers
         .iter()
-        .map(|r| r.handle_position_m.iter().cloned().fold(f64::MIN, f64::max) - r.handle_position_m.iter().cloned().fold(f64::MAX, f64::min))
+        .map(|r| {
+            r.handle_position_m.iter().cloned().fold(f64::MIN, f64::max) - r.handle_position_m.iter().cloned().fold(f64::MAX, f64::min)
+        })
         .collect();
     let weighted: f64 = travel.iter().zip(&model.masses.rower_star_kg).map(|(t, m)| t * m).sum();
     for (u, t) in split.iter().zip(&travel) {

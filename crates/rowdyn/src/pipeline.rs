@@ -2,7 +2,9 @@
 
 use std::path::Path;
 
-use rowdyn_calibration::{bootstrap, calibrate_joint, kinematic_model, BootstrapSettings, Calibration, CalibrationSettings, KinematicSettings};
+use rowdyn_calibration::{
+    bootstrap, calibrate_joint, kinematic_model, BootstrapSettings, Calibration, CalibrationSettings, KinematicSettings,
+};
 use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, Manifest, ProcessSettings, Segmentation, Session};
 use rowdyn_signal::SteadySettings;
 

@@ -61,7 +61,16 @@ impl PreparedSweep {
             }
             let rigging = RiggingModel::for_sweep_crew_motion(&model, &file)?;
             let correction = FootCorrection::identity(&model.crew);
-            return Ok(PreparedSweep { file, model, grid, calibration: None, correction, rigging, rower_motion: RowerMotionMethod::Crew, notes });
+            return Ok(PreparedSweep {
+                file,
+                model,
+                grid,
+                calibration: None,
+                correction,
+                rigging,
+                rower_motion: RowerMotionMethod::Crew,
+                notes,
+            });
         }
         let calibration = if file.spec.calibrate {
             Some(calibrate(&model, &CalibrationSettings::default()).map_err(|source| Error::CalibrateSweep {
@@ -74,7 +83,16 @@ impl PreparedSweep {
         };
         let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);
         let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
-        Ok(PreparedSweep { file, model, grid, calibration, correction, rigging, rower_motion: RowerMotionMethod::Forces, notes: Vec::new() })
+        Ok(PreparedSweep {
+            file,
+            model,
+            grid,
+            calibration,
+            correction,
+            rigging,
+            rower_motion: RowerMotionMethod::Forces,
+            notes: Vec::new(),
+        })
     }
 
     /// One configuration of the crew.

@@ -227,6 +227,10 @@ fn crew_method_accuracy_over_seeds() {
             cvs.push(analysis.rower_motion.kinematic.fit.as_ref().and_then(|f| f.cross_validated_skill).unwrap_or(f64::NAN));
         }
         let min_cv = cvs.iter().copied().fold(f64::INFINITY, f64::min);
-        println!("{name}: 12 seeds, worst crew RMS {:.2} mm, worst return error {:.2} mm, lowest cross-validated skill {min_cv:.3}", worst.0 * 1e3, worst.1 * 1e3);
+        println!(
+            "{name}: 12 seeds, worst crew RMS {:.2} mm, worst return error {:.2} mm, lowest cross-validated skill {min_cv:.3}",
+            worst.0 * 1e3,
+            worst.1 * 1e3
+        );
     }
 }
