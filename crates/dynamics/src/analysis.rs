@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::motion::{rmse, skill, standard_deviation, NEGATIVE_SKILL_NOTE};
+use crate::motion::{rmse, skill, standard_deviation, stroke_mean, NEGATIVE_SKILL_NOTE};
 use crate::{
     AccelBias, CrewModel, CrewTotal, DynamicsError, FootCorrection, HullMass, KinematicParameters, KinematicReport, RowerMotion,
     RowerMotionMethod, Variant,
@@ -155,6 +155,11 @@ pub struct Analysis {
     /// What a user should know about these numbers (an ignored speed channel,
     /// a removed bias, …), one sentence each.
     pub notes: Vec<String>,
+    /// Results skipped because a number in them came out non-finite (each
+    /// says so in its `skipped`, and `notes` lists them): never output.
+    pub non_finite_skipped: usize,
+    /// What was done to the data: gaps filled, strokes dropped and why, dead channels.
+    pub data: crate::DataReport,
 }
 
 /// `skill` and its "worse than a constant" note.
@@ -211,9 +216,106 @@ impl RowerMotionResult {
     }
 }
 
-fn skipped_reason(error: &DynamicsError) -> String {
+/// The first non-finite number among `values`, as `label[index] = value`.
+fn first_non_finite<'a>(label: &str, values: impl IntoIterator<Item = &'a f64>) -> Option<String> {
+    values.into_iter().enumerate().find(|(_, v)| !v.is_finite()).map(|(i, v)| format!("{label}[{i}] = {v}"))
+}
+
+/// The first non-finite optional number among `(label, value)` pairs.
+fn first_non_finite_of(values: &[(&str, Option<f64>)]) -> Option<String> {
+    values.iter().find_map(|(label, v)| v.filter(|v| !v.is_finite()).map(|v| format!("{label} = {v}")))
+}
+
+impl BoatAccelResult {
+    /// The first non-finite number of the result, named.
+    fn non_finite(&self) -> Option<String> {
+        first_non_finite_of(&[("rmse_mps2", self.rmse_mps2), ("skill", self.skill)])
+            .or_else(|| self.series.as_ref().and_then(|s| first_non_finite("series", s)))
+    }
+
+    /// Replaces a result with a non-finite number by a skip that says so, and
+    /// records `name` in `skipped`.
+    fn skip_if_non_finite(&mut self, name: &str, skipped: &mut Vec<String>) {
+        if let Some(what) = self.non_finite() {
+            *self = BoatAccelResult::skipped(format!("non-finite result ({what}): the inputs make the equation blow up"));
+            skipped.push(format!("{name} ({what})"));
+        }
+    }
+}
+
+impl RowerMotionResult {
+    /// The first non-finite number of the result, named.
+    fn non_finite(&self) -> Option<String> {
+        let mut scalars: Vec<(&str, Option<f64>)> = vec![("m_sys_rmse_mps2", self.m_sys_rmse_mps2), ("m_sys_skill", self.m_sys_skill)];
+        if let Some(t) = &self.crew_total {
+            scalars.extend([
+                ("crew_total.rowers_star_kg", Some(t.rowers_star_kg)),
+                ("crew_total.return_error_m", Some(t.return_error_m)),
+                ("crew_total.return_velocity_mps", Some(t.return_velocity_mps)),
+                ("crew_total.closing_drag_c1", t.closing_drag_c1),
+                ("crew_total.closing_v_avg_mps", t.closing_v_avg_mps),
+                ("crew_total.handle_share", Some(t.handle_share)),
+            ]);
+        }
+        if let Some(f) = &self.fit {
+            scalars.extend([("fit.in_sample_skill", f.in_sample_skill), ("fit.cross_validated_skill", f.cross_validated_skill)]);
+            for fold in &f.folds {
+                scalars.extend([("fit.folds.rmse_mps2", Some(fold.rmse_mps2)), ("fit.folds.skill", fold.skill)]);
+            }
+        }
+        first_non_finite_of(&scalars)
+            .or_else(|| self.return_error_m.as_ref().and_then(|r| first_non_finite("return_error_m", r)))
+            .or_else(|| {
+                self.parameters.as_ref().and_then(|p| {
+                    let values: Vec<f64> = std::iter::once(p.window_s).chain(p.rowers.iter().flat_map(|s| s.to_array())).collect();
+                    first_non_finite("parameters", &values)
+                })
+            })
+            .or_else(|| self.positions_m.as_ref().and_then(|p| p.iter().find_map(|r| first_non_finite("positions_m", r))))
+            .or_else(|| self.m_sys_series.as_ref().and_then(|s| first_non_finite("m_sys_series", s)))
+    }
+
+    /// As [`BoatAccelResult::skip_if_non_finite`].
+    fn skip_if_non_finite(&mut self, name: &str, skipped: &mut Vec<String>) {
+        if let Some(what) = self.non_finite() {
+            *self = RowerMotionResult::skipped(format!("non-finite result ({what}): the inputs make the equation blow up"));
+            skipped.push(format!("{name} ({what})"));
+        }
+    }
+}
+
+impl RowerMotionResults {
+    /// Every result with its method.
+    fn iter_mut(&mut self) -> [(RowerMotionMethod, &mut RowerMotionResult); 6] {
+        [
+            (RowerMotionMethod::Forces, &mut self.forces),
+            (RowerMotionMethod::System, &mut self.system),
+            (RowerMotionMethod::Handle, &mut self.handle),
+            (RowerMotionMethod::Seat, &mut self.seat),
+            (RowerMotionMethod::Crew, &mut self.crew),
+            (RowerMotionMethod::Kinematic, &mut self.kinematic),
+        ]
+    }
+}
+
+impl BoatAccelResults {
+    /// Every result with its JSON key.
+    fn iter_mut(&mut self) -> [(&'static str, &mut BoatAccelResult); 4] {
+        [
+            ("f_foots", &mut self.f_foots),
+            ("f_foots_thesis_mass", &mut self.f_foots_thesis_mass),
+            ("m_sys", &mut self.m_sys),
+            ("m_sys_kinematic", &mut self.m_sys_kinematic),
+        ]
+    }
+}
+
+fn skipped_reason(model: &CrewModel, error: &DynamicsError) -> String {
     match error {
-        DynamicsError::MissingChannel { channel, .. } => format!("the recording has no `{channel}` channel"),
+        DynamicsError::MissingChannel { channel, .. } => match model.stroke.filtered.dead_channels.get(channel) {
+            Some(reason) => format!("channel `{channel}` is dead: {reason}"),
+            None => format!("the recording has no `{channel}` channel"),
+        },
         other => other.to_string(),
     }
 }
@@ -231,7 +333,7 @@ impl Analysis {
         let sd = standard_deviation(measured);
         let motion_result = |method: RowerMotionMethod| match model.crew_motion(method, &correction, &feed) {
             Ok(motions) => RowerMotionResult::computed(model, motions, sd),
-            Err(e) => RowerMotionResult::skipped(skipped_reason(&e)),
+            Err(e) => RowerMotionResult::skipped(skipped_reason(model, &e)),
         };
         let total = model.crew_total();
         let mut crew = RowerMotionResult::computed(model, model.split_crew_total(&total), sd);
@@ -252,7 +354,7 @@ impl Analysis {
                 "not fitted: the kinematic rower model is fitted by rowdyn_calibration::fit_kinematic (rowdyn::analyse fits it)".to_owned(),
             ),
         };
-        let rower_motion = RowerMotionResults {
+        let mut rower_motion = RowerMotionResults {
             forces: motion_result(RowerMotionMethod::Forces),
             system: motion_result(RowerMotionMethod::System),
             handle: motion_result(RowerMotionMethod::Handle),
@@ -260,14 +362,63 @@ impl Analysis {
             crew,
             kinematic,
         };
-        let f_foots = |mass| match model.boat_accel_f_foots(&correction, mass) {
-            Ok(series) => BoatAccelResult::computed(measured, series, sd, None),
-            Err(e) => BoatAccelResult::skipped(skipped_reason(&e)),
+        // A dead accelerometer: nothing can be compared with the boat, and the
+        // rower equations that take the boat's acceleration are fed zeros (the
+        // crew total is solved from it, the kinematic model fitted to it).
+        let dead_accel = model
+            .stroke
+            .filtered
+            .dead_channels
+            .get(&rowdyn_signal::Channel::BOAT_ACCEL)
+            .map(|r| format!("channel `boat_accel` is dead: {r}"));
+        if let Some(reason) = &dead_accel {
+            for result in [&mut rower_motion.forces, &mut rower_motion.system, &mut rower_motion.crew, &mut rower_motion.kinematic] {
+                *result = RowerMotionResult::skipped(reason.clone());
+            }
+            for result in [&mut rower_motion.handle, &mut rower_motion.seat] {
+                result.m_sys_rmse_mps2 = None;
+                result.m_sys_skill = None;
+                result.note = None;
+                result.m_sys_series = None;
+            }
+        }
+        // A result with a non-finite number (an input the screen let through
+        // that still makes an equation blow up) is skipped, said why, and
+        // counted: it is never output (README, "Exit status").
+        let mut non_finite = Vec::new();
+        for (method, result) in rower_motion.iter_mut() {
+            result.skip_if_non_finite(&format!("rower_motion.{}", method.name()), &mut non_finite);
+        }
+        let f_foots = |mass| match (&dead_accel, model.boat_accel_f_foots(&correction, mass)) {
+            (Some(reason), _) => BoatAccelResult::skipped(reason.clone()),
+            (None, Ok(series)) => BoatAccelResult::computed(measured, series, sd, None),
+            (None, Err(e)) => BoatAccelResult::skipped(skipped_reason(model, &e)),
         };
-        let m_sys = Self::m_sys(&rower_motion);
-        let m_sys_kinematic = match (&rower_motion.kinematic.m_sys_series, &rower_motion.kinematic.skipped) {
-            (Some(series), _) => BoatAccelResult::computed(measured, series.clone(), sd, Some(RowerMotionMethod::Kinematic.name())),
-            (None, reason) => BoatAccelResult::skipped(format!("kinematic: {}", reason.as_deref().unwrap_or("not computed"))),
+        let m_sys = match &dead_accel {
+            Some(reason) => BoatAccelResult::skipped(reason.clone()),
+            None => Self::m_sys(&rower_motion),
+        };
+        let m_sys_kinematic = match (&dead_accel, &rower_motion.kinematic.m_sys_series, &rower_motion.kinematic.skipped) {
+            (Some(reason), _, _) => BoatAccelResult::skipped(reason.clone()),
+            (None, Some(series), _) => BoatAccelResult::computed(measured, series.clone(), sd, Some(RowerMotionMethod::Kinematic.name())),
+            (None, None, reason) => BoatAccelResult::skipped(format!("kinematic: {}", reason.as_deref().unwrap_or("not computed"))),
+        };
+        let mut boat_accel =
+            BoatAccelResults { f_foots: f_foots(HullMass::Hull), f_foots_thesis_mass: f_foots(HullMass::Thesis), m_sys, m_sys_kinematic };
+        for (name, result) in boat_accel.iter_mut() {
+            result.skip_if_non_finite(&format!("boat_accel.{name}"), &mut non_finite);
+        }
+        let dt = model.dt_s();
+        let modelled_mean_speed_mps = boat_accel.m_sys.series.as_ref().map(|accel| {
+            let velocity = model.boat_velocity(accel);
+            stroke_mean(&velocity, model.samples())
+        });
+        let modelled_mean_speed_mps = match modelled_mean_speed_mps {
+            Some(v) if !v.is_finite() => {
+                non_finite.push(format!("modelled_mean_speed_mps ({v})"));
+                None
+            }
+            v => v,
         };
         let mut notes = Vec::new();
         if let Some(note) = model.speed_channel.as_ref().and_then(|c| c.note(&model.constants)) {
@@ -276,11 +427,9 @@ impl Analysis {
         if model.accel_bias.removed() {
             notes.push(model.accel_bias.describe());
         }
-        let dt = model.dt_s();
-        let modelled_mean_speed_mps = m_sys.series.as_ref().map(|accel| {
-            let velocity = model.boat_velocity(accel);
-            velocity[..model.samples()].iter().sum::<f64>() / model.samples() as f64
-        });
+        if !non_finite.is_empty() {
+            notes.push(format!("{} result(s) skipped for non-finite numbers: {}", non_finite.len(), non_finite.join("; ")));
+        }
         Analysis {
             strokes: StrokeSummary {
                 detected: model.stroke.strokes.detected(),
@@ -292,14 +441,9 @@ impl Analysis {
                 samples: model.samples(),
                 reference_seat: model.stroke.reference_seat,
             },
-            boat_accel: BoatAccelResults {
-                f_foots: f_foots(HullMass::Hull),
-                f_foots_thesis_mass: f_foots(HullMass::Thesis),
-                m_sys,
-                m_sys_kinematic,
-            },
+            boat_accel,
             rower_motion,
-            mean_speed_mps: model.boat_speed_mps.iter().sum::<f64>() / model.samples() as f64,
+            mean_speed_mps: stroke_mean(&model.boat_speed_mps, model.samples()),
             modelled_mean_speed_mps,
             v_avg_mps: model.constants.v_avg,
             v_avg_source: model.constants.v_avg_source,
@@ -308,7 +452,9 @@ impl Analysis {
             variant: options.variant,
             measured_accel_sd_mps2: sd,
             accel_bias: model.accel_bias.clone(),
+            non_finite_skipped: non_finite.len(),
             notes,
+            data: crate::DataReport::of(&model.stroke),
         }
     }
 
@@ -337,5 +483,36 @@ impl Analysis {
             }
         }
         BoatAccelResult::skipped(reasons.join("; "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn motion(return_error: f64) -> RowerMotion {
+        RowerMotion { position_m: vec![0.0, 0.1, return_error], velocity_mps: vec![0.0; 3], accel_mps2: vec![0.0; 3] }
+    }
+
+    #[test]
+    fn a_non_finite_result_is_skipped_named_and_counted() {
+        let mut skipped = Vec::new();
+        let mut fine = BoatAccelResult::computed(&[0.0, 1.0, -1.0], vec![0.1, 0.9, -1.1], 0.8, None);
+        fine.skip_if_non_finite("boat_accel.m_sys", &mut skipped);
+        assert!(fine.skipped.is_none() && skipped.is_empty());
+
+        let mut bad = BoatAccelResult::computed(&[0.0, 1.0, -1.0], vec![0.1, f64::NAN, -1.1], 0.8, None);
+        bad.skip_if_non_finite("boat_accel.m_sys", &mut skipped);
+        assert_eq!((bad.rmse_mps2, bad.skill, &bad.series), (None, None, &None));
+        assert!(bad.skipped.as_deref().is_some_and(|s| s.contains("non-finite") && s.contains("NaN")), "{bad:?}");
+
+        let mut rower = RowerMotionResult::skipped(String::new());
+        rower.skipped = None;
+        rower.return_error_m = Some(vec![motion(0.01).return_error_m(), motion(f64::INFINITY).return_error_m()]);
+        rower.skip_if_non_finite("rower_motion.system", &mut skipped);
+        assert!(rower.return_error_m.is_none());
+        assert!(rower.skipped.as_deref().is_some_and(|s| s.contains("return_error_m[1] = inf")), "{rower:?}");
+        assert_eq!(skipped.len(), 2);
+        assert!(skipped[1].starts_with("rower_motion.system"), "{skipped:?}");
     }
 }

@@ -47,17 +47,21 @@ mod constants;
 mod correction;
 mod crew;
 mod crew_total;
+mod data_report;
 mod error;
+mod export_session;
 pub mod file;
 mod kinematic;
 mod mass;
 mod model;
 mod motion;
 mod oar;
+mod plausible;
 mod ron_file;
 mod session;
 mod speed;
 mod stroke;
+mod stroke_table;
 #[cfg(test)]
 mod test_support;
 
@@ -67,19 +71,27 @@ pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, Mode
 pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
 pub use crew_total::CrewTotal;
+pub use data_report::DataReport;
 pub use error::DynamicsError;
+pub use export_session::{ExportOptions, ExportSession, ExportSources, RowerSources, Source, Sourced};
 pub use kinematic::{
     KinematicFold, KinematicModel, KinematicParameters, KinematicReport, KinematicShape, KINEMATIC_LOWPASS_HZ, KINEMATIC_PARAMETERS,
     THESIS_WINDOW_S,
 };
 pub use mass::Masses;
 pub use model::{
-    periodic_lowpass, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics, RowerMotionMethod, Variant,
+    periodic_lowpass, work_per_stroke_j, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics,
+    RowerMotionMethod, Variant,
 };
-pub use motion::{rmse, skill, standard_deviation, RowerMotion, NEGATIVE_SKILL_NOTE};
-pub use oar::{handle_position_m, OarForces, OarGeometry, OarState};
+pub use motion::{rmse, skill, standard_deviation, stroke_mean, RowerMotion, NEGATIVE_SKILL_NOTE};
+pub use oar::{handle_position_m, to_boat_frame, to_oar_frame, OarForces, OarGeometry, OarState};
+pub use plausible::CrewLimits;
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use rowdyn_signal::{Seat, Side};
 pub use session::{DataFormat, Manifest, Session};
 pub use speed::{SpeedChannel, FLAT_SPEED_SD_MPS};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};
+pub use stroke_table::{
+    compare_with_logger, stroke_metrics, GateComparison, GateStrokeMetrics, LoggerComparison, MetricDifference, RowerPowerComparison,
+    RowerStrokeMetrics, StrokeComparison, StrokeGateComparison, StrokeMetrics,
+};

@@ -115,6 +115,17 @@ pub fn skill(rmse_mps2: f64, measured_sd: f64) -> Option<f64> {
     (measured_sd > 0.0 && rmse_mps2.is_finite() && measured_sd.is_finite()).then(|| 1.0 - rmse_mps2 / measured_sd)
 }
 
+/// Mean of the first `samples` values of `series` over one stroke (`M`
+/// samples; a closed velocity has `M + 1`, its last being the next stroke's
+/// first, MODEL.md §0), e.g. the mean boat speed (6.2). 0 for no samples.
+pub fn stroke_mean(series: &[f64], samples: usize) -> f64 {
+    let m = samples.min(series.len());
+    if m == 0 {
+        return 0.0;
+    }
+    series[..m].iter().sum::<f64>() / m as f64
+}
+
 /// Root mean square of `a − b` (6.1).
 pub fn rmse(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());

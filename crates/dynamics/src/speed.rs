@@ -65,6 +65,7 @@ impl SpeedChannel {
             let source = match constants.v_avg_source {
                 Provenance::Manifest => "the manifest's `model.v_avg`",
                 Provenance::Piece => "the manifest's `piece` distance over the window",
+                Provenance::File => "the export's piece (its distance over its duration)",
                 Provenance::Measured => "a measurement",
                 Provenance::Formula | Provenance::Default => "the default (MODEL.md §1); give `model.v_avg` or `piece: (distance_m: …)`",
             };
@@ -80,7 +81,13 @@ impl SpeedChannel {
 impl ModelConstants {
     /// These constants with `v_avg` from the speed channel when it reads like
     /// a calibrated one ([`SpeedChannel::rejection`] is `None`); otherwise unchanged.
+    /// A `v_avg` taken from the data file (a PowerLine export's piece, its
+    /// distance over its duration) is kept, as in
+    /// [`ModelConstants::with_measured_speed`]: it needs no impeller.
     pub fn with_speed_channel(&self, channel: Option<&SpeedChannel>) -> ModelConstants {
+        if self.v_avg_source == Provenance::File {
+            return self.clone();
+        }
         match channel {
             Some(c) if c.rejection().is_none() && c.mean_mps.is_finite() => {
                 ModelConstants { v_avg: c.mean_mps, v_avg_source: Provenance::Measured, ..self.clone() }

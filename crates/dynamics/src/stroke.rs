@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use rowdyn_signal::{
     average_strokes, filter_durations, steady_segments, velocity_from_acceleration, AveragedStroke, Channel, ChannelKind, ChannelSpec,
-    FilterSettings, Recording, Seat, SteadySegment, SteadySettings, Stroke, StrokeSet, StrokeSettings,
+    DropReason, DroppedStroke, FilterSettings, Recording, Seat, SteadySegment, SteadySettings, Stroke, StrokeSet, StrokeSettings,
 };
 use serde::{Deserialize, Serialize};
 
@@ -41,6 +41,11 @@ pub struct ProcessSettings {
 }
 
 impl Default for ProcessSettings {
+    /// The thesis' signal chain (MODEL.md §2): filter and stroke defaults
+    /// (see theirs), every used channel filtered, `M` = the median stroke
+    /// length (no resampling loss at the typical stroke), the stroke seat as
+    /// the reference rower (§2.3), and at least 2 kept strokes (an average
+    /// of one is no average).
     fn default() -> Self {
         ProcessSettings {
             filter: FilterSettings::default(),
@@ -120,11 +125,15 @@ impl CrewStroke {
     }
 
     /// Filters, cuts and averages `recording` for `crew` (MODEL.md §2.2–2.8).
+    ///
+    /// # Errors
+    /// A missing channel, too few strokes, or a filter that cannot be designed at the sample rate.
     pub fn from_recording(crew: &Crew, recording: &Recording, settings: &ProcessSettings) -> Result<CrewStroke, DynamicsError> {
         let filtered = filter_recording(crew, recording, settings)?;
         let reference = reference_rower(crew, settings)?;
         let strokes = detect_strokes(&filtered, reference, settings)?;
         require_strokes(&strokes, settings, &filtered, reference)?;
+        require_live_gates(crew, &filtered)?;
         average(crew, Arc::new(with_velocity(filtered)?), strokes, settings.samples, reference.seat)
     }
 
@@ -133,6 +142,9 @@ impl CrewStroke {
     /// are found once, and each segment's `v_meas` is integrated and detrended
     /// over that segment only (§2.8). Segments with too few kept strokes are
     /// returned with their error.
+    ///
+    /// # Errors
+    /// A missing channel or a filter that cannot be designed (a segment's own failure is kept with it).
     pub fn segments(
         crew: &Crew,
         recording: &Recording,
@@ -149,16 +161,25 @@ impl CrewStroke {
             let slice = filtered.slice(start, end + 1);
             let inside = |c: usize| c >= start && c <= end;
             let shift = |s: &Stroke| Stroke { catch: s.catch - start, finish: s.finish - start, next_catch: s.next_catch - start, ..*s };
-            // Every stroke of the segment, re-filtered against the segment's own median.
+            // Every stroke of the segment, re-filtered against the segment's own
+            // median; strokes dropped for another reason than their duration stay dropped.
             let mut members: Vec<Stroke> = strokes
                 .kept
                 .iter()
-                .chain(strokes.dropped.iter().map(|d| &d.stroke))
+                .chain(strokes.dropped.iter().filter(|d| d.reason == DropReason::Duration).map(|d| &d.stroke))
                 .filter(|s| inside(s.catch) && inside(s.next_catch))
                 .map(shift)
                 .collect();
             members.sort_by_key(|s| s.catch);
-            let (kept, dropped) = filter_durations(members, strokes.sample_rate_hz, settings.strokes.max_duration_dev);
+            let (kept, mut dropped) = filter_durations(members, strokes.sample_rate_hz, settings.strokes.max_duration_dev);
+            dropped.extend(
+                strokes
+                    .dropped
+                    .iter()
+                    .filter(|d| d.reason != DropReason::Duration && inside(d.stroke.catch) && inside(d.stroke.next_catch))
+                    .map(|d| DroppedStroke { stroke: shift(&d.stroke), ..d.clone() }),
+            );
+            dropped.sort_by_key(|d| d.stroke.catch);
             let local = StrokeSet {
                 catches: strokes.catches.iter().filter(|c| inside(**c)).map(|c| c - start).collect(),
                 kept,
@@ -177,6 +198,9 @@ impl CrewStroke {
     /// with `samples` points per stroke (`None`: the median length of `kept`).
     /// Filtering, catch detection and `v_meas` are not redone; `strokes.kept`
     /// of the result is `kept`, the detected catches and dropped strokes stay.
+    ///
+    /// # Errors
+    /// When the strokes cannot be averaged (none kept, or reaching past the recording).
     pub fn with_strokes(&self, crew: &Crew, kept: &[Stroke], samples: Option<usize>) -> Result<CrewStroke, DynamicsError> {
         let strokes = StrokeSet { kept: kept.to_vec(), ..self.strokes.clone() };
         average(crew, Arc::clone(&self.filtered), strokes, samples, self.reference_seat)
@@ -199,12 +223,79 @@ fn reference_angle(reference: &Rower) -> Channel {
 }
 
 fn detect_strokes(filtered: &Recording, reference: &Rower, settings: &ProcessSettings) -> Result<StrokeSet, DynamicsError> {
-    Ok(rowdyn_signal::segment_strokes(filtered.channel(&reference_angle(reference))?, filtered.sample_rate_hz, &settings.strokes))
+    let mut set =
+        rowdyn_signal::segment_strokes(filtered.channel(&reference_angle(reference))?, filtered.sample_rate_hz, &settings.strokes);
+    exclude_strokes(&mut set, filtered);
+    Ok(set)
+}
+
+/// Moves every kept stroke that contains an excluded sample (an implausible
+/// value, a hole in the time axis: [`Recording::excluded`]) to the dropped
+/// ones, with the reason.
+fn exclude_strokes(set: &mut StrokeSet, recording: &Recording) {
+    if recording.excluded.is_empty() {
+        return;
+    }
+    let median_s = set.median_samples().unwrap_or(0) as f64 / set.sample_rate_hz;
+    let fs = set.sample_rate_hz;
+    let (kept, excluded): (Vec<Stroke>, Vec<Stroke>) = std::mem::take(&mut set.kept).into_iter().partition(|s| {
+        // A stroke spans samples catch..=next_catch (the next catch closes it).
+        !recording.excluded.iter().any(|x| x.start <= s.next_catch && x.end > s.catch)
+    });
+    set.kept = kept;
+    for stroke in excluded {
+        let reason = recording
+            .excluded
+            .iter()
+            .find(|x| x.start <= stroke.next_catch && x.end > stroke.catch)
+            .map_or_else(String::new, |x| x.reason.clone());
+        set.dropped.push(DroppedStroke { stroke, duration_s: stroke.duration_s(fs), median_s, reason: DropReason::Excluded(reason) });
+    }
+    set.dropped.sort_by_key(|d| d.stroke.catch);
+}
+
+/// Every gate channel must carry a signal: every method needs the gate
+/// forces and angles.
+fn require_live_gates(crew: &Crew, filtered: &Recording) -> Result<(), DynamicsError> {
+    for rower in &crew.rowers {
+        for kind in [ChannelKind::GateForceX, ChannelKind::GateForceY, ChannelKind::GateAngle] {
+            for channel in rower.gate_channels(kind) {
+                if let Some(reason) = filtered.dead_channels.get(&channel) {
+                    return Err(rowdyn_signal::SignalError::DeadChannel {
+                        path: filtered.source.clone(),
+                        channel: channel.to_string(),
+                        reason: reason.clone(),
+                        needed: format!("every method needs the gate forces and angles of {}", rower.label()),
+                    }
+                    .into());
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 fn require_strokes(strokes: &StrokeSet, settings: &ProcessSettings, filtered: &Recording, reference: &Rower) -> Result<(), DynamicsError> {
     if strokes.kept.len() >= settings.min_strokes {
         return Ok(());
+    }
+    if strokes.catches.len() < 2 {
+        // Not a stroke in the whole recording: say what the angle did.
+        let channel = reference_angle(reference);
+        let angle = filtered.channel(&channel)?;
+        let (lo, hi) = angle.iter().filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        let range_deg = if hi >= lo { (hi - lo).to_degrees() } else { 0.0 };
+        return Err(rowdyn_signal::SignalError::NoStrokes {
+            channel: channel.to_string(),
+            range_deg,
+            detail: format!(
+                " over {:.1} s (a stroke needs a catch followed by a rise of at least {:.0}°, at {}–60 str/min)",
+                filtered.len() as f64 / filtered.sample_rate_hz,
+                settings.strokes.min_arc_rad.to_degrees(),
+                settings.strokes.min_rate_spm
+            ),
+        }
+        .into());
     }
     Err(rowdyn_signal::SignalError::TooFewStrokes {
         found: strokes.kept.len(),
@@ -295,7 +386,8 @@ fn channel_specs(crew: &Crew, recording: &Recording) -> Vec<ChannelSpec> {
             specs.push(ChannelSpec::over_sides(Channel::gate(kind, rower.seat, None), rower.gate_sides()));
         }
         for channel in [Channel::foot_force(rower.seat), Channel::seat_position(rower.seat)] {
-            if recording.has(&channel) {
+            // A dead sensor is no sensor: the methods that need it are skipped (with the reason).
+            if recording.has(&channel) && !recording.dead_channels.contains_key(&channel) {
                 specs.push(ChannelSpec::single(channel));
             }
         }
@@ -326,10 +418,7 @@ fn filter_recording(crew: &Crew, recording: &Recording, settings: &ProcessSettin
     names.push((Channel::BOAT_SPEED, false));
     // Pitch (degrees) gives the accelerometer bias a cross-check (bias.rs).
     names.push((Channel::BOAT_PITCH, false));
-    let mut out = Recording::new(recording.source.clone(), recording.sample_rate_hz, recording.time_s.clone());
-    out.first_row = recording.first_row;
-    out.gaps_filled = recording.gaps_filled.clone();
-    out.empty_cells_ignored = recording.empty_cells_ignored;
+    let mut out = recording.without_channels();
     for (name, filtered) in names {
         let Some(values) = recording.get(&name) else {
             continue;

@@ -5,7 +5,9 @@ use std::path::Path;
 use rowdyn_calibration::{
     bootstrap, calibrate_joint, kinematic_model, BootstrapSettings, Calibration, CalibrationSettings, KinematicSettings,
 };
-use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, Manifest, ProcessSettings, Segmentation, Session};
+use rowdyn_dynamics::{
+    Analysis, AnalysisOptions, CrewModel, CrewStroke, ExportOptions, ExportSession, Manifest, ProcessSettings, Segmentation, Session,
+};
 use rowdyn_signal::SteadySettings;
 
 use crate::Error;
@@ -16,6 +18,18 @@ use crate::Error;
 /// [`Error::Load`] naming the file and the line and column, field or rower.
 pub fn load(path: &Path) -> Result<Session, Error> {
     Session::load(path).map_err(|e| Error::Load(Box::new(e)))
+}
+
+/// Loads a whole PowerLine CSV export — the export itself or a small
+/// manifest with `format: PowerLineExport` — with the source of every value
+/// (file, manifest, default), its sections, pieces and PowerLine's own
+/// stroke table (`rowdyn analyze EXPORT.csv`). [`load`] takes the same
+/// paths and keeps only the session.
+///
+/// # Errors
+/// [`Error::Load`] naming the file and the line, section, field or seat.
+pub fn load_export(path: &Path, options: &ExportOptions) -> Result<ExportSession, Error> {
+    ExportSession::load(path, options).map_err(|e| Error::Load(Box::new(e)))
 }
 
 /// The crew model of a session with the default signal chain (MODEL.md §2):
@@ -98,13 +112,21 @@ pub fn calibrate(
     Ok(result)
 }
 
-/// Whether `model` (of `session`) has foot forces to calibrate.
+/// Whether `model` (of `session`) has foot forces to calibrate. A foot
+/// sensor that is there but dead is a sensor fault, not a gate-only boat:
+/// the calibration itself says which rower is then not identifiable.
 ///
 /// # Errors
 /// [`Error::NothingToCalibrate`] naming the session and the channels it lacks.
 pub fn check_calibratable(session: &Session, model: &CrewModel) -> Result<(), Error> {
-    let missing: Vec<rowdyn_signal::Channel> =
-        model.rowers.iter().filter(|r| r.foot_n.is_none()).map(|r| rowdyn_signal::Channel::foot_force(r.seat)).collect();
+    let dead = &model.stroke.filtered.dead_channels;
+    let missing: Vec<rowdyn_signal::Channel> = model
+        .rowers
+        .iter()
+        .filter(|r| r.foot_n.is_none())
+        .map(|r| rowdyn_signal::Channel::foot_force(r.seat))
+        .filter(|c| !dead.contains_key(c))
+        .collect();
     if missing.is_empty() {
         Ok(())
     } else {

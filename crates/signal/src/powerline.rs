@@ -25,7 +25,7 @@ use std::path::Path;
 
 use crate::gaps::{fill_nan_runs, GapProblem};
 use crate::read::{count_newlines, median_rate, parse_cell, parse_f64, plain_decimal_at, CellProblem};
-use crate::{Channel, ChannelKind, ChannelRequest, GapPolicy, Recording, Seat, Side, SignalError, Units, MAX_GAP_SAMPLES};
+use crate::{Channel, ChannelKind, ChannelRequest, GapPolicy, Recording, Seat, Side, SignalError, SourceColumn, Units, MAX_GAP_SAMPLES};
 
 /// How to read a PowerLine trace export.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -60,6 +60,9 @@ pub struct PowerLineOptions {
 /// line and column: a missing second header row, a seat that is not a
 /// number, a channel repeated for one seat, a time axis that does not
 /// increase, bad or (in used channels) empty cells, truncated rows.
+///
+/// # Errors
+/// Every problem names the file and, where it applies, line and column: unreadable file, header rows, seats, channels, time axis, cells.
 pub fn read_powerline(path: &Path, options: &PowerLineOptions) -> Result<Recording, SignalError> {
     check_options(options)?;
     let data = std::fs::read(path).map_err(|source| SignalError::Io { path: path.to_owned(), source })?;
@@ -68,9 +71,30 @@ pub fn read_powerline(path: &Path, options: &PowerLineOptions) -> Result<Recordi
 
 /// Parses the bytes of a PowerLine trace export as [`read_powerline`] does;
 /// `source` only names the file in messages and in [`Recording::source`].
+///
+/// # Errors
+/// As [`read_powerline`], without the I/O.
 pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -> Result<Recording, SignalError> {
     check_options(options)?;
-    let data = data.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(data);
+    // UTF-16 (the Windows clipboard export), a byte-order mark, CR-only line
+    // ends: one decoder for every reader.
+    let decoded =
+        crate::decode_text(data).map_err(|source_error| SignalError::Encoding { path: source.to_owned(), source: source_error })?;
+    let data: &[u8] = &decoded;
+    parse_powerline_at(source, data, options, 1)
+}
+
+/// [`parse_powerline`] of a trace embedded in a larger file (the `Periodic`
+/// section of a sectioned export), already decoded to UTF-8 with `\n` line
+/// ends: `data` starts with the channel-name row, which is line `first_line`
+/// of the file, so that every message names the file's own line.
+pub(crate) fn parse_powerline_at(
+    source: &Path,
+    data: &[u8],
+    options: &PowerLineOptions,
+    first_line: u64,
+) -> Result<Recording, SignalError> {
+    check_options(options)?;
     let empty = |what: &str| SignalError::Empty { path: source.to_owned(), what: what.to_owned() };
 
     // Header rows.
@@ -91,7 +115,7 @@ pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -
     }
     let n_columns = names.len();
     let seat_cells: Vec<String> = split(line2, sep).map(clean).collect();
-    let layout = Layout::resolve(source, &names, &seat_cells, options)?;
+    let layout = Layout::resolve(source, &names, &seat_cells, options, first_line)?;
 
     let body = match body.iter().rposition(|&b| !b.is_ascii_whitespace()) {
         Some(last) => &body[..=last],
@@ -119,7 +143,7 @@ pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -
     if let Some(k) = time_s.windows(2).position(|w| w[1] <= w[0]) {
         return Err(SignalError::Malformed {
             path: source.to_owned(),
-            line: line_number(k + 1),
+            line: line_number(first_line, k + 1),
             column_number: time_column + 1,
             problem: format!(
                 "time `{}` goes from {} ms to {} ms: it must increase strictly",
@@ -156,6 +180,9 @@ pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -
     let in_window = |rows: &[usize]| rows.partition_point(|&r| r < end) - rows.partition_point(|&r| r < start);
     let mut recording = Recording::new(source, sample_rate_hz, time_s[start..end].to_vec());
     recording.first_row = start;
+    recording.header_lines = 2;
+    recording.time_in_ms = true;
+    recording.time_column = Some(SourceColumn { number: time_column + 1, header: layout.columns[time_column].label.clone() });
     recording.empty_cells_ignored = in_window(&ignored_rows);
     for (k, (mut v, gaps)) in values.into_iter().zip(gap_rows).enumerate() {
         if k == time_column {
@@ -169,6 +196,7 @@ pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -
                 if filled > 0 {
                     recording.gaps_filled.insert(channel, filled);
                 }
+                recording.columns.insert(channel, SourceColumn { number: k + 1, header: columns[k].label.clone() });
                 recording.insert(channel, v)?;
             }
             None => recording.insert_extra(columns[k].channel.clone(), v)?,
@@ -223,7 +251,7 @@ fn scan<const SEP: u8>(source: &Path, body: &[u8], layout: &Layout, interpolate:
                         Err(problem) => {
                             let cells = split(&body[line_start..line_end(body, line_start)], SEP).count();
                             if cells < n_columns {
-                                return Err(truncated(source, row, cells, n_columns));
+                                return Err(truncated(source, layout.first_line, row, cells, n_columns));
                             }
                             return Err(bad_cell(source, layout, row, column, &body[start..end], problem));
                         }
@@ -234,7 +262,7 @@ fn scan<const SEP: u8>(source: &Path, body: &[u8], layout: &Layout, interpolate:
                 if !body[start..i].iter().all(u8::is_ascii_whitespace) {
                     return Err(SignalError::Malformed {
                         path: source.to_owned(),
-                        line: line_number(row),
+                        line: line_number(layout.first_line, row),
                         column_number: column + 1,
                         problem: format!("the row has more cells than the header's {n_columns} channels"),
                     });
@@ -248,7 +276,7 @@ fn scan<const SEP: u8>(source: &Path, body: &[u8], layout: &Layout, interpolate:
             i += 1;
         }
         if column < n_columns {
-            return Err(truncated(source, row, column, n_columns));
+            return Err(truncated(source, layout.first_line, row, column, n_columns));
         }
         row += 1;
     }
@@ -295,6 +323,8 @@ struct Column {
 struct Layout {
     columns: Vec<Column>,
     time_column: usize,
+    /// File line of the channel-name row (1 for a trace export of its own).
+    first_line: u64,
 }
 
 /// What row 2 says about a column.
@@ -306,7 +336,13 @@ enum Owner {
 }
 
 impl Layout {
-    fn resolve(source: &Path, names: &[String], seat_cells: &[String], options: &PowerLineOptions) -> Result<Layout, SignalError> {
+    fn resolve(
+        source: &Path,
+        names: &[String],
+        seat_cells: &[String],
+        options: &PowerLineOptions,
+        first_line: u64,
+    ) -> Result<Layout, SignalError> {
         let malformed = |line: u64, column: usize, problem: String| SignalError::Malformed {
             path: source.to_owned(),
             line,
@@ -331,14 +367,14 @@ impl Layout {
         let time_seat = seat_cells.get(time_column).map_or("", String::as_str);
         if !looks_like_data && !time_seat.is_empty() {
             return Err(malformed(
-                2,
+                first_line + 1,
                 time_column + 1,
                 format!("the seat row's cell of the time column `{}` must be empty, not `{time_seat}`", names[time_column]),
             ));
         }
         if looks_like_data {
             return Err(malformed(
-                2,
+                first_line + 1,
                 time_column + 1,
                 "the second header row (the seat of each column: `1`…`8`, `Boat`, or empty for the time column) \
                  is missing: line 2 looks like data"
@@ -346,7 +382,11 @@ impl Layout {
             ));
         }
         if let Some(extra) = seat_cells.iter().skip(names.len()).position(|c| !c.is_empty()) {
-            return Err(malformed(2, names.len() + extra + 1, format!("the seat row has more cells than the {} channels", names.len())));
+            return Err(malformed(
+                first_line + 1,
+                names.len() + extra + 1,
+                format!("the seat row has more cells than the {} channels", names.len()),
+            ));
         }
         let mut owners = Vec::with_capacity(names.len());
         for (k, _) in names.iter().enumerate() {
@@ -360,7 +400,7 @@ impl Layout {
                     Ok(seat) => Owner::Seat(seat),
                     Err(_) => {
                         return Err(malformed(
-                            2,
+                            first_line + 1,
                             k + 1,
                             format!("seat `{cell}` of channel `{}` is not a seat number (expected `1`…`8`, `Boat`, or empty)", names[k]),
                         ))
@@ -384,7 +424,7 @@ impl Layout {
                         let number = if remap == Some(raw) { 1 } else { raw };
                         let seat = Seat::new(number).ok_or_else(|| {
                             malformed(
-                                2,
+                                first_line + 1,
                                 k + 1,
                                 format!("seat `{raw}` of channel `{name}` is not a seat number: seats count 1, 2, … from the bow"),
                             )
@@ -402,7 +442,7 @@ impl Layout {
                     Owner::None => "no seat".to_owned(),
                 };
                 return Err(malformed(
-                    1,
+                    first_line,
                     k + 1,
                     format!("channel `{name}` appears twice for {whose} (columns {} and {}; both would be `{channel}`)", first + 1, k + 1),
                 ));
@@ -431,7 +471,7 @@ impl Layout {
                 });
             }
         }
-        Ok(Layout { columns, time_column })
+        Ok(Layout { columns, time_column, first_line })
     }
 }
 
@@ -504,12 +544,12 @@ fn split(line: &[u8], sep: u8) -> impl Iterator<Item = &[u8]> {
 fn clean(cell: &[u8]) -> String {
     let cell = cell.trim_ascii();
     let cell = cell.strip_prefix(b"\"").and_then(|c| c.strip_suffix(b"\"")).unwrap_or(cell).trim_ascii();
-    String::from_utf8_lossy(cell).into_owned()
+    crate::text::escape_controls(&String::from_utf8_lossy(cell)).into_owned()
 }
 
-/// 1-based file line of data row `row` (two header rows).
-fn line_number(row: usize) -> u64 {
-    row as u64 + 3
+/// 1-based file line of data row `row`: two header rows from `first_line`.
+fn line_number(first_line: u64, row: usize) -> u64 {
+    first_line + 2 + row as u64
 }
 
 fn line_end(data: &[u8], start: usize) -> usize {
@@ -521,8 +561,8 @@ fn cell_end(data: &[u8], start: usize, sep: u8) -> usize {
     data[start..].iter().position(|&b| b == sep || b == b'\n').map_or(data.len(), |p| start + p)
 }
 
-fn truncated(source: &Path, row: usize, found: usize, expected: usize) -> SignalError {
-    SignalError::TruncatedRow { path: source.to_owned(), line: line_number(row), found, expected }
+fn truncated(source: &Path, first_line: u64, row: usize, found: usize, expected: usize) -> SignalError {
+    SignalError::TruncatedRow { path: source.to_owned(), line: line_number(first_line, row), found, expected }
 }
 
 #[cold]
@@ -537,13 +577,12 @@ fn bad_cell(source: &Path, layout: &Layout, row: usize, column: usize, cell: &[u
         CellProblem::Infinite => "infinite value".to_owned(),
         CellProblem::Unparsable => "not a number".to_owned(),
     };
-    let text = String::from_utf8_lossy(cell.trim_ascii());
     SignalError::BadCell {
         path: source.to_owned(),
-        line: line_number(row),
+        line: line_number(layout.first_line, row),
         column_number: column + 1,
         column: c.label.clone(),
-        cell: text.chars().take(40).collect(),
+        cell: crate::text::shown(cell.trim_ascii(), 40),
         problem,
     }
 }
@@ -562,13 +601,13 @@ fn fill_gaps(source: &Path, layout: &Layout, column: usize, values: &mut [f64]) 
                 "{} empty cells in a row in channel `{}` (lines {}–{}): `gaps: Interpolate` fills at most {MAX_GAP_SAMPLES}",
                 last - first + 1,
                 c.channel,
-                line_number(first),
-                line_number(last)
+                line_number(layout.first_line, first),
+                line_number(layout.first_line, last)
             ),
         };
         SignalError::BadCell {
             path: source.to_owned(),
-            line: line_number(gap.row()),
+            line: line_number(layout.first_line, gap.row()),
             column_number: column + 1,
             column: c.label.clone(),
             cell: String::new(),

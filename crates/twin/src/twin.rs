@@ -258,11 +258,11 @@ impl Phase {
 
 /// One rower's continuous profiles at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct RowerInstant {
-    angle: f64,
+pub(crate) struct RowerInstant {
+    pub(crate) angle: f64,
     angle_accel: f64,
-    handle_x: f64,
-    handle_y: f64,
+    pub(crate) handle_x: f64,
+    pub(crate) handle_y: f64,
     com: f64,
     com_velocity: f64,
     com_accel: f64,
@@ -278,7 +278,7 @@ pub struct Twin {
     /// Model constants the twin obeys.
     pub constants: ModelConstants,
     masses: Masses,
-    oars: Vec<OarGeometry>,
+    pub(crate) oars: Vec<OarGeometry>,
     phase: Phase,
 }
 
@@ -390,6 +390,10 @@ impl Twin {
         check("drive_fraction", spec.drive_fraction, spec.drive_fraction > 0.25 && spec.drive_fraction <= 0.5, "must lie in (0.25, 0.5]")?;
         check("duration_s", spec.duration_s, spec.duration_s > 0.0, "must be > 0")?;
         check("sample_rate_hz", spec.sample_rate_hz, spec.sample_rate_hz >= 10.0, "must be ≥ 10 Hz")?;
+        // Bounded work: a recording must fit in memory (no allocation failure, no panic).
+        check("sample_rate_hz", spec.sample_rate_hz, spec.sample_rate_hz <= 1e6, "must be ≤ 1 MHz")?;
+        let samples = spec.duration_s.max(spec.pieces.iter().map(|p| p.duration_s).fold(0.0, f64::max)) * spec.sample_rate_hz;
+        check("duration_s", spec.duration_s, samples <= 1e9, "gives more than 10⁹ samples at this sample rate")?;
         for r in &spec.rowers {
             check("foot_gain", r.sensor.foot_gain, r.sensor.foot_gain > 0.0, "must be > 0")?;
             check("catch_deg", r.stroke.catch_deg, r.stroke.catch_deg < r.stroke.finish_deg, "must be below finish_deg")?;
@@ -411,7 +415,7 @@ impl Twin {
         60.0 / self.spec.rate_spm
     }
 
-    fn rower_at(&self, rower: usize, t: f64) -> RowerInstant {
+    pub(crate) fn rower_at(&self, rower: usize, t: f64) -> RowerInstant {
         let r = &self.spec.rowers[rower];
         let period = self.period_s();
         let angle_phase = self.phase.at((t / period).rem_euclid(1.0));
@@ -455,6 +459,9 @@ impl Twin {
     /// Integrates the surge equation to its periodic steady state: Newton on
     /// the catch speed with the variational equation for `∂v(T)/∂v(0)`, RK4
     /// with `steps` steps per period, until `|v(T) − v(0)| < 1e-10 m/s`.
+    ///
+    /// # Errors
+    /// [`TwinError::NotPeriodic`] after 50 Newton iterations.
     pub fn steady_state(&self, steps: usize) -> Result<SteadyState, TwinError> {
         let period = self.period_s();
         let h = period / steps as f64;
@@ -524,6 +531,9 @@ impl Twin {
 
     /// The whole recording: one piece, or the spec's `pieces` one after the
     /// other on one time axis (the truth is the first piece's).
+    ///
+    /// # Errors
+    /// As [`Twin::record`], for any piece.
     pub fn record_outing(&self) -> Result<(rowdyn_signal::Recording, Truth), TwinError> {
         if self.spec.pieces.is_empty() {
             return self.record();
@@ -564,6 +574,9 @@ impl Twin {
 
     /// The channels a logger would record, in SI units (angles in rad), by
     /// canonical name, plus the truth.
+    ///
+    /// # Errors
+    /// When the steady state is not reached or the recording cannot be built.
     pub fn record(&self) -> Result<(rowdyn_signal::Recording, Truth), TwinError> {
         let steps = 1000;
         let steady = self.steady_state(steps)?;

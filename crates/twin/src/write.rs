@@ -8,7 +8,18 @@ use std::path::{Path, PathBuf};
 use rowdyn_dynamics::{file, Crew, DataFormat};
 use rowdyn_signal::{Channel, Recording, Units};
 
-use crate::{Truth, Twin, TwinError};
+use crate::{ExportStyle, Truth, Twin, TwinError};
+
+/// The files a twin session is written as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SessionLayout {
+    /// The canonical CSV and its manifest.
+    Csv,
+    /// A PowerLine trace export and its manifest.
+    PowerLineTrace,
+    /// A whole PowerLine CSV export (with its markers' style) and its small manifest.
+    PowerLineExport(ExportStyle),
+}
 
 /// The comment line that opens every manifest the twin writes.
 const MANIFEST_HEADER: &str = "// Synthetic twin written by `rowdyn synth`; the truth is in truth.json.\n";
@@ -57,19 +68,18 @@ impl Twin {
     }
 
     /// Writes the twin as a boat with gate sensors only would record it
-    /// (no foot-stretcher or seat channels, see [`Twin::gates_only`]), as a
-    /// PowerLine trace export (`powerline`) or a canonical CSV, with its
-    /// manifest and `truth.json`; returns the manifest's path.
+    /// (no foot-stretcher or seat channels, see [`Twin::gates_only`]), in
+    /// `layout`, with its manifest and `truth.json`; returns the manifest's path.
     ///
     /// # Errors
     /// The simulation failing, or a file that cannot be written.
-    pub fn write_gates_only_session(&self, dir: &Path, powerline: bool) -> Result<PathBuf, TwinError> {
+    pub fn write_gates_only_session(&self, dir: &Path, layout: SessionLayout) -> Result<PathBuf, TwinError> {
         let (mut recording, truth) = self.record_outing()?;
         self.gates_only(&mut recording);
-        let manifest = if powerline {
-            self.write_powerline_recording(dir, &recording, truth.mean_speed_mps)?
-        } else {
-            self.write_csv_recording(dir, &recording, truth.mean_speed_mps)?
+        let manifest = match layout {
+            SessionLayout::Csv => self.write_csv_recording(dir, &recording, truth.mean_speed_mps)?,
+            SessionLayout::PowerLineTrace => self.write_powerline_recording(dir, &recording, truth.mean_speed_mps)?,
+            SessionLayout::PowerLineExport(style) => self.write_powerline_export_recording(dir, &recording, style)?,
         };
         write_truth(dir, &truth)?;
         Ok(manifest)
@@ -169,13 +179,16 @@ impl Twin {
             format: (format != DataFormat::Csv).then_some(format),
             gaps: None,
             piece: None,
+            bad_data: None,
+            limits: None,
+            crew_limits: None,
         }
     }
 }
 
 /// A file name from a twin's name: lower-case ASCII letters and digits, the
 /// rest `_` (so `m8+_36` becomes `m8__36`).
-fn file_stem(name: &str) -> String {
+pub(crate) fn file_stem(name: &str) -> String {
     let stem: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
     let stem = stem.trim_matches('_').to_owned();
     if stem.is_empty() {
@@ -185,24 +198,24 @@ fn file_stem(name: &str) -> String {
     }
 }
 
-fn create_dir(dir: &Path) -> Result<(), TwinError> {
+pub(crate) fn create_dir(dir: &Path) -> Result<(), TwinError> {
     std::fs::create_dir_all(dir).map_err(|source| TwinError::Write { path: dir.to_owned(), source })
 }
 
-fn write_manifest(path: &Path, manifest: &file::Session) -> Result<(), TwinError> {
+pub(crate) fn write_manifest(path: &Path, manifest: &file::Session) -> Result<(), TwinError> {
     let text = file::to_ron(manifest).map_err(|e| TwinError::Write { path: path.to_owned(), source: std::io::Error::other(e) })?;
     write_file(path, format!("{MANIFEST_HEADER}{text}\n").as_bytes())
 }
 
 /// Writes `truth.json` into `dir`.
-fn write_truth(dir: &Path, truth: &Truth) -> Result<(), TwinError> {
+pub(crate) fn write_truth(dir: &Path, truth: &Truth) -> Result<(), TwinError> {
     let path = dir.join("truth.json");
     let json =
         serde_json::to_string_pretty(truth).map_err(|e| TwinError::Write { path: path.clone(), source: std::io::Error::other(e) })?;
     write_file(&path, json.as_bytes())
 }
 
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), TwinError> {
+pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), TwinError> {
     std::fs::write(path, bytes).map_err(|source| TwinError::Write { path: path.to_owned(), source })
 }
 
@@ -245,6 +258,12 @@ pub fn write_canonical_csv(recording: &Recording, path: &Path) -> Result<(), Twi
 /// # Errors
 /// A file that cannot be written.
 pub fn write_powerline_trace(recording: &Recording, crew: &Crew, path: &Path) -> Result<(), TwinError> {
+    write_file(path, powerline_trace_text(recording, crew, '\t').as_bytes())
+}
+
+/// The text of [`write_powerline_trace`] with cells separated by `sep`
+/// (tab, or `,` inside a comma-separated whole PowerLine CSV export).
+pub(crate) fn powerline_trace_text(recording: &Recording, crew: &Crew, sep: char) -> String {
     use rowdyn_signal::{ChannelKind as K, Side};
     // (PowerLine name, seat cell, channel)
     let mut layout: Vec<(String, String, Channel)> = Vec::new();
@@ -284,25 +303,27 @@ pub fn write_powerline_trace(recording: &Recording, crew: &Crew, path: &Path) ->
         .filter_map(|(name, seat, channel)| recording.get(channel).map(|v| (name.as_str(), seat.as_str(), v, logger_factor(channel))))
         .collect();
     let mut out = String::with_capacity(recording.len() * (columns.len() + 1) * 10);
-    out.push_str("Time\t");
+    out.push_str("Time");
+    out.push(sep);
     for (name, _, _, _) in &columns {
         out.push_str(name);
-        out.push('\t');
+        out.push(sep);
     }
-    out.push_str("\n\t");
+    out.push('\n');
+    out.push(sep);
     for (_, seat, _, _) in &columns {
         out.push_str(seat);
-        out.push('\t');
+        out.push(sep);
     }
     out.push('\n');
     for k in 0..recording.len() {
-        let _ = write!(out, "{}\t", (recording.time_s[k] * 1e3).round() as i64);
+        let _ = write!(out, "{}{sep}", (recording.time_s[k] * 1e3).round() as i64);
         for (_, _, values, factor) in &columns {
-            let _ = write!(out, "{:.5}\t", values[k] * factor);
+            let _ = write!(out, "{:.5}{sep}", values[k] * factor);
         }
         out.push('\n');
     }
-    write_file(path, out.as_bytes())
+    out
 }
 
 #[cfg(test)]
