@@ -182,7 +182,7 @@ pub fn fit_kinematic(model: &CrewModel, settings: &KinematicSettings) -> Result<
                 columns.push(b.accel_mps2.iter().map(|a| mass / system * a).collect());
             }
         }
-        let (columns, owners): (Vec<Vec<f64>>, Vec<Vec<(usize, usize)>>) = match settings.sharing {
+        let (columns, owners): (Vec<Vec<f64>>, Vec<Owners>) = match settings.sharing {
             KinematicSharing::Crew => (0..4)
                 .map(|j| {
                     let mut sum = vec![0.0; fixed.len()];
@@ -255,15 +255,19 @@ fn halves(model: &CrewModel) -> [Vec<rowdyn_signal::Stroke>; 2] {
     [pick(0), pick(1)]
 }
 
+/// The `(rower, basis)` pairs one fitted column stands for.
+type Owners = Vec<(usize, usize)>;
+
+/// A cross-validation: the folds, their mean skill, and why there is none
+/// (too few strokes), if so.
+pub type CrossValidation = (Vec<KinematicFold>, Option<f64>, Option<String>);
+
 /// Cross-validates the fit (module docs): the folds, their mean skill, or
 /// why there is none (fewer than `2·min_fold_strokes` kept strokes).
 ///
 /// # Errors
 /// As [`fit_kinematic`], and re-averaging a half that fails.
-pub fn cross_validate_kinematic(
-    model: &CrewModel,
-    settings: &KinematicSettings,
-) -> Result<(Vec<KinematicFold>, Option<f64>, Option<String>), CalibrationError> {
+pub fn cross_validate_kinematic(model: &CrewModel, settings: &KinematicSettings) -> Result<CrossValidation, CalibrationError> {
     let [a, b] = halves(model);
     if a.len().min(b.len()) < settings.min_fold_strokes.max(1) {
         let why = format!(

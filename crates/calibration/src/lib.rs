@@ -92,8 +92,8 @@ pub use bootstrap::{bootstrap, bootstrap_with_progress, quantile, resampled_mode
 pub use error::CalibrationError;
 pub use foot::{calibrate, calibrate_joint, check_same_rowers, BootstrapSummary, Calibration, RowerCalibration, SessionCalibration};
 pub use kinematic::{
-    cross_validate_kinematic, fit_kinematic, kinematic_model, score as kinematic_rmse, KinematicBounds, KinematicFit, KinematicSettings,
-    KinematicSharing,
+    cross_validate_kinematic, fit_kinematic, kinematic_model, score as kinematic_rmse, CrossValidation, KinematicBounds, KinematicFit,
+    KinematicSettings, KinematicSharing,
 };
 pub use params::{fit_parameters, FittedParameter, FootForces, ParameterBounds, ParameterFit, ParameterFitSettings, PARAMETER_NAMES};
 pub use rowdyn_dynamics::{FootCorrection, Variant};
