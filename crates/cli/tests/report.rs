@@ -181,3 +181,55 @@ fn the_report_renders_in_headless_chromium() {
     assert!(not_white * 50 > total, "screenshot nearly blank: {not_white} of {total} pixels not white");
     assert!(dark > 1000, "no text or lines in the screenshot ({dark} dark pixels)");
 }
+
+/// Issue 11: every figure and table of the report renders for a gate-only
+/// eight (PowerLine layout, no foot or seat sensors), with the skipped
+/// methods explained in place, and the page loads in headless Chromium.
+#[test]
+fn the_report_of_a_gate_only_crew_renders_with_the_skips_explained() {
+    let dir = target_dir().join("report-gates");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = rowdyn()
+        .arg("report")
+        .arg(fixture("sessions/m8+_20_gates/m8__20_gates_powerline.ron"))
+        .arg("--out")
+        .arg(&dir)
+        .arg("--sweep")
+        .arg(fixture("sweeps/m8_20_gates_inboard.ron"))
+        .output()
+        .expect("run rowdyn report");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let page = std::fs::read_to_string(dir.join("index.html")).expect("index.html");
+    for table in ["crew", "boat-methods", "rower-methods", "crew-check", "kinematic-fit", "sweep-best"] {
+        assert!(page.contains(&format!("<table id=\"{table}\"")), "table {table}");
+    }
+    // The methods a gate-only crew cannot run say why, where they would be.
+    assert!(page.contains("skipped: the recording has no `r1_foot_fx` channel"), "no reason for the forces method");
+    assert!(page.contains("skipped: the recording has no `r1_seat_pos` channel"), "no reason for the seat method");
+    assert!(page.contains("No foot-stretcher force for 8 seats"), "force-displacement caption");
+    for seat in 1..=8 {
+        assert_series("gate-force", &svg(&dir, "gate-force"), &format!("gate-force-r{seat}"));
+        let motion = svg(&dir, &format!("rower-motion-r{seat}"));
+        for method in ["handle", "crew", "kinematic"] {
+            assert_series("rower-motion", &motion, &format!("rower-motion-r{seat}-{method}"));
+        }
+        assert_series("force-displacement", &svg(&dir, "force-displacement"), &format!("force-displacement-r{seat}-handle"));
+    }
+    let accel = svg(&dir, "boat-accel");
+    for id in ["boat-accel-measured", "boat-accel-m-sys"] {
+        assert_series("boat-accel", &accel, id);
+    }
+    let images = page.matches("<img ").count();
+    assert!(images >= 10, "{images} figures on the page");
+    let Some(browser) = chromium() else {
+        assert!(std::env::var_os("CI").is_none(), "CI must have chromium (see .ci/run)");
+        eprintln!("note: no chromium on this machine; the browser check is skipped");
+        return;
+    };
+    let url = format!("file://{}", dir.join("index.html").canonicalize().expect("page path").display());
+    let profile = target_dir().join("chromium-profile-gates");
+    let dom = headless(&browser, &profile).arg("--dump-dom").arg(&url).output().expect("run chromium");
+    let dom = String::from_utf8_lossy(&dom.stdout);
+    let body = dom.find("<body").map(|b| &dom[b..dom[b..].find('>').map_or(dom.len(), |e| b + e)]).unwrap_or("");
+    assert!(body.contains(&format!("data-figures-loaded=\"{images}/{images}\"")) && body.contains("data-errors=\"0\""), "{body}");
+}

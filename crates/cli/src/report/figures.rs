@@ -177,13 +177,33 @@ fn signatures(model: &CrewModel) -> Figure {
     fig
 }
 
+fn plural_seats(n: usize) -> String {
+    if n == 1 {
+        "1 seat".to_owned()
+    } else {
+        format!("{n} seats")
+    }
+}
+
 /// Foot and handle force against the rower's relative displacement.
 fn force_displacement(model: &CrewModel, analysis: &Analysis) -> Option<Figure> {
     let positions = analysis.rower_motion.seat.positions_m.as_ref().or(analysis.rower_motion.handle.positions_m.as_ref())?;
     let source = if analysis.rower_motion.seat.positions_m.is_some() { "seat" } else { "handle" };
+    // A crew without foot-stretcher sensors gets the handle curves, and says why there is no other.
+    let missing: Vec<String> =
+        model.rowers.iter().filter(|r| r.foot_n.is_none()).map(|r| format!("`{}`", Channel::foot_force(r.seat))).collect();
+    let feet = if missing.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " No foot-stretcher force for {} (the recording has no {}): only the handle curves.",
+            plural_seats(missing.len()),
+            missing.join(", ")
+        )
+    };
     let mut fig = Figure::new(
         "force-displacement",
-        &format!("Foot-stretcher force (solid) and handle force along the hull (dashed) against the rower's displacement relative to the boat ({source} method)."),
+        &format!("Foot-stretcher force (solid) and handle force along the hull (dashed) against the rower's displacement relative to the boat ({source} method).{feet}"),
         "Force against displacement",
         "rower displacement u_r (m)",
         "force (N)",
