@@ -22,6 +22,10 @@
 //!   pointwise by bounded least squares with clarabel, then a crew-wide
 //!   factor that makes the forward simulation reproduce the measured mean
 //!   speed; the measured stroke's energy audit ([`fit_blades`]).
+//! * **Kinematic rower model** for crews with gate sensors only: the
+//!   rowers' centres of mass as a function of their handle paths, fitted to
+//!   the boat by bounded least squares and cross-validated over halves of
+//!   the strokes ([`fit_kinematic`], [`kinematic_model`]).
 //!
 //! Every solve checks clarabel's status: anything but `Solved` (for instance
 //! `PrimalInfeasible`) is a [`CalibrationError::NotSolved`] naming it.
@@ -83,6 +87,7 @@ mod bootstrap;
 mod error;
 mod foot;
 mod identify;
+mod kinematic;
 mod params;
 mod settings;
 mod solve;
@@ -92,6 +97,10 @@ pub use blade::{fit_blades, BladeFit, BladeFitSettings, RowerBladeFit, SpeedMatc
 pub use bootstrap::{bootstrap, bootstrap_with_progress, quantile, resampled_model, BootstrapSettings};
 pub use error::CalibrationError;
 pub use foot::{calibrate, calibrate_joint, check_same_rowers, BootstrapSummary, Calibration, RowerCalibration, SessionCalibration};
+pub use kinematic::{
+    cross_validate_kinematic, fit_kinematic, kinematic_model, score as kinematic_rmse, CrossValidation, KinematicBounds, KinematicFit,
+    KinematicSettings, KinematicSharing,
+};
 pub use params::{fit_parameters, FittedParameter, FootForces, ParameterBounds, ParameterFit, ParameterFitSettings, PARAMETER_NAMES};
 pub use rowdyn_dynamics::{FootCorrection, Variant};
 pub use settings::{Bounds, CalibrationSettings, Interval, Objective, SolverSettings, Weights};

@@ -105,6 +105,8 @@ fn load_models(paths: &[PathBuf], drop_bad_strokes: bool, outputs: &[(&str, Opti
             let session = crate::checks::load_session(path, drop_bad_strokes, None)?;
             crate::checks::outputs_are_not_inputs(&session, outputs)?;
             let model = rowdyn::model(&session)?;
+            // A gate-only crew: one line saying why there is nothing to do (exit 1).
+            rowdyn::check_calibratable(&session, &model)?;
             Ok((session.name, model))
         })
         .collect()

@@ -251,8 +251,14 @@ impl<'a> Fuzzer<'a> {
                 let mut rec = parse_powerline(&c.powerline_path, bytes, &options).map_err(|_| ())?;
                 let used: Vec<rowdyn::signal::Channel> = m.read_options.channels.iter().map(|r| r.channel).collect();
                 screen_recording(&mut rec, &used, &m.limits, m.bad_data).map_err(|_| ())?;
-                // Unused channels keep empty cells as NaN by design; check the used ones.
-                Ok(used.iter().find(|n| rec.channel(n).is_ok_and(|v| v.iter().any(|x| !x.is_finite()))).map(|n| n.to_string()))
+                // Unused channels keep empty cells as NaN by design, and so does the
+                // pitch (it only cross-checks the accelerometer bias, its NaNs
+                // left out and counted); check the others.
+                Ok(used
+                    .iter()
+                    .filter(|n| **n != rowdyn::signal::Channel::BOAT_PITCH)
+                    .find(|n| rec.channel(n).is_ok_and(|v| v.iter().any(|x| !x.is_finite())))
+                    .map(|n| n.to_string()))
             }
             Target::Manifest => {
                 let text = rowdyn::signal::text::decode_to_string(bytes).map_err(|_| ())?;

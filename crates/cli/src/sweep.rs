@@ -53,6 +53,7 @@ struct SweepReport {
     session: PathBuf,
     calibrated: bool,
     correction: FootCorrection,
+    notes: Vec<String>,
     threads: usize,
     configurations_per_s: f64,
     #[serde(flatten)]
@@ -197,8 +198,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         best_on_bounds,
         sweep: args.sweep.clone(),
         session: file.session_path.clone(),
-        calibrated: file.spec.calibrate,
+        calibrated: prepared.calibration.is_some(),
         correction: correction.clone(),
+        notes: prepared.notes.clone(),
         threads,
         configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
         columns: grid.axes.iter().map(|a| a.column()).collect(),
@@ -216,6 +218,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
 
 fn print_summary(report: &SweepReport) {
     let s = &report.summary;
+    for note in &report.notes {
+        crate::output::note!("note: {note}");
+    }
     crate::output::note!(
         "{} configurations ({} feasible) in {:.2} s on {} threads ({:.0} configurations/s)",
         s.configurations,
@@ -225,10 +230,11 @@ fn print_summary(report: &SweepReport) {
         report.configurations_per_s
     );
     crate::output::note!(
-        "mode {} · baseline mean speed {:.4} m/s{}",
+        "mode {} · baseline mean speed {:.4} m/s (rower motion: {}{})",
         s.mode.name(),
         s.baseline_mean_speed_mps,
-        if report.calibrated { " (calibrated foot forces)" } else { "" }
+        s.rower_motion,
+        if report.calibrated { ", calibrated foot forces" } else { "" }
     );
     if let Some(a) = &s.baseline_audit {
         crate::output::note!("  baseline energy per stroke: {}", audit_line(a));

@@ -28,16 +28,33 @@ fn a_short_fuzz_run_finds_no_crash_and_no_non_finite_output() {
 
 /// The one input of the 10⁷-input run (seed 2024, `--rows 20 --analyze 10`)
 /// that the oracle flagged: `analyze` accepted it and the `system` rower
-/// motion's return error came out NaN. The JSON writer's guard refuses it
-/// (exit 1, naming the key), but the analysis should have skipped the method
-/// with a reason. Open: kept as a regression input until it is fixed.
+/// motion's return error came out NaN, which only the JSON writer's guard
+/// refused. `Analysis::run` now skips a method with a non-finite result,
+/// says why and counts it (`non_finite_skipped`): the input is accepted.
 #[test]
-#[ignore = "open finding of the fuzz run: system rower motion gives NaN on this input (the output guard refuses it)"]
 fn fuzz_regression_analyze_6045304() {
     let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fuzz_regressions"));
     let corpus = Corpus::load(&PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures"))).expect("fixtures");
     let bytes = std::fs::read(dir.join("analyze-6045304.bin")).expect("input");
     let manifest = std::fs::read_to_string(dir.join("analyze-6045304.ron")).ok();
     let verdict = Fuzzer::new(&corpus, 2024).judge(Target::Analyze, &bytes, manifest.as_deref());
-    assert!(matches!(verdict, rowdyn_cli::fuzz::Verdict::Accepted | rowdyn_cli::fuzz::Verdict::Refused), "{verdict:?}");
+    assert_eq!(verdict, rowdyn_cli::fuzz::Verdict::Accepted);
+    // The CLI on the same files: exit 0, `system` skipped with its reason, counted.
+    let work = std::env::temp_dir().join(format!("rowdyn-fuzz-6045304-{}", std::process::id()));
+    std::fs::create_dir_all(&work).expect("temp dir");
+    std::fs::write(work.join("lw2x_32.csv"), &bytes).expect("write data");
+    std::fs::write(work.join("lw2x_32.ron"), manifest.as_deref().expect("manifest")).expect("write manifest");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rowdyn"))
+        .args(["analyze", "--json", "-"])
+        .arg(work.join("lw2x_32.ron"))
+        .output()
+        .expect("run rowdyn");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let system = &json["rower_motion"]["system"];
+    assert!(system["skipped"].as_str().is_some_and(|s| s.contains("non-finite")), "{system}");
+    assert!(system["return_error_m"].is_null());
+    assert!(json["non_finite_skipped"].as_u64().is_some_and(|n| n >= 1), "{}", json["non_finite_skipped"]);
+    assert!(json["notes"].as_array().is_some_and(|n| n.iter().any(|n| n.as_str().is_some_and(|s| s.contains("rower_motion.system")))));
+    let _ = std::fs::remove_dir_all(&work);
 }

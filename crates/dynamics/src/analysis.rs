@@ -3,8 +3,11 @@
 
 use serde::Serialize;
 
-use crate::motion::{rmse, stroke_mean};
-use crate::{CrewModel, CrewSignatures, DynamicsError, FootCorrection, HullMass, RowerMotionMethod, SeatSynchrony, Synchrony, Variant};
+use crate::motion::{rmse, skill, standard_deviation, stroke_mean, NEGATIVE_SKILL_NOTE};
+use crate::{
+    AccelBias, CrewModel, CrewSignatures, CrewTotal, DynamicsError, FootCorrection, HullMass, KinematicParameters, KinematicReport,
+    RowerMotion, RowerMotionMethod, SeatSynchrony, Synchrony, Variant,
+};
 
 /// Options of an analysis.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -41,6 +44,11 @@ pub struct StrokeSummary {
 pub struct BoatAccelResult {
     /// RMSE against the measured boat acceleration (m/s²), `null` when skipped.
     pub rmse_mps2: Option<f64>,
+    /// `1 − RMSE/SD(measured)`: 1 perfect, 0 no better than a constant, `null` when skipped.
+    pub skill: Option<f64>,
+    /// "worse than a constant" when the skill is negative.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
     /// Why the method could not run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub skipped: Option<String>,
@@ -59,9 +67,23 @@ pub struct RowerMotionResult {
     pub return_error_m: Option<Vec<f64>>,
     /// RMSE of the `m_sys` boat acceleration driven by this motion (m/s²).
     pub m_sys_rmse_mps2: Option<f64>,
+    /// Skill of that boat acceleration, `1 − RMSE/SD(measured)`.
+    pub m_sys_skill: Option<f64>,
+    /// A remark on the numbers ("worse than a constant", or why an RMSE says nothing).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
     /// Why the method could not run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub skipped: Option<String>,
+    /// `crew` only: the crew's total motion and what its return error implies.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crew_total: Option<CrewTotal>,
+    /// `kinematic` only: the fitted parameters.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub parameters: Option<KinematicParameters>,
+    /// `kinematic` only: how the fit went, its cross-validated skill.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fit: Option<KinematicReport>,
     /// Relative positions per rower, `M + 1` samples (not in JSON).
     #[serde(skip)]
     pub positions_m: Option<Vec<Vec<f64>>>,
@@ -79,6 +101,10 @@ pub struct BoatAccelResults {
     pub f_foots_thesis_mass: BoatAccelResult,
     /// `m_sys` (4.18).
     pub m_sys: BoatAccelResult,
+    /// `m_sys` (4.18) with the fitted `kinematic` rower motion (for crews without
+    /// foot or seat sensors the informative one; its cross-validated skill is under
+    /// `rower_motion.kinematic.fit`).
+    pub m_sys_kinematic: BoatAccelResult,
 }
 
 /// All rower-motion methods.
@@ -92,6 +118,10 @@ pub struct RowerMotionResults {
     pub handle: RowerMotionResult,
     /// Seat position.
     pub seat: RowerMotionResult,
+    /// The crew's total motion from the boat, split by handle path.
+    pub crew: RowerMotionResult,
+    /// The fitted kinematic rower model.
+    pub kinematic: RowerMotionResult,
 }
 
 /// The result of `analyze`.
@@ -126,8 +156,167 @@ pub struct Analysis {
     /// Why there are no signatures.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub signatures_skipped: Option<String>,
+    /// SD of the measured averaged boat acceleration (m/s²), after the bias:
+    /// the RMSE of the best constant, the scale of every skill.
+    pub measured_accel_sd_mps2: f64,
+    /// The accelerometer bias and what was removed before every RMSE.
+    pub accel_bias: AccelBias,
+    /// What a user should know about these numbers (an ignored speed channel,
+    /// a removed bias, …), one sentence each.
+    pub notes: Vec<String>,
+    /// Results skipped because a number in them came out non-finite (each
+    /// says so in its `skipped`, and `notes` lists them): never output.
+    pub non_finite_skipped: usize,
     /// What was done to the data: gaps filled, strokes dropped and why, dead channels.
     pub data: crate::DataReport,
+}
+
+/// `skill` and its "worse than a constant" note.
+fn skill_and_note(rmse_mps2: Option<f64>, sd: f64) -> (Option<f64>, Option<String>) {
+    let s = rmse_mps2.and_then(|r| skill(r, sd));
+    (s, s.filter(|v| *v < 0.0).map(|_| NEGATIVE_SKILL_NOTE.to_owned()))
+}
+
+impl BoatAccelResult {
+    fn computed(measured: &[f64], series: Vec<f64>, sd: f64, rower_motion: Option<&'static str>) -> BoatAccelResult {
+        let rmse_mps2 = rmse(measured, &series);
+        let (skill, note) = skill_and_note(Some(rmse_mps2), sd);
+        BoatAccelResult { rmse_mps2: Some(rmse_mps2), skill, note, skipped: None, rower_motion, series: Some(series) }
+    }
+
+    fn skipped(reason: String) -> BoatAccelResult {
+        BoatAccelResult { rmse_mps2: None, skill: None, note: None, skipped: Some(reason), rower_motion: None, series: None }
+    }
+}
+
+impl RowerMotionResult {
+    fn computed(model: &CrewModel, motions: Vec<RowerMotion>, sd: f64) -> RowerMotionResult {
+        let measured = model.measured_boat_accel();
+        let m_sys = model.boat_accel_m_sys(&motions);
+        let m_sys_rmse_mps2 = rmse(measured, &m_sys);
+        let (m_sys_skill, note) = skill_and_note(Some(m_sys_rmse_mps2), sd);
+        RowerMotionResult {
+            return_error_m: Some(motions.iter().map(|m| m.return_error_m()).collect()),
+            m_sys_rmse_mps2: Some(m_sys_rmse_mps2),
+            m_sys_skill,
+            note,
+            skipped: None,
+            crew_total: None,
+            parameters: None,
+            fit: None,
+            positions_m: Some(motions.into_iter().map(|m| m.position_m).collect()),
+            m_sys_series: Some(m_sys),
+        }
+    }
+
+    fn skipped(reason: String) -> RowerMotionResult {
+        RowerMotionResult {
+            return_error_m: None,
+            m_sys_rmse_mps2: None,
+            m_sys_skill: None,
+            note: None,
+            skipped: Some(reason),
+            crew_total: None,
+            parameters: None,
+            fit: None,
+            positions_m: None,
+            m_sys_series: None,
+        }
+    }
+}
+
+/// The first non-finite number among `values`, as `label[index] = value`.
+fn first_non_finite<'a>(label: &str, values: impl IntoIterator<Item = &'a f64>) -> Option<String> {
+    values.into_iter().enumerate().find(|(_, v)| !v.is_finite()).map(|(i, v)| format!("{label}[{i}] = {v}"))
+}
+
+/// The first non-finite optional number among `(label, value)` pairs.
+fn first_non_finite_of(values: &[(&str, Option<f64>)]) -> Option<String> {
+    values.iter().find_map(|(label, v)| v.filter(|v| !v.is_finite()).map(|v| format!("{label} = {v}")))
+}
+
+impl BoatAccelResult {
+    /// The first non-finite number of the result, named.
+    fn non_finite(&self) -> Option<String> {
+        first_non_finite_of(&[("rmse_mps2", self.rmse_mps2), ("skill", self.skill)])
+            .or_else(|| self.series.as_ref().and_then(|s| first_non_finite("series", s)))
+    }
+
+    /// Replaces a result with a non-finite number by a skip that says so, and
+    /// records `name` in `skipped`.
+    fn skip_if_non_finite(&mut self, name: &str, skipped: &mut Vec<String>) {
+        if let Some(what) = self.non_finite() {
+            *self = BoatAccelResult::skipped(format!("non-finite result ({what}): the inputs make the equation blow up"));
+            skipped.push(format!("{name} ({what})"));
+        }
+    }
+}
+
+impl RowerMotionResult {
+    /// The first non-finite number of the result, named.
+    fn non_finite(&self) -> Option<String> {
+        let mut scalars: Vec<(&str, Option<f64>)> = vec![("m_sys_rmse_mps2", self.m_sys_rmse_mps2), ("m_sys_skill", self.m_sys_skill)];
+        if let Some(t) = &self.crew_total {
+            scalars.extend([
+                ("crew_total.rowers_star_kg", Some(t.rowers_star_kg)),
+                ("crew_total.return_error_m", Some(t.return_error_m)),
+                ("crew_total.return_velocity_mps", Some(t.return_velocity_mps)),
+                ("crew_total.closing_drag_c1", t.closing_drag_c1),
+                ("crew_total.closing_v_avg_mps", t.closing_v_avg_mps),
+                ("crew_total.handle_share", Some(t.handle_share)),
+            ]);
+        }
+        if let Some(f) = &self.fit {
+            scalars.extend([("fit.in_sample_skill", f.in_sample_skill), ("fit.cross_validated_skill", f.cross_validated_skill)]);
+            for fold in &f.folds {
+                scalars.extend([("fit.folds.rmse_mps2", Some(fold.rmse_mps2)), ("fit.folds.skill", fold.skill)]);
+            }
+        }
+        first_non_finite_of(&scalars)
+            .or_else(|| self.return_error_m.as_ref().and_then(|r| first_non_finite("return_error_m", r)))
+            .or_else(|| {
+                self.parameters.as_ref().and_then(|p| {
+                    let values: Vec<f64> = std::iter::once(p.window_s).chain(p.rowers.iter().flat_map(|s| s.to_array())).collect();
+                    first_non_finite("parameters", &values)
+                })
+            })
+            .or_else(|| self.positions_m.as_ref().and_then(|p| p.iter().find_map(|r| first_non_finite("positions_m", r))))
+            .or_else(|| self.m_sys_series.as_ref().and_then(|s| first_non_finite("m_sys_series", s)))
+    }
+
+    /// As [`BoatAccelResult::skip_if_non_finite`].
+    fn skip_if_non_finite(&mut self, name: &str, skipped: &mut Vec<String>) {
+        if let Some(what) = self.non_finite() {
+            *self = RowerMotionResult::skipped(format!("non-finite result ({what}): the inputs make the equation blow up"));
+            skipped.push(format!("{name} ({what})"));
+        }
+    }
+}
+
+impl RowerMotionResults {
+    /// Every result with its method.
+    fn iter_mut(&mut self) -> [(RowerMotionMethod, &mut RowerMotionResult); 6] {
+        [
+            (RowerMotionMethod::Forces, &mut self.forces),
+            (RowerMotionMethod::System, &mut self.system),
+            (RowerMotionMethod::Handle, &mut self.handle),
+            (RowerMotionMethod::Seat, &mut self.seat),
+            (RowerMotionMethod::Crew, &mut self.crew),
+            (RowerMotionMethod::Kinematic, &mut self.kinematic),
+        ]
+    }
+}
+
+impl BoatAccelResults {
+    /// Every result with its JSON key.
+    fn iter_mut(&mut self) -> [(&'static str, &mut BoatAccelResult); 4] {
+        [
+            ("f_foots", &mut self.f_foots),
+            ("f_foots_thesis_mass", &mut self.f_foots_thesis_mass),
+            ("m_sys", &mut self.m_sys),
+            ("m_sys_kinematic", &mut self.m_sys_kinematic),
+        ]
+    }
 }
 
 fn skipped_reason(model: &CrewModel, error: &DynamicsError) -> String {
@@ -150,33 +339,41 @@ impl Analysis {
             Variant::Measured => measured.to_vec(),
             Variant::Modelled => model.evaluate(&correction, Variant::Measured).map(|e| e.boat_accel).unwrap_or_else(|_| measured.to_vec()),
         };
+        let sd = standard_deviation(measured);
         let motion_result = |method: RowerMotionMethod| match model.crew_motion(method, &correction, &feed) {
-            Ok(motions) => {
-                let m_sys = model.boat_accel_m_sys(&motions);
-                RowerMotionResult {
-                    return_error_m: Some(motions.iter().map(|m| m.return_error_m()).collect()),
-                    m_sys_rmse_mps2: Some(rmse(measured, &m_sys)),
-                    skipped: None,
-                    positions_m: Some(motions.into_iter().map(|m| m.position_m).collect()),
-                    m_sys_series: Some(m_sys),
-                }
+            Ok(motions) => RowerMotionResult::computed(model, motions, sd),
+            Err(e) => RowerMotionResult::skipped(skipped_reason(model, &e)),
+        };
+        let total = model.crew_total();
+        let mut crew = RowerMotionResult::computed(model, model.split_crew_total(&total), sd);
+        crew.note = Some(
+            "solved from the measured boat acceleration: its m_sys boat acceleration is the measurement by construction \
+             (RMSE ≈ 0 tests nothing); its return error is the check"
+                .to_owned(),
+        );
+        crew.crew_total = Some(total);
+        let kinematic = match &model.kinematic {
+            Some(fitted) => {
+                let mut result = motion_result(RowerMotionMethod::Kinematic);
+                result.parameters = Some(fitted.parameters.clone());
+                result.fit = Some(fitted.report.clone());
+                result
             }
-            Err(e) => RowerMotionResult {
-                return_error_m: None,
-                m_sys_rmse_mps2: None,
-                skipped: Some(skipped_reason(model, &e)),
-                positions_m: None,
-                m_sys_series: None,
-            },
+            None => RowerMotionResult::skipped(
+                "not fitted: the kinematic rower model is fitted by rowdyn_calibration::fit_kinematic (rowdyn::analyse fits it)".to_owned(),
+            ),
         };
         let mut rower_motion = RowerMotionResults {
             forces: motion_result(RowerMotionMethod::Forces),
             system: motion_result(RowerMotionMethod::System),
             handle: motion_result(RowerMotionMethod::Handle),
             seat: motion_result(RowerMotionMethod::Seat),
+            crew,
+            kinematic,
         };
         // A dead accelerometer: nothing can be compared with the boat, and the
-        // rower equations that take the boat's acceleration are fed zeros.
+        // rower equations that take the boat's acceleration are fed zeros (the
+        // crew total is solved from it, the kinematic model fitted to it).
         let dead_accel = model
             .stroke
             .filtered
@@ -184,39 +381,65 @@ impl Analysis {
             .get(&rowdyn_signal::Channel::BOAT_ACCEL)
             .map(|r| format!("channel `boat_accel` is dead: {r}"));
         if let Some(reason) = &dead_accel {
-            for result in [&mut rower_motion.forces, &mut rower_motion.system] {
-                *result = RowerMotionResult {
-                    return_error_m: None,
-                    m_sys_rmse_mps2: None,
-                    skipped: Some(reason.clone()),
-                    positions_m: None,
-                    m_sys_series: None,
-                };
+            for result in [&mut rower_motion.forces, &mut rower_motion.system, &mut rower_motion.crew, &mut rower_motion.kinematic] {
+                *result = RowerMotionResult::skipped(reason.clone());
             }
             for result in [&mut rower_motion.handle, &mut rower_motion.seat] {
                 result.m_sys_rmse_mps2 = None;
+                result.m_sys_skill = None;
+                result.note = None;
                 result.m_sys_series = None;
             }
         }
+        // A result with a non-finite number (an input the screen let through
+        // that still makes an equation blow up) is skipped, said why, and
+        // counted: it is never output (README, "Exit status").
+        let mut non_finite = Vec::new();
+        for (method, result) in rower_motion.iter_mut() {
+            result.skip_if_non_finite(&format!("rower_motion.{}", method.name()), &mut non_finite);
+        }
         let f_foots = |mass| match (&dead_accel, model.boat_accel_f_foots(&correction, mass)) {
-            (Some(reason), _) => BoatAccelResult { rmse_mps2: None, skipped: Some(reason.clone()), rower_motion: None, series: None },
-            (None, Ok(series)) => {
-                BoatAccelResult { rmse_mps2: Some(rmse(measured, &series)), skipped: None, rower_motion: None, series: Some(series) }
-            }
-            (None, Err(e)) => {
-                BoatAccelResult { rmse_mps2: None, skipped: Some(skipped_reason(model, &e)), rower_motion: None, series: None }
-            }
+            (Some(reason), _) => BoatAccelResult::skipped(reason.clone()),
+            (None, Ok(series)) => BoatAccelResult::computed(measured, series, sd, None),
+            (None, Err(e)) => BoatAccelResult::skipped(skipped_reason(model, &e)),
         };
         let m_sys = match &dead_accel {
-            Some(reason) => BoatAccelResult { rmse_mps2: None, skipped: Some(reason.clone()), rower_motion: None, series: None },
+            Some(reason) => BoatAccelResult::skipped(reason.clone()),
             None => Self::m_sys(&rower_motion),
         };
+        let m_sys_kinematic = match (&dead_accel, &rower_motion.kinematic.m_sys_series, &rower_motion.kinematic.skipped) {
+            (Some(reason), _, _) => BoatAccelResult::skipped(reason.clone()),
+            (None, Some(series), _) => BoatAccelResult::computed(measured, series.clone(), sd, Some(RowerMotionMethod::Kinematic.name())),
+            (None, None, reason) => BoatAccelResult::skipped(format!("kinematic: {}", reason.as_deref().unwrap_or("not computed"))),
+        };
+        let mut boat_accel =
+            BoatAccelResults { f_foots: f_foots(HullMass::Hull), f_foots_thesis_mass: f_foots(HullMass::Thesis), m_sys, m_sys_kinematic };
+        for (name, result) in boat_accel.iter_mut() {
+            result.skip_if_non_finite(&format!("boat_accel.{name}"), &mut non_finite);
+        }
         let dt = model.dt_s();
         let signatures = CrewSignatures::of(&model.stroke, &model.crew);
-        let modelled_mean_speed_mps = m_sys.series.as_ref().map(|accel| {
+        let modelled_mean_speed_mps = boat_accel.m_sys.series.as_ref().map(|accel| {
             let velocity = model.boat_velocity(accel);
             stroke_mean(&velocity, model.samples())
         });
+        let modelled_mean_speed_mps = match modelled_mean_speed_mps {
+            Some(v) if !v.is_finite() => {
+                non_finite.push(format!("modelled_mean_speed_mps ({v})"));
+                None
+            }
+            v => v,
+        };
+        let mut notes = Vec::new();
+        if let Some(note) = model.speed_channel.as_ref().and_then(|c| c.note(&model.constants)) {
+            notes.push(note);
+        }
+        if model.accel_bias.removed() {
+            notes.push(model.accel_bias.describe());
+        }
+        if !non_finite.is_empty() {
+            notes.push(format!("{} result(s) skipped for non-finite numbers: {}", non_finite.len(), non_finite.join("; ")));
+        }
         Analysis {
             strokes: StrokeSummary {
                 detected: model.stroke.strokes.detected(),
@@ -228,7 +451,7 @@ impl Analysis {
                 samples: model.samples(),
                 reference_seat: model.stroke.reference_seat,
             },
-            boat_accel: BoatAccelResults { f_foots: f_foots(HullMass::Hull), f_foots_thesis_mass: f_foots(HullMass::Thesis), m_sys },
+            boat_accel,
             rower_motion,
             mean_speed_mps: stroke_mean(&model.boat_speed_mps, model.samples()),
             modelled_mean_speed_mps,
@@ -240,6 +463,10 @@ impl Analysis {
             synchrony: Synchrony::of(&model.stroke, &model.crew).seats,
             signatures: signatures.as_ref().ok().cloned(),
             signatures_skipped: signatures.err().map(|e| e.to_string()),
+            measured_accel_sd_mps2: sd,
+            accel_bias: model.accel_bias.clone(),
+            non_finite_skipped: non_finite.len(),
+            notes,
             data: crate::DataReport::of(&model.stroke),
         }
     }
@@ -258,6 +485,8 @@ impl Analysis {
                 (Some(series), Some(rmse_mps2)) => {
                     return BoatAccelResult {
                         rmse_mps2: Some(rmse_mps2),
+                        skill: result.m_sys_skill,
+                        note: result.m_sys_skill.filter(|s| *s < 0.0).map(|_| NEGATIVE_SKILL_NOTE.to_owned()),
                         skipped: None,
                         rower_motion: Some(method.name()),
                         series: Some(series.clone()),
@@ -266,6 +495,37 @@ impl Analysis {
                 _ => reasons.push(format!("{}: {}", method.name(), result.skipped.as_deref().unwrap_or("not computed"))),
             }
         }
-        BoatAccelResult { rmse_mps2: None, skipped: Some(reasons.join("; ")), rower_motion: None, series: None }
+        BoatAccelResult::skipped(reasons.join("; "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn motion(return_error: f64) -> RowerMotion {
+        RowerMotion { position_m: vec![0.0, 0.1, return_error], velocity_mps: vec![0.0; 3], accel_mps2: vec![0.0; 3] }
+    }
+
+    #[test]
+    fn a_non_finite_result_is_skipped_named_and_counted() {
+        let mut skipped = Vec::new();
+        let mut fine = BoatAccelResult::computed(&[0.0, 1.0, -1.0], vec![0.1, 0.9, -1.1], 0.8, None);
+        fine.skip_if_non_finite("boat_accel.m_sys", &mut skipped);
+        assert!(fine.skipped.is_none() && skipped.is_empty());
+
+        let mut bad = BoatAccelResult::computed(&[0.0, 1.0, -1.0], vec![0.1, f64::NAN, -1.1], 0.8, None);
+        bad.skip_if_non_finite("boat_accel.m_sys", &mut skipped);
+        assert_eq!((bad.rmse_mps2, bad.skill, &bad.series), (None, None, &None));
+        assert!(bad.skipped.as_deref().is_some_and(|s| s.contains("non-finite") && s.contains("NaN")), "{bad:?}");
+
+        let mut rower = RowerMotionResult::skipped(String::new());
+        rower.skipped = None;
+        rower.return_error_m = Some(vec![motion(0.01).return_error_m(), motion(f64::INFINITY).return_error_m()]);
+        rower.skip_if_non_finite("rower_motion.system", &mut skipped);
+        assert!(rower.return_error_m.is_none());
+        assert!(rower.skipped.as_deref().is_some_and(|s| s.contains("return_error_m[1] = inf")), "{rower:?}");
+        assert_eq!(skipped.len(), 2);
+        assert!(skipped[1].starts_with("rower_motion.system"), "{skipped:?}");
     }
 }

@@ -54,6 +54,8 @@ pub enum Provenance {
     Default,
     /// Measured (e.g. `v_avg` from a calibrated speed channel).
     Measured,
+    /// From the manifest's `piece: (distance_m: …)`: the distance rowed over the window.
+    Piece,
     /// Taken from the data file (e.g. `v_avg` from a PowerLine export's
     /// piece: its distance over its duration).
     File,

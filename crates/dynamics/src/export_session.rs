@@ -712,6 +712,8 @@ fn resolve(
         read_options,
         limits: rowdyn_signal::Plausibility::default(),
         bad_data: rowdyn_signal::BadDataPolicy::default(),
+        // The export's own piece gives `v_avg` (above), not a manifest's.
+        piece: None,
     };
     Ok((manifest, export, sources))
 }

@@ -429,6 +429,8 @@ fn filter_recording(crew: &Crew, recording: &Recording, settings: &ProcessSettin
     }
     names.push((Channel::BOAT_ACCEL, all));
     names.push((Channel::BOAT_SPEED, false));
+    // Pitch (degrees) gives the accelerometer bias a cross-check (bias.rs).
+    names.push((Channel::BOAT_PITCH, false));
     let mut out = recording.without_channels();
     for (name, filtered) in names {
         let Some(values) = recording.get(&name) else {

@@ -6,7 +6,10 @@ use std::ops::ControlFlow;
 use std::sync::Arc;
 
 use rowdyn_calibration::{fit_blades, BladeFit, BladeFitSettings};
-use rowdyn_dynamics::{stroke_mean, to_oar_frame, work_per_stroke_j, BladeLaw, CrewModel, FootCorrection, OarGeometry, Seat, Variant};
+use rowdyn_dynamics::{
+    stroke_mean, to_oar_frame, work_per_stroke_j, BladeLaw, CrewModel, Evaluation, FootCorrection, OarGeometry, RowerMotionMethod, Seat,
+    Variant,
+};
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative};
 use serde::{Deserialize, Serialize};
 
@@ -353,6 +356,8 @@ pub struct RiggingModel {
     fixed_mean_speed_mps: f64,
     baseline_mean_speed_mps: f64,
     baseline_boat_accel: Vec<f64>,
+    /// Where the baseline's rower motion came from.
+    rower_motion: RowerMotionMethod,
     options: RiggingOptions,
     /// `F_drag` of the baseline (N), `M` samples (kept in the §7 modes but `PeriodicDrag`).
     drag_n: Vec<f64>,
@@ -384,11 +389,48 @@ impl RiggingModel {
     /// # Errors
     /// A correction of another crew, too short a stroke, an unusable drag coefficient, or a baseline rigging that fails a check ([`RiggingError::Baseline`]).
     pub fn with_options(model: &CrewModel, correction: &FootCorrection, options: RiggingOptions) -> Result<RiggingModel, RiggingError> {
+        if model.samples() < 3 {
+            return Err(RiggingError::TooFewSamples { samples: model.samples() });
+        }
+        let baseline = model.evaluate(correction, Variant::Measured)?;
+        RiggingModel::from_baseline(model, baseline, RowerMotionMethod::Forces, options)
+    }
+
+    /// The model of a crew with gate sensors only: the baseline's rower
+    /// motion is the `crew` method's (the crew's total motion from the
+    /// measured boat acceleration, split by handle path; no foot force is
+    /// needed), so the baseline's boat acceleration is the measured one and
+    /// the unchanged rigging reproduces the measured mean speed.
+    ///
+    /// # Errors
+    /// Too few samples per stroke, an impossible drag coefficient.
+    pub fn for_crew_motion(model: &CrewModel, options: RiggingOptions) -> Result<RiggingModel, RiggingError> {
+        if model.samples() < 3 {
+            return Err(RiggingError::TooFewSamples { samples: model.samples() });
+        }
+        // A periodic baseline: the measured acceleration less whatever mean
+        // it keeps over the averaged stroke (a bias too small to remove, the
+        // averaging), so that the crew returns and the speed closes.
+        let measured = model.measured_boat_accel();
+        let mean = measured.iter().sum::<f64>() / measured.len() as f64;
+        let periodic: Vec<f64> = measured.iter().map(|a| a - mean).collect();
+        let motions = model.split_crew_total(&model.crew_total_with(&periodic));
+        let baseline = Evaluation { boat_accel: model.boat_accel_m_sys(&motions), motions };
+        RiggingModel::from_baseline(model, baseline, RowerMotionMethod::Crew, options)
+    }
+
+    /// The rigging model on a given baseline (its rower motions and `m_sys`
+    /// boat acceleration), which came from `rower_motion`.
+    fn from_baseline(
+        model: &CrewModel,
+        baseline: Evaluation,
+        rower_motion: RowerMotionMethod,
+        options: RiggingOptions,
+    ) -> Result<RiggingModel, RiggingError> {
         let m = model.samples();
         if m < 3 {
             return Err(RiggingError::TooFewSamples { samples: m });
         }
-        let baseline = model.evaluate(correction, Variant::Measured)?;
         let drag_c1 = model.constants.drag_c1;
         if !drag_c1.is_finite() || drag_c1 < 0.0 {
             return Err(RiggingError::BadDrag { c1: drag_c1 });
@@ -456,11 +498,22 @@ impl RiggingModel {
                 body_n: motion.accel_mps2.iter().map(|a| mass * a).collect(),
             })
             .collect();
-        let v_init = model.boat_speed_mps.first().copied().unwrap_or(model.constants.v_avg);
         let mean_weights = mean_integral_weights(m, dt);
+        let v_init = match rower_motion {
+            // The boat acceleration is the measurement's periodic part: only
+            // the integration constant is free, and it is the one that gives
+            // the measured mean speed (mean of `v_b`, i.e. `v_avg`).
+            RowerMotionMethod::Crew => {
+                let measured_mean = model.boat_speed_mps.iter().sum::<f64>() / m as f64;
+                measured_mean - dot(&mean_weights, &baseline.boat_accel)
+            }
+            _ => model.boat_speed_mps.first().copied().unwrap_or(model.constants.v_avg),
+        };
         let system_star_kg = masses.system_star_kg;
         let fixed_mean_speed_mps = v_init + dot(&mean_weights, &fixed_n) / system_star_kg;
-        let velocity = model.boat_velocity(&baseline.boat_accel);
+        // Integrated from this baseline's own `v_init` (the crew-motion one
+        // differs from `CrewModel::boat_velocity`'s catch speed).
+        let velocity: Vec<f64> = periodic_cumulative_trapezoid(&baseline.boat_accel, dt).into_iter().map(|v| v + v_init).collect();
         let baseline_mean_speed_mps = stroke_mean(&velocity, m);
         let hull_width_m = options.limits.hull_width_m.or(model.crew.boat.width_m).unwrap_or(0.40);
         let drag_free_n: Vec<f64> = fixed_n.iter().zip(&model.drag_n).map(|(f, d)| f + d).collect();
@@ -482,6 +535,7 @@ impl RiggingModel {
             fixed_mean_speed_mps,
             baseline_mean_speed_mps,
             baseline_boat_accel: baseline.boat_accel,
+            rower_motion,
             options,
             drag_n: model.drag_n.clone(),
             air_n,
@@ -508,18 +562,36 @@ impl RiggingModel {
     /// # Errors
     /// As [`RiggingModel::with_options`].
     pub fn for_sweep(model: &CrewModel, correction: &FootCorrection, file: &SweepFile) -> Result<RiggingModel, RiggingError> {
-        let options = RiggingOptions {
+        RiggingModel::with_options(model, correction, RiggingModel::sweep_options(file))
+    }
+
+    /// The `crew`-motion model ([`RiggingModel::for_crew_motion`]) in the
+    /// mode a sweep file asks for: what a sweep of a gate-only crew uses.
+    ///
+    /// # Errors
+    /// As [`RiggingModel::for_crew_motion`].
+    pub fn for_sweep_crew_motion(model: &CrewModel, file: &SweepFile) -> Result<RiggingModel, RiggingError> {
+        RiggingModel::for_crew_motion(model, RiggingModel::sweep_options(file))
+    }
+
+    fn sweep_options(file: &SweepFile) -> RiggingOptions {
+        RiggingOptions {
             thesis_5_3: file.spec.thesis_5_3,
             mode: file.spec.mode,
             blade_law: file.spec.blade_law,
             ..RiggingOptions::default()
-        };
-        RiggingModel::with_options(model, correction, options)
+        }
     }
 
     /// The mode in use.
     pub fn mode(&self) -> Mode {
         self.options.mode
+    }
+
+    /// Where the baseline's rower motion came from: `forces` (calibrated
+    /// foot forces) or `crew` (a gate-only crew's motion from the boat).
+    pub fn rower_motion(&self) -> RowerMotionMethod {
+        self.rower_motion
     }
 
     /// Every rower's baseline handle work per stroke (J), bow first: what

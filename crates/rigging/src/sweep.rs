@@ -55,6 +55,9 @@ pub struct SweepSummary {
     pub baseline_audit: Option<EnergyAudit>,
     /// The mode.
     pub mode: Mode,
+    /// Where the baseline's rower motion came from: `forces` (calibrated
+    /// foot forces) or `crew` (a gate-only crew's motion from the boat).
+    pub rower_motion: &'static str,
     /// Wall time (s).
     pub elapsed_s: f64,
 }
@@ -214,6 +217,9 @@ impl Plan<'_> {
                 if let Some(r) = a.blade_law_ratio {
                     let _ = write!(out, "{r}");
                 }
+                // The rower-motion source (CLI.md: columns are only ever added at the end).
+                out.push(',');
+                out.push_str(self.model.rower_motion().name());
                 out.push('\n');
                 if best.is_none_or(|(_, b)| row.speed > b) {
                     *best = Some((index, row.speed));
@@ -230,6 +236,8 @@ impl Plan<'_> {
                 for _ in 0..AUDIT_COLUMNS.len() {
                     out.push(',');
                 }
+                out.push(',');
+                out.push_str(self.model.rower_motion().name());
                 out.push('\n');
                 (false, false)
             }
@@ -330,7 +338,8 @@ pub fn csv_header(grid: &Grid, seats: &[rowdyn_dynamics::Seat]) -> String {
         header.push(',');
         header.push_str(c);
     }
-    header.push('\n');
+    // Where the baseline's rower motion came from (`forces` or `crew`).
+    header.push_str(",rower_motion\n");
     header
 }
 
@@ -505,6 +514,7 @@ pub fn sweep_with_budget(
         baseline_mean_speed_mps: model.baseline_mean_speed_mps(),
         baseline_audit: model.evaluate(&crate::CrewChange::none()).ok().map(|o| o.audit),
         mode,
+        rower_motion: model.rower_motion().name(),
         elapsed_s: start.elapsed().as_secs_f64(),
     })
 }

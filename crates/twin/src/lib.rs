@@ -55,5 +55,5 @@ mod write;
 pub use blade::{BladeTruth, ReferenceTruth, TwinBlade, TwinChange};
 pub use error::TwinError;
 pub use export::{ExportStyle, TwinGateMetrics, TwinPiece, TwinStrokeRow, TWIN_SLIP_THRESHOLD};
-pub use twin::{Noise, Piece, SensorError, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};
-pub use write::{write_canonical_csv, write_powerline_trace};
+pub use twin::{Accelerometer, Noise, Piece, SensorError, SpeedSensor, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};
+pub use write::{write_canonical_csv, write_powerline_trace, SessionLayout};
