@@ -516,7 +516,7 @@ fn a_gate_only_sweep_runs_on_the_crew_motion_and_names_it() {
     let text = std::fs::read_to_string(&csv).expect("csv");
     let mut lines = text.lines();
     let header = lines.next().expect("header");
-    assert!(header.ends_with(",reason,rower_motion"), "{header}");
+    assert!(header.contains(",reason,w_handle_j,") && header.ends_with(",blade_law_ratio,rower_motion"), "{header}");
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 147);
     assert!(rows.iter().all(|r| r.ends_with(",crew")));

@@ -137,7 +137,8 @@ fn a_hydrodynamic_sweep_audits_every_row() {
             "closure_j",
             "implied_slip_j",
             "creates_energy",
-            "blade_law_ratio"
+            "blade_law_ratio",
+            "rower_motion"
         ]
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
