@@ -53,10 +53,7 @@ impl BootstrapSettings {
 /// When the resampled strokes cannot be averaged or modelled.
 pub fn resampled_model(model: &CrewModel, kept: &[rowdyn_signal::Stroke]) -> Result<CrewModel, CalibrationError> {
     let stroke = model.stroke.with_strokes(&model.crew, kept, Some(model.samples()))?;
-    let mut rebuilt = CrewModel::new(&model.crew, &model.constants, stroke)?;
-    rebuilt.resistance = model.resistance;
-    rebuilt.correction_profile = model.correction_profile;
-    Ok(rebuilt)
+    Ok(model.resampled(stroke)?)
 }
 
 /// The `q`-quantile of sorted values, linear between order statistics (numpy's default).

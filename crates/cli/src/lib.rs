@@ -9,15 +9,18 @@
 #![allow(clippy::missing_errors_doc)]
 
 pub mod analyze;
+pub mod blade;
 pub mod calibrate;
 pub mod checks;
 pub mod export;
 pub mod finite;
 pub mod fuzz;
 pub mod limits;
+pub mod lineup;
 pub mod output;
 pub mod progress;
 pub mod report;
 pub mod serve;
+pub mod strokes;
 pub mod sweep;
 pub mod synth;

@@ -4,8 +4,13 @@ use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
 use anyhow::Context;
-use rowdyn::rigging::{refine_best, run_sweep_observed, Bound, RefineOptions, RiggingError, SweepProgress};
+use rowdyn::dynamics::DataReport;
+use rowdyn::rigging::{
+    optimise_bounded, refine_best, run_sweep_observed, AxisName, Bound, EnergyAudit, OptimiseOptions, Param, RefineOptions, RefinedBest,
+    RiggingError, SweepProgress,
+};
 use rowdyn::{PreparedSweep, SweepReport};
+use serde::Serialize;
 
 use crate::output::{write_json, AtomicFile, UsageError};
 use crate::report::figures::write_figures;
@@ -26,6 +31,11 @@ pub struct SweepArgs {
     /// ranges (successive step halving) and say which axes end on a bound.
     #[arg(long)]
     refine: bool,
+    /// Skip the grid: find the fastest configuration within the axes'
+    /// ranges with the bounded optimiser (for many axes, e.g. an eight's
+    /// inboards) and say which axes end on a bound.
+    #[arg(long, alias = "optimize", conflicts_with_all = ["refine", "out", "plots"])]
+    optimise: bool,
     /// Write heat maps of mean speed and handle work (SVG) into DIR.
     #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
@@ -37,10 +47,25 @@ pub struct SweepArgs {
     threads: Option<usize>,
 }
 
+/// `sweep --optimise --json`.
+#[derive(Debug, Serialize)]
+struct OptimiseReport {
+    sweep: PathBuf,
+    session: PathBuf,
+    calibrated: bool,
+    mode: rowdyn::rigging::Mode,
+    baseline_mean_speed_mps: f64,
+    columns: Vec<String>,
+    optimised: RefinedBest,
+    /// What was done to the session's data.
+    data: DataReport,
+}
+
 /// Runs `sweep`.
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     // Usage first: one machine-readable stream per standard output.
-    if args.out.is_none() && args.json.as_deref().is_some_and(|j| j.as_os_str() == "-") {
+    // (`--optimise` writes no table.)
+    if !args.optimise && args.out.is_none() && args.json.as_deref().is_some_and(|j| j.as_os_str() == "-") {
         return Err(UsageError(
             "--json - with the table on standard output would mix CSV and JSON in one stream: give --out FILE.csv, or --json FILE"
                 .to_owned(),
@@ -55,7 +80,36 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let prepared = PreparedSweep::load(&args.sweep)?;
     let inputs = vec![args.sweep.clone(), prepared.file.session_path.clone(), prepared.model.stroke.filtered.source.clone()];
     crate::checks::outputs_are_not(&inputs, &[("--out", args.out.as_deref()), ("--json", args.json.as_deref())])?;
-    let PreparedSweep { grid, rigging, .. } = &prepared;
+    let data = DataReport::of(&prepared.model.stroke);
+    let PreparedSweep { file, grid, rigging, .. } = &prepared;
+    if args.optimise {
+        let optimised = optimise_bounded(rigging, grid, &OptimiseOptions { threads, ..OptimiseOptions::default() })
+            .with_context(|| format!("{}: optimising within the axes' ranges", args.sweep.display()))?;
+        let report = OptimiseReport {
+            sweep: args.sweep.clone(),
+            session: file.session_path.clone(),
+            calibrated: file.spec.calibrate,
+            mode: rigging.mode(),
+            baseline_mean_speed_mps: rigging.baseline_mean_speed_mps(),
+            columns: grid.axes.iter().map(|a| a.column()).collect(),
+            optimised,
+            data,
+        };
+        crate::finite::check_finite(&report)?;
+        match &args.json {
+            Some(target) => write_json(&report, target)?,
+            None => {
+                crate::output::note!(
+                    "mode {} · baseline mean speed {:.4} m/s · {} evaluations",
+                    report.mode.name(),
+                    report.baseline_mean_speed_mps,
+                    report.optimised.evaluations
+                );
+                print_refined("optimum", &report.optimised, report.baseline_mean_speed_mps);
+            }
+        }
+        return Ok(());
+    }
     // Everything that can be refused is refused before the table is written.
     let heat_axes = match (&args.plots, &args.heatmap) {
         (None, _) => None,
@@ -119,6 +173,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
 
 fn print_summary(report: &SweepReport) {
     let s = &report.summary;
+    for note in &report.notes {
+        crate::output::note!("note: {note}");
+    }
     crate::output::note!(
         "{} configurations ({} feasible) in {:.2} s on {} threads ({:.0} configurations/s)",
         s.configurations,
@@ -128,12 +185,24 @@ fn print_summary(report: &SweepReport) {
         report.configurations_per_s
     );
     crate::output::note!(
-        "baseline mean speed {:.4} m/s{}",
+        "mode {} · baseline mean speed {:.4} m/s (rower motion: {}{})",
+        s.mode.name(),
         s.baseline_mean_speed_mps,
-        if report.calibrated { " (calibrated foot forces)" } else { "" }
+        s.rower_motion,
+        if report.calibrated { ", calibrated foot forces" } else { "" }
     );
+    if let Some(a) = &s.baseline_audit {
+        crate::output::note!("  baseline energy per stroke: {}", audit_line(a));
+    }
+    if s.energy_creating > 0 {
+        crate::output::note!(
+            "  {} of {} feasible configurations create energy (implied blade slip < 0: column creates_energy): the water could not deliver them",
+            s.energy_creating, s.feasible
+        );
+    }
     if let Some(best) = &s.best {
-        let changes: Vec<String> = report.columns.iter().zip(&best.values).map(|(c, v)| format!("{c} {:+.1} cm", v * 100.0)).collect();
+        let changes: Vec<String> =
+            report.columns.iter().zip(&best.values).zip(&report.params).map(|((c, v), p)| format!("{c} {}", change_text(*p, *v))).collect();
         crate::output::note!(
             "fastest: {} → {:.4} m/s ({:+.4} m/s), handle work {} J",
             changes.join(", "),
@@ -141,21 +210,11 @@ fn print_summary(report: &SweepReport) {
             best.mean_speed_mps - s.baseline_mean_speed_mps,
             best.work_j.iter().map(|w| format!("{w:.0}")).collect::<Vec<_>>().join(" / ")
         );
+        if let Some(a) = &best.audit {
+            crate::output::note!("  its energy per stroke: {}", audit_line(a));
+        }
         if let Some(r) = &report.refined {
-            let axes: Vec<String> = r
-                .axes
-                .iter()
-                .map(|a| {
-                    let edge = match a.bound {
-                        Bound::Lower => " (on the lower bound)",
-                        Bound::Upper => " (on the upper bound)",
-                        _ => "",
-                    };
-                    let axis = rowdyn::rigging::AxisName { seat: a.seat, param: a.param };
-                    format!("{axis} {:+.2} cm{edge}", a.value_m * 100.0)
-                })
-                .collect();
-            crate::output::note!("refined optimum: {} → {:.4} m/s", axes.join(", "), r.mean_speed_mps);
+            print_refined("refined optimum", r, s.baseline_mean_speed_mps);
         }
         if !report.best_on_bounds.is_empty() {
             crate::output::note!(
@@ -163,5 +222,51 @@ fn print_summary(report: &SweepReport) {
                 report.best_on_bounds.join(", ")
             );
         }
+    }
+}
+
+/// One line of an energy audit (MODEL.md §8).
+fn audit_line(a: &EnergyAudit) -> String {
+    let mut line = format!(
+        "W_handle {:.1} J = W_slip {:.1} + W_drag {:.1} + W_crew {:.1} (closure {:+.2e} J), W_prop {:.1} J",
+        a.w_handle_j, a.w_slip_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.w_prop_j
+    );
+    if let Some(r) = a.blade_law_ratio {
+        line.push_str(&format!(", blade-law ratio {r:.3}"));
+    }
+    if a.creates_energy {
+        line.push_str(&format!(" — CREATES ENERGY (implied slip {:.1} J)", a.implied_slip_j));
+    }
+    line
+}
+
+/// The value of a change for a table: cm for lengths, % for factors.
+pub fn change_text(param: Param, value: f64) -> String {
+    if param.is_factor() {
+        format!("{:+.1} %", (value - 1.0) * 100.0)
+    } else {
+        format!("{:+.2} cm", value * 100.0)
+    }
+}
+
+fn print_refined(label: &str, r: &RefinedBest, baseline: f64) {
+    let axes: Vec<String> = r
+        .axes
+        .iter()
+        .map(|a| {
+            let edge = match a.bound {
+                Bound::Lower => " (on the lower bound)",
+                Bound::Upper => " (on the upper bound)",
+                _ => "",
+            };
+            format!("{} {}{edge}", AxisName { seat: a.seat, param: a.param }, change_text(a.param, a.value_m))
+        })
+        .collect();
+    crate::output::note!("{label}: {} → {:.4} m/s ({:+.4} m/s)", axes.join(", "), r.mean_speed_mps, r.mean_speed_mps - baseline);
+    if let Some(a) = &r.audit {
+        crate::output::note!("  its energy per stroke: {}", audit_line(a));
+    }
+    if r.axes.iter().any(|a| a.bound.on_bound()) {
+        crate::output::note!("  an axis on a bound: the optimum may lie beyond the range searched");
     }
 }

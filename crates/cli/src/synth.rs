@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
-use rowdyn::signal::{Channel, ChannelKind, MarkerStyle};
-use rowdyn_twin::{ExportStyle, Twin, TwinSpec};
+use rowdyn::signal::MarkerStyle;
+use rowdyn_twin::{ExportStyle, SessionLayout, Twin, TwinSpec};
 
 /// Layout of the written data file.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -74,17 +74,12 @@ fn check_size(crew: &Path, spec: &TwinSpec) -> anyhow::Result<()> {
 fn write(out: &Path, format: Format, markers: Markers, gates_only: bool, spec: TwinSpec) -> anyhow::Result<()> {
     let twin = Twin::new(spec)?;
     let manifest = if gates_only {
-        let (mut recording, truth) = twin.record_outing()?;
-        for rower in &twin.crew.rowers {
-            for kind in ChannelKind::ROWER {
-                recording.remove(&Channel::rower(kind, rower.seat));
-            }
-        }
-        match format {
-            Format::Powerline => twin.write_powerline_recording(out, &recording, truth.mean_speed_mps)?,
-            Format::Csv => twin.write_csv_recording(out, &recording, truth.mean_speed_mps)?,
-            Format::PowerlineExport => twin.write_powerline_export_recording(out, &recording, markers.style())?,
-        }
+        let layout = match format {
+            Format::Csv => SessionLayout::Csv,
+            Format::Powerline => SessionLayout::PowerLineTrace,
+            Format::PowerlineExport => SessionLayout::PowerLineExport(markers.style()),
+        };
+        twin.write_gates_only_session(out, layout)?
     } else {
         match format {
             Format::Csv => twin.write_session(out)?,

@@ -170,7 +170,14 @@ fn sweep_streams_the_cli_md_columns_and_summarises() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = std::fs::read_to_string(&csv).expect("csv");
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("r1_inboard,r2_inboard,feasible,mean_speed_mps,work_r1_j,work_r2_j,reason"));
+    // CLI.md's columns in their order, then the energy audit (MODEL.md §8) and the rower-motion source.
+    assert_eq!(
+        lines.next(),
+        Some(
+            "r1_inboard,r2_inboard,feasible,mean_speed_mps,work_r1_j,work_r2_j,reason,\
+             w_handle_j,w_slip_j,w_prop_j,w_drag_j,w_crew_j,closure_j,implied_slip_j,creates_energy,blade_law_ratio,rower_motion"
+        )
+    );
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').take(4).filter_map(|c| c.parse().ok()).collect()).collect();
     assert_eq!(rows.len(), 9);
     // Thesis table 6.3: speed rises along every row and column.
@@ -271,4 +278,270 @@ fn calibrate_with_smart_compensation_solves_and_says_so() {
     let before = json["rmse_mps2_before"].as_f64().unwrap_or(0.0);
     let after = json["rmse_mps2_after"].as_f64().unwrap_or(f64::MAX);
     assert!(after < before, "{after} vs {before}");
+}
+
+// ---- Crew technique (issue 14): synchrony, strokes, match ----
+
+/// The analytic normalised drive signature of a twin rower: handle force
+/// `sin²φ·(1 + skew·cos φ)` against her normalised arc `s = (1 − cos φ)/2`.
+fn twin_signature(skew: f64) -> Vec<f64> {
+    let f: Vec<f64> = (0..50)
+        .map(|j| {
+            let s = j as f64 / 49.0;
+            let phi = (1.0 - 2.0 * s).clamp(-1.0, 1.0).acos();
+            phi.sin().powi(2) * (1.0 + skew * phi.cos())
+        })
+        .collect();
+    let mean = f.iter().sum::<f64>() / f.len() as f64;
+    f.iter().map(|v| v / mean).collect()
+}
+
+fn rms(a: &[f64], b: &[f64]) -> f64 {
+    (a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / a.len() as f64).sqrt()
+}
+
+#[test]
+fn analyze_json_has_synchrony_per_seat_and_the_signature_matrix() {
+    let out = rowdyn().args(["analyze", "--json", "-"]).arg(fixture("sessions/w4x_sync/w4x_sync.ron")).output().expect("run rowdyn");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let sync = json["synchrony"].as_array().expect("synchrony list");
+    assert_eq!(sync.len(), 4);
+    // The twin's bow is 30 ms late, two 15 ms, three in time, on the stroke seat.
+    for (entry, truth) in sync.iter().zip([30.0, 15.0, 0.0, 0.0]) {
+        assert!(entry["seat"].is_number());
+        for key in ["catch_ms", "finish_ms", "peak_force_ms"] {
+            assert!(entry[key]["mean"].is_number() && entry[key]["sd"].is_number(), "{key}: {entry}");
+        }
+        let catch = entry["catch_ms"]["mean"].as_f64().unwrap_or(f64::NAN);
+        assert!((catch - truth).abs() < 3.0, "{catch} vs {truth}");
+    }
+    let sig = &json["signatures"];
+    assert_eq!(sig["odd_one_out_seat"].as_u64(), Some(3), "{sig}");
+    assert_eq!(sig["rms_difference"].as_array().map(Vec::len), Some(4));
+    assert_eq!(sig["correlation"][0].as_array().map(Vec::len), Some(4));
+    // The CLI.md keys are all still there.
+    assert!(json["boat_accel"]["m_sys"]["rmse_mps2"].is_number() && json["strokes"]["catch_indices"].is_array());
+}
+
+#[test]
+fn strokes_writes_one_row_per_kept_stroke() {
+    let dir = std::env::temp_dir().join(format!("rowdyn-cli-strokes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let csv = dir.join("strokes.csv");
+    let out = rowdyn()
+        .arg("strokes")
+        .arg(fixture("sessions/w4x_sync/w4x_sync.ron"))
+        .arg("--csv")
+        .arg(&csv)
+        .args(["--json", "-"])
+        .output()
+        .expect("run rowdyn");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let rows = json["rows"].as_array().expect("rows");
+    assert_eq!(rows.len() as u64, json["kept"].as_u64().unwrap_or(0));
+    assert!(rows.iter().all(|r| r["skill"].as_f64().is_some_and(|s| s > 0.5 && s <= 1.0)), "{}", rows[0]);
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let mut lines = text.lines();
+    let header = lines.next().expect("header");
+    assert!(header.starts_with("stroke,catch_index,start_s,duration_s,rate_spm,mean_speed_mps,work_r1_j"), "{header}");
+    assert!(header.contains("peak_force_r4_n") && header.contains("m_sys_rmse_mps2,skill") && header.ends_with("catch_r4_ms"), "{header}");
+    assert_eq!(lines.count(), rows.len());
+    // Segments of a whole outing: a segment column, rows for each.
+    let seg = dir.join("segments.csv");
+    let out = rowdyn()
+        .arg("strokes")
+        .arg(fixture("sessions/lw2x_outing/lw2x_outing.ron"))
+        .arg("--segments")
+        .arg("--csv")
+        .arg(&seg)
+        .output()
+        .expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&seg).expect("csv");
+    assert!(text.starts_with("segment,stroke,"));
+    let segments: std::collections::BTreeSet<&str> = text.lines().skip(1).filter_map(|l| l.split(',').next()).collect();
+    assert!(segments.len() >= 2, "{segments:?}");
+}
+
+#[test]
+fn match_picks_the_line_up_the_twins_say_is_closest() {
+    let out = rowdyn()
+        .arg("match")
+        .arg(fixture("sessions/w4x_sync/w4x_sync.ron"))
+        .arg(fixture("sessions/w4x_match/w4x_match.ron"))
+        .args(["--json", "-"])
+        .output()
+        .expect("run rowdyn");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(json["search"]["exhaustive"].as_bool(), Some(true));
+    // The truth: the twins' force_skew (fixtures/twins/w4x_sync.ron, w4x_match.ron), in candidate order.
+    let skews = [0.3, 0.3, -0.15, 0.3, 0.33, 0.0, 0.65, -0.3];
+    let curves: Vec<Vec<f64>> = skews.iter().map(|s| twin_signature(*s)).collect();
+    let mut best: Option<(f64, Vec<u64>)> = None;
+    for a in 0..8 {
+        for b in a + 1..8 {
+            for c in b + 1..8 {
+                for d in c + 1..8 {
+                    let m = [a, b, c, d];
+                    let mut sum = 0.0;
+                    for i in 0..4 {
+                        for j in i + 1..4 {
+                            sum += rms(&curves[m[i]], &curves[m[j]]);
+                        }
+                    }
+                    if best.as_ref().is_none_or(|(s, _)| sum < *s) {
+                        best = Some((sum, m.iter().map(|&k| k as u64).collect()));
+                    }
+                }
+            }
+        }
+    }
+    let truth = best.map(|(_, m)| m).unwrap_or_default();
+    let picked: Vec<u64> =
+        json["lineups"][0]["rowers"].as_array().map(|a| a.iter().filter_map(|v| v.as_u64()).collect()).unwrap_or_default();
+    assert_eq!(picked, truth, "{}", json["lineups"]);
+}
+
+#[test]
+fn match_refuses_sessions_of_different_classes() {
+    let out = rowdyn()
+        .arg("match")
+        .arg(fixture("sessions/w4x_sync/w4x_sync.ron"))
+        .arg(fixture("sessions/lw2x_32/lw2x_32.ron"))
+        .output()
+        .expect("run rowdyn");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("lw2x_32.ron") && err.contains("2x") && err.contains("4x") && err.contains("seat count"), "{err}");
+    // A target class of the other kind.
+    let out = rowdyn().arg("match").arg(fixture("sessions/w4x_sync/w4x_sync.ron")).args(["--class", "2-"]).output().expect("run rowdyn");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("sweep"), "{}", String::from_utf8_lossy(&out.stderr));
+    // Line-ups of a double from one quad's scullers: fine.
+    let out =
+        rowdyn().arg("match").arg(fixture("sessions/w4x_sync/w4x_sync.ron")).args(["--class", "2x", "--json", "-"]).output().expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn a_catch_shift_sweep_names_its_column_and_its_infeasible_rows() {
+    let dir = std::env::temp_dir().join(format!("rowdyn-cli-shift-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let sweep = dir.join("shift.ron");
+    let session = fixture("sessions/w4x_sync/w4x_sync.ron");
+    std::fs::write(
+        &sweep,
+        format!(
+            "Sweep(session: {:?}, calibrate: false, mode: PeriodicDrag, grid: [Axis(rower: 1, param: CatchShift, values: [-30.0, 0.0, 5000.0])])",
+            session.display().to_string()
+        ),
+    )
+    .expect("write");
+    let csv = dir.join("shift.csv");
+    let out = rowdyn().arg("sweep").arg(&sweep).arg("--out").arg(&csv).output().expect("run rowdyn");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    assert!(text.starts_with("r1_catch_shift_ms,feasible,mean_speed_mps,work_r1_j"), "{text}");
+    let last = text.lines().nth(3).unwrap_or("");
+    assert!(last.starts_with("5000,false") && last.contains("past the stroke"), "{last}");
+}
+
+#[test]
+fn a_gate_only_eight_gets_skill_crew_and_kinematic_with_the_reasons_in_words() {
+    let json = json_of(&["analyze", "--json", "-"], &[fixture("sessions/m8+_20_gates/m8__20_gates_powerline.ron")]);
+    // Skill next to every RMSE; the handle method is worse than a constant and says so.
+    let m_sys = &json["boat_accel"]["m_sys"];
+    assert!(m_sys["skill"].as_f64().is_some_and(|s| s < 0.0), "{m_sys}");
+    assert_eq!(m_sys["note"], "worse than a constant");
+    assert!(json["boat_accel"]["f_foots"]["skill"].is_null());
+    let kinematic = &json["boat_accel"]["m_sys_kinematic"];
+    assert!(kinematic["skill"].as_f64().is_some_and(|s| s > 0.8), "{kinematic}");
+    let fit = &json["rower_motion"]["kinematic"]["fit"];
+    assert!(fit["cross_validated_skill"].as_f64().is_some_and(|s| s > 0.8), "{fit}");
+    assert_eq!(json["rower_motion"]["kinematic"]["return_error_m"].as_array().map(Vec::len), Some(8));
+    // The crew method: a line per rower, the crew's return error and what closes it.
+    let crew = &json["rower_motion"]["crew"];
+    assert_eq!(crew["return_error_m"].as_array().map(Vec::len), Some(8));
+    assert!(crew["crew_total"]["return_error_m"].as_f64().is_some_and(|e| e.abs() < 0.03), "{crew}");
+    assert!(crew["crew_total"]["closing_drag_c1"].is_number() && crew["crew_total"]["closing_v_avg_mps"].is_number());
+    // The tilted accelerometer's bias is removed and reported; the negative Speed is ignored, named.
+    assert!(json["accel_bias"]["removed_mps2"].as_f64().is_some_and(|b| (b + 0.565).abs() < 0.01), "{}", json["accel_bias"]);
+    assert!(json["accel_bias"]["pitch_deg"].as_f64().is_some_and(|p| (p + 3.3).abs() < 0.01));
+    assert_eq!(json["v_avg_source"], "Piece");
+    let notes: Vec<&str> = json["notes"].as_array().expect("notes").iter().filter_map(|n| n.as_str()).collect();
+    assert!(notes.iter().any(|n| n.contains("`boat_speed`") && n.contains("negative")), "{notes:?}");
+    assert!(notes.iter().any(|n| n.contains("piece")), "{notes:?}");
+    // The table says it in words too.
+    let out = rowdyn().arg("analyze").arg(fixture("sessions/m8+_20_gates/m8__20_gates_powerline.ron")).output().expect("run");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("worse than a constant") && text.contains("cross-validated skill") && text.contains("would close it"), "{text}");
+}
+
+#[test]
+fn calibrate_on_a_gate_only_crew_says_in_one_line_there_is_nothing_to_calibrate() {
+    for args in [&["calibrate"][..], &["calibrate", "--json", "-"], &["fit-params"]] {
+        let out = rowdyn().args(args).arg(fixture("sessions/w4x_24_gates/w4x_24_gates.ron")).output().expect("run");
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(
+            stderr.contains("nothing to calibrate") && stderr.contains("r1_foot_fx") && stderr.contains("w4x_24_gates.ron"),
+            "{stderr}"
+        );
+        assert!(out.stdout.is_empty());
+    }
+}
+
+#[test]
+fn a_gate_only_sweep_runs_on_the_crew_motion_and_names_it() {
+    let dir = std::env::temp_dir().join(format!("rowdyn-cli-gates-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let csv = dir.join("sweep.csv");
+    let out = rowdyn()
+        .arg("sweep")
+        .arg(fixture("sweeps/w4x_24_gates_grid.ron"))
+        .arg("--out")
+        .arg(&csv)
+        .args(["--json", "-"])
+        .output()
+        .expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(json["rower_motion"], "crew");
+    assert_eq!(json["calibrated"], false);
+    assert!(json["notes"].as_array().is_some_and(|n| n.iter().any(|n| n.as_str().is_some_and(|s| s.contains("ignored")))));
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let mut lines = text.lines();
+    let header = lines.next().expect("header");
+    assert!(header.contains(",reason,w_handle_j,") && header.ends_with(",blade_law_ratio,rower_motion"), "{header}");
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 147);
+    assert!(rows.iter().all(|r| r.ends_with(",crew")));
+    // The zero-change row (the middle of every axis) is the measured mean speed.
+    let zero = rows.iter().find(|r| r.split(',').take(3).all(|v| v.parse::<f64>().is_ok_and(|v| v.abs() < 1e-12))).expect("zero row");
+    let speed: f64 = zero.split(',').nth(4).and_then(|v| v.parse().ok()).expect("speed");
+    let analysis = json_of(&["analyze", "--json", "-"], &[fixture("sessions/w4x_24_gates/w4x_24_gates.ron")]);
+    let measured = analysis["mean_speed_mps"].as_f64().expect("mean speed");
+    assert!((speed - measured).abs() < 0.005, "{speed} vs {measured}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn segments_of_a_gate_only_eight_carry_skill_and_the_kinematic_model() {
+    let json = json_of(&["analyze", "--segments", "--json", "-"], &[fixture("sessions/m8+_28_gates/m8__28_gates_powerline.ron")]);
+    let segments = json["segments"].as_array().expect("segments");
+    assert!(!segments.is_empty());
+    for s in segments {
+        let accel = &s["boat_accel"];
+        assert!(accel["m_sys"]["skill"].is_number() && accel["m_sys_kinematic"]["skill"].is_number(), "{s}");
+        assert!(accel["f_foots"]["skill"].is_null());
+        assert!(s["accel_bias"]["removed_mps2"].as_f64().is_some_and(|b| (b - 0.12).abs() < 0.01), "{}", s["accel_bias"]);
+    }
+    let out =
+        rowdyn().args(["analyze", "--segments"]).arg(fixture("sessions/m8+_28_gates/m8__28_gates_powerline.ron")).output().expect("run");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("kinematic RMSE (skill, cv)") && text.contains("worse than a constant"), "{text}");
 }

@@ -5,8 +5,11 @@
 //! blade forces), masses and drag, the four rower-motion methods and the two
 //! boat-acceleration methods, and their quality measures. Rowers are named by
 //! [`Seat`]; per-rower inputs such as the [`FootCorrection`] are keyed by
-//! seat and checked against the crew. The synthetic twin crews live in
-//! `rowdyn-twin`, the whole pipeline in the `rowdyn` crate.
+//! seat and checked against the crew. The blade laws ([`Blade`],
+//! [`BladeLaw`]) and the forward simulation of a stroke with a slipping blade
+//! ([`ForwardCrew`], [`solve_periodic`], [`ForwardBaseline`]; MODEL.md §8)
+//! are here, for the rigging model and the twin alike. The synthetic twin
+//! crews live in `rowdyn-twin`, the whole pipeline in the `rowdyn` crate.
 //!
 //! Data flow: [`Session::load`] → [`CrewStroke::from_recording`] (the signal
 //! chain) → [`CrewModel::new`] → [`Analysis::run`].
@@ -42,45 +45,72 @@
 #![deny(missing_docs)]
 
 mod analysis;
+mod bias;
+mod blade;
 mod constants;
 mod correction;
 mod crew;
+mod crew_total;
 mod data_report;
 mod error;
 mod export_session;
 pub mod file;
+mod forward;
+mod kinematic;
+mod lineup;
 mod mass;
 mod model;
 mod motion;
 mod oar;
+mod per_stroke;
 mod plausible;
 mod ron_file;
 mod session;
+mod signatures;
+mod speed;
 mod stroke;
 mod stroke_table;
+mod synchrony;
 #[cfg(test)]
 mod test_support;
 
 pub use analysis::{Analysis, AnalysisOptions, BoatAccelResult, BoatAccelResults, RowerMotionResult, RowerMotionResults, StrokeSummary};
+pub use bias::{AccelBias, BIAS_SIGNIFICANCE, GRAVITY_MPS2};
+pub use blade::{blade_along_velocity, blade_normal_velocity, Blade, BladeLaw};
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
 pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
+pub use crew_total::CrewTotal;
 pub use data_report::DataReport;
 pub use error::DynamicsError;
 pub use export_session::{ExportOptions, ExportSession, ExportSources, RowerSources, Source, Sourced};
+pub use forward::{
+    simulate_period, solve_periodic, BaselineDrive, CrewSample, DriveEnd, DriveEndKind, Effort, ForceCurve, ForwardBaseline, ForwardCrew,
+    ForwardRower, ForwardSettings, Integrator, PeriodResult, PeriodicSpline, PeriodicState, RowerAudit, RowerProfile, RowerSample,
+    SimulationFailure, SolveOptions, Trajectory, TrajectoryPoint, UniformSpline,
+};
+pub use kinematic::{
+    KinematicFold, KinematicModel, KinematicParameters, KinematicReport, KinematicShape, KINEMATIC_LOWPASS_HZ, KINEMATIC_PARAMETERS,
+    THESIS_WINDOW_S,
+};
+pub use lineup::{closest_lineups, Candidate, LineUp, LineUpSearch, LineUps, EXHAUSTIVE_LIMIT};
 pub use mass::Masses;
 pub use model::{
     periodic_lowpass, work_per_stroke_j, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics,
     RowerMotionMethod, Variant,
 };
-pub use motion::{rmse, stroke_mean, RowerMotion};
+pub use motion::{rmse, skill, standard_deviation, stroke_mean, RowerMotion, NEGATIVE_SKILL_NOTE};
 pub use oar::{handle_position_m, to_boat_frame, to_oar_frame, OarForces, OarGeometry, OarState};
+pub use per_stroke::{SkippedStroke, StrokeByStroke, StrokeRow, Trend, MIN_STROKE_SAMPLES};
 pub use plausible::CrewLimits;
 pub use ron_file::{parse_ron, read_ron_file, ron_options};
 pub use rowdyn_signal::{Seat, Side};
 pub use session::{DataFormat, Manifest, Session};
+pub use signatures::{rower_signature, CrewSignatures, RowerSignature, SIGNATURE_MEASURE, SIGNATURE_POINTS};
+pub use speed::{SpeedChannel, FLAT_SPEED_SD_MPS};
 pub use stroke::{CrewStroke, FilterScope, ProcessSettings, RowerStroke, Segmentation};
 pub use stroke_table::{
     compare_with_logger, stroke_metrics, GateComparison, GateStrokeMetrics, LoggerComparison, MetricDifference, RowerPowerComparison,
     RowerStrokeMetrics, StrokeComparison, StrokeGateComparison, StrokeMetrics,
 };
+pub use synchrony::{RowerTiming, SeatSynchrony, Spread, Synchrony};

@@ -49,6 +49,9 @@ pub struct Manifest {
     /// How to read the data file: units, column map, the channels this crew
     /// needs, sample rate, window and gap policy.
     pub read_options: ReadOptions,
+    /// The piece's distance over the window, if given (`v_avg` from it once
+    /// the recording is read).
+    pub piece: Option<crate::file::Piece>,
     /// Plausible ranges of the data (`limits:`), checked after reading.
     pub limits: Plausibility,
     /// What to do with implausible samples and time-axis holes (`bad_data:`).
@@ -78,6 +81,8 @@ pub struct Session {
     pub read_options: ReadOptions,
     /// The recording, windowed if the manifest says so.
     pub recording: Recording,
+    /// What loading decided that a user should know (e.g. where `v_avg` came from).
+    pub notes: Vec<String>,
     /// What the plausibility screen after reading found (and repaired under
     /// `bad_data: DropStrokes`).
     pub screen: ScreenReport,
@@ -118,11 +123,21 @@ impl Session {
 
     /// The session of `manifest` and its freshly read `recording`, after the
     /// plausibility screen (values, time axis, dead channels) every reader's
-    /// recording goes through.
+    /// recording goes through, with `v_avg` from the manifest's piece if it
+    /// gives one.
     pub(crate) fn screened(manifest: Manifest, mut recording: Recording) -> Result<Session, DynamicsError> {
         let used: Vec<Channel> = manifest.read_options.channels.iter().map(|c| c.channel).collect();
         let screen = rowdyn_signal::screen_recording(&mut recording, &used, &manifest.limits, manifest.bad_data)?;
+        let mut constants = manifest.constants;
+        let mut notes = Vec::new();
+        if let Some(piece) = manifest.piece {
+            let speed = piece_speed(&manifest.manifest_path, &piece, manifest.read_options.window_s, &recording)?;
+            constants.v_avg = speed.v_avg;
+            constants.v_avg_source = crate::Provenance::Piece;
+            notes.push(speed.note);
+        }
         Ok(Session {
+            notes,
             name: manifest.name,
             manifest_path: manifest.manifest_path,
             data_path: manifest.data_path,
@@ -130,7 +145,7 @@ impl Session {
             gaps: manifest.read_options.gaps,
             crew: manifest.crew,
             model: manifest.model,
-            constants: manifest.constants,
+            constants,
             read_options: manifest.read_options,
             recording,
             screen,
@@ -144,7 +159,10 @@ impl Session {
 pub(crate) fn powerline_options(crew: &Crew, o: &ReadOptions) -> rowdyn_signal::PowerLineOptions {
     rowdyn_signal::PowerLineOptions {
         units: o.units,
-        channels: o.channels.clone(),
+        // The pitch is read anyway (every export column is) and only
+        // cross-checks the accelerometer bias: its empty cells are ignored
+        // and counted, not errors, as in any unused channel.
+        channels: o.channels.iter().filter(|c| c.channel != Channel::BOAT_PITCH).cloned().collect(),
         sweep_sides: crew.rowers.iter().filter_map(|r| r.side.map(|side| (r.seat, side))).collect(),
         single_rower: crew.rowers.len() == 1,
         sample_rate_hz: o.sample_rate_hz,
@@ -186,6 +204,61 @@ impl Manifest {
         let raw: crate::file::Session = parse_ron(path, text)?;
         raw.build(path)
     }
+}
+
+/// The mean speed a piece's distance gives, and the note that says so.
+struct PieceSpeed {
+    v_avg: f64,
+    note: String,
+}
+
+/// Slowest and fastest mean speeds a piece may imply (m/s): outside them the
+/// distance or the window is wrong (a paddle is over 1 m/s, no boat rows 8 m/s).
+const PIECE_SPEED_RANGE_MPS: (f64, f64) = (0.5, 8.0);
+
+/// `v_avg = distance / duration` over the window (or the whole recording):
+/// the duration is the recorded span, which must cover the window.
+fn piece_speed(
+    path: &Path,
+    piece: &crate::file::Piece,
+    window_s: Option<(f64, f64)>,
+    recording: &Recording,
+) -> Result<PieceSpeed, DynamicsError> {
+    let context = format!("{}: piece", path.display());
+    let (first, last) = match (recording.time_s.first(), recording.time_s.last()) {
+        (Some(a), Some(b)) => (*a, *b),
+        _ => return Err(invalid(context, "distance_m", format!("{}", piece.distance_m), "the recording has no samples to time it over")),
+    };
+    let span = last - first;
+    if let Some((from, to)) = window_s {
+        // The recorded span must be the window, to within two samples.
+        let slack = 2.0 * recording.dt_s();
+        if (to - from) - span > slack {
+            return Err(invalid(
+                context,
+                "distance_m",
+                format!("{}", piece.distance_m),
+                format!(
+                    "is the distance over window_s ({from}, {to}), {:.2} s, but the recording covers only {first:.2}–{last:.2} s of it",
+                    to - from
+                ),
+            ));
+        }
+    }
+    let v_avg = piece.distance_m / span;
+    let (lo, hi) = PIECE_SPEED_RANGE_MPS;
+    if !v_avg.is_finite() || !(lo..=hi).contains(&v_avg) {
+        return Err(invalid(
+            context,
+            "distance_m",
+            format!("{}", piece.distance_m),
+            format!("over {span:.2} s implies a mean speed of {v_avg:.3} m/s, outside [{lo}, {hi}] m/s: check the distance and window_s"),
+        ));
+    }
+    Ok(PieceSpeed {
+        v_avg,
+        note: format!("v_avg = {v_avg:.3} m/s from the piece: {:.1} m in {span:.2} s ({first:.2}–{last:.2} s)", piece.distance_m),
+    })
 }
 
 pub(crate) fn invalid(context: impl Into<String>, field: &str, value: impl Into<String>, limit: impl Into<String>) -> DynamicsError {
@@ -281,7 +354,26 @@ impl crate::file::Session {
             gaps: self.gaps.unwrap_or_default(),
         };
 
+        if let Some(piece) = &self.piece {
+            if model.v_avg.is_some() {
+                return Err(invalid(
+                    context,
+                    "piece",
+                    format!("(distance_m: {})", piece.distance_m),
+                    "give the mean speed once: `model.v_avg` or `piece: (distance_m: …)`, not both",
+                ));
+            }
+            if !piece.distance_m.is_finite() || piece.distance_m <= 0.0 {
+                return Err(invalid(
+                    format!("{context}: piece"),
+                    "distance_m",
+                    format!("{}", piece.distance_m),
+                    "must be a finite distance > 0 m",
+                ));
+            }
+        }
         Ok(Manifest {
+            piece: self.piece,
             name: self.name,
             manifest_path: path.to_owned(),
             data_path,
@@ -407,6 +499,7 @@ pub(crate) fn channel_requests(crew: &Crew) -> Vec<ChannelRequest> {
     }
     channels.push(ChannelRequest::required(Channel::BOAT_ACCEL));
     channels.push(ChannelRequest::optional(Channel::BOAT_SPEED));
+    channels.push(ChannelRequest::optional(Channel::BOAT_PITCH));
     channels
 }
 

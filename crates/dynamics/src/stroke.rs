@@ -205,6 +205,19 @@ impl CrewStroke {
         let strokes = StrokeSet { kept: kept.to_vec(), ..self.strokes.clone() };
         average(crew, Arc::clone(&self.filtered), strokes, samples, self.reference_seat)
     }
+
+    /// One stroke of the already-filtered recording averaged on its own
+    /// (`M` = its own length), for stroke-by-stroke evaluation: only its two
+    /// catches are kept as detected, nothing as dropped.
+    pub(crate) fn single(&self, crew: &Crew, stroke: Stroke) -> Result<CrewStroke, DynamicsError> {
+        let strokes = StrokeSet {
+            catches: vec![stroke.catch, stroke.next_catch],
+            kept: vec![stroke],
+            dropped: Vec::new(),
+            sample_rate_hz: self.strokes.sample_rate_hz,
+        };
+        average(crew, Arc::clone(&self.filtered), strokes, None, self.reference_seat)
+    }
 }
 
 /// A whole recording split into steady-pace segments.
@@ -416,6 +429,8 @@ fn filter_recording(crew: &Crew, recording: &Recording, settings: &ProcessSettin
     }
     names.push((Channel::BOAT_ACCEL, all));
     names.push((Channel::BOAT_SPEED, false));
+    // Pitch (degrees) gives the accelerometer bias a cross-check (bias.rs).
+    names.push((Channel::BOAT_PITCH, false));
     let mut out = recording.without_channels();
     for (name, filtered) in names {
         let Some(values) = recording.get(&name) else {

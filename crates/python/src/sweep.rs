@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rowdyn::dynamics::Seat;
+use rowdyn::dynamics::{BladeLaw, Seat};
 use rowdyn::rigging::{refine_best, AxisSpec, Mode, Param, RefineOptions, SweepFile, SweepSpec, SweepTable};
 use rowdyn::PreparedSweep;
 
@@ -17,12 +17,13 @@ use crate::session::PySession;
 type Swept<'py> = (Bound<'py, PyAny>, Bound<'py, PyDict>, Vec<String>);
 
 fn parse_mode(mode: &str) -> PyResult<Mode> {
-    Ok(match mode {
-        "ForceConstrained" => Mode::ForceConstrained,
-        "PowerConstrained" => Mode::PowerConstrained,
-        "PeriodicDrag" => Mode::PeriodicDrag,
-        other => return Err(bad_choice("mode", other, &["ForceConstrained", "PowerConstrained", "PeriodicDrag"])),
-    })
+    const MODES: [Mode; 4] = [Mode::Hydrodynamic, Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag];
+    MODES.into_iter().find(|m| m.name() == mode).ok_or_else(|| bad_choice("mode", mode, &MODES.map(Mode::name)))
+}
+
+fn parse_blade_law(law: &str) -> PyResult<BladeLaw> {
+    const LAWS: [BladeLaw; 2] = [BladeLaw::Pope, BladeLaw::Cabrera];
+    LAWS.into_iter().find(|l| l.name() == law).ok_or_else(|| bad_choice("blade_law", law, &LAWS.map(BladeLaw::name)))
 }
 
 /// An axis column name `r{seat}_{param}` (CLI.md `sweep --out`) as seat and parameter.
@@ -62,7 +63,7 @@ fn run<'py>(py: Python<'py>, prepared: PreparedSweep, threads: usize, refine: bo
         Ok((table, json_value(&report)?))
     })?;
     let report = to_python(py, &report)?;
-    let SweepTable { columns, axis_values, feasible, mean_speed_mps, work_j, reason_code, reasons, .. } = table;
+    let SweepTable { columns, axis_values, feasible, mean_speed_mps, work_j, reason_code, reasons, audit, rower_motion, .. } = table;
     let out = PyDict::new(py);
     let mut names = columns.into_iter();
     for values in axis_values {
@@ -74,6 +75,15 @@ fn run<'py>(py: Python<'py>, prepared: PreparedSweep, threads: usize, refine: bo
         out.set_item(names.next(), array1(py, values))?;
     }
     out.set_item(names.next(), numpy::PyArray1::from_vec(py, reason_code))?;
+    // The audit columns, in `AUDIT_COLUMNS` order.
+    for values in [audit.w_handle_j, audit.w_slip_j, audit.w_prop_j, audit.w_drag_j, audit.w_crew_j, audit.closure_j, audit.implied_slip_j]
+    {
+        out.set_item(names.next(), array1(py, values))?;
+    }
+    out.set_item(names.next(), numpy::PyArray1::from_vec(py, audit.creates_energy))?;
+    out.set_item(names.next(), array1(py, audit.blade_law_ratio))?;
+    // The same on every row: the Python layer makes it a column.
+    out.set_item(names.next(), rower_motion)?;
     Ok((report, out, reasons))
 }
 
@@ -90,7 +100,7 @@ pub fn sweep_file<'py>(py: Python<'py>, path: PathBuf, threads: Option<usize>, r
 /// A sweep of `session` over `axes` (`(column name, values)`, in order) in
 /// `mode`, calibrated first when `calibrate` (as a sweep file says it).
 #[pyfunction]
-#[pyo3(signature = (session, axes, mode = "ForceConstrained", calibrate = true, thesis_5_3 = false, max_configurations = None, threads = None, refine = false))]
+#[pyo3(signature = (session, axes, mode = "Hydrodynamic", calibrate = true, thesis_5_3 = false, blade_law = "Pope", max_configurations = None, threads = None, refine = false))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of `rowdyn.sweep`
 pub fn sweep_session<'py>(
     py: Python<'py>,
@@ -99,6 +109,7 @@ pub fn sweep_session<'py>(
     mode: &str,
     calibrate: bool,
     thesis_5_3: bool,
+    blade_law: &str,
     max_configurations: Option<u64>,
     threads: Option<usize>,
     refine: bool,
@@ -110,7 +121,15 @@ pub fn sweep_session<'py>(
             Ok(AxisSpec { rower, param, from: None, to: None, steps: None, values: Some(values.clone()) })
         })
         .collect::<PyResult<Vec<_>>>()?;
-    let spec = SweepSpec { session: PathBuf::new(), calibrate, grid, mode: parse_mode(mode)?, thesis_5_3, max_configurations };
+    let spec = SweepSpec {
+        session: PathBuf::new(),
+        calibrate,
+        grid,
+        mode: parse_mode(mode)?,
+        thesis_5_3,
+        blade_law: parse_blade_law(blade_law)?,
+        max_configurations,
+    };
     let session = std::sync::Arc::clone(&session.get().inner);
     let prepared = heavy(py, move || {
         let model = rowdyn::model(&session).py()?;

@@ -8,14 +8,14 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::sweep::{pool, sweep_columns, Best, Plan, Scratch, TABLE_BYTES};
+use crate::EnergyAudit;
 use crate::{Grid, GridError, RiggingError, RiggingModel, SweepSummary};
-
-/// Rows evaluated per parallel task.
-const TASK: usize = 4096;
 
 /// A whole sweep table in column buffers (the columns of CLI.md
 /// `sweep --out`), in grid order: row `k` is configuration `k`, last axis
-/// fastest. Infeasible rows hold `NaN` speed and work and a reason code.
+/// fastest. Infeasible rows hold `NaN` speed, work and audit numbers,
+/// `false` for `creates_energy` and a reason code; `blade_law_ratio` is
+/// `NaN` also where the CSV leaves it empty (no fitted blade law).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepTable {
     /// The column names, as in the CSV header ([`sweep_columns`]).
@@ -33,8 +33,112 @@ pub struct SweepTable {
     pub reason_code: Vec<i32>,
     /// The distinct reasons, in order of first appearance in the grid.
     pub reasons: Vec<String>,
+    /// The energy audit of every row (MODEL.md §8; the CSV's audit columns).
+    pub audit: AuditColumns,
+    /// Where the baseline's rower motion came from, `forces` or `crew`: the
+    /// CSV's `rower_motion` column, the same on every row.
+    pub rower_motion: &'static str,
     /// What the sweep did (as [`crate::run_sweep`] reports it).
     pub summary: SweepSummary,
+}
+
+/// The energy-audit columns of a [`SweepTable`], one value per row, named
+/// as [`crate::AUDIT_COLUMNS`] (J, except the flag and the ratio).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AuditColumns {
+    /// `w_handle_j`: the rowers' handle work per stroke.
+    pub w_handle_j: Vec<f64>,
+    /// `w_slip_j`: work lost to blade slip.
+    pub w_slip_j: Vec<f64>,
+    /// `w_prop_j`: propulsive work.
+    pub w_prop_j: Vec<f64>,
+    /// `w_drag_j`: work against the hull drag.
+    pub w_drag_j: Vec<f64>,
+    /// `w_crew_j`: the change of the crew's kinetic energy over the stroke.
+    pub w_crew_j: Vec<f64>,
+    /// `closure_j`: the balance's residual.
+    pub closure_j: Vec<f64>,
+    /// `implied_slip_j`: the slip the balance implies.
+    pub implied_slip_j: Vec<f64>,
+    /// `creates_energy`: the implied slip is below zero.
+    pub creates_energy: Vec<bool>,
+    /// `blade_law_ratio`: `NaN` where the CSV leaves it empty.
+    pub blade_law_ratio: Vec<f64>,
+}
+
+impl AuditColumns {
+    fn with_rows(rows: usize) -> AuditColumns {
+        let nan = || vec![f64::NAN; rows];
+        AuditColumns {
+            w_handle_j: nan(),
+            w_slip_j: nan(),
+            w_prop_j: nan(),
+            w_drag_j: nan(),
+            w_crew_j: nan(),
+            closure_j: nan(),
+            implied_slip_j: nan(),
+            creates_energy: vec![false; rows],
+            blade_law_ratio: nan(),
+        }
+    }
+
+    /// Consecutive slices of `task` rows of every column.
+    fn split(&mut self, task: usize) -> Vec<AuditPart<'_>> {
+        let AuditColumns { w_handle_j, w_slip_j, w_prop_j, w_drag_j, w_crew_j, closure_j, implied_slip_j, creates_energy, blade_law_ratio } =
+            self;
+        let mut numbers: Vec<std::vec::IntoIter<&mut [f64]>> =
+            [w_handle_j, w_slip_j, w_prop_j, w_drag_j, w_crew_j, closure_j, implied_slip_j, blade_law_ratio]
+                .into_iter()
+                .map(|c| split(c, task).into_iter())
+                .collect();
+        split(creates_energy, task)
+            .into_iter()
+            .map(|creates_energy| {
+                let mut next = || numbers.iter_mut().map(|c| c.next().unwrap_or_default()).collect::<Vec<_>>();
+                let n = next();
+                let mut n = n.into_iter();
+                let mut take = || n.next().unwrap_or_default();
+                AuditPart {
+                    w_handle_j: take(),
+                    w_slip_j: take(),
+                    w_prop_j: take(),
+                    w_drag_j: take(),
+                    w_crew_j: take(),
+                    closure_j: take(),
+                    implied_slip_j: take(),
+                    blade_law_ratio: take(),
+                    creates_energy,
+                }
+            })
+            .collect()
+    }
+}
+
+/// One task's slices of the audit columns.
+struct AuditPart<'b> {
+    w_handle_j: &'b mut [f64],
+    w_slip_j: &'b mut [f64],
+    w_prop_j: &'b mut [f64],
+    w_drag_j: &'b mut [f64],
+    w_crew_j: &'b mut [f64],
+    closure_j: &'b mut [f64],
+    implied_slip_j: &'b mut [f64],
+    creates_energy: &'b mut [bool],
+    blade_law_ratio: &'b mut [f64],
+}
+
+impl AuditPart<'_> {
+    fn set(&mut self, k: usize, a: &EnergyAudit) {
+        self.w_handle_j[k] = a.w_handle_j;
+        self.w_slip_j[k] = a.w_slip_j;
+        self.w_prop_j[k] = a.w_prop_j;
+        self.w_drag_j[k] = a.w_drag_j;
+        self.w_crew_j[k] = a.w_crew_j;
+        self.closure_j[k] = a.closure_j;
+        self.implied_slip_j[k] = a.implied_slip_j;
+        self.creates_energy[k] = a.creates_energy;
+        self.blade_law_ratio[k] = a.blade_law_ratio.unwrap_or(f64::NAN);
+    }
 }
 
 impl SweepTable {
@@ -63,11 +167,13 @@ struct Part<'b> {
     speed: &'b mut [f64],
     work: Vec<&'b mut [f64]>,
     reason: &'b mut [i32],
+    audit: AuditPart<'b>,
 }
 
 /// What a task found besides the rows it filled.
 struct Found {
     feasible: u64,
+    energy_creating: u64,
     best: Best,
     /// The task's distinct reasons; its rows' codes index this list until merged.
     reasons: Vec<String>,
@@ -75,24 +181,25 @@ struct Found {
 
 impl Part<'_> {
     fn fill(&mut self, plan: &Plan<'_>) -> Found {
-        let mut found = Found { feasible: 0, best: Best::default(), reasons: Vec::new() };
+        let mut found = Found { feasible: 0, energy_creating: 0, best: Best::default(), reasons: Vec::new() };
         let mut scratch = Scratch::default();
-        let mut combo = vec![0; plan.rowers()];
         for k in 0..self.speed.len() {
             let index = self.first + k as u64;
             for (column, (digit, axis)) in self.axis_values.iter_mut().zip(plan.digits(index).zip(&plan.grid.axes)) {
                 column[k] = axis.values[digit];
             }
-            match plan.evaluate(index, &mut combo, &mut scratch) {
-                Ok(speed) => {
+            match plan.evaluate_row(index, &mut scratch) {
+                Ok(row) => {
                     self.feasible[k] = true;
-                    self.speed[k] = speed;
-                    for (column, w) in self.work.iter_mut().zip(plan.work_j(&combo, &scratch)) {
-                        column[k] = w;
+                    self.speed[k] = row.speed;
+                    for (column, w) in self.work.iter_mut().zip(&row.work) {
+                        column[k] = *w;
                     }
                     self.reason[k] = -1;
+                    self.audit.set(k, &row.audit);
                     found.feasible += 1;
-                    found.best.offer(index, speed);
+                    found.energy_creating += u64::from(row.audit.creates_energy);
+                    found.best.offer(index, row.speed);
                 }
                 Err(reason) => {
                     self.feasible[k] = false;
@@ -101,10 +208,10 @@ impl Part<'_> {
                         column[k] = f64::NAN;
                     }
                     // Few distinct reasons per task: a linear search beats hashing.
-                    let code = match found.reasons.iter().position(|r| *r == *reason) {
+                    let code = match found.reasons.iter().position(|r| *r == reason) {
                         Some(c) => c,
                         None => {
-                            found.reasons.push(reason.into_owned());
+                            found.reasons.push(reason);
                             found.reasons.len() - 1
                         }
                     };
@@ -116,9 +223,9 @@ impl Part<'_> {
     }
 }
 
-/// Splits `column` into consecutive slices of `TASK` rows.
-fn split<T>(column: &mut [T]) -> Vec<&mut [T]> {
-    column.chunks_mut(TASK).collect()
+/// Splits `column` into consecutive slices of `task` rows.
+fn split<T>(column: &mut [T], task: usize) -> Vec<&mut [T]> {
+    column.chunks_mut(task).collect()
 }
 
 /// Runs the grid on `threads` threads (0 = all cores) into column buffers.
@@ -138,24 +245,32 @@ pub fn run_sweep_table(
     let pool = pool(threads)?;
     let plan = Plan::new(model, grid, &pool, &|_, _| {}, TABLE_BYTES)?;
     let total = plan.configurations();
+    // The CSV's tasks (so the warm starts restart on the same rows and the
+    // two outputs hold the same numbers).
+    let task = usize::try_from(plan.task()).unwrap_or(usize::MAX);
     let rows = usize::try_from(total).map_err(|_| GridError::TooLarge { configurations: total, cap: usize::MAX as u64 })?;
     let mut axis_values = vec![vec![0.0; rows]; grid.axes.len()];
     let mut feasible = vec![false; rows];
     let mut speed = vec![0.0; rows];
     let mut work = vec![vec![0.0; rows]; plan.rowers()];
     let mut reason = vec![-1i32; rows];
+    let mut audit = AuditColumns::with_rows(rows);
     let found: Vec<Found> = {
-        let mut axis_parts: Vec<std::vec::IntoIter<&mut [f64]>> = axis_values.iter_mut().map(|c| split(c).into_iter()).collect();
-        let mut work_parts: Vec<std::vec::IntoIter<&mut [f64]>> = work.iter_mut().map(|c| split(c).into_iter()).collect();
-        let mut parts = Vec::with_capacity(rows.div_ceil(TASK));
-        for (k, ((f, s), r)) in split(&mut feasible).into_iter().zip(split(&mut speed)).zip(split(&mut reason)).enumerate() {
+        let mut axis_parts: Vec<std::vec::IntoIter<&mut [f64]>> = axis_values.iter_mut().map(|c| split(c, task).into_iter()).collect();
+        let mut work_parts: Vec<std::vec::IntoIter<&mut [f64]>> = work.iter_mut().map(|c| split(c, task).into_iter()).collect();
+        let mut parts = Vec::with_capacity(rows.div_ceil(task));
+        let audit_parts = audit.split(task);
+        for (k, (((f, s), r), a)) in
+            split(&mut feasible, task).into_iter().zip(split(&mut speed, task)).zip(split(&mut reason, task)).zip(audit_parts).enumerate()
+        {
             parts.push(Part {
-                first: (k * TASK) as u64,
+                first: (k * task) as u64,
                 axis_values: axis_parts.iter_mut().filter_map(Iterator::next).collect(),
                 feasible: f,
                 speed: s,
                 work: work_parts.iter_mut().filter_map(Iterator::next).collect(),
                 reason: r,
+                audit: a,
             });
         }
         let done = std::sync::atomic::AtomicU64::new(0);
@@ -166,7 +281,7 @@ pub fn run_sweep_table(
                     let found = part.fill(&plan);
                     let n = part.speed.len() as u64;
                     let so_far = done.fetch_add(n, std::sync::atomic::Ordering::Relaxed) + n;
-                    if so_far % (64 * TASK as u64) < n || so_far == total {
+                    if so_far % (64 * task as u64) < n || so_far == total {
                         progress(so_far);
                     }
                     found
@@ -177,9 +292,11 @@ pub fn run_sweep_table(
     // One list of reasons for the whole table, in grid order of first appearance.
     let mut reasons: Vec<String> = Vec::new();
     let mut feasible_rows = 0u64;
+    let mut energy_creating = 0u64;
     let mut best = Best::default();
     for (k, part) in found.into_iter().enumerate() {
         feasible_rows += part.feasible;
+        energy_creating += part.energy_creating;
         best.merge(part.best);
         if part.reasons.is_empty() {
             continue;
@@ -198,14 +315,14 @@ pub fn run_sweep_table(
                 i32::try_from(code).unwrap_or(i32::MAX)
             })
             .collect();
-        let end = ((k + 1) * TASK).min(rows);
-        for code in &mut reason[k * TASK..end] {
+        let end = ((k + 1) * task).min(rows);
+        for code in &mut reason[k * task..end] {
             if let Ok(local) = usize::try_from(*code) {
                 *code = map[local];
             }
         }
     }
-    let summary = plan.summary(feasible_rows, best, start);
+    let summary = plan.summary(feasible_rows, energy_creating, best, start);
     Ok(SweepTable {
         columns: sweep_columns(grid, &model.seats()),
         axis_values,
@@ -214,6 +331,8 @@ pub fn run_sweep_table(
         work_j: work,
         reason_code: reason,
         reasons,
+        audit,
+        rower_motion: plan.rower_motion(),
         summary,
     })
 }

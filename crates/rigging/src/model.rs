@@ -3,11 +3,18 @@
 //! and the periodic steady state with drag from the predicted speed.
 
 use std::ops::ControlFlow;
+use std::sync::Arc;
 
-use rowdyn_dynamics::{stroke_mean, to_oar_frame, work_per_stroke_j, CrewModel, FootCorrection, OarGeometry, Seat, Variant};
+use rowdyn_calibration::{fit_blades, BladeFit, BladeFitSettings};
+use rowdyn_dynamics::{
+    stroke_mean, to_oar_frame, work_per_stroke_j, BladeLaw, CrewModel, Evaluation, FootCorrection, OarGeometry, RowerMotionMethod, Seat,
+    Variant,
+};
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative};
 use serde::{Deserialize, Serialize};
 
+use crate::audit::{AuditInputs, EnergyAudit};
+use crate::hydro::HydroModel;
 use crate::{CrewChange, Infeasible, Mode, RiggingError, SweepFile};
 
 /// A rigging parameter that a change or a sweep axis can vary.
@@ -21,25 +28,55 @@ pub enum Param {
     Span,
     /// Oar length, inboard fixed (`l_out` and `I_gate` change).
     OarLength,
+    /// Blade area as a factor of the session's (1.0 = as recorded): scales
+    /// the blade coefficient `C2` ([`Mode::Hydrodynamic`] only).
+    BladeArea,
+    /// Her handle work per stroke as a factor of the session's (1.0 = as
+    /// recorded) ([`Mode::Hydrodynamic`] and [`Mode::PowerConstrained`]).
+    Power,
+    /// Her whole stroke moved in time, in **ms** (+ later, − earlier; her
+    /// work kept): technique, not rigging (issue 14, [`RiggingModel::catch_shift_limits_ms`]).
+    CatchShift,
 }
 
 impl Param {
     /// All parameters.
-    pub const ALL: [Param; 4] = [Param::Inboard, Param::FootStretcher, Param::Span, Param::OarLength];
+    pub const ALL: [Param; 7] =
+        [Param::Inboard, Param::FootStretcher, Param::Span, Param::OarLength, Param::BladeArea, Param::Power, Param::CatchShift];
 
-    /// The name in CSV column headers: `inboard`, `foot_stretcher`, `span`, `oar_length`.
+    /// The name in CSV column headers: `inboard`, `foot_stretcher`, `span`,
+    /// `oar_length`, `blade_area`, `power`, `catch_shift_ms`.
     pub fn column(self) -> &'static str {
         match self {
             Param::Inboard => "inboard",
             Param::FootStretcher => "foot_stretcher",
             Param::Span => "span",
             Param::OarLength => "oar_length",
+            Param::BladeArea => "blade_area",
+            Param::Power => "power",
+            Param::CatchShift => "catch_shift_ms",
+        }
+    }
+
+    /// Whether the parameter is a factor (1.0 = as recorded) rather than a change in m.
+    pub fn is_factor(self) -> bool {
+        matches!(self, Param::BladeArea | Param::Power)
+    }
+
+    /// The value that means "as recorded": 0 m for a change, 1 for a factor.
+    pub fn unchanged(self) -> f64 {
+        if self.is_factor() {
+            1.0
+        } else {
+            0.0
         }
     }
 }
 
-/// One rower's rigging change from the session's rigging (all in m).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+/// One rower's rigging change from the session's rigging: lengths in m,
+/// blade area and power as factors (1.0 = as recorded), and her technique
+/// change (`catch_shift_ms`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RiggingChange {
     /// `Δl_in` with the oar length fixed.
     pub inboard_m: f64,
@@ -49,11 +86,39 @@ pub struct RiggingChange {
     pub span_m: f64,
     /// Change of oar length with the inboard fixed.
     pub oar_length_m: f64,
+    /// Blade area factor (scales `C2`).
+    #[serde(default = "one")]
+    pub blade_area: f64,
+    /// Handle work per stroke factor.
+    #[serde(default = "one")]
+    pub power: f64,
+    /// Her whole stroke (oar, handle force, body) moved in time (ms, +
+    /// later), her work kept ([`Param::CatchShift`]).
+    #[serde(default)]
+    pub catch_shift_ms: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl Default for RiggingChange {
+    fn default() -> Self {
+        RiggingChange::NONE
+    }
 }
 
 impl RiggingChange {
     /// No change.
-    pub const NONE: RiggingChange = RiggingChange { inboard_m: 0.0, foot_stretcher_m: 0.0, span_m: 0.0, oar_length_m: 0.0 };
+    pub const NONE: RiggingChange = RiggingChange {
+        inboard_m: 0.0,
+        foot_stretcher_m: 0.0,
+        span_m: 0.0,
+        oar_length_m: 0.0,
+        blade_area: 1.0,
+        power: 1.0,
+        catch_shift_ms: 0.0,
+    };
 
     /// Sets one parameter's change.
     pub fn set(&mut self, param: Param, value_m: f64) {
@@ -62,6 +127,9 @@ impl RiggingChange {
             Param::FootStretcher => self.foot_stretcher_m = value_m,
             Param::Span => self.span_m = value_m,
             Param::OarLength => self.oar_length_m = value_m,
+            Param::BladeArea => self.blade_area = value_m,
+            Param::Power => self.power = value_m,
+            Param::CatchShift => self.catch_shift_ms = value_m,
         }
     }
 
@@ -72,6 +140,9 @@ impl RiggingChange {
             Param::FootStretcher => self.foot_stretcher_m,
             Param::Span => self.span_m,
             Param::OarLength => self.oar_length_m,
+            Param::BladeArea => self.blade_area,
+            Param::Power => self.power,
+            Param::CatchShift => self.catch_shift_ms,
         }
     }
 }
@@ -101,7 +172,7 @@ impl Default for Limits {
 }
 
 /// Options of the rigging model.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RiggingOptions {
     /// Use the thesis' literal (5.3): `F_handle,X·cos θ'` in place of
     /// `F_handle,v'` (drops the handle's y-force; even the unchanged rigging
@@ -109,9 +180,35 @@ pub struct RiggingOptions {
     pub thesis_5_3: bool,
     /// Limits of the validity checks.
     pub limits: Limits,
-    /// Which rigging model (MODEL.md §7): the thesis' force-constrained rower
-    /// (default), the power-constrained rower or the periodic steady state.
+    /// Which rigging model (MODEL.md §7, §8): the thesis' force-constrained
+    /// rower (the library's default), the power-constrained rower, the
+    /// periodic steady state, or the slipping blade ([`Mode::Hydrodynamic`],
+    /// the default of sweep files).
     pub mode: Mode,
+    /// The blade law fitted on the baseline (MODEL.md §8; every mode uses
+    /// it for the energy audit's blade-law ratio).
+    #[serde(default)]
+    pub blade_law: BladeLaw,
+    /// Drive samples above this share of a rower's peak blade force enter
+    /// the `C2` fit (MODEL.md §8).
+    #[serde(default = "default_threshold")]
+    pub blade_threshold_share: f64,
+}
+
+fn default_threshold() -> f64 {
+    0.3
+}
+
+impl Default for RiggingOptions {
+    fn default() -> Self {
+        RiggingOptions {
+            thesis_5_3: false,
+            limits: Limits::default(),
+            mode: Mode::ForceConstrained,
+            blade_law: BladeLaw::Pope,
+            blade_threshold_share: default_threshold(),
+        }
+    }
 }
 
 /// One rower's result under a rigging change.
@@ -138,8 +235,31 @@ pub struct RowerOutcome {
     pub finish_rad: f64,
     /// The factor `s_i` her handle force (`F_handle,X` and `F_handle,Y`
     /// together) is scaled by: `W_i,baseline / W_i'(unscaled)` in
-    /// [`Mode::PowerConstrained`] (MODEL.md §7), 1 in the other modes.
+    /// [`Mode::PowerConstrained`] (MODEL.md §7), her effort `λ_i` in
+    /// [`Mode::Hydrodynamic`] (MODEL.md §8), 1 in the other modes.
     pub force_scale: f64,
+    /// Her blade force ⊥ the oar, one blade (N), `M` samples.
+    pub blade_n: Vec<f64>,
+    /// The blade's speed ⊥ the oar relative to the boat, `l_out*'·θ̇'` (m/s), `M` samples.
+    pub blade_speed_mps: Vec<f64>,
+    /// Oars she pulls.
+    pub oars: usize,
+    /// Under a [`Param::CatchShift`]: her body's x-force on the boat
+    /// `−m_r*·ü_r`, moved with her stroke, minus the baseline's (N, `M`
+    /// samples); empty without a shift (her body then moves as in the baseline).
+    pub body_shift_x_n: Vec<f64>,
+}
+
+impl RowerOutcome {
+    /// Her x-force on the system (N, `M` samples): the blade's, plus her
+    /// body's moved term under a [`Param::CatchShift`].
+    pub(crate) fn system_x_n(&self) -> Vec<f64> {
+        let mut series = self.blade_x_n.clone();
+        for (x, b) in series.iter_mut().zip(&self.body_shift_x_n) {
+            *x += b;
+        }
+        series
+    }
 }
 
 /// The crew's result under a rigging change.
@@ -159,6 +279,10 @@ pub struct Outcome {
     pub periodic_residual_mps: f64,
     /// Per rower, bow first.
     pub rowers: Vec<RowerOutcome>,
+    /// The stroke's energy audit (MODEL.md §8).
+    pub audit: EnergyAudit,
+    /// Newton/Broyden strokes of the periodic solve ([`Mode::Hydrodynamic`]; 0 otherwise).
+    pub iterations: usize,
 }
 
 /// Scalars of one rower under one change: what a sweep needs.
@@ -181,27 +305,35 @@ pub struct RowerSummary {
     pub force_scale: f64,
 }
 
+impl RowerSummary {
+    /// A rower whose part a sweep does not add (the hydrodynamic mode solves the crew whole).
+    pub(crate) const UNCHANGED: RowerSummary =
+        RowerSummary { speed_contribution_mps: 0.0, work_j: 0.0, peak_power_w: 0.0, catch_rad: 0.0, finish_rad: 0.0, force_scale: 1.0 };
+}
+
 /// What stays fixed of one rower (MODEL.md §7).
 #[derive(Debug, Clone)]
-struct RowerBase {
-    seat: Seat,
-    oars: f64,
+pub(crate) struct RowerBase {
+    pub(crate) seat: Seat,
+    pub(crate) oars: f64,
     sweep: bool,
     length_m: f64,
-    inboard_m: f64,
+    pub(crate) inboard_m: f64,
     span_m: f64,
     /// One oar's `F_handle,X`, `F_handle,Y` (boat frame).
-    handle_x: Vec<f64>,
-    handle_y: Vec<f64>,
+    pub(crate) handle_x: Vec<f64>,
+    pub(crate) handle_y: Vec<f64>,
     /// `u_handle = l_in*·sin θ` of the filtered angle (m).
-    handle_position_m: Vec<f64>,
+    pub(crate) handle_position_m: Vec<f64>,
+    /// Her body's term of (4.18), `m_r*·ü_r` of the baseline (N).
+    pub(crate) body_n: Vec<f64>,
 }
 
 /// The rigging model on one calibrated baseline, in one [`Mode`] (MODEL.md §7).
 #[derive(Debug, Clone)]
 pub struct RiggingModel {
-    rowers: Vec<RowerBase>,
-    handle_center_m: f64,
+    pub(crate) rowers: Vec<RowerBase>,
+    pub(crate) handle_center_m: f64,
     blade_center_m: f64,
     oar_mass_kg: f64,
     hull_width_m: f64,
@@ -213,16 +345,32 @@ pub struct RiggingModel {
     /// `C1` (N·s²/m²).
     drag_c1: f64,
     /// Every rower's baseline handle work per stroke (J), MODEL.md §3 (5.2).
-    baseline_work_j: Vec<f64>,
+    pub(crate) baseline_work_j: Vec<f64>,
     system_star_kg: f64,
-    dt: f64,
+    pub(crate) dt: f64,
     v_init: f64,
+    /// Index of the reference rower, whose catches cut the strokes (MODEL.md §2.3).
+    pub(crate) reference: usize,
     /// `mean_k (∫ẍ)_k = Σ_j weights_j·ẍ_j` over the `M` samples of a stroke.
     mean_weights: Vec<f64>,
     fixed_mean_speed_mps: f64,
     baseline_mean_speed_mps: f64,
     baseline_boat_accel: Vec<f64>,
+    /// Where the baseline's rower motion came from.
+    rower_motion: RowerMotionMethod,
     options: RiggingOptions,
+    /// `F_drag` of the baseline (N), `M` samples (kept in the §7 modes but `PeriodicDrag`).
+    drag_n: Vec<f64>,
+    /// `F_air` (N), `M` samples.
+    air_n: Vec<f64>,
+    /// `Σ m_r*·ü_r` (N), `M` samples.
+    crew_n: Vec<f64>,
+    /// The blade law fitted on the baseline (MODEL.md §8), if it could be.
+    blade_fit: Option<Arc<BladeFit>>,
+    /// Why it could not.
+    blade_fit_error: Option<String>,
+    /// The forward model of [`Mode::Hydrodynamic`].
+    hydro: Option<Arc<HydroModel>>,
 }
 
 impl RiggingModel {
@@ -241,11 +389,48 @@ impl RiggingModel {
     /// # Errors
     /// A correction of another crew, too short a stroke, an unusable drag coefficient, or a baseline rigging that fails a check ([`RiggingError::Baseline`]).
     pub fn with_options(model: &CrewModel, correction: &FootCorrection, options: RiggingOptions) -> Result<RiggingModel, RiggingError> {
+        if model.samples() < 3 {
+            return Err(RiggingError::TooFewSamples { samples: model.samples() });
+        }
+        let baseline = model.evaluate(correction, Variant::Measured)?;
+        RiggingModel::from_baseline(model, baseline, RowerMotionMethod::Forces, options)
+    }
+
+    /// The model of a crew with gate sensors only: the baseline's rower
+    /// motion is the `crew` method's (the crew's total motion from the
+    /// measured boat acceleration, split by handle path; no foot force is
+    /// needed), so the baseline's boat acceleration is the measured one and
+    /// the unchanged rigging reproduces the measured mean speed.
+    ///
+    /// # Errors
+    /// Too few samples per stroke, an impossible drag coefficient.
+    pub fn for_crew_motion(model: &CrewModel, options: RiggingOptions) -> Result<RiggingModel, RiggingError> {
+        if model.samples() < 3 {
+            return Err(RiggingError::TooFewSamples { samples: model.samples() });
+        }
+        // A periodic baseline: the measured acceleration less whatever mean
+        // it keeps over the averaged stroke (a bias too small to remove, the
+        // averaging), so that the crew returns and the speed closes.
+        let measured = model.measured_boat_accel();
+        let mean = measured.iter().sum::<f64>() / measured.len() as f64;
+        let periodic: Vec<f64> = measured.iter().map(|a| a - mean).collect();
+        let motions = model.split_crew_total(&model.crew_total_with(&periodic));
+        let baseline = Evaluation { boat_accel: model.boat_accel_m_sys(&motions), motions };
+        RiggingModel::from_baseline(model, baseline, RowerMotionMethod::Crew, options)
+    }
+
+    /// The rigging model on a given baseline (its rower motions and `m_sys`
+    /// boat acceleration), which came from `rower_motion`.
+    fn from_baseline(
+        model: &CrewModel,
+        baseline: Evaluation,
+        rower_motion: RowerMotionMethod,
+        options: RiggingOptions,
+    ) -> Result<RiggingModel, RiggingError> {
         let m = model.samples();
         if m < 3 {
             return Err(RiggingError::TooFewSamples { samples: m });
         }
-        let baseline = model.evaluate(correction, Variant::Measured)?;
         let drag_c1 = model.constants.drag_c1;
         if !drag_c1.is_finite() || drag_c1 < 0.0 {
             return Err(RiggingError::BadDrag { c1: drag_c1 });
@@ -254,20 +439,53 @@ impl RiggingModel {
         let masses = &model.masses;
         // The fixed part of (4.18): everything but the blade forces.
         let mut fixed_n: Vec<f64> = model.drag_n.iter().map(|d| -d).collect();
+        let mut air_n = vec![0.0; m];
+        let mut crew_n = vec![0.0; m];
         for (i, rower) in model.rowers.iter().enumerate() {
-            for (f, a) in fixed_n.iter_mut().zip(model.air_drag_n(rower.seat)?) {
+            for ((f, a), t) in fixed_n.iter_mut().zip(model.air_drag_n(rower.seat)?).zip(air_n.iter_mut()) {
                 *f -= a;
+                *t += a;
             }
-            for (f, a) in fixed_n.iter_mut().zip(&baseline.motions[i].accel_mps2) {
+            for ((f, a), c) in fixed_n.iter_mut().zip(&baseline.motions[i].accel_mps2).zip(crew_n.iter_mut()) {
                 *f -= masses.rower_star_kg[i] * a;
+                *c += masses.rower_star_kg[i] * a;
             }
         }
+        // The blade law of the baseline (MODEL.md §8): the slipping blade of
+        // Hydrodynamic mode, the blade-law ratio of the others.
+        // The §7 modes compare the lever's blade force with the pointwise
+        // law (the best description of force against slip on the baseline's
+        // own samples); only the forward simulation needs the speed matching.
+        let blade_settings = BladeFitSettings {
+            law: options.blade_law,
+            threshold_share: options.blade_threshold_share,
+            match_speed: options.mode == Mode::Hydrodynamic,
+            ..BladeFitSettings::default()
+        };
+        let (blade_fit, blade_fit_error) = match fit_blades(model, &baseline.motions, &blade_settings) {
+            Ok(fit) if fit.speed_match.is_some() || options.mode != Mode::Hydrodynamic => (Some(Arc::new(fit)), None),
+            Ok(fit) => (None, Some(format!("the speed-matching factor: {}", fit.speed_match_skipped.unwrap_or_default()))),
+            Err(e) => (None, Some(e.to_string())),
+        };
+        let hydro = if options.mode == Mode::Hydrodynamic {
+            let Some(fit) = &blade_fit else {
+                return Err(RiggingError::Hydro(format!(
+                    "mode Hydrodynamic needs the blade law fitted on the session: {}",
+                    blade_fit_error.clone().unwrap_or_default()
+                )));
+            };
+            Some(Arc::new(HydroModel::new(model, fit)?))
+        } else {
+            None
+        };
         let rowers = model
             .crew
             .rowers
             .iter()
             .zip(&model.rowers)
-            .map(|(r, k)| RowerBase {
+            .zip(&baseline.motions)
+            .zip(&masses.rower_star_kg)
+            .map(|(((r, k), motion), mass)| RowerBase {
                 seat: r.seat,
                 oars: k.oars as f64,
                 sweep: r.side.is_some(),
@@ -277,13 +495,25 @@ impl RiggingModel {
                 handle_x: k.per_oar.iter().map(|f| f.handle_x).collect(),
                 handle_y: k.per_oar.iter().zip(&k.angle_rad).map(|(f, th)| f.handle_y(*th)).collect(),
                 handle_position_m: k.handle_position_m.clone(),
+                body_n: motion.accel_mps2.iter().map(|a| mass * a).collect(),
             })
             .collect();
-        let v_init = model.boat_speed_mps.first().copied().unwrap_or(model.constants.v_avg);
         let mean_weights = mean_integral_weights(m, dt);
+        let v_init = match rower_motion {
+            // The boat acceleration is the measurement's periodic part: only
+            // the integration constant is free, and it is the one that gives
+            // the measured mean speed (mean of `v_b`, i.e. `v_avg`).
+            RowerMotionMethod::Crew => {
+                let measured_mean = model.boat_speed_mps.iter().sum::<f64>() / m as f64;
+                measured_mean - dot(&mean_weights, &baseline.boat_accel)
+            }
+            _ => model.boat_speed_mps.first().copied().unwrap_or(model.constants.v_avg),
+        };
         let system_star_kg = masses.system_star_kg;
         let fixed_mean_speed_mps = v_init + dot(&mean_weights, &fixed_n) / system_star_kg;
-        let velocity = model.boat_velocity(&baseline.boat_accel);
+        // Integrated from this baseline's own `v_init` (the crew-motion one
+        // differs from `CrewModel::boat_velocity`'s catch speed).
+        let velocity: Vec<f64> = periodic_cumulative_trapezoid(&baseline.boat_accel, dt).into_iter().map(|v| v + v_init).collect();
         let baseline_mean_speed_mps = stroke_mean(&velocity, m);
         let hull_width_m = options.limits.hull_width_m.or(model.crew.boat.width_m).unwrap_or(0.40);
         let drag_free_n: Vec<f64> = fixed_n.iter().zip(&model.drag_n).map(|(f, d)| f + d).collect();
@@ -300,11 +530,19 @@ impl RiggingModel {
             system_star_kg,
             dt,
             v_init,
+            reference: model.index_of(model.stroke.reference_seat)?,
             mean_weights,
             fixed_mean_speed_mps,
             baseline_mean_speed_mps,
             baseline_boat_accel: baseline.boat_accel,
+            rower_motion,
             options,
+            drag_n: model.drag_n.clone(),
+            air_n,
+            crew_n,
+            blade_fit,
+            blade_fit_error,
+            hydro,
         };
         // The baseline work (MODEL.md §3 (5.1, 5.2)) by the very same route
         // as a changed rigging, so that no change gives s_i = 1 exactly. It
@@ -324,13 +562,36 @@ impl RiggingModel {
     /// # Errors
     /// As [`RiggingModel::with_options`].
     pub fn for_sweep(model: &CrewModel, correction: &FootCorrection, file: &SweepFile) -> Result<RiggingModel, RiggingError> {
-        let options = RiggingOptions { thesis_5_3: file.spec.thesis_5_3, mode: file.spec.mode, ..RiggingOptions::default() };
-        RiggingModel::with_options(model, correction, options)
+        RiggingModel::with_options(model, correction, RiggingModel::sweep_options(file))
+    }
+
+    /// The `crew`-motion model ([`RiggingModel::for_crew_motion`]) in the
+    /// mode a sweep file asks for: what a sweep of a gate-only crew uses.
+    ///
+    /// # Errors
+    /// As [`RiggingModel::for_crew_motion`].
+    pub fn for_sweep_crew_motion(model: &CrewModel, file: &SweepFile) -> Result<RiggingModel, RiggingError> {
+        RiggingModel::for_crew_motion(model, RiggingModel::sweep_options(file))
+    }
+
+    fn sweep_options(file: &SweepFile) -> RiggingOptions {
+        RiggingOptions {
+            thesis_5_3: file.spec.thesis_5_3,
+            mode: file.spec.mode,
+            blade_law: file.spec.blade_law,
+            ..RiggingOptions::default()
+        }
     }
 
     /// The mode in use.
     pub fn mode(&self) -> Mode {
         self.options.mode
+    }
+
+    /// Where the baseline's rower motion came from: `forces` (calibrated
+    /// foot forces) or `crew` (a gate-only crew's motion from the boat).
+    pub fn rower_motion(&self) -> RowerMotionMethod {
+        self.rower_motion
     }
 
     /// Every rower's baseline handle work per stroke (J), bow first: what
@@ -372,9 +633,47 @@ impl RiggingModel {
         &self.baseline_boat_accel
     }
 
-    /// The calibrated baseline's mean speed (m/s).
+    /// The baseline's mean speed (m/s): the calibrated `m_sys` model's
+    /// (MODEL.md §7), or in [`Mode::Hydrodynamic`] the forward simulation's
+    /// with no change, which is the measured mean speed (MODEL.md §8).
     pub fn baseline_mean_speed_mps(&self) -> f64 {
+        match &self.hydro {
+            Some(h) => h.baseline_mean_speed_mps(),
+            None => self.baseline_mean_speed_mps,
+        }
+    }
+
+    /// The calibrated `m_sys` model's mean speed (m/s) in every mode.
+    pub fn calibrated_mean_speed_mps(&self) -> f64 {
         self.baseline_mean_speed_mps
+    }
+
+    /// The blade law fitted on the baseline (MODEL.md §8), if it could be.
+    pub fn blade_fit(&self) -> Option<&BladeFit> {
+        self.blade_fit.as_deref()
+    }
+
+    /// Why the blade law could not be fitted (the blade-law ratio is then left out).
+    pub fn blade_fit_error(&self) -> Option<&str> {
+        self.blade_fit_error.as_deref()
+    }
+
+    /// The forward model of [`Mode::Hydrodynamic`].
+    pub fn hydro(&self) -> Option<&HydroModel> {
+        self.hydro.as_deref()
+    }
+
+    /// What the §7 energy audit reads of the baseline.
+    pub(crate) fn audit_inputs(&self) -> AuditInputs<'_> {
+        AuditInputs {
+            dt: self.dt,
+            drag_n: &self.drag_n,
+            air_n: &self.air_n,
+            crew_n: &self.crew_n,
+            drag_c1: self.drag_c1,
+            periodic_drag: self.options.mode == Mode::PeriodicDrag,
+            blades: self.blade_fit.as_deref().map(|f| f.blades()),
+        }
     }
 
     /// The part of the mean speed that no rigging change touches:
@@ -472,6 +771,42 @@ impl RiggingModel {
             // The other checks would compare NaNs.
             return;
         }
+        let factor = |parameter: &str, value: f64, limit: &str| Infeasible::InvalidFactor {
+            seat: r.seat,
+            parameter: parameter.to_owned(),
+            value,
+            limit: limit.to_owned(),
+        };
+        if change.blade_area <= 0.0 {
+            fail!(factor("blade_area", change.blade_area, "must be > 0: a blade needs an area to push"));
+        }
+        if change.power <= 0.0 {
+            fail!(factor("power", change.power, "must be > 0: a rower who does no work cannot row"));
+        }
+        let mode = self.options.mode;
+        if (change.blade_area - 1.0).abs() > 1e-12 && mode != Mode::Hydrodynamic {
+            fail!(factor(
+                "blade_area",
+                change.blade_area,
+                &format!("changes nothing in mode {}: only Hydrodynamic has a blade law", mode.name()),
+            ));
+        }
+        if (change.power - 1.0).abs() > 1e-12 && !matches!(mode, Mode::Hydrodynamic | Mode::PowerConstrained) {
+            fail!(factor(
+                "power",
+                change.power,
+                &format!("needs mode Hydrodynamic or PowerConstrained (mode {} keeps the force, not the work)", mode.name()),
+            ));
+        }
+        if change.catch_shift_ms.abs() > 1e-12 && mode == Mode::Hydrodynamic {
+            // The forward simulation rows each rower's own profile from her
+            // own catch; moving it in time is not modelled there (yet).
+            fail!(factor(
+                "catch_shift_ms",
+                change.catch_shift_ms,
+                "is not available in mode Hydrodynamic: use ForceConstrained, PowerConstrained or PeriodicDrag",
+            ));
+        }
         let length = r.length_m + change.oar_length_m;
         let inboard = r.inboard_m + change.inboard_m;
         let span = r.span_m + change.span_m;
@@ -557,13 +892,15 @@ impl RiggingModel {
 
     pub(crate) fn rower_outcome_at(&self, i: usize, change: &RiggingChange) -> Result<RowerOutcome, Infeasible> {
         let thesis = self.options.thesis_5_3;
-        match self.options.mode {
+        let outcome = match self.options.mode {
             Mode::PowerConstrained => {
                 let (o, inertia) = self.unscaled_parts(i, change, thesis)?;
-                self.power_constrained(i, o, &inertia)
+                self.power_constrained(i, o, &inertia, change.power)
             }
             _ => self.unscaled_outcome(i, change, thesis),
-        }
+        }?;
+        // Technique after rigging: the rigged stroke, moved in time (technique.rs).
+        self.shift_outcome(i, outcome, change.catch_shift_ms)
     }
 
     /// The force-constrained outcome (every mode's starting point).
@@ -579,14 +916,19 @@ impl RiggingModel {
     /// `s_i` except for its oar-inertia part, which is kept as it is (the
     /// oar swings the same way). It is still per rower, so a sweep stays a
     /// sum of per-rower scalars.
-    fn power_constrained(&self, i: usize, mut o: RowerOutcome, inertia_x_n: &[f64]) -> Result<RowerOutcome, Infeasible> {
-        let target = self.baseline_work_j[i];
+    fn power_constrained(&self, i: usize, mut o: RowerOutcome, inertia_x_n: &[f64], power: f64) -> Result<RowerOutcome, Infeasible> {
+        let target = self.baseline_work_j[i] * power;
         let s = target / o.work_j;
         if !(s.is_finite() && s > 0.0) {
             return Err(Infeasible::NoHandleWork { seat: o.seat, work_j: o.work_j, baseline_work_j: target });
         }
         for (b, inertia) in o.blade_x_n.iter_mut().zip(inertia_x_n) {
             // blade_x = force part − inertia part; scale the force part only.
+            *b = s * (*b + inertia) - inertia;
+        }
+        let per_oar = 1.0 / self.rowers[i].oars;
+        for ((b, inertia), angle) in o.blade_n.iter_mut().zip(inertia_x_n).zip(&o.angle_rad) {
+            let inertia = inertia * per_oar / angle.cos();
             *b = s * (*b + inertia) - inertia;
         }
         for p in o.handle_power_w.iter_mut().chain(&mut o.handle_force_n) {
@@ -617,6 +959,8 @@ impl RiggingModel {
         let velocity = periodic_derivative(&angle, self.dt);
         let accel = periodic_second_derivative(&angle, self.dt);
         let mut blade_x_n = Vec::with_capacity(m);
+        let mut blade_n = Vec::with_capacity(m);
+        let mut blade_speed_mps = Vec::with_capacity(m);
         let mut inertia_x_n = Vec::with_capacity(m);
         let mut power = Vec::with_capacity(m);
         let mut handle_force_n = Vec::with_capacity(m);
@@ -625,6 +969,8 @@ impl RiggingModel {
             let perpendicular = if thesis_5_3 { r.handle_x[k] * cos } else { to_oar_frame(r.handle_x[k], r.handle_y[k], angle[k]).0 };
             let blade = (perpendicular * g.inboard_star_m - g.inertia_kgm2 * accel[k]) / g.outboard_star_m;
             blade_x_n.push(r.oars * blade * cos);
+            blade_n.push(blade);
+            blade_speed_mps.push(g.outboard_star_m * velocity[k]);
             inertia_x_n.push(r.oars * g.inertia_kgm2 * accel[k] / g.outboard_star_m * cos);
             power.push(r.oars * g.inboard_star_m * perpendicular * velocity[k]);
             // (5.1)
@@ -645,6 +991,10 @@ impl RiggingModel {
             catch_rad,
             finish_rad,
             force_scale: 1.0,
+            blade_n,
+            blade_speed_mps,
+            oars: r.oars as usize,
+            body_shift_x_n: Vec::new(),
         };
         Ok((outcome, inertia_x_n))
     }
@@ -662,10 +1012,23 @@ impl RiggingModel {
         Ok(self.summarise(&o))
     }
 
+    /// `v_init + ∫(−F_drag − F_air − Σm_r*·ü_r)/m_sys*` over the closed
+    /// stroke (`M + 1` samples): the part of the §7 velocity no change touches.
+    pub(crate) fn fixed_velocity(&self) -> Vec<f64> {
+        periodic_cumulative_trapezoid(&self.fixed_n, self.dt).into_iter().map(|v| self.v_init + v / self.system_star_kg).collect()
+    }
+
+    /// `∫ΣF_blade,X'/m_sys*` of one rower's blade series (`M + 1` samples):
+    /// her part of the §7 velocity (the modes without recomputed drag add).
+    pub(crate) fn velocity_part(&self, blade_x_n: &[f64]) -> Vec<f64> {
+        periodic_cumulative_trapezoid(blade_x_n, self.dt).into_iter().map(|v| v / self.system_star_kg).collect()
+    }
+
     /// The scalars of one rower's outcome.
     pub(crate) fn summarise(&self, o: &RowerOutcome) -> RowerSummary {
         RowerSummary {
-            speed_contribution_mps: dot(&self.mean_weights, &o.blade_x_n) / self.system_star_kg,
+            speed_contribution_mps: (dot(&self.mean_weights, &o.blade_x_n) + dot(&self.mean_weights, &o.body_shift_x_n))
+                / self.system_star_kg,
             work_j: o.work_j,
             peak_power_w: o.peak_power_w,
             catch_rad: o.catch_rad,
@@ -686,6 +1049,13 @@ impl RiggingModel {
 
     /// [`RiggingModel::evaluate`] with one change per rower, bow first.
     pub(crate) fn evaluate_per_rower(&self, all: &[RiggingChange]) -> Result<Outcome, Infeasible> {
+        if let Some(hydro) = &self.hydro {
+            for (i, c) in all.iter().enumerate() {
+                self.validate_rower_at(i, c)?;
+            }
+            self.validate_neighbours_at(all)?;
+            return hydro.evaluate(all);
+        }
         let rowers = (0..self.rowers.len()).map(|i| self.rower_outcome_at(i, &all[i])).collect::<Result<Vec<_>, _>>()?;
         self.validate_neighbours_at(all)?;
         let m = self.samples();
@@ -693,6 +1063,10 @@ impl RiggingModel {
             let mut blade = vec![0.0; m];
             for r in &rowers {
                 for (b, x) in blade.iter_mut().zip(&r.blade_x_n) {
+                    *b += x;
+                }
+                // Her body's moved term, if her stroke is moved (empty otherwise).
+                for (b, x) in blade.iter_mut().zip(&r.body_shift_x_n) {
                     *b += x;
                 }
             }
@@ -705,6 +1079,7 @@ impl RiggingModel {
                     (blade[k] + self.drag_free_n[k] - self.drag_c1 * v * v.abs()) / self.system_star_kg
                 })
                 .collect();
+            let audit = crate::audit::section7(&self.audit_inputs(), &rowers.iter().collect::<Vec<_>>(), &boat_velocity);
             return Ok(Outcome {
                 boat_accel,
                 boat_velocity,
@@ -712,18 +1087,30 @@ impl RiggingModel {
                 v_init_mps: p.v_init_mps,
                 periodic_residual_mps: p.residual_mps,
                 rowers,
+                audit,
+                iterations: p.iterations,
             });
         }
         let boat_accel: Vec<f64> = (0..m)
             .map(|k| {
-                let blade: f64 = rowers.iter().map(|r| r.blade_x_n[k]).sum();
+                let blade: f64 = rowers.iter().map(|r| r.blade_x_n[k] + r.body_shift_x_n.get(k).copied().unwrap_or(0.0)).sum();
                 (blade + self.fixed_n[k]) / self.system_star_kg // (4.18)
             })
             .collect();
         let boat_velocity: Vec<f64> = periodic_cumulative_trapezoid(&boat_accel, self.dt).into_iter().map(|v| v + self.v_init).collect();
         let mean_speed_mps = stroke_mean(&boat_velocity, m);
         let periodic_residual_mps = (boat_velocity[m] - boat_velocity[0]).abs();
-        Ok(Outcome { boat_accel, boat_velocity, mean_speed_mps, v_init_mps: self.v_init, periodic_residual_mps, rowers })
+        let audit = crate::audit::section7(&self.audit_inputs(), &rowers.iter().collect::<Vec<_>>(), &boat_velocity);
+        Ok(Outcome {
+            boat_accel,
+            boat_velocity,
+            mean_speed_mps,
+            v_init_mps: self.v_init,
+            periodic_residual_mps,
+            rowers,
+            audit,
+            iterations: 0,
+        })
     }
 
     /// The periodic steady state (MODEL.md §7, beyond the thesis) for the

@@ -1,6 +1,6 @@
-//! Parallel grid sweeps streamed to CSV (CLI.md `sweep --out`).
+//! Parallel grid sweeps streamed to CSV (CLI.md `sweep --out`), with the
+//! energy audit of every configuration (MODEL.md §8) appended to each row.
 
-use std::borrow::Cow;
 use std::fmt::Write as _;
 use std::io::Write;
 use std::time::Instant;
@@ -8,26 +8,33 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use rowdyn_dynamics::Seat;
-
-use crate::{Grid, GridError, Mode, RiggingChange, RiggingError, RiggingModel, RowerSummary};
+use crate::audit::{section7, EnergyAudit};
+use crate::{Grid, GridError, HydroSummary, Mode, RiggingChange, RiggingError, RiggingModel, RowerOutcome, RowerSummary};
 
 /// Configurations evaluated and written per chunk (in order).
 const CHUNK: u64 = 1 << 16;
 /// Configurations per parallel task inside a chunk.
 const TASK: u64 = 2048;
+/// The same in [`Mode::Hydrodynamic`], where each configuration is a solve.
+const HYDRO_TASK: u64 = 16;
+
+/// The energy-audit columns appended to every row, after `reason` (MODEL.md §8).
+pub const AUDIT_COLUMNS: [&str; 9] =
+    ["w_handle_j", "w_slip_j", "w_prop_j", "w_drag_j", "w_crew_j", "closure_j", "implied_slip_j", "creates_energy", "blade_law_ratio"];
 
 /// The best feasible configuration of a sweep.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BestConfiguration {
     /// Row index (0 = first data row).
     pub index: u64,
-    /// Its axis values (m), in axis order.
+    /// Its axis values (m, or factors), in axis order.
     pub values: Vec<f64>,
     /// Its mean speed (m/s).
     pub mean_speed_mps: f64,
     /// Handle work per rower, bow first (J).
     pub work_j: Vec<f64>,
+    /// Its energy audit.
+    pub audit: Option<EnergyAudit>,
 }
 
 /// What a sweep did.
@@ -37,20 +44,27 @@ pub struct SweepSummary {
     pub configurations: u64,
     /// Of which feasible.
     pub feasible: u64,
+    /// Feasible configurations whose energy audit says they create energy
+    /// (implied slip below zero, MODEL.md §8).
+    pub energy_creating: u64,
     /// The fastest feasible one, if any.
     pub best: Option<BestConfiguration>,
     /// The baseline (no change) mean speed (m/s).
     pub baseline_mean_speed_mps: f64,
+    /// The baseline's energy audit.
+    pub baseline_audit: Option<EnergyAudit>,
+    /// The mode.
+    pub mode: Mode,
+    /// Where the baseline's rower motion came from: `forces` (calibrated
+    /// foot forces) or `crew` (a gate-only crew's motion from the boat).
+    pub rower_motion: &'static str,
     /// Wall time (s).
     pub elapsed_s: f64,
 }
 
 /// One rower's precomputed results over her own sub-grid.
 struct RowerTable {
-    entries: Vec<(Result<RowerSummary, String>, f64)>,
-    /// [`Mode::PeriodicDrag`] only: her blade x-force series per entry (empty
-    /// when infeasible), summed per configuration before the periodic solve.
-    series: Vec<Vec<f64>>,
+    entries: Vec<Entry>,
     /// The table was too large to hold ([`TABLE_BYTES`]): her results are
     /// computed per configuration instead (a single rower's grid is all hers,
     /// so nothing would be reused anyway).
@@ -73,7 +87,29 @@ pub struct SweepProgress<'a> {
 }
 
 /// One rower's entry for a configuration: from her table, or computed.
-type Entry = (Result<RowerSummary, String>, f64, Vec<f64>);
+struct Entry {
+    /// Her scalars, or why her change is infeasible.
+    result: Result<RowerSummary, String>,
+    /// Her foot-stretcher shift (m), for the neighbour check.
+    shift: f64,
+    /// Her change.
+    change: RiggingChange,
+    /// The §7 modes: her outcome (`None` when infeasible).
+    outcome: Option<RowerOutcome>,
+    /// `ForceConstrained`, `PowerConstrained`: her part of the velocity.
+    velocity: Vec<f64>,
+}
+
+/// The bytes one entry of a table holds in `mode` (for the memory budget).
+fn entry_bytes(model: &RiggingModel) -> usize {
+    let m = model.samples();
+    match model.mode() {
+        Mode::Hydrodynamic => 160,
+        // Six series of the outcome, plus the velocity part.
+        Mode::PeriodicDrag => 160 + 8 * 6 * m,
+        _ => 160 + 8 * 7 * (m + 1),
+    }
+}
 
 /// The entry of rower `i` for her sub-grid combination `c`.
 fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, c: usize) -> Entry {
@@ -82,16 +118,21 @@ fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, 
         change.set(a.param, a.values[(c / rower_stride) % a.values.len()]);
     }
     let shift = change.foot_stretcher_m;
-    if model.mode() == Mode::PeriodicDrag {
-        match model.rower_outcome_at(i, &change) {
-            Ok(o) => {
-                let summary = model.summarise(&o);
-                (Ok(summary), shift, o.blade_x_n)
-            }
-            Err(e) => (Err(e.to_string()), shift, Vec::new()),
+    let mode = model.mode();
+    if mode == Mode::Hydrodynamic {
+        // Not separable: the rowers' checks here, the solve per configuration.
+        let result = model.validate_rower_at(i, &change).map(|()| RowerSummary::UNCHANGED).map_err(|e| e.to_string());
+        return Entry { result, shift, change, outcome: None, velocity: Vec::new() };
+    }
+    match model.rower_outcome_at(i, &change) {
+        Ok(o) => {
+            let summary = model.summarise(&o);
+            // Her x-force on the system: blade, and her body's if her stroke
+            // is moved in time (`body_shift_x_n` is empty otherwise).
+            let velocity = if mode == Mode::PeriodicDrag { Vec::new() } else { model.velocity_part(&o.system_x_n()) };
+            Entry { result: Ok(summary), shift, change, outcome: Some(o), velocity }
         }
-    } else {
-        (model.rower_summary_at(i, &change).map_err(|e| e.to_string()), shift, Vec::new())
+        Err(e) => Entry { result: Err(e.to_string()), shift, change, outcome: None, velocity: Vec::new() },
     }
 }
 
@@ -108,48 +149,38 @@ pub(crate) struct Plan<'a> {
     pub(crate) grid: &'a Grid,
     axes: Vec<AxisIndex>,
     tables: Vec<RowerTable>,
+    fixed_velocity: Vec<f64>,
     /// Per rower: `(her sub-grid stride, axis)` of her own axes.
     own: Vec<Vec<(usize, &'a crate::Axis)>>,
     /// Whether any rower is evaluated per configuration.
     any_on_demand: bool,
 }
 
-/// What one task carries from row to row: the summed blade series and the
-/// last periodic `v_init` ([`Mode::PeriodicDrag`], a warm start), and the
-/// current row's entries of the rowers evaluated per configuration.
+/// What one task carries from row to row: the summed blade series, the
+/// velocity, the periodic warm start and the hydrodynamic warm start.
+#[derive(Default)]
 pub(crate) struct Scratch {
     blade: Vec<f64>,
-    guess: f64,
-    computed: Vec<Option<Entry>>,
+    velocity: Vec<f64>,
+    guess: Option<f64>,
+    warm: Option<HydroSummary>,
 }
 
-impl Default for Scratch {
-    fn default() -> Scratch {
-        Scratch { blade: Vec::new(), guess: f64::NAN, computed: Vec::new() }
-    }
-}
-
-/// Rower `i`'s entry for her combination `c`: computed for this row, or from her table.
-fn entry<'s>(
-    tables: &'s [RowerTable],
-    computed: &'s [Option<Entry>],
-    i: usize,
-    c: usize,
-) -> (&'s Result<RowerSummary, String>, f64, &'s [f64]) {
-    match computed.get(i).and_then(Option::as_ref) {
-        Some(e) => (&e.0, e.1, e.2.as_slice()),
-        None => {
-            let table = &tables[i];
-            (&table.entries[c].0, table.entries[c].1, table.series.get(c).map_or(&[][..], Vec::as_slice))
-        }
-    }
+/// The outcome of one feasible row: what the CSV writes and the table holds.
+pub(crate) struct Row {
+    /// Mean boat speed (m/s).
+    pub(crate) speed: f64,
+    /// Handle work per rower, bow first (J).
+    pub(crate) work: Vec<f64>,
+    /// Its energy audit (MODEL.md §8).
+    pub(crate) audit: EnergyAudit,
 }
 
 impl<'a> Plan<'a> {
     /// Per rower, every combination of her own axes, precomputed on `pool`
-    /// (the blade series of different rowers add, so the mean speed is a sum
-    /// of per-rower scalars; MODEL.md §7). A rower whose table would take
-    /// more than `table_bytes` is evaluated per configuration instead.
+    /// (in the §7 modes without recomputed drag the mean speed is a sum of
+    /// per-rower scalars; MODEL.md §7). A rower whose table would take more
+    /// than `table_bytes` is evaluated per configuration instead.
     pub(crate) fn new(
         model: &'a RiggingModel,
         grid: &'a Grid,
@@ -177,20 +208,19 @@ impl<'a> Plan<'a> {
         let own: Vec<Vec<(usize, &crate::Axis)>> = (0..seats.len())
             .map(|i| axes.iter().zip(&grid.axes).filter(|(x, _)| x.rower == i).map(|(x, a)| (x.rower_stride, a)).collect())
             .collect();
-        let periodic = model.mode() == Mode::PeriodicDrag;
-        let entry_bytes = 96 + if periodic { 8 * model.samples() } else { 0 };
-        let held: Vec<bool> = rower_stride.iter().map(|&count| count.saturating_mul(entry_bytes) <= table_bytes).collect();
+        let bytes = entry_bytes(model);
+        let held: Vec<bool> = rower_stride.iter().map(|&count| count.saturating_mul(bytes) <= table_bytes).collect();
         let table_total: u64 = rower_stride.iter().zip(&held).filter(|(_, h)| **h).map(|(c, _)| *c as u64).sum();
         let table_done = std::sync::atomic::AtomicU64::new(0);
         let tables: Vec<RowerTable> = pool.install(|| {
             (0..seats.len())
                 .map(|i| {
                     if !held[i] {
-                        return RowerTable { entries: Vec::new(), series: Vec::new(), on_demand: true };
+                        return RowerTable { entries: Vec::new(), on_demand: true };
                     }
                     let count = rower_stride[i];
                     let every = (count / 100).max(1);
-                    let rows: Vec<Entry> = (0..count)
+                    let entries: Vec<Entry> = (0..count)
                         .into_par_iter()
                         .map(|c| {
                             let e = compute_entry(model, &own[i], i, c);
@@ -201,21 +231,13 @@ impl<'a> Plan<'a> {
                             e
                         })
                         .collect();
-                    let mut entries = Vec::with_capacity(rows.len());
-                    let mut series = Vec::with_capacity(if periodic { rows.len() } else { 0 });
-                    for (result, shift, s) in rows {
-                        entries.push((result, shift));
-                        if periodic {
-                            series.push(s);
-                        }
-                    }
-                    RowerTable { entries, series, on_demand: false }
+                    RowerTable { entries, on_demand: false }
                 })
                 .collect()
         });
         progress(table_total, table_total);
         let any_on_demand = tables.iter().any(|t| t.on_demand);
-        Ok(Plan { model, grid, axes, tables, own, any_on_demand })
+        Ok(Plan { model, grid, axes, tables, fixed_velocity: model.fixed_velocity(), own, any_on_demand })
     }
 
     /// Number of configurations.
@@ -228,90 +250,83 @@ impl<'a> Plan<'a> {
         self.tables.len()
     }
 
+    /// Rows per parallel task: few in [`Mode::Hydrodynamic`], where each
+    /// configuration is a solve.
+    pub(crate) fn task(&self) -> u64 {
+        if self.model.mode() == Mode::Hydrodynamic {
+            HYDRO_TASK
+        } else {
+            TASK
+        }
+    }
+
     /// The digit (value index) of row `index` on every axis, in axis order.
     pub(crate) fn digits(&self, index: u64) -> impl Iterator<Item = usize> + '_ {
         self.axes.iter().map(move |a| ((index / a.stride) % a.size) as usize)
     }
 
-    /// Row `index`'s entry in every rower's sub-grid table, into `combo`.
-    fn combo(&self, index: u64, combo: &mut [usize]) {
-        combo.fill(0);
+    /// Where the baseline's rower motion came from (`forces` or `crew`).
+    pub(crate) fn rower_motion(&self) -> &'static str {
+        self.model.rower_motion().name()
+    }
+
+    /// Row `index`: its speed, work and audit, or why it is infeasible.
+    /// `scratch` carries the warm starts between rows of one task. The one
+    /// evaluation behind every sweep output (the CSV and the column table),
+    /// with the last guard before any of them: a non-finite number is never
+    /// written.
+    pub(crate) fn evaluate_row(&self, index: u64, scratch: &mut Scratch) -> Result<Row, String> {
+        let rowers = self.tables.len();
+        let mut combo = vec![0usize; rowers];
         for a in &self.axes {
             combo[a.rower] += ((index / a.stride) % a.size) as usize * a.rower_stride;
         }
+        let computed: Vec<Option<Entry>> = if self.any_on_demand {
+            (0..rowers).map(|i| self.tables[i].on_demand.then(|| compute_entry(self.model, &self.own[i], i, combo[i]))).collect()
+        } else {
+            Vec::new()
+        };
+        let entries: Vec<&Entry> = (0..rowers)
+            .map(|i| match computed.get(i) {
+                Some(Some(e)) => e,
+                _ => &self.tables[i].entries[combo[i]],
+            })
+            .collect();
+        let row = self.evaluate(&entries, scratch)?;
+        if row.is_finite() {
+            Ok(row)
+        } else {
+            Err(format!("the model gave a non-finite result (mean speed {} m/s)", row.speed))
+        }
     }
 
-    /// The mean speed of row `index`, or why it is infeasible; its sub-grid
-    /// entries are left in `combo` and `scratch` (for [`Plan::work_j`]).
-    /// `scratch` carries the periodic warm start between rows of one task.
-    /// The one evaluation behind every sweep output.
-    pub(crate) fn evaluate(&self, index: u64, combo: &mut [usize], scratch: &mut Scratch) -> Result<f64, Cow<'_, str>> {
-        self.combo(index, combo);
-        let Scratch { blade, guess, computed } = scratch;
-        if self.any_on_demand {
-            computed.resize_with(self.tables.len(), || None);
-            for (i, slot) in computed.iter_mut().enumerate() {
-                *slot = self.tables[i].on_demand.then(|| compute_entry(self.model, &self.own[i], i, combo[i]));
-            }
-        }
-        let mut speed = self.model.fixed_mean_speed_mps();
-        for (i, c) in combo.iter().enumerate() {
-            match computed.get(i).and_then(Option::as_ref) {
-                Some((Err(r), ..)) => return Err(Cow::Owned(r.clone())),
-                Some((Ok(s), ..)) => speed += s.speed_contribution_mps,
-                None => match &self.tables[i].entries[*c].0 {
-                    Err(r) => return Err(Cow::Borrowed(r)),
-                    Ok(s) => speed += s.speed_contribution_mps,
-                },
-            }
-        }
-        for i in 1..self.tables.len() {
-            let (bow, stern) = (entry(&self.tables, computed, i - 1, combo[i - 1]).1, entry(&self.tables, computed, i, combo[i]).1);
-            self.model.validate_pair(i - 1, bow, stern).map_err(|e| Cow::Owned(e.to_string()))?;
-        }
-        if self.model.mode() == Mode::PeriodicDrag {
-            // Not additive (the drag is quadratic in the speed): sum the
-            // rowers' blade series, then solve the periodic speed (MODEL.md §7).
-            blade.clear();
-            blade.resize(self.model.samples(), 0.0);
-            for (i, c) in combo.iter().enumerate() {
-                for (t, x) in blade.iter_mut().zip(entry(&self.tables, computed, i, *c).2) {
-                    *t += x;
-                }
-            }
-            let p = self.model.periodic_speed_from(blade, *guess, None).map_err(|e| Cow::Owned(e.to_string()))?;
-            speed = p.mean_speed_mps;
-            *guess = p.v_init_mps;
-        }
-        // The last guard before any output: a non-finite number is never written.
-        let work_finite =
-            combo.iter().enumerate().all(|(i, c)| entry(&self.tables, computed, i, *c).0.as_ref().is_ok_and(|s| s.work_j.is_finite()));
-        if !speed.is_finite() || !work_finite {
-            return Err(Cow::Owned(format!("the model gave a non-finite result (mean speed {speed} m/s)")));
-        }
-        Ok(speed)
-    }
-
-    /// Handle work per rower (J), bow first, of a feasible row's `combo`
-    /// and `scratch` (as [`Plan::evaluate`] left them).
-    pub(crate) fn work_j<'c>(&'c self, combo: &'c [usize], scratch: &'c Scratch) -> impl Iterator<Item = f64> + 'c {
-        combo.iter().enumerate().map(|(i, c)| entry(&self.tables, &scratch.computed, i, *c).0.as_ref().map_or(f64::NAN, |s| s.work_j))
-    }
-
-    /// Writes row `index` as CSV; whether it is feasible.
-    fn row(&self, index: u64, out: &mut String, best: &mut Best, scratch: &mut Scratch, combo: &mut [usize]) -> bool {
+    /// Writes row `index` as CSV; returns whether it is feasible and whether it creates energy.
+    fn row(&self, index: u64, out: &mut String, best: &mut Best, scratch: &mut Scratch) -> (bool, bool) {
         for (digit, axis) in self.digits(index).zip(&self.grid.axes) {
             let _ = write!(out, "{},", axis.values[digit]);
         }
-        match self.evaluate(index, combo, scratch) {
-            Ok(speed) => {
-                let _ = write!(out, "true,{speed}");
-                for w in self.work_j(combo, scratch) {
+        match self.evaluate_row(index, scratch) {
+            Ok(row) => {
+                let _ = write!(out, "true,{}", row.speed);
+                for w in &row.work {
                     let _ = write!(out, ",{w}");
                 }
-                out.push_str(",\n");
-                best.offer(index, speed);
-                true
+                out.push_str(",,");
+                let a = &row.audit;
+                let _ = write!(
+                    out,
+                    "{},{},{},{},{},{},{},{},",
+                    a.w_handle_j, a.w_slip_j, a.w_prop_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.implied_slip_j, a.creates_energy
+                );
+                if let Some(r) = a.blade_law_ratio {
+                    let _ = write!(out, "{r}");
+                }
+                // The rower-motion source (CLI.md: columns are only ever added at the end).
+                out.push(',');
+                out.push_str(self.rower_motion());
+                out.push('\n');
+                best.offer(index, row.speed);
+                (true, a.creates_energy)
             }
             Err(r) => {
                 out.push_str("false,");
@@ -320,29 +335,107 @@ impl<'a> Plan<'a> {
                 }
                 out.push(',');
                 push_csv_field(out, &r);
+                for _ in 0..AUDIT_COLUMNS.len() {
+                    out.push(',');
+                }
+                out.push(',');
+                out.push_str(self.rower_motion());
                 out.push('\n');
-                false
+                (false, false)
             }
         }
     }
 
     /// The summary of a finished sweep.
-    pub(crate) fn summary(&self, feasible: u64, best: Best, start: Instant) -> SweepSummary {
-        let seats = self.model.seats();
+    pub(crate) fn summary(&self, feasible: u64, energy_creating: u64, best: Best, start: Instant) -> SweepSummary {
+        let (model, grid) = (self.model, self.grid);
         let best = best.0.map(|(index, mean_speed_mps)| {
-            let values = self.grid.values(index);
-            let change = self.grid.change(&values);
-            let work_j =
-                seats.iter().map(|s| self.model.rower_summary(*s, &change.get(*s)).map(|s| s.work_j).unwrap_or(f64::NAN)).collect();
-            BestConfiguration { index, values, mean_speed_mps, work_j }
+            let values = grid.values(index);
+            let outcome = model.evaluate(&grid.change(&values)).ok();
+            let work_j = match &outcome {
+                Some(o) => o.rowers.iter().map(|r| r.work_j).collect(),
+                None => vec![f64::NAN; self.rowers()],
+            };
+            BestConfiguration { index, values, mean_speed_mps, work_j, audit: outcome.map(|o| o.audit) }
         });
         SweepSummary {
             configurations: self.configurations(),
             feasible,
+            energy_creating,
             best,
-            baseline_mean_speed_mps: self.model.baseline_mean_speed_mps(),
+            baseline_mean_speed_mps: model.baseline_mean_speed_mps(),
+            baseline_audit: model.evaluate(&crate::CrewChange::none()).ok().map(|o| o.audit),
+            mode: model.mode(),
+            rower_motion: self.rower_motion(),
             elapsed_s: start.elapsed().as_secs_f64(),
         }
+    }
+
+    /// The configuration of the rowers' entries (bow first).
+    fn evaluate(&self, entries: &[&Entry], scratch: &mut Scratch) -> Result<Row, String> {
+        let rowers = entries.len();
+        let mut speed = self.model.fixed_mean_speed_mps();
+        for e in entries {
+            match &e.result {
+                Ok(s) => speed += s.speed_contribution_mps,
+                Err(r) => return Err(r.clone()),
+            }
+        }
+        for i in 1..rowers {
+            self.model.validate_pair(i - 1, entries[i - 1].shift, entries[i].shift).map_err(|e| e.to_string())?;
+        }
+        let mode = self.model.mode();
+        if mode == Mode::Hydrodynamic {
+            let Some(hydro) = self.model.hydro() else { return Err("no hydrodynamic model".to_owned()) };
+            let changes: Vec<RiggingChange> = entries.iter().map(|e| e.change).collect();
+            let summary = hydro.summary(&changes, scratch.warm.as_ref()).map_err(|e| e.to_string())?;
+            let row = Row { speed: summary.mean_speed_mps, work: summary.work_j.clone(), audit: summary.audit };
+            scratch.warm = Some(summary);
+            return Ok(row);
+        }
+        let outcomes: Vec<&RowerOutcome> = entries.iter().filter_map(|e| e.outcome.as_ref()).collect();
+        let m = self.model.samples();
+        if mode == Mode::PeriodicDrag {
+            // Not additive (the drag is quadratic in the speed): sum the
+            // rowers' blade series, then solve the periodic speed (MODEL.md §7).
+            scratch.blade.clear();
+            scratch.blade.resize(m, 0.0);
+            for o in &outcomes {
+                for (t, x) in scratch.blade.iter_mut().zip(&o.blade_x_n) {
+                    *t += x;
+                }
+                // Her body's moved term, if her stroke is moved in time.
+                for (t, x) in scratch.blade.iter_mut().zip(&o.body_shift_x_n) {
+                    *t += x;
+                }
+            }
+            let guess = scratch.guess.unwrap_or(f64::NAN);
+            let p = self.model.periodic_speed_from(&scratch.blade, guess, Some(&mut scratch.velocity)).map_err(|e| e.to_string())?;
+            speed = p.mean_speed_mps;
+            scratch.guess = Some(p.v_init_mps);
+        } else {
+            scratch.velocity.clear();
+            scratch.velocity.extend_from_slice(&self.fixed_velocity);
+            for e in entries {
+                for (v, x) in scratch.velocity.iter_mut().zip(&e.velocity) {
+                    *v += x;
+                }
+            }
+        }
+        let audit = section7(&self.model.audit_inputs(), &outcomes, &scratch.velocity);
+        let work = outcomes.iter().map(|o| o.work_j).collect();
+        Ok(Row { speed, work, audit })
+    }
+}
+
+impl Row {
+    /// Whether every number the row writes is finite.
+    fn is_finite(&self) -> bool {
+        let a = &self.audit;
+        self.speed.is_finite()
+            && self.work.iter().all(|w| w.is_finite())
+            && [a.w_handle_j, a.w_slip_j, a.w_prop_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.implied_slip_j].iter().all(|x| x.is_finite())
+            && a.blade_law_ratio.is_none_or(f64::is_finite)
     }
 }
 
@@ -371,18 +464,6 @@ pub(crate) fn pool(threads: usize) -> Result<rayon::ThreadPool, RiggingError> {
     rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| RiggingError::ThreadPool { threads, message: e.to_string() })
 }
 
-/// The sweep table's column names (CLI.md `sweep --out`): the axes
-/// `r{seat}_{param}`, `feasible`, `mean_speed_mps`, `work_r{seat}_j` per
-/// rower and `reason`.
-pub fn sweep_columns(grid: &Grid, seats: &[Seat]) -> Vec<String> {
-    let mut columns: Vec<String> = grid.axes.iter().map(crate::Axis::column).collect();
-    columns.push("feasible".to_owned());
-    columns.push("mean_speed_mps".to_owned());
-    columns.extend(seats.iter().map(|s| format!("work_r{s}_j")));
-    columns.push("reason".to_owned());
-    columns
-}
-
 fn push_csv_field(out: &mut String, field: &str) {
     if field.contains([',', '"', '\n', '\r']) {
         out.push('"');
@@ -391,6 +472,29 @@ fn push_csv_field(out: &mut String, field: &str) {
     } else {
         out.push_str(field);
     }
+}
+
+/// The sweep table's column names (CLI.md `sweep --out`): the axes
+/// `r{seat}_{param}`, `feasible`, `mean_speed_mps`, `work_r{seat}_j` per
+/// rower, `reason`, the audit columns of MODEL.md §8 ([`AUDIT_COLUMNS`])
+/// and `rower_motion` (where the baseline's rower motion came from).
+pub fn sweep_columns(grid: &Grid, seats: &[rowdyn_dynamics::Seat]) -> Vec<String> {
+    let mut columns: Vec<String> = grid.axes.iter().map(crate::Axis::column).collect();
+    columns.push("feasible".to_owned());
+    columns.push("mean_speed_mps".to_owned());
+    columns.extend(seats.iter().map(|s| format!("work_r{s}_j")));
+    columns.push("reason".to_owned());
+    columns.extend(AUDIT_COLUMNS.iter().map(|c| (*c).to_owned()));
+    columns.push("rower_motion".to_owned());
+    columns
+}
+
+/// The CSV header of a sweep of `grid` over a crew with `seats`
+/// ([`sweep_columns`], comma-separated, with its newline).
+pub fn csv_header(grid: &Grid, seats: &[rowdyn_dynamics::Seat]) -> String {
+    let mut header = sweep_columns(grid, seats).join(",");
+    header.push('\n');
+    header
 }
 
 /// Runs the grid on `threads` threads (0 = all cores), writing CSV rows to
@@ -450,41 +554,41 @@ pub fn sweep_with_budget(
     let pool = pool(threads)?;
     let plan = Plan::new(model, grid, &pool, progress.tables, table_bytes)?;
     let total = plan.configurations();
-    let mut header = sweep_columns(grid, &model.seats()).join(",");
-    header.push('\n');
-    writer.write_all(header.as_bytes())?;
+    writer.write_all(csv_header(grid, &model.seats()).as_bytes())?;
+    let task = plan.task();
     let mut feasible = 0u64;
+    let mut energy_creating = 0u64;
     let mut best = Best::default();
     let mut chunk_start = 0u64;
     while chunk_start < total {
         let chunk_end = (chunk_start + CHUNK).min(total);
-        let tasks: Vec<u64> = (chunk_start..chunk_end).step_by(TASK as usize).collect();
-        let parts: Vec<(String, u64, Best)> = pool.install(|| {
+        let tasks: Vec<u64> = (chunk_start..chunk_end).step_by(task as usize).collect();
+        let parts: Vec<(String, u64, u64, Best)> = pool.install(|| {
             tasks
                 .par_iter()
                 .map(|&s| {
-                    let mut out = String::with_capacity(64 * TASK as usize);
-                    let mut ok = 0;
+                    let mut out = String::with_capacity(160 * task as usize);
+                    let (mut ok, mut creating) = (0, 0);
                     let mut b = Best::default();
                     let mut scratch = Scratch::default();
-                    let mut combo = vec![0; plan.rowers()];
-                    for index in s..(s + TASK).min(chunk_end) {
-                        if plan.row(index, &mut out, &mut b, &mut scratch, &mut combo) {
-                            ok += 1;
-                        }
+                    for index in s..(s + task).min(chunk_end) {
+                        let (f, c) = plan.row(index, &mut out, &mut b, &mut scratch);
+                        ok += u64::from(f);
+                        creating += u64::from(c);
                     }
-                    (out, ok, b)
+                    (out, ok, creating, b)
                 })
                 .collect()
         });
-        for (text, ok, b) in parts {
+        for (text, ok, creating, b) in parts {
             writer.write_all(text.as_bytes())?;
             feasible += ok;
+            energy_creating += creating;
             best.merge(b);
         }
         (progress.rows)(chunk_end);
         chunk_start = chunk_end;
     }
     writer.flush()?;
-    Ok(plan.summary(feasible, best, start))
+    Ok(plan.summary(feasible, energy_creating, best, start))
 }

@@ -10,12 +10,13 @@ use crate::{AxisName, GridError, Param, RiggingError};
 /// The default cap on the number of configurations of one grid.
 pub const DEFAULT_MAX_CONFIGURATIONS: u64 = 50_000_000;
 
-/// Which rigging model a sweep uses (MODEL.md §7).
+/// Which rigging model a sweep uses (MODEL.md §7, §8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum Mode {
     /// The thesis' force-constrained rower: handle force, handle path, rower
-    /// motion and drag kept from the baseline.
+    /// motion and drag kept from the baseline (also read as `Thesis`).
     #[default]
+    #[serde(alias = "Thesis")]
     ForceConstrained,
     /// Beyond the thesis: drag `C1·v'|v'|` from the predicted speed and the
     /// `v_init` that makes the stroke periodic, `v'(T) = v'(0)`.
@@ -23,6 +24,11 @@ pub enum Mode {
     /// Beyond the thesis: every rower's handle force scaled so that her handle
     /// work per stroke stays at her baseline.
     PowerConstrained,
+    /// The blade slips (MODEL.md §8): a forward simulation of the stroke in
+    /// which the blade force follows the blade's own speed through the water
+    /// by the law fitted on the session, each rower keeps her handle work per
+    /// stroke, and the stroke is periodic. The default of sweep files.
+    Hydrodynamic,
 }
 
 impl Mode {
@@ -32,7 +38,14 @@ impl Mode {
             Mode::ForceConstrained => "ForceConstrained",
             Mode::PeriodicDrag => "PeriodicDrag",
             Mode::PowerConstrained => "PowerConstrained",
+            Mode::Hydrodynamic => "Hydrodynamic",
         }
+    }
+
+    /// The mode of a sweep file that names none: [`Mode::Hydrodynamic`], the
+    /// one whose predictions keep the energy balance (MODEL.md §8).
+    pub fn sweep_default() -> Mode {
+        Mode::Hydrodynamic
     }
 }
 
@@ -69,12 +82,16 @@ pub struct SweepSpec {
     pub calibrate: bool,
     /// The grid axes.
     pub grid: Vec<AxisSpec>,
-    /// The rigging model.
-    #[serde(default)]
+    /// The rigging model (default [`Mode::Hydrodynamic`]).
+    #[serde(default = "Mode::sweep_default")]
     pub mode: Mode,
     /// The thesis' literal (5.3), see [`crate::RiggingOptions::thesis_5_3`].
     #[serde(default)]
     pub thesis_5_3: bool,
+    /// The blade law fitted on the session (default Pope; `Cabrera` for
+    /// lift and drag), see [`crate::RiggingOptions::blade_law`].
+    #[serde(default)]
+    pub blade_law: rowdyn_dynamics::BladeLaw,
     /// Cap on the number of configurations (default [`DEFAULT_MAX_CONFIGURATIONS`]).
     #[serde(default)]
     pub max_configurations: Option<u64>,
@@ -235,7 +252,10 @@ impl Grid {
         }
         let mut rest = crate::CrewChange::none();
         for (_, a) in self.axes.iter().enumerate().filter(|(k, _)| *k != x && *k != y) {
-            let nearest = a.values.iter().copied().fold(f64::INFINITY, |best, v| if v.abs() < best.abs() { v } else { best });
+            // Closest to no change: 0 m for a length, 1 for a factor.
+            let none = a.param.unchanged();
+            let nearest =
+                a.values.iter().copied().fold(f64::INFINITY, |best, v| if (v - none).abs() < (best - none).abs() { v } else { best });
             rest.set(a.seat, a.param, nearest);
         }
         Ok(GridSlice { x: &self.axes[x], y: &self.axes[y], rest, others: self.axes.len() - 2 })

@@ -20,7 +20,22 @@ fn as_csv(table: &SweepTable) -> String {
             for w in &table.work_j {
                 out.push_str(&format!(",{}", w[k]));
             }
-            out.push_str(",\n");
+            let a = &table.audit;
+            out.push_str(&format!(
+                ",,{},{},{},{},{},{},{},{},",
+                a.w_handle_j[k],
+                a.w_slip_j[k],
+                a.w_prop_j[k],
+                a.w_drag_j[k],
+                a.w_crew_j[k],
+                a.closure_j[k],
+                a.implied_slip_j[k],
+                a.creates_energy[k]
+            ));
+            if !a.blade_law_ratio[k].is_nan() {
+                out.push_str(&format!("{}", a.blade_law_ratio[k]));
+            }
+            out.push_str(&format!(",{}\n", table.rower_motion));
         } else {
             assert!(table.mean_speed_mps[k].is_nan() && table.work_j.iter().all(|w| w[k].is_nan()), "row {k}");
             out.push_str("false,");
@@ -31,7 +46,10 @@ fn as_csv(table: &SweepTable) -> String {
             } else {
                 out.push_str(reason);
             }
-            out.push('\n');
+            let a = &table.audit;
+            assert!(a.w_handle_j[k].is_nan() && a.blade_law_ratio[k].is_nan() && !a.creates_energy[k], "row {k}");
+            out.push_str(&",".repeat(rowdyn_rigging::AUDIT_COLUMNS.len()));
+            out.push_str(&format!(",{}\n", table.rower_motion));
         }
     }
     out
@@ -72,9 +90,12 @@ fn wide_grid(steps: usize) -> Grid {
 #[test]
 fn the_table_holds_the_csv_rows_in_every_mode() {
     let crew = lw2x();
-    for mode in [Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag] {
+    for mode in [Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag, Mode::Hydrodynamic] {
         let rig = RiggingModel::with_options(&crew, &lw2x_correction(), RiggingOptions { mode, ..Default::default() }).unwrap();
-        for grid in [inboard_grid(), wide_grid(5)] {
+        // A solve per configuration in `Hydrodynamic`: the small grid (still
+        // more than one of its tasks, so the warm starts restart as in the CSV).
+        let grids = if mode == Mode::Hydrodynamic { vec![inboard_grid(), wide_grid(3)] } else { vec![inboard_grid(), wide_grid(5)] };
+        for grid in grids {
             let (csv, table) = both(&rig, &grid, 2);
             assert_eq!(as_csv(&table), csv, "{mode:?}");
         }
@@ -89,6 +110,9 @@ fn infeasible_rows_carry_their_reason_by_code() {
     let infeasible = table.feasible.iter().filter(|f| !**f).count();
     assert!(infeasible > 0 && infeasible < table.len(), "{infeasible} of {}", table.len());
     assert_eq!(table.summary.feasible as usize, table.len() - infeasible);
+    assert_eq!(table.summary.energy_creating as usize, table.audit.creates_energy.iter().filter(|c| **c).count());
+    assert_eq!(table.columns.len(), 4 + 2 + 2 + 1 + rowdyn_rigging::AUDIT_COLUMNS.len() + 1);
+    assert_eq!(table.columns.last().map(String::as_str), Some("rower_motion"));
     assert!(!table.reasons.is_empty());
     for k in 0..table.len() {
         assert_eq!(table.feasible[k], table.reason_code[k] < 0, "row {k}");

@@ -57,11 +57,13 @@ mod export;
 pub mod finite;
 mod pipeline;
 mod sweep;
+mod technique;
 
 pub use error::Error;
 pub use export::{export_extras, ExportAnalysis, ExportExtras, ExportSummary, PieceRow};
-pub use pipeline::{analyse, calibrate, calibrate_session, load, load_export, model, model_with, segments};
+pub use pipeline::{analyse, calibrate, calibrate_session, check_calibratable, load, load_export, model, model_with, segments};
 pub use sweep::{PreparedSweep, SweepReport};
+pub use technique::{match_sessions, stroke_by_stroke, technique};
 
 /// Units, readers, filtering, strokes and averaging (`rowdyn-signal`).
 pub use rowdyn_signal as signal;

@@ -2,7 +2,9 @@
 
 use std::path::Path;
 
-use rowdyn_calibration::{bootstrap, calibrate_joint, BootstrapSettings, Calibration, CalibrationSettings};
+use rowdyn_calibration::{
+    bootstrap, calibrate_joint, kinematic_model, BootstrapSettings, Calibration, CalibrationSettings, KinematicSettings,
+};
 use rowdyn_dynamics::{
     Analysis, AnalysisOptions, CrewModel, CrewStroke, ExportOptions, ExportSession, Manifest, ProcessSettings, Segmentation, Session,
 };
@@ -51,8 +53,27 @@ pub fn model_with(session: &Session, settings: &ProcessSettings) -> Result<CrewM
 
 /// Every method of the model on `model`, with its quality measures
 /// (`rowdyn analyze`). Methods that lack a channel are reported as skipped.
+///
+/// The `kinematic` rower model is fitted here first (with the default
+/// [`KinematicSettings`], crew-shared, cross-validated) unless `model`
+/// already carries one; a fit that fails is reported in its place.
 pub fn analyse(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
-    Analysis::run(model, options)
+    if model.kinematic.is_some() {
+        return Analysis::run(model, options);
+    }
+    match kinematic_model(model, &KinematicSettings::default()) {
+        Ok(kinematic) => {
+            let fitted = CrewModel { kinematic: Some(kinematic), ..model.clone() };
+            Analysis::run(&fitted, options)
+        }
+        Err(e) => {
+            let mut analysis = Analysis::run(model, options);
+            let reason = format!("the kinematic fit failed: {e}");
+            analysis.rower_motion.kinematic.skipped = Some(reason.clone());
+            analysis.boat_accel.m_sys_kinematic.skipped = Some(reason);
+            analysis
+        }
+    }
 }
 
 /// The whole recording of the manifest at `path` (its `window_s` ignored)
@@ -91,9 +112,32 @@ pub fn calibrate(
     Ok(result)
 }
 
+/// Whether `model` (of `session`) has foot forces to calibrate. A foot
+/// sensor that is there but dead is a sensor fault, not a gate-only boat:
+/// the calibration itself says which rower is then not identifiable.
+///
+/// # Errors
+/// [`Error::NothingToCalibrate`] naming the session and the channels it lacks.
+pub fn check_calibratable(session: &Session, model: &CrewModel) -> Result<(), Error> {
+    let dead = &model.stroke.filtered.dead_channels;
+    let missing: Vec<rowdyn_signal::Channel> = model
+        .rowers
+        .iter()
+        .filter(|r| r.foot_n.is_none())
+        .map(|r| rowdyn_signal::Channel::foot_force(r.seat))
+        .filter(|c| !dead.contains_key(c))
+        .collect();
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::NothingToCalibrate { path: session.manifest_path.clone(), missing })
+    }
+}
+
 /// [`calibrate`] for one session, the error naming its manifest.
 ///
 /// # Errors
+/// [`Error::NothingToCalibrate`] for a crew without foot-force sensors,
 /// [`Error::Calibrate`] naming the session.
 pub fn calibrate_session(
     session: &Session,
@@ -101,6 +145,7 @@ pub fn calibrate_session(
     settings: &CalibrationSettings,
     resamples: Option<&BootstrapSettings>,
 ) -> Result<Calibration, Error> {
+    check_calibratable(session, model)?;
     calibrate(&[(session.name.as_str(), model)], settings, resamples).map_err(|e| match e {
         Error::Calibration(source) => Error::Calibrate { path: session.manifest_path.clone(), source },
         other => other,

@@ -5,10 +5,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use rowdyn_calibration::{calibrate, Calibration, CalibrationSettings};
-use rowdyn_dynamics::{CrewModel, DataReport, FootCorrection};
+use rowdyn_dynamics::{CrewModel, DataReport, FootCorrection, RowerMotionMethod};
 use rowdyn_rigging::{
-    run_sweep_table, run_sweep_with_progress, AxisEnd, CrewChange, Grid, Outcome, RefinedBest, RiggingError, RiggingModel, SweepFile,
-    SweepSummary, SweepTable,
+    run_sweep_table, run_sweep_with_progress, AxisEnd, CrewChange, Grid, Outcome, Param, RefinedBest, RiggingError, RiggingModel,
+    SweepFile, SweepSummary, SweepTable,
 };
 use serde::Serialize;
 
@@ -18,6 +18,12 @@ use crate::Error;
 /// `rowdyn serve`): its session's crew model, the grid, the foot-force
 /// correction (calibrated first, with the default balanced objective, when
 /// the file says `calibrate: true`) and the rigging model in the file's mode.
+///
+/// A crew with gate sensors only (no foot-stretcher force for some rower)
+/// has nothing to calibrate: its baseline takes the rowers' motion from the
+/// `crew` method (the crew's total motion from the measured boat
+/// acceleration), so the sweep runs in every mode and its unchanged rigging
+/// reproduces the measured mean speed; [`PreparedSweep::notes`] says so.
 #[derive(Debug, Clone)]
 pub struct PreparedSweep {
     /// The sweep file.
@@ -32,6 +38,10 @@ pub struct PreparedSweep {
     pub correction: FootCorrection,
     /// The rigging model.
     pub rigging: RiggingModel,
+    /// Where the baseline's rower motion comes from: `forces` or `crew`.
+    pub rower_motion: RowerMotionMethod,
+    /// What a user should know (e.g. a calibration that was not possible).
+    pub notes: Vec<String>,
 }
 
 impl PreparedSweep {
@@ -62,6 +72,28 @@ impl PreparedSweep {
     /// As [`PreparedSweep::load`], without the loading.
     pub fn new(file: SweepFile, model: CrewModel) -> Result<PreparedSweep, Error> {
         let grid = file.grid(&model.crew.seats())?;
+        if !model.stroke.has_all_foot_forces() {
+            let mut notes = vec![format!(
+                "{}: no foot-stretcher force for every rower: the baseline's rower motion is the `crew` method's \
+                 (the crew's total motion from the measured boat acceleration, split by handle path)",
+                file.session_path.display()
+            )];
+            if file.spec.calibrate {
+                notes.push("`calibrate: true` ignored: there are no foot-force sensors to calibrate".to_owned());
+            }
+            let rigging = RiggingModel::for_sweep_crew_motion(&model, &file)?;
+            let correction = FootCorrection::identity(&model.crew);
+            return Ok(PreparedSweep {
+                file,
+                model,
+                grid,
+                calibration: None,
+                correction,
+                rigging,
+                rower_motion: RowerMotionMethod::Crew,
+                notes,
+            });
+        }
         let calibration = if file.spec.calibrate {
             Some(calibrate(&model, &CalibrationSettings::default()).map_err(|source| Error::CalibrateSweep {
                 sweep: file.path.clone(),
@@ -73,7 +105,16 @@ impl PreparedSweep {
         };
         let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);
         let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
-        Ok(PreparedSweep { file, model, grid, calibration, correction, rigging })
+        Ok(PreparedSweep {
+            file,
+            model,
+            grid,
+            calibration,
+            correction,
+            rigging,
+            rower_motion: RowerMotionMethod::Forces,
+            notes: Vec::new(),
+        })
     }
 
     /// One configuration of the crew.
@@ -118,8 +159,9 @@ impl PreparedSweep {
         SweepReport {
             sweep: (!self.file.path.as_os_str().is_empty()).then(|| self.file.path.clone()),
             session: self.file.session_path.clone(),
-            calibrated: self.file.spec.calibrate,
+            calibrated: self.calibration.is_some(),
             correction: self.correction.clone(),
+            notes: self.notes.clone(),
             threads,
             configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
             columns: self.grid.axes.iter().map(|a| a.column()).collect(),
@@ -127,6 +169,7 @@ impl PreparedSweep {
             best_on_bounds,
             refined,
             data: DataReport::of(&self.model.stroke),
+            params: self.grid.axes.iter().map(|a| a.param).collect(),
         }
     }
 }
@@ -139,10 +182,13 @@ pub struct SweepReport {
     pub sweep: Option<PathBuf>,
     /// Its session manifest.
     pub session: PathBuf,
-    /// Whether the foot forces were calibrated first.
+    /// Whether the foot forces were calibrated first (`false` when the
+    /// file asks for it but the crew has no foot sensors: see `notes`).
     pub calibrated: bool,
     /// The correction the rigging model used.
     pub correction: FootCorrection,
+    /// What a user should know ([`PreparedSweep::notes`]).
+    pub notes: Vec<String>,
     /// Worker threads.
     pub threads: usize,
     /// Configurations evaluated per second of wall time.
@@ -160,4 +206,8 @@ pub struct SweepReport {
     pub refined: Option<RefinedBest>,
     /// What was done to the session's data.
     pub data: DataReport,
+    /// The axes' parameters, in axis order (for printing a change in its
+    /// unit: cm for lengths, % for factors).
+    #[serde(skip)]
+    pub params: Vec<Param>,
 }

@@ -67,7 +67,9 @@ mod powerline_export;
 mod read;
 mod recording;
 mod screen;
+mod shift;
 mod signature;
+mod similarity;
 mod steady;
 mod stroke_metrics;
 mod strokes;
@@ -94,9 +96,11 @@ pub use powerline_export::{
 pub use read::{parse_csv, read_csv, ChannelRequest, GapPolicy, ReadOptions};
 pub use recording::{Exclusion, Recording, SourceColumn};
 pub use screen::{screen_recording, BadDataPolicy, Plausibility, ScreenReport};
+pub use shift::periodic_shift;
 pub use signature::{force_angle_curve, ForceAngleCurve, PhaseCurve};
+pub use similarity::{similarity, similarity_matrix, NormalisedSignature, Similarity, SimilarityMatrix};
 pub use steady::{steady_segments, SteadySegment, SteadySettings};
-pub use stroke_metrics::{gate_strokes, match_stroke_times, GateStroke, EXTREMUM_HALF_WINDOW_S};
+pub use stroke_metrics::{drive_forces, gate_strokes, match_stroke_times, DriveForce, GateStroke, EXTREMUM_HALF_WINDOW_S, RISE_SHARE};
 pub use strokes::{
     drop_slow_strokes, filter_durations, parabolic_vertex_offset, segment_strokes, DropReason, DroppedStroke, Stroke, StrokeSet,
     StrokeSettings,

@@ -268,6 +268,108 @@ fn time_at(time_s: &[f64], i: usize, offset: f64) -> f64 {
     time_s[i] + offset * step
 }
 
+/// Share of the peak force whose first crossing in the drive is the
+/// force's rise time ("time to 70 % of peak force").
+pub const RISE_SHARE: f64 = 0.7;
+
+/// The force timing of one gate's own drive: when the force peaks, how soon
+/// it gets there, and where along the arc.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DriveForce {
+    /// Time of the peak force, refined to the vertex of the parabola
+    /// through the three samples around the largest one (s, on the
+    /// recording's time axis).
+    pub peak_time_s: f64,
+    /// The peak force (the parabola's vertex value, N).
+    pub peak_force_n: f64,
+    /// Time at which the force first reaches [`RISE_SHARE`] of its peak in
+    /// the drive, interpolated linearly between samples (s).
+    pub rise_time_s: f64,
+    /// Gate angle at the peak force, interpolated linearly (rad).
+    pub angle_at_peak_rad: f64,
+}
+
+impl DriveForce {
+    /// From the gate's own catch to [`RISE_SHARE`] of the peak force (s).
+    pub fn rise_from_catch_s(&self, gate: &GateStroke) -> f64 {
+        self.rise_time_s - gate.catch_time_s
+    }
+}
+
+/// The drive-force timing of one gate for each of its own strokes `gates`
+/// (from [`gate_strokes`] on the same gate's `angle`), from its `force`
+/// (the force whose curve is studied, e.g. the gate force perpendicular to
+/// the oar, MODEL.md (3.5)).
+///
+/// The drive runs from the gate's own catch to its own finish (the samples
+/// between the refined times). `None` for a stroke without a gate stroke,
+/// with fewer than three drive samples, a non-finite sample in the drive, or
+/// a peak force that is not positive (a gate that does not pull).
+pub fn drive_forces(angle: &[f64], force: &[f64], time_s: &[f64], gates: &[Option<GateStroke>]) -> Vec<Option<DriveForce>> {
+    let n = angle.len().min(force.len()).min(time_s.len());
+    if n < 3 {
+        return vec![None; gates.len()];
+    }
+    let (t0, dt) = (time_s[0], (time_s[n - 1] - time_s[0]) / (n - 1) as f64);
+    gates
+        .iter()
+        .map(|gate| {
+            let gate = gate.as_ref()?;
+            if !(dt.is_finite() && dt > 0.0) {
+                return None;
+            }
+            let position = |t: f64| (t - t0) / dt;
+            let first = position(gate.catch_time_s).ceil().max(0.0) as usize;
+            let last = (position(gate.finish_time_s).floor().max(0.0) as usize).min(n - 1);
+            if last < first + 2 || force[first..=last].iter().chain(&angle[first..=last]).any(|v| !v.is_finite()) {
+                return None;
+            }
+            let top = (first..=last).max_by(|&a, &b| force[a].total_cmp(&force[b]))?;
+            let (offset, peak_force_n) = vertex(force, top);
+            if !(peak_force_n.is_finite() && peak_force_n > 0.0) {
+                return None;
+            }
+            let at = |x: &[f64], p: f64| {
+                let i = (p.floor().max(0.0) as usize).min(n - 1);
+                let j = (i + 1).min(n - 1);
+                x[i] + (x[j] - x[i]) * (p - i as f64)
+            };
+            let peak_position = top as f64 + offset;
+            let threshold = RISE_SHARE * peak_force_n;
+            // The first sample at or above the threshold; the crossing lies
+            // between it and the sample before (or on the drive's first sample).
+            let k = (first..=top).find(|&k| force[k] >= threshold).unwrap_or(top);
+            let rise_position = if k > first && force[k] > force[k - 1] {
+                (k - 1) as f64 + (threshold - force[k - 1]) / (force[k] - force[k - 1])
+            } else {
+                k as f64
+            };
+            Some(DriveForce {
+                peak_time_s: t0 + peak_position * dt,
+                peak_force_n,
+                rise_time_s: t0 + rise_position * dt,
+                angle_at_peak_rad: at(angle, peak_position),
+            })
+        })
+        .collect()
+}
+
+/// The vertex of the parabola through `x[i−1], x[i], x[i+1]` of a maximum at
+/// `i`: its offset from `i` (±0.5) and its value; `(0, x[i])` at an edge or
+/// where the samples do not bend downwards.
+fn vertex(x: &[f64], i: usize) -> (f64, f64) {
+    if i == 0 || i + 1 >= x.len() {
+        return (0.0, x[i]);
+    }
+    let (a, b, c) = (x[i - 1], x[i], x[i + 1]);
+    let curvature = a - 2.0 * b + c;
+    if !(curvature.is_finite() && curvature < 0.0) {
+        return (0.0, b);
+    }
+    let offset = (0.5 * (a - c) / curvature).clamp(-0.5, 0.5);
+    (offset, b + 0.5 * (c - a) * offset + 0.5 * curvature * offset * offset)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -348,5 +450,73 @@ mod tests {
         let matched = match_stroke_times(&twice, &catches, &next);
         assert_eq!(matched[..10], (0..10).map(Some).collect::<Vec<_>>()[..]);
         assert_eq!(matched[10], None);
+    }
+
+    #[test]
+    fn drive_force_timing_of_a_known_force_curve() {
+        // Force sin²(π·s)·(1 + 0.3·cos(π·s)) over the drive (s = 0 → 1 in
+        // the twin's phase); its peak and 70 % crossing are found on a
+        // fine grid and compared with the 50 Hz estimate.
+        let (fs, period, drive) = (50.0, 1.9, 0.42);
+        let pi = std::f64::consts::PI;
+        let x = 2.0 * pi * drive;
+        let beta = (pi - x) / (1.0 - x.cos());
+        let phase = |t: f64, delay: f64| {
+            let w = 2.0 * pi * ((t - delay) / period).rem_euclid(1.0);
+            w + beta * (1.0 - w.cos())
+        };
+        let force_at = |t: f64, delay: f64| {
+            let phi = phase(t, delay);
+            if phi <= pi {
+                500.0 * phi.sin().powi(2) * (1.0 + 0.3 * phi.cos())
+            } else {
+                0.0
+            }
+        };
+        let time: Vec<f64> = (0..2000).map(|k| k as f64 / fs).collect();
+        for delay in [0.0, 0.015, 0.03] {
+            let gate_angle: Vec<f64> = time.iter().map(|&t| angle(t, period, drive, delay)).collect();
+            let force: Vec<f64> = time.iter().map(|&t| force_at(t, delay)).collect();
+            let reference: Vec<f64> = time.iter().map(|&t| angle_fn(t, period, drive)).collect();
+            let strokes = segment_strokes(&reference, fs, &crate::StrokeSettings::default());
+            let gates = gate_strokes(&gate_angle, &time, &strokes.kept);
+            let forces = drive_forces(&gate_angle, &force, &time, &gates);
+            // Truth on a 0.1 ms grid over the first stroke after the catch.
+            let fine: Vec<f64> = (0..19_000).map(|k| k as f64 * 1e-4).collect();
+            let (peak_t, peak_f) = fine.iter().map(|&t| (t, force_at(t, 0.0))).fold((0.0, f64::MIN), |b, p| if p.1 > b.1 { p } else { b });
+            let rise_t = fine.iter().copied().find(|&t| force_at(t, 0.0) >= 0.7 * peak_f).unwrap_or(0.0);
+            for (gate, f) in gates.iter().zip(&forces) {
+                let (gate, f) = (gate.expect("stroke"), f.expect("force"));
+                let catch = gate.catch_time_s;
+                assert!((f.peak_time_s - catch - peak_t).abs() < 3e-3, "{delay}: {} vs {peak_t}", f.peak_time_s - catch);
+                assert!((f.peak_force_n - peak_f).abs() < 0.01 * peak_f, "{} vs {peak_f}", f.peak_force_n);
+                assert!((f.rise_from_catch_s(&gate) - rise_t).abs() < 3e-3, "{} vs {rise_t}", f.rise_from_catch_s(&gate));
+                let expected = angle(f.peak_time_s, period, drive, delay);
+                assert!((f.angle_at_peak_rad - expected).abs() < 2e-3, "{} vs {expected}", f.angle_at_peak_rad);
+            }
+        }
+    }
+
+    fn angle_fn(t: f64, period: f64, drive: f64) -> f64 {
+        angle(t, period, drive, 0.0)
+    }
+
+    #[test]
+    fn drive_force_refuses_what_it_cannot_time() {
+        let time: Vec<f64> = (0..500).map(|k| k as f64 / 50.0).collect();
+        let reference: Vec<f64> = time.iter().map(|&t| angle(t, 2.0, 0.4, 0.0)).collect();
+        let strokes = segment_strokes(&reference, 50.0, &crate::StrokeSettings::default());
+        let gates = gate_strokes(&reference, &time, &strokes.kept);
+        // No pull at all: no peak to time.
+        assert!(drive_forces(&reference, &vec![0.0; 500], &time, &gates).iter().all(Option::is_none));
+        // A NaN in a drive: that stroke only.
+        let mut force: Vec<f64> = time.iter().map(|&t| (t * 3.0).sin().abs() * 100.0 + 1.0).collect();
+        let first = gates[0].expect("stroke");
+        force[((first.catch_time_s + first.finish_time_s) / 2.0 * 50.0) as usize] = f64::NAN;
+        let out = drive_forces(&reference, &force, &time, &gates);
+        assert!(out[0].is_none() && out[1..].iter().all(Option::is_some));
+        // Too short a recording, or no gate stroke.
+        assert!(drive_forces(&[0.0; 2], &[0.0; 2], &[0.0, 0.02], &[None]).iter().all(Option::is_none));
+        assert!(drive_forces(&reference, &force, &time, &[None]).iter().all(Option::is_none));
     }
 }

@@ -39,6 +39,33 @@ pub struct TwinStroke {
     /// error grows with it: use it to study synchrony, not for calibration twins.
     #[serde(default)]
     pub delay_s: f64,
+    /// Synchrony: her whole stroke — oar angle, handle force and body
+    /// motion — runs this much after the crew's rhythm (s; the stroke seat
+    /// usually 0, a late rower > 0, an early one < 0). Unlike `delay_s`
+    /// her body stays in step with her oar, so every method of the model
+    /// holds; only the stroke seat's catch, which cuts the strokes, no
+    /// longer finds her at rest.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub timing_s: f64,
+    /// The shape of her force curve: the handle force over the drive is
+    /// `peak·sin²φ·(1 + force_skew·cos φ)/1.1` in the stroke phase `φ`
+    /// (0 at the catch, π at the finish), so 0.3 (the default) peaks early
+    /// in the drive, 0 in its middle and a negative skew late.
+    #[serde(default = "default_force_skew", skip_serializing_if = "is_default_force_skew")]
+    pub force_skew: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// The front-loaded force curve every twin rowed before `force_skew` existed.
+fn default_force_skew() -> f64 {
+    0.3
+}
+
+fn is_default_force_skew(v: &f64) -> bool {
+    v.to_bits() == default_force_skew().to_bits()
 }
 
 /// The rower pulls the handle slightly inwards along the oar (towards her
@@ -88,6 +115,9 @@ pub struct TwinRower {
     /// Her foot-force sensor's error.
     #[serde(default)]
     pub sensor: SensorError,
+    /// Her blades' `C2` (N·s²/m²), in place of the spec's `blade` one.
+    #[serde(default)]
+    pub blade_c2_n_s2_per_m2: Option<f64>,
 }
 
 /// Noise standard deviations of the written channels (in SI units).
@@ -109,6 +139,41 @@ pub struct Noise {
     /// Seat position (mm).
     #[serde(default)]
     pub seat_mm: f64,
+    /// Pitch channel (deg), when the twin writes one.
+    #[serde(default)]
+    pub pitch_deg: f64,
+}
+
+/// How the twin's boat accelerometer is mounted: a tilt and an offset of
+/// its own, so that the recording carries the bias a real logger's has
+/// (README, "Accelerometer bias").
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Accelerometer {
+    /// The hull's (and sensor's) pitch, bow up positive (deg): the sensor
+    /// reads `ẍ_b·cos p + g·sin p`, and the recording gets a `boat_pitch`
+    /// channel reading `p` (plus `noise.pitch_deg`). `None`: level, no channel.
+    #[serde(default)]
+    pub pitch_deg: Option<f64>,
+    /// A constant offset of the sensor itself (m/s²), on top of the tilt.
+    #[serde(default)]
+    pub offset_mps2: f64,
+}
+
+/// The twin's speed sensor and how its manifest gives the mean speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedSensor {
+    /// What the logger's `Speed` channel reads: `None` the true speed (an
+    /// impeller), `Some(v)` about `v` m/s whatever the boat does (an
+    /// uncalibrated channel without an impeller, e.g. −0.42), with noise of
+    /// 0.01 m/s.
+    #[serde(default)]
+    pub reads_mps: Option<f64>,
+    /// Give the mean speed in the written manifest as the distance rowed
+    /// over the recording, `piece: (distance_m: …)`, instead of `model.v_avg`.
+    #[serde(default)]
+    pub piece_distance: bool,
 }
 
 /// A twin crew file (`rowdyn synth CREW.ron`), written `Twin(...)`.
@@ -156,6 +221,12 @@ pub struct TwinSpec {
     /// Noise on the written channels.
     #[serde(default)]
     pub noise: Noise,
+    /// The boat accelerometer's tilt and offset (default: level, none).
+    #[serde(default)]
+    pub accelerometer: Accelerometer,
+    /// The speed channel and the manifest's mean speed (default: an impeller, `model.v_avg`).
+    #[serde(default)]
+    pub speed_sensor: SpeedSensor,
     /// Random seed.
     #[serde(default)]
     pub seed: u64,
@@ -164,6 +235,17 @@ pub struct TwinSpec {
     /// `duration_s`.
     #[serde(default)]
     pub pieces: Vec<Piece>,
+    /// A blade law (MODEL.md §8): the twin is then simulated forward, its
+    /// blades slipping by this law (see `twin_blade`). `None`: the kinematic
+    /// twin of prescribed angle profiles.
+    #[serde(default)]
+    pub blade: Option<crate::TwinBlade>,
+    /// With a blade law: a second rigging, as changes from the rigging above.
+    /// The crew is simulated at the first, then at this one with every rower
+    /// keeping her handle work per stroke; the recording and the manifest
+    /// are of the second.
+    #[serde(default)]
+    pub changes: Vec<crate::TwinChange>,
 }
 
 /// One piece of a synthetic outing.
@@ -199,17 +281,17 @@ fn default_rate() -> f64 {
 /// (catch) through π (finish, at `s = drive_fraction`) to 2π; `|β| < 1`
 /// keeps it monotonic.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Phase {
+pub(crate) struct Phase {
     beta: f64,
 }
 
 impl Phase {
-    fn new(drive_fraction: f64) -> Phase {
+    pub(crate) fn new(drive_fraction: f64) -> Phase {
         let x = 2.0 * PI * drive_fraction;
         Phase { beta: (PI - x) / (1.0 - x.cos()) }
     }
     /// `(φ, dφ/ds, d²φ/ds²)` at stroke fraction `s`.
-    fn at(&self, s: f64) -> (f64, f64, f64) {
+    pub(crate) fn at(&self, s: f64) -> (f64, f64, f64) {
         let w = 2.0 * PI * s;
         (w + self.beta * (1.0 - w.cos()), 2.0 * PI * (1.0 + self.beta * w.sin()), 4.0 * PI * PI * self.beta * w.cos())
     }
@@ -236,7 +318,7 @@ pub struct Twin {
     pub crew: Crew,
     /// Model constants the twin obeys.
     pub constants: ModelConstants,
-    masses: Masses,
+    pub(crate) masses: Masses,
     pub(crate) oars: Vec<OarGeometry>,
     phase: Phase,
 }
@@ -283,6 +365,9 @@ pub struct Truth {
     pub boat_speed_mps: Vec<f64>,
     /// Each rower's relative position over one period (m).
     pub rower_position_m: Vec<Vec<f64>>,
+    /// With a blade law: the blades' truth (C2, work, slip, energy audit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blade: Option<crate::BladeTruth>,
 }
 
 impl Truth {
@@ -326,7 +411,16 @@ impl Twin {
                     name: if r.name.is_empty() { format!("seat {}", r.seat) } else { r.name.clone() },
                     mass_kg: r.mass_kg,
                     side: r.side,
-                    rigging: Rigging { inboard_m: r.inboard_m, span_m: r.span_m, foot_stretcher_m: 0.0, oar_length_m: None },
+                    rigging: {
+                        // The recorded rigging: the spec's, or its second one.
+                        let change = spec.changes.iter().find(|c| c.seat == r.seat);
+                        Rigging {
+                            inboard_m: r.inboard_m + change.map_or(0.0, |c| c.inboard_m),
+                            span_m: r.span_m,
+                            foot_stretcher_m: change.map_or(0.0, |c| c.foot_stretcher_m),
+                            oar_length_m: None,
+                        }
+                    },
                 })
                 .collect(),
         };
@@ -353,9 +447,44 @@ impl Twin {
         check("sample_rate_hz", spec.sample_rate_hz, spec.sample_rate_hz <= 1e6, "must be ≤ 1 MHz")?;
         let samples = spec.duration_s.max(spec.pieces.iter().map(|p| p.duration_s).fold(0.0, f64::max)) * spec.sample_rate_hz;
         check("duration_s", spec.duration_s, samples <= 1e9, "gives more than 10⁹ samples at this sample rate")?;
+        if let Some(blade) = &spec.blade {
+            check("blade.c2_n_s2_per_m2", blade.c2_n_s2_per_m2, blade.c2_n_s2_per_m2 > 0.0, "must be > 0 (a blade needs an area)")?;
+        } else if !spec.changes.is_empty() {
+            return Err(TwinError::InvalidValue {
+                context: context.clone(),
+                field: "changes".to_owned(),
+                value: format!("{} changes", spec.changes.len()),
+                limit: "a second rigging needs a blade law (`blade: Some(TwinBlade(...))`)".to_owned(),
+            });
+        }
+        for c in &spec.changes {
+            if !spec.rowers.iter().any(|r| r.seat == c.seat) {
+                return Err(TwinError::InvalidValue {
+                    context: context.clone(),
+                    field: "changes.seat".to_owned(),
+                    value: c.seat.to_string(),
+                    limit: "must be a seat of the crew".to_owned(),
+                });
+            }
+            check("changes.blade_area", c.blade_area, c.blade_area > 0.0, "must be > 0")?;
+            check("changes.power", c.power, c.power > 0.0, "must be > 0")?;
+            check("changes.inboard_m", c.inboard_m, c.inboard_m.abs() < 0.3, "must be a change below 0.3 m")?;
+            check("changes.foot_stretcher_m", c.foot_stretcher_m, c.foot_stretcher_m.abs() < 0.3, "must be a change below 0.3 m")?;
+        }
         for r in &spec.rowers {
+            if let Some(c2) = r.blade_c2_n_s2_per_m2 {
+                check("blade_c2_n_s2_per_m2", c2, c2 > 0.0, "must be > 0")?;
+            }
             check("foot_gain", r.sensor.foot_gain, r.sensor.foot_gain > 0.0, "must be > 0")?;
             check("catch_deg", r.stroke.catch_deg, r.stroke.catch_deg < r.stroke.finish_deg, "must be below finish_deg")?;
+            check("force_skew", r.stroke.force_skew, r.stroke.force_skew.abs() < 1.0, "must lie in (−1, 1) so the drive force stays ≥ 0")?;
+            let quarter = 15.0 / spec.rate_spm;
+            check(
+                "timing_s",
+                r.stroke.timing_s,
+                r.stroke.timing_s.abs() <= quarter,
+                &format!("must lie within a quarter of the stroke period (±{quarter:.3} s) of the crew's rhythm"),
+            )?;
         }
         let overrides = ModelOverrides {
             rower_boat_fraction: Some(spec.rower_boat_fraction),
@@ -377,15 +506,18 @@ impl Twin {
     pub(crate) fn rower_at(&self, rower: usize, t: f64) -> RowerInstant {
         let r = &self.spec.rowers[rower];
         let period = self.period_s();
-        let angle_phase = self.phase.at((t / period).rem_euclid(1.0));
+        // t − 0.0 is t exactly, so a twin without `timing_s` is unchanged bit for bit.
+        let own = t - r.stroke.timing_s;
+        let angle_phase = self.phase.at((own / period).rem_euclid(1.0));
         let mid = (r.stroke.catch_deg + r.stroke.finish_deg).to_radians() / 2.0;
         let amp = (r.stroke.finish_deg - r.stroke.catch_deg).to_radians() / 2.0;
         let (phi, d1, d2) = angle_phase;
         let angle = mid - amp * phi.cos();
         let angle_accel = amp * (phi.cos() * d1 * d1 + phi.sin() * d2) / (period * period);
         // Handle force: positive through the drive (0 ≤ φ ≤ π), peaking early.
-        let force = if phi <= PI { r.stroke.peak_handle_force_n * phi.sin().powi(2) * (1.0 + 0.3 * phi.cos()) / 1.1 } else { 0.0 };
-        let (psi, e1, e2) = self.phase.at(((t - r.stroke.delay_s) / period).rem_euclid(1.0));
+        let force =
+            if phi <= PI { r.stroke.peak_handle_force_n * phi.sin().powi(2) * (1.0 + r.stroke.force_skew * phi.cos()) / 1.1 } else { 0.0 };
+        let (psi, e1, e2) = self.phase.at(((own - r.stroke.delay_s) / period).rem_euclid(1.0));
         let half = r.stroke.com_travel_m / 2.0;
         RowerInstant {
             angle,
@@ -478,6 +610,16 @@ impl Twin {
         Err(TwinError::NotPeriodic { iterations: 50, residual_mps: residual.abs() })
     }
 
+    /// `recording` without the foot-stretcher and seat channels: what a boat
+    /// with gate sensors only records (`rowdyn synth --gates-only`).
+    pub fn gates_only(&self, recording: &mut rowdyn_signal::Recording) {
+        for rower in &self.crew.rowers {
+            for kind in ChannelKind::ROWER {
+                recording.remove(&Channel::rower(kind, rower.seat));
+            }
+        }
+    }
+
     /// The whole recording: one piece, or the spec's `pieces` one after the
     /// other on one time axis (the truth is the first piece's).
     ///
@@ -527,6 +669,9 @@ impl Twin {
     /// # Errors
     /// When the steady state is not reached or the recording cannot be built.
     pub fn record(&self) -> Result<(rowdyn_signal::Recording, Truth), TwinError> {
+        if self.spec.blade.is_some() {
+            return self.record_blade();
+        }
         let steps = 1000;
         let steady = self.steady_state(steps)?;
         let period = self.period_s();
@@ -598,9 +743,23 @@ impl Twin {
             recording.insert(Channel::foot_force(rower.seat), foot)?;
             recording.insert(Channel::seat_position(rower.seat), seat)?;
         }
-        let measured_accel: Vec<f64> = boat_accel.iter().map(|a| a + accel_noise()).collect();
+        // A tilted sensor sees gravity: ẍ·cos p + g·sin p, plus its own offset.
+        let mount = self.spec.accelerometer;
+        let pitch = mount.pitch_deg.unwrap_or(0.0).to_radians();
+        let gravity = rowdyn_dynamics::GRAVITY_MPS2 * pitch.sin() + mount.offset_mps2;
+        let measured_accel: Vec<f64> = boat_accel.iter().map(|a| a * pitch.cos() + gravity + accel_noise()).collect();
         recording.insert(Channel::BOAT_ACCEL, measured_accel)?;
-        recording.insert(Channel::BOAT_SPEED, boat_speed)?;
+        if let Some(pitch_deg) = mount.pitch_deg {
+            let mut pitch_noise = noisy(noise.pitch_deg);
+            recording.insert(Channel::BOAT_PITCH, (0..n).map(|_| pitch_deg + pitch_noise()).collect())?;
+        }
+        match self.spec.speed_sensor.reads_mps {
+            None => recording.insert(Channel::BOAT_SPEED, boat_speed)?,
+            Some(reads) => {
+                let mut speed_noise = noisy(0.01);
+                recording.insert(Channel::BOAT_SPEED, (0..n).map(|_| reads + speed_noise()).collect())?;
+            }
+        }
         let grid = 200;
         let phase_times: Vec<f64> = (0..grid).map(|j| j as f64 * period / grid as f64).collect();
         let truth = Truth {
@@ -614,6 +773,7 @@ impl Twin {
             boat_accel_mps2: phase_times.iter().map(|t| self.accel(*t, speed_at(*t))).collect(),
             boat_speed_mps: phase_times.iter().map(|t| speed_at(*t)).collect(),
             rower_position_m: (0..self.crew.rowers.len()).map(|i| phase_times.iter().map(|t| self.rower_at(i, *t).com).collect()).collect(),
+            blade: None,
         };
         Ok((recording, truth))
     }

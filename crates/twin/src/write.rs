@@ -8,7 +8,18 @@ use std::path::{Path, PathBuf};
 use rowdyn_dynamics::{file, Crew, DataFormat};
 use rowdyn_signal::{Channel, Recording, Units};
 
-use crate::{Truth, Twin, TwinError};
+use crate::{ExportStyle, Truth, Twin, TwinError};
+
+/// The files a twin session is written as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SessionLayout {
+    /// The canonical CSV and its manifest.
+    Csv,
+    /// A PowerLine trace export and its manifest.
+    PowerLineTrace,
+    /// A whole PowerLine CSV export (with its markers' style) and its small manifest.
+    PowerLineExport(ExportStyle),
+}
 
 /// The comment line that opens every manifest the twin writes.
 const MANIFEST_HEADER: &str = "// Synthetic twin written by `rowdyn synth`; the truth is in truth.json.\n";
@@ -36,7 +47,7 @@ impl Twin {
         let stem = file_stem(&self.spec.name);
         let data_file = format!("{stem}.csv");
         write_canonical_csv(recording, &dir.join(&data_file))?;
-        let manifest = self.manifest(&data_file, mean_speed_mps, DataFormat::Csv);
+        let manifest = self.manifest_of(recording, &data_file, mean_speed_mps, DataFormat::Csv);
         let manifest_path = dir.join(format!("{stem}.ron"));
         write_manifest(&manifest_path, &manifest)?;
         Ok(manifest_path)
@@ -56,6 +67,24 @@ impl Twin {
         Ok(manifest)
     }
 
+    /// Writes the twin as a boat with gate sensors only would record it
+    /// (no foot-stretcher or seat channels, see [`Twin::gates_only`]), in
+    /// `layout`, with its manifest and `truth.json`; returns the manifest's path.
+    ///
+    /// # Errors
+    /// The simulation failing, or a file that cannot be written.
+    pub fn write_gates_only_session(&self, dir: &Path, layout: SessionLayout) -> Result<PathBuf, TwinError> {
+        let (mut recording, truth) = self.record_outing()?;
+        self.gates_only(&mut recording);
+        let manifest = match layout {
+            SessionLayout::Csv => self.write_csv_recording(dir, &recording, truth.mean_speed_mps)?,
+            SessionLayout::PowerLineTrace => self.write_powerline_recording(dir, &recording, truth.mean_speed_mps)?,
+            SessionLayout::PowerLineExport(style) => self.write_powerline_export_recording(dir, &recording, style)?,
+        };
+        write_truth(dir, &truth)?;
+        Ok(manifest)
+    }
+
     /// Writes `recording` (e.g. the twin's with some channels removed, as a
     /// boat without foot-stretcher sensors) as a PowerLine trace export and
     /// its manifest; returns the manifest's path.
@@ -67,10 +96,27 @@ impl Twin {
         let stem = file_stem(&self.spec.name);
         let data_file = format!("{stem}.txt");
         write_powerline_trace(recording, &self.crew, &dir.join(&data_file))?;
-        let manifest = self.manifest(&data_file, mean_speed_mps, DataFormat::PowerLineTrace);
+        let manifest = self.manifest_of(recording, &data_file, mean_speed_mps, DataFormat::PowerLineTrace);
         let manifest_path = dir.join(format!("{stem}_powerline.ron"));
         write_manifest(&manifest_path, &manifest)?;
         Ok(manifest_path)
+    }
+
+    /// [`Twin::manifest`], with the mean speed as the distance rowed over
+    /// `recording` (`piece: (distance_m: …)`) when the spec's speed sensor asks for it.
+    fn manifest_of(&self, recording: &Recording, data_file: &str, mean_speed_mps: f64, format: DataFormat) -> file::Session {
+        let mut manifest = self.manifest(data_file, mean_speed_mps, format);
+        if self.spec.speed_sensor.piece_distance {
+            let span = match (recording.time_s.first(), recording.time_s.last()) {
+                (Some(a), Some(b)) => b - a,
+                _ => 0.0,
+            };
+            if let Some(model) = manifest.model.as_mut() {
+                model.v_avg = None;
+            }
+            manifest.piece = Some(file::Piece { distance_m: mean_speed_mps * span });
+        }
+        manifest
     }
 
     /// The session manifest of the twin as written, `data` pointing at
@@ -132,6 +178,7 @@ impl Twin {
             window_s: None,
             format: (format != DataFormat::Csv).then_some(format),
             gaps: None,
+            piece: None,
             bad_data: None,
             limits: None,
             crew_limits: None,
@@ -243,7 +290,12 @@ pub(crate) fn powerline_trace_text(recording: &Recording, crew: &Crew, sep: char
             layout.push((name.to_owned(), seat_cell.clone(), Channel::rower(kind, rower.seat)));
         }
     }
-    for (name, channel) in [("Speed", Channel::BOAT_SPEED), ("Distance", Channel::BOAT_DISTANCE), ("Accel", Channel::BOAT_ACCEL)] {
+    for (name, channel) in [
+        ("Speed", Channel::BOAT_SPEED),
+        ("Distance", Channel::BOAT_DISTANCE),
+        ("Accel", Channel::BOAT_ACCEL),
+        ("Pitch Angle", Channel::BOAT_PITCH),
+    ] {
         layout.push((name.to_owned(), "Boat".to_owned(), channel));
     }
     let columns: Vec<(&str, &str, &[f64], f64)> = layout

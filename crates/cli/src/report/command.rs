@@ -3,9 +3,11 @@
 use std::path::{Path, PathBuf};
 
 use rowdyn::calibration::{BootstrapSettings, Calibration, CalibrationSettings};
-use rowdyn::dynamics::{AnalysisOptions, ExportOptions, ExportSession, Session, Variant};
+use rowdyn::dynamics::{AnalysisOptions, ExportOptions, ExportSession, FootCorrection, Session, Variant};
+use rowdyn::rigging::Mode;
 use rowdyn::PreparedSweep;
 
+use super::crew::{matching_section, stroke_section, synchrony_section, technique_section};
 use super::figures::{session_figures, Calibrated, Figure};
 use super::heat_map::sweep_maps;
 use super::page::{crew_table, methods_tables, write_page, Section, Table};
@@ -49,7 +51,8 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
         Some(e) => crate::export::report_sections(&crate::export::extras(e, &session, &model)?),
         None => Vec::new(),
     };
-    let analysis = rowdyn::analyse(&model, &AnalysisOptions::default());
+    let mut analysis = rowdyn::analyse(&model, &AnalysisOptions::default());
+    analysis.notes.splice(0..0, session.notes.iter().cloned());
     let calibration = if model.stroke.has_all_foot_forces() {
         let boot = BootstrapSettings { resamples, ..BootstrapSettings::default() };
         Some(rowdyn::calibrate_session(&session, &model, &CalibrationSettings::default(), Some(&boot))?)
@@ -76,6 +79,8 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
         ),
         format!("Mean boat speed {:.3} m/s (v_avg {:.3} m/s, {:?}).", analysis.mean_speed_mps, analysis.v_avg_mps, analysis.v_avg_source),
     ];
+    let intro: Vec<String> = intro.into_iter().chain(analysis.notes.iter().map(|n| format!("Note: {n}."))).collect();
+    let gates_only = !model.stroke.has_all_foot_forces();
     let mut sections = vec![
         Section { title: "Crew".to_owned(), tables: vec![crew_table(&session, &model)], ..Section::default() },
         Section {
@@ -90,20 +95,47 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
             title: "Boat and rowers, every method".to_owned(),
             text: vec![
                 "The model's boat acceleration by each method against the measured one, and each rower's motion relative to the boat. \
-                 A large return error of the forces method points at a foot-force sensor error."
+                 A large return error of the forces method points at a foot-force sensor error. Skill = 1 − RMSE/SD of the measured \
+                 stroke: 1 is perfect, 0 no better than predicting a constant, below 0 worse than that."
+                    .to_owned(),
+                "Without foot-stretcher or seat sensors two methods remain: crew, the system equation solved for the crew's total \
+                 motion from the measured boat acceleration (its return error checks the data: drag, v_avg, masses, accelerometer), \
+                 split into rowers by their handle paths; and kinematic, each rower's centre of mass as a function of her handle path \
+                 fitted to the boat by bounded least squares, its skill cross-validated on every other stroke."
                     .to_owned(),
             ],
             tables: methods_tables(&session, &analysis),
             figures,
         },
     ];
+    // Crew technique (issue 14), with the calibrated foot forces where there are any.
+    let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);
+    let strokes = rowdyn::stroke_by_stroke(&model, &correction)?;
+    sections.push(stroke_section(&strokes, calibration.is_some()));
+    sections.push(synchrony_section(&analysis));
+    sections.push(matching_section(&analysis));
+    match rowdyn::technique(&model, &correction, Mode::PeriodicDrag) {
+        Ok(what) => sections.push(technique_section(&what, &model, calibration.is_some())),
+        Err(e) => sections.push(Section {
+            title: "Technique what-ifs".to_owned(),
+            text: vec![format!("Not possible: {e}")],
+            ..Section::default()
+        }),
+    }
     sections.splice(1..1, export_sections);
     if let Some(c) = &calibration {
         sections.push(calibration_section(&session, c));
     } else {
         sections.push(Section {
             title: "Foot-force calibration".to_owned(),
-            text: vec!["Not possible: the recording has no foot-stretcher force for every rower.".to_owned()],
+            text: vec![if gates_only {
+                "Nothing to calibrate: the recording has no foot-stretcher force for every rower (a boat with gate sensors only). \
+                 The forces, system and F_foots methods are skipped for that reason (see the tables above); the crew's motion comes \
+                 from the boat instead (crew method), and a rigging sweep takes its baseline from it."
+                    .to_owned()
+            } else {
+                "Not possible: the recording has no foot-stretcher force for every rower.".to_owned()
+            }],
             ..Section::default()
         });
     }
@@ -170,6 +202,43 @@ fn calibration_section(session: &Session, c: &Calibration) -> Section {
     }
 }
 
+/// The energy audit of the baseline and of the best configuration (MODEL.md §8).
+fn audit_table(baseline: Option<&rowdyn::rigging::EnergyAudit>, best: Option<&rowdyn::rigging::EnergyAudit>) -> Option<Table> {
+    let baseline = baseline?;
+    let rows_of = |a: &rowdyn::rigging::EnergyAudit| {
+        vec![
+            format!("{:.1}", a.w_handle_j),
+            format!("{:.1}", a.w_slip_j),
+            format!("{:.1}", a.w_prop_j),
+            format!("{:.1}", a.w_drag_j),
+            format!("{:.1}", a.w_crew_j),
+            format!("{:.2e}", a.closure_j),
+            format!("{:.1}", a.implied_slip_j),
+            if a.creates_energy { "yes".to_owned() } else { "no".to_owned() },
+            a.blade_law_ratio.map_or("—".to_owned(), |r| format!("{r:.3}")),
+        ]
+    };
+    let labels = [
+        "W_handle (J)",
+        "W_slip (J)",
+        "W_prop (J)",
+        "W_drag (J)",
+        "W_crew (J)",
+        "closure W_handle − W_slip − W_drag − W_crew (J)",
+        "implied slip W_handle − W_drag − W_crew (J)",
+        "creates energy",
+        "blade-law ratio",
+    ];
+    let base = rows_of(baseline);
+    let fastest = best.map(rows_of).unwrap_or_else(|| vec!["—".to_owned(); labels.len()]);
+    Some(Table {
+        id: "sweep-audit".to_owned(),
+        caption: "Energy per stroke of the baseline and of the fastest configuration (MODEL.md §8)".to_owned(),
+        header: vec!["".to_owned(), "baseline".to_owned(), "fastest".to_owned()],
+        rows: labels.iter().zip(base).zip(fastest).map(|((l, b), f)| vec![(*l).to_owned(), b, f]).collect(),
+    })
+}
+
 fn variant_name(v: Variant) -> &'static str {
     match v {
         Variant::Measured => "measured",
@@ -181,21 +250,39 @@ fn variant_name(v: Variant) -> &'static str {
 /// (its own session, calibrated when the file says so), so the page and the
 /// command agree even when the sweep names another session than the report.
 fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
-    let PreparedSweep { file, grid, rigging, .. } = PreparedSweep::load(sweep)?;
+    let PreparedSweep { file, grid, rigging, notes, rower_motion, .. } = PreparedSweep::load(sweep)?;
     let seats = rigging.seats();
     let baseline = rigging.baseline_mean_speed_mps();
+    let model_text = match file.spec.mode {
+        rowdyn::rigging::Mode::Hydrodynamic => {
+            "the blade slips (MODEL.md §8): each rower keeps her handle force over her drive position, her stroke rate and her work per stroke, \
+             and her blade force follows its own speed through the water by the law fitted on the session, so every prediction pays for its speed"
+        }
+        _ => {
+            "thesis ch. 5: each rower keeps her handle path and (force-constrained) her handle force or (power-constrained) her work per stroke; \
+             the blade force is whatever the lever demands, so the energy audit below says which configurations the water could deliver"
+        }
+    };
     let mut text = vec![format!(
-        "Rigging model of thesis ch. 5 in mode {:?}: each rower keeps her handle path and (force-constrained) her handle force or (power-constrained) \
-         her work per stroke; the blade force follows the new oar geometry. Baseline mean speed {baseline:.4} m/s. {} configurations in the sweep.",
-        file.spec.mode,
+        "Rigging model in mode {}: {model_text}. Baseline mean speed {baseline:.4} m/s (rower motion: {rower_motion}). {} configurations in the sweep.",
+        file.spec.mode.name(),
         grid.configurations()
     )];
+    text.extend(notes.iter().map(|n| format!("Note: {n}.")));
     let mut figures = Vec::new();
     let mut tables = Vec::new();
     if grid.axes.len() >= 2 {
         let maps = sweep_maps(&rigging, &grid, 0, 1)?;
         figures.push(maps.speed);
         figures.push(maps.work);
+        if !maps.energy_creating.is_empty() {
+            tables.push(Table {
+                id: "sweep-energy-creating".to_owned(),
+                caption: format!("Configurations of the heat map that create energy ({} cells; first five)", maps.energy_creating_cells),
+                header: vec!["configuration".to_owned(), "implied blade slip".to_owned()],
+                rows: maps.energy_creating,
+            });
+        }
         if !maps.infeasible.is_empty() {
             tables.push(Table {
                 id: "sweep-infeasible".to_owned(),
@@ -209,7 +296,7 @@ fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
     let summary = rowdyn::rigging::run_sweep(&rigging, &grid, std::thread::available_parallelism().map_or(1, usize::from), &mut sink)?;
     if let Some(best) = &summary.best {
         let mut rows: Vec<Vec<String>> =
-            grid.axes.iter().zip(&best.values).map(|(a, v)| vec![a.column(), format!("{:+.1} cm", v * 100.0)]).collect();
+            grid.axes.iter().zip(&best.values).map(|(a, v)| vec![a.column(), crate::sweep::change_text(a.param, *v)]).collect();
         rows.push(vec!["mean speed".to_owned(), format!("{:.4} m/s ({:+.4} m/s)", best.mean_speed_mps, best.mean_speed_mps - baseline)]);
         for (seat, w) in seats.iter().zip(&best.work_j) {
             rows.push(vec![format!("handle work seat {seat}"), format!("{w:.0} J")]);
@@ -225,5 +312,15 @@ fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
         );
     }
     text.push(format!("{} of {} configurations are feasible.", summary.feasible, summary.configurations));
+    if summary.energy_creating > 0 {
+        text.push(format!(
+            "{} feasible configurations create energy: their implied blade slip W_handle − W_drag − W_crew is negative, so no water could deliver them \
+             (column creates_energy of the sweep's CSV).",
+            summary.energy_creating
+        ));
+    }
+    if let Some(table) = audit_table(summary.baseline_audit.as_ref(), summary.best.as_ref().and_then(|b| b.audit.as_ref())) {
+        tables.push(table);
+    }
     Ok(Section { title: "Rigging".to_owned(), text, tables, figures })
 }

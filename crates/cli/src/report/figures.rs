@@ -177,13 +177,33 @@ fn signatures(model: &CrewModel) -> Figure {
     fig
 }
 
+fn plural_seats(n: usize) -> String {
+    if n == 1 {
+        "1 seat".to_owned()
+    } else {
+        format!("{n} seats")
+    }
+}
+
 /// Foot and handle force against the rower's relative displacement.
 fn force_displacement(model: &CrewModel, analysis: &Analysis) -> Option<Figure> {
     let positions = analysis.rower_motion.seat.positions_m.as_ref().or(analysis.rower_motion.handle.positions_m.as_ref())?;
     let source = if analysis.rower_motion.seat.positions_m.is_some() { "seat" } else { "handle" };
+    // A crew without foot-stretcher sensors gets the handle curves, and says why there is no other.
+    let missing: Vec<String> =
+        model.rowers.iter().filter(|r| r.foot_n.is_none()).map(|r| format!("`{}`", Channel::foot_force(r.seat))).collect();
+    let feet = if missing.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " No foot-stretcher force for {} (the recording has no {}): only the handle curves.",
+            plural_seats(missing.len()),
+            missing.join(", ")
+        )
+    };
     let mut fig = Figure::new(
         "force-displacement",
-        &format!("Foot-stretcher force (solid) and handle force along the hull (dashed) against the rower's displacement relative to the boat ({source} method)."),
+        &format!("Foot-stretcher force (solid) and handle force along the hull (dashed) against the rower's displacement relative to the boat ({source} method).{feet}"),
         "Force against displacement",
         "rower displacement u_r (m)",
         "force (N)",
@@ -216,13 +236,17 @@ fn boat_acceleration(model: &CrewModel, analysis: &Analysis, calibrated: Option<
     let t = stroke_time(model, 0);
     let mut fig = Figure::new(
         "boat-accel",
-        "Boat acceleration: measured (black) against the model's F_foots and m_sys methods, before and (if calibrated) after the foot-force calibration.",
+        "Boat acceleration: measured (black, its accelerometer bias removed) against the model's F_foots and m_sys methods (m_sys with the rower motion of the table above, and with the fitted kinematic rower model), before and (if calibrated) after the foot-force calibration. A method the recording cannot feed is left out (see the tables).",
         "Measured and modelled boat acceleration",
         "time from the catch (s)",
         "boat acceleration ẍ_b (m/s²)",
     );
     fig.chart.series.push(Series::line("boat-accel-measured", "measured", t.clone(), model.measured_boat_accel().to_vec(), 6));
-    let methods = [("f-foots", "F_foots", &analysis.boat_accel.f_foots, 1), ("m-sys", "m_sys", &analysis.boat_accel.m_sys, 0)];
+    let methods = [
+        ("f-foots", "F_foots", &analysis.boat_accel.f_foots, 1),
+        ("m-sys", "m_sys", &analysis.boat_accel.m_sys, 0),
+        ("m-sys-kinematic", "m_sys kinematic", &analysis.boat_accel.m_sys_kinematic, 5),
+    ];
     for (id, label, result, colour) in methods {
         if let (Some(series), Some(rmse)) = (&result.series, result.rmse_mps2) {
             fig.chart.series.push(Series::dashed(
@@ -269,6 +293,8 @@ fn rower_motion(model: &CrewModel, analysis: &Analysis, calibrated: Option<&Cali
             ("system", &analysis.rower_motion.system, 1),
             ("handle", &analysis.rower_motion.handle, 3),
             ("seat", &analysis.rower_motion.seat, 2),
+            ("crew", &analysis.rower_motion.crew, 5),
+            ("kinematic", &analysis.rower_motion.kinematic, 7),
         ];
         for (name, result, colour) in methods {
             if let Some(p) = result.positions_m.as_ref().and_then(|p| p.get(i)) {
