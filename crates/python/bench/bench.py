@@ -40,7 +40,7 @@ def main() -> None:
     times = []
     for _ in range(args.runs):
         start = time.perf_counter()
-        t = rowdyn.sweep(s, grid=grid, threads=args.threads)
+        t = rowdyn.sweep(s, grid=grid, mode="ForceConstrained", threads=args.threads)
         times.append(time.perf_counter() - start)
     assert len(t) == 41**4
     median = statistics.median(times)

@@ -25,10 +25,11 @@ def assert_same_table(t: rowdyn.SweepTable, table: Dict[str, List[str]]) -> None
     assert len(t) == len(table["feasible"])
     for name, cells in table.items():
         column = t[name]
-        if name == "feasible":
-            assert column.dtype == bool and list(column) == [c == "true" for c in cells]
-        elif name == "reason":
-            assert [r or "" for r in column] == cells
+        if name in ("feasible", "creates_energy"):
+            # (`creates_energy` is empty on an infeasible row, False in the table.)
+            assert column.dtype == bool and list(column) == [c == "true" for c in cells], name
+        elif name in ("reason", "rower_motion"):
+            assert [r or "" for r in column] == cells, name
         else:
             want = np.array([float(c) if c else math.nan for c in cells])
             # Bit for bit: the CSV prints the shortest text that reads back as the same f64.
@@ -67,7 +68,7 @@ SESSION_SWEEP = """Sweep(
 """
 
 
-@pytest.mark.parametrize("mode", ["ForceConstrained", "PowerConstrained", "PeriodicDrag"])
+@pytest.mark.parametrize("mode", ["Hydrodynamic", "ForceConstrained", "PowerConstrained", "PeriodicDrag"])
 @pytest.mark.parametrize("calibrate", [True, False])
 def test_a_session_and_a_grid_equal_the_same_sweep_file(double: Path, tmp_path: Path, mode: str, calibrate: bool) -> None:
     file = tmp_path / "sweep.ron"
@@ -108,7 +109,7 @@ def test_bad_grids_are_value_errors(double: Path) -> None:
         rowdyn.sweep(s, grid={"r1_gearing": [0.0]})
     with pytest.raises(ValueError, match="axis r1_inboard: `values` is empty"):
         rowdyn.sweep(s, grid={"r1_inboard": []})
-    with pytest.raises(ValueError, match="possible values: ForceConstrained"):
+    with pytest.raises(ValueError, match="possible values: Hydrodynamic, ForceConstrained"):
         rowdyn.sweep(s, grid={"r1_inboard": [0.0]}, mode="Fast")
     with pytest.raises(ValueError, match="needs a grid"):
         rowdyn.sweep(s)
@@ -116,12 +117,16 @@ def test_bad_grids_are_value_errors(double: Path) -> None:
         rowdyn.sweep(s, grid={"r1_inboard": np.zeros(100), "r2_inboard": np.zeros(100)}, max_configurations=1000)
 
 
-def test_threads_do_not_change_the_table(double: Path) -> None:
+@pytest.mark.parametrize("mode,steps", [("ForceConstrained", 7), ("Hydrodynamic", 3)])
+def test_threads_do_not_change_the_table(double: Path, mode: str, steps: int) -> None:
     s = rowdyn.Session.load(double)
-    grid = {f"r{seat}_{p}": np.linspace(-0.04, 0.04, 7) for seat in (1, 2) for p in ("inboard", "foot_stretcher")}
-    one, two = rowdyn.sweep(s, grid=grid, threads=1), rowdyn.sweep(s, grid=grid, threads=2)
+    grid = {f"r{seat}_{p}": np.linspace(-0.04, 0.04, steps) for seat in (1, 2) for p in ("inboard", "foot_stretcher")}
+    one, two = rowdyn.sweep(s, grid=grid, mode=mode, threads=1), rowdyn.sweep(s, grid=grid, mode=mode, threads=2)
     for name in one.columns:
-        assert np.array_equal(one[name], two[name], equal_nan=True) if name != "reason" else list(one[name]) == list(two[name])
+        if one[name].dtype == object:
+            assert list(one[name]) == list(two[name]), name
+        else:
+            assert np.array_equal(one[name], two[name], equal_nan=True), name
     assert one.best == two.best
 
 
@@ -129,7 +134,7 @@ def test_a_big_grid_comes_back_as_numpy_buffers(double: Path) -> None:
     # Without a CSV round trip: the columns are arrays owning the Rust buffers.
     s = rowdyn.Session.load(double)
     grid = {f"r{seat}_{p}": np.linspace(-0.04, 0.04, 21) for seat in (1, 2) for p in ("inboard", "foot_stretcher")}
-    t = rowdyn.sweep(s, grid=grid)
+    t = rowdyn.sweep(s, grid=grid, mode="ForceConstrained")
     assert len(t) == 21**4
     speed = t["mean_speed_mps"]
     assert isinstance(speed, np.ndarray) and speed.dtype == np.float64 and speed.flags["C_CONTIGUOUS"]
@@ -137,3 +142,5 @@ def test_a_big_grid_comes_back_as_numpy_buffers(double: Path) -> None:
     assert k == t.best.index and speed[k] == t.best.mean_speed_mps
     # Row-major, last axis fastest: row k's axis values are the best's.
     assert [t[c][k] for c in t.columns[:4]] == t.best["values"]
+    assert t.columns[-1] == "rower_motion" and set(t["rower_motion"]) == {"forces"}
+    assert t.summary.energy_creating == int(t["creates_energy"].sum())

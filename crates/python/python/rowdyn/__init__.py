@@ -375,8 +375,11 @@ def calibrate(
 class SweepTable:
     """A rigging sweep's table, one numpy array per column (the columns of
     ``rowdyn sweep --out``: the axes ``r{seat}_{param}``, ``feasible``,
-    ``mean_speed_mps``, ``work_r{seat}_j`` and ``reason``), in grid order
-    (last axis fastest). Infeasible rows have ``NaN`` speed and work.
+    ``mean_speed_mps``, ``work_r{seat}_j``, ``reason``, the energy audit
+    ``w_handle_j`` … ``blade_law_ratio`` and ``rower_motion``), in grid order
+    (last axis fastest). Infeasible rows have ``NaN`` speed, work and audit
+    numbers and ``False`` for ``creates_energy``; ``blade_law_ratio`` is
+    ``NaN`` where the CSV leaves it empty.
 
     ``t["mean_speed_mps"]`` is a column, ``t.summary`` the report of
     ``rowdyn sweep --json`` (``best``, ``baseline_mean_speed_mps``,
@@ -386,7 +389,11 @@ class SweepTable:
     __slots__ = ("_columns", "_names", "reasons", "summary")
 
     def __init__(self, summary: Dict[str, Any], columns: Dict[str, np.ndarray], reasons: List[str]) -> None:
-        self._columns = columns
+        rows = len(columns["feasible"])
+        # `rower_motion` is the same on every row: it comes as one string.
+        self._columns = {
+            name: np.full(rows, value, dtype=object) if isinstance(value, str) else value for name, value in columns.items()
+        }
         self._names = list(columns)
         #: The distinct reasons rows are infeasible, indexed by ``reason_codes``.
         self.reasons: List[str] = reasons
@@ -454,9 +461,10 @@ def sweep(
     source: Union[PathLike, Session],
     grid: Optional[Mapping[str, Sequence[float]]] = None,
     *,
-    mode: str = "ForceConstrained",
+    mode: str = "Hydrodynamic",
     calibrate: bool = True,
     thesis_5_3: bool = False,
+    blade_law: str = "Pope",
     max_configurations: Optional[int] = None,
     threads: Optional[int] = None,
     refine: bool = False,
@@ -466,11 +474,15 @@ def sweep(
     ``sweep("sweep.ron")`` runs a sweep file as ``rowdyn sweep`` does
     (its mode, calibration and grid). ``sweep(session, grid={...})`` sweeps
     a loaded session: ``grid`` maps axis names ``r{seat}_{param}`` (param
-    ``inboard``, ``foot_stretcher``, ``span`` or ``oar_length``) to their
-    values (changes in m, e.g. ``np.linspace(-0.04, 0.04, 41)``), in axis
-    order; ``mode`` is ``"ForceConstrained"``, ``"PowerConstrained"`` or
-    ``"PeriodicDrag"``; ``calibrate`` calibrates the foot forces first (the
-    balanced objective), as ``calibrate: true`` in a sweep file.
+    ``inboard``, ``foot_stretcher``, ``span`` or ``oar_length``, changes in
+    m, e.g. ``np.linspace(-0.04, 0.04, 41)``; ``blade_area`` or ``power``,
+    factors; ``catch_shift``, s) to their values, in axis order; ``mode`` is
+    ``"Hydrodynamic"`` (the default, as in a sweep file without ``mode``),
+    ``"ForceConstrained"``, ``"PowerConstrained"`` or ``"PeriodicDrag"``;
+    ``blade_law`` ``"Pope"`` or ``"Cabrera"`` (as ``blade_law`` in a sweep
+    file); ``calibrate`` calibrates the foot forces first (the balanced
+    objective), as ``calibrate: true`` in a sweep file (a crew without foot
+    sensors is not calibrated: ``summary.notes`` says so).
     ``threads``: worker threads (default: all cores); ``refine``: also refine
     the optimum (``summary.refined``).
     """
@@ -479,7 +491,7 @@ def sweep(
             raise ValueError("sweep(session, grid=...) needs a grid: {'r1_inboard': [-0.02, 0.0, 0.02], ...}")
         axes = [(str(name), [float(v) for v in np.asarray(values, dtype=float).ravel()]) for name, values in grid.items()]
         summary, columns, reasons = _native.sweep_session(
-            source._native, axes, mode, calibrate, thesis_5_3, max_configurations, threads, refine
+            source._native, axes, mode, calibrate, thesis_5_3, blade_law, max_configurations, threads, refine
         )
     else:
         if grid is not None:

@@ -58,9 +58,10 @@ def sweep_file(path: _Path, threads: Optional[int] = None, refine: bool = False)
 def sweep_session(
     session: Session,
     axes: Sequence[Tuple[str, Sequence[float]]],
-    mode: str = "ForceConstrained",
+    mode: str = "Hydrodynamic",
     calibrate: bool = True,
     thesis_5_3: bool = False,
+    blade_law: str = "Pope",
     max_configurations: Optional[int] = None,
     threads: Optional[int] = None,
     refine: bool = False,
