@@ -10,7 +10,15 @@ use rowdyn::dynamics::{
     RowerCorrection, Seat, Session, Variant,
 };
 use rowdyn::signal::{BadDataPolicy, Channel, ChannelKind, PowerLineExport};
-use rowdyn::ExportAnalysis;
+use rowdyn::{BladeSection, ExportAnalysis};
+
+/// `analyze --json` of a session: the analysis and its `blade` section.
+#[derive(serde::Serialize)]
+struct AnalysisWithBlade<'a> {
+    #[serde(flatten)]
+    analysis: &'a rowdyn::dynamics::Analysis,
+    blade: &'a BladeSection,
+}
 
 use crate::convert::{array1, array2, json_value, to_python};
 use crate::errors::{bad_choice, heavy, IntoPyResult};
@@ -192,14 +200,20 @@ impl PySession {
         let (model, analysis, json) = heavy(py, move || {
             let mut model = rowdyn::model(&session).py()?;
             model.correction_profile = profile;
-            let analysis = rowdyn::analyse(&model, &AnalysisOptions { variant, correction });
+            let mut analysis = rowdyn::analyse(&model, &AnalysisOptions { variant, correction });
+            if export.is_none() {
+                // What loading the session noted comes first, as in `analyze`.
+                analysis.notes.splice(0..0, session.notes.iter().cloned());
+            }
             // The command line's JSON, through the same structs and guard.
+            // The blade fit of the uncorrected model, as `analyze` (MODEL.md §8).
+            let blade = rowdyn::blade_section(&model);
             let json = match &export {
                 Some(e) => {
                     let extras = rowdyn::export_extras(&e.0, &e.1, &session, &model).py()?;
-                    json_value(&ExportAnalysis { analysis: &analysis, extras: &extras })?
+                    json_value(&ExportAnalysis { analysis: &analysis, blade: &blade, extras: &extras })?
                 }
-                None => json_value(&analysis)?,
+                None => json_value(&AnalysisWithBlade { analysis: &analysis, blade: &blade })?,
             };
             Ok((model, analysis, json))
         })?;

@@ -52,6 +52,7 @@
 
 #![deny(missing_docs)]
 
+mod blade;
 mod error;
 mod export;
 pub mod finite;
@@ -59,6 +60,7 @@ mod pipeline;
 mod sweep;
 mod technique;
 
+pub use blade::{blade_section, BladeRow, BladeSection};
 pub use error::Error;
 pub use export::{export_extras, ExportAnalysis, ExportExtras, ExportSummary, PieceRow};
 pub use pipeline::{analyse, calibrate, calibrate_session, check_calibratable, load, load_export, model, model_with, segments};
