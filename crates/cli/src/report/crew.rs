@@ -6,22 +6,7 @@ use rowdyn::rigging::TechniqueWhatIfs;
 
 use super::figures::Figure;
 use super::page::{Section, Table};
-use super::svg::{Chart, HeatMap, Series};
-
-fn figure(name: &str, caption: &str, title: &str, x_label: &str, y_label: &str) -> Figure {
-    Figure {
-        name: name.to_owned(),
-        caption: caption.to_owned(),
-        chart: Chart {
-            id: name.to_owned(),
-            title: title.to_owned(),
-            x_label: x_label.to_owned(),
-            y_label: y_label.to_owned(),
-            ..Chart::default()
-        },
-        heat_map: None,
-    }
-}
+use super::svg::{HeatMap, Series};
 
 /// Work per stroke and speed per stroke over the piece, each with its trend line.
 pub fn stroke_section(strokes: &StrokeByStroke, calibrated: bool) -> Section {
@@ -32,7 +17,7 @@ pub fn stroke_section(strokes: &StrokeByStroke, calibrated: bool) -> Section {
             (vec![a, b], vec![tr.at(a), tr.at(b)])
         })
     };
-    let mut work = figure(
+    let mut work = Figure::new(
         "strokes-work",
         "Handle work of each rower in every kept stroke (dots) and its least-squares trend over the piece (dashed).",
         "Handle work per stroke",
@@ -46,7 +31,7 @@ pub fn stroke_section(strokes: &StrokeByStroke, calibrated: bool) -> Section {
             work.chart.series.push(Series::dashed(&format!("strokes-work-r{seat}-trend"), "", x, y, i));
         }
     }
-    let mut speed = figure(
+    let mut speed = Figure::new(
         "strokes-speed",
         &format!("Mean boat speed of every kept stroke (dots; from {}) and its trend over the piece (dashed).", strokes.speed_source),
         "Boat speed per stroke",
@@ -136,7 +121,7 @@ pub fn synchrony_section(analysis: &Analysis) -> Section {
         .to_vec(),
         rows,
     };
-    let mut chart = figure(
+    let mut chart = Figure::new(
         "synchrony-timing",
         "Each seat's catch, finish and peak force relative to the stroke seat's, mean ± SD over the kept strokes (+ = later).",
         "Crew timing per seat",

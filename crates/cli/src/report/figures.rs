@@ -45,7 +45,7 @@ impl Figure {
         }
     }
 
-    fn new(name: &str, caption: &str, title: &str, x_label: &str, y_label: &str) -> Figure {
+    pub(super) fn new(name: &str, caption: &str, title: &str, x_label: &str, y_label: &str) -> Figure {
         Figure {
             name: name.to_owned(),
             caption: caption.to_owned(),
