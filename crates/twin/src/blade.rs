@@ -17,7 +17,6 @@ use std::path::PathBuf;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 
 use rowdyn_dynamics::{
@@ -268,15 +267,7 @@ impl Twin {
         let time: Vec<f64> = (0..n).map(|k| k as f64 / fs).collect();
         let samples: Vec<_> = time.iter().map(|t| trajectory.at(*t)).collect();
         let mut rng = ChaCha8Rng::seed_from_u64(self.spec.seed);
-        let mut noisy = |sd: f64| -> Box<dyn FnMut() -> f64> {
-            match Normal::new(0.0, sd.max(0.0)) {
-                Ok(d) if sd > 0.0 => {
-                    let mut local = ChaCha8Rng::seed_from_u64(rand::Rng::random::<u64>(&mut rng));
-                    Box::new(move || d.sample(&mut local))
-                }
-                _ => Box::new(|| 0.0),
-            }
-        };
+        let mut noisy = |sd: f64| crate::twin::noise_source(&mut rng, sd);
         let noise = self.spec.noise;
         let mut recording = rowdyn_signal::Recording::new(PathBuf::from(format!("{}.csv", self.spec.name)), fs, time.clone());
         let mut accel_noise = noisy(noise.boat_accel_mps2);

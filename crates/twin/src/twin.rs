@@ -691,15 +691,7 @@ impl Twin {
             (2.0 * u3 - 3.0 * u2 + 1.0) * p0 + (u3 - 2.0 * u2 + u) * m0 + (-2.0 * u3 + 3.0 * u2) * p1 + (u3 - u2) * m1
         };
         let mut rng = ChaCha8Rng::seed_from_u64(self.spec.seed);
-        let mut noisy = |sd: f64| -> Box<dyn FnMut() -> f64> {
-            match Normal::new(0.0, sd.max(0.0)) {
-                Ok(d) if sd > 0.0 => {
-                    let mut local = ChaCha8Rng::seed_from_u64(rand::Rng::random::<u64>(&mut rng));
-                    Box::new(move || d.sample(&mut local))
-                }
-                _ => Box::new(|| 0.0),
-            }
-        };
+        let mut noisy = |sd: f64| noise_source(&mut rng, sd);
         let noise = self.spec.noise;
         let mut recording = rowdyn_signal::Recording::new(PathBuf::from(format!("{}.csv", self.spec.name)), fs, time.clone());
         let mut boat_accel = Vec::with_capacity(n);
@@ -776,5 +768,18 @@ impl Twin {
             blade: None,
         };
         Ok((recording, truth))
+    }
+}
+
+/// A source of Gaussian sensor noise of SD `sd` (0 or less: none), with its
+/// own generator seeded from `rng`, so each channel's noise does not depend
+/// on how many samples another channel drew.
+pub(crate) fn noise_source(rng: &mut ChaCha8Rng, sd: f64) -> Box<dyn FnMut() -> f64> {
+    match Normal::new(0.0, sd.max(0.0)) {
+        Ok(d) if sd > 0.0 => {
+            let mut local = ChaCha8Rng::seed_from_u64(rand::Rng::random::<u64>(rng));
+            Box::new(move || d.sample(&mut local))
+        }
+        _ => Box::new(|| 0.0),
     }
 }
