@@ -68,6 +68,8 @@ pub fn calibrate<'py>(
             .iter()
             .map(|s| {
                 let mut model = rowdyn::model(s).py()?;
+                // A gate-only boat: "nothing to calibrate", as `rowdyn calibrate` says it.
+                rowdyn::check_calibratable(s, &model).py()?;
                 if smart_compensation {
                     model.correction_profile = CorrectionProfile::Descending;
                 }

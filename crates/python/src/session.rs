@@ -272,6 +272,7 @@ fn curves<'py>(py: Python<'py>, model: &CrewModel, analysis: &Analysis) -> PyRes
         ("f_foots", &analysis.boat_accel.f_foots),
         ("f_foots_thesis_mass", &analysis.boat_accel.f_foots_thesis_mass),
         ("m_sys", &analysis.boat_accel.m_sys),
+        ("m_sys_kinematic", &analysis.boat_accel.m_sys_kinematic),
     ] {
         accel.set_item(name, result.series.clone().map(|s| array1(py, s)))?;
     }
@@ -281,6 +282,8 @@ fn curves<'py>(py: Python<'py>, model: &CrewModel, analysis: &Analysis) -> PyRes
         ("system", &analysis.rower_motion.system),
         ("handle", &analysis.rower_motion.handle),
         ("seat", &analysis.rower_motion.seat),
+        ("crew", &analysis.rower_motion.crew),
+        ("kinematic", &analysis.rower_motion.kinematic),
     ];
     let positions = PyDict::new(py);
     let m_sys = PyDict::new(py);

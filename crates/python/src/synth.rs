@@ -4,8 +4,7 @@
 use std::path::PathBuf;
 
 use pyo3::prelude::*;
-use rowdyn::signal::{Channel, ChannelKind};
-use rowdyn_twin::{Truth, Twin, TwinSpec};
+use rowdyn_twin::{SessionLayout, Truth, Twin, TwinSpec};
 
 use crate::convert::to_python;
 use crate::errors::{bad_choice, heavy, IntoPyResult};
@@ -31,29 +30,18 @@ pub fn synth<'py>(
     };
     let (session, truth, manifest) = heavy(py, move || {
         let twin = Twin::new(TwinSpec::load(&crew).py()?).py()?;
-        let (manifest, truth) = if gates_only {
-            // A boat with gate sensors only: no foot-stretcher or seat channels (no truth.json, as the CLI).
-            let (mut recording, truth) = twin.record_outing().py()?;
-            for rower in &twin.crew.rowers {
-                for kind in ChannelKind::ROWER {
-                    recording.remove(&Channel::rower(kind, rower.seat));
-                }
-            }
-            let manifest = if powerline {
-                twin.write_powerline_recording(&out, &recording, truth.mean_speed_mps)
-            } else {
-                twin.write_csv_recording(&out, &recording, truth.mean_speed_mps)
-            }
-            .py()?;
-            (manifest, truth)
-        } else {
-            let manifest = if powerline { twin.write_powerline_session(&out) } else { twin.write_session(&out) }.py()?;
-            let path = out.join("truth.json");
-            let text =
-                std::fs::read_to_string(&path).map_err(|source| rowdyn_twin::TwinError::Write { path: path.clone(), source }).py()?;
-            let truth: Truth = serde_json::from_str(&text).py()?;
-            (manifest, truth)
-        };
+        // The twin's own writers, as `rowdyn synth` calls them (a gate-only
+        // boat: no foot-stretcher or seat channels); each writes truth.json.
+        let manifest = match (gates_only, powerline) {
+            (true, false) => twin.write_gates_only_session(&out, SessionLayout::Csv),
+            (true, true) => twin.write_gates_only_session(&out, SessionLayout::PowerLineTrace),
+            (false, false) => twin.write_session(&out),
+            (false, true) => twin.write_powerline_session(&out),
+        }
+        .py()?;
+        let path = out.join("truth.json");
+        let text = std::fs::read_to_string(&path).map_err(|source| rowdyn_twin::TwinError::Write { path: path.clone(), source }).py()?;
+        let truth: Truth = serde_json::from_str(&text).py()?;
         let session = rowdyn::load(&manifest).py()?;
         Ok((session, truth, manifest))
     })?;

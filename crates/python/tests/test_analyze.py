@@ -14,7 +14,7 @@ import pytest
 import rowdyn
 from conftest import FIXTURES, SESSIONS, cli_json, ids, run_cli
 
-METHODS = ("forces", "system", "handle", "seat")
+METHODS = ("forces", "system", "handle", "seat", "crew", "kinematic")
 
 
 @pytest.mark.parametrize("variant", ["measured", "modelled"])
@@ -200,7 +200,7 @@ def expected_figures(a: rowdyn.Analysis) -> Dict[str, Tuple[List[Series], Dict[s
             lines[f"force-displacement-r{seat}-handle"] = line
     every, lines = figure("boat-accel")
     lines["boat-accel-measured"] = (t, a.boat_accel_measured_mps2, None)
-    for method, key in (("f_foots", "f-foots"), ("m_sys", "m-sys")):
+    for method, key in (("f_foots", "f-foots"), ("m_sys", "m-sys"), ("m_sys_kinematic", "m-sys-kinematic")):
         series = a.boat_accel_modelled_mps2[method]
         if series is not None:
             lines[f"boat-accel-{key}"] = (t, series, None)

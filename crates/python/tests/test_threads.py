@@ -13,12 +13,13 @@ import rowdyn
 
 def test_a_sweep_releases_the_gil(double: Path) -> None:
     s = rowdyn.Session.load(double)
-    grid = {f"r{seat}_{p}": np.linspace(-0.04, 0.04, 31) for seat in (1, 2) for p in ("inboard", "foot_stretcher")}
+    grid = {f"r{seat}_{p}": np.linspace(-0.04, 0.04, 11) for seat in (1, 2) for p in ("inboard", "foot_stretcher")}
     ticks = 0
     done = threading.Event()
 
     def run() -> None:
-        rowdyn.sweep(s, grid=grid, threads=1)
+        # ForceConstrained: the cheap mode, so the test is about the GIL, not the solver.
+        rowdyn.sweep(s, grid=grid, mode="ForceConstrained", threads=1)
         done.set()
 
     worker = threading.Thread(target=run)

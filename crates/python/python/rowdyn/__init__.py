@@ -170,10 +170,12 @@ class Analysis(_JsonResult):
     ``handle_power_w``              handle power
     ``boat_accel_measured_mps2``    the measured boat acceleration, ``(M,)``
     ``boat_accel_modelled_mps2``    ``{"f_foots", "f_foots_thesis_mass",
-                                    "m_sys"}`` → ``(M,)`` (``None``: skipped)
+                                    "m_sys", "m_sys_kinematic"}`` → ``(M,)``
+                                    (``None``: skipped)
     ``m_sys_accel_by_motion_mps2``  ``m_sys`` driven by each rower-motion
                                     method ``{"forces", "system", "handle",
-                                    "seat"}`` → ``(M,)`` or ``None``
+                                    "seat", "crew", "kinematic"}`` → ``(M,)``
+                                    or ``None``
     ``rower_position_m``            each rower's displacement relative to the
                                     boat per method → ``(N, M + 1)`` or ``None``
     ``boat_speed_mps``              measured boat speed ``v_meas + v_avg``
