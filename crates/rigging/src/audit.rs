@@ -93,60 +93,102 @@ pub(crate) struct AuditInputs<'a> {
     /// Drag from the predicted speed (`PeriodicDrag`).
     pub periodic_drag: bool,
     /// The blades fitted on the baseline, one per rower.
-    pub blades: Option<Vec<Blade>>,
+    pub blades: Option<&'a [Blade]>,
 }
 
-/// `∫ f·v dt` over the closed period by the trapezoid rule: `f` periodic
-/// (`M` samples, `f_M = f_0`), `v` with `M + 1` samples.
-fn work(f: impl Fn(usize) -> f64, v: &[f64], dt: f64) -> f64 {
-    let m = v.len() - 1;
-    let mut sum = 0.5 * (f(0) * v[0] + f(0) * v[m]);
-    for (k, vk) in v.iter().enumerate().take(m).skip(1) {
-        sum += f(k) * vk;
+/// What a §7 audit reads of one rower's outcome that does not depend on
+/// the boat's velocity. A sweep combines each rower configuration with
+/// many others, so it makes this once per rower configuration and the audit
+/// of a whole configuration is then one pass over the samples.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct RowerAudit {
+    /// `∫n·F_blade'·l_out*'·θ̇' dt` (J): periodic in both factors.
+    blade_work_j: f64,
+    /// Her drive samples where `F_blade'` exceeds 10 % of its peak (the
+    /// blade-law ratio's samples).
+    drive: Vec<DriveSample>,
+}
+
+/// One drive sample of the blade-law ratio.
+#[derive(Debug, Clone, Copy)]
+struct DriveSample {
+    k: usize,
+    blade_n: f64,
+    blade_speed_mps: f64,
+    cos: f64,
+    sin: f64,
+}
+
+impl RowerAudit {
+    /// The velocity-free part of `r`'s audit; `dt` the sample interval (s).
+    pub(crate) fn of(r: &RowerOutcome, dt: f64) -> RowerAudit {
+        let n = r.oars as f64;
+        let blade_work_j = dt * r.blade_n.iter().zip(&r.blade_speed_mps).map(|(f, v)| n * f * v).sum::<f64>();
+        let peak = r.blade_n.iter().copied().fold(0.0, f64::max);
+        let drive = r
+            .blade_n
+            .iter()
+            .enumerate()
+            .filter(|&(_, &f)| f > 0.1 * peak)
+            .map(|(k, &blade_n)| {
+                let (sin, cos) = r.angle_rad[k].sin_cos();
+                DriveSample { k, blade_n, blade_speed_mps: r.blade_speed_mps[k], cos, sin }
+            })
+            .collect();
+        RowerAudit { blade_work_j, drive }
     }
-    sum * dt
 }
 
 /// The audit of a §7 configuration: its rowers' outcomes and the predicted
 /// boat velocity (`M + 1` samples).
 pub(crate) fn section7(inputs: &AuditInputs, rowers: &[&RowerOutcome], velocity: &[f64]) -> EnergyAudit {
+    let parts: Vec<RowerAudit> = rowers.iter().map(|r| RowerAudit::of(r, inputs.dt)).collect();
+    section7_from(inputs, rowers, &parts.iter().collect::<Vec<_>>(), velocity)
+}
+
+/// [`section7`] with each rower's [`RowerAudit`] made beforehand.
+///
+/// Every work but the blade's is `∫ f·v dt` over the closed period by the
+/// trapezoid rule (`f` periodic with `M` samples, `v` with `M + 1`): the
+/// weights are `dt` inside and `dt/2` at both ends, where `f_M = f_0`.
+pub(crate) fn section7_from(inputs: &AuditInputs, rowers: &[&RowerOutcome], parts: &[&RowerAudit], velocity: &[f64]) -> EnergyAudit {
     let dt = inputs.dt;
     let m = velocity.len() - 1;
     let w_handle: f64 = rowers.iter().map(|r| r.work_j).sum();
-    let mut w_prop = 0.0;
-    let mut w_blade = 0.0;
-    for r in rowers {
-        w_prop += work(|k| r.blade_x_n[k], velocity, dt);
-        // ∫n·F_blade'·l_out*'·θ̇' dt: periodic in both factors.
-        let n = r.oars as f64;
-        w_blade += dt * (0..m).map(|k| n * r.blade_n[k] * r.blade_speed_mps[k]).sum::<f64>();
+    let (mut prop, mut air, mut drag, mut crew) = (0.0, 0.0, 0.0, 0.0);
+    for (k, &vk) in velocity.iter().enumerate() {
+        let weight = if k == 0 || k == m { 0.5 * vk } else { vk };
+        let k = if k == m { 0 } else { k };
+        prop += weight * rowers.iter().map(|r| r.blade_x_n[k]).sum::<f64>();
+        air += weight * inputs.air_n[k];
+        crew += weight * inputs.crew_n[k];
+        if !inputs.periodic_drag {
+            drag += weight * inputs.drag_n[k];
+        }
     }
-    let mut w_drag = work(|k| inputs.air_n[k], velocity, dt);
-    w_drag += if inputs.periodic_drag {
+    if inputs.periodic_drag {
+        // `∫C1·|v|³ dt`: the drag of the predicted speed itself.
         let c1 = inputs.drag_c1;
-        dt * (0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3))
-            + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>())
-    } else {
-        work(|k| inputs.drag_n[k], velocity, dt)
-    };
-    let w_crew = work(|k| inputs.crew_n[k], velocity, dt);
-    let ratio = inputs.blades.as_ref().map(|blades| blade_law_ratio(blades, rowers, velocity));
+        drag = 0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3))
+            + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>();
+    }
+    let (w_prop, w_crew) = (prop * dt, crew * dt);
+    let w_drag = (air + drag) * dt;
+    let w_blade: f64 = parts.iter().map(|p| p.blade_work_j).sum();
+    let ratio = inputs.blades.map(|blades| blade_law_ratio(blades, parts, velocity));
     EnergyAudit::from_works(w_handle, w_blade - w_prop, w_prop, w_drag, w_crew, ratio.filter(|r| r.is_finite()))
 }
 
 /// `RMS(C2·shape(v_n')) / RMS(F_blade')` over every rower's drive samples
 /// where her `F_blade'` exceeds 10 % of its peak.
-fn blade_law_ratio(blades: &[Blade], rowers: &[&RowerOutcome], velocity: &[f64]) -> f64 {
+fn blade_law_ratio(blades: &[Blade], parts: &[&RowerAudit], velocity: &[f64]) -> f64 {
     let (mut law, mut lever) = (0.0, 0.0);
-    for (r, blade) in rowers.iter().zip(blades) {
-        let peak = r.blade_n.iter().copied().fold(0.0, f64::max);
-        for (k, (&f, &v)) in r.blade_n.iter().zip(velocity).enumerate() {
-            if f > 0.1 * peak {
-                let (sin, cos) = r.angle_rad[k].sin_cos();
-                let water = blade.force_n(r.blade_speed_mps[k] - v * cos, -v * sin);
-                law += water * water;
-                lever += f * f;
-            }
+    for (part, blade) in parts.iter().zip(blades) {
+        for d in &part.drive {
+            let v = velocity[d.k];
+            let water = blade.force_n(d.blade_speed_mps - v * d.cos, -v * d.sin);
+            law += water * water;
+            lever += d.blade_n * d.blade_n;
         }
     }
     if lever > 0.0 {

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use rowdyn_calibration::{fit_blades, BladeFit, BladeFitSettings};
 use rowdyn_dynamics::{
-    stroke_mean, to_oar_frame, work_per_stroke_j, BladeLaw, CrewModel, Evaluation, FootCorrection, OarGeometry, RowerMotionMethod, Seat,
+    stroke_mean, to_oar_frame, work_per_stroke_j, Blade, BladeLaw, CrewModel, Evaluation, FootCorrection, OarGeometry, RowerMotionMethod, Seat,
     Variant,
 };
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative};
@@ -367,6 +367,8 @@ pub struct RiggingModel {
     crew_n: Vec<f64>,
     /// The blade law fitted on the baseline (MODEL.md §8), if it could be.
     blade_fit: Option<Arc<BladeFit>>,
+    /// `blade_fit`'s blades, made once: every §7 audit reads them.
+    audit_blades: Option<Vec<Blade>>,
     /// Why it could not.
     blade_fit_error: Option<String>,
     /// The forward model of [`Mode::Hydrodynamic`].
@@ -540,6 +542,7 @@ impl RiggingModel {
             drag_n: model.drag_n.clone(),
             air_n,
             crew_n,
+            audit_blades: blade_fit.as_deref().map(BladeFit::blades),
             blade_fit,
             blade_fit_error,
             hydro,
@@ -664,6 +667,11 @@ impl RiggingModel {
     }
 
     /// What the §7 energy audit reads of the baseline.
+    /// The sample interval of the averaged stroke (s).
+    pub(crate) fn dt(&self) -> f64 {
+        self.dt
+    }
+
     pub(crate) fn audit_inputs(&self) -> AuditInputs<'_> {
         AuditInputs {
             dt: self.dt,
@@ -672,7 +680,7 @@ impl RiggingModel {
             crew_n: &self.crew_n,
             drag_c1: self.drag_c1,
             periodic_drag: self.options.mode == Mode::PeriodicDrag,
-            blades: self.blade_fit.as_deref().map(|f| f.blades()),
+            blades: self.audit_blades.as_deref(),
         }
     }
 

@@ -8,7 +8,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::audit::{section7, EnergyAudit};
+use crate::audit::{section7_from, EnergyAudit, RowerAudit};
 use crate::{Grid, GridError, HydroSummary, Mode, RiggingChange, RiggingError, RiggingModel, RowerOutcome, RowerSummary};
 
 /// Configurations evaluated and written per chunk (in order).
@@ -96,6 +96,8 @@ struct Entry {
     change: RiggingChange,
     /// The §7 modes: her outcome (`None` when infeasible).
     outcome: Option<RowerOutcome>,
+    /// The §7 modes: the velocity-free part of her energy audit.
+    audit: RowerAudit,
     /// `ForceConstrained`, `PowerConstrained`: her part of the velocity.
     velocity: Vec<f64>,
 }
@@ -105,9 +107,10 @@ fn entry_bytes(model: &RiggingModel) -> usize {
     let m = model.samples();
     match model.mode() {
         Mode::Hydrodynamic => 160,
-        // Six series of the outcome, plus the velocity part.
-        Mode::PeriodicDrag => 160 + 8 * 6 * m,
-        _ => 160 + 8 * 7 * (m + 1),
+        // Six series of the outcome (plus at most five numbers per sample
+        // of the audit's drive samples), and the velocity part.
+        Mode::PeriodicDrag => 160 + 8 * 11 * m,
+        _ => 160 + 8 * 12 * (m + 1),
     }
 }
 
@@ -122,7 +125,7 @@ fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, 
     if mode == Mode::Hydrodynamic {
         // Not separable: the rowers' checks here, the solve per configuration.
         let result = model.validate_rower_at(i, &change).map(|()| RowerSummary::UNCHANGED).map_err(|e| e.to_string());
-        return Entry { result, shift, change, outcome: None, velocity: Vec::new() };
+        return Entry { result, shift, change, outcome: None, audit: RowerAudit::default(), velocity: Vec::new() };
     }
     match model.rower_outcome_at(i, &change) {
         Ok(o) => {
@@ -130,9 +133,10 @@ fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, 
             // Her x-force on the system: blade, and her body's if her stroke
             // is moved in time (`body_shift_x_n` is empty otherwise).
             let velocity = if mode == Mode::PeriodicDrag { Vec::new() } else { model.velocity_part(&o.system_x_n()) };
-            Entry { result: Ok(summary), shift, change, outcome: Some(o), velocity }
+            let audit = RowerAudit::of(&o, model.dt());
+            Entry { result: Ok(summary), shift, change, outcome: Some(o), audit, velocity }
         }
-        Err(e) => Entry { result: Err(e.to_string()), shift, change, outcome: None, velocity: Vec::new() },
+        Err(e) => Entry { result: Err(e.to_string()), shift, change, outcome: None, audit: RowerAudit::default(), velocity: Vec::new() },
     }
 }
 
@@ -422,7 +426,8 @@ impl<'a> Plan<'a> {
                 }
             }
         }
-        let audit = section7(&self.model.audit_inputs(), &outcomes, &scratch.velocity);
+        let parts: Vec<&RowerAudit> = entries.iter().map(|e| &e.audit).collect();
+        let audit = section7_from(&self.model.audit_inputs(), &outcomes, &parts, &scratch.velocity);
         let work = outcomes.iter().map(|o| o.work_j).collect();
         Ok(Row { speed, work, audit })
     }

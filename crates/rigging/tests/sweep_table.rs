@@ -157,3 +157,34 @@ fn a_seat_the_crew_lacks_is_an_error() {
     let e = run_sweep_table(&rig, &grid, 1, &|_| {}).unwrap_err().to_string();
     assert!(e.contains("r3_inboard") || e.contains("rower 3"), "{e}");
 }
+
+/// A sweep audits each configuration from parts made once per rower
+/// configuration; that must be the audit of the configuration evaluated on
+/// its own (MODEL.md §8).
+#[test]
+fn a_sweep_row_audit_is_the_audit_of_its_configuration() {
+    let crew = lw2x();
+    let grid = wide_grid(3);
+    for mode in [Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag] {
+        let rig = RiggingModel::with_options(&crew, &lw2x_correction(), RiggingOptions { mode, ..Default::default() }).unwrap();
+        let table = run_sweep_table(&rig, &grid, 1, &|_| {}).unwrap();
+        // PeriodicDrag solves each row's periodic speed from its neighbour's
+        // (the sweep) or from scratch (`evaluate`): equal to the solver's tolerance.
+        let tolerance = if mode == Mode::PeriodicDrag { 1e-7 } else { 1e-9 };
+        let mut checked = 0;
+        for k in (0..table.len()).filter(|&k| table.feasible[k]) {
+            let values: Vec<f64> = table.axis_values.iter().map(|column| column[k]).collect();
+            let own = rig.evaluate(&grid.change(&values)).unwrap().audit;
+            let a = &table.audit;
+            let close = |x: f64, y: f64| (x - y).abs() <= tolerance * own.w_handle_j.abs();
+            assert!(close(a.w_prop_j[k], own.w_prop_j), "{mode:?} row {k}: {} vs {}", a.w_prop_j[k], own.w_prop_j);
+            assert!(close(a.w_slip_j[k], own.w_slip_j) && close(a.w_drag_j[k], own.w_drag_j), "{mode:?} row {k}");
+            assert!(close(a.w_crew_j[k], own.w_crew_j) && close(a.closure_j[k], own.closure_j), "{mode:?} row {k}");
+            assert_eq!(a.creates_energy[k], own.creates_energy, "{mode:?} row {k}");
+            let ratio = own.blade_law_ratio.unwrap();
+            assert!((a.blade_law_ratio[k] - ratio).abs() <= tolerance * ratio, "{mode:?} row {k}: {} vs {ratio}", a.blade_law_ratio[k]);
+            checked += 1;
+        }
+        assert!(checked > 20, "{mode:?}: {checked} rows");
+    }
+}
