@@ -14,6 +14,7 @@
 //! speed channel a real slow-down over the piece cannot be told from sensor
 //! drift and is removed with it; stroke-to-stroke changes remain.
 
+use rayon::prelude::*;
 use rowdyn_signal::{Channel, Seat, Stroke};
 use serde::Serialize;
 
@@ -176,9 +177,12 @@ impl StrokeByStroke {
         let synchrony = Synchrony::of_strokes(recording, strokes, crew);
         let reference = crew.rowers.iter().position(|r| r.seat == synchrony.stroke_seat).unwrap_or(0);
         let time = |k: usize| recording.time_s.get(k).copied().unwrap_or(k as f64 / fs);
-        let mut rows = Vec::with_capacity(strokes.len());
-        let mut skipped = Vec::new();
-        for (k, s) in strokes.iter().enumerate() {
+        // Every stroke is modelled on its own, so they are evaluated in
+        // parallel (rayon's pool: `RAYON_NUM_THREADS` or the caller's
+        // `install`); `collect` keeps the stroke order, and each stroke's
+        // arithmetic is the serial one, so the result does not depend on the
+        // number of threads (tests/per_stroke_parallel.rs).
+        let evaluate = |k: usize, s: &Stroke| -> Result<StrokeRow, SkippedStroke> {
             let skip = |reason: String| SkippedStroke {
                 stroke: k + 1,
                 catch_index: s.catch + recording.first_row,
@@ -186,42 +190,28 @@ impl StrokeByStroke {
                 reason,
             };
             if s.samples() < MIN_STROKE_SAMPLES {
-                skipped.push(skip(format!(
+                return Err(skip(format!(
                     "too short to evaluate: {} samples ({:.3} s), at least {MIN_STROKE_SAMPLES} needed",
                     s.samples(),
                     s.samples() as f64 / fs
                 )));
-                continue;
             }
             if s.next_catch > recording.len() {
-                skipped.push(skip(format!("reaches past the recording ({} samples)", recording.len())));
-                continue;
+                return Err(skip(format!("reaches past the recording ({} samples)", recording.len())));
             }
-            let single = match whole.single(crew, *s) {
-                Ok(single) => single,
-                Err(e) => {
-                    skipped.push(skip(e.to_string()));
-                    continue;
-                }
-            };
+            let single = whole.single(crew, *s).map_err(|e| skip(e.to_string()))?;
             let speed = match (calibrated_speed, single.measured_speed, velocity, kept_mean_velocity) {
                 (true, Some(v), _, _) => v,
                 (_, _, Some(v), Some(mean)) => model.constants.v_avg + stroke_mean(v, s) - mean,
                 _ => model.constants.v_avg,
             };
             let constants = crate::ModelConstants { v_avg: speed, ..model.constants.clone() };
-            let one = match CrewModel::new(crew, &constants, single) {
-                Ok(one) => one,
-                Err(e) => {
-                    skipped.push(skip(e.to_string()));
-                    continue;
-                }
-            };
+            let one = CrewModel::new(crew, &constants, single).map_err(|e| skip(e.to_string()))?;
             let dt = one.dt_s();
             let measured = one.measured_boat_accel();
             let m_sys = one.crew_motion(method, correction, measured).ok().map(|motions| one.boat_accel_m_sys(&motions));
             let timing = &synchrony.per_stroke[k];
-            rows.push(StrokeRow {
+            Ok(StrokeRow {
                 stroke: k + 1,
                 catch_index: s.catch + recording.first_row,
                 start_s: time(s.catch),
@@ -240,7 +230,16 @@ impl StrokeByStroke {
                     .iter()
                     .map(|t| Some((t.as_ref()?.catch_time_s - timing[reference].as_ref()?.catch_time_s) * 1000.0))
                     .collect(),
-            });
+            })
+        };
+        let evaluated: Vec<Result<StrokeRow, SkippedStroke>> = strokes.par_iter().enumerate().map(|(k, s)| evaluate(k, s)).collect();
+        let mut rows = Vec::with_capacity(evaluated.len());
+        let mut skipped = Vec::new();
+        for outcome in evaluated {
+            match outcome {
+                Ok(row) => rows.push(row),
+                Err(skip) => skipped.push(skip),
+            }
         }
         let t: Vec<f64> = rows.iter().map(|r| r.start_s).collect();
         let speed_trend = Trend::fit(&t, &rows.iter().map(|r| r.mean_speed_mps).collect::<Vec<_>>());

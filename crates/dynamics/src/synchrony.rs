@@ -13,6 +13,7 @@
 //! with the standard error of the mean `SD/√n`, the band that narrows as
 //! strokes are added.
 
+use rayon::prelude::*;
 use rowdyn_signal::{drive_forces, gate_strokes, Channel, ChannelKind, DriveForce, GateStroke, Recording, Seat, Stroke};
 use serde::Serialize;
 
@@ -166,7 +167,7 @@ impl Synchrony {
     pub fn of_strokes(recording: &Recording, strokes: &[Stroke], crew: &Crew) -> Synchrony {
         let stroke_seat = crew.stroke_seat().map_or(Seat::BOW, |r| r.seat);
         let timings: Vec<Vec<Option<RowerTiming>>> = {
-            let by_rower: Vec<Vec<Option<RowerTiming>>> = crew.rowers.iter().map(|r| rower_timings(recording, strokes, r)).collect();
+            let by_rower: Vec<Vec<Option<RowerTiming>>> = crew.rowers.par_iter().map(|r| rower_timings(recording, strokes, r)).collect();
             (0..strokes.len()).map(|k| by_rower.iter().map(|r| r[k]).collect()).collect()
         };
         let reference = crew.rowers.iter().position(|r| r.seat == stroke_seat).unwrap_or(0);

@@ -325,8 +325,93 @@ impl fmt::Display for Channel {
 /// Canonical names sort as text, so tables and files list channels in the
 /// same order as before names were typed.
 impl Ord for Channel {
+    /// The order of the canonical names as text, found without writing the
+    /// names out: recordings keep their channels in ordered maps that are
+    /// searched for every stroke, and a `to_string` per comparison was a
+    /// third of `rowdyn strokes`.
     fn cmp(&self, other: &Channel) -> std::cmp::Ordering {
-        self.to_string().cmp(&other.to_string())
+        use std::cmp::Ordering;
+        if self == other {
+            return Ordering::Equal;
+        }
+        // `boat_…` < `r…` < `time`.
+        let class = |c: &Channel| match (c.kind, c.seat) {
+            (ChannelKind::Time, _) => 2,
+            (_, None) => 0,
+            (_, Some(_)) => 1,
+        };
+        match class(self).cmp(&class(other)) {
+            Ordering::Equal => {}
+            unequal => return unequal,
+        }
+        if let (Some(a), Some(b)) = (self.seat, other.seat) {
+            if a != b {
+                // `r{seat}_…`: the digits and the `_` after them decide (a
+                // digit sorts before `_`, so `r10_` < `r1_`).
+                let (mut x, mut y) = (NameBytes::default(), NameBytes::default());
+                x.push_decimal(a.0);
+                x.push(b"_");
+                y.push_decimal(b.0);
+                y.push(b"_");
+                return x.as_bytes().cmp(y.as_bytes());
+            }
+        }
+        // The same prefix (`boat_` or `r{seat}_`): what follows decides.
+        let (mut x, mut y) = (NameBytes::default(), NameBytes::default());
+        self.write_tail(&mut x);
+        other.write_tail(&mut y);
+        x.as_bytes().cmp(y.as_bytes())
+    }
+}
+
+/// Part of a canonical channel name in a fixed buffer (the longest name,
+/// `r65535_stbd_angle_vel`, has 21 bytes).
+struct NameBytes {
+    buf: [u8; 32],
+    len: usize,
+}
+
+impl Default for NameBytes {
+    fn default() -> NameBytes {
+        NameBytes { buf: [0; 32], len: 0 }
+    }
+}
+
+impl NameBytes {
+    fn push(&mut self, bytes: &[u8]) {
+        // Every name fits (see above); `min` only keeps this panic-free.
+        let n = bytes.len().min(self.buf.len() - self.len);
+        self.buf[self.len..self.len + n].copy_from_slice(&bytes[..n]);
+        self.len += n;
+    }
+
+    fn push_decimal(&mut self, mut value: u16) {
+        let mut digits = [0u8; 5];
+        let mut start = digits.len();
+        loop {
+            start -= 1;
+            digits[start] = b'0' + (value % 10) as u8;
+            value /= 10;
+            if value == 0 {
+                break;
+            }
+        }
+        self.push(&digits[start..]);
+    }
+
+    fn as_bytes(&self) -> &[u8] {
+        &self.buf[..self.len]
+    }
+}
+
+impl Channel {
+    /// The name after `boat_` or `r{seat}_` (`Display` writes the rest).
+    fn write_tail(&self, out: &mut NameBytes) {
+        if let (Some(_), Some(side)) = (self.seat, self.side) {
+            out.push(side.tag().as_bytes());
+            out.push(b"_");
+        }
+        out.push(self.kind.suffix().as_bytes());
     }
 }
 
@@ -393,12 +478,12 @@ mod tests {
         Seat::new(n).expect("a seat")
     }
 
-    #[test]
-    fn every_channel_round_trips_through_its_name() {
+    /// Every kind of channel, on seats of one, two and five digits.
+    fn all_channels() -> Vec<Channel> {
         let mut all = vec![Channel::TIME];
         for kind in ChannelKind::ALL {
             if kind.is_per_seat() {
-                for s in [1, 2, 8, 12] {
+                for s in [1, 2, 8, 10, 12, 65535] {
                     if kind.is_gate() {
                         for side in [None, Some(Side::Port), Some(Side::Starboard)] {
                             all.push(Channel::gate(kind, seat(s), side));
@@ -411,7 +496,22 @@ mod tests {
                 all.push(Channel::boat(kind));
             }
         }
-        for c in &all {
+        all
+    }
+
+    #[test]
+    fn the_order_of_channels_is_the_order_of_their_names() {
+        let all = all_channels();
+        for a in &all {
+            for b in &all {
+                assert_eq!(a.cmp(b), a.to_string().cmp(&b.to_string()), "{a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn every_channel_round_trips_through_its_name() {
+        for c in &all_channels() {
             let name = c.to_string();
             assert_eq!(name.parse::<Channel>().expect(&name), *c, "{name}");
         }

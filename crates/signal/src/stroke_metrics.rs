@@ -218,17 +218,23 @@ fn refine(x: &[f64], i: usize, kind: Extremum, w: usize) -> Option<Vertex> {
 /// coefficients from the constant up, by the normal equations (a 5×5
 /// system at most, well conditioned on so small a symmetric window).
 fn polyfit(y: &[f64], w: usize, degree: usize) -> Option<Vec<f64>> {
+    // On the stack (degree ≤ 4): it runs twice per oar per stroke, and a
+    // heap row per sample was most of `rowdyn strokes`' synchrony time.
+    const MAX_TERMS: usize = 5;
+    if degree >= MAX_TERMS {
+        return None;
+    }
     let m = degree + 1;
-    let mut a = vec![vec![0.0; m + 1]; m];
+    let mut rows = [[0.0; MAX_TERMS + 1]; MAX_TERMS];
+    let a = &mut rows[..m];
+    let mut powers = [0.0; 2 * MAX_TERMS];
     for (j, &yj) in y.iter().enumerate() {
         let u = j as f64 - w as f64;
-        let powers: Vec<f64> = (0..2 * m)
-            .scan(1.0, |p, _| {
-                let current = *p;
-                *p *= u;
-                Some(current)
-            })
-            .collect();
+        let mut p = 1.0;
+        for power in &mut powers[..2 * m] {
+            *power = p;
+            p *= u;
+        }
         for r in 0..m {
             for c in 0..m {
                 a[r][c] += powers[r + c];
@@ -243,11 +249,11 @@ fn polyfit(y: &[f64], w: usize, degree: usize) -> Option<Vec<f64>> {
         if a[col][col].abs() < 1e-12 {
             return None;
         }
-        let pivot_row = a[col].clone();
+        let pivot_row = a[col];
         for (r, row) in a.iter_mut().enumerate() {
             if r != col {
                 let f = row[col] / pivot_row[col];
-                for (x, p) in row.iter_mut().zip(&pivot_row).skip(col) {
+                for (x, p) in row[..=m].iter_mut().zip(&pivot_row[..=m]).skip(col) {
                     *x -= f * p;
                 }
             }
