@@ -87,3 +87,27 @@ fn a_stroke_too_short_to_evaluate_is_a_named_skipped_row() {
     assert_eq!(out.skipped[0].stroke, 2);
     assert!(out.skipped[0].reason.contains("too short to evaluate: 5 samples"), "{}", out.skipped[0].reason);
 }
+
+#[test]
+fn strokes_in_parallel_are_the_serial_result_bit_for_bit() {
+    // The eight (8 rowers in parallel in the synchrony, every stroke its own
+    // task), with a stroke too short to evaluate in the middle so that the
+    // order of rows *and* skipped strokes is checked too.
+    let (twin, stroke) = stroke_of(spec("m8+_36.ron"));
+    let model = rowdyn_dynamics::CrewModel::new(&twin.crew, &twin.constants, stroke).expect("model");
+    let correction = rowdyn_dynamics::FootCorrection::identity(&model.crew);
+    let mut strokes = model.stroke.strokes.kept.clone();
+    let first = strokes[0];
+    strokes.insert(strokes.len() / 2, rowdyn_signal::Stroke::new(first.catch, first.catch + 2, first.catch + 5));
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+        pool.install(|| rowdyn_dynamics::StrokeByStroke::run_strokes(&model, &correction, &strokes).expect("evaluated"))
+    };
+    let (serial, parallel) = (run(1), run(4));
+    assert!(serial.rows.len() >= 10 && serial.skipped.len() == 1, "{} rows, {} skipped", serial.rows.len(), serial.skipped.len());
+    assert_eq!(serial.skipped[0].stroke, strokes.len() / 2 + 1);
+    assert!(serial.rows.windows(2).all(|w| w[0].stroke < w[1].stroke));
+    // `{:?}` prints every f64 exactly (shortest round trip), NaN included.
+    assert_eq!(format!("{serial:?}"), format!("{parallel:?}"));
+    assert_eq!(serial, parallel);
+}
