@@ -108,7 +108,8 @@ fn work(f: impl Fn(usize) -> f64, v: &[f64], dt: f64) -> f64 {
 }
 
 /// The audit of a §7 configuration: its rowers' outcomes and the predicted
-/// boat velocity (`M + 1` samples).
+/// boat velocity (`M + 1` samples). `W_crew` is the crew's motion as rowed,
+/// a moved stroke's body term included.
 pub(crate) fn section7(inputs: &AuditInputs, rowers: &[&RowerOutcome], velocity: &[f64]) -> EnergyAudit {
     let dt = inputs.dt;
     let m = velocity.len() - 1;
@@ -129,9 +130,26 @@ pub(crate) fn section7(inputs: &AuditInputs, rowers: &[&RowerOutcome], velocity:
     } else {
         work(|k| inputs.drag_n[k], velocity, dt)
     };
-    let w_crew = work(|k| inputs.crew_n[k], velocity, dt);
+    // `Σ m_r*·ü_r` as rowed: a rower whose stroke is moved in time (a catch
+    // shift) carries `body_shift_x_n = m_r*·ü_r − m_r*·ü_r'` (empty otherwise).
+    let moved: Vec<&[f64]> = rowers.iter().map(|r| r.body_shift_x_n.as_slice()).filter(|b| !b.is_empty()).collect();
+    let w_crew = if moved.is_empty() {
+        work(|k| inputs.crew_n[k], velocity, dt)
+    } else {
+        work(|k| inputs.crew_n[k] - moved.iter().map(|b| b.get(k).copied().unwrap_or(0.0)).sum::<f64>(), velocity, dt)
+    };
     let ratio = inputs.blades.as_ref().map(|blades| blade_law_ratio(blades, rowers, velocity));
     EnergyAudit::from_works(w_handle, w_blade - w_prop, w_prop, w_drag, w_crew, ratio.filter(|r| r.is_finite()))
+}
+
+/// `∫C1·|v|³ dt + ∫F_air·v dt` over the closed period (J): the drag work the
+/// predicted `velocity` (`M + 1` samples) needs, whatever drag the mode kept.
+pub(crate) fn drag_work_at_speed(inputs: &AuditInputs, velocity: &[f64]) -> f64 {
+    let m = velocity.len() - 1;
+    let c1 = inputs.drag_c1;
+    let hull = inputs.dt * (0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3))
+        + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>());
+    hull + work(|k| inputs.air_n[k], velocity, inputs.dt)
 }
 
 /// `RMS(C2·shape(v_n')) / RMS(F_blade')` over every rower's drive samples

@@ -10,7 +10,8 @@
 //! `BladeArea` factor. An inboard change keeps the oar's length (its
 //! outboard changes by the opposite amount); an oar-length change keeps the
 //! inboard and the oar's mass (`I_gate' = m_oar·l_oar'²/12`). Span only
-//! enters the validity checks.
+//! enters the validity checks. A catch shift moves her whole stroke in time
+//! ([`rowdyn_dynamics::RowerProfile::delayed`]), her work per stroke kept.
 
 use rowdyn_calibration::BladeFit;
 use rowdyn_dynamics::{
@@ -122,6 +123,11 @@ impl HydroModel {
             r.handle_shift_m = c.foot_stretcher_m;
             r.blade.c2_n_s2_per_m2 = self.c2[i] * c.blade_area;
             r.effort = Effort::Work(self.work_j[i] * c.power);
+            // Technique (issue 14): her stroke moved in time, her work kept
+            // by the effort solved for it; the baseline's bits when 0.
+            if c.catch_shift_ms != 0.0 {
+                r.profile = r.profile.delayed(c.catch_shift_ms / 1000.0);
+            }
         }
         crew
     }

@@ -104,4 +104,4 @@ pub use sweep::{
     AUDIT_COLUMNS,
 };
 pub use sweep_file::{Axis, AxisEnd, AxisSpec, Grid, GridSlice, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};
-pub use technique::{technique_what_ifs, DriveWindow, TechniqueWhatIfs, WhatIf};
+pub use technique::{technique_what_ifs, DriveWindow, TechniqueWhatIfs, WhatIf, ENERGY_TOLERANCE_SHARE};

@@ -798,14 +798,12 @@ impl RiggingModel {
                 &format!("needs mode Hydrodynamic or PowerConstrained (mode {} keeps the force, not the work)", mode.name()),
             ));
         }
-        if change.catch_shift_ms.abs() > 1e-12 && mode == Mode::Hydrodynamic {
-            // The forward simulation rows each rower's own profile from her
-            // own catch; moving it in time is not modelled there (yet).
-            fail!(factor(
-                "catch_shift_ms",
-                change.catch_shift_ms,
-                "is not available in mode Hydrodynamic: use ForceConstrained, PowerConstrained or PeriodicDrag",
-            ));
+        if change.catch_shift_ms != 0.0 && mode == Mode::Hydrodynamic {
+            // The forward simulation moves her profiles in time (hydro.rs);
+            // her drive must stay inside the stroke, as in the §7 modes.
+            if let Err(e) = self.check_catch_shift(i, change.catch_shift_ms) {
+                fail!(e);
+            }
         }
         let length = r.length_m + change.oar_length_m;
         let inboard = r.inboard_m + change.inboard_m;

@@ -19,7 +19,17 @@
 //! `PeriodicDrag` (drag from the predicted speed, the periodic `v_init`)
 //! compares timings on equal terms. There, for a fixed total impulse the
 //! mean of `C1·v²` is fixed, so `v̄² = F̄/C1 − var(v)`: what timing changes is
-//! the speed's fluctuation over the stroke.
+//! the speed's fluctuation over the stroke. Each what-if says whether its
+//! speed is backed by energy ([`WhatIf::unbalanced_energy_j`]): the kept
+//! start speed of the first two modes shows there.
+//!
+//! In `Hydrodynamic` (MODEL.md §8) the forward simulation rows her profiles
+//! moved in time ([`rowdyn_dynamics::RowerProfile::delayed`]): her catch,
+//! finish and recovery paths move, her force and centre of mass over the
+//! drive position do not, and the periodic solve keeps her handle work.
+//! Her blade then meets the boat at another speed, so what timing changes
+//! there is the slip as well as the fluctuation; its §8 audit is the
+//! simulation's own.
 //!
 //! **Mean shape.** A rower's shape is her handle force ⊥ the oar over her
 //! own drive against her normalised arc `s = (θ − θ_catch)/(θ_finish − θ_catch)`,
@@ -32,7 +42,8 @@ use rowdyn_dynamics::Seat;
 use rowdyn_signal::{periodic_derivative, periodic_shift, NormalisedSignature};
 use serde::Serialize;
 
-use crate::{CrewChange, Infeasible, Mode, RiggingChange, RiggingError, RiggingModel, RowerOutcome};
+use crate::audit::{drag_work_at_speed, EnergyAudit};
+use crate::{CrewChange, Infeasible, Mode, Outcome, RiggingChange, RiggingError, RiggingModel, RowerOutcome};
 
 /// Points of a drive shape: finer than a signature's 50 (MODEL.md §2.7), so
 /// that rowing her own shape through the grid gives back her own force.
@@ -103,23 +114,31 @@ impl RiggingModel {
 
     /// Rower `i`'s outcome `o` with her stroke delayed by `shift_ms`; `o`
     /// itself for no shift (so a zero shift is the baseline bit for bit).
+    /// A shift of rower `i` by `shift_ms` that moves her drive out of the
+    /// stroke ([`RiggingModel::catch_shift_limits_ms`]) is
+    /// [`Infeasible::DrivePastPeriod`], in every mode.
+    pub(crate) fn check_catch_shift(&self, i: usize, shift_ms: f64) -> Result<(), Infeasible> {
+        let (lower_ms, upper_ms) = self.catch_shift_limits_at(i);
+        if shift_ms > lower_ms && shift_ms < upper_ms {
+            return Ok(());
+        }
+        let w = self.drive_window_at(i);
+        Err(Infeasible::DrivePastPeriod {
+            seat: self.rowers[i].seat,
+            shift_ms,
+            catch_ms: w.catch_s * 1000.0,
+            finish_ms: w.finish_s * 1000.0,
+            lower_ms,
+            upper_ms,
+            period_ms: w.period_s * 1000.0,
+        })
+    }
+
     pub(crate) fn shift_outcome(&self, i: usize, mut o: RowerOutcome, shift_ms: f64) -> Result<RowerOutcome, Infeasible> {
         if shift_ms == 0.0 {
             return Ok(o);
         }
-        let (lower_ms, upper_ms) = self.catch_shift_limits_at(i);
-        if !(shift_ms > lower_ms && shift_ms < upper_ms) {
-            let w = self.drive_window_at(i);
-            return Err(Infeasible::DrivePastPeriod {
-                seat: o.seat,
-                shift_ms,
-                catch_ms: w.catch_s * 1000.0,
-                finish_ms: w.finish_s * 1000.0,
-                lower_ms,
-                upper_ms,
-                period_ms: w.period_s * 1000.0,
-            });
-        }
+        self.check_catch_shift(i, shift_ms)?;
         let d = shift_ms / 1000.0 / self.dt;
         o.angle_rad = periodic_shift(&o.angle_rad, d);
         o.blade_x_n = periodic_shift(&o.blade_x_n, d);
@@ -254,6 +273,21 @@ impl RiggingModel {
     }
 }
 
+impl RiggingModel {
+    /// `W_handle − W_slip − W_crew − W_drag(C1·|v|³)` of an outcome (J): what
+    /// its rowers leave over after the drag its own speed needs. The modes
+    /// that solve the drag from the speed have it in their audit; the
+    /// others' audit carries the kept drag, so it is taken from the speed.
+    pub fn energy_balance_j(&self, outcome: &Outcome) -> f64 {
+        let a = &outcome.audit;
+        let drag = match self.mode() {
+            Mode::PeriodicDrag | Mode::Hydrodynamic => a.w_drag_j,
+            _ => drag_work_at_speed(&self.audit_inputs(), &outcome.boat_velocity),
+        };
+        a.w_handle_j - a.w_slip_j - a.w_crew_j - drag
+    }
+}
+
 /// One technique what-if, a row like a sweep's.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WhatIf {
@@ -273,7 +307,25 @@ pub struct WhatIf {
     pub work_j: Option<Vec<f64>>,
     /// Why not, when infeasible.
     pub reason: Option<String>,
+    /// The energy audit of the what-if (MODEL.md §8).
+    pub audit: Option<EnergyAudit>,
+    /// The energy its predicted speed does not account for, relative to the
+    /// baseline (J per stroke): the change of the drag work that speed needs
+    /// at `C1·|v|³` minus the change of what the rowers leave for it,
+    /// `W_handle − W_slip − W_crew`. Positive: the prediction creates
+    /// energy; negative: energy vanishes (a speed lost to the mode, not to
+    /// the water). ≈ 0 in `PeriodicDrag` and `Hydrodynamic`; in
+    /// `ForceConstrained` and `PowerConstrained`, which keep the baseline's
+    /// drag and start speed, a moved stroke shows here.
+    pub unbalanced_energy_j: Option<f64>,
+    /// `|unbalanced_energy_j|` within [`ENERGY_TOLERANCE_SHARE`] of the
+    /// baseline's handle work: the speed change is backed by energy.
+    pub energy_consistent: Option<bool>,
 }
+
+/// Share of the baseline's handle work per stroke that a what-if's
+/// [`WhatIf::unbalanced_energy_j`] may reach and still count as consistent.
+pub const ENERGY_TOLERANCE_SHARE: f64 = 1e-3;
 
 /// The technique what-ifs of a crew in one mode.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -301,18 +353,27 @@ pub fn technique_what_ifs(model: &RiggingModel, catch_offsets_ms: &[(Seat, f64)]
     if let Some((seat, _)) = catch_offsets_ms.iter().find(|(s, _)| !seats.contains(s)) {
         return Err(RiggingError::UnknownSeat { seat: *seat, rowers: seats.len() });
     }
-    let baseline = model.evaluate(&CrewChange::none())?.mean_speed_mps;
-    let row = |name: String, seat: Option<Seat>, shifts: Vec<(Seat, f64)>, result: Result<crate::Outcome, RiggingError>| match result {
-        Ok(o) => WhatIf {
-            name,
-            seat,
-            catch_shift_ms: shifts,
-            feasible: true,
-            mean_speed_mps: Some(o.mean_speed_mps),
-            speed_gain_mps: Some(o.mean_speed_mps - baseline),
-            work_j: Some(o.rowers.iter().map(|r| r.work_j).collect()),
-            reason: None,
-        },
+    let base = model.evaluate(&CrewChange::none())?;
+    let baseline = base.mean_speed_mps;
+    let base_balance = model.energy_balance_j(&base);
+    let tolerance = ENERGY_TOLERANCE_SHARE * base.audit.w_handle_j.abs();
+    let row = |name: String, seat: Option<Seat>, shifts: Vec<(Seat, f64)>, result: Result<Outcome, RiggingError>| match result {
+        Ok(o) => {
+            let unbalanced = base_balance - model.energy_balance_j(&o);
+            WhatIf {
+                name,
+                seat,
+                catch_shift_ms: shifts,
+                feasible: true,
+                mean_speed_mps: Some(o.mean_speed_mps),
+                speed_gain_mps: Some(o.mean_speed_mps - baseline),
+                work_j: Some(o.rowers.iter().map(|r| r.work_j).collect()),
+                reason: None,
+                audit: Some(o.audit),
+                unbalanced_energy_j: Some(unbalanced),
+                energy_consistent: Some(unbalanced.abs() <= tolerance),
+            }
+        }
         Err(e) => WhatIf {
             name,
             seat,
@@ -322,6 +383,9 @@ pub fn technique_what_ifs(model: &RiggingModel, catch_offsets_ms: &[(Seat, f64)]
             speed_gain_mps: None,
             work_j: None,
             reason: Some(e.to_string()),
+            audit: None,
+            unbalanced_energy_j: None,
+            energy_consistent: None,
         },
     };
     let shift = |pairs: &[(Seat, f64)]| {

@@ -190,3 +190,140 @@ fn a_sweep_over_catch_shifts_agrees_with_evaluate_in_every_mode() {
         }
     }
 }
+
+/// The twin's catch offsets as `analyze` measures them (ms, + = later than the stroke seat).
+fn measured_offsets(crew: &CrewModel) -> Vec<(Seat, f64)> {
+    Synchrony::of(&crew.stroke, &crew.crew).seats.iter().map(|s| (s.seat, s.catch_ms.unwrap().mean)).collect()
+}
+
+#[test]
+fn a_catch_shift_of_zero_is_the_baseline_bit_for_bit_in_hydrodynamic_mode() {
+    let (crew, corr) = sync_crew();
+    let rig = rigging(&crew, &corr, Mode::Hydrodynamic);
+    let none = rig.evaluate(&CrewChange::none()).unwrap();
+    let zero = rig.evaluate(&shift(&[(1, 0.0), (2, 0.0), (3, -0.0), (4, 0.0)])).unwrap();
+    assert_eq!(none, zero);
+    let hydro = rig.hydro().unwrap();
+    let changes = vec![RiggingChange { catch_shift_ms: 0.0, ..RiggingChange::NONE }; 4];
+    assert_eq!(hydro.summary(&changes, None).unwrap(), hydro.summary(&[RiggingChange::NONE; 4], None).unwrap());
+}
+
+#[test]
+fn in_hydrodynamic_mode_a_shift_moves_her_stroke_keeps_her_work_and_closes_the_audit() {
+    let (crew, corr) = sync_crew();
+    let rig = rigging(&crew, &corr, Mode::Hydrodynamic);
+    let base = rig.evaluate(&CrewChange::none()).unwrap();
+    let moved = rig.evaluate(&shift(&[(1, -30.0)])).unwrap();
+    // Her work is kept by the solve (to its relative tolerance), the others' too.
+    for (m, b) in moved.rowers.iter().zip(&base.rowers) {
+        assert!((m.work_j - b.work_j).abs() < 1e-6 * b.work_j, "{} vs {}", m.work_j, b.work_j);
+    }
+    // Her catch (the angle's minimum) is 30 ms earlier; the stroke seat's is where it was.
+    let dt = crew.dt_s();
+    let argmin = |x: &[f64]| (0..x.len()).min_by(|&i, &j| x[i].total_cmp(&x[j])).unwrap() as f64;
+    let moved_ms = (argmin(&moved.rowers[0].angle_rad) - argmin(&base.rowers[0].angle_rad)) * dt * 1000.0;
+    assert!((moved_ms + 30.0).abs() <= 1.5 * dt * 1000.0, "{moved_ms} ms");
+    assert_eq!(argmin(&moved.rowers[3].angle_rad), argmin(&base.rowers[3].angle_rad));
+    // The §8 audit of the moved configuration closes as the baseline's does.
+    let (a, b) = (moved.audit, base.audit);
+    assert!(a.closure_j.abs() < 1e-4 * a.w_handle_j, "{a:?}");
+    assert!(!a.creates_energy && a.w_slip_j > 0.0);
+    assert!((a.w_handle_j - b.w_handle_j).abs() < 1e-5 * b.w_handle_j);
+    // Moving the whole crew changes nothing (the period has no start).
+    let all = rig.evaluate(&shift(&[(1, 17.3), (2, 17.3), (3, 17.3), (4, 17.3)])).unwrap();
+    assert!((all.mean_speed_mps - base.mean_speed_mps).abs() < 1e-7, "{} vs {}", all.mean_speed_mps, base.mean_speed_mps);
+}
+
+#[test]
+fn in_hydrodynamic_mode_a_shift_past_the_stroke_is_a_named_infeasible_row() {
+    let (crew, corr) = sync_crew();
+    let rig = rigging(&crew, &corr, Mode::Hydrodynamic);
+    let (lo, hi) = rig.catch_shift_limits_ms(seat(2)).unwrap();
+    let err = rig.evaluate(&shift(&[(2, hi + 1.0)])).unwrap_err();
+    assert!(matches!(err, RiggingError::Infeasible(Infeasible::DrivePastPeriod { .. })), "{err}");
+    assert!(err.to_string().contains("rower 2") && err.to_string().contains("past the stroke"), "{err}");
+    assert!(matches!(rig.evaluate(&shift(&[(2, lo - 1.0)])).unwrap_err(), RiggingError::Infeasible(Infeasible::DrivePastPeriod { .. })));
+    // Within the stroke but beyond what the forward model's fixed approach
+    // to the catch allows: the simulation names the rower.
+    let text = rig.evaluate(&shift(&[(2, 0.6 * hi)])).unwrap_err().to_string();
+    assert!(text.contains("rower 2"), "{text}");
+    // In a sweep the rows keep their places.
+    let grid = Grid::new(vec![Axis { seat: seat(2), param: Param::CatchShift, values: vec![-15.0, 0.0, hi + 1.0] }], &rig.seats(), 10).unwrap();
+    let mut csv = Vec::new();
+    let summary = run_sweep(&rig, &grid, 1, &mut csv).unwrap();
+    let table = String::from_utf8(csv).unwrap();
+    assert_eq!((summary.configurations, summary.feasible), (3, 2), "{table}");
+    assert!(table.lines().nth(3).unwrap().contains("past the stroke"), "{table}");
+    // The sweep's rows are the evaluations.
+    let row = |k: usize| table.lines().nth(k + 1).unwrap().split(',').nth(2).unwrap().parse::<f64>().unwrap();
+    assert!((row(0) - rig.evaluate(&shift(&[(2, -15.0)])).unwrap().mean_speed_mps).abs() < 1e-9);
+    assert!((row(1) - rig.evaluate(&CrewChange::none()).unwrap().mean_speed_mps).abs() < 1e-9);
+}
+
+#[test]
+fn putting_the_late_rowers_in_time_never_costs_speed_where_the_drag_follows_the_speed() {
+    // What the w4x_sync twin shows (bow 30 ms, two 15 ms late; measured
+    // 30.0 and 14.3 ms): being in time is worth very little to a boat
+    // whose rowers keep their work.
+    // * PeriodicDrag (surge model, the kinematic twin's own physics): the
+    //   mean drag is fixed by the crew's impulse and timing only changes the
+    //   speed's fluctuation; the gains are hundredths of a mm/s (bow −0.01,
+    //   two +0.01, both −0.03 mm/s: zero within the model), matched by the
+    //   twin re-simulated in time (the test above).
+    // * Hydrodynamic (slipping blades, the blade law fitted on the twin):
+    //   the bow in time gains +0.21 mm/s, the whole crew in time +0.13 mm/s;
+    //   two alone −0.18 mm/s, with her catch then landing where the bow
+    //   still pulls late. Rowing later instead costs more (bow another 30 ms
+    //   late −0.80 mm/s): the gain of timing is well under 0.1 % of the
+    //   speed, as small as the twins' physics make it.
+    // "Never costs speed" holds to 0.2 mm/s (0.004 % of 4.94 m/s), and every
+    // one of these speeds is backed by the rowers' energy.
+    let (crew, corr) = sync_crew();
+    let offsets = measured_offsets(&crew);
+    assert!((offsets[0].1 - 30.0).abs() < 3.0 && (offsets[1].1 - 15.0).abs() < 3.0, "{offsets:?}");
+    for mode in [Mode::PeriodicDrag, Mode::Hydrodynamic] {
+        let rig = rigging(&crew, &corr, mode);
+        let what = technique_what_ifs(&rig, &offsets).unwrap();
+        for name in ["seat 1 in time", "seat 2 in time", "all in time"] {
+            let row = what.rows.iter().find(|r| r.name == name).unwrap();
+            let gain = row.speed_gain_mps.unwrap();
+            eprintln!("{mode:?} {name}: {:+.4} mm/s, unbalanced {:+.3} J", gain * 1e3, row.unbalanced_energy_j.unwrap());
+            assert!(gain > -2e-4, "{mode:?} {name}: costs {gain} m/s");
+            assert!(gain < 2e-3, "{mode:?} {name}: {gain} m/s is more than timing can give");
+            assert_eq!(row.energy_consistent, Some(true), "{mode:?} {name}: {row:?}");
+        }
+        if mode == Mode::Hydrodynamic {
+            // With slipping blades, later still costs more than in time gains.
+            let late = rig.evaluate(&shift(&[(1, 30.0)])).unwrap().mean_speed_mps - what.baseline_mean_speed_mps;
+            let in_time = what.rows.iter().find(|r| r.name == "seat 1 in time").unwrap().speed_gain_mps.unwrap();
+            assert!(in_time > late + 5e-4, "{mode:?}: in time {in_time} vs later still {late}");
+        }
+    }
+}
+
+#[test]
+fn a_catch_shift_in_force_constrained_mode_is_flagged_by_its_energy() {
+    // ForceConstrained keeps the baseline's drag series and start speed:
+    // moving the bow 30 ms later "costs" 18 mm/s, earlier "gains" 20 mm/s,
+    // with the same handle work and slip. The drag that speed needs
+    // (C1·|v|³) does not match what the rowers leave for it: the what-if is
+    // flagged, in both directions (a loss the water did not take, a gain
+    // from nothing).
+    let (crew, corr) = sync_crew();
+    let rig = rigging(&crew, &corr, Mode::ForceConstrained);
+    let what = technique_what_ifs(&rig, &[(seat(1), 30.0), (seat(4), 0.0)]).unwrap();
+    let in_time = what.rows.iter().find(|r| r.name == "seat 1 in time").unwrap();
+    let gain = in_time.speed_gain_mps.unwrap();
+    assert!(gain > 0.01, "{gain}");
+    assert_eq!(in_time.energy_consistent, Some(false), "{in_time:?}");
+    assert!(in_time.unbalanced_energy_j.unwrap() > 5.0, "{in_time:?}");
+    let later = technique_what_ifs(&rig, &[(seat(1), -30.0)]).unwrap();
+    let row = &later.rows[0];
+    assert!(row.speed_gain_mps.unwrap() < -0.01 && row.unbalanced_energy_j.unwrap() < -5.0, "{row:?}");
+    assert_eq!(row.energy_consistent, Some(false));
+    // The same shift in PeriodicDrag is consistent: its audit follows the moved body.
+    let periodic = technique_what_ifs(&rigging(&crew, &corr, Mode::PeriodicDrag), &[(seat(1), -30.0)]).unwrap();
+    let p = &periodic.rows[0];
+    assert_eq!(p.energy_consistent, Some(true), "{p:?}");
+    assert!(p.audit.unwrap().closure_j.abs() < 1e-6 * p.audit.unwrap().w_handle_j, "{p:?}");
+}

@@ -96,6 +96,23 @@ pub struct RowerProfile {
     pub handle_travel_m: f64,
 }
 
+impl RowerProfile {
+    /// Her whole stroke moved later in time by `shift_s` (earlier when
+    /// negative), a catch shift (issue 14): her catch and finish times and
+    /// her recovery paths in time move with it; her force and centre of
+    /// mass over the drive position, and so her handle work for a given
+    /// effort, do not. Nothing is resampled, so the moved stroke is hers.
+    pub fn delayed(&self, shift_s: f64) -> RowerProfile {
+        RowerProfile {
+            handle_path: self.handle_path.clone().delayed(shift_s),
+            com_path: self.com_path.clone().delayed(shift_s),
+            catch_s: self.catch_s + shift_s,
+            finish_s: self.finish_s + shift_s,
+            ..self.clone()
+        }
+    }
+}
+
 /// One rower of a forward simulation: her profiles, her oar and blade under
 /// the rigging simulated, and what she keeps.
 #[derive(Debug, Clone, PartialEq, Serialize)]

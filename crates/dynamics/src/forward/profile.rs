@@ -202,6 +202,14 @@ pub struct PeriodicSpline {
     step: f64,
     /// `(t₀, y₀, w)` of the correction.
     anchor: Option<(f64, f64, f64)>,
+    /// The whole spline moved later in time by this (s): `S(t) = S₀(t − delay)`
+    /// ([`PeriodicSpline::delayed`]).
+    #[serde(skip_serializing_if = "is_zero")]
+    delay: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl PeriodicSpline {
@@ -215,7 +223,7 @@ impl PeriodicSpline {
         // m_{k−1} + 4m_k + m_{k+1} = 6(y_{k+1} − 2y_k + y_{k−1})/h², cyclic.
         let rhs: Vec<f64> = (0..m).map(|k| 6.0 * (values[(k + 1) % m] - 2.0 * values[k] + values[(k + m - 1) % m]) / (h * h)).collect();
         let second = solve_cyclic(&rhs);
-        Some(PeriodicSpline { values: values.to_vec(), second, period: period_s, step: h, anchor: None })
+        Some(PeriodicSpline { values: values.to_vec(), second, period: period_s, step: h, anchor: None, delay: 0.0 })
     }
 
     /// The period (s).
@@ -228,13 +236,32 @@ impl PeriodicSpline {
     pub fn anchored_at(mut self, t0: f64) -> PeriodicSpline {
         self.anchor = None;
         let (y0, w, _) = self.eval(t0);
-        self.anchor = Some((t0, y0, w));
+        self.anchor = Some((t0 - self.delay, y0, w));
         self
+    }
+
+    /// This spline moved later in time by `delay_s` (earlier when negative):
+    /// `S'(t) = S(t − delay_s)`, exactly (the samples are not resampled). A
+    /// rower's stroke moved by a catch shift (issue 14).
+    pub fn delayed(mut self, delay_s: f64) -> PeriodicSpline {
+        self.delay += delay_s;
+        self
+    }
+
+    /// How much later than its samples the spline runs (s).
+    pub fn delay_s(&self) -> f64 {
+        self.delay
     }
 
     /// `(S(t), S'(t), S''(t))` at any `t` (periodic).
     #[inline]
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        self.eval_own(t - self.delay)
+    }
+
+    /// [`PeriodicSpline::eval`] on the samples' own time axis (no delay).
+    #[inline]
+    fn eval_own(&self, t: f64) -> (f64, f64, f64) {
         let m = self.values.len();
         let x = (t / self.step).rem_euclid(m as f64);
         let k = (x as usize).min(m - 1);
@@ -265,9 +292,9 @@ impl PeriodicSpline {
         let h = self.step;
         let mut best = (0.0, sign * f64::INFINITY);
         let mut consider = |t: f64| {
-            let (v, _, _) = self.eval(t);
+            let (v, _, _) = self.eval_own(t);
             if sign * v < sign * best.1 {
-                best = (t, v);
+                best = (t + self.delay, v);
             }
         };
         for k in 0..m {
