@@ -193,3 +193,43 @@ fn rosenbrock_and_rk4_agree() {
         }
     }
 }
+
+#[test]
+fn a_rower_rowing_later_keeps_her_work_and_the_audit_closes() {
+    // Her profiles moved in time (a catch shift, issue 14): catch, finish
+    // and recovery paths later by 25 ms, her force over the drive kept.
+    let (_, base) = double();
+    let settings = ForwardSettings::default();
+    let options = SolveOptions { start_speed_mps: Some(base.start_speed_mps), ..Default::default() };
+    let state = solve_periodic(&base.crew, &settings, &options).unwrap();
+    let p = &base.crew.rowers[0].profile;
+    assert_eq!(p.delayed(0.0), *p);
+    let late = p.delayed(0.025);
+    assert!((late.catch_s - p.catch_s - 0.025).abs() < 1e-15 && (late.finish_s - p.finish_s - 0.025).abs() < 1e-15);
+    assert_eq!((late.force.clone(), late.com.clone(), late.handle_catch_m), (p.force.clone(), p.com.clone(), p.handle_catch_m));
+    for k in 0..20 {
+        let t = k as f64 * 0.093;
+        assert!((late.handle_path.eval(t + 0.025).0 - p.handle_path.eval(t).0).abs() < 1e-12);
+        assert!((late.com_path.eval(t + 0.025).0 - p.com_path.eval(t).0).abs() < 1e-12);
+    }
+    let mut crew = base.crew.clone();
+    crew.rowers[0].profile = late;
+    let moved = solve_periodic(&crew, &settings, &options).unwrap();
+    let r = &moved.result;
+    for (a, rower) in r.rowers.iter().zip(&crew.rowers) {
+        let Effort::Work(target) = rower.effort else { panic!() };
+        assert!((a.handle_j - target).abs() <= 1e-9 * target, "{} vs {target}", a.handle_j);
+    }
+    assert!(r.closure_j().abs() <= 1e-4 * r.handle_j(), "closure {} of {}", r.closure_j(), r.handle_j());
+    // Out of time costs little (the mean speed within 0.5 %), never gives energy.
+    let (v0, v1) = (state.result.mean_speed_mps, r.mean_speed_mps);
+    eprintln!("bow 25 ms late: {v0:.5} → {v1:.5} m/s");
+    assert!((v1 - v0).abs() < 5e-3 * v0 && v1 != v0, "{v0} vs {v1}");
+    // Both rowers later by the same time: the same stroke, started later.
+    let mut both = base.crew.clone();
+    for r in &mut both.rowers {
+        r.profile = r.profile.delayed(0.025);
+    }
+    let all = solve_periodic(&both, &settings, &options).unwrap();
+    assert!((all.result.mean_speed_mps - v0).abs() < 1e-7, "{} vs {v0}", all.result.mean_speed_mps);
+}

@@ -147,8 +147,9 @@ pub(crate) fn section7(inputs: &AuditInputs, rowers: &[&RowerOutcome], velocity:
 pub(crate) fn drag_work_at_speed(inputs: &AuditInputs, velocity: &[f64]) -> f64 {
     let m = velocity.len() - 1;
     let c1 = inputs.drag_c1;
-    let hull = inputs.dt * (0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3))
-        + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>());
+    let hull = inputs.dt
+        * (0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3))
+            + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>());
     hull + work(|k| inputs.air_n[k], velocity, inputs.dt)
 }
 

@@ -248,7 +248,8 @@ fn in_hydrodynamic_mode_a_shift_past_the_stroke_is_a_named_infeasible_row() {
     let text = rig.evaluate(&shift(&[(2, 0.6 * hi)])).unwrap_err().to_string();
     assert!(text.contains("rower 2"), "{text}");
     // In a sweep the rows keep their places.
-    let grid = Grid::new(vec![Axis { seat: seat(2), param: Param::CatchShift, values: vec![-15.0, 0.0, hi + 1.0] }], &rig.seats(), 10).unwrap();
+    let grid =
+        Grid::new(vec![Axis { seat: seat(2), param: Param::CatchShift, values: vec![-15.0, 0.0, hi + 1.0] }], &rig.seats(), 10).unwrap();
     let mut csv = Vec::new();
     let summary = run_sweep(&rig, &grid, 1, &mut csv).unwrap();
     let table = String::from_utf8(csv).unwrap();
@@ -267,12 +268,12 @@ fn putting_the_late_rowers_in_time_never_costs_speed_where_the_drag_follows_the_
     // whose rowers keep their work.
     // * PeriodicDrag (surge model, the kinematic twin's own physics): the
     //   mean drag is fixed by the crew's impulse and timing only changes the
-    //   speed's fluctuation; the gains are hundredths of a mm/s (bow −0.01,
-    //   two +0.01, both −0.03 mm/s: zero within the model), matched by the
+    //   speed's fluctuation; the gains are hundredths of a mm/s (bow −0.008,
+    //   two +0.005, both −0.026 mm/s: zero within the model), matched by the
     //   twin re-simulated in time (the test above).
     // * Hydrodynamic (slipping blades, the blade law fitted on the twin):
-    //   the bow in time gains +0.21 mm/s, the whole crew in time +0.13 mm/s;
-    //   two alone −0.18 mm/s, with her catch then landing where the bow
+    //   the bow in time gains +0.21 mm/s, the whole crew in time +0.11 mm/s;
+    //   two alone −0.15 mm/s, with her catch then landing where the bow
     //   still pulls late. Rowing later instead costs more (bow another 30 ms
     //   late −0.80 mm/s): the gain of timing is well under 0.1 % of the
     //   speed, as small as the twins' physics make it.

@@ -437,4 +437,35 @@ mod tests {
         let fd2 = (anchored.eval(1.31 + h).1 - anchored.eval(1.31 - h).1) / (2.0 * h);
         assert!((fd2 - anchored.eval(1.31).2).abs() < 1e-5);
     }
+
+    #[test]
+    fn a_delayed_periodic_spline_is_the_same_curve_later() {
+        let m = 40;
+        let period = 2.0;
+        let y: Vec<f64> = (0..m).map(|k| (2.0 * PI * k as f64 / m as f64).sin() + 0.3 * (4.0 * PI * k as f64 / m as f64).cos()).collect();
+        let s = PeriodicSpline::new(&y, period).unwrap().anchored_at(0.81);
+        // No delay is the spline bit for bit.
+        assert_eq!(s.clone().delayed(0.0), s);
+        for d in [0.03, -0.117, 2.5] {
+            let late = s.clone().delayed(d);
+            assert_eq!(late.delay_s(), d);
+            for k in 0..50 {
+                let t = k as f64 * 0.091 - 1.0;
+                let (a, b) = (late.eval(t), s.eval(t - d));
+                assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-10 && (a.2 - b.2).abs() < 1e-8, "{d} {t}");
+            }
+            // Still at rest at the (moved) anchor.
+            let (v, d1, _) = late.eval(0.81 + d);
+            assert!(v.abs() < 1e-12 && d1.abs() < 1e-10, "{v} {d1}");
+            // Its extrema move with it.
+            for max in [false, true] {
+                let ((t0, v0), (t1, v1)) = (s.extremum(max), late.extremum(max));
+                assert!(((t1 - t0 - d) / period - ((t1 - t0 - d) / period).round()).abs() < 1e-12 && (v1 - v0).abs() < 1e-12);
+            }
+        }
+        // Anchoring a delayed spline anchors it where asked.
+        let anchored_late = PeriodicSpline::new(&y, period).unwrap().delayed(0.2).anchored_at(1.1);
+        let (v, d1, _) = anchored_late.eval(1.1);
+        assert!(v.abs() < 1e-12 && d1.abs() < 1e-10);
+    }
 }
