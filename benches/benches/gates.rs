@@ -43,8 +43,7 @@ fn write_eight(dir: &Path, name: &str, pieces: &[(f64, f64)]) -> PathBuf {
 }
 
 fn write_sweep(dir: &Path, session: &Path, mode: &str) -> PathBuf {
-    let axes: String =
-        (1..=8).map(|seat| format!("        Axis(rower: {seat}, param: Inboard, values: [-0.01, 0.0, 0.01]),\n")).collect();
+    let axes: String = (1..=8).map(|seat| format!("        Axis(rower: {seat}, param: Inboard, values: [-0.01, 0.0, 0.01]),\n")).collect();
     let text = format!("Sweep(\n    session: {session:?},\n    calibrate: false,\n    grid: [\n{axes}    ],\n    mode: {mode},\n)\n");
     let path = dir.join(format!("inboard_{mode}.ron"));
     std::fs::write(&path, text).expect("sweep file");
