@@ -83,6 +83,7 @@
 
 mod audit;
 mod change;
+mod columns;
 mod error;
 mod hydro;
 mod model;
@@ -94,14 +95,15 @@ mod technique;
 
 pub use audit::EnergyAudit;
 pub use change::CrewChange;
+pub use columns::{run_sweep_table, AuditColumns, SweepTable};
 pub use error::{AxisName, GridError, Infeasible, RiggingError};
 pub use hydro::{HydroModel, HydroSummary};
 pub use model::{Limits, Outcome, Param, PeriodicSolution, RiggingChange, RiggingModel, RiggingOptions, RowerOutcome, RowerSummary};
 pub use optimise::{optimise_bounded, OptimiseOptions};
 pub use refine::{refine_best, Bound, RefineOptions, RefinedAxis, RefinedBest, FULL_STENCIL_AXES};
 pub use sweep::{
-    csv_header, run_sweep, run_sweep_observed, run_sweep_with_progress, sweep_with_budget, BestConfiguration, SweepProgress, SweepSummary,
-    AUDIT_COLUMNS,
+    csv_header, run_sweep, run_sweep_observed, run_sweep_with_progress, sweep_columns, sweep_with_budget, BestConfiguration, SweepProgress,
+    SweepSummary, AUDIT_COLUMNS,
 };
 pub use sweep_file::{Axis, AxisEnd, AxisSpec, Grid, GridSlice, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};
 pub use technique::{technique_what_ifs, DriveWindow, TechniqueWhatIfs, WhatIf, ENERGY_TOLERANCE_SHARE};

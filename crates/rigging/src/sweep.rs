@@ -75,7 +75,7 @@ struct RowerTable {
 /// would be larger is evaluated per configuration, so that the memory of a
 /// sweep stays bounded for any grid (a single rower's 8 M grid streams like
 /// a double's 41⁴ one).
-const TABLE_BYTES: usize = 64 << 20;
+pub(crate) const TABLE_BYTES: usize = 64 << 20;
 
 /// Reports the two phases of a sweep: the per-rower tables (`tables(done,
 /// total)` in entries) and the rows (`rows(done)` configurations written).
@@ -144,9 +144,9 @@ struct AxisIndex {
     rower_stride: usize,
 }
 
-struct Plan<'a> {
+pub(crate) struct Plan<'a> {
     model: &'a RiggingModel,
-    grid: &'a Grid,
+    pub(crate) grid: &'a Grid,
     axes: Vec<AxisIndex>,
     tables: Vec<RowerTable>,
     fixed_velocity: Vec<f64>,
@@ -156,31 +156,130 @@ struct Plan<'a> {
     any_on_demand: bool,
 }
 
-/// What one task carries from row to row.
+/// What one task carries from row to row: the summed blade series, the
+/// velocity, the periodic warm start and the hydrodynamic warm start.
 #[derive(Default)]
-struct Scratch {
+pub(crate) struct Scratch {
     blade: Vec<f64>,
     velocity: Vec<f64>,
     guess: Option<f64>,
     warm: Option<HydroSummary>,
 }
 
-/// The outcome of one row.
-struct Row {
-    speed: f64,
-    work: Vec<f64>,
-    audit: EnergyAudit,
+/// The outcome of one feasible row: what the CSV writes and the table holds.
+pub(crate) struct Row {
+    /// Mean boat speed (m/s).
+    pub(crate) speed: f64,
+    /// Handle work per rower, bow first (J).
+    pub(crate) work: Vec<f64>,
+    /// Its energy audit (MODEL.md §8).
+    pub(crate) audit: EnergyAudit,
 }
 
-impl Plan<'_> {
-    /// Writes row `index`; returns whether it is feasible and whether it creates energy.
-    fn row(&self, index: u64, out: &mut String, best: &mut Option<(u64, f64)>, scratch: &mut Scratch) -> (bool, bool) {
+impl<'a> Plan<'a> {
+    /// Per rower, every combination of her own axes, precomputed on `pool`
+    /// (in the §7 modes without recomputed drag the mean speed is a sum of
+    /// per-rower scalars; MODEL.md §7). A rower whose table would take more
+    /// than `table_bytes` is evaluated per configuration instead.
+    pub(crate) fn new(
+        model: &'a RiggingModel,
+        grid: &'a Grid,
+        pool: &rayon::ThreadPool,
+        progress: &(dyn Fn(u64, u64) + Sync),
+        table_bytes: usize,
+    ) -> Result<Plan<'a>, RiggingError> {
+        let seats = model.seats();
+        for a in &grid.axes {
+            if !seats.contains(&a.seat) {
+                return Err(GridError::UnknownSeat { axis: a.name(), rowers: seats.len() }.into());
+            }
+        }
+        // Strides: last axis fastest, in the full grid and in each rower's sub-grid.
+        let mut axes = Vec::with_capacity(grid.axes.len());
+        let mut stride = 1u64;
+        let mut rower_stride = vec![1usize; seats.len()];
+        for a in grid.axes.iter().rev() {
+            let rower = seats.iter().position(|s| *s == a.seat).unwrap_or(0);
+            axes.push(AxisIndex { stride, size: a.values.len() as u64, rower, rower_stride: rower_stride[rower] });
+            stride *= a.values.len() as u64;
+            rower_stride[rower] *= a.values.len();
+        }
+        axes.reverse();
+        let own: Vec<Vec<(usize, &crate::Axis)>> = (0..seats.len())
+            .map(|i| axes.iter().zip(&grid.axes).filter(|(x, _)| x.rower == i).map(|(x, a)| (x.rower_stride, a)).collect())
+            .collect();
+        let bytes = entry_bytes(model);
+        let held: Vec<bool> = rower_stride.iter().map(|&count| count.saturating_mul(bytes) <= table_bytes).collect();
+        let table_total: u64 = rower_stride.iter().zip(&held).filter(|(_, h)| **h).map(|(c, _)| *c as u64).sum();
+        let table_done = std::sync::atomic::AtomicU64::new(0);
+        let tables: Vec<RowerTable> = pool.install(|| {
+            (0..seats.len())
+                .map(|i| {
+                    if !held[i] {
+                        return RowerTable { entries: Vec::new(), on_demand: true };
+                    }
+                    let count = rower_stride[i];
+                    let every = (count / 100).max(1);
+                    let entries: Vec<Entry> = (0..count)
+                        .into_par_iter()
+                        .map(|c| {
+                            let e = compute_entry(model, &own[i], i, c);
+                            let done = table_done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                            if done.is_multiple_of(every as u64) {
+                                progress(done, table_total);
+                            }
+                            e
+                        })
+                        .collect();
+                    RowerTable { entries, on_demand: false }
+                })
+                .collect()
+        });
+        progress(table_total, table_total);
+        let any_on_demand = tables.iter().any(|t| t.on_demand);
+        Ok(Plan { model, grid, axes, tables, fixed_velocity: model.fixed_velocity(), own, any_on_demand })
+    }
+
+    /// Number of configurations.
+    pub(crate) fn configurations(&self) -> u64 {
+        self.axes.first().map_or(1, |a| a.stride * a.size)
+    }
+
+    /// Number of rowers.
+    pub(crate) fn rowers(&self) -> usize {
+        self.tables.len()
+    }
+
+    /// Rows per parallel task: few in [`Mode::Hydrodynamic`], where each
+    /// configuration is a solve.
+    pub(crate) fn task(&self) -> u64 {
+        if self.model.mode() == Mode::Hydrodynamic {
+            HYDRO_TASK
+        } else {
+            TASK
+        }
+    }
+
+    /// The digit (value index) of row `index` on every axis, in axis order.
+    pub(crate) fn digits(&self, index: u64) -> impl Iterator<Item = usize> + '_ {
+        self.axes.iter().map(move |a| ((index / a.stride) % a.size) as usize)
+    }
+
+    /// Where the baseline's rower motion came from (`forces` or `crew`).
+    pub(crate) fn rower_motion(&self) -> &'static str {
+        self.model.rower_motion().name()
+    }
+
+    /// Row `index`: its speed, work and audit, or why it is infeasible.
+    /// `scratch` carries the warm starts between rows of one task. The one
+    /// evaluation behind every sweep output (the CSV and the column table),
+    /// with the last guard before any of them: a non-finite number is never
+    /// written.
+    pub(crate) fn evaluate_row(&self, index: u64, scratch: &mut Scratch) -> Result<Row, String> {
         let rowers = self.tables.len();
         let mut combo = vec![0usize; rowers];
-        for (a, axis) in self.axes.iter().zip(&self.grid.axes) {
-            let digit = (index / a.stride) % a.size;
-            combo[a.rower] += digit as usize * a.rower_stride;
-            let _ = write!(out, "{},", axis.values[digit as usize]);
+        for a in &self.axes {
+            combo[a.rower] += ((index / a.stride) % a.size) as usize * a.rower_stride;
         }
         let computed: Vec<Option<Entry>> = if self.any_on_demand {
             (0..rowers).map(|i| self.tables[i].on_demand.then(|| compute_entry(self.model, &self.own[i], i, combo[i]))).collect()
@@ -193,15 +292,20 @@ impl Plan<'_> {
                 _ => &self.tables[i].entries[combo[i]],
             })
             .collect();
-        let result = self.evaluate(&entries, scratch).and_then(|row| {
-            // The last guard before the CSV: a non-finite number is never written.
-            if row.is_finite() {
-                Ok(row)
-            } else {
-                Err(format!("the model gave a non-finite result (mean speed {} m/s)", row.speed))
-            }
-        });
-        match result {
+        let row = self.evaluate(&entries, scratch)?;
+        if row.is_finite() {
+            Ok(row)
+        } else {
+            Err(format!("the model gave a non-finite result (mean speed {} m/s)", row.speed))
+        }
+    }
+
+    /// Writes row `index` as CSV; returns whether it is feasible and whether it creates energy.
+    fn row(&self, index: u64, out: &mut String, best: &mut Best, scratch: &mut Scratch) -> (bool, bool) {
+        for (digit, axis) in self.digits(index).zip(&self.grid.axes) {
+            let _ = write!(out, "{},", axis.values[digit]);
+        }
+        match self.evaluate_row(index, scratch) {
             Ok(row) => {
                 let _ = write!(out, "true,{}", row.speed);
                 for w in &row.work {
@@ -219,16 +323,14 @@ impl Plan<'_> {
                 }
                 // The rower-motion source (CLI.md: columns are only ever added at the end).
                 out.push(',');
-                out.push_str(self.model.rower_motion().name());
+                out.push_str(self.rower_motion());
                 out.push('\n');
-                if best.is_none_or(|(_, b)| row.speed > b) {
-                    *best = Some((index, row.speed));
-                }
+                best.offer(index, row.speed);
                 (true, a.creates_energy)
             }
             Err(r) => {
                 out.push_str("false,");
-                for _ in 0..rowers {
+                for _ in 0..self.rowers() {
                     out.push(',');
                 }
                 out.push(',');
@@ -237,10 +339,35 @@ impl Plan<'_> {
                     out.push(',');
                 }
                 out.push(',');
-                out.push_str(self.model.rower_motion().name());
+                out.push_str(self.rower_motion());
                 out.push('\n');
                 (false, false)
             }
+        }
+    }
+
+    /// The summary of a finished sweep.
+    pub(crate) fn summary(&self, feasible: u64, energy_creating: u64, best: Best, start: Instant) -> SweepSummary {
+        let (model, grid) = (self.model, self.grid);
+        let best = best.0.map(|(index, mean_speed_mps)| {
+            let values = grid.values(index);
+            let outcome = model.evaluate(&grid.change(&values)).ok();
+            let work_j = match &outcome {
+                Some(o) => o.rowers.iter().map(|r| r.work_j).collect(),
+                None => vec![f64::NAN; self.rowers()],
+            };
+            BestConfiguration { index, values, mean_speed_mps, work_j, audit: outcome.map(|o| o.audit) }
+        });
+        SweepSummary {
+            configurations: self.configurations(),
+            feasible,
+            energy_creating,
+            best,
+            baseline_mean_speed_mps: model.baseline_mean_speed_mps(),
+            baseline_audit: model.evaluate(&crate::CrewChange::none()).ok().map(|o| o.audit),
+            mode: model.mode(),
+            rower_motion: self.rower_motion(),
+            elapsed_s: start.elapsed().as_secs_f64(),
         }
     }
 
@@ -312,6 +439,31 @@ impl Row {
     }
 }
 
+/// The fastest feasible row so far: (index, mean speed); the first of equals.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Best(pub(crate) Option<(u64, f64)>);
+
+impl Best {
+    /// Row `index` with `speed`, in grid order.
+    pub(crate) fn offer(&mut self, index: u64, speed: f64) {
+        if self.0.is_none_or(|(_, b)| speed > b) {
+            self.0 = Some((index, speed));
+        }
+    }
+
+    /// Another task's best (tasks merged in grid order).
+    pub(crate) fn merge(&mut self, other: Best) {
+        if let Some((i, v)) = other.0 {
+            self.offer(i, v);
+        }
+    }
+}
+
+/// The thread pool of a sweep.
+pub(crate) fn pool(threads: usize) -> Result<rayon::ThreadPool, RiggingError> {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| RiggingError::ThreadPool { threads, message: e.to_string() })
+}
+
 fn push_csv_field(out: &mut String, field: &str) {
     if field.contains([',', '"', '\n', '\r']) {
         out.push('"');
@@ -322,24 +474,26 @@ fn push_csv_field(out: &mut String, field: &str) {
     }
 }
 
-/// The CSV header of a sweep of `grid` over a crew with `seats` (CLI.md
-/// `sweep --out`, then the audit columns of MODEL.md §8).
+/// The sweep table's column names (CLI.md `sweep --out`): the axes
+/// `r{seat}_{param}`, `feasible`, `mean_speed_mps`, `work_r{seat}_j` per
+/// rower, `reason`, the audit columns of MODEL.md §8 ([`AUDIT_COLUMNS`])
+/// and `rower_motion` (where the baseline's rower motion came from).
+pub fn sweep_columns(grid: &Grid, seats: &[rowdyn_dynamics::Seat]) -> Vec<String> {
+    let mut columns: Vec<String> = grid.axes.iter().map(crate::Axis::column).collect();
+    columns.push("feasible".to_owned());
+    columns.push("mean_speed_mps".to_owned());
+    columns.extend(seats.iter().map(|s| format!("work_r{s}_j")));
+    columns.push("reason".to_owned());
+    columns.extend(AUDIT_COLUMNS.iter().map(|c| (*c).to_owned()));
+    columns.push("rower_motion".to_owned());
+    columns
+}
+
+/// The CSV header of a sweep of `grid` over a crew with `seats`
+/// ([`sweep_columns`], comma-separated, with its newline).
 pub fn csv_header(grid: &Grid, seats: &[rowdyn_dynamics::Seat]) -> String {
-    let mut header = String::new();
-    for a in &grid.axes {
-        let _ = write!(header, "{},", a.column());
-    }
-    header.push_str("feasible,mean_speed_mps");
-    for s in seats {
-        let _ = write!(header, ",work_r{s}_j");
-    }
-    header.push_str(",reason");
-    for c in AUDIT_COLUMNS {
-        header.push(',');
-        header.push_str(c);
-    }
-    // Where the baseline's rower motion came from (`forces` or `crew`).
-    header.push_str(",rower_motion\n");
+    let mut header = sweep_columns(grid, seats).join(",");
+    header.push('\n');
     header
 }
 
@@ -397,82 +551,25 @@ pub fn sweep_with_budget(
     table_bytes: usize,
 ) -> Result<SweepSummary, RiggingError> {
     let start = Instant::now();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| RiggingError::ThreadPool { threads, message: e.to_string() })?;
-    let seats = model.seats();
-    for a in &grid.axes {
-        if !seats.contains(&a.seat) {
-            return Err(GridError::UnknownSeat { axis: a.name(), rowers: seats.len() }.into());
-        }
-    }
-    // Strides: last axis fastest, in the full grid and in each rower's sub-grid.
-    let mut axes = Vec::with_capacity(grid.axes.len());
-    let mut stride = 1u64;
-    let mut rower_stride = vec![1usize; seats.len()];
-    for a in grid.axes.iter().rev() {
-        let rower = seats.iter().position(|s| *s == a.seat).unwrap_or(0);
-        axes.push(AxisIndex { stride, size: a.values.len() as u64, rower, rower_stride: rower_stride[rower] });
-        stride *= a.values.len() as u64;
-        rower_stride[rower] *= a.values.len();
-    }
-    axes.reverse();
-    let total = stride;
-    let mode = model.mode();
-    // Per rower: every combination of her own axes (the blade series of
-    // different rowers add, so in the §7 modes without recomputed drag the
-    // mean speed is a sum of per-rower scalars).
-    let own: Vec<Vec<(usize, &crate::Axis)>> = (0..seats.len())
-        .map(|i| axes.iter().zip(&grid.axes).filter(|(x, _)| x.rower == i).map(|(x, a)| (x.rower_stride, a)).collect())
-        .collect();
-    let bytes = entry_bytes(model);
-    let held: Vec<bool> = rower_stride.iter().map(|&count| count.saturating_mul(bytes) <= table_bytes).collect();
-    let table_total: u64 = rower_stride.iter().zip(&held).filter(|(_, h)| **h).map(|(c, _)| *c as u64).sum();
-    let table_done = std::sync::atomic::AtomicU64::new(0);
-    let tables: Vec<RowerTable> = pool.install(|| {
-        (0..seats.len())
-            .map(|i| {
-                if !held[i] {
-                    return RowerTable { entries: Vec::new(), on_demand: true };
-                }
-                let count = rower_stride[i];
-                let every = (count / 100).max(1);
-                let entries: Vec<Entry> = (0..count)
-                    .into_par_iter()
-                    .map(|c| {
-                        let e = compute_entry(model, &own[i], i, c);
-                        let done = table_done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                        if done.is_multiple_of(every as u64) {
-                            (progress.tables)(done, table_total);
-                        }
-                        e
-                    })
-                    .collect();
-                RowerTable { entries, on_demand: false }
-            })
-            .collect()
-    });
-    (progress.tables)(table_total, table_total);
-    let any_on_demand = tables.iter().any(|t| t.on_demand);
-    let plan = Plan { model, grid, axes, tables, fixed_velocity: model.fixed_velocity(), own, any_on_demand };
-    writer.write_all(csv_header(grid, &seats).as_bytes())?;
-    let task = if mode == Mode::Hydrodynamic { HYDRO_TASK } else { TASK };
+    let pool = pool(threads)?;
+    let plan = Plan::new(model, grid, &pool, progress.tables, table_bytes)?;
+    let total = plan.configurations();
+    writer.write_all(csv_header(grid, &model.seats()).as_bytes())?;
+    let task = plan.task();
     let mut feasible = 0u64;
     let mut energy_creating = 0u64;
-    let mut best: Option<(u64, f64)> = None;
+    let mut best = Best::default();
     let mut chunk_start = 0u64;
     while chunk_start < total {
         let chunk_end = (chunk_start + CHUNK).min(total);
         let tasks: Vec<u64> = (chunk_start..chunk_end).step_by(task as usize).collect();
-        type Part = (String, u64, u64, Option<(u64, f64)>);
-        let parts: Vec<Part> = pool.install(|| {
+        let parts: Vec<(String, u64, u64, Best)> = pool.install(|| {
             tasks
                 .par_iter()
                 .map(|&s| {
                     let mut out = String::with_capacity(160 * task as usize);
                     let (mut ok, mut creating) = (0, 0);
-                    let mut b = None;
+                    let mut b = Best::default();
                     let mut scratch = Scratch::default();
                     for index in s..(s + task).min(chunk_end) {
                         let (f, c) = plan.row(index, &mut out, &mut b, &mut scratch);
@@ -487,34 +584,11 @@ pub fn sweep_with_budget(
             writer.write_all(text.as_bytes())?;
             feasible += ok;
             energy_creating += creating;
-            if let Some((i, v)) = b {
-                if best.is_none_or(|(_, bv)| v > bv) {
-                    best = Some((i, v));
-                }
-            }
+            best.merge(b);
         }
         (progress.rows)(chunk_end);
         chunk_start = chunk_end;
     }
     writer.flush()?;
-    let best = best.map(|(index, mean_speed_mps)| {
-        let values = grid.values(index);
-        let outcome = model.evaluate(&grid.change(&values)).ok();
-        let work_j = match &outcome {
-            Some(o) => o.rowers.iter().map(|r| r.work_j).collect(),
-            None => vec![f64::NAN; seats.len()],
-        };
-        BestConfiguration { index, values, mean_speed_mps, work_j, audit: outcome.map(|o| o.audit) }
-    });
-    Ok(SweepSummary {
-        configurations: total,
-        feasible,
-        energy_creating,
-        best,
-        baseline_mean_speed_mps: model.baseline_mean_speed_mps(),
-        baseline_audit: model.evaluate(&crate::CrewChange::none()).ok().map(|o| o.audit),
-        mode,
-        rower_motion: model.rower_motion().name(),
-        elapsed_s: start.elapsed().as_secs_f64(),
-    })
+    Ok(plan.summary(feasible, energy_creating, best, start))
 }
