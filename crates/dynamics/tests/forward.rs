@@ -224,7 +224,7 @@ fn a_rower_rowing_later_keeps_her_work_and_the_audit_closes() {
     // Out of time costs little (the mean speed within 0.5 %), never gives energy.
     let (v0, v1) = (state.result.mean_speed_mps, r.mean_speed_mps);
     eprintln!("bow 25 ms late: {v0:.5} → {v1:.5} m/s");
-    assert!((v1 - v0).abs() < 5e-3 * v0 && v1 != v0, "{v0} vs {v1}");
+    assert!((v1 - v0).abs() < 5e-3 * v0 && (v1 - v0).abs() > 1e-9, "{v0} vs {v1}");
     // Both rowers later by the same time: the same stroke, started later.
     let mut both = base.crew.clone();
     for r in &mut both.rowers {

@@ -220,8 +220,8 @@ fn in_hydrodynamic_mode_a_shift_moves_her_stroke_keeps_her_work_and_closes_the_a
     }
     // Her catch (the angle's minimum) is 30 ms earlier; the stroke seat's is where it was.
     let dt = crew.dt_s();
-    let argmin = |x: &[f64]| (0..x.len()).min_by(|&i, &j| x[i].total_cmp(&x[j])).unwrap() as f64;
-    let moved_ms = (argmin(&moved.rowers[0].angle_rad) - argmin(&base.rowers[0].angle_rad)) * dt * 1000.0;
+    let argmin = |x: &[f64]| (0..x.len()).min_by(|&i, &j| x[i].total_cmp(&x[j])).unwrap();
+    let moved_ms = (argmin(&moved.rowers[0].angle_rad) as f64 - argmin(&base.rowers[0].angle_rad) as f64) * dt * 1000.0;
     assert!((moved_ms + 30.0).abs() <= 1.5 * dt * 1000.0, "{moved_ms} ms");
     assert_eq!(argmin(&moved.rowers[3].angle_rad), argmin(&base.rowers[3].angle_rad));
     // The §8 audit of the moved configuration closes as the baseline's does.

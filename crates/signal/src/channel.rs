@@ -366,15 +366,10 @@ impl Ord for Channel {
 
 /// Part of a canonical channel name in a fixed buffer (the longest name,
 /// `r65535_stbd_angle_vel`, has 21 bytes).
+#[derive(Default)]
 struct NameBytes {
     buf: [u8; 32],
     len: usize,
-}
-
-impl Default for NameBytes {
-    fn default() -> NameBytes {
-        NameBytes { buf: [0; 32], len: 0 }
-    }
 }
 
 impl NameBytes {

@@ -448,7 +448,7 @@ mod tests {
         assert_eq!(s.clone().delayed(0.0), s);
         for d in [0.03, -0.117, 2.5] {
             let late = s.clone().delayed(d);
-            assert_eq!(late.delay_s(), d);
+            assert!((late.delay_s() - d).abs() < 1e-15);
             for k in 0..50 {
                 let t = k as f64 * 0.091 - 1.0;
                 let (a, b) = (late.eval(t), s.eval(t - d));
