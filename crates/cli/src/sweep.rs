@@ -240,10 +240,13 @@ fn audit_line(a: &EnergyAudit) -> String {
     line
 }
 
-/// The value of a change for a table: cm for lengths, % for factors.
+/// The value of a change for a table: cm for lengths, % for factors, ms
+/// for a catch shift.
 pub fn change_text(param: Param, value: f64) -> String {
     if param.is_factor() {
         format!("{:+.1} %", (value - 1.0) * 100.0)
+    } else if param == Param::CatchShift {
+        format!("{value:+.1} ms")
     } else {
         format!("{:+.2} cm", value * 100.0)
     }
@@ -268,5 +271,17 @@ fn print_refined(label: &str, r: &RefinedBest, baseline: f64) {
     }
     if r.axes.iter().any(|a| a.bound.on_bound()) {
         crate::output::note!("  an axis on a bound: the optimum may lie beyond the range searched");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn changes_are_written_in_their_own_units() {
+        assert_eq!(change_text(Param::Inboard, 0.01), "+1.00 cm");
+        assert_eq!(change_text(Param::Power, 1.05), "+5.0 %");
+        assert_eq!(change_text(Param::CatchShift, -30.0), "-30.0 ms");
     }
 }
