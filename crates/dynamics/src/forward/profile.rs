@@ -202,6 +202,14 @@ pub struct PeriodicSpline {
     step: f64,
     /// `(t₀, y₀, w)` of the correction.
     anchor: Option<(f64, f64, f64)>,
+    /// The whole spline moved later in time by this (s): `S(t) = S₀(t − delay)`
+    /// ([`PeriodicSpline::delayed`]).
+    #[serde(skip_serializing_if = "is_zero")]
+    delay: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl PeriodicSpline {
@@ -215,7 +223,7 @@ impl PeriodicSpline {
         // m_{k−1} + 4m_k + m_{k+1} = 6(y_{k+1} − 2y_k + y_{k−1})/h², cyclic.
         let rhs: Vec<f64> = (0..m).map(|k| 6.0 * (values[(k + 1) % m] - 2.0 * values[k] + values[(k + m - 1) % m]) / (h * h)).collect();
         let second = solve_cyclic(&rhs);
-        Some(PeriodicSpline { values: values.to_vec(), second, period: period_s, step: h, anchor: None })
+        Some(PeriodicSpline { values: values.to_vec(), second, period: period_s, step: h, anchor: None, delay: 0.0 })
     }
 
     /// The period (s).
@@ -228,13 +236,32 @@ impl PeriodicSpline {
     pub fn anchored_at(mut self, t0: f64) -> PeriodicSpline {
         self.anchor = None;
         let (y0, w, _) = self.eval(t0);
-        self.anchor = Some((t0, y0, w));
+        self.anchor = Some((t0 - self.delay, y0, w));
         self
+    }
+
+    /// This spline moved later in time by `delay_s` (earlier when negative):
+    /// `S'(t) = S(t − delay_s)`, exactly (the samples are not resampled). A
+    /// rower's stroke moved by a catch shift (issue 14).
+    pub fn delayed(mut self, delay_s: f64) -> PeriodicSpline {
+        self.delay += delay_s;
+        self
+    }
+
+    /// How much later than its samples the spline runs (s).
+    pub fn delay_s(&self) -> f64 {
+        self.delay
     }
 
     /// `(S(t), S'(t), S''(t))` at any `t` (periodic).
     #[inline]
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        self.eval_own(t - self.delay)
+    }
+
+    /// [`PeriodicSpline::eval`] on the samples' own time axis (no delay).
+    #[inline]
+    fn eval_own(&self, t: f64) -> (f64, f64, f64) {
         let m = self.values.len();
         let x = (t / self.step).rem_euclid(m as f64);
         let k = (x as usize).min(m - 1);
@@ -265,9 +292,9 @@ impl PeriodicSpline {
         let h = self.step;
         let mut best = (0.0, sign * f64::INFINITY);
         let mut consider = |t: f64| {
-            let (v, _, _) = self.eval(t);
+            let (v, _, _) = self.eval_own(t);
             if sign * v < sign * best.1 {
-                best = (t, v);
+                best = (t + self.delay, v);
             }
         };
         for k in 0..m {
@@ -409,5 +436,36 @@ mod tests {
         // Inside an interval (the curvature has kinks at the nodes).
         let fd2 = (anchored.eval(1.31 + h).1 - anchored.eval(1.31 - h).1) / (2.0 * h);
         assert!((fd2 - anchored.eval(1.31).2).abs() < 1e-5);
+    }
+
+    #[test]
+    fn a_delayed_periodic_spline_is_the_same_curve_later() {
+        let m = 40;
+        let period = 2.0;
+        let y: Vec<f64> = (0..m).map(|k| (2.0 * PI * k as f64 / m as f64).sin() + 0.3 * (4.0 * PI * k as f64 / m as f64).cos()).collect();
+        let s = PeriodicSpline::new(&y, period).unwrap().anchored_at(0.81);
+        // No delay is the spline bit for bit.
+        assert_eq!(s.clone().delayed(0.0), s);
+        for d in [0.03, -0.117, 2.5] {
+            let late = s.clone().delayed(d);
+            assert!((late.delay_s() - d).abs() < 1e-15);
+            for k in 0..50 {
+                let t = k as f64 * 0.091 - 1.0;
+                let (a, b) = (late.eval(t), s.eval(t - d));
+                assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-10 && (a.2 - b.2).abs() < 1e-8, "{d} {t}");
+            }
+            // Still at rest at the (moved) anchor.
+            let (v, d1, _) = late.eval(0.81 + d);
+            assert!(v.abs() < 1e-12 && d1.abs() < 1e-10, "{v} {d1}");
+            // Its extrema move with it.
+            for max in [false, true] {
+                let ((t0, v0), (t1, v1)) = (s.extremum(max), late.extremum(max));
+                assert!(((t1 - t0 - d) / period - ((t1 - t0 - d) / period).round()).abs() < 1e-12 && (v1 - v0).abs() < 1e-12);
+            }
+        }
+        // Anchoring a delayed spline anchors it where asked.
+        let anchored_late = PeriodicSpline::new(&y, period).unwrap().delayed(0.2).anchored_at(1.1);
+        let (v, d1, _) = anchored_late.eval(1.1);
+        assert!(v.abs() < 1e-12 && d1.abs() < 1e-10);
     }
 }
