@@ -140,7 +140,8 @@ impl RowerAudit {
 }
 
 /// The audit of a §7 configuration: its rowers' outcomes and the predicted
-/// boat velocity (`M + 1` samples).
+/// boat velocity (`M + 1` samples). `W_crew` is the crew's motion as rowed,
+/// a moved stroke's body term included.
 pub(crate) fn section7(inputs: &AuditInputs, rowers: &[&RowerOutcome], velocity: &[f64]) -> EnergyAudit {
     let parts: Vec<RowerAudit> = rowers.iter().map(|r| RowerAudit::of(r, inputs.dt)).collect();
     section7_from(inputs, rowers, &parts.iter().collect::<Vec<_>>(), velocity)
@@ -155,13 +156,16 @@ pub(crate) fn section7_from(inputs: &AuditInputs, rowers: &[&RowerOutcome], part
     let dt = inputs.dt;
     let m = velocity.len() - 1;
     let w_handle: f64 = rowers.iter().map(|r| r.work_j).sum();
+    // `Σ m_r*·ü_r` as rowed: a rower whose stroke is moved in time (a catch
+    // shift) carries `body_shift_x_n = m_r*·ü_r − m_r*·ü_r'` (empty otherwise).
+    let moved: Vec<&[f64]> = rowers.iter().map(|r| r.body_shift_x_n.as_slice()).filter(|b| !b.is_empty()).collect();
     let (mut prop, mut air, mut drag, mut crew) = (0.0, 0.0, 0.0, 0.0);
     for (k, &vk) in velocity.iter().enumerate() {
         let weight = if k == 0 || k == m { 0.5 * vk } else { vk };
         let k = if k == m { 0 } else { k };
         prop += weight * rowers.iter().map(|r| r.blade_x_n[k]).sum::<f64>();
         air += weight * inputs.air_n[k];
-        crew += weight * inputs.crew_n[k];
+        crew += weight * (inputs.crew_n[k] - moved.iter().map(|b| b.get(k).copied().unwrap_or(0.0)).sum::<f64>());
         if !inputs.periodic_drag {
             drag += weight * inputs.drag_n[k];
         }
@@ -177,6 +181,28 @@ pub(crate) fn section7_from(inputs: &AuditInputs, rowers: &[&RowerOutcome], part
     let w_blade: f64 = parts.iter().map(|p| p.blade_work_j).sum();
     let ratio = inputs.blades.map(|blades| blade_law_ratio(blades, parts, velocity));
     EnergyAudit::from_works(w_handle, w_blade - w_prop, w_prop, w_drag, w_crew, ratio.filter(|r| r.is_finite()))
+}
+
+/// `∫C1·|v|³ dt + ∫F_air·v dt` over the closed period (J): the drag work the
+/// predicted `velocity` (`M + 1` samples) needs, whatever drag the mode kept.
+pub(crate) fn drag_work_at_speed(inputs: &AuditInputs, velocity: &[f64]) -> f64 {
+    let m = velocity.len() - 1;
+    let c1 = inputs.drag_c1;
+    let hull = inputs.dt
+        * (0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3))
+            + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>());
+    hull + work(|k| inputs.air_n[k], velocity, inputs.dt)
+}
+
+/// `∫ f·v dt` over the closed period by the trapezoid rule: `f` periodic
+/// (`M` samples, `f_M = f_0`), `v` with `M + 1` samples.
+fn work(f: impl Fn(usize) -> f64, v: &[f64], dt: f64) -> f64 {
+    let m = v.len() - 1;
+    let mut sum = 0.5 * (f(0) * v[0] + f(0) * v[m]);
+    for (k, vk) in v.iter().enumerate().take(m).skip(1) {
+        sum += f(k) * vk;
+    }
+    sum * dt
 }
 
 /// `RMS(C2·shape(v_n')) / RMS(F_blade')` over every rower's drive samples

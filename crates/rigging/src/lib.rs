@@ -106,4 +106,4 @@ pub use sweep::{
     SweepSummary, AUDIT_COLUMNS,
 };
 pub use sweep_file::{Axis, AxisEnd, AxisSpec, Grid, GridSlice, Mode, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};
-pub use technique::{technique_what_ifs, DriveWindow, TechniqueWhatIfs, WhatIf};
+pub use technique::{technique_what_ifs, DriveWindow, TechniqueWhatIfs, WhatIf, ENERGY_TOLERANCE_SHARE};
