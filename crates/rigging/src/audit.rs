@@ -139,45 +139,83 @@ impl RowerAudit {
     }
 }
 
+/// The work of the baseline's kept series against a velocity (J):
+/// `∫F_air·v dt`, `∫F_drag·v dt` (the kept hull drag) and `∫Σm_r*·ü_r·v dt`.
+/// Linear in the velocity, so a sweep whose velocity is a sum of parts
+/// (`ForceConstrained`, `PowerConstrained`) adds the parts' works instead of
+/// integrating every configuration's velocity again.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct KeptWork {
+    air_j: f64,
+    drag_j: f64,
+    crew_j: f64,
+}
+
+impl KeptWork {
+    /// Against `velocity` (`M + 1` samples).
+    pub(crate) fn of(inputs: &AuditInputs, velocity: &[f64]) -> KeptWork {
+        let dt = inputs.dt;
+        KeptWork {
+            air_j: periodic_dot(inputs.air_n, velocity) * dt,
+            drag_j: periodic_dot(inputs.drag_n, velocity) * dt,
+            crew_j: periodic_dot(inputs.crew_n, velocity) * dt,
+        }
+    }
+
+    /// The work against the sum of both velocities.
+    pub(crate) fn plus(self, other: KeptWork) -> KeptWork {
+        KeptWork { air_j: self.air_j + other.air_j, drag_j: self.drag_j + other.drag_j, crew_j: self.crew_j + other.crew_j }
+    }
+}
+
+/// `∫ f·v dt / dt` over the closed period by the trapezoid rule, `f`
+/// periodic (`M` samples, `f_M = f_0`), `v` with `M + 1` samples:
+/// `Σ_{k<M} f_k·v_k + ½·f_0·(v_M − v_0)`.
+fn periodic_dot(f: &[f64], v: &[f64]) -> f64 {
+    let m = v.len() - 1;
+    let f0 = f.first().copied().unwrap_or(0.0);
+    f.iter().zip(&v[..m]).map(|(f, v)| f * v).sum::<f64>() + 0.5 * f0 * (v[m] - v[0])
+}
+
 /// The audit of a §7 configuration: its rowers' outcomes and the predicted
 /// boat velocity (`M + 1` samples). `W_crew` is the crew's motion as rowed,
 /// a moved stroke's body term included.
 pub(crate) fn section7(inputs: &AuditInputs, rowers: &[&RowerOutcome], velocity: &[f64]) -> EnergyAudit {
     let parts: Vec<RowerAudit> = rowers.iter().map(|r| RowerAudit::of(r, inputs.dt)).collect();
-    section7_from(inputs, rowers, &parts.iter().collect::<Vec<_>>(), velocity)
+    section7_from(inputs, rowers, &parts.iter().collect::<Vec<_>>(), velocity, None)
 }
 
-/// [`section7`] with each rower's [`RowerAudit`] made beforehand.
+/// [`section7`] with each rower's [`RowerAudit`] made beforehand and, when
+/// the caller has it, `kept`: [`KeptWork::of`] this `velocity`.
 ///
 /// Every work but the blade's is `∫ f·v dt` over the closed period by the
 /// trapezoid rule (`f` periodic with `M` samples, `v` with `M + 1`): the
 /// weights are `dt` inside and `dt/2` at both ends, where `f_M = f_0`.
-pub(crate) fn section7_from(inputs: &AuditInputs, rowers: &[&RowerOutcome], parts: &[&RowerAudit], velocity: &[f64]) -> EnergyAudit {
+pub(crate) fn section7_from(
+    inputs: &AuditInputs,
+    rowers: &[&RowerOutcome],
+    parts: &[&RowerAudit],
+    velocity: &[f64],
+    kept: Option<KeptWork>,
+) -> EnergyAudit {
     let dt = inputs.dt;
     let m = velocity.len() - 1;
     let w_handle: f64 = rowers.iter().map(|r| r.work_j).sum();
-    // `Σ m_r*·ü_r` as rowed: a rower whose stroke is moved in time (a catch
-    // shift) carries `body_shift_x_n = m_r*·ü_r − m_r*·ü_r'` (empty otherwise).
-    let moved: Vec<&[f64]> = rowers.iter().map(|r| r.body_shift_x_n.as_slice()).filter(|b| !b.is_empty()).collect();
-    let (mut prop, mut air, mut drag, mut crew) = (0.0, 0.0, 0.0, 0.0);
-    for (k, &vk) in velocity.iter().enumerate() {
-        let weight = if k == 0 || k == m { 0.5 * vk } else { vk };
-        let k = if k == m { 0 } else { k };
-        prop += weight * rowers.iter().map(|r| r.blade_x_n[k]).sum::<f64>();
-        air += weight * inputs.air_n[k];
-        crew += weight * (inputs.crew_n[k] - moved.iter().map(|b| b.get(k).copied().unwrap_or(0.0)).sum::<f64>());
-        if !inputs.periodic_drag {
-            drag += weight * inputs.drag_n[k];
-        }
-    }
-    if inputs.periodic_drag {
+    let w_prop = dt * rowers.iter().map(|r| periodic_dot(&r.blade_x_n, velocity)).sum::<f64>();
+    let kept = kept.unwrap_or_else(|| KeptWork::of(inputs, velocity));
+    let hull_drag_j = if inputs.periodic_drag {
         // `∫C1·|v|³ dt`: the drag of the predicted speed itself.
         let c1 = inputs.drag_c1;
-        drag = 0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3))
-            + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>();
-    }
-    let (w_prop, w_crew) = (prop * dt, crew * dt);
-    let w_drag = (air + drag) * dt;
+        dt * (0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3))
+            + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>())
+    } else {
+        kept.drag_j
+    };
+    let w_drag = kept.air_j + hull_drag_j;
+    // `Σ m_r*·ü_r` as rowed: a rower whose stroke is moved in time (a catch
+    // shift) carries `body_shift_x_n = m_r*·ü_r − m_r*·ü_r'` (empty otherwise).
+    let moved_j: f64 = rowers.iter().filter(|r| !r.body_shift_x_n.is_empty()).map(|r| periodic_dot(&r.body_shift_x_n, velocity) * dt).sum();
+    let w_crew = kept.crew_j - moved_j;
     let w_blade: f64 = parts.iter().map(|p| p.blade_work_j).sum();
     let ratio = inputs.blades.map(|blades| blade_law_ratio(blades, parts, velocity));
     EnergyAudit::from_works(w_handle, w_blade - w_prop, w_prop, w_drag, w_crew, ratio.filter(|r| r.is_finite()))
@@ -191,18 +229,7 @@ pub(crate) fn drag_work_at_speed(inputs: &AuditInputs, velocity: &[f64]) -> f64 
     let hull = inputs.dt
         * (0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3))
             + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>());
-    hull + work(|k| inputs.air_n[k], velocity, inputs.dt)
-}
-
-/// `∫ f·v dt` over the closed period by the trapezoid rule: `f` periodic
-/// (`M` samples, `f_M = f_0`), `v` with `M + 1` samples.
-fn work(f: impl Fn(usize) -> f64, v: &[f64], dt: f64) -> f64 {
-    let m = v.len() - 1;
-    let mut sum = 0.5 * (f(0) * v[0] + f(0) * v[m]);
-    for (k, vk) in v.iter().enumerate().take(m).skip(1) {
-        sum += f(k) * vk;
-    }
-    sum * dt
+    hull + periodic_dot(inputs.air_n, velocity) * inputs.dt
 }
 
 /// `RMS(C2·shape(v_n')) / RMS(F_blade')` over every rower's drive samples

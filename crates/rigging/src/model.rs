@@ -7,8 +7,8 @@ use std::sync::Arc;
 
 use rowdyn_calibration::{fit_blades, BladeFit, BladeFitSettings};
 use rowdyn_dynamics::{
-    stroke_mean, to_oar_frame, work_per_stroke_j, Blade, BladeLaw, CrewModel, Evaluation, FootCorrection, OarGeometry, RowerMotionMethod, Seat,
-    Variant,
+    stroke_mean, to_oar_frame, work_per_stroke_j, Blade, BladeLaw, CrewModel, Evaluation, FootCorrection, OarGeometry, RowerMotionMethod,
+    Seat, Variant,
 };
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative};
 use serde::{Deserialize, Serialize};

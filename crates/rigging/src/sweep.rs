@@ -8,7 +8,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::audit::{section7_from, EnergyAudit, RowerAudit};
+use crate::audit::{section7_from, EnergyAudit, KeptWork, RowerAudit};
 use crate::{Grid, GridError, HydroSummary, Mode, RiggingChange, RiggingError, RiggingModel, RowerOutcome, RowerSummary};
 
 /// Configurations evaluated and written per chunk (in order).
@@ -98,6 +98,9 @@ struct Entry {
     outcome: Option<RowerOutcome>,
     /// The §7 modes: the velocity-free part of her energy audit.
     audit: RowerAudit,
+    /// `ForceConstrained`, `PowerConstrained`: the kept series' work against
+    /// her part of the velocity.
+    kept: KeptWork,
     /// `ForceConstrained`, `PowerConstrained`: her part of the velocity.
     velocity: Vec<f64>,
 }
@@ -125,7 +128,15 @@ fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, 
     if mode == Mode::Hydrodynamic {
         // Not separable: the rowers' checks here, the solve per configuration.
         let result = model.validate_rower_at(i, &change).map(|()| RowerSummary::UNCHANGED).map_err(|e| e.to_string());
-        return Entry { result, shift, change, outcome: None, audit: RowerAudit::default(), velocity: Vec::new() };
+        return Entry {
+            result,
+            shift,
+            change,
+            outcome: None,
+            audit: RowerAudit::default(),
+            kept: KeptWork::default(),
+            velocity: Vec::new(),
+        };
     }
     match model.rower_outcome_at(i, &change) {
         Ok(o) => {
@@ -134,9 +145,18 @@ fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, 
             // is moved in time (`body_shift_x_n` is empty otherwise).
             let velocity = if mode == Mode::PeriodicDrag { Vec::new() } else { model.velocity_part(&o.system_x_n()) };
             let audit = RowerAudit::of(&o, model.dt());
-            Entry { result: Ok(summary), shift, change, outcome: Some(o), audit, velocity }
+            let kept = if velocity.is_empty() { KeptWork::default() } else { KeptWork::of(&model.audit_inputs(), &velocity) };
+            Entry { result: Ok(summary), shift, change, outcome: Some(o), audit, kept, velocity }
         }
-        Err(e) => Entry { result: Err(e.to_string()), shift, change, outcome: None, audit: RowerAudit::default(), velocity: Vec::new() },
+        Err(e) => Entry {
+            result: Err(e.to_string()),
+            shift,
+            change,
+            outcome: None,
+            audit: RowerAudit::default(),
+            kept: KeptWork::default(),
+            velocity: Vec::new(),
+        },
     }
 }
 
@@ -154,11 +174,17 @@ pub(crate) struct Plan<'a> {
     axes: Vec<AxisIndex>,
     tables: Vec<RowerTable>,
     fixed_velocity: Vec<f64>,
+    /// The kept series' work against `fixed_velocity`.
+    fixed_kept: KeptWork,
     /// Per rower: `(her sub-grid stride, axis)` of her own axes.
     own: Vec<Vec<(usize, &'a crate::Axis)>>,
     /// Whether any rower is evaluated per configuration.
     any_on_demand: bool,
 }
+
+/// One item per rower of a configuration, on the stack up to an eight and
+/// its cox: a sweep makes several per row, millions of rows.
+type PerRower<T> = smallvec::SmallVec<[T; 9]>;
 
 /// What one task carries from row to row: the summed blade series, the
 /// velocity, the periodic warm start and the hydrodynamic warm start.
@@ -241,7 +267,9 @@ impl<'a> Plan<'a> {
         });
         progress(table_total, table_total);
         let any_on_demand = tables.iter().any(|t| t.on_demand);
-        Ok(Plan { model, grid, axes, tables, fixed_velocity: model.fixed_velocity(), own, any_on_demand })
+        let fixed_velocity = model.fixed_velocity();
+        let fixed_kept = if fixed_velocity.is_empty() { KeptWork::default() } else { KeptWork::of(&model.audit_inputs(), &fixed_velocity) };
+        Ok(Plan { model, grid, axes, tables, fixed_velocity, fixed_kept, own, any_on_demand })
     }
 
     /// Number of configurations.
@@ -281,16 +309,16 @@ impl<'a> Plan<'a> {
     /// written.
     pub(crate) fn evaluate_row(&self, index: u64, scratch: &mut Scratch) -> Result<Row, String> {
         let rowers = self.tables.len();
-        let mut combo = vec![0usize; rowers];
+        let mut combo: PerRower<usize> = smallvec::smallvec![0usize; rowers];
         for a in &self.axes {
             combo[a.rower] += ((index / a.stride) % a.size) as usize * a.rower_stride;
         }
-        let computed: Vec<Option<Entry>> = if self.any_on_demand {
+        let computed: PerRower<Option<Entry>> = if self.any_on_demand {
             (0..rowers).map(|i| self.tables[i].on_demand.then(|| compute_entry(self.model, &self.own[i], i, combo[i]))).collect()
         } else {
-            Vec::new()
+            PerRower::new()
         };
-        let entries: Vec<&Entry> = (0..rowers)
+        let entries: PerRower<&Entry> = (0..rowers)
             .map(|i| match computed.get(i) {
                 Some(Some(e)) => e,
                 _ => &self.tables[i].entries[combo[i]],
@@ -397,9 +425,9 @@ impl<'a> Plan<'a> {
             scratch.warm = Some(summary);
             return Ok(row);
         }
-        let outcomes: Vec<&RowerOutcome> = entries.iter().filter_map(|e| e.outcome.as_ref()).collect();
+        let outcomes: PerRower<&RowerOutcome> = entries.iter().filter_map(|e| e.outcome.as_ref()).collect();
         let m = self.model.samples();
-        if mode == Mode::PeriodicDrag {
+        let kept = if mode == Mode::PeriodicDrag {
             // Not additive (the drag is quadratic in the speed): sum the
             // rowers' blade series, then solve the periodic speed (MODEL.md §7).
             scratch.blade.clear();
@@ -417,6 +445,7 @@ impl<'a> Plan<'a> {
             let p = self.model.periodic_speed_from(&scratch.blade, guess, Some(&mut scratch.velocity)).map_err(|e| e.to_string())?;
             speed = p.mean_speed_mps;
             scratch.guess = Some(p.v_init_mps);
+            None
         } else {
             scratch.velocity.clear();
             scratch.velocity.extend_from_slice(&self.fixed_velocity);
@@ -425,9 +454,11 @@ impl<'a> Plan<'a> {
                     *v += x;
                 }
             }
-        }
-        let parts: Vec<&RowerAudit> = entries.iter().map(|e| &e.audit).collect();
-        let audit = section7_from(&self.model.audit_inputs(), &outcomes, &parts, &scratch.velocity);
+            // The work of the kept series is linear in the velocity.
+            Some(entries.iter().fold(self.fixed_kept, |sum, e| sum.plus(e.kept)))
+        };
+        let parts: PerRower<&RowerAudit> = entries.iter().map(|e| &e.audit).collect();
+        let audit = section7_from(&self.model.audit_inputs(), &outcomes, &parts, &scratch.velocity, kept);
         let work = outcomes.iter().map(|o| o.work_j).collect();
         Ok(Row { speed, work, audit })
     }
