@@ -61,6 +61,25 @@ pub struct HydroSummary {
     jacobian: Vec<f64>,
 }
 
+impl HydroSummary {
+    /// A warm start for the next configuration along a grid line: this
+    /// configuration's unknowns plus `factor` times their change from the
+    /// one before it (`further`), i.e. the linear extrapolation to a
+    /// parameter `factor` steps on; this one's Jacobian. The guess is only a
+    /// start: the solve's tolerances are the same from any start.
+    pub fn extrapolated(&self, further: &HydroSummary, factor: f64) -> HydroSummary {
+        let mut out = self.clone();
+        if !(factor.is_finite() && further.efforts.len() == self.efforts.len()) {
+            return out;
+        }
+        out.start_speed_mps += factor * (self.start_speed_mps - further.start_speed_mps);
+        for (e, f) in out.efforts.iter_mut().zip(&further.efforts) {
+            *e += factor * (*e - f);
+        }
+        out
+    }
+}
+
 impl HydroModel {
     /// The forward model of `model`'s calibrated baseline with the blade law `fit`.
     ///

@@ -15,8 +15,9 @@ use crate::{Grid, GridError, HydroSummary, Mode, RiggingChange, RiggingError, Ri
 const CHUNK: u64 = 1 << 16;
 /// Configurations per parallel task inside a chunk.
 const TASK: u64 = 2048;
-/// The same in [`Mode::Hydrodynamic`], where each configuration is a solve.
-const HYDRO_TASK: u64 = 16;
+/// The most configurations per task in [`Mode::Hydrodynamic`], where each
+/// configuration is a solve warm-started from its grid neighbours in the task.
+const HYDRO_TASK: u64 = 64;
 
 /// The energy-audit columns appended to every row, after `reason` (MODEL.md §8).
 pub const AUDIT_COLUMNS: [&str; 9] =
@@ -162,7 +163,9 @@ struct Scratch {
     blade: Vec<f64>,
     velocity: Vec<f64>,
     guess: Option<f64>,
-    warm: Option<HydroSummary>,
+    /// [`Mode::Hydrodynamic`]: the solved rows of this task, latest last
+    /// (row index, its solve), for the next rows' warm starts.
+    solved: std::collections::VecDeque<(u64, HydroSummary)>,
 }
 
 /// The outcome of one row.
@@ -193,7 +196,7 @@ impl Plan<'_> {
                 _ => &self.tables[i].entries[combo[i]],
             })
             .collect();
-        let result = self.evaluate(&entries, scratch).and_then(|row| {
+        let result = self.evaluate(index, &entries, scratch).and_then(|row| {
             // The last guard before the CSV: a non-finite number is never written.
             if row.is_finite() {
                 Ok(row)
@@ -244,8 +247,34 @@ impl Plan<'_> {
         }
     }
 
-    /// The configuration of the rowers' entries (bow first).
-    fn evaluate(&self, entries: &[&Entry], scratch: &mut Scratch) -> Result<Row, String> {
+    /// The warm start of row `index` in [`Mode::Hydrodynamic`]: its
+    /// neighbour one step back along the innermost axis on which it has one
+    /// (the last axis, or at the start of the last axis the one before…),
+    /// linearly extrapolated from the row two steps back when that was
+    /// solved too; `None` (the baseline's) when no neighbour was solved.
+    fn hydro_warm(&self, index: u64, solved: &std::collections::VecDeque<(u64, HydroSummary)>) -> Option<HydroSummary> {
+        let find = |row: u64| solved.iter().rev().find(|(k, _)| *k == row).map(|(_, s)| s);
+        for (a, axis) in self.axes.iter().zip(&self.grid.axes).rev() {
+            let digit = (index / a.stride) % a.size;
+            if digit == 0 {
+                continue;
+            }
+            let Some(near) = find(index - a.stride) else { continue };
+            if digit >= 2 {
+                if let Some(far) = find(index - 2 * a.stride) {
+                    let (p, p1, p2) = (axis.values[digit as usize], axis.values[digit as usize - 1], axis.values[digit as usize - 2]);
+                    if p1 != p2 {
+                        return Some(near.extrapolated(far, (p - p1) / (p1 - p2)));
+                    }
+                }
+            }
+            return Some(near.clone());
+        }
+        None
+    }
+
+    /// The configuration of the rowers' entries (bow first), row `index`.
+    fn evaluate(&self, index: u64, entries: &[&Entry], scratch: &mut Scratch) -> Result<Row, String> {
         let rowers = entries.len();
         let mut speed = self.model.fixed_mean_speed_mps();
         for e in entries {
@@ -261,9 +290,15 @@ impl Plan<'_> {
         if mode == Mode::Hydrodynamic {
             let Some(hydro) = self.model.hydro() else { return Err("no hydrodynamic model".to_owned()) };
             let changes: Vec<RiggingChange> = entries.iter().map(|e| e.change).collect();
-            let summary = hydro.summary(&changes, scratch.warm.as_ref()).map_err(|e| e.to_string())?;
+            let warm = self.hydro_warm(index, &scratch.solved);
+            let summary = hydro.summary(&changes, warm.as_ref()).map_err(|e| e.to_string())?;
             let row = Row { speed: summary.mean_speed_mps, work: summary.work_j.clone(), audit: summary.audit };
-            scratch.warm = Some(summary);
+            // Two lines of the second-to-last axis back are enough.
+            let keep = self.axes.last().map_or(1, |a| 2 * a.size as usize + 2).min(1024);
+            if scratch.solved.len() >= keep {
+                scratch.solved.pop_front();
+            }
+            scratch.solved.push_back((index, summary));
             return Ok(row);
         }
         let outcomes: Vec<&RowerOutcome> = entries.iter().filter_map(|e| e.outcome.as_ref()).collect();
@@ -457,7 +492,9 @@ pub fn sweep_with_budget(
     let any_on_demand = tables.iter().any(|t| t.on_demand);
     let plan = Plan { model, grid, axes, tables, fixed_velocity: model.fixed_velocity(), own, any_on_demand };
     writer.write_all(csv_header(grid, &seats).as_bytes())?;
-    let task = if mode == Mode::Hydrodynamic { HYDRO_TASK } else { TASK };
+    // A hydrodynamic task is long enough for warm starts along its rows,
+    // short enough that every thread gets several.
+    let task = if mode == Mode::Hydrodynamic { HYDRO_TASK.min(total / (4 * pool.current_num_threads() as u64)).max(4) } else { TASK };
     let mut feasible = 0u64;
     let mut energy_creating = 0u64;
     let mut best: Option<(u64, f64)> = None;

@@ -216,6 +216,8 @@ struct Sim<'a> {
 /// What the drive equations give for one rower at one instant.
 #[derive(Debug, Clone, Copy, Default)]
 struct DriveRates {
+    /// `cos θ`.
+    cos: f64,
     angle_accel: f64,
     handle_n: f64,
     blade_n: f64,
@@ -247,7 +249,7 @@ impl Sim<'_> {
         let angle_accel = (handle * p.inboard - blade * p.outboard) / p.inertia;
         let s_accel = p.inboard * (cos * angle_accel - sin * omega * omega) * p.inv_travel;
         let (_, u1, u2) = r.profile.com.eval(s);
-        DriveRates { angle_accel, handle_n: handle, blade_n: blade, slip_mps: slip, com_accel: u2 * s_rate * s_rate + u1 * s_accel }
+        DriveRates { cos, angle_accel, handle_n: handle, blade_n: blade, slip_mps: slip, com_accel: u2 * s_rate * s_rate + u1 * s_accel }
     }
 
     /// `(u_r, u̇_r, ü_r)` of a rower outside her drive at time `t`.
@@ -364,7 +366,7 @@ impl Sim<'_> {
             let com_accel = if self.phases[i] == Phase::Drive {
                 let (angle, omega) = (y[o], y[o + 1]);
                 let d = self.drive(i, angle, omega, v);
-                let cos = angle.cos();
+                let cos = d.cos;
                 force += p.oars * d.blade_n * cos;
                 dy[o] = omega;
                 dy[o + 1] = d.angle_accel;
@@ -780,6 +782,13 @@ pub fn simulate_period(
         }
         h = h.min(breakpoint - t);
         rk.start(&sim, t, &y);
+        // Her handle power at the step's start is the rate of her W_handle
+        // row, `n·F_handle,v·l_in*·θ̇` (k1 holds it).
+        for i in 0..n_rowers {
+            if sim.phases[i] == Phase::Drive {
+                peak_power[i] = peak_power[i].max(rk.k1[CREW + PER * i + 2]);
+            }
+        }
         if let Some(tr) = trajectory.as_mut() {
             tr.push(&sim, t, &y, &rk.k1);
         }
@@ -866,14 +875,9 @@ pub fn simulate_period(
             std::mem::swap(&mut y, &mut next);
         }
         for i in 0..n_rowers {
-            if sim.phases[i] == Phase::Drive {
-                let o = CREW + PER * i;
+            if sim.phases[i] == Phase::Drive && t > latest_drive_end {
                 let p = &sim.prep[i];
-                if t > latest_drive_end {
-                    return Err(SimulationFailure::DriveTooLong { seat: p.seat, share: share(p, y[o]), time_s: t - p.catch_s });
-                }
-                let d = sim.drive(i, y[o], y[o + 1], y[0]);
-                peak_power[i] = peak_power[i].max(p.oars * d.handle_n * p.inboard * y[o + 1]);
+                return Err(SimulationFailure::DriveTooLong { seat: p.seat, share: share(p, y[CREW + PER * i]), time_s: t - p.catch_s });
             }
         }
         if !y[0].is_finite() {
