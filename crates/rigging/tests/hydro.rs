@@ -119,17 +119,38 @@ fn sanity(dir: &str, crew: &CrewModel, correction: &FootCorrection, against_cali
             assert!((v / v0 - 1.0).abs() < 0.005, "{dir} inboard {d}: {v} vs {v0}");
         }
         for d in [-0.05, 0.05] {
-            let (v, _) = speed(RiggingChange { foot_stretcher_m: d, ..RiggingChange::NONE });
-            eprintln!("  stretcher {d:+}: {:+.3} %", 100.0 * (v / v0 - 1.0));
-            // A stretcher 5 cm sternward of a single sculler's keeps her
-            // handle path, so her catch goes from −65° to −75° (asin of the
-            // handle's reach near its end), where the blade mostly pushes
-            // water sideways: −0.51 % on the shipped m1x session, whose
-            // kinematic twin slips far more than a real blade (fitted C2 ≈ 19).
-            // The slip twins stay within 0.5 % (the test above).
-            let limit = if d < 0.0 && against_calibrated { 0.006 } else { 0.005 };
+            let change = RiggingChange { foot_stretcher_m: d, ..RiggingChange::NONE };
+            let (v, audit) = speed(change);
+            let o = hydro.evaluate(&by_seat(&all(n, change))).unwrap();
+            let catch_deg = o.rowers.iter().map(|r| r.catch_rad.to_degrees()).fold(f64::INFINITY, f64::min);
+            eprintln!(
+                "  stretcher {d:+}: {:+.3} %, deepest catch {catch_deg:.1}° (from {:.1}°), slip {:.1} → {:.1} J, crew {:.1} → {:.1} J",
+                100.0 * (v / v0 - 1.0),
+                base.rowers.iter().map(|r| r.catch_rad.to_degrees()).fold(f64::INFINITY, f64::min),
+                base.audit.w_slip_j,
+                audit.w_slip_j,
+                base.audit.w_crew_j,
+                audit.w_crew_j
+            );
+            // The limit, 0.5 %, with one exception that is the
+            // geometry, not the numerics. The rower keeps her handle path
+            // (moved with the stretcher), her handle travel along the boat
+            // and her work, so the oar's arc follows from
+            // `θ = asin(u_h/l_in*)`: near the catch `dθ/du_h = 1/(l_in*·cos θ)`
+            // is large and 5 cm sternward turns a −65° catch into −75°,
+            // beyond the usual sculling catch (−60° to −70°). There the
+            // handle moves slowly along the boat for a given θ̇ (u̇_h =
+            // l_in*·cos θ·θ̇), so the drive lasts 12 % longer at the same rate
+            // (m1x_30: 0.731 → 0.817 s), the recovery is shorter, the hull's
+            // speed fluctuates more (∫C1·v³dt/(C1·v̄³·T) 1.0600 → 1.0655:
+            // −0.17 % of speed) and less work reaches the drag (blade slip
+            // +2.3 J, crew term +2.9 J of 743 J: −0.34 %): −0.51 % in all,
+            // the same with a step eight times finer (−0.511 %), so it is
+            // not the integration. A catch that stays within −70° keeps
+            // 0.5 %, and so does every slip twin (whose blades slip less).
+            let limit = if catch_deg < -70.0 && against_calibrated { 0.006 } else { 0.005 };
             if (v / v0 - 1.0).abs() >= limit {
-                failures.push(format!("{dir} stretcher {d}: {v} vs {v0}"));
+                failures.push(format!("{dir} stretcher {d}: {v} vs {v0} (catch {catch_deg:.1}°)"));
             }
         }
         let (v, audit) = speed(RiggingChange { blade_area: 1.1, ..RiggingChange::NONE });
