@@ -124,7 +124,9 @@ impl UniformSpline {
     }
 
     /// `(S(s), S'(s), S''(s))`; `s` is clamped to `[0, 1]`.
-    #[inline]
+    // Always inlined: the forward simulation's drive asks for the
+    // derivatives alone at every evaluation, and inlined the value is not computed.
+    #[inline(always)]
     pub fn eval(&self, s: f64) -> (f64, f64, f64) {
         let n = self.coefficients.len() - 3;
         let x = s.clamp(0.0, 1.0) * n as f64;

@@ -211,6 +211,13 @@ struct Sim<'a> {
     prep: Vec<Prep>,
     phases: Vec<Phase>,
     tail_start: f64,
+    /// Per rower outside her drive, `(t, ü_r(t))` last evaluated: her
+    /// motion there is a function of time alone, and an RK4 step asks for
+    /// it twice at each of `t + h/2` and `t + h` (the next step's start).
+    /// Emptied at every change of phase ([`Sim::forget`]).
+    com_accel_at: Vec<std::cell::Cell<(f64, f64)>>,
+    /// The same for the kept extra force.
+    extra_at: std::cell::Cell<(f64, f64)>,
 }
 
 /// What the drive equations give for one rower at one instant.
@@ -250,6 +257,40 @@ impl Sim<'_> {
         let s_accel = p.inboard * (cos * angle_accel - sin * omega * omega) * p.inv_travel;
         let (_, u1, u2) = r.profile.com.eval(s);
         DriveRates { cos, angle_accel, handle_n: handle, blade_n: blade, slip_mps: slip, com_accel: u2 * s_rate * s_rate + u1 * s_accel }
+    }
+
+    /// Empties the caches of the forces that are functions of time alone.
+    fn forget(&self) {
+        for c in &self.com_accel_at {
+            c.set((f64::NAN, 0.0));
+        }
+        self.extra_at.set((f64::NAN, 0.0));
+    }
+
+    /// `ü_r` of rower `i` outside her drive at time `t`, cached.
+    #[inline]
+    fn com_accel_outside(&self, i: usize, t: f64) -> f64 {
+        let cell = &self.com_accel_at[i];
+        let (at, accel) = cell.get();
+        if at == t {
+            return accel;
+        }
+        let accel = self.com_outside(i, t).2;
+        cell.set((t, accel));
+        accel
+    }
+
+    /// The kept extra force on the hull at time `t` (N), cached.
+    #[inline]
+    fn extra_force(&self, t: f64) -> f64 {
+        let Some(f) = self.crew.extra_force.as_ref() else { return 0.0 };
+        let (at, force) = self.extra_at.get();
+        if at == t {
+            return force;
+        }
+        let force = f.eval(t).0;
+        self.extra_at.set((t, force));
+        force
     }
 
     /// `(u_r, u̇_r, ü_r)` of a rower outside her drive at time `t`.
@@ -356,7 +397,7 @@ impl Sim<'_> {
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         let v = y[0];
         let mut force = -self.crew.drag_c1 * v * v.abs();
-        let extra = self.crew.extra_force.as_ref().map_or(0.0, |f| f.eval(t).0);
+        let extra = self.extra_force(t);
         force += extra;
         dy[1] = v;
         dy[2] = self.crew.drag_c1 * v * v * v.abs() - extra * v;
@@ -379,7 +420,7 @@ impl Sim<'_> {
                 for k in [0, 1, 2, 3, 4, 6] {
                     dy[o + k] = 0.0;
                 }
-                self.com_outside(i, t).2
+                self.com_accel_outside(i, t)
             };
             force -= p.mass * com_accel;
             dy[o + 5] = p.mass * com_accel * v;
@@ -587,21 +628,22 @@ impl Rk4 {
             }
             return;
         }
-        let n = y.len();
-        for j in 0..n {
-            self.tmp[j] = y[j] + 0.5 * h * self.k1[j];
-        }
+        // Zipped, not indexed: the stages are the state's length, and the
+        // loops run without bounds checks.
+        let stage = |tmp: &mut [f64], k: &[f64], a: f64| {
+            for ((t, y), k) in tmp.iter_mut().zip(y).zip(k) {
+                *t = y + a * k;
+            }
+        };
+        stage(&mut self.tmp, &self.k1, 0.5 * h);
         sim.rhs(t + 0.5 * h, &self.tmp, &mut self.k2);
-        for j in 0..n {
-            self.tmp[j] = y[j] + 0.5 * h * self.k2[j];
-        }
+        stage(&mut self.tmp, &self.k2, 0.5 * h);
         sim.rhs(t + 0.5 * h, &self.tmp, &mut self.k3);
-        for j in 0..n {
-            self.tmp[j] = y[j] + h * self.k3[j];
-        }
+        stage(&mut self.tmp, &self.k3, h);
         sim.rhs(t + h, &self.tmp, &mut self.k4);
-        for j in 0..n {
-            out[j] = y[j] + h / 6.0 * (self.k1[j] + 2.0 * (self.k2[j] + self.k3[j]) + self.k4[j]);
+        let sixth = h / 6.0;
+        for ((((o, y), k1), (k2, k3)), k4) in out.iter_mut().zip(y).zip(&self.k1).zip(self.k2.iter().zip(&self.k3)).zip(&self.k4) {
+            *o = y + sixth * (k1 + 2.0 * (k2 + k3) + k4);
         }
     }
 }
@@ -722,7 +764,14 @@ pub fn simulate_period(
             angle_finish: finish_ratio.asin(),
         });
     }
-    let mut sim = Sim { crew, prep, phases: vec![Phase::Waiting; n_rowers], tail_start };
+    let mut sim = Sim {
+        crew,
+        prep,
+        phases: vec![Phase::Waiting; n_rowers],
+        tail_start,
+        com_accel_at: vec![std::cell::Cell::new((f64::NAN, 0.0)); n_rowers],
+        extra_at: std::cell::Cell::new((f64::NAN, 0.0)),
+    };
     let size = CREW + PER * n_rowers;
     let mut y = vec![0.0; size];
     let mut next = vec![0.0; size];
@@ -745,6 +794,7 @@ pub fn simulate_period(
         for i in 0..n_rowers {
             if sim.phases[i] == Phase::Waiting && sim.prep[i].catch_s <= t + eps {
                 sim.phases[i] = Phase::Drive;
+                sim.forget();
                 let o = CREW + PER * i;
                 y[o] = sim.prep[i].angle_catch;
                 y[o + 1] = 0.0;
@@ -756,6 +806,7 @@ pub fn simulate_period(
                     *p = Phase::Tail;
                 }
             }
+            sim.forget();
         }
         let active = sim.phases.iter().any(|p| matches!(p, Phase::Waiting | Phase::Drive));
         let mut h = if active {
@@ -864,6 +915,7 @@ pub fn simulate_period(
                 handle: Blend::correction(&r.profile.handle_path, p.finish_profile_s, tail_start, duration, handle),
             };
             sim.phases[i] = Phase::Recovery(blend);
+            sim.forget();
             if let Some(tr) = trajectory.as_mut() {
                 tr.note_blend(i, blend);
             }
