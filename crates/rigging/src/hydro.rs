@@ -265,3 +265,35 @@ fn audit_of(state: &PeriodicState) -> EnergyAudit {
     let r = &state.result;
     EnergyAudit::from_works(r.handle_j(), r.slip_j(), r.prop_j(), r.drag_j, r.crew_j(), Some(1.0))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn summary(start: f64, efforts: Vec<f64>, jacobian: Vec<f64>) -> HydroSummary {
+        HydroSummary {
+            mean_speed_mps: 4.0,
+            work_j: vec![500.0; efforts.len()],
+            efforts,
+            audit: EnergyAudit::from_works(500.0, 200.0, 300.0, 350.0, -50.0, Some(1.0)),
+            iterations: 4,
+            start_speed_mps: start,
+            jacobian,
+        }
+    }
+
+    #[test]
+    fn extrapolation_is_linear_in_the_unknowns_and_keeps_the_near_jacobian() {
+        let near = summary(4.0, vec![1.0, 1.1], vec![1.0, 2.0, 3.0, 4.0]);
+        let far = summary(4.2, vec![0.9, 1.2], vec![9.0; 4]);
+        // Half a step on: x + ½·(x − x_far).
+        let e = near.extrapolated(&far, 0.5);
+        assert!((e.start_speed_mps - 3.9).abs() < 1e-12);
+        assert!((e.efforts[0] - 1.05).abs() < 1e-12 && (e.efforts[1] - 1.05).abs() < 1e-12);
+        assert_eq!(e.jacobian, near.jacobian);
+        // No step, a non-finite step or a different crew: the near solve itself.
+        assert_eq!(near.extrapolated(&far, 0.0), near);
+        assert_eq!(near.extrapolated(&far, f64::NAN), near);
+        assert_eq!(near.extrapolated(&summary(4.2, vec![0.9], Vec::new()), 1.0), near);
+    }
+}

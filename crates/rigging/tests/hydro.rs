@@ -212,6 +212,44 @@ fn closure_holds_over_a_grid() {
 }
 
 #[test]
+fn warm_started_sweep_rows_are_the_cold_solves() {
+    // Each row starts from its grid neighbours (extrapolated along the
+    // axis); the answer must not depend on the start: every row equals the
+    // configuration solved from the baseline, to the solve's tolerance.
+    let crew = blade_twin("lw2x_32", 60.0, false);
+    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
+    let rigging = rig(&crew, &correction, Mode::Hydrodynamic);
+    let hydro = rigging.hydro().unwrap();
+    let grid = Grid::new(
+        vec![
+            Axis { seat: seat(1), param: Param::FootStretcher, values: vec![-0.03, 0.0, 0.03] },
+            Axis { seat: seat(2), param: Param::Inboard, values: vec![-0.03, -0.015, 0.0, 0.015, 0.03] },
+        ],
+        &[seat(1), seat(2)],
+        1000,
+    )
+    .unwrap();
+    let mut out = Vec::new();
+    run_sweep(&rigging, &grid, 1, &mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    for (index, line) in text.lines().skip(1).enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        let (stretcher, inboard): (f64, f64) = (f[0].parse().unwrap(), f[1].parse().unwrap());
+        let changes = [
+            RiggingChange { foot_stretcher_m: stretcher, ..RiggingChange::NONE },
+            RiggingChange { inboard_m: inboard, ..RiggingChange::NONE },
+        ];
+        let cold = hydro.summary(&changes, None).unwrap();
+        let v: f64 = f[3].parse().unwrap();
+        assert!((v - cold.mean_speed_mps).abs() < 1e-8, "row {index}: {v} vs {}", cold.mean_speed_mps);
+        for (k, w) in cold.work_j.iter().enumerate() {
+            let row: f64 = f[4 + k].parse().unwrap();
+            assert!((row - w).abs() < 1e-7 * w, "row {index} rower {k}: {row} vs {w}");
+        }
+    }
+}
+
+#[test]
 fn section7_audit_flags_what_the_water_could_not_deliver() {
     let crew = blade_twin("lw2x_32", 60.0, false);
     let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
