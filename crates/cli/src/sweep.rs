@@ -4,12 +4,12 @@ use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
 use anyhow::Context;
-use rowdyn::dynamics::{DataReport, FootCorrection};
+use rowdyn::dynamics::DataReport;
 use rowdyn::rigging::{
-    optimise_bounded, refine_best, run_sweep_observed, AxisEnd, AxisName, Bound, EnergyAudit, OptimiseOptions, Param, RefineOptions,
-    RefinedBest, RiggingError, SweepProgress, SweepSummary,
+    optimise_bounded, refine_best, run_sweep_observed, AxisName, Bound, EnergyAudit, OptimiseOptions, Param, RefineOptions, RefinedBest,
+    RiggingError, SweepProgress,
 };
-use rowdyn::PreparedSweep;
+use rowdyn::{PreparedSweep, SweepReport};
 use serde::Serialize;
 
 use crate::output::{write_json, AtomicFile, UsageError};
@@ -47,29 +47,6 @@ pub struct SweepArgs {
     threads: Option<usize>,
 }
 
-#[derive(Debug, Serialize)]
-struct SweepReport {
-    sweep: PathBuf,
-    session: PathBuf,
-    calibrated: bool,
-    correction: FootCorrection,
-    notes: Vec<String>,
-    threads: usize,
-    configurations_per_s: f64,
-    #[serde(flatten)]
-    summary: SweepSummary,
-    columns: Vec<String>,
-    /// Axes on which the fastest configuration sits at the end of its range
-    /// (the optimum may lie outside the grid).
-    best_on_bounds: Vec<String>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    refined: Option<RefinedBest>,
-    /// What was done to the session's data.
-    data: DataReport,
-    #[serde(skip)]
-    params: Vec<Param>,
-}
-
 /// `sweep --optimise --json`.
 #[derive(Debug, Serialize)]
 struct OptimiseReport {
@@ -104,7 +81,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let inputs = vec![args.sweep.clone(), prepared.file.session_path.clone(), prepared.model.stroke.filtered.source.clone()];
     crate::checks::outputs_are_not(&inputs, &[("--out", args.out.as_deref()), ("--json", args.json.as_deref())])?;
     let data = DataReport::of(&prepared.model.stroke);
-    let PreparedSweep { file, grid, correction, rigging, .. } = &prepared;
+    let PreparedSweep { file, grid, rigging, .. } = &prepared;
     if args.optimise {
         let optimised = optimise_bounded(rigging, grid, &OptimiseOptions { threads, ..OptimiseOptions::default() })
             .with_context(|| format!("{}: optimising within the axes' ranges", args.sweep.display()))?;
@@ -178,14 +155,6 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         }
     };
     bar.finish_and_clear();
-    let best_on_bounds = summary
-        .best
-        .as_ref()
-        .map(|best| {
-            let end = |e: AxisEnd| if e == AxisEnd::Upper { "upper end" } else { "lower end" };
-            grid.ends_on_bounds(&best.values).into_iter().map(|(axis, e)| format!("{axis} ({})", end(e))).collect()
-        })
-        .unwrap_or_default();
     if let (Some(dir), Some((x, y))) = (&args.plots, heat_axes) {
         let maps = sweep_maps(rigging, grid, x, y)?;
         let written = write_figures(&[maps.speed, maps.work], dir)?;
@@ -193,21 +162,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     }
     let refined =
         if args.refine { Some(refine_best(rigging, grid, &RefineOptions { threads, ..RefineOptions::default() })?) } else { None };
-    let report = SweepReport {
-        refined,
-        best_on_bounds,
-        sweep: args.sweep.clone(),
-        session: file.session_path.clone(),
-        calibrated: prepared.calibration.is_some(),
-        correction: correction.clone(),
-        notes: prepared.notes.clone(),
-        threads,
-        configurations_per_s: summary.configurations as f64 / summary.elapsed_s.max(1e-9),
-        columns: grid.axes.iter().map(|a| a.column()).collect(),
-        params: grid.axes.iter().map(|a| a.param).collect(),
-        summary,
-        data,
-    };
+    let report = prepared.report(summary, threads, refined);
     crate::finite::check_finite(&report)?;
     match &args.json {
         Some(target) => write_json(&report, target)?,

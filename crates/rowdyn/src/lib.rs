@@ -52,14 +52,19 @@
 
 #![deny(missing_docs)]
 
+mod blade;
 mod error;
+mod export;
+pub mod finite;
 mod pipeline;
 mod sweep;
 mod technique;
 
+pub use blade::{blade_section, BladeRow, BladeSection};
 pub use error::Error;
+pub use export::{export_extras, ExportAnalysis, ExportExtras, ExportSummary, PieceRow};
 pub use pipeline::{analyse, calibrate, calibrate_session, check_calibratable, load, load_export, model, model_with, segments};
-pub use sweep::PreparedSweep;
+pub use sweep::{PreparedSweep, SweepReport};
 pub use technique::{match_sessions, stroke_by_stroke, technique};
 
 /// Units, readers, filtering, strokes and averaging (`rowdyn-signal`).
