@@ -366,7 +366,7 @@ impl<'a> Plan<'a> {
             if digit >= 2 {
                 if let Some(far) = find(index - 2 * a.stride) {
                     let (p, p1, p2) = (axis.values[digit as usize], axis.values[digit as usize - 1], axis.values[digit as usize - 2]);
-                    if p1 != p2 {
+                    if (p1 - p2).abs() > 0.0 {
                         return Some(near.extrapolated(far, (p - p1) / (p1 - p2)));
                     }
                 }

@@ -272,7 +272,8 @@ impl Sim<'_> {
     fn com_accel_outside(&self, i: usize, t: f64) -> f64 {
         let cell = &self.com_accel_at[i];
         let (at, accel) = cell.get();
-        if at == t {
+        // The very same instant (bit for bit), not a nearby one.
+        if at.to_bits() == t.to_bits() {
             return accel;
         }
         let accel = self.com_outside(i, t).2;
@@ -285,7 +286,7 @@ impl Sim<'_> {
     fn extra_force(&self, t: f64) -> f64 {
         let Some(f) = self.crew.extra_force.as_ref() else { return 0.0 };
         let (at, force) = self.extra_at.get();
-        if at == t {
+        if at.to_bits() == t.to_bits() {
             return force;
         }
         let force = f.eval(t).0;
