@@ -15,8 +15,9 @@ use crate::{Grid, GridError, HydroSummary, Mode, RiggingChange, RiggingError, Ri
 const CHUNK: u64 = 1 << 16;
 /// Configurations per parallel task inside a chunk.
 const TASK: u64 = 2048;
-/// The same in [`Mode::Hydrodynamic`], where each configuration is a solve.
-const HYDRO_TASK: u64 = 16;
+/// The most configurations per task in [`Mode::Hydrodynamic`], where each
+/// configuration is a solve warm-started from its grid neighbours in the task.
+const HYDRO_TASK: u64 = 64;
 
 /// The energy-audit columns appended to every row, after `reason` (MODEL.md §8).
 pub const AUDIT_COLUMNS: [&str; 9] =
@@ -193,7 +194,9 @@ pub(crate) struct Scratch {
     blade: Vec<f64>,
     velocity: Vec<f64>,
     guess: Option<f64>,
-    warm: Option<HydroSummary>,
+    /// [`Mode::Hydrodynamic`]: the solved rows of this task, latest last
+    /// (row index, its solve), for the next rows' warm starts.
+    solved: std::collections::VecDeque<(u64, HydroSummary)>,
 }
 
 /// The outcome of one feasible row: what the CSV writes and the table holds.
@@ -282,11 +285,12 @@ impl<'a> Plan<'a> {
         self.tables.len()
     }
 
-    /// Rows per parallel task: few in [`Mode::Hydrodynamic`], where each
-    /// configuration is a solve.
-    pub(crate) fn task(&self) -> u64 {
+    /// Configurations per parallel task on `threads` threads: a
+    /// hydrodynamic task is long enough for warm starts along its rows,
+    /// short enough that every thread gets several.
+    pub(crate) fn task(&self, threads: usize) -> u64 {
         if self.model.mode() == Mode::Hydrodynamic {
-            HYDRO_TASK
+            HYDRO_TASK.min(self.configurations() / (4 * threads.max(1) as u64)).max(4)
         } else {
             TASK
         }
@@ -324,7 +328,7 @@ impl<'a> Plan<'a> {
                 _ => &self.tables[i].entries[combo[i]],
             })
             .collect();
-        let row = self.evaluate(&entries, scratch)?;
+        let row = self.evaluate(index, &entries, scratch)?;
         if row.is_finite() {
             Ok(row)
         } else {
@@ -378,6 +382,32 @@ impl<'a> Plan<'a> {
         }
     }
 
+    /// The warm start of row `index` in [`Mode::Hydrodynamic`]: its
+    /// neighbour one step back along the innermost axis on which it has one
+    /// (the last axis, or at the start of the last axis the one before…),
+    /// linearly extrapolated from the row two steps back when that was
+    /// solved too; `None` (the baseline's) when no neighbour was solved.
+    fn hydro_warm(&self, index: u64, solved: &std::collections::VecDeque<(u64, HydroSummary)>) -> Option<HydroSummary> {
+        let find = |row: u64| solved.iter().rev().find(|(k, _)| *k == row).map(|(_, s)| s);
+        for (a, axis) in self.axes.iter().zip(&self.grid.axes).rev() {
+            let digit = (index / a.stride) % a.size;
+            if digit == 0 {
+                continue;
+            }
+            let Some(near) = find(index - a.stride) else { continue };
+            if digit >= 2 {
+                if let Some(far) = find(index - 2 * a.stride) {
+                    let (p, p1, p2) = (axis.values[digit as usize], axis.values[digit as usize - 1], axis.values[digit as usize - 2]);
+                    if (p1 - p2).abs() > 0.0 {
+                        return Some(near.extrapolated(far, (p - p1) / (p1 - p2)));
+                    }
+                }
+            }
+            return Some(near.clone());
+        }
+        None
+    }
+
     /// The summary of a finished sweep.
     pub(crate) fn summary(&self, feasible: u64, energy_creating: u64, best: Best, start: Instant) -> SweepSummary {
         let (model, grid) = (self.model, self.grid);
@@ -403,8 +433,8 @@ impl<'a> Plan<'a> {
         }
     }
 
-    /// The configuration of the rowers' entries (bow first).
-    fn evaluate(&self, entries: &[&Entry], scratch: &mut Scratch) -> Result<Row, String> {
+    /// The configuration of the rowers' entries (bow first), row `index`.
+    fn evaluate(&self, index: u64, entries: &[&Entry], scratch: &mut Scratch) -> Result<Row, String> {
         let rowers = entries.len();
         let mut speed = self.model.fixed_mean_speed_mps();
         for e in entries {
@@ -420,9 +450,15 @@ impl<'a> Plan<'a> {
         if mode == Mode::Hydrodynamic {
             let Some(hydro) = self.model.hydro() else { return Err("no hydrodynamic model".to_owned()) };
             let changes: Vec<RiggingChange> = entries.iter().map(|e| e.change).collect();
-            let summary = hydro.summary(&changes, scratch.warm.as_ref()).map_err(|e| e.to_string())?;
+            let warm = self.hydro_warm(index, &scratch.solved);
+            let summary = hydro.summary(&changes, warm.as_ref()).map_err(|e| e.to_string())?;
             let row = Row { speed: summary.mean_speed_mps, work: summary.work_j.clone(), audit: summary.audit };
-            scratch.warm = Some(summary);
+            // Two lines of the second-to-last axis back are enough.
+            let keep = self.axes.last().map_or(1, |a| 2 * a.size as usize + 2).min(1024);
+            if scratch.solved.len() >= keep {
+                scratch.solved.pop_front();
+            }
+            scratch.solved.push_back((index, summary));
             return Ok(row);
         }
         let outcomes: PerRower<&RowerOutcome> = entries.iter().filter_map(|e| e.outcome.as_ref()).collect();
@@ -591,7 +627,7 @@ pub fn sweep_with_budget(
     let plan = Plan::new(model, grid, &pool, progress.tables, table_bytes)?;
     let total = plan.configurations();
     writer.write_all(csv_header(grid, &model.seats()).as_bytes())?;
-    let task = plan.task();
+    let task = plan.task(pool.current_num_threads());
     let mut feasible = 0u64;
     let mut energy_creating = 0u64;
     let mut best = Best::default();

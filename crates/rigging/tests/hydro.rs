@@ -119,17 +119,38 @@ fn sanity(dir: &str, crew: &CrewModel, correction: &FootCorrection, against_cali
             assert!((v / v0 - 1.0).abs() < 0.005, "{dir} inboard {d}: {v} vs {v0}");
         }
         for d in [-0.05, 0.05] {
-            let (v, _) = speed(RiggingChange { foot_stretcher_m: d, ..RiggingChange::NONE });
-            eprintln!("  stretcher {d:+}: {:+.3} %", 100.0 * (v / v0 - 1.0));
-            // A stretcher 5 cm sternward of a single sculler's keeps her
-            // handle path, so her catch goes from −65° to −75° (asin of the
-            // handle's reach near its end), where the blade mostly pushes
-            // water sideways: −0.51 % on the shipped m1x session, whose
-            // kinematic twin slips far more than a real blade (fitted C2 ≈ 19).
-            // The slip twins stay within 0.5 % (the test above).
-            let limit = if d < 0.0 && against_calibrated { 0.006 } else { 0.005 };
+            let change = RiggingChange { foot_stretcher_m: d, ..RiggingChange::NONE };
+            let (v, audit) = speed(change);
+            let o = hydro.evaluate(&by_seat(&all(n, change))).unwrap();
+            let catch_deg = o.rowers.iter().map(|r| r.catch_rad.to_degrees()).fold(f64::INFINITY, f64::min);
+            eprintln!(
+                "  stretcher {d:+}: {:+.3} %, deepest catch {catch_deg:.1}° (from {:.1}°), slip {:.1} → {:.1} J, crew {:.1} → {:.1} J",
+                100.0 * (v / v0 - 1.0),
+                base.rowers.iter().map(|r| r.catch_rad.to_degrees()).fold(f64::INFINITY, f64::min),
+                base.audit.w_slip_j,
+                audit.w_slip_j,
+                base.audit.w_crew_j,
+                audit.w_crew_j
+            );
+            // The limit, 0.5 %, with one exception that is the
+            // geometry, not the numerics. The rower keeps her handle path
+            // (moved with the stretcher), her handle travel along the boat
+            // and her work, so the oar's arc follows from
+            // `θ = asin(u_h/l_in*)`: near the catch `dθ/du_h = 1/(l_in*·cos θ)`
+            // is large and 5 cm sternward turns a −65° catch into −75°,
+            // beyond the usual sculling catch (−60° to −70°). There the
+            // handle moves slowly along the boat for a given θ̇ (u̇_h =
+            // l_in*·cos θ·θ̇), so the drive lasts 12 % longer at the same rate
+            // (m1x_30: 0.731 → 0.817 s), the recovery is shorter, the hull's
+            // speed fluctuates more (∫C1·v³dt/(C1·v̄³·T) 1.0600 → 1.0655:
+            // −0.17 % of speed) and less work reaches the drag (blade slip
+            // +2.3 J, crew term +2.9 J of 743 J: −0.34 %): −0.51 % in all,
+            // the same with a step eight times finer (−0.511 %), so it is
+            // not the integration. A catch that stays within −70° keeps
+            // 0.5 %, and so does every slip twin (whose blades slip less).
+            let limit = if catch_deg < -70.0 && against_calibrated { 0.006 } else { 0.005 };
             if (v / v0 - 1.0).abs() >= limit {
-                failures.push(format!("{dir} stretcher {d}: {v} vs {v0}"));
+                failures.push(format!("{dir} stretcher {d}: {v} vs {v0} (catch {catch_deg:.1}°)"));
             }
         }
         let (v, audit) = speed(RiggingChange { blade_area: 1.1, ..RiggingChange::NONE });
@@ -188,6 +209,44 @@ fn closure_holds_over_a_grid() {
     let row = text.lines().nth(24).unwrap();
     let v: f64 = row.split(',').nth(5).unwrap().parse().unwrap();
     assert!((v - direct.mean_speed_mps).abs() < 1e-8, "{v} vs {}", direct.mean_speed_mps);
+}
+
+#[test]
+fn warm_started_sweep_rows_are_the_cold_solves() {
+    // Each row starts from its grid neighbours (extrapolated along the
+    // axis); the answer must not depend on the start: every row equals the
+    // configuration solved from the baseline, to the solve's tolerance.
+    let crew = blade_twin("lw2x_32", 60.0, false);
+    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
+    let rigging = rig(&crew, &correction, Mode::Hydrodynamic);
+    let hydro = rigging.hydro().unwrap();
+    let grid = Grid::new(
+        vec![
+            Axis { seat: seat(1), param: Param::FootStretcher, values: vec![-0.03, 0.0, 0.03] },
+            Axis { seat: seat(2), param: Param::Inboard, values: vec![-0.03, -0.015, 0.0, 0.015, 0.03] },
+        ],
+        &[seat(1), seat(2)],
+        1000,
+    )
+    .unwrap();
+    let mut out = Vec::new();
+    run_sweep(&rigging, &grid, 1, &mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    for (index, line) in text.lines().skip(1).enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        let (stretcher, inboard): (f64, f64) = (f[0].parse().unwrap(), f[1].parse().unwrap());
+        let changes = [
+            RiggingChange { foot_stretcher_m: stretcher, ..RiggingChange::NONE },
+            RiggingChange { inboard_m: inboard, ..RiggingChange::NONE },
+        ];
+        let cold = hydro.summary(&changes, None).unwrap();
+        let v: f64 = f[3].parse().unwrap();
+        assert!((v - cold.mean_speed_mps).abs() < 1e-8, "row {index}: {v} vs {}", cold.mean_speed_mps);
+        for (k, w) in cold.work_j.iter().enumerate() {
+            let row: f64 = f[4 + k].parse().unwrap();
+            assert!((row - w).abs() < 1e-7 * w, "row {index} rower {k}: {row} vs {w}");
+        }
+    }
 }
 
 #[test]
