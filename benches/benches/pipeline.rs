@@ -55,6 +55,23 @@ fn bench_analyze(c: &mut Criterion) {
     });
 }
 
+/// What `rowdyn analyze --json` computes in process on the shipped double
+/// (the Python package's `Session.analyze()` is compared with this): the
+/// model, every method with the fitted kinematic rower model, the blade
+/// fit, and the JSON text; the session already loaded.
+fn bench_analyze_command(c: &mut Criterion) {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/sessions/lw2x_32/lw2x_32.ron");
+    let session = rowdyn::load(&manifest).expect("session");
+    c.bench_function("analyze_command_shipped_double_without_io", |b| {
+        b.iter(|| {
+            let model = rowdyn::model(&session).expect("model");
+            let analysis = rowdyn::analyse(&model, &AnalysisOptions::default());
+            let blade = rowdyn::blade_section(&model);
+            serde_json::to_string(&(&analysis, &blade)).expect("json").len()
+        })
+    });
+}
+
 /// Issue 14: every kept stroke of a 90-minute eight at 22 str/min (≈ 2000
 /// strokes) evaluated on its own, the session already loaded and cut.
 fn bench_stroke_by_stroke(c: &mut Criterion) {
@@ -82,5 +99,5 @@ fn bench_steady_state(c: &mut Criterion) {
     c.bench_function("twin_steady_state_1000_steps", |b| b.iter(|| twin.steady_state(1000).expect("steady")));
 }
 
-criterion_group!(benches, bench_signal_chain, bench_analyze, bench_stroke_by_stroke, bench_steady_state);
+criterion_group!(benches, bench_signal_chain, bench_analyze, bench_analyze_command, bench_stroke_by_stroke, bench_steady_state);
 criterion_main!(benches);
