@@ -247,7 +247,7 @@ pub fn run_sweep_table(
     let total = plan.configurations();
     // The CSV's tasks (so the warm starts restart on the same rows and the
     // two outputs hold the same numbers).
-    let task = usize::try_from(plan.task(pool.current_num_threads())).unwrap_or(usize::MAX);
+    let task = usize::try_from(plan.task()).unwrap_or(usize::MAX);
     let rows = usize::try_from(total).map_err(|_| GridError::TooLarge { configurations: total, cap: usize::MAX as u64 })?;
     let mut axis_values = vec![vec![0.0; rows]; grid.axes.len()];
     let mut feasible = vec![false; rows];

@@ -285,12 +285,14 @@ impl<'a> Plan<'a> {
         self.tables.len()
     }
 
-    /// Configurations per parallel task on `threads` threads: a
-    /// hydrodynamic task is long enough for warm starts along its rows,
-    /// short enough that every thread gets several.
-    pub(crate) fn task(&self, threads: usize) -> u64 {
+    /// Configurations per parallel task: a hydrodynamic task is long enough
+    /// for warm starts along its rows, short enough that two threads get
+    /// several each. Warm starts restart at every task, so the size does not
+    /// depend on the thread count: a sweep's numbers are the same on any
+    /// number of threads.
+    pub(crate) fn task(&self) -> u64 {
         if self.model.mode() == Mode::Hydrodynamic {
-            HYDRO_TASK.min(self.configurations() / (4 * threads.max(1) as u64)).max(4)
+            HYDRO_TASK.min(self.configurations() / 8).max(4)
         } else {
             TASK
         }
@@ -627,7 +629,7 @@ pub fn sweep_with_budget(
     let plan = Plan::new(model, grid, &pool, progress.tables, table_bytes)?;
     let total = plan.configurations();
     writer.write_all(csv_header(grid, &model.seats()).as_bytes())?;
-    let task = plan.task(pool.current_num_threads());
+    let task = plan.task();
     let mut feasible = 0u64;
     let mut energy_creating = 0u64;
     let mut best = Best::default();

@@ -149,6 +149,20 @@ fn threads_and_task_boundaries_do_not_change_the_table() {
     assert_eq!(done.into_inner(), grid.configurations());
 }
 
+/// Hydrodynamic rows warm-start from their neighbours within a task; the
+/// tasks do not depend on the thread count, so neither do the numbers.
+#[test]
+fn hydrodynamic_rows_do_not_depend_on_the_thread_count() {
+    let crew = lw2x();
+    let options = RiggingOptions { mode: Mode::Hydrodynamic, ..Default::default() };
+    let rig = RiggingModel::with_options(&crew, &lw2x_correction(), options).unwrap();
+    // 3⁴ = 81 rows: several tasks of rows.
+    let grid = wide_grid(3);
+    let one = run_sweep_table(&rig, &grid, 1, &|_| {}).unwrap();
+    let two = run_sweep_table(&rig, &grid, 2, &|_| {}).unwrap();
+    assert_eq!(as_csv(&one), as_csv(&two));
+}
+
 #[test]
 fn a_seat_the_crew_lacks_is_an_error() {
     let crew = lw2x();
