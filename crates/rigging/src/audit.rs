@@ -199,18 +199,11 @@ pub(crate) fn section7_from(
     kept: Option<KeptWork>,
 ) -> EnergyAudit {
     let dt = inputs.dt;
-    let m = velocity.len() - 1;
     let w_handle: f64 = rowers.iter().map(|r| r.work_j).sum();
     let w_prop = dt * rowers.iter().map(|r| periodic_dot(&r.blade_x_n, velocity)).sum::<f64>();
     let kept = kept.unwrap_or_else(|| KeptWork::of(inputs, velocity));
-    let hull_drag_j = if inputs.periodic_drag {
-        // `∫C1·|v|³ dt`: the drag of the predicted speed itself.
-        let c1 = inputs.drag_c1;
-        dt * (0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3))
-            + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>())
-    } else {
-        kept.drag_j
-    };
+    // PeriodicDrag: the drag of the predicted speed itself.
+    let hull_drag_j = if inputs.periodic_drag { hull_drag_work_j(inputs, velocity) } else { kept.drag_j };
     let w_drag = kept.air_j + hull_drag_j;
     // `Σ m_r*·ü_r` as rowed: a rower whose stroke is moved in time (a catch
     // shift) carries `body_shift_x_n = m_r*·ü_r − m_r*·ü_r'` (empty otherwise).
@@ -224,12 +217,17 @@ pub(crate) fn section7_from(
 /// `∫C1·|v|³ dt + ∫F_air·v dt` over the closed period (J): the drag work the
 /// predicted `velocity` (`M + 1` samples) needs, whatever drag the mode kept.
 pub(crate) fn drag_work_at_speed(inputs: &AuditInputs, velocity: &[f64]) -> f64 {
+    hull_drag_work_j(inputs, velocity) + periodic_dot(inputs.air_n, velocity) * inputs.dt
+}
+
+/// `∫C1·|v|³ dt` over the closed period by the trapezoid rule (J), `velocity`
+/// with `M + 1` samples.
+fn hull_drag_work_j(inputs: &AuditInputs, velocity: &[f64]) -> f64 {
     let m = velocity.len() - 1;
     let c1 = inputs.drag_c1;
-    let hull = inputs.dt
+    inputs.dt
         * (0.5 * (c1 * velocity[0].abs().powi(3) + c1 * velocity[m].abs().powi(3))
-            + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>());
-    hull + periodic_dot(inputs.air_n, velocity) * inputs.dt
+            + (1..m).map(|k| c1 * velocity[k].abs().powi(3)).sum::<f64>())
 }
 
 /// `RMS(C2·shape(v_n')) / RMS(F_blade')` over every rower's drive samples

@@ -271,7 +271,7 @@ impl<'a> Plan<'a> {
         progress(table_total, table_total);
         let any_on_demand = tables.iter().any(|t| t.on_demand);
         let fixed_velocity = model.fixed_velocity();
-        let fixed_kept = if fixed_velocity.is_empty() { KeptWork::default() } else { KeptWork::of(&model.audit_inputs(), &fixed_velocity) };
+        let fixed_kept = KeptWork::of(&model.audit_inputs(), &fixed_velocity);
         Ok(Plan { model, grid, axes, tables, fixed_velocity, fixed_kept, own, any_on_demand })
     }
 
