@@ -40,6 +40,9 @@ pub struct HydroModel {
     state: PeriodicState,
     dt: f64,
     samples: usize,
+    /// Every rower's geometric work at the session's rigging (J, see
+    /// [`rowdyn_dynamics::ForwardRower::geometric_work_j`]).
+    geometric_j: Vec<f64>,
 }
 
 /// What a sweep keeps of one configuration's solve: its scalars and a warm
@@ -111,10 +114,12 @@ impl HydroModel {
             state: matched.state.clone(),
             dt: model.dt_s(),
             samples: model.samples(),
+            geometric_j: Vec::new(),
         };
         // The matched factor folded into every C2: the unchanged crew,
         // solved again by the same route as every configuration.
         let crew = out.crew(&vec![RiggingChange::NONE; out.c2.len()]);
+        out.geometric_j = crew.rowers.iter().map(|r| r.geometric_work_j()).collect();
         let options = SolveOptions {
             start_speed_mps: Some(matched.state.start_speed_mps),
             efforts: Some(matched.state.efforts.clone()),
@@ -181,7 +186,26 @@ impl HydroModel {
         let crew = self.crew(changes);
         let (start, efforts, jacobian) = match warm {
             Some(w) => (w.start_speed_mps, w.efforts.clone(), w.jacobian.clone()),
-            None => (self.state.start_speed_mps, self.state.efforts.clone(), self.state.jacobian.clone()),
+            None => {
+                // From the baseline: each rower's effort and the Jacobian's
+                // column of it moved by her geometric work's ratio (her work
+                // ∝ λ·G), which leaves Newton a smaller and straighter step.
+                let mut efforts = self.state.efforts.clone();
+                let mut jacobian = self.state.jacobian.clone();
+                let n = efforts.len() + 1;
+                for (i, (e, r)) in efforts.iter_mut().zip(&crew.rowers).enumerate() {
+                    let ratio = self.geometric_j.get(i).map_or(1.0, |g| g / r.geometric_work_j());
+                    if ratio.is_finite() && ratio > 0.0 {
+                        *e *= ratio;
+                        if jacobian.len() == n * n {
+                            for row in 0..n {
+                                jacobian[row * n + 1 + i] /= ratio;
+                            }
+                        }
+                    }
+                }
+                (self.state.start_speed_mps, efforts, jacobian)
+            }
         };
         let options = SolveOptions {
             start_speed_mps: Some(start),

@@ -283,6 +283,16 @@ pub enum SimulationFailure {
     Invalid(String),
 }
 
+impl ForwardRower {
+    /// Her handle work per stroke at effort `λ = 1` by the geometry alone,
+    /// `n·∫ f(s)·l_in*·dθ` over the whole handle travel (J): the work scales
+    /// with it between riggings, so `λ·G/G'` is a first guess of her effort
+    /// `λ'` at another rigging.
+    pub fn geometric_work_j(&self) -> f64 {
+        solve::geometric_work_j(self)
+    }
+}
+
 impl ForwardCrew {
     /// The earliest catch: the simulated period runs from it.
     pub fn window_start_s(&self) -> f64 {

@@ -47,10 +47,13 @@ impl ForceCurve {
     /// `f(s)`.
     #[inline]
     pub fn at(&self, s: f64) -> f64 {
-        let n = self.values.len() - 1;
-        let x = s.clamp(0.0, 1.0) * n as f64;
-        let j = (x as usize).min(n - 1);
-        let w = x - j as f64;
+        // Indices through u32: the conversions from and to f64 are single
+        // instructions there (a table is far shorter than 2³²).
+        let n = (self.values.len() - 1) as u32;
+        let x = s.clamp(0.0, 1.0) * f64::from(n);
+        let j = (x as u32).min(n - 1);
+        let w = x - f64::from(j);
+        let j = j as usize;
         self.values[j] + w * (self.values[j + 1] - self.values[j])
     }
 
@@ -128,18 +131,21 @@ impl UniformSpline {
     // derivatives alone at every evaluation, and inlined the value is not computed.
     #[inline(always)]
     pub fn eval(&self, s: f64) -> (f64, f64, f64) {
-        let n = self.coefficients.len() - 3;
-        let x = s.clamp(0.0, 1.0) * n as f64;
-        let j = (x as usize).min(n - 1);
-        let t = x - j as f64;
-        let c = &self.coefficients[j..j + 4];
+        // Indices through u32, as in `ForceCurve::at`.
+        let n = (self.coefficients.len() - 3) as u32;
+        let x = s.clamp(0.0, 1.0) * f64::from(n);
+        let j = (x as u32).min(n - 1);
+        let t = x - f64::from(j);
+        let c = &self.coefficients[j as usize..j as usize + 4];
+        let nf = f64::from(n);
         let u = 1.0 - t;
         let t2 = t * t;
         let value =
             (c[0] * u * u * u + c[1] * (3.0 * t2 * t - 6.0 * t2 + 4.0) + c[2] * (-3.0 * t2 * t + 3.0 * t2 + 3.0 * t + 1.0) + c[3] * t2 * t)
                 / 6.0;
-        let d1 = (-c[0] * u * u + c[1] * (3.0 * t2 - 4.0 * t) + c[2] * (-3.0 * t2 + 2.0 * t + 1.0) + c[3] * t2) * 0.5 * n as f64;
-        let d2 = (c[0] * u + c[1] * (3.0 * t - 2.0) + c[2] * (1.0 - 3.0 * t) + c[3] * t) * (n * n) as f64;
+        let d1 = (-c[0] * u * u + c[1] * (3.0 * t2 - 4.0 * t) + c[2] * (-3.0 * t2 + 2.0 * t + 1.0) + c[3] * t2) * 0.5 * nf;
+        // n² exactly (n < 2²⁶).
+        let d2 = (c[0] * u + c[1] * (3.0 * t - 2.0) + c[2] * (1.0 - 3.0 * t) + c[3] * t) * (nf * nf);
         (value - self.offset, d1, d2)
     }
 }
@@ -208,6 +214,9 @@ pub struct PeriodicSpline {
     /// ([`PeriodicSpline::delayed`]).
     #[serde(skip_serializing_if = "is_zero")]
     delay: f64,
+    /// `2π/period`, kept for the correction.
+    #[serde(skip)]
+    omega: f64,
 }
 
 fn is_zero(x: &f64) -> bool {
@@ -225,7 +234,8 @@ impl PeriodicSpline {
         // m_{k−1} + 4m_k + m_{k+1} = 6(y_{k+1} − 2y_k + y_{k−1})/h², cyclic.
         let rhs: Vec<f64> = (0..m).map(|k| 6.0 * (values[(k + 1) % m] - 2.0 * values[k] + values[(k + m - 1) % m]) / (h * h)).collect();
         let second = solve_cyclic(&rhs);
-        Some(PeriodicSpline { values: values.to_vec(), second, period: period_s, step: h, anchor: None, delay: 0.0 })
+        let omega = 2.0 * std::f64::consts::PI / period_s;
+        Some(PeriodicSpline { values: values.to_vec(), second, period: period_s, step: h, anchor: None, delay: 0.0, omega })
     }
 
     /// The period (s).
@@ -261,14 +271,63 @@ impl PeriodicSpline {
         self.eval_own(t - self.delay)
     }
 
+    /// `S(t)` alone: [`PeriodicSpline::eval`]'s first value, the same
+    /// arithmetic bit for bit (the forward simulation's hull force).
+    #[inline]
+    pub fn value(&self, t: f64) -> f64 {
+        let t = t - self.delay;
+        let (k, k1, u) = self.interval(t);
+        let (y0, y1, m0, m1) = (self.values[k], self.values[k1], self.second[k], self.second[k1]);
+        let h = self.step;
+        let v = 1.0 - u;
+        let value = v * y0 + u * y1 + h * h / 6.0 * ((v * v * v - v) * m0 + (u * u * u - u) * m1);
+        match self.anchor {
+            None => value,
+            Some((t0, y, w)) => {
+                let omega = self.omega;
+                value - y - w / omega * (omega * (t - t0)).sin()
+            }
+        }
+    }
+
+    /// `S''(t)` alone: [`PeriodicSpline::eval`]'s third value, the same
+    /// arithmetic bit for bit (a rower's acceleration outside her drive,
+    /// asked for at every step of the forward simulation).
+    #[inline]
+    pub fn second_derivative(&self, t: f64) -> f64 {
+        let t = t - self.delay;
+        let (k, k1, u) = self.interval(t);
+        let v = 1.0 - u;
+        let d2 = v * self.second[k] + u * self.second[k1];
+        match self.anchor {
+            None => d2,
+            Some((t0, _, w)) => {
+                let omega = self.omega;
+                d2 + w * omega * (omega * (t - t0)).sin()
+            }
+        }
+    }
+
+    /// The interval `k`, its right node `k1` (periodic) and the position
+    /// `u ∈ [0, 1)` in it of time `t` on the samples' own axis.
+    #[inline]
+    fn interval(&self, t: f64) -> (usize, usize, f64) {
+        // Indices through u32, as in `ForceCurve::at`.
+        let m = self.values.len() as u32;
+        let mf = f64::from(m);
+        let x = t / self.step;
+        // `rem_euclid` is the identity on [0, m): skip its `fmod` there.
+        let x = if (0.0..mf).contains(&x) { x } else { x.rem_euclid(mf) };
+        let k = (x as u32).min(m - 1);
+        let u = x - f64::from(k);
+        let k1 = if k + 1 == m { 0 } else { k + 1 };
+        (k as usize, k1 as usize, u)
+    }
+
     /// [`PeriodicSpline::eval`] on the samples' own time axis (no delay).
     #[inline]
     fn eval_own(&self, t: f64) -> (f64, f64, f64) {
-        let m = self.values.len();
-        let x = (t / self.step).rem_euclid(m as f64);
-        let k = (x as usize).min(m - 1);
-        let u = x - k as f64;
-        let k1 = if k + 1 == m { 0 } else { k + 1 };
+        let (k, k1, u) = self.interval(t);
         let (y0, y1, m0, m1) = (self.values[k], self.values[k1], self.second[k], self.second[k1]);
         let h = self.step;
         let v = 1.0 - u;
@@ -278,7 +337,7 @@ impl PeriodicSpline {
         match self.anchor {
             None => (value, d1, d2),
             Some((t0, y, w)) => {
-                let omega = 2.0 * std::f64::consts::PI / self.period;
+                let omega = self.omega;
                 let (sin, cos) = (omega * (t - t0)).sin_cos();
                 (value - y - w / omega * sin, d1 - w * cos, d2 + w * omega * sin)
             }

@@ -126,6 +126,8 @@ enum Phase {
 struct Blend {
     start_s: f64,
     duration_s: f64,
+    /// `1/duration_s`: the blend is evaluated at every step.
+    inv_duration: f64,
     profile_duration_s: f64,
     /// `[Δy, Δy', Δy'' at τ = 0, Δy', Δy'' at τ = 1]` of the centre of mass (τ units).
     com: [f64; 5],
@@ -147,9 +149,9 @@ impl Blend {
 
 /// Values of a blended profile: `(y, ẏ, ÿ)` at time `t`.
 fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[f64; 5], t: f64) -> (f64, f64, f64) {
-    let d = b.duration_s;
+    let inv = b.inv_duration;
     let d0 = b.profile_duration_s;
-    let x = (t - b.start_s) / d;
+    let x = (t - b.start_s) * inv;
     let (y, y1, y2) = path.eval(profile_start + x * d0);
     let (x2, x3, x4, x5) = (x * x, x * x * x, x * x * x * x, x * x * x * x * x);
     // Quintic Hermite basis: value, slope, curvature at 0; slope, curvature at 1.
@@ -175,7 +177,27 @@ fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[
         3.0 * x - 12.0 * x2 + 10.0 * x3,
     ];
     let dot = |w: &[f64; 5]| w.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
-    (y + dot(&h), (y1 * d0 + dot(&h1)) / d, (y2 * d0 * d0 + dot(&h2)) / (d * d))
+    (y + dot(&h), (y1 * d0 + dot(&h1)) * inv, (y2 * d0 * d0 + dot(&h2)) * (inv * inv))
+}
+
+/// `ÿ` alone of a blended profile at time `t`: [`blend_eval`]'s third
+/// value by the same arithmetic (asked for at every step).
+#[inline]
+fn blend_accel(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[f64; 5], t: f64) -> f64 {
+    let inv = b.inv_duration;
+    let d0 = b.profile_duration_s;
+    let x = (t - b.start_s) * inv;
+    let y2 = path.second_derivative(profile_start + x * d0);
+    let (x2, x3) = (x * x, x * x * x);
+    let h2 = [
+        -60.0 * x + 180.0 * x2 - 120.0 * x3,
+        -36.0 * x + 96.0 * x2 - 60.0 * x3,
+        1.0 - 9.0 * x + 18.0 * x2 - 10.0 * x3,
+        -24.0 * x + 84.0 * x2 - 60.0 * x3,
+        3.0 * x - 12.0 * x2 + 10.0 * x3,
+    ];
+    let dot = h2.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
+    (y2 * d0 * d0 + dot) * (inv * inv)
 }
 
 /// A rower's constants for one simulation.
@@ -186,6 +208,8 @@ struct Prep {
     inboard: f64,
     outboard: f64,
     inertia: f64,
+    /// `1/I`: the drive's angular acceleration multiplies by it.
+    inv_inertia: f64,
     mass: f64,
     c2: f64,
     law: BladeLaw,
@@ -218,6 +242,12 @@ struct Sim<'a> {
     com_accel_at: Vec<std::cell::Cell<(f64, f64)>>,
     /// The same for the kept extra force.
     extra_at: std::cell::Cell<(f64, f64)>,
+    /// Per rower in her drive, `(θ, sin θ, cos θ)` at the step's start:
+    /// the stages of a step turn the oar by a small `δ`, whose sine and
+    /// cosine a short series gives ([`Sim::sin_cos`]).
+    trig_at: Vec<std::cell::Cell<(f64, f64, f64)>>,
+    /// `1/m_sys*`.
+    inv_mass: f64,
 }
 
 /// What the drive equations give for one rower at one instant.
@@ -238,12 +268,51 @@ impl Sim<'_> {
         &self.crew.rowers[i]
     }
 
-    /// The drive equations of rower `i` at `(θ, θ̇)` with boat speed `v`.
+    /// `(sin θ, cos θ)` of rower `i`'s oar. At the step's start
+    /// ([`Sim::step_trig`]) they are kept; within the step the oar has
+    /// turned by `δ = θ − θ_start` (|δ| ≤ `TRIG_DELTA`), and
+    /// `sin(θ_start + δ) = sin θ_start·cos δ + cos θ_start·sin δ` with the
+    /// series of `sin δ`, `cos δ` (truncated below 1e-17) agrees with
+    /// `sin_cos` to an ulp or two, at a fifth of its cost.
     #[inline]
+    fn sin_cos(&self, i: usize, angle: f64) -> (f64, f64) {
+        let (a, s0, c0) = self.trig_at[i].get();
+        if angle.to_bits() == a.to_bits() {
+            return (s0, c0);
+        }
+        let d = angle - a;
+        if !(d.abs() <= TRIG_DELTA) {
+            return angle.sin_cos();
+        }
+        let d2 = d * d;
+        // |δ| ≤ 0.1: the first omitted terms, δ¹¹/11! and δ¹⁰/10!, are below 3e-17.
+        let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+        let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+        (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
+    }
+
+    /// Keeps `(sin θ, cos θ)` of every drive rower's oar at the step's
+    /// start `y` (see [`Sim::sin_cos`]).
+    fn step_trig(&self, y: &[f64]) {
+        for (i, cell) in self.trig_at.iter().enumerate() {
+            if self.phases[i] == Phase::Drive {
+                let angle = y[CREW + PER * i];
+                if angle.to_bits() != cell.get().0.to_bits() {
+                    let (sin, cos) = angle.sin_cos();
+                    cell.set((angle, sin, cos));
+                }
+            }
+        }
+    }
+
+    /// The drive equations of rower `i` at `(θ, θ̇)` with boat speed `v`.
+    // Always inlined: in `rhs` the rowers' chains of dependent operations
+    // then overlap.
+    #[inline(always)]
     fn drive(&self, i: usize, angle: f64, omega: f64, v: f64) -> DriveRates {
         let p = &self.prep[i];
         let r = self.rower(i);
-        let (sin, cos) = angle.sin_cos();
+        let (sin, cos) = self.sin_cos(i, angle);
         let s = (p.inboard * sin - p.handle_catch) * p.inv_travel;
         let s_rate = p.inboard * cos * omega * p.inv_travel;
         let mut f = r.profile.force.at(s);
@@ -253,7 +322,7 @@ impl Sim<'_> {
         let handle = p.effort * f;
         let slip = p.outboard * omega - v * cos; // (3.17)
         let blade = p.c2 * p.law.shape(slip, -v * sin);
-        let angle_accel = (handle * p.inboard - blade * p.outboard) / p.inertia;
+        let angle_accel = (handle * p.inboard - blade * p.outboard) * p.inv_inertia;
         let s_accel = p.inboard * (cos * angle_accel - sin * omega * omega) * p.inv_travel;
         let (_, u1, u2) = r.profile.com.eval(s);
         DriveRates { cos, angle_accel, handle_n: handle, blade_n: blade, slip_mps: slip, com_accel: u2 * s_rate * s_rate + u1 * s_accel }
@@ -276,7 +345,11 @@ impl Sim<'_> {
         if at.to_bits() == t.to_bits() {
             return accel;
         }
-        let accel = self.com_outside(i, t).2;
+        let r = self.rower(i);
+        let accel = match self.phases[i] {
+            Phase::Recovery(b) => blend_accel(&r.profile.com_path, self.prep[i].finish_profile_s, &b, &b.com, t),
+            _ => r.profile.com_path.second_derivative(t),
+        };
         cell.set((t, accel));
         accel
     }
@@ -289,7 +362,7 @@ impl Sim<'_> {
         if at.to_bits() == t.to_bits() {
             return force;
         }
-        let force = f.eval(t).0;
+        let force = f.value(t);
         self.extra_at.set((t, force));
         force
     }
@@ -386,7 +459,7 @@ impl Sim<'_> {
         for (i, p) in self.prep.iter().enumerate() {
             if self.phases[i] == Phase::Drive {
                 let o = CREW + PER * i;
-                let (sin, cos) = y[o].sin_cos();
+                let (sin, cos) = self.sin_cos(i, y[o]);
                 let slip = p.outboard * y[o + 1] - v * cos;
                 rate = rate.max(p.c2 * p.law.shape_slope(slip, -v * sin) * p.outboard * p.outboard / p.inertia);
             }
@@ -426,7 +499,7 @@ impl Sim<'_> {
             force -= p.mass * com_accel;
             dy[o + 5] = p.mass * com_accel * v;
         }
-        dy[0] = force / self.crew.system_star_kg;
+        dy[0] = force * self.inv_mass;
     }
 }
 
@@ -658,6 +731,11 @@ fn share(p: &Prep, angle: f64) -> f64 {
 /// oar is at rest at the catch itself).
 const TURN_GUARD: f64 = 0.05;
 
+/// The largest turn of an oar within a step (rad) for which [`Sim::sin_cos`]
+/// takes the series (a drive step turns it by `h·θ̇ ≲ 0.04`; the drive end's
+/// search stays within the step); beyond it, `sin_cos` itself.
+const TRIG_DELTA: f64 = 0.1;
+
 /// The time integrator of the forward simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 pub enum Integrator {
@@ -750,6 +828,7 @@ pub fn simulate_period(
             inboard,
             outboard: r.oar.outboard_star_m,
             inertia: r.oar.inertia_kgm2,
+            inv_inertia: 1.0 / r.oar.inertia_kgm2,
             mass: r.rower_star_kg,
             c2: r.blade.c2_n_s2_per_m2 * blade_factor,
             law: r.blade.law,
@@ -772,6 +851,8 @@ pub fn simulate_period(
         tail_start,
         com_accel_at: vec![std::cell::Cell::new((f64::NAN, 0.0)); n_rowers],
         extra_at: std::cell::Cell::new((f64::NAN, 0.0)),
+        trig_at: vec![std::cell::Cell::new((f64::NAN, f64::NAN, f64::NAN)); n_rowers],
+        inv_mass: 1.0 / crew.system_star_kg,
     };
     let size = CREW + PER * n_rowers;
     let mut y = vec![0.0; size];
@@ -809,6 +890,7 @@ pub fn simulate_period(
             }
             sim.forget();
         }
+        sim.step_trig(&y);
         let active = sim.phases.iter().any(|p| matches!(p, Phase::Waiting | Phase::Drive));
         let mut h = if active {
             if settings.integrator == Integrator::Rk4 {
@@ -911,6 +993,7 @@ pub fn simulate_period(
             let blend = Blend {
                 start_s: t,
                 duration_s: duration,
+                inv_duration: 1.0 / duration,
                 profile_duration_s: tail_start - p.finish_profile_s,
                 com: Blend::correction(&r.profile.com_path, p.finish_profile_s, tail_start, duration, com),
                 handle: Blend::correction(&r.profile.handle_path, p.finish_profile_s, tail_start, duration, handle),
