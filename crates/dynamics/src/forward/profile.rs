@@ -500,6 +500,29 @@ mod tests {
     }
 
     #[test]
+    fn the_value_and_curvature_alone_are_evals_bit_for_bit() {
+        let m = 40;
+        let period = 2.0;
+        let y: Vec<f64> = (0..m).map(|k| (2.0 * PI * k as f64 / m as f64).sin() + 0.3 * (4.0 * PI * k as f64 / m as f64).cos()).collect();
+        let plain = PeriodicSpline::new(&y, period).unwrap();
+        let anchored = plain.clone().anchored_at(0.81);
+        let late = anchored.clone().delayed(0.137);
+        for s in [&plain, &anchored, &late] {
+            // Inside the period, before it, after it, on the nodes.
+            for k in -130..130 {
+                let t = k as f64 * 0.0371;
+                let (v, _, d2) = s.eval(t);
+                assert_eq!(s.value(t).to_bits(), v.to_bits(), "{t}");
+                assert_eq!(s.second_derivative(t).to_bits(), d2.to_bits(), "{t}");
+            }
+            for k in 0..m {
+                let t = k as f64 * period / m as f64;
+                assert_eq!(s.value(t).to_bits(), s.eval(t).0.to_bits());
+            }
+        }
+    }
+
+    #[test]
     fn a_delayed_periodic_spline_is_the_same_curve_later() {
         let m = 40;
         let period = 2.0;

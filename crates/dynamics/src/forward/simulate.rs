@@ -284,11 +284,7 @@ impl Sim<'_> {
         if !(d.abs() <= TRIG_DELTA) {
             return angle.sin_cos();
         }
-        let d2 = d * d;
-        // |δ| ≤ 0.1: the first omitted terms, δ¹¹/11! and δ¹⁰/10!, are below 3e-17.
-        let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
-        let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
-        (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
+        rotate(s0, c0, d)
     }
 
     /// Keeps `(sin θ, cos θ)` of every drive rower's oar at the step's
@@ -720,6 +716,17 @@ impl Rk4 {
             *o = y + sixth * (k1 + 2.0 * (k2 + k3) + k4);
         }
     }
+}
+
+/// `(sin(θ₀ + δ), cos(θ₀ + δ))` from `(sin θ₀, cos θ₀)` and a small turn
+/// `δ` (|δ| ≤ [`TRIG_DELTA`]), by the series of `sin δ` and `cos δ`.
+#[inline(always)]
+fn rotate(s0: f64, c0: f64, d: f64) -> (f64, f64) {
+    let d2 = d * d;
+    // |δ| ≤ 0.1: the first omitted terms, δ¹¹/11! and δ¹⁰/10!, are below 3e-17.
+    let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+    let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+    (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
 }
 
 /// The drive position `s` of rower `i` at angle `θ`.
@@ -1314,5 +1321,31 @@ impl Trajectory {
             rowers.push(instant);
         }
         CrewSample { speed_mps: v, accel_mps2: force / self.crew.system_star_kg, rowers }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_small_turn_of_the_oar_by_the_series_is_sin_cos_to_an_ulp_or_two() {
+        // Oar angles of a drive and beyond, turns up to the series' limit.
+        for k in 0..=130 {
+            let start = -1.3 + 0.02 * k as f64;
+            let (s0, c0) = f64::sin_cos(start);
+            for j in -50..=50 {
+                let d = TRIG_DELTA * j as f64 / 50.0;
+                let angle = start + d;
+                // The turn the simulation sees is `angle − start`, exactly
+                // representable here up to one rounding of `angle`.
+                let (s, c) = rotate(s0, c0, angle - start);
+                let (se, ce) = angle.sin_cos();
+                assert!((s - se).abs() <= 4.5e-16 && (c - ce).abs() <= 4.5e-16, "{start} {d}: {s} {se} {c} {ce}");
+            }
+        }
+        // No turn: the kept values themselves.
+        let (s0, c0) = 0.7f64.sin_cos();
+        assert_eq!(rotate(s0, c0, 0.0), (s0, c0));
     }
 }
