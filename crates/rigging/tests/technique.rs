@@ -328,3 +328,147 @@ fn a_catch_shift_in_force_constrained_mode_is_flagged_by_its_energy() {
     assert_eq!(p.energy_consistent, Some(true), "{p:?}");
     assert!(p.audit.unwrap().closure_j.abs() < 1e-6 * p.audit.unwrap().w_handle_j, "{p:?}");
 }
+
+// ---------------------------------------------------------------------------
+// Slipping blades (MODEL.md §8): the w4x_sync crew simulated forward with
+// Pope's law (fixtures/twins/w4x_sync_blade.ron). Its twin honours each
+// rower's `timing_s`, so re-simulated with a rower's offset removed it is
+// the truth for "seat k in time" in mode Hydrodynamic.
+//
+// What the slip twins show (crates/twin/tests/blade.rs has the physics
+// alone): the boat is fastest when the rowers' drives coincide, and an
+// offset costs about quadratically in it — of two identical scullers, one
+// 15 ms off costs 0.55 mm/s, 30 ms 1.8 mm/s (0.04 % of the speed), the same
+// early or late. The loss is the rowers' body motion working against the
+// hull (W_crew about +1.5 J of 940 J per stroke at 30 ms); the blades slip
+// a little less (−0.3 J) and the speed fluctuates a little less, which does
+// not make up for it. "In time" is therefore with the crew's drives, not
+// with the stroke seat's catch. In w4x_sync_blade
+// * the bow's arc is 5° shorter than the stroke seat's (−60°…40° against
+//   −63°…42°), so her drive is 35 ms shorter (789 against 824 ms): 30 ms
+//   late she finishes with him (5 ms apart) and is near her fastest timing
+//   (about 27 ms late). Catching with the stroke seat costs the twin
+//   1.31 mm/s (model 1.41). With the stroke seat's arc for everyone she
+//   gains 0.89 mm/s in time (model 0.88);
+// * two, 15 ms late, sits between the bow (30 ms) and the stroke seat: in
+//   time with him alone she moves away from the bow and costs 1.06 mm/s
+//   (model 1.00); with equal arcs 0.60 (model 0.57);
+// * all in time costs 1.84 mm/s (model 2.06); with equal arcs it gains
+//   0.79 (model 0.63).
+// The model (analysed and calibrated from the recording alone, the blade
+// law fitted on it) has the sign of every one of these and their size to
+// 0.01–0.22 mm/s; from a noise-free recording it is no closer (what is
+// left is the profiling of the drive, not the noise). Every what-if is
+// backed by the rowers' energy, and a catch shift of 0 is the baseline bit
+// for bit.
+
+fn blade_sync_spec() -> TwinSpec {
+    TwinSpec::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins/w4x_sync_blade.ron")).unwrap()
+}
+
+/// Records a twin and builds its model as its session would (`v_avg` from the manifest).
+fn recorded_model(spec: TwinSpec) -> CrewModel {
+    let twin = Twin::new(spec).unwrap();
+    let (recording, truth) = twin.record().unwrap();
+    let mut constants = twin.constants.clone();
+    constants.v_avg = truth.mean_speed_mps;
+    constants.v_avg_source = rowdyn_dynamics::Provenance::Manifest;
+    let stroke = rowdyn_dynamics::CrewStroke::from_recording(&twin.crew, &recording, &rowdyn_dynamics::ProcessSettings::default()).unwrap();
+    CrewModel::new(&twin.crew, &constants, stroke).unwrap()
+}
+
+/// The slip twin's own change of mean speed (m/s) with the listed rowers'
+/// `timing_s` set to the stroke seat's, every rower keeping her handle work
+/// per stroke at the recorded timing's (as the what-if keeps it).
+fn slip_twin_in_time(spec: &TwinSpec, seats: &[usize]) -> f64 {
+    let (_, recorded, _) = Twin::new(spec.clone()).unwrap().blade_steady_state().unwrap();
+    let stroke_seat_timing = spec.rowers.iter().max_by_key(|r| r.seat).unwrap().stroke.timing_s;
+    let mut moved = spec.clone();
+    for r in moved.rowers.iter_mut().filter(|r| seats.contains(&r.seat.number())) {
+        r.stroke.timing_s = stroke_seat_timing;
+    }
+    // The twin keeps her force profile; the work it gives at the new timing
+    // differs by a few hundredths of a joule, so solve again at the old work.
+    let (mut crew, at_force, _) = Twin::new(moved).unwrap().blade_steady_state().unwrap();
+    for (r, a) in crew.rowers.iter_mut().zip(&recorded.result.rowers) {
+        r.effort = rowdyn_dynamics::Effort::Work(a.handle_j);
+    }
+    let options = rowdyn_dynamics::SolveOptions {
+        start_speed_mps: Some(at_force.start_speed_mps),
+        efforts: Some(at_force.efforts.clone()),
+        ..rowdyn_dynamics::SolveOptions::default()
+    };
+    let at_work = rowdyn_dynamics::solve_periodic(&crew, &rowdyn_dynamics::ForwardSettings::default(), &options).unwrap();
+    for (a, b) in at_work.result.rowers.iter().zip(&recorded.result.rowers) {
+        assert!((a.handle_j - b.handle_j).abs() < 1e-6 * b.handle_j);
+    }
+    at_work.result.mean_speed_mps - recorded.result.mean_speed_mps
+}
+
+const IN_TIME: [(&str, &[usize]); 3] = [("seat 1 in time", &[1]), ("seat 2 in time", &[2]), ("all in time", &[1, 2, 3])];
+
+/// Every "in time" what-if of `spec`'s slip twin in mode Hydrodynamic,
+/// from its recording alone, against the twin's truth: `(name, model, truth)` (m/s).
+fn slip_twin_what_ifs(spec: &TwinSpec) -> Vec<(&'static str, f64, f64)> {
+    let crew = recorded_model(spec.clone());
+    let corr = rowdyn_calibration::calibrate(&crew, &rowdyn_calibration::CalibrationSettings::default()).unwrap().correction();
+    let rig = rigging(&crew, &corr, Mode::Hydrodynamic);
+    // A catch shift of 0 is the baseline bit for bit.
+    let none = rig.evaluate(&CrewChange::none()).unwrap();
+    assert_eq!(none, rig.evaluate(&shift(&[(1, 0.0), (2, -0.0), (3, 0.0), (4, 0.0)])).unwrap());
+    let offsets = measured_offsets(&crew);
+    for (r, (seat, ms)) in spec.rowers.iter().zip(&offsets) {
+        assert!((ms - r.stroke.timing_s * 1000.0).abs() < 3.0, "seat {seat}: {ms} ms vs {} s", r.stroke.timing_s);
+    }
+    let what = technique_what_ifs(&rig, &offsets).unwrap();
+    IN_TIME
+        .iter()
+        .map(|(name, seats)| {
+            let row = what.rows.iter().find(|r| r.name == *name).unwrap();
+            let model = row.speed_gain_mps.unwrap();
+            let truth = slip_twin_in_time(spec, seats);
+            eprintln!("{}: model {:+.4} mm/s, twin {:+.4} mm/s", name, model * 1e3, truth * 1e3);
+            // Her work (everyone's) kept, and the speed backed by it.
+            assert!(row.work_j.as_ref().unwrap().iter().zip(rig.baseline_work_j()).all(|(a, b)| (a - b).abs() < 1e-6 * b));
+            assert_eq!(row.energy_consistent, Some(true), "{name}: {row:?}");
+            let audit = row.audit.unwrap();
+            assert!(audit.closure_j.abs() < 1e-4 * audit.w_handle_j && !audit.creates_energy, "{name}: {audit:?}");
+            (*name, model, truth)
+        })
+        .collect()
+}
+
+/// The model's speed change agrees with the twin's: the same sign where the
+/// twin's is above 0.3 mm/s, the size to 20 % plus 0.1 mm/s.
+fn assert_agrees(name: &str, model: f64, truth: f64) {
+    assert!((model - truth).abs() <= 0.2 * truth.abs() + 1e-4, "{name}: model {model} vs twin {truth} m/s");
+    assert!(truth.abs() < 3e-4 || model.signum() == truth.signum(), "{name}: model {model} vs twin {truth} m/s");
+}
+
+#[test]
+fn on_the_slip_twin_the_timing_what_ifs_are_its_truth_and_in_time_with_the_stroke_seat_costs() {
+    // See the notes above: in this crew catching with the stroke seat is
+    // not rowing with the crew, and the twin's physics says so.
+    let spec = blade_sync_spec();
+    for (name, model, truth) in slip_twin_what_ifs(&spec) {
+        assert_agrees(name, model, truth);
+        assert!(truth < -5e-4 && truth > -3e-3, "{name}: the twin {truth} m/s");
+    }
+}
+
+#[test]
+fn on_a_slip_twin_of_equal_arcs_putting_the_late_bow_in_time_gains_as_its_truth_does() {
+    // The same crew with the stroke seat's arc for everyone: now the bow's
+    // catch with the stroke seat's is her blade in step with the crew's.
+    let mut spec = blade_sync_spec();
+    for r in &mut spec.rowers {
+        (r.stroke.catch_deg, r.stroke.finish_deg) = (-63.0, 42.0);
+    }
+    for (name, model, truth) in slip_twin_what_ifs(&spec) {
+        assert_agrees(name, model, truth);
+        if name != "seat 2 in time" {
+            // "Never costs speed" where the twin gains.
+            assert!(truth > 3e-4 && model > -1e-4, "{name}: model {model} vs twin {truth} m/s");
+        }
+    }
+}

@@ -6,11 +6,15 @@
 //! work per stroke she does at the first: truth for a rigging change.
 //!
 //! Each rower's handle force ⊥ the oar over her drive position is the
-//! kinematic twin's force shape, `f(s) = F_peak·sin²(πs)(1 + 0.3·cos πs)/1.1`
-//! (0 at the catch: MODEL.md §8 trap 1) with a pull back over the last 15 %
-//! that stops the oar at the finish ([`force_shape`]), her centre of mass
-//! `U(s) = travel·(1 − cos πs)/2`, and her recovery profiles those of the
-//! kinematic twin (angle and centre of mass over the stroke phase).
+//! kinematic twin's force shape, `f(s) = F_peak·sin²(πs)(1 + k·cos πs)/1.1`
+//! with her `force_skew` `k` (default 0.3; 0 at the catch: MODEL.md §8
+//! trap 1) and a pull back over the last 15 % that stops the oar at the
+//! finish ([`force_shape`]), her centre of mass `U(s) = travel·(1 − cos πs)/2`,
+//! and her recovery profiles those of the kinematic twin (angle and centre
+//! of mass over the stroke phase). Her `timing_s` moves her whole stroke —
+//! catch, drive, recovery and body — that much later in the crew's rhythm,
+//! as in the kinematic twin ([`rowdyn_dynamics::RowerProfile::delayed`]):
+//! truth for synchrony with slipping blades (issue 14).
 
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -106,11 +110,12 @@ pub struct ReferenceTruth {
 /// kinematic twin's shape, and a pull back on the handle over the last 15 %
 /// that stops the oar at the finish (where the measured force of a real
 /// crew turns negative too, MODEL.md §8 trap 3): the finish is where the
-/// oar turns, as it is for the analysis.
-pub(crate) fn force_shape(s: f64) -> f64 {
+/// oar turns, as it is for the analysis. `skew` is her `force_skew` (the
+/// kinematic twin's: 0.3 peaks early, 0 mid-drive, negative late).
+pub(crate) fn force_shape(s: f64, skew: f64) -> f64 {
     let phi = PI * s;
     let brake = if s > FORCE_BRAKE_FROM { ((s - FORCE_BRAKE_FROM) / (1.0 - FORCE_BRAKE_FROM)).powi(2) } else { 0.0 };
-    phi.sin().powi(2) * (1.0 + 0.3 * phi.cos()) / 1.1 - FORCE_BRAKE * brake
+    phi.sin().powi(2) * (1.0 + skew * phi.cos()) / 1.1 - FORCE_BRAKE * brake
 }
 
 /// Where the twin's pull back at the finish begins (drive position).
@@ -137,7 +142,8 @@ impl Twin {
             );
             let stroke = &r.stroke;
             let (catch, finish) = (stroke.catch_deg.to_radians(), stroke.finish_deg.to_radians());
-            let force: Vec<f64> = (0..=200).map(|j| stroke.peak_handle_force_n * force_shape(j as f64 / 200.0)).collect();
+            let force: Vec<f64> =
+                (0..=200).map(|j| stroke.peak_handle_force_n * force_shape(j as f64 / 200.0, stroke.force_skew)).collect();
             let half = stroke.com_travel_m / 2.0;
             let s: Vec<f64> = (0..=200).map(|j| j as f64 / 200.0).collect();
             let u: Vec<f64> = s.iter().map(|s| half * (1.0 - (PI * s).cos())).collect();
@@ -167,22 +173,26 @@ impl Twin {
             };
             let catch_s = delay;
             let c2 = r.blade_c2_n_s2_per_m2.unwrap_or(blade.c2_n_s2_per_m2);
+            let profile = RowerProfile {
+                force: ForceCurve::from_values(force).ok_or_else(|| invalid("handle force"))?,
+                com: UniformSpline::fit(&s, &u, 16, 1e-12).ok_or_else(|| invalid("centre of mass"))?,
+                handle_path: PeriodicSpline::new(&handle, period).ok_or_else(|| invalid("handle path"))?,
+                com_path: PeriodicSpline::new(&com, period).ok_or_else(|| invalid("centre of mass"))?.anchored_at(catch_s),
+                catch_s,
+                finish_s: catch_s + self.spec.drive_fraction * period,
+                handle_catch_m: oar.inboard_star_m * catch.sin(),
+                handle_travel_m: oar.inboard_star_m * (finish.sin() - catch.sin()),
+            };
+            // Synchrony: her whole stroke later in the crew's rhythm, moved
+            // without resampling; a twin without `timing_s` keeps its bits.
+            let profile = if stroke.timing_s != 0.0 { profile.delayed(stroke.timing_s) } else { profile };
             rowers.push(ForwardRower {
                 seat: r.seat,
                 oars: self.crew.boat.class.oars_per_rower(),
                 oar,
                 blade: Blade { law: blade.law, c2_n_s2_per_m2: c2 },
                 handle_shift_m: 0.0,
-                profile: RowerProfile {
-                    force: ForceCurve::from_values(force).ok_or_else(|| invalid("handle force"))?,
-                    com: UniformSpline::fit(&s, &u, 16, 1e-12).ok_or_else(|| invalid("centre of mass"))?,
-                    handle_path: PeriodicSpline::new(&handle, period).ok_or_else(|| invalid("handle path"))?,
-                    com_path: PeriodicSpline::new(&com, period).ok_or_else(|| invalid("centre of mass"))?.anchored_at(catch_s),
-                    catch_s,
-                    finish_s: catch_s + self.spec.drive_fraction * period,
-                    handle_catch_m: oar.inboard_star_m * catch.sin(),
-                    handle_travel_m: oar.inboard_star_m * (finish.sin() - catch.sin()),
-                },
+                profile,
                 rower_star_kg: self.masses.rower_star_kg[i],
                 effort: Effort::Force(1.0),
             });

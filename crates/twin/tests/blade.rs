@@ -43,6 +43,136 @@ fn kinematic_twins_are_unchanged_without_a_blade_law() {
 }
 
 #[test]
+fn blade_twins_without_timing_are_unchanged() {
+    // Written before the slip twin rowed `timing_s` (and `force_skew`): the
+    // shipped session comes back byte for byte.
+    let twin = Twin::new(TwinSpec::load(&fixture("twins/lw2x_32_blade.ron")).unwrap()).unwrap();
+    let dir = std::env::temp_dir().join(format!("rowdyn-blade-unchanged-{}", std::process::id()));
+    twin.write_session(&dir).unwrap();
+    for file in ["lw2x_32_blade.csv", "lw2x_32_blade.ron", "truth.json"] {
+        let written = std::fs::read(dir.join(file)).unwrap();
+        let shipped = std::fs::read(fixture("sessions/lw2x_32_blade").join(file)).unwrap();
+        assert!(written == shipped, "{file} differs from the shipped fixture");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// The slip twin's periodic stroke.
+fn blade_state(spec: &TwinSpec) -> rowdyn_dynamics::PeriodicState {
+    Twin::new(spec.clone()).unwrap().blade_steady_state().unwrap().1
+}
+
+/// Each rower's catch (her oar's smallest angle) in the twin's stroke, to 0.1 ms (s).
+fn catch_times(state: &rowdyn_dynamics::PeriodicState, period: f64) -> Vec<f64> {
+    extreme_times(state, period, false)
+}
+
+/// Each rower's catch (`finish = false`) or finish (her oar's largest angle), in `(−T/2, T/2]` to 0.1 ms (s).
+fn extreme_times(state: &rowdyn_dynamics::PeriodicState, period: f64, finish: bool) -> Vec<f64> {
+    let trajectory = state.result.trajectory.as_ref().unwrap();
+    let n = 20_000;
+    let samples: Vec<_> = (0..n).map(|k| trajectory.at(k as f64 * period / n as f64)).collect();
+    (0..samples[0].rowers.len())
+        .map(|i| {
+            let angle = |k: usize| if finish { -samples[k].rowers[i].angle_rad } else { samples[k].rowers[i].angle_rad };
+            let k = (0..n).min_by(|&a, &b| angle(a).total_cmp(&angle(b))).unwrap();
+            let t = k as f64 * period / n as f64;
+            if t > period / 2.0 {
+                t - period
+            } else {
+                t
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn a_blade_twin_rows_each_rowers_timing_and_force_shape() {
+    let mut spec = TwinSpec::load(&fixture("twins/w4x_sync_blade.ron")).unwrap();
+    spec.noise = Noise::default();
+    let period = 60.0 / spec.rate_spm;
+    let state = blade_state(&spec);
+    let catches = catch_times(&state, period);
+    for (r, t) in spec.rowers.iter().zip(&catches) {
+        let (found, truth) = (t - catches[3], r.stroke.timing_s - spec.rowers[3].stroke.timing_s);
+        eprintln!("seat {}: catch {:+.2} ms after the stroke seat's (timing {:+.1} ms)", r.seat, found * 1e3, truth * 1e3);
+        assert!((found - truth).abs() < 5e-4, "seat {}: {found} vs {truth}", r.seat);
+    }
+    // The whole crew 17 ms later is the same stroke 17 ms later.
+    let mut later = spec.clone();
+    for r in &mut later.rowers {
+        r.stroke.timing_s += 0.017;
+    }
+    let moved = blade_state(&later);
+    assert!((moved.result.mean_speed_mps - state.result.mean_speed_mps).abs() < 1e-9);
+    for (a, b) in moved.result.rowers.iter().zip(&state.result.rowers) {
+        assert!((a.handle_j - b.handle_j).abs() < 1e-7 * b.handle_j && (a.slip_j - b.slip_j).abs() < 1e-6 * b.slip_j);
+    }
+    for (a, b) in catch_times(&moved, period).iter().zip(&catches) {
+        assert!((a - b - 0.017).abs() < 2e-4, "{a} vs {b}");
+    }
+    // Three rows her back-loaded curve: her peak handle force comes later in her drive.
+    let trajectory = state.result.trajectory.as_ref().unwrap();
+    let peak_after_catch = |i: usize| {
+        let n = 4000;
+        let (k, _) = (0..n)
+            .map(|k| (k, trajectory.at(catches[i] + k as f64 * period / n as f64).rowers[i].handle_perpendicular_n))
+            .fold((0, f64::NEG_INFINITY), |best, x| if x.1 > best.1 { x } else { best });
+        k as f64 * period / n as f64
+    };
+    eprintln!("peak force after the catch: {:?} s", (0..4).map(peak_after_catch).collect::<Vec<_>>());
+    assert!(peak_after_catch(2) > peak_after_catch(3) + 0.02);
+}
+
+#[test]
+fn with_slipping_blades_a_crew_is_fastest_with_its_drives_together() {
+    // Two identical scullers (lw2x_32_blade's stroke twice), one moved: the
+    // cost is the same early or late and grows about with the square of the
+    // offset (the body motion working against the hull, crates/rigging/tests/technique.rs).
+    let mut double = blade_spec("lw2x_32_blade.ron", BladeLaw::Pope);
+    double.rowers[0] = rowdyn_twin::TwinRower { seat: seat(1), ..double.rowers[1].clone() };
+    let speed_with_bow_at = |spec: &TwinSpec, timing_s: f64| {
+        let mut moved = spec.clone();
+        moved.rowers[0].stroke.timing_s = timing_s;
+        blade_state(&moved).result.mean_speed_mps
+    };
+    let v0 = speed_with_bow_at(&double, 0.0);
+    let cost: Vec<f64> = [-0.03, -0.015, 0.015, 0.03].iter().map(|t| (v0 - speed_with_bow_at(&double, *t)) * 1e3).collect();
+    eprintln!("identical double: bow at −30/−15/+15/+30 ms costs {cost:?} mm/s");
+    for (early, late) in [(cost[1], cost[2]), (cost[0], cost[3])] {
+        assert!(early > 0.0 && (early - late).abs() < 0.05 * late, "{cost:?}");
+    }
+    assert!(cost[3] > 3.0 * cost[2] && cost[3] < 5.0 * cost[2] && cost[3] > 1.0 && cost[3] < 3.0, "{cost:?}");
+    // In w4x_sync_blade the bow's catch is 3° short of the stroke seat's
+    // (−60° against −63°): her fastest timing is later than his catch, and
+    // with his arc it is not.
+    let mut quad = TwinSpec::load(&fixture("twins/w4x_sync_blade.ron")).unwrap();
+    quad.noise = Noise::default();
+    let (at_0, at_30) = (speed_with_bow_at(&quad, 0.0), speed_with_bow_at(&quad, 0.03));
+    eprintln!("w4x_sync_blade: bow at 30 ms {:+.3} mm/s on 0 ms", (at_30 - at_0) * 1e3);
+    assert!(at_30 > at_0 + 5e-4);
+    for r in &mut quad.rowers {
+        (r.stroke.catch_deg, r.stroke.finish_deg) = (-63.0, 42.0);
+    }
+    let (at_0, at_30) = (speed_with_bow_at(&quad, 0.0), speed_with_bow_at(&quad, 0.03));
+    eprintln!("with equal arcs: bow at 30 ms {:+.3} mm/s on 0 ms", (at_30 - at_0) * 1e3);
+    assert!(at_0 > at_30 + 5e-4);
+    // Why: her shorter arc makes her drive shorter; 30 ms late she finishes
+    // with the stroke seat (the twin's drive ends where her oar turns).
+    let state = blade_state(&TwinSpec::load(&fixture("twins/w4x_sync_blade.ron")).unwrap());
+    let period = 60.0 / quad.rate_spm;
+    let (catches, finishes) = (extreme_times(&state, period, false), extreme_times(&state, period, true));
+    let drive = |i: usize| (finishes[i] - catches[i]).rem_euclid(period);
+    eprintln!(
+        "w4x_sync_blade: bow's drive {:.1} ms, stroke seat's {:.1} ms; her finish {:+.1} ms on his",
+        drive(0) * 1e3,
+        drive(3) * 1e3,
+        (finishes[0] - finishes[3]) * 1e3
+    );
+    assert!(drive(3) - drive(0) > 0.02 && (finishes[0] - finishes[3]).abs() < 0.01);
+}
+
+#[test]
 fn a_blade_twin_obeys_its_law_and_closes_its_energy() {
     for law in [BladeLaw::Pope, BladeLaw::Cabrera] {
         let twin = Twin::new(blade_spec("lw2x_32.ron", law)).unwrap();
