@@ -24,7 +24,14 @@ fn seat(n: usize) -> Seat {
 
 #[test]
 fn catch_timing_is_found_within_3_ms_at_50_hz() {
-    let (twin, stroke) = stroke_of(spec("w4x_sync.ron"));
+    // The kinematic twin, and the slip twin (blades slipping by Pope's law).
+    for name in ["w4x_sync.ron", "w4x_sync_blade.ron"] {
+        catch_timing_within_3_ms(name);
+    }
+}
+
+fn catch_timing_within_3_ms(name: &str) {
+    let (twin, stroke) = stroke_of(spec(name));
     let sync = Synchrony::of(&stroke, &twin.crew);
     assert_eq!(sync.stroke_seat, seat(4));
     let stroke_timing = twin.spec.rowers[3].stroke.timing_s;
@@ -36,7 +43,10 @@ fn catch_timing_is_found_within_3_ms_at_50_hz() {
             [("catch", entry.catch_ms), ("finish", entry.finish_ms), ("peak force", entry.peak_force_ms), ("70 %", entry.force_70_ms)]
         {
             let v = value.expect("timed");
-            eprintln!("seat {} {name}: {:.2} ± {:.2} ms (sem {:.2}, n {}), truth {truth_ms}", rower.seat, v.mean, v.sd, v.sem, v.n);
+            eprintln!(
+                "{} seat {} {name}: {:.2} ± {:.2} ms (sem {:.2}, n {}), truth {truth_ms}",
+                twin.spec.name, rower.seat, v.mean, v.sd, v.sem, v.n
+            );
         }
         let catch = entry.catch_ms.expect("timed");
         assert!((catch.mean - truth_ms).abs() < 3.0, "seat {}: catch {catch:?} vs {truth_ms} ms", rower.seat);
@@ -45,10 +55,13 @@ fn catch_timing_is_found_within_3_ms_at_50_hz() {
 
 #[test]
 fn the_odd_signature_is_singled_out() {
-    let (twin, stroke) = stroke_of(spec("w4x_sync.ron"));
-    let sig = CrewSignatures::of(&stroke, &twin.crew).expect("signatures");
-    eprintln!("{:?}\n{:?}", sig.matrix.rms_difference, sig.matrix.correlation);
-    assert_eq!(sig.odd_one_out_seat, Some(seat(3)));
+    // Three rows a back-loaded curve, in the kinematic twin and the slip twin.
+    for name in ["w4x_sync.ron", "w4x_sync_blade.ron"] {
+        let (twin, stroke) = stroke_of(spec(name));
+        let sig = CrewSignatures::of(&stroke, &twin.crew).expect("signatures");
+        eprintln!("{name}: {:?}\n{:?}", sig.matrix.rms_difference, sig.matrix.correlation);
+        assert_eq!(sig.odd_one_out_seat, Some(seat(3)), "{name}");
+    }
 }
 
 #[test]

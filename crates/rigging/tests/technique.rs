@@ -271,14 +271,16 @@ fn putting_the_late_rowers_in_time_never_costs_speed_where_the_drag_follows_the_
     //   speed's fluctuation; the gains are hundredths of a mm/s (bow −0.008,
     //   two +0.005, both −0.026 mm/s: zero within the model), matched by the
     //   twin re-simulated in time (the test above).
-    // * Hydrodynamic (slipping blades, the blade law fitted on the twin):
-    //   the bow in time gains +0.21 mm/s, the whole crew in time +0.11 mm/s;
-    //   two alone −0.15 mm/s, with her catch then landing where the bow
-    //   still pulls late. Rowing later instead costs more (bow another 30 ms
-    //   late −0.80 mm/s): the gain of timing is well under 0.1 % of the
-    //   speed, as small as the twins' physics make it.
-    // "Never costs speed" holds to 0.2 mm/s (0.004 % of 4.94 m/s), and every
-    // one of these speeds is backed by the rowers' energy.
+    // * Hydrodynamic, the blade law fitted on this kinematic twin: the bow
+    //   in time gains +0.21 mm/s, the whole crew in time +0.11 mm/s; two
+    //   alone −0.15 mm/s, with her catch then landing where the bow still
+    //   pulls late. Rowing later instead costs more (bow another 30 ms late
+    //   −0.80 mm/s). This twin's blades do not slip, so these numbers have
+    //   no truth to meet: the slip twin below (w4x_sync_blade) has, and
+    //   there the what-ifs meet it, including where being in time with the
+    //   stroke seat's catch costs.
+    // Here the gains stay within 0.2 mm/s of 0 (0.004 % of 4.94 m/s), and
+    // every one of these speeds is backed by the rowers' energy.
     let (crew, corr) = sync_crew();
     let offsets = measured_offsets(&crew);
     assert!((offsets[0].1 - 30.0).abs() < 3.0 && (offsets[1].1 - 15.0).abs() < 3.0, "{offsets:?}");
@@ -340,14 +342,15 @@ fn a_catch_shift_in_force_constrained_mode_is_flagged_by_its_energy() {
 // offset costs about quadratically in it — of two identical scullers, one
 // 15 ms off costs 0.55 mm/s, 30 ms 1.8 mm/s (0.04 % of the speed), the same
 // early or late. The loss is the rowers' body motion working against the
-// hull (W_crew about +1.5 J of 940 J per stroke at 30 ms); the blades slip
+// hull (W_crew +1.5 J per stroke at 30 ms, 0.15 % of the work); the blades slip
 // a little less (−0.3 J) and the speed fluctuates a little less, which does
 // not make up for it. "In time" is therefore with the crew's drives, not
 // with the stroke seat's catch. In w4x_sync_blade
 // * the bow's arc is 5° shorter than the stroke seat's (−60°…40° against
 //   −63°…42°), so her drive is 35 ms shorter (789 against 824 ms): 30 ms
-//   late she finishes with him (5 ms apart) and is near her fastest timing
-//   (about 27 ms late). Catching with the stroke seat costs the twin
+//   late she finishes with him (5 ms apart; `analyze`'s synchrony shows
+//   her catch +30.7 ms but her finish −4.8 ms and peak force +4.6 ms) and
+//   is near her fastest timing (about 27 ms late). Catching with the stroke seat costs the twin
 //   1.31 mm/s (model 1.41). With the stroke seat's arc for everyone she
 //   gains 0.89 mm/s in time (model 0.88);
 // * two, 15 ms late, sits between the bow (30 ms) and the stroke seat: in
