@@ -143,9 +143,9 @@ fn with_slipping_blades_a_crew_is_fastest_with_its_drives_together() {
         assert!(early > 0.0 && (early - late).abs() < 0.05 * late, "{cost:?}");
     }
     assert!(cost[3] > 3.0 * cost[2] && cost[3] < 5.0 * cost[2] && cost[3] > 1.0 && cost[3] < 3.0, "{cost:?}");
-    // In w4x_sync_blade the bow's catch is 3° short of the stroke seat's
-    // (−60° against −63°): her fastest timing is later than his catch, and
-    // with his arc it is not.
+    // In w4x_sync_blade the bow's arc is 5° shorter than the stroke seat's
+    // (−60°…40° against −63°…42°): her fastest timing is later than his
+    // catch, and with his arc it is not.
     let mut quad = TwinSpec::load(&fixture("twins/w4x_sync_blade.ron")).unwrap();
     quad.noise = Noise::default();
     let (at_0, at_30) = (speed_with_bow_at(&quad, 0.0), speed_with_bow_at(&quad, 0.03));
