@@ -360,8 +360,11 @@ fn a_catch_shift_in_force_constrained_mode_is_flagged_by_its_energy() {
 //   0.79 (model 0.63).
 // The model (analysed and calibrated from the recording alone, the blade
 // law fitted on it) has the sign of every one of these and their size to
-// 0.01–0.22 mm/s; from a noise-free recording it is no closer (what is
-// left is the profiling of the drive, not the noise). Every what-if is
+// 0.01–0.22 mm/s. From a noise-free recording it is no closer; with the
+// twin's true foot-force correction instead of the calibrated one it is
+// within 0.08 mm/s (bow −1.22, two −1.09, both −1.79 mm/s): what is left
+// is the calibration, which sets the body motion that carries the effect,
+// not the hydrodynamic model. Every what-if is
 // backed by the rowers' energy, and a catch shift of 0 is the baseline bit
 // for bit.
 
