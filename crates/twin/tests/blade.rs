@@ -111,6 +111,17 @@ fn a_blade_twin_rows_each_rowers_timing_and_force_shape() {
     for (a, b) in catch_times(&moved, period).iter().zip(&catches) {
         assert!((a - b - 0.017).abs() < 2e-4, "{a} vs {b}");
     }
+    // An early rower catches before the stroke seat (the simulated period
+    // then starts at her catch).
+    let mut early = spec.clone();
+    early.rowers[0].stroke.timing_s = -0.02;
+    let early_catches = catch_times(&blade_state(&early), period);
+    assert!((early_catches[0] - early_catches[3] + 0.02).abs() < 5e-4, "{early_catches:?}");
+    // A timing the forward simulation cannot row is an error naming the rower.
+    let mut far = spec.clone();
+    far.rowers[1].stroke.timing_s = 0.4;
+    let err = Twin::new(far).unwrap().record().unwrap_err().to_string();
+    assert!(err.contains("rower 2") && err.contains("periodic steady state"), "{err}");
     // Three rows her back-loaded curve: her peak handle force comes later in her drive.
     let trajectory = state.result.trajectory.as_ref().unwrap();
     let peak_after_catch = |i: usize| {
