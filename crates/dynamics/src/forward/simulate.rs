@@ -126,8 +126,6 @@ enum Phase {
 struct Blend {
     start_s: f64,
     duration_s: f64,
-    /// `1/duration_s`: the blend is evaluated at every step.
-    inv_duration: f64,
     profile_duration_s: f64,
     /// `[Δy, Δy', Δy'' at τ = 0, Δy', Δy'' at τ = 1]` of the centre of mass (τ units).
     com: [f64; 5],
@@ -149,9 +147,9 @@ impl Blend {
 
 /// Values of a blended profile: `(y, ẏ, ÿ)` at time `t`.
 fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[f64; 5], t: f64) -> (f64, f64, f64) {
-    let inv = b.inv_duration;
+    let d = b.duration_s;
     let d0 = b.profile_duration_s;
-    let x = (t - b.start_s) * inv;
+    let x = (t - b.start_s) / d;
     let (y, y1, y2) = path.eval(profile_start + x * d0);
     let (x2, x3, x4, x5) = (x * x, x * x * x, x * x * x * x, x * x * x * x * x);
     // Quintic Hermite basis: value, slope, curvature at 0; slope, curvature at 1.
@@ -177,16 +175,16 @@ fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[
         3.0 * x - 12.0 * x2 + 10.0 * x3,
     ];
     let dot = |w: &[f64; 5]| w.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
-    (y + dot(&h), (y1 * d0 + dot(&h1)) * inv, (y2 * d0 * d0 + dot(&h2)) * (inv * inv))
+    (y + dot(&h), (y1 * d0 + dot(&h1)) / d, (y2 * d0 * d0 + dot(&h2)) / (d * d))
 }
 
 /// `ÿ` alone of a blended profile at time `t`: [`blend_eval`]'s third
-/// value by the same arithmetic (asked for at every step).
+/// value, the same arithmetic bit for bit (asked for at every step).
 #[inline]
 fn blend_accel(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[f64; 5], t: f64) -> f64 {
-    let inv = b.inv_duration;
+    let d = b.duration_s;
     let d0 = b.profile_duration_s;
-    let x = (t - b.start_s) * inv;
+    let x = (t - b.start_s) / d;
     let y2 = path.second_derivative(profile_start + x * d0);
     let (x2, x3) = (x * x, x * x * x);
     let h2 = [
@@ -197,7 +195,7 @@ fn blend_accel(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &
         3.0 * x - 12.0 * x2 + 10.0 * x3,
     ];
     let dot = h2.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
-    (y2 * d0 * d0 + dot) * (inv * inv)
+    (y2 * d0 * d0 + dot) / (d * d)
 }
 
 /// A rower's constants for one simulation.
@@ -208,8 +206,6 @@ struct Prep {
     inboard: f64,
     outboard: f64,
     inertia: f64,
-    /// `1/I`: the drive's angular acceleration multiplies by it.
-    inv_inertia: f64,
     mass: f64,
     c2: f64,
     law: BladeLaw,
@@ -242,12 +238,8 @@ struct Sim<'a> {
     com_accel_at: Vec<std::cell::Cell<(f64, f64)>>,
     /// The same for the kept extra force.
     extra_at: std::cell::Cell<(f64, f64)>,
-    /// Per rower in her drive, `(θ, sin θ, cos θ)` at the step's start:
-    /// the stages of a step turn the oar by a small `δ`, whose sine and
-    /// cosine a short series gives ([`Sim::sin_cos`]).
+    /// Per rower in her drive, `(θ, sin θ, cos θ)` at the step's start ([`Sim::sin_cos`]).
     trig_at: Vec<std::cell::Cell<(f64, f64, f64)>>,
-    /// `1/m_sys*`.
-    inv_mass: f64,
 }
 
 /// What the drive equations give for one rower at one instant.
@@ -268,23 +260,17 @@ impl Sim<'_> {
         &self.crew.rowers[i]
     }
 
-    /// `(sin θ, cos θ)` of rower `i`'s oar. At the step's start
-    /// ([`Sim::step_trig`]) they are kept; within the step the oar has
-    /// turned by `δ = θ − θ_start` (|δ| ≤ `TRIG_DELTA`), and
-    /// `sin(θ_start + δ) = sin θ_start·cos δ + cos θ_start·sin δ` with the
-    /// series of `sin δ`, `cos δ` (truncated below 1e-17) agrees with
-    /// `sin_cos` to an ulp or two, at a fifth of its cost.
+    /// `(sin θ, cos θ)` of rower `i`'s oar: kept for the step's start
+    /// ([`Sim::step_trig`]), where the step's first stage and its stiffness
+    /// ask for them again; `sin_cos` itself anywhere else, so every value is
+    /// the one `sin_cos` gives (a twin's session is written bit for bit).
     #[inline]
     fn sin_cos(&self, i: usize, angle: f64) -> (f64, f64) {
         let (a, s0, c0) = self.trig_at[i].get();
         if angle.to_bits() == a.to_bits() {
             return (s0, c0);
         }
-        let d = angle - a;
-        if !(d.abs() <= TRIG_DELTA) {
-            return angle.sin_cos();
-        }
-        rotate(s0, c0, d)
+        angle.sin_cos()
     }
 
     /// Keeps `(sin θ, cos θ)` of every drive rower's oar at the step's
@@ -318,7 +304,7 @@ impl Sim<'_> {
         let handle = p.effort * f;
         let slip = p.outboard * omega - v * cos; // (3.17)
         let blade = p.c2 * p.law.shape(slip, -v * sin);
-        let angle_accel = (handle * p.inboard - blade * p.outboard) * p.inv_inertia;
+        let angle_accel = (handle * p.inboard - blade * p.outboard) / p.inertia;
         let s_accel = p.inboard * (cos * angle_accel - sin * omega * omega) * p.inv_travel;
         let (_, u1, u2) = r.profile.com.eval(s);
         DriveRates { cos, angle_accel, handle_n: handle, blade_n: blade, slip_mps: slip, com_accel: u2 * s_rate * s_rate + u1 * s_accel }
@@ -495,7 +481,7 @@ impl Sim<'_> {
             force -= p.mass * com_accel;
             dy[o + 5] = p.mass * com_accel * v;
         }
-        dy[0] = force * self.inv_mass;
+        dy[0] = force / self.crew.system_star_kg;
     }
 }
 
@@ -718,17 +704,6 @@ impl Rk4 {
     }
 }
 
-/// `(sin(θ₀ + δ), cos(θ₀ + δ))` from `(sin θ₀, cos θ₀)` and a small turn
-/// `δ` (|δ| ≤ [`TRIG_DELTA`]), by the series of `sin δ` and `cos δ`.
-#[inline(always)]
-fn rotate(s0: f64, c0: f64, d: f64) -> (f64, f64) {
-    let d2 = d * d;
-    // |δ| ≤ 0.1: the first omitted terms, δ¹¹/11! and δ¹⁰/10!, are below 3e-17.
-    let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
-    let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
-    (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
-}
-
 /// The drive position `s` of rower `i` at angle `θ`.
 fn share(p: &Prep, angle: f64) -> f64 {
     (p.inboard * angle.sin() - p.handle_catch) * p.inv_travel
@@ -737,11 +712,6 @@ fn share(p: &Prep, angle: f64) -> f64 {
 /// Drive positions below this never end a drive by the oar turning (the
 /// oar is at rest at the catch itself).
 const TURN_GUARD: f64 = 0.05;
-
-/// The largest turn of an oar within a step (rad) for which [`Sim::sin_cos`]
-/// takes the series (a drive step turns it by `h·θ̇ ≲ 0.04`; the drive end's
-/// search stays within the step); beyond it, `sin_cos` itself.
-const TRIG_DELTA: f64 = 0.1;
 
 /// The time integrator of the forward simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -835,7 +805,6 @@ pub fn simulate_period(
             inboard,
             outboard: r.oar.outboard_star_m,
             inertia: r.oar.inertia_kgm2,
-            inv_inertia: 1.0 / r.oar.inertia_kgm2,
             mass: r.rower_star_kg,
             c2: r.blade.c2_n_s2_per_m2 * blade_factor,
             law: r.blade.law,
@@ -859,7 +828,6 @@ pub fn simulate_period(
         com_accel_at: vec![std::cell::Cell::new((f64::NAN, 0.0)); n_rowers],
         extra_at: std::cell::Cell::new((f64::NAN, 0.0)),
         trig_at: vec![std::cell::Cell::new((f64::NAN, f64::NAN, f64::NAN)); n_rowers],
-        inv_mass: 1.0 / crew.system_star_kg,
     };
     let size = CREW + PER * n_rowers;
     let mut y = vec![0.0; size];
@@ -1000,7 +968,6 @@ pub fn simulate_period(
             let blend = Blend {
                 start_s: t,
                 duration_s: duration,
-                inv_duration: 1.0 / duration,
                 profile_duration_s: tail_start - p.finish_profile_s,
                 com: Blend::correction(&r.profile.com_path, p.finish_profile_s, tail_start, duration, com),
                 handle: Blend::correction(&r.profile.handle_path, p.finish_profile_s, tail_start, duration, handle),
@@ -1321,31 +1288,5 @@ impl Trajectory {
             rowers.push(instant);
         }
         CrewSample { speed_mps: v, accel_mps2: force / self.crew.system_star_kg, rowers }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_small_turn_of_the_oar_by_the_series_is_sin_cos_to_an_ulp_or_two() {
-        // Oar angles of a drive and beyond, turns up to the series' limit.
-        for k in 0..=130 {
-            let start = -1.3 + 0.02 * k as f64;
-            let (s0, c0) = f64::sin_cos(start);
-            for j in -50..=50 {
-                let d = TRIG_DELTA * j as f64 / 50.0;
-                let angle = start + d;
-                // The turn the simulation sees is `angle − start`, exactly
-                // representable here up to one rounding of `angle`.
-                let (s, c) = rotate(s0, c0, angle - start);
-                let (se, ce) = angle.sin_cos();
-                assert!((s - se).abs() <= 4.5e-16 && (c - ce).abs() <= 4.5e-16, "{start} {d}: {s} {se} {c} {ce}");
-            }
-        }
-        // No turn: the kept values themselves.
-        let (s0, c0) = 0.7f64.sin_cos();
-        assert_eq!(rotate(s0, c0, 0.0), (s0, c0));
     }
 }
