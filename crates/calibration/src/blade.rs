@@ -117,6 +117,10 @@ pub struct BladeFit {
     pub closure_j: f64,
     /// The pointwise program's solver report.
     pub solver: SolverReport,
+    /// What a user should know before trusting the law (one line per rower
+    /// whose measured blade the law does not describe; see [`quality_warning`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 impl BladeFit {
@@ -268,6 +272,7 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
         fit.w_crew_j = integral((0..m).map(|j| model.masses.rower_star_kg[i] * motions[i].accel_mps2[j] * speed[j]).collect());
         fit.blade_efficiency = if fit.w_handle_j != 0.0 { fit.w_prop_j / fit.w_handle_j } else { 0.0 };
     }
+    let warnings = rowers.iter().filter_map(|r| quality_warning(r, speed_match.is_some())).collect();
     let w_drag_j = integral((0..m).map(|j| model.constants.drag_c1 * speed[j].abs().powi(3)).collect());
     let sum = |f: fn(&RowerBladeFit) -> f64| rowers.iter().map(f).sum::<f64>();
     let (w_handle_j, w_slip_j, w_prop_j, w_crew_j) = (sum(|r| r.w_handle_j), sum(|r| r.w_slip_j), sum(|r| r.w_prop_j), sum(|r| r.w_crew_j));
@@ -284,7 +289,35 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
         w_crew_j,
         closure_j: w_handle_j - w_slip_j - w_drag_j - w_crew_j,
         solver,
+        warnings,
     })
+}
+
+/// A rower whose measured blade the law does not describe: a blade that on
+/// average moves slower than the water over her drive cannot push the boat
+/// (no blade law fits it), and an R² ≤ 0 means the law explains none of her
+/// blade force. Then the slip the forward simulation gives her comes from
+/// the speed matching alone, not from her recording.
+fn quality_warning(r: &RowerBladeFit, speed_matched: bool) -> Option<String> {
+    let slower = r.mean_slip_mps <= 0.0;
+    if !slower && r.r_squared > 0.0 {
+        return None;
+    }
+    let why = if slower {
+        format!(
+            "her recorded blade moves slower than the water over her drive (mean slip {:+.2} m/s), which no pushing blade can do: \
+             the oar angles and the boat speed disagree (check v_avg or the piece distance, and the angle channel's unit and zero)",
+            r.mean_slip_mps
+        )
+    } else {
+        "the blade law explains none of her measured blade force".to_owned()
+    };
+    let consequence = if speed_matched {
+        "mode Hydrodynamic's C2 rests on the speed matching alone"
+    } else {
+        "her C2 does not describe her blade"
+    };
+    Some(format!("rower {}: {why} (R² {:.2}); {consequence}", r.seat, r.r_squared))
 }
 
 /// The crew-wide factor on `blades` that makes the forward simulation with

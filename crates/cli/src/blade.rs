@@ -41,6 +41,9 @@ pub fn print_blade_section(b: &BladeSection) {
         (None, Some(reason)) => say!("  speed-matching factor skipped: {reason}"),
         _ => {}
     }
+    for w in &b.warnings {
+        say!("  warning: {w}");
+    }
     let closure_share = match (b.closure_j, b.w_handle_j) {
         (Some(c), Some(h)) if h != 0.0 => format!(" ({:+.1} %)", 100.0 * c / h),
         _ => String::new(),

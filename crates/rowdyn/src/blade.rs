@@ -61,6 +61,10 @@ pub struct BladeSection {
     #[serde(skip_serializing_if = "Option::is_none")]
     /// Why the fit did not run (every number then `null`).
     pub skipped: Option<String>,
+    /// Rowers whose measured blade the law does not describe (negative
+    /// mean slip, R² ≤ 0), one line each.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// The rowers' relative motion without a foot-force calibration: the seat
@@ -106,6 +110,7 @@ pub fn blade_section(model: &CrewModel) -> BladeSection {
         w_crew_j: None,
         closure_j: None,
         skipped: Some(reason),
+        warnings: Vec::new(),
     };
     let (rower_motion, motions) = match kinematic_motion(model) {
         Ok(m) => m,
@@ -143,5 +148,6 @@ pub fn blade_section(model: &CrewModel) -> BladeSection {
         w_crew_j: Some(fit.w_crew_j),
         closure_j: Some(fit.closure_j),
         skipped: None,
+        warnings: fit.warnings.clone(),
     }
 }

@@ -82,6 +82,7 @@ impl PreparedSweep {
                 notes.push("`calibrate: true` ignored: there are no foot-force sensors to calibrate".to_owned());
             }
             let rigging = RiggingModel::for_sweep_crew_motion(&model, &file)?;
+            notes.extend(blade_warnings(&rigging));
             let correction = FootCorrection::identity(&model.crew);
             return Ok(PreparedSweep {
                 file,
@@ -105,6 +106,7 @@ impl PreparedSweep {
         };
         let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);
         let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
+        let notes = blade_warnings(&rigging);
         Ok(PreparedSweep {
             file,
             model,
@@ -113,7 +115,7 @@ impl PreparedSweep {
             correction,
             rigging,
             rower_motion: RowerMotionMethod::Forces,
-            notes: Vec::new(),
+            notes,
         })
     }
 
@@ -210,4 +212,10 @@ pub struct SweepReport {
     /// unit: cm for lengths, % for factors).
     #[serde(skip)]
     pub params: Vec<Param>,
+}
+
+/// The blade fit's warnings (rowers whose recorded blade the law does not
+/// describe), as sweep notes.
+fn blade_warnings(rigging: &RiggingModel) -> Vec<String> {
+    rigging.blade_fit().map(|f| f.warnings.iter().map(|w| format!("blade law: {w}")).collect()).unwrap_or_default()
 }

@@ -188,6 +188,14 @@ pub struct ForwardSettings {
     pub tolerance_relative: f64,
     /// Newton/Broyden iterations allowed.
     pub max_iterations: usize,
+    /// When no Newton step can lower the residuals any more, a state within
+    /// this `|v(T) − v(0)|` (m/s) is accepted as periodic: below about
+    /// 1e-6 m/s the discrete stroke (its located drive ends, its
+    /// state-dependent RK4 steps) is rough, and at 20 str/min the solve
+    /// stalled there, a millionth of a m/s from the answer.
+    pub rough_tolerance_mps: f64,
+    /// The same for the relative work and speed residuals.
+    pub rough_tolerance_relative: f64,
 }
 
 impl Default for ForwardSettings {
@@ -206,6 +214,8 @@ impl Default for ForwardSettings {
             tolerance_mps: 1e-9,
             tolerance_relative: 1e-9,
             max_iterations: 40,
+            rough_tolerance_mps: 1e-5,
+            rough_tolerance_relative: 1e-6,
         }
     }
 }

@@ -120,13 +120,22 @@ enum Phase {
 /// The stretched recovery of one rower (see the module doc of `forward`):
 /// the profile's recovery from its finish to the tail's start mapped onto
 /// the time from the drive's end to the tail's start, plus a quintic
-/// Hermite correction that makes position, velocity and acceleration
-/// continuous at both ends (so no impulse appears at the hand-overs).
+/// Hermite correction that makes position and velocity continuous at both
+/// ends (so no impulse appears at the hand-overs), and acceleration
+/// continuity by two local terms that act only within
+/// [`CURVATURE_WINDOW_S`] of each end.
+///
+/// Why local: a rower stopping her oar at the finish decelerates the handle
+/// at tens of m/s²; matched by the global quintic, that acceleration
+/// would be carried with the recovery's duration squared, and at 20
+/// str/min (a 2 s recovery) it swung the handle a metre past the catch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Blend {
     start_s: f64,
     duration_s: f64,
     profile_duration_s: f64,
+    /// [`CURVATURE_WINDOW_S`] as a share of `duration_s` (at most 1/3).
+    window: f64,
     /// `[Δy, Δy', Δy'' at τ = 0, Δy', Δy'' at τ = 1]` of the centre of mass (τ units).
     com: [f64; 5],
     /// The same for the handle path.
@@ -145,6 +154,27 @@ impl Blend {
     }
 }
 
+/// How long after the drive's end (and before the tail's start) the
+/// recovery's acceleration is blended from the drive's to the profile's (s):
+/// about the time a rower takes to send her hands away at the finish.
+const CURVATURE_WINDOW_S: f64 = 0.15;
+
+impl Blend {
+    fn window_for(duration_s: f64) -> f64 {
+        (CURVATURE_WINDOW_S / duration_s).min(1.0 / 3.0)
+    }
+}
+
+/// `(q, q', q'')` of `q(x) = ½x²·(1 − x/ε)³` for `x < ε`, else 0: curvature 1
+/// at 0, and value, slope and curvature 0 at 0 (the first two) and at `ε`.
+fn curvature_bump(x: f64, eps: f64) -> (f64, f64, f64) {
+    if !(x >= 0.0 && x < eps) {
+        return (0.0, 0.0, 0.0);
+    }
+    let u = 1.0 - x / eps;
+    (0.5 * x * x * u * u * u, x * u * u * u - 1.5 * x * x * u * u / eps, u * u * u - 6.0 * x * u * u / eps + 3.0 * x * x * u / (eps * eps))
+}
+
 /// Values of a blended profile: `(y, ẏ, ÿ)` at time `t`.
 fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[f64; 5], t: f64) -> (f64, f64, f64) {
     let d = b.duration_s;
@@ -152,28 +182,20 @@ fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[
     let x = (t - b.start_s) / d;
     let (y, y1, y2) = path.eval(profile_start + x * d0);
     let (x2, x3, x4, x5) = (x * x, x * x * x, x * x * x * x, x * x * x * x * x);
-    // Quintic Hermite basis: value, slope, curvature at 0; slope, curvature at 1.
-    let h = [
-        1.0 - 10.0 * x3 + 15.0 * x4 - 6.0 * x5,
-        x - 6.0 * x3 + 8.0 * x4 - 3.0 * x5,
-        0.5 * x2 - 1.5 * x3 + 1.5 * x4 - 0.5 * x5,
-        -4.0 * x3 + 7.0 * x4 - 3.0 * x5,
-        0.5 * x3 - x4 + 0.5 * x5,
-    ];
+    // Quintic Hermite basis for value and slope at 0 and slope at 1 (each
+    // with zero curvature at both ends), and the local curvature bumps at 0
+    // and (mirrored, so its curvature is +1) at 1.
+    let (q, q1, q2) = curvature_bump(x, b.window);
+    let (p, p1, p2) = curvature_bump(1.0 - x, b.window);
+    let h = [1.0 - 10.0 * x3 + 15.0 * x4 - 6.0 * x5, x - 6.0 * x3 + 8.0 * x4 - 3.0 * x5, q, -4.0 * x3 + 7.0 * x4 - 3.0 * x5, p];
     let h1 = [
         -30.0 * x2 + 60.0 * x3 - 30.0 * x4,
         1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4,
-        x - 4.5 * x2 + 6.0 * x3 - 2.5 * x4,
+        q1,
         -12.0 * x2 + 28.0 * x3 - 15.0 * x4,
-        1.5 * x2 - 4.0 * x3 + 2.5 * x4,
+        -p1,
     ];
-    let h2 = [
-        -60.0 * x + 180.0 * x2 - 120.0 * x3,
-        -36.0 * x + 96.0 * x2 - 60.0 * x3,
-        1.0 - 9.0 * x + 18.0 * x2 - 10.0 * x3,
-        -24.0 * x + 84.0 * x2 - 60.0 * x3,
-        3.0 * x - 12.0 * x2 + 10.0 * x3,
-    ];
+    let h2 = [-60.0 * x + 180.0 * x2 - 120.0 * x3, -36.0 * x + 96.0 * x2 - 60.0 * x3, q2, -24.0 * x + 84.0 * x2 - 60.0 * x3, p2];
     let dot = |w: &[f64; 5]| w.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
     (y + dot(&h), (y1 * d0 + dot(&h1)) / d, (y2 * d0 * d0 + dot(&h2)) / (d * d))
 }
@@ -911,6 +933,7 @@ pub fn simulate_period(
             let blend = Blend {
                 start_s: t,
                 duration_s: duration,
+                window: Blend::window_for(duration),
                 profile_duration_s: tail_start - p.finish_profile_s,
                 com: Blend::correction(&r.profile.com_path, p.finish_profile_s, tail_start, duration, com),
                 handle: Blend::correction(&r.profile.handle_path, p.finish_profile_s, tail_start, duration, handle),
@@ -1231,5 +1254,84 @@ impl Trajectory {
             rowers.push(instant);
         }
         CrewSample { speed_mps: v, accel_mps2: force / self.crew.system_star_kg, rowers }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::forward::PeriodicSpline;
+
+    fn path() -> PeriodicSpline {
+        let period = 3.0;
+        let y: Vec<f64> = (0..400).map(|j| 0.4 * (2.0 * std::f64::consts::PI * j as f64 / 400.0).sin()).collect();
+        PeriodicSpline::new(&y, period).expect("spline")
+    }
+
+    fn blend_of(path: &PeriodicSpline, start_s: f64, tail_start: f64, profile_start: f64, end: (f64, f64, f64)) -> (Blend, [f64; 5]) {
+        let duration = tail_start - start_s;
+        let c = Blend::correction(path, profile_start, tail_start, duration, end);
+        let b = Blend {
+            start_s,
+            duration_s: duration,
+            profile_duration_s: tail_start - profile_start,
+            window: Blend::window_for(duration),
+            com: c,
+            handle: c,
+        };
+        (b, c)
+    }
+
+    #[test]
+    fn the_curvature_bump_has_unit_curvature_at_zero_and_vanishes_smoothly_at_its_window() {
+        let eps = 0.2;
+        let (q, q1, q2) = curvature_bump(0.0, eps);
+        assert_eq!((q, q1, q2), (0.0, 0.0, 1.0));
+        for x in [0.0, eps] {
+            let h = 1e-6;
+            let (a, a1, _) = curvature_bump(x + h, eps);
+            let (b, b1, _) = curvature_bump((x - h).max(0.0), eps);
+            let span = x + h - (x - h).max(0.0);
+            // Derivatives by central differences agree with the closed form.
+            let (_, d1, d2) = curvature_bump(x, eps);
+            assert!(((a - b) / span - d1).abs() < 1e-5, "{x}");
+            assert!(((a1 - b1) / span - d2).abs() < 1e-4, "{x}");
+        }
+        assert_eq!(curvature_bump(eps, eps), (0.0, 0.0, 0.0));
+        assert_eq!(curvature_bump(0.7, eps), (0.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn the_blend_leaves_the_drive_and_meets_the_profile_with_position_velocity_and_acceleration() {
+        let p = path();
+        let (start, tail, profile_start) = (0.9, 2.55, 1.05);
+        let end = (0.31, -0.2, -35.0);
+        let (b, c) = blend_of(&p, start, tail, profile_start, end);
+        let at0 = blend_eval(&p, profile_start, &b, &c, start);
+        for (a, e) in [(at0.0, end.0), (at0.1, end.1), (at0.2, end.2)] {
+            assert!((a - e).abs() < 1e-9 * (1.0 + e.abs()), "{at0:?} vs {end:?}");
+        }
+        let at1 = blend_eval(&p, profile_start, &b, &c, tail);
+        let z = p.eval(tail);
+        for (a, e) in [(at1.0, z.0), (at1.1, z.1), (at1.2, z.2)] {
+            assert!((a - e).abs() < 1e-9 * (1.0 + e.abs()), "{at1:?} vs {z:?}");
+        }
+    }
+
+    #[test]
+    fn a_hard_stop_at_the_finish_does_not_swing_a_long_recovery_past_the_catch() {
+        // 20 str/min: a 1.65 s recovery after a finish decelerating the handle
+        // at 40 m/s². The profile spans ±0.4 m; the blend stays within a few
+        // centimetres of that range instead of the metre a recovery-long
+        // acceleration match gave.
+        let p = path();
+        let (start, tail, profile_start) = (0.9, 2.55, 1.05);
+        let y0 = p.eval(profile_start).0;
+        let (b, c) = blend_of(&p, start, tail, profile_start, (y0, 0.0, -40.0));
+        let worst = (0..=1000)
+            .map(|j| start + (tail - start) * j as f64 / 1000.0)
+            .map(|t| blend_eval(&p, profile_start, &b, &c, t).0.abs())
+            .fold(0.0f64, f64::max);
+        assert!(worst < 0.45, "{worst}");
     }
 }

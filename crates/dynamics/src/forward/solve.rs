@@ -78,7 +78,11 @@ impl Layout {
 /// Broyden's method from a forward-difference (or given) Jacobian, with
 /// absolute tolerances ([`ForwardSettings::tolerance_mps`],
 /// [`ForwardSettings::tolerance_relative`]). The drive's step is fixed for
-/// the whole solve, so the residuals are smooth in the unknowns.
+/// the whole solve, so the residuals are smooth in the unknowns down to
+/// the event location's accuracy; a solve that can get no closer stops at
+/// the looser [`ForwardSettings::rough_tolerance_mps`] and
+/// [`ForwardSettings::rough_tolerance_relative`], and the residuals it
+/// reached are in the [`PeriodicState`].
 ///
 /// # Errors
 /// A [`SimulationFailure`]: the crew is invalid, a stroke fails (naming the
@@ -262,7 +266,10 @@ fn solve_with_step(
     }
     let work_residual =
         if layout.work_rowers.is_empty() { 0.0 } else { r[1..1 + layout.work_rowers.len()].iter().fold(0.0f64, |m, e| m.max(e.abs())) };
-    if !converged(&r) {
+    let rough = |r: &[f64]| {
+        r[0].abs() <= settings.rough_tolerance_mps && r[1..].iter().all(|e| e.abs() <= settings.rough_tolerance_relative)
+    };
+    if !converged(&r) && !rough(&r) {
         if reason.is_empty() {
             reason = format!("not converged within {} strokes", settings.max_iterations);
         }
