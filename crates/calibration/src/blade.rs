@@ -118,7 +118,7 @@ pub struct BladeFit {
     /// The pointwise program's solver report.
     pub solver: SolverReport,
     /// What a user should know before trusting the law (one line per rower
-    /// whose measured blade the law does not describe; see [`quality_warning`]).
+    /// kind of rower whose measured blade the law does not describe).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
 }
@@ -223,6 +223,12 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
         let ss_tot: f64 = y.iter().map(|y| (y - mean).powi(2)).sum();
         let sxx: f64 = x.iter().map(|x| x * x).sum();
         let dof = (y.len() as f64 - 1.0).max(1.0);
+        // Her mean slip over the drive, before the speed matching: a failed
+        // matching is explained by it.
+        let drive = drive_mask(&k.handle_position_m);
+        let (slip_sum, in_drive) = (0..m).filter(|j| drive[*j]).fold((0.0, 0usize), |(s, c), j| {
+            (s + blade_normal_velocity(k.oar.outboard_star_m, k.angle_rad[j], k.angle_velocity[j], speed[j]), c + 1)
+        });
         rowers.push(RowerBladeFit {
             seat: k.seat,
             c2_pointwise_n_s2_per_m2: c2[*i],
@@ -230,7 +236,7 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
             c2_n_s2_per_m2: c2[*i],
             r_squared: if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 0.0 },
             samples: idx.len(),
-            mean_slip_mps: 0.0,
+            mean_slip_mps: slip_sum / in_drive.max(1) as f64,
             blade_efficiency: 0.0,
             w_handle_j: 0.0,
             w_prop_j: 0.0,
@@ -243,7 +249,17 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
     let (speed_match, speed_match_skipped) = if settings.match_speed {
         match match_speed(model, motions, &pointwise, &settings.forward) {
             Ok(s) => (Some(s), None),
-            Err(e) => (None, Some(e)),
+            Err(e) => {
+                // The likeliest cause first: a boat faster than its blades can push it.
+                let data = quality_warnings(&rowers, false);
+                let reason = match data.first() {
+                    Some(w) if rowers.iter().any(|r| r.mean_slip_mps <= 0.0) => format!(
+                        "the measured mean speed is more than this crew's handle forces can give with any blade, as the data say: {w} ({e})"
+                    ),
+                    _ => e,
+                };
+                (None, Some(reason))
+            }
         }
     } else {
         (None, None)
@@ -262,8 +278,6 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
         let slip: Vec<f64> =
             (0..m).map(|j| blade_normal_velocity(k.oar.outboard_star_m, k.angle_rad[j], k.angle_velocity[j], speed[j])).collect();
         let along: Vec<f64> = (0..m).map(|j| blade_along_velocity(k.angle_rad[j], speed[j])).collect();
-        let in_drive = drive.iter().filter(|d| **d).count().max(1);
-        fit.mean_slip_mps = slip.iter().zip(&drive).filter(|(_, d)| **d).map(|(v, _)| v).sum::<f64>() / in_drive as f64;
         fit.w_handle_j = k.handle_work_j(dt);
         fit.w_prop_j = integral((0..m).map(|j| k.blade_x_n[j] * speed[j]).collect());
         fit.w_slip_j = integral(
@@ -272,7 +286,7 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
         fit.w_crew_j = integral((0..m).map(|j| model.masses.rower_star_kg[i] * motions[i].accel_mps2[j] * speed[j]).collect());
         fit.blade_efficiency = if fit.w_handle_j != 0.0 { fit.w_prop_j / fit.w_handle_j } else { 0.0 };
     }
-    let warnings = rowers.iter().filter_map(|r| quality_warning(r, speed_match.is_some())).collect();
+    let warnings = quality_warnings(&rowers, speed_match.is_some());
     let w_drag_j = integral((0..m).map(|j| model.constants.drag_c1 * speed[j].abs().powi(3)).collect());
     let sum = |f: fn(&RowerBladeFit) -> f64| rowers.iter().map(f).sum::<f64>();
     let (w_handle_j, w_slip_j, w_prop_j, w_crew_j) = (sum(|r| r.w_handle_j), sum(|r| r.w_slip_j), sum(|r| r.w_prop_j), sum(|r| r.w_crew_j));
@@ -293,31 +307,55 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
     })
 }
 
-/// A rower whose measured blade the law does not describe: a blade that on
-/// average moves slower than the water over her drive cannot push the boat
-/// (no blade law fits it), and an R² ≤ 0 means the law explains none of her
-/// blade force. Then the slip the forward simulation gives her comes from
-/// the speed matching alone, not from her recording.
-fn quality_warning(r: &RowerBladeFit, speed_matched: bool) -> Option<String> {
-    let slower = r.mean_slip_mps <= 0.0;
-    if !slower && r.r_squared > 0.0 {
-        return None;
+/// Rowers whose measured blade the law does not describe, one line per kind:
+/// a blade that on average moves slower than the water over the drive
+/// cannot push the boat (no blade law fits it), and an R² ≤ 0 means the law
+/// explains none of the blade force. Their slip in the forward simulation
+/// then comes from the speed matching alone, not from the recording.
+fn quality_warnings(rowers: &[RowerBladeFit], speed_matched: bool) -> Vec<String> {
+    let consequence =
+        if speed_matched { "mode Hydrodynamic's C2 rests on the speed matching alone" } else { "the fitted C2 does not describe them" };
+    let slower: Vec<&RowerBladeFit> = rowers.iter().filter(|r| r.mean_slip_mps <= 0.0).collect();
+    let unexplained: Vec<&RowerBladeFit> = rowers.iter().filter(|r| r.mean_slip_mps > 0.0 && r.r_squared <= 0.0).collect();
+    let mut warnings = Vec::new();
+    if !slower.is_empty() {
+        warnings.push(format!(
+            "{}: the recorded blade moves slower than the water over the drive (mean slip {} m/s, R² {}), which no pushing blade can do: \
+             the oar angles and the boat speed disagree (check v_avg or the piece distance, and the angle channel's unit and zero); {consequence}",
+            seats(&slower),
+            span(&slower, |r| r.mean_slip_mps),
+            span(&slower, |r| r.r_squared)
+        ));
     }
-    let why = if slower {
-        format!(
-            "her recorded blade moves slower than the water over her drive (mean slip {:+.2} m/s), which no pushing blade can do: \
-             the oar angles and the boat speed disagree (check v_avg or the piece distance, and the angle channel's unit and zero)",
-            r.mean_slip_mps
-        )
+    if !unexplained.is_empty() {
+        warnings.push(format!(
+            "{}: the blade law explains none of the measured blade force (R² {}); {consequence}",
+            seats(&unexplained),
+            span(&unexplained, |r| r.r_squared)
+        ));
+    }
+    warnings
+}
+
+/// "rower 3" or "rowers 1, 2, 5".
+fn seats(rowers: &[&RowerBladeFit]) -> String {
+    let list: Vec<String> = rowers.iter().map(|r| r.seat.to_string()).collect();
+    if list.len() == 1 {
+        format!("rower {}", list[0])
     } else {
-        "the blade law explains none of her measured blade force".to_owned()
-    };
-    let consequence = if speed_matched {
-        "mode Hydrodynamic's C2 rests on the speed matching alone"
+        format!("rowers {}", list.join(", "))
+    }
+}
+
+/// "+0.12" or "−0.93…−0.79" over `rowers`.
+fn span(rowers: &[&RowerBladeFit], value: fn(&RowerBladeFit) -> f64) -> String {
+    let lo = rowers.iter().map(|r| value(r)).fold(f64::INFINITY, f64::min);
+    let hi = rowers.iter().map(|r| value(r)).fold(f64::NEG_INFINITY, f64::max);
+    if (hi - lo).abs() < 0.005 {
+        format!("{lo:+.2}")
     } else {
-        "her C2 does not describe her blade"
-    };
-    Some(format!("rower {}: {why} (R² {:.2}); {consequence}", r.seat, r.r_squared))
+        format!("{lo:+.2}…{hi:+.2}")
+    }
 }
 
 /// The crew-wide factor on `blades` that makes the forward simulation with

@@ -224,3 +224,74 @@ fn synth_writes_a_twin_that_slips_at_a_second_rigging() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("blade law"));
 }
+
+/// A Hydrodynamic sweep file of one rower's inboard on `session`.
+fn inboard_sweep(dir: &std::path::Path, session: &std::path::Path) -> PathBuf {
+    let text = format!(
+        "Sweep(\n    session: {:?},\n    grid: [\n        Axis(rower: 1, param: Inboard, values: [-0.01, 0.0, 0.01]),\n        Axis(rower: 5, param: Inboard, values: [-0.01, 0.0, 0.01]),\n    ],\n    mode: Hydrodynamic,\n)\n",
+        session.to_str().unwrap()
+    );
+    let path = dir.join("inboard.ron");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_gate_only_eight_at_20_strokes_per_minute_gets_a_hydrodynamic_sweep() {
+    // The slip twin rows 20 str/min with a 1.05 s drive, gate sensors only:
+    // the law fits its blades and the zero change is the measured speed.
+    let session = fixture("sessions/m8+_20_gates_blade/m8__20_gates_blade_powerline.ron");
+    let truth: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fixture("sessions/m8+_20_gates_blade/truth.json")).unwrap()).unwrap();
+    let v = json(&["analyze", "--json", "-"], std::slice::from_ref(&session));
+    let b = &v["blade"];
+    assert!(b["warnings"].is_null(), "{b}");
+    for r in b["rowers"].as_array().unwrap() {
+        let c2 = r["c2_pointwise_n_s2_per_m2"].as_f64().unwrap();
+        assert!((c2 / 100.0 - 1.0).abs() < 0.05, "{r}");
+        assert!(r["r_squared"].as_f64().unwrap() > 0.9, "{r}");
+    }
+    assert!(b["speed_factor"].is_number(), "{b}");
+    let dir = scratch("gates20");
+    let csv = dir.join("inboard.csv");
+    let s = json(&["sweep", "--json", "-", "--out", csv.to_str().unwrap()], &[inboard_sweep(&dir, &session)]);
+    assert_eq!(s["mode"], "Hydrodynamic");
+    assert_eq!(s["rower_motion"], "crew");
+    assert_eq!(s["feasible"], 9);
+    let measured = truth["mean_speed_mps"].as_f64().unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let zero = text.lines().skip(1).map(|l| l.split(',').collect::<Vec<_>>()).find(|r| r[0] == "0" && r[1] == "0").unwrap();
+    let speed: f64 = zero[3].parse().unwrap();
+    assert!((speed - measured).abs() < 0.005, "{speed} vs {measured}");
+    let base = s["baseline_audit"]["w_handle_j"].as_f64().unwrap();
+    assert!(s["baseline_audit"]["closure_j"].as_f64().unwrap().abs() < 1e-4 * base);
+}
+
+#[test]
+fn a_recorded_blade_slower_than_the_water_is_named() {
+    // The kinematic twin's 1.2 s drive at 20 str/min: its blades move slower
+    // than the water while its boat goes 4.9 m/s, which no blade can do.
+    let session = fixture("sessions/m8+_20_gates/m8__20_gates_powerline.ron");
+    let v = json(&["analyze", "--json", "-"], std::slice::from_ref(&session));
+    let warnings = v["blade"]["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    let w = warnings[0].as_str().unwrap();
+    assert!(w.starts_with("rowers 1, 2, 3, 4, 5, 6, 7, 8: the recorded blade moves slower than the water"), "{w}");
+    assert!(w.contains("check v_avg or the piece distance"), "{w}");
+    let text = rowdyn().arg("analyze").arg(&session).output().unwrap();
+    assert!(String::from_utf8_lossy(&text.stdout).contains("warning: rowers 1, 2, 3, 4, 5, 6, 7, 8: the recorded blade"));
+    // A Hydrodynamic sweep either answers with the warning in its notes or
+    // stops naming the cause; never a silent number.
+    let dir = scratch("slower");
+    let out = rowdyn().args(["sweep", "--json", "-", "--out"]).arg(dir.join("s.csv")).arg(inboard_sweep(&dir, &session)).output().unwrap();
+    if out.status.success() {
+        let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert!(s["notes"].as_array().unwrap().iter().any(|n| n.as_str().unwrap().contains("slower than the water")), "{s}");
+    } else {
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("more than this crew's handle forces can give with any blade") && err.contains("slower than the water"),
+            "{err}"
+        );
+    }
+}

@@ -107,16 +107,7 @@ impl PreparedSweep {
         let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);
         let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
         let notes = blade_warnings(&rigging);
-        Ok(PreparedSweep {
-            file,
-            model,
-            grid,
-            calibration,
-            correction,
-            rigging,
-            rower_motion: RowerMotionMethod::Forces,
-            notes,
-        })
+        Ok(PreparedSweep { file, model, grid, calibration, correction, rigging, rower_motion: RowerMotionMethod::Forces, notes })
     }
 
     /// One configuration of the crew.

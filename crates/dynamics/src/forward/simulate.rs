@@ -188,13 +188,7 @@ fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[
     let (q, q1, q2) = curvature_bump(x, b.window);
     let (p, p1, p2) = curvature_bump(1.0 - x, b.window);
     let h = [1.0 - 10.0 * x3 + 15.0 * x4 - 6.0 * x5, x - 6.0 * x3 + 8.0 * x4 - 3.0 * x5, q, -4.0 * x3 + 7.0 * x4 - 3.0 * x5, p];
-    let h1 = [
-        -30.0 * x2 + 60.0 * x3 - 30.0 * x4,
-        1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4,
-        q1,
-        -12.0 * x2 + 28.0 * x3 - 15.0 * x4,
-        -p1,
-    ];
+    let h1 = [-30.0 * x2 + 60.0 * x3 - 30.0 * x4, 1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4, q1, -12.0 * x2 + 28.0 * x3 - 15.0 * x4, -p1];
     let h2 = [-60.0 * x + 180.0 * x2 - 120.0 * x3, -36.0 * x + 96.0 * x2 - 60.0 * x3, q2, -24.0 * x + 84.0 * x2 - 60.0 * x3, p2];
     let dot = |w: &[f64; 5]| w.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
     (y + dot(&h), (y1 * d0 + dot(&h1)) / d, (y2 * d0 * d0 + dot(&h2)) / (d * d))

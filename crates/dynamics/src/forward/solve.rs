@@ -208,9 +208,10 @@ fn solve_with_step(
     let (mut r, mut result) = evaluate(&x, false)?;
     let mut jacobian = match &options.jacobian {
         Some(j) if j.len() == n * n && j.iter().all(|v| v.is_finite()) => j.clone(),
-        _ => fd_jacobian(&mut evaluate, &x, &r)?,
+        _ => fd_jacobian(&mut evaluate, &x, &r, DIFFERENCE)?,
     };
     let mut since_reset = 0usize;
+    let mut wide_done = false;
     let mut reason = String::new();
     while count.get() < settings.max_iterations {
         if converged(&r) {
@@ -220,7 +221,7 @@ fn solve_with_step(
             Some(d) => d,
             None => {
                 reason = "the Jacobian is singular".to_owned();
-                jacobian = fd_jacobian(&mut evaluate, &x, &r)?;
+                jacobian = fd_jacobian(&mut evaluate, &x, &r, DIFFERENCE)?;
                 match lu_solve(&jacobian, &r, n) {
                     Some(d) => d,
                     None => break,
@@ -230,7 +231,12 @@ fn solve_with_step(
         // Newton/Broyden step with backtracking on failed or worse strokes.
         let mut scale = 1.0;
         let mut accepted = None;
+        reason.clear();
         for _ in 0..8 {
+            if scale < 0.1 && !wide_done && !reason.starts_with("a trial stroke failed") {
+                // No descent along this direction: a better Jacobian first.
+                break;
+            }
             let trial: Vec<f64> = x.iter().zip(&dx).map(|(a, d)| a - scale * d).collect();
             match evaluate(&trial, false) {
                 Ok((rt, res)) if norm(&rt) < norm(&r) || scale < 0.1 => {
@@ -242,12 +248,30 @@ fn solve_with_step(
             }
             scale *= 0.5;
         }
-        let Some((trial, rt, res)) = accepted else { break };
+        let Some((trial, rt, res)) = accepted else {
+            // Broyden's updates may have spoiled the Jacobian, or the root
+            // lies past a kink of the discrete stroke (where a step size
+            // meets its bound) that a one-sided derivative cannot see: once,
+            // a secant Jacobian over a hundred times the usual difference.
+            if wide_done || count.get() + n >= settings.max_iterations {
+                break;
+            }
+            wide_done = true;
+            match fd_jacobian(&mut evaluate, &x, &r, WIDE_DIFFERENCE) {
+                Ok(j) => jacobian = j,
+                Err(e) => {
+                    reason = format!("a stroke of the Jacobian failed: {e}");
+                    break;
+                }
+            }
+            since_reset = 0;
+            continue;
+        };
         let s: Vec<f64> = trial.iter().zip(&x).map(|(a, b)| a - b).collect();
         let ss: f64 = s.iter().map(|v| v * v).sum();
         since_reset += 1;
         if since_reset > 8 {
-            jacobian = fd_jacobian(&mut evaluate, &trial, &rt)?;
+            jacobian = fd_jacobian(&mut evaluate, &trial, &rt, DIFFERENCE)?;
             since_reset = 0;
         } else if ss > 0.0 {
             // Broyden's ("good") rank-one update: J += (Δr − J·s)·sᵀ/(sᵀs).
@@ -266,12 +290,15 @@ fn solve_with_step(
     }
     let work_residual =
         if layout.work_rowers.is_empty() { 0.0 } else { r[1..1 + layout.work_rowers.len()].iter().fold(0.0f64, |m, e| m.max(e.abs())) };
-    let rough = |r: &[f64]| {
-        r[0].abs() <= settings.rough_tolerance_mps && r[1..].iter().all(|e| e.abs() <= settings.rough_tolerance_relative)
-    };
+    let rough =
+        |r: &[f64]| r[0].abs() <= settings.rough_tolerance_mps && r[1..].iter().all(|e| e.abs() <= settings.rough_tolerance_relative);
     if !converged(&r) && !rough(&r) {
         if reason.is_empty() {
             reason = format!("not converged within {} strokes", settings.max_iterations);
+        }
+        if layout.with_factor {
+            reason =
+                format!("{reason}; the blade factor reached {:.3}, the mean speed {:+.2} % off its target", x[n - 1], 100.0 * r[n - 1]);
         }
         return Err(SimulationFailure::NotPeriodic { iterations: count.get(), residual_mps: r[0], work_residual, reason });
     }
@@ -303,16 +330,23 @@ fn solve_with_step(
     })
 }
 
-/// Forward-difference Jacobian of the residuals at `x`.
+/// The forward difference of the Jacobian, relative to each unknown.
+const DIFFERENCE: f64 = 1e-6;
+/// The wide one, after a failed line search.
+const WIDE_DIFFERENCE: f64 = 1e-4;
+
+/// Forward-difference Jacobian of the residuals at `x`, with steps
+/// `relative_step·|x_c|`.
 fn fd_jacobian(
     evaluate: &mut impl FnMut(&[f64], bool) -> Result<(Vec<f64>, PeriodResult), SimulationFailure>,
     x: &[f64],
     r: &[f64],
+    relative_step: f64,
 ) -> Result<Vec<f64>, SimulationFailure> {
     let n = x.len();
     let mut j = vec![0.0; n * n];
     for c in 0..n {
-        let h = 1e-6 * x[c].abs().max(1e-3);
+        let h = relative_step * x[c].abs().max(1e-3);
         let mut xp = x.to_vec();
         xp[c] += h;
         let (rp, _) = evaluate(&xp, false)?;
