@@ -166,6 +166,18 @@ impl CrewModel {
         self.split_crew_total(&total)
     }
 
+    /// [`CrewModel::crew_split`] from the measured boat acceleration less
+    /// whatever mean it keeps over the averaged stroke (a bias too small to
+    /// remove, the averaging), so that the crew returns and the speed
+    /// closes: the periodic baseline a forward simulation needs (the
+    /// rigging sweeps' and the blade fit's of a gate-only crew).
+    pub fn periodic_crew_split(&self) -> Vec<RowerMotion> {
+        let measured = self.measured_boat_accel();
+        let mean = measured.iter().sum::<f64>() / measured.len().max(1) as f64;
+        let periodic: Vec<f64> = measured.iter().map(|a| a - mean).collect();
+        self.split_crew_total(&self.crew_total_with(&periodic))
+    }
+
     /// [`CrewModel::crew_split`] of an already computed total.
     pub fn split_crew_total(&self, total: &CrewTotal) -> Vec<RowerMotion> {
         let paths = self.handle_paths();

@@ -410,13 +410,7 @@ impl RiggingModel {
         if model.samples() < 3 {
             return Err(RiggingError::TooFewSamples { samples: model.samples() });
         }
-        // A periodic baseline: the measured acceleration less whatever mean
-        // it keeps over the averaged stroke (a bias too small to remove, the
-        // averaging), so that the crew returns and the speed closes.
-        let measured = model.measured_boat_accel();
-        let mean = measured.iter().sum::<f64>() / measured.len() as f64;
-        let periodic: Vec<f64> = measured.iter().map(|a| a - mean).collect();
-        let motions = model.split_crew_total(&model.crew_total_with(&periodic));
+        let motions = model.periodic_crew_split();
         let baseline = Evaluation { boat_accel: model.boat_accel_m_sys(&motions), motions };
         RiggingModel::from_baseline(model, baseline, RowerMotionMethod::Crew, options)
     }

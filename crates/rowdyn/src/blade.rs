@@ -68,10 +68,14 @@ pub struct BladeSection {
 }
 
 /// The rowers' relative motion without a foot-force calibration: the seat
-/// sensors where every rower has one, else the handle kinematics.
+/// sensors where every rower has one; for a gate-only crew the `crew`
+/// method's (the crew's total motion from the boat, as its sweeps use, so
+/// both fit the same speed factor); else the handle kinematics.
 fn kinematic_motion(model: &CrewModel) -> Result<(&'static str, Vec<RowerMotion>), String> {
     let (name, motions): (&'static str, Result<Vec<RowerMotion>, _>) = if model.stroke.has_all_seat_positions() {
         ("seat", model.rowers.iter().map(|r| model.seat_motion(r.seat)).collect())
+    } else if !model.stroke.has_all_foot_forces() {
+        ("crew", Ok(model.periodic_crew_split()))
     } else {
         ("handle", model.rowers.iter().map(|r| model.handle_motion(r.seat)).collect())
     };
