@@ -200,9 +200,13 @@ fn the_report_of_a_gate_only_crew_renders_with_the_skips_explained() {
         .expect("run rowdyn report");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let page = std::fs::read_to_string(dir.join("index.html")).expect("index.html");
-    for table in ["crew", "boat-methods", "rower-methods", "crew-check", "kinematic-fit", "sweep-best"] {
+    for table in ["crew", "boat-methods", "rower-methods", "crew-check", "kinematic-fit", "sweep-best", "blades", "blade-energy"] {
         assert!(page.contains(&format!("<table id=\"{table}\"")), "table {table}");
     }
+    // This twin's blades are slower than the water: the coach reads why
+    // there is no Hydrodynamic sweep, next to the fit.
+    assert!(page.contains("Warning: rowers 1, 2, 3, 4, 5, 6, 7, 8: the recorded blade moves slower than the water"), "blade warning");
+    assert!(page.contains("No speed-matching factor, so no Hydrodynamic sweep"), "speed factor reason");
     // The methods a gate-only crew cannot run say why, where they would be.
     assert!(page.contains("skipped: the recording has no `r1_foot_fx` channel"), "no reason for the forces method");
     assert!(page.contains("skipped: the recording has no `r1_seat_pos` channel"), "no reason for the seat method");

@@ -108,6 +108,7 @@ pub fn build(session_path: &Path, out: &Path, sweep: Option<&Path>, resamples: u
             figures,
         },
     ];
+    sections.push(blade_report_section(&rowdyn::blade_section(&model)));
     // Crew technique (issue 14), with the calibrated foot forces where there are any.
     let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);
     let strokes = rowdyn::stroke_by_stroke(&model, &correction)?;
@@ -323,4 +324,57 @@ fn rigging_section(sweep: &Path) -> anyhow::Result<Section> {
         tables.push(table);
     }
     Ok(Section { title: "Rigging".to_owned(), text, tables, figures })
+}
+
+/// The blade law fitted on the session (MODEL.md §8, `analyze`'s `blade`):
+/// what mode Hydrodynamic predicts with, and its warnings where a coach
+/// reads them.
+fn blade_report_section(b: &rowdyn::BladeSection) -> Section {
+    let mut text = vec![format!(
+        "{} law F = C2·shape(v_n), fitted on the drive samples above {:.0} % of each rower's peak blade force, then scaled by one \
+         crew-wide factor so that the forward simulation with no change reproduces the measured mean speed (rower motion: {}).",
+        b.law.name(),
+        100.0 * b.threshold_share,
+        b.rower_motion
+    )];
+    if let Some(reason) = &b.skipped {
+        text.push(format!("Not possible: {reason}"));
+        return Section { title: "Blades".to_owned(), text, ..Section::default() };
+    }
+    text.push(match (b.speed_factor, &b.speed_factor_skipped) {
+        (Some(f), _) => format!("Speed-matching factor {f:.4} ({} strokes simulated).", b.speed_factor_iterations.unwrap_or(0)),
+        (None, Some(reason)) => format!("No speed-matching factor, so no Hydrodynamic sweep: {reason}"),
+        (None, None) => "No speed-matching factor.".to_owned(),
+    });
+    text.extend(b.warnings.iter().map(|w| format!("Warning: {w}.")));
+    let cell = |v: Option<f64>, d: usize| v.map_or("—".to_owned(), |v| format!("{v:.d$}"));
+    let rows = b
+        .rowers
+        .iter()
+        .map(|r| {
+            vec![
+                format!("seat {}", r.seat),
+                cell(r.c2_n_s2_per_m2, 1),
+                cell(r.c2_pointwise_n_s2_per_m2, 1),
+                cell(r.c2_std_error_n_s2_per_m2, 2),
+                cell(r.r_squared, 3),
+                cell(r.mean_slip_mps, 3),
+                cell(r.blade_efficiency, 3),
+            ]
+        })
+        .collect();
+    let energy = Table {
+        id: "blade-energy".to_owned(),
+        caption: "The measured stroke's energy per stroke (J): W_handle = W_slip + W_drag + W_crew + closure".to_owned(),
+        header: ["W_handle", "W_slip", "W_prop", "W_drag", "W_crew", "closure"].map(String::from).to_vec(),
+        rows: vec![[b.w_handle_j, b.w_slip_j, b.w_prop_j, b.w_drag_j, b.w_crew_j, b.closure_j].iter().map(|v| cell(*v, 1)).collect()],
+    };
+    let table = Table {
+        id: "blades".to_owned(),
+        caption: "Blade coefficient C2 (N·s²/m², one blade), the pointwise fit's R², mean slip over the drive and blade efficiency W_prop/W_handle"
+            .to_owned(),
+        header: ["rower", "C2", "pointwise", "± s.e.", "R²", "mean slip (m/s)", "efficiency"].map(String::from).to_vec(),
+        rows,
+    };
+    Section { title: "Blades".to_owned(), text, tables: vec![table, energy], ..Section::default() }
 }
