@@ -61,13 +61,21 @@ pub struct BladeSection {
     #[serde(skip_serializing_if = "Option::is_none")]
     /// Why the fit did not run (every number then `null`).
     pub skipped: Option<String>,
+    /// Rowers whose measured blade the law does not describe (negative
+    /// mean slip, R² ≤ 0), one line each.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// The rowers' relative motion without a foot-force calibration: the seat
-/// sensors where every rower has one, else the handle kinematics.
+/// sensors where every rower has one; for a gate-only crew the `crew`
+/// method's (the crew's total motion from the boat, as its sweeps use, so
+/// both fit the same speed factor); else the handle kinematics.
 fn kinematic_motion(model: &CrewModel) -> Result<(&'static str, Vec<RowerMotion>), String> {
     let (name, motions): (&'static str, Result<Vec<RowerMotion>, _>) = if model.stroke.has_all_seat_positions() {
         ("seat", model.rowers.iter().map(|r| model.seat_motion(r.seat)).collect())
+    } else if !model.stroke.has_all_foot_forces() {
+        ("crew", Ok(model.periodic_crew_split()))
     } else {
         ("handle", model.rowers.iter().map(|r| model.handle_motion(r.seat)).collect())
     };
@@ -106,6 +114,7 @@ pub fn blade_section(model: &CrewModel) -> BladeSection {
         w_crew_j: None,
         closure_j: None,
         skipped: Some(reason),
+        warnings: Vec::new(),
     };
     let (rower_motion, motions) = match kinematic_motion(model) {
         Ok(m) => m,
@@ -143,5 +152,6 @@ pub fn blade_section(model: &CrewModel) -> BladeSection {
         w_crew_j: Some(fit.w_crew_j),
         closure_j: Some(fit.closure_j),
         skipped: None,
+        warnings: fit.warnings.clone(),
     }
 }
