@@ -189,9 +189,16 @@ fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[
     let (p, p1, p2) = curvature_bump(1.0 - x, b.window);
     let h = [1.0 - 10.0 * x3 + 15.0 * x4 - 6.0 * x5, x - 6.0 * x3 + 8.0 * x4 - 3.0 * x5, q, -4.0 * x3 + 7.0 * x4 - 3.0 * x5, p];
     let h1 = [-30.0 * x2 + 60.0 * x3 - 30.0 * x4, 1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4, q1, -12.0 * x2 + 28.0 * x3 - 15.0 * x4, -p1];
-    let h2 = [-60.0 * x + 180.0 * x2 - 120.0 * x3, -36.0 * x + 96.0 * x2 - 60.0 * x3, q2, -24.0 * x + 84.0 * x2 - 60.0 * x3, p2];
+    let h2 = curvature_basis(x, q2, p2);
     let dot = |w: &[f64; 5]| w.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
     (y + dot(&h), (y1 * d0 + dot(&h1)) / d, (y2 * d0 * d0 + dot(&h2)) / (d * d))
+}
+
+/// The curvatures of [`blend_eval`]'s basis at `x`, given the bumps' `q''`, `p''`.
+#[inline]
+fn curvature_basis(x: f64, q2: f64, p2: f64) -> [f64; 5] {
+    let (x2, x3) = (x * x, x * x * x);
+    [-60.0 * x + 180.0 * x2 - 120.0 * x3, -36.0 * x + 96.0 * x2 - 60.0 * x3, q2, -24.0 * x + 84.0 * x2 - 60.0 * x3, p2]
 }
 
 /// `ÿ` alone of a blended profile at time `t`: [`blend_eval`]'s third
@@ -202,14 +209,7 @@ fn blend_accel(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &
     let d0 = b.profile_duration_s;
     let x = (t - b.start_s) / d;
     let y2 = path.second_derivative(profile_start + x * d0);
-    let (x2, x3) = (x * x, x * x * x);
-    let h2 = [
-        -60.0 * x + 180.0 * x2 - 120.0 * x3,
-        -36.0 * x + 96.0 * x2 - 60.0 * x3,
-        1.0 - 9.0 * x + 18.0 * x2 - 10.0 * x3,
-        -24.0 * x + 84.0 * x2 - 60.0 * x3,
-        3.0 * x - 12.0 * x2 + 10.0 * x3,
-    ];
+    let h2 = curvature_basis(x, curvature_bump(x, b.window).2, curvature_bump(1.0 - x, b.window).2);
     let dot = h2.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
     (y2 * d0 * d0 + dot) / (d * d)
 }
@@ -1317,6 +1317,19 @@ mod tests {
         let period = 3.0;
         let y: Vec<f64> = (0..400).map(|j| 0.4 * (2.0 * std::f64::consts::PI * j as f64 / 400.0).sin()).collect();
         PeriodicSpline::new(&y, period).expect("spline")
+    }
+
+    #[test]
+    fn the_blends_acceleration_alone_is_blend_evals_bit_for_bit() {
+        let path = path().anchored_at(0.4);
+        for (start, tail, profile_start) in [(1.1, 2.4, 1.0), (0.9, 2.6, 1.05), (1.3, 1.5, 1.2)] {
+            let (b, c) = blend_of(&path, start, tail, profile_start, (0.05, -0.8, 12.0));
+            for k in 0..=200 {
+                let t = start + (tail - start) * k as f64 / 200.0;
+                let full = blend_eval(&path, profile_start, &b, &c, t).2;
+                assert_eq!(blend_accel(&path, profile_start, &b, &c, t).to_bits(), full.to_bits(), "{t}");
+            }
+        }
     }
 
     fn blend_of(path: &PeriodicSpline, start_s: f64, tail_start: f64, profile_start: f64, end: (f64, f64, f64)) -> (Blend, [f64; 5]) {
