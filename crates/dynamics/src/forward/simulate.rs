@@ -189,9 +189,29 @@ fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[
     let (p, p1, p2) = curvature_bump(1.0 - x, b.window);
     let h = [1.0 - 10.0 * x3 + 15.0 * x4 - 6.0 * x5, x - 6.0 * x3 + 8.0 * x4 - 3.0 * x5, q, -4.0 * x3 + 7.0 * x4 - 3.0 * x5, p];
     let h1 = [-30.0 * x2 + 60.0 * x3 - 30.0 * x4, 1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4, q1, -12.0 * x2 + 28.0 * x3 - 15.0 * x4, -p1];
-    let h2 = [-60.0 * x + 180.0 * x2 - 120.0 * x3, -36.0 * x + 96.0 * x2 - 60.0 * x3, q2, -24.0 * x + 84.0 * x2 - 60.0 * x3, p2];
+    let h2 = curvature_basis(x, q2, p2);
     let dot = |w: &[f64; 5]| w.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
     (y + dot(&h), (y1 * d0 + dot(&h1)) / d, (y2 * d0 * d0 + dot(&h2)) / (d * d))
+}
+
+/// The curvatures of [`blend_eval`]'s basis at `x`, given the bumps' `q''`, `p''`.
+#[inline]
+fn curvature_basis(x: f64, q2: f64, p2: f64) -> [f64; 5] {
+    let (x2, x3) = (x * x, x * x * x);
+    [-60.0 * x + 180.0 * x2 - 120.0 * x3, -36.0 * x + 96.0 * x2 - 60.0 * x3, q2, -24.0 * x + 84.0 * x2 - 60.0 * x3, p2]
+}
+
+/// `ÿ` alone of a blended profile at time `t`: [`blend_eval`]'s third
+/// value, the same arithmetic bit for bit (asked for at every step).
+#[inline]
+fn blend_accel(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[f64; 5], t: f64) -> f64 {
+    let d = b.duration_s;
+    let d0 = b.profile_duration_s;
+    let x = (t - b.start_s) / d;
+    let y2 = path.second_derivative(profile_start + x * d0);
+    let h2 = curvature_basis(x, curvature_bump(x, b.window).2, curvature_bump(1.0 - x, b.window).2);
+    let dot = h2.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
+    (y2 * d0 * d0 + dot) / (d * d)
 }
 
 /// A rower's constants for one simulation.
@@ -234,6 +254,8 @@ struct Sim<'a> {
     com_accel_at: Vec<std::cell::Cell<(f64, f64)>>,
     /// The same for the kept extra force.
     extra_at: std::cell::Cell<(f64, f64)>,
+    /// Per rower in her drive, `(θ, sin θ, cos θ)` at the step's start ([`Sim::sin_cos`]).
+    trig_at: Vec<std::cell::Cell<(f64, f64, f64)>>,
 }
 
 /// What the drive equations give for one rower at one instant.
@@ -254,12 +276,41 @@ impl Sim<'_> {
         &self.crew.rowers[i]
     }
 
-    /// The drive equations of rower `i` at `(θ, θ̇)` with boat speed `v`.
+    /// `(sin θ, cos θ)` of rower `i`'s oar: kept for the step's start
+    /// ([`Sim::step_trig`]), where the step's first stage and its stiffness
+    /// ask for them again; `sin_cos` itself anywhere else, so every value is
+    /// the one `sin_cos` gives (a twin's session is written bit for bit).
     #[inline]
+    fn sin_cos(&self, i: usize, angle: f64) -> (f64, f64) {
+        let (a, s0, c0) = self.trig_at[i].get();
+        if angle.to_bits() == a.to_bits() {
+            return (s0, c0);
+        }
+        angle.sin_cos()
+    }
+
+    /// Keeps `(sin θ, cos θ)` of every drive rower's oar at the step's
+    /// start `y` (see [`Sim::sin_cos`]).
+    fn step_trig(&self, y: &[f64]) {
+        for (i, cell) in self.trig_at.iter().enumerate() {
+            if self.phases[i] == Phase::Drive {
+                let angle = y[CREW + PER * i];
+                if angle.to_bits() != cell.get().0.to_bits() {
+                    let (sin, cos) = angle.sin_cos();
+                    cell.set((angle, sin, cos));
+                }
+            }
+        }
+    }
+
+    /// The drive equations of rower `i` at `(θ, θ̇)` with boat speed `v`.
+    // Always inlined: in `rhs` the rowers' chains of dependent operations
+    // then overlap.
+    #[inline(always)]
     fn drive(&self, i: usize, angle: f64, omega: f64, v: f64) -> DriveRates {
         let p = &self.prep[i];
         let r = self.rower(i);
-        let (sin, cos) = angle.sin_cos();
+        let (sin, cos) = self.sin_cos(i, angle);
         let s = (p.inboard * sin - p.handle_catch) * p.inv_travel;
         let s_rate = p.inboard * cos * omega * p.inv_travel;
         let mut f = r.profile.force.at(s);
@@ -292,7 +343,11 @@ impl Sim<'_> {
         if at.to_bits() == t.to_bits() {
             return accel;
         }
-        let accel = self.com_outside(i, t).2;
+        let r = self.rower(i);
+        let accel = match self.phases[i] {
+            Phase::Recovery(b) => blend_accel(&r.profile.com_path, self.prep[i].finish_profile_s, &b, &b.com, t),
+            _ => r.profile.com_path.second_derivative(t),
+        };
         cell.set((t, accel));
         accel
     }
@@ -305,7 +360,7 @@ impl Sim<'_> {
         if at.to_bits() == t.to_bits() {
             return force;
         }
-        let force = f.eval(t).0;
+        let force = f.value(t);
         self.extra_at.set((t, force));
         force
     }
@@ -402,7 +457,7 @@ impl Sim<'_> {
         for (i, p) in self.prep.iter().enumerate() {
             if self.phases[i] == Phase::Drive {
                 let o = CREW + PER * i;
-                let (sin, cos) = y[o].sin_cos();
+                let (sin, cos) = self.sin_cos(i, y[o]);
                 let slip = p.outboard * y[o + 1] - v * cos;
                 rate = rate.max(p.c2 * p.law.shape_slope(slip, -v * sin) * p.outboard * p.outboard / p.inertia);
             }
@@ -788,6 +843,7 @@ pub fn simulate_period(
         tail_start,
         com_accel_at: vec![std::cell::Cell::new((f64::NAN, 0.0)); n_rowers],
         extra_at: std::cell::Cell::new((f64::NAN, 0.0)),
+        trig_at: vec![std::cell::Cell::new((f64::NAN, f64::NAN, f64::NAN)); n_rowers],
     };
     let size = CREW + PER * n_rowers;
     let mut y = vec![0.0; size];
@@ -825,6 +881,7 @@ pub fn simulate_period(
             }
             sim.forget();
         }
+        sim.step_trig(&y);
         let active = sim.phases.iter().any(|p| matches!(p, Phase::Waiting | Phase::Drive));
         let mut h = if active {
             if settings.integrator == Integrator::Rk4 {
@@ -1260,6 +1317,19 @@ mod tests {
         let period = 3.0;
         let y: Vec<f64> = (0..400).map(|j| 0.4 * (2.0 * std::f64::consts::PI * j as f64 / 400.0).sin()).collect();
         PeriodicSpline::new(&y, period).expect("spline")
+    }
+
+    #[test]
+    fn the_blends_acceleration_alone_is_blend_evals_bit_for_bit() {
+        let path = path().anchored_at(0.4);
+        for (start, tail, profile_start) in [(1.1, 2.4, 1.0), (0.9, 2.6, 1.05), (1.3, 1.5, 1.2)] {
+            let (b, c) = blend_of(&path, start, tail, profile_start, (0.05, -0.8, 12.0));
+            for k in 0..=200 {
+                let t = start + (tail - start) * k as f64 / 200.0;
+                let full = blend_eval(&path, profile_start, &b, &c, t).2;
+                assert_eq!(blend_accel(&path, profile_start, &b, &c, t).to_bits(), full.to_bits(), "{t}");
+            }
+        }
     }
 
     fn blend_of(path: &PeriodicSpline, start_s: f64, tail_start: f64, profile_start: f64, end: (f64, f64, f64)) -> (Blend, [f64; 5]) {
