@@ -129,15 +129,7 @@ fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, 
     if mode == Mode::Hydrodynamic {
         // Not separable: the rowers' checks here, the solve per configuration.
         let result = model.validate_rower_at(i, &change).map(|()| RowerSummary::UNCHANGED).map_err(|e| e.to_string());
-        return Entry {
-            result,
-            shift,
-            change,
-            outcome: None,
-            audit: RowerAudit::default(),
-            kept: KeptWork::default(),
-            velocity: Vec::new(),
-        };
+        return Entry::without_outcome(result, shift, change);
     }
     match model.rower_outcome_at(i, &change) {
         Ok(o) => {
@@ -149,15 +141,15 @@ fn compute_entry(model: &RiggingModel, own: &[(usize, &crate::Axis)], i: usize, 
             let kept = if velocity.is_empty() { KeptWork::default() } else { KeptWork::of(&model.audit_inputs(), &velocity) };
             Entry { result: Ok(summary), shift, change, outcome: Some(o), audit, kept, velocity }
         }
-        Err(e) => Entry {
-            result: Err(e.to_string()),
-            shift,
-            change,
-            outcome: None,
-            audit: RowerAudit::default(),
-            kept: KeptWork::default(),
-            velocity: Vec::new(),
-        },
+        Err(e) => Entry::without_outcome(Err(e.to_string()), shift, change),
+    }
+}
+
+impl Entry {
+    /// An entry without a §7 outcome: a Hydrodynamic rower (solved per
+    /// configuration) or an infeasible change.
+    fn without_outcome(result: Result<RowerSummary, String>, shift: f64, change: RiggingChange) -> Entry {
+        Entry { result, shift, change, outcome: None, audit: RowerAudit::default(), kept: KeptWork::default(), velocity: Vec::new() }
     }
 }
 

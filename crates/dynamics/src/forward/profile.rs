@@ -466,11 +466,16 @@ mod tests {
         assert!(((b - a) / (2.0 * h) - d1).abs() < 1e-6);
     }
 
+    /// 40 samples of two harmonics over a 2 s period: `(m, period, samples)`.
+    fn two_harmonics() -> (usize, f64, Vec<f64>) {
+        let m = 40;
+        let y = (0..m).map(|k| (2.0 * PI * k as f64 / m as f64).sin() + 0.3 * (4.0 * PI * k as f64 / m as f64).cos()).collect();
+        (m, 2.0, y)
+    }
+
     #[test]
     fn periodic_spline_interpolates_and_is_c2() {
-        let m = 40;
-        let period = 2.0;
-        let y: Vec<f64> = (0..m).map(|k| (2.0 * PI * k as f64 / m as f64).sin() + 0.3 * (4.0 * PI * k as f64 / m as f64).cos()).collect();
+        let (m, period, y) = two_harmonics();
         let s = PeriodicSpline::new(&y, period).unwrap();
         for (k, v) in y.iter().enumerate() {
             assert!((s.eval(k as f64 * period / m as f64).0 - v).abs() < 1e-12);
@@ -501,9 +506,7 @@ mod tests {
 
     #[test]
     fn the_value_and_curvature_alone_are_evals_bit_for_bit() {
-        let m = 40;
-        let period = 2.0;
-        let y: Vec<f64> = (0..m).map(|k| (2.0 * PI * k as f64 / m as f64).sin() + 0.3 * (4.0 * PI * k as f64 / m as f64).cos()).collect();
+        let (m, period, y) = two_harmonics();
         let plain = PeriodicSpline::new(&y, period).unwrap();
         let anchored = plain.clone().anchored_at(0.81);
         let late = anchored.clone().delayed(0.137);
@@ -524,9 +527,7 @@ mod tests {
 
     #[test]
     fn a_delayed_periodic_spline_is_the_same_curve_later() {
-        let m = 40;
-        let period = 2.0;
-        let y: Vec<f64> = (0..m).map(|k| (2.0 * PI * k as f64 / m as f64).sin() + 0.3 * (4.0 * PI * k as f64 / m as f64).cos()).collect();
+        let (_, period, y) = two_harmonics();
         let s = PeriodicSpline::new(&y, period).unwrap().anchored_at(0.81);
         // No delay is the spline bit for bit.
         assert_eq!(s.clone().delayed(0.0), s);
