@@ -48,11 +48,11 @@ fn baseline_double_reaches_a_periodic_state_that_closes_its_energy() {
         r.crew_j(),
         r.closure_j()
     );
-    assert!(state.residual_mps <= 1e-9, "{}", state.residual_mps);
-    assert!(state.work_residual <= 1e-9);
+    assert!(state.residual_mps <= settings.tolerance_mps, "{}", state.residual_mps);
+    assert!(state.work_residual <= settings.tolerance_relative);
     for (a, rower) in r.rowers.iter().zip(&base.crew.rowers) {
         let Effort::Work(target) = rower.effort else { panic!() };
-        assert!((a.handle_j - target).abs() <= 1e-9 * target);
+        assert!((a.handle_j - target).abs() <= settings.tolerance_relative * target);
         assert!(a.slip_j > 0.0 && a.prop_j > 0.0);
     }
     // MODEL.md §8: W_handle = W_slip + W_drag + W_crew over a periodic stroke.

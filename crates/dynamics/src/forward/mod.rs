@@ -53,6 +53,7 @@ mod baseline;
 mod profile;
 mod simulate;
 mod solve;
+mod trig;
 
 pub use baseline::{BaselineDrive, ForwardBaseline};
 pub use profile::{ForceCurve, PeriodicSpline, UniformSpline};

@@ -6,6 +6,7 @@
 
 use serde::Serialize;
 
+use super::trig::{sin_cos_near, NearTrig, NEAR_ANGLE_RAD};
 use super::{ForwardCrew, ForwardRower, ForwardSettings, SimulationFailure};
 use crate::BladeLaw;
 use rowdyn_signal::Seat;
@@ -202,13 +203,14 @@ fn curvature_basis(x: f64, q2: f64, p2: f64) -> [f64; 5] {
 }
 
 /// `ÿ` alone of a blended profile at time `t`: [`blend_eval`]'s third
-/// value, the same arithmetic bit for bit (asked for at every step).
+/// value, the same arithmetic but for the path's anchor sine, taken near
+/// its last phase `near` (asked for at every step).
 #[inline]
-fn blend_accel(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[f64; 5], t: f64) -> f64 {
+fn blend_accel(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[f64; 5], t: f64, near: &std::cell::Cell<NearTrig>) -> f64 {
     let d = b.duration_s;
     let d0 = b.profile_duration_s;
     let x = (t - b.start_s) / d;
-    let y2 = path.second_derivative(profile_start + x * d0);
+    let y2 = path.second_derivative_near(profile_start + x * d0, near);
     let h2 = curvature_basis(x, curvature_bump(x, b.window).2, curvature_bump(1.0 - x, b.window).2);
     let dot = h2.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
     (y2 * d0 * d0 + dot) / (d * d)
@@ -256,6 +258,9 @@ struct Sim<'a> {
     extra_at: std::cell::Cell<(f64, f64)>,
     /// Per rower in her drive, `(θ, sin θ, cos θ)` at the step's start ([`Sim::sin_cos`]).
     trig_at: Vec<std::cell::Cell<(f64, f64, f64)>>,
+    /// Per rower outside her drive, the sine of her centre-of-mass path's
+    /// anchor near its last phase ([`PeriodicSpline::second_derivative_near`]).
+    anchor_trig: Vec<std::cell::Cell<NearTrig>>,
 }
 
 /// What the drive equations give for one rower at one instant.
@@ -278,13 +283,20 @@ impl Sim<'_> {
 
     /// `(sin θ, cos θ)` of rower `i`'s oar: kept for the step's start
     /// ([`Sim::step_trig`]), where the step's first stage and its stiffness
-    /// ask for them again; `sin_cos` itself anywhere else, so every value is
-    /// the one `sin_cos` gives (a twin's session is written bit for bit).
+    /// ask for them again; within a step (the RK4 stages, `|θ − θ_start|`
+    /// at most a few hundredths of a radian) by the angle-addition formula
+    /// from the step's start ([`sin_cos_near`], a few ulps from `sin_cos`
+    /// at a fraction of its cost); `sin_cos` itself anywhere else.
     #[inline]
     fn sin_cos(&self, i: usize, angle: f64) -> (f64, f64) {
         let (a, s0, c0) = self.trig_at[i].get();
         if angle.to_bits() == a.to_bits() {
             return (s0, c0);
+        }
+        let d = angle - a;
+        // Only within a step: the drive's stages stay much closer than this.
+        if d.abs() <= NEAR_ANGLE_RAD {
+            return sin_cos_near(s0, c0, d);
         }
         angle.sin_cos()
     }
@@ -322,7 +334,7 @@ impl Sim<'_> {
         let blade = p.c2 * p.law.shape(slip, -v * sin);
         let angle_accel = (handle * p.inboard - blade * p.outboard) / p.inertia;
         let s_accel = p.inboard * (cos * angle_accel - sin * omega * omega) * p.inv_travel;
-        let (_, u1, u2) = r.profile.com.eval(s);
+        let (u1, u2) = r.profile.com.slopes(s);
         DriveRates { cos, angle_accel, handle_n: handle, blade_n: blade, slip_mps: slip, com_accel: u2 * s_rate * s_rate + u1 * s_accel }
     }
 
@@ -344,9 +356,10 @@ impl Sim<'_> {
             return accel;
         }
         let r = self.rower(i);
+        let near = &self.anchor_trig[i];
         let accel = match self.phases[i] {
-            Phase::Recovery(b) => blend_accel(&r.profile.com_path, self.prep[i].finish_profile_s, &b, &b.com, t),
-            _ => r.profile.com_path.second_derivative(t),
+            Phase::Recovery(b) => blend_accel(&r.profile.com_path, self.prep[i].finish_profile_s, &b, &b.com, t, near),
+            _ => r.profile.com_path.second_derivative_near(t, near),
         };
         cell.set((t, accel));
         accel
@@ -373,6 +386,24 @@ impl Sim<'_> {
             Phase::Recovery(b) => blend_eval(&r.profile.com_path, self.prep[i].finish_profile_s, &b, &b.com, t),
             _ => r.profile.com_path.eval(t),
         }
+    }
+
+    /// The rates that move while every rower is out of the water (all in
+    /// her recovery or its tail): `[v̇, v, Ẇ_drag]` and each rower's
+    /// `Ẇ_crew`, by the same arithmetic as [`Sim::rhs`] (whose other rates
+    /// are all 0 then), so a coasting step is an RK4 step bit for bit.
+    #[inline]
+    fn coast_rates(&self, t: f64, v: f64, crew: &mut [f64]) -> [f64; CREW] {
+        let mut force = -self.crew.drag_c1 * v * v.abs();
+        let extra = self.extra_force(t);
+        force += extra;
+        let drag = self.crew.drag_c1 * v * v * v.abs() - extra * v;
+        for (i, (p, w)) in self.prep.iter().zip(crew.iter_mut()).enumerate() {
+            let com_accel = self.com_accel_outside(i, t);
+            force -= p.mass * com_accel;
+            *w = p.mass * com_accel * v;
+        }
+        [force / self.crew.system_star_kg, v, drag]
     }
 
     /// The stiff columns of `∂f/∂y` at `(t, y)`: those of every drive
@@ -623,6 +654,37 @@ impl Rk4 {
         }
     }
 
+    /// One RK4 step from `(t, y)` while every rower is out of the water
+    /// (no drive, no trajectory kept): only the boat's speed, its integrals
+    /// and the rowers' `W_crew` move, each by the arithmetic of
+    /// [`Rk4::step`] (the same values bit for bit), and the rest of the
+    /// state is carried over. Why: a quarter of a stroke's steps are these,
+    /// and the full right-hand side spends most of their time on rows that
+    /// are 0.
+    fn coast(&mut self, sim: &Sim, t: f64, y: &[f64], h: f64, out: &mut [f64]) {
+        out.copy_from_slice(y);
+        let n = sim.prep.len();
+        // Stage k's W_crew rates in k1[k·n..(k + 1)·n] (k1 is 3 + 7n long).
+        let mut boat = [[0.0; CREW]; 4];
+        for stage in 0..4 {
+            let (at, v) = match stage {
+                0 => (t, y[0]),
+                1 | 2 => (t + 0.5 * h, y[0] + 0.5 * h * boat[stage - 1][0]),
+                _ => (t + h, y[0] + h * boat[2][0]),
+            };
+            boat[stage] = sim.coast_rates(at, v, &mut self.k1[stage * n..(stage + 1) * n]);
+        }
+        let sixth = h / 6.0;
+        let combine = |y: f64, k: [f64; 4]| y + sixth * (k[0] + 2.0 * (k[1] + k[2]) + k[3]);
+        for m in 0..CREW {
+            out[m] = combine(y[m], [boat[0][m], boat[1][m], boat[2][m], boat[3][m]]);
+        }
+        for i in 0..n {
+            let o = CREW + PER * i + 5;
+            out[o] = combine(y[o], [self.k1[i], self.k1[n + i], self.k1[2 * n + i], self.k1[3 * n + i]]);
+        }
+    }
+
     /// One ROS34PW2 step (Rang & Angermann 2005: a Rosenbrock–W method of
     /// order 3 for any `W`, L-stable): `(I − γhW)·k_i = h·f(y + Σα_ij·k_j)
     /// + hW·Σγ_ij·k_j`, `y' = y + Σb_i·k_i`.
@@ -844,6 +906,7 @@ pub fn simulate_period(
         com_accel_at: vec![std::cell::Cell::new((f64::NAN, 0.0)); n_rowers],
         extra_at: std::cell::Cell::new((f64::NAN, 0.0)),
         trig_at: vec![std::cell::Cell::new((f64::NAN, f64::NAN, f64::NAN)); n_rowers],
+        anchor_trig: vec![std::cell::Cell::new(NearTrig::default()); n_rowers],
     };
     let size = CREW + PER * n_rowers;
     let mut y = vec![0.0; size];
@@ -906,18 +969,22 @@ pub fn simulate_period(
             breakpoint = breakpoint.min(tail_start);
         }
         h = h.min(breakpoint - t);
-        rk.start(&sim, t, &y);
-        // Her handle power at the step's start is the rate of her W_handle
-        // row, `n·F_handle,v·l_in*·θ̇` (k1 holds it).
-        for i in 0..n_rowers {
-            if sim.phases[i] == Phase::Drive {
-                peak_power[i] = peak_power[i].max(rk.k1[CREW + PER * i + 2]);
+        if active || trajectory.is_some() {
+            rk.start(&sim, t, &y);
+            // Her handle power at the step's start is the rate of her W_handle
+            // row, `n·F_handle,v·l_in*·θ̇` (k1 holds it).
+            for i in 0..n_rowers {
+                if sim.phases[i] == Phase::Drive {
+                    peak_power[i] = peak_power[i].max(rk.k1[CREW + PER * i + 2]);
+                }
             }
+            if let Some(tr) = trajectory.as_mut() {
+                tr.push(&sim, t, &y, &rk.k1);
+            }
+            rk.step(&sim, t, &y, h, &mut next);
+        } else {
+            rk.coast(&sim, t, &y, h, &mut next);
         }
-        if let Some(tr) = trajectory.as_mut() {
-            tr.push(&sim, t, &y, &rk.k1);
-        }
-        rk.step(&sim, t, &y, h, &mut next);
         steps += 1;
         if steps > max_steps {
             return Err(SimulationFailure::NonFinite { what: format!("more than {max_steps} steps (step {h:e} s)") });
@@ -1320,15 +1387,21 @@ mod tests {
     }
 
     #[test]
-    fn the_blends_acceleration_alone_is_blend_evals_bit_for_bit() {
+    fn the_blends_acceleration_alone_is_blend_evals_to_a_few_ulps() {
         let path = path().anchored_at(0.4);
         for (start, tail, profile_start) in [(1.1, 2.4, 1.0), (0.9, 2.6, 1.05), (1.3, 1.5, 1.2)] {
             let (b, c) = blend_of(&path, start, tail, profile_start, (0.05, -0.8, 12.0));
+            let near = std::cell::Cell::new(NearTrig::default());
+            let mut bitwise = 0;
             for k in 0..=200 {
                 let t = start + (tail - start) * k as f64 / 200.0;
                 let full = blend_eval(&path, profile_start, &b, &c, t).2;
-                assert_eq!(blend_accel(&path, profile_start, &b, &c, t).to_bits(), full.to_bits(), "{t}");
+                let alone = blend_accel(&path, profile_start, &b, &c, t, &near);
+                // Only the anchor's sine differs (a few ulps of the anchor's term).
+                assert!((alone - full).abs() <= 1e-14 * full.abs().max(1.0), "{t}: {alone} vs {full}");
+                bitwise += usize::from(alone.to_bits() == full.to_bits());
             }
+            assert!(bitwise > 0, "the exact phases are sin_cos's own");
         }
     }
 
