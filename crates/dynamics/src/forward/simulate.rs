@@ -224,6 +224,9 @@ struct Prep {
     inboard: f64,
     outboard: f64,
     inertia: f64,
+    /// `1/I_gate`: the drive's equations multiply (a division is three
+    /// times a product's latency, and each stage waits for the last).
+    inv_inertia: f64,
     mass: f64,
     c2: f64,
     law: BladeLaw,
@@ -261,6 +264,8 @@ struct Sim<'a> {
     /// Per rower outside her drive, the sine of her centre-of-mass path's
     /// anchor near its last phase ([`PeriodicSpline::second_derivative_near`]).
     anchor_trig: Vec<std::cell::Cell<NearTrig>>,
+    /// `1/m_sys*` (see `Prep::inv_inertia`).
+    inv_system_kg: f64,
 }
 
 /// What the drive equations give for one rower at one instant.
@@ -332,7 +337,7 @@ impl Sim<'_> {
         let handle = p.effort * f;
         let slip = p.outboard * omega - v * cos; // (3.17)
         let blade = p.c2 * p.law.shape(slip, -v * sin);
-        let angle_accel = (handle * p.inboard - blade * p.outboard) / p.inertia;
+        let angle_accel = (handle * p.inboard - blade * p.outboard) * p.inv_inertia;
         let s_accel = p.inboard * (cos * angle_accel - sin * omega * omega) * p.inv_travel;
         let (u1, u2) = r.profile.com.slopes(s);
         DriveRates { cos, angle_accel, handle_n: handle, blade_n: blade, slip_mps: slip, com_accel: u2 * s_rate * s_rate + u1 * s_accel }
@@ -403,7 +408,7 @@ impl Sim<'_> {
             force -= p.mass * com_accel;
             *w = p.mass * com_accel * v;
         }
-        [force / self.crew.system_star_kg, v, drag]
+        [force * self.inv_system_kg, v, drag]
     }
 
     /// The stiff columns of `∂f/∂y` at `(t, y)`: those of every drive
@@ -445,7 +450,7 @@ impl Sim<'_> {
             let (sn, sw) = (p.law.shape_slope(slip, along), p.law.shape_along_slope(slip, along));
             let db_dw = p.c2 * sn * p.outboard;
             let db_dv = -p.c2 * (sn * cos + sw * sin);
-            let accel = (handle * p.inboard - blade * p.outboard) / p.inertia;
+            let accel = (handle * p.inboard - blade * p.outboard) * p.inv_inertia;
             let da_dw = -db_dw * p.outboard / p.inertia;
             let da_dv = -db_dv * p.outboard / p.inertia;
             let ds_dw = p.inboard * cos * p.inv_travel;
@@ -528,7 +533,7 @@ impl Sim<'_> {
             force -= p.mass * com_accel;
             dy[o + 5] = p.mass * com_accel * v;
         }
-        dy[0] = force / self.crew.system_star_kg;
+        dy[0] = force * self.inv_system_kg;
     }
 }
 
@@ -791,6 +796,35 @@ fn share(p: &Prep, angle: f64) -> f64 {
 /// oar is at rest at the catch itself).
 const TURN_GUARD: f64 = 0.05;
 
+/// The root in `(0, 1)` of the cubic Hermite interpolant with values
+/// `g0`, `g1` (of opposite signs) and slopes `d0`, `d1` at 0 and 1, by
+/// Newton's method from the secant's root; `None` if it leaves the interval
+/// or does not settle.
+fn hermite_root(g0: f64, g1: f64, d0: f64, d1: f64) -> Option<f64> {
+    let p = |x: f64| {
+        let (x2, x3) = (x * x, x * x * x);
+        let value = (2.0 * x3 - 3.0 * x2 + 1.0) * g0 + (x3 - 2.0 * x2 + x) * d0 + (-2.0 * x3 + 3.0 * x2) * g1 + (x3 - x2) * d1;
+        let slope = (6.0 * x2 - 6.0 * x) * g0 + (3.0 * x2 - 4.0 * x + 1.0) * d0 + (6.0 * x - 6.0 * x2) * g1 + (3.0 * x2 - 2.0 * x) * d1;
+        (value, slope)
+    };
+    let mut x = g0 / (g0 - g1);
+    for _ in 0..8 {
+        let (value, slope) = p(x);
+        if !(slope != 0.0 && slope.is_finite()) {
+            return None;
+        }
+        let next = x - value / slope;
+        if !(next > 0.0 && next < 1.0) {
+            return None;
+        }
+        if (next - x).abs() < 1e-15 {
+            return Some(next);
+        }
+        x = next;
+    }
+    Some(x)
+}
+
 /// The time integrator of the forward simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 pub enum Integrator {
@@ -883,6 +917,7 @@ pub fn simulate_period(
             inboard,
             outboard: r.oar.outboard_star_m,
             inertia: r.oar.inertia_kgm2,
+            inv_inertia: 1.0 / r.oar.inertia_kgm2,
             mass: r.rower_star_kg,
             c2: r.blade.c2_n_s2_per_m2 * blade_factor,
             law: r.blade.law,
@@ -907,6 +942,7 @@ pub fn simulate_period(
         extra_at: std::cell::Cell::new((f64::NAN, 0.0)),
         trig_at: vec![std::cell::Cell::new((f64::NAN, f64::NAN, f64::NAN)); n_rowers],
         anchor_trig: vec![std::cell::Cell::new(NearTrig::default()); n_rowers],
+        inv_system_kg: 1.0 / crew.system_star_kg,
     };
     let size = CREW + PER * n_rowers;
     let mut y = vec![0.0; size];
@@ -1017,7 +1053,10 @@ pub fn simulate_period(
                 DriveEndKind::OarTurned => omega0,
             };
             let g1 = g(&next);
-            let sigma = locate(&mut rk, &sim, t, &y, h, g0, g1, &g);
+            // At the finish the angle's rates at both ends of the step are
+            // known (θ̇), so its cubic Hermite interpolant gives the first guess.
+            let slopes = (kind == DriveEndKind::Finish).then(|| (omega0 * h, omega1 * h));
+            let sigma = locate(&mut rk, &sim, t, &y, h, (g0, g1), slopes, &g);
             if event.is_none_or(|(_, s, _)| sigma < s) {
                 event = Some((i, sigma, kind));
             }
@@ -1115,19 +1154,35 @@ pub fn simulate_period(
 
 /// The step fraction `σ ∈ (0, 1]` at which `g` of the RK4 state crosses
 /// zero (Illinois regula falsi on actual partial steps, so the located
-/// state is exactly an RK4 state).
+/// state is exactly an RK4 state), from `g` at both ends of the step and,
+/// when known, its slopes there in `σ` (then the first trial is the root
+/// of the cubic Hermite interpolant, which leaves the iteration a step or
+/// two instead of about six).
 #[allow(clippy::too_many_arguments)]
-fn locate(rk: &mut Rk4, sim: &Sim, t: f64, y: &[f64], h: f64, g0: f64, g1: f64, g: &dyn Fn(&[f64]) -> f64) -> f64 {
+fn locate(
+    rk: &mut Rk4,
+    sim: &Sim,
+    t: f64,
+    y: &[f64],
+    h: f64,
+    (g0, g1): (f64, f64),
+    slopes: Option<(f64, f64)>,
+    g: &dyn Fn(&[f64]) -> f64,
+) -> f64 {
     let (mut lo, mut glo, mut hi, mut ghi) = (0.0, g0, 1.0, g1);
     if g0 == 0.0 {
         return 0.0;
     }
     let mut side = 0i8;
     let mut out = vec![0.0; y.len()];
+    let mut first = slopes.and_then(|(d0, d1)| hermite_root(g0, g1, d0, d1));
     // k1 = f(t, y) is still in rk.k1 from the full step.
     for _ in 0..80 {
         let denom = ghi - glo;
         let mut c = if denom != 0.0 { (lo * ghi - hi * glo) / denom } else { 0.5 * (lo + hi) };
+        if let Some(guess) = first.take() {
+            c = guess;
+        }
         if !(c > lo && c < hi) {
             c = 0.5 * (lo + hi);
         }
@@ -1371,7 +1426,7 @@ impl Trajectory {
             force -= r.rower_star_kg * instant.com_accel_mps2;
             rowers.push(instant);
         }
-        CrewSample { speed_mps: v, accel_mps2: force / self.crew.system_star_kg, rowers }
+        CrewSample { speed_mps: v, accel_mps2: force * (1.0 / self.crew.system_star_kg), rowers }
     }
 }
 
@@ -1384,6 +1439,19 @@ mod tests {
         let period = 3.0;
         let y: Vec<f64> = (0..400).map(|j| 0.4 * (2.0 * std::f64::consts::PI * j as f64 / 400.0).sin()).collect();
         PeriodicSpline::new(&y, period).expect("spline")
+    }
+
+    #[test]
+    fn the_hermite_root_is_exact_for_a_cubic_and_gives_no_guess_from_no_numbers() {
+        // g(x) = (x − 0.3)(x + 1)(x + 2): g(0) = −0.6, g(1) = 4.2, g′(0) = 1.1, g′(1) = 9.5.
+        let root = hermite_root(-0.6, 4.2, 1.1, 9.5).unwrap();
+        assert!((root - 0.3).abs() < 1e-14, "{root}");
+        // A straight line: the secant's root.
+        assert!((hermite_root(-1.0, 3.0, 4.0, 4.0).unwrap() - 0.25).abs() < 1e-15);
+        // Symmetric slopes: the middle, whatever their size.
+        assert!((hermite_root(-1.0, 1.0, -50.0, -50.0).unwrap() - 0.5).abs() < 1e-15);
+        // Slopes that are no numbers give no guess (the caller's regula falsi goes on alone).
+        assert_eq!(hermite_root(-1.0, 1.0, f64::NAN, 0.0), None);
     }
 
     #[test]
