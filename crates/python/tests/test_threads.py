@@ -13,7 +13,10 @@ import rowdyn
 
 def test_a_sweep_releases_the_gil(double: Path) -> None:
     s = rowdyn.Session.load(double)
-    grid = {f"r{seat}_{p}": np.linspace(-0.04, 0.04, 11) for seat in (1, 2) for p in ("inboard", "foot_stretcher")}
+    # 25⁴ configurations: about 1 µs each in the dev build (opt-level 1), so
+    # the sweep outlasts the 50 ms below with room to spare in a release build
+    # too (11⁴ took 13 ms).
+    grid = {f"r{seat}_{p}": np.linspace(-0.04, 0.04, 25) for seat in (1, 2) for p in ("inboard", "foot_stretcher")}
     ticks = 0
     done = threading.Event()
 
