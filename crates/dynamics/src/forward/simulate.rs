@@ -1055,7 +1055,7 @@ pub fn simulate_period(
             let g1 = g(&next);
             // At the finish the angle's rates at both ends of the step are
             // known (θ̇), so its cubic Hermite interpolant gives the first guess.
-            let slopes = (kind == DriveEndKind::Finish).then(|| (omega0 * h, omega1 * h));
+            let slopes = (kind == DriveEndKind::Finish).then_some((omega0 * h, omega1 * h));
             let sigma = locate(&mut rk, &sim, t, &y, h, (g0, g1), slopes, &g);
             if event.is_none_or(|(_, s, _)| sigma < s) {
                 event = Some((i, sigma, kind));
