@@ -265,3 +265,21 @@ fn a_second_rigging_keeps_the_work_and_writes_its_own_manifest() {
     let err = Twin::new(bad).unwrap_err().to_string();
     assert!(err.contains("c2") && err.contains("> 0"), "{err}");
 }
+
+#[test]
+fn identical_rowers_in_time_end_their_drives_together() {
+    // Both oars turn at the same instant: the step cut at the first one's
+    // drive end must end the other's too (it was once missed, and her
+    // "drive" ran on with the oar going back until it turned again).
+    let mut double = blade_spec("lw2x_32_blade.ron", BladeLaw::Pope);
+    double.rowers[0] = rowdyn_twin::TwinRower { seat: seat(1), ..double.rowers[1].clone() };
+    let state = blade_state(&double);
+    let ends: Vec<_> = state.result.rowers.iter().map(|a| a.drive_end).collect();
+    assert_eq!(ends[0].kind, ends[1].kind, "{ends:?}");
+    assert!((ends[0].time_s - ends[1].time_s).abs() < 1e-9, "{ends:?}");
+    // And 10 µs apart is the same boat (the speed is continuous in the timing).
+    let mut moved = double.clone();
+    moved.rowers[0].stroke.timing_s = 1e-5;
+    let dv = state.result.mean_speed_mps - blade_state(&moved).result.mean_speed_mps;
+    assert!(dv.abs() < 1e-6, "{dv:e} m/s");
+}

@@ -1035,6 +1035,16 @@ pub fn simulate_period(
             let p = &sim.prep[i];
             let (angle0, omega0) = (y[o], y[o + 1]);
             let (angle1, omega1) = (next[o], next[o + 1]);
+            // Her oar already at rest (or turned) at the step's start, past
+            // the catch: another rower's drive end at the same instant cut
+            // the last step there (identical rowers in time), so hers was
+            // never seen crossing zero. Her drive ends now.
+            if omega0 <= 0.0 && share(p, angle0) >= TURN_GUARD {
+                if event.is_none_or(|(_, s, _)| s > 0.0) {
+                    event = Some((i, 0.0, DriveEndKind::OarTurned));
+                }
+                continue;
+            }
             let kind = if angle1 >= p.angle_finish {
                 Some(DriveEndKind::Finish)
             } else if omega1 <= 0.0 && omega0 > 0.0 && share(p, angle1) >= TURN_GUARD {
