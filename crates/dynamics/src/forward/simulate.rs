@@ -6,7 +6,7 @@
 
 use serde::Serialize;
 
-use super::trig::{sin_cos_near, NearTrig, NEAR_ANGLE_RAD};
+use super::trig::NearTrig;
 use super::{ForwardCrew, ForwardRower, ForwardSettings, SimulationFailure};
 use crate::BladeLaw;
 use rowdyn_signal::Seat;
@@ -242,9 +242,19 @@ struct Prep {
     angle_finish: f64,
 }
 
-/// State layout: `[v, ∫v, W_drag]`, then per rower `[θ, θ̇, W_handle, W_slip, W_prop, W_crew, ∫v_n]`.
+/// State layout: `[v, ∫v, W_drag]`, then per rower `[θ, θ̇, W_handle,
+/// W_slip, W_prop, W_crew, ∫v_n, sin θ, cos θ]`. `sin θ` and `cos θ` are
+/// integrated with the angle within each step (`(sin θ)' = θ̇·cos θ`,
+/// `(cos θ)' = −θ̇·sin θ`) and set from the angle at each step's start:
+/// every RK4 stage then has them by the stage's own sums, which took a
+/// sixth of a stroke when each stage's angle went through `sin_cos`, and
+/// they differ from the angle's by one step's error (below 1e-8 with RK4). The angle
+/// itself places the finish and the geometry at the drive's end.
 const CREW: usize = 3;
-const PER: usize = 7;
+const PER: usize = 9;
+/// Where `sin θ` and `cos θ` sit in a rower's rows.
+const SIN: usize = 7;
+const COS: usize = 8;
 
 /// The integrator's view of one simulation.
 struct Sim<'a> {
@@ -259,8 +269,6 @@ struct Sim<'a> {
     com_accel_at: Vec<std::cell::Cell<(f64, f64)>>,
     /// The same for the kept extra force.
     extra_at: std::cell::Cell<(f64, f64)>,
-    /// Per rower in her drive, `(θ, sin θ, cos θ)` at the step's start ([`Sim::sin_cos`]).
-    trig_at: Vec<std::cell::Cell<(f64, f64, f64)>>,
     /// Per rower outside her drive, the sine of her centre-of-mass path's
     /// anchor near its last phase ([`PeriodicSpline::second_derivative_near`]).
     anchor_trig: Vec<std::cell::Cell<NearTrig>>,
@@ -271,8 +279,6 @@ struct Sim<'a> {
 /// What the drive equations give for one rower at one instant.
 #[derive(Debug, Clone, Copy, Default)]
 struct DriveRates {
-    /// `cos θ`.
-    cos: f64,
     angle_accel: f64,
     handle_n: f64,
     blade_n: f64,
@@ -286,48 +292,13 @@ impl Sim<'_> {
         &self.crew.rowers[i]
     }
 
-    /// `(sin θ, cos θ)` of rower `i`'s oar: kept for the step's start
-    /// ([`Sim::step_trig`]), where the step's first stage and its stiffness
-    /// ask for them again; within a step (the RK4 stages, `|θ − θ_start|`
-    /// at most a few hundredths of a radian) by the angle-addition formula
-    /// from the step's start ([`sin_cos_near`], a few ulps from `sin_cos`
-    /// at a fraction of its cost); `sin_cos` itself anywhere else.
-    #[inline]
-    fn sin_cos(&self, i: usize, angle: f64) -> (f64, f64) {
-        let (a, s0, c0) = self.trig_at[i].get();
-        if angle.to_bits() == a.to_bits() {
-            return (s0, c0);
-        }
-        let d = angle - a;
-        // Only within a step: the drive's stages stay much closer than this.
-        if d.abs() <= NEAR_ANGLE_RAD {
-            return sin_cos_near(s0, c0, d);
-        }
-        angle.sin_cos()
-    }
-
-    /// Keeps `(sin θ, cos θ)` of every drive rower's oar at the step's
-    /// start `y` (see [`Sim::sin_cos`]).
-    fn step_trig(&self, y: &[f64]) {
-        for (i, cell) in self.trig_at.iter().enumerate() {
-            if self.phases[i] == Phase::Drive {
-                let angle = y[CREW + PER * i];
-                if angle.to_bits() != cell.get().0.to_bits() {
-                    let (sin, cos) = angle.sin_cos();
-                    cell.set((angle, sin, cos));
-                }
-            }
-        }
-    }
-
-    /// The drive equations of rower `i` at `(θ, θ̇)` with boat speed `v`.
+    /// The drive equations of rower `i` at `(sin θ, cos θ, θ̇)` with boat speed `v`.
     // Always inlined: in `rhs` the rowers' chains of dependent operations
     // then overlap.
     #[inline(always)]
-    fn drive(&self, i: usize, angle: f64, omega: f64, v: f64) -> DriveRates {
+    fn drive(&self, i: usize, (sin, cos): (f64, f64), omega: f64, v: f64) -> DriveRates {
         let p = &self.prep[i];
         let r = self.rower(i);
-        let (sin, cos) = self.sin_cos(i, angle);
         let s = (p.inboard * sin - p.handle_catch) * p.inv_travel;
         let s_rate = p.inboard * cos * omega * p.inv_travel;
         let mut f = r.profile.force.at(s);
@@ -340,7 +311,7 @@ impl Sim<'_> {
         let angle_accel = (handle * p.inboard - blade * p.outboard) * p.inv_inertia;
         let s_accel = p.inboard * (cos * angle_accel - sin * omega * omega) * p.inv_travel;
         let (u1, u2) = r.profile.com.slopes(s);
-        DriveRates { cos, angle_accel, handle_n: handle, blade_n: blade, slip_mps: slip, com_accel: u2 * s_rate * s_rate + u1 * s_accel }
+        DriveRates { angle_accel, handle_n: handle, blade_n: blade, slip_mps: slip, com_accel: u2 * s_rate * s_rate + u1 * s_accel }
     }
 
     /// Empties the caches of the forces that are functions of time alone.
@@ -435,8 +406,8 @@ impl Sim<'_> {
                 continue;
             }
             let r = self.rower(i);
-            let (angle, omega) = (y[o], y[o + 1]);
-            let (sin, cos) = angle.sin_cos();
+            let omega = y[o + 1];
+            let (sin, cos) = (y[o + SIN], y[o + COS]);
             let s = (p.inboard * sin - p.handle_catch) * p.inv_travel;
             let s_rate = p.inboard * cos * omega * p.inv_travel;
             let mut f = r.profile.force.at(s);
@@ -462,7 +433,7 @@ impl Sim<'_> {
             let du_dw = 2.0 * u2 * s_rate * ds_dw + u1 * dss_dw;
             let du_dv = u1 * dss_dv;
             let k = p.oars;
-            // ∂/∂θ̇ of the rower's rows [θ, θ̇, W_handle, W_slip, W_prop, W_crew, ∫v_n].
+            // ∂/∂θ̇ of the rower's rows [θ, θ̇, W_handle, W_slip, W_prop, W_crew, ∫v_n, sin θ, cos θ].
             let col = [
                 1.0,
                 da_dw,
@@ -471,6 +442,8 @@ impl Sim<'_> {
                 k * db_dw * cos * v,
                 p.mass * du_dw * v,
                 p.outboard,
+                cos,
+                -sin,
             ];
             let dv_dw = (k * db_dw * cos - p.mass * du_dw) / mass;
             w.omega.push((i, col, dv_dw));
@@ -493,7 +466,7 @@ impl Sim<'_> {
         for (i, p) in self.prep.iter().enumerate() {
             if self.phases[i] == Phase::Drive {
                 let o = CREW + PER * i;
-                let (sin, cos) = self.sin_cos(i, y[o]);
+                let (sin, cos) = (y[o + SIN], y[o + COS]);
                 let slip = p.outboard * y[o + 1] - v * cos;
                 rate = rate.max(p.c2 * p.law.shape_slope(slip, -v * sin) * p.outboard * p.outboard / p.inertia);
             }
@@ -513,11 +486,13 @@ impl Sim<'_> {
             let o = CREW + PER * i;
             let p = &self.prep[i];
             let com_accel = if self.phases[i] == Phase::Drive {
-                let (angle, omega) = (y[o], y[o + 1]);
-                let d = self.drive(i, angle, omega, v);
-                let cos = d.cos;
+                let omega = y[o + 1];
+                let (sin, cos) = (y[o + SIN], y[o + COS]);
+                let d = self.drive(i, (sin, cos), omega, v);
                 force += p.oars * d.blade_n * cos;
                 dy[o] = omega;
+                dy[o + SIN] = omega * cos;
+                dy[o + COS] = -omega * sin;
                 dy[o + 1] = d.angle_accel;
                 dy[o + 2] = p.oars * d.handle_n * p.inboard * omega;
                 dy[o + 3] = p.oars * d.blade_n * d.slip_mps;
@@ -525,7 +500,7 @@ impl Sim<'_> {
                 dy[o + 6] = d.slip_mps;
                 d.com_accel
             } else {
-                for k in [0, 1, 2, 3, 4, 6] {
+                for k in [0, 1, 2, 3, 4, 6, SIN, COS] {
                     dy[o + k] = 0.0;
                 }
                 self.com_accel_outside(i, t)
@@ -940,7 +915,6 @@ pub fn simulate_period(
         tail_start,
         com_accel_at: vec![std::cell::Cell::new((f64::NAN, 0.0)); n_rowers],
         extra_at: std::cell::Cell::new((f64::NAN, 0.0)),
-        trig_at: vec![std::cell::Cell::new((f64::NAN, f64::NAN, f64::NAN)); n_rowers],
         anchor_trig: vec![std::cell::Cell::new(NearTrig::default()); n_rowers],
         inv_system_kg: 1.0 / crew.system_star_kg,
     };
@@ -949,7 +923,9 @@ pub fn simulate_period(
     let mut next = vec![0.0; size];
     y[0] = v0;
     for (i, p) in sim.prep.iter().enumerate() {
-        y[CREW + PER * i] = p.angle_catch;
+        let o = CREW + PER * i;
+        y[o] = p.angle_catch;
+        (y[o + SIN], y[o + COS]) = p.angle_catch.sin_cos();
     }
     let mut rk = Rk4::new(size, settings.integrator);
     let mut t = start;
@@ -970,6 +946,7 @@ pub fn simulate_period(
                 let o = CREW + PER * i;
                 y[o] = sim.prep[i].angle_catch;
                 y[o + 1] = 0.0;
+                (y[o + SIN], y[o + COS]) = sim.prep[i].angle_catch.sin_cos();
             }
         }
         if t >= tail_start - eps {
@@ -980,7 +957,14 @@ pub fn simulate_period(
             }
             sim.forget();
         }
-        sim.step_trig(&y);
+        // Each step starts from the angle's own sin θ and cos θ, so that
+        // the integrated ones carry one step's error at most.
+        for (i, phase) in sim.phases.iter().enumerate() {
+            if *phase == Phase::Drive {
+                let o = CREW + PER * i;
+                (y[o + SIN], y[o + COS]) = y[o].sin_cos();
+            }
+        }
         let active = sim.phases.iter().any(|p| matches!(p, Phase::Waiting | Phase::Drive));
         let mut h = if active {
             if settings.integrator == Integrator::Rk4 {
@@ -1055,7 +1039,7 @@ pub fn simulate_period(
             let g1 = g(&next);
             // At the finish the angle's rates at both ends of the step are
             // known (θ̇), so its cubic Hermite interpolant gives the first guess.
-            let slopes = (kind == DriveEndKind::Finish).then(|| (omega0 * h, omega1 * h));
+            let slopes = (kind == DriveEndKind::Finish).then_some((omega0 * h, omega1 * h));
             let sigma = locate(&mut rk, &sim, t, &y, h, (g0, g1), slopes, &g);
             if event.is_none_or(|(_, s, _)| sigma < s) {
                 event = Some((i, sigma, kind));
@@ -1077,9 +1061,19 @@ pub fn simulate_period(
             if t > latest_drive_end {
                 return Err(SimulationFailure::DriveTooLong { seat: p.seat, share: s, time_s: after_catch });
             }
-            let d = sim.drive(i, angle, omega, y[0]);
+            let d = sim.drive(i, (y[o + SIN], y[o + COS]), omega, y[0]);
             let r = sim.rower(i);
             let (sin, cos) = angle.sin_cos();
+            // The integrated sin θ and cos θ stay with the angle (the state
+            // layout's doc); every test that rows a stroke with RK4 checks it
+            // (a Rosenbrock step of 10 ms is further off, in θ as much).
+            debug_assert!(
+                settings.integrator != Integrator::Rk4 || ((y[o + SIN] - sin).abs() < 1e-8 && (y[o + COS] - cos).abs() < 1e-8),
+                "rower {}: sin θ, cos θ drifted from the angle's: {:e}, {:e}",
+                p.seat,
+                y[o + SIN] - sin,
+                y[o + COS] - cos
+            );
             // Handle path (profile coordinates) and centre of mass at the drive's end.
             let handle = (p.inboard * sin - p.shift, p.inboard * cos * omega, p.inboard * (cos * d.angle_accel - sin * omega * omega));
             let (_, u1, u2) = r.profile.com.eval(s);

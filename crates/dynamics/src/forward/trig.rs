@@ -1,14 +1,14 @@
 //! `sin` and `cos` near an angle whose `sin` and `cos` are known.
 //!
-//! Why by hand: the forward simulation asks for the sine and cosine of
-//! every oar at every RK4 stage (a few hundredths of a radian from the
-//! step's start) and of each rower's recovery phase at every step (a few
-//! hundredths on from the last one); libm's `sin_cos` for each was about a
-//! fifth of a stroke's cost. No crate offers the angle-addition step alone.
+//! Why by hand: the forward simulation asks for the sine of each rower's
+//! recovery phase (her centre of mass path's anchor, see
+//! [`super::PeriodicSpline`]) at every step, a few hundredths of a radian on
+//! from the last one, and libm's `sin` was a twentieth of a stroke's cost.
+//! No crate offers the angle-addition step alone.
 
 /// The largest `|δ|` for which [`sin_cos_near`] is used: its series'
 /// first omitted terms, `δ¹³/13!` and `δ¹⁴/14!`, are below 1e-18 there.
-pub(crate) const NEAR_ANGLE_RAD: f64 = 0.2;
+const NEAR_ANGLE_RAD: f64 = 0.2;
 
 /// Below this `|δ|` the shorter series of [`sin_cos_near`] is enough: its
 /// first omitted terms, `δ⁹/9!` and `δ¹⁰/10!`, are below 1e-18 there.
@@ -16,11 +16,10 @@ const SHORT_ANGLE_RAD: f64 = 0.04;
 
 /// `(sin(a + δ), cos(a + δ))` from `(sin a, cos a)` for `|δ| ≤`
 /// [`NEAR_ANGLE_RAD`]: the angle-addition formula with the Taylor series of
-/// `sin δ` and `cos δ − 1` (to `δ⁷`/`δ⁸` below [`SHORT_ANGLE_RAD`], the
-/// drive's RK4 stages; to `δ¹¹`/`δ¹²` above), each within a few ulps of
-/// `sin_cos(a + δ)`.
+/// `sin δ` and `cos δ − 1` (to `δ⁷`/`δ⁸` below [`SHORT_ANGLE_RAD`], to
+/// `δ¹¹`/`δ¹²` above), each within a few ulps of `sin_cos(a + δ)`.
 #[inline]
-pub(crate) fn sin_cos_near(sin_a: f64, cos_a: f64, d: f64) -> (f64, f64) {
+fn sin_cos_near(sin_a: f64, cos_a: f64, d: f64) -> (f64, f64) {
     let d2 = d * d;
     let (sin_d, cos_d_minus_1) = if d.abs() <= SHORT_ANGLE_RAD {
         (
