@@ -265,17 +265,3 @@ fn a_second_rigging_keeps_the_work_and_writes_its_own_manifest() {
     let err = Twin::new(bad).unwrap_err().to_string();
     assert!(err.contains("c2") && err.contains("> 0"), "{err}");
 }
-
-#[test]
-fn zz_probe_offset() {
-    let mut double = blade_spec("lw2x_32_blade.ron", BladeLaw::Pope);
-    double.rowers[0] = rowdyn_twin::TwinRower { seat: seat(1), ..double.rowers[1].clone() };
-    let speed_with_bow_at = |spec: &TwinSpec, timing_s: f64| {
-        let mut moved = spec.clone();
-        moved.rowers[0].stroke.timing_s = timing_s;
-        blade_state(&moved).result.mean_speed_mps
-    };
-    let v0 = speed_with_bow_at(&double, 0.0);
-    let cost: Vec<f64> = [1e-5, 0.001, 0.002, 0.005, 0.01, 0.015, 0.03].iter().map(|t| (v0 - speed_with_bow_at(&double, *t)) * 1e3).collect();
-    eprintln!("PROBE cost {cost:?}");
-}

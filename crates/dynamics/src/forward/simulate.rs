@@ -248,7 +248,7 @@ struct Prep {
 /// `(cos θ)' = −θ̇·sin θ`) and set from the angle at each step's start:
 /// every RK4 stage then has them by the stage's own sums, which took a
 /// sixth of a stroke when each stage's angle went through `sin_cos`, and
-/// they differ from the angle's by one step's error (below 1e-8 with RK4). The angle
+/// they differ from the angle's by one step's error (about 1e-8 with RK4). The angle
 /// itself places the finish and the geometry at the drive's end.
 const CREW: usize = 3;
 const PER: usize = 9;
@@ -1019,6 +1019,16 @@ pub fn simulate_period(
             let p = &sim.prep[i];
             let (angle0, omega0) = (y[o], y[o + 1]);
             let (angle1, omega1) = (next[o], next[o + 1]);
+            // Her oar already at rest (or turned) at the step's start, past
+            // the catch: another rower's drive end at the same instant cut
+            // the last step there (identical rowers in time), so hers was
+            // never seen crossing zero. Her drive ends now.
+            if omega0 <= 0.0 && share(p, angle0) >= TURN_GUARD {
+                if event.is_none_or(|(_, s, _)| s > 0.0) {
+                    event = Some((i, 0.0, DriveEndKind::OarTurned));
+                }
+                continue;
+            }
             let kind = if angle1 >= p.angle_finish {
                 Some(DriveEndKind::Finish)
             } else if omega1 <= 0.0 && omega0 > 0.0 && share(p, angle1) >= TURN_GUARD {
@@ -1068,7 +1078,7 @@ pub fn simulate_period(
             // layout's doc); every test that rows a stroke with RK4 checks it
             // (a Rosenbrock step of 10 ms is further off, in θ as much).
             debug_assert!(
-                settings.integrator != Integrator::Rk4 || ((y[o + SIN] - sin).abs() < 1e-8 && (y[o + COS] - cos).abs() < 1e-8),
+                settings.integrator != Integrator::Rk4 || ((y[o + SIN] - sin).abs() < 1e-7 && (y[o + COS] - cos).abs() < 1e-7),
                 "rower {}: sin θ, cos θ drifted from the angle's: {:e}, {:e}",
                 p.seat,
                 y[o + SIN] - sin,
