@@ -150,23 +150,6 @@ impl UniformSpline {
         let d2 = (c[0] * u + c[1] * (3.0 * t - 2.0) + c[2] * (1.0 - 3.0 * t) + c[3] * t) * (nf * nf);
         (value - self.offset, d1, d2)
     }
-
-    /// `(U'(s), U''(s))` alone: [`UniformSpline::eval`]'s last two values,
-    /// the same arithmetic (the forward simulation's drive needs no `U`).
-    #[inline]
-    pub fn slopes(&self, s: f64) -> (f64, f64) {
-        let n = (self.coefficients.len() - 3) as u32;
-        let x = s.clamp(0.0, 1.0) * f64::from(n);
-        let j = (x as u32).min(n - 1);
-        let t = x - f64::from(j);
-        let c = &self.coefficients[j as usize..j as usize + 4];
-        let nf = f64::from(n);
-        let u = 1.0 - t;
-        let t2 = t * t;
-        let d1 = (-c[0] * u * u + c[1] * (3.0 * t2 - 4.0 * t) + c[2] * (-3.0 * t2 + 2.0 * t + 1.0) + c[3] * t2) * 0.5 * nf;
-        let d2 = (c[0] * u + c[1] * (3.0 * t - 2.0) + c[2] * (1.0 - 3.0 * t) + c[3] * t) * (nf * nf);
-        (d1, d2)
-    }
 }
 
 /// The interval and the four non-zero uniform cubic B-spline basis values at `x`.
@@ -314,17 +297,7 @@ impl PeriodicSpline {
     /// asked for at every step of the forward simulation).
     #[inline]
     pub fn second_derivative(&self, t: f64) -> f64 {
-        let t = t - self.delay;
-        let (k, k1, u) = self.interval(t);
-        let v = 1.0 - u;
-        let d2 = v * self.second[k] + u * self.second[k1];
-        match self.anchor {
-            None => d2,
-            Some((t0, _, w)) => {
-                let omega = self.omega;
-                d2 + w * omega * (omega * (t - t0)).sin()
-            }
-        }
+        self.second_derivative_with(t, f64::sin)
     }
 
     /// [`PeriodicSpline::second_derivative`] with the anchor's sine taken
@@ -333,6 +306,17 @@ impl PeriodicSpline {
     /// hundredths of a radian on.
     #[inline]
     pub(crate) fn second_derivative_near(&self, t: f64, near: &std::cell::Cell<NearTrig>) -> f64 {
+        self.second_derivative_with(t, |phase| {
+            let mut trig = near.get();
+            let (sin, _) = trig.sin_cos(phase);
+            near.set(trig);
+            sin
+        })
+    }
+
+    /// `S''(t)` with the anchor's sine of its phase by `sine`.
+    #[inline]
+    fn second_derivative_with(&self, t: f64, sine: impl FnOnce(f64) -> f64) -> f64 {
         let t = t - self.delay;
         let (k, k1, u) = self.interval(t);
         let v = 1.0 - u;
@@ -341,10 +325,7 @@ impl PeriodicSpline {
             None => d2,
             Some((t0, _, w)) => {
                 let omega = self.omega;
-                let mut trig = near.get();
-                let (sin, _) = trig.sin_cos(omega * (t - t0));
-                near.set(trig);
-                d2 + w * omega * sin
+                d2 + w * omega * sine(omega * (t - t0))
             }
         }
     }
@@ -505,19 +486,6 @@ mod tests {
         let (a, _, _) = spline.eval(0.4 - h);
         let (b, d1, _) = spline.eval(0.4 + h);
         assert!(((b - a) / (2.0 * h) - d1).abs() < 1e-6);
-    }
-
-    #[test]
-    fn the_slopes_alone_are_evals_bit_for_bit() {
-        let x: Vec<f64> = (0..60).map(|k| k as f64 / 59.0).collect();
-        let y: Vec<f64> = x.iter().map(|s| s * s * (1.5 - s)).collect();
-        let spline = UniformSpline::fit(&x, &y, 12, 1e-6).unwrap();
-        for k in -5..=205 {
-            let s = k as f64 / 200.0;
-            let (_, d1, d2) = spline.eval(s);
-            let (e1, e2) = spline.slopes(s);
-            assert_eq!((e1.to_bits(), e2.to_bits()), (d1.to_bits(), d2.to_bits()), "{s}");
-        }
     }
 
     /// 40 samples of two harmonics over a 2 s period: `(m, period, samples)`.

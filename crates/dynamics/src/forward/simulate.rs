@@ -310,7 +310,7 @@ impl Sim<'_> {
         let blade = p.c2 * p.law.shape(slip, -v * sin);
         let angle_accel = (handle * p.inboard - blade * p.outboard) * p.inv_inertia;
         let s_accel = p.inboard * (cos * angle_accel - sin * omega * omega) * p.inv_travel;
-        let (u1, u2) = r.profile.com.slopes(s);
+        let (_, u1, u2) = r.profile.com.eval(s);
         DriveRates { angle_accel, handle_n: handle, blade_n: blade, slip_mps: slip, com_accel: u2 * s_rate * s_rate + u1 * s_accel }
     }
 
@@ -644,7 +644,7 @@ impl Rk4 {
     fn coast(&mut self, sim: &Sim, t: f64, y: &[f64], h: f64, out: &mut [f64]) {
         out.copy_from_slice(y);
         let n = sim.prep.len();
-        // Stage k's W_crew rates in k1[k·n..(k + 1)·n] (k1 is 3 + 7n long).
+        // Stage k's W_crew rates in k1[k·n..(k + 1)·n] (k1 is 3 + 9n long).
         let mut boat = [[0.0; CREW]; 4];
         for stage in 0..4 {
             let (at, v) = match stage {
