@@ -244,12 +244,15 @@ struct Prep {
 
 /// State layout: `[v, ∫v, W_drag]`, then per rower `[θ, θ̇, W_handle,
 /// W_slip, W_prop, W_crew, ∫v_n, sin θ, cos θ]`. `sin θ` and `cos θ` are
-/// integrated with the angle within each step (`(sin θ)' = θ̇·cos θ`,
-/// `(cos θ)' = −θ̇·sin θ`) and set from the angle at each step's start:
-/// every RK4 stage then has them by the stage's own sums, which took a
-/// sixth of a stroke when each stage's angle went through `sin_cos`, and
-/// they differ from the angle's by one step's error (about 1e-8 with RK4). The angle
-/// itself places the finish and the geometry at the drive's end.
+/// integrated with the angle through the drive (`(sin θ)' = θ̇·cos θ`,
+/// `(cos θ)' = −θ̇·sin θ`) from their exact values at the catch: every RK4
+/// stage then has them by the stage's own sums, which took a sixth of a
+/// stroke when each stage's angle went through `sin_cos`. They differ from
+/// the angle's by the drive's integration error: 1.5e-8 on the double,
+/// 1.4e-7 at worst in the tests (an eight's speed matching trying a stiffer
+/// blade). Set again from the angle at every step, they took 4 % of a stroke
+/// for a drift of 2e-9 instead. The angle itself places the finish and the
+/// geometry at the drive's end.
 const CREW: usize = 3;
 const PER: usize = 9;
 /// Where `sin θ` and `cos θ` sit in a rower's rows.
@@ -957,14 +960,6 @@ pub fn simulate_period(
             }
             sim.forget();
         }
-        // Each step starts from the angle's own sin θ and cos θ, so that
-        // the integrated ones carry one step's error at most.
-        for (i, phase) in sim.phases.iter().enumerate() {
-            if *phase == Phase::Drive {
-                let o = CREW + PER * i;
-                (y[o + SIN], y[o + COS]) = y[o].sin_cos();
-            }
-        }
         let active = sim.phases.iter().any(|p| matches!(p, Phase::Waiting | Phase::Drive));
         let mut h = if active {
             if settings.integrator == Integrator::Rk4 {
@@ -1078,7 +1073,7 @@ pub fn simulate_period(
             // layout's doc); every test that rows a stroke with RK4 checks it
             // (a Rosenbrock step of 10 ms is further off, in θ as much).
             debug_assert!(
-                settings.integrator != Integrator::Rk4 || ((y[o + SIN] - sin).abs() < 1e-7 && (y[o + COS] - cos).abs() < 1e-7),
+                settings.integrator != Integrator::Rk4 || ((y[o + SIN] - sin).abs() < 1e-6 && (y[o + COS] - cos).abs() < 1e-6),
                 "rower {}: sin θ, cos θ drifted from the angle's: {:e}, {:e}",
                 p.seat,
                 y[o + SIN] - sin,
