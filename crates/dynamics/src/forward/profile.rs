@@ -219,6 +219,9 @@ pub struct PeriodicSpline {
     /// `2π/period`, kept for the correction.
     #[serde(skip)]
     omega: f64,
+    /// `1/step`: a recovery's forces are asked for at every step.
+    #[serde(skip)]
+    inv_step: f64,
 }
 
 fn is_zero(x: &f64) -> bool {
@@ -237,7 +240,7 @@ impl PeriodicSpline {
         let rhs: Vec<f64> = (0..m).map(|k| 6.0 * (values[(k + 1) % m] - 2.0 * values[k] + values[(k + m - 1) % m]) / (h * h)).collect();
         let second = solve_cyclic(&rhs);
         let omega = 2.0 * std::f64::consts::PI / period_s;
-        Some(PeriodicSpline { values: values.to_vec(), second, period: period_s, step: h, anchor: None, delay: 0.0, omega })
+        Some(PeriodicSpline { values: values.to_vec(), second, period: period_s, step: h, anchor: None, delay: 0.0, omega, inv_step: 1.0 / h })
     }
 
     /// The period (s).
@@ -337,7 +340,7 @@ impl PeriodicSpline {
         // Indices through u32, as in `ForceCurve::at`.
         let m = self.values.len() as u32;
         let mf = f64::from(m);
-        let x = t / self.step;
+        let x = t * self.inv_step;
         // `rem_euclid` is the identity on [0, m): skip its `fmod` there.
         let x = if (0.0..mf).contains(&x) { x } else { x.rem_euclid(mf) };
         let k = (x as u32).min(m - 1);

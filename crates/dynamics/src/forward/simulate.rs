@@ -137,6 +137,10 @@ struct Blend {
     profile_duration_s: f64,
     /// [`CURVATURE_WINDOW_S`] as a share of `duration_s` (at most 1/3).
     window: f64,
+    /// `1/duration_s` and `1/window`: the recovery's forces are asked for
+    /// at every step, and a division is three times a product's latency.
+    inv_duration: f64,
+    inv_window: f64,
     /// `[Δy, Δy', Δy'' at τ = 0, Δy', Δy'' at τ = 1]` of the centre of mass (τ units).
     com: [f64; 5],
     /// The same for the handle path.
@@ -161,38 +165,42 @@ impl Blend {
 const CURVATURE_WINDOW_S: f64 = 0.15;
 
 impl Blend {
-    fn window_for(duration_s: f64) -> f64 {
-        (CURVATURE_WINDOW_S / duration_s).min(1.0 / 3.0)
+    /// The blend from `start_s` over `duration_s` of a profile's recovery
+    /// that lasts `profile_duration_s`, with the corrections `com`, `handle`.
+    fn new(start_s: f64, duration_s: f64, profile_duration_s: f64, com: [f64; 5], handle: [f64; 5]) -> Blend {
+        let window = (CURVATURE_WINDOW_S / duration_s).min(1.0 / 3.0);
+        Blend { start_s, duration_s, profile_duration_s, window, inv_duration: 1.0 / duration_s, inv_window: 1.0 / window, com, handle }
     }
 }
 
 /// `(q, q', q'')` of `q(x) = ½x²·(1 − x/ε)³` for `x < ε`, else 0: curvature 1
-/// at 0, and value, slope and curvature 0 at 0 (the first two) and at `ε`.
-fn curvature_bump(x: f64, eps: f64) -> (f64, f64, f64) {
+/// at 0, and value, slope and curvature 0 at 0 (the first two) and at `ε`
+/// (`inv_eps = 1/ε`).
+fn curvature_bump(x: f64, eps: f64, inv_eps: f64) -> (f64, f64, f64) {
     if !(x >= 0.0 && x < eps) {
         return (0.0, 0.0, 0.0);
     }
-    let u = 1.0 - x / eps;
-    (0.5 * x * x * u * u * u, x * u * u * u - 1.5 * x * x * u * u / eps, u * u * u - 6.0 * x * u * u / eps + 3.0 * x * x * u / (eps * eps))
+    let u = 1.0 - x * inv_eps;
+    (0.5 * x * x * u * u * u, x * u * u * u - 1.5 * x * x * u * u * inv_eps, u * u * u - 6.0 * x * u * u * inv_eps + 3.0 * x * x * u * (inv_eps * inv_eps))
 }
 
 /// Values of a blended profile: `(y, ẏ, ÿ)` at time `t`.
 fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[f64; 5], t: f64) -> (f64, f64, f64) {
-    let d = b.duration_s;
     let d0 = b.profile_duration_s;
-    let x = (t - b.start_s) / d;
+    let x = (t - b.start_s) * b.inv_duration;
     let (y, y1, y2) = path.eval(profile_start + x * d0);
     let (x2, x3, x4, x5) = (x * x, x * x * x, x * x * x * x, x * x * x * x * x);
     // Quintic Hermite basis for value and slope at 0 and slope at 1 (each
     // with zero curvature at both ends), and the local curvature bumps at 0
     // and (mirrored, so its curvature is +1) at 1.
-    let (q, q1, q2) = curvature_bump(x, b.window);
-    let (p, p1, p2) = curvature_bump(1.0 - x, b.window);
+    let (q, q1, q2) = curvature_bump(x, b.window, b.inv_window);
+    let (p, p1, p2) = curvature_bump(1.0 - x, b.window, b.inv_window);
     let h = [1.0 - 10.0 * x3 + 15.0 * x4 - 6.0 * x5, x - 6.0 * x3 + 8.0 * x4 - 3.0 * x5, q, -4.0 * x3 + 7.0 * x4 - 3.0 * x5, p];
     let h1 = [-30.0 * x2 + 60.0 * x3 - 30.0 * x4, 1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4, q1, -12.0 * x2 + 28.0 * x3 - 15.0 * x4, -p1];
     let h2 = curvature_basis(x, q2, p2);
     let dot = |w: &[f64; 5]| w.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
-    (y + dot(&h), (y1 * d0 + dot(&h1)) / d, (y2 * d0 * d0 + dot(&h2)) / (d * d))
+    let inv = b.inv_duration;
+    (y + dot(&h), (y1 * d0 + dot(&h1)) * inv, (y2 * d0 * d0 + dot(&h2)) * (inv * inv))
 }
 
 /// The curvatures of [`blend_eval`]'s basis at `x`, given the bumps' `q''`, `p''`.
@@ -207,13 +215,13 @@ fn curvature_basis(x: f64, q2: f64, p2: f64) -> [f64; 5] {
 /// its last phase `near` (asked for at every step).
 #[inline]
 fn blend_accel(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[f64; 5], t: f64, near: &std::cell::Cell<NearTrig>) -> f64 {
-    let d = b.duration_s;
     let d0 = b.profile_duration_s;
-    let x = (t - b.start_s) / d;
+    let inv = b.inv_duration;
+    let x = (t - b.start_s) * inv;
     let y2 = path.second_derivative_near(profile_start + x * d0, near);
-    let h2 = curvature_basis(x, curvature_bump(x, b.window).2, curvature_bump(1.0 - x, b.window).2);
+    let h2 = curvature_basis(x, curvature_bump(x, b.window, b.inv_window).2, curvature_bump(1.0 - x, b.window, b.inv_window).2);
     let dot = h2.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
-    (y2 * d0 * d0 + dot) / (d * d)
+    (y2 * d0 * d0 + dot) * (inv * inv)
 }
 
 /// A rower's constants for one simulation.
@@ -1086,14 +1094,13 @@ pub fn simulate_period(
             let s_rate = handle.1 * p.inv_travel;
             let com = (u, u1 * s_rate, u2 * s_rate * s_rate + u1 * handle.2 * p.inv_travel);
             let duration = tail_start - t;
-            let blend = Blend {
-                start_s: t,
-                duration_s: duration,
-                window: Blend::window_for(duration),
-                profile_duration_s: tail_start - p.finish_profile_s,
-                com: Blend::correction(&r.profile.com_path, p.finish_profile_s, tail_start, duration, com),
-                handle: Blend::correction(&r.profile.handle_path, p.finish_profile_s, tail_start, duration, handle),
-            };
+            let blend = Blend::new(
+                t,
+                duration,
+                tail_start - p.finish_profile_s,
+                Blend::correction(&r.profile.com_path, p.finish_profile_s, tail_start, duration, com),
+                Blend::correction(&r.profile.handle_path, p.finish_profile_s, tail_start, duration, handle),
+            );
             sim.phases[i] = Phase::Recovery(blend);
             sim.forget();
             if let Some(tr) = trajectory.as_mut() {
@@ -1475,34 +1482,27 @@ mod tests {
     fn blend_of(path: &PeriodicSpline, start_s: f64, tail_start: f64, profile_start: f64, end: (f64, f64, f64)) -> (Blend, [f64; 5]) {
         let duration = tail_start - start_s;
         let c = Blend::correction(path, profile_start, tail_start, duration, end);
-        let b = Blend {
-            start_s,
-            duration_s: duration,
-            profile_duration_s: tail_start - profile_start,
-            window: Blend::window_for(duration),
-            com: c,
-            handle: c,
-        };
+        let b = Blend::new(start_s, duration, tail_start - profile_start, c, c);
         (b, c)
     }
 
     #[test]
     fn the_curvature_bump_has_unit_curvature_at_zero_and_vanishes_smoothly_at_its_window() {
         let eps = 0.2;
-        let (q, q1, q2) = curvature_bump(0.0, eps);
+        let (q, q1, q2) = curvature_bump(0.0, eps, 1.0 / eps);
         assert_eq!((q, q1, q2), (0.0, 0.0, 1.0));
         for x in [0.0, eps] {
             let h = 1e-6;
-            let (a, a1, _) = curvature_bump(x + h, eps);
-            let (b, b1, _) = curvature_bump((x - h).max(0.0), eps);
+            let (a, a1, _) = curvature_bump(x + h, eps, 1.0 / eps);
+            let (b, b1, _) = curvature_bump((x - h).max(0.0), eps, 1.0 / eps);
             let span = x + h - (x - h).max(0.0);
             // Derivatives by central differences agree with the closed form.
-            let (_, d1, d2) = curvature_bump(x, eps);
+            let (_, d1, d2) = curvature_bump(x, eps, 1.0 / eps);
             assert!(((a - b) / span - d1).abs() < 1e-5, "{x}");
             assert!(((a1 - b1) / span - d2).abs() < 1e-4, "{x}");
         }
-        assert_eq!(curvature_bump(eps, eps), (0.0, 0.0, 0.0));
-        assert_eq!(curvature_bump(0.7, eps), (0.0, 0.0, 0.0));
+        assert_eq!(curvature_bump(eps, eps, 1.0 / eps), (0.0, 0.0, 0.0));
+        assert_eq!(curvature_bump(0.7, eps, 1.0 / eps), (0.0, 0.0, 0.0));
     }
 
     #[test]
