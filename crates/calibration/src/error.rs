@@ -113,6 +113,23 @@ pub enum CalibrationError {
         /// Why.
         reason: String,
     },
+    /// A solved calibration whose corrected foot forces still explain the
+    /// boat's acceleration worse than its mean would: no correction is given
+    /// (a gain and offset that fit nothing would pass for a calibration).
+    #[error(
+        "session `{session}`: the calibrated foot forces explain the boat's acceleration worse than a constant would \
+         (RMSE {rmse_after_mps2:.3} m/s² after the calibration, against the measured acceleration's SD {measured_sd_mps2:.3} m/s²): {detail}; no calibration is given"
+    )]
+    Implausible {
+        /// The session.
+        session: String,
+        /// The acceleration RMSE with the fitted correction (m/s²).
+        rmse_after_mps2: f64,
+        /// The SD of the measured averaged boat acceleration (m/s²).
+        measured_sd_mps2: f64,
+        /// What the data suggest: sensors that read inverted, parameters on their bounds.
+        detail: String,
+    },
     /// The same recording given twice (or overlapping pieces of one) to a joint fit.
     #[error("joint calibration: sessions `{first}` and `{other}` {detail}: a joint fit must not count strokes twice (it would narrow the intervals for nothing)")]
     DuplicateSession {

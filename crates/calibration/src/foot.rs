@@ -143,7 +143,9 @@ impl Calibration {
 /// [`CalibrationSettings`] for the objective, the variant and the bounds.
 ///
 /// # Errors
-/// Invalid settings, a missing foot force, or a program clarabel cannot solve ([`CalibrationError::NotSolved`]).
+/// Invalid settings, a missing foot force, a program clarabel cannot solve
+/// ([`CalibrationError::NotSolved`]), or a solution that explains the boat's
+/// acceleration worse than a constant ([`CalibrationError::Implausible`]).
 pub fn calibrate(model: &CrewModel, settings: &CalibrationSettings) -> Result<Calibration, CalibrationError> {
     let mut result = calibrate_joint(&[("session", model)], settings)?;
     result.sessions = None;
@@ -160,6 +162,8 @@ pub fn calibrate(model: &CrewModel, settings: &CalibrationSettings) -> Result<Ca
 ///
 /// # Errors
 /// As [`calibrate`], and [`CalibrationError::CrewMismatch`] when the sessions' rowers differ.
+/// [`CalibrationError::Implausible`] when the solved correction still
+/// explains a session's boat acceleration worse than a constant.
 pub fn calibrate_joint(sessions: &[(&str, &CrewModel)], settings: &CalibrationSettings) -> Result<Calibration, CalibrationError> {
     settings.validate()?;
     check_same_rowers(sessions)?;
@@ -168,7 +172,9 @@ pub fn calibrate_joint(sessions: &[(&str, &CrewModel)], settings: &CalibrationSe
         sessions.iter().map(|(name, model)| AffineResiduals::from_model(model, settings.variant, name)).collect::<Result<Vec<_>, _>>()?;
     crate::identify::check_identifiable(sessions, &maps)?;
     let solution = solve(&maps, settings).map_err(|e| name_sessions(e, sessions))?;
-    summarise(sessions, &maps, &solution.parameters, solution.objective, solution.solver, settings)
+    let result = summarise(sessions, &maps, &solution.parameters, solution.objective, solution.solver, settings)?;
+    crate::identify::check_plausible(sessions, &result)?;
+    Ok(result)
 }
 
 /// A solver failure with the sessions it was solving and what the status means.

@@ -242,6 +242,32 @@ fn a_dead_foot_sensor_skips_the_forces_method_and_calibration_refuses() {
 }
 
 #[test]
+fn a_foot_sensor_that_reads_inverted_gets_no_calibration_and_is_named() {
+    // Mounted the wrong way round: the solve pins her gain and offset on
+    // their bounds and still explains the boat worse than a constant.
+    let mut case = Case::new("inverted_foot");
+    case.set("r2_foot_fx", |_, v| v.strip_prefix('-').map_or_else(|| format!("-{v}"), str::to_owned));
+    let manifest = case.write();
+    // `analyze` still reports every method, and says why the force ones fail.
+    let v = json(&run(&["analyze", "--json", "-"], &[&manifest]));
+    let notes = v["notes"].as_array().map(|n| n.iter().filter_map(|x| x.as_str()).collect::<Vec<_>>().join(" | ")).unwrap_or_default();
+    assert!(notes.contains("rower 2 (stroke) is negative over") && notes.contains("read inverted"), "{v}");
+    fails(
+        &run(&["calibrate"], &[&manifest]),
+        1,
+        &["worse than a constant", "rower 2 (stroke) is negative over", "read inverted", "on their bounds", "no calibration is given"],
+    );
+    // The sweep that calibrates first refuses as well, rather than sweeping a calibration of nothing.
+    let sweep = case.dir.join("sweep.ron");
+    let text = format!(
+        "Sweep(session: {:?}, calibrate: true, grid: [Axis(rower: 1, param: Inboard, values: [-0.01, 0.0, 0.01])], mode: ForceConstrained)",
+        manifest
+    );
+    std::fs::write(&sweep, text).expect("write");
+    fails(&run(&["sweep", "--out"], &[&case.dir.join("out.csv"), &sweep]), 1, &["read inverted"]);
+}
+
+#[test]
 fn work_beyond_the_limits_is_refused_clearly() {
     let session = fixtures().join("sessions/lw2x_32/lw2x_32.ron");
     fails(&run(&["calibrate", "--bootstrap", "1000000000"], &[&session]), 1, &["limit of 100000 resamples", "--max-resamples"]);

@@ -437,6 +437,8 @@ impl Analysis {
         if model.accel_bias.removed() {
             notes.push(model.accel_bias.describe());
         }
+        // The `forces` methods use such a sensor as recorded; the user should know why they fail.
+        notes.extend(model.inverted_foot_sensors());
         if !non_finite.is_empty() {
             notes.push(format!("{} result(s) skipped for non-finite numbers: {}", non_finite.len(), non_finite.join("; ")));
         }

@@ -97,7 +97,7 @@ pub use lineup::{closest_lineups, Candidate, LineUp, LineUpSearch, LineUps, EXHA
 pub use mass::Masses;
 pub use model::{
     periodic_lowpass, work_per_stroke_j, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics,
-    RowerMotionMethod, Variant,
+    RowerMotionMethod, Variant, INVERTED_FOOT_SHARE,
 };
 pub use motion::{rmse, skill, standard_deviation, stroke_mean, RowerMotion, NEGATIVE_SKILL_NOTE};
 pub use oar::{handle_position_m, to_boat_frame, to_oar_frame, OarForces, OarGeometry, OarState};

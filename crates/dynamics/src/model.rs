@@ -218,6 +218,10 @@ pub struct CrewModel {
     pub kinematic: Option<KinematicModel>,
 }
 
+/// The share of a rower's drive samples with a negative foot force from which
+/// [`CrewModel::inverted_foot_sensors`] names her sensor.
+pub const INVERTED_FOOT_SHARE: f64 = 0.6;
+
 impl CrewModel {
     /// Builds the model: oar mechanics of every rower, masses, drag.
     ///
@@ -375,6 +379,34 @@ impl CrewModel {
     /// Sample interval (s).
     pub fn dt_s(&self) -> f64 {
         self.stroke.dt_s()
+    }
+
+    /// Every rower whose foot force is negative over at least
+    /// [`INVERTED_FOOT_SHARE`] of her averaged drive, described in words: a
+    /// rower pushes on her stretcher through the drive, so such a sensor most
+    /// likely reads inverted (mounted the wrong way round, or a sign in the
+    /// logger's set-up).
+    pub fn inverted_foot_sensors(&self) -> Vec<String> {
+        let mut found = Vec::new();
+        for (rower, crew_rower) in self.rowers.iter().zip(&self.crew.rowers) {
+            let Some(foot) = rower.foot_n.as_deref() else { continue };
+            // The drive: from the catch (sample 0) to the finish, the largest angle.
+            let finish = rower.angle_rad.iter().enumerate().fold((0, f64::NEG_INFINITY), |b, (k, a)| if *a > b.1 { (k, *a) } else { b }).0;
+            let drive = &foot[..(finish + 1).min(foot.len())];
+            if drive.is_empty() {
+                continue;
+            }
+            let negative = drive.iter().filter(|f| **f < 0.0).count() as f64 / drive.len() as f64;
+            if negative >= INVERTED_FOOT_SHARE {
+                let mean = drive.iter().sum::<f64>() / drive.len() as f64;
+                found.push(format!(
+                    "the foot force of {} is negative over {:.0} % of her drive (mean {mean:.0} N): does its sensor read inverted?",
+                    crew_rower.label(),
+                    100.0 * negative
+                ));
+            }
+        }
+        found
     }
 
     /// The measured boat acceleration (m/s²).
