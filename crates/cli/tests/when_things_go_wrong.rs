@@ -268,6 +268,28 @@ fn a_foot_sensor_that_reads_inverted_gets_no_calibration_and_is_named() {
 }
 
 #[test]
+fn forces_in_another_unit_than_declared_fail_the_energy_balance_with_the_unit_named() {
+    // Every force channel stays within its own range, but a crew pulling
+    // 9.8× too little (kgf read as N) cannot move the boat at its speed.
+    let mut case = Case::new("force_unit");
+    case.manifest_edit("force: Kgf", "force: N");
+    let manifest = case.write();
+    for command in ["analyze", "calibrate", "strokes"] {
+        fails(
+            &run(&[command], &[&manifest]),
+            1,
+            &["the crew's handle power", "× the hull's drag power", "crew_limits.power_balance", "in kgf but read as N?", "units.force"],
+        );
+    }
+    // A manifest may widen the range, e.g. for a boat towed or coasting.
+    let mut case = Case::new("force_unit_widened");
+    case.manifest_edit("force: Kgf", "force: N");
+    case.manifest_edit("units:", "crew_limits: CrewLimits(power_balance: (0.01, 100.0)),\n    units:");
+    let manifest = case.write();
+    json(&run(&["analyze", "--json", "-"], &[&manifest]));
+}
+
+#[test]
 fn work_beyond_the_limits_is_refused_clearly() {
     let session = fixtures().join("sessions/lw2x_32/lw2x_32.ron");
     fails(&run(&["calibrate", "--bootstrap", "1000000000"], &[&session]), 1, &["limit of 100000 resamples", "--max-resamples"]);

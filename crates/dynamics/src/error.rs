@@ -34,6 +34,33 @@ pub enum DynamicsError {
         /// What is wrong.
         problem: String,
     },
+    /// The crew's handle power and the hull's drag power at the measured
+    /// speed disagree beyond any boat's efficiency ([`crate::CrewLimits::check_power`]).
+    #[error(
+        "{context}: the crew's handle power, {handle_w:.0} W, is {ratio:.2} × the hull's drag power at the measured mean speed \
+         ({drag_w:.0} W at {speed_mps:.2} m/s with drag_c1 = {drag_c1:.3}): outside the plausible {low}–{high} (crew_limits.power_balance){hint}; \
+         check the manifest's `units.force`, `v_avg` and `drag_c1`"
+    )]
+    ImplausiblePower {
+        /// The file.
+        context: String,
+        /// `ΣW_handle/T` over the averaged stroke (W).
+        handle_w: f64,
+        /// `mean(C1·|v|³)` over the averaged stroke (W).
+        drag_w: f64,
+        /// `handle_w/drag_w`.
+        ratio: f64,
+        /// The mean boat speed (m/s).
+        speed_mps: f64,
+        /// `C1` (N/(m/s)²).
+        drag_c1: f64,
+        /// The plausible range of the ratio.
+        low: f64,
+        /// Its upper end.
+        high: f64,
+        /// The force unit that would fit, if one does.
+        hint: String,
+    },
     /// A crew, rigging or model value is impossible.
     #[error("{context}: `{field}` = {value}: {limit}")]
     InvalidValue {

@@ -711,6 +711,7 @@ fn resolve(
         constants,
         read_options,
         limits: rowdyn_signal::Plausibility::default(),
+        crew_limits: crate::CrewLimits::default(),
         bad_data: rowdyn_signal::BadDataPolicy::default(),
         // The export's own piece gives `v_avg` (above), not a manifest's.
         piece: None,

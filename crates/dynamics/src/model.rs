@@ -345,10 +345,14 @@ impl CrewModel {
     /// recording, then [`CrewModel::from_stroke`].
     ///
     /// # Errors
-    /// Too few strokes, a missing channel, or a filter that cannot be designed at the sample rate.
+    /// Too few strokes, a missing channel, a filter that cannot be designed
+    /// at the sample rate, or a crew whose handle power cannot drive the
+    /// boat at the measured speed ([`crate::CrewLimits::check_power`]).
     pub fn from_session(session: &crate::Session, settings: &crate::ProcessSettings) -> Result<CrewModel, DynamicsError> {
         let stroke = CrewStroke::from_recording(&session.crew, &session.recording, settings)?;
-        CrewModel::from_stroke(&session.crew, &session.constants, stroke)
+        let model = CrewModel::from_stroke(&session.crew, &session.constants, stroke)?;
+        session.crew_limits.check_power(&model, &session.manifest_path.display().to_string())?;
+        Ok(model)
     }
 
     /// The model of an averaged stroke, with `v_avg` taken from a calibrated

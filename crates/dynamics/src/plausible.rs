@@ -23,6 +23,7 @@
 //! | `arms_m` | 0.2–1.2 m | ~0.53 m |
 //! | `v_avg` | 0.3–10 m/s | the fastest boats average 6.5 m/s |
 //! | `drag_c1` | 0.1–100 N/(m/s)² | ~3 for a single, ~12 for an eight |
+//! | `power_balance` | 0.4–4 | the crew's handle power over the hull's drag power at the measured speed, checked on the averaged stroke ([`CrewLimits::check_power`]): 1–1.7 in the shipped crews; a force unit read wrong gives 0.1 (kgf read as N) or 10 |
 
 use serde::{Deserialize, Serialize};
 
@@ -64,6 +65,9 @@ pub struct CrewLimits {
     pub v_avg_mps: (f64, f64),
     /// Drag coefficient `C1` (N/(m/s)²).
     pub drag_c1: (f64, f64),
+    /// The crew's handle power over the hull's drag power at the measured
+    /// mean speed, `ΣW_handle/T ÷ mean(C1·|v|³)` ([`CrewLimits::check_power`]).
+    pub power_balance: (f64, f64),
 }
 
 impl Default for CrewLimits {
@@ -85,6 +89,7 @@ impl Default for CrewLimits {
             arms_m: (0.2, 1.2),
             v_avg_mps: (0.3, 10.0),
             drag_c1: (0.1, 100.0),
+            power_balance: (0.4, 4.0),
         }
     }
 }
@@ -159,5 +164,59 @@ impl CrewLimits {
         range(&model, "v_avg", "v_avg_mps", constants.v_avg, self.v_avg_mps)?;
         range(&model, "drag_c1", "drag_c1", constants.drag_c1, self.drag_c1)?;
         Ok(())
+    }
+
+    /// Checks the energy of `model`'s averaged stroke: the crew's handle
+    /// power must be within [`CrewLimits::power_balance`] of the hull's
+    /// drag power at the measured speed. Why: the handle work goes into
+    /// slip, drag and the crew's own motion, and a rowing blade's
+    /// efficiency is 0.6–0.85 (MODEL.md §8), so the ratio is about 1–1.7; a
+    /// force channel in another unit than declared (kgf read as N is 9.8×)
+    /// passes every channel's own range and would give confident numbers
+    /// for a crew that cannot move the boat. `context` names the file.
+    ///
+    /// # Errors
+    ///
+    /// [`DynamicsError::ImplausiblePower`] with both powers, the range and
+    /// the force unit that would fit.
+    pub fn check_power(&self, model: &crate::CrewModel, context: &str) -> Result<(), DynamicsError> {
+        let period = model.stroke.period_s();
+        let dt = model.dt_s();
+        let handle_w = model.rowers.iter().map(|r| r.handle_work_j(dt)).sum::<f64>() / period;
+        let samples = model.boat_speed_mps.len().max(1) as f64;
+        let drag_w = model.drag_n.iter().zip(&model.boat_speed_mps).map(|(f, v)| f * v).sum::<f64>() / samples;
+        let speed_mps = model.boat_speed_mps.iter().sum::<f64>() / samples;
+        if !(drag_w > 0.0 && handle_w.is_finite() && period > 0.0) {
+            return Ok(());
+        }
+        let ratio = handle_w / drag_w;
+        let (low, high) = self.power_balance;
+        if ratio >= low && ratio <= high {
+            return Ok(());
+        }
+        let fits = |r: f64| r >= low && r <= high;
+        let hint = [(9.80665, "kgf"), (10.0, "daN"), (4.448_22, "lbf")]
+            .iter()
+            .find_map(|&(factor, unit)| {
+                if fits(ratio * factor) {
+                    Some(format!(" (forces {factor}× larger would fit: in {unit} but read as N?)"))
+                } else if fits(ratio / factor) {
+                    Some(format!(" (forces {factor}× smaller would fit: in N but read as {unit}?)"))
+                } else {
+                    None
+                }
+            })
+            .unwrap_or_default();
+        Err(DynamicsError::ImplausiblePower {
+            context: context.to_owned(),
+            handle_w,
+            drag_w,
+            ratio,
+            speed_mps,
+            drag_c1: model.constants.drag_c1,
+            low,
+            high,
+            hint,
+        })
     }
 }

@@ -54,6 +54,9 @@ pub struct Manifest {
     pub piece: Option<crate::file::Piece>,
     /// Plausible ranges of the data (`limits:`), checked after reading.
     pub limits: Plausibility,
+    /// Plausible crew constants (`crew_limits:`), checked at loading and,
+    /// for the energy, on the model.
+    pub crew_limits: crate::CrewLimits,
     /// What to do with implausible samples and time-axis holes (`bad_data:`).
     pub bad_data: BadDataPolicy,
 }
@@ -86,6 +89,9 @@ pub struct Session {
     /// What the plausibility screen after reading found (and repaired under
     /// `bad_data: DropStrokes`).
     pub screen: ScreenReport,
+    /// The manifest's plausible crew constants, kept for the checks on the
+    /// model ([`crate::CrewLimits::check_power`]).
+    pub crew_limits: crate::CrewLimits,
 }
 
 impl Session {
@@ -149,6 +155,7 @@ impl Session {
             read_options: manifest.read_options,
             recording,
             screen,
+            crew_limits: manifest.crew_limits,
         })
     }
 }
@@ -319,7 +326,8 @@ impl crate::file::Session {
         let constants = ModelConstants::resolve(&model, &crew);
         check_constants(&context, &model, &constants)?;
         // Plausible, not only possible: `mass_kg: 59000` is grams.
-        self.crew_limits.unwrap_or_default().check(&crew, &constants, &context)?;
+        let crew_limits = self.crew_limits.unwrap_or_default();
+        crew_limits.check(&crew, &constants, &context)?;
         let limits = self.limits.unwrap_or_default();
         limits.validate()?;
 
@@ -383,6 +391,7 @@ impl crate::file::Session {
             constants,
             read_options,
             limits,
+            crew_limits,
             bad_data: self.bad_data.unwrap_or_default(),
         })
     }

@@ -6,7 +6,7 @@
 
 use serde::Serialize;
 
-use super::trig::NearTrig;
+use super::trig::{ChainedTrig, NearTrig};
 use super::{ForwardCrew, ForwardRower, ForwardSettings, SimulationFailure};
 use crate::BladeLaw;
 use rowdyn_signal::Seat;
@@ -252,15 +252,17 @@ struct Prep {
 
 /// State layout: `[v, ∫v, W_drag]`, then per rower `[θ, θ̇, W_handle,
 /// W_slip, W_prop, W_crew, ∫v_n, sin θ, cos θ]`. `sin θ` and `cos θ` are
-/// integrated with the angle through the drive (`(sin θ)' = θ̇·cos θ`,
-/// `(cos θ)' = −θ̇·sin θ`) from their exact values at the catch: every RK4
-/// stage then has them by the stage's own sums, which took a sixth of a
-/// stroke when each stage's angle went through `sin_cos`. They differ from
-/// the angle's by the drive's integration error: 1.5e-8 on the double,
-/// 1.4e-7 at worst in the tests (an eight's speed matching trying a stiffer
-/// blade). Set again from the angle at every step, they took 4 % of a stroke
-/// for a drift of 2e-9 instead. The angle itself places the finish and the
-/// geometry at the drive's end.
+/// integrated with the angle within each step (`(sin θ)' = θ̇·cos θ`,
+/// `(cos θ)' = −θ̇·sin θ`) and set from the angle at each step's start:
+/// every RK4 stage then has them by the stage's own sums, which took a
+/// sixth of a stroke when each stage's angle went through `sin_cos`, and
+/// they differ from the angle's by one step's error (about 1e-8 with RK4).
+/// The values at a step's start come from the last step's by the
+/// angle-addition series ([`ChainedTrig`]): `sin_cos` at every step took 4 %
+/// of a stroke, and integrated through the whole drive without a reset
+/// they drifted from the angle by up to 6e-6 in a speed matching's stiff
+/// trials. The angle itself places the finish and the geometry at the
+/// drive's end.
 const CREW: usize = 3;
 const PER: usize = 9;
 /// Where `sin θ` and `cos θ` sit in a rower's rows.
@@ -942,6 +944,8 @@ pub fn simulate_period(
     let mut t = start;
     let mut steps = 0usize;
     let mut coarse: Option<f64> = None;
+    // Per rower, the last exact sin θ, cos θ of her oar (see the state layout's doc).
+    let mut oar_trig = vec![ChainedTrig::default(); n_rowers];
     let mut ends: Vec<Option<DriveEnd>> = vec![None; n_rowers];
     let mut recovery_work = vec![0.0; n_rowers];
     let mut peak_power = vec![0.0f64; n_rowers];
@@ -967,6 +971,14 @@ pub fn simulate_period(
                 }
             }
             sim.forget();
+        }
+        // Each step starts from the angle's own sin θ and cos θ, so that
+        // the integrated ones carry one step's error at most.
+        for (i, (phase, trig)) in sim.phases.iter().zip(oar_trig.iter_mut()).enumerate() {
+            if *phase == Phase::Drive {
+                let o = CREW + PER * i;
+                (y[o + SIN], y[o + COS]) = trig.advance(y[o]);
+            }
         }
         let active = sim.phases.iter().any(|p| matches!(p, Phase::Waiting | Phase::Drive));
         let mut h = if active {
@@ -1081,7 +1093,7 @@ pub fn simulate_period(
             // layout's doc); every test that rows a stroke with RK4 checks it
             // (a Rosenbrock step of 10 ms is further off, in θ as much).
             debug_assert!(
-                settings.integrator != Integrator::Rk4 || ((y[o + SIN] - sin).abs() < 1e-6 && (y[o + COS] - cos).abs() < 1e-6),
+                settings.integrator != Integrator::Rk4 || ((y[o + SIN] - sin).abs() < 1e-7 && (y[o + COS] - cos).abs() < 1e-7),
                 "rower {}: sin θ, cos θ drifted from the angle's: {:e}, {:e}",
                 p.seat,
                 y[o + SIN] - sin,

@@ -68,6 +68,32 @@ impl NearTrig {
     }
 }
 
+/// The sine and cosine of an angle that moves by small steps (an oar in
+/// its drive, one integration step at a time): each call's values come from
+/// the last call's by [`sin_cos_near`], *chained*, and `sin_cos` is called
+/// only for a step longer than [`NEAR_ANGLE_RAD`]. The rounding of a few
+/// ulps per call adds up to about 1e-14 over a drive's 200 steps, far below
+/// what the integrated sin θ and cos θ drift from the angle in one step.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ChainedTrig(f64, f64, f64);
+
+impl Default for ChainedTrig {
+    fn default() -> Self {
+        ChainedTrig(f64::NAN, f64::NAN, f64::NAN)
+    }
+}
+
+impl ChainedTrig {
+    /// `(sin φ, cos φ)`, and `φ` becomes the next call's start.
+    #[inline]
+    pub(crate) fn advance(&mut self, phase: f64) -> (f64, f64) {
+        let d = phase - self.0;
+        let (s, c) = if d.abs() <= NEAR_ANGLE_RAD { sin_cos_near(self.1, self.2, d) } else { phase.sin_cos() };
+        *self = ChainedTrig(phase, s, c);
+        (s, c)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -103,5 +129,22 @@ mod tests {
             assert!((s - se).abs() < 1e-15 && (c - ce).abs() < 1e-15, "{phase}");
             assert!((phase - near.0).abs() <= NEAR_ANGLE_RAD);
         }
+    }
+
+    #[test]
+    fn chained_small_steps_stay_within_1e_13_of_sin_cos() {
+        let mut trig = ChainedTrig::default();
+        let mut worst: f64 = 0.0;
+        for j in 0..2000 {
+            // An oar's drive: −1.0 to +0.7 rad in uneven steps of a few mrad.
+            let a = -1.0 + 1.7 * (j as f64 / 1999.0) + 1e-4 * (j as f64 * 0.37).sin();
+            let (s, c) = trig.advance(a);
+            let (se, ce) = a.sin_cos();
+            worst = worst.max((s - se).abs()).max((c - ce).abs());
+        }
+        assert!(worst < 1e-13, "{worst:e}");
+        // A jump longer than the series' range goes through sin_cos.
+        let (s, c) = trig.advance(2.5);
+        assert_eq!((s, c), 2.5f64.sin_cos());
     }
 }
