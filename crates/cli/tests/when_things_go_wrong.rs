@@ -281,6 +281,11 @@ fn forces_in_another_unit_than_declared_fail_the_energy_balance_with_the_unit_na
             &["the crew's handle power", "× the hull's drag power", "crew_limits.power_balance", "in kgf but read as N?", "units.force"],
         );
     }
+    // The speed channel in km/h: the drag, with v³, is 47× too high.
+    let mut case = Case::new("speed_unit");
+    case.set("boat_speed", |_, v| v.parse::<f64>().map_or_else(|_| v.to_owned(), |x| format!("{}", 3.6 * x)));
+    let manifest = case.write();
+    fails(&run(&["analyze"], &[&manifest]), 1, &["crew_limits.power_balance", "in km/h but read as m/s?"]);
     // A manifest may widen the range, e.g. for a boat towed or coasting.
     let mut case = Case::new("force_unit_widened");
     case.manifest_edit("force: Kgf", "force: N");

@@ -206,6 +206,13 @@ impl CrewLimits {
                     None
                 }
             })
+            .or_else(|| {
+                // The drag goes with the speed cubed.
+                [(3.6, "km/h"), (1.943_84, "knots")]
+                    .iter()
+                    .find(|&&(factor, _)| fits(ratio * factor * factor * factor))
+                    .map(|&(factor, unit)| format!(" (a speed {factor}× lower would fit: in {unit} but read as m/s?)"))
+            })
             .unwrap_or_default();
         Err(DynamicsError::ImplausiblePower {
             context: context.to_owned(),
