@@ -25,7 +25,7 @@ pub(crate) fn check_plausible(sessions: &[(&str, &CrewModel)], result: &Calibrat
     for ((name, model), report) in sessions.iter().zip(reports) {
         let sd = standard_deviation(model.measured_boat_accel());
         let rmse = report.rmse_mps2_after;
-        if rmse < sd || !(sd > 0.0) {
+        if rmse < sd || sd.is_nan() || sd <= 0.0 {
             continue;
         }
         return Err(CalibrationError::Implausible {
