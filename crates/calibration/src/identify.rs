@@ -44,7 +44,9 @@ fn diagnosis(model: &CrewModel, result: &Calibration) -> String {
     let mut parts = model.inverted_foot_sensors();
     for (r, crew_rower) in result.rowers.iter().zip(&model.crew.rowers) {
         match (r.gain_at_bound, r.offset_at_bound) {
-            (true, true) => parts.push(format!("{}: gain {:.3} and offset {:.1} N both on their bounds", crew_rower.label(), r.gain, r.offset_n)),
+            (true, true) => {
+                parts.push(format!("{}: gain {:.3} and offset {:.1} N both on their bounds", crew_rower.label(), r.gain, r.offset_n))
+            }
             (true, false) => parts.push(format!("{}: gain {:.3} on its bound", crew_rower.label(), r.gain)),
             (false, true) => parts.push(format!("{}: offset {:.1} N on its bound", crew_rower.label(), r.offset_n)),
             (false, false) => {}

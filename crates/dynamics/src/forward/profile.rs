@@ -240,7 +240,16 @@ impl PeriodicSpline {
         let rhs: Vec<f64> = (0..m).map(|k| 6.0 * (values[(k + 1) % m] - 2.0 * values[k] + values[(k + m - 1) % m]) / (h * h)).collect();
         let second = solve_cyclic(&rhs);
         let omega = 2.0 * std::f64::consts::PI / period_s;
-        Some(PeriodicSpline { values: values.to_vec(), second, period: period_s, step: h, anchor: None, delay: 0.0, omega, inv_step: 1.0 / h })
+        Some(PeriodicSpline {
+            values: values.to_vec(),
+            second,
+            period: period_s,
+            step: h,
+            anchor: None,
+            delay: 0.0,
+            omega,
+            inv_step: 1.0 / h,
+        })
     }
 
     /// The period (s).

@@ -181,7 +181,11 @@ fn curvature_bump(x: f64, eps: f64, inv_eps: f64) -> (f64, f64, f64) {
         return (0.0, 0.0, 0.0);
     }
     let u = 1.0 - x * inv_eps;
-    (0.5 * x * x * u * u * u, x * u * u * u - 1.5 * x * x * u * u * inv_eps, u * u * u - 6.0 * x * u * u * inv_eps + 3.0 * x * x * u * (inv_eps * inv_eps))
+    (
+        0.5 * x * x * u * u * u,
+        x * u * u * u - 1.5 * x * x * u * u * inv_eps,
+        u * u * u - 6.0 * x * u * u * inv_eps + 3.0 * x * x * u * (inv_eps * inv_eps),
+    )
 }
 
 /// Values of a blended profile: `(y, ẏ, ÿ)` at time `t`.
