@@ -6,7 +6,7 @@
 
 use serde::Serialize;
 
-use super::trig::{ChainedTrig, NearTrig};
+use super::trig::NearTrig;
 use super::{ForwardCrew, ForwardRower, ForwardSettings, SimulationFailure};
 use crate::BladeLaw;
 use rowdyn_signal::Seat;
@@ -262,7 +262,7 @@ struct Prep {
 /// sixth of a stroke when each stage's angle went through `sin_cos`, and
 /// they differ from the angle's by one step's error (about 1e-8 with RK4).
 /// The values at a step's start come from the last step's by the
-/// angle-addition series ([`ChainedTrig`]): `sin_cos` at every step took 4 %
+/// angle-addition series ([`NearTrig::advance`]): `sin_cos` at every step took 4 %
 /// of a stroke, and integrated through the whole drive without a reset
 /// they drifted from the angle by up to 6e-6 in a speed matching's stiff
 /// trials. The angle itself places the finish and the geometry at the
@@ -949,7 +949,7 @@ pub fn simulate_period(
     let mut steps = 0usize;
     let mut coarse: Option<f64> = None;
     // Per rower, the last exact sin θ, cos θ of her oar (see the state layout's doc).
-    let mut oar_trig = vec![ChainedTrig::default(); n_rowers];
+    let mut oar_trig = vec![NearTrig::default(); n_rowers];
     let mut ends: Vec<Option<DriveEnd>> = vec![None; n_rowers];
     let mut recovery_work = vec![0.0; n_rowers];
     let mut peak_power = vec![0.0f64; n_rowers];

@@ -66,30 +66,18 @@ impl NearTrig {
         *self = NearTrig(phase, s, c);
         (s, c)
     }
-}
 
-/// The sine and cosine of an angle that moves by small steps (an oar in
-/// its drive, one integration step at a time): each call's values come from
-/// the last call's by [`sin_cos_near`], *chained*, and `sin_cos` is called
-/// only for a step longer than [`NEAR_ANGLE_RAD`]. The rounding of a few
-/// ulps per call adds up to about 1e-14 over a drive's 200 steps, far below
-/// what the integrated sin θ and cos θ drift from the angle in one step.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct ChainedTrig(f64, f64, f64);
-
-impl Default for ChainedTrig {
-    fn default() -> Self {
-        ChainedTrig(f64::NAN, f64::NAN, f64::NAN)
-    }
-}
-
-impl ChainedTrig {
-    /// `(sin φ, cos φ)`, and `φ` becomes the next call's start.
+    /// `(sin φ, cos φ)` for an angle that moves by small steps (an oar in
+    /// its drive, one integration step at a time), and `φ` becomes the next
+    /// call's start: *chained*, unlike [`NearTrig::sin_cos`], so `sin_cos`
+    /// is called only for a step longer than [`NEAR_ANGLE_RAD`]. The
+    /// rounding of a few ulps per call adds up to about 1e-14 over a drive's
+    /// 200 steps, far below what the integrated sin θ and cos θ drift from
+    /// the angle in one step.
     #[inline]
     pub(crate) fn advance(&mut self, phase: f64) -> (f64, f64) {
-        let d = phase - self.0;
-        let (s, c) = if d.abs() <= NEAR_ANGLE_RAD { sin_cos_near(self.1, self.2, d) } else { phase.sin_cos() };
-        *self = ChainedTrig(phase, s, c);
+        let (s, c) = self.sin_cos(phase);
+        *self = NearTrig(phase, s, c);
         (s, c)
     }
 }
@@ -133,7 +121,7 @@ mod tests {
 
     #[test]
     fn chained_small_steps_stay_within_1e_13_of_sin_cos() {
-        let mut trig = ChainedTrig::default();
+        let mut trig = NearTrig::default();
         let mut worst: f64 = 0.0;
         for j in 0..2000 {
             // An oar's drive: −1.0 to +0.7 rad in uneven steps of a few mrad.
