@@ -169,8 +169,9 @@ impl CrewLimits {
     /// Checks the energy of `model`'s averaged stroke: the crew's handle
     /// power must be within [`CrewLimits::power_balance`] of the hull's
     /// drag power at the measured speed. Why: the handle work goes into
-    /// slip, drag and the crew's own motion, and a rowing blade's
-    /// efficiency is 0.6–0.85 (MODEL.md §8), so the ratio is about 1–1.7; a
+    /// slip, drag and the crew's own motion, and a blade's efficiency is
+    /// well below 1 (about 0.72 for `rowingphysics`' single, MODEL.md §8;
+    /// 0.58–0.67 in the shipped crews), so the ratio is about 1–1.7; a
     /// force channel in another unit than declared (kgf read as N is 9.8×)
     /// passes every channel's own range and would give confident numbers
     /// for a crew that cannot move the boat. `context` names the file.
