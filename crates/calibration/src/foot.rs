@@ -225,17 +225,12 @@ pub fn check_same_rowers(sessions: &[(&str, &CrewModel)]) -> Result<(), Calibrat
     Ok(())
 }
 
-/// Index of the finish (maximum of the angle) of an averaged stroke.
-fn finish_index(angle: &[f64]) -> usize {
-    angle.iter().enumerate().fold((0, f64::NEG_INFINITY), |best, (k, a)| if *a > best.1 { (k, *a) } else { best }).0
-}
-
 /// `(Σ_drive |F' − F|, Σ_drive |F|)` of rower `i` in `model` under `correction`.
 fn foot_change_sums(model: &CrewModel, i: usize, correction: &FootCorrection) -> (f64, f64) {
     let rower = &model.rowers[i];
     let own = &correction.rowers()[i];
     let Some(foot) = rower.foot_n.as_deref() else { return (0.0, 0.0) };
-    let finish = finish_index(&rower.angle_rad);
+    let finish = rowdyn_signal::find_finish(&rower.angle_rad, 0, rower.angle_rad.len());
     foot.iter()
         .take(finish + 1)
         .enumerate()

@@ -395,7 +395,7 @@ impl CrewModel {
         for (rower, crew_rower) in self.rowers.iter().zip(&self.crew.rowers) {
             let Some(foot) = rower.foot_n.as_deref() else { continue };
             // The drive: from the catch (sample 0) to the finish, the largest angle.
-            let finish = rower.angle_rad.iter().enumerate().fold((0, f64::NEG_INFINITY), |b, (k, a)| if *a > b.1 { (k, *a) } else { b }).0;
+            let finish = rowdyn_signal::find_finish(&rower.angle_rad, 0, rower.angle_rad.len());
             let drive = &foot[..(finish + 1).min(foot.len())];
             if drive.is_empty() {
                 continue;

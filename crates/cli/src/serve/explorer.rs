@@ -274,8 +274,7 @@ impl Explorer {
             .rowers
             .into_iter()
             .map(|r| {
-                let finish_index =
-                    r.angle_rad.iter().enumerate().fold((0, f64::NEG_INFINITY), |best, (k, a)| if *a > best.1 { (k, *a) } else { best }).0;
+                let finish_index = rowdyn::signal::find_finish(&r.angle_rad, 0, r.angle_rad.len());
                 RowerCurves {
                     seat: r.seat,
                     angle_rad: r.angle_rad,

@@ -133,11 +133,10 @@ enum Phase {
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Blend {
     start_s: f64,
-    duration_s: f64,
     profile_duration_s: f64,
-    /// [`CURVATURE_WINDOW_S`] as a share of `duration_s` (at most 1/3).
+    /// [`CURVATURE_WINDOW_S`] as a share of the blend's duration (at most 1/3).
     window: f64,
-    /// `1/duration_s` and `1/window`: the recovery's forces are asked for
+    /// `1/duration` and `1/window`: the recovery's forces are asked for
     /// at every step, and a division is three times a product's latency.
     inv_duration: f64,
     inv_window: f64,
@@ -169,7 +168,7 @@ impl Blend {
     /// that lasts `profile_duration_s`, with the corrections `com`, `handle`.
     fn new(start_s: f64, duration_s: f64, profile_duration_s: f64, com: [f64; 5], handle: [f64; 5]) -> Blend {
         let window = (CURVATURE_WINDOW_S / duration_s).min(1.0 / 3.0);
-        Blend { start_s, duration_s, profile_duration_s, window, inv_duration: 1.0 / duration_s, inv_window: 1.0 / window, com, handle }
+        Blend { start_s, profile_duration_s, window, inv_duration: 1.0 / duration_s, inv_window: 1.0 / window, com, handle }
     }
 }
 
