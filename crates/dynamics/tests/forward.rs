@@ -233,3 +233,26 @@ fn a_rower_rowing_later_keeps_her_work_and_the_audit_closes() {
     let all = solve_periodic(&both, &settings, &options).unwrap();
     assert!((all.result.mean_speed_mps - v0).abs() < 1e-7, "{} vs {v0}", all.result.mean_speed_mps);
 }
+
+#[test]
+fn the_coast_in_momentum_form_matches_a_coast_sixty_times_finer() {
+    // MODEL.md §8's boat equation while every blade is out of the water,
+    // integrated as `P = m_sys*·v + Σ m_r*·u̇_r`: on the double and on the
+    // hard stop of the analytic crew, its 35 steps of the recovery give the
+    // mean speed, the work and the closure of a coast stepped 60 times finer
+    // (in the form of (4.18), with `ü_r` driving the hull, the same steps
+    // were 2e-5 m/s off on the slip twin, and 10 ms steps were).
+    for (name, crew) in [("double", double().1.crew), ("hard stop", analytic_crew(true))] {
+        let coarse = ForwardSettings::default();
+        let fine = ForwardSettings { recovery_steps: 2000, coast_max_step_s: 0.0005, ..coarse };
+        let options = SolveOptions::default();
+        let a = solve_periodic(&crew, &coarse, &options).unwrap();
+        let b = solve_periodic(&crew, &fine, &SolveOptions { step_s: Some(a.step_s), ..options.clone() }).unwrap();
+        let (ra, rb) = (&a.result, &b.result);
+        let dv = ra.mean_speed_mps - rb.mean_speed_mps;
+        eprintln!("{name}: Δv̄ {dv:+.2e} m/s, steps {} vs {}, closure/W {:.1e}", ra.steps, rb.steps, ra.closure_j() / ra.handle_j());
+        assert!(dv.abs() < 1e-6, "{name}: {dv:e}");
+        assert!((ra.crew_j() - rb.crew_j()).abs() < 1e-5 * ra.handle_j(), "{name}: W_crew {} vs {}", ra.crew_j(), rb.crew_j());
+        assert!(ra.closure_j().abs() < 2e-5 * ra.handle_j(), "{name}: closure {}", ra.closure_j());
+    }
+}

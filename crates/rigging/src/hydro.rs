@@ -15,7 +15,8 @@
 
 use rowdyn_calibration::BladeFit;
 use rowdyn_dynamics::{
-    solve_periodic, CrewModel, Effort, ForwardBaseline, ForwardCrew, ForwardSettings, OarGeometry, PeriodicState, SolveOptions,
+    solve_periodic, CrewModel, Effort, ForwardBaseline, ForwardCrew, ForwardRower, ForwardSettings, OarGeometry, PeriodicState,
+    SolveOptions,
 };
 use serde::Serialize;
 
@@ -184,6 +185,7 @@ impl HydroModel {
 
     fn solve(&self, changes: &[RiggingChange], warm: Option<&HydroSummary>, keep: bool) -> Result<PeriodicState, Infeasible> {
         let crew = self.crew(changes);
+        let geometric: Vec<f64> = crew.rowers.iter().map(ForwardRower::geometric_work_j).collect();
         let (start, efforts, jacobian) = match warm {
             Some(w) => (w.start_speed_mps, w.efforts.clone(), w.jacobian.clone()),
             None => {
@@ -193,8 +195,8 @@ impl HydroModel {
                 let mut efforts = self.state.efforts.clone();
                 let mut jacobian = self.state.jacobian.clone();
                 let n = efforts.len() + 1;
-                for (i, (e, r)) in efforts.iter_mut().zip(&crew.rowers).enumerate() {
-                    let ratio = self.geometric_j.get(i).map_or(1.0, |g| g / r.geometric_work_j());
+                for (i, (e, g)) in efforts.iter_mut().zip(&geometric).enumerate() {
+                    let ratio = self.geometric_j.get(i).map_or(1.0, |base| base / g);
                     if ratio.is_finite() && ratio > 0.0 {
                         *e *= ratio;
                         if jacobian.len() == n * n {
@@ -211,6 +213,7 @@ impl HydroModel {
             start_speed_mps: Some(start),
             efforts: Some(efforts.iter().zip(changes).map(|(e, c)| e * c.power).collect()),
             jacobian: Some(jacobian),
+            geometric_work_j: Some(geometric),
             keep_trajectory: keep,
             step_s: Some(self.state.step_s),
             ..SolveOptions::default()

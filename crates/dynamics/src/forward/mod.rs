@@ -174,14 +174,22 @@ pub struct ForwardSettings {
     /// 2.78; each step takes the oars' damping at its start, within one to
     /// four times a conservative step from the peak pull's slip.
     pub stiffness_step: f64,
-    /// The largest step anywhere (s).
+    /// The largest step while some rower is in her drive or before her
+    /// catch, and in the first curvature window of a recovery (s).
     pub max_step_s: f64,
     /// The time integrator.
     pub integrator: Integrator,
     /// The drive's step with [`Integrator::Ros2`] (s).
     pub rosenbrock_step_s: f64,
-    /// Steps over the part of the stroke where every rower is in her recovery.
+    /// Steps over the part of the stroke where every rower is out of the
+    /// water (in her recovery or its tail): the crew coasts, and the boat's
+    /// equation is integrated in its momentum form, whose forcing is smooth
+    /// (35 steps of about 30 ms move the mean speed by less than 3e-7 m/s
+    /// from 800 steps on the shipped crews). The first curvature window
+    /// after each drive's end is stepped at [`ForwardSettings::max_step_s`].
     pub recovery_steps: usize,
+    /// The largest step while the crew coasts (s).
+    pub coast_max_step_s: f64,
     /// `|v(T) − v(0)|` accepted as periodic (m/s).
     pub tolerance_mps: f64,
     /// `|W − W_target|/W_target` accepted (and, with a speed target,
@@ -211,7 +219,8 @@ impl Default for ForwardSettings {
             max_step_s: 0.01,
             integrator: Integrator::Rk4,
             rosenbrock_step_s: 0.0025,
-            recovery_steps: 100,
+            recovery_steps: 35,
+            coast_max_step_s: 0.03,
             tolerance_mps: 1e-9,
             tolerance_relative: 1e-9,
             max_iterations: 40,

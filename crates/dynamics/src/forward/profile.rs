@@ -326,6 +326,31 @@ impl PeriodicSpline {
         })
     }
 
+    /// `(S'(t), S''(t))`: [`PeriodicSpline::eval`]'s last two values, the
+    /// same arithmetic but for the anchor's sine and cosine, taken near
+    /// their last phase (`near`, see [`NearTrig`]): a rower's velocity and
+    /// acceleration while the crew coasts.
+    #[inline]
+    pub(crate) fn rates_near(&self, t: f64, near: &std::cell::Cell<NearTrig>) -> (f64, f64) {
+        let t = t - self.delay;
+        let (k, k1, u) = self.interval(t);
+        let (y0, y1, m0, m1) = (self.values[k], self.values[k1], self.second[k], self.second[k1]);
+        let h = self.step;
+        let v = 1.0 - u;
+        let d1 = (y1 - y0) / h + h / 6.0 * (-(3.0 * v * v - 1.0) * m0 + (3.0 * u * u - 1.0) * m1);
+        let d2 = v * m0 + u * m1;
+        match self.anchor {
+            None => (d1, d2),
+            Some((t0, _, w)) => {
+                let omega = self.omega;
+                let mut trig = near.get();
+                let (sin, cos) = trig.sin_cos(omega * (t - t0));
+                near.set(trig);
+                (d1 - w * cos, d2 + w * omega * sin)
+            }
+        }
+    }
+
     /// `S''(t)` with the anchor's sine of its phase by `sine`.
     #[inline]
     fn second_derivative_with(&self, t: f64, sine: impl FnOnce(f64) -> f64) -> f64 {

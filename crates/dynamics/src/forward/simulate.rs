@@ -227,6 +227,31 @@ fn blend_accel(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &
     (y2 * d0 * d0 + dot) * (inv * inv)
 }
 
+/// `(ẏ, ÿ)` of a blended profile at time `t`: [`blend_eval`]'s last two
+/// values, the same arithmetic but for the path's anchor sine and cosine,
+/// taken near their last phase `near` (asked for at every coasting step).
+#[inline]
+fn blend_rates(
+    path: &super::PeriodicSpline,
+    profile_start: f64,
+    b: &Blend,
+    c: &[f64; 5],
+    t: f64,
+    near: &std::cell::Cell<NearTrig>,
+) -> (f64, f64) {
+    let d0 = b.profile_duration_s;
+    let inv = b.inv_duration;
+    let x = (t - b.start_s) * inv;
+    let (y1, y2) = path.rates_near(profile_start + x * d0, near);
+    let (x2, x3, x4) = (x * x, x * x * x, x * x * x * x);
+    let (_, q1, q2) = curvature_bump(x, b.window, b.inv_window);
+    let (_, p1, p2) = curvature_bump(1.0 - x, b.window, b.inv_window);
+    let h1 = [-30.0 * x2 + 60.0 * x3 - 30.0 * x4, 1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4, q1, -12.0 * x2 + 28.0 * x3 - 15.0 * x4, -p1];
+    let h2 = curvature_basis(x, q2, p2);
+    let dot = |w: &[f64; 5]| w.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
+    ((y1 * d0 + dot(&h1)) * inv, (y2 * d0 * d0 + dot(&h2)) * (inv * inv))
+}
+
 /// A rower's constants for one simulation.
 #[derive(Debug, Clone)]
 struct Prep {
@@ -283,6 +308,8 @@ struct Sim<'a> {
     /// it twice at each of `t + h/2` and `t + h` (the next step's start).
     /// Emptied at every change of phase ([`Sim::forget`]).
     com_accel_at: Vec<std::cell::Cell<(f64, f64)>>,
+    /// The same for `(t, u̇_r(t), ü_r(t))`, asked for while the crew coasts.
+    com_rates_at: Vec<std::cell::Cell<(f64, f64, f64)>>,
     /// The same for the kept extra force.
     extra_at: std::cell::Cell<(f64, f64)>,
     /// Per rower outside her drive, the sine of her centre-of-mass path's
@@ -335,6 +362,9 @@ impl Sim<'_> {
         for c in &self.com_accel_at {
             c.set((f64::NAN, 0.0));
         }
+        for c in &self.com_rates_at {
+            c.set((f64::NAN, 0.0, 0.0));
+        }
         self.extra_at.set((f64::NAN, 0.0));
     }
 
@@ -380,22 +410,49 @@ impl Sim<'_> {
         }
     }
 
-    /// The rates that move while every rower is out of the water (all in
-    /// her recovery or its tail): `[v̇, v, Ẇ_drag]` and each rower's
-    /// `Ẇ_crew`, by the same arithmetic as [`Sim::rhs`] (whose other rates
-    /// are all 0 then), so a coasting step is an RK4 step bit for bit.
+    /// `(u̇_r, ü_r)` of rower `i` outside her drive at time `t`, cached
+    /// (see [`Sim::com_accel_outside`]).
     #[inline]
-    fn coast_rates(&self, t: f64, v: f64, crew: &mut [f64]) -> [f64; CREW] {
-        let mut force = -self.crew.drag_c1 * v * v.abs();
+    fn com_rates_outside(&self, i: usize, t: f64) -> (f64, f64) {
+        let cell = &self.com_rates_at[i];
+        let (at, velocity, accel) = cell.get();
+        if at.to_bits() == t.to_bits() {
+            return (velocity, accel);
+        }
+        let r = self.rower(i);
+        let near = &self.anchor_trig[i];
+        let (velocity, accel) = match self.phases[i] {
+            Phase::Recovery(b) => blend_rates(&r.profile.com_path, self.prep[i].finish_profile_s, &b, &b.com, t, near),
+            _ => r.profile.com_path.rates_near(t, near),
+        };
+        cell.set((t, velocity, accel));
+        (velocity, accel)
+    }
+
+    /// The rowers' momentum relative to the hull, `Σ m_r*·u̇_r` (N·s), at
+    /// time `t` while every rower is out of the water.
+    #[inline]
+    fn crew_momentum(&self, t: f64) -> f64 {
+        self.prep.iter().enumerate().map(|(i, p)| p.mass * self.com_rates_outside(i, t).0).sum()
+    }
+
+    /// The rates that move while every rower is out of the water (all in
+    /// her recovery or its tail), in the momentum form of the boat's
+    /// equation: with `P = m_sys*·v_b + Σ m_r*·u̇_r`, (4.18) is
+    /// `Ṗ = −C1·v_b|v_b| + F_extra`. Returns `[Ṗ, v, Ẇ_drag]` at time `t`
+    /// and momentum `momentum`, and in `crew` each rower's
+    /// `m_r*·ü_r·(v_b − v_ref)`: her `Ẇ_crew` less the part that
+    /// [`Rk4::coast`] integrates exactly.
+    #[inline]
+    fn coast_rates(&self, t: f64, momentum: f64, v_ref: f64, crew: &mut [f64]) -> [f64; CREW] {
+        let v = (momentum - self.crew_momentum(t)) * self.inv_system_kg;
         let extra = self.extra_force(t);
-        force += extra;
+        let force = -self.crew.drag_c1 * v * v.abs() + extra;
         let drag = self.crew.drag_c1 * v * v * v.abs() - extra * v;
         for (i, (p, w)) in self.prep.iter().zip(crew.iter_mut()).enumerate() {
-            let com_accel = self.com_accel_outside(i, t);
-            force -= p.mass * com_accel;
-            *w = p.mass * com_accel * v;
+            *w = p.mass * self.com_rates_outside(i, t).1 * (v - v_ref);
         }
-        [force * self.inv_system_kg, v, drag]
+        [force, v, drag]
     }
 
     /// The stiff columns of `∂f/∂y` at `(t, y)`: those of every drive
@@ -490,41 +547,45 @@ impl Sim<'_> {
         rate
     }
 
-    /// `dy/dt` at `(t, y)`.
+    /// `dy/dt` at `(t, y)`. It reads only the boat speed and each rower's
+    /// `θ̇`, `sin θ`, `cos θ` of `y` (see [`Rk4::step`]'s stages).
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-        let v = y[0];
+        // Each rower's rows as a chunk of PER: constant indices in it need no
+        // bounds checks (they were a tenth of this function).
+        let (boat, rowers) = y.split_at(CREW);
+        let (boat_rates, rower_rates) = dy.split_at_mut(CREW);
+        let v = boat[0];
         let mut force = -self.crew.drag_c1 * v * v.abs();
         let extra = self.extra_force(t);
         force += extra;
-        dy[1] = v;
-        dy[2] = self.crew.drag_c1 * v * v * v.abs() - extra * v;
-        for i in 0..self.prep.len() {
-            let o = CREW + PER * i;
-            let p = &self.prep[i];
-            let com_accel = if self.phases[i] == Phase::Drive {
-                let omega = y[o + 1];
-                let (sin, cos) = (y[o + SIN], y[o + COS]);
+        boat_rates[1] = v;
+        boat_rates[2] = self.crew.drag_c1 * v * v * v.abs() - extra * v;
+        let each = self.prep.iter().zip(&self.phases).zip(rowers.chunks_exact(PER).zip(rower_rates.chunks_exact_mut(PER)));
+        for (i, ((p, phase), (state, rates))) in each.enumerate() {
+            let com_accel = if *phase == Phase::Drive {
+                let omega = state[1];
+                let (sin, cos) = (state[SIN], state[COS]);
                 let d = self.drive(i, (sin, cos), omega, v);
                 force += p.oars * d.blade_n * cos;
-                dy[o] = omega;
-                dy[o + SIN] = omega * cos;
-                dy[o + COS] = -omega * sin;
-                dy[o + 1] = d.angle_accel;
-                dy[o + 2] = p.oars * d.handle_n * p.inboard * omega;
-                dy[o + 3] = p.oars * d.blade_n * d.slip_mps;
-                dy[o + 4] = p.oars * d.blade_n * cos * v;
-                dy[o + 6] = d.slip_mps;
+                rates[0] = omega;
+                rates[SIN] = omega * cos;
+                rates[COS] = -omega * sin;
+                rates[1] = d.angle_accel;
+                rates[2] = p.oars * d.handle_n * p.inboard * omega;
+                rates[3] = p.oars * d.blade_n * d.slip_mps;
+                rates[4] = p.oars * d.blade_n * cos * v;
+                rates[6] = d.slip_mps;
                 d.com_accel
             } else {
                 for k in [0, 1, 2, 3, 4, 6, SIN, COS] {
-                    dy[o + k] = 0.0;
+                    rates[k] = 0.0;
                 }
                 self.com_accel_outside(i, t)
             };
             force -= p.mass * com_accel;
-            dy[o + 5] = p.mass * com_accel * v;
+            rates[5] = p.mass * com_accel * v;
         }
-        dy[0] = force * self.inv_system_kg;
+        boat_rates[0] = force * self.inv_system_kg;
     }
 }
 
@@ -651,33 +712,48 @@ impl Rk4 {
     }
 
     /// One RK4 step from `(t, y)` while every rower is out of the water
-    /// (no drive, no trajectory kept): only the boat's speed, its integrals
-    /// and the rowers' `W_crew` move, each by the arithmetic of
-    /// [`Rk4::step`] (the same values bit for bit), and the rest of the
-    /// state is carried over. Why: a quarter of a stroke's steps are these,
-    /// and the full right-hand side spends most of their time on rows that
-    /// are 0.
+    /// (no drive): only the boat's speed, its integrals and the rowers'
+    /// `W_crew` move, and the rest of the state is carried over. The boat's
+    /// equation is taken in its momentum form ([`Sim::coast_rates`]). Why:
+    /// in (4.18) the rowers' accelerations drive the hull directly, and a
+    /// recovery's `ü_r` is only continuous (its profile's spline is C²),
+    /// which held RK4 to short steps; the momentum `P` sees the rowers
+    /// through `u̇_r` alone and is smooth, so the coasting steps can be
+    /// several times longer for the same accuracy. For the same reason each
+    /// rower's `W_crew = ∫m_r*·ü_r·v_b dt` is split as
+    /// `m_r*·v_b(t)·[u̇_r]` (exact) `+ ∫m_r*·ü_r·(v_b − v_b(t)) dt`: the
+    /// quadrature sees the corners of `ü_r` only through the second part,
+    /// which is a hundred times smaller within a step.
     fn coast(&mut self, sim: &Sim, t: f64, y: &[f64], h: f64, out: &mut [f64]) {
         out.copy_from_slice(y);
         let n = sim.prep.len();
-        // Stage k's W_crew rates in k1[k·n..(k + 1)·n] (k1 is 3 + 9n long).
+        // Each rower's u̇_r at the step's start in k1[4n..5n] (k1 is 3 + 9n
+        // long), and stage k's W_crew rates in k1[k·n..(k + 1)·n].
+        for i in 0..n {
+            self.k1[4 * n + i] = sim.com_rates_outside(i, t).0;
+        }
+        let p0 = sim.crew.system_star_kg * y[0] + sim.crew_momentum(t);
         let mut boat = [[0.0; CREW]; 4];
         for stage in 0..4 {
-            let (at, v) = match stage {
-                0 => (t, y[0]),
-                1 | 2 => (t + 0.5 * h, y[0] + 0.5 * h * boat[stage - 1][0]),
-                _ => (t + h, y[0] + h * boat[2][0]),
+            let (at, p) = match stage {
+                0 => (t, p0),
+                1 | 2 => (t + 0.5 * h, p0 + 0.5 * h * boat[stage - 1][0]),
+                _ => (t + h, p0 + h * boat[2][0]),
             };
-            boat[stage] = sim.coast_rates(at, v, &mut self.k1[stage * n..(stage + 1) * n]);
+            boat[stage] = sim.coast_rates(at, p, y[0], &mut self.k1[stage * n..(stage + 1) * n]);
         }
         let sixth = h / 6.0;
         let combine = |y: f64, k: [f64; 4]| y + sixth * (k[0] + 2.0 * (k[1] + k[2]) + k[3]);
-        for m in 0..CREW {
+        let p1 = combine(p0, [boat[0][0], boat[1][0], boat[2][0], boat[3][0]]);
+        out[0] = (p1 - sim.crew_momentum(t + h)) * sim.inv_system_kg;
+        for m in 1..CREW {
             out[m] = combine(y[m], [boat[0][m], boat[1][m], boat[2][m], boat[3][m]]);
         }
-        for i in 0..n {
+        for (i, p) in sim.prep.iter().enumerate() {
             let o = CREW + PER * i + 5;
-            out[o] = combine(y[o], [self.k1[i], self.k1[n + i], self.k1[2 * n + i], self.k1[3 * n + i]]);
+            // u̇_r at t + h is cached (the last stage's).
+            let exact = p.mass * y[0] * (sim.com_rates_outside(i, t + h).0 - self.k1[4 * n + i]);
+            out[o] = combine(y[o] + exact, [self.k1[i], self.k1[n + i], self.k1[2 * n + i], self.k1[3 * n + i]]);
         }
     }
 
@@ -758,18 +834,26 @@ impl Rk4 {
             }
             return;
         }
-        // Zipped, not indexed: the stages are the state's length, and the
-        // loops run without bounds checks.
-        let stage = |tmp: &mut [f64], k: &[f64], a: f64| {
-            for ((t, y), k) in tmp.iter_mut().zip(y).zip(k) {
-                *t = y + a * k;
+        // A stage's state only in the rows that the right-hand side reads
+        // (the boat speed and each rower's θ̇, sin θ, cos θ): the angle and
+        // the integrals never feed back, and the step's sum below takes
+        // every row. Why: the stages are each other's critical path, and
+        // these are a third of the rows.
+        #[inline(always)]
+        fn stage(tmp: &mut [f64], y: &[f64], k: &[f64], a: f64) {
+            tmp[0] = y[0] + a * k[0];
+            let rows = tmp[CREW..].chunks_exact_mut(PER).zip(y[CREW..].chunks_exact(PER).zip(k[CREW..].chunks_exact(PER)));
+            for (t, (y, k)) in rows {
+                for j in [1, SIN, COS] {
+                    t[j] = y[j] + a * k[j];
+                }
             }
-        };
-        stage(&mut self.tmp, &self.k1, 0.5 * h);
+        }
+        stage(&mut self.tmp, y, &self.k1, 0.5 * h);
         sim.rhs(t + 0.5 * h, &self.tmp, &mut self.k2);
-        stage(&mut self.tmp, &self.k2, 0.5 * h);
+        stage(&mut self.tmp, y, &self.k2, 0.5 * h);
         sim.rhs(t + 0.5 * h, &self.tmp, &mut self.k3);
-        stage(&mut self.tmp, &self.k3, h);
+        stage(&mut self.tmp, y, &self.k3, h);
         sim.rhs(t + h, &self.tmp, &mut self.k4);
         let sixth = h / 6.0;
         for ((((o, y), k1), (k2, k3)), k4) in out.iter_mut().zip(y).zip(&self.k1).zip(self.k2.iter().zip(&self.k3)).zip(&self.k4) {
@@ -930,6 +1014,7 @@ pub fn simulate_period(
         phases: vec![Phase::Waiting; n_rowers],
         tail_start,
         com_accel_at: vec![std::cell::Cell::new((f64::NAN, 0.0)); n_rowers],
+        com_rates_at: vec![std::cell::Cell::new((f64::NAN, 0.0, 0.0)); n_rowers],
         extra_at: std::cell::Cell::new((f64::NAN, 0.0)),
         anchor_trig: vec![std::cell::Cell::new(NearTrig::default()); n_rowers],
         inv_system_kg: 1.0 / crew.system_star_kg,
@@ -995,19 +1080,30 @@ pub fn simulate_period(
                 step_s
             }
         } else {
-            *coarse.get_or_insert_with(|| ((end - t) / settings.recovery_steps.max(1) as f64).min(settings.max_step_s))
+            *coarse.get_or_insert_with(|| ((end - t) / settings.recovery_steps.max(1) as f64).min(settings.coast_max_step_s))
         };
         let mut breakpoint = end;
         for (i, p) in sim.prep.iter().enumerate() {
             if sim.phases[i] == Phase::Waiting && p.catch_s > t + eps {
                 breakpoint = breakpoint.min(p.catch_s);
             }
+            // Within a recovery's first curvature window (its acceleration
+            // turns from the drive's end to the profile's, sharply after a
+            // hard stop at the finish) the coast takes the drive's longest
+            // steps, and the window's end is a breakpoint.
+            if let (false, Phase::Recovery(b)) = (active, sim.phases[i]) {
+                let first_ends = b.start_s + b.window / b.inv_duration;
+                if t < first_ends - eps {
+                    h = h.min(settings.max_step_s);
+                    breakpoint = breakpoint.min(first_ends);
+                }
+            }
         }
         if t < tail_start - eps {
             breakpoint = breakpoint.min(tail_start);
         }
         h = h.min(breakpoint - t);
-        if active || trajectory.is_some() {
+        if active {
             rk.start(&sim, t, &y);
             // Her handle power at the step's start is the rate of her W_handle
             // row, `n·F_handle,v·l_in*·θ̇` (k1 holds it).
@@ -1021,6 +1117,10 @@ pub fn simulate_period(
             }
             rk.step(&sim, t, &y, h, &mut next);
         } else {
+            if let Some(tr) = trajectory.as_mut() {
+                sim.rhs(t, &y, &mut rk.k1);
+                tr.push(&sim, t, &y, &rk.k1);
+            }
             rk.coast(&sim, t, &y, h, &mut next);
         }
         steps += 1;

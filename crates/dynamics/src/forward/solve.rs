@@ -26,6 +26,10 @@ pub struct SolveOptions {
     pub jacobian: Option<Vec<f64>>,
     /// Keep the converged stroke's trajectory.
     pub keep_trajectory: bool,
+    /// Every rower's [`super::ForwardRower::geometric_work_j`] (J), when the
+    /// caller has it already (`None`: computed here). It sets the drive's
+    /// step and the first guesses of the efforts.
+    pub geometric_work_j: Option<Vec<f64>>,
     /// The drive's integration step (s), e.g. the step of the baseline's
     /// solve, so that an unchanged crew repeats its stroke exactly and a
     /// sweep's configurations share one discretisation. It is used unless the
@@ -91,30 +95,40 @@ impl Layout {
 pub fn solve_periodic(crew: &ForwardCrew, settings: &ForwardSettings, options: &SolveOptions) -> Result<PeriodicState, SimulationFailure> {
     crew.validate(settings)?;
     let factor0 = if options.blade_factor > 0.0 { options.blade_factor } else { 1.0 };
+    // The step from the crew alone (not from the first guess), so that
+    // one crew always gives the same discrete stroke.
+    let geometric: Vec<f64> = match &options.geometric_work_j {
+        Some(g) if g.len() == crew.rowers.len() => g.clone(),
+        _ => crew.rowers.iter().map(geometric_work_j).collect(),
+    };
+    let nominal: Vec<f64> = crew
+        .rowers
+        .iter()
+        .zip(&geometric)
+        .map(|(r, g)| match r.effort {
+            Effort::Force(l) => l,
+            Effort::Work(w) => w / g.max(1e-9),
+        })
+        .collect();
+    let nominal_speed = speed_estimate(crew, &nominal, &geometric);
+    let guess = FirstGuess { efforts: &nominal, geometric_work_j: &geometric };
     let step_for = |factor: f64| {
-        // The step from the crew alone (not from the first guess), so that
-        // one crew always gives the same discrete stroke.
-        let nominal: Vec<f64> = crew
-            .rowers
-            .iter()
-            .map(|r| match r.effort {
-                Effort::Force(l) => l,
-                Effort::Work(w) => w / geometric_work_j(r).max(1e-9),
-            })
-            .collect();
-        let h = drive_step_s(crew, settings, &nominal, factor, speed_estimate(crew, &nominal));
+        let h = drive_step_s(crew, settings, &nominal, factor, nominal_speed);
         match options.step_s.filter(|m| *m > 0.0) {
             Some(given) if h >= 0.7 * given => given,
             _ => h,
         }
     };
     let mut step_s = step_for(factor0);
-    let mut state = solve_with_step(crew, settings, options, step_s)?;
+    let mut state = solve_with_step(crew, settings, options, step_s, &guess)?;
     // A fitted blade factor may make the oar stiffer than the first guess
     // did: solve again, from the solution, with the step it needs.
     for _ in 0..3 {
+        if options.speed_target_mps.is_none() || options.step_s.is_some() {
+            break;
+        }
         let needed = step_for(state.blade_factor);
-        if options.speed_target_mps.is_none() || needed >= 0.99 * step_s || options.step_s.is_some() {
+        if needed >= 0.99 * step_s {
             break;
         }
         step_s = needed;
@@ -126,10 +140,17 @@ pub fn solve_periodic(crew: &ForwardCrew, settings: &ForwardSettings, options: &
             ..options.clone()
         };
         let used = state.iterations;
-        state = solve_with_step(crew, settings, &warm, step_s)?;
+        state = solve_with_step(crew, settings, &warm, step_s, &guess)?;
         state.iterations += used;
     }
     Ok(state)
+}
+
+/// The crew's own first guesses: every rower's effort from her kept force
+/// or work and geometric work, and the geometric works (J).
+struct FirstGuess<'a> {
+    efforts: &'a [f64],
+    geometric_work_j: &'a [f64],
 }
 
 /// [`solve_periodic`] with a given drive step.
@@ -138,6 +159,7 @@ fn solve_with_step(
     settings: &ForwardSettings,
     options: &SolveOptions,
     step_s: f64,
+    guess: &FirstGuess,
 ) -> Result<PeriodicState, SimulationFailure> {
     let layout = Layout {
         work_rowers: crew.rowers.iter().enumerate().filter(|(_, r)| matches!(r.effort, Effort::Work(_))).map(|(i, _)| i).collect(),
@@ -152,21 +174,17 @@ fn solve_with_step(
     let factor0 = if options.blade_factor > 0.0 { options.blade_factor } else { 1.0 };
     let mut efforts: Vec<f64> = match &options.efforts {
         Some(e) if e.len() == crew.rowers.len() => e.clone(),
-        _ => crew
-            .rowers
-            .iter()
-            .map(|r| match r.effort {
-                Effort::Force(l) => l,
-                Effort::Work(w) => w / geometric_work_j(r).max(1e-9),
-            })
-            .collect(),
+        _ => guess.efforts.to_vec(),
     };
     for (e, r) in efforts.iter_mut().zip(&crew.rowers) {
         if let Effort::Force(l) = r.effort {
             *e = l;
         }
     }
-    let v0 = options.start_speed_mps.filter(|v| v.is_finite() && *v > 0.0).unwrap_or_else(|| speed_estimate(crew, &efforts));
+    let v0 = options
+        .start_speed_mps
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .unwrap_or_else(|| speed_estimate(crew, &efforts, guess.geometric_work_j));
     let mut x = vec![0.0; n];
     x[0] = v0;
     for (k, &i) in layout.work_rowers.iter().enumerate() {
@@ -411,14 +429,14 @@ pub(crate) fn geometric_work_j(r: &super::ForwardRower) -> f64 {
 
 /// A first guess of the steady speed: drag balances ~75 % of the crew's
 /// handle power, `C1·v³ = 0.75·ΣW/T`.
-fn speed_estimate(crew: &ForwardCrew, efforts: &[f64]) -> f64 {
+fn speed_estimate(crew: &ForwardCrew, efforts: &[f64], geometric_work_j: &[f64]) -> f64 {
     let work: f64 = crew
         .rowers
         .iter()
-        .zip(efforts)
-        .map(|(r, e)| match r.effort {
+        .zip(efforts.iter().zip(geometric_work_j))
+        .map(|(r, (e, g))| match r.effort {
             Effort::Work(w) => w,
-            Effort::Force(_) => e * geometric_work_j(r),
+            Effort::Force(_) => e * g,
         })
         .sum();
     let v = (0.75 * work / crew.period_s / crew.drag_c1.max(1e-9)).cbrt();
