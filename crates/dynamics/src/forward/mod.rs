@@ -174,8 +174,7 @@ pub struct ForwardSettings {
     /// 2.78; each step takes the oars' damping at its start, within one to
     /// four times a conservative step from the peak pull's slip.
     pub stiffness_step: f64,
-    /// The largest step while some rower is in her drive or before her
-    /// catch, and in the first curvature window of a recovery (s).
+    /// The largest step while some rower is in her drive or before her catch (s).
     pub max_step_s: f64,
     /// The time integrator.
     pub integrator: Integrator,
@@ -185,8 +184,9 @@ pub struct ForwardSettings {
     /// water (in her recovery or its tail): the crew coasts, and the boat's
     /// equation is integrated in its momentum form, whose forcing is smooth
     /// (35 steps of about 30 ms move the mean speed by less than 3e-7 m/s
-    /// from 800 steps on the shipped crews). The first curvature window
-    /// after each drive's end is stepped at [`ForwardSettings::max_step_s`].
+    /// from 800 steps on the shipped crews), and at least ten over the
+    /// first 0.15 s after each drive's end (where her acceleration turns
+    /// from the drive's to the profile's).
     pub recovery_steps: usize,
     /// The largest step while the crew coasts (s).
     pub coast_max_step_s: f64,

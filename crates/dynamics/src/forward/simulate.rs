@@ -158,6 +158,13 @@ impl Blend {
     }
 }
 
+/// The fewest coasting steps over a recovery's first curvature window
+/// ([`CURVATURE_WINDOW_S`]): on a drive that ends in a hard stop (the
+/// forward tests' analytic crew) 10 keep the stroke's energy closed to
+/// 1.2e-5 of the handle work (6.7e-6 with 15, 1.0e-4 with the window's
+/// 5 longest steps).
+const WINDOW_STEPS: f64 = 10.0;
+
 /// How long after the drive's end (and before the tail's start) the
 /// recovery's acceleration is blended from the drive's to the profile's (s):
 /// about the time a rower takes to send her hands away at the finish.
@@ -1089,12 +1096,13 @@ pub fn simulate_period(
             }
             // Within a recovery's first curvature window (its acceleration
             // turns from the drive's end to the profile's, sharply after a
-            // hard stop at the finish) the coast takes the drive's longest
-            // steps, and the window's end is a breakpoint.
+            // hard stop at the finish) the coast takes at least
+            // `WINDOW_STEPS` steps, and the window's end is a breakpoint.
             if let (false, Phase::Recovery(b)) = (active, sim.phases[i]) {
-                let first_ends = b.start_s + b.window / b.inv_duration;
+                let window_s = b.window / b.inv_duration;
+                let first_ends = b.start_s + window_s;
                 if t < first_ends - eps {
-                    h = h.min(settings.max_step_s);
+                    h = h.min(window_s / WINDOW_STEPS);
                     breakpoint = breakpoint.min(first_ends);
                 }
             }
