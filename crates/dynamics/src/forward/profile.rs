@@ -14,6 +14,11 @@ use super::trig::NearTrig;
 pub struct ForceCurve {
     values: Vec<f64>,
     peak: f64,
+    /// Per interval `j` the line `f = a + b·x` through its ends, in the
+    /// table's own coordinate `x = n·s`: one product and one sum after the
+    /// index, which sits on the forward simulation's critical path.
+    #[serde(skip)]
+    lines: Vec<(f64, f64)>,
 }
 
 impl ForceCurve {
@@ -23,7 +28,15 @@ impl ForceCurve {
             return None;
         }
         let peak = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        Some(ForceCurve { values, peak })
+        let lines = values
+            .windows(2)
+            .enumerate()
+            .map(|(j, w)| {
+                let slope = w[1] - w[0];
+                (w[0] - j as f64 * slope, slope)
+            })
+            .collect();
+        Some(ForceCurve { values, peak, lines })
     }
 
     /// From pairs `(s_k, f_k)` with strictly increasing `s_k` covering
@@ -51,12 +64,10 @@ impl ForceCurve {
     pub fn at(&self, s: f64) -> f64 {
         // Indices through u32: the conversions from and to f64 are single
         // instructions there (a table is far shorter than 2³²).
-        let n = (self.values.len() - 1) as u32;
+        let n = self.lines.len() as u32;
         let x = s.clamp(0.0, 1.0) * f64::from(n);
-        let j = (x as u32).min(n - 1);
-        let w = x - f64::from(j);
-        let j = j as usize;
-        self.values[j] + w * (self.values[j + 1] - self.values[j])
+        let (a, b) = self.lines[(x as u32).min(n - 1) as usize];
+        a + b * x
     }
 
     /// The largest tabulated value (N).
