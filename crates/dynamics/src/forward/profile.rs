@@ -584,9 +584,12 @@ mod tests {
             // Inside the period, before it, after it, on the nodes.
             for k in -130..130 {
                 let t = k as f64 * 0.0371;
-                let (v, _, d2) = s.eval(t);
+                let (v, d1, d2) = s.eval(t);
                 assert_eq!(s.value(t).to_bits(), v.to_bits(), "{t}");
                 assert_eq!(s.second_derivative(t).to_bits(), d2.to_bits(), "{t}");
+                // The coast's rates: a fresh anchor phase is sin_cos's own.
+                let near = std::cell::Cell::new(NearTrig::default());
+                assert_eq!(s.rates_near(t, &near), (d1, d2), "{t}");
             }
             for k in 0..m {
                 let t = k as f64 * period / m as f64;

@@ -199,18 +199,25 @@ fn blend_eval(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[
     let d0 = b.profile_duration_s;
     let x = (t - b.start_s) * b.inv_duration;
     let (y, y1, y2) = path.eval(profile_start + x * d0);
-    let (x2, x3, x4, x5) = (x * x, x * x * x, x * x * x * x, x * x * x * x * x);
+    let (x3, x4, x5) = (x * x * x, x * x * x * x, x * x * x * x * x);
     // Quintic Hermite basis for value and slope at 0 and slope at 1 (each
     // with zero curvature at both ends), and the local curvature bumps at 0
     // and (mirrored, so its curvature is +1) at 1.
     let (q, q1, q2) = curvature_bump(x, b.window, b.inv_window);
     let (p, p1, p2) = curvature_bump(1.0 - x, b.window, b.inv_window);
     let h = [1.0 - 10.0 * x3 + 15.0 * x4 - 6.0 * x5, x - 6.0 * x3 + 8.0 * x4 - 3.0 * x5, q, -4.0 * x3 + 7.0 * x4 - 3.0 * x5, p];
-    let h1 = [-30.0 * x2 + 60.0 * x3 - 30.0 * x4, 1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4, q1, -12.0 * x2 + 28.0 * x3 - 15.0 * x4, -p1];
+    let h1 = slope_basis(x, q1, p1);
     let h2 = curvature_basis(x, q2, p2);
     let dot = |w: &[f64; 5]| w.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
     let inv = b.inv_duration;
     (y + dot(&h), (y1 * d0 + dot(&h1)) * inv, (y2 * d0 * d0 + dot(&h2)) * (inv * inv))
+}
+
+/// The slopes of [`blend_eval`]'s basis at `x`, given the bumps' `q'`, `p'`.
+#[inline]
+fn slope_basis(x: f64, q1: f64, p1: f64) -> [f64; 5] {
+    let (x2, x3, x4) = (x * x, x * x * x, x * x * x * x);
+    [-30.0 * x2 + 60.0 * x3 - 30.0 * x4, 1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4, q1, -12.0 * x2 + 28.0 * x3 - 15.0 * x4, -p1]
 }
 
 /// The curvatures of [`blend_eval`]'s basis at `x`, given the bumps' `q''`, `p''`.
@@ -250,10 +257,9 @@ fn blend_rates(
     let inv = b.inv_duration;
     let x = (t - b.start_s) * inv;
     let (y1, y2) = path.rates_near(profile_start + x * d0, near);
-    let (x2, x3, x4) = (x * x, x * x * x, x * x * x * x);
     let (_, q1, q2) = curvature_bump(x, b.window, b.inv_window);
     let (_, p1, p2) = curvature_bump(1.0 - x, b.window, b.inv_window);
-    let h1 = [-30.0 * x2 + 60.0 * x3 - 30.0 * x4, 1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4, q1, -12.0 * x2 + 28.0 * x3 - 15.0 * x4, -p1];
+    let h1 = slope_basis(x, q1, p1);
     let h2 = curvature_basis(x, q2, p2);
     let dot = |w: &[f64; 5]| w.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
     ((y1 * d0 + dot(&h1)) * inv, (y2 * d0 * d0 + dot(&h2)) * (inv * inv))
@@ -1584,7 +1590,7 @@ mod tests {
     }
 
     #[test]
-    fn the_blends_acceleration_alone_is_blend_evals_to_a_few_ulps() {
+    fn the_blends_acceleration_and_rates_alone_are_blend_evals_to_a_few_ulps() {
         let path = path().anchored_at(0.4);
         for (start, tail, profile_start) in [(1.1, 2.4, 1.0), (0.9, 2.6, 1.05), (1.3, 1.5, 1.2)] {
             let (b, c) = blend_of(&path, start, tail, profile_start, (0.05, -0.8, 12.0));
@@ -1592,11 +1598,15 @@ mod tests {
             let mut bitwise = 0;
             for k in 0..=200 {
                 let t = start + (tail - start) * k as f64 / 200.0;
-                let full = blend_eval(&path, profile_start, &b, &c, t).2;
+                let (_, velocity, full) = blend_eval(&path, profile_start, &b, &c, t);
                 let alone = blend_accel(&path, profile_start, &b, &c, t, &near);
                 // Only the anchor's sine differs (a few ulps of the anchor's term).
                 assert!((alone - full).abs() <= 1e-14 * full.abs().max(1.0), "{t}: {alone} vs {full}");
                 bitwise += usize::from(alone.to_bits() == full.to_bits());
+                // The coast's rates: the same, with the anchor's cosine too.
+                let (rate, accel) = blend_rates(&path, profile_start, &b, &c, t, &near);
+                assert!((rate - velocity).abs() <= 1e-14 * velocity.abs().max(1.0), "{t}: {rate} vs {velocity}");
+                assert!((accel - full).abs() <= 1e-14 * full.abs().max(1.0), "{t}: {accel} vs {full}");
             }
             assert!(bitwise > 0, "the exact phases are sin_cos's own");
         }
