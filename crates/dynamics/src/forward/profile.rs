@@ -320,21 +320,17 @@ impl PeriodicSpline {
     /// asked for at every step of the forward simulation).
     #[inline]
     pub fn second_derivative(&self, t: f64) -> f64 {
-        self.second_derivative_with(t, f64::sin)
-    }
-
-    /// [`PeriodicSpline::second_derivative`] with the anchor's sine taken
-    /// near its last phase (`near`, see [`NearTrig`]): within a few ulps
-    /// of it, for the forward simulation, which asks at every step a few
-    /// hundredths of a radian on.
-    #[inline]
-    pub(crate) fn second_derivative_near(&self, t: f64, near: &std::cell::Cell<NearTrig>) -> f64 {
-        self.second_derivative_with(t, |phase| {
-            let mut trig = near.get();
-            let (sin, _) = trig.sin_cos(phase);
-            near.set(trig);
-            sin
-        })
+        let t = t - self.delay;
+        let (k, k1, u) = self.interval(t);
+        let v = 1.0 - u;
+        let d2 = v * self.second[k] + u * self.second[k1];
+        match self.anchor {
+            None => d2,
+            Some((t0, _, w)) => {
+                let omega = self.omega;
+                d2 + w * omega * (omega * (t - t0)).sin()
+            }
+        }
     }
 
     /// `(S'(t), S''(t))`: [`PeriodicSpline::eval`]'s last two values, the
@@ -358,22 +354,6 @@ impl PeriodicSpline {
                 let (sin, cos) = trig.sin_cos(omega * (t - t0));
                 near.set(trig);
                 (d1 - w * cos, d2 + w * omega * sin)
-            }
-        }
-    }
-
-    /// `S''(t)` with the anchor's sine of its phase by `sine`.
-    #[inline]
-    fn second_derivative_with(&self, t: f64, sine: impl FnOnce(f64) -> f64) -> f64 {
-        let t = t - self.delay;
-        let (k, k1, u) = self.interval(t);
-        let v = 1.0 - u;
-        let d2 = v * self.second[k] + u * self.second[k1];
-        match self.anchor {
-            None => d2,
-            Some((t0, _, w)) => {
-                let omega = self.omega;
-                d2 + w * omega * sine(omega * (t - t0))
             }
         }
     }

@@ -227,20 +227,6 @@ fn curvature_basis(x: f64, q2: f64, p2: f64) -> [f64; 5] {
     [-60.0 * x + 180.0 * x2 - 120.0 * x3, -36.0 * x + 96.0 * x2 - 60.0 * x3, q2, -24.0 * x + 84.0 * x2 - 60.0 * x3, p2]
 }
 
-/// `ÿ` alone of a blended profile at time `t`: [`blend_eval`]'s third
-/// value, the same arithmetic but for the path's anchor sine, taken near
-/// its last phase `near` (asked for at every step).
-#[inline]
-fn blend_accel(path: &super::PeriodicSpline, profile_start: f64, b: &Blend, c: &[f64; 5], t: f64, near: &std::cell::Cell<NearTrig>) -> f64 {
-    let d0 = b.profile_duration_s;
-    let inv = b.inv_duration;
-    let x = (t - b.start_s) * inv;
-    let y2 = path.second_derivative_near(profile_start + x * d0, near);
-    let h2 = curvature_basis(x, curvature_bump(x, b.window, b.inv_window).2, curvature_bump(1.0 - x, b.window, b.inv_window).2);
-    let dot = h2.iter().zip(c).map(|(a, b)| a * b).sum::<f64>();
-    (y2 * d0 * d0 + dot) * (inv * inv)
-}
-
 /// `(ẏ, ÿ)` of a blended profile at time `t`: [`blend_eval`]'s last two
 /// values, the same arithmetic but for the path's anchor sine and cosine,
 /// taken near their last phase `near` (asked for at every coasting step).
@@ -316,17 +302,15 @@ struct Sim<'a> {
     prep: Vec<Prep>,
     phases: Vec<Phase>,
     tail_start: f64,
-    /// Per rower outside her drive, `(t, ü_r(t))` last evaluated: her
-    /// motion there is a function of time alone, and an RK4 step asks for
-    /// it twice at each of `t + h/2` and `t + h` (the next step's start).
-    /// Emptied at every change of phase ([`Sim::forget`]).
-    com_accel_at: Vec<std::cell::Cell<(f64, f64)>>,
-    /// The same for `(t, u̇_r(t), ü_r(t))`, asked for while the crew coasts.
+    /// Per rower outside her drive, `(t, u̇_r(t), ü_r(t))` last evaluated:
+    /// her motion there is a function of time alone, and an RK4 step asks
+    /// for it twice at each of `t + h/2` and `t + h` (the next step's
+    /// start). Emptied at every change of phase ([`Sim::forget`]).
     com_rates_at: Vec<std::cell::Cell<(f64, f64, f64)>>,
     /// The same for the kept extra force.
     extra_at: std::cell::Cell<(f64, f64)>,
-    /// Per rower outside her drive, the sine of her centre-of-mass path's
-    /// anchor near its last phase ([`PeriodicSpline::second_derivative_near`]).
+    /// Per rower outside her drive, the sine and cosine of her centre-of-mass
+    /// path's anchor near its last phase ([`PeriodicSpline::rates_near`]).
     anchor_trig: Vec<std::cell::Cell<NearTrig>>,
     /// `1/m_sys*` (see `Prep::inv_inertia`).
     inv_system_kg: f64,
@@ -372,32 +356,10 @@ impl Sim<'_> {
 
     /// Empties the caches of the forces that are functions of time alone.
     fn forget(&self) {
-        for c in &self.com_accel_at {
-            c.set((f64::NAN, 0.0));
-        }
         for c in &self.com_rates_at {
             c.set((f64::NAN, 0.0, 0.0));
         }
         self.extra_at.set((f64::NAN, 0.0));
-    }
-
-    /// `ü_r` of rower `i` outside her drive at time `t`, cached.
-    #[inline]
-    fn com_accel_outside(&self, i: usize, t: f64) -> f64 {
-        let cell = &self.com_accel_at[i];
-        let (at, accel) = cell.get();
-        // The very same instant (bit for bit), not a nearby one.
-        if at.to_bits() == t.to_bits() {
-            return accel;
-        }
-        let r = self.rower(i);
-        let near = &self.anchor_trig[i];
-        let accel = match self.phases[i] {
-            Phase::Recovery(b) => blend_accel(&r.profile.com_path, self.prep[i].finish_profile_s, &b, &b.com, t, near),
-            _ => r.profile.com_path.second_derivative_near(t, near),
-        };
-        cell.set((t, accel));
-        accel
     }
 
     /// The kept extra force on the hull at time `t` (N), cached.
@@ -423,12 +385,12 @@ impl Sim<'_> {
         }
     }
 
-    /// `(u̇_r, ü_r)` of rower `i` outside her drive at time `t`, cached
-    /// (see [`Sim::com_accel_outside`]).
+    /// `(u̇_r, ü_r)` of rower `i` outside her drive at time `t`, cached.
     #[inline]
     fn com_rates_outside(&self, i: usize, t: f64) -> (f64, f64) {
         let cell = &self.com_rates_at[i];
         let (at, velocity, accel) = cell.get();
+        // The very same instant (bit for bit), not a nearby one.
         if at.to_bits() == t.to_bits() {
             return (velocity, accel);
         }
@@ -593,7 +555,7 @@ impl Sim<'_> {
                 for k in [0, 1, 2, 3, 4, 6, SIN, COS] {
                     rates[k] = 0.0;
                 }
-                self.com_accel_outside(i, t)
+                self.com_rates_outside(i, t).1
             };
             force -= p.mass * com_accel;
             rates[5] = p.mass * com_accel * v;
@@ -1026,7 +988,6 @@ pub fn simulate_period(
         prep,
         phases: vec![Phase::Waiting; n_rowers],
         tail_start,
-        com_accel_at: vec![std::cell::Cell::new((f64::NAN, 0.0)); n_rowers],
         com_rates_at: vec![std::cell::Cell::new((f64::NAN, 0.0, 0.0)); n_rowers],
         extra_at: std::cell::Cell::new((f64::NAN, 0.0)),
         anchor_trig: vec![std::cell::Cell::new(NearTrig::default()); n_rowers],
@@ -1590,7 +1551,7 @@ mod tests {
     }
 
     #[test]
-    fn the_blends_acceleration_and_rates_alone_are_blend_evals_to_a_few_ulps() {
+    fn the_blends_rates_alone_are_blend_evals_to_a_few_ulps() {
         let path = path().anchored_at(0.4);
         for (start, tail, profile_start) in [(1.1, 2.4, 1.0), (0.9, 2.6, 1.05), (1.3, 1.5, 1.2)] {
             let (b, c) = blend_of(&path, start, tail, profile_start, (0.05, -0.8, 12.0));
@@ -1599,14 +1560,11 @@ mod tests {
             for k in 0..=200 {
                 let t = start + (tail - start) * k as f64 / 200.0;
                 let (_, velocity, full) = blend_eval(&path, profile_start, &b, &c, t);
-                let alone = blend_accel(&path, profile_start, &b, &c, t, &near);
-                // Only the anchor's sine differs (a few ulps of the anchor's term).
-                assert!((alone - full).abs() <= 1e-14 * full.abs().max(1.0), "{t}: {alone} vs {full}");
-                bitwise += usize::from(alone.to_bits() == full.to_bits());
-                // The coast's rates: the same, with the anchor's cosine too.
                 let (rate, accel) = blend_rates(&path, profile_start, &b, &c, t, &near);
+                // Only the anchor's sine and cosine differ (a few ulps of the anchor's terms).
                 assert!((rate - velocity).abs() <= 1e-14 * velocity.abs().max(1.0), "{t}: {rate} vs {velocity}");
                 assert!((accel - full).abs() <= 1e-14 * full.abs().max(1.0), "{t}: {accel} vs {full}");
+                bitwise += usize::from(accel.to_bits() == full.to_bits());
             }
             assert!(bitwise > 0, "the exact phases are sin_cos's own");
         }
