@@ -441,3 +441,62 @@ fn a_session_without_boat_speed_cannot_run_hydrodynamic() {
     assert!(force.blade_fit_error().unwrap().contains("no boat speed"));
     assert!(force.evaluate(&CrewChange::none()).unwrap().audit.blade_law_ratio.is_none());
 }
+
+/// The residuals of `y` from its least-squares cubic in `x` (normal equations
+/// on `x` scaled to [−1, 1]; 4 × 4, well conditioned there).
+fn cubic_residuals(x: &[f64], y: &[f64]) -> Vec<f64> {
+    let (lo, hi) = (x[0], x[x.len() - 1]);
+    let z: Vec<f64> = x.iter().map(|v| 2.0 * (v - lo) / (hi - lo) - 1.0).collect();
+    let mut a = [[0.0; 5]; 4];
+    for (zk, yk) in z.iter().zip(y) {
+        let p = [1.0, *zk, zk * zk, zk * zk * zk];
+        for r in 0..4 {
+            for c in 0..4 {
+                a[r][c] += p[r] * p[c];
+            }
+            a[r][4] += p[r] * yk;
+        }
+    }
+    for col in 0..4 {
+        for row in col + 1..4 {
+            let pivot = a[col];
+            let f = a[row][col] / pivot[col];
+            for (x, p) in a[row].iter_mut().zip(pivot).skip(col) {
+                *x -= f * p;
+            }
+        }
+    }
+    let mut coef = [0.0; 4];
+    for row in (0..4).rev() {
+        coef[row] = (a[row][4] - (row + 1..4).map(|c| a[row][c] * coef[c]).sum::<f64>()) / a[row][row];
+    }
+    z.iter().zip(y).map(|(zk, yk)| yk - (coef[0] + zk * (coef[1] + zk * (coef[2] + zk * coef[3])))).collect()
+}
+
+/// Neighbouring configurations of a sweep differ by the physics, not by the
+/// integrator: over an inboard scan of 0.5 mm steps the mean speed stays
+/// within a few 1e-5 m/s of a smooth curve. Measured on this twin: RMS
+/// 4.4e-5, worst 1.1e-4 m/s, against a change of 3.9e-3 m/s over the scan.
+/// The ripple comes from the drive's long steps (up to four conservative
+/// steps where the oar's damping is low) after mid-drive: capped at the
+/// conservative step it falls to about 4e-6 m/s, at 1.9× the cost. The bound
+/// catches a step controller that makes it worse.
+#[test]
+fn the_mean_speed_is_smooth_in_the_inboard() {
+    let crew = blade_twin("lw2x_32", 60.0, false);
+    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
+    let rigging = rig(&crew, &correction, Mode::Hydrodynamic);
+    let hydro = rigging.hydro().unwrap();
+    let inboards: Vec<f64> = (0..41).map(|k| -0.01 + 0.0005 * k as f64).collect();
+    let speeds: Vec<f64> = inboards
+        .iter()
+        .map(|&i| hydro.summary(&all(2, RiggingChange { inboard_m: i, ..RiggingChange::NONE }), None).unwrap().mean_speed_mps)
+        .collect();
+    let residuals = cubic_residuals(&inboards, &speeds);
+    let rms = (residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len() as f64).sqrt();
+    let worst = residuals.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+    let span = speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max) - speeds.iter().copied().fold(f64::INFINITY, f64::min);
+    eprintln!("mean speed over inboard −1…+1 cm: change {span:.2e} m/s, ripple RMS {rms:.2e}, worst {worst:.2e}");
+    assert!(span > 1e-3, "the scan should move the speed: {span}");
+    assert!(rms < 1e-4 && worst < 3e-4, "ripple RMS {rms:e}, worst {worst:e} m/s");
+}
