@@ -213,6 +213,9 @@ fn print_summary(report: &SweepReport) {
         if let Some(a) = &best.audit {
             crate::output::note!("  its energy per stroke: {}", audit_line(a));
         }
+        if let Some(half) = best.gain_at_half_step_mps {
+            crate::output::note!("{}", resolution_line(best.mean_speed_mps - s.baseline_mean_speed_mps, half));
+        }
         if let Some(r) = &report.refined {
             print_refined("refined optimum", r, s.baseline_mean_speed_mps);
         }
@@ -252,6 +255,18 @@ pub fn change_text(param: Param, value: f64) -> String {
     }
 }
 
+/// The gain of a `Hydrodynamic` answer checked at half the simulation's
+/// steps, and whether the steps' share of it leaves it distinguishable from
+/// no change (the half-step gain at least twice what the steps moved it).
+fn resolution_line(gain: f64, half: f64) -> String {
+    let moved = (gain - half).abs();
+    let mut line = format!("  at half the simulation's steps: {half:+.4} m/s (the steps move this gain by {moved:.1e} m/s)");
+    if half.abs() <= 2.0 * moved {
+        line.push_str(" — within the simulation's resolution: the model cannot tell it from the session's rigging");
+    }
+    line
+}
+
 fn print_refined(label: &str, r: &RefinedBest, baseline: f64) {
     let axes: Vec<String> = r
         .axes
@@ -269,6 +284,20 @@ fn print_refined(label: &str, r: &RefinedBest, baseline: f64) {
     if let Some(a) = &r.audit {
         crate::output::note!("  its energy per stroke: {}", audit_line(a));
     }
+    if let Some(half) = r.gain_at_half_step_mps {
+        crate::output::note!("{}", resolution_line(r.mean_speed_mps - baseline, half));
+        let start = &r.grid_best;
+        if let (Some(start_half), true) = (start.gain_at_half_step_mps, start.values != r.values) {
+            // The search moved on from its start: by more than the steps could?
+            let (ahead, ahead_half) = (r.mean_speed_mps - start.mean_speed_mps, half - start_half);
+            if ahead_half <= 2.0 * (ahead - ahead_half).abs() {
+                crate::output::note!(
+                    "  its gain over its start ({ahead:+.1e} m/s; {ahead_half:+.1e} at half the steps) is within the simulation's resolution: \
+                     the model cannot tell the two apart"
+                );
+            }
+        }
+    }
     if r.axes.iter().any(|a| a.bound.on_bound()) {
         crate::output::note!("  an axis on a bound: the optimum may lie beyond the range searched");
     }
@@ -277,6 +306,15 @@ fn print_refined(label: &str, r: &RefinedBest, baseline: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_gain_the_steps_could_make_is_within_the_resolution() {
+        let clear = resolution_line(0.0165, 0.01652);
+        assert!(clear.contains("+0.0165 m/s") && clear.contains("2.0e-5 m/s") && !clear.contains("resolution"), "{clear}");
+        // The half-step gain no more than twice what the steps moved it, or of the other sign.
+        assert!(resolution_line(3e-4, 1.5e-4).contains("within the simulation's resolution"));
+        assert!(resolution_line(1e-4, -2e-5).contains("within the simulation's resolution"));
+    }
 
     #[test]
     fn changes_are_written_in_their_own_units() {

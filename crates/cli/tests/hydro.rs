@@ -115,6 +115,10 @@ fn a_hydrodynamic_sweep_audits_every_row() {
     let base = v["baseline_audit"]["w_handle_j"].as_f64().unwrap();
     assert!(v["baseline_audit"]["closure_j"].as_f64().unwrap().abs() < 1e-4 * base);
     assert!(v["best"]["audit"]["w_slip_j"].as_f64().unwrap() > 0.0);
+    // The best configuration's gain, checked at half the simulation's steps.
+    let gain = v["best"]["mean_speed_mps"].as_f64().unwrap() - v["baseline_mean_speed_mps"].as_f64().unwrap();
+    let half = v["best"]["gain_at_half_step_mps"].as_f64().unwrap();
+    assert!(gain > 0.01 && (gain - half).abs() < 1e-4, "{gain} vs {half} at half the steps");
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -169,6 +173,8 @@ fn the_thesis_mode_flags_what_the_water_could_not_deliver() {
     let csv = dir.join("thesis.csv");
     let v = json(&["sweep", "--json", "-", "--out", csv.to_str().unwrap()], &[dir.join("thesis.ron")]);
     assert_eq!(v["mode"], "ForceConstrained");
+    // No forward simulation, no steps to halve.
+    assert!(v["best"].get("gain_at_half_step_mps").is_none(), "{}", v["best"]);
     let text = std::fs::read_to_string(&csv).unwrap();
     let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|l| l.split(',').collect()).collect();
     let ratio = |a: &str, b: &str| rows.iter().find(|r| r[0] == a && r[1] == b).map(|r| r[15].parse::<f64>().unwrap()).unwrap();
@@ -189,6 +195,10 @@ fn optimise_searches_without_a_grid() {
         assert!(["Interior", "Lower", "Upper", "Fixed"].contains(&a["bound"].as_str().unwrap()), "{a}");
     }
     assert!(o["audit"]["w_slip_j"].as_f64().unwrap() > 0.0);
+    let gain = o["mean_speed_mps"].as_f64().unwrap() - v["baseline_mean_speed_mps"].as_f64().unwrap();
+    assert!((gain - o["gain_at_half_step_mps"].as_f64().unwrap()).abs() < 1e-4, "{o}");
+    // Its start, the session's rigging, gains nothing at any step.
+    assert_eq!(o["grid_best"]["gain_at_half_step_mps"].as_f64(), Some(0.0));
     // --optimise writes no grid.
     let out = rowdyn().args(["sweep", "--optimise", "--out", "x.csv"]).arg(fixture("sweeps/lw2x_hydro.ron")).output().unwrap();
     assert_eq!(out.status.code(), Some(2));

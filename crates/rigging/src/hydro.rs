@@ -221,6 +221,42 @@ impl HydroModel {
         solve_periodic(&crew, &self.settings, &options).map_err(Infeasible::Simulation)
     }
 
+    /// The mean-speed gain of `changes` over the unchanged crew (m/s) with
+    /// the forward simulation's steps halved (drive, coast and the drive's
+    /// stability bound), both crews on the same halved drive step. Why: the
+    /// fixed steps leave a ripple of a few 1e-5 m/s between neighbouring
+    /// configurations (test `the_mean_speed_is_smooth_in_the_inboard`);
+    /// the difference between this gain and the one at the model's own
+    /// steps measures how far the discretisation moves an answer.
+    ///
+    /// # Errors
+    /// [`Infeasible::Simulation`] when either crew has no periodic stroke at
+    /// the finer steps.
+    pub fn gain_at_half_step(&self, changes: &[RiggingChange]) -> Result<f64, Infeasible> {
+        let s = &self.settings;
+        let settings = ForwardSettings {
+            stiffness_step: 0.5 * s.stiffness_step,
+            max_step_s: 0.5 * s.max_step_s,
+            recovery_steps: 2 * s.recovery_steps,
+            coast_max_step_s: 0.5 * s.coast_max_step_s,
+            ..*s
+        };
+        let fine = |changes: &[RiggingChange]| -> Result<f64, Infeasible> {
+            let coarse = self.solve(changes, None, false)?;
+            let crew = self.crew(changes);
+            let options = SolveOptions {
+                start_speed_mps: Some(coarse.start_speed_mps),
+                efforts: Some(coarse.efforts.clone()),
+                jacobian: Some(coarse.jacobian.clone()),
+                step_s: Some(0.5 * self.state.step_s),
+                ..SolveOptions::default()
+            };
+            let state = solve_periodic(&crew, &settings, &options).map_err(Infeasible::Simulation)?;
+            Ok(state.result.mean_speed_mps)
+        };
+        Ok(fine(changes)? - fine(&vec![RiggingChange::NONE; changes.len()])?)
+    }
+
     /// The scalars of one configuration (validity checks are the caller's),
     /// warm-started from `warm` (a neighbouring configuration) or the baseline.
     ///

@@ -660,6 +660,18 @@ impl RiggingModel {
         self.hydro.as_deref()
     }
 
+    /// In [`Mode::Hydrodynamic`], the mean-speed gain of `changes` over the
+    /// session's rigging with the forward simulation's steps halved (m/s,
+    /// [`HydroModel::gain_at_half_step`]); its difference from the gain at
+    /// the model's own steps is how far the discretisation moves the answer.
+    /// `None` in the §7 modes (no forward simulation) and when either crew
+    /// cannot be solved at the finer steps.
+    pub fn gain_at_half_step(&self, changes: &CrewChange) -> Option<f64> {
+        let hydro = self.hydro.as_deref()?;
+        let all = changes.per_rower(&self.seats()).ok()?;
+        hydro.gain_at_half_step(&all).ok()
+    }
+
     /// What the §7 energy audit reads of the baseline.
     /// The sample interval of the averaged stroke (s).
     pub(crate) fn dt(&self) -> f64 {

@@ -155,6 +155,7 @@ pub fn optimise_bounded(model: &RiggingModel, grid: &Grid, options: &OptimiseOpt
     let start: Vec<f64> = grid.axes.iter().zip(&ranges).map(|(a, (lo, hi))| a.param.unchanged().clamp(*lo, *hi)).collect();
     let steps: Vec<f64> = ranges.iter().map(|(lo, hi)| (hi - lo) / 4.0).collect();
     let start_speed = speed_of(model, grid, &start, None).map(|(v, _)| v).unwrap_or(f64::NAN);
+    let start_half = model.gain_at_half_step(&grid.change(&start));
     let (x, speed, steps, evaluations) = compass_search(model, grid, &ranges, start.clone(), steps, options)?;
     finish(
         model,
@@ -163,7 +164,14 @@ pub fn optimise_bounded(model: &RiggingModel, grid: &Grid, options: &OptimiseOpt
         x,
         speed,
         steps,
-        BestConfiguration { index: 0, values: start, mean_speed_mps: start_speed, work_j: Vec::new(), audit: None },
+        BestConfiguration {
+            index: 0,
+            values: start,
+            mean_speed_mps: start_speed,
+            work_j: Vec::new(),
+            audit: None,
+            gain_at_half_step_mps: start_half,
+        },
         evaluations,
     )
 }
@@ -202,11 +210,13 @@ pub(crate) fn finish(
             }
         })
         .collect();
+    let gain_at_half_step_mps = model.gain_at_half_step(&grid.change(&x));
     Ok(RefinedBest {
         values: x,
         mean_speed_mps: speed,
         work_j: outcome.rowers.iter().map(|r| r.work_j).collect(),
         audit: Some(outcome.audit),
+        gain_at_half_step_mps,
         axes,
         grid_best,
         evaluations,

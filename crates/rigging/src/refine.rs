@@ -83,6 +83,11 @@ pub struct RefinedBest {
     pub work_j: Vec<f64>,
     /// The optimum's energy audit (MODEL.md §8).
     pub audit: Option<crate::EnergyAudit>,
+    /// [`crate::Mode::Hydrodynamic`]: the optimum's gain over the baseline
+    /// with the forward simulation's steps halved (m/s, see
+    /// [`BestConfiguration::gain_at_half_step_mps`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gain_at_half_step_mps: Option<f64>,
     /// Per axis: value, range, whether on a bound, final step.
     pub axes: Vec<RefinedAxis>,
     /// The best point of the original grid (the start).
@@ -196,5 +201,6 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
             RefinedAxis { seat: a.seat, param: a.param, value_m: x[k], min_m: lo, max_m: hi, bound, step_m: step[k] }
         })
         .collect();
-    Ok(RefinedBest { values: x, mean_speed_mps: speed, work_j, audit, axes, grid_best, evaluations })
+    let gain_at_half_step_mps = model.gain_at_half_step(&grid.change(&x));
+    Ok(RefinedBest { values: x, mean_speed_mps: speed, work_j, audit, gain_at_half_step_mps, axes, grid_best, evaluations })
 }

@@ -36,6 +36,12 @@ pub struct BestConfiguration {
     pub work_j: Vec<f64>,
     /// Its energy audit.
     pub audit: Option<EnergyAudit>,
+    /// [`Mode::Hydrodynamic`]: its gain over the baseline with the forward
+    /// simulation's steps halved (m/s, [`RiggingModel::gain_at_half_step`]);
+    /// `mean_speed_mps − baseline_mean_speed_mps` minus this is the
+    /// discretisation's share of the answer.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gain_at_half_step_mps: Option<f64>,
 }
 
 /// What a sweep did.
@@ -412,7 +418,8 @@ impl<'a> Plan<'a> {
                 Some(o) => o.rowers.iter().map(|r| r.work_j).collect(),
                 None => vec![f64::NAN; self.rowers()],
             };
-            BestConfiguration { index, values, mean_speed_mps, work_j, audit: outcome.map(|o| o.audit) }
+            let gain_at_half_step_mps = model.gain_at_half_step(&grid.change(&values));
+            BestConfiguration { index, values, mean_speed_mps, work_j, audit: outcome.map(|o| o.audit), gain_at_half_step_mps }
         });
         SweepSummary {
             configurations: self.configurations(),

@@ -500,3 +500,24 @@ fn the_mean_speed_is_smooth_in_the_inboard() {
     assert!(span > 1e-3, "the scan should move the speed: {span}");
     assert!(rms < 1e-4 && worst < 3e-4, "ripple RMS {rms:e}, worst {worst:e} m/s");
 }
+
+/// The sweep's check of its answer (`gain_at_half_step_mps`): no change
+/// gains exactly nothing at any step (both crews are the same solve); a real
+/// change's gain moves by about the ripple when the steps are halved; the §7
+/// modes, which simulate nothing forward, have no such check.
+#[test]
+fn the_half_step_check_is_nothing_for_no_change_and_close_for_a_real_one() {
+    let crew = blade_twin("lw2x_32", 60.0, false);
+    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
+    let rigging = rig(&crew, &correction, Mode::Hydrodynamic);
+    assert_eq!(rigging.gain_at_half_step(&CrewChange::none()), Some(0.0));
+    let c = RiggingChange { inboard_m: 0.04, blade_area: 1.1, ..RiggingChange::NONE };
+    let change = by_seat(&[c, c]);
+    let gain = rigging.evaluate(&change).unwrap().mean_speed_mps - rigging.baseline_mean_speed_mps();
+    let half = rigging.gain_at_half_step(&change).unwrap();
+    eprintln!("gain {gain:+.6} m/s, at half the steps {half:+.6} m/s");
+    // Measured: 0.026098 against 0.026025 m/s. Not the same solve again:
+    // the finer steps do move it.
+    assert!(gain > 0.005 && (gain - half).abs() < 2e-4 && (gain - half).abs() > 1e-9, "{gain} vs {half}");
+    assert_eq!(rig(&crew, &correction, Mode::ForceConstrained).gain_at_half_step(&change), None);
+}
