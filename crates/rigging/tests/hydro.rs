@@ -39,6 +39,13 @@ fn blade_twin(name: &str, c2: f64, noisy: bool) -> CrewModel {
     twin_model(spec).0
 }
 
+/// The double's slip twin (`C2 = 60`, noise-free) and its calibration.
+fn calibrated_double_twin() -> (CrewModel, FootCorrection) {
+    let crew = blade_twin("lw2x_32", 60.0, false);
+    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
+    (crew, correction)
+}
+
 /// Records a twin and builds its model as its session would (`v_avg` from the manifest).
 fn twin_model(spec: rowdyn_twin::TwinSpec) -> (CrewModel, rowdyn_twin::Truth) {
     let twin = rowdyn_twin::Twin::new(spec).unwrap();
@@ -165,8 +172,7 @@ fn sanity(dir: &str, crew: &CrewModel, correction: &FootCorrection, against_cali
 
 #[test]
 fn closure_holds_over_a_grid() {
-    let crew = blade_twin("lw2x_32", 60.0, false);
-    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
+    let (crew, correction) = calibrated_double_twin();
     let hydro = rig(&crew, &correction, Mode::Hydrodynamic);
     let values = |v: &[f64]| v.to_vec();
     let grid = Grid::new(
@@ -216,8 +222,7 @@ fn warm_started_sweep_rows_are_the_cold_solves() {
     // Each row starts from its grid neighbours (extrapolated along the
     // axis); the answer must not depend on the start: every row equals the
     // configuration solved from the baseline, to the solve's tolerance.
-    let crew = blade_twin("lw2x_32", 60.0, false);
-    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
+    let (crew, correction) = calibrated_double_twin();
     let rigging = rig(&crew, &correction, Mode::Hydrodynamic);
     let hydro = rigging.hydro().unwrap();
     let grid = Grid::new(
@@ -251,8 +256,7 @@ fn warm_started_sweep_rows_are_the_cold_solves() {
 
 #[test]
 fn section7_audit_flags_what_the_water_could_not_deliver() {
-    let crew = blade_twin("lw2x_32", 60.0, false);
-    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
+    let (crew, correction) = calibrated_double_twin();
     let force = rig(&crew, &correction, Mode::ForceConstrained);
     let mut last = f64::INFINITY;
     for cm in [0.0, 2.0, 4.0, 6.0] {
@@ -385,8 +389,7 @@ fn twins_predict_rigging_changes_on_four_crews() {
 
 #[test]
 fn bad_configurations_are_infeasible_rows_naming_the_rower() {
-    let crew = blade_twin("lw2x_32", 60.0, false);
-    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
+    let (crew, correction) = calibrated_double_twin();
     let hydro = rig(&crew, &correction, Mode::Hydrodynamic);
     // A blade without area.
     let err = hydro.evaluate(&by_seat(&[RiggingChange { blade_area: 0.0, ..RiggingChange::NONE }])).unwrap_err();
@@ -483,8 +486,7 @@ fn cubic_residuals(x: &[f64], y: &[f64]) -> Vec<f64> {
 /// catches a step controller that makes it worse.
 #[test]
 fn the_mean_speed_is_smooth_in_the_inboard() {
-    let crew = blade_twin("lw2x_32", 60.0, false);
-    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
+    let (crew, correction) = calibrated_double_twin();
     let rigging = rig(&crew, &correction, Mode::Hydrodynamic);
     let hydro = rigging.hydro().unwrap();
     let inboards: Vec<f64> = (0..41).map(|k| -0.01 + 0.0005 * k as f64).collect();
@@ -507,8 +509,7 @@ fn the_mean_speed_is_smooth_in_the_inboard() {
 /// modes, which simulate nothing forward, have no such check.
 #[test]
 fn the_half_step_check_is_nothing_for_no_change_and_close_for_a_real_one() {
-    let crew = blade_twin("lw2x_32", 60.0, false);
-    let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
+    let (crew, correction) = calibrated_double_twin();
     let rigging = rig(&crew, &correction, Mode::Hydrodynamic);
     assert_eq!(rigging.gain_at_half_step(&CrewChange::none()), Some(0.0));
     let c = RiggingChange { inboard_m: 0.04, blade_area: 1.1, ..RiggingChange::NONE };
