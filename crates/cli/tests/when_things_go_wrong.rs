@@ -295,6 +295,34 @@ fn forces_in_another_unit_than_declared_fail_the_energy_balance_with_the_unit_na
 }
 
 #[test]
+fn an_accelerometer_in_g_is_named_by_the_speed_channel() {
+    // In g read as m/s²: its mean is removed anyway and the energy adds up,
+    // but the boat's speed would swing 9.8× too little within a stroke.
+    let mut case = Case::new("accel_in_g");
+    case.set("boat_accel", |_, v| v.parse::<f64>().map_or_else(|_| v.to_owned(), |x| format!("{}", x / 9.80665)));
+    let manifest = case.write();
+    for command in ["analyze", "calibrate", "strokes"] {
+        fails(
+            &run(&[command], &[&manifest]),
+            1,
+            &[
+                "the speed channel `boat_speed` swings by",
+                "9.8",
+                "crew_limits.speed_swing_ratio",
+                "in g read as m/s²",
+                "×9.80665 would fit",
+            ],
+        );
+    }
+    // A manifest may widen the range (a speed channel known to be noise).
+    let mut case = Case::new("accel_in_g_widened");
+    case.set("boat_accel", |_, v| v.parse::<f64>().map_or_else(|_| v.to_owned(), |x| format!("{}", x / 9.80665)));
+    case.manifest_edit("units:", "crew_limits: CrewLimits(speed_swing_ratio: (0.0, 20.0)),\n    units:");
+    let manifest = case.write();
+    json(&run(&["analyze", "--json", "-"], &[&manifest]));
+}
+
+#[test]
 fn work_beyond_the_limits_is_refused_clearly() {
     let session = fixtures().join("sessions/lw2x_32/lw2x_32.ron");
     fails(&run(&["calibrate", "--bootstrap", "1000000000"], &[&session]), 1, &["limit of 100000 resamples", "--max-resamples"]);

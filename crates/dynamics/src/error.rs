@@ -61,6 +61,29 @@ pub enum DynamicsError {
         /// The force unit that would fit, if one does.
         hint: String,
     },
+    /// The accelerometer's speed swing and the speed channel's disagree
+    /// beyond a smoothed or noisy speed sensor ([`crate::CrewLimits::check_accel`]).
+    #[error(
+        "{context}: within a stroke the speed channel `boat_speed` swings by {speed_swing_mps:.3} m/s (SD), {ratio:.2} × the swing of \
+         the speed integrated from `boat_accel` ({accel_swing_mps:.3} m/s): outside the plausible {low}–{high} \
+         (crew_limits.speed_swing_ratio){hint}; check the accelerometer's unit (FORMAT.md: m/s²), or drop a speed column that is noise"
+    )]
+    ImplausibleAccel {
+        /// The file.
+        context: String,
+        /// SD of the averaged stroke's boat speed from the accelerometer (m/s).
+        accel_swing_mps: f64,
+        /// The speed channel's SD within the strokes (m/s).
+        speed_swing_mps: f64,
+        /// `speed_swing_mps/accel_swing_mps`.
+        ratio: f64,
+        /// The plausible range of the ratio.
+        low: f64,
+        /// Its upper end.
+        high: f64,
+        /// The unit that would fit, if one does.
+        hint: String,
+    },
     /// A crew, rigging or model value is impossible.
     #[error("{context}: `{field}` = {value}: {limit}")]
     InvalidValue {

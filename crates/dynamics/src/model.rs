@@ -347,11 +347,15 @@ impl CrewModel {
     /// # Errors
     /// Too few strokes, a missing channel, a filter that cannot be designed
     /// at the sample rate, or a crew whose handle power cannot drive the
-    /// boat at the measured speed ([`crate::CrewLimits::check_power`]).
+    /// boat at the measured speed ([`crate::CrewLimits::check_power`]), or an
+    /// accelerometer whose speed swing the speed channel contradicts
+    /// ([`crate::CrewLimits::check_accel`]).
     pub fn from_session(session: &crate::Session, settings: &crate::ProcessSettings) -> Result<CrewModel, DynamicsError> {
         let stroke = CrewStroke::from_recording(&session.crew, &session.recording, settings)?;
         let model = CrewModel::from_stroke(&session.crew, &session.constants, stroke)?;
-        session.crew_limits.check_power(&model, &session.manifest_path.display().to_string())?;
+        let context = session.manifest_path.display().to_string();
+        session.crew_limits.check_power(&model, &context)?;
+        session.crew_limits.check_accel(&model, &context)?;
         Ok(model)
     }
 

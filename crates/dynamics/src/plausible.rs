@@ -23,6 +23,7 @@
 //! | `arms_m` | 0.2–1.2 m | ~0.53 m |
 //! | `v_avg` | 0.3–10 m/s | the fastest boats average 6.5 m/s |
 //! | `drag_c1` | 0.1–100 N/(m/s)² | ~3 for a single, ~12 for an eight |
+//! | `speed_swing_ratio` | 0–4 | the speed channel's swing within the strokes over the swing of the accelerometer's integral, checked when the channel gives `v_avg` ([`CrewLimits::check_accel`]): 1.00 in the shipped crews; an accelerometer in g read as m/s² gives 9.8 |
 //! | `power_balance` | 0.4–4 | the crew's handle power over the hull's drag power at the measured speed, checked on the averaged stroke ([`CrewLimits::check_power`]): 1–1.7 in the shipped crews; a force unit read wrong gives 0.1 (kgf read as N) or 10 |
 
 use serde::{Deserialize, Serialize};
@@ -68,6 +69,10 @@ pub struct CrewLimits {
     /// The crew's handle power over the hull's drag power at the measured
     /// mean speed, `ΣW_handle/T ÷ mean(C1·|v|³)` ([`CrewLimits::check_power`]).
     pub power_balance: (f64, f64),
+    /// The speed channel's standard deviation within the strokes over the
+    /// averaged stroke's boat speed from the accelerometer
+    /// ([`CrewLimits::check_accel`]).
+    pub speed_swing_ratio: (f64, f64),
 }
 
 impl Default for CrewLimits {
@@ -90,6 +95,7 @@ impl Default for CrewLimits {
             v_avg_mps: (0.3, 10.0),
             drag_c1: (0.1, 100.0),
             power_balance: (0.4, 4.0),
+            speed_swing_ratio: (0.0, 4.0),
         }
     }
 }
@@ -164,6 +170,51 @@ impl CrewLimits {
         range(&model, "v_avg", "v_avg_mps", constants.v_avg, self.v_avg_mps)?;
         range(&model, "drag_c1", "drag_c1", constants.drag_c1, self.drag_c1)?;
         Ok(())
+    }
+
+    /// Checks the accelerometer's scale against the speed channel, when the
+    /// channel gave `v_avg`: the swing of the boat speed within a stroke, as
+    /// the speed sensor sees it (SD from each stroke's own mean), over the
+    /// swing of the averaged stroke's speed integrated from the
+    /// accelerometer, must lie in [`CrewLimits::speed_swing_ratio`]. Why: an
+    /// accelerometer in g read as m/s² passes its own range and the energy
+    /// balance (its mean is removed), but it makes the boat's speed swing
+    /// 9.8× too little, and every rower equation, skill and blade fit is
+    /// then wrong with a confident number. A smoothed (GPS) speed swings
+    /// less than the hull, so only the upper end is checked by default.
+    /// `context` names the file.
+    ///
+    /// # Errors
+    ///
+    /// [`DynamicsError::ImplausibleAccel`] with both swings, the range and,
+    /// when it fits, the factor of g.
+    pub fn check_accel(&self, model: &crate::CrewModel, context: &str) -> Result<(), DynamicsError> {
+        let Some(channel) = &model.speed_channel else { return Ok(()) };
+        if model.constants.v_avg_source != crate::Provenance::Measured || channel.rejection().is_some() {
+            return Ok(());
+        }
+        if model.stroke.filtered.dead_channels.contains_key(&rowdyn_signal::Channel::BOAT_ACCEL) {
+            return Ok(());
+        }
+        let m = model.samples().min(model.boat_speed_mps.len());
+        let speed = &model.boat_speed_mps[..m];
+        let accel_swing_mps = crate::motion::standard_deviation(speed);
+        let speed_swing_mps = channel.within_stroke_sd_mps;
+        if !(accel_swing_mps > 0.0 && speed_swing_mps.is_finite()) {
+            return Ok(());
+        }
+        let ratio = speed_swing_mps / accel_swing_mps;
+        let (low, high) = self.speed_swing_ratio;
+        if ratio >= low && ratio <= high {
+            return Ok(());
+        }
+        let g = crate::GRAVITY_MPS2;
+        let hint = if (low..=high).contains(&(ratio / g)) {
+            format!(" (an accelerometer in g read as m/s² gives this: ×{g} would fit)")
+        } else {
+            String::new()
+        };
+        Err(DynamicsError::ImplausibleAccel { context: context.to_owned(), accel_swing_mps, speed_swing_mps, ratio, low, high, hint })
     }
 
     /// Checks the energy of `model`'s averaged stroke: the crew's handle

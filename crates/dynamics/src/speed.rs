@@ -24,6 +24,11 @@ pub struct SpeedChannel {
     pub mean_mps: f64,
     /// Standard deviation over the same samples (m/s).
     pub sd_mps: f64,
+    /// Standard deviation within the strokes (m/s): of each sample from
+    /// its own stroke's mean, so that a change of pace between strokes is
+    /// left out. The swing a speed sensor sees within a stroke, which the
+    /// accelerometer's integral must match ([`crate::CrewLimits::check_accel`]).
+    pub within_stroke_sd_mps: f64,
     /// Samples read (finite ones; empty cells are left out).
     pub samples: usize,
 }
@@ -38,7 +43,15 @@ impl SpeedChannel {
         }
         let mean_mps = sum / samples as f64;
         let sd_mps = (values().map(|v| (v - mean_mps) * (v - mean_mps)).sum::<f64>() / samples as f64).sqrt();
-        Some(SpeedChannel { mean_mps, sd_mps, samples })
+        let mut within = 0.0;
+        for s in kept {
+            let own: Vec<f64> =
+                speed[s.catch.min(speed.len())..s.next_catch.min(speed.len())].iter().copied().filter(|v| v.is_finite()).collect();
+            let stroke_mean = own.iter().sum::<f64>() / own.len().max(1) as f64;
+            within += own.iter().map(|v| (v - stroke_mean) * (v - stroke_mean)).sum::<f64>();
+        }
+        let within_stroke_sd_mps = (within / samples as f64).sqrt();
+        Some(SpeedChannel { mean_mps, sd_mps, within_stroke_sd_mps, samples })
     }
 
     /// Why the channel cannot give `v_avg`, or `None` when it can.
@@ -125,6 +138,11 @@ mod tests {
         let moving: Vec<f64> = (0..40).map(|k| 4.3 + 0.3 * (k as f64 * 0.3).sin()).collect();
         let c = SpeedChannel::over_strokes(&moving, &strokes()).expect("samples");
         assert!(c.rejection().is_none() && c.note(&constants).is_none());
+        // The second stroke 1 m/s faster: a change of pace, not a swing within a stroke.
+        let paced: Vec<f64> = moving.iter().enumerate().map(|(k, v)| if k >= 20 { v + 1.0 } else { *v }).collect();
+        let p = SpeedChannel::over_strokes(&paced, &strokes()).expect("samples");
+        assert!((p.within_stroke_sd_mps - c.within_stroke_sd_mps).abs() < 0.02 * c.within_stroke_sd_mps, "{p:?} vs {c:?}");
+        assert!(p.sd_mps > 2.0 * p.within_stroke_sd_mps, "{p:?}");
         let set = constants.with_speed_channel(Some(&c));
         assert!((set.v_avg - c.mean_mps).abs() < 1e-15);
         assert_eq!(set.v_avg_source, Provenance::Measured);
