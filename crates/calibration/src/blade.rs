@@ -307,11 +307,21 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
     })
 }
 
+/// How far the law's slip loss may lie from the recorded oar's,
+/// `|W_slip/(W_handle − W_prop) − 1|`, before a rower is named: 3.4 % and
+/// 0.9 % on the shipped slip twins (the double, the gate-only eight), 22 %
+/// and more on every twin whose blade force is the lever's, not the water's.
+pub const SLIP_LOSS_TOLERANCE: f64 = 0.15;
+
 /// Rowers whose measured blade the law does not describe, one line per kind:
 /// a blade that on average moves slower than the water over the drive
-/// cannot push the boat (no blade law fits it), and an R² ≤ 0 means the law
-/// explains none of the blade force. Their slip in the forward simulation
-/// then comes from the speed matching alone, not from the recording.
+/// cannot push the boat (no blade law fits it), an R² ≤ 0 means the law
+/// explains none of the blade force, and (for the others) a slip loss by
+/// the law more than [`SLIP_LOSS_TOLERANCE`] from the recorded oar's
+/// (`W_handle − W_prop`: what her handle put in and her blade did not
+/// deliver) means the law, with the speed matching's factor, does not
+/// balance her stroke's energy. Their slip in the forward simulation then
+/// comes from the speed matching alone, not from the recording.
 fn quality_warnings(rowers: &[RowerBladeFit], speed_matched: bool) -> Vec<String> {
     let consequence =
         if speed_matched { "mode Hydrodynamic's C2 rests on the speed matching alone" } else { "the fitted C2 does not describe them" };
@@ -332,6 +342,24 @@ fn quality_warnings(rowers: &[RowerBladeFit], speed_matched: bool) -> Vec<String
             "{}: the blade law explains none of the measured blade force (R² {}); {consequence}",
             seats(&unexplained),
             span(&unexplained, |r| r.r_squared)
+        ));
+    }
+    let loss_ratio = |r: &RowerBladeFit| r.w_slip_j / (r.w_handle_j - r.w_prop_j);
+    let unbalanced: Vec<&RowerBladeFit> = rowers
+        .iter()
+        .filter(|r| r.mean_slip_mps > 0.0 && r.r_squared > 0.0 && r.w_handle_j - r.w_prop_j > 0.0)
+        .filter(|r| (loss_ratio(r) - 1.0).abs() > SLIP_LOSS_TOLERANCE)
+        .collect();
+    if !unbalanced.is_empty() {
+        let ratios: Vec<f64> = unbalanced.iter().map(|r| loss_ratio(r)).collect();
+        let (lo, hi) = (ratios.iter().copied().fold(f64::INFINITY, f64::min), ratios.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        let times = if hi - lo < 0.005 { format!("{lo:.2}") } else { format!("{lo:.2}…{hi:.2}") };
+        warnings.push(format!(
+            "{}: the law's slip loss over the measured drive is {times} × what the recorded oar loses (W_handle − W_prop), beyond \
+             ±{:.0} % (R² {}): the blade does not slip by this law, or the boat speed or the oar angles are off; {consequence}",
+            seats(&unbalanced),
+            100.0 * SLIP_LOSS_TOLERANCE,
+            span(&unbalanced, |r| r.r_squared)
         ));
     }
     warnings

@@ -309,3 +309,34 @@ fn a_recorded_blade_slower_than_the_water_is_named() {
         );
     }
 }
+
+#[test]
+fn a_blade_that_does_not_slip_by_the_law_is_named() {
+    // The shipped double is a twin whose blade force is whatever the lever
+    // demands: the law, speed-matched, loses more at its blades than the
+    // recorded oars do (W_handle − W_prop).
+    let v = json(&["analyze", "--json", "-"], &[fixture("sessions/lw2x_32/lw2x_32.ron")]);
+    let b = &v["blade"];
+    let warnings = b["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    let w = warnings[0].as_str().unwrap();
+    assert!(w.starts_with("rowers 1, 2: the law's slip loss over the measured drive is 1.3"), "{w}");
+    assert!(w.contains("× what the recorded oar loses (W_handle − W_prop), beyond ±15 %"), "{w}");
+    // The crew's totals say the same: 709.8 J against 520.8 J.
+    let ratio = b["w_slip_j"].as_f64().unwrap() / (b["w_handle_j"].as_f64().unwrap() - b["w_prop_j"].as_f64().unwrap());
+    assert!(ratio > 1.15, "{b}");
+    // The slip twin's blades obey the law (3.4 % apart): nothing to say.
+    let v = json(&["analyze", "--json", "-"], &[fixture("sessions/lw2x_32_blade/lw2x_32_blade.ron")]);
+    assert!(v["blade"]["warnings"].is_null(), "{}", v["blade"]);
+    // A Hydrodynamic sweep of the double carries it in its notes.
+    let dir = scratch("unbalanced");
+    let sweep = dir.join("inboard.ron");
+    let text = format!(
+        "Sweep(session: {:?}, calibrate: true, grid: [Axis(rower: 1, param: Inboard, values: [-0.01, 0.0, 0.01])])",
+        fixture("sessions/lw2x_32/lw2x_32.ron")
+    );
+    std::fs::write(&sweep, text).unwrap();
+    let s = json(&["sweep", "--json", "-", "--out", dir.join("s.csv").to_str().unwrap()], &[sweep]);
+    let notes = s["notes"].as_array().unwrap();
+    assert!(notes.iter().any(|n| n.as_str().unwrap().starts_with("blade law: rowers 1, 2: the law's slip loss")), "{notes:?}");
+}
