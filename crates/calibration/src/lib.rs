@@ -93,7 +93,7 @@ mod settings;
 mod solve;
 
 pub use affine::AffineResiduals;
-pub use blade::{fit_blades, BladeFit, BladeFitSettings, RowerBladeFit, SpeedMatch};
+pub use blade::{fit_blades, BladeFit, BladeFitSettings, RowerBladeFit, SpeedMatch, SLIP_LOSS_TOLERANCE};
 pub use bootstrap::{bootstrap, bootstrap_with_progress, quantile, resampled_model, BootstrapSettings};
 pub use error::CalibrationError;
 pub use foot::{calibrate, calibrate_joint, check_same_rowers, BootstrapSummary, Calibration, RowerCalibration, SessionCalibration};
