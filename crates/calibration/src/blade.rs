@@ -351,9 +351,7 @@ fn quality_warnings(rowers: &[RowerBladeFit], speed_matched: bool) -> Vec<String
         .filter(|r| (loss_ratio(r) - 1.0).abs() > SLIP_LOSS_TOLERANCE)
         .collect();
     if !unbalanced.is_empty() {
-        let ratios: Vec<f64> = unbalanced.iter().map(|r| loss_ratio(r)).collect();
-        let (lo, hi) = (ratios.iter().copied().fold(f64::INFINITY, f64::min), ratios.iter().copied().fold(f64::NEG_INFINITY, f64::max));
-        let times = if hi - lo < 0.005 { format!("{lo:.2}") } else { format!("{lo:.2}…{hi:.2}") };
+        let times = range_text(unbalanced.iter().map(|r| loss_ratio(r)), false);
         warnings.push(format!(
             "{}: the law's slip loss over the measured drive is {times} × what the recorded oar loses (W_handle − W_prop), beyond \
              ±{:.0} % (R² {}): the blade does not slip by this law, or the boat speed or the oar angles are off; {consequence}",
@@ -377,12 +375,19 @@ fn seats(rowers: &[&RowerBladeFit]) -> String {
 
 /// "+0.12" or "−0.93…−0.79" over `rowers`.
 fn span(rowers: &[&RowerBladeFit], value: fn(&RowerBladeFit) -> f64) -> String {
-    let lo = rowers.iter().map(|r| value(r)).fold(f64::INFINITY, f64::min);
-    let hi = rowers.iter().map(|r| value(r)).fold(f64::NEG_INFINITY, f64::max);
-    if (hi - lo).abs() < 0.005 {
-        format!("{lo:+.2}")
-    } else {
-        format!("{lo:+.2}…{hi:+.2}")
+    range_text(rowers.iter().map(|r| value(r)), true)
+}
+
+/// `values` as "1.36" when they agree to 0.005, else "1.33…1.39" (with a
+/// sign when `signed`).
+fn range_text(values: impl Iterator<Item = f64> + Clone, signed: bool) -> String {
+    let lo = values.clone().fold(f64::INFINITY, f64::min);
+    let hi = values.fold(f64::NEG_INFINITY, f64::max);
+    match ((hi - lo).abs() < 0.005, signed) {
+        (true, true) => format!("{lo:+.2}"),
+        (true, false) => format!("{lo:.2}"),
+        (false, true) => format!("{lo:+.2}…{hi:+.2}"),
+        (false, false) => format!("{lo:.2}…{hi:.2}"),
     }
 }
 

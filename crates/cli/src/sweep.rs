@@ -255,13 +255,19 @@ pub fn change_text(param: Param, value: f64) -> String {
     }
 }
 
+/// Whether a gain solved at the model's steps (`gain`) and at half of
+/// them (`half`) is within the simulation's resolution: the half-step gain
+/// no more than twice what the steps moved it (or of the other sign).
+fn within_resolution(gain: f64, half: f64) -> bool {
+    half.abs() <= 2.0 * (gain - half).abs()
+}
+
 /// The gain of a `Hydrodynamic` answer checked at half the simulation's
-/// steps, and whether the steps' share of it leaves it distinguishable from
-/// no change (the half-step gain at least twice what the steps moved it).
+/// steps, and whether that leaves it distinguishable from no change.
 fn resolution_line(gain: f64, half: f64) -> String {
     let moved = (gain - half).abs();
     let mut line = format!("  at half the simulation's steps: {half:+.4} m/s (the steps move this gain by {moved:.1e} m/s)");
-    if half.abs() <= 2.0 * moved {
+    if within_resolution(gain, half) {
         line.push_str(" — within the simulation's resolution: the model cannot tell it from the session's rigging");
     }
     line
@@ -290,7 +296,7 @@ fn print_refined(label: &str, r: &RefinedBest, baseline: f64) {
         if let (Some(start_half), true) = (start.gain_at_half_step_mps, start.values != r.values) {
             // The search moved on from its start: by more than the steps could?
             let (ahead, ahead_half) = (r.mean_speed_mps - start.mean_speed_mps, half - start_half);
-            if ahead_half <= 2.0 * (ahead - ahead_half).abs() {
+            if ahead_half <= 0.0 || within_resolution(ahead, ahead_half) {
                 crate::output::note!(
                     "  its gain over its start ({ahead:+.1e} m/s; {ahead_half:+.1e} at half the steps) is within the simulation's resolution: \
                      the model cannot tell the two apart"

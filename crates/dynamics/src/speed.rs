@@ -36,7 +36,8 @@ pub struct SpeedChannel {
 impl SpeedChannel {
     /// The channel `speed` over the whole `kept` strokes, `None` without samples.
     pub fn over_strokes(speed: &[f64], kept: &[Stroke]) -> Option<SpeedChannel> {
-        let values = || kept.iter().flat_map(|s| &speed[s.catch.min(speed.len())..s.next_catch.min(speed.len())]).filter(|v| v.is_finite());
+        let stroke = |s: &Stroke| speed[s.catch.min(speed.len())..s.next_catch.min(speed.len())].iter().filter(|v| v.is_finite());
+        let values = || kept.iter().flat_map(stroke);
         let (sum, samples) = values().fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
         if samples == 0 {
             return None;
@@ -45,10 +46,9 @@ impl SpeedChannel {
         let sd_mps = (values().map(|v| (v - mean_mps) * (v - mean_mps)).sum::<f64>() / samples as f64).sqrt();
         let mut within = 0.0;
         for s in kept {
-            let own: Vec<f64> =
-                speed[s.catch.min(speed.len())..s.next_catch.min(speed.len())].iter().copied().filter(|v| v.is_finite()).collect();
-            let stroke_mean = own.iter().sum::<f64>() / own.len().max(1) as f64;
-            within += own.iter().map(|v| (v - stroke_mean) * (v - stroke_mean)).sum::<f64>();
+            let (sum, n) = stroke(s).fold((0.0, 0usize), |(a, n), v| (a + v, n + 1));
+            let stroke_mean = sum / n.max(1) as f64;
+            within += stroke(s).map(|v| (v - stroke_mean) * (v - stroke_mean)).sum::<f64>();
         }
         let within_stroke_sd_mps = (within / samples as f64).sqrt();
         Some(SpeedChannel { mean_mps, sd_mps, within_stroke_sd_mps, samples })

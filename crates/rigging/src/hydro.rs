@@ -241,8 +241,9 @@ impl HydroModel {
             coast_max_step_s: 0.5 * s.coast_max_step_s,
             ..*s
         };
-        let fine = |changes: &[RiggingChange]| -> Result<f64, Infeasible> {
-            let coarse = self.solve(changes, None, false)?;
+        // Each fine solve starts from the crew's solve at the model's steps
+        // (the unchanged crew's is the model's own).
+        let fine = |changes: &[RiggingChange], coarse: &PeriodicState| -> Result<f64, Infeasible> {
             let crew = self.crew(changes);
             let options = SolveOptions {
                 start_speed_mps: Some(coarse.start_speed_mps),
@@ -254,7 +255,8 @@ impl HydroModel {
             let state = solve_periodic(&crew, &settings, &options).map_err(Infeasible::Simulation)?;
             Ok(state.result.mean_speed_mps)
         };
-        Ok(fine(changes)? - fine(&vec![RiggingChange::NONE; changes.len()])?)
+        let coarse = self.solve(changes, None, false)?;
+        Ok(fine(changes, &coarse)? - fine(&vec![RiggingChange::NONE; changes.len()], &self.state)?)
     }
 
     /// The scalars of one configuration (validity checks are the caller's),
