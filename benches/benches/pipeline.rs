@@ -62,10 +62,10 @@ fn bench_analyze(c: &mut Criterion) {
 /// fit, and the JSON text; the session already loaded.
 fn bench_analyze_command(c: &mut Criterion) {
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/sessions/lw2x_32/lw2x_32.ron");
-    let session = rowdyn::load(&manifest).expect("session");
+    let session = rowdyn::Session::open(&manifest, &Default::default()).expect("session");
     c.bench_function("analyze_command_shipped_double_without_io", |b| {
         b.iter(|| {
-            let model = rowdyn::model(&session).expect("model");
+            let model = rowdyn::model(session.loaded()).expect("model");
             let analysis = rowdyn::analyse(&model, &AnalysisOptions::default());
             let blade = rowdyn::blade_section(&model);
             serde_json::to_string(&(&analysis, &blade)).expect("json").len()

@@ -5,12 +5,12 @@
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use rowdyn_cli::serve::api::parse_request;
-use rowdyn_cli::serve::Explorer;
+use rowdyn_explorer::api::parse_request;
+use rowdyn_explorer::Explorer;
 
 fn bench_serve(c: &mut Criterion) {
     let session = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/sessions/lw2x_32/lw2x_32.ron");
-    let explorer = Explorer::load(&session).expect("explorer");
+    let explorer = Explorer::open(&session).expect("explorer");
     let body = br#"{"changes": [{"seat": 1, "inboard_m": 0.02}, {"seat": 2, "foot_stretcher_m": -0.01}]}"#;
     let request = parse_request(body).expect("request");
     c.bench_function("serve_evaluate_double", |b| b.iter(|| explorer.evaluate(&request).expect("answer")));
@@ -18,7 +18,7 @@ fn bench_serve(c: &mut Criterion) {
         b.iter(|| {
             let request = parse_request(body).expect("request");
             let answer = explorer.evaluate(&request).expect("answer");
-            rowdyn_cli::serve::api::encode(&answer)
+            rowdyn_explorer::api::encode(&answer)
         })
     });
 }

@@ -2,15 +2,9 @@
 
 use std::path::PathBuf;
 
-use anyhow::Context;
-use rowdyn::dynamics::{
-    AccelBias, Analysis, AnalysisOptions, BoatAccelResult, CrewModel, ProcessSettings, Provenance, Variant, NEGATIVE_SKILL_NOTE,
-};
-use rowdyn::session::{Assumed, ExportOptions, ExportSession, Session};
-use rowdyn::signal::SteadySettings;
-use serde::Serialize;
+use rowdyn::dynamics::{AnalysisOptions, BoatAccelResult, NEGATIVE_SKILL_NOTE};
+use rowdyn::{AnalysisReport, Cell, OpenOptions, SegmentedReport, Session, Table};
 
-use crate::blade::{blade_section, print_blade_section, BladeSection};
 use crate::output::{cell, say, write_json};
 
 /// Arguments of `analyze`.
@@ -34,7 +28,7 @@ pub struct AnalyzeArgs {
     piece: Option<usize>,
     /// Use the modelled boat acceleration in the rowers' equations.
     #[arg(long, value_enum, default_value = "measured")]
-    variant: VariantArg,
+    variant: crate::calibrate::VariantArg,
     /// Drop (and count) the strokes that contain an implausible value or
     /// cross a hole in the time axis, instead of refusing the recording
     /// (the manifest's `bad_data: DropStrokes`).
@@ -42,128 +36,96 @@ pub struct AnalyzeArgs {
     drop_bad_strokes: bool,
 }
 
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-enum VariantArg {
-    Measured,
-    Modelled,
-}
-
-/// One steady segment's row (docs/cli.md, `analyze --segments --json`).
-#[derive(Debug, Serialize)]
-struct SegmentRow {
-    /// The export's piece this segment is (`--segments` on a PowerLine CSV export).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    piece: Option<usize>,
-    start_s: f64,
-    end_s: f64,
-    strokes: usize,
-    rate_spm: f64,
-    mean_speed_mps: Option<f64>,
-    v_avg_source: Option<Provenance>,
-    boat_accel: Option<SegmentAccel>,
-    accel_bias: Option<AccelBias>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    skipped: Option<String>,
-}
-
-#[derive(Debug, Serialize)]
-struct SegmentAccel {
-    m_sys: BoatAccelResult,
-    f_foots: BoatAccelResult,
-    m_sys_kinematic: BoatAccelResult,
-    /// Cross-validated skill of the kinematic model on this segment.
-    kinematic_cross_validated_skill: Option<f64>,
-}
-
-impl SegmentAccel {
-    fn of(analysis: &Analysis) -> SegmentAccel {
-        SegmentAccel {
-            m_sys: analysis.boat_accel.m_sys.clone(),
-            f_foots: analysis.boat_accel.f_foots.clone(),
-            m_sys_kinematic: analysis.boat_accel.m_sys_kinematic.clone(),
-            kinematic_cross_validated_skill: analysis.rower_motion.kinematic.fit.as_ref().and_then(|f| f.cross_validated_skill),
-        }
-    }
-}
-
-/// `analyze --json`: the analysis and the blade fit (docs/model.md §8).
-#[derive(Debug, Serialize)]
-struct AnalysisOutput {
-    #[serde(flatten)]
-    analysis: Analysis,
-    blade: BladeSection,
-    /// Every value the session assumed, once (docs/cli.md, "Assumed values").
-    assumed: Vec<Assumed>,
-}
-
-#[derive(Debug, Serialize)]
-struct SegmentedAnalysis {
-    #[serde(flatten)]
-    longest: AnalysisOutput,
-    /// Strokes of the whole recording.
-    recording_strokes: StrokeTotals,
-    segments: Vec<SegmentRow>,
-}
-
-#[derive(Debug, Serialize)]
-struct StrokeTotals {
-    detected: usize,
-    kept: usize,
-    dropped: usize,
-    in_segments: usize,
-}
-
 /// Runs `analyze`.
 pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
-    let variant = match args.variant {
-        VariantArg::Measured => Variant::Measured,
-        VariantArg::Modelled => Variant::Modelled,
-    };
-    let options = AnalysisOptions { variant, correction: None };
-    if ExportSession::detect(&args.session) {
-        return run_export(args, &options);
-    }
-    if args.piece.is_some() {
-        anyhow::bail!("{}: --piece needs a PowerLine CSV export (or a manifest with `format: PowerLineExport`)", args.session.display());
-    }
-    if args.segments {
-        return run_segments(args, &options);
-    }
-    let session = crate::checks::load_session(&args.session, args.drop_bad_strokes, None)?;
+    let options = AnalysisOptions { variant: args.variant.into(), correction: None };
+    let open = OpenOptions { piece: args.piece, whole_recording: args.segments, bad_data: crate::checks::bad_data(args.drop_bad_strokes) };
+    let session = Session::open(&args.session, &open)?;
     crate::checks::outputs_are_not_inputs(&session, &[("--json", args.json.as_deref())])?;
+    if args.segments {
+        let result = session.segments(&options)?;
+        for note in &result.notes {
+            crate::output::note!("{note}");
+        }
+        return match &args.json {
+            Some(target) => write_json(&result, target),
+            None => {
+                print_segments(session.name(), &result);
+                if let Some(extras) = &result.longest.export {
+                    crate::export::print(extras);
+                }
+                Ok(())
+            }
+        };
+    }
     crate::checks::plots_folder(args.plots.as_deref())?;
-    let model = rowdyn::model(&session)?;
-    let mut analysis = rowdyn::analyse(&model, &options);
-    analysis.notes.splice(0..0, session.notes.iter().cloned());
-    crate::finite::check_finite(&analysis)?;
+    let report = session.analyse(&options)?;
+    crate::finite::check_finite(&report)?;
     if let Some(dir) = &args.plots {
-        let figures = crate::report::figures::session_figures(&model, &analysis, None);
-        let written = crate::report::figures::write_figures(&figures, dir)?;
+        let figures = rowdyn_report::session_figures(session.model()?, &report.analysis, None);
+        let written = crate::report::write_figures(&figures, dir)?;
         crate::output::note!("wrote {} figures into {}", written.len(), dir.display());
     }
-    let output = AnalysisOutput { blade: blade_section(&model), analysis, assumed: session.assumed.clone() };
-    crate::finite::check_finite(&output.blade)?;
     match &args.json {
-        Some(target) => write_json(&output, target),
+        Some(target) => write_json(&report, target),
         None => {
-            print_summary(&session, &output.analysis);
-            print_blade_section(&output.blade);
+            print_summary(session.name(), &report);
+            if let Some(extras) = &report.export {
+                crate::export::print(extras);
+            }
             Ok(())
         }
     }
 }
 
-/// `  0.412` or `  0.412  worse than a constant`, `—` without a skill.
-fn skill_cell(skill: Option<f64>) -> String {
+/// A skill as the terminal lines it up: `  0.41`, `-0.12  worse than a constant`, `     —  (why)`.
+fn skill_cell(skill: &Cell) -> String {
     match skill {
-        Some(s) if s < 0.0 => format!("{s:>6.2}  {NEGATIVE_SKILL_NOTE}"),
-        Some(s) => format!("{s:>6.2}"),
-        None => format!("{:>6}", "—"),
+        Cell::Skill(Some(s)) if *s < 0.0 => format!("{s:>6.2}  {NEGATIVE_SKILL_NOTE}"),
+        Cell::Dash(why) => format!("{:>6}  ({why})", "—"),
+        other => format!("{other:>6}"),
     }
 }
 
-fn print_summary(session: &Session, a: &Analysis) {
-    say!("{}", session.name);
+/// A method cell by its JSON key, as the rest of the terminal names methods.
+fn method_name(method: &Cell) -> String {
+    match method {
+        Cell::Method { ident, detail, .. } => format!("{ident}{detail}"),
+        other => other.to_string(),
+    }
+}
+
+fn print_boat_methods(table: &Table, sd_mps2: f64) {
+    say!("boat acceleration             RMSE (m/s²)   skill   (skill = 1 − RMSE/SD, SD of the measured stroke {sd_mps2:.3} m/s²)");
+    for row in &table.rows {
+        let [method, rmse, skill, note] = row.as_slice() else { continue };
+        let note = match note {
+            Cell::Empty => String::new(),
+            Cell::Skipped(_) => format!("  {note}"),
+            other => format!("  ({other})"),
+        };
+        say!("  {:<26}  {rmse:>9}  {}{note}", method_name(method), skill_cell(skill));
+    }
+}
+
+fn print_rower_methods(table: &Table, report: &AnalysisReport) {
+    let seats: Vec<String> = report.seats.iter().map(|s| format!("seat {s}")).collect();
+    say!("rower motion   return error (cm): {}   m_sys RMSE (m/s²)  skill", seats.join("  "));
+    let n = report.seats.len();
+    for row in &table.rows {
+        let name = method_name(&row[0]);
+        if let Cell::Skipped(_) = &row[1] {
+            say!("  {name:<9} {}", row[1]);
+            continue;
+        }
+        let cells: Vec<String> = row[1..=n].iter().map(|c| format!("{:>7.2}", c.value().unwrap_or(f64::NAN))).collect();
+        say!("  {name:<9} {}   {:>9}  {}", cells.join(" "), row[n + 1], skill_cell(&row[n + 2]));
+    }
+}
+
+fn print_summary(name: &str, report: &AnalysisReport) {
+    let a = &report.analysis;
+    say!("{name}");
     say!(
         "strokes: {} detected, {} kept, {} dropped · rate {:.1} str/min · period {:.3} s · {} samples per stroke",
         a.strokes.detected,
@@ -183,47 +145,11 @@ fn print_summary(session: &Session, a: &Analysis) {
     for note in &a.notes {
         say!("note: {note}");
     }
-    print_assumed(&session.assumed);
+    print_assumed(&report.assumed);
     say!();
-    say!(
-        "boat acceleration             RMSE (m/s²)   skill   (skill = 1 − RMSE/SD, SD of the measured stroke {:.3} m/s²)",
-        a.measured_accel_sd_mps2
-    );
-    let rows = [
-        ("f_foots (m_hull*)", &a.boat_accel.f_foots),
-        ("f_foots (thesis m_b*)", &a.boat_accel.f_foots_thesis_mass),
-        ("m_sys", &a.boat_accel.m_sys),
-        ("m_sys (kinematic)", &a.boat_accel.m_sys_kinematic),
-    ];
-    for (name, r) in rows {
-        let note = match (&r.skipped, r.rower_motion) {
-            (Some(reason), _) => format!("  skipped: {reason}"),
-            (None, Some(m)) => format!("  (rower motion: {m})"),
-            _ => String::new(),
-        };
-        say!("  {name:<26}  {:>9}  {}{note}", cell(r.rmse_mps2, 3), skill_cell(r.skill));
-    }
+    print_boat_methods(&report.boat_methods_table(), a.measured_accel_sd_mps2);
     say!();
-    let seats: Vec<String> = session.crew.rowers.iter().map(|r| format!("seat {}", r.seat)).collect();
-    say!("rower motion   return error (cm): {}   m_sys RMSE (m/s²)  skill", seats.join("  "));
-    let rows = [
-        ("forces", &a.rower_motion.forces),
-        ("system", &a.rower_motion.system),
-        ("handle", &a.rower_motion.handle),
-        ("seat", &a.rower_motion.seat),
-        ("crew", &a.rower_motion.crew),
-        ("kinematic", &a.rower_motion.kinematic),
-    ];
-    for (name, r) in rows {
-        match &r.return_error_m {
-            Some(errors) => {
-                let cells: Vec<String> = errors.iter().map(|e| format!("{:>7.2}", e * 100.0)).collect();
-                let skill = if name == "crew" { format!("{:>6}  (by construction)", "—") } else { skill_cell(r.m_sys_skill) };
-                say!("  {name:<9} {}   {:>9}  {skill}", cells.join(" "), cell(r.m_sys_rmse_mps2, 3));
-            }
-            None => say!("  {name:<9} skipped: {}", r.skipped.as_deref().unwrap_or("")),
-        }
-    }
+    print_rower_methods(&report.rower_methods_table(), report);
     if let Some(total) = &a.rower_motion.crew.crew_total {
         say!("  crew: {}", total.describe());
     }
@@ -247,11 +173,12 @@ fn print_summary(session: &Session, a: &Analysis) {
     if let Some(line) = a.data.summary_line() {
         say!("{line}");
     }
-    print_synchrony(a);
+    print_synchrony(report);
+    crate::blade::print_blade_section(&report.blade);
 }
 
 /// The "assumed" block: every value nobody gave, once, with why (docs/cli.md, "Assumed values").
-pub(crate) fn print_assumed(assumed: &[Assumed]) {
+pub(crate) fn print_assumed(assumed: &[rowdyn::session::Assumed]) {
     if assumed.is_empty() {
         return;
     }
@@ -264,34 +191,18 @@ pub(crate) fn print_assumed(assumed: &[Assumed]) {
     }
 }
 
-/// `±` cell of a spread, in its own unit.
-fn spread(s: Option<rowdyn::dynamics::Spread>, scale: f64, decimals: usize) -> String {
-    match s {
-        Some(s) => format!("{:+.decimals$} ± {:.decimals$}", s.mean * scale, s.sd * scale),
-        None => "—".to_owned(),
-    }
-}
-
-fn print_synchrony(a: &Analysis) {
+fn print_synchrony(report: &AnalysisReport) {
+    let a = &report.analysis;
     let Some(first) = a.synchrony.first() else {
         return;
     };
     say!();
     say!("synchrony, relative to the stroke seat {} (mean ± SD over the strokes; + = later):", first.relative_to_seat);
     say!("  seat   catch (ms)    finish (ms)   peak force (ms)  70 % of peak (ms)  catch→70 % (ms)  angle at peak (°)  strokes");
-    for s in &a.synchrony {
-        say!(
-            "  {:>4}  {:>12}  {:>12}  {:>15}  {:>17}  {:>15}  {:>17}  {:>7}{}",
-            s.seat.number(),
-            spread(s.catch_ms, 1.0, 1),
-            spread(s.finish_ms, 1.0, 1),
-            spread(s.peak_force_ms, 1.0, 1),
-            spread(s.force_70_ms, 1.0, 1),
-            spread(s.rise_to_70_ms, 1.0, 0),
-            spread(s.angle_at_peak_rad, 180.0 / std::f64::consts::PI, 1),
-            s.strokes,
-            if s.skipped > 0 { format!(" ({} skipped)", s.skipped) } else { String::new() }
-        );
+    for row in &report.synchrony_table().rows {
+        let [seat, catch, finish, peak, at_70, rise, angle, Cell::Count { value, note }] = row.as_slice() else { continue };
+        let note = note.as_ref().map(|n| format!(" ({n})")).unwrap_or_default();
+        say!("  {seat:>4}  {catch:>12}  {finish:>12}  {peak:>15}  {at_70:>17}  {rise:>15}  {angle:>17}  {value:>7}{note}");
     }
     match (&a.signatures, &a.signatures_skipped) {
         (Some(sig), _) => {
@@ -305,84 +216,8 @@ fn print_synchrony(a: &Analysis) {
     }
 }
 
-fn run_segments(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {
-    let mut manifest = rowdyn::session::Manifest::load(&args.session)?;
-    manifest.read_options.window_s = None;
-    if args.drop_bad_strokes {
-        manifest.bad_data = rowdyn::signal::BadDataPolicy::DropStrokes;
-    }
-    let session = rowdyn::session::Session::from_manifest(manifest)?;
-    crate::checks::outputs_are_not_inputs(&session, &[("--json", args.json.as_deref())])?;
-    let settings = ProcessSettings::default();
-    let split = rowdyn::dynamics::CrewStroke::segments(&session.crew, &session.recording, &settings, &SteadySettings::default())
-        .with_context(|| format!("{}: splitting the recording into steady segments", args.session.display()))?;
-    let time = &session.recording.time_s;
-    let at = |k: usize| time.get(k).copied().unwrap_or(k as f64 * session.recording.dt_s());
-    let mut rows = Vec::new();
-    let mut longest: Option<(usize, AnalysisOutput)> = None;
-    for (segment, stroke) in split.segments {
-        let mut row = SegmentRow {
-            piece: None,
-            start_s: at(segment.start_sample),
-            end_s: at(segment.end_sample),
-            strokes: segment.strokes,
-            rate_spm: segment.rate_spm,
-            mean_speed_mps: None,
-            v_avg_source: None,
-            boat_accel: None,
-            accel_bias: None,
-            skipped: None,
-        };
-        match stroke.and_then(|stroke| CrewModel::from_stroke(&session.crew, &session.constants, stroke)) {
-            Ok(model) => {
-                let analysis = rowdyn::analyse(&model, options);
-                row.mean_speed_mps = Some(analysis.mean_speed_mps);
-                row.v_avg_source = Some(analysis.v_avg_source);
-                row.boat_accel = Some(SegmentAccel::of(&analysis));
-                row.accel_bias = Some(analysis.accel_bias.clone());
-                if longest.as_ref().is_none_or(|(n, _)| segment.strokes > *n) {
-                    longest = Some((
-                        segment.strokes,
-                        AnalysisOutput { blade: blade_section(&model), analysis, assumed: session.assumed.clone() },
-                    ));
-                }
-            }
-            Err(e) => row.skipped = Some(e.to_string()),
-        }
-        rows.push(row);
-    }
-    let in_segments = rows.iter().map(|r| r.strokes).sum();
-    let (_, longest) = longest.with_context(|| {
-        format!(
-            "{}: no steady segment of at least {} strokes within ±{} str/min was found in {} strokes",
-            args.session.display(),
-            SteadySettings::default().min_strokes,
-            SteadySettings::default().tolerance_spm,
-            split.strokes.detected()
-        )
-    })?;
-    let result = SegmentedAnalysis {
-        longest,
-        recording_strokes: StrokeTotals {
-            detected: split.strokes.detected(),
-            kept: split.strokes.kept.len(),
-            dropped: split.strokes.dropped.len(),
-            in_segments,
-        },
-        segments: rows,
-    };
-    crate::finite::check_finite(&result)?;
-    match &args.json {
-        Some(target) => write_json(&result, target),
-        None => {
-            print_segments(&session, &result);
-            Ok(())
-        }
-    }
-}
-
-fn print_segments(session: &Session, result: &SegmentedAnalysis) {
-    say!("{}: {} steady segment{}", session.name, result.segments.len(), if result.segments.len() == 1 { "" } else { "s" });
+fn print_segments(name: &str, result: &SegmentedReport) {
+    say!("{name}: {} steady segment{}", result.segments.len(), if result.segments.len() == 1 { "" } else { "s" });
     let t = &result.recording_strokes;
     say!(
         "strokes in the recording: {} detected, {} kept, {} dropped, {} inside steady segments",
@@ -430,118 +265,5 @@ fn print_segments(session: &Session, result: &SegmentedAnalysis) {
     }
     say!();
     say!("longest segment:");
-    print_summary(session, &result.longest.analysis);
-    print_blade_section(&result.longest.blade);
-}
-
-/// `analyze` of a PowerLine CSV export: the analysis plus where every value
-/// came from, the file's sections and pieces, and rowdyn vs PowerLine.
-#[derive(Debug, Serialize)]
-struct ExportAnalysis {
-    #[serde(flatten)]
-    analysis: Analysis,
-    blade: BladeSection,
-    assumed: Vec<Assumed>,
-    #[serde(flatten)]
-    extras: crate::export::ExportExtras,
-}
-
-/// `analyze --segments` of an export with pieces: one segment per piece.
-#[derive(Debug, Serialize)]
-struct ExportSegments {
-    #[serde(flatten)]
-    longest: AnalysisOutput,
-    #[serde(flatten)]
-    extras: crate::export::ExportExtras,
-    recording_strokes: StrokeTotals,
-    segments: Vec<SegmentRow>,
-}
-
-fn run_export(args: &AnalyzeArgs, options: &AnalysisOptions) -> anyhow::Result<()> {
-    let settings = ProcessSettings::default();
-    let probe = rowdyn::load_export(&args.session, &ExportOptions { piece: args.piece, whole_recording: args.segments })?;
-    if args.segments && probe.export.pieces.is_empty() {
-        eprintln!("{}: the export has no pieces: steady-pace segments of the whole recording", args.session.display());
-        return run_segments(args, options);
-    }
-    if !args.segments {
-        let session = &probe.session;
-        let model = rowdyn::model_with(session, &settings)?;
-        let analysis = rowdyn::analyse(&model, options);
-        let extras = crate::export::extras(&probe, session, &model)?;
-        if let Some(dir) = &args.plots {
-            let figures = crate::report::figures::session_figures(&model, &analysis, None);
-            let written = crate::report::figures::write_figures(&figures, dir)?;
-            eprintln!("wrote {} figures into {}", written.len(), dir.display());
-        }
-        return match &args.json {
-            Some(target) => {
-                write_json(&ExportAnalysis { blade: blade_section(&model), analysis, assumed: session.assumed.clone(), extras }, target)
-            }
-            None => {
-                print_summary(session, &analysis);
-                print_blade_section(&blade_section(&model));
-                crate::export::print(&extras);
-                Ok(())
-            }
-        };
-    }
-    // --segments: every piece on its own.
-    let mut rows = Vec::new();
-    let mut longest: Option<(usize, Analysis, Session, CrewModel)> = None;
-    let mut totals = StrokeTotals { detected: 0, kept: 0, dropped: 0, in_segments: 0 };
-    for piece in &probe.export.pieces {
-        let session = probe.piece_session(piece.number)?;
-        let (start_s, end_s) = piece.window_s();
-        let mut row = SegmentRow {
-            piece: Some(piece.number),
-            start_s,
-            end_s,
-            strokes: 0,
-            rate_spm: piece.rating_spm.unwrap_or(f64::NAN),
-            mean_speed_mps: None,
-            v_avg_source: None,
-            boat_accel: None,
-            accel_bias: None,
-            skipped: None,
-        };
-        match rowdyn::model_with(&session, &settings) {
-            Ok(model) => {
-                let analysis = rowdyn::analyse(&model, options);
-                row.strokes = analysis.strokes.kept;
-                row.rate_spm = analysis.strokes.rate_spm;
-                row.mean_speed_mps = Some(analysis.mean_speed_mps);
-                row.v_avg_source = Some(analysis.v_avg_source);
-                row.boat_accel = Some(SegmentAccel::of(&analysis));
-                row.accel_bias = Some(analysis.accel_bias.clone());
-                totals.detected += analysis.strokes.detected;
-                totals.kept += analysis.strokes.kept;
-                totals.dropped += analysis.strokes.dropped;
-                if longest.as_ref().is_none_or(|(n, ..)| analysis.strokes.kept > *n) {
-                    longest = Some((analysis.strokes.kept, analysis, session, model));
-                }
-            }
-            Err(e) => row.skipped = Some(e.to_string()),
-        }
-        if !row.rate_spm.is_finite() {
-            row.rate_spm = 0.0;
-        }
-        rows.push(row);
-    }
-    totals.in_segments = totals.kept;
-    let (_, analysis, session, model) =
-        longest.with_context(|| format!("{}: none of the export's {} pieces could be analysed", args.session.display(), rows.len()))?;
-    let extras = crate::export::extras(&probe, &session, &model)?;
-    let longest = AnalysisOutput { blade: blade_section(&model), analysis, assumed: session.assumed.clone() };
-    let result = ExportSegments { longest, extras, recording_strokes: totals, segments: rows };
-    match &args.json {
-        Some(target) => write_json(&result, target),
-        None => {
-            let segmented =
-                SegmentedAnalysis { longest: result.longest, recording_strokes: result.recording_strokes, segments: result.segments };
-            print_segments(&session, &segmented);
-            crate::export::print(&result.extras);
-            Ok(())
-        }
-    }
+    print_summary(name, &result.longest);
 }

@@ -2,10 +2,9 @@
 
 use std::path::{Path, PathBuf};
 
-use rowdyn::calibration::{
-    bootstrap_with_progress, fit_parameters, BootstrapSettings, Calibration, CalibrationSettings, Objective, ParameterFitSettings,
-};
-use rowdyn::dynamics::{CorrectionProfile, CrewModel, DataReport, Variant};
+use rowdyn::calibration::{BootstrapSettings, Calibration, CalibrationSettings, Objective, ParameterFitSettings};
+use rowdyn::dynamics::{CorrectionProfile, Variant};
+use rowdyn::{CalibrateOptions, OpenOptions, Session, SessionData};
 
 use crate::output::{say, write_json};
 
@@ -56,16 +55,6 @@ pub fn settings(objective: ObjectiveArg, variant: VariantArg) -> CalibrationSett
     CalibrationSettings { objective: objective.into(), variant: variant.into(), ..CalibrationSettings::default() }
 }
 
-/// `calibrate --json`: the calibration and how the correction is spread over the stroke.
-#[derive(serde::Serialize)]
-struct CalibrationJson<'a> {
-    correction_profile: CorrectionProfile,
-    #[serde(flatten)]
-    result: &'a Calibration,
-    /// Per session: gaps filled, strokes dropped and why, dead channels.
-    data: Vec<SessionData>,
-}
-
 /// Arguments of `calibrate`.
 #[derive(Debug, clap::Args)]
 pub struct CalibrateArgs {
@@ -97,38 +86,24 @@ pub struct CalibrateArgs {
     drop_bad_strokes: bool,
 }
 
-/// Loads every session and its model; refuses outputs that are inputs.
-fn load_models(paths: &[PathBuf], drop_bad_strokes: bool, outputs: &[(&str, Option<&Path>)]) -> anyhow::Result<Vec<(String, CrewModel)>> {
+/// Opens every session; refuses outputs that are inputs.
+fn open(paths: &[PathBuf], drop_bad_strokes: bool, outputs: &[(&str, Option<&Path>)]) -> anyhow::Result<Vec<Session>> {
+    let options = OpenOptions { bad_data: crate::checks::bad_data(drop_bad_strokes), ..OpenOptions::default() };
     paths
         .iter()
         .map(|path| {
-            let session = crate::checks::load_session(path, drop_bad_strokes, None)?;
+            let session = Session::open(path, &options)?;
             crate::checks::outputs_are_not_inputs(&session, outputs)?;
-            let model = rowdyn::model(&session)?;
-            // A gate-only crew: one line saying why there is nothing to do (exit 1).
-            rowdyn::check_calibratable(&session, &model)?;
-            Ok((session.name, model))
+            Ok(session)
         })
         .collect()
 }
 
-/// The `"data"` of every session: gaps filled, strokes dropped, dead channels.
-#[derive(serde::Serialize)]
-struct SessionData {
-    session: String,
-    #[serde(flatten)]
-    report: DataReport,
-}
-
-fn data_of(models: &[(String, CrewModel)]) -> Vec<SessionData> {
-    models.iter().map(|(name, model)| SessionData { session: name.clone(), report: DataReport::of(&model.stroke) }).collect()
-}
-
-fn print_data(models: &[(String, CrewModel)]) {
-    for (name, model) in models {
-        if let Some(line) = DataReport::of(&model.stroke).summary_line() {
-            if models.len() > 1 {
-                say!("{name}: {line}");
+fn print_data(data: &[SessionData]) {
+    for d in data {
+        if let Some(line) = d.report.summary_line() {
+            if data.len() > 1 {
+                say!("{}: {line}", d.session);
             } else {
                 say!("{line}");
             }
@@ -139,41 +114,34 @@ fn print_data(models: &[(String, CrewModel)]) {
 /// Runs `calibrate`.
 pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
     crate::limits::check_resamples("--bootstrap", args.bootstrap)?;
-    let mut models = load_models(&args.sessions, args.drop_bad_strokes, &[("--json", args.json.as_deref())])?;
-    if args.smart_compensation {
-        for (_, model) in &mut models {
-            model.correction_profile = CorrectionProfile::Descending;
-        }
-    }
-    let sessions: Vec<(&str, &CrewModel)> = models.iter().map(|(n, m)| (n.as_str(), m)).collect();
-    let settings = settings(args.objective, args.variant);
-    let result = if args.bootstrap > 0 {
-        let bar = crate::progress::bar(args.bootstrap as u64, "resamples");
-        let boot = BootstrapSettings { resamples: args.bootstrap, seed: args.seed, ..BootstrapSettings::default() };
-        let result = bootstrap_with_progress(&sessions, &settings, &boot, &|done| bar.set_position(done as u64));
-        bar.finish_and_clear();
-        let mut result = result?;
-        if sessions.len() == 1 {
-            result.sessions = None;
-        }
-        result
-    } else {
-        rowdyn::calibrate(&sessions, &settings, None)?
+    let sessions = open(&args.sessions, args.drop_bad_strokes, &[("--json", args.json.as_deref())])?;
+    let sessions: Vec<&Session> = sessions.iter().collect();
+    let options = CalibrateOptions {
+        settings: settings(args.objective, args.variant),
+        bootstrap: (args.bootstrap > 0).then(|| BootstrapSettings {
+            resamples: args.bootstrap,
+            seed: args.seed,
+            ..BootstrapSettings::default()
+        }),
+        profile: if args.smart_compensation { CorrectionProfile::Descending } else { CorrectionProfile::Constant },
     };
-    let json = CalibrationJson { correction_profile: models[0].1.correction_profile, result: &result, data: data_of(&models) };
-    crate::finite::check_finite(&json)?;
+    let bar = (args.bootstrap > 0).then(|| crate::progress::bar(args.bootstrap as u64, "resamples"));
+    let report = rowdyn::calibrate_jointly(&sessions, &options, &|done| bar.iter().for_each(|b| b.set_position(done as u64)));
+    bar.iter().for_each(indicatif::ProgressBar::finish_and_clear);
+    let report = report?;
+    crate::finite::check_finite(&report)?;
     match &args.json {
-        Some(target) => write_json(&json, target),
+        Some(target) => write_json(&report, target),
         None => {
-            print_calibration(&models, &result);
-            print_data(&models);
+            print_calibration(&sessions, &report.calibration);
+            print_data(&report.data);
             Ok(())
         }
     }
 }
 
-fn print_calibration(models: &[(String, CrewModel)], c: &Calibration) {
-    let names: Vec<&str> = models.iter().map(|(n, _)| n.as_str()).collect();
+fn print_calibration(sessions: &[&Session], c: &Calibration) {
+    let names: Vec<&str> = sessions.iter().map(|s| s.name()).collect();
     say!("{}", names.join(" + "));
     say!(
         "objective {} ({:?} variant): {:.4} · clarabel {} in {} iterations",
@@ -194,7 +162,7 @@ fn print_calibration(models: &[(String, CrewModel)], c: &Calibration) {
         }
     }
     say!("  seat  name        gain    95 % CI              offset (N)   95 % CI (N)        foot force change");
-    let crew = &models[0].1.crew;
+    let crew = sessions[0].crew();
     for (r, rower) in c.rowers.iter().zip(&crew.rowers) {
         let ci = |v: Option<[f64; 2]>, d: usize| v.map_or("—".to_owned(), |[a, b]| format!("[{a:.d$}, {b:.d$}]"));
         say!(
@@ -249,28 +217,19 @@ pub struct FitParamsArgs {
     drop_bad_strokes: bool,
 }
 
-/// `fit-params --json`: the fit and what was done to the data.
-#[derive(serde::Serialize)]
-struct FitJson<'a> {
-    #[serde(flatten)]
-    fit: &'a rowdyn::calibration::ParameterFit,
-    data: DataReport,
-}
-
 /// Runs `fit-params`.
 pub fn run_fit(args: &FitParamsArgs) -> anyhow::Result<()> {
-    let models = load_models(std::slice::from_ref(&args.session), args.drop_bad_strokes, &[("--json", args.json.as_deref())])?;
-    let model = &models[0].1;
-    let fit = fit_parameters(
-        model,
-        &ParameterFitSettings { calibration: settings(args.objective, VariantArg::Measured), ..ParameterFitSettings::default() },
-    )?;
-    let json = FitJson { fit: &fit, data: DataReport::of(&model.stroke) };
+    let sessions = open(std::slice::from_ref(&args.session), args.drop_bad_strokes, &[("--json", args.json.as_deref())])?;
+    let json = sessions[0].fit_parameters(&ParameterFitSettings {
+        calibration: settings(args.objective, VariantArg::Measured),
+        ..ParameterFitSettings::default()
+    })?;
     crate::finite::check_finite(&json)?;
+    let fit = &json.fit;
     match &args.json {
         Some(target) => write_json(&json, target),
         None => {
-            say!("{}: model parameters minimising the boat-acceleration RMSE", models[0].0);
+            say!("{}: model parameters minimising the boat-acceleration RMSE", sessions[0].name());
             say!("  parameter              start      fitted     bounds");
             for p in &fit.parameters {
                 say!("  {:<20} {:>9.4}  {:>9.4}{}  [{}, {}]", p.name, p.initial, p.value, if p.at_bound { "*" } else { " " }, p.lo, p.hi);
@@ -285,7 +244,7 @@ pub fn run_fit(args: &FitParamsArgs) -> anyhow::Result<()> {
             if !fit.on_bounds.is_empty() {
                 say!("on a bound (*): {} — the data do not pin these down; treat them with care.", fit.on_bounds.join(", "));
             }
-            print_data(&models);
+            print_data(std::slice::from_ref(&SessionData { session: sessions[0].name().to_owned(), report: json.data.clone() }));
             Ok(())
         }
     }

@@ -1,31 +1,14 @@
-//! Checks every command makes before its work starts: the session loaded
-//! with the bad-data policy asked for, outputs that would overwrite an input
-//! of the run, output folders that cannot be one.
+//! Checks every command makes before its work starts: outputs that would
+//! overwrite an input of the run, output folders that cannot be one.
 
 use std::path::{Path, PathBuf};
 
-use rowdyn::session::{Manifest, Session};
 use rowdyn::signal::BadDataPolicy;
+use rowdyn::Session;
 
-/// Loads a session, with `bad_data: DropStrokes` when `drop_bad_strokes`.
-///
-/// # Errors
-///
-/// Every error of [`Manifest::load`] and [`Session::from_manifest`].
-pub fn load_session(path: &Path, drop_bad_strokes: bool, window: Option<Option<(f64, f64)>>) -> anyhow::Result<Session> {
-    let mut manifest = Manifest::load(path)?;
-    if drop_bad_strokes {
-        manifest.bad_data = BadDataPolicy::DropStrokes;
-    }
-    if let Some(window) = window {
-        manifest.read_options.window_s = window;
-    }
-    Ok(Session::from_manifest(manifest)?)
-}
-
-/// The files a session was read from.
-pub fn session_inputs(session: &Session) -> Vec<PathBuf> {
-    vec![session.manifest_path.clone(), session.data_path.clone()]
+/// The bad-data policy `--drop-bad-strokes` asks for (none: the manifest's).
+pub fn bad_data(drop_bad_strokes: bool) -> Option<BadDataPolicy> {
+    drop_bad_strokes.then_some(BadDataPolicy::DropStrokes)
 }
 
 /// Refuses any `(flag, output)` that names one of the session's inputs.
@@ -34,7 +17,7 @@ pub fn session_inputs(session: &Session) -> Vec<PathBuf> {
 ///
 /// A usage error (exit 2) naming the flag and the input.
 pub fn outputs_are_not_inputs(session: &Session, outputs: &[(&str, Option<&Path>)]) -> anyhow::Result<()> {
-    outputs_are_not(&session_inputs(session), outputs)
+    outputs_are_not(&session.inputs(), outputs)
 }
 
 /// Refuses any `(flag, output)` that names one of `inputs`, or two outputs that are the same file.

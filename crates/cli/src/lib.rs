@@ -2,7 +2,9 @@
 //! tests can call them without a process (the binary in `main.rs` only
 //! parses the command line).
 //!
-//! Each module is one command; `report` also holds the SVG figures.
+//! Each module is one command (`output`, `checks`, `limits` and `progress`
+//! are what every command shares); the work is the `rowdyn` facade's, the
+//! page and figures `rowdyn-report`'s, the explorer `rowdyn-explorer`'s.
 
 // Commands report their errors to the user (anyhow, one line each); the
 // library crates document theirs.
@@ -14,7 +16,6 @@ pub mod calibrate;
 pub mod checks;
 pub mod export;
 pub mod finite;
-pub mod fuzz;
 pub mod init;
 pub mod limits;
 pub mod lineup;

@@ -47,7 +47,7 @@ enum Command {
     /// Evaluate a grid of rigging changes; stream the table to CSV.
     Sweep(sweep::SweepArgs),
     /// Write an HTML report with figures (one self-contained folder).
-    Report(report::command::ReportArgs),
+    Report(report::ReportArgs),
     /// Serve the live rigging explorer for a session on a local web page.
     Serve(serve::ServeArgs),
     /// Simulate a synthetic twin crew and write it as a session (+ truth.json).
@@ -89,7 +89,7 @@ fn main() -> ExitCode {
         Command::Strokes(args) => strokes::run(&args),
         Command::Match(args) => lineup::run(&args),
         Command::Sweep(args) => sweep::run(&args),
-        Command::Report(args) => report::command::run(&args),
+        Command::Report(args) => report::run(&args),
         Command::Serve(args) => serve::run(&args),
         Command::Synth { crew, out, format, markers, gates_only } => synth::run(&crew, &out, format, markers, gates_only),
     };

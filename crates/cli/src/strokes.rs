@@ -5,10 +5,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use rowdyn::calibration::CalibrationSettings;
-use rowdyn::dynamics::{CrewModel, FootCorrection, ProcessSettings, StrokeByStroke};
-use rowdyn::session::Session;
-use serde::Serialize;
+use rowdyn::dynamics::StrokeByStroke;
+use rowdyn::{OpenOptions, Session};
 
 use crate::output::{cell, say, write_json};
 
@@ -33,96 +31,33 @@ pub struct StrokesArgs {
     calibrate: bool,
 }
 
-/// One steady segment's strokes.
-#[derive(Debug, Serialize)]
-struct SegmentStrokes {
-    segment: usize,
-    start_s: f64,
-    end_s: f64,
-    rate_spm: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    strokes: Option<StrokeByStroke>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    skipped: Option<String>,
-}
-
-#[derive(Debug, Serialize)]
-struct Segmented {
-    session: String,
-    calibrated: bool,
-    segments: Vec<SegmentStrokes>,
-}
-
-#[derive(Debug, Serialize)]
-struct Single<'a> {
-    session: &'a str,
-    calibrated: bool,
-    #[serde(flatten)]
-    strokes: &'a StrokeByStroke,
-}
-
-fn correction(session: &Session, model: &CrewModel, calibrate: bool) -> anyhow::Result<FootCorrection> {
-    if !calibrate {
-        return Ok(FootCorrection::identity(&model.crew));
-    }
-    Ok(rowdyn::calibrate_session(session, model, &CalibrationSettings::default(), None)?.correction())
-}
-
 /// Runs `strokes`.
 pub fn run(args: &StrokesArgs) -> anyhow::Result<()> {
+    let session = Session::open(&args.session, &OpenOptions { whole_recording: args.segments, ..OpenOptions::default() })?;
     if args.segments {
-        return run_segments(args);
+        return run_segments(args, &session);
     }
-    let session = rowdyn::load(&args.session)?;
-    let model = rowdyn::model(&session)?;
-    let strokes = rowdyn::stroke_by_stroke(&model, &correction(&session, &model, args.calibrate)?)?;
+    let report = session.strokes(args.calibrate)?;
     if let Some(path) = &args.csv {
-        write_csv(path, &[(None, &strokes)])?;
+        write_csv(path, &[(None, &report.strokes)])?;
     }
     match &args.json {
-        Some(target) => write_json(&Single { session: &session.name, calibrated: args.calibrate, strokes: &strokes }, target),
+        Some(target) => write_json(&report, target),
         None => {
-            say!("{}", session.name);
-            print_table(&strokes);
+            say!("{}", report.session);
+            print_table(&report.strokes);
             Ok(())
         }
     }
 }
 
-fn run_segments(args: &StrokesArgs) -> anyhow::Result<()> {
-    let (session, split) = rowdyn::segments(&args.session, &ProcessSettings::default())?;
-    let time = &session.recording.time_s;
-    let at = |k: usize| time.get(k).copied().unwrap_or(k as f64 * session.recording.dt_s());
-    let mut segments = Vec::new();
-    for (k, (segment, stroke)) in split.segments.into_iter().enumerate() {
-        let mut row = SegmentStrokes {
-            segment: k + 1,
-            start_s: at(segment.start_sample),
-            end_s: at(segment.end_sample),
-            rate_spm: segment.rate_spm,
-            strokes: None,
-            skipped: None,
-        };
-        let result = stroke.map_err(anyhow::Error::from).and_then(|stroke| {
-            let model = CrewModel::from_stroke(&session.crew, &session.constants, stroke)?;
-            let correction = correction(&session, &model, args.calibrate)?;
-            rowdyn::stroke_by_stroke(&model, &correction).map_err(anyhow::Error::from)
-        });
-        match result {
-            Ok(s) => row.strokes = Some(s),
-            Err(e) => row.skipped = Some(format!("{e:#}")),
-        }
-        segments.push(row);
-    }
-    if segments.is_empty() {
-        anyhow::bail!("{}: no steady segment found in {} strokes", args.session.display(), split.strokes.detected());
-    }
+fn run_segments(args: &StrokesArgs, session: &Session) -> anyhow::Result<()> {
+    let result = session.segment_strokes(args.calibrate)?;
     if let Some(path) = &args.csv {
         let parts: Vec<(Option<usize>, &StrokeByStroke)> =
-            segments.iter().filter_map(|s| Some((Some(s.segment), s.strokes.as_ref()?))).collect();
+            result.segments.iter().filter_map(|s| Some((Some(s.segment), s.strokes.as_ref()?))).collect();
         write_csv(path, &parts)?;
     }
-    let result = Segmented { session: session.name.clone(), calibrated: args.calibrate, segments };
     match &args.json {
         Some(target) => write_json(&result, target),
         None => {

@@ -4,17 +4,12 @@ use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
 use anyhow::Context;
-use rowdyn::dynamics::DataReport;
-use rowdyn::rigging::{
-    optimise_bounded, refine_best, run_sweep_observed, AxisName, Bound, EnergyAudit, OptimiseOptions, Param, RefineOptions, RefinedBest,
-    RiggingError, SweepProgress,
-};
+use rowdyn::rigging::{AxisName, Bound, EnergyAudit, RefinedBest, RiggingError, SweepProgress};
+use rowdyn::table::change_text;
 use rowdyn::{PreparedSweep, SweepReport};
-use serde::Serialize;
 
 use crate::output::{write_json, AtomicFile, UsageError};
-use crate::report::figures::write_figures;
-use crate::report::heat_map::{axis_index, sweep_maps};
+use crate::report::write_figures;
 
 /// Arguments of `sweep`.
 #[derive(Debug, clap::Args)]
@@ -47,20 +42,6 @@ pub struct SweepArgs {
     threads: Option<usize>,
 }
 
-/// `sweep --optimise --json`.
-#[derive(Debug, Serialize)]
-struct OptimiseReport {
-    sweep: PathBuf,
-    session: PathBuf,
-    calibrated: bool,
-    mode: rowdyn::rigging::Mode,
-    baseline_mean_speed_mps: f64,
-    columns: Vec<String>,
-    optimised: RefinedBest,
-    /// What was done to the session's data.
-    data: DataReport,
-}
-
 /// Runs `sweep`.
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     // Usage first: one machine-readable stream per standard output.
@@ -80,21 +61,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let prepared = PreparedSweep::load(&args.sweep)?;
     let inputs = vec![args.sweep.clone(), prepared.file.session_path.clone(), prepared.model.stroke.filtered.source.clone()];
     crate::checks::outputs_are_not(&inputs, &[("--out", args.out.as_deref()), ("--json", args.json.as_deref())])?;
-    let data = DataReport::of(&prepared.model.stroke);
-    let PreparedSweep { file, grid, rigging, .. } = &prepared;
     if args.optimise {
-        let optimised = optimise_bounded(rigging, grid, &OptimiseOptions { threads, ..OptimiseOptions::default() })
-            .with_context(|| format!("{}: optimising within the axes' ranges", args.sweep.display()))?;
-        let report = OptimiseReport {
-            sweep: args.sweep.clone(),
-            session: file.session_path.clone(),
-            calibrated: file.spec.calibrate,
-            mode: rigging.mode(),
-            baseline_mean_speed_mps: rigging.baseline_mean_speed_mps(),
-            columns: grid.axes.iter().map(|a| a.column()).collect(),
-            optimised,
-            data,
-        };
+        let report = prepared.optimise(threads)?;
         crate::finite::check_finite(&report)?;
         match &args.json {
             Some(target) => write_json(&report, target)?,
@@ -110,10 +78,11 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         }
         return Ok(());
     }
+    let grid = &prepared.grid;
     // Everything that can be refused is refused before the table is written.
     let heat_axes = match (&args.plots, &args.heatmap) {
         (None, _) => None,
-        (Some(_), Some(axes)) if axes.len() == 2 => Some((axis_index(grid, &axes[0])?, axis_index(grid, &axes[1])?)),
+        (Some(_), Some(axes)) if axes.len() == 2 => Some((prepared.axis(&axes[0])?, prepared.axis(&axes[1])?)),
         (Some(_), Some(_)) => return Err(UsageError("--heatmap takes two axis names, e.g. r1_inboard,r2_inboard".to_owned()).into()),
         (Some(_), None) if grid.axes.len() >= 2 => Some((0, 1)),
         (Some(_), None) => anyhow::bail!("{}: a heat map needs two axes; the sweep has {}", args.sweep.display(), grid.axes.len()),
@@ -138,7 +107,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let summary = match &args.out {
         Some(path) => {
             let mut out = AtomicFile::create(path)?;
-            let summary = run_sweep_observed(rigging, grid, threads, out.writer(), &progress)
+            let summary = prepared
+                .run_observed(threads, out.writer(), &progress)
                 .with_context(|| format!("{}: writing the sweep table", path.display()))?;
             out.commit()?;
             summary
@@ -146,7 +116,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         None => {
             let stdout = std::io::stdout();
             let mut writer = BufWriter::with_capacity(1 << 20, stdout.lock());
-            match run_sweep_observed(rigging, grid, threads, &mut writer, &progress).and_then(|s| Ok(writer.flush().map(|()| s)?)) {
+            match prepared.run_observed(threads, &mut writer, &progress).and_then(|s| Ok(writer.flush().map(|()| s)?)) {
                 Ok(summary) => summary,
                 // `rowdyn sweep … | head`: the reader has all it wants.
                 Err(RiggingError::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),
@@ -156,12 +126,11 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     };
     bar.finish_and_clear();
     if let (Some(dir), Some((x, y))) = (&args.plots, heat_axes) {
-        let maps = sweep_maps(rigging, grid, x, y)?;
-        let written = write_figures(&[maps.speed, maps.work], dir)?;
+        let maps = rowdyn_report::sweep_figures(&prepared.slice(x, y)?);
+        let written = write_figures(&maps, dir)?;
         crate::output::note!("wrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
     }
-    let refined =
-        if args.refine { Some(refine_best(rigging, grid, &RefineOptions { threads, ..RefineOptions::default() })?) } else { None };
+    let refined = if args.refine { Some(prepared.refine(threads)?) } else { None };
     let report = prepared.report(summary, threads, refined);
     crate::finite::check_finite(&report)?;
     match &args.json {
@@ -260,18 +229,6 @@ fn audit_line(a: &EnergyAudit) -> String {
     line
 }
 
-/// The value of a change for a table: cm for lengths, % for factors, ms
-/// for a catch shift.
-pub fn change_text(param: Param, value: f64) -> String {
-    if param.is_factor() {
-        format!("{:+.1} %", (value - 1.0) * 100.0)
-    } else if param == Param::CatchShift {
-        format!("{value:+.1} ms")
-    } else {
-        format!("{:+.2} cm", value * 100.0)
-    }
-}
-
 /// Whether a gain solved at the model's steps (`gain`) and at half of
 /// them (`half`) is within the simulation's resolution: the half-step gain
 /// no more than twice what the steps moved it (or of the other sign).
@@ -346,12 +303,5 @@ mod tests {
         // The half-step gain no more than twice what the steps moved it, or of the other sign.
         assert!(resolution_line(3e-4, 1.5e-4).contains("within the simulation's resolution"));
         assert!(resolution_line(1e-4, -2e-5).contains("within the simulation's resolution"));
-    }
-
-    #[test]
-    fn changes_are_written_in_their_own_units() {
-        assert_eq!(change_text(Param::Inboard, 0.01), "+1.00 cm");
-        assert_eq!(change_text(Param::Power, 1.05), "+5.0 %");
-        assert_eq!(change_text(Param::CatchShift, -30.0), "-30.0 ms");
     }
 }

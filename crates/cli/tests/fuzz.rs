@@ -1,9 +1,9 @@
-//! A short run of the fuzz harness (`examples/fuzz.rs` runs millions): no
+//! A short run of the fuzz harness (`rowdyn-fuzz`'s `examples/fuzz.rs` runs millions): no
 //! input of the readers or of `analyze` panics or gives a non-finite number.
 
 use std::path::PathBuf;
 
-use rowdyn_cli::fuzz::{Corpus, Fuzzer, Tally, Target};
+use rowdyn_fuzz::{Corpus, Fuzzer, Tally, Target};
 
 #[test]
 fn a_short_fuzz_run_finds_no_crash_and_no_non_finite_output() {
@@ -38,7 +38,7 @@ fn fuzz_regression_analyze_6045304() {
     let bytes = std::fs::read(dir.join("analyze-6045304.bin")).expect("input");
     let manifest = std::fs::read_to_string(dir.join("analyze-6045304.ron")).ok();
     let verdict = Fuzzer::new(&corpus, 2024).judge(Target::Analyze, &bytes, manifest.as_deref());
-    assert_eq!(verdict, rowdyn_cli::fuzz::Verdict::Accepted);
+    assert_eq!(verdict, rowdyn_fuzz::Verdict::Accepted);
     // The CLI on the same files: exit 0, `system` skipped with its reason, counted.
     let work = std::env::temp_dir().join(format!("rowdyn-fuzz-6045304-{}", std::process::id()));
     std::fs::create_dir_all(&work).expect("temp dir");

@@ -2,30 +2,12 @@
 
 use pyo3::prelude::*;
 use rowdyn::calibration::{BootstrapSettings, CalibrationSettings, Objective};
-use rowdyn::dynamics::{CorrectionProfile, CrewModel, DataReport};
-use serde::Serialize;
+use rowdyn::dynamics::CorrectionProfile;
+use rowdyn::CalibrateOptions;
 
 use crate::convert::{json_value, to_python};
 use crate::errors::{bad_choice, heavy, IntoPyResult};
 use crate::session::{parse_variant, PySession};
-
-/// `calibrate --json`: the calibration and how the correction is spread over the stroke.
-#[derive(Serialize)]
-struct CalibrationJson<'a> {
-    correction_profile: CorrectionProfile,
-    #[serde(flatten)]
-    result: &'a rowdyn::calibration::Calibration,
-    /// Per session: gaps filled, strokes dropped and why, dead channels.
-    data: Vec<SessionData<'a>>,
-}
-
-/// One session's `data` entry of `calibrate --json`.
-#[derive(Serialize)]
-struct SessionData<'a> {
-    session: &'a str,
-    #[serde(flatten)]
-    report: DataReport,
-}
 
 fn parse_objective(objective: &str) -> PyResult<Objective> {
     match objective {
@@ -62,24 +44,15 @@ pub fn calibrate<'py>(
     }
     let settings = CalibrationSettings { objective: parse_objective(objective)?, variant: parse_variant(variant)?, ..Default::default() };
     let sessions: Vec<_> = sessions.iter().map(|s| std::sync::Arc::clone(&s.get().inner)).collect();
-    let boot = BootstrapSettings { resamples: bootstrap, seed, ..BootstrapSettings::default() };
+    let options = CalibrateOptions {
+        settings,
+        bootstrap: Some(BootstrapSettings { resamples: bootstrap, seed, ..BootstrapSettings::default() }),
+        profile: if smart_compensation { CorrectionProfile::Descending } else { CorrectionProfile::Constant },
+    };
     let json = heavy(py, move || {
-        let models = sessions
-            .iter()
-            .map(|s| {
-                let mut model = rowdyn::model(s).py()?;
-                // A gate-only boat: "nothing to calibrate", as `rowdyn calibrate` says it.
-                rowdyn::check_calibratable(s, &model).py()?;
-                if smart_compensation {
-                    model.correction_profile = CorrectionProfile::Descending;
-                }
-                Ok((s.name.as_str(), model))
-            })
-            .collect::<PyResult<Vec<(&str, CrewModel)>>>()?;
-        let pairs: Vec<(&str, &CrewModel)> = models.iter().map(|(n, m)| (*n, m)).collect();
-        let result = rowdyn::calibrate(&pairs, &settings, Some(&boot)).py()?;
-        let data = models.iter().map(|(name, model)| SessionData { session: name, report: DataReport::of(&model.stroke) }).collect();
-        json_value(&CalibrationJson { correction_profile: models[0].1.correction_profile, result: &result, data })
+        let sessions: Vec<&rowdyn::Session> = sessions.iter().map(|s| s.as_ref()).collect();
+        // A gate-only boat: "nothing to calibrate", as `rowdyn calibrate` says it.
+        json_value(&rowdyn::calibrate_jointly(&sessions, &options, &|_| {}).py()?)
     })?;
     to_python(py, &json)
 }

@@ -6,25 +6,8 @@ use std::sync::Arc;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rowdyn::dynamics::{Analysis, AnalysisOptions, CorrectionProfile, CrewModel, FootCorrection, RowerCorrection, Seat, Variant};
-use rowdyn::session::{ExportOptions, ExportSession, ExportSources, Manifest, Session};
-use rowdyn::signal::{BadDataPolicy, Channel, ChannelKind, PowerLineExport};
-use rowdyn::{BladeSection, ExportAnalysis};
-
-/// `analyze --json` of a session: the analysis and its `blade` section.
-#[derive(serde::Serialize)]
-struct AnalysisWithBlade<'a> {
-    #[serde(flatten)]
-    analysis: &'a rowdyn::dynamics::Analysis,
-    blade: &'a BladeSection,
-}
-
-/// Any `analyze --json` answer with the session's `assumed` list, as the CLI writes it.
-#[derive(serde::Serialize)]
-struct WithAssumed<'a, T: serde::Serialize, A: serde::Serialize> {
-    #[serde(flatten)]
-    answer: &'a T,
-    assumed: &'a A,
-}
+use rowdyn::signal::{BadDataPolicy, Channel, ChannelKind};
+use rowdyn::{OpenOptions, Session};
 
 use crate::convert::{array1, array2, json_value, to_python};
 use crate::errors::{bad_choice, heavy, IntoPyResult};
@@ -33,39 +16,13 @@ use crate::errors::{bad_choice, heavy, IntoPyResult};
 #[pyclass(frozen, name = "Session", module = "rowdyn._native")]
 pub struct PySession {
     pub(crate) inner: Arc<Session>,
-    /// A whole PowerLine CSV export's sections, pieces and stroke table, and
-    /// where every value came from (what `analyze` adds for an export).
-    pub(crate) export: Option<Arc<(PowerLineExport, ExportSources)>>,
 }
 
 impl PySession {
-    /// A session read from a manifest or made in memory.
-    pub(crate) fn plain(session: Session) -> PySession {
-        PySession { inner: Arc::new(session), export: None }
+    /// A session as the facade opened it.
+    pub(crate) fn new(session: Session) -> PySession {
+        PySession { inner: Arc::new(session) }
     }
-}
-
-/// Loads `path` as `rowdyn analyze PATH [--piece N] [--drop-bad-strokes]`
-/// does: a whole PowerLine CSV export (or a manifest with `format:
-/// PowerLineExport`) with its sources and sections, else a manifest and its
-/// data file, screened with the manifest's bad-data policy.
-fn load_session(path: &std::path::Path, piece: Option<usize>, drop_bad_strokes: bool) -> PyResult<PySession> {
-    if ExportSession::detect(path) {
-        let ExportSession { session, export, sources } =
-            rowdyn::load_export(path, &ExportOptions { piece, whole_recording: false }).py()?;
-        return Ok(PySession { inner: Arc::new(session), export: Some(Arc::new((export, sources))) });
-    }
-    if piece.is_some() {
-        return Err(pyo3::exceptions::PyValueError::new_err(format!(
-            "{}: piece needs a PowerLine CSV export (or a manifest with `format: PowerLineExport`)",
-            path.display()
-        )));
-    }
-    let mut manifest = Manifest::load(path).py()?;
-    if drop_bad_strokes {
-        manifest.bad_data = BadDataPolicy::DropStrokes;
-    }
-    Ok(PySession::plain(Session::from_manifest(manifest).py()?))
 }
 
 pub(crate) fn parse_variant(variant: &str) -> PyResult<Variant> {
@@ -94,7 +51,7 @@ pub(crate) fn correction(session: &Session, rowers: Vec<(usize, f64, f64)>) -> P
             Ok(RowerCorrection { seat, gain, offset_n })
         })
         .collect::<PyResult<Vec<_>>>()?;
-    FootCorrection::for_crew(&session.crew, entries).py()
+    FootCorrection::for_crew(session.crew(), entries).py()
 }
 
 #[pymethods]
@@ -105,73 +62,74 @@ impl PySession {
     #[staticmethod]
     #[pyo3(signature = (path, piece = None, drop_bad_strokes = false))]
     fn load(py: Python<'_>, path: PathBuf, piece: Option<usize>, drop_bad_strokes: bool) -> PyResult<PySession> {
-        heavy(py, || load_session(&path, piece, drop_bad_strokes))
+        let bad_data = drop_bad_strokes.then_some(BadDataPolicy::DropStrokes);
+        heavy(py, || Ok(PySession::new(Session::open(&path, &OpenOptions { piece, bad_data, ..OpenOptions::default() }).py()?)))
     }
 
     /// Whether the session is a whole PowerLine CSV export.
     #[getter]
     fn is_export(&self) -> bool {
-        self.export.is_some()
+        self.inner.export().is_some()
     }
 
     /// The session's name.
     #[getter]
     fn name(&self) -> &str {
-        &self.inner.name
+        self.inner.name()
     }
 
     /// The manifest's path.
     #[getter]
     fn path(&self) -> PathBuf {
-        self.inner.manifest_path.clone()
+        self.inner.path().to_owned()
     }
 
     /// The data file's path.
     #[getter]
     fn data_path(&self) -> PathBuf {
-        self.inner.data_path.clone()
+        self.inner.loaded().data_path.clone()
     }
 
     /// The crew (boat, oars, rowers with their rigging) as in the manifest.
     #[getter]
     fn crew<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_python(py, &self.inner.crew)
+        to_python(py, self.inner.crew())
     }
 
     /// The model constants in use and where each came from.
     #[getter]
     fn constants<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_python(py, &self.inner.constants)
+        to_python(py, self.inner.constants())
     }
 
     /// Sample rate of the recording (Hz).
     #[getter]
     fn sample_rate_hz(&self) -> f64 {
-        self.inner.recording.sample_rate_hz
+        self.inner.loaded().recording.sample_rate_hz
     }
 
     /// Number of rows of the recording.
     #[getter]
     fn rows(&self) -> usize {
-        self.inner.recording.len()
+        self.inner.loaded().recording.len()
     }
 
     /// The recording's time axis (s).
     #[getter]
     fn time_s<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        array1(py, self.inner.recording.time_s.clone())
+        array1(py, self.inner.loaded().recording.time_s.clone())
     }
 
     /// The recording's channel names (docs/formats.md), then any extra columns.
     #[getter]
     fn channels(&self) -> Vec<String> {
-        let r = &self.inner.recording;
+        let r = &self.inner.loaded().recording;
         r.channels().map(|(c, _)| c.to_string()).chain(r.extras().map(|(n, _)| n.to_owned())).collect()
     }
 
     /// One channel of the recording (SI units) by its name.
     fn channel<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
-        let r = &self.inner.recording;
+        let r = &self.inner.loaded().recording;
         let values = match name.parse::<Channel>() {
             Ok(channel) => r.get(&channel),
             Err(_) => None,
@@ -181,7 +139,7 @@ impl PySession {
             Some(v) => Ok(array1(py, v.to_vec())),
             None => Err(pyo3::exceptions::PyKeyError::new_err(format!(
                 "{}: the recording has no `{name}` channel (it has: {})",
-                self.inner.data_path.display(),
+                self.inner.loaded().data_path.display(),
                 self.channels().join(", ")
             ))),
         }
@@ -202,36 +160,18 @@ impl PySession {
         let profile = parse_profile(correction_profile)?;
         let correction = correction.map(|c| self::correction(&self.inner, c)).transpose()?;
         let session = Arc::clone(&self.inner);
-        let export = self.export.clone();
         let (model, analysis, json) = heavy(py, move || {
-            let mut model = rowdyn::model(&session).py()?;
-            model.correction_profile = profile;
-            let mut analysis = rowdyn::analyse(&model, &AnalysisOptions { variant, correction });
-            if export.is_none() {
-                // What loading the session noted comes first, as in `analyze`.
-                analysis.notes.splice(0..0, session.notes.iter().cloned());
-            }
+            let model = CrewModel { correction_profile: profile, ..session.model().py()?.clone() };
             // The command line's JSON, through the same structs and guard.
-            // The blade fit of the uncorrected model, as `analyze` (docs/model.md §8).
-            let blade = rowdyn::blade_section(&model);
-            let json = match &export {
-                Some(e) => {
-                    let extras = rowdyn::export_extras(&e.0, &e.1, &session, &model).py()?;
-                    let answer = ExportAnalysis { analysis: &analysis, blade: &blade, extras: &extras };
-                    json_value(&WithAssumed { answer: &answer, assumed: &session.assumed })?
-                }
-                None => {
-                    let answer = AnalysisWithBlade { analysis: &analysis, blade: &blade };
-                    json_value(&WithAssumed { answer: &answer, assumed: &session.assumed })?
-                }
-            };
-            Ok((model, analysis, json))
+            let report = session.analyse_model(&model, &AnalysisOptions { variant, correction }).py()?;
+            let json = json_value(&report)?;
+            Ok((model, report.analysis, json))
         })?;
         Ok((to_python(py, &json)?, curves(py, &model, &analysis)?))
     }
 
     fn __repr__(&self) -> String {
-        let s = &self.inner;
+        let s = self.inner.loaded();
         format!(
             "Session({:?}: {} rower{}, {} rows at {} Hz, {})",
             s.name,
@@ -245,7 +185,7 @@ impl PySession {
 }
 
 /// The averaged curves behind the figures of `rowdyn analyze --plots`
-/// (crates/cli/src/report/figures.rs builds its series from the same
+/// (`rowdyn-report`'s figures build their series from the same
 /// fields): per rower one row, bow first; SI units; `M` samples over the
 /// stroke from the catch, rower positions and the modelled speed `M + 1`
 /// (the closed stroke).

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rowdyn::dynamics::{BladeLaw, Seat};
-use rowdyn::rigging::{refine_best, AxisSpec, Mode, Param, RefineOptions, SweepFile, SweepSpec, SweepTable};
+use rowdyn::rigging::{AxisSpec, Mode, Param, SweepSpec, SweepTable};
 use rowdyn::PreparedSweep;
 
 use crate::convert::{array1, json_value, to_python};
@@ -54,11 +54,7 @@ fn threads_or_all(threads: Option<usize>) -> PyResult<usize> {
 fn run<'py>(py: Python<'py>, prepared: PreparedSweep, threads: usize, refine: bool) -> PyResult<Swept<'py>> {
     let (table, report) = heavy(py, move || {
         let table = prepared.run_table(threads, &|_| {}).py()?;
-        let refined = if refine {
-            Some(refine_best(&prepared.rigging, &prepared.grid, &RefineOptions { threads, ..RefineOptions::default() }).py()?)
-        } else {
-            None
-        };
+        let refined = if refine { Some(prepared.refine(threads).py()?) } else { None };
         let report = prepared.report(table.summary.clone(), threads, refined);
         Ok((table, json_value(&report)?))
     })?;
@@ -122,6 +118,7 @@ pub fn sweep_session<'py>(
             Ok(AxisSpec { rower, param, from: None, to: None, steps: None, values: Some(values.clone()) })
         })
         .collect::<PyResult<Vec<_>>>()?;
+    // The session's own path replaces this one.
     let spec = SweepSpec {
         session: PathBuf::new(),
         calibrate,
@@ -132,10 +129,6 @@ pub fn sweep_session<'py>(
         max_configurations,
     };
     let session = std::sync::Arc::clone(&session.get().inner);
-    let prepared = heavy(py, move || {
-        let model = rowdyn::model(&session).py()?;
-        let file = SweepFile::in_memory(SweepSpec { session: session.manifest_path.clone(), ..spec }, session.manifest_path.clone());
-        PreparedSweep::new(file, model).py()
-    })?;
+    let prepared = heavy(py, move || session.sweep(spec).py())?;
     run(py, prepared, threads_or_all(threads)?, refine)
 }

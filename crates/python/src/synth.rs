@@ -42,8 +42,8 @@ pub fn synth<'py>(
         let path = out.join("truth.json");
         let text = std::fs::read_to_string(&path).map_err(|source| rowdyn_twin::TwinError::Write { path: path.clone(), source }).py()?;
         let truth: Truth = serde_json::from_str(&text).py()?;
-        let session = rowdyn::load(&manifest).py()?;
+        let session = rowdyn::Session::open(&manifest, &rowdyn::OpenOptions::default()).py()?;
         Ok((session, truth, manifest))
     })?;
-    Ok((PySession::plain(session), to_python(py, &truth)?, manifest))
+    Ok((PySession::new(session), to_python(py, &truth)?, manifest))
 }

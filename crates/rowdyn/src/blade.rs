@@ -8,7 +8,7 @@ use rowdyn_dynamics::{BladeLaw, CrewModel, RowerMotion};
 use serde::Serialize;
 
 /// One rower's row (JSON `blade.rowers[]`).
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Serialize)]
 pub struct BladeRow {
     /// The rower's seat.
     pub seat: rowdyn_dynamics::Seat,
@@ -29,7 +29,7 @@ pub struct BladeRow {
 }
 
 /// The section (JSON key `blade`).
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Serialize)]
 pub struct BladeSection {
     /// The blade law fitted.
     pub law: BladeLaw,

@@ -75,6 +75,37 @@ pub enum Error {
     /// The rigging model, a sweep file or a sweep.
     #[error(transparent)]
     Rigging(Box<RiggingError>),
+    /// A piece asked of a session that is not a PowerLine CSV export.
+    #[error("{}: --piece needs a PowerLine CSV export (or a manifest with `format: PowerLineExport`)", .path.display())]
+    PieceOfManifest {
+        /// The session.
+        path: PathBuf,
+    },
+    /// A whole recording none of whose parts could be analysed.
+    #[error("{}: {problem}", .path.display())]
+    Segments {
+        /// The session.
+        path: PathBuf,
+        /// What was found instead.
+        problem: String,
+    },
+    /// A sweep axis asked for by name that the sweep does not have.
+    #[error("no sweep axis `{column}` (the axes are: {})", .axes.join(", "))]
+    NoAxis {
+        /// The name asked for.
+        column: String,
+        /// The sweep's axes.
+        axes: Vec<String>,
+    },
+    /// The bounded optimiser of a sweep file.
+    #[error("{}: optimising within the axes' ranges", .path.display())]
+    Optimise {
+        /// The sweep file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: Box<RiggingError>,
+    },
     /// `match` over sessions that cannot share a boat, or a line-up that cannot be formed.
     #[error("{path}: {problem}")]
     Match {
@@ -83,6 +114,18 @@ pub enum Error {
         /// What is wrong, naming the classes, seat counts or sides.
         problem: String,
     },
+}
+
+/// The error and its causes on one line, `error: cause: cause`.
+pub(crate) fn chain(error: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = error.to_string();
+    let mut cause = error.source();
+    while let Some(c) = cause {
+        text.push_str(": ");
+        text.push_str(&c.to_string());
+        cause = c.source();
+    }
+    text
 }
 
 fn channels_named(channels: &[rowdyn_signal::Channel]) -> String {
@@ -96,6 +139,12 @@ fn channels_named(channels: &[rowdyn_signal::Channel]) -> String {
 impl From<CalibrationError> for Error {
     fn from(e: CalibrationError) -> Error {
         Error::Calibration(Box::new(e))
+    }
+}
+
+impl From<SessionError> for Error {
+    fn from(e: SessionError) -> Error {
+        Error::Load(Box::new(e))
     }
 }
 

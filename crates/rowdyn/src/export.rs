@@ -3,7 +3,7 @@
 //! manifest / default), the file's sections and pieces, and "rowdyn vs
 //! PowerLine" — rowdyn's per-stroke metrics against PowerLine's own
 //! `Aperiodic 0x800A` table. The command line and the Python package print
-//! the same structs.
+//! the same structs; [`ExportExtras::sources_table`] and its siblings show them.
 
 use std::path::PathBuf;
 
@@ -130,18 +130,4 @@ pub fn export_extras(e: &PowerLineExport, sources: &ExportSources, session: &Ses
         },
     };
     Ok(ExportExtras { sources, export: summary, powerline, powerline_skipped })
-}
-
-/// `rowdyn analyze EXPORT.csv --json`: the analysis of the export's
-/// session and everything the export adds, in one JSON object.
-#[derive(Debug, Clone, Serialize)]
-pub struct ExportAnalysis<'a> {
-    /// The analysis.
-    #[serde(flatten)]
-    pub analysis: &'a rowdyn_dynamics::Analysis,
-    /// The blade fit (docs/model.md §8, [`crate::blade_section`]).
-    pub blade: &'a crate::BladeSection,
-    /// Sources, sections and pieces, rowdyn vs PowerLine.
-    #[serde(flatten)]
-    pub extras: &'a ExportExtras,
 }

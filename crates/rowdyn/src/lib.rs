@@ -1,15 +1,20 @@
 //! # rowdyn
 //!
 //! The rowdyn pipeline in one crate, as ripgrep's `grep` crate is to its
-//! parts: **load → analyse → calibrate → prepare a sweep → evaluate**. The
-//! `rowdyn` command line is a thin layer over these functions, so a program
-//! that uses them gets the command line's numbers. Each step's own crate is
-//! re-exported ([`signal`], [`dynamics`], [`calibration`], [`rigging`]) for
-//! everything beyond the pipeline.
+//! parts: **open → analyse → calibrate → prepare a sweep → evaluate**. One
+//! entry point, [`Session::open`], opens any session (a manifest, a
+//! PowerLine trace behind one, a whole PowerLine CSV export, a piece of it,
+//! under a bad-data policy); the [`Session`] it gives offers every step as a
+//! method, and each answer is plain data, its tables ([`Table`]) included.
+//! The command line, the HTML report, the explorer and the Python package
+//! only render these answers, so a program that uses them gets the command
+//! line's numbers. Each step's own crate is re-exported ([`signal`],
+//! [`dynamics`], [`calibration`], [`rigging`]) for everything beyond the
+//! pipeline.
 //!
 //! ## Example: what-if for seat 1
 //!
-//! Load the shipped lightweight double, analyse it, calibrate its foot
+//! Open the shipped lightweight double, analyse it, calibrate its foot
 //! forces, and ask what 2 cm more inboard for the bow rower would do:
 //!
 //! ```
@@ -18,14 +23,17 @@
 //!
 //! # let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
 //! # let path = root.join("fixtures/sessions/lw2x_32/lw2x_32.ron");
-//! let session = rowdyn::load(&path)?;
-//! let model = rowdyn::model(&session)?;
-//! let analysis = rowdyn::analyse(&model, &Default::default());
-//! println!("{} strokes at {:.1} str/min", analysis.strokes.kept, analysis.strokes.rate_spm);
+//! let session = rowdyn::Session::open(&path, &rowdyn::OpenOptions::default())?;
+//! let report = session.analyse(&Default::default())?;
+//! println!("{} strokes at {:.1} str/min", report.analysis.strokes.kept, report.analysis.strokes.rate_spm);
+//!
+//! // Every table of the analysis is data: rows of cells with units.
+//! let methods = report.boat_methods_table();
+//! println!("{}: {}", methods.columns[1], methods.rows[2][1]);
 //!
 //! // The balanced objective, as `rowdyn calibrate` uses by default.
-//! let calibration = rowdyn::calibrate_session(&session, &model, &Default::default(), None)?;
-//! let rigging = RiggingModel::new(&model, &calibration.correction())?;
+//! let calibration = session.calibrate(&Default::default(), None)?;
+//! let rigging = RiggingModel::new(session.model()?, &calibration.correction())?;
 //!
 //! let bow = Seat::new(1).expect("seat 1");
 //! let change = CrewChange::none().with(bow, RiggingChange { inboard_m: 0.02, ..RiggingChange::NONE });
@@ -55,19 +63,32 @@
 
 #![deny(missing_docs)]
 
+mod analysis;
 mod blade;
 mod error;
 mod export;
 pub mod finite;
+mod open;
 mod pipeline;
+mod strokes;
 mod sweep;
+pub mod table;
+mod tables;
 mod technique;
 
+pub use analysis::{AnalysisReport, SegmentAccel, SegmentRow, SegmentedReport, StrokeTotals};
 pub use blade::{blade_section, BladeRow, BladeSection};
 pub use error::Error;
-pub use export::{export_extras, ExportAnalysis, ExportExtras, ExportSummary, PieceRow};
-pub use pipeline::{analyse, calibrate, calibrate_session, check_calibratable, load, load_export, model, model_with, segments};
-pub use sweep::{PreparedSweep, SweepReport};
+pub use export::{export_extras, ExportExtras, ExportSummary, PieceRow};
+pub use open::{Assumed, OpenOptions, Session, SpeedOrigin};
+pub use pipeline::{
+    analyse, calibrate_jointly, calibrate_session, check_calibratable, model, model_with, CalibrateOptions, CalibrationReport, FitReport,
+    SessionData,
+};
+pub use strokes::{SegmentStrokes, SegmentedStrokes, StrokesReport};
+pub use sweep::{OptimiseReport, PreparedRigging, PreparedSweep, SweepReport, SweepSlice};
+pub use table::{Cell, Column, Table};
+pub use tables::{comparison_table, marker_name, section_status};
 pub use technique::{match_sessions, stroke_by_stroke, technique};
 
 /// Units, readers, filtering, strokes and averaging (`rowdyn-signal`).

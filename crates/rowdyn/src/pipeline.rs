@@ -1,43 +1,23 @@
-//! Load, analyse and calibrate: the first steps of the pipeline.
-
-use std::path::Path;
+//! The steps under [`crate::Session`]'s methods: model, analyse, calibrate,
+//! fit the model parameters.
 
 use rowdyn_calibration::{
-    bootstrap, calibrate_joint, kinematic_model, BootstrapSettings, Calibration, CalibrationSettings, KinematicSettings,
+    bootstrap_with_progress, calibrate_joint, fit_parameters, kinematic_model, BootstrapSettings, Calibration, CalibrationSettings,
+    KinematicSettings, ParameterFit, ParameterFitSettings,
 };
-use rowdyn_dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, ProcessSettings, Segmentation};
-use rowdyn_session::{ExportOptions, ExportSession, Manifest, Session};
-use rowdyn_signal::SteadySettings;
+use rowdyn_dynamics::{Analysis, AnalysisOptions, CorrectionProfile, CrewModel, DataReport, ProcessSettings};
+use rowdyn_session::Session as Loaded;
+use serde::Serialize;
 
-use crate::Error;
+use crate::{Error, Session};
 
-/// Loads a session manifest and the data file it names.
-///
-/// # Errors
-/// [`Error::Load`] naming the file and the line and column, field or rower.
-pub fn load(path: &Path) -> Result<Session, Error> {
-    Session::load(path).map_err(|e| Error::Load(Box::new(e)))
-}
-
-/// Loads a whole PowerLine CSV export — the export itself or a small
-/// manifest with `format: PowerLineExport` — with the source of every value
-/// (file, manifest, default), its sections, pieces and PowerLine's own
-/// stroke table (`rowdyn analyze EXPORT.csv`). [`load`] takes the same
-/// paths and keeps only the session.
-///
-/// # Errors
-/// [`Error::Load`] naming the file and the line, section, field or seat.
-pub fn load_export(path: &Path, options: &ExportOptions) -> Result<ExportSession, Error> {
-    ExportSession::load(path, options).map_err(|e| Error::Load(Box::new(e)))
-}
-
-/// The crew model of a session with the default signal chain (docs/model.md §2):
-/// filtered, cut at the stroke seat's catches, averaged, `v_avg` from a
-/// calibrated speed channel where there is one.
+/// The crew model of a loaded session with the default signal chain
+/// (docs/model.md §2): filtered, cut at the stroke seat's catches, averaged,
+/// `v_avg` from a calibrated speed channel where there is one.
 ///
 /// # Errors
 /// [`Error::Analyse`] naming the session (too few strokes, a channel missing…).
-pub fn model(session: &Session) -> Result<CrewModel, Error> {
+pub fn model(session: &Loaded) -> Result<CrewModel, Error> {
     model_with(session, &ProcessSettings::default())
 }
 
@@ -45,12 +25,12 @@ pub fn model(session: &Session) -> Result<CrewModel, Error> {
 ///
 /// # Errors
 /// [`Error::Analyse`] naming the session.
-pub fn model_with(session: &Session, settings: &ProcessSettings) -> Result<CrewModel, Error> {
+pub fn model_with(session: &Loaded, settings: &ProcessSettings) -> Result<CrewModel, Error> {
     session.crew_model(settings).map_err(|source| Error::Analyse { path: session.manifest_path.clone(), source: Box::new(source) })
 }
 
-/// Every method of the model on `model`, with its quality measures
-/// (`rowdyn analyze`). Methods that lack a channel are reported as skipped.
+/// Every method of the model on `model`, with its quality measures.
+/// Methods that lack a channel are reported as skipped.
 ///
 /// The `kinematic` rower model is fitted here first (with the default
 /// [`KinematicSettings`], crew-shared, cross-validated) unless `model`
@@ -74,40 +54,75 @@ pub fn analyse(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
     }
 }
 
-/// The whole recording of the manifest at `path` (its `window_s` ignored)
-/// split into steady-pace segments (docs/model.md §2.9), each averaged on its
-/// own (`rowdyn analyze --segments`); also returns the session.
-///
-/// # Errors
-/// [`Error::Load`] or [`Error::Segment`] naming the session.
-pub fn segments(path: &Path, settings: &ProcessSettings) -> Result<(Session, Segmentation), Error> {
-    let mut manifest = Manifest::load(path).map_err(|e| Error::Load(Box::new(e)))?;
-    manifest.read_options.window_s = None;
-    let session = Session::from_manifest(manifest).map_err(|e| Error::Load(Box::new(e)))?;
-    let split = CrewStroke::segments(&session.crew, &session.recording, settings, &SteadySettings::default())
-        .map_err(|source| Error::Segment { path: path.to_owned(), source: Box::new(source) })?;
-    Ok((session, split))
+/// How to calibrate the foot forces.
+#[derive(Debug, Clone, Default)]
+pub struct CalibrateOptions {
+    /// Objective, variant, bounds.
+    pub settings: CalibrationSettings,
+    /// Bootstrap intervals (none without, or with 0 resamples).
+    pub bootstrap: Option<BootstrapSettings>,
+    /// How the correction is spread over the stroke (thesis §6: `Descending`
+    /// is the "smart compensation").
+    pub profile: CorrectionProfile,
 }
 
-/// Calibrates one gain and offset per rower over one or several sessions of
-/// the same crew (`rowdyn calibrate`), with bootstrap intervals when
-/// `resamples` are given. A single session's result has no per-session list.
+/// One session's `data` entry: gaps filled, strokes dropped, dead channels.
+#[derive(Debug, Clone, Serialize)]
+pub struct SessionData {
+    /// The session's name.
+    pub session: String,
+    /// What was done to its data.
+    #[serde(flatten)]
+    pub report: DataReport,
+}
+
+/// `rowdyn calibrate --json`: the calibration, how the correction is spread
+/// over the stroke, and what was done to every session's data.
+#[derive(Debug, Clone, Serialize)]
+pub struct CalibrationReport {
+    /// How the correction is spread over the stroke.
+    pub correction_profile: CorrectionProfile,
+    /// The joint gain and offset per rower, with their quality.
+    #[serde(flatten)]
+    pub calibration: Calibration,
+    /// Per session, in the order given.
+    pub data: Vec<SessionData>,
+}
+
+/// One gain and offset per rower over one or several sessions of the same
+/// crew (`rowdyn calibrate`), with bootstrap intervals when asked for;
+/// `progress` is told how many resamples are done. A single session's
+/// result has no per-session list.
 ///
 /// # Errors
-/// [`Error::Calibration`]: no foot force, crews that differ, a program clarabel cannot solve.
-pub fn calibrate(
-    sessions: &[(&str, &CrewModel)],
-    settings: &CalibrationSettings,
-    resamples: Option<&BootstrapSettings>,
-) -> Result<Calibration, Error> {
-    let mut result = match resamples {
-        Some(boot) if boot.resamples > 0 => bootstrap(sessions, settings, boot)?,
-        _ => calibrate_joint(sessions, settings)?,
-    };
-    if sessions.len() == 1 {
-        result.sessions = None;
+/// [`Error::NothingToCalibrate`] for a session without foot-force sensors;
+/// [`Error::Calibration`]: crews that differ, a program clarabel cannot solve.
+pub fn calibrate_jointly(
+    sessions: &[&Session],
+    options: &CalibrateOptions,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<CalibrationReport, Error> {
+    let mut models = Vec::with_capacity(sessions.len());
+    for session in sessions {
+        let model = session.model()?;
+        check_calibratable(session.loaded(), model)?;
+        models.push((session.name(), CrewModel { correction_profile: options.profile, ..model.clone() }));
     }
-    Ok(result)
+    let pairs: Vec<(&str, &CrewModel)> = models.iter().map(|(n, m)| (*n, m)).collect();
+    let mut calibration = solve(&pairs, options, progress)?;
+    if sessions.len() == 1 {
+        calibration.sessions = None;
+    }
+    let data =
+        models.iter().map(|(name, model)| SessionData { session: (*name).to_owned(), report: DataReport::of(&model.stroke) }).collect();
+    Ok(CalibrationReport { correction_profile: options.profile, calibration, data })
+}
+
+fn solve(sessions: &[(&str, &CrewModel)], options: &CalibrateOptions, progress: &(dyn Fn(usize) + Sync)) -> Result<Calibration, Error> {
+    Ok(match &options.bootstrap {
+        Some(boot) if boot.resamples > 0 => bootstrap_with_progress(sessions, &options.settings, boot, progress)?,
+        _ => calibrate_joint(sessions, &options.settings)?,
+    })
 }
 
 /// Whether `model` (of `session`) has foot forces to calibrate. A foot
@@ -116,7 +131,7 @@ pub fn calibrate(
 ///
 /// # Errors
 /// [`Error::NothingToCalibrate`] naming the session and the channels it lacks.
-pub fn check_calibratable(session: &Session, model: &CrewModel) -> Result<(), Error> {
+pub fn check_calibratable(session: &Loaded, model: &CrewModel) -> Result<(), Error> {
     let dead = &model.stroke.filtered.dead_channels;
     let missing: Vec<rowdyn_signal::Channel> = model
         .rowers
@@ -132,20 +147,55 @@ pub fn check_calibratable(session: &Session, model: &CrewModel) -> Result<(), Er
     }
 }
 
-/// [`calibrate`] for one session, the error naming its manifest.
+/// The calibration of one loaded session's `model`, the error naming its manifest.
 ///
 /// # Errors
 /// [`Error::NothingToCalibrate`] for a crew without foot-force sensors,
 /// [`Error::Calibrate`] naming the session.
 pub fn calibrate_session(
-    session: &Session,
+    session: &Loaded,
     model: &CrewModel,
     settings: &CalibrationSettings,
     resamples: Option<&BootstrapSettings>,
 ) -> Result<Calibration, Error> {
     check_calibratable(session, model)?;
-    calibrate(&[(session.name.as_str(), model)], settings, resamples).map_err(|e| match e {
+    let options = CalibrateOptions { settings: *settings, bootstrap: resamples.cloned(), profile: model.correction_profile };
+    let mut result = solve(&[(session.name.as_str(), model)], &options, &|_| {}).map_err(|e| match e {
         Error::Calibration(source) => Error::Calibrate { path: session.manifest_path.clone(), source },
         other => other,
-    })
+    })?;
+    result.sessions = None;
+    Ok(result)
+}
+
+/// `rowdyn fit-params --json`: the fit and what was done to the data.
+#[derive(Debug, Clone, Serialize)]
+pub struct FitReport {
+    /// The fitted parameters.
+    #[serde(flatten)]
+    pub fit: ParameterFit,
+    /// What was done to the session's data.
+    pub data: DataReport,
+}
+
+impl Session {
+    /// The foot-force calibration of this session alone, the error naming it.
+    ///
+    /// # Errors
+    /// As [`calibrate_session`].
+    pub fn calibrate(&self, settings: &CalibrationSettings, resamples: Option<&BootstrapSettings>) -> Result<Calibration, Error> {
+        calibrate_session(self.loaded(), self.model()?, settings, resamples)
+    }
+
+    /// The model parameters (%rb, %added, C1, v_avg) that minimise the
+    /// boat-acceleration RMSE within bounds (`rowdyn fit-params`).
+    ///
+    /// # Errors
+    /// [`Error::NothingToCalibrate`] for a gate-only crew, [`Error::Calibration`]
+    /// for bounds that make no sense or a solver failure.
+    pub fn fit_parameters(&self, settings: &ParameterFitSettings) -> Result<FitReport, Error> {
+        let model = self.model()?;
+        check_calibratable(self.loaded(), model)?;
+        Ok(FitReport { fit: fit_parameters(model, settings)?, data: DataReport::of(&model.stroke) })
+    }
 }

@@ -4,15 +4,17 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use rowdyn_calibration::{calibrate, Calibration, CalibrationSettings};
-use rowdyn_dynamics::{CrewModel, DataReport, FootCorrection, RowerMotionMethod};
+use rowdyn_calibration::{calibrate as calibrate_model, Calibration, CalibrationError, CalibrationSettings};
+use rowdyn_dynamics::{CrewModel, DataReport, FootCorrection, ProcessSettings, RowerMotionMethod};
 use rowdyn_rigging::{
-    run_sweep_table, run_sweep_with_progress, AxisEnd, CrewChange, Grid, Mode, Outcome, Param, RefinedBest, RiggingError, RiggingModel,
-    SweepFile, SweepSummary, SweepTable,
+    optimise_bounded, refine_best, run_sweep_observed, run_sweep_table, run_sweep_with_progress, Axis, AxisEnd, CrewChange, Grid, Mode,
+    OptimiseOptions, Outcome, Param, RefineOptions, RefinedBest, RiggingError, RiggingModel, RiggingOptions, SweepFile, SweepProgress,
+    SweepSpec, SweepSummary, SweepTable,
 };
 use serde::Serialize;
 
-use crate::Error;
+use crate::table::{change_text, Cell, Column, Table};
+use crate::{Error, OpenOptions, Session};
 
 /// A sweep file ready to run (`rowdyn sweep`, the report's rigging section,
 /// `rowdyn serve`): its session's crew model, the grid, the foot-force
@@ -54,13 +56,14 @@ impl PreparedSweep {
         PreparedSweep::from_file(SweepFile::load(path)?)
     }
 
-    /// As [`PreparedSweep::load`] for a sweep file already in memory (e.g.
-    /// `rowdyn serve`'s, made for a session manifest).
+    /// As [`PreparedSweep::load`] for a sweep file already in memory.
     ///
     /// # Errors
     /// As [`PreparedSweep::load`].
     pub fn from_file(file: SweepFile) -> Result<PreparedSweep, Error> {
-        let model = file.load_crew_model()?;
+        let session = Session::open(&file.session_path, &OpenOptions::default())?;
+        // A sweep's model error is the session's own message, without the analysing step.
+        let model = session.loaded().crew_model(&ProcessSettings::default())?;
         PreparedSweep::new(file, model)
     }
 
@@ -72,42 +75,11 @@ impl PreparedSweep {
     /// As [`PreparedSweep::load`], without the loading.
     pub fn new(file: SweepFile, model: CrewModel) -> Result<PreparedSweep, Error> {
         let grid = file.grid(&model.crew.seats())?;
-        if !model.stroke.has_all_foot_forces() {
-            let mut notes = vec![format!(
-                "{}: no foot-stretcher force for every rower: the baseline's rower motion is the `crew` method's \
-                 (the crew's total motion from the measured boat acceleration, split by handle path)",
-                file.session_path.display()
-            )];
-            if file.spec.calibrate {
-                notes.push("`calibrate: true` ignored: there are no foot-force sensors to calibrate".to_owned());
-            }
-            let rigging = RiggingModel::for_sweep_crew_motion(&model, &file)?;
-            notes.extend(blade_warnings(&rigging));
-            let correction = FootCorrection::identity(&model.crew);
-            return Ok(PreparedSweep {
-                file,
-                model,
-                grid,
-                calibration: None,
-                correction,
-                rigging,
-                rower_motion: RowerMotionMethod::Crew,
-                notes,
-            });
-        }
-        let calibration = if file.spec.calibrate {
-            Some(calibrate(&model, &CalibrationSettings::default()).map_err(|source| Error::CalibrateSweep {
-                sweep: file.path.clone(),
-                session: file.session_path.clone(),
-                source: Box::new(source),
-            })?)
-        } else {
-            None
-        };
-        let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);
-        let rigging = RiggingModel::for_sweep(&model, &correction, &file)?;
-        let notes = blade_warnings(&rigging);
-        Ok(PreparedSweep { file, model, grid, calibration, correction, rigging, rower_motion: RowerMotionMethod::Forces, notes })
+        let prepared = PreparedRigging::new(&model, sweep_options(&file.spec), file.spec.calibrate, &file.session_path, |source| {
+            Error::CalibrateSweep { sweep: file.path.clone(), session: file.session_path.clone(), source: Box::new(source) }
+        })?;
+        let PreparedRigging { calibration, correction, rigging, rower_motion, notes } = prepared;
+        Ok(PreparedSweep { file, model, grid, calibration, correction, rigging, rower_motion, notes })
     }
 
     /// The rigging model of this sweep's baseline (the same crew model,
@@ -116,17 +88,12 @@ impl PreparedSweep {
     /// rower motion in every mode, as [`PreparedSweep::new`] gives it.
     ///
     /// # Errors
-    /// As [`RiggingModel::for_sweep`]: e.g. `Hydrodynamic` without a boat speed.
+    /// As [`RiggingModel::with_options`]: e.g. `Hydrodynamic` without a boat speed.
     pub fn rigging_in(&self, mode: Mode) -> Result<RiggingModel, RiggingError> {
         if mode == self.rigging.mode() {
             return Ok(self.rigging.clone());
         }
-        let mut file = self.file.clone();
-        file.spec.mode = mode;
-        match self.rower_motion {
-            RowerMotionMethod::Crew => RiggingModel::for_sweep_crew_motion(&self.model, &file),
-            _ => RiggingModel::for_sweep(&self.model, &self.correction, &file),
-        }
+        rigging_on(&self.model, &self.correction, self.rower_motion, RiggingOptions { mode, ..sweep_options(&self.file.spec) })
     }
 
     /// One configuration of the crew.
@@ -149,6 +116,19 @@ impl PreparedSweep {
 }
 
 impl PreparedSweep {
+    /// [`PreparedSweep::run`] telling `progress` how the tables and the rows advance.
+    ///
+    /// # Errors
+    /// A failed write or thread pool.
+    pub fn run_observed(
+        &self,
+        threads: usize,
+        writer: &mut impl Write,
+        progress: &SweepProgress<'_>,
+    ) -> Result<SweepSummary, RiggingError> {
+        run_sweep_observed(&self.rigging, &self.grid, threads, writer, progress)
+    }
+
     /// The whole grid on `threads` threads (0: all cores) into column
     /// buffers: the rows [`PreparedSweep::run`] writes as CSV, held in memory.
     ///
@@ -228,4 +208,275 @@ pub struct SweepReport {
 /// describe), as sweep notes.
 fn blade_warnings(rigging: &RiggingModel) -> Vec<String> {
     rigging.blade_fit().map(|f| f.warnings.iter().map(|w| format!("blade law: {w}")).collect()).unwrap_or_default()
+}
+
+/// The rigging options a sweep file asks for.
+fn sweep_options(spec: &SweepSpec) -> RiggingOptions {
+    RiggingOptions { thesis_5_3: spec.thesis_5_3, mode: spec.mode, blade_law: spec.blade_law, ..RiggingOptions::default() }
+}
+
+/// The rigging model with `options` on a baseline whose rower motion is
+/// `rower_motion`: the foot forces corrected by `correction`, or the crew's
+/// motion from the boat.
+fn rigging_on(
+    model: &CrewModel,
+    correction: &FootCorrection,
+    rower_motion: RowerMotionMethod,
+    options: RiggingOptions,
+) -> Result<RiggingModel, RiggingError> {
+    match rower_motion {
+        RowerMotionMethod::Crew => RiggingModel::for_crew_motion(model, options),
+        _ => RiggingModel::with_options(model, correction, options),
+    }
+}
+
+/// A rigging model made ready for what-ifs: the foot forces calibrated
+/// first (the balanced objective) when asked, and for a crew with gate
+/// sensors only (no foot-stretcher force for some rower) the `crew` rower
+/// motion, the crew's total motion from the measured boat acceleration, so
+/// that its unchanged rigging reproduces the measured mean speed.
+#[derive(Debug, Clone)]
+pub struct PreparedRigging {
+    /// The calibration, when asked for and possible.
+    pub calibration: Option<Calibration>,
+    /// The correction the rigging model uses (the calibrated one, or none).
+    pub correction: FootCorrection,
+    /// The rigging model.
+    pub rigging: RiggingModel,
+    /// Where the baseline's rower motion comes from: `forces` or `crew`.
+    pub rower_motion: RowerMotionMethod,
+    /// What a user should know (a calibration that was not possible, the blade law's warnings).
+    pub notes: Vec<String>,
+}
+
+impl PreparedRigging {
+    fn new(
+        model: &CrewModel,
+        options: RiggingOptions,
+        calibrate: bool,
+        session_path: &Path,
+        calibration_failed: impl FnOnce(CalibrationError) -> Error,
+    ) -> Result<PreparedRigging, Error> {
+        if !model.stroke.has_all_foot_forces() {
+            let mut notes = vec![format!(
+                "{}: no foot-stretcher force for every rower: the baseline's rower motion is the `crew` method's \
+                 (the crew's total motion from the measured boat acceleration, split by handle path)",
+                session_path.display()
+            )];
+            if calibrate {
+                notes.push("`calibrate: true` ignored: there are no foot-force sensors to calibrate".to_owned());
+            }
+            let rigging = RiggingModel::for_crew_motion(model, options)?;
+            notes.extend(blade_warnings(&rigging));
+            let correction = FootCorrection::identity(&model.crew);
+            return Ok(PreparedRigging { calibration: None, correction, rigging, rower_motion: RowerMotionMethod::Crew, notes });
+        }
+        let calibration =
+            if calibrate { Some(calibrate_model(model, &CalibrationSettings::default()).map_err(calibration_failed)?) } else { None };
+        let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);
+        let rigging = RiggingModel::with_options(model, &correction, options)?;
+        let notes = blade_warnings(&rigging);
+        Ok(PreparedRigging { calibration, correction, rigging, rower_motion: RowerMotionMethod::Forces, notes })
+    }
+}
+
+impl Session {
+    /// The rigging model of this session with `options` (its mode), the
+    /// foot forces calibrated first when `calibrate` ([`PreparedRigging`]).
+    ///
+    /// # Errors
+    /// The model cannot be built, the calibration fails, or the session's own
+    /// rigging fails a check.
+    pub fn prepare_rigging(&self, options: RiggingOptions, calibrate: bool) -> Result<PreparedRigging, Error> {
+        let path = self.path().to_owned();
+        PreparedRigging::new(self.model()?, options, calibrate, &path, |source| Error::Calibrate {
+            path: path.clone(),
+            source: Box::new(source),
+        })
+    }
+
+    /// The rigging model of this session with `options`, its rowers' motion
+    /// from their foot forces corrected by `correction`.
+    ///
+    /// # Errors
+    /// A correction of another crew, a channel the mode needs, or a baseline
+    /// rigging that fails a check.
+    pub fn rigging_model(&self, options: RiggingOptions, correction: &FootCorrection) -> Result<RiggingModel, Error> {
+        Ok(RiggingModel::with_options(self.model()?, correction, options)?)
+    }
+
+    /// The rigging model of this session with other `options` (e.g. another
+    /// mode) on `prepared`'s baseline: its correction and its rower motion,
+    /// so that a gate-only crew gets the `crew` motion in every mode.
+    ///
+    /// # Errors
+    /// As [`Session::rigging_model`]: e.g. `Hydrodynamic` without a boat speed.
+    pub fn rigging_like(&self, prepared: &PreparedRigging, options: RiggingOptions) -> Result<RiggingModel, Error> {
+        Ok(rigging_on(self.model()?, &prepared.correction, prepared.rower_motion, options)?)
+    }
+
+    /// A sweep of this session described by `spec` (its `session` field is
+    /// replaced by this session's path), as a sweep file would run it.
+    ///
+    /// # Errors
+    /// As [`PreparedSweep::new`].
+    pub fn sweep(&self, spec: SweepSpec) -> Result<PreparedSweep, Error> {
+        let path = self.path().to_owned();
+        let file = SweepFile::in_memory(SweepSpec { session: path.clone(), ..spec }, path);
+        PreparedSweep::new(file, self.model()?.clone())
+    }
+}
+
+/// `rowdyn sweep --optimise --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct OptimiseReport {
+    /// The sweep file.
+    pub sweep: PathBuf,
+    /// Its session manifest.
+    pub session: PathBuf,
+    /// Whether the file asks for calibrated foot forces.
+    pub calibrated: bool,
+    /// The rigging model's mode.
+    pub mode: Mode,
+    /// The unchanged rigging's mean speed (m/s).
+    pub baseline_mean_speed_mps: f64,
+    /// The axes' column names, in axis order.
+    pub columns: Vec<String>,
+    /// The optimum within the axes' ranges.
+    pub optimised: RefinedBest,
+    /// What was done to the session's data.
+    pub data: DataReport,
+}
+
+/// Two axes of a sweep evaluated against each other, the other axes at
+/// their value closest to no change ([`Grid::slice`]): the heat maps' data.
+#[derive(Debug, Clone)]
+pub struct SweepSlice {
+    /// The x axis.
+    pub x: Axis,
+    /// The y axis.
+    pub y: Axis,
+    /// How many other axes were held at no change.
+    pub others: usize,
+    /// Mean boat speed (m/s) per cell, row by row along y; `None` where infeasible.
+    pub speed_mps: Vec<Vec<Option<f64>>>,
+    /// The crew's handle work per stroke (J) per cell.
+    pub work_j: Vec<Vec<Option<f64>>>,
+    /// Cells that create energy: implied blade slip negative or closure beyond tolerance (docs/model.md §8).
+    pub creates_energy: Vec<Vec<bool>>,
+    /// How many cells create energy.
+    pub energy_creating_cells: usize,
+    /// The first five cells that create energy, with their implied slip and closure.
+    pub energy_creating: Table,
+    /// The first five infeasible cells, with their reasons.
+    pub infeasible: Table,
+}
+
+/// Cells listed in a slice's tables.
+const LISTED_CELLS: usize = 5;
+
+impl PreparedSweep {
+    /// The index of the axis named `column` (e.g. `r1_inboard`).
+    ///
+    /// # Errors
+    /// [`Error::NoAxis`] listing the axes.
+    pub fn axis(&self, column: &str) -> Result<usize, Error> {
+        self.grid
+            .axes
+            .iter()
+            .position(|a| a.column() == column)
+            .ok_or_else(|| Error::NoAxis { column: column.to_owned(), axes: self.grid.axes.iter().map(|a| a.column()).collect() })
+    }
+
+    /// Every pair of values of axes `x` and `y`, evaluated.
+    ///
+    /// # Errors
+    /// Axes that are not two different axes of the grid.
+    pub fn slice(&self, x: usize, y: usize) -> Result<SweepSlice, Error> {
+        let slice = self.grid.slice(x, y).map_err(RiggingError::from)?;
+        let (ax, ay) = (slice.x, slice.y);
+        let describe =
+            |xv: f64, yv: f64| format!("{} {}, {} {}", ax.column(), change_text(ax.param, xv), ay.column(), change_text(ay.param, yv));
+        let (mut speed, mut work, mut marked) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut infeasible, mut energy_creating, mut energy_creating_cells) = (Vec::new(), Vec::new(), 0);
+        for yv in &ay.values {
+            let (mut speed_row, mut work_row, mut marked_row) = (Vec::new(), Vec::new(), Vec::new());
+            for xv in &ax.values {
+                match self.rigging.evaluate(&slice.change(*xv, *yv)) {
+                    Ok(o) => {
+                        speed_row.push(Some(o.mean_speed_mps));
+                        work_row.push(Some(o.rowers.iter().map(|r| r.work_j).sum::<f64>()));
+                        marked_row.push(o.audit.creates_energy);
+                        if o.audit.creates_energy {
+                            energy_creating_cells += 1;
+                            if energy_creating.len() < LISTED_CELLS {
+                                energy_creating.push(vec![
+                                    Cell::text(describe(*xv, *yv)),
+                                    Cell::text(format!("{:.1} J", o.audit.implied_slip_j)),
+                                    Cell::text(format!("{:+.1} J", o.audit.closure_j)),
+                                ]);
+                            }
+                        }
+                    }
+                    Err(e) => {
+                        speed_row.push(None);
+                        work_row.push(None);
+                        marked_row.push(false);
+                        if infeasible.len() < LISTED_CELLS {
+                            infeasible.push(vec![Cell::text(describe(*xv, *yv)), Cell::text(e.to_string())]);
+                        }
+                    }
+                }
+            }
+            speed.push(speed_row);
+            work.push(work_row);
+            marked.push(marked_row);
+        }
+        let columns = |rest: &[&str]| std::iter::once("configuration").chain(rest.iter().copied()).map(Column::new).collect::<Vec<_>>();
+        Ok(SweepSlice {
+            x: ax.clone(),
+            y: ay.clone(),
+            others: slice.others,
+            speed_mps: speed,
+            work_j: work,
+            creates_energy: marked,
+            energy_creating_cells,
+            energy_creating: Table::new(
+                "sweep-energy-creating",
+                format!("Configurations of the heat map that create energy ({energy_creating_cells} cells; first five)"),
+                columns(&["implied blade slip", "closure"]),
+                energy_creating,
+            ),
+            infeasible: Table::new("sweep-infeasible", "Infeasible configurations (first five)", columns(&["reason"]), infeasible),
+        })
+    }
+
+    /// The fastest configuration within the axes' ranges by the bounded
+    /// optimiser, skipping the grid (`rowdyn sweep --optimise`).
+    ///
+    /// # Errors
+    /// [`Error::Optimise`] naming the sweep file.
+    pub fn optimise(&self, threads: usize) -> Result<OptimiseReport, Error> {
+        let optimised = optimise_bounded(&self.rigging, &self.grid, &OptimiseOptions { threads, ..OptimiseOptions::default() })
+            .map_err(|source| Error::Optimise { path: self.file.path.clone(), source: Box::new(source) })?;
+        Ok(OptimiseReport {
+            sweep: self.file.path.clone(),
+            session: self.file.session_path.clone(),
+            calibrated: self.file.spec.calibrate,
+            mode: self.rigging.mode(),
+            baseline_mean_speed_mps: self.rigging.baseline_mean_speed_mps(),
+            columns: self.grid.axes.iter().map(|a| a.column()).collect(),
+            optimised,
+            data: DataReport::of(&self.model.stroke),
+        })
+    }
+
+    /// The grid's fastest configuration refined within the axes' ranges
+    /// (successive step halving, `rowdyn sweep --refine`).
+    ///
+    /// # Errors
+    /// No feasible configuration, or a thread pool that cannot start.
+    pub fn refine(&self, threads: usize) -> Result<RefinedBest, Error> {
+        Ok(refine_best(&self.rigging, &self.grid, &RefineOptions { threads, ..RefineOptions::default() })?)
+    }
 }

@@ -1,5 +1,5 @@
 //! Crew technique: every stroke on its own, synchrony, which rowers fit
-//! together, and technique what-ifs through the rigging model (issue 14).
+//! together, and technique what-ifs through the rigging model.
 
 use std::path::{Path, PathBuf};
 
@@ -47,8 +47,8 @@ pub fn match_sessions(paths: &[PathBuf], class: Option<&str>, top: usize) -> Res
     let mut candidates = Vec::new();
     let mut session_class: Option<(BoatClass, &Path)> = None;
     for path in paths {
-        let session = crate::load(path)?;
-        let own = session.crew.boat.class;
+        let session = crate::Session::open(path, &crate::OpenOptions::default())?;
+        let own = session.crew().boat.class;
         if let Some((c, other)) = session_class {
             if c != own {
                 return Err(Error::Match {
@@ -66,12 +66,12 @@ pub fn match_sessions(paths: &[PathBuf], class: Option<&str>, top: usize) -> Res
         } else {
             session_class = Some((own, path));
         }
-        let model = crate::model(&session)?;
+        let model = session.model()?;
         let signatures = CrewSignatures::of(&model.stroke, &model.crew)
             .map_err(|source| Error::Analyse { path: path.clone(), source: Box::new(source) })?;
-        for (rower, signature) in session.crew.rowers.iter().zip(signatures.rowers) {
+        for (rower, signature) in session.crew().rowers.iter().zip(signatures.rowers) {
             candidates.push(Candidate {
-                session: session.name.clone(),
+                session: session.name().to_owned(),
                 seat: rower.seat,
                 name: rower.name.clone(),
                 side: rower.side,

@@ -1,4 +1,4 @@
-//! Crews with gate sensors only (issue 11): on twins of an eight, a quad and
+//! Crews with gate sensors only: on twins of an eight, a quad and
 //! a pair with realistic noise, recorded without foot-stretcher or seat
 //! channels, the `crew` method recovers the crew's total motion, the fitted
 //! `kinematic` model predicts the boat out of sample, and a rigging sweep
@@ -67,7 +67,7 @@ fn the_crew_method_recovers_the_crews_total_motion() {
             total.closing_drag_c1,
             truth.drag_c1
         );
-        // Within 1 cm·Σm_r* RMS, return error below 2 cm (issue 11), on the
+        // Within 1 cm·Σm_r* RMS, return error below 2 cm, on the
         // eight, quad and pair at racing rates (over 12 seeds the worst is
         // 8.8 mm and 16 mm: the ignored study below). The accelerometer's
         // noise, twice integrated, grows as T^(3/2)/√strokes: the 20 str/min

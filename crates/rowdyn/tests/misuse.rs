@@ -1,5 +1,5 @@
 //! The library refuses wrongly shaped input, naming the seat or field,
-//! instead of answering wrongly (issue: "a library API that cannot be misused").
+//! instead of answering wrongly.
 
 use std::path::PathBuf;
 
@@ -10,9 +10,9 @@ use rowdyn::session::Session;
 
 fn double() -> (Session, CrewModel) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/sessions/lw2x_32/lw2x_32.ron");
-    let session = rowdyn::load(&path).expect("the shipped double loads");
-    let model = rowdyn::model(&session).expect("and models");
-    (session, model)
+    let session = rowdyn::Session::open(&path, &Default::default()).expect("the shipped double loads");
+    let model = session.model().expect("and models").clone();
+    (session.loaded().clone(), model)
 }
 
 fn seat(n: usize) -> Seat {
@@ -32,10 +32,14 @@ fn a_correction_for_one_rower_of_a_double_is_refused() {
 #[test]
 fn a_correction_for_another_crew_is_refused_by_the_model() {
     let (_, model) = double();
-    let single = rowdyn::model(
-        &rowdyn::load(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/sessions/m1x_30/m1x_30.ron")).expect("single"),
+    let single = rowdyn::Session::open(
+        &PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/sessions/m1x_30/m1x_30.ron"),
+        &Default::default(),
     )
-    .expect("model");
+    .expect("single")
+    .model()
+    .expect("model")
+    .clone();
     let err = model.evaluate(&FootCorrection::identity(&single.crew), rowdyn::dynamics::Variant::Measured).expect_err("not this crew");
     assert!(matches!(err, DynamicsError::CorrectionMismatch { .. }), "{err:?}");
     assert!(err.to_string().contains("seats [1]") && err.to_string().contains("seats [1, 2]"), "{err}");

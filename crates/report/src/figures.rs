@@ -6,7 +6,8 @@
 use rowdyn::dynamics::{Analysis, CrewModel, Evaluation};
 use rowdyn::signal::{force_angle_curve, Channel, ChannelKind};
 
-use super::svg::{Chart, HeatMap, Series, Span};
+use crate::svg::{Chart, HeatMap, Series, Span};
+use crate::ReportError;
 
 /// A figure: its file name (without `.svg`), caption and chart.
 #[derive(Debug, Clone)]
@@ -45,7 +46,17 @@ impl Figure {
         }
     }
 
-    pub(super) fn new(name: &str, caption: &str, title: &str, x_label: &str, y_label: &str) -> Figure {
+    /// [`Figure::to_svg`], refused when it would show a non-finite number.
+    ///
+    /// # Errors
+    /// [`ReportError::NonFinite`] naming the figure.
+    pub fn checked_svg(&self) -> Result<String, ReportError> {
+        let svg = self.to_svg();
+        crate::page::check_finite_text(&self.name, &svg)?;
+        Ok(svg)
+    }
+
+    pub(crate) fn new(name: &str, caption: &str, title: &str, x_label: &str, y_label: &str) -> Figure {
         Figure {
             name: name.to_owned(),
             caption: caption.to_owned(),
@@ -359,20 +370,4 @@ pub fn session_figures(model: &CrewModel, analysis: &Analysis, calibrated: Optio
     figures.extend(rower_motion(model, analysis, calibrated));
     figures.push(boat_speed(model, analysis, calibrated));
     figures
-}
-
-/// Writes every figure as `DIR/NAME.svg`; returns the paths.
-pub fn write_figures(figures: &[Figure], dir: &std::path::Path) -> anyhow::Result<Vec<std::path::PathBuf>> {
-    use anyhow::Context;
-    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the folder", dir.display()))?;
-    figures
-        .iter()
-        .map(|f| {
-            let path = dir.join(format!("{}.svg", f.name));
-            let svg = f.to_svg();
-            crate::output::check_svg(&f.name, &svg)?;
-            crate::output::write_file(&path, svg.as_bytes()).with_context(|| format!("{}: cannot write", path.display()))?;
-            Ok(path)
-        })
-        .collect()
 }

@@ -1,20 +1,20 @@
-//! The loaded session behind `rowdyn serve`: analysed and calibrated once,
-//! one rigging model per mode, and the what-ifs answered by the library's
-//! own [`RiggingModel::evaluate`] (no second implementation of the physics).
+//! The loaded session behind `rowdyn serve`: opened, analysed and
+//! calibrated once through the facade, one rigging model per mode, and the
+//! what-ifs answered by the library's own [`RiggingModel::evaluate`] (no
+//! second implementation of the physics).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
-use rowdyn::dynamics::{CrewModel, FootCorrection, RowerMotionMethod, Seat, Side};
-use rowdyn::rigging::{AxisSpec, CrewChange, Mode, Outcome, Param, RiggingError, RiggingModel, SweepFile, SweepSpec};
-use rowdyn::session::Manifest;
-use rowdyn::PreparedSweep;
+use rowdyn::dynamics::{BladeLaw, CrewModel, FootCorrection, RowerMotionMethod, Seat, Side};
+use rowdyn::rigging::{AxisSpec, CrewChange, Mode, Outcome, Param, RiggingError, RiggingModel, RiggingOptions, SweepSpec};
+use rowdyn::{OpenOptions, Session};
 
-use super::api::{
+use crate::api::{
     ApiError, BoatInfo, CalibrationInfo, EvaluateRequest, EvaluateResponse, ParameterInfo, Reason, RowerCurves, RowerInfo, SeatChange,
     SessionInfo, MAX_BODY_BYTES, MAX_CHANGE_M,
 };
+use crate::ExplorerError;
 
 /// Every rigging mode the library has, in the order the page lists them:
 /// the default ([`Mode::default`], `Hydrodynamic`, docs/model.md §8) first,
@@ -22,6 +22,11 @@ use super::api::{
 /// `Hydrodynamic` is offered when the session's blades can be fitted (it
 /// needs the boat speed); the others always are.
 pub const MODES: [Mode; 4] = [Mode::Hydrodynamic, Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag];
+
+/// The mode the session's baseline is prepared (calibrated and checked) in
+/// first, which every session can build; a request that names no mode gets
+/// [`Mode::default`] when the session offers it.
+pub const BASELINE_MODE: Mode = Mode::ForceConstrained;
 
 /// Slider ranges of the changes: ±10 cm of inboard, oar length and span,
 /// ±10 cm of foot-stretcher, in mm steps; ±20 % of blade area and ±10 % of
@@ -54,10 +59,16 @@ pub struct Explorer {
     default_mode: Mode,
     info: SessionInfo,
     session_json: Vec<u8>,
+    notes: Vec<String>,
+}
+
+/// The options of a mode's rigging model, as a sweep file in that mode gives them.
+fn options(mode: Mode) -> RiggingOptions {
+    RiggingOptions { mode, ..RiggingOptions::default() }
 }
 
 impl Explorer {
-    /// Loads `session`, builds the crew model on its averaged stroke,
+    /// Opens `session`, builds the crew model on its averaged stroke,
     /// calibrates the foot forces (the balanced objective, as `rowdyn sweep`
     /// does for `calibrate: true`, through the same code) and one rigging
     /// model per mode. A crew with gate sensors only has nothing to
@@ -68,49 +79,27 @@ impl Explorer {
     ///
     /// The session cannot be read or modelled (file, line, field, rower), the
     /// calibration fails, or the session's own rigging fails a check.
-    pub fn load(session: &Path) -> anyhow::Result<Explorer> {
-        let session_path = std::fs::canonicalize(session).with_context(|| format!("{}: cannot open", session.display()))?;
-        let name = Manifest::load(&session_path)?.name;
-        // The sweep file that "Save" writes for the session's own rigging:
-        // `rowdyn sweep`'s loading, calibration and model, through the facade.
-        let file = |mode: Mode| SweepFile {
-            path: session_path.clone(),
-            spec: SweepSpec {
-                session: session_path.clone(),
-                calibrate: true,
-                grid: vec![AxisSpec {
-                    rower: Seat::BOW,
-                    param: Param::Inboard,
-                    from: None,
-                    to: None,
-                    steps: None,
-                    values: Some(vec![0.0]),
-                }],
-                mode,
-                thesis_5_3: false,
-                blade_law: rowdyn::dynamics::BladeLaw::default(),
-                max_configurations: None,
-            },
-            session_path: session_path.clone(),
-        };
+    pub fn open(session: &Path) -> Result<Explorer, ExplorerError> {
+        let session_path = std::fs::canonicalize(session).map_err(|source| ExplorerError::Open { path: session.to_owned(), source })?;
+        let session = Session::open(&session_path, &OpenOptions::default())?;
         // The baseline is prepared in the thesis' mode, which every session
         // can build (the default needs the boat speed); every mode is then
         // built on that one baseline, its rower motion included.
-        let prepared = PreparedSweep::from_file(file(Mode::ForceConstrained))?;
-        for note in &prepared.notes {
-            crate::output::note!("{note}");
-        }
+        let prepared = session.prepare_rigging(options(BASELINE_MODE), true)?;
+        let mut notes = prepared.notes.clone();
         let mut models = Vec::with_capacity(MODES.len());
         for mode in MODES {
-            let rigging = match prepared.rigging_in(mode) {
-                Ok(r) => r,
-                // Said, not hidden: the page lists the modes it has.
-                Err(e) if mode == Mode::Hydrodynamic => {
-                    crate::output::note!("{}: mode Hydrodynamic is not offered: {e}", session_path.display());
-                    continue;
-                }
-                Err(e) => {
-                    return Err(anyhow::Error::new(e).context(format!("{}: the {} rigging model", session_path.display(), mode.name())));
+            let rigging = if mode == BASELINE_MODE {
+                prepared.rigging.clone()
+            } else {
+                match session.rigging_like(&prepared, options(mode)) {
+                    Ok(r) => r,
+                    // Said, not hidden: the page lists the modes it has.
+                    Err(e) if mode == Mode::Hydrodynamic => {
+                        notes.push(format!("{}: mode Hydrodynamic is not offered: {e}", session_path.display()));
+                        continue;
+                    }
+                    Err(source) => return Err(ExplorerError::Mode { path: session_path, mode, source: Box::new(source) }),
                 }
             };
             let baseline = rigging.evaluate(&CrewChange::none()).ok();
@@ -119,19 +108,26 @@ impl Explorer {
         let default_mode = if models.iter().any(|m| m.mode == Mode::default()) {
             Mode::default()
         } else {
-            let first = models.first().map_or(Mode::ForceConstrained, |m| m.mode);
-            crate::output::note!(
+            let first = models.first().map_or(BASELINE_MODE, |m| m.mode);
+            notes.push(format!(
                 "{}: the page starts in mode {} (the default, {}, is not offered on this session)",
                 session_path.display(),
                 first.name(),
                 Mode::default().name()
-            );
+            ));
             first
         };
-        let PreparedSweep { model, correction, rower_motion, .. } = prepared;
-        let info = session_info(name, &session_path, &model, &correction, rower_motion, &models, default_mode);
-        let session_json = serde_json::to_vec(&info).context("encoding the session description")?;
-        Ok(Explorer { session_path, model, correction, models, default_mode, info, session_json })
+        let (correction, rower_motion) = (prepared.correction, prepared.rower_motion);
+        let model = session.model()?.clone();
+        let info = session_info(session.name().to_owned(), &session_path, &model, &correction, rower_motion, &models, default_mode);
+        let session_json = serde_json::to_vec(&info).map_err(ExplorerError::Encode)?;
+        Ok(Explorer { session_path, model, correction, models, default_mode, info, session_json, notes })
+    }
+
+    /// What a user should know about the session (its baseline's notes, a
+    /// mode not offered and why, the mode the page starts in).
+    pub fn notes(&self) -> &[String] {
+        &self.notes
     }
 
     /// The session manifest (absolute path).
@@ -247,80 +243,40 @@ impl Explorer {
             Err(e) => return Err(unknown(e)),
         };
         let mut reasons: Vec<Reason> = failed.iter().map(Reason::from_infeasible).collect();
-        // Exit-0 rule of the CLI, here per answer: never a non-finite number.
-        let outcome = outcome.filter(|o| {
-            let finite = o.mean_speed_mps.is_finite()
-                && o.boat_velocity.iter().all(|v| v.is_finite())
-                && o.rowers.iter().all(|r| r.work_j.is_finite() && r.angle_rad.iter().chain(&r.handle_force_n).all(|v| v.is_finite()))
-                && audit_is_finite(&o.audit);
-            if !finite {
-                reasons.push(Reason {
-                    seats: Vec::new(),
-                    field: None,
-                    parameter: None,
-                    value: None,
-                    limit: None,
-                    message: "the model gave a non-finite result for this set-up".to_owned(),
-                });
-            }
-            finite
-        });
-        let base = m.baseline.as_ref();
-        let base_speed = base.map(|b| b.mean_speed_mps);
-        let Some(o) = outcome else {
-            return Ok(EvaluateResponse {
-                mode,
-                feasible: false,
-                mean_speed_mps: None,
-                baseline_mean_speed_mps: base_speed,
-                mean_speed_change_mps: None,
-                handle_work_j: None,
-                handle_work_change_j: None,
-                v_init_mps: None,
-                periodic_residual_mps: None,
-                boat_velocity_mps: None,
-                rowers: Vec::new(),
-                reasons,
-                changes: understood,
-                audit: None,
-            });
-        };
-        let work: Vec<f64> = o.rowers.iter().map(|r| r.work_j).collect();
-        let work_change = base.map(|b| work.iter().zip(&b.rowers).map(|(w, r)| w - r.work_j).collect());
-        let rowers = o
-            .rowers
-            .into_iter()
-            .map(|r| {
-                let finish_index = rowdyn::signal::find_finish(&r.angle_rad, 0, r.angle_rad.len());
-                RowerCurves {
-                    seat: r.seat,
-                    angle_rad: r.angle_rad,
-                    handle_force_n: r.handle_force_n,
-                    work_j: r.work_j,
-                    peak_power_w: r.peak_power_w,
-                    catch_rad: r.catch_rad,
-                    finish_rad: r.finish_rad,
-                    finish_index,
-                    force_scale: r.force_scale,
-                }
-            })
-            .collect();
-        Ok(EvaluateResponse {
+        let base_speed = m.baseline.as_ref().map(|b| b.mean_speed_mps);
+        let infeasible = |reasons, changes| EvaluateResponse {
             mode,
-            feasible: true,
-            mean_speed_mps: Some(o.mean_speed_mps),
+            feasible: false,
+            mean_speed_mps: None,
             baseline_mean_speed_mps: base_speed,
-            mean_speed_change_mps: base_speed.map(|b| o.mean_speed_mps - b),
-            handle_work_j: Some(work),
-            handle_work_change_j: work_change,
-            v_init_mps: Some(o.v_init_mps),
-            periodic_residual_mps: Some(o.periodic_residual_mps),
-            boat_velocity_mps: Some(o.boat_velocity),
-            rowers,
+            mean_speed_change_mps: None,
+            handle_work_j: None,
+            handle_work_change_j: None,
+            v_init_mps: None,
+            periodic_residual_mps: None,
+            boat_velocity_mps: None,
+            rowers: Vec::new(),
             reasons,
-            changes: understood,
-            audit: Some(o.audit),
-        })
+            changes,
+            audit: None,
+        };
+        let Some(o) = outcome else {
+            return Ok(infeasible(reasons, understood));
+        };
+        let answer = feasible(mode, o, m.baseline.as_ref(), understood.clone());
+        // The command line's exit-0 rule, here per answer: never a non-finite number.
+        if rowdyn::finite::check_finite(&answer).is_err() {
+            reasons.push(Reason {
+                seats: Vec::new(),
+                field: None,
+                parameter: None,
+                value: None,
+                limit: None,
+                message: "the model gave a non-finite result for this set-up".to_owned(),
+            });
+            return Ok(infeasible(reasons, understood));
+        }
+        Ok(answer)
     }
 
     /// Answers `POST /api/sweep-file`: the request's rigging as a
@@ -334,14 +290,15 @@ impl Explorer {
     pub fn sweep_file(&self, request: &EvaluateRequest) -> Result<String, ApiError> {
         let (mode, changes) = self.changes(request)?;
         let crew = &self.model.crew;
-        let mut out = String::new();
-        let _ = writeln!(out, "// Rigging saved by `rowdyn serve` from {} ({} mode).", self.info.name, mode.name());
-        let _ = writeln!(out, "// Changes from the session's rigging (m); run it with `rowdyn sweep THIS_FILE.ron`.");
+        let mut comments = vec![
+            format!("Rigging saved by `rowdyn serve` from {} ({} mode).", self.info.name, mode.name()),
+            "Changes from the session's rigging (m); run it with `rowdyn sweep THIS_FILE.ron`.".to_owned(),
+        ];
+        let mut grid = Vec::new();
         for r in &crew.rowers {
             let c = changes.get(r.seat);
-            let _ = writeln!(
-                out,
-                "//   seat {} ({}): inboard {:.3} m, oar {:.3} m, {} {:.3} m, foot-stretcher {:+.3} m",
+            comments.push(format!(
+                "  seat {} ({}): inboard {:.3} m, oar {:.3} m, {} {:.3} m, foot-stretcher {:+.3} m",
                 r.seat,
                 r.name.replace(['\n', '\r'], " "),
                 r.rigging.inboard_m + c.inboard_m,
@@ -349,37 +306,90 @@ impl Explorer {
                 if r.side.is_some() { "spread" } else { "span" },
                 r.rigging.span_m + c.span_m,
                 r.rigging.foot_stretcher_m + c.foot_stretcher_m,
-            );
-        }
-        let session = ron::to_string(&self.session_path.to_string_lossy().into_owned()).map_err(|e| ApiError {
-            status: 500,
-            field: None,
-            error: format!("encoding the session path: {e}"),
-        })?;
-        let _ = writeln!(out, "Sweep(\n    session: {session},\n    calibrate: true,\n    mode: {},\n    grid: [", mode.name());
-        for r in &crew.rowers {
-            let c = changes.get(r.seat);
-            for p in [Param::Inboard, Param::OarLength, Param::Span, Param::FootStretcher] {
-                let _ = writeln!(out, "        Axis(rower: {}, param: {p:?}, values: [{:?}]),", r.seat, c.get(p));
-            }
+            ));
+            let axis = |param| AxisSpec { rower: r.seat, param, from: None, to: None, steps: None, values: Some(vec![c.get(param)]) };
+            grid.extend([Param::Inboard, Param::OarLength, Param::Span, Param::FootStretcher].map(axis));
             // The factors where they change something (the §7 modes refuse them otherwise).
-            for p in [Param::BladeArea, Param::Power] {
-                if (c.get(p) - 1.0).abs() > 1e-12 {
-                    let _ = writeln!(out, "        Axis(rower: {}, param: {p:?}, values: [{:?}]),", r.seat, c.get(p));
-                }
-            }
+            grid.extend([Param::BladeArea, Param::Power].into_iter().filter(|p| (c.get(*p) - 1.0).abs() > 1e-12).map(axis));
         }
-        out.push_str("    ],\n)\n");
-        Ok(out)
+        let spec = SweepSpec {
+            session: self.session_path.clone(),
+            calibrate: true,
+            grid,
+            mode,
+            thesis_5_3: false,
+            blade_law: BladeLaw::default(),
+            max_configurations: None,
+        };
+        sweep_text(&spec, &comments)
     }
+}
+
+/// A sweep file's text (docs/formats.md) under `comments`: each axis on
+/// its own line with its values, the session by its path.
+fn sweep_text(spec: &SweepSpec, comments: &[String]) -> Result<String, ApiError> {
+    let mut out = String::new();
+    for line in comments {
+        let _ = writeln!(out, "// {line}");
+    }
+    let session = ron::to_string(&spec.session.to_string_lossy().into_owned()).map_err(|e| ApiError {
+        status: 500,
+        field: None,
+        error: format!("encoding the session path: {e}"),
+    })?;
+    let _ =
+        writeln!(out, "Sweep(\n    session: {session},\n    calibrate: {},\n    mode: {},\n    grid: [", spec.calibrate, spec.mode.name());
+    for a in &spec.grid {
+        let values: Vec<String> = a.values.iter().flatten().map(|v| format!("{v:?}")).collect();
+        let _ = writeln!(out, "        Axis(rower: {}, param: {:?}, values: [{}]),", a.rower, a.param, values.join(", "));
+    }
+    out.push_str("    ],\n)\n");
+    Ok(out)
 }
 
 /// Largest factor (blade area, power) a request may carry.
 const MAX_FACTOR: f64 = 10.0;
 
-fn audit_is_finite(a: &rowdyn::rigging::EnergyAudit) -> bool {
-    [a.w_handle_j, a.w_slip_j, a.w_prop_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.implied_slip_j].iter().all(|v| v.is_finite())
-        && a.blade_law_ratio.is_none_or(f64::is_finite)
+/// The answer of a feasible set-up: its curves and scalars, and their
+/// changes from the same mode with no change.
+fn feasible(mode: Mode, o: Outcome, base: Option<&Outcome>, changes: Vec<SeatChange>) -> EvaluateResponse {
+    let base_speed = base.map(|b| b.mean_speed_mps);
+    let work: Vec<f64> = o.rowers.iter().map(|r| r.work_j).collect();
+    let work_change = base.map(|b| work.iter().zip(&b.rowers).map(|(w, r)| w - r.work_j).collect());
+    let rowers = o
+        .rowers
+        .into_iter()
+        .map(|r| {
+            let finish_index = rowdyn::signal::find_finish(&r.angle_rad, 0, r.angle_rad.len());
+            RowerCurves {
+                seat: r.seat,
+                angle_rad: r.angle_rad,
+                handle_force_n: r.handle_force_n,
+                work_j: r.work_j,
+                peak_power_w: r.peak_power_w,
+                catch_rad: r.catch_rad,
+                finish_rad: r.finish_rad,
+                finish_index,
+                force_scale: r.force_scale,
+            }
+        })
+        .collect();
+    EvaluateResponse {
+        mode,
+        feasible: true,
+        mean_speed_mps: Some(o.mean_speed_mps),
+        baseline_mean_speed_mps: base_speed,
+        mean_speed_change_mps: base_speed.map(|b| o.mean_speed_mps - b),
+        handle_work_j: Some(work),
+        handle_work_change_j: work_change,
+        v_init_mps: Some(o.v_init_mps),
+        periodic_residual_mps: Some(o.periodic_residual_mps),
+        boat_velocity_mps: Some(o.boat_velocity),
+        rowers,
+        reasons: Vec::new(),
+        changes,
+        audit: Some(o.audit),
+    }
 }
 
 fn list(seats: &[Seat]) -> String {
@@ -470,5 +480,29 @@ fn session_info(
         limits,
         max_body_bytes: MAX_BODY_BYTES,
         max_change_m: MAX_CHANGE_M,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_saved_sweep_reads_back_as_the_same_sweep() {
+        let seat = Seat::new(2).expect("seat 2");
+        let axis = |param, v| AxisSpec { rower: seat, param, from: None, to: None, steps: None, values: Some(vec![v]) };
+        let spec = SweepSpec {
+            session: PathBuf::from("/data/a \"b\".ron"),
+            calibrate: true,
+            grid: vec![axis(Param::Inboard, 0.02), axis(Param::Power, 1.03)],
+            mode: Mode::PeriodicDrag,
+            thesis_5_3: false,
+            blade_law: BladeLaw::default(),
+            max_configurations: None,
+        };
+        let text = sweep_text(&spec, &["saved".to_owned()]).expect("text");
+        assert!(text.starts_with("// saved\n") && text.contains("Axis(rower: 2, param: Inboard, values: [0.02])"), "{text}");
+        let back: SweepSpec = rowdyn::session::parse_ron(Path::new("saved.ron"), &text).expect("parses");
+        assert_eq!(back, spec);
     }
 }

@@ -1,16 +1,16 @@
-//! The fuzz harness (see `rowdyn_cli::fuzz`): `--inputs N` (default 10⁵),
+//! The fuzz harness (see `rowdyn_fuzz`): `--inputs N` (default 10⁵),
 //! `--seed S` (default 1), `--threads T` (default 1), `--save DIR` (where
 //! failing inputs are written). Prints the counts per target and exits 1 if
 //! any input crashed or gave a non-finite number.
 //!
 //! ```sh
-//! cargo run --release -p rowdyn-cli --example fuzz -- --inputs 10000000 --threads 2 --save fuzz-failures
+//! cargo run --release -p rowdyn-fuzz --example fuzz -- --inputs 10000000 --threads 2 --save fuzz-failures
 //! ```
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use rowdyn_cli::fuzz::{Corpus, Fuzzer, Tally};
+use rowdyn_fuzz::{Corpus, Fuzzer, Tally};
 
 fn arg(args: &[String], name: &str) -> Option<String> {
     args.iter().position(|a| a == name).and_then(|k| args.get(k + 1).cloned())

@@ -1,39 +1,10 @@
-//! `rowdyn serve SESSION.ron`: the live rigging explorer the thesis'
-//! appendix C sketched. A local web server (axum on tokio) loads, analyses
-//! and calibrates the session once, then answers rigging what-ifs from one
-//! page whose HTML, JavaScript and CSS are embedded in the binary (no build
-//! step, nothing fetched from a network).
-//!
-//! * [`Explorer`] holds the session and answers requests through the rigging
-//!   library ([`rowdyn::rigging::RiggingModel::evaluate`]); the page, the CLI
-//!   and the tests share that one code path.
-//! * [`api`] is the JSON API (docs/cli.md, "`serve`: the explorer's HTTP API"): bounded
-//!   requests, unknown fields refused, errors that name the field.
-//! * [`router`] is the HTTP side; it never writes a file.
-//!
-//! ```no_run
-//! use std::path::Path;
-//! use rowdyn::dynamics::Seat;
-//! use rowdyn_cli::serve::{api::EvaluateRequest, api::SeatChange, Explorer};
-//!
-//! # fn main() -> anyhow::Result<()> {
-//! let explorer = Explorer::load(Path::new("fixtures/sessions/lw2x_32/lw2x_32.ron"))?;
-//! let answer = explorer.evaluate(&EvaluateRequest {
-//!     mode: None,
-//!     changes: vec![SeatChange { inboard_m: 0.02, ..SeatChange::none(Seat::BOW) }],
-//! })?;
-//! println!("{:?} m/s", answer.mean_speed_mps);
-//! # Ok(()) }
-//! ```
+//! The HTTP side of the explorer: the page and its assets (embedded, no
+//! build step, nothing fetched from a network), the JSON API with bounded
+//! requests, and the server. It never writes a file.
 
-pub mod api;
-mod explorer;
-
-use std::net::{IpAddr, SocketAddr};
-use std::path::PathBuf;
+use std::future::Future;
 use std::sync::Arc;
 
-use anyhow::Context;
 use axum::body::Bytes;
 use axum::extract::rejection::BytesRejection;
 use axum::extract::Request;
@@ -44,101 +15,25 @@ use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use axum::Router;
 
-pub use explorer::{Explorer, MODES};
-
-use api::{parse_request, ApiError, MAX_BODY_BYTES};
-
-use crate::output::say;
-
-/// Arguments of `serve`.
-#[derive(Debug, clap::Args)]
-pub struct ServeArgs {
-    /// The session manifest (RON, docs/formats.md).
-    session: PathBuf,
-    /// TCP port (0 = any free port; the address is printed on stdout).
-    #[arg(long, default_value_t = 8015, value_name = "N")]
-    port: u16,
-    /// Open the page in the desktop's browser.
-    #[arg(long)]
-    open: bool,
-    /// Address to listen on; anything but a loopback address lets other
-    /// machines use the explorer (there is no login), with a warning.
-    #[arg(long, default_value = "127.0.0.1", value_name = "ADDR")]
-    bind: IpAddr,
-}
+use crate::api::{self, parse_request, ApiError, MAX_BODY_BYTES};
+use crate::Explorer;
 
 /// The page and its assets, embedded in the binary.
 const INDEX_HTML: &str = include_str!("assets/index.html");
 const EXPLORER_JS: &str = include_str!("assets/explorer.js");
 const EXPLORER_CSS: &str = include_str!("assets/explorer.css");
 
-/// Runs `serve` until interrupted (Ctrl-C).
+/// Serves `explorer` on `listener` until `shutdown` resolves; the requests
+/// in flight are finished first.
 ///
 /// # Errors
-///
-/// The session cannot be loaded, analysed or calibrated, or the address
-/// cannot be bound.
-pub fn run(args: &ServeArgs) -> anyhow::Result<()> {
-    let explorer = Explorer::load(&args.session)?;
-    let info = explorer.info();
-    eprintln!(
-        "{}: {} rowers, {:.1} str/min, calibrated ({}) baseline {:.4} m/s",
-        info.name,
-        info.rowers.len(),
-        info.rate_spm,
-        info.calibration.objective,
-        info.baseline_mean_speed_mps
-    );
-    if let Some(warning) = bind_warning(args.bind) {
-        eprintln!("warning: {warning}");
-    }
-    let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build().context("starting the server's runtime")?;
-    runtime.block_on(async {
-        let address = SocketAddr::new(args.bind, args.port);
-        let listener = tokio::net::TcpListener::bind(address).await.with_context(|| format!("cannot listen on {address}"))?;
-        let local = listener.local_addr().context("the listening address")?;
-        let url = format!("http://{local}/");
-        say!("rowdyn serve: listening on {url}");
-        eprintln!("open {url} in a browser; Ctrl-C stops the server");
-        if args.open {
-            open_browser(&url);
-        }
-        axum::serve(listener, router(Arc::new(explorer))).with_graceful_shutdown(stopped()).await.context("serving")
-    })
-}
-
-/// Resolves on Ctrl-C (SIGINT) or, on Unix, SIGTERM: the server then
-/// finishes the requests in flight and exits 0.
-async fn stopped() {
-    #[cfg(unix)]
-    {
-        if let Ok(mut term) = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
-            tokio::select! {
-                _ = tokio::signal::ctrl_c() => {}
-                _ = term.recv() => {}
-            }
-            return;
-        }
-    }
-    let _ = tokio::signal::ctrl_c().await;
-}
-
-/// The warning `--bind` gives for an address other machines can reach.
-pub fn bind_warning(address: IpAddr) -> Option<String> {
-    if address.is_loopback() {
-        None
-    } else {
-        Some(format!(
-            "listening on {address}, not a loopback address: anyone who can reach this machine can use the explorer (it has no login)"
-        ))
-    }
-}
-
-fn open_browser(url: &str) {
-    let opener = if cfg!(target_os = "macos") { "open" } else { "xdg-open" };
-    if let Err(e) = std::process::Command::new(opener).arg(url).spawn() {
-        eprintln!("warning: --open: cannot start `{opener}` ({e}); open {url} by hand");
-    }
+/// The listener fails.
+pub async fn serve(
+    listener: tokio::net::TcpListener,
+    explorer: Explorer,
+    shutdown: impl Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
+    axum::serve(listener, router(Arc::new(explorer))).with_graceful_shutdown(shutdown).await
 }
 
 /// The explorer's routes: the page, its assets and the JSON API. Request
@@ -266,15 +161,6 @@ async fn method_not_allowed(method: axum::http::Method, uri: Uri) -> Response {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn only_non_loopback_addresses_warn() {
-        assert_eq!(bind_warning("127.0.0.1".parse().expect("ip")), None);
-        assert_eq!(bind_warning("::1".parse().expect("ip")), None);
-        let w = bind_warning("0.0.0.0".parse().expect("ip")).expect("warns");
-        assert!(w.contains("0.0.0.0") && w.contains("no login"), "{w}");
-        assert!(bind_warning("192.0.2.7".parse().expect("ip")).is_some());
-    }
 
     #[test]
     fn the_page_loads_nothing_from_a_network() {

@@ -1,12 +1,13 @@
-//! The report's crew sections (issue 14): stroke by stroke, synchrony,
-//! force-curve matching and technique what-ifs.
+//! The report's crew sections: stroke by stroke, synchrony, force-curve
+//! matching and technique what-ifs.
 
 use rowdyn::dynamics::{Analysis, CrewModel, Spread, StrokeByStroke};
 use rowdyn::rigging::TechniqueWhatIfs;
+use rowdyn::{AnalysisReport, Cell, Column, Table};
 
-use super::figures::Figure;
-use super::page::{Section, Table};
-use super::svg::{HeatMap, Series};
+use crate::figures::Figure;
+use crate::svg::{HeatMap, Series};
+use crate::Section;
 
 /// Work per stroke and speed per stroke over the piece, each with its trend line.
 pub fn stroke_section(strokes: &StrokeByStroke, calibrated: bool) -> Section {
@@ -48,10 +49,10 @@ pub fn stroke_section(strokes: &StrokeByStroke, calibrated: bool) -> Section {
     if let Some((x, y)) = ends(strokes.speed_trend) {
         speed.chart.series.push(Series::dashed("strokes-speed-trend", "trend", x, y, 6));
     }
-    let per_minute = |v: Option<f64>, d: usize| v.map_or("—".to_owned(), |s| format!("{:+.d$}", s * 60.0));
-    let mut rows = vec![vec!["boat speed (m/s per min)".to_owned(), per_minute(strokes.speed_trend.map(|t| t.slope_per_s), 4)]];
+    let per_minute = |v: Option<f64>, d: usize| Cell::signed(v.map(|s| s * 60.0), d);
+    let mut rows = vec![vec![Cell::text("boat speed (m/s per min)"), per_minute(strokes.speed_trend.map(|t| t.slope_per_s), 4)]];
     for (seat, trend) in strokes.seats.iter().zip(&strokes.work_trend) {
-        rows.push(vec![format!("handle work seat {seat} (J per min)"), per_minute(trend.map(|t| t.slope_per_s), 1)]);
+        rows.push(vec![Cell::text(format!("handle work seat {seat} (J per min)")), per_minute(trend.map(|t| t.slope_per_s), 1)]);
     }
     let skill: Vec<f64> = strokes.rows.iter().filter_map(|r| r.skill).collect();
     let mut text = vec![format!(
@@ -71,56 +72,15 @@ pub fn stroke_section(strokes: &StrokeByStroke, calibrated: bool) -> Section {
     Section {
         title: "Stroke by stroke".to_owned(),
         text,
-        tables: vec![Table {
-            id: "stroke-trends".to_owned(),
-            caption: "Trends over the piece".to_owned(),
-            header: vec!["quantity".to_owned(), "trend".to_owned()],
-            rows,
-        }],
+        tables: vec![Table::new("stroke-trends", "Trends over the piece", vec![Column::new("quantity"), Column::new("trend")], rows)],
         figures: vec![work, speed],
     }
 }
 
-fn pm(s: Option<Spread>, scale: f64, decimals: usize) -> String {
-    s.map_or("—".to_owned(), |s| format!("{:+.decimals$} ± {:.decimals$}", s.mean * scale, s.sd * scale))
-}
-
 /// Each seat's timing relative to the stroke seat: table and chart.
-pub fn synchrony_section(analysis: &Analysis) -> Section {
-    let sync = &analysis.synchrony;
-    let reference = sync.first().map_or_else(String::new, |s| s.relative_to_seat.to_string());
-    let rows = sync
-        .iter()
-        .map(|s| {
-            vec![
-                s.seat.to_string(),
-                pm(s.catch_ms, 1.0, 1),
-                pm(s.finish_ms, 1.0, 1),
-                pm(s.peak_force_ms, 1.0, 1),
-                pm(s.force_70_ms, 1.0, 1),
-                pm(s.rise_to_70_ms, 1.0, 0),
-                pm(s.angle_at_peak_rad, 180.0 / std::f64::consts::PI, 1),
-                format!("{}{}", s.strokes, if s.skipped > 0 { format!(" ({} skipped)", s.skipped) } else { String::new() }),
-            ]
-        })
-        .collect();
-    let table = Table {
-        id: "synchrony".to_owned(),
-        caption: format!("Timing relative to the stroke seat {reference} (mean ± SD over the strokes; + = later)"),
-        header: [
-            "seat",
-            "catch (ms)",
-            "finish (ms)",
-            "peak force (ms)",
-            "70 % of peak (ms)",
-            "catch → 70 % (ms)",
-            "angle at peak (°)",
-            "strokes",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows,
-    };
+pub fn synchrony_section(report: &AnalysisReport) -> Section {
+    let sync = &report.analysis.synchrony;
+    let table = report.synchrony_table();
     let mut chart = Figure::new(
         "synchrony-timing",
         "Each seat's catch, finish and peak force relative to the stroke seat's, mean ± SD over the kept strokes (+ = later).",
@@ -164,11 +124,10 @@ pub fn synchrony_section(analysis: &Analysis) -> Section {
 /// The similarity of the rowers' normalised force–angle signatures.
 pub fn matching_section(analysis: &Analysis) -> Section {
     let Some(sig) = &analysis.signatures else {
-        return Section {
-            title: "Force-curve matching".to_owned(),
-            text: vec![format!("Not possible: {}", analysis.signatures_skipped.as_deref().unwrap_or("no signatures"))],
-            ..Section::default()
-        };
+        return Section::text(
+            "Force-curve matching",
+            vec![format!("Not possible: {}", analysis.signatures_skipped.as_deref().unwrap_or("no signatures"))],
+        );
     };
     let seats: Vec<f64> = sig.seats.iter().map(|s| s.number() as f64).collect();
     let labels: Vec<String> = sig.seats.iter().map(|s| format!("seat {s}")).collect();
@@ -190,12 +149,13 @@ pub fn matching_section(analysis: &Analysis) -> Section {
         "RMS difference of every pair of rowers' drive signatures, each normalised to its mean force (0 = the same shape; 0.1 = 10 % of the mean force).",
         map,
     );
-    let header: Vec<String> = std::iter::once("seat".to_owned()).chain(sig.seats.iter().map(|s| format!("seat {s}"))).collect();
+    let columns: Vec<Column> =
+        std::iter::once(Column::new("seat")).chain(sig.seats.iter().map(|s| Column::new(format!("seat {s}")))).collect();
     let rows = sig
         .seats
         .iter()
         .zip(&sig.matrix.correlation)
-        .map(|(s, row)| std::iter::once(s.to_string()).chain(row.iter().map(|c| format!("{c:.4}"))).collect())
+        .map(|(s, row)| std::iter::once(Cell::text(s.to_string())).chain(row.iter().map(|c| Cell::number(*c, 4))).collect())
         .collect();
     let mut text = vec![format!("Measure: {}.", sig.measure)];
     if let Some(odd) = sig.odd_one_out_seat {
@@ -209,32 +169,34 @@ pub fn matching_section(analysis: &Analysis) -> Section {
     Section {
         title: "Force-curve matching".to_owned(),
         text,
-        tables: vec![Table { id: "signature-correlation".to_owned(), caption: "Correlation of the signatures".to_owned(), header, rows }],
+        tables: vec![Table::new("signature-correlation", "Correlation of the signatures", columns, rows)],
         figures: vec![figure],
     }
 }
 
 /// What each rower would gain by being in time, and by rowing the crew's mean shape.
 pub fn technique_section(what: &TechniqueWhatIfs, model: &CrewModel, calibrated: bool) -> Section {
-    let mut header = vec!["what-if".to_owned(), "speed gain (mm/s)".to_owned(), "mean speed (m/s)".to_owned()];
-    header.extend(model.crew.seats().iter().map(|s| format!("work seat {s} (J)")));
+    let mut columns = vec![Column::new("what-if"), Column::with_unit("speed gain", "mm/s"), Column::with_unit("mean speed", "m/s")];
+    columns.extend(model.crew.seats().iter().map(|s| Column::with_unit(format!("work seat {s}"), "J")));
     let rows = what
         .rows
         .iter()
         .map(|r| {
+            let name = if r.catch_shift_ms.is_empty() {
+                r.name.clone()
+            } else {
+                let shifts: Vec<String> = r.catch_shift_ms.iter().map(|(s, ms)| format!("seat {s} {ms:+.1} ms")).collect();
+                format!("{} ({})", r.name, shifts.join(", "))
+            };
             let mut row = vec![
-                if r.catch_shift_ms.is_empty() {
-                    r.name.clone()
-                } else {
-                    let shifts: Vec<String> = r.catch_shift_ms.iter().map(|(s, ms)| format!("seat {s} {ms:+.1} ms")).collect();
-                    format!("{} ({})", r.name, shifts.join(", "))
-                },
-                r.speed_gain_mps.map_or("—".to_owned(), |g| format!("{:+.3}", g * 1000.0)),
-                r.mean_speed_mps.map_or_else(|| format!("infeasible: {}", r.reason.as_deref().unwrap_or("")), |v| format!("{v:.4}")),
+                Cell::text(name),
+                Cell::signed(r.speed_gain_mps.map(|g| g * 1000.0), 3),
+                r.mean_speed_mps
+                    .map_or_else(|| Cell::text(format!("infeasible: {}", r.reason.as_deref().unwrap_or(""))), |v| Cell::number(v, 4)),
             ];
             match &r.work_j {
-                Some(w) => row.extend(w.iter().map(|w| format!("{w:.0}"))),
-                None => row.extend(model.crew.seats().iter().map(|_| "—".to_owned())),
+                Some(w) => row.extend(w.iter().map(|w| Cell::number(*w, 0))),
+                None => row.extend(model.crew.seats().iter().map(|_| Cell::number(None, 0))),
             }
             row
         })
@@ -255,7 +217,7 @@ pub fn technique_section(what: &TechniqueWhatIfs, model: &CrewModel, calibrated:
              other effects — yaw and roll, and the blade's slip (docs/model.md §8) — are outside this mode."
                 .to_owned(),
         ],
-        tables: vec![Table { id: "technique".to_owned(), caption: "Technique what-ifs".to_owned(), header, rows }],
+        tables: vec![Table::new("technique", "Technique what-ifs", columns, rows)],
         figures: Vec::new(),
     }
 }

@@ -1,3 +1,5 @@
+//! # rowdyn-fuzz
+//!
 //! A seeded mutation fuzzer for the readers (canonical CSV, PowerLine
 //! export, RON manifest, sweep file) and for `analyze` as a whole, on stable
 //! Rust (no nightly, so no `cargo fuzz`).
@@ -8,12 +10,32 @@
 //! re-encodings (UTF-16 LE/BE with and without a byte-order mark, CRLF,
 //! CR-only, a UTF-8 byte-order mark). The oracle: no input panics, and every
 //! input that is accepted yields only finite numbers (every channel of a
-//! recording, every number of an analysis, as [`crate::finite::check_finite`]
+//! recording, every number of an analysis, as [`rowdyn::finite::check_finite`]
 //! sees them). Input `k` of seed `s` is reproducible on its own:
 //! [`Fuzzer::input`].
 //!
-//! Run it with `cargo run --release -p rowdyn-cli --example fuzz -- --inputs N`;
-//! a short run is part of the test suite (`tests/fuzz.rs`).
+//! Run it with `cargo run --release -p rowdyn-fuzz --example fuzz -- --inputs N`;
+//! a short run is part of the command line's tests (`crates/cli/tests/fuzz.rs`).
+//!
+//! ## Example
+//!
+//! ```
+//! use rowdyn_fuzz::{Corpus, Fuzzer, Tally};
+//!
+//! # let fixtures = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
+//! let corpus = Corpus::load_with(&fixtures, 20)?;
+//! let fuzzer = Fuzzer::new(&corpus, 7).with_analyze_share(0);
+//! let mut tally = Tally::default();
+//! for k in 0..50 {
+//!     let (target, verdict) = fuzzer.run(k);
+//!     tally.add(k, target, verdict);
+//! }
+//! let (inputs, non_finite, crashed) = tally.totals();
+//! assert_eq!((inputs, non_finite, crashed), (50, 0, 0));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+#![deny(missing_docs)]
 
 use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
@@ -291,7 +313,7 @@ impl<'a> Fuzzer<'a> {
                 let stroke = CrewStroke::from_recording(&m.crew, &rec, &ProcessSettings::default()).map_err(|_| ())?;
                 let model = CrewModel::from_stroke(&m.crew, &m.constants, stroke).map_err(|_| ())?;
                 let analysis = Analysis::run(&model, &AnalysisOptions::default());
-                Ok(crate::finite::check_finite(&analysis).err().map(|e| e.to_string()))
+                Ok(rowdyn::finite::check_finite(&analysis).err().map(|e| e.to_string()))
             }
         }
     }

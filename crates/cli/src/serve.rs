@@ -1,0 +1,113 @@
+//! `rowdyn serve SESSION.ron`: the live rigging explorer (`rowdyn-explorer`)
+//! on a local web page, until Ctrl-C.
+
+use std::net::{IpAddr, SocketAddr};
+use std::path::PathBuf;
+
+use anyhow::Context;
+use rowdyn_explorer::Explorer;
+
+use crate::output::say;
+
+/// Arguments of `serve`.
+#[derive(Debug, clap::Args)]
+pub struct ServeArgs {
+    /// The session manifest (RON, docs/formats.md).
+    session: PathBuf,
+    /// TCP port (0 = any free port; the address is printed on stdout).
+    #[arg(long, default_value_t = 8015, value_name = "N")]
+    port: u16,
+    /// Open the page in the desktop's browser.
+    #[arg(long)]
+    open: bool,
+    /// Address to listen on; anything but a loopback address lets other
+    /// machines use the explorer (there is no login), with a warning.
+    #[arg(long, default_value = "127.0.0.1", value_name = "ADDR")]
+    bind: IpAddr,
+}
+
+/// Runs `serve` until interrupted (Ctrl-C).
+///
+/// # Errors
+///
+/// The session cannot be loaded, analysed or calibrated, or the address
+/// cannot be bound.
+pub fn run(args: &ServeArgs) -> anyhow::Result<()> {
+    let explorer = Explorer::open(&args.session)?;
+    for note in explorer.notes() {
+        eprintln!("{note}");
+    }
+    let info = explorer.info();
+    eprintln!(
+        "{}: {} rowers, {:.1} str/min, calibrated ({}) baseline {:.4} m/s",
+        info.name,
+        info.rowers.len(),
+        info.rate_spm,
+        info.calibration.objective,
+        info.baseline_mean_speed_mps
+    );
+    if let Some(warning) = bind_warning(args.bind) {
+        eprintln!("warning: {warning}");
+    }
+    let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build().context("starting the server's runtime")?;
+    runtime.block_on(async {
+        let address = SocketAddr::new(args.bind, args.port);
+        let listener = tokio::net::TcpListener::bind(address).await.with_context(|| format!("cannot listen on {address}"))?;
+        let local = listener.local_addr().context("the listening address")?;
+        let url = format!("http://{local}/");
+        say!("rowdyn serve: listening on {url}");
+        eprintln!("open {url} in a browser; Ctrl-C stops the server");
+        if args.open {
+            open_browser(&url);
+        }
+        rowdyn_explorer::serve(listener, explorer, stopped()).await.context("serving")
+    })
+}
+
+/// Resolves on Ctrl-C (SIGINT) or, on Unix, SIGTERM: the server then
+/// finishes the requests in flight and exits 0.
+async fn stopped() {
+    #[cfg(unix)]
+    {
+        if let Ok(mut term) = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            tokio::select! {
+                _ = tokio::signal::ctrl_c() => {}
+                _ = term.recv() => {}
+            }
+            return;
+        }
+    }
+    let _ = tokio::signal::ctrl_c().await;
+}
+
+/// The warning `--bind` gives for an address other machines can reach.
+pub fn bind_warning(address: IpAddr) -> Option<String> {
+    if address.is_loopback() {
+        None
+    } else {
+        Some(format!(
+            "listening on {address}, not a loopback address: anyone who can reach this machine can use the explorer (it has no login)"
+        ))
+    }
+}
+
+fn open_browser(url: &str) {
+    let opener = if cfg!(target_os = "macos") { "open" } else { "xdg-open" };
+    if let Err(e) = std::process::Command::new(opener).arg(url).spawn() {
+        eprintln!("warning: --open: cannot start `{opener}` ({e}); open {url} by hand");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_non_loopback_addresses_warn() {
+        assert_eq!(bind_warning("127.0.0.1".parse().expect("ip")), None);
+        assert_eq!(bind_warning("::1".parse().expect("ip")), None);
+        let w = bind_warning("0.0.0.0".parse().expect("ip")).expect("warns");
+        assert!(w.contains("0.0.0.0") && w.contains("no login"), "{w}");
+        assert!(bind_warning("192.0.2.7".parse().expect("ip")).is_some());
+    }
+}

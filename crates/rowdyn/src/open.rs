@@ -1,0 +1,226 @@
+//! The one way a session is opened: a manifest, a PowerLine trace behind a
+//! manifest, or a whole PowerLine CSV export (the export itself or a small
+//! manifest with `format: PowerLineExport`), with the piece and the bad-data
+//! policy asked for. Every command, the report, the explorer and the Python
+//! package open their sessions here.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use rowdyn_dynamics::{Crew, CrewModel, ModelConstants, ProcessSettings, Provenance};
+use rowdyn_session::{ExportOptions, ExportSession, ExportSources, Manifest, Session as Loaded, Source};
+use rowdyn_signal::BadDataPolicy;
+use serde::Serialize;
+
+use crate::Error;
+
+/// How to open a session.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct OpenOptions {
+    /// Of a PowerLine CSV export, piece N (1-based); default: the manifest's
+    /// `piece`, else the longest. Anything but an export has no pieces.
+    pub piece: Option<usize>,
+    /// The whole recording: the manifest's `window_s` (or the export's
+    /// piece window) ignored, e.g. to split it into steady segments.
+    pub whole_recording: bool,
+    /// Overrides the manifest's `bad_data:` policy.
+    pub bad_data: Option<BadDataPolicy>,
+}
+
+/// A value of the session that was assumed, not read from a file
+/// (JSON `assumed[]`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Assumed {
+    /// What it is, e.g. `boat_mass_kg` or `rowers[2].inboard_m`.
+    pub field: String,
+    /// The value taken (SI units), as text.
+    pub value: String,
+    /// Why this value.
+    pub why: String,
+}
+
+/// Where the mean boat speed `v_avg` of the session's model comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SpeedOrigin {
+    /// The speed (m/s).
+    pub mean_mps: f64,
+    /// Its source: manifest, default, measured speed channel, the piece's
+    /// distance, the export.
+    pub source: Provenance,
+}
+
+/// An opened session: its crew and recording, for an export also its
+/// sections, pieces and where every value came from, and (built once, on
+/// first use) its crew model on the averaged stroke.
+///
+/// Every step of the pipeline is a method: [`Session::analyse`],
+/// [`Session::segments`], [`Session::strokes`], [`Session::calibrate`],
+/// [`Session::prepare_rigging`] and [`Session::sweep`].
+#[derive(Debug, Clone)]
+pub struct Session {
+    loaded: Origin,
+    model: OnceLock<CrewModel>,
+}
+
+/// What was read: a manifest's session, or an export's with its file.
+#[derive(Debug, Clone)]
+enum Origin {
+    Manifest(Box<Loaded>),
+    Export(Box<ExportSession>),
+}
+
+impl Session {
+    /// Opens the session at `path` (docs/formats.md), whatever it is.
+    ///
+    /// # Errors
+    /// [`Error::Load`] naming the file and the line and column, field,
+    /// section or rower; [`Error::PieceOfManifest`] for a piece of anything
+    /// but an export.
+    pub fn open(path: &Path, options: &OpenOptions) -> Result<Session, Error> {
+        let load = |e| Error::Load(Box::new(e));
+        if ExportSession::detect(path) {
+            let export_options = ExportOptions { piece: options.piece, whole_recording: options.whole_recording };
+            let mut export = ExportSession::load(path, &export_options).map_err(load)?;
+            if let Some(policy) = options.bad_data {
+                // The policy screens the recording as it is read: read it again under it.
+                let (mut manifest, _, _) = ExportSession::load_manifest(path, &export_options).map_err(load)?;
+                manifest.bad_data = policy;
+                export.session = Loaded::from_manifest(manifest).map_err(load)?;
+            }
+            return Ok(Session::of(Origin::Export(Box::new(export))));
+        }
+        if options.piece.is_some() {
+            return Err(Error::PieceOfManifest { path: path.to_owned() });
+        }
+        let mut manifest = Manifest::load(path).map_err(load)?;
+        if let Some(policy) = options.bad_data {
+            manifest.bad_data = policy;
+        }
+        if options.whole_recording {
+            manifest.read_options.window_s = None;
+        }
+        Ok(Session::of(Origin::Manifest(Box::new(Loaded::from_manifest(manifest).map_err(load)?))))
+    }
+
+    /// A session loaded by other means (e.g. a synthetic twin in memory).
+    pub fn from_loaded(session: Loaded) -> Session {
+        Session::of(Origin::Manifest(Box::new(session)))
+    }
+
+    fn of(loaded: Origin) -> Session {
+        Session { loaded, model: OnceLock::new() }
+    }
+
+    /// The crew, constants and recording as loaded.
+    pub fn loaded(&self) -> &Loaded {
+        match &self.loaded {
+            Origin::Manifest(s) => s,
+            Origin::Export(e) => &e.session,
+        }
+    }
+
+    /// The export's sections, pieces and sources, for a PowerLine CSV export.
+    pub fn export(&self) -> Option<&ExportSession> {
+        match &self.loaded {
+            Origin::Manifest(_) => None,
+            Origin::Export(e) => Some(e),
+        }
+    }
+
+    /// The session's name.
+    pub fn name(&self) -> &str {
+        &self.loaded().name
+    }
+
+    /// The crew.
+    pub fn crew(&self) -> &Crew {
+        &self.loaded().crew
+    }
+
+    /// The manifest's path (the export's, when there is no manifest).
+    pub fn path(&self) -> &Path {
+        &self.loaded().manifest_path
+    }
+
+    /// The files the session was read from, which no output may overwrite.
+    pub fn inputs(&self) -> Vec<PathBuf> {
+        vec![self.loaded().manifest_path.clone(), self.loaded().data_path.clone()]
+    }
+
+    /// The crew model on the averaged stroke with the default signal chain
+    /// (docs/model.md §2): built on first use, then kept.
+    ///
+    /// # Errors
+    /// [`Error::Analyse`] naming the session (too few strokes, a channel missing…).
+    pub fn model(&self) -> Result<&CrewModel, Error> {
+        if let Some(model) = self.model.get() {
+            return Ok(model);
+        }
+        let model = self.model_with(&ProcessSettings::default())?;
+        Ok(self.model.get_or_init(|| model))
+    }
+
+    /// The crew model with other signal-chain settings (not kept).
+    ///
+    /// # Errors
+    /// [`Error::Analyse`] naming the session.
+    pub fn model_with(&self, settings: &ProcessSettings) -> Result<CrewModel, Error> {
+        crate::model_with(self.loaded(), settings)
+    }
+
+    /// The model constants in use.
+    pub fn constants(&self) -> &ModelConstants {
+        &self.loaded().constants
+    }
+
+    /// Where the mean boat speed `v_avg` comes from before the analysis (a
+    /// calibrated speed channel may still replace a default: the
+    /// analysis' `v_avg_source` says).
+    pub fn speed(&self) -> SpeedOrigin {
+        SpeedOrigin { mean_mps: self.constants().v_avg, source: self.constants().v_avg_source }
+    }
+
+    /// Every value that was assumed rather than read: for an export, each
+    /// class default it took (docs/formats.md); for a manifest, the model
+    /// constants left at their defaults.
+    pub fn assumed(&self) -> Vec<Assumed> {
+        match self.export() {
+            Some(e) => assumed_of_export(&e.sources),
+            None => {
+                let c = self.constants();
+                [("added_mass_fraction", c.added_mass_fraction, c.added_mass_source), ("v_avg_mps", c.v_avg, c.v_avg_source)]
+                    .into_iter()
+                    .filter(|(_, _, source)| *source == Provenance::Default)
+                    .map(|(field, value, _)| Assumed {
+                        field: field.to_owned(),
+                        value: value.to_string(),
+                        why: "docs/model.md default".to_owned(),
+                    })
+                    .collect()
+            }
+        }
+    }
+}
+
+fn assumed_of_export(s: &ExportSources) -> Vec<Assumed> {
+    let why = "class default (docs/formats.md)";
+    let mut out = Vec::new();
+    let mut push = |field: String, value: String, source: Source| {
+        if source == Source::Default {
+            out.push(Assumed { field, value, why: why.to_owned() });
+        }
+    };
+    push("boat_mass_kg".to_owned(), s.boat_mass_kg.value.to_string(), s.boat_mass_kg.source);
+    push("boat_length_m".to_owned(), s.boat_length_m.value.to_string(), s.boat_length_m.source);
+    push("cox_kg".to_owned(), s.cox_kg.value.to_string(), s.cox_kg.source);
+    push("oar_mass_kg".to_owned(), s.oar_mass_kg.value.to_string(), s.oar_mass_kg.source);
+    for r in &s.rowers {
+        let field = |name: &str| format!("rowers[{}].{name}", r.seat);
+        push(field("mass_kg"), r.mass_kg.value.to_string(), r.mass_kg.source);
+        push(field("inboard_m"), r.inboard_m.value.to_string(), r.inboard_m.source);
+        push(field("span_m"), r.span_m.value.to_string(), r.span_m.source);
+        push(field("oar_length_m"), r.oar_length_m.value.to_string(), r.oar_length_m.source);
+    }
+    push("v_avg_mps".to_owned(), s.v_avg_mps.value.to_string(), s.v_avg_mps.source);
+    out
+}

@@ -1,0 +1,110 @@
+//! `strokes`: every kept stroke evaluated on its own, of the session or of
+//! each steady segment of its whole recording.
+
+use rowdyn_calibration::CalibrationSettings;
+use rowdyn_dynamics::{CrewModel, FootCorrection, StrokeByStroke};
+use serde::Serialize;
+
+use crate::{Error, Session};
+
+/// `rowdyn strokes --json` of one piece of rowing.
+#[derive(Debug, Clone, Serialize)]
+pub struct StrokesReport {
+    /// The session's name.
+    pub session: String,
+    /// Whether the foot forces were calibrated first.
+    pub calibrated: bool,
+    /// One row per stroke.
+    #[serde(flatten)]
+    pub strokes: StrokeByStroke,
+}
+
+/// One steady segment's strokes.
+#[derive(Debug, Clone, Serialize)]
+pub struct SegmentStrokes {
+    /// 1-based number.
+    pub segment: usize,
+    /// Start on the recording's time axis (s).
+    pub start_s: f64,
+    /// End (s).
+    pub end_s: f64,
+    /// Stroke rate (strokes/min).
+    pub rate_spm: f64,
+    /// Its strokes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub strokes: Option<StrokeByStroke>,
+    /// Why it could not be evaluated.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub skipped: Option<String>,
+}
+
+/// `rowdyn strokes --segments --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SegmentedStrokes {
+    /// The session's name.
+    pub session: String,
+    /// Whether each segment was calibrated first.
+    pub calibrated: bool,
+    /// Every steady segment.
+    pub segments: Vec<SegmentStrokes>,
+}
+
+impl Session {
+    /// Every kept stroke evaluated on its own (`rowdyn strokes`), as measured
+    /// or (`calibrate`) with the foot forces calibrated first.
+    ///
+    /// # Errors
+    /// The model cannot be built, or the calibration fails.
+    pub fn strokes(&self, calibrate: bool) -> Result<StrokesReport, Error> {
+        let model = self.model()?;
+        let strokes = crate::stroke_by_stroke(model, &self.correction_for(model, calibrate)?)?;
+        Ok(StrokesReport { session: self.name().to_owned(), calibrated: calibrate, strokes })
+    }
+
+    /// [`Session::strokes`] of every steady segment of the whole recording,
+    /// each calibrated on its own. Open the session with
+    /// [`crate::OpenOptions::whole_recording`].
+    ///
+    /// # Errors
+    /// The recording cannot be split, or has no steady segment.
+    pub fn segment_strokes(&self, calibrate: bool) -> Result<SegmentedStrokes, Error> {
+        let (strokes, steady) = self.steady_segments()?;
+        let segments: Vec<SegmentStrokes> = steady
+            .into_iter()
+            .enumerate()
+            .map(|(k, segment)| {
+                let result = segment
+                    .model
+                    .map_err(Error::from)
+                    .and_then(|model| crate::stroke_by_stroke(&model, &self.correction_for(&model, calibrate)?));
+                let (strokes, skipped) = match result {
+                    Ok(s) => (Some(s), None),
+                    Err(e) => (None, Some(crate::error::chain(&e))),
+                };
+                SegmentStrokes {
+                    segment: k + 1,
+                    start_s: segment.start_s,
+                    end_s: segment.end_s,
+                    rate_spm: segment.rate_spm,
+                    strokes,
+                    skipped,
+                }
+            })
+            .collect();
+        if segments.is_empty() {
+            return Err(Error::Segments {
+                path: self.path().to_owned(),
+                problem: format!("no steady segment found in {} strokes", strokes.detected()),
+            });
+        }
+        Ok(SegmentedStrokes { session: self.name().to_owned(), calibrated: calibrate, segments })
+    }
+
+    /// The identity, or the balanced calibration of `model` of this session.
+    fn correction_for(&self, model: &CrewModel, calibrate: bool) -> Result<FootCorrection, Error> {
+        if !calibrate {
+            return Ok(FootCorrection::identity(&model.crew));
+        }
+        Ok(crate::calibrate_session(self.loaded(), model, &CalibrationSettings::default(), None)?.correction())
+    }
+}
