@@ -3,7 +3,6 @@
 //! what-ifs answered by the library's own [`RiggingModel::evaluate`] (no
 //! second implementation of the physics).
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use rowdyn::dynamics::{BladeLaw, CrewModel, FootCorrection, RowerMotionMethod, Seat, Side};
@@ -325,25 +324,22 @@ impl Explorer {
     }
 }
 
-/// A sweep file's text (docs/formats.md) under `comments`: each axis on
-/// its own line with its values, the session by its path.
+/// A sweep file's text (docs/formats.md) under `comments`, written by the
+/// same serde types `rowdyn sweep` reads it with: the sweep's fields one a
+/// line, each axis on a line of its own.
 fn sweep_text(spec: &SweepSpec, comments: &[String]) -> Result<String, ApiError> {
-    let mut out = String::new();
-    for line in comments {
-        let _ = writeln!(out, "// {line}");
-    }
-    let session = ron::to_string(&spec.session.to_string_lossy().into_owned()).map_err(|e| ApiError {
+    let config = ron::ser::PrettyConfig::new()
+        .depth_limit(2)
+        .struct_names(true)
+        .extensions(ron::extensions::Extensions::IMPLICIT_SOME);
+    let body = ron::ser::to_string_pretty(spec, config).map_err(|e| ApiError {
         status: 500,
         field: None,
-        error: format!("encoding the session path: {e}"),
+        error: format!("writing the sweep file: {e}"),
     })?;
-    let _ =
-        writeln!(out, "Sweep(\n    session: {session},\n    calibrate: {},\n    mode: {},\n    grid: [", spec.calibrate, spec.mode.name());
-    for a in &spec.grid {
-        let values: Vec<String> = a.values.iter().flatten().map(|v| format!("{v:?}")).collect();
-        let _ = writeln!(out, "        Axis(rower: {}, param: {:?}, values: [{}]),", a.rower, a.param, values.join(", "));
-    }
-    out.push_str("    ],\n)\n");
+    let mut out: String = comments.iter().map(|line| format!("// {line}\n")).collect();
+    out.push_str(&body);
+    out.push('\n');
     Ok(out)
 }
 

@@ -24,16 +24,16 @@ pub struct AxisSpec {
     /// The parameter.
     pub param: Param,
     /// First value (change from the session's rigging, m).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub from: Option<f64>,
     /// Last value (m).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub to: Option<f64>,
     /// Number of evenly spaced values from `from` to `to` inclusive.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub steps: Option<usize>,
     /// Explicit values (m), instead of `from`/`to`/`steps`.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub values: Option<Vec<f64>>,
 }
 
@@ -59,7 +59,7 @@ pub struct SweepSpec {
     #[serde(default)]
     pub blade_law: rowdyn_dynamics::BladeLaw,
     /// Cap on the number of configurations (default [`DEFAULT_MAX_CONFIGURATIONS`]).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_configurations: Option<u64>,
 }
 
