@@ -324,19 +324,10 @@ impl Explorer {
     }
 }
 
-/// A sweep file's text (docs/formats.md) under `comments`, written by the
-/// same serde types `rowdyn sweep` reads it with: the sweep's fields one a
-/// line, each axis on a line of its own.
+/// A sweep file's text (docs/formats.md) under `comments`, written by
+/// [`SweepSpec::to_ron`], the counterpart of the reader `rowdyn sweep` uses.
 fn sweep_text(spec: &SweepSpec, comments: &[String]) -> Result<String, ApiError> {
-    let config = ron::ser::PrettyConfig::new()
-        .depth_limit(2)
-        .struct_names(true)
-        .extensions(ron::extensions::Extensions::IMPLICIT_SOME);
-    let body = ron::ser::to_string_pretty(spec, config).map_err(|e| ApiError {
-        status: 500,
-        field: None,
-        error: format!("writing the sweep file: {e}"),
-    })?;
+    let body = spec.to_ron().map_err(|e| ApiError { status: 500, field: None, error: format!("writing the sweep file: {e}") })?;
     let mut out: String = comments.iter().map(|line| format!("// {line}\n")).collect();
     out.push_str(&body);
     out.push('\n');

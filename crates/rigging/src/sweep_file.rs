@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use rowdyn_dynamics::{CrewModel, ProcessSettings, Seat};
-use rowdyn_session::{read_ron_file, Session};
+use rowdyn_session::{read_ron_file, ron_options, Session};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{AxisName, GridError, RiggingError};
@@ -61,6 +61,20 @@ pub struct SweepSpec {
     /// Cap on the number of configurations (default [`DEFAULT_MAX_CONFIGURATIONS`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_configurations: Option<u64>,
+}
+
+impl SweepSpec {
+    /// The file's text (docs/formats.md): the sweep's fields one a line,
+    /// each axis on a line of its own, written by the serde types and the
+    /// RON options (optional fields bare) that [`SweepFile::load`] reads it
+    /// with, so that it reads back as the same spec.
+    ///
+    /// # Errors
+    /// The serializer's error (none is expected for a spec in memory).
+    pub fn to_ron(&self) -> Result<String, ron::Error> {
+        let config = ron::ser::PrettyConfig::new().depth_limit(2).struct_names(true);
+        ron_options().to_string_pretty(self, config)
+    }
 }
 
 fn yes() -> bool {
@@ -194,5 +208,33 @@ impl SweepFile {
     pub fn load_crew_model(&self) -> Result<CrewModel, RiggingError> {
         let session = Session::load(&self.session_path)?;
         Ok(session.crew_model(&ProcessSettings::default())?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_written_sweep_reads_back_as_the_same_spec_with_no_extension_header() {
+        let seat = Seat::new(3).expect("seat 3");
+        let spec = SweepSpec {
+            session: PathBuf::from("../sessions/a \"quoted\" name.ron"),
+            calibrate: false,
+            grid: vec![
+                AxisSpec { rower: seat, param: Param::Span, from: Some(-0.02), to: Some(0.02), steps: Some(5), values: None },
+                AxisSpec { rower: seat, param: Param::BladeArea, from: None, to: None, steps: None, values: Some(vec![0.9, 1.1]) },
+            ],
+            mode: Mode::PowerConstrained,
+            thesis_5_3: true,
+            blade_law: rowdyn_dynamics::BladeLaw::Cabrera,
+            max_configurations: Some(12),
+        };
+        let text = spec.to_ron().expect("writes");
+        // The reader's own options: optional fields bare, no `#![enable(...)]` line.
+        assert!(text.starts_with("Sweep(\n") && !text.contains("#!") && !text.contains("Some("), "{text}");
+        assert!(text.contains("\n        Axis(rower: 3, param: Span, from: -0.02, to: 0.02, steps: 5),\n"), "{text}");
+        let back: SweepSpec = rowdyn_session::parse_ron(Path::new("written.ron"), &text).expect("reads back");
+        assert_eq!(back, spec);
     }
 }

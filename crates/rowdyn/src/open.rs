@@ -79,14 +79,9 @@ impl Session {
     pub fn open(path: &Path, options: &OpenOptions) -> Result<Session, Error> {
         let load = |e| Error::Load(Box::new(e));
         if ExportSession::detect(path) {
-            let export_options = ExportOptions { piece: options.piece, whole_recording: options.whole_recording };
-            let mut export = ExportSession::load(path, &export_options).map_err(load)?;
-            if let Some(policy) = options.bad_data {
-                // The policy screens the recording as it is read: read it again under it.
-                let (mut manifest, _, _) = ExportSession::load_manifest(path, &export_options).map_err(load)?;
-                manifest.bad_data = policy;
-                export.session = Loaded::from_manifest(manifest).map_err(load)?;
-            }
+            let export_options =
+                ExportOptions { piece: options.piece, whole_recording: options.whole_recording, bad_data: options.bad_data };
+            let export = ExportSession::load(path, &export_options).map_err(load)?;
             return Ok(Session::of(Origin::Export(Box::new(export))));
         }
         if options.piece.is_some() {

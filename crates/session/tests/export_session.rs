@@ -120,7 +120,7 @@ fn a_piece_of_an_outing_analyses_like_the_canonical_window() {
     let (pieces, _) = twin.powerline_stroke_table().expect("pieces");
     let dir = scratch("piece");
     let manifest = twin.write_powerline_export_recording(&dir.join("export"), &uncalibrated, ExportStyle::default()).expect("export");
-    let export = ExportSession::load(&manifest, &ExportOptions { piece: Some(2), whole_recording: false }).expect("piece 2");
+    let export = ExportSession::load(&manifest, &ExportOptions { piece: Some(2), ..ExportOptions::default() }).expect("piece 2");
     assert_eq!(export.export.pieces.len(), 3);
     let p = pieces[1];
     let canonical_path = twin.write_csv_recording(&dir.join("csv"), &plain, p.mean_speed_mps).expect("csv");
@@ -132,7 +132,7 @@ fn a_piece_of_an_outing_analyses_like_the_canonical_window() {
     assert_same_json(&analysis_json(&export.session), &analysis_json(&canonical), 1e-6, &["v_avg_source", "notes", "source"], "piece 2");
 
     // The whole recording and each piece from it, as `--segments` does.
-    let whole = ExportSession::load(&manifest, &ExportOptions { piece: None, whole_recording: true }).expect("whole");
+    let whole = ExportSession::load(&manifest, &ExportOptions { whole_recording: true, ..ExportOptions::default() }).expect("whole");
     assert_eq!(whole.session.recording.len(), plain.len());
     let second = whole.piece_session(2).expect("piece 2 of the whole");
     assert_eq!(second.recording.len(), export.session.recording.len());

@@ -19,7 +19,7 @@
 use std::path::{Path, PathBuf};
 
 use rowdyn_dynamics::{ModelConstants, ModelOverrides, Provenance, Seat, Side};
-use rowdyn_signal::{is_powerline_export, read_powerline_export, ExportPiece, PowerLineExport, SignalError};
+use rowdyn_signal::{is_powerline_export, BadDataPolicy, read_powerline_export, ExportPiece, PowerLineExport, SignalError};
 use serde::{Deserialize, Serialize};
 
 use crate::checks::powerline_options;
@@ -115,6 +115,9 @@ pub struct ExportOptions {
     pub piece: Option<usize>,
     /// Keep the whole recording (no piece window), e.g. to analyse every piece in turn.
     pub whole_recording: bool,
+    /// What to do with implausible samples (default [`BadDataPolicy::Reject`]),
+    /// applied as the recording is read and screened.
+    pub bad_data: Option<BadDataPolicy>,
 }
 
 /// A session from a PowerLine CSV export, with its file and the sources of its values.

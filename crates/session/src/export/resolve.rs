@@ -8,7 +8,7 @@ use std::path::Path;
 
 use rowdyn_dynamics::{Boat, BoatClass, Crew, CrewLimits, ModelConstants, ModelOverrides, Oar, Provenance, Rigging, Rower, Seat, Side};
 use rowdyn_signal::{
-    BadDataPolicy, BoatRig, CrewInfo, CrewMember, CrewPosition, ExportPiece, Plausibility, PowerLineExport, ReadOptions, SeatRig,
+    BoatRig, CrewInfo, CrewMember, CrewPosition, ExportPiece, Plausibility, PowerLineExport, ReadOptions, SeatRig,
 };
 
 use super::parameters::length_parameter;
@@ -169,7 +169,8 @@ pub(super) fn resolve(
         read_options,
         limits: Plausibility::default(),
         crew_limits: CrewLimits::default(),
-        bad_data: BadDataPolicy::default(),
+        // The caller's policy; an export has no `bad_data:` of its own.
+        bad_data: options.bad_data.unwrap_or_default(),
         // The export's own piece gives `v_avg` (above), not a manifest's.
         piece: None,
         assumed,
