@@ -19,7 +19,7 @@
 use std::path::{Path, PathBuf};
 
 use rowdyn_dynamics::{ModelConstants, ModelOverrides, Provenance, Seat, Side};
-use rowdyn_signal::{is_powerline_export, BadDataPolicy, read_powerline_export, ExportPiece, PowerLineExport, SignalError};
+use rowdyn_signal::{is_powerline_export, read_powerline_export, BadDataPolicy, ExportPiece, PowerLineExport, SignalError};
 use serde::{Deserialize, Serialize};
 
 use crate::checks::powerline_options;

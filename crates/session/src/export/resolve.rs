@@ -7,9 +7,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 use rowdyn_dynamics::{Boat, BoatClass, Crew, CrewLimits, ModelConstants, ModelOverrides, Oar, Provenance, Rigging, Rower, Seat, Side};
-use rowdyn_signal::{
-    BoatRig, CrewInfo, CrewMember, CrewPosition, ExportPiece, Plausibility, PowerLineExport, ReadOptions, SeatRig,
-};
+use rowdyn_signal::{BoatRig, CrewInfo, CrewMember, CrewPosition, ExportPiece, Plausibility, PowerLineExport, ReadOptions, SeatRig};
 
 use super::parameters::length_parameter;
 use super::{piece_constants, sourced, ExportOptions, ExportSources, RowerSources, Source, Sourced};
