@@ -44,14 +44,15 @@ fn bench_export(c: &mut Criterion) {
     // The target: it loads in under 1 s (sections, crew, pieces, 0x800A, the Periodic channels).
     group.bench_function("load_whole_recording", |b| {
         b.iter(|| {
-            let export = ExportSession::load(&manifest, &ExportOptions { piece: None, whole_recording: true }).expect("load");
+            let export =
+                ExportSession::load(&manifest, &ExportOptions { whole_recording: true, ..ExportOptions::default() }).expect("load");
             assert_eq!(export.export.pieces.len(), 6);
             assert_eq!(export.session.recording.len(), 270_000);
             export
         })
     });
     group.bench_function("load_one_piece", |b| {
-        b.iter(|| ExportSession::load(&manifest, &ExportOptions { piece: Some(3), whole_recording: false }).expect("load"))
+        b.iter(|| ExportSession::load(&manifest, &ExportOptions { piece: Some(3), ..ExportOptions::default() }).expect("load"))
     });
     group.finish();
 }
