@@ -18,7 +18,7 @@ pub struct AnalysisReport {
     /// The blade fit.
     pub blade: BladeSection,
     /// Every value the session assumed, once (docs/cli.md, "Assumed values").
-    pub assumed: Vec<rowdyn_session::Assumed>,
+    pub assumed: Vec<crate::Assumed>,
     /// What an export adds.
     #[serde(flatten)]
     pub export: Option<ExportExtras>,
@@ -28,7 +28,7 @@ pub struct AnalysisReport {
 }
 
 impl AnalysisReport {
-    fn of(analysis: Analysis, model: &CrewModel, export: Option<ExportExtras>, assumed: &[rowdyn_session::Assumed]) -> AnalysisReport {
+    fn of(analysis: Analysis, model: &CrewModel, export: Option<ExportExtras>, assumed: &[crate::Assumed]) -> AnalysisReport {
         AnalysisReport { analysis, blade: blade_section(model), assumed: assumed.to_vec(), export, seats: model.crew.seats() }
     }
 }

@@ -80,11 +80,12 @@ pub use analysis::{AnalysisReport, SegmentAccel, SegmentRow, SegmentedReport, St
 pub use blade::{blade_section, BladeRow, BladeSection};
 pub use error::Error;
 pub use export::{export_extras, ExportExtras, ExportSummary, PieceRow};
-pub use open::{Assumed, OpenOptions, Session, SpeedOrigin};
+pub use open::{OpenOptions, Session, SpeedOrigin};
 pub use pipeline::{
     analyse, calibrate_jointly, calibrate_session, check_calibratable, model, model_with, CalibrateOptions, CalibrationReport, FitReport,
     SessionData,
 };
+pub use rowdyn_session::Assumed;
 pub use strokes::{SegmentStrokes, SegmentedStrokes, StrokesReport};
 pub use sweep::{OptimiseReport, PreparedRigging, PreparedSweep, SweepReport, SweepSlice};
 pub use table::{Cell, Column, Table};

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use rowdyn_dynamics::{Crew, CrewModel, ModelConstants, ProcessSettings, Provenance};
-use rowdyn_session::{ExportOptions, ExportSession, ExportSources, Manifest, Session as Loaded, Source};
+use rowdyn_session::{Assumed, ExportOptions, ExportSession, Manifest, Session as Loaded};
 use rowdyn_signal::BadDataPolicy;
 use serde::Serialize;
 
@@ -25,18 +25,6 @@ pub struct OpenOptions {
     pub whole_recording: bool,
     /// Overrides the manifest's `bad_data:` policy.
     pub bad_data: Option<BadDataPolicy>,
-}
-
-/// A value of the session that was assumed, not read from a file
-/// (JSON `assumed[]`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Assumed {
-    /// What it is, e.g. `boat_mass_kg` or `rowers[2].inboard_m`.
-    pub field: String,
-    /// The value taken (SI units), as text.
-    pub value: String,
-    /// Why this value.
-    pub why: String,
 }
 
 /// Where the mean boat speed `v_avg` of the session's model comes from.
@@ -175,47 +163,10 @@ impl Session {
         SpeedOrigin { mean_mps: self.constants().v_avg, source: self.constants().v_avg_source }
     }
 
-    /// Every value that was assumed rather than read: for an export, each
-    /// class default it took (docs/formats.md); for a manifest, the model
-    /// constants left at their defaults.
-    pub fn assumed(&self) -> Vec<Assumed> {
-        match self.export() {
-            Some(e) => assumed_of_export(&e.sources),
-            None => {
-                let c = self.constants();
-                [("added_mass_fraction", c.added_mass_fraction, c.added_mass_source), ("v_avg_mps", c.v_avg, c.v_avg_source)]
-                    .into_iter()
-                    .filter(|(_, _, source)| *source == Provenance::Default)
-                    .map(|(field, value, _)| Assumed {
-                        field: field.to_owned(),
-                        value: value.to_string(),
-                        why: "docs/model.md default".to_owned(),
-                    })
-                    .collect()
-            }
-        }
+    /// Every value that was assumed rather than read, once, under the
+    /// manifest field that would give it (docs/cli.md, "Assumed values"):
+    /// the session crate's own list, as `analyze --json` writes it.
+    pub fn assumed(&self) -> &[Assumed] {
+        &self.loaded().assumed
     }
-}
-
-fn assumed_of_export(s: &ExportSources) -> Vec<Assumed> {
-    let why = "class default (docs/formats.md)";
-    let mut out = Vec::new();
-    let mut push = |field: String, value: String, source: Source| {
-        if source == Source::Default {
-            out.push(Assumed { field, value, why: why.to_owned() });
-        }
-    };
-    push("boat_mass_kg".to_owned(), s.boat_mass_kg.value.to_string(), s.boat_mass_kg.source);
-    push("boat_length_m".to_owned(), s.boat_length_m.value.to_string(), s.boat_length_m.source);
-    push("cox_kg".to_owned(), s.cox_kg.value.to_string(), s.cox_kg.source);
-    push("oar_mass_kg".to_owned(), s.oar_mass_kg.value.to_string(), s.oar_mass_kg.source);
-    for r in &s.rowers {
-        let field = |name: &str| format!("rowers[{}].{name}", r.seat);
-        push(field("mass_kg"), r.mass_kg.value.to_string(), r.mass_kg.source);
-        push(field("inboard_m"), r.inboard_m.value.to_string(), r.inboard_m.source);
-        push(field("span_m"), r.span_m.value.to_string(), r.span_m.source);
-        push(field("oar_length_m"), r.oar_length_m.value.to_string(), r.oar_length_m.source);
-    }
-    push("v_avg_mps".to_owned(), s.v_avg_mps.value.to_string(), s.v_avg_mps.source);
-    out
 }
