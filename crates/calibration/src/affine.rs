@@ -130,7 +130,7 @@ impl AffineResiduals {
     /// # Errors
     /// [`CalibrationError::MissingFootForce`] naming the channel, or the model's own error.
     pub fn from_model(model: &CrewModel, variant: Variant, session: &str) -> Result<AffineResiduals, CalibrationError> {
-        crate::identify::check_live_channels(model, session)?;
+        check_live_channels(model, session)?;
         if let Some(r) = model.rowers.iter().find(|r| r.foot_n.is_none()) {
             return Err(CalibrationError::MissingFootForce {
                 session: session.to_owned(),
@@ -235,4 +235,28 @@ impl AffineResiduals {
     pub fn weighted_sum_of_squares(&self, p: &[f64], w_acc: f64, w_ret: f64) -> f64 {
         w_acc * w_acc * self.acc_sum_of_squares(p) + w_ret * w_ret * self.return_residual(p).iter().map(|r| r * r).sum::<f64>()
     }
+}
+
+/// The dead channels the calibration cannot do without: the boat's
+/// acceleration and every rower's foot force.
+fn check_live_channels(model: &CrewModel, session: &str) -> Result<(), CalibrationError> {
+    let dead = &model.stroke.filtered.dead_channels;
+    if let Some(reason) = dead.get(&rowdyn_signal::Channel::BOAT_ACCEL) {
+        return Err(CalibrationError::Unidentifiable {
+            session: session.to_owned(),
+            parameter: "the foot-force correction".to_owned(),
+            reason: format!("channel `boat_accel` is dead ({reason}); the correction is fitted to the boat's acceleration"),
+        });
+    }
+    for (rower, crew_rower) in model.rowers.iter().zip(&model.crew.rowers) {
+        let channel = rowdyn_signal::Channel::foot_force(rower.seat);
+        if let Some(reason) = dead.get(&channel) {
+            return Err(CalibrationError::Unidentifiable {
+                session: session.to_owned(),
+                parameter: format!("the gain and offset of {}", crew_rower.label()),
+                reason: format!("channel `{channel}` is dead ({reason}); a gain of a force that is not measured is not identifiable"),
+            });
+        }
+    }
+    Ok(())
 }

@@ -147,6 +147,47 @@ impl BladeFit {
 /// that pushes; clarabel failures. A failed speed match is not an error: it
 /// is reported in [`BladeFit::speed_match_skipped`].
 pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFitSettings) -> Result<BladeFit, CalibrationError> {
+    check_inputs(model, motions, settings)?;
+    let rows = drive_rows(model, settings)?;
+    let (c2, solver) = pointwise_c2(model, &rows, &settings.solver)?;
+    let mut rowers: Vec<RowerBladeFit> = rows.iter().map(|rows| rower_fit(model, rows, c2[rows.rower])).collect();
+    let law = settings.law;
+    let (speed_match, speed_match_skipped) =
+        if settings.match_speed { speed_matched(model, motions, &rowers, settings) } else { (None, None) };
+    if let Some(s) = &speed_match {
+        for r in &mut rowers {
+            r.c2_n_s2_per_m2 = r.c2_pointwise_n_s2_per_m2 * s.factor;
+        }
+    }
+    let dt = model.dt_s();
+    let m = model.samples();
+    let speed = &model.boat_speed_mps;
+    for (i, fit) in rowers.iter_mut().enumerate() {
+        audit_rower(model, motions, i, law, fit);
+    }
+    let warnings = quality_warnings(&rowers, speed_match.is_some());
+    let w_drag_j = period_integral((0..m).map(|j| model.constants.drag_c1 * speed[j].abs().powi(3)).collect(), dt);
+    let sum = |f: fn(&RowerBladeFit) -> f64| rowers.iter().map(f).sum::<f64>();
+    let (w_handle_j, w_slip_j, w_prop_j, w_crew_j) = (sum(|r| r.w_handle_j), sum(|r| r.w_slip_j), sum(|r| r.w_prop_j), sum(|r| r.w_crew_j));
+    Ok(BladeFit {
+        law,
+        threshold_share: settings.threshold_share,
+        rowers,
+        speed_match,
+        speed_match_skipped,
+        w_handle_j,
+        w_slip_j,
+        w_prop_j,
+        w_drag_j,
+        w_crew_j,
+        closure_j: w_handle_j - w_slip_j - w_drag_j - w_crew_j,
+        solver,
+        warnings,
+    })
+}
+
+/// The settings, one motion per rower, and a boat speed to take the slip against.
+fn check_inputs(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFitSettings) -> Result<(), CalibrationError> {
     if !(settings.threshold_share >= 0.0 && settings.threshold_share < 1.0) {
         return Err(CalibrationError::InvalidSetting {
             name: "threshold_share".to_owned(),
@@ -157,20 +198,37 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
     if motions.len() != model.rowers.len() {
         return Err(CalibrationError::Dimension { detail: format!("{} rower motions for {} rowers", motions.len(), model.rowers.len()) });
     }
-    let seat_error = |seat: Seat, reason: String| CalibrationError::BladeFit { seat, reason };
     if model.constants.v_avg_source == Provenance::Default {
         let seat = model.rowers.first().map_or(Seat::BOW, |r| r.seat);
-        return Err(seat_error(
+        return Err(CalibrationError::BladeFit {
             seat,
-            "the session has no boat speed (no calibrated Speed channel and no v_avg in the manifest's Model block), and the blade slip v_n = l_out*·θ̇ − v_b·cos θ needs it".to_owned(),
-        ));
+            reason: "the session has no boat speed (no calibrated Speed channel and no v_avg in the manifest's Model block), and the blade slip v_n = l_out*·θ̇ − v_b·cos θ needs it".to_owned(),
+        });
     }
+    Ok(())
+}
+
+/// One rower's rows of the pointwise fit: the drive samples where her blade
+/// force is above the threshold, and the law's shape of the slip at each.
+struct DriveRows {
+    /// The rower (index).
+    rower: usize,
+    /// The samples.
+    samples: Vec<usize>,
+    /// The law's shape `x` at each, so that `F_blade = C2·x`.
+    shape: Vec<f64>,
+}
+
+/// Every rower's [`DriveRows`].
+///
+/// # Errors
+/// [`CalibrationError::BladeFit`] for a rower whose blade never pushes, who
+/// has no sample above the threshold, or whose blade never moves faster than the water.
+fn drive_rows(model: &CrewModel, settings: &BladeFitSettings) -> Result<Vec<DriveRows>, CalibrationError> {
     let m = model.samples();
-    let dt = model.dt_s();
     let speed = &model.boat_speed_mps;
-    // One column per rower, non-zero on her rows only.
-    let mut rows_of: Vec<(usize, Vec<usize>, Vec<f64>)> = Vec::new();
-    let mut total_rows = 0;
+    let seat_error = |seat: Seat, reason: String| CalibrationError::BladeFit { seat, reason };
+    let mut rows_of = Vec::new();
     for (i, k) in model.rowers.iter().enumerate() {
         let peak = k.per_oar.iter().map(|f| f.blade).fold(f64::NEG_INFINITY, f64::max);
         if peak.is_nan() || peak <= 0.0 {
@@ -199,112 +257,115 @@ pub fn fit_blades(model: &CrewModel, motions: &[RowerMotion], settings: &BladeFi
                 format!("in none of her {} drive samples does the blade move faster than the water (v_n ≤ 0)", idx.len()),
             ));
         }
-        total_rows += idx.len();
-        rows_of.push((i, idx, x));
+        rows_of.push(DriveRows { rower: i, samples: idx, shape: x });
     }
+    Ok(rows_of)
+}
+
+/// Every rower's pointwise `C2` by one bounded least-squares program: one
+/// column per rower, non-zero on her rows only, `C2 ≥ 10⁻⁶`.
+fn pointwise_c2(model: &CrewModel, rows_of: &[DriveRows], solver: &SolverSettings) -> Result<(Vec<f64>, SolverReport), CalibrationError> {
+    let total_rows: usize = rows_of.iter().map(|rows| rows.samples.len()).sum();
     let mut columns = vec![vec![0.0; total_rows]; model.rowers.len()];
     let mut r = vec![0.0; total_rows];
     let mut offset = 0;
-    for (i, idx, x) in &rows_of {
-        for (n, (&j, &xv)) in idx.iter().zip(x).enumerate() {
-            columns[*i][offset + n] = xv;
-            r[offset + n] = -model.rowers[*i].per_oar[j].blade;
+    for rows in rows_of {
+        for (n, (&j, &xv)) in rows.samples.iter().zip(&rows.shape).enumerate() {
+            columns[rows.rower][offset + n] = xv;
+            r[offset + n] = -model.rowers[rows.rower].per_oar[j].blade;
         }
-        offset += idx.len();
+        offset += rows.samples.len();
     }
     let bounds = vec![Interval { lo: 1e-6, hi: f64::INFINITY }; model.rowers.len()];
-    let (c2, solver) = bounded_least_squares(&columns, &r, &bounds, &settings.solver)?;
-    let mut rowers = Vec::with_capacity(model.rowers.len());
-    for (i, idx, x) in &rows_of {
-        let k = &model.rowers[*i];
-        let y: Vec<f64> = idx.iter().map(|&j| k.per_oar[j].blade).collect();
-        let mean = y.iter().sum::<f64>() / y.len() as f64;
-        let ss_res: f64 = y.iter().zip(x).map(|(y, x)| (y - c2[*i] * x).powi(2)).sum();
-        let ss_tot: f64 = y.iter().map(|y| (y - mean).powi(2)).sum();
-        let sxx: f64 = x.iter().map(|x| x * x).sum();
-        let dof = (y.len() as f64 - 1.0).max(1.0);
-        // Her mean slip over the drive, before the speed matching: a failed
-        // matching is explained by it.
-        let drive = drive_mask(&k.handle_position_m);
-        let (slip_sum, in_drive) = (0..m).filter(|j| drive[*j]).fold((0.0, 0usize), |(s, c), j| {
-            (s + blade_normal_velocity(k.oar.outboard_star_m, k.angle_rad[j], k.angle_velocity[j], speed[j]), c + 1)
-        });
-        rowers.push(RowerBladeFit {
-            seat: k.seat,
-            c2_pointwise_n_s2_per_m2: c2[*i],
-            c2_std_error_n_s2_per_m2: (ss_res / dof / sxx).sqrt(),
-            c2_n_s2_per_m2: c2[*i],
-            r_squared: if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 0.0 },
-            samples: idx.len(),
-            mean_slip_mps: slip_sum / in_drive.max(1) as f64,
-            blade_efficiency: 0.0,
-            w_handle_j: 0.0,
-            w_prop_j: 0.0,
-            w_slip_j: 0.0,
-            w_crew_j: 0.0,
-        });
+    bounded_least_squares(&columns, &r, &bounds, solver)
+}
+
+/// One rower's pointwise fit `c2` over her rows: its standard error, `R²`,
+/// and her mean slip over the drive (the audit is filled in later).
+fn rower_fit(model: &CrewModel, rows: &DriveRows, c2: f64) -> RowerBladeFit {
+    let m = model.samples();
+    let speed = &model.boat_speed_mps;
+    let k = &model.rowers[rows.rower];
+    let (idx, x) = (&rows.samples, &rows.shape);
+    let y: Vec<f64> = idx.iter().map(|&j| k.per_oar[j].blade).collect();
+    let mean = y.iter().sum::<f64>() / y.len() as f64;
+    let ss_res: f64 = y.iter().zip(x).map(|(y, x)| (y - c2 * x).powi(2)).sum();
+    let ss_tot: f64 = y.iter().map(|y| (y - mean).powi(2)).sum();
+    let sxx: f64 = x.iter().map(|x| x * x).sum();
+    let dof = (y.len() as f64 - 1.0).max(1.0);
+    // Her mean slip over the drive, before the speed matching: a failed
+    // matching is explained by it.
+    let drive = drive_mask(&k.handle_position_m);
+    let (slip_sum, in_drive) = (0..m).filter(|j| drive[*j]).fold((0.0, 0usize), |(s, c), j| {
+        (s + blade_normal_velocity(k.oar.outboard_star_m, k.angle_rad[j], k.angle_velocity[j], speed[j]), c + 1)
+    });
+    RowerBladeFit {
+        seat: k.seat,
+        c2_pointwise_n_s2_per_m2: c2,
+        c2_std_error_n_s2_per_m2: (ss_res / dof / sxx).sqrt(),
+        c2_n_s2_per_m2: c2,
+        r_squared: if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 0.0 },
+        samples: idx.len(),
+        mean_slip_mps: slip_sum / in_drive.max(1) as f64,
+        blade_efficiency: 0.0,
+        w_handle_j: 0.0,
+        w_prop_j: 0.0,
+        w_slip_j: 0.0,
+        w_crew_j: 0.0,
     }
+}
+
+/// The speed matching of the pointwise blades, or why it was skipped.
+fn speed_matched(
+    model: &CrewModel,
+    motions: &[RowerMotion],
+    rowers: &[RowerBladeFit],
+    settings: &BladeFitSettings,
+) -> (Option<SpeedMatch>, Option<String>) {
     let law = settings.law;
     let pointwise: Vec<Blade> = rowers.iter().map(|r| Blade { law, c2_n_s2_per_m2: r.c2_pointwise_n_s2_per_m2 }).collect();
-    let (speed_match, speed_match_skipped) = if settings.match_speed {
-        match match_speed(model, motions, &pointwise, &settings.forward) {
-            Ok(s) => (Some(s), None),
-            Err(e) => {
-                // The likeliest cause first: a boat faster than its blades can push it.
-                let data = quality_warnings(&rowers, false);
-                let reason = match data.first() {
-                    Some(w) if rowers.iter().any(|r| r.mean_slip_mps <= 0.0) => format!(
-                        "the measured mean speed is more than this crew's handle forces can give with any blade, as the data say: {w} ({e})"
-                    ),
-                    _ => e,
-                };
-                (None, Some(reason))
-            }
-        }
-    } else {
-        (None, None)
-    };
-    if let Some(s) = &speed_match {
-        for r in &mut rowers {
-            r.c2_n_s2_per_m2 = r.c2_pointwise_n_s2_per_m2 * s.factor;
+    match match_speed(model, motions, &pointwise, &settings.forward) {
+        Ok(s) => (Some(s), None),
+        Err(e) => {
+            // The likeliest cause first: a boat faster than its blades can push it.
+            let data = quality_warnings(rowers, false);
+            let reason = match data.first() {
+                Some(w) if rowers.iter().any(|r| r.mean_slip_mps <= 0.0) => format!(
+                    "the measured mean speed is more than this crew's handle forces can give with any blade, as the data say: {w} ({e})"
+                ),
+                _ => e,
+            };
+            (None, Some(reason))
         }
     }
-    // The measured stroke's energy audit (docs/model.md §8), trapezoid over the closed period.
-    let integral = |p: Vec<f64>| periodic_cumulative_trapezoid(&p, dt).last().copied().unwrap_or(0.0);
-    for (i, fit) in rowers.iter_mut().enumerate() {
-        let k = &model.rowers[i];
-        let n = k.oars as f64;
-        let drive = drive_mask(&k.handle_position_m);
-        let slip: Vec<f64> =
-            (0..m).map(|j| blade_normal_velocity(k.oar.outboard_star_m, k.angle_rad[j], k.angle_velocity[j], speed[j])).collect();
-        let along: Vec<f64> = (0..m).map(|j| blade_along_velocity(k.angle_rad[j], speed[j])).collect();
-        fit.w_handle_j = k.handle_work_j(dt);
-        fit.w_prop_j = integral((0..m).map(|j| k.blade_x_n[j] * speed[j]).collect());
-        fit.w_slip_j = integral(
-            (0..m).map(|j| if drive[j] { n * fit.c2_n_s2_per_m2 * law.shape(slip[j], along[j]) * slip[j] } else { 0.0 }).collect(),
-        );
-        fit.w_crew_j = integral((0..m).map(|j| model.masses.rower_star_kg[i] * motions[i].accel_mps2[j] * speed[j]).collect());
-        fit.blade_efficiency = if fit.w_handle_j != 0.0 { fit.w_prop_j / fit.w_handle_j } else { 0.0 };
-    }
-    let warnings = quality_warnings(&rowers, speed_match.is_some());
-    let w_drag_j = integral((0..m).map(|j| model.constants.drag_c1 * speed[j].abs().powi(3)).collect());
-    let sum = |f: fn(&RowerBladeFit) -> f64| rowers.iter().map(f).sum::<f64>();
-    let (w_handle_j, w_slip_j, w_prop_j, w_crew_j) = (sum(|r| r.w_handle_j), sum(|r| r.w_slip_j), sum(|r| r.w_prop_j), sum(|r| r.w_crew_j));
-    Ok(BladeFit {
-        law,
-        threshold_share: settings.threshold_share,
-        rowers,
-        speed_match,
-        speed_match_skipped,
-        w_handle_j,
-        w_slip_j,
-        w_prop_j,
-        w_drag_j,
-        w_crew_j,
-        closure_j: w_handle_j - w_slip_j - w_drag_j - w_crew_j,
-        solver,
-        warnings,
-    })
+}
+
+/// `∫ p dt` over the closed period, by the trapezoid rule.
+fn period_integral(p: Vec<f64>, dt: f64) -> f64 {
+    periodic_cumulative_trapezoid(&p, dt).last().copied().unwrap_or(0.0)
+}
+
+/// The measured stroke's energy audit of rower `i` (docs/model.md §8) with
+/// her final `C2`: handle work, propulsive work, slip loss, the work on her
+/// own motion, and her blade efficiency.
+fn audit_rower(model: &CrewModel, motions: &[RowerMotion], i: usize, law: BladeLaw, fit: &mut RowerBladeFit) {
+    let m = model.samples();
+    let dt = model.dt_s();
+    let speed = &model.boat_speed_mps;
+    let k = &model.rowers[i];
+    let n = k.oars as f64;
+    let drive = drive_mask(&k.handle_position_m);
+    let slip: Vec<f64> =
+        (0..m).map(|j| blade_normal_velocity(k.oar.outboard_star_m, k.angle_rad[j], k.angle_velocity[j], speed[j])).collect();
+    let along: Vec<f64> = (0..m).map(|j| blade_along_velocity(k.angle_rad[j], speed[j])).collect();
+    fit.w_handle_j = k.handle_work_j(dt);
+    fit.w_prop_j = period_integral((0..m).map(|j| k.blade_x_n[j] * speed[j]).collect(), dt);
+    fit.w_slip_j = period_integral(
+        (0..m).map(|j| if drive[j] { n * fit.c2_n_s2_per_m2 * law.shape(slip[j], along[j]) * slip[j] } else { 0.0 }).collect(),
+        dt,
+    );
+    fit.w_crew_j = period_integral((0..m).map(|j| model.masses.rower_star_kg[i] * motions[i].accel_mps2[j] * speed[j]).collect(), dt);
+    fit.blade_efficiency = if fit.w_handle_j != 0.0 { fit.w_prop_j / fit.w_handle_j } else { 0.0 };
 }
 
 /// How far the law's slip loss may lie from the recorded oar's,

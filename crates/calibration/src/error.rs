@@ -82,7 +82,7 @@ pub enum CalibrationError {
         /// Which program.
         problem: String,
         /// clarabel's status, e.g. `PrimalInfeasible`.
-        status: crate::SolveStatus,
+        status: crate::status::SolveStatus,
         /// Interior-point iterations made.
         iterations: u32,
     },

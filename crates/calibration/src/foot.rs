@@ -1,7 +1,7 @@
 //! Foot-force gain and offset of every rower, one session or several jointly
 //! (docs/model.md §6.1).
 
-use rowdyn_dynamics::{CrewModel, FootCorrection, Seat, Variant};
+use rowdyn_dynamics::{standard_deviation, CrewModel, FootCorrection, Seat, Variant};
 use serde::Serialize;
 
 use crate::{solve, AffineResiduals, CalibrationError, CalibrationSettings, Objective, SolverReport};
@@ -173,8 +173,50 @@ pub fn calibrate_joint(sessions: &[(&str, &CrewModel)], settings: &CalibrationSe
     crate::identify::check_identifiable(sessions, &maps)?;
     let solution = solve(&maps, settings).map_err(|e| name_sessions(e, sessions))?;
     let result = summarise(sessions, &maps, &solution.parameters, solution.objective, solution.solver, settings)?;
-    crate::identify::check_plausible(sessions, &result)?;
+    check_plausible(sessions, &result)?;
     Ok(result)
+}
+
+/// Refuses a solved calibration whose corrected model explains some
+/// session's boat acceleration no better than a constant (skill
+/// `1 − RMSE/SD ≤ 0`), naming what the data suggest.
+fn check_plausible(sessions: &[(&str, &CrewModel)], result: &Calibration) -> Result<(), CalibrationError> {
+    let Some(reports) = &result.sessions else { return Ok(()) };
+    for ((name, model), report) in sessions.iter().zip(reports) {
+        let sd = standard_deviation(model.measured_boat_accel());
+        let rmse = report.rmse_mps2_after;
+        if rmse < sd || sd.is_nan() || sd <= 0.0 {
+            continue;
+        }
+        return Err(CalibrationError::Implausible {
+            session: (*name).to_owned(),
+            rmse_after_mps2: rmse,
+            measured_sd_mps2: sd,
+            detail: diagnosis(model, result),
+        });
+    }
+    Ok(())
+}
+
+/// What a failed calibration's data suggest: foot forces negative through
+/// the drive, gains and offsets on their bounds.
+fn diagnosis(model: &CrewModel, result: &Calibration) -> String {
+    let mut parts = model.inverted_foot_sensors();
+    for (r, crew_rower) in result.rowers.iter().zip(&model.crew.rowers) {
+        match (r.gain_at_bound, r.offset_at_bound) {
+            (true, true) => {
+                parts.push(format!("{}: gain {:.3} and offset {:.1} N both on their bounds", crew_rower.label(), r.gain, r.offset_n))
+            }
+            (true, false) => parts.push(format!("{}: gain {:.3} on its bound", crew_rower.label(), r.gain)),
+            (false, true) => parts.push(format!("{}: offset {:.1} N on its bound", crew_rower.label(), r.offset_n)),
+            (false, false) => {}
+        }
+    }
+    if parts.is_empty() {
+        "the foot forces do not describe this boat's motion (check the channels' seats, units and signs)".to_owned()
+    } else {
+        parts.join("; ")
+    }
 }
 
 /// A solver failure with the sessions it was solving and what the status means.

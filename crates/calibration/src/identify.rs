@@ -5,82 +5,17 @@
 //! interval, `1.0000 [1.0000, 1.0000]`, which reads as certainty. A dead
 //! accelerometer makes the boat-acceleration residual the model's own
 //! acceleration, and the fit then "explains" a boat that never moved. Both
-//! are refused here with the channel and the reason, as is any parameter
-//! whose every residual column is zero, and any session repeated in a joint
-//! fit. A fit that solves but still explains the boat's acceleration worse
-//! than its mean (a foot sensor mounted the wrong way round gives one, its
-//! gain and offset pinned on their bounds) is refused after the solve
-//! ([`check_plausible`]).
+//! are refused where the affine map is built
+//! ([`AffineResiduals::from_model`], `affine.rs`, beside the missing foot
+//! force); here, before the solve, any parameter whose every residual column
+//! is zero, and any session repeated in a joint fit. A fit that solves but
+//! still explains the boat's acceleration worse than its mean (a foot sensor
+//! mounted the wrong way round gives one, its gain and offset pinned on their
+//! bounds) is refused after the solve (`check_plausible`, `foot.rs`).
 
-use rowdyn_dynamics::{standard_deviation, CrewModel};
+use rowdyn_dynamics::CrewModel;
 
-use crate::{AffineResiduals, Calibration, CalibrationError};
-
-/// Refuses a solved calibration whose corrected model explains some
-/// session's boat acceleration no better than a constant (skill
-/// `1 − RMSE/SD ≤ 0`), naming what the data suggest.
-pub(crate) fn check_plausible(sessions: &[(&str, &CrewModel)], result: &Calibration) -> Result<(), CalibrationError> {
-    let Some(reports) = &result.sessions else { return Ok(()) };
-    for ((name, model), report) in sessions.iter().zip(reports) {
-        let sd = standard_deviation(model.measured_boat_accel());
-        let rmse = report.rmse_mps2_after;
-        if rmse < sd || sd.is_nan() || sd <= 0.0 {
-            continue;
-        }
-        return Err(CalibrationError::Implausible {
-            session: (*name).to_owned(),
-            rmse_after_mps2: rmse,
-            measured_sd_mps2: sd,
-            detail: diagnosis(model, result),
-        });
-    }
-    Ok(())
-}
-
-/// What a failed calibration's data suggest: foot forces negative through
-/// the drive, gains and offsets on their bounds.
-fn diagnosis(model: &CrewModel, result: &Calibration) -> String {
-    let mut parts = model.inverted_foot_sensors();
-    for (r, crew_rower) in result.rowers.iter().zip(&model.crew.rowers) {
-        match (r.gain_at_bound, r.offset_at_bound) {
-            (true, true) => {
-                parts.push(format!("{}: gain {:.3} and offset {:.1} N both on their bounds", crew_rower.label(), r.gain, r.offset_n))
-            }
-            (true, false) => parts.push(format!("{}: gain {:.3} on its bound", crew_rower.label(), r.gain)),
-            (false, true) => parts.push(format!("{}: offset {:.1} N on its bound", crew_rower.label(), r.offset_n)),
-            (false, false) => {}
-        }
-    }
-    if parts.is_empty() {
-        "the foot forces do not describe this boat's motion (check the channels' seats, units and signs)".to_owned()
-    } else {
-        parts.join("; ")
-    }
-}
-
-/// The dead channels the calibration cannot do without: the boat's
-/// acceleration and every rower's foot force.
-pub(crate) fn check_live_channels(model: &CrewModel, session: &str) -> Result<(), CalibrationError> {
-    let dead = &model.stroke.filtered.dead_channels;
-    if let Some(reason) = dead.get(&rowdyn_signal::Channel::BOAT_ACCEL) {
-        return Err(CalibrationError::Unidentifiable {
-            session: session.to_owned(),
-            parameter: "the foot-force correction".to_owned(),
-            reason: format!("channel `boat_accel` is dead ({reason}); the correction is fitted to the boat's acceleration"),
-        });
-    }
-    for (rower, crew_rower) in model.rowers.iter().zip(&model.crew.rowers) {
-        let channel = rowdyn_signal::Channel::foot_force(rower.seat);
-        if let Some(reason) = dead.get(&channel) {
-            return Err(CalibrationError::Unidentifiable {
-                session: session.to_owned(),
-                parameter: format!("the gain and offset of {}", crew_rower.label()),
-                reason: format!("channel `{channel}` is dead ({reason}); a gain of a force that is not measured is not identifiable"),
-            });
-        }
-    }
-    Ok(())
-}
+use crate::{AffineResiduals, CalibrationError};
 
 /// Every parameter must move some residual: a column of zeros (over every
 /// session) leaves it at whatever the solver starts from.

@@ -93,6 +93,7 @@ mod kinematic;
 mod params;
 mod settings;
 mod solve;
+mod status;
 
 pub use affine::AffineResiduals;
 pub use blade::{fit_blades, BladeFit, BladeFitSettings, RowerBladeFit, SpeedMatch, SLIP_LOSS_TOLERANCE};
@@ -109,4 +110,5 @@ pub use kinematic::{
 pub use params::{fit_parameters, FittedParameter, FootForces, ParameterBounds, ParameterFit, ParameterFitSettings, PARAMETER_NAMES};
 pub use rowdyn_dynamics::{FootCorrection, Variant};
 pub use settings::{Bounds, CalibrationSettings, Interval, Objective, SolverSettings, Weights};
-pub use solve::{bounded_least_squares, objective_value, solve, Solution, SolveStatus, SolverReport};
+pub use solve::{bounded_least_squares, objective_value, solve, Solution};
+pub use status::{SolveStatus, SolverReport};

@@ -171,26 +171,33 @@ impl Problem<'_> {
         }
         Ok((r, correction))
     }
+
+    /// The Jacobian of [`Problem::residual`] at `x` (residual `r`), column by
+    /// column: central differences of step `fd_step` where both sides fit in
+    /// `[0, 1]`, else one-sided; zero for a parameter held fixed (`!free`).
+    fn jacobian(&mut self, x: &[f64], r: &[f64], free: &[bool]) -> Result<Vec<Vec<f64>>, CalibrationError> {
+        let h = self.settings.fd_step;
+        let mut columns = Vec::with_capacity(4);
+        for j in 0..4 {
+            if !free[j] {
+                columns.push(vec![0.0; r.len()]);
+                continue;
+            }
+            let (up, down) = ((x[j] + h).min(1.0), (x[j] - h).max(0.0));
+            let mut xu = x.to_vec();
+            xu[j] = up;
+            let mut xd = x.to_vec();
+            xd[j] = down;
+            let ru = if up > x[j] { self.residual(&xu)?.0 } else { r.to_vec() };
+            let rd = if down < x[j] { self.residual(&xd)?.0 } else { r.to_vec() };
+            columns.push(ru.iter().zip(&rd).map(|(a, b)| (a - b) / (up - down)).collect());
+        }
+        Ok(columns)
+    }
 }
 
-fn squared(r: &[f64]) -> f64 {
-    r.iter().map(|v| v * v).sum()
-}
-
-/// Fits `%rb, %added, C1, v_avg` to minimise the boat-acceleration RMSE of
-/// the best model (calibrated, uncorrected or with a fixed correction, see
-/// [`FootForces`]), starting from the model's constants.
-///
-/// Parameters are scaled to `[0, 1]` by their bounds. Each iteration takes a
-/// central-difference Jacobian `J` of the residual `r` and solves the
-/// bounded least-squares step `min ‖J δ + r‖²` inside the bounds and the
-/// trust region `|δ_j| ≤ Δ` with clarabel; the step is accepted when it
-/// reduces `RMSE²`, and `Δ` shrinks or grows with the ratio of actual to
-/// predicted reduction. Parameters that end on a bound are flagged.
-///
-/// # Errors
-/// Invalid bounds, a missing foot force, a failed step program, or a non-finite residual.
-pub fn fit_parameters(model: &CrewModel, settings: &ParameterFitSettings) -> Result<ParameterFit, CalibrationError> {
+/// The settings' bounds (each finite and ordered), after checking every setting.
+fn check_settings(settings: &ParameterFitSettings) -> Result<[Interval; 4], CalibrationError> {
     let bounds = settings.bounds.as_array();
     for (b, name) in bounds.iter().zip(PARAMETER_NAMES) {
         b.validate(name)?;
@@ -217,6 +224,28 @@ pub fn fit_parameters(model: &CrewModel, settings: &ParameterFitSettings) -> Res
     positive("tolerance", settings.tolerance)?;
     positive("initial_radius", settings.initial_radius)?;
     positive("fd_step", settings.fd_step)?;
+    Ok(bounds)
+}
+
+fn squared(r: &[f64]) -> f64 {
+    r.iter().map(|v| v * v).sum()
+}
+
+/// Fits `%rb, %added, C1, v_avg` to minimise the boat-acceleration RMSE of
+/// the best model (calibrated, uncorrected or with a fixed correction, see
+/// [`FootForces`]), starting from the model's constants.
+///
+/// Parameters are scaled to `[0, 1]` by their bounds. Each iteration takes a
+/// central-difference Jacobian `J` of the residual `r` and solves the
+/// bounded least-squares step `min ‖J δ + r‖²` inside the bounds and the
+/// trust region `|δ_j| ≤ Δ` with clarabel; the step is accepted when it
+/// reduces `RMSE²`, and `Δ` shrinks or grows with the ratio of actual to
+/// predicted reduction. Parameters that end on a bound are flagged.
+///
+/// # Errors
+/// Invalid bounds, a missing foot force, a failed step program, or a non-finite residual.
+pub fn fit_parameters(model: &CrewModel, settings: &ParameterFitSettings) -> Result<ParameterFit, CalibrationError> {
+    let bounds = check_settings(settings)?;
     let start = [model.constants.rower_boat_fraction, model.constants.added_mass_fraction, model.constants.drag_c1, model.constants.v_avg];
     let scaled = |v: f64, b: &Interval| if b.hi > b.lo { ((b.clip(v) - b.lo) / (b.hi - b.lo)).clamp(0.0, 1.0) } else { 0.0 };
     let mut x: Vec<f64> = start.iter().zip(&bounds).map(|(v, b)| scaled(*v, b)).collect();
@@ -234,23 +263,7 @@ pub fn fit_parameters(model: &CrewModel, settings: &ParameterFitSettings) -> Res
     let (mut iterations, mut converged) = (0, false);
     while iterations < settings.max_iterations {
         iterations += 1;
-        // Central differences where both sides fit in [0, 1], else one-sided.
-        let h = settings.fd_step;
-        let mut columns = Vec::with_capacity(4);
-        for j in 0..4 {
-            if !free[j] {
-                columns.push(vec![0.0; r.len()]);
-                continue;
-            }
-            let (up, down) = ((x[j] + h).min(1.0), (x[j] - h).max(0.0));
-            let mut xu = x.clone();
-            xu[j] = up;
-            let mut xd = x.clone();
-            xd[j] = down;
-            let ru = if up > x[j] { problem.residual(&xu)?.0 } else { r.clone() };
-            let rd = if down < x[j] { problem.residual(&xd)?.0 } else { r.clone() };
-            columns.push(ru.iter().zip(&rd).map(|(a, b)| (a - b) / (up - down)).collect());
-        }
+        let columns = problem.jacobian(&x, &r, &free)?;
         let step_bounds: Vec<Interval> = (0..4)
             .map(|j| if free[j] { Interval::new((-radius).max(-x[j]), radius.min(1.0 - x[j])) } else { Interval::new(0.0, 0.0) })
             .collect();

@@ -11,76 +11,8 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use serde::Serialize;
 
+use crate::status::{SolveStatus, SolverReport};
 use crate::{AffineResiduals, CalibrationError, CalibrationSettings, Interval, Objective, SolverSettings};
-
-/// How a clarabel solve ended (clarabel's own statuses, plus a solution
-/// that came back `Solved` with non-finite numbers).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[non_exhaustive]
-pub enum SolveStatus {
-    /// Solved to the requested tolerance.
-    Solved,
-    /// Solved only to a reduced tolerance.
-    AlmostSolved,
-    /// The constraints cannot all hold (e.g. a return-error limit inside the bounds).
-    PrimalInfeasible,
-    /// The objective is unbounded below.
-    DualInfeasible,
-    /// Nearly primal infeasible.
-    AlmostPrimalInfeasible,
-    /// Nearly dual infeasible.
-    AlmostDualInfeasible,
-    /// The iteration limit was reached.
-    MaxIterations,
-    /// The time limit was reached.
-    MaxTime,
-    /// A numerical error stopped the solver.
-    NumericalError,
-    /// The solver stopped making progress.
-    InsufficientProgress,
-    /// `Solved`, but the solution holds a non-finite number.
-    NonFiniteSolution,
-    /// Any other status clarabel may add.
-    Other,
-}
-
-impl SolveStatus {
-    fn of(status: SolverStatus) -> SolveStatus {
-        match status {
-            SolverStatus::Solved => SolveStatus::Solved,
-            SolverStatus::AlmostSolved => SolveStatus::AlmostSolved,
-            SolverStatus::PrimalInfeasible => SolveStatus::PrimalInfeasible,
-            SolverStatus::DualInfeasible => SolveStatus::DualInfeasible,
-            SolverStatus::AlmostPrimalInfeasible => SolveStatus::AlmostPrimalInfeasible,
-            SolverStatus::AlmostDualInfeasible => SolveStatus::AlmostDualInfeasible,
-            SolverStatus::MaxIterations => SolveStatus::MaxIterations,
-            SolverStatus::MaxTime => SolveStatus::MaxTime,
-            SolverStatus::NumericalError => SolveStatus::NumericalError,
-            SolverStatus::InsufficientProgress => SolveStatus::InsufficientProgress,
-            _ => SolveStatus::Other,
-        }
-    }
-}
-
-impl std::fmt::Display for SolveStatus {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        std::fmt::Debug::fmt(self, f)
-    }
-}
-
-/// What the solver reported.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SolverReport {
-    /// Always `clarabel`.
-    pub name: String,
-    /// clarabel's final status (always [`SolveStatus::Solved`] in a returned result).
-    pub status: SolveStatus,
-    /// Interior-point iterations (of all attempts).
-    pub iterations: u32,
-    /// The tolerance the solution meets: the requested one, or clarabel's
-    /// default 1e-8 when the requested one stalled (see [`solve`]).
-    pub tolerance: f64,
-}
 
 /// The solution of a foot-force program.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -255,6 +187,21 @@ pub fn bounded_least_squares(
 pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Result<Solution, CalibrationError> {
     settings.validate()?;
     let settings = &settings.program();
+    let n = check_sessions(sessions, settings)?;
+    // Internal unknowns z = p / scale: offsets in units of `offset_scale_n`.
+    let scaled = Scaled { n, scale: (0..n).map(|k| if k.is_multiple_of(2) { 1.0 } else { settings.offset_scale_n }).collect() };
+    let (x, report) = match settings.objective {
+        Objective::Thesis => thesis_program(sessions, settings, &scaled)?,
+        Objective::LeastSquares | Objective::Balanced => least_squares_program(sessions, settings, &scaled)?,
+    };
+    let parameters: Vec<f64> = (0..n).map(|k| settings.bounds.of_parameter(k).clip(x[k] * scaled.scale[k])).collect();
+    let objective = objective_value(sessions, &parameters, settings);
+    Ok(Solution { parameters, objective, solver: report })
+}
+
+/// Every session has the first one's `n = 2N` parameters `[g_1, o_1, …]`
+/// (and a final-velocity map where the settings weigh it); returns `n`.
+fn check_sessions(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Result<usize, CalibrationError> {
     let first = sessions.first().ok_or(CalibrationError::NoSessions)?;
     let n = first.parameters();
     if !n.is_multiple_of(2) {
@@ -268,20 +215,6 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
             });
         }
     }
-    // Internal unknowns z = p / scale: offsets in units of `offset_scale_n`.
-    let scale: Vec<f64> = (0..n).map(|k| if k.is_multiple_of(2) { 1.0 } else { settings.offset_scale_n }).collect();
-    let scaled_bounds: Vec<(usize, Interval)> = (0..n)
-        .map(|k| {
-            let b = settings.bounds.of_parameter(k);
-            (k, Interval::new(b.lo / scale[k], b.hi / scale[k]))
-        })
-        .collect();
-    let ret = |block: &AffineResiduals, i: usize, factor: f64| -> Vec<(usize, f64)> {
-        (0..n).map(|k| (k, factor * block.return_columns[k][i] * scale[k])).collect()
-    };
-    let vel = |block: &AffineResiduals, i: usize, factor: f64| -> Vec<(usize, f64)> {
-        (0..n).map(|k| (k, factor * block.velocity_columns[k][i] * scale[k])).collect()
-    };
     if settings.velocity_weight_s.is_some() {
         if let Some(s) = sessions.iter().position(|b| !b.has_velocity()) {
             return Err(CalibrationError::Dimension {
@@ -289,109 +222,143 @@ pub fn solve(sessions: &[AffineResiduals], settings: &CalibrationSettings) -> Re
             });
         }
     }
-    let (x, report) = match settings.objective {
-        Objective::Thesis => {
-            // x = [z (n); t_0,s (S); t_i,s (Σ N_s); v_i,s (Σ N_s, with a velocity weight)];
-            // min Σ t_0,s + Σ t_i,s + w_v Σ v_i,s.
-            let s_count = sessions.len();
-            let returns: usize = sessions.iter().map(AffineResiduals::rowers).sum();
-            let velocities = if settings.velocity_weight_s.is_some() { returns } else { 0 };
-            let columns = n + s_count + returns + velocities;
-            let mut rows = Rows::new(columns);
-            let start = rows.rhs.len();
-            let mut t = n + s_count;
-            for block in sessions {
-                for i in 0..block.rowers() {
-                    let c = block.return_constant[i];
-                    // t ≥ r  ⇔  t − a·z − c ≥ 0;   t ≥ −r  ⇔  t + a·z + c ≥ 0.
-                    rows.push(ret(block, i, 1.0).into_iter().chain([(t, -1.0)]), -c);
-                    rows.push(ret(block, i, -1.0).into_iter().chain([(t, -1.0)]), c);
-                    if let Some(limit) = settings.return_error_limit_m {
-                        rows.push(ret(block, i, 1.0), limit - c);
-                        rows.push(ret(block, i, -1.0), limit + c);
-                    }
-                    t += 1;
-                }
-            }
-            if settings.velocity_weight_s.is_some() {
-                for block in sessions {
-                    for i in 0..block.rowers() {
-                        let c = block.velocity_constant[i];
-                        rows.push(vel(block, i, 1.0).into_iter().chain([(t, -1.0)]), -c);
-                        rows.push(vel(block, i, -1.0).into_iter().chain([(t, -1.0)]), c);
-                        t += 1;
-                    }
-                }
-            }
-            rows.close_nonnegative(start);
-            rows.push_bounds(&scaled_bounds);
-            for (s, block) in sessions.iter().enumerate() {
-                // ‖C z + d‖ ≤ t_0,s with ‖C z + d‖ = ‖(A z + b)/√M‖, the session's RMSE.
-                let root = (block.samples() as f64).sqrt();
-                let (c, d) = residual_rows(block, &scale, 1.0 / root, None, settings.compress);
-                rows.push([(n + s, -1.0)], 0.0);
-                for (row, constant) in c.iter().zip(&d) {
-                    rows.push(row.iter().enumerate().map(|(k, v)| (k, -v)), *constant);
-                }
-                rows.cones.push(SupportedConeT::SecondOrderConeT(1 + d.len()));
-            }
-            let w_v = settings.velocity_weight_s.unwrap_or(0.0);
-            let q = (0..columns)
-                .map(|j| {
-                    if j < n {
-                        0.0
-                    } else if j < n + s_count + returns {
-                        1.0
-                    } else {
-                        w_v
-                    }
-                })
-                .collect();
-            run("thesis second-order-cone program", q, 0..0, rows, &settings.solver)?
-        }
-        Objective::LeastSquares | Objective::Balanced => {
-            // x = [z (n); ρ (m)] with ρ = C z + d, ‖C z + d‖ = ‖W (A z + b)‖;  min ½‖ρ‖².
-            let blocks: Vec<(Vec<Vec<f64>>, Vec<f64>)> = sessions
-                .iter()
-                .map(|block| {
-                    let w_acc = settings.weights.acceleration_weight(block.samples());
-                    residual_rows(
-                        block,
-                        &scale,
-                        w_acc,
-                        Some((settings.weights.return_error, settings.velocity_weight_s)),
-                        settings.compress,
-                    )
-                })
-                .collect();
-            let m: usize = blocks.iter().map(|(_, d)| d.len()).sum();
-            let mut rows = Rows::new(n + m);
-            let mut j = n;
-            for (c, d) in &blocks {
-                for (row, constant) in c.iter().zip(d) {
-                    rows.push(row.iter().copied().enumerate().chain([(j, -1.0)]), -constant);
-                    j += 1;
-                }
-            }
-            rows.cones.push(SupportedConeT::ZeroConeT(m));
+    Ok(n)
+}
+
+/// The programs' unknowns `z = p / scale` (offsets in units of `offset_scale_n`).
+struct Scaled {
+    /// Parameters, `2N`.
+    n: usize,
+    /// `p_k / z_k`.
+    scale: Vec<f64>,
+}
+
+impl Scaled {
+    /// The bounds on `z`.
+    fn bounds(&self, settings: &CalibrationSettings) -> Vec<(usize, Interval)> {
+        (0..self.n)
+            .map(|k| {
+                let b = settings.bounds.of_parameter(k);
+                (k, Interval::new(b.lo / self.scale[k], b.hi / self.scale[k]))
+            })
+            .collect()
+    }
+
+    /// Row `i` of `block`'s return map in `z`, times `factor`.
+    fn return_row(&self, block: &AffineResiduals, i: usize, factor: f64) -> Vec<(usize, f64)> {
+        (0..self.n).map(|k| (k, factor * block.return_columns[k][i] * self.scale[k])).collect()
+    }
+
+    /// Row `i` of `block`'s final-velocity map in `z`, times `factor`.
+    fn velocity_row(&self, block: &AffineResiduals, i: usize, factor: f64) -> Vec<(usize, f64)> {
+        (0..self.n).map(|k| (k, factor * block.velocity_columns[k][i] * self.scale[k])).collect()
+    }
+}
+
+/// The thesis' second-order-cone program (docs/model.md §6.1):
+/// `x = [z (n); t_0,s (S); t_i,s (Σ N_s); v_i,s (Σ N_s, with a velocity weight)]`,
+/// `min Σ t_0,s + Σ t_i,s + w_v Σ v_i,s`.
+fn thesis_program(
+    sessions: &[AffineResiduals],
+    settings: &CalibrationSettings,
+    scaled: &Scaled,
+) -> Result<(Vec<f64>, SolverReport), CalibrationError> {
+    let n = scaled.n;
+    let s_count = sessions.len();
+    let returns: usize = sessions.iter().map(AffineResiduals::rowers).sum();
+    let velocities = if settings.velocity_weight_s.is_some() { returns } else { 0 };
+    let columns = n + s_count + returns + velocities;
+    let mut rows = Rows::new(columns);
+    let start = rows.rhs.len();
+    let mut t = n + s_count;
+    for block in sessions {
+        for i in 0..block.rowers() {
+            let c = block.return_constant[i];
+            // t ≥ r  ⇔  t − a·z − c ≥ 0;   t ≥ −r  ⇔  t + a·z + c ≥ 0.
+            rows.push(scaled.return_row(block, i, 1.0).into_iter().chain([(t, -1.0)]), -c);
+            rows.push(scaled.return_row(block, i, -1.0).into_iter().chain([(t, -1.0)]), c);
             if let Some(limit) = settings.return_error_limit_m {
-                let start = rows.rhs.len();
-                for block in sessions {
-                    for i in 0..block.rowers() {
-                        let c = block.return_constant[i];
-                        rows.push(ret(block, i, 1.0), limit - c);
-                        rows.push(ret(block, i, -1.0), limit + c);
-                    }
-                }
-                rows.close_nonnegative(start);
+                rows.push(scaled.return_row(block, i, 1.0), limit - c);
+                rows.push(scaled.return_row(block, i, -1.0), limit + c);
             }
-            rows.push_bounds(&scaled_bounds);
-            run("weighted least-squares program", vec![0.0; n + m], n..n + m, rows, &settings.solver)?
+            t += 1;
         }
-    };
-    let parameters: Vec<f64> = (0..n).map(|k| settings.bounds.of_parameter(k).clip(x[k] * scale[k])).collect();
-    let objective = objective_value(sessions, &parameters, settings);
-    Ok(Solution { parameters, objective, solver: report })
+    }
+    if settings.velocity_weight_s.is_some() {
+        for block in sessions {
+            for i in 0..block.rowers() {
+                let c = block.velocity_constant[i];
+                rows.push(scaled.velocity_row(block, i, 1.0).into_iter().chain([(t, -1.0)]), -c);
+                rows.push(scaled.velocity_row(block, i, -1.0).into_iter().chain([(t, -1.0)]), c);
+                t += 1;
+            }
+        }
+    }
+    rows.close_nonnegative(start);
+    rows.push_bounds(&scaled.bounds(settings));
+    for (s, block) in sessions.iter().enumerate() {
+        // ‖C z + d‖ ≤ t_0,s with ‖C z + d‖ = ‖(A z + b)/√M‖, the session's RMSE.
+        let root = (block.samples() as f64).sqrt();
+        let (c, d) = residual_rows(block, &scaled.scale, 1.0 / root, None, settings.compress);
+        rows.push([(n + s, -1.0)], 0.0);
+        for (row, constant) in c.iter().zip(&d) {
+            rows.push(row.iter().enumerate().map(|(k, v)| (k, -v)), *constant);
+        }
+        rows.cones.push(SupportedConeT::SecondOrderConeT(1 + d.len()));
+    }
+    let w_v = settings.velocity_weight_s.unwrap_or(0.0);
+    let q = (0..columns)
+        .map(|j| {
+            if j < n {
+                0.0
+            } else if j < n + s_count + returns {
+                1.0
+            } else {
+                w_v
+            }
+        })
+        .collect();
+    run("thesis second-order-cone program", q, 0..0, rows, &settings.solver)
+}
+
+/// The weighted least-squares program: `x = [z (n); ρ (m)]` with
+/// `ρ = C z + d`, `‖C z + d‖ = ‖W (A z + b)‖`, `min ½‖ρ‖²`.
+fn least_squares_program(
+    sessions: &[AffineResiduals],
+    settings: &CalibrationSettings,
+    scaled: &Scaled,
+) -> Result<(Vec<f64>, SolverReport), CalibrationError> {
+    let n = scaled.n;
+    let blocks: Vec<(Vec<Vec<f64>>, Vec<f64>)> = sessions
+        .iter()
+        .map(|block| {
+            let w_acc = settings.weights.acceleration_weight(block.samples());
+            residual_rows(block, &scaled.scale, w_acc, Some((settings.weights.return_error, settings.velocity_weight_s)), settings.compress)
+        })
+        .collect();
+    let m: usize = blocks.iter().map(|(_, d)| d.len()).sum();
+    let mut rows = Rows::new(n + m);
+    let mut j = n;
+    for (c, d) in &blocks {
+        for (row, constant) in c.iter().zip(d) {
+            rows.push(row.iter().copied().enumerate().chain([(j, -1.0)]), -constant);
+            j += 1;
+        }
+    }
+    rows.cones.push(SupportedConeT::ZeroConeT(m));
+    if let Some(limit) = settings.return_error_limit_m {
+        let start = rows.rhs.len();
+        for block in sessions {
+            for i in 0..block.rowers() {
+                let c = block.return_constant[i];
+                rows.push(scaled.return_row(block, i, 1.0), limit - c);
+                rows.push(scaled.return_row(block, i, -1.0), limit + c);
+            }
+        }
+        rows.close_nonnegative(start);
+    }
+    rows.push_bounds(&scaled.bounds(settings));
+    run("weighted least-squares program", vec![0.0; n + m], n..n + m, rows, &settings.solver)
 }
 
 /// The residual rows `(C, d)` of one session in the scaled unknowns `z = p / scale`:

@@ -333,18 +333,10 @@ fn skipped_reason(model: &CrewModel, error: &DynamicsError) -> String {
     }
 }
 
-impl Analysis {
-    /// Runs every method on `model`. Methods that need a channel the recording
-    /// lacks are reported as skipped with the reason, not failed.
-    pub fn run(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
-        let correction = options.correction.clone().unwrap_or_else(|| FootCorrection::identity(&model.crew));
-        let measured = model.measured_boat_accel();
-        let feed = match options.variant {
-            Variant::Measured => measured.to_vec(),
-            Variant::Modelled => model.evaluate(&correction, Variant::Measured).map(|e| e.boat_accel).unwrap_or_else(|_| measured.to_vec()),
-        };
-        let sd = standard_deviation(measured);
-        let motion_result = |method: RowerMotionMethod| match model.crew_motion(method, &correction, &feed) {
+impl RowerMotionResults {
+    /// Every rower-motion method on `model`, fed the boat acceleration `feed`.
+    fn of(model: &CrewModel, correction: &FootCorrection, feed: &[f64], sd: f64) -> RowerMotionResults {
+        let motion_result = |method: RowerMotionMethod| match model.crew_motion(method, correction, feed) {
             Ok(motions) => RowerMotionResult::computed(model, motions, sd),
             Err(e) => RowerMotionResult::skipped(skipped_reason(model, &e)),
         };
@@ -367,14 +359,112 @@ impl Analysis {
                 "not fitted: the kinematic rower model is fitted by rowdyn_calibration::fit_kinematic (rowdyn::analyse fits it)".to_owned(),
             ),
         };
-        let mut rower_motion = RowerMotionResults {
+        RowerMotionResults {
             forces: motion_result(RowerMotionMethod::Forces),
             system: motion_result(RowerMotionMethod::System),
             handle: motion_result(RowerMotionMethod::Handle),
             seat: motion_result(RowerMotionMethod::Seat),
             crew,
             kinematic,
+        }
+    }
+
+    /// With a dead accelerometer (`reason`): the methods fed the boat's
+    /// acceleration are skipped, the others keep their return errors but
+    /// nothing compared with the boat.
+    fn without_boat_accel(&mut self, reason: &str) {
+        for result in [&mut self.forces, &mut self.system, &mut self.crew, &mut self.kinematic] {
+            *result = RowerMotionResult::skipped(reason.to_owned());
+        }
+        for result in [&mut self.handle, &mut self.seat] {
+            result.m_sys_rmse_mps2 = None;
+            result.m_sys_skill = None;
+            result.note = None;
+            result.m_sys_series = None;
+        }
+    }
+}
+
+impl BoatAccelResults {
+    /// Every boat-acceleration method on `model`, all skipped when the
+    /// accelerometer is dead (`dead_accel`, the reason).
+    fn of(
+        model: &CrewModel,
+        correction: &FootCorrection,
+        sd: f64,
+        dead_accel: Option<&str>,
+        rower_motion: &RowerMotionResults,
+    ) -> BoatAccelResults {
+        let measured = model.measured_boat_accel();
+        let f_foots = |mass| match (dead_accel, model.boat_accel_f_foots(correction, mass)) {
+            (Some(reason), _) => BoatAccelResult::skipped(reason.to_owned()),
+            (None, Ok(series)) => BoatAccelResult::computed(measured, series, sd, None),
+            (None, Err(e)) => BoatAccelResult::skipped(skipped_reason(model, &e)),
         };
+        let m_sys = match dead_accel {
+            Some(reason) => BoatAccelResult::skipped(reason.to_owned()),
+            None => Analysis::m_sys(rower_motion),
+        };
+        let m_sys_kinematic = match (dead_accel, &rower_motion.kinematic.m_sys_series, &rower_motion.kinematic.skipped) {
+            (Some(reason), _, _) => BoatAccelResult::skipped(reason.to_owned()),
+            (None, Some(series), _) => BoatAccelResult::computed(measured, series.clone(), sd, Some(RowerMotionMethod::Kinematic.name())),
+            (None, None, reason) => BoatAccelResult::skipped(format!("kinematic: {}", reason.as_deref().unwrap_or("not computed"))),
+        };
+        BoatAccelResults { f_foots: f_foots(HullMass::Hull), f_foots_thesis_mass: f_foots(HullMass::Thesis), m_sys, m_sys_kinematic }
+    }
+}
+
+impl StrokeSummary {
+    /// The strokes behind `model`'s averaged stroke.
+    fn of(model: &CrewModel) -> StrokeSummary {
+        StrokeSummary {
+            detected: model.stroke.strokes.detected(),
+            kept: model.stroke.strokes.kept.len(),
+            dropped: model.stroke.strokes.dropped.len(),
+            catch_indices: model.stroke.strokes.catches.iter().map(|c| c + model.stroke.filtered.first_row).collect(),
+            rate_spm: 60.0 / model.stroke.period_s(),
+            period_s: model.stroke.period_s(),
+            samples: model.samples(),
+            reference_seat: model.stroke.reference_seat,
+        }
+    }
+}
+
+/// The analysis' notes: the speed channel's, the speed choice's (docs/model.md
+/// §9), the accelerometer bias removed,
+/// inverted foot sensors (the `forces` methods use such a sensor as
+/// recorded; the user should know why they fail), and the results skipped
+/// for non-finite numbers.
+fn notes(model: &CrewModel, non_finite: &[String]) -> Vec<String> {
+    let mut notes = Vec::new();
+    if let Some(note) = model.speed_channel.as_ref().and_then(|c| c.note(&model.constants)) {
+        notes.push(note);
+    }
+    if let Some(choice) = &model.speed {
+        notes.extend(choice.notes.iter().cloned());
+    }
+    if model.accel_bias.removed() {
+        notes.push(model.accel_bias.describe());
+    }
+    notes.extend(model.inverted_foot_sensors());
+    if !non_finite.is_empty() {
+        notes.push(format!("{} result(s) skipped for non-finite numbers: {}", non_finite.len(), non_finite.join("; ")));
+    }
+    notes
+}
+
+impl Analysis {
+    /// Runs every method on `model`. Methods that need a channel the recording
+    /// lacks are reported as skipped with the reason, not failed.
+    pub fn run(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
+        let correction = options.correction.clone().unwrap_or_else(|| FootCorrection::identity(&model.crew));
+        let measured = model.measured_boat_accel();
+        let feed = match options.variant {
+            Variant::Measured => measured.to_vec(),
+            Variant::Modelled => model.evaluate(&correction, Variant::Measured).map(|e| e.boat_accel).unwrap_or_else(|_| measured.to_vec()),
+        };
+        let sd = standard_deviation(measured);
+        let mut rower_motion = RowerMotionResults::of(model, &correction, &feed, sd);
         // A dead accelerometer: nothing can be compared with the boat, and the
         // rower equations that take the boat's acceleration are fed zeros (the
         // crew total is solved from it, the kinematic model fitted to it).
@@ -385,15 +475,7 @@ impl Analysis {
             .get(&rowdyn_signal::Channel::BOAT_ACCEL)
             .map(|r| format!("channel `boat_accel` is dead: {r}"));
         if let Some(reason) = &dead_accel {
-            for result in [&mut rower_motion.forces, &mut rower_motion.system, &mut rower_motion.crew, &mut rower_motion.kinematic] {
-                *result = RowerMotionResult::skipped(reason.clone());
-            }
-            for result in [&mut rower_motion.handle, &mut rower_motion.seat] {
-                result.m_sys_rmse_mps2 = None;
-                result.m_sys_skill = None;
-                result.note = None;
-                result.m_sys_series = None;
-            }
+            rower_motion.without_boat_accel(reason);
         }
         // A result with a non-finite number (an input the screen let through
         // that still makes an equation blow up) is skipped, said why, and
@@ -402,22 +484,7 @@ impl Analysis {
         for (method, result) in rower_motion.iter_mut() {
             result.skip_if_non_finite(&format!("rower_motion.{}", method.name()), &mut non_finite);
         }
-        let f_foots = |mass| match (&dead_accel, model.boat_accel_f_foots(&correction, mass)) {
-            (Some(reason), _) => BoatAccelResult::skipped(reason.clone()),
-            (None, Ok(series)) => BoatAccelResult::computed(measured, series, sd, None),
-            (None, Err(e)) => BoatAccelResult::skipped(skipped_reason(model, &e)),
-        };
-        let m_sys = match &dead_accel {
-            Some(reason) => BoatAccelResult::skipped(reason.clone()),
-            None => Self::m_sys(&rower_motion),
-        };
-        let m_sys_kinematic = match (&dead_accel, &rower_motion.kinematic.m_sys_series, &rower_motion.kinematic.skipped) {
-            (Some(reason), _, _) => BoatAccelResult::skipped(reason.clone()),
-            (None, Some(series), _) => BoatAccelResult::computed(measured, series.clone(), sd, Some(RowerMotionMethod::Kinematic.name())),
-            (None, None, reason) => BoatAccelResult::skipped(format!("kinematic: {}", reason.as_deref().unwrap_or("not computed"))),
-        };
-        let mut boat_accel =
-            BoatAccelResults { f_foots: f_foots(HullMass::Hull), f_foots_thesis_mass: f_foots(HullMass::Thesis), m_sys, m_sys_kinematic };
+        let mut boat_accel = BoatAccelResults::of(model, &correction, sd, dead_accel.as_deref(), &rower_motion);
         for (name, result) in boat_accel.iter_mut() {
             result.skip_if_non_finite(&format!("boat_accel.{name}"), &mut non_finite);
         }
@@ -434,32 +501,8 @@ impl Analysis {
             }
             v => v,
         };
-        let mut notes = Vec::new();
-        if let Some(note) = model.speed_channel.as_ref().and_then(|c| c.note(&model.constants)) {
-            notes.push(note);
-        }
-        if let Some(choice) = &model.speed {
-            notes.extend(choice.notes.iter().cloned());
-        }
-        if model.accel_bias.removed() {
-            notes.push(model.accel_bias.describe());
-        }
-        // The `forces` methods use such a sensor as recorded; the user should know why they fail.
-        notes.extend(model.inverted_foot_sensors());
-        if !non_finite.is_empty() {
-            notes.push(format!("{} result(s) skipped for non-finite numbers: {}", non_finite.len(), non_finite.join("; ")));
-        }
         Analysis {
-            strokes: StrokeSummary {
-                detected: model.stroke.strokes.detected(),
-                kept: model.stroke.strokes.kept.len(),
-                dropped: model.stroke.strokes.dropped.len(),
-                catch_indices: model.stroke.strokes.catches.iter().map(|c| c + model.stroke.filtered.first_row).collect(),
-                rate_spm: 60.0 / model.stroke.period_s(),
-                period_s: model.stroke.period_s(),
-                samples: model.samples(),
-                reference_seat: model.stroke.reference_seat,
-            },
+            strokes: StrokeSummary::of(model),
             boat_accel,
             rower_motion,
             mean_speed_mps: stroke_mean(&model.boat_speed_mps, model.samples()),
@@ -476,7 +519,7 @@ impl Analysis {
             measured_accel_sd_mps2: sd,
             accel_bias: model.accel_bias.clone(),
             non_finite_skipped: non_finite.len(),
-            notes,
+            notes: notes(model, &non_finite),
             data: crate::DataReport::of(&model.stroke),
         }
     }

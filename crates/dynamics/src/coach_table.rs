@@ -17,8 +17,8 @@ use rowdyn_signal::{drive_metrics, gate_strokes, Channel, ChannelKind, DriveMetr
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize};
 
-use crate::stroke_table::central_difference;
-use crate::{to_oar_frame, BoatClass, Crew, CrewStroke, DynamicsError, GateFrameCheck, OarGeometry, OarState, Rower, SideCheck, Spread};
+use crate::handle_power::handle_power_w;
+use crate::{to_oar_frame, BoatClass, Crew, CrewStroke, DynamicsError, GateFrameCheck, OarGeometry, Rower, SideCheck, Spread};
 
 /// Default slip threshold of a sculling boat at the gate (N), as NK and BioRow use.
 pub const SCULLING_SLIP_THRESHOLD_N: f64 = 100.0;
@@ -254,27 +254,6 @@ impl CoachTable {
     pub fn seat(&self, seat: Seat) -> Option<&SeatCoachSummary> {
         self.seats.iter().find(|s| s.seat == seat)
     }
-}
-
-/// The handle power of one gate sample by sample, `l_in*·F_handle,v·θ̇`
-/// (docs/model.md (5.1)), with `F_handle,v` from the gate force by (3.9)
-/// and `θ̇`, `θ̈` by central differences of the (filtered) angle.
-pub(crate) fn handle_power_w(geometry: &OarGeometry, angle: &[f64], fx: &[f64], fy: &[f64], boat_accel: &[f64], dt: f64) -> Vec<f64> {
-    let velocity = central_difference(angle, dt);
-    let acceleration = central_difference(&velocity, dt);
-    let n = angle.len().min(fx.len()).min(fy.len()).min(boat_accel.len());
-    (0..n)
-        .map(|i| {
-            let f = geometry.forces(OarState {
-                gate_fx: fx[i],
-                gate_fy: fy[i],
-                angle_rad: angle[i],
-                angle_accel: acceleration[i],
-                boat_accel: boat_accel[i],
-            });
-            geometry.inboard_star_m * f.handle_perpendicular * velocity[i]
-        })
-        .collect()
 }
 
 /// One gate's side and its metrics in every kept stroke.

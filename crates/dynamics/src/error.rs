@@ -2,7 +2,7 @@
 
 use rowdyn_signal::{Channel, Seat};
 
-use crate::Method;
+use crate::method::Method;
 
 /// Everything that can go wrong while building or evaluating a crew model.
 #[derive(Debug, thiserror::Error)]

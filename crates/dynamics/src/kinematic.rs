@@ -31,7 +31,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{periodic_lowpass, CrewModel, DynamicsError, RowerMotion};
+use crate::{periodic_lowpass, DynamicsError, RowerMotion};
 
 /// Cut-off of the low-pass applied to the kinematic centre of mass (Hz),
 /// as in the thesis' `handle` method (A.6).
@@ -128,48 +128,59 @@ pub struct KinematicModel {
     pub report: KinematicReport,
 }
 
-impl CrewModel {
-    /// The four basis motions of the rower at `rower` (index, 0 = bow) for
-    /// the back-arms widening `window_s`: the motion for a unit value of each
-    /// amplitude of [`KINEMATIC_PARAMETERS`] (module docs), low-passed.
+impl KinematicParameters {
+    /// The amplitudes of the rower at `rower` (index) of a crew of `crew_rowers`.
     ///
     /// # Errors
-    /// A low-pass that cannot be designed at this sample rate.
-    pub fn kinematic_basis(&self, rower: usize, window_s: f64) -> Result<[RowerMotion; 4], DynamicsError> {
-        let kinetics = &self.rowers[rower];
-        let dt = self.dt_s();
-        let m = self.samples();
-        let h0 = kinetics.handle_position_m.first().copied().unwrap_or(0.0);
-        let path: Vec<f64> = kinetics.handle_position_m.iter().map(|u| u - h0).collect();
-        let (lo, hi) = path.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
-        let travel = (hi - lo).max(0.0);
-        let s: Vec<f64> = path.iter().map(|h| if travel > 0.0 { ((h - lo) / travel).clamp(0.0, 1.0) } else { 0.0 }).collect();
-        let early: Vec<f64> = s.iter().map(|s| travel * 3.0 * s * (1.0 - s) * (1.0 - s)).collect();
-        let late: Vec<f64> = s.iter().map(|s| travel * 3.0 * s * s * (1.0 - s)).collect();
-        let arms = back_arms_window(&kinetics.angle_rad, dt, window_s, m);
-        let fs = 1.0 / dt;
-        let motion = |x: &[f64]| -> Result<RowerMotion, DynamicsError> {
-            Ok(RowerMotion::from_periodic_position(&periodic_lowpass(x, fs, KINEMATIC_LOWPASS_HZ)?, dt))
-        };
-        let bend: Vec<f64> = arms.iter().map(|w| -w).collect();
-        Ok([motion(&path)?, motion(&early)?, motion(&late)?, motion(&bend)?])
-    }
-
-    /// The kinematic motion of the rower at `rower` (index) with `params`.
-    ///
-    /// # Errors
-    /// Parameters for another crew, or a low-pass that cannot be designed.
-    pub fn kinematic_motion_with(&self, rower: usize, params: &KinematicParameters) -> Result<RowerMotion, DynamicsError> {
-        let shape = params.rowers.get(rower).ok_or_else(|| DynamicsError::InvalidValue {
+    /// Parameters for another crew.
+    pub(crate) fn shape_of(&self, rower: usize, crew_rowers: usize) -> Result<KinematicShape, DynamicsError> {
+        self.rowers.get(rower).copied().ok_or_else(|| DynamicsError::InvalidValue {
             context: "kinematic rower model".to_owned(),
             field: "rowers".to_owned(),
-            value: format!("{} rowers", params.rowers.len()),
-            limit: format!("needs one shape per rower of the crew's {}", self.rowers.len()),
-        })?;
-        let basis = self.kinematic_basis(rower, params.window_s)?;
-        let a = shape.to_array();
-        Ok(RowerMotion::combine(&[(a[0], &basis[0]), (a[1], &basis[1]), (a[2], &basis[2]), (a[3], &basis[3])]))
+            value: format!("{} rowers", self.rowers.len()),
+            limit: format!("needs one shape per rower of the crew's {crew_rowers}"),
+        })
     }
+}
+
+impl KinematicShape {
+    /// The motion these amplitudes make of the four basis motions of
+    /// `kinematic_basis`.
+    pub(crate) fn motion(self, basis: &[RowerMotion; 4]) -> RowerMotion {
+        let a = self.to_array();
+        RowerMotion::combine(&[(a[0], &basis[0]), (a[1], &basis[1]), (a[2], &basis[2]), (a[3], &basis[3])])
+    }
+}
+
+/// The four basis motions of a rower with handle path `handle_position_m`
+/// and gate angle `angle_rad` (`samples` samples `dt` apart) for the
+/// back-arms widening `window_s`: the motion for a unit value of each
+/// amplitude of [`KINEMATIC_PARAMETERS`] (module docs), low-passed.
+///
+/// # Errors
+/// A low-pass that cannot be designed at this sample rate.
+pub(crate) fn kinematic_basis(
+    handle_position_m: &[f64],
+    angle_rad: &[f64],
+    dt: f64,
+    samples: usize,
+    window_s: f64,
+) -> Result<[RowerMotion; 4], DynamicsError> {
+    let m = samples;
+    let h0 = handle_position_m.first().copied().unwrap_or(0.0);
+    let path: Vec<f64> = handle_position_m.iter().map(|u| u - h0).collect();
+    let (lo, hi) = path.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+    let travel = (hi - lo).max(0.0);
+    let s: Vec<f64> = path.iter().map(|h| if travel > 0.0 { ((h - lo) / travel).clamp(0.0, 1.0) } else { 0.0 }).collect();
+    let early: Vec<f64> = s.iter().map(|s| travel * 3.0 * s * (1.0 - s) * (1.0 - s)).collect();
+    let late: Vec<f64> = s.iter().map(|s| travel * 3.0 * s * s * (1.0 - s)).collect();
+    let arms = back_arms_window(angle_rad, dt, window_s, m);
+    let fs = 1.0 / dt;
+    let motion = |x: &[f64]| -> Result<RowerMotion, DynamicsError> {
+        Ok(RowerMotion::from_periodic_position(&periodic_lowpass(x, fs, KINEMATIC_LOWPASS_HZ)?, dt))
+    };
+    let bend: Vec<f64> = arms.iter().map(|w| -w).collect();
+    Ok([motion(&path)?, motion(&early)?, motion(&late)?, motion(&bend)?])
 }
 
 /// `w(t)` of the module docs: `(1 − cos 2πf)/2` across the samples where

@@ -60,9 +60,11 @@ mod data_report;
 mod error;
 mod forward;
 mod gate_frame;
+mod handle_power;
 mod kinematic;
 mod lineup;
 mod mass;
+mod method;
 mod model;
 mod motion;
 mod oar;
@@ -103,11 +105,9 @@ pub use kinematic::{
 };
 pub use lineup::{closest_lineups, Candidate, LineUp, LineUpSearch, LineUps, EXHAUSTIVE_LIMIT};
 pub use mass::Masses;
-pub use model::{
-    periodic_lowpass, work_per_stroke_j, BoatAccelMethod, CrewModel, Evaluation, HullMass, Method, Resistance, RowerKinetics,
-    RowerMotionMethod, Variant, INVERTED_FOOT_SHARE,
-};
-pub use motion::{rmse, skill, standard_deviation, stroke_mean, RowerMotion, NEGATIVE_SKILL_NOTE};
+pub use method::{BoatAccelMethod, Method, RowerMotionMethod, Variant};
+pub use model::{work_per_stroke_j, CrewModel, Evaluation, HullMass, Resistance, RowerKinetics, INVERTED_FOOT_SHARE};
+pub use motion::{periodic_lowpass, rmse, skill, standard_deviation, stroke_mean, RowerMotion, NEGATIVE_SKILL_NOTE};
 pub use oar::{handle_position_m, to_boat_frame, to_oar_frame, OarForces, OarGeometry, OarState};
 pub use per_stroke::{SkippedStroke, StrokeByStroke, StrokeRow, Trend, MIN_STROKE_SAMPLES};
 pub use plausible::CrewLimits;

@@ -1,120 +1,22 @@
 //! The crew model: oar forces, rower motion and boat acceleration over the
 //! averaged stroke (docs/model.md §3–5).
 
-use rowdyn_signal::{
-    periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative, Butterworth, Channel, FilterKind, Seat,
-};
+use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative, Channel, Seat};
 use serde::{Deserialize, Serialize};
 
+use crate::kinematic::kinematic_basis;
+use crate::method::{BoatAccelMethod, Method, RowerMotionMethod, Variant};
 use crate::oar::{handle_position_m, OarForces, OarState};
 use crate::{
-    AccelBias, CorrectionProfile, Crew, CrewStroke, DynamicsError, FootCorrection, GivenSpeed, KinematicModel, Masses, ModelConstants,
-    OarGeometry, Provenance, RowerCorrection, RowerMotion, SpeedChannel, SpeedChoice, SpeedSource,
+    periodic_lowpass, AccelBias, CorrectionProfile, Crew, CrewStroke, DynamicsError, FootCorrection, GivenSpeed, KinematicModel,
+    KinematicParameters, Masses, ModelConstants, OarGeometry, Provenance, RowerCorrection, RowerMotion, SpeedChannel, SpeedChoice,
+    SpeedSource,
 };
 
 /// Air density for the rower air drag (kg/m³), docs/model.md §4.
 const AIR_DENSITY: f64 = 1.225;
 /// Drag area `C_D·A` of a rower (m²), docs/model.md §4.
 const ROWER_DRAG_AREA: f64 = 0.2;
-
-/// Which boat acceleration feeds the rowers' relative acceleration (docs/model.md §5–6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum Variant {
-    /// The measured boat acceleration (default).
-    #[default]
-    Measured,
-    /// The modelled one: `ü_r` recomputed once with `ẍ_b,mod` of the measured variant.
-    Modelled,
-}
-
-/// The ways of getting a rower's relative motion: the thesis' four
-/// (docs/model.md §5) and, for crews with gate sensors only, `crew` (the crew's
-/// total motion from the boat, split by handle path; `crew_total.rs`) and
-/// `kinematic` (a fitted function of the handle path; `kinematic.rs`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum RowerMotionMethod {
-    /// Kinematics of the handle path and an arm model.
-    Handle,
-    /// Foot and handle forces on the rower (4.15, 4.20).
-    Forces,
-    /// The seat position.
-    Seat,
-    /// The system equation (4.18) solved for one rower, the others by `Forces`.
-    System,
-    /// The system equation (4.18) solved for the whole crew from the measured
-    /// boat acceleration, split into rowers by their handle paths.
-    Crew,
-    /// The centre of mass as a fitted function of the handle path
-    /// ([`crate::KinematicParameters`]; needs a fit, see [`CrewModel::kinematic`]).
-    Kinematic,
-}
-
-impl RowerMotionMethod {
-    /// All methods in report order.
-    pub const ALL: [RowerMotionMethod; 6] = [
-        RowerMotionMethod::Forces,
-        RowerMotionMethod::System,
-        RowerMotionMethod::Handle,
-        RowerMotionMethod::Seat,
-        RowerMotionMethod::Crew,
-        RowerMotionMethod::Kinematic,
-    ];
-
-    /// The method's name in files and JSON.
-    pub fn name(self) -> &'static str {
-        match self {
-            RowerMotionMethod::Handle => "handle",
-            RowerMotionMethod::Forces => "forces",
-            RowerMotionMethod::Seat => "seat",
-            RowerMotionMethod::System => "system",
-            RowerMotionMethod::Crew => "crew",
-            RowerMotionMethod::Kinematic => "kinematic",
-        }
-    }
-}
-
-impl std::fmt::Display for RowerMotionMethod {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// The two boat-acceleration methods (docs/model.md §5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum BoatAccelMethod {
-    /// `F_foots` (3.20): gate and foot forces on the hull.
-    FFoots,
-    /// `m_sys` (4.18): blade forces and the rowers' motion on the whole system.
-    MSys,
-}
-
-impl BoatAccelMethod {
-    /// The method's name in files and JSON: `f_foots` or `m_sys`.
-    pub fn name(self) -> &'static str {
-        match self {
-            BoatAccelMethod::FFoots => "f_foots",
-            BoatAccelMethod::MSys => "m_sys",
-        }
-    }
-}
-
-/// A method of the model, as named in messages and JSON.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub enum Method {
-    /// A rower-motion method.
-    RowerMotion(RowerMotionMethod),
-    /// A boat-acceleration method.
-    BoatAccel(BoatAccelMethod),
-}
-
-impl std::fmt::Display for Method {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            Method::RowerMotion(m) => m.name(),
-            Method::BoatAccel(m) => m.name(),
-        })
-    }
-}
 
 /// Which mass divides the `F_foots` boat equation (docs/model.md §5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -776,16 +678,24 @@ fn speed_and_drag(boat_velocity: &[f64], constants: &ModelConstants) -> (Vec<f64
     (speed, drag)
 }
 
-/// Zero-phase low-pass of one period of a periodic signal: three periods
-/// side by side are filtered and the middle one is kept, so the stroke's
-/// ends see their true neighbours instead of scipy's odd-extension padding.
-///
-/// # Errors
-/// A filter that cannot be designed (cut-off at or above Nyquist) or a signal too short to filter.
-pub fn periodic_lowpass(x: &[f64], sample_rate_hz: f64, cutoff_hz: f64) -> Result<Vec<f64>, DynamicsError> {
-    let m = x.len();
-    let filter = Butterworth::design(4, cutoff_hz, sample_rate_hz, FilterKind::LowPass)?;
-    let tiled: Vec<f64> = x.iter().chain(x).chain(x).copied().collect();
-    let smoothed = filter.filtfilt(&tiled)?;
-    Ok(smoothed[m..2 * m].to_vec())
+impl CrewModel {
+    /// The four basis motions of the rower at `rower` (index, 0 = bow) for
+    /// the back-arms widening `window_s`: the motion for a unit value of each
+    /// amplitude of [`crate::KINEMATIC_PARAMETERS`] (`kinematic.rs`), low-passed.
+    ///
+    /// # Errors
+    /// A low-pass that cannot be designed at this sample rate.
+    pub fn kinematic_basis(&self, rower: usize, window_s: f64) -> Result<[RowerMotion; 4], DynamicsError> {
+        let kinetics = &self.rowers[rower];
+        kinematic_basis(&kinetics.handle_position_m, &kinetics.angle_rad, self.dt_s(), self.samples(), window_s)
+    }
+
+    /// The kinematic motion of the rower at `rower` (index) with `params`.
+    ///
+    /// # Errors
+    /// Parameters for another crew, or a low-pass that cannot be designed.
+    pub fn kinematic_motion_with(&self, rower: usize, params: &KinematicParameters) -> Result<RowerMotion, DynamicsError> {
+        let shape = params.shape_of(rower, self.rowers.len())?;
+        Ok(shape.motion(&self.kinematic_basis(rower, params.window_s)?))
+    }
 }

@@ -1,6 +1,11 @@
-//! A rower's motion relative to the boat, and the integrators behind it (docs/model.md §0, §5).
+//! A rower's motion relative to the boat, the integrators behind it and
+//! the periodic low-pass its methods smooth her centre of mass with
+//! (docs/model.md §0, §5).
 
+use rowdyn_signal::{Butterworth, FilterKind};
 use serde::Serialize;
+
+use crate::DynamicsError;
 
 /// A rower's relative motion over one closed stroke.
 ///
@@ -133,6 +138,20 @@ pub fn rmse(a: &[f64], b: &[f64]) -> f64 {
         return 0.0;
     }
     (a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / n as f64).sqrt()
+}
+
+/// Zero-phase low-pass of one period of a periodic signal: three periods
+/// side by side are filtered and the middle one is kept, so the stroke's
+/// ends see their true neighbours instead of scipy's odd-extension padding.
+///
+/// # Errors
+/// A filter that cannot be designed (cut-off at or above Nyquist) or a signal too short to filter.
+pub fn periodic_lowpass(x: &[f64], sample_rate_hz: f64, cutoff_hz: f64) -> Result<Vec<f64>, DynamicsError> {
+    let m = x.len();
+    let filter = Butterworth::design(4, cutoff_hz, sample_rate_hz, FilterKind::LowPass)?;
+    let tiled: Vec<f64> = x.iter().chain(x).chain(x).copied().collect();
+    let smoothed = filter.filtfilt(&tiled)?;
+    Ok(smoothed[m..2 * m].to_vec())
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@
 use rowdyn_signal::{gate_strokes, match_stroke_times, Channel, ChannelKind, GateStroke, PowerLineStrokeTable, Recording, Seat, Side};
 use serde::Serialize;
 
+use crate::handle_power::handle_power_w;
 use crate::{Crew, CrewStroke, DynamicsError, OarGeometry};
 
 /// One gate's stroke as rowdyn measures it.
@@ -72,7 +73,7 @@ pub fn stroke_metrics(crew: &Crew, stroke: &CrewStroke) -> Result<Vec<StrokeMetr
             let angle = recording.channel(&channel(ChannelKind::GateAngle))?;
             let fx = recording.channel(&channel(ChannelKind::GateForceX))?;
             let fy = recording.channel(&channel(ChannelKind::GateForceY))?;
-            let samples = crate::coach_table::handle_power_w(&geometry, angle, fx, fy, boat_accel, dt);
+            let samples = handle_power_w(&geometry, angle, fx, fy, boat_accel, dt);
             for (k, s) in kept.iter().enumerate() {
                 let (from, to) = (s.catch, s.next_catch.min(angle.len()));
                 let sum: f64 = samples.get(from..to).map_or(0.0, |s| s.iter().sum());
@@ -111,21 +112,6 @@ pub fn stroke_metrics(crew: &Crew, stroke: &CrewStroke) -> Result<Vec<StrokeMetr
                 .collect(),
         })
         .collect())
-}
-
-/// Central differences (one-sided at the ends), `numpy.gradient`.
-pub(crate) fn central_difference(x: &[f64], dt: f64) -> Vec<f64> {
-    let n = x.len();
-    if n < 2 {
-        return vec![0.0; n];
-    }
-    (0..n)
-        .map(|i| match i {
-            0 => (x[1] - x[0]) / dt,
-            _ if i == n - 1 => (x[n - 1] - x[n - 2]) / dt,
-            _ => (x[i + 1] - x[i - 1]) / (2.0 * dt),
-        })
-        .collect()
 }
 
 /// rowdyn − the logger for one metric over the matched strokes.

@@ -13,7 +13,19 @@ use serde::{Deserialize, Serialize};
 
 use rowdyn_dynamics::{ModelOverrides, Side};
 
-use crate::DataFormat;
+/// The layout of a session's data file (`format:` in the manifest).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum DataFormat {
+    /// The canonical CSV of docs/formats.md, "CSV" (the default).
+    #[default]
+    Csv,
+    /// A Peach PowerLine "trace data" export (docs/formats.md, "Real logger exports").
+    PowerLineTrace,
+    /// A whole Peach PowerLine CSV export of sections (crew, rig, pieces,
+    /// Periodic data): the crew and the piece come from the file, the
+    /// manifest gives only what it lacks (docs/formats.md, "PowerLine CSV exports").
+    PowerLineExport,
+}
 
 /// A session manifest as written: `Session(name: …, data: …, boat: Boat(…), …)` (docs/formats.md).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -18,14 +18,17 @@
 //!
 //! The data rows are walked once, like the canonical CSV reader, with the
 //! same exact fast decimal parser (see `read.rs`), generalised to either
-//! separator.
+//! separator. The header rows become columns in `layout.rs`.
 
-use std::collections::{BTreeMap, BTreeSet};
+mod layout;
+
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::gaps::{fill_nan_runs, GapProblem};
-use crate::read::{count_newlines, median_rate, parse_cell, parse_f64, plain_decimal_at, CellProblem};
-use crate::{Channel, ChannelKind, ChannelRequest, GapPolicy, Recording, Seat, Side, SignalError, SourceColumn, Units, MAX_GAP_SAMPLES};
+use crate::read::{count_newlines, median_rate, parse_cell, plain_decimal_at, CellProblem};
+use crate::{Channel, ChannelRequest, GapPolicy, Recording, Seat, Side, SignalError, SourceColumn, Units, MAX_GAP_SAMPLES};
+use layout::{Column, Layout, Owner};
 
 /// How to read a PowerLine trace export.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -423,247 +426,6 @@ fn check_options(options: &PowerLineOptions) -> Result<(), SignalError> {
     Ok(())
 }
 
-/// One column of the export.
-struct Column {
-    /// Canonical channel name (`time` for the time column), or the snake-case
-    /// name of a channel rowdyn has no name for.
-    channel: String,
-    /// The channel, `None` for the time column and unnamed channels (kept as extras).
-    target: Option<Channel>,
-    /// Header and seat as written, for messages: `GateForceX (seat 2)`.
-    label: String,
-    factor: f64,
-    /// Asked for in `options.channels` (or the time axis).
-    used: bool,
-    is_time: bool,
-    /// What the seat row says the column belongs to.
-    owner: Owner,
-}
-
-struct Layout {
-    columns: Vec<Column>,
-    time_column: usize,
-    /// File line of the channel-name row (1 for a trace export of its own).
-    first_line: u64,
-}
-
-/// What row 2 says about a column.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Owner {
-    None,
-    Boat,
-    Seat(usize),
-}
-
-impl Layout {
-    fn resolve(
-        source: &Path,
-        names: &[String],
-        seat_cells: &[String],
-        options: &PowerLineOptions,
-        first_line: u64,
-    ) -> Result<Layout, SignalError> {
-        let malformed = |line: u64, column: usize, problem: String| SignalError::Malformed {
-            path: source.to_owned(),
-            line,
-            column_number: column,
-            problem,
-        };
-        let time_column = names.iter().position(|n| n.eq_ignore_ascii_case("time")).ok_or_else(|| SignalError::MissingColumn {
-            path: source.to_owned(),
-            column: "Time".to_owned(),
-            channel: Channel::TIME,
-            hint: format!(
-                "; the first header row has {} channels, starting with `{}`",
-                names.len(),
-                names.first().map_or("", String::as_str)
-            ),
-        })?;
-
-        // Row 2: seats.
-        let looks_like_data = seat_cells.get(time_column).is_some_and(|c| parse_f64(c.as_bytes()).is_some())
-            || (seat_cells.iter().any(|c| c.contains('.') || c.starts_with('-'))
-                && seat_cells.iter().all(|c| c.is_empty() || parse_f64(c.as_bytes()).is_some()));
-        let time_seat = seat_cells.get(time_column).map_or("", String::as_str);
-        if !looks_like_data && !time_seat.is_empty() {
-            return Err(malformed(
-                first_line + 1,
-                time_column + 1,
-                format!("the seat row's cell of the time column `{}` must be empty, not `{time_seat}`", names[time_column]),
-            ));
-        }
-        if looks_like_data {
-            return Err(malformed(
-                first_line + 1,
-                time_column + 1,
-                "the second header row (the seat of each column: `1`…`8`, `Boat`, or empty for the time column) \
-                 is missing: line 2 looks like data"
-                    .to_owned(),
-            ));
-        }
-        if let Some(extra) = seat_cells.iter().skip(names.len()).position(|c| !c.is_empty()) {
-            return Err(malformed(
-                first_line + 1,
-                names.len() + extra + 1,
-                format!("the seat row has more cells than the {} channels", names.len()),
-            ));
-        }
-        let mut owners = Vec::with_capacity(names.len());
-        for (k, _) in names.iter().enumerate() {
-            let cell = seat_cells.get(k).map_or("", String::as_str);
-            let owner = if cell.is_empty() {
-                Owner::None
-            } else if cell.eq_ignore_ascii_case("boat") {
-                Owner::Boat
-            } else {
-                match cell.parse::<usize>() {
-                    Ok(seat) => Owner::Seat(seat),
-                    Err(_) => {
-                        return Err(malformed(
-                            first_line + 1,
-                            k + 1,
-                            format!("seat `{cell}` of channel `{}` is not a seat number (expected `1`…`8`, `Boat`, or empty)", names[k]),
-                        ))
-                    }
-                }
-            };
-            owners.push(owner);
-        }
-        let seats: BTreeSet<usize> = owners.iter().filter_map(|o| if let Owner::Seat(s) = o { Some(*s) } else { None }).collect();
-        let remap = if options.single_rower && seats.len() == 1 { seats.first().copied() } else { None };
-
-        let used: BTreeSet<Channel> = options.channels.iter().map(|c| c.channel).collect();
-        let mut columns: Vec<Column> = Vec::with_capacity(names.len());
-        let mut seen: BTreeMap<String, usize> = BTreeMap::new();
-        for (k, (name, &owner)) in names.iter().zip(&owners).enumerate() {
-            let ((channel, target), label) = if k == time_column {
-                (("time".to_owned(), None), name.clone())
-            } else {
-                match owner {
-                    Owner::Seat(raw) => {
-                        let number = if remap == Some(raw) { 1 } else { raw };
-                        let seat = Seat::new(number).ok_or_else(|| {
-                            malformed(
-                                first_line + 1,
-                                k + 1,
-                                format!("seat `{raw}` of channel `{name}` is not a seat number: seats count 1, 2, … from the bow"),
-                            )
-                        })?;
-                        (seat_channel(seat, name, options), format!("{name} (seat {raw})"))
-                    }
-                    Owner::Boat => (boat_channel(name), format!("{name} (Boat)")),
-                    Owner::None => ((snake(name), None), name.clone()),
-                }
-            };
-            if let Some(&first) = seen.get(&channel) {
-                let whose = match owner {
-                    Owner::Seat(s) => format!("seat {s}"),
-                    Owner::Boat => "the boat".to_owned(),
-                    Owner::None => "no seat".to_owned(),
-                };
-                return Err(malformed(
-                    first_line,
-                    k + 1,
-                    format!("channel `{name}` appears twice for {whose} (columns {} and {}; both would be `{channel}`)", first + 1, k + 1),
-                ));
-            }
-            seen.insert(channel.clone(), k);
-            let is_time = k == time_column;
-            // Channels rowdyn has no name for are kept unconverted.
-            let factor = target.map_or(1.0, |c| options.units.factor(c.quantity()));
-            columns.push(Column {
-                used: is_time || target.is_some_and(|c| used.contains(&c)),
-                is_time,
-                channel,
-                target,
-                label,
-                factor,
-                owner,
-            });
-        }
-        for request in options.channels.iter().filter(|r| r.required) {
-            if !seen.contains_key(&request.channel.to_string()) {
-                let mut found: Vec<&str> = seen.keys().map(String::as_str).filter(|c| *c != "time").collect();
-                found.truncate(12);
-                return Err(SignalError::MissingColumn {
-                    path: source.to_owned(),
-                    column: request.channel.to_string(),
-                    channel: request.channel,
-                    hint: format!(
-                        "; the PowerLine export's columns map to {}{} (seats {:?}{})",
-                        found.iter().map(|c| format!("`{c}`")).collect::<Vec<_>>().join(", "),
-                        if seen.len() > 13 { ", …" } else { "" },
-                        seats,
-                        if remap.is_some() { ", read as seat 1" } else { "" }
-                    ),
-                });
-            }
-        }
-        Ok(Layout { columns, time_column, first_line })
-    }
-}
-
-/// The channel of a seat's column (name, and the channel when rowdyn has one).
-fn seat_channel(seat: Seat, name: &str, options: &PowerLineOptions) -> (String, Option<Channel>) {
-    let (side, base) = if let Some(base) = name.strip_prefix("P ") {
-        (Some(Side::Port), base.trim())
-    } else if let Some(base) = name.strip_prefix("S ") {
-        (Some(Side::Starboard), base.trim())
-    } else {
-        (options.sweep_sides.get(&seat).copied(), name)
-    };
-    let gate = match base {
-        "GateAngle" => Some(ChannelKind::GateAngle),
-        "GateForceX" => Some(ChannelKind::GateForceX),
-        "GateForceY" => Some(ChannelKind::GateForceY),
-        "GateAngleVel" => Some(ChannelKind::GateAngleVelocity),
-        _ => None,
-    };
-    let channel = match (gate, name) {
-        (Some(kind), _) => Channel::gate(kind, seat, side),
-        (None, "StretcherForceX") => Channel::rower(ChannelKind::FootForceX, seat),
-        (None, "Stretcher Z") => Channel::rower(ChannelKind::FootForceZ, seat),
-        (None, "Seat Posn") => Channel::rower(ChannelKind::SeatPosition, seat),
-        (None, "Seat Posn Vel") => Channel::rower(ChannelKind::SeatVelocity, seat),
-        (None, other) => return (format!("r{seat}_{}", snake(other)), None),
-    };
-    (channel.to_string(), Some(channel))
-}
-
-/// The channel of a boat column (name, and the channel when rowdyn has one).
-fn boat_channel(name: &str) -> (String, Option<Channel>) {
-    let channel = match name {
-        "Accel" => Channel::BOAT_ACCEL,
-        "Speed" => Channel::BOAT_SPEED,
-        "Distance" => Channel::BOAT_DISTANCE,
-        "Roll Angle" => Channel::BOAT_ROLL,
-        "Pitch Angle" => Channel::BOAT_PITCH,
-        "Yaw Angle" => Channel::BOAT_YAW,
-        "Normalized Time" => return ("normalized_time".to_owned(), None),
-        other => return (format!("boat_{}", snake(other)), None),
-    };
-    (channel.to_string(), Some(channel))
-}
-
-/// `Stretcher RL` → `stretcher_rl`.
-fn snake(name: &str) -> String {
-    let mut out = String::with_capacity(name.len());
-    for c in name.chars() {
-        if c.is_ascii_alphanumeric() {
-            out.push(c.to_ascii_lowercase());
-        } else if !out.is_empty() && !out.ends_with('_') {
-            out.push('_');
-        }
-    }
-    while out.ends_with('_') {
-        out.pop();
-    }
-    if out.is_empty() {
-        out.push_str("unnamed");
-    }
-    out
-}
-
 fn split(line: &[u8], sep: u8) -> impl Iterator<Item = &[u8]> {
     line.split(move |&b| b == sep)
 }
@@ -746,6 +508,7 @@ fn fill_gaps(source: &Path, layout: &Layout, column: usize, values: &mut [f64]) 
 
 #[cfg(test)]
 mod tests {
+    use super::layout::{boat_channel, seat_channel};
     use super::*;
 
     #[test]
