@@ -13,21 +13,8 @@ use serde::{Deserialize, Serialize};
 use crate::assumed::{model_assumptions, number};
 use crate::checks::{channel_requests, check_constants, check_sample_rate, check_window, powerline_options, units};
 use crate::error::invalid;
-use crate::{file, parse_ron, Assumed, SessionError};
-
-/// The layout of a session's data file (`format:` in the manifest).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum DataFormat {
-    /// The canonical CSV of docs/formats.md, "CSV" (the default).
-    #[default]
-    Csv,
-    /// A Peach PowerLine "trace data" export (docs/formats.md, "Real logger exports").
-    PowerLineTrace,
-    /// A whole Peach PowerLine CSV export of sections (crew, rig, pieces,
-    /// Periodic data): the crew and the piece come from the file, the
-    /// manifest gives only what it lacks (docs/formats.md, "PowerLine CSV exports").
-    PowerLineExport,
-}
+use crate::file::{self, DataFormat};
+use crate::{parse_ron, Assumed, SessionError};
 
 /// A parsed and checked manifest, before its data file is read.
 #[derive(Debug, Clone)]
