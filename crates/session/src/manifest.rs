@@ -8,7 +8,6 @@ use std::path::{Path, PathBuf};
 
 use rowdyn_dynamics::{Boat, BoatClass, Crew, CrewLimits, ModelConstants, ModelOverrides, Oar, Rigging, Rower, Seat};
 use rowdyn_signal::{BadDataPolicy, Channel, ChannelKind, ChannelRequest, Plausibility, PowerLineOptions, ReadOptions};
-use serde::{Deserialize, Serialize};
 
 use crate::assumed::{model_assumptions, number};
 use crate::checks::{channel_requests, check_constants, check_sample_rate, check_window, powerline_options, units};

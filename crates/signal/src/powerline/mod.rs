@@ -28,7 +28,7 @@ use std::path::Path;
 use crate::gaps::{fill_nan_runs, GapProblem};
 use crate::read::{count_newlines, median_rate, parse_cell, plain_decimal_at, CellProblem};
 use crate::{Channel, ChannelRequest, GapPolicy, Recording, Seat, Side, SignalError, SourceColumn, Units, MAX_GAP_SAMPLES};
-use layout::{Column, Layout, Owner};
+use layout::{Layout, Owner};
 
 /// How to read a PowerLine trace export.
 #[derive(Debug, Clone, PartialEq, Default)]
