@@ -51,6 +51,7 @@
 mod analysis;
 mod bias;
 mod blade;
+mod choose_speed;
 mod coach_table;
 mod constants;
 mod correction;

@@ -106,14 +106,14 @@ mod sweep_file;
 mod table;
 mod technique;
 
-pub use band::{at_band_end, ChangeBand, SpeedBand};
+pub use band::{at_band_end, ChangeBand};
 pub use change::{CrewChange, RiggingChange};
 pub use columns::{run_sweep_table, AuditColumns, SweepTable};
 pub use error::{AxisName, BladeFitError, GridError, Infeasible, RiggingError};
 pub use grid::{Axis, AxisEnd, Grid, GridSlice};
 pub use hydro::{HydroModel, HydroSummary};
 pub use mode::Mode;
-pub use model::RiggingModel;
+pub use model::{RiggingModel, SpeedBand};
 pub use optimise::{optimise_bounded, OptimiseOptions};
 pub use options::{Limits, RiggingOptions};
 pub use outcome::{EnergyAudit, Outcome, PeriodicSolution, RowerOutcome, RowerSummary, CLOSURE_TOLERANCE_SHARE};

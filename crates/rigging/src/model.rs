@@ -6,7 +6,7 @@ use std::sync::Arc;
 use rowdyn_calibration::{blade_findings, fit_blades, BladeFit, BladeFitSettings};
 use rowdyn_dynamics::{CrewModel, Evaluation, FootCorrection, Provenance, RowerMotion, RowerMotionMethod, Seat, Variant};
 
-use crate::band::{ChangeBand, SpeedBand};
+use crate::band::{at_band_end, ChangeBand};
 use crate::baseline::{Baseline, FittedBlades};
 use crate::change::{CrewChange, RiggingChange};
 use crate::engine::hydrodynamic::Hydrodynamic;
@@ -386,4 +386,50 @@ fn engine_for(mode: Mode, model: &CrewModel, blade_fit: &Result<FittedBlades, Bl
             Arc::new(Hydrodynamic::new(model, &fit.fit)?)
         }
     })
+}
+
+/// The rigging model at both ends of the mean speed's band.
+#[derive(Debug, Clone)]
+pub struct SpeedBand {
+    /// The band's low end (m/s).
+    pub low_mps: f64,
+    /// The band's high end (m/s).
+    pub high_mps: f64,
+    /// The model at the low end.
+    pub(crate) low: RiggingModel,
+    /// The model at the high end.
+    pub(crate) high: RiggingModel,
+}
+
+impl SpeedBand {
+    /// The band of `model`'s chosen speed, built with `build` at each end;
+    /// `None` when the speed has no band (an instrument without a stated
+    /// uncertainty, or no speed choice).
+    ///
+    /// # Errors
+    /// The model at a band end cannot be built (named with the end).
+    pub fn of(
+        model: &CrewModel,
+        build: impl Fn(&CrewModel) -> Result<RiggingModel, RiggingError>,
+    ) -> Option<Result<SpeedBand, RiggingError>> {
+        let speed = model.speed.as_ref()?;
+        let (low_mps, high_mps) = (speed.low_mps, speed.high_mps);
+        if !(low_mps.is_finite() && high_mps.is_finite() && low_mps < high_mps && low_mps > 0.0) {
+            return None;
+        }
+        let end =
+            |v: f64| build(&at_band_end(model, v)).map_err(|e| RiggingError::Hydro(format!("at the speed band's end v̄ = {v:.3} m/s: {e}")));
+        Some((|| Ok(SpeedBand { low_mps, high_mps, low: end(low_mps)?, high: end(high_mps)? }))())
+    }
+
+    /// The mean-speed change of `changes` at the band's ends, low end
+    /// first; `None` at an end where the change is infeasible.
+    pub fn changes(&self, changes: &CrewChange) -> [Option<f64>; 2] {
+        [&self.low, &self.high].map(|m| m.evaluate(changes).ok().map(|o| o.mean_speed_mps - m.baseline_mean_speed_mps()))
+    }
+
+    /// The models at the low and the high end.
+    pub fn ends(&self) -> [&RiggingModel; 2] {
+        [&self.low, &self.high]
+    }
 }
