@@ -115,94 +115,8 @@ impl TraceCrew {
     /// [`SessionError::TraceLayout`] naming the line, the column and the seats.
     pub(crate) fn infer(path: &Path, header: &TraceHeader) -> Result<TraceCrew, SessionError> {
         let seats = by_seat(header);
-        let numbers: Vec<usize> = seats.keys().copied().collect();
-        let Some(&highest) = numbers.last() else {
-            return Err(layout(
-                path,
-                2,
-                header.time_column,
-                "the seat row numbers no seat: without a manifest the crew is read from the gate channels of seats 1, 2, … \
-                 (row 2 gives each column's seat, `Boat` or nothing)"
-                    .to_owned(),
-            ));
-        };
-        if numbers.len() > 1 {
-            let missing: Vec<usize> = (1..=highest).filter(|s| !seats.contains_key(s)).collect();
-            if let Some(&gap) = missing.first() {
-                let after = seats.range(gap..).next().and_then(|(_, c)| c.first()).map_or(1, |c| c.number);
-                return Err(layout(
-                    path,
-                    2,
-                    after,
-                    format!(
-                        "the seat row numbers the seats {}: {} no column (seats count 1, 2, … from the bow without a gap); \
-                         a vacant seat needs a manifest (docs/formats.md)",
-                        seat_list(&numbers),
-                        match missing.as_slice() {
-                            [one] => format!("seat {one} has"),
-                            more => format!("seats {} have", seat_list(more)),
-                        }
-                    ),
-                ));
-            }
-        }
-        let mut sculling_seats = Vec::new();
-        let mut sweep_seats = Vec::new();
-        // Seats whose prefixed gates are all of one side.
-        let mut one_sided: BTreeMap<usize, Side> = BTreeMap::new();
-        for (&seat, columns) in &seats {
-            let gates: Vec<&TraceColumn> = columns.iter().copied().filter(|c| is_gate(c)).collect();
-            if gates.is_empty() {
-                return Err(layout(
-                    path,
-                    1,
-                    columns.first().map_or(1, |c| c.number),
-                    format!(
-                        "seat {seat} has {} but no gate channel (`GateAngle`, `GateForceX`, `GateForceY`, `P `/`S ` prefixed for sculls)",
-                        named_columns(columns)
-                    ),
-                ));
-            }
-            let (prefixed, plain): (Vec<&TraceColumn>, Vec<&TraceColumn>) =
-                gates.iter().partition(|c| c.channel.is_some_and(|ch| ch.side().is_some()));
-            match (prefixed.is_empty(), plain.is_empty()) {
-                (false, true) => {
-                    sculling_seats.push(seat);
-                    let sides: BTreeSet<Side> = prefixed.iter().filter_map(|c| c.channel.and_then(|ch| ch.side())).collect();
-                    if let (1, Some(&side)) = (sides.len(), sides.first()) {
-                        one_sided.insert(seat, side);
-                    }
-                }
-                (true, false) => sweep_seats.push(seat),
-                _ => {
-                    return Err(layout(
-                        path,
-                        1,
-                        plain.first().map_or(1, |c| c.number),
-                        format!(
-                            "seat {seat} has gate channels with a `P `/`S ` prefix ({}) and without ({}): a sculler's gates are \
-                             prefixed, a sweep rower's single gate is not",
-                            named_columns(&prefixed),
-                            named_columns(&plain)
-                        ),
-                    ))
-                }
-            }
-        }
-        if !sculling_seats.is_empty() && !sweep_seats.is_empty() {
-            let first_sweep = seats.get(&sweep_seats[0]).and_then(|c| c.first()).map_or(1, |c| c.number);
-            return Err(layout(
-                path,
-                1,
-                first_sweep,
-                format!(
-                    "the gate channels of seat {} carry `P `/`S ` prefixes (sculls), those of seat {} none (sweep): \
-                     one boat is either; give the crew in a manifest (docs/formats.md)",
-                    seat_list(&sculling_seats),
-                    seat_list(&sweep_seats)
-                ),
-            ));
-        }
+        let numbers = seat_numbers(path, header, &seats)?;
+        let SeatGates { sweep_seats, one_sided } = SeatGates::of(path, &seats)?;
         let rowers = numbers.len();
         // Every seat one gate, prefixed, both sides present: a sweep crew
         // whose export names each gate's side (a sculling export missing a
@@ -347,6 +261,123 @@ impl TraceCrew {
             piece: None,
         };
         (session, assumed)
+    }
+}
+
+/// The seats `seats` numbers, bow first: 1..N without a gap (a single's one
+/// seat may be a sensor number).
+///
+/// # Errors
+/// [`SessionError::TraceLayout`]: no seat, or a gap.
+fn seat_numbers(path: &Path, header: &TraceHeader, seats: &BTreeMap<usize, Vec<&TraceColumn>>) -> Result<Vec<usize>, SessionError> {
+    let numbers: Vec<usize> = seats.keys().copied().collect();
+    let Some(&highest) = numbers.last() else {
+        return Err(layout(
+            path,
+            2,
+            header.time_column,
+            "the seat row numbers no seat: without a manifest the crew is read from the gate channels of seats 1, 2, … \
+             (row 2 gives each column's seat, `Boat` or nothing)"
+                .to_owned(),
+        ));
+    };
+    if numbers.len() > 1 {
+        let missing: Vec<usize> = (1..=highest).filter(|s| !seats.contains_key(s)).collect();
+        if let Some(&gap) = missing.first() {
+            let after = seats.range(gap..).next().and_then(|(_, c)| c.first()).map_or(1, |c| c.number);
+            return Err(layout(
+                path,
+                2,
+                after,
+                format!(
+                    "the seat row numbers the seats {}: {} no column (seats count 1, 2, … from the bow without a gap); \
+                     a vacant seat needs a manifest (docs/formats.md)",
+                    seat_list(&numbers),
+                    match missing.as_slice() {
+                        [one] => format!("seat {one} has"),
+                        more => format!("seats {} have", seat_list(more)),
+                    }
+                ),
+            ));
+        }
+    }
+    Ok(numbers)
+}
+
+/// Which seats row with a sweep oar and which sculls are one-sided, as
+/// their gate channels' `P `/`S ` prefixes say (every other seat sculls).
+struct SeatGates {
+    /// Seats whose gates carry no prefix.
+    sweep_seats: Vec<usize>,
+    /// Seats whose prefixed gates are all of one side.
+    one_sided: BTreeMap<usize, Side>,
+}
+
+impl SeatGates {
+    /// The gates of every seat in `seats`.
+    ///
+    /// # Errors
+    /// [`SessionError::TraceLayout`]: a seat without a gate channel, a seat
+    /// with prefixed and plain gates, or sculling and sweep seats in one boat.
+    fn of(path: &Path, seats: &BTreeMap<usize, Vec<&TraceColumn>>) -> Result<SeatGates, SessionError> {
+        let mut sculling_seats = Vec::new();
+        let mut sweep_seats = Vec::new();
+        // Seats whose prefixed gates are all of one side.
+        let mut one_sided: BTreeMap<usize, Side> = BTreeMap::new();
+        for (&seat, columns) in seats {
+            let gates: Vec<&TraceColumn> = columns.iter().copied().filter(|c| is_gate(c)).collect();
+            if gates.is_empty() {
+                return Err(layout(
+                    path,
+                    1,
+                    columns.first().map_or(1, |c| c.number),
+                    format!(
+                        "seat {seat} has {} but no gate channel (`GateAngle`, `GateForceX`, `GateForceY`, `P `/`S ` prefixed for sculls)",
+                        named_columns(columns)
+                    ),
+                ));
+            }
+            let (prefixed, plain): (Vec<&TraceColumn>, Vec<&TraceColumn>) =
+                gates.iter().partition(|c| c.channel.is_some_and(|ch| ch.side().is_some()));
+            match (prefixed.is_empty(), plain.is_empty()) {
+                (false, true) => {
+                    sculling_seats.push(seat);
+                    let sides: BTreeSet<Side> = prefixed.iter().filter_map(|c| c.channel.and_then(|ch| ch.side())).collect();
+                    if let (1, Some(&side)) = (sides.len(), sides.first()) {
+                        one_sided.insert(seat, side);
+                    }
+                }
+                (true, false) => sweep_seats.push(seat),
+                _ => {
+                    return Err(layout(
+                        path,
+                        1,
+                        plain.first().map_or(1, |c| c.number),
+                        format!(
+                            "seat {seat} has gate channels with a `P `/`S ` prefix ({}) and without ({}): a sculler's gates are \
+                             prefixed, a sweep rower's single gate is not",
+                            named_columns(&prefixed),
+                            named_columns(&plain)
+                        ),
+                    ))
+                }
+            }
+        }
+        if !sculling_seats.is_empty() && !sweep_seats.is_empty() {
+            let first_sweep = seats.get(&sweep_seats[0]).and_then(|c| c.first()).map_or(1, |c| c.number);
+            return Err(layout(
+                path,
+                1,
+                first_sweep,
+                format!(
+                    "the gate channels of seat {} carry `P `/`S ` prefixes (sculls), those of seat {} none (sweep): \
+                     one boat is either; give the crew in a manifest (docs/formats.md)",
+                    seat_list(&sculling_seats),
+                    seat_list(&sweep_seats)
+                ),
+            ));
+        }
+        Ok(SeatGates { sweep_seats, one_sided })
     }
 }
 
