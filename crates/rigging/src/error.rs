@@ -216,6 +216,14 @@ pub enum GridError {
     /// No axes at all.
     #[error("no axes")]
     NoAxes,
+    /// A `--columns` name that is neither a column nor a group.
+    #[error("unknown column `{name}`: choose from {allowed}")]
+    UnknownColumn {
+        /// The name as given.
+        name: String,
+        /// The groups and columns of this sweep.
+        allowed: String,
+    },
     /// More configurations than the cap.
     #[error("the grid has {configurations} configurations, more than the cap of {cap} (set `max_configurations` to allow more)")]
     TooLarge {

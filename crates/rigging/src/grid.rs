@@ -256,6 +256,12 @@ impl<'a> GridIndex<'a> {
     }
 
     /// The digit (value index) of configuration `index` on every axis, in axis order.
+    /// Axis `axis`'s value index in configuration `index`.
+    pub(crate) fn digit(&self, index: u64, axis: usize) -> usize {
+        let a = &self.axes[axis];
+        ((index / a.stride) % a.size) as usize
+    }
+
     pub(crate) fn digits(&self, index: u64) -> impl Iterator<Item = usize> + '_ {
         self.axes.iter().map(move |a| ((index / a.stride) % a.size) as usize)
     }

@@ -87,6 +87,7 @@ mod baseline;
 mod change;
 mod checks;
 mod columns;
+mod csv_columns;
 mod engine;
 mod error;
 mod grid;
@@ -98,6 +99,7 @@ mod optimise;
 mod options;
 mod outcome;
 mod param;
+pub mod precision;
 mod refine;
 mod search;
 mod shift;
@@ -109,6 +111,7 @@ mod technique;
 pub use band::{at_band_end, ChangeBand};
 pub use change::{CrewChange, RiggingChange};
 pub use columns::{run_sweep_table, AuditColumns, SweepTable};
+pub use csv_columns::{CsvColumn, CsvColumns, COLUMN_GROUPS};
 pub use error::{AxisName, BladeFitError, GridError, Infeasible, RiggingError};
 pub use grid::{Axis, AxisEnd, Grid, GridSlice};
 pub use hydro::{HydroModel, HydroSummary};
@@ -122,8 +125,8 @@ pub use refine::{refine_best, RefineOptions, FULL_STENCIL_AXES};
 pub use search::{Bound, RefinedAxis, RefinedBest};
 pub use shift::DriveWindow;
 pub use sweep::{
-    csv_header, run_sweep, run_sweep_observed, run_sweep_with_progress, sweep_columns, sweep_with_budget, BestConfiguration,
-    SpeedBandSummary, SweepProgress, SweepSummary, AUDIT_COLUMNS, BAND_COLUMNS,
+    csv_header, run_sweep, run_sweep_columns, run_sweep_observed, run_sweep_with_progress, sweep_columns, sweep_with_budget,
+    BestConfiguration, SpeedBandSummary, SweepProgress, SweepSummary, AUDIT_COLUMNS, BAND_COLUMNS,
 };
 pub use sweep_file::{AxisSpec, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};
 pub use technique::{technique_what_ifs, TechniqueWhatIfs, WhatIf, ENERGY_TOLERANCE_SHARE};

@@ -1,7 +1,6 @@
 //! Parallel grid sweeps streamed to CSV (docs/cli.md `sweep --out`), with the
 //! energy audit of every configuration (docs/model.md §8) appended to each row.
 
-use std::fmt::Write as _;
 use std::io::Write;
 use std::time::Instant;
 
@@ -10,11 +9,13 @@ use serde::Serialize;
 
 use crate::band::ChangeBand;
 use crate::change::CrewChange;
+use crate::csv_columns::{CsvColumn, CsvColumns};
 use crate::error::RiggingError;
 use crate::grid::{Axis, Grid, GridIndex};
 use crate::mode::Mode;
 use crate::model::RiggingModel;
 use crate::outcome::EnergyAudit;
+use crate::precision::{push_fixed, push_trimmed, AXIS_DECIMALS, RATIO_DECIMALS, SPEED_DECIMALS, WORK_DECIMALS};
 use crate::table::{Row, RowSolver, Sweeper, TableBuild};
 
 /// Configurations evaluated and written per chunk (in order).
@@ -189,62 +190,56 @@ impl<'a> Plan<'a> {
         }
     }
 
-    /// Writes row `index` as CSV; returns whether it is feasible and whether it creates energy.
+    /// Writes row `index` as CSV in `columns`; returns whether it is
+    /// feasible and whether it creates energy. The band's two extra solves
+    /// are made only when a band column is chosen.
     fn row(
         &self,
         index: u64,
+        columns: &CsvColumns,
         out: &mut String,
         best: &mut Best,
         rows: &mut dyn RowSolver,
         ends: &mut [Box<dyn RowSolver + '_>],
     ) -> (bool, bool) {
-        for (digit, axis) in self.index.digits(index).zip(&self.index.grid.axes) {
-            let _ = write!(out, "{},", axis.values[digit]);
-        }
-        match self.evaluate_row(index, rows) {
-            Ok(row) => {
-                let _ = write!(out, "true,{}", row.speed);
-                for w in &row.work {
-                    let _ = write!(out, ",{w}");
-                }
-                out.push_str(",,");
-                let a = &row.audit;
-                let _ = write!(
-                    out,
-                    "{},{},{},{},{},{},{},{},",
-                    a.w_handle_j, a.w_slip_j, a.w_prop_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.implied_slip_j, a.creates_energy
-                );
-                if let Some(r) = a.blade_law_ratio {
-                    let _ = write!(out, "{r}");
-                }
-                // The rower-motion source (docs/cli.md: columns are only ever added at the end).
+        let result = self.evaluate_row(index, rows);
+        let band = match &result {
+            Ok(row) if columns.has_band() => self.change_band(index, row.speed - self.baseline_mps, ends),
+            _ => None,
+        };
+        for (k, column) in columns.columns().iter().enumerate() {
+            if k > 0 {
                 out.push(',');
-                out.push_str(self.rower_motion());
-                out.push(',');
-                if let Some(band) = self.change_band(index, row.speed - self.baseline_mps, ends) {
-                    let _ = write!(out, "{},{}", band.low_mps, band.high_mps);
-                } else {
-                    out.push(',');
-                }
-                out.push('\n');
-                best.offer(index, row.speed);
-                (true, a.creates_energy)
             }
-            Err(r) => {
-                out.push_str("false,");
-                for _ in 0..self.index.rowers() {
-                    out.push(',');
+            self.cell(*column, index, &result, band.as_ref(), out);
+        }
+        out.push('\n');
+        match result {
+            Ok(row) => {
+                best.offer(index, row.speed);
+                (true, row.audit.creates_energy)
+            }
+            Err(_) => (false, false),
+        }
+    }
+
+    /// One cell of row `index` at the table's precision (crate::precision);
+    /// an infeasible row keeps its axes, `feasible`, `reason` and
+    /// `rower_motion` and leaves every number empty.
+    fn cell(&self, column: CsvColumn, index: u64, result: &Result<Row, String>, band: Option<&ChangeBand>, out: &mut String) {
+        match (column, result) {
+            (CsvColumn::Axis(a), _) => push_trimmed(out, self.index.grid.axes[a].values[self.index.digit(index, a)], AXIS_DECIMALS),
+            (CsvColumn::Feasible, r) => out.push_str(if r.is_ok() { "true" } else { "false" }),
+            (CsvColumn::Reason, Err(reason)) => push_csv_field(out, reason),
+            (CsvColumn::RowerMotion, _) => out.push_str(self.rower_motion()),
+            (_, Err(_)) | (CsvColumn::Reason, Ok(_)) => {}
+            (CsvColumn::MeanSpeed, Ok(row)) => push_fixed(out, row.speed, SPEED_DECIMALS),
+            (CsvColumn::Work(r), Ok(row)) => push_fixed(out, row.work[r], WORK_DECIMALS),
+            (CsvColumn::Audit(k), Ok(row)) => push_audit(out, k, &row.audit),
+            (CsvColumn::Band(k), Ok(_)) => {
+                if let Some(b) = band {
+                    push_fixed(out, if k == 0 { b.low_mps } else { b.high_mps }, SPEED_DECIMALS);
                 }
-                out.push(',');
-                push_csv_field(out, &r);
-                for _ in 0..AUDIT_COLUMNS.len() {
-                    out.push(',');
-                }
-                out.push(',');
-                out.push_str(self.rower_motion());
-                out.push_str(",,");
-                out.push('\n');
-                (false, false)
             }
         }
     }
@@ -327,6 +322,22 @@ fn push_csv_field(out: &mut String, field: &str) {
     }
 }
 
+/// Audit column `k` of [`AUDIT_COLUMNS`]: works in J at
+/// [`WORK_DECIMALS`], the flag, the ratio at [`RATIO_DECIMALS`] (empty
+/// without a fitted blade law).
+fn push_audit(out: &mut String, k: usize, a: &EnergyAudit) {
+    let work = [a.w_handle_j, a.w_slip_j, a.w_prop_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.implied_slip_j];
+    match k {
+        k if k < work.len() => push_fixed(out, work[k], WORK_DECIMALS),
+        7 => out.push_str(if a.creates_energy { "true" } else { "false" }),
+        _ => {
+            if let Some(r) = a.blade_law_ratio {
+                push_fixed(out, r, RATIO_DECIMALS);
+            }
+        }
+    }
+}
+
 /// The sweep table's column names (docs/cli.md `sweep --out`): the axes
 /// `r{seat}_{param}`, `feasible`, `mean_speed_mps`, `work_r{seat}_j` per
 /// rower, `reason`, the audit columns of docs/model.md §8 ([`AUDIT_COLUMNS`])
@@ -346,14 +357,10 @@ pub fn sweep_columns(grid: &Grid, seats: &[rowdyn_dynamics::Seat]) -> Vec<String
 /// `rower_motion`: empty when the session's speed has no band.
 pub const BAND_COLUMNS: [&str; 2] = ["mean_speed_change_low_mps", "mean_speed_change_high_mps"];
 
-/// The CSV header of a sweep of `grid` over a crew with `seats`
-/// ([`sweep_columns`] and [`BAND_COLUMNS`], comma-separated, with its newline).
+/// The CSV header of a sweep of `grid` over a crew with `seats` in the
+/// default columns ([`CsvColumns::default_for`]), with its newline.
 pub fn csv_header(grid: &Grid, seats: &[rowdyn_dynamics::Seat]) -> String {
-    let mut columns = sweep_columns(grid, seats);
-    columns.extend(BAND_COLUMNS.iter().map(|c| (*c).to_owned()));
-    let mut header = columns.join(",");
-    header.push('\n');
-    header
+    CsvColumns::default_for(grid, seats).header()
 }
 
 /// Runs the grid on `threads` threads (0 = all cores), writing CSV rows to
@@ -398,6 +405,23 @@ pub fn run_sweep_observed(
     sweep_with_budget(model, grid, threads, writer, progress, TABLE_BYTES)
 }
 
+/// As [`run_sweep_observed`], writing the chosen `columns`
+/// ([`CsvColumns::parse`], docs/cli.md `--columns`) instead of the default.
+///
+/// # Errors
+///
+/// As [`run_sweep`].
+pub fn run_sweep_columns(
+    model: &RiggingModel,
+    grid: &Grid,
+    columns: &CsvColumns,
+    threads: usize,
+    writer: &mut impl Write,
+    progress: &SweepProgress<'_>,
+) -> Result<SweepSummary, RiggingError> {
+    sweep_csv(model, grid, Some(columns), threads, writer, progress, TABLE_BYTES)
+}
+
 /// [`run_sweep_observed`] with a memory budget for the tables (tests use 0
 /// to evaluate every rower per configuration).
 #[doc(hidden)]
@@ -409,12 +433,33 @@ pub fn sweep_with_budget(
     progress: &SweepProgress<'_>,
     table_bytes: usize,
 ) -> Result<SweepSummary, RiggingError> {
+    sweep_csv(model, grid, None, threads, writer, progress, table_bytes)
+}
+
+/// The one CSV sweep: `columns` or the default ones.
+fn sweep_csv(
+    model: &RiggingModel,
+    grid: &Grid,
+    columns: Option<&CsvColumns>,
+    threads: usize,
+    writer: &mut impl Write,
+    progress: &SweepProgress<'_>,
+    table_bytes: usize,
+) -> Result<SweepSummary, RiggingError> {
     let start = Instant::now();
     let pool = pool(threads)?;
     let index = GridIndex::new(grid, &model.seats())?;
     let plan = Plan::new(model, &index, &pool, progress.tables, table_bytes);
     let total = index.configurations();
-    writer.write_all(csv_header(grid, &model.seats()).as_bytes())?;
+    let default_columns;
+    let columns = match columns {
+        Some(c) => c,
+        None => {
+            default_columns = CsvColumns::default_for(grid, &model.seats());
+            &default_columns
+        }
+    };
+    writer.write_all(columns.header().as_bytes())?;
     let task = plan.task();
     let mut feasible = 0u64;
     let mut energy_creating = 0u64;
@@ -427,13 +472,13 @@ pub fn sweep_with_budget(
             tasks
                 .par_iter()
                 .map(|&s| {
-                    let mut out = String::with_capacity(160 * task as usize);
+                    let mut out = String::with_capacity(96 * task as usize);
                     let (mut ok, mut creating) = (0, 0);
                     let mut b = Best::default();
                     let mut rows = plan.rows();
                     let mut ends = plan.end_rows();
                     for index in s..(s + task).min(chunk_end) {
-                        let (f, c) = plan.row(index, &mut out, &mut b, rows.as_mut(), &mut ends);
+                        let (f, c) = plan.row(index, columns, &mut out, &mut b, rows.as_mut(), &mut ends);
                         ok += u64::from(f);
                         creating += u64::from(c);
                     }

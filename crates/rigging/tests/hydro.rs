@@ -188,7 +188,9 @@ fn closure_holds_over_a_grid() {
     )
     .unwrap();
     let mut out = Vec::new();
-    let summary = run_sweep(&hydro, &grid, 2, &mut out).unwrap();
+    let all = rowdyn_rigging::CsvColumns::all(&grid, &hydro.seats());
+    let progress = rowdyn_rigging::SweepProgress { tables: &|_, _| {}, rows: &|_| {} };
+    let summary = rowdyn_rigging::run_sweep_columns(&hydro, &grid, &all, 2, &mut out, &progress).unwrap();
     assert_eq!(summary.feasible, 24);
     assert_eq!(summary.energy_creating, 0);
     let text = String::from_utf8(out).unwrap();
@@ -202,9 +204,10 @@ fn closure_holds_over_a_grid() {
         let closure = get("closure_j") / get("w_handle_j");
         worst = worst.max(closure.abs());
         assert!(get("w_slip_j") > 0.0 && f[col("creates_energy")] == "false", "{line}");
-        // The CSV's closure is the closure of its own columns.
+        // The CSV's closure is the closure of its own columns, to the
+        // rounding of five numbers at 0.01 J (rowdyn_rigging::precision).
         let own = get("w_handle_j") - get("w_slip_j") - get("w_drag_j") - get("w_crew_j");
-        assert!((own - get("closure_j")).abs() < 1e-6, "{line}");
+        assert!((own - get("closure_j")).abs() <= 0.025 + 1e-9, "{line}");
         assert!((get("w_prop_j") - get("w_drag_j") - get("w_crew_j")).abs() < 1e-4 * get("w_handle_j"), "{line}");
     }
     eprintln!("worst closure over the grid: {worst:.2e} of W_handle");
@@ -215,7 +218,8 @@ fn closure_holds_over_a_grid() {
     let direct = hydro.evaluate(&by_seat(&[c1, c2])).unwrap();
     let row = text.lines().nth(24).unwrap();
     let v: f64 = row.split(',').nth(5).unwrap().parse().unwrap();
-    assert!((v - direct.mean_speed_mps).abs() < 1e-8, "{v} vs {}", direct.mean_speed_mps);
+    // To the CSV's 6 decimals (rowdyn_rigging::precision).
+    assert!((v - direct.mean_speed_mps).abs() <= 5e-7, "{v} vs {}", direct.mean_speed_mps);
 }
 
 #[test]
@@ -235,21 +239,19 @@ fn warm_started_sweep_rows_are_the_cold_solves() {
         1000,
     )
     .unwrap();
-    let mut out = Vec::new();
-    run_sweep(&rigging, &grid, 1, &mut out).unwrap();
-    let text = String::from_utf8(out).unwrap();
-    for (index, line) in text.lines().skip(1).enumerate() {
-        let f: Vec<&str> = line.split(',').collect();
-        let (stretcher, inboard): (f64, f64) = (f[0].parse().unwrap(), f[1].parse().unwrap());
+    // The full-precision table (the CSV rounds to the model's resolution).
+    let table = rowdyn_rigging::run_sweep_table(&rigging, &grid, 1, &|_| {}).unwrap();
+    for index in 0..table.len() {
+        let (stretcher, inboard) = (table.axis_values[0][index], table.axis_values[1][index]);
         let changes = [
             RiggingChange { foot_stretcher_m: stretcher, ..RiggingChange::NONE },
             RiggingChange { inboard_m: inboard, ..RiggingChange::NONE },
         ];
         let cold = hydro.summary(&changes, None).unwrap();
-        let v: f64 = f[3].parse().unwrap();
+        let v = table.mean_speed_mps[index];
         assert!((v - cold.mean_speed_mps).abs() < 1e-8, "row {index}: {v} vs {}", cold.mean_speed_mps);
         for (k, w) in cold.work_j.iter().enumerate() {
-            let row: f64 = f[4 + k].parse().unwrap();
+            let row = table.work_j[k][index];
             assert!((row - w).abs() < 1e-7 * w, "row {index} rower {k}: {row} vs {w}");
         }
     }

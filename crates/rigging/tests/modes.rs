@@ -15,6 +15,7 @@ fn rig(mode: Mode) -> RiggingModel {
     RiggingModel::with_options(&lw2x(), &lw2x_correction(), RiggingOptions { mode, ..Default::default() }).unwrap()
 }
 
+/// The CSV's speeds, at its 6 decimals (`rowdyn_rigging::precision`): compared to 5e-7.
 fn csv_speeds(text: &str) -> Vec<f64> {
     text.lines().skip(1).map(|l| l.split(',').nth(3).unwrap().parse().unwrap()).collect()
 }
@@ -108,12 +109,12 @@ fn power_constrained_sweep_keeps_work_columns_at_baseline() {
         let f: Vec<&str> = line.split(',').collect();
         for i in 0..2 {
             let w: f64 = f[4 + i].parse().unwrap();
-            assert!((w - power.baseline_work_j()[i]).abs() < 1e-9, "{line}");
+            assert!((w - power.baseline_work_j()[i]).abs() <= 0.005 + 1e-9, "{line}");
         }
     }
     let v = csv_speeds(&text);
     let direct = power.evaluate(&by_seat(&[change(0.04, 0.0), change(0.04, 0.0)])).unwrap().mean_speed_mps;
-    assert!((v[8] - direct).abs() < 1e-9);
+    assert!((v[8] - direct).abs() <= 5e-7);
     assert_eq!(s.best.unwrap().index, 8);
 }
 
@@ -175,8 +176,8 @@ fn periodic_trends_hold() {
     assert_eq!(s.feasible, 9);
     let v = csv_speeds(&String::from_utf8(out).unwrap());
     let corner = periodic.evaluate(&by_seat(&[change(0.04, 0.0), change(0.04, 0.0)])).unwrap().mean_speed_mps;
-    assert!((v[8] - corner).abs() < 1e-9, "{} vs {corner}", v[8]);
-    assert!((v[4] - base).abs() < 1e-9);
+    assert!((v[8] - corner).abs() <= 5e-7, "{} vs {corner}", v[8]);
+    assert!((v[4] - base).abs() <= 5e-7);
     for a in 0..3 {
         for b in 0..2 {
             assert!(v[3 * a + b + 1] > v[3 * a + b] && v[3 * (b + 1) + a] > v[3 * b + a], "{v:?}");

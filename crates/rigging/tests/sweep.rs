@@ -5,7 +5,10 @@ mod common;
 use std::path::PathBuf;
 
 use common::{by_seat, fixture, inboard_grid, lw2x, lw2x_correction, seat};
-use rowdyn_rigging::{run_sweep, Axis, Grid, Param, RiggingChange, RiggingError, RiggingModel, SweepFile};
+use rowdyn_rigging::{
+    run_sweep, run_sweep_columns, Axis, CsvColumns, Grid, GridError, Param, RiggingChange, RiggingError, RiggingModel, SweepFile,
+    SweepProgress,
+};
 
 fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
     let mut lines = text.lines();
@@ -24,12 +27,11 @@ fn three_by_three_inboard_grid_rises_and_is_additive() {
     assert_eq!(summary.feasible, 9);
     let text = String::from_utf8(out).unwrap();
     let (header, rows) = parse_csv(&text);
-    // docs/cli.md's columns in their order, then the energy audit (docs/model.md §8) and the rower-motion source appended.
+    // docs/cli.md's columns in their order, then the default's part of the
+    // energy audit (docs/model.md §8) and the band.
     assert_eq!(header[..7], ["r1_inboard", "r2_inboard", "feasible", "mean_speed_mps", "work_r1_j", "work_r2_j", "reason"]);
-    let audit_end = 7 + rowdyn_rigging::AUDIT_COLUMNS.len();
-    assert_eq!(header[7..audit_end], rowdyn_rigging::AUDIT_COLUMNS);
-    assert_eq!(header[audit_end], "rower_motion");
-    assert_eq!(header[audit_end + 1..], rowdyn_rigging::BAND_COLUMNS);
+    assert_eq!(header[7..9], ["closure_j", "creates_energy"]);
+    assert_eq!(header[9..], rowdyn_rigging::BAND_COLUMNS);
     assert_eq!(rows.len(), 9);
     let v: Vec<f64> = rows.iter().map(|r| r[3].parse().unwrap()).collect();
     // Row-major: r1 slow, r2 fast. Rises along every row and column.
@@ -51,9 +53,10 @@ fn three_by_three_inboard_grid_rises_and_is_additive() {
     let two = rig.evaluate(&by_seat(&[change(0.0), change(0.04)])).unwrap().mean_speed_mps;
     let corner = rig.evaluate(&by_seat(&[change(0.04), change(0.04)])).unwrap().mean_speed_mps;
     assert!((corner - (one + two - base)).abs() < 1e-9, "{corner} vs {}", one + two - base);
-    // The sweep's sum-of-scalars agrees with direct integration.
-    assert!((v[8] - corner).abs() < 1e-9, "{} vs {corner}", v[8]);
-    assert!((v[4] - rig.baseline_mean_speed_mps()).abs() < 1e-9);
+    // The sweep's sum-of-scalars agrees with direct integration, to the
+    // table's 6 decimals (rowdyn_rigging::precision).
+    assert!((v[8] - corner).abs() <= 5e-7, "{} vs {corner}", v[8]);
+    assert!((v[4] - rig.baseline_mean_speed_mps()).abs() <= 5e-7);
     let best = summary.best.unwrap();
     assert_eq!(best.index, 8);
     assert_eq!(best.values, vec![0.04, 0.04]);
@@ -192,6 +195,94 @@ fn for_sweep_takes_mode_and_options_from_the_file() {
         assert_eq!(a, b);
         let c = RiggingChange { inboard_m: 0.04, ..RiggingChange::NONE };
         let v: f64 = parse_csv(&String::from_utf8(a).unwrap()).1[8][3].parse().unwrap();
-        assert!((v - by_hand.evaluate(&by_seat(&[c, c])).unwrap().mean_speed_mps).abs() < 1e-9, "{mode:?}");
+        assert!((v - by_hand.evaluate(&by_seat(&[c, c])).unwrap().mean_speed_mps).abs() <= 5e-7, "{mode:?}");
+    }
+}
+
+/// A double's four-axis grid (the README's lw2x_grid shape).
+fn four_axis_grid(steps: usize) -> Grid {
+    let axis = |s: usize, param: Param, lo: f64, hi: f64| Axis {
+        seat: seat(s),
+        param,
+        values: (0..steps).map(|k| lo + (hi - lo) * k as f64 / (steps - 1) as f64).collect(),
+    };
+    Grid {
+        axes: vec![
+            axis(1, Param::Inboard, -0.04, 0.04),
+            axis(1, Param::FootStretcher, -0.05, 0.05),
+            axis(2, Param::Inboard, -0.04, 0.04),
+            axis(2, Param::FootStretcher, -0.05, 0.05),
+        ],
+    }
+}
+
+fn csv_of(rig: &RiggingModel, grid: &Grid, columns: &CsvColumns) -> String {
+    let mut out = Vec::new();
+    let progress = SweepProgress { tables: &|_, _| {}, rows: &|_| {} };
+    run_sweep_columns(rig, grid, columns, 2, &mut out, &progress).unwrap();
+    String::from_utf8(out).unwrap()
+}
+
+/// docs/cli.md `sweep --out`: the default row of a double's four axes is at
+/// most 100 bytes, and each of its cells is the cell of the same name in
+/// `--columns all`.
+#[test]
+fn the_default_columns_keep_a_row_short_and_equal_the_full_table() {
+    let crew = lw2x();
+    let rig = RiggingModel::thesis(&crew, &lw2x_correction()).unwrap();
+    let grid = four_axis_grid(5);
+    let seats = rig.seats();
+    let default = CsvColumns::default_for(&grid, &seats);
+    let mut out = Vec::new();
+    run_sweep(&rig, &grid, 2, &mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    assert_eq!(text, csv_of(&rig, &grid, &default), "run_sweep writes the default columns");
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), 625);
+    // Feasible rows; an infeasible one carries its reason, a sentence.
+    let longest = rows.iter().filter(|r| r.contains(",true,")).map(|r| r.len() + 1).max().unwrap();
+    let mean = rows.iter().map(|r| r.len() + 1).sum::<usize>() as f64 / rows.len() as f64;
+    assert!(longest <= 100 && mean <= 80.0, "longest feasible row {longest} B, mean {mean:.1} B");
+    let (full_header, full_rows) = parse_csv(&csv_of(&rig, &grid, &CsvColumns::all(&grid, &seats)));
+    let (header, rows) = parse_csv(&text);
+    for (r, (row, full)) in rows.iter().zip(&full_rows).enumerate() {
+        for (name, cell) in header.iter().zip(row) {
+            let k = full_header.iter().position(|n| n == name).unwrap();
+            assert_eq!(cell, &full[k], "row {r}, column {name}");
+        }
+    }
+    // Numbers at the stated precision: 6 decimals of m/s, 2 of J.
+    let feasible = rows.iter().find(|r| r[4] == "true").unwrap();
+    assert_eq!(feasible[5].split('.').nth(1).map(str::len), Some(6), "{feasible:?}");
+    assert_eq!(feasible[6].split('.').nth(1).map(str::len), Some(2), "{feasible:?}");
+    assert_eq!(feasible[9].split('.').nth(1).map(str::len), Some(2), "{feasible:?}");
+}
+
+#[test]
+fn columns_are_chosen_by_name_and_group_in_the_table_order() {
+    let crew = lw2x();
+    let rig = RiggingModel::thesis(&crew, &lw2x_correction()).unwrap();
+    let grid = inboard_grid();
+    let seats = rig.seats();
+    let chosen = CsvColumns::parse("w_handle_j, mean_speed_mps,axes,mean_speed_mps", &grid, &seats).unwrap();
+    assert_eq!(chosen.names(), ["r1_inboard", "r2_inboard", "mean_speed_mps", "w_handle_j"]);
+    let text = csv_of(&rig, &grid, &chosen);
+    let (header, rows) = parse_csv(&text);
+    assert_eq!(header, chosen.names());
+    assert!(rows.iter().all(|r| r.len() == 4 && r[3].parse::<f64>().unwrap() > 0.0), "{rows:?}");
+    let work = CsvColumns::parse("work,band", &grid, &seats).unwrap();
+    assert_eq!(work.names(), ["work_r1_j", "work_r2_j", "mean_speed_change_low_mps", "mean_speed_change_high_mps"]);
+    let all = CsvColumns::parse("all", &grid, &seats).unwrap();
+    assert_eq!(all, CsvColumns::all(&grid, &seats));
+    assert_eq!(CsvColumns::parse("default,all", &grid, &seats).unwrap(), all);
+    assert!(all.names().iter().any(|n| n == "rower_motion") && all.names().len() == 2 + 2 + 2 + 1 + 9 + 1 + 2);
+    for bad in ["mean_speed", "", "axes,,work", "r3_inboard"] {
+        match CsvColumns::parse(bad, &grid, &seats) {
+            Err(GridError::UnknownColumn { name, allowed }) => {
+                assert!(allowed.contains("default") && allowed.contains("w_handle_j"), "{allowed}");
+                assert!(bad.split(',').any(|w| w.trim() == name), "{bad}: {name}");
+            }
+            other => panic!("{bad}: {other:?}"),
+        }
     }
 }

@@ -5,12 +5,16 @@
 mod common;
 
 use common::{inboard_grid, lw2x, lw2x_correction, seat};
-use rowdyn_rigging::{run_sweep, run_sweep_table, Axis, Grid, Mode, Param, RiggingModel, RiggingOptions, SweepTable};
+use rowdyn_rigging::{
+    run_sweep_columns, run_sweep_table, Axis, CsvColumns, Grid, Mode, Param, RiggingModel, RiggingOptions, SweepProgress, SweepTable,
+};
 
-/// Every cell of `table` formatted as the CSV writer formats it.
-/// The table as the CSV writes it; the band columns (`BAND_COLUMNS`) are the
-/// CSV's alone and empty here: these sessions give their mean speed.
+/// The table as the CSV writes it in every column (`--columns all`), at the
+/// table's precision (`rowdyn_rigging::precision`); the band columns
+/// (`BAND_COLUMNS`) are the CSV's alone and empty here: these sessions give
+/// their mean speed.
 fn as_csv(table: &SweepTable) -> String {
+    use rowdyn_rigging::precision::{push_fixed, push_trimmed, AXIS_DECIMALS, RATIO_DECIMALS, SPEED_DECIMALS, WORK_DECIMALS};
     let mut out = table.columns.join(",");
     for column in rowdyn_rigging::BAND_COLUMNS {
         out.push_str(&format!(",{column}"));
@@ -18,27 +22,25 @@ fn as_csv(table: &SweepTable) -> String {
     out.push('\n');
     for k in 0..table.len() {
         for column in &table.axis_values {
-            out.push_str(&format!("{},", column[k]));
+            push_trimmed(&mut out, column[k], AXIS_DECIMALS);
+            out.push(',');
         }
         if table.feasible[k] {
-            out.push_str(&format!("true,{}", table.mean_speed_mps[k]));
+            out.push_str("true,");
+            push_fixed(&mut out, table.mean_speed_mps[k], SPEED_DECIMALS);
             for w in &table.work_j {
-                out.push_str(&format!(",{}", w[k]));
+                out.push(',');
+                push_fixed(&mut out, w[k], WORK_DECIMALS);
             }
+            out.push_str(",,");
             let a = &table.audit;
-            out.push_str(&format!(
-                ",,{},{},{},{},{},{},{},{},",
-                a.w_handle_j[k],
-                a.w_slip_j[k],
-                a.w_prop_j[k],
-                a.w_drag_j[k],
-                a.w_crew_j[k],
-                a.closure_j[k],
-                a.implied_slip_j[k],
-                a.creates_energy[k]
-            ));
+            for work in [a.w_handle_j[k], a.w_slip_j[k], a.w_prop_j[k], a.w_drag_j[k], a.w_crew_j[k], a.closure_j[k], a.implied_slip_j[k]] {
+                push_fixed(&mut out, work, WORK_DECIMALS);
+                out.push(',');
+            }
+            out.push_str(&format!("{},", a.creates_energy[k]));
             if !a.blade_law_ratio[k].is_nan() {
-                out.push_str(&format!("{}", a.blade_law_ratio[k]));
+                push_fixed(&mut out, a.blade_law_ratio[k], RATIO_DECIMALS);
             }
             out.push_str(&format!(",{},,\n", table.rower_motion));
         } else {
@@ -62,7 +64,9 @@ fn as_csv(table: &SweepTable) -> String {
 
 fn both(rig: &RiggingModel, grid: &Grid, threads: usize) -> (String, SweepTable) {
     let mut csv = Vec::new();
-    let summary = run_sweep(rig, grid, threads, &mut csv).unwrap();
+    let all = CsvColumns::all(grid, &rig.seats());
+    let progress = SweepProgress { tables: &|_, _| {}, rows: &|_| {} };
+    let summary = run_sweep_columns(rig, grid, &all, threads, &mut csv, &progress).unwrap();
     let table = run_sweep_table(rig, grid, threads, &|_| {}).unwrap();
     let (mut a, mut b) = (summary, table.summary.clone());
     a.elapsed_s = 0.0;
