@@ -186,7 +186,8 @@ fn a_sweep_over_catch_shifts_agrees_with_evaluate_in_every_mode() {
             let change = grid.change(&grid.values(k as u64));
             let direct = rig.evaluate(&change).unwrap().mean_speed_mps;
             let swept: f64 = cells[4].parse().unwrap();
-            assert!((swept - direct).abs() < 1e-9, "{mode:?} row {k}: {swept} vs {direct}");
+            assert!((swept - direct).abs() <= 5e-7, "{mode:?} row {k}: {swept} vs {direct}");
+            // the CSV's 6 decimals
         }
     }
 }
@@ -257,8 +258,8 @@ fn in_hydrodynamic_mode_a_shift_past_the_stroke_is_a_named_infeasible_row() {
     assert!(table.lines().nth(3).unwrap().contains("past the stroke"), "{table}");
     // The sweep's rows are the evaluations.
     let row = |k: usize| table.lines().nth(k + 1).unwrap().split(',').nth(2).unwrap().parse::<f64>().unwrap();
-    assert!((row(0) - rig.evaluate(&shift(&[(2, -15.0)])).unwrap().mean_speed_mps).abs() < 1e-9);
-    assert!((row(1) - rig.evaluate(&CrewChange::none()).unwrap().mean_speed_mps).abs() < 1e-9);
+    assert!((row(0) - rig.evaluate(&shift(&[(2, -15.0)])).unwrap().mean_speed_mps).abs() <= 5e-7);
+    assert!((row(1) - rig.evaluate(&CrewChange::none()).unwrap().mean_speed_mps).abs() <= 5e-7);
 }
 
 #[test]
