@@ -30,9 +30,26 @@ pub const RATIO_DECIMALS: u32 = 4;
 /// Decimals of an axis value, before trailing zeros are dropped.
 pub const AXIS_DECIMALS: u32 = 9;
 
-/// The largest scaled magnitude written through an integer: below 2⁵³, so
-/// `value·10^decimals` rounds to an exact integer.
-const EXACT_INTEGER: f64 = 9.0e15;
+/// The largest scaled magnitude written through an integer: below 2⁵², so
+/// `value·10^decimals + ½` is exact and truncates to the nearest integer.
+const EXACT_INTEGER: f64 = 4.0e15;
+
+/// `10^k` for the decimals written through an integer.
+const POWERS_OF_TEN: [u64; 13] = [
+    1,
+    10,
+    100,
+    1_000,
+    10_000,
+    100_000,
+    1_000_000,
+    10_000_000,
+    100_000_000,
+    1_000_000_000,
+    10_000_000_000,
+    100_000_000_000,
+    1_000_000_000_000,
+];
 
 /// Appends `value` with exactly `decimals` digits after the point, rounded
 /// to nearest (`-0.0000001` at 6 decimals is `0.000000`, with no sign).
@@ -41,21 +58,25 @@ const EXACT_INTEGER: f64 = 9.0e15;
 /// Dragon fallback) and `ryu` only writes the shortest round-trip form;
 /// neither writes a fixed number of decimals at the cost of one integer
 /// division, which is what a table of millions of rows needs. A value
-/// beyond 9·10¹⁵ at that scale (never a speed or a work) falls back to `{:.N}`.
+/// beyond 4·10¹⁵ at that scale (never a speed or a work), or more than 12
+/// decimals, falls back to `{:.N}`.
 pub fn push_fixed(out: &mut String, value: f64, decimals: u32) {
-    let scale = 10f64.powi(decimals as i32);
-    let scaled = (value * scale).round();
+    let Some(&unit) = POWERS_OF_TEN.get(decimals as usize) else {
+        let _ = write!(out, "{value:.prec$}", prec = decimals as usize);
+        return;
+    };
+    let scaled = value * unit as f64;
     if !(scaled.abs() < EXACT_INTEGER) {
         let _ = write!(out, "{value:.prec$}", prec = decimals as usize);
         return;
     }
-    #[allow(clippy::cast_possible_truncation)] // |scaled| < 2⁵³: exact
-    let scaled = scaled as i64;
-    if scaled < 0 {
+    // Half away from zero, as `f64::round`, by the truncating cast (no libm
+    // call): exact below 2⁵² where adding ½ is exact.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let magnitude = (scaled.abs() + 0.5) as u64;
+    if scaled < 0.0 && magnitude > 0 {
         out.push('-');
     }
-    let magnitude = scaled.unsigned_abs();
-    let unit = 10u64.pow(decimals);
     let mut digits = itoa::Buffer::new();
     out.push_str(digits.format(magnitude / unit));
     if decimals > 0 {
@@ -132,6 +153,7 @@ mod tests {
     fn huge_values_fall_back_to_the_standard_format() {
         assert_eq!(fixed(1e300, 2), format!("{:.2}", 1e300));
         assert_eq!(fixed(-2e16, 2), format!("{:.2}", -2e16));
+        assert_eq!(fixed(0.1, 15), format!("{:.15}", 0.1));
     }
 
     #[test]

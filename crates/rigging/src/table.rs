@@ -138,7 +138,7 @@ pub(crate) struct Row {
     /// Mean boat speed (m/s).
     pub(crate) speed: f64,
     /// Handle work per rower, bow first (J).
-    pub(crate) work: Vec<f64>,
+    pub(crate) work: PerRower<f64>,
     /// Its energy audit (docs/model.md §8).
     pub(crate) audit: EnergyAudit,
 }

@@ -142,7 +142,7 @@ impl RowSolver for HydroRows<'_, '_> {
                 None => near.clone(),
             });
             let summary = engine.model.summary(&changes, warm.as_ref()).map_err(|e| e.to_string())?;
-            let row = Row { speed: summary.mean_speed_mps, work: summary.work_j.clone(), audit: summary.audit };
+            let row = Row { speed: summary.mean_speed_mps, work: summary.work_j.iter().copied().collect(), audit: summary.audit };
             // Two lines of the second-to-last axis back are enough.
             let keep = grid.axes.last().map_or(1, |a| 2 * a.size as usize + 2).min(1024);
             if solved.len() >= keep {
