@@ -183,6 +183,23 @@ impl Baseline {
         if span <= 0.0 {
             fail!(found, bad(span_name, span, "must be > 0".to_owned()));
         }
+        // A changed parameter stays within real equipment (Limits::equipment).
+        let ranges = &limits.equipment;
+        let (span_range, length_range, inboard_range, kind) = if r.sweep {
+            (ranges.spread_m, ranges.sweep_oar_length_m, ranges.sweep_inboard_m, "a sweep oar")
+        } else {
+            (ranges.span_m, ranges.scull_length_m, ranges.scull_inboard_m, "a scull")
+        };
+        for (changed, name, value, range) in [
+            (change.span_m != 0.0, span_name, span, span_range),
+            (change.oar_length_m != 0.0, "oar_length", length, length_range),
+            (change.inboard_m != 0.0, "inboard", inboard, inboard_range),
+        ] {
+            if changed && !(range[0]..=range[1]).contains(&value) {
+                let limit = format!("must stay within {}–{} m for {kind} (the range of real equipment)", range[0], range[1]);
+                fail!(found, bad(name, value, limit));
+            }
+        }
         if change.foot_stretcher_m > limits.stretcher_stern_of_pin_m {
             fail!(
                 found,

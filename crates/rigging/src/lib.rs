@@ -118,7 +118,7 @@ pub use hydro::{HydroModel, HydroSummary};
 pub use mode::Mode;
 pub use model::{RiggingModel, SpeedBand};
 pub use optimise::{optimise_bounded, OptimiseOptions};
-pub use options::{Limits, RiggingOptions};
+pub use options::{EquipmentRanges, Limits, RiggingOptions};
 pub use outcome::{EnergyAudit, Outcome, PeriodicSolution, RowerOutcome, RowerSummary, CLOSURE_TOLERANCE_SHARE};
 pub use param::Param;
 pub use refine::{refine_best, RefineOptions, FULL_STENCIL_AXES};

@@ -18,6 +18,46 @@ pub struct Limits {
     pub stretcher_stern_of_pin_m: f64,
     /// How much neighbouring rowers' spaces may close (`Δx_stern − Δx_bow`) (m).
     pub rower_clearance_m: f64,
+    /// What a changed rigging may reach, sculls and sweep oars apart: the
+    /// range of real equipment. The session's own rigging is never refused
+    /// by it (it was measured); a change that leaves the range is.
+    #[serde(default)]
+    pub equipment: EquipmentRanges,
+}
+
+/// The ranges of real rowing equipment that a rigging change must stay in
+/// (m, `[least, most]`). Wide on purpose: they catch a change no boat can
+/// be rigged to (a span of 6.58 m), not an unusual but possible one. Racing
+/// sculls are 2.84–2.98 m long with 0.86–0.90 m inboard on a 1.56–1.62 m
+/// span; sweep oars 3.66–3.82 m with 1.12–1.18 m inboard on a 0.82–0.88 m
+/// spread.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EquipmentRanges {
+    /// A sculler's span.
+    pub span_m: [f64; 2],
+    /// A sweep rower's spread (pin to the boat's centre line).
+    pub spread_m: [f64; 2],
+    /// A scull's length.
+    pub scull_length_m: [f64; 2],
+    /// A sweep oar's length.
+    pub sweep_oar_length_m: [f64; 2],
+    /// A scull's inboard.
+    pub scull_inboard_m: [f64; 2],
+    /// A sweep oar's inboard.
+    pub sweep_inboard_m: [f64; 2],
+}
+
+impl Default for EquipmentRanges {
+    fn default() -> Self {
+        EquipmentRanges {
+            span_m: [1.30, 1.80],
+            spread_m: [0.70, 1.00],
+            scull_length_m: [2.50, 3.20],
+            sweep_oar_length_m: [3.30, 4.10],
+            scull_inboard_m: [0.75, 1.00],
+            sweep_inboard_m: [0.95, 1.30],
+        }
+    }
 }
 
 impl Default for Limits {
@@ -26,7 +66,13 @@ impl Default for Limits {
     /// neighbours' spaces may close by 0.15 m. docs/model.md gives no numbers for
     /// these: they are conservative values of rowdyn's, settable here.
     fn default() -> Self {
-        Limits { hull_width_m: None, max_handle_overlap_m: 0.30, stretcher_stern_of_pin_m: 0.40, rower_clearance_m: 0.15 }
+        Limits {
+            hull_width_m: None,
+            max_handle_overlap_m: 0.30,
+            stretcher_stern_of_pin_m: 0.40,
+            rower_clearance_m: 0.15,
+            equipment: EquipmentRanges::default(),
+        }
     }
 }
 

@@ -291,8 +291,10 @@ fn section7_audit_flags_what_the_water_could_not_deliver() {
     }
     // The periodic steady state of a lever that long: more speed than the
     // work pays for, and the audit says so.
-    // (The handle-overlap check would stop a sculler's inboard this long.)
-    let limits = rowdyn_rigging::Limits { max_handle_overlap_m: 1.0, ..Default::default() };
+    // (The handle-overlap check and the range of real sculls would stop a
+    // sculler's inboard this long.)
+    let equipment = rowdyn_rigging::EquipmentRanges { scull_inboard_m: [0.75, 1.10], ..Default::default() };
+    let limits = rowdyn_rigging::Limits { max_handle_overlap_m: 1.0, equipment, ..Default::default() };
     let periodic = RiggingModel::with_options(
         &crew,
         &correction,

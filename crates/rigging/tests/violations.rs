@@ -28,7 +28,8 @@ fn violations_list_every_failed_check_of_every_rower() {
     assert!(has(&["rower 1", "handle overlap", "must not exceed"]), "{text:#?}");
     assert!(has(&["rower 2", "foot_stretcher", "behind its own gate"]), "{text:#?}");
     assert!(has(&["rowers 1 and 2", "clearance"]), "{text:#?}");
-    assert_eq!(all.len(), 6, "{text:#?}");
+    assert!(has(&["rower 1", "inboard", "0.75–1 m for a scull"]), "{text:#?}");
+    assert_eq!(all.len(), 7, "{text:#?}");
     // evaluate stops at the first of them.
     match rig.evaluate(&changes).unwrap_err() {
         RiggingError::Infeasible(e) => assert_eq!(e, all[0]),
@@ -100,4 +101,36 @@ fn handle_force_is_the_power_over_the_angular_speed() {
             }
         }
     }
+}
+
+/// docs/model.md §7: a change stays within the range of real equipment, the
+/// span included; the session's own rigging is never refused by it.
+#[test]
+fn a_change_beyond_real_equipment_is_infeasible_and_names_the_range() {
+    let rig = RiggingModel::thesis(&lw2x(), &lw2x_correction()).unwrap();
+    // The case: a span of +5 m (1.58 → 6.58 m).
+    let wide = by_seat(&[RiggingChange { span_m: 5.0, ..RiggingChange::NONE }]);
+    let text: Vec<String> = rig.violations(&wide).unwrap().iter().map(ToString::to_string).collect();
+    assert!(text.iter().any(|t| t.contains("rower 1") && t.contains("span = 6.58") && t.contains("1.3–1.8 m for a scull")), "{text:#?}");
+    assert!(rig.evaluate(&wide).is_err());
+    // Made up: a scull lengthened to a sweep oar's 3.70 m, and an inboard of 0.70 m.
+    for change in [RiggingChange { oar_length_m: 0.82, ..RiggingChange::NONE }, RiggingChange { inboard_m: -0.18, ..RiggingChange::NONE }] {
+        let text: Vec<String> = rig.violations(&by_seat(&[change])).unwrap().iter().map(ToString::to_string).collect();
+        assert!(text.iter().any(|t| t.contains("the range of real equipment")), "{change:?}: {text:#?}");
+    }
+    // Inside the ranges nothing changes: ±4 cm of span, ±2 cm of oar.
+    for change in [RiggingChange { span_m: 0.04, ..RiggingChange::NONE }, RiggingChange { oar_length_m: -0.02, ..RiggingChange::NONE }] {
+        assert!(rig.violations(&by_seat(&[change])).unwrap().is_empty(), "{change:?}");
+    }
+    // The session's rigging is measured: with ranges that exclude it, the
+    // unchanged crew is still feasible, while any change of that parameter is not.
+    let narrow = rowdyn_rigging::Limits {
+        equipment: rowdyn_rigging::EquipmentRanges { span_m: [1.70, 1.80], ..Default::default() },
+        ..Default::default()
+    };
+    let options = RiggingOptions { mode: Mode::ForceConstrained, limits: narrow, ..Default::default() };
+    let strict = RiggingModel::with_options(&lw2x(), &lw2x_correction(), options).unwrap();
+    assert!(strict.violations(&CrewChange::none()).unwrap().is_empty());
+    assert!(strict.evaluate(&CrewChange::none()).is_ok());
+    assert!(!strict.violations(&by_seat(&[RiggingChange { span_m: 0.01, ..RiggingChange::NONE }])).unwrap().is_empty());
 }
