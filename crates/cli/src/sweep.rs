@@ -37,6 +37,10 @@ pub struct SweepArgs {
     /// The two axes of the heat maps, by column name (default: the first two).
     #[arg(long, value_name = "X,Y", value_delimiter = ',')]
     heatmap: Option<Vec<String>>,
+    /// The table's columns: names and the groups default, all, axes, work,
+    /// audit, band, comma-separated (default: `default`; docs/cli.md).
+    #[arg(long, value_name = "SPEC", conflicts_with = "optimise")]
+    columns: Option<String>,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
@@ -80,6 +84,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     }
     let grid = &prepared.grid;
     // Everything that can be refused is refused before the table is written.
+    let columns = prepared.columns(args.columns.as_deref()).map_err(|e| UsageError(format!("--columns: {e}")))?;
     let heat_axes = match (&args.plots, &args.heatmap) {
         (None, _) => None,
         (Some(_), Some(axes)) if axes.len() == 2 => Some((prepared.axis(&axes[0])?, prepared.axis(&axes[1])?)),
@@ -108,7 +113,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         Some(path) => {
             let mut out = AtomicFile::create(path)?;
             let summary = prepared
-                .run_observed(threads, out.writer(), &progress)
+                .run_observed(&columns, threads, out.writer(), &progress)
                 .with_context(|| format!("{}: writing the sweep table", path.display()))?;
             out.commit()?;
             summary
@@ -116,7 +121,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         None => {
             let stdout = std::io::stdout();
             let mut writer = BufWriter::with_capacity(1 << 20, stdout.lock());
-            match prepared.run_observed(threads, &mut writer, &progress).and_then(|s| Ok(writer.flush().map(|()| s)?)) {
+            match prepared.run_observed(&columns, threads, &mut writer, &progress).and_then(|s| Ok(writer.flush().map(|()| s)?)) {
                 Ok(summary) => summary,
                 // `rowdyn sweep … | head`: the reader has all it wants.
                 Err(RiggingError::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),

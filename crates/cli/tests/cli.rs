@@ -177,13 +177,13 @@ fn sweep_streams_the_cli_md_columns_and_summarises() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = std::fs::read_to_string(&csv).expect("csv");
     let mut lines = text.lines();
-    // docs/cli.md's columns in their order, then the energy audit (docs/model.md §8) and the rower-motion source.
+    // docs/cli.md's columns in their order, then the default's energy verdict
+    // (docs/model.md §8) and the band.
     assert_eq!(
         lines.next(),
         Some(
             "r1_inboard,r2_inboard,feasible,mean_speed_mps,work_r1_j,work_r2_j,reason,\
-             w_handle_j,w_slip_j,w_prop_j,w_drag_j,w_crew_j,closure_j,implied_slip_j,creates_energy,blade_law_ratio,rower_motion,\
-             mean_speed_change_low_mps,mean_speed_change_high_mps"
+             closure_j,creates_energy,mean_speed_change_low_mps,mean_speed_change_high_mps"
         )
     );
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').take(4).filter_map(|c| c.parse().ok()).collect()).collect();
@@ -522,7 +522,7 @@ fn a_gate_only_sweep_runs_on_the_crew_motion_and_names_it() {
         .arg(fixture("sweeps/w4x_24_gates_grid.ron"))
         .arg("--out")
         .arg(&csv)
-        .args(["--json", "-"])
+        .args(["--json", "-", "--columns", "all"])
         .output()
         .expect("run");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -566,4 +566,52 @@ fn segments_of_a_gate_only_eight_carry_skill_and_the_kinematic_model() {
         rowdyn().args(["analyze", "--segments"]).arg(fixture("sessions/m8+_28_gates/m8__28_gates_powerline.ron")).output().expect("run");
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("kinematic RMSE (skill, cv)") && text.contains("worse than a constant"), "{text}");
+}
+
+/// docs/cli.md `--columns`: every column, a chosen few in the table's order,
+/// and an unknown name refused before anything is written, naming the
+/// allowed ones.
+#[test]
+fn sweep_columns_are_chosen_and_unknown_ones_refused() {
+    let dir = std::env::temp_dir().join(format!("rowdyn-cli-columns-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let csv = dir.join("sweep.csv");
+    let run = |columns: &str| {
+        rowdyn()
+            .arg("sweep")
+            .arg(fixture("sweeps/lw2x_inboard.ron"))
+            .arg("--out")
+            .arg(&csv)
+            .args(["--columns", columns])
+            .output()
+            .expect("run")
+    };
+    let out = run("all");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    assert_eq!(
+        text.lines().next(),
+        Some(
+            "r1_inboard,r2_inboard,feasible,mean_speed_mps,work_r1_j,work_r2_j,reason,\
+             w_handle_j,w_slip_j,w_prop_j,w_drag_j,w_crew_j,closure_j,implied_slip_j,creates_energy,blade_law_ratio,rower_motion,\
+             mean_speed_change_low_mps,mean_speed_change_high_mps"
+        )
+    );
+    // A row at the table's precision: 6 decimals of m/s, 2 of J, 4 of the ratio.
+    let row: Vec<&str> = text.lines().nth(1).expect("row").split(',').collect();
+    assert_eq!(row[3].split('.').nth(1).map(str::len), Some(6), "{row:?}");
+    assert_eq!(row[7].split('.').nth(1).map(str::len), Some(2), "{row:?}");
+    assert_eq!(row[15].split('.').nth(1).map(str::len), Some(4), "{row:?}");
+    let out = run("w_handle_j,axes,mean_speed_mps");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    assert_eq!(text.lines().next(), Some("r1_inboard,r2_inboard,mean_speed_mps,w_handle_j"));
+    assert_eq!(text.lines().count(), 10);
+    std::fs::remove_file(&csv).expect("remove");
+    let out = run("mean_speed");
+    assert_eq!(out.status.code(), Some(2), "a usage error");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("--columns") && stderr.contains("`mean_speed`") && stderr.contains("mean_speed_mps"), "{stderr}");
+    assert!(!csv.exists(), "nothing written");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -117,7 +117,10 @@ fn analyze_without_boat_speed_estimates_it_and_fits_the_blades_at_it() {
 fn a_hydrodynamic_sweep_audits_every_row() {
     let dir = scratch("sweep");
     let csv = dir.join("hydro.csv");
-    let v = json(&["sweep", "--json", "-", "--threads", "2", "--out", csv.to_str().unwrap()], &[fixture("sweeps/lw2x_hydro.ron")]);
+    let v = json(
+        &["sweep", "--json", "-", "--threads", "2", "--columns", "all", "--out", csv.to_str().unwrap()],
+        &[fixture("sweeps/lw2x_hydro.ron")],
+    );
     // The file names no mode: the slipping blade is the default.
     assert_eq!(v["mode"], "Hydrodynamic");
     assert_eq!(v["configurations"], 75);

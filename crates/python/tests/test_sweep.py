@@ -24,6 +24,19 @@ def read_csv(path: Path) -> Dict[str, List[str]]:
 # CSV only so far; these sessions give their speed, so its columns are empty.
 BAND_COLUMNS = ("mean_speed_change_low_mps", "mean_speed_change_high_mps")
 
+# The last decimal the CSV writes, by kind of column (docs/cli.md `sweep --out`).
+CSV_UNIT = {"speed": 1e-6, "work": 1e-2, "ratio": 1e-4, "axis": 1e-9}
+
+
+def unit_of(name: str) -> str:
+    if name.endswith("_mps"):
+        return "speed"
+    if name.endswith("_j"):
+        return "work"
+    if name == "blade_law_ratio":
+        return "ratio"
+    return "axis"
+
 
 def assert_same_table(t: rowdyn.SweepTable, table: Dict[str, List[str]]) -> None:
     for name in BAND_COLUMNS:
@@ -39,14 +52,18 @@ def assert_same_table(t: rowdyn.SweepTable, table: Dict[str, List[str]]) -> None
             assert [r or "" for r in column] == cells, name
         else:
             want = np.array([float(c) if c else math.nan for c in cells])
-            # Bit for bit: the CSV prints the shortest text that reads back as the same f64.
-            assert np.array_equal(column, want, equal_nan=True), name
+            # The CSV writes the precision the model resolves (docs/cli.md
+            # `sweep --out`); the table keeps every digit: equal to half a
+            # unit of the CSV's last decimal, and empty exactly where NaN.
+            assert np.array_equal(np.isnan(column), np.isnan(want)), name
+            ok = ~np.isnan(want)
+            assert np.all(np.abs(column[ok] - want[ok]) <= 0.5 * CSV_UNIT[unit_of(name)] * (1 + 1e-9) + 1e-12), name
 
 
 @pytest.mark.parametrize("path", SWEEPS, ids=ids(SWEEPS))
 def test_a_sweep_file_equals_the_cli(path: Path, tmp_path: Path) -> None:
     out = tmp_path / "sweep.csv"
-    expected = cli_json(["sweep", path, "--out", out, "--threads", "2"])
+    expected = cli_json(["sweep", path, "--out", out, "--threads", "2", "--columns", "all"])
     t = rowdyn.sweep(path, threads=2)
     assert_same_table(t, read_csv(out))
     assert untimed(t.to_dict()) == untimed(expected)
@@ -81,7 +98,7 @@ def test_a_session_and_a_grid_equal_the_same_sweep_file(double: Path, tmp_path: 
     file = tmp_path / "sweep.ron"
     file.write_text(SESSION_SWEEP.format(session=double, calibrate=str(calibrate).lower(), mode=mode))
     out = tmp_path / "sweep.csv"
-    expected = cli_json(["sweep", file, "--out", out, "--threads", "2"])
+    expected = cli_json(["sweep", file, "--out", out, "--threads", "2", "--columns", "all"])
     grid = {
         "r1_inboard": [-0.04, 0.0, 0.04],
         "r2_foot_stretcher": np.array([-0.3, -0.02, 0.0, 0.03]),

@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 use rowdyn_calibration::{calibrate as calibrate_model, Calibration, CalibrationError, CalibrationSettings};
 use rowdyn_dynamics::{CrewModel, DataReport, FootCorrection, ProcessSettings, RowerMotionMethod};
 use rowdyn_rigging::{
-    optimise_bounded, refine_best, run_sweep_observed, run_sweep_table, run_sweep_with_progress, Axis, AxisEnd, CrewChange, Grid, Mode,
-    OptimiseOptions, Outcome, Param, RefineOptions, RefinedBest, RiggingError, RiggingModel, RiggingOptions, SweepFile, SweepProgress,
-    SweepSpec, SweepSummary, SweepTable,
+    optimise_bounded, refine_best, run_sweep_columns, run_sweep_table, run_sweep_with_progress, Axis, AxisEnd, CrewChange, CsvColumns,
+    Grid, Mode, OptimiseOptions, Outcome, Param, RefineOptions, RefinedBest, RiggingError, RiggingModel, RiggingOptions, SweepFile,
+    SweepProgress, SweepSpec, SweepSummary, SweepTable,
 };
 use serde::Serialize;
 
@@ -116,17 +116,33 @@ impl PreparedSweep {
 }
 
 impl PreparedSweep {
-    /// [`PreparedSweep::run`] telling `progress` how the tables and the rows advance.
+    /// The CSV columns `spec` names (docs/cli.md `--columns`: column names and
+    /// the groups `default`, `all`, `axes`, `work`, `audit`, `band`), or the
+    /// default ones without a spec.
+    ///
+    /// # Errors
+    /// A name that is neither a column of this sweep nor a group.
+    pub fn columns(&self, spec: Option<&str>) -> Result<CsvColumns, Error> {
+        let seats = self.rigging.seats();
+        match spec {
+            None => Ok(CsvColumns::default_for(&self.grid, &seats)),
+            Some(spec) => Ok(CsvColumns::parse(spec, &self.grid, &seats).map_err(RiggingError::from)?),
+        }
+    }
+
+    /// [`PreparedSweep::run`] in `columns`, telling `progress` how the tables
+    /// and the rows advance.
     ///
     /// # Errors
     /// A failed write or thread pool.
     pub fn run_observed(
         &self,
+        columns: &CsvColumns,
         threads: usize,
         writer: &mut impl Write,
         progress: &SweepProgress<'_>,
     ) -> Result<SweepSummary, RiggingError> {
-        run_sweep_observed(&self.rigging, &self.grid, threads, writer, progress)
+        run_sweep_columns(&self.rigging, &self.grid, columns, threads, writer, progress)
     }
 
     /// The whole grid on `threads` threads (0: all cores) into column
