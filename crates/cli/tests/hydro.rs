@@ -186,7 +186,7 @@ fn the_thesis_mode_flags_what_the_water_could_not_deliver() {
         .replace("    ],\n)", "    ],\n    mode: Thesis,\n)");
     std::fs::write(dir.join("thesis.ron"), thesis).unwrap();
     let csv = dir.join("thesis.csv");
-    let v = json(&["sweep", "--json", "-", "--out", csv.to_str().unwrap()], &[dir.join("thesis.ron")]);
+    let v = json(&["sweep", "--json", "-", "--columns", "all", "--out", csv.to_str().unwrap()], &[dir.join("thesis.ron")]);
     assert_eq!(v["mode"], "ForceConstrained");
     // No forward simulation, no steps to halve.
     assert!(v["best"].get("gain_at_half_step_mps").is_none(), "{}", v["best"]);
