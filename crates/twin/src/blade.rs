@@ -21,90 +21,15 @@ use std::path::PathBuf;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
 
 use rowdyn_dynamics::{
     solve_periodic, Blade, BladeLaw, Effort, ForceCurve, ForwardCrew, ForwardRower, ForwardSettings, OarGeometry, PeriodicSpline,
-    PeriodicState, RowerProfile, Seat, SimulationFailure, SolveOptions, UniformSpline,
+    PeriodicState, RowerProfile, SimulationFailure, SolveOptions, UniformSpline,
 };
 use rowdyn_signal::{Channel, ChannelKind};
 
 use crate::twin::Phase;
-use crate::{Truth, Twin, TwinError};
-
-/// The blade law of a twin (`blade: Some(TwinBlade(...))` in the spec).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TwinBlade {
-    /// The law (default Pope).
-    #[serde(default)]
-    pub law: BladeLaw,
-    /// `C2` of one blade (N·s²/m²); a rower's `blade_c2` overrides it.
-    pub c2_n_s2_per_m2: f64,
-}
-
-/// A rigging change of one twin rower for the second rigging.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TwinChange {
-    /// Seat.
-    pub seat: Seat,
-    /// Inboard change, oar length fixed (m).
-    #[serde(default)]
-    pub inboard_m: f64,
-    /// Foot-stretcher shift, + towards the bow (m): the handle path moves with it.
-    #[serde(default)]
-    pub foot_stretcher_m: f64,
-    /// Blade area factor (scales `C2`).
-    #[serde(default = "one")]
-    pub blade_area: f64,
-    /// Handle work factor (her work per stroke at the first rigging × this).
-    #[serde(default = "one")]
-    pub power: f64,
-}
-
-fn one() -> f64 {
-    1.0
-}
-
-/// The blade part of `truth.json`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct BladeTruth {
-    /// The law.
-    pub law: BladeLaw,
-    /// Every rower's `C2` at the recorded rigging (N·s²/m²).
-    pub c2_n_s2_per_m2: Vec<f64>,
-    /// Every rower's handle work per stroke (J).
-    pub work_j: Vec<f64>,
-    /// Every rower's effort `λ` (her force profile's scale).
-    pub effort: Vec<f64>,
-    /// Every rower's mean blade slip over her drive (m/s).
-    pub mean_slip_mps: Vec<f64>,
-    /// Every rower's blade efficiency `W_prop/W_handle`.
-    pub blade_efficiency: Vec<f64>,
-    /// The crew's energy audit: `W_handle`, `W_slip`, `W_prop`, `W_drag`, `W_crew` (J).
-    pub w_handle_j: f64,
-    /// See [`BladeTruth::w_handle_j`].
-    pub w_slip_j: f64,
-    /// See [`BladeTruth::w_handle_j`].
-    pub w_prop_j: f64,
-    /// See [`BladeTruth::w_handle_j`].
-    pub w_drag_j: f64,
-    /// See [`BladeTruth::w_handle_j`].
-    pub w_crew_j: f64,
-    /// With `changes`: the first rigging's mean speed (m/s) and work per rower (J).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub reference: Option<ReferenceTruth>,
-}
-
-/// The first rigging of a twin simulated at a second one.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ReferenceTruth {
-    /// Mean boat speed (m/s).
-    pub mean_speed_mps: f64,
-    /// Handle work per stroke per rower (J).
-    pub work_j: Vec<f64>,
-}
+use crate::{BladeTruth, ReferenceTruth, Truth, Twin, TwinBlade, TwinError};
 
 /// The twin's handle force over the drive as a share of its peak: the
 /// kinematic twin's shape, and a pull back on the handle over the last 15 %

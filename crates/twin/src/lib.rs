@@ -60,14 +60,18 @@ mod coach;
 mod error;
 mod export;
 mod logger;
+mod spec;
+mod truth;
 mod twin;
 mod what_if;
 mod write;
 
-pub use blade::{BladeTruth, ReferenceTruth, TwinBlade, TwinChange};
 pub use error::TwinError;
 pub use export::{ExportStyle, TwinGateMetrics, TwinPiece, TwinStrokeRow, TWIN_SLIP_THRESHOLD};
-pub use logger::{DistanceChannel, GateForceY, GateTruth, SensorTruth, SpeedChannel};
-pub use twin::{Accelerometer, Noise, Piece, SensorError, SpeedSensor, SteadyState, Truth, Twin, TwinRower, TwinSpec, TwinStroke};
-pub use what_if::{WhatIf, WhatIfTruth};
+pub use spec::{
+    Accelerometer, DistanceChannel, GateForceY, Noise, Piece, SensorError, SpeedChannel, SpeedSensor, TwinBlade, TwinChange, TwinRower,
+    TwinSpec, TwinStroke, WhatIf,
+};
+pub use truth::{BladeTruth, GateTruth, ReferenceTruth, SensorTruth, Truth, WhatIfTruth};
+pub use twin::{SteadyState, Twin};
 pub use write::{write_canonical_csv, write_powerline_trace, SessionLayout};

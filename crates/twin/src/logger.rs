@@ -22,121 +22,15 @@
 use std::borrow::Cow;
 
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
 
-use rowdyn_dynamics::{Seat, Side};
 use rowdyn_signal::{Channel, ChannelKind, Recording};
 
 use crate::twin::noise_source;
-use crate::{Twin, TwinError};
+use crate::{DistanceChannel, GateForceY, GateTruth, SensorTruth, SpeedChannel, Twin, TwinError};
 
 /// The noise of the twin's `Speed` channel when the spec gives none (m/s),
 /// as the stuck reading of an uncalibrated channel has always had.
 const DEFAULT_SPEED_NOISE_MPS: f64 = 0.01;
-
-/// The twin's `Distance` channel (`distance_channel:` in the spec).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub enum DistanceChannel {
-    /// No `Distance` channel (the default, and what every twin wrote before).
-    #[default]
-    None,
-    /// A `Distance` channel of zeros: what a PowerLine logger writes without
-    /// GPS or a calibrated impeller (docs/model.md §9).
-    Zeros,
-    /// A GPS-like distance: a fix every `fix_interval_s` (default 1 s, from
-    /// the first sample), each the true distance rowed since the first sample
-    /// plus Gaussian noise of SD `sd_m`, held until the next fix.
-    Gps {
-        /// Time between fixes (s).
-        #[serde(default = "one_second")]
-        fix_interval_s: f64,
-        /// Noise of each fix (m).
-        sd_m: f64,
-    },
-    /// The true distance run backwards (the distance still to row, from the
-    /// recording's length down to 0): a bad input a reader must not take as a speed.
-    Backwards,
-}
-
-fn one_second() -> f64 {
-    1.0
-}
-
-/// How the twin's PowerLine exports (trace data and the whole CSV export)
-/// write `GateForceY` (`gate_force_y:` in the spec). The recording, the
-/// canonical CSV and the truth keep docs/model.md §3's convention.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum GateForceY {
-    /// As docs/model.md §3 takes it: `F_pin = F_X·cos θ + F_Y·sin θ` (the default).
-    #[default]
-    Section3,
-    /// Negated, as a real PowerLine logger writes it (docs/model.md §9: a
-    /// public PowerLine analysis computes `F_X·cos θ − F_Y·sin θ`).
-    Negated,
-}
-
-/// What a twin's `Speed` channel reads (in `truth.json`: `sensors.speed_channel`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SpeedChannel {
-    /// The true speed: a calibrated impeller (`"true"`).
-    True,
-    /// A fixed share of the true speed: an impeller whose scale is off (`"scaled"`).
-    Scaled,
-    /// About a constant whatever the boat does: an uncalibrated channel without an impeller (`"constant"`).
-    Constant,
-}
-
-/// One gate sensor's truth (in `truth.json`: `sensors.gates`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct GateTruth {
-    /// Seat.
-    pub seat: Seat,
-    /// The gate's side (a sculler has two).
-    pub side: Side,
-    /// The factor on its recorded `GateForceX` and `GateForceY` (1 = calibrated).
-    pub force_scale: f64,
-    /// With a blade law: the blade's `C2` at the recorded rigging (N·s²/m²).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub c2_n_s2_per_m2: Option<f64>,
-}
-
-/// What the twin's logger got wrong (in `truth.json`: `sensors`), written for
-/// a twin that uses any of this module's options.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SensorTruth {
-    /// Every gate, bow first, a sculler's port gate before her starboard one.
-    pub gates: Vec<GateTruth>,
-    /// The crew's mean gate-force scale (the mean of `gates`' `force_scale`).
-    pub mean_gate_force_scale: f64,
-    /// How the PowerLine exports write `GateForceY`.
-    pub gate_force_y: GateForceY,
-    /// The accelerometer's (and hull's) pitch, bow up positive (deg; 0 level).
-    pub accelerometer_pitch_deg: f64,
-    /// The accelerometer's own offset (m/s²).
-    pub accelerometer_offset_mps2: f64,
-    /// The constant part of the recorded acceleration, `g·sin p + offset` (m/s²).
-    pub accelerometer_bias_mps2: f64,
-    /// What the `Speed` channel reads.
-    pub speed_channel: SpeedChannel,
-    /// The `Speed` channel's scale on the true speed (`scaled`; 1 for `true`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub speed_channel_scale: Option<f64>,
-    /// The `Speed` channel's constant reading (`constant`, m/s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub speed_channel_reads_mps: Option<f64>,
-    /// The `Speed` channel's noise (m/s).
-    pub speed_channel_noise_mps: f64,
-    /// The `Distance` channel as the spec asks for it.
-    pub distance_channel: DistanceChannel,
-    /// The true distance rowed from the first to the last sample (m).
-    pub distance_m: f64,
-    /// The true mean speed over the recording, `distance_m` over its span (m/s).
-    pub recording_mean_speed_mps: f64,
-    /// Whether the manifest gives the mean speed (`v_avg` or `piece`).
-    pub manifest_gives_speed: bool,
-}
 
 impl Twin {
     /// The scale of rower `i`'s `gate`-th gate (port first), 1 when the spec gives none.

@@ -7,66 +7,14 @@
 //! recording stays at the spec's rigging: this is the answer to a
 //! question asked of it (issue 27: "+2 cm inboard for every rower").
 
-use serde::{Deserialize, Serialize};
-
 use rowdyn_dynamics::{solve_periodic, Effort, ForwardCrew, ForwardSettings, OarGeometry, PeriodicState, Seat, SolveOptions};
 
-use crate::{Twin, TwinError};
-
-/// A rigging question asked of the recorded crew (`what_if: [WhatIf(...), …]`
-/// in the spec): lengths default 0, factors 1, every seat unless `seats` names some.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WhatIf {
-    /// What it is called in `truth.json` (e.g. `"inboard +2 cm, all seats"`).
-    pub name: String,
-    /// The seats it changes; empty: every seat.
-    #[serde(default)]
-    pub seats: Vec<Seat>,
-    /// Inboard change, oar length fixed (m).
-    #[serde(default)]
-    pub inboard_m: f64,
-    /// Foot-stretcher shift, + towards the bow (m).
-    #[serde(default)]
-    pub foot_stretcher_m: f64,
-    /// Blade area factor (scales `C2`).
-    #[serde(default = "one")]
-    pub blade_area: f64,
-    /// Handle work factor of the changed seats.
-    #[serde(default = "one")]
-    pub power: f64,
-}
-
-fn one() -> f64 {
-    1.0
-}
+use crate::{Twin, TwinError, WhatIf, WhatIfTruth};
 
 impl WhatIf {
     fn applies_to(&self, seat: Seat) -> bool {
         self.seats.is_empty() || self.seats.contains(&seat)
     }
-}
-
-/// The truth of one [`WhatIf`] (in `truth.json`: `what_if`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct WhatIfTruth {
-    /// The question as the spec asks it.
-    pub question: WhatIf,
-    /// The recorded rigging's mean speed (m/s).
-    pub base_mean_speed_mps: f64,
-    /// The changed rigging's mean speed (m/s).
-    pub mean_speed_mps: f64,
-    /// `mean_speed_mps − base_mean_speed_mps` (m/s): what a rigging model should predict.
-    pub mean_speed_change_mps: f64,
-    /// Every rower's handle work per stroke at the changed rigging (J): her
-    /// recorded work (× `power` where the question changes her seat).
-    pub work_j: Vec<f64>,
-    /// Every rower's effort `λ` at the changed rigging (1 = her recorded force).
-    pub effort: Vec<f64>,
-    /// The changed rigging's inboard per rower (m).
-    pub inboard_m: Vec<f64>,
-    /// Shooting iterations to the changed rigging's periodic state.
-    pub iterations: usize,
 }
 
 impl Twin {
