@@ -9,26 +9,11 @@
 use std::path::{Path, PathBuf};
 
 use rowdyn_session::{file, DataFormat};
-use rowdyn_signal::{MarkerStyle, PowerLineExportWriter, Seat, Side};
+use rowdyn_signal::{PowerLineExportWriter, Seat, Side};
 use serde::Serialize;
 
-use crate::write::{create_dir, file_stem, powerline_trace_text, write_file, write_truth};
+use crate::write::{create_dir, file_stem, powerline_trace_text, write_file, write_truth, ExportStyle};
 use crate::{Twin, TwinError, TwinSpec};
-
-/// How the twin's export is written: marker style and separator.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ExportStyle {
-    /// `===== <Section>` (as PowerLine writes) or `#ERROR!,<Section>` (after a spreadsheet).
-    pub markers: MarkerStyle,
-    /// `,` or tab.
-    pub separator: char,
-}
-
-impl Default for ExportStyle {
-    fn default() -> Self {
-        ExportStyle { markers: MarkerStyle::Equals, separator: ',' }
-    }
-}
 
 /// The share of the peak handle force that starts and ends the effective
 /// drive, for the twin's catch and finish slips (written to Parameter Info).

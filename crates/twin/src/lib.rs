@@ -67,11 +67,11 @@ mod what_if;
 mod write;
 
 pub use error::TwinError;
-pub use export::{ExportStyle, TwinGateMetrics, TwinPiece, TwinStrokeRow, TWIN_SLIP_THRESHOLD};
+pub use export::{TwinGateMetrics, TwinPiece, TwinStrokeRow, TWIN_SLIP_THRESHOLD};
 pub use spec::{
     Accelerometer, DistanceChannel, GateForceY, Noise, Piece, SensorError, SpeedChannel, SpeedSensor, TwinBlade, TwinChange, TwinRower,
     TwinSpec, TwinStroke, WhatIf,
 };
 pub use truth::{BladeTruth, GateTruth, ReferenceTruth, SensorTruth, Truth, WhatIfTruth};
 pub use twin::{SteadyState, Twin};
-pub use write::{write_canonical_csv, write_powerline_trace, SessionLayout};
+pub use write::{write_canonical_csv, write_powerline_trace, ExportStyle, SessionLayout};

@@ -7,9 +7,24 @@ use std::path::{Path, PathBuf};
 
 use rowdyn_dynamics::Crew;
 use rowdyn_session::{file, DataFormat};
-use rowdyn_signal::{Channel, Recording, Units};
+use rowdyn_signal::{Channel, MarkerStyle, Recording, Units};
 
-use crate::{ExportStyle, Truth, Twin, TwinError};
+use crate::{Truth, Twin, TwinError};
+
+/// How the twin's export is written: marker style and separator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ExportStyle {
+    /// `===== <Section>` (as PowerLine writes) or `#ERROR!,<Section>` (after a spreadsheet).
+    pub markers: MarkerStyle,
+    /// `,` or tab.
+    pub separator: char,
+}
+
+impl Default for ExportStyle {
+    fn default() -> Self {
+        ExportStyle { markers: MarkerStyle::Equals, separator: ',' }
+    }
+}
 
 /// The files a twin session is written as.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
