@@ -205,9 +205,25 @@ impl Twin {
     pub fn powerline_export_text(&self, recording: &rowdyn_signal::Recording, style: ExportStyle) -> Result<String, TwinError> {
         let (pieces, strokes) = self.powerline_stroke_table()?;
         let sep = style.separator;
+        let mut w = PowerLineExportWriter::new(sep, style.markers, 16);
+        self.write_info_sections(&mut w);
+        write_piece_sections(&mut w, &pieces);
+        self.write_stroke_sections(&mut w, &strokes);
+
+        w.section(&["Periodic"]);
+        // As the logger writes it (GateForceY's sign, docs/model.md §9).
+        w.raw(&powerline_trace_text(&self.as_powerline_logged(recording), &self.crew, sep));
+        w.section(&["Aperiodic", "0x8001"]);
+        w.row(&["Time", "Event"]);
+        w.row(&["0", "Start"]);
+        Ok(w.finish())
+    }
+
+    /// The export's sections before the pieces: file, GPS, crew, rig, venue,
+    /// boat, parameter and sensor info.
+    fn write_info_sections(&self, w: &mut PowerLineExportWriter) {
         let crew = &self.crew;
         let n = crew.rowers.len();
-        let mut w = PowerLineExportWriter::new(sep, style.markers, 16);
         let stem = file_stem(&self.spec.name);
         w.section(&["File Info"]);
         w.row(&["Filename", "Start Time", "Software"]);
@@ -298,42 +314,13 @@ impl Twin {
                 w.row(&[channel.to_owned(), rower.seat.to_string(), format!("TW-{:02}{}", rower.seat.number(), &channel[..1])]);
             }
         }
+    }
 
-        w.section(&["Piece"]);
-        w.row(&["Start", "End", "#", "Duration", "Distance", "Rating", "Pace", "comment", "Wind", "Stream", "Validated"]);
-        for (k, piece) in pieces.iter().enumerate() {
-            w.row(&[
-                format!("{}", (piece.start_s * 1e3).round() as i64),
-                format!("{}", (piece.end_s * 1e3).round() as i64),
-                format!("piece {} at {} str/min", k + 1, piece.rate_spm),
-                clock(piece.end_s - piece.start_s),
-                format!("{:.6}", piece.distance_m()),
-                format!("{:.1}", piece.rate_spm),
-                clock(500.0 / piece.mean_speed_mps),
-            ]);
-        }
-
-        // GPS at 1 Hz over the whole recording (skipped by readers of the model's data).
-        w.section(&["Aperiodic", "0x8013"]);
-        w.row(&["Time", "Lat", "Lon", "Speed"]);
-        let mut distance = 0.0;
-        let mut second = 0;
-        for piece in &pieces {
-            while (second as f64) <= piece.end_s {
-                let t = second as f64;
-                if t >= piece.start_s {
-                    w.row(&[
-                        format!("{}", second * 1000),
-                        format!("{:.6}", 52.0 + distance / 111_320.0),
-                        "4.360000".to_owned(),
-                        format!("{:.2}", piece.mean_speed_mps),
-                    ]);
-                    distance += piece.mean_speed_mps;
-                }
-                second += 1;
-            }
-        }
-
+    /// The per-stroke metrics section (`Aperiodic 0x800A`): each gate's
+    /// metrics, then the boat's, one row a stroke.
+    fn write_stroke_sections(&self, w: &mut PowerLineExportWriter, strokes: &[TwinStrokeRow]) {
+        let crew = &self.crew;
+        let n = crew.rowers.len();
         w.section(&["Aperiodic", "0x800A"]);
         let metric_names = [
             "SwivelPower",
@@ -407,14 +394,6 @@ impl Twin {
             cells.push(format!("{mean_power:.1}"));
             w.row(&cells);
         }
-
-        w.section(&["Periodic"]);
-        // As the logger writes it (GateForceY's sign, docs/model.md §9).
-        w.raw(&powerline_trace_text(&self.as_powerline_logged(recording), crew, sep));
-        w.section(&["Aperiodic", "0x8001"]);
-        w.row(&["Time", "Event"]);
-        w.row(&["0", "Start"]);
-        Ok(w.finish())
     }
 
     /// Writes `NAME_export.csv` (the outing as a whole PowerLine CSV export,
@@ -499,6 +478,45 @@ impl Twin {
             }),
             window_s: None,
             gaps: None,
+        }
+    }
+}
+
+/// The pieces (`Piece`) and the GPS at 1 Hz over the whole recording
+/// (`Aperiodic 0x8013`, skipped by readers of the model's data).
+fn write_piece_sections(w: &mut PowerLineExportWriter, pieces: &[TwinPiece]) {
+    w.section(&["Piece"]);
+    w.row(&["Start", "End", "#", "Duration", "Distance", "Rating", "Pace", "comment", "Wind", "Stream", "Validated"]);
+    for (k, piece) in pieces.iter().enumerate() {
+        w.row(&[
+            format!("{}", (piece.start_s * 1e3).round() as i64),
+            format!("{}", (piece.end_s * 1e3).round() as i64),
+            format!("piece {} at {} str/min", k + 1, piece.rate_spm),
+            clock(piece.end_s - piece.start_s),
+            format!("{:.6}", piece.distance_m()),
+            format!("{:.1}", piece.rate_spm),
+            clock(500.0 / piece.mean_speed_mps),
+        ]);
+    }
+
+    // GPS at 1 Hz over the whole recording (skipped by readers of the model's data).
+    w.section(&["Aperiodic", "0x8013"]);
+    w.row(&["Time", "Lat", "Lon", "Speed"]);
+    let mut distance = 0.0;
+    let mut second = 0;
+    for piece in pieces {
+        while (second as f64) <= piece.end_s {
+            let t = second as f64;
+            if t >= piece.start_s {
+                w.row(&[
+                    format!("{}", second * 1000),
+                    format!("{:.6}", 52.0 + distance / 111_320.0),
+                    "4.360000".to_owned(),
+                    format!("{:.2}", piece.mean_speed_mps),
+                ]);
+                distance += piece.mean_speed_mps;
+            }
+            second += 1;
         }
     }
 }
