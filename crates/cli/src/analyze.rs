@@ -34,11 +34,15 @@ pub struct AnalyzeArgs {
     /// (the manifest's `bad_data: DropStrokes`).
     #[arg(long)]
     drop_bad_strokes: bool,
+    /// The gate force (N, ⊥ the oar) at which the coach's table's catch and
+    /// release slips start and end; default 100 N sculling, 200 N sweep.
+    #[arg(long, value_name = "N", value_parser = crate::checks::slip_threshold)]
+    slip_threshold_n: Option<f64>,
 }
 
 /// Runs `analyze`.
 pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
-    let options = AnalysisOptions { variant: args.variant.into(), correction: None };
+    let options = AnalysisOptions { variant: args.variant.into(), correction: None, coach: crate::checks::coach(args.slip_threshold_n) };
     let open = OpenOptions { piece: args.piece, whole_recording: args.segments, bad_data: crate::checks::bad_data(args.drop_bad_strokes) };
     let session = Session::open(&args.session, &open)?;
     crate::checks::outputs_are_not_inputs(&session, &[("--json", args.json.as_deref())])?;
@@ -174,6 +178,7 @@ fn print_summary(name: &str, report: &AnalysisReport) {
         say!("{line}");
     }
     print_synchrony(report);
+    print_coach(report);
     crate::blade::print_blade_section(&report.blade);
 }
 
@@ -188,6 +193,18 @@ pub(crate) fn print_assumed(assumed: &[rowdyn::session::Assumed]) {
     for a in assumed {
         let pair = format!("{} = {}", a.field, a.value);
         say!("  {pair:<width$}  {}", a.why);
+    }
+}
+
+/// The coach's table over the kept strokes, in blocks of seats.
+fn print_coach(report: &AnalysisReport) {
+    if let Some(why) = &report.coach_skipped {
+        say!();
+        say!("coach's table: skipped: {why}");
+    }
+    for table in report.coach_tables() {
+        say!();
+        crate::output::print_table(&table);
     }
 }
 

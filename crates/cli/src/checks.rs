@@ -11,6 +11,23 @@ pub fn bad_data(drop_bad_strokes: bool) -> Option<BadDataPolicy> {
     drop_bad_strokes.then_some(BadDataPolicy::DropStrokes)
 }
 
+/// `--slip-threshold-n`: a force above 0 N.
+///
+/// # Errors
+/// Not a number, or not a finite force above 0 (a usage error, exit 2).
+pub fn slip_threshold(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(force_n) if force_n.is_finite() && force_n > 0.0 => Ok(force_n),
+        Ok(force_n) => Err(format!("{force_n} is not a gate force above 0 N")),
+        Err(e) => Err(format!("`{text}` is not a number of newtons: {e}")),
+    }
+}
+
+/// The coach's table's settings of `--slip-threshold-n` (none: the class default).
+pub fn coach(slip_threshold_n: Option<f64>) -> rowdyn::dynamics::CoachSettings {
+    rowdyn::dynamics::CoachSettings { slip_threshold_n }
+}
+
 /// Refuses any `(flag, output)` that names one of the session's inputs.
 ///
 /// # Errors

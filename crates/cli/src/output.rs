@@ -338,6 +338,35 @@ pub fn check_svg(name: &str, svg: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// A [`Table`] as text, as the report shows it as HTML: its caption, a
+/// header of its columns with their units, the first column left-aligned
+/// and the rest right-aligned to their widest cell, then its notes.
+pub fn print_table(table: &rowdyn::Table) {
+    let header: Vec<String> = table.columns.iter().map(ToString::to_string).collect();
+    let rows: Vec<Vec<String>> = table.rows.iter().map(|row| row.iter().map(ToString::to_string).collect()).collect();
+    let width = |k: usize| {
+        rows.iter().filter_map(|r| r.get(k)).chain(header.get(k)).map(|c| c.chars().count()).max().unwrap_or(0)
+    };
+    let widths: Vec<usize> = (0..header.len()).map(width).collect();
+    let line = |cells: &[String]| {
+        let text: Vec<String> = cells
+            .iter()
+            .zip(&widths)
+            .enumerate()
+            .map(|(k, (c, w))| if k == 0 { format!("{c:<w$}") } else { format!("{c:>w$}") })
+            .collect();
+        format!("  {}", text.join("  ")).trim_end().to_owned()
+    };
+    say!("{}:", table.caption);
+    say!("{}", line(&header));
+    for row in &rows {
+        say!("{}", line(row));
+    }
+    for note in &table.notes {
+        say!("  ({note})");
+    }
+}
+
 /// Formats an optional number for a table.
 pub fn cell(value: Option<f64>, decimals: usize) -> String {
     match value {

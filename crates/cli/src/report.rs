@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use rowdyn::dynamics::CoachSettings;
 use rowdyn::{OpenOptions, Session};
 use rowdyn_report::{Figure, ReportFile};
 
@@ -21,21 +22,26 @@ pub struct ReportArgs {
     /// Bootstrap resamples for the calibration's confidence intervals (0: none).
     #[arg(long, default_value_t = 200)]
     resamples: usize,
+    /// The gate force (N, ⊥ the oar) at which the coach's table's slips
+    /// start and end; default 100 N sculling, 200 N sweep.
+    #[arg(long, value_name = "N", value_parser = crate::checks::slip_threshold)]
+    slip_threshold_n: Option<f64>,
 }
 
 /// Runs `report`.
 pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
     crate::limits::check_resamples("--resamples", args.resamples)?;
     crate::checks::plots_folder(Some(&args.out))?;
-    let page = build(&args.session, &args.out, args.sweep.as_deref(), args.resamples)?;
+    let coach = crate::checks::coach(args.slip_threshold_n);
+    let page = build(&args.session, &args.out, args.sweep.as_deref(), args.resamples, &coach)?;
     crate::output::note!("wrote {}", page.display());
     Ok(())
 }
 
 /// Builds the whole report of the session at `session` into `out`; returns the page's path.
-pub fn build(session: &Path, out: &Path, sweep: Option<&Path>, resamples: usize) -> anyhow::Result<PathBuf> {
+pub fn build(session: &Path, out: &Path, sweep: Option<&Path>, resamples: usize, coach: &CoachSettings) -> anyhow::Result<PathBuf> {
     let session = Session::open(session, &OpenOptions::default())?;
-    let files = rowdyn_report::session_report(&session, sweep, resamples)?.render()?;
+    let files = rowdyn_report::session_report(&session, sweep, resamples, coach)?.render()?;
     write_files(&files, out)?;
     Ok(out.join("index.html"))
 }

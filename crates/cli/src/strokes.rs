@@ -29,6 +29,10 @@ pub struct StrokesArgs {
     /// evaluate every stroke with the correction; default: as measured, like `analyze`.
     #[arg(long)]
     calibrate: bool,
+    /// The gate force (N, ⊥ the oar) at which the coach's table's catch and
+    /// release slips start and end; default 100 N sculling, 200 N sweep.
+    #[arg(long, value_name = "N", value_parser = crate::checks::slip_threshold)]
+    slip_threshold_n: Option<f64>,
 }
 
 /// Runs `strokes`.
@@ -37,7 +41,7 @@ pub fn run(args: &StrokesArgs) -> anyhow::Result<()> {
     if args.segments {
         return run_segments(args, &session);
     }
-    let report = session.strokes(args.calibrate)?;
+    let report = session.strokes(args.calibrate, &crate::checks::coach(args.slip_threshold_n))?;
     if let Some(path) = &args.csv {
         write_csv(path, &[(None, &report.strokes)])?;
     }
@@ -46,13 +50,14 @@ pub fn run(args: &StrokesArgs) -> anyhow::Result<()> {
         None => {
             say!("{}", report.session);
             print_table(&report.strokes);
+            print_coach(report.coach.as_ref(), report.coach_skipped.as_deref());
             Ok(())
         }
     }
 }
 
 fn run_segments(args: &StrokesArgs, session: &Session) -> anyhow::Result<()> {
-    let result = session.segment_strokes(args.calibrate)?;
+    let result = session.segment_strokes(args.calibrate, &crate::checks::coach(args.slip_threshold_n))?;
     if let Some(path) = &args.csv {
         let parts: Vec<(Option<usize>, &StrokeByStroke)> =
             result.segments.iter().filter_map(|s| Some((Some(s.segment), s.strokes.as_ref()?))).collect();
@@ -66,7 +71,10 @@ fn run_segments(args: &StrokesArgs, session: &Session) -> anyhow::Result<()> {
                 say!();
                 say!("segment {} ({:.1}–{:.1} s, {:.1} str/min)", s.segment, s.start_s, s.end_s, s.rate_spm);
                 match (&s.strokes, &s.skipped) {
-                    (Some(strokes), _) => print_table(strokes),
+                    (Some(strokes), _) => {
+                        print_table(strokes);
+                        print_coach(s.coach.as_ref(), s.coach_skipped.as_deref());
+                    }
                     (None, Some(reason)) => say!("  skipped: {reason}"),
                     (None, None) => {}
                 }
@@ -125,6 +133,18 @@ fn write_csv(path: &Path, parts: &[(Option<usize>, &StrokeByStroke)]) -> anyhow:
         }
     }
     std::fs::write(path, out).with_context(|| format!("{}: cannot write", path.display()))
+}
+
+/// The coach's table stroke by stroke, one seat a table.
+fn print_coach(coach: Option<&rowdyn::dynamics::CoachTable>, skipped: Option<&str>) {
+    if let Some(why) = skipped {
+        say!();
+        say!("coach's table: skipped: {why}");
+    }
+    for table in coach.map(rowdyn::coach_stroke_tables).unwrap_or_default() {
+        say!();
+        crate::output::print_table(&table);
+    }
 }
 
 fn print_table(s: &StrokeByStroke) {

@@ -16,6 +16,9 @@ pub struct AnalysisOptions {
     pub variant: Variant,
     /// Foot-force correction to apply (default: none, gain 1 offset 0).
     pub correction: Option<FootCorrection>,
+    /// How the coach's table of the same strokes is measured
+    /// ([`crate::coach_table`]; the facade's analysis report carries it).
+    pub coach: crate::CoachSettings,
 }
 
 /// The strokes found.

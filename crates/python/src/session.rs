@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rowdyn::dynamics::{Analysis, AnalysisOptions, CorrectionProfile, CrewModel, FootCorrection, RowerCorrection, Seat, Variant};
+use rowdyn::dynamics::{Analysis, AnalysisOptions, CoachSettings, CorrectionProfile, CrewModel, FootCorrection, RowerCorrection, Seat, Variant};
 use rowdyn::signal::{BadDataPolicy, Channel, ChannelKind};
 use rowdyn::{OpenOptions, Session};
 
@@ -148,13 +148,14 @@ impl PySession {
     /// Cuts, averages and models the session and runs every method
     /// (`rowdyn analyze --json`): returns the JSON as Python objects and the
     /// averaged curves as numpy arrays.
-    #[pyo3(signature = (variant = "measured", correction = None, correction_profile = "Constant"))]
+    #[pyo3(signature = (variant = "measured", correction = None, correction_profile = "Constant", slip_threshold_n = None))]
     fn analyze<'py>(
         &self,
         py: Python<'py>,
         variant: &str,
         correction: Option<Vec<(usize, f64, f64)>>,
         correction_profile: &str,
+        slip_threshold_n: Option<f64>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyDict>)> {
         let variant = parse_variant(variant)?;
         let profile = parse_profile(correction_profile)?;
@@ -163,11 +164,21 @@ impl PySession {
         let (model, analysis, json) = heavy(py, move || {
             let model = CrewModel { correction_profile: profile, ..session.model().py()?.clone() };
             // The command line's JSON, through the same structs and guard.
-            let report = session.analyse_model(&model, &AnalysisOptions { variant, correction }).py()?;
+            let coach = CoachSettings { slip_threshold_n };
+            let report = session.analyse_model(&model, &AnalysisOptions { variant, correction, coach }).py()?;
             let json = json_value(&report)?;
             Ok((model, report.analysis, json))
         })?;
         Ok((to_python(py, &json)?, curves(py, &model, &analysis)?))
+    }
+
+    /// The coach's per-seat table (docs/model.md §3.1), every kept stroke
+    /// and the mean over them (`rowdyn strokes --json`'s `coach`).
+    #[pyo3(signature = (slip_threshold_n = None))]
+    fn coach<'py>(&self, py: Python<'py>, slip_threshold_n: Option<f64>) -> PyResult<Bound<'py, PyAny>> {
+        let session = Arc::clone(&self.inner);
+        let json = heavy(py, move || json_value(&session.coach(&CoachSettings { slip_threshold_n }).py()?))?;
+        to_python(py, &json)
     }
 
     fn __repr__(&self) -> String {

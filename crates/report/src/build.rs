@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use rowdyn::calibration::{BootstrapSettings, Calibration, CalibrationSettings};
-use rowdyn::dynamics::{AnalysisOptions, FootCorrection, Variant};
+use rowdyn::dynamics::{AnalysisOptions, CoachSettings, FootCorrection, Variant};
 use rowdyn::rigging::Mode;
 use rowdyn::{PreparedSweep, Session};
 
@@ -16,13 +16,14 @@ use crate::{Report, ReportError, Section};
 /// the blades, the foot-force calibration with `resamples` bootstrap
 /// resamples (when there are foot forces), every stroke, the crew's
 /// synchrony and technique, for an export its sources and rowdyn vs
-/// PowerLine, and with `sweep` a rigging section of that sweep file.
+/// PowerLine, the coach's table measured by `coach`, and with `sweep` a
+/// rigging section of that sweep file.
 ///
 /// # Errors
 /// The session cannot be modelled or calibrated, or the sweep file prepared.
-pub fn session_report(session: &Session, sweep: Option<&Path>, resamples: usize) -> Result<Report, ReportError> {
+pub fn session_report(session: &Session, sweep: Option<&Path>, resamples: usize, coach: &CoachSettings) -> Result<Report, ReportError> {
     let model = session.model()?;
-    let report = session.analyse(&AnalysisOptions::default())?;
+    let report = session.analyse(&AnalysisOptions { coach: *coach, ..AnalysisOptions::default() })?;
     let analysis = &report.analysis;
     let calibration = if model.stroke.has_all_foot_forces() {
         let boot = BootstrapSettings { resamples, ..BootstrapSettings::default() };
@@ -85,6 +86,7 @@ pub fn session_report(session: &Session, sweep: Option<&Path>, resamples: usize)
     // Crew technique, with the calibrated foot forces where there are any.
     let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);
     let strokes = rowdyn::stroke_by_stroke(model, &correction)?;
+    sections.push(crate::crew::coach_section(&report));
     sections.push(stroke_section(&strokes, calibration.is_some()));
     sections.push(synchrony_section(&report));
     sections.push(matching_section(analysis));

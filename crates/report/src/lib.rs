@@ -13,10 +13,11 @@
 //! ```
 //! # let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
 //! let session = rowdyn::Session::open(&root.join("fixtures/sessions/lw2x_32/lw2x_32.ron"), &Default::default())?;
-//! let report = rowdyn_report::session_report(&session, None, 0)?;
+//! let report = rowdyn_report::session_report(&session, None, 0, &Default::default())?;
 //! let files = report.render()?;
 //! let page = files.iter().find(|f| f.name == "index.html").expect("the page");
 //! assert!(page.contents.contains("<table id=\"boat-methods\">"));
+//! assert!(page.contents.contains("<table id=\"coach\">"));
 //! assert!(files.iter().any(|f| f.name == "boat-accel.svg"));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

@@ -2,11 +2,11 @@
 //! for an export, what the export adds; and the same per steady segment or
 //! per piece of a whole recording (docs/cli.md `analyze --segments`).
 
-use rowdyn_dynamics::{AccelBias, Analysis, AnalysisOptions, BoatAccelResult, CrewModel, CrewStroke, Provenance};
+use rowdyn_dynamics::{AccelBias, Analysis, AnalysisOptions, BoatAccelResult, CoachSettings, CoachTable, CrewModel, CrewStroke, Provenance};
 use rowdyn_signal::SteadySettings;
 use serde::Serialize;
 
-use crate::{blade_section, export_extras, BladeSection, Error, ExportExtras, Session};
+use crate::{blade_section, coach_tables, export_extras, BladeSection, Error, ExportExtras, Session, Table};
 
 /// `rowdyn analyze --json`: the analysis, the blade fit (docs/model.md §8)
 /// and, for a PowerLine CSV export, its sources, sections and pieces.
@@ -19,6 +19,13 @@ pub struct AnalysisReport {
     pub blade: BladeSection,
     /// Every value the session assumed, once (docs/cli.md, "Assumed values").
     pub assumed: Vec<crate::Assumed>,
+    /// The coach's per-seat table over the kept strokes (docs/model.md
+    /// §3.1) and how it was measured; `None` when the recording cannot give it.
+    #[serde(serialize_with = "crate::coach::summary_only")]
+    pub coach: Option<CoachTable>,
+    /// Why the recording gives no coach's table.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coach_skipped: Option<String>,
     /// What an export adds.
     #[serde(flatten)]
     pub export: Option<ExportExtras>,
@@ -28,8 +35,24 @@ pub struct AnalysisReport {
 }
 
 impl AnalysisReport {
-    fn of(analysis: Analysis, model: &CrewModel, export: Option<ExportExtras>, assumed: &[crate::Assumed]) -> AnalysisReport {
-        AnalysisReport { analysis, blade: blade_section(model), assumed: assumed.to_vec(), export, seats: model.crew.seats() }
+    fn of(
+        analysis: Analysis,
+        model: &CrewModel,
+        export: Option<ExportExtras>,
+        assumed: &[crate::Assumed],
+        coach: &CoachSettings,
+    ) -> Result<AnalysisReport, Error> {
+        let (coach, coach_skipped) = match crate::coach::coach(model, coach)? {
+            Ok(table) => (Some(table), None),
+            Err(why) => (None, Some(why)),
+        };
+        Ok(AnalysisReport { analysis, blade: blade_section(model), assumed: assumed.to_vec(), coach, coach_skipped, export, seats: model.crew.seats() })
+    }
+
+    /// The coach's table over the kept strokes as tables of at most
+    /// [`crate::COACH_SEATS_PER_TABLE`] seats (none without the table).
+    pub fn coach_tables(&self) -> Vec<Table> {
+        self.coach.as_ref().map(coach_tables).unwrap_or_default()
     }
 }
 
@@ -142,7 +165,7 @@ impl Session {
         let mut analysis = crate::analyse(model, options);
         analysis.notes.splice(0..0, self.loaded().notes.iter().cloned());
         let export = self.extras(self.loaded(), model)?;
-        Ok(AnalysisReport::of(analysis, model, export, &self.loaded().assumed))
+        AnalysisReport::of(analysis, model, export, &self.loaded().assumed, &options.coach)
     }
 
     fn extras(&self, session: &rowdyn_session::Session, model: &CrewModel) -> Result<Option<ExportExtras>, Error> {
@@ -215,7 +238,7 @@ impl Session {
                     let analysis = crate::analyse(&model, options);
                     fill(&mut row, &analysis);
                     if longest.as_ref().is_none_or(|(n, _)| segment.strokes > *n) {
-                        longest = Some((segment.strokes, AnalysisReport::of(analysis, &model, None, &self.loaded().assumed)));
+                        longest = Some((segment.strokes, AnalysisReport::of(analysis, &model, None, &self.loaded().assumed, &options.coach)?));
                     }
                 }
                 Err(e) => row.skipped = Some(e.to_string()),
@@ -295,7 +318,7 @@ impl Session {
             problem: format!("none of the export's {} pieces could be analysed", rows.len()),
         })?;
         let export = self.extras(&session, &model)?;
-        let longest = AnalysisReport::of(analysis, &model, export, &session.assumed);
+        let longest = AnalysisReport::of(analysis, &model, export, &session.assumed, &options.coach)?;
         Ok(SegmentedReport { longest, recording_strokes: totals, segments: rows, notes: Vec::new() })
     }
 }

@@ -65,6 +65,7 @@
 
 mod analysis;
 mod blade;
+mod coach;
 mod error;
 mod export;
 pub mod finite;
@@ -78,6 +79,7 @@ mod technique;
 
 pub use analysis::{AnalysisReport, SegmentAccel, SegmentRow, SegmentedReport, StrokeTotals};
 pub use blade::{blade_section, BladeRow, BladeSection};
+pub use coach::{coach_stroke_tables, coach_tables, coach_threshold_note, COACH_SEATS_PER_TABLE};
 pub use error::Error;
 pub use export::{export_extras, ExportExtras, ExportSummary, PieceRow};
 pub use open::{OpenOptions, Session, SpeedOrigin};

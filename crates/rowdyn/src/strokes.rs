@@ -2,7 +2,7 @@
 //! each steady segment of its whole recording.
 
 use rowdyn_calibration::CalibrationSettings;
-use rowdyn_dynamics::{CrewModel, FootCorrection, StrokeByStroke};
+use rowdyn_dynamics::{CoachSettings, CoachTable, CrewModel, FootCorrection, StrokeByStroke};
 use serde::Serialize;
 
 use crate::{Error, Session};
@@ -17,6 +17,12 @@ pub struct StrokesReport {
     /// One row per stroke.
     #[serde(flatten)]
     pub strokes: StrokeByStroke,
+    /// The coach's table (docs/model.md §3.1), every kept stroke and the
+    /// mean over them; `None` when the recording cannot give it.
+    pub coach: Option<CoachTable>,
+    /// Why the recording gives no coach's table.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coach_skipped: Option<String>,
 }
 
 /// One steady segment's strokes.
@@ -33,6 +39,12 @@ pub struct SegmentStrokes {
     /// Its strokes.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub strokes: Option<StrokeByStroke>,
+    /// The coach's table of its strokes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coach: Option<CoachTable>,
+    /// Why the segment gives no coach's table.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coach_skipped: Option<String>,
     /// Why it could not be evaluated.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub skipped: Option<String>,
@@ -51,14 +63,17 @@ pub struct SegmentedStrokes {
 
 impl Session {
     /// Every kept stroke evaluated on its own (`rowdyn strokes`), as measured
-    /// or (`calibrate`) with the foot forces calibrated first.
+    /// or (`calibrate`) with the foot forces calibrated first, and the
+    /// coach's table of the same strokes measured by `coach`.
     ///
     /// # Errors
-    /// The model cannot be built, or the calibration fails.
-    pub fn strokes(&self, calibrate: bool) -> Result<StrokesReport, Error> {
+    /// The model cannot be built, the calibration fails, or the slip
+    /// threshold is not a force above 0.
+    pub fn strokes(&self, calibrate: bool, coach: &CoachSettings) -> Result<StrokesReport, Error> {
         let model = self.model()?;
         let strokes = crate::stroke_by_stroke(model, &self.correction_for(model, calibrate)?)?;
-        Ok(StrokesReport { session: self.name().to_owned(), calibrated: calibrate, strokes })
+        let (coach, coach_skipped) = split(crate::coach::coach(model, coach)?);
+        Ok(StrokesReport { session: self.name().to_owned(), calibrated: calibrate, strokes, coach, coach_skipped })
     }
 
     /// [`Session::strokes`] of every steady segment of the whole recording,
@@ -66,20 +81,22 @@ impl Session {
     /// [`crate::OpenOptions::whole_recording`].
     ///
     /// # Errors
-    /// The recording cannot be split, or has no steady segment.
-    pub fn segment_strokes(&self, calibrate: bool) -> Result<SegmentedStrokes, Error> {
+    /// The recording cannot be split, or has no steady segment; the slip
+    /// threshold is not a force above 0.
+    pub fn segment_strokes(&self, calibrate: bool, coach: &CoachSettings) -> Result<SegmentedStrokes, Error> {
+        coach.slip_threshold(&self.crew().boat.class)?;
         let (strokes, steady) = self.steady_segments()?;
         let segments: Vec<SegmentStrokes> = steady
             .into_iter()
             .enumerate()
             .map(|(k, segment)| {
-                let result = segment
-                    .model
-                    .map_err(Error::from)
-                    .and_then(|model| crate::stroke_by_stroke(&model, &self.correction_for(&model, calibrate)?));
-                let (strokes, skipped) = match result {
-                    Ok(s) => (Some(s), None),
-                    Err(e) => (None, Some(crate::error::chain(&e))),
+                let result = segment.model.map_err(Error::from).and_then(|model| {
+                    let strokes = crate::stroke_by_stroke(&model, &self.correction_for(&model, calibrate)?)?;
+                    Ok((strokes, crate::coach::coach(&model, coach)?))
+                });
+                let (strokes, skipped, (coach, coach_skipped)) = match result {
+                    Ok((s, c)) => (Some(s), None, split(c)),
+                    Err(e) => (None, Some(crate::error::chain(&e)), (None, None)),
                 };
                 SegmentStrokes {
                     segment: k + 1,
@@ -87,6 +104,8 @@ impl Session {
                     end_s: segment.end_s,
                     rate_spm: segment.rate_spm,
                     strokes,
+                    coach,
+                    coach_skipped,
                     skipped,
                 }
             })
@@ -106,5 +125,13 @@ impl Session {
             return Ok(FootCorrection::identity(&model.crew));
         }
         Ok(crate::calibrate_session(self.loaded(), model, &CalibrationSettings::default(), None)?.correction())
+    }
+}
+
+/// A coach's table or why there is none, as the two fields of a report.
+fn split(coach: Result<CoachTable, String>) -> (Option<CoachTable>, Option<String>) {
+    match coach {
+        Ok(table) => (Some(table), None),
+        Err(why) => (None, Some(why)),
     }
 }

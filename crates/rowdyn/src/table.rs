@@ -94,6 +94,14 @@ pub enum Cell {
         /// Decimals of both.
         decimals: usize,
     },
+    /// A mean ± SD of a quantity whose sign goes without saying (an angle, a
+    /// force, a time), written without a `+`.
+    Average {
+        /// The spread.
+        value: Option<Spread>,
+        /// Decimals of both.
+        decimals: usize,
+    },
     /// A skill `1 − RMSE/SD`: negative means worse than a constant.
     Skill(Option<f64>),
     /// A count, with a remark such as `3 skipped`.
@@ -141,6 +149,11 @@ impl Cell {
         Cell::Spread { value: value.map(|s| Spread { mean: s.mean * scale, sd: s.sd * scale, ..s }), decimals }
     }
 
+    /// An average (mean ± SD, no `+`) scaled by `scale`, with `decimals`.
+    pub fn average(value: Option<Spread>, scale: f64, decimals: usize) -> Cell {
+        Cell::Average { value: value.map(|s| Spread { mean: s.mean * scale, sd: s.sd * scale, ..s }), decimals }
+    }
+
     /// The number a cell holds, if it holds one.
     pub fn value(&self) -> Option<f64> {
         match self {
@@ -161,7 +174,8 @@ impl fmt::Display for Cell {
             Cell::Number { value, decimals } => number(*value, *decimals),
             Cell::Signed { value: Some(v), decimals } => format!("{v:+.decimals$}"),
             Cell::Spread { value: Some(s), decimals } => format!("{:+.decimals$} ± {:.decimals$}", s.mean, s.sd),
-            Cell::Signed { value: None, .. } | Cell::Spread { value: None, .. } => "—".to_owned(),
+            Cell::Average { value: Some(s), decimals } => format!("{:.decimals$} ± {:.decimals$}", s.mean, s.sd),
+            Cell::Signed { value: None, .. } | Cell::Spread { value: None, .. } | Cell::Average { value: None, .. } => "—".to_owned(),
             Cell::Skill(Some(s)) if *s < 0.0 => format!("{s:.2} ({NEGATIVE_SKILL_NOTE})"),
             Cell::Skill(skill) => number(*skill, 2),
             Cell::Count { value, note: Some(note) } => format!("{value} ({note})"),
@@ -182,13 +196,13 @@ impl Serialize for Cell {
             Cell::Empty => serializer.serialize_none(),
             Cell::Number { value, .. } | Cell::Signed { value, .. } | Cell::Skill(value) => value.serialize(serializer),
             Cell::Count { value, .. } => serializer.serialize_u64(*value as u64),
-            Cell::Spread { value: Some(s), .. } => {
+            Cell::Spread { value: Some(s), .. } | Cell::Average { value: Some(s), .. } => {
                 let mut out = serializer.serialize_struct("Spread", 2)?;
                 out.serialize_field("mean", &s.mean)?;
                 out.serialize_field("sd", &s.sd)?;
                 out.end()
             }
-            Cell::Spread { value: None, .. } => serializer.serialize_none(),
+            Cell::Spread { value: None, .. } | Cell::Average { value: None, .. } => serializer.serialize_none(),
             other => serializer.serialize_str(&other.to_string()),
         }
     }
@@ -233,6 +247,8 @@ mod tests {
         assert_eq!(Cell::number(f64::NAN, 3).to_string(), "—");
         let spread = Spread::of(&[1.0, 3.0]);
         assert_eq!(Cell::spread(spread, 10.0, 1).to_string(), "+20.0 ± 14.1");
+        assert_eq!(Cell::average(spread, 10.0, 1).to_string(), "20.0 ± 14.1");
+        assert_eq!(Cell::average(Spread::of(&[-2.0, -4.0]), 1.0, 0).to_string(), "-3 ± 1");
         assert_eq!(Column::with_unit("RMSE", "m/s²").to_string(), "RMSE (m/s²)");
     }
 }

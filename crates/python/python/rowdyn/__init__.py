@@ -338,17 +338,33 @@ class Session:
         """One channel of the recording in SI units (``KeyError`` if absent)."""
         return self._native.channel(name)
 
-    def analyze(self, variant: str = "measured", correction: Optional[Correction] = None) -> Analysis:
+    def analyze(
+        self,
+        variant: str = "measured",
+        correction: Optional[Correction] = None,
+        slip_threshold_n: Optional[float] = None,
+    ) -> Analysis:
         """Cuts, averages and models the session and runs every method:
-        ``rowdyn analyze --json [--variant …]`` plus the averaged curves.
+        ``rowdyn analyze --json [--variant …] [--slip-threshold-n N]`` plus
+        the averaged curves.
 
         ``variant``: ``"measured"`` or ``"modelled"`` boat acceleration in
         the rowers' equations. ``correction``: a foot-force correction to
         apply, a :class:`Calibration` or ``{seat: (gain, offset_n)}``.
+        ``slip_threshold_n``: the gate force (N) at which the coach's
+        table's slips start and end (``a.coach``; default 100 N sculling,
+        200 N sweep).
         """
         rowers, profile = _correction(correction)
-        data, curves = self._native.analyze(variant, rowers, profile)
+        data, curves = self._native.analyze(variant, rowers, profile, slip_threshold_n)
         return Analysis(data, curves)
+
+    def coach(self, slip_threshold_n: Optional[float] = None) -> Record:
+        """The coach's per-seat table (docs/model.md §3.1): ``seats`` (the
+        mean, SD, SE and strokes of every metric, SI units) and ``strokes``
+        (every kept stroke, a sculler's gates also on their own), with the
+        slip threshold it used: ``rowdyn strokes --json``'s ``coach``."""
+        return _records(self._native.coach(slip_threshold_n))
 
     def __repr__(self) -> str:
         return repr(self._native)

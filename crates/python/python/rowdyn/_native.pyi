@@ -44,7 +44,9 @@ class Session:
         variant: str = "measured",
         correction: Optional[Sequence[Tuple[int, float, float]]] = None,
         correction_profile: str = "Constant",
+        slip_threshold_n: Optional[float] = None,
     ) -> Tuple[_Json, Dict[str, Any]]: ...
+    def coach(self, slip_threshold_n: Optional[float] = None) -> _Json: ...
 
 def calibrate(
     sessions: Sequence[Session],
