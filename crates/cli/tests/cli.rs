@@ -615,3 +615,89 @@ fn sweep_columns_are_chosen_and_unknown_ones_refused() {
     assert!(!csv.exists(), "nothing written");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+fn text_of(args: &[&str], files: &[PathBuf]) -> String {
+    let out = rowdyn().args(args).args(files).output().expect("run rowdyn");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).expect("UTF-8")
+}
+
+/// The lines of `text` wider than 100 columns, within the coach's tables.
+fn wide_coach_lines(text: &str) -> Vec<&str> {
+    let start = text.find("The coach's table").or_else(|| text.find("stroke by stroke")).expect("a coach's table");
+    text[start..]
+        .lines()
+        .take_while(|l| !l.starts_with("blades") && !l.starts_with("blade "))
+        .filter(|l| l.chars().count() > 100)
+        .collect()
+}
+
+#[test]
+fn analyze_gives_the_coachs_table_of_an_eight_in_seat_blocks_with_its_threshold() {
+    let eight = fixture("sessions/m8+_20_gates/m8__20_gates_powerline.ron");
+    let text = text_of(&["analyze"], std::slice::from_ref(&eight));
+    assert!(text.contains("The coach's table, seats 1–4") && text.contains("The coach's table, seats 5–8"), "{text}");
+    assert!(text.contains("slips at a gate force of 200 N (sweep default"), "{text}");
+    assert!(text.contains("catch slip (°)") && text.contains("rhythm (%)"), "{text}");
+    assert_eq!(wide_coach_lines(&text), Vec::<&str>::new());
+    let json = json_of(&["analyze", "--json", "-"], std::slice::from_ref(&eight));
+    let coach = &json["coach"];
+    assert_eq!(coach["slip_threshold_n"].as_f64(), Some(200.0));
+    assert_eq!(coach["slip_threshold_source"], "sweep default");
+    assert_eq!(coach["seats"].as_array().map(Vec::len), Some(8));
+    assert!(coach.get("strokes").is_none(), "analyze gives the means; strokes --json the strokes");
+    // The library's own table, to the bit.
+    let session = rowdyn::Session::open(&eight, &Default::default()).expect("opens");
+    let table = session.coach(&Default::default()).expect("the table");
+    for (seat, summary) in coach["seats"].as_array().expect("seats").iter().zip(&table.seats) {
+        let mean = summary.metric("catch_slip_rad").map(|s| s.mean.to_bits());
+        assert_eq!(seat["catch_slip_rad"]["mean"].as_f64().map(f64::to_bits), mean, "{seat}");
+        assert!(["agrees", "contradicts", "unchecked"].contains(&seat["side_check"].as_str().unwrap_or("")), "{seat}");
+    }
+    // A higher threshold is reached later and left earlier: both slips grow.
+    let higher = json_of(&["analyze", "--slip-threshold-n", "400", "--json", "-"], std::slice::from_ref(&eight));
+    assert_eq!(higher["coach"]["slip_threshold_source"], "set");
+    assert_eq!(higher["coach"]["slip_threshold_n"].as_f64(), Some(400.0));
+    let slip = |v: &serde_json::Value, seat: usize, key: &str| v["coach"]["seats"][seat][key]["mean"].as_f64().expect("a slip");
+    for seat in 0..8 {
+        for key in ["catch_slip_rad", "release_slip_rad"] {
+            assert!(slip(&higher, seat, key) > slip(&json, seat, key), "seat {} {key}", seat + 1);
+        }
+    }
+    assert!(text_of(&["analyze", "--slip-threshold-n", "400"], &[eight]).contains("400 N (set;"));
+}
+
+#[test]
+fn a_slip_threshold_that_is_not_a_force_above_0_is_a_usage_error() {
+    for bad in ["0", "-50", "NaN", "inf", "lots"] {
+        for command in ["analyze", "strokes"] {
+            let out = rowdyn().args([command, "--slip-threshold-n", bad]).arg(fixture("sessions/lw2x_32/lw2x_32.ron")).output().expect("run");
+            assert_eq!(out.status.code(), Some(2), "{command} {bad}");
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(err.contains("--slip-threshold-n") && (err.contains("above 0 N") || err.contains("not a number")), "{err}");
+        }
+    }
+}
+
+#[test]
+fn strokes_gives_the_coachs_table_stroke_by_stroke() {
+    let eight = fixture("sessions/m8+_20_gates/m8__20_gates_powerline.ron");
+    let json = json_of(&["strokes", "--json", "-"], std::slice::from_ref(&eight));
+    let coach = &json["coach"];
+    let strokes = coach["strokes"].as_array().expect("strokes");
+    assert_eq!(Some(strokes.len() as u64), json["kept"].as_u64());
+    assert_eq!(coach["kept_strokes"], json["kept"]);
+    assert!(strokes.iter().all(|s| s["seats"].as_array().map(Vec::len) == Some(8)));
+    assert!(strokes[0]["seats"][0]["metrics"]["drive_time_s"].as_f64().is_some_and(|t| t > 0.5 && t < 1.5), "{}", strokes[0]);
+    let text = text_of(&["strokes"], &[eight]);
+    for seat in 1..=8 {
+        assert!(text.contains(&format!("Seat {seat} (")), "seat {seat}: {text}");
+    }
+    assert_eq!(wide_coach_lines(&text), Vec::<&str>::new());
+    // A sculler: both gates in the JSON, the combination stated, the sculling default.
+    let quad = fixture("sessions/w4x_24_gates/w4x_24_gates.ron");
+    let json = json_of(&["strokes", "--json", "-"], std::slice::from_ref(&quad));
+    assert_eq!(json["coach"]["slip_threshold_source"], "sculling default");
+    assert_eq!(json["coach"]["strokes"][0]["seats"][0]["gates"].as_array().map(Vec::len), Some(2));
+    assert!(text_of(&["analyze"], &[quad]).contains("a sculler: angles, slips"));
+}

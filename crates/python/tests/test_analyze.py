@@ -247,3 +247,19 @@ def test_curves_match_the_figures_series(path: Path, tmp_path: Path) -> None:
         # Nothing drawn that Python does not have (bands are checked through the bounds).
         assert set(drawn) <= set(lines), f"{name}: drawn but not in Python: {set(drawn) - set(lines)}"
     assert checked >= 10
+
+
+def test_the_coachs_table_with_its_threshold(double: Path) -> None:
+    s = rowdyn.Session.load(double)
+    a = s.analyze()
+    assert a.coach.slip_threshold_n == 100.0 and a.coach.slip_threshold_source == "sculling default"
+    assert [seat.seat for seat in a.coach.seats] == [1, 2]
+    higher = s.analyze(slip_threshold_n=250.0)
+    assert higher.coach.slip_threshold_source == "set"
+    assert higher.coach.seats[0].catch_slip_rad.mean > a.coach.seats[0].catch_slip_rad.mean
+    assert higher.to_dict()["coach"] == cli_json(["analyze", double, "--slip-threshold-n", "250"])["coach"]
+    table = s.coach(slip_threshold_n=250.0)
+    assert len(table.strokes) == a.strokes.kept
+    assert table.seats == higher.to_dict()["coach"]["seats"]
+    with pytest.raises(Exception, match="slip_threshold_n"):
+        s.coach(slip_threshold_n=-1.0)
