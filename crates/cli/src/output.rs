@@ -344,17 +344,11 @@ pub fn check_svg(name: &str, svg: &str) -> anyhow::Result<()> {
 pub fn print_table(table: &rowdyn::Table) {
     let header: Vec<String> = table.columns.iter().map(ToString::to_string).collect();
     let rows: Vec<Vec<String>> = table.rows.iter().map(|row| row.iter().map(ToString::to_string).collect()).collect();
-    let width = |k: usize| {
-        rows.iter().filter_map(|r| r.get(k)).chain(header.get(k)).map(|c| c.chars().count()).max().unwrap_or(0)
-    };
+    let width = |k: usize| rows.iter().filter_map(|r| r.get(k)).chain(header.get(k)).map(|c| c.chars().count()).max().unwrap_or(0);
     let widths: Vec<usize> = (0..header.len()).map(width).collect();
     let line = |cells: &[String]| {
-        let text: Vec<String> = cells
-            .iter()
-            .zip(&widths)
-            .enumerate()
-            .map(|(k, (c, w))| if k == 0 { format!("{c:<w$}") } else { format!("{c:>w$}") })
-            .collect();
+        let text: Vec<String> =
+            cells.iter().zip(&widths).enumerate().map(|(k, (c, w))| if k == 0 { format!("{c:<w$}") } else { format!("{c:>w$}") }).collect();
         format!("  {}", text.join("  ")).trim_end().to_owned()
     };
     say!("{}:", table.caption);

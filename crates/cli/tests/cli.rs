@@ -625,11 +625,7 @@ fn text_of(args: &[&str], files: &[PathBuf]) -> String {
 /// The lines of `text` wider than 100 columns, within the coach's tables.
 fn wide_coach_lines(text: &str) -> Vec<&str> {
     let start = text.find("The coach's table").or_else(|| text.find("stroke by stroke")).expect("a coach's table");
-    text[start..]
-        .lines()
-        .take_while(|l| !l.starts_with("blades") && !l.starts_with("blade "))
-        .filter(|l| l.chars().count() > 100)
-        .collect()
+    text[start..].lines().take_while(|l| !l.starts_with("blades") && !l.starts_with("blade ")).filter(|l| l.chars().count() > 100).collect()
 }
 
 #[test]
@@ -671,7 +667,8 @@ fn analyze_gives_the_coachs_table_of_an_eight_in_seat_blocks_with_its_threshold(
 fn a_slip_threshold_that_is_not_a_force_above_0_is_a_usage_error() {
     for bad in ["0", "-50", "NaN", "inf", "lots"] {
         for command in ["analyze", "strokes"] {
-            let out = rowdyn().args([command, "--slip-threshold-n", bad]).arg(fixture("sessions/lw2x_32/lw2x_32.ron")).output().expect("run");
+            let out =
+                rowdyn().args([command, "--slip-threshold-n", bad]).arg(fixture("sessions/lw2x_32/lw2x_32.ron")).output().expect("run");
             assert_eq!(out.status.code(), Some(2), "{command} {bad}");
             let err = String::from_utf8_lossy(&out.stderr);
             assert!(err.contains("--slip-threshold-n") && (err.contains("above 0 N") || err.contains("not a number")), "{err}");

@@ -83,7 +83,10 @@ fn foot_force_error_grows_forces_return_error_and_f_foots_rmse() {
     assert!(f(&biased_run) > 2.0 * f(&clean_run), "{} vs {}", f(&biased_run), f(&clean_run));
     // Correcting with the true gains and offsets restores the clean model.
     let truth = FootCorrection::from_gains_offsets(&biased_model.crew, &[0.95; 2], &[-40.0; 2]).expect("a correction");
-    let corrected = Analysis::run(&biased_model, &AnalysisOptions { correction: Some(truth), variant: Variant::Measured, ..AnalysisOptions::default() });
+    let corrected = Analysis::run(
+        &biased_model,
+        &AnalysisOptions { correction: Some(truth), variant: Variant::Measured, ..AnalysisOptions::default() },
+    );
     assert!((f(&corrected) - f(&clean_run)).abs() < 1e-6);
 }
 

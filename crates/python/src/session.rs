@@ -5,7 +5,9 @@ use std::sync::Arc;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rowdyn::dynamics::{Analysis, AnalysisOptions, CoachSettings, CorrectionProfile, CrewModel, FootCorrection, RowerCorrection, Seat, Variant};
+use rowdyn::dynamics::{
+    Analysis, AnalysisOptions, CoachSettings, CorrectionProfile, CrewModel, FootCorrection, RowerCorrection, Seat, Variant,
+};
 use rowdyn::signal::{BadDataPolicy, Channel, ChannelKind};
 use rowdyn::{OpenOptions, Session};
 

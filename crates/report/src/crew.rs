@@ -224,13 +224,12 @@ pub fn technique_section(what: &TechniqueWhatIfs, model: &CrewModel, calibrated:
 
 /// The coach's table (docs/model.md §3.1): the tables the terminal prints.
 pub fn coach_section(report: &AnalysisReport) -> Section {
-    let mut text = vec![
-        "Per seat, as PowerLine and BioRow show it, mean ± SD over the kept strokes: catch and finish angle, total arc, the \
+    let mut text =
+        vec!["Per seat, as PowerLine and BioRow show it, mean ± SD over the kept strokes: catch and finish angle, total arc, the \
          slips (from the catch until the gate force first reaches the threshold, and from where it last falls below it until \
          the finish), effective arc, drive time, rhythm (drive time over the stroke period), peak gate force and the angle at \
          it, mean drive force, work and mean power. Every gate is measured on its own stroke."
-            .to_owned(),
-    ];
+            .to_owned()];
     if let Some(why) = &report.coach_skipped {
         text.push(format!("Not possible: {why}"));
     }

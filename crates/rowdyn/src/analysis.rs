@@ -2,7 +2,9 @@
 //! for an export, what the export adds; and the same per steady segment or
 //! per piece of a whole recording (docs/cli.md `analyze --segments`).
 
-use rowdyn_dynamics::{AccelBias, Analysis, AnalysisOptions, BoatAccelResult, CoachSettings, CoachTable, CrewModel, CrewStroke, Provenance};
+use rowdyn_dynamics::{
+    AccelBias, Analysis, AnalysisOptions, BoatAccelResult, CoachSettings, CoachTable, CrewModel, CrewStroke, Provenance,
+};
 use rowdyn_signal::SteadySettings;
 use serde::Serialize;
 
