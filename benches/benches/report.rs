@@ -10,8 +10,9 @@ fn bench_report(c: &mut Criterion) {
     let dir = scratch("report");
     let mut group = c.benchmark_group("report");
     group.sample_size(10);
-    group
-        .bench_function("double_full_report", |b| b.iter(|| rowdyn_cli::report::build(&session, &dir, Some(&sweep), 200).expect("report")));
+    group.bench_function("double_full_report", |b| {
+        b.iter(|| rowdyn_cli::report::build(&session, &dir, Some(&sweep), 200, &Default::default()).expect("report"))
+    });
     group.finish();
 }
 
