@@ -357,8 +357,28 @@ pub fn print_table(table: &rowdyn::Table) {
         say!("{}", line(row));
     }
     for note in &table.notes {
-        say!("  ({note})");
+        for line in wrap(&format!("({note})"), 96) {
+            say!("  {line}");
+        }
     }
+}
+
+/// `text` in lines of at most `width` characters, broken at spaces (a
+/// longer word stays whole), so that notes keep to the table's columns.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split(' ') {
+        let Some(line) = lines.last_mut() else { break };
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            lines.push(format!(" {word}"));
+        } else {
+            if !line.is_empty() {
+                line.push(' ');
+            }
+            line.push_str(word);
+        }
+    }
+    lines
 }
 
 /// Formats an optional number for a table.

@@ -667,8 +667,8 @@ fn analyze_gives_the_coachs_table_of_an_eight_in_seat_blocks_with_its_threshold(
 fn a_slip_threshold_that_is_not_a_force_above_0_is_a_usage_error() {
     for bad in ["0", "-50", "NaN", "inf", "lots"] {
         for command in ["analyze", "strokes"] {
-            let out =
-                rowdyn().args([command, "--slip-threshold-n", bad]).arg(fixture("sessions/lw2x_32/lw2x_32.ron")).output().expect("run");
+            let flag = format!("--slip-threshold-n={bad}");
+            let out = rowdyn().args([command, flag.as_str()]).arg(fixture("sessions/lw2x_32/lw2x_32.ron")).output().expect("run");
             assert_eq!(out.status.code(), Some(2), "{command} {bad}");
             let err = String::from_utf8_lossy(&out.stderr);
             assert!(err.contains("--slip-threshold-n") && (err.contains("above 0 N") || err.contains("not a number")), "{err}");
