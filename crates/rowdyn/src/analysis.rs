@@ -48,7 +48,15 @@ impl AnalysisReport {
             Ok(table) => (Some(table), None),
             Err(why) => (None, Some(why)),
         };
-        Ok(AnalysisReport { analysis, blade: blade_section(model), assumed: assumed.to_vec(), coach, coach_skipped, export, seats: model.crew.seats() })
+        Ok(AnalysisReport {
+            analysis,
+            blade: blade_section(model),
+            assumed: assumed.to_vec(),
+            coach,
+            coach_skipped,
+            export,
+            seats: model.crew.seats(),
+        })
     }
 
     /// The coach's table over the kept strokes as tables of at most
@@ -240,7 +248,8 @@ impl Session {
                     let analysis = crate::analyse(&model, options);
                     fill(&mut row, &analysis);
                     if longest.as_ref().is_none_or(|(n, _)| segment.strokes > *n) {
-                        longest = Some((segment.strokes, AnalysisReport::of(analysis, &model, None, &self.loaded().assumed, &options.coach)?));
+                        longest =
+                            Some((segment.strokes, AnalysisReport::of(analysis, &model, None, &self.loaded().assumed, &options.coach)?));
                     }
                 }
                 Err(e) => row.skipped = Some(e.to_string()),
