@@ -338,7 +338,7 @@ pub fn check_svg(name: &str, svg: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// A [`Table`] as text, as the report shows it as HTML: its caption, a
+/// A [`rowdyn::Table`] as text, as the report shows it as HTML: its caption, a
 /// header of its columns with their units, the first column left-aligned
 /// and the rest right-aligned to their widest cell, then its notes.
 pub fn print_table(table: &rowdyn::Table) {

@@ -114,8 +114,8 @@ pub fn coach_tables(table: &CoachTable) -> Vec<Table> {
 }
 
 /// Stroke by stroke, one table per seat (a sculler's gates combined): one
-/// row per kept stroke, the metrics of [`STROKE_COLUMNS`] in the units of
-/// [`coach_tables`].
+/// row per kept stroke, every metric but the total arc and the stroke
+/// period (which the JSON keeps), in the units of [`coach_tables`].
 pub fn coach_stroke_tables(table: &CoachTable) -> Vec<Table> {
     let metrics: Vec<(usize, &str, CoachUnit)> = STROKE_COLUMNS
         .iter()
