@@ -33,6 +33,20 @@ pub enum CalibrationError {
         /// What it must be.
         limit: String,
     },
+    /// A sensor fault in a session: calibrating would move healthy rowers'
+    /// gains to absorb it (docs/model.md §2.10).
+    #[error(
+        "session `{session}`: the foot forces are not calibrated, a sensor fault comes first: {fault}{more}; calibrating would move \
+         the other rowers' gains to absorb it"
+    )]
+    SensorFault {
+        /// The session.
+        session: String,
+        /// The first fault.
+        fault: Box<rowdyn_dynamics::faults::SensorFault>,
+        /// How many more, in words.
+        more: String,
+    },
     /// The foot-force calibration needs every rower's foot-stretcher force.
     #[error("session `{session}`: foot-force calibration needs channel `{channel}`, which the recording does not have")]
     MissingFootForce {

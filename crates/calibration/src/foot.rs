@@ -120,6 +120,11 @@ pub struct Calibration {
     /// Bootstrap details, when intervals were computed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bootstrap: Option<BootstrapSummary>,
+    /// What a user should know about the result (a calibration whose gains
+    /// are far from 1 for most of the crew, [`crate::faults::gain_warnings`]);
+    /// only when present.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
     /// The calibrated correction, for the crew it was fitted to.
     #[serde(skip)]
     pub(crate) correction: FootCorrection,
@@ -168,12 +173,15 @@ pub fn calibrate_joint(sessions: &[(&str, &CrewModel)], settings: &CalibrationSe
     settings.validate()?;
     check_same_rowers(sessions)?;
     crate::identify::check_distinct(sessions)?;
+    crate::faults::check_sensors(sessions)?;
     let maps =
         sessions.iter().map(|(name, model)| AffineResiduals::from_model(model, settings.variant, name)).collect::<Result<Vec<_>, _>>()?;
     crate::identify::check_identifiable(sessions, &maps)?;
     let solution = solve(&maps, settings).map_err(|e| name_sessions(e, sessions))?;
     let result = summarise(sessions, &maps, &solution.parameters, solution.objective, solution.solver, settings)?;
     check_plausible(sessions, &result)?;
+    let mut result = result;
+    result.warnings = crate::faults::gain_warnings(&result);
     Ok(result)
 }
 
@@ -369,6 +377,7 @@ pub(crate) fn summarise(
         solver,
         sessions: Some(session_reports),
         bootstrap: None,
+        warnings: Vec::new(),
         correction,
     })
 }

@@ -87,6 +87,7 @@ mod blade;
 mod blade_bounds;
 mod bootstrap;
 mod error;
+pub mod faults;
 mod foot;
 mod identify;
 mod kinematic;

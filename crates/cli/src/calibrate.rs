@@ -181,6 +181,9 @@ fn print_calibration(sessions: &[&Session], c: &Calibration) {
     if c.rowers.iter().any(|r| r.gain_at_bound || r.offset_at_bound) {
         say!("  (* on a bound)");
     }
+    for warning in &c.warnings {
+        say!("  warning: {warning}");
+    }
     say!();
     let cm = |v: &[f64]| v.iter().map(|e| format!("{:.1}", e * 100.0)).collect::<Vec<_>>().join(" / ");
     say!("boat-acceleration RMSE  {:.3} → {:.3} m/s²", c.rmse_mps2_before, c.rmse_mps2_after);

@@ -61,6 +61,19 @@ pub enum DynamicsError {
         /// The unit that would fit, if one does.
         hint: String,
     },
+    /// A sensor whose channels disagree with each other or with the boat's
+    /// physics (docs/model.md §2.10; [`crate::faults`]).
+    #[error("{context}: a sensor fault: {fault}{remedy}{also}")]
+    SensorFault {
+        /// The file.
+        context: String,
+        /// The first fault found.
+        fault: Box<crate::faults::SensorFault>,
+        /// What the bad-data policy could do about it, if anything.
+        remedy: String,
+        /// The other faults found, briefly.
+        also: String,
+    },
     /// A crew, rigging or model value is impossible.
     #[error("{context}: `{field}` = {value}: {limit}")]
     InvalidValue {

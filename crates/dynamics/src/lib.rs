@@ -59,6 +59,7 @@ mod crew;
 mod crew_total;
 mod data_report;
 mod error;
+pub mod faults;
 mod forward;
 mod gate_frame;
 mod handle_power;

@@ -45,6 +45,7 @@
 
 mod assumed;
 mod checks;
+mod consistency;
 mod defaults;
 mod error;
 mod export;

@@ -92,12 +92,14 @@ impl Session {
     pub(crate) fn screened(manifest: Manifest, mut recording: Recording) -> Result<Session, SessionError> {
         let used: Vec<Channel> = manifest.read_options.channels.iter().map(|c| c.channel).collect();
         let screen = screen_recording(&mut recording, &used, &manifest.limits, manifest.bad_data)?;
+        let excluded = crate::consistency::screen(&manifest, &mut recording)?;
         let mut constants = manifest.constants;
         let mut notes = manifest.notes;
         let gate_frame = GateFrameCheck::of(&manifest.crew, &recording);
         if gate_frame.apply(&manifest.crew, &mut recording) > 0 || !gate_frame.disagreeing.is_empty() {
             notes.push(gate_frame.describe());
         }
+        notes.extend(excluded);
         if let Some(piece) = manifest.piece {
             let speed = piece_speed(&manifest.manifest_path, &piece, manifest.read_options.window_s, &recording)?;
             constants.v_avg = speed.v_avg;
@@ -131,13 +133,15 @@ impl Session {
     /// at the sample rate, or a crew whose handle power cannot drive the
     /// boat at the measured speed ([`CrewLimits::check_power`]), or an
     /// accelerometer whose speed swing the speed channel contradicts
-    /// ([`CrewLimits::check_accel`]).
+    /// ([`CrewLimits::check_accel`]), or channels that contradict each
+    /// other (a sensor fault, docs/model.md §2.10).
     pub fn crew_model(&self, settings: &ProcessSettings) -> Result<CrewModel, DynamicsError> {
         let stroke = CrewStroke::from_recording(&self.crew, &self.recording, settings)?;
         let model = CrewModel::from_stroke(&self.crew, &self.constants, stroke)?;
         let context = self.manifest_path.display().to_string();
         self.crew_limits.check_power(&model, &context)?;
         self.crew_limits.check_accel(&model, &context)?;
+        crate::consistency::check(&model, &context)?;
         Ok(model)
     }
 }

@@ -278,6 +278,18 @@ pub(super) fn parse_stroke_table(section: &RawSection) -> Result<PowerLineStroke
             table.rows_skipped += 1;
             continue;
         };
+        // A time axis that runs backwards is the time axis' fault, as in every reader (docs/model.md §2.10).
+        if let Some(previous) = table.strokes.last().filter(|p| time_ms <= p.time_ms) {
+            return Err(ExportProblem::at(
+                name,
+                row.line,
+                plan.time + 1,
+                format!(
+                    "time `{}` goes from {} ms to {time_ms} ms: it must increase strictly (the time axis runs backwards)",
+                    header.cells[plan.time], previous.time_ms
+                ),
+            ));
+        }
         table.strokes.push(read_stroke(name, header, row, time_ms, &plan)?);
     }
     // Drive and recovery times in ms: no drive lasts 20 s.
