@@ -240,7 +240,10 @@ fn a_gate_force_stuck_at_zero_is_named_with_its_stretch() {
     });
     let (kind, message) = refused(&path);
     assert_eq!(kind, FaultKind::StuckChannel, "{message}");
-    assert_mentions(&message, &["`r3_port_gate_fx`", "reads exactly 0", "from 10.00 s to 19.98 s", "10.00 s, 500 samples", "stuck at zero"]);
+    assert_mentions(
+        &message,
+        &["`r3_port_gate_fx`", "reads exactly 0", "from 10.00 s to 19.98 s", "10.00 s, 500 samples", "stuck at zero"],
+    );
     let (_, model) = load_and_model(&path, BadDataPolicy::DropStrokes).expect("the rest stands");
     let dropped = model.stroke.strokes.dropped.iter().filter(|d| format!("{:?}", d.reason).contains("r3_port_gate_fx")).count();
     assert!(dropped >= 5, "{dropped}");

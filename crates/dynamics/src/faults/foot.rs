@@ -82,7 +82,9 @@ pub fn foot_faults(model: &CrewModel, named: &[Seat]) -> Vec<SensorFault> {
                  within {:.0} ms of the crew's lag",
                 MAX_FOOT_LAG_S * 1e3
             ),
-            cause: format!("likely another rower's foot force (check `{channel}` in the manifest's `columns`) or a sensor that does not read her push"),
+            cause: format!(
+                "likely another rower's foot force (check `{channel}` in the manifest's `columns`) or a sensor that does not read her push"
+            ),
             span: None,
         });
     }

@@ -257,9 +257,10 @@ pub fn sculler_faults(model: &CrewModel, gates: &GateMeasures) -> Vec<SensorFaul
         }
         let (p, s) = (gate_name(seat, Side::Port), gate_name(seat, Side::Starboard));
         for (kind, suffix, what) in [(ChannelKind::GateAngle, "angle", "angles"), (ChannelKind::GateForceX, "gate_fx", "forces")] {
-            let (Some(a), Some(b)) =
-                (filtered.get(&Channel::gate(kind, seat, Some(Side::Port))), filtered.get(&Channel::gate(kind, seat, Some(Side::Starboard))))
-            else {
+            let (Some(a), Some(b)) = (
+                filtered.get(&Channel::gate(kind, seat, Some(Side::Port))),
+                filtered.get(&Channel::gate(kind, seat, Some(Side::Starboard))),
+            ) else {
                 continue;
             };
             let Some(lag_s) = pair_lag_s(a, b, kept, filtered.sample_rate_hz) else { continue };
@@ -271,7 +272,10 @@ pub fn sculler_faults(model: &CrewModel, gates: &GateMeasures) -> Vec<SensorFaul
                 kind: FaultKind::ScullerGatesOutOfStep,
                 subject: format!("{}, gates {p} and {s}", rower.label()),
                 channels: vec![format!("{p}_{suffix}"), format!("{s}_{suffix}")],
-                measured: format!("her {what} are {:.0} ms apart every stroke (`{late}_{suffix}` after `{early}_{suffix}`)", lag_s.abs() * 1e3),
+                measured: format!(
+                    "her {what} are {:.0} ms apart every stroke (`{late}_{suffix}` after `{early}_{suffix}`)",
+                    lag_s.abs() * 1e3
+                ),
                 limit: format!(
                     "a sculler's hands move together: her two gates within {:.0} ms (a few ms on a working pair)",
                     MAX_PAIR_LAG_S * 1e3
