@@ -362,6 +362,24 @@ fn stroke_table_without_a_seat_row_and_with_times_in_ms() {
 }
 
 #[test]
+fn time_stamps_that_jump_back_are_named_as_the_time_axis_in_every_section() {
+    // The stroke table: its second row 1 s before the first. A problem of
+    // the section (the rest of the export still reads), named as time.
+    let text = export(MarkerStyle::Equals, ',').edit("\n3901900,305.0", "\n3899100,305.0");
+    let e = parse(&text).expect("export");
+    assert!(e.strokes.is_none());
+    assert_eq!(e.section(SectionKind::StrokeTable).map(|s| s.status), Some(SectionStatus::Malformed));
+    let problem = &e.problems.iter().find(|p| p.section.contains("0x800A")).expect("a stroke-table problem").problem;
+    assert!(problem.contains("3899100 ms") && problem.contains("runs backwards"), "{problem}");
+    assert!(!problem.to_lowercase().contains("unit"), "{problem}");
+    // The Periodic data: one sample 40 ms back is the time axis' error, not a force's.
+    let bad = export(MarkerStyle::Equals, ',').edit("\n3900100,", "\n3900060,");
+    let error = parse(&bad).expect("export").recording(&pair_options()).expect_err("time back").to_string();
+    assert!(error.contains("3900060 ms") && error.contains("must increase strictly"), "{error}");
+    assert!(!error.contains("unit"), "{error}");
+}
+
+#[test]
 fn crew_weights_in_pounds_and_a_transposed_rig_info() {
     let text = export(MarkerStyle::Equals, ',')
         .edit("Height,Weight", "Height,Weight (lb)")
