@@ -187,8 +187,9 @@ fn noise(k: usize) -> f64 {
 #[test]
 fn an_angle_of_pure_noise_finds_no_strokes() {
     let mut case = Case::new("noise");
-    for name in ["r1_port_angle", "r1_stbd_angle", "r2_port_angle", "r2_stbd_angle"] {
-        case.set(name, |k, _| format!("{:.3}", noise(k)));
+    // Each sensor its own noise: one noise in four columns is a duplicated channel (docs/model.md §2.10).
+    for (i, name) in ["r1_port_angle", "r1_stbd_angle", "r2_port_angle", "r2_stbd_angle"].into_iter().enumerate() {
+        case.set(name, |k, _| format!("{:.3}", noise(k + 100_003 * i)));
     }
     let manifest = case.write();
     for args in [&["analyze"][..], &["calibrate"], &["fit-params"]] {
@@ -243,20 +244,22 @@ fn a_dead_foot_sensor_skips_the_forces_method_and_calibration_refuses() {
 
 #[test]
 fn a_foot_sensor_that_reads_inverted_gets_no_calibration_and_is_named() {
-    // Mounted the wrong way round: the solve pins her gain and offset on
-    // their bounds and still explains the boat worse than a constant.
+    // Mounted the wrong way round: negated, her foot force lines up with her
+    // gate force as a foot force does (correlation 1.00, 20 ms ahead), as
+    // read it does not (0.37 at the end of the search) — a sensor fault
+    // (docs/model.md §2.10) that stops every command before any number.
     let mut case = Case::new("inverted_foot");
     case.set("r2_foot_fx", |_, v| v.strip_prefix('-').map_or_else(|| format!("-{v}"), str::to_owned));
     let manifest = case.write();
-    // `analyze` still reports every method, and says why the force ones fail.
-    let v = json(&run(&["analyze", "--json", "-"], &[&manifest]));
-    let notes = v["notes"].as_array().map(|n| n.iter().filter_map(|x| x.as_str()).collect::<Vec<_>>().join(" | ")).unwrap_or_default();
-    assert!(notes.contains("rower 2 (stroke) is negative over") && notes.contains("read inverted"), "{v}");
-    fails(
-        &run(&["calibrate"], &[&manifest]),
-        1,
-        &["worse than a constant", "rower 2 (stroke) is negative over", "read inverted", "on their bounds", "no calibration is given"],
-    );
+    let named = [
+        "rower 2 (stroke), channel `r2_foot_fx`",
+        "out of line with her gate force",
+        "but negated 1.00",
+        "reads inverted",
+        "negate `r2_foot_fx`",
+    ];
+    fails(&run(&["analyze", "--json", "-"], &[&manifest]), 1, &named);
+    fails(&run(&["calibrate"], &[&manifest]), 1, &named);
     // The sweep that calibrates first refuses as well, rather than sweeping a calibration of nothing.
     let sweep = case.dir.join("sweep.ron");
     let text = format!(
@@ -264,7 +267,7 @@ fn a_foot_sensor_that_reads_inverted_gets_no_calibration_and_is_named() {
         manifest
     );
     std::fs::write(&sweep, text).expect("write");
-    fails(&run(&["sweep", "--out"], &[&case.dir.join("out.csv"), &sweep]), 1, &["read inverted"]);
+    fails(&run(&["sweep", "--out"], &[&case.dir.join("out.csv"), &sweep]), 1, &["reads inverted"]);
 }
 
 #[test]

@@ -220,7 +220,9 @@ impl Session {
                 end_s: at(segment.end_sample),
                 strokes: segment.strokes,
                 rate_spm: segment.rate_spm,
-                model: stroke.and_then(|stroke| CrewModel::from_stroke(&session.crew, &session.constants, stroke)),
+                // Each segment's average goes through the whole recording's checks (energy, docs/model.md §1.1;
+                // sensor faults, §2.10): a segment that fails one is skipped with the finding as its reason.
+                model: stroke.and_then(|stroke| session.model_of(stroke)),
             })
             .collect();
         Ok((split.strokes, segments))
@@ -258,14 +260,19 @@ impl Session {
         }
         let in_segments = rows.iter().map(|r| r.strokes).sum();
         let steady = SteadySettings::default();
+        let first_skip = rows.iter().find_map(|r| r.skipped.clone());
         let (_, longest) = longest.ok_or_else(|| Error::Segments {
             path: self.path().to_owned(),
-            problem: format!(
-                "no steady segment of at least {} strokes within ±{} str/min was found in {} strokes",
-                steady.min_strokes,
-                steady.tolerance_spm,
-                strokes.detected()
-            ),
+            problem: match &first_skip {
+                // Every segment found was refused (a sensor fault over the whole recording): its reason, not "none found".
+                Some(reason) => format!("none of the {} steady segments could be analysed: {reason}", rows.len()),
+                None => format!(
+                    "no steady segment of at least {} strokes within ±{} str/min was found in {} strokes",
+                    steady.min_strokes,
+                    steady.tolerance_spm,
+                    strokes.detected()
+                ),
+            },
         })?;
         Ok(SegmentedReport {
             longest,

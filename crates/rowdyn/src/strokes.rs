@@ -86,10 +86,14 @@ impl Session {
     pub fn segment_strokes(&self, calibrate: bool, coach: &CoachSettings) -> Result<SegmentedStrokes, Error> {
         coach.slip_threshold(&self.crew().boat.class)?;
         let (strokes, steady) = self.steady_segments()?;
+        let mut fault: Option<String> = None;
         let segments: Vec<SegmentStrokes> = steady
             .into_iter()
             .enumerate()
             .map(|(k, segment)| {
+                if let (None, Err(e @ rowdyn_dynamics::DynamicsError::SensorFault { .. })) = (&fault, &segment.model) {
+                    fault = Some(e.to_string());
+                }
                 let result = segment.model.map_err(Error::from).and_then(|model| {
                     let strokes = crate::stroke_by_stroke(&model, &self.correction_for(&model, calibrate)?)?;
                     Ok((strokes, crate::coach::coach(&model, coach)?))
@@ -114,6 +118,14 @@ impl Session {
             return Err(Error::Segments {
                 path: self.path().to_owned(),
                 problem: format!("no steady segment found in {} strokes", strokes.detected()),
+            });
+        }
+        if let Some(reason) = fault.filter(|_| segments.iter().all(|s| s.strokes.is_none())) {
+            // Every segment refused and a sensor fault among the reasons (one over the whole recording, docs/model.md
+            // §2.10): an error naming it, not a table of skips that exits 0.
+            return Err(Error::Segments {
+                path: self.path().to_owned(),
+                problem: format!("none of the {} steady segments could be analysed: {reason}", segments.len()),
             });
         }
         Ok(SegmentedStrokes { session: self.name().to_owned(), calibrated: calibrate, segments })

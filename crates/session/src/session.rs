@@ -137,6 +137,18 @@ impl Session {
     /// other (a sensor fault, docs/model.md §2.10).
     pub fn crew_model(&self, settings: &ProcessSettings) -> Result<CrewModel, DynamicsError> {
         let stroke = CrewStroke::from_recording(&self.crew, &self.recording, settings)?;
+        self.model_of(stroke)
+    }
+
+    /// The model of one averaged stroke of this session's recording — the
+    /// whole recording's ([`Session::crew_model`]) or a steady segment's
+    /// (`CrewStroke::segments`, docs/model.md §2.9) — with the same checks:
+    /// [`CrewModel::from_stroke`], then the energy checks of §1.1 and the
+    /// sensor-fault checks of §2.10 on that average.
+    ///
+    /// # Errors
+    /// As [`Session::crew_model`], from the model on.
+    pub fn model_of(&self, stroke: CrewStroke) -> Result<CrewModel, DynamicsError> {
         let model = CrewModel::from_stroke(&self.crew, &self.constants, stroke)?;
         let context = self.manifest_path.display().to_string();
         self.crew_limits.check_power(&model, &context)?;

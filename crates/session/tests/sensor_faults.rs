@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 
 use rowdyn_dynamics::faults::{self, FaultKind};
 use rowdyn_dynamics::{CrewModel, CrewStroke, DynamicsError, ProcessSettings};
-use rowdyn_session::{Session, SessionError};
-use rowdyn_signal::{BadDataPolicy, Channel, Recording};
+use rowdyn_session::{ExportOptions, ExportSession, Session, SessionError};
+use rowdyn_signal::{BadDataPolicy, Channel, Recording, SteadySettings};
 use rowdyn_twin::{Twin, TwinSpec};
 
 fn root() -> PathBuf {
@@ -102,25 +102,61 @@ fn assert_mentions(message: &str, parts: &[&str]) {
     }
 }
 
+/// The models of every steady segment of the manifest at `path` (its window
+/// ignored, as `analyze --segments` does) through [`Session::model_of`]:
+/// `(segments averaged, errors)`.
+fn segment_errors(path: &Path) -> (usize, Vec<String>) {
+    let mut manifest = rowdyn_session::Manifest::load(path).expect("manifest");
+    manifest.read_options.window_s = None;
+    let session = Session::from_manifest(manifest).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let split = CrewStroke::segments(&session.crew, &session.recording, &ProcessSettings::default(), &SteadySettings::default())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let (mut averaged, mut errors) = (0, Vec::new());
+    for (_, stroke) in split.segments {
+        let Ok(stroke) = stroke else { continue }; // too few strokes: skipped before any model
+        averaged += 1;
+        if let Err(e) = session.model_of(stroke) {
+            errors.push(e.to_string());
+        }
+    }
+    (averaged, errors)
+}
+
 #[test]
 fn no_finding_fires_on_a_shipped_fixture() {
+    // Every manifest of fixtures/sessions/*/: the whole recording (or the
+    // manifest's window), every steady segment, and every piece of an export.
     let sessions = root().join("fixtures/sessions");
-    let mut checked = 0;
-    for dir in std::fs::read_dir(&sessions).expect("fixtures") {
-        for entry in std::fs::read_dir(dir.expect("entry").path()).expect("session folder") {
-            let path = entry.expect("entry").path();
-            if path.extension().is_none_or(|e| e != "ron") {
-                continue;
-            }
+    let (mut checked, mut segments, mut pieces) = (0, 0, 0);
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(&sessions).expect("fixtures").map(|d| d.expect("entry").path()).collect();
+    dirs.sort();
+    for dir in dirs {
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir).expect("session folder").map(|e| e.expect("entry").path()).collect();
+        paths.sort();
+        for path in paths.into_iter().filter(|p| p.extension().is_some_and(|e| e == "ron")) {
             let session = Session::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert!(session.notes.iter().all(|n| !n.starts_with("excluded")), "{}: {:?}", path.display(), session.notes);
             let model = session.crew_model(&ProcessSettings::default()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             let found = faults::model_faults(&model);
             assert!(found.is_empty(), "{}: {found:?}", path.display());
             checked += 1;
+            if ExportSession::detect(&path) {
+                let whole = ExportOptions { piece: None, whole_recording: true };
+                let export = ExportSession::load(&path, &whole).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                for piece in &export.export.pieces {
+                    let session = export.piece_session(piece.number).expect("piece session");
+                    let model = session.crew_model(&ProcessSettings::default());
+                    assert!(model.is_ok(), "{} piece {}: {}", path.display(), piece.number, model.unwrap_err());
+                    pieces += 1;
+                }
+            } else {
+                let (averaged, errors) = segment_errors(&path);
+                assert!(errors.is_empty(), "{}: {errors:?}", path.display());
+                segments += averaged;
+            }
         }
     }
-    assert!(checked >= 17, "{checked} fixture sessions");
+    assert!(checked >= 25 && segments >= 25 && pieces >= 2, "{checked} fixture sessions, {segments} segments, {pieces} pieces");
 }
 
 #[test]
@@ -350,4 +386,69 @@ fn a_foot_force_in_two_places_or_out_of_line_is_named() {
     let (kind, message) = refused(&path);
     assert_eq!(kind, FaultKind::DuplicateChannel, "{message}");
     assert_mentions(&message, &["r1_seat_pos", "r3_seat_pos"]);
+}
+
+#[test]
+fn a_fault_over_the_whole_recording_is_named_in_every_segment() {
+    // The ×2.5 rower of an eight, analysed segment by segment
+    // (`analyze --segments`): each segment's average is refused as the whole
+    // recording's is, never analysed without the check.
+    let path = mutated_session("m8+_36", "spread_segments", |r| {
+        scale(r, "r4_port_gate_fx", 2.5);
+        scale(r, "r4_port_gate_fy", 2.5);
+    });
+    let (averaged, errors) = segment_errors(&path);
+    assert!(averaged >= 1 && errors.len() == averaged, "{averaged} segments: {errors:?}");
+    for e in &errors {
+        assert_mentions(e, &["a sensor fault", "rower 4", "a rower outside the crew's spread"]);
+    }
+}
+
+#[test]
+fn made_up_a_gate_force_wired_negative_and_a_frozen_gate_angle_are_named() {
+    // Beyond the list: one sweep rower's F_X read with the wrong sign
+    // (a sign in the logger's set-up): her handle work negative, every
+    // range plausible. The gate's work share says it.
+    let path = mutated_session("m8+_36", "force_sign", |r| {
+        scale(r, "r6_port_gate_fx", -1.0);
+        scale(r, "r6_port_gate_fy", -1.0);
+    });
+    let (kind, message) = refused(&path);
+    assert_eq!(kind, FaultKind::GateAngleSign, "{message}");
+    assert_mentions(&message, &["rower 6", "r6_port"]);
+    // And a sculler's gate angle frozen for 12 s mid-recording while the crew rows on.
+    let path = mutated_session("w4x_34", "frozen_angle", |r| {
+        let v = r.channel_mut(&ch("r2_stbd_angle")).expect("angle");
+        let last = v[1000];
+        v[1000..1600].iter_mut().for_each(|x| *x = last);
+    });
+    let (kind, message) = refused(&path);
+    assert_eq!(kind, FaultKind::StuckChannel, "{message}");
+    assert_mentions(&message, &["`r2_stbd_angle`", "from 20.00 s", "frozen", "while the crew rows"]);
+}
+
+#[test]
+fn a_pause_of_the_whole_crew_is_no_stuck_stretch_but_one_rower_stopping_is_counted() {
+    // 10 s where every channel holds (the crew paused, or the logger held
+    // them all): no angle sweeps, no fault, whatever the edges do.
+    let path = mutated_session("w4x_34", "pause_all", |r| {
+        let names: Vec<Channel> = r.channels().map(|(c, _)| *c).collect();
+        for c in names {
+            if let Ok(v) = r.channel_mut(&c) {
+                let hold = v[800];
+                v[800..1300].iter_mut().for_each(|x| *x = hold);
+            }
+        }
+    });
+    let (session, model) = load_and_model(&path, BadDataPolicy::Reject).expect("a pause is no sensor fault");
+    assert!(session.notes.iter().all(|n| !n.starts_with("excluded")), "{:?}", session.notes);
+    assert!(faults::model_faults(&model).is_empty());
+    // One rower's gate force alone at zero while the three others row: a fault.
+    let path = mutated_session("w4x_34", "one_stops", |r| {
+        let v = r.channel_mut(&ch("r1_port_gate_fx")).expect("force");
+        v[800..1300].iter_mut().for_each(|x| *x = 0.0);
+    });
+    let (kind, message) = refused(&path);
+    assert_eq!(kind, FaultKind::StuckChannel, "{message}");
+    assert_mentions(&message, &["`r1_port_gate_fx`", "reads exactly 0", "other gate angles"]);
 }

@@ -4,6 +4,13 @@
 //! move identically to the last digit — so it is a `columns` map that sends
 //! two canonical names to one column, or a logger that wrote one sensor
 //! twice. Each channel is hashed once, so the check is linear.
+//!
+//! The argument needs a recording long enough for noise to tell two sensors
+//! apart: one shorter than [`MIN_RECORDING_S`] (one stroke at the slowest
+//! rate rowdyn keeps, 10 str/min, §2.4) or with fewer than
+//! [`MIN_RECORDING_SAMPLES`] samples holds no stroke to analyse at every
+//! plausible rate, and a handful of hand-written rows (the format examples
+//! of docs/formats.md) may repeat across columns. It is not checked.
 
 use std::collections::BTreeMap;
 use std::hash::{Hash, Hasher};
@@ -14,8 +21,24 @@ use super::stuck::used_channels;
 use super::{FaultKind, SensorFault};
 use crate::Crew;
 
-/// Every pair of used channels of `crew` that hold the same values.
+/// Recordings shorter than this (s) are not checked: one stroke at 10 str/min.
+pub const MIN_RECORDING_S: f64 = 6.0;
+
+/// Recordings with fewer samples than this are not checked.
+pub const MIN_RECORDING_SAMPLES: usize = 100;
+
+/// Whether `recording` is long enough for the check (see the module documentation).
+pub fn long_enough(recording: &Recording) -> bool {
+    let n = recording.len();
+    n >= MIN_RECORDING_SAMPLES && recording.sample_rate_hz > 0.0 && n as f64 / recording.sample_rate_hz >= MIN_RECORDING_S
+}
+
+/// Every pair of used channels of `crew` that hold the same values; none
+/// for a recording too short to tell ([`long_enough`]).
 pub fn duplicated_channels(crew: &Crew, recording: &Recording) -> Vec<SensorFault> {
+    if !long_enough(recording) {
+        return Vec::new();
+    }
     let mut groups: BTreeMap<u64, Vec<Channel>> = BTreeMap::new();
     for channel in used_channels(crew, recording) {
         let Some(values) = recording.get(&channel) else { continue };

@@ -68,7 +68,8 @@ pub enum FaultKind {
     CrewSpread,
     /// The accelerometer reads against the speed channel or the gate forces.
     AccelSign,
-    /// A foot force that does not line up with its rower's gate force.
+    /// A foot force that does not line up with its rower's gate force:
+    /// another rower's, or a sensor that reads inverted.
     FootForceMismatch,
 }
 
@@ -85,7 +86,7 @@ impl FaultKind {
             FaultKind::ScullerGatesWork => "a sculler's gates of different work",
             FaultKind::CrewSpread => "a rower outside the crew's spread",
             FaultKind::AccelSign => "an accelerometer against the boat",
-            FaultKind::FootForceMismatch => "a foot force that is not its rower's",
+            FaultKind::FootForceMismatch => "a foot force out of line with her gate force",
         }
     }
 }
@@ -142,7 +143,7 @@ pub struct SensorFault {
 
 impl std::fmt::Display for SensorFault {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} ({}): {}, {}; {}", self.subject, self.kind, self.measured, self.limit, self.cause)
+        write!(f, "{} ({}): {}; the limit: {}; {}", self.subject, self.kind, self.measured, self.limit, self.cause)
     }
 }
 

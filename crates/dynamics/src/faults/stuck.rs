@@ -7,10 +7,15 @@
 //! by metres per second squared, a seat by decimetres), so a stretch that
 //! stays within the channel's dead floor (§1.1: 2 N, 0.2°, 0.02 m/s², 2 mm;
 //! 1 mm/s for the speed) for [`STUCK_STROKES`] strokes cannot be a working
-//! sensor — provided the crew is rowing then: some other gate angle of the
-//! crew sweeps at least [`ROWING_ARC_DEG`] within the stretch (a pause at
-//! the easy, when forces rest at zero, is no fault). A channel that holds
-//! one value over the whole recording is dead (§1.1) and named there.
+//! sensor — provided the crew is rowing then (a pause at the easy, when
+//! forces rest at zero, is no fault; nor is a logger that holds every
+//! channel at once). The crew rows in a half stroke of the stretch when
+//! *most* of the crew's other gate angles (more than half of them) each
+//! sweep at least [`ROWING_ARC_DEG`] within it; the stretch is a fault when
+//! such half strokes add up to the minimum length. One angle is not enough:
+//! a stretch that ends as the crew takes up rowing again sees every angle
+//! step once at its edge, and one sensor can be the odd one. A channel that
+//! holds one value over the whole recording is dead (§1.1) and named there.
 
 use rowdyn_signal::{Channel, ChannelKind, Exclusion, Quantity, Recording};
 
@@ -28,9 +33,13 @@ pub const STUCK_MIN_S: f64 = 2.0;
 /// slowest rate rowdyn keeps (10 str/min, §2.4), times [`STUCK_STROKES`].
 const FALLBACK_STROKE_S: f64 = 6.0;
 
-/// The crew rows during a stretch when another gate angle sweeps this much (°),
-/// the stroke-sized excursion of §2.3.
+/// The crew rows in a half stroke when most of its other gate angles each sweep
+/// this much (°) within it, the stroke-sized excursion of §2.3.
 pub const ROWING_ARC_DEG: f64 = 20.0;
+
+/// The windows in which "the crew rows" is judged, as a share of a stroke:
+/// any half stroke of rowing holds most of a drive or of a recovery.
+const ROWING_WINDOW_STROKES: f64 = 0.5;
 
 /// The range within which a channel of `quantity` counts as holding one
 /// value (SI): the dead floors of §1.1.
@@ -79,6 +88,7 @@ pub fn stuck_stretches(crew: &Crew, recording: &Recording) -> Vec<SensorFault> {
     let stroke_s = period.unwrap_or(FALLBACK_STROKE_S);
     let min_s = (STUCK_STROKES * stroke_s).max(STUCK_MIN_S);
     let min_samples = (min_s * fs).ceil() as usize;
+    let window = ((ROWING_WINDOW_STROKES * stroke_s * fs).ceil() as usize).max(2);
     let used = used_channels(crew, recording);
     let angles: Vec<Channel> = used.iter().copied().filter(|c| c.kind() == ChannelKind::GateAngle).collect();
     let mut faults = Vec::new();
@@ -88,8 +98,11 @@ pub fn stuck_stretches(crew: &Crew, recording: &Recording) -> Vec<SensorFault> {
             if end - start >= values.len() {
                 continue; // the whole recording: dead, named by §1.1
             }
-            let Some((witness, arc_deg)) = rowing_witness(recording, &angles, channel, start, end) else { continue };
-            faults.push(describe(recording, channel, values, start, end, min_s, period, witness, arc_deg));
+            let rowing = rowing_in(recording, &angles, channel, start, end, window);
+            if rowing.windows * window < min_samples {
+                continue;
+            }
+            faults.push(describe(recording, channel, values, (start, end), min_s, period, &rowing));
         }
     }
     faults
@@ -119,32 +132,55 @@ fn flat_runs(values: &[f64], range: f64, min_samples: usize) -> Vec<(usize, usiz
     runs
 }
 
-/// Another gate angle of the crew that sweeps at least [`ROWING_ARC_DEG`]
-/// in `start..end`, and its sweep (°): proof the crew rows then.
-fn rowing_witness(recording: &Recording, angles: &[Channel], channel: Channel, start: usize, end: usize) -> Option<(Channel, f64)> {
-    angles
-        .iter()
-        .filter(|&&a| a != channel)
-        .filter_map(|a| {
-            let v = &recording.get(a)?[start..end];
-            let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| (l.min(x), h.max(x)));
-            Some((*a, (hi - lo).to_degrees()))
-        })
-        .filter(|(_, arc)| *arc >= ROWING_ARC_DEG)
-        .max_by(|a, b| a.1.total_cmp(&b.1))
+/// How much of a stretch the crew rows in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Rowing {
+    /// Half-stroke windows of the stretch in which most of the other angles sweep.
+    windows: usize,
+    /// Complete windows in the stretch.
+    of: usize,
+    /// The other gate angles of the crew.
+    angles: usize,
+    /// The window's length (s).
+    window_s: f64,
 }
 
-#[allow(clippy::too_many_arguments)]
+/// The complete windows of `window` samples in `start..end` in which more
+/// than half of the crew's gate angles other than `channel` each sweep at
+/// least [`ROWING_ARC_DEG`]: the crew rows then. No other angle: none.
+fn rowing_in(recording: &Recording, angles: &[Channel], channel: Channel, start: usize, end: usize, window: usize) -> Rowing {
+    let others: Vec<&[f64]> = angles.iter().filter(|&&a| a != channel).filter_map(|a| recording.get(a)).collect();
+    let arc_rad = ROWING_ARC_DEG.to_radians();
+    let mut rowing = Rowing { windows: 0, of: 0, angles: others.len(), window_s: window as f64 / recording.sample_rate_hz };
+    if others.is_empty() {
+        return rowing;
+    }
+    let mut w = start;
+    while w + window <= end {
+        let sweeping = others
+            .iter()
+            .filter(|v| {
+                let (lo, hi) = v[w..w + window].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| (l.min(x), h.max(x)));
+                hi - lo >= arc_rad
+            })
+            .count();
+        rowing.of += 1;
+        if 2 * sweeping > others.len() {
+            rowing.windows += 1;
+        }
+        w += window;
+    }
+    rowing
+}
+
 fn describe(
     recording: &Recording,
     channel: Channel,
     values: &[f64],
-    start: usize,
-    end: usize,
+    (start, end): (usize, usize),
     min_s: f64,
     period: Option<f64>,
-    witness: Channel,
-    arc_deg: f64,
+    rowing: &Rowing,
 ) -> SensorFault {
     let span = FaultSpan::of(recording, start, end);
     let (unit, show) = match channel.quantity() {
@@ -173,11 +209,16 @@ fn describe(
         subject: format!("channel `{channel}`{column}"),
         channels: vec![channel.to_string()],
         measured: format!(
-            "{what} from {:.2} s to {:.2} s ({:.2} s, {} samples) while the crew rows (`{witness}` sweeps {arc_deg:.0}°)",
+            "{what} from {:.2} s to {:.2} s ({:.2} s, {} samples) while the crew rows (in {} of its {} windows of {:.2} s more \
+             than half of the crew's {} other gate angles sweep {ROWING_ARC_DEG}° or more)",
             span.start_s,
             span.end_s,
             span.length_s,
-            end - start
+            end - start,
+            rowing.windows,
+            rowing.of,
+            rowing.window_s,
+            rowing.angles
         ),
         limit: format!("longer than {strokes}, while a working sensor varies within every stroke (docs/model.md §2.10)"),
         cause: format!("{cause}{bias}"),
