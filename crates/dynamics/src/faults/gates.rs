@@ -13,8 +13,9 @@
 //!   which does not depend on which column is which) above
 //!   [`MAX_Y_TO_X`], or an informative lean (|correlation| ≥ 0.5) steeper
 //!   than [`MAX_LEAN`], is a gate whose X and Y are swapped or mis-scaled.
-//!   The lean is the same measure as the gate-frame check of docs/model.md §9
-//!   computes; this one keeps its own few lines until that lands.
+//!   The lean is the measure the gate-frame check of docs/model.md §9
+//!   (`crate::GateFrameCheck`) takes the sign of; this check needs only its
+//!   magnitude, which that check's sign correction leaves unchanged.
 //! * **Angle sign.** Over a stroke the gate force does work on the oar while
 //!   the angle rises (the drive): `Σ F_X·Δθ` over the strokes is positive,
 //!   nearly all of `Σ |F_X·Δθ|`. A share below [`MIN_WORK_SHARE`] means the
