@@ -218,6 +218,23 @@ fn a_pause_invents_no_catches() {
 }
 
 #[test]
+fn a_sensor_fault_stops_the_segment_paths_too() {
+    // One of her two gates reads ×1.8 (docs/model.md §2.10): every steady
+    // segment's average is refused as the whole recording's is, so
+    // `--segments` fails naming the fault instead of tabulating it.
+    let mut case = Case::new("segments_fault");
+    for name in ["r1_stbd_gate_fx", "r1_stbd_gate_fy"] {
+        case.set(name, |_, v| v.parse::<f64>().map_or_else(|_| v.to_owned(), |x| format!("{}", x * 1.8)));
+    }
+    let manifest = case.write();
+    let named = ["a sensor fault", "a sculler's gates of different work", "r1_stbd"];
+    fails(&run(&["analyze"], &[&manifest]), 1, &named);
+    let segments = fails(&run(&["analyze", "--segments", "--json", "-"], &[&manifest]), 1, &named);
+    assert!(segments.contains("steady segment"), "{segments}");
+    fails(&run(&["strokes", "--segments", "--json", "-"], &[&manifest]), 1, &named);
+}
+
+#[test]
 fn a_dead_accelerometer_skips_what_needs_it_and_calibration_refuses() {
     let mut case = Case::new("dead_accel");
     case.set("boat_accel", |_, _| "0.0".to_owned());

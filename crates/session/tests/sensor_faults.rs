@@ -141,7 +141,7 @@ fn no_finding_fires_on_a_shipped_fixture() {
             assert!(found.is_empty(), "{}: {found:?}", path.display());
             checked += 1;
             if ExportSession::detect(&path) {
-                let whole = ExportOptions { piece: None, whole_recording: true };
+                let whole = ExportOptions { whole_recording: true, ..ExportOptions::default() };
                 let export = ExportSession::load(&path, &whole).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
                 for piece in &export.export.pieces {
                     let session = export.piece_session(piece.number).expect("piece session");
