@@ -415,7 +415,7 @@ fn made_up_a_gate_force_wired_negative_and_a_frozen_gate_angle_are_named() {
     });
     let (kind, message) = refused(&path);
     assert_eq!(kind, FaultKind::GateAngleSign, "{message}");
-    assert_mentions(&message, &["rower 6", "r6_port"]);
+    assert_mentions(&message, &["rower 6", "`r6_port_gate_fx` with its sign inverted"]);
     // And a sculler's gate angle frozen for 12 s mid-recording while the crew rows on.
     let path = mutated_session("w4x_34", "frozen_angle", |r| {
         let v = r.channel_mut(&ch("r2_stbd_angle")).expect("angle");

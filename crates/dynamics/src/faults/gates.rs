@@ -78,6 +78,9 @@ pub struct GateMeasure {
     pub work_n_rad: f64,
     /// Median over the kept strokes of the gate's peak `F_X` (N).
     pub peak_fx_n: f64,
+    /// Median over the kept strokes of the gate's least `F_X` (N): far below
+    /// zero only when the force reads with the wrong sign (a pull is `+`).
+    pub trough_fx_n: f64,
 }
 
 /// Every gate's measures, bow first, port first.
@@ -134,6 +137,7 @@ fn measure(seat: Seat, side: Side, angle: &[f64], fx: &[f64], fy: &[f64], kept: 
     let peaks: Vec<f64> = strokes.iter().map(|s| (s.catch..s.next_catch).map(resultant).fold(0.0, f64::max)).collect();
     let peak = median(&peaks)?;
     let fx_peaks: Vec<f64> = over_strokes(&fx[..n], &strokes).map(|v| v.iter().copied().fold(f64::NEG_INFINITY, f64::max)).collect();
+    let fx_troughs: Vec<f64> = over_strokes(&fx[..n], &strokes).map(|v| v.iter().copied().fold(f64::INFINITY, f64::min)).collect();
     let (mut sum_y, mut sum_x) = (0.0, 0.0);
     let (mut lean_x, mut lean_y) = (Vec::new(), Vec::new());
     let (mut work, mut work_abs) = (0.0, 0.0);
@@ -166,6 +170,7 @@ fn measure(seat: Seat, side: Side, angle: &[f64], fx: &[f64], fy: &[f64], kept: 
         work_share: if work_abs > 0.0 { work / work_abs } else { 0.0 },
         work_n_rad: work / strokes.len() as f64,
         peak_fx_n: median(&fx_peaks).unwrap_or(0.0),
+        trough_fx_n: median(&fx_troughs).unwrap_or(0.0),
     })
 }
 
@@ -235,10 +240,20 @@ pub fn sign_faults(model: &CrewModel, gates: &GateMeasures) -> Vec<SensorFault> 
                     "a gate pulls while its angle rises from catch to finish: at least {:.0} % (over 90 % on a working gate)",
                     MIN_WORK_SHARE * 100.0
                 ),
-                cause: format!(
-                    "likely `{gate}_angle` with its sign inverted (0 ⊥ hull, + towards the finish, docs/formats.md), or the \
-                     angle and the force of different gates"
-                ),
+                // Which of the two: a pull is + F_X (docs/formats.md), so a force whose strokes reach further below
+                // zero than above it reads negated; otherwise the angle does.
+                cause: if -g.trough_fx_n > g.peak_fx_n {
+                    format!(
+                        "likely `{gate}_gate_fx` with its sign inverted (its strokes reach {:.0} N but only {:.0} N: a pull is + \
+                         towards the bow, docs/formats.md), or the angle and the force of different gates",
+                        g.trough_fx_n, g.peak_fx_n
+                    )
+                } else {
+                    format!(
+                        "likely `{gate}_angle` with its sign inverted (0 ⊥ hull, + towards the finish, docs/formats.md), or the \
+                         angle and the force of different gates"
+                    )
+                },
                 span: None,
             }
         })
