@@ -81,7 +81,7 @@ pub(crate) fn crew_period_s(crew: &Crew, recording: &Recording) -> Option<f64> {
 /// Every stuck stretch of every used channel of `crew` in `recording`.
 pub fn stuck_stretches(crew: &Crew, recording: &Recording) -> Vec<SensorFault> {
     let fs = recording.sample_rate_hz;
-    if !(fs > 0.0) || recording.len() < 3 {
+    if fs.is_nan() || fs <= 0.0 || recording.len() < 3 {
         return Vec::new();
     }
     let period = crew_period_s(crew, recording);
