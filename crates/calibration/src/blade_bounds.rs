@@ -68,8 +68,9 @@ pub const PLAUSIBLE_FACTOR: f64 = 2.0;
 /// pointwise `C2`s and the measured speed disagree by more than ×2.
 pub const SPEED_MATCH_RANGE: (f64, f64) = (0.5, 2.0);
 
-/// The gate angle's zero is set by hand on the boat: its uncertainty (rad).
-pub const ANGLE_ZERO_RAD: f64 = 0.035;
+/// The gate angle's zero is set by hand on the boat: its uncertainty (rad),
+/// the one the crew's return check uses too.
+pub const ANGLE_ZERO_RAD: f64 = rowdyn_dynamics::ANGLE_ZERO_RAD;
 
 /// The oar's `l_out*` uncertainty (m), as docs/model.md §9's band.
 pub const OUTBOARD_M: f64 = 0.02;

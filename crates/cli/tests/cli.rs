@@ -484,6 +484,10 @@ fn a_gate_only_eight_gets_skill_crew_and_kinematic_with_the_reasons_in_words() {
     assert_eq!(crew["return_error_m"].as_array().map(Vec::len), Some(8));
     assert!(crew["crew_total"]["return_error_m"].as_f64().is_some_and(|e| e.abs() < 0.03), "{crew}");
     assert!(crew["crew_total"]["closing_drag_c1"].is_number() && crew["crew_total"]["closing_v_avg_mps"].is_number());
+    // …checked against its bound per stroke (docs/model.md §9).
+    let check = &crew["crew_total"]["return_check"];
+    assert_eq!(check["within"], true, "{check}");
+    assert!(check["bound_m"].as_f64().is_some_and(|b| b > 0.02) && check["parts"].as_array().is_some_and(|p| p.len() >= 7), "{check}");
     // The tilted accelerometer's bias is removed and reported; the negative Speed is ignored, named.
     assert!(json["accel_bias"]["removed_mps2"].as_f64().is_some_and(|b| (b + 0.565).abs() < 0.01), "{}", json["accel_bias"]);
     assert!(json["accel_bias"]["pitch_deg"].as_f64().is_some_and(|p| (p + 3.3).abs() < 0.01));
@@ -494,7 +498,10 @@ fn a_gate_only_eight_gets_skill_crew_and_kinematic_with_the_reasons_in_words() {
     // The table says it in words too.
     let out = rowdyn().arg("analyze").arg(fixture("sessions/m8+_20_gates/m8__20_gates_powerline.ron")).output().expect("run");
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("worse than a constant") && text.contains("cross-validated skill") && text.contains("would close it"), "{text}");
+    assert!(
+        text.contains("worse than a constant") && text.contains("cross-validated skill") && text.contains("within its bound"),
+        "{text}"
+    );
 }
 
 #[test]

@@ -271,6 +271,7 @@ impl RowerMotionResult {
                 ("crew_total.closing_drag_c1", t.closing_drag_c1),
                 ("crew_total.closing_v_avg_mps", t.closing_v_avg_mps),
                 ("crew_total.handle_share", Some(t.handle_share)),
+                ("crew_total.return_check.bound_m", t.return_check.as_ref().map(|c| c.bound_m)),
             ]);
         }
         if let Some(f) = &self.fit {
@@ -343,7 +344,8 @@ impl RowerMotionResults {
             Ok(motions) => RowerMotionResult::computed(model, motions, sd),
             Err(e) => RowerMotionResult::skipped(skipped_reason(model, &e)),
         };
-        let total = model.crew_total();
+        let mut total = model.crew_total();
+        total.return_check = Some(model.crew_return_check());
         let mut crew = RowerMotionResult::computed(model, model.split_crew_total(&total), sd);
         crew.note = Some(
             "solved from the measured boat acceleration: its m_sys boat acceleration is the measurement by construction \
@@ -434,11 +436,11 @@ impl StrokeSummary {
 }
 
 /// The analysis' notes: the speed channel's, the speed choice's (docs/model.md
-/// §9), the accelerometer bias removed,
+/// §9), the accelerometer bias removed, the crew's return beyond its bound,
 /// inverted foot sensors (the `forces` methods use such a sensor as
 /// recorded; the user should know why they fail), and the results skipped
 /// for non-finite numbers.
-fn notes(model: &CrewModel, non_finite: &[String]) -> Vec<String> {
+fn notes(model: &CrewModel, rower_motion: &RowerMotionResults, non_finite: &[String]) -> Vec<String> {
     let mut notes = Vec::new();
     if let Some(note) = model.speed_channel.as_ref().and_then(|c| c.note(&model.constants)) {
         notes.push(note);
@@ -448,6 +450,10 @@ fn notes(model: &CrewModel, non_finite: &[String]) -> Vec<String> {
     }
     if model.accel_bias.removed() {
         notes.push(model.accel_bias.describe());
+    }
+    // A crew return beyond its bound is a finding (docs/model.md §9): said where every note is.
+    if let Some(check) = rower_motion.crew.crew_total.as_ref().and_then(|t| t.return_check.as_ref()).filter(|c| !c.within) {
+        notes.push(check.message.clone());
     }
     notes.extend(model.inverted_foot_sensors());
     if !non_finite.is_empty() {
@@ -504,6 +510,7 @@ impl Analysis {
             }
             v => v,
         };
+        let notes = notes(model, &rower_motion, &non_finite);
         Analysis {
             strokes: StrokeSummary::of(model),
             boat_accel,
@@ -522,7 +529,7 @@ impl Analysis {
             measured_accel_sd_mps2: sd,
             accel_bias: model.accel_bias.clone(),
             non_finite_skipped: non_finite.len(),
-            notes: notes(model, &non_finite),
+            notes,
             data: crate::DataReport::of(&model.stroke),
         }
     }

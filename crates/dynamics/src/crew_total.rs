@@ -16,7 +16,9 @@
 //! error** `U(T)` checks the data (the drag, `v_avg`, the masses, the
 //! accelerometer's bias). It is affine in `C1` and quadratic in `v_avg`, so
 //! the drag coefficient or the mean speed that would close it are reported
-//! too ([`CrewTotal::closing_drag_c1`], [`CrewTotal::closing_v_avg_mps`]).
+//! too ([`CrewTotal::closing_drag_c1`], [`CrewTotal::closing_v_avg_mps`]),
+//! and the analysis checks it against the bound its inputs' uncertainties
+//! allow ([`CrewTotal::return_check`], `crew_return.rs`).
 //!
 //! **Split into rowers** (so that every per-rower table has a line): each
 //! rower follows her own handle path `h_r(t) = u_h,r(t) − u_h,r(catch)` at
@@ -36,7 +38,7 @@
 
 use serde::Serialize;
 
-use crate::{CrewModel, RowerMotion};
+use crate::{CrewModel, CrewReturnCheck, RowerMotion};
 
 /// The crew's total motion from the boat (the `crew` method).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -65,11 +67,19 @@ pub struct CrewTotal {
     pub drag_c1: f64,
     /// The model's `v_avg` (m/s).
     pub v_avg_mps: f64,
+    /// The return error against its bound (`crew_return.rs`, docs/model.md
+    /// §9): set by the analysis, `None` for a total computed for a baseline.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub return_check: Option<CrewReturnCheck>,
 }
 
 impl CrewTotal {
-    /// One line: the return error and what would close it.
+    /// One line: the return error within its bound, or the finding with
+    /// its causes ranked; without a check, the error and what would close it.
     pub fn describe(&self) -> String {
+        if let Some(check) = &self.return_check {
+            return check.message.clone();
+        }
         let (drag_c1, v_avg) = (self.drag_c1, self.v_avg_mps);
         let c1 = self.closing_drag_c1.map_or_else(|| "no positive C1".to_owned(), |c| format!("C1 = {c:.3} N·s²/m² (model {drag_c1:.3})"));
         let v = self.closing_v_avg_mps.map_or_else(|| "no positive v_avg".to_owned(), |v| format!("v_avg = {v:.3} m/s (model {v_avg:.3})"));
@@ -127,6 +137,7 @@ impl CrewModel {
             handle_share,
             drag_c1: c1,
             v_avg_mps: v_avg,
+            return_check: None,
         }
     }
 

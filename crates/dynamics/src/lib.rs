@@ -56,6 +56,7 @@ mod coach_table;
 mod constants;
 mod correction;
 mod crew;
+mod crew_return;
 mod crew_total;
 mod data_report;
 mod error;
@@ -92,6 +93,7 @@ pub use coach_table::{
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
 pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
 pub use crew::{Boat, BoatClass, Crew, Oar, Rigging, Rower};
+pub use crew_return::{CrewReturnCheck, ReturnBoundPart, ReturnCause, ReturnInput, ANGLE_ZERO_RAD, MIN_SPEED_RELATIVE, RETURN_FLOOR_M};
 pub use crew_total::CrewTotal;
 pub use data_report::DataReport;
 pub use error::DynamicsError;

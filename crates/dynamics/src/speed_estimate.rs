@@ -321,6 +321,12 @@ impl CrewModel {
     /// scaled pin force and the moved lever arms, `a_v` from the shifted
     /// boat acceleration.
     fn shifted_blade_x(&self, shift: &InputShift) -> Vec<f64> {
+        self.shifted_blade_x_angle(shift, 0.0)
+    }
+
+    /// [`CrewModel::shifted_blade_x`] with every gate angle's zero moved by
+    /// `angle_zero_rad` too (the crew's return check, `crew_return.rs`).
+    pub(crate) fn shifted_blade_x_angle(&self, shift: &InputShift, angle_zero_rad: f64) -> Vec<f64> {
         let accel = self.shifted_accel(shift);
         let mut total = vec![0.0; self.samples()];
         for rower in &self.rowers {
@@ -329,7 +335,7 @@ impl CrewModel {
             let lever = inboard + outboard;
             let oars = rower.oars as f64;
             for (k, t) in total.iter_mut().enumerate() {
-                let cos = rower.angle_rad[k].cos();
+                let cos = (rower.angle_rad[k] + angle_zero_rad).cos();
                 let pin = rower.per_oar[k].pin * (1.0 + shift.gate_force);
                 let a_v = accel[k] * cos;
                 // docs/model.md §3 (3.11).
@@ -340,7 +346,7 @@ impl CrewModel {
         total
     }
 
-    fn shifted_accel(&self, shift: &InputShift) -> Vec<f64> {
+    pub(crate) fn shifted_accel(&self, shift: &InputShift) -> Vec<f64> {
         self.measured_boat_accel().iter().map(|a| a - shift.accel_bias_mps2).collect()
     }
 
@@ -489,7 +495,7 @@ pub(crate) fn closing_mean_speed(model: &CrewModel, blade: &[f64], air: &[f64], 
 
 /// One period of the periodic `values` started `delay` samples later
 /// (fractional: linear interpolation between neighbours).
-fn periodic_delay(values: &[f64], delay: f64) -> Vec<f64> {
+pub(crate) fn periodic_delay(values: &[f64], delay: f64) -> Vec<f64> {
     let m = values.len();
     if delay == 0.0 || m == 0 {
         return values.to_vec();

@@ -83,7 +83,11 @@ fn the_drag_that_closes_the_crews_return_error_closes_it() {
     let mut more = model.constants.clone();
     more.drag_c1 *= 1.1;
     assert!(model.with_constants(&more).crew_total().return_error_m < total.return_error_m);
+    // Without its check (a baseline's total) the line says what closes it; the analysis' checks it.
     assert!(total.describe().contains("would close it"));
+    let mut checked = total.clone();
+    checked.return_check = Some(model.crew_return_check());
+    assert!(checked.describe().contains("within its bound"), "{}", checked.describe());
 }
 
 #[test]

@@ -54,6 +54,10 @@ fn crew_check_table(report: &AnalysisReport) -> Table {
     let mut rows = Vec::new();
     if let Some(t) = &a.rower_motion.crew.crew_total {
         rows.push(row("crew centre of mass at the next catch", format!("{:+.1} cm", t.return_error_m * 100.0)));
+        if let Some(c) = &t.return_check {
+            let verdict = if c.within { "within its bound at that speed".to_owned() } else { c.message.clone() };
+            rows.push(row("its bound per stroke (docs/model.md §9)", format!("±{:.1} cm: {verdict}", c.bound_m * 100.0)));
+        }
         rows.push(row("its speed relative to the boat there", format!("{:+.3} m/s", t.return_velocity_mps)));
         rows.push(row(
             "C1 that closes it",

@@ -375,12 +375,21 @@ fn engine_for(mode: Mode, model: &CrewModel, blade_fit: &Result<FittedBlades, Bl
             // A blade fit outside what a blade can be, on a mean speed that
             // no instrument gave, means the estimated inputs and the data
             // disagree (docs/model.md §9): no answer rather than a wrong one.
-            // With a given speed the findings stay the blade section's warnings.
+            // With a given speed the findings stay the blade section's and
+            // the crew method's warnings.
             let estimated = model.constants.v_avg_source == Provenance::Estimated;
             let speed_half_width = model.speed.as_ref().map_or(0.0, |s| 0.5 * (s.high_mps - s.low_mps));
             let findings = if estimated { blade_findings(model, &fit.fit, speed_half_width) } else { Vec::new() };
-            if !findings.is_empty() {
-                let reasons: Vec<&str> = findings.iter().map(|f| f.message.as_str()).collect();
+            let mut reasons: Vec<String> = findings.into_iter().map(|f| f.message).collect();
+            // So does a crew whose centre of mass does not come back within
+            // what the inputs' uncertainties allow (docs/model.md §9).
+            if estimated {
+                let check = model.crew_return_check();
+                if !check.within {
+                    reasons.push(check.message);
+                }
+            }
+            if !reasons.is_empty() {
                 return Err(RiggingError::Hydro(format!("mode Hydrodynamic declines: {}", reasons.join("; "))));
             }
             Arc::new(Hydrodynamic::new(model, &fit.fit)?)
