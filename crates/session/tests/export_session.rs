@@ -101,7 +101,8 @@ fn an_export_analyses_like_the_canonical_session() {
         assert_eq!(b["v_avg_source"], "Manifest");
         // The twin writes the piece's distance to the µm: v_avg agrees to ~1e-9.
         // Only the export has a Speed channel (reading 0), and a note says it is ignored.
-        assert_same_json(&a, &b, 1e-6, &["v_avg_source", "notes", "source"], name);
+        // `message`: the crew return check's sentence names the speed's source too.
+        assert_same_json(&a, &b, 1e-6, &["v_avg_source", "notes", "source", "message"], name);
         assert_eq!(b["notes"], serde_json::json!([]), "{name}");
         let notes = a["notes"].as_array().expect("notes");
         assert!(
@@ -129,7 +130,13 @@ fn a_piece_of_an_outing_analyses_like_the_canonical_window() {
     std::fs::write(&canonical_path, windowed).expect("write");
     let canonical = Session::load(&canonical_path).expect("canonical");
     assert_eq!(export.session.recording.len(), canonical.recording.len());
-    assert_same_json(&analysis_json(&export.session), &analysis_json(&canonical), 1e-6, &["v_avg_source", "notes", "source"], "piece 2");
+    assert_same_json(
+        &analysis_json(&export.session),
+        &analysis_json(&canonical),
+        1e-6,
+        &["v_avg_source", "notes", "source", "message"],
+        "piece 2",
+    );
 
     // The whole recording and each piece from it, as `--segments` does.
     let whole = ExportSession::load(&manifest, &ExportOptions { whole_recording: true, ..ExportOptions::default() }).expect("whole");
