@@ -1,7 +1,7 @@
 //! The crew of a forward simulation: each rower's profiles, oar, blade and
 //! what she keeps, and the checks a crew must pass before it is simulated.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::{ForceCurve, ForwardSettings, PeriodicSpline, SimulationFailure, UniformSpline};
 use crate::{Blade, OarGeometry};
@@ -17,7 +17,7 @@ pub enum Effort {
 }
 
 /// One rower's profiles (docs/model.md §8), in the session's handle coordinates.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RowerProfile {
     /// Her handle force ⊥ the oar per oar over the drive, `f(s)` (N).
     pub force: ForceCurve,
@@ -51,6 +51,23 @@ impl RowerProfile {
             finish_s: self.finish_s + shift_s,
             ..self.clone()
         }
+    }
+
+    /// Her stroke at another stroke period, `factor` times her own (> 0):
+    /// her recovery paths in time, her catch and her profiled finish
+    /// stretched in proportion (docs/model.md §8, "A crew from rowers
+    /// recorded apart"); her force and centre of mass over the drive
+    /// position do not change, so her drive is simulated as before and
+    /// its duration follows from her force, her blade and the boat. `None`
+    /// for a factor that is not finite and > 0.
+    pub fn stretched(&self, factor: f64) -> Option<RowerProfile> {
+        Some(RowerProfile {
+            handle_path: self.handle_path.stretched(factor)?,
+            com_path: self.com_path.stretched(factor)?,
+            catch_s: self.catch_s * factor,
+            finish_s: self.finish_s * factor,
+            ..self.clone()
+        })
     }
 }
 

@@ -3,14 +3,15 @@
 //! mass over `s`, and periodic C² splines through the baseline's samples
 //! for the recovery.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::trig::NearTrig;
 
 /// A function on `s ∈ [0, 1]` tabulated at `n + 1` evenly spaced points and
 /// interpolated linearly: the handle force `f(s)` (N). Outside `[0, 1]` the
 /// end values hold.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "ForceCurveFile")]
 pub struct ForceCurve {
     values: Vec<f64>,
     peak: f64,
@@ -19,6 +20,21 @@ pub struct ForceCurve {
     /// index, which sits on the forward simulation's critical path.
     #[serde(skip)]
     lines: Vec<(f64, f64)>,
+}
+
+/// A [`ForceCurve`] as a file writes it: the table (its `peak` is read
+/// past and recomputed, so an edited file cannot contradict itself).
+#[derive(Deserialize)]
+struct ForceCurveFile {
+    values: Vec<f64>,
+}
+
+impl TryFrom<ForceCurveFile> for ForceCurve {
+    type Error = String;
+    fn try_from(file: ForceCurveFile) -> Result<ForceCurve, String> {
+        let n = file.values.len();
+        ForceCurve::from_values(file.values).ok_or_else(|| format!("a force curve needs ≥ 2 finite values, has {n}"))
+    }
 }
 
 impl ForceCurve {
@@ -90,12 +106,31 @@ impl ForceCurve {
 
 /// A C² cubic B-spline on `[0, 1]` with `n` uniform intervals, fitted to
 /// scattered data by penalised least squares: the centre of mass `U(s)`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "UniformSplineFile")]
 pub struct UniformSpline {
     /// B-spline coefficients `c_0 … c_{n+2}`.
     coefficients: Vec<f64>,
     /// Value subtracted so that the spline is 0 at `s = 0`.
     offset: f64,
+}
+
+/// A [`UniformSpline`] as a file writes it.
+#[derive(Deserialize)]
+struct UniformSplineFile {
+    coefficients: Vec<f64>,
+    offset: f64,
+}
+
+impl TryFrom<UniformSplineFile> for UniformSpline {
+    type Error = String;
+    fn try_from(file: UniformSplineFile) -> Result<UniformSpline, String> {
+        // `eval` indexes four coefficients from an interval: at least one interval.
+        if file.coefficients.len() < 4 || !file.coefficients.iter().chain([&file.offset]).all(|c| c.is_finite()) {
+            return Err(format!("a spline needs ≥ 4 finite coefficients, has {}", file.coefficients.len()));
+        }
+        Ok(UniformSpline { coefficients: file.coefficients, offset: file.offset })
+    }
 }
 
 impl UniformSpline {
@@ -215,7 +250,8 @@ fn solve_spd(a: &mut [f64], mut b: Vec<f64>, n: usize) -> Option<Vec<f64>> {
 /// period `P` (sample `k` at `t = k·P/M`), optionally with an analytic
 /// correction `−y₀ − w·(P/2π)·sin(2π(t − t₀)/P)` that puts the value and the
 /// slope at `t₀` to zero (a rower at rest relative to the boat at her catch).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "PeriodicSplineFile")]
 pub struct PeriodicSpline {
     values: Vec<f64>,
     second: Vec<f64>,
@@ -237,6 +273,35 @@ pub struct PeriodicSpline {
 
 fn is_zero(x: &f64) -> bool {
     *x == 0.0
+}
+
+/// A [`PeriodicSpline`] as a file writes it: the samples, the period, the
+/// anchor and the delay; its curvatures (`second`, `step`) are read past and
+/// solved again from the samples (the same arithmetic, so the same bits as
+/// the spline written).
+#[derive(Deserialize)]
+struct PeriodicSplineFile {
+    values: Vec<f64>,
+    period: f64,
+    #[serde(default)]
+    anchor: Option<(f64, f64, f64)>,
+    #[serde(default)]
+    delay: f64,
+}
+
+impl TryFrom<PeriodicSplineFile> for PeriodicSpline {
+    type Error = String;
+    fn try_from(file: PeriodicSplineFile) -> Result<PeriodicSpline, String> {
+        let n = file.values.len();
+        let mut spline = PeriodicSpline::new(&file.values, file.period)
+            .ok_or_else(|| format!("a periodic spline needs ≥ 3 finite samples and a period > 0, has {n} over {} s", file.period))?;
+        if !(file.delay.is_finite() && file.anchor.is_none_or(|(a, b, c)| a.is_finite() && b.is_finite() && c.is_finite())) {
+            return Err("a periodic spline's anchor and delay must be finite".to_owned());
+        }
+        spline.anchor = file.anchor;
+        spline.delay = file.delay;
+        Ok(spline)
+    }
 }
 
 impl PeriodicSpline {
@@ -283,6 +348,23 @@ impl PeriodicSpline {
     pub fn delayed(mut self, delay_s: f64) -> PeriodicSpline {
         self.delay += delay_s;
         self
+    }
+
+    /// This spline on a period `factor` times as long (`factor > 0`):
+    /// `S'(t) = S(t/factor)`, its samples kept and its time axis, anchor
+    /// and delay scaled (a rower's stroke profiles taken to another stroke
+    /// rate, docs/model.md §8 "A crew from rowers recorded apart"). The
+    /// anchor's correction is a sine in the phase, so it scales exactly:
+    /// its slope `w` divides by `factor`. `None` for a factor that is not
+    /// finite and > 0.
+    pub fn stretched(&self, factor: f64) -> Option<PeriodicSpline> {
+        if !(factor > 0.0 && factor.is_finite()) {
+            return None;
+        }
+        let mut out = PeriodicSpline::new(&self.values, self.period * factor)?;
+        out.anchor = self.anchor.map(|(t0, y, w)| (t0 * factor, y, w / factor));
+        out.delay = self.delay * factor;
+        Some(out)
     }
 
     /// How much later than its samples the spline runs (s).
@@ -605,5 +687,47 @@ mod tests {
         let anchored_late = PeriodicSpline::new(&y, period).unwrap().delayed(0.2).anchored_at(1.1);
         let (v, d1, _) = anchored_late.eval(1.1);
         assert!(v.abs() < 1e-12 && d1.abs() < 1e-10);
+    }
+
+    #[test]
+    fn a_stretched_spline_is_the_same_curve_on_a_longer_period() {
+        let (_, period, y) = two_harmonics();
+        let s = PeriodicSpline::new(&y, period).unwrap().anchored_at(0.81).delayed(0.05);
+        for factor in [0.9, 1.0, 1.25] {
+            let long = s.stretched(factor).unwrap();
+            assert!((long.period() - period * factor).abs() < 1e-15);
+            for k in 0..60 {
+                let t = k as f64 * 0.071 - 0.5;
+                let (a, b) = (long.eval(t * factor), s.eval(t));
+                // S'(t·k) = S(t): the value kept, the slope over k, the curvature over k².
+                assert!((a.0 - b.0).abs() < 1e-12, "{factor} {t}");
+                assert!((a.1 * factor - b.1).abs() < 1e-10, "{factor} {t}");
+                assert!((a.2 * factor * factor - b.2).abs() < 1e-8, "{factor} {t}");
+            }
+            // Still at rest at its (moved) anchor.
+            let (v, d1, _) = long.eval((0.81 + 0.05) * factor);
+            assert!(v.abs() < 1e-12 && d1.abs() < 1e-10, "{v} {d1}");
+        }
+        assert!(s.stretched(0.0).is_none() && s.stretched(f64::NAN).is_none());
+    }
+
+    #[test]
+    fn profiles_read_back_from_ron_are_the_written_ones_bit_for_bit() {
+        let (_, period, y) = two_harmonics();
+        let spline = PeriodicSpline::new(&y, period).unwrap().anchored_at(0.81).delayed(-0.02);
+        let back: PeriodicSpline = ron::from_str(&ron::to_string(&spline).unwrap()).unwrap();
+        assert_eq!(back, spline);
+        let curve = ForceCurve::from_samples(&[0.0, 0.3, 1.0], &[0.0, 300.0, -20.0], 50).unwrap();
+        let back: ForceCurve = ron::from_str(&ron::to_string(&curve).unwrap()).unwrap();
+        assert_eq!(back.values(), curve.values());
+        assert_eq!(back.at(0.37).to_bits(), curve.at(0.37).to_bits());
+        let x: Vec<f64> = (0..30).map(|k| k as f64 / 29.0).collect();
+        let com = UniformSpline::fit(&x, &x.iter().map(|s| s * s).collect::<Vec<_>>(), 8, 1e-9).unwrap();
+        let back: UniformSpline = ron::from_str(&ron::to_string(&com).unwrap()).unwrap();
+        assert_eq!(back, com);
+        // A file that cannot be a profile is refused, not read as one.
+        assert!(ron::from_str::<ForceCurve>("(values: [1.0])").is_err());
+        assert!(ron::from_str::<PeriodicSpline>("(values: [1.0, 2.0, 3.0], period: 0.0)").is_err());
+        assert!(ron::from_str::<UniformSpline>("(coefficients: [1.0], offset: 0.0)").is_err());
     }
 }
