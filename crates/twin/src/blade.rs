@@ -14,7 +14,10 @@
 //! of mass over the stroke phase). Her `timing_s` moves her whole stroke —
 //! catch, drive, recovery and body — that much later in the crew's rhythm,
 //! as in the kinematic twin ([`rowdyn_dynamics::RowerProfile::delayed`]):
-//! truth for synchrony with slipping blades.
+//! truth for synchrony with slipping blades. A rower's `work_j` keeps her
+//! handle work per stroke at that instead of her force at its peak: the
+//! same rower in another boat or at another rate, as `rowdyn lineup`
+//! predicts her (truth for a line-up).
 
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -119,7 +122,8 @@ impl Twin {
                 handle_shift_m: 0.0,
                 profile,
                 rower_star_kg: self.masses.rower_star_kg[i],
-                effort: Effort::Force(1.0),
+                // A rower with her work given keeps it (her force scaled to it).
+                effort: r.work_j.map_or(Effort::Force(1.0), Effort::Work),
             });
         }
         Ok(ForwardCrew {

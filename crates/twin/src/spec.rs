@@ -112,6 +112,13 @@ pub struct TwinRower {
     /// Her blades' `C2` (N·s²/m²), in place of the spec's `blade` one.
     #[serde(default)]
     pub blade_c2_n_s2_per_m2: Option<f64>,
+    /// With a blade law: her handle work per stroke (J), kept by scaling her
+    /// force profile (`peak_handle_force_n` then only shapes it and starts
+    /// the solve). The same rower taken into another boat, as a line-up
+    /// keeps her (docs/model.md §8, "A crew from rowers recorded apart").
+    /// `None`: her force is `peak_handle_force_n` and her work follows.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub work_j: Option<f64>,
     /// Her gate sensors' scale errors: the recorded `GateForceX` and
     /// `GateForceY` are these times the true ones (docs/model.md §9: the crew's
     /// gate-force scale). Empty: calibrated; one value: every gate of hers;

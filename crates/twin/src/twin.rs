@@ -163,6 +163,9 @@ impl Twin {
             if let Some(c2) = r.blade_c2_n_s2_per_m2 {
                 check("blade_c2_n_s2_per_m2", c2, c2 > 0.0, "must be > 0")?;
             }
+            if let Some(w) = r.work_j {
+                check("work_j", w, w > 0.0 && spec.blade.is_some(), "must be > 0, and needs a blade law (the crew simulated forward)")?;
+            }
             check("foot_gain", r.sensor.foot_gain, r.sensor.foot_gain > 0.0, "must be > 0")?;
             check("catch_deg", r.stroke.catch_deg, r.stroke.catch_deg < r.stroke.finish_deg, "must be below finish_deg")?;
             check("force_skew", r.stroke.force_skew, r.stroke.force_skew.abs() < 1.0, "must lie in (−1, 1) so the drive force stays ≥ 0")?;

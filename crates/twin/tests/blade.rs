@@ -285,3 +285,34 @@ fn identical_rowers_in_time_end_their_drives_together() {
     let dv = state.result.mean_speed_mps - blade_state(&moved).result.mean_speed_mps;
     assert!(dv.abs() < 1e-6, "{dv:e} m/s");
 }
+
+#[test]
+fn a_rower_with_her_work_given_keeps_it_and_is_the_rower_at_the_force_that_does_it() {
+    // The double at its spec's forces: every rower's work follows from her force.
+    let spec = blade_spec("lw2x_32_blade.ron", BladeLaw::Pope);
+    let (_, free, _) = Twin::new(spec.clone()).unwrap().blade_steady_state().unwrap();
+    let work: Vec<f64> = free.result.rowers.iter().map(|a| a.handle_j).collect();
+    // The same crew with each rower's work given as that work: the same stroke.
+    let mut kept = spec.clone();
+    for (r, w) in kept.rowers.iter_mut().zip(&work) {
+        r.work_j = Some(*w);
+    }
+    let (_, same, _) = Twin::new(kept.clone()).unwrap().blade_steady_state().unwrap();
+    let (v_same, v_free) = (same.result.mean_speed_mps, free.result.mean_speed_mps);
+    // The solver's tolerance, 1e-5 m/s (docs/model.md §8).
+    assert!((v_same - v_free).abs() < 1e-5, "{v_same} vs {v_free}");
+    for (e, a) in same.efforts.iter().zip(&same.result.rowers) {
+        assert!((e - 1.0).abs() < 1e-4, "effort {e}");
+        assert!(a.handle_j > 0.0);
+    }
+    // Bow 10 % more work: her force is scaled to it, and the boat is faster.
+    kept.rowers[0].work_j = Some(1.1 * work[0]);
+    let (_, more, _) = Twin::new(kept.clone()).unwrap().blade_steady_state().unwrap();
+    assert!((more.result.rowers[0].handle_j / (1.1 * work[0]) - 1.0).abs() < 1e-8);
+    assert!((more.result.rowers[1].handle_j / work[1] - 1.0).abs() < 1e-8);
+    assert!(more.efforts[0] > 1.05 && more.result.mean_speed_mps > free.result.mean_speed_mps + 0.01);
+    // A work without a blade law (a kinematic twin has no work to keep) is refused.
+    let mut kinematic = kept;
+    kinematic.blade = None;
+    assert!(Twin::new(kinematic).unwrap_err().to_string().contains("work_j"));
+}
