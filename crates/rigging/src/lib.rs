@@ -93,6 +93,7 @@ mod error;
 mod grid;
 mod hydro;
 mod lever;
+pub mod lineup;
 mod mode;
 mod model;
 mod optimise;

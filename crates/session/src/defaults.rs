@@ -20,19 +20,24 @@
 use rowdyn_dynamics::{BoatClass, Oar};
 
 /// The defaults of one boat class.
-pub(crate) struct ClassDefaults {
-    pub(crate) boat_mass_kg: f64,
-    pub(crate) boat_length_m: f64,
-    pub(crate) oar: Oar,
-    pub(crate) inboard_m: f64,
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClassDefaults {
+    /// Hull mass (kg).
+    pub boat_mass_kg: f64,
+    /// Hull length (m).
+    pub boat_length_m: f64,
+    /// The oars.
+    pub oar: Oar,
+    /// Inboard (m).
+    pub inboard_m: f64,
     /// Span of a sculler, spread of a sweep rower (m).
-    pub(crate) span_m: f64,
+    pub span_m: f64,
 }
 
 /// Cox mass when the boat is coxed and neither file nor manifest gives it
 /// (kg): World Rowing's minimum cox weight for men's crews (50 kg for
 /// women's and mixed crews; a lighter cox carries deadweight up to it).
-pub(crate) const DEFAULT_COX_KG: f64 = 55.0;
+pub const DEFAULT_COX_KG: f64 = 55.0;
 
 /// A rower's mass when nothing gives it (kg). An export says neither the
 /// crew's sex nor its weight category: 80 kg lies between World Rowing's
@@ -62,7 +67,7 @@ pub(crate) mod why {
 }
 
 /// The class table's row of `class`.
-pub(crate) fn class_defaults(class: BoatClass) -> ClassDefaults {
+pub fn class_defaults(class: BoatClass) -> ClassDefaults {
     let boat_mass_kg = match (class.rowers, class.sculling, class.coxed) {
         (1, _, _) => 14.0,
         (2, _, false) => 27.0,

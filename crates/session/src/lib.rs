@@ -58,6 +58,7 @@ mod sniff;
 mod trace;
 
 pub use assumed::Assumed;
+pub use defaults::{class_defaults, ClassDefaults, DEFAULT_COX_KG};
 pub use error::SessionError;
 pub use export::{ExportOptions, ExportSession, ExportSources, RowerSources, Source, Sourced};
 pub use file::DataFormat;
