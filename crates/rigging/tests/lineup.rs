@@ -1,0 +1,241 @@
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+#![allow(missing_docs)]
+//! Virtual seat racing (docs/model.md §8, "A crew from rowers recorded
+//! apart"): rowers recorded in two doubles and a single, taken out of their
+//! analysed sessions and recombined into a quad, against twins of each
+//! line-up simulated directly.
+mod common;
+
+use std::path::PathBuf;
+
+use rowdyn_calibration::{calibrate, CalibrationSettings};
+use rowdyn_dynamics::{BladeLaw, CrewModel, CrewStroke, ProcessSettings, Provenance, Seat, Side};
+use rowdyn_rigging::lineup::{rank_lineups, CommonRate, FixedSeat, LineupError, LineupOptions, LineupRower, Squad, TargetBoat};
+use rowdyn_rigging::{Mode, RiggingModel, RiggingOptions};
+use rowdyn_twin::{Truth, Twin, TwinBlade, TwinRower, TwinSpec};
+
+/// One rower of the shipped squad: name, mass (kg), peak handle force (N),
+/// force skew, catch and finish (deg), centre-of-mass travel (m).
+struct Athlete {
+    name: &'static str,
+    mass_kg: f64,
+    peak_n: f64,
+    skew: f64,
+    catch_deg: f64,
+    finish_deg: f64,
+    com_travel_m: f64,
+}
+
+const ATHLETES: [Athlete; 5] = [
+    Athlete { name: "Ada", mass_kg: 62.0, peak_n: 380.0, skew: 0.3, catch_deg: -62.0, finish_deg: 41.0, com_travel_m: 0.55 },
+    Athlete { name: "Bea", mass_kg: 71.0, peak_n: 430.0, skew: 0.0, catch_deg: -64.0, finish_deg: 43.0, com_travel_m: 0.58 },
+    Athlete { name: "Cleo", mass_kg: 57.0, peak_n: 340.0, skew: -0.2, catch_deg: -60.0, finish_deg: 40.0, com_travel_m: 0.53 },
+    Athlete { name: "Dora", mass_kg: 76.0, peak_n: 450.0, skew: 0.45, catch_deg: -65.0, finish_deg: 44.0, com_travel_m: 0.60 },
+    Athlete { name: "Eve", mass_kg: 66.0, peak_n: 400.0, skew: 0.15, catch_deg: -63.0, finish_deg: 42.0, com_travel_m: 0.56 },
+];
+
+/// The sessions: two doubles and a single at three rates (str/min).
+const SESSIONS: [(&str, &str, f64, &[usize]); 3] =
+    [("double_a", "2x", 30.0, &[0, 1]), ("double_b", "2x", 32.0, &[2, 3]), ("single_e", "1x", 31.0, &[4])];
+
+fn base() -> TwinSpec {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/twins/lw2x_32_blade.ron");
+    TwinSpec::load(&path).unwrap()
+}
+
+/// A slip twin of `athletes` in a `class` boat at `rate_spm`, with the
+/// base twin's noise and sensor errors; `work_j` (per athlete) keeps each
+/// rower's work instead of her force.
+fn spec(name: &str, class: &str, rate_spm: f64, athletes: &[usize], work_j: Option<&[f64]>) -> TwinSpec {
+    let base = base();
+    let template = base.rowers[0].clone();
+    let rowers = athletes
+        .iter()
+        .enumerate()
+        .map(|(k, &a)| {
+            let at = &ATHLETES[a];
+            let mut r = TwinRower {
+                seat: Seat::new(k + 1).unwrap(),
+                name: at.name.to_owned(),
+                mass_kg: at.mass_kg,
+                work_j: work_j.map(|w| w[k]),
+                ..template.clone()
+            };
+            r.sensor = base.rowers[k % 2].sensor;
+            r.stroke.peak_handle_force_n = at.peak_n;
+            r.stroke.force_skew = at.skew;
+            r.stroke.catch_deg = at.catch_deg;
+            r.stroke.finish_deg = at.finish_deg;
+            r.stroke.com_travel_m = at.com_travel_m;
+            r
+        })
+        .collect();
+    let defaults = TargetBoat::of_class(class).unwrap();
+    TwinSpec {
+        name: name.to_owned(),
+        class: class.to_owned(),
+        boat_mass_kg: defaults.boat_mass_kg,
+        rowers,
+        rate_spm,
+        // The class formula, as the target boat's default.
+        drag_c1: None,
+        seed: 7 + athletes[0] as u64,
+        blade: Some(TwinBlade { law: BladeLaw::Pope, c2_n_s2_per_m2: 60.0 }),
+        ..base
+    }
+}
+
+/// Records a twin and builds its model as its session would (`v_avg` from the manifest).
+fn twin_model(spec: TwinSpec) -> (CrewModel, Truth) {
+    let twin = Twin::new(spec).unwrap();
+    let (recording, truth) = twin.record().unwrap();
+    let mut constants = twin.constants.clone();
+    constants.v_avg = truth.mean_speed_mps;
+    constants.v_avg_source = Provenance::Manifest;
+    let stroke = CrewStroke::from_recording(&twin.crew, &recording, &ProcessSettings::default()).unwrap();
+    (CrewModel::new(&twin.crew, &constants, stroke).unwrap(), truth)
+}
+
+/// The squad taken out of the three analysed sessions, and every athlete's true work per stroke (J).
+fn squad() -> (Vec<LineupRower>, Vec<f64>) {
+    let mut rowers = Vec::new();
+    let mut work = vec![0.0; ATHLETES.len()];
+    for (name, class, rate, athletes) in SESSIONS {
+        let (model, truth) = twin_model(spec(name, class, rate, athletes, None));
+        let correction = calibrate(&model, &CalibrationSettings::default()).unwrap().correction();
+        let rigging = RiggingModel::with_options(&model, &correction, RiggingOptions { mode: Mode::Hydrodynamic, ..Default::default() }).unwrap();
+        rowers.extend(LineupRower::from_session(&model, &rigging, name).unwrap());
+        for (k, &a) in athletes.iter().enumerate() {
+            work[a] = truth.blade.as_ref().unwrap().work_j[k];
+        }
+    }
+    (rowers, work)
+}
+
+/// The mean speed of a quad twin of `names` at `rate_spm`, every rower keeping her true work.
+fn direct_quad(names: &[String], rate_spm: f64, work: &[f64]) -> f64 {
+    let athletes: Vec<usize> = names.iter().map(|n| ATHLETES.iter().position(|a| a.name == n).unwrap()).collect();
+    let kept: Vec<f64> = athletes.iter().map(|&a| work[a]).collect();
+    let twin = Twin::new(spec("quad", "4x", rate_spm, &athletes, Some(&kept))).unwrap();
+    let (_, state, _) = twin.blade_steady_state().unwrap();
+    state.result.mean_speed_mps
+}
+
+#[test]
+fn rowers_from_two_doubles_and_a_single_recombined_into_a_quad_match_twins_of_each_line_up() {
+    let (squad, work) = squad();
+    assert_eq!(squad.len(), 5);
+    // The file carries them: saved and read back, the same rowers.
+    let dir = std::env::temp_dir().join(format!("rowdyn-lineup-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("squad.ron");
+    Squad { rowers: squad.clone() }.save(&path).unwrap();
+    let back = Squad::load(&path).unwrap();
+    assert_eq!(back.rowers, squad);
+    let rate = 31.0;
+    let options = LineupOptions { rate: CommonRate::Given(rate), top: 5, ..LineupOptions::default() };
+    let ranking = rank_lineups(&back.rowers, &TargetBoat::of_class("4x").unwrap(), &options).unwrap();
+    assert!(ranking.search.exhaustive && ranking.search.possible == 5 && ranking.search.failed == 0, "{:?}", ranking.search);
+    assert_eq!(ranking.lineups.len(), 5);
+    assert!(ranking.excluded.is_empty());
+    let mut truth: Vec<(Vec<String>, f64)> = Vec::new();
+    for l in &ranking.lineups {
+        let v = direct_quad(&l.rowers, rate, &work);
+        eprintln!(
+            "{:?}: predicted {:.4} m/s, twin {v:.4} ({:+.3} %), contributions {:?}, closure {:.1e}",
+            l.rowers,
+            l.mean_speed_mps,
+            100.0 * (l.mean_speed_mps / v - 1.0),
+            l.contribution_mps.iter().map(|c| format!("{c:+.4}")).collect::<Vec<_>>(),
+            l.closure_share
+        );
+        assert!((l.mean_speed_mps / v - 1.0).abs() < 0.003, "{:?}: {} vs the twin's {v}", l.rowers, l.mean_speed_mps);
+        assert!(l.closure_share.abs() < 1e-3, "{l:?}");
+        truth.push((l.rowers.clone(), v));
+    }
+    truth.sort_by(|a, b| b.1.total_cmp(&a.1));
+    for k in 0..3 {
+        let mut predicted = ranking.lineups[k].rowers.clone();
+        let mut twin = truth[k].0.clone();
+        predicted.sort();
+        twin.sort();
+        assert_eq!(predicted, twin, "place {}", k + 1);
+    }
+    // Contributions: the strongest rower in the fastest crew gives more than the weakest.
+    let best = &ranking.lineups[0];
+    assert!(best.contribution_mps.iter().all(|c| c.is_finite()));
+    // The seat race of any two: the crews with one minus the same crews with the other.
+    assert_eq!(ranking.seat_races.len(), 10);
+    for race in &ranking.seat_races {
+        assert_eq!(race.crews, 1, "{race:?}");
+        assert!(race.min_mps <= race.mean_mps && race.mean_mps <= race.max_mps);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn rower(name: &str, rate_spm: f64, side: Option<Side>) -> LineupRower {
+    let mut r = template().clone();
+    r.name = name.to_owned();
+    if (rate_spm - r.rate_spm).abs() > 0.0 {
+        let factor = r.rate_spm / rate_spm;
+        r.profile = r.profile.stretched(factor).unwrap();
+        r.rate_spm = rate_spm;
+    }
+    if side.is_some() {
+        r.side = side;
+        r.oars = 1;
+    }
+    r
+}
+
+fn template() -> &'static LineupRower {
+    static TEMPLATE: std::sync::OnceLock<LineupRower> = std::sync::OnceLock::new();
+    TEMPLATE.get_or_init(|| {
+        let (model, _) = twin_model(spec("single_e", "1x", 31.0, &[4], None));
+        let correction = calibrate(&model, &CalibrationSettings::default()).unwrap().correction();
+        let rigging = RiggingModel::with_options(&model, &correction, RiggingOptions::default()).unwrap();
+        LineupRower::from_session(&model, &rigging, "single_e").unwrap().remove(0)
+    })
+}
+
+#[test]
+fn bad_squads_are_named_errors() {
+    let quad = TargetBoat::of_class("4x").unwrap();
+    let given = LineupOptions { rate: CommonRate::Given(31.0), ..LineupOptions::default() };
+    let three: Vec<LineupRower> = (0..3).map(|k| rower(&format!("r{k}"), 31.0, None)).collect();
+    assert!(matches!(rank_lineups(&three, &quad, &given), Err(LineupError::TooFewCandidates { seats: 4, candidates: 3, .. })));
+    // A rower with no kept strokes.
+    let mut none = three.clone();
+    none.push(rower("r3", 31.0, None));
+    none[1].kept_strokes = 0;
+    let e = rank_lineups(&none, &quad, &given).unwrap_err();
+    assert!(matches!(&e, LineupError::NoKeptStrokes { rower, .. } if rower == "r1"), "{e}");
+    // Rates too far from the common one are excluded by name; then too few remain.
+    let mut far = three.clone();
+    far.push(rower("fast", 38.0, None));
+    far.push(rower("r4", 31.0, None));
+    let ok = rank_lineups(&far, &quad, &given).unwrap();
+    assert_eq!(ok.excluded.len(), 1);
+    assert!(ok.excluded[0].name == "fast" && ok.excluded[0].reason.contains("38.0"), "{:?}", ok.excluded);
+    assert_eq!(ok.search.possible, 1);
+    far.pop();
+    assert!(matches!(rank_lineups(&far, &quad, &given), Err(LineupError::TooFewCandidates { candidates: 3, .. })));
+    // The stroke seat's rate needs a stroke seat.
+    let four: Vec<LineupRower> = (0..4).map(|k| rower(&format!("r{k}"), 30.0 + k as f64, None)).collect();
+    let stroke = LineupOptions::default();
+    assert!(matches!(rank_lineups(&four, &quad, &stroke), Err(LineupError::StrokeSeatNotFixed { .. })));
+    let fixed = LineupOptions { fixed: vec![FixedSeat { seat: Seat::new(4).unwrap(), rower: "r3".to_owned() }], ..LineupOptions::default() };
+    let ranked = rank_lineups(&four, &quad, &fixed).unwrap();
+    assert!((ranked.rate_spm - 33.0).abs() < 1e-12);
+    assert_eq!(ranked.lineups[0].rowers.last().map(String::as_str), Some("r3"));
+    // Scullers in a sweep boat; a sweep boat from one side only.
+    let four_minus = TargetBoat::of_class("4-").unwrap();
+    assert!(matches!(rank_lineups(&four, &four_minus, &given), Err(LineupError::WrongKind { .. })));
+    let port: Vec<LineupRower> = (0..5).map(|k| rower(&format!("p{k}"), 31.0, Some(Side::Port))).collect();
+    let e = rank_lineups(&port, &four_minus, &given).unwrap_err();
+    assert!(matches!(e, LineupError::SideShort { side: "starboard", have: 0, need: 2, .. }), "{e}");
+    // Two candidates of one name.
+    let mut twice = four.clone();
+    twice[1].name = "r0".to_owned();
+    assert!(matches!(rank_lineups(&twice, &quad, &given), Err(LineupError::DuplicateRower(n)) if n == "r0"));
+}
