@@ -161,14 +161,27 @@ fn rowers_from_two_doubles_and_a_single_recombined_into_a_quad_match_twins_of_ea
         twin.sort();
         assert_eq!(predicted, twin, "place {}", k + 1);
     }
-    // Contributions: the strongest rower in the fastest crew gives more than the weakest.
-    let best = &ranking.lineups[0];
-    assert!(best.contribution_mps.iter().all(|c| c.is_finite()));
+    // Contributions: Dora (the strongest) gives speed wherever she rows,
+    // Cleo (the weakest) costs it, against the squad's average rower.
+    for l in &ranking.lineups {
+        assert!(l.contribution_mps.iter().all(|c| c.is_finite()));
+        for (name, c) in l.rowers.iter().zip(&l.contribution_mps) {
+            match name.as_str() {
+                "Dora" => assert!(*c > 0.03, "{l:?}"),
+                "Cleo" => assert!(*c < -0.03, "{l:?}"),
+                _ => {}
+            }
+        }
+    }
     // The seat race of any two: the crews with one minus the same crews with the other.
     assert_eq!(ranking.seat_races.len(), 10);
+    let speed_without = |name: &str| ranking.lineups.iter().find(|l| !l.rowers.iter().any(|r| r == name)).unwrap().mean_speed_mps;
     for race in &ranking.seat_races {
         assert_eq!(race.crews, 1, "{race:?}");
         assert!(race.min_mps <= race.mean_mps && race.mean_mps <= race.max_mps);
+        // With `a` instead of `b`: the crew without `b` minus the crew without `a`.
+        let expected = speed_without(&race.b) - speed_without(&race.a);
+        assert!((race.mean_mps - expected).abs() < 1e-12, "{race:?} vs {expected}");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -238,4 +251,57 @@ fn bad_squads_are_named_errors() {
     let mut twice = four.clone();
     twice[1].name = "r0".to_owned();
     assert!(matches!(rank_lineups(&twice, &quad, &given), Err(LineupError::DuplicateRower(n)) if n == "r0"));
+}
+
+#[test]
+fn the_band_of_the_sessions_speed_and_the_cost_of_kept_timing_are_reported() {
+    let quad = TargetBoat::of_class("4x").unwrap();
+    let mut four: Vec<LineupRower> = (0..4).map(|k| rower(&format!("r{k}"), 31.0, None)).collect();
+    let plain = rank_lineups(&four, &quad, &LineupOptions { rate: CommonRate::Given(31.0), ..LineupOptions::default() }).unwrap();
+    assert!(plain.lineups[0].band_mps.is_none() && plain.lineups[0].asynchrony_cost_mps.is_none());
+    // Every rower's C2 ±10 % at her session's band ends: a band around the central speed.
+    for r in &mut four {
+        let c2 = r.blade.c2_n_s2_per_m2;
+        r.c2_band = Some([0.9 * c2, 1.1 * c2]);
+    }
+    // One rower 30 ms late in her session.
+    four[0].catch_offset_s = 0.03;
+    let options = LineupOptions { rate: CommonRate::Given(31.0), keep_timing: true, ..LineupOptions::default() };
+    let ranked = rank_lineups(&four, &quad, &options).unwrap();
+    let l = &ranked.lineups[0];
+    let [low, high] = l.band_mps.unwrap();
+    assert!(low < l.mean_speed_mps - 1e-3 && high > l.mean_speed_mps + 1e-3, "{l:?}");
+    // Out of time costs speed (docs/model.md §7: a 30 ms late sculler), and
+    // in time it is the plain crew's speed.
+    let cost = l.asynchrony_cost_mps.unwrap();
+    assert!(cost > 1e-4 && cost < 0.01, "{cost}");
+    assert!((l.mean_speed_mps + cost - plain.lineups[0].mean_speed_mps).abs() < 2e-5, "{l:?}");
+}
+
+#[test]
+fn the_bounded_search_finds_the_best_of_nine_and_states_its_gap() {
+    // Nine scullers differing in work: 126 line-ups for a quad.
+    let nine: Vec<LineupRower> = (0..9)
+        .map(|k| {
+            let mut r = rower(&format!("r{k}"), 31.0, None);
+            r.work_j *= 0.85 + 0.04 * ((k * 5) % 9) as f64;
+            r.mass_kg += 2.0 * k as f64;
+            r
+        })
+        .collect();
+    let quad = TargetBoat::of_class("4x").unwrap();
+    let all = rank_lineups(&nine, &quad, &LineupOptions { rate: CommonRate::Given(31.0), top: 1, ..LineupOptions::default() }).unwrap();
+    assert!(all.search.exhaustive && all.search.solved == 126 && all.search.gap_estimate_mps == 0.0);
+    let options = LineupOptions { rate: CommonRate::Given(31.0), top: 1, exhaustive_limit: 100, ..LineupOptions::default() };
+    let bounded = rank_lineups(&nine, &quad, &options).unwrap();
+    eprintln!("{:?}", bounded.search);
+    assert!(!bounded.search.exhaustive && bounded.search.solved < 126, "{:?}", bounded.search);
+    assert!(bounded.search.method.contains("not proven best"));
+    let mut a = all.lineups[0].rowers.clone();
+    let mut b = bounded.lineups[0].rowers.clone();
+    a.sort();
+    b.sort();
+    assert_eq!(a, b);
+    // The gap is an estimate that covers the truth (0 here) and is small.
+    assert!(bounded.search.gap_estimate_mps >= 0.0 && bounded.search.gap_estimate_mps < 0.01, "{:?}", bounded.search);
 }
