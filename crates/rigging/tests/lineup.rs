@@ -103,7 +103,8 @@ fn squad() -> (Vec<LineupRower>, Vec<f64>) {
     for (name, class, rate, athletes) in SESSIONS {
         let (model, truth) = twin_model(spec(name, class, rate, athletes, None));
         let correction = calibrate(&model, &CalibrationSettings::default()).unwrap().correction();
-        let rigging = RiggingModel::with_options(&model, &correction, RiggingOptions { mode: Mode::Hydrodynamic, ..Default::default() }).unwrap();
+        let rigging =
+            RiggingModel::with_options(&model, &correction, RiggingOptions { mode: Mode::Hydrodynamic, ..Default::default() }).unwrap();
         rowers.extend(LineupRower::from_session(&model, &rigging, name).unwrap());
         for (k, &a) in athletes.iter().enumerate() {
             work[a] = truth.blade.as_ref().unwrap().work_j[k];
@@ -154,9 +155,9 @@ fn rowers_from_two_doubles_and_a_single_recombined_into_a_quad_match_twins_of_ea
         truth.push((l.rowers.clone(), v));
     }
     truth.sort_by(|a, b| b.1.total_cmp(&a.1));
-    for k in 0..3 {
-        let mut predicted = ranking.lineups[k].rowers.clone();
-        let mut twin = truth[k].0.clone();
+    for (k, (lineup, (twin, _))) in ranking.lineups.iter().zip(&truth).take(3).enumerate() {
+        let mut predicted = lineup.rowers.clone();
+        let mut twin = twin.clone();
         predicted.sort();
         twin.sort();
         assert_eq!(predicted, twin, "place {}", k + 1);
@@ -237,7 +238,8 @@ fn bad_squads_are_named_errors() {
     let four: Vec<LineupRower> = (0..4).map(|k| rower(&format!("r{k}"), 30.0 + k as f64, None)).collect();
     let stroke = LineupOptions::default();
     assert!(matches!(rank_lineups(&four, &quad, &stroke), Err(LineupError::StrokeSeatNotFixed { .. })));
-    let fixed = LineupOptions { fixed: vec![FixedSeat { seat: Seat::new(4).unwrap(), rower: "r3".to_owned() }], ..LineupOptions::default() };
+    let fixed =
+        LineupOptions { fixed: vec![FixedSeat { seat: Seat::new(4).unwrap(), rower: "r3".to_owned() }], ..LineupOptions::default() };
     let ranked = rank_lineups(&four, &quad, &fixed).unwrap();
     assert!((ranked.rate_spm - 33.0).abs() < 1e-12);
     assert_eq!(ranked.lineups[0].rowers.last().map(String::as_str), Some("r3"));

@@ -338,7 +338,7 @@ fn at_rate(rower: &LineupRower, boat: &TargetBoat, period_s: f64, catch_s: f64, 
         value: rower.rate_spm.to_string(),
         limit: "must give a finite period".to_owned(),
     })?;
-    let profile = if catch_s != profile.catch_s { profile.delayed(catch_s - profile.catch_s) } else { profile };
+    let profile = profile.delayed(catch_s - profile.catch_s);
     Ok(ForwardRower {
         seat: rower.seat,
         oars: rower.oars,
@@ -368,8 +368,8 @@ fn average_rower(members: &[&Prepared], period_s: f64) -> Option<Prepared> {
     let com = UniformSpline::fit(&grid, &grid.iter().map(|s| mean(&|r| r.profile.com.eval(*s).0)).collect::<Vec<_>>(), 8, 1e-6)?;
     let times: Vec<f64> = (0..AVERAGE_SAMPLES).map(|j| j as f64 * period_s / AVERAGE_SAMPLES as f64).collect();
     let handle_path = PeriodicSpline::new(&times.iter().map(|t| mean(&|r| r.profile.handle_path.value(*t))).collect::<Vec<_>>(), period_s)?;
-    let com_path = PeriodicSpline::new(&times.iter().map(|t| mean(&|r| r.profile.com_path.value(*t))).collect::<Vec<_>>(), period_s)?
-        .anchored_at(0.0);
+    let com_path =
+        PeriodicSpline::new(&times.iter().map(|t| mean(&|r| r.profile.com_path.value(*t))).collect::<Vec<_>>(), period_s)?.anchored_at(0.0);
     let (_, handle_catch) = handle_path.extremum(false);
     let (_, handle_finish) = handle_path.extremum(true);
     let profile = RowerProfile {
@@ -484,7 +484,11 @@ pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOp
                 limit_spm: options.max_rate_difference_spm,
             };
             if let Some((s, _)) = fixed.iter().find(|(_, k)| *k == i) {
-                return Err(LineupError::FixedSeat { seat: Seat::new(s + 1).unwrap_or(Seat::BOW), rower: r.name.clone(), problem: e.to_string() });
+                return Err(LineupError::FixedSeat {
+                    seat: Seat::new(s + 1).unwrap_or(Seat::BOW),
+                    rower: r.name.clone(),
+                    problem: e.to_string(),
+                });
             }
             excluded.push(Excluded { name: r.name.clone(), reason: e.to_string() });
         } else {
@@ -572,7 +576,8 @@ pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOp
     };
     // Rank.
     let names = |m: &[usize]| eval.seated(m).iter().map(|&k| name_of(squad, &eligible, &eval, k)).collect::<Vec<String>>();
-    let mut failed: Vec<(Vec<String>, String)> = solved.iter().filter_map(|(m, r)| r.as_ref().err().map(|e| (names(m), e.clone()))).collect();
+    let mut failed: Vec<(Vec<String>, String)> =
+        solved.iter().filter_map(|(m, r)| r.as_ref().err().map(|e| (names(m), e.clone()))).collect();
     failed.sort();
     let mut ok: Vec<(&Vec<usize>, &Solved)> = solved.iter().filter_map(|(m, r)| r.as_ref().ok().map(|s| (m, s))).collect();
     ok.sort_by(|a, b| b.1.speed.total_cmp(&a.1.speed).then_with(|| a.0.cmp(b.0)));
@@ -595,7 +600,17 @@ pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOp
         })
         .collect();
     let search = LineupSearch { exhaustive, possible, solved: solved.len(), failed: failed.len(), gap_estimate_mps, method };
-    Ok(LineupRanking { class: boat.class.name(), rate_spm, keep_timing: options.keep_timing, candidates, excluded, lineups, seat_races, failed, search })
+    Ok(LineupRanking {
+        class: boat.class.name(),
+        rate_spm,
+        keep_timing: options.keep_timing,
+        candidates,
+        excluded,
+        lineups,
+        seat_races,
+        failed,
+        search,
+    })
 }
 
 /// The name of evaluation rower `k` (an average rower is "average" or "average port").
@@ -627,7 +642,8 @@ fn ranked(eval: &Evaluator<'_>, members: &[usize], s: &Solved, rowers: Vec<Strin
         })
         .collect();
     let band_mps = if eval.has_band {
-        let ends: Vec<f64> = [Variant::Low, Variant::High].iter().filter_map(|v| eval.solve_seated(&seated, *v).ok()).map(|x| x.speed).collect();
+        let ends: Vec<f64> =
+            [Variant::Low, Variant::High].iter().filter_map(|v| eval.solve_seated(&seated, *v).ok()).map(|x| x.speed).collect();
         (ends.len() == 2).then(|| {
             let lo = ends.iter().fold(s.speed, |a, b| a.min(*b));
             let hi = ends.iter().fold(s.speed, |a, b| a.max(*b));
@@ -822,7 +838,7 @@ fn additive_gap(eval: &Evaluator<'_>, solved: &HashMap<Vec<usize>, Result<Solved
 fn solve_dense(mut a: Vec<f64>, mut b: Vec<f64>, n: usize) -> Option<Vec<f64>> {
     for col in 0..n {
         let pivot = (col..n).max_by(|&x, &y| a[x * n + col].abs().total_cmp(&a[y * n + col].abs()))?;
-        if !(a[pivot * n + col].abs() > 1e-300) {
+        if a[pivot * n + col].abs() <= 1e-300 || a[pivot * n + col].is_nan() {
             return None;
         }
         if pivot != col {
