@@ -48,6 +48,10 @@
 //! series per combination of her axes, sums them per configuration and
 //! solves the periodic speed, still in parallel.
 //!
+//! Virtual seat racing ([`lineup`], docs/model.md §8 "A crew from rowers
+//! recorded apart"): rowers taken out of their sessions, recombined into a
+//! target boat, every line-up simulated forward and ranked by its speed.
+//!
 //! Rowers are named by seat: a [`CrewChange`] maps seats to their
 //! [`RiggingChange`], and a seat the crew does not have is an error naming
 //! it. (The `rowdyn` crate prepares a sweep file, calibration included, in
