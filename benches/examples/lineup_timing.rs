@@ -1,6 +1,6 @@
 //! One timed run of the virtual seat race of a 12-rower squad for a quad
 //! (495 line-ups; docs/benchmarks.md "Measured outside criterion"):
-//! `cargo run --release -p rowdyn-benches --example lineup_timing`.
+//! `cargo run --release -p rowdyn-benches --features timing --example lineup_timing`.
 
 use std::time::Instant;
 

@@ -44,6 +44,11 @@ enum Command {
     /// Compare every rower of several sessions by her force-curve signature
     /// and list the line-ups whose signatures are closest.
     Match(lineup::MatchArgs),
+    /// Virtual seat racing: rowers taken out of their sessions (any
+    /// classes) put into a target boat, every line-up simulated forward and
+    /// ranked by its predicted speed, with each rower's contribution and
+    /// the seat races.
+    Lineup(lineup::LineupArgs),
     /// Evaluate a grid of rigging changes; stream the table to CSV.
     Sweep(sweep::SweepArgs),
     /// Write an HTML report with figures (one self-contained folder).
@@ -88,6 +93,7 @@ fn main() -> ExitCode {
         Command::FitParams(args) => calibrate::run_fit(&args),
         Command::Strokes(args) => strokes::run(&args),
         Command::Match(args) => lineup::run(&args),
+        Command::Lineup(args) => lineup::run_lineup(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Report(args) => report::run(&args),
         Command::Serve(args) => serve::run(&args),

@@ -249,7 +249,14 @@ fn bad_squads_are_named_errors() {
     let port: Vec<LineupRower> = (0..5).map(|k| rower(&format!("p{k}"), 31.0, Some(Side::Port))).collect();
     let e = rank_lineups(&port, &four_minus, &given).unwrap_err();
     assert!(matches!(e, LineupError::SideShort { side: "starboard", have: 0, need: 2, .. }), "{e}");
-    // Two candidates of one name.
+    // Seat labels of two sessions are qualified by the session; one name twice is refused.
+    let mut labels = Squad { rowers: four.clone() };
+    labels.rowers[1].name = "r0".to_owned();
+    labels.rowers[1].session = "other".to_owned();
+    let unique = labels.with_unique_names();
+    assert_eq!(unique.rowers[0].name, "single_e:r0");
+    assert_eq!(unique.rowers[1].name, "other:r0");
+    assert_eq!(unique.rowers[2].name, "r2");
     let mut twice = four.clone();
     twice[1].name = "r0".to_owned();
     assert!(matches!(rank_lineups(&twice, &quad, &given), Err(LineupError::DuplicateRower(n)) if n == "r0"));

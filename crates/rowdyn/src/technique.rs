@@ -104,3 +104,32 @@ fn kind(class: BoatClass) -> &'static str {
         "sweep"
     }
 }
+
+/// Every rower of every session at `paths`, taken out of it for virtual
+/// seat racing (`rowdyn lineup`, docs/model.md §8 "A crew from rowers
+/// recorded apart"), with what a user should know about each session's
+/// rigging model (its calibration, its blade law's warnings). Each session
+/// is opened as `analyze` opens it, calibrated when it has foot sensors
+/// (a gate-only crew gets the `crew` rower motion) and modelled in mode
+/// `Hydrodynamic`.
+///
+/// # Errors
+/// [`Error::Load`] / [`Error::Analyse`] / [`Error::Calibrate`] naming a
+/// session; [`Error::Match`] when a session's rowers cannot be taken out
+/// (no blade fit, no kept strokes) or no session is given.
+pub fn squad_of_sessions(paths: &[PathBuf]) -> Result<(rowdyn_rigging::lineup::Squad, Vec<String>), Error> {
+    if paths.is_empty() {
+        return Err(Error::Match { path: PathBuf::from("-"), problem: "no session given".to_owned() });
+    }
+    let mut rowers = Vec::new();
+    let mut notes = Vec::new();
+    for path in paths {
+        let session = crate::Session::open(path, &crate::OpenOptions::default())?;
+        let prepared = session.prepare_rigging(RiggingOptions { mode: Mode::Hydrodynamic, ..RiggingOptions::default() }, true)?;
+        notes.extend(prepared.notes.iter().cloned());
+        let taken = rowdyn_rigging::lineup::LineupRower::from_session(session.model()?, &prepared.rigging, session.name())
+            .map_err(|e| Error::Match { path: path.clone(), problem: e.to_string() })?;
+        rowers.extend(taken);
+    }
+    Ok((rowdyn_rigging::lineup::Squad { rowers }, notes))
+}

@@ -216,6 +216,21 @@ pub struct Squad {
 }
 
 impl Squad {
+    /// The squad with every name that occurs more than once (seat labels
+    /// such as `bow` in several sessions) qualified by its session,
+    /// `session:name`: line-ups name rowers, so names must be unique. Names
+    /// that still clash (one session given twice) are left for
+    /// [`super::rank_lineups`] to refuse.
+    pub fn with_unique_names(mut self) -> Squad {
+        let names: Vec<String> = self.rowers.iter().map(|r| r.name.clone()).collect();
+        for r in &mut self.rowers {
+            if names.iter().filter(|n| **n == r.name).count() > 1 {
+                r.name = format!("{}:{}", r.session, r.name);
+            }
+        }
+        self
+    }
+
     /// Reads a squad file (RON).
     ///
     /// # Errors
