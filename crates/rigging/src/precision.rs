@@ -66,7 +66,7 @@ pub fn push_fixed(out: &mut String, value: f64, decimals: u32) {
         return;
     };
     let scaled = value * unit as f64;
-    if !(scaled.abs() < EXACT_INTEGER) {
+    if !scaled.is_finite() || scaled.abs() >= EXACT_INTEGER {
         let _ = write!(out, "{value:.prec$}", prec = decimals as usize);
         return;
     }
