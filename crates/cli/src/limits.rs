@@ -8,39 +8,8 @@
 
 use std::sync::OnceLock;
 
-/// The limits in force for this run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct WorkLimits {
-    /// Most bootstrap resamples (`calibrate --bootstrap`, `report --resamples`).
-    pub max_resamples: usize,
-    /// Most worker threads (`sweep --threads`).
-    pub max_threads: usize,
-    /// Most samples a synthetic twin may record (rate × duration, over all pieces).
-    pub max_samples: u64,
-}
-
-impl WorkLimits {
-    /// Default cap on resamples: 10⁵ (about half a minute for a double on two cores).
-    pub const DEFAULT_MAX_RESAMPLES: usize = 100_000;
-    /// Default cap on samples of a twin: 5 M (a day at 50 Hz; ~1 GB of channels).
-    pub const DEFAULT_MAX_SAMPLES: u64 = 5_000_000;
-
-    /// The default thread cap: four per core, at least 16 (more never helps
-    /// CPU-bound work; far more only thrashes).
-    pub fn default_max_threads() -> usize {
-        std::thread::available_parallelism().map_or(4, usize::from).saturating_mul(4).max(16)
-    }
-}
-
-impl Default for WorkLimits {
-    fn default() -> Self {
-        WorkLimits {
-            max_resamples: Self::DEFAULT_MAX_RESAMPLES,
-            max_threads: Self::default_max_threads(),
-            max_samples: Self::DEFAULT_MAX_SAMPLES,
-        }
-    }
-}
+/// The limits in force for this run: the facade's, the same in every front end.
+pub use rowdyn::limits::WorkLimits;
 
 static LIMITS: OnceLock<WorkLimits> = OnceLock::new();
 

@@ -7,9 +7,10 @@ use rowdyn::CalibrateOptions;
 
 use crate::convert::{json_value, to_python};
 use crate::errors::{bad_choice, heavy, IntoPyResult};
+use crate::interrupt::interruptible;
 use crate::session::{parse_variant, PySession};
 
-fn parse_objective(objective: &str) -> PyResult<Objective> {
+pub(crate) fn parse_objective(objective: &str) -> PyResult<Objective> {
     match objective {
         "balanced" => Ok(Objective::Balanced),
         "thesis" => Ok(Objective::Thesis),
@@ -22,7 +23,8 @@ fn parse_objective(objective: &str) -> PyResult<Objective> {
 /// intervals from `bootstrap` resamples (0: none); the JSON of
 /// `rowdyn calibrate --json` as Python objects.
 #[pyfunction]
-#[pyo3(signature = (sessions, objective = "balanced", variant = "measured", bootstrap = 1000, seed = 0, smart_compensation = false))]
+#[pyo3(signature = (sessions, objective = "balanced", variant = "measured", bootstrap = 1000, seed = 0, smart_compensation = false, max_resamples = None, progress = None))]
+#[allow(clippy::too_many_arguments)] // the keyword arguments of `rowdyn.calibrate`
 pub fn calibrate<'py>(
     py: Python<'py>,
     sessions: Vec<Bound<'py, PySession>>,
@@ -31,9 +33,17 @@ pub fn calibrate<'py>(
     bootstrap: usize,
     seed: u64,
     smart_compensation: bool,
+    max_resamples: Option<usize>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     if sessions.is_empty() {
         return Err(pyo3::exceptions::PyValueError::new_err("calibrate needs at least one session"));
+    }
+    let limit = max_resamples.unwrap_or(rowdyn::limits::WorkLimits::DEFAULT_MAX_RESAMPLES);
+    if bootstrap > limit {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "bootstrap={bootstrap}: more than the limit of {limit} resamples (raise it with rowdyn.set_limits(max_resamples=N))"
+        )));
     }
     // As `rowdyn calibrate --bootstrap N` checks it.
     let min = BootstrapSettings::min_resamples_for_intervals(0.95);
@@ -49,10 +59,20 @@ pub fn calibrate<'py>(
         bootstrap: Some(BootstrapSettings { resamples: bootstrap, seed, ..BootstrapSettings::default() }),
         profile: if smart_compensation { CorrectionProfile::Descending } else { CorrectionProfile::Constant },
     };
-    let json = heavy(py, move || {
+    let json = interruptible(py, progress, move |watch| {
+        watch.total.store(bootstrap as u64, std::sync::atomic::Ordering::Relaxed);
         let sessions: Vec<&rowdyn::Session> = sessions.iter().map(|s| s.as_ref()).collect();
         // A gate-only boat: "nothing to calibrate", as `rowdyn calibrate` says it.
-        json_value(&rowdyn::calibrate_jointly(&sessions, &options, &|_| {}).py()?)
+        json_value(&rowdyn::calibrate_jointly(&sessions, &options, &|done| watch.done(done as u64)).py()?)
     })?;
+    to_python(py, &json)
+}
+
+/// The line-ups of rowers from `sessions` whose force-curve signatures are
+/// closest (`rowdyn match --json`), in the sessions' own class or `class`.
+#[pyfunction]
+#[pyo3(name = "match_sessions", signature = (sessions, class = None, top = 5))]
+pub fn match_sessions_py<'py>(py: Python<'py>, sessions: Vec<std::path::PathBuf>, class: Option<String>, top: usize) -> PyResult<Bound<'py, PyAny>> {
+    let json = heavy(py, move || json_value(&rowdyn::match_sessions(&sessions, class.as_deref(), top).py()?))?;
     to_python(py, &json)
 }

@@ -16,6 +16,8 @@
 mod calibrate;
 mod convert;
 mod errors;
+mod interrupt;
+mod lineup;
 mod session;
 mod sweep;
 mod synth;
@@ -27,9 +29,21 @@ use pyo3::prelude::*;
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<session::PySession>()?;
     m.add_function(wrap_pyfunction!(calibrate::calibrate, m)?)?;
+    m.add_function(wrap_pyfunction!(calibrate::match_sessions_py, m)?)?;
+    m.add_function(wrap_pyfunction!(lineup::lineup, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_file, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_session, m)?)?;
     m.add_function(wrap_pyfunction!(synth::synth, m)?)?;
+    m.add_function(wrap_pyfunction!(limits, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
+}
+
+/// The default caps on work (`rowdyn::limits::WorkLimits`), the command
+/// line's: `max_threads`, `max_resamples`, `max_samples`, `max_table_bytes`.
+#[pyfunction]
+fn limits() -> (usize, usize, u64, u64) {
+    use rowdyn::limits::WorkLimits;
+    let d = WorkLimits::default();
+    (d.max_threads, d.max_resamples, d.max_samples, WorkLimits::DEFAULT_MAX_TABLE_BYTES)
 }

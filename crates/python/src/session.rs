@@ -8,9 +8,11 @@ use pyo3::types::PyDict;
 use rowdyn::dynamics::{
     Analysis, AnalysisOptions, CoachSettings, CorrectionProfile, CrewModel, FootCorrection, RowerCorrection, Seat, Variant,
 };
+use rowdyn::calibration::{CalibrationSettings, ParameterFitSettings};
 use rowdyn::signal::{BadDataPolicy, Channel, ChannelKind};
 use rowdyn::{OpenOptions, Session};
 
+use crate::calibrate::parse_objective;
 use crate::convert::{array1, array2, json_value, to_python};
 use crate::errors::{bad_choice, heavy, IntoPyResult};
 
@@ -18,12 +20,21 @@ use crate::errors::{bad_choice, heavy, IntoPyResult};
 #[pyclass(frozen, name = "Session", module = "rowdyn._native")]
 pub struct PySession {
     pub(crate) inner: Arc<Session>,
+    /// The path it was opened from and how: what reopens it (a pickle, the
+    /// whole recording for segments).
+    source: PathBuf,
+    options: OpenOptions,
 }
 
 impl PySession {
-    /// A session as the facade opened it.
-    pub(crate) fn new(session: Session) -> PySession {
-        PySession { inner: Arc::new(session) }
+    /// A session as the facade opened it from `source` with `options`.
+    pub(crate) fn new(session: Session, source: PathBuf, options: OpenOptions) -> PySession {
+        PySession { inner: Arc::new(session), source, options }
+    }
+
+    /// The same session opened on its whole recording (`--segments`).
+    fn whole(&self) -> PyResult<Session> {
+        Session::open(&self.source, &OpenOptions { whole_recording: true, ..self.options }).py()
     }
 }
 
@@ -65,7 +76,71 @@ impl PySession {
     #[pyo3(signature = (path, piece = None, drop_bad_strokes = false))]
     fn load(py: Python<'_>, path: PathBuf, piece: Option<usize>, drop_bad_strokes: bool) -> PyResult<PySession> {
         let bad_data = drop_bad_strokes.then_some(BadDataPolicy::DropStrokes);
-        heavy(py, || Ok(PySession::new(Session::open(&path, &OpenOptions { piece, bad_data, ..OpenOptions::default() }).py()?)))
+        let options = OpenOptions { piece, bad_data, ..OpenOptions::default() };
+        heavy(py, || Ok(PySession::new(Session::open(&path, &options).py()?, path.clone(), options)))
+    }
+
+    /// The path the session was opened from (the manifest or the export).
+    #[getter]
+    fn source(&self) -> PathBuf {
+        self.source.clone()
+    }
+
+    /// The piece asked for when it was opened.
+    #[getter]
+    fn piece(&self) -> Option<usize> {
+        self.options.piece
+    }
+
+    /// Whether it was opened dropping bad strokes.
+    #[getter]
+    fn drop_bad_strokes(&self) -> bool {
+        self.options.bad_data == Some(BadDataPolicy::DropStrokes)
+    }
+
+    /// Every value assumed rather than read, once: `[{field, value, why}]`
+    /// (`rowdyn analyze --json`'s `assumed`).
+    #[getter]
+    fn assumed<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &self.inner.assumed())
+    }
+
+    /// Every kept stroke on its own and the coach's table of the same
+    /// strokes (`rowdyn strokes [--calibrate] --json`); with `segments`, of
+    /// every steady segment of the whole recording (`--segments`).
+    #[pyo3(signature = (calibrate = false, segments = false, slip_threshold_n = None))]
+    fn strokes<'py>(&self, py: Python<'py>, calibrate: bool, segments: bool, slip_threshold_n: Option<f64>) -> PyResult<Bound<'py, PyAny>> {
+        let coach = CoachSettings { slip_threshold_n };
+        let json = if segments {
+            let whole = heavy(py, || self.whole())?;
+            heavy(py, move || json_value(&whole.segment_strokes(calibrate, &coach).py()?))?
+        } else {
+            let session = Arc::clone(&self.inner);
+            heavy(py, move || json_value(&session.strokes(calibrate, &coach).py()?))?
+        };
+        to_python(py, &json)
+    }
+
+    /// The whole recording split into parts, each analysed (`rowdyn analyze
+    /// --segments --json`): an export's pieces, else steady-pace segments.
+    #[pyo3(signature = (variant = "measured", slip_threshold_n = None))]
+    fn segments<'py>(&self, py: Python<'py>, variant: &str, slip_threshold_n: Option<f64>) -> PyResult<Bound<'py, PyAny>> {
+        let options = AnalysisOptions { variant: parse_variant(variant)?, correction: None, coach: CoachSettings { slip_threshold_n } };
+        let whole = heavy(py, || self.whole())?;
+        let json = heavy(py, move || json_value(&whole.segments(&options).py()?))?;
+        to_python(py, &json)
+    }
+
+    /// The model parameters (%rb, %added, C1, v_avg) minimising the
+    /// boat-acceleration RMSE within bounds (`rowdyn fit-params --json`).
+    #[pyo3(signature = (objective = "balanced"))]
+    fn fit_params<'py>(&self, py: Python<'py>, objective: &str) -> PyResult<Bound<'py, PyAny>> {
+        let calibration = CalibrationSettings { objective: parse_objective(objective)?, ..CalibrationSettings::default() };
+        let session = Arc::clone(&self.inner);
+        let json = heavy(py, move || {
+            json_value(&session.fit_parameters(&ParameterFitSettings { calibration, ..ParameterFitSettings::default() }).py()?)
+        })?;
+        to_python(py, &json)
     }
 
     /// Whether the session is a whole PowerLine CSV export.

@@ -2,15 +2,19 @@
 //! numpy column buffers (no CSV in between), with `rowdyn sweep --json`'s report.
 
 use std::path::PathBuf;
+use std::sync::atomic::Ordering;
 
+use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rowdyn::dynamics::{BladeLaw, Seat};
-use rowdyn::rigging::{AxisSpec, Mode, Param, SweepSpec, SweepTable};
+use rowdyn::limits::WorkLimits;
+use rowdyn::rigging::{AxisSpec, Mode, Param, SweepSpec, SweepTable, BAND_COLUMNS};
 use rowdyn::PreparedSweep;
 
 use crate::convert::{array1, json_value, to_python};
-use crate::errors::{bad_choice, heavy, IntoPyResult};
+use crate::errors::{bad_choice, IntoPyResult};
+use crate::interrupt::interruptible;
 use crate::session::PySession;
 
 /// What a sweep hands to Python: the report and the columns.
@@ -18,6 +22,10 @@ type Swept<'py> = (Bound<'py, PyAny>, Bound<'py, PyDict>, Vec<String>);
 
 fn parse_mode(mode: &str) -> PyResult<Mode> {
     const MODES: [Mode; 4] = [Mode::Hydrodynamic, Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag];
+    // `Thesis`: the old name of `ForceConstrained`, as a sweep file reads it (docs/formats.md).
+    if mode == "Thesis" {
+        return Ok(Mode::ForceConstrained);
+    }
     MODES.into_iter().find(|m| m.name() == mode).ok_or_else(|| bad_choice("mode", mode, &MODES.map(Mode::name)))
 }
 
@@ -42,24 +50,55 @@ fn parse_axis(name: &str) -> PyResult<(Seat, Param)> {
     Ok((seat, param))
 }
 
-fn threads_or_all(threads: Option<usize>) -> PyResult<usize> {
+/// The worker threads for `threads` (`None`: every core), checked against
+/// `max_threads` as `rowdyn sweep --threads` checks it.
+pub(crate) fn threads_checked(threads: Option<usize>, max_threads: usize) -> PyResult<usize> {
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
     match threads {
-        None => Ok(std::thread::available_parallelism().map_or(1, usize::from)),
-        Some(0) => Err(pyo3::exceptions::PyValueError::new_err("threads 0: give at least 1 (or leave it out for all cores)")),
+        None => Ok(cores.min(max_threads).max(1)),
+        Some(0) => Err(PyValueError::new_err("threads=0: give at least 1 (or None for all cores)")),
+        Some(n) if n > max_threads => Err(PyValueError::new_err(format!(
+            "threads={n}: more than the limit of {max_threads} threads on this {cores}-core machine (raise it with rowdyn.set_limits(max_threads=N))"
+        ))),
         Some(n) => Ok(n),
     }
 }
 
-/// Runs `prepared` into columns (GIL released) and builds the report.
-fn run<'py>(py: Python<'py>, prepared: PreparedSweep, threads: usize, refine: bool) -> PyResult<Swept<'py>> {
-    let (table, report) = heavy(py, move || {
-        let table = prepared.run_table(threads, &|_| {}).py()?;
+/// The limits and the watcher of one sweep call.
+pub(crate) struct Run<'py> {
+    /// Worker threads (checked).
+    pub(crate) threads: usize,
+    /// Also refine the optimum.
+    pub(crate) refine: bool,
+    /// Most bytes the table may take.
+    pub(crate) max_table_bytes: u64,
+    /// `progress(done, total)`, in configurations.
+    pub(crate) progress: Option<Bound<'py, PyAny>>,
+}
+
+/// Prepares the sweep (`prepare`), checks its table's memory, runs it into
+/// columns and builds the report, on a worker thread that Ctrl-C stops.
+fn run<'py>(py: Python<'py>, call: Run<'py>, prepare: impl FnOnce() -> PyResult<PreparedSweep> + Send + 'static) -> PyResult<Swept<'py>> {
+    let Run { threads, refine, max_table_bytes, progress } = call;
+    let (table, report) = interruptible(py, progress, move |watch| {
+        let prepared = prepare()?;
+        let bytes = prepared.table_bytes();
+        if bytes > max_table_bytes {
+            return Err(PyMemoryError::new_err(format!(
+                "a table of {} configurations takes about {:.2} GB, more than the limit of {:.2} GB (max_memory_bytes; rowdyn.set_limits(max_table_bytes=N)): sweep fewer values or write the CSV with `rowdyn sweep --out`",
+                prepared.configurations(),
+                bytes as f64 / 1e9,
+                max_table_bytes as f64 / 1e9
+            )));
+        }
+        watch.total.store(prepared.configurations(), Ordering::Relaxed);
+        let table = prepared.run_table_until(threads, &|done| watch.done(done), &watch.stop).py()?;
         let refined = if refine { Some(prepared.refine(threads).py()?) } else { None };
         let report = prepared.report(table.summary.clone(), threads, refined);
         Ok((table, json_value(&report)?))
     })?;
     let report = to_python(py, &report)?;
-    let SweepTable { columns, axis_values, feasible, mean_speed_mps, work_j, reason_code, reasons, audit, rower_motion, .. } = table;
+    let SweepTable { columns, axis_values, feasible, mean_speed_mps, work_j, reason_code, reasons, audit, rower_motion, band, .. } = table;
     let out = PyDict::new(py);
     let mut names = columns.into_iter();
     for values in axis_values {
@@ -80,6 +119,12 @@ fn run<'py>(py: Python<'py>, prepared: PreparedSweep, threads: usize, refine: bo
     out.set_item(names.next(), array1(py, audit.blade_law_ratio))?;
     // The same on every row: the Python layer makes it a column.
     out.set_item(names.next(), rower_motion)?;
+    // The band's columns only when the session's speed has a band (the CSV leaves them empty otherwise).
+    if let Some(columns) = band {
+        for (name, values) in BAND_COLUMNS.iter().zip(columns) {
+            out.set_item(name, array1(py, values))?;
+        }
+    }
     Ok((report, out, reasons))
 }
 
@@ -87,17 +132,26 @@ fn run<'py>(py: Python<'py>, prepared: PreparedSweep, threads: usize, refine: bo
 /// `--json` report, the columns (the reason column as codes into the list
 /// of reasons) and the reasons.
 #[pyfunction]
-#[pyo3(signature = (path, threads = None, refine = false))]
-pub fn sweep_file<'py>(py: Python<'py>, path: PathBuf, threads: Option<usize>, refine: bool) -> PyResult<Swept<'py>> {
-    let prepared = heavy(py, || PreparedSweep::load(&path).py())?;
-    run(py, prepared, threads_or_all(threads)?, refine)
+#[pyo3(signature = (path, threads = None, refine = false, max_threads = None, max_table_bytes = None, progress = None))]
+pub fn sweep_file<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    threads: Option<usize>,
+    refine: bool,
+    max_threads: Option<usize>,
+    max_table_bytes: Option<u64>,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<Swept<'py>> {
+    let threads = threads_checked(threads, max_threads.unwrap_or_else(WorkLimits::default_max_threads))?;
+    let max_table_bytes = max_table_bytes.unwrap_or(WorkLimits::DEFAULT_MAX_TABLE_BYTES);
+    run(py, Run { threads, refine, max_table_bytes, progress }, move || PreparedSweep::load(&path).py())
 }
 
 /// A sweep of `session` over `axes` (`(column name, values)`, in order) in
 /// `mode` (`None`: [`Mode::default`], as a sweep file without `mode`),
 /// calibrated first when `calibrate` (as a sweep file says it).
 #[pyfunction]
-#[pyo3(signature = (session, axes, mode = None, calibrate = true, thesis_5_3 = false, blade_law = "Pope", max_configurations = None, threads = None, refine = false))]
+#[pyo3(signature = (session, axes, mode = None, calibrate = true, thesis_5_3 = false, blade_law = "Pope", max_configurations = None, threads = None, refine = false, max_threads = None, max_table_bytes = None, progress = None))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of `rowdyn.sweep`
 pub fn sweep_session<'py>(
     py: Python<'py>,
@@ -110,6 +164,9 @@ pub fn sweep_session<'py>(
     max_configurations: Option<u64>,
     threads: Option<usize>,
     refine: bool,
+    max_threads: Option<usize>,
+    max_table_bytes: Option<u64>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Swept<'py>> {
     let grid = axes
         .iter()
@@ -128,7 +185,8 @@ pub fn sweep_session<'py>(
         blade_law: parse_blade_law(blade_law)?,
         max_configurations,
     };
+    let threads = threads_checked(threads, max_threads.unwrap_or_else(WorkLimits::default_max_threads))?;
+    let max_table_bytes = max_table_bytes.unwrap_or(WorkLimits::DEFAULT_MAX_TABLE_BYTES);
     let session = std::sync::Arc::clone(&session.get().inner);
-    let prepared = heavy(py, move || session.sweep(spec).py())?;
-    run(py, prepared, threads_or_all(threads)?, refine)
+    run(py, Run { threads, refine, max_table_bytes, progress }, move || session.sweep(spec).py())
 }

@@ -45,5 +45,5 @@ pub fn synth<'py>(
         let session = rowdyn::Session::open(&manifest, &rowdyn::OpenOptions::default()).py()?;
         Ok((session, truth, manifest))
     })?;
-    Ok((PySession::new(session), to_python(py, &truth)?, manifest))
+    Ok((PySession::new(session, manifest.clone(), rowdyn::OpenOptions::default()), to_python(py, &truth)?, manifest))
 }

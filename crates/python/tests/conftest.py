@@ -1,9 +1,10 @@
 """Shared set-up of the Python tests: the shipped fixtures and the ``rowdyn``
 command line they are compared against.
 
-The CLI binary is ``$ROWDYN_CLI`` or the newer of the workspace's
-``target/debug/rowdyn`` (``cargo test --workspace`` builds it) and
-``target/release/rowdyn``.
+The CLI binary is ``$ROWDYN_CLI`` or the newer of ``target/debug/rowdyn``
+(``cargo test --workspace`` builds it) and ``target/release/rowdyn`` of
+``$CARGO_TARGET_DIR`` (default the workspace's ``target``); without one the
+comparisons are skipped with a message and every other test runs.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import json
 import os
 import subprocess
 from pathlib import Path
-from typing import Any, List, Sequence
+from typing import Any, List, Optional, Sequence
 
 import pytest
 
@@ -23,22 +24,26 @@ SWEEPS = sorted(FIXTURES.glob("sweeps/*.ron"))
 TWINS = sorted(FIXTURES.glob("twins/*.ron"))
 
 
-def _cli_path() -> Path:
+def _cli_path() -> Optional[Path]:
     if os.environ.get("ROWDYN_CLI"):
         return Path(os.environ["ROWDYN_CLI"])
     # The newest build: `cargo test --workspace` makes target/debug/rowdyn,
     # and a stale release binary must not stand in for it.
-    built = [p for p in (ROOT / "target" / profile / "rowdyn" for profile in ("debug", "release")) if p.exists()]
-    if not built:
-        raise RuntimeError("no rowdyn binary: set ROWDYN_CLI or run `cargo build -p rowdyn-cli`")
-    return max(built, key=lambda p: p.stat().st_mtime)
+    target = Path(os.environ.get("CARGO_TARGET_DIR") or ROOT / "target")
+    built = [p for p in (target / profile / "rowdyn" for profile in ("debug", "release")) if p.exists()]
+    return max(built, key=lambda p: p.stat().st_mtime) if built else None
 
 
 CLI = _cli_path()
+NO_CLI = "no rowdyn binary to compare with: set ROWDYN_CLI or run `cargo build -p rowdyn-cli`"
 
 
 def run_cli(args: Sequence[Any], check: bool = True) -> subprocess.CompletedProcess:
-    """Runs the command line; with ``check`` it must succeed."""
+    """Runs the command line; with ``check`` it must succeed. Without a
+    binary the calling test is skipped (the comparisons need one; every
+    other test runs)."""
+    if CLI is None:
+        pytest.skip(NO_CLI)
     done = subprocess.run([str(CLI), *map(str, args)], capture_output=True, text=True, cwd=ROOT)
     if check and done.returncode != 0:
         raise AssertionError(f"rowdyn {' '.join(map(str, args))} failed ({done.returncode}):\n{done.stderr}")

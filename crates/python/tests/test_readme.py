@@ -7,6 +7,7 @@ import os
 import re
 import sys
 import types
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -62,4 +63,36 @@ def test_the_readme_example_runs_and_its_comments_hold(monkeypatch: pytest.Monke
     assert e.sources["piece"] == 2 and len(e.export.pieces) == 2
     if plt.calls:
         assert len(plt.calls[0][0]) == a.strokes.samples
+    assert len(scope["st"].table["stroke"]) == len(scope["st"].rows)
+    # "the outing's three paces, one row each"
+    assert len(scope["seg"].table["rate_spm"]) == 3
+    assert scope["tr"].assumed and scope["tr"].assumed[0]["field"]
     assert os.getcwd() == str(ROOT)
+
+
+def test_the_readme_example_passes_mypy_strict(tmp_path: Path) -> None:
+    api = pytest.importorskip("mypy.api")
+    example = tmp_path / "readme_example.py"
+    example.write_text(readme_example())
+    config = tmp_path / "mypy.ini"
+    # matplotlib is the user's, not the package's: its types may be missing.
+    config.write_text("[mypy]\nstrict = True\n[mypy-matplotlib.*]\nignore_missing_imports = True\n")
+    out, err, status = api.run(["--config-file", str(config), "--no-incremental", str(example)])
+    assert status == 0, out + err
+
+
+def test_the_docstrings_examples_run_as_doctests(monkeypatch: pytest.MonkeyPatch) -> None:
+    import doctest
+    import warnings
+
+    import rowdyn
+    from rowdyn import _api, _results
+
+    monkeypatch.chdir(ROOT)
+    failed = 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", rowdyn.RowdynWarning)
+        for module in (rowdyn, _api, _results):
+            result = doctest.testmod(module, extraglobs={"rowdyn": rowdyn, "np": np}, optionflags=doctest.ELLIPSIS)
+            failed += result.failed
+    assert failed == 0

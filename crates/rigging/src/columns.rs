@@ -3,6 +3,7 @@
 //! same rows as the CSV of [`crate::run_sweep`] because both come from one
 //! row evaluation.
 
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -40,6 +41,11 @@ pub struct SweepTable {
     /// Where the baseline's rower motion came from, `forces` or `crew`: the
     /// CSV's `rower_motion` column, the same on every row.
     pub rower_motion: &'static str,
+    /// The mean-speed change of every row re-solved at the low and the high
+    /// end of the session's speed band (docs/model.md §9; the CSV's
+    /// [`crate::BAND_COLUMNS`], m/s), `NaN` where the row or an end is
+    /// infeasible; `None` when the session's speed has no band.
+    pub band: Option<[Vec<f64>; 2]>,
     /// What the sweep did (as [`crate::run_sweep`] reports it).
     pub summary: SweepSummary,
 }
@@ -144,6 +150,17 @@ impl AuditPart<'_> {
 }
 
 impl SweepTable {
+    /// Bytes a table of `rows` rows over `axes` axes and `rowers` rowers
+    /// takes in memory, with the band's two columns when `band`: what a
+    /// caller checks against its limit before [`run_sweep_table`] allocates
+    /// it (the reasons' texts, a few per table, aside).
+    pub fn bytes_for(rows: u64, axes: usize, rowers: usize, band: bool) -> u64 {
+        // Per row: f64 axes, speed, works, 8 audit numbers (7 works and the
+        // ratio) and the band; the i32 reason; the two bool flags.
+        let floats = axes + 1 + rowers + 8 + if band { 2 } else { 0 };
+        rows.saturating_mul(floats as u64 * 8 + 4 + 2)
+    }
+
     /// Number of rows (configurations).
     pub fn len(&self) -> usize {
         self.feasible.len()
@@ -170,6 +187,8 @@ struct Part<'b> {
     work: Vec<&'b mut [f64]>,
     reason: &'b mut [i32],
     audit: AuditPart<'b>,
+    /// The band's low and high columns (empty slices without a band).
+    band: [&'b mut [f64]; 2],
 }
 
 /// What a task found besides the rows it filled.
@@ -179,13 +198,22 @@ struct Found {
     best: Best,
     /// The task's distinct reasons; its rows' codes index this list until merged.
     reasons: Vec<String>,
+    /// Rows evaluated (fewer than the part's when the sweep was stopped).
+    filled: u64,
 }
 
 impl Part<'_> {
-    fn fill(&mut self, plan: &Plan<'_>) -> Found {
-        let mut found = Found { feasible: 0, energy_creating: 0, best: Best::default(), reasons: Vec::new() };
+    /// Fills the part's rows; stops early (leaving the rest unfilled) once
+    /// `stop` is set.
+    fn fill(&mut self, plan: &Plan<'_>, stop: &AtomicBool) -> Found {
+        let mut found = Found { feasible: 0, energy_creating: 0, best: Best::default(), reasons: Vec::new(), filled: 0 };
         let mut rows = plan.rows();
+        let mut ends = plan.end_rows();
         for k in 0..self.speed.len() {
+            if stop.load(Ordering::Relaxed) {
+                break;
+            }
+            found.filled += 1;
             let index = self.first + k as u64;
             for (column, (digit, axis)) in self.axis_values.iter_mut().zip(plan.index.digits(index).zip(&plan.index.grid.axes)) {
                 column[k] = axis.values[digit];
@@ -199,6 +227,12 @@ impl Part<'_> {
                     }
                     self.reason[k] = -1;
                     self.audit.set(k, &row.audit);
+                    if plan.has_band() {
+                        let band = plan.change_band(index, row.speed - plan.baseline_mps, &mut ends);
+                        let [low, high] = &mut self.band;
+                        low[k] = band.map_or(f64::NAN, |b| b.low_mps);
+                        high[k] = band.map_or(f64::NAN, |b| b.high_mps);
+                    }
                     found.feasible += 1;
                     found.energy_creating += u64::from(row.audit.creates_energy);
                     found.best.offer(index, row.speed);
@@ -248,6 +282,23 @@ pub fn run_sweep_table(
     threads: usize,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<SweepTable, RiggingError> {
+    run_sweep_table_until(model, grid, threads, progress, &AtomicBool::new(false))
+}
+
+/// As [`run_sweep_table`], stopping as soon as another thread sets `stop`
+/// (every worker checks it before each row): an interrupt (Ctrl-C in a
+/// notebook) ends the sweep within a row's time instead of the grid's.
+///
+/// # Errors
+/// As [`run_sweep_table`], and [`RiggingError::Stopped`] when `stop` was set
+/// before the last row (no partial table is returned).
+pub fn run_sweep_table_until(
+    model: &RiggingModel,
+    grid: &Grid,
+    threads: usize,
+    progress: &(dyn Fn(u64) + Sync),
+    stop: &AtomicBool,
+) -> Result<SweepTable, RiggingError> {
     let start = Instant::now();
     let pool = pool(threads)?;
     let index = GridIndex::new(grid, &model.seats())?;
@@ -263,11 +314,16 @@ pub fn run_sweep_table(
     let mut work = vec![vec![0.0; rows]; index.rowers()];
     let mut reason = vec![-1i32; rows];
     let mut audit = AuditColumns::with_rows(rows);
+    let band_rows = if plan.has_band() { rows } else { 0 };
+    let mut band = [vec![f64::NAN; band_rows], vec![f64::NAN; band_rows]];
+    let done = AtomicU64::new(0);
     let found: Vec<Found> = {
         let mut axis_parts: Vec<std::vec::IntoIter<&mut [f64]>> = axis_values.iter_mut().map(|c| split(c, task).into_iter()).collect();
         let mut work_parts: Vec<std::vec::IntoIter<&mut [f64]>> = work.iter_mut().map(|c| split(c, task).into_iter()).collect();
         let mut parts = Vec::with_capacity(rows.div_ceil(task));
         let audit_parts = audit.split(task);
+        let [low, high] = &mut band;
+        let (mut lows, mut highs) = (split(low, task).into_iter(), split(high, task).into_iter());
         for (k, (((f, s), r), a)) in
             split(&mut feasible, task).into_iter().zip(split(&mut speed, task)).zip(split(&mut reason, task)).zip(audit_parts).enumerate()
         {
@@ -279,16 +335,16 @@ pub fn run_sweep_table(
                 work: work_parts.iter_mut().filter_map(Iterator::next).collect(),
                 reason: r,
                 audit: a,
+                band: [lows.next().unwrap_or_default(), highs.next().unwrap_or_default()],
             });
         }
-        let done = std::sync::atomic::AtomicU64::new(0);
         pool.install(|| {
             parts
                 .par_iter_mut()
                 .map(|part| {
-                    let found = part.fill(&plan);
+                    let found = part.fill(&plan, stop);
                     let n = part.speed.len() as u64;
-                    let so_far = done.fetch_add(n, std::sync::atomic::Ordering::Relaxed) + n;
+                    let so_far = done.fetch_add(n, Ordering::Relaxed) + n;
                     if so_far % (64 * task as u64) < n || so_far == total {
                         progress(so_far);
                     }
@@ -297,6 +353,10 @@ pub fn run_sweep_table(
                 .collect()
         })
     };
+    let filled: u64 = found.iter().map(|f| f.filled).sum();
+    if filled < total {
+        return Err(RiggingError::Stopped { done: filled, configurations: total });
+    }
     // One list of reasons for the whole table, in grid order of first appearance.
     let mut reasons: Vec<String> = Vec::new();
     let mut feasible_rows = 0u64;
@@ -328,6 +388,7 @@ pub fn run_sweep_table(
         reasons,
         audit,
         rower_motion: plan.rower_motion(),
+        band: plan.has_band().then_some(band),
         summary,
     })
 }

@@ -299,6 +299,15 @@ pub enum RiggingError {
         /// `C1` (N·s²/m²).
         c1: f64,
     },
+    /// The caller asked the sweep to stop (its stop flag was set, e.g. by
+    /// Ctrl-C in Python) before every configuration was evaluated.
+    #[error("stopped after {done} of {configurations} configurations")]
+    Stopped {
+        /// Configurations evaluated before it stopped.
+        done: u64,
+        /// Configurations in the grid.
+        configurations: u64,
+    },
     /// The worker thread pool could not be built.
     #[error("cannot start {threads} worker threads: {message}")]
     ThreadPool {

@@ -115,7 +115,7 @@ mod technique;
 
 pub use band::{at_band_end, ChangeBand};
 pub use change::{CrewChange, RiggingChange};
-pub use columns::{run_sweep_table, AuditColumns, SweepTable};
+pub use columns::{run_sweep_table, run_sweep_table_until, AuditColumns, SweepTable};
 pub use csv_columns::{CsvColumn, CsvColumns, COLUMN_GROUPS};
 pub use error::{AxisName, BladeFitError, GridError, Infeasible, RiggingError};
 pub use grid::{Axis, AxisEnd, Grid, GridSlice};

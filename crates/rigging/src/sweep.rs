@@ -117,7 +117,7 @@ pub(crate) struct Plan<'a> {
     pub(crate) index: &'a GridIndex<'a>,
     sweeper: Box<dyn Sweeper + 'a>,
     /// The baseline's mean speed (m/s), what a row's change is measured from.
-    baseline_mps: f64,
+    pub(crate) baseline_mps: f64,
     /// The same grid in the models at the speed band's ends, low first
     /// (docs/model.md §9); empty without a band.
     ends: Vec<Plan<'a>>,
@@ -142,6 +142,11 @@ impl<'a> Plan<'a> {
         Plan { model, index, sweeper: model.engine.sweeper(&model.base, index, &build), baseline_mps, ends }
     }
 
+    /// Whether every row is also solved at the speed band's ends.
+    pub(crate) fn has_band(&self) -> bool {
+        !self.ends.is_empty()
+    }
+
     /// Each band end's evaluator of rows (empty without a band).
     pub(crate) fn end_rows(&self) -> Vec<Box<dyn RowSolver + '_>> {
         self.ends.iter().map(Plan::rows).collect()
@@ -149,7 +154,7 @@ impl<'a> Plan<'a> {
 
     /// Row `index`'s mean-speed change band over the band's ends and
     /// `central` (m/s); `None` without a band or where an end is infeasible.
-    fn change_band(&self, index: u64, central: f64, ends: &mut [Box<dyn RowSolver + '_>]) -> Option<ChangeBand> {
+    pub(crate) fn change_band(&self, index: u64, central: f64, ends: &mut [Box<dyn RowSolver + '_>]) -> Option<ChangeBand> {
         if self.ends.is_empty() {
             return None;
         }

@@ -69,6 +69,7 @@ mod coach;
 mod error;
 mod export;
 pub mod finite;
+pub mod limits;
 mod open;
 mod pipeline;
 mod strokes;

@@ -3,11 +3,12 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
 
 use rowdyn_calibration::{calibrate as calibrate_model, Calibration, CalibrationError, CalibrationSettings};
 use rowdyn_dynamics::{CrewModel, DataReport, FootCorrection, ProcessSettings, RowerMotionMethod};
 use rowdyn_rigging::{
-    optimise_bounded, refine_best, run_sweep_columns, run_sweep_table, run_sweep_with_progress, Axis, AxisEnd, CrewChange, CsvColumns,
+    optimise_bounded, refine_best, run_sweep_columns, run_sweep_table, run_sweep_table_until, run_sweep_with_progress, Axis, AxisEnd, CrewChange, CsvColumns,
     Grid, Mode, OptimiseOptions, Outcome, Param, RefineOptions, RefinedBest, RiggingError, RiggingModel, RiggingOptions, SweepFile,
     SweepProgress, SweepSpec, SweepSummary, SweepTable,
 };
@@ -152,6 +153,28 @@ impl PreparedSweep {
     /// A grid too large for memory, or a thread pool that cannot start.
     pub fn run_table(&self, threads: usize, progress: &(dyn Fn(u64) + Sync)) -> Result<SweepTable, Error> {
         Ok(run_sweep_table(&self.rigging, &self.grid, threads, progress)?)
+    }
+
+    /// [`PreparedSweep::run_table`] that stops as soon as `stop` is set (by
+    /// another thread: a front end's Ctrl-C or cancel button).
+    ///
+    /// # Errors
+    /// As [`PreparedSweep::run_table`], and [`RiggingError::Stopped`] once stopped.
+    pub fn run_table_until(&self, threads: usize, progress: &(dyn Fn(u64) + Sync), stop: &AtomicBool) -> Result<SweepTable, Error> {
+        Ok(run_sweep_table_until(&self.rigging, &self.grid, threads, progress, stop)?)
+    }
+
+    /// Configurations of the grid.
+    pub fn configurations(&self) -> u64 {
+        self.grid.configurations()
+    }
+
+    /// Bytes [`PreparedSweep::run_table`]'s table will take (with the band's
+    /// columns when the session's speed has a band): checked by a front end
+    /// against its memory limit before the sweep starts.
+    pub fn table_bytes(&self) -> u64 {
+        let band = matches!(self.rigging.speed_band(), Some(Ok(_)));
+        SweepTable::bytes_for(self.configurations(), self.grid.axes.len(), self.model.rowers.len(), band)
     }
 
     /// What `rowdyn sweep --json` reports about a finished sweep (docs/cli.md).

@@ -5,15 +5,17 @@ functions it calls.
 """
 
 from os import PathLike
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
+import numpy.typing as npt
 
 __version__: str
 
 _Path = Union[str, PathLike[str]]
 _Json = Dict[str, Any]
-_Swept = Tuple[_Json, Dict[str, np.ndarray], List[str]]
+_Swept = Tuple[_Json, Dict[str, Any], List[str]]
+_Progress = Optional[Callable[[int, int], Any]]
 
 class Session:
     @staticmethod
@@ -27,6 +29,14 @@ class Session:
     @property
     def data_path(self) -> str: ...
     @property
+    def source(self) -> str: ...
+    @property
+    def piece(self) -> Optional[int]: ...
+    @property
+    def drop_bad_strokes(self) -> bool: ...
+    @property
+    def assumed(self) -> List[_Json]: ...
+    @property
     def crew(self) -> _Json: ...
     @property
     def constants(self) -> _Json: ...
@@ -35,10 +45,10 @@ class Session:
     @property
     def rows(self) -> int: ...
     @property
-    def time_s(self) -> np.ndarray: ...
+    def time_s(self) -> npt.NDArray[np.float64]: ...
     @property
     def channels(self) -> List[str]: ...
-    def channel(self, name: str) -> np.ndarray: ...
+    def channel(self, name: str) -> npt.NDArray[np.float64]: ...
     def analyze(
         self,
         variant: str = "measured",
@@ -47,6 +57,9 @@ class Session:
         slip_threshold_n: Optional[float] = None,
     ) -> Tuple[_Json, Dict[str, Any]]: ...
     def coach(self, slip_threshold_n: Optional[float] = None) -> _Json: ...
+    def strokes(self, calibrate: bool = False, segments: bool = False, slip_threshold_n: Optional[float] = None) -> _Json: ...
+    def segments(self, variant: str = "measured", slip_threshold_n: Optional[float] = None) -> _Json: ...
+    def fit_params(self, objective: str = "balanced") -> _Json: ...
 
 def calibrate(
     sessions: Sequence[Session],
@@ -55,8 +68,18 @@ def calibrate(
     bootstrap: int = 1000,
     seed: int = 0,
     smart_compensation: bool = False,
+    max_resamples: Optional[int] = None,
+    progress: _Progress = None,
 ) -> _Json: ...
-def sweep_file(path: _Path, threads: Optional[int] = None, refine: bool = False) -> _Swept: ...
+def match_sessions(sessions: Sequence[_Path], class_: Optional[str] = None, top: int = 5) -> _Json: ...
+def sweep_file(
+    path: _Path,
+    threads: Optional[int] = None,
+    refine: bool = False,
+    max_threads: Optional[int] = None,
+    max_table_bytes: Optional[int] = None,
+    progress: _Progress = None,
+) -> _Swept: ...
 def sweep_session(
     session: Session,
     axes: Sequence[Tuple[str, Sequence[float]]],
@@ -67,5 +90,21 @@ def sweep_session(
     max_configurations: Optional[int] = None,
     threads: Optional[int] = None,
     refine: bool = False,
+    max_threads: Optional[int] = None,
+    max_table_bytes: Optional[int] = None,
+    progress: _Progress = None,
 ) -> _Swept: ...
 def synth(crew: _Path, out: _Path, format: str = "csv", gates_only: bool = False) -> Tuple[Session, _Json, str]: ...
+def limits() -> Tuple[int, int, int, int]: ...
+def lineup(
+    sessions: Sequence[_Path],
+    squads: Sequence[_Path],
+    class_: str,
+    rate_spm: Optional[float] = None,
+    fixed: Sequence[Tuple[int, str]] = ...,
+    keep_timing: bool = False,
+    max_rate_difference_spm: float = 4.0,
+    own_rigging: bool = False,
+    top: int = 5,
+    progress: _Progress = None,
+) -> Tuple[_Json, List[str]]: ...
