@@ -72,7 +72,12 @@ pub fn calibrate<'py>(
 /// closest (`rowdyn match --json`), in the sessions' own class or `class`.
 #[pyfunction]
 #[pyo3(name = "match_sessions", signature = (sessions, class = None, top = 5))]
-pub fn match_sessions_py<'py>(py: Python<'py>, sessions: Vec<std::path::PathBuf>, class: Option<String>, top: usize) -> PyResult<Bound<'py, PyAny>> {
+pub fn match_sessions_py<'py>(
+    py: Python<'py>,
+    sessions: Vec<std::path::PathBuf>,
+    class: Option<String>,
+    top: usize,
+) -> PyResult<Bound<'py, PyAny>> {
     let json = heavy(py, move || json_value(&rowdyn::match_sessions(&sessions, class.as_deref(), top).py()?))?;
     to_python(py, &json)
 }

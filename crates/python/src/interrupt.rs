@@ -40,7 +40,8 @@ pub struct Watch {
 impl Watch {
     /// Records `done` units finished.
     pub fn done(&self, done: u64) {
-        self.done.store(done, Ordering::Relaxed);
+        // Tasks finish out of order: the count only grows.
+        self.done.fetch_max(done, Ordering::Relaxed);
     }
 }
 

@@ -7,8 +7,8 @@ use rowdyn::dynamics::Seat;
 use rowdyn::rigging::lineup::{rank_lineups, CommonRate, FixedSeat, LineupOptions, Squad, TargetBoat};
 
 use crate::convert::{json_value, to_python};
-use crate::interrupt::interruptible;
 use crate::errors::IntoPyResult;
+use crate::interrupt::interruptible;
 
 /// The line-ups of the rowers of `sessions` (and of the squad files
 /// `squads`) in a `class` boat ranked by the speed the forward model
@@ -36,7 +36,8 @@ pub fn lineup<'py>(
     let fixed = fixed
         .into_iter()
         .map(|(seat, rower)| {
-            let seat = Seat::new(seat).ok_or_else(|| pyo3::exceptions::PyValueError::new_err(format!("fixed: seat {seat} (seats count from 1, bow)")))?;
+            let seat = Seat::new(seat)
+                .ok_or_else(|| pyo3::exceptions::PyValueError::new_err(format!("fixed: seat {seat} (seats count from 1, bow)")))?;
             Ok(FixedSeat { seat, rower })
         })
         .collect::<PyResult<Vec<_>>>()?;

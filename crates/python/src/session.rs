@@ -5,10 +5,10 @@ use std::sync::Arc;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use rowdyn::calibration::{CalibrationSettings, ParameterFitSettings};
 use rowdyn::dynamics::{
     Analysis, AnalysisOptions, CoachSettings, CorrectionProfile, CrewModel, FootCorrection, RowerCorrection, Seat, Variant,
 };
-use rowdyn::calibration::{CalibrationSettings, ParameterFitSettings};
 use rowdyn::signal::{BadDataPolicy, Channel, ChannelKind};
 use rowdyn::{OpenOptions, Session};
 

@@ -81,7 +81,7 @@ def test_fit_params_equal_the_cli(double: Path, objective: str) -> None:
     expected = cli_json(["fit-params", double, "--objective", objective])
     fit = rowdyn.Session.load(double).fit_params(objective=objective)
     assert untimed(fit.to_dict()) == untimed(expected)
-    assert set(fit.values) == {p["name"] for p in expected["fit"]["parameters"]}
+    assert set(fit.values) == {p["name"] for p in expected["parameters"]}
 
 
 def test_match_equals_the_cli() -> None:
@@ -118,9 +118,9 @@ def test_the_band_columns_of_an_estimated_speed_equal_the_cli_csv(tmp_path: Path
             assert np.array_equal(np.isnan(got), np.isnan(want)), name
             ok = ~np.isnan(want)
             assert np.all(np.abs(got[ok] - want[ok]) <= 0.5e-6 * (1 + 1e-9) + 1e-12), name
-        # No change is the baseline at every end of the band.
+        # No change is the baseline at every end of the band (to the solver's tolerance).
         k = int(np.flatnonzero(table["r1_inboard"] == 0.0)[0])
-        assert table["mean_speed_change_low_mps"][k] == 0.0 == table["mean_speed_change_high_mps"][k]
+        assert abs(table["mean_speed_change_low_mps"][k]) < 1e-8 and abs(table["mean_speed_change_high_mps"][k]) < 1e-8
     assert t.assumed == rowdyn.Session.load(TRACE).assumed
 
 

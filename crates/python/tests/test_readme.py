@@ -86,13 +86,14 @@ def test_the_docstrings_examples_run_as_doctests(monkeypatch: pytest.MonkeyPatch
     import warnings
 
     import rowdyn
-    from rowdyn import _api, _results
 
     monkeypatch.chdir(ROOT)
-    failed = 0
+    finder = doctest.DocTestFinder()
+    runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", rowdyn.RowdynWarning)
-        for module in (rowdyn, _api, _results):
-            result = doctest.testmod(module, extraglobs={"rowdyn": rowdyn, "np": np}, optionflags=doctest.ELLIPSIS)
-            failed += result.failed
-    assert failed == 0
+        for name in rowdyn.__all__:
+            # module=False: the API is defined in private modules and documented as rowdyn.X.
+            for test in finder.find(getattr(rowdyn, name), f"rowdyn.{name}", module=False, globs={"rowdyn": rowdyn, "np": np}):
+                runner.run(test)
+    assert runner.tries > 0 and runner.failures == 0, (runner.tries, runner.failures)

@@ -183,7 +183,7 @@ def test_too_few_resamples_for_an_interval_is_the_cli_message(tmp_path: Path) ->
         rowdyn.calibrate([rowdyn.Session.load(double)], bootstrap=5)
     # The flag is an argument in Python: `bootstrap 5` for `--bootstrap 5`.
     assert str(caught.value) == done.replace("--bootstrap", "bootstrap")
-    with pytest.raises(ValueError, match="threads 0: give at least 1"):
+    with pytest.raises(ValueError, match="threads=0: give at least 1"):
         rowdyn.sweep(FIXTURES / "sweeps/lw2x_inboard.ron", threads=0)
 
 

@@ -271,7 +271,7 @@ fn split<T>(column: &mut [T], task: usize) -> Vec<&mut [T]> {
 
 /// Runs the grid on `threads` threads (0 = all cores) into column buffers.
 /// The rows are those [`crate::run_sweep`] writes as CSV (one evaluation
-/// serves both); `progress` is told how many rows are done, now and then.
+/// serves both); `progress` is told how many rows are done after every task.
 ///
 /// # Errors
 /// An axis of a seat the model lacks, a grid too large for memory on this
@@ -344,10 +344,9 @@ pub fn run_sweep_table_until(
                 .map(|part| {
                     let found = part.fill(&plan, stop);
                     let n = part.speed.len() as u64;
-                    let so_far = done.fetch_add(n, Ordering::Relaxed) + n;
-                    if so_far % (64 * task as u64) < n || so_far == total {
-                        progress(so_far);
-                    }
+                    // After every task: a few hundred rows at most, so a
+                    // front end's bar moves even when rows are slow.
+                    progress(done.fetch_add(n, Ordering::Relaxed) + n);
                     found
                 })
                 .collect()

@@ -8,9 +8,9 @@ use std::sync::atomic::AtomicBool;
 use rowdyn_calibration::{calibrate as calibrate_model, Calibration, CalibrationError, CalibrationSettings};
 use rowdyn_dynamics::{CrewModel, DataReport, FootCorrection, ProcessSettings, RowerMotionMethod};
 use rowdyn_rigging::{
-    optimise_bounded, refine_best, run_sweep_columns, run_sweep_table, run_sweep_table_until, run_sweep_with_progress, Axis, AxisEnd, CrewChange, CsvColumns,
-    Grid, Mode, OptimiseOptions, Outcome, Param, RefineOptions, RefinedBest, RiggingError, RiggingModel, RiggingOptions, SweepFile,
-    SweepProgress, SweepSpec, SweepSummary, SweepTable,
+    optimise_bounded, refine_best, run_sweep_columns, run_sweep_table, run_sweep_table_until, run_sweep_with_progress, Axis, AxisEnd,
+    CrewChange, CsvColumns, Grid, Mode, OptimiseOptions, Outcome, Param, RefineOptions, RefinedBest, RiggingError, RiggingModel,
+    RiggingOptions, SweepFile, SweepProgress, SweepSpec, SweepSummary, SweepTable,
 };
 use serde::Serialize;
 

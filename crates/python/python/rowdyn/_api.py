@@ -29,7 +29,7 @@ Correction = Union[Calibration, Mapping[int, Tuple[float, float]], Sequence[Tupl
 
 _VARIANTS = ("measured", "modelled")
 _OBJECTIVES = ("balanced", "thesis", "lsq")
-_MODES = ("Hydrodynamic", "ForceConstrained", "PowerConstrained", "PeriodicDrag", "Thesis")
+_MODES = ("Hydrodynamic", "ForceConstrained", "PowerConstrained", "PeriodicDrag")
 _BLADE_LAWS = ("Pope", "Cabrera")
 _FORMATS = ("csv", "powerline")
 
@@ -269,9 +269,9 @@ class Session:
 
         Examples
         --------
-        >>> a = rowdyn.Session.load("fixtures/sessions/lw2x_32/lw2x_32.ron").analyze()  # doctest: +SKIP
-        >>> a.strokes.rate_spm  # doctest: +SKIP
-        32.0
+        >>> a = rowdyn.Session.load("fixtures/sessions/lw2x_32/lw2x_32.ron").analyze()
+        >>> round(a.strokes.rate_spm, 1), a.strokes.kept, a.angle_rad.shape[0]
+        (32.0, 20, 2)
         """
         variant = _checks.choice("variant", variant, _VARIANTS)  # type: ignore[assignment]
         rowers, profile = _correction(correction)
@@ -283,7 +283,14 @@ class Session:
     def segments(self, variant: Variant = "measured", slip_threshold_n: Optional[float] = None) -> Segments:
         """The whole recording split into parts, each analysed: ``rowdyn
         analyze --segments --json`` (an export's pieces, else steady-pace
-        segments; the longest in full as ``longest``)."""
+        segments; the longest in full as ``longest``).
+
+        Examples
+        --------
+        >>> seg = rowdyn.Session.load("fixtures/sessions/lw2x_outing/lw2x_outing.ron").segments()
+        >>> [round(r) for r in seg.table["rate_spm"]]
+        [24, 28, 32]
+        """
         variant = _checks.choice("variant", variant, _VARIANTS)  # type: ignore[assignment]
         threshold = _checks.optional_number("slip_threshold_n", slip_threshold_n, positive=True)
         data = self._native.segments(variant, threshold)
@@ -297,7 +304,14 @@ class Session:
 
         ``calibrate``: calibrate the foot forces first (each segment on its
         own); ``segments``: the strokes of every steady segment of the whole
-        recording (a ``segment`` column)."""
+        recording (a ``segment`` column).
+
+        Examples
+        --------
+        >>> st = rowdyn.Session.load("fixtures/sessions/lw2x_32/lw2x_32.ron").strokes()
+        >>> len(st.table["stroke"]), list(st.table)[:3]
+        (20, ['stroke', 'catch_index', 'start_s'])
+        """
         calibrate = _checks.flag("calibrate", calibrate)
         segments = _checks.flag("segments", segments)
         threshold = _checks.optional_number("slip_threshold_n", slip_threshold_n, positive=True)
@@ -318,9 +332,8 @@ class Session:
         [--objective …]``."""
         objective = _checks.choice("objective", objective, _OBJECTIVES)  # type: ignore[assignment]
         data = self._native.fit_params(objective)
-        fit = data.get("fit") or {}
-        if fit.get("on_bounds"):
-            _warn.emit([f"on a bound: {', '.join(fit['on_bounds'])} — the data do not pin these down; treat them with care"])
+        if data.get("on_bounds"):
+            _warn.emit([f"on a bound: {', '.join(data['on_bounds'])} — the data do not pin these down; treat them with care"])
         return FitParams(data)
 
     def __repr__(self) -> str:
@@ -363,10 +376,23 @@ def calibrate(
     progress : None, True or callable(done, total)
         Told the resamples done (``True``: a tqdm bar where tqdm is installed).
 
+    Returns
+    -------
+    Calibration
+
     Raises
     ------
     KeyboardInterrupt
-        On Ctrl-C, within about 0.1 s.
+        On Ctrl-C, within about 0.1 s (a bootstrap then finishes on its
+        own thread, its result dropped).
+    ValueError, TypeError
+        A bad argument, naming it.
+
+    Examples
+    --------
+    >>> s = rowdyn.Session.load("fixtures/sessions/lw2x_32/lw2x_32.ron")
+    >>> [round(float(g), 3) for g in rowdyn.calibrate(s, bootstrap=0).gains]
+    [0.99, 0.947]
     """
     if isinstance(sessions, Session):
         sessions = [sessions]
@@ -469,6 +495,13 @@ def sweep(
     RowdynWarning
         The sweep's notes, configurations that create energy, a change the
         speed's band cannot resolve.
+
+    Examples
+    --------
+    >>> s = rowdyn.Session.load("fixtures/sessions/lw2x_32/lw2x_32.ron")
+    >>> t = rowdyn.sweep(s, grid={"r1_inboard": np.linspace(-0.02, 0.02, 3)}, mode="ForceConstrained")
+    >>> len(t), t.columns[:3]
+    (3, ['r1_inboard', 'feasible', 'mean_speed_mps'])
     """
     threads = _checks.threads(threads)
     refine = _checks.flag("refine", refine)
@@ -490,7 +523,7 @@ def sweep(
             summary, columns, reasons = _native.sweep_session(
                 source._native,
                 axes,
-                None if mode is None else _checks.choice("mode", mode, _MODES),
+                None if mode is None else _checks.choice("mode", mode, _MODES, aliases=("Thesis",)),
                 _checks.flag("calibrate", calibrate),
                 _checks.flag("thesis_5_3", thesis_5_3),
                 _checks.choice("blade_law", blade_law, _BLADE_LAWS),

@@ -77,12 +77,13 @@ def flag(name: str, value: object) -> bool:
     return bool(value)
 
 
-def choice(name: str, value: object, allowed: Sequence[str]) -> str:
-    """``value``, one of ``allowed``."""
+def choice(name: str, value: object, allowed: Sequence[str], aliases: Sequence[str] = ()) -> str:
+    """``value``, one of ``allowed`` (or of the old names ``aliases``), in
+    the words of the command line's bad flag value."""
     if not isinstance(value, str):
         raise TypeError(f"{name} must be a str, one of {', '.join(map(repr, allowed))}; not {type(value).__name__} ({_shown(value)})")
-    if value not in allowed:
-        raise ValueError(f"{name}={value!r}: not one of {', '.join(map(repr, allowed))}")
+    if value not in allowed and value not in aliases:
+        raise ValueError(f"invalid value {value!r} for {name!r} (possible values: {', '.join(allowed)})")
     return value
 
 
@@ -115,7 +116,16 @@ def threads(value: object) -> Optional[int]:
     """``threads``: ``None`` (all cores) or 1 … the limit, as ``--threads``."""
     if value is None:
         return None
-    return integer("threads", value, minimum=1, maximum=LIMITS["max_threads"], limit="max_threads")
+    n = integer("threads", value)
+    if n < 1:
+        raise ValueError(f"threads={n}: give at least 1 (or None for all cores)")
+    limit = LIMITS["max_threads"]
+    if n > limit:
+        raise ValueError(
+            f"threads={n}: more than the limit of {limit} threads on this {os.cpu_count() or 1}-core machine "
+            "(raise it with rowdyn.set_limits(max_threads=N))"
+        )
+    return n
 
 
 def seed(value: object) -> int:

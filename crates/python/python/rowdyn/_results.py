@@ -419,14 +419,14 @@ class Segments(_JsonResult):
 class FitParams(_JsonResult):
     """``rowdyn fit-params --json``: the model parameters (%rb, %added,
     C1, v_avg) that minimise the boat-acceleration RMSE within bounds
-    (``fit.parameters``, ``fit.rmse_mps2_before``/``after``, ``fit.on_bounds``)."""
+    (``parameters``, ``rmse_mps2_before``/``after``, ``on_bounds``, ``data``)."""
 
     __slots__ = ()
 
     @property
     def values(self) -> Dict[str, float]:
         """Each fitted parameter's value by name."""
-        return {p["name"]: p["value"] for p in self._data["fit"]["parameters"]}
+        return {p["name"]: p["value"] for p in self._data["parameters"]}
 
     def __repr__(self) -> str:
         return "FitParams(" + ", ".join(f"{k} = {v:.4g}" for k, v in self.values.items()) + ")"
