@@ -211,3 +211,42 @@ fn a_sweep_row_audit_is_the_audit_of_its_configuration() {
         assert!(checked > 20, "{mode:?}: {checked} rows");
     }
 }
+
+/// A stop flag set by another thread ends the sweep within a row's time
+/// with `Stopped` (no partial table); one never set changes nothing.
+#[test]
+fn a_stop_flag_ends_the_sweep_early() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let crew = lw2x();
+    let rig =
+        RiggingModel::with_options(&crew, &lw2x_correction(), RiggingOptions { mode: Mode::Hydrodynamic, ..RiggingOptions::default() })
+            .unwrap();
+    let grid = wide_grid(21);
+    let set = AtomicBool::new(true);
+    match rowdyn_rigging::run_sweep_table_until(&rig, &grid, 2, &|_| {}, &set) {
+        Err(rowdyn_rigging::RiggingError::Stopped { done: 0, configurations }) => assert_eq!(configurations, grid.configurations()),
+        other => panic!("{:?}", other.map(|t| t.len())),
+    }
+    let stop = AtomicBool::new(false);
+    let started = std::time::Instant::now();
+    let result = std::thread::scope(|scope| {
+        scope.spawn(|| {
+            std::thread::sleep(std::time::Duration::from_millis(200));
+            stop.store(true, Ordering::Relaxed);
+        });
+        rowdyn_rigging::run_sweep_table_until(&rig, &grid, 2, &|_| {}, &stop)
+    });
+    let e = result.map(|t| t.len()).unwrap_err();
+    assert!(matches!(e, rowdyn_rigging::RiggingError::Stopped { done, configurations } if done < configurations), "{e}");
+    assert!(e.to_string().starts_with("stopped after "), "{e}");
+    assert!(started.elapsed().as_secs_f64() < 5.0, "{:?}", started.elapsed());
+    let small = wide_grid(3);
+    let never = AtomicBool::new(false);
+    let (until, plain) = (
+        rowdyn_rigging::run_sweep_table_until(&rig, &small, 1, &|_| {}, &never).unwrap(),
+        run_sweep_table(&rig, &small, 1, &|_| {}).unwrap(),
+    );
+    let bits = |t: &SweepTable| t.mean_speed_mps.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&until), bits(&plain));
+    assert_eq!(until.feasible, plain.feasible);
+}
