@@ -33,6 +33,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(lineup::lineup, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_file, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_session, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::optimise, m)?)?;
     m.add_function(wrap_pyfunction!(synth::synth, m)?)?;
     m.add_function(wrap_pyfunction!(limits, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

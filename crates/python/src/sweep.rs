@@ -168,6 +168,23 @@ pub fn sweep_session<'py>(
     max_table_bytes: Option<u64>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Swept<'py>> {
+    let spec = session_spec(&axes, mode, calibrate, thesis_5_3, blade_law, max_configurations)?;
+    let threads = threads_checked(threads, max_threads.unwrap_or_else(WorkLimits::default_max_threads))?;
+    let max_table_bytes = max_table_bytes.unwrap_or(WorkLimits::DEFAULT_MAX_TABLE_BYTES);
+    let session = std::sync::Arc::clone(&session.get().inner);
+    run(py, Run { threads, refine, max_table_bytes, progress }, move || session.sweep(spec).py())
+}
+
+/// The sweep file's spec of a grid over a session in memory (`axes`:
+/// `(column name, values)`, in order; `mode` `None`: [`Mode::default`]).
+pub(crate) fn session_spec(
+    axes: &[(String, Vec<f64>)],
+    mode: Option<&str>,
+    calibrate: bool,
+    thesis_5_3: bool,
+    blade_law: &str,
+    max_configurations: Option<u64>,
+) -> PyResult<SweepSpec> {
     let grid = axes
         .iter()
         .map(|(name, values)| {
@@ -176,7 +193,7 @@ pub fn sweep_session<'py>(
         })
         .collect::<PyResult<Vec<_>>>()?;
     // The session's own path replaces this one.
-    let spec = SweepSpec {
+    Ok(SweepSpec {
         session: PathBuf::new(),
         calibrate,
         grid,
@@ -184,9 +201,39 @@ pub fn sweep_session<'py>(
         thesis_5_3,
         blade_law: parse_blade_law(blade_law)?,
         max_configurations,
-    };
+    })
+}
+
+/// The fastest configuration within the axes' ranges by the bounded
+/// optimiser, skipping the grid (`rowdyn sweep --optimise --json`): of the
+/// sweep file at `path`, or of `session` over `axes` as `sweep_session`.
+#[pyfunction]
+#[pyo3(signature = (path = None, session = None, axes = Vec::new(), mode = None, calibrate = true, thesis_5_3 = false, blade_law = "Pope", max_configurations = None, threads = None, max_threads = None, progress = None))]
+#[allow(clippy::too_many_arguments)] // the keyword arguments of `rowdyn.optimise`
+pub fn optimise<'py>(
+    py: Python<'py>,
+    path: Option<PathBuf>,
+    session: Option<Bound<'py, PySession>>,
+    axes: Vec<(String, Vec<f64>)>,
+    mode: Option<&str>,
+    calibrate: bool,
+    thesis_5_3: bool,
+    blade_law: &str,
+    max_configurations: Option<u64>,
+    threads: Option<usize>,
+    max_threads: Option<usize>,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
     let threads = threads_checked(threads, max_threads.unwrap_or_else(WorkLimits::default_max_threads))?;
-    let max_table_bytes = max_table_bytes.unwrap_or(WorkLimits::DEFAULT_MAX_TABLE_BYTES);
-    let session = std::sync::Arc::clone(&session.get().inner);
-    run(py, Run { threads, refine, max_table_bytes, progress }, move || session.sweep(spec).py())
+    let prepare: Box<dyn FnOnce() -> PyResult<PreparedSweep> + Send> = match (path, session) {
+        (Some(path), None) => Box::new(move || PreparedSweep::load(&path).py()),
+        (None, Some(session)) => {
+            let spec = session_spec(&axes, mode, calibrate, thesis_5_3, blade_law, max_configurations)?;
+            let session = std::sync::Arc::clone(&session.get().inner);
+            Box::new(move || session.sweep(spec).py())
+        }
+        _ => return Err(PyValueError::new_err("optimise: give a sweep file or a session and its axes")),
+    };
+    let json = interruptible(py, progress, move |_| json_value(&prepare()?.optimise(threads).py()?))?;
+    to_python(py, &json)
 }

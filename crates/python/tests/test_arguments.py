@@ -75,6 +75,8 @@ CASES: List[Case] = [
     ("fit_params_objective", lambda s: s.fit_params(objective="x"), ValueError, ("objective", "'x'", "lsq")),
     ("strokes_calibrate", lambda s: s.strokes(calibrate=1), TypeError, ("calibrate",)),
     ("channel_name", lambda s: s.channel(3), TypeError, ("name",)),
+    ("optimise_threads", lambda s: rowdyn.optimise(s, grid=GRID, threads=100000), ValueError, ("threads=100000", "limit")),
+    ("optimise_no_grid", lambda s: rowdyn.optimise(s), ValueError, ("needs a grid",)),
     ("set_limits_unknown", lambda s: rowdyn.set_limits(max_cores=3), TypeError, ("max_cores",)),
 ]
 

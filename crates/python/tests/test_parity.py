@@ -131,3 +131,20 @@ def test_lineup_equals_the_cli(tmp_path: Path) -> None:
     got = rowdyn.lineup([double, quad.path], boat_class="4x", rate_spm=32, top=3)
     assert untimed(got.to_dict()) == untimed(expected)
     assert len(got.lineups) == 3
+
+
+def test_optimise_equals_the_cli(tmp_path: Path, double: Path) -> None:
+    path = FIXTURES / "sweeps/lw2x_inboard.ron"
+    expected = cli_json(["sweep", path, "--optimise", "--threads", "1"])
+    got = rowdyn.optimise(path, threads=1)
+    assert untimed(got.to_dict()) == untimed(expected)
+    # A session and the file's grid: the same optimum.
+    file = tmp_path / "opt.ron"
+    file.write_text(
+        f'Sweep(session: "{double}", calibrate: true, mode: ForceConstrained, '
+        "grid: [Axis(rower: 1, param: Inboard, values: [-0.04, 0.04]), Axis(rower: 2, param: Inboard, values: [-0.04, 0.04])])\n"
+    )
+    from_file = cli_json(["sweep", file, "--optimise", "--threads", "1"])
+    grid = {"r1_inboard": [-0.04, 0.04], "r2_inboard": [-0.04, 0.04]}
+    session = rowdyn.optimise(rowdyn.Session.load(double), grid=grid, mode="ForceConstrained", threads=1).to_dict()
+    assert untimed({k: v for k, v in session.items() if k != "sweep"}) == untimed({k: v for k, v in from_file.items() if k != "sweep"})

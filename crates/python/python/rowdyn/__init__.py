@@ -27,9 +27,9 @@ releases the GIL, runs on every core and stops on Ctrl-C
 
 from __future__ import annotations
 
-from ._api import Session, calibrate, get_limits, lineup, match, set_limits, sweep, synth
+from ._api import Session, calibrate, get_limits, lineup, match, optimise, set_limits, sweep, synth
 from ._native import __version__
-from ._results import Analysis, Calibration, FitParams, LineupRanking, LineUps, Record, Segments, Strokes, SweepTable
+from ._results import Analysis, Calibration, FitParams, LineupRanking, LineUps, Optimised, Record, Segments, Strokes, SweepTable
 from ._warn import RowdynWarning
 
 __all__ = [
@@ -38,6 +38,7 @@ __all__ = [
     "FitParams",
     "LineupRanking",
     "LineUps",
+    "Optimised",
     "Record",
     "RowdynWarning",
     "Segments",
@@ -49,6 +50,7 @@ __all__ = [
     "get_limits",
     "lineup",
     "match",
+    "optimise",
     "set_limits",
     "sweep",
     "synth",

@@ -12,7 +12,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _checks, _native, _warn
-from ._results import Analysis, Calibration, FitParams, LineupRanking, LineUps, Record, Segments, Strokes, SweepTable, _records
+from ._results import Analysis, Calibration, FitParams, LineupRanking, LineUps, Optimised, Record, Segments, Strokes, SweepTable, _records
 
 from typing import Literal
 
@@ -513,13 +513,7 @@ def sweep(
         if isinstance(source, Session):
             if grid is None:
                 raise ValueError("sweep(session, grid=...) needs a grid: {'r1_inboard': [-0.02, 0.0, 0.02], ...}")
-            if not isinstance(grid, Mapping):
-                raise TypeError(f"grid must be a mapping of axis names to values, not {type(grid).__name__}")
-            axes = []
-            for name, values in grid.items():
-                if not isinstance(name, str):
-                    raise TypeError(f"grid: axis names are str like 'r1_inboard', not {type(name).__name__} ({name!r})")
-                axes.append((name, _checks.axis_values(name, values)))
+            axes = _axes(grid)
             summary, columns, reasons = _native.sweep_session(
                 source._native,
                 axes,
@@ -546,6 +540,65 @@ def sweep(
     table = SweepTable(summary, columns, reasons, assumed)
     _warn.emit(_warn.sweep_notes(summary))
     return table
+
+
+def _axes(grid: Mapping[str, npt.ArrayLike]) -> List[Tuple[str, List[float]]]:
+    if not isinstance(grid, Mapping):
+        raise TypeError(f"grid must be a mapping of axis names to values, not {type(grid).__name__}")
+    axes = []
+    for name, values in grid.items():
+        if not isinstance(name, str):
+            raise TypeError(f"grid: axis names are str like 'r1_inboard', not {type(name).__name__} ({name!r})")
+        axes.append((name, _checks.axis_values(name, values)))
+    return axes
+
+
+def optimise(
+    source: Union[PathLike, Session],
+    grid: Optional[Mapping[str, npt.ArrayLike]] = None,
+    *,
+    mode: Optional[Mode] = None,
+    calibrate: bool = True,
+    thesis_5_3: bool = False,
+    blade_law: BladeLaw = "Pope",
+    threads: Optional[int] = None,
+    progress: Progress = None,
+) -> Optimised:
+    """The fastest configuration within the axes' ranges by the bounded
+    optimiser, without the grid: ``rowdyn sweep SWEEP --optimise --json``
+    (for many axes, e.g. an eight's). ``source`` and ``grid`` as in
+    :func:`sweep` (only each axis' range counts); returns ``optimised``
+    (``values``, ``mean_speed_mps``, the band ``mean_speed_change_band``
+    and ``resolved`` when the speed is estimated, ``evaluations``)."""
+    threads = _checks.threads(threads)
+    callback, bar = _progress(progress, "evaluations")
+    try:
+        if isinstance(source, Session):
+            if grid is None:
+                raise ValueError("optimise(session, grid=...) needs a grid: {'r1_inboard': [-0.02, 0.02], ...}")
+            data = _native.optimise(
+                None,
+                source._native,
+                _axes(grid),
+                None if mode is None else _checks.choice("mode", mode, _MODES, aliases=("Thesis",)),
+                _checks.flag("calibrate", calibrate),
+                _checks.flag("thesis_5_3", thesis_5_3),
+                _checks.choice("blade_law", blade_law, _BLADE_LAWS),
+                None,
+                threads,
+                _checks.LIMITS["max_threads"],
+                callback,
+            )
+        else:
+            if grid is not None:
+                raise ValueError("a sweep file has its own grid: call optimise(path) or optimise(session, grid=...)")
+            data = _native.optimise(_checks.path("source", source), threads=threads, max_threads=_checks.LIMITS["max_threads"], progress=callback)
+    finally:
+        if bar is not None:
+            bar.close()
+    if (data.get("optimised") or {}).get("resolved") is False:
+        _warn.emit(["optimised: the change's band over the mean speed's band spans zero — not resolved"])
+    return Optimised(data)
 
 
 def synth(

@@ -108,3 +108,16 @@ def lineup(
     top: int = 5,
     progress: _Progress = None,
 ) -> Tuple[_Json, List[str]]: ...
+def optimise(
+    path: Optional[_Path] = None,
+    session: Optional[Session] = None,
+    axes: Sequence[Tuple[str, Sequence[float]]] = ...,
+    mode: Optional[str] = None,
+    calibrate: bool = True,
+    thesis_5_3: bool = False,
+    blade_law: str = "Pope",
+    max_configurations: Optional[int] = None,
+    threads: Optional[int] = None,
+    max_threads: Optional[int] = None,
+    progress: _Progress = None,
+) -> _Json: ...

@@ -456,3 +456,16 @@ class LineupRanking(_JsonResult):
     def __repr__(self) -> str:
         best = self._data["lineups"][0]["mean_speed_mps"] if self._data["lineups"] else float("nan")
         return f"LineupRanking({len(self._data['candidates'])} candidates for a {self._data['class']}, fastest {best:.4f} m/s)"
+
+
+class Optimised(_JsonResult):
+    """``rowdyn sweep --optimise --json``: the bounded optimiser's fastest
+    configuration within the axes' ranges (``optimised``), the mode, the
+    baseline's speed and the axes (``columns``)."""
+
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        o = self._data["optimised"]
+        values = ", ".join(f"{c} {v:+.4f}" for c, v in zip(self._data["columns"], o["values"]))
+        return f"Optimised({values} → {o['mean_speed_mps']:.4f} m/s in {o['evaluations']} evaluations)"
