@@ -149,7 +149,7 @@ fn print_summary(name: &str, report: &AnalysisReport) {
     for note in &a.notes {
         say!("note: {note}");
     }
-    print_assumed(&report.assumed);
+    crate::assumed::print(&report.assumed);
     say!();
     print_boat_methods(&report.boat_methods_table(), a.measured_accel_sd_mps2);
     say!();
@@ -180,20 +180,6 @@ fn print_summary(name: &str, report: &AnalysisReport) {
     print_synchrony(report);
     print_coach(report);
     crate::blade::print_blade_section(&report.blade);
-}
-
-/// The "assumed" block: every value nobody gave, once, with why (docs/cli.md, "Assumed values").
-pub(crate) fn print_assumed(assumed: &[rowdyn::session::Assumed]) {
-    if assumed.is_empty() {
-        return;
-    }
-    say!("assumed ({} values not in the files; give them in the manifest, `rowdyn init` writes one for a trace export):", assumed.len());
-    // Aligned, but a long list of per-seat values does not push every reason off the screen.
-    let width = (assumed.iter().map(|a| a.field.chars().count() + a.value.chars().count()).max().unwrap_or(0) + 3).min(36);
-    for a in assumed {
-        let pair = format!("{} = {}", a.field, a.value);
-        say!("  {pair:<width$}  {}", a.why);
-    }
 }
 
 /// The coach's table over the kept strokes, in blocks of seats.

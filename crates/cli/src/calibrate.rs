@@ -133,6 +133,12 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
     match &args.json {
         Some(target) => write_json(&report, target),
         None => {
+            for data in &report.data {
+                if sessions.len() > 1 && !data.assumed.is_empty() {
+                    say!("{}:", data.session);
+                }
+                crate::assumed::print(&data.assumed);
+            }
             print_calibration(&sessions, &report.calibration);
             print_data(&report.data);
             Ok(())
@@ -232,6 +238,7 @@ pub fn run_fit(args: &FitParamsArgs) -> anyhow::Result<()> {
     match &args.json {
         Some(target) => write_json(&json, target),
         None => {
+            crate::assumed::print(&json.assumed);
             say!("{}: model parameters minimising the boat-acceleration RMSE", sessions[0].name());
             say!("  parameter              start      fitted     bounds");
             for p in &fit.parameters {
@@ -247,7 +254,11 @@ pub fn run_fit(args: &FitParamsArgs) -> anyhow::Result<()> {
             if !fit.on_bounds.is_empty() {
                 say!("on a bound (*): {} — the data do not pin these down; treat them with care.", fit.on_bounds.join(", "));
             }
-            print_data(std::slice::from_ref(&SessionData { session: sessions[0].name().to_owned(), report: json.data.clone() }));
+            print_data(std::slice::from_ref(&SessionData {
+                session: sessions[0].name().to_owned(),
+                report: json.data.clone(),
+                assumed: Vec::new(),
+            }));
             Ok(())
         }
     }

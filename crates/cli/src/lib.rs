@@ -11,6 +11,7 @@
 #![allow(clippy::missing_errors_doc)]
 
 pub mod analyze;
+pub mod assumed;
 pub mod blade;
 pub mod calibrate;
 pub mod checks;

@@ -49,6 +49,7 @@ pub fn run(args: &StrokesArgs) -> anyhow::Result<()> {
         Some(target) => write_json(&report, target),
         None => {
             say!("{}", report.session);
+            crate::assumed::print(&report.assumed);
             print_table(&report.strokes);
             print_coach(report.coach.as_ref(), report.coach_skipped.as_deref());
             Ok(())
@@ -67,6 +68,7 @@ fn run_segments(args: &StrokesArgs, session: &Session) -> anyhow::Result<()> {
         Some(target) => write_json(&result, target),
         None => {
             say!("{}: {} steady segments", result.session, result.segments.len());
+            crate::assumed::print(&result.assumed);
             for s in &result.segments {
                 say!();
                 say!("segment {} ({:.1}–{:.1} s, {:.1} str/min)", s.segment, s.start_s, s.end_s, s.rate_spm);

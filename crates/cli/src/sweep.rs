@@ -71,6 +71,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         match &args.json {
             Some(target) => write_json(&report, target)?,
             None => {
+                for line in crate::assumed::lines(&report.assumed) {
+                    crate::output::note!("{line}");
+                }
                 crate::output::note!(
                     "mode {} · baseline mean speed {:.4} m/s · {} evaluations",
                     report.mode.name(),
@@ -147,6 +150,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
 
 fn print_summary(report: &SweepReport) {
     let s = &report.summary;
+    for line in crate::assumed::lines(&report.assumed) {
+        crate::output::note!("{line}");
+    }
     for note in &report.notes {
         crate::output::note!("note: {note}");
     }

@@ -123,3 +123,64 @@ fn every_session_command_takes_the_bare_export() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success() || (err.contains("mode Hydrodynamic") && !err.contains("acht.txt")), "{err}");
 }
+
+/// The same values, once, in every command that reads the export: `strokes`,
+/// `sweep` (JSON and the text on standard error) and the report (docs/cli.md,
+/// "Assumed values").
+#[test]
+fn every_command_of_a_bare_export_lists_the_same_assumed_values() {
+    let dir = temp_dir("every-command");
+    let export = eight(&dir);
+    let fields = |json: &serde_json::Value| -> Vec<String> {
+        json["assumed"].as_array().expect("`assumed` is a list").iter().filter_map(|a| a["field"].as_str().map(str::to_owned)).collect()
+    };
+    let analysed = fields(&analyze_json(&export));
+    assert!(analysed.len() >= 8, "{analysed:?}");
+
+    let out = rowdyn().args(["strokes", "--json", "-"]).arg(&export).output().expect("run rowdyn");
+    assert_eq!(fields(&serde_json::from_str(&ok(&out)).expect("JSON")), analysed, "strokes --json");
+    let out = rowdyn().arg("strokes").arg(&export).output().expect("run rowdyn");
+    assert!(ok(&out).contains(&format!("assumed ({} values not in the files", analysed.len())), "strokes text");
+
+    let sweep = dir.join("inboard.ron");
+    let grid = "Sweep(session: \"acht.txt\", grid: [Axis(rower: 1, param: Inboard, values: [0.0, 0.02])], mode: ForceConstrained)";
+    std::fs::write(&sweep, grid).expect("sweep file");
+    let out = rowdyn().arg("sweep").arg(&sweep).args(["--json", "-", "--out"]).arg(dir.join("sweep.csv")).output().expect("run rowdyn");
+    assert_eq!(fields(&serde_json::from_str(&ok(&out)).expect("JSON")), analysed, "sweep --json");
+    let out = rowdyn().arg("sweep").arg(&sweep).arg("--out").arg(dir.join("sweep.csv")).output().expect("run rowdyn");
+    ok(&out);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains(&format!("assumed ({} values not in the files", analysed.len())), "sweep text: {stderr}");
+
+    let report = dir.join("report");
+    let out = rowdyn().arg("report").arg(&export).args(["--resamples", "0", "--out"]).arg(&report).output().expect("run rowdyn");
+    ok(&out);
+    let html = std::fs::read_to_string(report.join("index.html")).expect("index.html");
+    assert!(html.contains("Assumed values") && html.contains("boat.mass_kg"), "the report's section");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A manifest that leaves C1 to the class formula: `fit-params` and
+/// `calibrate` list it, in text and JSON (under each session's `data`).
+#[test]
+fn calibrate_and_fit_params_list_what_the_manifest_left_out() {
+    let session = fixture("sessions/lw2x_32/lw2x_32.ron");
+    let analysed: Vec<String> = analyze_json(&session)["assumed"]
+        .as_array()
+        .expect("a list")
+        .iter()
+        .filter_map(|a| a["field"].as_str().map(str::to_owned))
+        .collect();
+    assert!(!analysed.is_empty(), "the double's manifest leaves C1 to the formula");
+    let fields = |v: &serde_json::Value| -> Vec<String> {
+        v.as_array().expect("a list").iter().filter_map(|a| a["field"].as_str().map(str::to_owned)).collect()
+    };
+    let out = rowdyn().args(["fit-params", "--json", "-"]).arg(&session).output().expect("run rowdyn");
+    let json: serde_json::Value = serde_json::from_str(&ok(&out)).expect("JSON");
+    assert_eq!(fields(&json["assumed"]), analysed, "fit-params --json");
+    let out = rowdyn().args(["calibrate", "--bootstrap", "0", "--json", "-"]).arg(&session).output().expect("run rowdyn");
+    let json: serde_json::Value = serde_json::from_str(&ok(&out)).expect("JSON");
+    assert_eq!(fields(&json["data"][0]["assumed"]), analysed, "calibrate --json");
+    let out = rowdyn().args(["calibrate", "--bootstrap", "0"]).arg(&session).output().expect("run rowdyn");
+    assert!(ok(&out).contains(&format!("assumed ({} values not in the files", analysed.len())), "calibrate text");
+}

@@ -82,6 +82,10 @@ pub fn session_report(session: &Session, sweep: Option<&Path>, resamples: usize,
     if let Some(extras) = &report.export {
         sections.splice(1..1, crate::export::export_sections(extras));
     }
+    if let Some(table) = rowdyn::assumed_table(session.assumed()) {
+        let text = vec!["The recording does not carry these values: every number below rests on them.".to_owned()];
+        sections.insert(1, Section { title: "Assumed values".to_owned(), text, tables: vec![table], ..Section::default() });
+    }
     sections.push(blade_section(&report.blade));
     // Crew technique, with the calibrated foot forces where there are any.
     let correction = calibration.as_ref().map_or_else(|| FootCorrection::identity(&model.crew), Calibration::correction);

@@ -92,7 +92,7 @@ pub use rowdyn_session::Assumed;
 pub use strokes::{SegmentStrokes, SegmentedStrokes, StrokesReport};
 pub use sweep::{OptimiseReport, PreparedRigging, PreparedSweep, SweepReport, SweepSlice};
 pub use table::{Cell, Column, Table};
-pub use tables::{comparison_table, marker_name, section_status};
+pub use tables::{assumed_table, comparison_table, marker_name, section_status};
 pub use technique::{match_sessions, squad_of_sessions, stroke_by_stroke, technique};
 
 /// Units, readers, filtering, strokes and averaging (`rowdyn-signal`).

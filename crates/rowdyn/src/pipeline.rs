@@ -74,6 +74,9 @@ pub struct SessionData {
     /// What was done to its data.
     #[serde(flatten)]
     pub report: DataReport,
+    /// Every value the session assumed rather than read, once (docs/cli.md,
+    /// "Assumed values"); empty for a manifest that gives everything.
+    pub assumed: Vec<crate::Assumed>,
 }
 
 /// `rowdyn calibrate --json`: the calibration, how the correction is spread
@@ -113,8 +116,15 @@ pub fn calibrate_jointly(
     if sessions.len() == 1 {
         calibration.sessions = None;
     }
-    let data =
-        models.iter().map(|(name, model)| SessionData { session: (*name).to_owned(), report: DataReport::of(&model.stroke) }).collect();
+    let data = models
+        .iter()
+        .zip(sessions)
+        .map(|((name, model), session)| SessionData {
+            session: (*name).to_owned(),
+            report: DataReport::of(&model.stroke),
+            assumed: session.assumed().to_vec(),
+        })
+        .collect();
     Ok(CalibrationReport { correction_profile: options.profile, calibration, data })
 }
 
@@ -176,6 +186,8 @@ pub struct FitReport {
     pub fit: ParameterFit,
     /// What was done to the session's data.
     pub data: DataReport,
+    /// Every value the session assumed rather than read, once.
+    pub assumed: Vec<crate::Assumed>,
 }
 
 impl Session {
@@ -196,6 +208,10 @@ impl Session {
     pub fn fit_parameters(&self, settings: &ParameterFitSettings) -> Result<FitReport, Error> {
         let model = self.model()?;
         check_calibratable(self.loaded(), model)?;
-        Ok(FitReport { fit: fit_parameters(model, settings)?, data: DataReport::of(&model.stroke) })
+        Ok(FitReport {
+            fit: fit_parameters(model, settings)?,
+            data: DataReport::of(&model.stroke),
+            assumed: self.assumed().to_vec(),
+        })
     }
 }

@@ -23,6 +23,9 @@ pub struct StrokesReport {
     /// Why the recording gives no coach's table.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub coach_skipped: Option<String>,
+    /// Every value the session assumed rather than read, once (docs/cli.md,
+    /// "Assumed values").
+    pub assumed: Vec<crate::Assumed>,
 }
 
 /// One steady segment's strokes.
@@ -59,6 +62,8 @@ pub struct SegmentedStrokes {
     pub calibrated: bool,
     /// Every steady segment.
     pub segments: Vec<SegmentStrokes>,
+    /// Every value the session assumed rather than read, once.
+    pub assumed: Vec<crate::Assumed>,
 }
 
 impl Session {
@@ -73,7 +78,14 @@ impl Session {
         let model = self.model()?;
         let strokes = crate::stroke_by_stroke(model, &self.correction_for(model, calibrate)?)?;
         let (coach, coach_skipped) = split(crate::coach::coach(model, coach)?);
-        Ok(StrokesReport { session: self.name().to_owned(), calibrated: calibrate, strokes, coach, coach_skipped })
+        Ok(StrokesReport {
+            session: self.name().to_owned(),
+            calibrated: calibrate,
+            strokes,
+            coach,
+            coach_skipped,
+            assumed: self.assumed().to_vec(),
+        })
     }
 
     /// [`Session::strokes`] of every steady segment of the whole recording,
@@ -128,7 +140,7 @@ impl Session {
                 problem: format!("none of the {} steady segments could be analysed: {reason}", segments.len()),
             });
         }
-        Ok(SegmentedStrokes { session: self.name().to_owned(), calibrated: calibrate, segments })
+        Ok(SegmentedStrokes { session: self.name().to_owned(), calibrated: calibrate, segments, assumed: self.assumed().to_vec() })
     }
 
     /// The identity, or the balanced calibration of `model` of this session.

@@ -45,6 +45,9 @@ pub struct PreparedSweep {
     pub rower_motion: RowerMotionMethod,
     /// What a user should know (e.g. a calibration that was not possible).
     pub notes: Vec<String>,
+    /// Every value the session assumed rather than read, once (empty for a
+    /// crew model given in memory, [`PreparedSweep::new`]).
+    pub assumed: Vec<crate::Assumed>,
 }
 
 impl PreparedSweep {
@@ -65,7 +68,7 @@ impl PreparedSweep {
         let session = Session::open(&file.session_path, &OpenOptions::default())?;
         // A sweep's model error is the session's own message, without the analysing step.
         let model = session.loaded().crew_model(&ProcessSettings::default())?;
-        PreparedSweep::new(file, model)
+        Ok(PreparedSweep { assumed: session.assumed().to_vec(), ..PreparedSweep::new(file, model)? })
     }
 
     /// The sweep `file` describes, of its session's crew `model` (already
@@ -80,7 +83,7 @@ impl PreparedSweep {
             Error::CalibrateSweep { sweep: file.path.clone(), session: file.session_path.clone(), source: Box::new(source) }
         })?;
         let PreparedRigging { calibration, correction, rigging, rower_motion, notes } = prepared;
-        Ok(PreparedSweep { file, model, grid, calibration, correction, rigging, rower_motion, notes })
+        Ok(PreparedSweep { file, model, grid, calibration, correction, rigging, rower_motion, notes, assumed: Vec::new() })
     }
 
     /// The rigging model of this sweep's baseline (the same crew model,
@@ -200,6 +203,7 @@ impl PreparedSweep {
             best_on_bounds,
             refined,
             data: DataReport::of(&self.model.stroke),
+            assumed: self.assumed.clone(),
             params: self.grid.axes.iter().map(|a| a.param).collect(),
         }
     }
@@ -237,6 +241,8 @@ pub struct SweepReport {
     pub refined: Option<RefinedBest>,
     /// What was done to the session's data.
     pub data: DataReport,
+    /// Every value the session assumed rather than read, once.
+    pub assumed: Vec<crate::Assumed>,
     /// The axes' parameters, in axis order (for printing a change in its
     /// unit: cm for lengths, % for factors).
     #[serde(skip)]
@@ -385,6 +391,8 @@ pub struct OptimiseReport {
     pub optimised: RefinedBest,
     /// What was done to the session's data.
     pub data: DataReport,
+    /// Every value the session assumed rather than read, once.
+    pub assumed: Vec<crate::Assumed>,
 }
 
 /// Two axes of a sweep evaluated against each other, the other axes at
@@ -507,6 +515,7 @@ impl PreparedSweep {
             columns: self.grid.axes.iter().map(|a| a.column()).collect(),
             optimised,
             data: DataReport::of(&self.model.stroke),
+            assumed: self.assumed.clone(),
         })
     }
 

@@ -262,3 +262,17 @@ pub fn comparison_table(c: &LoggerComparison) -> Table {
         rows,
     )
 }
+
+/// Every value a session assumed rather than read (docs/cli.md, "Assumed
+/// values"): the manifest field that would give it, the value taken and why;
+/// `None` when nothing was assumed.
+pub fn assumed_table(assumed: &[crate::Assumed]) -> Option<Table> {
+    if assumed.is_empty() {
+        return None;
+    }
+    let columns = vec![Column::new("field"), Column::new("value"), Column::new("why")];
+    let rows = assumed.iter().map(|a| vec![Cell::text(a.field.clone()), Cell::text(a.value.clone()), Cell::text(a.why.clone())]).collect();
+    let mut table = Table::new("assumed", "Values not in the files, assumed", columns, rows);
+    table.notes.push("Give them in the manifest to replace them; `rowdyn init` writes one for a trace export.".to_owned());
+    Some(table)
+}
