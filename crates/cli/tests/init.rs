@@ -164,7 +164,13 @@ fn every_command_of_a_bare_export_lists_the_same_assumed_values() {
 /// `calibrate` list it, in text and JSON (under each session's `data`).
 #[test]
 fn calibrate_and_fit_params_list_what_the_manifest_left_out() {
-    let session = fixture("sessions/lw2x_32/lw2x_32.ron");
+    let dir = temp_dir("calibrate");
+    let shipped = fixture("sessions/lw2x_32");
+    std::fs::copy(shipped.join("lw2x_32.csv"), dir.join("lw2x_32.csv")).expect("copy the recording");
+    let manifest = std::fs::read_to_string(shipped.join("lw2x_32.ron")).expect("the manifest");
+    assert!(manifest.contains("        drag_c1: 5.01,\n"), "the shipped manifest gives C1");
+    let session = dir.join("lw2x_32.ron");
+    std::fs::write(&session, manifest.replace("        drag_c1: 5.01,\n", "")).expect("write the manifest");
     let analysed: Vec<String> = analyze_json(&session)["assumed"]
         .as_array()
         .expect("a list")
@@ -183,4 +189,6 @@ fn calibrate_and_fit_params_list_what_the_manifest_left_out() {
     assert_eq!(fields(&json["data"][0]["assumed"]), analysed, "calibrate --json");
     let out = rowdyn().args(["calibrate", "--bootstrap", "0"]).arg(&session).output().expect("run rowdyn");
     assert!(ok(&out).contains(&format!("assumed ({} values not in the files", analysed.len())), "calibrate text");
+    assert!(analysed.iter().any(|f| f == "model.drag_c1"), "{analysed:?}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

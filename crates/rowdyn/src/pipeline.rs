@@ -208,10 +208,6 @@ impl Session {
     pub fn fit_parameters(&self, settings: &ParameterFitSettings) -> Result<FitReport, Error> {
         let model = self.model()?;
         check_calibratable(self.loaded(), model)?;
-        Ok(FitReport {
-            fit: fit_parameters(model, settings)?,
-            data: DataReport::of(&model.stroke),
-            assumed: self.assumed().to_vec(),
-        })
+        Ok(FitReport { fit: fit_parameters(model, settings)?, data: DataReport::of(&model.stroke), assumed: self.assumed().to_vec() })
     }
 }
