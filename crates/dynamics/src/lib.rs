@@ -107,7 +107,7 @@ pub use kinematic::{
     KinematicFold, KinematicModel, KinematicParameters, KinematicReport, KinematicShape, KINEMATIC_LOWPASS_HZ, KINEMATIC_PARAMETERS,
     THESIS_WINDOW_S,
 };
-pub use lineup::{closest_lineups, Candidate, LineUp, LineUpSearch, LineUps, EXHAUSTIVE_LIMIT};
+pub use lineup::{binomial, closest_lineups, Candidate, LineUp, LineUpSearch, LineUps, EXHAUSTIVE_LIMIT};
 pub use mass::Masses;
 pub use method::{BoatAccelMethod, Method, RowerMotionMethod, Variant};
 pub use model::{work_per_stroke_j, CrewModel, Evaluation, HullMass, Resistance, RowerKinetics, INVERTED_FOOT_SHARE};

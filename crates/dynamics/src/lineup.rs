@@ -83,8 +83,9 @@ pub struct LineUps {
     pub search: LineUpSearch,
 }
 
-/// `n` choose `k`, saturating at `u64::MAX`.
-fn binomial(n: usize, k: usize) -> u64 {
+/// `n` choose `k`, saturating at `u64::MAX`: how many line-ups a pool of
+/// `n` rowers for `k` seats gives.
+pub fn binomial(n: usize, k: usize) -> u64 {
     if k > n {
         return 0;
     }

@@ -5,8 +5,8 @@ use std::collections::HashMap;
 
 use rayon::prelude::*;
 use rowdyn_dynamics::{
-    solve_periodic, Effort, ForceCurve, ForwardCrew, ForwardRower, ForwardSettings, PeriodicSpline, RowerProfile, Seat, Side, SolveOptions,
-    UniformSpline,
+    binomial, solve_periodic, Effort, ForceCurve, ForwardCrew, ForwardRower, ForwardSettings, PeriodicSpline, RowerProfile, Seat, Side,
+    SolveOptions, UniformSpline,
 };
 use serde::{Deserialize, Serialize};
 
@@ -285,16 +285,6 @@ impl Evaluator<'_> {
     fn solve(&self, members: &[usize]) -> Result<Solved, String> {
         self.solve_seated(&self.seated(members), Variant::Central)
     }
-}
-
-/// `n` choose `k`, saturating.
-fn binomial(n: usize, k: usize) -> u64 {
-    if k > n {
-        return 0;
-    }
-    let k = k.min(n - k);
-    let exact = (0..k).try_fold(1u128, |acc, i| acc.checked_mul((n - i) as u128).map(|x| x / (i as u128 + 1)));
-    exact.map_or(u64::MAX, |x| u64::try_from(x).unwrap_or(u64::MAX))
 }
 
 /// Every combination of `k` of `pool`, lexicographically.
