@@ -129,6 +129,24 @@ pub fn bootstrap_with_progress(
     boot: &BootstrapSettings,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Calibration, CalibrationError> {
+    bootstrap_until(sessions, settings, boot, progress, &std::sync::atomic::AtomicBool::new(false))
+}
+
+/// As [`bootstrap_with_progress`], stopping as soon as another thread sets
+/// `stop` (every worker checks it before each resample): an interrupt
+/// (Ctrl-C in a notebook) ends a long bootstrap within a resample's time.
+///
+/// # Errors
+///
+/// As [`bootstrap_with_progress`], and [`CalibrationError::Stopped`] when
+/// `stop` was set before the last resample (no partial intervals).
+pub fn bootstrap_until(
+    sessions: &[(&str, &CrewModel)],
+    settings: &CalibrationSettings,
+    boot: &BootstrapSettings,
+    progress: &(dyn Fn(usize) + Sync),
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<Calibration, CalibrationError> {
     if boot.resamples > BootstrapSettings::MAX_RESAMPLES {
         return Err(CalibrationError::InvalidSetting {
             name: "bootstrap.resamples".to_owned(),
@@ -158,20 +176,28 @@ pub fn bootstrap_with_progress(
     faer::set_global_parallelism(faer::Par::Seq);
     let done = std::sync::atomic::AtomicUsize::new(0);
     let every = (boot.resamples / 100).max(1);
-    let results: Vec<Result<Vec<f64>, CalibrationError>> = (0..boot.resamples)
+    let results: Vec<Option<Result<Vec<f64>, CalibrationError>>> = (0..boot.resamples)
         .into_par_iter()
         .map(|b| {
+            if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                return None;
+            }
             let result = one_resample(sessions, settings, boot.seed, b);
             let finished = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             if finished.is_multiple_of(every) || finished == boot.resamples {
                 progress(finished);
             }
-            result
+            Some(result)
         })
         .collect();
+    let solved = results.iter().filter(|r| r.is_some()).count();
+    if solved < boot.resamples {
+        return Err(CalibrationError::Stopped { done: solved, resamples: boot.resamples });
+    }
+    let results = results.into_iter().flatten();
     let seconds = started.elapsed().as_secs_f64();
     let mut first_failure = None;
-    let mut draws = Vec::with_capacity(results.len());
+    let mut draws = Vec::with_capacity(solved);
     for r in results {
         match r {
             Ok(p) => draws.push(p),

@@ -108,6 +108,15 @@ pub enum CalibrationError {
         /// Why, in words.
         reason: String,
     },
+    /// The caller stopped the bootstrap (its stop flag was set, e.g. by
+    /// Ctrl-C in Python) before every resample was solved.
+    #[error("bootstrap: stopped after {done} of {resamples} resamples")]
+    Stopped {
+        /// Resamples solved before it stopped.
+        done: usize,
+        /// Resamples asked for.
+        resamples: usize,
+    },
     /// Every bootstrap resample failed.
     #[error("bootstrap: all {resamples} resamples failed; the first: {first}")]
     BootstrapFailed {

@@ -101,7 +101,7 @@ pub use blade::{fit_blades, BladeFit, BladeFitSettings, RowerBladeFit, SpeedMatc
 pub use blade_bounds::{
     blade_findings, BladeCause, BladeClassRange, BladeFinding, BladeFindingKind, BladeInput, PLAUSIBLE_FACTOR, SPEED_MATCH_RANGE,
 };
-pub use bootstrap::{bootstrap, bootstrap_with_progress, quantile, resampled_model, BootstrapSettings};
+pub use bootstrap::{bootstrap, bootstrap_until, bootstrap_with_progress, quantile, resampled_model, BootstrapSettings};
 pub use error::CalibrationError;
 pub use foot::{calibrate, calibrate_joint, check_same_rowers, BootstrapSummary, Calibration, RowerCalibration, SessionCalibration};
 pub use kinematic::{

@@ -91,3 +91,27 @@ fn quantiles_interpolate_like_numpy() {
     assert!((quantile(&v, 1.0) - 4.0).abs() < 1e-15);
     assert!(quantile(&[], 0.5).is_nan());
 }
+
+/// A stop flag set by another thread ends the bootstrap within a resample's
+/// time with `Stopped` (no partial intervals).
+#[test]
+fn a_stop_flag_ends_the_bootstrap_early() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let (model, _) = common::model(common::spec("lw2x_32"));
+    let sessions = [("lw2x_32", &model)];
+    let boot = BootstrapSettings { resamples: 100_000, seed: 7, level: 0.95 };
+    let stop = AtomicBool::new(false);
+    let started = std::time::Instant::now();
+    let result = std::thread::scope(|scope| {
+        scope.spawn(|| {
+            std::thread::sleep(std::time::Duration::from_millis(300));
+            stop.store(true, Ordering::Relaxed);
+        });
+        rowdyn_calibration::bootstrap_until(&sessions, &CalibrationSettings::default(), &boot, &|_| {}, &stop)
+    });
+    match result {
+        Err(rowdyn_calibration::CalibrationError::Stopped { done, resamples }) => assert!(done < resamples, "{done} of {resamples}"),
+        other => panic!("{:?}", other.map(|c| c.rowers.len())),
+    }
+    assert!(started.elapsed().as_secs_f64() < 5.0, "{:?}", started.elapsed());
+}

@@ -63,7 +63,7 @@ pub fn calibrate<'py>(
         watch.total.store(bootstrap as u64, std::sync::atomic::Ordering::Relaxed);
         let sessions: Vec<&rowdyn::Session> = sessions.iter().map(|s| s.as_ref()).collect();
         // A gate-only boat: "nothing to calibrate", as `rowdyn calibrate` says it.
-        json_value(&rowdyn::calibrate_jointly(&sessions, &options, &|done| watch.done(done as u64)).py()?)
+        json_value(&rowdyn::calibrate_jointly_until(&sessions, &options, &|done| watch.done(done as u64), &watch.stop).py()?)
     })?;
     to_python(py, &json)
 }

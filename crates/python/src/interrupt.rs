@@ -7,7 +7,7 @@
 //! an exception from either it sets the work's stop flag, which a sweep
 //! checks before every row, waits up to [`GRACE`] for the work to end and
 //! raises the exception: nothing is returned half-done. Work that does not
-//! check the flag (a calibration's bootstrap) is left to finish on its
+//! check the flag (an optimiser, a line-up search) is left to finish on its
 //! thread, its result dropped, so that the interpreter answers at once.
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -29,7 +29,8 @@ const GRACE: Duration = Duration::from_millis(500);
 /// What a long call shares with the thread that watches it.
 #[derive(Debug, Default)]
 pub struct Watch {
-    /// Set when the call is interrupted: the work should end now.
+    /// Set when the call is interrupted: the work should end now (a sweep
+    /// checks it before every row, a bootstrap before every resample).
     pub stop: AtomicBool,
     /// Units of work done so far (rows, resamples).
     pub done: AtomicU64,
@@ -82,7 +83,7 @@ pub fn interruptible<T: Send + 'static>(
             Err(RecvTimeoutError::Timeout) => {
                 if let Err(error) = Python::attach(|py| py.check_signals().and_then(|()| reporting(py))) {
                     watching.stop.store(true, Ordering::Relaxed);
-                    // A sweep sees the flag within a row; anything else finishes on its own.
+                    // A sweep or a bootstrap sees the flag within a row or a resample; anything else finishes on its own.
                     let _ = rx.recv_timeout(GRACE);
                     break Err(error);
                 }

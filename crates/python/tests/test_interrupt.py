@@ -48,6 +48,21 @@ def test_sigint_during_a_big_hydrodynamic_sweep_raises_keyboard_interrupt_within
     assert len(rowdyn.sweep(s, grid={"r1_inboard": [0.0, 0.01]}, mode="ForceConstrained", threads=1)) == 2
 
 
+@pytest.mark.skipif(threading.current_thread() is not threading.main_thread(), reason="signals reach the main thread only")
+def test_sigint_during_a_long_bootstrap_raises_keyboard_interrupt_within_a_second(double: Path) -> None:
+    s = rowdyn.Session.load(double)
+    sender = _interrupt_after(1.0)
+    started = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt):
+        rowdyn.calibrate(s, bootstrap=100_000)
+    sender.join()
+    assert time.perf_counter() - started < 1.0 + 1.0
+    # The bootstrap's workers stopped: a calibration right after runs at full speed.
+    started = time.perf_counter()
+    rowdyn.calibrate(s, bootstrap=0)
+    assert time.perf_counter() - started < 5.0
+
+
 def test_progress_is_told_the_configurations_done(double: Path) -> None:
     s = rowdyn.Session.load(double)
     seen: List[Tuple[int, int]] = []

@@ -85,8 +85,8 @@ pub use error::Error;
 pub use export::{export_extras, ExportExtras, ExportSummary, PieceRow};
 pub use open::{OpenOptions, Session, SpeedOrigin};
 pub use pipeline::{
-    analyse, calibrate_jointly, calibrate_session, check_calibratable, model, model_with, CalibrateOptions, CalibrationReport, FitReport,
-    SessionData,
+    analyse, calibrate_jointly, calibrate_jointly_until, calibrate_session, check_calibratable, model, model_with, CalibrateOptions,
+    CalibrationReport, FitReport, SessionData,
 };
 pub use rowdyn_session::Assumed;
 pub use strokes::{SegmentStrokes, SegmentedStrokes, StrokesReport};

@@ -1,8 +1,10 @@
 //! The steps under [`crate::Session`]'s methods: model, analyse, calibrate,
 //! fit the model parameters.
 
+use std::sync::atomic::AtomicBool;
+
 use rowdyn_calibration::{
-    bootstrap_with_progress, calibrate_joint, fit_parameters, kinematic_model, BootstrapSettings, Calibration, CalibrationSettings,
+    bootstrap_until, calibrate_joint, fit_parameters, kinematic_model, BootstrapSettings, Calibration, CalibrationSettings,
     KinematicSettings, ParameterFit, ParameterFitSettings,
 };
 use rowdyn_dynamics::{Analysis, AnalysisOptions, CorrectionProfile, CrewModel, DataReport, ProcessSettings};
@@ -105,6 +107,21 @@ pub fn calibrate_jointly(
     options: &CalibrateOptions,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<CalibrationReport, Error> {
+    calibrate_jointly_until(sessions, options, progress, &AtomicBool::new(false))
+}
+
+/// [`calibrate_jointly`] whose bootstrap stops as soon as `stop` is set (by
+/// another thread: a front end's Ctrl-C or cancel button).
+///
+/// # Errors
+/// As [`calibrate_jointly`], and [`Error::Calibration`] with
+/// `CalibrationError::Stopped` once stopped.
+pub fn calibrate_jointly_until(
+    sessions: &[&Session],
+    options: &CalibrateOptions,
+    progress: &(dyn Fn(usize) + Sync),
+    stop: &AtomicBool,
+) -> Result<CalibrationReport, Error> {
     let mut models = Vec::with_capacity(sessions.len());
     for session in sessions {
         let model = session.model()?;
@@ -112,7 +129,7 @@ pub fn calibrate_jointly(
         models.push((session.name(), CrewModel { correction_profile: options.profile, ..model.clone() }));
     }
     let pairs: Vec<(&str, &CrewModel)> = models.iter().map(|(n, m)| (*n, m)).collect();
-    let mut calibration = solve(&pairs, options, progress)?;
+    let mut calibration = solve(&pairs, options, progress, stop)?;
     if sessions.len() == 1 {
         calibration.sessions = None;
     }
@@ -128,9 +145,14 @@ pub fn calibrate_jointly(
     Ok(CalibrationReport { correction_profile: options.profile, calibration, data })
 }
 
-fn solve(sessions: &[(&str, &CrewModel)], options: &CalibrateOptions, progress: &(dyn Fn(usize) + Sync)) -> Result<Calibration, Error> {
+fn solve(
+    sessions: &[(&str, &CrewModel)],
+    options: &CalibrateOptions,
+    progress: &(dyn Fn(usize) + Sync),
+    stop: &AtomicBool,
+) -> Result<Calibration, Error> {
     Ok(match &options.bootstrap {
-        Some(boot) if boot.resamples > 0 => bootstrap_with_progress(sessions, &options.settings, boot, progress)?,
+        Some(boot) if boot.resamples > 0 => bootstrap_until(sessions, &options.settings, boot, progress, stop)?,
         _ => calibrate_joint(sessions, &options.settings)?,
     })
 }
@@ -170,7 +192,7 @@ pub fn calibrate_session(
 ) -> Result<Calibration, Error> {
     check_calibratable(session, model)?;
     let options = CalibrateOptions { settings: *settings, bootstrap: resamples.cloned(), profile: model.correction_profile };
-    let mut result = solve(&[(session.name.as_str(), model)], &options, &|_| {}).map_err(|e| match e {
+    let mut result = solve(&[(session.name.as_str(), model)], &options, &|_| {}, &AtomicBool::new(false)).map_err(|e| match e {
         Error::Calibration(source) => Error::Calibrate { path: session.manifest_path.clone(), source },
         other => other,
     })?;

@@ -383,8 +383,8 @@ def calibrate(
     Raises
     ------
     KeyboardInterrupt
-        On Ctrl-C, within about 0.1 s (a bootstrap then finishes on its
-        own thread, its result dropped).
+        On Ctrl-C, within about 0.1 s (the bootstrap's workers stop at
+        the next resample).
     ValueError, TypeError
         A bad argument, naming it.
 
