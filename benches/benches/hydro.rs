@@ -24,10 +24,8 @@ fn bench_hydro(c: &mut Criterion) {
         })
     });
     let seat = |n| Seat::new(n).expect("a seat");
-    let axis = |rower: usize, param: Param, span: f64| Axis {
-        seat: seat(rower),
-        param,
-        values: (0..9).map(|k| -span + 2.0 * span * k as f64 / 8.0).collect(),
+    let axis = |rower: usize, param: Param, span: f64| {
+        Axis::new(seat(rower), param, (0..9).map(|k| -span + 2.0 * span * k as f64 / 8.0).collect())
     };
     let grid = Grid::new(
         vec![

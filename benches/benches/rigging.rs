@@ -25,10 +25,8 @@ fn bench_rigging(c: &mut Criterion) {
         })
     });
     let rigging = RiggingModel::thesis(&model, &correction).expect("rigging");
-    let axis = |rower: usize, param: Param, span: f64| Axis {
-        seat: seats[rower - 1],
-        param,
-        values: (0..41).map(|k| -span + 2.0 * span * k as f64 / 40.0).collect(),
+    let axis = |rower: usize, param: Param, span: f64| {
+        Axis::new(seats[rower - 1], param, (0..41).map(|k| -span + 2.0 * span * k as f64 / 40.0).collect())
     };
     let grid = Grid::new(
         vec![

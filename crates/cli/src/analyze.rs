@@ -6,6 +6,7 @@ use rowdyn::dynamics::{AnalysisOptions, BoatAccelResult, NEGATIVE_SKILL_NOTE};
 use rowdyn::{AnalysisReport, Cell, OpenOptions, SegmentedReport, Session, Table};
 
 use crate::output::{cell, say, write_json};
+use crate::text_table::{TextColumn, TextTable};
 
 /// Arguments of `analyze`.
 #[derive(Debug, clap::Args)]
@@ -38,6 +39,10 @@ pub struct AnalyzeArgs {
     /// release slips start and end; default 100 N sculling, 200 N sweep.
     #[arg(long, value_name = "N", value_parser = crate::checks::slip_threshold)]
     slip_threshold_n: Option<f64>,
+    /// Print every table row on one line, however wide (default: tables
+    /// split into seat blocks and text wrapped to 100 columns).
+    #[arg(long)]
+    pub wide: bool,
 }
 
 /// Runs `analyze`.
@@ -100,7 +105,7 @@ fn method_name(method: &Cell) -> String {
 }
 
 fn print_boat_methods(table: &Table, sd_mps2: f64) {
-    say!("boat acceleration             RMSE (m/s²)   skill   (skill = 1 − RMSE/SD, SD of the measured stroke {sd_mps2:.3} m/s²)");
+    say!("boat acceleration             RMSE (m/s²)   skill   (skill = 1 − RMSE/SD; measured SD {sd_mps2:.3} m/s²)");
     for row in &table.rows {
         let [method, rmse, skill, note] = row.as_slice() else { continue };
         let note = match note {
@@ -112,18 +117,24 @@ fn print_boat_methods(table: &Table, sd_mps2: f64) {
     }
 }
 
+/// The rower-motion methods: per seat the return error (cm), then the
+/// `m_sys` RMSE and skill each method gives, in seat blocks that fit.
 fn print_rower_methods(table: &Table, report: &AnalysisReport) {
-    let seats: Vec<String> = report.seats.iter().map(|s| format!("seat {s}")).collect();
-    say!("rower motion   return error (cm): {}   m_sys RMSE (m/s²)  skill", seats.join("  "));
+    say!("rower motion: return error per seat (cm), and the m_sys boat acceleration each gives");
     let n = report.seats.len();
-    for row in &table.rows {
-        let name = method_name(&row[0]);
-        if let Cell::Skipped(_) = &row[1] {
-            say!("  {name:<9} {}", row[1]);
-            continue;
-        }
-        let cells: Vec<String> = row[1..=n].iter().map(|c| format!("{:>7.2}", c.value().unwrap_or(f64::NAN))).collect();
-        say!("  {name:<9} {}   {:>9}  {}", cells.join(" "), row[n + 1], skill_cell(&row[n + 2]));
+    let (skipped, rows): (Vec<&Vec<Cell>>, Vec<&Vec<Cell>>) =
+        table.rows.iter().partition(|row| matches!(row.get(1), Some(Cell::Skipped(_))));
+    let mut text = TextTable::new("seats").key(TextColumn::left("method", rows.iter().map(|row| method_name(&row[0])).collect()));
+    for (i, seat) in report.seats.iter().enumerate() {
+        let cells = rows.iter().map(|row| format!("{:.2}", row[1 + i].value().unwrap_or(f64::NAN))).collect();
+        text = text.group(seat.to_string(), vec![TextColumn::right(format!("seat {seat}"), cells)]);
+    }
+    let text = text
+        .tail(TextColumn::right("m_sys RMSE (m/s²)", rows.iter().map(|row| row[n + 1].to_string()).collect()))
+        .tail(TextColumn::left("skill", rows.iter().map(|row| skill_cell(&row[n + 2])).collect()));
+    text.print();
+    for row in skipped {
+        say!("  {:<9} {}", method_name(&row[0]), row[1]);
     }
 }
 
@@ -131,7 +142,7 @@ fn print_summary(name: &str, report: &AnalysisReport) {
     let a = &report.analysis;
     say!("{name}");
     say!(
-        "strokes: {} detected, {} kept, {} dropped · rate {:.1} str/min · period {:.3} s · {} samples per stroke",
+        "strokes: {} detected, {} kept, {} dropped · {:.1} str/min · period {:.3} s · {} samples per stroke",
         a.strokes.detected,
         a.strokes.kept,
         a.strokes.dropped,
@@ -200,13 +211,28 @@ fn print_synchrony(report: &AnalysisReport) {
         return;
     };
     say!();
-    say!("synchrony, relative to the stroke seat {} (mean ± SD over the strokes; + = later):", first.relative_to_seat);
-    say!("  seat   catch (ms)    finish (ms)   peak force (ms)  70 % of peak (ms)  catch→70 % (ms)  angle at peak (°)  strokes");
-    for row in &report.synchrony_table().rows {
-        let [seat, catch, finish, peak, at_70, rise, angle, Cell::Count { value, note }] = row.as_slice() else { continue };
-        let note = note.as_ref().map(|n| format!(" ({n})")).unwrap_or_default();
-        say!("  {seat:>4}  {catch:>12}  {finish:>12}  {peak:>15}  {at_70:>17}  {rise:>15}  {angle:>17}  {value:>7}{note}");
-    }
+    say!("synchrony, relative to the stroke seat {} (mean ± SD over the strokes; + = later; ms but the angle):", first.relative_to_seat);
+    let rows = report.synchrony_table().rows;
+    let column = |header: &str, k: usize| {
+        TextColumn::right(header, rows.iter().map(|row| row.get(k).map(ToString::to_string).unwrap_or_default()).collect())
+    };
+    let strokes = rows
+        .iter()
+        .map(|row| match row.get(7) {
+            Some(Cell::Count { value, note }) => format!("{value}{}", note.as_ref().map(|n| format!(" ({n})")).unwrap_or_default()),
+            other => other.map(ToString::to_string).unwrap_or_default(),
+        })
+        .collect();
+    TextTable::new("seats")
+        .key(column("seat", 0))
+        .lead(column("catch", 1))
+        .lead(column("finish", 2))
+        .lead(column("peak force", 3))
+        .lead(column("70 % of peak", 4))
+        .lead(column("catch→70 %", 5))
+        .lead(column("angle at peak (°)", 6))
+        .lead(TextColumn::left("strokes", strokes))
+        .print();
     match (&a.signatures, &a.signatures_skipped) {
         (Some(sig), _) => {
             let cells: Vec<String> =
@@ -230,15 +256,16 @@ fn print_segments(name: &str, result: &SegmentedReport) {
         t.in_segments
     );
     say!();
-    say!("  start (s)    end (s)  strokes  rate (str/min)  speed (m/s)  m_sys RMSE (skill)  f_foots RMSE (skill)  kinematic RMSE (skill, cv)");
+    say!("boat acceleration per method: m_sys and f_foots RMSE (skill), m/s²; kinematic RMSE (skill, cv):");
     let pair = |r: &BoatAccelResult| match (r.rmse_mps2, r.skill) {
         (Some(e), Some(s)) => format!("{e:.3} ({s:+.2}{})", if s < 0.0 { "!" } else { "" }),
         (Some(e), None) => format!("{e:.3}"),
         _ => "—".to_owned(),
     };
     let mut negative = false;
+    let mut methods: [Vec<String>; 3] = Default::default();
     for r in &result.segments {
-        let (m_sys, f_foots, kinematic) = match &r.boat_accel {
+        let cells = match &r.boat_accel {
             Some(b) => {
                 negative |= [&b.m_sys, &b.f_foots, &b.m_sys_kinematic].iter().any(|x| x.skill.is_some_and(|s| s < 0.0));
                 let cv = b.kinematic_cross_validated_skill.map_or(String::new(), |s| format!(", {s:+.2}"));
@@ -246,23 +273,31 @@ fn print_segments(name: &str, result: &SegmentedReport) {
                     (Some(e), Some(s)) => format!("{e:.3} ({s:+.2}{cv})"),
                     _ => "—".to_owned(),
                 };
-                (pair(&b.m_sys), pair(&b.f_foots), kinematic)
+                [pair(&b.m_sys), pair(&b.f_foots), kinematic]
             }
-            None => ("—".to_owned(), "—".to_owned(), "—".to_owned()),
+            None => ["—".to_owned(), "—".to_owned(), "—".to_owned()],
         };
-        say!(
-            "  {:>9.1}  {:>9.1}  {:>7}  {:>14.1}  {:>11}  {:>18}  {:>20}  {:>26}{}",
-            r.start_s,
-            r.end_s,
-            r.strokes,
-            r.rate_spm,
-            cell(r.mean_speed_mps, 3),
-            m_sys,
-            f_foots,
-            kinematic,
-            r.skipped.as_deref().map(|s| format!("  skipped: {s}")).unwrap_or_default()
-        );
+        for (column, cell) in methods.iter_mut().zip(cells) {
+            column.push(cell);
+        }
     }
+    let column =
+        |header: &str, cell: &dyn Fn(&rowdyn::SegmentRow) -> String| TextColumn::right(header, result.segments.iter().map(cell).collect());
+    let [m_sys, f_foots, kinematic] = methods;
+    TextTable::new("segments")
+        .key(column("start (s)", &|r| format!("{:.1}", r.start_s)))
+        .lead(column("end (s)", &|r| format!("{:.1}", r.end_s)))
+        .lead(column("strokes", &|r| r.strokes.to_string()))
+        .lead(column("str/min", &|r| format!("{:.1}", r.rate_spm)))
+        .lead(column("m/s", &|r| cell(r.mean_speed_mps, 3)))
+        .lead(TextColumn::right("m_sys", m_sys))
+        .lead(TextColumn::right("f_foots", f_foots))
+        .lead(TextColumn::right("kinematic", kinematic))
+        .lead(TextColumn::left(
+            "",
+            result.segments.iter().map(|r| r.skipped.as_deref().map(|s| format!("skipped: {s}")).unwrap_or_default()).collect(),
+        ))
+        .print();
     if negative {
         say!("  (!: negative skill, {NEGATIVE_SKILL_NOTE})");
     }

@@ -49,12 +49,12 @@ pub fn print_blade_section(b: &BladeSection) {
         _ => String::new(),
     };
     say!(
-        "  energy per stroke (J): W_handle {}  W_slip {}  W_prop {}  W_drag {}  W_crew {}  closure {}{closure_share}",
+        "  energy per stroke (J): W_handle {} W_slip {} W_prop {} W_drag {} W_crew {}",
         cell(b.w_handle_j, 1),
         cell(b.w_slip_j, 1),
         cell(b.w_prop_j, 1),
         cell(b.w_drag_j, 1),
-        cell(b.w_crew_j, 1),
-        cell(b.closure_j, 1)
+        cell(b.w_crew_j, 1)
     );
+    say!("  closure W_handle − W_slip − W_drag − W_crew: {} J{closure_share}", cell(b.closure_j, 1));
 }

@@ -84,6 +84,13 @@ pub struct CalibrateArgs {
     /// cross a hole in the time axis (the manifest's `bad_data: DropStrokes`).
     #[arg(long)]
     drop_bad_strokes: bool,
+    /// Print every table row on one line, however wide (default: tables
+    /// split into seat blocks and text wrapped to 100 columns).
+    #[arg(long)]
+    pub wide: bool,
+    /// The cap on `--bootstrap`.
+    #[command(flatten)]
+    pub caps: crate::limits::ResampleCap,
 }
 
 /// Opens every session; refuses outputs that are inputs.

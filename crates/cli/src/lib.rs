@@ -27,3 +27,4 @@ pub mod serve;
 pub mod strokes;
 pub mod sweep;
 pub mod synth;
+pub mod text_table;

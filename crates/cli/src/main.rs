@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use rowdyn_cli::limits::GivenCaps;
 
 use rowdyn_cli::{analyze, calibrate, init, lineup, report, serve, strokes, sweep, synth};
 
@@ -15,15 +16,46 @@ use rowdyn_cli::{analyze, calibrate, init, lineup, report, serve, strokes, sweep
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// Most bootstrap resamples a command may be asked for.
-    #[arg(long, global = true, value_name = "N", default_value_t = rowdyn_cli::limits::WorkLimits::DEFAULT_MAX_RESAMPLES)]
-    max_resamples: usize,
-    /// Most worker threads (default: 4 per core, at least 16).
-    #[arg(long, global = true, value_name = "N")]
+    // The work limits before the command's name, where they were global
+    // flags: still read, hidden from the help pages (each command lists the
+    // caps it has; docs/cli.md).
+    #[arg(long, value_name = "N", hide = true)]
+    max_resamples: Option<usize>,
+    #[arg(long, value_name = "N", hide = true)]
     max_threads: Option<usize>,
-    /// Most samples a synthetic twin may record.
-    #[arg(long, global = true, value_name = "N", default_value_t = rowdyn_cli::limits::WorkLimits::DEFAULT_MAX_SAMPLES)]
-    max_samples: u64,
+    #[arg(long, value_name = "N", hide = true)]
+    max_samples: Option<u64>,
+}
+
+impl Cli {
+    /// The caps given before the command's name.
+    fn caps_before(&self) -> GivenCaps {
+        GivenCaps { resamples: self.max_resamples, threads: self.max_threads, samples: self.max_samples }
+    }
+}
+
+impl Command {
+    /// The caps given to the command itself (only the ones it has).
+    fn caps(&self) -> GivenCaps {
+        match self {
+            Command::Calibrate(args) => GivenCaps { resamples: args.caps.max_resamples, ..GivenCaps::default() },
+            Command::Report(args) => GivenCaps { resamples: args.caps.max_resamples, ..GivenCaps::default() },
+            Command::Sweep(args) => GivenCaps { threads: args.caps.max_threads, ..GivenCaps::default() },
+            Command::Synth { caps, .. } => GivenCaps { samples: caps.max_samples, ..GivenCaps::default() },
+            _ => GivenCaps::default(),
+        }
+    }
+
+    /// `--wide`, of the commands with text tables.
+    fn wide(&self) -> bool {
+        match self {
+            Command::Analyze(args) => args.wide,
+            Command::Calibrate(args) => args.wide,
+            Command::Strokes(args) => args.wide,
+            Command::Sweep(args) => args.wide,
+            _ => false,
+        }
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -71,6 +103,9 @@ enum Command {
         /// Leave out the foot-stretcher and seat channels (a boat with gate sensors only).
         #[arg(long)]
         gates_only: bool,
+        /// The cap on the twin's samples.
+        #[command(flatten)]
+        caps: rowdyn_cli::limits::SampleCap,
     },
 }
 
@@ -81,11 +116,8 @@ fn main() -> ExitCode {
     if !matches!(cli.command, Command::Serve(_)) {
         rowdyn_cli::output::install_interrupt_handler();
     }
-    rowdyn_cli::limits::set(rowdyn_cli::limits::WorkLimits {
-        max_resamples: cli.max_resamples,
-        max_threads: cli.max_threads.unwrap_or_else(rowdyn_cli::limits::WorkLimits::default_max_threads),
-        max_samples: cli.max_samples,
-    });
+    rowdyn_cli::limits::set(cli.command.caps().over(cli.caps_before()));
+    rowdyn_cli::output::set_wide(cli.command.wide());
     let result = match cli.command {
         Command::Analyze(args) => analyze::run(&args),
         Command::Init(args) => init::run(&args),
@@ -97,7 +129,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(&args),
         Command::Report(args) => report::run(&args),
         Command::Serve(args) => serve::run(&args),
-        Command::Synth { crew, out, format, markers, gates_only } => synth::run(&crew, &out, format, markers, gates_only),
+        Command::Synth { crew, out, format, markers, gates_only, .. } => synth::run(&crew, &out, format, markers, gates_only),
     };
     // A result written to a full disk or a closed terminal is no result.
     let result = result.and_then(|()| rowdyn_cli::output::finish_stdout());

@@ -41,8 +41,7 @@ pub(crate) use say;
 /// (`2>/dev/full`) must not panic the run; the result still counts.
 macro_rules! note {
     ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stderr(), $($arg)*);
+        $crate::output::stderr_line(format_args!($($arg)*));
     }};
 }
 pub(crate) use note;
@@ -57,15 +56,81 @@ static STDOUT_ERROR: Mutex<Option<String>> = Mutex::new(None);
 /// Standard output was closed by the reader: stop writing to it.
 static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
 
-/// Writes one line to standard output (the `say!` macro).
+/// The text width of this run's summaries: [`TEXT_WIDTH`] unless `--wide`.
+static WIDE: AtomicBool = AtomicBool::new(false);
+
+/// Columns a text summary keeps to (issue 30): tables are split into seat
+/// blocks to fit ([`crate::text_table`]), prose is wrapped at spaces.
+pub const TEXT_WIDTH: usize = 100;
+
+/// `--wide`: every table on one line per row, nothing wrapped.
+pub fn set_wide(wide: bool) {
+    WIDE.store(wide, Ordering::Relaxed);
+}
+
+/// The width to keep to, `None` under `--wide`.
+pub fn text_width() -> Option<usize> {
+    (!WIDE.load(Ordering::Relaxed)).then_some(TEXT_WIDTH)
+}
+
+/// Writes one line to standard output (the `say!` macro), wrapped to
+/// [`text_width`].
 pub fn stdout_line(args: std::fmt::Arguments<'_>) {
     if STDOUT_CLOSED.load(Ordering::Relaxed) {
         return;
     }
+    let text = fit_line(&args.to_string());
     let mut out = std::io::stdout().lock();
-    if let Err(e) = out.write_fmt(args).and_then(|()| out.write_all(b"\n")) {
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.write_all(b"\n")) {
         note_stdout_error(&e);
     }
+}
+
+/// Writes one line to standard error (the `note!` macro), wrapped to
+/// [`text_width`]; a failing standard error is ignored.
+pub fn stderr_line(args: std::fmt::Arguments<'_>) {
+    let text = fit_line(&args.to_string());
+    let _ = writeln!(std::io::stderr(), "{text}");
+}
+
+/// A line of text as it is printed: unchanged within [`text_width`], else
+/// broken at spaces into lines of at most that width (a longer word — a
+/// path — stays whole), each continuation indented two more than the line.
+pub fn fit_line(text: &str) -> String {
+    match text_width() {
+        Some(width) if text.lines().any(|l| l.chars().count() > width) => {
+            text.lines().map(|l| hang(l, width).join("\n")).collect::<Vec<_>>().join("\n")
+        }
+        _ => text.to_owned(),
+    }
+}
+
+/// One line broken at spaces into lines of at most `width` characters,
+/// continuations indented by the line's own indent plus two; the spaces
+/// between words within a line are kept (aligned columns stay aligned).
+fn hang(line: &str, width: usize) -> Vec<String> {
+    let indent = line.chars().take_while(|c| *c == ' ').count();
+    let continuation = " ".repeat((indent + 2).min(width / 2));
+    let mut lines = vec![line[..indent].to_owned()];
+    let mut rest = &line[indent..];
+    while !rest.is_empty() {
+        // The next word and the spaces before it.
+        let gap = rest.len() - rest.trim_start_matches(' ').len();
+        let word_len = rest[gap..].find(' ').unwrap_or(rest.len() - gap);
+        let (spaces, word) = (&rest[..gap], &rest[gap..gap + word_len]);
+        rest = &rest[gap + word_len..];
+        let Some(current) = lines.last_mut() else { break };
+        let bare = current.trim_start().is_empty();
+        if !bare && current.chars().count() + spaces.chars().count() + word.chars().count() > width {
+            lines.push(format!("{continuation}{word}"));
+        } else {
+            if !bare {
+                current.push_str(spaces);
+            }
+            current.push_str(word);
+        }
+    }
+    lines
 }
 
 fn note_stdout_error(e: &std::io::Error) {
@@ -427,6 +492,19 @@ mod tests {
         assert!(kept, "the link to the device was replaced by a file");
         assert_eq!(std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(99), 1, "no temporary file left");
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_long_line_is_broken_at_spaces_with_a_hanging_indent() {
+        let line = format!("  note: {}", "word ".repeat(40).trim_end());
+        let lines = hang(&line, 40);
+        assert!(lines.len() > 1 && lines.iter().all(|l| l.chars().count() <= 40), "{lines:?}");
+        assert!(lines[0].starts_with("  note: word") && lines[1].starts_with("    word"), "{lines:?}");
+        assert_eq!(lines.join(" ").split_whitespace().count(), line.split_whitespace().count());
+        // Aligned spaces inside a line are kept; a word longer than the width stays whole.
+        assert_eq!(hang("a   b", 40), ["a   b"]);
+        let path = format!("x {}", "/p".repeat(30));
+        assert_eq!(hang(&path, 20), ["x".to_owned(), format!("  {}", "/p".repeat(30))]);
     }
 
     #[test]

@@ -26,6 +26,9 @@ pub struct ReportArgs {
     /// start and end; default 100 N sculling, 200 N sweep.
     #[arg(long, value_name = "N", value_parser = crate::checks::slip_threshold)]
     slip_threshold_n: Option<f64>,
+    /// The cap on `--resamples`.
+    #[command(flatten)]
+    pub caps: crate::limits::ResampleCap,
 }
 
 /// Runs `report`.

@@ -9,6 +9,7 @@ use rowdyn::dynamics::StrokeByStroke;
 use rowdyn::{OpenOptions, Session};
 
 use crate::output::{cell, say, write_json};
+use crate::text_table::{TextColumn, TextTable};
 
 /// Arguments of `strokes`.
 #[derive(Debug, clap::Args)]
@@ -33,6 +34,10 @@ pub struct StrokesArgs {
     /// release slips start and end; default 100 N sculling, 200 N sweep.
     #[arg(long, value_name = "N", value_parser = crate::checks::slip_threshold)]
     slip_threshold_n: Option<f64>,
+    /// Print every table row on one line, however wide (default: tables
+    /// split into seat blocks and text wrapped to 100 columns).
+    #[arg(long)]
+    pub wide: bool,
 }
 
 /// Runs `strokes`.
@@ -103,6 +108,10 @@ pub fn csv_header(strokes: &StrokeByStroke, segments: bool) -> String {
     for s in &strokes.seats {
         let _ = write!(h, ",catch_r{s}_ms");
     }
+    // Added after the first columns, so that readers by position keep theirs.
+    for s in &strokes.seats {
+        let _ = write!(h, ",peak_gate_force_r{s}_n");
+    }
     h
 }
 
@@ -131,6 +140,9 @@ fn write_csv(path: &Path, parts: &[(Option<usize>, &StrokeByStroke)]) -> anyhow:
             for c in &r.catch_ms {
                 let _ = write!(out, ",{}", opt(*c));
             }
+            for f in &r.peak_gate_force_n {
+                let _ = write!(out, ",{f}");
+            }
             out.push('\n');
         }
     }
@@ -149,41 +161,46 @@ fn print_coach(coach: Option<&rowdyn::dynamics::CoachTable>, skipped: Option<&st
     }
 }
 
+/// The strokes' table: the stroke's own columns, then per seat her handle
+/// work, peak handle and gate force (⊥ the oar) and catch relative to the
+/// stroke seat, in seat blocks that fit the text width.
+fn stroke_table(s: &StrokeByStroke) -> TextTable {
+    let column = |header: &str, value: &dyn Fn(&rowdyn::dynamics::StrokeRow) -> String| {
+        TextColumn::right(header, s.rows.iter().map(value).collect())
+    };
+    let mut table = TextTable::new("seats")
+        .key(column("stroke", &|r| r.stroke.to_string()))
+        .lead(column("start s", &|r| format!("{:.2}", r.start_s)))
+        .lead(column("spm", &|r| format!("{:.1}", r.rate_spm)))
+        .lead(column("m/s", &|r| format!("{:.3}", r.mean_speed_mps)))
+        .lead(column("RMSE", &|r| cell(r.m_sys_rmse_mps2, 2)))
+        .lead(column("skill", &|r| cell(r.skill, 2)));
+    for (i, seat) in s.seats.iter().enumerate() {
+        let mut columns = vec![
+            column(&format!("W{seat}"), &|r| format!("{:.0}", r.work_j[i])),
+            column(&format!("Fh{seat}"), &|r| format!("{:.0}", r.peak_force_n[i])),
+            column(&format!("Fg{seat}"), &|r| format!("{:.0}", r.peak_gate_force_n[i])),
+        ];
+        if *seat != s.stroke_seat {
+            columns.push(column(&format!("c{seat}"), &|r| cell(r.catch_ms[i], 1)));
+        }
+        table = table.group(seat.to_string(), columns);
+    }
+    table
+}
+
 fn print_table(s: &StrokeByStroke) {
     say!(
-        "strokes: {} detected, {} kept ({} evaluated, {} skipped), {} dropped · m_sys rower motion: {} · speed from {}",
+        "strokes: {} detected, {} kept ({} evaluated, {} skipped), {} dropped",
         s.detected,
         s.kept,
         s.rows.len(),
         s.skipped.len(),
-        s.dropped,
-        s.rower_motion,
-        s.speed_source
+        s.dropped
     );
-    let seats: Vec<String> = s.seats.iter().map(|seat| format!("W{seat} (J)")).collect();
-    let catches: Vec<String> = s.seats.iter().filter(|seat| **seat != s.stroke_seat).map(|seat| format!("c{seat} (ms)")).collect();
-    say!("  stroke   start (s)  rate  speed (m/s)  {}  RMSE  skill  {}", seats.join("  "), catches.join("  "));
-    for r in &s.rows {
-        let work: Vec<String> = r.work_j.iter().zip(&seats).map(|(w, h)| format!("{w:>width$.0}", width = h.len())).collect();
-        let catch: Vec<String> = r
-            .catch_ms
-            .iter()
-            .zip(&s.seats)
-            .filter(|(_, seat)| **seat != s.stroke_seat)
-            .map(|(c, _)| format!("{:>7}", cell(*c, 1)))
-            .collect();
-        say!(
-            "  {:>6}  {:>10.2}  {:>4.1}  {:>11.3}  {}  {:>4}  {:>5}  {}",
-            r.stroke,
-            r.start_s,
-            r.rate_spm,
-            r.mean_speed_mps,
-            work.join("  "),
-            cell(r.m_sys_rmse_mps2, 2),
-            cell(r.skill, 2),
-            catch.join("  ")
-        );
-    }
+    say!("m_sys rower motion: {} · speed from {}", s.rower_motion, s.speed_source);
+    say!("per seat: W handle work (J), peak force ⊥ oar at handle Fh and gate Fg (N), c catch vs seat {} (ms)", s.stroke_seat);
+    stroke_table(s).print();
     for k in &s.skipped {
         say!("  {:>6}  {:>10.2}  skipped: {}", k.stroke, k.start_s, k.reason);
     }

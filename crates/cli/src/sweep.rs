@@ -4,7 +4,7 @@ use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
 use anyhow::Context;
-use rowdyn::rigging::{AxisName, Bound, EnergyAudit, RefinedBest, RiggingError, SweepProgress};
+use rowdyn::rigging::{Bound, EnergyAudit, Mode, RefinedBest, RiggingError, SweepProgress};
 use rowdyn::table::change_text;
 use rowdyn::{PreparedSweep, SweepReport};
 
@@ -37,6 +37,10 @@ pub struct SweepArgs {
     /// The two axes of the heat maps, by column name (default: the first two).
     #[arg(long, value_name = "X,Y", value_delimiter = ',')]
     heatmap: Option<Vec<String>>,
+    /// A one-axis sweep's line plot: the modes to draw a line of (default:
+    /// the sweep file's own), e.g. `Hydrodynamic,ForceConstrained`.
+    #[arg(long, value_name = "MODE,…", value_delimiter = ',', value_parser = parse_mode)]
+    modes: Option<Vec<Mode>>,
     /// The table's columns: names and the groups default, all, axes, work,
     /// audit, band, comma-separated (default: `default`; docs/cli.md).
     #[arg(long, value_name = "SPEC", conflicts_with = "optimise")]
@@ -44,6 +48,25 @@ pub struct SweepArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
+    /// Print every table row on one line, however wide (default: tables
+    /// split into seat blocks and text wrapped to 100 columns).
+    #[arg(long)]
+    pub wide: bool,
+    /// The cap on `--threads`.
+    #[command(flatten)]
+    pub caps: crate::limits::ThreadCap,
+}
+
+/// A mode by its name in sweep files.
+fn parse_mode(name: &str) -> Result<Mode, String> {
+    const MODES: [Mode; 4] = [Mode::Hydrodynamic, Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag];
+    MODES.into_iter().find(|m| m.name() == name).ok_or_else(|| format!("one of {}", MODES.map(Mode::name).join(", ")))
+}
+
+/// What `--plots` draws: heat maps over two axes, or a one-axis sweep's line.
+enum Plots {
+    HeatMaps(usize, usize),
+    Line,
 }
 
 /// Runs `sweep`.
@@ -60,6 +83,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     crate::checks::plots_folder(args.plots.as_deref())?;
     if args.heatmap.is_some() && args.plots.is_none() {
         return Err(UsageError("--heatmap needs --plots DIR".to_owned()).into());
+    }
+    if args.modes.is_some() && args.plots.is_none() {
+        return Err(UsageError("--modes needs --plots DIR (the line plot of a one-axis sweep)".to_owned()).into());
     }
     let threads = crate::limits::threads(args.threads)?;
     let prepared = PreparedSweep::load(&args.sweep)?;
@@ -88,15 +114,18 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let grid = &prepared.grid;
     // Everything that can be refused is refused before the table is written.
     let columns = prepared.columns(args.columns.as_deref()).map_err(|e| UsageError(format!("--columns: {e}")))?;
-    let heat_axes = match (&args.plots, &args.heatmap) {
+    let plots = match (&args.plots, &args.heatmap) {
         (None, _) => None,
-        (Some(_), Some(axes)) if axes.len() == 2 => Some((prepared.axis(&axes[0])?, prepared.axis(&axes[1])?)),
+        (Some(_), Some(axes)) if axes.len() == 2 => Some(Plots::HeatMaps(prepared.axis(&axes[0])?, prepared.axis(&axes[1])?)),
         (Some(_), Some(_)) => return Err(UsageError("--heatmap takes two axis names, e.g. r1_inboard,r2_inboard".to_owned()).into()),
-        (Some(_), None) if grid.axes.len() >= 2 => Some((0, 1)),
-        (Some(_), None) => anyhow::bail!("{}: a heat map needs two axes; the sweep has {}", args.sweep.display(), grid.axes.len()),
+        (Some(_), None) if grid.axes.len() >= 2 => Some(Plots::HeatMaps(0, 1)),
+        (Some(_), None) => Some(Plots::Line),
     };
-    if heat_axes.is_some_and(|(x, y)| x == y) {
+    if matches!(plots, Some(Plots::HeatMaps(x, y)) if x == y) {
         return Err(UsageError("--heatmap needs two different axes".to_owned()).into());
+    }
+    if args.modes.is_some() && !matches!(plots, Some(Plots::Line)) {
+        return Err(UsageError(format!("--modes: a line plot needs a sweep of one axis; this one has {}", grid.axes.len())).into());
     }
     let total = grid.configurations();
     let bar = crate::progress::bar(total, "configurations");
@@ -133,9 +162,12 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         }
     };
     bar.finish_and_clear();
-    if let (Some(dir), Some((x, y))) = (&args.plots, heat_axes) {
-        let maps = rowdyn_report::sweep_figures(&prepared.slice(x, y)?);
-        let written = write_figures(&maps, dir)?;
+    if let (Some(dir), Some(plots)) = (&args.plots, plots) {
+        let figures = match plots {
+            Plots::HeatMaps(x, y) => rowdyn_report::sweep_figures(&prepared.slice(x, y)?).to_vec(),
+            Plots::Line => vec![rowdyn_report::sweep_line_figure(&prepared.line(args.modes.as_deref().unwrap_or_default())?)],
+        };
+        let written = write_figures(&figures, dir)?;
         crate::output::note!("wrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
     }
     let refined = if args.refine { Some(prepared.refine(threads)?) } else { None };
@@ -165,7 +197,7 @@ fn print_summary(report: &SweepReport) {
         report.configurations_per_s
     );
     crate::output::note!(
-        "mode {} · baseline mean speed {:.4} m/s (rower motion: {}{})",
+        "mode {} · baseline {:.4} m/s (rower motion: {}{})",
         s.mode.name(),
         s.baseline_mean_speed_mps,
         s.rower_motion,
@@ -194,12 +226,12 @@ fn print_summary(report: &SweepReport) {
         let changes: Vec<String> =
             report.columns.iter().zip(&best.values).zip(&report.params).map(|((c, v), p)| format!("{c} {}", change_text(*p, *v))).collect();
         crate::output::note!(
-            "fastest: {} → {:.4} m/s ({:+.4} m/s), handle work {} J",
+            "fastest: {} → {:.4} m/s ({:+.4} m/s)",
             changes.join(", "),
             best.mean_speed_mps,
-            best.mean_speed_mps - s.baseline_mean_speed_mps,
-            best.work_j.iter().map(|w| format!("{w:.0}")).collect::<Vec<_>>().join(" / ")
+            best.mean_speed_mps - s.baseline_mean_speed_mps
         );
+        crate::output::note!("  handle work {} J", best.work_j.iter().map(|w| format!("{w:.0}")).collect::<Vec<_>>().join(" / "));
         if let Some(band) = &best.mean_speed_change_band {
             crate::output::note!("  over the mean speed's band: {}", band_text(band));
         }
@@ -274,7 +306,7 @@ fn print_refined(label: &str, r: &RefinedBest, baseline: f64) {
                 Bound::Upper => " (on the upper bound)",
                 _ => "",
             };
-            format!("{} {}{edge}", AxisName { seat: a.seat, param: a.param }, change_text(a.param, a.value_m))
+            format!("{} {}{edge}", a.name(), change_text(a.param, a.value_m))
         })
         .collect();
     crate::output::note!("{label}: {} → {:.4} m/s ({:+.4} m/s)", axes.join(", "), r.mean_speed_mps, r.mean_speed_mps - baseline);

@@ -363,7 +363,12 @@ fn strokes_writes_one_row_per_kept_stroke() {
     let mut lines = text.lines();
     let header = lines.next().expect("header");
     assert!(header.starts_with("stroke,catch_index,start_s,duration_s,rate_spm,mean_speed_mps,work_r1_j"), "{header}");
-    assert!(header.contains("peak_force_r4_n") && header.contains("m_sys_rmse_mps2,skill") && header.ends_with("catch_r4_ms"), "{header}");
+    assert!(header.contains("peak_force_r4_n") && header.contains("m_sys_rmse_mps2,skill") && header.contains("catch_r4_ms"), "{header}");
+    // The gate forces come after the first columns (docs/cli.md), so readers by position keep those.
+    assert!(
+        header.ends_with("catch_r4_ms,peak_gate_force_r1_n,peak_gate_force_r2_n,peak_gate_force_r3_n,peak_gate_force_r4_n"),
+        "{header}"
+    );
     assert_eq!(lines.count(), rows.len());
     // Segments of a whole outing: a segment column, rows for each.
     let seg = dir.join("segments.csv");

@@ -33,7 +33,7 @@ fn the_readme_main_command_runs_without_a_warning() {
     }
     // Its energy balance closes (docs/model.md §8): the closure printed in
     // the blade section is within 2 % of the handle work.
-    let closure = stdout.lines().find(|l| l.contains("energy per stroke")).unwrap();
+    let closure = stdout.lines().skip_while(|l| !l.contains("energy per stroke")).find(|l| l.contains("closure")).unwrap();
     let share: f64 = closure.rsplit('(').next().unwrap().trim_end_matches([')', '%', ' ']).trim().parse().unwrap();
     assert!(share.abs() <= 2.0, "{closure}");
 }

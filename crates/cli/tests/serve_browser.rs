@@ -301,7 +301,40 @@ fn the_explorer_in_headless_chromium() {
     assert!(browser.text("#session-line").contains("gate sensors only"), "{}", browser.text("#session-line"));
     let eight = browser.text("#mean-speed");
     assert_eq!(eight, sweep_speed(&dir, &gates, "eight", "Axis(rower: 1, param: Inboard, values: [0.0])"), "the eight's baseline speed");
+    // The whole crew's inboard slider +1 cm moves every seat: the speed of a
+    // sweep file's `Axis(rower: All, …)`.
+    browser.script("const r = document.getElementById('crew-inboard_m-range'); r.value = '10'; r.dispatchEvent(new Event('input'));");
+    browser.settle("every seat's inboard +1 cm");
+    let seats = browser.script("return [1,2,3,4,5,6,7,8].map((s) => document.getElementById(`r${s}-inboard_m-range`).value);");
+    assert_eq!(seats, json!(["10", "10", "10", "10", "10", "10", "10", "10"]));
+    let all = sweep_speed(&dir, &gates, "eight-all", "Axis(rower: All, param: Inboard, values: [0.01])");
+    assert_eq!(browser.text("#mean-speed"), all, "the page's whole-crew control against rowdyn sweep's whole-crew axis");
+    assert_ne!(all, eight, "+1 cm on every seat must change the eight's speed at the displayed precision");
     let _ = browser.screenshot(&target_dir().join("serve-screenshot-gates.png"));
     assert_eq!(browser.script("return document.body.dataset.state;"), "ready");
     drop(served);
+
+    // A one-axis sweep's line plot (`sweep --plots`) renders as a drawing.
+    let plots = dir.join("line-plot");
+    std::fs::create_dir_all(&plots).expect("plots dir");
+    let file = dir.join("line.ron");
+    let session = gates.canonicalize().expect("session");
+    std::fs::write(
+        &file,
+        format!(
+            "Sweep(session: {:?}, calibrate: false, grid: [Axis(rower: All, param: Inboard, from: -0.02, to: 0.02, steps: 5)])\n",
+            session.display().to_string()
+        ),
+    )
+    .expect("write");
+    let out = rowdyn().arg("sweep").arg(&file).arg("--out").arg(dir.join("line.csv")).arg("--plots").arg(&plots).output().expect("sweep");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let svg = plots.join("sweep-line.svg").canonicalize().expect("sweep-line.svg");
+    browser.go(&format!("file://{}", svg.display()));
+    let drawn = browser.script(
+        "const l = document.getElementById('sweep-line-Hydrodynamic'); return l ? [l.getTotalLength(), document.documentElement.getBBox().width] : null;",
+    );
+    assert!(drawn[0].as_f64().is_some_and(|len| len > 100.0) && drawn[1].as_f64().is_some_and(|w| w > 300.0), "{drawn}");
+    // (Mostly white paper by design: the line's length is the check; the picture is for a person.)
+    let _ = browser.screenshot(&target_dir().join("sweep-line.png"));
 }

@@ -44,6 +44,10 @@ pub struct StrokeRow {
     pub work_j: Vec<f64>,
     /// Peak handle force ⊥ the oar of each rower, over her oars (N).
     pub peak_force_n: Vec<f64>,
+    /// Peak gate force ⊥ the oar of each rower, `F_pin` (3.5), over her oars
+    /// (N): the force a PowerLine shows, larger than the handle's by the
+    /// lever `(l_in* + l_out*)/l_out*` (3.9).
+    pub peak_gate_force_n: Vec<f64>,
     /// RMSE of the `m_sys` boat acceleration against the measured one (m/s²), (6.1).
     pub m_sys_rmse_mps2: Option<f64>,
     /// `1 − RMSE/SD(measured ẍ_b)` of the `m_sys` model.
@@ -51,6 +55,11 @@ pub struct StrokeRow {
     /// Each rower's catch relative to the stroke seat's, bow first (ms;
     /// `null` where her catch could not be timed).
     pub catch_ms: Vec<Option<f64>>,
+}
+
+/// The peak over the stroke of one force of a rower's oar, over her oars.
+fn peak(rower: &crate::RowerKinetics, force: impl Fn(&crate::OarForces) -> f64) -> f64 {
+    rower.per_oar.iter().map(force).fold(f64::NEG_INFINITY, f64::max) * rower.oars as f64
 }
 
 /// A kept stroke that could not be evaluated, and why.
@@ -219,11 +228,8 @@ impl StrokeByStroke {
                 rate_spm: 60.0 * fs / s.exact_samples(),
                 mean_speed_mps: speed,
                 work_j: one.rowers.iter().map(|r| r.handle_work_j(dt)).collect(),
-                peak_force_n: one
-                    .rowers
-                    .iter()
-                    .map(|r| r.per_oar.iter().map(|f| f.handle_perpendicular).fold(f64::NEG_INFINITY, f64::max) * r.oars as f64)
-                    .collect(),
+                peak_force_n: one.rowers.iter().map(|r| peak(r, |f| f.handle_perpendicular)).collect(),
+                peak_gate_force_n: one.rowers.iter().map(|r| peak(r, |f| f.pin)).collect(),
                 m_sys_rmse_mps2: m_sys.as_ref().map(|series| rmse(measured, series)),
                 skill: m_sys.as_ref().and_then(|series| skill(rmse(measured, series), standard_deviation(measured))),
                 catch_ms: timing

@@ -39,8 +39,8 @@ pub struct SeatChange {
     /// Change of oar length, inboard fixed.
     #[serde(default)]
     pub oar_length_m: f64,
-    /// Change of span (sculling) or spread (sweep).
-    #[serde(default)]
+    /// Change of span (sculling) or spread (sweep); also read as `spread_m`.
+    #[serde(default, alias = "spread_m")]
     pub span_m: f64,
     /// Foot-stretcher shift, + towards the bow.
     #[serde(default)]
@@ -258,6 +258,9 @@ pub struct RowerInfo {
     pub oar_length_m: f64,
     /// Span (sculling) or spread (sweep) (m).
     pub span_m: f64,
+    /// A sweep rower's spread (m): `span_m` by the name rowers use; absent for a sculler.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spread_m: Option<f64>,
     /// Foot-stretcher position as recorded (m, + towards the bow).
     pub foot_stretcher_m: f64,
     /// Handle tip to handle centre (m).

@@ -306,7 +306,8 @@ impl Explorer {
                 r.rigging.span_m + c.span_m,
                 r.rigging.foot_stretcher_m + c.foot_stretcher_m,
             ));
-            let axis = |param| AxisSpec { rower: r.seat, param, from: None, to: None, steps: None, values: Some(vec![c.get(param)]) };
+            let axis =
+                |param| AxisSpec { rower: r.seat.into(), param, from: None, to: None, steps: None, values: Some(vec![c.get(param)]) };
             grid.extend([Param::Inboard, Param::OarLength, Param::Span, Param::FootStretcher].map(axis));
             // The factors where they change something (the §7 modes refuse them otherwise).
             grid.extend([Param::BladeArea, Param::Power].into_iter().filter(|p| (c.get(*p) - 1.0).abs() > 1e-12).map(axis));
@@ -433,6 +434,7 @@ fn session_info(
                 inboard_m: r.rigging.inboard_m,
                 oar_length_m: crew.oar_length_m(r),
                 span_m: r.rigging.span_m,
+                spread_m: r.side.map(|_| r.rigging.span_m),
                 foot_stretcher_m: r.rigging.foot_stretcher_m,
                 handle_center_m: crew.oar.handle_center_m,
                 blade_center_m: crew.oar.blade_center_m,
@@ -477,7 +479,7 @@ mod tests {
     #[test]
     fn a_saved_sweep_reads_back_as_the_same_sweep() {
         let seat = Seat::new(2).expect("seat 2");
-        let axis = |param, v| AxisSpec { rower: seat, param, from: None, to: None, steps: None, values: Some(vec![v]) };
+        let axis = |param, v| AxisSpec { rower: seat.into(), param, from: None, to: None, steps: None, values: Some(vec![v]) };
         let spec = SweepSpec {
             session: PathBuf::from("/data/a \"b\".ron"),
             calibrate: true,

@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rowdyn::dynamics::{BladeLaw, Seat};
 use rowdyn::limits::WorkLimits;
-use rowdyn::rigging::{AxisSpec, Mode, Param, SweepSpec, SweepTable, BAND_COLUMNS};
+use rowdyn::rigging::{AxisRowers, AxisSpec, Mode, Param, RowerGroup, SweepSpec, SweepTable, BAND_COLUMNS};
 use rowdyn::PreparedSweep;
 
 use crate::convert::{array1, json_value, to_python};
@@ -34,20 +34,25 @@ fn parse_blade_law(law: &str) -> PyResult<BladeLaw> {
     LAWS.into_iter().find(|l| l.name() == law).ok_or_else(|| bad_choice("blade_law", law, &LAWS.map(BladeLaw::name)))
 }
 
-/// An axis column name `r{seat}_{param}` (docs/cli.md `sweep --out`) as seat and parameter.
-fn parse_axis(name: &str) -> PyResult<(Seat, Param)> {
+/// An axis column name `r{seat}_{param}` (docs/cli.md `sweep --out`), or
+/// `all_{param}`, `port_{param}`, `starboard_{param}` for a group moved
+/// together, as who it moves and the parameter.
+fn parse_axis(name: &str) -> PyResult<(AxisRowers, Param)> {
     let bad = || {
         let params: Vec<&str> = Param::ALL.iter().map(|p| p.column()).collect();
         pyo3::exceptions::PyValueError::new_err(format!(
-            "grid: axis `{name}` is not `r{{seat}}_{{param}}` with param one of {} (e.g. r1_inboard)",
+            "grid: axis `{name}` is not `r{{seat}}_{{param}}`, `all_{{param}}`, `port_{{param}}` or `starboard_{{param}}` \
+             with param one of {} (e.g. r1_inboard, all_inboard)",
             params.join(", ")
         ))
     };
-    let rest = name.strip_prefix('r').ok_or_else(bad)?;
-    let (seat, param) = rest.split_once('_').ok_or_else(bad)?;
-    let seat = seat.parse::<usize>().ok().and_then(Seat::new).ok_or_else(bad)?;
+    let (who, param) = name.split_once('_').ok_or_else(bad)?;
+    let rower = match RowerGroup::from_column(who) {
+        Some(group) => AxisRowers::Group(group),
+        None => AxisRowers::Seat(who.strip_prefix('r').and_then(|n| n.parse::<usize>().ok()).and_then(Seat::new).ok_or_else(bad)?),
+    };
     let param = Param::ALL.into_iter().find(|p| p.column() == param).ok_or_else(bad)?;
-    Ok((seat, param))
+    Ok((rower, param))
 }
 
 /// The worker threads for `threads` (`None`: every core), checked against

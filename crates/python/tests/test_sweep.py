@@ -123,6 +123,22 @@ def test_no_mode_is_the_one_default_as_in_a_sweep_file_without_mode(double: Path
     assert list(t["mean_speed_mps"]) == list(from_file["mean_speed_mps"])
 
 
+@pytest.mark.parametrize("mode", ["ForceConstrained", "Hydrodynamic"])
+def test_a_whole_crew_axis_is_every_seat_moved_together(double: Path, mode: str) -> None:
+    # `all_inboard`, as `Axis(rower: All, …)` in a sweep file (docs/formats.md).
+    s = rowdyn.Session.load(double)
+    values = [-0.02, 0.0, 0.02]
+    crew = rowdyn.sweep(s, grid={"all_inboard": values}, mode=mode, threads=2)
+    each = rowdyn.sweep(s, grid={"r1_inboard": values, "r2_inboard": values}, mode=mode, threads=2)
+    assert crew.columns[0] == "all_inboard" and len(crew) == 3
+    diagonal = [0, 4, 8]  # both seats on the same value, last axis fastest
+    assert np.allclose(crew["mean_speed_mps"], each["mean_speed_mps"][diagonal], rtol=0, atol=1e-9)
+    for seat in (1, 2):
+        assert np.allclose(crew[f"work_r{seat}_j"], each[f"work_r{seat}_j"][diagonal], rtol=0, atol=1e-6)
+    with pytest.raises(ValueError, match="sculling crew has no sides"):
+        rowdyn.sweep(s, grid={"port_inboard": values})
+
+
 def test_to_pandas(double: Path) -> None:
     pd = pytest.importorskip("pandas")
     t = rowdyn.sweep(rowdyn.Session.load(double), grid={"r2_foot_stretcher": [-0.3, 0.0, 0.02]})

@@ -34,7 +34,7 @@ pub fn crew_table(model: &CrewModel) -> Table {
         Column::new("name"),
         Column::with_unit("mass", "kg"),
         Column::with_unit("inboard", "m"),
-        Column::with_unit("span/spread", "m"),
+        Column::with_unit(if crew.rowers.iter().any(|r| r.side.is_some()) { "spread" } else { "span" }, "m"),
         Column::with_unit("oar", "m"),
         Column::with_unit("catch angle", "°"),
         Column::with_unit("finish angle", "°"),

@@ -1,4 +1,4 @@
-//! The report's rigging section: a sweep file's heat maps, its fastest
+//! The report's rigging section: a sweep file's heat maps (a line for one axis), its fastest
 //! configuration and the energy audit.
 
 use rowdyn::rigging::{EnergyAudit, Mode};
@@ -6,6 +6,7 @@ use rowdyn::table::change_text;
 use rowdyn::{Cell, Column, PreparedSweep, Table};
 
 use crate::heat_map::sweep_figures;
+use crate::line_plot::sweep_line_figure;
 use crate::{ReportError, Section};
 
 /// The energy audit of the baseline and of the best configuration (docs/model.md §8).
@@ -73,6 +74,9 @@ pub fn rigging_section(prepared: &PreparedSweep) -> Result<Section, ReportError>
     text.extend(notes.iter().map(|n| format!("Note: {n}.")));
     let mut figures = Vec::new();
     let mut tables = Vec::new();
+    if grid.axes.len() == 1 {
+        figures.push(sweep_line_figure(&prepared.line(&[])?));
+    }
     if grid.axes.len() >= 2 {
         let slice = prepared.slice(0, 1)?;
         figures.extend(sweep_figures(&slice));

@@ -6,6 +6,7 @@ use rowdyn_dynamics::{DynamicsError, Seat};
 use rowdyn_session::SessionError;
 
 use crate::param::Param;
+use crate::rowers::RowerGroup;
 
 /// Why one rigging configuration cannot be rowed (a row of a sweep keeps its
 /// place and carries this as its `reason`).
@@ -117,18 +118,31 @@ pub enum Infeasible {
     },
 }
 
-/// The name of a grid axis, `r{seat}_{param}` (docs/cli.md `sweep --out`).
+/// The name of a grid axis, `r{seat}_{param}` (docs/cli.md `sweep --out`),
+/// or `{group}_{param}` for a group's (`all_inboard`, `port_inboard`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct AxisName {
-    /// The rower's seat.
+    /// The rower's seat (a group's bow-most).
     pub seat: Seat,
     /// The parameter.
     pub param: Param,
+    /// The group the axis moves together, if any.
+    pub group: Option<RowerGroup>,
+}
+
+impl AxisName {
+    /// The name of one rower's axis.
+    pub fn of_seat(seat: Seat, param: Param) -> AxisName {
+        AxisName { seat, param, group: None }
+    }
 }
 
 impl std::fmt::Display for AxisName {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "r{}_{}", self.seat, self.param.column())
+        match self.group {
+            Some(group) => write!(f, "{}_{}", group.column(), self.param.column()),
+            None => write!(f, "r{}_{}", self.seat, self.param.column()),
+        }
     }
 }
 
@@ -139,10 +153,20 @@ pub enum GridError {
     /// An axis names a seat the crew does not have.
     #[error("axis {axis}: unknown rower {} (the crew has seats 1..={rowers})", .axis.seat)]
     UnknownSeat {
-        /// The axis.
+        /// The axis (for a group's, `seat` is the seat the crew lacks).
         axis: AxisName,
         /// How many rowers the crew has.
         rowers: usize,
+    },
+    /// A group axis whose group has no rower in the crew (a side of a sculling crew).
+    #[error("axis {axis}: no rower of the crew is in {group:?} ({why})")]
+    EmptyGroup {
+        /// The axis.
+        axis: AxisName,
+        /// The group.
+        group: RowerGroup,
+        /// Why, in words.
+        why: String,
     },
     /// The same rower's parameter on two axes.
     #[error("axis {axis} appears twice")]

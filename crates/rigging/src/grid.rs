@@ -7,27 +7,66 @@ use serde::Serialize;
 use crate::change::{CrewChange, RiggingChange};
 use crate::error::{AxisName, GridError};
 use crate::param::Param;
+use crate::rowers::RowerGroup;
 
-/// One grid axis: a rower's parameter and its values (changes, m).
+/// One grid axis: a rower's parameter, or a group's moved together, and
+/// its values (changes, m).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Axis {
-    /// The rower's seat.
+    /// The rower's seat; for a group, its bow-most seat.
     pub seat: Seat,
     /// The parameter.
     pub param: Param,
     /// The values, in order.
     pub values: Vec<f64>,
+    /// The group the axis moves together (`None`: the rower in `seat` alone).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub group: Option<AxisGroup>,
+}
+
+/// A group an axis moves together, and its seats in the crew.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct AxisGroup {
+    /// Which group (`All`, `Port`, `Starboard`).
+    pub group: RowerGroup,
+    /// Its seats, bow first (never empty).
+    pub seats: Vec<Seat>,
 }
 
 impl Axis {
-    /// The axis' name, also its CSV column `r{seat}_{param}`.
-    pub fn name(&self) -> AxisName {
-        AxisName { seat: self.seat, param: self.param }
+    /// The axis of one rower's parameter.
+    pub fn new(seat: Seat, param: Param, values: Vec<f64>) -> Axis {
+        Axis { seat, param, values, group: None }
     }
 
-    /// The CSV column name `r{seat}_{param}`.
+    /// The axis moving `group`'s `seats` (bow first) together, `None` when
+    /// the group has no seat in the crew.
+    pub fn of_group(group: RowerGroup, seats: Vec<Seat>, param: Param, values: Vec<f64>) -> Option<Axis> {
+        let seat = *seats.first()?;
+        Some(Axis { seat, param, values, group: Some(AxisGroup { group, seats }) })
+    }
+
+    /// The seats the axis moves, bow first.
+    pub fn seats(&self) -> &[Seat] {
+        self.group.as_ref().map_or(std::slice::from_ref(&self.seat), |g| &g.seats)
+    }
+
+    /// The axis' name, also its CSV column `r{seat}_{param}` (`all_{param}`
+    /// for a group).
+    pub fn name(&self) -> AxisName {
+        AxisName { seat: self.seat, param: self.param, group: self.group.as_ref().map(|g| g.group) }
+    }
+
+    /// The CSV column name `r{seat}_{param}` (`all_{param}`, `port_{param}`, `starboard_{param}`).
     pub fn column(&self) -> String {
         self.name().to_string()
+    }
+
+    /// Sets its parameter to `value` in `change` for every seat it moves.
+    pub fn set(&self, change: &mut CrewChange, value: f64) {
+        for seat in self.seats() {
+            change.set(*seat, self.param, value);
+        }
     }
 
     /// The smallest and the largest of its values: the range a search keeps to.
@@ -55,10 +94,11 @@ impl Grid {
             return Err(GridError::NoAxes);
         }
         for (k, a) in axes.iter().enumerate() {
-            if !seats.contains(&a.seat) {
-                return Err(GridError::UnknownSeat { axis: a.name(), rowers: seats.len() });
+            if let Some(seat) = a.seats().iter().find(|s| !seats.contains(s)) {
+                return Err(GridError::UnknownSeat { axis: AxisName { seat: *seat, ..a.name() }, rowers: seats.len() });
             }
-            if axes[..k].iter().any(|b| b.seat == a.seat && b.param == a.param) {
+            // A rower's parameter on one axis only, also through a group.
+            if axes[..k].iter().any(|b| b.param == a.param && b.seats().iter().any(|s| a.seats().contains(s))) {
                 return Err(GridError::Duplicate { axis: a.name() });
             }
             if a.values.is_empty() {
@@ -77,10 +117,12 @@ impl Grid {
     /// # Errors
     /// [`GridError::UnknownSeat`] for the first axis that does not.
     pub fn check_seats(&self, seats: &[Seat]) -> Result<(), GridError> {
-        match self.axes.iter().find(|a| !seats.contains(&a.seat)) {
-            Some(a) => Err(GridError::UnknownSeat { axis: a.name(), rowers: seats.len() }),
-            None => Ok(()),
+        for a in &self.axes {
+            if let Some(seat) = a.seats().iter().find(|s| !seats.contains(s)) {
+                return Err(GridError::UnknownSeat { axis: AxisName { seat: *seat, ..a.name() }, rowers: seats.len() });
+            }
         }
+        Ok(())
     }
 
     /// Every axis' range ([`Axis::range`]), in axis order.
@@ -97,7 +139,7 @@ impl Grid {
     pub fn change(&self, values: &[f64]) -> CrewChange {
         let mut change = CrewChange::none();
         for (a, v) in self.axes.iter().zip(values) {
-            change.set(a.seat, a.param, *v);
+            a.set(&mut change, *v);
         }
         change
     }
@@ -139,7 +181,7 @@ impl Grid {
             let none = a.param.unchanged();
             let nearest =
                 a.values.iter().copied().fold(f64::INFINITY, |best, v| if (v - none).abs() < (best - none).abs() { v } else { best });
-            rest.set(a.seat, a.param, nearest);
+            a.set(&mut rest, nearest);
         }
         Ok(GridSlice { x: &self.axes[x], y: &self.axes[y], rest, others: self.axes.len() - 2 })
     }
@@ -183,8 +225,8 @@ impl GridSlice<'_> {
     /// The crew's change at `x = x_value`, `y = y_value`.
     pub fn change(&self, x_value: f64, y_value: f64) -> CrewChange {
         let mut change = self.rest.clone();
-        change.set(self.x.seat, self.x.param, x_value);
-        change.set(self.y.seat, self.y.param, y_value);
+        self.x.set(&mut change, x_value);
+        self.y.set(&mut change, y_value);
         change
     }
 }
@@ -194,16 +236,16 @@ impl GridSlice<'_> {
 pub(crate) type PerRower<T> = smallvec::SmallVec<[T; 9]>;
 
 /// One axis as a sweep indexes it.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(crate) struct AxisIndex {
     /// Its stride in the full grid.
     pub(crate) stride: u64,
     /// Its number of values.
     pub(crate) size: u64,
-    /// The index of its rower (0 = bow).
-    pub(crate) rower: usize,
-    /// Its stride in its rower's own sub-grid.
-    pub(crate) rower_stride: usize,
+    /// Every rower it moves: `(her index, 0 = bow; its stride in her own
+    /// sub-grid)`. One for a rower's axis; a group's axis is a digit of each
+    /// of its rowers' sub-grids, the same value for all.
+    pub(crate) rowers: PerRower<(usize, usize)>,
 }
 
 /// A grid indexed for a crew: every configuration is a number, and so is
@@ -233,14 +275,23 @@ impl<'a> GridIndex<'a> {
         let mut stride = 1u64;
         let mut rower_stride = vec![1usize; seats.len()];
         for a in grid.axes.iter().rev() {
-            let rower = seats.iter().position(|s| *s == a.seat).unwrap_or(0);
-            axes.push(AxisIndex { stride, size: a.values.len() as u64, rower, rower_stride: rower_stride[rower] });
+            let mut rowers = PerRower::new();
+            for seat in a.seats() {
+                let rower = seats.iter().position(|s| s == seat).unwrap_or(0);
+                rowers.push((rower, rower_stride[rower]));
+                rower_stride[rower] *= a.values.len();
+            }
+            axes.push(AxisIndex { stride, size: a.values.len() as u64, rowers });
             stride *= a.values.len() as u64;
-            rower_stride[rower] *= a.values.len();
         }
         axes.reverse();
         let own = (0..seats.len())
-            .map(|i| axes.iter().zip(&grid.axes).filter(|(x, _)| x.rower == i).map(|(x, a)| (x.rower_stride, a)).collect())
+            .map(|i| {
+                axes.iter()
+                    .zip(&grid.axes)
+                    .filter_map(|(x, a)| x.rowers.iter().find(|(r, _)| *r == i).map(|(_, rower_stride)| (*rower_stride, a)))
+                    .collect()
+            })
             .collect();
         Ok(GridIndex { grid, axes, combinations: rower_stride, own })
     }
@@ -270,7 +321,10 @@ impl<'a> GridIndex<'a> {
     pub(crate) fn combination(&self, index: u64) -> PerRower<usize> {
         let mut combo: PerRower<usize> = smallvec::smallvec![0usize; self.rowers()];
         for a in &self.axes {
-            combo[a.rower] += ((index / a.stride) % a.size) as usize * a.rower_stride;
+            let digit = ((index / a.stride) % a.size) as usize;
+            for (rower, rower_stride) in &a.rowers {
+                combo[*rower] += digit * rower_stride;
+            }
         }
         combo
     }

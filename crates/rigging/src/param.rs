@@ -10,6 +10,8 @@ pub enum Param {
     /// Foot-stretcher position, + towards the bow; moves the handle path with it.
     FootStretcher,
     /// Span (sculling) or spread (sweep); only the validity checks see it.
+    /// Also read as `Spread` in sweep files.
+    #[serde(alias = "Spread")]
     Span,
     /// Oar length, inboard fixed (`l_out` and `I_gate` change).
     OarLength,

@@ -105,7 +105,7 @@ pub fn refine_best(model: &RiggingModel, grid: &Grid, options: &RefineOptions) -
                         }
                     }
                     // The current point first, so that ties keep it.
-                    Axis { seat: a.seat, param: a.param, values }
+                    Axis { values, ..a.clone() }
                 })
                 .collect();
             let local = Grid::new(axes, &seats, u64::MAX)?;

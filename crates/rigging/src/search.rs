@@ -53,6 +53,10 @@ pub struct RefinedAxis {
     /// The rower's seat (`rower` in JSON).
     #[serde(rename = "rower")]
     pub seat: Seat,
+    /// The group the axis moves together (`all`, `port`, `starboard`; JSON
+    /// `group`, only for a group's axis), `rower` then its bow-most seat.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub group: Option<crate::rowers::RowerGroup>,
     /// The parameter.
     pub param: Param,
     /// The optimum's value (change, m).
@@ -65,6 +69,13 @@ pub struct RefinedAxis {
     pub bound: Bound,
     /// The final step of the refinement (m): the optimum is resolved to it.
     pub step_m: f64,
+}
+
+impl RefinedAxis {
+    /// The axis' name (its CSV column).
+    pub fn name(&self) -> crate::AxisName {
+        crate::AxisName { seat: self.seat, param: self.param, group: self.group }
+    }
 }
 
 /// The refined best configuration.
@@ -129,6 +140,7 @@ pub(crate) fn report(model: &RiggingModel, grid: &Grid, found: Found, grid_best:
         .enumerate()
         .map(|(k, (a, (lo, hi)))| RefinedAxis {
             seat: a.seat,
+            group: a.group.as_ref().map(|g| g.group),
             param: a.param,
             value_m: x[k],
             min_m: lo,

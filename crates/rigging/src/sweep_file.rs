@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use rowdyn_dynamics::{CrewModel, ProcessSettings, Seat};
+use rowdyn_dynamics::{CrewModel, ProcessSettings, Seat, Side};
 use rowdyn_session::{read_ron_file, ron_options, Session};
 use serde::{Deserialize, Serialize};
 
@@ -11,6 +11,7 @@ use crate::error::{AxisName, GridError, RiggingError};
 use crate::grid::{Axis, Grid};
 use crate::mode::Mode;
 use crate::param::Param;
+use crate::rowers::{AxisRowers, RowerGroup};
 
 /// The default cap on the number of configurations of one grid.
 pub const DEFAULT_MAX_CONFIGURATIONS: u64 = 50_000_000;
@@ -19,8 +20,9 @@ pub const DEFAULT_MAX_CONFIGURATIONS: u64 = 50_000_000;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename = "Axis", deny_unknown_fields)]
 pub struct AxisSpec {
-    /// Seat of the rower (`rower:` in the file).
-    pub rower: Seat,
+    /// Seat of the rower (`rower: 3`), or a group moved together by the
+    /// axis' one value (`rower: All`, `Port`, `Starboard`).
+    pub rower: AxisRowers,
     /// The parameter.
     pub param: Param,
     /// First value (change from the session's rigging, m).
@@ -81,25 +83,63 @@ fn yes() -> bool {
     true
 }
 
+impl AxisSpec {
+    /// The axis' name as written (a group's before its seats are known).
+    pub fn name(&self) -> AxisName {
+        match self.rower {
+            AxisRowers::Seat(seat) => AxisName::of_seat(seat, self.param),
+            AxisRowers::Group(group) => AxisName { seat: Seat::BOW, param: self.param, group: Some(group) },
+        }
+    }
+}
+
 impl Axis {
-    /// From an `Axis(...)`, of at most [`DEFAULT_MAX_CONFIGURATIONS`] values.
+    /// From an `Axis(...)`, of at most [`DEFAULT_MAX_CONFIGURATIONS`] values,
+    /// for a crew of `(seat, side)` (bow first; the side `None` for a sculler).
     ///
     /// # Errors
     /// As [`Axis::from_spec_within`].
-    pub fn from_spec(spec: &AxisSpec) -> Result<Axis, GridError> {
-        Axis::from_spec_within(spec, DEFAULT_MAX_CONFIGURATIONS)
+    pub fn from_spec(spec: &AxisSpec, crew: &[(Seat, Option<Side>)]) -> Result<Axis, GridError> {
+        Axis::from_spec_within(spec, DEFAULT_MAX_CONFIGURATIONS, crew)
     }
 
     /// From an `Axis(...)` of at most `max_values` values; `steps` is
     /// checked before any value is made, so `steps: 18446744073709551615`
-    /// costs nothing.
+    /// costs nothing. A group (`rower: All`, `Port`, `Starboard`) is the
+    /// crew's rowers in it, bow first.
     ///
     /// # Errors
     /// A [`GridError`] naming the axis: no values, `steps = 0`, more steps
-    /// than `max_values`, `from > to`, a value that is not finite, or both or
-    /// neither of the two forms.
-    pub fn from_spec_within(spec: &AxisSpec, max_values: u64) -> Result<Axis, GridError> {
-        let axis = AxisName { seat: spec.rower, param: spec.param };
+    /// than `max_values`, `from > to`, a value that is not finite, both or
+    /// neither of the two forms, or a group with no rower in the crew.
+    pub fn from_spec_within(spec: &AxisSpec, max_values: u64, crew: &[(Seat, Option<Side>)]) -> Result<Axis, GridError> {
+        let values = spec.values_within(max_values)?;
+        match spec.rower {
+            AxisRowers::Seat(seat) => Ok(Axis::new(seat, spec.param, values)),
+            AxisRowers::Group(group) => {
+                let why = || match group {
+                    RowerGroup::All => "the crew has no rowers".to_owned(),
+                    _ if crew.iter().all(|(_, side)| side.is_none()) => "a sculling crew has no sides; name the seats".to_owned(),
+                    _ => format!("no rower of the crew rows on {}", group.column()),
+                };
+                Axis::of_group(group, group.seats(crew), spec.param, values).ok_or_else(|| GridError::EmptyGroup {
+                    axis: spec.name(),
+                    group,
+                    why: why(),
+                })
+            }
+        }
+    }
+}
+
+impl AxisSpec {
+    /// The axis' values, at most `max_values` of them (see [`Axis::from_spec_within`]).
+    ///
+    /// # Errors
+    /// As [`Axis::from_spec_within`], but for the group.
+    pub fn values_within(&self, max_values: u64) -> Result<Vec<f64>, GridError> {
+        let spec = self;
+        let axis = spec.name();
         if let Some(steps) = spec.steps.filter(|&s| s as u64 > max_values) {
             return Err(GridError::TooManySteps { axis, steps: steps as u64, cap: max_values });
         }
@@ -137,7 +177,7 @@ impl Axis {
         if let Some(value) = values.iter().copied().find(|v| !v.is_finite()) {
             return Err(GridError::NotFinite { axis, value });
         }
-        Ok(Axis { seat: spec.rower, param: spec.param, values })
+        Ok(values)
     }
 }
 
@@ -177,11 +217,23 @@ impl SweepFile {
         RiggingError::SweepFile { path: self.path.clone(), problem }
     }
 
-    /// The checked grid for a crew with `seats`.
+    /// The checked grid for a crew with `seats` and no sides (a sculling
+    /// crew's; see [`SweepFile::grid_for`]).
+    ///
+    /// # Errors
+    /// As [`SweepFile::grid_for`].
+    pub fn grid(&self, seats: &[Seat]) -> Result<Grid, RiggingError> {
+        let crew: Vec<(Seat, Option<Side>)> = seats.iter().map(|s| (*s, None)).collect();
+        self.grid_for(&crew)
+    }
+
+    /// The checked grid for a crew of `(seat, side)`, bow first (the side
+    /// `None` for a sculler), whose sides the `Port` and `Starboard` axes move.
     ///
     /// # Errors
     /// [`RiggingError::SweepFile`] naming the file and the axis.
-    pub fn grid(&self, seats: &[Seat]) -> Result<Grid, RiggingError> {
+    pub fn grid_for(&self, crew: &[(Seat, Option<Side>)]) -> Result<Grid, RiggingError> {
+        let seats: Vec<Seat> = crew.iter().map(|(s, _)| *s).collect();
         let cap = self.spec.max_configurations.unwrap_or(DEFAULT_MAX_CONFIGURATIONS);
         // The grid's size as written, before any axis' values are made: ten
         // axes of 10⁵ steps each must not allocate first and count after.
@@ -194,9 +246,14 @@ impl SweepFile {
         if declared > cap && self.spec.grid.iter().all(|a| a.steps.is_none_or(|s| s as u64 <= cap)) {
             return Err(self.problem(GridError::TooLarge { configurations: declared, cap }));
         }
-        let axes =
-            self.spec.grid.iter().map(|a| Axis::from_spec_within(a, cap)).collect::<Result<Vec<_>, _>>().map_err(|p| self.problem(p))?;
-        Grid::new(axes, seats, cap).map_err(|e| self.problem(e))
+        let axes = self
+            .spec
+            .grid
+            .iter()
+            .map(|a| Axis::from_spec_within(a, cap, crew))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|p| self.problem(p))?;
+        Grid::new(axes, &seats, cap).map_err(|e| self.problem(e))
     }
 
     /// Loads the session and builds the crew model on its averaged stroke
@@ -222,8 +279,15 @@ mod tests {
             session: PathBuf::from("../sessions/a \"quoted\" name.ron"),
             calibrate: false,
             grid: vec![
-                AxisSpec { rower: seat, param: Param::Span, from: Some(-0.02), to: Some(0.02), steps: Some(5), values: None },
-                AxisSpec { rower: seat, param: Param::BladeArea, from: None, to: None, steps: None, values: Some(vec![0.9, 1.1]) },
+                AxisSpec { rower: seat.into(), param: Param::Span, from: Some(-0.02), to: Some(0.02), steps: Some(5), values: None },
+                AxisSpec {
+                    rower: AxisRowers::Group(RowerGroup::All),
+                    param: Param::BladeArea,
+                    from: None,
+                    to: None,
+                    steps: None,
+                    values: Some(vec![0.9, 1.1]),
+                },
             ],
             mode: Mode::PowerConstrained,
             thesis_5_3: true,
@@ -234,6 +298,7 @@ mod tests {
         // The reader's own options: optional fields bare, no `#![enable(...)]` line.
         assert!(text.starts_with("Sweep(\n") && !text.contains("#!") && !text.contains("Some("), "{text}");
         assert!(text.contains("\n        Axis(rower: 3, param: Span, from: -0.02, to: 0.02, steps: 5),\n"), "{text}");
+        assert!(text.contains("\n        Axis(rower: All, param: BladeArea, values: [0.9, 1.1]),\n"), "{text}");
         let back: SweepSpec = rowdyn_session::parse_ron(Path::new("written.ron"), &text).expect("reads back");
         assert_eq!(back, spec);
     }

@@ -10,11 +10,7 @@ use common::{lw2x, lw2x_correction, seat};
 use rowdyn_rigging::{sweep_with_budget, Axis, Grid, Mode, Param, RiggingModel, RiggingOptions, SweepProgress};
 
 fn grid() -> Grid {
-    let axis = |rower, param, n: usize| Axis {
-        seat: seat(rower),
-        param,
-        values: (0..n).map(|k| -0.03 + 0.06 * k as f64 / (n - 1) as f64).collect(),
-    };
+    let axis = |rower, param, n: usize| Axis::new(seat(rower), param, (0..n).map(|k| -0.03 + 0.06 * k as f64 / (n - 1) as f64).collect());
     Grid::new(
         vec![axis(1, Param::Inboard, 5), axis(1, Param::FootStretcher, 4), axis(2, Param::Inboard, 3), axis(2, Param::FootStretcher, 5)],
         &[seat(1), seat(2)],

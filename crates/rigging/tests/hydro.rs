@@ -178,10 +178,10 @@ fn closure_holds_over_a_grid() {
     let values = |v: &[f64]| v.to_vec();
     let grid = Grid::new(
         vec![
-            Axis { seat: seat(1), param: Param::Inboard, values: values(&[-0.04, 0.0, 0.04]) },
-            Axis { seat: seat(1), param: Param::FootStretcher, values: values(&[-0.05, 0.05]) },
-            Axis { seat: seat(2), param: Param::BladeArea, values: values(&[0.9, 1.1]) },
-            Axis { seat: seat(2), param: Param::Power, values: values(&[0.97, 1.03]) },
+            Axis::new(seat(1), Param::Inboard, values(&[-0.04, 0.0, 0.04])),
+            Axis::new(seat(1), Param::FootStretcher, values(&[-0.05, 0.05])),
+            Axis::new(seat(2), Param::BladeArea, values(&[0.9, 1.1])),
+            Axis::new(seat(2), Param::Power, values(&[0.97, 1.03])),
         ],
         &[seat(1), seat(2)],
         1000,
@@ -232,8 +232,8 @@ fn warm_started_sweep_rows_are_the_cold_solves() {
     let hydro = rigging.hydro().unwrap();
     let grid = Grid::new(
         vec![
-            Axis { seat: seat(1), param: Param::FootStretcher, values: vec![-0.03, 0.0, 0.03] },
-            Axis { seat: seat(2), param: Param::Inboard, values: vec![-0.03, -0.015, 0.0, 0.015, 0.03] },
+            Axis::new(seat(1), Param::FootStretcher, vec![-0.03, 0.0, 0.03]),
+            Axis::new(seat(2), Param::Inboard, vec![-0.03, -0.015, 0.0, 0.015, 0.03]),
         ],
         &[seat(1), seat(2)],
         1000,
@@ -415,10 +415,7 @@ fn bad_configurations_are_infeasible_rows_naming_the_rower() {
     assert!(err.to_string().contains("rower 2"), "{err}");
     // In a sweep they keep their rows, with the reason and no NaN.
     let grid = Grid::new(
-        vec![
-            Axis { seat: seat(1), param: Param::BladeArea, values: vec![-1.0, 1.0] },
-            Axis { seat: seat(2), param: Param::Power, values: vec![0.02, 1.0] },
-        ],
+        vec![Axis::new(seat(1), Param::BladeArea, vec![-1.0, 1.0]), Axis::new(seat(2), Param::Power, vec![0.02, 1.0])],
         &[seat(1), seat(2)],
         100,
     )

@@ -155,11 +155,8 @@ fn throughput() {
     let crew = lw2x();
     for mode in [Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag] {
         let rig = RiggingModel::with_options(&crew, &lw2x_correction(), RiggingOptions { mode, ..Default::default() }).unwrap();
-        let axis = |rower, param, n: usize| Axis {
-            seat: seat(rower),
-            param,
-            values: (0..n).map(|k| -0.04 + 0.08 * k as f64 / (n - 1) as f64).collect(),
-        };
+        let axis =
+            |rower, param, n: usize| Axis::new(seat(rower), param, (0..n).map(|k| -0.04 + 0.08 * k as f64 / (n - 1) as f64).collect());
         let grid = Grid::new(
             vec![
                 axis(1, Param::Inboard, 40),

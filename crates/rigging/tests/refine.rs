@@ -36,10 +36,7 @@ fn refinement_leaves_the_grid_points_when_the_optimum_is_between_them() {
     let rig = RiggingModel::thesis(&lw2x(), &lw2x_correction()).unwrap();
     let v = vec![-0.3, -0.1, 0.1, 0.3];
     let grid = Grid::new(
-        vec![
-            Axis { seat: seat(1), param: Param::FootStretcher, values: v.clone() },
-            Axis { seat: seat(2), param: Param::FootStretcher, values: v },
-        ],
+        vec![Axis::new(seat(1), Param::FootStretcher, v.clone()), Axis::new(seat(2), Param::FootStretcher, v)],
         &[seat(1), seat(2)],
         1000,
     )
@@ -60,7 +57,7 @@ fn bounded_optimiser_over_an_eights_inboards() {
     let crew = common::model("m8+_36", "m8__36.ron");
     let correction = calibrate(&crew, &CalibrationSettings::default()).unwrap().correction();
     let seats: Vec<rowdyn_dynamics::Seat> = crew.rowers.iter().map(|r| r.seat).collect();
-    let axes: Vec<Axis> = seats.iter().map(|s| Axis { seat: *s, param: Param::Inboard, values: vec![-0.04, 0.04] }).collect();
+    let axes: Vec<Axis> = seats.iter().map(|s| Axis::new(*s, Param::Inboard, vec![-0.04, 0.04])).collect();
     let grid = Grid::new(axes, &seats, u64::MAX).unwrap();
     for mode in [Mode::ForceConstrained, Mode::Hydrodynamic] {
         let rig = RiggingModel::with_options(&crew, &correction, RiggingOptions { mode, ..Default::default() }).unwrap();

@@ -66,9 +66,7 @@ fn three_by_three_inboard_grid_rises_and_is_additive() {
 fn infeasible_rows_keep_their_place_with_a_reason() {
     let crew = lw2x();
     let rig = RiggingModel::thesis(&crew, &lw2x_correction()).unwrap();
-    let grid =
-        Grid::new(vec![Axis { seat: seat(2), param: Param::FootStretcher, values: vec![-0.3, 0.0, 0.02] }], &[seat(1), seat(2)], 100)
-            .unwrap();
+    let grid = Grid::new(vec![Axis::new(seat(2), Param::FootStretcher, vec![-0.3, 0.0, 0.02])], &[seat(1), seat(2)], 100).unwrap();
     let mut out = Vec::new();
     let summary = run_sweep(&rig, &grid, 1, &mut out).unwrap();
     assert_eq!(summary.feasible, 2);
@@ -201,10 +199,8 @@ fn for_sweep_takes_mode_and_options_from_the_file() {
 
 /// A double's four-axis grid (the README's lw2x_grid shape).
 fn four_axis_grid(steps: usize) -> Grid {
-    let axis = |s: usize, param: Param, lo: f64, hi: f64| Axis {
-        seat: seat(s),
-        param,
-        values: (0..steps).map(|k| lo + (hi - lo) * k as f64 / (steps - 1) as f64).collect(),
+    let axis = |s: usize, param: Param, lo: f64, hi: f64| {
+        Axis::new(seat(s), param, (0..steps).map(|k| lo + (hi - lo) * k as f64 / (steps - 1) as f64).collect())
     };
     Grid {
         axes: vec![

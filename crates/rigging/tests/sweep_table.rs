@@ -78,10 +78,8 @@ fn both(rig: &RiggingModel, grid: &Grid, threads: usize) -> (String, SweepTable)
 /// Both rowers' inboard and foot stretcher, wide enough that the stroke
 /// rower's stretcher runs out of reach at one end.
 fn wide_grid(steps: usize) -> Grid {
-    let axis = |s: usize, param: Param, lo: f64, hi: f64| Axis {
-        seat: seat(s),
-        param,
-        values: (0..steps).map(|k| lo + (hi - lo) * k as f64 / (steps - 1) as f64).collect(),
+    let axis = |s: usize, param: Param, lo: f64, hi: f64| {
+        Axis::new(seat(s), param, (0..steps).map(|k| lo + (hi - lo) * k as f64 / (steps - 1) as f64).collect())
     };
     Grid::new(
         vec![
@@ -176,7 +174,7 @@ fn hydrodynamic_rows_do_not_depend_on_the_thread_count() {
 fn a_seat_the_crew_lacks_is_an_error() {
     let crew = lw2x();
     let rig = RiggingModel::thesis(&crew, &lw2x_correction()).unwrap();
-    let grid = Grid { axes: vec![Axis { seat: seat(3), param: Param::Inboard, values: vec![0.0] }] };
+    let grid = Grid { axes: vec![Axis::new(seat(3), Param::Inboard, vec![0.0])] };
     let e = run_sweep_table(&rig, &grid, 1, &|_| {}).unwrap_err().to_string();
     assert!(e.contains("r3_inboard") || e.contains("rower 3"), "{e}");
 }

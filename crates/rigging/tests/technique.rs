@@ -152,8 +152,7 @@ fn a_shift_past_the_period_is_a_named_infeasible_row() {
     assert!(rig.evaluate(&shift(&[(2, lo - 1.0)])).is_err());
     assert!(rig.evaluate(&shift(&[(2, f64::NAN)])).unwrap_err().to_string().contains("catch_shift_ms"));
     // In a sweep the row keeps its place, named.
-    let grid =
-        Grid::new(vec![Axis { seat: seat(2), param: Param::CatchShift, values: vec![-15.0, 0.0, hi + 1.0] }], &rig.seats(), 10).unwrap();
+    let grid = Grid::new(vec![Axis::new(seat(2), Param::CatchShift, vec![-15.0, 0.0, hi + 1.0])], &rig.seats(), 10).unwrap();
     let mut csv = Vec::new();
     let summary = run_sweep(&rig, &grid, 1, &mut csv).unwrap();
     let text = String::from_utf8(csv).unwrap();
@@ -170,9 +169,9 @@ fn a_sweep_over_catch_shifts_agrees_with_evaluate_in_every_mode() {
         let values = vec![-30.0, -12.5, 0.0, 20.0];
         let grid = Grid::new(
             vec![
-                Axis { seat: seat(1), param: Param::CatchShift, values: values.clone() },
-                Axis { seat: seat(1), param: Param::Inboard, values: vec![0.0, 0.02] },
-                Axis { seat: seat(2), param: Param::CatchShift, values },
+                Axis::new(seat(1), Param::CatchShift, values.clone()),
+                Axis::new(seat(1), Param::Inboard, vec![0.0, 0.02]),
+                Axis::new(seat(2), Param::CatchShift, values),
             ],
             &rig.seats(),
             100,
@@ -249,8 +248,7 @@ fn in_hydrodynamic_mode_a_shift_past_the_stroke_is_a_named_infeasible_row() {
     let text = rig.evaluate(&shift(&[(2, 0.6 * hi)])).unwrap_err().to_string();
     assert!(text.contains("rower 2"), "{text}");
     // In a sweep the rows keep their places.
-    let grid =
-        Grid::new(vec![Axis { seat: seat(2), param: Param::CatchShift, values: vec![-15.0, 0.0, hi + 1.0] }], &rig.seats(), 10).unwrap();
+    let grid = Grid::new(vec![Axis::new(seat(2), Param::CatchShift, vec![-15.0, 0.0, hi + 1.0])], &rig.seats(), 10).unwrap();
     let mut csv = Vec::new();
     let summary = run_sweep(&rig, &grid, 1, &mut csv).unwrap();
     let table = String::from_utf8(csv).unwrap();

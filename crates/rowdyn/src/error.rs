@@ -97,6 +97,12 @@ pub enum Error {
         /// The sweep's axes.
         axes: Vec<String>,
     },
+    /// A line plot of a sweep of more (or fewer) axes than one.
+    #[error("a line of the mean speed needs a sweep of one axis; this one has {axes} (a heat map shows two)")]
+    LineNeedsOneAxis {
+        /// The sweep's number of axes.
+        axes: usize,
+    },
     /// The bounded optimiser of a sweep file.
     #[error("{}: optimising within the axes' ranges", .path.display())]
     Optimise {

@@ -74,6 +74,7 @@ mod open;
 mod pipeline;
 mod strokes;
 mod sweep;
+mod sweep_line;
 pub mod table;
 mod tables;
 mod technique;
@@ -91,6 +92,7 @@ pub use pipeline::{
 pub use rowdyn_session::Assumed;
 pub use strokes::{SegmentStrokes, SegmentedStrokes, StrokesReport};
 pub use sweep::{OptimiseReport, PreparedRigging, PreparedSweep, SweepReport, SweepSlice};
+pub use sweep_line::{ModeLine, SweepLine};
 pub use table::{Cell, Column, Table};
 pub use tables::{assumed_table, comparison_table, marker_name, section_status};
 pub use technique::{match_sessions, squad_of_sessions, stroke_by_stroke, technique};

@@ -78,7 +78,8 @@ impl PreparedSweep {
     /// # Errors
     /// As [`PreparedSweep::load`], without the loading.
     pub fn new(file: SweepFile, model: CrewModel) -> Result<PreparedSweep, Error> {
-        let grid = file.grid(&model.crew.seats())?;
+        let crew: Vec<_> = model.crew.rowers.iter().map(|r| (r.seat, r.side)).collect();
+        let grid = file.grid_for(&crew)?;
         let prepared = PreparedRigging::new(&model, sweep_options(&file.spec), file.spec.calibrate, &file.session_path, |source| {
             Error::CalibrateSweep { sweep: file.path.clone(), session: file.session_path.clone(), source: Box::new(source) }
         })?;

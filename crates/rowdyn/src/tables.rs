@@ -163,13 +163,14 @@ fn sources_rows(s: &ExportSources) -> Vec<Vec<Cell>> {
     for r in &s.rowers {
         let side = r.side.as_ref().map(|x| format!(", {:?} ({})", x.value, source(x.source))).unwrap_or_default();
         let value = format!(
-            "{} ({}), {} kg ({}){side}, inboard {} m ({}), span {} m ({}), oar {} m ({})",
+            "{} ({}), {} kg ({}){side}, inboard {} m ({}), {} {} m ({}), oar {} m ({})",
             r.name.value,
             source(r.name.source),
             r.mass_kg.value,
             source(r.mass_kg.source),
             r.inboard_m.value,
             source(r.inboard_m.source),
+            if r.side.is_some() { "spread" } else { "span" },
             r.span_m.value,
             source(r.span_m.source),
             r.oar_length_m.value,

@@ -81,7 +81,7 @@ fn missing_channels_are_typed() {
 #[test]
 fn grid_errors_are_typed_and_name_the_axis() {
     use rowdyn::rigging::{Axis, Grid, Param};
-    let axis = Axis { seat: seat(3), param: Param::Inboard, values: vec![0.0] };
+    let axis = Axis::new(seat(3), Param::Inboard, vec![0.0]);
     match Grid::new(vec![axis], &[seat(1), seat(2)], 10) {
         Err(GridError::UnknownSeat { axis, rowers: 2 }) => assert_eq!(axis.to_string(), "r3_inboard"),
         other => panic!("{other:?}"),

@@ -116,6 +116,7 @@
     const s = state.session;
     const rowers = $("rowers");
     rowers.textContent = "";
+    if (s.rowers.length > 1) rowers.append(crewCard(s));
     s.rowers.forEach((r, i) => {
       state.changesMm[r.seat] = {};
       const card = el("div", { class: "rower", id: `rower-${r.seat}` });
@@ -175,6 +176,7 @@
     });
     $("reset").addEventListener("click", () => {
       for (const r of s.rowers) for (const p of s.parameters) setChange(r.seat, p.key, 0);
+      resetCrewControls();
       changed();
     });
     $("save").addEventListener("click", save);
@@ -185,6 +187,44 @@
       drawBoat();
       drawSpeed();
     });
+  }
+
+  // The whole crew's controls: one slider per parameter that sets every
+  // seat's change to its value, as a sweep file's `Axis(rower: All, …)`.
+  function crewCard(s) {
+    const card = el("div", { class: "crew", id: "crew" });
+    const h = el("h3");
+    h.append(el("span", {}, "Whole crew · every seat moved together"));
+    card.append(h);
+    for (const p of s.parameters) {
+      const id = `crew-${p.key}`;
+      const row = el("div", { class: "param", id });
+      const name = p.key === "span_m" ? (s.boat.sculling ? "span" : "spread") : p.label;
+      const unit = p.unit === "factor" ? "%" : "cm";
+      const range = el("input", {
+        type: "range", id: `${id}-range`, min: String(Math.round(p.min_change_m * 1000)), max: String(Math.round(p.max_change_m * 1000)),
+        step: String(Math.max(1, Math.round(p.step_m * 1000))), value: "0", "aria-label": `every seat's ${p.label} change (${p.unit === "factor" ? "‰" : "mm"})`,
+      });
+      const delta = el("span", { class: "delta", id: `${id}-delta` }, `±0.0 ${unit}`);
+      range.addEventListener("input", () => {
+        const mm = Number(range.value);
+        for (const r of s.rowers) setChange(r.seat, p.key, mm);
+        delta.textContent = mm === 0 ? `±0.0 ${unit}` : `${signed(mm / 10, 1)} ${unit}`;
+        changed();
+      });
+      row.append(el("label", { for: `${id}-range` }, `${name} (${unit}), all`), range, el("span"), delta);
+      card.append(row);
+    }
+    return card;
+  }
+
+  function resetCrewControls() {
+    for (const p of state.session.parameters) {
+      const range = $(`crew-${p.key}-range`);
+      if (!range) continue;
+      range.value = "0";
+      $(`crew-${p.key}-delta`).textContent = `±0.0 ${p.unit === "factor" ? "%" : "cm"}`;
+    }
   }
 
   // Sets one change (mm) and mirrors it into the slider, field and delta,

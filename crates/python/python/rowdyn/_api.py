@@ -454,6 +454,9 @@ def sweep(
         changes in m (e.g. ``np.linspace(-0.04, 0.04, 41)``);
         ``blade_area`` and ``power`` factors; ``catch_shift`` a shift of
         the catch in **ms** (the column ``r{seat}_catch_shift_ms``).
+        ``all_{param}`` moves every rower together by one value (a sweep
+        file's ``Axis(rower: All, …)``), ``port_{param}`` and
+        ``starboard_{param}`` one side of a sweep crew.
     mode : {"Hydrodynamic", "ForceConstrained", "PowerConstrained", "PeriodicDrag"}, optional
         ``None``: the one default, ``Hydrodynamic`` (as a sweep file
         without ``mode``); the §7 modes only when named (``"Thesis"`` is

@@ -28,12 +28,8 @@ pub fn lw2x_correction() -> FootCorrection {
 /// Thesis table 6.3: inboard −4/0/+4 cm for both rowers of the double.
 pub fn inboard_grid() -> Grid {
     let v = vec![-0.04, 0.0, 0.04];
-    Grid::new(
-        vec![Axis { seat: seat(1), param: Param::Inboard, values: v.clone() }, Axis { seat: seat(2), param: Param::Inboard, values: v }],
-        &[seat(1), seat(2)],
-        1000,
-    )
-    .unwrap()
+    Grid::new(vec![Axis::new(seat(1), Param::Inboard, v.clone()), Axis::new(seat(2), Param::Inboard, v)], &[seat(1), seat(2)], 1000)
+        .unwrap()
 }
 
 pub fn seat(n: usize) -> Seat {

@@ -70,6 +70,10 @@ pub struct RowerSources {
     pub inboard_m: Sourced<f64>,
     /// Span (sculling) or spread (sweep) (m).
     pub span_m: Sourced<f64>,
+    /// A sweep rower's spread: `span_m` by the name rowers use (JSON
+    /// `spread_m`, only for a sweep rower).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spread_m: Option<Sourced<f64>>,
     /// Oar length (m).
     pub oar_length_m: Sourced<f64>,
     /// Foot-stretcher position (m).

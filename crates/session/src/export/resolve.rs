@@ -430,7 +430,8 @@ impl<'a> Resolver<'a> {
             _ => hull.oar_length_m.clone(),
         };
         let foot_stretcher_m = pick(rigging.and_then(|r| r.foot_stretcher_m), None, 0.0);
-        Ok(RowerSources { seat, name, mass_kg, side, inboard_m, span_m, oar_length_m, foot_stretcher_m })
+        let spread_m = side.is_some().then(|| span_m.clone());
+        Ok(RowerSources { seat, name, mass_kg, side, inboard_m, span_m, spread_m, oar_length_m, foot_stretcher_m })
     }
 
     /// A rower's mass is in neither the manifest nor Crew Info: say which
