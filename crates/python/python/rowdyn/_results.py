@@ -338,8 +338,9 @@ class Strokes(_JsonResult):
     numpy array per column (``stroke``, ``catch_index``, ``start_s``,
     ``duration_s``, ``rate_spm``, ``mean_speed_mps``, ``work_r{seat}_j``,
     ``peak_force_r{seat}_n``, ``m_sys_rmse_mps2``, ``skill``,
-    ``catch_r{seat}_ms``; with ``segments=True`` a ``segment`` column
-    first), :meth:`to_pandas` the same as a DataFrame.
+    ``catch_r{seat}_ms``, ``peak_gate_force_r{seat}_n``; with
+    ``segments=True`` a ``segment`` column first), :meth:`to_pandas` the
+    same as a DataFrame.
     """
 
     __slots__ = ()
@@ -360,12 +361,14 @@ class Strokes(_JsonResult):
         names += ["stroke", "catch_index", "start_s", "duration_s", "rate_spm", "mean_speed_mps"]
         names += [f"work_r{s}_j" for s in seats] + [f"peak_force_r{s}_n" for s in seats]
         names += ["m_sys_rmse_mps2", "skill"] + [f"catch_r{s}_ms" for s in seats]
+        names += [f"peak_gate_force_r{s}_n" for s in seats]
         rows: List[List[Any]] = []
         for segment, strokes in parts:
             for r in strokes["rows"]:
                 row = [] if segment is None else [segment]
                 row += [r["stroke"], r["catch_index"], r["start_s"], r["duration_s"], r["rate_spm"], r["mean_speed_mps"]]
                 row += list(r["work_j"]) + list(r["peak_force_n"]) + [r["m_sys_rmse_mps2"], r["skill"]] + list(r["catch_ms"])
+                row += list(r["peak_gate_force_n"])
                 rows.append(row)
         integers = {"segment", "stroke", "catch_index"}
         out: Dict[str, np.ndarray] = {}
