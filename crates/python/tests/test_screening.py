@@ -128,8 +128,10 @@ def noise(k: int) -> float:
 
 def test_an_angle_of_pure_noise_finds_no_strokes(tmp_path: Path) -> None:
     case = Case(tmp_path)
-    for name in ("r1_port_angle", "r1_stbd_angle", "r2_port_angle", "r2_stbd_angle"):
-        case.set(name, lambda k, _: f"{noise(k):.3f}")
+    # Each angle its own noise (as the CLI test): one noise in four columns
+    # is a duplicated channel, a sensor fault named before stroke detection.
+    for i, name in enumerate(("r1_port_angle", "r1_stbd_angle", "r2_port_angle", "r2_stbd_angle")):
+        case.set(name, lambda k, _, i=i: f"{noise(k + 100_003 * i):.3f}")
     manifest = case.write()
     s = rowdyn.Session.load(manifest)
     message = same_error(manifest, ["analyze"], s.analyze)
