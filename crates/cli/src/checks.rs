@@ -43,6 +43,8 @@ pub fn outputs_are_not_inputs(session: &Session, outputs: &[(&str, Option<&Path>
 ///
 /// A usage error (exit 2).
 pub fn outputs_are_not(inputs: &[PathBuf], outputs: &[(&str, Option<&Path>)]) -> anyhow::Result<()> {
+    // Every later file output of the run is checked against them too.
+    crate::output::protect_inputs(inputs);
     for (flag, output) in outputs {
         if let Some(output) = output {
             crate::output::refuse_inputs(output, flag, inputs)?;
@@ -59,13 +61,43 @@ pub fn outputs_are_not(inputs: &[PathBuf], outputs: &[(&str, Option<&Path>)]) ->
     Ok(())
 }
 
-/// A `--plots`/`--out` folder must be creatable: not an existing file.
+/// One stream per standard output: at most one of `outputs` may be `-`,
+/// and none when the command's text result (`text`, what it is) goes there
+/// too.
+///
+/// # Errors
+///
+/// A usage error (exit 2) naming the flags.
+pub fn one_standard_output(outputs: &[(&str, Option<&Path>)], text: Option<&str>) -> anyhow::Result<()> {
+    let dashes: Vec<&str> = outputs.iter().filter(|(_, o)| o.is_some_and(|o| o.as_os_str() == "-")).map(|(f, _)| *f).collect();
+    let message = match (dashes.as_slice(), text) {
+        ([a, b, ..], _) => format!("{a} - and {b} - would both write to standard output: give one of them a FILE"),
+        ([a], Some(what)) => format!("{a} - would mix with {what} on standard output: give {a} a FILE, or send the rest to a file"),
+        _ => return Ok(()),
+    };
+    Err(crate::output::UsageError(message).into())
+}
+
+/// The inputs of the sessions at `paths` before they are opened (their
+/// manifests and data files): [`outputs_are_not`] before any work.
+pub fn session_inputs(paths: &[PathBuf]) -> Vec<PathBuf> {
+    paths.iter().flat_map(|p| Session::inputs_of(p)).collect()
+}
+
+/// A `--plots`/`--out` folder must be creatable: not an existing file, and
+/// not `-` (a folder of files cannot be standard output).
 ///
 /// # Errors
 ///
 /// The path exists and is not a folder.
 pub fn plots_folder(dir: Option<&Path>) -> anyhow::Result<()> {
     if let Some(dir) = dir {
+        if dir.as_os_str() == "-" {
+            return Err(crate::output::UsageError(
+                "`-` (standard output) names no folder: this output is a folder of files; give a folder's path".to_owned(),
+            )
+            .into());
+        }
         if dir.exists() && !dir.is_dir() {
             return Err(crate::output::UsageError(format!("{}: exists and is not a folder", dir.display())).into());
         }

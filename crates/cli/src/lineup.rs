@@ -29,6 +29,7 @@ pub struct MatchArgs {
 
 /// Runs `match`.
 pub fn run(args: &MatchArgs) -> anyhow::Result<()> {
+    crate::checks::outputs_are_not(&crate::checks::session_inputs(&args.sessions), &[("--json", args.json.as_deref())])?;
     let lineups = rowdyn::match_sessions(&args.sessions, args.class.as_deref(), args.top)?;
     match &args.json {
         Some(target) => write_json(&lineups, target),
@@ -113,6 +114,11 @@ pub fn run_lineup(args: &LineupArgs) -> anyhow::Result<()> {
     if args.sessions.is_empty() && args.squad.is_empty() {
         anyhow::bail!("lineup: give sessions or --squad files: the candidates");
     }
+    let mut inputs = crate::checks::session_inputs(&args.sessions);
+    inputs.extend(args.squad.iter().cloned());
+    let outputs = [("--save-squad", args.save_squad.as_deref()), ("--json", args.json.as_deref())];
+    crate::checks::one_standard_output(&outputs, args.json.is_none().then_some("the ranking's text"))?;
+    crate::checks::outputs_are_not(&inputs, &outputs)?;
     let (mut squad, notes) =
         if args.sessions.is_empty() { (Squad { rowers: Vec::new() }, Vec::new()) } else { rowdyn::squad_of_sessions(&args.sessions)? };
     for path in &args.squad {

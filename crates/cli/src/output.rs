@@ -174,19 +174,84 @@ pub fn finish_stdout() -> anyhow::Result<()> {
 /// Temporary files being written, removed by the interrupt handler.
 static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 static COUNTER: AtomicU64 = AtomicU64::new(0);
+/// Folders another crate writes into by the same rule (`rowdyn synth`'s
+/// twin): their temporary files of this process are removed on an interrupt.
+static WATCHED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// The files this run reads, which no output may replace ([`protect_inputs`]).
+static INPUTS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
-/// Installs the Ctrl-C handler: remove every temporary file, print one
-/// line, exit with status 130 (128 + SIGINT, as shells do).
+/// The exit status of a run stopped by Ctrl-C, SIGTERM or SIGHUP: 130
+/// (128 + SIGINT, as shells report Ctrl-C; the handler cannot tell the
+/// three apart). The output it was writing is not there: see [`install_interrupt_handler`].
+pub const INTERRUPTED_EXIT: i32 = 130;
+
+/// Installs the handler of Ctrl-C (SIGINT), SIGTERM and SIGHUP: remove every
+/// temporary file, print one line that says the output is incomplete, exit
+/// with [`INTERRUPTED_EXIT`]. The list of temporary files stays locked
+/// until the exit, so no new one can be started meanwhile. An output
+/// written in place (standard output, a FIFO, a device) cannot be taken
+/// back: the line and the exit status say it is incomplete.
 pub fn install_interrupt_handler() {
     let _ = ctrlc::set_handler(|| {
-        if let Ok(pending) = PENDING.lock() {
+        let pending = PENDING.lock();
+        if let Ok(pending) = &pending {
             for path in pending.iter() {
                 let _ = std::fs::remove_file(path);
             }
         }
-        let _ = writeln!(std::io::stderr(), "rowdyn: interrupted; no output was left half-written");
-        std::process::exit(130);
+        if let Ok(watched) = WATCHED.lock() {
+            watched.iter().for_each(|dir| remove_temporaries(dir));
+        }
+        let _ = writeln!(
+            std::io::stderr(),
+            "rowdyn: interrupted (Ctrl-C, SIGTERM or SIGHUP): the output is incomplete; no temporary file was left, and no file that looks complete"
+        );
+        std::process::exit(INTERRUPTED_EXIT);
     });
+}
+
+/// Watches `dir`, which another crate writes into by the output rule
+/// (temporary names `.NAME.rowdyn-PID-N.tmp`): an interrupt removes this
+/// process's temporary files there.
+pub fn watch_folder(dir: &Path) {
+    if let Ok(mut watched) = WATCHED.lock() {
+        watched.push(dir.to_owned());
+    }
+}
+
+/// Whether `name` is a temporary file of process `pid` by the output rule.
+fn is_temporary_of(name: &str, pid: u32) -> bool {
+    name.starts_with('.') && name.ends_with(".tmp") && name.contains(&format!(".rowdyn-{pid}-"))
+}
+
+fn remove_temporaries(dir: &Path) {
+    let pid = std::process::id();
+    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        if entry.file_name().to_str().is_some_and(|n| is_temporary_of(n, pid)) {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
+/// Adds `paths` to the run's inputs: from now on [`AtomicFile::create`]
+/// (every file output) refuses to write over any of them, whatever path
+/// names them. Commands also check their flags before the work starts
+/// ([`refuse_inputs`], naming the flag); this is the rule for every other
+/// file a command writes (figures, report pages).
+pub fn protect_inputs(paths: &[PathBuf]) {
+    if let Ok(mut inputs) = INPUTS.lock() {
+        for path in paths {
+            if !inputs.contains(path) {
+                inputs.push(path.clone());
+            }
+        }
+    }
+}
+
+/// An error when `target` is one of the run's protected inputs.
+fn refuse_protected(target: &Path) -> anyhow::Result<()> {
+    let inputs = INPUTS.lock().map(|i| i.clone()).unwrap_or_default();
+    refuse_inputs(target, "output", &inputs)
 }
 
 /// An output file. A regular file (or a new one) is written under a
@@ -214,6 +279,7 @@ impl AtomicFile {
         if target.is_dir() {
             anyhow::bail!("{}: is a folder, not a file", target.display());
         }
+        refuse_protected(target)?;
         if let Some(file) = in_place(target)? {
             return Ok(AtomicFile { target: target.to_owned(), temp: None, writer: Some(BufWriter::with_capacity(1 << 20, file)) });
         }
@@ -505,6 +571,14 @@ mod tests {
         assert_eq!(hang("a   b", 40), ["a   b"]);
         let path = format!("x {}", "/p".repeat(30));
         assert_eq!(hang(&path, 20), ["x".to_owned(), format!("  {}", "/p".repeat(30))]);
+    }
+
+    #[test]
+    fn temporary_names_are_recognised_per_process() {
+        let name = ".lw2x_32.csv.rowdyn-4242-0.tmp";
+        assert!(is_temporary_of(name, 4242));
+        assert!(!is_temporary_of(name, 424));
+        assert!(!is_temporary_of("lw2x_32.csv", 4242));
     }
 
     #[test]

@@ -35,6 +35,16 @@ pub struct ReportArgs {
 pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
     crate::limits::check_resamples("--resamples", args.resamples)?;
     crate::checks::plots_folder(Some(&args.out))?;
+    // A page or figure named like an input in the same folder is refused
+    // (the rule of every file output, [`crate::output::protect_inputs`]).
+    let mut inputs = crate::checks::session_inputs(std::slice::from_ref(&args.session));
+    if let Some(sweep) = &args.sweep {
+        inputs.push(sweep.clone());
+        if let Ok(file) = rowdyn::rigging::SweepFile::load(sweep) {
+            inputs.extend(crate::checks::session_inputs(std::slice::from_ref(&file.session_path)));
+        }
+    }
+    crate::checks::outputs_are_not(&inputs, &[])?;
     let coach = crate::checks::coach(args.slip_threshold_n);
     let page = build(&args.session, &args.out, args.sweep.as_deref(), args.resamples, &coach)?;
     crate::output::note!("wrote {}", page.display());
@@ -44,6 +54,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
 /// Builds the whole report of the session at `session` into `out`; returns the page's path.
 pub fn build(session: &Path, out: &Path, sweep: Option<&Path>, resamples: usize, coach: &CoachSettings) -> anyhow::Result<PathBuf> {
     let session = Session::open(session, &OpenOptions::default())?;
+    crate::output::protect_inputs(&session.inputs());
     let files = rowdyn_report::session_report(&session, sweep, resamples, coach)?.render()?;
     write_files(&files, out)?;
     Ok(out.join("index.html"))

@@ -24,6 +24,18 @@ pub struct ServeArgs {
     /// machines use the explorer (there is no login), with a warning.
     #[arg(long, default_value = "127.0.0.1", value_name = "ADDR")]
     bind: IpAddr,
+    /// Seconds a request body may take to arrive (then 408, connection closed).
+    #[arg(long, value_name = "S", default_value_t = rowdyn_explorer::ServeOptions::DEFAULT_BODY_TIMEOUT.as_secs_f64(), value_parser = body_timeout)]
+    body_timeout_s: f64,
+}
+
+/// `--body-timeout-s`: a positive number of seconds, at most an hour.
+fn body_timeout(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(s) if s.is_finite() && s > 0.0 && s <= 3600.0 => Ok(s),
+        Ok(s) => Err(format!("{s} is not a time above 0 s and at most 3600 s")),
+        Err(e) => Err(format!("`{text}` is not a number of seconds: {e}")),
+    }
 }
 
 /// Runs `serve` until interrupted (Ctrl-C).
@@ -60,7 +72,8 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<()> {
         if args.open {
             open_browser(&url);
         }
-        rowdyn_explorer::serve(listener, explorer, stopped()).await.context("serving")
+        let options = rowdyn_explorer::ServeOptions { body_timeout: std::time::Duration::from_secs_f64(args.body_timeout_s) };
+        rowdyn_explorer::serve(listener, explorer, options, stopped()).await.context("serving")
     })
 }
 

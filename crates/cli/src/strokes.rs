@@ -42,7 +42,11 @@ pub struct StrokesArgs {
 
 /// Runs `strokes`.
 pub fn run(args: &StrokesArgs) -> anyhow::Result<()> {
+    let outputs = [("--csv", args.csv.as_deref()), ("--json", args.json.as_deref())];
+    crate::checks::one_standard_output(&outputs, None)?;
+    crate::checks::outputs_are_not(&crate::checks::session_inputs(std::slice::from_ref(&args.session)), &outputs)?;
     let session = Session::open(&args.session, &OpenOptions { whole_recording: args.segments, ..OpenOptions::default() })?;
+    crate::checks::outputs_are_not_inputs(&session, &outputs)?;
     if args.segments {
         return run_segments(args, &session);
     }
@@ -52,6 +56,8 @@ pub fn run(args: &StrokesArgs) -> anyhow::Result<()> {
     }
     match &args.json {
         Some(target) => write_json(&report, target),
+        // `--csv -`: the CSV is the table on standard output.
+        None if csv_to_stdout(args) => Ok(()),
         None => {
             say!("{}", report.session);
             crate::assumed::print(&report.assumed);
@@ -71,6 +77,7 @@ fn run_segments(args: &StrokesArgs, session: &Session) -> anyhow::Result<()> {
     }
     match &args.json {
         Some(target) => write_json(&result, target),
+        None if csv_to_stdout(args) => Ok(()),
         None => {
             say!("{}: {} steady segments", result.session, result.segments.len());
             crate::assumed::print(&result.assumed);
@@ -89,6 +96,10 @@ fn run_segments(args: &StrokesArgs, session: &Session) -> anyhow::Result<()> {
             Ok(())
         }
     }
+}
+
+fn csv_to_stdout(args: &StrokesArgs) -> bool {
+    args.csv.as_deref().is_some_and(|p| p.as_os_str() == "-")
 }
 
 /// The CSV header of `strokes`' rows (docs/cli.md, "`strokes --json` and `--csv`").

@@ -80,6 +80,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         )
         .into());
     }
+    // Without --out the table goes to standard output.
+    let table = if args.optimise { None } else { Some(args.out.as_deref().unwrap_or(std::path::Path::new("-"))) };
+    crate::checks::one_standard_output(&[("--out", table), ("--json", args.json.as_deref())], None)?;
     crate::checks::plots_folder(args.plots.as_deref())?;
     if args.heatmap.is_some() && args.plots.is_none() {
         return Err(UsageError("--heatmap needs --plots DIR".to_owned()).into());

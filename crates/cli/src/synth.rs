@@ -1,6 +1,6 @@
 //! `rowdyn synth CREW.ron --out DIR [--format csv|powerline|powerline-export] [--markers equals|spreadsheet] [--gates-only]`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use rowdyn::signal::MarkerStyle;
 use rowdyn_twin::{ExportStyle, SessionLayout, Twin, TwinSpec};
@@ -42,10 +42,32 @@ pub fn run(crew: &Path, out: &Path, format: Format, markers: Markers, gates_only
     let spec = TwinSpec::load(crew)?;
     check_size(crew, &spec)?;
     crate::checks::plots_folder(Some(out))?;
+    refuse_own_crew_file(crew, out, &spec.name, layout(format, markers))?;
+    crate::output::watch_folder(out);
     let spinner = crate::progress::spinner(&format!("simulating and writing {}", spec.name));
     let result = write(out, format, markers, gates_only, spec);
     spinner.finish_and_clear();
     result
+}
+
+/// The twin's files in `layout`.
+fn layout(format: Format, markers: Markers) -> SessionLayout {
+    match format {
+        Format::Csv => SessionLayout::Csv,
+        Format::Powerline => SessionLayout::PowerLineTrace,
+        Format::PowerlineExport => SessionLayout::PowerLineExport(markers.style()),
+    }
+}
+
+/// `rowdyn synth twin.ron --out .`: a twin named like its file would write
+/// its manifest over the crew file it was made from.
+fn refuse_own_crew_file(crew: &Path, out: &Path, name: &str, layout: SessionLayout) -> anyhow::Result<()> {
+    let files = layout.files(name);
+    let written: Vec<PathBuf> = [files.data, files.manifest, files.truth].iter().map(|f| out.join(f)).collect();
+    for path in &written {
+        crate::output::refuse_inputs(path, "--out", &[crew.to_owned()])?;
+    }
+    Ok(())
 }
 
 /// Bounded work: the recording a twin asks for must fit the limits
@@ -74,12 +96,7 @@ fn check_size(crew: &Path, spec: &TwinSpec) -> anyhow::Result<()> {
 fn write(out: &Path, format: Format, markers: Markers, gates_only: bool, spec: TwinSpec) -> anyhow::Result<()> {
     let twin = Twin::new(spec)?;
     let manifest = if gates_only {
-        let layout = match format {
-            Format::Csv => SessionLayout::Csv,
-            Format::Powerline => SessionLayout::PowerLineTrace,
-            Format::PowerlineExport => SessionLayout::PowerLineExport(markers.style()),
-        };
-        twin.write_gates_only_session(out, layout)?
+        twin.write_gates_only_session(out, layout(format, markers))?
     } else {
         match format {
             Format::Csv => twin.write_session(out)?,

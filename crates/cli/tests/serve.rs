@@ -473,3 +473,84 @@ fn load_of_ten_thousand_requests_from_32_clients() {
     );
     assert!(p99 < 20.0, "p99 {p99:.2} ms over the 20 ms target");
 }
+
+#[test]
+fn only_requests_for_this_machine_are_answered() {
+    let server = Served::start(&lw2x(), None);
+    let (addr, port) = (server.addr, server.addr.port());
+    for host in [format!("127.0.0.1:{port}"), format!("localhost:{port}"), format!("LOCALHOST:{port}")] {
+        let r = raw(addr, format!("GET /api/session HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n").as_bytes());
+        assert_eq!(r.status, 200, "{host}: {}", r.text());
+    }
+    // DNS rebinding: a page of evil.example whose name now resolves to 127.0.0.1.
+    for host in ["evil.example".to_owned(), format!("evil.example:{port}"), format!("127.0.0.1:{}", port.wrapping_add(1)), "localhost".to_owned()] {
+        for request in [
+            format!("GET /api/session HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n"),
+            format!(
+                "POST /api/evaluate HTTP/1.1\r\nHost: {host}\r\nContent-Type: application/json\r\nContent-Length: 14\r\nConnection: close\r\n\r\n{{\"changes\":[]}}"
+            ),
+        ] {
+            let r = raw(addr, request.as_bytes());
+            assert_refused(&r, 421, "this explorer answers requests for 127.0.0.1", &host);
+            assert!(r.json()["error"].as_str().is_some_and(|e| e.contains(&host) && e.contains("DNS rebinding")), "{}", r.text());
+        }
+    }
+    // HTTP/1.0 without a Host header: refused too.
+    let r = raw(addr, b"GET /api/session HTTP/1.0\r\n\r\n");
+    assert_refused(&r, 421, "no Host header", "HTTP/1.0 without Host");
+    assert_eq!(Client::new(addr).get("/api/session").status, 200, "still answering");
+}
+
+#[test]
+fn a_half_sent_body_is_cut_off_in_time() {
+    let server = Served::start_with(&lw2x(), None, &["--body-timeout-s", "1"]);
+    let addr = server.addr;
+    let mut s = TcpStream::connect(addr).expect("connect");
+    s.set_read_timeout(Some(Duration::from_secs(20))).expect("timeout");
+    let body = r#"{"changes": [{"seat": 1, "inboard_m": 0.02}]}"#;
+    write!(s, "POST /api/evaluate HTTP/1.1\r\nHost: {addr}\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n", body.len())
+        .expect("head");
+    s.write_all(&body.as_bytes()[..body.len() / 2]).expect("half the body");
+    let sent = std::time::Instant::now();
+    let mut reader = BufReader::new(s);
+    let r = read_response(&mut reader).expect("an answer before the body is complete");
+    assert_refused(&r, 408, "did not arrive within 1 s", "half a body");
+    // The server closes the connection: the next read sees its end.
+    let mut rest = Vec::new();
+    let closed = std::io::Read::read_to_end(&mut reader, &mut rest);
+    let waited = sent.elapsed();
+    assert!(closed.is_ok(), "the connection was not closed: {closed:?}");
+    assert!(waited < Duration::from_secs(8), "cut off after {waited:?} with a 1 s limit");
+    assert!(waited >= Duration::from_millis(900), "cut off after {waited:?}, before the limit");
+    // A whole body in time is answered as ever.
+    assert_eq!(Client::new(addr).post_json("/api/evaluate", body).status, 200);
+}
+
+#[test]
+fn a_gate_only_session_with_an_estimated_speed_gives_the_band_of_every_change() {
+    // No foot-stretcher force, an impeller that reads nothing: the mean
+    // speed is estimated with a band (issue 27), the explorer defaults to
+    // Hydrodynamic and every answer carries the change's band.
+    let session = common::fixture("sessions/m8+_20_real/m8__20_real_powerline.ron");
+    let server = Served::start(&session, None);
+    let mut client = Client::new(server.addr);
+    let s = client.get("/api/session").json();
+    assert_eq!(s["default_mode"], "Hydrodynamic", "{}", server.stderr());
+    assert_eq!(s["rower_motion"], "crew");
+    let (low, high) = (s["speed_band"]["low_mps"].as_f64(), s["speed_band"]["high_mps"].as_f64());
+    assert!(low.zip(high).is_some_and(|(l, h)| l < h), "{}", s["speed_band"]);
+    let a = client.post_json("/api/evaluate", r#"{"changes": [{"seat": 1, "inboard_m": 0.02}]}"#).json();
+    assert_eq!(a["mode"], "Hydrodynamic");
+    assert_eq!(a["feasible"], true, "{a}");
+    let change = a["mean_speed_change_mps"].as_f64().expect("change");
+    let band = &a["mean_speed_change_band"];
+    let (lo, hi) = (band["low_mps"].as_f64().expect("low"), band["high_mps"].as_f64().expect("high"));
+    assert!(lo <= change && change <= hi && lo < hi, "{change} not within {band}");
+    assert_eq!(a["resolved"], serde_json::json!(lo > 0.0 || hi < 0.0));
+    // A session with a measured speed has none.
+    let measured = Served::start(&lw2x(), None);
+    let mut client = Client::new(measured.addr);
+    assert!(client.get("/api/session").json()["speed_band"].is_null());
+    let a = client.post_json("/api/evaluate", r#"{"changes": [{"seat": 1, "inboard_m": 0.02}]}"#).json();
+    assert!(a["mean_speed_change_band"].is_null() && a["resolved"].is_null(), "{a}");
+}

@@ -337,4 +337,21 @@ fn the_explorer_in_headless_chromium() {
     assert!(drawn[0].as_f64().is_some_and(|len| len > 100.0) && drawn[1].as_f64().is_some_and(|w| w > 300.0), "{drawn}");
     // (Mostly white paper by design: the line's length is the check; the picture is for a person.)
     let _ = browser.screenshot(&target_dir().join("sweep-line.png"));
+
+    // A gate-only eight whose mean speed is estimated (no impeller, no
+    // distance): the page says so and shows every change with its band.
+    let real = common::fixture("sessions/m8+_20_real/m8__20_real_powerline.ron");
+    let served = Served::start(&real, None);
+    browser.go(&served.url);
+    browser.settle("loading the gate-only eight with an estimated speed");
+    assert_eq!(browser.script("return document.getElementById('mode').value;"), "Hydrodynamic");
+    assert!(browser.text("#session-line").contains("mean speed estimated: band"), "{}", browser.text("#session-line"));
+    browser.script("document.getElementById('r1-inboard_m-range').focus();");
+    browser.actions(json!([{ "type": "key", "id": "keyboard", "actions": keys }]));
+    browser.settle("inboard +2 cm on the estimated speed");
+    let change = browser.text("#mean-speed-change");
+    assert!(change.contains("· band ") && change.contains(" to "), "{change}");
+    let _ = browser.screenshot(&target_dir().join("serve-screenshot-band.png"));
+    assert_eq!(browser.script("return document.body.dataset.state;"), "ready");
+    drop(served);
 }

@@ -2,7 +2,7 @@
 //! and answer types, the bounds on a request, and errors that name the field.
 
 use rowdyn::dynamics::Seat;
-use rowdyn::rigging::{EnergyAudit, Infeasible, Limits, Mode, Param, RiggingChange};
+use rowdyn::rigging::{ChangeBand, EnergyAudit, Infeasible, Limits, Mode, Param, RiggingChange};
 use serde::{Deserialize, Serialize};
 
 /// Largest request body accepted (bytes); larger ones get 413.
@@ -213,6 +213,10 @@ pub struct SessionInfo {
     pub calibration: CalibrationInfo,
     /// The calibrated `m_sys` baseline's mean speed (m/s).
     pub baseline_mean_speed_mps: f64,
+    /// The band of the session's mean speed where it is estimated (or
+    /// measured with a stated uncertainty), of the default mode's model;
+    /// every answer then carries its change's band. `null` otherwise.
+    pub speed_band: Option<SpeedBandInfo>,
     /// The rigging modes the explorer answers in.
     pub modes: Vec<Mode>,
     /// The mode used when a request names none.
@@ -225,6 +229,17 @@ pub struct SessionInfo {
     pub max_body_bytes: usize,
     /// Largest change of one parameter a request may carry (m).
     pub max_change_m: f64,
+}
+
+/// The band of the session's mean speed (docs/model.md §9).
+#[derive(Debug, Clone, Serialize)]
+pub struct SpeedBandInfo {
+    /// Its low end (m/s); `null` when `skipped`.
+    pub low_mps: Option<f64>,
+    /// Its high end (m/s); `null` when `skipped`.
+    pub high_mps: Option<f64>,
+    /// Why no change can be re-solved at the band's ends, if so.
+    pub skipped: Option<String>,
 }
 
 /// The hull, for the schematic.
@@ -317,6 +332,13 @@ pub struct EvaluateResponse {
     pub baseline_mean_speed_mps: Option<f64>,
     /// `mean_speed_mps − baseline_mean_speed_mps` (m/s).
     pub mean_speed_change_mps: Option<f64>,
+    /// Where the session's mean speed is estimated: the change re-solved at
+    /// the speed band's ends, `{low_mps, high_mps}` (m/s, the central value
+    /// within); `null` without a band or where an end cannot row the change.
+    pub mean_speed_change_band: Option<ChangeBand>,
+    /// Whether the band leaves the change's sign known (`false`: "not
+    /// resolved", the band spans zero); `null` without a band.
+    pub resolved: Option<bool>,
     /// Handle work per stroke per rower, bow first (J).
     pub handle_work_j: Option<Vec<f64>>,
     /// Its change from the same mode with no change (J).

@@ -11,7 +11,7 @@ use rowdyn::{OpenOptions, Session};
 
 use crate::api::{
     ApiError, BoatInfo, CalibrationInfo, EvaluateRequest, EvaluateResponse, ParameterInfo, Reason, RowerCurves, RowerInfo, SeatChange,
-    SessionInfo, MAX_BODY_BYTES, MAX_CHANGE_M,
+    SessionInfo, SpeedBandInfo, MAX_BODY_BYTES, MAX_CHANGE_M,
 };
 use crate::ExplorerError;
 
@@ -249,6 +249,8 @@ impl Explorer {
             mean_speed_mps: None,
             baseline_mean_speed_mps: base_speed,
             mean_speed_change_mps: None,
+            mean_speed_change_band: None,
+            resolved: None,
             handle_work_j: None,
             handle_work_change_j: None,
             v_init_mps: None,
@@ -262,7 +264,10 @@ impl Explorer {
         let Some(o) = outcome else {
             return Ok(infeasible(reasons, understood));
         };
-        let answer = feasible(mode, o, m.baseline.as_ref(), understood.clone());
+        let mut answer = feasible(mode, o, m.baseline.as_ref(), understood.clone());
+        // Where the speed is estimated, the change at the band's ends (issue 27 item 4).
+        answer.mean_speed_change_band = m.rigging.change_band(&changes);
+        answer.resolved = answer.mean_speed_change_band.map(|b| b.resolved());
         // The command line's exit-0 rule, here per answer: never a non-finite number.
         if rowdyn::finite::check_finite(&answer).is_err() {
             reasons.push(Reason {
@@ -368,6 +373,8 @@ fn feasible(mode: Mode, o: Outcome, base: Option<&Outcome>, changes: Vec<SeatCha
         mean_speed_mps: Some(o.mean_speed_mps),
         baseline_mean_speed_mps: base_speed,
         mean_speed_change_mps: base_speed.map(|b| o.mean_speed_mps - b),
+        mean_speed_change_band: None,
+        resolved: None,
         handle_work_j: Some(work),
         handle_work_change_j: work_change,
         v_init_mps: Some(o.v_init_mps),
@@ -378,6 +385,15 @@ fn feasible(mode: Mode, o: Outcome, base: Option<&Outcome>, changes: Vec<SeatCha
         changes,
         audit: Some(o.audit),
     }
+}
+
+/// The speed band of the default mode's model, as the session's page shows it.
+fn speed_band(models: &[ModeModel], default_mode: Mode) -> Option<SpeedBandInfo> {
+    let m = models.iter().find(|m| m.mode == default_mode).or(models.first())?;
+    Some(match m.rigging.speed_band()? {
+        Ok(band) => SpeedBandInfo { low_mps: Some(band.low_mps), high_mps: Some(band.high_mps), skipped: None },
+        Err(why) => SpeedBandInfo { low_mps: None, high_mps: None, skipped: Some(why.to_owned()) },
+    })
 }
 
 fn list(seats: &[Seat]) -> String {
@@ -452,6 +468,7 @@ fn session_info(
             offset_n: correction.rowers().iter().map(|r| r.offset_n).collect(),
         },
         baseline_mean_speed_mps: rigging.baseline_mean_speed_mps(),
+        speed_band: speed_band(models, default_mode),
         modes: models.iter().map(|m| m.mode).collect(),
         default_mode,
         parameters: PARAMETERS

@@ -11,6 +11,8 @@
 //! * [`api`] is the JSON API (docs/cli.md, `rowdyn serve`): bounded
 //!   requests, unknown fields refused, errors that name the field.
 //! * [`router`] and [`serve`] are the HTTP side; nothing here writes a file.
+//!   Only requests for this machine's loopback names are answered, and a
+//!   request body must arrive in time ([`AllowedHosts`], [`ServeOptions`]).
 //!
 //! ## Example
 //!
@@ -34,8 +36,10 @@
 pub mod api;
 mod error;
 mod explorer;
+mod guard;
 mod router;
 
 pub use error::ExplorerError;
 pub use explorer::{Explorer, BASELINE_MODE, MODES};
+pub use guard::{AllowedHosts, ServeOptions};
 pub use router::{router, serve};

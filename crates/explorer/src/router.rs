@@ -16,6 +16,7 @@ use axum::routing::{get, post};
 use axum::Router;
 
 use crate::api::{self, parse_request, ApiError, MAX_BODY_BYTES};
+use crate::guard::{self, AllowedHosts, ServeOptions};
 use crate::Explorer;
 
 /// The page and its assets, embedded in the binary.
@@ -24,21 +25,26 @@ const EXPLORER_JS: &str = include_str!("assets/explorer.js");
 const EXPLORER_CSS: &str = include_str!("assets/explorer.css");
 
 /// Serves `explorer` on `listener` until `shutdown` resolves; the requests
-/// in flight are finished first.
+/// in flight are finished first. Only requests for the listening address's
+/// hosts are answered ([`AllowedHosts`]), and bodies must arrive within
+/// `options`' time.
 ///
 /// # Errors
 /// The listener fails.
 pub async fn serve(
     listener: tokio::net::TcpListener,
     explorer: Explorer,
+    options: ServeOptions,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> std::io::Result<()> {
-    axum::serve(listener, router(Arc::new(explorer))).with_graceful_shutdown(shutdown).await
+    let hosts = AllowedHosts::of(listener.local_addr()?);
+    axum::serve(listener, router(Arc::new(explorer), hosts, options)).with_graceful_shutdown(shutdown).await
 }
 
-/// The explorer's routes: the page, its assets and the JSON API. Request
-/// bodies are limited to [`MAX_BODY_BYTES`].
-pub fn router(explorer: Arc<Explorer>) -> Router {
+/// The explorer's routes: the page, its assets and the JSON API, for the
+/// `hosts` allowed (421 otherwise). Request bodies are limited to
+/// [`MAX_BODY_BYTES`] and to `options`' time (408 and a closed connection).
+pub fn router(explorer: Arc<Explorer>, hosts: AllowedHosts, options: ServeOptions) -> Router {
     Router::new()
         .route("/", get(|| async { asset("text/html; charset=utf-8", INDEX_HTML) }))
         .route("/explorer.js", get(|| async { asset("text/javascript; charset=utf-8", EXPLORER_JS) }))
@@ -49,7 +55,11 @@ pub fn router(explorer: Arc<Explorer>) -> Router {
         .fallback(not_found)
         .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(MAX_BODY_BYTES))
+        // The outermost layer runs first: the host, then the announced
+        // size (before a byte is read), then the body within its time.
+        .layer(middleware::from_fn_with_state(options, guard::read_body_in_time))
         .layer(middleware::from_fn(refuse_announced_large_bodies))
+        .layer(middleware::from_fn_with_state(hosts, guard::check_host))
         .with_state(explorer)
 }
 
@@ -75,7 +85,7 @@ fn json(status: StatusCode, body: Vec<u8>) -> Response {
     (status, headers("application/json"), body).into_response()
 }
 
-fn error(e: &ApiError) -> Response {
+pub(crate) fn error(e: &ApiError) -> Response {
     let status = StatusCode::from_u16(e.status).unwrap_or(StatusCode::BAD_REQUEST);
     let body = serde_json::to_vec(e).unwrap_or_else(|_| br#"{"error":"bad request"}"#.to_vec());
     json(status, body)

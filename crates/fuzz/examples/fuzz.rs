@@ -23,9 +23,11 @@ fn main() -> ExitCode {
     let threads: u64 = arg(&args, "--threads").and_then(|v| v.parse().ok()).unwrap_or(1).max(1);
     let save = arg(&args, "--save").map(PathBuf::from);
     // `--rows R`: data rows of the reader seeds (default 100); `--analyze P`:
-    // inputs per 1000 that run analyze as a whole (default 150).
+    // inputs per 1000 that run analyze as a whole (default 150); `--faults P`:
+    // inputs per 1000 that run the sensor-fault checks (default 150).
     let rows: usize = arg(&args, "--rows").and_then(|v| v.parse().ok()).unwrap_or(100);
     let analyze: u32 = arg(&args, "--analyze").and_then(|v| v.parse().ok()).unwrap_or(150);
+    let faults: u32 = arg(&args, "--faults").and_then(|v| v.parse().ok()).unwrap_or(150);
     let fixtures = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures"));
     let corpus = match Corpus::load_with(&fixtures, rows) {
         Ok(c) => c,
@@ -42,7 +44,7 @@ fn main() -> ExitCode {
             .map(|t| {
                 let corpus = &corpus;
                 scope.spawn(move || {
-                    let fuzzer = Fuzzer::new(corpus, seed).with_analyze_share(analyze);
+                    let fuzzer = Fuzzer::new(corpus, seed).with_analyze_share(analyze).with_faults_share(faults);
                     let mut tally = Tally::default();
                     let mut k = t;
                     while k < inputs {
@@ -66,7 +68,7 @@ fn main() -> ExitCode {
         all
     });
     let seconds = started.elapsed().as_secs_f64();
-    println!("seed {seed}, {rows} rows per reader seed, {analyze}/1000 analyze: {inputs} inputs in {seconds:.0} s ({:.0} inputs/s) on {threads} threads", inputs as f64 / seconds);
+    println!("seed {seed}, {rows} rows per reader seed, {analyze}/1000 analyze, {faults}/1000 faults: {inputs} inputs in {seconds:.0} s ({:.0} inputs/s) on {threads} threads", inputs as f64 / seconds);
     println!("{:<12} {:>10} {:>10} {:>10} {:>10} {:>8}", "target", "inputs", "accepted", "refused", "non-finite", "crashed");
     for (target, c) in &tally.by_target {
         println!("{:<12} {:>10} {:>10} {:>10} {:>10} {:>8}", target.name(), c[0], c[1], c[2], c[3], c[4]);
@@ -75,7 +77,7 @@ fn main() -> ExitCode {
     println!("total {n} inputs, {non_finite} non-finite outputs, {crashed} crashes");
     if let Some(dir) = &save {
         let _ = std::fs::create_dir_all(dir);
-        let fuzzer = Fuzzer::new(&corpus, seed).with_analyze_share(analyze);
+        let fuzzer = Fuzzer::new(&corpus, seed).with_analyze_share(analyze).with_faults_share(faults);
         for (k, target, verdict) in &tally.failures {
             let (_, bytes, manifest) = fuzzer.input(*k);
             let _ = std::fs::write(dir.join(format!("{}-{k}.bin", target.name())), &bytes);

@@ -8,7 +8,13 @@
 //! logger-shaped damage (glitch values such as `1e300` and `3.4e38` in a
 //! cell, dropped or repeated rows, constant channels, edited time stamps) and
 //! re-encodings (UTF-16 LE/BE with and without a byte-order mark, CRLF,
-//! CR-only, a UTF-8 byte-order mark). The oracle: no input panics, and every
+//! CR-only, a UTF-8 byte-order mark), and sensor faults that look like data
+//! (docs/model.md §2.10: a channel frozen or reading 0 for a stretch, scaled
+//! ×2.5 or inverted, two columns swapped, one channel copied into another,
+//! a channel shifted in time, time stamps that jump back), which the
+//! [`Target::Faults`] inputs run through the plausibility screen and the
+//! raw-recording fault checks and the `analyze` inputs through the averaged
+//! model's ([`rowdyn::dynamics::faults`]). The oracle: no input panics, and every
 //! input that is accepted yields only finite numbers (every channel of a
 //! recording, every number of an analysis, as [`rowdyn::finite::check_finite`]
 //! sees them). Input `k` of seed `s` is reproducible on its own:
@@ -44,7 +50,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rowdyn::dynamics::{Analysis, AnalysisOptions, CrewModel, CrewStroke, ProcessSettings};
 use rowdyn::session::Manifest;
-use rowdyn::signal::{parse_csv, parse_powerline, screen_recording, Recording};
+use rowdyn::signal::{parse_csv, parse_powerline, screen_recording, BadDataPolicy, Recording};
 
 /// What is fuzzed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -59,11 +65,15 @@ pub enum Target {
     SweepFile,
     /// Load → screen → strokes → model → every method, on a whole session.
     Analyze,
+    /// A canonical CSV of a whole session with sensor faults: the reader,
+    /// the plausibility screen and the raw-recording fault checks under
+    /// both bad-data policies.
+    Faults,
 }
 
 impl Target {
     /// Every target.
-    pub const ALL: [Target; 5] = [Target::Csv, Target::PowerLine, Target::Manifest, Target::SweepFile, Target::Analyze];
+    pub const ALL: [Target; 6] = [Target::Csv, Target::PowerLine, Target::Manifest, Target::SweepFile, Target::Analyze, Target::Faults];
 
     /// Its name.
     pub fn name(self) -> &'static str {
@@ -73,6 +83,7 @@ impl Target {
             Target::Manifest => "manifest",
             Target::SweepFile => "sweep-file",
             Target::Analyze => "analyze",
+            Target::Faults => "faults",
         }
     }
 }
@@ -159,6 +170,8 @@ pub struct Fuzzer<'a> {
     seed: u64,
     /// Inputs per 1000 that run `analyze` as a whole (default 150).
     analyze_permille: u32,
+    /// Inputs per 1000 that run the sensor-fault checks (default 150).
+    faults_permille: u32,
 }
 
 const SPECIAL: [&str; 24] = [
@@ -191,7 +204,13 @@ const SPECIAL: [&str; 24] = [
 impl<'a> Fuzzer<'a> {
     /// A fuzzer over `corpus` with `seed`.
     pub fn new(corpus: &'a Corpus, seed: u64) -> Fuzzer<'a> {
-        Fuzzer { corpus, seed, analyze_permille: 150 }
+        Fuzzer { corpus, seed, analyze_permille: 150, faults_permille: 150 }
+    }
+
+    /// The same fuzzer with `permille` of the inputs running the sensor-fault
+    /// checks on a whole session ([`Target::Faults`]).
+    pub fn with_faults_share(self, permille: u32) -> Fuzzer<'a> {
+        Fuzzer { faults_permille: permille.min(1000), ..self }
     }
 
     /// The same fuzzer with `permille` of the inputs running `analyze` as a
@@ -205,8 +224,11 @@ impl<'a> Fuzzer<'a> {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(k);
         // Reader inputs are cheap; a share goes to analyze as a whole.
-        let target = if rng.random_range(0..1000) < self.analyze_permille {
+        let draw = rng.random_range(0..1000);
+        let target = if draw < self.analyze_permille {
             Target::Analyze
+        } else if draw < self.analyze_permille.saturating_add(self.faults_permille) {
+            Target::Faults
         } else {
             match rng.random_range(0..17) {
                 0..=6 => Target::Csv,
@@ -225,10 +247,22 @@ impl<'a> Fuzzer<'a> {
                 let manifest = if rng.random_range(0..4) == 0 { mutate_text(&c.csv_manifest, &mut rng) } else { c.csv_manifest.clone() };
                 (c.analyze_csv.clone(), Some(manifest))
             }
+            Target::Faults => (c.analyze_csv.clone(), None),
         };
         let rounds = rng.random_range(1..=4);
         for _ in 0..rounds {
-            mutate(&mut bytes, &mut rng, target);
+            // Whole sessions get sensor faults as often as any other damage
+            // (always, for the fault checks' own target).
+            let fault = match target {
+                Target::Faults => rng.random_range(0..4) != 0,
+                Target::Analyze => rng.random::<bool>(),
+                _ => false,
+            };
+            if fault {
+                channel_fault(&mut bytes, &mut rng);
+            } else {
+                mutate(&mut bytes, &mut rng, target);
+            }
         }
         (target, bytes, manifest)
     }
@@ -312,8 +346,30 @@ impl<'a> Fuzzer<'a> {
                 screen_recording(&mut rec, &used, &m.limits, m.bad_data).map_err(|_| ())?;
                 let stroke = CrewStroke::from_recording(&m.crew, &rec, &ProcessSettings::default()).map_err(|_| ())?;
                 let model = CrewModel::from_stroke(&m.crew, &m.constants, stroke).map_err(|_| ())?;
+                let faults = rowdyn::dynamics::faults::model_faults(&model);
+                if let Err(e) = rowdyn::finite::check_finite(&faults) {
+                    return Ok(Some(format!("sensor faults: {e}")));
+                }
                 let analysis = Analysis::run(&model, &AnalysisOptions::default());
                 Ok(rowdyn::finite::check_finite(&analysis).err().map(|e| e.to_string()))
+            }
+            Target::Faults => {
+                let m = &c.csv_parsed;
+                let mut rec = parse_csv(&c.csv_path, bytes, &m.read_options).map_err(|_| ())?;
+                let used: Vec<rowdyn::signal::Channel> = m.read_options.channels.iter().map(|r| r.channel).collect();
+                screen_recording(&mut rec, &used, &m.limits, m.bad_data).map_err(|_| ())?;
+                let screen = rowdyn::dynamics::faults::screen_faults;
+                // Under `Reject` a fault is an error; under `DropStrokes` its
+                // stretch is excluded and the recording must stay finite.
+                let rejected = screen(&m.crew, &mut rec.clone(), BadDataPolicy::Reject, "fuzz");
+                let report = screen(&m.crew, &mut rec, BadDataPolicy::DropStrokes, "fuzz").map_err(|_| ())?;
+                if let Err(e) = rowdyn::finite::check_finite(&report) {
+                    return Ok(Some(format!("fault report: {e}")));
+                }
+                if rejected.is_ok() && !report.excluded.is_empty() {
+                    return Ok(Some("a stuck stretch excluded under DropStrokes passed under Reject".to_owned()));
+                }
+                Ok(non_finite_channel(&rec))
             }
         }
     }
@@ -511,6 +567,104 @@ fn mutate(bytes: &mut Vec<u8>, rng: &mut ChaCha8Rng, target: Target) {
             }
         }
     }
+}
+
+/// The cells of a delimited text: rows of cells, and the separator.
+fn table(bytes: &[u8]) -> (Vec<Vec<Vec<u8>>>, u8) {
+    let ls = lines(bytes);
+    let sep = match ls.first() {
+        Some(&(a, b)) if bytes[a..b].contains(&b'\t') => b'\t',
+        _ => b',',
+    };
+    let rows = ls.iter().map(|&line| cells(bytes, line).iter().map(|&(a, b)| bytes[a..b].to_vec()).collect()).collect();
+    (rows, sep)
+}
+
+fn untable(rows: &[Vec<Vec<u8>>], sep: u8) -> Vec<u8> {
+    let mut out = Vec::new();
+    for row in rows {
+        out.extend_from_slice(&row.join(&sep));
+        out.push(b'\n');
+    }
+    out
+}
+
+fn number(cell: &[u8]) -> Option<f64> {
+    std::str::from_utf8(cell).ok().and_then(|s| s.trim().parse::<f64>().ok())
+}
+
+/// One sensor fault that looks like data (docs/model.md §2.10), on the data
+/// rows of a CSV with a header row: every cell stays a plausible number.
+fn channel_fault(bytes: &mut Vec<u8>, rng: &mut ChaCha8Rng) {
+    let (mut rows, sep) = table(bytes);
+    if rows.len() < 12 {
+        return;
+    }
+    let columns = rows[0].len();
+    if columns < 3 {
+        return;
+    }
+    let data = 1..rows.len();
+    let n = rows.len() - 1;
+    // A data column (not the time), and a stretch of a tenth to a half of the rows.
+    let column = rng.random_range(1..columns);
+    let start = rng.random_range(1..=n / 2);
+    let end = (start + rng.random_range(n / 10..=n / 2)).min(rows.len());
+    let kind = rng.random_range(0..7);
+    match kind {
+        // Frozen at its last value, or reading exactly 0.
+        0 | 1 => {
+            let held = rows[start - 1].get(column).cloned().unwrap_or_else(|| b"0".to_vec());
+            for row in &mut rows[start..end] {
+                if let Some(cell) = row.get_mut(column) {
+                    *cell = if kind == 0 { held.clone() } else { b"0".to_vec() };
+                }
+            }
+        }
+        // A wrong calibration constant, or a sensor wired with the wrong sign.
+        2 => {
+            let scale = [2.5, 0.4, -1.0, 2.0][rng.random_range(0..4)];
+            for row in &mut rows[data] {
+                if let Some(v) = row.get(column).and_then(|c| number(c)) {
+                    row[column] = format!("{}", v * scale).into_bytes();
+                }
+            }
+        }
+        // Two columns swapped (a gate's X and Y), or one copied into another
+        // (a `columns` map that sends a channel to another rower's column).
+        3 | 4 => {
+            let other = rng.random_range(1..columns);
+            for row in &mut rows[data] {
+                if column < row.len() && other < row.len() {
+                    if kind == 3 {
+                        row.swap(column, other);
+                    } else {
+                        row[other] = row[column].clone();
+                    }
+                }
+            }
+        }
+        // A channel late by a few samples (a gate wired to another seat's logger).
+        5 => {
+            let lag = rng.random_range(1..=5).min(n - 1);
+            let values: Vec<Vec<u8>> = rows[1..].iter().map(|r| r.get(column).cloned().unwrap_or_default()).collect();
+            for (k, row) in rows[1..].iter_mut().enumerate() {
+                if column < row.len() {
+                    row[column] = values[(k + n - lag) % n].clone();
+                }
+            }
+        }
+        // Time stamps that jump back part-way (an export spliced from two files).
+        _ => {
+            let back = [0.5, 2.0, 10.0][rng.random_range(0..3)];
+            for row in &mut rows[start..] {
+                if let Some(t) = row.first().and_then(|c| number(c)) {
+                    row[0] = format!("{:.3}", t - back).into_bytes();
+                }
+            }
+        }
+    }
+    *bytes = untable(&rows, sep);
 }
 
 /// Counts of one run.

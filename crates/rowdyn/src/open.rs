@@ -130,6 +130,21 @@ impl Session {
         vec![self.loaded().manifest_path.clone(), self.loaded().data_path.clone()]
     }
 
+    /// The files the session at `path` is read from (its manifest and the
+    /// data file it names), from the manifest alone: what a command checks
+    /// its outputs against before the work starts. A file that is not a
+    /// readable manifest (an export, or a broken one) is its own only input;
+    /// [`Session::inputs`] of the opened session is the complete list.
+    pub fn inputs_of(path: &Path) -> Vec<PathBuf> {
+        let mut inputs = vec![path.to_owned()];
+        if !ExportSession::detect(path) {
+            if let Ok(manifest) = Manifest::load(path) {
+                inputs.push(manifest.data_path);
+            }
+        }
+        inputs
+    }
+
     /// The crew model on the averaged stroke with the default signal chain
     /// (docs/model.md §2): built on first use, then kept.
     ///

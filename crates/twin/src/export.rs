@@ -425,11 +425,10 @@ impl Twin {
         style: ExportStyle,
     ) -> Result<PathBuf, TwinError> {
         create_dir(dir)?;
-        let stem = file_stem(&self.spec.name);
-        let data_file = format!("{stem}_export.csv");
-        write_file(&dir.join(&data_file), self.powerline_export_text(recording, style)?.as_bytes())?;
-        let manifest_path = dir.join(format!("{stem}_export.ron"));
-        write_export_manifest(&manifest_path, &self.export_manifest(&data_file))?;
+        let files = crate::SessionLayout::PowerLineExport(style).files(&self.spec.name);
+        write_file(&dir.join(&files.data), self.powerline_export_text(recording, style)?.as_bytes())?;
+        let manifest_path = dir.join(&files.manifest);
+        write_export_manifest(&manifest_path, &self.export_manifest(&files.data))?;
         Ok(manifest_path)
     }
 

@@ -74,4 +74,4 @@ pub use spec::{
 };
 pub use truth::{BladeTruth, GateTruth, ReferenceTruth, SensorTruth, Truth, WhatIfTruth};
 pub use twin::{SteadyState, Twin};
-pub use write::{write_canonical_csv, write_powerline_trace, ExportStyle, SessionLayout};
+pub use write::{write_canonical_csv, write_powerline_trace, ExportStyle, SessionFiles, SessionLayout};

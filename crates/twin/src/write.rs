@@ -37,6 +37,35 @@ pub enum SessionLayout {
     PowerLineExport(ExportStyle),
 }
 
+/// The files of a twin session in one layout, by name (in its folder).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SessionFiles {
+    /// The data file.
+    pub data: String,
+    /// The manifest.
+    pub manifest: String,
+    /// The twin's truth.
+    pub truth: String,
+}
+
+impl SessionLayout {
+    /// The names of the files a twin called `twin_name` is written as in
+    /// this layout, so that a caller can check them before they are written
+    /// (`rowdyn synth` refuses to replace its own crew file).
+    pub fn files(self, twin_name: &str) -> SessionFiles {
+        let stem = file_stem(twin_name);
+        let (data, manifest) = match self {
+            SessionLayout::Csv => (format!("{stem}.csv"), format!("{stem}.ron")),
+            SessionLayout::PowerLineTrace => (format!("{stem}.txt"), format!("{stem}_powerline.ron")),
+            SessionLayout::PowerLineExport(_) => (format!("{stem}_export.csv"), format!("{stem}_export.ron")),
+        };
+        SessionFiles { data, manifest, truth: TRUTH_FILE.to_owned() }
+    }
+}
+
+/// The name of the twin's truth file in its session's folder.
+const TRUTH_FILE: &str = "truth.json";
+
 /// The comment line that opens every manifest the twin writes.
 const MANIFEST_HEADER: &str = "// Synthetic twin written by `rowdyn synth`; the truth is in truth.json.\n";
 
@@ -60,11 +89,10 @@ impl Twin {
     /// A file that cannot be written.
     pub fn write_csv_recording(&self, dir: &Path, recording: &Recording, mean_speed_mps: f64) -> Result<PathBuf, TwinError> {
         create_dir(dir)?;
-        let stem = file_stem(&self.spec.name);
-        let data_file = format!("{stem}.csv");
-        write_canonical_csv(recording, &dir.join(&data_file))?;
-        let manifest = self.manifest_of(recording, &data_file, mean_speed_mps, DataFormat::Csv);
-        let manifest_path = dir.join(format!("{stem}.ron"));
+        let files = SessionLayout::Csv.files(&self.spec.name);
+        write_canonical_csv(recording, &dir.join(&files.data))?;
+        let manifest = self.manifest_of(recording, &files.data, mean_speed_mps, DataFormat::Csv);
+        let manifest_path = dir.join(&files.manifest);
         write_manifest(&manifest_path, &manifest)?;
         Ok(manifest_path)
     }
@@ -109,12 +137,11 @@ impl Twin {
     /// A file that cannot be written.
     pub fn write_powerline_recording(&self, dir: &Path, recording: &Recording, mean_speed_mps: f64) -> Result<PathBuf, TwinError> {
         create_dir(dir)?;
-        let stem = file_stem(&self.spec.name);
-        let data_file = format!("{stem}.txt");
+        let files = SessionLayout::PowerLineTrace.files(&self.spec.name);
         // As the logger writes it (GateForceY's sign); the manifest is the recording's.
-        write_powerline_trace(&self.as_powerline_logged(recording), &self.crew, &dir.join(&data_file))?;
-        let manifest = self.manifest_of(recording, &data_file, mean_speed_mps, DataFormat::PowerLineTrace);
-        let manifest_path = dir.join(format!("{stem}_powerline.ron"));
+        write_powerline_trace(&self.as_powerline_logged(recording), &self.crew, &dir.join(&files.data))?;
+        let manifest = self.manifest_of(recording, &files.data, mean_speed_mps, DataFormat::PowerLineTrace);
+        let manifest_path = dir.join(&files.manifest);
         write_manifest(&manifest_path, &manifest)?;
         Ok(manifest_path)
     }
@@ -231,14 +258,32 @@ pub(crate) fn write_manifest(path: &Path, manifest: &file::Session) -> Result<()
 
 /// Writes `truth.json` into `dir`.
 pub(crate) fn write_truth(dir: &Path, truth: &Truth) -> Result<(), TwinError> {
-    let path = dir.join("truth.json");
+    let path = dir.join(TRUTH_FILE);
     let json =
         serde_json::to_string_pretty(truth).map_err(|e| TwinError::Write { path: path.clone(), source: std::io::Error::other(e) })?;
     write_file(&path, json.as_bytes())
 }
 
+/// Writes `bytes` to `path` by the output rule of every rowdyn command
+/// (docs/cli.md, "Outputs"): a regular file (or a new one) is written under
+/// the hidden temporary name `.NAME.rowdyn-PID-N.tmp` beside it and renamed
+/// over it, so it is complete or absent (`rowdyn synth`'s interrupt handler
+/// removes such names); a device, a FIFO or a link to one is written in
+/// place, as a rename would replace it by a regular file.
 pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), TwinError> {
-    std::fs::write(path, bytes).map_err(|source| TwinError::Write { path: path.to_owned(), source })
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let failed = |source| TwinError::Write { path: path.to_owned(), source };
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+        return std::fs::write(path, bytes).map_err(failed);
+    }
+    let name = path.file_name().map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let temp = path.with_file_name(format!(".{name}.rowdyn-{}-{n}.tmp", std::process::id()));
+    let result = std::fs::write(&temp, bytes).and_then(|()| std::fs::rename(&temp, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temp);
+    }
+    result.map_err(failed)
 }
 
 /// The factor that turns an SI value of `channel` back into logger units

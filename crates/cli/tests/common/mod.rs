@@ -47,8 +47,13 @@ pub struct Served {
 impl Served {
     /// Starts the server (in `cwd` if given) and waits for its address.
     pub fn start(session: &Path, cwd: Option<&Path>) -> Served {
+        Served::start_with(session, cwd, &[])
+    }
+
+    /// [`Served::start`] with more flags of `rowdyn serve`.
+    pub fn start_with(session: &Path, cwd: Option<&Path>, flags: &[&str]) -> Served {
         let mut command = rowdyn();
-        command.arg("serve").arg(session).args(["--port", "0"]).stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped());
+        command.arg("serve").arg(session).args(["--port", "0"]).args(flags).stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped());
         if let Some(dir) = cwd {
             command.current_dir(dir);
         }

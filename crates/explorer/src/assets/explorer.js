@@ -269,8 +269,17 @@
     ch.className = "change";
     if (a.feasible && a.mean_speed_change_mps !== null) {
       ch.textContent = `${signed(a.mean_speed_change_mps, 4)} m/s from the baseline ${fmt(a.baseline_mean_speed_mps, 4)}`;
-      if (a.mean_speed_change_mps > 5e-5) ch.classList.add("up");
-      if (a.mean_speed_change_mps < -5e-5) ch.classList.add("down");
+      const band = a.mean_speed_change_band;
+      if (band) {
+        // The speed is estimated: the change re-solved at its band's ends
+        // (green or red only when the band leaves its sign known).
+        ch.textContent += ` · band ${signed(band.low_mps, 4)} to ${signed(band.high_mps, 4)} m/s` + (a.resolved ? "" : " (not resolved)");
+        if (a.resolved && band.low_mps > 0) ch.classList.add("up");
+        if (a.resolved && band.high_mps < 0) ch.classList.add("down");
+      } else {
+        if (a.mean_speed_change_mps > 5e-5) ch.classList.add("up");
+        if (a.mean_speed_change_mps < -5e-5) ch.classList.add("down");
+      }
     } else {
       ch.textContent = a.feasible ? "" : "no speed: this set-up cannot be rowed";
     }
@@ -588,7 +597,12 @@
       `${s.name} · ${s.boat.class} · ${s.rowers.length} rower${s.rowers.length === 1 ? "" : "s"} · ${s.rate_spm.toFixed(1)} str/min · ` +
       (s.rower_motion === "crew"
         ? "gate sensors only: the rowers' motion from the boat (method crew)"
-        : `foot forces calibrated (${s.calibration.objective}: gains ${s.calibration.gain.map((g) => g.toFixed(3)).join(" / ")})`);
+        : `foot forces calibrated (${s.calibration.objective}: gains ${s.calibration.gain.map((g) => g.toFixed(3)).join(" / ")})`) +
+      (s.speed_band && s.speed_band.low_mps !== null
+        ? ` · mean speed estimated: band ${s.speed_band.low_mps.toFixed(3)}–${s.speed_band.high_mps.toFixed(3)} m/s`
+        : s.speed_band && s.speed_band.skipped
+          ? ` · mean speed estimated, no band: ${s.speed_band.skipped}`
+          : "");
     buildControls();
     window.rowdynExplorer = { state, request };
     changed();
