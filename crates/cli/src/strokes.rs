@@ -4,7 +4,6 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
 use rowdyn::dynamics::StrokeByStroke;
 use rowdyn::{OpenOptions, Session};
 
@@ -157,7 +156,7 @@ fn write_csv(path: &Path, parts: &[(Option<usize>, &StrokeByStroke)]) -> anyhow:
             out.push('\n');
         }
     }
-    std::fs::write(path, out).with_context(|| format!("{}: cannot write", path.display()))
+    crate::output::write_file(path, out.as_bytes())
 }
 
 /// The coach's table stroke by stroke, one seat a table.

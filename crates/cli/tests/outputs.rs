@@ -82,7 +82,7 @@ fn no_command_writes_over_an_input_of_its_run() {
     }
     fails(&run(&["strokes", "--csv"], &[&dir.join("t.csv"), Path::new("--json"), &dir.join("t.csv"), &manifest]), 2, &["the same file"]);
     fails(&run(&["match", "--json"], &[&csv, &manifest, &manifest]), 2, &["--json", "refusing to overwrite"]);
-    fails(&run(&["lineup", "--class", "1x", "--save-squad"], &[&csv, &manifest]), 2, &["--save-squad", "refusing to overwrite"]);
+    fails(&run(&["lineup", "--class", "1x", "--rate", "32", "--save-squad"], &[&csv, &manifest]), 2, &["--save-squad", "refusing to overwrite"]);
     let sweep = dir.join("sweep.ron");
     std::fs::write(&sweep, r#"Sweep(session: "lw2x_32.ron", grid: [Axis(rower: 1, param: Inboard, from: 0.0, to: 0.01, steps: 2)])"#)
         .expect("sweep");
@@ -222,18 +222,18 @@ fn a_dash_is_standard_output_for_every_output_flag() {
     let ranking = dir.join("ranking.json");
     let squad = succeeds(
         &cmd.current_dir(&dir)
-            .args(["lineup", "--class", "1x", "--top", "1", "--save-squad", "-", "--json"])
+            .args(["lineup", "--class", "1x", "--rate", "32", "--top", "1", "--save-squad", "-", "--json"])
             .arg(&ranking)
             .arg(&session)
             .output()
             .expect("run"),
     );
-    assert!(squad.trim_start().starts_with("Squad("), "{squad}");
+    assert!(squad.contains("rowers:") && squad.contains("lw2x_32"), "{squad}");
     assert_eq!(names(&dir), ["ranking.json"], "no file named `-`");
     // Two outputs on one standard output, or a folder as `-`: usage errors.
     fails(&run(&["sweep", "--out", "-", "--json", "-"], &[&sweep]), 2, &["standard output"]);
     fails(&run(&["strokes", "--csv", "-", "--json", "-"], &[&session]), 2, &["standard output"]);
-    fails(&run(&["lineup", "--class", "1x", "--save-squad", "-"], &[&session]), 2, &["--save-squad -", "standard output"]);
+    fails(&run(&["lineup", "--class", "1x", "--rate", "32", "--save-squad", "-"], &[&session]), 2, &["--save-squad -", "standard output"]);
     fails(&run(&["report", "--out", "-"], &[&session]), 2, &["standard output", "folder"]);
     fails(&run(&["analyze", "--plots", "-"], &[&session]), 2, &["standard output", "folder"]);
     fails(&run(&["synth", "--out", "-"], &[&fixtures().join("twins/m1x_30.ron")]), 2, &["standard output", "folder"]);
