@@ -72,7 +72,9 @@ pub fn one_standard_output(outputs: &[(&str, Option<&Path>)], text: Option<&str>
     let dashes: Vec<&str> = outputs.iter().filter(|(_, o)| o.is_some_and(|o| o.as_os_str() == "-")).map(|(f, _)| *f).collect();
     let message = match (dashes.as_slice(), text) {
         ([a, b, ..], _) => format!("{a} - and {b} - would both write to standard output: give one of them a FILE"),
-        ([a], Some(what)) => format!("{a} - would mix with {what} on standard output: give {a} a FILE, or write the rest to a file (--json FILE)"),
+        ([a], Some(what)) => {
+            format!("{a} - would mix with {what} on standard output: give {a} a FILE, or write the rest to a file (--json FILE)")
+        }
         _ => return Ok(()),
     };
     Err(crate::output::UsageError(message).into())

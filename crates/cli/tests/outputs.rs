@@ -82,7 +82,11 @@ fn no_command_writes_over_an_input_of_its_run() {
     }
     fails(&run(&["strokes", "--csv"], &[&dir.join("t.csv"), Path::new("--json"), &dir.join("t.csv"), &manifest]), 2, &["the same file"]);
     fails(&run(&["match", "--json"], &[&csv, &manifest, &manifest]), 2, &["--json", "refusing to overwrite"]);
-    fails(&run(&["lineup", "--class", "1x", "--rate", "32", "--save-squad"], &[&csv, &manifest]), 2, &["--save-squad", "refusing to overwrite"]);
+    fails(
+        &run(&["lineup", "--class", "1x", "--rate", "32", "--save-squad"], &[&csv, &manifest]),
+        2,
+        &["--save-squad", "refusing to overwrite"],
+    );
     let sweep = dir.join("sweep.ron");
     std::fs::write(&sweep, r#"Sweep(session: "lw2x_32.ron", grid: [Axis(rower: 1, param: Inboard, from: 0.0, to: 0.01, steps: 2)])"#)
         .expect("sweep");
@@ -168,7 +172,8 @@ fn long_sweep(dir: &Path) -> PathBuf {
         .iter()
         .map(|(rower, param)| format!("Axis(rower: {rower}, param: {param}, from: -0.04, to: 0.04, steps: 60)"))
         .collect();
-    let text = format!("Sweep(session: {:?}, calibrate: false, grid: [{}])", fixtures().join("sessions/lw2x_32/lw2x_32.ron"), axes.join(", "));
+    let text =
+        format!("Sweep(session: {:?}, calibrate: false, grid: [{}])", fixtures().join("sessions/lw2x_32/lw2x_32.ron"), axes.join(", "));
     std::fs::write(&sweep, text).expect("write sweep");
     sweep
 }

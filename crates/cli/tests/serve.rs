@@ -483,7 +483,9 @@ fn only_requests_for_this_machine_are_answered() {
         assert_eq!(r.status, 200, "{host}: {}", r.text());
     }
     // DNS rebinding: a page of evil.example whose name now resolves to 127.0.0.1.
-    for host in ["evil.example".to_owned(), format!("evil.example:{port}"), format!("127.0.0.1:{}", port.wrapping_add(1)), "localhost".to_owned()] {
+    for host in
+        ["evil.example".to_owned(), format!("evil.example:{port}"), format!("127.0.0.1:{}", port.wrapping_add(1)), "localhost".to_owned()]
+    {
         for request in [
             format!("GET /api/session HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n"),
             format!(

@@ -53,7 +53,14 @@ impl Served {
     /// [`Served::start`] with more flags of `rowdyn serve`.
     pub fn start_with(session: &Path, cwd: Option<&Path>, flags: &[&str]) -> Served {
         let mut command = rowdyn();
-        command.arg("serve").arg(session).args(["--port", "0"]).args(flags).stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped());
+        command
+            .arg("serve")
+            .arg(session)
+            .args(["--port", "0"])
+            .args(flags)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped());
         if let Some(dir) = cwd {
             command.current_dir(dir);
         }
