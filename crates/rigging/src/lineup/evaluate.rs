@@ -12,6 +12,10 @@ use serde::{Deserialize, Serialize};
 
 use super::{LineupError, LineupRower, TargetBoat};
 
+mod search;
+
+use search::{bounded_search, every_lineup};
+
 /// The rate every rower of a line-up rows at.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum CommonRate {
@@ -287,35 +291,6 @@ impl Evaluator<'_> {
     }
 }
 
-/// Every combination of `k` of `pool`, lexicographically.
-fn combinations(pool: &[usize], k: usize) -> Vec<Vec<usize>> {
-    let mut out = Vec::new();
-    if k > pool.len() {
-        return out;
-    }
-    let mut idx: Vec<usize> = (0..k).collect();
-    loop {
-        out.push(idx.iter().map(|&i| pool[i]).collect());
-        let Some(pos) = (0..k).rev().find(|&p| idx[p] < pool.len() - k + p) else {
-            return out;
-        };
-        idx[pos] += 1;
-        for q in pos + 1..k {
-            idx[q] = idx[q - 1] + 1;
-        }
-    }
-}
-
-/// The free members of every line-up: one combination from each pool, joined.
-fn every_lineup(pools: &[(Vec<usize>, usize)]) -> Vec<Vec<usize>> {
-    let mut all = vec![Vec::new()];
-    for (pool, k) in pools {
-        let combos = combinations(pool, *k);
-        all = all.iter().flat_map(|a| combos.iter().map(move |c| [a.clone(), c.clone()].concat())).collect();
-    }
-    all
-}
-
 /// A rower's stroke at the common period `period_s`, her catch at
 /// `catch_s` (docs/model.md §8 "A crew from rowers recorded apart": her
 /// time profiles stretched in proportion to the period, her force and
@@ -407,6 +382,18 @@ fn average_rower(members: &[&Prepared], period_s: f64) -> Option<Prepared> {
 /// periodic stroke. Rowers whose rate is too far from the common one are
 /// excluded by name ([`LineupRanking::excluded`]).
 pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOptions) -> Result<LineupRanking, LineupError> {
+    check_squad(squad, boat, options)?;
+    let fixed = fixed_seats(squad, boat, options)?;
+    let rate_spm = common_rate(squad, boat, options, &fixed)?;
+    let period_s = 60.0 / rate_spm;
+    let (eligible, excluded) = eligible_rowers(squad, boat, options, &fixed, rate_spm)?;
+    let eval = evaluator(squad, boat, options, &fixed, &eligible, period_s)?;
+    let (solved, search) = solve_lineups(&eval, options);
+    rank(squad, &eligible, &eval, solved, search, options, rate_spm, excluded)
+}
+
+/// Every candidate valid, named once and of the boat's kind; enough of them.
+fn check_squad(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOptions) -> Result<(), LineupError> {
     boat.validate()?;
     let class = boat.class.name();
     let n = boat.class.rowers;
@@ -431,7 +418,13 @@ pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOp
             limit: "must list at least one".to_owned(),
         });
     }
-    // Fixed seats.
+    Ok(())
+}
+
+/// The fixed seats as (seat index, squad index), each seat and rower once.
+fn fixed_seats(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOptions) -> Result<Vec<(usize, usize)>, LineupError> {
+    let class = boat.class.name();
+    let n = boat.class.rowers;
     let mut fixed: Vec<(usize, usize)> = Vec::new();
     for f in &options.fixed {
         let problem = |p: String| LineupError::FixedSeat { seat: f.seat, rower: f.rower.clone(), problem: p };
@@ -446,7 +439,14 @@ pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOp
         }
         fixed.push((f.seat.number() - 1, i));
     }
-    let rate_spm = match options.rate {
+    Ok(fixed)
+}
+
+/// The common rate (str/min): given, or the fixed stroke seat's.
+fn common_rate(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOptions, fixed: &[(usize, usize)]) -> Result<f64, LineupError> {
+    let class = boat.class.name();
+    let n = boat.class.rowers;
+    Ok(match options.rate {
         CommonRate::Given(r) if r > 0.0 && r.is_finite() => r,
         CommonRate::Given(r) => {
             return Err(LineupError::Invalid {
@@ -460,9 +460,19 @@ pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOp
             Some((_, i)) => squad[*i].rate_spm,
             None => return Err(LineupError::StrokeSeatNotFixed { class, seat: Seat::new(n).unwrap_or(Seat::BOW) }),
         },
-    };
-    let period_s = 60.0 / rate_spm;
-    // Who can row at the common rate.
+    })
+}
+
+/// Who can row at the common rate (squad indices), and who cannot, with why.
+fn eligible_rowers(
+    squad: &[LineupRower],
+    boat: &TargetBoat,
+    options: &LineupOptions,
+    fixed: &[(usize, usize)],
+    rate_spm: f64,
+) -> Result<(Vec<usize>, Vec<Excluded>), LineupError> {
+    let class = boat.class.name();
+    let n = boat.class.rowers;
     let mut excluded = Vec::new();
     let mut eligible = Vec::new();
     for (i, r) in squad.iter().enumerate() {
@@ -488,6 +498,21 @@ pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOp
     if eligible.len() < n {
         return Err(LineupError::TooFewCandidates { class, seats: n, candidates: eligible.len() });
     }
+    Ok((eligible, excluded))
+}
+
+/// Every eligible rower prepared at the common period (index k ↔
+/// `squad[eligible[k]]`), the pools to choose from and each pool's average rower.
+fn evaluator<'a>(
+    squad: &[LineupRower],
+    boat: &'a TargetBoat,
+    options: &LineupOptions,
+    fixed: &[(usize, usize)],
+    eligible: &[usize],
+    period_s: f64,
+) -> Result<Evaluator<'a>, LineupError> {
+    let class = boat.class.name();
+    let n = boat.class.rowers;
     // The pools: everyone (sculling), or port and starboard (sweep).
     let sides: Vec<Option<Side>> = if boat.class.sculling { vec![None] } else { vec![Some(Side::Port), Some(Side::Starboard)] };
     let per_pool = if boat.class.sculling { n } else { n / 2 };
@@ -501,7 +526,7 @@ pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOp
     // Prepare every eligible rower (index k in `rowers` ↔ squad[eligible[k]]).
     let mut rowers = Vec::with_capacity(eligible.len() + 2);
     let has_band = eligible.iter().any(|&i| squad[i].c2_band.is_some());
-    for &i in &eligible {
+    for &i in eligible {
         let r = &squad[i];
         let factor = period_s / r.period_s();
         let catch = if options.keep_timing { r.catch_offset_s * factor } else { 0.0 };
@@ -547,7 +572,11 @@ pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOp
         averages.push(rowers.len());
         rowers.push(avg);
     }
-    let eval = Evaluator { boat, period_s, settings: options.settings, rowers, fixed, pools, averages, has_band };
+    Ok(Evaluator { boat, period_s, settings: options.settings, rowers, fixed, pools, averages, has_band })
+}
+
+/// Every line-up solved, or the bounded search, and what the search did.
+fn solve_lineups(eval: &Evaluator<'_>, options: &LineupOptions) -> (HashMap<Vec<usize>, Result<Solved, String>>, LineupSearch) {
     let possible: u64 = eval.pools.iter().map(|(p, k)| binomial(p.len(), *k)).fold(1, u64::saturating_mul);
     let fixed_members: Vec<usize> = eval.fixed.iter().map(|&(_, k)| k).collect();
     let key = |free: &[usize]| {
@@ -562,10 +591,26 @@ pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOp
         solved.extend(all.into_iter().zip(results));
         (true, 0.0, format!("every one of the {possible} line-ups solved"))
     } else {
-        bounded_search(&eval, &key, options.max_solves, &mut solved)
+        bounded_search(eval, &key, options.max_solves, &mut solved)
     };
-    // Rank.
-    let names = |m: &[usize]| eval.seated(m).iter().map(|&k| name_of(squad, &eligible, &eval, k)).collect::<Vec<String>>();
+    let search = LineupSearch { exhaustive, possible, solved: solved.len(), failed: 0, gap_estimate_mps, method };
+    (solved, search)
+}
+
+/// The ranking: the fastest line-ups with their contributions, the seat
+/// races, the line-ups that could not be rowed.
+#[allow(clippy::too_many_arguments)]
+fn rank(
+    squad: &[LineupRower],
+    eligible: &[usize],
+    eval: &Evaluator<'_>,
+    solved: HashMap<Vec<usize>, Result<Solved, String>>,
+    mut search: LineupSearch,
+    options: &LineupOptions,
+    rate_spm: f64,
+    excluded: Vec<Excluded>,
+) -> Result<LineupRanking, LineupError> {
+    let names = |m: &[usize]| eval.seated(m).iter().map(|&k| name_of(squad, eligible, eval, k)).collect::<Vec<String>>();
     let mut failed: Vec<(Vec<String>, String)> =
         solved.iter().filter_map(|(m, r)| r.as_ref().err().map(|e| (names(m), e.clone()))).collect();
     failed.sort();
@@ -575,8 +620,8 @@ pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOp
         return Err(LineupError::NoneRowable { tried: solved.len(), first: failed.first().map(|f| f.1.clone()).unwrap_or_default() });
     }
     let top: Vec<(Vec<usize>, Solved)> = ok.iter().take(options.top).map(|(m, s)| ((*m).clone(), (*s).clone())).collect();
-    let lineups: Vec<RankedLineup> = top.par_iter().map(|(m, s)| ranked(&eval, m, s, names(m), options.keep_timing)).collect();
-    let seat_races = seat_races(&eval, &solved, &|k| name_of(squad, &eligible, &eval, k));
+    let lineups: Vec<RankedLineup> = top.par_iter().map(|(m, s)| ranked(eval, m, s, names(m), options.keep_timing)).collect();
+    let seat_races = seat_races(eval, &solved, &|k| name_of(squad, eligible, eval, k));
     let candidates = squad
         .iter()
         .map(|r| CandidateSummary {
@@ -589,9 +634,9 @@ pub fn rank_lineups(squad: &[LineupRower], boat: &TargetBoat, options: &LineupOp
             work_j: r.work_j,
         })
         .collect();
-    let search = LineupSearch { exhaustive, possible, solved: solved.len(), failed: failed.len(), gap_estimate_mps, method };
+    search.failed = failed.len();
     Ok(LineupRanking {
-        class: boat.class.name(),
+        class: eval.boat.class.name(),
         rate_spm,
         keep_timing: options.keep_timing,
         candidates,
@@ -689,190 +734,4 @@ fn seat_races(eval: &Evaluator<'_>, solved: &HashMap<Vec<usize>, Result<Solved, 
         }
     }
     out
-}
-
-/// The bounded search for a squad with more line-ups than
-/// [`LineupOptions::exhaustive_limit`]: every candidate's merit in a crew of
-/// average rowers; from the line-up of the best merits, steepest ascent by
-/// single swaps within a pool (every swap of the current line-up solved)
-/// until none is faster or `max_solves` line-ups are solved. Its gap is
-/// estimated by an additive model of the rowers fitted (least squares) to
-/// every line-up solved: the best line-up by that model plus its largest
-/// error, minus the best found.
-fn bounded_search(
-    eval: &Evaluator<'_>,
-    key: &dyn Fn(&[usize]) -> Vec<usize>,
-    max_solves: usize,
-    solved: &mut HashMap<Vec<usize>, Result<Solved, String>>,
-) -> (bool, f64, String) {
-    // Merits: each candidate with the average rowers in the other free seats.
-    let mut merit: HashMap<usize, f64> = HashMap::new();
-    for (p, (pool, _)) in eval.pools.iter().enumerate() {
-        let others: Vec<(usize, usize)> = eval.pools.iter().enumerate().map(|(q, (_, k))| (q, *k)).collect();
-        let merits: Vec<(usize, f64)> = pool
-            .par_iter()
-            .map(|&c| {
-                let mut members = vec![c];
-                for &(q, k) in &others {
-                    let avg = eval.averages.get(q).copied().unwrap_or(eval.averages[0]);
-                    members.extend(std::iter::repeat_n(avg, k - usize::from(q == p)));
-                }
-                let seated = eval.seated(&members);
-                (c, eval.solve_seated(&seated, Variant::Central).map_or(f64::NEG_INFINITY, |s| s.speed))
-            })
-            .collect();
-        merit.extend(merits);
-    }
-    let mut current: Vec<Vec<usize>> = eval
-        .pools
-        .iter()
-        .map(|(pool, k)| {
-            let mut by: Vec<usize> = pool.clone();
-            by.sort_by(|a, b| merit[b].total_cmp(&merit[a]));
-            by.truncate(*k);
-            by
-        })
-        .collect();
-    let flat = |c: &[Vec<usize>]| key(&c.concat());
-    let solve_all = |sets: Vec<Vec<usize>>, solved: &mut HashMap<Vec<usize>, Result<Solved, String>>| {
-        let new: Vec<Vec<usize>> = sets.into_iter().filter(|s| !solved.contains_key(s)).collect();
-        let results: Vec<_> = new.par_iter().map(|m| eval.solve(m)).collect();
-        solved.extend(new.into_iter().zip(results));
-    };
-    solve_all(vec![flat(&current)], solved);
-    let speed = |m: &Vec<usize>, solved: &HashMap<Vec<usize>, Result<Solved, String>>| {
-        solved.get(m).and_then(|r| r.as_ref().ok()).map_or(f64::NEG_INFINITY, |s| s.speed)
-    };
-    let mut steps = 0;
-    let mut stopped = false;
-    loop {
-        let mut neighbours = Vec::new();
-        for (p, (pool, _)) in eval.pools.iter().enumerate() {
-            for slot in 0..current[p].len() {
-                for &c in pool {
-                    if current[p].contains(&c) {
-                        continue;
-                    }
-                    let mut next = current.clone();
-                    next[p][slot] = c;
-                    neighbours.push(next);
-                }
-            }
-        }
-        if solved.len() + neighbours.len() > max_solves {
-            stopped = true;
-            break;
-        }
-        solve_all(neighbours.iter().map(|n| flat(n)).collect(), solved);
-        let here = speed(&flat(&current), solved);
-        let best = neighbours.iter().max_by(|a, b| speed(&flat(a), solved).total_cmp(&speed(&flat(b), solved)));
-        match best {
-            Some(b) if speed(&flat(b), solved) > here => {
-                current = b.clone();
-                steps += 1;
-            }
-            _ => break,
-        }
-    }
-    let gap = additive_gap(eval, solved);
-    let method = format!(
-        "bounded: steepest ascent by single swaps from the line-up of the best merits (each rower with average rowers), \
-         {steps} steps, {} line-ups solved{}; the best found is not proven best; estimated gap {gap:.4} m/s",
-        solved.len(),
-        if stopped { ", stopped at the solve limit" } else { ", no single swap is faster" }
-    );
-    (false, gap, method)
-}
-
-/// The gap estimate of [`bounded_search`].
-fn additive_gap(eval: &Evaluator<'_>, solved: &HashMap<Vec<usize>, Result<Solved, String>>) -> f64 {
-    let free: Vec<usize> = eval.pools.iter().flat_map(|(p, _)| p.iter().copied()).collect();
-    let m = free.len();
-    let rows: Vec<(Vec<usize>, f64)> = solved
-        .iter()
-        .filter_map(|(k, r)| r.as_ref().ok().map(|s| (k.iter().filter_map(|x| free.iter().position(|f| f == x)).collect(), s.speed)))
-        .collect();
-    if rows.is_empty() || m == 0 {
-        return f64::NAN;
-    }
-    // Normal equations of v ≈ Σ c_i over the line-up's free rowers (a
-    // pool's count is fixed, so no intercept), with a tiny ridge.
-    let mut a = vec![0.0; m * m];
-    let mut b = vec![0.0; m];
-    for (idx, v) in &rows {
-        for &i in idx {
-            b[i] += v;
-            for &j in idx {
-                a[i * m + j] += 1.0;
-            }
-        }
-    }
-    for i in 0..m {
-        a[i * m + i] += 1e-9 * rows.len() as f64;
-    }
-    let Some(c) = solve_dense(a, b, m) else { return f64::NAN };
-    let worst = rows.iter().map(|(idx, v)| (idx.iter().map(|&i| c[i]).sum::<f64>() - v).abs()).fold(0.0, f64::max);
-    let mut bound = 0.0;
-    let mut offset = 0;
-    for (pool, k) in &eval.pools {
-        let mut cs: Vec<f64> = c[offset..offset + pool.len()].to_vec();
-        cs.sort_by(|x, y| y.total_cmp(x));
-        bound += cs.iter().take(*k).sum::<f64>();
-        offset += pool.len();
-    }
-    let best = rows.iter().map(|(_, v)| *v).fold(f64::NEG_INFINITY, f64::max);
-    (bound + worst - best).max(0.0)
-}
-
-/// Gaussian elimination with partial pivoting of a small dense system.
-fn solve_dense(mut a: Vec<f64>, mut b: Vec<f64>, n: usize) -> Option<Vec<f64>> {
-    for col in 0..n {
-        let pivot = (col..n).max_by(|&x, &y| a[x * n + col].abs().total_cmp(&a[y * n + col].abs()))?;
-        if a[pivot * n + col].abs() <= 1e-300 || a[pivot * n + col].is_nan() {
-            return None;
-        }
-        if pivot != col {
-            for j in 0..n {
-                a.swap(col * n + j, pivot * n + j);
-            }
-            b.swap(col, pivot);
-        }
-        for row in col + 1..n {
-            let f = a[row * n + col] / a[col * n + col];
-            for j in col..n {
-                a[row * n + j] -= f * a[col * n + j];
-            }
-            b[row] -= f * b[col];
-        }
-    }
-    let mut x = vec![0.0; n];
-    for i in (0..n).rev() {
-        let s: f64 = (i + 1..n).map(|j| a[i * n + j] * x[j]).sum();
-        x[i] = (b[i] - s) / a[i * n + i];
-    }
-    x.iter().all(|v| v.is_finite()).then_some(x)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn combinations_and_binomials_agree() {
-        let pool: Vec<usize> = (0..12).collect();
-        assert_eq!(combinations(&pool, 4).len() as u64, binomial(12, 4));
-        assert_eq!(binomial(12, 4), 495);
-        assert_eq!(binomial(16, 8), 12_870);
-        let pools = vec![((0..4).collect::<Vec<_>>(), 2), ((4..8).collect(), 2)];
-        let all = every_lineup(&pools);
-        assert_eq!(all.len(), 36);
-        assert!(all.iter().all(|l| l.len() == 4 && l.iter().filter(|&&k| k < 4).count() == 2));
-    }
-
-    #[test]
-    fn the_dense_solver_solves() {
-        let x = solve_dense(vec![2.0, 1.0, 1.0, 3.0], vec![3.0, 5.0], 2).unwrap_or_default();
-        assert!((x[0] - 0.8).abs() < 1e-12 && (x[1] - 1.4).abs() < 1e-12, "{x:?}");
-        assert!(solve_dense(vec![1.0, 2.0, 2.0, 4.0], vec![1.0, 2.0], 2).is_none());
-    }
 }
