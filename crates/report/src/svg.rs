@@ -189,12 +189,19 @@ impl Chart {
 
     /// The chart as a standalone SVG document.
     pub fn to_svg(&self) -> String {
-        let (x0, x1, y0, y1) = self.bounds();
-        let pw = WIDTH - LEFT - RIGHT;
-        let ph = HEIGHT - TOP - BOTTOM;
-        let sx = |x: f64| LEFT + (x - x0) / (x1 - x0) * pw;
-        let sy = |y: f64| TOP + (1.0 - (y - y0) / (y1 - y0)) * ph;
+        let frame = Frame::of(self.bounds());
         let mut out = String::with_capacity(16 * 1024);
+        self.write_header(&mut out);
+        self.write_spans(&mut out, &frame);
+        self.write_axes(&mut out, &frame);
+        self.write_series(&mut out, &frame);
+        self.write_legend(&mut out, &frame);
+        out.push_str("</svg>\n");
+        out
+    }
+
+    /// The opening tag, the white page and the title.
+    fn write_header(&self, out: &mut String) {
         let _ = write!(
             out,
             r##"<svg xmlns="http://www.w3.org/2000/svg" id="{}" class="figure" viewBox="0 0 {WIDTH} {HEIGHT}" width="100%" role="img" aria-label="{}" font-family="Helvetica, Arial, sans-serif" font-size="13">"##,
@@ -208,51 +215,65 @@ impl Chart {
             WIDTH / 2.0,
             escape(&self.title)
         );
+    }
+
+    /// The shaded phases (drive, recovery) behind everything.
+    fn write_spans(&self, out: &mut String, f: &Frame) {
         for span in &self.spans {
-            let (a, b) = (sx(span.from.max(x0)), sx(span.to.min(x1)));
+            let (a, b) = (f.sx(span.from.max(f.x0)), f.sx(span.to.min(f.x1)));
             if b > a {
                 let fill = if span.class == "drive" { "#0072B2" } else { "#999999" };
                 let _ = write!(
                     out,
-                    r##"<g class="span {}"><rect x="{a:.1}" y="{TOP}" width="{:.1}" height="{ph}" fill="{fill}" fill-opacity="0.08"/><text x="{:.1}" y="{}" text-anchor="middle" fill="#555" font-size="11">{}</text></g>"##,
+                    r##"<g class="span {}"><rect x="{a:.1}" y="{TOP}" width="{:.1}" height="{}" fill="{fill}" fill-opacity="0.08"/><text x="{:.1}" y="{}" text-anchor="middle" fill="#555" font-size="11">{}</text></g>"##,
                     escape(&span.class),
                     b - a,
+                    f.ph,
                     (a + b) / 2.0,
-                    TOP + ph - 8.0,
+                    TOP + f.ph - 8.0,
                     escape(&span.label)
                 );
             }
         }
-        // Grid and axes.
-        let xt = ticks(x0, x1, 8);
-        let yt = ticks(y0, y1, 6);
+    }
+
+    /// Grid, zero line, frame, ticks and axis labels.
+    fn write_axes(&self, out: &mut String, f: &Frame) {
+        let (pw, ph) = (f.pw, f.ph);
+        let xt = ticks(f.x0, f.x1, 8);
+        let yt = ticks(f.y0, f.y1, 6);
         let xstep = if xt.len() > 1 { xt[1] - xt[0] } else { 1.0 };
         let ystep = if yt.len() > 1 { yt[1] - yt[0] } else { 1.0 };
         out.push_str(r##"<g class="grid" stroke="#e0e0e0" stroke-width="1">"##);
         for t in &xt {
-            let _ = write!(out, r##"<line x1="{0:.1}" y1="{TOP}" x2="{0:.1}" y2="{1}"/>"##, sx(*t), TOP + ph);
+            let _ = write!(out, r##"<line x1="{0:.1}" y1="{TOP}" x2="{0:.1}" y2="{1}"/>"##, f.sx(*t), TOP + ph);
         }
         for t in &yt {
-            let _ = write!(out, r##"<line x1="{LEFT}" y1="{0:.1}" x2="{1}" y2="{0:.1}"/>"##, sy(*t), LEFT + pw);
+            let _ = write!(out, r##"<line x1="{LEFT}" y1="{0:.1}" x2="{1}" y2="{0:.1}"/>"##, f.sy(*t), LEFT + pw);
         }
         out.push_str("</g>");
-        if y0 < 0.0 && y1 > 0.0 {
+        if f.y0 < 0.0 && f.y1 > 0.0 {
             let _ = write!(
                 out,
                 r##"<line class="zero" x1="{LEFT}" y1="{0:.1}" x2="{1}" y2="{0:.1}" stroke="#888" stroke-width="1"/>"##,
-                sy(0.0),
+                f.sy(0.0),
                 LEFT + pw
             );
         }
         let _ = write!(out, r##"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="#333"/>"##);
         out.push_str(r##"<g class="ticks" fill="#333" font-size="12">"##);
         for t in &xt {
-            let _ =
-                write!(out, r##"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"##, sx(*t), TOP + ph + 18.0, format_tick(*t, xstep));
+            let _ = write!(
+                out,
+                r##"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"##,
+                f.sx(*t),
+                TOP + ph + 18.0,
+                format_tick(*t, xstep)
+            );
         }
         for t in &yt {
             let _ =
-                write!(out, r##"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"##, LEFT - 6.0, sy(*t) + 4.0, format_tick(*t, ystep));
+                write!(out, r##"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"##, LEFT - 6.0, f.sy(*t) + 4.0, format_tick(*t, ystep));
         }
         out.push_str("</g>");
         let _ = write!(
@@ -268,7 +289,11 @@ impl Chart {
             TOP + ph / 2.0,
             escape(&self.y_label)
         );
-        // Series, clipped to the plot area.
+    }
+
+    /// Every series, clipped to the plot area.
+    fn write_series(&self, out: &mut String, f: &Frame) {
+        let (pw, ph) = (f.pw, f.ph);
         let clip = format!("{}-clip", escape(&self.id));
         let _ = write!(
             out,
@@ -276,103 +301,139 @@ impl Chart {
         );
         for s in &self.series {
             let colour = PALETTE[s.colour % PALETTE.len()];
-            let points: Vec<(f64, f64)> =
-                s.x.iter().zip(&s.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (sx(*x), sy(*y))).collect();
+            let points = f.points(&s.x, &s.y);
             match (s.style, &s.upper) {
-                (Style::Band, Some(upper)) => {
-                    let top: Vec<(f64, f64)> =
-                        s.x.iter().zip(upper).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (sx(*x), sy(*y))).collect();
-                    let mut d = String::new();
-                    for (k, (x, y)) in points.iter().enumerate() {
-                        let _ = write!(d, "{}{x:.1},{y:.1}", if k == 0 { "M" } else { "L" });
-                    }
-                    for (x, y) in top.iter().rev() {
-                        let _ = write!(d, "L{x:.1},{y:.1}");
-                    }
-                    d.push('Z');
-                    let _ = write!(
-                        out,
-                        r##"<path id="{}" class="series band" d="{d}" fill="{colour}" fill-opacity="0.18" stroke="none"/>"##,
-                        escape(&s.id)
-                    );
-                }
-                (Style::Points, upper) => {
-                    let _ = write!(
-                        out,
-                        r##"<g id="{}" class="series points" fill="{colour}" stroke="{colour}" data-points="{}">"##,
-                        escape(&s.id),
-                        points.len()
-                    );
-                    let whiskers: Vec<(f64, f64, f64)> = match upper {
-                        Some(upper) => {
-                            s.x.iter()
-                                .zip(&s.y)
-                                .zip(upper)
-                                .filter(|((x, y), u)| x.is_finite() && y.is_finite() && u.is_finite())
-                                .map(|((x, y), u)| (sx(*x), sy(2.0 * y - u), sy(*u)))
-                                .collect()
-                        }
-                        None => Vec::new(),
-                    };
-                    for (x, lo, hi) in whiskers {
-                        let _ = write!(out, r##"<line x1="{x:.1}" y1="{lo:.1}" x2="{x:.1}" y2="{hi:.1}" stroke-width="1.5"/>"##);
-                    }
-                    for (x, y) in &points {
-                        let _ = write!(out, r##"<circle cx="{x:.1}" cy="{y:.1}" r="3"/>"##);
-                    }
-                    out.push_str("</g>");
-                }
-                _ => {
-                    let mut d = String::new();
-                    for (k, (x, y)) in points.iter().enumerate() {
-                        let _ = write!(d, "{}{x:.1},{y:.1}", if k == 0 { "M" } else { "L" });
-                    }
-                    let dash = if s.style == Style::Dashed { r##" stroke-dasharray="6 4""## } else { "" };
-                    let _ = write!(
-                        out,
-                        r##"<path id="{}" class="series line" d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash} data-points="{}"/>"##,
-                        escape(&s.id),
-                        points.len()
-                    );
-                }
+                (Style::Band, Some(upper)) => write_band(out, s, colour, &points, &f.points(&s.x, upper)),
+                (Style::Points, upper) => write_points(out, s, colour, &points, upper.as_deref(), f),
+                _ => write_line(out, s, colour, &points),
             }
         }
         out.push_str("</g>");
-        // Legend, top-right inside the plot.
+    }
+
+    /// The legend, top-right inside the plot, of the labelled series.
+    fn write_legend(&self, out: &mut String, f: &Frame) {
         let labelled: Vec<&Series> = self.series.iter().filter(|s| !s.label.is_empty()).collect();
-        if !labelled.is_empty() {
-            let lw = 12.0 + 7.2 * labelled.iter().map(|s| s.label.chars().count()).max().unwrap_or(0) as f64 + 30.0;
-            let lx = LEFT + pw - lw - 6.0;
+        if labelled.is_empty() {
+            return;
+        }
+        let lw = 12.0 + 7.2 * labelled.iter().map(|s| s.label.chars().count()).max().unwrap_or(0) as f64 + 30.0;
+        let lx = LEFT + f.pw - lw - 6.0;
+        let _ = write!(
+            out,
+            r##"<g class="legend"><rect x="{lx:.1}" y="{}" width="{lw:.1}" height="{}" fill="white" fill-opacity="0.85" stroke="#ccc"/>"##,
+            TOP + 6.0,
+            8.0 + 18.0 * labelled.len() as f64
+        );
+        for (k, s) in labelled.iter().enumerate() {
+            let y = TOP + 20.0 + 18.0 * k as f64;
+            let colour = PALETTE[s.colour % PALETTE.len()];
+            let (opacity, dash) = match s.style {
+                Style::Band => ("0.4", ""),
+                Style::Dashed => ("1", r##" stroke-dasharray="6 4""##),
+                Style::Line | Style::Points => ("1", ""),
+            };
             let _ = write!(
                 out,
-                r##"<g class="legend"><rect x="{lx:.1}" y="{}" width="{lw:.1}" height="{}" fill="white" fill-opacity="0.85" stroke="#ccc"/>"##,
-                TOP + 6.0,
-                8.0 + 18.0 * labelled.len() as f64
+                r##"<line x1="{:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="{}" stroke-opacity="{opacity}"{dash}/><text x="{:.1}" y="{:.1}">{}</text>"##,
+                lx + 8.0,
+                lx + 32.0,
+                if s.style == Style::Band { 8 } else { 2 },
+                lx + 38.0,
+                y + 4.0,
+                escape(&s.label)
             );
-            for (k, s) in labelled.iter().enumerate() {
-                let y = TOP + 20.0 + 18.0 * k as f64;
-                let colour = PALETTE[s.colour % PALETTE.len()];
-                let (opacity, dash) = match s.style {
-                    Style::Band => ("0.4", ""),
-                    Style::Dashed => ("1", r##" stroke-dasharray="6 4""##),
-                    Style::Line | Style::Points => ("1", ""),
-                };
-                let _ = write!(
-                    out,
-                    r##"<line x1="{:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="{}" stroke-opacity="{opacity}"{dash}/><text x="{:.1}" y="{:.1}">{}</text>"##,
-                    lx + 8.0,
-                    lx + 32.0,
-                    if s.style == Style::Band { 8 } else { 2 },
-                    lx + 38.0,
-                    y + 4.0,
-                    escape(&s.label)
-                );
-            }
-            out.push_str("</g>");
         }
-        out.push_str("</svg>\n");
-        out
+        out.push_str("</g>");
     }
+}
+
+/// The plot area of a chart and its data bounds: data to page coordinates.
+struct Frame {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+    /// The plot area's width and height on the page.
+    pw: f64,
+    ph: f64,
+}
+
+impl Frame {
+    fn of((x0, x1, y0, y1): (f64, f64, f64, f64)) -> Frame {
+        Frame { x0, x1, y0, y1, pw: WIDTH - LEFT - RIGHT, ph: HEIGHT - TOP - BOTTOM }
+    }
+
+    fn sx(&self, x: f64) -> f64 {
+        LEFT + (x - self.x0) / (self.x1 - self.x0) * self.pw
+    }
+
+    fn sy(&self, y: f64) -> f64 {
+        TOP + (1.0 - (y - self.y0) / (self.y1 - self.y0)) * self.ph
+    }
+
+    /// The finite points of a series on the page.
+    fn points(&self, x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+        x.iter().zip(y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (self.sx(*x), self.sy(*y))).collect()
+    }
+}
+
+/// A band between a series' `y` (its lower edge) and its `upper`.
+fn write_band(out: &mut String, s: &Series, colour: &str, lower: &[(f64, f64)], upper: &[(f64, f64)]) {
+    let mut d = String::new();
+    for (k, (x, y)) in lower.iter().enumerate() {
+        let _ = write!(d, "{}{x:.1},{y:.1}", if k == 0 { "M" } else { "L" });
+    }
+    for (x, y) in upper.iter().rev() {
+        let _ = write!(d, "L{x:.1},{y:.1}");
+    }
+    d.push('Z');
+    let _ =
+        write!(out, r##"<path id="{}" class="series band" d="{d}" fill="{colour}" fill-opacity="0.18" stroke="none"/>"##, escape(&s.id));
+}
+
+/// Points with, where the series has an `upper`, whiskers symmetric about
+/// each point.
+fn write_points(out: &mut String, s: &Series, colour: &str, points: &[(f64, f64)], upper: Option<&[f64]>, f: &Frame) {
+    let _ = write!(
+        out,
+        r##"<g id="{}" class="series points" fill="{colour}" stroke="{colour}" data-points="{}">"##,
+        escape(&s.id),
+        points.len()
+    );
+    let whiskers: Vec<(f64, f64, f64)> = match upper {
+        Some(upper) => {
+            s.x.iter()
+                .zip(&s.y)
+                .zip(upper)
+                .filter(|((x, y), u)| x.is_finite() && y.is_finite() && u.is_finite())
+                .map(|((x, y), u)| (f.sx(*x), f.sy(2.0 * y - u), f.sy(*u)))
+                .collect()
+        }
+        None => Vec::new(),
+    };
+    for (x, lo, hi) in whiskers {
+        let _ = write!(out, r##"<line x1="{x:.1}" y1="{lo:.1}" x2="{x:.1}" y2="{hi:.1}" stroke-width="1.5"/>"##);
+    }
+    for (x, y) in points {
+        let _ = write!(out, r##"<circle cx="{x:.1}" cy="{y:.1}" r="3"/>"##);
+    }
+    out.push_str("</g>");
+}
+
+/// A line, solid or dashed.
+fn write_line(out: &mut String, s: &Series, colour: &str, points: &[(f64, f64)]) {
+    let mut d = String::new();
+    for (k, (x, y)) in points.iter().enumerate() {
+        let _ = write!(d, "{}{x:.1},{y:.1}", if k == 0 { "M" } else { "L" });
+    }
+    let dash = if s.style == Style::Dashed { r##" stroke-dasharray="6 4""## } else { "" };
+    let _ = write!(
+        out,
+        r##"<path id="{}" class="series line" d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash} data-points="{}"/>"##,
+        escape(&s.id),
+        points.len()
+    );
 }
 
 #[cfg(test)]
