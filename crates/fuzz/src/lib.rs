@@ -420,14 +420,35 @@ fn special(rng: &mut ChaCha8Rng) -> &'static str {
     SPECIAL[rng.random_range(0..SPECIAL.len())]
 }
 
-/// One random mutation of `bytes`.
+/// One random mutation of `bytes`: byte-level damage and re-encodings for
+/// every target; for the delimited ones also the damage a logger does to
+/// rows, columns and time stamps.
 fn mutate(bytes: &mut Vec<u8>, rng: &mut ChaCha8Rng, target: Target) {
-    let len = bytes.len();
     let structured = matches!(target, Target::Csv | Target::PowerLine | Target::Analyze);
     let kind = rng.random_range(0..if structured { 16 } else { 9 });
-    let at = |rng: &mut ChaCha8Rng, len: usize| if len == 0 { 0 } else { rng.random_range(0..len) };
     match kind {
-        // Byte-level.
+        0..=5 => damage_bytes(bytes, rng, kind),
+        6..=8 => reencode(bytes, rng, kind),
+        9..=12 => damage_rows(bytes, rng, kind),
+        13 | 14 => damage_column(bytes, rng, kind, target),
+        _ => damage_time_stamps(bytes, rng),
+    }
+}
+
+/// A position in `0..len` (0 for an empty text).
+fn at(rng: &mut ChaCha8Rng, len: usize) -> usize {
+    if len == 0 {
+        0
+    } else {
+        rng.random_range(0..len)
+    }
+}
+
+/// A bit or byte changed, a special token inserted, bytes dropped,
+/// repeated or cut off.
+fn damage_bytes(bytes: &mut Vec<u8>, rng: &mut ChaCha8Rng, kind: u32) {
+    let len = bytes.len();
+    match kind {
         0 if len > 0 => {
             let k = at(rng, len);
             bytes[k] ^= 1 << rng.random_range(0..8);
@@ -457,7 +478,15 @@ fn mutate(bytes: &mut Vec<u8>, rng: &mut ChaCha8Rng, target: Target) {
             let k = at(rng, len);
             bytes.truncate(k);
         }
-        // Re-encodings.
+        _ => {}
+    }
+}
+
+/// The text as UTF-16 (either byte order, with or without a mark), with
+/// CR LF or CR line ends, or behind a UTF-8 byte order mark.
+fn reencode(bytes: &mut Vec<u8>, rng: &mut ChaCha8Rng, kind: u32) {
+    let len = bytes.len();
+    match kind {
         6 => {
             let text = String::from_utf8_lossy(bytes).into_owned();
             let (little, bom) = (rng.random::<bool>(), rng.random::<bool>());
@@ -485,7 +514,13 @@ fn mutate(bytes: &mut Vec<u8>, rng: &mut ChaCha8Rng, target: Target) {
         8 => {
             bytes.splice(0..0, *b"\xEF\xBB\xBF");
         }
-        // Logger-shaped damage.
+        _ => {}
+    }
+}
+
+/// A glitch value in a cell, a hole of missing rows, a row repeated.
+fn damage_rows(bytes: &mut Vec<u8>, rng: &mut ChaCha8Rng, kind: u32) {
+    match kind {
         9 | 10 => {
             // A glitch value in a cell.
             let ls = lines(bytes);
@@ -518,54 +553,57 @@ fn mutate(bytes: &mut Vec<u8>, rng: &mut ChaCha8Rng, target: Target) {
                 bytes.splice(k..k, row);
             }
         }
-        13 | 14 => {
-            // A whole column constant (a dead sensor) or scaled (a unit mix-up).
-            let ls = lines(bytes);
-            if ls.len() > 3 {
-                let columns = cells(bytes, ls[0]).len();
-                let column = rng.random_range(0..columns);
-                let scale = [0.0, 1000.0, 1e-3, 57.3, -1.0][rng.random_range(0..5)];
-                let mut out = Vec::with_capacity(bytes.len());
-                for (k, &line) in ls.iter().enumerate() {
-                    let cs = cells(bytes, line);
-                    let mut pieces: Vec<Vec<u8>> = cs.iter().map(|&(a, b)| bytes[a..b].to_vec()).collect();
-                    let data_row = k > 1 || (k == 1 && target != Target::PowerLine);
-                    if data_row && column < pieces.len() {
-                        let v = std::str::from_utf8(&pieces[column]).ok().and_then(|s| s.trim().parse::<f64>().ok());
-                        if let Some(v) = v {
-                            pieces[column] = if kind == 13 { b"0".to_vec() } else { format!("{}", v * scale).into_bytes() };
-                        }
-                    }
-                    let sep = if bytes[line.0..line.1].contains(&b'\t') { b'\t' } else { b',' };
-                    out.extend_from_slice(&pieces.join(&sep));
-                    out.push(b'\n');
+        _ => {}
+    }
+}
+
+/// A whole column constant (a dead sensor) or scaled (a unit mix-up).
+fn damage_column(bytes: &mut Vec<u8>, rng: &mut ChaCha8Rng, kind: u32, target: Target) {
+    let ls = lines(bytes);
+    if ls.len() > 3 {
+        let columns = cells(bytes, ls[0]).len();
+        let column = rng.random_range(0..columns);
+        let scale = [0.0, 1000.0, 1e-3, 57.3, -1.0][rng.random_range(0..5)];
+        let mut out = Vec::with_capacity(bytes.len());
+        for (k, &line) in ls.iter().enumerate() {
+            let cs = cells(bytes, line);
+            let mut pieces: Vec<Vec<u8>> = cs.iter().map(|&(a, b)| bytes[a..b].to_vec()).collect();
+            let data_row = k > 1 || (k == 1 && target != Target::PowerLine);
+            if data_row && column < pieces.len() {
+                let v = std::str::from_utf8(&pieces[column]).ok().and_then(|s| s.trim().parse::<f64>().ok());
+                if let Some(v) = v {
+                    pieces[column] = if kind == 13 { b"0".to_vec() } else { format!("{}", v * scale).into_bytes() };
                 }
-                *bytes = out;
             }
+            let sep = if bytes[line.0..line.1].contains(&b'\t') { b'\t' } else { b',' };
+            out.extend_from_slice(&pieces.join(&sep));
+            out.push(b'\n');
         }
-        _ => {
-            // Time stamps scaled (ms/s confusion) or one stamp nudged.
-            let ls = lines(bytes);
-            if ls.len() > 3 {
-                let nudge = rng.random::<bool>();
-                let factor = [1000.0, 1e-3, 2.0, 0.5][rng.random_range(0..4)];
-                let target_line = rng.random_range(1..ls.len());
-                let mut out = Vec::with_capacity(bytes.len());
-                for (k, &line) in ls.iter().enumerate() {
-                    let cs = cells(bytes, line);
-                    let mut pieces: Vec<Vec<u8>> = cs.iter().map(|&(a, b)| bytes[a..b].to_vec()).collect();
-                    if k >= 1 && (!nudge || k == target_line) {
-                        if let Some(v) = std::str::from_utf8(&pieces[0]).ok().and_then(|s| s.trim().parse::<f64>().ok()) {
-                            pieces[0] = format!("{}", if nudge { v + 0.013 } else { v * factor }).into_bytes();
-                        }
-                    }
-                    let sep = if bytes[line.0..line.1].contains(&b'\t') { b'\t' } else { b',' };
-                    out.extend_from_slice(&pieces.join(&sep));
-                    out.push(b'\n');
+        *bytes = out;
+    }
+}
+
+/// Time stamps scaled (ms/s confusion) or one stamp nudged.
+fn damage_time_stamps(bytes: &mut Vec<u8>, rng: &mut ChaCha8Rng) {
+    let ls = lines(bytes);
+    if ls.len() > 3 {
+        let nudge = rng.random::<bool>();
+        let factor = [1000.0, 1e-3, 2.0, 0.5][rng.random_range(0..4)];
+        let target_line = rng.random_range(1..ls.len());
+        let mut out = Vec::with_capacity(bytes.len());
+        for (k, &line) in ls.iter().enumerate() {
+            let cs = cells(bytes, line);
+            let mut pieces: Vec<Vec<u8>> = cs.iter().map(|&(a, b)| bytes[a..b].to_vec()).collect();
+            if k >= 1 && (!nudge || k == target_line) {
+                if let Some(v) = std::str::from_utf8(&pieces[0]).ok().and_then(|s| s.trim().parse::<f64>().ok()) {
+                    pieces[0] = format!("{}", if nudge { v + 0.013 } else { v * factor }).into_bytes();
                 }
-                *bytes = out;
             }
+            let sep = if bytes[line.0..line.1].contains(&b'\t') { b'\t' } else { b',' };
+            out.extend_from_slice(&pieces.join(&sep));
+            out.push(b'\n');
         }
+        *bytes = out;
     }
 }
 
