@@ -179,7 +179,7 @@ fn a_gate_only_crew_is_explored_in_every_mode_on_the_crew_rower_motion() {
     assert_eq!(s["rower_motion"], "crew");
     assert_eq!(s["calibration"]["objective"], "none");
     assert_eq!(s["modes"], serde_json::json!(["Hydrodynamic", "ForceConstrained", "PowerConstrained", "PeriodicDrag"]));
-    assert!(server.stderr().contains("no foot-stretcher force"), "{}", server.stderr());
+    assert!(server.stderr_has("no foot-stretcher force"), "{}", server.stderr());
     let changes = CrewChange::none().with(Seat::BOW, RiggingChange { inboard_m: 0.02, ..RiggingChange::NONE });
     for mode in [Mode::Hydrodynamic, Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag] {
         let prepared = PreparedSweep::load(&sweep_file(&dir, &gates, mode)).expect("prepare");

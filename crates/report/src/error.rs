@@ -16,3 +16,27 @@ pub enum ReportError {
         word: &'static str,
     },
 }
+
+/// Refuses a text (an SVG, the page) that shows a non-finite number: `NaN`
+/// or `inf` as a word.
+///
+/// # Errors
+/// [`ReportError::NonFinite`] naming the figure.
+pub fn check_finite_text(name: &str, text: &str) -> Result<(), ReportError> {
+    let bytes = text.as_bytes();
+    for word in ["NaN", "inf"] {
+        let mut from = 0;
+        while let Some(at) = text[from..].find(word) {
+            let start = from + at;
+            let end = start + word.len();
+            let before = start.checked_sub(1).map(|k| bytes[k]);
+            let after = bytes.get(end).copied();
+            let letter = |b: Option<u8>| b.is_some_and(|b| b.is_ascii_alphanumeric() || b == b'_');
+            if !letter(before) && !letter(after) {
+                return Err(ReportError::NonFinite { figure: name.to_owned(), word });
+            }
+            from = end;
+        }
+    }
+    Ok(())
+}

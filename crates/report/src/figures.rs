@@ -52,7 +52,7 @@ impl Figure {
     /// [`ReportError::NonFinite`] naming the figure.
     pub fn checked_svg(&self) -> Result<String, ReportError> {
         let svg = self.to_svg();
-        crate::page::check_finite_text(&self.name, &svg)?;
+        crate::error::check_finite_text(&self.name, &svg)?;
         Ok(svg)
     }
 

@@ -37,8 +37,8 @@ mod rigging;
 pub mod svg;
 
 pub use build::session_report;
-pub use error::ReportError;
+pub use error::{check_finite_text, ReportError};
 pub use figures::{session_figures, Calibrated, Figure};
 pub use heat_map::sweep_figures;
 pub use line_plot::sweep_line_figure;
-pub use page::{check_finite_text, table_html, Report, ReportFile, Section};
+pub use page::{table_html, Report, ReportFile, Section};

@@ -6,7 +6,14 @@ use rowdyn_dynamics::Seat;
 
 use crate::error::GridError;
 use crate::grid::{Axis, Grid};
-use crate::sweep::{AUDIT_COLUMNS, BAND_COLUMNS};
+
+/// The energy-audit columns appended to every row, after `reason` (docs/model.md §8).
+pub const AUDIT_COLUMNS: [&str; 9] =
+    ["w_handle_j", "w_slip_j", "w_prop_j", "w_drag_j", "w_crew_j", "closure_j", "implied_slip_j", "creates_energy", "blade_law_ratio"];
+
+/// The change's band over the mean speed's band (docs/model.md §9), after
+/// `rower_motion`: empty when the session's speed has no band.
+pub const BAND_COLUMNS: [&str; 2] = ["mean_speed_change_low_mps", "mean_speed_change_high_mps"];
 
 /// One column of a sweep's CSV, in the order [`CsvColumns::all`] writes them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]

@@ -117,7 +117,7 @@ mod technique;
 pub use band::{at_band_end, ChangeBand};
 pub use change::{CrewChange, RiggingChange};
 pub use columns::{run_sweep_table, run_sweep_table_until, AuditColumns, SweepTable};
-pub use csv_columns::{CsvColumn, CsvColumns, COLUMN_GROUPS};
+pub use csv_columns::{CsvColumn, CsvColumns, AUDIT_COLUMNS, BAND_COLUMNS, COLUMN_GROUPS};
 pub use error::{AxisName, BladeFitError, GridError, Infeasible, RiggingError};
 pub use grid::{Axis, AxisEnd, AxisGroup, Grid, GridSlice};
 pub use hydro::{HydroModel, HydroSummary};
@@ -133,7 +133,7 @@ pub use search::{Bound, RefinedAxis, RefinedBest};
 pub use shift::DriveWindow;
 pub use sweep::{
     csv_header, run_sweep, run_sweep_columns, run_sweep_observed, run_sweep_with_progress, sweep_columns, sweep_with_budget,
-    BestConfiguration, SpeedBandSummary, SweepProgress, SweepSummary, AUDIT_COLUMNS, BAND_COLUMNS,
+    BestConfiguration, SpeedBandSummary, SweepProgress, SweepSummary,
 };
 pub use sweep_file::{AxisSpec, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};
 pub use technique::{technique_what_ifs, TechniqueWhatIfs, WhatIf, ENERGY_TOLERANCE_SHARE};

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::band::ChangeBand;
 use crate::change::CrewChange;
-use crate::csv_columns::{CsvColumn, CsvColumns};
+use crate::csv_columns::{CsvColumn, CsvColumns, AUDIT_COLUMNS};
 use crate::error::RiggingError;
 use crate::grid::{Axis, Grid, GridIndex};
 use crate::mode::Mode;
@@ -20,10 +20,6 @@ use crate::table::{Row, RowSolver, Sweeper, TableBuild};
 
 /// Configurations evaluated and written per chunk (in order).
 const CHUNK: u64 = 1 << 16;
-
-/// The energy-audit columns appended to every row, after `reason` (docs/model.md §8).
-pub const AUDIT_COLUMNS: [&str; 9] =
-    ["w_handle_j", "w_slip_j", "w_prop_j", "w_drag_j", "w_crew_j", "closure_j", "implied_slip_j", "creates_energy", "blade_law_ratio"];
 
 /// The best feasible configuration of a sweep.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -357,10 +353,6 @@ pub fn sweep_columns(grid: &Grid, seats: &[rowdyn_dynamics::Seat]) -> Vec<String
     columns.push("rower_motion".to_owned());
     columns
 }
-
-/// The change's band over the mean speed's band (docs/model.md §9), after
-/// `rower_motion`: empty when the session's speed has no band.
-pub const BAND_COLUMNS: [&str; 2] = ["mean_speed_change_low_mps", "mean_speed_change_high_mps"];
 
 /// The CSV header of a sweep of `grid` over a crew with `seats` in the
 /// default columns ([`CsvColumns::default_for`]), with its newline.

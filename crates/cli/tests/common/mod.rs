@@ -102,6 +102,20 @@ impl Served {
         self.stderr.lock().unwrap().clone()
     }
 
+    /// Whether standard error holds `needle` within 10 s: its lines are
+    /// read by a thread of their own, which may not have read a line the
+    /// server wrote before it began to listen.
+    pub fn stderr_has(&self, needle: &str) -> bool {
+        let deadline = std::time::Instant::now() + Duration::from_secs(10);
+        while !self.stderr().contains(needle) {
+            if std::time::Instant::now() > deadline {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        true
+    }
+
     pub fn pid(&self) -> u32 {
         self.child.id()
     }
