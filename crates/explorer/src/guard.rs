@@ -116,7 +116,7 @@ pub(crate) async fn check_host(State(allowed): State<AllowedHosts>, request: Req
         return next.run(request).await;
     }
     let message = allowed.refusal(host);
-    crate::router::error(&ApiError { status: 421, field: None, error: message })
+    crate::response::error(&ApiError { status: 421, field: None, error: message })
 }
 
 /// Reads the whole body within the time limit (and the size limit) before
@@ -132,9 +132,9 @@ pub(crate) async fn read_body_in_time(State(options): State<ServeOptions>, reque
             } else {
                 (400, "cannot read the request body: the connection broke off".to_owned())
             };
-            closing(crate::router::error(&ApiError { status, field: None, error }))
+            closing(crate::response::error(&ApiError { status, field: None, error }))
         }
-        Err(_) => closing(crate::router::error(&ApiError {
+        Err(_) => closing(crate::response::error(&ApiError {
             status: 408,
             field: None,
             error: format!("the request body did not arrive within {} s", options.body_timeout.as_secs_f64()),

@@ -37,6 +37,7 @@ pub mod api;
 mod error;
 mod explorer;
 mod guard;
+mod response;
 mod router;
 
 pub use error::ExplorerError;

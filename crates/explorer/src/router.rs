@@ -17,6 +17,7 @@ use axum::Router;
 
 use crate::api::{self, parse_request, ApiError, MAX_BODY_BYTES};
 use crate::guard::{self, AllowedHosts, ServeOptions};
+use crate::response::{asset, error, headers, json};
 use crate::Explorer;
 
 /// The page and its assets, embedded in the binary.
@@ -61,34 +62,6 @@ pub fn router(explorer: Arc<Explorer>, hosts: AllowedHosts, options: ServeOption
         .layer(middleware::from_fn(refuse_announced_large_bodies))
         .layer(middleware::from_fn_with_state(hosts, guard::check_host))
         .with_state(explorer)
-}
-
-/// Headers of every answer: nothing cached, nothing sniffed, nothing loaded
-/// from anywhere but this server.
-fn headers(content_type: &'static str) -> [(header::HeaderName, HeaderValue); 4] {
-    [
-        (header::CONTENT_TYPE, HeaderValue::from_static(content_type)),
-        (header::CACHE_CONTROL, HeaderValue::from_static("no-store")),
-        (header::X_CONTENT_TYPE_OPTIONS, HeaderValue::from_static("nosniff")),
-        (
-            header::CONTENT_SECURITY_POLICY,
-            HeaderValue::from_static("default-src 'self'; img-src 'self' data: blob:; connect-src 'self'; frame-ancestors 'none'"),
-        ),
-    ]
-}
-
-fn asset(content_type: &'static str, body: &'static str) -> Response {
-    (headers(content_type), body).into_response()
-}
-
-fn json(status: StatusCode, body: Vec<u8>) -> Response {
-    (status, headers("application/json"), body).into_response()
-}
-
-pub(crate) fn error(e: &ApiError) -> Response {
-    let status = StatusCode::from_u16(e.status).unwrap_or(StatusCode::BAD_REQUEST);
-    let body = serde_json::to_vec(e).unwrap_or_else(|_| br#"{"error":"bad request"}"#.to_vec());
-    json(status, body)
 }
 
 /// A body announced larger than the limit is refused before a byte of it is

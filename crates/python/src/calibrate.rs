@@ -1,23 +1,14 @@
 //! `rowdyn.calibrate([...])`: foot-force gain and offset per rower, as `rowdyn calibrate --json`.
 
 use pyo3::prelude::*;
-use rowdyn::calibration::{BootstrapSettings, CalibrationSettings, Objective};
+use rowdyn::calibration::{BootstrapSettings, CalibrationSettings};
 use rowdyn::dynamics::CorrectionProfile;
 use rowdyn::CalibrateOptions;
 
 use crate::convert::{json_value, to_python};
-use crate::errors::{bad_choice, heavy, IntoPyResult};
+use crate::errors::{heavy, IntoPyResult};
 use crate::interrupt::interruptible;
-use crate::session::{parse_variant, PySession};
-
-pub(crate) fn parse_objective(objective: &str) -> PyResult<Objective> {
-    match objective {
-        "balanced" => Ok(Objective::Balanced),
-        "thesis" => Ok(Objective::Thesis),
-        "lsq" => Ok(Objective::LeastSquares),
-        other => Err(bad_choice("objective", other, &["balanced", "thesis", "lsq"])),
-    }
-}
+use crate::session::{parse_objective, parse_variant, PySession};
 
 /// One joint calibration over `sessions` of one crew, with bootstrap
 /// intervals from `bootstrap` resamples (0: none); the JSON of

@@ -5,14 +5,13 @@ use std::sync::Arc;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rowdyn::calibration::{CalibrationSettings, ParameterFitSettings};
+use rowdyn::calibration::{CalibrationSettings, Objective, ParameterFitSettings};
 use rowdyn::dynamics::{
     Analysis, AnalysisOptions, CoachSettings, CorrectionProfile, CrewModel, FootCorrection, RowerCorrection, Seat, Variant,
 };
 use rowdyn::signal::{BadDataPolicy, Channel, ChannelKind};
 use rowdyn::{OpenOptions, Session};
 
-use crate::calibrate::parse_objective;
 use crate::convert::{array1, array2, json_value, to_python};
 use crate::errors::{bad_choice, heavy, IntoPyResult};
 
@@ -35,6 +34,15 @@ impl PySession {
     /// The same session opened on its whole recording (`--segments`).
     fn whole(&self) -> PyResult<Session> {
         Session::open(&self.source, &OpenOptions { whole_recording: true, ..self.options }).py()
+    }
+}
+
+pub(crate) fn parse_objective(objective: &str) -> PyResult<Objective> {
+    match objective {
+        "balanced" => Ok(Objective::Balanced),
+        "thesis" => Ok(Objective::Thesis),
+        "lsq" => Ok(Objective::LeastSquares),
+        other => Err(bad_choice("objective", other, &["balanced", "thesis", "lsq"])),
     }
 }
 
