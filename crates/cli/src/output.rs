@@ -445,28 +445,14 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// Refuses an SVG that shows a non-finite number (`NaN`, `inf` as a word).
+/// Refuses an SVG that shows a non-finite number (`NaN`, `inf` as a word):
+/// the report's own check ([`rowdyn_report::check_finite_text`]).
 ///
 /// # Errors
 ///
 /// Names the figure.
 pub fn check_svg(name: &str, svg: &str) -> anyhow::Result<()> {
-    let bytes = svg.as_bytes();
-    for word in ["NaN", "inf"] {
-        let mut from = 0;
-        while let Some(at) = svg[from..].find(word) {
-            let start = from + at;
-            let end = start + word.len();
-            let before = start.checked_sub(1).map(|k| bytes[k]);
-            let after = bytes.get(end).copied();
-            let letter = |b: Option<u8>| b.is_some_and(|b| b.is_ascii_alphanumeric() || b == b'_');
-            if !letter(before) && !letter(after) {
-                anyhow::bail!("figure `{name}`: refusing to draw a non-finite number (`{word}`); the data behind it are not plausible");
-            }
-            from = end;
-        }
-    }
-    Ok(())
+    Ok(rowdyn_report::check_finite_text(name, svg)?)
 }
 
 /// A [`rowdyn::Table`] as text, as the report shows it as HTML: its caption, a
