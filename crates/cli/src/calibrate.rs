@@ -144,7 +144,7 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
                 if sessions.len() > 1 && !data.assumed.is_empty() {
                     say!("{}:", data.session);
                 }
-                crate::assumed::print(&data.assumed);
+                crate::output::say_lines(&rowdyn::text::assumed_lines(&data.assumed));
             }
             print_calibration(&sessions, &report.calibration);
             print_data(&report.data);
@@ -245,7 +245,7 @@ pub fn run_fit(args: &FitParamsArgs) -> anyhow::Result<()> {
     match &args.json {
         Some(target) => write_json(&json, target),
         None => {
-            crate::assumed::print(&json.assumed);
+            crate::output::say_lines(&rowdyn::text::assumed_lines(&json.assumed));
             say!("{}: model parameters minimising the boat-acceleration RMSE", sessions[0].name());
             say!("  parameter              start      fitted     bounds");
             for p in &fit.parameters {

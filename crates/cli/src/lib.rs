@@ -11,11 +11,8 @@
 #![allow(clippy::missing_errors_doc)]
 
 pub mod analyze;
-pub mod assumed;
-pub mod blade;
 pub mod calibrate;
 pub mod checks;
-pub mod export;
 pub mod finite;
 pub mod init;
 pub mod limits;
@@ -27,4 +24,3 @@ pub mod serve;
 pub mod strokes;
 pub mod sweep;
 pub mod synth;
-pub mod text_table;

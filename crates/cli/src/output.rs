@@ -60,8 +60,8 @@ static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
 static WIDE: AtomicBool = AtomicBool::new(false);
 
 /// Columns a text summary keeps to (issue 30): tables are split into seat
-/// blocks to fit ([`crate::text_table`]), prose is wrapped at spaces.
-pub const TEXT_WIDTH: usize = 100;
+/// blocks to fit ([`rowdyn::text::TextTable`]), prose is wrapped at spaces.
+pub const TEXT_WIDTH: usize = rowdyn::text::TEXT_WIDTH;
 
 /// `--wide`: every table on one line per row, nothing wrapped.
 pub fn set_wide(wide: bool) {
@@ -93,44 +93,23 @@ pub fn stderr_line(args: std::fmt::Arguments<'_>) {
     let _ = writeln!(std::io::stderr(), "{text}");
 }
 
-/// A line of text as it is printed: unchanged within [`text_width`], else
-/// broken at spaces into lines of at most that width (a longer word — a
-/// path — stays whole), each continuation indented two more than the line.
+/// A line of text as it is printed: [`rowdyn::text::fit_line`] at [`text_width`].
 pub fn fit_line(text: &str) -> String {
-    match text_width() {
-        Some(width) if text.lines().any(|l| l.chars().count() > width) => {
-            text.lines().map(|l| hang(l, width).join("\n")).collect::<Vec<_>>().join("\n")
-        }
-        _ => text.to_owned(),
+    rowdyn::text::fit_line(text, text_width())
+}
+
+/// Lines of a summary on standard output, each as `say!` writes it.
+pub fn say_lines(lines: &[String]) {
+    for line in lines {
+        say!("{line}");
     }
 }
 
-/// One line broken at spaces into lines of at most `width` characters,
-/// continuations indented by the line's own indent plus two; the spaces
-/// between words within a line are kept (aligned columns stay aligned).
-fn hang(line: &str, width: usize) -> Vec<String> {
-    let indent = line.chars().take_while(|c| *c == ' ').count();
-    let continuation = " ".repeat((indent + 2).min(width / 2));
-    let mut lines = vec![line[..indent].to_owned()];
-    let mut rest = &line[indent..];
-    while !rest.is_empty() {
-        // The next word and the spaces before it.
-        let gap = rest.len() - rest.trim_start_matches(' ').len();
-        let word_len = rest[gap..].find(' ').unwrap_or(rest.len() - gap);
-        let (spaces, word) = (&rest[..gap], &rest[gap..gap + word_len]);
-        rest = &rest[gap + word_len..];
-        let Some(current) = lines.last_mut() else { break };
-        let bare = current.trim_start().is_empty();
-        if !bare && current.chars().count() + spaces.chars().count() + word.chars().count() > width {
-            lines.push(format!("{continuation}{word}"));
-        } else {
-            if !bare {
-                current.push_str(spaces);
-            }
-            current.push_str(word);
-        }
+/// Lines of a summary on standard error, each as `note!` writes it.
+pub fn note_lines(lines: &[String]) {
+    for line in lines {
+        note!("{line}");
     }
-    lines
 }
 
 fn note_stdout_error(e: &std::io::Error) {
@@ -455,55 +434,9 @@ pub fn check_svg(name: &str, svg: &str) -> anyhow::Result<()> {
     Ok(rowdyn_report::check_finite_text(name, svg)?)
 }
 
-/// A [`rowdyn::Table`] as text, as the report shows it as HTML: its caption, a
-/// header of its columns with their units, the first column left-aligned
-/// and the rest right-aligned to their widest cell, then its notes.
+/// A [`rowdyn::Table`] as text ([`rowdyn::text::table_lines`]).
 pub fn print_table(table: &rowdyn::Table) {
-    let header: Vec<String> = table.columns.iter().map(ToString::to_string).collect();
-    let rows: Vec<Vec<String>> = table.rows.iter().map(|row| row.iter().map(ToString::to_string).collect()).collect();
-    let width = |k: usize| rows.iter().filter_map(|r| r.get(k)).chain(header.get(k)).map(|c| c.chars().count()).max().unwrap_or(0);
-    let widths: Vec<usize> = (0..header.len()).map(width).collect();
-    let line = |cells: &[String]| {
-        let text: Vec<String> =
-            cells.iter().zip(&widths).enumerate().map(|(k, (c, w))| if k == 0 { format!("{c:<w$}") } else { format!("{c:>w$}") }).collect();
-        format!("  {}", text.join("  ")).trim_end().to_owned()
-    };
-    say!("{}:", table.caption);
-    say!("{}", line(&header));
-    for row in &rows {
-        say!("{}", line(row));
-    }
-    for note in &table.notes {
-        for line in wrap(&format!("({note})"), 96) {
-            say!("  {line}");
-        }
-    }
-}
-
-/// `text` in lines of at most `width` characters, broken at spaces (a
-/// longer word stays whole), so that notes keep to the table's columns.
-fn wrap(text: &str, width: usize) -> Vec<String> {
-    let mut lines = vec![String::new()];
-    for word in text.split(' ') {
-        let Some(line) = lines.last_mut() else { break };
-        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
-            lines.push(format!(" {word}"));
-        } else {
-            if !line.is_empty() {
-                line.push(' ');
-            }
-            line.push_str(word);
-        }
-    }
-    lines
-}
-
-/// Formats an optional number for a table.
-pub fn cell(value: Option<f64>, decimals: usize) -> String {
-    match value {
-        Some(v) if v.is_finite() => format!("{v:.decimals$}"),
-        _ => "—".to_owned(),
-    }
+    say_lines(&rowdyn::text::table_lines(table));
 }
 
 #[cfg(test)]
@@ -544,19 +477,6 @@ mod tests {
         assert!(kept, "the link to the device was replaced by a file");
         assert_eq!(std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(99), 1, "no temporary file left");
         let _ = std::fs::remove_dir_all(&dir);
-    }
-
-    #[test]
-    fn a_long_line_is_broken_at_spaces_with_a_hanging_indent() {
-        let line = format!("  note: {}", "word ".repeat(40).trim_end());
-        let lines = hang(&line, 40);
-        assert!(lines.len() > 1 && lines.iter().all(|l| l.chars().count() <= 40), "{lines:?}");
-        assert!(lines[0].starts_with("  note: word") && lines[1].starts_with("    word"), "{lines:?}");
-        assert_eq!(lines.join(" ").split_whitespace().count(), line.split_whitespace().count());
-        // Aligned spaces inside a line are kept; a word longer than the width stays whole.
-        assert_eq!(hang("a   b", 40), ["a   b"]);
-        let path = format!("x {}", "/p".repeat(30));
-        assert_eq!(hang(&path, 20), ["x".to_owned(), format!("  {}", "/p".repeat(30))]);
     }
 
     #[test]

@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 use rowdyn::dynamics::StrokeByStroke;
 use rowdyn::{OpenOptions, Session};
 
-use crate::output::{cell, say, write_json};
-use crate::text_table::{TextColumn, TextTable};
+use crate::output::{say, write_json};
+use rowdyn::text::number;
+use rowdyn::text::{TextColumn, TextTable};
 
 /// Arguments of `strokes`.
 #[derive(Debug, clap::Args)]
@@ -59,7 +60,7 @@ pub fn run(args: &StrokesArgs) -> anyhow::Result<()> {
         None if csv_to_stdout(args) => Ok(()),
         None => {
             say!("{}", report.session);
-            crate::assumed::print(&report.assumed);
+            crate::output::say_lines(&rowdyn::text::assumed_lines(&report.assumed));
             print_table(&report.strokes);
             print_coach(report.coach.as_ref(), report.coach_skipped.as_deref());
             Ok(())
@@ -79,7 +80,7 @@ fn run_segments(args: &StrokesArgs, session: &Session) -> anyhow::Result<()> {
         None if csv_to_stdout(args) => Ok(()),
         None => {
             say!("{}: {} steady segments", result.session, result.segments.len());
-            crate::assumed::print(&result.assumed);
+            crate::output::say_lines(&rowdyn::text::assumed_lines(&result.assumed));
             for s in &result.segments {
                 say!();
                 say!("segment {} ({:.1}–{:.1} s, {:.1} str/min)", s.segment, s.start_s, s.end_s, s.rate_spm);
@@ -183,8 +184,8 @@ fn stroke_table(s: &StrokeByStroke) -> TextTable {
         .lead(column("start s", &|r| format!("{:.2}", r.start_s)))
         .lead(column("spm", &|r| format!("{:.1}", r.rate_spm)))
         .lead(column("m/s", &|r| format!("{:.3}", r.mean_speed_mps)))
-        .lead(column("RMSE", &|r| cell(r.m_sys_rmse_mps2, 2)))
-        .lead(column("skill", &|r| cell(r.skill, 2)));
+        .lead(column("RMSE", &|r| number(r.m_sys_rmse_mps2, 2)))
+        .lead(column("skill", &|r| number(r.skill, 2)));
     for (i, seat) in s.seats.iter().enumerate() {
         let mut columns = vec![
             column(&format!("W{seat}"), &|r| format!("{:.0}", r.work_j[i])),
@@ -192,7 +193,7 @@ fn stroke_table(s: &StrokeByStroke) -> TextTable {
             column(&format!("Fg{seat}"), &|r| format!("{:.0}", r.peak_gate_force_n[i])),
         ];
         if *seat != s.stroke_seat {
-            columns.push(column(&format!("c{seat}"), &|r| cell(r.catch_ms[i], 1)));
+            columns.push(column(&format!("c{seat}"), &|r| number(r.catch_ms[i], 1)));
         }
         table = table.group(seat.to_string(), columns);
     }
@@ -210,7 +211,7 @@ fn print_table(s: &StrokeByStroke) {
     );
     say!("m_sys rower motion: {} · speed from {}", s.rower_motion, s.speed_source);
     say!("per seat: W handle work (J), peak force ⊥ oar at handle Fh and gate Fg (N), c catch vs seat {} (ms)", s.stroke_seat);
-    stroke_table(s).print();
+    crate::output::say_lines(&stroke_table(s).lines(crate::output::text_width()));
     for k in &s.skipped {
         say!("  {:>6}  {:>10.2}  skipped: {}", k.stroke, k.start_s, k.reason);
     }
@@ -218,6 +219,6 @@ fn print_table(s: &StrokeByStroke) {
         say!("speed trend {:+.4} m/s per minute", t.slope_per_s * 60.0);
     }
     let trends: Vec<String> =
-        s.work_trend.iter().zip(&s.seats).map(|(t, seat)| format!("seat {seat} {}", cell(t.map(|t| t.slope_per_s * 60.0), 1))).collect();
+        s.work_trend.iter().zip(&s.seats).map(|(t, seat)| format!("seat {seat} {}", number(t.map(|t| t.slope_per_s * 60.0), 1))).collect();
     say!("work trend (J per minute): {}", trends.join(", "));
 }

@@ -4,11 +4,10 @@ use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
 use anyhow::Context;
-use rowdyn::rigging::{Bound, EnergyAudit, Mode, RefinedBest, RiggingError, SweepProgress};
-use rowdyn::table::change_text;
-use rowdyn::{PreparedSweep, SweepReport};
+use rowdyn::rigging::{Mode, RiggingError, SweepProgress};
+use rowdyn::PreparedSweep;
 
-use crate::output::{write_json, AtomicFile, UsageError};
+use crate::output::{note_lines, write_json, AtomicFile, UsageError};
 use crate::report::write_figures;
 
 /// Arguments of `sweep`.
@@ -99,18 +98,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         crate::finite::check_finite(&report)?;
         match &args.json {
             Some(target) => write_json(&report, target)?,
-            None => {
-                for line in crate::assumed::lines(&report.assumed) {
-                    crate::output::note!("{line}");
-                }
-                crate::output::note!(
-                    "mode {} · baseline mean speed {:.4} m/s · {} evaluations",
-                    report.mode.name(),
-                    report.baseline_mean_speed_mps,
-                    report.optimised.evaluations
-                );
-                print_refined("optimum", &report.optimised, report.baseline_mean_speed_mps);
-            }
+            None => note_lines(&rowdyn::text::optimise_summary(&report)),
         }
         return Ok(());
     }
@@ -178,176 +166,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     crate::finite::check_finite(&report)?;
     match &args.json {
         Some(target) => write_json(&report, target)?,
-        None => print_summary(&report),
+        None => note_lines(&rowdyn::text::sweep_summary(&report)),
     }
     Ok(())
-}
-
-fn print_summary(report: &SweepReport) {
-    let s = &report.summary;
-    for line in crate::assumed::lines(&report.assumed) {
-        crate::output::note!("{line}");
-    }
-    for note in &report.notes {
-        crate::output::note!("note: {note}");
-    }
-    crate::output::note!(
-        "{} configurations ({} feasible) in {:.2} s on {} threads ({:.0} configurations/s)",
-        s.configurations,
-        s.feasible,
-        s.elapsed_s,
-        report.threads,
-        report.configurations_per_s
-    );
-    crate::output::note!(
-        "mode {} · baseline {:.4} m/s (rower motion: {}{})",
-        s.mode.name(),
-        s.baseline_mean_speed_mps,
-        s.rower_motion,
-        if report.calibrated { ", calibrated foot forces" } else { "" }
-    );
-    if let Some(a) = &s.baseline_audit {
-        crate::output::note!("  baseline energy per stroke: {}", audit_line(a));
-    }
-    match &s.speed_band {
-        Some(b) if b.skipped.is_none() => crate::output::note!(
-            "  every row also solved at the mean speed's band ends {:.3} and {:.3} m/s (columns mean_speed_change_low_mps, mean_speed_change_high_mps)",
-            b.low_mps,
-            b.high_mps
-        ),
-        Some(b) => crate::output::note!("  no band for the changes: {}", b.skipped.as_deref().unwrap_or_default()),
-        None => {}
-    }
-    if s.energy_creating > 0 {
-        crate::output::note!(
-            "  {} of {} feasible configurations create energy (implied blade slip < 0, or a closure beyond 1 % of W_handle: column creates_energy): \
-             their speed is not paid for by an energy balance",
-            s.energy_creating, s.feasible
-        );
-    }
-    if let Some(best) = &s.best {
-        let changes: Vec<String> =
-            report.columns.iter().zip(&best.values).zip(&report.params).map(|((c, v), p)| format!("{c} {}", change_text(*p, *v))).collect();
-        crate::output::note!(
-            "fastest: {} → {:.4} m/s ({:+.4} m/s)",
-            changes.join(", "),
-            best.mean_speed_mps,
-            best.mean_speed_mps - s.baseline_mean_speed_mps
-        );
-        crate::output::note!("  handle work {} J", best.work_j.iter().map(|w| format!("{w:.0}")).collect::<Vec<_>>().join(" / "));
-        if let Some(band) = &best.mean_speed_change_band {
-            crate::output::note!("  over the mean speed's band: {}", band_text(band));
-        }
-        if let Some(a) = &best.audit {
-            crate::output::note!("  its energy per stroke: {}", audit_line(a));
-        }
-        if let Some(half) = best.gain_at_half_step_mps {
-            crate::output::note!("{}", resolution_line(best.mean_speed_mps - s.baseline_mean_speed_mps, half));
-        }
-        if let Some(r) = &report.refined {
-            print_refined("refined optimum", r, s.baseline_mean_speed_mps);
-        }
-        if !report.best_on_bounds.is_empty() {
-            crate::output::note!(
-                "  at the edge of the grid: {} — the optimum may lie beyond; widen those axes",
-                report.best_on_bounds.join(", ")
-            );
-        }
-    }
-}
-
-/// One line of an energy audit (docs/model.md §8).
-fn audit_line(a: &EnergyAudit) -> String {
-    let mut line = format!(
-        "W_handle {:.1} J = W_slip {:.1} + W_drag {:.1} + W_crew {:.1} (closure {:+.2e} J), W_prop {:.1} J",
-        a.w_handle_j, a.w_slip_j, a.w_drag_j, a.w_crew_j, a.closure_j, a.w_prop_j
-    );
-    if let Some(r) = a.blade_law_ratio {
-        line.push_str(&format!(", blade-law ratio {r:.3}"));
-    }
-    if a.creates_energy {
-        line.push_str(&format!(
-            " — CREATES ENERGY (implied slip {:.1} J, closure {:+.1} % of W_handle)",
-            a.implied_slip_j,
-            100.0 * a.closure_share()
-        ));
-    }
-    line
-}
-
-/// Whether a gain solved at the model's steps (`gain`) and at half of
-/// them (`half`) is within the simulation's resolution: the half-step gain
-/// no more than twice what the steps moved it (or of the other sign).
-fn within_resolution(gain: f64, half: f64) -> bool {
-    half.abs() <= 2.0 * (gain - half).abs()
-}
-
-/// The gain of a `Hydrodynamic` answer checked at half the simulation's
-/// steps, and whether that leaves it distinguishable from no change.
-fn resolution_line(gain: f64, half: f64) -> String {
-    let moved = (gain - half).abs();
-    let mut line = format!("  at half the simulation's steps: {half:+.4} m/s (the steps move this gain by {moved:.1e} m/s)");
-    if within_resolution(gain, half) {
-        line.push_str(" — within the simulation's resolution: the model cannot tell it from the session's rigging");
-    }
-    line
-}
-
-/// A change's band over the mean speed's band, "not resolved" when it spans zero.
-fn band_text(band: &rowdyn::rigging::ChangeBand) -> String {
-    let verdict = if band.resolved() { "" } else { " — not resolved: the band spans zero, the data cannot tell whether it is faster" };
-    format!("{:+.4} … {:+.4} m/s{verdict}", band.low_mps, band.high_mps)
-}
-
-fn print_refined(label: &str, r: &RefinedBest, baseline: f64) {
-    let axes: Vec<String> = r
-        .axes
-        .iter()
-        .map(|a| {
-            let edge = match a.bound {
-                Bound::Lower => " (on the lower bound)",
-                Bound::Upper => " (on the upper bound)",
-                _ => "",
-            };
-            format!("{} {}{edge}", a.name(), change_text(a.param, a.value_m))
-        })
-        .collect();
-    crate::output::note!("{label}: {} → {:.4} m/s ({:+.4} m/s)", axes.join(", "), r.mean_speed_mps, r.mean_speed_mps - baseline);
-    if let Some(band) = &r.mean_speed_change_band {
-        crate::output::note!("  over the mean speed's band: {}", band_text(band));
-    }
-    if let Some(a) = &r.audit {
-        crate::output::note!("  its energy per stroke: {}", audit_line(a));
-    }
-    if let Some(half) = r.gain_at_half_step_mps {
-        crate::output::note!("{}", resolution_line(r.mean_speed_mps - baseline, half));
-        let start = &r.grid_best;
-        if let (Some(start_half), true) = (start.gain_at_half_step_mps, start.values != r.values) {
-            // The search moved on from its start: by more than the steps could?
-            let (ahead, ahead_half) = (r.mean_speed_mps - start.mean_speed_mps, half - start_half);
-            if ahead_half <= 0.0 || within_resolution(ahead, ahead_half) {
-                crate::output::note!(
-                    "  its gain over its start ({ahead:+.1e} m/s; {ahead_half:+.1e} at half the steps) is within the simulation's resolution: \
-                     the model cannot tell the two apart"
-                );
-            }
-        }
-    }
-    if r.axes.iter().any(|a| a.bound.on_bound()) {
-        crate::output::note!("  an axis on a bound: the optimum may lie beyond the range searched");
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_gain_the_steps_could_make_is_within_the_resolution() {
-        let clear = resolution_line(0.0165, 0.01652);
-        assert!(clear.contains("+0.0165 m/s") && clear.contains("2.0e-5 m/s") && !clear.contains("resolution"), "{clear}");
-        // The half-step gain no more than twice what the steps moved it, or of the other sign.
-        assert!(resolution_line(3e-4, 1.5e-4).contains("within the simulation's resolution"));
-        assert!(resolution_line(1e-4, -2e-5).contains("within the simulation's resolution"));
-    }
 }

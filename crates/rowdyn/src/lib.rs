@@ -78,6 +78,7 @@ mod sweep_line;
 pub mod table;
 mod tables;
 mod technique;
+pub mod text;
 
 pub use analysis::{AnalysisReport, SegmentAccel, SegmentRow, SegmentedReport, StrokeTotals};
 pub use blade::{blade_section, BladeRow, BladeSection};

@@ -1,11 +1,8 @@
-//! Tables for the terminal that keep to the text width
-//! ([`crate::output::text_width`], 100 columns unless `--wide`): a table
-//! with a column per seat (or several) is printed in blocks of seats, each
-//! block repeating the key columns (the stroke, the method), so that an
-//! eight reads as two or three short tables instead of one that wraps into
-//! noise. Under `--wide` every row is one line.
-
-use crate::output::{say, text_width};
+//! Tables for the terminal that keep to a text width: a table with a
+//! column per seat (or several) is laid out in blocks of seats, each block
+//! repeating the key columns (the stroke, the method), so that an eight
+//! reads as two or three short tables instead of one that wraps into
+//! noise. Without a width every row is one line.
 
 /// One column: its header and its cells, one per row.
 #[derive(Debug, Clone)]
@@ -17,11 +14,13 @@ pub struct TextColumn {
 
 impl TextColumn {
     /// A right-aligned column (numbers).
+    #[must_use]
     pub fn right(header: impl Into<String>, cells: Vec<String>) -> TextColumn {
         TextColumn { header: header.into(), cells, left: false }
     }
 
     /// A left-aligned column (names).
+    #[must_use]
     pub fn left(header: impl Into<String>, cells: Vec<String>) -> TextColumn {
         TextColumn { header: header.into(), cells, left: true }
     }
@@ -55,6 +54,7 @@ pub struct TextTable {
 
 impl TextTable {
     /// An empty table whose groups are `noun` (`seats`).
+    #[must_use]
     pub fn new(noun: &str) -> TextTable {
         TextTable { noun: noun.to_owned(), ..TextTable::default() }
     }
@@ -102,6 +102,7 @@ impl TextTable {
     /// The lines of the table, two spaces in, in blocks that fit `width`
     /// (`None`: one block). A group wider than the width alone still gets
     /// a block of its own.
+    #[must_use]
     pub fn lines(&self, width: Option<usize>) -> Vec<String> {
         let span = |columns: &[&TextColumn]| columns.iter().map(|c| c.width() + 2).sum::<usize>();
         let keys: Vec<&TextColumn> = self.key.iter().collect();
@@ -141,13 +142,6 @@ impl TextTable {
             }
         }
         lines
-    }
-
-    /// Prints the table at this run's width.
-    pub fn print(&self) {
-        for line in self.lines(text_width()) {
-            say!("{line}");
-        }
     }
 }
 
