@@ -241,20 +241,21 @@ impl PySession {
         correction: Option<Vec<(usize, f64, f64)>>,
         correction_profile: &str,
         slip_threshold_n: Option<f64>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyDict>)> {
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyDict>, String)> {
         let variant = parse_variant(variant)?;
         let profile = parse_profile(correction_profile)?;
         let correction = correction.map(|c| self::correction(&self.inner, c)).transpose()?;
         let session = Arc::clone(&self.inner);
-        let (model, analysis, json) = heavy(py, move || {
+        let (model, analysis, json, summary) = heavy(py, move || {
             let model = CrewModel { correction_profile: profile, ..session.model().py()?.clone() };
             // The command line's JSON, through the same structs and guard.
             let coach = CoachSettings { slip_threshold_n };
             let report = session.analyse_model(&model, &AnalysisOptions { variant, correction, coach }).py()?;
             let json = json_value(&report)?;
-            Ok((model, report.analysis, json))
+            let summary = summary_text(&rowdyn::text::analysis_summary(session.name(), &report, Some(rowdyn::text::TEXT_WIDTH)));
+            Ok((model, report.analysis, json, summary))
         })?;
-        Ok((to_python(py, &json)?, curves(py, &model, &analysis)?))
+        Ok((to_python(py, &json)?, curves(py, &model, &analysis)?, summary))
     }
 
     /// The coach's per-seat table (docs/model.md §3.1), every kept stroke
@@ -278,6 +279,12 @@ impl PySession {
             s.manifest_path.display()
         )
     }
+}
+
+/// A summary's lines as `rowdyn analyze` prints them at its default width.
+fn summary_text(lines: &[String]) -> String {
+    let fitted: Vec<String> = lines.iter().map(|l| rowdyn::text::fit_line(l, Some(rowdyn::text::TEXT_WIDTH))).collect();
+    fitted.join("\n")
 }
 
 /// The averaged curves behind the figures of `rowdyn analyze --plots`

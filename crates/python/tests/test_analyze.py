@@ -263,3 +263,11 @@ def test_the_coachs_table_with_its_threshold(double: Path) -> None:
     assert table.seats == higher.to_dict()["coach"]["seats"]
     with pytest.raises(Exception, match="slip_threshold_n"):
         s.coach(slip_threshold_n=-1.0)
+
+
+@pytest.mark.parametrize("path", SESSIONS, ids=ids(SESSIONS))
+def test_the_summary_is_what_the_cli_prints(path: Path) -> None:
+    a = rowdyn.Session.load(path).analyze()
+    printed = run_cli(["analyze", path]).stdout
+    assert a.summary() == printed.rstrip("\n")
+    assert str(a) == a.summary() and "strokes:" in a.summary()

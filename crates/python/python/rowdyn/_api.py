@@ -276,9 +276,9 @@ class Session:
         variant = _checks.choice("variant", variant, _VARIANTS)  # type: ignore[assignment]
         rowers, profile = _correction(correction)
         threshold = _checks.optional_number("slip_threshold_n", slip_threshold_n, positive=True)
-        data, curves = self._native.analyze(variant, rowers, profile, threshold)
+        data, curves, summary = self._native.analyze(variant, rowers, profile, threshold)
         _warn.emit(_warn.analysis_notes(data))
-        return Analysis(data, curves)
+        return Analysis(data, curves, summary)
 
     def segments(self, variant: Variant = "measured", slip_threshold_n: Optional[float] = None) -> Segments:
         """The whole recording split into parts, each analysed: ``rowdyn

@@ -167,11 +167,21 @@ class Analysis(_JsonResult):
     ==============================  =========================================
     """
 
-    __slots__ = ("_curves",)
+    __slots__ = ("_curves", "_summary")
 
-    def __init__(self, data: Dict[str, Any], curves: Dict[str, Any]) -> None:
+    def __init__(self, data: Dict[str, Any], curves: Dict[str, Any], summary: str = "") -> None:
         super().__init__(data)
         self._curves = curves
+        self._summary = summary
+
+    def summary(self) -> str:
+        """The text ``rowdyn analyze`` prints for the same analysis, line for
+        line (tables kept to 100 columns): the strokes, every method's
+        skill, synchrony, the coach's tables and the blade section."""
+        return self._summary
+
+    def __str__(self) -> str:
+        return self._summary or repr(self)
 
     def __getattr__(self, name: str) -> Any:
         curves = object.__getattribute__(self, "_curves")
