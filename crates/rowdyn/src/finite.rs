@@ -173,52 +173,37 @@ impl Compound<'_> {
     }
 }
 
-impl ser::SerializeSeq for Compound<'_> {
-    type Ok = ();
-    type Error = FiniteError;
-    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), FiniteError> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), FiniteError> {
-        Ok(())
-    }
+/// The sequence-like visitors: each element is checked under its index.
+macro_rules! indexed {
+    ($($kind:ident :: $method:ident),*) => {
+        $(impl ser::$kind for Compound<'_> {
+            type Ok = ();
+            type Error = FiniteError;
+            fn $method<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), FiniteError> {
+                self.element(value)
+            }
+            fn end(self) -> Result<(), FiniteError> {
+                Ok(())
+            }
+        })*
+    };
 }
 
-impl ser::SerializeTuple for Compound<'_> {
-    type Ok = ();
-    type Error = FiniteError;
-    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), FiniteError> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), FiniteError> {
-        Ok(())
-    }
-}
-
-impl ser::SerializeTupleStruct for Compound<'_> {
-    type Ok = ();
-    type Error = FiniteError;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), FiniteError> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), FiniteError> {
-        Ok(())
-    }
-}
-
-impl ser::SerializeTupleVariant for Compound<'_> {
-    type Ok = ();
-    type Error = FiniteError;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), FiniteError> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), FiniteError> {
-        Ok(())
-    }
-}
+indexed!(
+    SerializeSeq::serialize_element,
+    SerializeTuple::serialize_element,
+    SerializeTupleStruct::serialize_field,
+    SerializeTupleVariant::serialize_field
+);
 
 /// Map keys are read as text through a tiny serializer of their own.
 struct KeyText;
+
+macro_rules! as_text {
+    ($($name:ident: $ty:ty),*) => {
+        $(fn $name(self, v: $ty) -> Result<String, FiniteError> { Ok(v.to_string()) })*
+    };
+}
 
 impl ser::Serializer for KeyText {
     type Ok = String;
@@ -230,45 +215,9 @@ impl ser::Serializer for KeyText {
     type SerializeMap = ser::Impossible<String, FiniteError>;
     type SerializeStruct = ser::Impossible<String, FiniteError>;
     type SerializeStructVariant = ser::Impossible<String, FiniteError>;
-    fn serialize_bool(self, v: bool) -> Result<String, FiniteError> {
-        Ok(v.to_string())
-    }
-    fn serialize_i8(self, v: i8) -> Result<String, FiniteError> {
-        Ok(v.to_string())
-    }
-    fn serialize_i16(self, v: i16) -> Result<String, FiniteError> {
-        Ok(v.to_string())
-    }
-    fn serialize_i32(self, v: i32) -> Result<String, FiniteError> {
-        Ok(v.to_string())
-    }
-    fn serialize_i64(self, v: i64) -> Result<String, FiniteError> {
-        Ok(v.to_string())
-    }
-    fn serialize_u8(self, v: u8) -> Result<String, FiniteError> {
-        Ok(v.to_string())
-    }
-    fn serialize_u16(self, v: u16) -> Result<String, FiniteError> {
-        Ok(v.to_string())
-    }
-    fn serialize_u32(self, v: u32) -> Result<String, FiniteError> {
-        Ok(v.to_string())
-    }
-    fn serialize_u64(self, v: u64) -> Result<String, FiniteError> {
-        Ok(v.to_string())
-    }
-    fn serialize_f32(self, v: f32) -> Result<String, FiniteError> {
-        Ok(v.to_string())
-    }
-    fn serialize_f64(self, v: f64) -> Result<String, FiniteError> {
-        Ok(v.to_string())
-    }
-    fn serialize_char(self, v: char) -> Result<String, FiniteError> {
-        Ok(v.to_string())
-    }
-    fn serialize_str(self, v: &str) -> Result<String, FiniteError> {
-        Ok(v.to_owned())
-    }
+    as_text!(serialize_bool: bool, serialize_i8: i8, serialize_i16: i16, serialize_i32: i32, serialize_i64: i64,
+        serialize_u8: u8, serialize_u16: u16, serialize_u32: u32, serialize_u64: u64, serialize_f32: f32, serialize_f64: f64,
+        serialize_char: char, serialize_str: &str);
     fn serialize_bytes(self, _v: &[u8]) -> Result<String, FiniteError> {
         Ok("(bytes)".to_owned())
     }
@@ -350,27 +299,23 @@ impl ser::SerializeMap for Compound<'_> {
     }
 }
 
-impl ser::SerializeStruct for Compound<'_> {
-    type Ok = ();
-    type Error = FiniteError;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, value: &T) -> Result<(), FiniteError> {
-        self.checker.nested(key.to_owned(), value)
-    }
-    fn end(self) -> Result<(), FiniteError> {
-        Ok(())
-    }
+/// The struct visitors: each field is checked under its name.
+macro_rules! named {
+    ($($kind:ident),*) => {
+        $(impl ser::$kind for Compound<'_> {
+            type Ok = ();
+            type Error = FiniteError;
+            fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, value: &T) -> Result<(), FiniteError> {
+                self.checker.nested(key.to_owned(), value)
+            }
+            fn end(self) -> Result<(), FiniteError> {
+                Ok(())
+            }
+        })*
+    };
 }
 
-impl ser::SerializeStructVariant for Compound<'_> {
-    type Ok = ();
-    type Error = FiniteError;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, value: &T) -> Result<(), FiniteError> {
-        self.checker.nested(key.to_owned(), value)
-    }
-    fn end(self) -> Result<(), FiniteError> {
-        Ok(())
-    }
-}
+named!(SerializeStruct, SerializeStructVariant);
 
 #[cfg(test)]
 mod tests {
