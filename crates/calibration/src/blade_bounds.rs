@@ -248,7 +248,7 @@ fn causes(gap: impl Fn(BladeInput, f64) -> Option<f64>, units: &Units) -> Vec<Bl
         .iter()
         .filter_map(|&input| {
             let unit = units.of(input);
-            let shift = nearest_root(|x| gap(input, x), unit * 40.0)?;
+            let shift = rowdyn_dynamics::nearest_root(|x| gap(input, x), unit * 40.0, 400)?;
             Some(BladeCause { input, shift, uncertainties: shift.abs() / unit })
         })
         .collect();
@@ -317,30 +317,6 @@ fn shifted(rower: &RowerKinetics, speed: &[f64], k: usize, input: BladeInput, sh
     let inertia = forces.blade * (oar.inboard_star_m + oar.outboard_star_m) - forces.pin * oar.inboard_star_m;
     let force = (scale * forces.pin * oar.inboard_star_m + inertia) / (oar.inboard_star_m + outboard);
     (force, blade_normal_velocity(outboard, angle, rower.angle_velocity[k], v))
-}
-
-/// The root of `f` nearest 0 within `±limit`.
-fn nearest_root(f: impl Fn(f64) -> Option<f64>, limit: f64) -> Option<f64> {
-    let f0 = f(0.0)?;
-    let steps = 400;
-    let mut best: Option<f64> = None;
-    for sign in [-1.0, 1.0] {
-        let (mut x0, mut y0) = (0.0, f0);
-        for i in 1..=steps {
-            let x = sign * limit * i as f64 / steps as f64;
-            let Some(y) = f(x) else { break };
-            if y.signum() != y0.signum() {
-                // Linear interpolation between the bracketing steps.
-                let root = x0 + (x - x0) * y0 / (y0 - y);
-                if best.is_none_or(|b: f64| root.abs() < b.abs()) {
-                    best = Some(root);
-                }
-                break;
-            }
-            (x0, y0) = (x, y);
-        }
-    }
-    best
 }
 
 fn median(mut values: Vec<f64>) -> f64 {

@@ -269,7 +269,7 @@ impl CrewModel {
                 };
                 let shift = match input {
                     ReturnInput::MeanSpeed => self.closing_speed_shift()?,
-                    _ => nearest_root(|x| self.return_error_moved(input, x, false), unit * CAUSE_SEARCH_UNITS)?,
+                    _ => crate::nearest_root(|x| Some(self.return_error_moved(input, x, false)), unit * CAUSE_SEARCH_UNITS, 200)?,
                 };
                 Some(ReturnCause { input, shift, uncertainties: shift.abs() / unit })
             })
@@ -339,30 +339,4 @@ fn input_word(input: ReturnInput) -> &'static str {
         ReturnInput::AccelBias => "accelerometer bias",
         ReturnInput::RestTime => "rest instant",
     }
-}
-
-/// The root of `f` nearest 0 within `±limit` (a scan, then linear interpolation).
-fn nearest_root(f: impl Fn(f64) -> f64, limit: f64) -> Option<f64> {
-    let f0 = f(0.0);
-    let steps = 200;
-    let mut best: Option<f64> = None;
-    for sign in [-1.0, 1.0] {
-        let (mut x0, mut y0) = (0.0, f0);
-        for i in 1..=steps {
-            let x = sign * limit * i as f64 / steps as f64;
-            let y = f(x);
-            if !y.is_finite() {
-                break;
-            }
-            if y.signum() != y0.signum() {
-                let root = x0 + (x - x0) * y0 / (y0 - y);
-                if best.is_none_or(|b: f64| root.abs() < b.abs()) {
-                    best = Some(root);
-                }
-                break;
-            }
-            (x0, y0) = (x, y);
-        }
-    }
-    best
 }

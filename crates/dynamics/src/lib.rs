@@ -73,6 +73,7 @@ mod motion;
 mod oar;
 mod per_stroke;
 mod plausible;
+mod root;
 mod signatures;
 mod speed;
 mod speed_choice;
@@ -115,6 +116,7 @@ pub use motion::{periodic_lowpass, rmse, skill, standard_deviation, stroke_mean,
 pub use oar::{handle_position_m, to_boat_frame, to_oar_frame, OarForces, OarGeometry, OarState};
 pub use per_stroke::{SkippedStroke, StrokeByStroke, StrokeRow, Trend, MIN_STROKE_SAMPLES};
 pub use plausible::CrewLimits;
+pub use root::nearest_root;
 pub use rowdyn_signal::{Seat, Side};
 pub use signatures::{rower_signature, CrewSignatures, RowerSignature, SIGNATURE_MEASURE, SIGNATURE_POINTS};
 pub use speed::{SpeedChannel, FLAT_SPEED_SD_MPS};
