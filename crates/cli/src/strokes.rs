@@ -8,7 +8,7 @@ use rowdyn::dynamics::StrokeByStroke;
 use rowdyn::{OpenOptions, Session};
 
 use crate::output::{say, write_json};
-use rowdyn::text::number;
+use rowdyn::table::number;
 use rowdyn::text::{TextColumn, TextTable};
 
 /// Arguments of `strokes`.

@@ -5,7 +5,8 @@
 
 use rowdyn_dynamics::{BoatAccelResult, NEGATIVE_SKILL_NOTE};
 
-use super::{assumed_lines, number, say, table_lines, TextColumn, TextTable};
+use super::{assumed_lines, say, table_lines, TextColumn, TextTable};
+use crate::table::number;
 use crate::{AnalysisReport, BladeSection, Cell, SegmentedReport, Table};
 
 /// A skill as the terminal lines it up: `  0.41`, `-0.12  worse than a constant`, `     —  (why)`.

@@ -2,7 +2,8 @@
 //! summary: the file's sections, where every value came from, and rowdyn
 //! vs PowerLine ([`ExportExtras`] and its tables).
 
-use super::{number, say};
+use super::say;
+use crate::table::number;
 use crate::{marker_name, section_status, ExportExtras};
 
 /// The sources, the sections and the comparison, after a blank line.

@@ -120,15 +120,6 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
     lines
 }
 
-/// An optional number at `decimals` decimals, `—` when there is none.
-#[must_use]
-pub fn number(value: Option<f64>, decimals: usize) -> String {
-    match value {
-        Some(v) if v.is_finite() => format!("{v:.decimals$}"),
-        _ => "—".to_owned(),
-    }
-}
-
 /// The "assumed" block of every command's text: each value nobody gave,
 /// once, with why (docs/cli.md, "Assumed values"); empty when nothing was
 /// assumed: a heading, then one aligned `field = value  why` line per value.
