@@ -10,7 +10,9 @@ use std::path::PathBuf;
 
 use rowdyn_calibration::{calibrate, CalibrationSettings};
 use rowdyn_dynamics::{BladeLaw, CrewModel, CrewStroke, ProcessSettings, Provenance, Seat, Side};
-use rowdyn_rigging::lineup::{rank_lineups, CommonRate, FixedSeat, LineupError, LineupOptions, LineupRower, Squad, TargetBoat};
+use rowdyn_rigging::lineup::{
+    evaluate_lineup, rank_lineups, CommonRate, FixedSeat, LineupError, LineupOptions, LineupRower, Squad, TargetBoat,
+};
 use rowdyn_rigging::{Mode, RiggingModel, RiggingOptions};
 use rowdyn_twin::{Truth, Twin, TwinBlade, TwinRower, TwinSpec};
 
@@ -313,4 +315,116 @@ fn the_bounded_search_finds_the_best_of_nine_and_states_its_gap() {
     assert_eq!(a, b);
     // The gap is an estimate that covers the truth (0 here) and is small.
     assert!(bounded.search.gap_estimate_mps >= 0.0 && bounded.search.gap_estimate_mps < 0.01, "{:?}", bounded.search);
+}
+
+/// Six scullers differing in work, mass and rate.
+fn six_scullers() -> Vec<LineupRower> {
+    (0..6)
+        .map(|k| {
+            let mut r = rower(&format!("r{k}"), 30.0 + 0.5 * (k % 3) as f64, None);
+            r.work_j *= 0.86 + 0.05 * ((k * 5) % 6) as f64;
+            r.mass_kg += 2.5 * k as f64;
+            r
+        })
+        .collect()
+}
+
+#[test]
+fn one_line_up_is_the_ranked_one_with_every_seat_fixed_and_a_seat_that_cannot_be_rowed_is_named() {
+    let squad = six_scullers();
+    let quad = TargetBoat::of_class("4x").unwrap();
+    let options = LineupOptions { rate: CommonRate::Given(31.0), top: 15, ..LineupOptions::default() };
+    let ranking = rank_lineups(&squad, &quad, &options).unwrap();
+    for ranked in [&ranking.lineups[0], &ranking.lineups[7]] {
+        let one = evaluate_lineup(&squad, &quad, &ranked.rowers, &options).unwrap();
+        assert!(one.problem.is_none() && one.seats.iter().all(|s| s.problem.is_none()), "{one:?}");
+        let l = one.lineup.as_ref().unwrap();
+        assert_eq!(l.rowers, ranked.rowers);
+        assert!((l.mean_speed_mps - ranked.mean_speed_mps).abs() < 1e-12, "{} vs {}", l.mean_speed_mps, ranked.mean_speed_mps);
+        for (a, b) in l.contribution_mps.iter().zip(&ranked.contribution_mps) {
+            assert!((a - b).abs() < 1e-12, "{:?} vs {:?}", l.contribution_mps, ranked.contribution_mps);
+        }
+        // Where a rower sits does not move the speed of the one-dimensional model (docs/model.md §4).
+        let reversed: Vec<String> = ranked.rowers.iter().rev().cloned().collect();
+        let back = evaluate_lineup(&squad, &quad, &reversed, &options).unwrap().lineup.unwrap();
+        assert!((back.mean_speed_mps - ranked.mean_speed_mps).abs() < 1e-6);
+    }
+    // By default the rate is the stroke seat's.
+    let seats: Vec<String> = ["r0", "r1", "r3", "r2"].map(str::to_owned).to_vec();
+    let stroke = evaluate_lineup(&squad, &quad, &seats, &LineupOptions::default()).unwrap();
+    assert!((stroke.rate_spm - squad[2].rate_spm).abs() < 1e-12 && stroke.lineup.is_some(), "{stroke:?}");
+    // Requests that name no line-up.
+    let names = |n: &[&str]| n.iter().map(|s| (*s).to_owned()).collect::<Vec<String>>();
+    for (asked, field, says) in [
+        (names(&["r0", "r1", "r2"]), "seats", "one rower for each of its 4 seats"),
+        (names(&["r0", "r1", "r2", "nobody"]), "seats[3]", "no candidate's name"),
+        (names(&["r0", "r1", "r0", "r2"]), "seats[2]", "already in seat 1"),
+    ] {
+        let e = evaluate_lineup(&squad, &quad, &asked, &options).unwrap_err();
+        assert!(matches!(&e, LineupError::Invalid { field: f, .. } if f == field), "{e}");
+        assert!(e.to_string().contains(says), "{e}");
+    }
+    assert!(evaluate_lineup(&squad, &quad, &seats, &LineupOptions { rate: CommonRate::Given(-3.0), ..options.clone() }).is_err());
+    // A rower too far from the common rate: named at her seat, no speed.
+    let mut far = squad.clone();
+    far.push(rower("fast", 38.0, None));
+    let e = evaluate_lineup(&far, &quad, &names(&["r0", "fast", "r1", "r2"]), &options).unwrap();
+    assert!(e.lineup.is_none() && e.problem.as_deref().is_some_and(|p| p.contains("1 of the 4 seats")), "{e:?}");
+    assert!(e.seats[1].problem.as_deref().is_some_and(|p| p.contains("fast") && p.contains("38.0")), "{:?}", e.seats[1]);
+    assert!(e.seats.iter().enumerate().all(|(k, s)| k == 1 || s.problem.is_none()));
+    // Out of the line-up she is only left out of the average rower.
+    let ok = evaluate_lineup(&far, &quad, &seats, &options).unwrap();
+    assert!(ok.lineup.is_some() && ok.excluded.iter().any(|x| x.name == "fast"), "{ok:?}");
+    // A sweep boat: the seat's side by the standard rig, and a sculler named.
+    let four_minus = TargetBoat::of_class("4-").unwrap();
+    let mut sweep: Vec<LineupRower> =
+        (0..4).map(|k| rower(&format!("s{k}"), 31.0, Some(if k % 2 == 0 { Side::Starboard } else { Side::Port }))).collect();
+    sweep.push(squad[0].clone());
+    let right = evaluate_lineup(&sweep, &four_minus, &names(&["s0", "s1", "s2", "s3"]), &options).unwrap();
+    assert!(right.lineup.is_some(), "{right:?}");
+    assert_eq!(
+        right.seats.iter().map(|s| s.side).collect::<Vec<_>>(),
+        [Side::Starboard, Side::Port, Side::Starboard, Side::Port].map(Some)
+    );
+    assert!(right.excluded.iter().any(|x| x.name == "r0" && x.reason.contains("sculling")), "{:?}", right.excluded);
+    let wrong = evaluate_lineup(&sweep, &four_minus, &names(&["s1", "s0", "s2", "r0"]), &options).unwrap();
+    assert!(wrong.lineup.is_none());
+    let problems: Vec<&str> = wrong.seats.iter().map(|s| s.problem.as_deref().unwrap_or("")).collect();
+    assert!(problems[0].contains("seat 1 of the 4- is a starboard seat") && problems[0].contains("she rows port"), "{problems:?}");
+    assert!(problems[1].contains("is a port seat") && problems[2].is_empty(), "{problems:?}");
+    assert!(problems[3].contains("sculling rower cannot row in a 4-"), "{problems:?}");
+}
+
+#[test]
+fn the_bounded_search_finds_the_exhaustive_best_or_states_a_gap_that_covers_the_shortfall() {
+    // Sweep squads of 6 port and 6 starboard rowers for a 4- (225 line-ups,
+    // every one solvable): the bounded search, also cut short by a small
+    // solve limit, against every line-up solved.
+    let four_minus = TargetBoat::of_class("4-").unwrap();
+    for (variant, max_solves) in [(0usize, 4_000usize), (1, 4_000), (2, 40)] {
+        let squad: Vec<LineupRower> = (0..12)
+            .map(|k| {
+                let side = if k % 2 == 0 { Side::Starboard } else { Side::Port };
+                let mut r = rower(&format!("v{variant}r{k}"), 30.0 + 0.4 * ((k + variant) % 4) as f64, Some(side));
+                r.work_j *= 0.84 + 0.03 * ((k * (3 + variant)) % 11) as f64;
+                r.mass_kg += 1.7 * ((k * 7 + variant) % 9) as f64;
+                r
+            })
+            .collect();
+        let exhaustive = LineupOptions { rate: CommonRate::Given(31.0), top: 1, ..LineupOptions::default() };
+        let all = rank_lineups(&squad, &four_minus, &exhaustive).unwrap();
+        assert!(all.search.exhaustive && all.search.possible == 225 && all.search.failed == 0, "{:?}", all.search);
+        let bounded =
+            rank_lineups(&squad, &four_minus, &LineupOptions { exhaustive_limit: 100, max_solves, ..exhaustive.clone() }).unwrap();
+        assert!(!bounded.search.exhaustive && bounded.search.solved < 225, "{:?}", bounded.search);
+        let shortfall = all.lineups[0].mean_speed_mps - bounded.lineups[0].mean_speed_mps;
+        let gap = bounded.search.gap_estimate_mps;
+        eprintln!(
+            "variant {variant}, max_solves {max_solves}: shortfall {shortfall:.6} m/s, stated gap {gap:.6} m/s, {:?}",
+            bounded.search
+        );
+        assert!(shortfall >= -1e-12, "the bounded search cannot beat every line-up: {shortfall}");
+        assert!(gap.is_finite() && gap >= 0.0);
+        assert!(shortfall <= 1e-12 || gap >= shortfall, "variant {variant}: shortfall {shortfall} m/s beyond the stated gap {gap} m/s");
+    }
 }

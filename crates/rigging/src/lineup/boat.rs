@@ -1,7 +1,7 @@
 //! The boat a line-up is put into: its class, hull, oars, rigging and drag,
 //! by default from rowdyn's class table (docs/formats.md, "Class defaults").
 
-use rowdyn_dynamics::{drag_coefficient_for_crew, BoatClass, ModelConstants, Oar, OarGeometry};
+use rowdyn_dynamics::{drag_coefficient_for_crew, BoatClass, ModelConstants, Oar, OarGeometry, Seat, Side};
 use serde::{Deserialize, Serialize};
 
 use super::{LineupError, LineupRower};
@@ -77,6 +77,13 @@ impl TargetBoat {
     pub fn oar_of(&self, rower: &LineupRower) -> OarGeometry {
         let (oar, inboard) = if self.own_rigging { (&rower.rigging.oar, rower.rigging.inboard_m) } else { (&self.oar, self.inboard_m) };
         OarGeometry::new(oar.length_m, inboard, oar.handle_center_m, oar.blade_center_m, oar.mass_kg)
+    }
+
+    /// The side of `seat` in a sweep boat by the standard rig (docs/formats.md:
+    /// seat 1, the bow, starboard, then alternating, so the stroke seat of
+    /// an even crew is port); `None` in a sculling boat.
+    pub fn seat_side(&self, seat: Seat) -> Option<Side> {
+        (!self.class.sculling).then_some(if seat.number() % 2 == 1 { Side::Starboard } else { Side::Port })
     }
 
     /// Checks the boat's values.

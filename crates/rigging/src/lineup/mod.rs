@@ -4,12 +4,14 @@
 //! line-up (or a bounded search), each line-up simulated forward in mode
 //! `Hydrodynamic` to its periodic stroke at a common rate, every rower
 //! keeping her force over her drive position and her handle work per
-//! stroke; ranked by the predicted mean speed ([`rank_lineups`]).
+//! stroke; ranked by the predicted mean speed ([`rank_lineups`]), or one
+//! line-up evaluated seat by seat ([`evaluate_lineup`]).
 
 mod boat;
 mod error;
 mod evaluate;
 mod rower;
+mod single;
 
 pub use boat::TargetBoat;
 pub use error::LineupError;
@@ -17,3 +19,4 @@ pub use evaluate::{
     rank_lineups, CandidateSummary, CommonRate, Excluded, FixedSeat, LineupOptions, LineupRanking, LineupSearch, RankedLineup, SeatRace,
 };
 pub use rower::{LineupRower, RecordedRigging, Squad};
+pub use single::{evaluate_lineup, LineupEvaluation, SeatCheck};
