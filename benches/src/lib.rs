@@ -39,15 +39,32 @@ pub fn scratch(tag: &str) -> PathBuf {
 /// peak forces and force shapes, each session analysed, calibrated and its
 /// rowers taken out of it (docs/model.md §8, "A crew from rowers recorded apart").
 pub fn lineup_squad(sessions: usize) -> Vec<rowdyn_rigging::lineup::LineupRower> {
+    squad_of_twins("w4x_34.ron", "quad", sessions, 32.0)
+}
+
+/// A squad of `sessions × 8` sweep rowers (half port, half starboard by the
+/// eight's alternating rig) from the shipped eight twin `m8+_36`, recorded
+/// at 35, 36, 37, … str/min, as [`lineup_squad`] varies its quads.
+pub fn sweep_lineup_squad(sessions: usize) -> Vec<rowdyn_rigging::lineup::LineupRower> {
+    squad_of_twins("m8+_36.ron", "eight", sessions, 35.0)
+}
+
+/// The rowers of `sessions` recordings of the fixture twin `file` with
+/// slipping blades (`C2 = 60`), session `s` named `{tag}_{s}` at `first_rate_spm
+/// + s mod 3` str/min with its own noise seed, every rower `s{s}r{k}` with
+/// her own mass, peak force and force skew; each session analysed,
+/// calibrated and its rowers taken out of it.
+pub fn squad_of_twins(file: &str, tag: &str, sessions: usize, first_rate_spm: f64) -> Vec<rowdyn_rigging::lineup::LineupRower> {
     let mut squad = Vec::new();
     for s in 0..sessions {
-        let mut spec = twin_spec("w4x_34.ron");
-        spec.name = format!("quad_{s}");
-        spec.rate_spm = 32.0 + (s % 3) as f64;
+        let mut spec = twin_spec(file);
+        spec.name = format!("{tag}_{s}");
+        spec.rate_spm = first_rate_spm + (s % 3) as f64;
         spec.seed = 40 + s as u64;
         spec.blade = Some(rowdyn_twin::TwinBlade { law: rowdyn_dynamics::BladeLaw::Pope, c2_n_s2_per_m2: 60.0 });
+        let crew = spec.rowers.len();
         for (k, r) in spec.rowers.iter_mut().enumerate() {
-            let j = (s * 4 + k) as f64;
+            let j = (s * crew + k) as f64;
             r.name = format!("s{s}r{k}");
             r.mass_kg += (j * 3.7) % 9.0 - 4.0;
             r.stroke.peak_handle_force_n += (j * 17.0) % 60.0 - 30.0;
@@ -64,7 +81,7 @@ pub fn lineup_squad(sessions: usize) -> Vec<rowdyn_rigging::lineup::LineupRower>
             rowdyn_calibration::calibrate(&model, &rowdyn_calibration::CalibrationSettings::default()).expect("calibration").correction();
         let rigging = rowdyn_rigging::RiggingModel::with_options(&model, &correction, rowdyn_rigging::RiggingOptions::default())
             .expect("hydrodynamic model");
-        squad.extend(rowdyn_rigging::lineup::LineupRower::from_session(&model, &rigging, &format!("quad_{s}")).expect("rowers"));
+        squad.extend(rowdyn_rigging::lineup::LineupRower::from_session(&model, &rigging, &format!("{tag}_{s}")).expect("rowers"));
     }
     squad
 }

@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use rowdyn::dynamics::{LineUps, Seat};
-use rowdyn::rigging::lineup::{rank_lineups, CommonRate, FixedSeat, LineupOptions, LineupRanking, Squad, TargetBoat};
+use rowdyn::rigging::lineup::{rank_lineups, CommonRate, FixedSeat, LineupOptions, LineupRanking, TargetBoat};
 
 use crate::output::{say, write_file, write_json};
 
@@ -119,12 +119,7 @@ pub fn run_lineup(args: &LineupArgs) -> anyhow::Result<()> {
     let outputs = [("--save-squad", args.save_squad.as_deref()), ("--json", args.json.as_deref())];
     crate::checks::one_standard_output(&outputs, args.json.is_none().then_some("the ranking's text"))?;
     crate::checks::outputs_are_not(&inputs, &outputs)?;
-    let (mut squad, notes) =
-        if args.sessions.is_empty() { (Squad { rowers: Vec::new() }, Vec::new()) } else { rowdyn::squad_of_sessions(&args.sessions)? };
-    for path in &args.squad {
-        squad.rowers.extend(Squad::load(path)?.rowers);
-    }
-    let squad = squad.with_unique_names();
+    let (squad, notes) = rowdyn::squad_of(&args.sessions, &args.squad)?;
     if let Some(target) = &args.save_squad {
         write_file(target, squad.to_ron()?.as_bytes())?;
     }

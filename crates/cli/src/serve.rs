@@ -5,6 +5,7 @@ use std::net::{IpAddr, SocketAddr};
 use std::path::PathBuf;
 
 use anyhow::Context;
+use rowdyn::rigging::lineup::{CommonRate, LineupOptions};
 use rowdyn_explorer::Explorer;
 
 use crate::output::say;
@@ -27,6 +28,20 @@ pub struct ServeArgs {
     /// Seconds a request body may take to arrive (then 408, connection closed).
     #[arg(long, value_name = "S", default_value_t = rowdyn_explorer::ServeOptions::DEFAULT_BODY_TIMEOUT.as_secs_f64(), value_parser = body_timeout)]
     body_timeout_s: f64,
+    /// The line-up panel's candidates: sessions (manifests or exports, any
+    /// classes; every rower of each) and squad files (`Squad(...)`, as
+    /// `lineup --save-squad` writes them), told apart by their first word.
+    #[arg(long, value_name = "FILE_OR_SESSION", num_args = 1..)]
+    candidates: Vec<PathBuf>,
+    /// The line-up panel's boat, e.g. `4x` (default: the served session's class).
+    #[arg(long, value_name = "CLASS", requires = "candidates")]
+    lineup_class: Option<String>,
+    /// The line-up panel's common rate (str/min; default: the rate of the rower in the stroke seat).
+    #[arg(long, value_name = "SPM", requires = "candidates")]
+    lineup_rate: Option<f64>,
+    /// Rowers whose rate differs from the common one by more than this (str/min) cannot row in the panel's boat.
+    #[arg(long, value_name = "SPM", default_value_t = 4.0, requires = "candidates")]
+    lineup_max_rate_difference: f64,
 }
 
 /// `--body-timeout-s`: a positive number of seconds, at most an hour.
@@ -45,7 +60,21 @@ fn body_timeout(text: &str) -> Result<f64, String> {
 /// The session cannot be loaded, analysed or calibrated, or the address
 /// cannot be bound.
 pub fn run(args: &ServeArgs) -> anyhow::Result<()> {
-    let explorer = Explorer::open(&args.session)?;
+    let mut explorer = Explorer::open(&args.session)?;
+    if !args.candidates.is_empty() {
+        let class = args.lineup_class.clone().unwrap_or_else(|| explorer.info().boat.class.clone());
+        let options = LineupOptions {
+            rate: args.lineup_rate.map_or(CommonRate::StrokeSeat, CommonRate::Given),
+            max_rate_difference_spm: args.lineup_max_rate_difference,
+            ..LineupOptions::default()
+        };
+        let racing = rowdyn::SeatRacing::open(&args.candidates, &class, options)?;
+        for u in racing.unavailable_sessions() {
+            eprintln!("warning: line-up panel: {} has no candidates: {}", u.name, u.reason);
+        }
+        eprintln!("line-up panel: {} candidates for a {}", racing.rowers().len(), racing.boat().class.name());
+        explorer = explorer.with_seat_racing(racing);
+    }
     for note in explorer.notes() {
         eprintln!("{note}");
     }

@@ -28,7 +28,8 @@ struct Browser {
 }
 
 impl Browser {
-    fn start(chromedriver: &Path, chromium: &Path, downloads: &Path) -> Browser {
+    /// Starts Chromium with a fresh profile `profile` (one per test: tests run in parallel).
+    fn start(chromedriver: &Path, chromium: &Path, downloads: &Path, profile: &str) -> Browser {
         let port = std::net::TcpListener::bind("127.0.0.1:0").and_then(|l| l.local_addr()).expect("free port").port();
         let driver = Command::new(chromedriver)
             .arg(format!("--port={port}"))
@@ -51,7 +52,7 @@ impl Browser {
         }
         // A fresh profile, by a path without `..` (Chromium and chromedriver
         // resolve it differently otherwise).
-        let profile = target_dir().join("serve-chromium-profile");
+        let profile = target_dir().join(profile);
         let _ = std::fs::remove_dir_all(&profile);
         std::fs::create_dir_all(&profile).expect("profile dir");
         let profile = profile.canonicalize().expect("profile path");
@@ -209,7 +210,7 @@ fn the_explorer_in_headless_chromium() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&downloads).expect("download dir");
     let server = Served::start(&lw2x(), None);
-    let mut browser = Browser::start(&driver, &chromium, &downloads.canonicalize().expect("download dir"));
+    let mut browser = Browser::start(&driver, &chromium, &downloads.canonicalize().expect("download dir"), "serve-chromium-profile");
     browser.go(&server.url);
     browser.settle("loading");
     // The page starts in the one default mode, the sweep files' too.
@@ -353,5 +354,119 @@ fn the_explorer_in_headless_chromium() {
     assert!(change.contains("· band ") && change.contains(" to "), "{change}");
     let _ = browser.screenshot(&target_dir().join("serve-screenshot-band.png"));
     assert_eq!(browser.script("return document.body.dataset.state;"), "ready");
+    drop(served);
+}
+
+/// Waits until the line-up panel shows the answer to line-up number `evaluations`.
+fn lineup_settled(browser: &mut Browser, evaluations: u64, what: &str) {
+    let start = Instant::now();
+    loop {
+        let s = browser.script("const p = document.getElementById('lineup'); return [p.dataset.state, Number(p.dataset.evaluations), document.getElementById('lineup-status').textContent, document.getElementById('lineup-errors').textContent];");
+        match s[0].as_str() {
+            Some("ready") if s[1].as_u64() >= Some(evaluations) => return,
+            Some("error") => panic!("{what}: the panel reports an error: {s}"),
+            _ => {}
+        }
+        assert!(start.elapsed() < Duration::from_secs(60), "{what}: the panel did not settle ({s})");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// Picks `name` in seat `seat`'s list, as a keyboard or mouse user does (a click on the option).
+fn pick(browser: &mut Browser, seat: usize, name: &str) {
+    let option = browser.find(&format!("#lineup-seat-{seat}-select option[value=\"{name}\"]"));
+    browser.command("POST", &format!("/element/{option}/click"), &json!({}));
+}
+
+#[test]
+fn the_lineup_panel_in_headless_chromium() {
+    let (Some(chromium), Some(driver)) =
+        (program("ROWDYN_CHROMIUM", &["chromium", "chromium-browser", "google-chrome"]), program("ROWDYN_CHROMEDRIVER", &["chromedriver"]))
+    else {
+        assert!(std::env::var_os("CI").is_none(), "CI must have chromium and chromedriver (see .ci/run)");
+        eprintln!("note: no chromium/chromedriver on this machine; the line-up panel's browser test is skipped");
+        return;
+    };
+    let dir = target_dir().join("serve-browser-lineup");
+    let downloads = dir.join("downloads");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&downloads).expect("download dir");
+    // Candidates: the shipped eight's rowers and a pair's, from its squad file.
+    let eight = common::fixture("sessions/m8+_36/m8__36.ron");
+    let squad = dir.join("pair.ron");
+    let out = rowdyn()
+        .arg("lineup")
+        .arg(common::fixture("sessions/m2-_36/m2__36.ron"))
+        .args(["--class", "2-", "--rate", "36", "--save-squad"])
+        .arg(&squad)
+        .arg("--json")
+        .arg(dir.join("pair.json"))
+        .output()
+        .expect("run rowdyn lineup");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let served = Served::start_with(&eight, None, &["--candidates", eight.to_str().expect("path"), squad.to_str().expect("path")]);
+    let mut browser = Browser::start(&driver, &chromium, &downloads.canonicalize().expect("download dir"), "serve-chromium-profile-lineup");
+    browser.go(&served.url);
+    browser.settle("loading the eight");
+    let start = Instant::now();
+    while browser.script("return document.getElementById('lineup').dataset.state;") != "incomplete" {
+        assert!(start.elapsed() < Duration::from_secs(30), "the line-up panel did not load: {}", browser.text("#lineup-status"));
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert_eq!(browser.script("return document.querySelectorAll('#lineup-candidates tbody tr').length;"), 10);
+    assert_eq!(browser.script("return document.querySelectorAll('#lineup-seats li').length;"), 8);
+    assert!(browser.text("#lineup-seat-2").contains("seat 2 · port"), "{}", browser.text("#lineup-seat-2"));
+    let row = browser.text("#lineup-cand-8");
+    assert!(row.contains("bow") && row.contains("starboard") && row.contains("36.0"), "the pair's bow: {row}");
+
+    // Seats 1 to 7 by each seat's list, seat 8 by drag and drop of the pair's stroke.
+    let seats = ["bow", "seat 2", "seat 3", "seat 4", "seat 5", "seat 6", "seat 7", "stroke"];
+    for (k, name) in seats.iter().take(7).enumerate() {
+        pick(&mut browser, k + 1, name);
+    }
+    assert!(browser.text("#lineup-status").contains("7 of 8 seats filled"), "{}", browser.text("#lineup-status"));
+    assert_eq!(browser.text("#lineup-speed"), "—");
+    // WebDriver's pointer actions do not start an HTML5 drag in Chromium:
+    // the page's own drag and drop handlers get the events a drag gives.
+    browser.script(
+        "const from = document.querySelector('#lineup-candidates tr[data-name=\"stroke\"]'); \
+         const to = document.getElementById('lineup-seat-8'); const data = new DataTransfer(); \
+         from.dispatchEvent(new DragEvent('dragstart', { bubbles: true, dataTransfer: data })); \
+         to.dispatchEvent(new DragEvent('dragover', { bubbles: true, cancelable: true, dataTransfer: data })); \
+         to.dispatchEvent(new DragEvent('drop', { bubbles: true, cancelable: true, dataTransfer: data }));",
+    );
+    lineup_settled(&mut browser, 1, "every seat filled");
+    let speed = browser.text("#lineup-speed");
+    let mut command = rowdyn();
+    command.arg("lineup").arg(&eight).arg("--squad").arg(&squad).args(["--class", "8+", "--json", "-"]);
+    for (k, name) in seats.iter().enumerate() {
+        command.arg("--fix").arg(format!("{}={name}", k + 1));
+    }
+    let out = command.output().expect("run rowdyn lineup");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let cli: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let expected = format!("{:.4}", cli["lineups"][0]["mean_speed_mps"].as_f64().expect("speed"));
+    assert_eq!(speed, expected, "the panel's speed against rowdyn lineup's for the same line-up");
+    let contribution = format!("{:.4}", cli["lineups"][0]["contribution_mps"][7].as_f64().expect("contribution").abs());
+    assert!(browser.text("#lineup-seat-8-contribution").contains(&contribution), "{}", browser.text("#lineup-seat-8-contribution"));
+    assert!(browser.text("#lineup-band").contains("500 m in"), "{}", browser.text("#lineup-band"));
+    assert_eq!(browser.text("#lineup-errors"), "");
+    let shot = browser.screenshot(&target_dir().join("serve-screenshot-lineup.png"));
+    assert_not_blank(&shot);
+
+    // Seat 2's rower picked for seat 1: she swaps with the bow, both on the wrong side.
+    pick(&mut browser, 1, "seat 2");
+    lineup_settled(&mut browser, 2, "a port rower in the bow seat");
+    assert_eq!(browser.script("return document.getElementById('lineup-seat-2-select').value;"), "bow");
+    assert_eq!(browser.text("#lineup-speed"), "—", "a line-up that cannot be rowed shows no speed");
+    let problem = browser.text("#lineup-seat-1-problem");
+    assert!(problem.contains("seat 1 of the 8+ is a starboard seat") && problem.contains("she rows port"), "{problem}");
+    assert!(browser.text("#lineup-errors").contains("2 of the 8 seats cannot be rowed as asked"), "{}", browser.text("#lineup-errors"));
+    assert_eq!(browser.script("return document.getElementById('lineup-seat-1').classList.contains('invalid');"), true);
+    let _ = browser.screenshot(&target_dir().join("serve-screenshot-lineup-wrong-side.png"));
+    // Back in order: the speed again.
+    pick(&mut browser, 1, "bow");
+    lineup_settled(&mut browser, 3, "back in order");
+    assert_eq!(browser.text("#lineup-speed"), expected);
     drop(served);
 }

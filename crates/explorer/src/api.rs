@@ -141,6 +141,16 @@ impl std::error::Error for ApiError {}
 /// 400 with the field for malformed JSON, a wrong type, an unknown field or
 /// mode, trailing characters; 413 for a body over [`MAX_BODY_BYTES`].
 pub fn parse_request(body: &[u8]) -> Result<EvaluateRequest, ApiError> {
+    parse_json(body, "{\"changes\": [{\"seat\": 1, \"inboard_m\": 0.02}]}")
+}
+
+/// Parses a request body of type `T` as [`parse_request`] does; `example`
+/// is a valid body, shown when the body is no JSON object.
+///
+/// # Errors
+///
+/// As [`parse_request`].
+pub fn parse_json<T: serde::de::DeserializeOwned>(body: &[u8], example: &str) -> Result<T, ApiError> {
     if body.len() > MAX_BODY_BYTES {
         return Err(ApiError {
             status: 413,
@@ -151,14 +161,10 @@ pub fn parse_request(body: &[u8]) -> Result<EvaluateRequest, ApiError> {
     // serde would also take a struct from an array (`[]` as the default
     // request): only an object is a request.
     if body.iter().find(|b| !b.is_ascii_whitespace()) != Some(&b'{') {
-        return Err(ApiError {
-            status: 400,
-            field: None,
-            error: "the request body must be a JSON object such as {\"changes\": [{\"seat\": 1, \"inboard_m\": 0.02}]}".to_owned(),
-        });
+        return Err(ApiError { status: 400, field: None, error: format!("the request body must be a JSON object such as {example}") });
     }
     let mut json = serde_json::Deserializer::from_slice(body);
-    let parsed: Result<EvaluateRequest, _> = serde_path_to_error::deserialize(&mut json);
+    let parsed: Result<T, _> = serde_path_to_error::deserialize(&mut json);
     let request = parsed.map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();

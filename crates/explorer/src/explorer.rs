@@ -59,6 +59,8 @@ pub struct Explorer {
     info: SessionInfo,
     session_json: Vec<u8>,
     notes: Vec<String>,
+    /// The line-up panel's candidates (`rowdyn serve --candidates`), if given.
+    seat_racing: Option<rowdyn::SeatRacing>,
 }
 
 /// The options of a mode's rigging model, as a sweep file in that mode gives them.
@@ -120,7 +122,21 @@ impl Explorer {
         let model = session.model()?.clone();
         let info = session_info(session.name().to_owned(), &session_path, &model, &correction, rower_motion, &models, default_mode);
         let session_json = serde_json::to_vec(&info).map_err(ExplorerError::Encode)?;
-        Ok(Explorer { session_path, model, correction, models, default_mode, info, session_json, notes })
+        Ok(Explorer { session_path, model, correction, models, default_mode, info, session_json, notes, seat_racing: None })
+    }
+
+    /// The explorer with a line-up panel on `racing`'s candidates
+    /// (`GET`/`POST /api/lineup`); their sessions' notes join
+    /// [`Explorer::notes`].
+    pub fn with_seat_racing(mut self, racing: rowdyn::SeatRacing) -> Explorer {
+        self.notes.extend(racing.notes().iter().cloned());
+        self.seat_racing = Some(racing);
+        self
+    }
+
+    /// The line-up panel's candidates, if the explorer has them.
+    pub fn seat_racing(&self) -> Option<&rowdyn::SeatRacing> {
+        self.seat_racing.as_ref()
     }
 
     /// What a user should know about the session (its baseline's notes, a

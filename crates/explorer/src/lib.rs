@@ -10,6 +10,9 @@
 //!   command line and the tests share that one code path.
 //! * [`api`] is the JSON API (docs/cli.md, `rowdyn serve`): bounded
 //!   requests, unknown fields refused, errors that name the field.
+//! * [`lineup`] is the line-up panel's API (`rowdyn serve --candidates`):
+//!   one line-up of the candidates evaluated by the facade's
+//!   [`rowdyn::SeatRacing`], the engine of `rowdyn lineup`.
 //! * [`router`] and [`serve`] are the HTTP side; nothing here writes a file.
 //!   Only requests for this machine's loopback names are answered, and a
 //!   request body must arrive in time ([`AllowedHosts`], [`ServeOptions`]).
@@ -37,6 +40,7 @@ pub mod api;
 mod error;
 mod explorer;
 mod guard;
+pub mod lineup;
 mod response;
 mod router;
 

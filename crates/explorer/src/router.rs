@@ -17,6 +17,7 @@ use axum::Router;
 
 use crate::api::{self, parse_request, ApiError, MAX_BODY_BYTES};
 use crate::guard::{self, AllowedHosts, ServeOptions};
+use crate::lineup::parse_lineup_request;
 use crate::response::{asset, error, headers, json};
 use crate::Explorer;
 
@@ -24,6 +25,7 @@ use crate::Explorer;
 const INDEX_HTML: &str = include_str!("assets/index.html");
 const EXPLORER_JS: &str = include_str!("assets/explorer.js");
 const EXPLORER_CSS: &str = include_str!("assets/explorer.css");
+const LINEUP_JS: &str = include_str!("assets/lineup.js");
 
 /// Serves `explorer` on `listener` until `shutdown` resolves; the requests
 /// in flight are finished first. Only requests for the listening address's
@@ -50,9 +52,11 @@ pub fn router(explorer: Arc<Explorer>, hosts: AllowedHosts, options: ServeOption
         .route("/", get(|| async { asset("text/html; charset=utf-8", INDEX_HTML) }))
         .route("/explorer.js", get(|| async { asset("text/javascript; charset=utf-8", EXPLORER_JS) }))
         .route("/explorer.css", get(|| async { asset("text/css; charset=utf-8", EXPLORER_CSS) }))
+        .route("/lineup.js", get(|| async { asset("text/javascript; charset=utf-8", LINEUP_JS) }))
         .route("/api/session", get(session))
         .route("/api/evaluate", post(evaluate))
         .route("/api/sweep-file", post(sweep_file))
+        .route("/api/lineup", get(lineup_info).post(lineup))
         .fallback(not_found)
         .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(MAX_BODY_BYTES))
@@ -83,8 +87,8 @@ async fn session(State(explorer): State<Arc<Explorer>>) -> Response {
     json(StatusCode::OK, explorer.session_json().to_vec())
 }
 
-/// The request of a POST: JSON by its content type, within the body limit.
-fn request(headers: &HeaderMap, body: Result<Bytes, BytesRejection>) -> Result<api::EvaluateRequest, ApiError> {
+/// The body of a POST: JSON by its content type, within the body limit.
+fn json_body(headers: &HeaderMap, body: Result<Bytes, BytesRejection>) -> Result<Bytes, ApiError> {
     let content_type = headers.get(header::CONTENT_TYPE).and_then(|v| v.to_str().ok()).unwrap_or("");
     if !content_type.trim_start().to_ascii_lowercase().starts_with("application/json") {
         return Err(ApiError {
@@ -93,7 +97,7 @@ fn request(headers: &HeaderMap, body: Result<Bytes, BytesRejection>) -> Result<a
             error: format!("the request must be JSON (Content-Type: application/json), not `{content_type}`"),
         });
     }
-    let body = body.map_err(|rejection| ApiError {
+    body.map_err(|rejection| ApiError {
         status: rejection.status().as_u16(),
         field: None,
         error: if rejection.status() == StatusCode::PAYLOAD_TOO_LARGE {
@@ -101,8 +105,29 @@ fn request(headers: &HeaderMap, body: Result<Bytes, BytesRejection>) -> Result<a
         } else {
             format!("cannot read the request body: {}", rejection.body_text())
         },
-    })?;
-    parse_request(&body)
+    })
+}
+
+/// The rigging request of a POST.
+fn request(headers: &HeaderMap, body: Result<Bytes, BytesRejection>) -> Result<api::EvaluateRequest, ApiError> {
+    parse_request(&json_body(headers, body)?)
+}
+
+async fn lineup_info(State(explorer): State<Arc<Explorer>>) -> Response {
+    match serde_json::to_vec(&explorer.lineup_info()) {
+        Ok(body) => json(StatusCode::OK, body),
+        Err(e) => error(&ApiError { status: 500, field: None, error: format!("encoding the answer: {e}") }),
+    }
+}
+
+async fn lineup(State(explorer): State<Arc<Explorer>>, headers: HeaderMap, body: Result<Bytes, BytesRejection>) -> Response {
+    let answer = json_body(&headers, body).and_then(|b| parse_lineup_request(&b)).and_then(|r| explorer.lineup(&r));
+    match answer
+        .and_then(|a| serde_json::to_vec(&a).map_err(|e| ApiError { status: 500, field: None, error: format!("encoding the answer: {e}") }))
+    {
+        Ok(body) => json(StatusCode::OK, body),
+        Err(e) => error(&e),
+    }
 }
 
 async fn evaluate(State(explorer): State<Arc<Explorer>>, headers: HeaderMap, body: Result<Bytes, BytesRejection>) -> Response {
@@ -147,11 +172,11 @@ mod tests {
 
     #[test]
     fn the_page_loads_nothing_from_a_network() {
-        for asset in [INDEX_HTML, EXPLORER_JS, EXPLORER_CSS] {
+        for asset in [INDEX_HTML, EXPLORER_JS, EXPLORER_CSS, LINEUP_JS] {
             // The SVG namespace is a name, not a fetch.
             let asset = asset.replace("\"http://www.w3.org/2000/svg\"", "");
             assert!(!asset.contains("http://") && !asset.contains("https://") && !asset.contains("//cdn"), "an asset names a remote URL");
         }
-        assert!(INDEX_HTML.contains("explorer.js") && INDEX_HTML.contains("explorer.css"));
+        assert!(INDEX_HTML.contains("explorer.js") && INDEX_HTML.contains("explorer.css") && INDEX_HTML.contains("lineup.js"));
     }
 }

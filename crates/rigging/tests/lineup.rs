@@ -401,7 +401,7 @@ fn the_bounded_search_finds_the_exhaustive_best_or_states_a_gap_that_covers_the_
     // every one solvable): the bounded search, also cut short by a small
     // solve limit, against every line-up solved.
     let four_minus = TargetBoat::of_class("4-").unwrap();
-    for (variant, max_solves) in [(0usize, 4_000usize), (1, 4_000), (2, 40)] {
+    for (variant, max_solves) in [(0usize, 4_000usize), (1, 4_000), (2, 8)] {
         let squad: Vec<LineupRower> = (0..12)
             .map(|k| {
                 let side = if k % 2 == 0 { Side::Starboard } else { Side::Port };

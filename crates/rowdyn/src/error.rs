@@ -120,6 +120,9 @@ pub enum Error {
         /// What is wrong, naming the classes, seat counts or sides.
         problem: String,
     },
+    /// A squad file or a line-up of virtual seat racing (it names the file, rower or seat).
+    #[error(transparent)]
+    Lineup(#[from] rowdyn_rigging::lineup::LineupError),
 }
 
 /// The error and its causes on one line, `error: cause: cause`.

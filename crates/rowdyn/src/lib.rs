@@ -70,6 +70,7 @@ mod error;
 mod export;
 pub mod finite;
 pub mod limits;
+mod lineup;
 mod open;
 mod pipeline;
 mod strokes;
@@ -85,6 +86,7 @@ pub use blade::{blade_section, BladeRow, BladeSection};
 pub use coach::{coach_stroke_tables, coach_tables, coach_threshold_note, COACH_SEATS_PER_TABLE};
 pub use error::Error;
 pub use export::{export_extras, ExportExtras, ExportSummary, PieceRow};
+pub use lineup::{is_squad_file, squad_of, PanelCandidate, SeatRacing};
 pub use open::{OpenOptions, Session, SpeedOrigin};
 pub use pipeline::{
     analyse, calibrate_jointly, calibrate_jointly_until, calibrate_session, check_calibratable, model, model_with, CalibrateOptions,
