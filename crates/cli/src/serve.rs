@@ -30,7 +30,7 @@ pub struct ServeArgs {
     body_timeout_s: f64,
     /// The line-up panel's candidates: sessions (manifests or exports, any
     /// classes; every rower of each) and squad files (`Squad(...)`, as
-    /// `lineup --save-squad` writes them), told apart by their first word.
+    /// `lineup --save-squad` writes them), told apart by their start ([`rowdyn::is_squad_file`]).
     #[arg(long, value_name = "FILE_OR_SESSION", num_args = 1..)]
     candidates: Vec<PathBuf>,
     /// The line-up panel's boat, e.g. `4x` (default: the served session's class).

@@ -147,13 +147,13 @@ fn the_lineup_endpoint_gives_rowdyn_lineups_numbers_and_names_every_problem() {
     let mut twice = seats.clone();
     twice[2] = "bow".to_owned();
     for (body, status, field, says) in [
-        ("{\"seats\": [\"bow\"".to_owned(), 400, None, "EOF"),
+        ("{\"seats\": [\"bow\"".to_owned(), 400, Some("seats"), "EOF while parsing a list"),
         ("[\"bow\"]".to_owned(), 400, None, "must be a JSON object"),
         (json!({ "seats": seven }).to_string(), 400, Some("seats"), "must name one rower for each of its 8 seats"),
         (json!({ "seats": unknown }).to_string(), 400, Some("seats[3]"), "`nobody` is no candidate's name"),
         (json!({ "seats": twice }).to_string(), 400, Some("seats[2]"), "is already in seat 1"),
         (json!({ "seats": seats, "rate_spm": -2 }).to_string(), 400, Some("rate_spm"), "must be > 0"),
-        (json!({ "seats": seats, "rate": 30 }).to_string(), 400, None, "unknown field `rate`"),
+        (json!({ "seats": seats, "rate": 30 }).to_string(), 400, Some("rate"), "unknown field `rate`"),
         (json!({ "seats": [1, 2] }).to_string(), 400, Some("seats[0]"), "invalid type"),
         (json!({ "seats": vec!["bow"; 65] }).to_string(), 400, Some("seats"), "more than any boat has"),
     ] {

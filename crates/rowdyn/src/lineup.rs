@@ -39,9 +39,11 @@ fn with_squad_files(mut squad: Squad, notes: Vec<String>, squads: &[PathBuf]) ->
     Ok((squad.with_unique_names(), notes))
 }
 
-/// Whether `path` is a squad file (`Squad(rowers: [...])`, RON, written by
-/// `rowdyn lineup --save-squad`) rather than a session: its first word,
-/// after white space and `//` comments, is `Squad`.
+/// Whether `path` is a squad file (RON, `lineup --save-squad`) rather than
+/// a session: after white space, `//` comments and `#![...]` attributes it
+/// starts with `Squad(`, or with the unnamed `(rowers: [` that
+/// `--save-squad` writes and a rower's `session_class:` field (which no
+/// session manifest has) within its first 4 KiB.
 ///
 /// # Errors
 /// [`Error::Match`] when the file cannot be read.
@@ -51,15 +53,27 @@ pub fn is_squad_file(path: &Path) -> Result<bool, Error> {
         .and_then(|f| f.take(4096).read_to_end(&mut head))
         .map_err(|e| Error::Match { path: path.to_owned(), problem: format!("cannot read: {e}") })?;
     let text = String::from_utf8_lossy(&head);
-    let mut rest = text.trim_start_matches('\u{feff}');
+    let rest = skip_preamble(text.trim_start_matches('\u{feff}'));
+    if let Some(after) = rest.strip_prefix("Squad") {
+        return Ok(after.trim_start().starts_with('('));
+    }
+    let Some(inside) = rest.strip_prefix('(') else { return Ok(false) };
+    let first = skip_preamble(inside);
+    Ok(first.strip_prefix("rowers").is_some_and(|r| r.trim_start().starts_with(':')) && text.contains("session_class:"))
+}
+
+/// `text` after white space, `//` comments and `#![...]` attributes.
+fn skip_preamble(mut text: &str) -> &str {
     loop {
-        rest = rest.trim_start();
-        match rest.strip_prefix("//") {
-            Some(comment) => rest = comment.split_once('\n').map_or("", |(_, after)| after),
-            None => break,
+        text = text.trim_start();
+        if let Some(comment) = text.strip_prefix("//") {
+            text = comment.split_once('\n').map_or("", |(_, after)| after);
+        } else if let Some(attribute) = text.strip_prefix("#![") {
+            text = attribute.split_once(']').map_or("", |(_, after)| after);
+        } else {
+            return text;
         }
     }
-    Ok(rest.strip_prefix("Squad").is_some_and(|after| after.trim_start().starts_with('(')))
 }
 
 /// A candidate as the line-up panel lists her: her summary, and why she
@@ -226,6 +240,9 @@ mod tests {
             ("a.ron", "// saved\n  \n// by lineup\nSquad (rowers: [])", true),
             ("b.ron", "\u{feff}Squad(rowers: [])", true),
             ("c.ron", "Session(name: \"Squad\")", false),
+            ("saved.ron", "(\n    rowers: [\n        (\n            name: \"bow\",\n            session_class: \"2-\",", true),
+            ("manifest.ron", "// twin\n#![enable(implicit_some)]\nSession(\n    name: \"m2-_36\",", false),
+            ("unnamed.ron", "(rowers: [(seat: 1, name: \"bow\")], name: \"x\")", false),
             ("d.csv", "time,Squad\n", false),
             ("e.ron", "SquadX(rowers: [])", false),
         ];
