@@ -451,8 +451,11 @@ fn the_lineup_panel_in_headless_chromium() {
     assert!(browser.text("#lineup-seat-8-contribution").contains(&contribution), "{}", browser.text("#lineup-seat-8-contribution"));
     assert!(browser.text("#lineup-band").contains("500 m in"), "{}", browser.text("#lineup-band"));
     assert_eq!(browser.text("#lineup-errors"), "");
-    let shot = browser.screenshot(&target_dir().join("serve-screenshot-lineup.png"));
-    assert_not_blank(&shot);
+    // The panel is on screen, drawn (the screenshot is for a person).
+    browser.script("document.getElementById('lineup').scrollIntoView();");
+    let height = browser.script("return document.getElementById('lineup').getBoundingClientRect().height;").as_f64().expect("height");
+    assert!(height > 300.0, "the panel is {height} px high");
+    let _ = browser.screenshot(&target_dir().join("serve-screenshot-lineup.png"));
 
     // Seat 2's rower picked for seat 1: she swaps with the bow, both on the wrong side.
     pick(&mut browser, 1, "seat 2");
