@@ -44,8 +44,8 @@ pub(super) fn every_lineup(pools: &[(Vec<usize>, usize)]) -> Vec<Vec<usize>> {
 /// single swaps within a pool (every swap of the current line-up solved)
 /// until none is faster or `max_solves` line-ups are solved. Its gap is
 /// estimated by an additive model of the rowers fitted (least squares) to
-/// every line-up solved: the best line-up by that model plus its largest
-/// error, minus the best found.
+/// every line-up solved and every merit: the best line-up by that model
+/// plus its largest error, minus the best found.
 pub(super) fn bounded_search(
     eval: &Evaluator<'_>,
     key: &dyn Fn(&[usize]) -> Vec<usize>,
@@ -121,7 +121,7 @@ pub(super) fn bounded_search(
             _ => break,
         }
     }
-    let gap = additive_gap(eval, solved);
+    let gap = additive_gap(eval, solved, &merit);
     let method = format!(
         "bounded: steepest ascent by single swaps from the line-up of the best merits (each rower with average rowers), \
          {steps} steps, {} line-ups solved{}; the best found is not proven best; estimated gap {gap:.4} m/s",
@@ -131,26 +131,60 @@ pub(super) fn bounded_search(
     (false, gap, method)
 }
 
-/// The gap estimate of [`bounded_search`].
-fn additive_gap(eval: &Evaluator<'_>, solved: &HashMap<Vec<usize>, Result<Solved, String>>) -> f64 {
+/// The gap estimate of [`bounded_search`]: the additive model is fitted to
+/// every line-up solved and to every candidate's merit (her crew of average
+/// rowers, an average rower counted as the mean of her pool's rowers), so
+/// that it is determined however few line-ups the solve limit allowed.
+fn additive_gap(eval: &Evaluator<'_>, solved: &HashMap<Vec<usize>, Result<Solved, String>>, merit: &HashMap<usize, f64>) -> f64 {
     let free: Vec<usize> = eval.pools.iter().flat_map(|(p, _)| p.iter().copied()).collect();
     let m = free.len();
-    let rows: Vec<(Vec<usize>, f64)> = solved
+    // Each row: the model's weights of the free rowers, and the speed.
+    let mut rows: Vec<(Vec<f64>, f64)> = solved
         .iter()
-        .filter_map(|(k, r)| r.as_ref().ok().map(|s| (k.iter().filter_map(|x| free.iter().position(|f| f == x)).collect(), s.speed)))
+        .filter_map(|(k, r)| {
+            let s = r.as_ref().ok()?;
+            let mut w = vec![0.0; m];
+            for x in k {
+                if let Some(i) = free.iter().position(|f| f == x) {
+                    w[i] = 1.0;
+                }
+            }
+            Some((w, s.speed))
+        })
         .collect();
-    if rows.is_empty() || m == 0 {
+    let best = rows.iter().map(|(_, v)| *v).fold(f64::NEG_INFINITY, f64::max);
+    // Each pool's place among the free rowers: (start, length).
+    let mut spans: Vec<(usize, usize)> = Vec::with_capacity(eval.pools.len());
+    for (pool, _) in &eval.pools {
+        let start = spans.last().map_or(0, |(s, n)| s + n);
+        spans.push((start, pool.len()));
+    }
+    for (p, (pool, _)) in eval.pools.iter().enumerate() {
+        for (j, c) in pool.iter().enumerate() {
+            let Some(v) = merit.get(c).copied().filter(|v| v.is_finite()) else { continue };
+            let mut w = vec![0.0; m];
+            for (q, (start, len)) in spans.iter().enumerate() {
+                let seats = eval.pools[q].1 as f64 - if q == p { 1.0 } else { 0.0 };
+                for x in &mut w[*start..start + len] {
+                    *x += seats / *len as f64;
+                }
+            }
+            w[spans[p].0 + j] += 1.0;
+            rows.push((w, v));
+        }
+    }
+    if rows.is_empty() || m == 0 || !best.is_finite() {
         return f64::NAN;
     }
-    // Normal equations of v ≈ Σ c_i over the line-up's free rowers (a
-    // pool's count is fixed, so no intercept), with a tiny ridge.
+    // Normal equations of v ≈ w·c (a pool's count is fixed, so no
+    // intercept), with a tiny ridge.
     let mut a = vec![0.0; m * m];
     let mut b = vec![0.0; m];
-    for (idx, v) in &rows {
-        for &i in idx {
-            b[i] += v;
-            for &j in idx {
-                a[i * m + j] += 1.0;
+    for (w, v) in &rows {
+        for i in 0..m {
+            b[i] += w[i] * v;
+            for j in 0..m {
+                a[i * m + j] += w[i] * w[j];
             }
         }
     }
@@ -158,16 +192,13 @@ fn additive_gap(eval: &Evaluator<'_>, solved: &HashMap<Vec<usize>, Result<Solved
         a[i * m + i] += 1e-9 * rows.len() as f64;
     }
     let Some(c) = solve_dense(a, b, m) else { return f64::NAN };
-    let worst = rows.iter().map(|(idx, v)| (idx.iter().map(|&i| c[i]).sum::<f64>() - v).abs()).fold(0.0, f64::max);
+    let worst = rows.iter().map(|(w, v)| (w.iter().zip(&c).map(|(x, y)| x * y).sum::<f64>() - v).abs()).fold(0.0, f64::max);
     let mut bound = 0.0;
-    let mut offset = 0;
-    for (pool, k) in &eval.pools {
-        let mut cs: Vec<f64> = c[offset..offset + pool.len()].to_vec();
+    for ((start, len), (_, k)) in spans.iter().zip(&eval.pools) {
+        let mut cs: Vec<f64> = c[*start..start + len].to_vec();
         cs.sort_by(|x, y| y.total_cmp(x));
         bound += cs.iter().take(*k).sum::<f64>();
-        offset += pool.len();
     }
-    let best = rows.iter().map(|(_, v)| *v).fold(f64::NEG_INFINITY, f64::max);
     (bound + worst - best).max(0.0)
 }
 
