@@ -31,7 +31,7 @@ fn bench_eight(c: &mut Criterion) {
     let all = rank_lineups(&squad, &boat, &LineupOptions { top: 1, exhaustive_limit: u64::MAX, ..options.clone() }).expect("every line-up");
     let shortfall = all.lineups[0].mean_speed_mps - once.lineups[0].mean_speed_mps;
     eprintln!(
-        "lineup_eight_from_16: bounded search solved {} of {} line-ups ({} failed), stated gap {:.5} m/s, \
+        "lineup_eight_from_16: bounded search solved {} of {} line-ups ({} failed), stated gap {:.3e} m/s, \
          best {:.4} m/s; every line-up solved: best {:.4} m/s, actual shortfall {:.5} m/s",
         once.search.solved,
         once.search.possible,
