@@ -50,10 +50,10 @@ pub fn sweep_lineup_squad(sessions: usize) -> Vec<rowdyn_rigging::lineup::Lineup
 }
 
 /// The rowers of `sessions` recordings of the fixture twin `file` with
-/// slipping blades (`C2 = 60`), session `s` named `{tag}_{s}` at `first_rate_spm
-/// + s mod 3` str/min with its own noise seed, every rower `s{s}r{k}` with
-/// her own mass, peak force and force skew; each session analysed,
-/// calibrated and its rowers taken out of it.
+/// slipping blades (`C2 = 60`): session `s` is named `{tag}_{s}`, rows at
+/// `first_rate_spm` plus `s mod 3` str/min with its own noise seed, and
+/// every rower `s{s}r{k}` has her own mass, peak force and force skew;
+/// each session analysed, calibrated and its rowers taken out of it.
 pub fn squad_of_twins(file: &str, tag: &str, sessions: usize, first_rate_spm: f64) -> Vec<rowdyn_rigging::lineup::LineupRower> {
     let mut squad = Vec::new();
     for s in 0..sessions {
