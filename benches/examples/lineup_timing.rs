@@ -35,7 +35,8 @@ fn eight() {
     let squad = sweep_lineup_squad(2);
     let boat = TargetBoat::of_class("8+").expect("an eight");
     let bounded = LineupOptions { rate: CommonRate::Given(36.0), exhaustive_limit: 0, ..LineupOptions::default() };
-    for (what, options) in [("bounded search", bounded.clone()), ("every line-up", LineupOptions { exhaustive_limit: u64::MAX, ..bounded })] {
+    for (what, options) in [("bounded search", bounded.clone()), ("every line-up", LineupOptions { exhaustive_limit: u64::MAX, ..bounded })]
+    {
         let start = Instant::now();
         let r = rank_lineups(&squad, &boat, &options).expect("ranking");
         println!(
