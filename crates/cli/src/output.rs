@@ -1,7 +1,7 @@
 //! Everything the commands write goes through here: JSON, tables, CSV
 //! streams, figures and report pages, to a file or standard output.
 //!
-//! The rules (issue "safe outputs"):
+//! The rules (docs/cli.md, "Outputs"):
 //!
 //! * **A file is complete or absent.** It is written to a temporary file in
 //!   the target's folder and renamed over the target at the end
@@ -59,7 +59,7 @@ static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
 /// The text width of this run's summaries: [`TEXT_WIDTH`] unless `--wide`.
 static WIDE: AtomicBool = AtomicBool::new(false);
 
-/// Columns a text summary keeps to (issue 30): tables are split into seat
+/// Columns a text summary keeps to: tables are split into seat
 /// blocks to fit ([`rowdyn::text::TextTable`]), prose is wrapped at spaces.
 pub const TEXT_WIDTH: usize = rowdyn::text::TEXT_WIDTH;
 

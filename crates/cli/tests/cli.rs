@@ -297,7 +297,7 @@ fn calibrate_with_smart_compensation_solves_and_says_so() {
     assert!(after < before, "{after} vs {before}");
 }
 
-// ---- Crew technique (issue 14): synchrony, strokes, match ----
+// ---- Crew technique: synchrony, strokes, match ----
 
 /// The analytic normalised drive signature of a twin rower: handle force
 /// `sin²φ·(1 + skew·cos φ)` against her normalised arc `s = (1 − cos φ)/2`.

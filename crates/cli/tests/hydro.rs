@@ -276,7 +276,7 @@ fn a_gate_only_eight_at_20_strokes_per_minute_gets_a_hydrodynamic_sweep() {
         assert!((c2 / 100.0 - 1.0).abs() < 0.05, "{r}");
         assert!(r["r_squared"].as_f64().unwrap() > 0.9, "{r}");
         // With the speed matching on the `crew` motion (the sweeps' own),
-        // within issue 10's 10 % for a noisy twin.
+        // within 10 % for a noisy twin.
         let matched = r["c2_n_s2_per_m2"].as_f64().unwrap();
         assert!((matched / 100.0 - 1.0).abs() < 0.1, "{r}");
     }

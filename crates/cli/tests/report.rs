@@ -183,7 +183,7 @@ fn the_report_renders_in_headless_chromium() {
     assert!(dark > 1000, "no text or lines in the screenshot ({dark} dark pixels)");
 }
 
-/// Issue 11: every figure and table of the report renders for a gate-only
+/// Every figure and table of the report renders for a gate-only
 /// eight (PowerLine layout, no foot or seat sensors), with the skipped
 /// methods explained in place, and the page loads in headless Chromium.
 #[test]

@@ -531,7 +531,7 @@ fn a_half_sent_body_is_cut_off_in_time() {
 #[test]
 fn a_gate_only_session_with_an_estimated_speed_gives_the_band_of_every_change() {
     // No foot-stretcher force, an impeller that reads nothing: the mean
-    // speed is estimated with a band (issue 27), the explorer defaults to
+    // speed is estimated with a band (docs/model.md §9), the explorer defaults to
     // Hydrodynamic and every answer carries the change's band.
     let session = common::fixture("sessions/m8+_20_real/m8__20_real_powerline.ron");
     let server = Served::start(&session, None);

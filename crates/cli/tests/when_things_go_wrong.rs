@@ -1,4 +1,4 @@
-//! Every example of "never a confident wrong answer" (issue 12): realistic
+//! Every example of "never a confident wrong answer": realistic
 //! bad data, bad flags and bad output targets each give exit 1 (or 2 for
 //! usage) with a message naming the culprit, or a counted exclusion in the
 //! output — never exit 0 with confident numbers. docs/cli.md's "When things

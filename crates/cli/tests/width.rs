@@ -1,4 +1,4 @@
-//! Text output fits a terminal (issue 30): no line of `analyze`, `strokes`,
+//! Text output fits a terminal: no line of `analyze`, `strokes`,
 //! `calibrate` or `sweep` text on any shipped fixture is longer than 100
 //! characters by default; `--wide` puts every table row on one line; the
 //! JSON does not change with it.

@@ -169,7 +169,7 @@ const TWINS: [&str; 10] = [
     "gates/w4x_24_gates.ron",
 ];
 
-/// Issue 27, "Done when": the table within 0.5° (angles), 1° (slips),
+/// The coach's table against the twins' truth: within 0.5° (angles), 1° (slips),
 /// 20 ms (drive time) and 2 % (peak gate force) of the truth, on sculling
 /// and sweep boats from 20 to 36 str/min. Without sensor noise every stroke
 /// and seat holds it (the method itself); with the fixtures' noise (0.4°

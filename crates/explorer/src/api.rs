@@ -67,7 +67,7 @@ impl SeatChange {
             Param::FootStretcher => "foot_stretcher_m",
             Param::BladeArea => "blade_area",
             Param::Power => "power",
-            // Technique, not rigging (issue 14): not offered by the explorer, never changed by a request.
+            // Technique, not rigging: not offered by the explorer, never changed by a request.
             Param::CatchShift => "catch_shift_ms",
         }
     }

@@ -281,7 +281,7 @@ impl Explorer {
             return Ok(infeasible(reasons, understood));
         };
         let mut answer = feasible(mode, o, m.baseline.as_ref(), understood.clone());
-        // Where the speed is estimated, the change at the band's ends (issue 27 item 4).
+        // Where the speed is estimated, the change at the band's ends (docs/model.md §9).
         answer.mean_speed_change_band = m.rigging.change_band(&changes);
         answer.resolved = answer.mean_speed_change_band.map(|b| b.resolved());
         // The command line's exit-0 rule, here per answer: never a non-finite number.

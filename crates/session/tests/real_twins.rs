@@ -1,4 +1,4 @@
-//! The gate-only "real" twins (fixtures/sessions/*_real*, issue 27): PowerLine
+//! The gate-only "real" twins (fixtures/sessions/*_real*, docs/model.md §9): PowerLine
 //! trace files with `Speed` ≈ 0, `Distance` all 0, a tilted accelerometer,
 //! ±6 % per-gate force errors and `GateForceY` as PowerLine writes it. The
 //! model must find the mean speed from the physics (docs/model.md §9).

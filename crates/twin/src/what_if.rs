@@ -5,7 +5,7 @@
 //! mean speed a rigging model should predict from the recording. Unlike
 //! [`crate::TwinChange`] (whose second rigging is the one recorded), the
 //! recording stays at the spec's rigging: this is the answer to a
-//! question asked of it (issue 27: "+2 cm inboard for every rower").
+//! question asked of it ("+2 cm inboard for every rower").
 
 use rowdyn_dynamics::{solve_periodic, Effort, ForwardCrew, ForwardSettings, OarGeometry, PeriodicState, Seat, SolveOptions};
 

@@ -395,7 +395,7 @@ fn at<'a>(json: &'a serde_json::Value, path: &str) -> &'a serde_json::Value {
 
 #[test]
 fn the_real_twins_are_what_their_files_say() {
-    // What issue 27's tests rely on, checked on the shipped sessions: a gate-only
+    // What the real-recording tests rely on, checked on the shipped sessions: a gate-only
     // PowerLine trace export, C2 in the class range, ±6 % gate scales, a
     // stuck speed channel (or the 8 %-low impeller), `Distance` 0 (or GPS),
     // a tilted accelerometer, PowerLine's GateForceY, a careful user's
@@ -460,7 +460,7 @@ fn the_real_twins_are_what_their_files_say() {
         assert!(spec.speed_sensor.unknown_speed && spec.blade.is_some());
         seen.push((session.crew.boat.class.rowers, sculling, spec.rate_spm));
     }
-    // The classes and rates issue 27 asks for.
+    // The classes and rates the real-recording twins cover.
     for (rowers, rates) in [(8, 20.0..=20.0), (8, 34.0..=34.0), (4, 26.0..=28.0), (2, 30.0..=30.0), (1, 24.0..=24.0)] {
         assert!(seen.iter().any(|(n, _, r)| *n == rowers && rates.contains(r)), "{rowers} rowers at {rates:?}: {seen:?}");
     }
