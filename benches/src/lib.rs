@@ -85,3 +85,15 @@ pub fn squad_of_twins(file: &str, tag: &str, sessions: usize, first_rate_spm: f6
     }
     squad
 }
+
+/// The shipped gate-only eight at 28 str/min (`m8+_28_gates`) with a 3⁸ grid
+/// of every seat's inboard −1/0/+1 cm in mode `Hydrodynamic`, prepared as
+/// `rowdyn sweep` prepares it (a sweep file in a scratch folder).
+pub fn eight_hydro_sweep() -> rowdyn::PreparedSweep {
+    let session = fixtures().join("sessions/m8+_28_gates/m8__28_gates_powerline.ron");
+    let axes: String = (1..=8).map(|seat| format!("        Axis(rower: {seat}, param: Inboard, values: [-0.01, 0.0, 0.01]),\n")).collect();
+    let text = format!("Sweep(\n    session: {session:?},\n    calibrate: false,\n    grid: [\n{axes}    ],\n    mode: Hydrodynamic,\n)\n");
+    let path = scratch("eight-hydro").join("inboard_Hydrodynamic.ron");
+    std::fs::write(&path, text).expect("sweep file");
+    rowdyn::PreparedSweep::load(&path).expect("the eight's sweep")
+}

@@ -258,3 +258,41 @@ fn the_coast_in_momentum_form_matches_a_coast_sixty_times_finer() {
         assert!(ra.closure_j().abs() < 2e-5 * ra.handle_j(), "{name}: closure {}", ra.closure_j());
     }
 }
+
+/// Eight drives that end within one step (the double's rowers four times
+/// over, each catch 0.4 ms after the last): each is located at her own
+/// finish, in the order of the catches, although only the rowers whose
+/// guessed finish is near the earliest are located at each step.
+#[test]
+fn drives_ending_within_one_step_each_end_at_their_own_finish_in_turn() {
+    let (_, base) = double();
+    let mut crew = base.crew.clone();
+    crew.rowers = (0..8)
+        .map(|k| {
+            let mut r = base.crew.rowers[k % 2].clone();
+            r.seat = rowdyn_signal::Seat::new(k + 1).unwrap();
+            r.profile = r.profile.delayed(0.0004 * k as f64);
+            r
+        })
+        .collect();
+    crew.system_star_kg *= 4.0;
+    crew.drag_c1 *= 4.0;
+    let efforts = vec![1.0; 8];
+    let result =
+        rowdyn_dynamics::simulate_period(&crew, &ForwardSettings::default(), base.start_speed_mps, &efforts, 1.0, 0.004, false).unwrap();
+    let mut ends = Vec::new();
+    for (k, (a, r)) in result.rowers.iter().zip(&crew.rowers).enumerate() {
+        let p = &r.profile;
+        let finish = ((p.handle_catch_m + p.handle_travel_m + r.handle_shift_m) / r.oar.inboard_star_m).asin();
+        assert_eq!(a.drive_end.kind, DriveEndKind::Finish, "{a:?}");
+        assert!((a.drive_end.angle_rad - finish).abs() < 1e-10, "rower {}: {} against {finish}", k + 1, a.drive_end.angle_rad);
+        ends.push(p.catch_s + a.drive_end.time_s);
+    }
+    // Each of the double's rowers four times, 0.8 ms later each time: her
+    // drives end in turn, the four within one step of 4 ms.
+    for k in 0..2 {
+        let own: Vec<f64> = ends.iter().skip(k).step_by(2).copied().collect();
+        assert!(own.windows(2).all(|w| w[1] > w[0]), "{own:?}");
+        assert!(own[3] - own[0] < 0.004, "{own:?}");
+    }
+}

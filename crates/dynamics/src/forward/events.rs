@@ -10,18 +10,87 @@ use super::step::Stepper;
 /// oar is at rest at the catch itself).
 const TURN_GUARD: f64 = 0.05;
 
+/// A drive's end inside a step: the rower, the step fraction `σ` at which
+/// it falls, whether her handle reached the finish or her oar turned, and
+/// whether the state at `σ` (the integrator's partial step) is in the
+/// caller's `located` buffer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct EndInStep {
+    pub(super) rower: usize,
+    pub(super) sigma: f64,
+    pub(super) kind: DriveEndKind,
+    pub(super) state_located: bool,
+}
+
+/// A rower whose drive ends within the step, before it is located.
+#[derive(Debug, Clone, Copy)]
+enum Candidate {
+    /// Her oar already at rest (or turned) at the step's start: `σ = 0`.
+    AtStart(usize),
+    /// `g` crosses zero within the step: `g0`, `g1` at its ends, and the
+    /// first guess of `σ` where there is one.
+    Crossing { rower: usize, kind: DriveEndKind, g: (f64, f64), guess: Option<f64> },
+}
+
+/// A rower whose first guess of `σ` lies further than this (a share of the
+/// step) past the earliest guess is not located: her drive cannot end
+/// first. The cubic Hermite guess is off by about 1e-6 of a step at the
+/// finish (an RK4 step's angle is smooth to its fourth derivative); and
+/// every rower left out is checked on the located state (`SKIP_CHECK_RAD`).
+const GUESS_MARGIN: f64 = 1e-3;
+
+/// A rower left out must be at least this far (rad) before her finish in
+/// the located state; else every rower is located, as without the guesses.
+const SKIP_CHECK_RAD: f64 = 1e-12;
+
 /// The earliest drive's end within the step of size `h` from `(t, y)` to
-/// `next`: the rower, the step fraction `σ` at which it falls, and whether
-/// her handle reached the finish or her oar turned.
+/// `next`, its state in `located` when [`EndInStep::state_located`]
+/// (`trial` is scratch; both as long as `y`). The same answer as locating
+/// every rower whose drive ends within the step and taking the earliest
+/// (the first rower on a tie), which it falls back to when in doubt; but
+/// in an eight several drives end within one step, and each of them was
+/// located anew at every step cut short by an earlier one: only the rowers
+/// whose guess is near the earliest are located.
 pub(super) fn drive_end_in_step(
     stepper: &mut Stepper,
     sim: &Sim,
-    t: f64,
+    (t, h): (f64, f64),
     y: &[f64],
     next: &[f64],
-    h: f64,
-) -> Option<(usize, f64, DriveEndKind)> {
-    let mut event: Option<(usize, f64, DriveEndKind)> = None;
+    (located, trial): (&mut Vec<f64>, &mut Vec<f64>),
+) -> Option<EndInStep> {
+    let candidates = candidates(sim, y, next, h);
+    if candidates.is_empty() {
+        return None;
+    }
+    let mut buffers = (located, trial);
+    let guess_of = |c: &Candidate| match c {
+        Candidate::Crossing { guess, .. } => *guess,
+        Candidate::AtStart(_) => None,
+    };
+    let earliest_guess = candidates.iter().filter_map(guess_of).fold(f64::INFINITY, f64::min);
+    let at_start = candidates.iter().any(|c| matches!(c, Candidate::AtStart(_)));
+    if at_start || !earliest_guess.is_finite() {
+        return earliest(stepper, sim, (t, h), y, &candidates, &mut buffers);
+    }
+    let (near, far): (Vec<Candidate>, Vec<Candidate>) =
+        candidates.iter().partition(|c| guess_of(c).is_none_or(|g| g <= earliest_guess + GUESS_MARGIN));
+    let event = earliest(stepper, sim, (t, h), y, &near, &mut buffers)?;
+    let before_finish = |c: &Candidate| match *c {
+        Candidate::Crossing { rower, kind: DriveEndKind::Finish, .. } => {
+            buffers.0[CREW + PER * rower] - sim.prep[rower].angle_finish < -SKIP_CHECK_RAD
+        }
+        _ => false,
+    };
+    if far.is_empty() || (event.state_located && far.iter().all(before_finish)) {
+        return Some(event);
+    }
+    earliest(stepper, sim, (t, h), y, &candidates, &mut buffers)
+}
+
+/// Every rower in her drive whose drive ends within the step, in seat order.
+fn candidates(sim: &Sim, y: &[f64], next: &[f64], h: f64) -> Vec<Candidate> {
+    let mut out = Vec::new();
     for i in 0..sim.prep.len() {
         if sim.phases[i] != Phase::Drive {
             continue;
@@ -35,35 +104,59 @@ pub(super) fn drive_end_in_step(
         // the last step there (identical rowers in time), so hers was
         // never seen crossing zero. Her drive ends now.
         if omega0 <= 0.0 && share(p, angle0) >= TURN_GUARD {
-            if event.is_none_or(|(_, s, _)| s > 0.0) {
-                event = Some((i, 0.0, DriveEndKind::OarTurned));
-            }
+            out.push(Candidate::AtStart(i));
             continue;
         }
-        let kind = if angle1 >= p.angle_finish {
-            Some(DriveEndKind::Finish)
+        let (kind, g) = if angle1 >= p.angle_finish {
+            (DriveEndKind::Finish, (angle0 - p.angle_finish, angle1 - p.angle_finish))
         } else if omega1 <= 0.0 && omega0 > 0.0 && share(p, angle1) >= TURN_GUARD {
-            Some(DriveEndKind::OarTurned)
+            (DriveEndKind::OarTurned, (omega0, omega1))
         } else {
-            None
+            continue;
         };
-        let Some(kind) = kind else { continue };
-        let target = p.angle_finish;
-        let g = |state: &[f64]| match kind {
-            DriveEndKind::Finish => state[o] - target,
-            DriveEndKind::OarTurned => state[o + 1],
-        };
-        let g0 = match kind {
-            DriveEndKind::Finish => angle0 - target,
-            DriveEndKind::OarTurned => omega0,
-        };
-        let g1 = g(next);
         // At the finish the angle's rates at both ends of the step are
         // known (θ̇), so its cubic Hermite interpolant gives the first guess.
         let slopes = (kind == DriveEndKind::Finish).then_some((omega0 * h, omega1 * h));
-        let sigma = locate(stepper, sim, t, y, h, (g0, g1), slopes, &g);
-        if event.is_none_or(|(_, s, _)| sigma < s) {
-            event = Some((i, sigma, kind));
+        let guess = slopes.and_then(|(d0, d1)| hermite_root(g.0, g.1, d0, d1));
+        out.push(Candidate::Crossing { rower: i, kind, g, guess });
+    }
+    out
+}
+
+/// The earliest of `candidates`, each located (the first on a tie, a drive
+/// ending at the step's start before any located one), its state in
+/// `buffers.0` when located.
+fn earliest(
+    stepper: &mut Stepper,
+    sim: &Sim,
+    (t, h): (f64, f64),
+    y: &[f64],
+    candidates: &[Candidate],
+    (located, trial): &mut (&mut Vec<f64>, &mut Vec<f64>),
+) -> Option<EndInStep> {
+    let mut event: Option<EndInStep> = None;
+    for c in candidates {
+        match *c {
+            Candidate::AtStart(rower) => {
+                if event.is_none_or(|e| e.sigma > 0.0) {
+                    event = Some(EndInStep { rower, sigma: 0.0, kind: DriveEndKind::OarTurned, state_located: false });
+                }
+            }
+            Candidate::Crossing { rower, kind, g, guess } => {
+                let o = CREW + PER * rower;
+                let target = sim.prep[rower].angle_finish;
+                let g_of = |state: &[f64]| match kind {
+                    DriveEndKind::Finish => state[o] - target,
+                    DriveEndKind::OarTurned => state[o + 1],
+                };
+                let (sigma, evaluated) = locate(stepper, sim, (t, h), y, g, guess, &g_of, trial);
+                if event.is_none_or(|e| sigma < e.sigma) {
+                    if evaluated {
+                        std::mem::swap(*located, *trial);
+                    }
+                    event = Some(EndInStep { rower, sigma, kind, state_located: evaluated });
+                }
+            }
         }
     }
     event
@@ -101,27 +194,26 @@ fn hermite_root(g0: f64, g1: f64, d0: f64, d1: f64) -> Option<f64> {
 /// The step fraction `σ ∈ (0, 1]` at which `g` of the RK4 state crosses
 /// zero (Illinois regula falsi on actual partial steps, so the located
 /// state is exactly an RK4 state), from `g` at both ends of the step and,
-/// when known, its slopes there in `σ` (then the first trial is the root
-/// of the cubic Hermite interpolant, which leaves the iteration a step or
-/// two instead of about six).
+/// when known, the root of its cubic Hermite interpolant as the first
+/// trial (which leaves the iteration a step or two instead of about six).
+/// Also whether `out` holds the partial step at `σ` (the last trial).
 #[allow(clippy::too_many_arguments)]
 fn locate(
     rk: &mut Stepper,
     sim: &Sim,
-    t: f64,
+    (t, h): (f64, f64),
     y: &[f64],
-    h: f64,
     (g0, g1): (f64, f64),
-    slopes: Option<(f64, f64)>,
+    first_guess: Option<f64>,
     g: &dyn Fn(&[f64]) -> f64,
-) -> f64 {
+    out: &mut [f64],
+) -> (f64, bool) {
     let (mut lo, mut glo, mut hi, mut ghi) = (0.0, g0, 1.0, g1);
     if g0 == 0.0 {
-        return 0.0;
+        return (0.0, false);
     }
     let mut side = 0i8;
-    let mut out = vec![0.0; y.len()];
-    let mut first = slopes.and_then(|(d0, d1)| hermite_root(g0, g1, d0, d1));
+    let mut first = first_guess;
     // k1 = f(t, y) is still in rk.k1 from the full step.
     for _ in 0..80 {
         let denom = ghi - glo;
@@ -132,10 +224,10 @@ fn locate(
         if !(c > lo && c < hi) {
             c = 0.5 * (lo + hi);
         }
-        rk.step(sim, t, y, c * h, &mut out);
-        let gc = g(&out);
+        rk.step(sim, t, y, c * h, out);
+        let gc = g(out);
         if gc == 0.0 || (hi - lo) < 1e-15 || gc.abs() < 1e-14 {
-            return c;
+            return (c, true);
         }
         if (gc > 0.0) == (ghi > 0.0) {
             hi = c;
@@ -153,7 +245,7 @@ fn locate(
             side = -1;
         }
     }
-    0.5 * (lo + hi)
+    (0.5 * (lo + hi), false)
 }
 
 #[cfg(test)]

@@ -56,6 +56,9 @@ struct Run<'a> {
     /// The state at `t` (see the layout in `state`), and the next step's.
     y: Vec<f64>,
     next: Vec<f64>,
+    /// A drive's end located inside a step: its state, and the trials' scratch.
+    located: Vec<f64>,
+    trial: Vec<f64>,
     t: f64,
     steps: usize,
     /// The coasting step, fixed at the first coasting step.
@@ -111,6 +114,8 @@ impl<'a> Run<'a> {
             settings,
             y,
             next: vec![0.0; size],
+            located: vec![0.0; size],
+            trial: vec![0.0; size],
             t: start,
             steps: 0,
             coarse: None,
@@ -235,12 +240,18 @@ impl<'a> Run<'a> {
         if self.steps > MAX_STEPS {
             return Err(SimulationFailure::NonFinite { what: format!("more than {MAX_STEPS} steps (step {h:e} s)") });
         }
-        if let Some((i, sigma, kind)) = drive_end_in_step(&mut self.stepper, sim, t, &self.y, &self.next, h) {
-            let hs = sigma * h;
-            self.stepper.step(sim, t, &self.y, hs, &mut self.next);
+        let buffers = (&mut self.located, &mut self.trial);
+        if let Some(end) = drive_end_in_step(&mut self.stepper, sim, (t, h), &self.y, &self.next, buffers) {
+            let hs = end.sigma * h;
+            // The located state is the partial step of that size itself.
+            if end.state_located {
+                std::mem::swap(&mut self.next, &mut self.located);
+            } else {
+                self.stepper.step(sim, t, &self.y, hs, &mut self.next);
+            }
             self.t += hs;
             std::mem::swap(&mut self.y, &mut self.next);
-            self.end_drive(i, kind)?;
+            self.end_drive(end.rower, end.kind)?;
         } else {
             self.t += h;
             std::mem::swap(&mut self.y, &mut self.next);
