@@ -8,18 +8,19 @@ impl Sim<'_> {
     /// The rates that move while every rower is out of the water (all in
     /// her recovery or its tail), in the momentum form of the boat's
     /// equation: with `P = m_sys*·v_b + Σ m_r*·u̇_r`, (4.18) is
-    /// `Ṗ = −C1·v_b|v_b| + F_extra`. Returns `[Ṗ, v, Ẇ_drag]` at time `t`
-    /// and momentum `momentum`, and in `crew` each rower's
-    /// `m_r*·ü_r·(v_b − v_ref)`: her `Ẇ_crew` less the part that
+    /// `Ṗ = −C1·v_b|v_b| + F_extra`. Returns `[Ṗ, v, Ẇ_drag]` at time `t`,
+    /// momentum `momentum` and the rowers' `crew_momentum = Σ m_r*·u̇_r`
+    /// there, and in `crew` each rower's `m_r*·ü_r·(v_b − v_ref)` (her
+    /// accelerations `accel` at `t`): her `Ẇ_crew` less the part that
     /// [`Stepper::coast`] integrates exactly.
     #[inline]
-    pub(super) fn coast_rates(&self, t: f64, momentum: f64, v_ref: f64, crew: &mut [f64]) -> [f64; CREW] {
-        let v = (momentum - self.crew_momentum(t)) * self.inv_system_kg;
+    fn coast_rates(&self, t: f64, (momentum, crew_momentum): (f64, f64), accel: &[f64], v_ref: f64, crew: &mut [f64]) -> [f64; CREW] {
+        let v = (momentum - crew_momentum) * self.inv_system_kg;
         let extra = self.extra_force(t);
         let force = -self.crew.drag_c1 * v * v.abs() + extra;
         let drag = self.crew.drag_c1 * v * v * v.abs() - extra * v;
-        for (i, (p, w)) in self.prep.iter().zip(crew.iter_mut()).enumerate() {
-            *w = p.mass * self.com_rates_outside(i, t).1 * (v - v_ref);
+        for ((p, w), a) in self.prep.iter().zip(crew.iter_mut()).zip(accel) {
+            *w = p.mass * a * (v - v_ref);
         }
         [force, v, drag]
     }
@@ -42,32 +43,41 @@ impl Stepper {
     pub(super) fn coast(&mut self, sim: &Sim, t: f64, y: &[f64], h: f64, out: &mut [f64]) {
         out.copy_from_slice(y);
         let n = sim.prep.len();
-        // Each rower's u̇_r at the step's start in k1[4n..5n] (k1 is 3 + 9n
-        // long), and stage k's W_crew rates in k1[k·n..(k + 1)·n].
+        // Each rower's (u̇_r, ü_r) at the step's start, middle and end, each
+        // taken once, in time order (the anchor's sine is taken near its last
+        // phase): u̇ in k2[k·n + i], ü in k3[k·n + i] (both 3 + 9n long), and
+        // stage k's W_crew rates in k1[k·n..(k + 1)·n]. Why: the stages asked
+        // the cache for every rower three times each (a fifth of a coast).
+        let times = [t, t + 0.5 * h, t + h];
         for i in 0..n {
-            self.k1[4 * n + i] = sim.com_rates_outside(i, t).0;
+            for (k, &at) in times.iter().enumerate() {
+                (self.k2[k * n + i], self.k3[k * n + i]) = sim.com_rates_outside(i, at);
+            }
         }
-        let p0 = sim.crew.system_star_kg * y[0] + sim.crew_momentum(t);
+        let (velocity, accel) = (&self.k2, &self.k3);
+        let crew_momentum = |k: usize| sim.prep.iter().zip(&velocity[k * n..(k + 1) * n]).map(|(p, u)| p.mass * u).sum::<f64>();
+        let momenta = [crew_momentum(0), crew_momentum(1), crew_momentum(2)];
+        let p0 = sim.crew.system_star_kg * y[0] + momenta[0];
         let mut boat = [[0.0; CREW]; 4];
         for stage in 0..4 {
-            let (at, p) = match stage {
-                0 => (t, p0),
-                1 | 2 => (t + 0.5 * h, p0 + 0.5 * h * boat[stage - 1][0]),
-                _ => (t + h, p0 + h * boat[2][0]),
+            let (k, p) = match stage {
+                0 => (0, p0),
+                1 | 2 => (1, p0 + 0.5 * h * boat[stage - 1][0]),
+                _ => (2, p0 + h * boat[2][0]),
             };
-            boat[stage] = sim.coast_rates(at, p, y[0], &mut self.k1[stage * n..(stage + 1) * n]);
+            let crew = &mut self.k1[stage * n..(stage + 1) * n];
+            boat[stage] = sim.coast_rates(times[k], (p, momenta[k]), &accel[k * n..(k + 1) * n], y[0], crew);
         }
         let sixth = h / 6.0;
         let combine = |y: f64, k: [f64; 4]| y + sixth * (k[0] + 2.0 * (k[1] + k[2]) + k[3]);
         let p1 = combine(p0, [boat[0][0], boat[1][0], boat[2][0], boat[3][0]]);
-        out[0] = (p1 - sim.crew_momentum(t + h)) * sim.inv_system_kg;
+        out[0] = (p1 - momenta[2]) * sim.inv_system_kg;
         for m in 1..CREW {
             out[m] = combine(y[m], [boat[0][m], boat[1][m], boat[2][m], boat[3][m]]);
         }
         for (i, p) in sim.prep.iter().enumerate() {
             let o = CREW + PER * i + 5;
-            // u̇_r at t + h is cached (the last stage's).
-            let exact = p.mass * y[0] * (sim.com_rates_outside(i, t + h).0 - self.k1[4 * n + i]);
+            let exact = p.mass * y[0] * (velocity[2 * n + i] - velocity[i]);
             out[o] = combine(y[o] + exact, [self.k1[i], self.k1[n + i], self.k1[2 * n + i], self.k1[3 * n + i]]);
         }
     }

@@ -30,7 +30,7 @@ impl Sim<'_> {
         let blade = p.c2 * p.law.shape(slip, -v * sin);
         let angle_accel = (handle * p.inboard - blade * p.outboard) * p.inv_inertia;
         let s_accel = p.inboard * (cos * angle_accel - sin * omega * omega) * p.inv_travel;
-        let (_, u1, u2) = r.profile.com.eval(s);
+        let (u1, u2) = r.profile.com.rates(s);
         DriveRates { angle_accel, handle_n: handle, blade_n: blade, slip_mps: slip, com_accel: u2 * s_rate * s_rate + u1 * s_accel }
     }
 
@@ -132,7 +132,7 @@ impl Sim<'_> {
             let s_accel = p.inboard * (cos * accel - sin * omega * omega) * p.inv_travel;
             let dss_dw = p.inboard * (cos * da_dw - 2.0 * sin * omega) * p.inv_travel;
             let dss_dv = p.inboard * cos * da_dv * p.inv_travel;
-            let (_, u1, u2) = r.profile.com.eval(s);
+            let (u1, u2) = r.profile.com.rates(s);
             let com_accel = u2 * s_rate * s_rate + u1 * s_accel;
             let du_dw = 2.0 * u2 * s_rate * ds_dw + u1 * dss_dw;
             let du_dv = u1 * dss_dv;

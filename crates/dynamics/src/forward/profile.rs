@@ -175,26 +175,43 @@ impl UniformSpline {
     }
 
     /// `(S(s), S'(s), S''(s))`; `s` is clamped to `[0, 1]`.
-    // Always inlined: the forward simulation's drive asks for the
-    // derivatives alone at every evaluation, and inlined the value is not computed.
-    #[inline(always)]
+    #[inline]
     pub fn eval(&self, s: f64) -> (f64, f64, f64) {
-        // Indices through u32, as in `ForceCurve::at`.
-        let n = (self.coefficients.len() - 3) as u32;
-        let x = s.clamp(0.0, 1.0) * f64::from(n);
-        let j = (x as u32).min(n - 1);
-        let t = x - f64::from(j);
-        let c = &self.coefficients[j as usize..j as usize + 4];
-        let nf = f64::from(n);
+        let (c, t, _) = self.interval(s);
         let u = 1.0 - t;
         let t2 = t * t;
         let value =
             (c[0] * u * u * u + c[1] * (3.0 * t2 * t - 6.0 * t2 + 4.0) + c[2] * (-3.0 * t2 * t + 3.0 * t2 + 3.0 * t + 1.0) + c[3] * t2 * t)
                 / 6.0;
+        let (d1, d2) = self.rates(s);
+        (value - self.offset, d1, d2)
+    }
+
+    /// `(S'(s), S''(s))`: [`UniformSpline::eval`]'s last two values, the
+    /// same arithmetic. Why apart: the forward simulation's drive asks for
+    /// the derivatives alone at every evaluation, and the value's terms
+    /// were computed there although unused (a tenth of the right-hand side).
+    #[inline(always)]
+    pub fn rates(&self, s: f64) -> (f64, f64) {
+        let (c, t, nf) = self.interval(s);
+        let u = 1.0 - t;
+        let t2 = t * t;
         let d1 = (-c[0] * u * u + c[1] * (3.0 * t2 - 4.0 * t) + c[2] * (-3.0 * t2 + 2.0 * t + 1.0) + c[3] * t2) * 0.5 * nf;
         // n² exactly (n < 2²⁶).
         let d2 = (c[0] * u + c[1] * (3.0 * t - 2.0) + c[2] * (1.0 - 3.0 * t) + c[3] * t) * (nf * nf);
-        (value - self.offset, d1, d2)
+        (d1, d2)
+    }
+
+    /// The four coefficients of the interval of `s` (clamped to `[0, 1]`),
+    /// the position `t ∈ [0, 1]` in it and the number of intervals.
+    #[inline(always)]
+    fn interval(&self, s: f64) -> (&[f64], f64, f64) {
+        // Indices through u32, as in `ForceCurve::at`.
+        let n = (self.coefficients.len() - 3) as u32;
+        let x = s.clamp(0.0, 1.0) * f64::from(n);
+        let j = (x as u32).min(n - 1);
+        let t = x - f64::from(j);
+        (&self.coefficients[j as usize..j as usize + 4], t, f64::from(n))
     }
 }
 

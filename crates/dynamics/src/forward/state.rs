@@ -201,13 +201,6 @@ impl<'a> Sim<'a> {
         cell.set((t, velocity, accel));
         (velocity, accel)
     }
-
-    /// The rowers' momentum relative to the hull, `Σ m_r*·u̇_r` (N·s), at
-    /// time `t` while every rower is out of the water.
-    #[inline]
-    pub(super) fn crew_momentum(&self, t: f64) -> f64 {
-        self.prep.iter().enumerate().map(|(i, p)| p.mass * self.com_rates_outside(i, t).0).sum()
-    }
 }
 
 /// The drive position `s` of rower `i` at angle `θ`.
