@@ -1,8 +1,9 @@
-//! Mode Hydrodynamic (docs/model.md §8): one configuration of a double solved
-//! to its periodic steady state, and a 9⁴ grid of the double on 2 threads.
+//! Mode Hydrodynamic (docs/model.md §8): one configuration of a double and of
+//! a gate-only eight solved to its periodic steady state, and a 9⁴ grid of
+//! the double on 2 threads.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use rowdyn_benches::session_model;
+use rowdyn_benches::{eight_hydro_sweep, session_model};
 use rowdyn_calibration::{calibrate, CalibrationSettings};
 use rowdyn_dynamics::Seat;
 use rowdyn_rigging::{run_sweep, Axis, Grid, Mode, Param, RiggingChange, RiggingModel, RiggingOptions};
@@ -23,6 +24,15 @@ fn bench_hydro(c: &mut Criterion) {
                 .expect("hydrodynamic model")
         })
     });
+    // The shipped gate-only eight at 28 str/min, every inboard +1 cm, as
+    // `rowdyn sweep` prepares it (the `gates` bench's 3⁸ grid is of its
+    // 90-minute twin).
+    let eight = eight_hydro_sweep();
+    let eight_hydro = eight.rigging.hydro().expect("hydro");
+    let plus_1_cm = [RiggingChange { inboard_m: 0.01, ..RiggingChange::NONE }; 8];
+    let s = eight_hydro.summary(&plus_1_cm, None).expect("feasible");
+    eprintln!("one configuration of the eight: {} strokes simulated, {:.4} m/s", s.iterations, s.mean_speed_mps);
+    c.bench_function("hydro_one_configuration_eight", |b| b.iter(|| eight_hydro.summary(&plus_1_cm, None).expect("feasible")));
     let seat = |n| Seat::new(n).expect("a seat");
     let axis = |rower: usize, param: Param, span: f64| {
         Axis::new(seat(rower), param, (0..9).map(|k| -span + 2.0 * span * k as f64 / 8.0).collect())
