@@ -20,8 +20,8 @@
 //! (both ways), and the mean of the two out-of-sample skills is reported.
 
 use rowdyn_dynamics::{
-    rmse, skill, standard_deviation, CrewModel, KinematicFold, KinematicModel, KinematicParameters, KinematicReport, KinematicShape,
-    RowerMotion, KINEMATIC_PARAMETERS,
+    rmse, skill, standard_deviation, CrewModel, KinematicBasis, KinematicFold, KinematicModel, KinematicParameters, KinematicReport,
+    KinematicShape, RowerMotion, KINEMATIC_PARAMETERS,
 };
 use serde::{Deserialize, Serialize};
 
@@ -166,6 +166,21 @@ fn validate(settings: &KinematicSettings) -> Result<(), CalibrationError> {
 /// program clarabel cannot solve.
 pub fn fit_kinematic(model: &CrewModel, settings: &KinematicSettings) -> Result<KinematicFit, CalibrationError> {
     validate(settings)?;
+    fit_on_bases(model, &bases(model)?, settings)
+}
+
+/// Every rower's kinematic basis, built once for all the windows tried.
+fn bases(model: &CrewModel) -> Result<Vec<KinematicBasis>, CalibrationError> {
+    Ok((0..model.rowers.len()).map(|i| model.kinematic_basis_of(i)).collect::<Result<_, _>>()?)
+}
+
+/// Every rower's arm bend for the widening `window_s`.
+fn arms(bases: &[KinematicBasis], window_s: f64) -> Result<Vec<RowerMotion>, CalibrationError> {
+    Ok(bases.iter().map(|b| b.arms(window_s)).collect::<Result<_, _>>()?)
+}
+
+/// [`fit_kinematic`] on `model`'s bases (validated settings).
+fn fit_on_bases(model: &CrewModel, bases: &[KinematicBasis], settings: &KinematicSettings) -> Result<KinematicFit, CalibrationError> {
     let fixed = fixed_residual(model)?;
     let system = model.masses.system_star_kg;
     let n = model.rowers.len();
@@ -175,10 +190,10 @@ pub fn fit_kinematic(model: &CrewModel, settings: &KinematicSettings) -> Result<
     let mut iterations = 0u32;
     for &window in &settings.windows_s {
         // Per rower, the four basis motions' accelerations, weighted by m_r*/m_sys*.
+        let arms = arms(bases, window)?;
         let mut columns: Vec<Vec<f64>> = Vec::with_capacity(4 * n);
         for (i, mass) in model.masses.rower_star_kg.iter().enumerate() {
-            let basis = model.kinematic_basis(i, window)?;
-            for b in &basis {
+            for b in bases[i].columns(&arms[i]) {
                 columns.push(b.accel_mps2.iter().map(|a| mass / system * a).collect());
             }
         }
@@ -211,7 +226,7 @@ pub fn fit_kinematic(model: &CrewModel, settings: &KinematicSettings) -> Result<
             }
         }
         let parameters = KinematicParameters { window_s: window, rowers: amplitudes.into_iter().map(KinematicShape::from_array).collect() };
-        let rmse_mps2 = score(model, &parameters)?;
+        let rmse_mps2 = score_on(model, bases, &arms, &parameters)?;
         if best.as_ref().is_none_or(|b| rmse_mps2 < b.rmse_mps2) {
             let on_bounds = used
                 .iter()
@@ -245,6 +260,21 @@ pub fn fit_kinematic(model: &CrewModel, settings: &KinematicSettings) -> Result<
 /// Parameters for another crew, a low-pass that cannot be designed.
 pub fn score(model: &CrewModel, parameters: &KinematicParameters) -> Result<f64, CalibrationError> {
     let motions = (0..model.rowers.len()).map(|i| model.kinematic_motion_with(i, parameters)).collect::<Result<Vec<RowerMotion>, _>>()?;
+    Ok(rmse(model.measured_boat_accel(), &model.boat_accel_m_sys(&motions)))
+}
+
+/// [`score`] on `model`'s bases with the arm bends `arms` of `parameters`' window.
+fn score_on(
+    model: &CrewModel,
+    bases: &[KinematicBasis],
+    arms: &[RowerMotion],
+    parameters: &KinematicParameters,
+) -> Result<f64, CalibrationError> {
+    if parameters.rowers.len() != bases.len() {
+        // Parameters of another crew: `score` names the mismatch.
+        return score(model, parameters);
+    }
+    let motions: Vec<RowerMotion> = bases.iter().zip(arms).zip(&parameters.rowers).map(|((b, a), shape)| b.motion(*shape, a)).collect();
     Ok(rmse(model.measured_boat_accel(), &model.boat_accel_m_sys(&motions)))
 }
 
@@ -283,10 +313,13 @@ pub fn cross_validate_kinematic(model: &CrewModel, settings: &KinematicSettings)
         Ok(model.resampled(stroke)?)
     };
     let models = [half_model(&a)?, half_model(&b)?];
+    validate(settings)?;
+    let model_bases = [bases(&models[0])?, bases(&models[1])?];
     let mut folds = Vec::with_capacity(2);
     for (fit_on, score_on) in [(0usize, 1usize), (1, 0)] {
-        let fit = fit_kinematic(&models[fit_on], settings)?;
-        let rmse_mps2 = score(&models[score_on], &fit.parameters)?;
+        let fit = fit_on_bases(&models[fit_on], &model_bases[fit_on], settings)?;
+        let scored = &model_bases[score_on];
+        let rmse_mps2 = self::score_on(&models[score_on], scored, &arms(scored, fit.parameters.window_s)?, &fit.parameters)?;
         folds.push(KinematicFold {
             fit_strokes: [&a, &b][fit_on].len(),
             score_strokes: [&a, &b][score_on].len(),

@@ -31,7 +31,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{periodic_lowpass, DynamicsError, RowerMotion};
+use rowdyn_signal::{Butterworth, FilterKind};
+
+use crate::{motion::periodic_lowpass_with, DynamicsError, RowerMotion};
 
 /// Cut-off of the low-pass applied to the kinematic centre of mass (Hz),
 /// as in the thesis' `handle` method (A.6).
@@ -143,12 +145,64 @@ impl KinematicParameters {
     }
 }
 
-impl KinematicShape {
-    /// The motion these amplitudes make of the four basis motions of
-    /// `kinematic_basis`.
-    pub(crate) fn motion(self, basis: &[RowerMotion; 4]) -> RowerMotion {
-        let a = self.to_array();
-        RowerMotion::combine(&[(a[0], &basis[0]), (a[1], &basis[1]), (a[2], &basis[2]), (a[3], &basis[3])])
+/// A rower's kinematic basis, with what does not depend on the back-arms
+/// window computed once: the handle path and the two Bernstein bends,
+/// low-passed (module docs). The fit tries several windows on the same
+/// stroke, so only the arm bend is built again for each
+/// ([`KinematicBasis::arms`]).
+#[derive(Debug, Clone)]
+pub struct KinematicBasis {
+    /// The motions for unit `share`, `early` and `late`.
+    handle: [RowerMotion; 3],
+    angle_rad: Vec<f64>,
+    dt: f64,
+    samples: usize,
+    lowpass: Butterworth,
+}
+
+impl KinematicBasis {
+    /// The basis of a rower with handle path `handle_position_m` and gate
+    /// angle `angle_rad` (`samples` samples `dt` apart).
+    ///
+    /// # Errors
+    /// A low-pass that cannot be designed at this sample rate.
+    pub(crate) fn new(handle_position_m: &[f64], angle_rad: &[f64], dt: f64, samples: usize) -> Result<KinematicBasis, DynamicsError> {
+        let h0 = handle_position_m.first().copied().unwrap_or(0.0);
+        let path: Vec<f64> = handle_position_m.iter().map(|u| u - h0).collect();
+        let (lo, hi) = path.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+        let travel = (hi - lo).max(0.0);
+        let s: Vec<f64> = path.iter().map(|h| if travel > 0.0 { ((h - lo) / travel).clamp(0.0, 1.0) } else { 0.0 }).collect();
+        let early: Vec<f64> = s.iter().map(|s| travel * 3.0 * s * (1.0 - s) * (1.0 - s)).collect();
+        let late: Vec<f64> = s.iter().map(|s| travel * 3.0 * s * s * (1.0 - s)).collect();
+        let lowpass = Butterworth::design(4, KINEMATIC_LOWPASS_HZ, 1.0 / dt, FilterKind::LowPass)?;
+        let motion = |x: &[f64]| -> Result<RowerMotion, DynamicsError> {
+            Ok(RowerMotion::from_periodic_position(&periodic_lowpass_with(&lowpass, x)?, dt))
+        };
+        let handle = [motion(&path)?, motion(&early)?, motion(&late)?];
+        Ok(KinematicBasis { handle, angle_rad: angle_rad.to_vec(), dt, samples, lowpass })
+    }
+
+    /// The motion for a unit `arms_m` with the back-arms widening `window_s`, low-passed.
+    ///
+    /// # Errors
+    /// A signal too short to filter.
+    pub fn arms(&self, window_s: f64) -> Result<RowerMotion, DynamicsError> {
+        let bend: Vec<f64> = back_arms_window(&self.angle_rad, self.dt, window_s, self.samples).iter().map(|w| -w).collect();
+        Ok(RowerMotion::from_periodic_position(&periodic_lowpass_with(&self.lowpass, &bend)?, self.dt))
+    }
+
+    /// The four basis motions in the order of [`KINEMATIC_PARAMETERS`], with
+    /// `arms` from [`KinematicBasis::arms`].
+    pub fn columns<'a>(&'a self, arms: &'a RowerMotion) -> [&'a RowerMotion; 4] {
+        [&self.handle[0], &self.handle[1], &self.handle[2], arms]
+    }
+
+    /// The motion of `shape` on this basis with the arm bend `arms`, as
+    /// [`crate::CrewModel::kinematic_motion_with`] gives it.
+    pub fn motion(&self, shape: KinematicShape, arms: &RowerMotion) -> RowerMotion {
+        let a = shape.to_array();
+        let [b0, b1, b2, b3] = self.columns(arms);
+        RowerMotion::combine(&[(a[0], b0), (a[1], b1), (a[2], b2), (a[3], b3)])
     }
 }
 
@@ -166,21 +220,10 @@ pub(crate) fn kinematic_basis(
     samples: usize,
     window_s: f64,
 ) -> Result<[RowerMotion; 4], DynamicsError> {
-    let m = samples;
-    let h0 = handle_position_m.first().copied().unwrap_or(0.0);
-    let path: Vec<f64> = handle_position_m.iter().map(|u| u - h0).collect();
-    let (lo, hi) = path.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
-    let travel = (hi - lo).max(0.0);
-    let s: Vec<f64> = path.iter().map(|h| if travel > 0.0 { ((h - lo) / travel).clamp(0.0, 1.0) } else { 0.0 }).collect();
-    let early: Vec<f64> = s.iter().map(|s| travel * 3.0 * s * (1.0 - s) * (1.0 - s)).collect();
-    let late: Vec<f64> = s.iter().map(|s| travel * 3.0 * s * s * (1.0 - s)).collect();
-    let arms = back_arms_window(angle_rad, dt, window_s, m);
-    let fs = 1.0 / dt;
-    let motion = |x: &[f64]| -> Result<RowerMotion, DynamicsError> {
-        Ok(RowerMotion::from_periodic_position(&periodic_lowpass(x, fs, KINEMATIC_LOWPASS_HZ)?, dt))
-    };
-    let bend: Vec<f64> = arms.iter().map(|w| -w).collect();
-    Ok([motion(&path)?, motion(&early)?, motion(&late)?, motion(&bend)?])
+    let basis = KinematicBasis::new(handle_position_m, angle_rad, dt, samples)?;
+    let arms = basis.arms(window_s)?;
+    let [path, early, late] = basis.handle;
+    Ok([path, early, late, arms])
 }
 
 /// `w(t)` of the module docs: `(1 − cos 2πf)/2` across the samples where

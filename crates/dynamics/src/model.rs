@@ -4,7 +4,7 @@
 use rowdyn_signal::{periodic_cumulative_trapezoid, periodic_derivative, periodic_second_derivative, Channel, Seat};
 use serde::{Deserialize, Serialize};
 
-use crate::kinematic::kinematic_basis;
+use crate::kinematic::{kinematic_basis, KinematicBasis};
 use crate::method::{BoatAccelMethod, Method, RowerMotionMethod, Variant};
 use crate::oar::{handle_position_m, OarForces, OarState};
 use crate::{
@@ -696,6 +696,17 @@ impl CrewModel {
     /// Parameters for another crew, or a low-pass that cannot be designed.
     pub fn kinematic_motion_with(&self, rower: usize, params: &KinematicParameters) -> Result<RowerMotion, DynamicsError> {
         let shape = params.shape_of(rower, self.rowers.len())?;
-        Ok(shape.motion(&self.kinematic_basis(rower, params.window_s)?))
+        let basis = self.kinematic_basis_of(rower)?;
+        Ok(basis.motion(shape, &basis.arms(params.window_s)?))
+    }
+
+    /// The kinematic basis of the rower at `rower` (index), built once for
+    /// every back-arms window the caller tries ([`KinematicBasis::arms`]).
+    ///
+    /// # Errors
+    /// A low-pass that cannot be designed at this sample rate.
+    pub fn kinematic_basis_of(&self, rower: usize) -> Result<KinematicBasis, DynamicsError> {
+        let kinetics = &self.rowers[rower];
+        KinematicBasis::new(&kinetics.handle_position_m, &kinetics.angle_rad, self.dt_s(), self.samples())
     }
 }

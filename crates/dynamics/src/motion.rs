@@ -147,8 +147,16 @@ pub fn rmse(a: &[f64], b: &[f64]) -> f64 {
 /// # Errors
 /// A filter that cannot be designed (cut-off at or above Nyquist) or a signal too short to filter.
 pub fn periodic_lowpass(x: &[f64], sample_rate_hz: f64, cutoff_hz: f64) -> Result<Vec<f64>, DynamicsError> {
-    let m = x.len();
     let filter = Butterworth::design(4, cutoff_hz, sample_rate_hz, FilterKind::LowPass)?;
+    periodic_lowpass_with(&filter, x)
+}
+
+/// [`periodic_lowpass`] with a filter designed once by the caller.
+///
+/// # Errors
+/// A signal too short to filter.
+pub(crate) fn periodic_lowpass_with(filter: &Butterworth, x: &[f64]) -> Result<Vec<f64>, DynamicsError> {
+    let m = x.len();
     let tiled: Vec<f64> = x.iter().chain(x).chain(x).copied().collect();
     let smoothed = filter.filtfilt(&tiled)?;
     Ok(smoothed[m..2 * m].to_vec())
