@@ -21,10 +21,11 @@
 
 use rowdyn_dynamics::{
     rmse, skill, standard_deviation, CrewModel, KinematicBasis, KinematicFold, KinematicModel, KinematicParameters, KinematicReport,
-    KinematicShape, RowerMotion, KINEMATIC_PARAMETERS,
+    KinematicShape, KinematicSolver, RowerMotion, KINEMATIC_PARAMETERS,
 };
 use serde::{Deserialize, Serialize};
 
+use crate::active_set::active_set_least_squares;
 use crate::{bounded_least_squares, CalibrationError, Interval, SolverSettings};
 
 /// Whether the crew shares one set of amplitudes.
@@ -93,6 +94,9 @@ pub struct KinematicSettings {
     pub solver: SolverSettings,
     /// Fewest kept strokes in each half of the cross-validation (default 3).
     pub min_fold_strokes: usize,
+    /// clarabel (default) or the exact active-set method.
+    #[serde(default)]
+    pub method: KinematicSolver,
 }
 
 impl Default for KinematicSettings {
@@ -103,6 +107,7 @@ impl Default for KinematicSettings {
             bounds: KinematicBounds::default(),
             solver: SolverSettings::default(),
             min_fold_strokes: 3,
+            method: KinematicSolver::Clarabel,
         }
     }
 }
@@ -122,6 +127,9 @@ pub struct KinematicFit {
     pub programs: usize,
     /// clarabel iterations over all programs.
     pub iterations: u32,
+    /// With [`KinematicSolver::ActiveSet`]: its least-squares solves over
+    /// all programs, and the programs it left to clarabel.
+    pub active_set: Option<(u32, usize)>,
 }
 
 /// What does not change with the amplitudes: `ẍ_meas − (ΣF_blade,X − F_drag − F_air)/m_sys*`.
@@ -188,6 +196,10 @@ fn fit_on_bases(model: &CrewModel, bases: &[KinematicBasis], settings: &Kinemati
     let measured_sd = standard_deviation(model.measured_boat_accel());
     let mut best: Option<KinematicFit> = None;
     let mut iterations = 0u32;
+    let mut active_set = (0u32, 0usize);
+    // The previous window's amplitudes per column: the active set's warm start.
+    let mut previous: Option<Vec<f64>> = None;
+    let mut scores = Vec::with_capacity(settings.windows_s.len());
     for &window in &settings.windows_s {
         // Per rower, the four basis motions' accelerations, weighted by m_r*/m_sys*.
         let arms = arms(bases, window)?;
@@ -217,8 +229,28 @@ fn fit_on_bases(model: &CrewModel, bases: &[KinematicBasis], settings: &Kinemati
         let used: Vec<usize> = (0..columns.len()).filter(|c| moving[*c]).collect();
         let kept_columns: Vec<Vec<f64>> = used.iter().map(|c| columns[*c].clone()).collect();
         let kept_bounds: Vec<Interval> = used.iter().map(|c| bounds[owners[*c][0].1]).collect();
-        let (x, report) = bounded_least_squares(&kept_columns, &fixed, &kept_bounds, &settings.solver)?;
-        iterations += report.iterations;
+        let exact = match settings.method {
+            KinematicSolver::ActiveSet => {
+                let start: Option<Vec<f64>> = previous.as_ref().map(|p| used.iter().map(|c| p[*c]).collect());
+                active_set_least_squares(&kept_columns, &fixed, &kept_bounds, start.as_deref())
+            }
+            KinematicSolver::Clarabel => None,
+        };
+        let x = match exact {
+            Some(solution) => {
+                active_set.0 += solution.steps;
+                solution.x
+            }
+            None => {
+                let (x, report) = bounded_least_squares(&kept_columns, &fixed, &kept_bounds, &settings.solver)?;
+                iterations += report.iterations;
+                active_set.1 += usize::from(settings.method == KinematicSolver::ActiveSet);
+                x
+            }
+        };
+        let mut all = vec![0.0; columns.len()];
+        used.iter().zip(&x).for_each(|(c, v)| all[*c] = *v);
+        previous = Some(all);
         let mut amplitudes = vec![[0.0f64; 4]; n];
         for (value, c) in x.iter().zip(&used) {
             for (i, j) in &owners[*c] {
@@ -227,6 +259,7 @@ fn fit_on_bases(model: &CrewModel, bases: &[KinematicBasis], settings: &Kinemati
         }
         let parameters = KinematicParameters { window_s: window, rowers: amplitudes.into_iter().map(KinematicShape::from_array).collect() };
         let rmse_mps2 = score_on(model, bases, &arms, &parameters)?;
+        scores.push(rmse_mps2);
         if best.as_ref().is_none_or(|b| rmse_mps2 < b.rmse_mps2) {
             let on_bounds = used
                 .iter()
@@ -240,8 +273,15 @@ fn fit_on_bases(model: &CrewModel, bases: &[KinematicBasis], settings: &Kinemati
                     }
                 })
                 .collect();
-            best =
-                Some(KinematicFit { parameters, rmse_mps2, skill: skill(rmse_mps2, measured_sd), on_bounds, programs: 0, iterations: 0 });
+            best = Some(KinematicFit {
+                parameters,
+                rmse_mps2,
+                skill: skill(rmse_mps2, measured_sd),
+                on_bounds,
+                programs: 0,
+                iterations: 0,
+                active_set: None,
+            });
         }
     }
     let mut fit = best.ok_or_else(|| CalibrationError::InvalidSetting {
@@ -249,10 +289,26 @@ fn fit_on_bases(model: &CrewModel, bases: &[KinematicBasis], settings: &Kinemati
         value: "[]".to_owned(),
         limit: "at least one window".to_owned(),
     })?;
+    if settings.method == KinematicSolver::ActiveSet && undecided(&scores, fit.rmse_mps2) {
+        return fit_on_bases(model, bases, &KinematicSettings { method: KinematicSolver::Clarabel, ..settings.clone() });
+    }
     fit.programs = settings.windows_s.len();
     fit.iterations = iterations;
+    fit.active_set = (settings.method == KinematicSolver::ActiveSet).then_some(active_set);
     Ok(fit)
 }
+
+/// Whether a second window scores within [`WINDOW_TIE`] of the best: then
+/// the windows differ by less than clarabel's tolerance (e.g. an arm
+/// amplitude of 0, which no window changes), the exact solver cannot
+/// reproduce the choice clarabel's rounding makes, and the fit is left to
+/// clarabel so that every output shows the same window.
+fn undecided(scores: &[f64], best: f64) -> bool {
+    scores.iter().filter(|s| (**s - best).abs() <= WINDOW_TIE * best.abs()).count() > 1
+}
+
+/// Relative RMSE difference below which two windows count as tied.
+const WINDOW_TIE: f64 = 1e-8;
 
 /// The `m_sys` RMSE of `model` with the kinematic motion of `parameters` (m/s²).
 ///
@@ -340,6 +396,7 @@ pub fn cross_validate_kinematic(model: &CrewModel, settings: &KinematicSettings)
 pub fn kinematic_model(model: &CrewModel, settings: &KinematicSettings) -> Result<KinematicModel, CalibrationError> {
     let fit = fit_kinematic(model, settings)?;
     let (folds, cross_validated_skill, cross_validation_skipped) = cross_validate_kinematic(model, settings)?;
+    let solver = solver_summary(&fit);
     Ok(KinematicModel {
         report: KinematicReport {
             sharing: settings.sharing.name().to_owned(),
@@ -349,8 +406,20 @@ pub fn kinematic_model(model: &CrewModel, settings: &KinematicSettings) -> Resul
             cross_validation_skipped,
             on_bounds: fit.on_bounds,
             windows_tried_s: settings.windows_s.clone(),
-            solver: format!("clarabel bounded least squares, {} programs, {} iterations", fit.programs, fit.iterations),
+            solver,
         },
         parameters: fit.parameters,
     })
+}
+
+/// How the fit's programs were solved, for the report.
+fn solver_summary(fit: &KinematicFit) -> String {
+    match fit.active_set {
+        None => format!("clarabel bounded least squares, {} programs, {} iterations", fit.programs, fit.iterations),
+        Some((steps, 0)) => format!("exact active-set bounded least squares, {} programs, {steps} solves", fit.programs),
+        Some((steps, by_clarabel)) => format!(
+            "exact active-set bounded least squares, {} programs, {steps} solves; {by_clarabel} by clarabel, {} iterations",
+            fit.programs, fit.iterations
+        ),
+    }
 }

@@ -82,6 +82,7 @@
 
 #![deny(missing_docs)]
 
+mod active_set;
 mod affine;
 mod blade;
 mod blade_bounds;

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use rowdyn::dynamics::AnalysisOptions;
+use rowdyn::dynamics::{AnalysisOptions, KinematicSolver};
 use rowdyn::{OpenOptions, Session};
 
 use crate::output::{say_lines, text_width, write_json};
@@ -46,7 +46,17 @@ pub struct AnalyzeArgs {
 
 /// Runs `analyze`.
 pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
-    let options = AnalysisOptions { variant: args.variant.into(), correction: None, coach: crate::checks::coach(args.slip_threshold_n) };
+    // The text summary shows the kinematic fit to three digits, not its
+    // solver's iterations: the exact active-set method gives the same
+    // optimum in a fraction of clarabel's time. JSON and figures keep
+    // clarabel, whose iteration count the JSON reports.
+    let kinematic_solver = if args.json.is_none() && args.plots.is_none() { KinematicSolver::ActiveSet } else { KinematicSolver::Clarabel };
+    let options = AnalysisOptions {
+        variant: args.variant.into(),
+        correction: None,
+        coach: crate::checks::coach(args.slip_threshold_n),
+        kinematic_solver,
+    };
     let open = OpenOptions { piece: args.piece, whole_recording: args.segments, bad_data: crate::checks::bad_data(args.drop_bad_strokes) };
     let session = Session::open(&args.session, &open)?;
     crate::checks::outputs_are_not_inputs(&session, &[("--json", args.json.as_deref())])?;

@@ -19,6 +19,9 @@ pub struct AnalysisOptions {
     /// How the coach's table of the same strokes is measured
     /// ([`crate::coach_table`]; the facade's analysis report carries it).
     pub coach: crate::CoachSettings,
+    /// How the kinematic rower model is fitted where the model carries none
+    /// (the facade fits it; default clarabel).
+    pub kinematic_solver: crate::KinematicSolver,
 }
 
 /// The strokes found.

@@ -72,6 +72,20 @@ impl KinematicShape {
     }
 }
 
+/// How the kinematic fit solves its bounded least-squares programs
+/// (docs/model.md §6.3). Both find the same optimum, to clarabel's tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum KinematicSolver {
+    /// clarabel's interior-point method (default): what `analyze --json`
+    /// reports, with its iteration count.
+    #[default]
+    Clarabel,
+    /// An exact active-set method warm-started from the previous window,
+    /// clarabel where it gives up (rank-deficient columns): the text
+    /// summary, which shows the fit but not the solver's iterations.
+    ActiveSet,
+}
+
 /// The widening of the back-arms window in the thesis' `handle` method (s).
 pub const THESIS_WINDOW_S: f64 = 0.15;
 

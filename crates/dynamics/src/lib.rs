@@ -105,8 +105,8 @@ pub use forward::{
 };
 pub use gate_frame::{GateForceYConvention, GateFrameCheck, GateLean, SideCheck, DRIVE_FORCE_SHARE, MIN_CORRELATION};
 pub use kinematic::{
-    KinematicBasis, KinematicFold, KinematicModel, KinematicParameters, KinematicReport, KinematicShape, KINEMATIC_LOWPASS_HZ,
-    KINEMATIC_PARAMETERS, THESIS_WINDOW_S,
+    KinematicBasis, KinematicFold, KinematicModel, KinematicParameters, KinematicReport, KinematicShape, KinematicSolver,
+    KINEMATIC_LOWPASS_HZ, KINEMATIC_PARAMETERS, THESIS_WINDOW_S,
 };
 pub use lineup::{binomial, closest_lineups, Candidate, LineUp, LineUpSearch, LineUps, EXHAUSTIVE_LIMIT};
 pub use mass::Masses;

@@ -133,7 +133,12 @@ impl PySession {
     /// --segments --json`): an export's pieces, else steady-pace segments.
     #[pyo3(signature = (variant = "measured", slip_threshold_n = None))]
     fn segments<'py>(&self, py: Python<'py>, variant: &str, slip_threshold_n: Option<f64>) -> PyResult<Bound<'py, PyAny>> {
-        let options = AnalysisOptions { variant: parse_variant(variant)?, correction: None, coach: CoachSettings { slip_threshold_n } };
+        let options = AnalysisOptions {
+            variant: parse_variant(variant)?,
+            correction: None,
+            coach: CoachSettings { slip_threshold_n },
+            ..AnalysisOptions::default()
+        };
         let whole = heavy(py, || self.whole())?;
         let json = heavy(py, move || json_value(&whole.segments(&options).py()?))?;
         to_python(py, &json)
@@ -250,7 +255,8 @@ impl PySession {
             let model = CrewModel { correction_profile: profile, ..session.model().py()?.clone() };
             // The command line's JSON, through the same structs and guard.
             let coach = CoachSettings { slip_threshold_n };
-            let report = session.analyse_model(&model, &AnalysisOptions { variant, correction, coach }).py()?;
+            let report =
+                session.analyse_model(&model, &AnalysisOptions { variant, correction, coach, ..AnalysisOptions::default() }).py()?;
             let json = json_value(&report)?;
             let summary = summary_text(&rowdyn::text::analysis_summary(session.name(), &report, Some(rowdyn::text::TEXT_WIDTH)));
             Ok((model, report.analysis, json, summary))

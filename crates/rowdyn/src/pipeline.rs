@@ -35,13 +35,15 @@ pub fn model_with(session: &Loaded, settings: &ProcessSettings) -> Result<CrewMo
 /// Methods that lack a channel are reported as skipped.
 ///
 /// The `kinematic` rower model is fitted here first (with the default
-/// [`KinematicSettings`], crew-shared, cross-validated) unless `model`
+/// [`KinematicSettings`], crew-shared, cross-validated, by the solver of
+/// `options.kinematic_solver`) unless `model`
 /// already carries one; a fit that fails is reported in its place.
 pub fn analyse(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
     if model.kinematic.is_some() {
         return Analysis::run(model, options);
     }
-    match kinematic_model(model, &KinematicSettings::default()) {
+    let settings = KinematicSettings { method: options.kinematic_solver, ..KinematicSettings::default() };
+    match kinematic_model(model, &settings) {
         Ok(kinematic) => {
             let fitted = CrewModel { kinematic: Some(kinematic), ..model.clone() };
             Analysis::run(&fitted, options)

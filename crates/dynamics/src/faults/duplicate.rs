@@ -33,6 +33,14 @@ pub fn long_enough(recording: &Recording) -> bool {
     n >= MIN_RECORDING_SAMPLES && recording.sample_rate_hz > 0.0 && n as f64 / recording.sample_rate_hz >= MIN_RECORDING_S
 }
 
+/// A cheap fingerprint of the samples' bits (a multiply–rotate mix, one
+/// step a sample): equal channels have equal fingerprints, and a collision
+/// only costs the comparison of the group's values that follows.
+fn fingerprint(values: &[f64]) -> u64 {
+    const K: u64 = 0x9E37_79B9_7F4A_7C15;
+    values.iter().fold(values.len() as u64, |h, v| (h.rotate_left(5) ^ v.to_bits()).wrapping_mul(K))
+}
+
 /// Every pair of used channels of `crew` that hold the same values; none
 /// for a recording too short to tell ([`long_enough`]).
 pub fn duplicated_channels(crew: &Crew, recording: &Recording) -> Vec<SensorFault> {
@@ -44,7 +52,7 @@ pub fn duplicated_channels(crew: &Crew, recording: &Recording) -> Vec<SensorFaul
         let Some(values) = recording.get(&channel) else { continue };
         let mut hasher = std::collections::hash_map::DefaultHasher::new();
         format!("{:?}", channel.quantity()).hash(&mut hasher);
-        values.iter().for_each(|v| v.to_bits().hash(&mut hasher));
+        fingerprint(values).hash(&mut hasher);
         groups.entry(hasher.finish()).or_default().push(channel);
     }
     let mut faults = Vec::new();
