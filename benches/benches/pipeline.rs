@@ -14,14 +14,24 @@ use rowdyn_twin::Twin;
 
 /// Writes the double-scull twin with `duration_s` into a temp folder; returns the manifest.
 fn write_double(duration_s: f64, tag: &str) -> (PathBuf, usize) {
-    let mut spec = twin_spec("lw2x_32.ron");
+    let (manifest, rows, _) = write_twin("lw2x_32.ron", duration_s, tag);
+    (manifest, rows)
+}
+
+/// Writes the fixture twin `spec` with `duration_s` into a temp folder;
+/// returns the manifest, the data rows and the CSV's columns (its header's).
+fn write_twin(spec: &str, duration_s: f64, tag: &str) -> (PathBuf, usize, usize) {
+    let mut spec = twin_spec(spec);
     spec.duration_s = duration_s;
     spec.name = format!("bench_{tag}");
     let dir = std::env::temp_dir().join(format!("rowdyn-bench-{tag}-{}", std::process::id()));
     let twin = Twin::new(spec).expect("twin");
     let manifest = twin.write_session(&dir).expect("write session");
-    let rows = (duration_s * 50.0).round() as usize;
-    (manifest, rows)
+    let session = Session::load(&manifest).expect("session");
+    let csv = std::fs::read_to_string(&session.data_path).expect("the twin's CSV");
+    let columns = csv.lines().next().map_or(0, |header| header.split(',').count());
+    let rows = csv.lines().skip(1).filter(|l| !l.trim().is_empty()).count();
+    (manifest, rows, columns)
 }
 
 fn signal_chain(manifest: &Path) -> CrewStroke {
@@ -29,13 +39,13 @@ fn signal_chain(manifest: &Path) -> CrewStroke {
     CrewStroke::from_recording(&session.crew, &session.recording, &ProcessSettings::default()).expect("strokes")
 }
 
+/// Parse → screen → filter → strokes → average; throughput in cells, the
+/// CSV's rows × columns: a 40 s double and a 90-minute eight.
 fn bench_signal_chain(c: &mut Criterion) {
     let mut group = c.benchmark_group("signal_chain");
-    // 19 data columns are read of the double's CSV (time + 18 channels).
-    let columns = 19u64;
-    for (duration, tag) in [(40.0, "40s"), (5400.0, "90min")] {
-        let (manifest, rows) = write_double(duration, tag);
-        group.throughput(Throughput::Elements(rows as u64 * columns));
+    for (spec, duration, tag) in [("lw2x_32.ron", 40.0, "40s"), ("m8+_36.ron", 5400.0, "90min_eight")] {
+        let (manifest, rows, columns) = write_twin(spec, duration, tag);
+        group.throughput(Throughput::Elements((rows * columns) as u64));
         if duration > 1000.0 {
             group.sample_size(10);
         }

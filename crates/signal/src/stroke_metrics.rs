@@ -62,12 +62,26 @@ pub fn gate_strokes(angle: &[f64], time_s: &[f64], strokes: &[Stroke]) -> Vec<Op
     let n = angle.len().min(time_s.len());
     let dt = if n >= 2 { (time_s[n - 1] - time_s[0]) / (n - 1) as f64 } else { 1.0 };
     let w = (EXTREMUM_HALF_WINDOW_S / dt).round().max(1.0) as usize;
+    // Consecutive strokes share a catch (one's next catch is the next one's
+    // catch, searched over the same reach when they are as long): the last
+    // search is kept, so each catch is refined once.
+    let mut last: Option<((usize, usize), Option<Vertex>)> = None;
+    let mut catch_near = |around: usize, reach: usize| -> Option<Vertex> {
+        if let Some((key, found)) = last {
+            if key == (around, reach) {
+                return found;
+            }
+        }
+        let found = extremum_near(angle, n, around, reach, Extremum::Min, w);
+        last = Some(((around, reach), found));
+        found
+    };
     strokes
         .iter()
         .map(|s| {
             let quarter = s.samples() / 4;
-            let catch = extremum_near(angle, n, s.catch, quarter, Extremum::Min, w)?;
-            let next = extremum_near(angle, n, s.next_catch, quarter, Extremum::Min, w)?;
+            let catch = catch_near(s.catch, quarter)?;
+            let next = catch_near(s.next_catch, quarter)?;
             let (c, n_c) = (catch.index, next.index);
             if n_c <= c + 2 {
                 return None;
