@@ -1,10 +1,10 @@
 //! `rowdyn sweep SWEEP.ron`: a rigging grid, evaluated in parallel, streamed to CSV.
 
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, IsTerminal, Write};
 use std::path::PathBuf;
 
 use anyhow::Context;
-use rowdyn::rigging::{Mode, RiggingError, SweepProgress};
+use rowdyn::rigging::{CsvColumns, Mode, RiggingError, SweepProgress, SweepSummary};
 use rowdyn::PreparedSweep;
 
 use crate::output::{note_lines, write_json, AtomicFile, UsageError};
@@ -15,9 +15,15 @@ use crate::report::write_figures;
 pub struct SweepArgs {
     /// The sweep file (RON, docs/formats.md).
     sweep: PathBuf,
-    /// Write the table here (default: standard output).
+    /// Write the table here (default: standard output); a name ending in
+    /// `.parquet` writes Parquet (see --format).
     #[arg(long, value_name = "FILE.csv")]
     out: Option<PathBuf>,
+    /// The table's format: `csv` (text at the model's precision) or
+    /// `parquet` (binary, full f64 precision); default: by --out's
+    /// extension, else csv.
+    #[arg(long, value_name = "FORMAT", value_enum, conflicts_with = "optimise")]
+    format: Option<TableFormat>,
     /// Write a JSON summary to FILE (`-` = stdout).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
@@ -60,6 +66,23 @@ pub struct SweepArgs {
 fn parse_mode(name: &str) -> Result<Mode, String> {
     const MODES: [Mode; 4] = [Mode::Hydrodynamic, Mode::ForceConstrained, Mode::PowerConstrained, Mode::PeriodicDrag];
     MODES.into_iter().find(|m| m.name() == name).ok_or_else(|| format!("one of {}", MODES.map(Mode::name).join(", ")))
+}
+
+/// The format of the sweep table (`--format`, or `--out`'s extension).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TableFormat {
+    /// Comma-separated text, numbers at the model's precision.
+    Csv,
+    /// Apache Parquet, numbers at full `f64` precision.
+    Parquet,
+}
+
+impl TableFormat {
+    /// `--format`, else `.parquet` on `--out` (any case), else CSV.
+    fn of(format: Option<TableFormat>, out: Option<&std::path::Path>) -> TableFormat {
+        let by_name = out.and_then(|p| p.extension()).is_some_and(|e| e.eq_ignore_ascii_case("parquet"));
+        format.unwrap_or(if by_name { TableFormat::Parquet } else { TableFormat::Csv })
+    }
 }
 
 /// What `--plots` draws: heat maps over two axes, or a one-axis sweep's line.
@@ -132,25 +155,10 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     };
     let on_rows = |done: u64| bar.set_position(done);
     let progress = SweepProgress { tables: &on_tables, rows: &on_rows };
-    let summary = match &args.out {
-        Some(path) => {
-            let mut out = AtomicFile::create(path)?;
-            let summary = prepared
-                .run_observed(&columns, threads, out.writer(), &progress)
-                .with_context(|| format!("{}: writing the sweep table", path.display()))?;
-            out.commit()?;
-            summary
-        }
-        None => {
-            let stdout = std::io::stdout();
-            let mut writer = BufWriter::with_capacity(1 << 20, stdout.lock());
-            match prepared.run_observed(&columns, threads, &mut writer, &progress).and_then(|s| Ok(writer.flush().map(|()| s)?)) {
-                Ok(summary) => summary,
-                // `rowdyn sweep … | head`: the reader has all it wants.
-                Err(RiggingError::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),
-                Err(e) => return Err(anyhow::Error::new(e).context("cannot write the sweep table to standard output")),
-            }
-        }
+    let format = TableFormat::of(args.format, args.out.as_deref());
+    let Some(summary) = write_table(&prepared, args, format, &columns, threads, &progress)? else {
+        // `rowdyn sweep … | head`: the reader has all it wants.
+        return Ok(());
     };
     bar.finish_and_clear();
     if let (Some(dir), Some(plots)) = (&args.plots, plots) {
@@ -169,4 +177,76 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         None => note_lines(&rowdyn::text::sweep_summary(&report)),
     }
     Ok(())
+}
+
+/// Writes the table in `format` to `--out` (atomically) or standard
+/// output; `None` when standard output's reader closed the pipe early.
+fn write_table(
+    prepared: &PreparedSweep,
+    args: &SweepArgs,
+    format: TableFormat,
+    columns: &CsvColumns,
+    threads: usize,
+    progress: &SweepProgress<'_>,
+) -> anyhow::Result<Option<SweepSummary>> {
+    let to_stdout = args.out.as_deref().is_none_or(|p| p.as_os_str() == "-");
+    if format == TableFormat::Parquet && to_stdout && std::io::stdout().is_terminal() {
+        return Err(UsageError(
+            "Parquet is binary: not written to a terminal; give --out FILE.parquet, or redirect standard output to a file or a pipe".to_owned(),
+        )
+        .into());
+    }
+    let run = |writer: &mut (dyn WriteSend + '_)| -> Result<SweepSummary, RiggingError> {
+        match format {
+            TableFormat::Csv => prepared.run_observed(columns, threads, &mut &mut *writer, progress),
+            TableFormat::Parquet => parquet(prepared, columns, threads, writer, progress),
+        }
+    };
+    match args.out.as_deref().filter(|_| !to_stdout) {
+        Some(path) => {
+            let mut out = AtomicFile::create(path)?;
+            let summary = run(out.writer()).with_context(|| format!("{}: writing the sweep table", path.display()))?;
+            out.commit()?;
+            Ok(Some(summary))
+        }
+        None => {
+            // Parquet needs a writer it can hand between threads: `Stdout`, not its lock.
+            let mut writer = BufWriter::with_capacity(1 << 20, std::io::stdout());
+            match run(&mut writer).and_then(|s| Ok(writer.flush().map(|()| s)?)) {
+                Ok(summary) => Ok(Some(summary)),
+                Err(RiggingError::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(None),
+                Err(e) => Err(anyhow::Error::new(e).context("cannot write the sweep table to standard output")),
+            }
+        }
+    }
+}
+
+/// A writer the Parquet writer can move between the sweep's threads.
+trait WriteSend: Write + Send {}
+impl<W: Write + Send> WriteSend for W {}
+
+#[cfg(feature = "parquet")]
+fn parquet(
+    prepared: &PreparedSweep,
+    columns: &CsvColumns,
+    threads: usize,
+    writer: &mut (dyn WriteSend + '_),
+    progress: &SweepProgress<'_>,
+) -> Result<SweepSummary, RiggingError> {
+    prepared.run_parquet(columns, threads, &mut &mut *writer, progress)
+}
+
+/// Built without the `parquet` feature: the table format is refused by name.
+#[cfg(not(feature = "parquet"))]
+fn parquet(
+    _: &PreparedSweep,
+    _: &CsvColumns,
+    _: usize,
+    _: &mut (dyn WriteSend + '_),
+    _: &SweepProgress<'_>,
+) -> Result<SweepSummary, RiggingError> {
+    Err(RiggingError::Io(std::io::Error::new(
+        std::io::ErrorKind::Unsupported,
+        "this rowdyn was built without Parquet (cargo feature `parquet` of rowdyn-cli): write CSV, or rebuild with --features parquet",
+    )))
 }

@@ -304,90 +304,158 @@ pub fn run_sweep_table_until(
     let index = GridIndex::new(grid, &model.seats())?;
     let plan = Plan::new(model, &index, &pool, &|_, _| {}, TABLE_BYTES);
     let total = index.configurations();
-    // The CSV's tasks (so the warm starts restart on the same rows and the
-    // two outputs hold the same numbers).
-    let task = usize::try_from(plan.task()).unwrap_or(usize::MAX);
     let rows = usize::try_from(total).map_err(|_| GridError::TooLarge { configurations: total, cap: usize::MAX as u64 })?;
-    let mut axis_values = vec![vec![0.0; rows]; grid.axes.len()];
-    let mut feasible = vec![false; rows];
-    let mut speed = vec![0.0; rows];
-    let mut work = vec![vec![0.0; rows]; index.rowers()];
-    let mut reason = vec![-1i32; rows];
-    let mut audit = AuditColumns::with_rows(rows);
-    let band_rows = if plan.has_band() { rows } else { 0 };
-    let mut band = [vec![f64::NAN; band_rows], vec![f64::NAN; band_rows]];
     let done = AtomicU64::new(0);
-    let found: Vec<Found> = {
-        let mut axis_parts: Vec<std::vec::IntoIter<&mut [f64]>> = axis_values.iter_mut().map(|c| split(c, task).into_iter()).collect();
-        let mut work_parts: Vec<std::vec::IntoIter<&mut [f64]>> = work.iter_mut().map(|c| split(c, task).into_iter()).collect();
-        let mut parts = Vec::with_capacity(rows.div_ceil(task));
-        let audit_parts = audit.split(task);
-        let [low, high] = &mut band;
-        let (mut lows, mut highs) = (split(low, task).into_iter(), split(high, task).into_iter());
-        for (k, (((f, s), r), a)) in
-            split(&mut feasible, task).into_iter().zip(split(&mut speed, task)).zip(split(&mut reason, task)).zip(audit_parts).enumerate()
-        {
-            parts.push(Part {
-                first: (k * task) as u64,
-                axis_values: axis_parts.iter_mut().filter_map(Iterator::next).collect(),
-                feasible: f,
-                speed: s,
-                work: work_parts.iter_mut().filter_map(Iterator::next).collect(),
-                reason: r,
-                audit: a,
-                band: [lows.next().unwrap_or_default(), highs.next().unwrap_or_default()],
-            });
-        }
-        pool.install(|| {
-            parts
-                .par_iter_mut()
-                .map(|part| {
-                    let found = part.fill(&plan, stop);
-                    let n = part.speed.len() as u64;
-                    // After every task: a few hundred rows at most, so a
-                    // front end's bar moves even when rows are slow.
-                    progress(done.fetch_add(n, Ordering::Relaxed) + n);
-                    found
-                })
-                .collect()
-        })
-    };
-    let filled: u64 = found.iter().map(|f| f.filled).sum();
-    if filled < total {
-        return Err(RiggingError::Stopped { done: filled, configurations: total });
+    let on_task = |n: u64| progress(done.fetch_add(n, Ordering::Relaxed) + n);
+    let block = Block::fill(&plan, &pool, 0, rows, stop, &on_task);
+    if block.filled < total {
+        return Err(RiggingError::Stopped { done: block.filled, configurations: total });
     }
-    // One list of reasons for the whole table, in grid order of first appearance.
-    let mut reasons: Vec<String> = Vec::new();
-    let mut feasible_rows = 0u64;
-    let mut energy_creating = 0u64;
-    let mut best = Best::default();
-    for (k, part) in found.into_iter().enumerate() {
-        feasible_rows += part.feasible;
-        energy_creating += part.energy_creating;
-        best.merge(part.best);
-        if part.reasons.is_empty() {
-            continue;
-        }
-        let map: Vec<i32> = part.reasons.into_iter().map(|r| code_of(&mut reasons, r)).collect();
-        let end = ((k + 1) * task).min(rows);
-        for code in &mut reason[k * task..end] {
-            if let Ok(local) = usize::try_from(*code) {
-                *code = map[local];
+    let summary = plan.summary(block.feasible_rows, block.energy_creating, block.best, start);
+    Ok(SweepTable {
+        columns: sweep_columns(grid, &model.seats()),
+        axis_values: block.axis_values,
+        feasible: block.feasible,
+        mean_speed_mps: block.speed,
+        work_j: block.work,
+        reason_code: block.reason,
+        reasons: block.reasons,
+        audit: block.audit,
+        rower_motion: plan.rower_motion(),
+        band: plan.has_band().then_some(block.band),
+        summary,
+    })
+}
+
+/// Consecutive rows of a sweep in column buffers: the whole table of
+/// [`run_sweep_table`], or one row group of the Parquet file
+/// (crate::sweep_parquet). Filled by the CSV's tasks (so the warm starts
+/// restart on the same rows and every output holds the same numbers).
+pub(crate) struct Block {
+    /// Per axis, its value at every row.
+    pub(crate) axis_values: Vec<Vec<f64>>,
+    /// Whether the row is feasible.
+    pub(crate) feasible: Vec<bool>,
+    /// Mean speed (m/s); `NaN` when infeasible.
+    pub(crate) speed: Vec<f64>,
+    /// Per rower, her handle work (J); `NaN` when infeasible.
+    pub(crate) work: Vec<Vec<f64>>,
+    /// Per row, the index into `reasons`, `-1` when feasible.
+    pub(crate) reason: Vec<i32>,
+    /// The block's distinct reasons, in row order of first appearance.
+    pub(crate) reasons: Vec<String>,
+    /// The energy audit of every row.
+    pub(crate) audit: AuditColumns,
+    /// The band's low and high change (m/s, `NaN` where infeasible); empty without a band.
+    pub(crate) band: [Vec<f64>; 2],
+    /// Rows evaluated (fewer than the block's when stopped).
+    pub(crate) filled: u64,
+    /// Feasible rows.
+    pub(crate) feasible_rows: u64,
+    /// Feasible rows that create energy.
+    pub(crate) energy_creating: u64,
+    /// The block's fastest feasible row.
+    pub(crate) best: Best,
+}
+
+impl Block {
+    /// Rows `first..first + rows` of `plan`, evaluated on `pool` in tasks of
+    /// the plan's size counted from `first`; `on_task(rows)` after each task.
+    /// Stops early (leaving rows unfilled, `filled` says how many were) once
+    /// `stop` is set.
+    pub(crate) fn fill(
+        plan: &Plan<'_>,
+        pool: &rayon::ThreadPool,
+        first: u64,
+        rows: usize,
+        stop: &AtomicBool,
+        on_task: &(dyn Fn(u64) + Sync),
+    ) -> Block {
+        let task = usize::try_from(plan.task()).unwrap_or(usize::MAX);
+        let mut axis_values = vec![vec![0.0; rows]; plan.index.grid.axes.len()];
+        let mut feasible = vec![false; rows];
+        let mut speed = vec![0.0; rows];
+        let mut work = vec![vec![0.0; rows]; plan.index.rowers()];
+        let mut reason = vec![-1i32; rows];
+        let mut audit = AuditColumns::with_rows(rows);
+        let band_rows = if plan.has_band() { rows } else { 0 };
+        let mut band = [vec![f64::NAN; band_rows], vec![f64::NAN; band_rows]];
+        let found: Vec<Found> = {
+            let mut axis_parts: Vec<std::vec::IntoIter<&mut [f64]>> = axis_values.iter_mut().map(|c| split(c, task).into_iter()).collect();
+            let mut work_parts: Vec<std::vec::IntoIter<&mut [f64]>> = work.iter_mut().map(|c| split(c, task).into_iter()).collect();
+            let mut parts = Vec::with_capacity(rows.div_ceil(task));
+            let audit_parts = audit.split(task);
+            let [low, high] = &mut band;
+            let (mut lows, mut highs) = (split(low, task).into_iter(), split(high, task).into_iter());
+            for (k, (((f, s), r), a)) in
+                split(&mut feasible, task).into_iter().zip(split(&mut speed, task)).zip(split(&mut reason, task)).zip(audit_parts).enumerate()
+            {
+                parts.push(Part {
+                    first: first + (k * task) as u64,
+                    axis_values: axis_parts.iter_mut().filter_map(Iterator::next).collect(),
+                    feasible: f,
+                    speed: s,
+                    work: work_parts.iter_mut().filter_map(Iterator::next).collect(),
+                    reason: r,
+                    audit: a,
+                    band: [lows.next().unwrap_or_default(), highs.next().unwrap_or_default()],
+                });
+            }
+            pool.install(|| {
+                parts
+                    .par_iter_mut()
+                    .map(|part| {
+                        let found = part.fill(plan, stop);
+                        // After every task: a few hundred rows at most, so a
+                        // front end's bar moves even when rows are slow.
+                        on_task(part.speed.len() as u64);
+                        found
+                    })
+                    .collect()
+            })
+        };
+        let mut block = Block {
+            axis_values,
+            feasible,
+            speed,
+            work,
+            reason,
+            reasons: Vec::new(),
+            audit,
+            band,
+            filled: 0,
+            feasible_rows: 0,
+            energy_creating: 0,
+            best: Best::default(),
+        };
+        block.merge(found, task);
+        block
+    }
+
+    /// The tasks' counts, bests and reasons merged in row order: one list of
+    /// reasons for the block, in order of first appearance.
+    fn merge(&mut self, found: Vec<Found>, task: usize) {
+        let rows = self.reason.len();
+        for (k, part) in found.into_iter().enumerate() {
+            self.filled += part.filled;
+            self.feasible_rows += part.feasible;
+            self.energy_creating += part.energy_creating;
+            self.best.merge(part.best);
+            if part.reasons.is_empty() {
+                continue;
+            }
+            let map: Vec<i32> = part.reasons.into_iter().map(|r| code_of(&mut self.reasons, r)).collect();
+            let end = ((k + 1) * task).min(rows);
+            for code in &mut self.reason[k * task..end] {
+                if let Ok(local) = usize::try_from(*code) {
+                    *code = map[local];
+                }
             }
         }
     }
-    let summary = plan.summary(feasible_rows, energy_creating, best, start);
-    Ok(SweepTable {
-        columns: sweep_columns(grid, &model.seats()),
-        axis_values,
-        feasible,
-        mean_speed_mps: speed,
-        work_j: work,
-        reason_code: reason,
-        reasons,
-        audit,
-        rower_motion: plan.rower_motion(),
-        band: plan.has_band().then_some(band),
-        summary,
-    })
+
+    /// Row `k`'s reason (`None` when feasible).
+    pub(crate) fn reason(&self, k: usize) -> Option<&str> {
+        usize::try_from(*self.reason.get(k)?).ok().and_then(|c| self.reasons.get(c)).map(String::as_str)
+    }
 }

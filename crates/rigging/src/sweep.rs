@@ -19,7 +19,7 @@ use crate::precision::{push_fixed, push_trimmed, AXIS_DECIMALS, RATIO_DECIMALS, 
 use crate::table::{Row, RowSolver, Sweeper, TableBuild};
 
 /// Configurations evaluated and written per chunk (in order).
-const CHUNK: u64 = 1 << 16;
+pub(crate) const CHUNK: u64 = 1 << 16;
 
 /// The best feasible configuration of a sweep.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -95,6 +95,8 @@ pub use pipeline::{
 pub use rowdyn_session::Assumed;
 pub use strokes::{SegmentStrokes, SegmentedStrokes, StrokesReport};
 pub use sweep::{OptimiseReport, PreparedRigging, PreparedSweep, SweepReport, SweepSlice};
+#[cfg(feature = "parquet")]
+pub use sweep::{KEY_ASSUMED, KEY_NOTES};
 pub use sweep_line::{ModeLine, SweepLine};
 pub use table::{Cell, Column, Table};
 pub use tables::{assumed_table, comparison_table, marker_name, section_status};

@@ -17,6 +17,14 @@ use serde::Serialize;
 use crate::table::{change_text, Cell, Column, Table};
 use crate::{Error, OpenOptions, Session};
 
+/// The Parquet sweep table's key of the session's assumed values (JSON, as
+/// `rowdyn sweep --json`'s `assumed`).
+#[cfg(feature = "parquet")]
+pub const KEY_ASSUMED: &str = "rowdyn.assumed";
+/// The Parquet sweep table's key of the sweep's notes (JSON list of text).
+#[cfg(feature = "parquet")]
+pub const KEY_NOTES: &str = "rowdyn.notes";
+
 /// A sweep file ready to run (`rowdyn sweep`, the report's rigging section,
 /// `rowdyn serve`): its session's crew model, the grid, the foot-force
 /// correction (calibrated first, with the default balanced objective, when
@@ -148,6 +156,28 @@ impl PreparedSweep {
         progress: &SweepProgress<'_>,
     ) -> Result<SweepSummary, RiggingError> {
         run_sweep_columns(&self.rigging, &self.grid, columns, threads, writer, progress)
+    }
+
+    /// [`PreparedSweep::run_observed`] as Parquet (docs/formats.md, the
+    /// Parquet sweep table): the same columns and rows at full `f64`
+    /// precision, with the session's assumed values ([`KEY_ASSUMED`]) and the
+    /// sweep's notes ([`KEY_NOTES`]) as JSON in the file's key-value
+    /// metadata beside the rigging crate's own (version, mode, summary).
+    ///
+    /// # Errors
+    /// A failed write or thread pool.
+    #[cfg(feature = "parquet")]
+    pub fn run_parquet<W: Write + Send>(
+        &self,
+        columns: &CsvColumns,
+        threads: usize,
+        writer: &mut W,
+        progress: &SweepProgress<'_>,
+    ) -> Result<SweepSummary, RiggingError> {
+        let json = |value: Result<String, serde_json::Error>| value.map_err(|e| RiggingError::Io(std::io::Error::other(e)));
+        let metadata =
+            [(KEY_ASSUMED.to_owned(), json(serde_json::to_string(&self.assumed))?), (KEY_NOTES.to_owned(), json(serde_json::to_string(&self.notes))?)];
+        rowdyn_rigging::run_sweep_parquet(&self.rigging, &self.grid, columns, threads, writer, progress, &metadata)
     }
 
     /// The whole grid on `threads` threads (0: all cores) into column
