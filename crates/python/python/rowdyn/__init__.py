@@ -13,6 +13,7 @@ line's own numbers::
     c = rowdyn.calibrate([s], bootstrap=200)
     t = rowdyn.sweep("fixtures/sweeps/lw2x_grid.ron")
     t["mean_speed_mps"].max(), t.to_pandas()
+    t = rowdyn.read_sweep("sweep.parquet")  # rowdyn sweep … --out sweep.parquet
 
 Every number that a function returns is the value the command line's
 ``--json`` prints (the same Rust structs are serialised), so a notebook and
@@ -29,6 +30,7 @@ from __future__ import annotations
 
 from ._api import Session, calibrate, get_limits, lineup, match, optimise, set_limits, sweep, synth
 from ._native import __version__
+from ._sweep_files import read_sweep
 from ._results import Analysis, Calibration, FitParams, LineupRanking, LineUps, Optimised, Record, Segments, Strokes, SweepTable
 from ._warn import RowdynWarning
 
@@ -51,6 +53,7 @@ __all__ = [
     "lineup",
     "match",
     "optimise",
+    "read_sweep",
     "set_limits",
     "sweep",
     "synth",
