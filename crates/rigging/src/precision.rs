@@ -56,8 +56,8 @@ const POWERS_OF_TEN: [u64; 13] = [
 ///
 /// Why by hand: the standard library's `{:.6}` formats exactly (Grisu with a
 /// Dragon fallback) and `ryu` only writes the shortest round-trip form;
-/// neither writes a fixed number of decimals at the cost of one integer
-/// division, which is what a table of millions of rows needs. A value
+/// neither writes a fixed number of decimals at the cost of one integer's
+/// digits, which is what a table of millions of rows needs. A value
 /// beyond 4·10¹⁵ at that scale (never a speed or a work), or more than 12
 /// decimals, falls back to `{:.N}`.
 pub fn push_fixed(out: &mut String, value: f64, decimals: u32) {
@@ -74,19 +74,36 @@ pub fn push_fixed(out: &mut String, value: f64, decimals: u32) {
     // call): exact below 2⁵² where adding ½ is exact.
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let magnitude = (scaled.abs() + 0.5) as u64;
-    if scaled < 0.0 && magnitude > 0 {
-        out.push('-');
+    // The digits from the last into one buffer, appended at once: the
+    // `decimals` of the fraction (zeros included), the point, the integer
+    // part (at least `0`), the sign. At most 16 digits (below 4·10¹⁵), a
+    // point and a sign.
+    let mut digits = [0u8; 24];
+    let mut at = digits.len();
+    let mut rest = magnitude;
+    let mut push = |byte: u8| {
+        at -= 1;
+        digits[at] = byte;
+    };
+    for _ in 0..decimals {
+        push(b'0' + (rest % 10) as u8);
+        rest /= 10;
     }
-    let mut digits = itoa::Buffer::new();
-    out.push_str(digits.format(magnitude / unit));
     if decimals > 0 {
-        out.push('.');
-        let fraction = digits.format(magnitude % unit);
-        for _ in fraction.len()..decimals as usize {
-            out.push('0');
-        }
-        out.push_str(fraction);
+        push(b'.');
     }
+    loop {
+        push(b'0' + (rest % 10) as u8);
+        rest /= 10;
+        if rest == 0 {
+            break;
+        }
+    }
+    if scaled < 0.0 && magnitude > 0 {
+        push(b'-');
+    }
+    // ASCII by construction: the check cannot fail.
+    out.push_str(std::str::from_utf8(&digits[at..]).unwrap_or_default());
 }
 
 /// Appends `value` as [`push_fixed`] at `decimals`, then drops trailing zeros

@@ -191,13 +191,13 @@ impl<'a> Plan<'a> {
         }
     }
 
-    /// Writes row `index` as CSV in `columns`; returns whether it is
+    /// Writes row `index` as CSV in `csv`'s columns; returns whether it is
     /// feasible and whether it creates energy. The band's two extra solves
     /// are made only when a band column is chosen.
     fn row(
         &self,
         index: u64,
-        columns: &CsvColumns,
+        csv: &CsvText<'_>,
         out: &mut String,
         best: &mut Best,
         rows: &mut dyn RowSolver,
@@ -205,14 +205,14 @@ impl<'a> Plan<'a> {
     ) -> (bool, bool) {
         let result = self.evaluate_row(index, rows);
         let band = match &result {
-            Ok(row) if columns.has_band() => self.change_band(index, row.speed - self.baseline_mps, ends),
+            Ok(row) if csv.columns.has_band() => self.change_band(index, row.speed - self.baseline_mps, ends),
             _ => None,
         };
-        for (k, column) in columns.columns().iter().enumerate() {
+        for (k, column) in csv.columns.columns().iter().enumerate() {
             if k > 0 {
                 out.push(',');
             }
-            self.cell(*column, index, &result, band.as_ref(), out);
+            self.cell(*column, index, &result, band.as_ref(), csv, out);
         }
         out.push('\n');
         match result {
@@ -227,9 +227,9 @@ impl<'a> Plan<'a> {
     /// One cell of row `index` at the table's precision (crate::precision);
     /// an infeasible row keeps its axes, `feasible`, `reason` and
     /// `rower_motion` and leaves every number empty.
-    fn cell(&self, column: CsvColumn, index: u64, result: &Result<Row, String>, band: Option<&ChangeBand>, out: &mut String) {
+    fn cell(&self, column: CsvColumn, index: u64, result: &Result<Row, String>, band: Option<&ChangeBand>, csv: &CsvText<'_>, out: &mut String) {
         match (column, result) {
-            (CsvColumn::Axis(a), _) => push_trimmed(out, self.index.grid.axes[a].values[self.index.digit(index, a)], AXIS_DECIMALS),
+            (CsvColumn::Axis(a), _) => out.push_str(&csv.axis_values[a][self.index.digit(index, a)]),
             (CsvColumn::Feasible, r) => out.push_str(if r.is_ok() { "true" } else { "false" }),
             (CsvColumn::Reason, Err(reason)) => push_csv_field(out, reason),
             (CsvColumn::RowerMotion, _) => out.push_str(self.rower_motion()),
@@ -285,6 +285,25 @@ impl<'a> Plan<'a> {
             },
             elapsed_s: start.elapsed().as_secs_f64(),
         }
+    }
+}
+
+/// What a sweep's CSV writes: its columns, and every axis value as text
+/// once (an axis has a few dozen values and the table millions of rows).
+struct CsvText<'c> {
+    columns: &'c CsvColumns,
+    /// Per axis, each of its values at [`AXIS_DECIMALS`], trimmed.
+    axis_values: Vec<Vec<String>>,
+}
+
+impl<'c> CsvText<'c> {
+    fn new(columns: &'c CsvColumns, grid: &Grid) -> CsvText<'c> {
+        let text = |v: &f64| {
+            let mut s = String::new();
+            push_trimmed(&mut s, *v, AXIS_DECIMALS);
+            s
+        };
+        CsvText { columns, axis_values: grid.axes.iter().map(|a| a.values.iter().map(text).collect()).collect() }
     }
 }
 
@@ -433,6 +452,32 @@ pub fn sweep_with_budget(
     sweep_csv(model, grid, None, threads, writer, progress, table_bytes)
 }
 
+/// One chunk of rows `chunk_start..chunk_end` as CSV text, in the plan's
+/// tasks (evaluated in parallel, in order): per task its text, feasible and
+/// energy-creating counts and best row.
+fn csv_chunk(plan: &Plan<'_>, pool: &rayon::ThreadPool, csv: &CsvText<'_>, chunk_start: u64, chunk_end: u64) -> Vec<(String, u64, u64, Best)> {
+    let task = plan.task();
+    let tasks: Vec<u64> = (chunk_start..chunk_end).step_by(task as usize).collect();
+    pool.install(|| {
+        tasks
+            .par_iter()
+            .map(|&s| {
+                let mut out = String::with_capacity(96 * task as usize);
+                let (mut ok, mut creating) = (0, 0);
+                let mut b = Best::default();
+                let mut rows = plan.rows();
+                let mut ends = plan.end_rows();
+                for index in s..(s + task).min(chunk_end) {
+                    let (f, c) = plan.row(index, csv, &mut out, &mut b, rows.as_mut(), &mut ends);
+                    ok += u64::from(f);
+                    creating += u64::from(c);
+                }
+                (out, ok, creating, b)
+            })
+            .collect()
+    })
+}
+
 /// The one CSV sweep: `columns` or the default ones.
 fn sweep_csv(
     model: &RiggingModel,
@@ -457,40 +502,34 @@ fn sweep_csv(
         }
     };
     writer.write_all(columns.header().as_bytes())?;
-    let task = plan.task();
+    let csv = CsvText::new(columns, grid);
+    let chunk = |chunk_start: u64| csv_chunk(&plan, &pool, &csv, chunk_start, (chunk_start + CHUNK).min(total));
     let mut feasible = 0u64;
     let mut energy_creating = 0u64;
     let mut best = Best::default();
     let mut chunk_start = 0u64;
-    while chunk_start < total {
+    let mut next = (total > 0).then(|| chunk(0));
+    // Chunk `k + 1` is evaluated on the pool while chunk `k` is written.
+    while let Some(parts) = next.take() {
         let chunk_end = (chunk_start + CHUNK).min(total);
-        let tasks: Vec<u64> = (chunk_start..chunk_end).step_by(task as usize).collect();
-        let parts: Vec<(String, u64, u64, Best)> = pool.install(|| {
-            tasks
-                .par_iter()
-                .map(|&s| {
-                    let mut out = String::with_capacity(96 * task as usize);
-                    let (mut ok, mut creating) = (0, 0);
-                    let mut b = Best::default();
-                    let mut rows = plan.rows();
-                    let mut ends = plan.end_rows();
-                    for index in s..(s + task).min(chunk_end) {
-                        let (f, c) = plan.row(index, columns, &mut out, &mut b, rows.as_mut(), &mut ends);
-                        ok += u64::from(f);
-                        creating += u64::from(c);
-                    }
-                    (out, ok, creating, b)
-                })
-                .collect()
+        // The writer stays on this thread (it need not be `Send`); the
+        // next chunk runs on the pool meanwhile.
+        let mut computed = None;
+        let written = pool.in_place_scope(|scope| {
+            if chunk_end < total {
+                scope.spawn(|_| computed = Some(chunk(chunk_end)));
+            }
+            parts.iter().try_for_each(|(text, ..)| writer.write_all(text.as_bytes()))
         });
-        for (text, ok, creating, b) in parts {
-            writer.write_all(text.as_bytes())?;
+        written?;
+        for (_, ok, creating, b) in parts {
             feasible += ok;
             energy_creating += creating;
             best.merge(b);
         }
         (progress.rows)(chunk_end);
         chunk_start = chunk_end;
+        next = computed;
     }
     writer.flush()?;
     Ok(plan.summary(feasible, energy_creating, best, start))

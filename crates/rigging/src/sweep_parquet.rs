@@ -145,8 +145,13 @@ fn write_row_groups<W: Write + Send>(
     let mut first = 0u64;
     while let Some(block) = next.take() {
         let following = first + block.feasible.len() as u64;
-        let (written, computed) = pool.install(|| {
-            rayon::join(|| write_block(file, columns, &block, plan.rower_motion()), || (following < total).then(|| chunk(following)))
+        // Encoded on this thread while the next chunk runs on the pool.
+        let mut computed = None;
+        let written = pool.in_place_scope(|scope| {
+            if following < total {
+                scope.spawn(|_| computed = Some(chunk(following)));
+            }
+            write_block(file, columns, &block, plan.rower_motion())
         });
         written?;
         feasible += block.feasible_rows;
