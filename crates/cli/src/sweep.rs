@@ -192,7 +192,8 @@ fn write_table(
     let to_stdout = args.out.as_deref().is_none_or(|p| p.as_os_str() == "-");
     if format == TableFormat::Parquet && to_stdout && std::io::stdout().is_terminal() {
         return Err(UsageError(
-            "Parquet is binary: not written to a terminal; give --out FILE.parquet, or redirect standard output to a file or a pipe".to_owned(),
+            "Parquet is binary: not written to a terminal; give --out FILE.parquet, or redirect standard output to a file or a pipe"
+                .to_owned(),
         )
         .into());
     }

@@ -387,8 +387,12 @@ impl Block {
             let audit_parts = audit.split(task);
             let [low, high] = &mut band;
             let (mut lows, mut highs) = (split(low, task).into_iter(), split(high, task).into_iter());
-            for (k, (((f, s), r), a)) in
-                split(&mut feasible, task).into_iter().zip(split(&mut speed, task)).zip(split(&mut reason, task)).zip(audit_parts).enumerate()
+            for (k, (((f, s), r), a)) in split(&mut feasible, task)
+                .into_iter()
+                .zip(split(&mut speed, task))
+                .zip(split(&mut reason, task))
+                .zip(audit_parts)
+                .enumerate()
             {
                 parts.push(Part {
                     first: first + (k * task) as u64,

@@ -137,7 +137,7 @@ pub use sweep::{
     csv_header, run_sweep, run_sweep_columns, run_sweep_observed, run_sweep_with_progress, sweep_columns, sweep_with_budget,
     BestConfiguration, SpeedBandSummary, SweepProgress, SweepSummary,
 };
+pub use sweep_file::{AxisSpec, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};
 #[cfg(feature = "parquet")]
 pub use sweep_parquet::{run_sweep_parquet, KEY_MODE, KEY_ROWER_MOTION, KEY_SUMMARY, KEY_VERSION};
-pub use sweep_file::{AxisSpec, SweepFile, SweepSpec, DEFAULT_MAX_CONFIGURATIONS};
 pub use technique::{technique_what_ifs, TechniqueWhatIfs, WhatIf, ENERGY_TOLERANCE_SHARE};

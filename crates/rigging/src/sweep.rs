@@ -227,7 +227,15 @@ impl<'a> Plan<'a> {
     /// One cell of row `index` at the table's precision (crate::precision);
     /// an infeasible row keeps its axes, `feasible`, `reason` and
     /// `rower_motion` and leaves every number empty.
-    fn cell(&self, column: CsvColumn, index: u64, result: &Result<Row, String>, band: Option<&ChangeBand>, csv: &CsvText<'_>, out: &mut String) {
+    fn cell(
+        &self,
+        column: CsvColumn,
+        index: u64,
+        result: &Result<Row, String>,
+        band: Option<&ChangeBand>,
+        csv: &CsvText<'_>,
+        out: &mut String,
+    ) {
         match (column, result) {
             (CsvColumn::Axis(a), _) => out.push_str(&csv.axis_values[a][self.index.digit(index, a)]),
             (CsvColumn::Feasible, r) => out.push_str(if r.is_ok() { "true" } else { "false" }),
@@ -455,7 +463,13 @@ pub fn sweep_with_budget(
 /// One chunk of rows `chunk_start..chunk_end` as CSV text, in the plan's
 /// tasks (evaluated in parallel, in order): per task its text, feasible and
 /// energy-creating counts and best row.
-fn csv_chunk(plan: &Plan<'_>, pool: &rayon::ThreadPool, csv: &CsvText<'_>, chunk_start: u64, chunk_end: u64) -> Vec<(String, u64, u64, Best)> {
+fn csv_chunk(
+    plan: &Plan<'_>,
+    pool: &rayon::ThreadPool,
+    csv: &CsvText<'_>,
+    chunk_start: u64,
+    chunk_end: u64,
+) -> Vec<(String, u64, u64, Best)> {
     let task = plan.task();
     let tasks: Vec<u64> = (chunk_start..chunk_end).step_by(task as usize).collect();
     pool.install(|| {

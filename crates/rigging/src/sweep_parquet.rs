@@ -115,7 +115,8 @@ pub fn run_sweep_parquet<W: Write + Send>(
         .set_created_by(format!("rowdyn {}", env!("CARGO_PKG_VERSION")))
         .set_key_value_metadata(Some(keys))
         .build();
-    let mut file = SerializedFileWriter::new(writer, Arc::new(schema(columns).map_err(io_error)?), Arc::new(properties)).map_err(io_error)?;
+    let mut file =
+        SerializedFileWriter::new(writer, Arc::new(schema(columns).map_err(io_error)?), Arc::new(properties)).map_err(io_error)?;
     let (feasible, energy_creating, best) = write_row_groups(&plan, &pool, columns, &mut file, progress)?;
     let summary = plan.summary(feasible, energy_creating, best, start);
     let json = serde_json::to_string(&summary).map_err(|e| RiggingError::Io(std::io::Error::other(e)))?;
@@ -193,7 +194,8 @@ fn write_column(writer: &mut SerializedColumnWriter<'_>, column: CsvColumn, bloc
         CsvColumn::Work(r) => doubles(writer, &block.work[r]),
         CsvColumn::Reason => {
             let rows = block.feasible.len();
-            let present: Vec<ByteArray> = (0..rows).filter_map(|k| block.reason(k)).map(|r| ByteArray::from(r.as_bytes().to_vec())).collect();
+            let present: Vec<ByteArray> =
+                (0..rows).filter_map(|k| block.reason(k)).map(|r| ByteArray::from(r.as_bytes().to_vec())).collect();
             let defs: Vec<i16> = (0..rows).map(|k| i16::from(block.reason(k).is_some())).collect();
             writer.typed::<ByteArrayType>().write_batch(&present, Some(&defs), None).map(drop)
         }

@@ -64,7 +64,13 @@ fn expected(table: &SweepTable, name: &str, k: usize) -> Field {
         ("w_crew_j", _) => number(a.w_crew_j[k]),
         ("closure_j", _) => number(a.closure_j[k]),
         ("implied_slip_j", _) => number(a.implied_slip_j[k]),
-        ("creates_energy", _) => if table.feasible[k] { Field::Bool(a.creates_energy[k]) } else { Field::Null },
+        ("creates_energy", _) => {
+            if table.feasible[k] {
+                Field::Bool(a.creates_energy[k])
+            } else {
+                Field::Null
+            }
+        }
         ("blade_law_ratio", _) => number(a.blade_law_ratio[k]),
         ("rower_motion", _) => Field::Str(table.rower_motion.to_owned()),
         // These sessions give their mean speed: no band, the cells null.

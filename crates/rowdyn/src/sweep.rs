@@ -175,8 +175,10 @@ impl PreparedSweep {
         progress: &SweepProgress<'_>,
     ) -> Result<SweepSummary, RiggingError> {
         let json = |value: Result<String, serde_json::Error>| value.map_err(|e| RiggingError::Io(std::io::Error::other(e)));
-        let metadata =
-            [(KEY_ASSUMED.to_owned(), json(serde_json::to_string(&self.assumed))?), (KEY_NOTES.to_owned(), json(serde_json::to_string(&self.notes))?)];
+        let metadata = [
+            (KEY_ASSUMED.to_owned(), json(serde_json::to_string(&self.assumed))?),
+            (KEY_NOTES.to_owned(), json(serde_json::to_string(&self.notes))?),
+        ];
         rowdyn_rigging::run_sweep_parquet(&self.rigging, &self.grid, columns, threads, writer, progress, &metadata)
     }
 
