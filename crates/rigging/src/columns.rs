@@ -459,6 +459,7 @@ impl Block {
     }
 
     /// Row `k`'s reason (`None` when feasible).
+    #[cfg(feature = "parquet")]
     pub(crate) fn reason(&self, k: usize) -> Option<&str> {
         usize::try_from(*self.reason.get(k)?).ok().and_then(|c| self.reasons.get(c)).map(String::as_str)
     }
