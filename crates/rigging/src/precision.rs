@@ -102,8 +102,8 @@ pub fn push_fixed(out: &mut String, value: f64, decimals: u32) {
     if scaled < 0.0 && magnitude > 0 {
         push(b'-');
     }
-    // ASCII by construction: the check cannot fail.
-    out.push_str(std::str::from_utf8(&digits[at..]).unwrap_or_default());
+    // ASCII by construction: byte by byte, no UTF-8 check or copy call.
+    out.extend(digits[at..].iter().map(|&b| char::from(b)));
 }
 
 /// Appends `value` as [`push_fixed`] at `decimals`, then drops trailing zeros
