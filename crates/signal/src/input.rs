@@ -169,6 +169,15 @@ pub fn read_head(path: &Path, limit: u64) -> Result<Vec<u8>, SignalError> {
     Ok(head)
 }
 
+/// [`crate::decode_text`] of the file `source`, its error naming the file: what
+/// every reader does first.
+///
+/// # Errors
+/// [`SignalError::Encoding`].
+pub(crate) fn decode_file<'a>(source: &Path, bytes: &'a [u8]) -> Result<std::borrow::Cow<'a, [u8]>, SignalError> {
+    crate::decode_text(bytes).map_err(|error| SignalError::Encoding { path: source.to_owned(), source: error })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -106,8 +106,7 @@ pub fn read_csv(path: &Path, options: &ReadOptions) -> Result<Recording, SignalE
 pub fn parse_csv(source: &Path, data: &[u8], options: &ReadOptions) -> Result<Recording, SignalError> {
     check_options(options)?;
     // UTF-16, a byte-order mark, CR-only line ends: one decoder for every reader.
-    let decoded =
-        crate::decode_text(data).map_err(|source_error| SignalError::Encoding { path: source.to_owned(), source: source_error })?;
+    let decoded = crate::input::decode_file(source, data)?;
     let data: &[u8] = &decoded;
 
     // Header row.

@@ -81,8 +81,7 @@ pub fn parse_powerline(source: &Path, data: &[u8], options: &PowerLineOptions) -
     check_options(options)?;
     // UTF-16 (the Windows clipboard export), a byte-order mark, CR-only line
     // ends: one decoder for every reader.
-    let decoded =
-        crate::decode_text(data).map_err(|source_error| SignalError::Encoding { path: source.to_owned(), source: source_error })?;
+    let decoded = crate::input::decode_file(source, data)?;
     let data: &[u8] = &decoded;
     parse_powerline_at(source, data, options, 1)
 }
@@ -276,8 +275,7 @@ const KNOWN_UNUSED: [&str; 3] = ["Stretcher RL", "Stretcher TB", "Normalized Tim
 /// # Errors
 /// As [`parse_powerline`] for the header rows, naming the file, line and column.
 pub fn parse_powerline_header(source: &Path, data: &[u8], options: &PowerLineOptions) -> Result<TraceHeader, SignalError> {
-    let decoded =
-        crate::decode_text(data).map_err(|source_error| SignalError::Encoding { path: source.to_owned(), source: source_error })?;
+    let decoded = crate::input::decode_file(source, data)?;
     let Some(HeaderRows { sep, names, seat_cells, .. }) = header_rows(&decoded) else {
         return Err(SignalError::Empty { path: source.to_owned(), what: "no header row".to_owned() });
     };
