@@ -193,18 +193,7 @@ impl SeatRacing {
                     let kind = if r.oars == 2 { "sculling" } else { "sweep" };
                     format!("a {kind} rower cannot row in a {}", self.boat.class.name())
                 });
-                PanelCandidate {
-                    summary: CandidateSummary {
-                        name: r.name.clone(),
-                        session: r.session.clone(),
-                        seat: r.seat,
-                        side: r.side,
-                        rate_spm: r.rate_spm,
-                        mass_kg: r.mass_kg,
-                        work_j: r.work_j,
-                    },
-                    unavailable: kind.or_else(|| r.validate().err().map(|e| e.to_string())),
-                }
+                PanelCandidate { summary: CandidateSummary::of(r), unavailable: kind.or_else(|| r.validate().err().map(|e| e.to_string())) }
             })
             .collect()
     }

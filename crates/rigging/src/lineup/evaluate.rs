@@ -93,6 +93,22 @@ pub struct CandidateSummary {
     pub work_j: f64,
 }
 
+impl CandidateSummary {
+    /// What the ranking and the explorer's panel say of `rower`.
+    #[must_use]
+    pub fn of(rower: &LineupRower) -> CandidateSummary {
+        CandidateSummary {
+            name: rower.name.clone(),
+            session: rower.session.clone(),
+            seat: rower.seat,
+            side: rower.side,
+            rate_spm: rower.rate_spm,
+            mass_kg: rower.mass_kg,
+            work_j: rower.work_j,
+        }
+    }
+}
+
 /// A candidate left out of the ranking, and why.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Excluded {
@@ -622,18 +638,7 @@ fn rank(
     let top: Vec<(Vec<usize>, Solved)> = ok.iter().take(options.top).map(|(m, s)| ((*m).clone(), (*s).clone())).collect();
     let lineups: Vec<RankedLineup> = top.par_iter().map(|(m, s)| ranked(eval, m, s, names(m), options.keep_timing)).collect();
     let seat_races = seat_races(eval, &solved, &|k| name_of(squad, eligible, eval, k));
-    let candidates = squad
-        .iter()
-        .map(|r| CandidateSummary {
-            name: r.name.clone(),
-            session: r.session.clone(),
-            seat: r.seat,
-            side: r.side,
-            rate_spm: r.rate_spm,
-            mass_kg: r.mass_kg,
-            work_j: r.work_j,
-        })
-        .collect();
+    let candidates = squad.iter().map(CandidateSummary::of).collect();
     search.failed = failed.len();
     Ok(LineupRanking {
         class: eval.boat.class.name(),
