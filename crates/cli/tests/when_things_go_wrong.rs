@@ -23,6 +23,13 @@ struct Case {
     manifest: String,
 }
 
+/// The spoilt copy goes with the case, whatever the test's outcome.
+impl Drop for Case {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
 impl Case {
     fn new(test: &str) -> Case {
         let dir = std::env::temp_dir().join(format!("rowdyn-wrong-{}-{test}", std::process::id()));
