@@ -393,17 +393,7 @@ fn the_lineup_panel_in_headless_chromium() {
     std::fs::create_dir_all(&downloads).expect("download dir");
     // Candidates: the shipped eight's rowers and a pair's, from its squad file.
     let eight = common::fixture("sessions/m8+_36/m8__36.ron");
-    let squad = dir.join("pair.ron");
-    let out = rowdyn()
-        .arg("lineup")
-        .arg(common::fixture("sessions/m2-_36/m2__36.ron"))
-        .args(["--class", "2-", "--rate", "36", "--save-squad"])
-        .arg(&squad)
-        .arg("--json")
-        .arg(dir.join("pair.json"))
-        .output()
-        .expect("run rowdyn lineup");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let squad = common::pair_squad(&dir);
     let served = Served::start_with(&eight, None, &["--candidates", eight.to_str().expect("path"), squad.to_str().expect("path")]);
     let mut browser = Browser::start(&driver, &chromium, &downloads.canonicalize().expect("download dir"), "serve-chromium-profile-lineup");
     browser.go(&served.url);

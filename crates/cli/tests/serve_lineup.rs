@@ -11,28 +11,12 @@ use std::net::TcpStream;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use common::{fixture, lw2x, read_response, rowdyn, target_dir, Client, Response, Served};
+use common::{fixture, lw2x, pair_squad, read_response, rowdyn, target_dir, Client, Response, Served};
 use serde_json::{json, Value};
 
 /// The shipped eight (36 str/min) whose rowers, with a pair's, are the candidates.
 fn eight() -> PathBuf {
     fixture("sessions/m8+_36/m8__36.ron")
-}
-
-/// The pair `m2-_36` taken out of its session into a squad file in `dir`.
-fn pair_squad(dir: &Path) -> PathBuf {
-    let squad = dir.join("pair.ron");
-    let out = rowdyn()
-        .arg("lineup")
-        .arg(fixture("sessions/m2-_36/m2__36.ron"))
-        .args(["--class", "2-", "--rate", "36", "--save-squad"])
-        .arg(&squad)
-        .arg("--json")
-        .arg(dir.join("pair.json"))
-        .output()
-        .expect("run rowdyn lineup");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    squad
 }
 
 fn out_dir(name: &str) -> PathBuf {

@@ -7,32 +7,13 @@
 //! metadata.
 mod common;
 
-use common::{lw2x, lw2x_correction, seat};
+use common::{lw2x, lw2x_correction, wide_grid};
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
 use rowdyn_rigging::{
-    run_sweep_parquet, run_sweep_table, Axis, CsvColumns, Grid, Param, RiggingModel, SweepProgress, SweepTable, KEY_MODE, KEY_ROWER_MOTION,
-    KEY_SUMMARY, KEY_VERSION,
+    run_sweep_parquet, run_sweep_table, CsvColumns, Grid, RiggingModel, SweepProgress, SweepTable, KEY_MODE, KEY_ROWER_MOTION, KEY_SUMMARY,
+    KEY_VERSION,
 };
-
-/// Both rowers' inboard and foot stretcher, the stroke's stretcher out of
-/// reach at one end (infeasible rows with reasons).
-fn wide_grid(steps: usize) -> Grid {
-    let axis = |s: usize, param: Param, lo: f64, hi: f64| {
-        Axis::new(seat(s), param, (0..steps).map(|k| lo + (hi - lo) * k as f64 / (steps - 1) as f64).collect())
-    };
-    Grid::new(
-        vec![
-            axis(1, Param::Inboard, -0.04, 0.04),
-            axis(1, Param::FootStretcher, -0.05, 0.05),
-            axis(2, Param::Inboard, -0.04, 0.04),
-            axis(2, Param::FootStretcher, -0.3, 0.05),
-        ],
-        &[seat(1), seat(2)],
-        u64::MAX,
-    )
-    .unwrap()
-}
 
 fn write(rig: &RiggingModel, grid: &Grid, columns: &CsvColumns, name: &str) -> (std::path::PathBuf, u64) {
     let path = std::env::temp_dir().join(format!("rowdyn-test-{}-{name}.parquet", std::process::id()));

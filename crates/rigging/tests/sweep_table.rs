@@ -4,7 +4,7 @@
 //! in every mode and on any number of threads.
 mod common;
 
-use common::{inboard_grid, lw2x, lw2x_correction, seat};
+use common::{inboard_grid, lw2x, lw2x_correction, seat, wide_grid};
 use rowdyn_rigging::{
     run_sweep_columns, run_sweep_table, Axis, CsvColumns, Grid, Mode, Param, RiggingModel, RiggingOptions, SweepProgress, SweepTable,
 };
@@ -73,25 +73,6 @@ fn both(rig: &RiggingModel, grid: &Grid, threads: usize) -> (String, SweepTable)
     b.elapsed_s = 0.0;
     assert_eq!(a, b);
     (String::from_utf8(csv).unwrap(), table)
-}
-
-/// Both rowers' inboard and foot stretcher, wide enough that the stroke
-/// rower's stretcher runs out of reach at one end.
-fn wide_grid(steps: usize) -> Grid {
-    let axis = |s: usize, param: Param, lo: f64, hi: f64| {
-        Axis::new(seat(s), param, (0..steps).map(|k| lo + (hi - lo) * k as f64 / (steps - 1) as f64).collect())
-    };
-    Grid::new(
-        vec![
-            axis(1, Param::Inboard, -0.04, 0.04),
-            axis(1, Param::FootStretcher, -0.05, 0.05),
-            axis(2, Param::Inboard, -0.04, 0.04),
-            axis(2, Param::FootStretcher, -0.3, 0.05),
-        ],
-        &[seat(1), seat(2)],
-        u64::MAX,
-    )
-    .unwrap()
 }
 
 #[test]

@@ -20,6 +20,22 @@ pub fn fixture(path: &str) -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures")).join(path)
 }
 
+/// The pair `m2-_36` taken out of its session into a squad file in `dir`.
+pub fn pair_squad(dir: &Path) -> PathBuf {
+    let squad = dir.join("pair.ron");
+    let out = rowdyn()
+        .arg("lineup")
+        .arg(fixture("sessions/m2-_36/m2__36.ron"))
+        .args(["--class", "2-", "--rate", "36", "--save-squad"])
+        .arg(&squad)
+        .arg("--json")
+        .arg(dir.join("pair.json"))
+        .output()
+        .expect("run rowdyn lineup");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    squad
+}
+
 /// Where tests leave files a person can look at.
 pub fn target_dir() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../target/test-output"))

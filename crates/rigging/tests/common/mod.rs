@@ -32,6 +32,26 @@ pub fn inboard_grid() -> Grid {
         .unwrap()
 }
 
+/// Both rowers' inboard and foot stretcher, wide enough that the stroke
+/// rower's stretcher runs out of reach at one end (infeasible rows with
+/// reasons); `steps` values an axis.
+pub fn wide_grid(steps: usize) -> Grid {
+    let axis = |s: usize, param: Param, lo: f64, hi: f64| {
+        Axis::new(seat(s), param, (0..steps).map(|k| lo + (hi - lo) * k as f64 / (steps - 1) as f64).collect())
+    };
+    Grid::new(
+        vec![
+            axis(1, Param::Inboard, -0.04, 0.04),
+            axis(1, Param::FootStretcher, -0.05, 0.05),
+            axis(2, Param::Inboard, -0.04, 0.04),
+            axis(2, Param::FootStretcher, -0.3, 0.05),
+        ],
+        &[seat(1), seat(2)],
+        u64::MAX,
+    )
+    .unwrap()
+}
+
 pub fn seat(n: usize) -> Seat {
     Seat::new(n).expect("a seat number")
 }
