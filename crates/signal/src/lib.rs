@@ -56,6 +56,7 @@
 mod average;
 mod catches;
 mod channel;
+mod decimal;
 mod derivative;
 mod drive_metrics;
 mod error;

@@ -13,13 +13,15 @@
 //! splitting *and* parsing — takes ~77 ms (~74 M cells/s), while
 //! `csv::Reader::read_byte_record` takes ~52 ms to split the rows alone and
 //! ~190 ms with `str::parse`. Most of the gain is parsing plain decimals
-//! straight from the buffer (`plain_decimal_cell`) instead of cutting
-//! each cell out first and handing it to the general float parser.
+//! straight from the buffer (`plain_decimal_cell`, eight bytes at a time:
+//! `decimal.rs`) instead of cutting each cell out first and handing it to
+//! the general float parser.
 //! Headers may be quoted (`"GateForceX P1"`), as spreadsheets write them.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+pub(crate) use crate::decimal::{parse_f64, plain_decimal_at};
 use crate::gaps::{fill_nan_runs, GapProblem};
 use crate::{Channel, Recording, SignalError, SourceColumn, Units, MAX_GAP_SAMPLES};
 
@@ -511,94 +513,12 @@ pub(crate) fn parse_cell(cell: &[u8]) -> Result<f64, CellProblem> {
     }
 }
 
-/// Exact powers of ten in `f64` (10²² is the largest exactly representable).
-const POW10: [f64; 23] =
-    [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22];
-
-/// Parses a decimal number, bit-identical to `str::parse::<f64>`.
-///
-/// Logger cells are short plain decimals (`-60.106`, `4.100000`), for which
-/// Clinger's fast path is exact: with at most 15 significant digits the
-/// digits form an integer `m < 2⁵³` and `10^k` (k ≤ 15) is exact too, so the
-/// one correctly rounded IEEE division `m / 10^k` *is* the correctly rounded
-/// value of the decimal. This takes ~6 ns a cell against ~20 ns for std's
-/// general parser (measured on 5.4 M such cells), which would otherwise be
-/// most of the reading time. Everything else (exponents, more digits, `NaN`,
-/// `inf`, garbage) goes to `str::parse` (Eisel–Lemire); non-UTF-8 bytes are
-/// not a number. A unit test checks the two agree bit for bit.
-#[inline]
-pub(crate) fn parse_f64(cell: &[u8]) -> Option<f64> {
-    match plain_decimal_cell(cell, 0) {
-        Some((value, end)) if end == cell.len() => Some(value),
-        _ => std::str::from_utf8(cell).ok()?.parse::<f64>().ok(),
-    }
-}
-
 /// The fast path of [`parse_f64`] straight on the file's buffer: a plain
-/// decimal (`[+-]digits[.digits]`, 1–15 digits) starting at `start` and
-/// ending at a `,`, a line end (`\n` or `\r\n`) or the end of the data.
-/// Returns the value and the position of that separator, or `None` for
-/// anything else (the caller then cuts the cell and parses it in full).
+/// decimal ending at a `,`, a line end or the end of the data (see
+/// [`plain_decimal_at`]).
 #[inline(always)]
 fn plain_decimal_cell(data: &[u8], start: usize) -> Option<(f64, usize)> {
     plain_decimal_at::<b','>(data, start)
-}
-
-/// The exact fast path for either separator (`,` for CSV, `,` or tab for
-/// PowerLine): a plain decimal of 1–15 digits starting at `start` and ending
-/// at `sep`, a line end or the end of the data; its value and the position of
-/// that separator, or `None` (then the cell is cut and parsed in full).
-#[inline(always)]
-pub(crate) fn plain_decimal_at<const SEP: u8>(data: &[u8], start: usize) -> Option<(f64, usize)> {
-    let mut j = start;
-    let negative = match data.get(j) {
-        Some(b'-') => {
-            j += 1;
-            true
-        }
-        Some(b'+') => {
-            j += 1;
-            false
-        }
-        _ => false,
-    };
-    let mut mantissa: u64 = 0;
-    let mut n_digits = 0usize;
-    let mut n_fraction = 0usize;
-    while let Some(&b) = data.get(j) {
-        let digit = b.wrapping_sub(b'0');
-        if digit > 9 {
-            break;
-        }
-        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
-        n_digits += 1;
-        j += 1;
-    }
-    if data.get(j) == Some(&b'.') {
-        j += 1;
-        while let Some(&b) = data.get(j) {
-            let digit = b.wrapping_sub(b'0');
-            if digit > 9 {
-                break;
-            }
-            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
-            n_digits += 1;
-            n_fraction += 1;
-            j += 1;
-        }
-    }
-    if !(1..=15).contains(&n_digits) {
-        return None;
-    }
-    match data.get(j) {
-        None | Some(b'\n') => {}
-        Some(&b) if b == SEP => {}
-        Some(b'\r') if matches!(data.get(j + 1), None | Some(b'\n')) => j += 1,
-        _ => return None,
-    }
-    // Exact: mantissa < 10¹⁵ < 2⁵³ and n_fraction ≤ 15.
-    let value = mantissa as f64 / POW10[n_fraction];
-    Some((if negative { -value } else { value }, j))
 }
 
 /// Number of `\n` bytes, to preallocate the channels exactly.
@@ -712,77 +632,10 @@ mod tests {
         assert!(matches!(parse_cell(b"\xff"), Err(CellProblem::Unparsable)));
     }
 
-    fn std_parse(s: &str) -> Option<f64> {
-        s.parse::<f64>().ok()
-    }
-
-    #[test]
-    fn fast_path_agrees_with_std_on_edge_cases() {
-        for s in [
-            "0",
-            "-0",
-            "+0",
-            "-0.000",
-            "5.",
-            ".5",
-            "-.5",
-            ".",
-            "-",
-            "+",
-            "",
-            "1e3",
-            "1.5E-3",
-            "123456789012345",
-            "1234567890123456",
-            "0.000000000000001",
-            "9007199254740993",
-            "999999999999999.9",
-            "1.2.3",
-            "--1",
-            "1-",
-            "0x10",
-            " 1",
-            "inf",
-            "NaN",
-            "00000000000000000001.5",
-            "4.100000",
-            "-60.106",
-            "28100",
-        ] {
-            let (fast, reference) = (parse_f64(s.as_bytes()), std_parse(s));
-            assert_eq!(fast.map(f64::to_bits), reference.map(f64::to_bits), "`{s}`");
-        }
-    }
-
-    #[test]
-    fn plain_decimals_end_at_their_separator() {
-        let cell = |s: &str, at: usize| plain_decimal_cell(s.as_bytes(), at).map(|(v, end)| (v.to_bits(), end));
-        assert_eq!(cell("1.5,2", 0), Some((1.5f64.to_bits(), 3)));
-        assert_eq!(cell("1.5,-2\r\n", 4), Some(((-2.0f64).to_bits(), 7)));
-        assert_eq!(cell("7\r", 0), Some((7.0f64.to_bits(), 2)));
-        assert_eq!(cell("1.5 ,2", 0), None, "whitespace goes to the full parser");
-        assert_eq!(cell("1.5\r,2", 0), None);
-        assert_eq!(cell("1e3,", 0), None);
-        assert_eq!(cell(",", 0), None);
-    }
-
     #[test]
     fn newlines_are_counted() {
         let data: Vec<u8> = (0..10_000u32).map(|k| if k % 7 == 0 { b'\n' } else { b'1' }).collect();
         assert_eq!(count_newlines(&data), data.iter().filter(|&&b| b == b'\n').count());
-    }
-
-    proptest::proptest! {
-        #[test]
-        fn fast_path_agrees_with_std(v in -1e7f64..1e7, decimals in 0usize..12) {
-            let s = format!("{v:.decimals$}");
-            proptest::prop_assert_eq!(parse_f64(s.as_bytes()).map(f64::to_bits), std_parse(&s).map(f64::to_bits), "`{}`", s);
-        }
-
-        #[test]
-        fn fast_path_agrees_with_std_on_digit_strings(s in "[+-]?[0-9]{0,9}(\\.[0-9]{0,9})?") {
-            proptest::prop_assert_eq!(parse_f64(s.as_bytes()).map(f64::to_bits), std_parse(&s).map(f64::to_bits), "`{}`", s);
-        }
     }
 
     #[test]
