@@ -434,12 +434,15 @@ fn filter_recording(crew: &Crew, recording: &Recording, settings: &ProcessSettin
     names.push((Channel::BOAT_DISTANCE, false));
     // Pitch (degrees) gives the accelerometer bias a cross-check (bias.rs).
     names.push((Channel::BOAT_PITCH, false));
+    let present: Vec<(Channel, bool, &[f64])> =
+        names.into_iter().filter_map(|(name, filtered)| recording.get(&name).map(|values| (name, filtered, values))).collect();
+    // All channels through one call: two at a time (bit-identical to one by one).
+    let to_filter: Vec<&[f64]> = present.iter().filter(|(_, filtered, _)| *filtered).map(|(_, _, values)| *values).collect();
+    let mut smoothed = filter.filtfilt_many(&to_filter)?.into_iter();
     let mut out = recording.without_channels();
-    for (name, filtered) in names {
-        let Some(values) = recording.get(&name) else {
-            continue;
-        };
-        let values = if filtered { filter.filtfilt(values)? } else { values.to_vec() };
+    for (name, filtered, values) in present {
+        // `filtfilt_many` returns one output per filtered channel, in order.
+        let values = if filtered { smoothed.next() } else { None }.unwrap_or_else(|| values.to_vec());
         out.insert(name, values)?;
     }
     Ok(out)

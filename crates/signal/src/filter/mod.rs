@@ -20,10 +20,12 @@
 //! order are in `complex.rs`.
 
 mod complex;
+mod direct_form;
 
 use crate::SignalError;
 
 use complex::{bilinear, poly_complex, poly_real, product, Complex};
+use direct_form::Normalized;
 
 /// Low-pass or high-pass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -183,73 +185,64 @@ impl Butterworth {
     /// # Errors
     /// [`SignalError::TooShort`] when the signal is not longer than `padlen`.
     pub fn filtfilt_with_padlen(&self, x: &[f64], padlen: usize) -> Result<Vec<f64>, SignalError> {
-        if x.len() <= padlen {
-            return Err(SignalError::TooShort {
-                operation: format!("zero-phase filtering (filtfilt, padlen {padlen})"),
-                len: x.len(),
-                needed: padlen,
-            });
-        }
-        check_finite_signal(x)?;
+        let mut extended = Extended::of(x, padlen)?;
         let coefs = Normalized::new(self)?;
         let zi = coefs.steady_state()?;
+        filter_alone(&coefs, &zi, &mut extended.samples);
+        extended.finish(self)
+    }
 
-        // Exact power-of-two scaling keeps huge or tiny signals away from
-        // overflow and subnormals; the filter is linear and every operation
-        // scales exactly, so the result is bit-identical otherwise.
-        let scale = power_of_two_scale(x);
-
-        let n = x.len();
-        let mut ext = Vec::with_capacity(n + 2 * padlen);
-        match scale {
-            None => ext.extend_from_slice(x),
-            Some((down, _)) => ext.extend(x.iter().map(|v| v * down)),
-        }
-        if padlen > 0 {
-            // scipy odd_ext: 2·x[0] − x[padlen..0], x, 2·x[-1] − x[-2..-(padlen+2)].
-            // Built in place: the signal is shifted right, then both ends filled.
-            let first = ext[0];
-            let last = ext[n - 1];
-            ext.resize(n + 2 * padlen, 0.0);
-            ext.copy_within(0..n, padlen);
-            for i in 0..padlen {
-                ext[i] = 2.0 * first - ext[2 * padlen - i];
-                ext[padlen + n + i] = 2.0 * last - ext[padlen + n - 2 - i];
+    /// [`Butterworth::filtfilt`] of several signals, bit-identical to
+    /// filtering each on its own and failing as that would (the first
+    /// signal's error in order), but two signals of one length at a time
+    /// (see `direct_form.rs`): the pipeline filters every channel of a
+    /// recording, all of one length.
+    ///
+    /// # Errors
+    /// As [`Butterworth::filtfilt`], for the first signal that fails.
+    pub fn filtfilt_many(&self, signals: &[&[f64]]) -> Result<Vec<Vec<f64>>, SignalError> {
+        let padlen = self.default_padlen();
+        let mut extended = Vec::with_capacity(signals.len());
+        // The first failing check in the order filtering one by one meets
+        // them: a signal's own checks, the coefficients at the first signal,
+        // then (below) each earlier signal's output.
+        let mut failed = None;
+        let mut coefs = None;
+        for x in signals {
+            match Extended::of(x, padlen) {
+                Ok(e) => extended.push(e),
+                Err(e) => {
+                    failed = Some(e);
+                    break;
+                }
+            }
+            if coefs.is_none() {
+                let normalized = Normalized::new(self)?;
+                let zi = normalized.steady_state()?;
+                coefs = Some((normalized, zi));
             }
         }
-
-        let mut state = vec![0.0; coefs.state_len()];
-        let x0 = ext[0];
-        state.iter_mut().zip(&zi).for_each(|(s, z)| *s = z * x0);
-        coefs.run(ext.iter_mut(), &mut state);
-        let y0 = ext[ext.len() - 1];
-        state.iter_mut().zip(&zi).for_each(|(s, z)| *s = z * y0);
-        coefs.run(ext.iter_mut().rev(), &mut state);
-
-        ext.copy_within(padlen..padlen + n, 0);
-        ext.truncate(n);
-        if let Some((_, up)) = scale {
-            // Saturate: a signal at the very top of the f64 range may round
-            // (or ring) a hair above f64::MAX when scaled back.
-            ext.iter_mut().for_each(|v| {
-                let s = *v;
-                *v = s * up;
-                if s.is_finite() && v.is_infinite() {
-                    *v = f64::MAX.copysign(s);
+        if let Some((coefs, zi)) = &coefs {
+            let mut k = 0;
+            while k < extended.len() {
+                let (done, rest) = extended.split_at_mut(k + 1);
+                match rest.first_mut() {
+                    Some(next) if next.samples.len() == done[k].samples.len() => {
+                        filter_pair(coefs, zi, &mut done[k].samples, &mut next.samples);
+                        k += 2;
+                    }
+                    _ => {
+                        filter_alone(coefs, zi, &mut done[k].samples);
+                        k += 1;
+                    }
                 }
-            });
+            }
         }
-        if let Some(i) = ext.iter().position(|v| !v.is_finite()) {
-            return Err(invalid(
-                "filter coefficients",
-                format!("b = {:?}, a = {:?}", self.b, self.a),
-                &format!(
-                    "the filtered signal is not finite at sample {i}: the filter is unstable \
-                     (in transfer-function form it is too ill-conditioned for this order and cut-off)"
-                ),
-            ));
+        let out = extended.into_iter().map(|e| e.finish(self)).collect::<Result<Vec<_>, _>>()?;
+        match failed {
+            Some(e) => Err(e),
+            None => Ok(out),
         }
-        Ok(ext)
     }
 
     /// One causal pass, as `scipy.signal.lfilter(b, a, x, zi=zi)`.
@@ -325,16 +318,140 @@ fn invalid(name: &str, value: impl std::fmt::Display, limit: &str) -> SignalErro
 }
 
 fn check_finite_signal(x: &[f64]) -> Result<(), SignalError> {
+    if all_finite(x) {
+        return Ok(());
+    }
     match x.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(i) => Err(invalid(&format!("filter input sample {i}"), x[i], "samples to be filtered must be finite (no NaN or infinity)")),
     }
 }
 
+/// Whether every value is finite. Blocks without an early exit inside let
+/// the compiler test several values per instruction; `position` tests one.
+fn all_finite(x: &[f64]) -> bool {
+    x.chunks(64).all(|block| block.iter().fold(true, |ok, v| ok & v.is_finite()))
+}
+
+/// The largest `|v|` of finite values, in four independent running maxima
+/// that the compiler keeps in vector lanes. Exact: a maximum is one of the
+/// values, whatever the order it is taken in.
+fn max_abs(x: &[f64]) -> f64 {
+    let mut lanes = [0.0_f64; 4];
+    let mut blocks = x.chunks_exact(4);
+    for block in &mut blocks {
+        for (m, v) in lanes.iter_mut().zip(block) {
+            let a = v.abs();
+            *m = if a > *m { a } else { *m };
+        }
+    }
+    let tail = blocks.remainder().iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    lanes.iter().fold(tail, |m, v| m.max(*v))
+}
+
+/// A signal scaled and padded for [`Butterworth::filtfilt_with_padlen`].
+struct Extended {
+    /// The odd extension: `padlen` samples, the (scaled) signal, `padlen` samples.
+    samples: Vec<f64>,
+    /// The signal's length.
+    n: usize,
+    padlen: usize,
+    /// Powers of two `(down, up)` the signal was scaled by.
+    scale: Option<(f64, f64)>,
+}
+
+impl Extended {
+    /// Checks `x` (longer than `padlen`, finite), scales it and pads it as scipy's `odd_ext`.
+    fn of(x: &[f64], padlen: usize) -> Result<Extended, SignalError> {
+        if x.len() <= padlen {
+            return Err(SignalError::TooShort {
+                operation: format!("zero-phase filtering (filtfilt, padlen {padlen})"),
+                len: x.len(),
+                needed: padlen,
+            });
+        }
+        check_finite_signal(x)?;
+        // Exact power-of-two scaling keeps huge or tiny signals away from
+        // overflow and subnormals; the filter is linear and every operation
+        // scales exactly, so the result is bit-identical otherwise.
+        let scale = power_of_two_scale(x);
+        let n = x.len();
+        let mut ext = Vec::with_capacity(n + 2 * padlen);
+        match scale {
+            None => ext.extend_from_slice(x),
+            Some((down, _)) => ext.extend(x.iter().map(|v| v * down)),
+        }
+        if padlen > 0 {
+            // scipy odd_ext: 2·x[0] − x[padlen..0], x, 2·x[-1] − x[-2..-(padlen+2)].
+            // Built in place: the signal is shifted right, then both ends filled.
+            let first = ext[0];
+            let last = ext[n - 1];
+            ext.resize(n + 2 * padlen, 0.0);
+            ext.copy_within(0..n, padlen);
+            for i in 0..padlen {
+                ext[i] = 2.0 * first - ext[2 * padlen - i];
+                ext[padlen + n + i] = 2.0 * last - ext[padlen + n - 2 - i];
+            }
+        }
+        Ok(Extended { samples: ext, n, padlen, scale })
+    }
+
+    /// The filtered signal: the extension cut off, scaled back, checked finite.
+    fn finish(self, filter: &Butterworth) -> Result<Vec<f64>, SignalError> {
+        let Extended { samples: mut ext, n, padlen, scale } = self;
+        ext.copy_within(padlen..padlen + n, 0);
+        ext.truncate(n);
+        if let Some((_, up)) = scale {
+            // Saturate: a signal at the very top of the f64 range may round
+            // (or ring) a hair above f64::MAX when scaled back.
+            ext.iter_mut().for_each(|v| {
+                let s = *v;
+                *v = s * up;
+                if s.is_finite() && v.is_infinite() {
+                    *v = f64::MAX.copysign(s);
+                }
+            });
+        }
+        if let Some(i) = (!all_finite(&ext)).then(|| ext.iter().position(|v| !v.is_finite())).flatten() {
+            return Err(invalid(
+                "filter coefficients",
+                format!("b = {:?}, a = {:?}", filter.b, filter.a),
+                &format!(
+                    "the filtered signal is not finite at sample {i}: the filter is unstable \
+                     (in transfer-function form it is too ill-conditioned for this order and cut-off)"
+                ),
+            ));
+        }
+        Ok(ext)
+    }
+}
+
+/// The forward and the backward pass of filtfilt over two extended signals of one length at once.
+fn filter_pair(coefs: &Normalized, zi: &[f64], a: &mut [f64], b: &mut [f64]) {
+    let mut lanes: Vec<[f64; 2]> = a.iter().zip(b.iter()).map(|(x, y)| [*x, *y]).collect();
+    let start = |s: [f64; 2]| -> Vec<[f64; 2]> { zi.iter().map(|z| [z * s[0], z * s[1]]).collect() };
+    let mut state = start(lanes[0]);
+    coefs.run_pair(lanes.iter_mut(), &mut state);
+    let mut state = start(lanes[lanes.len() - 1]);
+    coefs.run_pair(lanes.iter_mut().rev(), &mut state);
+    for ((x, y), l) in a.iter_mut().zip(b.iter_mut()).zip(&lanes) {
+        (*x, *y) = (l[0], l[1]);
+    }
+}
+
+/// Both passes of filtfilt over one extended signal.
+fn filter_alone(coefs: &Normalized, zi: &[f64], x: &mut [f64]) {
+    let mut state: Vec<f64> = zi.iter().map(|z| z * x[0]).collect();
+    coefs.run(x.iter_mut(), &mut state);
+    let last = x[x.len() - 1];
+    state.iter_mut().zip(zi).for_each(|(s, z)| *s = z * last);
+    coefs.run(x.iter_mut().rev(), &mut state);
+}
+
 /// `Some((down, up))` powers of two with `down·up = 1` when the signal's
-/// magnitude is outside `[2^-900, 2^900]`.
+/// magnitude is outside `[2^-900, 2^900]` (`x` finite).
 fn power_of_two_scale(x: &[f64]) -> Option<(f64, f64)> {
-    let max = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let max = max_abs(x);
     if max == 0.0 || (2f64.powi(-900)..=2f64.powi(900)).contains(&max) {
         return None;
     }
@@ -343,163 +460,6 @@ fn power_of_two_scale(x: &[f64]) -> Option<(f64, f64)> {
     let down = 2f64.powi(-e.clamp(-1000, 1000));
     let up = 2f64.powi(e.clamp(-1000, 1000));
     Some((down, up))
-}
-
-/// Coefficients normalised by `a[0]` and padded with zeros to a common length,
-/// as scipy's `lfilter` and `lfilter_zi` do.
-struct Normalized {
-    b: Vec<f64>,
-    a: Vec<f64>,
-}
-
-impl Normalized {
-    fn new(filter: &Butterworth) -> Result<Normalized, SignalError> {
-        let (b, a) = (&filter.b, &filter.a);
-        if b.is_empty() || a.is_empty() {
-            return Err(invalid("filter coefficients", format!("b = {b:?}, a = {a:?}"), "both b and a need at least one coefficient"));
-        }
-        if b.iter().chain(a).any(|c| !c.is_finite()) {
-            return Err(invalid("filter coefficients", format!("b = {b:?}, a = {a:?}"), "the coefficients must be finite"));
-        }
-        let a0 = a[0];
-        if a0 == 0.0 {
-            return Err(invalid("filter coefficient a[0]", a0, "a[0] must not be 0"));
-        }
-        let n = a.len().max(b.len());
-        let mut nb = vec![0.0; n];
-        let mut na = vec![0.0; n];
-        for (d, s) in nb.iter_mut().zip(b) {
-            *d = s / a0;
-        }
-        for (d, s) in na.iter_mut().zip(a) {
-            *d = s / a0;
-        }
-        Ok(Normalized { b: nb, a: na })
-    }
-
-    fn state_len(&self) -> usize {
-        self.b.len() - 1
-    }
-
-    /// `lfilter_zi`: solve `(I − Aᵀ)·zi = b[1:] − a[1:]·b[0]`.
-    fn steady_state(&self) -> Result<Vec<f64>, SignalError> {
-        let m = self.state_len();
-        if m == 0 {
-            return Ok(Vec::new());
-        }
-        // (I − Aᵀ)[i][0] = δ_i0 + a[i+1], (I − Aᵀ)[i][i+1] = −1, else δ_ij.
-        let mut mat = vec![0.0; m * m];
-        for i in 0..m {
-            mat[i * m + i] = 1.0;
-            // scipy: eye(n-1) - companion(a).T, companion's first row -a[1:]/a[0].
-            let eye = if i == 0 { 1.0 } else { 0.0 };
-            mat[i * m] = eye - (-self.a[i + 1]);
-            if i + 1 < m {
-                mat[i * m + i + 1] = 0.0 - 1.0;
-            }
-        }
-        let mut rhs: Vec<f64> = (0..m).map(|i| self.b[i + 1] - self.a[i + 1] * self.b[0]).collect();
-        solve_in_place(&mut mat, &mut rhs, m).map_err(|_| {
-            invalid(
-                "filter coefficients",
-                format!("b = {:?}, a = {:?}", self.b, self.a),
-                "the filter has a pole at z = 1, so it has no steady state (I - A^T is singular)",
-            )
-        })?;
-        Ok(rhs)
-    }
-
-    /// Runs the filter over `samples` in place, updating `state`.
-    fn run<'a>(&self, samples: impl Iterator<Item = &'a mut f64>, state: &mut [f64]) {
-        macro_rules! fixed {
-            ($($k:literal)*) => {
-                match self.b.len() {
-                    1 => samples.for_each(|s| *s *= self.b[0]),
-                    $($k => run_fixed::<$k>(&self.b, &self.a, samples, state),)*
-                    _ => run_general(&self.b, &self.a, samples, state),
-                }
-            };
-        }
-        // Orders 1..=12 get a loop over a fixed-size state the compiler unrolls.
-        fixed!(2 3 4 5 6 7 8 9 10 11 12 13);
-    }
-}
-
-/// Direct form II transposed with `K ≥ 2` coefficients, in the operation order of
-/// scipy's `lfilter` C loop:
-/// `y = z0 + b0·x; z_n = z_{n+1} + x·b_{n+1} − y·a_{n+1}; z_last = x·b_last − y·a_last`.
-fn run_fixed<'a, const K: usize>(b: &[f64], a: &[f64], samples: impl Iterator<Item = &'a mut f64>, state: &mut [f64]) {
-    let mut bb = [0.0; K];
-    let mut aa = [0.0; K];
-    bb.copy_from_slice(b);
-    aa.copy_from_slice(a);
-    // One spare slot keeps the array length a constant `K`.
-    let mut z = [0.0; K];
-    z[..K - 1].copy_from_slice(state);
-    for s in samples {
-        let x = *s;
-        let y = z[0] + bb[0] * x;
-        for n in 0..K - 2 {
-            z[n] = z[n + 1] + x * bb[n + 1] - y * aa[n + 1];
-        }
-        z[K - 2] = x * bb[K - 1] - y * aa[K - 1];
-        *s = y;
-    }
-    state.copy_from_slice(&z[..K - 1]);
-}
-
-/// [`run_fixed`] for any number `≥ 2` of coefficients.
-fn run_general<'a>(b: &[f64], a: &[f64], samples: impl Iterator<Item = &'a mut f64>, z: &mut [f64]) {
-    let k = b.len();
-    for s in samples {
-        let x = *s;
-        let y = z[0] + b[0] * x;
-        for n in 0..k - 2 {
-            z[n] = z[n + 1] + x * b[n + 1] - y * a[n + 1];
-        }
-        z[k - 2] = x * b[k - 1] - y * a[k - 1];
-        *s = y;
-    }
-}
-
-/// Solves `mat·x = rhs` (row-major `m×m`) in place by Gaussian elimination
-/// with partial pivoting; the solution replaces `rhs`. `Err` if singular.
-fn solve_in_place(mat: &mut [f64], rhs: &mut [f64], m: usize) -> Result<(), ()> {
-    for col in 0..m {
-        let pivot_row = (col..m).max_by(|&i, &j| mat[i * m + col].abs().total_cmp(&mat[j * m + col].abs())).unwrap_or(col);
-        let pivot = mat[pivot_row * m + col];
-        if pivot == 0.0 || !pivot.is_finite() {
-            return Err(());
-        }
-        if pivot_row != col {
-            for j in 0..m {
-                mat.swap(col * m + j, pivot_row * m + j);
-            }
-            rhs.swap(col, pivot_row);
-        }
-        for row in col + 1..m {
-            let factor = mat[row * m + col] / pivot;
-            if factor != 0.0 {
-                for j in col + 1..m {
-                    mat[row * m + j] -= factor * mat[col * m + j];
-                }
-                rhs[row] -= factor * rhs[col];
-            }
-            mat[row * m + col] = 0.0;
-        }
-    }
-    for row in (0..m).rev() {
-        let mut acc = rhs[row];
-        for j in row + 1..m {
-            acc -= mat[row * m + j] * rhs[j];
-        }
-        rhs[row] = acc / mat[row * m + row];
-    }
-    if rhs.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(())
-    }
 }
 
 #[cfg(test)]
@@ -665,6 +625,67 @@ mod tests {
         let g = Butterworth::design(14, 10.0, 50.0, FilterKind::LowPass).unwrap();
         let y = g.filtfilt(&vec![1.5; 200]).unwrap();
         assert!(y.iter().all(|v| (v - 1.5).abs() < 1e-9));
+    }
+
+    #[test]
+    fn filtering_many_is_filtering_each() {
+        let wave = |n: usize, k: usize| -> Vec<f64> { (0..n).map(|i| ((i * (7 + k)) as f64 * 0.013).sin() * (k as f64 + 0.5)).collect() };
+        for (order, kind) in [(1, FilterKind::LowPass), (4, FilterKind::LowPass), (6, FilterKind::HighPass), (9, FilterKind::LowPass)] {
+            let f = Butterworth::design(order, 5.0, 50.0, kind).unwrap();
+            // Pairs of one length, a length of its own, a huge and a tiny signal.
+            let mut signals: Vec<Vec<f64>> = (0..5).map(|k| wave(300, k)).collect();
+            signals.push(wave(257, 9));
+            signals.push(wave(300, 3).iter().map(|v| v * 1e300).collect());
+            signals.push(wave(300, 4).iter().map(|v| v * 1e-300).collect());
+            let views: Vec<&[f64]> = signals.iter().map(Vec::as_slice).collect();
+            let many = f.filtfilt_many(&views).unwrap();
+            for (x, y) in signals.iter().zip(&many) {
+                let one = f.filtfilt(x).unwrap();
+                assert!(one.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits()), "order {order}");
+            }
+        }
+        // A high order takes the general two-lane loop.
+        let g = Butterworth::design(12, 10.0, 50.0, FilterKind::LowPass).unwrap();
+        let (a, b) = (wave(400, 1), wave(400, 2));
+        let many = g.filtfilt_many(&[&a, &b]).unwrap();
+        assert_eq!(many[0], g.filtfilt(&a).unwrap());
+        assert_eq!(many[1], g.filtfilt(&b).unwrap());
+        assert!(g.filtfilt_many(&[]).unwrap().is_empty());
+    }
+
+    #[test]
+    fn block_checks_agree_with_one_value_at_a_time() {
+        for n in [0, 1, 3, 4, 5, 63, 64, 65, 130] {
+            let x: Vec<f64> = (0..n).map(|k| ((k * 37 % 19) as f64 - 9.0) * 10f64.powi(k as i32 % 7 - 3)).collect();
+            assert_eq!(max_abs(&x).to_bits(), x.iter().fold(0.0_f64, |m, v| m.max(v.abs())).to_bits(), "n = {n}");
+            assert!(all_finite(&x));
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for at in [0usize, n / 2, n.saturating_sub(1)].into_iter().filter(|&k| k < n) {
+                    let mut y = x.clone();
+                    y[at] = bad;
+                    assert!(!all_finite(&y), "n = {n}, at {at}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn filtering_many_fails_as_filtering_each() {
+        let f = Butterworth::design(4, 5.0, 50.0, FilterKind::LowPass).unwrap();
+        let good = vec![1.0; 40];
+        let mut bad = vec![1.0; 40];
+        bad[3] = f64::NAN;
+        let short = vec![1.0; 10];
+        // The first failing signal's error, as one by one.
+        let e = f.filtfilt_many(&[&good, &bad, &short]).unwrap_err();
+        assert_eq!(e.to_string(), f.filtfilt(&bad).unwrap_err().to_string());
+        let e = f.filtfilt_many(&[&good, &short, &bad]).unwrap_err();
+        assert_eq!(e.to_string(), f.filtfilt(&short).unwrap_err().to_string());
+        let broken = Butterworth { b: vec![1.0], a: vec![0.0, 1.0] };
+        let e = broken.filtfilt_many(&[&good, &short]).unwrap_err();
+        assert_eq!(e.to_string(), broken.filtfilt(&good).unwrap_err().to_string());
+        let e = broken.filtfilt_many(&[&short, &good]).unwrap_err();
+        assert_eq!(e.to_string(), broken.filtfilt(&short).unwrap_err().to_string());
     }
 
     #[test]
