@@ -133,26 +133,34 @@ fn measure(seat: Seat, side: Side, angle: &[f64], fx: &[f64], fy: &[f64], kept: 
     if strokes.is_empty() {
         return None;
     }
-    let resultant = |k: usize| fx[k].hypot(fy[k]);
-    let peaks: Vec<f64> = strokes.iter().map(|s| (s.catch..s.next_catch).map(resultant).fold(0.0, f64::max)).collect();
+    // The resultant of every stroke sample, once (`hypot` is most of the cost), strokes in order.
+    let resultants: Vec<f64> = strokes.iter().flat_map(|s| s.catch..s.next_catch).map(|k| fx[k].hypot(fy[k])).collect();
+    let mut at = 0;
+    let peaks: Vec<f64> = strokes
+        .iter()
+        .map(|s| {
+            let len = s.next_catch - s.catch;
+            at += len;
+            resultants[at - len..at].iter().copied().fold(0.0, f64::max)
+        })
+        .collect();
     let peak = median(&peaks)?;
     let fx_peaks: Vec<f64> = over_strokes(&fx[..n], &strokes).map(|v| v.iter().copied().fold(f64::NEG_INFINITY, f64::max)).collect();
     let fx_troughs: Vec<f64> = over_strokes(&fx[..n], &strokes).map(|v| v.iter().copied().fold(f64::INFINITY, f64::min)).collect();
     let (mut sum_y, mut sum_x) = (0.0, 0.0);
     let (mut lean_x, mut lean_y) = (Vec::new(), Vec::new());
     let (mut work, mut work_abs) = (0.0, 0.0);
-    for s in &strokes {
-        for k in s.catch..s.next_catch {
-            let dw = fx[k] * (angle[k + 1] - angle[k]);
-            work += dw;
-            work_abs += dw.abs();
-            if resultant(k) > DRIVE_SHARE * peak {
-                sum_x += fx[k].abs();
-                sum_y += fy[k].abs();
-                if angle[k].abs() < LEAN_MAX_ANGLE_RAD {
-                    lean_x.push(fx[k] * angle[k].tan());
-                    lean_y.push(fy[k]);
-                }
+    let stroke_samples = strokes.iter().flat_map(|s| s.catch..s.next_catch);
+    for (k, resultant) in stroke_samples.zip(&resultants) {
+        let dw = fx[k] * (angle[k + 1] - angle[k]);
+        work += dw;
+        work_abs += dw.abs();
+        if *resultant > DRIVE_SHARE * peak {
+            sum_x += fx[k].abs();
+            sum_y += fy[k].abs();
+            if angle[k].abs() < LEAN_MAX_ANGLE_RAD {
+                lean_x.push(fx[k] * angle[k].tan());
+                lean_y.push(fy[k]);
             }
         }
     }

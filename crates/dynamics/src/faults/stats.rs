@@ -28,10 +28,13 @@ pub(crate) fn correlation(a: &[f64], b: &[f64]) -> Option<f64> {
     if n < 3 {
         return None;
     }
-    let (ma, mb) = (a[..n].iter().sum::<f64>() / n as f64, b[..n].iter().sum::<f64>() / n as f64);
+    let (a, b) = (&a[..n], &b[..n]);
+    // Both sums in one pass, each in `Iterator::sum`'s order from its start at −0.
+    let (sum_a, sum_b) = a.iter().zip(b).fold((-0.0_f64, -0.0_f64), |(sa, sb), (x, y)| (sa + x, sb + y));
+    let (ma, mb) = (sum_a / n as f64, sum_b / n as f64);
     let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
-    for k in 0..n {
-        let (x, y) = (a[k] - ma, b[k] - mb);
+    for (x, y) in a.iter().zip(b) {
+        let (x, y) = (x - ma, y - mb);
         sab += x * y;
         saa += x * x;
         sbb += y * y;
@@ -75,8 +78,9 @@ fn correlation_at(a: &[f64], b: &[f64], lag: isize) -> Option<f64> {
         return None;
     }
     let (from, to) = (from as usize, to as usize);
+    // `b[k + lag]` for `k` in `from..to` is one contiguous slice of `b`.
     let shift = |k: usize| (k as isize + lag) as usize;
-    correlation(&a[from..to], &(from..to).map(|k| b[shift(k)]).collect::<Vec<_>>())
+    correlation(&a[from..to], &b[shift(from)..shift(to)])
 }
 
 /// Where the correlation of `a` with `b` is greatest for lags within
