@@ -127,8 +127,7 @@ pub fn parse_csv(source: &Path, data: &[u8], options: &ReadOptions) -> Result<Re
     };
 
     let layout = Layout::resolve(source, &headers, options)?;
-    let rows_hint = count_newlines(body) + 1;
-    let mut parsed = Parser::new(source, &headers, &layout, options.gaps, rows_hint).run(body)?;
+    let mut parsed = parse_rows(source, &headers, &layout, options.gaps, body)?;
     let rows = parsed.rows;
 
     // Fill short gaps (only present with `gaps: Interpolate`).
@@ -340,6 +339,42 @@ fn header_hint(headers: &[String], column: &str) -> String {
     hint
 }
 
+/// Data files from this size (bytes) are parsed in two halves at once.
+///
+/// Rows are independent, so the two halves of a file, split at a line end,
+/// parse on two cores into two sets of columns that are then joined: the
+/// values, counts and the first error in file order are those of one pass.
+/// Below this size the half a core saves (~2 ms for the 620 kB of a 40 s
+/// quad) no longer pays for waking a second thread (tens of µs).
+const PARALLEL_BYTES: usize = 128 * 1024;
+
+/// Parses every data row of `body`: in one pass, or in two halves on two cores.
+fn parse_rows(source: &Path, headers: &[String], layout: &Layout, gaps: GapPolicy, body: &[u8]) -> Result<Parsed, SignalError> {
+    let rows_hint = count_newlines(body) + 1;
+    let parser = |rows| Parser::new(source, headers, layout, gaps, rows);
+    let split = (body.len() >= PARALLEL_BYTES)
+        .then(|| memchr::memchr(b'\n', &body[body.len() / 2..]).map(|p| body.len() / 2 + p + 1))
+        .flatten()
+        .filter(|&at| at < body.len());
+    let Some(at) = split else {
+        return parser(rows_hint).run(body, 0);
+    };
+    let (first, second) = body.split_at(at);
+    // Every row of the first half ends at one of its line ends.
+    let first_rows = count_newlines(first);
+    let (a, b) = rayon::join(|| parser(rows_hint).run(first, 0), || parser(rows_hint - first_rows).run(second, first_rows));
+    let (mut a, b) = (a?, b?);
+    for (column, more) in a.values.iter_mut().zip(b.values) {
+        column.extend_from_slice(&more);
+    }
+    for (gap, more) in a.has_gaps.iter_mut().zip(b.has_gaps) {
+        *gap |= more;
+    }
+    a.ignored_empty_rows.extend(b.ignored_empty_rows);
+    a.rows += b.rows;
+    Ok(a)
+}
+
 /// What the single pass over the data rows produced.
 struct Parsed {
     rows: usize,
@@ -384,13 +419,13 @@ impl<'a> Parser<'a> {
         }
     }
 
-    /// The single pass over all data rows.
-    fn run(mut self, body: &[u8]) -> Result<Parsed, SignalError> {
+    /// The single pass over the data rows in `body`, the first of them data row `first_row` of the file.
+    fn run(mut self, body: &[u8], first_row: usize) -> Result<Parsed, SignalError> {
         let n_columns = self.headers.len();
         let plan = &self.layout.plan;
         let interpolate = self.gaps == GapPolicy::Interpolate;
         let mut i = 0usize;
-        let mut row = 0usize;
+        let mut row = first_row;
         let len = body.len();
         while i < len {
             let line_start = i;
@@ -453,7 +488,7 @@ impl<'a> Parser<'a> {
             }
             row += 1;
         }
-        Ok(Parsed { rows: row, values: self.values, has_gaps: self.has_gaps, ignored_empty_rows: self.ignored_empty_rows })
+        Ok(Parsed { rows: row - first_row, values: self.values, has_gaps: self.has_gaps, ignored_empty_rows: self.ignored_empty_rows })
     }
 
     fn truncated(&self, row: usize, found: usize) -> SignalError {

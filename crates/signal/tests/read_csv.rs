@@ -456,3 +456,90 @@ fn throughput() {
     }
     println!("csv crate ByteRecord, splitting only: {:.1} ms", best_split * 1e3);
 }
+
+/// A file large enough to be parsed in two halves at once (read.rs,
+/// `PARALLEL_BYTES`): `rows` rows of time, two used channels and an unused
+/// column that is empty on every 7th row; `edit(row, cells)` may change a row.
+fn big_file(rows: usize, edit: impl Fn(usize, &mut Vec<String>)) -> String {
+    let mut text = String::from("time,boat_accel,r1_port_angle,note\n");
+    for k in 0..rows {
+        let mut cells = vec![
+            format!("{:.2}", k as f64 * 0.02),
+            format!("{:.5}", ((k * 37) % 1000) as f64 / 7.0 - 60.0),
+            format!("{:.3}", ((k * 11) % 900) as f64 * 0.1 - 45.0),
+            if k % 7 == 0 { String::new() } else { "x".to_owned() },
+        ];
+        edit(k, &mut cells);
+        text.push_str(&cells.join(","));
+        text.push('\n');
+    }
+    text
+}
+
+#[test]
+fn a_big_file_in_two_halves_reads_as_in_one_pass() {
+    let rows = 12_000;
+    let text = big_file(rows, |_, _| {});
+    assert!(text.len() > 256 * 1024, "{} bytes", text.len());
+    let opts = options(&["boat_accel", "r1_port_angle"]);
+    let rec = read("big.csv", &text, &opts).expect("reads");
+    assert_eq!(rec.len(), rows);
+    assert_eq!(rec.empty_cells_ignored, rows.div_ceil(7));
+    // Every value as `str::parse` reads its cell, bit for bit, in row order.
+    for (column, channel, factor) in [(1, "boat_accel", 1.0), (2, "r1_port_angle", 1f64.to_radians())] {
+        let expected: Vec<u64> = text
+            .lines()
+            .skip(1)
+            .map(|l| (l.split(',').nth(column).and_then(|c| c.parse::<f64>().ok()).unwrap_or(f64::NAN) * factor).to_bits())
+            .collect();
+        let got: Vec<u64> = values(&rec, channel).iter().map(|v| v.to_bits()).collect();
+        assert!(got == expected, "{channel} differs from the one-pass reading");
+    }
+}
+
+#[test]
+fn a_big_file_names_its_first_bad_cell_in_either_half() {
+    let rows = 12_000;
+    let opts = options(&["boat_accel", "r1_port_angle"]);
+    // In the second half only: its own line number.
+    let text = big_file(rows, |k, c| {
+        if k == 10_000 {
+            c[2] = "1.5.3".to_owned()
+        }
+    });
+    let err = read("bad2.csv", &text, &opts).expect_err("a bad cell");
+    message_names(&err, &["bad2.csv:10002:3", "r1_port_angle", "1.5.3"]);
+    // In both halves: the first in the file.
+    let text = big_file(rows, |k, c| {
+        if k == 1_000 || k == 10_000 {
+            c[1] = "abc".to_owned();
+        }
+    });
+    let err = read("bad12.csv", &text, &opts).expect_err("a bad cell");
+    message_names(&err, &["bad12.csv:1002:2", "boat_accel"]);
+    // A cut-off row in the second half.
+    let text = big_file(rows, |k, c| {
+        if k == 11_000 {
+            c.truncate(2)
+        }
+    });
+    let err = read("cut.csv", &text, &opts).expect_err("a truncated row");
+    message_names(&err, &["cut.csv:11002"]);
+}
+
+#[test]
+fn a_big_file_fills_a_gap_across_its_halves() {
+    let rows = 12_000;
+    // Five empty cells around the middle row, where the file is split.
+    let text = big_file(rows, |k, c| {
+        if (5_998..6_003).contains(&k) {
+            c[1].clear()
+        }
+    });
+    let opts = ReadOptions { gaps: GapPolicy::Interpolate, ..options(&["boat_accel", "r1_port_angle"]) };
+    let rec = read("gap.csv", &text, &opts).expect("a short gap is filled");
+    assert_eq!(rec.gaps_filled.get(&ch("boat_accel")), Some(&5));
+    let v = values(&rec, "boat_accel");
+    let (a, b) = (v[5_997], v[6_003]);
+    assert!((v[6_000] - (a + (b - a) * 3.0 / 6.0)).abs() < 1e-9);
+}
