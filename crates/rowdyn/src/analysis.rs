@@ -44,13 +44,24 @@ impl AnalysisReport {
         assumed: &[crate::Assumed],
         coach: &CoachSettings,
     ) -> Result<AnalysisReport, Error> {
-        let (coach, coach_skipped) = match crate::coach::coach(model, coach)? {
+        AnalysisReport::assemble(analysis, Sections::of(model, coach), model, export, assumed)
+    }
+
+    /// The report of `analysis` and its `sections`, both of `model`.
+    fn assemble(
+        analysis: Analysis,
+        sections: Sections,
+        model: &CrewModel,
+        export: Option<ExportExtras>,
+        assumed: &[crate::Assumed],
+    ) -> Result<AnalysisReport, Error> {
+        let (coach, coach_skipped) = match sections.coach? {
             Ok(table) => (Some(table), None),
             Err(why) => (None, Some(why)),
         };
         Ok(AnalysisReport {
             analysis,
-            blade: blade_section(model),
+            blade: sections.blade,
             assumed: assumed.to_vec(),
             coach,
             coach_skipped,
@@ -63,6 +74,22 @@ impl AnalysisReport {
     /// [`crate::COACH_SEATS_PER_TABLE`] seats (none without the table).
     pub fn coach_tables(&self) -> Vec<Table> {
         self.coach.as_ref().map(coach_tables).unwrap_or_default()
+    }
+}
+
+/// The sections of a report that do not need the analysis: the blade fit
+/// and the coach's table.
+struct Sections {
+    blade: BladeSection,
+    coach: Result<Result<CoachTable, String>, Error>,
+}
+
+impl Sections {
+    /// Both sections of `model`, each on its own core when there is one
+    /// (independent computations: the same numbers in any order).
+    fn of(model: &CrewModel, coach: &CoachSettings) -> Sections {
+        let (blade, coach) = rayon::join(|| blade_section(model), || crate::coach::coach(model, coach));
+        Sections { blade, coach }
     }
 }
 
@@ -172,10 +199,13 @@ impl Session {
     /// # Errors
     /// As [`Session::analyse`].
     pub fn analyse_model(&self, model: &CrewModel, options: &AnalysisOptions) -> Result<AnalysisReport, Error> {
-        let mut analysis = crate::analyse(model, options);
+        // The analysis (the kinematic fit, then every method) and the
+        // sections that do not need it run side by side (the machine's cores
+        // share the work; each result is computed as it would be alone).
+        let (mut analysis, sections) = rayon::join(|| crate::analyse(model, options), || Sections::of(model, &options.coach));
         analysis.notes.splice(0..0, self.loaded().notes.iter().cloned());
         let export = self.extras(self.loaded(), model)?;
-        AnalysisReport::of(analysis, model, export, &self.loaded().assumed, &options.coach)
+        AnalysisReport::assemble(analysis, sections, model, export, &self.loaded().assumed)
     }
 
     fn extras(&self, session: &rowdyn_session::Session, model: &CrewModel) -> Result<Option<ExportExtras>, Error> {
