@@ -5,8 +5,8 @@ use serde::Serialize;
 
 use crate::motion::{rmse, skill, standard_deviation, stroke_mean, NEGATIVE_SKILL_NOTE};
 use crate::{
-    AccelBias, CrewModel, CrewSignatures, CrewTotal, DynamicsError, FootCorrection, HullMass, KinematicParameters, KinematicReport,
-    RowerMotion, RowerMotionMethod, SeatSynchrony, Synchrony, Variant,
+    AccelBias, CrewGates, CrewModel, CrewSignatures, CrewTotal, DynamicsError, FootCorrection, HullMass, KinematicParameters,
+    KinematicReport, RowerMotion, RowerMotionMethod, SeatSynchrony, Synchrony, Variant,
 };
 
 /// Options of an analysis.
@@ -469,6 +469,14 @@ impl Analysis {
     /// Runs every method on `model`. Methods that need a channel the recording
     /// lacks are reported as skipped with the reason, not failed.
     pub fn run(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
+        Analysis::run_with(model, options, &CrewGates::of(&model.stroke, &model.crew))
+    }
+
+    /// [`Analysis::run`] with the crew's gates measured once for every
+    /// section that reads them (`gates` of [`CrewGates::of`] on `model`'s
+    /// stroke and crew: the synchrony and the signatures here, the coach's
+    /// table beside).
+    pub fn run_with(model: &CrewModel, options: &AnalysisOptions, gates: &CrewGates) -> Analysis {
         let correction = options.correction.clone().unwrap_or_else(|| FootCorrection::identity(&model.crew));
         let measured = model.measured_boat_accel();
         let feed = match options.variant {
@@ -501,7 +509,7 @@ impl Analysis {
             result.skip_if_non_finite(&format!("boat_accel.{name}"), &mut non_finite);
         }
         let dt = model.dt_s();
-        let signatures = CrewSignatures::of(&model.stroke, &model.crew);
+        let signatures = CrewSignatures::of_gates(gates, &model.crew);
         let modelled_mean_speed_mps = boat_accel.m_sys.series.as_ref().map(|accel| {
             let velocity = model.boat_velocity(accel);
             stroke_mean(&velocity, model.samples())
@@ -526,7 +534,7 @@ impl Analysis {
             handle_work_j: model.rowers.iter().map(|r| r.handle_work_j(dt)).collect(),
             peak_handle_power_w: model.rowers.iter().map(|r| r.handle_power_w.iter().cloned().fold(f64::MIN, f64::max)).collect(),
             variant: options.variant,
-            synchrony: Synchrony::of(&model.stroke, &model.crew).seats,
+            synchrony: Synchrony::of_gates(gates, &model.crew).seats,
             signatures: signatures.as_ref().ok().cloned(),
             signatures_skipped: signatures.err().map(|e| e.to_string()),
             measured_accel_sd_mps2: sd,

@@ -13,12 +13,12 @@
 //! forces are the mean of her gates (one gate's force), work and power
 //! their sum (the rower's).
 
-use rowdyn_signal::{drive_metrics, gate_strokes, Channel, ChannelKind, DriveMetrics, Recording, Seat, Side};
+use rowdyn_signal::{drive_metrics, Channel, ChannelKind, DriveMetrics, Recording, Seat, Side};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize};
 
-use crate::handle_power::handle_power_w;
-use crate::{to_oar_frame, BoatClass, Crew, CrewStroke, DynamicsError, GateFrameCheck, OarGeometry, Rower, SideCheck, Spread};
+use crate::handle_power::{handle_power_at_w, Gate};
+use crate::{BoatClass, Crew, CrewGates, CrewStroke, DynamicsError, GateFrameCheck, GateTrace, OarGeometry, Rower, SideCheck, Spread};
 
 /// Default slip threshold of a sculling boat at the gate (N), as NK and BioRow use.
 pub const SCULLING_SLIP_THRESHOLD_N: f64 = 100.0;
@@ -260,14 +260,8 @@ impl CoachTable {
 type GateStrokes = (Side, Vec<Option<DriveMetrics>>);
 
 /// One rower's gates measured in every kept stroke: per gate, per stroke.
-fn rower_gates(
-    crew: &Crew,
-    rower: &Rower,
-    recording: &Recording,
-    stroke: &CrewStroke,
-    threshold_n: f64,
-) -> Result<Vec<GateStrokes>, DynamicsError> {
-    let kept = &stroke.strokes.kept;
+fn rower_gates(crew: &Crew, rower: &Rower, gates: &CrewGates, threshold_n: f64) -> Result<Vec<GateStrokes>, DynamicsError> {
+    let recording = gates.recording;
     let boat_accel = recording.channel(&Channel::BOAT_ACCEL)?;
     let geometry = OarGeometry::of(crew, rower);
     rower
@@ -278,11 +272,25 @@ fn rower_gates(
             let fx = recording.channel(&channel(ChannelKind::GateForceX))?;
             let fy = recording.channel(&channel(ChannelKind::GateForceY))?;
             let angle = recording.channel(&channel(ChannelKind::GateAngle))?;
+            // The gate's three channels are there, so `gates` measured it
+            // (the same recording); its own computation stands in otherwise.
+            let own;
+            let trace = match gates.gate(rower.seat, side) {
+                Some(trace) => trace,
+                None => {
+                    own = GateTrace::of(recording, gates.strokes, rower.seat, side);
+                    own.as_ref().ok_or_else(|| DynamicsError::InvalidValue {
+                        context: format!("coach's table of {}", rower.label()),
+                        field: format!("{side:?} gate"),
+                        value: "missing".to_owned(),
+                        limit: "needs the gate's angle and both force channels".to_owned(),
+                    })?
+                }
+            };
             // The logger's gate force ⊥ the oar, F_pin (3.5): docs/model.md §3.1.
-            let force: Vec<f64> = angle.iter().zip(fx.iter().zip(fy)).map(|(&th, (&x, &y))| to_oar_frame(x, y, th).0).collect();
-            let power = handle_power_w(&geometry, angle, fx, fy, boat_accel, recording.dt_s());
-            let gates = gate_strokes(angle, &recording.time_s, kept);
-            Ok((side, drive_metrics(angle, &force, &power, &recording.time_s, &gates, threshold_n)))
+            let gate = Gate { angle, sin: &trace.sin, cos: &trace.cos, fx, fy };
+            let power = handle_power_at_w(&geometry, gate, boat_accel, recording.dt_s());
+            Ok((side, drive_metrics(angle, &trace.pin_force_n, &power, &recording.time_s, &trace.strokes, threshold_n)))
         })
         .collect()
 }
@@ -326,13 +334,24 @@ pub fn combine_gates(gates: &[Option<DriveMetrics>]) -> Option<DriveMetrics> {
 /// An invalid slip threshold, or a gate or boat-acceleration channel
 /// missing from the recording.
 pub fn coach_table(crew: &Crew, stroke: &CrewStroke, settings: &CoachSettings) -> Result<CoachTable, DynamicsError> {
+    // A threshold that is not a force is refused before any gate is measured.
+    settings.slip_threshold(&crew.boat.class)?;
+    coach_table_of(crew, &CrewGates::of(stroke, crew), settings)
+}
+
+/// [`coach_table`] of the gates of a crew measured once for every section
+/// (`gates` of [`CrewGates::of`] on the crew's stroke).
+///
+/// # Errors
+///
+/// As [`coach_table`].
+pub fn coach_table_of(crew: &Crew, gates: &CrewGates, settings: &CoachSettings) -> Result<CoachTable, DynamicsError> {
     let threshold = settings.slip_threshold(&crew.boat.class)?;
-    let recording: &Recording = &stroke.filtered;
-    let kept = &stroke.strokes.kept;
+    let recording: &Recording = gates.recording;
+    let kept = gates.strokes;
     let dt = recording.dt_s();
     let time = &recording.time_s;
-    let per_rower =
-        crew.rowers.iter().map(|rower| rower_gates(crew, rower, recording, stroke, threshold.force_n)).collect::<Result<Vec<_>, _>>()?;
+    let per_rower = crew.rowers.iter().map(|rower| rower_gates(crew, rower, gates, threshold.force_n)).collect::<Result<Vec<_>, _>>()?;
     let strokes: Vec<CoachStroke> = kept
         .iter()
         .enumerate()

@@ -63,6 +63,7 @@ mod error;
 pub mod faults;
 mod forward;
 mod gate_frame;
+mod gate_traces;
 mod handle_power;
 mod kinematic;
 mod lineup;
@@ -88,8 +89,9 @@ pub use analysis::{Analysis, AnalysisOptions, BoatAccelResult, BoatAccelResults,
 pub use bias::{AccelBias, BIAS_SIGNIFICANCE, GRAVITY_MPS2};
 pub use blade::{blade_along_velocity, blade_normal_velocity, Blade, BladeLaw};
 pub use coach_table::{
-    coach_table, combine_gates, CoachMetric, CoachSettings, CoachStroke, CoachTable, CoachUnit, GateCoachStroke, SeatCoachStroke,
-    SeatCoachSummary, SlipThreshold, COACH_FORCE, COACH_METRICS, COACH_SCULLER_GATES, SCULLING_SLIP_THRESHOLD_N, SWEEP_SLIP_THRESHOLD_N,
+    coach_table, coach_table_of, combine_gates, CoachMetric, CoachSettings, CoachStroke, CoachTable, CoachUnit, GateCoachStroke,
+    SeatCoachStroke, SeatCoachSummary, SlipThreshold, COACH_FORCE, COACH_METRICS, COACH_SCULLER_GATES, SCULLING_SLIP_THRESHOLD_N,
+    SWEEP_SLIP_THRESHOLD_N,
 };
 pub use constants::{drag_coefficient_for_crew, rankine_added_mass_fraction, ModelConstants, ModelOverrides, Provenance};
 pub use correction::{CorrectionProfile, FootCorrection, RowerCorrection};
@@ -104,6 +106,7 @@ pub use forward::{
     SimulationFailure, SolveOptions, Trajectory, TrajectoryPoint, UniformSpline,
 };
 pub use gate_frame::{GateForceYConvention, GateFrameCheck, GateLean, SideCheck, DRIVE_FORCE_SHARE, MIN_CORRELATION};
+pub use gate_traces::{CrewGates, GateTrace};
 pub use kinematic::{
     KinematicBasis, KinematicFold, KinematicModel, KinematicParameters, KinematicReport, KinematicShape, KinematicSolver,
     KINEMATIC_LOWPASS_HZ, KINEMATIC_PARAMETERS, THESIS_WINDOW_S,

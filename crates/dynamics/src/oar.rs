@@ -84,8 +84,15 @@ impl OarGeometry {
     /// Handle and blade forces from the gate force, docs/model.md §3, (3.5)–(3.12).
     pub fn forces(&self, s: OarState) -> OarForces {
         let (sin, cos) = s.angle_rad.sin_cos();
-        let (pin, gate_along) = to_oar_frame(s.gate_fx, s.gate_fy, s.angle_rad); // (3.5)
-                                                                                 // The oar translates with the hull (CoM in the pin).
+        self.forces_at(s, sin, cos)
+    }
+
+    /// [`OarGeometry::forces`] with the angle's sine and cosine given
+    /// (computed once for every section that reads the same gate).
+    pub fn forces_at(&self, s: OarState, sin: f64, cos: f64) -> OarForces {
+        // (3.5): `to_oar_frame` with the given sine and cosine.
+        let (pin, gate_along) = (s.gate_fx * cos + s.gate_fy * sin, -s.gate_fx * sin + s.gate_fy * cos);
+        // The oar translates with the hull (CoM in the pin).
         let accel_perpendicular = s.boat_accel * cos;
         let accel_along = -s.boat_accel * sin;
         let lever = self.lever_m();
@@ -94,7 +101,7 @@ impl OarGeometry {
         let handle_perpendicular =
             (pin * self.outboard_star_m + inertia_torque + self.mass_kg * accel_perpendicular * self.outboard_star_m) / lever; // (3.9)
         let handle_along = gate_along + self.mass_kg * accel_along; // (3.10)
-        let (handle_x, _) = to_boat_frame(handle_perpendicular, handle_along, s.angle_rad); // (3.12)
+        let handle_x = handle_perpendicular * cos - handle_along * sin; // (3.12), `to_boat_frame`
         OarForces { pin, gate_along, blade, handle_perpendicular, handle_along, handle_x, blade_x: blade * cos }
     }
 

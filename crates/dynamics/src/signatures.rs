@@ -9,13 +9,12 @@
 //! radian); a sculler's two oars are averaged.
 
 use rowdyn_signal::{
-    force_angle_curve, gate_strokes, similarity_matrix, NormalisedSignature, PhaseCurve, Recording, Seat, SimilarityMatrix, Stroke,
+    force_angle_curve, similarity_matrix, GateStroke, NormalisedSignature, PhaseCurve, Recording, Seat, Side, SimilarityMatrix, Stroke,
     StrokeSet,
 };
 use serde::Serialize;
 
-use crate::synchrony::pin_force;
-use crate::{Crew, CrewStroke, DynamicsError, Rower};
+use crate::{Crew, CrewGates, CrewStroke, DynamicsError, GateTrace, Rower};
 
 /// Points per drive of a signature (docs/model.md §2.7's default).
 pub const SIGNATURE_POINTS: usize = 50;
@@ -70,7 +69,19 @@ impl CrewSignatures {
     /// # Errors
     /// As [`CrewSignatures::of`].
     pub fn of_strokes(recording: &Recording, strokes: &[Stroke], crew: &Crew) -> Result<CrewSignatures, DynamicsError> {
-        let rowers = crew.rowers.iter().map(|r| rower_signature(recording, strokes, r)).collect::<Result<Vec<_>, _>>()?;
+        CrewSignatures::of_gates(&CrewGates::of_strokes(recording, strokes, crew), crew)
+    }
+
+    /// The signatures over the strokes `gates` were measured over.
+    ///
+    /// # Errors
+    /// As [`CrewSignatures::of`].
+    pub fn of_gates(gates: &CrewGates, crew: &Crew) -> Result<CrewSignatures, DynamicsError> {
+        let rowers = crew
+            .rowers
+            .iter()
+            .map(|r| signature_of_gates(r, |side| gates.gate(r.seat, side).map(std::borrow::Cow::Borrowed), gates.strokes.len()))
+            .collect::<Result<Vec<_>, _>>()?;
         let refs: Vec<&NormalisedSignature> = rowers.iter().map(|r| &r.normalised).collect();
         let matrix = similarity_matrix(&refs)?;
         let odd_one_out_seat = matrix.odd_one_out.map(|i| rowers[i].seat);
@@ -94,28 +105,37 @@ impl CrewSignatures {
 /// channel missing, no stroke of her own, or a drive without force to
 /// normalise.
 pub fn rower_signature(recording: &Recording, strokes: &[Stroke], rower: &Rower) -> Result<RowerSignature, DynamicsError> {
+    signature_of_gates(rower, |side| GateTrace::of(recording, strokes, rower.seat, side).map(std::borrow::Cow::Owned), strokes.len())
+}
+
+/// [`rower_signature`] of her gates as `gate` gives them (measured over `strokes` strokes).
+fn signature_of_gates<'g, 'a: 'g>(
+    rower: &Rower,
+    gate: impl Fn(Side) -> Option<std::borrow::Cow<'g, GateTrace<'a>>>,
+    strokes: usize,
+) -> Result<RowerSignature, DynamicsError> {
     let context = || format!("signature of {}", rower.label());
     let mut normalised = Vec::new();
     let mut first_drive = None;
     let mut counted = usize::MAX;
     for side in rower.gate_sides() {
-        let (angle, force) = pin_force(recording, rower.seat, *side).ok_or_else(|| DynamicsError::InvalidValue {
+        let trace = gate(*side).ok_or_else(|| DynamicsError::InvalidValue {
             context: context(),
             field: format!("{side:?} gate"),
             value: "missing".to_owned(),
             limit: "needs the gate's angle and both force channels".to_owned(),
         })?;
-        let own = own_strokes(recording, angle, strokes);
+        let own = own_strokes(trace.recording_rate_hz, trace.recording_t0_s, trace.angle, &trace.strokes);
         if own.kept.is_empty() {
             return Err(DynamicsError::InvalidValue {
                 context: context(),
                 field: format!("{side:?} gate strokes"),
                 value: "0".to_owned(),
-                limit: format!("none of the {} strokes has an own catch and finish of this oar", strokes.len()),
+                limit: format!("none of the {strokes} strokes has an own catch and finish of this oar"),
             });
         }
         counted = counted.min(own.kept.len());
-        let curve = force_angle_curve(angle, &force, &own, SIGNATURE_POINTS)?;
+        let curve = force_angle_curve(trace.angle, &trace.pin_force_n, &own, SIGNATURE_POINTS)?;
         normalised.push(NormalisedSignature::from_drive(&curve.drive).map_err(|e| DynamicsError::InvalidValue {
             context: context(),
             field: format!("{side:?} drive force"),
@@ -134,13 +154,12 @@ pub fn rower_signature(recording: &Recording, strokes: &[Stroke], rower: &Rower)
 }
 
 /// This oar's own strokes (its own catch, finish and next catch, as sample
-/// indices) for each of `strokes`; strokes it has none for are left out.
-fn own_strokes(recording: &Recording, angle: &[f64], strokes: &[Stroke]) -> StrokeSet {
-    let fs = recording.sample_rate_hz;
-    let t0 = recording.time_s.first().copied().unwrap_or(0.0);
+/// indices) of its `gates` on a recording sampled at `fs` from `t0`;
+/// strokes it has none for are left out.
+fn own_strokes(fs: f64, t0: f64, angle: &[f64], gates: &[Option<GateStroke>]) -> StrokeSet {
     let index = |t: f64| ((t - t0) * fs).round().max(0.0) as usize;
-    let kept = gate_strokes(angle, &recording.time_s, strokes)
-        .into_iter()
+    let kept = gates
+        .iter()
         .flatten()
         .map(|g| Stroke::new(index(g.catch_time_s), index(g.finish_time_s), index(g.next_catch_time_s)))
         .filter(|s| s.catch < s.finish && s.finish < s.next_catch && s.next_catch < angle.len())

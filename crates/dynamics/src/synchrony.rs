@@ -14,10 +14,10 @@
 //! strokes are added.
 
 use rayon::prelude::*;
-use rowdyn_signal::{drive_forces, gate_strokes, Channel, ChannelKind, DriveForce, GateStroke, Recording, Seat, Stroke};
+use rowdyn_signal::{drive_forces, DriveForce, GateStroke, Recording, Seat, Stroke};
 use serde::Serialize;
 
-use crate::{Crew, CrewStroke, Rower};
+use crate::{Crew, CrewGates, CrewStroke, Rower};
 
 /// Mean, standard deviation and standard error of a quantity over strokes.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -165,9 +165,15 @@ impl Synchrony {
 
     /// The synchrony of `strokes` of the (filtered) `recording`.
     pub fn of_strokes(recording: &Recording, strokes: &[Stroke], crew: &Crew) -> Synchrony {
+        Synchrony::of_gates(&CrewGates::of_strokes(recording, strokes, crew), crew)
+    }
+
+    /// The synchrony of the strokes `gates` were measured over.
+    pub fn of_gates(gates: &CrewGates, crew: &Crew) -> Synchrony {
+        let strokes = gates.strokes;
         let stroke_seat = crew.stroke_seat().map_or(Seat::BOW, |r| r.seat);
         let timings: Vec<Vec<Option<RowerTiming>>> = {
-            let by_rower: Vec<Vec<Option<RowerTiming>>> = crew.rowers.par_iter().map(|r| rower_timings(recording, strokes, r)).collect();
+            let by_rower: Vec<Vec<Option<RowerTiming>>> = crew.rowers.par_iter().map(|r| rower_timings(gates, r)).collect();
             (0..strokes.len()).map(|k| by_rower.iter().map(|r| r[k]).collect()).collect()
         };
         let reference = crew.rowers.iter().position(|r| r.seat == stroke_seat).unwrap_or(0);
@@ -215,31 +221,22 @@ impl Synchrony {
     }
 }
 
-/// The gate force perpendicular to the oar `F_pin = F_X·cos θ + F_Y·sin θ`
-/// (docs/model.md (3.5)) of one gate of `recording`, with its angle; `None` when a
-/// channel is missing.
-pub(crate) fn pin_force(recording: &Recording, seat: Seat, side: rowdyn_signal::Side) -> Option<(&[f64], Vec<f64>)> {
-    let gate = |kind| recording.get(&Channel::gate(kind, seat, Some(side)));
-    let (angle, fx, fy) = (gate(ChannelKind::GateAngle)?, gate(ChannelKind::GateForceX)?, gate(ChannelKind::GateForceY)?);
-    let force = angle.iter().zip(fx.iter().zip(fy)).map(|(th, (x, y))| x * th.cos() + y * th.sin()).collect();
-    Some((angle, force))
-}
-
-/// One rower's timing in every one of `strokes` (her oars averaged).
-fn rower_timings(recording: &Recording, strokes: &[Stroke], rower: &Rower) -> Vec<Option<RowerTiming>> {
+/// One rower's timing in every one of the strokes `gates` were measured over (her oars averaged).
+fn rower_timings(gates: &CrewGates, rower: &Rower) -> Vec<Option<RowerTiming>> {
+    let strokes = gates.strokes.len();
+    let time = &gates.recording.time_s;
     let per_oar: Vec<Vec<(Option<GateStroke>, Option<DriveForce>)>> = rower
         .gate_sides()
         .iter()
-        .map(|side| match pin_force(recording, rower.seat, *side) {
-            Some((angle, force)) => {
-                let gates = gate_strokes(angle, &recording.time_s, strokes);
-                let forces = drive_forces(angle, &force, &recording.time_s, &gates);
-                gates.into_iter().zip(forces).collect()
+        .map(|side| match gates.gate(rower.seat, *side) {
+            Some(gate) => {
+                let forces = drive_forces(gate.angle, &gate.pin_force_n, time, &gate.strokes);
+                gate.strokes.iter().copied().zip(forces).collect()
             }
-            None => vec![(None, None); strokes.len()],
+            None => vec![(None, None); strokes],
         })
         .collect();
-    (0..strokes.len())
+    (0..strokes)
         .map(|k| {
             let oars: Vec<(Option<GateStroke>, Option<DriveForce>)> = per_oar.iter().map(|o| o[k]).collect();
             RowerTiming::of_oars(&oars)

@@ -3,7 +3,7 @@
 //! per piece of a whole recording (docs/cli.md `analyze --segments`).
 
 use rowdyn_dynamics::{
-    AccelBias, Analysis, AnalysisOptions, BoatAccelResult, CoachSettings, CoachTable, CrewModel, CrewStroke, Provenance,
+    AccelBias, Analysis, AnalysisOptions, BoatAccelResult, CoachSettings, CoachTable, CrewGates, CrewModel, CrewStroke, Provenance,
 };
 use rowdyn_signal::SteadySettings;
 use serde::Serialize;
@@ -44,7 +44,8 @@ impl AnalysisReport {
         assumed: &[crate::Assumed],
         coach: &CoachSettings,
     ) -> Result<AnalysisReport, Error> {
-        AnalysisReport::assemble(analysis, Sections::of(model, coach), model, export, assumed)
+        let gates = CrewGates::of(&model.stroke, &model.crew);
+        AnalysisReport::assemble(analysis, Sections::of(model, &gates, coach), model, export, assumed)
     }
 
     /// The report of `analysis` and its `sections`, both of `model`.
@@ -87,8 +88,8 @@ struct Sections {
 impl Sections {
     /// Both sections of `model`, each on its own core when there is one
     /// (independent computations: the same numbers in any order).
-    fn of(model: &CrewModel, coach: &CoachSettings) -> Sections {
-        let (blade, coach) = rayon::join(|| blade_section(model), || crate::coach::coach(model, coach));
+    fn of(model: &CrewModel, gates: &CrewGates, coach: &CoachSettings) -> Sections {
+        let (blade, coach) = rayon::join(|| blade_section(model), || crate::coach::coach_of(model, gates, coach));
         Sections { blade, coach }
     }
 }
@@ -202,7 +203,9 @@ impl Session {
         // The analysis (the kinematic fit, then every method) and the
         // sections that do not need it run side by side (the machine's cores
         // share the work; each result is computed as it would be alone).
-        let (mut analysis, sections) = rayon::join(|| crate::analyse(model, options), || Sections::of(model, &options.coach));
+        let gates = CrewGates::of(&model.stroke, &model.crew);
+        let (mut analysis, sections) =
+            rayon::join(|| crate::pipeline::analyse_with(model, options, &gates), || Sections::of(model, &gates, &options.coach));
         analysis.notes.splice(0..0, self.loaded().notes.iter().cloned());
         let export = self.extras(self.loaded(), model)?;
         AnalysisReport::assemble(analysis, sections, model, export, &self.loaded().assumed)

@@ -6,7 +6,8 @@
 //! eight stays within 100 columns.
 
 use rowdyn_dynamics::{
-    coach_table, CoachSettings, CoachStroke, CoachTable, CoachUnit, CrewModel, SeatCoachSummary, SideCheck, COACH_METRICS,
+    coach_table, coach_table_of, CoachSettings, CoachStroke, CoachTable, CoachUnit, CrewGates, CrewModel, SeatCoachSummary, SideCheck,
+    COACH_METRICS,
 };
 use rowdyn_signal::Side;
 use serde::{Serialize, Serializer};
@@ -42,8 +43,13 @@ const STROKE_COLUMNS: [(&str, &str); 12] = [
 /// [`Error::Dynamics`] for a slip threshold that is not a force above 0: a
 /// mistake of the caller, not a property of the recording.
 pub(crate) fn coach(model: &CrewModel, settings: &CoachSettings) -> Result<Result<CoachTable, String>, Error> {
+    coach_of(model, &CrewGates::of(&model.stroke, &model.crew), settings)
+}
+
+/// [`coach`] of the gates of `model` measured once for every section.
+pub(crate) fn coach_of(model: &CrewModel, gates: &CrewGates, settings: &CoachSettings) -> Result<Result<CoachTable, String>, Error> {
     settings.slip_threshold(&model.crew.boat.class)?;
-    Ok(coach_table(&model.crew, &model.stroke, settings).map_err(|e| e.to_string()))
+    Ok(coach_table_of(&model.crew, gates, settings).map_err(|e| e.to_string()))
 }
 
 /// How the table was measured, in words: the threshold and where it came

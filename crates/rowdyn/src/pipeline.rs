@@ -7,7 +7,7 @@ use rowdyn_calibration::{
     bootstrap_until, calibrate_joint, fit_parameters, kinematic_model, BootstrapSettings, Calibration, CalibrationSettings,
     KinematicSettings, ParameterFit, ParameterFitSettings,
 };
-use rowdyn_dynamics::{Analysis, AnalysisOptions, CorrectionProfile, CrewModel, DataReport, ProcessSettings};
+use rowdyn_dynamics::{Analysis, AnalysisOptions, CorrectionProfile, CrewGates, CrewModel, DataReport, ProcessSettings};
 use rowdyn_session::Session as Loaded;
 use serde::Serialize;
 
@@ -39,17 +39,23 @@ pub fn model_with(session: &Loaded, settings: &ProcessSettings) -> Result<CrewMo
 /// `options.kinematic_solver`) unless `model`
 /// already carries one; a fit that fails is reported in its place.
 pub fn analyse(model: &CrewModel, options: &AnalysisOptions) -> Analysis {
+    analyse_with(model, options, &CrewGates::of(&model.stroke, &model.crew))
+}
+
+/// [`analyse`] with the crew's gates measured once (`gates` of
+/// [`CrewGates::of`] on `model`'s stroke and crew).
+pub(crate) fn analyse_with(model: &CrewModel, options: &AnalysisOptions, gates: &CrewGates) -> Analysis {
     if model.kinematic.is_some() {
-        return Analysis::run(model, options);
+        return Analysis::run_with(model, options, gates);
     }
     let settings = KinematicSettings { method: options.kinematic_solver, ..KinematicSettings::default() };
     match kinematic_model(model, &settings) {
         Ok(kinematic) => {
             let fitted = CrewModel { kinematic: Some(kinematic), ..model.clone() };
-            Analysis::run(&fitted, options)
+            Analysis::run_with(&fitted, options, gates)
         }
         Err(e) => {
-            let mut analysis = Analysis::run(model, options);
+            let mut analysis = Analysis::run_with(model, options, gates);
             let reason = format!("the kinematic fit failed: {e}");
             analysis.rower_motion.kinematic.skipped = Some(reason.clone());
             analysis.boat_accel.m_sys_kinematic.skipped = Some(reason);
