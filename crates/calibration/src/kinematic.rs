@@ -368,21 +368,32 @@ pub fn cross_validate_kinematic(model: &CrewModel, settings: &KinematicSettings)
         let stroke = model.stroke.with_strokes(&model.crew, strokes, samples)?;
         Ok(model.resampled(stroke)?)
     };
-    let models = [half_model(&a)?, half_model(&b)?];
+    // Each half is averaged and based on its own, each fold fitted on its
+    // own: side by side, errors reported in the order of one after the other.
+    let with_bases =
+        |strokes: &[rowdyn_signal::Stroke]| -> Result<(CrewModel, Result<Vec<KinematicBasis>, CalibrationError>), CalibrationError> {
+            let half = half_model(strokes)?;
+            let bases = bases(&half);
+            Ok((half, bases))
+        };
+    let (first, second) = rayon::join(|| with_bases(&a), || with_bases(&b));
+    let (first, second) = (first?, second?);
     validate(settings)?;
-    let model_bases = [bases(&models[0])?, bases(&models[1])?];
-    let mut folds = Vec::with_capacity(2);
-    for (fit_on, score_on) in [(0usize, 1usize), (1, 0)] {
+    let model_bases = [first.1?, second.1?];
+    let models = [first.0, second.0];
+    let fold = |fit_on: usize, score_on: usize| -> Result<KinematicFold, CalibrationError> {
         let fit = fit_on_bases(&models[fit_on], &model_bases[fit_on], settings)?;
         let scored = &model_bases[score_on];
         let rmse_mps2 = self::score_on(&models[score_on], scored, &arms(scored, fit.parameters.window_s)?, &fit.parameters)?;
-        folds.push(KinematicFold {
+        Ok(KinematicFold {
             fit_strokes: [&a, &b][fit_on].len(),
             score_strokes: [&a, &b][score_on].len(),
             rmse_mps2,
             skill: skill(rmse_mps2, standard_deviation(models[score_on].measured_boat_accel())),
-        });
-    }
+        })
+    };
+    let (one, other) = rayon::join(|| fold(0, 1), || fold(1, 0));
+    let folds = vec![one?, other?];
     let skills: Vec<f64> = folds.iter().filter_map(|f| f.skill).collect();
     let mean = (skills.len() == folds.len()).then(|| skills.iter().sum::<f64>() / skills.len() as f64);
     Ok((folds, mean, None))
@@ -394,8 +405,11 @@ pub fn cross_validate_kinematic(model: &CrewModel, settings: &KinematicSettings)
 /// # Errors
 /// As [`fit_kinematic`] and [`cross_validate_kinematic`].
 pub fn kinematic_model(model: &CrewModel, settings: &KinematicSettings) -> Result<KinematicModel, CalibrationError> {
-    let fit = fit_kinematic(model, settings)?;
-    let (folds, cross_validated_skill, cross_validation_skipped) = cross_validate_kinematic(model, settings)?;
+    // The fit and its cross-validation are independent: side by side on
+    // the machine's cores, errors reported in the same order as one after the other.
+    let (fit, cross_validation) = rayon::join(|| fit_kinematic(model, settings), || cross_validate_kinematic(model, settings));
+    let fit = fit?;
+    let (folds, cross_validated_skill, cross_validation_skipped) = cross_validation?;
     let solver = solver_summary(&fit);
     Ok(KinematicModel {
         report: KinematicReport {

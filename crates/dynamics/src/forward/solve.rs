@@ -2,6 +2,7 @@
 //! Newton/Broyden shooting on the start speed, every rower's effort and,
 //! for the speed matching, a crew-wide blade factor.
 
+use rayon::prelude::*;
 use serde::Serialize;
 
 use super::step::drive_step_s;
@@ -332,6 +333,11 @@ impl<'a> Shooting<'a> {
     /// The residuals at `x` and the stroke they come from (its trajectory when `keep`).
     fn evaluate(&mut self, x: &[f64], keep: bool) -> Result<(Vec<f64>, PeriodResult), SimulationFailure> {
         self.strokes += 1;
+        self.residuals(x, keep)
+    }
+
+    /// [`Shooting::evaluate`] without counting the stroke.
+    fn residuals(&self, x: &[f64], keep: bool) -> Result<(Vec<f64>, PeriodResult), SimulationFailure> {
         let n = x.len();
         let e = self.efforts_at(x);
         let factor = self.factor_at(x);
@@ -358,7 +364,9 @@ impl<'a> Shooting<'a> {
 
     /// The forward-difference Jacobian at `x` (residuals `r`).
     fn jacobian(&mut self, x: &[f64], r: &[f64], relative_step: f64) -> Result<Vec<f64>, SimulationFailure> {
-        fd_jacobian(&mut |x: &[f64], keep: bool| self.evaluate(x, keep), x, r, relative_step)
+        let (jacobian, strokes) = fd_jacobian(&|x: &[f64]| self.residuals(x, false).map(|(r, _)| r), x, r, relative_step);
+        self.strokes += strokes;
+        jacobian
     }
 
     fn converged(&self, r: &[f64]) -> bool {
@@ -443,26 +451,39 @@ const DIFFERENCE: f64 = 1e-6;
 /// The wide one, after a failed line search.
 const WIDE_DIFFERENCE: f64 = 1e-4;
 
-/// Forward-difference Jacobian of the residuals at `x`, with steps
-/// `relative_step·|x_c|`.
+/// The forward-difference Jacobian of `residuals` at `x` (residuals `r`),
+/// row-major, and the strokes it simulated. The columns are independent
+/// strokes, simulated side by side on the machine's cores; a failure is
+/// the first failing column's, with the strokes up to it counted, as if
+/// the columns had been simulated one after the other.
 fn fd_jacobian(
-    evaluate: &mut impl FnMut(&[f64], bool) -> Result<(Vec<f64>, PeriodResult), SimulationFailure>,
+    residuals: &(impl Fn(&[f64]) -> Result<Vec<f64>, SimulationFailure> + Sync),
     x: &[f64],
     r: &[f64],
     relative_step: f64,
-) -> Result<Vec<f64>, SimulationFailure> {
+) -> (Result<Vec<f64>, SimulationFailure>, usize) {
     let n = x.len();
+    let steps: Vec<f64> = x.iter().map(|v| relative_step * v.abs().max(1e-3)).collect();
+    let columns: Vec<Result<Vec<f64>, SimulationFailure>> = (0..n)
+        .into_par_iter()
+        .map(|c| {
+            let mut xp = x.to_vec();
+            xp[c] += steps[c];
+            residuals(&xp)
+        })
+        .collect();
     let mut j = vec![0.0; n * n];
-    for c in 0..n {
-        let h = relative_step * x[c].abs().max(1e-3);
-        let mut xp = x.to_vec();
-        xp[c] += h;
-        let (rp, _) = evaluate(&xp, false)?;
-        for row in 0..n {
-            j[row * n + c] = (rp[row] - r[row]) / h;
+    for (c, column) in columns.into_iter().enumerate() {
+        match column {
+            Ok(rp) => {
+                for row in 0..n {
+                    j[row * n + c] = (rp[row] - r[row]) / steps[c];
+                }
+            }
+            Err(e) => return (Err(e), c + 1),
         }
     }
-    Ok(j)
+    (Ok(j), n)
 }
 
 /// Solves `A x = b` (dense, row-major, `n × n`) by Gaussian elimination with
