@@ -19,9 +19,11 @@
 //! on its own, the model is fitted on one half and scored on the other
 //! (both ways), and the mean of the two out-of-sample skills is reported.
 
+use std::sync::Mutex;
+
 use rowdyn_dynamics::{
-    rmse, skill, standard_deviation, CrewModel, KinematicBasis, KinematicFold, KinematicModel, KinematicParameters, KinematicReport,
-    KinematicShape, KinematicSolver, RowerMotion, KINEMATIC_PARAMETERS,
+    rmse, skill, standard_deviation, ArmsKey, CrewModel, KinematicBasis, KinematicFold, KinematicModel, KinematicParameters,
+    KinematicReport, KinematicShape, KinematicSolver, RowerMotion, KINEMATIC_PARAMETERS,
 };
 use serde::{Deserialize, Serialize};
 
@@ -173,8 +175,13 @@ fn validate(settings: &KinematicSettings) -> Result<(), CalibrationError> {
 /// Invalid settings or bounds, a low-pass that cannot be designed, a
 /// program clarabel cannot solve.
 pub fn fit_kinematic(model: &CrewModel, settings: &KinematicSettings) -> Result<KinematicFit, CalibrationError> {
+    fit_kinematic_with(model, settings, &ArmsCache::default())
+}
+
+/// [`fit_kinematic`] with the arm motions of `cache`.
+fn fit_kinematic_with(model: &CrewModel, settings: &KinematicSettings, cache: &ArmsCache) -> Result<KinematicFit, CalibrationError> {
     validate(settings)?;
-    fit_on_bases(model, &bases(model)?, settings)
+    fit_on_bases(model, &bases(model)?, settings, cache)
 }
 
 /// Every rower's kinematic basis, built once for all the windows tried.
@@ -183,12 +190,42 @@ fn bases(model: &CrewModel) -> Result<Vec<KinematicBasis>, CalibrationError> {
 }
 
 /// Every rower's arm bend for the widening `window_s`.
-fn arms(bases: &[KinematicBasis], window_s: f64) -> Result<Vec<RowerMotion>, CalibrationError> {
-    Ok(bases.iter().map(|b| b.arms(window_s)).collect::<Result<_, _>>()?)
+/// The arm motions a fit has built, by what they depend on
+/// ([`KinematicBasis::arms_key`]): the full fit and both folds of its
+/// cross-validation try the same windows on strokes whose gate angles
+/// often cross the perpendicular at the same samples, and equal keys give
+/// the same motion, so each is low-passed once. Shared by threads; a motion
+/// two of them build at once is the same either way.
+#[derive(Default)]
+struct ArmsCache(Mutex<Vec<(ArmsKey, RowerMotion)>>);
+
+impl ArmsCache {
+    /// Every basis's arm motion for `window_s`.
+    fn arms(&self, bases: &[KinematicBasis], window_s: f64) -> Result<Vec<RowerMotion>, CalibrationError> {
+        bases.iter().map(|b| self.arm(b, window_s)).collect()
+    }
+
+    fn arm(&self, basis: &KinematicBasis, window_s: f64) -> Result<RowerMotion, CalibrationError> {
+        let key = basis.arms_key(window_s);
+        let known = self.0.lock().ok().and_then(|built| built.iter().find(|(k, _)| *k == key).map(|(_, m)| m.clone()));
+        if let Some(motion) = known {
+            return Ok(motion);
+        }
+        let motion = basis.arms(window_s)?;
+        if let Ok(mut built) = self.0.lock() {
+            built.push((key, motion.clone()));
+        }
+        Ok(motion)
+    }
 }
 
 /// [`fit_kinematic`] on `model`'s bases (validated settings).
-fn fit_on_bases(model: &CrewModel, bases: &[KinematicBasis], settings: &KinematicSettings) -> Result<KinematicFit, CalibrationError> {
+fn fit_on_bases(
+    model: &CrewModel,
+    bases: &[KinematicBasis],
+    settings: &KinematicSettings,
+    cache: &ArmsCache,
+) -> Result<KinematicFit, CalibrationError> {
     let fixed = fixed_residual(model)?;
     let system = model.masses.system_star_kg;
     let n = model.rowers.len();
@@ -202,7 +239,7 @@ fn fit_on_bases(model: &CrewModel, bases: &[KinematicBasis], settings: &Kinemati
     let mut scores = Vec::with_capacity(settings.windows_s.len());
     for &window in &settings.windows_s {
         // Per rower, the four basis motions' accelerations, weighted by m_r*/m_sys*.
-        let arms = arms(bases, window)?;
+        let arms = cache.arms(bases, window)?;
         let mut columns: Vec<Vec<f64>> = Vec::with_capacity(4 * n);
         for (i, mass) in model.masses.rower_star_kg.iter().enumerate() {
             for b in bases[i].columns(&arms[i]) {
@@ -290,7 +327,7 @@ fn fit_on_bases(model: &CrewModel, bases: &[KinematicBasis], settings: &Kinemati
         limit: "at least one window".to_owned(),
     })?;
     if settings.method == KinematicSolver::ActiveSet && undecided(&scores, fit.rmse_mps2) {
-        return fit_on_bases(model, bases, &KinematicSettings { method: KinematicSolver::Clarabel, ..settings.clone() });
+        return fit_on_bases(model, bases, &KinematicSettings { method: KinematicSolver::Clarabel, ..settings.clone() }, cache);
     }
     fit.programs = settings.windows_s.len();
     fit.iterations = iterations;
@@ -354,6 +391,11 @@ pub type CrossValidation = (Vec<KinematicFold>, Option<f64>, Option<String>);
 /// # Errors
 /// As [`fit_kinematic`], and re-averaging a half that fails.
 pub fn cross_validate_kinematic(model: &CrewModel, settings: &KinematicSettings) -> Result<CrossValidation, CalibrationError> {
+    cross_validate_with(model, settings, &ArmsCache::default())
+}
+
+/// [`cross_validate_kinematic`] with the arm motions of `cache`.
+fn cross_validate_with(model: &CrewModel, settings: &KinematicSettings, cache: &ArmsCache) -> Result<CrossValidation, CalibrationError> {
     let [a, b] = halves(model);
     if a.len().min(b.len()) < settings.min_fold_strokes.max(1) {
         let why = format!(
@@ -382,9 +424,9 @@ pub fn cross_validate_kinematic(model: &CrewModel, settings: &KinematicSettings)
     let model_bases = [first.1?, second.1?];
     let models = [first.0, second.0];
     let fold = |fit_on: usize, score_on: usize| -> Result<KinematicFold, CalibrationError> {
-        let fit = fit_on_bases(&models[fit_on], &model_bases[fit_on], settings)?;
+        let fit = fit_on_bases(&models[fit_on], &model_bases[fit_on], settings, cache)?;
         let scored = &model_bases[score_on];
-        let rmse_mps2 = self::score_on(&models[score_on], scored, &arms(scored, fit.parameters.window_s)?, &fit.parameters)?;
+        let rmse_mps2 = self::score_on(&models[score_on], scored, &cache.arms(scored, fit.parameters.window_s)?, &fit.parameters)?;
         Ok(KinematicFold {
             fit_strokes: [&a, &b][fit_on].len(),
             score_strokes: [&a, &b][score_on].len(),
@@ -407,7 +449,9 @@ pub fn cross_validate_kinematic(model: &CrewModel, settings: &KinematicSettings)
 pub fn kinematic_model(model: &CrewModel, settings: &KinematicSettings) -> Result<KinematicModel, CalibrationError> {
     // The fit and its cross-validation are independent: side by side on
     // the machine's cores, errors reported in the same order as one after the other.
-    let (fit, cross_validation) = rayon::join(|| fit_kinematic(model, settings), || cross_validate_kinematic(model, settings));
+    let cache = ArmsCache::default();
+    let (fit, cross_validation) =
+        rayon::join(|| fit_kinematic_with(model, settings, &cache), || cross_validate_with(model, settings, &cache));
     let fit = fit?;
     let (folds, cross_validated_skill, cross_validation_skipped) = cross_validation?;
     let solver = solver_summary(&fit);

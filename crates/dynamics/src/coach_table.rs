@@ -13,6 +13,7 @@
 //! forces are the mean of her gates (one gate's force), work and power
 //! their sum (the rower's).
 
+use rayon::prelude::*;
 use rowdyn_signal::{drive_metrics, Channel, ChannelKind, DriveMetrics, Recording, Seat, Side};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize};
@@ -351,7 +352,15 @@ pub fn coach_table_of(crew: &Crew, gates: &CrewGates, settings: &CoachSettings) 
     let kept = gates.strokes;
     let dt = recording.dt_s();
     let time = &recording.time_s;
-    let per_rower = crew.rowers.iter().map(|rower| rower_gates(crew, rower, gates, threshold.force_n)).collect::<Result<Vec<_>, _>>()?;
+    // The rowers, and the side check beside them, measured side by side;
+    // the first rower's error in seat order, as one after the other.
+    let (per_rower, sides) = rayon::join(
+        || crew.rowers.par_iter().map(|rower| rower_gates(crew, rower, gates, threshold.force_n)).collect::<Vec<_>>(),
+        // A sweep rower's side is checked where one lateral axis for the boat
+        // lets the gate forces tell (docs/model.md §9, the gate force's frame).
+        || GateFrameCheck::of(crew, recording).sides,
+    );
+    let per_rower = per_rower.into_iter().collect::<Result<Vec<_>, _>>()?;
     let strokes: Vec<CoachStroke> = kept
         .iter()
         .enumerate()
@@ -377,9 +386,6 @@ pub fn coach_table_of(crew: &Crew, gates: &CrewGates, settings: &CoachSettings) 
                 .collect(),
         })
         .collect();
-    // A sweep rower's side is checked where one lateral axis for the boat
-    // lets the gate forces tell (docs/model.md §9, the gate force's frame).
-    let sides = GateFrameCheck::of(crew, recording).sides;
     let seats = crew
         .rowers
         .iter()

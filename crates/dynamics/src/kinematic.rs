@@ -205,6 +205,14 @@ impl KinematicBasis {
         Ok(RowerMotion::from_periodic_position(&periodic_lowpass_with(&self.lowpass, &bend)?, self.dt))
     }
 
+    /// Everything [`KinematicBasis::arms`] depends on for `window_s`: two
+    /// bases (of one stroke or of two) with equal keys give the same arm
+    /// motion, number for number, so that a fit can build it once.
+    pub fn arms_key(&self, window_s: f64) -> ArmsKey {
+        let (span, widen) = back_arms_span(&self.angle_rad, self.dt, window_s, self.samples);
+        ArmsKey { span, widen, samples: self.samples, dt: self.dt, lowpass: self.lowpass.clone() }
+    }
+
     /// The four basis motions in the order of [`KINEMATIC_PARAMETERS`], with
     /// `arms` from [`KinematicBasis::arms`].
     pub fn columns<'a>(&'a self, arms: &'a RowerMotion) -> [&'a RowerMotion; 4] {
@@ -240,14 +248,36 @@ pub(crate) fn kinematic_basis(
     Ok([path, early, late, arms])
 }
 
+/// What the arm motion of [`KinematicBasis::arms`] depends on (see
+/// [`KinematicBasis::arms_key`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArmsKey {
+    /// The first and last sample with `θ > 0`, if any.
+    span: Option<(usize, usize)>,
+    /// The window's widening in samples.
+    widen: isize,
+    samples: usize,
+    dt: f64,
+    lowpass: Butterworth,
+}
+
+/// The first and last of the `m` samples with `θ > 0` (`None`: none is),
+/// and the widening `window_s` in samples: all [`back_arms_window`] reads.
+fn back_arms_span(angle_rad: &[f64], dt: f64, window_s: f64, m: usize) -> (Option<(usize, usize)>, isize) {
+    let widen = (window_s / dt).round() as isize;
+    let mut positive = (0..m).filter(|k| angle_rad[*k] > 0.0);
+    let first = positive.next();
+    let span = first.map(|first| (first, positive.last().unwrap_or(first)));
+    (span, widen)
+}
+
 /// `w(t)` of the module docs: `(1 − cos 2πf)/2` across the samples where
 /// `θ > 0`, widened by `window_s` at each end, 0 elsewhere; all 0 when the
 /// oar never passes the perpendicular.
 fn back_arms_window(angle_rad: &[f64], dt: f64, window_s: f64, m: usize) -> Vec<f64> {
-    let widen = (window_s / dt).round() as isize;
-    let positive: Vec<usize> = (0..m).filter(|k| angle_rad[*k] > 0.0).collect();
+    let (span, widen) = back_arms_span(angle_rad, dt, window_s, m);
     let mut w = vec![0.0; m];
-    if let (Some(first), Some(last)) = (positive.first(), positive.last()) {
+    if let Some((first, last)) = &span {
         let start = *first as isize - widen;
         let end = *last as isize + widen;
         let span = (end - start).max(1) as f64;

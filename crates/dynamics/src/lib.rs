@@ -108,7 +108,7 @@ pub use forward::{
 pub use gate_frame::{GateForceYConvention, GateFrameCheck, GateLean, SideCheck, DRIVE_FORCE_SHARE, MIN_CORRELATION};
 pub use gate_traces::{CrewGates, GateTrace};
 pub use kinematic::{
-    KinematicBasis, KinematicFold, KinematicModel, KinematicParameters, KinematicReport, KinematicShape, KinematicSolver,
+    ArmsKey, KinematicBasis, KinematicFold, KinematicModel, KinematicParameters, KinematicReport, KinematicShape, KinematicSolver,
     KINEMATIC_LOWPASS_HZ, KINEMATIC_PARAMETERS, THESIS_WINDOW_S,
 };
 pub use lineup::{binomial, closest_lineups, Candidate, LineUp, LineUpSearch, LineUps, EXHAUSTIVE_LIMIT};
