@@ -267,7 +267,7 @@ fn back_arms_span(angle_rad: &[f64], dt: f64, window_s: f64, m: usize) -> (Optio
     let widen = (window_s / dt).round() as isize;
     let mut positive = (0..m).filter(|k| angle_rad[*k] > 0.0);
     let first = positive.next();
-    let span = first.map(|first| (first, positive.last().unwrap_or(first)));
+    let span = first.map(|first| (first, positive.next_back().unwrap_or(first)));
     (span, widen)
 }
 
@@ -295,6 +295,29 @@ fn back_arms_window(angle_rad: &[f64], dt: f64, window_s: f64, m: usize) -> Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Bases whose angles cross the perpendicular at the same samples have
+    /// one arm motion per window (what a fit builds once, `ArmsKey`); a
+    /// crossing one sample later, or another window, is another key.
+    #[test]
+    fn equal_arms_keys_give_the_same_arm_motion() {
+        let (m, dt) = (88, 0.02);
+        let handle: Vec<f64> = (0..m).map(|k| (2.0 * std::f64::consts::PI * k as f64 / m as f64).sin()).collect();
+        let angle_at = |scale: f64, from: usize| -> Vec<f64> {
+            (0..m).map(|k| if (from..60).contains(&k) { scale * (1.0 + k as f64 / 100.0) } else { -0.4 }).collect()
+        };
+        let basis = |angle: &[f64]| KinematicBasis::new(&handle, angle, dt, m).expect("basis");
+        let (one, other, later) = (basis(&angle_at(0.3, 40)), basis(&angle_at(0.7, 40)), basis(&angle_at(0.3, 41)));
+        for window in [0.0, 0.05, 0.1] {
+            assert_eq!(one.arms_key(window), other.arms_key(window));
+            assert_eq!(one.arms(window).expect("arms"), other.arms(window).expect("arms"));
+            assert_ne!(one.arms_key(window), later.arms_key(window));
+            assert_ne!(one.arms(window).expect("arms"), later.arms(window).expect("arms"));
+        }
+        assert_ne!(one.arms_key(0.0), one.arms_key(0.05));
+        let still = basis(&vec![-0.4; m]);
+        assert_eq!(still.arms_key(0.1), basis(&vec![-0.2; m]).arms_key(0.1));
+    }
 
     #[test]
     fn the_window_rises_to_one_and_falls_back() {

@@ -279,3 +279,48 @@ fn json_keys_are_the_metrics_and_the_side_is_unchecked() {
     expected.sort_unstable();
     assert_eq!(sorted, expected);
 }
+
+/// The gates measured once for every section (`CrewGates`) are each
+/// section's own numbers: the gate force ⊥ the oar by (3.5), the gate's own
+/// strokes of `gate_strokes`, and the same table, synchrony and signatures
+/// as each section measuring for itself — for a sculler and a sweep crew.
+#[test]
+fn gates_measured_once_give_every_section_its_own_numbers() {
+    use rowdyn_dynamics::{coach_table_of, CrewGates, CrewSignatures, Synchrony};
+    for name in ["lw2x_32.ron", "m2-_36.ron"] {
+        let twin = twin(name);
+        let (recording, _) = twin.record().expect("recording");
+        let stroke = CrewStroke::from_recording(&twin.crew, &recording, &ProcessSettings::default()).expect("strokes");
+        let gates = CrewGates::of(&stroke, &twin.crew);
+        let mut measured = 0;
+        for rower in &twin.crew.rowers {
+            for &side in rower.gate_sides() {
+                let gate = gates.gate(rower.seat, side).expect("a gate with its channels");
+                let channel = |kind| stroke.filtered.get(&rowdyn_signal::Channel::gate(kind, rower.seat, Some(side))).expect("channel");
+                let (fx, fy) = (channel(rowdyn_signal::ChannelKind::GateForceX), channel(rowdyn_signal::ChannelKind::GateForceY));
+                for (k, th) in gate.angle.iter().enumerate() {
+                    // Bit for bit: the shared numbers are the sections' own.
+                    let pin = rowdyn_dynamics::to_oar_frame(fx[k], fy[k], *th).0;
+                    assert_eq!(gate.pin_force_n[k].to_bits(), pin.to_bits(), "{name} seat {} {side:?} sample {k}", rower.seat);
+                    let (sin, cos) = th.sin_cos();
+                    assert_eq!((gate.sin[k].to_bits(), gate.cos[k].to_bits()), (sin.to_bits(), cos.to_bits()));
+                }
+                assert_eq!(gate.strokes, rowdyn_signal::gate_strokes(gate.angle, &stroke.filtered.time_s, &stroke.strokes.kept));
+                measured += 1;
+            }
+        }
+        assert_eq!(measured, twin.crew.rowers.iter().map(|r| r.gate_sides().len()).sum::<usize>());
+        let settings = CoachSettings::default();
+        let once = coach_table_of(&twin.crew, &gates, &settings).expect("table");
+        assert_eq!(
+            serde_json::to_string(&once).ok(),
+            serde_json::to_string(&coach_table(&twin.crew, &stroke, &settings).expect("table")).ok()
+        );
+        assert_eq!(Synchrony::of_gates(&gates, &twin.crew), Synchrony::of_strokes(&stroke.filtered, &stroke.strokes.kept, &twin.crew));
+        let signatures = CrewSignatures::of_gates(&gates, &twin.crew).expect("signatures");
+        for (rower, signature) in twin.crew.rowers.iter().zip(&signatures.rowers) {
+            let alone = rowdyn_dynamics::rower_signature(&stroke.filtered, &stroke.strokes.kept, rower).expect("signature");
+            assert_eq!(&alone, signature, "{name} seat {}", rower.seat);
+        }
+    }
+}

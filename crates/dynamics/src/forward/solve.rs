@@ -541,3 +541,36 @@ fn speed_estimate(crew: &ForwardCrew, efforts: &[f64], geometric_work_j: &[f64])
         4.0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Jacobian's columns, simulated side by side, are the forward
+    /// differences column by column; a failing column is the first in
+    /// column order, with the strokes up to it counted, as one after the other.
+    #[test]
+    fn jacobian_columns_side_by_side_are_counted_as_one_after_the_other() {
+        let linear = |x: &[f64]| -> Result<Vec<f64>, SimulationFailure> { Ok(vec![2.0 * x[0] + x[2], x[1] - 3.0 * x[2], x[0] * 0.5]) };
+        let x = [1.0, 2.0, 4.0];
+        let r = linear(&x).expect("residuals");
+        let (jacobian, strokes) = fd_jacobian(&linear, &x, &r, 1e-6);
+        let expected = [2.0, 0.0, 1.0, 0.0, 1.0, -3.0, 0.5, 0.0, 0.0];
+        let jacobian = jacobian.expect("jacobian");
+        assert_eq!(strokes, 3);
+        for (a, b) in jacobian.iter().zip(expected) {
+            assert!((a - b).abs() < 1e-6, "{jacobian:?}");
+        }
+        // Columns 1 and 2 fail: column 1's failure, two strokes counted.
+        let failing = |x: &[f64]| -> Result<Vec<f64>, SimulationFailure> {
+            match (x[1] > 2.0, x[2] > 4.0) {
+                (true, _) => Err(SimulationFailure::Invalid("column 1".to_owned())),
+                (_, true) => Err(SimulationFailure::Invalid("column 2".to_owned())),
+                _ => linear(x),
+            }
+        };
+        let (jacobian, strokes) = fd_jacobian(&failing, &x, &r, 1e-6);
+        assert_eq!(strokes, 2);
+        assert!(matches!(jacobian, Err(SimulationFailure::Invalid(ref m)) if m == "column 1"), "{jacobian:?}");
+    }
+}
