@@ -341,10 +341,15 @@ impl<'a> GridIndex<'a> {
     /// Where a warm start for configuration `index` comes from, among the
     /// configurations `find` knows: its neighbour one step back along the
     /// innermost axis on which it has one (the last axis, or at the start of
-    /// the last axis the one before…), and when the one two steps back is
-    /// known too, that one and the factor that extrapolates linearly from
-    /// the two to `index`'s value. `None` when no neighbour is known.
-    pub(crate) fn warm_start<'s, T>(&self, index: u64, find: impl Fn(u64) -> Option<&'s T>) -> Option<(&'s T, Option<(&'s T, f64)>)> {
+    /// the last axis the one before…), shifted by what is known of the
+    /// step to `index`. When the one two steps back along that axis is known
+    /// too, the shift extrapolates linearly from the two to `index`'s
+    /// value; else, when another axis has the configurations one step back
+    /// from `index` and from the neighbour (a parallelogram's corners), the
+    /// shift is that step's own change one line over, `x(p) ≈ x(p − a) +
+    /// x(p − b) − x(p − a − b)` (an error of the mixed second derivative
+    /// instead of the first). `None` when no neighbour is known.
+    pub(crate) fn warm_start<'s, T>(&self, index: u64, find: impl Fn(u64) -> Option<&'s T>) -> Option<WarmStart<'s, T>> {
         for (a, axis) in self.axes.iter().zip(&self.grid.axes).rev() {
             let digit = (index / a.stride) % a.size;
             if digit == 0 {
@@ -355,12 +360,59 @@ impl<'a> GridIndex<'a> {
                 if let Some(far) = find(index - 2 * a.stride) {
                     let (p, p1, p2) = (axis.values[digit as usize], axis.values[digit as usize - 1], axis.values[digit as usize - 2]);
                     if (p1 - p2).abs() > 0.0 {
-                        return Some((near, Some((far, (p - p1) / (p1 - p2)))));
+                        return Some(WarmStart { near, shift: Some((far, near, (p - p1) / (p1 - p2))) });
                     }
                 }
             }
-            return Some((near, None));
+            // The innermost other axis with both corners known.
+            let corners = self.axes.iter().rev().filter(|b| b.stride != a.stride && (index / b.stride) % b.size >= 1).find_map(|b| {
+                Some((find(index - a.stride - b.stride)?, find(index - b.stride)?))
+            });
+            return Some(WarmStart { near, shift: corners.map(|(corner, side)| (corner, side, 1.0)) });
         }
         None
+    }
+}
+
+/// A warm start's source ([`GridIndex::warm_start`]): a solved neighbour,
+/// and the shift to add to its unknowns, `factor·(to − from)` for
+/// `Some((from, to, factor))`.
+#[derive(Debug)]
+pub(crate) struct WarmStart<'s, T> {
+    pub(crate) near: &'s T,
+    pub(crate) shift: Option<(&'s T, &'s T, f64)>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 3 × 3 grid of two rowers' inboards, indexed; configuration `k` is `k`.
+    fn three_by_three() -> (Grid, Vec<Seat>) {
+        let seats: Vec<Seat> = [1, 2].iter().map(|&n| Seat::new(n).expect("a seat")).collect();
+        let axes = seats.iter().map(|&s| Axis::new(s, Param::Inboard, vec![-0.01, 0.0, 0.02])).collect();
+        (Grid::new(axes, &seats, 100).expect("grid"), seats)
+    }
+
+    #[test]
+    fn a_warm_start_extrapolates_along_its_axis_else_takes_a_parallelogram() {
+        let (grid, seats) = three_by_three();
+        let index = GridIndex::new(&grid, &seats).expect("index");
+        let all: Vec<u64> = (0..9).collect();
+        let all = &all;
+        let known_below = |limit: u64| move |k: u64| all.get(k as usize).filter(|_| k < limit);
+        let view = |w: Option<WarmStart<'_, u64>>| w.map(|w| (*w.near, w.shift.map(|(f, t, x)| (*f, *t, x))));
+        // (1, 2): along the last axis from (1, 1) and (1, 0), a factor 2 on.
+        assert_eq!(view(index.warm_start(5, known_below(5))), Some((4, Some((3, 4, 2.0)))));
+        // (1, 1): (1, 0) plus the step (0, 0) → (0, 1) one line over.
+        assert_eq!(view(index.warm_start(4, known_below(4))), Some((3, Some((0, 1, 1.0)))));
+        // Without that line: the neighbour alone.
+        let only_three = |k: u64| all.get(k as usize).filter(|_| k == 3);
+        assert_eq!(view(index.warm_start(4, only_three)), Some((3, None)));
+        // (1, 0): from (0, 0) along the first axis; no other axis has a step back.
+        assert_eq!(view(index.warm_start(3, known_below(3))), Some((0, None)));
+        // (2, 1): (2, 0) plus the step (1, 0) → (1, 1).
+        assert_eq!(view(index.warm_start(7, known_below(7))), Some((6, Some((3, 4, 1.0)))));
+        assert_eq!(view(index.warm_start(0, known_below(9))), None);
     }
 }

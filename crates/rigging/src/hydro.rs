@@ -74,13 +74,23 @@ impl HydroSummary {
     /// parameter `factor` steps on; this one's Jacobian. The guess is only a
     /// start: the solve's tolerances are the same from any start.
     pub fn extrapolated(&self, further: &HydroSummary, factor: f64) -> HydroSummary {
+        self.shifted(further, self, factor)
+    }
+
+    /// A warm start from this configuration's unknowns plus `factor` times
+    /// their change from `from` to `to` (two other solved configurations:
+    /// [`HydroSummary::extrapolated`] with `to` this one, or the same step
+    /// taken one grid line over); this one's Jacobian. This one itself
+    /// for a factor that is not finite or configurations of another crew.
+    pub fn shifted(&self, from: &HydroSummary, to: &HydroSummary, factor: f64) -> HydroSummary {
         let mut out = self.clone();
-        if !(factor.is_finite() && further.efforts.len() == self.efforts.len()) {
+        let n = self.efforts.len();
+        if !(factor.is_finite() && from.efforts.len() == n && to.efforts.len() == n) {
             return out;
         }
-        out.start_speed_mps += factor * (self.start_speed_mps - further.start_speed_mps);
-        for (e, f) in out.efforts.iter_mut().zip(&further.efforts) {
-            *e += factor * (*e - f);
+        out.start_speed_mps += factor * (to.start_speed_mps - from.start_speed_mps);
+        for (e, (f, t)) in out.efforts.iter_mut().zip(from.efforts.iter().zip(&to.efforts)) {
+            *e += factor * (t - f);
         }
         out
     }
@@ -367,5 +377,21 @@ mod tests {
         assert_eq!(near.extrapolated(&far, 0.0), near);
         assert_eq!(near.extrapolated(&far, f64::NAN), near);
         assert_eq!(near.extrapolated(&summary(4.2, vec![0.9], Vec::new()), 1.0), near);
+    }
+
+    #[test]
+    fn a_shift_adds_another_steps_change_and_keeps_the_near_jacobian() {
+        let near = summary(4.0, vec![1.0, 1.1], vec![1.0, 2.0, 3.0, 4.0]);
+        let corner = summary(4.2, vec![0.9, 1.2], vec![9.0; 4]);
+        let side = summary(4.1, vec![0.95, 1.3], vec![8.0; 4]);
+        // x(p − a) + x(p − b) − x(p − a − b).
+        let e = near.shifted(&corner, &side, 1.0);
+        assert!((e.start_speed_mps - 3.9).abs() < 1e-12);
+        assert!((e.efforts[0] - 1.05).abs() < 1e-12 && (e.efforts[1] - 1.2).abs() < 1e-12);
+        assert_eq!(e.jacobian, near.jacobian);
+        // The extrapolation is the shift from the further one to this one, bit for bit.
+        assert_eq!(near.extrapolated(&corner, 0.5), near.shifted(&corner, &near, 0.5));
+        assert_eq!(near.shifted(&corner, &summary(4.1, vec![0.9], Vec::new()), 1.0), near);
+        assert_eq!(near.shifted(&corner, &side, f64::INFINITY), near);
     }
 }

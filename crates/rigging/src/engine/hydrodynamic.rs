@@ -136,10 +136,11 @@ impl RowSolver for HydroRows<'_, '_> {
             let changes: Vec<RiggingChange> = entries.iter().map(|e| e.change).collect();
             let find = |row: u64| solved.iter().rev().find(|(k, _)| *k == row).map(|(_, s)| s);
             // Its neighbour's solve, linearly extrapolated from the one two
-            // steps back when that was solved too; the baseline's without one.
-            let warm = grid.warm_start(index, find).map(|(near, far)| match far {
-                Some((far, factor)) => near.extrapolated(far, factor),
-                None => near.clone(),
+            // steps back, or shifted by the step's change one line over,
+            // when those were solved too; the baseline's without one.
+            let warm = grid.warm_start(index, find).map(|w| match w.shift {
+                Some((from, to, factor)) => w.near.shifted(from, to, factor),
+                None => w.near.clone(),
             });
             let summary = engine.model.summary(&changes, warm.as_ref()).map_err(|e| e.to_string())?;
             let row = Row { speed: summary.mean_speed_mps, work: summary.work_j.iter().copied().collect(), audit: summary.audit };
