@@ -149,7 +149,10 @@ fn earliest(
                     DriveEndKind::Finish => state[o] - target,
                     DriveEndKind::OarTurned => state[o + 1],
                 };
-                let (sigma, evaluated) = locate(stepper, sim, (t, h), y, g, guess, &g_of, trial);
+                // At the finish `g` is the angle, whose rate in σ is `h·θ̇`.
+                let slope_of = |state: &[f64]| h * state[o + 1];
+                let slope: Option<&dyn Fn(&[f64]) -> f64> = (kind == DriveEndKind::Finish).then_some(&slope_of as &dyn Fn(&[f64]) -> f64);
+                let (sigma, evaluated) = locate(stepper, sim, (t, h), y, (g, guess, slope), &g_of, trial);
                 if event.is_none_or(|e| sigma < e.sigma) {
                     if evaluated {
                         std::mem::swap(*located, *trial);
@@ -196,15 +199,19 @@ fn hermite_root(g0: f64, g1: f64, d0: f64, d1: f64) -> Option<f64> {
 /// state is exactly an RK4 state), from `g` at both ends of the step and,
 /// when known, the root of its cubic Hermite interpolant as the first
 /// trial (which leaves the iteration a step or two instead of about six).
-/// Also whether `out` holds the partial step at `σ` (the last trial).
-#[allow(clippy::too_many_arguments)]
+/// When `slope` gives `dg/dσ` of a trial's state (at the finish, `h·θ̇`),
+/// the next trial is Newton's from it, inside the bracket: the Hermite
+/// guess is off by about 1e-6 of a step, and Newton's trial from it meets
+/// the tolerance where the regula falsi, its far end a whole step away,
+/// took two or three more partial steps. Also whether `out` holds the
+/// partial step at `σ` (the last trial).
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn locate(
     rk: &mut Stepper,
     sim: &Sim,
     (t, h): (f64, f64),
     y: &[f64],
-    (g0, g1): (f64, f64),
-    first_guess: Option<f64>,
+    ((g0, g1), first_guess, slope): ((f64, f64), Option<f64>, Option<&dyn Fn(&[f64]) -> f64>),
     g: &dyn Fn(&[f64]) -> f64,
     out: &mut [f64],
 ) -> (f64, bool) {
@@ -213,14 +220,15 @@ fn locate(
         return (0.0, false);
     }
     let mut side = 0i8;
-    let mut first = first_guess;
+    let mut next = first_guess;
     // k1 = f(t, y) is still in rk.k1 from the full step.
     for _ in 0..80 {
         let denom = ghi - glo;
-        let mut c = if denom != 0.0 { (lo * ghi - hi * glo) / denom } else { 0.5 * (lo + hi) };
-        if let Some(guess) = first.take() {
-            c = guess;
-        }
+        let falsi = if denom != 0.0 { (lo * ghi - hi * glo) / denom } else { 0.5 * (lo + hi) };
+        let mut c = match next.take() {
+            Some(x) if x > lo && x < hi => x,
+            _ => falsi,
+        };
         if !(c > lo && c < hi) {
             c = 0.5 * (lo + hi);
         }
@@ -244,6 +252,7 @@ fn locate(
             }
             side = -1;
         }
+        next = slope.map(|d| c - gc / d(out)).filter(|x| x.is_finite());
     }
     (0.5 * (lo + hi), false)
 }

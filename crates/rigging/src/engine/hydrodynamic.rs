@@ -144,8 +144,9 @@ impl RowSolver for HydroRows<'_, '_> {
             });
             let summary = engine.model.summary(&changes, warm.as_ref()).map_err(|e| e.to_string())?;
             let row = Row { speed: summary.mean_speed_mps, work: summary.work_j.iter().copied().collect(), audit: summary.audit };
-            // Two lines of the second-to-last axis back are enough.
-            let keep = grid.axes.last().map_or(1, |a| 2 * a.size as usize + 2).min(1024);
+            // The whole task (a few dozen small solves), so that a warm start
+            // finds every neighbour and parallelogram corner in it.
+            let keep = self.sweep.task().clamp(1, 1024) as usize;
             if solved.len() >= keep {
                 solved.pop_front();
             }
