@@ -296,3 +296,37 @@ fn drives_ending_within_one_step_each_end_at_their_own_finish_in_turn() {
         assert!(own[3] - own[0] < 0.004, "{own:?}");
     }
 }
+
+/// Newton's trials at the finish (`finish_by_newton`, the rigging model's)
+/// find the same drive ends as the regula falsi, to its tolerance, in the
+/// double and in eight drives that end within one step.
+#[test]
+fn newtons_finish_is_the_regula_falsis() {
+    let (_, base) = double();
+    let mut eight = base.crew.clone();
+    eight.rowers = (0..8)
+        .map(|k| {
+            let mut r = base.crew.rowers[k % 2].clone();
+            r.seat = rowdyn_signal::Seat::new(k + 1).unwrap();
+            r.profile = r.profile.delayed(0.0004 * k as f64);
+            r
+        })
+        .collect();
+    eight.system_star_kg *= 4.0;
+    eight.drag_c1 *= 4.0;
+    let newton = ForwardSettings { finish_by_newton: true, ..ForwardSettings::default() };
+    for crew in [&base.crew, &eight] {
+        let efforts = vec![1.0; crew.rowers.len()];
+        let run = |settings: &ForwardSettings| {
+            rowdyn_dynamics::simulate_period(crew, settings, base.start_speed_mps, &efforts, 1.0, 0.004, false).unwrap()
+        };
+        let (falsi, newton) = (run(&ForwardSettings::default()), run(&newton));
+        for (a, b) in falsi.rowers.iter().zip(&newton.rowers) {
+            assert_eq!((a.drive_end.kind, b.drive_end.kind), (DriveEndKind::Finish, DriveEndKind::Finish));
+            assert!((a.drive_end.time_s - b.drive_end.time_s).abs() < 1e-12, "{a:?} vs {b:?}");
+            assert!((a.drive_end.angle_rad - b.drive_end.angle_rad).abs() < 1e-13, "{a:?} vs {b:?}");
+        }
+        assert!((falsi.mean_speed_mps - newton.mean_speed_mps).abs() < 1e-12);
+        assert!((falsi.end_speed_mps - newton.end_speed_mps).abs() < 1e-12);
+    }
+}

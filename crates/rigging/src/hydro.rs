@@ -113,7 +113,9 @@ impl HydroModel {
         let c2: Vec<f64> = fit.rowers.iter().map(|r| r.c2_n_s2_per_m2).collect();
         let work_j: Vec<f64> = model.rowers.iter().map(|k| k.handle_work_j(model.dt_s())).collect();
         let oars = model.crew.rowers.iter().map(|r| (model.crew.oar_length_m(r), r.rigging.inboard_m)).collect();
-        let settings = ForwardSettings::default();
+        // Its solves locate the drives' finishes by Newton's trials: a sweep
+        // takes thousands (ForwardSettings::finish_by_newton).
+        let settings = ForwardSettings { finish_by_newton: true, ..ForwardSettings::default() };
         let mut out = HydroModel {
             baseline,
             c2,

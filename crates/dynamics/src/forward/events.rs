@@ -151,7 +151,8 @@ fn earliest(
                 };
                 // At the finish `g` is the angle, whose rate in σ is `h·θ̇`.
                 let slope_of = |state: &[f64]| h * state[o + 1];
-                let slope: Option<&dyn Fn(&[f64]) -> f64> = (kind == DriveEndKind::Finish).then_some(&slope_of as &dyn Fn(&[f64]) -> f64);
+                let newton = sim.finish_by_newton && kind == DriveEndKind::Finish;
+                let slope = newton.then_some(&slope_of as &dyn Fn(&[f64]) -> f64);
                 let (sigma, evaluated) = locate(stepper, sim, (t, h), y, (g, guess, slope), &g_of, trial);
                 if event.is_none_or(|e| sigma < e.sigma) {
                     if evaluated {
@@ -199,8 +200,9 @@ fn hermite_root(g0: f64, g1: f64, d0: f64, d1: f64) -> Option<f64> {
 /// state is exactly an RK4 state), from `g` at both ends of the step and,
 /// when known, the root of its cubic Hermite interpolant as the first
 /// trial (which leaves the iteration a step or two instead of about six).
-/// When `slope` gives `dg/dσ` of a trial's state (at the finish, `h·θ̇`),
-/// the next trial is Newton's from it, inside the bracket: the Hermite
+/// When `slope` gives `dg/dσ` of a trial's state (at the finish, `h·θ̇`,
+/// with [`super::ForwardSettings::finish_by_newton`]), the next trial is
+/// Newton's from it, inside the bracket: the Hermite
 /// guess is off by about 1e-6 of a step, and Newton's trial from it meets
 /// the tolerance where the regula falsi, its far end a whole step away,
 /// took two or three more partial steps. Also whether `out` holds the

@@ -98,7 +98,8 @@ impl<'a> Run<'a> {
         for (r, &effort) in crew.rowers.iter().zip(efforts) {
             prep.push(Prep::new(r, settings, effort, blade_factor)?);
         }
-        let sim = Sim::new(crew, prep, tail_start);
+        let mut sim = Sim::new(crew, prep, tail_start);
+        sim.finish_by_newton = settings.finish_by_newton;
         let size = CREW + PER * n_rowers;
         let mut y = vec![0.0; size];
         y[0] = v0;

@@ -54,6 +54,16 @@ pub struct ForwardSettings {
     pub rough_tolerance_mps: f64,
     /// The same for the relative work and speed residuals.
     pub rough_tolerance_relative: f64,
+    /// Whether a finish inside a step is located by Newton's trials after
+    /// the cubic Hermite guess (the angle's rate in the step fraction is
+    /// `h·θ̇`, known in every trial state) instead of the regula falsi's,
+    /// within the same bracket and to the same tolerance: about one partial
+    /// step less at each finish (3 % of an eight's stroke). On in the
+    /// rigging model's `Hydrodynamic` solves (thousands a sweep); off by
+    /// default, so that the speed matching and the twins keep their trial
+    /// strokes (a declined match reports its last failed trial, which the
+    /// other locator's digits move).
+    pub finish_by_newton: bool,
 }
 
 impl Default for ForwardSettings {
@@ -75,6 +85,7 @@ impl Default for ForwardSettings {
             max_iterations: 40,
             rough_tolerance_mps: 1e-5,
             rough_tolerance_relative: 1e-6,
+            finish_by_newton: false,
         }
     }
 }

@@ -129,6 +129,8 @@ pub(super) struct Sim<'a> {
     pub(super) anchor_trig: Vec<Cell<NearTrig>>,
     /// `1/m_sys*` (see `Prep::inv_inertia`).
     pub(super) inv_system_kg: f64,
+    /// [`super::ForwardSettings::finish_by_newton`].
+    pub(super) finish_by_newton: bool,
 }
 
 impl<'a> Sim<'a> {
@@ -144,6 +146,7 @@ impl<'a> Sim<'a> {
             extra_at: Cell::new((f64::NAN, 0.0)),
             anchor_trig: vec![Cell::new(NearTrig::default()); n_rowers],
             inv_system_kg: 1.0 / crew.system_star_kg,
+            finish_by_newton: false,
         }
     }
 
