@@ -365,9 +365,12 @@ impl<'a> GridIndex<'a> {
                 }
             }
             // The innermost other axis with both corners known.
-            let corners = self.axes.iter().rev().filter(|b| b.stride != a.stride && (index / b.stride) % b.size >= 1).find_map(|b| {
-                Some((find(index - a.stride - b.stride)?, find(index - b.stride)?))
-            });
+            let corners = self
+                .axes
+                .iter()
+                .rev()
+                .filter(|b| b.stride != a.stride && (index / b.stride) % b.size >= 1)
+                .find_map(|b| Some((find(index - a.stride - b.stride)?, find(index - b.stride)?)));
             return Some(WarmStart { near, shift: corners.map(|(corner, side)| (corner, side, 1.0)) });
         }
         None
