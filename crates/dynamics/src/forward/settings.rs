@@ -58,7 +58,7 @@ pub struct ForwardSettings {
     /// the cubic Hermite guess (the angle's rate in the step fraction is
     /// `h·θ̇`, known in every trial state) instead of the regula falsi's,
     /// within the same bracket and to the same tolerance: about one partial
-    /// step less at each finish (3 % of an eight's stroke). On in the
+    /// step less at each finish (2.6 % of an eight's configuration). On in the
     /// rigging model's `Hydrodynamic` solves (thousands a sweep); off by
     /// default, so that the speed matching and the twins keep their trial
     /// strokes (a declined match reports its last failed trial, which the
