@@ -61,8 +61,9 @@ pub(crate) fn plain_decimal_at<const SEP: u8>(data: &[u8], start: usize) -> Opti
         Some(b'\r') if matches!(data.get(j + 1), None | Some(b'\n')) => j + 1,
         _ => return None,
     };
-    // Exact: mantissa < 10¹⁵ < 2⁵³ and n_fraction ≤ 15.
-    let value = mantissa as f64 / POW10[n_fraction];
+    // Exact: mantissa < 10¹⁵ < 2⁵³ and n_fraction ≤ 15. Through `i64`, which
+    // x86-64 converts in one instruction (`u64` takes a sequence of four).
+    let value = (mantissa as i64) as f64 / POW10[n_fraction];
     Some((if negative { -value } else { value }, j))
 }
 

@@ -22,6 +22,8 @@
 mod complex;
 mod direct_form;
 
+use rayon::prelude::*;
+
 use crate::SignalError;
 
 use complex::{bilinear, poly_complex, poly_real, product, Complex};
@@ -195,7 +197,8 @@ impl Butterworth {
     /// [`Butterworth::filtfilt`] of several signals, bit-identical to
     /// filtering each on its own and failing as that would (the first
     /// signal's error in order), but two signals of one length at a time
-    /// (see `direct_form.rs`): the pipeline filters every channel of a
+    /// (see `direct_form.rs`), the pairs shared out over the cores when
+    /// there is enough work: the pipeline filters every channel of a
     /// recording, all of one length.
     ///
     /// # Errors
@@ -222,23 +225,25 @@ impl Butterworth {
                 coefs = Some((normalized, zi));
             }
         }
+        let parallel = extended.iter().map(|e| e.samples.len()).sum::<usize>() >= PARALLEL_SAMPLES;
         if let Some((coefs, zi)) = &coefs {
-            let mut k = 0;
-            while k < extended.len() {
-                let (done, rest) = extended.split_at_mut(k + 1);
-                match rest.first_mut() {
-                    Some(next) if next.samples.len() == done[k].samples.len() => {
-                        filter_pair(coefs, zi, &mut done[k].samples, &mut next.samples);
-                        k += 2;
-                    }
-                    _ => {
-                        filter_alone(coefs, zi, &mut done[k].samples);
-                        k += 1;
-                    }
-                }
+            let filter_two = |two: &mut [Extended]| match two {
+                [a, b] if a.samples.len() == b.samples.len() => filter_pair(coefs, zi, &mut a.samples, &mut b.samples),
+                _ => two.iter_mut().for_each(|e| filter_alone(coefs, zi, &mut e.samples)),
+            };
+            if parallel {
+                extended.par_chunks_mut(2).for_each(filter_two);
+            } else {
+                extended.chunks_mut(2).for_each(filter_two);
             }
         }
-        let out = extended.into_iter().map(|e| e.finish(self)).collect::<Result<Vec<_>, _>>()?;
+        // Collected in order, so that the first unstable output is the one reported.
+        let out: Vec<Result<Vec<f64>, SignalError>> = if parallel {
+            extended.into_par_iter().map(|e| e.finish(self)).collect()
+        } else {
+            extended.into_iter().map(|e| e.finish(self)).collect()
+        };
+        let out = out.into_iter().collect::<Result<Vec<_>, _>>()?;
         match failed {
             Some(e) => Err(e),
             None => Ok(out),
@@ -348,6 +353,11 @@ fn max_abs(x: &[f64]) -> f64 {
     let tail = blocks.remainder().iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     lanes.iter().fold(tail, |m, v| m.max(*v))
 }
+
+/// [`Butterworth::filtfilt_many`] shares the pairs out over the cores from
+/// this many samples in all (a 40 s quad's 33 channels hold 67 000): below
+/// it, waking a second thread costs more than the half it saves.
+const PARALLEL_SAMPLES: usize = 32 * 1024;
 
 /// A signal scaled and padded for [`Butterworth::filtfilt_with_padlen`].
 struct Extended {
@@ -643,6 +653,14 @@ mod tests {
                 let one = f.filtfilt(x).unwrap();
                 assert!(one.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits()), "order {order}");
             }
+        }
+        // Enough samples to share out over the cores, and an odd count.
+        let f = Butterworth::design(4, 5.0, 50.0, FilterKind::LowPass).unwrap();
+        let signals: Vec<Vec<f64>> = (0..9).map(|k| wave(4_000, k)).collect();
+        let views: Vec<&[f64]> = signals.iter().map(Vec::as_slice).collect();
+        assert!(views.iter().map(|v| v.len()).sum::<usize>() >= PARALLEL_SAMPLES);
+        for (x, y) in signals.iter().zip(f.filtfilt_many(&views).unwrap()) {
+            assert_eq!(f.filtfilt(x).unwrap(), y);
         }
         // A high order takes the general two-lane loop.
         let g = Butterworth::design(12, 10.0, 50.0, FilterKind::LowPass).unwrap();
