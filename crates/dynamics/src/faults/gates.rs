@@ -27,6 +27,7 @@
 //!   within [`MAX_PAIR_LAG_S`]; the work per stroke and the peak force of
 //!   the two gates within a factor [`MAX_PAIR_RATIO`].
 
+use rayon::prelude::*;
 use rowdyn_signal::{Channel, ChannelKind, Seat, Side};
 
 use super::stats::{best_lag, correlation, decimate, decimation, kept_span, median, over_strokes};
@@ -95,20 +96,24 @@ impl GateMeasures {
     pub fn of(model: &CrewModel) -> GateMeasures {
         let filtered = &model.stroke.filtered;
         let kept = &model.stroke.strokes.kept;
-        let mut gates = Vec::new();
+        let mut found = Vec::new();
         for rower in &model.crew.rowers {
             for &side in rower.gate_sides() {
                 let channel = |kind| filtered.get(&Channel::gate(kind, rower.seat, Some(side)));
-                let (Some(angle), Some(fx), Some(fy)) =
+                if let (Some(angle), Some(fx), Some(fy)) =
                     (channel(ChannelKind::GateAngle), channel(ChannelKind::GateForceX), channel(ChannelKind::GateForceY))
-                else {
-                    continue;
-                };
-                if let Some(m) = measure(rower.seat, side, angle, fx, fy, kept) {
-                    gates.push(m);
+                {
+                    found.push((rower.seat, side, angle, fx, fy));
                 }
             }
         }
+        let of = |&(seat, side, angle, fx, fy): &(Seat, Side, &[f64], &[f64], &[f64])| measure(seat, side, angle, fx, fy, kept);
+        // Gate by gate on the cores when there is enough to share (the order is kept).
+        let gates = if super::worth_sharing(found.len() * filtered.len()) {
+            found.par_iter().filter_map(of).collect()
+        } else {
+            found.iter().filter_map(of).collect()
+        };
         GateMeasures { gates }
     }
 
@@ -272,22 +277,36 @@ pub fn sign_faults(model: &CrewModel, gates: &GateMeasures) -> Vec<SensorFault> 
 pub fn sculler_faults(model: &CrewModel, gates: &GateMeasures) -> Vec<SensorFault> {
     let filtered = &model.stroke.filtered;
     let kept = &model.stroke.strokes.kept;
-    let mut faults = Vec::new();
-    for rower in model.crew.rowers.iter().filter(|r| r.side.is_none()) {
-        let seat = rower.seat;
-        let (Some(port), Some(stbd)) = (gates.gate(seat, Side::Port), gates.gate(seat, Side::Starboard)) else { continue };
-        if port.work_share < MIN_WORK_SHARE || stbd.work_share < MIN_WORK_SHARE {
-            continue; // named for its sign already
+    // A sculler's two gates, unless one is named for its sign already.
+    let pair = |seat: Seat| match (gates.gate(seat, Side::Port), gates.gate(seat, Side::Starboard)) {
+        (Some(port), Some(stbd)) if port.work_share >= MIN_WORK_SHARE && stbd.work_share >= MIN_WORK_SHARE => Some((port, stbd)),
+        _ => None,
+    };
+    let scullers: Vec<_> = model.crew.rowers.iter().filter(|r| r.side.is_none()).filter_map(|r| pair(r.seat).map(|g| (r, g))).collect();
+    // Every lag first (on the cores when there is enough to share), then the findings in order.
+    let mut pairs = Vec::new();
+    for (rower, _) in &scullers {
+        for kind in [ChannelKind::GateAngle, ChannelKind::GateForceX] {
+            let channel = |side| filtered.get(&Channel::gate(kind, rower.seat, Some(side)));
+            if let (Some(a), Some(b)) = (channel(Side::Port), channel(Side::Starboard)) {
+                pairs.push((rower.seat, kind, a, b));
+            }
         }
+    }
+    let lag_of = |&(_, _, a, b): &(Seat, ChannelKind, &[f64], &[f64])| pair_lag_s(a, b, kept, filtered.sample_rate_hz);
+    let lags: Vec<Option<f64>> = if super::worth_sharing(pairs.len() * filtered.len()) {
+        pairs.par_iter().map(lag_of).collect()
+    } else {
+        pairs.iter().map(lag_of).collect()
+    };
+    let lag =
+        |seat: Seat, kind: ChannelKind| pairs.iter().zip(&lags).find(|((s, k, ..), _)| *s == seat && *k == kind).and_then(|(_, l)| *l);
+    let mut faults = Vec::new();
+    for (rower, (port, stbd)) in scullers {
+        let seat = rower.seat;
         let (p, s) = (gate_name(seat, Side::Port), gate_name(seat, Side::Starboard));
         for (kind, suffix, what) in [(ChannelKind::GateAngle, "angle", "angles"), (ChannelKind::GateForceX, "gate_fx", "forces")] {
-            let (Some(a), Some(b)) = (
-                filtered.get(&Channel::gate(kind, seat, Some(Side::Port))),
-                filtered.get(&Channel::gate(kind, seat, Some(Side::Starboard))),
-            ) else {
-                continue;
-            };
-            let Some(lag_s) = pair_lag_s(a, b, kept, filtered.sample_rate_hz) else { continue };
+            let Some(lag_s) = lag(seat, kind) else { continue };
             if lag_s.abs() <= MAX_PAIR_LAG_S {
                 continue;
             }

@@ -42,6 +42,13 @@ use serde::Serialize;
 
 use crate::{Crew, CrewModel, DynamicsError};
 
+/// Whether checks over `samples` samples in all are worth sharing out over
+/// the cores: below this, waking a second thread costs more than the half
+/// it saves (one gate of a 40 s recording, 2000 samples, is ~0.4 M instructions).
+pub(crate) fn worth_sharing(samples: usize) -> bool {
+    samples >= 8 * 1024
+}
+
 /// What kind of fault a check found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]

@@ -17,6 +17,7 @@
 //! step once at its edge, and one sensor can be the odd one. A channel that
 //! holds one value over the whole recording is dead (§1.1) and named there.
 
+use rayon::prelude::*;
 use rowdyn_signal::{Channel, ChannelKind, Exclusion, Quantity, Recording};
 
 use super::stats::fundamental_period_s;
@@ -91,9 +92,9 @@ pub fn stuck_stretches(crew: &Crew, recording: &Recording) -> Vec<SensorFault> {
     let window = ((ROWING_WINDOW_STROKES * stroke_s * fs).ceil() as usize).max(2);
     let used = used_channels(crew, recording);
     let angles: Vec<Channel> = used.iter().copied().filter(|c| c.kind() == ChannelKind::GateAngle).collect();
-    let mut faults = Vec::new();
-    for &channel in &used {
-        let (Some(range), Some(values)) = (flat_range(channel.quantity()), recording.get(&channel)) else { continue };
+    let of_channel = |&channel: &Channel| -> Vec<SensorFault> {
+        let (Some(range), Some(values)) = (flat_range(channel.quantity()), recording.get(&channel)) else { return Vec::new() };
+        let mut faults = Vec::new();
         for (start, end) in flat_runs(values, range, min_samples) {
             if end - start >= values.len() {
                 continue; // the whole recording: dead, named by §1.1
@@ -104,8 +105,14 @@ pub fn stuck_stretches(crew: &Crew, recording: &Recording) -> Vec<SensorFault> {
             }
             faults.push(describe(recording, channel, values, (start, end), min_s, period, &rowing));
         }
+        faults
+    };
+    // Channel by channel on the cores when there is enough to share, in channel order.
+    if super::worth_sharing(used.len() * recording.len()) {
+        used.par_iter().flat_map_iter(of_channel).collect()
+    } else {
+        used.iter().flat_map(of_channel).collect()
     }
-    faults
 }
 
 /// Maximal runs `start..end` of at least `min_samples` samples over which
