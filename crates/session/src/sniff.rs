@@ -51,11 +51,13 @@ impl FileKind {
         if is_powerline_export(head) {
             return FileKind::PowerLineExport;
         }
+        // Decoded once: the head of a data file is 64 KiB.
+        let line = first_line(head);
         if is_powerline_trace(head) {
-            let separator = first_line(head).map_or(',', |l| if l.contains('\t') { '\t' } else { ',' });
+            let separator = line.map_or(',', |l| if l.contains('\t') { '\t' } else { ',' });
             return FileKind::PowerLineTrace { separator };
         }
-        let Some(line) = first_line(head) else {
+        let Some(line) = line else {
             return FileKind::Other;
         };
         if looks_like_ron(head) {
@@ -122,11 +124,17 @@ impl FileKind {
 }
 
 /// The first non-blank line of `head`, decoded as every reader decodes.
+///
+/// Line by line: a line end is a character of its own in UTF-8, so each
+/// line decodes as it would within the whole text, and only the lines up to
+/// the first non-blank one are converted.
 fn first_line(head: &[u8]) -> Option<String> {
     let text = rowdyn_signal::decode_text(head).ok()?;
-    let text = String::from_utf8_lossy(&text).into_owned();
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    text.lines().find(|l| !l.trim().is_empty()).map(str::to_owned)
+    // `decode_text` leaves `\n` line ends; `str::lines` would also drop a `\r` before one.
+    let mut lines = text.split(|&b| b == b'\n').map(|l| String::from_utf8_lossy(l.strip_suffix(b"\r").unwrap_or(l)));
+    let first = lines.next()?;
+    let first = first.strip_prefix('\u{feff}').map_or(first.clone(), |rest| rest.to_owned().into());
+    std::iter::once(first).chain(lines).find(|l| !l.trim().is_empty()).map(|l| l.into_owned())
 }
 
 /// Whether the text is RON: after comments and `#![enable(…)]` attributes,
