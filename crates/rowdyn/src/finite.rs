@@ -43,7 +43,15 @@ pub fn check_finite<T: Serialize + ?Sized>(value: &T) -> Result<(), FiniteError>
 }
 
 struct Checker {
-    path: Vec<String>,
+    path: Vec<Part>,
+}
+
+/// One step of a key path, written out only for the error (a field's name
+/// and an element's index are kept as they are: most values are finite).
+enum Part {
+    Field(&'static str),
+    Index(usize),
+    Key(String),
 }
 
 impl Checker {
@@ -53,15 +61,20 @@ impl Checker {
         }
         let mut path = String::new();
         for part in &self.path {
-            if !path.is_empty() && !part.starts_with('[') {
+            let text = match part {
+                Part::Field(name) => (*name).to_owned(),
+                Part::Index(i) => format!("[{i}]"),
+                Part::Key(key) => key.clone(),
+            };
+            if !path.is_empty() && !text.starts_with('[') {
                 path.push('.');
             }
-            path.push_str(part);
+            path.push_str(&text);
         }
         Err(FiniteError::NonFinite { path: if path.is_empty() { "(top level)".to_owned() } else { path }, value: format!("{v}") })
     }
 
-    fn nested<T: Serialize + ?Sized>(&mut self, key: String, value: &T) -> Result<(), FiniteError> {
+    fn nested<T: Serialize + ?Sized>(&mut self, key: Part, value: &T) -> Result<(), FiniteError> {
         self.path.push(key);
         let result = value.serialize(&mut *self);
         self.path.pop();
@@ -128,7 +141,7 @@ impl<'a> ser::Serializer for &'a mut Checker {
         variant: &'static str,
         value: &T,
     ) -> Result<(), FiniteError> {
-        self.nested(variant.to_owned(), value)
+        self.nested(Part::Field(variant), value)
     }
     fn serialize_seq(self, _len: Option<usize>) -> Result<Compound<'a>, FiniteError> {
         Ok(Compound { checker: self, index: 0, key: None })
@@ -167,7 +180,7 @@ impl<'a> ser::Serializer for &'a mut Checker {
 
 impl Compound<'_> {
     fn element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), FiniteError> {
-        let key = format!("[{}]", self.index);
+        let key = Part::Index(self.index);
         self.index += 1;
         self.checker.nested(key, value)
     }
@@ -292,7 +305,7 @@ impl ser::SerializeMap for Compound<'_> {
     }
     fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), FiniteError> {
         let key = self.key.take().unwrap_or_default();
-        self.checker.nested(key, value)
+        self.checker.nested(Part::Key(key), value)
     }
     fn end(self) -> Result<(), FiniteError> {
         Ok(())
@@ -306,7 +319,7 @@ macro_rules! named {
             type Ok = ();
             type Error = FiniteError;
             fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, value: &T) -> Result<(), FiniteError> {
-                self.checker.nested(key.to_owned(), value)
+                self.checker.nested(Part::Field(key), value)
             }
             fn end(self) -> Result<(), FiniteError> {
                 Ok(())
