@@ -3,8 +3,9 @@
 //! equations and the stiff columns of their Jacobian.
 
 use super::recovery::Phase;
-use super::state::{Sim, COS, CREW, PER, SIN};
+use super::state::{Prep, Sim, COS, CREW, PER, SIN};
 use super::step::StiffColumns;
+use super::ForwardRower;
 
 /// What the drive equations give for one rower at one instant.
 #[derive(Debug, Clone, Copy, Default)]
@@ -17,13 +18,13 @@ pub(super) struct DriveRates {
 }
 
 impl Sim<'_> {
-    /// The drive equations of rower `i` at `(sin θ, cos θ, θ̇)` with boat speed `v`.
+    /// The drive equations of a rower (her constants `p`, her profiles in
+    /// `r`) at `(sin θ, cos θ, θ̇)` with boat speed `v`.
     // Always inlined: in `rhs` the rowers' chains of dependent operations
-    // then overlap.
+    // then overlap. Her constants and profiles are passed, not her index:
+    // `rhs` walks them in step, and the lookups' bounds checks went.
     #[inline(always)]
-    pub(super) fn drive(&self, i: usize, (sin, cos): (f64, f64), omega: f64, v: f64) -> DriveRates {
-        let p = &self.prep[i];
-        let r = self.rower(i);
+    pub(super) fn drive(p: &Prep, r: &ForwardRower, (sin, cos): (f64, f64), omega: f64, v: f64) -> DriveRates {
         let (s, handle) = p.pull(&r.profile.force, sin);
         let s_rate = p.inboard * cos * omega * p.inv_travel;
         let slip = p.outboard * omega - v * cos; // (3.17)
@@ -47,12 +48,13 @@ impl Sim<'_> {
         force += extra;
         boat_rates[1] = v;
         boat_rates[2] = self.crew.drag_c1 * v * v * v.abs() - extra * v;
-        let each = self.prep.iter().zip(&self.phases).zip(rowers.chunks_exact(PER).zip(rower_rates.chunks_exact_mut(PER)));
-        for (i, ((p, phase), (state, rates))) in each.enumerate() {
+        let constants = self.prep.iter().zip(&self.crew.rowers).zip(&self.phases);
+        let each = constants.zip(rowers.chunks_exact(PER).zip(rower_rates.chunks_exact_mut(PER)));
+        for (i, (((p, r), phase), (state, rates))) in each.enumerate() {
             let com_accel = if *phase == Phase::Drive {
                 let omega = state[1];
                 let (sin, cos) = (state[SIN], state[COS]);
-                let d = self.drive(i, (sin, cos), omega, v);
+                let d = Sim::drive(p, r, (sin, cos), omega, v);
                 force += p.oars * d.blade_n * cos;
                 rates[0] = omega;
                 rates[SIN] = omega * cos;

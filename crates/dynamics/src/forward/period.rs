@@ -287,7 +287,7 @@ impl<'a> Run<'a> {
         if t > self.latest_drive_end {
             return Err(SimulationFailure::DriveTooLong { seat: p.seat, share: s, time_s: after_catch });
         }
-        let d = sim.drive(i, (y[o + SIN], y[o + COS]), omega, y[0]);
+        let d = Sim::drive(&sim.prep[i], sim.rower(i), (y[o + SIN], y[o + COS]), omega, y[0]);
         let r = sim.rower(i);
         let (sin, cos) = angle.sin_cos();
         // The integrated sin θ and cos θ stay with the angle (the state
