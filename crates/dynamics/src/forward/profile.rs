@@ -641,6 +641,23 @@ mod tests {
         assert!(((b - a) / (2.0 * h) - d1).abs() < 1e-6);
     }
 
+    #[test]
+    fn uniform_spline_rates_are_the_basis_derivatives_also_when_read() {
+        let coefficients = vec![0.1, -0.4, 0.9, 0.3, -0.2, 0.7, 0.05];
+        let read: UniformSpline = serde_json::from_str(r#"{"coefficients":[0.1,-0.4,0.9,0.3,-0.2,0.7,0.05],"offset":0.2}"#).unwrap();
+        let n = 4.0;
+        for k in 0..=400 {
+            let x = (k as f64 / 400.0) * n;
+            let j = (x as usize).min(3);
+            let (t, c) = (x - j as f64, &coefficients[j..j + 4]);
+            let u = 1.0 - t;
+            let d1 = (-c[0] * u * u + c[1] * (3.0 * t * t - 4.0 * t) + c[2] * (-3.0 * t * t + 2.0 * t + 1.0) + c[3] * t * t) * 0.5 * n;
+            let d2 = (c[0] * u + c[1] * (3.0 * t - 2.0) + c[2] * (1.0 - 3.0 * t) + c[3] * t) * n * n;
+            let (r1, r2) = read.rates(x / n);
+            assert!((r1 - d1).abs() < 1e-13 && (r2 - d2).abs() < 1e-12, "{x}: {r1} {d1}, {r2} {d2}");
+        }
+    }
+
     /// 40 samples of two harmonics over a 2 s period: `(m, period, samples)`.
     fn two_harmonics() -> (usize, f64, Vec<f64>) {
         let m = 40;
