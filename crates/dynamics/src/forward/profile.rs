@@ -643,7 +643,7 @@ mod tests {
 
     #[test]
     fn uniform_spline_rates_are_the_basis_derivatives_also_when_read() {
-        let coefficients = vec![0.1, -0.4, 0.9, 0.3, -0.2, 0.7, 0.05];
+        let coefficients = [0.1, -0.4, 0.9, 0.3, -0.2, 0.7, 0.05];
         let read: UniformSpline = serde_json::from_str(r#"{"coefficients":[0.1,-0.4,0.9,0.3,-0.2,0.7,0.05],"offset":0.2}"#).unwrap();
         let n = 4.0;
         for k in 0..=400 {
