@@ -113,13 +113,6 @@ pub struct UniformSpline {
     coefficients: Vec<f64>,
     /// Value subtracted so that the spline is 0 at `s = 0`.
     offset: f64,
-    /// Per interval `j`, `S'` and `S''` as polynomials in the position
-    /// `t ∈ [0, 1]` in it, `[a0, a1, a2, b0, b1]` with `S' = a0 + t·(a1 + t·a2)`
-    /// and `S'' = b0 + t·b1` (the factors `n` and `n²` folded in): five
-    /// operations after the index instead of thirty, and the forward
-    /// simulation's drive asks for them at every evaluation.
-    #[serde(skip)]
-    rate_polys: Vec<[f64; 5]>,
 }
 
 /// A [`UniformSpline`] as a file writes it.
@@ -136,29 +129,11 @@ impl TryFrom<UniformSplineFile> for UniformSpline {
         if file.coefficients.len() < 4 || !file.coefficients.iter().chain([&file.offset]).all(|c| c.is_finite()) {
             return Err(format!("a spline needs ≥ 4 finite coefficients, has {}", file.coefficients.len()));
         }
-        Ok(UniformSpline::new(file.coefficients, file.offset))
+        Ok(UniformSpline { coefficients: file.coefficients, offset: file.offset })
     }
 }
 
 impl UniformSpline {
-    /// From B-spline coefficients (at least four) and the offset.
-    fn new(coefficients: Vec<f64>, offset: f64) -> UniformSpline {
-        let nf = (coefficients.len() - 3) as f64;
-        // S'·2/n = A + 2B·t + C·t² and S''/n² = B + C·t on an interval, with
-        // A = c2 − c0, B = c0 − 2c1 + c2, C = −c0 + 3c1 − 3c2 + c3 (the
-        // uniform cubic B-spline's basis derivatives in powers of t).
-        let rate_polys = coefficients
-            .windows(4)
-            .map(|c| {
-                let a = c[2] - c[0];
-                let b = c[0] - 2.0 * c[1] + c[2];
-                let cc = -c[0] + 3.0 * (c[1] - c[2]) + c[3];
-                [0.5 * nf * a, nf * b, 0.5 * nf * cc, nf * nf * b, nf * nf * cc]
-            })
-            .collect();
-        UniformSpline { coefficients, offset, rate_polys }
-    }
-
     /// Fits `(x_k, y_k)` (`x ∈ [0, 1]`) with `intervals` uniform intervals,
     /// minimising `Σ (S(x_k) − y_k)² + α·Σ (Δ²c)²` (the second differences of
     /// the coefficients; `α` relative to the number of points), then shifts
@@ -190,7 +165,7 @@ impl UniformSpline {
             }
         }
         let coefficients = solve_spd(&mut normal, rhs, size)?;
-        let mut spline = UniformSpline::new(coefficients, 0.0);
+        let mut spline = UniformSpline { coefficients, offset: 0.0 };
         spline.offset = spline.eval(0.0).0;
         if spline.coefficients.iter().all(|c| c.is_finite()) {
             Some(spline)
@@ -202,7 +177,7 @@ impl UniformSpline {
     /// `(S(s), S'(s), S''(s))`; `s` is clamped to `[0, 1]`.
     #[inline]
     pub fn eval(&self, s: f64) -> (f64, f64, f64) {
-        let (c, t) = self.interval(s);
+        let (c, t, _) = self.interval(s);
         let u = 1.0 - t;
         let t2 = t * t;
         let value =
@@ -212,32 +187,31 @@ impl UniformSpline {
         (value - self.offset, d1, d2)
     }
 
-    /// `(S'(s), S''(s))`: the derivatives of [`UniformSpline::eval`]'s
-    /// value, by the interval's polynomials. Why apart: the forward
-    /// simulation's drive asks for the derivatives alone at every
-    /// evaluation, and the value's terms were computed there although unused
-    /// (a tenth of the right-hand side).
+    /// `(S'(s), S''(s))`: [`UniformSpline::eval`]'s last two values, the
+    /// same arithmetic. Why apart: the forward simulation's drive asks for
+    /// the derivatives alone at every evaluation, and the value's terms
+    /// were computed there although unused (a tenth of the right-hand side).
     #[inline(always)]
     pub fn rates(&self, s: f64) -> (f64, f64) {
-        // Indices through u32, as in `ForceCurve::at`.
-        let n = self.rate_polys.len() as u32;
-        let x = s.clamp(0.0, 1.0) * f64::from(n);
-        let j = (x as u32).min(n - 1);
-        let t = x - f64::from(j);
-        let [a0, a1, a2, b0, b1] = self.rate_polys[j as usize];
-        (a0 + t * (a1 + t * a2), b0 + t * b1)
+        let (c, t, nf) = self.interval(s);
+        let u = 1.0 - t;
+        let t2 = t * t;
+        let d1 = (-c[0] * u * u + c[1] * (3.0 * t2 - 4.0 * t) + c[2] * (-3.0 * t2 + 2.0 * t + 1.0) + c[3] * t2) * 0.5 * nf;
+        // n² exactly (n < 2²⁶).
+        let d2 = (c[0] * u + c[1] * (3.0 * t - 2.0) + c[2] * (1.0 - 3.0 * t) + c[3] * t) * (nf * nf);
+        (d1, d2)
     }
 
-    /// The four coefficients of the interval of `s` (clamped to `[0, 1]`)
-    /// and the position `t ∈ [0, 1]` in it.
+    /// The four coefficients of the interval of `s` (clamped to `[0, 1]`),
+    /// the position `t ∈ [0, 1]` in it and the number of intervals.
     #[inline(always)]
-    fn interval(&self, s: f64) -> (&[f64], f64) {
+    fn interval(&self, s: f64) -> (&[f64], f64, f64) {
         // Indices through u32, as in `ForceCurve::at`.
         let n = (self.coefficients.len() - 3) as u32;
         let x = s.clamp(0.0, 1.0) * f64::from(n);
         let j = (x as u32).min(n - 1);
         let t = x - f64::from(j);
-        (&self.coefficients[j as usize..j as usize + 4], t)
+        (&self.coefficients[j as usize..j as usize + 4], t, f64::from(n))
     }
 }
 
@@ -639,23 +613,6 @@ mod tests {
         let (a, _, _) = spline.eval(0.4 - h);
         let (b, d1, _) = spline.eval(0.4 + h);
         assert!(((b - a) / (2.0 * h) - d1).abs() < 1e-6);
-    }
-
-    #[test]
-    fn uniform_spline_rates_are_the_basis_derivatives_also_when_read() {
-        let coefficients = [0.1, -0.4, 0.9, 0.3, -0.2, 0.7, 0.05];
-        let read: UniformSpline = serde_json::from_str(r#"{"coefficients":[0.1,-0.4,0.9,0.3,-0.2,0.7,0.05],"offset":0.2}"#).unwrap();
-        let n = 4.0;
-        for k in 0..=400 {
-            let x = (k as f64 / 400.0) * n;
-            let j = (x as usize).min(3);
-            let (t, c) = (x - j as f64, &coefficients[j..j + 4]);
-            let u = 1.0 - t;
-            let d1 = (-c[0] * u * u + c[1] * (3.0 * t * t - 4.0 * t) + c[2] * (-3.0 * t * t + 2.0 * t + 1.0) + c[3] * t * t) * 0.5 * n;
-            let d2 = (c[0] * u + c[1] * (3.0 * t - 2.0) + c[2] * (1.0 - 3.0 * t) + c[3] * t) * n * n;
-            let (r1, r2) = read.rates(x / n);
-            assert!((r1 - d1).abs() < 1e-13 && (r2 - d2).abs() < 1e-12, "{x}: {r1} {d1}, {r2} {d2}");
-        }
     }
 
     /// 40 samples of two harmonics over a 2 s period: `(m, period, samples)`.
