@@ -71,33 +71,29 @@ pub(crate) fn plain_decimal_at<const SEP: u8>(data: &[u8], start: usize) -> Opti
 /// digits (wrapping past 19 digits, which the caller rejects), the number
 /// of digits, of fraction digits, and the position after the last digit.
 #[inline]
-fn digits_by_byte(data: &[u8], mut j: usize) -> (u64, usize, usize, usize) {
-    let mut mantissa: u64 = 0;
-    let mut n_digits = 0usize;
-    let mut n_fraction = 0usize;
+fn digits_by_byte(data: &[u8], j: usize) -> (u64, usize, usize, usize) {
+    let (mantissa, n_integer, j) = digits_from(data, j, 0);
+    if data.get(j) == Some(&b'.') {
+        let (mantissa, n_fraction, j) = digits_from(data, j + 1, mantissa);
+        return (mantissa, n_integer + n_fraction, n_fraction, j);
+    }
+    (mantissa, n_integer, 0, j)
+}
+
+/// The digits from `j` appended to `mantissa` (wrapping), their number and
+/// the position after the last.
+#[inline]
+fn digits_from(data: &[u8], mut j: usize, mut mantissa: u64) -> (u64, usize, usize) {
+    let start = j;
     while let Some(&b) = data.get(j) {
         let digit = b.wrapping_sub(b'0');
         if digit > 9 {
             break;
         }
         mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
-        n_digits += 1;
         j += 1;
     }
-    if data.get(j) == Some(&b'.') {
-        j += 1;
-        while let Some(&b) = data.get(j) {
-            let digit = b.wrapping_sub(b'0');
-            if digit > 9 {
-                break;
-            }
-            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
-            n_digits += 1;
-            n_fraction += 1;
-            j += 1;
-        }
-    }
-    (mantissa, n_digits, n_fraction, j)
+    (mantissa, j - start, j)
 }
 
 /// [`digits_by_byte`] eight bytes at a time, when both digit runs are
